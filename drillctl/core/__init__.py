@@ -1,0 +1,1 @@
+"""Numerical core: numpy/scipy only, no I/O."""

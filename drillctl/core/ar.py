@@ -1,0 +1,73 @@
+"""Autoregressive model of the measured disturbance, (35)-(40), with the order guard of
+Section 3.2 (condition number of H) and a stability guard on the companion matrix."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["ARFit", "fit_ar", "hankel_lags", "spectral_radius"]
+
+
+@dataclass(frozen=True)
+class ARFit:
+    """Result of one AR fit.
+
+    Attributes
+    ----------
+    theta : weights θ_1..θ_n of (36); empty when every order was rejected.
+    order : the order n actually used (≤ the requested one).
+    cond : condition number of H at the accepted order (inf if none).
+    rho : spectral radius of the companion matrix G (0 for order 0).
+    """
+
+    theta: np.ndarray
+    order: int
+    cond: float
+    rho: float
+
+
+def hankel_lags(f: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """H of (38) and the target vector of (37) from the window f (oldest first).
+
+    Row t of H is [f_{t−1}, f_{t−2}, …, f_{t−n}] and the target is f_t, t = n..len(f)−1.
+    """
+    f = np.asarray(f, dtype=float)
+    N = f.size
+    if N < n + 1:
+        raise ValueError(f"the window holds {N} values; order {n} needs at least {n + 1} (39)")
+    H = np.column_stack([f[n - 1 - l: N - 1 - l] for l in range(n)])
+    return H, f[n:]
+
+
+def spectral_radius(theta: np.ndarray) -> float:
+    """Largest |root| of z^n − θ_1 z^(n−1) − … − θ_n, i.e. ρ(G)."""
+    theta = np.asarray(theta, dtype=float)
+    if theta.size == 0:
+        return 0.0
+    if theta.size == 1:
+        return abs(float(theta[0]))
+    return float(np.max(np.abs(np.roots(np.concatenate([[1.0], -theta])))))
+
+
+def fit_ar(f: np.ndarray, n: int, cond_max: float = np.inf, rho_max: float = np.inf) -> ARFit:
+    """Least-squares AR(n) fit (37), Θ = H⁺ [f_n … f_{N−1}]ᵀ, lowering n while
+    cond(H) > cond_max (multicollinearity, Section 3.2) or ρ(G) > rho_max (an unstable
+    forecast whose gain grows over the horizon). Order 0 means no forecast."""
+    f = np.asarray(f, dtype=float)
+    for order in range(n, 0, -1):
+        if f.size < order + 1:
+            continue
+        H, y = hankel_lags(f, order)
+        U, s, Vt = np.linalg.svd(H, full_matrices=False)
+        if s[0] == 0.0:
+            continue
+        cond = float(s[0] / s[-1]) if s[-1] > 0 else np.inf
+        if cond > cond_max:
+            continue
+        theta = Vt.T @ ((U.T @ y) / s)                       # Θ = H⁺ y  (37)
+        rho = spectral_radius(theta)
+        if rho > rho_max or not np.all(np.isfinite(theta)):
+            continue
+        return ARFit(theta=theta, order=order, cond=cond, rho=rho)
+    return ARFit(theta=np.zeros(0), order=0, cond=np.inf, rho=0.0)

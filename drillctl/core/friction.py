@@ -1,0 +1,114 @@
+"""Friction law (1) of the paper and its time-switched stages.
+
+The law is continuous at |ω| = φ_c but its slope inside the sticking band is
+``T_B/φ_c`` (≈ 2·10⁶ N m s for Table 2): the integrator treats the band as its own
+linear mode, see :mod:`drillctl.core.integrator`.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["FrictionLaw", "FrictionSchedule", "STICK", "SLIP_POS", "SLIP_NEG"]
+
+# Friction modes of one body: inside the sticking band, or slipping in either direction.
+STICK, SLIP_POS, SLIP_NEG = 0, 1, -1
+
+
+@dataclass(frozen=True)
+class FrictionLaw:
+    """Parameters of the friction law (1).
+
+    Attributes
+    ----------
+    T_C : Coulomb friction torque [N m].
+    T_B : static (breakaway) friction torque [N m].
+    c_v : Stribeck steepness [s/rad].
+    f_T : viscous friction coefficient [N m s/rad].
+    phi_c : half-width of the sticking band [rad/s].
+    """
+
+    T_C: float
+    T_B: float
+    c_v: float
+    f_T: float
+    phi_c: float
+
+    def __post_init__(self) -> None:
+        if not self.phi_c > 0:
+            raise ValueError(f"phi_c must be > 0 rad/s, got {self.phi_c}")
+        for name in ("T_C", "T_B", "c_v", "f_T"):
+            if not math.isfinite(getattr(self, name)):
+                raise ValueError(f"{name} must be finite")
+
+    @property
+    def stick_slope(self) -> float:
+        """Slope of the law inside the sticking band, c_s [N m s/rad]."""
+        # (1), |ω| < φ_c: T_F = (ω/φ_c)(T_C + (T_B − T_C) e^(−c_v φ_c) + f_T φ_c)
+        return self.slip_branch(self.phi_c, 1) / self.phi_c
+
+    def slip_branch(self, omega: float, sign: int) -> float:
+        """The slipping branch of (1) for direction ``sign`` (±1), extended analytically
+        to every ω so that it is smooth inside one mode [N m]."""
+        a = sign * omega
+        return sign * (self.T_C + (self.T_B - self.T_C) * math.exp(-self.c_v * a)) + self.f_T * omega
+
+    def torque(self, omega: float) -> float:
+        """Friction torque T_F(ω) of (1) [N m] for angular velocity ``omega`` [rad/s]."""
+        if abs(omega) >= self.phi_c:
+            return self.slip_branch(omega, 1 if omega > 0 else -1)
+        return omega * self.stick_slope
+
+    def torque_array(self, omega: np.ndarray) -> np.ndarray:
+        """Vectorised :meth:`torque` [N m]."""
+        omega = np.asarray(omega, dtype=float)
+        a = np.abs(omega)
+        slip = (self.T_C + (self.T_B - self.T_C) * np.exp(-self.c_v * a)) * np.sign(omega) + self.f_T * omega
+        return np.where(a >= self.phi_c, slip, omega * self.stick_slope)
+
+    def mode(self, omega: float) -> int:
+        """Mode of a body moving at ``omega``: STICK inside the band, else the slip direction."""
+        if abs(omega) < self.phi_c:
+            return STICK
+        return SLIP_POS if omega > 0 else SLIP_NEG
+
+
+@dataclass(frozen=True)
+class FrictionSchedule:
+    """Friction acting on one body, switched in time between stages.
+
+    Attributes
+    ----------
+    body : index of the body the torque acts on (0 = motor side).
+    t_starts : start time of each stage [s]; the first is 0, strictly increasing.
+    laws : the friction law of each stage.
+    """
+
+    body: int
+    t_starts: tuple[float, ...]
+    laws: tuple[FrictionLaw, ...]
+
+    def __post_init__(self) -> None:
+        if len(self.t_starts) != len(self.laws) or not self.laws:
+            raise ValueError("a friction schedule needs one start time per stage and at least one stage")
+        if self.t_starts[0] != 0.0:
+            raise ValueError("the first friction stage must start at t = 0 s")
+        if any(b <= a for a, b in zip(self.t_starts, self.t_starts[1:])):
+            raise ValueError("friction stage start times must increase strictly")
+
+    @classmethod
+    def constant(cls, body: int, law: FrictionLaw) -> "FrictionSchedule":
+        return cls(body=body, t_starts=(0.0,), laws=(law,))
+
+    def stage_at(self, t: float) -> int:
+        """Index of the stage active at time ``t`` [s] (stages are half-open [t_s, t_next))."""
+        idx = 0
+        for j, ts in enumerate(self.t_starts):
+            if t >= ts - 1e-12:
+                idx = j
+        return idx
+
+    def law_at(self, t: float) -> FrictionLaw:
+        return self.laws[self.stage_at(t)]

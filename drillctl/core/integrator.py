@@ -1,0 +1,296 @@
+"""Plant integrator that is exact for the linear part and accurate through the sticking band.
+
+Between two samples the voltage u and the friction noise are constant (zero-order hold).
+Each friction body is in one of three *modes*: slipping forwards, slipping backwards, or
+inside the sticking band |ω| < φ_c. Inside one mode the right-hand side is smooth:
+
+- in the band, (1) is linear, T_F = c_s ω with c_s ≈ T_B/φ_c ≈ 2·10⁶ N m s: it is moved into
+  the system matrix, A_m = A + D_j c_s e_{ω_j}ᵀ, and propagated *exactly* by a matrix
+  exponential, so the stiffness costs nothing;
+- when slipping, the branch g(ω) = ±(T_C + (T_B − T_C) e^(−c_v|ω|)) + f_T ω has a slope of
+  at most c_v (T_B − T_C) ≈ 6.5 N m s: it is not stiff. Over a sub-step of length h the
+  torque is represented by the quadratic through its values at s = 0, h/2, h; the linear
+  system with that polynomial input is again solved exactly, and the node values are found
+  by fixed-point iteration (an exponential collocation method of order 4; each iteration
+  contracts by ≈ h·|g'|/I ≈ 10⁻²).
+
+Mode changes are events: when a node leaves the mode's region the crossing time is located
+by regula falsi (Illinois) on the exact solution of the sub-step, the state is taken on the
+new side of the boundary, and integration restarts there in the new mode. Friction is
+continuous at |ω| = φ_c, so a mode change never makes the torque jump.
+
+Jx is integrated alongside by Simpson's rule on each sub-step (order 4).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+from scipy.linalg import expm
+
+from .friction import SLIP_NEG, SLIP_POS, STICK, FrictionLaw
+from .plant import Plant
+
+__all__ = ["HybridIntegrator", "PlantState", "IntegrationError"]
+
+_FIXED_POINT_ITERS = 4
+_MAX_EVENTS_PER_INTERVAL = 200
+
+
+class IntegrationError(RuntimeError):
+    """The integrator could not advance the state (e.g. events chattering)."""
+
+
+@dataclass
+class PlantState:
+    """Explicit plant state carried between calls.
+
+    Attributes
+    ----------
+    x : state [φ (rad), φ̇ (rad/s), T_D (N m)].
+    modes : mode of each friction body (STICK, SLIP_POS, SLIP_NEG).
+    events : number of mode changes so far.
+    """
+
+    x: np.ndarray
+    modes: tuple[int, ...]
+    events: int = 0
+
+
+class HybridIntegrator:
+    """Integrates ẋ = A x + B u + Σ_j D_j (T_F,j(φ̇_bj) + n_j) over zero-order-hold intervals.
+
+    Parameters
+    ----------
+    plant : the lumped chain.
+    friction_bodies : body index of each friction torque.
+    Ts : sampling period [s]; sub-steps are Ts/substeps long.
+    substeps : number of sub-steps per sampling interval.
+    Q : weight of the cost Jx (44) on the plant state.
+    """
+
+    def __init__(self, plant: Plant, friction_bodies: tuple[int, ...], Ts: float, substeps: int,
+                 Q: np.ndarray):
+        if substeps < 1:
+            raise ValueError("substeps must be ≥ 1")
+        self.plant = plant
+        self.bodies = tuple(friction_bodies)
+        self.A, self.B, self.D = plant.matrices(self.bodies)
+        self.nx = self.A.shape[0]
+        self.m = len(self.bodies)
+        self.p = 1 + self.m                      # inputs: u, then one torque per friction
+        self.Bin = np.hstack([self.B, self.D])
+        self.vel_idx = np.array([plant.velocity_index(b) for b in self.bodies], dtype=int)
+        self.Ts = Ts
+        self.h = Ts / substeps
+        self.Q = np.asarray(Q, dtype=float)
+        self._cache: dict = {}
+
+    # ---- public API -------------------------------------------------------------------
+    def initial_state(self, x0: np.ndarray, laws: tuple[FrictionLaw, ...]) -> PlantState:
+        x0 = np.asarray(x0, dtype=float).copy()
+        modes = tuple(law.mode(x0[i]) for law, i in zip(laws, self.vel_idx))
+        return PlantState(x=x0, modes=modes)
+
+    def advance(self, state: PlantState, t0: float, t1: float, u: float, noise: np.ndarray,
+                laws: tuple[FrictionLaw, ...], xd0: np.ndarray, vd: np.ndarray) -> tuple[PlantState, float]:
+        """Integrate from t0 to t1 [s] with constant voltage u [V], constant friction noise
+        [N m] and friction laws ``laws``; returns the new state and ∫ εᵀQε dt over [t0, t1],
+        with ε = x − (xd0 + vd t)."""
+        span = t1 - t0
+        if span <= 0:
+            return state, 0.0
+        nsub = max(1, int(np.ceil(span / self.h - 1e-9)))
+        h = span / nsub
+        x, modes, events = state.x, state.modes, state.events
+        J = 0.0
+        t = t0
+        w_const = np.concatenate([[u], np.asarray(noise, dtype=float)])
+        n_events = 0
+        end = t1
+        while end - t > 1e-15 * max(1.0, abs(end)):
+            step = min(h, end - t)
+            if abs(step - h) < 1e-15:
+                step = h
+            x_new, x_mid, coeffs, event = self._substep(x, step, modes, laws, w_const)
+            if event is None:
+                J += self._simpson(x, x_mid, x_new, t, step, xd0, vd)
+                x, t = x_new, t + step
+                continue
+            n_events += 1
+            if n_events > _MAX_EVENTS_PER_INTERVAL:
+                raise IntegrationError(f"more than {_MAX_EVENTS_PER_INTERVAL} friction mode changes "
+                                       f"in one sampling interval at t = {t:.6f} s")
+            tau, j, new_mode = self._locate(x, step, modes, laws, coeffs, event)
+            E_tau = self._expm_aug(modes, laws, tau)
+            E_half = self._expm_aug(modes, laws, tau / 2)
+            z0 = np.concatenate([x, coeffs])
+            x_tau = (E_tau @ z0)[:self.nx]
+            x_half = (E_half @ z0)[:self.nx]
+            J += self._simpson(x, x_half, x_tau, t, tau, xd0, vd)
+            x, t = x_tau, t + tau
+            modes = modes[:j] + (new_mode,) + modes[j + 1:]
+            events += 1
+        return PlantState(x=x, modes=modes, events=events), J
+
+    # ---- internals --------------------------------------------------------------------
+    def _mode_matrix(self, modes: tuple[int, ...], laws: tuple[FrictionLaw, ...]) -> np.ndarray:
+        A_m = self.A.copy()
+        for j, (mode, law) in enumerate(zip(modes, laws)):
+            if mode == STICK:
+                # T_F = c_s ω inside the band: D_j c_s e_ωᵀ joins the linear part.
+                A_m[:, self.vel_idx[j]] += self.D[:, j] * law.stick_slope
+        return A_m
+
+    def _aug_matrix(self, modes, laws) -> np.ndarray:
+        """Block matrix of the linear system with a quadratic input w(s) = w0 + w1 s + w2 s²:
+        z = [x, w, w', w''], ż = [A_m x + B_in w, w', w'', 0]."""
+        nx, p = self.nx, self.p
+        size = nx + 3 * p
+        Mz = np.zeros((size, size))
+        Mz[:nx, :nx] = self._mode_matrix(modes, laws)
+        Mz[:nx, nx:nx + p] = self.Bin
+        Mz[nx:nx + p, nx + p:nx + 2 * p] = np.eye(p)
+        Mz[nx + p:nx + 2 * p, nx + 2 * p:] = np.eye(p)
+        return Mz
+
+    def _expm_aug(self, modes, laws, tau: float) -> np.ndarray:
+        return expm(self._aug_matrix(modes, laws) * tau)
+
+    def _propagators(self, modes, laws, h: float):
+        key = (modes, laws, h)
+        hit = self._cache.get(key)
+        if hit is None:
+            Mz = self._aug_matrix(modes, laws)
+            hit = (expm(Mz * (h / 2)), expm(Mz * h))
+            if len(self._cache) > 256:
+                self._cache.clear()
+            self._cache[key] = hit
+        return hit
+
+    def _simpson(self, xa, xm, xb, t, h, xd0, vd) -> float:
+        """∫ εᵀQε over [t, t+h] by Simpson's rule, ε = x − (xd0 + vd t)."""
+        ea = xa - (xd0 + vd * t)
+        em = xm - (xd0 + vd * (t + h / 2))
+        eb = xb - (xd0 + vd * (t + h))
+        Q = self.Q
+        return h / 6.0 * (ea @ Q @ ea + 4.0 * (em @ Q @ em) + eb @ Q @ eb)
+
+    @staticmethod
+    def _quadratic(a: np.ndarray, b: np.ndarray, c: np.ndarray, h: float):
+        """Coefficients (w, w', w'') at s = 0 of the quadratic through (0,a), (h/2,b), (h,c)."""
+        w1 = (4 * b - 3 * a - c) / h
+        w2 = 2 * (a - 2 * b + c) / h ** 2
+        return a, w1, 2 * w2
+
+    def _torques(self, omegas: np.ndarray, modes, laws, noise: np.ndarray) -> np.ndarray:
+        out = noise.copy()
+        for j, (mode, law) in enumerate(zip(modes, laws)):
+            if mode != STICK:
+                out[j] += law.slip_branch(float(omegas[j]), mode)
+        return out
+
+    def _substep(self, x, h, modes, laws, w_const):
+        """One collocation sub-step; returns x(h), x(h/2), the input coefficients and the first
+        node that left its mode's region (or None)."""
+        nx, p, m = self.nx, self.p, self.m
+        E_half, E_full = self._propagators(modes, laws, h)
+        u, noise = w_const[:1], w_const[1:]
+        T0 = self._torques(x[self.vel_idx], modes, laws, noise)
+        Ta = Tb = T0
+        slipping = any(md != STICK for md in modes)
+        zeros_p = np.zeros(p)
+        coeffs = np.concatenate([w_const[:1], T0, zeros_p, zeros_p])
+        iters = _FIXED_POINT_ITERS if slipping else 1
+        vi = self.vel_idx
+        for _ in range(iters):
+            w0, w1, w2 = self._quadratic(T0, Ta, Tb, h)
+            coeffs = np.concatenate([u, w0, [0.0], w1, [0.0], w2])
+            z0 = np.concatenate([x, coeffs])
+            om_half = E_half[vi] @ z0
+            om_full = E_full[vi] @ z0
+            if not slipping:
+                break
+            Ta = self._torques(om_half, modes, laws, noise)
+            Tb = self._torques(om_full, modes, laws, noise)
+        z0 = np.concatenate([x, coeffs])
+        x_half = E_half[:nx] @ z0
+        x_full = E_full[:nx] @ z0
+        event = self._check(x_half, x_full, modes, laws)
+        return x_full, x_half, coeffs, event
+
+    def _outside(self, omega: float, mode: int, law: FrictionLaw) -> bool:
+        """Whether ω has left the region of ``mode``."""
+        if mode == STICK:
+            return abs(omega) > law.phi_c
+        return mode * omega < law.phi_c
+
+    def _check(self, x_half, x_full, modes, laws):
+        for node, xs in ((0.5, x_half), (1.0, x_full)):
+            for j, (mode, law) in enumerate(zip(modes, laws)):
+                if self._outside(xs[self.vel_idx[j]], mode, law):
+                    return node
+        return None
+
+    def _locate(self, x, h, modes, laws, coeffs, node_frac):
+        """Earliest crossing in (0, node·h]: returns (τ, friction index, new mode), with the
+        state at τ on the new side of the boundary."""
+        Mz = self._aug_matrix(modes, laws)
+        z0 = np.concatenate([x, coeffs])
+
+        def state_at(tau):
+            return (expm(Mz * tau) @ z0)[:self.nx]
+
+        hi = node_frac * h
+        x_hi = state_at(hi)
+        # which frictions cross within (0, hi]; take the earliest one
+        best = None
+        for j, (mode, law) in enumerate(zip(modes, laws)):
+            vi = self.vel_idx[j]
+            if not self._outside(x_hi[vi], mode, law):
+                continue
+            if mode == STICK:
+                sgn = 1.0 if x_hi[vi] > 0 else -1.0
+                fun = lambda s, vi=vi, law=law, sgn=sgn: sgn * state_at(s)[vi] - law.phi_c
+            else:
+                fun = lambda s, vi=vi, law=law, mode=mode: law.phi_c - mode * state_at(s)[vi]
+            tau = _illinois(fun, 0.0, hi)
+            if best is None or tau < best[0]:
+                if mode == STICK:
+                    new_mode = SLIP_POS if sgn > 0 else SLIP_NEG
+                else:
+                    new_mode = STICK
+                best = (tau, j, new_mode)
+        if best is None:  # the node was outside only by rounding at hi: accept the node
+            raise IntegrationError("event detected but not located")
+        return best
+
+
+def _illinois(fun, a: float, b: float, tol: float = 1e-14, maxiter: int = 100) -> float:
+    """Root of ``fun`` in [a, b] with fun(a) ≤ 0 < fun(b) by the Illinois variant of regula
+    falsi; returns a point where fun > 0 (on the new side), within ``tol`` relative of b."""
+    fa, fb = fun(a), fun(b)
+    if fb <= 0:
+        return b
+    if fa > 0:
+        return a
+    side = 0
+    for _ in range(maxiter):
+        if b - a <= tol * max(abs(b), 1e-12) + 1e-18:
+            break
+        c = b - fb * (b - a) / (fb - fa)
+        if not a < c < b:
+            c = 0.5 * (a + b)
+        fc = fun(c)
+        if fc > 0:
+            b, fb = c, fc
+            if side == 1:
+                fa *= 0.5
+            side = 1
+        else:
+            a, fa = c, fc
+            if side == -1:
+                fb *= 0.5
+            side = -1
+    return b

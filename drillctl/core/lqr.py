@@ -1,0 +1,148 @@
+"""Linear-quadratic regulators: finite horizon (28)-(30), infinite horizon, and the
+structured gain of the adaptive controller's augmented system (32)-(34).
+
+Notation follows the paper: A_d, B_d, D_d of (21); Q, R of (23); horizon S steps with
+P_S = 0. For the augmented system z = [ε; F] with
+A_aut = [[A_d, D_d e_1ᵀ], [0, G]], B_aut = [B_d; 0], Q_aut = diag(Q, 0),
+write P = [[X, Y], [Yᵀ, Z]]. Because the disturbance block is autonomous:
+
+- X_i follows the ordinary recursion (30) for (A_d, B_d, Q, R), independent of G;
+- Y_i = Φ_iᵀ (X_{i+1} D_d e_1ᵀ + Y_{i+1} G) with Φ_i = A_d − B_d K_{x,i};
+- K_0 = [K_x,0, K_f] with K_f = Σ_j β_j e_1ᵀ G^j and scalars
+  β_j = (R + B_dᵀ X_1 B_d)⁻¹ r_jᵀ X_{j+1} D_d, r_0 = B_d, r_j = Φ_j r_{j−1}.
+
+So K_f F = Σ_j β_j f̂_{i+j}: the β-weighted AR forecast of the disturbance. The plain
+augmented recursion is kept in :func:`augmented_gain` as the reference it is tested against.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import solve_discrete_are
+
+__all__ = ["finite_horizon_lqr", "dlqr", "augmented_gain", "StructuredGain", "companion"]
+
+
+def finite_horizon_lqr(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray, S: int):
+    """Backward Riccati recursion (30) with P_S = 0.
+
+    Returns ``(K, P)``: K[i] = (R + Bᵀ P_{i+1} B)⁻¹ Bᵀ P_{i+1} A  (29) for i = 0..S−1 and
+    P[i] for i = 0..S.
+    """
+    if S < 1:
+        raise ValueError("the horizon S must be ≥ 1 step")
+    nx, nu = A.shape[0], B.shape[1]
+    R = np.atleast_2d(R)
+    P = np.zeros((S + 1, nx, nx))
+    K = np.zeros((S, nu, nx))
+    for i in range(S - 1, -1, -1):
+        Pn = P[i + 1]
+        BtP = B.T @ Pn
+        Ki = np.linalg.solve(R + BtP @ B, BtP @ A)             # (29)
+        K[i] = Ki
+        Pi = Q + A.T @ Pn @ A - A.T @ Pn @ B @ Ki              # (30)
+        P[i] = 0.5 * (Pi + Pi.T)
+    return K, P
+
+
+def dlqr(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray):
+    """Infinite-horizon discrete LQR: returns K, P with P the stabilising DARE solution."""
+    R = np.atleast_2d(R)
+    P = solve_discrete_are(A, B, Q, R)
+    K = np.linalg.solve(R + B.T @ P @ B, B.T @ P @ A)
+    return K, P
+
+
+def companion(theta: np.ndarray) -> np.ndarray:
+    """Companion matrix G of the AR model (40): first row θ, ones on the sub-diagonal."""
+    theta = np.asarray(theta, dtype=float)
+    n = theta.size
+    G = np.zeros((n, n))
+    G[0] = theta
+    if n > 1:
+        G[1:, :-1] = np.eye(n - 1)
+    return G
+
+
+def augmented_gain(A_d, B_d, D_d, Q, R, Gs: list[np.ndarray], S: int) -> np.ndarray:
+    """Reference path: K_0 of the plain finite-horizon recursion on the augmented system (32)-(33).
+
+    ``Gs`` holds one companion matrix per disturbance (column of D_d). Cost O(S (9+n)³).
+    """
+    nx = A_d.shape[0]
+    sizes = [G.shape[0] for G in Gs]
+    nz = nx + sum(sizes)
+    A_aut = np.zeros((nz, nz))
+    A_aut[:nx, :nx] = A_d
+    off = nx
+    for k, G in enumerate(Gs):
+        A_aut[:nx, off] = D_d[:, k]                            # D_d e_1ᵀ
+        A_aut[off:off + G.shape[0], off:off + G.shape[0]] = G
+        off += G.shape[0]
+    B_aut = np.zeros((nz, B_d.shape[1]))
+    B_aut[:nx] = B_d
+    Q_aut = np.zeros((nz, nz))
+    Q_aut[:nx, :nx] = Q                                        # (33)
+    K, _ = finite_horizon_lqr(A_aut, B_aut, Q_aut, R, S)
+    return K[0]
+
+
+@dataclass(frozen=True)
+class StructuredGain:
+    """The G-independent part of the adaptive gain: K_x,0 and the β_j of each disturbance.
+
+    Attributes
+    ----------
+    K_x : state gain K_x,0, shape (1, nx).
+    beta : β_{k,j}, shape (m, S): weight of the forecast f̂_k(i+j) in u^ε.
+    S : horizon [steps].
+    """
+
+    K_x: np.ndarray
+    beta: np.ndarray
+    S: int
+
+    @classmethod
+    def design(cls, A_d, B_d, D_d, Q, R, S: int) -> "StructuredGain":
+        K, X = finite_horizon_lqr(A_d, B_d, Q, R, S)
+        R = np.atleast_2d(R)
+        c = np.linalg.inv(R + B_d.T @ X[1] @ B_d)              # (R + Bᵀ X_1 B)⁻¹
+        m = D_d.shape[1]
+        beta = np.zeros((m, S))
+        r = B_d.copy()                                         # r_0 = B_d
+        for j in range(S):
+            if j >= 1:
+                r = (A_d - B_d @ K[j]) @ r                     # r_j = Φ_j r_{j−1}
+            beta[:, j] = (c @ r.T @ X[j + 1] @ D_d).ravel()    # β_j = c r_jᵀ X_{j+1} D_d
+        return cls(K_x=K[0], beta=beta, S=S)
+
+    def K_f(self, k: int, theta: np.ndarray) -> np.ndarray:
+        """K_f of disturbance k for AR weights θ: Σ_j β_j e_1ᵀ G^j, shape (n,)."""
+        theta = np.asarray(theta, dtype=float)
+        n = theta.size
+        out = np.zeros(n)
+        for l in range(n):
+            F = np.zeros(n)
+            F[l] = 1.0
+            out[l] = self.beta[k] @ forecast(theta, F, self.S)
+        return out
+
+
+def forecast(theta: np.ndarray, F: np.ndarray, S: int) -> np.ndarray:
+    """AR forecast f̂(i+j), j = 0..S−1, from F = [f_i, f_{i−1}, …, f_{i−n+1}] (36), (40)."""
+    from scipy.signal import lfilter, lfiltic
+
+    theta = np.asarray(theta, dtype=float)
+    F = np.asarray(F, dtype=float)
+    out = np.empty(S)
+    out[0] = F[0]
+    if S == 1:
+        return out
+    if theta.size == 0 or not np.any(theta):
+        out[1:] = 0.0
+        return out
+    a = np.concatenate([[1.0], -theta])                        # f_t − Σ θ_l f_{t−l} = 0
+    zi = lfiltic([1.0], a, F[: theta.size])
+    out[1:], _ = lfilter([1.0], a, np.zeros(S - 1), zi=zi)
+    return out

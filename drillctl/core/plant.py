@@ -1,0 +1,183 @@
+"""The lumped drill string driven by a DC motor (Section 2 of the paper).
+
+Bodies 0..n-1 sit on a chain; spring k_j and damper c_j join body j-1 and body j.
+The DC motor drives body 0. State x = [φ_0..φ_{n-1}, φ̇_0..φ̇_{n-1}, T_D] ∈ R^(2n+1).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.linalg import expm
+
+from .friction import FrictionLaw
+
+__all__ = ["Plant", "Reference", "Discretisation", "discretise", "reference"]
+
+
+@dataclass(frozen=True)
+class Plant:
+    """Lumped chain with a DC motor; defaults are Table 1 of the paper.
+
+    Attributes
+    ----------
+    inertias : I_0..I_{n-1} [kg m^2].
+    stiffness : k_1..k_{n-1} [N m/rad].
+    damping : c_1..c_{n-1} [N m s/rad].
+    R_DC : armature resistance [Ω].
+    L : armature inductance [H].
+    K_e : motor constant (torque and back-emf) [N m/A] = [V s/rad].
+    u_max : voltage limit |u| ≤ u_max [V].
+    """
+
+    inertias: tuple[float, ...] = (5.56e-2, 0.1, 0.1, 1.2114)
+    stiffness: tuple[float, ...] = (200.0, 200.0, 200.0)
+    damping: tuple[float, ...] = (1.0, 1.0, 1.0)
+    R_DC: float = 0.472
+    L: float = 7.85e-3
+    K_e: float = 4.9
+    u_max: float = 200.0
+
+    def __post_init__(self) -> None:
+        n = len(self.inertias)
+        if n < 2:
+            raise ValueError("the chain needs at least two bodies")
+        if len(self.stiffness) != n - 1 or len(self.damping) != n - 1:
+            raise ValueError(f"{n} bodies need {n - 1} springs and {n - 1} dampers")
+        if min(self.inertias) <= 0 or min(self.stiffness) <= 0 or min(self.damping) < 0:
+            raise ValueError("inertias and stiffnesses must be > 0, damping ≥ 0")
+        if self.R_DC <= 0 or self.L <= 0 or self.K_e <= 0 or self.u_max <= 0:
+            raise ValueError("R_DC, L, K_e and u_max must be > 0")
+
+    @property
+    def n_bodies(self) -> int:
+        return len(self.inertias)
+
+    @property
+    def n_states(self) -> int:
+        return 2 * self.n_bodies + 1
+
+    def angle_index(self, body: int) -> int:
+        return body
+
+    def velocity_index(self, body: int) -> int:
+        return self.n_bodies + body
+
+    @property
+    def torque_index(self) -> int:
+        return 2 * self.n_bodies
+
+    def chain_matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """M, C, K of (2): diagonal inertia and tridiagonal chain matrices."""
+        n = self.n_bodies
+        M = np.diag(np.asarray(self.inertias, dtype=float))
+        K = np.zeros((n, n))
+        C = np.zeros((n, n))
+        for j, (k, c) in enumerate(zip(self.stiffness, self.damping)):
+            a, b = j, j + 1
+            K[a, a] += k; K[b, b] += k; K[a, b] -= k; K[b, a] -= k
+            C[a, a] += c; C[b, b] += c; C[a, b] -= c; C[b, a] -= c
+        return M, C, K
+
+    def matrices(self, friction_bodies: tuple[int, ...] = (3,)) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """A, B, D of (4): ẋ = A x + B u + D T_F, one column of D per friction body."""
+        n = self.n_bodies
+        M, C, K = self.chain_matrices()
+        Minv = np.diag(1.0 / np.diag(M))
+        A = np.zeros((2 * n + 1, 2 * n + 1))
+        A[:n, n:2 * n] = np.eye(n)                       # (7) row 1: φ̇
+        A[n:2 * n, :n] = -Minv @ K                       # (7) row 2: −M⁻¹K
+        A[n:2 * n, n:2 * n] = -Minv @ C                  #            −M⁻¹C
+        A[n:2 * n, 2 * n] = Minv[:, 0]                   #            M⁻¹F_DC
+        A[2 * n, n] = -self.K_e ** 2 / self.L            # (3) −(K_e²/L) E φ̇
+        A[2 * n, 2 * n] = -self.R_DC / self.L            #     −(R_DC/L) T_D
+        B = np.zeros((2 * n + 1, 1))
+        B[2 * n, 0] = self.K_e / self.L                  # (8)
+        D = np.zeros((2 * n + 1, len(friction_bodies)))
+        for col, body in enumerate(friction_bodies):
+            if not 0 <= body < n:
+                raise ValueError(f"friction body {body} is not in the chain of {n} bodies")
+            D[n + body, col] = -1.0 / self.inertias[body]  # (9), (49)
+        return A, B, D
+
+
+@dataclass(frozen=True)
+class Reference:
+    """Operating point x_d(t) = x0 + v t and u_d of (13)-(14).
+
+    Attributes
+    ----------
+    omega_d : set-point speed [rad/s].
+    x0 : x_d(0) [rad, rad/s, N m].
+    v : ẋ_d, constant [rad/s, rad/s², N m/s].
+    u_d : voltage at the operating point [V].
+    xi : static twists ξ_0..ξ_{n-1} (ξ_0 = 0) [rad].
+    friction_d : T_F(ω_d) of each friction [N m].
+    """
+
+    omega_d: float
+    x0: np.ndarray
+    v: np.ndarray
+    u_d: float
+    xi: np.ndarray
+    friction_d: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+    def at(self, t: float) -> np.ndarray:
+        """x_d(t)."""
+        return self.x0 + self.v * t
+
+
+def reference(plant: Plant, omega_d: float, laws: tuple[FrictionLaw, ...],
+              friction_bodies: tuple[int, ...]) -> Reference:
+    """Solve (13) numerically for the static twists, T_D^d and u_d.
+
+    Every body turns at ω_d, so ẋ_d = v = [ω_d·1, 0, 0]; (13) then reads
+    v = A x_d(0) + B u_d + D T_F(ω_d) with φ_0(0) = 0 and the velocities fixed at ω_d:
+    a square linear system in (ξ_1..ξ_{n-1}, T_D, u_d). This is the general form of the
+    closed forms (15) and (50) and holds for any chain and any set of friction bodies.
+    """
+    n = plant.n_bodies
+    A, B, D = plant.matrices(friction_bodies)
+    f_d = np.array([law.torque(omega_d) for law in laws], dtype=float)
+    v = np.zeros(2 * n + 1)
+    v[:n] = omega_d
+    # Known part of x_d(0): velocities at ω_d.
+    x_known = np.zeros(2 * n + 1)
+    x_known[n:2 * n] = omega_d
+    unknown_cols = list(range(1, n)) + [2 * n]            # ξ_1..ξ_{n-1}, T_D
+    # Rows n..2n (velocity and torque equations) carry the constraint; rows 0..n-1 hold by construction.
+    rows = list(range(n, 2 * n + 1))
+    lhs = np.column_stack([A[rows][:, unknown_cols], B[rows, 0]])
+    rhs = v[rows] - A[rows] @ x_known - D[rows] @ f_d
+    sol = np.linalg.solve(lhs, rhs)
+    x0 = x_known.copy()
+    x0[unknown_cols] = sol[:-1]
+    xi = np.concatenate([[0.0], x0[1:n]])
+    return Reference(omega_d=omega_d, x0=x0, v=v, u_d=float(sol[-1]), xi=xi, friction_d=f_d)
+
+
+@dataclass(frozen=True)
+class Discretisation:
+    """Zero-order-hold model (21)-(22): ε_{i+1} = A_d ε_i + B_d u_i + D_d f_i.
+
+    Attributes
+    ----------
+    A_d, B_d, D_d : discrete matrices for sampling period Ts.
+    Ts : sampling period [s].
+    """
+
+    A_d: np.ndarray
+    B_d: np.ndarray
+    D_d: np.ndarray
+    Ts: float
+
+
+def discretise(A: np.ndarray, B: np.ndarray, D: np.ndarray, Ts: float) -> Discretisation:
+    """(22): A_d = e^(A Ts), [B_d D_d] = ∫_0^Ts e^(A t) dt [B D], by one block exponential."""
+    nx, nb, nd = A.shape[0], B.shape[1], D.shape[1]
+    blk = np.zeros((nx + nb + nd, nx + nb + nd))
+    blk[:nx, :nx] = A
+    blk[:nx, nx:nx + nb] = B
+    blk[:nx, nx + nb:] = D
+    E = expm(blk * Ts)
+    return Discretisation(A_d=E[:nx, :nx], B_d=E[:nx, nx:nx + nb], D_d=E[:nx, nx + nb:], Ts=Ts)
