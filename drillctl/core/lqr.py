@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.linalg import solve_discrete_are
+from scipy.signal import lfilter, lfiltic
 
 __all__ = ["finite_horizon_lqr", "dlqr", "augmented_gain", "StructuredGain", "companion"]
 
@@ -131,8 +132,6 @@ class StructuredGain:
 
 def forecast(theta: np.ndarray, F: np.ndarray, S: int) -> np.ndarray:
     """AR forecast f̂(i+j), j = 0..S−1, from F = [f_i, f_{i−1}, …, f_{i−n+1}] (36), (40)."""
-    from scipy.signal import lfilter, lfiltic
-
     theta = np.asarray(theta, dtype=float)
     F = np.asarray(F, dtype=float)
     out = np.empty(S)

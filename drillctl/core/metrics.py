@@ -1,0 +1,116 @@
+"""Scalar figures of merit of one run (Section 4 of the paper); numpy only.
+
+The state is laid out as x = [φ_0..φ_{n-1}, φ̇_0..φ̇_{n-1}, T_D] (see :mod:`drillctl.core.plant`),
+so the angle error of body b is ε[:, b] and its velocity error ε[:, n + b].
+"""
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from .plant import Plant
+from .simulate import Trace
+
+__all__ = ["window_slice", "peak_to_peak", "converged", "summary_metrics"]
+
+# Samples whose time lies within this fraction of a sampling period of the window's start
+# count as inside it, so that a window of exactly N·Ts holds N + 1 samples despite rounding.
+_EDGE = 1e-9
+
+
+def window_slice(t: np.ndarray, window: float) -> slice:
+    """The samples with t_k ≥ t_end − ``window``.
+
+    Parameters
+    ----------
+    t : sample times, increasing [s].
+    window : length of the trailing window [s]; longer than the run means the whole run.
+    """
+    if window <= 0:
+        raise ValueError(f"window must be > 0 s, got {window}")
+    if len(t) == 0:
+        return slice(0, 0)
+    start = t[-1] - window
+    tol = _EDGE * max(abs(t[-1]), 1.0)
+    return slice(int(np.searchsorted(t, start - tol, side="left")), len(t))
+
+
+def _p2p(a: np.ndarray) -> float:
+    return float(np.max(a) - np.min(a)) if a.size else float("nan")
+
+
+def peak_to_peak(trace: Trace, body: int, window: float = 2.0) -> float:
+    """Peak-to-peak of the angle error ε_φ of ``body`` over the last ``window`` seconds [rad].
+
+    Parameters
+    ----------
+    trace : the run.
+    body : body index (0 = motor side).
+    window : length of the trailing window [s]; the whole run if it is shorter.
+
+    Returns
+    -------
+    max ε_φb − min ε_φb over the window [rad]; NaN for an empty trace.
+    """
+    sl = window_slice(trace.t, window)
+    return _p2p(trace.eps[sl, body])
+
+
+#: a run has converged when every angle and velocity error moves by less than this over the
+#: last 2 s [rad], [rad/s]: 0.3 % of the initial angle errors of the paper's scenarios (≈ 3 rad).
+CONVERGED_TOL = 1e-2
+
+
+def converged(trace: Trace, n_bodies: int, tol: float = CONVERGED_TOL, window: float = 2.0) -> bool:
+    """Whether the run has settled on the reference.
+
+    True when the status is ``ok``, the run is at least ``window`` long, and over the last
+    ``window`` seconds the peak-to-peak of every angle error (≤ ``tol`` [rad]) and of every
+    velocity error (≤ ``tol`` [rad/s]) is below ``tol``. A constant offset of the angle error
+    counts as settled: the criterion is on the oscillation, not on the offset.
+
+    Parameters
+    ----------
+    trace : the run.
+    n_bodies : number of bodies n of the chain (state size 2n + 1).
+    tol : threshold on each peak-to-peak [rad] and [rad/s].
+    window : length of the trailing window [s].
+    """
+    if trace.status != "ok" or len(trace.t) == 0:
+        return False
+    if trace.t[-1] - trace.t[0] < window * (1.0 - _EDGE):
+        return False
+    sl = window_slice(trace.t, window)
+    block = trace.eps[sl, : 2 * n_bodies]                      # φ and φ̇ errors, not T_D
+    if not np.all(np.isfinite(block)):
+        return False
+    p2p = block.max(axis=0) - block.min(axis=0)
+    return bool(np.all(p2p < tol))
+
+
+def summary_metrics(trace: Trace, plant: Plant, tol: float = CONVERGED_TOL, window: float = 2.0) -> dict[str, Any]:
+    """The per-run numbers the paper reports, as a flat dict.
+
+    Keys
+    ----
+    Jx : cost (44) at the end of the run [Q-weighted; rad² s + rad²/s for Q = diag(I, 0)].
+    Eu : energy (45) at the end of the run [J].
+    t_end : time of the last sample [s] (< T when the run diverged).
+    p2p_body0 : peak-to-peak of the angle error of body 0 over the last ``window`` [rad].
+    p2p_body{n-1} : the same for the last body [rad].
+    converged : :func:`converged` with ``tol`` and ``window``.
+    ctrl_us : mean wall time of one controller call [µs].
+    events : number of friction mode changes.
+    """
+    last = plant.n_bodies - 1
+    return {
+        "Jx": float(trace.Jx[-1]) if len(trace.Jx) else float("nan"),
+        "Eu": float(trace.Eu[-1]) if len(trace.Eu) else float("nan"),
+        "t_end": float(trace.t[-1]) if len(trace.t) else float("nan"),
+        "p2p_body0": peak_to_peak(trace, 0, window),
+        f"p2p_body{last}": peak_to_peak(trace, last, window),
+        "converged": converged(trace, plant.n_bodies, tol, window),
+        "ctrl_us": float(np.mean(trace.ctrl_ns)) / 1e3 if len(trace.ctrl_ns) else float("nan"),
+        "events": int(trace.events),
+    }

@@ -1,0 +1,264 @@
+"""HDF5 result files: one group per controller, netCDF-compatible.
+
+Layout of a file written by :func:`write_traces`::
+
+    /                         root attributes (scenario, resolved YAML, version, seed, ...)
+    /<controller>/            attributes: controller, status, message, events
+        time      (time)              [s]     dimension scale
+        state     (state)             index   dimension scale; attrs labels, units_per_state
+        friction  (friction)          index   dimension scale: body of each friction torque
+        ar_lag    (ar_lag)            index   dimension scale (when an AR diagnostic is present)
+        x, eps    (time, state)       [rad | rad/s | N m]
+        u         (time)              [V]
+        f         (time, friction)    [N m]
+        Jx        (time)              Q-weighted ε² integrated over time
+        Eu        (time)              [J]
+        ctrl_ns   (time)              [ns]
+        <info>    (time, ...)         controller diagnostics (ar_order, ar_theta, ar_cond)
+
+Every dataset has ``units`` and ``description`` attributes and every dimension is a
+dimension scale attached with h5py's dims API, so
+``xarray.open_dataset(path, group=name, engine="h5netcdf")`` gives named dimensions.
+"""
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Mapping
+
+import h5py
+import numpy as np
+
+from ..core.plant import Plant
+from ..core.simulate import Trace
+from ._atomic import atomic_path
+
+__all__ = ["write_traces", "read_traces", "read_attrs", "load_traces", "state_labels", "state_units"]
+
+TIME, STATE, FRICTION, AR_LAG = "time", "state", "friction", "ar_lag"
+SCALES = (TIME, STATE, FRICTION, AR_LAG)
+GROUP_ATTRS = ("controller", "status", "message", "events")
+
+
+@dataclass(frozen=True)
+class _Meta:
+    dims: tuple[str, ...]
+    units: str
+    description: str
+
+
+def state_labels(n_bodies: int) -> list[str]:
+    """Names of the state entries: phi0.., dphi0.., T_D."""
+    return ([f"phi{i}" for i in range(n_bodies)] + [f"dphi{i}" for i in range(n_bodies)] + ["T_D"])
+
+
+def state_units(n_bodies: int) -> list[str]:
+    """Unit of each state entry: rad for angles, rad/s for velocities, N m for T_D."""
+    return ["rad"] * n_bodies + ["rad/s"] * n_bodies + ["N m"]
+
+
+_STATE_UNITS = "rad | rad/s | N m"
+_JX_UNITS = "Q-weighted eps^2 s (rad^2 s + rad^2/s for Q = diag(I, 0))"
+
+_CORE: dict[str, _Meta] = {
+    "x": _Meta((TIME, STATE), _STATE_UNITS, "plant state x at t_k (see state:labels, units_per_state)"),
+    "eps": _Meta((TIME, STATE), _STATE_UNITS, "error eps = x - x_d at t_k (16)"),
+    "u": _Meta((TIME,), "V", "motor voltage applied on [t_k, t_k+1) (zero-order hold)"),
+    "f": _Meta((TIME, FRICTION), "N m", "measured disturbance T_F^eps = T_F(w_b) - T_F(w_d) + noise (20)"),
+    "Jx": _Meta((TIME,), _JX_UNITS, "cumulative cost Jx(t) = int_0^t eps' Q eps ds (44)"),
+    "Eu": _Meta((TIME,), "J", "cumulative energy Eu(t) = int_0^t u^2 / R_DC ds (45)"),
+    "ctrl_ns": _Meta((TIME,), "ns", "wall time of the controller call at t_k"),
+}
+
+#: diagnostics the controllers record (drillctl.controllers.AdaptiveLQR); others get generic dims
+_INFO: dict[str, _Meta] = {
+    "ar_order": _Meta((TIME, FRICTION), "1",
+                      "order of the AR model used at t_k, after the cond(H) guard; 0 = no model yet"),
+    "ar_theta": _Meta((TIME, FRICTION, AR_LAG), "1",
+                      "AR weights theta (37), theta_j multiplies f_(i-j+1); zero beyond ar_order"),
+    "ar_cond": _Meta((TIME, FRICTION), "1", "condition number of the Hankel matrix H (38); NaN = no fit"),
+}
+
+_SCALE_META: dict[str, tuple[str, str]] = {
+    TIME: ("s", "sample time t_k = k Ts"),
+    STATE: ("1", "index into the state vector x = [phi_0.., dphi_0.., T_D]"),
+    FRICTION: ("1", "index of the body each friction torque acts on (0 = motor side)"),
+    AR_LAG: ("1", "lag j of the AR weight theta_j"),
+}
+
+
+def _info_meta(key: str, value: np.ndarray) -> _Meta:
+    meta = _INFO.get(key)
+    if meta is not None and len(meta.dims) == value.ndim:
+        return meta
+    dims = (TIME,) + tuple(f"{key}_dim{i}" for i in range(1, value.ndim))
+    return _Meta(dims, "1", f"controller diagnostic {key!r} (no registered metadata)")
+
+
+def _validate(traces: Mapping[str, Trace], plant: Plant, friction_bodies: tuple[int, ...]) -> None:
+    nx, m = plant.n_states, len(friction_bodies)
+    for name, tr in traces.items():
+        if not name or "/" in name or name in (".", ".."):
+            raise ValueError(f"controller name {name!r} cannot be an HDF5 group name")
+        K = len(tr.t)
+        shapes = {"x": (K, nx), "eps": (K, nx), "u": (K,), "f": (K, m), "Jx": (K,), "Eu": (K,),
+                  "ctrl_ns": (K,)}
+        for key, shape in shapes.items():
+            got = np.shape(getattr(tr, key))
+            if got != shape:
+                raise ValueError(f"trace {name!r}: {key} has shape {got}, expected {shape}")
+        for key, val in tr.info.items():
+            if key in _CORE or key in SCALES or key in GROUP_ATTRS:
+                raise ValueError(f"trace {name!r}: info key {key!r} clashes with a reserved name")
+            if np.shape(val)[:1] != (K,):
+                raise ValueError(f"trace {name!r}: info {key!r} has shape {np.shape(val)}, "
+                                 f"expected ({K}, ...)")
+
+
+def _attr_value(key: str, value: Any) -> Any:
+    if isinstance(value, (str, bool, int, float, np.generic, np.ndarray)):
+        return value
+    if isinstance(value, (list, tuple)):
+        return np.asarray(value)
+    raise TypeError(f"attribute {key!r}: cannot store a {type(value).__name__} in HDF5")
+
+
+def _write_group(grp: h5py.Group, name: str, tr: Trace, plant: Plant,
+                 friction_bodies: tuple[int, ...]) -> None:
+    n = plant.n_bodies
+    grp.attrs["controller"] = name
+    grp.attrs["status"] = tr.status
+    grp.attrs["message"] = tr.message
+    grp.attrs["events"] = int(tr.events)
+
+    data: dict[str, tuple[np.ndarray, _Meta]] = {
+        key: (np.asarray(getattr(tr, key)), meta) for key, meta in _CORE.items()}
+    for key, val in tr.info.items():
+        arr = np.asarray(val)
+        data[key] = (arr, _info_meta(key, arr))
+
+    # dimension sizes, checked for agreement between every dataset that uses a dimension
+    sizes: dict[str, int] = {TIME: len(tr.t), STATE: plant.n_states, FRICTION: len(friction_bodies)}
+    for key, (arr, meta) in data.items():
+        for dim, size in zip(meta.dims, arr.shape):
+            if sizes.setdefault(dim, size) != size:
+                raise ValueError(f"{name}/{key}: dimension {dim!r} has size {size}, "
+                                 f"other datasets have {sizes[dim]}")
+
+    scales: dict[str, h5py.Dataset] = {}
+    for dim, size in sizes.items():
+        if dim == TIME:
+            values = np.asarray(tr.t, dtype=float)
+        elif dim == FRICTION:
+            values = np.asarray(friction_bodies, dtype=np.int64)
+        elif dim == AR_LAG:
+            values = np.arange(1, size + 1, dtype=np.int64)
+        else:
+            values = np.arange(size, dtype=np.int64)
+        ds = grp.create_dataset(dim, data=values)
+        units, description = _SCALE_META.get(dim, ("1", f"index along {dim}"))
+        ds.attrs["units"] = units
+        ds.attrs["description"] = description
+        if dim == STATE:
+            ds.attrs["labels"] = ",".join(state_labels(n))
+            ds.attrs["units_per_state"] = np.array(state_units(n), dtype=h5py.string_dtype())
+        ds.make_scale(dim)
+        scales[dim] = ds
+
+    for key, (arr, meta) in data.items():
+        ds = grp.create_dataset(key, data=arr)
+        ds.attrs["units"] = meta.units
+        ds.attrs["description"] = meta.description
+        if STATE in meta.dims:
+            ds.attrs["units_per_state"] = np.array(state_units(n), dtype=h5py.string_dtype())
+        for axis, dim in enumerate(meta.dims):
+            ds.dims[axis].attach_scale(scales[dim])
+
+
+def write_traces(path: str | os.PathLike[str], traces: Mapping[str, Trace], plant: Plant,
+                 friction_bodies: tuple[int, ...], root_attrs: Mapping[str, Any]) -> Path:
+    """Write the runs of one scenario to an HDF5 file, atomically.
+
+    Parameters
+    ----------
+    path : destination file; written as a temporary file in the same directory, fsynced and
+        renamed over ``path``, so a file with this name is always complete. On any exception
+        the temporary file is removed and the exception propagates.
+    traces : controller name → its run; one group each, in this order.
+    plant : the simulated plant (state size and labels).
+    friction_bodies : body index of each friction torque, the ``friction`` coordinate.
+    root_attrs : file attributes (scenario name, resolved YAML, drillctl version, seed, ...);
+        str, bool, int, float or sequences of them; a value of None is left out.
+        ``n_bodies`` and ``friction_bodies`` are added and may not be given here.
+
+    Returns
+    -------
+    The path written.
+    """
+    friction_bodies = tuple(int(b) for b in friction_bodies)
+    _validate(traces, plant, friction_bodies)
+    reserved = {"n_bodies", "friction_bodies"} & set(root_attrs)
+    if reserved:
+        raise ValueError(f"root attributes {sorted(reserved)} are written by write_traces")
+    attrs = {k: _attr_value(k, v) for k, v in root_attrs.items() if v is not None}
+    path = Path(path)
+    with atomic_path(path) as tmp:
+        with h5py.File(tmp, "w", track_order=True) as h5:
+            h5.attrs["n_bodies"] = plant.n_bodies
+            h5.attrs["friction_bodies"] = np.asarray(friction_bodies, dtype=np.int64)
+            for key, value in attrs.items():
+                h5.attrs[key] = value
+            for name, tr in traces.items():
+                _write_group(h5.create_group(name, track_order=True), name, tr, plant,
+                             friction_bodies)
+    return path
+
+
+def _decode(value: Any) -> Any:
+    if isinstance(value, bytes):
+        return value.decode("utf-8")
+    if isinstance(value, np.ndarray) and value.dtype.kind in "OS":
+        return [v.decode("utf-8") if isinstance(v, bytes) else v for v in value.tolist()]
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+def read_traces(path: str | os.PathLike[str]) -> dict[str, dict[str, np.ndarray]]:
+    """Every dataset of every controller group: ``{controller: {dataset: array}}``, in
+    file order; includes the dimension scales (``time``, ``state``, ``friction``, ...)."""
+    out: dict[str, dict[str, np.ndarray]] = {}
+    with h5py.File(path, "r") as h5:
+        for name, grp in h5.items():
+            if isinstance(grp, h5py.Group):
+                out[name] = {key: ds[()] for key, ds in grp.items() if isinstance(ds, h5py.Dataset)}
+    return out
+
+
+def read_attrs(path: str | os.PathLike[str]) -> dict[str, dict[str, Any]]:
+    """Attributes of the file (key ``"/"``) and of each controller group (key = its name)."""
+    with h5py.File(path, "r") as h5:
+        out: dict[str, dict[str, Any]] = {"/": {k: _decode(v) for k, v in h5.attrs.items()}}
+        for name, grp in h5.items():
+            if isinstance(grp, h5py.Group):
+                out[name] = {k: _decode(v) for k, v in grp.attrs.items()}
+    return out
+
+
+def load_traces(path: str | os.PathLike[str]) -> dict[str, Trace]:
+    """The runs of a file written by :func:`write_traces`, as :class:`Trace` objects
+    (every dataset that is neither a core array nor a dimension scale goes to ``info``)."""
+    out: dict[str, Trace] = {}
+    with h5py.File(path, "r") as h5:
+        for name, grp in h5.items():
+            if not isinstance(grp, h5py.Group):
+                continue
+            d = {k: ds[()] for k, ds in grp.items() if isinstance(ds, h5py.Dataset)}
+            info = {k: v for k, v in d.items()
+                    if k not in _CORE and not h5py.h5ds.is_scale(grp[k].id)}
+            a = {k: _decode(v) for k, v in grp.attrs.items()}
+            out[name] = Trace(t=d[TIME], x=d["x"], eps=d["eps"], u=d["u"], f=d["f"], Jx=d["Jx"],
+                              Eu=d["Eu"], ctrl_ns=d["ctrl_ns"], info=info, events=int(a["events"]),
+                              status=str(a["status"]), message=str(a["message"]))
+    return out

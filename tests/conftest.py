@@ -1,0 +1,94 @@
+"""Shared builders for the numerical-core tests: the paper's friction tables and the
+Problems of its scenarios (SPEC §6), plus a few small numerical helpers."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from drillctl.core.friction import FrictionLaw, FrictionSchedule
+from drillctl.core.plant import Plant, discretise
+from drillctl.core.simulate import NoiseSpec, Problem
+
+# Friction tables of SPEC §6 (T_C, T_B [N m], c_v [s/rad], f_T [N m s/rad], φ_c [rad/s]).
+C_V, F_T, PHI_C = 0.05, 0.001, 1e-4
+TABLE2 = FrictionLaw(60.0, 190.0, C_V, F_T, PHI_C)
+TABLE3_STAGE1 = FrictionLaw(200.0, 210.0, C_V, F_T, PHI_C)
+TABLE3_STAGE2 = FrictionLaw(45.0, 310.5518, C_V, F_T, PHI_C)
+TABLE4_T1 = FrictionLaw(60.0, 200.0, C_V, F_T, PHI_C)
+TABLE4_T2 = FrictionLaw(100.0, 160.0, C_V, F_T, PHI_C)
+ALL_LAWS = {"table2": TABLE2, "table3_stage1": TABLE3_STAGE1, "table3_stage2": TABLE3_STAGE2,
+            "table4_T1": TABLE4_T1, "table4_T2": TABLE4_T2}
+
+# Section 4 defaults.
+OMEGA_D = 10.0
+TS = 0.005
+Q_DEFAULT = np.diag([1.0] * 8 + [0.0])
+R_DEFAULT = 1e-4
+
+
+def frictions_for(scenario: str) -> tuple[FrictionSchedule, ...]:
+    """Friction schedules of the paper's scenarios."""
+    if scenario == "single_friction":
+        return (FrictionSchedule.constant(3, TABLE2),)
+    if scenario == "step_friction":
+        return (FrictionSchedule(3, (0.0, 1.0), (TABLE3_STAGE1, TABLE3_STAGE2)),)
+    if scenario == "two_frictions":
+        return (FrictionSchedule.constant(3, TABLE4_T1), FrictionSchedule.constant(2, TABLE4_T2))
+    raise KeyError(scenario)
+
+
+def make_problem(scenario: str, duration: float, substeps: int = 5,
+                 noise: NoiseSpec | None = None, Ts: float = TS) -> Problem:
+    """A Problem of one of the paper's scenarios on the Table 1 plant."""
+    return Problem(plant=Plant(), frictions=frictions_for(scenario), omega_d=OMEGA_D, Ts=Ts,
+                   duration=duration, Q=Q_DEFAULT, R=R_DEFAULT, substeps=substeps,
+                   noise=noise or NoiseSpec())
+
+
+def rel_err(a, b) -> float:
+    """‖a − b‖ / ‖b‖ (Frobenius)."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    return float(np.linalg.norm(a - b) / np.linalg.norm(b))
+
+
+def theta_from_roots(roots) -> np.ndarray:
+    """AR weights θ whose characteristic polynomial z^n − θ_1 z^(n−1) − … − θ_n has ``roots``."""
+    return -np.real(np.poly(roots))[1:]
+
+
+def random_roots(rng: np.random.Generator, n: int, r_lo: float, r_hi: float) -> np.ndarray:
+    """n roots with moduli in [r_lo, r_hi]: conjugate pairs while possible, one real if n is odd."""
+    roots = []
+    while len(roots) + 2 <= n:
+        r, a = rng.uniform(r_lo, r_hi), rng.uniform(0.05, 3.0)
+        roots += [r * np.exp(1j * a), r * np.exp(-1j * a)]
+    if len(roots) < n:
+        roots.append(rng.choice([-1.0, 1.0]) * rng.uniform(r_lo, r_hi))
+    return np.array(roots)
+
+
+@pytest.fixture(scope="session")
+def plant() -> Plant:
+    return Plant()
+
+
+@pytest.fixture(scope="session")
+def disc_single(plant):
+    """ZOH model of the Table 1 plant, friction on body 3, Ts = 5 ms."""
+    return discretise(*plant.matrices((3,)), TS)
+
+
+@pytest.fixture(scope="session")
+def disc_two(plant):
+    """ZOH model with two frictions (bodies 3 and 2), Ts = 5 ms."""
+    return discretise(*plant.matrices((3, 2)), TS)
+
+
+@pytest.fixture(scope="session")
+def single_friction_traces():
+    """Section 4.1 (Table 2, ω_d = 10 rad/s, T = 8 s): adaptive and LQG traces, run once."""
+    from drillctl.controllers import LQG, AdaptiveLQR
+    from drillctl.core.simulate import simulate
+
+    problem = make_problem("single_friction", 8.0)
+    return {"adaptive": simulate(problem, AdaptiveLQR("adaptive")), "lqg": simulate(problem, LQG("lqg"))}

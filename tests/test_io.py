@@ -1,0 +1,283 @@
+"""Output layer: metrics, HDF5 traces, CSV summary, plots."""
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pandas as pd
+import pytest
+import xarray as xr
+
+import drillctl.io.traces as traces_mod
+from drillctl.controllers import LQG, AdaptiveLQR
+from drillctl.core.friction import FrictionLaw, FrictionSchedule
+from drillctl.core.metrics import CONVERGED_TOL, converged, peak_to_peak, summary_metrics
+from drillctl.core.plant import Plant
+from drillctl.core.simulate import Problem, Trace, simulate
+from drillctl.io import load_traces, read_attrs, read_traces, summary_table, write_summary, write_traces
+from drillctl.plots import plot_run
+
+TABLE2 = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)   # SPEC §6, Table 2
+ROOT = {"scenario": "tiny", "scenario_yaml": "name: tiny\nduration: 0.3\n", "drillctl_version": "0.1.0",
+        "seed": 7}
+CORE = ("x", "eps", "u", "f", "Jx", "Eu", "ctrl_ns")
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.fixture(scope="module")
+def problem() -> Problem:
+    return Problem(plant=Plant(), frictions=(FrictionSchedule.constant(3, TABLE2),), omega_d=10.0,
+                   Ts=0.005, duration=0.3, Q=np.diag([1.0] * 8 + [0.0]), R=1e-4)
+
+
+@pytest.fixture(scope="module")
+def runs(problem: Problem) -> dict[str, Trace]:
+    return {"adaptive": simulate(problem, AdaptiveLQR("adaptive", N_min=10, N=20)),
+            "lqg": simulate(problem, LQG("lqg"))}
+
+
+@pytest.fixture(scope="module")
+def h5file(tmp_path_factory, problem: Problem, runs: dict[str, Trace]) -> Path:
+    path = tmp_path_factory.mktemp("h5") / "tiny.h5"
+    write_traces(path, runs, problem.plant, problem.friction_bodies, ROOT)
+    return path
+
+
+def synthetic(t: np.ndarray, eps: np.ndarray, status: str = "ok", n_fr: int = 1) -> Trace:
+    K, nx = eps.shape
+    return Trace(t=t, x=eps.copy(), eps=eps, u=np.zeros(K), f=np.zeros((K, n_fr)), Jx=np.zeros(K),
+                 Eu=np.zeros(K), ctrl_ns=np.zeros(K, dtype=np.int64), info={}, events=0, status=status)
+
+
+# ---------------------------------------------------------------- HDF5 round trip
+
+def test_arrays_round_trip_exactly(h5file: Path, runs: dict[str, Trace]) -> None:
+    data = read_traces(h5file)
+    assert list(data) == ["adaptive", "lqg"]                      # file keeps the run order
+    assert "ar_theta" in runs["adaptive"].info                    # the diagnostics are exercised
+    for name, tr in runs.items():
+        d = data[name]
+        np.testing.assert_array_equal(d["time"], tr.t)
+        for key in CORE:
+            ref = getattr(tr, key)
+            assert d[key].dtype == ref.dtype and d[key].shape == ref.shape
+            assert np.array_equal(d[key], ref), key
+        for key, ref in tr.info.items():
+            assert d[key].dtype == ref.dtype
+            assert np.array_equal(d[key], ref, equal_nan=True), key
+        np.testing.assert_array_equal(d["state"], np.arange(9))
+        np.testing.assert_array_equal(d["friction"], [3])
+    np.testing.assert_array_equal(data["adaptive"]["ar_lag"], [1, 2, 3])
+
+
+def test_load_traces_rebuilds_trace(h5file: Path, runs: dict[str, Trace]) -> None:
+    loaded = load_traces(h5file)
+    for name, tr in runs.items():
+        lt = loaded[name]
+        assert (lt.status, lt.message, lt.events) == (tr.status, tr.message, tr.events)
+        assert set(lt.info) == set(tr.info)
+        for key in ("t",) + CORE:
+            assert np.array_equal(getattr(lt, key), getattr(tr, key))
+
+
+def test_attributes(h5file: Path, runs: dict[str, Trace]) -> None:
+    attrs = read_attrs(h5file)
+    for key, value in ROOT.items():
+        assert attrs["/"][key] == value
+    assert attrs["/"]["n_bodies"] == 4
+    assert list(attrs["/"]["friction_bodies"]) == [3]
+    for name, tr in runs.items():
+        a = attrs[name]
+        assert (a["status"], a["message"], a["events"]) == (tr.status, tr.message, tr.events)
+    with h5py.File(h5file, "r") as h5:
+        for grp in h5.values():
+            for key, ds in grp.items():
+                assert ds.attrs["units"] != "" and ds.attrs["description"] != "", key
+        state = h5["adaptive/state"]
+        assert state.attrs["labels"] == "phi0,phi1,phi2,phi3,dphi0,dphi1,dphi2,dphi3,T_D"
+        assert list(state.attrs["units_per_state"]) == ["rad"] * 4 + ["rad/s"] * 4 + ["N m"]
+        assert h5["adaptive/time"].attrs["units"] == "s"
+        assert h5["adaptive/u"].attrs["units"] == "V"
+        assert h5["adaptive/f"].attrs["units"] == "N m"
+        assert h5["adaptive/Eu"].attrs["units"] == "J"
+
+
+def test_xarray_opens_groups_with_named_dims(h5file: Path, runs: dict[str, Trace]) -> None:
+    for name, tr in runs.items():
+        with xr.open_dataset(h5file, group=name, engine="h5netcdf") as ds:
+            assert not [d for d in ds.dims if str(d).startswith("phony")]
+            assert ds["x"].dims == ("time", "state")
+            assert ds["eps"].dims == ("time", "state")
+            assert ds["u"].dims == ("time",)
+            assert ds["f"].dims == ("time", "friction")
+            assert ds.sizes["time"] == len(tr.t) and ds.sizes["state"] == 9
+            assert ds["Jx"].dtype == np.float64 and ds["ctrl_ns"].dtype == np.int64   # not decoded
+            np.testing.assert_array_equal(ds["time"].values, tr.t)
+            np.testing.assert_array_equal(ds["eps"].values, tr.eps)
+            assert ds.attrs["status"] == tr.status
+            if name == "adaptive":
+                assert ds["ar_theta"].dims == ("time", "friction", "ar_lag")
+                assert ds["ar_order"].dims == ("time", "friction")
+
+
+def test_no_friction_dimension_of_size_zero(tmp_path: Path) -> None:
+    t = np.arange(5) * 0.1
+    tr = synthetic(t, np.ones((5, 9)), n_fr=0)
+    path = write_traces(tmp_path / "nofr.h5", {"lqr": tr}, Plant(), (), {"scenario": "spectrum"})
+    with xr.open_dataset(path, group="lqr", engine="h5netcdf") as ds:
+        assert ds.sizes["friction"] == 0 and ds["f"].dims == ("time", "friction")
+
+
+# ---------------------------------------------------------------- atomic writing
+
+def test_failed_write_leaves_no_file(tmp_path: Path, problem: Problem, runs: dict[str, Trace],
+                                     monkeypatch: pytest.MonkeyPatch) -> None:
+    calls = {"n": 0}
+    real = h5py.Group.create_dataset
+
+    def flaky(self, *args, **kwargs):                 # fail in the middle of the second group
+        calls["n"] += 1
+        if calls["n"] == 16:
+            raise OSError("disk full")
+        return real(self, *args, **kwargs)
+
+    monkeypatch.setattr(h5py.Group, "create_dataset", flaky)
+    target = tmp_path / "out.h5"
+    with pytest.raises(OSError, match="disk full"):
+        write_traces(target, runs, problem.plant, problem.friction_bodies, ROOT)
+    assert calls["n"] == 16
+    assert list(tmp_path.iterdir()) == []             # neither the final name nor the temporary
+
+
+def test_failed_write_keeps_previous_file(tmp_path: Path, problem: Problem, runs: dict[str, Trace],
+                                          monkeypatch: pytest.MonkeyPatch) -> None:
+    target = tmp_path / "out.h5"
+    write_traces(target, {"lqg": runs["lqg"]}, problem.plant, problem.friction_bodies, ROOT)
+    before = target.read_bytes()
+
+    def boom(*args, **kwargs):
+        raise RuntimeError("interrupted")
+
+    monkeypatch.setattr(traces_mod, "_write_group", boom)
+    with pytest.raises(RuntimeError):
+        write_traces(target, runs, problem.plant, problem.friction_bodies, ROOT)
+    assert target.read_bytes() == before
+    assert [p.name for p in tmp_path.iterdir()] == ["out.h5"]
+
+
+def test_bad_shape_is_rejected_before_writing(tmp_path: Path, runs: dict[str, Trace]) -> None:
+    with pytest.raises(ValueError, match="shape"):
+        write_traces(tmp_path / "bad.h5", runs, Plant(inertias=(1.0, 1.0), stiffness=(1.0,), damping=(1.0,)),
+                     (1,), ROOT)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_failed_summary_write_leaves_no_file(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    def boom(self, *args, **kwargs):
+        raise RuntimeError("interrupted")
+
+    monkeypatch.setattr(pd.DataFrame, "to_csv", boom)
+    with pytest.raises(RuntimeError):
+        write_summary(tmp_path / "summary.csv", pd.DataFrame({"a": [1]}))
+    assert list(tmp_path.iterdir()) == []
+
+
+# ---------------------------------------------------------------- metrics and summary
+
+def test_summary_matches_trace(problem: Problem, runs: dict[str, Trace]) -> None:
+    df = summary_table("tiny", runs, problem.plant)
+    assert list(df.columns) == ["scenario", "controller", "Jx", "Eu", "t_end", "p2p_body0", "p2p_body3",
+                                "converged", "ctrl_us", "events", "status"]
+    assert list(df["controller"]) == ["adaptive", "lqg"]
+    for (_, row), tr in zip(df.iterrows(), runs.values()):
+        assert row["scenario"] == "tiny"
+        assert row["Jx"] == tr.Jx[-1] and row["Eu"] == tr.Eu[-1]
+        assert row["t_end"] == pytest.approx(0.3, abs=1e-12)
+        # a 0.3 s run lies inside the 2 s window: peak-to-peak over the whole run
+        assert row["p2p_body0"] == np.ptp(tr.eps[:, 0])
+        assert row["p2p_body3"] == np.ptp(tr.eps[:, 3])
+        assert not row["converged"]                     # too short to judge
+        assert row["ctrl_us"] == pytest.approx(tr.ctrl_ns.mean() / 1000.0)
+        assert row["events"] == tr.events and row["status"] == tr.status
+
+
+def test_peak_to_peak_window(runs: dict[str, Trace]) -> None:
+    tr = runs["lqg"]
+    tail = tr.eps[-21:, 3]                             # t ∈ [0.2, 0.3] s: 21 samples at Ts = 5 ms
+    assert peak_to_peak(tr, 3, window=0.1) == tail.max() - tail.min()
+
+
+def test_converged_on_synthetic_traces() -> None:
+    t = np.arange(0, 3.0 + 1e-9, 0.01)
+    settled = np.zeros((len(t), 9))
+    settled[:, 0] = 0.3                                # a constant offset is allowed
+    settled[:, 8] = np.sin(t)                          # T_D is not judged
+    assert converged(synthetic(t, settled), 4)
+    assert not converged(synthetic(t, settled, status="diverged"), 4)
+    wobble = settled.copy()
+    wobble[:, 5] += 0.6 * CONVERGED_TOL * np.sin(20 * t)   # p2p 1.2 tol: body 1 still oscillates
+    assert not converged(synthetic(t, wobble), 4)
+    early = settled.copy()
+    early[t < 0.9, 2] = 1.0                            # transient before the last 2 s
+    assert converged(synthetic(t, early), 4)
+    assert not converged(synthetic(t, early), 4, window=2.5)
+    m = summary_metrics(synthetic(t, early), Plant())
+    assert m["p2p_body0"] == 0.0 and m["p2p_body3"] == 0.0 and m["converged"]
+
+
+def test_summary_last_body_name_follows_chain() -> None:
+    plant = Plant(inertias=(1.0, 1.0, 1.0), stiffness=(1.0, 1.0), damping=(1.0, 1.0))
+    t = np.arange(4) * 0.1
+    eps = np.zeros((4, 7)); eps[:, 2] = [0.0, 1.0, -0.5, 0.2]
+    m = summary_metrics(synthetic(t, eps), plant)
+    assert "p2p_body2" in m and "p2p_body3" not in m and m["p2p_body2"] == 1.5
+
+
+def test_paper_columns(problem: Problem, runs: dict[str, Trace]) -> None:
+    paper = {"adaptive": {"Jx": 91.73, "Eu": 88000.0}, "lqg": {"Jx": 105.5}, "absent": {"Jx": 1.0}}
+    df = summary_table("tiny", runs, problem.plant, paper)
+    cols = list(df.columns)
+    assert cols[cols.index("Jx"):cols.index("Jx") + 3] == ["Jx", "paper_Jx", "delta_Jx_pct"]
+    assert cols[cols.index("Eu"):cols.index("Eu") + 3] == ["Eu", "paper_Eu", "delta_Eu_pct"]
+    a, q = df.iloc[0], df.iloc[1]
+    assert a["paper_Jx"] == 91.73 and q["paper_Jx"] == 105.5
+    assert a["delta_Jx_pct"] == pytest.approx(100 * (runs["adaptive"].Jx[-1] - 91.73) / 91.73)
+    assert q["delta_Jx_pct"] == pytest.approx(100 * (runs["lqg"].Jx[-1] - 105.5) / 105.5)
+    assert a["delta_Eu_pct"] == pytest.approx(100 * (runs["adaptive"].Eu[-1] - 88000.0) / 88000.0)
+    assert np.isnan(q["paper_Eu"]) and np.isnan(q["delta_Eu_pct"])
+    with pytest.raises(ValueError, match="not a summary column"):
+        summary_table("tiny", runs, problem.plant, {"lqg": {"J_x": 1.0}})
+
+
+def test_summary_csv_round_trip(tmp_path: Path, problem: Problem, runs: dict[str, Trace]) -> None:
+    df = summary_table("tiny", runs, problem.plant, {"adaptive": {"Jx": 91.73}})
+    path = write_summary(tmp_path / "summary.csv", df)
+    back = pd.read_csv(path)
+    assert list(back.columns) == list(df.columns)
+    pd.testing.assert_frame_equal(back, df, check_dtype=False)
+    assert [p.name for p in tmp_path.iterdir()] == ["summary.csv"]
+
+
+# ---------------------------------------------------------------- plots and layering
+
+def test_plots_are_pngs_and_deterministic(tmp_path: Path, problem: Problem, runs: dict[str, Trace]) -> None:
+    first = plot_run(runs, problem.plant, tmp_path / "a", "tiny")
+    second = plot_run(runs, problem.plant, tmp_path / "b", "tiny")
+    assert [p.name for p in first] == ["cost_control.png", "errors.png"]
+    for p, q in zip(first, second):
+        data = p.read_bytes()
+        assert data.startswith(PNG_SIGNATURE) and len(data) > 10_000
+        assert data == q.read_bytes()
+    assert sorted(p.name for p in (tmp_path / "a").iterdir()) == ["cost_control.png", "errors.png"]
+
+
+def test_layers_do_not_leak() -> None:
+    code = ("import sys, drillctl.core.metrics, drillctl.core.simulate;"
+            "bad = [m for m in ('h5py', 'pandas', 'matplotlib', 'yaml') if m in sys.modules];"
+            "assert not bad, bad;"
+            "import drillctl.plots;"
+            "assert 'matplotlib.pyplot' not in sys.modules")
+    subprocess.run([sys.executable, "-c", code], check=True)
