@@ -98,6 +98,46 @@ def validate(scenario: List[Path] = typer.Argument(..., help="Scenario YAML file
 
 
 @app.command()
+def report(results: Path = typer.Option(Path("results"), "--results", help="Folder holding results/<scenario>/traces.h5."),
+           readme: Optional[Path] = typer.Option(None, "--readme",
+                                                 help="Rewrite the paper-table block of this README."),
+           out: Optional[Path] = typer.Option(None, "--out", help="Write the table here [default: RESULTS/paper_table.md]."),
+           choices: bool = typer.Option(False, "--choices",
+                                        help="Also rerun the choices the paper leaves open (about a minute) "
+                                             "and tabulate how they move Jx."),
+           scenarios: Path = typer.Option(Path("scenarios"), "--scenarios", help="Folder of the shipped scenarios.")):
+    """Tabulate Sections 4.1-4.4: the paper's numbers beside the measured ones.
+
+    Reads the traces that `drillctl run` wrote for the five shipped scenarios (`make paper` runs them).
+    """
+    from .report import SCENARIOS, load_runs, paper_rows, render_markdown, update_readme
+
+    runs = load_runs(results)
+    missing = [s for s in SCENARIOS if s not in runs]
+    if missing:
+        _fail(f"no traces for {', '.join(missing)} under {results}/ (run them first: make paper)")
+    table = render_markdown(paper_rows(runs))
+    target = out or results / "paper_table.md"
+    target.write_text(table)
+    typer.echo(table)
+    if readme is not None:
+        try:
+            changed = update_readme(readme, table)
+        except ValueError as err:
+            _fail(str(err))
+        typer.echo(f"{readme}: {'updated' if changed else 'already up to date'}")
+    if choices:
+        from .report import CHOICES_BEGIN, CHOICES_END, choice_table, update_block
+
+        ctable = choice_table(scenarios, progress=True)
+        (results / "choices_table.md").write_text(ctable)
+        typer.echo(ctable)
+        if readme is not None:
+            changed = update_block(readme, ctable, CHOICES_BEGIN, CHOICES_END)
+            typer.echo(f"{readme}: choices {'updated' if changed else 'already up to date'}")
+
+
+@app.command()
 def schema():
     """Print the JSON Schema of scenario files."""
     typer.echo(json_schema())

@@ -21,7 +21,7 @@ from .core.plant import Plant
 from .core.simulate import NoiseSpec, Problem
 
 __all__ = ["Scenario", "ScenarioError", "load_scenario", "parse_scenario", "apply_overrides",
-           "json_schema"]
+           "set_field", "json_schema"]
 
 _TABLE1 = Plant()
 
@@ -36,6 +36,7 @@ class _Model(BaseModel):
 
 PosFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 NonNegFloat = Annotated[float, Field(ge=0, allow_inf_nan=False)]
+PosFloatOrInf = Annotated[float, Field(gt=0)]   # .inf allowed (switches a guard off), NaN is not
 
 
 class PlantSpec(_Model):
@@ -131,8 +132,8 @@ class AdaptiveSpec(_Model):
     N: Annotated[int, Field(ge=2)] = Field(220, description="window length [samples]")
     N_min: Annotated[int, Field(ge=2)] = Field(40, description="samples before the AR model is used")
     horizon: PosFloat = Field(1.5, description="T_horizon [s]")
-    cond_max: PosFloat = Field(1e8, description="lambda: lower the AR order while cond(H) > lambda")
-    rho_max: PosFloat = Field(1.0, description="lower the AR order while the spectral radius of G exceeds this")
+    cond_max: PosFloatOrInf = Field(1e8, description="lambda: lower the AR order while cond(H) > lambda")
+    rho_max: PosFloatOrInf = Field(1.0, description="lower the AR order while the spectral radius of G exceeds this")
     warmup: Literal["lqr", "open_loop", "hold"] = Field("lqr", description="law applied before N_min samples")
 
     @model_validator(mode="after")
@@ -289,37 +290,44 @@ def apply_overrides(data: dict, overrides: list[str], source: str = "<scenario>"
         if "=" not in item:
             raise ScenarioError(f"--set {item!r}: expected path.to.key=value")
         path, raw = item.split("=", 1)
-        keys = [k for k in path.strip().split(".")]
-        if not all(keys):
-            raise ScenarioError(f"--set {item!r}: empty key in path {path!r}")
         try:
             value = yaml.safe_load(raw)
         except yaml.YAMLError:
             raise ScenarioError(f"--set {item!r}: value is not valid YAML") from None
-        node: Any = data
-        for depth, key in enumerate(keys):
-            last = depth == len(keys) - 1
-            where = ".".join(keys[:depth + 1])
-            if isinstance(node, list):
-                idx = _list_index(node, key)
-                if idx is None:
-                    raise ScenarioError(f"{source}: --set {where}: no list item {key!r} "
-                                        f"(use an index 0..{len(node) - 1} or an item's name)")
-                if last:
-                    node[idx] = value
-                else:
-                    node = node[idx]
-            elif isinstance(node, dict):
-                if last:
-                    node[key] = value
-                else:
-                    if key not in node or node[key] is None:
-                        node[key] = {}
-                    node = node[key]
-            else:
-                raise ScenarioError(f"{source}: --set {where}: {'.'.join(keys[:depth])} is a "
-                                    f"{type(node).__name__}, not a mapping or list")
+        set_field(data, path.strip(), value, source, label=f"--set {item!r}")
     return data
+
+
+def set_field(data: Any, path: str, value: Any, source: str = "<scenario>", label: str = "--set") -> None:
+    """Set the dotted ``path`` of ``data`` to ``value`` in place (no YAML parsing of the value);
+    list items by index or by name as in :func:`apply_overrides`. Raises ScenarioError naming
+    ``source`` and the part of the path that does not resolve."""
+    keys = path.split(".")
+    if not all(keys):
+        raise ScenarioError(f"{label}: empty key in path {path!r}")
+    node: Any = data
+    for depth, key in enumerate(keys):
+        last = depth == len(keys) - 1
+        where = ".".join(keys[:depth + 1])
+        if isinstance(node, list):
+            idx = _list_index(node, key)
+            if idx is None:
+                raise ScenarioError(f"{source}: --set {where}: no list item {key!r} "
+                                    f"(use an index 0..{len(node) - 1} or an item's name)")
+            if last:
+                node[idx] = value
+            else:
+                node = node[idx]
+        elif isinstance(node, dict):
+            if last:
+                node[key] = value
+            else:
+                if key not in node or node[key] is None:
+                    node[key] = {}
+                node = node[key]
+        else:
+            raise ScenarioError(f"{source}: --set {where}: {'.'.join(keys[:depth])} is a "
+                                f"{type(node).__name__}, not a mapping or list")
 
 
 def _list_index(node: list, key: str) -> int | None:
