@@ -1,0 +1,110 @@
+"""The CLI end to end, as a user runs it."""
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from drillctl import __version__
+from drillctl.cli import app
+
+ROOT = Path(__file__).resolve().parents[1]
+runner = CliRunner()
+
+
+def short_scenario(tmp_path: Path, **changes) -> Path:
+    data = yaml.safe_load((ROOT / "scenarios" / "step_friction.yaml").read_text())
+    data.update(duration=1.2, **changes)
+    data["controllers"][0].update(N_min=20)
+    path = tmp_path / "short.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def test_run_writes_the_three_outputs(tmp_path):
+    scn = short_scenario(tmp_path)
+    out = tmp_path / "out"
+    res = runner.invoke(app, ["run", str(scn), "--out", str(out), "--no-progress"])
+    assert res.exit_code == 0, res.output
+    assert {"traces.h5", "summary.csv", "cost_control.png", "errors.png"} <= {p.name for p in out.iterdir()}
+    df = pd.read_csv(out / "summary.csv")
+    assert list(df["controller"]) == ["adaptive", "lqg"]
+    with h5py.File(out / "traces.h5") as f:
+        assert f.attrs["drillctl_version"] == __version__
+        resolved = yaml.safe_load(f.attrs["scenario_yaml"])
+        assert resolved["duration"] == 1.2 and resolved["controllers"][0]["N_min"] == 20
+        for name in ("adaptive", "lqg"):
+            Jx = f[name]["Jx"][()]
+            assert Jx[-1] == pytest.approx(df.set_index("controller").loc[name, "Jx"], rel=1e-12)
+            assert np.all(np.diff(Jx) >= 0)                 # a cost of squares never decreases
+    # the paper's values are printed beside the measured ones
+    assert "paper_Jx" in res.output and "82.25" in res.output
+
+
+def test_run_set_override_and_controller_filter(tmp_path):
+    scn = short_scenario(tmp_path)
+    out = tmp_path / "o"
+    res = runner.invoke(app, ["run", str(scn), "--out", str(out), "-c", "lqg", "--no-plots",
+                              "--set", "controllers.lqg.reading=textbook", "--no-progress"])
+    assert res.exit_code == 0, res.output
+    with h5py.File(out / "traces.h5") as f:
+        assert list(f.keys()) == ["lqg"]
+        assert yaml.safe_load(f.attrs["scenario_yaml"])["controllers"][1]["reading"] == "textbook"
+
+
+@pytest.mark.parametrize("args, what", [
+    (["--set", "controllers.adaptive.n=x"], "controllers.0.adaptive.n: Input should be a valid integer"),
+    (["--set", "nosuch=1"], "nosuch: unknown key"),
+    (["-c", "pid"], "no controller named ['pid']"),
+])
+def test_bad_input_exits_2_without_traceback(tmp_path, args, what):
+    scn = short_scenario(tmp_path)
+    res = runner.invoke(app, ["run", str(scn), "--out", str(tmp_path / "x"), *args])
+    assert res.exit_code == 2
+    assert what in res.output
+    assert "Traceback" not in res.output
+
+
+def test_validate_and_schema(tmp_path):
+    res = runner.invoke(app, ["validate", *map(str, sorted((ROOT / "scenarios").glob("*.yaml")))])
+    assert res.exit_code == 0 and res.output.count(": ok (") == 5
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: b\nduration: 1\nfriction: []\ncontrollers: []\nextra: 1\n")
+    res = runner.invoke(app, ["validate", str(bad)])
+    assert res.exit_code == 2 and "extra: unknown key" in res.output and "friction:" in res.output
+    res = runner.invoke(app, ["schema"])
+    assert res.exit_code == 0 and '"additionalProperties": false' in res.output
+
+
+def test_console_script_runs_as_a_process(tmp_path):
+    """`drillctl` as installed: bad input gives exit 2 and one clean message on stderr."""
+    exe = Path(sys.executable).with_name("drillctl")
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: b\n")
+    proc = subprocess.run([str(exe), "run", str(bad)], capture_output=True, text=True)
+    assert proc.returncode == 2
+    assert proc.stderr.startswith(f"{bad}: invalid scenario") and "Traceback" not in proc.stderr
+
+
+def test_same_seed_same_bytes(tmp_path):
+    """Same scenario and seed → identical result arrays and summary (controller timings aside)."""
+    scn = short_scenario(tmp_path, noise={"variance": 50.0, "distribution": "uniform", "seed": 11})
+    outs = []
+    for k in range(2):
+        out = tmp_path / f"r{k}"
+        assert runner.invoke(app, ["run", str(scn), "--out", str(out), "--no-plots", "--no-progress"]).exit_code == 0
+        outs.append(out)
+    with h5py.File(outs[0] / "traces.h5") as a, h5py.File(outs[1] / "traces.h5") as b:
+        for g in a:
+            for d in a[g]:
+                if d != "ctrl_ns":
+                    assert a[g][d][()].tobytes() == b[g][d][()].tobytes(), (g, d)
+    sa, sb = (pd.read_csv(o / "summary.csv").drop(columns=["ctrl_us"]) for o in outs)
+    pd.testing.assert_frame_equal(sa, sb)

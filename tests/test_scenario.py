@@ -1,0 +1,128 @@
+"""Scenario files: schema validation, error messages, overrides, and what they build."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from drillctl.core.friction import FrictionLaw
+from drillctl.scenario import ScenarioError, apply_overrides, json_schema, load_scenario, parse_scenario
+
+SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
+SHIPPED = ["single_friction", "friction_noise_g1", "friction_noise_g200", "step_friction", "two_frictions"]
+
+
+def base() -> dict:
+    return yaml.safe_load((SCENARIOS / "single_friction.yaml").read_text())
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_shipped_scenarios_validate(name):
+    scn = load_scenario(SCENARIOS / f"{name}.yaml")
+    assert scn.name == name
+    problem = scn.to_problem()
+    assert problem.n_samples * problem.Ts == pytest.approx(scn.duration)
+    assert {c.name for c in scn.build_controllers()} >= {"adaptive", "lqg"}
+
+
+def test_paper_tables_in_scenarios():
+    """The friction parameters are SPEC §6's Tables 2-4 and Table 3's two stages share T_F(ω_d)."""
+    laws = load_scenario(SCENARIOS / "step_friction.yaml").to_problem().frictions[0].laws
+    assert laws[0] == FrictionLaw(200.0, 210.0, 0.05, 0.001, 1e-4)
+    assert laws[1] == FrictionLaw(45.0, 310.5518, 0.05, 0.001, 1e-4)
+    assert laws[0].torque(10.0) == pytest.approx(laws[1].torque(10.0), rel=1e-6)
+    two = load_scenario(SCENARIOS / "two_frictions.yaml").to_problem()
+    assert [f.body for f in two.frictions] == [3, 2]
+    assert two.frictions[1].laws[0] == FrictionLaw(100.0, 160.0, 0.05, 0.001, 1e-4)
+
+
+def test_default_plant_is_table1_and_Q_is_46():
+    scn = parse_scenario({k: v for k, v in base().items() if k != "plant"})
+    p = scn.to_problem().plant
+    assert p.inertias == (5.56e-2, 0.1, 0.1, 1.2114) and p.stiffness == (200.0,) * 3
+    assert (p.R_DC, p.L, p.K_e, p.u_max) == (0.472, 7.85e-3, 4.9, 200.0)
+    np.testing.assert_array_equal(np.diag(scn.Q()), [1.0] * 8 + [0.0])
+
+
+@pytest.mark.parametrize("mutate, where, what", [
+    (lambda d: d.update(colour="red"), "colour", "unknown key"),
+    (lambda d: d["plant"].update(inertia=[1]), "plant.inertia", "unknown key"),
+    (lambda d: d.update(duration="long"), "duration", "valid number"),
+    (lambda d: d.update(Ts=-1), "Ts", "greater than 0"),
+    (lambda d: d["controllers"][0].update(n=0), "controllers.0.adaptive.n", "greater than or equal to 1"),
+    (lambda d: d["controllers"][0].update(kind="pid"), "controllers.0", "does not match any of the expected tags"),
+    (lambda d: d["controllers"][1].update(reading="maybe"), "controllers.1.lqg.reading", "printed"),
+    (lambda d: d["friction"][0].update(body=7), "(top level)", "not in the chain"),
+    (lambda d: d["noise"].update(distribution="cauchy"), "noise.distribution", "uniform"),
+    (lambda d: d.update(duration=8.0001), "(top level)", "whole number of samples"),
+    (lambda d: d["controllers"][0].update(N_min=2), "controllers.0.adaptive", "N_min"),
+    (lambda d: d["cost"].update(Q_diag=[1, 2]), "(top level)", "Q_diag"),
+    (lambda d: d["friction"][0]["stages"].append({**d["friction"][0]["stages"][0], "t_start": 0.0}),
+     "friction.0", "increase strictly"),
+])
+def test_bad_scenarios_name_the_key(mutate, where, what):
+    data = base()
+    mutate(data)
+    with pytest.raises(ScenarioError) as err:
+        parse_scenario(data, "bad.yaml")
+    msg = str(err.value)
+    assert msg.startswith("bad.yaml: invalid scenario")
+    assert f"  {where}: " in msg and what in msg, msg
+
+
+def test_overrides_by_index_and_name():
+    data = apply_overrides(base(), ["controllers.adaptive.n=2", "controllers.1.W=3.0", "noise.variance=1e2",
+                                    "friction.0.stages.0.T_B=180", "controllers.adaptive.rho_max=.inf"])
+    scn = parse_scenario(data)
+    assert scn.controllers[0].n == 2 and scn.controllers[1].W == 3.0
+    assert scn.noise.variance == 100.0 and scn.friction[0].stages[0].T_B == 180.0
+    assert scn.controllers[0].rho_max == np.inf
+    assert base()["controllers"][0]["n"] == 3            # the input is not modified
+
+
+@pytest.mark.parametrize("item, what", [
+    ("controllers.pid.n=2", "no list item 'pid'"),
+    ("controllers.5.n=2", "no list item '5'"),
+    ("duration.x=1", "is a float"),
+    ("noise", "expected path.to.key=value"),
+    ("a..b=1", "empty key"),
+])
+def test_bad_overrides(item, what):
+    with pytest.raises(ScenarioError) as err:
+        apply_overrides(base(), [item], "f.yaml")
+    assert what in str(err.value)
+
+
+def test_override_is_validated(tmp_path):
+    path = tmp_path / "s.yaml"
+    path.write_text(yaml.safe_dump(base()))
+    with pytest.raises(ScenarioError, match=r"controllers\.0\.adaptive\.N: Input should be a valid integer"):
+        load_scenario(path, ["controllers.adaptive.N=many"])
+
+
+def test_yaml_errors(tmp_path):
+    bad = tmp_path / "broken.yaml"
+    bad.write_text("name: x\nduration: [1,\n")
+    with pytest.raises(ScenarioError, match=r"broken.yaml: not valid YAML \(line"):
+        load_scenario(bad)
+    lst = tmp_path / "list.yaml"
+    lst.write_text("- 1\n- 2\n")
+    with pytest.raises(ScenarioError, match="must be a mapping"):
+        load_scenario(lst)
+    with pytest.raises(ScenarioError, match="cannot read"):
+        load_scenario(tmp_path / "missing.yaml")
+
+
+def test_resolved_yaml_round_trips():
+    scn = load_scenario(SCENARIOS / "step_friction.yaml")
+    again = parse_scenario(yaml.safe_load(scn.to_yaml()))
+    assert again == scn
+
+
+def test_schema_is_json_schema():
+    import json
+    s = json.loads(json_schema())
+    assert s["additionalProperties"] is False
+    assert {"duration", "friction", "controllers"} <= set(s["required"])
