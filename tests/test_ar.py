@@ -73,6 +73,19 @@ def test_sinusoid_order_guard():
     assert fit.cond <= 1e8
 
 
+def test_order_guard_threshold():
+    """A sinusoid plus a little noise: cond(H) of order 3 is large but finite. The order is
+    kept when λ is above it and lowered when λ is below it."""
+    rng = np.random.default_rng(12)
+    f = 40.0 * np.sin(2 * np.pi * 3.0 * np.arange(220) * TS) + 1e-3 * rng.normal(size=220)
+    H3 = np.array([[f[t - 1 - l] for l in range(3)] for t in range(3, 220)])
+    c3 = np.linalg.cond(H3)
+    assert 1e3 < c3 < 1e12
+    assert fit_ar(f, 3, cond_max=2.0 * c3).order == 3
+    assert fit_ar(f, 3, cond_max=0.5 * c3).order == 2
+    assert fit_ar(f, 3, cond_max=2.0 * c3).cond == pytest.approx(c3, rel=1e-8)
+
+
 def test_rho_guard_rejects_explosive_fit():
     f = 3.0 * 1.1 ** np.arange(60)                 # exactly AR(1) with θ = 1.1
     free = fit_ar(f, 1)
@@ -129,3 +142,16 @@ def test_spectral_radius_matches_roots():
         roots = random_roots(rng, n, 0.2, 1.5)
         assert spectral_radius(theta_from_roots(roots)) == pytest.approx(np.abs(roots).max(), rel=1e-8)
     assert spectral_radius(np.zeros(0)) == 0.0
+
+
+def test_underdetermined_window_is_not_accepted():
+    """N − n < n rows: H (2×3 here) has rank < n, so Θ is not determined (multicollinearity in
+    the extreme): with a finite λ the order must drop until the system is determined."""
+    f = np.random.default_rng(0).normal(size=5)
+    H3, _ = hankel_lags(f, 3)
+    assert np.linalg.matrix_rank(H3) < 3
+    fit = fit_ar(f, 3, cond_max=1e8)
+    assert fit.order == 2                          # H is 3×2: determined
+    H2 = np.array([[f[t - 1 - l] for l in range(2)] for t in range(2, 5)])
+    np.testing.assert_allclose(fit.theta, np.linalg.lstsq(H2, f[2:], rcond=None)[0], rtol=1e-10)
+    assert fit.cond == pytest.approx(np.linalg.cond(H2), rel=1e-10)

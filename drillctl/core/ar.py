@@ -62,7 +62,10 @@ def fit_ar(f: np.ndarray, n: int, cond_max: float = np.inf, rho_max: float = np.
         U, s, Vt = np.linalg.svd(H, full_matrices=False)
         if s[0] == 0.0:
             continue
-        cond = float(s[0] / s[-1]) if s[-1] > 0 else np.inf
+        # fewer equations than weights (N − n < n): H has rank < n and Θ is not determined;
+        # the thin SVD would hide that behind min(N − n, n) singular values, so cond(H) = ∞
+        rank_deficient = H.shape[0] < order or s[-1] == 0.0
+        cond = np.inf if rank_deficient else float(s[0] / s[-1])
         if cond > cond_max:
             continue
         theta = Vt.T @ ((U.T @ y) / s)                       # Θ = H⁺ y  (37)
