@@ -143,5 +143,116 @@ def schema():
     typer.echo(json_schema())
 
 
+EXIT_INTERRUPTED = 130
+
+
+@app.command()
+def sweep(file: Path = typer.Argument(..., help="Sweep YAML file (kind: sweep or kind: ar_prediction)."),
+          out: Optional[Path] = typer.Option(None, "--out", "-o",
+                                             help="Output folder [default: results/sweeps/<sweep name>]."),
+          jobs: Optional[int] = typer.Option(None, "--jobs", "-j", min=1,
+                                             help="Parallel workers [default: all CPUs]; 1 runs in-process."),
+          engine: str = typer.Option("local", "--engine",
+                                     help="local: processes on this machine; dask: a dask.distributed cluster."),
+          scheduler: Optional[str] = typer.Option(
+              None, "--scheduler", help="Dask scheduler address (tcp://host:8786) for --engine dask "
+                                        "[default: start a LocalCluster of --jobs workers]."),
+          set_: List[str] = typer.Option([], "--set", "-s",
+                                         help="Override a field of the base scenario for every point "
+                                              "(path.to.key=value, as for run). Repeatable."),
+          dry_run: bool = typer.Option(False, "--dry-run",
+                                       help="Print how many points there are, are done and will run; run nothing."),
+          retry_failed: bool = typer.Option(False, "--retry-failed",
+                                            help="Also rerun the points recorded as failed."),
+          plots: bool = typer.Option(True, "--plots/--no-plots", help="Write the figures."),
+          progress: bool = typer.Option(True, "--progress/--no-progress",
+                                        help="Show a progress bar (only on a terminal)."),
+          quiet: bool = typer.Option(False, "--quiet", "-q", help="Print nothing on success.")):
+    """Run every point of the sweep FILE in parallel; finished points are kept and skipped on a rerun.
+
+    Writes <out>/summary.csv (one row per point x controller), points/<id>/{traces.h5,summary.csv}
+    and the figures named in the file. Exit code 0 when every point ran, 1 when a point failed
+    (diverged, raised, NaN, rejected by the scenario validator), 2 for bad input, 130 when
+    interrupted (rerun the same command to resume).
+    """
+    from .sweep import SweepError, default_out_dir, load_study
+
+    try:
+        study = load_study(file, set_)
+    except SweepError as err:
+        _fail(str(err))
+    out_dir = out or default_out_dir(study)
+    if study.spec.kind == "ar_prediction":
+        _ar_prediction(study, out_dir, dry_run, plots, quiet)
+        return
+    from .sweep import plan_sweep, run_sweep
+
+    try:
+        plan = plan_sweep(study, out_dir)
+    except SweepError as err:
+        _fail(str(err))
+    todo = plan.to_run(retry_failed)
+    if dry_run or not quiet:
+        axes = " x ".join(f"{a.name} ({len(a.points())})" for a in study.spec.grid)
+        zips = " x ".join("zip(" + ", ".join(a.name for a in z.axes) + f") ({len(z.axes[0].points())})"
+                          for z in study.spec.zip)
+        derived = ", ".join(d.name for d in study.spec.derived)
+        typer.echo(f"{study.name}: {len(plan.points)} points [{' x '.join(s for s in (axes, zips) if s)}"
+                   f"{'; derived ' + derived if derived else ''}], controllers {', '.join(plan.controllers)}, "
+                   f"base {study.base_path}")
+        typer.echo(f"  done: {len(plan.done)} ({len(plan.done_failed)} failed), invalid: {len(plan.invalid)}, "
+                   f"to run: {len(todo)}  -> {out_dir}")
+    if dry_run:
+        return
+    try:
+        result = run_sweep(plan, jobs=jobs, engine=engine, scheduler=scheduler, retry_failed=retry_failed,
+                           progress=progress, plots=plots)
+    except SweepError as err:
+        _fail(str(err))
+    except KeyboardInterrupt:
+        typer.echo(f"\ninterrupted: finished points are kept in {out_dir}; run the same command to resume",
+                   err=True)
+        raise typer.Exit(EXIT_INTERRUPTED)
+    s = result.summary
+    n_bad = result.n_failed_points
+    if not quiet:
+        typer.echo(f"ran {len(result.ran)} points, skipped {len(result.skipped)} finished, "
+                   f"{n_bad} failed; wrote {', '.join(str(p) for p in result.files)}")
+    if n_bad:
+        bad = s[s["status"] != "ok"].drop_duplicates("point_id")
+        for _, row in bad.head(10).iterrows():
+            vals = ", ".join(f"{n}={row[n]}" for n in plan.value_names)
+            typer.echo(f"point {row['point']} ({vals}): {row['status']}: {str(row['message'])[:200]}", err=True)
+        if len(bad) > 10:
+            typer.echo(f"... and {len(bad) - 10} more (see summary.csv)", err=True)
+        raise typer.Exit(EXIT_RUN_FAILED)
+
+
+def _ar_prediction(study, out_dir: Path, dry_run: bool, plots: bool, quiet: bool) -> None:
+    from .studies.ar_prediction import run_ar_prediction
+    from .sweep import SweepError
+
+    spec = study.spec
+    if dry_run or not quiet:
+        typer.echo(f"{study.name}: AR prediction, orders {spec.orders}, windows "
+                   f"{', '.join(f'{w.name} [{w.t_start:g}, {w.t_end:g}] s' for w in spec.windows)}, "
+                   f"signal: {spec.controller} run of {study.base_path}")
+    if dry_run:
+        typer.echo(f"  1 run of {study.base.duration:g} s will run -> {out_dir}")
+        return
+    try:
+        res, summary, files = run_ar_prediction(study, out_dir, plots=plots)
+    except SweepError as err:
+        _fail(str(err))
+    if res is None:
+        typer.echo(f"the {spec.controller} run failed: {summary['message'].iloc[0]}", err=True)
+        raise typer.Exit(EXIT_RUN_FAILED)
+    if not quiet:
+        cols = ["window", "t_start", "t_end", "N", "n", "order_fitted", "rms", "rms_first", "rel_rms",
+                "rel_rms_first", "signal_rms"]
+        typer.echo(summary[cols].to_string(index=False, float_format=lambda v: f"{v:.4g}"))
+        typer.echo(f"wrote {', '.join(str(p) for p in files)}")
+
+
 if __name__ == "__main__":  # pragma: no cover
     app()

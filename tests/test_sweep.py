@@ -1,0 +1,416 @@
+"""drillctl sweep: sweep files, the expression evaluator, parallel and Dask execution, resume,
+failure recording, and the Fig 19b AR prediction study."""
+from __future__ import annotations
+
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+import drillctl.sweep as sweep_mod
+from drillctl.cli import app
+from drillctl.studies.ar_prediction import forecast_window
+from drillctl.studies.expr import Expr, ExprError
+from drillctl.sweep import RangeSpec, SweepError, load_study, plan_sweep, point_seed, run_sweep
+
+ROOT = Path(__file__).resolve().parents[1]
+BASE = ROOT / "scenarios" / "single_friction.yaml"
+SHIPPED = sorted((ROOT / "scenarios" / "sweeps").glob("*.yaml"))
+DRILLCTL = Path(sys.executable).with_name("drillctl")
+runner = CliRunner()
+
+
+def write_sweep(tmp_path: Path, body: dict, name: str = "s.yaml") -> Path:
+    data = {"kind": "sweep", "base": str(BASE), **body}
+    path = tmp_path / name
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    return path
+
+
+#: 4 short points with friction noise (so the derived seeds matter), adaptive and LQG
+SMALL = {"name": "small", "seed": 11, "set": {"duration": 0.4},
+         "grid": [{"name": "N", "path": "controllers.adaptive.N", "values": [30, 60]},
+                  {"name": "g", "path": "noise.variance", "values": [1.0, 50.0]}],
+         "derived": [{"name": "N_min", "path": "controllers.adaptive.N_min", "expr": "min(N, 20)"}]}
+
+
+def cli(*args: str):
+    return runner.invoke(app, list(args))
+
+
+# ---------------------------------------------------------------- expression evaluator
+
+@pytest.mark.parametrize("expr, values, expected", [
+    ("round(T_N / Ts)", {"T_N": 1.5, "Ts": 0.005}, 300),
+    ("min(N, round(0.2 / Ts))", {"N": 60, "Ts": 0.005}, 40),
+    ("min(N, round(0.2 / Ts))", {"N": 30, "Ts": 0.005}, 30),
+    ("Ts * round(8.0 / Ts)", {"Ts": 0.007}, 0.007 * 1143),
+    ("max(2, int(7 / 2)) ** 2 - -1", {}, 10),
+    ("floor(x) + ceil(x) + abs(-x) % 2", {"x": 2.5}, 2 + 3 + 0.5),
+])
+def test_expr_evaluates_arithmetic(expr, values, expected):
+    assert Expr(expr).evaluate(values) == expected
+
+
+@pytest.mark.parametrize("expr", [
+    "__import__('os').system('echo hacked')",
+    "().__class__.__bases__[0].__subclasses__()",
+    "open('/etc/passwd')",
+    "eval('1')",
+    "x.real",
+    "a[0]",
+    "lambda: 1",
+    "'text'",
+    "[1, 2]",
+    "(1, 2)",
+    "round(x, ndigits=2)",
+    "min(*xs)",
+    "1 if x else 2",
+    "x < 2",
+    "x and y",
+    "(y := 2)",
+    "_secret + 1",
+    "f'{x}'",
+    "x; y",
+    "True + 1",
+    "round",
+    "1 << 40",
+])
+def test_expr_rejects_unsafe_or_unsupported(expr):
+    with pytest.raises(ExprError):
+        Expr(expr)
+
+
+@pytest.mark.parametrize("expr, values", [
+    ("10 ** 100 ** 2", {}), ("x / 0", {"x": 1}), ("missing + 1", {}), ("x * 2", {"x": "a"}),
+    ("(-8) ** 0.5", {}), ("9 ** 9 ** 2", {}),
+])
+def test_expr_evaluation_errors_are_expr_errors(expr, values):
+    with pytest.raises(ExprError):
+        Expr(expr).evaluate(values)
+
+
+def test_expr_reports_names():
+    assert Expr("min(N, round(0.2 / Ts))").names == {"N", "Ts"}
+
+
+# ---------------------------------------------------------------- planning
+
+def test_range_values_are_clean_decimals():
+    assert RangeSpec(start=0.3, stop=2.0, step=0.1).values() == [round(0.3 + 0.1 * k, 10) for k in range(18)]
+    assert RangeSpec(start=0.003, stop=0.007, step=0.00025).values()[-1] == 0.007
+    assert RangeSpec(start=0.0, stop=1.0, num=5).values() == [0.0, 0.25, 0.5, 0.75, 1.0]
+    ints = RangeSpec(start=0, stop=9, step=1).values()
+    assert ints == list(range(10)) and all(type(v) is int for v in ints)
+
+
+def test_grid_zip_order_derived_values_and_seeds(tmp_path):
+    path = write_sweep(tmp_path, {
+        "seed": 3, "grid": [{"name": "Ts", "path": "Ts", "values": [0.004, 0.005]}],
+        "zip": [{"axes": [{"name": "T_N", "values": [0.5, 1.0]},
+                          {"name": "n", "path": "controllers.adaptive.n", "values": [2, 3]}]}],
+        "derived": [{"name": "N", "path": "controllers.adaptive.N", "expr": "round(T_N / Ts)"},
+                    {"name": "N_min", "path": "controllers.adaptive.N_min", "expr": "min(N, round(0.2 / Ts))"}]})
+    plan = plan_sweep(load_study(path), tmp_path / "out")
+    got = [(p.values["Ts"], p.values["T_N"], p.values["n"], p.values["N"], p.values["N_min"]) for p in plan.points]
+    assert got == [(0.004, 0.5, 2, 125, 50), (0.004, 1.0, 3, 250, 50),
+                   (0.005, 0.5, 2, 100, 40), (0.005, 1.0, 3, 200, 40)]
+    assert len({p.point_id for p in plan.points}) == 4
+    p = plan.points[2]
+    assert p.scenario["controllers"][0]["N"] == 100 and p.scenario["Ts"] == 0.005
+    assert p.scenario["noise"]["seed"] == p.seed == p.overrides["noise.seed"]
+    # the seed is SeedSequence([sweep seed, point key words]) -> independent of order and workers
+    again = plan_sweep(load_study(path), tmp_path / "elsewhere")
+    assert [q.seed for q in again.points] == [q.seed for q in plan.points]
+    assert [q.point_id for q in again.points] == [q.point_id for q in plan.points]
+    key = {"fixed": {}, "overrides": {"Ts": 0.005, "controllers.adaptive.n": 2, "controllers.adaptive.N": 100,
+                                      "controllers.adaptive.N_min": 40}, "free": {"T_N": 0.5}}
+    assert p.seed == point_seed(3, key)
+    assert len({q.seed for q in plan.points}) == 4
+
+
+def test_changed_seed_changes_ids_and_seeds(tmp_path):
+    a = plan_sweep(load_study(write_sweep(tmp_path, {**SMALL, "seed": 1}, "a.yaml")), tmp_path / "o")
+    b = plan_sweep(load_study(write_sweep(tmp_path, {**SMALL, "seed": 2}, "b.yaml")), tmp_path / "o")
+    assert not {p.seed for p in a.points} & {p.seed for p in b.points}
+    assert not {p.point_id for p in a.points} & {p.point_id for p in b.points}
+
+
+@pytest.mark.parametrize("shipped", SHIPPED, ids=[p.stem for p in SHIPPED])
+def test_shipped_sweep_files_are_valid(shipped, tmp_path):
+    res = cli("sweep", str(shipped), "--dry-run", "--out", str(tmp_path / "o"))
+    assert res.exit_code == 0, res.output
+    study = load_study(shipped)
+    if study.spec.kind == "sweep":
+        plan = plan_sweep(study, tmp_path / "o")
+        assert not plan.invalid and len(plan.points) >= 10
+        assert f"{len(plan.points)} points" in res.output and f"to run: {len(plan.points)}" in res.output
+
+
+def test_fig18a_derives_a_valid_window_for_every_point():
+    plan = plan_sweep(load_study(ROOT / "scenarios/sweeps/fig18a_window.yaml"), "/nonexistent")
+    for p in plan.points:
+        v = p.values
+        assert 3 < v["N_min"] <= v["N"] and v["N"] == round(v["T_N"] / v["Ts"])
+        assert abs(v["duration"] - 8.0) <= v["Ts"] / 2
+    assert sorted({p.values["Ts"] for p in plan.points}) == [0.003, 0.004, 0.005, 0.006, 0.007]
+
+
+# ---------------------------------------------------------------- bad input: exit 2 with the key path
+
+@pytest.mark.parametrize("body, needle", [
+    ({"grid": [{"name": "N", "pathh": "controllers.adaptive.N", "values": [1]}]}, "grid.0.pathh: unknown key"),
+    ({"grid": [{"name": "N", "path": "controllers.nope.N", "values": [60]}]}, "grid.0.path"),
+    ({"grid": [{"name": "N", "path": "controllers.adaptive.Nx", "values": [60]}]}, "grid.0.path"),
+    ({"grid": [{"name": "x", "values": [1]}],
+      "derived": [{"name": "N", "expr": "__import__('os').getcwd()"}]}, "derived.0.expr"),
+    ({"grid": [{"name": "x", "values": [1]}], "derived": [{"name": "N", "expr": "y + 1"}]}, "unknown name"),
+    ({"grid": [{"name": "x", "range": {"start": 0, "stop": 1, "step": 0.5, "num": 3}}]}, "grid.0.range"),
+    ({"grid": [{"name": "x", "values": [1]}], "controllers": ["pid"]}, "controllers.0"),
+    ({"grid": [{"name": "x", "values": [1]}], "plots": [{"kind": "bar", "x": "x", "file": "a.png"}]}, "plots.0.kind"),
+    ({"grid": [{"name": "Jx", "values": [1]}]}, "cannot name a value"),
+    ({"grid": [{"name": "s", "path": "noise.seed", "values": [1]}]}, "noise.seed"),
+    ({"zip": [{"axes": [{"name": "a", "values": [1, 2]}, {"name": "b", "values": [1]}]}]}, "zip.0"),
+    ({"grid": []}, "at least one axis"),
+])
+def test_bad_sweep_file_exits_2_naming_the_key(tmp_path, body, needle):
+    path = write_sweep(tmp_path, body)
+    res = cli("sweep", str(path), "--out", str(tmp_path / "o"))
+    assert res.exit_code == 2, res.output
+    assert str(path) in res.output and needle in res.output, res.output
+    assert not (tmp_path / "o").exists()
+
+
+def test_bad_kind_and_missing_base_exit_2(tmp_path):
+    p = tmp_path / "k.yaml"
+    p.write_text("kind: grid\nbase: x.yaml\n")
+    res = cli("sweep", str(p))
+    assert res.exit_code == 2 and "kind" in res.output
+    p.write_text("kind: sweep\nbase: missing.yaml\ngrid: [{name: x, values: [1]}]\n")
+    res = cli("sweep", str(p))
+    assert res.exit_code == 2 and "base" in res.output and "missing.yaml" in res.output
+
+
+def test_bad_engine_options_exit_2(tmp_path):
+    path = write_sweep(tmp_path, SMALL)
+    assert cli("sweep", str(path), "--engine", "slurm", "--out", str(tmp_path / "o")).exit_code == 2
+    assert cli("sweep", str(path), "--scheduler", "tcp://x:1", "--out", str(tmp_path / "o")).exit_code == 2
+
+
+# ---------------------------------------------------------------- the same numbers everywhere
+
+def _numbers(summary: pd.DataFrame) -> pd.DataFrame:
+    return summary[["point_id", "controller", "seed", "Jx", "Eu", "t_end", "status"]].reset_index(drop=True)
+
+
+def _trace_arrays(out: Path, point_id: str) -> dict[str, np.ndarray]:
+    with h5py.File(out / "points" / point_id / "traces.h5", "r") as h5:
+        return {f"{g}/{k}": h5[g][k][()] for g in h5 for k in ("x", "u", "f", "Jx")}
+
+
+def test_one_two_workers_and_dask_give_identical_numbers(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    path = write_sweep(tmp_path, SMALL)
+    study = load_study(path)
+    serial = run_sweep(plan_sweep(study, tmp_path / "j1"), jobs=1, progress=False, plots=False)
+    pool = run_sweep(plan_sweep(study, tmp_path / "j2"), jobs=2, progress=False, plots=False)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
+                                  dashboard_address=None) as cluster:
+        res = cli("sweep", str(path), "--out", str(tmp_path / "dask"), "--engine", "dask",
+                  "--scheduler", cluster.scheduler_address, "--no-plots")
+    assert res.exit_code == 0, res.output
+    assert "ran 4 points" in res.output
+    assert len(serial.ran) == len(pool.ran) == 4
+    assert (serial.summary["status"] == "ok").all() and len(serial.summary) == 8
+    assert serial.summary["seed"].nunique() == 4
+    csv = {k: pd.read_csv(tmp_path / k / "summary.csv") for k in ("j1", "j2", "dask")}
+    pd.testing.assert_frame_equal(_numbers(serial.summary), _numbers(csv["j1"]), check_exact=True)
+    for other in ("j2", "dask"):
+        pd.testing.assert_frame_equal(_numbers(csv["j1"]), _numbers(csv[other]), check_exact=True)
+    for pid in serial.summary["point_id"].unique():
+        a = _trace_arrays(tmp_path / "j1", pid)
+        for other in ("j2", "dask"):
+            b = _trace_arrays(tmp_path / other, pid)
+            assert a.keys() == b.keys()
+            for k in a:
+                np.testing.assert_array_equal(a[k], b[k], err_msg=f"{other} {pid} {k}")
+    # the noise seed reached the runs: different g or seed gives different friction signals
+    f = [_trace_arrays(tmp_path / "j1", pid)["adaptive/f"] for pid in serial.summary["point_id"].unique()]
+    assert not np.array_equal(f[0], f[1])
+
+
+# ---------------------------------------------------------------- resume
+
+def _stamp(out: Path, point_id: str) -> dict[str, tuple[int, int]]:
+    d = out / "points" / point_id
+    return {f.name: (f.stat().st_ino, f.stat().st_mtime_ns) for f in sorted(d.iterdir())}
+
+
+def test_killed_sweep_resumes_without_recomputing(tmp_path):
+    Ns = [40, 50, 60, 70, 80, 90, 100, 110]
+    body = {"name": "killme", "seed": 5, "controllers": ["adaptive"], "set": {"duration": 3.0},
+            "grid": [{"name": "N", "path": "controllers.adaptive.N", "values": Ns}]}
+    path = write_sweep(tmp_path, body)
+    out = tmp_path / "out"
+    proc = subprocess.Popen([str(DRILLCTL), "sweep", str(path), "--out", str(out), "--jobs", "1",
+                             "--no-progress", "--no-plots"], cwd=tmp_path, start_new_session=True,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    try:
+        deadline = time.monotonic() + 60
+        while not list(out.glob("points/*/point.json")):
+            assert proc.poll() is None, proc.stderr.read().decode()
+            assert time.monotonic() < deadline, "no point finished within 60 s"
+            time.sleep(0.01)
+        os.killpg(proc.pid, signal.SIGKILL)             # a crash: no clean-up at all
+    finally:
+        proc.wait(timeout=30)
+    assert proc.returncode == -signal.SIGKILL
+    finished = [p.parent.name for p in out.glob("points/*/point.json")]
+    assert 1 <= len(finished) < len(Ns)
+    before = {pid: _stamp(out, pid) for pid in finished}
+
+    res = cli("sweep", str(path), "--out", str(out), "--dry-run")
+    assert f"done: {len(finished)} (0 failed)" in res.output and f"to run: {len(Ns) - len(finished)}" in res.output
+
+    res = cli("sweep", str(path), "--out", str(out), "--jobs", "1", "--no-progress", "--no-plots")
+    assert res.exit_code == 0, res.output
+    assert f"ran {len(Ns) - len(finished)} points, skipped {len(finished)} finished" in res.output
+    for pid, stamp in before.items():
+        assert _stamp(out, pid) == stamp                 # untouched: same inode, same mtime
+    summary = pd.read_csv(out / "summary.csv")
+    assert list(summary["N"]) == Ns and (summary["status"] == "ok").all()
+    assert len(list(out.glob("points/*/point.json"))) == len(Ns)
+    assert not list(out.rglob("*.tmp"))                  # no half-written file was left to read
+
+
+def test_interrupt_keeps_finished_points_and_rerun_computes_the_rest(tmp_path, monkeypatch):
+    path = write_sweep(tmp_path, {"name": "intr", "controllers": ["lqg"], "set": {"duration": 0.2},
+                                  "grid": [{"name": "g", "path": "noise.variance", "values": [0, 1, 2, 3, 4]}]})
+    out = tmp_path / "out"
+    calls: list[int] = []
+    real = sweep_mod.compute_point
+
+    def flaky(task):
+        calls.append(task.index)
+        if len(calls) == 3:
+            raise KeyboardInterrupt                      # Ctrl-C during the third point
+        return real(task)
+
+    monkeypatch.setattr(sweep_mod, "compute_point", flaky)
+    res = cli("sweep", str(path), "--out", str(out), "--jobs", "1", "--no-progress")
+    assert res.exit_code == 130 and "resume" in res.output
+    assert len(pd.read_csv(out / "summary.csv")) == 2    # the summary of what is done
+    calls.clear()
+    monkeypatch.setattr(sweep_mod, "compute_point", real)
+    plan = plan_sweep(load_study(path), out)
+    assert len(plan.done) == 2 and len(plan.to_run()) == 3
+    result = run_sweep(plan, jobs=1, progress=False, plots=False)
+    assert len(result.ran) == 3 and len(result.skipped) == 2 and result.ok
+    assert list(result.summary["g"]) == [0, 1, 2, 3, 4]
+
+
+def test_changed_base_scenario_reruns_points(tmp_path):
+    base = tmp_path / "base.yaml"
+    base.write_text(BASE.read_text())
+    path = tmp_path / "s.yaml"
+    path.write_text(yaml.safe_dump({"kind": "sweep", "base": "base.yaml", "controllers": ["lqg"],
+                                    "set": {"duration": 0.1},
+                                    "grid": [{"name": "g", "path": "noise.variance", "values": [0, 1]}]}))
+    run_sweep(plan_sweep(load_study(path), tmp_path / "o"), jobs=1, progress=False, plots=False)
+    assert len(plan_sweep(load_study(path), tmp_path / "o").to_run()) == 0
+    base.write_text(BASE.read_text().replace("omega_d: 10.0", "omega_d: 9.0"))
+    assert len(plan_sweep(load_study(path), tmp_path / "o").to_run()) == 2
+
+
+# ---------------------------------------------------------------- failing points
+
+@pytest.mark.filterwarnings("ignore:overflow encountered:RuntimeWarning")
+def test_failing_points_are_recorded_and_the_others_finish(tmp_path, monkeypatch):
+    # point 0 fine; point 1: omega_d = 1e200 makes Jx infinite (status non_finite); point 2: N = 2 is
+    # rejected by the scenario validator (invalid); point 3: the simulation raises (error)
+    path = write_sweep(tmp_path, {
+        "name": "fails", "set": {"duration": 0.3},
+        "zip": [{"axes": [{"name": "omega_d", "path": "omega_d", "values": [10.0, 1.0e200, 10.0, 9.0]},
+                          {"name": "N", "path": "controllers.adaptive.N", "values": [60, 60, 2, 60]}]}],
+        "derived": [{"name": "N_min", "path": "controllers.adaptive.N_min", "expr": "min(N, 40)"}],
+        "plots": [{"kind": "line", "x": "N", "y": "Jx", "hue": "controller", "file": "f.png"}]})
+    real = sweep_mod.simulate
+
+    def boom(problem, controller, *a, **k):
+        if problem.omega_d == 9.0 and controller.name == "adaptive":
+            raise RuntimeError("injected failure")
+        return real(problem, controller, *a, **k)
+
+    monkeypatch.setattr(sweep_mod, "simulate", boom)
+    out = tmp_path / "out"
+    res = cli("sweep", str(path), "--out", str(out), "--jobs", "1", "--no-progress")
+    assert res.exit_code == 1, res.output
+    s = pd.read_csv(out / "summary.csv", keep_default_na=False)
+    status = {(r.point, r.controller): r.status for r in s.itertuples()}
+    assert status == {(0, "adaptive"): "ok", (0, "lqg"): "ok", (1, "adaptive"): "non_finite", (1, "lqg"): "non_finite",
+                      (2, "adaptive"): "invalid", (2, "lqg"): "invalid",
+                      (3, "adaptive"): "error", (3, "lqg"): "ok"}
+    msg = dict(zip(zip(s.point, s.controller), s.message))
+    assert "N = 2 must be >= n + 1" in msg[(2, "adaptive")]
+    assert "injected failure" in msg[(3, "adaptive")]
+    assert math.isinf(float(s.loc[(s.point == 1) & (s.controller == "lqg"), "Jx"].iloc[0]))
+    assert (out / "f.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    meta = json.loads((out / "points" / s.loc[s.point == 3, "point_id"].iloc[0] / "point.json").read_text())
+    assert meta["status"] == "error"
+    # a rerun skips the recorded failures (still exit 1); --retry-failed runs them again
+    monkeypatch.setattr(sweep_mod, "simulate", real)
+    res = cli("sweep", str(path), "--out", str(out), "--jobs", "1", "--no-progress", "--no-plots")
+    assert res.exit_code == 1 and "ran 0 points" in res.output
+    res = cli("sweep", str(path), "--out", str(out), "--jobs", "1", "--no-progress", "--no-plots",
+              "--retry-failed")
+    assert "ran 2 points" in res.output                  # the non-finite and the error point
+    s = pd.read_csv(out / "summary.csv", keep_default_na=False)
+    assert s.loc[s.point == 3, "status"].tolist() == ["ok", "ok"]
+
+
+# ---------------------------------------------------------------- Fig 19b
+
+def test_ar2_forecasts_a_damped_sinusoid_exactly_and_ar1_cannot():
+    # f_k = r^k cos(w k) satisfies f_k = 2 r cos(w) f_{k-1} - r^2 f_{k-2}: exactly AR(2)
+    Ts, r, w = 0.005, 0.995, 2 * np.pi * 1.4 * 0.005
+    k = np.arange(1601)
+    t, f = k * Ts, 5.0 * r ** k * np.cos(w * k + 0.3)
+    res = forecast_window(t, f, [1, 2, 3], 220, 3.5, 7.0, 0.5)
+    by_n = {fc.n: fc for fc in res.forecasts}
+    assert res.i_start == 700 and res.i_window0 == 481 and res.i_end == 1400
+    assert by_n[2].order == 2
+    np.testing.assert_allclose(by_n[2].theta, [2 * r * np.cos(w), -r ** 2], rtol=1e-9)
+    assert by_n[2].rel_rms < 1e-8
+    assert by_n[1].rel_rms > 0.5                        # a first-order model cannot oscillate
+    assert np.isclose(res.signal_rms, np.sqrt(np.mean(f[701:1401] ** 2)))
+
+
+def test_ar_prediction_study_from_the_cli(tmp_path):
+    path = tmp_path / "ar.yaml"
+    path.write_text(yaml.safe_dump({
+        "kind": "ar_prediction", "name": "ar", "base": str(BASE), "set": {"duration": 1.6},
+        "controller": "adaptive", "orders": [1, 2, 3], "N": 100,
+        "windows": [{"name": "w", "t_start": 1.0, "t_end": 1.6}], "file": "ar.png"}))
+    out = tmp_path / "out"
+    res = cli("sweep", str(path), "--out", str(out))
+    assert res.exit_code == 0, res.output
+    s = pd.read_csv(out / "summary.csv")
+    assert list(s["n"]) == [1, 2, 3] and (s["status"] == "ok").all()
+    assert np.all(np.isfinite(s["rms"])) and np.all(s["rms_first"] > 0)
+    fc = pd.read_csv(out / "forecast.csv")
+    assert len(fc) == 121 and {"measurement", "ar1", "ar2", "ar3"} <= set(fc.columns)
+    assert (out / "ar.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    path.write_text(path.read_text().replace("t_end: 1.6", "t_end: 2.0"))
+    res = cli("sweep", str(path), "--out", str(out))
+    assert res.exit_code == 2 and "windows.0.t_end" in res.output
