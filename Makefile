@@ -4,7 +4,7 @@ VENV    := .venv
 BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 
-.PHONY: install run test test-slow paper bench clean
+.PHONY: install run test test-slow paper sweeps bench clean
 
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
@@ -26,7 +26,21 @@ test-slow: $(STAMP)  ## long reproductions and 60 s stability runs
 paper: $(STAMP)    ## run every Section 4.1-4.4 scenario into results/
 	for f in scenarios/single_friction.yaml scenarios/friction_noise_g1.yaml scenarios/friction_noise_g200.yaml \
 	         scenarios/step_friction.yaml scenarios/two_frictions.yaml; do \
-	  $(BIN)/drillctl run $$f --no-progress || exit $$?; done
+	  $(BIN)/drillctl run $$f --no-progress --quiet || exit $$?; done
+	$(BIN)/drillctl report --readme README.md --choices
+
+JOBS    ?= 2
+SWEEPS  := scenarios/sweeps/fig06_noise.yaml scenarios/sweeps/fig18a_window.yaml \
+           scenarios/sweeps/fig18b_ts.yaml scenarios/sweeps/fig19a_horizon.yaml \
+           scenarios/sweeps/fig19b_ar_order.yaml
+
+sweeps: $(STAMP)   ## the Section 4.2/4.6 studies (Figs 6, 18a, 18b, 19a, 19b) into results/sweeps/; resumable; then the README tables
+	@status=0; for f in $(SWEEPS); do \
+	  $(BIN)/drillctl sweep $$f --jobs $(JOBS) --no-progress || status=$$?; done; \
+	$(BIN)/drillctl report --readme README.md || status=$$?; exit $$status
+
+bench: $(STAMP)    ## performance benchmarks: prints a table, writes results/benchmarks/latest.json
+	$(BIN)/python benchmarks/run.py
 
 clean:
 	rm -rf results/*/ .pytest_cache

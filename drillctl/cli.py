@@ -100,41 +100,87 @@ def validate(scenario: List[Path] = typer.Argument(..., help="Scenario YAML file
 @app.command()
 def report(results: Path = typer.Option(Path("results"), "--results", help="Folder holding results/<scenario>/traces.h5."),
            readme: Optional[Path] = typer.Option(None, "--readme",
-                                                 help="Rewrite the paper-table block of this README."),
-           out: Optional[Path] = typer.Option(None, "--out", help="Write the table here [default: RESULTS/paper_table.md]."),
+                                                 help="Rewrite the paper-table (and sweep-table) block of this README."),
+           out: Optional[Path] = typer.Option(None, "--out",
+                                              help="Write the 4.1-4.4 table here (default: RESULTS/paper_table.md)."),
            choices: bool = typer.Option(False, "--choices",
                                         help="Also rerun the choices the paper leaves open (about a minute) "
                                              "and tabulate how they move Jx."),
-           scenarios: Path = typer.Option(Path("scenarios"), "--scenarios", help="Folder of the shipped scenarios.")):
-    """Tabulate Sections 4.1-4.4: the paper's numbers beside the measured ones.
+           scenarios: Path = typer.Option(Path("scenarios"), "--scenarios", help="Folder of the shipped scenarios."),
+           sweeps: Path = typer.Option(Path("results/sweeps"), "--sweeps",
+                                       help="Folder holding <sweep name>/summary.csv of the sweeps (make sweeps)."),
+           sweep_table: Optional[bool] = typer.Option(
+               None, "--sweep-table/--no-sweep-table",
+               help="Also state the claims of Sections 4.2 and 4.6 beside the sweeps' results, into "
+                    "SWEEPS/claims_table.md and, with --readme, its sweep-table block "
+                    "(default: on when SWEEPS exists).")):
+    """Tabulate Sections 4.1-4.4 (the paper's numbers beside the measured ones) and the claims of
+    Sections 4.2 and 4.6 (beside the sweeps' results).
 
-    Reads the traces that `drillctl run` wrote for the five shipped scenarios (`make paper` runs them).
+    Reads the traces that `drillctl run` wrote for the five shipped scenarios (`make paper` runs them)
+    and the summary.csv that `drillctl sweep` wrote for the five studies (`make sweeps`). Sweeps without
+    results are skipped with a note; without the traces only the sweep table is written (exit 2 when
+    there is nothing to tabulate).
     """
     from .report import SCENARIOS, load_runs, paper_rows, render_markdown, update_readme
 
     runs = load_runs(results)
     missing = [s for s in SCENARIOS if s not in runs]
-    if missing:
+    do_sweeps = sweeps.is_dir() if sweep_table is None else sweep_table
+    if missing and not do_sweeps:
         _fail(f"no traces for {', '.join(missing)} under {results}/ (run them first: make paper)")
-    table = render_markdown(paper_rows(runs))
-    target = out or results / "paper_table.md"
-    target.write_text(table)
-    typer.echo(table)
-    if readme is not None:
-        try:
-            changed = update_readme(readme, table)
-        except ValueError as err:
-            _fail(str(err))
-        typer.echo(f"{readme}: {'updated' if changed else 'already up to date'}")
+    if missing:
+        typer.echo(f"Section 4.1-4.4 table skipped: no traces for {', '.join(missing)} under {results}/ "
+                   "(make paper)", err=True)
+    else:
+        table = render_markdown(paper_rows(runs))
+        target = out or results / "paper_table.md"
+        target.write_text(table)
+        typer.echo(table)
+        if readme is not None:
+            try:
+                changed = update_readme(readme, table)
+            except ValueError as err:
+                _fail(str(err))
+            typer.echo(f"{readme}: {'updated' if changed else 'already up to date'}")
     if choices:
         from .report import CHOICES_BEGIN, CHOICES_END, choice_table, update_block
 
         ctable = choice_table(scenarios, progress=True)
+        results.mkdir(parents=True, exist_ok=True)
         (results / "choices_table.md").write_text(ctable)
         typer.echo(ctable)
         if readme is not None:
             changed = update_block(readme, ctable, CHOICES_BEGIN, CHOICES_END)
             typer.echo(f"{readme}: choices {'updated' if changed else 'already up to date'}")
+    if do_sweeps:
+        _sweep_report(sweeps, readme, nothing_else=bool(missing) and not choices)
+
+
+def _sweep_report(sweeps: Path, readme: Optional[Path], nothing_else: bool) -> None:
+    """The claims table of Sections 4.2 and 4.6 (``drillctl report``)."""
+    from .report import SWEEP_BEGIN, SWEEP_END, missing_sweeps, render_markdown, sweep_rows, update_block
+
+    rows = sweep_rows(sweeps) if sweeps.is_dir() else []
+    absent = missing_sweeps(sweeps)
+    if not rows:
+        typer.echo(f"sweep table skipped: no sweep results under {sweeps}/ (make sweeps)", err=True)
+        if nothing_else:
+            raise typer.Exit(EXIT_BAD_INPUT)
+        return
+    table = render_markdown(rows)
+    if absent:
+        typer.echo(f"sweep table: no results for {', '.join(absent)} under {sweeps}/ (skipped; make sweeps)",
+                   err=True)
+        table += f"\nNo results yet for {', '.join(absent)} (`make sweeps`).\n"
+    (sweeps / "claims_table.md").write_text(table)
+    typer.echo(table)
+    if readme is not None:
+        try:
+            changed = update_block(readme, table, SWEEP_BEGIN, SWEEP_END)
+        except ValueError as err:
+            _fail(str(err))
+        typer.echo(f"{readme}: sweep table {'updated' if changed else 'already up to date'}")
 
 
 @app.command()
