@@ -290,21 +290,24 @@ def apply_overrides(data: dict, overrides: list[str], source: str = "<scenario>"
         if "=" not in item:
             raise ScenarioError(f"--set {item!r}: expected path.to.key=value")
         path, raw = item.split("=", 1)
+        if not all(path.strip().split(".")):
+            raise ScenarioError(f"--set {item!r}: empty key in path {path!r}")
         try:
             value = yaml.safe_load(raw)
         except yaml.YAMLError:
             raise ScenarioError(f"--set {item!r}: value is not valid YAML") from None
-        set_field(data, path.strip(), value, source, label=f"--set {item!r}")
+        set_field(data, path.strip(), value, source)
     return data
 
 
 def set_field(data: Any, path: str, value: Any, source: str = "<scenario>", label: str = "--set") -> None:
     """Set the dotted ``path`` of ``data`` to ``value`` in place (no YAML parsing of the value);
     list items by index or by name as in :func:`apply_overrides`. Raises ScenarioError naming
-    ``source`` and the part of the path that does not resolve."""
+    ``source``, ``label`` (what set the path, e.g. ``--set`` or a sweep file's key) and the part
+    of the path that does not resolve."""
     keys = path.split(".")
     if not all(keys):
-        raise ScenarioError(f"{label}: empty key in path {path!r}")
+        raise ScenarioError(f"{source}: {label}: empty key in path {path!r}")
     node: Any = data
     for depth, key in enumerate(keys):
         last = depth == len(keys) - 1
@@ -312,7 +315,7 @@ def set_field(data: Any, path: str, value: Any, source: str = "<scenario>", labe
         if isinstance(node, list):
             idx = _list_index(node, key)
             if idx is None:
-                raise ScenarioError(f"{source}: --set {where}: no list item {key!r} "
+                raise ScenarioError(f"{source}: {label} {where}: no list item {key!r} "
                                     f"(use an index 0..{len(node) - 1} or an item's name)")
             if last:
                 node[idx] = value
@@ -326,7 +329,7 @@ def set_field(data: Any, path: str, value: Any, source: str = "<scenario>", labe
                     node[key] = {}
                 node = node[key]
         else:
-            raise ScenarioError(f"{source}: --set {where}: {'.'.join(keys[:depth])} is a "
+            raise ScenarioError(f"{source}: {label} {where}: {'.'.join(keys[:depth])} is a "
                                 f"{type(node).__name__}, not a mapping or list")
 
 

@@ -4,10 +4,11 @@ from __future__ import annotations
 import numpy as np
 
 from ..core.ar import fit_ar
-from ..core.lqr import StructuredGain, forecast
+from ..core.lqr import StructuredGain, augmented_gain, companion, forecast
 from .base import Controller, Design
 
 WARMUPS = ("lqr", "open_loop", "hold")
+PATHS = ("fast", "structured", "augmented")
 
 
 class AdaptiveLQR(Controller):
@@ -31,12 +32,20 @@ class AdaptiveLQR(Controller):
         ``lqr`` — u^ε = −K_x,0 ε (the same law with no disturbance model);
         ``open_loop`` — u = u_d;
         ``hold`` — the disturbance is forecast as constant (AR(1), θ = 1).
+    path : how K_0 z is computed each sample (the same control law, three implementations):
+        ``fast`` — the compiled kernel :func:`drillctl.core.kernels.ar_forecast_term`: QR of
+        [H y] and SVD of the small R for the fit, a Schur–Cohn test for ρ(G), and the
+        β-weighted AR forecast (the default);
+        ``structured`` — the numpy reference: ``fit_ar`` (SVD of H, ``np.roots``) and the
+        ``lfilter`` forecast weighted by β;
+        ``augmented`` — the plain reference: ``fit_ar`` and K_0 of the finite-horizon Riccati
+        recursion on the augmented system (32)-(33) every sample (``augmented_gain``), O(S (9+n)³).
     """
 
     info_fields = {}
 
     def __init__(self, name: str, n: int = 3, N: int = 220, N_min: int = 40, horizon: float = 1.5,
-                 cond_max: float = 1e8, rho_max: float = 1.0, warmup: str = "lqr"):
+                 cond_max: float = 1e8, rho_max: float = 1.0, warmup: str = "lqr", path: str = "fast"):
         super().__init__(name)
         if N < n + 1:
             raise ValueError(f"window N = {N} must be ≥ n + 1 = {n + 1} (39)")
@@ -44,18 +53,29 @@ class AdaptiveLQR(Controller):
             raise ValueError(f"N_min = {N_min} must satisfy n < N_min ≤ N")
         if warmup not in WARMUPS:
             raise ValueError(f"warmup must be one of {WARMUPS}")
-        self.n, self.N, self.N_min = n, N, N_min
-        self.horizon, self.cond_max, self.rho_max, self.warmup = horizon, cond_max, rho_max, warmup
+        if path not in PATHS:
+            raise ValueError(f"path must be one of {PATHS}")
+        self.path = path
+        if path == "fast":
+            # numba is imported on first use, not with the core (it also imports yaml)
+            from ..core.kernels import ar_forecast_term
+            self._ar_forecast_term = ar_forecast_term
+        self.n, self.N, self.N_min = int(n), int(N), int(N_min)
+        self.horizon, self.warmup = horizon, warmup
+        # plain floats: one compiled specialisation of the kernel serves every scenario
+        self.cond_max, self.rho_max = float(cond_max), float(rho_max)
 
     def reset(self, design: Design) -> None:
         self.design = design
         self.S = max(1, int(round(self.horizon / design.Ts)))
         self.gain = StructuredGain.design(design.disc.A_d, design.disc.B_d, design.disc.D_d,
                                           design.Q, design.R, self.S)
-        self.K_x = self.gain.K_x.ravel()
+        self.K_x = np.ascontiguousarray(self.gain.K_x.ravel())
+        self._beta = np.ascontiguousarray(self.gain.beta)
+        self._beta_sum = self._beta.sum(axis=1)
         m = design.disc.D_d.shape[1]
         self.m = m
-        self._buf = np.zeros((m, self.N))      # ring buffer, newest at the end after roll
+        self._buf = np.zeros((m, self.N))      # window of each disturbance, newest last
         self._count = 0
         self.info_fields = {"ar_order": (m,), "ar_theta": (m, self.n), "ar_cond": (m,)}
         self._info = self._empty_info()
@@ -66,31 +86,42 @@ class AdaptiveLQR(Controller):
                 "ar_cond": np.full(self.m, np.nan)}
 
     def step(self, eps, f, u_d):
-        f = np.atleast_1d(np.asarray(f, dtype=float))
-        self._buf[:, :-1] = self._buf[:, 1:]
-        self._buf[:, -1] = f
+        f = np.asarray(f, dtype=float).reshape(-1)
+        buf = self._buf
+        buf[:, :-1] = buf[:, 1:]
+        buf[:, -1] = f
         self._count += 1
         l = min(self._count, self.N)
         info = self._empty_info()
+        self._info = info
         u_eps = -float(self.K_x @ eps)
         if self._count < self.N_min:
             if self.warmup == "open_loop":
-                self._info = info
                 return self.saturate(u_d)
             if self.warmup == "hold":
-                u_eps -= float(self.gain.beta.sum(axis=1) @ f)   # f̂(i+j) = f_i for all j
+                u_eps -= float(self._beta_sum @ f)              # f̂(i+j) = f_i for all j
+        elif self.path == "fast":
+            # (37)-(40) and (34) for every disturbance in one compiled call: −K_f F = −Σ β_j f̂(i+j)
+            u_eps -= self._ar_forecast_term(buf, l, self.n, self.cond_max, self.rho_max, self._beta,
+                                             info["ar_order"], info["ar_theta"], info["ar_cond"])
         else:
-            for k in range(self.m):
-                window = self._buf[k, self.N - l:]
-                fit = fit_ar(window, self.n, self.cond_max, self.rho_max)
-                n_k = fit.order
-                F = window[::-1][:max(n_k, 1)]                   # [f_i, f_{i−1}, …]
-                f_hat = forecast(fit.theta, F, self.S)            # e_1ᵀ G^j F, j = 0..S−1
-                u_eps -= float(self.gain.beta[k] @ f_hat)         # (34): −K_f F = −Σ β_j f̂(i+j)
-                info["ar_order"][k] = n_k
-                info["ar_theta"][k, :n_k] = fit.theta
+            fits = [fit_ar(buf[k, self.N - l:], self.n, self.cond_max, self.rho_max) for k in range(self.m)]
+            for k, fit in enumerate(fits):
+                info["ar_order"][k] = fit.order
+                info["ar_theta"][k, :fit.order] = fit.theta
                 info["ar_cond"][k] = fit.cond
-        self._info = info
+            if self.path == "structured":
+                for k, fit in enumerate(fits):
+                    F = buf[k, ::-1][:max(fit.order, 1)]             # [f_i, f_{i−1}, …]
+                    f_hat = forecast(fit.theta, F, self.S)           # e_1ᵀ G^j F, j = 0..S−1
+                    u_eps -= float(self._beta[k] @ f_hat)            # (34): −K_f F = −Σ β_j f̂(i+j)
+            else:
+                # order 0 is no forecast beyond f_i: G = [[0]], F = [f_i]
+                Gs = [companion(fit.theta if fit.order else np.zeros(1)) for fit in fits]
+                z = np.concatenate([eps] + [buf[k, ::-1][:G.shape[0]] for k, G in enumerate(Gs)])
+                d = self.design.disc
+                K0 = augmented_gain(d.A_d, d.B_d, d.D_d, self.design.Q, self.design.R, Gs, self.S)
+                u_eps = -float(K0.ravel() @ z)                       # (34): u^ε = −K_0 z
         return self.saturate(u_d + u_eps)
 
     def info(self):

@@ -57,5 +57,6 @@ class Controller(ABC):
         return {}
 
     def saturate(self, u: float) -> float:
-        assert self.design is not None
-        return float(np.clip(u, -self.design.u_max, self.design.u_max))
+        """clip(u, ±u_max) [V] (NaN stays NaN)."""
+        u_max = self.design.u_max
+        return min(max(float(u), -u_max), u_max)

@@ -1,1 +1,1 @@
-"""Numerical core: numpy/scipy only, no I/O."""
+"""Numerical core: numpy/scipy only (and numba for the compiled kernels in ``kernels``), no I/O."""

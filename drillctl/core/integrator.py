@@ -36,6 +36,7 @@ __all__ = ["HybridIntegrator", "PlantState", "IntegrationError"]
 
 _FIXED_POINT_ITERS = 4
 _MAX_EVENTS_PER_INTERVAL = 200
+_SAME_STEP = 1e-9          # a step within this relative distance of h is taken as h
 
 
 class IntegrationError(RuntimeError):
@@ -68,10 +69,13 @@ class HybridIntegrator:
     Ts : sampling period [s]; sub-steps are Ts/substeps long.
     substeps : number of sub-steps per sampling interval.
     Q : weight of the cost Jx (44) on the plant state.
+    fast : take the sub-steps that stay in one mode in the compiled kernel
+        :func:`drillctl.core.kernels.advance_smooth` (the same formulas); ``False`` keeps
+        every sub-step in Python (the reference path the kernel is tested against).
     """
 
     def __init__(self, plant: Plant, friction_bodies: tuple[int, ...], Ts: float, substeps: int,
-                 Q: np.ndarray):
+                 Q: np.ndarray, fast: bool = True):
         if substeps < 1:
             raise ValueError("substeps must be ≥ 1")
         self.plant = plant
@@ -81,11 +85,17 @@ class HybridIntegrator:
         self.m = len(self.bodies)
         self.p = 1 + self.m                      # inputs: u, then one torque per friction
         self.Bin = np.hstack([self.B, self.D])
-        self.vel_idx = np.array([plant.velocity_index(b) for b in self.bodies], dtype=int)
+        self.vel_idx = np.array([plant.velocity_index(b) for b in self.bodies], dtype=np.int64)
         self.Ts = Ts
         self.h = Ts / substeps
-        self.Q = np.asarray(Q, dtype=float)
+        self.Q = np.ascontiguousarray(Q, dtype=float)
+        self.fast = fast
+        if fast:
+            # numba is imported on first use, not with the core (it also imports yaml)
+            from .kernels import DONE, advance_smooth
+            self._advance_smooth, self._DONE = advance_smooth, DONE
         self._cache: dict = {}
+        self._kcache: dict = {}
 
     # ---- public API -------------------------------------------------------------------
     def initial_state(self, x0: np.ndarray, laws: tuple[FrictionLaw, ...]) -> PlantState:
@@ -103,20 +113,36 @@ class HybridIntegrator:
             return state, 0.0
         nsub = max(1, int(np.ceil(span / self.h - 1e-9)))
         h = span / nsub
+        if abs(h - self.h) <= _SAME_STEP * self.h:
+            # t1 − t0 of a whole sample carries the rounding of t: use the nominal sub-step, so
+            # that the propagators are computed once per mode and not once per interval.
+            h = self.h
         x, modes, events = state.x, state.modes, state.events
         J = 0.0
         t = t0
-        w_const = np.concatenate([[u], np.asarray(noise, dtype=float)])
+        noise = np.asarray(noise, dtype=float)
+        w_const = np.concatenate([[u], noise])
         n_events = 0
         end = t1
-        while end - t > 1e-15 * max(1.0, abs(end)):
-            step = min(h, end - t)
-            if abs(step - h) < 1e-15:
-                step = h
+        tol = 1e-15 * max(1.0, abs(end))
+        while end - t > tol:
+            if self.fast:
+                x, t, dJ, status = self._advance_compiled(x, t, end, h, modes, laws, u, noise, xd0, vd)
+                J += dJ
+                if status == self._DONE:
+                    break
+                # EVENT or PARTIAL: this one sub-step is taken by the Python path below
+            rest = end - t
+            if abs(rest - h) <= _SAME_STEP * h:
+                # the last sub-step: rest differs from h only by the rounding of t
+                step, t_next = h, end
+            else:
+                step = min(h, rest)
+                t_next = t + step
             x_new, x_mid, coeffs, event = self._substep(x, step, modes, laws, w_const)
             if event is None:
                 J += self._simpson(x, x_mid, x_new, t, step, xd0, vd)
-                x, t = x_new, t + step
+                x, t = x_new, t_next
                 continue
             n_events += 1
             if n_events > _MAX_EVENTS_PER_INTERVAL:
@@ -135,6 +161,26 @@ class HybridIntegrator:
         return PlantState(x=x, modes=modes, events=events), J
 
     # ---- internals --------------------------------------------------------------------
+    def _advance_compiled(self, x, t, end, h, modes, laws, u, noise, xd0, vd):
+        """Whole sub-steps in one mode by :func:`kernels.advance_smooth`, from t towards end;
+        returns (x, t, ΔJ, status) where it stopped (see there)."""
+        key = (modes, laws, h)
+        args = self._kcache.get(key)
+        if args is None:
+            E_half, E_full = self._propagators(modes, laws, h)
+            law_par = np.array([[lw.T_C, lw.T_B, lw.c_v, lw.f_T, lw.phi_c] for lw in laws],
+                               dtype=float).reshape(len(laws), 5)
+            args = (np.ascontiguousarray(E_half[:self.nx]), np.ascontiguousarray(E_full[:self.nx]),
+                    np.array(modes, dtype=np.int64), law_par)
+            if len(self._kcache) > 256:
+                self._kcache.clear()
+            self._kcache[key] = args
+        E_half, E_full, modes_arr, law_par = args
+        return self._advance_smooth(x, t, end, h, E_half, E_full, self.vel_idx, modes_arr, law_par,
+                                    float(u), noise, np.asarray(xd0, dtype=float),
+                                    np.asarray(vd, dtype=float), self.Q, _FIXED_POINT_ITERS,
+                                    _SAME_STEP)
+
     def _mode_matrix(self, modes: tuple[int, ...], laws: tuple[FrictionLaw, ...]) -> np.ndarray:
         A_m = self.A.copy()
         for j, (mode, law) in enumerate(zip(modes, laws)):

@@ -20,7 +20,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.linalg import solve_discrete_are
-from scipy.signal import lfilter, lfiltic
 
 __all__ = ["finite_horizon_lqr", "dlqr", "augmented_gain", "StructuredGain", "companion"]
 
@@ -141,6 +140,10 @@ def forecast(theta: np.ndarray, F: np.ndarray, S: int) -> np.ndarray:
     if theta.size == 0 or not np.any(theta):
         out[1:] = 0.0
         return out
+    # scipy.signal is imported here, not with the module: it takes ~1 s to import (scipy.stats),
+    # and only this reference path needs it
+    from scipy.signal import lfilter, lfiltic
+
     a = np.concatenate([[1.0], -theta])                        # f_t − Σ θ_l f_{t−l} = 0
     zi = lfiltic([1.0], a, F[: theta.size])
     out[1:], _ = lfilter([1.0], a, np.zeros(S - 1), zi=zi)

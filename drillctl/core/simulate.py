@@ -1,7 +1,9 @@
 """The closed-loop simulation: sample, control, hold, integrate."""
 from __future__ import annotations
 
+import math
 import time
+from bisect import bisect_right
 from dataclasses import dataclass, field
 from typing import Callable
 
@@ -10,7 +12,7 @@ import numpy as np
 from ..controllers.base import Controller, Design
 from .friction import FrictionSchedule
 from .integrator import HybridIntegrator
-from .plant import Plant, Reference, discretise, reference
+from .plant import Plant, discretise, reference
 
 __all__ = ["Problem", "NoiseSpec", "Trace", "simulate", "design_for"]
 
@@ -124,12 +126,13 @@ def design_for(problem: Problem) -> Design:
 
 
 def simulate(problem: Problem, controller: Controller, design: Design | None = None,
-             progress: Callable[[int], None] | None = None) -> Trace:
+             progress: Callable[[int], None] | None = None, *, fast_integrator: bool = True) -> Trace:
     """Run ``controller`` on ``problem``; ``progress(k)`` is called after each sample.
 
     Each sample k: the plant state at t_k gives ε_k and f_k = T_F(φ̇_b(t_k)) − T_F(ω_d) + n_k
     (n_k the friction noise drawn for [t_k, t_{k+1})); the controller returns u_k, held over
     the interval while the plant is integrated (split at friction stage switches).
+    ``fast_integrator=False`` keeps every integrator sub-step in Python (the reference path).
     """
     plant = problem.plant
     m = len(problem.frictions)
@@ -137,16 +140,24 @@ def simulate(problem: Problem, controller: Controller, design: Design | None = N
     Ts = problem.Ts
     design = design or design_for(problem)
     controller.reset(design)
-    integ = HybridIntegrator(plant, problem.friction_bodies, Ts, problem.substeps, problem.Q)
+    integ = HybridIntegrator(plant, problem.friction_bodies, Ts, problem.substeps, problem.Q,
+                             fast=fast_integrator)
     rng = np.random.default_rng(problem.noise.seed)
-    refs: dict[tuple, Reference] = {}
+    breaks = problem.stage_breaks()
+    # The laws in force at t depend only on how many stage starts t has passed (with the
+    # tolerance of FrictionSchedule.stage_at), so laws and operating point are looked up once
+    # per stage, not once per sample.
+    passed_at = [b - 1e-12 for b in breaks]
+    stages: dict[int, tuple] = {}
 
-    def ref_at(t: float) -> Reference:
-        laws = problem.laws_at(t)
-        r = refs.get(laws)
-        if r is None:
-            r = refs[laws] = reference(plant, problem.omega_d, laws, problem.friction_bodies)
-        return r
+    def stage_at(t: float) -> tuple:
+        """(laws, Reference) in force at time t [s]."""
+        i = bisect_right(passed_at, t)
+        hit = stages.get(i)
+        if hit is None:
+            laws = problem.laws_at(t)
+            hit = stages[i] = (laws, reference(plant, problem.omega_d, laws, problem.friction_bodies))
+        return hit
 
     nx = plant.n_states
     t = np.arange(K + 1) * Ts
@@ -156,34 +167,35 @@ def simulate(problem: Problem, controller: Controller, design: Design | None = N
     info = {k: np.zeros((K + 1,) + shp) for k, shp in controller.info_fields.items()}
     state = integ.initial_state(np.zeros(nx), problem.laws_at(0.0))
     vel = [plant.velocity_index(b) for b in problem.friction_bodies]
-    breaks = problem.stage_breaks()
     status, message = "ok", ""
     last = K
+    no_noise = np.zeros(m)
+    clock = time.perf_counter_ns
     for k in range(K + 1):
-        tk = t[k]
-        r = ref_at(tk)
-        laws = problem.laws_at(tk)
+        tk = float(t[k])
+        laws, r = stage_at(tk)
         x = state.x
-        noise = problem.noise.draw(rng, m) if k < K else np.zeros(m)
+        noise = problem.noise.draw(rng, m) if k < K else no_noise
         f = np.array([law.torque(x[i]) for law, i in zip(laws, vel)]) - r.friction_d + noise
-        eps = x - r.at(tk)
-        c0 = time.perf_counter_ns()
+        eps = x - (r.x0 + r.v * tk)                                     # ε = x − x_d(t_k) (16)
+        c0 = clock()
         u = controller.step(eps, f, r.u_d)
-        ctrl_ns[k] = time.perf_counter_ns() - c0
+        ctrl_ns[k] = clock() - c0
         X[k], E[k], U[k], Fm[k] = x, eps, u, f
         for key, val in controller.info().items():
             info[key][k] = val
         if k == K:
             break
-        if not (np.isfinite(u) and np.all(np.isfinite(x))):
+        if not (math.isfinite(u) and np.isfinite(x).all()):
             status, message, last = "diverged", f"non-finite state or control at t = {tk:.4f} s", k
             break
         # integrate [t_k, t_{k+1}], split where a friction stage starts
-        seg_ends = [b for b in breaks if tk < b < t[k + 1] - 1e-12] + [t[k + 1]]
+        t_next = float(t[k + 1])
+        seg_ends = [b for b in breaks if tk < b < t_next - 1e-12] + [t_next]
         a, dJ = tk, 0.0
         for b in seg_ends:
-            rs = ref_at(a)
-            state, j = integ.advance(state, a, b, u, noise, problem.laws_at(a), rs.x0, rs.v)
+            laws_a, rs = stage_at(a) if a != tk else (laws, r)
+            state, j = integ.advance(state, a, b, u, noise, laws_a, rs.x0, rs.v)
             dJ += j
             a = b
         Jx[k + 1] = Jx[k] + dJ

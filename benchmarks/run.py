@@ -1,0 +1,553 @@
+"""drillctl performance benchmarks (issue #4) — ``make bench``.
+
+Prints a table and writes ``results/benchmarks/latest.json``. Every figure is the median over
+repeats (controller calls, sample intervals, whole runs, processes); every speed-up is the ratio
+against a baseline measured in this same run on this machine:
+
+- controller step (AR fit + gain + control): the shipped path (``AdaptiveLQR(path="fast")``, the
+  compiled kernel) vs the plain augmented Riccati recursion with the SVD ``fit_ar``
+  (``path="augmented"``), and vs the numpy structured path (``path="structured"``); the paper's
+  ≈ 259 µs per call on its authors' PC is quoted beside them;
+- plant integration per sample interval: the compiled sub-steps vs the Python sub-steps
+  (``HybridIntegrator(fast=False)``), replaying the controls of a single_friction run;
+- accuracy: Jx of every shipped scenario at its substeps vs 16× as many (and the fast paths vs
+  the reference paths);
+- one whole single_friction run per controller in-process, fast vs reference paths, and
+  ``drillctl run`` as a process (start-up, HDF5, CSV and figures included);
+- sweep throughput with 1 and 2 workers (``drillctl sweep --jobs N``), end to end and at steady
+  state (the slope between a sweep of n and of 2n points, which cancels the start-up);
+- ``make paper`` (and ``make sweeps``, Figs 6/18/19) as processes, in a scratch copy of the tree
+  (``make paper`` rewrites README.md);
+- the numba JIT cost of a first start (an empty cache) vs a warm start.
+
+Usage: ``python benchmarks/run.py [--quick] [--skip-paper] [--skip-sweep] [--skip-sweeps]
+[--sweeps-jobs1] [--out PATH]``.
+"""
+from __future__ import annotations
+
+import drillctl  # noqa: F401  first, as in the CLI: it sets the BLAS thread default before numpy loads
+
+import argparse
+import json
+import os
+import platform
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+BIN = Path(sys.executable).parent
+DRILLCTL = str(BIN / "drillctl")
+SCENARIOS = ("single_friction", "friction_noise_g1", "friction_noise_g200", "step_friction", "two_frictions")
+PAPER_CALL_US = 259.0       # Section 3: one control call on the authors' PC
+TARGETS = {"controller_us": 20.0, "controller_ratio": 100.0, "run_s": 0.25, "run_acc": 1e-4,
+           "sweep_ratio": 1.8, "paper_s": 300.0}
+
+
+def with_path(ctrl, path: str):
+    """The same adaptive controller on another implementation path; other controllers as they are."""
+    from drillctl.controllers import AdaptiveLQR
+    if not isinstance(ctrl, AdaptiveLQR):
+        return ctrl
+    return AdaptiveLQR(ctrl.name, n=ctrl.n, N=ctrl.N, N_min=ctrl.N_min, horizon=ctrl.horizon,
+                       cond_max=ctrl.cond_max, rho_max=ctrl.rho_max, warmup=ctrl.warmup, path=path)
+
+
+def load(name: str):
+    from drillctl.scenario import load_scenario
+    return load_scenario(ROOT / "scenarios" / f"{name}.yaml")
+
+
+def med(xs) -> float:
+    return float(np.median(np.asarray(xs, dtype=float)))
+
+
+def loadavg() -> float:
+    try:
+        return round(os.getloadavg()[0], 2)
+    except OSError:
+        return float("nan")
+
+
+def timed_process(cmd: list[str], repeats: int, cwd: Path = ROOT, env: dict | None = None) -> list[float]:
+    walls = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        res = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True)
+        walls.append(time.perf_counter() - t0)
+        if res.returncode != 0:
+            raise RuntimeError(f"{' '.join(cmd)} failed ({res.returncode}):\n{res.stderr[-2000:]}")
+    return walls
+
+
+# ---- controller step -------------------------------------------------------------------------
+
+def bench_controller(quick: bool) -> dict:
+    from drillctl.controllers import AdaptiveLQR
+    from drillctl.core.plant import reference
+    from drillctl.core.simulate import design_for, simulate
+
+    problem = load("single_friction").to_problem()
+    design = design_for(problem)
+    tr = simulate(problem, AdaptiveLQR("adaptive"))           # the measurements to replay (and warm-up)
+    u_d = reference(problem.plant, problem.omega_d, problem.laws_at(0.0), problem.friction_bodies).u_d
+    n_aug = 25 if quick else 80
+
+    def replay(path: str, n_samples: int):
+        c = AdaptiveLQR("adaptive", path=path)
+        c.reset(design)
+        ns, us = [], []
+        clock = time.perf_counter_ns
+        for k in range(n_samples):
+            t0 = clock()
+            u = c.step(tr.eps[k], tr.f[k], u_d)
+            ns.append(clock() - t0)
+            us.append(u)
+        return np.array(ns) / 1e3, np.array(us), c.N_min
+
+    t_fast, u_fast, N_min = replay("fast", len(tr.t))
+    t_struct, u_struct, _ = replay("structured", len(tr.t))
+    t_aug, u_aug, _ = replay("augmented", N_min - 1 + n_aug)
+    ar = slice(N_min - 1, None)                                 # calls with the AR model active
+    same = slice(N_min - 1, N_min - 1 + n_aug)                  # the calls the augmented path timed
+    fast_all, fast_same = med(t_fast[ar]), med(t_fast[same])
+    rel = lambda a, b: float(np.max(np.abs(a - b) / np.maximum(1.0, np.abs(b))))
+    return {
+        "fast_us": fast_all, "structured_us": med(t_struct[ar]), "augmented_us": med(t_aug[same]),
+        "fast_us_same_calls": fast_same, "structured_us_same_calls": med(t_struct[same]),
+        "calls_fast": int(len(t_fast[ar])), "calls_augmented": n_aug,
+        "ratio_augmented_over_fast": med(t_aug[same]) / fast_same,
+        "ratio_structured_over_fast": med(t_struct[ar]) / fast_all,
+        "paper_us": PAPER_CALL_US,
+        "max_rel_du_fast_vs_structured": rel(u_fast, u_struct),
+        "max_rel_du_fast_vs_augmented": rel(u_fast[same], u_aug[same]),
+    }
+
+
+# ---- plant integration ------------------------------------------------------------------------
+
+def bench_integrator() -> dict:
+    from drillctl.controllers import AdaptiveLQR
+    from drillctl.core.integrator import HybridIntegrator
+    from drillctl.core.plant import reference
+    from drillctl.core.simulate import simulate
+
+    problem = load("single_friction").to_problem()
+    tr = simulate(problem, AdaptiveLQR("adaptive"))
+    laws = problem.laws_at(0.0)
+    r = reference(problem.plant, problem.omega_d, laws, problem.friction_bodies)
+    out = {}
+    for fast in (True, False):
+        integ = HybridIntegrator(problem.plant, problem.friction_bodies, problem.Ts, problem.substeps,
+                                 problem.Q, fast=fast)
+        st = integ.initial_state(np.zeros(problem.plant.n_states), laws)
+        noise = np.zeros(len(laws))
+        ns, J = [], 0.0
+        clock = time.perf_counter_ns
+        for k in range(len(tr.t) - 1):
+            t0 = clock()
+            st, dJ = integ.advance(st, tr.t[k], tr.t[k + 1], tr.u[k], noise, laws, r.x0, r.v)
+            ns.append(clock() - t0)
+            J += dJ
+        key = "fast" if fast else "python"
+        out[f"{key}_us"] = med(np.array(ns) / 1e3)
+        out[f"{key}_Jx"] = J
+        out[f"{key}_events"] = st.events
+    out["ratio_python_over_fast"] = out["python_us"] / out["fast_us"]
+    out["rel_dJx_fast_vs_python"] = abs(out["fast_Jx"] - out["python_Jx"]) / out["python_Jx"]
+    out["substeps"] = problem.substeps
+    return out
+
+
+def bench_accuracy(quick: bool) -> dict:
+    """Jx of each shipped scenario and controller: shipped substeps vs ×16, and the fast paths
+    (compiled integrator, fast controller) vs the reference paths at the shipped substeps."""
+    import dataclasses
+
+    from drillctl.controllers import AdaptiveLQR
+    from drillctl.core.simulate import simulate
+
+    rows = []
+    for name in SCENARIOS:
+        scn = load(name)
+        problem = scn.to_problem()
+        tight = dataclasses.replace(problem, substeps=16 * problem.substeps)
+        for ctrl in scn.build_controllers():
+            t0 = time.perf_counter()
+            tr = simulate(problem, ctrl)
+            wall = time.perf_counter() - t0
+            tr16 = simulate(tight, ctrl)
+            row = {"scenario": name, "controller": ctrl.name, "Jx": float(tr.Jx[-1]),
+                   "Jx_x16": float(tr16.Jx[-1]), "substeps": problem.substeps,
+                   "rel_err": abs(tr.Jx[-1] - tr16.Jx[-1]) / abs(tr16.Jx[-1]), "wall_s": wall,
+                   "status": tr.status, "events": int(tr.events)}
+            if not quick:
+                ref_integ = simulate(problem, ctrl, fast_integrator=False)
+                row["rel_dJx_python_integrator"] = abs(tr.Jx[-1] - ref_integ.Jx[-1]) / abs(ref_integ.Jx[-1])
+                if isinstance(ctrl, AdaptiveLQR):
+                    ref_ctrl = simulate(problem, with_path(ctrl, "structured"))
+                    row["rel_dJx_structured_controller"] = abs(tr.Jx[-1] - ref_ctrl.Jx[-1]) / abs(ref_ctrl.Jx[-1])
+            rows.append(row)
+    return {"rows": rows, "max_rel_err": max(r["rel_err"] for r in rows)}
+
+
+# ---- whole runs ---------------------------------------------------------------------------------
+
+def bench_whole_run(quick: bool) -> dict:
+    from drillctl.core.simulate import simulate
+
+    scn = load("single_friction")
+    problem = scn.to_problem()
+    reps, reps_ref = (3, 1) if quick else (7, 3)
+    out = {}
+    for ctrl in scn.build_controllers():
+        def run(fast: bool):
+            """One run: shipped paths, or the reference paths (structured controller, Python
+            integrator sub-steps)."""
+            c = with_path(ctrl, "fast" if fast else "structured")
+            t0 = time.perf_counter()
+            simulate(problem, c, fast_integrator=fast)
+            return time.perf_counter() - t0
+        fast = med([run(True) for _ in range(reps)])
+        ref = med([run(False) for _ in range(reps_ref)])
+        out[ctrl.name] = {"fast_s": fast, "reference_s": ref, "ratio": ref / fast}
+    return out
+
+
+def bench_cli(quick: bool) -> dict:
+    reps = 1 if quick else 3
+    with tempfile.TemporaryDirectory() as tmp:
+        start = timed_process([DRILLCTL, "--version"], reps)
+        run = timed_process([DRILLCTL, "run", "scenarios/single_friction.yaml", "--out", f"{tmp}/sf",
+                             "--no-progress", "--quiet"], reps)
+        run_np = timed_process([DRILLCTL, "run", "scenarios/single_friction.yaml", "--out", f"{tmp}/sf2",
+                                "--no-progress", "--quiet", "--no-plots"], reps)
+    return {"version_s": med(start), "run_s": med(run), "run_no_plots_s": med(run_np)}
+
+
+# ---- sweep throughput ------------------------------------------------------------------------
+
+SWEEP_YAML = """kind: sweep
+name: bench_sweep
+description: "benchmark: single_friction, adaptive and LQG, noise variance varied"
+base: {base}
+seed: 1
+controllers: [adaptive, lqg]
+grid:
+  - {{name: g, path: noise.variance, values: {values}}}
+"""
+
+
+def _warm_worker(_: int) -> int:
+    """Import the sweep machinery, load the compiled kernels, then hold the worker a moment so
+    that each warm-up task lands on a different worker."""
+    import dataclasses
+
+    from drillctl.core.simulate import simulate
+    from drillctl.scenario import load_scenario
+    import drillctl.sweep  # noqa: F401
+
+    scn = load_scenario(ROOT / "scenarios" / "single_friction.yaml")
+    p = dataclasses.replace(scn.to_problem(), duration=0.3)
+    for c in scn.build_controllers():
+        simulate(p, c)
+    time.sleep(1.0)
+    return os.getpid()
+
+
+def _pool_throughput(file: Path, out_dir: Path, jobs: int) -> float:
+    """Points/s of drillctl.sweep.compute_point over the sweep's points in a pool of ``jobs``
+    spawned workers that are already started and warm (the steady state of a long sweep; the
+    outcomes travel back to this process, the files are not written)."""
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    from drillctl.sweep import PointTask, compute_point, load_study, plan_sweep
+
+    study = load_study(file)
+    plan = plan_sweep(study, out_dir)
+    tasks = [PointTask(p.point_id, p.index, p.scenario, plan.controllers, str(study.source))
+             for p in plan.to_run()]
+    with ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context("spawn")) as ex:
+        pids = set(ex.map(_warm_worker, range(jobs)))
+        t0 = time.perf_counter()
+        outs = list(ex.map(compute_point, tasks))
+        wall = time.perf_counter() - t0
+    assert len(pids) == jobs and all(o.traces for o in outs)
+    return len(tasks) / wall
+
+
+def _spin(seconds: float) -> float:
+    """A fixed amount of pure-Python work; returns its wall time."""
+    t0 = time.perf_counter()
+    s = 0
+    for i in range(int(seconds * 1.5e7)):
+        s += i
+    return time.perf_counter() - t0
+
+
+def _machine_parallel_ratio() -> float:
+    """Throughput of two concurrent CPU-bound processes over one: what this machine gives two
+    workers right now (other load on a shared machine lowers it below 2)."""
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(max_workers=2, mp_context=mp.get_context("spawn")) as ex:
+        list(ex.map(time.sleep, [0.2, 0.2]))                    # both workers started
+        one = ex.submit(_spin, 0.5).result()
+        t0 = time.perf_counter()
+        list(ex.map(_spin, [0.5, 0.5]))
+        two = time.perf_counter() - t0
+    return 2 * one / two
+
+
+def bench_sweep(quick: bool) -> dict:
+    """Points/s with 1 and 2 workers, measured in interleaved pairs (so slow drifts of the
+    machine's load hit both alike); each ratio is of the pair measured together."""
+    n, n_steady = (8, 8) if quick else (32, 64)
+    reps = 1 if quick else 3
+    out = {"points": n, "points_steady": n_steady, "controllers_per_point": 2, "repeats": reps,
+           "what": "single_friction (8 s), adaptive + lqg per point, noise.variance varied"}
+    e2e = {1: [], 2: []}
+    steady = {1: [], 2: []}
+    machine = []
+    with tempfile.TemporaryDirectory() as tmp:
+        files = {}
+        for size in {n, n_steady}:
+            files[size] = Path(tmp) / f"bench_sweep_{size}.yaml"
+            files[size].write_text(SWEEP_YAML.format(base=ROOT / "scenarios" / "single_friction.yaml",
+                                                     values=[round(0.5 + i, 3) for i in range(size)]))
+        for r in range(reps):
+            machine.append(_machine_parallel_ratio())
+            for jobs in (1, 2):
+                o = Path(tmp) / f"out_{jobs}_{r}"
+                e2e[jobs] += timed_process([DRILLCTL, "sweep", str(files[n]), "--jobs", str(jobs), "--out",
+                                            str(o), "--no-plots", "--no-progress", "--quiet"], 1)
+                steady[jobs].append(_pool_throughput(files[n_steady], Path(tmp) / f"pool_{jobs}_{r}", jobs))
+    for jobs in (1, 2):
+        out[f"jobs{jobs}"] = {"drillctl_sweep_wall_s": med(e2e[jobs]), "points_per_s_end_to_end": n / med(e2e[jobs]),
+                              "points_per_s_steady": med(steady[jobs]), "steady_each": steady[jobs],
+                              "drillctl_sweep_each_s": e2e[jobs]}
+    out["ratio_end_to_end"] = med([a / b for a, b in zip(e2e[1], e2e[2])])
+    out["ratio_steady"] = med([b / a for a, b in zip(steady[1], steady[2])])
+    out["machine_two_process_ratio"] = med(machine)
+    out["machine_each"] = machine
+    return out
+
+
+# ---- make paper ------------------------------------------------------------------------------
+
+def bench_paper(with_sweeps: bool, sweeps_jobs1: bool = False) -> dict:
+    """``make paper`` (and ``make sweeps``) in a scratch copy (Makefile, pyproject.toml,
+    README.md, scenarios/, paper/ and a link to the venv): they write results/ and rewrite
+    README.md there, not in the tree."""
+    venv = Path(sys.prefix)
+    out = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = Path(tmp)
+        for f in ("Makefile", "pyproject.toml", "README.md"):
+            if (ROOT / f).exists():
+                shutil.copy2(ROOT / f, tmp / f)
+        for d in ("scenarios", "paper"):
+            if (ROOT / d).is_dir():
+                shutil.copytree(ROOT / d, tmp / d)
+        (tmp / ".venv").symlink_to(venv)
+        # -o: never reinstall the venv from inside the benchmark
+        out["wall_s"] = timed_process(["make", "-s", "-o", ".venv/.installed", "paper"], 1, cwd=tmp)[0]
+        if with_sweeps:
+            out["sweeps_wall_s"] = timed_process(["make", "-s", "-o", ".venv/.installed", "sweeps", "JOBS=2"],
+                                                 1, cwd=tmp)[0]
+            if sweeps_jobs1:                 # the same studies again, one worker, from scratch
+                shutil.rmtree(tmp / "results" / "sweeps", ignore_errors=True)
+                out["sweeps_jobs1_wall_s"] = timed_process(["make", "-s", "-o", ".venv/.installed", "sweeps",
+                                                            "JOBS=1"], 1, cwd=tmp)[0]
+                out["sweeps_ratio_jobs2"] = out["sweeps_jobs1_wall_s"] / out["sweeps_wall_s"]
+    return out
+
+
+# ---- JIT ---------------------------------------------------------------------------------------
+
+JIT_SCRIPT = """
+import time
+t0 = time.perf_counter()
+import drillctl
+from drillctl.scenario import load_scenario
+from drillctl.core.simulate import simulate
+import dataclasses
+scn = load_scenario({path!r})
+p = dataclasses.replace(scn.to_problem(), duration=0.5)
+t1 = time.perf_counter()
+for c in scn.build_controllers():
+    simulate(p, c)
+t2 = time.perf_counter()
+for c in scn.build_controllers():
+    simulate(p, c)
+t3 = time.perf_counter()
+print(t1 - t0, t2 - t1, t3 - t2)
+"""
+
+
+def bench_jit() -> dict:
+    """A fresh process that runs 0.5 s of single_friction per controller twice: with an empty
+    numba cache (first start after install: compile) and again (the cache is loaded)."""
+    script = JIT_SCRIPT.format(path=str(ROOT / "scenarios" / "single_friction.yaml"))
+    with tempfile.TemporaryDirectory() as cache:
+        env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+        res = []
+        for _ in range(3):
+            r = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True, cwd=ROOT)
+            if r.returncode:
+                raise RuntimeError(r.stderr)
+            res.append([float(v) for v in r.stdout.split()])
+    cold, warm = res[0], res[1:]
+    first_warm = med([w[1] for w in warm])
+    again = med([w[2] for w in res])
+    t_imp = subprocess.run([sys.executable, "-X", "importtime", "-c", "import drillctl.core.kernels"],
+                           capture_output=True, text=True, cwd=ROOT).stderr
+    numba_us = [int(line.split("|")[1]) for line in t_imp.splitlines()
+                if line.count("|") == 2 and line.split("|")[2].strip() == "numba"]
+    return {"first_runs_cold_cache_s": cold[1], "first_runs_warm_cache_s": first_warm,
+            "same_runs_again_s": again, "jit_compile_s": cold[1] - again,
+            "cache_load_s": first_warm - again, "numba_import_s": (numba_us[0] / 1e6) if numba_us else None}
+
+
+# ---- report --------------------------------------------------------------------------------------
+
+def status(ok: bool | None) -> str:
+    return "-" if ok is None else ("MET" if ok else "MISSED")
+
+
+def render(res: dict) -> str:
+    lines = []
+    row = lambda *c: lines.append(f"{c[0]:<44} {c[1]:>12} {c[2]:>14} {c[3]:>9}  {c[4]}")
+    row("benchmark (median)", "shipped", "baseline", "ratio", "target")
+    lines.append("-" * 100)
+    c = res.get("controller")
+    if c:
+        row("controller step [µs/call]", f"{c['fast_us']:.1f}", f"{c['augmented_us']:.0f} aug", 
+            f"{c['ratio_augmented_over_fast']:.0f}x",
+            f"<= 20 µs, >= 100x: {status(c['fast_us'] <= 20 and c['ratio_augmented_over_fast'] >= 100)}"
+            f"  (paper: {PAPER_CALL_US:.0f} µs)")
+        row("  vs numpy structured path [µs/call]", f"{c['fast_us']:.1f}", f"{c['structured_us']:.1f} str",
+            f"{c['ratio_structured_over_fast']:.1f}x", f"max |Δu|/max(1,|u|) = {c['max_rel_du_fast_vs_structured']:.1e}")
+    i = res.get("integrator")
+    if i:
+        row("plant integration [µs/sample interval]", f"{i['fast_us']:.1f}", f"{i['python_us']:.1f} py",
+            f"{i['ratio_python_over_fast']:.1f}x", f"Jx rel diff {i['rel_dJx_fast_vs_python']:.1e}")
+    w = res.get("whole_run")
+    if w:
+        for name, v in w.items():
+            tgt = f"<= 0.25 s: {status(v['fast_s'] <= 0.25)}"
+            row(f"single_friction run, {name} [s]", f"{v['fast_s']:.3f}", f"{v['reference_s']:.3f} ref",
+                f"{v['ratio']:.1f}x", tgt)
+    a = res.get("accuracy")
+    if a:
+        for r in a["rows"]:
+            extra = ""
+            if "rel_dJx_python_integrator" in r:
+                extra = f"  vs py integ {r['rel_dJx_python_integrator']:.0e}"
+            if "rel_dJx_structured_controller" in r:
+                extra += f", vs str ctrl {r['rel_dJx_structured_controller']:.0e}"
+            row(f"Jx {r['scenario']}/{r['controller']} (x16 subst.)", f"{r['Jx']:.6f}", f"{r['Jx_x16']:.6f}",
+                f"{r['rel_err']:.0e}", f"<= 1e-4: {status(r['rel_err'] <= 1e-4)}{extra}")
+    p = res.get("cli")
+    if p:
+        row("drillctl run single_friction (process) [s]", f"{p['run_s']:.2f}", "", "",
+            f"--no-plots {p['run_no_plots_s']:.2f} s; start-up (--version) {p['version_s']:.2f} s")
+    s = res.get("sweep")
+    if s:
+        for j in (1, 2):
+            v = s[f"jobs{j}"]
+            row(f"sweep, {j} worker(s) [points/s]", f"{v['points_per_s_steady']:.2f}", "", "",
+                f"steady (warm pool); drillctl sweep end to end {v['points_per_s_end_to_end']:.2f} pts/s "
+                f"({s['points']} pts in {v['drillctl_sweep_wall_s']:.1f} s)")
+        row("sweep, 2 vs 1 workers", "", "", f"{s['ratio_steady']:.3f}x",
+            f">= 1.8x: {status(s['ratio_steady'] >= 1.8)} (steady); end to end {s['ratio_end_to_end']:.2f}x; "
+            f"machine ceiling now {s['machine_two_process_ratio']:.2f}x")
+    m = res.get("paper")
+    if m:
+        row("make paper (process) [s]", f"{m['wall_s']:.1f}", "", "", f"<= 300 s: {status(m['wall_s'] <= 300)}")
+        if "sweeps_wall_s" in m:
+            if "sweeps_jobs1_wall_s" in m:
+                row("make sweeps JOBS=2 (Figs 6/18/19) [s]", f"{m['sweeps_wall_s']:.1f}",
+                    f"{m['sweeps_jobs1_wall_s']:.1f} JOBS=1", f"{m['sweeps_ratio_jobs2']:.2f}x",
+                    f"paper + sweeps {m['wall_s'] + m['sweeps_wall_s']:.1f} s")
+            else:
+                row("make sweeps JOBS=2 (Figs 6/18/19) [s]", f"{m['sweeps_wall_s']:.1f}", "", "",
+                    f"paper + sweeps {m['wall_s'] + m['sweeps_wall_s']:.1f} s")
+    jt = res.get("jit")
+    if jt:
+        row("numba first start: compile [s]", f"{jt['jit_compile_s']:.1f}", "", "",
+            f"warm start: import numba + load the cache {jt['cache_load_s']:.2f} s "
+            f"(import numba alone {jt['numba_import_s'] or float('nan'):.2f} s)")
+    lines.append("-" * 100)
+    mach = res["machine"]
+    lines.append(f"{mach['cpus']} CPUs, {mach['platform']}, python {mach['python']}, numpy {mach['numpy']}, "
+                 f"numba {mach['numba']}; load average {mach['load_before']} -> {res['load_after']}")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="fewer repeats (a smoke run)")
+    ap.add_argument("--skip-paper", action="store_true", help="do not time make paper")
+    ap.add_argument("--skip-sweep", action="store_true", help="do not time the sweep throughput")
+    ap.add_argument("--skip-sweeps", action="store_true", help="do not time make sweeps (Figs 6, 18, 19)")
+    ap.add_argument("--sweeps-jobs1", action="store_true",
+                    help="also time make sweeps with JOBS=1 (the 2-worker baseline on the real studies; +1-2 min)")
+    ap.add_argument("--out", type=Path, default=ROOT / "results" / "benchmarks" / "latest.json")
+    args = ap.parse_args(argv)
+
+    import numba
+    import scipy
+
+    res: dict = {"machine": {"cpus": os.cpu_count(), "platform": platform.platform(),
+                             "python": platform.python_version(), "numpy": np.__version__,
+                             "scipy": scipy.__version__, "numba": numba.__version__,
+                             "blas_threads": os.environ.get("OPENBLAS_NUM_THREADS"),
+                             "load_before": loadavg()},
+                 "started": time.strftime("%Y-%m-%dT%H:%M:%S"), "quick": args.quick, "loadavg": {}}
+    sections = [("controller", lambda: bench_controller(args.quick)), ("integrator", bench_integrator),
+                ("whole_run", lambda: bench_whole_run(args.quick)), ("accuracy", lambda: bench_accuracy(args.quick)),
+                ("cli", lambda: bench_cli(args.quick)), ("jit", bench_jit)]
+    if not args.skip_sweep:
+        sections.append(("sweep", lambda: bench_sweep(args.quick)))
+    if not args.skip_paper:
+        sections.append(("paper", lambda: bench_paper(not args.skip_sweeps, args.sweeps_jobs1)))
+    for name, fn in sections:
+        t0 = time.perf_counter()
+        print(f"[bench] {name} ...", file=sys.stderr, flush=True)
+        res[name] = fn()
+        res["loadavg"][name] = loadavg()
+        print(f"[bench] {name}: {time.perf_counter() - t0:.1f} s", file=sys.stderr, flush=True)
+    res["load_after"] = loadavg()
+    c, w, a = res["controller"], res["whole_run"], res["accuracy"]
+    res["targets"] = {
+        "controller_step_le_20us": c["fast_us"] <= TARGETS["controller_us"],
+        "controller_ge_100x_augmented": c["ratio_augmented_over_fast"] >= TARGETS["controller_ratio"],
+        "single_friction_run_le_0.25s": all(v["fast_s"] <= TARGETS["run_s"] for v in w.values()),
+        "single_friction_Jx_within_1e-4_of_x16": all(r["rel_err"] <= TARGETS["run_acc"] for r in a["rows"]
+                                                     if r["scenario"] == "single_friction"),
+    }
+    if "sweep" in res:
+        res["targets"]["sweep_2_workers_ge_1.8x"] = res["sweep"]["ratio_steady"] >= TARGETS["sweep_ratio"]
+    if "paper" in res:
+        res["targets"]["make_paper_le_5min"] = res["paper"]["wall_s"] <= TARGETS["paper_s"]
+    table = render(res)
+    print(table)
+    res["table"] = table
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = args.out.with_suffix(".json.tmp")
+    tmp.write_text(json.dumps(res, indent=2, default=float))
+    os.replace(tmp, args.out)
+    print(f"wrote {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

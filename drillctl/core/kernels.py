@@ -1,0 +1,373 @@
+"""Compiled kernels (numba) of the two hot paths; each mirrors a slower reference kept in Python.
+
+- :func:`ar_forecast_term` — one redesign of the adaptive controller per sample: the AR(n) fit
+  (37) with the order guards of :func:`drillctl.core.ar.fit_ar` and the β-weighted forecast
+  K_f F = Σ_j β_j f̂(i+j) of :class:`drillctl.core.lqr.StructuredGain`. Reference:
+  ``fit_ar`` (SVD of H, ``np.roots``) + ``forecast`` (``lfilter``); and, one level further,
+  ``augmented_gain`` (the plain Riccati recursion on the augmented system).
+- :func:`advance_smooth` — the sub-steps of :class:`drillctl.core.integrator.HybridIntegrator`
+  that stay in one friction mode: the same exponential collocation and Simpson rule as
+  ``HybridIntegrator._substep``/``_simpson``, without the Python overhead. A sub-step in which
+  a node leaves its mode (an event) is handed back to the Python path, which locates it.
+
+``cache=True`` stores the machine code next to this file, so only the first start of a fresh
+install pays the compilation.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+__all__ = ["ar_fit", "ar_forecast_term", "schur_cohn_within", "advance_smooth",
+           "EVENT", "DONE", "PARTIAL"]
+
+
+# ---- adaptive controller --------------------------------------------------------------------
+
+@njit(cache=True, fastmath={"reassoc"})    # lets the dot products vectorise
+def _householder_r(At):
+    """Householder QR of the k×m matrix Aᵀ (rows of ``At`` are the columns of A), in place.
+
+    On return the upper triangle of ``At[:, :k]`` read as R[j, c] = At[c, j] (c ≥ j)
+    holds R of A = Q R; only that triangle is meaningful."""
+    k, m = At.shape
+    for j in range(k):
+        s = 0.0
+        for i in range(j, m):
+            s += At[j, i] * At[j, i]
+        nrm = math.sqrt(s)
+        if nrm == 0.0:
+            continue
+        a0 = At[j, j]
+        alpha = -nrm if a0 >= 0.0 else nrm                  # reflect away from a0 (no cancellation)
+        v0 = a0 - alpha
+        vtv = 2.0 * nrm * (nrm + abs(a0))                   # vᵀv, v = [v0, A[j+1:, j]]
+        for c in range(j + 1, k):
+            d = v0 * At[c, j]
+            for i in range(j + 1, m):
+                d += At[j, i] * At[c, i]
+            g = 2.0 * d / vtv                               # (I − 2 v vᵀ / vᵀv) a_c
+            At[c, j] -= g * v0
+            for i in range(j + 1, m):
+                At[c, i] -= g * At[j, i]
+        At[j, j] = alpha
+
+
+@njit(cache=True)
+def schur_cohn_within(theta, order, r):
+    """Whether every root of z^n − θ_1 z^(n−1) − … − θ_n lies inside |z| < r (ρ(G) < r).
+
+    Schur–Cohn step-down on the polynomial scaled to the unit circle, a(w) = p(r w)/rⁿ:
+    reflection coefficient k = a_n, then a_j ← (a_j − k a_{n−j}) / (1 − k²); stable iff every
+    |k| < 1. O(n²) and no eigenvalues; the reference, ``spectral_radius``, calls ``np.roots``."""
+    if order == 0 or math.isinf(r):
+        return True
+    a = np.empty(order + 1)
+    a[0] = 1.0
+    scale = 1.0
+    for l in range(1, order + 1):
+        scale *= r
+        a[l] = -theta[l - 1] / scale
+    for deg in range(order, 0, -1):
+        k = a[deg]
+        if not abs(k) < 1.0:
+            return False
+        den = 1.0 - k * k
+        b = np.empty(deg)
+        for j in range(deg):
+            b[j] = (a[j] - k * a[deg - j]) / den
+        for j in range(deg):
+            a[j] = b[j]
+    return True
+
+
+@njit(cache=True)
+def _jacobi_svd(R, V):
+    """One-sided (Hestenes) Jacobi SVD of the small square R, in place: on return the columns
+    of R are σ_i u_i and V holds the right singular vectors (R_in = R_out Vᵀ). Plane rotations
+    orthogonalise each pair of columns until all are orthogonal; the singular values come out
+    to high relative accuracy, and no LAPACK call (or BLAS thread) is involved."""
+    n = R.shape[0]
+    for i in range(n):
+        for j in range(n):
+            V[i, j] = 1.0 if i == j else 0.0
+    for sweep in range(60):
+        rotated = False
+        for p in range(n - 1):
+            for q in range(p + 1, n):
+                a = 0.0
+                b = 0.0
+                g = 0.0
+                for i in range(n):
+                    a += R[i, p] * R[i, p]
+                    b += R[i, q] * R[i, q]
+                    g += R[i, p] * R[i, q]
+                if abs(g) <= 1e-15 * math.sqrt(a * b) or g == 0.0:
+                    continue
+                rotated = True
+                zeta = (b - a) / (2.0 * g)
+                t = (1.0 if zeta >= 0.0 else -1.0) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
+                c = 1.0 / math.sqrt(1.0 + t * t)
+                s = c * t
+                for i in range(n):
+                    rp, rq = R[i, p], R[i, q]
+                    R[i, p] = c * rp - s * rq
+                    R[i, q] = s * rp + c * rq
+                    vp, vq = V[i, p], V[i, q]
+                    V[i, p] = c * vp - s * vq
+                    V[i, q] = s * vp + c * vq
+        if not rotated:
+            break
+
+
+@njit(cache=True)
+def ar_fit(f, n, cond_max, rho_max, theta_out):
+    """AR(n) least squares (37) on the window ``f`` (oldest first) with the guards of ``fit_ar``:
+    the order is lowered while H is zero, cond(H) > cond_max, θ is not finite, or
+    ρ(G) > rho_max. Writes θ into ``theta_out[:order]``; returns (order, cond(H)).
+
+    Per order: Householder QR of [H y] (38) gives R and Qᵀy; the Jacobi SVD of the small n×n R
+    gives cond(H) = σ_1/σ_n (the singular values of H, without forming HᵀH and squaring cond)
+    and Θ = H⁺ y = V Σ⁻¹ Uᵀ (Qᵀy)."""
+    N = f.size
+    fmax = 0.0
+    for i in range(N):
+        a = abs(f[i])
+        if not math.isfinite(a):
+            return 0, np.nan                                # (fit_ar raises: the SVD fails)
+        if a > fmax:
+            fmax = a
+    if fmax == 0.0:
+        return 0, np.inf
+    scale = math.ldexp(1.0, -math.frexp(fmax)[1])          # a power of 2 near 1/max|f|: exact
+    for order in range(n, 0, -1):
+        if N < order + 1:
+            continue
+        m = N - order
+        # rows of [H y]ᵀ, H[t, l] = f[order−1−l+t], y[t] = f[order+t]  (38); the scaling changes
+        # neither θ nor cond(H) and keeps the sums of squares away from over/underflow
+        At = np.empty((order + 1, m))
+        for l in range(order + 1):
+            off = order - 1 - l if l < order else order
+            for t in range(m):
+                At[l, t] = f[off + t] * scale
+        _householder_r(At)
+        R = np.zeros((order, order))
+        qty = np.empty(order)
+        for j in range(order):
+            for c in range(j, order):
+                R[j, c] = At[c, j]
+            qty[j] = At[order, j]
+        # R = W Vᵀ with orthogonal columns w_i = σ_i u_i: cond(H) = σ_max/σ_min and
+        # Θ = H⁺ y = V Σ⁻¹ Uᵀ (Qᵀy) = V (Wᵀ Qᵀy / σ²)   (37)
+        V = np.empty((order, order))
+        _jacobi_svd(R, V)
+        sig2 = np.empty(order)
+        for q in range(order):
+            acc = 0.0
+            for i in range(order):
+                acc += R[i, q] * R[i, q]
+            sig2[q] = acc
+        s_max = math.sqrt(sig2.max())
+        s_min = math.sqrt(sig2.min())
+        if s_max == 0.0:
+            continue
+        cond = s_max / s_min if s_min > 0.0 else np.inf
+        if cond > cond_max:
+            continue
+        for l in range(order):
+            theta_out[l] = 0.0
+        for q in range(order):
+            wq = 0.0
+            for i in range(order):
+                wq += R[i, q] * qty[i]
+            coef = wq / sig2[q]
+            for l in range(order):
+                theta_out[l] += V[l, q] * coef
+        finite = True
+        for l in range(order):
+            if not math.isfinite(theta_out[l]):
+                finite = False
+        if not finite:
+            continue
+        if order == 1:
+            if abs(theta_out[0]) > rho_max:                 # ρ(G) = |θ_1|
+                continue
+        elif not schur_cohn_within(theta_out, order, rho_max):
+            continue
+        return order, cond
+    return 0, np.inf
+
+
+@njit(cache=True)
+def _forecast_dot(f, order, theta, beta):
+    """Σ_{j<S} β_j f̂(i+j): the AR forecast f̂(i+j) = Σ_l θ_l f̂(i+j−l) from the last ``order``
+    values of ``f`` (36), weighted by β (the K_f F of (34) without forming G^j)."""
+    S = beta.size
+    if order == 0:
+        return beta[0] * f[f.size - 1]                      # f̂ = [f_i, 0, 0, …]
+    g = np.empty(order + S - 1)
+    N = f.size
+    for l in range(order):
+        g[l] = f[N - order + l]                             # oldest … f_i
+    acc = beta[0] * g[order - 1]
+    for j in range(1, S):
+        v = 0.0
+        for l in range(1, order + 1):
+            v += theta[l - 1] * g[order - 1 + j - l]
+        g[order - 1 + j] = v
+        acc += beta[j] * v
+    return acc
+
+
+@njit(cache=True)
+def ar_forecast_term(buf, l, n, cond_max, rho_max, beta, order_out, theta_out, cond_out):
+    """K_f F summed over the disturbances: for each row k of ``buf`` (window of N values, newest
+    last; the last ``l`` are valid) fit AR and return Σ_k Σ_j β_{k,j} f̂_k(i+j). Fills
+    ``order_out[k]``, ``theta_out[k, :order]`` and ``cond_out[k]``."""
+    m, N = buf.shape
+    total = 0.0
+    for k in range(m):
+        window = buf[k, N - l:]
+        order, cond = ar_fit(window, n, cond_max, rho_max, theta_out[k])
+        for q in range(order, theta_out.shape[1]):
+            theta_out[k, q] = 0.0
+        order_out[k] = order
+        cond_out[k] = cond
+        total += _forecast_dot(window, order, theta_out[k], beta[k])
+    return total
+
+
+# ---- plant integrator -----------------------------------------------------------------------
+
+DONE, EVENT, PARTIAL = 0, 1, 2
+
+
+@njit(cache=True)
+def _slip_torques(om, modes, law, noise, out):
+    """Noise plus the slipping branch of (1) for every slipping body (as FrictionLaw.slip_branch);
+    a sticking body's c_s ω already sits in the mode's system matrix."""
+    for j in range(modes.size):
+        out[j] = noise[j]
+        sgn = modes[j]
+        if sgn != 0:
+            T_C, T_B, c_v, f_T = law[j, 0], law[j, 1], law[j, 2], law[j, 3]
+            w = om[j]
+            out[j] += sgn * (T_C + (T_B - T_C) * math.exp(-c_v * (sgn * w))) + f_T * w
+
+
+@njit(cache=True)
+def _eps_q(x, xd0, vd, t, Q):
+    """εᵀQε with ε = x − (xd0 + vd t)."""
+    nx = x.size
+    e = np.empty(nx)
+    for i in range(nx):
+        e[i] = x[i] - (xd0[i] + vd[i] * t)
+    acc = 0.0
+    for i in range(nx):
+        row = 0.0
+        for j in range(nx):
+            row += Q[i, j] * e[j]
+        acc += e[i] * row
+    return acc
+
+
+@njit(cache=True)
+def advance_smooth(x, t, end, h, E_half, E_full, vel, modes, law, u, noise, xd0, vd, Q, iters,
+                   same_step):
+    """Full sub-steps of length h from t towards ``end`` while every node stays in its mode.
+
+    Each sub-step is ``HybridIntegrator._substep``: input w(s) = [u, T(s)] with T the
+    quadratic through the torques at s = 0, h/2, h, found by ``iters`` fixed-point passes;
+    z = [x, w, w', w''] propagated by the exact exponentials E_half = e^(M h/2), E_full = e^(M h);
+    Jx by Simpson's rule. ``law[j]`` = (T_C, T_B, c_v, f_T, φ_c).
+
+    Returns (x, t, ΔJ, status): DONE when ``end`` is reached; EVENT when the next sub-step has a
+    node outside its mode (x, t are its start: the caller integrates and locates it); PARTIAL
+    when less than h is left (the caller takes the short step). A rest within ``same_step``
+    (relative) of h is the last sub-step, taken with h, ending exactly at ``end``."""
+    nx = x.size
+    m = modes.size
+    p = 1 + m
+    nz = nx + 3 * p
+    tol = 1e-15 * max(1.0, abs(end))
+    x = x.copy()
+    z = np.zeros(nz)
+    T0 = np.empty(m)
+    Ta = np.empty(m)
+    Tb = np.empty(m)
+    om_h = np.empty(m)
+    om_f = np.empty(m)
+    xh = np.empty(nx)
+    xf = np.empty(nx)
+    slipping = False
+    for j in range(m):
+        if modes[j] != 0:
+            slipping = True
+    n_it = iters if slipping else 1
+    J = 0.0
+    while end - t > tol:
+        rest = end - t
+        if abs(rest - h) <= same_step * h:                  # the last sub-step (rest ≈ h)
+            t_next = end
+        elif rest > h:
+            t_next = t + h
+        else:
+            return x, t, J, PARTIAL
+        for j in range(m):
+            om_h[j] = x[vel[j]]
+        _slip_torques(om_h, modes, law, noise, T0)
+        for j in range(m):
+            Ta[j] = T0[j]
+            Tb[j] = T0[j]
+        for i in range(nx):
+            z[i] = x[i]
+        z[nx] = u                                           # w = [u, T], w' = [0, T'], w'' = [0, T'']
+        z[nx + p] = 0.0
+        z[nx + 2 * p] = 0.0
+        for it in range(n_it):
+            for j in range(m):                              # quadratic through (0,T0), (h/2,Ta), (h,Tb)
+                a, b, c = T0[j], Ta[j], Tb[j]
+                z[nx + 1 + j] = a
+                z[nx + p + 1 + j] = (4 * b - 3 * a - c) / h
+                z[nx + 2 * p + 1 + j] = 2 * (2 * (a - 2 * b + c) / (h * h))
+            if it == n_it - 1:                              # the last pass's node torques are unused
+                break
+            for j in range(m):                              # ω at the nodes s = h/2, h
+                r = vel[j]
+                sh = 0.0
+                sf = 0.0
+                for q in range(nz):
+                    sh += E_half[r, q] * z[q]
+                    sf += E_full[r, q] * z[q]
+                om_h[j] = sh
+                om_f[j] = sf
+            _slip_torques(om_h, modes, law, noise, Ta)
+            _slip_torques(om_f, modes, law, noise, Tb)
+        for i in range(nx):
+            sh = 0.0
+            sf = 0.0
+            for q in range(nz):
+                sh += E_half[i, q] * z[q]
+                sf += E_full[i, q] * z[q]
+            xh[i] = sh
+            xf[i] = sf
+        for node in range(2):                               # HybridIntegrator._check
+            xs = xh if node == 0 else xf
+            for j in range(m):
+                w = xs[vel[j]]
+                phi_c = law[j, 4]
+                if modes[j] == 0:
+                    out = abs(w) > phi_c
+                else:
+                    out = modes[j] * w < phi_c
+                if out:
+                    return x, t, J, EVENT
+        J += h / 6.0 * (_eps_q(x, xd0, vd, t, Q) + 4.0 * _eps_q(xh, xd0, vd, t + h / 2, Q)
+                        + _eps_q(xf, xd0, vd, t + h, Q))
+        for i in range(nx):
+            x[i] = xf[i]
+        t = t_next
+    return x, t, J, DONE

@@ -1,0 +1,271 @@
+"""The compiled fast paths (drillctl.core.kernels) against the slow reference paths kept in the
+code: the adaptive controller's AR fit and gain (fit_ar by SVD + np.roots, the lfilter forecast,
+the plain augmented Riccati recursion) and the hybrid integrator's Python sub-steps; plus the
+integrator against itself at 16× more sub-steps. No timing here: speed is measured in benchmarks/."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from drillctl.controllers import AdaptiveLQR
+from drillctl.core import kernels
+from drillctl.core.ar import fit_ar, spectral_radius
+from drillctl.core.integrator import HybridIntegrator
+from drillctl.core.plant import reference
+from drillctl.core.simulate import design_for, simulate
+
+from conftest import OMEGA_D, Q_DEFAULT, TABLE2, TABLE4_T1, TABLE4_T2, TS, make_problem, rel_err
+
+
+# ---- random windows -----------------------------------------------------------------------
+
+def ar_signal(rng, theta, N, noise, scale):
+    """N values of the AR process f_t = Σ θ_l f_{t−l} + e_t after a burn-in."""
+    n, burn = len(theta), 100
+    f = np.zeros(N + burn)
+    f[:n] = rng.normal(size=n)
+    e = rng.normal(scale=noise, size=N + burn)
+    for t in range(n, N + burn):
+        f[t] = theta @ f[t - n:t][::-1] + e[t]
+    return scale * f[burn:]
+
+
+def random_window(rng, kind: str, N: int) -> np.ndarray:
+    k = np.arange(N)
+    if kind == "ar3":             # a stable AR(3) with noise, over eleven decades of scale
+        r = rng.uniform(0.3, 0.999, 2)
+        a = rng.uniform(0.05, 3.0)
+        roots = [r[0] * np.exp(1j * a), r[0] * np.exp(-1j * a), rng.choice([-1.0, 1.0]) * r[1]]
+        theta = -np.real(np.poly(roots))[1:]
+        return ar_signal(rng, theta, N, 10 ** rng.uniform(-3, 0), 10 ** rng.uniform(-8, 3))
+    if kind == "decaying_sine":   # exactly AR(2): cond(H) of order 3 is huge, the guard lowers n
+        r, w = rng.uniform(0.9, 0.999), rng.uniform(0.02, 1.0)
+        return r ** k * np.cos(w * k + rng.uniform(0, 6)) * 10 ** rng.uniform(-3, 3)
+    if kind == "growing_sine":    # unstable fits: the ρ(G) guard lowers n
+        r, w = rng.uniform(1.001, 1.05), rng.uniform(0.02, 1.0)
+        return r ** k * np.cos(w * k + rng.uniform(0, 6)) + 1e-3 * rng.normal(size=N)
+    if kind == "white":
+        return rng.normal(size=N) * 10 ** rng.uniform(-3, 3)
+    raise KeyError(kind)
+
+
+KINDS = ("ar3", "decaying_sine", "growing_sine", "white")
+
+
+def theta_tol(cond: float) -> float:
+    """Two backward-stable least-squares solvers agree to about eps·cond(H) (relative)."""
+    return 1e-10 + 4e-16 * cond
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_ar_fit_kernel_equals_fit_ar(kind):
+    """QR + Jacobi SVD + Schur–Cohn (kernel) vs SVD of H + np.roots (fit_ar): same order on
+    every window, θ and cond(H) to ~1e-10 relative; the guards are exercised."""
+    rng = np.random.default_rng(sum(map(ord, kind)))
+    orders = []
+    for _ in range(300):
+        f = random_window(rng, kind, int(rng.integers(41, 221)))
+        ref = fit_ar(f, 3, cond_max=1e8, rho_max=1.0)
+        theta = np.zeros(3)
+        order, cond = kernels.ar_fit(f, 3, 1e8, 1.0, theta)
+        assert order == ref.order
+        orders.append(order)
+        if order:
+            assert rel_err(theta[:order], ref.theta) < theta_tol(ref.cond)
+            assert cond == pytest.approx(ref.cond, rel=1e-9)
+        else:
+            assert cond == np.inf
+    if kind == "decaying_sine":
+        assert orders.count(2) > 250                      # order 3 rejected by cond(H) > λ
+    if kind == "growing_sine":
+        assert max(orders) < 3 and min(orders) < 2          # rejected by ρ(G) > 1
+    if kind == "ar3":
+        assert orders.count(3) > 250
+
+
+def test_ar_fit_kernel_on_closed_loop_windows():
+    """Every third window the adaptive controller sees in 11 s of the two-friction case, where
+    cond(H) comes within a factor 10 of λ = 1e8 (after ≈ 10 s) and the order drops to 2."""
+    tr = simulate(make_problem("two_frictions", 11.0), AdaptiveLQR("adaptive", path="structured"))
+    conds = []
+    for j in range(tr.f.shape[1]):
+        for k in range(40, tr.f.shape[0], 3):
+            w = tr.f[max(0, k - 219):k + 1, j]
+            ref = fit_ar(w, 3, cond_max=1e8, rho_max=1.0)
+            theta = np.zeros(3)
+            order, cond = kernels.ar_fit(w, 3, 1e8, 1.0, theta)
+            assert order == ref.order
+            assert rel_err(theta[:order], ref.theta) < theta_tol(ref.cond)
+            assert cond == pytest.approx(ref.cond, rel=1e-15 * ref.cond + 1e-10)
+            conds.append(ref.cond)
+    assert max(conds) > 1e7
+
+
+def test_ar_fit_kernel_edge_cases():
+    theta = np.zeros(3)
+    assert kernels.ar_fit(np.zeros(50), 3, 1e8, 1.0, theta) == (0, np.inf)
+    f = np.zeros(50)
+    f[-1] = 2.0                                             # H = 0 at every order
+    assert kernels.ar_fit(f, 3, 1e8, 1.0, theta)[0] == fit_ar(f, 3, 1e8, 1.0).order == 0
+    f = np.full(50, 3.0)                                    # rank 1: orders 3, 2 have cond = ∞
+    assert kernels.ar_fit(f, 3, 1e8, 2.0, theta)[0] == fit_ar(f, 3, 1e8, 2.0).order == 1
+    assert theta[0] == pytest.approx(1.0, rel=1e-13)
+    f = np.full(50, 1.0)
+    f[10] = np.nan                                          # a diverged loop: no model, NaN cond
+    order, cond = kernels.ar_fit(f, 3, 1e8, 1.0, theta)
+    assert order == 0 and np.isnan(cond)
+    f = np.sin(0.3 * np.arange(5.0))                        # order 3 needs N ≥ 4; here N = 5
+    ref = fit_ar(f, 3, np.inf, np.inf)
+    assert kernels.ar_fit(f, 3, np.inf, np.inf, theta)[0] == ref.order
+
+
+def test_schur_cohn_equals_spectral_radius():
+    """ρ(G) < r by the Schur–Cohn step-down vs |np.roots| (away from the circle itself)."""
+    rng = np.random.default_rng(12)
+    checked = 0
+    for _ in range(2000):
+        n = int(rng.integers(2, 7))
+        theta = rng.normal(scale=rng.uniform(0.1, 2.0), size=n)
+        r = rng.choice([1.0, rng.uniform(0.3, 3.0)])
+        rho = spectral_radius(theta)
+        if abs(rho - r) < 1e-9 * r:
+            continue
+        assert kernels.schur_cohn_within(theta, n, r) == (rho < r)
+        checked += 1
+    assert checked > 1900
+    assert kernels.schur_cohn_within(np.array([5.0, 3.0]), 2, np.inf)
+
+
+# ---- controller step -------------------------------------------------------------------------
+
+def drive(ctrl, design, seq):
+    ctrl.reset(design)
+    out, infos = [], []
+    for eps, f in seq:
+        out.append(ctrl.step(eps, f, 66.0))
+        infos.append({k: v.copy() for k, v in ctrl.info().items()})
+    return np.array(out), infos
+
+
+def measurement_sequence(rng, m: int, K: int, kind: str):
+    seq = []
+    f = np.stack([random_window(rng, kind, K) for _ in range(m)], axis=1)
+    for k in range(K):
+        seq.append((rng.normal(scale=0.01, size=9), f[k]))
+    return seq
+
+
+@pytest.mark.parametrize("which", ["single", "two"])
+@pytest.mark.parametrize("kind", KINDS)
+def test_fast_step_equals_structured_step(which, kind):
+    """The whole controller step, fast vs structured reference, over 260 samples (warm-up,
+    a growing window, then a full one), on signals where the guards do and do not act."""
+    design = design_for(make_problem("single_friction" if which == "single" else "two_frictions", 1.0))
+    m = design.disc.D_d.shape[1]
+    rng = np.random.default_rng(7 + KINDS.index(kind))
+    seq = measurement_sequence(rng, m, 260, kind)
+    u_fast, info_fast = drive(AdaptiveLQR("a", path="fast"), design, seq)
+    u_ref, info_ref = drive(AdaptiveLQR("a", path="structured"), design, seq)
+    assert np.max(np.abs(u_fast - u_ref) / np.maximum(1.0, np.abs(u_ref))) < 1e-9
+    for a, b in zip(info_fast, info_ref):
+        np.testing.assert_array_equal(a["ar_order"], b["ar_order"])
+        np.testing.assert_allclose(a["ar_theta"], b["ar_theta"], rtol=1e-9, atol=1e-12)
+        np.testing.assert_allclose(a["ar_cond"], b["ar_cond"], rtol=1e-9)
+
+
+@pytest.mark.parametrize("warmup", ["lqr", "hold", "open_loop"])
+def test_fast_step_equals_plain_augmented_riccati(warmup):
+    """Fast path vs the plain finite-horizon recursion on the augmented system (32)-(33),
+    rebuilt every sample, for the warm-up and AR phases (a short horizon keeps it quick)."""
+    design = design_for(make_problem("two_frictions", 1.0))
+    rng = np.random.default_rng(21)
+    seq = measurement_sequence(rng, 2, 60, "ar3")
+    kw = dict(n=3, N=50, N_min=40, horizon=0.3, warmup=warmup)
+    u_fast, _ = drive(AdaptiveLQR("a", path="fast", **kw), design, seq)
+    u_aug, _ = drive(AdaptiveLQR("a", path="augmented", **kw), design, seq)
+    assert np.max(np.abs(u_fast - u_aug) / np.maximum(1.0, np.abs(u_aug))) < 1e-9
+
+
+def test_adaptive_path_validation():
+    with pytest.raises(ValueError):
+        AdaptiveLQR("a", path="quick")
+
+
+# ---- integrator --------------------------------------------------------------------------------
+
+def run_samples(bodies, laws, u_seq, noise_seq, substeps, fast, x0=None):
+    from drillctl.core.plant import Plant
+    plant = Plant()
+    integ = HybridIntegrator(plant, bodies, TS, substeps, Q_DEFAULT, fast=fast)
+    ref = reference(plant, OMEGA_D, laws, bodies)
+    st = integ.initial_state(np.zeros(9) if x0 is None else x0, laws)
+    X, J = [st.x], [0.0]
+    t = np.arange(len(u_seq) + 1) * TS
+    for k, (u, n) in enumerate(zip(u_seq, noise_seq)):
+        st, dJ = integ.advance(st, t[k], t[k + 1], u, n, laws, ref.x0, ref.v)
+        X.append(st.x)
+        J.append(J[-1] + dJ)
+    return np.array(X), np.array(J), st
+
+
+CASES = {
+    # stick → slip → stick → slip, as in test_integrator
+    "single": ((3,), (TABLE2,), lambda k: 150.0 if k < 20 else (-100.0 if k < 40 else 120.0),
+               lambda rng: np.zeros(1)),
+    "two_noisy": ((3, 2), (TABLE4_T1, TABLE4_T2), lambda k: 180.0 if k < 20 else (-120.0 if k < 40 else 150.0),
+                  lambda rng: rng.uniform(-20, 20, 2)),
+}
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_compiled_integrator_equals_python_substeps(case):
+    bodies, laws, u_of, noise_of = CASES[case]
+    rng = np.random.default_rng(5)
+    u_seq = [u_of(k) for k in range(80)]
+    noise_seq = [noise_of(rng) for _ in range(80)]
+    X_f, J_f, st_f = run_samples(bodies, laws, u_seq, noise_seq, 5, fast=True)
+    X_r, J_r, st_r = run_samples(bodies, laws, u_seq, noise_seq, 5, fast=False)
+    assert st_f.events == st_r.events >= 3 and st_f.modes == st_r.modes
+    assert rel_err(X_f, X_r) < 1e-12
+    assert J_f[-1] == pytest.approx(J_r[-1], rel=1e-12)
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_compiled_integrator_vs_16x_substeps(case):
+    """The shipped 5 sub-steps vs 80 on the same stick-slip sequence."""
+    bodies, laws, u_of, noise_of = CASES[case]
+    rng = np.random.default_rng(6)
+    u_seq = [u_of(k) for k in range(80)]
+    noise_seq = [noise_of(rng) for _ in range(80)]
+    X5, J5, st5 = run_samples(bodies, laws, u_seq, noise_seq, 5, fast=True)
+    X80, J80, st80 = run_samples(bodies, laws, u_seq, noise_seq, 80, fast=True)
+    assert st5.events == st80.events
+    assert rel_err(X5, X80) < 1e-8
+    assert J5[-1] == pytest.approx(J80[-1], rel=1e-7)
+
+
+def test_compiled_integrator_without_friction():
+    """No friction body at all (m = 0): the kernel's arrays are empty, the result the same."""
+    out = []
+    for fast in (True, False):
+        X, J, st = run_samples((), (), [50.0] * 40, [np.zeros(0)] * 40, 5, fast)
+        out.append((X, J))
+    assert rel_err(out[0][0], out[1][0]) < 1e-13
+    assert out[0][1][-1] == pytest.approx(out[1][1][-1], rel=1e-13)
+
+
+# ---- whole runs ----------------------------------------------------------------------------------
+
+def test_single_friction_fast_paths_equal_references(single_friction_traces):
+    """8 s of Section 4.1: the fast controller and the compiled integrator (the shipped default,
+    conftest's trace) vs the structured controller, and vs the Python integrator, to 1e-9."""
+    problem = make_problem("single_friction", 8.0)
+    fast = single_friction_traces["adaptive"]
+    slow_ctrl = simulate(problem, AdaptiveLQR("adaptive", path="structured"))
+    slow_integ = simulate(problem, AdaptiveLQR("adaptive"), fast_integrator=False)
+    for ref in (slow_ctrl, slow_integ):
+        assert ref.status == fast.status == "ok"
+        assert abs(fast.Jx[-1] - ref.Jx[-1]) / ref.Jx[-1] < 1e-9
+        assert abs(fast.Eu[-1] - ref.Eu[-1]) / ref.Eu[-1] < 1e-9
+        np.testing.assert_array_equal(fast.info["ar_order"], ref.info["ar_order"])
+        assert fast.events == ref.events
