@@ -184,6 +184,49 @@ def _sweep_report(sweeps: Path, readme: Optional[Path], nothing_else: bool) -> N
 
 
 @app.command()
+def compare(runs: List[Path] = typer.Argument(..., help="Result folders written by `drillctl run` (each with traces.h5)."),
+            out: Path = typer.Option(..., "--out", "-o", help="Folder for the figures."),
+            controller: List[str] = typer.Option([], "--controller", "-c",
+                                                 help="Only these controllers (by name). Repeatable."),
+            title: str = typer.Option("", "--title", help="Figure title.")):
+    """Overlay the traces of several runs in one pair of figures (e.g. Figs 8-9: g = 1 vs g = 200).
+
+    Curves are labelled <folder>/<controller>; every run must use the same chain of bodies.
+    """
+    import h5py
+
+    from .io.traces import load_traces
+    from .plots import plot_run
+    from .scenario import parse_scenario
+
+    merged = {}
+    plant = None
+    for folder in runs:
+        path = folder / "traces.h5"
+        if not path.is_file():
+            _fail(f"{folder}: no traces.h5 (run `drillctl run` into it first)")
+        with h5py.File(path, "r") as f:
+            scn = parse_scenario(yaml_load(f.attrs["scenario_yaml"]), str(path))
+        p = scn.to_problem().plant
+        if plant is not None and p.n_bodies != plant.n_bodies:
+            _fail(f"{folder}: {p.n_bodies} bodies, the first run has {plant.n_bodies}")
+        plant = plant or p
+        for name, tr in load_traces(path).items():
+            if not controller or name in controller:
+                merged[f"{folder.name}/{name}"] = tr
+    if not merged:
+        _fail(f"no controller named {controller} in these runs")
+    files = plot_run(merged, plant, out, title or " vs ".join(r.name for r in runs))
+    typer.echo(f"wrote {', '.join(str(p) for p in files)}")
+
+
+def yaml_load(text: str):
+    import yaml
+
+    return yaml.safe_load(text)
+
+
+@app.command()
 def schema():
     """Print the JSON Schema of scenario files."""
     typer.echo(json_schema())

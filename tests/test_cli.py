@@ -108,3 +108,20 @@ def test_same_seed_same_bytes(tmp_path):
                     assert a[g][d][()].tobytes() == b[g][d][()].tobytes(), (g, d)
     sa, sb = (pd.read_csv(o / "summary.csv").drop(columns=["ctrl_us"]) for o in outs)
     pd.testing.assert_frame_equal(sa, sb)
+
+
+def test_compare_overlays_runs(tmp_path):
+    outs = []
+    for g in (1.0, 200.0):
+        scn = short_scenario(tmp_path, name=f"g{int(g)}",
+                             noise={"variance": g, "distribution": "uniform", "seed": 1})
+        out = tmp_path / f"g{int(g)}"
+        assert runner.invoke(app, ["run", str(scn), "--out", str(out), "--no-plots", "--no-progress"]).exit_code == 0
+        outs.append(str(out))
+    res = runner.invoke(app, ["compare", *outs, "-c", "adaptive", "--out", str(tmp_path / "cmp")])
+    assert res.exit_code == 0, res.output
+    assert {p.name for p in (tmp_path / "cmp").iterdir()} == {"cost_control.png", "errors.png"}
+    res = runner.invoke(app, ["compare", outs[0], str(tmp_path / "nowhere"), "--out", str(tmp_path / "c2")])
+    assert res.exit_code == 2 and "no traces.h5" in res.output
+    res = runner.invoke(app, ["compare", outs[0], "-c", "pid", "--out", str(tmp_path / "c3")])
+    assert res.exit_code == 2 and "no controller named" in res.output
