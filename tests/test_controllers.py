@@ -330,3 +330,30 @@ def test_claim_friction_noise():
         assert np.max(np.abs(tr.eps[tail, :4])) < np.max(np.abs(tr.eps[200:800, :4]))
         assert np.max(np.abs(tr.eps[tail, :4])) < 0.5
     assert Jx[200.0] > Jx[1.0]
+
+
+def test_a_diverging_run_is_stopped_and_marked():
+    """A destabilising gain (positive feedback) drives the error past DIVERGED_ERROR: the run
+    stops there with status 'diverged' and the trace ends at that sample."""
+    import numpy as np
+
+    from drillctl.controllers.base import Controller
+    from drillctl.core.friction import FrictionLaw, FrictionSchedule
+    from drillctl.core.plant import Plant
+    from drillctl.core.simulate import DIVERGED_ERROR, Problem, simulate
+
+    class Runaway(Controller):
+        def reset(self, design):
+            self.design = design
+
+        def step(self, eps, f, u_d):
+            return 1e9            # u_max is 1e9 V here: the motor torque runs away
+
+    plant = Plant(u_max=1e9)
+    law = FrictionLaw(0.0, 0.0, 0.05, 0.0, 1e-4)        # no friction: the motor just accelerates
+    p = Problem(plant=plant, frictions=(FrictionSchedule.constant(3, law),), omega_d=10.0, Ts=0.005,
+                duration=5.0, Q=np.diag([1.0] * 8 + [0.0]), R=1e-4)
+    tr = simulate(p, Runaway("runaway"))
+    assert tr.status == "diverged"
+    assert tr.t[-1] < 5.0 and np.abs(tr.eps[-1]).max() > DIVERGED_ERROR
+    assert np.abs(tr.eps[:-1]).max() <= np.abs(tr.eps[-1]).max()

@@ -14,7 +14,10 @@ from .friction import FrictionSchedule
 from .integrator import HybridIntegrator
 from .plant import Plant, discretise, reference
 
-__all__ = ["Problem", "NoiseSpec", "Trace", "simulate", "design_for"]
+__all__ = ["Problem", "NoiseSpec", "Trace", "simulate", "design_for", "DIVERGED_ERROR"]
+
+#: a run whose error exceeds this in any state (rad, rad/s, N m) is stopped as diverged
+DIVERGED_ERROR = 1e6
 
 
 @dataclass(frozen=True)
@@ -188,6 +191,10 @@ def simulate(problem: Problem, controller: Controller, design: Design | None = N
             break
         if not (math.isfinite(u) and np.isfinite(x).all()):
             status, message, last = "diverged", f"non-finite state or control at t = {tk:.4f} s", k
+            break
+        if np.abs(eps).max() > DIVERGED_ERROR:
+            status, last = "diverged", k
+            message = f"error |ε| > {DIVERGED_ERROR:g} (rad, rad/s or N m) at t = {tk:.4f} s"
             break
         # integrate [t_k, t_{k+1}], split where a friction stage starts
         t_next = float(t[k + 1])
