@@ -42,7 +42,7 @@ sweeps: $(STAMP)   ## the Section 4.2/4.6 studies (Figs 6, 18a, 18b, 19a, 19b) i
 	$(BIN)/drillctl report --readme README.md || status=$$?; exit $$status
 
 bench: $(STAMP)    ## performance benchmarks: prints a table, writes results/benchmarks/latest.json
-	$(BIN)/python benchmarks/run.py
+	$(BIN)/python benchmarks/run.py --readme README.md
 
 clean:
 	rm -rf results/*/ .pytest_cache

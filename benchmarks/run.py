@@ -501,6 +501,8 @@ def main(argv=None) -> int:
     ap.add_argument("--sweeps-jobs1", action="store_true",
                     help="also time make sweeps with JOBS=1 (the 2-worker baseline on the real studies; +1-2 min)")
     ap.add_argument("--out", type=Path, default=ROOT / "results" / "benchmarks" / "latest.json")
+    ap.add_argument("--readme", type=Path, default=None,
+                    help="rewrite the bench-table block of this README with the table of this run")
     args = ap.parse_args(argv)
 
     import numba
@@ -546,6 +548,13 @@ def main(argv=None) -> int:
     tmp.write_text(json.dumps(res, indent=2, default=float))
     os.replace(tmp, args.out)
     print(f"wrote {args.out}")
+    if args.readme is not None:
+        from drillctl.report import update_block
+
+        block = (f"Measured by `make bench` on {res['started'][:10]} "
+                 f"({'quick run' if args.quick else 'full run'}):\n\n```\n{table}\n```\n")
+        changed = update_block(args.readme, block, "<!-- bench-table:begin -->", "<!-- bench-table:end -->")
+        print(f"{args.readme}: {'updated' if changed else 'already up to date'}")
     return 0
 
 
