@@ -20,6 +20,10 @@ the points it already finished and skips them; a point whose base scenario chang
 Every point's noise seed is derived from the sweep's ``seed`` and the point's values with
 ``numpy.random.SeedSequence``, so results depend neither on the number of workers nor on the
 order in which they finish.
+
+With the local engine each process writes the points it computes (``--jobs N``: this process
+and N - 1 spawned workers, which send back only the summary rows); with Dask the workers
+return the traces and this process writes them.
 """
 from __future__ import annotations
 
@@ -30,6 +34,7 @@ import json
 import math
 import os
 import signal
+import sys
 import time
 import traceback
 from dataclasses import dataclass, field
@@ -48,8 +53,9 @@ from .scenario import (Scenario, ScenarioError, _format_errors, parse_scenario, 
 from .studies.expr import FUNCTIONS, Expr, ExprError
 
 __all__ = ["SweepSpec", "ARPredictionSpec", "Study", "SweepError", "Point", "PointTask",
-           "PointOutcome", "SweepPlan", "SweepResult", "load_study", "plan_sweep", "compute_point",
-           "run_sweep", "collect_summary", "point_seed", "ENGINES", "FAILED"]
+           "PointOutcome", "PointRecord", "SweepPlan", "SweepResult", "load_study", "plan_sweep",
+           "compute_point", "write_point", "run_point", "run_sweep", "collect_summary",
+           "point_seed", "ENGINES", "FAILED"]
 
 ENGINES = ("local", "dask")
 #: statuses that make the sweep's exit code 1
@@ -590,24 +596,50 @@ def _read_point_meta(out_dir: Path, p: Point) -> dict | None:
     return meta
 
 
-# ---- computing one point (runs on a worker: no file I/O) ----------------------------------
+# ---- computing one point ------------------------------------------------------------------
 @dataclass(frozen=True)
 class PointTask:
-    """What a worker needs for one point (picklable)."""
+    """What a worker needs for one point (picklable). The fields after ``source`` only go into
+    the point's point.json (:func:`write_point`); :func:`compute_point` needs the first five."""
 
     point_id: str
     index: int
     scenario: dict
     controllers: tuple[str, ...]
     source: str
+    sweep: str = ""
+    values: dict = field(default_factory=dict)
+    overrides: dict = field(default_factory=dict)
+    seed: int | None = None
+    scenario_sha: str = ""
+
+    @classmethod
+    def of(cls, plan: SweepPlan, p: Point) -> "PointTask":
+        return cls(p.point_id, p.index, p.scenario, plan.controllers, str(plan.study.source),
+                   plan.study.name, p.values, p.overrides, p.seed, p.scenario_sha)
 
 
 @dataclass
 class PointOutcome:
-    """The runs of one point, by controller, and the wall time of the point [s]."""
+    """The runs of one point, by controller, and the wall time of the point [s]; with the
+    parsed scenario and its problem, so that writing the point need not parse it again."""
 
     point_id: str
     traces: dict[str, Trace]
+    wall_s: float
+    scenario: Scenario | None = field(default=None, repr=False)
+    problem: Any = field(default=None, repr=False)
+
+
+@dataclass
+class PointRecord:
+    """A point as written: its status and message (the first controller that did not finish
+    ok) and its summary rows, as in its summary.csv. This is all the sweep's parent keeps."""
+
+    point_id: str
+    status: str
+    message: str
+    rows: pd.DataFrame
     wall_s: float
 
 
@@ -619,10 +651,10 @@ def _failed_trace(nx: int, m: int, status: str, message: str) -> Trace:
 
 
 def compute_point(task: PointTask) -> PointOutcome:
-    """Simulate each controller of the point. A controller that raises is recorded with status
-    ``error``; one whose run ends with a non-finite Jx or Eu with status ``non_finite``; one whose
-    state or control went non-finite is ``diverged`` (:func:`drillctl.core.simulate.simulate`).
-    KeyboardInterrupt propagates."""
+    """Simulate each controller of the point (no file I/O). A controller that raises is
+    recorded with status ``error``; one whose run ends with a non-finite Jx or Eu with status
+    ``non_finite``; one whose state or control went non-finite is ``diverged``
+    (:func:`drillctl.core.simulate.simulate`). KeyboardInterrupt propagates."""
     t0 = time.perf_counter()
     scn = parse_scenario(task.scenario, f"{task.source} point {task.index}")
     problem = scn.to_problem()
@@ -638,7 +670,7 @@ def compute_point(task: PointTask) -> PointOutcome:
         if tr.status == "ok" and not (np.isfinite(tr.Jx[-1]) and np.isfinite(tr.Eu[-1])):
             tr.status, tr.message = "non_finite", f"Jx = {tr.Jx[-1]}, Eu = {tr.Eu[-1]} at t = {tr.t[-1]:.4f} s"
         traces[ctrl.name] = tr
-    return PointOutcome(task.point_id, traces, time.perf_counter() - t0)
+    return PointOutcome(task.point_id, traces, time.perf_counter() - t0, scn, problem)
 
 
 # ---- writing -------------------------------------------------------------------------------
@@ -648,19 +680,23 @@ def _write_json(path: Path, obj: Any) -> None:
         tmp.write_text(json.dumps(obj, indent=2, sort_keys=False, default=str) + "\n")
 
 
-def _record(plan: SweepPlan, p: Point, outcome: PointOutcome) -> tuple[str, str]:
-    """Write the point's traces, summary and (last) point.json, each atomically. Returns the
-    point's status and message (the first controller that did not finish ok)."""
+def write_point(out_dir: str | os.PathLike[str], task: PointTask, outcome: PointOutcome) -> PointRecord:
+    """Write the point's traces.h5, summary.csv and (last) point.json under
+    ``out_dir/points/<point_id>``, each atomically. Runs where the point was computed (a local
+    worker) or, with Dask, on the client."""
     from .io.summary import summary_table, write_summary
     from .io.traces import write_traces
 
-    d = _point_dir(plan.out_dir, p.point_id)
+    d = _point_dir(Path(out_dir), task.point_id)
     d.mkdir(parents=True, exist_ok=True)
-    scn = parse_scenario(p.scenario, f"point {p.index}")
-    problem = scn.to_problem()
+    scn, problem = outcome.scenario, outcome.problem
+    if scn is None:
+        scn = parse_scenario(task.scenario, f"{task.source} point {task.index}")
+    if problem is None:
+        problem = scn.to_problem()
     root = {"scenario": scn.name, "scenario_yaml": scn.to_yaml(), "drillctl_version": __version__,
-            "seed": p.seed, "sweep": plan.study.name, "point_id": p.point_id,
-            "point_values": _canonical(p.values)}
+            "seed": task.seed, "sweep": task.sweep, "point_id": task.point_id,
+            "point_values": _canonical(task.values)}
     write_traces(d / "traces.h5", outcome.traces, problem.plant, problem.friction_bodies, root)
     df = summary_table(scn.name, outcome.traces, problem.plant)
     df["message"] = [outcome.traces[c].message.splitlines()[0] if outcome.traces[c].message else ""
@@ -671,17 +707,35 @@ def _record(plan: SweepPlan, p: Point, outcome: PointOutcome) -> tuple[str, str]
            for name, tr in outcome.traces.items() if tr.status != "ok"]
     status, message = bad[0] if bad else ("ok", "")
     _write_json(d / "point.json", {
-        "point_id": p.point_id, "index": p.index, "values": p.values, "overrides": p.overrides,
-        "seed": p.seed, "controllers": list(plan.controllers), "scenario_sha": p.scenario_sha,
-        "status": status, "message": message, "wall_s": outcome.wall_s,
-        "drillctl_version": __version__, "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z")})
-    return status, message
+        "point_id": task.point_id, "index": task.index, "values": task.values,
+        "overrides": task.overrides, "seed": task.seed, "controllers": list(task.controllers),
+        "scenario_sha": task.scenario_sha, "status": status, "message": message,
+        "wall_s": outcome.wall_s, "drillctl_version": __version__,
+        "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z")})
+    return PointRecord(task.point_id, status, message, df, outcome.wall_s)
+
+
+def run_point(task: PointTask, out_dir: str) -> PointRecord:
+    """Compute and write one point: what a local worker runs (the parent gets the record
+    only, not the traces)."""
+    return write_point(out_dir, task, compute_point(task))
+
+
+def _remove_partial(out_dir: Path, point_ids: Iterable[str]) -> None:
+    """Remove the temporary files that stopped workers left in these points' folders (the
+    finished files are written by rename, so they are complete or absent)."""
+    for pid in point_ids:
+        d = _point_dir(out_dir, pid)
+        if d.is_dir():
+            for tmp in d.glob(".*.tmp"):
+                tmp.unlink(missing_ok=True)
 
 
 def collect_summary(plan: SweepPlan, extra: dict[str, pd.DataFrame] | None = None) -> pd.DataFrame:
     """The tidy table of the sweep: one row per point x controller, in point order, with the
     point's values as columns. Invalid points get one row per controller with status
-    ``invalid``; points not finished (interrupted) have no rows unless in ``extra``."""
+    ``invalid``; points not finished (interrupted) have no rows unless in ``extra`` (point id
+    -> its rows, e.g. those just computed, which are then not read back from disk)."""
     frames = []
     names = list(plan.value_names)
     for p in plan.points:
@@ -716,53 +770,128 @@ def collect_summary(plan: SweepPlan, extra: dict[str, pd.DataFrame] | None = Non
 
 
 # ---- engines -------------------------------------------------------------------------------
-OnDone = Callable[[PointTask, "PointOutcome | None", "BaseException | None"], None]
+OnDone = Callable[[PointTask, "PointRecord | None", "BaseException | None"], None]
 
 
-def _run_serial(tasks: list[PointTask], on_done: OnDone) -> None:
+def _run_serial(tasks: list[PointTask], out_dir: str, on_done: OnDone) -> None:
     for t in tasks:
         try:
-            out = compute_point(t)
+            rec = run_point(t, out_dir)
         except Exception as err:                # as a pool worker's failure; Ctrl-C propagates
             on_done(t, None, err)
         else:
-            on_done(t, out, None)
+            on_done(t, rec, None)
 
 
-def _ignore_sigint() -> None:
-    """Worker initializer: Ctrl-C reaches the whole process group; the parent handles it and
-    stops the workers, so they do not each print a KeyboardInterrupt traceback."""
+def _init_worker() -> None:
+    """Worker initializer. Ctrl-C reaches the whole process group; the parent handles it and
+    stops the workers, so they do not each print a KeyboardInterrupt traceback.
+
+    A worker also exits without tearing down its modules (a few tenths of a second with numba,
+    scipy and h5py loaded, which the end of the sweep would wait for): when it has returned a
+    point, the point's files are complete, closed and renamed, so there is nothing left to
+    clean up. Exit handlers registered after this one still run (they run first); those
+    registered before it, while drillctl was imported (logging's, ...), are skipped: a worker
+    has nothing for them to flush."""
+    import atexit
+
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    atexit.register(_exit_now)
 
 
-def _run_processes(tasks: list[PointTask], jobs: int, on_done: OnDone) -> None:
+def _exit_now() -> None:
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except Exception:               # closed or replaced
+            pass
+    os._exit(0)
+
+
+def _run_processes(tasks: list[PointTask], out_dir: str, jobs: int, on_done: OnDone) -> None:
+    """Run the points in ``jobs`` processes: this one and ``jobs - 1`` spawned workers (one
+    pool for the whole sweep). Each computes and writes its points; the workers send back
+    only the records.
+
+    All points are queued in the pool, which feeds its workers from the front; this process
+    takes points from the back, each one it can still cancel in the pool (one not yet handed
+    to a worker), and runs it in-process. So no worker waits for this process, and this
+    process, which has already imported drillctl, computes while the workers start up."""
+    import concurrent.futures.process as cf_process
     import multiprocessing as mp
-    from concurrent.futures import ProcessPoolExecutor, as_completed
+    import queue
+    from concurrent.futures import ProcessPoolExecutor
 
     # spawn: the same behaviour on every platform, and no fork of a process holding threads
-    ex = ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context("spawn"),
-                             initializer=_ignore_sigint)
+    ex = ProcessPoolExecutor(max_workers=jobs - 1, mp_context=mp.get_context("spawn"),
+                             initializer=_init_worker)
+    finished: queue.SimpleQueue = queue.SimpleQueue()   # pool futures, as they complete
+    futures: dict[Any, PointTask] = {}
+    outstanding: set = set()                            # pool futures not yet reported
+
+    def report(fut) -> None:
+        outstanding.discard(fut)
+        if fut.cancelled():                             # taken by this process
+            return
+        try:
+            rec = fut.result()
+        except Exception as err:                        # the worker failed (died, raised writing, ...)
+            on_done(futures[fut], None, err)
+        else:
+            on_done(futures[fut], rec, None)
+
+    def drain(block: bool) -> None:
+        try:
+            fut = finished.get(block=block)
+            while True:
+                report(fut)
+                fut = finished.get_nowait()
+        except queue.Empty:
+            pass
+
     try:
-        futures = {ex.submit(compute_point, t): t for t in tasks}
-        for fut in as_completed(futures):
+        # the pool hands out calls ahead (to each worker one, and EXTRA_QUEUED_CALLS more) even
+        # before its workers have started; let those be no-ops, so that no point waits for a
+        # worker still starting while this process could take it
+        for _ in range(jobs - 1 + getattr(cf_process, "EXTRA_QUEUED_CALLS", 1)):
+            ex.submit(int)
+        for t in tasks:
+            fut = ex.submit(run_point, t, out_dir)
+            futures[fut] = t
+            outstanding.add(fut)
+            fut.add_done_callback(finished.put)
+        for fut, t in reversed(list(futures.items())):
+            drain(block=False)
+            if not fut.cancel():                        # running (or done) in the pool
+                continue
             try:
-                out = fut.result()
-            except Exception as err:            # the worker itself failed (died, unpicklable, ...)
-                on_done(futures[fut], None, err)
+                rec = run_point(t, out_dir)
+            except Exception as err:                    # as a worker's failure; Ctrl-C propagates
+                on_done(t, None, err)
             else:
-                on_done(futures[fut], out, None)
+                on_done(t, rec, None)
+        while outstanding:
+            drain(block=True)
     except BaseException:
         # interrupted (or on_done failed): drop the queued points and stop the running ones;
-        # ProcessPoolExecutor has no public way to stop a running call
+        # ProcessPoolExecutor has no public way to stop a running call. A point this process
+        # was writing is cleaned up by atomic_path; those of the stopped workers below.
+        unfinished = [t.point_id for f, t in futures.items() if not f.done()]
         procs = list((getattr(ex, "_processes", None) or {}).values())
         ex.shutdown(wait=False, cancel_futures=True)
         for proc in procs:
             proc.terminate()
+        for proc in procs:
+            proc.join(timeout=10)
+        _remove_partial(Path(out_dir), unfinished)
         raise
-    ex.shutdown(wait=True)
+    ex.shutdown(wait=False)     # all written: the workers exit while the summary and figures are made
 
 
-def _run_dask(tasks: list[PointTask], scheduler: str | None, jobs: int, on_done: OnDone) -> None:
+def _run_dask(tasks: list[PointTask], out_dir: str, scheduler: str | None, jobs: int,
+              on_done: OnDone) -> None:
+    """The workers compute (they need no disk shared with this process) and return the
+    outcomes; this process writes each point as it arrives."""
     try:
         from distributed import Client, LocalCluster, as_completed
     except ImportError:  # pragma: no cover - depends on the install
@@ -782,12 +911,13 @@ def _run_dask(tasks: list[PointTask], scheduler: str | None, jobs: int, on_done:
         futures = client.map(compute_point, tasks, pure=False)
         by_key = {f.key: t for f, t in zip(futures, tasks)}
         for fut in as_completed(futures):
+            task = by_key[fut.key]
             try:
-                out = fut.result()
+                rec = write_point(out_dir, task, fut.result())
             except Exception as err:
-                on_done(by_key[fut.key], None, err)
+                on_done(task, None, err)
             else:
-                on_done(by_key[fut.key], out, None)
+                on_done(task, rec, None)
             fut.release()
     except BaseException:
         client.cancel(futures)
@@ -850,15 +980,18 @@ def run_sweep(plan: SweepPlan, *, jobs: int | None = None, engine: str = "local"
 
     Parameters
     ----------
-    jobs : local worker processes (``local``) or LocalCluster workers (``dask`` without a
-        scheduler); default: the CPUs this process may use. 1 runs in this process.
+    jobs : processes computing points (``local``: this one and ``jobs - 1`` spawned workers,
+        one pool for the whole sweep) or LocalCluster workers (``dask`` without a scheduler);
+        default: the CPUs this process may use. 1 runs in this process only.
     engine : ``local`` (concurrent.futures processes) or ``dask`` (dask.distributed).
     scheduler : address of a running Dask scheduler, e.g. ``tcp://10.0.0.5:8786``; with the
         dask engine and no address a LocalCluster of ``jobs`` workers is started.
     retry_failed : also rerun points recorded as failed.
 
-    Each finished point is written as soon as it arrives; on KeyboardInterrupt the finished
-    points are kept, the summary of what is done is written and the interrupt propagates.
+    Each point is written as soon as it is computed, by the process that computed it (with
+    ``local``; with Dask by this process, so the workers need no disk shared with it), and only
+    its summary rows are kept here. On KeyboardInterrupt the finished points are kept, the
+    summary of what is done is written and the interrupt propagates.
     """
     from tqdm import tqdm
 
@@ -874,26 +1007,27 @@ def run_sweep(plan: SweepPlan, *, jobs: int | None = None, engine: str = "local"
     write_sweep_json(plan)
     todo = plan.to_run(retry_failed)
     by_id = {p.point_id: p for p in todo}
-    tasks = [PointTask(p.point_id, p.index, p.scenario, plan.controllers, str(plan.study.source))
-             for p in todo]
+    tasks = [PointTask.of(plan, p) for p in todo]
+    out_dir = os.path.abspath(plan.out_dir)             # the workers' cwd need not be ours
     result = SweepResult(plan=plan, summary=pd.DataFrame(),
                          skipped=[p.point_id for p in plan.points
                                   if not p.error and p.point_id in plan.done and p.point_id not in by_id])
-    engine_errors: dict[str, pd.DataFrame] = {}
+    rows: dict[str, pd.DataFrame] = {}  # point id -> its summary rows (new points, worker errors)
     failed = sum(1 for p in plan.points
                  if p.error or (p.point_id in plan.done_failed and p.point_id not in by_id))
     bar = tqdm(total=len(tasks), desc=plan.study.name, unit="pt", disable=None if progress else True,
                dynamic_ncols=True, leave=False)
     bar.set_postfix(failed=failed)
 
-    def on_done(task: PointTask, outcome: PointOutcome | None, err: BaseException | None) -> None:
+    def on_done(task: PointTask, rec: PointRecord | None, err: BaseException | None) -> None:
         nonlocal failed
         p = by_id[task.point_id]
-        if outcome is not None:
-            status, _ = _record(plan, p, outcome)
+        if rec is not None:        # written (by the worker, or here for Dask)
+            status = rec.status
+            rows[p.point_id] = rec.rows
         else:                      # not written: a rerun tries the point again
             status = "worker_error"
-            engine_errors[p.point_id] = pd.DataFrame(
+            rows[p.point_id] = pd.DataFrame(
                 {"controller": list(plan.controllers), "status": status,
                  "message": f"{type(err).__name__}: {err}"})
         result.ran.append(p.point_id)
@@ -905,14 +1039,14 @@ def run_sweep(plan: SweepPlan, *, jobs: int | None = None, engine: str = "local"
         if not tasks:
             pass
         elif engine == "dask":
-            _run_dask(tasks, scheduler, jobs, on_done)
+            _run_dask(tasks, out_dir, scheduler, jobs, on_done)
         elif jobs == 1 or len(tasks) == 1:
-            _run_serial(tasks, on_done)
+            _run_serial(tasks, out_dir, on_done)
         else:
-            _run_processes(tasks, min(jobs, len(tasks)), on_done)
+            _run_processes(tasks, out_dir, min(jobs, len(tasks)), on_done)
     finally:
         bar.close()
-        result.summary = collect_summary(plan, engine_errors)
+        result.summary = collect_summary(plan, rows)
         write_summary(plan.out_dir / "summary.csv", result.summary)
         result.files.append(plan.out_dir / "summary.csv")
     if plots and isinstance(plan.study.spec, SweepSpec):

@@ -294,6 +294,46 @@ def test_killed_sweep_resumes_without_recomputing(tmp_path):
     assert not list(out.rglob("*.tmp"))                  # no half-written file was left to read
 
 
+def test_ctrl_c_with_two_workers_exits_130_and_resumes(tmp_path):
+    # --jobs 2: this process and one spawned worker both compute and write points; Ctrl-C (SIGINT
+    # to the process group, as a terminal sends it) stops both, keeps what is finished and
+    # leaves no half-written file
+    Ns = [40, 50, 60, 70, 80, 90, 100, 110]
+    body = {"name": "ctrlc", "seed": 6, "controllers": ["adaptive"], "set": {"duration": 3.0},
+            "grid": [{"name": "N", "path": "controllers.adaptive.N", "values": Ns}]}
+    path = write_sweep(tmp_path, body)
+    out = tmp_path / "out"
+    proc = subprocess.Popen([str(DRILLCTL), "sweep", str(path), "--out", str(out), "--jobs", "2",
+                             "--no-progress", "--no-plots"], cwd=tmp_path, start_new_session=True,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    try:
+        deadline = time.monotonic() + 60
+        while not list(out.glob("points/*/point.json")):
+            assert proc.poll() is None, proc.stderr.read().decode()
+            assert time.monotonic() < deadline, "no point finished within 60 s"
+            time.sleep(0.01)
+        os.killpg(proc.pid, signal.SIGINT)
+        _, err = proc.communicate(timeout=30)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait(timeout=30)
+    assert proc.returncode == 130, err.decode()
+    assert "resume" in err.decode()
+    finished = [p.parent.name for p in out.glob("points/*/point.json")]
+    assert 1 <= len(finished) < len(Ns)
+    assert not list(out.rglob("*.tmp"))
+    assert len(pd.read_csv(out / "summary.csv")) == len(finished)
+    before = {pid: _stamp(out, pid) for pid in finished}
+    res = cli("sweep", str(path), "--out", str(out), "--jobs", "2", "--no-progress", "--no-plots")
+    assert res.exit_code == 0, res.output
+    assert f"ran {len(Ns) - len(finished)} points, skipped {len(finished)} finished" in res.output
+    for pid, stamp in before.items():
+        assert _stamp(out, pid) == stamp
+    summary = pd.read_csv(out / "summary.csv")
+    assert list(summary["N"]) == Ns and (summary["status"] == "ok").all()
+
+
 def test_interrupt_keeps_finished_points_and_rerun_computes_the_rest(tmp_path, monkeypatch):
     path = write_sweep(tmp_path, {"name": "intr", "controllers": ["lqg"], "set": {"duration": 0.2},
                                   "grid": [{"name": "g", "path": "noise.variance", "values": [0, 1, 2, 3, 4]}]})
@@ -337,7 +377,8 @@ def test_changed_base_scenario_reruns_points(tmp_path):
 
 @pytest.mark.filterwarnings("ignore:overflow encountered:RuntimeWarning")
 def test_failing_points_are_recorded_and_the_others_finish(tmp_path, monkeypatch):
-    # point 0 fine; point 1: omega_d = 1e200 makes Jx infinite (status non_finite); point 2: N = 2 is
+    # point 0 fine; point 1: omega_d = 1e200 puts the error past DIVERGED_ERROR at once (status
+    # diverged, recorded by the simulation itself); point 2: N = 2 is
     # rejected by the scenario validator (invalid); point 3: the simulation raises (error)
     path = write_sweep(tmp_path, {
         "name": "fails", "set": {"duration": 0.3},
@@ -358,13 +399,13 @@ def test_failing_points_are_recorded_and_the_others_finish(tmp_path, monkeypatch
     assert res.exit_code == 1, res.output
     s = pd.read_csv(out / "summary.csv", keep_default_na=False)
     status = {(r.point, r.controller): r.status for r in s.itertuples()}
-    assert status == {(0, "adaptive"): "ok", (0, "lqg"): "ok", (1, "adaptive"): "non_finite", (1, "lqg"): "non_finite",
+    assert status == {(0, "adaptive"): "ok", (0, "lqg"): "ok", (1, "adaptive"): "diverged", (1, "lqg"): "diverged",
                       (2, "adaptive"): "invalid", (2, "lqg"): "invalid",
                       (3, "adaptive"): "error", (3, "lqg"): "ok"}
     msg = dict(zip(zip(s.point, s.controller), s.message))
     assert "N = 2 must be >= n + 1" in msg[(2, "adaptive")]
     assert "injected failure" in msg[(3, "adaptive")]
-    assert math.isinf(float(s.loc[(s.point == 1) & (s.controller == "lqg"), "Jx"].iloc[0]))
+    assert "error |ε| > 1e+06" in msg[(1, "lqg")]
     assert (out / "f.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     meta = json.loads((out / "points" / s.loc[s.point == 3, "point_id"].iloc[0] / "point.json").read_text())
     assert meta["status"] == "error"
