@@ -20,6 +20,12 @@ _SET_HELP = ("Override a field: path.to.key=value (value read as YAML). List ite
              "e.g. --set controllers.adaptive.n=2 --set noise.variance=200. Repeatable.")
 
 
+def _write_text(path: Path, text: str) -> None:
+    from .io._atomic import write_text_atomic    # h5py comes with drillctl.io: import on use
+
+    write_text_atomic(path, text)
+
+
 def _fail(message: str) -> None:
     typer.echo(message, err=True)
     raise typer.Exit(EXIT_BAD_INPUT)
@@ -135,7 +141,7 @@ def report(results: Path = typer.Option(Path("results"), "--results", help="Fold
     else:
         table = render_markdown(paper_rows(runs))
         target = out or results / "paper_table.md"
-        target.write_text(table)
+        _write_text(target, table)
         typer.echo(table)
         if readme is not None:
             try:
@@ -148,7 +154,7 @@ def report(results: Path = typer.Option(Path("results"), "--results", help="Fold
 
         ctable = choice_table(scenarios, progress=True)
         results.mkdir(parents=True, exist_ok=True)
-        (results / "choices_table.md").write_text(ctable)
+        _write_text(results / "choices_table.md", ctable)
         typer.echo(ctable)
         if readme is not None:
             changed = update_block(readme, ctable, CHOICES_BEGIN, CHOICES_END)
@@ -173,7 +179,7 @@ def _sweep_report(sweeps: Path, readme: Optional[Path], nothing_else: bool) -> N
         typer.echo(f"sweep table: no results for {', '.join(absent)} under {sweeps}/ (skipped; make sweeps)",
                    err=True)
         table += f"\nNo results yet for {', '.join(absent)} (`make sweeps`).\n"
-    (sweeps / "claims_table.md").write_text(table)
+    _write_text(sweeps / "claims_table.md", table)
     typer.echo(table)
     if readme is not None:
         try:

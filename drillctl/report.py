@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from .core.simulate import Trace
+from .io._atomic import write_text_atomic
 
 __all__ = ["SCENARIOS", "SWEEPS", "Row", "paper_rows", "sweep_rows", "missing_sweeps", "render_markdown",
            "update_readme", "update_block", "settling_time"]
@@ -226,7 +227,7 @@ def update_block(readme: Path, table: str, begin: str = BEGIN, end: str = END) -
     new = re.sub(re.escape(begin) + ".*?" + re.escape(end), lambda _: f"{begin}\n{table}{end}", text,
                  flags=re.S)
     if new != text:
-        readme.write_text(new)
+        write_text_atomic(readme, new)
     return new != text
 
 

@@ -135,8 +135,16 @@ def test_adaptive_validation(kw):
         AdaptiveLQR("ad", **kw)
 
 
-def test_adaptive_edge_of_validation():
-    AdaptiveLQR("ad", n=3, N=4, N_min=4)       # N = n + 1 and N_min = N are allowed
+def test_adaptive_edge_of_validation(design_single):
+    """N = n + 1 and N_min = N are allowed, and such a controller runs: from the 4th sample on
+    it fits, and order 3 (one equation for three weights) is never accepted."""
+    ad = AdaptiveLQR("ad", n=3, N=4, N_min=4)
+    ad.reset(design_single)
+    rng = np.random.default_rng(5)
+    for _ in range(6):
+        u = ad.step(rng.normal(size=9), rng.normal(size=1), 60.0)
+        assert abs(u) <= design_single.u_max
+    assert ad.info()["ar_order"][0] <= 2
 
 
 # ---- AdaptiveLQR against independent references --------------------------------------------

@@ -269,3 +269,21 @@ def test_single_friction_fast_paths_equal_references(single_friction_traces):
         assert abs(fast.Eu[-1] - ref.Eu[-1]) / ref.Eu[-1] < 1e-9
         np.testing.assert_array_equal(fast.info["ar_order"], ref.info["ar_order"])
         assert fast.events == ref.events
+
+
+@pytest.mark.parametrize("n", [2, 3])
+def test_pure_sinusoids_at_the_default_guard(n):
+    """A noise-free sinusoid is exactly AR(2) with |roots| = 1 (SPEC §3): at the default
+    rho_max = 1 both paths accept AR(2) with θ = [2 cos ωTs, −1] at every frequency, instead of
+    letting rounding at the unit circle pick the order."""
+    Ts = 0.005
+    t = np.arange(220) * Ts
+    for freq in np.linspace(0.1, 20.0, 200):
+        w = 2 * np.pi * freq
+        f = 40.0 * np.sin(w * t + 0.3)
+        ref = fit_ar(f, n, cond_max=1e8, rho_max=1.0)
+        theta = np.zeros(n)
+        order, _ = kernels.ar_fit(f, n, 1e8, 1.0, theta)
+        assert ref.order == order == 2, freq
+        np.testing.assert_allclose(ref.theta, [2 * np.cos(w * Ts), -1.0], rtol=1e-6, atol=1e-7)
+        np.testing.assert_allclose(theta[:2], ref.theta, rtol=1e-6, atol=1e-9)

@@ -259,3 +259,14 @@ def test_closed_loop_substep_convergence(single_friction_traces):
     assert coarse.status == fine.status == "ok"
     assert abs(coarse.Jx[-1] - fine.Jx[-1]) / fine.Jx[-1] < 1e-4
     assert np.max(np.abs(coarse.eps - fine.eps)) < 1e-3 * np.max(np.abs(fine.eps))
+
+
+def test_grazing_event_is_taken_at_the_node(plant):
+    """When the cached propagator flags a node that the recomputed exponential puts inside the
+    mode (a ~1 ulp disagreement), _locate takes the crossing at the node instead of failing."""
+    integ = HybridIntegrator(plant, (3,), TS, 5, Q_DEFAULT)
+    x = np.zeros(9)
+    x[7] = 10.0                                     # slipping forwards, far from the band
+    coeffs = np.concatenate([[60.0], [TABLE2.slip_branch(10.0, 1)], [0.0, 0.0], [0.0, 0.0]])
+    tau, j, new_mode = integ._locate(x, integ.h, (1,), (TABLE2,), coeffs, 1.0)
+    assert (tau, j, new_mode) == (integ.h, 0, STICK)

@@ -6,7 +6,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["ARFit", "fit_ar", "hankel_lags", "spectral_radius"]
+__all__ = ["ARFit", "fit_ar", "hankel_lags", "spectral_radius", "RHO_TOL"]
+
+#: relative slack of the stability guard: ρ(G) ≤ rho_max·(1 + RHO_TOL) is accepted. A noise-free
+#: sinusoid is exactly AR(2) with |roots| = 1 ± ~1e-15; without the slack, rounding (and which of
+#: np.roots or the Schur–Cohn test computes ρ) would decide whether rho_max = 1 accepts it.
+RHO_TOL = 1e-9
 
 
 @dataclass(frozen=True)
@@ -70,7 +75,7 @@ def fit_ar(f: np.ndarray, n: int, cond_max: float = np.inf, rho_max: float = np.
             continue
         theta = Vt.T @ ((U.T @ y) / s)                       # Θ = H⁺ y  (37)
         rho = spectral_radius(theta)
-        if rho > rho_max or not np.all(np.isfinite(theta)):
+        if rho > rho_max * (1.0 + RHO_TOL) or not np.all(np.isfinite(theta)):
             continue
         return ARFit(theta=theta, order=order, cond=cond, rho=rho)
     return ARFit(theta=np.zeros(0), order=0, cond=np.inf, rho=0.0)

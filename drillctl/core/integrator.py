@@ -308,8 +308,17 @@ class HybridIntegrator:
                 else:
                     new_mode = STICK
                 best = (tau, j, new_mode)
-        if best is None:  # the node was outside only by rounding at hi: accept the node
-            raise IntegrationError("event detected but not located")
+        if best is None:
+            # The node was outside only by rounding: the cached propagator that flagged it and
+            # the expm recomputed here differ by ~1 ulp. Take the crossing at the node itself,
+            # for the friction closest to its boundary (a grazing contact, not a failure).
+            def margin(j):
+                om, law = x_hi[self.vel_idx[j]], laws[j]
+                return law.phi_c - abs(om) if modes[j] == STICK else modes[j] * om - law.phi_c
+            j = min(range(len(modes)), key=margin)
+            om = x_hi[self.vel_idx[j]]
+            new_mode = (SLIP_POS if om > 0 else SLIP_NEG) if modes[j] == STICK else STICK
+            best = (hi, j, new_mode)
         return best
 
 

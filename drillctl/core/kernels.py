@@ -20,6 +20,8 @@ import math
 import numpy as np
 from numba import njit
 
+from .ar import RHO_TOL
+
 __all__ = ["ar_fit", "ar_forecast_term", "schur_cohn_within", "advance_smooth",
            "EVENT", "DONE", "PARTIAL"]
 
@@ -192,10 +194,11 @@ def ar_fit(f, n, cond_max, rho_max, theta_out):
                 finite = False
         if not finite:
             continue
+        r_accept = rho_max * (1.0 + RHO_TOL)                # the same slack as fit_ar
         if order == 1:
-            if abs(theta_out[0]) > rho_max:                 # ρ(G) = |θ_1|
+            if abs(theta_out[0]) > r_accept:                # ρ(G) = |θ_1|
                 continue
-        elif not schur_cohn_within(theta_out, order, rho_max):
+        elif not schur_cohn_within(theta_out, order, r_accept):
             continue
         return order, cond
     return 0, np.inf

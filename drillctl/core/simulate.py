@@ -198,7 +198,7 @@ def simulate(problem: Problem, controller: Controller, design: Design | None = N
             break
         # integrate [t_k, t_{k+1}], split where a friction stage starts
         t_next = float(t[k + 1])
-        seg_ends = [b for b in breaks if tk < b < t_next - 1e-12] + [t_next]
+        seg_ends = [b for b in breaks if tk + 1e-12 < b < t_next - 1e-12] + [t_next]
         a, dJ = tk, 0.0
         for b in seg_ends:
             laws_a, rs = stage_at(a) if a != tk else (laws, r)
