@@ -257,21 +257,31 @@ def _stamp(out: Path, point_id: str) -> dict[str, tuple[int, int]]:
     return {f.name: (f.stat().st_ino, f.stat().st_mtime_ns) for f in sorted(d.iterdir())}
 
 
+def _start_sweep_and_wait_for_a_point(path: Path, out: Path, cwd: Path, jobs: int) -> subprocess.Popen:
+    """Start `drillctl sweep` in its own process group; return once a point has finished."""
+    proc = subprocess.Popen([str(DRILLCTL), "sweep", str(path), "--out", str(out), "--jobs", str(jobs),
+                             "--no-progress", "--no-plots"], cwd=cwd, start_new_session=True,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    deadline = time.monotonic() + 60
+    while not list(out.glob("points/*/point.json")):
+        if proc.poll() is not None:
+            raise AssertionError(proc.stderr.read().decode())
+        if time.monotonic() >= deadline:
+            proc.kill()
+            proc.wait(timeout=30)
+            raise AssertionError("no point finished within 60 s")
+        time.sleep(0.01)
+    return proc
+
+
 def test_killed_sweep_resumes_without_recomputing(tmp_path):
     Ns = [40, 50, 60, 70, 80, 90, 100, 110]
     body = {"name": "killme", "seed": 5, "controllers": ["adaptive"], "set": {"duration": 3.0},
             "grid": [{"name": "N", "path": "controllers.adaptive.N", "values": Ns}]}
     path = write_sweep(tmp_path, body)
     out = tmp_path / "out"
-    proc = subprocess.Popen([str(DRILLCTL), "sweep", str(path), "--out", str(out), "--jobs", "1",
-                             "--no-progress", "--no-plots"], cwd=tmp_path, start_new_session=True,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    proc = _start_sweep_and_wait_for_a_point(path, out, tmp_path, jobs=1)
     try:
-        deadline = time.monotonic() + 60
-        while not list(out.glob("points/*/point.json")):
-            assert proc.poll() is None, proc.stderr.read().decode()
-            assert time.monotonic() < deadline, "no point finished within 60 s"
-            time.sleep(0.01)
         os.killpg(proc.pid, signal.SIGKILL)             # a crash: no clean-up at all
     finally:
         proc.wait(timeout=30)
@@ -303,15 +313,8 @@ def test_ctrl_c_with_two_workers_exits_130_and_resumes(tmp_path):
             "grid": [{"name": "N", "path": "controllers.adaptive.N", "values": Ns}]}
     path = write_sweep(tmp_path, body)
     out = tmp_path / "out"
-    proc = subprocess.Popen([str(DRILLCTL), "sweep", str(path), "--out", str(out), "--jobs", "2",
-                             "--no-progress", "--no-plots"], cwd=tmp_path, start_new_session=True,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    proc = _start_sweep_and_wait_for_a_point(path, out, tmp_path, jobs=2)
     try:
-        deadline = time.monotonic() + 60
-        while not list(out.glob("points/*/point.json")):
-            assert proc.poll() is None, proc.stderr.read().decode()
-            assert time.monotonic() < deadline, "no point finished within 60 s"
-            time.sleep(0.01)
         os.killpg(proc.pid, signal.SIGINT)
         _, err = proc.communicate(timeout=30)
     finally:
