@@ -39,6 +39,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from table import render   # benchmarks/table.py, beside this script
 
 ROOT = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent
@@ -89,13 +90,12 @@ def timed_process(cmd: list[str], repeats: int, cwd: Path = ROOT, env: dict | No
 
 def bench_controller(quick: bool) -> dict:
     from drillctl.controllers import AdaptiveLQR
-    from drillctl.core.plant import reference
     from drillctl.core.simulate import design_for, simulate
 
     problem = load("single_friction").to_problem()
     design = design_for(problem)
     tr = simulate(problem, AdaptiveLQR("adaptive"))           # the measurements to replay (and warm-up)
-    u_d = reference(problem.plant, problem.omega_d, problem.laws_at(0.0), problem.friction_bodies).u_d
+    u_d = problem.stages().at(0.0).ref.u_d
     n_aug = 25 if quick else 80
 
     def replay(path: str, n_samples: int):
@@ -134,13 +134,12 @@ def bench_controller(quick: bool) -> dict:
 def bench_integrator() -> dict:
     from drillctl.controllers import AdaptiveLQR
     from drillctl.core.integrator import HybridIntegrator
-    from drillctl.core.plant import reference
     from drillctl.core.simulate import simulate
 
     problem = load("single_friction").to_problem()
     tr = simulate(problem, AdaptiveLQR("adaptive"))
-    laws = problem.laws_at(0.0)
-    r = reference(problem.plant, problem.omega_d, laws, problem.friction_bodies)
+    stage = problem.stages().at(0.0)
+    laws, r = stage.laws, stage.ref
     out = {}
     for fast in (True, False):
         integ = HybridIntegrator(problem.plant, problem.friction_bodies, problem.Ts, problem.substeps,
@@ -416,80 +415,31 @@ def bench_jit() -> dict:
             "cache_load_s": first_warm - again, "numba_import_s": (numba_us[0] / 1e6) if numba_us else None}
 
 
-# ---- report --------------------------------------------------------------------------------------
+def machine() -> dict:
+    """The machine and library versions a run was measured on."""
+    import numba
+    import scipy
 
-def status(ok: bool | None) -> str:
-    return "-" if ok is None else ("MET" if ok else "MISSED")
+    return {"cpus": os.cpu_count(), "platform": platform.platform(), "python": platform.python_version(),
+            "numpy": np.__version__, "scipy": scipy.__version__, "numba": numba.__version__,
+            "blas_threads": os.environ.get("OPENBLAS_NUM_THREADS"), "load_before": loadavg()}
 
 
-def render(res: dict) -> str:
-    lines = []
-    row = lambda *c: lines.append(f"{c[0]:<44} {c[1]:>12} {c[2]:>14} {c[3]:>9}  {c[4]}")
-    row("benchmark (median)", "shipped", "baseline", "ratio", "target")
-    lines.append("-" * 100)
-    c = res.get("controller")
-    if c:
-        row("controller step [µs/call]", f"{c['fast_us']:.1f}", f"{c['augmented_us']:.0f} aug", 
-            f"{c['ratio_augmented_over_fast']:.0f}x",
-            f"<= 20 µs, >= 100x: {status(c['fast_us'] <= 20 and c['ratio_augmented_over_fast'] >= 100)}"
-            f"  (paper: {PAPER_CALL_US:.0f} µs)")
-        row("  vs numpy structured path [µs/call]", f"{c['fast_us']:.1f}", f"{c['structured_us']:.1f} str",
-            f"{c['ratio_structured_over_fast']:.1f}x", f"max |Δu|/max(1,|u|) = {c['max_rel_du_fast_vs_structured']:.1e}")
-    i = res.get("integrator")
-    if i:
-        row("plant integration [µs/sample interval]", f"{i['fast_us']:.1f}", f"{i['python_us']:.1f} py",
-            f"{i['ratio_python_over_fast']:.1f}x", f"Jx rel diff {i['rel_dJx_fast_vs_python']:.1e}")
-    w = res.get("whole_run")
-    if w:
-        for name, v in w.items():
-            tgt = f"<= 0.25 s: {status(v['fast_s'] <= 0.25)}"
-            row(f"single_friction run, {name} [s]", f"{v['fast_s']:.3f}", f"{v['reference_s']:.3f} ref",
-                f"{v['ratio']:.1f}x", tgt)
-    a = res.get("accuracy")
-    if a:
-        for r in a["rows"]:
-            extra = ""
-            if "rel_dJx_python_integrator" in r:
-                extra = f"  vs py integ {r['rel_dJx_python_integrator']:.0e}"
-            if "rel_dJx_structured_controller" in r:
-                extra += f", vs str ctrl {r['rel_dJx_structured_controller']:.0e}"
-            row(f"Jx {r['scenario']}/{r['controller']} (x16 subst.)", f"{r['Jx']:.6f}", f"{r['Jx_x16']:.6f}",
-                f"{r['rel_err']:.0e}", f"<= 1e-4: {status(r['rel_err'] <= 1e-4)}{extra}")
-    p = res.get("cli")
-    if p:
-        row("drillctl run single_friction (process) [s]", f"{p['run_s']:.2f}", "", "",
-            f"--no-plots {p['run_no_plots_s']:.2f} s; start-up (--version) {p['version_s']:.2f} s")
-    s = res.get("sweep")
-    if s:
-        for j in (1, 2):
-            v = s[f"jobs{j}"]
-            row(f"sweep, {j} worker(s) [points/s]", f"{v['points_per_s_steady']:.2f}", "", "",
-                f"steady (warm pool); drillctl sweep end to end {v['points_per_s_end_to_end']:.2f} pts/s "
-                f"({s['points']} pts in {v['drillctl_sweep_wall_s']:.1f} s)")
-        row("sweep, 2 vs 1 workers", "", "", f"{s['ratio_steady']:.3f}x",
-            f">= 1.8x: {status(s['ratio_steady'] >= 1.8)} (steady); end to end {s['ratio_end_to_end']:.2f}x; "
-            f"machine ceiling now {s['machine_two_process_ratio']:.2f}x")
-    m = res.get("paper")
-    if m:
-        row("make paper (process) [s]", f"{m['wall_s']:.1f}", "", "", f"<= 300 s: {status(m['wall_s'] <= 300)}")
-        if "sweeps_wall_s" in m:
-            if "sweeps_jobs1_wall_s" in m:
-                row("make sweeps JOBS=2 (Figs 6/18/19) [s]", f"{m['sweeps_wall_s']:.1f}",
-                    f"{m['sweeps_jobs1_wall_s']:.1f} JOBS=1", f"{m['sweeps_ratio_jobs2']:.2f}x",
-                    f"paper + sweeps {m['wall_s'] + m['sweeps_wall_s']:.1f} s")
-            else:
-                row("make sweeps JOBS=2 (Figs 6/18/19) [s]", f"{m['sweeps_wall_s']:.1f}", "", "",
-                    f"paper + sweeps {m['wall_s'] + m['sweeps_wall_s']:.1f} s")
-    jt = res.get("jit")
-    if jt:
-        row("numba first start: compile [s]", f"{jt['jit_compile_s']:.1f}", "", "",
-            f"warm start: import numba + load the cache {jt['cache_load_s']:.2f} s "
-            f"(import numba alone {jt['numba_import_s'] or float('nan'):.2f} s)")
-    lines.append("-" * 100)
-    mach = res["machine"]
-    lines.append(f"{mach['cpus']} CPUs, {mach['platform']}, python {mach['python']}, numpy {mach['numpy']}, "
-                 f"numba {mach['numba']}; load average {mach['load_before']} -> {res['load_after']}")
-    return "\n".join(lines)
+def targets(res: dict) -> dict[str, bool]:
+    """Whether each target of the performance issue is met in this run."""
+    c, w, a = res["controller"], res["whole_run"], res["accuracy"]
+    out = {
+        "controller_step_le_20us": c["fast_us"] <= TARGETS["controller_us"],
+        "controller_ge_100x_augmented": c["ratio_augmented_over_fast"] >= TARGETS["controller_ratio"],
+        "single_friction_run_le_0.25s": all(v["fast_s"] <= TARGETS["run_s"] for v in w.values()),
+        "single_friction_Jx_within_1e-4_of_x16": all(r["rel_err"] <= TARGETS["run_acc"] for r in a["rows"]
+                                                     if r["scenario"] == "single_friction"),
+    }
+    if "sweep" in res:
+        out["sweep_2_workers_ge_1.8x"] = res["sweep"]["ratio_steady"] >= TARGETS["sweep_ratio"]
+    if "paper" in res:
+        out["make_paper_le_5min"] = res["paper"]["wall_s"] <= TARGETS["paper_s"]
+    return out
 
 
 def main(argv=None) -> int:
@@ -505,15 +455,8 @@ def main(argv=None) -> int:
                     help="rewrite the bench-table block of this README with the table of this run")
     args = ap.parse_args(argv)
 
-    import numba
-    import scipy
-
-    res: dict = {"machine": {"cpus": os.cpu_count(), "platform": platform.platform(),
-                             "python": platform.python_version(), "numpy": np.__version__,
-                             "scipy": scipy.__version__, "numba": numba.__version__,
-                             "blas_threads": os.environ.get("OPENBLAS_NUM_THREADS"),
-                             "load_before": loadavg()},
-                 "started": time.strftime("%Y-%m-%dT%H:%M:%S"), "quick": args.quick, "loadavg": {}}
+    res: dict = {"machine": machine(), "started": time.strftime("%Y-%m-%dT%H:%M:%S"),
+                 "quick": args.quick, "loadavg": {}}
     sections = [("controller", lambda: bench_controller(args.quick)), ("integrator", bench_integrator),
                 ("whole_run", lambda: bench_whole_run(args.quick)), ("accuracy", lambda: bench_accuracy(args.quick)),
                 ("cli", lambda: bench_cli(args.quick)), ("jit", bench_jit)]
@@ -528,19 +471,8 @@ def main(argv=None) -> int:
         res["loadavg"][name] = loadavg()
         print(f"[bench] {name}: {time.perf_counter() - t0:.1f} s", file=sys.stderr, flush=True)
     res["load_after"] = loadavg()
-    c, w, a = res["controller"], res["whole_run"], res["accuracy"]
-    res["targets"] = {
-        "controller_step_le_20us": c["fast_us"] <= TARGETS["controller_us"],
-        "controller_ge_100x_augmented": c["ratio_augmented_over_fast"] >= TARGETS["controller_ratio"],
-        "single_friction_run_le_0.25s": all(v["fast_s"] <= TARGETS["run_s"] for v in w.values()),
-        "single_friction_Jx_within_1e-4_of_x16": all(r["rel_err"] <= TARGETS["run_acc"] for r in a["rows"]
-                                                     if r["scenario"] == "single_friction"),
-    }
-    if "sweep" in res:
-        res["targets"]["sweep_2_workers_ge_1.8x"] = res["sweep"]["ratio_steady"] >= TARGETS["sweep_ratio"]
-    if "paper" in res:
-        res["targets"]["make_paper_le_5min"] = res["paper"]["wall_s"] <= TARGETS["paper_s"]
-    table = render(res)
+    res["targets"] = targets(res)
+    table = render(res, PAPER_CALL_US)
     print(table)
     res["table"] = table
     args.out.parent.mkdir(parents=True, exist_ok=True)

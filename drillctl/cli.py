@@ -7,7 +7,9 @@ from typing import List, Optional
 import typer
 
 from . import __version__
-from .scenario import ScenarioError, json_schema, load_scenario
+from .atomic import write_text_atomic
+from .errors import InputError
+from .scenario import json_schema, load_scenario
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
                   help="Simulate a DC-motor-driven drill string under adaptive LQR and LQG control "
@@ -18,12 +20,6 @@ EXIT_RUN_FAILED = 1
 
 _SET_HELP = ("Override a field: path.to.key=value (value read as YAML). List items by index or name, "
              "e.g. --set controllers.adaptive.n=2 --set noise.variance=200. Repeatable.")
-
-
-def _write_text(path: Path, text: str) -> None:
-    from .io._atomic import write_text_atomic    # h5py comes with drillctl.io: import on use
-
-    write_text_atomic(path, text)
 
 
 def _fail(message: str) -> None:
@@ -67,7 +63,7 @@ def run(scenario: Path = typer.Argument(..., help="Scenario YAML file."),
 
     try:
         scn = load_scenario(scenario, set_)
-    except ScenarioError as err:
+    except InputError as err:
         _fail(str(err))
     out_dir = out or Path("results") / scn.name
     try:
@@ -93,7 +89,7 @@ def validate(scenario: List[Path] = typer.Argument(..., help="Scenario YAML file
     for path in scenario:
         try:
             scn = load_scenario(path, set_)
-        except ScenarioError as err:
+        except InputError as err:
             typer.echo(str(err), err=True)
             bad += 1
             continue
@@ -130,7 +126,7 @@ def report(results: Path = typer.Option(Path("results"), "--results", help="Fold
     """
     from .report import SCENARIOS, load_runs, paper_rows, render_markdown, update_readme
 
-    runs = load_runs(results)
+    runs, plants = load_runs(results)
     missing = [s for s in SCENARIOS if s not in runs]
     do_sweeps = sweeps.is_dir() if sweep_table is None else sweep_table
     if missing and not do_sweeps:
@@ -139,9 +135,9 @@ def report(results: Path = typer.Option(Path("results"), "--results", help="Fold
         typer.echo(f"Section 4.1-4.4 table skipped: no traces for {', '.join(missing)} under {results}/ "
                    "(make paper)", err=True)
     else:
-        table = render_markdown(paper_rows(runs))
+        table = render_markdown(paper_rows(runs, plants))
         target = out or results / "paper_table.md"
-        _write_text(target, table)
+        write_text_atomic(target, table)
         typer.echo(table)
         if readme is not None:
             try:
@@ -154,7 +150,7 @@ def report(results: Path = typer.Option(Path("results"), "--results", help="Fold
 
         ctable = choice_table(scenarios, progress=True)
         results.mkdir(parents=True, exist_ok=True)
-        _write_text(results / "choices_table.md", ctable)
+        write_text_atomic(results / "choices_table.md", ctable)
         typer.echo(ctable)
         if readme is not None:
             changed = update_block(readme, ctable, CHOICES_BEGIN, CHOICES_END)
@@ -179,7 +175,7 @@ def _sweep_report(sweeps: Path, readme: Optional[Path], nothing_else: bool) -> N
         typer.echo(f"sweep table: no results for {', '.join(absent)} under {sweeps}/ (skipped; make sweeps)",
                    err=True)
         table += f"\nNo results yet for {', '.join(absent)} (`make sweeps`).\n"
-    _write_text(sweeps / "claims_table.md", table)
+    write_text_atomic(sweeps / "claims_table.md", table)
     typer.echo(table)
     if readme is not None:
         try:
@@ -201,8 +197,8 @@ def compare(runs: List[Path] = typer.Argument(..., help="Result folders written 
     """
     import h5py
 
+    from .figures.run import plot_run
     from .io.traces import load_traces
-    from .plots import plot_run
     from .scenario import parse_scenario
 
     merged = {}
@@ -270,11 +266,11 @@ def sweep(file: Path = typer.Argument(..., help="Sweep YAML file (kind: sweep or
     (diverged, raised, NaN, rejected by the scenario validator), 2 for bad input, 130 when
     interrupted (rerun the same command to resume).
     """
-    from .sweep import SweepError, default_out_dir, load_study
+    from .sweep import default_out_dir, load_study
 
     try:
         study = load_study(file, set_)
-    except SweepError as err:
+    except InputError as err:
         _fail(str(err))
     out_dir = out or default_out_dir(study)
     if study.spec.kind == "ar_prediction":
@@ -284,25 +280,17 @@ def sweep(file: Path = typer.Argument(..., help="Sweep YAML file (kind: sweep or
 
     try:
         plan = plan_sweep(study, out_dir)
-    except SweepError as err:
+    except InputError as err:
         _fail(str(err))
     todo = plan.to_run(retry_failed)
     if dry_run or not quiet:
-        axes = " x ".join(f"{a.name} ({len(a.points())})" for a in study.spec.grid)
-        zips = " x ".join("zip(" + ", ".join(a.name for a in z.axes) + f") ({len(z.axes[0].points())})"
-                          for z in study.spec.zip)
-        derived = ", ".join(d.name for d in study.spec.derived)
-        typer.echo(f"{study.name}: {len(plan.points)} points [{' x '.join(s for s in (axes, zips) if s)}"
-                   f"{'; derived ' + derived if derived else ''}], controllers {', '.join(plan.controllers)}, "
-                   f"base {study.base_path}")
-        typer.echo(f"  done: {len(plan.done)} ({len(plan.done_failed)} failed), invalid: {len(plan.invalid)}, "
-                   f"to run: {len(todo)}  -> {out_dir}")
+        _print_plan(plan, todo, out_dir)
     if dry_run:
         return
     try:
         result = run_sweep(plan, jobs=jobs, engine=engine, scheduler=scheduler, retry_failed=retry_failed,
                            progress=progress, plots=plots)
-    except SweepError as err:
+    except InputError as err:
         _fail(str(err))
     except KeyboardInterrupt:
         typer.echo(f"\ninterrupted: finished points are kept in {out_dir}; run the same command to resume",
@@ -314,18 +302,36 @@ def sweep(file: Path = typer.Argument(..., help="Sweep YAML file (kind: sweep or
         typer.echo(f"ran {len(result.ran)} points, skipped {len(result.skipped)} finished, "
                    f"{n_bad} failed; wrote {', '.join(str(p) for p in result.files)}")
     if n_bad:
-        bad = s[s["status"] != "ok"].drop_duplicates("point_id")
-        for _, row in bad.head(10).iterrows():
-            vals = ", ".join(f"{n}={row[n]}" for n in plan.value_names)
-            typer.echo(f"point {row['point']} ({vals}): {row['status']}: {str(row['message'])[:200]}", err=True)
-        if len(bad) > 10:
-            typer.echo(f"... and {len(bad) - 10} more (see summary.csv)", err=True)
+        _print_failures(s, plan.value_names)
         raise typer.Exit(EXIT_RUN_FAILED)
+
+
+def _print_plan(plan, todo: list, out_dir: Path) -> None:
+    """What a sweep will do: its points and axes, what is done, what will run."""
+    spec = plan.study.spec
+    axes = " x ".join(f"{a.name} ({len(a.points())})" for a in spec.grid)
+    zips = " x ".join("zip(" + ", ".join(a.name for a in z.axes) + f") ({len(z.axes[0].points())})"
+                      for z in spec.zip)
+    derived = ", ".join(d.name for d in spec.derived)
+    typer.echo(f"{plan.study.name}: {len(plan.points)} points [{' x '.join(s for s in (axes, zips) if s)}"
+               f"{'; derived ' + derived if derived else ''}], controllers {', '.join(plan.controllers)}, "
+               f"base {plan.study.base_path}")
+    typer.echo(f"  done: {len(plan.done)} ({len(plan.done_failed)} failed), invalid: {len(plan.invalid)}, "
+               f"to run: {len(todo)}  -> {out_dir}")
+
+
+def _print_failures(summary, value_names) -> None:
+    """The first ten points that did not finish ok, on stderr."""
+    bad = summary[summary["status"] != "ok"].drop_duplicates("point_id")
+    for _, row in bad.head(10).iterrows():
+        vals = ", ".join(f"{n}={row[n]}" for n in value_names)
+        typer.echo(f"point {row['point']} ({vals}): {row['status']}: {str(row['message'])[:200]}", err=True)
+    if len(bad) > 10:
+        typer.echo(f"... and {len(bad) - 10} more (see summary.csv)", err=True)
 
 
 def _ar_prediction(study, out_dir: Path, dry_run: bool, plots: bool, quiet: bool) -> None:
     from .studies.ar_prediction import run_ar_prediction
-    from .sweep import SweepError
 
     spec = study.spec
     if dry_run or not quiet:
@@ -337,7 +343,7 @@ def _ar_prediction(study, out_dir: Path, dry_run: bool, plots: bool, quiet: bool
         return
     try:
         res, summary, files = run_ar_prediction(study, out_dir, plots=plots)
-    except SweepError as err:
+    except InputError as err:
         _fail(str(err))
     if res is None:
         typer.echo(f"the {spec.controller} run failed: {summary['message'].iloc[0]}", err=True)

@@ -1,18 +1,47 @@
-"""Run a scenario: simulate every controller, write traces, summary and figures."""
+"""Run a scenario: simulate every controller, write traces, summary and figures.
+
+:func:`run_controller` is the one way drillctl runs a controller on a problem (``run``, the
+sweep points and the reports use it): a controller that raises is recorded as that run's
+failure, never as a crash of drillctl.
+"""
 from __future__ import annotations
 
 import traceback
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any, Callable
 
 import numpy as np
 import pandas as pd
 
 from . import __version__
-from .core.simulate import Trace, simulate
+from .core.contract import Controller
+from .core.simulate import Problem, Trace, simulate
 from .scenario import Scenario
 
-__all__ = ["RunResult", "run_scenario"]
+__all__ = ["RunResult", "run_scenario", "run_controller", "root_attrs"]
+
+
+def run_controller(problem: Problem, controller: Controller,
+                   progress: Callable[[int], None] | None = None) -> Trace:
+    """:func:`drillctl.core.simulate.simulate`, with failures recorded in the trace's status:
+    ``error`` when the controller (or the integrator) raised, with the exception and the last
+    frames of its traceback as message; ``non_finite`` when the run ended with a non-finite
+    Jx or Eu; ``diverged`` as set by ``simulate``. KeyboardInterrupt propagates."""
+    try:
+        tr = simulate(problem, controller, progress=progress)
+    except Exception as err:                                 # recorded; the other runs go on
+        return Trace.empty(problem.plant.n_states, len(problem.frictions), "error",
+                           f"{type(err).__name__}: {err}\n{traceback.format_exc(limit=3)}")
+    if tr.status == "ok" and not (np.isfinite(tr.Jx[-1]) and np.isfinite(tr.Eu[-1])):
+        tr.status, tr.message = "non_finite", f"Jx = {tr.Jx[-1]}, Eu = {tr.Eu[-1]} at t = {tr.t[-1]:.4f} s"
+    return tr
+
+
+def root_attrs(scn: Scenario, **extra: Any) -> dict[str, Any]:
+    """The root attributes of a traces.h5 written for ``scn`` (plus ``extra``)."""
+    return {"scenario": scn.name, "scenario_yaml": scn.to_yaml(), "drillctl_version": __version__,
+            "seed": scn.noise.seed, **extra}
 
 
 @dataclass
@@ -35,13 +64,6 @@ class RunResult:
     @property
     def ok(self) -> bool:
         return bool((self.summary["status"] == "ok").all())
-
-
-def _failed_trace(nx: int, m: int, message: str) -> Trace:
-    z = np.zeros(0)
-    return Trace(t=z, x=np.zeros((0, nx)), eps=np.zeros((0, nx)), u=z, f=np.zeros((0, m)), Jx=z,
-                 Eu=z, ctrl_ns=np.zeros(0, dtype=np.int64), info={}, events=0, status="error",
-                 message=message)
 
 
 def run_scenario(scn: Scenario, out_dir: Path, *, plots: bool = True, progress: bool = True,
@@ -68,8 +90,7 @@ def run_scenario(scn: Scenario, out_dir: Path, *, plots: bool = True, progress: 
         if unknown:
             raise ValueError(f"no controller named {sorted(unknown)} in {scn.name}")
         controllers = [c for c in controllers if c.name in only]
-    root_attrs = {"scenario": scn.name, "scenario_yaml": scn.to_yaml(), "drillctl_version": __version__,
-                  "seed": scn.noise.seed}
+    attrs = root_attrs(scn)
     traces: dict[str, Trace] = {}
     h5 = out_dir / "traces.h5"
     K = problem.n_samples
@@ -79,14 +100,10 @@ def run_scenario(scn: Scenario, out_dir: Path, *, plots: bool = True, progress: 
         for ctrl in controllers:
             bar.set_description(f"{scn.name}: {ctrl.name}")
             start = bar.n
-            try:
-                trace = simulate(problem, ctrl, progress=lambda k: bar.update(start + k - bar.n))
-            except Exception as err:  # recorded, the other controllers still run
-                trace = _failed_trace(problem.plant.n_states, len(problem.frictions),
-                                      f"{type(err).__name__}: {err}\n{traceback.format_exc(limit=3)}")
+            trace = run_controller(problem, ctrl, progress=lambda k: bar.update(start + k - bar.n))
             bar.update(start + K - bar.n)
             traces[ctrl.name] = trace
-            write_traces(h5, traces, problem.plant, problem.friction_bodies, root_attrs)
+            write_traces(h5, traces, problem.plant, problem.friction_bodies, attrs)
     finally:
         bar.close()
     summary = summary_table(scn.name, traces, problem.plant, scn.paper)
@@ -94,7 +111,7 @@ def run_scenario(scn: Scenario, out_dir: Path, *, plots: bool = True, progress: 
     write_summary(csv, summary)
     files = [h5, csv]
     if plots:
-        from .plots import plot_run
+        from .figures.run import plot_run
         ok = {k: v for k, v in traces.items() if v.t.size}
         if ok:
             files += plot_run(ok, problem.plant, out_dir, scn.description or scn.name)

@@ -345,16 +345,16 @@ def test_a_diverging_run_is_stopped_and_marked():
     stops there with status 'diverged' and the trace ends at that sample."""
     import numpy as np
 
-    from drillctl.controllers.base import Controller
+    from drillctl.core.contract import Controller
     from drillctl.core.friction import FrictionLaw, FrictionSchedule
     from drillctl.core.plant import Plant
     from drillctl.core.simulate import DIVERGED_ERROR, Problem, simulate
 
     class Runaway(Controller):
-        def reset(self, design):
-            self.design = design
+        def _reset_impl(self, design):
+            pass
 
-        def step(self, eps, f, u_d):
+        def _step_impl(self, eps, f, u_d):
             return 1e9            # u_max is 1e9 V here: the motor torque runs away
 
     plant = Plant(u_max=1e9)

@@ -17,8 +17,9 @@ from drillctl.core.friction import FrictionLaw, FrictionSchedule
 from drillctl.core.metrics import CONVERGED_TOL, converged, peak_to_peak, summary_metrics
 from drillctl.core.plant import Plant
 from drillctl.core.simulate import Problem, Trace, simulate
-from drillctl.io import load_traces, read_attrs, read_traces, summary_table, write_summary, write_traces
-from drillctl.plots import plot_run
+from drillctl.figures.run import plot_run
+from drillctl.io.summary import summary_table, write_summary
+from drillctl.io.traces import load_traces, read_attrs, read_traces, write_traces
 
 TABLE2 = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)   # SPEC §6, Table 2
 ROOT = {"scenario": "tiny", "scenario_yaml": "name: tiny\nduration: 0.3\n", "drillctl_version": "0.1.0",
@@ -278,6 +279,6 @@ def test_layers_do_not_leak() -> None:
     code = ("import sys, drillctl.core.metrics, drillctl.core.simulate;"
             "bad = [m for m in ('h5py', 'pandas', 'matplotlib', 'yaml') if m in sys.modules];"
             "assert not bad, bad;"
-            "import drillctl.plots;"
+            "import drillctl.figures.run;"
             "assert 'matplotlib.pyplot' not in sys.modules")
     subprocess.run([sys.executable, "-c", code], check=True)

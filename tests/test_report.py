@@ -12,8 +12,9 @@ from typer.testing import CliRunner
 
 from drillctl.cli import app
 from drillctl.core.simulate import Trace
+from drillctl.core.metrics import settling_time
 from drillctl.report import (SWEEP_BEGIN, SWEEP_END, SWEEPS, Row, missing_sweeps, paper_rows,
-                             render_markdown, settling_time, sweep_rows, update_block)
+                             render_markdown, sweep_rows, update_block)
 
 
 # ---- synthetic traces --------------------------------------------------------------------

@@ -18,7 +18,8 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
-import drillctl.sweep as sweep_mod
+import drillctl.runner as runner_mod
+import drillctl.sweep.point as point_mod
 from drillctl.cli import app
 from drillctl.studies.ar_prediction import forecast_window
 from drillctl.studies.expr import Expr, ExprError
@@ -342,7 +343,7 @@ def test_interrupt_keeps_finished_points_and_rerun_computes_the_rest(tmp_path, m
                                   "grid": [{"name": "g", "path": "noise.variance", "values": [0, 1, 2, 3, 4]}]})
     out = tmp_path / "out"
     calls: list[int] = []
-    real = sweep_mod.compute_point
+    real = point_mod.compute_point
 
     def flaky(task):
         calls.append(task.index)
@@ -350,12 +351,12 @@ def test_interrupt_keeps_finished_points_and_rerun_computes_the_rest(tmp_path, m
             raise KeyboardInterrupt                      # Ctrl-C during the third point
         return real(task)
 
-    monkeypatch.setattr(sweep_mod, "compute_point", flaky)
+    monkeypatch.setattr(point_mod, "compute_point", flaky)
     res = cli("sweep", str(path), "--out", str(out), "--jobs", "1", "--no-progress")
     assert res.exit_code == 130 and "resume" in res.output
     assert len(pd.read_csv(out / "summary.csv")) == 2    # the summary of what is done
     calls.clear()
-    monkeypatch.setattr(sweep_mod, "compute_point", real)
+    monkeypatch.setattr(point_mod, "compute_point", real)
     plan = plan_sweep(load_study(path), out)
     assert len(plan.done) == 2 and len(plan.to_run()) == 3
     result = run_sweep(plan, jobs=1, progress=False, plots=False)
@@ -389,14 +390,14 @@ def test_failing_points_are_recorded_and_the_others_finish(tmp_path, monkeypatch
                           {"name": "N", "path": "controllers.adaptive.N", "values": [60, 60, 2, 60]}]}],
         "derived": [{"name": "N_min", "path": "controllers.adaptive.N_min", "expr": "min(N, 40)"}],
         "plots": [{"kind": "line", "x": "N", "y": "Jx", "hue": "controller", "file": "f.png"}]})
-    real = sweep_mod.simulate
+    real = runner_mod.simulate
 
     def boom(problem, controller, *a, **k):
         if problem.omega_d == 9.0 and controller.name == "adaptive":
             raise RuntimeError("injected failure")
         return real(problem, controller, *a, **k)
 
-    monkeypatch.setattr(sweep_mod, "simulate", boom)
+    monkeypatch.setattr(runner_mod, "simulate", boom)
     out = tmp_path / "out"
     res = cli("sweep", str(path), "--out", str(out), "--jobs", "1", "--no-progress")
     assert res.exit_code == 1, res.output
@@ -413,7 +414,7 @@ def test_failing_points_are_recorded_and_the_others_finish(tmp_path, monkeypatch
     meta = json.loads((out / "points" / s.loc[s.point == 3, "point_id"].iloc[0] / "point.json").read_text())
     assert meta["status"] == "error"
     # a rerun skips the recorded failures (still exit 1); --retry-failed runs them again
-    monkeypatch.setattr(sweep_mod, "simulate", real)
+    monkeypatch.setattr(runner_mod, "simulate", real)
     res = cli("sweep", str(path), "--out", str(out), "--jobs", "1", "--no-progress", "--no-plots")
     assert res.exit_code == 1 and "ran 0 points" in res.output
     res = cli("sweep", str(path), "--out", str(out), "--jobs", "1", "--no-progress", "--no-plots",

@@ -1,7 +1,8 @@
-"""Controllers behind one contract: ``reset(design)``, then ``step(eps, f, u_d) -> u`` per sample."""
-from .base import Controller, Design
+"""The controllers, each implementing the contract of :mod:`drillctl.core.contract`
+(``reset(design)``, then ``step(eps, f, u_d) -> u`` per sample)."""
+from ..core.contract import Controller, Design
 from .adaptive import AdaptiveLQR
-from .lqg import LQG
 from .baselines import FiniteHorizonLQR, OpenLoop
+from .lqg import LQG
 
 __all__ = ["Controller", "Design", "AdaptiveLQR", "LQG", "FiniteHorizonLQR", "OpenLoop"]

@@ -4,11 +4,21 @@ from __future__ import annotations
 import numpy as np
 
 from ..core.ar import fit_ar
-from ..core.lqr import StructuredGain, augmented_gain, companion, forecast
-from .base import Controller, Design
+from ..core.contract import Controller, Design
+from ..core.lqr import T_HORIZON, StructuredGain, augmented_gain, companion, forecast, horizon_steps
+
+__all__ = ["AdaptiveLQR", "check_window", "WARMUPS", "PATHS"]
 
 WARMUPS = ("lqr", "open_loop", "hold")
 PATHS = ("fast", "structured", "augmented")
+
+
+def check_window(n: int, N: int, N_min: int) -> None:
+    """Raise ValueError unless the AR window fits the order: N ≥ n + 1 (39) and n < N_min ≤ N."""
+    if N < n + 1:
+        raise ValueError(f"N = {N} must be >= n + 1 = {n + 1} (39)")
+    if not n < N_min <= N:
+        raise ValueError(f"N_min = {N_min} must satisfy n < N_min <= N")
 
 
 class AdaptiveLQR(Controller):
@@ -44,13 +54,10 @@ class AdaptiveLQR(Controller):
 
     info_fields = {}
 
-    def __init__(self, name: str, n: int = 3, N: int = 220, N_min: int = 40, horizon: float = 1.5,
+    def __init__(self, name: str, n: int = 3, N: int = 220, N_min: int = 40, horizon: float = T_HORIZON,
                  cond_max: float = 1e8, rho_max: float = 1.0, warmup: str = "lqr", path: str = "fast"):
         super().__init__(name)
-        if N < n + 1:
-            raise ValueError(f"window N = {N} must be ≥ n + 1 = {n + 1} (39)")
-        if N_min <= n or N_min > N:
-            raise ValueError(f"N_min = {N_min} must satisfy n < N_min ≤ N")
+        check_window(n, N, N_min)
         if warmup not in WARMUPS:
             raise ValueError(f"warmup must be one of {WARMUPS}")
         if path not in PATHS:
@@ -65,27 +72,25 @@ class AdaptiveLQR(Controller):
         # plain floats: one compiled specialisation of the kernel serves every scenario
         self.cond_max, self.rho_max = float(cond_max), float(rho_max)
 
-    def reset(self, design: Design) -> None:
-        self.design = design
-        self.S = max(1, int(round(self.horizon / design.Ts)))
+    def _reset_impl(self, design: Design) -> None:
+        self.S = horizon_steps(self.horizon, design.Ts)
         self.gain = StructuredGain.design(design.disc.A_d, design.disc.B_d, design.disc.D_d,
                                           design.Q, design.R, self.S)
         self.K_x = np.ascontiguousarray(self.gain.K_x.ravel())
         self._beta = np.ascontiguousarray(self.gain.beta)
         self._beta_sum = self._beta.sum(axis=1)
-        m = design.disc.D_d.shape[1]
-        self.m = m
+        m = self.m = design.n_disturbances
         self._buf = np.zeros((m, self.N))      # window of each disturbance, newest last
         self._count = 0
         self.info_fields = {"ar_order": (m,), "ar_theta": (m, self.n), "ar_cond": (m,)}
         self._info = self._empty_info()
 
-    def _empty_info(self):
+    def _empty_info(self) -> dict[str, np.ndarray]:
         return {"ar_order": np.zeros(self.m, dtype=np.int64),
                 "ar_theta": np.zeros((self.m, self.n)),
                 "ar_cond": np.full(self.m, np.nan)}
 
-    def step(self, eps, f, u_d):
+    def _step_impl(self, eps: np.ndarray, f: np.ndarray, u_d: float) -> float:
         f = np.asarray(f, dtype=float).reshape(-1)
         buf = self._buf
         buf[:, :-1] = buf[:, 1:]
@@ -97,7 +102,7 @@ class AdaptiveLQR(Controller):
         u_eps = -float(self.K_x @ eps)
         if self._count < self.N_min:
             if self.warmup == "open_loop":
-                return self.saturate(u_d)
+                return u_d
             if self.warmup == "hold":
                 u_eps -= float(self._beta_sum @ f)              # f̂(i+j) = f_i for all j
         elif self.path == "fast":
@@ -122,7 +127,7 @@ class AdaptiveLQR(Controller):
                 d = self.design.disc
                 K0 = augmented_gain(d.A_d, d.B_d, d.D_d, self.design.Q, self.design.R, Gs, self.S)
                 u_eps = -float(K0.ravel() @ z)                       # (34): u^ε = −K_0 z
-        return self.saturate(u_d + u_eps)
+        return u_d + u_eps
 
-    def info(self):
+    def info(self) -> dict[str, np.ndarray]:
         return self._info

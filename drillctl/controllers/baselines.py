@@ -3,18 +3,20 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..core.lqr import finite_horizon_lqr
-from .base import Controller, Design
+from ..core.contract import Controller, Design
+from ..core.lqr import T_HORIZON, finite_horizon_lqr, horizon_steps
+
+__all__ = ["OpenLoop", "FiniteHorizonLQR"]
 
 
 class OpenLoop(Controller):
     """Applies the operating-point voltage u_d of (14) and nothing else."""
 
-    def reset(self, design: Design) -> None:
-        self.design = design
+    def _reset_impl(self, design: Design) -> None:
+        pass
 
-    def step(self, eps, f, u_d):
-        return self.saturate(u_d)
+    def _step_impl(self, eps: np.ndarray, f: np.ndarray, u_d: float) -> float:
+        return u_d
 
 
 class FiniteHorizonLQR(Controller):
@@ -25,15 +27,14 @@ class FiniteHorizonLQR(Controller):
     horizon : T_horizon = S·Ts [s].
     """
 
-    def __init__(self, name: str, horizon: float = 1.5):
+    def __init__(self, name: str, horizon: float = T_HORIZON):
         super().__init__(name)
         self.horizon = horizon
 
-    def reset(self, design: Design) -> None:
-        self.design = design
-        S = max(1, int(round(self.horizon / design.Ts)))
+    def _reset_impl(self, design: Design) -> None:
+        S = horizon_steps(self.horizon, design.Ts)
         K, _ = finite_horizon_lqr(design.disc.A_d, design.disc.B_d, design.Q, design.R, S)
         self.K = K[0].ravel()
 
-    def step(self, eps, f, u_d):
-        return self.saturate(u_d - float(self.K @ eps))        # (28)
+    def _step_impl(self, eps: np.ndarray, f: np.ndarray, u_d: float) -> float:
+        return u_d - float(self.K @ eps)                       # (28)

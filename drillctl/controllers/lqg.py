@@ -4,8 +4,10 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg import solve_discrete_are
 
+from ..core.contract import Controller, Design
 from ..core.lqr import dlqr
-from .base import Controller, Design
+
+__all__ = ["LQG", "READINGS"]
 
 READINGS = ("printed", "textbook")
 
@@ -32,8 +34,7 @@ class LQG(Controller):
             raise ValueError("V and W must be > 0")
         self.V, self.W, self.reading = V, W, reading
 
-    def reset(self, design: Design) -> None:
-        self.design = design
+    def _reset_impl(self, design: Design) -> None:
         A, B, D = design.disc.A_d, design.disc.B_d, design.disc.D_d
         nx = A.shape[0]
         L = np.eye(nx)
@@ -49,9 +50,9 @@ class LQG(Controller):
         self.x_hat = np.zeros(nx)
         self.u_prev = 0.0
 
-    def step(self, eps, f, u_d):
+    def _step_impl(self, eps: np.ndarray, f: np.ndarray, u_d: float) -> float:
         pred = self.A @ self.x_hat + self.B * self.u_prev               # A x̂_{k−1} + B u_{k−1}
         self.x_hat = pred + self.S_lqg @ (eps - self.L @ pred)          # Algorithm 3, line 2
         u = self.saturate(u_d - float(self.K @ self.x_hat))             # line 3
-        self.u_prev = u - u_d                                           # the u^ε actually applied
+        self.u_prev = u - u_d                                           # the u^ε actually applied (saturated)
         return u

@@ -11,10 +11,23 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["FrictionLaw", "FrictionSchedule", "STICK", "SLIP_POS", "SLIP_NEG"]
+__all__ = ["FrictionLaw", "FrictionSchedule", "STICK", "SLIP_POS", "SLIP_NEG", "STAGE_TOL",
+           "check_stage_starts"]
 
 # Friction modes of one body: inside the sticking band, or slipping in either direction.
 STICK, SLIP_POS, SLIP_NEG = 0, 1, -1
+
+#: a time within this of a stage's start counts as inside that stage [s], so that a start
+#: time computed as k·Ts switches at sample k whatever the rounding of k·Ts
+STAGE_TOL = 1e-12
+
+
+def check_stage_starts(t_starts) -> None:
+    """Raise ValueError unless the stage start times begin at 0 and increase strictly [s]."""
+    if not len(t_starts) or t_starts[0] != 0.0:
+        raise ValueError("the first stage must start at t_start = 0")
+    if any(b <= a for a, b in zip(t_starts, t_starts[1:])):
+        raise ValueError("stage t_start values must increase strictly")
 
 
 @dataclass(frozen=True)
@@ -93,10 +106,7 @@ class FrictionSchedule:
     def __post_init__(self) -> None:
         if len(self.t_starts) != len(self.laws) or not self.laws:
             raise ValueError("a friction schedule needs one start time per stage and at least one stage")
-        if self.t_starts[0] != 0.0:
-            raise ValueError("the first friction stage must start at t = 0 s")
-        if any(b <= a for a, b in zip(self.t_starts, self.t_starts[1:])):
-            raise ValueError("friction stage start times must increase strictly")
+        check_stage_starts(self.t_starts)
 
     @classmethod
     def constant(cls, body: int, law: FrictionLaw) -> "FrictionSchedule":
@@ -106,9 +116,10 @@ class FrictionSchedule:
         """Index of the stage active at time ``t`` [s] (stages are half-open [t_s, t_next))."""
         idx = 0
         for j, ts in enumerate(self.t_starts):
-            if t >= ts - 1e-12:
+            if t >= ts - STAGE_TOL:
                 idx = j
         return idx
 
     def law_at(self, t: float) -> FrictionLaw:
+        """The law of the stage active at time ``t`` [s]."""
         return self.laws[self.stage_at(t)]

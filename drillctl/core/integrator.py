@@ -31,6 +31,7 @@ from scipy.linalg import expm
 
 from .friction import SLIP_NEG, SLIP_POS, STICK, FrictionLaw
 from .plant import Plant
+from .stages import StageTable
 
 __all__ = ["HybridIntegrator", "PlantState", "IntegrationError"]
 
@@ -78,7 +79,6 @@ class HybridIntegrator:
                  Q: np.ndarray, fast: bool = True):
         if substeps < 1:
             raise ValueError("substeps must be ≥ 1")
-        self.plant = plant
         self.bodies = tuple(friction_bodies)
         self.A, self.B, self.D = plant.matrices(self.bodies)
         self.nx = self.A.shape[0]
@@ -86,7 +86,6 @@ class HybridIntegrator:
         self.p = 1 + self.m                      # inputs: u, then one torque per friction
         self.Bin = np.hstack([self.B, self.D])
         self.vel_idx = np.array([plant.velocity_index(b) for b in self.bodies], dtype=np.int64)
-        self.Ts = Ts
         self.h = Ts / substeps
         self.Q = np.ascontiguousarray(Q, dtype=float)
         self.fast = fast
@@ -102,6 +101,17 @@ class HybridIntegrator:
         x0 = np.asarray(x0, dtype=float).copy()
         modes = tuple(law.mode(x0[i]) for law, i in zip(laws, self.vel_idx))
         return PlantState(x=x0, modes=modes)
+
+    def advance_sample(self, state: PlantState, t0: float, t1: float, u: float, noise: np.ndarray,
+                       stages: StageTable) -> tuple[PlantState, float]:
+        """Integrate one sampling interval [t0, t1] [s] with the held voltage u [V] and friction
+        noise [N m], split where a friction stage starts; returns the new state and
+        ∫ εᵀQε dt over the interval (each segment against its stage's reference)."""
+        J = 0.0
+        for a, b, stage in stages.segments(t0, t1):
+            state, dJ = self.advance(state, a, b, u, noise, stage.laws, stage.ref.x0, stage.ref.v)
+            J += dJ
+        return state, J
 
     def advance(self, state: PlantState, t0: float, t1: float, u: float, noise: np.ndarray,
                 laws: tuple[FrictionLaw, ...], xd0: np.ndarray, vd: np.ndarray) -> tuple[PlantState, float]:

@@ -21,7 +21,22 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import solve_discrete_are
 
-__all__ = ["finite_horizon_lqr", "dlqr", "augmented_gain", "StructuredGain", "companion"]
+__all__ = ["finite_horizon_lqr", "dlqr", "augmented_gain", "StructuredGain", "companion", "forecast",
+           "horizon_steps", "T_HORIZON"]
+
+#: the paper's prediction horizon T_horizon [s] (Section 4.1)
+T_HORIZON = 1.5
+
+
+def horizon_steps(horizon: float, Ts: float) -> int:
+    """Horizon in samples, S = max(1, round(T_horizon / Ts)).
+
+    Parameters
+    ----------
+    horizon : T_horizon [s].
+    Ts : sampling period [s].
+    """
+    return max(1, int(round(horizon / Ts)))
 
 
 def finite_horizon_lqr(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray, S: int):

@@ -12,11 +12,16 @@ import numpy as np
 from .plant import Plant
 from .simulate import Trace
 
-__all__ = ["window_slice", "peak_to_peak", "converged", "summary_metrics"]
+__all__ = ["window_slice", "peak_to_peak", "converged", "settling_time", "summary_metrics", "EDGE",
+           "CONVERGED_TOL", "SETTLE_TOL"]
 
-# Samples whose time lies within this fraction of a sampling period of the window's start
-# count as inside it, so that a window of exactly N·Ts holds N + 1 samples despite rounding.
-_EDGE = 1e-9
+#: relative tolerance of a window's edges: a sample within EDGE·max(|t|, 1) of a window's start
+#: counts as inside it, so that a window of exactly N·Ts holds N + 1 samples despite rounding
+EDGE = 1e-9
+
+
+def _edge_tol(t: float) -> float:
+    return EDGE * max(abs(t), 1.0)
 
 
 def window_slice(t: np.ndarray, window: float) -> slice:
@@ -32,8 +37,7 @@ def window_slice(t: np.ndarray, window: float) -> slice:
     if len(t) == 0:
         return slice(0, 0)
     start = t[-1] - window
-    tol = _EDGE * max(abs(t[-1]), 1.0)
-    return slice(int(np.searchsorted(t, start - tol, side="left")), len(t))
+    return slice(int(np.searchsorted(t, start - _edge_tol(t[-1]), side="left")), len(t))
 
 
 def _p2p(a: np.ndarray) -> float:
@@ -79,7 +83,7 @@ def converged(trace: Trace, n_bodies: int, tol: float = CONVERGED_TOL, window: f
     """
     if trace.status != "ok" or len(trace.t) == 0:
         return False
-    if trace.t[-1] - trace.t[0] < window * (1.0 - _EDGE):
+    if trace.t[-1] - trace.t[0] < window * (1.0 - EDGE):
         return False
     sl = window_slice(trace.t, window)
     block = trace.eps[sl, : 2 * n_bodies]                      # φ and φ̇ errors, not T_D
@@ -87,6 +91,29 @@ def converged(trace: Trace, n_bodies: int, tol: float = CONVERGED_TOL, window: f
         return False
     p2p = block.max(axis=0) - block.min(axis=0)
     return bool(np.all(p2p < tol))
+
+
+#: angle errors below this count as "on the reference" for :func:`settling_time` [rad]
+SETTLE_TOL = 0.01
+
+
+def settling_time(trace: Trace, n_bodies: int, tol: float = SETTLE_TOL, after: float = 0.0) -> float:
+    """First time t ≥ ``after`` [s] from which every angle error stays below ``tol`` [rad]
+    until the end of the run [s]; NaN if it never settles.
+
+    Parameters
+    ----------
+    trace : the run.
+    n_bodies : number of bodies n of the chain (the angle errors are ε[:, :n]).
+    tol : threshold on every |ε_φ| [rad].
+    after : earliest time considered [s].
+    """
+    err = np.max(np.abs(trace.eps[:, :n_bodies]), axis=1)
+    bad = np.nonzero((err >= tol) & (trace.t >= after - _edge_tol(after)))[0]
+    if bad.size == 0:
+        return after
+    k = bad[-1] + 1
+    return float(trace.t[k]) if k < trace.t.size else float("nan")
 
 
 def summary_metrics(trace: Trace, plant: Plant, tol: float = CONVERGED_TOL, window: float = 2.0) -> dict[str, Any]:

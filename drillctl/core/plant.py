@@ -6,13 +6,24 @@ The DC motor drives body 0. State x = [φ_0..φ_{n-1}, φ̇_0..φ̇_{n-1}, T_D] 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 from scipy.linalg import expm
 
 from .friction import FrictionLaw
 
-__all__ = ["Plant", "Reference", "Discretisation", "discretise", "reference"]
+__all__ = ["Plant", "Reference", "Discretisation", "discretise", "reference", "check_friction_bodies"]
+
+
+def check_friction_bodies(bodies, n_bodies: int) -> None:
+    """Raise ValueError unless every friction body is in the chain of ``n_bodies`` bodies and no
+    body carries two frictions."""
+    for b in bodies:
+        if not 0 <= b < n_bodies:
+            raise ValueError(f"friction body {b} is not in the chain of {n_bodies} bodies")
+    if len(set(bodies)) != len(bodies):
+        raise ValueError("at most one friction per body")
 
 
 @dataclass(frozen=True)
@@ -63,10 +74,6 @@ class Plant:
     def velocity_index(self, body: int) -> int:
         return self.n_bodies + body
 
-    @property
-    def torque_index(self) -> int:
-        return 2 * self.n_bodies
-
     def chain_matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """M, C, K of (2): diagonal inertia and tridiagonal chain matrices."""
         n = self.n_bodies
@@ -80,8 +87,15 @@ class Plant:
         return M, C, K
 
     def matrices(self, friction_bodies: tuple[int, ...] = (3,)) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """A, B, D of (4): ẋ = A x + B u + D T_F, one column of D per friction body."""
+        """A, B, D of (4): ẋ = A x + B u + D T_F, one column of D per friction body.
+
+        Computed once per plant and set of friction bodies (the reference, the design model and
+        the integrator all ask for them); the arrays are read-only."""
+        return _matrices(self, tuple(int(b) for b in friction_bodies))
+
+    def _build_matrices(self, friction_bodies: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         n = self.n_bodies
+        check_friction_bodies(friction_bodies, n)
         M, C, K = self.chain_matrices()
         Minv = np.diag(1.0 / np.diag(M))
         A = np.zeros((2 * n + 1, 2 * n + 1))
@@ -95,10 +109,16 @@ class Plant:
         B[2 * n, 0] = self.K_e / self.L                  # (8)
         D = np.zeros((2 * n + 1, len(friction_bodies)))
         for col, body in enumerate(friction_bodies):
-            if not 0 <= body < n:
-                raise ValueError(f"friction body {body} is not in the chain of {n} bodies")
             D[n + body, col] = -1.0 / self.inertias[body]  # (9), (49)
         return A, B, D
+
+
+@lru_cache(maxsize=64)
+def _matrices(plant: Plant, friction_bodies: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    mats = plant._build_matrices(friction_bodies)
+    for a in mats:
+        a.setflags(write=False)
+    return mats
 
 
 @dataclass(frozen=True)

@@ -3,18 +3,21 @@ from __future__ import annotations
 
 import math
 import time
-from bisect import bisect_right
 from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
 
-from ..controllers.base import Controller, Design
+from .contract import Controller, Design
 from .friction import FrictionSchedule
 from .integrator import HybridIntegrator
-from .plant import Plant, discretise, reference
+from .plant import Plant, discretise
+from .stages import StageTable
 
-__all__ = ["Problem", "NoiseSpec", "Trace", "simulate", "design_for", "DIVERGED_ERROR"]
+__all__ = ["Problem", "NoiseSpec", "Trace", "simulate", "design_for", "DIVERGED_ERROR",
+           "NOISE_DISTRIBUTIONS"]
+
+NOISE_DISTRIBUTIONS = ("uniform", "gaussian")
 
 #: a run whose error exceeds this in any state (rad, rad/s, N m) is stopped as diverged
 DIVERGED_ERROR = 1e6
@@ -82,11 +85,9 @@ class Problem:
     def n_samples(self) -> int:
         return int(round(self.duration / self.Ts))
 
-    def stage_breaks(self) -> list[float]:
-        return sorted({t for fr in self.frictions for t in fr.t_starts if t > 0})
-
-    def laws_at(self, t: float):
-        return tuple(fr.law_at(t) for fr in self.frictions)
+    def stages(self) -> StageTable:
+        """The friction stages and their operating points (a fresh lookup table)."""
+        return StageTable(self.plant, self.omega_d, self.frictions)
 
 
 @dataclass
@@ -100,11 +101,13 @@ class Trace:
     eps : error ε = x − x_d [rad, rad/s, N m].
     u : voltage applied on [t_k, t_{k+1}) [V]; the last entry is what the controller asks at T.
     f : measured disturbance T_F^ε per friction [N m].
-    Jx : cumulative ∫ εᵀQε [rad² + rad²/s², as Q weighs them].
-    Eu : cumulative ∫ u²/R_DC dt [J].
+    Jx : cumulative ∫ εᵀQε dt (44) [rad² s + rad²/s for Q = diag(I, 0)].
+    Eu : cumulative ∫ u²/R_DC dt (45) [J].
     ctrl_ns : wall time of each controller call [ns].
     info : controller diagnostics per sample.
     events : friction mode changes during the run.
+    status : ``ok``, ``diverged`` (stopped early), or a failure recorded by the caller.
+    message : why the status is not ``ok``.
     """
 
     t: np.ndarray
@@ -120,12 +123,52 @@ class Trace:
     status: str = "ok"
     message: str = ""
 
+    @classmethod
+    def empty(cls, n_states: int, m: int, status: str, message: str) -> "Trace":
+        """A run that produced no sample (it raised before the first), with its status."""
+        z = np.zeros(0)
+        return cls(t=z, x=np.zeros((0, n_states)), eps=np.zeros((0, n_states)), u=z,
+                   f=np.zeros((0, m)), Jx=z, Eu=z, ctrl_ns=np.zeros(0, dtype=np.int64), info={},
+                   events=0, status=status, message=message)
+
 
 def design_for(problem: Problem) -> Design:
     """The design model a controller gets: the simulated plant, ZOH at Ts."""
     A, B, D = problem.plant.matrices(problem.friction_bodies)
     return Design(disc=discretise(A, B, D, problem.Ts), Q=problem.Q, R=problem.R,
                   u_max=problem.plant.u_max)
+
+
+class _Recorder:
+    """The arrays of a run, filled sample by sample and cut where the run stopped."""
+
+    def __init__(self, K: int, Ts: float, nx: int, m: int, info_fields: dict[str, tuple[int, ...]]):
+        self.t = np.arange(K + 1) * Ts
+        self.x = np.zeros((K + 1, nx)); self.eps = np.zeros((K + 1, nx)); self.u = np.zeros(K + 1)
+        self.f = np.zeros((K + 1, m)); self.Jx = np.zeros(K + 1); self.Eu = np.zeros(K + 1)
+        self.ctrl_ns = np.zeros(K + 1, dtype=np.int64)
+        self.info = {k: np.zeros((K + 1,) + shp) for k, shp in info_fields.items()}
+
+    def sample(self, k: int, x, eps, u: float, f, ns: int, info: dict[str, np.ndarray]) -> None:
+        self.x[k], self.eps[k], self.u[k], self.f[k], self.ctrl_ns[k] = x, eps, u, f, ns
+        for key, val in info.items():
+            self.info[key][k] = val
+
+    def trace(self, last: int, events: int, status: str, message: str) -> Trace:
+        """The trace of samples 0..``last``."""
+        sl = slice(0, last + 1)
+        cut = {n: getattr(self, n)[sl] for n in ("t", "x", "eps", "u", "f", "Jx", "Eu", "ctrl_ns")}
+        return Trace(**cut, info={k: v[sl] for k, v in self.info.items()}, events=events,
+                     status=status, message=message)
+
+
+def _divergence(u: float, x: np.ndarray, eps: np.ndarray, t: float) -> str:
+    """Why the run must stop at this sample ("" if it need not)."""
+    if not (math.isfinite(u) and np.isfinite(x).all()):
+        return f"non-finite state or control at t = {t:.4f} s"
+    if np.abs(eps).max() > DIVERGED_ERROR:
+        return f"error |ε| > {DIVERGED_ERROR:g} (rad, rad/s or N m) at t = {t:.4f} s"
+    return ""
 
 
 def simulate(problem: Problem, controller: Controller, design: Design | None = None,
@@ -137,81 +180,38 @@ def simulate(problem: Problem, controller: Controller, design: Design | None = N
     the interval while the plant is integrated (split at friction stage switches).
     ``fast_integrator=False`` keeps every integrator sub-step in Python (the reference path).
     """
-    plant = problem.plant
+    plant, Ts, K = problem.plant, problem.Ts, problem.n_samples
     m = len(problem.frictions)
-    K = problem.n_samples
-    Ts = problem.Ts
-    design = design or design_for(problem)
-    controller.reset(design)
+    controller.reset(design or design_for(problem))
     integ = HybridIntegrator(plant, problem.friction_bodies, Ts, problem.substeps, problem.Q,
                              fast=fast_integrator)
+    stages = problem.stages()
     rng = np.random.default_rng(problem.noise.seed)
-    breaks = problem.stage_breaks()
-    # The laws in force at t depend only on how many stage starts t has passed (with the
-    # tolerance of FrictionSchedule.stage_at), so laws and operating point are looked up once
-    # per stage, not once per sample.
-    passed_at = [b - 1e-12 for b in breaks]
-    stages: dict[int, tuple] = {}
-
-    def stage_at(t: float) -> tuple:
-        """(laws, Reference) in force at time t [s]."""
-        i = bisect_right(passed_at, t)
-        hit = stages.get(i)
-        if hit is None:
-            laws = problem.laws_at(t)
-            hit = stages[i] = (laws, reference(plant, problem.omega_d, laws, problem.friction_bodies))
-        return hit
-
-    nx = plant.n_states
-    t = np.arange(K + 1) * Ts
-    X = np.zeros((K + 1, nx)); E = np.zeros((K + 1, nx)); U = np.zeros(K + 1)
-    Fm = np.zeros((K + 1, m)); Jx = np.zeros(K + 1); Eu = np.zeros(K + 1)
-    ctrl_ns = np.zeros(K + 1, dtype=np.int64)
-    info = {k: np.zeros((K + 1,) + shp) for k, shp in controller.info_fields.items()}
-    state = integ.initial_state(np.zeros(nx), problem.laws_at(0.0))
+    rec = _Recorder(K, Ts, plant.n_states, m, controller.info_fields)
+    state = integ.initial_state(np.zeros(plant.n_states), stages.at(0.0).laws)
     vel = [plant.velocity_index(b) for b in problem.friction_bodies]
-    status, message = "ok", ""
-    last = K
     no_noise = np.zeros(m)
     clock = time.perf_counter_ns
+    status, message, last = "ok", "", K
     for k in range(K + 1):
-        tk = float(t[k])
-        laws, r = stage_at(tk)
+        tk = float(rec.t[k])
+        stage = stages.at(tk)
         x = state.x
         noise = problem.noise.draw(rng, m) if k < K else no_noise
-        f = np.array([law.torque(x[i]) for law, i in zip(laws, vel)]) - r.friction_d + noise
-        eps = x - (r.x0 + r.v * tk)                                     # ε = x − x_d(t_k) (16)
+        f = np.array([law.torque(x[i]) for law, i in zip(stage.laws, vel)]) - stage.ref.friction_d + noise
+        eps = x - stage.ref.at(tk)                                      # ε = x − x_d(t_k) (16)
         c0 = clock()
-        u = controller.step(eps, f, r.u_d)
-        ctrl_ns[k] = clock() - c0
-        X[k], E[k], U[k], Fm[k] = x, eps, u, f
-        for key, val in controller.info().items():
-            info[key][k] = val
+        u = controller.step(eps, f, stage.ref.u_d)
+        rec.sample(k, x, eps, u, f, clock() - c0, controller.info())
         if k == K:
             break
-        if not (math.isfinite(u) and np.isfinite(x).all()):
-            status, message, last = "diverged", f"non-finite state or control at t = {tk:.4f} s", k
-            break
-        if np.abs(eps).max() > DIVERGED_ERROR:
+        message = _divergence(u, x, eps, tk)
+        if message:
             status, last = "diverged", k
-            message = f"error |ε| > {DIVERGED_ERROR:g} (rad, rad/s or N m) at t = {tk:.4f} s"
             break
-        # integrate [t_k, t_{k+1}], split where a friction stage starts
-        t_next = float(t[k + 1])
-        seg_ends = [b for b in breaks if tk + 1e-12 < b < t_next - 1e-12] + [t_next]
-        a, dJ = tk, 0.0
-        for b in seg_ends:
-            laws_a, rs = stage_at(a) if a != tk else (laws, r)
-            state, j = integ.advance(state, a, b, u, noise, laws_a, rs.x0, rs.v)
-            dJ += j
-            a = b
-        Jx[k + 1] = Jx[k] + dJ
-        Eu[k + 1] = Eu[k] + u * u / plant.R_DC * Ts                    # (45), u held
+        state, dJ = integ.advance_sample(state, tk, float(rec.t[k + 1]), u, noise, stages)
+        rec.Jx[k + 1] = rec.Jx[k] + dJ
+        rec.Eu[k + 1] = rec.Eu[k] + u * u / plant.R_DC * Ts            # (45), u held
         if progress is not None:
             progress(k + 1)
-    if last < K:
-        sl = slice(0, last + 1)
-        t, X, E, U, Fm, Jx, Eu, ctrl_ns = (a[sl] for a in (t, X, E, U, Fm, Jx, Eu, ctrl_ns))
-        info = {k: v[sl] for k, v in info.items()}
-    return Trace(t=t, x=X, eps=E, u=U, f=Fm, Jx=Jx, Eu=Eu, ctrl_ns=ctrl_ns, info=info,
-                 events=state.events, status=status, message=message)
+    return rec.trace(last, state.events, status, message)

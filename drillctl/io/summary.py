@@ -11,7 +11,7 @@ import pandas as pd
 from ..core.metrics import summary_metrics
 from ..core.plant import Plant
 from ..core.simulate import Trace
-from ._atomic import atomic_path
+from ..atomic import atomic_path
 
 __all__ = ["summary_table", "write_summary", "relative_difference_pct"]
 

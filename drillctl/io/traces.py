@@ -32,7 +32,7 @@ import numpy as np
 
 from ..core.plant import Plant
 from ..core.simulate import Trace
-from ._atomic import atomic_path
+from ..atomic import atomic_path
 
 __all__ = ["write_traces", "read_traces", "read_attrs", "load_traces", "state_labels", "state_units"]
 
@@ -74,7 +74,7 @@ _CORE: dict[str, _Meta] = {
 #: diagnostics the controllers record (drillctl.controllers.AdaptiveLQR); others get generic dims
 _INFO: dict[str, _Meta] = {
     "ar_order": _Meta((TIME, FRICTION), "1",
-                      "order of the AR model used at t_k, after the cond(H) guard; 0 = no model yet"),
+                      "order of the AR model used at t_k, after the cond(H) and rho(G) guards; 0 = no model yet, or no forecast beyond f_i"),
     "ar_theta": _Meta((TIME, FRICTION, AR_LAG), "1",
                       "AR weights theta (37), theta_j multiplies f_(i-j+1); zero beyond ar_order"),
     "ar_cond": _Meta((TIME, FRICTION), "1", "condition number of the Hankel matrix H (38); NaN = no fit"),

@@ -9,25 +9,80 @@ forecast span and over its first ``first_span`` seconds, in N m and relative to 
 signal over the same span (1 = no better than forecasting zero).
 
 :func:`forecast_window` is numpy only; :func:`run_ar_prediction` runs the scenario and writes
-``summary.csv``, ``forecast.csv``, ``traces.h5`` and the figure.
+``summary.csv``, ``forecast.csv``, ``traces.h5`` and the figure. The study file's schema
+(``kind: ar_prediction``, run by ``drillctl sweep``) is :class:`ARPredictionSpec`.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Annotated, Any, Literal
 
 import numpy as np
 import pandas as pd
+from pydantic import Field, model_validator
 
 from .. import __version__
 from ..core.ar import fit_ar
 from ..core.lqr import forecast
+from ..core.metrics import EDGE
 from ..core.simulate import Trace, simulate
+from ..errors import SweepError
+from ..scenario.yamlfile import FILE_NAME, IDENTIFIER, StrictModel
 
-__all__ = ["ARForecast", "ARWindowResult", "ARStudyResult", "forecast_window", "run_ar_prediction"]
+__all__ = ["ARWindowSpec", "ARPredictionSpec", "ARForecast", "ARWindowResult", "ARStudyResult",
+           "forecast_window", "run_ar_prediction"]
 
-_EDGE = 1e-9
+
+# ---- the study file ------------------------------------------------------------------------
+class ARWindowSpec(StrictModel):
+    """One forecast: fit on the N samples ending at ``t_start``, free-run to ``t_end``."""
+
+    name: str = Field(..., pattern=IDENTIFIER)
+    t_start: Annotated[float, Field(gt=0, allow_inf_nan=False)] = Field(..., description="[s]")
+    t_end: Annotated[float, Field(gt=0, allow_inf_nan=False)] = Field(..., description="[s]")
+    N: Annotated[int, Field(ge=2)] | None = Field(None, description="window [samples]; default the study's N")
+
+    @model_validator(mode="after")
+    def _order(self):
+        if self.t_end <= self.t_start:
+            raise ValueError(f"t_end {self.t_end} must exceed t_start {self.t_start}")
+        return self
+
+
+class ARPredictionSpec(StrictModel):
+    """Fig 19b: AR(n) forecasts of a run's measured friction signal."""
+
+    kind: Literal["ar_prediction"]
+    name: str | None = Field(None, pattern=FILE_NAME)
+    description: str = ""
+    base: str = Field(..., min_length=1, description="scenario whose run gives the signal")
+    controller: str = Field("adaptive", description="the run whose trace.f is the measurement")
+    friction: Annotated[int, Field(ge=0)] = Field(0, description="which friction torque of the trace")
+    set: dict[str, Any] = Field(default_factory=dict)
+    orders: list[Annotated[int, Field(ge=1, le=20)]] = Field(..., min_length=1)
+    N: Annotated[int, Field(ge=2)] = Field(220, description="fit window [samples]")
+    cond_max: float = Field(math.inf, gt=0, description="order guard on cond(H); .inf = none")
+    rho_max: float = Field(math.inf, gt=0, description="order guard on rho(G); .inf = none")
+    first_span: Annotated[float, Field(gt=0)] = Field(0.5, description="the short error span [s]")
+    windows: list[ARWindowSpec] = Field(..., min_length=1)
+    file: str = Field("fig19b.png", pattern=r"^[A-Za-z0-9_.-]+\.png$")
+    title: str = ""
+
+    @model_validator(mode="after")
+    def _unique(self):
+        names = [w.name for w in self.windows]
+        if len(set(names)) != len(names):
+            raise ValueError(f"window names must be unique, got {names}")
+        for i, w in enumerate(self.windows):
+            if min(self.orders) + 1 > (w.N or self.N):
+                raise ValueError(f"windows.{i}: N must be at least n + 1 for every order")
+        return self
+
+
+
+# ---- the forecasts -------------------------------------------------------------------------
 
 
 @dataclass(frozen=True)
@@ -89,9 +144,9 @@ def _rms(a: np.ndarray) -> float:
     return float(np.sqrt(np.mean(np.square(a)))) if a.size else math.nan
 
 
-def sample_index(t: np.ndarray, time: float, what: str) -> int:
-    """Index of the sample at ``time`` [s] (nearest; it must lie within the signal)."""
-    Ts = float(t[1] - t[0])
+def sample_index(t: np.ndarray, time: float, Ts: float, what: str) -> int:
+    """Index of the sample at ``time`` [s] (nearest; it must lie within the signal), for
+    samples ``t`` [s] every ``Ts`` [s]."""
     i = int(round((time - t[0]) / Ts))
     if i < 0 or i >= len(t):
         raise ValueError(f"{what} = {time:g} s is outside the signal [{t[0]:g}, {t[-1]:g}] s")
@@ -100,11 +155,12 @@ def sample_index(t: np.ndarray, time: float, what: str) -> int:
 
 def forecast_window(t: np.ndarray, f: np.ndarray, orders: list[int], N: int, t_start: float,
                     t_end: float, first_span: float, cond_max: float = math.inf,
-                    rho_max: float = math.inf, name: str = "window") -> ARWindowResult:
+                    rho_max: float = math.inf, name: str = "window", Ts: float | None = None) -> ARWindowResult:
     """AR(n) forecasts of the signal ``f`` [N m] sampled at ``t`` [s], for each n in ``orders``.
 
     Parameters
     ----------
+    Ts : sampling period [s]; default t[1] − t[0] (give it when it is known).
     N : fit window [samples], the N samples ending at t_start.
     t_start, t_end : forecast start (last fitted sample) and end [s].
     first_span : length of the short error span [s].
@@ -112,15 +168,16 @@ def forecast_window(t: np.ndarray, f: np.ndarray, orders: list[int], N: int, t_s
     """
     t = np.asarray(t, dtype=float)
     f = np.asarray(f, dtype=float)
-    i0 = sample_index(t, t_start, "t_start")
-    i1 = sample_index(t, t_end, "t_end")
+    Ts = float(t[1] - t[0]) if Ts is None else Ts
+    i0 = sample_index(t, t_start, Ts, "t_start")
+    i1 = sample_index(t, t_end, Ts, "t_end")
     if i0 - N + 1 < 0:
         raise ValueError(f"the window of N = {N} samples ending at t_start = {t_start:g} s starts "
-                         f"before the signal (t_start must be >= {t[0] + (N - 1) * (t[1] - t[0]):g} s)")
+                         f"before the signal (t_start must be >= {t[0] + (N - 1) * Ts:g} s)")
     window = f[i0 - N + 1: i0 + 1]
     truth = f[i0 + 1: i1 + 1]
     tt = t[i0: i1 + 1]
-    first = (tt[1:] - tt[0]) <= first_span * (1 + _EDGE)
+    first = (tt[1:] - tt[0]) <= first_span * (1 + EDGE)
     sig_rms, sig_first = _rms(truth), _rms(truth[first])
     out = []
     for n in orders:
@@ -166,17 +223,18 @@ def forecast_frame(res: ARStudyResult) -> pd.DataFrame:
     return pd.concat(frames, ignore_index=True)
 
 
-def run_ar_prediction(study, out_dir: str | Path, plots: bool = True):
+def run_ar_prediction(study: Any, out_dir: str | Path, plots: bool = True):
     """Run the study's scenario, forecast every window, write the files.
 
-    Returns ``(result, summary, files)``; ``result`` is None when the run itself failed (its
-    status is then in ``summary``). Raises :class:`drillctl.sweep.SweepError` for a window that
+    ``study`` is a loaded study file (:class:`drillctl.sweep.study.Study`: its ``spec``, an
+    :class:`ARPredictionSpec`, its validated ``base`` scenario, ``source``, ``base_path`` and
+    ``name``). Returns ``(result, summary, files)``; ``result`` is None when the run itself
+    failed (its status is then in ``summary``). Raises :class:`SweepError` for a window that
     does not fit in the run.
     """
+    from ..figures.ar_prediction import plot_ar_prediction
     from ..io.summary import write_summary
     from ..io.traces import write_traces
-    from ..sweep import SweepError
-    from .figures import plot_ar_prediction
 
     spec = study.spec
     scn = study.base
@@ -208,7 +266,7 @@ def run_ar_prediction(study, out_dir: str | Path, plots: bool = True):
         return None, summary, files
     f = trace.f[:, spec.friction]
     windows = [forecast_window(trace.t, f, list(spec.orders), w.N or spec.N, w.t_start, w.t_end,
-                               spec.first_span, spec.cond_max, spec.rho_max, name=w.name)
+                               spec.first_span, spec.cond_max, spec.rho_max, name=w.name, Ts=Ts)
                for w in spec.windows]
     res = ARStudyResult(t=trace.t, f=f, windows=windows, trace=trace)
     summary = summary_frame(res)

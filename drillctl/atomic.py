@@ -1,13 +1,17 @@
-"""Write-then-rename: a file with the final name is either complete or absent."""
+"""Write-then-rename: a file with the final name is either complete or absent.
+
+Standard library only, so that every layer (results, figures, reports, the CLI) can use it
+without importing h5py or matplotlib."""
 from __future__ import annotations
 
+import json
 import os
 import tempfile
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Iterator
 
-__all__ = ["atomic_path"]
+__all__ = ["atomic_path", "write_text_atomic", "write_json_atomic"]
 
 
 def _fsync_path(path: Path) -> None:
@@ -60,3 +64,8 @@ def write_text_atomic(path: str | os.PathLike[str], text: str) -> Path:
     with atomic_path(path) as tmp:
         Path(tmp).write_text(text)
     return Path(path)
+
+
+def write_json_atomic(path: str | os.PathLike[str], obj: object) -> Path:
+    """Write ``obj`` as indented JSON (non-JSON values by ``str``) through :func:`atomic_path`."""
+    return write_text_atomic(path, json.dumps(obj, indent=2, sort_keys=False, default=str) + "\n")

@@ -1,37 +1,21 @@
-"""Figures of a run in the style of the paper's Figs 4-5, 11-12, 14-15.
-
-Uses :class:`matplotlib.figure.Figure` with an Agg canvas directly: no pyplot, no global
-figure registry, nothing left open. PNGs are written without a ``Software`` tag, so the
-same data give the same bytes.
-"""
+"""Figures of a run in the style of the paper's Figs 4-5, 11-12, 14-15 (see :mod:`.common`)."""
 from __future__ import annotations
 
 import os
 from pathlib import Path
 from typing import Mapping
 
-from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from .core.plant import Plant
-from .core.simulate import Trace
-from .io._atomic import atomic_path
+from ..core.plant import Plant
+from ..core.simulate import Trace
+from .common import save_png
 
 __all__ = ["plot_run"]
-
-_PNG_METADATA = {"Software": None}
-_DPI = 120
 
 
 def _label(name: str, tr: Trace) -> str:
     return name if tr.status == "ok" else f"{name} ({tr.status})"
-
-
-def _save(fig: Figure, path: Path) -> Path:
-    FigureCanvasAgg(fig)
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, format="png", dpi=_DPI, metadata=_PNG_METADATA)
-    return path
 
 
 def _cost_control(traces: Mapping[str, Trace], title: str) -> Figure:
@@ -80,5 +64,5 @@ def plot_run(traces: Mapping[str, Trace], plant: Plant, out_dir: str | os.PathLi
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    return [_save(_cost_control(traces, title), out / "cost_control.png"),
-            _save(_errors(traces, plant, title), out / "errors.png")]
+    return [save_png(_cost_control(traces, title), out / "cost_control.png"),
+            save_png(_errors(traces, plant, title), out / "errors.png")]

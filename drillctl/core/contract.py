@@ -1,0 +1,94 @@
+"""The controller contract: what :func:`drillctl.core.simulate.simulate` drives.
+
+Like scipy's ``OdeSolver`` (``step()`` does the bookkeeping, ``_step_impl()`` the maths), the
+base class does what every controller shares — it keeps the design and saturates the voltage —
+and a controller implements only ``_reset_impl`` and ``_step_impl``.
+"""
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+
+import numpy as np
+
+from .plant import Discretisation
+
+__all__ = ["Controller", "Design"]
+
+
+@dataclass(frozen=True)
+class Design:
+    """What a controller is designed on.
+
+    Attributes
+    ----------
+    disc : ZOH model (A_d, B_d, D_d, Ts) of the error dynamics (21).
+    Q : state weight of (23).
+    R : control weight of (23) [1/V²].
+    u_max : voltage limit [V].
+    """
+
+    disc: Discretisation
+    Q: np.ndarray
+    R: float
+    u_max: float
+
+    @property
+    def Ts(self) -> float:
+        """Sampling period [s]."""
+        return self.disc.Ts
+
+    @property
+    def n_disturbances(self) -> int:
+        """Number of measured disturbances m (columns of D_d)."""
+        return self.disc.D_d.shape[1]
+
+
+class Controller(ABC):
+    """One call per sample: measured error ε [rad, rad/s, N m] and disturbance f = T_F^ε
+    [N m] (one per friction) in, saturated motor voltage u [V] out.
+
+    ``reset(design)`` designs the controller and forgets every past measurement; then
+    ``step(eps, f, u_d)`` is called once per sample. Subclasses implement
+    :meth:`_reset_impl` and :meth:`_step_impl`; the base keeps ``design`` and saturates.
+    """
+
+    #: names and per-step shapes of the diagnostics this controller records
+    info_fields: dict[str, tuple[int, ...]] = {}
+
+    def __init__(self, name: str):
+        self.name = name
+        self.design: Design | None = None
+
+    def reset(self, design: Design) -> None:
+        """Design for ``design`` and forget every past measurement."""
+        self.design = design
+        self._reset_impl(design)
+
+    def step(self, eps: np.ndarray, f: np.ndarray, u_d: float) -> float:
+        """Voltage u = clip(u_d + u^ε, ±u_max) [V] for this sample.
+
+        Parameters
+        ----------
+        eps : error ε = x − x_d(t_k) [rad, rad/s, N m], shape (2n + 1,).
+        f : measured disturbance T_F^ε of each friction [N m], shape (m,).
+        u_d : operating-point voltage [V].
+        """
+        return self.saturate(self._step_impl(eps, f, u_d))
+
+    @abstractmethod
+    def _reset_impl(self, design: Design) -> None:
+        """Design for ``design`` (``self.design`` is already set) and clear all state."""
+
+    @abstractmethod
+    def _step_impl(self, eps: np.ndarray, f: np.ndarray, u_d: float) -> float:
+        """The voltage u_d + u^ε [V] before saturation."""
+
+    def info(self) -> dict[str, np.ndarray]:
+        """Diagnostics of the last step, matching ``info_fields``."""
+        return {}
+
+    def saturate(self, u: float) -> float:
+        """clip(u, ±u_max) [V] (NaN stays NaN)."""
+        u_max = self.design.u_max
+        return min(max(float(u), -u_max), u_max)

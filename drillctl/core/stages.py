@@ -1,0 +1,62 @@
+"""Which friction laws and which operating point are in force at a time t.
+
+The friction schedules switch their laws at stage starts; the operating point x_d(t), u_d of
+(13)-(14) follows the laws in force (it depends on T_F(ω_d)). Both are looked up once per
+stage, not once per sample, and the integration of a sampling interval is split where a stage
+starts (:meth:`StageTable.segments`).
+"""
+from __future__ import annotations
+
+from bisect import bisect_right
+from dataclasses import dataclass
+
+from .friction import STAGE_TOL, FrictionLaw, FrictionSchedule
+from .plant import Plant, Reference, reference
+
+__all__ = ["Stage", "StageTable"]
+
+
+@dataclass(frozen=True)
+class Stage:
+    """What is in force between two stage starts.
+
+    Attributes
+    ----------
+    laws : the friction law of each friction torque.
+    ref : the operating point for these laws.
+    """
+
+    laws: tuple[FrictionLaw, ...]
+    ref: Reference
+
+
+class StageTable:
+    """The stages of a set of friction schedules on ``plant`` at set-point speed ``omega_d``
+    [rad/s]; stage starts are half-open, [t_s, t_next), within :data:`STAGE_TOL`."""
+
+    def __init__(self, plant: Plant, omega_d: float, frictions: tuple[FrictionSchedule, ...]):
+        self.plant, self.omega_d, self.frictions = plant, omega_d, tuple(frictions)
+        self.bodies = tuple(fr.body for fr in self.frictions)
+        #: every stage start after t = 0, sorted [s]
+        self.breaks = sorted({t for fr in self.frictions for t in fr.t_starts if t > 0})
+        # the laws in force at t depend only on how many stage starts t has passed
+        self._passed_at = [b - STAGE_TOL for b in self.breaks]
+        self._stages: dict[int, Stage] = {}
+
+    def at(self, t: float) -> Stage:
+        """The stage in force at time ``t`` [s]."""
+        i = bisect_right(self._passed_at, t)
+        stage = self._stages.get(i)
+        if stage is None:
+            laws = tuple(fr.law_at(t) for fr in self.frictions)
+            stage = self._stages[i] = Stage(laws, reference(self.plant, self.omega_d, laws, self.bodies))
+        return stage
+
+    def segments(self, t0: float, t1: float) -> list[tuple[float, float, Stage]]:
+        """[t0, t1] split where a stage starts strictly inside it: (start, end, stage) each."""
+        ends = [b for b in self.breaks if t0 + STAGE_TOL < b < t1 - STAGE_TOL] + [t1]
+        out, a = [], t0
+        for b in ends:
+            out.append((a, b, self.at(a)))
+            a = b
+        return out

@@ -1,0 +1,27 @@
+"""What every figure shares: a :class:`matplotlib.figure.Figure` on an Agg canvas (no pyplot, no
+global figure registry, nothing left open), written atomically as a PNG without a ``Software``
+tag, so the same data give the same bytes."""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from ..atomic import atomic_path
+
+__all__ = ["save_png", "DPI"]
+
+DPI = 120
+_PNG_METADATA = {"Software": None}
+
+
+def save_png(fig: Figure, path: str | os.PathLike[str]) -> Path:
+    """Render ``fig`` to ``path`` (its folder created if needed), atomically; returns the path."""
+    path = Path(path)
+    FigureCanvasAgg(fig)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format="png", dpi=DPI, metadata=_PNG_METADATA)
+    return path

@@ -1,0 +1,45 @@
+"""Loading a scenario: read the YAML, apply ``--set`` overrides, validate."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+from pydantic import ValidationError
+
+from ..errors import ScenarioError
+from .models import Scenario
+from .overrides import apply_overrides
+from .yamlfile import format_errors, read_yaml
+
+__all__ = ["parse_scenario", "load_scenario", "json_schema", "scenario_errors"]
+
+
+def scenario_errors(source: str, err: ValidationError) -> str:
+    """A scenario's validation errors as ``source: invalid scenario`` and one line per key path."""
+    return format_errors(source, err, "scenario")
+
+
+def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:
+    """Validate a mapping as a scenario; raises ScenarioError naming ``source`` and the key."""
+    if not isinstance(data, dict):
+        raise ScenarioError(f"{source}: a scenario must be a mapping of keys, got {type(data).__name__}")
+    try:
+        return Scenario.model_validate(data)
+    except ValidationError as err:
+        raise ScenarioError(scenario_errors(source, err)) from None
+
+
+def load_scenario(path: str | Path, overrides: list[str] | None = None) -> Scenario:
+    """Read, override and validate a scenario file."""
+    data = read_yaml(path)
+    if not isinstance(data, dict):
+        raise ScenarioError(f"{path}: a scenario must be a mapping of keys")
+    if overrides:
+        data = apply_overrides(data, overrides, str(path))
+    return parse_scenario(data, str(path))
+
+
+def json_schema() -> str:
+    """The JSON Schema of a scenario file."""
+    return json.dumps(Scenario.model_json_schema(), indent=2)

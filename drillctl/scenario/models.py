@@ -1,0 +1,244 @@
+"""The scenario schema: pydantic models that validate a scenario file and build core objects.
+
+A scenario names everything a run needs; models and controllers are chosen by an explicit
+``kind``. Every default is taken from the core object the field builds (``Plant()``, the
+controllers' constructors, ``NoiseSpec``, ``Problem``), and every check that relates several
+fields calls the core's own check, so the schema and the core cannot disagree; the schema
+only adds the key path to the message.
+"""
+from __future__ import annotations
+
+import dataclasses
+import inspect
+from typing import Annotated, Any, Literal, Union
+
+import numpy as np
+import yaml
+from pydantic import Field, model_validator
+
+from ..controllers import LQG, AdaptiveLQR, Controller, FiniteHorizonLQR, OpenLoop
+from ..controllers.adaptive import WARMUPS, check_window
+from ..controllers.lqg import READINGS
+from ..core.friction import FrictionLaw, FrictionSchedule, check_stage_starts
+from ..core.plant import Plant, check_friction_bodies
+from ..core.simulate import NOISE_DISTRIBUTIONS, NoiseSpec, Problem
+from .yamlfile import FILE_NAME, StrictModel
+
+__all__ = ["Scenario", "PlantSpec", "FrictionSpec", "FrictionStageSpec", "NoiseSpecModel", "CostSpec",
+           "IntegratorSpec", "AdaptiveSpec", "LQGSpec", "LQRSpec", "OpenLoopSpec", "ControllerSpec"]
+
+_TABLE1 = Plant()
+_NOISE = NoiseSpec()
+_PROBLEM_DEFAULTS = {f.name: f.default for f in dataclasses.fields(Problem)
+                     if f.default is not dataclasses.MISSING}
+
+
+def _defaults(cls) -> dict[str, Any]:
+    """The keyword defaults of ``cls``'s constructor: the one place a controller's default lives."""
+    return {k: p.default for k, p in inspect.signature(cls).parameters.items()
+            if p.default is not inspect.Parameter.empty}
+
+
+_ADAPTIVE, _LQG, _LQR = _defaults(AdaptiveLQR), _defaults(LQG), _defaults(FiniteHorizonLQR)
+
+PosFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
+NonNegFloat = Annotated[float, Field(ge=0, allow_inf_nan=False)]
+PosFloatOrInf = Annotated[float, Field(gt=0)]   # .inf allowed (switches a guard off), NaN is not
+
+
+class PlantSpec(StrictModel):
+    """The lumped chain with its DC motor (Section 2); defaults are Table 1."""
+
+    kind: Literal["lumped_chain"] = "lumped_chain"
+    inertias: list[PosFloat] = Field(list(_TABLE1.inertias), min_length=2,
+                                     description="I_0..I_{n-1} [kg m^2]")
+    stiffness: list[PosFloat] = Field(list(_TABLE1.stiffness), description="k_1..k_{n-1} [N m/rad]")
+    damping: list[NonNegFloat] = Field(list(_TABLE1.damping), description="c_1..c_{n-1} [N m s/rad]")
+    R_DC: PosFloat = Field(_TABLE1.R_DC, description="armature resistance [Ohm]")
+    L: PosFloat = Field(_TABLE1.L, description="armature inductance [H]")
+    K_e: PosFloat = Field(_TABLE1.K_e, description="motor constant [N m/A]")
+    u_max: PosFloat = Field(_TABLE1.u_max, description="voltage limit [V]")
+
+    @model_validator(mode="after")
+    def _chain(self):
+        self.build()                                    # Plant's own checks
+        return self
+
+    def build(self) -> Plant:
+        return Plant(inertias=tuple(self.inertias), stiffness=tuple(self.stiffness),
+                     damping=tuple(self.damping), R_DC=self.R_DC, L=self.L, K_e=self.K_e,
+                     u_max=self.u_max)
+
+
+class FrictionStageSpec(StrictModel):
+    """One stage of the friction law (1), active from ``t_start`` until the next stage."""
+
+    t_start: NonNegFloat = Field(0.0, description="start of the stage [s]")
+    kind: Literal["stribeck"] = "stribeck"
+    T_C: float = Field(..., allow_inf_nan=False, description="Coulomb torque [N m]")
+    T_B: float = Field(..., allow_inf_nan=False, description="static torque [N m]")
+    c_v: NonNegFloat = Field(..., description="Stribeck steepness [s/rad]")
+    f_T: NonNegFloat = Field(..., description="viscous coefficient [N m s/rad]")
+    phi_c: PosFloat = Field(..., description="half-width of the sticking band [rad/s]")
+
+    def build(self) -> FrictionLaw:
+        return FrictionLaw(T_C=self.T_C, T_B=self.T_B, c_v=self.c_v, f_T=self.f_T, phi_c=self.phi_c)
+
+
+class FrictionSpec(StrictModel):
+    """A friction torque on one body, switched in time between stages."""
+
+    body: Annotated[int, Field(ge=0)] = Field(..., description="index of the body (0 = motor side)")
+    stages: list[FrictionStageSpec] = Field(..., min_length=1)
+
+    @model_validator(mode="after")
+    def _stages(self):
+        check_stage_starts([s.t_start for s in self.stages])
+        return self
+
+    def build(self) -> FrictionSchedule:
+        return FrictionSchedule(body=self.body, t_starts=tuple(s.t_start for s in self.stages),
+                                laws=tuple(s.build() for s in self.stages))
+
+
+class NoiseSpecModel(StrictModel):
+    """Zero-mean noise on every friction torque, drawn per sample and held (Section 4.2)."""
+
+    variance: NonNegFloat = Field(_NOISE.variance, description="g [N^2 m^2]")
+    distribution: Literal[NOISE_DISTRIBUTIONS] = _NOISE.distribution
+    seed: Annotated[int, Field(ge=0)] = Field(_NOISE.seed, description="seed of the numpy Generator")
+
+
+class CostSpec(StrictModel):
+    """Weights of (23); Q also weighs Jx (44)."""
+
+    Q_diag: list[NonNegFloat] | None = Field(
+        None, description="diagonal of Q (2n+1 values); default 1 on angles and velocities, 0 on T_D (46)")
+    R: PosFloat = Field(1e-4, description="control weight [1/V^2] (46)")
+
+
+class IntegratorSpec(StrictModel):
+    """Plant integrator (drillctl.core.integrator)."""
+
+    kind: Literal["hybrid_exponential"] = "hybrid_exponential"
+    substeps: Annotated[int, Field(ge=1, le=1000)] = Field(_PROBLEM_DEFAULTS["substeps"],
+                                                           description="sub-steps per sampling interval")
+
+
+class AdaptiveSpec(StrictModel):
+    """Adaptive LQR of Algorithms 1-2."""
+
+    kind: Literal["adaptive"]
+    name: str = "adaptive"
+    n: Annotated[int, Field(ge=1, le=20)] = Field(_ADAPTIVE["n"], description="AR order")
+    N: Annotated[int, Field(ge=2)] = Field(_ADAPTIVE["N"], description="window length [samples]")
+    N_min: Annotated[int, Field(ge=2)] = Field(_ADAPTIVE["N_min"], description="samples before the AR model is used")
+    horizon: PosFloat = Field(_ADAPTIVE["horizon"], description="T_horizon [s]")
+    cond_max: PosFloatOrInf = Field(_ADAPTIVE["cond_max"],
+                                    description="lambda: lower the AR order while cond(H) > lambda")
+    rho_max: PosFloatOrInf = Field(_ADAPTIVE["rho_max"],
+                                   description="lower the AR order while the spectral radius of G exceeds this")
+    warmup: Literal[WARMUPS] = Field(_ADAPTIVE["warmup"],
+                                                       description="law applied before N_min samples")
+
+    @model_validator(mode="after")
+    def _window(self):
+        check_window(self.n, self.N, self.N_min)
+        return self
+
+    def build(self) -> Controller:
+        return AdaptiveLQR(self.name, n=self.n, N=self.N, N_min=self.N_min, horizon=self.horizon,
+                           cond_max=self.cond_max, rho_max=self.rho_max, warmup=self.warmup)
+
+
+class LQGSpec(StrictModel):
+    """LQG of Algorithm 3."""
+
+    kind: Literal["lqg"]
+    name: str = "lqg"
+    V: PosFloat = Field(_LQG["V"], description="V of (47)")
+    W: PosFloat = Field(_LQG["W"], description="W of (47), times the identity")
+    reading: Literal[READINGS] = Field(
+        _LQG["reading"], description="printed: W process / V measurement covariance as (43) is printed; "
+                               "textbook: V through D_d as system noise, W as measurement noise")
+
+    def build(self) -> Controller:
+        return LQG(self.name, V=self.V, W=self.W, reading=self.reading)
+
+
+class LQRSpec(StrictModel):
+    """Receding finite-horizon LQR without any disturbance model."""
+
+    kind: Literal["lqr"]
+    name: str = "lqr"
+    horizon: PosFloat = Field(_LQR["horizon"], description="T_horizon [s]")
+
+    def build(self) -> Controller:
+        return FiniteHorizonLQR(self.name, horizon=self.horizon)
+
+
+class OpenLoopSpec(StrictModel):
+    """u = u_d."""
+
+    kind: Literal["open_loop"]
+    name: str = "open_loop"
+
+    def build(self) -> Controller:
+        return OpenLoop(self.name)
+
+
+ControllerSpec = Annotated[Union[AdaptiveSpec, LQGSpec, LQRSpec, OpenLoopSpec], Field(discriminator="kind")]
+
+
+class Scenario(StrictModel):
+    """A drillctl scenario."""
+
+    name: Annotated[str, Field(min_length=1, pattern=FILE_NAME)]
+    description: str = ""
+    duration: PosFloat = Field(..., description="simulated time T [s]")
+    omega_d: float = Field(10.0, allow_inf_nan=False, description="set-point speed [rad/s]")
+    Ts: PosFloat = Field(0.005, description="sampling period [s]")
+    plant: PlantSpec = PlantSpec()
+    friction: list[FrictionSpec] = Field(..., min_length=1)
+    noise: NoiseSpecModel = NoiseSpecModel()
+    cost: CostSpec = CostSpec()
+    integrator: IntegratorSpec = IntegratorSpec()
+    controllers: list[ControllerSpec] = Field(..., min_length=1)
+    paper: dict[str, dict[str, float]] = Field(
+        default_factory=dict, description="the paper's values per controller name, e.g. {adaptive: {Jx: 91.73}}")
+
+    @model_validator(mode="after")
+    def _consistent(self):
+        n = len(self.plant.inertias)
+        check_friction_bodies([f.body for f in self.friction], n)
+        if self.cost.Q_diag is not None and len(self.cost.Q_diag) != 2 * n + 1:
+            raise ValueError(f"cost.Q_diag needs 2n+1 = {2 * n + 1} values for {n} bodies")
+        names = [c.name for c in self.controllers]
+        if len(set(names)) != len(names):
+            raise ValueError(f"controller names must be unique, got {names}")
+        steps = self.duration / self.Ts
+        if abs(steps - round(steps)) > 1e-6:
+            raise ValueError(f"duration {self.duration} s is not a whole number of samples Ts = {self.Ts} s")
+        return self
+
+    # ---- to core objects --------------------------------------------------------------
+    def Q(self) -> np.ndarray:
+        """Q of (23), also the weight of Jx (44): ``cost.Q_diag``, or (46) diag(I_2n, 0)."""
+        n = len(self.plant.inertias)
+        diag = self.cost.Q_diag if self.cost.Q_diag is not None else [1.0] * (2 * n) + [0.0]
+        return np.diag(np.asarray(diag, dtype=float))
+
+    def to_problem(self) -> Problem:
+        return Problem(plant=self.plant.build(), frictions=tuple(f.build() for f in self.friction),
+                       omega_d=self.omega_d, Ts=self.Ts, duration=self.duration, Q=self.Q(),
+                       R=self.cost.R, noise=NoiseSpec(self.noise.variance, self.noise.distribution,
+                                                      self.noise.seed),
+                       substeps=self.integrator.substeps)
+
+    def build_controllers(self) -> list[Controller]:
+        return [c.build() for c in self.controllers]
+
+    def to_yaml(self) -> str:
+        return yaml.safe_dump(self.model_dump(mode="json"), sort_keys=False)
+
+

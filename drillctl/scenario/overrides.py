@@ -1,0 +1,81 @@
+"""``--set path.to.key=value``: overriding any field of a scenario (or of a sweep's base)."""
+from __future__ import annotations
+
+import copy
+from typing import Any
+
+import yaml
+
+from ..errors import ScenarioError
+
+__all__ = ["parse_override", "apply_overrides", "set_field"]
+
+
+def parse_override(item: str) -> tuple[str, Any]:
+    """``path.to.key=value`` → (path, value), the value read as YAML (``1e-3``, ``[1, 2]``,
+    ``true``, ``.inf``); ScenarioError for a malformed item."""
+    if "=" not in item:
+        raise ScenarioError(f"--set {item!r}: expected path.to.key=value")
+    path, raw = item.split("=", 1)
+    path = path.strip()
+    if not all(path.split(".")):
+        raise ScenarioError(f"--set {item!r}: empty key in path {path!r}")
+    try:
+        return path, yaml.safe_load(raw)
+    except yaml.YAMLError:
+        raise ScenarioError(f"--set {item!r}: value is not valid YAML") from None
+
+
+def apply_overrides(data: dict, overrides: list[str], source: str = "<scenario>") -> dict:
+    """Apply ``path.to.key=value`` overrides (:func:`parse_override`) to a copy of ``data``.
+    List items are addressed by index or, for lists of named items, by name
+    (``controllers.adaptive.n=2``). Missing intermediate mappings are created; the result is
+    validated by the caller like any scenario."""
+    data = copy.deepcopy(data)
+    for item in overrides:
+        path, value = parse_override(item)
+        set_field(data, path, value, source)
+    return data
+
+
+def set_field(data: Any, path: str, value: Any, source: str = "<scenario>", label: str = "--set") -> None:
+    """Set the dotted ``path`` of ``data`` to ``value`` in place (no YAML parsing of the value);
+    list items by index or by name as in :func:`apply_overrides`. Raises ScenarioError naming
+    ``source``, ``label`` (what set the path, e.g. ``--set`` or a sweep file's key) and the part
+    of the path that does not resolve."""
+    keys = path.split(".")
+    if not all(keys):
+        raise ScenarioError(f"{source}: {label}: empty key in path {path!r}")
+    node: Any = data
+    for depth, key in enumerate(keys):
+        last = depth == len(keys) - 1
+        where = ".".join(keys[:depth + 1])
+        if isinstance(node, list):
+            idx = _list_index(node, key)
+            if idx is None:
+                raise ScenarioError(f"{source}: {label} {where}: no list item {key!r} "
+                                    f"(use an index 0..{len(node) - 1} or an item's name)")
+            if last:
+                node[idx] = value
+            else:
+                node = node[idx]
+        elif isinstance(node, dict):
+            if last:
+                node[key] = value
+            else:
+                if key not in node or node[key] is None:
+                    node[key] = {}
+                node = node[key]
+        else:
+            raise ScenarioError(f"{source}: {label} {where}: {'.'.join(keys[:depth])} is a "
+                                f"{type(node).__name__}, not a mapping or list")
+
+
+def _list_index(node: list, key: str) -> int | None:
+    if key.lstrip("-").isdigit():
+        i = int(key)
+        return i if -len(node) <= i < len(node) else None
+    for i, item in enumerate(node):
+        if isinstance(item, dict) and item.get("name") == key:
+            return i
+    return None

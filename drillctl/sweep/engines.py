@@ -1,0 +1,194 @@
+"""Where sweep points are computed: in this process, in local worker processes, or on Dask.
+
+Each engine calls ``on_done(task, record, error)`` once per point as it finishes: ``record``
+when the point was written, ``error`` when its worker failed (the point is then not written,
+and a rerun tries it again). KeyboardInterrupt propagates after the workers are stopped.
+"""
+from __future__ import annotations
+
+import os
+import signal
+import sys
+from pathlib import Path
+from typing import Any, Callable
+
+from ..errors import SweepError
+from .point import PointRecord, PointTask, compute_point, remove_partial, run_point, write_point
+
+__all__ = ["ENGINES", "OnDone", "run_engine", "cpu_count"]
+
+ENGINES = ("local", "dask")
+OnDone = Callable[[PointTask, "PointRecord | None", "BaseException | None"], None]
+
+
+def _run_serial(tasks: list[PointTask], out_dir: str, on_done: OnDone) -> None:
+    for t in tasks:
+        try:
+            rec = run_point(t, out_dir)
+        except Exception as err:                # as a pool worker's failure; Ctrl-C propagates
+            on_done(t, None, err)
+        else:
+            on_done(t, rec, None)
+
+
+def _init_worker() -> None:
+    """Worker initializer. Ctrl-C reaches the whole process group; the parent handles it and
+    stops the workers, so they do not each print a KeyboardInterrupt traceback.
+
+    A worker also exits without tearing down its modules (a few tenths of a second with numba,
+    scipy and h5py loaded, which the end of the sweep would wait for): when it has returned a
+    point, the point's files are complete, closed and renamed, so there is nothing left to
+    clean up. Exit handlers registered after this one still run (they run first); those
+    registered before it, while drillctl was imported (logging's, ...), are skipped: a worker
+    has nothing for them to flush."""
+    import atexit
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    atexit.register(_exit_now)
+
+
+def _exit_now() -> None:
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except Exception:               # closed or replaced
+            pass
+    os._exit(0)
+
+
+def _run_processes(tasks: list[PointTask], out_dir: str, jobs: int, on_done: OnDone) -> None:
+    """Run the points in ``jobs`` processes: this one and ``jobs - 1`` spawned workers (one
+    pool for the whole sweep). Each computes and writes its points; the workers send back
+    only the records.
+
+    All points are queued in the pool, which feeds its workers from the front; this process
+    takes points from the back, each one it can still cancel in the pool (one not yet handed
+    to a worker), and runs it in-process. So no worker waits for this process, and this
+    process, which has already imported drillctl, computes while the workers start up."""
+    import concurrent.futures.process as cf_process
+    import multiprocessing as mp
+    import queue
+    from concurrent.futures import ProcessPoolExecutor
+
+    # spawn: the same behaviour on every platform, and no fork of a process holding threads
+    ex = ProcessPoolExecutor(max_workers=jobs - 1, mp_context=mp.get_context("spawn"),
+                             initializer=_init_worker)
+    finished: queue.SimpleQueue = queue.SimpleQueue()   # pool futures, as they complete
+    futures: dict[Any, PointTask] = {}
+    outstanding: set = set()                            # pool futures not yet reported
+
+    def report(fut) -> None:
+        outstanding.discard(fut)
+        if fut.cancelled():                             # taken by this process
+            return
+        try:
+            rec = fut.result()
+        except Exception as err:                        # the worker failed (died, raised writing, ...)
+            on_done(futures[fut], None, err)
+        else:
+            on_done(futures[fut], rec, None)
+
+    def drain(block: bool) -> None:
+        try:
+            fut = finished.get(block=block)
+            while True:
+                report(fut)
+                fut = finished.get_nowait()
+        except queue.Empty:
+            pass
+
+    try:
+        # the pool hands out calls ahead (to each worker one, and EXTRA_QUEUED_CALLS more) even
+        # before its workers have started; let those be no-ops, so that no point waits for a
+        # worker still starting while this process could take it
+        for _ in range(jobs - 1 + getattr(cf_process, "EXTRA_QUEUED_CALLS", 1)):
+            ex.submit(int)
+        for t in tasks:
+            fut = ex.submit(run_point, t, out_dir)
+            futures[fut] = t
+            outstanding.add(fut)
+            fut.add_done_callback(finished.put)
+        for fut, t in reversed(list(futures.items())):
+            drain(block=False)
+            if fut.cancel():                            # not yet handed to a worker: take it here
+                _run_serial([t], out_dir, on_done)
+        while outstanding:
+            drain(block=True)
+    except BaseException:                               # interrupted, or on_done failed
+        _stop_pool(ex, [t.point_id for f, t in futures.items() if not f.done()], out_dir)
+        raise
+    ex.shutdown(wait=False)     # all written: the workers exit while the summary and figures are made
+
+
+def _stop_pool(ex, unfinished: list[str], out_dir: str) -> None:
+    """Drop the queued points and stop the running ones; ProcessPoolExecutor has no public way
+    to stop a running call. A point this process was writing is cleaned up by atomic_path;
+    those of the stopped workers here."""
+    procs = list((getattr(ex, "_processes", None) or {}).values())
+    ex.shutdown(wait=False, cancel_futures=True)
+    for proc in procs:
+        proc.terminate()
+    for proc in procs:
+        proc.join(timeout=10)
+    remove_partial(Path(out_dir), unfinished)
+
+
+def _run_dask(tasks: list[PointTask], out_dir: str, scheduler: str | None, jobs: int,
+              on_done: OnDone) -> None:
+    """The workers compute (they need no disk shared with this process) and return the
+    outcomes; this process writes each point as it arrives."""
+    try:
+        from distributed import Client, LocalCluster, as_completed
+    except ImportError:  # pragma: no cover - depends on the install
+        raise SweepError("--engine dask needs dask.distributed: pip install 'drillctl[dask]'") from None
+    cluster = None
+    if scheduler is None:
+        cluster = LocalCluster(n_workers=jobs, threads_per_worker=1, processes=True,
+                               dashboard_address=None)
+        client = Client(cluster)
+    else:
+        try:
+            client = Client(scheduler, timeout="20s")
+        except (OSError, TimeoutError, ValueError) as err:
+            raise SweepError(f"--scheduler {scheduler}: cannot connect: {err}") from None
+    futures = []
+    try:
+        futures = client.map(compute_point, tasks, pure=False)
+        by_key = {f.key: t for f, t in zip(futures, tasks)}
+        for fut in as_completed(futures):
+            task = by_key[fut.key]
+            try:
+                rec = write_point(out_dir, task, fut.result())
+            except Exception as err:
+                on_done(task, None, err)
+            else:
+                on_done(task, rec, None)
+            fut.release()
+    except BaseException:
+        client.cancel(futures)
+        raise
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def run_engine(engine: str, tasks: list[PointTask], out_dir: str, jobs: int, scheduler: str | None,
+               on_done: OnDone) -> None:
+    """Compute and write ``tasks`` with ``engine`` (``local`` or ``dask``) in ``jobs`` processes."""
+    if not tasks:
+        return
+    if engine == "dask":
+        _run_dask(tasks, out_dir, scheduler, jobs, on_done)
+    elif jobs == 1 or len(tasks) == 1:
+        _run_serial(tasks, out_dir, on_done)
+    else:
+        _run_processes(tasks, out_dir, min(jobs, len(tasks)), on_done)
+
+
+def cpu_count() -> int:
+    """The CPUs this process may use."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not Linux
+        return os.cpu_count() or 1

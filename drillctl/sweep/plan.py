@@ -1,0 +1,264 @@
+"""Planning a sweep: expand the axes into points, resolve and validate each point's scenario,
+and find the points already finished in the output folder.
+
+``point_id`` is a hash of the point's resolved overrides (the file's ``set``, the command's
+``--set``, the axis and derived values, the derived noise seed), so rerunning a sweep finds
+the points it already finished and skips them; a point whose base scenario changed since
+(``point.json`` keeps a hash of the whole resolved scenario) is run again.
+
+Every point's noise seed is derived from the sweep's ``seed`` and the point's values with
+``numpy.random.SeedSequence``, so results depend neither on the number of workers nor on the
+order in which they finish.
+"""
+from __future__ import annotations
+
+import copy
+import hashlib
+import itertools
+import json
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Iterable
+
+import numpy as np
+from pydantic import ValidationError
+
+from ..errors import ScenarioError, SweepError
+from ..scenario import Scenario, scenario_errors, set_field
+from ..studies.expr import ExprError
+from .spec import SweepSpec
+from .study import Study
+
+__all__ = ["Point", "SweepPlan", "plan_sweep", "point_seed", "point_dir", "read_point_meta",
+           "canonical_json"]
+
+
+def canonical_json(obj: Any) -> str:
+    return json.dumps(obj, sort_keys=True, separators=(",", ":"), default=str)
+
+
+def _sha(obj: Any) -> str:
+    return hashlib.sha256(canonical_json(obj).encode()).hexdigest()
+
+
+def point_seed(sweep_seed: int, key: Any) -> int:
+    """The noise seed of a point: ``SeedSequence([sweep_seed, *words of sha256(key)])``'s first
+    32-bit word. It depends only on the sweep's seed and the point's values."""
+    digest = hashlib.sha256(canonical_json(key).encode()).digest()
+    words = np.frombuffer(digest, dtype=np.uint32).tolist()
+    return int(np.random.SeedSequence([int(sweep_seed)] + words).generate_state(1)[0])
+
+
+@dataclass(frozen=True)
+class Point:
+    """One point of a sweep.
+
+    Attributes
+    ----------
+    index : position in the sweep's order (grid axes in order, the first slowest).
+    values : the axis and derived values by name (the point's columns in summary.csv).
+    overrides : dotted field -> value set on the base scenario, with the derived noise.seed.
+    seed : the point's noise seed.
+    point_id : stable hash of the resolved overrides (and the values without a path).
+    scenario : the resolved scenario data; None when the point is invalid.
+    scenario_sha : hash of ``scenario`` and the controllers run (detects a changed base).
+    error : why the point is invalid (a derived value failed, or the scenario validator
+        rejected it); empty otherwise.
+    """
+
+    index: int
+    values: dict[str, Any]
+    overrides: dict[str, Any]
+    seed: int
+    point_id: str
+    scenario: dict | None
+    scenario_sha: str
+    error: str = ""
+
+
+@dataclass(frozen=True)
+class SweepPlan:
+    """The points of a sweep and which of them are already finished in ``out_dir``."""
+
+    study: Study
+    points: list[Point]
+    controllers: tuple[str, ...]
+    out_dir: Path
+    done: frozenset[str]            # point ids finished with a matching scenario
+    done_failed: frozenset[str]     # ... of which recorded as failed
+    value_names: tuple[str, ...]
+
+    @property
+    def invalid(self) -> list[Point]:
+        return [p for p in self.points if p.error]
+
+    def to_run(self, retry_failed: bool = False) -> list[Point]:
+        skip = self.done - (self.done_failed if retry_failed else frozenset())
+        return [p for p in self.points if not p.error and p.point_id not in skip]
+
+
+def _expand(spec: SweepSpec) -> Iterable[dict[str, Any]]:
+    factors: list[list[dict[str, Any]]] = [[{a.name: v} for v in a.points()] for a in spec.grid]
+    for z in spec.zip:
+        cols = [a.points() for a in z.axes]
+        factors.append([{a.name: c[i] for a, c in zip(z.axes, cols)} for i in range(len(cols[0]))])
+    for combo in itertools.product(*factors):
+        values: dict[str, Any] = {}
+        for part in combo:
+            values.update(part)
+        yield values
+
+
+def _unknown_key_locs(err: ValidationError) -> list[str]:
+    return [".".join(str(p) for p in e["loc"]) for e in err.errors() if e["type"] == "extra_forbidden"]
+
+
+def _where_of(spec: SweepSpec) -> dict[str, str]:
+    """Scenario path -> the sweep-file key that sets it (for error messages)."""
+    where: dict[str, str] = {}
+    for i, a in enumerate(spec.grid):
+        if a.path:
+            where[a.path] = f"grid.{i}.path"
+    for i, z in enumerate(spec.zip):
+        for j, a in enumerate(z.axes):
+            if a.path:
+                where[a.path] = f"zip.{i}.axes.{j}.path"
+    for i, d in enumerate(spec.derived):
+        if d.path:
+            where[d.path] = f"derived.{i}.path"
+    where["noise.seed"] = "seed"
+    return where
+
+
+def _derive(values: dict[str, Any], derived) -> str:
+    """Add the derived values to ``values`` in place; the error of the first that fails ("" if none)."""
+    for i, (d, expr) in enumerate(derived):
+        try:
+            v = expr.evaluate(values)
+        except ExprError as err:
+            return f"derived.{i} ({d.name}): {err}"
+        # 12 significant digits, as range values: 0.1 * 3 reads 0.3, and ids do not
+        # depend on the last bit of a platform's arithmetic
+        values[d.name] = float(f"{v:.12g}") if isinstance(v, float) else v
+    return ""
+
+
+class _Resolver:
+    """Sets a point's overrides on the base scenario and validates the result. A path that
+    does not resolve, or names an unknown key, is an error of the file (:class:`SweepError`,
+    checked once per path); a value the validator rejects makes only that point invalid."""
+
+    def __init__(self, study: Study, where_of: dict[str, str]):
+        self.study, self.where_of, self.src = study, where_of, str(study.source)
+        self.checked: set[str] = set()
+
+    def _set(self, data: dict, path: str, value: Any) -> None:
+        try:
+            set_field(data, path, value, self.src, label=self.where_of[path])
+        except ScenarioError as err:
+            raise SweepError(f"{err} (in {self.study.base_path})") from None
+
+    def _check_path(self, path: str, value: Any) -> None:
+        probe = copy.deepcopy(self.study.base_data)
+        self._set(probe, path, value)
+        try:
+            Scenario.model_validate(probe)
+        except ValidationError as err:
+            bad = _unknown_key_locs(err)
+            if bad:
+                raise SweepError(f"{self.src}: {self.where_of[path]}: {path!r} is not a scenario field "
+                                 f"(unknown key {bad[0]})") from None
+
+    def resolve(self, overrides: dict[str, Any]) -> tuple[dict | None, str]:
+        """(the point's scenario data, "") or (None, why the validator rejected it)."""
+        data = copy.deepcopy(self.study.base_data)
+        for path, value in overrides.items():
+            self._set(data, path, value)
+            if path not in self.checked:        # unknown keys are the file's fault, not the value's
+                self.checked.add(path)
+                self._check_path(path, value)
+        try:
+            Scenario.model_validate(data)
+        except ValidationError as err:
+            return None, "rejected by the scenario validator: " + "; ".join(
+                line.strip() for line in scenario_errors("", err).splitlines()[1:])
+        return data, ""
+
+
+def _make_point(index: int, values: dict[str, Any], study: Study, derived, resolver: _Resolver,
+                controllers: tuple[str, ...]) -> Point:
+    spec = study.spec
+    error = _derive(values, derived)
+    overrides: dict[str, Any] = {}              # path -> value, set on the base scenario
+    free: dict[str, Any] = {}                   # values without a path (still part of the id)
+    for item in [*spec.axes(), *(d for d, _ in derived)]:
+        if item.name in values:
+            if item.path:
+                overrides[item.path] = values[item.name]
+            else:
+                free[item.name] = values[item.name]
+    seed = point_seed(spec.seed, {"fixed": study.fixed, "overrides": overrides, "free": free})
+    overrides["noise.seed"] = seed
+    point_id = _sha({"fixed": study.fixed, "overrides": overrides, "free": free})[:16]
+    scenario = None
+    if not error:
+        scenario, error = resolver.resolve(overrides)
+    sha = _sha({"scenario": scenario, "controllers": controllers}) if scenario else ""
+    return Point(index=index, values=dict(values), overrides=overrides, seed=seed,
+                 point_id=point_id, scenario=scenario, scenario_sha=sha, error=error)
+
+
+def plan_sweep(study: Study, out_dir: str | os.PathLike[str]) -> SweepPlan:
+    """Expand the axes, evaluate the derived values, resolve and validate every point's
+    scenario, and look in ``out_dir`` for the points already finished.
+
+    A path that does not resolve in the base scenario (or names an unknown key) is an error
+    of the file (:class:`SweepError`); a value the scenario validator rejects, or a derived
+    value that cannot be computed, makes only that point invalid.
+    """
+    spec = study.spec
+    assert isinstance(spec, SweepSpec)
+    controllers = tuple(spec.controllers or [c.name for c in study.base.controllers])
+    resolver = _Resolver(study, _where_of(spec))
+    derived = [(d, d.compiled()) for d in spec.derived]
+    points = [_make_point(i, values, study, derived, resolver, controllers)
+              for i, values in enumerate(_expand(spec))]
+    seen: dict[str, int] = {}
+    for p in points:
+        if p.point_id in seen:
+            raise SweepError(f"{study.source}: points {seen[p.point_id]} and {p.index} resolve to the "
+                             f"same scenario values {p.values}")
+        seen[p.point_id] = p.index
+    out_dir = Path(out_dir)
+    done, failed = set(), set()
+    for p in points:
+        meta = read_point_meta(out_dir, p)
+        if meta is not None:
+            done.add(p.point_id)
+            if meta.get("status") != "ok":
+                failed.add(p.point_id)
+    names = tuple([a.name for a in spec.axes()] + [d.name for d in spec.derived])
+    return SweepPlan(study=study, points=points, controllers=controllers, out_dir=out_dir,
+                     done=frozenset(done), done_failed=frozenset(failed), value_names=names)
+
+
+def point_dir(out_dir: Path, point_id: str) -> Path:
+    return out_dir / "points" / point_id
+
+
+def read_point_meta(out_dir: Path, p: Point) -> dict | None:
+    """point.json of a finished point with the same scenario, else None."""
+    if p.error:
+        return None
+    d = point_dir(out_dir, p.point_id)
+    try:
+        meta = json.loads((d / "point.json").read_text())
+    except (OSError, ValueError):
+        return None
+    if meta.get("scenario_sha") != p.scenario_sha:
+        return None
+    if not all((d / f).is_file() for f in ("summary.csv", "traces.h5")):
+        return None
+    return meta
+

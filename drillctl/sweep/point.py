@@ -1,0 +1,137 @@
+"""One sweep point: compute its runs (no I/O, what a Dask worker does) and write its files.
+
+Layout of a point's folder::
+
+    <out>/points/<point_id>/traces.h5      the traces of the point's runs
+    <out>/points/<point_id>/summary.csv    its summary rows
+    <out>/points/<point_id>/point.json     written last: the point is finished
+"""
+from __future__ import annotations
+
+import os
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Iterable
+
+import pandas as pd
+
+from .. import __version__
+from ..atomic import write_json_atomic
+from ..core.simulate import Trace
+from ..runner import root_attrs, run_controller
+from ..scenario import Scenario, parse_scenario
+from .plan import Point, SweepPlan, canonical_json, point_dir
+
+__all__ = ["PointTask", "PointOutcome", "PointRecord", "compute_point", "write_point", "run_point",
+           "remove_partial"]
+
+
+@dataclass(frozen=True)
+class PointTask:
+    """What a worker needs for one point (picklable). The fields after ``source`` only go into
+    the point's point.json (:func:`write_point`); :func:`compute_point` needs the first five."""
+
+    point_id: str
+    index: int
+    scenario: dict
+    controllers: tuple[str, ...]
+    source: str
+    sweep: str = ""
+    values: dict = field(default_factory=dict)
+    overrides: dict = field(default_factory=dict)
+    seed: int | None = None
+    scenario_sha: str = ""
+
+    @classmethod
+    def of(cls, plan: SweepPlan, p: Point) -> "PointTask":
+        return cls(p.point_id, p.index, p.scenario, plan.controllers, str(plan.study.source),
+                   plan.study.name, p.values, p.overrides, p.seed, p.scenario_sha)
+
+
+@dataclass
+class PointOutcome:
+    """The runs of one point, by controller, and the wall time of the point [s]; with the
+    parsed scenario and its problem, so that writing the point need not parse it again."""
+
+    point_id: str
+    traces: dict[str, Trace]
+    wall_s: float
+    scenario: Scenario | None = field(default=None, repr=False)
+    problem: Any = field(default=None, repr=False)
+
+
+@dataclass
+class PointRecord:
+    """A point as written: its status and message (the first controller that did not finish
+    ok) and its summary rows, as in its summary.csv. This is all the sweep's parent keeps."""
+
+    point_id: str
+    status: str
+    message: str
+    rows: pd.DataFrame
+    wall_s: float
+
+
+def compute_point(task: PointTask) -> PointOutcome:
+    """Simulate each controller of the point (no file I/O), each by
+    :func:`drillctl.runner.run_controller`: a controller that raises is recorded with status
+    ``error``, a non-finite Jx or Eu as ``non_finite``, a run whose state or control went
+    non-finite as ``diverged``. KeyboardInterrupt propagates."""
+    t0 = time.perf_counter()
+    scn = parse_scenario(task.scenario, f"{task.source} point {task.index}")
+    problem = scn.to_problem()
+    traces = {ctrl.name: run_controller(problem, ctrl)
+              for ctrl in scn.build_controllers() if ctrl.name in task.controllers}
+    return PointOutcome(task.point_id, traces, time.perf_counter() - t0, scn, problem)
+
+
+def write_point(out_dir: str | os.PathLike[str], task: PointTask, outcome: PointOutcome) -> PointRecord:
+    """Write the point's traces.h5, summary.csv and (last) point.json under
+    ``out_dir/points/<point_id>``, each atomically. Runs where the point was computed (a local
+    worker) or, with Dask, on the client."""
+    from ..io.summary import summary_table, write_summary
+    from ..io.traces import write_traces
+
+    d = point_dir(Path(out_dir), task.point_id)
+    d.mkdir(parents=True, exist_ok=True)
+    scn, problem = outcome.scenario, outcome.problem
+    if scn is None:
+        scn = parse_scenario(task.scenario, f"{task.source} point {task.index}")
+    if problem is None:
+        problem = scn.to_problem()
+    root = root_attrs(scn, sweep=task.sweep, point_id=task.point_id,
+                      point_values=canonical_json(task.values))
+    write_traces(d / "traces.h5", outcome.traces, problem.plant, problem.friction_bodies, root)
+    df = summary_table(scn.name, outcome.traces, problem.plant)
+    df["message"] = [outcome.traces[c].message.splitlines()[0] if outcome.traces[c].message else ""
+                     for c in df["controller"]]
+    df["wall_s"] = outcome.wall_s
+    write_summary(d / "summary.csv", df)
+    bad = [(tr.status, f"{name}: {tr.message.splitlines()[0] if tr.message else tr.status}")
+           for name, tr in outcome.traces.items() if tr.status != "ok"]
+    status, message = bad[0] if bad else ("ok", "")
+    write_json_atomic(d / "point.json", {
+        "point_id": task.point_id, "index": task.index, "values": task.values,
+        "overrides": task.overrides, "seed": task.seed, "controllers": list(task.controllers),
+        "scenario_sha": task.scenario_sha, "status": status, "message": message,
+        "wall_s": outcome.wall_s, "drillctl_version": __version__,
+        "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z")})
+    return PointRecord(task.point_id, status, message, df, outcome.wall_s)
+
+
+def run_point(task: PointTask, out_dir: str) -> PointRecord:
+    """Compute and write one point: what a local worker runs (the parent gets the record
+    only, not the traces)."""
+    return write_point(out_dir, task, compute_point(task))
+
+
+def remove_partial(out_dir: Path, point_ids: Iterable[str]) -> None:
+    """Remove the temporary files that stopped workers left in these points' folders (the
+    finished files are written by rename, so they are complete or absent)."""
+    for pid in point_ids:
+        d = point_dir(out_dir, pid)
+        if d.is_dir():
+            for tmp in d.glob(".*.tmp"):
+                tmp.unlink(missing_ok=True)
+

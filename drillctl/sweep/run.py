@@ -1,0 +1,200 @@
+"""Running a planned sweep: compute the unfinished points, then write the tidy summary and the
+figures. Layout of the output folder::
+
+    <out>/sweep.json                       the resolved sweep (for provenance)
+    <out>/summary.csv                      one row per point x controller
+    <out>/points/<point_id>/...            each point's files (:mod:`.point`)
+    <out>/<figure>.png                     the figures named in the file
+"""
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import pandas as pd
+
+from .. import __version__
+from ..atomic import write_json_atomic
+from ..errors import POINT_FAILED, SweepError
+from .engines import ENGINES, cpu_count, run_engine
+from .plan import SweepPlan, point_dir, read_point_meta
+from .point import PointRecord, PointTask
+from .spec import SweepSpec
+from .study import Study
+
+__all__ = ["SweepResult", "run_sweep", "collect_summary", "default_out_dir", "write_sweep_json"]
+
+
+@dataclass
+class SweepResult:
+    """What a sweep produced.
+
+    Attributes
+    ----------
+    plan : the plan it ran.
+    summary : the tidy table (see :func:`collect_summary`).
+    ran : point ids computed by this call.
+    skipped : point ids already finished before it.
+    files : summary.csv and the figures written.
+    """
+
+    plan: SweepPlan
+    summary: pd.DataFrame
+    ran: list[str] = field(default_factory=list)
+    skipped: list[str] = field(default_factory=list)
+    files: list[Path] = field(default_factory=list)
+
+    @property
+    def n_failed_points(self) -> int:
+        bad = self.summary[self.summary["status"].isin(POINT_FAILED)]
+        return int(bad["point_id"].nunique())
+
+    @property
+    def ok(self) -> bool:
+        return not self.summary["status"].isin(POINT_FAILED).any()
+
+
+def default_out_dir(study: Study) -> Path:
+    """results/sweeps/<study name>."""
+    return Path("results") / "sweeps" / study.name
+
+
+def write_sweep_json(plan: SweepPlan) -> Path:
+    """<out>/sweep.json: the resolved sweep, for provenance."""
+    s = plan.study
+    path = plan.out_dir / "sweep.json"
+    plan.out_dir.mkdir(parents=True, exist_ok=True)
+    write_json_atomic(path, {"name": s.name, "source": str(s.source), "base": str(s.base_path),
+                             "fixed": s.fixed, "controllers": list(plan.controllers),
+                             "n_points": len(plan.points), "spec": s.spec.model_dump(mode="json"),
+                             "drillctl_version": __version__})
+    return path
+
+
+def _point_rows(plan: SweepPlan, p, extra: dict[str, pd.DataFrame] | None) -> pd.DataFrame | None:
+    """The summary rows of point ``p`` (None when it is not finished)."""
+    if p.error:
+        return pd.DataFrame({"controller": list(plan.controllers), "status": "invalid",
+                             "message": p.error})
+    if extra and p.point_id in extra:
+        return extra[p.point_id]
+    if read_point_meta(plan.out_dir, p) is None:
+        return None
+    return pd.read_csv(point_dir(plan.out_dir, p.point_id) / "summary.csv",
+                       converters={"status": str, "message": str})
+
+
+def collect_summary(plan: SweepPlan, extra: dict[str, pd.DataFrame] | None = None) -> pd.DataFrame:
+    """The tidy table of the sweep: one row per point x controller, in point order, with the
+    point's values as columns. Invalid points get one row per controller with status
+    ``invalid``; points not finished (interrupted) have no rows unless in ``extra`` (point id
+    -> its rows, e.g. those just computed, which are then not read back from disk)."""
+    frames = []
+    names = list(plan.value_names)
+    for p in plan.points:
+        df = _point_rows(plan, p, extra)
+        if df is None:
+            continue
+        df = df.drop(columns=[c for c in ("scenario",) if c in df.columns]).copy()
+        head = {"point": p.index, "point_id": p.point_id}
+        head.update({n: p.values.get(n) for n in names})
+        head["seed"] = p.seed
+        for i, (k, v) in enumerate(head.items()):
+            df.insert(i, k, [v] * len(df))
+        frames.append(df)
+    if not frames:
+        return pd.DataFrame(columns=["point", "point_id", *names, "seed", "controller", "Jx", "Eu",
+                                     "status", "message"])
+    out = pd.concat(frames, ignore_index=True)
+    if "message" in out.columns:
+        out["message"] = ["" if isinstance(m, float) and math.isnan(m) else str(m) for m in out["message"]]
+    lead = ["point", "point_id", *names, "seed", "controller", "Jx", "Eu"]
+    tail = ["status", "message"]
+    cols = [c for c in lead if c in out.columns]
+    cols += [c for c in out.columns if c not in cols and c not in tail] + [c for c in tail if c in out.columns]
+    return out[cols]
+
+
+class _Progress:
+    """The progress bar of a sweep and the summary rows of the points this call computed."""
+
+    def __init__(self, plan: SweepPlan, todo: list, progress: bool):
+        from tqdm import tqdm
+
+        self.plan = plan
+        self.by_id = {p.point_id: p for p in todo}
+        self.rows: dict[str, pd.DataFrame] = {}   # point id -> its rows (new points, worker errors)
+        self.ran: list[str] = []
+        self.failed = sum(1 for p in plan.points
+                          if p.error or (p.point_id in plan.done_failed and p.point_id not in self.by_id))
+        self.bar = tqdm(total=len(todo), desc=plan.study.name, unit="pt",
+                        disable=None if progress else True, dynamic_ncols=True, leave=False)
+        self.bar.set_postfix(failed=self.failed)
+
+    def on_done(self, task: PointTask, rec: PointRecord | None, err: BaseException | None) -> None:
+        p = self.by_id[task.point_id]
+        if rec is not None:        # written (by the worker, or here for Dask)
+            status = rec.status
+            self.rows[p.point_id] = rec.rows
+        else:                      # not written: a rerun tries the point again
+            status = "worker_error"
+            self.rows[p.point_id] = pd.DataFrame(
+                {"controller": list(self.plan.controllers), "status": status,
+                 "message": f"{type(err).__name__}: {err}"})
+        self.ran.append(p.point_id)
+        self.failed += status != "ok"
+        self.bar.set_postfix(failed=self.failed)
+        self.bar.update(1)
+
+
+def run_sweep(plan: SweepPlan, *, jobs: int | None = None, engine: str = "local",
+              scheduler: str | None = None, retry_failed: bool = False, progress: bool = True,
+              plots: bool = True) -> SweepResult:
+    """Run the unfinished points of ``plan`` and write the summary and figures.
+
+    Parameters
+    ----------
+    jobs : processes computing points (``local``: this one and ``jobs - 1`` spawned workers,
+        one pool for the whole sweep) or LocalCluster workers (``dask`` without a scheduler);
+        default: the CPUs this process may use. 1 runs in this process only.
+    engine : ``local`` (concurrent.futures processes) or ``dask`` (dask.distributed).
+    scheduler : address of a running Dask scheduler, e.g. ``tcp://10.0.0.5:8786``; with the
+        dask engine and no address a LocalCluster of ``jobs`` workers is started.
+    retry_failed : also rerun points recorded as failed.
+
+    Each point is written as soon as it is computed, by the process that computed it (with
+    ``local``; with Dask by this process, so the workers need no disk shared with it), and only
+    its summary rows are kept here. On KeyboardInterrupt the finished points are kept, the
+    summary of what is done is written and the interrupt propagates.
+    """
+    from ..io.summary import write_summary
+
+    if engine not in ENGINES:
+        raise SweepError(f"--engine {engine!r}: choose one of {', '.join(ENGINES)}")
+    if scheduler is not None and engine != "dask":
+        raise SweepError("--scheduler needs --engine dask")
+    jobs = jobs or cpu_count()
+    if jobs < 1:
+        raise SweepError(f"--jobs {jobs}: need at least 1")
+    write_sweep_json(plan)
+    todo = plan.to_run(retry_failed)
+    tasks = [PointTask.of(plan, p) for p in todo]
+    state = _Progress(plan, todo, progress)
+    result = SweepResult(plan=plan, summary=pd.DataFrame(), ran=state.ran,
+                         skipped=[p.point_id for p in plan.points
+                                  if not p.error and p.point_id in plan.done and p.point_id not in state.by_id])
+    try:   # the workers' cwd need not be ours
+        run_engine(engine, tasks, os.path.abspath(plan.out_dir), jobs, scheduler, state.on_done)
+    finally:
+        state.bar.close()
+        result.summary = collect_summary(plan, state.rows)
+        write_summary(plan.out_dir / "summary.csv", result.summary)
+        result.files.append(plan.out_dir / "summary.csv")
+    if plots and isinstance(plan.study.spec, SweepSpec):
+        from ..figures.sweep import plot_sweep
+        for ps in plan.study.spec.plots:
+            result.files.append(plot_sweep(result.summary, ps, plan.out_dir / ps.file,
+                                           ps.title or plan.study.spec.description or plan.study.name))
+    return result

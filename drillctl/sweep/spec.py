@@ -1,0 +1,195 @@
+"""The schema of a sweep file (``kind: sweep``): axes, zipped axes, derived values, figures.
+
+A sweep file names a base scenario, the axes to vary (any dotted scenario field), values derived
+from them by safe arithmetic (:mod:`drillctl.studies.expr`), the controllers to run and the
+figures to draw. Every point is a scenario: the base with the point's overrides, validated like
+any scenario file (:mod:`.plan`).
+"""
+from __future__ import annotations
+
+import math
+from typing import Annotated, Any, Literal, Union
+
+import numpy as np
+from pydantic import Field, field_validator, model_validator
+
+from ..scenario.yamlfile import FILE_NAME, IDENTIFIER, StrictModel
+from ..studies.expr import FUNCTIONS, Expr, ExprError
+
+__all__ = ["RangeSpec", "AxisSpec", "ZipSpec", "DerivedSpec", "PlotSpec", "SweepSpec", "RESERVED"]
+
+_NAME = IDENTIFIER
+#: columns of summary.csv that no axis or derived value may take as its name
+RESERVED = frozenset({"point", "point_id", "seed", "controller", "scenario", "Jx", "Eu", "t_end",
+                      "converged", "ctrl_us", "events", "status", "message", "wall_s"})
+_METRIC = r"^(Jx|Eu|t_end|ctrl_us|wall_s|p2p_body[0-9]+)$"
+Scalar = Union[bool, int, float, str]
+
+
+class RangeSpec(StrictModel):
+    """Evenly spaced values from ``start`` to ``stop`` (both included): either every ``step``
+    (the last value is the largest start + k·step ≤ stop, within 1e-9 of a step) or ``num``
+    values. Values are rounded to 12 significant digits so that 0.1 + 0.2 reads 0.3; an
+    integer start and step give integers."""
+
+    start: float = Field(..., allow_inf_nan=False)
+    stop: float = Field(..., allow_inf_nan=False)
+    step: Annotated[float, Field(gt=0, allow_inf_nan=False)] | None = None
+    num: Annotated[int, Field(ge=1, le=100_000)] | None = None
+
+    @model_validator(mode="after")
+    def _one_of(self):
+        if (self.step is None) == (self.num is None):
+            raise ValueError("give exactly one of step and num")
+        if self.stop < self.start:
+            raise ValueError(f"stop {self.stop} < start {self.start}")
+        if self.step is not None and (self.stop - self.start) / self.step > 100_000:
+            raise ValueError("more than 100000 values")
+        return self
+
+    def values(self) -> list[int] | list[float]:
+        if self.num is not None:
+            raw = np.linspace(self.start, self.stop, self.num)
+        else:
+            k = int(math.floor((self.stop - self.start) / self.step + 1e-9))
+            raw = self.start + self.step * np.arange(k + 1)
+            if float(self.start).is_integer() and float(self.step).is_integer():
+                return [int(round(v)) for v in raw]           # an integer range gives integers
+        return [float(f"{v:.12g}") for v in raw]
+
+
+class AxisSpec(StrictModel):
+    """One swept quantity. ``path`` is the dotted scenario field it sets (list items by index
+    or name, as ``--set``); without a path it is a named value only, for derived values or
+    replicates (a different value gives a different noise seed)."""
+
+    name: str = Field(..., pattern=_NAME, description="column name and expression variable")
+    path: str | None = Field(None, min_length=1, description="dotted scenario field, e.g. controllers.adaptive.N")
+    values: list[Scalar] | None = Field(None, min_length=1)
+    range: RangeSpec | None = None
+
+    @model_validator(mode="after")
+    def _source(self):
+        if (self.values is None) == (self.range is None):
+            raise ValueError("give exactly one of values and range")
+        return self
+
+    def points(self) -> list[Scalar]:
+        return list(self.values) if self.values is not None else self.range.values()
+
+
+class ZipSpec(StrictModel):
+    """Axes walked together: the i-th point takes the i-th value of each (equal lengths)."""
+
+    axes: list[AxisSpec] = Field(..., min_length=1)
+
+    @model_validator(mode="after")
+    def _lengths(self):
+        cols = [a.points() for a in self.axes]
+        lengths = [len(c) for c in cols]
+        if len(set(lengths)) != 1:
+            raise ValueError(f"zipped axes need equal lengths, got {dict(zip((a.name for a in self.axes), lengths))}")
+        rows = [repr(r) for r in zip(*cols)]
+        if len(set(rows)) != len(rows):
+            raise ValueError("the zipped value tuples must be unique (a repeated one is the same point)")
+        return self
+
+
+class DerivedSpec(StrictModel):
+    """A value computed from the point's axis values and the derived values before it, with
+    numbers, + - * / // % **, round, min, max, int, float, abs, floor, ceil."""
+
+    name: str = Field(..., pattern=_NAME)
+    path: str | None = Field(None, min_length=1, description="dotted scenario field it sets")
+    expr: str = Field(..., description="e.g. round(T_N / Ts)")
+
+    @field_validator("expr")
+    @classmethod
+    def _parse(cls, v: str) -> str:
+        try:
+            Expr(v)
+        except ExprError as err:
+            raise ValueError(str(err)) from None
+        return v
+
+    def compiled(self) -> Expr:
+        return Expr(self.expr)
+
+
+class PlotSpec(StrictModel):
+    """A figure of the sweep: ``y`` against ``x``, one line per ``hue`` value (and per
+    controller when several run and ``hue`` is not ``controller``). Rows of the other axes
+    (e.g. replicates) are averaged, with their spread as error bars. Failed points are drawn
+    as red crosses on the x axis; finished but not converged runs as open markers."""
+
+    kind: Literal["line"]
+    x: str
+    y: str = Field("Jx", pattern=_METRIC)
+    hue: str | None = None
+    controllers: list[str] | None = None
+    file: str = Field(..., pattern=r"^[A-Za-z0-9_.-]+\.png$")
+    title: str = ""
+    xlabel: str | None = None
+    ylabel: str | None = None
+    xscale: Literal["linear", "log"] = "linear"
+    yscale: Literal["linear", "log"] = "linear"
+    errorbars: Literal["sd", "sem", "none"] = Field(
+        "sd", description="spread of the averaged rows: standard deviation, standard error of the mean, none")
+    mark_unsettled: bool = Field(True, description="open markers on runs that did not settle "
+                                                   "(meaningless with noise: the errors never stop moving)")
+
+
+class SweepSpec(StrictModel):
+    """A parameter sweep: the cartesian product of ``grid`` axes and ``zip`` groups."""
+
+    kind: Literal["sweep"]
+    name: str | None = Field(None, pattern=FILE_NAME, description="default: the file's stem")
+    description: str = ""
+    base: str = Field(..., min_length=1, description="base scenario, relative to the sweep file")
+    seed: Annotated[int, Field(ge=0)] = Field(0, description="the points' noise seeds derive from it")
+    controllers: list[str] | None = Field(None, min_length=1, description="default: all of the base's")
+    set: dict[str, Any] = Field(default_factory=dict, description="dotted field -> value for every point")
+    grid: list[AxisSpec] = Field(default_factory=list)
+    zip: list[ZipSpec] = Field(default_factory=list)
+    derived: list[DerivedSpec] = Field(default_factory=list)
+    plots: list[PlotSpec] = Field(default_factory=list)
+
+    def axes(self) -> list[AxisSpec]:
+        return list(self.grid) + [a for z in self.zip for a in z.axes]
+
+    @model_validator(mode="after")
+    def _names(self):
+        if not self.grid and not self.zip:
+            raise ValueError("a sweep needs at least one axis in grid or zip")
+        for a in self.grid:
+            vals = [repr(v) for v in a.points()]
+            if len(set(vals)) != len(vals):
+                raise ValueError(f"grid axis {a.name}: values must be unique (a repeated one is the same point)")
+        names = [a.name for a in self.axes()] + [d.name for d in self.derived]
+        for n in names:
+            if n in RESERVED or n in FUNCTIONS:
+                raise ValueError(f"{n!r} cannot name a value (reserved: {', '.join(sorted(RESERVED | set(FUNCTIONS)))})")
+        dup = sorted({n for n in names if names.count(n) > 1})
+        if dup:
+            raise ValueError(f"value names must be unique, repeated: {dup}")
+        paths = [p for p in [a.path for a in self.axes()] + [d.path for d in self.derived] + list(self.set) if p]
+        dup = sorted({p for p in paths if paths.count(p) > 1})
+        if dup:
+            raise ValueError(f"a field may be set only once, repeated: {dup}")
+        if "noise.seed" in paths:
+            raise ValueError("noise.seed is derived from the sweep's seed; use a value without a path "
+                             "(e.g. a replicate axis) to vary it")
+        known = {a.name for a in self.axes()}
+        for i, d in enumerate(self.derived):
+            missing = sorted(d.compiled().names - known)
+            if missing:
+                raise ValueError(f"derived.{i} ({d.name}): unknown name(s) {missing}; "
+                                 f"known here: {sorted(known)}")
+            known.add(d.name)
+        for i, p in enumerate(self.plots):
+            for key in ("x", "hue"):
+                v = getattr(p, key)
+                if v is not None and v not in known and v != "controller":
+                    raise ValueError(f"plots.{i}.{key}: {v!r} is neither a value of the sweep nor 'controller'")
+        return self
+

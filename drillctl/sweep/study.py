@@ -1,0 +1,126 @@
+"""A study file as ``drillctl sweep`` reads it: one of the study kinds (the union below), its
+base scenario, and the overrides applied to that base.
+
+Each study kind owns its schema: ``kind: sweep`` is :class:`drillctl.sweep.spec.SweepSpec`,
+``kind: ar_prediction`` (Fig 19b) is :class:`drillctl.studies.ar_prediction.ARPredictionSpec`.
+A new study kind adds its spec to :data:`StudySpec` and nothing else here.
+"""
+from __future__ import annotations
+
+import copy
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Annotated, Any, Union
+
+from pydantic import Field, ValidationError
+
+from ..errors import ScenarioError, SweepError
+from ..scenario import Scenario, parse_override, parse_scenario, read_yaml, set_field
+from ..scenario.yamlfile import StrictModel, format_errors
+from ..studies.ar_prediction import ARPredictionSpec
+from .spec import SweepSpec
+
+__all__ = ["StudySpec", "Study", "load_study"]
+
+StudySpec = Annotated[Union[SweepSpec, ARPredictionSpec], Field(discriminator="kind")]
+_KINDS = ("sweep", "ar_prediction")
+
+
+class _StudyFile(StrictModel):
+    study: StudySpec
+
+
+@dataclass(frozen=True)
+class Study:
+    """A loaded sweep file: its spec, where it came from, and its base scenario.
+
+    Attributes
+    ----------
+    spec : the validated file.
+    source : the file's path.
+    name : the spec's name, or the file's stem.
+    base_path : the base scenario's path.
+    base_data : the base scenario as read, with the file's ``set`` and the ``--set`` overrides.
+    fixed : the overrides applied to the base, path -> value, in order (part of every point id).
+    base : the validated base scenario.
+    """
+
+    spec: SweepSpec | ARPredictionSpec
+    source: Path
+    name: str
+    base_path: Path
+    base_data: dict
+    fixed: dict[str, Any]
+    base: Scenario
+
+
+def _read_spec(source: Path) -> SweepSpec | ARPredictionSpec:
+    try:
+        data = read_yaml(source)
+    except ScenarioError as err:
+        raise SweepError(str(err)) from None
+    if not isinstance(data, dict):
+        raise SweepError(f"{source}: a sweep file must be a mapping of keys")
+    try:
+        return _StudyFile.model_validate({"study": data}).study
+    except ValidationError as err:
+        tags = " or ".join(f"kind: {k}" for k in _KINDS)
+        raise SweepError(format_errors(str(source), err, "sweep file", drop=("study", *_KINDS),
+                                       tags=tags)) from None
+
+
+def _fixed_overrides(spec, overrides: list[str] | None) -> dict[str, Any]:
+    """The file's ``set`` followed by the ``--set`` items, path -> value."""
+    fixed: dict[str, Any] = dict(spec.set)
+    for item in overrides or []:
+        try:
+            key, value = parse_override(item)
+        except ScenarioError as err:
+            raise SweepError(str(err)) from None
+        fixed[key] = value
+    return fixed
+
+
+def _check_controllers(spec, source: Path, base_path: Path, base: Scenario) -> None:
+    names = [c.name for c in base.controllers]
+    if isinstance(spec, SweepSpec):
+        for i, c in enumerate(spec.controllers or []):
+            if c not in names:
+                raise SweepError(f"{source}: controllers.{i}: no controller {c!r} in {base_path} "
+                                 f"(it has {names})")
+        for i, p in enumerate(spec.plots):
+            for j, c in enumerate(p.controllers or []):
+                if c not in (spec.controllers or names):
+                    raise SweepError(f"{source}: plots.{i}.controllers.{j}: {c!r} is not run by this sweep")
+    elif spec.controller not in names:
+        raise SweepError(f"{source}: controller: no controller {spec.controller!r} in {base_path} "
+                         f"(it has {names})")
+
+
+def load_study(path: str | os.PathLike[str], overrides: list[str] | None = None) -> Study:
+    """Read and validate a sweep file and its base scenario.
+
+    ``overrides`` are ``path=value`` strings (``--set``) applied to the base scenario after the
+    file's ``set``. Raises :class:`SweepError` naming the file and the key path.
+    """
+    source = Path(path)
+    spec = _read_spec(source)
+    base_path = Path(os.path.normpath(source.parent / spec.base))
+    try:
+        base_data = read_yaml(base_path)
+    except ScenarioError as err:
+        raise SweepError(f"{source}: base: {err}") from None
+    if not isinstance(base_data, dict):
+        raise SweepError(f"{source}: base: {base_path} is not a scenario mapping")
+    fixed = _fixed_overrides(spec, overrides)
+    base_data = copy.deepcopy(base_data)
+    try:
+        for key, value in fixed.items():
+            set_field(base_data, key, value, str(source), label="set" if key in spec.set else "--set")
+        base = parse_scenario(base_data, f"{base_path} (base of {source})")
+    except ScenarioError as err:
+        raise SweepError(str(err)) from None
+    _check_controllers(spec, source, base_path, base)
+    return Study(spec=spec, source=source, name=spec.name or source.stem, base_path=base_path,
+                 base_data=base_data, fixed=fixed, base=base)
