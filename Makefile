@@ -4,7 +4,7 @@ VENV    := .venv
 BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 
-.PHONY: install run test test-slow paper sweeps bench clean
+.PHONY: install run test test-slow paper sweeps bench same-numbers clean
 
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
@@ -32,6 +32,7 @@ paper: $(STAMP)    ## run every Section 4.1-4.4 scenario into results/
 	$(BIN)/drillctl report --readme README.md --choices
 
 JOBS    ?= 2
+REF     ?= HEAD
 SWEEPS  := scenarios/sweeps/fig06_noise.yaml scenarios/sweeps/fig18a_window.yaml \
            scenarios/sweeps/fig18b_ts.yaml scenarios/sweeps/fig19a_horizon.yaml \
            scenarios/sweeps/fig19b_ar_order.yaml
@@ -43,6 +44,9 @@ sweeps: $(STAMP)   ## the Section 4.2/4.6 studies (Figs 6, 18a, 18b, 19a, 19b) i
 
 bench: $(STAMP)    ## performance benchmarks: prints a table, writes results/benchmarks/latest.json
 	$(BIN)/python benchmarks/run.py --readme README.md
+
+same-numbers: $(STAMP)  ## every shipped scenario's and sweep's CSV identical to REF's (timing columns aside)
+	$(BIN)/python scripts/same_numbers.py --ref $(REF) --jobs $(JOBS)
 
 clean:
 	rm -rf results/*/ .pytest_cache
