@@ -15,7 +15,7 @@ $(STAMP): pyproject.toml
 install: $(STAMP)  ## create .venv and install drillctl with its test tools
 
 run: $(STAMP)      ## the main job on a shipped scenario
-	$(BIN)/drillctl run scenarios/step_friction.yaml
+	$(BIN)/drillctl run scenarios/step_friction.yaml --force
 
 test: $(STAMP)     ## the default test run (a few minutes)
 	$(BIN)/python -m pytest -q
@@ -26,7 +26,7 @@ test-slow: $(STAMP)  ## long reproductions and 60 s stability runs
 paper: $(STAMP)    ## run every Section 4.1-4.4 scenario into results/
 	for f in scenarios/single_friction.yaml scenarios/friction_noise_g1.yaml scenarios/friction_noise_g200.yaml \
 	         scenarios/step_friction.yaml scenarios/two_frictions.yaml; do \
-	  $(BIN)/drillctl run $$f --no-progress --quiet || exit $$?; done
+	  $(BIN)/drillctl run $$f --force --no-progress --quiet || exit $$?; done
 	$(BIN)/drillctl compare results/friction_noise_g1 results/friction_noise_g200 -c adaptive \
 	  --out results/fig08_09_noise --title "Figs 8-9: adaptive, g = 1 vs g = 200 N²m²"
 	$(BIN)/drillctl report --readme README.md --choices

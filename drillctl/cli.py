@@ -6,7 +6,7 @@ from typing import List, Optional
 
 import typer
 
-from . import __version__
+from . import __version__, interrupts
 from .atomic import write_text_atomic
 from .errors import InputError
 from .scenario import json_schema, load_scenario
@@ -17,6 +17,7 @@ app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_
 
 EXIT_BAD_INPUT = 2
 EXIT_RUN_FAILED = 1
+EXIT_INTERRUPTED = 130
 
 _SET_HELP = ("Override a field: path.to.key=value (value read as YAML). List items by index or name, "
              "e.g. --set controllers.adaptive.n=2 --set noise.variance=200. Repeatable.")
@@ -52,28 +53,41 @@ def run(scenario: Path = typer.Argument(..., help="Scenario YAML file."),
         set_: List[str] = typer.Option([], "--set", "-s", help=_SET_HELP),
         controller: List[str] = typer.Option([], "--controller", "-c",
                                              help="Run only this controller (by name). Repeatable."),
+        force: bool = typer.Option(False, "--force", "-f",
+                                   help="Replace the run the output folder holds (else exit 2)."),
         plots: bool = typer.Option(True, "--plots/--no-plots", help="Write the PNG figures."),
         progress: bool = typer.Option(True, "--progress/--no-progress", help="Show a progress bar."),
         quiet: bool = typer.Option(False, "--quiet", "-q", help="Print nothing on success.")):
-    """Run every controller of SCENARIO; write traces.h5, summary.csv and figures.
+    """Run every controller of SCENARIO; write traces.h5, summary.csv, figures and run.json.
 
-    Exit code 0 when every controller ran, 1 when one failed or diverged, 2 for bad input.
+    The output folder always holds one complete run: the new one is built beside it and swapped in
+    when done. Exit code 0 when every controller ran, 1 when one failed or diverged, 2 for bad input
+    (an existing run without --force included), 130 when interrupted (the folder keeps its previous
+    run).
     """
     from .runner import run_scenario
 
+    interrupts.install()
     try:
         scn = load_scenario(scenario, set_)
     except InputError as err:
         _fail(str(err))
+    for w in scn.warnings():
+        typer.echo(f"warning: {scenario}: {w}", err=True)
     out_dir = out or Path("results") / scn.name
     try:
-        result = run_scenario(scn, out_dir, plots=plots, progress=progress, only=controller or None)
-    except ValueError as err:
+        result = run_scenario(scn, out_dir, plots=plots, progress=progress, only=controller or None,
+                              force=force, overrides=set_)
+    except InputError as err:
         _fail(f"{scenario}: {err}")
+    except KeyboardInterrupt:
+        typer.echo(f"\ninterrupted: nothing written; {out_dir} is as it was", err=True)
+        raise typer.Exit(EXIT_INTERRUPTED)
     if not quiet:
         typer.echo(f"{scn.name}: {scn.description}")
         typer.echo(_format_table(result.summary))
-        typer.echo(f"wrote {', '.join(str(p) for p in result.files)}")
+        typer.echo(f"{'replaced the previous run: ' if result.replaced else ''}wrote "
+                   f"{', '.join(str(p) for p in result.files)}")
     for name, tr in result.traces.items():
         if tr.status != "ok":
             typer.echo(f"{name}: {tr.status}: {tr.message.splitlines()[0] if tr.message else ''}", err=True)
@@ -82,21 +96,45 @@ def run(scenario: Path = typer.Argument(..., help="Scenario YAML file."),
 
 
 @app.command()
-def validate(scenario: List[Path] = typer.Argument(..., help="Scenario YAML file(s)."),
+def validate(files: List[Path] = typer.Argument(..., help="Scenario or sweep YAML file(s)."),
              set_: List[str] = typer.Option([], "--set", "-s", help=_SET_HELP)):
-    """Check scenario files against the schema without running them (exit 2 if one is invalid)."""
+    """Check scenario and sweep files without running them (exit 2 if one is invalid).
+
+    A sweep file (one with kind: sweep or kind: ar_prediction) is checked with its base scenario
+    and every point it expands to; warnings are printed but do not fail the check.
+    """
+    from .scenario import read_yaml
+
     bad = 0
-    for path in scenario:
+    for path in files:
         try:
+            data = read_yaml(path)
+            if isinstance(data, dict) and data.get("kind") in ("sweep", "ar_prediction"):
+                typer.echo(_validate_study(path, set_))
+                continue
             scn = load_scenario(path, set_)
         except InputError as err:
             typer.echo(str(err), err=True)
             bad += 1
             continue
-        typer.echo(f"{path}: ok ({scn.name}, {len(scn.controllers)} controllers, "
+        for w in scn.warnings():
+            typer.echo(f"warning: {path}: {w}", err=True)
+        typer.echo(f"{path}: ok, scenario ({scn.name}, {len(scn.controllers)} controllers, "
                    f"{scn.duration:g} s at Ts = {scn.Ts:g} s)")
     if bad:
         raise typer.Exit(EXIT_BAD_INPUT)
+
+
+def _validate_study(path: Path, set_: List[str]) -> str:
+    from .sweep import load_study, plan_sweep
+    from .sweep.run import default_out_dir
+
+    study = load_study(path, set_)
+    if study.spec.kind == "ar_prediction":
+        return f"{path}: ok, ar_prediction study ({study.name}, base {study.base_path})"
+    plan = plan_sweep(study, default_out_dir(study))
+    invalid = f", {len(plan.invalid)} rejected by the scenario validator" if plan.invalid else ""
+    return f"{path}: ok, sweep ({study.name}, {len(plan.points)} points{invalid}, base {study.base_path})"
 
 
 @app.command()
@@ -195,11 +233,9 @@ def compare(runs: List[Path] = typer.Argument(..., help="Result folders written 
 
     Curves are labelled <folder>/<controller>; every run must use the same chain of bodies.
     """
-    import h5py
-
     from .figures.run import plot_run
     from .io.traces import load_traces
-    from .scenario import parse_scenario
+    from .runner import scenario_of
 
     merged = {}
     plant = None
@@ -207,9 +243,7 @@ def compare(runs: List[Path] = typer.Argument(..., help="Result folders written 
         path = folder / "traces.h5"
         if not path.is_file():
             _fail(f"{folder}: no traces.h5 (run `drillctl run` into it first)")
-        with h5py.File(path, "r") as f:
-            scn = parse_scenario(yaml_load(f.attrs["scenario_yaml"]), str(path))
-        p = scn.to_problem().plant
+        p = scenario_of(path).plant.build()
         if plant is not None and p.n_bodies != plant.n_bodies:
             _fail(f"{folder}: {p.n_bodies} bodies, the first run has {plant.n_bodies}")
         plant = plant or p
@@ -222,19 +256,11 @@ def compare(runs: List[Path] = typer.Argument(..., help="Result folders written 
     typer.echo(f"wrote {', '.join(str(p) for p in files)}")
 
 
-def yaml_load(text: str):
-    import yaml
-
-    return yaml.safe_load(text)
-
-
 @app.command()
 def schema():
     """Print the JSON Schema of scenario files."""
     typer.echo(json_schema())
 
-
-EXIT_INTERRUPTED = 130
 
 
 @app.command()
@@ -267,8 +293,11 @@ def sweep(file: Path = typer.Argument(..., help="Sweep YAML file (kind: sweep or
     interrupted (rerun the same command to resume).
     """
     from .sweep import default_out_dir, load_study
+    from .sweep.run import check_engine
 
+    interrupts.install()
     try:
+        check_engine(engine, scheduler, jobs)
         study = load_study(file, set_)
     except InputError as err:
         _fail(str(err))
@@ -296,13 +325,17 @@ def sweep(file: Path = typer.Argument(..., help="Sweep YAML file (kind: sweep or
         typer.echo(f"\ninterrupted: finished points are kept in {out_dir}; run the same command to resume",
                    err=True)
         raise typer.Exit(EXIT_INTERRUPTED)
-    s = result.summary
+    _print_result(result, quiet)
+
+
+def _print_result(result, quiet: bool) -> None:
+    """What a sweep did; exit 1 when a point failed."""
     n_bad = result.n_failed_points
     if not quiet:
         typer.echo(f"ran {len(result.ran)} points, skipped {len(result.skipped)} finished, "
                    f"{n_bad} failed; wrote {', '.join(str(p) for p in result.files)}")
     if n_bad:
-        _print_failures(s, plan.value_names)
+        _print_failures(result.summary, result.plan.value_names)
         raise typer.Exit(EXIT_RUN_FAILED)
 
 
@@ -345,6 +378,9 @@ def _ar_prediction(study, out_dir: Path, dry_run: bool, plots: bool, quiet: bool
         res, summary, files = run_ar_prediction(study, out_dir, plots=plots)
     except InputError as err:
         _fail(str(err))
+    except KeyboardInterrupt:
+        typer.echo(f"\ninterrupted: nothing written; {out_dir} is as it was", err=True)
+        raise typer.Exit(EXIT_INTERRUPTED)
     if res is None:
         typer.echo(f"the {spec.controller} run failed: {summary['message'].iloc[0]}", err=True)
         raise typer.Exit(EXIT_RUN_FAILED)

@@ -6,6 +6,7 @@ failure, never as a crash of drillctl.
 """
 from __future__ import annotations
 
+import json
 import traceback
 from dataclasses import dataclass
 from pathlib import Path
@@ -14,12 +15,13 @@ from typing import Any, Callable
 import numpy as np
 import pandas as pd
 
-from . import __version__
+from . import __version__, interrupts
 from .core.contract import Controller
 from .core.simulate import Problem, Trace, simulate
+from .errors import InputError
 from .scenario import Scenario
 
-__all__ = ["RunResult", "run_scenario", "run_controller", "root_attrs"]
+__all__ = ["RunResult", "run_scenario", "run_controller", "root_attrs", "scenario_of"]
 
 
 def run_controller(problem: Problem, controller: Controller,
@@ -31,11 +33,25 @@ def run_controller(problem: Problem, controller: Controller,
     try:
         tr = simulate(problem, controller, progress=progress)
     except Exception as err:                                 # recorded; the other runs go on
+        interrupts.check()            # unless it was Ctrl-C inside a compiled kernel
         return Trace.empty(problem.plant.n_states, len(problem.frictions), "error",
                            f"{type(err).__name__}: {err}\n{traceback.format_exc(limit=3)}")
+    interrupts.check()
     if tr.status == "ok" and not (np.isfinite(tr.Jx[-1]) and np.isfinite(tr.Eu[-1])):
         tr.status, tr.message = "non_finite", f"Jx = {tr.Jx[-1]}, Eu = {tr.Eu[-1]} at t = {tr.t[-1]:.4f} s"
     return tr
+
+
+def scenario_of(traces_path: str | Path) -> Scenario:
+    """The resolved scenario a traces.h5 was written for (its ``scenario_yaml`` attribute)."""
+    import h5py
+
+    from .scenario import parse_scenario
+    from .scenario.yamlfile import load_yaml_text
+
+    with h5py.File(traces_path, "r") as f:
+        text = f.attrs["scenario_yaml"]
+    return parse_scenario(load_yaml_text(text, str(traces_path)), str(traces_path))
 
 
 def root_attrs(scn: Scenario, **extra: Any) -> dict[str, Any]:
@@ -54,45 +70,36 @@ class RunResult:
     summary : one row per controller (see drillctl.io.summary).
     traces : the trace of each controller, by name.
     files : every file written.
+    replaced : whether the folder held a run that this one replaced (``force``).
     """
 
     out_dir: Path
     summary: pd.DataFrame
     traces: dict[str, Trace]
     files: list[Path]
+    replaced: bool = False
 
     @property
     def ok(self) -> bool:
         return bool((self.summary["status"] == "ok").all())
 
 
-def run_scenario(scn: Scenario, out_dir: Path, *, plots: bool = True, progress: bool = True,
-                 only: list[str] | None = None) -> RunResult:
-    """Simulate each controller of ``scn`` (or those named in ``only``) and write
-    ``traces.h5``, ``summary.csv`` and the figures into ``out_dir``.
-
-    Every controller sees the same friction-noise sequence (a fresh Generator seeded with
-    ``noise.seed`` per run). The traces file is rewritten atomically after each controller,
-    so a crash loses at most the run in progress. A controller that raises is recorded with
-    status ``error`` and the others still run.
-    """
-    from tqdm import tqdm
-
-    from .io.summary import summary_table, write_summary
-    from .io.traces import write_traces
-
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    problem = scn.to_problem()
+def _select(scn: Scenario, only: list[str] | None) -> list[Controller]:
     controllers = scn.build_controllers()
     if only:
         unknown = set(only) - {c.name for c in controllers}
         if unknown:
-            raise ValueError(f"no controller named {sorted(unknown)} in {scn.name}")
+            raise InputError(f"no controller named {', '.join(sorted(unknown))} in {scn.name} "
+                             f"(it has {', '.join(c.name for c in controllers)})")
         controllers = [c for c in controllers if c.name in only]
-    attrs = root_attrs(scn)
+    return controllers
+
+
+def _simulate_all(scn: Scenario, problem: Problem, controllers: list[Controller],
+                  progress: bool) -> dict[str, Trace]:
+    from tqdm import tqdm
+
     traces: dict[str, Trace] = {}
-    h5 = out_dir / "traces.h5"
     K = problem.n_samples
     bar = tqdm(total=K * len(controllers), disable=None if progress else True, unit="step", leave=False,
                dynamic_ncols=True)
@@ -100,19 +107,53 @@ def run_scenario(scn: Scenario, out_dir: Path, *, plots: bool = True, progress: 
         for ctrl in controllers:
             bar.set_description(f"{scn.name}: {ctrl.name}")
             start = bar.n
-            trace = run_controller(problem, ctrl, progress=lambda k: bar.update(start + k - bar.n))
+            traces[ctrl.name] = run_controller(problem, ctrl, progress=lambda k: bar.update(start + k - bar.n))
             bar.update(start + K - bar.n)
-            traces[ctrl.name] = trace
-            write_traces(h5, traces, problem.plant, problem.friction_bodies, attrs)
     finally:
         bar.close()
-    summary = summary_table(scn.name, traces, problem.plant, scn.paper)
-    csv = out_dir / "summary.csv"
-    write_summary(csv, summary)
-    files = [h5, csv]
-    if plots:
-        from .figures.run import plot_run
+    return traces
+
+
+def run_scenario(scn: Scenario, out_dir: Path, *, plots: bool = True, progress: bool = True,
+                 only: list[str] | None = None, force: bool = False,
+                 overrides: list[str] | tuple[str, ...] = ()) -> RunResult:
+    """Simulate each controller of ``scn`` (or those named in ``only``) and write
+    ``traces.h5``, ``summary.csv``, the figures and (last) ``run.json`` into ``out_dir``.
+
+    Every controller sees the same friction-noise sequence (a fresh Generator seeded with
+    ``noise.seed`` per run). A controller that raises is recorded with status ``error`` and the
+    others still run. The folder is built beside ``out_dir`` and swapped in when complete
+    (:class:`drillctl.io.folder.RunFolder`): ``out_dir`` always holds one complete run, the
+    previous one until this one is done. A folder that holds a run is replaced only with
+    ``force``. ``overrides`` (the ``--set`` items) are recorded in run.json.
+
+    Raises InputError before any simulation for an unknown name in ``only``, an existing run
+    without ``force``, a folder another process writes, or one that cannot be written.
+    """
+    from .atomic import write_json_atomic
+    from .io.folder import RunFolder
+    from .io.summary import summary_table, write_summary
+    from .io.traces import write_traces
+    from .provenance import record
+
+    controllers = _select(scn, only)
+    problem = scn.to_problem()
+    folder = RunFolder(out_dir, force)
+    with folder as staging:
+        traces = _simulate_all(scn, problem, controllers, progress)
+        attrs = root_attrs(scn)
+        prov = record(attrs["scenario_yaml"], overrides, scenario=scn.name, seed=scn.noise.seed,
+                      warnings=scn.warnings(), controllers={k: v.status for k, v in traces.items()})
+        write_traces(staging / "traces.h5", traces, problem.plant, problem.friction_bodies,
+                     {**attrs, "provenance": json.dumps(prov)})
+        summary = summary_table(scn.name, traces, problem.plant, scn.paper)
+        write_summary(staging / "summary.csv", summary)
+        names = ["traces.h5", "summary.csv"]
         ok = {k: v for k, v in traces.items() if v.t.size}
-        if ok:
-            files += plot_run(ok, problem.plant, out_dir, scn.description or scn.name)
-    return RunResult(out_dir=out_dir, summary=summary, traces=traces, files=files)
+        if plots and ok:
+            from .figures.run import plot_run
+            names += [p.name for p in plot_run(ok, problem.plant, staging, scn.description or scn.name)]
+        write_json_atomic(staging / "run.json", {**prov, "files": names + ["run.json"]})
+        folder.commit()
+    files = [folder.out / n for n in names + ["run.json"]]
+    return RunResult(out_dir=folder.out, summary=summary, traces=traces, files=files, replaced=folder.replaced)

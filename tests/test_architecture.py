@@ -15,12 +15,13 @@ ROOT = Path(__file__).resolve().parents[1] / "drillctl"
 
 #: lowest first; a module may import its own package and the layers below its own
 LAYERS = (
-    ("drillctl", "drillctl.atomic", "drillctl.errors"),    # version, atomic files, shared errors
+    ("drillctl", "drillctl.atomic", "drillctl.errors", "drillctl.interrupts"),   # stdlib-only utilities
     ("drillctl.core",),                                     # the numerical core
     ("drillctl.controllers",),                              # implement core.contract
     ("drillctl.io", "drillctl.figures"),                    # result files and figures of core objects
     ("drillctl.scenario",),                                 # the scenario schema -> core objects
-    ("drillctl.runner", "drillctl.studies"),                # one scenario; single studies
+    ("drillctl.runner",),                                   # one scenario
+    ("drillctl.studies",),                                  # single studies built on runs
     ("drillctl.sweep",),                                    # many scenarios
     ("drillctl.report",),                                   # tables from results
     ("drillctl.cli",),                                      # the command line

@@ -54,11 +54,11 @@ def test_default_plant_is_table1_and_Q_is_46():
     (lambda d: d["controllers"][0].update(n=0), "controllers.0.adaptive.n", "greater than or equal to 1"),
     (lambda d: d["controllers"][0].update(kind="pid"), "controllers.0", "does not match any of the expected tags"),
     (lambda d: d["controllers"][1].update(reading="maybe"), "controllers.1.lqg.reading", "printed"),
-    (lambda d: d["friction"][0].update(body=7), "(top level)", "not in the chain"),
+    (lambda d: d["friction"][0].update(body=7), "friction", "not in the chain"),
     (lambda d: d["noise"].update(distribution="cauchy"), "noise.distribution", "uniform"),
     (lambda d: d.update(duration=8.0001), "(top level)", "whole number of samples"),
     (lambda d: d["controllers"][0].update(N_min=2), "controllers.0.adaptive", "N_min"),
-    (lambda d: d["cost"].update(Q_diag=[1, 2]), "(top level)", "Q_diag"),
+    (lambda d: d["cost"].update(Q_diag=[1, 2]), "cost.Q_diag", "2n+1"),
     (lambda d: d["friction"][0]["stages"].append({**d["friction"][0]["stages"][0], "t_start": 0.0}),
      "friction.0", "increase strictly"),
 ])

@@ -22,21 +22,29 @@ import numpy as np
 from scipy.linalg import solve_discrete_are
 
 __all__ = ["finite_horizon_lqr", "dlqr", "augmented_gain", "StructuredGain", "companion", "forecast",
-           "horizon_steps", "T_HORIZON"]
+           "horizon_steps", "T_HORIZON", "MAX_HORIZON_STEPS"]
 
 #: the paper's prediction horizon T_horizon [s] (Section 4.1)
 T_HORIZON = 1.5
+#: the longest horizon a controller is designed for [samples]: the design and, for the adaptive
+#: controller, every step's forecast cost O(S); 10 000 is 50 s at Ts = 5 ms (the paper: 1.5 s)
+MAX_HORIZON_STEPS = 10_000
 
 
 def horizon_steps(horizon: float, Ts: float) -> int:
-    """Horizon in samples, S = max(1, round(T_horizon / Ts)).
+    """Horizon in samples, S = max(1, round(T_horizon / Ts)); ValueError above
+    :data:`MAX_HORIZON_STEPS`.
 
     Parameters
     ----------
     horizon : T_horizon [s].
     Ts : sampling period [s].
     """
-    return max(1, int(round(horizon / Ts)))
+    S = max(1, int(round(horizon / Ts)))
+    if S > MAX_HORIZON_STEPS:
+        raise ValueError(f"horizon {horizon:g} s is {S} steps of Ts = {Ts:g} s; at most {MAX_HORIZON_STEPS} "
+                         "steps")
+    return S
 
 
 def finite_horizon_lqr(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray, S: int):

@@ -13,7 +13,7 @@ from .plant import Plant
 from .simulate import Trace
 
 __all__ = ["window_slice", "peak_to_peak", "converged", "settling_time", "summary_metrics", "EDGE",
-           "CONVERGED_TOL", "SETTLE_TOL"]
+           "CONVERGED_TOL", "SETTLE_TOL", "numeric_metric_names"]
 
 #: relative tolerance of a window's edges: a sample within EDGE·max(|t|, 1) of a window's start
 #: counts as inside it, so that a window of exactly N·Ts holds N + 1 samples despite rounding
@@ -114,6 +114,12 @@ def settling_time(trace: Trace, n_bodies: int, tol: float = SETTLE_TOL, after: f
         return after
     k = bad[-1] + 1
     return float(trace.t[k]) if k < trace.t.size else float("nan")
+
+
+def numeric_metric_names(n_bodies: int) -> tuple[str, ...]:
+    """The numeric keys of :func:`summary_metrics` for a chain of ``n_bodies`` bodies (what a
+    scenario's ``paper:`` values may name)."""
+    return ("Jx", "Eu", "t_end", "p2p_body0", f"p2p_body{n_bodies - 1}", "ctrl_us", "events")
 
 
 def summary_metrics(trace: Trace, plant: Plant, tol: float = CONVERGED_TOL, window: float = 2.0) -> dict[str, Any]:

@@ -15,9 +15,28 @@ from .plant import Plant, discretise
 from .stages import StageTable
 
 __all__ = ["Problem", "NoiseSpec", "Trace", "simulate", "design_for", "DIVERGED_ERROR",
-           "NOISE_DISTRIBUTIONS"]
+           "NOISE_DISTRIBUTIONS", "check_run_size", "MAX_SAMPLES", "MAX_SUBSTEPS"]
 
 NOISE_DISTRIBUTIONS = ("uniform", "gaussian")
+
+#: the most samples one run may have: its trace takes about 8 (3 (2n + 1) + 6 + m) bytes a
+#: sample, ≈ 0.2 GB here for the Table 1 chain (the paper's runs have 1600-3000)
+MAX_SAMPLES = 1_000_000
+#: the most integrator sub-steps one run may take (samples × substeps)
+MAX_SUBSTEPS = 50_000_000
+
+
+def check_run_size(duration: float, Ts: float, substeps: int = 1) -> None:
+    """Raise ValueError when a run of ``duration`` [s] at ``Ts`` [s] would be out of proportion:
+    more than :data:`MAX_SAMPLES` samples or :data:`MAX_SUBSTEPS` integrator sub-steps."""
+    K = duration / Ts
+    if K > MAX_SAMPLES:
+        raise ValueError(f"duration / Ts = {K:.3g} samples (about {K * 8 * 40 / 2**30:.3g} GiB of traces "
+                         f"per controller); at most {MAX_SAMPLES}")
+    if K * substeps > MAX_SUBSTEPS:
+        raise ValueError(f"{K:.3g} samples x {substeps} substeps = {K * substeps:.3g} integrator sub-steps; "
+                         f"at most {MAX_SUBSTEPS}")
+
 
 #: a run whose error exceeds this in any state (rad, rad/s, N m) is stopped as diverged
 DIVERGED_ERROR = 1e6

@@ -113,20 +113,15 @@ def paper_rows(runs: dict[str, dict[str, Trace]], plants: dict[str, Plant] | Non
 def load_runs(results: Path) -> tuple[dict[str, dict[str, Trace]], dict[str, Plant]]:
     """The traces of each of :data:`SCENARIOS` found under ``results/<scenario>/traces.h5``, and
     the plant each was simulated on (from the resolved scenario stored in the file)."""
-    import h5py
-    import yaml
-
     from ..io.traces import load_traces
-    from ..scenario import parse_scenario
+    from ..runner import scenario_of
 
     runs, plants = {}, {}
     for name in SCENARIOS:
         path = Path(results) / name / "traces.h5"
         if path.exists():
             runs[name] = load_traces(path)
-            with h5py.File(path, "r") as f:
-                scn = parse_scenario(yaml.safe_load(f.attrs["scenario_yaml"]), str(path))
-            plants[name] = scn.plant.build()
+            plants[name] = scenario_of(path).plant.build()
     return runs, plants
 
 

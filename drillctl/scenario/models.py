@@ -21,13 +21,19 @@ from ..controllers.adaptive import WARMUPS, check_window
 from ..controllers.lqg import READINGS
 from ..core.friction import FrictionLaw, FrictionSchedule, check_stage_starts
 from ..core.plant import Plant, check_friction_bodies
-from ..core.simulate import NOISE_DISTRIBUTIONS, NoiseSpec, Problem
+from ..core.lqr import horizon_steps
+from ..core.metrics import numeric_metric_names
+from ..core.simulate import NOISE_DISTRIBUTIONS, NoiseSpec, Problem, check_run_size
 from .yamlfile import FILE_NAME, StrictModel
 
 __all__ = ["Scenario", "PlantSpec", "FrictionSpec", "FrictionStageSpec", "NoiseSpecModel", "CostSpec",
            "IntegratorSpec", "AdaptiveSpec", "LQGSpec", "LQRSpec", "OpenLoopSpec", "ControllerSpec"]
 
 _TABLE1 = Plant()
+#: seeds are stored as 64-bit integers (HDF5 attributes, CSV)
+MAX_SEED = 2**63 - 1
+#: a description becomes figure titles and file attributes: a paragraph, not a document [characters]
+MAX_DESCRIPTION = 2000
 _NOISE = NoiseSpec()
 _PROBLEM_DEFAULTS = {f.name: f.default for f in dataclasses.fields(Problem)
                      if f.default is not dataclasses.MISSING}
@@ -106,7 +112,7 @@ class NoiseSpecModel(StrictModel):
 
     variance: NonNegFloat = Field(_NOISE.variance, description="g [N^2 m^2]")
     distribution: Literal[NOISE_DISTRIBUTIONS] = _NOISE.distribution
-    seed: Annotated[int, Field(ge=0)] = Field(_NOISE.seed, description="seed of the numpy Generator")
+    seed: Annotated[int, Field(ge=0, le=MAX_SEED)] = Field(_NOISE.seed, description="seed of the numpy Generator")
 
 
 class CostSpec(StrictModel):
@@ -193,8 +199,8 @@ ControllerSpec = Annotated[Union[AdaptiveSpec, LQGSpec, LQRSpec, OpenLoopSpec], 
 class Scenario(StrictModel):
     """A drillctl scenario."""
 
-    name: Annotated[str, Field(min_length=1, pattern=FILE_NAME)]
-    description: str = ""
+    name: Annotated[str, Field(min_length=1, max_length=100, pattern=FILE_NAME)]
+    description: str = Field("", max_length=MAX_DESCRIPTION)
     duration: PosFloat = Field(..., description="simulated time T [s]")
     omega_d: float = Field(10.0, allow_inf_nan=False, description="set-point speed [rad/s]")
     Ts: PosFloat = Field(0.005, description="sampling period [s]")
@@ -210,16 +216,60 @@ class Scenario(StrictModel):
     @model_validator(mode="after")
     def _consistent(self):
         n = len(self.plant.inertias)
-        check_friction_bodies([f.body for f in self.friction], n)
+        try:
+            check_friction_bodies([f.body for f in self.friction], n)
+        except ValueError as err:
+            raise ValueError(f"friction: {err}") from None
         if self.cost.Q_diag is not None and len(self.cost.Q_diag) != 2 * n + 1:
-            raise ValueError(f"cost.Q_diag needs 2n+1 = {2 * n + 1} values for {n} bodies")
+            raise ValueError(f"cost.Q_diag: needs 2n+1 = {2 * n + 1} values for {n} bodies")
         names = [c.name for c in self.controllers]
         if len(set(names)) != len(names):
             raise ValueError(f"controller names must be unique, got {names}")
         steps = self.duration / self.Ts
         if abs(steps - round(steps)) > 1e-6:
             raise ValueError(f"duration {self.duration} s is not a whole number of samples Ts = {self.Ts} s")
+        try:
+            check_run_size(self.duration, self.Ts, self.integrator.substeps)
+        except ValueError as err:
+            raise ValueError(f"duration: {err}") from None
+        for i, c in enumerate(self.controllers):
+            if hasattr(c, "horizon"):
+                try:
+                    horizon_steps(c.horizon, self.Ts)
+                except ValueError as err:
+                    raise ValueError(f"controllers.{i}.horizon: {err}") from None
+        self._check_paper(n, names)
         return self
+
+    def _check_paper(self, n_bodies: int, names: list[str]) -> None:
+        known = numeric_metric_names(n_bodies)
+        for ctrl, values in self.paper.items():
+            if ctrl not in names:
+                raise ValueError(f"paper.{ctrl}: no controller named {ctrl!r} (the scenario has {names})")
+            for metric in values:
+                if metric not in known:
+                    raise ValueError(f"paper.{ctrl}.{metric}: not a summary metric (known: {', '.join(known)})")
+
+    def warnings(self) -> list[str]:
+        """What is valid but probably not meant: printed by ``run`` and ``validate`` and stored
+        with the run."""
+        out = []
+        for i, fr in enumerate(self.friction):
+            for j, st in enumerate(fr.stages):
+                where = f"friction.{i}.stages.{j}"
+                if st.t_start >= self.duration:
+                    out.append(f"{where}.t_start = {st.t_start:g} s is not before the end of the run "
+                               f"({self.duration:g} s): the stage never acts")
+                if st.T_B < 0 or st.T_C < 0:
+                    out.append(f"{where}: a negative friction torque (T_C = {st.T_C:g}, T_B = {st.T_B:g} N m)")
+                elif st.T_B < st.T_C:
+                    out.append(f"{where}: T_B = {st.T_B:g} < T_C = {st.T_C:g} N m: the static torque is "
+                               "below the Coulomb torque (no Stribeck drop)")
+        for i, c in enumerate(self.controllers):
+            if hasattr(c, "horizon") and c.horizon < self.Ts:
+                out.append(f"controllers.{i}.horizon = {c.horizon:g} s is shorter than Ts = {self.Ts:g} s: "
+                           "taken as one step")
+        return out
 
     # ---- to core objects --------------------------------------------------------------
     def Q(self) -> np.ndarray:

@@ -4,16 +4,15 @@ from __future__ import annotations
 import copy
 from typing import Any
 
-import yaml
-
 from ..errors import ScenarioError
+from .yamlfile import load_yaml_text
 
 __all__ = ["parse_override", "apply_overrides", "set_field"]
 
 
 def parse_override(item: str) -> tuple[str, Any]:
-    """``path.to.key=value`` → (path, value), the value read as YAML (``1e-3``, ``[1, 2]``,
-    ``true``, ``.inf``); ScenarioError for a malformed item."""
+    """``path.to.key=value`` → (path, value), the value read as YAML by the same reader as the
+    files (``1e-3``, ``[1, 2]``, ``true``, ``.inf``); ScenarioError for a malformed item."""
     if "=" not in item:
         raise ScenarioError(f"--set {item!r}: expected path.to.key=value")
     path, raw = item.split("=", 1)
@@ -21,9 +20,9 @@ def parse_override(item: str) -> tuple[str, Any]:
     if not all(path.split(".")):
         raise ScenarioError(f"--set {item!r}: empty key in path {path!r}")
     try:
-        return path, yaml.safe_load(raw)
-    except yaml.YAMLError:
-        raise ScenarioError(f"--set {item!r}: value is not valid YAML") from None
+        return path, load_yaml_text(raw, f"--set {item!r}")
+    except ScenarioError as err:
+        raise ScenarioError(f"--set {item!r}: value is not valid YAML ({str(err).split(': ', 1)[-1]})") from None
 
 
 def apply_overrides(data: dict, overrides: list[str], source: str = "<scenario>") -> dict:

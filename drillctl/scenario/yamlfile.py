@@ -1,8 +1,18 @@
 """What every YAML input file of drillctl shares (scenarios and study files): reading YAML with
 a message that names the file and the line, the strict pydantic base model, and validation
-errors reported as ``file: key.path: problem``."""
+errors reported as ``file: key.path: problem``.
+
+The YAML reader (:class:`Loader`) reads only what a person reading the file would read: the
+YAML 1.2 core schema, not PyYAML's YAML 1.1 defaults, and no construct whose meaning is easy to
+mistake. So ``yes``/``no``/``on``/``off`` are strings (only ``true``/``false`` are booleans),
+``5e-3`` is a number (YAML 1.1 needs ``5.0e-3``), ``1:30`` and ``2026-01-01`` are strings (YAML
+1.1 reads 90 and a date), and these are errors: a key given twice in one mapping (YAML keeps
+the last silently), an integer with a leading zero (``010``: octal 8 in YAML 1.1, ten in 1.2),
+and merge keys ``<<`` (keys that arrive from elsewhere).
+"""
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import Any, Iterable
 
@@ -11,28 +21,114 @@ from pydantic import BaseModel, ConfigDict, ValidationError
 
 from ..errors import ScenarioError
 
-__all__ = ["StrictModel", "read_yaml", "format_errors", "IDENTIFIER", "FILE_NAME"]
+__all__ = ["StrictModel", "Loader", "load_yaml_text", "read_yaml", "format_errors", "IDENTIFIER",
+           "FILE_NAME", "MAX_FILE_BYTES"]
+
+#: larger input files are refused before they are parsed [bytes]
+MAX_FILE_BYTES = 1_000_000
 
 
 class StrictModel(BaseModel):
-    """Base of every file schema: unknown keys are errors, validated objects are frozen."""
+    """Base of every file schema: unknown keys are errors, validated objects are frozen, and
+    values are taken as typed — a number is a YAML number (``8.0``, not ``"8.0"`` or ``true``;
+    an integer is accepted where a float is asked)."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
 
 
-def read_yaml(path: str | Path) -> Any:
-    """The YAML document in ``path`` (safe loader); ScenarioError naming the file (and line)."""
-    path = Path(path)
+class Loader(yaml.SafeLoader):
+    """PyYAML's safe loader with the YAML 1.2 core schema's scalars and no ambiguous constructs
+    (see the module docstring)."""
+
+    yaml_implicit_resolvers: dict = {}
+
+    def construct_mapping(self, node, deep=False):
+        if not isinstance(node, yaml.MappingNode):
+            return super().construct_mapping(node, deep)
+        seen: dict = {}
+        for key_node, _ in node.value:
+            if key_node.tag == "tag:yaml.org,2002:merge" or (
+                    isinstance(key_node, yaml.ScalarNode) and key_node.value == "<<" and key_node.style is None):
+                raise yaml.constructor.ConstructorError(
+                    None, None, "merge keys (<<) are not supported: write the keys out", key_node.start_mark)
+            key = self.construct_object(key_node, deep=True)
+            try:
+                hash(key)
+            except TypeError:
+                raise yaml.constructor.ConstructorError(
+                    None, None, "a mapping key must be a plain value", key_node.start_mark) from None
+            if key in seen:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"duplicate key {key!r} (first on line {seen[key] + 1})", key_node.start_mark)
+            seen[key] = key_node.start_mark.line
+        return super().construct_mapping(node, deep)
+
+
+def _leading_zero(loader: Loader, node) -> None:
+    raise yaml.constructor.ConstructorError(
+        None, None, f"{node.value!r}: a number with a leading zero is ambiguous (octal in YAML 1.1); "
+                    "write it without the zero, or quote it for a string", node.start_mark)
+
+
+# YAML 1.2 core schema (https://yaml.org/spec/1.2.2/#1032-tag-resolution), plus the rejection above
+Loader.add_implicit_resolver("tag:yaml.org,2002:null", re.compile(r"^(?:~|null|Null|NULL|)$"),
+                             ["~", "n", "N", ""])
+Loader.add_implicit_resolver("tag:yaml.org,2002:bool", re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"),
+                             list("tTfF"))
+Loader.add_implicit_resolver("tag:drillctl,leading-zero", re.compile(r"^[-+]?0[0-9]+$"),
+                             list("-+0"))
+Loader.add_implicit_resolver("tag:yaml.org,2002:int", re.compile(r"^(?:[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+)$"),
+                             list("-+0123456789"))
+Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?"
+               r"|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$"),
+    list("-+.0123456789"))
+def _int(loader: Loader, node) -> int:
+    text = loader.construct_scalar(node)
+    return int(text, 0) if text.startswith(("0o", "0x")) else int(text)
+
+
+def _float(loader: Loader, node) -> float:
+    text = loader.construct_scalar(node).lower()
+    return float(text.replace(".inf", "inf").replace(".nan", "nan"))
+
+
+Loader.add_constructor("tag:drillctl,leading-zero", _leading_zero)
+Loader.add_constructor("tag:yaml.org,2002:int", _int)
+Loader.add_constructor("tag:yaml.org,2002:float", _float)
+
+
+def load_yaml_text(text: str, source: str = "<yaml>") -> Any:
+    """Parse ``text`` with :class:`Loader`; ScenarioError naming ``source`` (and the line)."""
     try:
-        text = path.read_text()
-    except OSError as err:
-        raise ScenarioError(f"{path}: cannot read: {err.strerror or err}") from None
-    try:
-        return yaml.safe_load(text)
+        return yaml.load(text, Loader=Loader)
     except yaml.YAMLError as err:
         mark = getattr(err, "problem_mark", None)
         where = f" (line {mark.line + 1}, column {mark.column + 1})" if mark else ""
-        raise ScenarioError(f"{path}: not valid YAML{where}: {getattr(err, 'problem', err)}") from None
+        raise ScenarioError(f"{source}: not valid YAML{where}: {getattr(err, 'problem', err)}") from None
+    except RecursionError:
+        raise ScenarioError(f"{source}: not valid YAML: nested too deeply") from None
+
+
+def read_yaml(path: str | Path) -> Any:
+    """The YAML document in ``path`` (UTF-8, at most :data:`MAX_FILE_BYTES`), read by
+    :func:`load_yaml_text`; ScenarioError naming the file (and line)."""
+    path = Path(path)
+    try:
+        if path.is_file() and path.stat().st_size > MAX_FILE_BYTES:
+            raise ScenarioError(f"{path}: {path.stat().st_size} bytes; an input file may have at most "
+                                f"{MAX_FILE_BYTES}")
+        data = path.read_bytes()
+    except OSError as err:
+        raise ScenarioError(f"{path}: cannot read: {err.strerror or err}") from None
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as err:
+        raise ScenarioError(f"{path}: not UTF-8 text (byte {err.start}); save the file as UTF-8") from None
+    if text.startswith("\ufeff") or "\x00" in text:
+        raise ScenarioError(f"{path}: not plain UTF-8 text (a byte-order mark or NUL bytes)")
+    return load_yaml_text(text, str(path))
 
 
 def format_errors(source: str, err: ValidationError, what: str = "scenario", *,
@@ -48,6 +144,12 @@ def format_errors(source: str, err: ValidationError, what: str = "scenario", *,
         while loc and loc[0] in drop:
             loc = loc[1:]
         msg = "unknown key" if e["type"] == "extra_forbidden" else e["msg"]
+        if e["type"] == "value_error":
+            msg = str(e.get("ctx", {}).get("error", msg))
+            # a check of several fields names the one it blames first: "key.path: problem"
+            head = re.match(r"^([A-Za-z_][A-Za-z0-9_]*(?:\.[A-Za-z0-9_]+)*): (.*)$", msg, re.S)
+            if head:
+                loc, msg = loc + head.group(1).split("."), head.group(2)
         if tags and e["type"] in ("union_tag_invalid", "union_tag_not_found"):
             loc, msg = ["kind"], f"{msg} ({tags})"
         lines.append(f"  {'.'.join(loc) or '(top level)'}: {msg}")
@@ -56,5 +158,6 @@ def format_errors(source: str, err: ValidationError, what: str = "scenario", *,
 
 #: a name that is also a column or a variable: a letter, then letters, digits, underscores
 IDENTIFIER = r"^[A-Za-z][A-Za-z0-9_]*$"
-#: a name that becomes a file or folder name
-FILE_NAME = r"^[A-Za-z0-9_.-]+$"
+#: a name that becomes a file or folder name: letters, digits, ``_ . -``, not starting with a dot
+#: or a dash (so never ``..``, a hidden file or an option)
+FILE_NAME = r"^[A-Za-z0-9_][A-Za-z0-9_.-]*$"

@@ -14,6 +14,7 @@ signal over the same span (1 = no better than forecasting zero).
 """
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -23,12 +24,15 @@ import numpy as np
 import pandas as pd
 from pydantic import Field, model_validator
 
-from .. import __version__
+from ..atomic import write_json_atomic
 from ..core.ar import fit_ar
 from ..core.lqr import forecast
 from ..core.metrics import EDGE
-from ..core.simulate import Trace, simulate
+from ..core.simulate import Trace
 from ..errors import SweepError
+from ..io.folder import RunFolder
+from ..provenance import record
+from ..runner import root_attrs, run_controller
 from ..scenario.yamlfile import FILE_NAME, IDENTIFIER, StrictModel
 
 __all__ = ["ARWindowSpec", "ARPredictionSpec", "ARForecast", "ARWindowResult", "ARStudyResult",
@@ -232,8 +236,6 @@ def run_ar_prediction(study: Any, out_dir: str | Path, plots: bool = True):
     failed (its status is then in ``summary``). Raises :class:`SweepError` for a window that
     does not fit in the run.
     """
-    from ..figures.ar_prediction import plot_ar_prediction
-    from ..io.summary import write_summary
     from ..io.traces import write_traces
 
     spec = study.spec
@@ -251,19 +253,34 @@ def run_ar_prediction(study: Any, out_dir: str | Path, plots: bool = True):
         if round(w.t_start / Ts) - N + 1 < 0:
             raise SweepError(f"{study.source}: windows.{i}: the window of N = {N} samples ending at "
                              f"t_start = {w.t_start} s starts before t = 0 (t_start >= {(N - 1) * Ts:g} s)")
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
     ctrl = next(c for c in scn.build_controllers() if c.name == spec.controller)
-    trace = simulate(problem, ctrl)
-    files = [write_traces(out / "traces.h5", {ctrl.name: trace}, problem.plant, problem.friction_bodies,
-                          {"scenario": scn.name, "scenario_yaml": scn.to_yaml(),
-                           "drillctl_version": __version__, "seed": scn.noise.seed,
-                           "study": study.name})]
+    folder = RunFolder(out_dir, force=True)            # a rerun brings the study up to date
+    with folder as staging:
+        trace = run_controller(problem, ctrl)
+        attrs = root_attrs(scn, study=study.name)
+        prov = record(attrs["scenario_yaml"], (), study=study.name, source=str(study.source),
+                      seed=scn.noise.seed, warnings=scn.warnings(), controllers={ctrl.name: trace.status})
+        write_traces(staging / "traces.h5", {ctrl.name: trace}, problem.plant, problem.friction_bodies,
+                     {**attrs, "provenance": json.dumps(prov)})
+        res, summary, names = _forecasts(study, trace, staging, Ts, K, plots)
+        write_json_atomic(staging / "run.json", {**prov, "files": ["traces.h5", *names, "run.json"]})
+        folder.commit()
+    files = [folder.out / n for n in ["traces.h5", *names, "run.json"]]
+    return res, summary, files
+
+
+def _forecasts(study: Any, trace: Trace, out: Path, Ts: float, K: int, plots: bool):
+    """Forecast every window of the run's signal and write the tables and the figure into
+    ``out``; (result or None when the run failed, summary, file names)."""
+    from ..figures.ar_prediction import plot_ar_prediction
+    from ..io.summary import write_summary
+
+    spec = study.spec
     if trace.status != "ok" or len(trace.t) != K + 1:
         summary = pd.DataFrame([{"window": w.name, "status": trace.status, "message": trace.message}
                                 for w in spec.windows])
-        files.append(write_summary(out / "summary.csv", summary))
-        return None, summary, files
+        write_summary(out / "summary.csv", summary)
+        return None, summary, ["summary.csv"]
     f = trace.f[:, spec.friction]
     windows = [forecast_window(trace.t, f, list(spec.orders), w.N or spec.N, w.t_start, w.t_end,
                                spec.first_span, spec.cond_max, spec.rho_max, name=w.name, Ts=Ts)
@@ -271,9 +288,10 @@ def run_ar_prediction(study: Any, out_dir: str | Path, plots: bool = True):
     res = ARStudyResult(t=trace.t, f=f, windows=windows, trace=trace)
     summary = summary_frame(res)
     summary["status"] = "ok"
-    files.append(write_summary(out / "summary.csv", summary))
-    files.append(write_summary(out / "forecast.csv", forecast_frame(res)))
+    write_summary(out / "summary.csv", summary)
+    write_summary(out / "forecast.csv", forecast_frame(res))
+    names = ["summary.csv", "forecast.csv"]
     if plots:
-        files.append(plot_ar_prediction(res, spec, out / spec.file,
-                                        spec.title or spec.description or study.name))
-    return res, summary, files
+        names.append(plot_ar_prediction(res, spec, out / spec.file,
+                                        spec.title or spec.description or study.name).name)
+    return res, summary, names

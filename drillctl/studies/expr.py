@@ -17,11 +17,33 @@ import math
 import operator
 from typing import Any, Callable, Mapping
 
-__all__ = ["Expr", "ExprError", "FUNCTIONS"]
+__all__ = ["Expr", "ExprError", "ExprLimitError", "FUNCTIONS"]
+
+MAX_LENGTH = 200        # characters of one expression
+MAX_EXPONENT = 64       # |b| in a ** b, so that no expression can build a huge integer
+MAX_MAGNITUDE = 1e15    # |value| of any literal and any intermediate result
+MAX_NDIGITS = 30        # |ndigits| of round(x, ndigits): round(1, -10**15) builds 10**(10**15)
+
+
+class ExprError(ValueError):
+    """An expression that is not allowed or cannot be evaluated; ``str()`` says why."""
+
+
+class ExprLimitError(ExprError):
+    """An expression that exceeds a bound on its cost (length, exponent, magnitude, digits)."""
+
+
+def _round(x, ndigits=None):
+    if ndigits is not None and (isinstance(ndigits, bool) or not isinstance(ndigits, int)):
+        raise ExprError(f"round(): ndigits must be an integer, got {ndigits!r}")
+    if ndigits is not None and abs(ndigits) > MAX_NDIGITS:
+        raise ExprLimitError(f"round(): |ndigits| = {abs(ndigits):g} exceeds {MAX_NDIGITS}")
+    return round(x) if ndigits is None else round(x, ndigits)
+
 
 #: the functions an expression may call, with how many positional arguments each takes
 FUNCTIONS: dict[str, tuple[Callable[..., Any], int, int]] = {
-    "round": (round, 1, 2),
+    "round": (_round, 1, 2),
     "min": (min, 1, 64),
     "max": (max, 1, 64),
     "int": (int, 1, 1),
@@ -36,15 +58,6 @@ _BINARY: dict[type, Callable[[Any, Any], Any]] = {
     ast.FloorDiv: operator.floordiv, ast.Mod: operator.mod, ast.Pow: operator.pow,
 }
 _UNARY: dict[type, Callable[[Any], Any]] = {ast.UAdd: operator.pos, ast.USub: operator.neg}
-
-MAX_LENGTH = 200        # characters of one expression
-MAX_EXPONENT = 64       # |b| in a ** b, so that no expression can build a huge integer
-MAX_MAGNITUDE = 1e15    # |value| of any intermediate result
-
-
-class ExprError(ValueError):
-    """An expression that is not allowed or cannot be evaluated; ``str()`` says why."""
-
 
 def _describe(node: ast.AST) -> str:
     names = {ast.Attribute: "attribute access", ast.Subscript: "subscripting", ast.Lambda: "lambda",
@@ -78,7 +91,7 @@ class Expr:
         if not isinstance(source, str):
             raise ExprError(f"an expression must be a string, got {type(source).__name__}")
         if len(source) > MAX_LENGTH:
-            raise ExprError(f"expression longer than {MAX_LENGTH} characters")
+            raise ExprLimitError(f"expression longer than {MAX_LENGTH} characters")
         try:
             tree = ast.parse(source.strip(), mode="eval")
         except SyntaxError as err:
@@ -96,6 +109,8 @@ class Expr:
         if isinstance(node, ast.Constant):
             if isinstance(node.value, bool) or not isinstance(node.value, (int, float)):
                 raise ExprError(f"only number literals are allowed, got {node.value!r}")
+            if abs(node.value) > MAX_MAGNITUDE:
+                raise ExprLimitError(f"literal {node.value:g} exceeds {MAX_MAGNITUDE:g}")
         elif isinstance(node, ast.Name):
             if node.id.startswith("_"):
                 raise ExprError(f"name {node.id!r} is not allowed")
@@ -135,7 +150,9 @@ class Expr:
         """
         try:
             out = self._eval(self._tree, values)
-        except ExprError:
+        except ExprError as err:
+            if type(err) is ExprError and not str(err).startswith(repr(self.source)):
+                raise ExprError(f"{self.source!r}: {err}") from None
             raise
         except (ZeroDivisionError, OverflowError, ValueError, TypeError) as err:
             raise ExprError(f"{self.source!r}: {err}") from None
@@ -156,11 +173,16 @@ class Expr:
         if isinstance(node, ast.BinOp):
             a, b = self._eval(node.left, values), self._eval(node.right, values)
             if isinstance(node.op, ast.Pow) and abs(b) > MAX_EXPONENT:
-                raise ExprError(f"{self.source!r}: exponent {b} exceeds {MAX_EXPONENT}")
+                raise ExprLimitError(f"{self.source!r}: exponent {b} exceeds {MAX_EXPONENT}")
             return self._bounded(_BINARY[type(node.op)](a, b))
         assert isinstance(node, ast.Call)                 # _check admitted nothing else
         fn = FUNCTIONS[node.func.id][0]
-        return self._bounded(fn(*(self._eval(a, values) for a in node.args)))
+        try:
+            return self._bounded(fn(*(self._eval(a, values) for a in node.args)))
+        except ExprLimitError as err:
+            if str(err).startswith(repr(self.source)):
+                raise
+            raise ExprLimitError(f"{self.source!r}: {err}") from None
 
     def _bounded(self, v: Any) -> int | float:
         if isinstance(v, complex):
@@ -168,5 +190,5 @@ class Expr:
         if isinstance(v, float) and not math.isfinite(v):
             raise ExprError(f"{self.source!r}: non-finite result {v}")
         if abs(v) > MAX_MAGNITUDE:
-            raise ExprError(f"{self.source!r}: |{v:g}| exceeds {MAX_MAGNITUDE:g}")
+            raise ExprLimitError(f"{self.source!r}: |{v:g}| exceeds {MAX_MAGNITUDE:g}")
         return v

@@ -12,10 +12,11 @@ import sys
 from pathlib import Path
 from typing import Any, Callable
 
+from .. import interrupts
 from ..errors import SweepError
 from .point import PointRecord, PointTask, compute_point, remove_partial, run_point, write_point
 
-__all__ = ["ENGINES", "OnDone", "run_engine", "cpu_count"]
+__all__ = ["ENGINES", "OnDone", "DaskEngine", "run_engine", "cpu_count"]
 
 ENGINES = ("local", "dask")
 OnDone = Callable[[PointTask, "PointRecord | None", "BaseException | None"], None]
@@ -26,12 +27,13 @@ def _run_serial(tasks: list[PointTask], out_dir: str, on_done: OnDone) -> None:
         try:
             rec = run_point(t, out_dir)
         except Exception as err:                # as a pool worker's failure; Ctrl-C propagates
+            interrupts.check()
             on_done(t, None, err)
         else:
             on_done(t, rec, None)
 
 
-def _init_worker() -> None:
+def _init_worker(parent: int) -> None:
     """Worker initializer. Ctrl-C reaches the whole process group; the parent handles it and
     stops the workers, so they do not each print a KeyboardInterrupt traceback.
 
@@ -45,6 +47,32 @@ def _init_worker() -> None:
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     atexit.register(_exit_now)
+    _die_with_parent(parent)
+
+
+def _die_with_parent(parent: int) -> None:
+    """A worker must not outlive the sweep that spawned it (killed with SIGKILL, it cannot stop
+    its workers): on Linux the kernel sends SIGTERM when the parent dies (PR_SET_PDEATHSIG);
+    elsewhere a daemon thread polls the parent's pid."""
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        if libc.prctl(1, signal.SIGTERM, 0, 0, 0) == 0:      # PR_SET_PDEATHSIG = 1
+            if os.getppid() != parent:                        # it died before prctl
+                os._exit(1)
+            return
+    except (OSError, AttributeError):  # pragma: no cover - not Linux
+        pass
+    import threading
+    import time
+
+    def watch() -> None:  # pragma: no cover - not Linux
+        while os.getppid() == parent:
+            time.sleep(1.0)
+        os._exit(1)
+
+    threading.Thread(target=watch, daemon=True).start()
 
 
 def _exit_now() -> None:
@@ -72,7 +100,7 @@ def _run_processes(tasks: list[PointTask], out_dir: str, jobs: int, on_done: OnD
 
     # spawn: the same behaviour on every platform, and no fork of a process holding threads
     ex = ProcessPoolExecutor(max_workers=jobs - 1, mp_context=mp.get_context("spawn"),
-                             initializer=_init_worker)
+                             initializer=_init_worker, initargs=(os.getpid(),))
     finished: queue.SimpleQueue = queue.SimpleQueue()   # pool futures, as they complete
     futures: dict[Any, PointTask] = {}
     outstanding: set = set()                            # pool futures not yet reported
@@ -133,53 +161,66 @@ def _stop_pool(ex, unfinished: list[str], out_dir: str) -> None:
     remove_partial(Path(out_dir), unfinished)
 
 
-def _run_dask(tasks: list[PointTask], out_dir: str, scheduler: str | None, jobs: int,
-              on_done: OnDone) -> None:
-    """The workers compute (they need no disk shared with this process) and return the
-    outcomes; this process writes each point as it arrives."""
-    try:
-        from distributed import Client, LocalCluster, as_completed
-    except ImportError:  # pragma: no cover - depends on the install
-        raise SweepError("--engine dask needs dask.distributed: pip install 'drillctl[dask]'") from None
-    cluster = None
-    if scheduler is None:
-        cluster = LocalCluster(n_workers=jobs, threads_per_worker=1, processes=True,
-                               dashboard_address=None)
-        client = Client(cluster)
-    else:
+class DaskEngine:
+    """A connection to a Dask cluster: the scheduler at ``scheduler``, or a LocalCluster of
+    ``jobs`` workers. Connecting happens here, before anything is written, so an address that
+    is wrong (or not a Dask scheduler) is an InputError that leaves no file behind."""
+
+    def __init__(self, scheduler: str | None, jobs: int):
         try:
-            client = Client(scheduler, timeout="20s")
-        except (OSError, TimeoutError, ValueError) as err:
-            raise SweepError(f"--scheduler {scheduler}: cannot connect: {err}") from None
-    futures = []
-    try:
-        futures = client.map(compute_point, tasks, pure=False)
-        by_key = {f.key: t for f, t in zip(futures, tasks)}
-        for fut in as_completed(futures):
-            task = by_key[fut.key]
-            try:
-                rec = write_point(out_dir, task, fut.result())
-            except Exception as err:
-                on_done(task, None, err)
-            else:
-                on_done(task, rec, None)
-            fut.release()
-    except BaseException:
-        client.cancel(futures)
-        raise
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
+            from distributed import Client, LocalCluster
+        except ImportError:  # pragma: no cover - depends on the install
+            raise SweepError("--engine dask needs dask.distributed: pip install 'drillctl[dask]'") from None
+        self.cluster = None
+        if scheduler is None:
+            self.cluster = LocalCluster(n_workers=jobs, threads_per_worker=1, processes=True,
+                                        dashboard_address=None)
+            self.client = Client(self.cluster)
+            return
+        try:
+            self.client = Client(scheduler, timeout="20s")
+        except Exception as err:         # refused, timed out, or something that is not Dask
+            interrupts.check()
+            raise SweepError(f"--scheduler {scheduler}: cannot connect to a Dask scheduler there "
+                             f"({type(err).__name__}: {str(err)[:200]})") from None
+
+    def run(self, tasks: list[PointTask], out_dir: str, on_done: OnDone) -> None:
+        """The workers compute (they need no disk shared with this process) and return the
+        outcomes; this process writes each point as it arrives."""
+        from distributed import as_completed
+
+        futures = []
+        try:
+            futures = self.client.map(compute_point, tasks, pure=False)
+            by_key = {f.key: t for f, t in zip(futures, tasks)}
+            for fut in as_completed(futures):
+                task = by_key[fut.key]
+                try:
+                    rec = write_point(out_dir, task, fut.result())
+                except Exception as err:
+                    interrupts.check()
+                    on_done(task, None, err)
+                else:
+                    on_done(task, rec, None)
+                fut.release()
+        except BaseException:
+            self.client.cancel(futures)
+            raise
+
+    def close(self) -> None:
+        self.client.close()
+        if self.cluster is not None:
+            self.cluster.close()
 
 
-def run_engine(engine: str, tasks: list[PointTask], out_dir: str, jobs: int, scheduler: str | None,
+def run_engine(engine: str | DaskEngine, tasks: list[PointTask], out_dir: str, jobs: int,
                on_done: OnDone) -> None:
-    """Compute and write ``tasks`` with ``engine`` (``local`` or ``dask``) in ``jobs`` processes."""
+    """Compute and write ``tasks`` in ``jobs`` processes: ``local`` (this process and spawned
+    workers) or on a connected :class:`DaskEngine`."""
     if not tasks:
         return
-    if engine == "dask":
-        _run_dask(tasks, out_dir, scheduler, jobs, on_done)
+    if isinstance(engine, DaskEngine):
+        engine.run(tasks, out_dir, on_done)
     elif jobs == 1 or len(tasks) == 1:
         _run_serial(tasks, out_dir, on_done)
     else:

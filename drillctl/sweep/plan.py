@@ -26,7 +26,7 @@ from pydantic import ValidationError
 
 from ..errors import ScenarioError, SweepError
 from ..scenario import Scenario, scenario_errors, set_field
-from ..studies.expr import ExprError
+from ..studies.expr import ExprError, ExprLimitError
 from .spec import SweepSpec
 from .study import Study
 
@@ -114,28 +114,13 @@ def _unknown_key_locs(err: ValidationError) -> list[str]:
     return [".".join(str(p) for p in e["loc"]) for e in err.errors() if e["type"] == "extra_forbidden"]
 
 
-def _where_of(spec: SweepSpec) -> dict[str, str]:
-    """Scenario path -> the sweep-file key that sets it (for error messages)."""
-    where: dict[str, str] = {}
-    for i, a in enumerate(spec.grid):
-        if a.path:
-            where[a.path] = f"grid.{i}.path"
-    for i, z in enumerate(spec.zip):
-        for j, a in enumerate(z.axes):
-            if a.path:
-                where[a.path] = f"zip.{i}.axes.{j}.path"
-    for i, d in enumerate(spec.derived):
-        if d.path:
-            where[d.path] = f"derived.{i}.path"
-    where["noise.seed"] = "seed"
-    return where
-
-
 def _derive(values: dict[str, Any], derived) -> str:
     """Add the derived values to ``values`` in place; the error of the first that fails ("" if none)."""
     for i, (d, expr) in enumerate(derived):
         try:
             v = expr.evaluate(values)
+        except ExprLimitError as err:   # a bound on its cost: the file's fault, not the point's
+            raise SweepError(f"derived.{i} ({d.name}): {err} (at {values})") from None
         except ExprError as err:
             return f"derived.{i} ({d.name}): {err}"
         # 12 significant digits, as range values: 0.1 * 3 reads 0.3, and ids do not
@@ -220,7 +205,7 @@ def plan_sweep(study: Study, out_dir: str | os.PathLike[str]) -> SweepPlan:
     spec = study.spec
     assert isinstance(spec, SweepSpec)
     controllers = tuple(spec.controllers or [c.name for c in study.base.controllers])
-    resolver = _Resolver(study, _where_of(spec))
+    resolver = _Resolver(study, spec.set_by())
     derived = [(d, d.compiled()) for d in spec.derived]
     points = [_make_point(i, values, study, derived, resolver, controllers)
               for i, values in enumerate(_expand(spec))]

@@ -18,13 +18,15 @@ import pandas as pd
 from .. import __version__
 from ..atomic import write_json_atomic
 from ..errors import POINT_FAILED, SweepError
-from .engines import ENGINES, cpu_count, run_engine
+from ..io.folder import FolderLock, check_writable_folder
+from .engines import ENGINES, DaskEngine, cpu_count, run_engine
 from .plan import SweepPlan, point_dir, read_point_meta
 from .point import PointRecord, PointTask
 from .spec import SweepSpec
 from .study import Study
 
-__all__ = ["SweepResult", "run_sweep", "collect_summary", "default_out_dir", "write_sweep_json"]
+__all__ = ["SweepResult", "run_sweep", "collect_summary", "default_out_dir", "write_sweep_json",
+           "check_engine"]
 
 
 @dataclass
@@ -149,6 +151,42 @@ class _Progress:
         self.bar.update(1)
 
 
+def check_engine(engine: str, scheduler: str | None, jobs: int | None) -> None:
+    """SweepError for an engine, scheduler or job count that cannot be used (before any work)."""
+    if engine not in ENGINES:
+        raise SweepError(f"--engine {engine!r}: choose one of {', '.join(ENGINES)}")
+    if scheduler is not None and engine != "dask":
+        raise SweepError("--scheduler needs --engine dask")
+    if jobs is not None and jobs < 1:
+        raise SweepError(f"--jobs {jobs}: need at least 1")
+
+
+def _remove_leftovers(out: Path) -> None:
+    """Temporary files of writers that were killed (we hold the folder's lock: no live writer
+    owns them); every finished file is written by rename, so it is complete or absent."""
+    for tmp in [*out.glob(".*.tmp"), *out.glob("points/*/.*.tmp")]:
+        tmp.unlink(missing_ok=True)
+
+
+def _run(plan: SweepPlan, tasks: list[PointTask], todo: list, engine, jobs: int,
+         progress: bool) -> SweepResult:
+    """Run the tasks and write the summary (also when interrupted: of what is done)."""
+    from ..io.summary import write_summary
+
+    state = _Progress(plan, todo, progress)
+    result = SweepResult(plan=plan, summary=pd.DataFrame(), ran=state.ran,
+                         skipped=[p.point_id for p in plan.points
+                                  if not p.error and p.point_id in plan.done and p.point_id not in state.by_id])
+    try:   # the workers' cwd need not be ours
+        run_engine(engine, tasks, os.path.abspath(plan.out_dir), jobs, state.on_done)
+    finally:
+        state.bar.close()
+        result.summary = collect_summary(plan, state.rows)
+        write_summary(plan.out_dir / "summary.csv", result.summary)
+        result.files.append(plan.out_dir / "summary.csv")
+    return result
+
+
 def run_sweep(plan: SweepPlan, *, jobs: int | None = None, engine: str = "local",
               scheduler: str | None = None, retry_failed: bool = False, progress: bool = True,
               plots: bool = True) -> SweepResult:
@@ -167,31 +205,30 @@ def run_sweep(plan: SweepPlan, *, jobs: int | None = None, engine: str = "local"
     Each point is written as soon as it is computed, by the process that computed it (with
     ``local``; with Dask by this process, so the workers need no disk shared with it), and only
     its summary rows are kept here. On KeyboardInterrupt the finished points are kept, the
-    summary of what is done is written and the interrupt propagates.
+    summary of what is done is written and the interrupt propagates. One sweep writes a folder
+    at a time (a second one gets an InputError naming the first); temporary files that killed
+    writers left are removed first.
     """
-    from ..io.summary import write_summary
-
-    if engine not in ENGINES:
-        raise SweepError(f"--engine {engine!r}: choose one of {', '.join(ENGINES)}")
-    if scheduler is not None and engine != "dask":
-        raise SweepError("--scheduler needs --engine dask")
+    check_engine(engine, scheduler, jobs)
     jobs = jobs or cpu_count()
-    if jobs < 1:
-        raise SweepError(f"--jobs {jobs}: need at least 1")
-    write_sweep_json(plan)
     todo = plan.to_run(retry_failed)
     tasks = [PointTask.of(plan, p) for p in todo]
-    state = _Progress(plan, todo, progress)
-    result = SweepResult(plan=plan, summary=pd.DataFrame(), ran=state.ran,
-                         skipped=[p.point_id for p in plan.points
-                                  if not p.error and p.point_id in plan.done and p.point_id not in state.by_id])
-    try:   # the workers' cwd need not be ours
-        run_engine(engine, tasks, os.path.abspath(plan.out_dir), jobs, scheduler, state.on_done)
+    out = check_writable_folder(plan.out_dir)
+    runner = DaskEngine(scheduler, jobs) if engine == "dask" and tasks else engine   # connect first
+    lock = FolderLock(out.parent / f".{out.name}.lock", str(out))
+    try:
+        try:
+            out.mkdir(parents=True, exist_ok=True)
+        except OSError as err:
+            raise SweepError(f"cannot create {out}: {err.strerror or err}") from None
+        lock.acquire()                  # one sweep writes a folder at a time
+        _remove_leftovers(out)
+        write_sweep_json(plan)
+        result = _run(plan, tasks, todo, runner, jobs, progress)
     finally:
-        state.bar.close()
-        result.summary = collect_summary(plan, state.rows)
-        write_summary(plan.out_dir / "summary.csv", result.summary)
-        result.files.append(plan.out_dir / "summary.csv")
+        if isinstance(runner, DaskEngine):
+            runner.close()
+        lock.release()
     if plots and isinstance(plan.study.spec, SweepSpec):
         from ..figures.sweep import plot_sweep
         for ps in plan.study.spec.plots:

@@ -13,6 +13,7 @@ from typing import Annotated, Any, Literal, Union
 import numpy as np
 from pydantic import Field, field_validator, model_validator
 
+from ..scenario.models import MAX_DESCRIPTION, MAX_SEED
 from ..scenario.yamlfile import FILE_NAME, IDENTIFIER, StrictModel
 from ..studies.expr import FUNCTIONS, Expr, ExprError
 
@@ -127,7 +128,7 @@ class PlotSpec(StrictModel):
     y: str = Field("Jx", pattern=_METRIC)
     hue: str | None = None
     controllers: list[str] | None = None
-    file: str = Field(..., pattern=r"^[A-Za-z0-9_.-]+\.png$")
+    file: str = Field(..., pattern=FILE_NAME[:-1] + r"\.png$")
     title: str = ""
     xlabel: str | None = None
     ylabel: str | None = None
@@ -144,9 +145,9 @@ class SweepSpec(StrictModel):
 
     kind: Literal["sweep"]
     name: str | None = Field(None, pattern=FILE_NAME, description="default: the file's stem")
-    description: str = ""
+    description: str = Field("", max_length=MAX_DESCRIPTION)
     base: str = Field(..., min_length=1, description="base scenario, relative to the sweep file")
-    seed: Annotated[int, Field(ge=0)] = Field(0, description="the points' noise seeds derive from it")
+    seed: Annotated[int, Field(ge=0, le=MAX_SEED)] = Field(0, description="the points' noise seeds derive from it")
     controllers: list[str] | None = Field(None, min_length=1, description="default: all of the base's")
     set: dict[str, Any] = Field(default_factory=dict, description="dotted field -> value for every point")
     grid: list[AxisSpec] = Field(default_factory=list)
@@ -156,6 +157,23 @@ class SweepSpec(StrictModel):
 
     def axes(self) -> list[AxisSpec]:
         return list(self.grid) + [a for z in self.zip for a in z.axes]
+
+    def set_by(self) -> dict[str, str]:
+        """Scenario path -> the key of this file that sets it for every point (axes, derived
+        values, the derived noise seed)."""
+        where: dict[str, str] = {}
+        for i, a in enumerate(self.grid):
+            if a.path:
+                where[a.path] = f"grid.{i}.path"
+        for i, z in enumerate(self.zip):
+            for j, a in enumerate(z.axes):
+                if a.path:
+                    where[a.path] = f"zip.{i}.axes.{j}.path"
+        for i, d in enumerate(self.derived):
+            if d.path:
+                where[d.path] = f"derived.{i}.path"
+        where["noise.seed"] = "seed"
+        return where
 
     @model_validator(mode="after")
     def _names(self):

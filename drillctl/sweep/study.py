@@ -71,14 +71,22 @@ def _read_spec(source: Path) -> SweepSpec | ARPredictionSpec:
 
 
 def _fixed_overrides(spec, overrides: list[str] | None) -> dict[str, Any]:
-    """The file's ``set`` followed by the ``--set`` items, path -> value."""
+    """The file's ``set`` followed by the ``--set`` items, path -> value. A ``--set`` of a path
+    the file already sets (its ``set``, an axis, a derived value, the points' noise seeds) is an
+    error: it would be ignored, or silently win over the file."""
     fixed: dict[str, Any] = dict(spec.set)
+    set_by = spec.set_by() if isinstance(spec, SweepSpec) else {}
+    set_by.update({k: f"set.{k}" for k in spec.set})
     for item in overrides or []:
         try:
             key, value = parse_override(item)
         except ScenarioError as err:
             raise SweepError(str(err)) from None
-        fixed[key] = value
+        if key in set_by:
+            why = ("the points' noise seeds derive from the sweep's seed: change `seed:` in the file"
+                   if key == "noise.seed" and isinstance(spec, SweepSpec) else "remove one of the two")
+            raise SweepError(f"--set {key}: this field is set by the sweep file's {set_by[key]}; {why}")
+        fixed[key] = value                      # a repeated --set: the last wins, as for run
     return fixed
 
 

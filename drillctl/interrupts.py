@@ -1,0 +1,43 @@
+"""Ctrl-C that is never mistaken for a result.
+
+A SIGINT that arrives while a compiled (numba) kernel runs does not always surface as
+KeyboardInterrupt: the kernel returns into the interpreter with the interrupt pending, and the
+caller sees ``SystemError: ... returned a result with an exception set`` — an ordinary exception,
+which a run would record as a controller's failure. :func:`install` replaces the SIGINT handler
+with one that also sets a flag; the code that records failures asks :func:`check` first, which
+raises KeyboardInterrupt when an interrupt arrived, whatever exception it became. Standard
+library only.
+"""
+from __future__ import annotations
+
+import signal
+import threading
+
+__all__ = ["install", "requested", "check"]
+
+_flag = threading.Event()
+
+
+def _handler(signum, frame):
+    _flag.set()
+    raise KeyboardInterrupt
+
+
+def install() -> None:
+    """Route SIGINT through the flag (main thread only; elsewhere a no-op). Idempotent."""
+    if threading.current_thread() is not threading.main_thread():
+        return
+    if signal.getsignal(signal.SIGINT) in (signal.SIG_IGN, _handler):
+        return                       # a worker that ignores Ctrl-C keeps ignoring it
+    signal.signal(signal.SIGINT, _handler)
+
+
+def requested() -> bool:
+    """Whether an interrupt arrived since :func:`install`."""
+    return _flag.is_set()
+
+
+def check() -> None:
+    """Raise KeyboardInterrupt if an interrupt arrived (call before recording a failure)."""
+    if _flag.is_set():
+        raise KeyboardInterrupt

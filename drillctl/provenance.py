@@ -1,0 +1,62 @@
+"""How a result was made, recorded beside it (the way DVC and MLflow record runs): the command,
+the overrides, a hash of the resolved scenario, drillctl's version and git commit, the versions
+of the numerical libraries, and when. Standard library only."""
+from __future__ import annotations
+
+import hashlib
+import platform
+import subprocess
+import sys
+import time
+from functools import lru_cache
+from importlib import metadata
+from pathlib import Path
+from typing import Any
+
+from . import __version__
+
+__all__ = ["record", "sha256_text", "code_version"]
+
+_LIBS = ("numpy", "scipy", "numba", "pydantic", "h5py")
+
+
+def sha256_text(text: str) -> str:
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+@lru_cache(maxsize=1)
+def code_version() -> dict[str, Any]:
+    """drillctl's version, and its git commit (with a ``dirty`` flag) when it runs from a checkout."""
+    out: dict[str, Any] = {"drillctl": __version__, "git_commit": None, "git_dirty": None}
+    root = Path(__file__).resolve().parents[1]
+    if not (root / ".git").exists():
+        return out
+    try:
+        commit = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True,
+                                text=True, timeout=5)
+        dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no",
+                                "--", "drillctl"], capture_output=True, text=True, timeout=5)
+    except (OSError, subprocess.SubprocessError):
+        return out
+    if commit.returncode == 0:
+        out["git_commit"] = commit.stdout.strip()
+        out["git_dirty"] = bool(dirty.stdout.strip()) if dirty.returncode == 0 else None
+    return out
+
+
+def _versions() -> dict[str, str | None]:
+    out: dict[str, str | None] = {"python": platform.python_version()}
+    for lib in _LIBS:
+        try:
+            out[lib] = metadata.version(lib)
+        except metadata.PackageNotFoundError:
+            out[lib] = None
+    return out
+
+
+def record(scenario_yaml: str, overrides: list[str] | tuple[str, ...] = (), **extra: Any) -> dict[str, Any]:
+    """The provenance of a result made from the resolved scenario ``scenario_yaml`` with the
+    ``--set`` ``overrides``; ``extra`` (seed, warnings, statuses, ...) is added as given."""
+    return {"command": list(sys.argv), "overrides": list(overrides),
+            "scenario_sha256": sha256_text(scenario_yaml), **code_version(),
+            "versions": _versions(), "utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), **extra}
