@@ -9,9 +9,8 @@ import typer
 from . import __version__, interrupts
 from .atomic import write_text_atomic
 from .errors import InputError
-from .scenario import json_schema, load_scenario
 
-app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
+app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False, rich_markup_mode=None,
                   help="Simulate a DC-motor-driven drill string under adaptive LQR and LQG control "
                        "(Wasilewski et al. 2019): run scenarios, sweep parameters, write HDF5/CSV/PNG.")
 
@@ -47,11 +46,11 @@ def _format_table(summary) -> str:
 
 
 @app.command()
-def run(scenario: Path = typer.Argument(..., help="Scenario YAML file."),
-        out: Optional[Path] = typer.Option(None, "--out", "-o",
+def run(scenario: Path = typer.Argument(..., metavar="SCENARIO", help="Scenario YAML file."),
+        out: Optional[Path] = typer.Option(None, "--out", "-o", metavar="DIR",
                                            help="Output folder [default: results/<scenario name>]."),
-        set_: List[str] = typer.Option([], "--set", "-s", help=_SET_HELP),
-        controller: List[str] = typer.Option([], "--controller", "-c",
+        set_: List[str] = typer.Option([], "--set", "-s", metavar="PATH=VALUE", help=_SET_HELP),
+        controller: List[str] = typer.Option([], "--controller", "-c", metavar="NAME",
                                              help="Run only this controller (by name). Repeatable."),
         force: bool = typer.Option(False, "--force", "-f",
                                    help="Replace the run the output folder holds (else exit 2)."),
@@ -66,6 +65,7 @@ def run(scenario: Path = typer.Argument(..., help="Scenario YAML file."),
     run).
     """
     from .runner import run_scenario
+    from .scenario import load_scenario
 
     interrupts.install()
     try:
@@ -75,6 +75,7 @@ def run(scenario: Path = typer.Argument(..., help="Scenario YAML file."),
     for w in scn.warnings():
         typer.echo(f"warning: {scenario}: {w}", err=True)
     out_dir = out or Path("results") / scn.name
+    _say_if_compiling(quiet)
     try:
         result = run_scenario(scn, out_dir, plots=plots, progress=progress, only=controller or None,
                               force=force, overrides=set_)
@@ -95,15 +96,22 @@ def run(scenario: Path = typer.Argument(..., help="Scenario YAML file."),
         raise typer.Exit(EXIT_RUN_FAILED)
 
 
+def _say_if_compiling(quiet: bool) -> None:
+    from .core.jitcache import kernels_cached
+
+    if not kernels_cached() and not quiet:
+        typer.echo("compiling the numerical kernels (once after installation, about 5 s) ...", err=True)
+
+
 @app.command()
-def validate(files: List[Path] = typer.Argument(..., help="Scenario or sweep YAML file(s)."),
-             set_: List[str] = typer.Option([], "--set", "-s", help=_SET_HELP)):
+def validate(files: List[Path] = typer.Argument(..., metavar="FILE...", help="Scenario or sweep YAML file(s)."),
+             set_: List[str] = typer.Option([], "--set", "-s", metavar="PATH=VALUE", help=_SET_HELP)):
     """Check scenario and sweep files without running them (exit 2 if one is invalid).
 
     A sweep file (one with kind: sweep or kind: ar_prediction) is checked with its base scenario
     and every point it expands to; warnings are printed but do not fail the check.
     """
-    from .scenario import read_yaml
+    from .scenario import load_scenario, read_yaml
 
     bad = 0
     for path in files:
@@ -138,16 +146,16 @@ def _validate_study(path: Path, set_: List[str]) -> str:
 
 
 @app.command()
-def report(results: Path = typer.Option(Path("results"), "--results", help="Folder holding results/<scenario>/traces.h5."),
-           readme: Optional[Path] = typer.Option(None, "--readme",
+def report(results: Path = typer.Option(Path("results"), "--results", metavar="DIR", help="Folder holding results/<scenario>/traces.h5."),
+           readme: Optional[Path] = typer.Option(None, "--readme", metavar="FILE",
                                                  help="Rewrite the paper-table (and sweep-table) block of this README."),
-           out: Optional[Path] = typer.Option(None, "--out",
+           out: Optional[Path] = typer.Option(None, "--out", metavar="FILE",
                                               help="Write the 4.1-4.4 table here (default: RESULTS/paper_table.md)."),
            choices: bool = typer.Option(False, "--choices",
                                         help="Also rerun the choices the paper leaves open (about a minute) "
                                              "and tabulate how they move Jx."),
-           scenarios: Path = typer.Option(Path("scenarios"), "--scenarios", help="Folder of the shipped scenarios."),
-           sweeps: Path = typer.Option(Path("results/sweeps"), "--sweeps",
+           scenarios: Path = typer.Option(Path("scenarios"), "--scenarios", metavar="DIR", help="Folder of the shipped scenarios."),
+           sweeps: Path = typer.Option(Path("results/sweeps"), "--sweeps", metavar="DIR",
                                        help="Folder holding <sweep name>/summary.csv of the sweeps (make sweeps)."),
            sweep_table: Optional[bool] = typer.Option(
                None, "--sweep-table/--no-sweep-table",
@@ -224,11 +232,11 @@ def _sweep_report(sweeps: Path, readme: Optional[Path], nothing_else: bool) -> N
 
 
 @app.command()
-def compare(runs: List[Path] = typer.Argument(..., help="Result folders written by `drillctl run` (each with traces.h5)."),
-            out: Path = typer.Option(..., "--out", "-o", help="Folder for the figures."),
-            controller: List[str] = typer.Option([], "--controller", "-c",
+def compare(runs: List[Path] = typer.Argument(..., metavar="DIR...", help="Result folders written by `drillctl run` (each with traces.h5)."),
+            out: Path = typer.Option(..., "--out", "-o", metavar="DIR", help="Folder for the figures."),
+            controller: List[str] = typer.Option([], "--controller", "-c", metavar="NAME",
                                                  help="Only these controllers (by name). Repeatable."),
-            title: str = typer.Option("", "--title", help="Figure title.")):
+            title: str = typer.Option("", "--title", metavar="TEXT", help="Figure title.")):
     """Overlay the traces of several runs in one pair of figures (e.g. Figs 8-9: g = 1 vs g = 200).
 
     Curves are labelled <folder>/<controller>; every run must use the same chain of bodies.
@@ -259,22 +267,24 @@ def compare(runs: List[Path] = typer.Argument(..., help="Result folders written 
 @app.command()
 def schema():
     """Print the JSON Schema of scenario files."""
+    from .scenario import json_schema
+
     typer.echo(json_schema())
 
 
 
 @app.command()
-def sweep(file: Path = typer.Argument(..., help="Sweep YAML file (kind: sweep or kind: ar_prediction)."),
-          out: Optional[Path] = typer.Option(None, "--out", "-o",
+def sweep(file: Path = typer.Argument(..., metavar="FILE", help="Sweep YAML file (kind: sweep or kind: ar_prediction)."),
+          out: Optional[Path] = typer.Option(None, "--out", "-o", metavar="DIR",
                                              help="Output folder [default: results/sweeps/<sweep name>]."),
-          jobs: Optional[int] = typer.Option(None, "--jobs", "-j", min=1,
+          jobs: Optional[int] = typer.Option(None, "--jobs", "-j", min=1, metavar="N",
                                              help="Parallel workers [default: all CPUs]; 1 runs in-process."),
-          engine: str = typer.Option("local", "--engine",
+          engine: str = typer.Option("local", "--engine", metavar="local|dask",
                                      help="local: processes on this machine; dask: a dask.distributed cluster."),
           scheduler: Optional[str] = typer.Option(
-              None, "--scheduler", help="Dask scheduler address (tcp://host:8786) for --engine dask "
+              None, "--scheduler", metavar="ADDRESS", help="Dask scheduler address (tcp://host:8786) for --engine dask "
                                         "[default: start a LocalCluster of --jobs workers]."),
-          set_: List[str] = typer.Option([], "--set", "-s",
+          set_: List[str] = typer.Option([], "--set", "-s", metavar="PATH=VALUE",
                                          help="Override a field of the base scenario for every point "
                                               "(path.to.key=value, as for run). Repeatable."),
           dry_run: bool = typer.Option(False, "--dry-run",

@@ -21,7 +21,21 @@ from .core.simulate import Problem, Trace, simulate
 from .errors import InputError
 from .scenario import Scenario
 
-__all__ = ["RunResult", "run_scenario", "run_controller", "root_attrs", "scenario_of"]
+__all__ = ["RunResult", "run_scenario", "run_controller", "root_attrs", "scenario_of", "warm_up_kernels"]
+
+
+def warm_up_kernels() -> None:
+    """Compile (the first time) or load from numba's cache the compiled kernels, by a 0.3 s run
+    that goes through both (AR forecast and slipping sub-steps), so that no timed controller
+    call of a real run pays for it. Milliseconds once the cache is there."""
+    from .controllers import AdaptiveLQR
+    from .core.friction import FrictionLaw, FrictionSchedule
+    from .core.plant import Plant
+
+    law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)     # Table 2
+    problem = Problem(plant=Plant(), frictions=(FrictionSchedule.constant(3, law),), omega_d=10.0,
+                      Ts=0.005, duration=0.3, Q=np.diag([1.0] * 8 + [0.0]), R=1e-4)
+    simulate(problem, AdaptiveLQR("warm-up", n=2, N=20, N_min=10))
 
 
 def run_controller(problem: Problem, controller: Controller,
@@ -140,6 +154,7 @@ def run_scenario(scn: Scenario, out_dir: Path, *, plots: bool = True, progress: 
     problem = scn.to_problem()
     folder = RunFolder(out_dir, force)
     with folder as staging:
+        warm_up_kernels()               # so that ctrl_us never counts a compilation
         traces = _simulate_all(scn, problem, controllers, progress)
         attrs = root_attrs(scn)
         prov = record(attrs["scenario_yaml"], overrides, scenario=scn.name, seed=scn.noise.seed,

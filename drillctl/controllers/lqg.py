@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg import solve_discrete_are
 
 from ..core.contract import Controller, Design
 from ..core.lqr import dlqr
@@ -43,6 +42,8 @@ class LQG(Controller):
         else:
             Qn, Rn = self.V * D @ D.T, self.W * np.eye(nx)
         K, _ = dlqr(A, B, design.Q, design.R)                           # (42)
+        from scipy.linalg import solve_discrete_are   # on first use: ~0.2 s to import
+
         Sigma = solve_discrete_are(A.T, L.T, Qn, Rn)                     # (43)
         self.S_lqg = Sigma @ L.T @ np.linalg.inv(Rn + L @ Sigma @ L.T)   # (42)
         self.K = K.ravel()

@@ -27,10 +27,9 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-from scipy.linalg import expm
 
 from .friction import SLIP_NEG, SLIP_POS, STICK, FrictionLaw
-from .plant import Plant
+from .plant import Plant, expm
 from .stages import StageTable
 
 __all__ = ["HybridIntegrator", "PlantState", "IntegrationError"]

@@ -19,7 +19,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg import solve_discrete_are
 
 __all__ = ["finite_horizon_lqr", "dlqr", "augmented_gain", "StructuredGain", "companion", "forecast",
            "horizon_steps", "T_HORIZON", "MAX_HORIZON_STEPS"]
@@ -72,6 +71,8 @@ def finite_horizon_lqr(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarra
 def dlqr(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray):
     """Infinite-horizon discrete LQR: returns K, P with P the stabilising DARE solution."""
     R = np.atleast_2d(R)
+    from scipy.linalg import solve_discrete_are   # on first use: ~0.2 s to import
+
     P = solve_discrete_are(A, B, Q, R)
     K = np.linalg.solve(R + B.T @ P @ B, B.T @ P @ A)
     return K, P

@@ -9,11 +9,19 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np
-from scipy.linalg import expm
 
 from .friction import FrictionLaw
 
-__all__ = ["Plant", "Reference", "Discretisation", "discretise", "reference", "check_friction_bodies"]
+__all__ = ["Plant", "Reference", "Discretisation", "discretise", "reference", "check_friction_bodies",
+           "expm"]
+
+def expm(M: np.ndarray) -> np.ndarray:
+    """scipy.linalg.expm, imported on first use: scipy.linalg costs ~0.2 s to import, which
+    commands that only read or validate files should not pay."""
+    from scipy.linalg import expm as _expm
+
+    return _expm(M)
+
 
 
 def check_friction_bodies(bodies, n_bodies: int) -> None:
