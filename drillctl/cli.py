@@ -239,29 +239,66 @@ def compare(runs: List[Path] = typer.Argument(..., metavar="DIR...", help="Resul
             title: str = typer.Option("", "--title", metavar="TEXT", help="Figure title.")):
     """Overlay the traces of several runs in one pair of figures (e.g. Figs 8-9: g = 1 vs g = 200).
 
-    Curves are labelled <folder>/<controller>; every run must use the same chain of bodies.
+    Each run is labelled by what differs between the runs' scenarios (e.g. "g = 200 N²m²" for the
+    noise variance, else "path = value"), or by its folder name when nothing but the name
+    differs; every run must use the same chain of bodies.
     """
     from .figures.run import plot_run
     from .io.traces import load_traces
     from .runner import scenario_of
 
-    merged = {}
-    plant = None
+    scenarios = []
     for folder in runs:
-        path = folder / "traces.h5"
-        if not path.is_file():
+        if not (folder / "traces.h5").is_file():
             _fail(f"{folder}: no traces.h5 (run `drillctl run` into it first)")
-        p = scenario_of(path).plant.build()
-        if plant is not None and p.n_bodies != plant.n_bodies:
-            _fail(f"{folder}: {p.n_bodies} bodies, the first run has {plant.n_bodies}")
-        plant = plant or p
-        for name, tr in load_traces(path).items():
+        scenarios.append(scenario_of(folder / "traces.h5"))
+    plants = [s.plant.build() for s in scenarios]
+    for folder, p in zip(runs, plants):
+        if p.n_bodies != plants[0].n_bodies:
+            _fail(f"{folder}: {p.n_bodies} bodies, the first run has {plants[0].n_bodies}")
+    labels = _run_labels(scenarios, [r.name for r in runs])
+    merged = {}
+    for folder, label in zip(runs, labels):
+        for name, tr in load_traces(folder / "traces.h5").items():
             if not controller or name in controller:
-                merged[f"{folder.name}/{name}"] = tr
+                merged[f"{name}, {label}" if len(runs) > 1 else name] = tr
     if not merged:
         _fail(f"no controller named {controller} in these runs")
-    files = plot_run(merged, plant, out, title or " vs ".join(r.name for r in runs))
+    breaks = sorted({t for s in scenarios for t in s.to_problem().stages().breaks})
+    files = plot_run(merged, plants[0], out, title or " vs ".join(labels), stage_starts=breaks)
     typer.echo(f"wrote {', '.join(str(p) for p in files)}")
+
+
+#: how a differing scenario field is written in a legend: path -> (symbol, unit)
+_LEGEND_NAMES = {"noise.variance": ("g", "N²m²"), "Ts": ("Ts", "s"), "duration": ("T", "s"),
+                 "omega_d": ("ω_d", "rad/s"), "noise.seed": ("seed", "")}
+
+
+def _run_labels(scenarios, folders: list[str]) -> list[str]:
+    """A legend label per run: the scenario fields that differ between the runs (at most two),
+    else the folder names."""
+    def flat(obj, prefix=""):
+        if isinstance(obj, dict):
+            for k, v in obj.items():
+                yield from flat(v, f"{prefix}{k}.")
+        elif isinstance(obj, list) and obj and all(isinstance(v, dict) for v in obj):
+            for i, v in enumerate(obj):
+                yield from flat(v, f"{prefix}{v.get('name', i)}.")
+        else:
+            yield prefix[:-1], obj
+
+    dumps = [dict(flat(s.model_dump(mode="json"))) for s in scenarios]
+    keys = sorted({k for d in dumps for k in d} - {"name", "description"})
+    keys = [k for k in keys if not k.startswith("paper.") and len({repr(d.get(k)) for d in dumps}) > 1]
+    if not keys or len(keys) > 2:
+        return folders
+
+    def one(d, k):
+        sym, unit = _LEGEND_NAMES.get(k, (k, ""))
+        return f"{sym} = {d.get(k):g}{' ' + unit if unit else ''}" if isinstance(d.get(k), (int, float)) \
+            else f"{sym} = {d.get(k)}"
+
+    return [", ".join(one(d, k) for k in keys) for d in dumps]
 
 
 @app.command()

@@ -167,7 +167,8 @@ def run_scenario(scn: Scenario, out_dir: Path, *, plots: bool = True, progress: 
         ok = {k: v for k, v in traces.items() if v.t.size}
         if plots and ok:
             from .figures.run import plot_run
-            names += [p.name for p in plot_run(ok, problem.plant, staging, scn.description or scn.name)]
+            names += [p.name for p in plot_run(ok, problem.plant, staging, scn.description or scn.name,
+                                               stage_starts=problem.stages().breaks)]
         write_json_atomic(staging / "run.json", {**prov, "files": names + ["run.json"]})
         folder.commit()
     files = [folder.out / n for n in names + ["run.json"]]

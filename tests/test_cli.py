@@ -105,8 +105,13 @@ def test_same_seed_same_bytes(tmp_path):
     with h5py.File(outs[0] / "traces.h5") as a, h5py.File(outs[1] / "traces.h5") as b:
         for g in a:
             for d in a[g]:
-                if d != "ctrl_ns":
-                    assert a[g][d][()].tobytes() == b[g][d][()].tobytes(), (g, d)
+                if d == "ctrl_ns":
+                    continue
+                va, vb = a[g][d][()], b[g][d][()]
+                if va.dtype == object:                       # strings: compare the values
+                    assert va.tolist() == vb.tolist(), (g, d)
+                else:
+                    assert va.tobytes() == vb.tobytes(), (g, d)
     sa, sb = (pd.read_csv(o / "summary.csv").drop(columns=["ctrl_us"]) for o in outs)
     pd.testing.assert_frame_equal(sa, sb)
 

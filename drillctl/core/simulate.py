@@ -125,6 +125,8 @@ class Trace:
     ctrl_ns : wall time of each controller call [ns].
     info : controller diagnostics per sample.
     events : friction mode changes during the run.
+    modes : friction mode of each friction body at t_k (0 sticking, +1 slipping forwards,
+        −1 backwards; see :mod:`drillctl.core.friction`).
     status : ``ok``, ``diverged`` (stopped early), or a failure recorded by the caller.
     message : why the status is not ``ok``.
     """
@@ -141,6 +143,7 @@ class Trace:
     events: int
     status: str = "ok"
     message: str = ""
+    modes: np.ndarray | None = None
 
     @classmethod
     def empty(cls, n_states: int, m: int, status: str, message: str) -> "Trace":
@@ -148,7 +151,7 @@ class Trace:
         z = np.zeros(0)
         return cls(t=z, x=np.zeros((0, n_states)), eps=np.zeros((0, n_states)), u=z,
                    f=np.zeros((0, m)), Jx=z, Eu=z, ctrl_ns=np.zeros(0, dtype=np.int64), info={},
-                   events=0, status=status, message=message)
+                   events=0, status=status, message=message, modes=np.zeros((0, m), dtype=np.int8))
 
 
 def design_for(problem: Problem) -> Design:
@@ -166,17 +169,19 @@ class _Recorder:
         self.x = np.zeros((K + 1, nx)); self.eps = np.zeros((K + 1, nx)); self.u = np.zeros(K + 1)
         self.f = np.zeros((K + 1, m)); self.Jx = np.zeros(K + 1); self.Eu = np.zeros(K + 1)
         self.ctrl_ns = np.zeros(K + 1, dtype=np.int64)
+        self.modes = np.zeros((K + 1, m), dtype=np.int8)
         self.info = {k: np.zeros((K + 1,) + shp) for k, shp in info_fields.items()}
 
-    def sample(self, k: int, x, eps, u: float, f, ns: int, info: dict[str, np.ndarray]) -> None:
+    def sample(self, k: int, x, eps, u: float, f, ns: int, info: dict[str, np.ndarray], modes) -> None:
         self.x[k], self.eps[k], self.u[k], self.f[k], self.ctrl_ns[k] = x, eps, u, f, ns
+        self.modes[k] = modes
         for key, val in info.items():
             self.info[key][k] = val
 
     def trace(self, last: int, events: int, status: str, message: str) -> Trace:
         """The trace of samples 0..``last``."""
         sl = slice(0, last + 1)
-        cut = {n: getattr(self, n)[sl] for n in ("t", "x", "eps", "u", "f", "Jx", "Eu", "ctrl_ns")}
+        cut = {n: getattr(self, n)[sl] for n in ("t", "x", "eps", "u", "f", "Jx", "Eu", "ctrl_ns", "modes")}
         return Trace(**cut, info={k: v[sl] for k, v in self.info.items()}, events=events,
                      status=status, message=message)
 
@@ -221,7 +226,7 @@ def simulate(problem: Problem, controller: Controller, design: Design | None = N
         eps = x - stage.ref.at(tk)                                      # ε = x − x_d(t_k) (16)
         c0 = clock()
         u = controller.step(eps, f, stage.ref.u_d)
-        rec.sample(k, x, eps, u, f, clock() - c0, controller.info())
+        rec.sample(k, x, eps, u, f, clock() - c0, controller.info(), state.modes)
         if k == K:
             break
         message = _divergence(u, x, eps, tk)

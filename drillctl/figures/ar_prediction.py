@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from matplotlib.figure import Figure
 
-from .common import save_png
+from .common import save_png, short_title
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..studies.ar_prediction import ARPredictionSpec, ARStudyResult
@@ -48,5 +48,5 @@ def plot_ar_prediction(res: "ARStudyResult", spec: "ARPredictionSpec", path: str
             a.set_xlim(w.t_start, w.t_end)
             a.grid(True, alpha=0.3)
         ax.legend(fontsize="small", loc="upper right")
-    fig.suptitle(title, fontsize="medium")
+    fig.suptitle(short_title(title), fontsize="medium")
     return save_png(fig, path)

@@ -11,7 +11,16 @@ from matplotlib.figure import Figure
 
 from ..atomic import atomic_path
 
-__all__ = ["save_png", "DPI"]
+__all__ = ["save_png", "short_title", "DPI"]
+
+#: a figure title longer than this is cut (a scenario description may be a paragraph)
+MAX_TITLE = 90
+
+
+def short_title(text: str) -> str:
+    """The first line of ``text``, cut to :data:`MAX_TITLE` characters with an ellipsis."""
+    line = (text or "").strip().splitlines()[0] if (text or "").strip() else ""
+    return line if len(line) <= MAX_TITLE else line[:MAX_TITLE - 1].rstrip() + "…"
 
 DPI = 120
 _PNG_METADATA = {"Software": None}

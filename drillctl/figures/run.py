@@ -1,68 +1,126 @@
-"""Figures of a run in the style of the paper's Figs 4-5, 11-12, 14-15 (see :mod:`.common`)."""
+"""Figures of a run in the style of the paper's Figs 4-5, 11-12, 14-15 (see :mod:`.common`).
+
+Drawn for a control engineer: every controller stays visible where the lines overlap (its own
+line style, drawn in a fixed order, slightly transparent), the voltage is shown twice — whole,
+with the limits ±u_max, and zoomed on the operating point after the start-up transient — the
+friction stage switches are marked, and every axis has its unit.
+"""
 from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import Mapping
+from typing import Iterable, Mapping
 
+import numpy as np
 from matplotlib.figure import Figure
 
 from ..core.plant import Plant
 from ..core.simulate import Trace
-from .common import save_png
+from .common import save_png, short_title
 
 __all__ = ["plot_run"]
+
+#: the paper's two controllers first, in the paper's colours order; others after them
+_STYLES = {"adaptive": dict(color="C0", ls="-", lw=1.6, zorder=3),
+           "lqg": dict(color="C3", ls="--", lw=1.4, zorder=2)}
+_OTHER_LS = ("-.", ":", (0, (5, 1, 1, 1)), (0, (3, 1)))
+_ALPHA = 0.85
+_JX_UNIT = r"rad$^2$ s + rad$^2$/s"
+
+
+def _style(i: int, name: str) -> dict:
+    base = name.rsplit("/", 1)[-1]
+    if base in _STYLES and "/" not in name:
+        return dict(_STYLES[base])
+    return dict(color=f"C{(i + 1) % 10}", ls=_OTHER_LS[i % len(_OTHER_LS)], lw=1.4, zorder=2)
 
 
 def _label(name: str, tr: Trace) -> str:
     return name if tr.status == "ok" else f"{name} ({tr.status})"
 
 
-def _cost_control(traces: Mapping[str, Trace], title: str) -> Figure:
-    fig = Figure(figsize=(8, 6), layout="constrained")
-    ax_j, ax_u = fig.subplots(2, 1, sharex=True)
-    for name, tr in traces.items():
-        ax_j.plot(tr.t, tr.Jx, label=_label(name, tr))
-        ax_u.plot(tr.t, tr.u, drawstyle="steps-post", label=_label(name, tr))
-    ax_j.set_ylabel(r"$J_x$ (44) [rad$^2$ s + rad$^2$/s]")
+def _mark_stages(ax, stage_starts: Iterable[float], label: bool) -> None:
+    for j, t in enumerate(stage_starts):
+        ax.axvline(t, color="0.35", ls=":", lw=1.0, zorder=1,
+                   label="friction stage switch" if label and j == 0 else None)
+
+
+def _zoom_limits(traces: Mapping[str, Trace], t_from: float) -> tuple[float, float] | None:
+    """y limits of u after ``t_from`` [s] over every run: the operating point and what moves
+    around it, with a margin (None when nothing is left)."""
+    vals = [tr.u[tr.t >= t_from] for tr in traces.values() if tr.t.size]
+    vals = [v[np.isfinite(v)] for v in vals if v.size]
+    if not vals or not any(v.size for v in vals):
+        return None
+    lo, hi = min(float(v.min()) for v in vals if v.size), max(float(v.max()) for v in vals if v.size)
+    pad = max(0.1 * (hi - lo), 0.5)
+    return lo - pad, hi + pad
+
+
+def _cost_control(traces: Mapping[str, Trace], plant: Plant, title: str,
+                  stage_starts: tuple[float, ...]) -> Figure:
+    fig = Figure(figsize=(8, 8), layout="constrained")
+    ax_j, ax_u, ax_z = fig.subplots(3, 1, sharex=True, height_ratios=(1.0, 1.0, 1.0))
+    t_end = max((float(tr.t[-1]) for tr in traces.values() if tr.t.size), default=1.0)
+    t_zoom = min(2.0, 0.25 * t_end) if not stage_starts else min(2.0, 0.25 * t_end, min(stage_starts))
+    for i, (name, tr) in enumerate(traces.items()):
+        st = _style(i, name)
+        ax_j.plot(tr.t, tr.Jx, alpha=_ALPHA, label=_label(name, tr), **st)
+        for ax in (ax_u, ax_z):
+            ax.plot(tr.t, tr.u, drawstyle="steps-post", alpha=_ALPHA, label=_label(name, tr), **st)
+    for sign in (1, -1):
+        ax_u.axhline(sign * plant.u_max, color="k", lw=0.8, ls="--", zorder=1,
+                     label=r"$\pm u_{max}$" if sign > 0 else None)
+    zoom = _zoom_limits(traces, t_zoom)
+    if zoom is not None:
+        ax_z.set_ylim(*zoom)
+    ax_j.set_ylabel(f"$J_x$ [{_JX_UNIT}]")
     ax_u.set_ylabel("u [V]")
-    ax_u.set_xlabel("t [s]")
-    for ax in (ax_j, ax_u):
+    ax_z.set_ylabel("u [V], zoomed")
+    ax_z.set_title(f"voltage from t = {t_zoom:g} s, on the scale of the operating point", fontsize="small")
+    ax_z.set_xlabel("t [s]")
+    for k, ax in enumerate((ax_j, ax_u, ax_z)):
+        _mark_stages(ax, stage_starts, label=k == 0)
         ax.grid(True, alpha=0.3)
-        ax.legend()
-    fig.suptitle(f"{title}: cost and control")
+        ax.legend(fontsize="small")
+    fig.suptitle(f"{short_title(title)}: cost and control", fontsize="medium")
     return fig
 
 
-def _errors(traces: Mapping[str, Trace], plant: Plant, title: str) -> Figure:
+def _errors(traces: Mapping[str, Trace], plant: Plant, title: str,
+            stage_starts: tuple[float, ...]) -> Figure:
     last = plant.n_bodies - 1
     fig = Figure(figsize=(8, 6), layout="constrained")
     axes = fig.subplots(2, 1, sharex=True)
-    for ax, body in zip(axes, (0, last)):
+    for k, (ax, body) in enumerate(zip(axes, (0, last))):
         col = plant.angle_index(body)
-        for name, tr in traces.items():
-            ax.plot(tr.t, tr.eps[:, col], label=_label(name, tr))
+        for i, (name, tr) in enumerate(traces.items()):
+            ax.plot(tr.t, tr.eps[:, col], alpha=_ALPHA, label=_label(name, tr), **_style(i, name))
+        _mark_stages(ax, stage_starts, label=k == 0)
         ax.set_ylabel(rf"$\varepsilon_{{\varphi_{body}}}$ [rad]")
-        ax.set_title(f"angle error of body {body}")
+        ax.set_title(f"angle error of body {body}" + (" (motor side)" if body == 0 else " (bit)"),
+                     fontsize="small")
         ax.grid(True, alpha=0.3)
-        ax.legend()
+        ax.legend(fontsize="small")
     axes[-1].set_xlabel("t [s]")
-    fig.suptitle(f"{title}: angle errors")
+    fig.suptitle(f"{short_title(title)}: angle errors", fontsize="medium")
     return fig
 
 
 def plot_run(traces: Mapping[str, Trace], plant: Plant, out_dir: str | os.PathLike[str],
-             title: str) -> list[Path]:
+             title: str, stage_starts: Iterable[float] = ()) -> list[Path]:
     """Write the figures of one scenario into ``out_dir`` (created if needed).
 
-    - ``cost_control.png``: Jx(t) (44) and the voltage u(t) [V], one line per controller
-      (cf. the paper's Figs 4, 11, 14);
+    - ``cost_control.png``: Jx(t) (44) [rad² s + rad²/s], the voltage u(t) [V] with ±u_max, and
+      u(t) zoomed after the start-up transient (cf. the paper's Figs 4, 11, 14);
     - ``errors.png``: angle error ε_φ [rad] of body 0 and of the last body vs t [s]
       (cf. Figs 5, 12, 15).
 
-    Returns the paths written, in that order.
+    ``stage_starts`` are the friction stage switches [s], marked on every panel. Returns the
+    paths written, in that order.
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    return [save_png(_cost_control(traces, title), out / "cost_control.png"),
-            save_png(_errors(traces, plant, title), out / "errors.png")]
+    starts = tuple(sorted(float(t) for t in stage_starts))
+    return [save_png(_cost_control(traces, plant, title, starts), out / "cost_control.png"),
+            save_png(_errors(traces, plant, title, starts), out / "errors.png")]

@@ -12,7 +12,7 @@ from matplotlib.lines import Line2D
 from matplotlib.transforms import blended_transform_factory
 
 from ..errors import POINT_FAILED
-from .common import save_png
+from .common import save_png, short_title
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..sweep.spec import PlotSpec
@@ -121,5 +121,5 @@ def plot_sweep(summary: pd.DataFrame, spec: "PlotSpec", path: str | Path, title:
         labels.append(f"failed, no value ({n_failed})")
     if handles:
         ax.legend(handles, labels, fontsize="small")
-    ax.set_title(title, fontsize="medium")
+    ax.set_title(short_title(title), fontsize="medium")
     return save_png(fig, path)

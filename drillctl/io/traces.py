@@ -69,7 +69,11 @@ _CORE: dict[str, _Meta] = {
     "Jx": _Meta((TIME,), _JX_UNITS, "cumulative cost Jx(t) = int_0^t eps' Q eps ds (44)"),
     "Eu": _Meta((TIME,), "J", "cumulative energy Eu(t) = int_0^t u^2 / R_DC ds (45)"),
     "ctrl_ns": _Meta((TIME,), "ns", "wall time of the controller call at t_k"),
+    "mode": _Meta((TIME, FRICTION), "1", "friction mode of each friction body at t_k: 0 sticking "
+                  "(|w| < phi_c), +1 slipping forwards, -1 slipping backwards"),
 }
+#: the Trace attribute behind each core dataset whose name differs
+_ATTR = {"mode": "modes"}
 
 #: diagnostics the controllers record (drillctl.controllers.AdaptiveLQR); others get generic dims
 _INFO: dict[str, _Meta] = {
@@ -133,7 +137,8 @@ def _write_group(grp: h5py.Group, name: str, tr: Trace, plant: Plant,
     grp.attrs["events"] = int(tr.events)
 
     data: dict[str, tuple[np.ndarray, _Meta]] = {
-        key: (np.asarray(getattr(tr, key)), meta) for key, meta in _CORE.items()}
+        key: (np.asarray(getattr(tr, _ATTR.get(key, key))), meta) for key, meta in _CORE.items()
+        if getattr(tr, _ATTR.get(key, key)) is not None}
     for key, val in tr.info.items():
         arr = np.asarray(val)
         data[key] = (arr, _info_meta(key, arr))
@@ -165,6 +170,10 @@ def _write_group(grp: h5py.Group, name: str, tr: Trace, plant: Plant,
             ds.attrs["units_per_state"] = np.array(state_units(n), dtype=h5py.string_dtype())
         ds.make_scale(dim)
         scales[dim] = ds
+    labels = grp.create_dataset("state_label", data=np.array(state_labels(n), dtype=h5py.string_dtype()))
+    labels.attrs["units"] = "1"
+    labels.attrs["description"] = "name of each state entry (phi_j angle, dphi_j velocity, T_D motor torque)"
+    labels.dims[0].attach_scale(scales[STATE])
 
     for key, (arr, meta) in data.items():
         ds = grp.create_dataset(key, data=arr)
@@ -172,6 +181,7 @@ def _write_group(grp: h5py.Group, name: str, tr: Trace, plant: Plant,
         ds.attrs["description"] = meta.description
         if STATE in meta.dims:
             ds.attrs["units_per_state"] = np.array(state_units(n), dtype=h5py.string_dtype())
+            ds.attrs["coordinates"] = "state_label"         # CF: xarray shows the names on the axis
         for axis, dim in enumerate(meta.dims):
             ds.dims[axis].attach_scale(scales[dim])
 
@@ -256,9 +266,9 @@ def load_traces(path: str | os.PathLike[str]) -> dict[str, Trace]:
                 continue
             d = {k: ds[()] for k, ds in grp.items() if isinstance(ds, h5py.Dataset)}
             info = {k: v for k, v in d.items()
-                    if k not in _CORE and not h5py.h5ds.is_scale(grp[k].id)}
+                    if k not in _CORE and k != "state_label" and not h5py.h5ds.is_scale(grp[k].id)}
             a = {k: _decode(v) for k, v in grp.attrs.items()}
             out[name] = Trace(t=d[TIME], x=d["x"], eps=d["eps"], u=d["u"], f=d["f"], Jx=d["Jx"],
                               Eu=d["Eu"], ctrl_ns=d["ctrl_ns"], info=info, events=int(a["events"]),
-                              status=str(a["status"]), message=str(a["message"]))
+                              status=str(a["status"]), message=str(a["message"]), modes=d.get("mode"))
     return out

@@ -1,0 +1,174 @@
+"""The results folder (drillctl/io/folder.py) and the run's provenance: one complete run at a
+time, replaced only on request, one writer at a time, nothing left by a failure."""
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from drillctl import interrupts
+from drillctl.errors import InputError
+from drillctl.io.folder import FolderLock, RunFolder
+
+
+def _fill(d: Path, text: str) -> None:
+    (d / "summary.csv").write_text(text)
+
+
+def test_a_new_folder_appears_only_when_committed(tmp_path):
+    out = tmp_path / "run"
+    folder = RunFolder(out)
+    with folder as staging:
+        _fill(staging, "new")
+        assert not out.exists()                       # nothing under the final name yet
+        folder.commit()
+    assert (out / "summary.csv").read_text() == "new"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]     # no staging, no lock left
+
+
+def test_an_existing_run_is_replaced_only_with_force(tmp_path):
+    out = tmp_path / "run"
+    out.mkdir()
+    _fill(out, "old")
+    with pytest.raises(InputError, match="already holds a run.*--force"):
+        with RunFolder(out):
+            pass
+    folder = RunFolder(out, force=True)
+    with folder as staging:
+        _fill(staging, "new")
+        folder.commit()
+    assert (out / "summary.csv").read_text() == "new" and folder.replaced
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]
+
+
+def test_a_failure_before_commit_leaves_the_previous_run(tmp_path):
+    out = tmp_path / "run"
+    out.mkdir()
+    _fill(out, "old")
+    with pytest.raises(RuntimeError):
+        with RunFolder(out, force=True) as staging:
+            _fill(staging, "half")
+            raise RuntimeError("crash in the middle")
+    assert (out / "summary.csv").read_text() == "old"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]
+
+
+def test_a_second_writer_is_refused_and_a_stale_lock_taken_over(tmp_path):
+    out = tmp_path / "run"
+    with RunFolder(out):
+        with pytest.raises(InputError, match=f"being written by pid {os.getpid()}"):
+            with RunFolder(out):
+                pass
+    # a lock whose process is gone (a SIGKILLed run) does not block the next one
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True,
+                          text=True).stdout.strip()
+    lock = tmp_path / ".run.lock"
+    import socket
+    lock.write_text(json.dumps({"pid": int(dead), "host": socket.gethostname(), "command": "x", "since": "y"}))
+    staging_left = tmp_path / ".run.staging-999999"
+    staging_left.mkdir()
+    folder = RunFolder(out)
+    with folder as staging:
+        assert not staging_left.exists()               # what a killed run left is removed
+        _fill(staging, "new")
+        folder.commit()
+    assert not lock.exists()
+
+
+def test_paths_that_cannot_be_a_results_folder(tmp_path):
+    (tmp_path / "file").write_text("x")
+    for bad in (tmp_path / "file", tmp_path / "file" / "sub"):
+        with pytest.raises(InputError, match="is not a folder"):
+            RunFolder(bad)
+    old = Path.cwd()
+    try:
+        os.chdir(tmp_path)
+        (tmp_path / "a.txt").write_text("x")
+        with pytest.raises(InputError, match="current folder"):
+            RunFolder(tmp_path, force=True)
+    finally:
+        os.chdir(old)
+
+
+def test_lock_release_is_idempotent(tmp_path):
+    lock = FolderLock(tmp_path / ".x.lock", "x")
+    lock.acquire()
+    lock.release()
+    lock.release()
+    assert not (tmp_path / ".x.lock").exists()
+
+
+def test_run_json_is_the_provenance_of_the_run(tmp_path):
+    from drillctl.runner import run_scenario
+    from drillctl.scenario import load_scenario
+
+    scn = load_scenario("scenarios/single_friction.yaml", ["duration=0.5"])
+    res = run_scenario(scn, tmp_path / "r", plots=False, progress=False, overrides=["duration=0.5"])
+    meta = json.loads((tmp_path / "r" / "run.json").read_text())
+    import hashlib
+    assert meta["scenario_sha256"] == hashlib.sha256(scn.to_yaml().encode()).hexdigest()
+    assert meta["overrides"] == ["duration=0.5"] and meta["seed"] == 0
+    assert meta["controllers"] == {"adaptive": "ok", "lqg": "ok"}
+    assert set(meta["versions"]) >= {"python", "numpy", "scipy", "numba"}
+    assert sorted(meta["files"]) == sorted(p.name for p in res.files)
+    assert sorted(p.name for p in (tmp_path / "r").iterdir()) == sorted(meta["files"])
+
+
+def test_an_interrupt_inside_a_kernel_is_not_recorded_as_a_failure(monkeypatch):
+    """Ctrl-C inside a numba kernel surfaces as SystemError ('returned a result with an
+    exception set'); with the interrupt flag set, run_controller raises KeyboardInterrupt
+    instead of returning a trace with status 'error'."""
+    import drillctl.runner as runner_mod
+    from drillctl.scenario import load_scenario
+
+    scn = load_scenario("scenarios/single_friction.yaml", ["duration=0.1"])
+    problem, ctrl = scn.to_problem(), scn.build_controllers()[0]
+
+    def interrupted(*a, **k):
+        interrupts._flag.set()
+        raise SystemError("CPUDispatcher(<function advance_smooth>) returned a result with an exception set")
+
+    monkeypatch.setattr(runner_mod, "simulate", interrupted)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            runner_mod.run_controller(problem, ctrl)
+    finally:
+        interrupts._flag.clear()
+    monkeypatch.setattr(runner_mod, "simulate", lambda *a, **k: (_ for _ in ()).throw(SystemError("x")))
+    assert runner_mod.run_controller(problem, ctrl).status == "error"   # without an interrupt: a failure
+
+
+def test_friction_modes_are_recorded_and_agree_with_the_velocities():
+    """mode[k] is the friction body's mode at t_k: sticking exactly when |ω| < φ_c (checked on
+    the recorded state, an independent reading of the same instants)."""
+    from drillctl.runner import run_controller
+    from drillctl.scenario import load_scenario
+
+    scn = load_scenario("scenarios/step_friction.yaml", ["duration=3.0"])
+    problem = scn.to_problem()
+    tr = run_controller(problem, scn.build_controllers()[1])        # the LQG run slips and sticks
+    law = problem.frictions[0].laws[-1]
+    omega = tr.x[:, problem.plant.velocity_index(problem.frictions[0].body)]
+    expect = np.where(np.abs(omega) < law.phi_c, 0, np.sign(omega)).astype(np.int8)
+    assert tr.modes.shape == (len(tr.t), 1)
+    clear = np.abs(np.abs(omega) - law.phi_c) > 1e-9                 # away from the boundary itself
+    np.testing.assert_array_equal(tr.modes[clear, 0], expect[clear])
+    assert int(np.count_nonzero(np.diff(tr.modes[:, 0]))) <= tr.events
+
+
+def test_the_state_axis_has_names_in_xarray(tmp_path):
+    xr = pytest.importorskip("xarray")
+    from drillctl.runner import run_scenario
+    from drillctl.scenario import load_scenario
+
+    scn = load_scenario("scenarios/single_friction.yaml", ["duration=0.2"])
+    run_scenario(scn, tmp_path / "r", plots=False, progress=False)
+    ds = xr.open_dataset(tmp_path / "r" / "traces.h5", group="lqg", engine="h5netcdf")
+    assert list(ds["state_label"].values) == ["phi0", "phi1", "phi2", "phi3", "dphi0", "dphi1", "dphi2",
+                                              "dphi3", "T_D"]
+    assert "state_label" in ds["x"].coords and ds["mode"].dims == ("time", "friction")
