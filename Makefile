@@ -3,24 +3,29 @@ PY      ?= python3
 VENV    := .venv
 BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
+DEV     := $(VENV)/.installed-dev
 
 .PHONY: install run test test-slow paper sweeps bench same-numbers clean
 
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
-	$(BIN)/pip install --upgrade pip >/dev/null
-	$(BIN)/pip install -e ".[dev]"
+	$(BIN)/pip install -q --upgrade pip
+	$(BIN)/pip install -q -e .
 	touch $(STAMP)
 
-install: $(STAMP)  ## create .venv and install drillctl with its test tools
+$(DEV): $(STAMP)
+	$(BIN)/pip install -q -e ".[dev]"
+	touch $(DEV)
 
-run: $(STAMP)      ## the main job on a shipped scenario
+install: $(DEV)    ## create .venv and install drillctl with its test tools (pytest, xarray, dask, hypothesis)
+
+run: $(STAMP)      ## install drillctl alone and run the main job on a shipped scenario
 	$(BIN)/drillctl run scenarios/step_friction.yaml --force
 
-test: $(STAMP)     ## the default test run (a few minutes)
+test: $(DEV)       ## the default test run (about a minute on 2 cores)
 	$(BIN)/python -m pytest -q
 
-test-slow: $(STAMP)  ## long reproductions and 60 s stability runs
+test-slow: $(DEV)  ## the long checks marked slow (stability, faults)
 	$(BIN)/python -m pytest -q -m slow
 
 paper: $(STAMP)    ## run every Section 4.1-4.4 scenario into results/
@@ -42,10 +47,10 @@ sweeps: $(STAMP)   ## the Section 4.2/4.6 studies (Figs 6, 18a, 18b, 19a, 19b) i
 	  $(BIN)/drillctl sweep $$f --jobs $(JOBS) --no-progress || status=$$?; done; \
 	$(BIN)/drillctl report --readme README.md || status=$$?; exit $$status
 
-bench: $(STAMP)    ## performance benchmarks: prints a table, writes results/benchmarks/latest.json
+bench: $(DEV)      ## performance benchmarks: prints a table, writes results/benchmarks/latest.json
 	$(BIN)/python benchmarks/run.py --readme README.md
 
-same-numbers: $(STAMP)  ## every shipped scenario's and sweep's CSV identical to REF's (timing columns aside)
+same-numbers: $(DEV)  ## every shipped scenario's and sweep's CSV identical to REF's (timing columns aside)
 	$(BIN)/python scripts/same_numbers.py --ref $(REF) --jobs $(JOBS)
 
 clean:

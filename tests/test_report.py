@@ -145,7 +145,7 @@ def test_sweep_rows_horizon_claims_hold(tmp_path):
     _write_sweep(tmp_path, "fig19a_horizon", {"T_horizon": h}, Jx, converged=h >= 0.5)
     fails, = _rows(tmp_path, "fails below 0.5 s")
     flat, = _rows(tmp_path, "flat above 1 s")
-    assert fails.holds == "yes" and "fail at T_h ≤ 0.45 s (9/9 points below 0.5 s, 0/51 from 0.5 s)" in fails.measured
+    assert fails.holds == "yes" and "unsettled at T_h ≤ 0.45 s (9/9 points below 0.5 s, 0/51 from 0.5 s)" in fails.measured
     assert "Jx at T_h = 0.2 / 0.5 / 1 / 3 s: 1000 / 91 / 90 / 90" in fails.measured
     assert flat.holds == "yes" and "0 %" in flat.measured
 
@@ -156,14 +156,14 @@ def test_sweep_rows_horizon_claims_fail(tmp_path):
     _write_sweep(tmp_path, "fig19a_horizon", {"T_horizon": h}, Jx, converged=True)
     fails, = _rows(tmp_path, "fails below 0.5 s")
     flat, = _rows(tmp_path, "flat above 1 s")
-    assert fails.holds == "no" and "none fail" in fails.measured
+    assert fails.holds == "no" and "none unsettled" in fails.measured
     assert flat.holds == "no" and f"{100 * (96 - 92) / 92:.2g} %" in flat.measured
     # a status other than ok counts as a failure too, and a threshold at 1.5 s is too far from 0.5 s
     root = tmp_path / "b"
     _write_sweep(root, "fig19a_horizon", {"T_horizon": h}, Jx, converged=True,
                  status=np.where(h < 1.5, "diverged", "ok"))
     fails, = _rows(root, "fails below 0.5 s")
-    assert fails.holds == "partly" and "fail at T_h ≤ 1.45 s" in fails.measured
+    assert fails.holds == "partly" and "unsettled at T_h ≤ 1.45 s" in fails.measured
 
 
 def test_sweep_rows_window_claims(tmp_path):
@@ -176,7 +176,7 @@ def test_sweep_rows_window_claims(tmp_path):
     fails, = _rows(tmp_path, "fails for T_N < 1 s")
     order, = _rows(tmp_path, "overall rises with Ts, not monotonically")
     assert rises.holds == "yes" and "80.6 (0.1 s) → 82.5 (2 s)" in rises.measured
-    assert fails.holds == "partly" and "failed: 18/36 points with T_N < 1 s, 0/42" in fails.measured
+    assert fails.holds == "partly" and "unsettled: 18/36 points with T_N < 1 s, 0/42" in fails.measured
     assert order.holds == "partly" and "increasing in Ts at 39/39 T_N" in order.measured  # monotone
 
 

@@ -56,7 +56,8 @@ def _ok(df) -> np.ndarray:
 
 
 def _failed(df) -> np.ndarray:
-    """Rows that "fail" in the sense of Section 4.6: status not ok, or not converged
+    """Rows that "fail" in the paper's sense of Section 4.6 — here *unsettled*: status not ok
+    (what a sweep counts as failed), or ran but not converged
     (an angle or velocity error still moves by ≥ 0.01 over the last 2 s)."""
     conv = df["converged"].astype(str).str.lower() == "true" if "converged" in df else False
     return ~(_ok(df) & np.asarray(conv))
@@ -133,10 +134,10 @@ def _window_rows(df) -> list[Row]:
     j0 = ok[ok["T_N"] == ok["T_N"].min()]["Jx"] if len(ok) else ok["Jx"]
     rows.append(Row(
         "4.6 (Fig 18a)",
-        "failures at T_N < 1 s (fails: status not ok or not converged; yes if every point with "
-        "T_N < 1 s fails, partly if some)",
+        "failures at T_N < 1 s (the paper's \"fails\", read as unsettled: status not ok, or ran but not "
+        "converged; yes if every point with T_N < 1 s is unsettled, partly if some)",
         "fails for T_N < 1 s",
-        f"failed: {k_s}/{n_s} points with T_N < 1 s, {k_l}/{n_l} with T_N ≥ 1 s"
+        f"unsettled: {k_s}/{n_s} points with T_N < 1 s, {k_l}/{n_l} with T_N ≥ 1 s"
         + (f"; Jx at T_N = {fmt(ok['T_N'].min())} s: {fmt(j0.min())}…{fmt(j0.max())} over Ts" if len(j0) else ""),
         grade(k_s, n_s)))
     if len(ts) >= 2:
@@ -175,7 +176,7 @@ def _ts_rows(df) -> list[Row]:
         f"ρ ≥ {RHO_RISING['fig18b_ts']}; not monotonically: some step between neighbouring Ts falls)",
         "overall rises with Ts, not monotonically",
         f"{fmt(Jx[0])} ({_ms(Ts[0])}) → {fmt(Jx[-1])} ({_ms(Ts[-1])}); ρ = {fmt(rho, 2)}; "
-        f"{falls}/{len(Jx) - 1} steps fall; failed {n_fail}/{len(df)}",
+        f"{falls}/{len(Jx) - 1} steps fall; unsettled {n_fail}/{len(df)}",
         grade(int(rises) + int(falls > 0), 2))]
 
 
@@ -189,19 +190,19 @@ def _horizon_rows(df) -> list[Row]:
     jx = {v: d["Jx"].to_numpy(float)[np.argmin(np.abs(h - v))] for v in picks}
     at = " / ".join(fmt(v) for v in picks) + " s: " + " / ".join(fmt(jx[v]) for v in picks)
     if not fail.any():
-        t_star, clean, holds, txt = math.nan, False, "no", "none fail"
+        t_star, clean, holds, txt = math.nan, False, "no", "none unsettled"
     else:
         t_star = float(h[~fail & (h > h[fail].max())].min()) if (~fail & (h > h[fail].max())).any() else math.inf
         clean = bool(fail[h < t_star].all())
         holds = "yes" if clean and abs(t_star - 0.5) <= HORIZON_TOL else "partly"
         below = h < 0.5 - 1e-9
-        txt = (f"fail at T_h ≤ {fmt(h[fail].max())} s ({int((fail & below).sum())}/{int(below.sum())} points "
+        txt = (f"unsettled at T_h ≤ {fmt(h[fail].max())} s ({int((fail & below).sum())}/{int(below.sum())} points "
                f"below 0.5 s, {int((fail & ~below).sum())}/{int((~below).sum())} from 0.5 s)"
                + ("" if clean else "; not a clean threshold"))
     rows = [Row(
         "4.6 (Fig 19a)",
-        "Jx(8 s) vs T_horizon (fails: status not ok or not converged; yes if exactly the points "
-        f"below some T* fail, |T* − 0.5 s| ≤ {HORIZON_TOL} s)",
+        "Jx(8 s) vs T_horizon (the paper's \"fails\", read as unsettled: status not ok, or ran but not "
+        f"converged; yes if exactly the points below some T* are unsettled, |T* − 0.5 s| ≤ {HORIZON_TOL} s)",
         "fails below 0.5 s", f"{txt}; Jx at T_h = {at}", holds)]
     flat = ok & (h >= 1.0 - 1e-9)
     if flat.sum() >= 2:
@@ -212,7 +213,7 @@ def _horizon_rows(df) -> list[Row]:
             f"Jx(8 s) over T_horizon ≥ 1 s (flat: (max − min)/min < {fmt(100 * FLAT_REL)} %)",
             "flat above 1 s",
             f"{fmt(j.min())}…{fmt(j.max())} over {fmt(h[flat].min())}–{fmt(h[flat].max())} s: "
-            f"{fmt(100 * rel, 2)} %; failed {int((fail & (h >= 1.0 - 1e-9)).sum())}/{int(flat.sum())}",
+            f"{fmt(100 * rel, 2)} %; unsettled {int((fail & (h >= 1.0 - 1e-9)).sum())}/{int(flat.sum())}",
             yes(rel < FLAT_REL)))
     return rows
 
