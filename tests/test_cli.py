@@ -60,7 +60,7 @@ def test_run_set_override_and_controller_filter(tmp_path):
 
 
 @pytest.mark.parametrize("args, what", [
-    (["--set", "controllers.adaptive.n=x"], "controllers.0.adaptive.n: Input should be a valid integer"),
+    (["--set", "controllers.adaptive.n=x"], "controllers.0.n: Input should be a valid integer"),
     (["--set", "nosuch=1"], "nosuch: unknown key"),
     (["-c", "pid"], "no controller named pid"),
 ])
@@ -74,8 +74,9 @@ def test_bad_input_exits_2_without_traceback(tmp_path, args, what):
 
 
 def test_validate_and_schema(tmp_path):
-    res = runner.invoke(app, ["validate", *map(str, sorted((ROOT / "scenarios").glob("*.yaml")))])
-    assert res.exit_code == 0 and res.output.count(": ok, scenario (") == 5
+    files = sorted((ROOT / "scenarios").glob("*.yaml"))
+    res = runner.invoke(app, ["validate", *map(str, files)])
+    assert res.exit_code == 0 and res.output.count(": ok, scenario (") == len(files) >= 5
     bad = tmp_path / "bad.yaml"
     bad.write_text("name: b\nduration: 1\nfriction: []\ncontrollers: []\nextra: 1\n")
     res = runner.invoke(app, ["validate", str(bad)])

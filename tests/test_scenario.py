@@ -51,16 +51,16 @@ def test_default_plant_is_table1_and_Q_is_46():
     (lambda d: d["plant"].update(inertia=[1]), "plant.inertia", "unknown key"),
     (lambda d: d.update(duration="long"), "duration", "valid number"),
     (lambda d: d.update(Ts=-1), "Ts", "greater than 0"),
-    (lambda d: d["controllers"][0].update(n=0), "controllers.0.adaptive.n", "greater than or equal to 1"),
-    (lambda d: d["controllers"][0].update(kind="pid"), "controllers.0", "does not match any of the expected tags"),
-    (lambda d: d["controllers"][1].update(reading="maybe"), "controllers.1.lqg.reading", "printed"),
-    (lambda d: d["friction"][0].update(body=7), "friction", "not in the chain"),
+    (lambda d: d["controllers"][0].update(n=0), "controllers.0.n", "greater than or equal to 1"),
+    (lambda d: d["controllers"][0].update(kind="pid"), "controllers.0.kind", "does not match any of the expected tags"),
+    (lambda d: d["controllers"][1].update(reading="maybe"), "controllers.1.reading", "printed"),
+    (lambda d: d["friction"][0].update(body=7), "friction.0.body", "not in the chain"),
     (lambda d: d["noise"].update(distribution="cauchy"), "noise.distribution", "uniform"),
     (lambda d: d.update(duration=8.0001), "(top level)", "whole number of samples"),
-    (lambda d: d["controllers"][0].update(N_min=2), "controllers.0.adaptive", "N_min"),
+    (lambda d: d["controllers"][0].update(N_min=2), "controllers.0.N_min", "N_min"),
     (lambda d: d["cost"].update(Q_diag=[1, 2]), "cost.Q_diag", "2n+1"),
     (lambda d: d["friction"][0]["stages"].append({**d["friction"][0]["stages"][0], "t_start": 0.0}),
-     "friction.0", "increase strictly"),
+     "friction.0.stages.1.t_start", "increase strictly"),
 ])
 def test_bad_scenarios_name_the_key(mutate, where, what):
     data = base()
@@ -98,7 +98,7 @@ def test_bad_overrides(item, what):
 def test_override_is_validated(tmp_path):
     path = tmp_path / "s.yaml"
     path.write_text(yaml.safe_dump(base()))
-    with pytest.raises(ScenarioError, match=r"controllers\.0\.adaptive\.N: Input should be a valid integer"):
+    with pytest.raises(ScenarioError, match=r"controllers\.0\.N: Input should be a valid integer"):
         load_scenario(path, ["controllers.adaptive.N=many"])
 
 

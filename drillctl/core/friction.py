@@ -12,22 +12,38 @@ from dataclasses import dataclass
 import numpy as np
 
 __all__ = ["FrictionLaw", "FrictionSchedule", "STICK", "SLIP_POS", "SLIP_NEG", "STAGE_TOL",
-           "check_stage_starts"]
+           "check_stage_starts", "bad_stage_start", "MAX_EXP_ARG"]
 
 # Friction modes of one body: inside the sticking band, or slipping in either direction.
 STICK, SLIP_POS, SLIP_NEG = 0, 1, -1
+
+#: the slipping branch is extended analytically past its own direction (see slip_branch), where
+#: its exponential grows; the integrator's trial nodes can land far out there before the mode
+#: change is found. The exponent is capped here, so a trial never overflows a float (e^700 ≈
+#: 1e304). Inside the branch's own region the exponent is ≤ 0 and the cap never acts.
+MAX_EXP_ARG = 700.0
 
 #: a time within this of a stage's start counts as inside that stage [s], so that a start
 #: time computed as k·Ts switches at sample k whatever the rounding of k·Ts
 STAGE_TOL = 1e-12
 
 
+def bad_stage_start(t_starts) -> tuple[int, str] | None:
+    """(index, problem) of the first stage start time [s] that is wrong — the first is not 0,
+    or one does not exceed the one before — or None."""
+    if not len(t_starts) or t_starts[0] != 0.0:
+        return 0, "the first stage must start at t_start = 0"
+    for j in range(1, len(t_starts)):
+        if t_starts[j] <= t_starts[j - 1]:
+            return j, f"stage t_start values must increase strictly ({t_starts[j]:g} <= {t_starts[j - 1]:g})"
+    return None
+
+
 def check_stage_starts(t_starts) -> None:
     """Raise ValueError unless the stage start times begin at 0 and increase strictly [s]."""
-    if not len(t_starts) or t_starts[0] != 0.0:
-        raise ValueError("the first stage must start at t_start = 0")
-    if any(b <= a for a, b in zip(t_starts, t_starts[1:])):
-        raise ValueError("stage t_start values must increase strictly")
+    bad = bad_stage_start(t_starts)
+    if bad is not None:
+        raise ValueError(bad[1])
 
 
 @dataclass(frozen=True)
@@ -66,7 +82,7 @@ class FrictionLaw:
         """The slipping branch of (1) for direction ``sign`` (±1), extended analytically
         to every ω so that it is smooth inside one mode [N m]."""
         a = sign * omega
-        return sign * (self.T_C + (self.T_B - self.T_C) * math.exp(-self.c_v * a)) + self.f_T * omega
+        return sign * (self.T_C + (self.T_B - self.T_C) * math.exp(min(-self.c_v * a, MAX_EXP_ARG))) + self.f_T * omega
 
     def torque(self, omega: float) -> float:
         """Friction torque T_F(ω) of (1) [N m] for angular velocity ``omega`` [rad/s]."""

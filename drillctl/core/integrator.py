@@ -23,6 +23,7 @@ Jx is integrated alongside by Simpson's rule on each sub-step (order 4).
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -32,11 +33,36 @@ from .friction import SLIP_NEG, SLIP_POS, STICK, FrictionLaw
 from .plant import Plant, expm
 from .stages import StageTable
 
-__all__ = ["HybridIntegrator", "PlantState", "IntegrationError"]
+__all__ = ["HybridIntegrator", "PlantState", "IntegrationError", "check_substeps", "MAX_CONTRACTION"]
 
 _FIXED_POINT_ITERS = 4
 _MAX_EVENTS_PER_INTERVAL = 200
 _SAME_STEP = 1e-9          # a step within this relative distance of h is taken as h
+
+
+#: the fixed-point iteration of a slipping sub-step contracts by about h·|g'|/I per iteration
+#: (g' the slope of the slipping branch, at most c_v |T_B − T_C| + f_T; I the body's inertia);
+#: sub-steps where this exceeds MAX_CONTRACTION are refused: the iteration would not settle and
+#: the run would be garbage, not physics (the shipped scenarios: ≈ 5e-6)
+MAX_CONTRACTION = 0.5
+
+
+def check_substeps(plant: Plant, frictions, Ts: float, substeps: int) -> None:
+    """Raise ValueError when a sub-step h = Ts/substeps [s] is too long for the steepest
+    slipping branch of ``frictions`` (FrictionSchedules) on ``plant``, naming the sub-steps
+    that would do."""
+    worst, need = 0.0, substeps
+    for fr in frictions:
+        inertia = plant.inertias[fr.body]
+        for law in fr.laws:
+            slope = law.c_v * abs(law.T_B - law.T_C) + law.f_T          # max |g'| [N m s/rad]
+            factor = Ts / substeps * slope / inertia
+            if factor > worst:
+                worst, need = factor, int(math.ceil(Ts * slope / inertia / MAX_CONTRACTION))
+    if worst > MAX_CONTRACTION:
+        raise ValueError(f"a sub-step of Ts/substeps = {Ts / substeps:g} s is too long for the friction "
+                         f"law's slope (h·c_v|T_B − T_C|/I = {worst:.3g} > {MAX_CONTRACTION}): the collocation "
+                         f"would not converge; use substeps >= {need}")
 
 
 class IntegrationError(RuntimeError):

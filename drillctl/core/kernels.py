@@ -258,7 +258,7 @@ def _slip_torques(om, modes, law, noise, out):
         if sgn != 0:
             T_C, T_B, c_v, f_T = law[j, 0], law[j, 1], law[j, 2], law[j, 3]
             w = om[j]
-            out[j] += sgn * (T_C + (T_B - T_C) * math.exp(-c_v * (sgn * w))) + f_T * w
+            out[j] += sgn * (T_C + (T_B - T_C) * math.exp(min(-c_v * (sgn * w), 700.0))) + f_T * w   # MAX_EXP_ARG
 
 
 @njit(cache=True)

@@ -24,14 +24,25 @@ def expm(M: np.ndarray) -> np.ndarray:
 
 
 
+def bad_friction_body(bodies, n_bodies: int) -> tuple[int, str] | None:
+    """(index into ``bodies``, problem) of the first friction body that is not in the chain of
+    ``n_bodies`` bodies or carries a second friction; None when all are fine."""
+    seen = set()
+    for i, b in enumerate(bodies):
+        if not 0 <= b < n_bodies:
+            return i, f"friction body {b} is not in the chain of {n_bodies} bodies (0..{n_bodies - 1})"
+        if b in seen:
+            return i, f"body {b} already has a friction: at most one friction per body"
+        seen.add(b)
+    return None
+
+
 def check_friction_bodies(bodies, n_bodies: int) -> None:
     """Raise ValueError unless every friction body is in the chain of ``n_bodies`` bodies and no
-    body carries two frictions."""
-    for b in bodies:
-        if not 0 <= b < n_bodies:
-            raise ValueError(f"friction body {b} is not in the chain of {n_bodies} bodies")
-    if len(set(bodies)) != len(bodies):
-        raise ValueError("at most one friction per body")
+    body carries two frictions (:func:`bad_friction_body`)."""
+    bad = bad_friction_body(bodies, n_bodies)
+    if bad is not None:
+        raise ValueError(bad[1])
 
 
 @dataclass(frozen=True)

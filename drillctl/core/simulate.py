@@ -10,7 +10,7 @@ import numpy as np
 
 from .contract import Controller, Design
 from .friction import FrictionSchedule
-from .integrator import HybridIntegrator
+from .integrator import HybridIntegrator, check_substeps
 from .plant import Plant, discretise
 from .stages import StageTable
 
@@ -207,6 +207,7 @@ def simulate(problem: Problem, controller: Controller, design: Design | None = N
     plant, Ts, K = problem.plant, problem.Ts, problem.n_samples
     m = len(problem.frictions)
     controller.reset(design or design_for(problem))
+    check_substeps(plant, problem.frictions, Ts, problem.substeps)
     integ = HybridIntegrator(plant, problem.friction_bodies, Ts, problem.substeps, problem.Q,
                              fast=fast_integrator)
     stages = problem.stages()

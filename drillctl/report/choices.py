@@ -34,6 +34,22 @@ CHOICES: tuple[tuple[str, str, tuple[str, ...], str], ...] = (
     ("gaussian instead of uniform noise", "friction_noise_g200", ("noise.distribution=gaussian",),
      "uniform, variance g"),
     ("another noise seed", "friction_noise_g200", ("noise.seed=7",), "seed unstated"),
+    # where each guard matters (scenarios/guard_rho.yaml, scenarios/guard_cond.yaml) and, beside it,
+    # the same scenario changed so that it does not
+    ("shipped defaults", "guard_rho", (), ""),
+    ("no stability guard (rho_max = inf)", "guard_rho", ("controllers.adaptive.rho_max=.inf",), "not in the paper"),
+    ("no cond(H) guard (lambda = inf)", "guard_rho", ("controllers.adaptive.cond_max=.inf",), ""),
+    ("stage switch at 1.5 s", "guard_rho", ("friction.0.stages.1.t_start=1.5",), ""),
+    ("stage switch at 1.5 s, no stability guard", "guard_rho",
+     ("friction.0.stages.1.t_start=1.5", "controllers.adaptive.rho_max=.inf"), ""),
+    ("shipped defaults", "guard_cond", (), ""),
+    ("no cond(H) guard (lambda = inf)", "guard_cond", ("controllers.adaptive.cond_max=.inf",),
+     "λ is the designer's choice"),
+    ("lambda = 1e12", "guard_cond", ("controllers.adaptive.cond_max=1.0e12",), ""),
+    ("no stability guard (rho_max = inf)", "guard_cond", ("controllers.adaptive.rho_max=.inf",), ""),
+    ("viscous term f_T = 0.001 N m s/rad", "guard_cond", ("friction.0.stages.0.f_T=0.001",), ""),
+    ("viscous term f_T = 0.001 N m s/rad, no cond(H) guard", "guard_cond",
+     ("friction.0.stages.0.f_T=0.001", "controllers.adaptive.cond_max=.inf"), ""),
 )
 
 

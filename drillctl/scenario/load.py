@@ -17,11 +17,15 @@ __all__ = ["parse_scenario", "load_scenario", "json_schema", "scenario_errors"]
 
 def scenario_errors(source: str, err: ValidationError) -> str:
     """A scenario's validation errors as ``source: invalid scenario`` and one line per key path."""
-    return format_errors(source, err, "scenario")
+    from .models import CONTROLLER_KINDS
+
+    return format_errors(source, err, "scenario", union_tags=CONTROLLER_KINDS)
 
 
 def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:
     """Validate a mapping as a scenario; raises ScenarioError naming ``source`` and the key."""
+    if data is None:
+        raise ScenarioError(f"{source}: the file is empty (a scenario is a mapping of keys)")
     if not isinstance(data, dict):
         raise ScenarioError(f"{source}: a scenario must be a mapping of keys, got {type(data).__name__}")
     try:
@@ -33,6 +37,8 @@ def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:
 def load_scenario(path: str | Path, overrides: list[str] | None = None) -> Scenario:
     """Read, override and validate a scenario file."""
     data = read_yaml(path)
+    if data is None:
+        raise ScenarioError(f"{path}: the file is empty (a scenario is a mapping of keys)")
     if not isinstance(data, dict):
         raise ScenarioError(f"{path}: a scenario must be a mapping of keys")
     if overrides:

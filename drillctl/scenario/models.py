@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import inspect
+import typing
 from typing import Annotated, Any, Literal, Union
 
 import numpy as np
@@ -19,8 +20,9 @@ from pydantic import Field, model_validator
 from ..controllers import LQG, AdaptiveLQR, Controller, FiniteHorizonLQR, OpenLoop
 from ..controllers.adaptive import WARMUPS, check_window
 from ..controllers.lqg import READINGS
-from ..core.friction import FrictionLaw, FrictionSchedule, check_stage_starts
-from ..core.plant import Plant, check_friction_bodies
+from ..core.friction import FrictionLaw, FrictionSchedule, bad_stage_start
+from ..core.plant import Plant, bad_friction_body
+from ..core.integrator import check_substeps
 from ..core.lqr import horizon_steps
 from ..core.metrics import numeric_metric_names
 from ..core.simulate import NOISE_DISTRIBUTIONS, NoiseSpec, Problem, check_run_size
@@ -67,7 +69,12 @@ class PlantSpec(StrictModel):
 
     @model_validator(mode="after")
     def _chain(self):
-        self.build()                                    # Plant's own checks
+        try:
+            self.build()                                # Plant's own checks
+        except ValueError as err:
+            n = len(self.inertias)
+            field = "stiffness" if len(self.stiffness) != n - 1 else "damping" if len(self.damping) != n - 1 else ""
+            raise ValueError(f"{field}: {err}" if field else str(err)) from None
         return self
 
     def build(self) -> Plant:
@@ -99,7 +106,9 @@ class FrictionSpec(StrictModel):
 
     @model_validator(mode="after")
     def _stages(self):
-        check_stage_starts([s.t_start for s in self.stages])
+        bad = bad_stage_start([s.t_start for s in self.stages])
+        if bad is not None:
+            raise ValueError(f"stages.{bad[0]}.t_start: {bad[1]}")
         return self
 
     def build(self) -> FrictionSchedule:
@@ -149,7 +158,10 @@ class AdaptiveSpec(StrictModel):
 
     @model_validator(mode="after")
     def _window(self):
-        check_window(self.n, self.N, self.N_min)
+        try:
+            check_window(self.n, self.N, self.N_min)
+        except ValueError as err:
+            raise ValueError(f"{'N_min' if str(err).startswith('N_min') else 'N'}: {err}") from None
         return self
 
     def build(self) -> Controller:
@@ -194,6 +206,9 @@ class OpenLoopSpec(StrictModel):
 
 
 ControllerSpec = Annotated[Union[AdaptiveSpec, LQGSpec, LQRSpec, OpenLoopSpec], Field(discriminator="kind")]
+#: the ``kind`` of every controller spec
+CONTROLLER_KINDS = tuple(typing.get_args(c.model_fields["kind"].annotation)[0]
+                         for c in (AdaptiveSpec, LQGSpec, LQRSpec, OpenLoopSpec))
 
 
 class Scenario(StrictModel):
@@ -216,15 +231,16 @@ class Scenario(StrictModel):
     @model_validator(mode="after")
     def _consistent(self):
         n = len(self.plant.inertias)
-        try:
-            check_friction_bodies([f.body for f in self.friction], n)
-        except ValueError as err:
-            raise ValueError(f"friction: {err}") from None
+        bad = bad_friction_body([f.body for f in self.friction], n)
+        if bad is not None:
+            raise ValueError(f"friction.{bad[0]}.body: {bad[1]}")
         if self.cost.Q_diag is not None and len(self.cost.Q_diag) != 2 * n + 1:
             raise ValueError(f"cost.Q_diag: needs 2n+1 = {2 * n + 1} values for {n} bodies")
         names = [c.name for c in self.controllers]
-        if len(set(names)) != len(names):
-            raise ValueError(f"controller names must be unique, got {names}")
+        for j, name in enumerate(names):
+            if name in names[:j]:
+                raise ValueError(f"controllers.{j}.name: {name!r} is taken by controllers.{names.index(name)}; "
+                                 "controller names must be unique")
         steps = self.duration / self.Ts
         if abs(steps - round(steps)) > 1e-6:
             raise ValueError(f"duration {self.duration} s is not a whole number of samples Ts = {self.Ts} s")
@@ -232,6 +248,11 @@ class Scenario(StrictModel):
             check_run_size(self.duration, self.Ts, self.integrator.substeps)
         except ValueError as err:
             raise ValueError(f"duration: {err}") from None
+        try:
+            check_substeps(self.plant.build(), [f.build() for f in self.friction], self.Ts,
+                           self.integrator.substeps)
+        except ValueError as err:
+            raise ValueError(f"integrator.substeps: {err}") from None
         for i, c in enumerate(self.controllers):
             if hasattr(c, "horizon"):
                 try:

@@ -106,7 +106,10 @@ def load_yaml_text(text: str, source: str = "<yaml>") -> Any:
     except yaml.YAMLError as err:
         mark = getattr(err, "problem_mark", None)
         where = f" (line {mark.line + 1}, column {mark.column + 1})" if mark else ""
-        raise ScenarioError(f"{source}: not valid YAML{where}: {getattr(err, 'problem', err)}") from None
+        problem = str(getattr(err, "problem", err))
+        if "'\\t'" in problem:
+            problem += " (a tab: YAML indents with spaces only)"
+        raise ScenarioError(f"{source}: not valid YAML{where}: {problem}") from None
     except RecursionError:
         raise ScenarioError(f"{source}: not valid YAML: nested too deeply") from None
 
@@ -132,15 +135,20 @@ def read_yaml(path: str | Path) -> Any:
 
 
 def format_errors(source: str, err: ValidationError, what: str = "scenario", *,
-                  drop: Iterable[str] = (), tags: str = "") -> str:
-    """One line per error: ``  key.path: problem``, under ``source: invalid <what>``.
+                  drop: Iterable[str] = (), tags: str = "", union_tags: Iterable[str] = ()) -> str:
+    """One line per error: ``  key.path: problem``, under ``source: invalid <what>``; the key
+    path is the one ``--set`` takes.
 
     ``drop`` are leading path components to leave out (a wrapper's field, a union's
-    discriminator tag); ``tags`` names the valid ``kind`` values for a bad discriminator."""
-    drop = set(drop)
+    discriminator tag); ``tags`` names the valid ``kind`` values for a bad discriminator at the
+    top; ``union_tags`` are the ``kind`` values of a list of tagged items (e.g. controllers),
+    which pydantic puts into the path after the item's index and which are left out."""
+    drop, union_tags = set(drop), set(union_tags)
     lines = [f"{source}: invalid {what}"]
     for e in err.errors():
-        loc = [str(p) for p in e["loc"]]
+        raw = list(e["loc"])
+        loc = [str(p) for j, p in enumerate(raw)
+               if not (p in union_tags and j and isinstance(raw[j - 1], int))]
         while loc and loc[0] in drop:
             loc = loc[1:]
         msg = "unknown key" if e["type"] == "extra_forbidden" else e["msg"]
@@ -150,8 +158,8 @@ def format_errors(source: str, err: ValidationError, what: str = "scenario", *,
             head = re.match(r"^([A-Za-z_][A-Za-z0-9_]*(?:\.[A-Za-z0-9_]+)*): (.*)$", msg, re.S)
             if head:
                 loc, msg = loc + head.group(1).split("."), head.group(2)
-        if tags and e["type"] in ("union_tag_invalid", "union_tag_not_found"):
-            loc, msg = ["kind"], f"{msg} ({tags})"
+        if e["type"] in ("union_tag_invalid", "union_tag_not_found"):
+            loc, msg = (["kind"], f"{msg} ({tags})") if tags and not loc else (loc + ["kind"], msg)
         lines.append(f"  {'.'.join(loc) or '(top level)'}: {msg}")
     return "\n".join(lines)
 

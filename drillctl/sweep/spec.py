@@ -158,20 +158,16 @@ class SweepSpec(StrictModel):
     def axes(self) -> list[AxisSpec]:
         return list(self.grid) + [a for z in self.zip for a in z.axes]
 
+    def _keys(self) -> list[tuple[str, str, str | None]]:
+        """(key in this file, value name, scenario path) of every axis and derived value."""
+        out = [(f"grid.{i}", a.name, a.path) for i, a in enumerate(self.grid)]
+        out += [(f"zip.{i}.axes.{j}", a.name, a.path) for i, z in enumerate(self.zip) for j, a in enumerate(z.axes)]
+        return out + [(f"derived.{i}", d.name, d.path) for i, d in enumerate(self.derived)]
+
     def set_by(self) -> dict[str, str]:
         """Scenario path -> the key of this file that sets it for every point (axes, derived
         values, the derived noise seed)."""
-        where: dict[str, str] = {}
-        for i, a in enumerate(self.grid):
-            if a.path:
-                where[a.path] = f"grid.{i}.path"
-        for i, z in enumerate(self.zip):
-            for j, a in enumerate(z.axes):
-                if a.path:
-                    where[a.path] = f"zip.{i}.axes.{j}.path"
-        for i, d in enumerate(self.derived):
-            if d.path:
-                where[d.path] = f"derived.{i}.path"
+        where = {path: f"{key}.path" for key, _, path in self._keys() if path}
         where["noise.seed"] = "seed"
         return where
 
@@ -179,29 +175,34 @@ class SweepSpec(StrictModel):
     def _names(self):
         if not self.grid and not self.zip:
             raise ValueError("a sweep needs at least one axis in grid or zip")
-        for a in self.grid:
+        for i, a in enumerate(self.grid):
             vals = [repr(v) for v in a.points()]
             if len(set(vals)) != len(vals):
-                raise ValueError(f"grid axis {a.name}: values must be unique (a repeated one is the same point)")
-        names = [a.name for a in self.axes()] + [d.name for d in self.derived]
-        for n in names:
+                raise ValueError(f"grid.{i}.values: values of axis {a.name} must be unique (a repeated one "
+                                 "is the same point)")
+        keyed = self._keys()                        # (key of this file, value name, scenario path)
+        names = [n for _, n, _ in keyed]
+        for key, n, _ in keyed:
             if n in RESERVED or n in FUNCTIONS:
-                raise ValueError(f"{n!r} cannot name a value (reserved: {', '.join(sorted(RESERVED | set(FUNCTIONS)))})")
-        dup = sorted({n for n in names if names.count(n) > 1})
-        if dup:
-            raise ValueError(f"value names must be unique, repeated: {dup}")
-        paths = [p for p in [a.path for a in self.axes()] + [d.path for d in self.derived] + list(self.set) if p]
-        dup = sorted({p for p in paths if paths.count(p) > 1})
-        if dup:
-            raise ValueError(f"a field may be set only once, repeated: {dup}")
-        if "noise.seed" in paths:
-            raise ValueError("noise.seed is derived from the sweep's seed; use a value without a path "
-                             "(e.g. a replicate axis) to vary it")
+                raise ValueError(f"{key}.name: {n!r} cannot name a value (reserved: "
+                                 f"{', '.join(sorted(RESERVED | set(FUNCTIONS)))})")
+        for j, (key, n, _) in enumerate(keyed):
+            if n in names[:j]:
+                raise ValueError(f"{key}.name: value names must be unique, {n!r} is repeated")
+        paths = [(key + ".path", p) for key, _, p in keyed if p] + [(f"set.{p}", p) for p in self.set]
+        seen: dict[str, str] = {}
+        for key, p in paths:
+            if p == "noise.seed":
+                raise ValueError(f"{key}: noise.seed is derived from the sweep's seed; use a value without "
+                                 "a path (e.g. a replicate axis) to vary it")
+            if p in seen:
+                raise ValueError(f"{key}: {p!r} is set by {seen[p]} already; a field may be set only once")
+            seen[p] = key
         known = {a.name for a in self.axes()}
         for i, d in enumerate(self.derived):
             missing = sorted(d.compiled().names - known)
             if missing:
-                raise ValueError(f"derived.{i} ({d.name}): unknown name(s) {missing}; "
+                raise ValueError(f"derived.{i}.expr: unknown name(s) {missing} in {d.name}; "
                                  f"known here: {sorted(known)}")
             known.add(d.name)
         for i, p in enumerate(self.plots):
