@@ -87,6 +87,8 @@ def run(scenario: Path = typer.Argument(..., metavar="SCENARIO", help="Scenario 
     if not quiet:
         typer.echo(f"{scn.name}: {scn.description}")
         typer.echo(_format_table(result.summary))
+        if set_ and scn.paper:
+            typer.echo("(the paper's values are not shown: --set changed the scenario they refer to)")
         typer.echo(f"{'replaced the previous run: ' if result.replaced else ''}wrote "
                    f"{', '.join(str(p) for p in result.files)}")
     for name, tr in result.traces.items():
@@ -172,7 +174,9 @@ def report(results: Path = typer.Option(Path("results"), "--results", metavar="D
     """
     from .report import SCENARIOS, load_runs, paper_rows, render_markdown, update_readme
 
-    runs, plants = load_runs(results)
+    runs, plants, refused = load_runs(results, scenarios)
+    for name, why in refused.items():
+        typer.echo(f"{results / name}: not used for the paper table: {why} (make paper reruns it)", err=True)
     missing = [s for s in SCENARIOS if s not in runs]
     do_sweeps = sweeps.is_dir() if sweep_table is None else sweep_table
     if missing and not do_sweeps:

@@ -15,7 +15,7 @@ from typing import Any
 
 from . import __version__
 
-__all__ = ["record", "sha256_text", "code_version"]
+__all__ = ["record", "sha256_text", "code_version", "code_fingerprint"]
 
 _LIBS = ("numpy", "scipy", "numba", "pydantic", "h5py")
 
@@ -42,6 +42,19 @@ def code_version() -> dict[str, Any]:
         out["git_commit"] = commit.stdout.strip()
         out["git_dirty"] = bool(dirty.stdout.strip()) if dirty.returncode == 0 else None
     return out
+
+
+@lru_cache(maxsize=1)
+def code_fingerprint() -> str:
+    """sha256 of every Python source file of the drillctl package (paths and contents) and of
+    the numerical libraries' versions: what computes a result. A sweep point computed by other
+    code is computed again."""
+    root = Path(__file__).resolve().parent
+    h = hashlib.sha256()
+    for path in sorted(root.rglob("*.py")):
+        h.update(str(path.relative_to(root)).encode() + b"\0" + path.read_bytes() + b"\0")
+    h.update(repr(sorted(_versions().items())).encode())
+    return h.hexdigest()[:16]
 
 
 def _versions() -> dict[str, str | None]:

@@ -139,7 +139,8 @@ def run_scenario(scn: Scenario, out_dir: Path, *, plots: bool = True, progress: 
     others still run. The folder is built beside ``out_dir`` and swapped in when complete
     (:class:`drillctl.io.folder.RunFolder`): ``out_dir`` always holds one complete run, the
     previous one until this one is done. A folder that holds a run is replaced only with
-    ``force``. ``overrides`` (the ``--set`` items) are recorded in run.json.
+    ``force``. ``overrides`` (the ``--set`` items) are recorded in run.json; with any, the
+    summary carries no ``paper_*`` columns (the paper's values refer to the shipped scenario).
 
     Raises InputError before any simulation for an unknown name in ``only``, an existing run
     without ``force``, a folder another process writes, or one that cannot be written.
@@ -157,11 +158,15 @@ def run_scenario(scn: Scenario, out_dir: Path, *, plots: bool = True, progress: 
         warm_up_kernels()               # so that ctrl_us never counts a compilation
         traces = _simulate_all(scn, problem, controllers, progress)
         attrs = root_attrs(scn)
+        # the paper's values refer to the scenario as shipped: a run changed by --set gets none
+        paper = {} if overrides else scn.paper
         prov = record(attrs["scenario_yaml"], overrides, scenario=scn.name, seed=scn.noise.seed,
-                      warnings=scn.warnings(), controllers={k: v.status for k, v in traces.items()})
+                      warnings=scn.warnings(), controllers={k: v.status for k, v in traces.items()},
+                      paper_comparison=("omitted: the scenario was changed by --set" if overrides and scn.paper
+                                        else "shown" if scn.paper else "none"))
         write_traces(staging / "traces.h5", traces, problem.plant, problem.friction_bodies,
                      {**attrs, "provenance": json.dumps(prov)})
-        summary = summary_table(scn.name, traces, problem.plant, scn.paper)
+        summary = summary_table(scn.name, traces, problem.plant, paper)
         write_summary(staging / "summary.csv", summary)
         names = ["traces.h5", "summary.csv"]
         ok = {k: v for k, v in traces.items() if v.t.size}

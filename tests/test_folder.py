@@ -172,3 +172,30 @@ def test_the_state_axis_has_names_in_xarray(tmp_path):
     assert list(ds["state_label"].values) == ["phi0", "phi1", "phi2", "phi3", "dphi0", "dphi1", "dphi2",
                                               "dphi3", "T_D"]
     assert "state_label" in ds["x"].coords and ds["mode"].dims == ("time", "friction")
+
+
+def test_the_report_refuses_runs_it_cannot_vouch_for(tmp_path):
+    """A run changed by --set, or of a scenario file edited since, does not enter the paper table
+    (drillctl report names the reason); the shipped run does."""
+    from drillctl.report.paper import load_runs, vouch
+    from drillctl.runner import run_scenario
+    from drillctl.scenario import load_scenario
+
+    scenarios = tmp_path / "scenarios"
+    scenarios.mkdir()
+    text = (Path("scenarios") / "single_friction.yaml").read_text().replace("duration: 8.0", "duration: 0.5")
+    (scenarios / "single_friction.yaml").write_text(text)
+    results = tmp_path / "results"
+    shipped = load_scenario(scenarios / "single_friction.yaml")
+    run_scenario(shipped, results / "single_friction", plots=False, progress=False)
+    runs, _, refused = load_runs(results, scenarios)
+    assert "single_friction" in runs and not refused
+    changed = load_scenario(scenarios / "single_friction.yaml", ["noise.variance=200"])
+    res = run_scenario(changed, results / "single_friction", plots=False, progress=False, force=True,
+                       overrides=["noise.variance=200"])
+    assert not any(c.startswith("paper_") for c in res.summary.columns)   # no paper comparison
+    runs, _, refused = load_runs(results, scenarios)
+    assert "single_friction" not in runs and "--set noise.variance=200" in refused["single_friction"]
+    run_scenario(shipped, results / "single_friction", plots=False, progress=False, force=True)
+    (scenarios / "single_friction.yaml").write_text(text.replace("T_B: 190.0", "T_B: 191.0"))
+    assert "differs" in vouch(results / "single_friction", scenarios / "single_friction.yaml")

@@ -110,19 +110,48 @@ def paper_rows(runs: dict[str, dict[str, Trace]], plants: dict[str, Plant] | Non
     return rows
 
 
-def load_runs(results: Path) -> tuple[dict[str, dict[str, Trace]], dict[str, Plant]]:
-    """The traces of each of :data:`SCENARIOS` found under ``results/<scenario>/traces.h5``, and
-    the plant each was simulated on (from the resolved scenario stored in the file)."""
+def vouch(folder: Path, shipped: Path) -> str:
+    """Why the run in ``folder`` cannot stand for the shipped scenario ``shipped`` ("" if it
+    can): its run.json must exist, record no --set overrides, and hash the same resolved
+    scenario as the shipped file resolves to today."""
+    import json
+
+    from ..provenance import sha256_text
+    from ..scenario import load_scenario
+
+    try:
+        meta = json.loads((folder / "run.json").read_text())
+    except (OSError, ValueError):
+        return "no run.json (written by an older drillctl, or not by drillctl run)"
+    if meta.get("overrides"):
+        return f"run with --set {' '.join(meta['overrides'])}"
+    if not shipped.is_file():
+        return f"{shipped} is missing"
+    if meta.get("scenario_sha256") != sha256_text(load_scenario(shipped).to_yaml()):
+        return f"its scenario differs from {shipped} as it is now"
+    return ""
+
+
+def load_runs(results: Path, scenarios: Path = Path("scenarios")
+              ) -> tuple[dict[str, dict[str, Trace]], dict[str, Plant], dict[str, str]]:
+    """The traces of each of :data:`SCENARIOS` found under ``results/<scenario>/traces.h5`` that
+    are runs of the shipped ``scenarios/<scenario>.yaml`` (:func:`vouch`), the plant each was
+    simulated on, and why each other run found there was refused."""
     from ..io.traces import load_traces
     from ..runner import scenario_of
 
-    runs, plants = {}, {}
+    runs, plants, refused = {}, {}, {}
     for name in SCENARIOS:
-        path = Path(results) / name / "traces.h5"
-        if path.exists():
-            runs[name] = load_traces(path)
-            plants[name] = scenario_of(path).plant.build()
-    return runs, plants
+        folder = Path(results) / name
+        if not (folder / "traces.h5").exists():
+            continue
+        why = vouch(folder, Path(scenarios) / f"{name}.yaml")
+        if why:
+            refused[name] = why
+            continue
+        runs[name] = load_traces(folder / "traces.h5")
+        plants[name] = scenario_of(folder / "traces.h5").plant.build()
+    return runs, plants, refused
 
 
 def update_readme(readme: Path, table: str) -> bool:

@@ -25,6 +25,7 @@ import numpy as np
 from pydantic import ValidationError
 
 from ..errors import ScenarioError, SweepError
+from ..provenance import code_fingerprint
 from ..scenario import Scenario, scenario_errors, set_field
 from ..studies.expr import ExprError, ExprLimitError
 from .spec import SweepSpec
@@ -62,7 +63,9 @@ class Point:
     seed : the point's noise seed.
     point_id : stable hash of the resolved overrides (and the values without a path).
     scenario : the resolved scenario data; None when the point is invalid.
-    scenario_sha : hash of ``scenario`` and the controllers run (detects a changed base).
+    scenario_sha : hash of ``scenario``, the controllers run and the code that computes them
+        (:func:`drillctl.provenance.code_fingerprint`): a point finished with another base
+        scenario or by other code is run again.
     error : why the point is invalid (a derived value failed, or the scenario validator
         rejected it); empty otherwise.
     """
@@ -189,7 +192,7 @@ def _make_point(index: int, values: dict[str, Any], study: Study, derived, resol
     scenario = None
     if not error:
         scenario, error = resolver.resolve(overrides)
-    sha = _sha({"scenario": scenario, "controllers": controllers}) if scenario else ""
+    sha = _sha({"scenario": scenario, "controllers": controllers, "code": code_fingerprint()}) if scenario else ""
     return Point(index=index, values=dict(values), overrides=overrides, seed=seed,
                  point_id=point_id, scenario=scenario, scenario_sha=sha, error=error)
 

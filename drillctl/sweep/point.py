@@ -18,6 +18,7 @@ import pandas as pd
 
 from .. import __version__
 from ..atomic import write_json_atomic
+from ..provenance import code_fingerprint, code_version
 from ..core.simulate import Trace
 from ..runner import root_attrs, run_controller
 from ..scenario import Scenario, parse_scenario
@@ -114,7 +115,8 @@ def write_point(out_dir: str | os.PathLike[str], task: PointTask, outcome: Point
     write_json_atomic(d / "point.json", {
         "point_id": task.point_id, "index": task.index, "values": task.values,
         "overrides": task.overrides, "seed": task.seed, "controllers": list(task.controllers),
-        "scenario_sha": task.scenario_sha, "status": status, "message": message,
+        "scenario_sha": task.scenario_sha, "code": code_fingerprint(), **code_version(),
+        "status": status, "message": message,
         "wall_s": outcome.wall_s, "drillctl_version": __version__,
         "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z")})
     return PointRecord(task.point_id, status, message, df, outcome.wall_s)
