@@ -222,11 +222,14 @@ def bench_cli(quick: bool) -> dict:
     reps = 1 if quick else 3
     with tempfile.TemporaryDirectory() as tmp:
         start = timed_process([DRILLCTL, "--version"], reps)
+        helps = timed_process([DRILLCTL, "--help"], reps)
+        val = timed_process([DRILLCTL, "validate", "scenarios/single_friction.yaml"], reps)
         run = timed_process([DRILLCTL, "run", "scenarios/single_friction.yaml", "--out", f"{tmp}/sf",
-                             "--no-progress", "--quiet"], reps)
+                             "--no-progress", "--quiet", "--force"], reps)
         run_np = timed_process([DRILLCTL, "run", "scenarios/single_friction.yaml", "--out", f"{tmp}/sf2",
-                                "--no-progress", "--quiet", "--no-plots"], reps)
-    return {"version_s": med(start), "run_s": med(run), "run_no_plots_s": med(run_np)}
+                                "--no-progress", "--quiet", "--no-plots", "--force"], reps)
+    return {"version_s": med(start), "help_s": med(helps), "validate_s": med(val), "run_s": med(run),
+            "run_no_plots_s": med(run_np)}
 
 
 # ---- sweep throughput ------------------------------------------------------------------------
