@@ -114,9 +114,10 @@ def test_ar_fit_kernel_edge_cases():
     f[10] = np.nan                                          # a diverged loop: no model, NaN cond
     order, cond = kernels.ar_fit(f, 3, 1e8, 1.0, theta)
     assert order == 0 and np.isnan(cond)
-    f = np.sin(0.3 * np.arange(5.0))                        # order 3 needs N ≥ 4; here N = 5
+    f = np.sin(0.3 * np.arange(5.0))                        # N = 5: order 3 has N − n = 2 < 3 equations
     ref = fit_ar(f, 3, np.inf, np.inf)
-    assert kernels.ar_fit(f, 3, np.inf, np.inf, theta)[0] == ref.order
+    assert kernels.ar_fit(f, 3, np.inf, np.inf, theta)[0] == ref.order == 2   # lowered, even with λ = ∞
+
 
 
 def test_schur_cohn_equals_spectral_radius():
@@ -287,3 +288,21 @@ def test_pure_sinusoids_at_the_default_guard(n):
         assert ref.order == order == 2, freq
         np.testing.assert_allclose(ref.theta, [2 * np.cos(w * Ts), -1.0], rtol=1e-6, atol=1e-7)
         np.testing.assert_allclose(theta[:2], ref.theta, rtol=1e-6, atol=1e-9)
+
+
+def test_a_rank_deficient_window_lowers_the_order_even_without_the_cond_guard():
+    """Pure Coulomb friction (scenarios/guard_cond.yaml): once the body slips the measured
+    disturbance is exactly constant and H loses rank exactly. With λ = ∞ both AR paths used to
+    raise (ZeroDivisionError in the kernel, LinAlgError in fit_ar); a rank-deficient H now
+    always lowers the order, and the two paths still agree."""
+    from drillctl.controllers import AdaptiveLQR
+    from drillctl.core.simulate import simulate
+    from drillctl.scenario import load_scenario
+
+    scn = load_scenario("scenarios/guard_cond.yaml", ["duration=2.0", "controllers.adaptive.cond_max=.inf"])
+    problem = scn.to_problem()
+    spec = scn.controllers[0]
+    runs = [simulate(problem, AdaptiveLQR("a", n=spec.n, N=spec.N, N_min=spec.N_min, cond_max=np.inf,
+                                          path=path)) for path in ("fast", "structured")]
+    assert [tr.status for tr in runs] == ["ok", "ok"]
+    assert abs(runs[0].Jx[-1] - runs[1].Jx[-1]) <= 1e-9 * runs[1].Jx[-1]

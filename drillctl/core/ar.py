@@ -58,7 +58,8 @@ def spectral_radius(theta: np.ndarray) -> float:
 def fit_ar(f: np.ndarray, n: int, cond_max: float = np.inf, rho_max: float = np.inf) -> ARFit:
     """Least-squares AR(n) fit (37), Θ = H⁺ [f_n … f_{N−1}]ᵀ, lowering n while
     cond(H) > cond_max (multicollinearity, Section 3.2) or ρ(G) > rho_max (an unstable
-    forecast whose gain grows over the horizon). Order 0 means no forecast."""
+    forecast whose gain grows over the horizon). A rank-deficient H (cond(H) = ∞: Θ is not
+    determined) always lowers the order, also with cond_max = ∞. Order 0 means no forecast."""
     f = np.asarray(f, dtype=float)
     for order in range(n, 0, -1):
         if f.size < order + 1:
@@ -71,7 +72,7 @@ def fit_ar(f: np.ndarray, n: int, cond_max: float = np.inf, rho_max: float = np.
         # the thin SVD would hide that behind min(N − n, n) singular values, so cond(H) = ∞
         rank_deficient = H.shape[0] < order or s[-1] == 0.0
         cond = np.inf if rank_deficient else float(s[0] / s[-1])
-        if cond > cond_max:
+        if cond > cond_max or rank_deficient:
             continue
         theta = Vt.T @ ((U.T @ y) / s)                       # Θ = H⁺ y  (37)
         rho = spectral_radius(theta)

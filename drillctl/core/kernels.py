@@ -148,6 +148,8 @@ def ar_fit(f, n, cond_max, rho_max, theta_out):
         if N < order + 1:
             continue
         m = N - order
+        if m < order:           # fewer equations than weights: H is rank-deficient, Θ not determined
+            continue            # (and R below would need rows that At does not have)
         # rows of [H y]ᵀ, H[t, l] = f[order−1−l+t], y[t] = f[order+t]  (38); the scaling changes
         # neither θ nor cond(H) and keeps the sums of squares away from over/underflow
         At = np.empty((order + 1, m))
@@ -176,7 +178,9 @@ def ar_fit(f, n, cond_max, rho_max, theta_out):
         s_min = math.sqrt(sig2.min())
         if s_max == 0.0:
             continue
-        cond = s_max / s_min if s_min > 0.0 else np.inf
+        if s_min == 0.0:                                    # rank-deficient: Θ not determined
+            continue                                        # (whatever cond_max, as fit_ar)
+        cond = s_max / s_min
         if cond > cond_max:
             continue
         for l in range(order):
