@@ -5,7 +5,7 @@ BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 DEV     := $(VENV)/.installed-dev
 
-.PHONY: install run test test-slow paper sweeps bench same-numbers clean
+.PHONY: install run test test-slow paper sweeps bench same-numbers docs clean
 
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
@@ -35,6 +35,7 @@ paper: $(STAMP)    ## run every Section 4.1-4.4 scenario into results/
 	$(BIN)/drillctl compare results/friction_noise_g1 results/friction_noise_g200 -c adaptive \
 	  --out results/fig08_09_noise --title "Figs 8-9: adaptive, g = 1 vs g = 200 N²m²"
 	$(BIN)/drillctl report --readme README.md --choices
+	$(BIN)/python scripts/gen_docs.py
 
 JOBS    ?= 2
 REF     ?= HEAD
@@ -45,10 +46,14 @@ SWEEPS  := scenarios/sweeps/fig06_noise.yaml scenarios/sweeps/fig18a_window.yaml
 sweeps: $(STAMP)   ## the Section 4.2/4.6 studies (Figs 6, 18a, 18b, 19a, 19b) into results/sweeps/; resumable; then the README tables
 	@status=0; for f in $(SWEEPS); do \
 	  $(BIN)/drillctl sweep $$f --jobs $(JOBS) --no-progress || status=$$?; done; \
-	$(BIN)/drillctl report --readme README.md || status=$$?; exit $$status
+	$(BIN)/drillctl report --readme README.md || status=$$?; \
+	$(BIN)/python scripts/gen_docs.py || status=$$?; exit $$status
 
 bench: $(DEV)      ## performance benchmarks: prints a table, writes results/benchmarks/latest.json
 	$(BIN)/python benchmarks/run.py --readme README.md
+
+docs: $(STAMP)     ## docs/scenarios.md and the generated tables of docs/results.md and docs/studies.md
+	$(BIN)/python scripts/gen_docs.py
 
 same-numbers: $(DEV)  ## every shipped scenario's and sweep's CSV identical to REF's (timing columns aside)
 	$(BIN)/python scripts/same_numbers.py --ref $(REF) --jobs $(JOBS)

@@ -57,6 +57,7 @@ class Controller(ABC):
     info_fields: dict[str, tuple[int, ...]] = {}
 
     def __init__(self, name: str):
+        """``name``: the run's name (its HDF5 group and summary row)."""
         self.name = name
         self.design: Design | None = None
 

@@ -79,8 +79,8 @@ class FrictionLaw:
         return self.slip_branch(self.phi_c, 1) / self.phi_c
 
     def slip_branch(self, omega: float, sign: int) -> float:
-        """The slipping branch of (1) for direction ``sign`` (±1), extended analytically
-        to every ω so that it is smooth inside one mode [N m]."""
+        """The slipping branch of (1) for direction ``sign`` (±1) at angular velocity ``omega``
+        [rad/s], extended analytically to every ω so that it is smooth inside one mode [N m]."""
         a = sign * omega
         return sign * (self.T_C + (self.T_B - self.T_C) * math.exp(min(-self.c_v * a, MAX_EXP_ARG))) + self.f_T * omega
 
@@ -91,7 +91,7 @@ class FrictionLaw:
         return omega * self.stick_slope
 
     def torque_array(self, omega: np.ndarray) -> np.ndarray:
-        """Vectorised :meth:`torque` [N m]."""
+        """Vectorised :meth:`torque`: T_F [N m] of every angular velocity in ``omega`` [rad/s]."""
         omega = np.asarray(omega, dtype=float)
         a = np.abs(omega)
         slip = (self.T_C + (self.T_B - self.T_C) * np.exp(-self.c_v * a)) * np.sign(omega) + self.f_T * omega
@@ -126,6 +126,7 @@ class FrictionSchedule:
 
     @classmethod
     def constant(cls, body: int, law: FrictionLaw) -> "FrictionSchedule":
+        """One ``law`` acting on ``body`` for the whole run (a single stage from t = 0)."""
         return cls(body=body, t_starts=(0.0,), laws=(law,))
 
     def stage_at(self, t: float) -> int:

@@ -123,7 +123,8 @@ def numeric_metric_names(n_bodies: int) -> tuple[str, ...]:
 
 
 def summary_metrics(trace: Trace, plant: Plant, tol: float = CONVERGED_TOL, window: float = 2.0) -> dict[str, Any]:
-    """The per-run numbers the paper reports, as a flat dict.
+    """The per-run numbers the paper reports for ``trace`` (a run on ``plant``), as a flat dict;
+    ``tol`` [rad, rad/s] and ``window`` [s] are those of :func:`converged`.
 
     Keys
     ----

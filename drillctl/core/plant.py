@@ -81,16 +81,20 @@ class Plant:
 
     @property
     def n_bodies(self) -> int:
+        """Number of bodies n of the chain."""
         return len(self.inertias)
 
     @property
     def n_states(self) -> int:
+        """Size of the state x = [φ_0..φ_{n-1}, φ̇_0..φ̇_{n-1}, T_D]: 2n + 1."""
         return 2 * self.n_bodies + 1
 
     def angle_index(self, body: int) -> int:
+        """Index in x of the angle φ_body [rad] of ``body`` (0 = motor side)."""
         return body
 
     def velocity_index(self, body: int) -> int:
+        """Index in x of the angular velocity φ̇_body [rad/s] of ``body`` (0 = motor side)."""
         return self.n_bodies + body
 
     def chain_matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -108,7 +112,10 @@ class Plant:
     def matrices(self, friction_bodies: tuple[int, ...] = (3,)) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """A, B, D of (4): ẋ = A x + B u + D T_F, one column of D per friction body.
 
-        Computed once per plant and set of friction bodies (the reference, the design model and
+        ``friction_bodies`` : the body index of each friction torque, in the order of the columns
+        of D (default: one friction on body 3, the paper's). A is (2n+1)×(2n+1) (7) with x in
+        [rad, rad/s, N m]; B (8) maps u [V]; D (9), (49) maps each T_F [N m], −1/I_b in the row of
+        φ̇_b. Computed once per plant and set of friction bodies (the reference, the design model and
         the integrator all ask for them); the arrays are read-only."""
         return _matrices(self, tuple(int(b) for b in friction_bodies))
 
@@ -162,7 +169,7 @@ class Reference:
     friction_d: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     def at(self, t: float) -> np.ndarray:
-        """x_d(t)."""
+        """x_d(t) = x0 + v t [rad, rad/s, N m] at time ``t`` [s]."""
         return self.x0 + self.v * t
 
 
@@ -174,6 +181,17 @@ def reference(plant: Plant, omega_d: float, laws: tuple[FrictionLaw, ...],
     v = A x_d(0) + B u_d + D T_F(ω_d) with φ_0(0) = 0 and the velocities fixed at ω_d:
     a square linear system in (ξ_1..ξ_{n-1}, T_D, u_d). This is the general form of the
     closed forms (15) and (50) and holds for any chain and any set of friction bodies.
+
+    Parameters
+    ----------
+    plant : the chain.
+    omega_d : set-point speed ω_d [rad/s].
+    laws : the friction law in force for each friction torque (it gives T_F(ω_d) [N m]).
+    friction_bodies : the body of each friction torque, in the order of ``laws``.
+
+    Returns
+    -------
+    The :class:`Reference`: x_d(0), ẋ_d, u_d [V], the twists ξ [rad] and T_F(ω_d) [N m].
     """
     n = plant.n_bodies
     A, B, D = plant.matrices(friction_bodies)
@@ -212,7 +230,10 @@ class Discretisation:
 
 
 def discretise(A: np.ndarray, B: np.ndarray, D: np.ndarray, Ts: float) -> Discretisation:
-    """(22): A_d = e^(A Ts), [B_d D_d] = ∫_0^Ts e^(A t) dt [B D], by one block exponential."""
+    """(22): A_d = e^(A Ts), [B_d D_d] = ∫_0^Ts e^(A t) dt [B D], by one block exponential.
+
+    ``A``, ``B``, ``D`` are the continuous matrices of (4) (:meth:`Plant.matrices`) and ``Ts`` the
+    sampling period [s]; returns the :class:`Discretisation` of (21)."""
     nx, nb, nd = A.shape[0], B.shape[1], D.shape[1]
     blk = np.zeros((nx + nb + nd, nx + nb + nd))
     blk[:nx, :nx] = A

@@ -59,6 +59,8 @@ class NoiseSpec:
     seed: int = 0
 
     def draw(self, rng: np.random.Generator, m: int) -> np.ndarray:
+        """One sample's noise on each of ``m`` friction torques [N m], drawn from ``rng`` (a
+        ``numpy.random.Generator``); zeros, and no draw, when the variance is 0."""
         if self.variance == 0.0:
             return np.zeros(m)
         if self.distribution == "uniform":
@@ -98,10 +100,12 @@ class Problem:
 
     @property
     def friction_bodies(self) -> tuple[int, ...]:
+        """The body each friction torque acts on, in the order of ``frictions``."""
         return tuple(fr.body for fr in self.frictions)
 
     @property
     def n_samples(self) -> int:
+        """Number of sampling intervals K = duration / Ts (the trace has K + 1 samples)."""
         return int(round(self.duration / self.Ts))
 
     def stages(self) -> StageTable:
@@ -147,7 +151,10 @@ class Trace:
 
     @classmethod
     def empty(cls, n_states: int, m: int, status: str, message: str) -> "Trace":
-        """A run that produced no sample (it raised before the first), with its status."""
+        """A run that produced no sample (it raised before the first), with its status.
+
+        ``n_states`` is the state size 2n + 1, ``m`` the number of friction torques; ``status``
+        and ``message`` say why (e.g. ``error`` and the exception)."""
         z = np.zeros(0)
         return cls(t=z, x=np.zeros((0, n_states)), eps=np.zeros((0, n_states)), u=z,
                    f=np.zeros((0, m)), Jx=z, Eu=z, ctrl_ns=np.zeros(0, dtype=np.int64), info={},
@@ -155,7 +162,8 @@ class Trace:
 
 
 def design_for(problem: Problem) -> Design:
-    """The design model a controller gets: the simulated plant, ZOH at Ts."""
+    """The design model a controller gets for ``problem``: the simulated plant, ZOH at Ts (22),
+    with the problem's Q, R [1/V²] and u_max [V]."""
     A, B, D = problem.plant.matrices(problem.friction_bodies)
     return Design(disc=discretise(A, B, D, problem.Ts), Q=problem.Q, R=problem.R,
                   u_max=problem.plant.u_max)
@@ -203,6 +211,19 @@ def simulate(problem: Problem, controller: Controller, design: Design | None = N
     (n_k the friction noise drawn for [t_k, t_{k+1})); the controller returns u_k, held over
     the interval while the plant is integrated (split at friction stage switches).
     ``fast_integrator=False`` keeps every integrator sub-step in Python (the reference path).
+
+    Parameters
+    ----------
+    problem : the plant, frictions, set point, Ts [s], duration [s], Q, R and noise.
+    controller : any :class:`Controller`; it is reset with ``design`` before the first sample.
+    design : the model the controller is designed on; default :func:`design_for` (the simulated
+        plant).
+    progress : called with the number of samples done.
+
+    Returns
+    -------
+    The :class:`Trace` of samples 0..K, t_k = k Ts; a run whose error exceeds
+    :data:`DIVERGED_ERROR` or goes non-finite stops there with status ``diverged``.
     """
     plant, Ts, K = problem.plant, problem.Ts, problem.n_samples
     m = len(problem.frictions)

@@ -31,8 +31,8 @@ class Stage:
 
 
 class StageTable:
-    """The stages of a set of friction schedules on ``plant`` at set-point speed ``omega_d``
-    [rad/s]; stage starts are half-open, [t_s, t_next), within :data:`STAGE_TOL`."""
+    """The stages of a set of friction schedules ``frictions`` on ``plant`` at set-point speed
+    ``omega_d`` [rad/s]; stage starts are half-open, [t_s, t_next), within :data:`STAGE_TOL`."""
 
     def __init__(self, plant: Plant, omega_d: float, frictions: tuple[FrictionSchedule, ...]):
         self.plant, self.omega_d, self.frictions = plant, omega_d, tuple(frictions)

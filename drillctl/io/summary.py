@@ -1,4 +1,4 @@
-"""One row per controller: the measured numbers beside the paper's (Section 7 of SPEC)."""
+"""One row per controller: the measured numbers beside the paper's (the columns: docs/results.md)."""
 from __future__ import annotations
 
 import math

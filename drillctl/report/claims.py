@@ -284,7 +284,7 @@ _SWEEP_ROWS = {"fig06_noise": _noise_rows, "fig18a_window": _window_rows, "fig18
 
 
 def sweep_rows(sweeps_dir: Path) -> list[Row]:
-    """The claims of Sections 4.2 and 4.6 (SPEC §7) with the measured evidence, one row per
+    """The claims of Sections 4.2 and 4.6 (docs/studies.md) with the measured evidence, one row per
     claim, from ``<sweeps_dir>/<name>/summary.csv`` of each of :data:`SWEEPS` (a sweep without
     results gives no rows). Every row states the criterion that decides "claim holds"."""
     tables = load_sweeps(sweeps_dir)
