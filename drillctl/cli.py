@@ -1,6 +1,7 @@
 """The ``drillctl`` command line."""
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 from typing import List, Optional
 
@@ -64,26 +65,32 @@ def run(scenario: Path = typer.Argument(..., metavar="SCENARIO", help="Scenario 
     (an existing run without --force included), 130 when interrupted (the folder keeps its previous
     run).
     """
-    from .runner import run_scenario
-    from .scenario import load_scenario
-
     interrupts.install()
     try:
-        scn = load_scenario(scenario, set_)
-    except InputError as err:
-        _fail(str(err))
-    for w in scn.warnings():
-        typer.echo(f"warning: {scenario}: {w}", err=True)
-    out_dir = out or Path("results") / scn.name
-    _say_if_compiling(quiet)
-    try:
-        result = run_scenario(scn, out_dir, plots=plots, progress=progress, only=controller or None,
-                              force=force, overrides=set_)
-    except InputError as err:
-        _fail(f"{scenario}: {err}")
+        from .runner import run_scenario
+        from .scenario import load_scenario
+
+        try:
+            scn = load_scenario(scenario, set_)
+        except InputError as err:
+            _fail(str(err))
+        for w in scn.warnings():
+            typer.echo(f"warning: {scenario}: {w}", err=True)
+        out_dir = out or Path("results") / scn.name
+        _say_if_compiling(quiet)
+        try:
+            result = run_scenario(scn, out_dir, plots=plots, progress=progress, only=controller or None,
+                                  force=force, overrides=set_)
+        except InputError as err:
+            _fail(f"{scenario}: {err}")
     except KeyboardInterrupt:
-        typer.echo(f"\ninterrupted: nothing written; {out_dir} is as it was", err=True)
+        typer.echo(f"\ninterrupted: nothing written; {out or 'the output folder'} is as it was", err=True)
         raise typer.Exit(EXIT_INTERRUPTED)
+    _print_run(result, scn, set_, quiet)
+
+
+def _print_run(result, scn, set_: List[str], quiet: bool) -> None:
+    """What a run did; exit 1 when a controller failed."""
     if not quiet:
         typer.echo(f"{scn.name}: {scn.description}")
         typer.echo(_format_table(result.summary))
@@ -343,25 +350,23 @@ def sweep(file: Path = typer.Argument(..., metavar="FILE", help="Sweep YAML file
     (diverged, raised, NaN, rejected by the scenario validator), 2 for bad input, 130 when
     interrupted (rerun the same command to resume).
     """
-    from .sweep import default_out_dir, load_study
-    from .sweep.run import check_engine
-
     interrupts.install()
     try:
+        from .sweep import default_out_dir, load_study, plan_sweep, run_sweep
+        from .sweep.run import check_engine
+
         check_engine(engine, scheduler, jobs)
         study = load_study(file, set_)
-    except InputError as err:
-        _fail(str(err))
-    out_dir = out or default_out_dir(study)
-    if study.spec.kind == "ar_prediction":
-        _ar_prediction(study, out_dir, dry_run, plots, quiet)
-        return
-    from .sweep import plan_sweep, run_sweep
-
-    try:
+        out_dir = out or default_out_dir(study)
+        if study.spec.kind == "ar_prediction":
+            _ar_prediction(study, out_dir, dry_run, plots, quiet)
+            return
         plan = plan_sweep(study, out_dir)
     except InputError as err:
         _fail(str(err))
+    except KeyboardInterrupt:
+        typer.echo("\ninterrupted before any point ran", err=True)
+        raise typer.Exit(EXIT_INTERRUPTED)
     todo = plan.to_run(retry_failed)
     if dry_run or not quiet:
         _print_plan(plan, todo, out_dir)
@@ -442,5 +447,46 @@ def _ar_prediction(study, out_dir: Path, dry_run: bool, plots: bool, quiet: bool
         typer.echo(f"wrote {', '.join(str(p) for p in files)}")
 
 
+def _quiet_h5py(hook):
+    """After a failed HDF5 write (a full disk) every h5py object freed later reports 'Can't
+    decrement id ref count' as an unraisable exception: dozens of tracebacks after the one error
+    the command already reports. Those are dropped; every other unraisable goes to ``hook``."""
+    def quiet(info):
+        if info.exc_type is RuntimeError and "h5py" in repr(info.object) + str(info.err_msg or ""):
+            return
+        hook(info)
+    return quiet
+
+
+def main() -> None:
+    """The ``drillctl`` command: Ctrl-C is routed through :mod:`drillctl.interrupts` from the
+    start, so that it is never mistaken for a result.
+
+    When the command is done, every result file is complete, closed and renamed: the process
+    then ignores Ctrl-C and leaves without tearing its modules down (as the sweep workers do), so
+    that neither a late Ctrl-C nor an HDF5 object freed after the library closed (after a write
+    error) can turn a finished command into a signal death or a segmentation fault."""
+    import os
+    import signal
+
+    interrupts.install()
+    sys.unraisablehook = _quiet_h5py(sys.unraisablehook)
+    code: int | str | None = 0
+    try:
+        app()
+    except SystemExit as err:
+        code = err.code
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except Exception:               # closed or replaced
+            pass
+    if isinstance(code, str):
+        print(code, file=sys.stderr)
+        code = 1
+    os._exit(code or 0)
+
+
 if __name__ == "__main__":  # pragma: no cover
-    app()
+    main()

@@ -11,9 +11,10 @@ library only.
 from __future__ import annotations
 
 import signal
+import sys
 import threading
 
-__all__ = ["install", "requested", "check"]
+__all__ = ["install", "requested", "check", "finished"]
 
 _flag = threading.Event()
 
@@ -23,18 +24,44 @@ def _handler(signum, frame):
     raise KeyboardInterrupt
 
 
+def _unraisable(hook):
+    def quiet(info):
+        # Ctrl-C that arrived inside a finaliser or weakref callback: Python would print it as
+        # "Exception ignored in ..."; the flag holds it, and the next check raises it for real
+        if info.exc_type is KeyboardInterrupt:
+            _flag.set()
+            return
+        hook(info)
+    quiet.drillctl = True
+    return quiet
+
+
 def install() -> None:
     """Route SIGINT through the flag (main thread only; elsewhere a no-op). Idempotent."""
     if threading.current_thread() is not threading.main_thread():
         return
+    if not getattr(sys.unraisablehook, "drillctl", False):
+        sys.unraisablehook = _unraisable(sys.unraisablehook)
     if signal.getsignal(signal.SIGINT) in (signal.SIG_IGN, _handler):
-        return                       # a worker that ignores Ctrl-C keeps ignoring it
+        return                       # a worker (or a background job) that ignores Ctrl-C keeps ignoring it
     signal.signal(signal.SIGINT, _handler)
 
 
 def requested() -> bool:
     """Whether an interrupt arrived since :func:`install`."""
     return _flag.is_set()
+
+
+def _after(signum, frame):
+    _flag.set()
+
+
+def finished() -> None:
+    """The result is complete: from here on Ctrl-C only sets the flag (raising would turn a
+    finished command into a traceback at interpreter shutdown). Not SIG_IGN: an ignored SIGINT
+    is inherited by every process started afterwards. A no-op unless :func:`install` ran."""
+    if threading.current_thread() is threading.main_thread() and signal.getsignal(signal.SIGINT) is _handler:
+        signal.signal(signal.SIGINT, _after)
 
 
 def check() -> None:

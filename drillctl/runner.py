@@ -175,6 +175,8 @@ def run_scenario(scn: Scenario, out_dir: Path, *, plots: bool = True, progress: 
             names += [p.name for p in plot_run(ok, problem.plant, staging, scn.description or scn.name,
                                                stage_starts=problem.stages().breaks)]
         write_json_atomic(staging / "run.json", {**prov, "files": names + ["run.json"]})
+        interrupts.check()              # Ctrl-C swallowed by a callback (e.g. matplotlib's) still counts
         folder.commit()
+        interrupts.finished()
     files = [folder.out / n for n in names + ["run.json"]]
     return RunResult(out_dir=folder.out, summary=summary, traces=traces, files=files, replaced=folder.replaced)

@@ -158,6 +158,11 @@ class RunFolder:
         shutil.rmtree(old, ignore_errors=True)
         return self.out
 
-    def __exit__(self, *exc) -> None:
+    def __exit__(self, exc_type, exc, tb) -> None:
         shutil.rmtree(self.staging, ignore_errors=True)
         self.lock.release()
+        if isinstance(exc, OSError) and not isinstance(exc, InputError):
+            # the disk is full, the folder became unwritable, ...: the user's environment, not a
+            # bug; the folder is as it was
+            raise InputError(f"cannot write the results into {self.parent}: {exc.strerror or exc}"
+                             f"{f' ({exc.filename})' if exc.filename else ''}; {self.out} is as it was") from None

@@ -24,6 +24,7 @@ import numpy as np
 import pandas as pd
 from pydantic import Field, model_validator
 
+from .. import interrupts
 from ..atomic import write_json_atomic
 from ..core.ar import fit_ar
 from ..core.lqr import forecast
@@ -264,7 +265,9 @@ def run_ar_prediction(study: Any, out_dir: str | Path, plots: bool = True):
                      {**attrs, "provenance": json.dumps(prov)})
         res, summary, names = _forecasts(study, trace, staging, Ts, K, plots)
         write_json_atomic(staging / "run.json", {**prov, "files": ["traces.h5", *names, "run.json"]})
+        interrupts.check()
         folder.commit()
+        interrupts.finished()
     files = [folder.out / n for n in ["traces.h5", *names, "run.json"]]
     return res, summary, files
 

@@ -8,6 +8,7 @@ figures. Layout of the output folder::
 """
 from __future__ import annotations
 
+import errno
 import math
 import os
 from dataclasses import dataclass, field
@@ -15,7 +16,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from .. import __version__
+from .. import __version__, interrupts
 from ..atomic import write_json_atomic
 from ..errors import POINT_FAILED, SweepError
 from ..io.folder import FolderLock, check_writable_folder
@@ -119,6 +120,10 @@ def collect_summary(plan: SweepPlan, extra: dict[str, pd.DataFrame] | None = Non
     return out[cols]
 
 
+#: errors of the disk or folder, not of a point: the sweep stops instead of recording each point
+_CANNOT_WRITE = {errno.ENOSPC, errno.EFBIG, errno.EDQUOT, errno.EROFS, errno.EACCES}
+
+
 class _Progress:
     """The progress bar of a sweep and the summary rows of the points this call computed."""
 
@@ -136,6 +141,10 @@ class _Progress:
         self.bar.set_postfix(failed=self.failed)
 
     def on_done(self, task: PointTask, rec: PointRecord | None, err: BaseException | None) -> None:
+        if isinstance(err, OSError) and err.errno in _CANNOT_WRITE:
+            # every other point would fail the same way: stop the sweep (finished points are kept)
+            raise SweepError(f"cannot write into {self.plan.out_dir}: {err.strerror or err}; the finished "
+                             "points are kept, rerun the same command when there is room")
         p = self.by_id[task.point_id]
         if rec is not None:        # written (by the worker, or here for Dask)
             status = rec.status
@@ -177,13 +186,22 @@ def _run(plan: SweepPlan, tasks: list[PointTask], todo: list, engine, jobs: int,
     result = SweepResult(plan=plan, summary=pd.DataFrame(), ran=state.ran,
                          skipped=[p.point_id for p in plan.points
                                   if not p.error and p.point_id in plan.done and p.point_id not in state.by_id])
-    try:   # the workers' cwd need not be ours
-        run_engine(engine, tasks, os.path.abspath(plan.out_dir), jobs, state.on_done)
-    finally:
+    def summarise() -> None:
         state.bar.close()
         result.summary = collect_summary(plan, state.rows)
         write_summary(plan.out_dir / "summary.csv", result.summary)
         result.files.append(plan.out_dir / "summary.csv")
+
+    try:   # the workers' cwd need not be ours
+        run_engine(engine, tasks, os.path.abspath(plan.out_dir), jobs, state.on_done)
+        interrupts.check()              # Ctrl-C swallowed by a callback still counts
+    except BaseException:
+        try:                            # the summary of what is done, if it can be written
+            summarise()
+        except OSError:                 # (a full disk): the points are the record
+            pass
+        raise
+    summarise()
     return result
 
 
@@ -234,4 +252,5 @@ def run_sweep(plan: SweepPlan, *, jobs: int | None = None, engine: str = "local"
         for ps in plan.study.spec.plots:
             result.files.append(plot_sweep(result.summary, ps, plan.out_dir / ps.file,
                                            ps.title or plan.study.spec.description or plan.study.name))
+    interrupts.finished()
     return result
