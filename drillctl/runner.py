@@ -178,5 +178,6 @@ def run_scenario(scn: Scenario, out_dir: Path, *, plots: bool = True, progress: 
         interrupts.check()              # Ctrl-C swallowed by a callback (e.g. matplotlib's) still counts
         folder.commit()
         interrupts.finished()
-    files = [folder.out / n for n in names + ["run.json"]]
-    return RunResult(out_dir=folder.out, summary=summary, traces=traces, files=files, replaced=folder.replaced)
+    out_dir = Path(out_dir)                         # as given (relative paths stay relative)
+    files = [out_dir / n for n in names + ["run.json"]]
+    return RunResult(out_dir=out_dir, summary=summary, traces=traces, files=files, replaced=folder.replaced)

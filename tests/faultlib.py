@@ -232,18 +232,24 @@ def run_problems(folder: Path, controllers: list[str]) -> list[str]:
     except (OSError, ValueError, KeyError) as err:
         return [f"{folder}/run.json unreadable: {err!r}"]
     probs += [f"{folder}/{n} listed in run.json is missing" for n in listed if not (folder / n).is_file()]
+    return probs + _traces_and_summary_problems(folder, controllers, "")
+
+
+def _traces_and_summary_problems(d: Path, controllers, label: str) -> list[str]:
+    """traces.h5 and summary.csv of ``d`` readable and holding exactly ``controllers``."""
+    probs = []
     try:
-        got = controllers_in_h5(folder / "traces.h5")
+        got = controllers_in_h5(d / "traces.h5")
         if sorted(got) != sorted(controllers):
-            probs.append(f"traces.h5 holds {got}, expected {controllers}")
+            probs.append(f"{label}traces.h5 holds {got}, expected {controllers}")
     except Exception as err:                                  # noqa: BLE001 - reported
-        probs.append(f"traces.h5 unreadable: {err!r}")
+        probs.append(f"{label}traces.h5 unreadable: {err!r}")
     try:
-        s = pd.read_csv(folder / "summary.csv")
+        s = pd.read_csv(d / "summary.csv")
         if sorted(s["controller"]) != sorted(controllers):
-            probs.append(f"summary.csv rows {list(s['controller'])}, expected {controllers}")
+            probs.append(f"{label}summary.csv rows {list(s['controller'])}, expected {controllers}")
     except Exception as err:                                  # noqa: BLE001 - reported
-        probs.append(f"summary.csv unreadable: {err!r}")
+        probs.append(f"{label}summary.csv unreadable: {err!r}")
     return probs
 
 
@@ -273,16 +279,5 @@ def sweep_point_problems(out: Path) -> list[str]:
         except (OSError, ValueError, KeyError) as err:
             probs.append(f"{d.name}: point.json unreadable: {err!r}")
             continue
-        try:
-            got = controllers_in_h5(d / "traces.h5")
-            if sorted(got) != sorted(ctrls):
-                probs.append(f"{d.name}: traces.h5 holds {got}, expected {ctrls}")
-        except Exception as err:                              # noqa: BLE001 - reported
-            probs.append(f"{d.name}: traces.h5 unreadable: {err!r}")
-        try:
-            s = pd.read_csv(d / "summary.csv")
-            if sorted(s["controller"]) != sorted(ctrls):
-                probs.append(f"{d.name}: summary.csv rows {list(s['controller'])}")
-        except Exception as err:                              # noqa: BLE001 - reported
-            probs.append(f"{d.name}: summary.csv unreadable: {err!r}")
+        probs += _traces_and_summary_problems(d, ctrls, f"{d.name}: ")
     return probs

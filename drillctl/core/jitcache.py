@@ -6,6 +6,10 @@ when this returns False.
 """
 from __future__ import annotations
 
+import hashlib
+import os
+import pickle
+from importlib import metadata
 from pathlib import Path
 
 __all__ = ["kernels_cached", "ENTRY_KERNELS"]
@@ -14,17 +18,29 @@ __all__ = ["kernels_cached", "ENTRY_KERNELS"]
 ENTRY_KERNELS = ("ar_forecast_term", "advance_smooth")
 
 
-def kernels_cached() -> bool:
-    """True when numba's index file of every entry kernel exists and is newer than kernels.py
-    (numba invalidates an index older than its source)."""
-    src = Path(__file__).with_name("kernels.py")
-    cache = src.parent / "__pycache__"
+def _stamp_ok(index: Path, src: Path, source: bytes, version: str) -> bool:
+    """Whether numba would accept the index file ``index`` for ``src``: the same numba version
+    and the same source stamp (numba 0.68: sha256 of the source; older: mtime and size)."""
     try:
-        stamp = src.stat().st_mtime
-        for name in ENTRY_KERNELS:
-            index = list(cache.glob(f"kernels.{name}-*.nbi"))
-            if not index or max(p.stat().st_mtime for p in index) < stamp:
+        with open(index, "rb") as fh:
+            if pickle.load(fh) != version:
                 return False
-    except OSError:
+            stamp = pickle.loads(fh.read())[0]
+    except (OSError, EOFError, pickle.UnpicklingError, ValueError, IndexError, TypeError):
         return False
-    return True
+    if isinstance(stamp, bytes):
+        return stamp == hashlib.sha256(source).digest()
+    st = os.stat(src)
+    return tuple(stamp) == (st.st_mtime, st.st_size)
+
+
+def kernels_cached() -> bool:
+    """True when numba's cache index of every entry kernel matches kernels.py as it is now."""
+    src = Path(__file__).with_name("kernels.py")
+    try:
+        source, version = src.read_bytes(), metadata.version("numba")
+    except (OSError, metadata.PackageNotFoundError):
+        return False
+    cache = src.parent / "__pycache__"
+    return all(any(_stamp_ok(p, src, source, version) for p in cache.glob(f"kernels.{name}-*.nbi"))
+               for name in ENTRY_KERNELS)

@@ -268,7 +268,7 @@ def run_ar_prediction(study: Any, out_dir: str | Path, plots: bool = True):
         interrupts.check()
         folder.commit()
         interrupts.finished()
-    files = [folder.out / n for n in ["traces.h5", *names, "run.json"]]
+    files = [Path(out_dir) / n for n in ["traces.h5", *names, "run.json"]]
     return res, summary, files
 
 
