@@ -32,7 +32,7 @@ paper: $(STAMP)    ## run every Section 4.1-4.4 scenario into results/
 	for f in scenarios/single_friction.yaml scenarios/friction_noise_g1.yaml scenarios/friction_noise_g200.yaml \
 	         scenarios/step_friction.yaml scenarios/two_frictions.yaml; do \
 	  $(BIN)/drillctl run $$f --force --no-progress --quiet || exit $$?; done
-	$(BIN)/drillctl compare results/friction_noise_g1 results/friction_noise_g200 -c adaptive \
+	$(BIN)/drillctl compare results/friction_noise_g1 results/friction_noise_g200 -c adaptive --force \
 	  --out results/fig08_09_noise --title "Figs 8-9: adaptive, g = 1 vs g = 200 N²m²"
 	$(BIN)/drillctl report --readme README.md --choices
 	$(BIN)/python scripts/gen_docs.py

@@ -92,7 +92,7 @@ def run(scenario: Path = typer.Argument(..., metavar="SCENARIO", help="Scenario 
 def _print_run(result, scn, set_: List[str], quiet: bool) -> None:
     """What a run did; exit 1 when a controller failed."""
     if not quiet:
-        typer.echo(f"{scn.name}: {scn.description}")
+        typer.echo(f"{scn.name}: {scn.description}{' [changed by --set]' if set_ else ''}")
         typer.echo(_format_table(result.summary))
         if set_ and scn.paper:
             typer.echo("(the paper's values are not shown: --set changed the scenario they refer to)")
@@ -118,7 +118,8 @@ def validate(files: List[Path] = typer.Argument(..., metavar="FILE...", help="Sc
     """Check scenario and sweep files without running them (exit 2 if one is invalid).
 
     A sweep file (one with kind: sweep or kind: ar_prediction) is checked with its base scenario
-    and every point it expands to; warnings are printed but do not fail the check.
+    and every point it expands to (a point the scenario validator would reject fails the check);
+    warnings are printed but do not fail it.
     """
     from .scenario import load_scenario, read_yaml
 
@@ -150,8 +151,14 @@ def _validate_study(path: Path, set_: List[str]) -> str:
     if study.spec.kind == "ar_prediction":
         return f"{path}: ok, ar_prediction study ({study.name}, base {study.base_path})"
     plan = plan_sweep(study, default_out_dir(study))
-    invalid = f", {len(plan.invalid)} rejected by the scenario validator" if plan.invalid else ""
-    return f"{path}: ok, sweep ({study.name}, {len(plan.points)} points{invalid}, base {study.base_path})"
+    if plan.invalid:
+        lines = [f"{path}: {len(plan.invalid)} of {len(plan.points)} points would be rejected by the scenario "
+                 "validator (the sweep would exit 1):"]
+        lines += [f"  point {p.index} ({', '.join(f'{k}={v}' for k, v in p.values.items())}): {p.error}"
+                  for p in plan.invalid[:5]]
+        lines += [f"  ... and {len(plan.invalid) - 5} more"] if len(plan.invalid) > 5 else []
+        raise InputError("\n".join(lines))
+    return f"{path}: ok, sweep ({study.name}, {len(plan.points)} points, base {study.base_path})"
 
 
 @app.command()
@@ -247,12 +254,14 @@ def compare(runs: List[Path] = typer.Argument(..., metavar="DIR...", help="Resul
             out: Path = typer.Option(..., "--out", "-o", metavar="DIR", help="Folder for the figures."),
             controller: List[str] = typer.Option([], "--controller", "-c", metavar="NAME",
                                                  help="Only these controllers (by name). Repeatable."),
-            title: str = typer.Option("", "--title", metavar="TEXT", help="Figure title.")):
-    """Overlay the traces of several runs in one pair of figures (e.g. Figs 8-9: g = 1 vs g = 200).
+            title: str = typer.Option("", "--title", metavar="TEXT", help="Figure title."),
+            force: bool = typer.Option(False, "--force", "-f", help="Replace what the output folder holds.")):
+    """Overlay the traces of several runs in one pair of figures, as Figs 8-9 (g = 1 vs g = 200).
 
-    Each run is labelled by what differs between the runs' scenarios (e.g. "g = 200 N²m²" for the
-    noise variance, else "path = value"), or by its folder name when nothing but the name
-    differs; every run must use the same chain of bodies.
+    Each curve is labelled by what differs between the runs' scenarios (e.g. "g = 200 N²m²" for
+    the noise variance, else "path = value"; a controller's own parameters only on its curves),
+    or by its folder name when nothing but the name differs; every run must use the same chain
+    of bodies. The folder is written like a run's: complete or not at all, --force to replace.
     """
     from .figures.run import plot_run
     from .io.traces import load_traces
@@ -267,17 +276,27 @@ def compare(runs: List[Path] = typer.Argument(..., metavar="DIR...", help="Resul
     for folder, p in zip(runs, plants):
         if p.n_bodies != plants[0].n_bodies:
             _fail(f"{folder}: {p.n_bodies} bodies, the first run has {plants[0].n_bodies}")
-    labels = _run_labels(scenarios, [r.name for r in runs])
     merged = {}
-    for folder, label in zip(runs, labels):
+    for i, folder in enumerate(runs):
         for name, tr in load_traces(folder / "traces.h5").items():
             if not controller or name in controller:
+                label = _run_labels(scenarios, [r.name for r in runs], name)[i]
                 merged[f"{name}, {label}" if len(runs) > 1 else name] = tr
     if not merged:
         _fail(f"no controller named {controller} in these runs")
     breaks = sorted({t for s in scenarios for t in s.to_problem().stages().breaks})
-    files = plot_run(merged, plants[0], out, title or " vs ".join(labels), stage_starts=breaks)
-    typer.echo(f"wrote {', '.join(str(p) for p in files)}")
+    from .io.folder import RunFolder
+
+    folder = RunFolder(out, force)
+    try:
+        with folder as staging:
+            names = [p.name for p in plot_run(merged, plants[0], staging,
+                                              title or " vs ".join(_run_labels(scenarios, [r.name for r in runs])),
+                                              stage_starts=breaks)]
+            folder.commit()
+    except InputError as err:
+        _fail(str(err))
+    typer.echo(f"wrote {', '.join(str(out / n) for n in names)}")
 
 
 #: how a differing scenario field is written in a legend: path -> (symbol, unit)
@@ -285,9 +304,9 @@ _LEGEND_NAMES = {"noise.variance": ("g", "N²m²"), "Ts": ("Ts", "s"), "duration
                  "omega_d": ("ω_d", "rad/s"), "noise.seed": ("seed", "")}
 
 
-def _run_labels(scenarios, folders: list[str]) -> list[str]:
-    """A legend label per run: the scenario fields that differ between the runs (at most two),
-    else the folder names."""
+def _run_labels(scenarios, folders: list[str], controller: str | None = None) -> list[str]:
+    """A legend label per run: the scenario fields that differ between the runs (at most two;
+    with ``controller``, no other controller's parameters), else the folder names."""
     def flat(obj, prefix=""):
         if isinstance(obj, dict):
             for k, v in obj.items():
@@ -300,7 +319,8 @@ def _run_labels(scenarios, folders: list[str]) -> list[str]:
 
     dumps = [dict(flat(s.model_dump(mode="json"))) for s in scenarios]
     keys = sorted({k for d in dumps for k in d} - {"name", "description"})
-    keys = [k for k in keys if not k.startswith("paper.") and len({repr(d.get(k)) for d in dumps}) > 1]
+    keys = [k for k in keys if not k.startswith("paper.") and len({repr(d.get(k)) for d in dumps}) > 1
+            and (controller is None or not k.startswith("controllers.") or k.startswith(f"controllers.{controller}."))]
     if not keys or len(keys) > 2:
         return folders
 

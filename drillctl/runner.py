@@ -153,26 +153,30 @@ def run_scenario(scn: Scenario, out_dir: Path, *, plots: bool = True, progress: 
 
     controllers = _select(scn, only)
     problem = scn.to_problem()
+    title = scn.description or scn.name
+    if overrides:
+        # the paper's values refer to the shipped scenario: the run that was changed keeps none,
+        # also in the scenario it stores, and its figures say it was changed
+        scn = scn.model_copy(update={"paper": {}})
+        title = f"{title} [changed: --set {' '.join(overrides)}]"
     folder = RunFolder(out_dir, force)
     with folder as staging:
         warm_up_kernels()               # so that ctrl_us never counts a compilation
         traces = _simulate_all(scn, problem, controllers, progress)
         attrs = root_attrs(scn)
-        # the paper's values refer to the scenario as shipped: a run changed by --set gets none
-        paper = {} if overrides else scn.paper
         prov = record(attrs["scenario_yaml"], overrides, scenario=scn.name, seed=scn.noise.seed,
                       warnings=scn.warnings(), controllers={k: v.status for k, v in traces.items()},
-                      paper_comparison=("omitted: the scenario was changed by --set" if overrides and scn.paper
+                      paper_comparison=("omitted: the scenario was changed by --set" if overrides
                                         else "shown" if scn.paper else "none"))
         write_traces(staging / "traces.h5", traces, problem.plant, problem.friction_bodies,
                      {**attrs, "provenance": json.dumps(prov)})
-        summary = summary_table(scn.name, traces, problem.plant, paper)
+        summary = summary_table(scn.name, traces, problem.plant, scn.paper)
         write_summary(staging / "summary.csv", summary)
         names = ["traces.h5", "summary.csv"]
         ok = {k: v for k, v in traces.items() if v.t.size}
         if plots and ok:
             from .figures.run import plot_run
-            names += [p.name for p in plot_run(ok, problem.plant, staging, scn.description or scn.name,
+            names += [p.name for p in plot_run(ok, problem.plant, staging, title,
                                                stage_starts=problem.stages().breaks)]
         write_json_atomic(staging / "run.json", {**prov, "files": names + ["run.json"]})
         interrupts.check()              # Ctrl-C swallowed by a callback (e.g. matplotlib's) still counts

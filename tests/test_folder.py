@@ -111,7 +111,10 @@ def test_run_json_is_the_provenance_of_the_run(tmp_path):
     res = run_scenario(scn, tmp_path / "r", plots=False, progress=False, overrides=["duration=0.5"])
     meta = json.loads((tmp_path / "r" / "run.json").read_text())
     import hashlib
-    assert meta["scenario_sha256"] == hashlib.sha256(scn.to_yaml().encode()).hexdigest()
+    # the stored scenario is the one that ran: changed by --set, so without the paper's values
+    stored = scn.model_copy(update={"paper": {}}).to_yaml()
+    assert meta["scenario_sha256"] == hashlib.sha256(stored.encode()).hexdigest()
+    assert meta["paper_comparison"].startswith("omitted")
     assert meta["overrides"] == ["duration=0.5"] and meta["seed"] == 0
     assert meta["controllers"] == {"adaptive": "ok", "lqg": "ok"}
     assert set(meta["versions"]) >= {"python", "numpy", "scipy", "numba"}

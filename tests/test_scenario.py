@@ -56,7 +56,7 @@ def test_default_plant_is_table1_and_Q_is_46():
     (lambda d: d["controllers"][1].update(reading="maybe"), "controllers.1.reading", "printed"),
     (lambda d: d["friction"][0].update(body=7), "friction.0.body", "not in the chain"),
     (lambda d: d["noise"].update(distribution="cauchy"), "noise.distribution", "uniform"),
-    (lambda d: d.update(duration=8.0001), "(top level)", "whole number of samples"),
+    (lambda d: d.update(duration=8.0001), "duration", "whole number of samples"),
     (lambda d: d["controllers"][0].update(N_min=2), "controllers.0.N_min", "N_min"),
     (lambda d: d["cost"].update(Q_diag=[1, 2]), "cost.Q_diag", "2n+1"),
     (lambda d: d["friction"][0]["stages"].append({**d["friction"][0]["stages"][0], "t_start": 0.0}),

@@ -31,11 +31,11 @@ def check_run_size(duration: float, Ts: float, substeps: int = 1) -> None:
     more than :data:`MAX_SAMPLES` samples or :data:`MAX_SUBSTEPS` integrator sub-steps."""
     K = duration / Ts
     if K > MAX_SAMPLES:
-        raise ValueError(f"duration / Ts = {K:.3g} samples (about {K * 8 * 40 / 2**30:.3g} GiB of traces "
-                         f"per controller); at most {MAX_SAMPLES}")
+        raise ValueError(f"duration / Ts = {K:,.0f} samples (about {K * 8 * 40 / 2**30:.3g} GiB of traces "
+                         f"per controller); at most {MAX_SAMPLES:,}")
     if K * substeps > MAX_SUBSTEPS:
-        raise ValueError(f"{K:.3g} samples x {substeps} substeps = {K * substeps:.3g} integrator sub-steps; "
-                         f"at most {MAX_SUBSTEPS}")
+        raise ValueError(f"{K:,.0f} samples x {substeps} substeps = {K * substeps:,.0f} integrator sub-steps; "
+                         f"at most {MAX_SUBSTEPS:,}")
 
 
 #: a run whose error exceeds this in any state (rad, rad/s, N m) is stopped as diverged

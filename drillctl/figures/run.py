@@ -77,7 +77,8 @@ def _cost_control(traces: Mapping[str, Trace], plant: Plant, title: str,
     ax_j.set_ylabel(f"$J_x$ [{_JX_UNIT}]")
     ax_u.set_ylabel("u [V]")
     ax_z.set_ylabel("u [V], zoomed")
-    ax_z.set_title(f"voltage from t = {t_zoom:g} s, on the scale of the operating point", fontsize="small")
+    ax_z.set_title(f"voltage on the scale of its values after t = {t_zoom:g} s (the start-up is clipped)",
+                   fontsize="small")
     ax_z.set_xlabel("t [s]")
     for k, ax in enumerate((ax_j, ax_u, ax_z)):
         _mark_stages(ax, stage_starts, label=k == 0)

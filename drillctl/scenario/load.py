@@ -39,6 +39,9 @@ def load_scenario(path: str | Path, overrides: list[str] | None = None) -> Scena
     data = read_yaml(path)
     if data is None:
         raise ScenarioError(f"{path}: the file is empty (a scenario is a mapping of keys)")
+    if isinstance(data, dict) and data.get("kind") in ("sweep", "ar_prediction"):
+        raise ScenarioError(f"{path}: a study file (kind: {data['kind']}), not a scenario: run it with "
+                            f"drillctl sweep {path}")
     if not isinstance(data, dict):
         raise ScenarioError(f"{path}: a scenario must be a mapping of keys")
     if overrides:

@@ -243,7 +243,7 @@ class Scenario(StrictModel):
                                  "controller names must be unique")
         steps = self.duration / self.Ts
         if abs(steps - round(steps)) > 1e-6:
-            raise ValueError(f"duration {self.duration} s is not a whole number of samples Ts = {self.Ts} s")
+            raise ValueError(f"duration: {self.duration} s is not a whole number of samples Ts = {self.Ts} s")
         try:
             check_run_size(self.duration, self.Ts, self.integrator.substeps)
         except ValueError as err:

@@ -114,7 +114,12 @@ def _expand(spec: SweepSpec) -> Iterable[dict[str, Any]]:
 
 
 def _unknown_key_locs(err: ValidationError) -> list[str]:
-    return [".".join(str(p) for p in e["loc"]) for e in err.errors() if e["type"] == "extra_forbidden"]
+    """The key paths of the unknown keys, as --set takes them (no union tag after an index)."""
+    from ..scenario.models import CONTROLLER_KINDS
+
+    return [".".join(str(p) for j, p in enumerate(e["loc"])
+                     if not (p in CONTROLLER_KINDS and j and isinstance(e["loc"][j - 1], int)))
+            for e in err.errors() if e["type"] == "extra_forbidden"]
 
 
 def _derive(values: dict[str, Any], derived) -> str:
