@@ -3451,3 +3451,26 @@
       - {name: big, path: controllers.lqg.W, expr: "2**64**64"}
     plots:
       - {kind: line, x: g, y: Jx, hue: controller, file: noise.png}
+- id: run-of-a-sweep-file
+  what: "a sweep file given to drillctl run"
+  command: run
+  exit: 2
+  message: ["study file (kind: sweep)", "drillctl sweep"]
+  must_not: ["Field required", "Traceback"]
+  sweep: |
+    kind: sweep
+    name: noise_sweep
+    base: base.yaml
+    grid:
+      - {name: g, path: noise.variance, values: [0.0, 50.0]}
+- id: validate-sweep-with-a-rejected-point
+  what: "validate of a sweep whose one point the scenario validator rejects (AR order 30 > 20)"
+  command: validate
+  exit: 2
+  message: ["1 of 2 points would be rejected", "point 1 (n=30)", "controllers.0.n"]
+  sweep: |
+    kind: sweep
+    name: order
+    base: base.yaml
+    grid:
+      - {name: n, path: controllers.adaptive.n, values: [3, 30]}
