@@ -346,8 +346,8 @@ def bench_sweep(quick: bool) -> dict:
 
 def bench_paper(with_sweeps: bool, sweeps_jobs1: bool = False) -> dict:
     """``make paper`` (and ``make sweeps``) in a scratch copy (Makefile, pyproject.toml,
-    README.md, scenarios/, paper/ and a link to the venv): they write results/ and rewrite
-    README.md there, not in the tree."""
+    README.md, scenarios/, scripts/, docs/ and a link to the venv): they write results/ and
+    rewrite README.md and docs/ there, not in the tree."""
     venv = Path(sys.prefix)
     out = {}
     with tempfile.TemporaryDirectory() as tmp:
@@ -355,7 +355,7 @@ def bench_paper(with_sweeps: bool, sweeps_jobs1: bool = False) -> dict:
         for f in ("Makefile", "pyproject.toml", "README.md"):
             if (ROOT / f).exists():
                 shutil.copy2(ROOT / f, tmp / f)
-        for d in ("scenarios", "paper"):
+        for d in ("scenarios", "scripts", "docs"):
             if (ROOT / d).is_dir():
                 shutil.copytree(ROOT / d, tmp / d)
         (tmp / ".venv").symlink_to(venv)
