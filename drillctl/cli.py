@@ -276,11 +276,13 @@ def compare(runs: List[Path] = typer.Argument(..., metavar="DIR...", help="Resul
     for folder, p in zip(runs, plants):
         if p.n_bodies != plants[0].n_bodies:
             _fail(f"{folder}: {p.n_bodies} bodies, the first run has {plants[0].n_bodies}")
+    folders = [r.name for r in runs]
+    labels: dict[str, list[str]] = {}                  # controller -> a label per run
     merged = {}
     for i, folder in enumerate(runs):
         for name, tr in load_traces(folder / "traces.h5").items():
             if not controller or name in controller:
-                label = _run_labels(scenarios, [r.name for r in runs], name)[i]
+                label = labels.setdefault(name, _run_labels(scenarios, folders, name))[i]
                 merged[f"{name}, {label}" if len(runs) > 1 else name] = tr
     if not merged:
         _fail(f"no controller named {controller} in these runs")
@@ -291,7 +293,7 @@ def compare(runs: List[Path] = typer.Argument(..., metavar="DIR...", help="Resul
     try:
         with folder as staging:
             names = [p.name for p in plot_run(merged, plants[0], staging,
-                                              title or " vs ".join(_run_labels(scenarios, [r.name for r in runs])),
+                                              title or " vs ".join(_run_labels(scenarios, folders)),
                                               stage_starts=breaks)]
             folder.commit()
     except InputError as err:

@@ -22,12 +22,20 @@ def scenario_errors(source: str, err: ValidationError) -> str:
     return format_errors(source, err, "scenario", union_tags=CONTROLLER_KINDS)
 
 
-def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:
-    """Validate a mapping as a scenario; raises ScenarioError naming ``source`` and the key."""
+def _check_mapping(data: Any, source: str) -> None:
+    """ScenarioError unless ``data`` is a mapping (an empty file and a study file say so)."""
     if data is None:
         raise ScenarioError(f"{source}: the file is empty (a scenario is a mapping of keys)")
     if not isinstance(data, dict):
         raise ScenarioError(f"{source}: a scenario must be a mapping of keys, got {type(data).__name__}")
+    if data.get("kind") in ("sweep", "ar_prediction"):
+        raise ScenarioError(f"{source}: a study file (kind: {data['kind']}), not a scenario: run it with "
+                            f"drillctl sweep {source}")
+
+
+def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:
+    """Validate a mapping as a scenario; raises ScenarioError naming ``source`` and the key."""
+    _check_mapping(data, source)
     try:
         return Scenario.model_validate(data)
     except ValidationError as err:
@@ -37,13 +45,7 @@ def parse_scenario(data: Any, source: str = "<scenario>") -> Scenario:
 def load_scenario(path: str | Path, overrides: list[str] | None = None) -> Scenario:
     """Read, override and validate a scenario file."""
     data = read_yaml(path)
-    if data is None:
-        raise ScenarioError(f"{path}: the file is empty (a scenario is a mapping of keys)")
-    if isinstance(data, dict) and data.get("kind") in ("sweep", "ar_prediction"):
-        raise ScenarioError(f"{path}: a study file (kind: {data['kind']}), not a scenario: run it with "
-                            f"drillctl sweep {path}")
-    if not isinstance(data, dict):
-        raise ScenarioError(f"{path}: a scenario must be a mapping of keys")
+    _check_mapping(data, str(path))
     if overrides:
         data = apply_overrides(data, overrides, str(path))
     return parse_scenario(data, str(path))
