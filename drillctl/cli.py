@@ -469,6 +469,12 @@ def _ar_prediction(study, out_dir: Path, dry_run: bool, plots: bool, quiet: bool
         typer.echo(f"wrote {', '.join(str(p) for p in files)}")
 
 
+# drillctl reproduce: the command lives with the pipeline it drives (drillctl/reproduce/command.py)
+from .reproduce.command import reproduce as _reproduce  # noqa: E402  (imports typer only)
+
+app.command(name="reproduce")(_reproduce)
+
+
 def _quiet_h5py(hook):
     """After a failed HDF5 write (a full disk) every h5py object freed later reports 'Can't
     decrement id ref count' as an unraisable exception: dozens of tracebacks after the one error

@@ -72,4 +72,5 @@ def record(scenario_yaml: str, overrides: list[str] | tuple[str, ...] = (), **ex
     ``--set`` ``overrides``; ``extra`` (seed, warnings, statuses, ...) is added as given."""
     return {"command": list(sys.argv), "overrides": list(overrides),
             "scenario_sha256": sha256_text(scenario_yaml), **code_version(),
+            "code_fingerprint": code_fingerprint(),
             "versions": _versions(), "utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), **extra}

@@ -24,6 +24,7 @@ LAYERS = (
     ("drillctl.studies",),                                  # single studies built on runs
     ("drillctl.sweep",),                                    # many scenarios
     ("drillctl.report",),                                   # tables from results
+    ("drillctl.reproduce",),                                # every study, judged against the paper
     ("drillctl.cli",),                                      # the command line
     ("drillctl.__main__",),                                 # python -m drillctl
 )

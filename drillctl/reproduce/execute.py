@@ -1,0 +1,252 @@
+"""Run each study of the table into ``<out>/<study id>/`` and load what the report may use.
+
+The folders follow drillctl's rules: a scenario study is a ``drillctl run`` folder (one
+complete run, swapped in when done), a sweep a resumable ``drillctl sweep`` folder, an AR
+study a run folder too. What a folder holds is *vouched for* (:func:`vouch_run`,
+:func:`vouch_sweep`) before it is used: the shipped file, no ``--set``, the current code.
+
+- a vouched folder is reused as it is;
+- a run of the shipped scenario without ``--set`` made by other code is stale: it is run again
+  (as a sweep recomputes its stale points);
+- anything else (a changed scenario, ``--set``, another file) is left alone and refused, with
+  the reason, unless ``force`` replaces it.
+"""
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from ..errors import InputError
+from ..provenance import code_fingerprint, sha256_text
+from ..scenario import read_yaml
+from .table import StudyEntry
+
+__all__ = ["StudyState", "run_study", "vouch_run", "vouch_sweep", "quick_study"]
+
+
+@dataclass
+class StudyState:
+    """A study after reproduce looked at it: ``data`` is set only when vouched for
+    (:class:`.evidence.RunData`, or the summary DataFrame of a sweep or AR study)."""
+
+    id: str
+    entry: StudyEntry
+    folder: Path
+    available: bool = True
+    data: Any = None
+    refused: str = ""
+    failed: str = ""
+
+    @property
+    def status(self) -> str:
+        if not self.available:
+            return f"study not available yet ({self.entry.file} does not exist)"
+        if self.refused:
+            return f"refused: {self.refused}"
+        return "no results" if self.data is None else "vouched: the shipped file, no --set, the current code"
+
+
+def _meta(folder: Path) -> dict | None:
+    try:
+        return json.loads((folder / "run.json").read_text())
+    except (OSError, ValueError):
+        return None
+
+
+def _norm(path: str | Path) -> str:
+    return os.path.normpath(str(path))
+
+
+def vouch_run(folder: Path, scenario_yaml: str, source: str | None = None) -> str:
+    """Why the run in ``folder`` cannot stand for the shipped scenario resolving to
+    ``scenario_yaml`` ("" if it can): run.json must exist, record no --set, hash the same
+    resolved scenario, come from the current code (and, for a study run, from ``source``)."""
+    meta = _meta(folder)
+    if meta is None:
+        return "no run.json (not a complete run of drillctl)"
+    if meta.get("overrides"):
+        return f"run with --set {' '.join(meta['overrides'])}"
+    if meta.get("scenario_sha256") != sha256_text(scenario_yaml):
+        return "its scenario differs from the shipped file as it is now"
+    if source is not None and _norm(meta.get("source", "")) != _norm(source):
+        return f"made from {meta.get('source')}, not {source}"
+    if meta.get("code_fingerprint") != code_fingerprint():
+        return f"made by other code (fingerprint {meta.get('code_fingerprint')}, now {code_fingerprint()})"
+    return ""
+
+
+def _stale_only(folder: Path, scenario_yaml: str) -> bool:
+    """The folder is empty, or holds a run of this very scenario without --set by other code."""
+    meta = _meta(folder)
+    if meta is None:
+        return not folder.exists()
+    return not meta.get("overrides") and meta.get("scenario_sha256") == sha256_text(scenario_yaml)
+
+
+def file_kind(path: str | Path) -> str:
+    data = read_yaml(path)
+    kind = data.get("kind") if isinstance(data, dict) else None
+    return kind if kind in ("sweep", "ar_prediction") else "scenario"
+
+
+def _run_data(folder: Path):
+    from ..io.traces import load_traces
+    from ..runner import scenario_of
+    from .evidence import RunData
+
+    scn = scenario_of(folder / "traces.h5")
+    return RunData(traces=load_traces(folder / "traces.h5"), plant=scn.plant.build(), scenario=scn)
+
+
+def _scenario_study(st: StudyState, force: bool) -> None:
+    from ..runner import run_scenario
+    from ..scenario import load_scenario
+
+    scn = load_scenario(st.entry.file)
+    yaml_text = scn.to_yaml()
+    why = vouch_run(st.folder, yaml_text)
+    if why and (force or _stale_only(st.folder, yaml_text)):
+        try:
+            run_scenario(scn, st.folder, plots=True, progress=False, force=True)
+        except InputError as err:
+            st.refused = str(err)
+            return
+        why = vouch_run(st.folder, yaml_text)
+    if why:
+        st.refused = why + ("" if force else " (reproduce --force replaces it)")
+        return
+    st.data = _run_data(st.folder)
+    bad = {k: v.status for k, v in st.data.traces.items() if v.status != "ok"}
+    if bad:
+        st.failed = ", ".join(f"{k}: {v}" for k, v in bad.items())
+
+
+def quick_study(study, quick: dict[str, list]):
+    """``study`` with the values of its grid axes named in ``quick`` replaced (``--quick``)."""
+    spec = study.spec
+    names = [a.name for a in getattr(spec, "grid", [])]
+    unknown = sorted(set(quick) - set(names))
+    if unknown:
+        raise InputError(f"{study.source}: quick: no grid axis {', '.join(unknown)} (it has {', '.join(names)})")
+    grid = [a.model_copy(update={"values": list(quick[a.name]), "range": None}) if a.name in quick else a
+            for a in spec.grid]
+    return dataclasses.replace(study, spec=spec.model_copy(update={"grid": grid}))
+
+
+def _foreign_sweep(folder: Path, study) -> str:
+    """Why the sweep in ``folder`` is another sweep than ``study`` ("" if none is there or it
+    is this one): made from another file, or with --set."""
+    try:
+        meta = json.loads((folder / "sweep.json").read_text())
+    except (OSError, ValueError):
+        return ""
+    if _norm(meta.get("source", "")) != _norm(study.source):
+        return f"swept from {meta.get('source')}, not {study.source}"
+    if meta.get("fixed") != json.loads(json.dumps(study.fixed)):
+        extra = {k: v for k, v in (meta.get("fixed") or {}).items() if study.fixed.get(k) != v}
+        return f"swept with --set {' '.join(f'{k}={v}' for k, v in extra.items())}"
+    return ""
+
+
+def vouch_sweep(folder: Path, study) -> tuple[str, Any]:
+    """(why the sweep folder cannot stand for ``study`` or "", its tidy summary built from the
+    points the current code computed for the shipped file without --set)."""
+    from ..sweep import collect_summary, plan_sweep
+
+    try:
+        meta = json.loads((folder / "sweep.json").read_text())
+    except (OSError, ValueError):
+        return "no sweep.json (not a drillctl sweep)", None
+    foreign = _foreign_sweep(folder, study)
+    if foreign:
+        return foreign, None
+    if meta.get("spec") != study.spec.model_dump(mode="json"):
+        return "its sweep differs from the shipped file as it is now (or --quick was not the same)", None
+    plan = plan_sweep(study, folder)
+    missing = [p for p in plan.points if not p.error and p.point_id not in plan.done]
+    if missing:
+        return f"{len(missing)} of {len(plan.points)} points not computed by the current code", None
+    return "", collect_summary(plan)
+
+
+def _sweep_study(st: StudyState, quick: bool, jobs: int | None, engine: str, force: bool) -> None:
+    from ..sweep import load_study, plan_sweep, run_sweep
+
+    study = load_study(st.entry.file)
+    if study.spec.kind == "ar_prediction":
+        return _ar_study(st, study, force)
+    if quick and st.entry.quick:
+        study = quick_study(study, st.entry.quick)
+    foreign = _foreign_sweep(st.folder, study)
+    if foreign and not force:
+        st.refused = foreign + " (reproduce --force replaces it)"
+        return
+    why, _ = vouch_sweep(st.folder, study)
+    if why:
+        run_sweep(plan_sweep(study, st.folder), jobs=jobs, engine=engine, progress=False, plots=True)
+        why, _ = vouch_sweep(st.folder, study)
+    if why:
+        st.refused = why
+        return
+    st.data = vouch_sweep(st.folder, study)[1]
+
+
+def _ar_study(st: StudyState, study, force: bool) -> None:
+    import pandas as pd
+
+    from ..studies.ar_prediction import run_ar_prediction
+
+    yaml_text = study.base.to_yaml()
+    why = vouch_run(st.folder, yaml_text, str(study.source))
+    if why and (force or _stale_only(st.folder, yaml_text)):
+        run_ar_prediction(study, st.folder, plots=True)
+        why = vouch_run(st.folder, yaml_text, str(study.source))
+    if why:
+        st.refused = why + ("" if force else " (reproduce --force replaces it)")
+        return
+    st.data = pd.read_csv(st.folder / "summary.csv", converters={"status": str, "message": str})
+
+
+def run_study(sid: str, entry: StudyEntry, out: Path, *, run: bool = True, quick: bool = False,
+              jobs: int | None = None, engine: str = "local", force: bool = False) -> StudyState:
+    """Bring ``<out>/<sid>`` up to date (unless ``run`` is false: only look) and vouch for it."""
+    st = StudyState(sid, entry, Path(out) / sid)
+    if not Path(entry.file).is_file():
+        st.available = False
+        return st
+    kind = file_kind(entry.file)
+    if not run:                            # look only: reuse what is vouched, run nothing
+        if not st.folder.exists():
+            return st
+        return _look(st, kind, quick)
+    if kind == "scenario":
+        _scenario_study(st, force)
+    else:
+        _sweep_study(st, quick, jobs, engine, force)
+    return st
+
+
+def _look(st: StudyState, kind: str, quick: bool) -> StudyState:
+    from ..scenario import load_scenario
+    from ..sweep import load_study
+
+    if kind == "scenario":
+        why = vouch_run(st.folder, load_scenario(st.entry.file).to_yaml())
+        st.refused, st.data = (why, None) if why else ("", _run_data(st.folder))
+        return st
+    study = load_study(st.entry.file)
+    if study.spec.kind == "ar_prediction":
+        why = vouch_run(st.folder, study.base.to_yaml(), str(study.source))
+        if not why:
+            import pandas as pd
+            st.data = pd.read_csv(st.folder / "summary.csv", converters={"status": str, "message": str})
+        st.refused = why
+        return st
+    if quick and st.entry.quick:
+        study = quick_study(study, st.entry.quick)
+    st.refused, st.data = vouch_sweep(st.folder, study)
+    return st
