@@ -1,0 +1,189 @@
+"""drillctl reproduce: the CI run (``--quick``) held against results/reference/, a claim broken on
+purpose, a changed run refused, the same bytes on a rerun, and the verdicts checked against the
+README's tables (drillctl.report, an implementation of the same criteria written separately)."""
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from drillctl.reproduce.claims import ClaimResult, compare_reference, write_reference
+from drillctl.reproduce.criteria import check_expr, evaluate, verdict
+from drillctl.reproduce.table import load_table
+
+ROOT = Path(__file__).resolve().parents[1]
+EXE = str(Path(sys.executable).with_name("drillctl"))
+TABLE = load_table(ROOT / "scenarios/paper/claims.yaml")
+
+
+def _reproduce(cwd: Path, *args: str, timeout: float = 400) -> subprocess.CompletedProcess:
+    return subprocess.run([EXE, "reproduce", *args], cwd=cwd, capture_output=True, text=True, timeout=timeout)
+
+
+def _tree(tmp: Path) -> Path:
+    """A scratch copy of what reproduce reads (scenarios/, results/reference/)."""
+    shutil.copytree(ROOT / "scenarios", tmp / "scenarios")
+    shutil.copytree(ROOT / "results/reference", tmp / "results/reference")
+    return tmp
+
+
+def _digests(folder: Path) -> dict[str, str]:
+    return {str(p.relative_to(folder)): hashlib.sha256(p.read_bytes()).hexdigest()
+            for p in sorted(folder.rglob("*")) if p.suffix in (".png", ".md", ".html")}
+
+
+@pytest.fixture(scope="module")
+def quick(tmp_path_factory) -> tuple[Path, subprocess.CompletedProcess]:
+    """``drillctl reproduce --quick`` in the repository, into a scratch folder: the CI run."""
+    out = tmp_path_factory.mktemp("repro") / "quick"
+    proc = _reproduce(ROOT, "--quick", "--jobs", "2", "--out", str(out))
+    return out, proc
+
+
+# ---- the table -------------------------------------------------------------------------------
+def test_the_table_has_every_figure_and_every_row_of_spec_section_7():
+    figs = {f.fig for f in TABLE.figures}
+    # SPEC §6: Figs 3-19 (18 and 19 as a and b) and 21; Fig 20 is a drawing of the model
+    want = {str(n) for n in range(3, 18)} | {"18a", "18b", "19a", "19b", "21"}
+    assert figs == want
+    sections = {c.id.split()[0] for c in TABLE.claims}
+    assert sections == {"3", "4.1", "4.2", "4.3", "4.4", "4.5", "4.6", "4.7"}
+    for f in TABLE.figures:
+        assert f.caption and f.caption[0].isupper()
+
+
+def test_a_claims_criterion_is_data_and_only_arithmetic():
+    assert evaluate("a > b and not c == 1", {"a": 2.0, "b": 1.0, "c": 0.0})
+    assert not evaluate("x < 1 or x >= 1", {"x": math.nan})           # NaN never makes a claim hold
+    assert verdict("k == n", "k > 0", {"k": 1.0, "n": 3.0}) == "partly"
+    assert verdict("k == n", "k > 0", {"k": 0.0, "n": 3.0}) == "no"
+    for bad in ("__import__('os')", "x.real > 0", "[1][0]", "'a' < 'b'", "open(1)"):
+        with pytest.raises(Exception):
+            check_expr(bad, "test")
+
+
+def test_the_reference_comparison_names_the_claim_and_the_drift(tmp_path):
+    claim = next(c for c in TABLE.claims if c.id == "4.1 adaptive better")
+    ref = tmp_path / "ref.json"
+    write_reference(ref, [ClaimResult(claim, "4.1", "", "", "yes", {"Jx_adaptive": 88.0, "Jx_lqg": 90.0,
+                                                                     "better_pct": 2.2})])
+    same = ClaimResult(claim, "4.1", "", "", "yes", {"Jx_adaptive": 88.0 * (1 + 5e-5), "Jx_lqg": 90.0,
+                                                     "better_pct": 2.2})
+    assert compare_reference(ref, [same], TABLE) == []             # within the 1e-4 tolerance
+    moved = ClaimResult(claim, "4.1", "", "", "no", {"Jx_adaptive": 88.0 * (1 + 3e-4), "Jx_lqg": 90.0,
+                                                     "better_pct": 2.2})
+    lines = compare_reference(ref, [moved], TABLE)
+    assert any("'4.1 adaptive better'" in s and "verdict yes -> no" in s for s in lines)
+    assert any("Jx_adaptive" in s and "drift 0.03 %" in s for s in lines)
+
+
+# ---- the CI run ------------------------------------------------------------------------------
+def test_quick_reproduction_matches_the_expected_values(quick):
+    out, proc = quick
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    md = (out / "REPORT.md").read_text()
+    for c in TABLE.claims:
+        assert f"| {c.id} |" in md, c.id
+    for f in TABLE.figures:
+        assert f"### Fig {f.fig}\n" in md
+    assert md.count("study not available yet") >= 2 or "fig16_17_spectrum" not in md
+    page = (out / "REPORT.html").read_text()
+    assert page.count('src="data:image/png;base64,') == md.count("![Fig ")   # self-contained
+    assert 'src="http' not in page and "src=\"fig" not in page
+
+
+def test_a_rerun_changes_no_byte(quick):
+    out, proc = quick
+    assert proc.returncode == 0
+    before = _digests(out)
+    again = _reproduce(ROOT, "--quick", "--jobs", "1", "--out", str(out))
+    assert again.returncode == 0, again.stderr[-2000:]
+    assert _digests(out) == before
+    # and a run drawn again from scratch gives the same figures and report
+    forced = _reproduce(ROOT, "--quick", "--out", str(out), "--study", "single_friction", "--force")
+    assert forced.returncode == 0, forced.stderr[-2000:]
+    assert _digests(out) == before
+
+
+def test_the_verdicts_are_the_readme_tables_verdicts(quick):
+    """drillctl report computes the same claims with its own code (report/paper.py, claims.py):
+    on the same results every verdict must agree."""
+    from drillctl.report import load_runs, paper_rows, sweep_rows
+
+    out, proc = quick
+    assert proc.returncode == 0
+    runs, plants, refused = load_runs(out, ROOT / "scenarios")
+    assert not refused
+    theirs = [r.holds for r in paper_rows(runs, plants) + sweep_rows(out) if r.holds]
+    md = (out / "REPORT.md").read_text()
+    ours = {"runs": [], "sweeps": []}          # drillctl report lists the runs' rows first
+    for c in TABLE.claims:
+        if c.holds and c.studies and TABLE.studies[c.studies[0]].section in ("4.1", "4.2", "4.3", "4.4", "4.6"):
+            row = next(line for line in md.splitlines() if f"| {c.id} |" in line)
+            ours["sweeps" if c.studies[0].startswith("fig") else "runs"].append(row.rstrip(" |").rsplit("| ", 1)[-1])
+    assert len(theirs) == 20
+    assert ours["runs"] + ours["sweeps"] == theirs
+
+
+# ---- a claim broken on purpose, a changed run refused ------------------------------------------
+def test_a_broken_claim_fails_naming_it(tmp_path):
+    """The adaptive controller without its AR model (cond_max below 1: every fit lowers the order
+    to 0, no forecast): reproduce fails and names the Section 4.1 claims that moved."""
+    tree = _tree(tmp_path)
+    path = tree / "scenarios/single_friction.yaml"
+    text = path.read_text()
+    assert "kind: adaptive," in text
+    path.write_text(text.replace("kind: adaptive,", "kind: adaptive, cond_max: 0.5,"))
+    proc = _reproduce(tree, "--quick", "--study", "single_friction")
+    assert proc.returncode == 1, proc.stdout + proc.stderr
+    assert "claim '4.1 adaptive better': Jx_adaptive = " in proc.stderr
+    assert "claim '4.1 Jx': Jx_adaptive" in proc.stderr
+    assert "differences" in (tree / "results/reproduction-quick/REPORT.md").read_text().lower()
+
+
+def test_a_changed_run_in_the_default_folder_is_refused(tmp_path):
+    tree = _tree(tmp_path)
+    folder = tree / "results/reproduction-quick/single_friction"
+    subprocess.run([EXE, "run", "scenarios/single_friction.yaml", "--set", "noise.variance=5", "--out", str(folder),
+                    "--no-plots", "--quiet", "--no-progress"], cwd=tree, check=True, timeout=120)
+    proc = _reproduce(tree, "--quick", "--study", "single_friction")
+    assert proc.returncode == 1
+    assert "refused" in proc.stderr and "run with --set noise.variance=5" in proc.stderr
+    md = (tree / "results/reproduction-quick/REPORT.md").read_text()
+    assert "| 4.1 Jx |" in md and "refused: " in md and "run with --set noise.variance=5" in md
+    assert json.loads((folder / "run.json").read_text())["overrides"] == ["noise.variance=5"]   # left alone
+    forced = _reproduce(tree, "--quick", "--study", "single_friction", "--force")
+    assert forced.returncode == 0, forced.stderr
+    assert json.loads((folder / "run.json").read_text())["overrides"] == []
+
+
+def test_a_run_by_other_code_is_run_again_and_a_changed_study_refused(tmp_path):
+    tree = _tree(tmp_path)
+    out = tree / "results/reproduction-quick"
+    assert _reproduce(tree, "--quick", "--study", "single_friction").returncode == 0
+    meta = json.loads((out / "single_friction/run.json").read_text())
+    meta["code_fingerprint"] = "0" * 16                             # as if older code made it
+    (out / "single_friction/run.json").write_text(json.dumps(meta))
+    again = _reproduce(tree, "--quick", "--study", "single_friction")
+    assert again.returncode == 0, again.stderr
+    assert json.loads((out / "single_friction/run.json").read_text())["code_fingerprint"] != "0" * 16
+    # the AR-order study run with --set into its folder: refused, left alone
+    subprocess.run([EXE, "sweep", "scenarios/sweeps/fig19b_ar_order.yaml", "--set", "noise.variance=3",
+                    "--out", str(out / "fig19b_ar_order"), "--quiet", "--no-plots"], cwd=tree, check=True, timeout=120)
+    proc = _reproduce(tree, "--quick", "--study", "fig19b_ar_order")
+    assert proc.returncode == 1
+    assert "fig19b_ar_order: its scenario differs from the shipped file" in proc.stderr
+
+
+def test_the_exit_codes_are_the_clis():
+    from drillctl import cli
+    from drillctl.reproduce import command
+
+    assert (command.EXIT_RUN_FAILED, command.EXIT_BAD_INPUT, command.EXIT_INTERRUPTED) == \
+        (cli.EXIT_RUN_FAILED, cli.EXIT_BAD_INPUT, cli.EXIT_INTERRUPTED)
