@@ -5,7 +5,7 @@ BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 DEV     := $(VENV)/.installed-dev
 
-.PHONY: install run test test-slow paper sweeps bench same-numbers docs clean
+.PHONY: install run test test-slow paper sweeps reproduce reference bench same-numbers docs clean
 
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
@@ -48,6 +48,13 @@ sweeps: $(STAMP)   ## the Section 4.2/4.6 studies (Figs 6, 18a, 18b, 19a, 19b) i
 	  $(BIN)/drillctl sweep $$f --jobs $(JOBS) --no-progress || status=$$?; done; \
 	$(BIN)/drillctl report --readme README.md || status=$$?; \
 	$(BIN)/python scripts/gen_docs.py || status=$$?; exit $$status
+
+reproduce: $(STAMP)  ## every study (4.1-4.7) into results/reproduction/, then REPORT.md and REPORT.html; exit 1 when a claim moved from results/reference/
+	$(BIN)/drillctl reproduce --jobs $(JOBS)
+
+reference: $(STAMP)  ## rewrite the expected values results/reference/reproduce{,-quick}.json from this code (review the diff)
+	$(BIN)/drillctl reproduce --jobs $(JOBS) --update-reference
+	$(BIN)/drillctl reproduce --quick --jobs $(JOBS) --update-reference
 
 bench: $(DEV)      ## performance benchmarks: prints a table, writes results/benchmarks/latest.json
 	$(BIN)/python benchmarks/run.py --readme README.md

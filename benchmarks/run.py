@@ -451,6 +451,7 @@ def main(argv=None) -> int:
     ap.add_argument("--skip-paper", action="store_true", help="do not time make paper")
     ap.add_argument("--skip-sweep", action="store_true", help="do not time the sweep throughput")
     ap.add_argument("--skip-sweeps", action="store_true", help="do not time make sweeps (Figs 6, 18, 19)")
+    ap.add_argument("--skip-reproduce", action="store_true", help="do not time make reproduce")
     ap.add_argument("--sweeps-jobs1", action="store_true",
                     help="also time make sweeps with JOBS=1 (the 2-worker baseline on the real studies; +1-2 min)")
     ap.add_argument("--out", type=Path, default=ROOT / "results" / "benchmarks" / "latest.json")
@@ -467,6 +468,9 @@ def main(argv=None) -> int:
         sections.append(("sweep", lambda: bench_sweep(args.quick)))
     if not args.skip_paper:
         sections.append(("paper", lambda: bench_paper(not args.skip_sweeps, args.sweeps_jobs1)))
+    if not args.skip_reproduce:
+        from reproduce import bench_reproduce
+        sections.append(("reproduce", bench_reproduce))
     for name, fn in sections:
         t0 = time.perf_counter()
         print(f"[bench] {name} ...", file=sys.stderr, flush=True)

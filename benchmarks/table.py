@@ -93,6 +93,8 @@ def render(res: dict, paper_call_us: float) -> str:
     _accuracy(res, row)
     _processes(res, row)
     _paper(res, row)
+    from reproduce import reproduce_row
+    reproduce_row(res, row)
     lines.append("-" * 100)
     mach = res["machine"]
     lines.append(f"{mach['cpus']} CPUs, {mach['platform']}, python {mach['python']}, numpy {mach['numpy']}, "

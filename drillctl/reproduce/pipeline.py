@@ -105,7 +105,8 @@ def reproduce(out: Path | None = None, *, quick: bool = False, jobs: int | None 
         else:
             drift = compare_reference(ref, results, table)
         outcome = Outcome(states, results, figures, drift, ref)
-        outcome.files = write_reports(out, quick, list(states.values()), results, figures, str(ref), drift)
+        outcome.files = write_reports(out, quick, list(states.values()), results, figures, str(ref), drift,
+                                      table.defaults.agree)
     finally:
         lock.release()
     return outcome

@@ -61,12 +61,12 @@ _STUDY_HEAD = ["study", "section", "file", "folder", "results"]
 _CLAIM_HEAD = ["section", "claim", "quantity", "paper", "measured", "deviation", "verdict"]
 
 
-def _markdown(quick, states, results, figures, reference, drift) -> str:
+def _markdown(quick, states, results, figures, reference, drift, agree) -> str:
     out = [f"# {_title(quick)}", "", *_lead(quick, reference, drift), "", "## Studies", ""]
     out += _md_table(_STUDY_HEAD, _study_rows(states))
-    out += ["", "## Numbers and claims (SPEC §7)", "",
+    out += ["", "## Numbers and claims", "",
             "Deviation: measured / paper − 1 for each number the paper gives. Verdict: yes / partly / no "
-            "for a claim (its criterion is in the quantity); agrees / differs for a number (within 10 %).", ""]
+            f"for a claim (its criterion is in the quantity); agrees / differs for a number (within {agree:.0%}).", ""]
     out += _md_table(_CLAIM_HEAD, _claim_rows(results))
     if drift:
         out += ["", "### Differences from the expected values", ""] + [f"- {_cell(d)}" for d in drift]
@@ -95,7 +95,7 @@ def _html(out_dir: Path, quick, states, results, figures, reference, drift) -> s
              f"<style>{_CSS}</style></head><body>\n<h1>{html.escape(_title(quick))}</h1>\n"]
     parts += [f"<p>{html.escape(p)}</p>\n" for p in _lead(quick, reference, drift)]
     parts += ["<h2>Studies</h2>\n", _html_table(_STUDY_HEAD, _study_rows(states)),
-              "<h2>Numbers and claims (SPEC §7)</h2>\n", _html_table(_CLAIM_HEAD, _claim_rows(results))]
+              "<h2>Numbers and claims</h2>\n", _html_table(_CLAIM_HEAD, _claim_rows(results))]
     if drift:
         parts += ["<h3>Differences from the expected values</h3>\n<ul>"] + \
                  [f"<li>{html.escape(d)}</li>" for d in drift] + ["</ul>\n"]
@@ -113,9 +113,9 @@ def _html(out_dir: Path, quick, states, results, figures, reference, drift) -> s
 
 
 def write_reports(out_dir: Path, quick: bool, states: list[StudyState], results: list[ClaimResult],
-                  figures: list[FigureRow], reference: str, drift: list[str]) -> list[Path]:
+                  figures: list[FigureRow], reference: str, drift: list[str], agree: float) -> list[Path]:
     """Write ``out_dir/REPORT.md`` and ``out_dir/REPORT.html`` (atomically); their paths."""
     md, page = Path(out_dir) / "REPORT.md", Path(out_dir) / "REPORT.html"
-    write_text_atomic(md, _markdown(quick, states, results, figures, reference, drift))
+    write_text_atomic(md, _markdown(quick, states, results, figures, reference, drift, agree))
     write_text_atomic(page, _html(Path(out_dir), quick, states, results, figures, reference, drift))
     return [md, page]

@@ -1,5 +1,5 @@
 # What `drillctl reproduce` runs and what it holds the results against: every study of the paper
-# (Section 4), every figure with its caption, and every number and claim of SPEC §7, each written
+# (Section 4), every figure with its caption, and every number and claim of Section 4, each written
 # once. `drillctl reproduce` (drillctl/reproduce/) and the tests read this file; nothing else
 # states a paper value, a criterion or a tolerance of the reproduction.
 #
