@@ -15,9 +15,6 @@ from .table import ClaimEntry, Table
 
 __all__ = ["ClaimResult", "judge", "reference_path", "compare_reference", "write_reference"]
 
-#: verdicts that carry no measurement
-NOT_MEASURED = ("not available", "refused", "not measured", "not run", "error")
-
 
 @dataclass
 class ClaimResult:
@@ -44,7 +41,7 @@ def _unmeasured(claim: ClaimEntry, states: dict[str, StudyState]) -> tuple[str, 
         if not st.available:
             return f"study not available yet ({st.entry.file} does not exist)", "not available"
         if st.refused:
-            return f"refused: results/…/{sid}: {st.refused}", "refused"
+            return f"refused ({sid}/): {st.refused}", "refused"
         if st.data is None:
             return f"no results in {st.folder}", "not run"
     if claim.note:

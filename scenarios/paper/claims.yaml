@@ -33,7 +33,7 @@ studies:
   fig06_noise:
     section: "4.2"
     file: scenarios/sweeps/fig06_noise.yaml
-    quick: {g: [0, 50, 200], rep: [0, 1, 2, 3]}
+    quick: {g: [0, 50, 100, 200], rep: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]}
   fig18a_window:
     section: "4.6"
     file: scenarios/sweeps/fig18a_window.yaml
@@ -41,7 +41,7 @@ studies:
   fig18b_ts:
     section: "4.6"
     file: scenarios/sweeps/fig18b_ts.yaml
-    quick: {Ts: [0.003, 0.004, 0.0045, 0.005, 0.006, 0.007]}
+    quick: {Ts: [0.003, 0.004, 0.005, 0.0051, 0.006, 0.007]}
   fig19a_horizon:
     section: "4.6"
     file: scenarios/sweeps/fig19a_horizon.yaml
