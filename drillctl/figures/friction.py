@@ -26,7 +26,9 @@ def plot_friction_laws(laws: Sequence[tuple[str, FrictionLaw]], omega_d: float,
         w = np.linspace(-lim, lim, 2001)
         for i, (label, law) in enumerate(laws):
             ax.plot(w, law.torque_array(w), color=f"C{i}", lw=1.5, ls=("-", "--", "-.", ":")[i % 4], label=label)
-        ax.axvline(omega_d, color="0.4", ls=":", lw=1.0, label=f"ω_d = {omega_d:g} rad/s" if lim == span else None)
+        if abs(omega_d) <= lim:
+            ax.axvline(omega_d, color="0.4", ls=":", lw=1.0, label=f"ω_d = {omega_d:g} rad/s")
+        ax.set_xlim(-lim, lim)
         ax.set_xlabel("angular velocity ω [rad/s]")
         ax.set_ylabel("friction torque $T_F$ [N m]")
         ax.grid(alpha=0.3)
@@ -40,12 +42,13 @@ def plot_friction_laws(laws: Sequence[tuple[str, FrictionLaw]], omega_d: float,
 def plot_friction_torque(series: Mapping[str, tuple[np.ndarray, np.ndarray]],
                          path: str | os.PathLike[str], title: str) -> Path:
     """The measured disturbance T_F^ε(t) (20) [N m] of each labelled run, t [s], whole and
-    zoomed on the last half of the run."""
+    zoomed on the last half of the run; the first run is drawn on top."""
     fig = Figure(figsize=(9, 3.8))
     axes = fig.subplots(1, 2)
     for i, (label, (t, f)) in enumerate(series.items()):
         for ax, keep in zip(axes, (np.ones_like(t, bool), t >= t[-1] / 2)):
-            ax.plot(t[keep], f[keep], color=f"C{i}", lw=0.9, alpha=0.8, label=label)
+            ax.plot(t[keep], f[keep], color=f"C{i}", lw=0.9, alpha=0.8, label=label,
+                    zorder=len(series) - i)          # the first run on top: the quieter one stays visible
     for ax in axes:
         ax.set_xlabel("t [s]")
         ax.set_ylabel(r"$T_F^\varepsilon$ [N m]")

@@ -70,14 +70,16 @@ def run_4_4(res: dict[str, RunData], params: dict) -> dict[str, float]:
 
 
 def _sweep_evidence() -> dict[str, Callable]:
+    from . import evidence_more as m
     from . import evidence_sweeps as s
 
     return {"noise_sweep": s.noise_sweep, "window_sweep": s.window_sweep, "ts_sweep": s.ts_sweep,
-            "horizon_sweep": s.horizon_sweep, "ar_orders": s.ar_orders}
+            "horizon_sweep": s.horizon_sweep, "ar_orders": s.ar_orders, "spectrum": m.spectrum,
+            "elements": m.elements}
 
 
 #: evidence name (``evidence:`` of a claim) -> function; a claim whose evidence is not here is
-#: reported as not measured (Sections 4.5 and 4.7 add theirs when their studies exist)
+#: reported as not measured
 EVIDENCE: dict[str, Callable[[dict, dict], dict[str, float]]] = {
     "run_4_1": run_4_1, "run_4_2": run_4_2, "run_4_3": run_4_3, "run_4_4": run_4_4, **_sweep_evidence()}
 

@@ -125,16 +125,26 @@ def _scenario_study(st: StudyState, force: bool) -> None:
         st.failed = ", ".join(f"{k}: {v}" for k, v in bad.items())
 
 
-def quick_study(study, quick: dict[str, list]):
-    """``study`` with the values of its grid axes named in ``quick`` replaced (``--quick``)."""
+def quick_study(study, quick: dict[str, Any]):
+    """``study`` made coarse for ``--quick``: a key naming one of its grid axes replaces that
+    axis's values; any other key replaces that field of the study file (e.g. ``frequencies``
+    of a spectrum study), validated as the file's own."""
     spec = study.spec
-    names = [a.name for a in getattr(spec, "grid", [])]
-    unknown = sorted(set(quick) - set(names))
+    axes = [a.name for a in getattr(spec, "grid", [])]
+    fields = {k: v for k, v in quick.items() if k not in axes}
+    unknown = sorted(set(fields) - set(type(spec).model_fields))
     if unknown:
-        raise InputError(f"{study.source}: quick: no grid axis {', '.join(unknown)} (it has {', '.join(names)})")
-    grid = [a.model_copy(update={"values": list(quick[a.name]), "range": None}) if a.name in quick else a
-            for a in spec.grid]
-    return dataclasses.replace(study, spec=spec.model_copy(update={"grid": grid}))
+        raise InputError(f"{study.source}: quick: {', '.join(unknown)} is neither a grid axis "
+                         f"({', '.join(axes) or 'none'}) nor a field of a kind: {spec.kind} file")
+    data = {**spec.model_dump(), **fields}
+    if axes:
+        data["grid"] = [{**a.model_dump(), "values": list(quick[a.name]), "range": None} if a.name in quick
+                        else a.model_dump() for a in spec.grid]
+    try:
+        spec = type(spec).model_validate(data)
+    except ValueError as err:
+        raise InputError(f"{study.source}: quick: {err}") from None
+    return dataclasses.replace(study, spec=spec)
 
 
 def _foreign_sweep(folder: Path, study) -> str:

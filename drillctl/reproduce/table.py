@@ -26,12 +26,12 @@ class Defaults(StrictModel):
 
 
 class StudyEntry(StrictModel):
-    """A study: the shipped scenario (``kind`` of the file decides: scenario, sweep or
-    ar_prediction), and the grid reductions of ``--quick`` (axis name -> values)."""
+    """A study: the shipped scenario or study file (its ``kind`` decides how it runs), and what
+    ``--quick`` makes coarser: grid axis name -> its values, or a field of the file -> its value."""
 
     section: str
     file: str
-    quick: dict[str, list[float | int]] = {}
+    quick: dict[str, Any] = {}
 
 
 class FigureEntry(StrictModel):

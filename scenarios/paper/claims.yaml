@@ -47,8 +47,14 @@ studies:
     file: scenarios/sweeps/fig19a_horizon.yaml
     quick: {T_horizon: [0.1, 0.3, 0.4, 0.5, 0.6, 1.0, 2.0, 3.0]}
   fig19b_ar_order:     {section: "4.6", file: scenarios/sweeps/fig19b_ar_order.yaml}
-  spectrum:            {section: "4.5", file: scenarios/sweeps/fig16_17_spectrum.yaml}
-  elements:            {section: "4.7", file: scenarios/sweeps/fig21_elements.yaml}
+  spectrum:
+    section: "4.5"
+    file: scenarios/sweeps/fig16_17_spectrum.yaml
+    quick: {frequencies: {start: 0.1, stop: 20.0, num: 13, spacing: log}}
+  elements:
+    section: "4.7"
+    file: scenarios/sweeps/fig21_elements.yaml
+    quick: {elements: [1, 3, 11, 15]}
 
 figures:
   - fig: "3"
@@ -265,22 +271,36 @@ claims:
     paper: "≈ 2.4 rad near 0.8 s"
     paper_values: {peak: 2.4, t_peak: 0.8}
     measured: "{peak:.3g} rad at {t_peak:.3g} s"
-  # ---- 4.5 (Figs 16-17): waits for scenarios/sweeps/fig16_17_spectrum.yaml ---------------------
+  # ---- 4.5 (Figs 16-17): LQG/adaptive amplitude ratio of φ̇_b (= that of φ_b in steady state) --
   - id: "4.5 below 1 Hz"
     studies: [spectrum]
     evidence: spectrum
-    quantity: "amplitude ratio LQG / adaptive below 1 Hz"
-    paper: "adaptive 2–10× lower below 1 Hz"
+    quantity: "LQG/adaptive amplitude of φ̇₁, φ̇₃ below 1 Hz (yes: above 1 at every f < 1 Hz for both bodies; partly: for one)"
+    paper: "adaptive 2–10× lower below 1 Hz (10× for φ̇₁ at 0.1 Hz)"
+    paper_values: {r1_first: 10.0}
+    measured: "body 1: {r1_first:.3g} at {f_first:.2g} Hz, {r1_lo_min:.3g}…{r1_lo_max:.3g}; body 3: {r3_first:.3g}, {r3_lo_min:.3g}…{r3_lo_max:.3g}"
+    holds: {yes: "k_lo == 2", partly: "k_lo > 0"}
   - id: "4.5 body 1 in 1–2.5 Hz"
     studies: [spectrum]
     evidence: spectrum
-    quantity: "body 1 amplitudes in 1–2.5 Hz"
+    quantity: "1–2.5 Hz: LQG/adaptive of φ̇₁ (yes: below 1 somewhere in the band while φ̇₃'s stays ≥ 1 throughout)"
     paper: "LQG lower for body 1 in 1–2.5 Hz"
+    measured: "body 1 below 1 at {k1_below:.0f}/{n_mid:.0f} frequencies, min {r1_mid_min:.3g}; body 3 {r3_mid_min:.3g}…{r3_mid_max:.3g}"
+    holds: {yes: "k1_below > 0 and r3_mid_min >= 1"}
   - id: "4.5 above 10 Hz"
     studies: [spectrum]
     evidence: spectrum
-    quantity: "amplitudes above 10 Hz"
+    quantity: "above 10 Hz: max |LQG/adaptive − 1| of φ̇₁, φ̇₃ (yes: both < 0.1; partly: one)"
     paper: "equal above 10 Hz"
+    measured: "body 1: {dev1:.3g}; body 3: {dev3:.3g}"
+    holds: {yes: "dev1 < 0.1 and dev3 < 0.1", partly: "dev1 < 0.1 or dev3 < 0.1"}
+  - id: "4.5 closer body, larger gain"
+    studies: [spectrum]
+    evidence: spectrum
+    quantity: "geometric mean of LQG/adaptive below 1 Hz per body (yes: rises from body 0 to body 3)"
+    paper: "the closer the body to the disturbance, the better the improvement"
+    measured: "{gm0:.3g} / {gm1:.3g} / {gm2:.3g} / {gm3:.3g}"
+    holds: {yes: "gm_up == n_bodies - 1"}
   # ---- 4.6 ---------------------------------------------------------------------------------
   - id: "4.6 Fig 18a rises with N"
     studies: [fig18a_window]
@@ -357,17 +377,34 @@ claims:
     paper: "n > 3 no gain"
     measured: "a gain on {k_gain:.0f}/{n_win:.0f} windows"
     holds: {yes: "k_gain == 0", partly: "k_gain < n_win"}
-  # ---- 4.7 (Fig 21): waits for scenarios/sweeps/fig21_elements.yaml ---------------------------
+  # ---- 4.7 (Fig 21): Jx(m)/Jx(1) of the adaptive LQR, per variant of the study (segments or shaft
+  # reading x Q/m or Q normalised, in the order of scenarios/sweeps/fig21_elements.yaml) ----------
   - id: "4.7 peak at 3 elements"
     studies: [elements]
     evidence: elements
-    quantity: "Jx(3 elements) / Jx(1 element)"
-    paper: "≈ 150 % at 3 elements"
+    params: {peak: [1.4, 1.6], end: [1.15, 1.35], flat: 0.05}
+    quantity: "Jx(3)/Jx(1) per variant: segments Q/m / segments Q normalised / shaft Q/m / shaft Q normalised (yes: some variant peaks at m = 3, m ≤ 11, within 1.4–1.6)"
+    paper: "peaks ≈ 150 % of the 1-element value at 3 elements"
+    paper_values: {at3_0: 1.5, at3_1: 1.5, at3_2: 1.5, at3_3: 1.5}
+    measured: "{at3_0:.3g} / {at3_1:.3g} / {at3_2:.3g} / {at3_3:.3g}; largest at m = {mpeak_0:.0f} / {mpeak_1:.0f} / {mpeak_2:.0f} / {mpeak_3:.0f}"
+    holds: {yes: "k_peak > 0"}
   - id: "4.7 at 11 elements"
     studies: [elements]
     evidence: elements
-    quantity: "Jx(11 elements) / Jx(1 element)"
-    paper: "≈ 125 % at 11"
+    params: {peak: [1.4, 1.6], end: [1.15, 1.35], flat: 0.05}
+    quantity: "Jx(11)/Jx(1) per variant (yes: some variant within 1.15–1.35)"
+    paper: "≈ 125 % at 11 elements"
+    paper_values: {end_0: 1.25, end_1: 1.25, end_2: 1.25, end_3: 1.25}
+    measured: "{end_0:.3g} / {end_1:.3g} / {end_2:.3g} / {end_3:.3g}"
+    holds: {yes: "k_end > 0"}
+  - id: "4.7 flat beyond 11"
+    studies: [elements]
+    evidence: elements
+    params: {peak: [1.4, 1.6], end: [1.15, 1.35], flat: 0.05}
+    quantity: "|Jx(m_max)/Jx(11) − 1| per variant (yes: < 5 % for every variant; partly: some)"
+    paper: "more elements do not change Jx significantly"
+    measured: "m_max = {m_max:.0f}: {flat_0:.2%} / {flat_1:.2%} / {flat_2:.2%} / {flat_3:.2%}"
+    holds: {yes: "k_flat == n_var", partly: "k_flat > 0"}
   # ---- Section 3 ---------------------------------------------------------------------------
   - id: "3 control call"
     studies: []
