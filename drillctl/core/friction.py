@@ -11,11 +11,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["FrictionLaw", "FrictionSchedule", "STICK", "SLIP_POS", "SLIP_NEG", "STAGE_TOL",
-           "check_stage_starts", "bad_stage_start", "MAX_EXP_ARG"]
+__all__ = ["FrictionLaw", "Sinusoid", "FrictionSchedule", "STICK", "SLIP_POS", "SLIP_NEG", "DRIVEN",
+           "STAGE_TOL", "check_stage_starts", "bad_stage_start", "MAX_EXP_ARG"]
 
 # Friction modes of one body: inside the sticking band, or slipping in either direction.
 STICK, SLIP_POS, SLIP_NEG = 0, 1, -1
+#: the "mode" of a torque that is a function of time only (:class:`Sinusoid`): it never changes
+DRIVEN = 2
 
 #: the slipping branch is extended analytically past its own direction (see slip_branch), where
 #: its exponential grows; the integrator's trial nodes can land far out there before the mode
@@ -97,11 +99,65 @@ class FrictionLaw:
         slip = (self.T_C + (self.T_B - self.T_C) * np.exp(-self.c_v * a)) * np.sign(omega) + self.f_T * omega
         return np.where(a >= self.phi_c, slip, omega * self.stick_slope)
 
+    def torque_at(self, omega: float, t: float) -> float:
+        """T_F [N m] at angular velocity ``omega`` [rad/s]; the law does not depend on the time
+        ``t`` [s] (the common interface with :class:`Sinusoid`)."""
+        return self.torque(omega)
+
+    def operating_torque(self, omega_d: float) -> float:
+        """The torque the operating point of (13) carries at set-point speed ``omega_d``:
+        T_F(ω_d) [N m]."""
+        return self.torque(omega_d)
+
     def mode(self, omega: float) -> int:
         """Mode of a body moving at ``omega``: STICK inside the band, else the slip direction."""
         if abs(omega) < self.phi_c:
             return STICK
         return SLIP_POS if omega > 0 else SLIP_NEG
+
+
+@dataclass(frozen=True)
+class Sinusoid:
+    """A disturbance torque that is a function of time only: a sin(2π f t + phase) [N m]
+    (Section 4.5 drives model (4), without a friction law, with it on body 3).
+
+    It takes the place of a friction law in a stage and is measured like one; the operating
+    point carries its mean, 0, so the controllers see the whole sinusoid as disturbance.
+
+    Attributes
+    ----------
+    amplitude : a [N m].
+    frequency : f [Hz].
+    phase : [rad], at t = 0.
+    """
+
+    amplitude: float
+    frequency: float
+    phase: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("amplitude", "frequency", "phase"):
+            if not math.isfinite(getattr(self, name)):
+                raise ValueError(f"{name} must be finite")
+        if not self.frequency > 0:
+            raise ValueError(f"frequency must be > 0 Hz, got {self.frequency}")
+
+    @property
+    def omega(self) -> float:
+        """Angular frequency 2π f [rad/s]."""
+        return 2.0 * math.pi * self.frequency
+
+    def torque_at(self, omega: float, t: float) -> float:
+        """a sin(2π f t + phase) [N m] at time ``t`` [s], whatever the speed ``omega``."""
+        return self.amplitude * math.sin(self.omega * t + self.phase)
+
+    def operating_torque(self, omega_d: float) -> float:
+        """The mean of the sinusoid, 0 [N m]: the operating point does not follow it."""
+        return 0.0
+
+    def mode(self, omega: float) -> int:
+        """Always :data:`DRIVEN`: the torque has no friction modes."""
+        return DRIVEN
 
 
 @dataclass(frozen=True)
@@ -112,12 +168,12 @@ class FrictionSchedule:
     ----------
     body : index of the body the torque acts on (0 = motor side).
     t_starts : start time of each stage [s]; the first is 0, strictly increasing.
-    laws : the friction law of each stage.
+    laws : the friction law of each stage (or a :class:`Sinusoid` torque).
     """
 
     body: int
     t_starts: tuple[float, ...]
-    laws: tuple[FrictionLaw, ...]
+    laws: tuple[FrictionLaw | Sinusoid, ...]
 
     def __post_init__(self) -> None:
         if len(self.t_starts) != len(self.laws) or not self.laws:

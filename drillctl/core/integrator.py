@@ -19,6 +19,10 @@ by regula falsi (Illinois) on the exact solution of the sub-step, the state is t
 new side of the boundary, and integration restarts there in the new mode. Friction is
 continuous at |ω| = φ_c, so a mode change never makes the torque jump.
 
+A torque that depends on time only (:class:`~drillctl.core.friction.Sinusoid`, Section 4.5) is
+a mode of its own, DRIVEN, that never changes: its quadratic on a sub-step goes through its exact
+values at the three nodes (no iteration), and such sub-steps are taken by the Python path.
+
 Jx is integrated alongside by Simpson's rule on each sub-step (order 4).
 """
 from __future__ import annotations
@@ -29,11 +33,12 @@ from functools import lru_cache
 
 import numpy as np
 
-from .friction import SLIP_NEG, SLIP_POS, STICK, FrictionLaw
+from .friction import DRIVEN, SLIP_NEG, SLIP_POS, STICK, FrictionLaw, Sinusoid
 from .plant import Plant, expm
 from .stages import StageTable
 
-__all__ = ["HybridIntegrator", "PlantState", "IntegrationError", "check_substeps", "MAX_CONTRACTION"]
+__all__ = ["HybridIntegrator", "PlantState", "IntegrationError", "check_substeps", "MAX_CONTRACTION",
+           "MAX_PHASE_STEP"]
 
 _FIXED_POINT_ITERS = 4
 _MAX_EVENTS_PER_INTERVAL = 200
@@ -45,6 +50,10 @@ _SAME_STEP = 1e-9          # a step within this relative distance of h is taken 
 #: sub-steps where this exceeds MAX_CONTRACTION are refused: the iteration would not settle and
 #: the run would be garbage, not physics (the shipped scenarios: ≈ 5e-6)
 MAX_CONTRACTION = 0.5
+#: a sinusoidal torque is represented on each sub-step by the quadratic through its values at
+#: s = 0, h/2, h; its error is about (Ω h)³/125 of the amplitude. Sub-steps over which the
+#: phase Ω h exceeds this are refused (0.5 rad: 1e-3; the 4.5 study at 20 Hz: 0.13 rad, 2e-5)
+MAX_PHASE_STEP = 0.5
 
 
 def check_substeps(plant: Plant, frictions, Ts: float, substeps: int) -> None:
@@ -52,9 +61,17 @@ def check_substeps(plant: Plant, frictions, Ts: float, substeps: int) -> None:
     slipping branch of ``frictions`` (FrictionSchedules) on ``plant``, naming the sub-steps
     that would do."""
     worst, need = 0.0, substeps
+    h = Ts / substeps
     for fr in frictions:
         inertia = plant.inertias[fr.body]
         for law in fr.laws:
+            if isinstance(law, Sinusoid):
+                if law.omega * h > MAX_PHASE_STEP:
+                    raise ValueError(
+                        f"a sub-step of Ts/substeps = {h:g} s is too long for a {law.frequency:g} Hz sinusoid "
+                        f"(2 pi f h = {law.omega * h:.3g} rad > {MAX_PHASE_STEP}); use substeps >= "
+                        f"{int(math.ceil(Ts * law.omega / MAX_PHASE_STEP))}")
+                continue
             slope = law.c_v * abs(law.T_B - law.T_C) + law.f_T          # max |g'| [N m s/rad]
             factor = Ts / substeps * slope / inertia
             if factor > worst:
@@ -153,6 +170,8 @@ class HybridIntegrator:
             # that the propagators are computed once per mode and not once per interval.
             h = self.h
         x, modes, events = state.x, state.modes, state.events
+        # a torque driven by time is not in the compiled kernel: its sub-steps stay in Python
+        compiled = self.fast and DRIVEN not in modes
         J = 0.0
         t = t0
         noise = np.asarray(noise, dtype=float)
@@ -161,7 +180,7 @@ class HybridIntegrator:
         end = t1
         tol = 1e-15 * max(1.0, abs(end))
         while end - t > tol:
-            if self.fast:
+            if compiled:
                 x, t, dJ, status = self._advance_compiled(x, t, end, h, modes, laws, u, noise, xd0, vd)
                 J += dJ
                 if status == self._DONE:
@@ -174,7 +193,7 @@ class HybridIntegrator:
             else:
                 step = min(h, rest)
                 t_next = t + step
-            x_new, x_mid, coeffs, event = self._substep(x, step, modes, laws, w_const)
+            x_new, x_mid, coeffs, event = self._substep(x, t, step, modes, laws, w_const)
             if event is None:
                 J += self._simpson(x, x_mid, x_new, t, step, xd0, vd)
                 x, t = x_new, t_next
@@ -265,22 +284,30 @@ class HybridIntegrator:
         w2 = 2 * (a - 2 * b + c) / h ** 2
         return a, w1, 2 * w2
 
-    def _torques(self, omegas: np.ndarray, modes, laws, noise: np.ndarray) -> np.ndarray:
+    def _torques(self, omegas: np.ndarray, modes, laws, noise: np.ndarray, t: float) -> np.ndarray:
+        """The torques outside the linear part at speeds ``omegas`` and time ``t``: the noise,
+        the slipping branches and the driven (time-only) torques."""
         out = noise.copy()
         for j, (mode, law) in enumerate(zip(modes, laws)):
-            if mode != STICK:
+            if mode == DRIVEN:
+                out[j] += law.torque_at(float(omegas[j]), t)
+            elif mode != STICK:
                 out[j] += law.slip_branch(float(omegas[j]), mode)
         return out
 
-    def _substep(self, x, h, modes, laws, w_const):
-        """One collocation sub-step; returns x(h), x(h/2), the input coefficients and the first
-        node that left its mode's region (or None)."""
+    def _substep(self, x, t, h, modes, laws, w_const):
+        """One collocation sub-step from time ``t``; returns x(h), x(h/2), the input
+        coefficients and the first node that left its mode's region (or None)."""
         nx, p, m = self.nx, self.p, self.m
         E_half, E_full = self._propagators(modes, laws, h)
         u, noise = w_const[:1], w_const[1:]
-        T0 = self._torques(x[self.vel_idx], modes, laws, noise)
-        Ta = Tb = T0
-        slipping = any(md != STICK for md in modes)
+        om0 = x[self.vel_idx]
+        T0 = self._torques(om0, modes, laws, noise, t)
+        driven = DRIVEN in modes
+        # first guess at the nodes: the start's speeds (and the driven torques' own times)
+        Ta = self._torques(om0, modes, laws, noise, t + h / 2) if driven else T0
+        Tb = self._torques(om0, modes, laws, noise, t + h) if driven else T0
+        slipping = any(md in (SLIP_POS, SLIP_NEG) for md in modes)
         zeros_p = np.zeros(p)
         coeffs = np.concatenate([w_const[:1], T0, zeros_p, zeros_p])
         iters = _FIXED_POINT_ITERS if slipping else 1
@@ -293,8 +320,8 @@ class HybridIntegrator:
             om_full = E_full[vi] @ z0
             if not slipping:
                 break
-            Ta = self._torques(om_half, modes, laws, noise)
-            Tb = self._torques(om_full, modes, laws, noise)
+            Ta = self._torques(om_half, modes, laws, noise, t + h / 2)
+            Tb = self._torques(om_full, modes, laws, noise, t + h)
         z0 = np.concatenate([x, coeffs])
         x_half = E_half[:nx] @ z0
         x_full = E_full[:nx] @ z0
@@ -302,7 +329,9 @@ class HybridIntegrator:
         return x_full, x_half, coeffs, event
 
     def _outside(self, omega: float, mode: int, law: FrictionLaw) -> bool:
-        """Whether ω has left the region of ``mode``."""
+        """Whether ω has left the region of ``mode`` (a driven torque never does)."""
+        if mode == DRIVEN:
+            return False
         if mode == STICK:
             return abs(omega) > law.phi_c
         return mode * omega < law.phi_c

@@ -186,7 +186,7 @@ def reference(plant: Plant, omega_d: float, laws: tuple[FrictionLaw, ...],
     ----------
     plant : the chain.
     omega_d : set-point speed ω_d [rad/s].
-    laws : the friction law in force for each friction torque (it gives T_F(ω_d) [N m]).
+    laws : the law in force for each friction torque (it gives T_F(ω_d) [N m]; a sinusoid 0).
     friction_bodies : the body of each friction torque, in the order of ``laws``.
 
     Returns
@@ -195,7 +195,7 @@ def reference(plant: Plant, omega_d: float, laws: tuple[FrictionLaw, ...],
     """
     n = plant.n_bodies
     A, B, D = plant.matrices(friction_bodies)
-    f_d = np.array([law.torque(omega_d) for law in laws], dtype=float)
+    f_d = np.array([law.operating_torque(omega_d) for law in laws], dtype=float)
     v = np.zeros(2 * n + 1)
     v[:n] = omega_d
     # Known part of x_d(0): velocities at ω_d.

@@ -244,7 +244,7 @@ def simulate(problem: Problem, controller: Controller, design: Design | None = N
         stage = stages.at(tk)
         x = state.x
         noise = problem.noise.draw(rng, m) if k < K else no_noise
-        f = np.array([law.torque(x[i]) for law, i in zip(stage.laws, vel)]) - stage.ref.friction_d + noise
+        f = np.array([law.torque_at(x[i], tk) for law, i in zip(stage.laws, vel)]) - stage.ref.friction_d + noise
         eps = x - stage.ref.at(tk)                                      # ε = x − x_d(t_k) (16)
         c0 = clock()
         u = controller.step(eps, f, stage.ref.u_d)

@@ -17,9 +17,9 @@ __all__ = ["parse_scenario", "load_scenario", "json_schema", "scenario_errors"]
 
 def scenario_errors(source: str, err: ValidationError) -> str:
     """A scenario's validation errors as ``source: invalid scenario`` and one line per key path."""
-    from .models import CONTROLLER_KINDS
+    from .models import CONTROLLER_KINDS, STAGE_KINDS
 
-    return format_errors(source, err, "scenario", union_tags=CONTROLLER_KINDS)
+    return format_errors(source, err, "scenario", union_tags=(*CONTROLLER_KINDS, *STAGE_KINDS))
 
 
 def _check_mapping(data: Any, source: str) -> None:

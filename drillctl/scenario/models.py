@@ -15,12 +15,12 @@ from typing import Annotated, Any, Literal, Union
 
 import numpy as np
 import yaml
-from pydantic import Field, model_validator
+from pydantic import Discriminator, Field, Tag, model_validator
 
 from ..controllers import LQG, AdaptiveLQR, Controller, FiniteHorizonLQR, OpenLoop
 from ..controllers.adaptive import WARMUPS, check_window
 from ..controllers.lqg import READINGS
-from ..core.friction import FrictionLaw, FrictionSchedule, bad_stage_start
+from ..core.friction import FrictionLaw, FrictionSchedule, Sinusoid, bad_stage_start
 from ..core.plant import Plant, bad_friction_body
 from ..core.integrator import check_substeps
 from ..core.lqr import horizon_steps
@@ -28,7 +28,7 @@ from ..core.metrics import numeric_metric_names
 from ..core.simulate import NOISE_DISTRIBUTIONS, NoiseSpec, Problem, check_run_size
 from .yamlfile import FILE_NAME, StrictModel
 
-__all__ = ["Scenario", "PlantSpec", "FrictionSpec", "FrictionStageSpec", "NoiseSpecModel", "CostSpec",
+__all__ = ["Scenario", "PlantSpec", "FrictionSpec", "FrictionStageSpec", "SinusoidStageSpec", "STAGE_KINDS", "NoiseSpecModel", "CostSpec",
            "IntegratorSpec", "AdaptiveSpec", "LQGSpec", "LQRSpec", "OpenLoopSpec", "ControllerSpec"]
 
 _TABLE1 = Plant()
@@ -98,11 +98,38 @@ class FrictionStageSpec(StrictModel):
         return FrictionLaw(T_C=self.T_C, T_B=self.T_B, c_v=self.c_v, f_T=self.f_T, phi_c=self.phi_c)
 
 
+class SinusoidStageSpec(StrictModel):
+    """A torque a sin(2 pi f t + phase) in place of the friction law, active from ``t_start``
+    (Section 4.5); measured like a friction torque, with mean 0 at the operating point."""
+
+    t_start: NonNegFloat = Field(0.0, description="start of the stage [s]")
+    kind: Literal["sinusoid"]
+    amplitude: float = Field(..., allow_inf_nan=False, description="a [N m]")
+    frequency: PosFloat = Field(..., description="f [Hz]")
+    phase: float = Field(0.0, allow_inf_nan=False, description="phase at t = 0 [rad]")
+
+    def build(self) -> Sinusoid:
+        return Sinusoid(amplitude=self.amplitude, frequency=self.frequency, phase=self.phase)
+
+
+def _stage_kind(v: Any) -> str:
+    """The stage's ``kind``; a stage without one is the friction law (1)."""
+    return v.get("kind", "stribeck") if isinstance(v, dict) else getattr(v, "kind", "stribeck")
+
+
+#: the ``kind`` of every friction stage
+STAGE_KINDS = ("stribeck", "sinusoid")
+StageSpec = Annotated[Union[Annotated[FrictionStageSpec, Tag("stribeck")],
+                            Annotated[SinusoidStageSpec, Tag("sinusoid")]],
+                     Discriminator(_stage_kind, custom_error_type="stage_kind",
+                                   custom_error_message="Input should be 'stribeck' (the default) or 'sinusoid'")]
+
+
 class FrictionSpec(StrictModel):
     """A friction torque on one body, switched in time between stages."""
 
     body: Annotated[int, Field(ge=0)] = Field(..., description="index of the body (0 = motor side)")
-    stages: list[FrictionStageSpec] = Field(..., min_length=1)
+    stages: list[StageSpec] = Field(..., min_length=1)
 
     @model_validator(mode="after")
     def _stages(self):
@@ -281,6 +308,8 @@ class Scenario(StrictModel):
                 if st.t_start >= self.duration:
                     out.append(f"{where}.t_start = {st.t_start:g} s is not before the end of the run "
                                f"({self.duration:g} s): the stage never acts")
+                if st.kind != "stribeck":
+                    continue
                 if st.T_B < 0 or st.T_C < 0:
                     out.append(f"{where}: a negative friction torque (T_C = {st.T_C:g}, T_B = {st.T_B:g} N m)")
                 elif st.T_B < st.T_C:

@@ -158,7 +158,7 @@ def format_errors(source: str, err: ValidationError, what: str = "scenario", *,
             head = re.match(r"^([A-Za-z_][A-Za-z0-9_]*(?:\.[A-Za-z0-9_]+)*): (.*)$", msg, re.S)
             if head:
                 loc, msg = loc + head.group(1).split("."), head.group(2)
-        if e["type"] in ("union_tag_invalid", "union_tag_not_found"):
+        if e["type"] in ("union_tag_invalid", "union_tag_not_found", "stage_kind"):
             loc, msg = (["kind"], f"{msg} ({tags})") if tags and not loc else (loc + ["kind"], msg)
         lines.append(f"  {'.'.join(loc) or '(top level)'}: {msg}")
     return "\n".join(lines)
