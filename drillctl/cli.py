@@ -117,7 +117,7 @@ def validate(files: List[Path] = typer.Argument(..., metavar="FILE...", help="Sc
              set_: List[str] = typer.Option([], "--set", "-s", metavar="PATH=VALUE", help=_SET_HELP)):
     """Check scenario and sweep files without running them (exit 2 if one is invalid).
 
-    A sweep file (one with kind: sweep or kind: ar_prediction) is checked with its base scenario
+    A sweep file (kind: sweep, ar_prediction or spectrum) is checked with its base scenario
     and every point it expands to (a point the scenario validator would reject fails the check);
     warnings are printed but do not fail it.
     """
@@ -127,7 +127,7 @@ def validate(files: List[Path] = typer.Argument(..., metavar="FILE...", help="Sc
     for path in files:
         try:
             data = read_yaml(path)
-            if isinstance(data, dict) and data.get("kind") in ("sweep", "ar_prediction"):
+            if isinstance(data, dict) and data.get("kind") in ("sweep", "ar_prediction", "spectrum"):
                 typer.echo(_validate_study(path, set_))
                 continue
             scn = load_scenario(path, set_)
@@ -158,7 +158,8 @@ def _validate_study(path: Path, set_: List[str]) -> str:
                   for p in plan.invalid[:5]]
         lines += [f"  ... and {len(plan.invalid) - 5} more"] if len(plan.invalid) > 5 else []
         raise InputError("\n".join(lines))
-    return f"{path}: ok, sweep ({study.name}, {len(plan.points)} points, base {study.base_path})"
+    what = "sweep" if study.spec.kind == "sweep" else f"{study.spec.kind} study"
+    return f"{path}: ok, {what} ({study.name}, {len(plan.points)} points, base {study.base_path})"
 
 
 @app.command()
@@ -344,7 +345,7 @@ def schema():
 
 
 @app.command()
-def sweep(file: Path = typer.Argument(..., metavar="FILE", help="Sweep YAML file (kind: sweep or kind: ar_prediction)."),
+def sweep(file: Path = typer.Argument(..., metavar="FILE", help="Sweep YAML file (kind: sweep, ar_prediction or spectrum)."),
           out: Optional[Path] = typer.Option(None, "--out", "-o", metavar="DIR",
                                              help="Output folder [default: results/sweeps/<sweep name>]."),
           jobs: Optional[int] = typer.Option(None, "--jobs", "-j", min=1, metavar="N",
@@ -419,7 +420,7 @@ def _print_result(result, quiet: bool) -> None:
 
 def _print_plan(plan, todo: list, out_dir: Path) -> None:
     """What a sweep will do: its points and axes, what is done, what will run."""
-    spec = plan.study.spec
+    spec = plan.study.sweep
     axes = " x ".join(f"{a.name} ({len(a.points())})" for a in spec.grid)
     zips = " x ".join("zip(" + ", ".join(a.name for a in z.axes) + f") ({len(z.axes[0].points())})"
                       for z in spec.zip)

@@ -28,7 +28,7 @@ def _check_mapping(data: Any, source: str) -> None:
         raise ScenarioError(f"{source}: the file is empty (a scenario is a mapping of keys)")
     if not isinstance(data, dict):
         raise ScenarioError(f"{source}: a scenario must be a mapping of keys, got {type(data).__name__}")
-    if data.get("kind") in ("sweep", "ar_prediction"):
+    if data.get("kind") in ("sweep", "ar_prediction", "spectrum"):
         raise ScenarioError(f"{source}: a study file (kind: {data['kind']}), not a scenario: run it with "
                             f"drillctl sweep {source}")
 

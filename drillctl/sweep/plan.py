@@ -181,7 +181,7 @@ class _Resolver:
 
 def _make_point(index: int, values: dict[str, Any], study: Study, derived, resolver: _Resolver,
                 controllers: tuple[str, ...]) -> Point:
-    spec = study.spec
+    spec = study.sweep
     error = _derive(values, derived)
     overrides: dict[str, Any] = {}              # path -> value, set on the base scenario
     free: dict[str, Any] = {}                   # values without a path (still part of the id)
@@ -210,8 +210,9 @@ def plan_sweep(study: Study, out_dir: str | os.PathLike[str]) -> SweepPlan:
     of the file (:class:`SweepError`); a value the scenario validator rejects, or a derived
     value that cannot be computed, makes only that point invalid.
     """
-    spec = study.spec
-    assert isinstance(spec, SweepSpec)
+    spec = study.sweep
+    if spec is None:
+        raise SweepError(f"{study.source}: a kind: {study.spec.kind} study is not a sweep")
     controllers = tuple(spec.controllers or [c.name for c in study.base.controllers])
     resolver = _Resolver(study, spec.set_by())
     derived = [(d, d.compiled()) for d in spec.derived]

@@ -43,11 +43,15 @@ class PointTask:
     overrides: dict = field(default_factory=dict)
     seed: int | None = None
     scenario_sha: str = ""
+    analysis: dict = field(default_factory=dict)
 
     @classmethod
     def of(cls, plan: SweepPlan, p: Point) -> "PointTask":
+        analysis = {}
+        if plan.study.spec.kind == "spectrum":      # steady-state amplitudes on the window
+            analysis = {"kind": "spectrum", "frequency": p.values["frequency"], "t_from": p.values["t_measure"]}
         return cls(p.point_id, p.index, p.scenario, plan.controllers, str(plan.study.source),
-                   plan.study.name, p.values, p.overrides, p.seed, p.scenario_sha)
+                   plan.study.name, p.values, p.overrides, p.seed, p.scenario_sha, analysis)
 
 
 @dataclass
@@ -105,6 +109,12 @@ def write_point(out_dir: str | os.PathLike[str], task: PointTask, outcome: Point
                       point_values=canonical_json(task.values))
     write_traces(d / "traces.h5", outcome.traces, problem.plant, problem.friction_bodies, root)
     df = summary_table(scn.name, outcome.traces, problem.plant)
+    if task.analysis.get("kind") == "spectrum":
+        from ..studies.spectrum import amplitude_columns
+
+        amps = pd.DataFrame([amplitude_columns(outcome.traces[c], problem.plant, task.analysis["frequency"],
+                                               task.analysis["t_from"]) for c in df["controller"]])
+        df = pd.concat([df, amps], axis=1)
     df["message"] = [outcome.traces[c].message.splitlines()[0] if outcome.traces[c].message else ""
                      for c in df["controller"]]
     df["wall_s"] = outcome.wall_s

@@ -24,6 +24,7 @@ from .engines import ENGINES, DaskEngine, cpu_count, run_engine
 from .plan import SweepPlan, point_dir, read_point_meta
 from .point import PointRecord, PointTask
 from .spec import SweepSpec
+from .spectrum import SpectrumSpec, write_spectrum
 from .study import Study
 
 __all__ = ["SweepResult", "run_sweep", "collect_summary", "default_out_dir", "write_sweep_json",
@@ -247,10 +248,14 @@ def run_sweep(plan: SweepPlan, *, jobs: int | None = None, engine: str = "local"
         if isinstance(runner, DaskEngine):
             runner.close()
         lock.release()
-    if plots and isinstance(plan.study.spec, SweepSpec):
+    spec = plan.study.spec
+    if plots and isinstance(spec, SweepSpec):
         from ..figures.sweep import plot_sweep
-        for ps in plan.study.spec.plots:
+        for ps in spec.plots:
             result.files.append(plot_sweep(result.summary, ps, plan.out_dir / ps.file,
-                                           ps.title or plan.study.spec.description or plan.study.name))
+                                           ps.title or spec.description or plan.study.name))
+    if isinstance(spec, SpectrumSpec) and not result.summary.empty:
+        result.files += write_spectrum(result.summary, spec, plan.out_dir,
+                                       spec.description or plan.study.name, plots)
     interrupts.finished()
     return result

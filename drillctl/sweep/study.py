@@ -2,8 +2,10 @@
 base scenario, and the overrides applied to that base.
 
 Each study kind owns its schema: ``kind: sweep`` is :class:`drillctl.sweep.spec.SweepSpec`,
-``kind: ar_prediction`` (Fig 19b) is :class:`drillctl.studies.ar_prediction.ARPredictionSpec`.
-A new study kind adds its spec to :data:`StudySpec` and nothing else here.
+``kind: ar_prediction`` (Fig 19b) is :class:`drillctl.studies.ar_prediction.ARPredictionSpec`,
+``kind: spectrum`` (Figs 16-17) is :class:`drillctl.sweep.spectrum.SpectrumSpec`, which runs as
+the sweep its ``to_sweep`` gives (:attr:`Study.sweep`). A new study kind adds its spec to
+:data:`StudySpec` and its checks to :func:`_check_study`.
 """
 from __future__ import annotations
 
@@ -20,11 +22,13 @@ from ..scenario import Scenario, parse_override, parse_scenario, read_yaml, set_
 from ..scenario.yamlfile import StrictModel, format_errors
 from ..studies.ar_prediction import ARPredictionSpec
 from .spec import SweepSpec
+from .spectrum import SpectrumSpec
 
-__all__ = ["StudySpec", "Study", "load_study"]
+__all__ = ["StudySpec", "Study", "load_study", "STUDY_KINDS"]
 
-StudySpec = Annotated[Union[SweepSpec, ARPredictionSpec], Field(discriminator="kind")]
-_KINDS = ("sweep", "ar_prediction")
+StudySpec = Annotated[Union[SweepSpec, ARPredictionSpec, SpectrumSpec], Field(discriminator="kind")]
+#: the ``kind`` of every study file
+STUDY_KINDS = ("sweep", "ar_prediction", "spectrum")
 
 
 class _StudyFile(StrictModel):
@@ -44,18 +48,21 @@ class Study:
     base_data : the base scenario as read, with the file's ``set`` and the ``--set`` overrides.
     fixed : the overrides applied to the base, path -> value, in order (part of every point id).
     base : the validated base scenario.
+    sweep : the sweep that runs it (the spec itself for ``kind: sweep``; None for a study that
+        is not a sweep).
     """
 
-    spec: SweepSpec | ARPredictionSpec
+    spec: SweepSpec | ARPredictionSpec | SpectrumSpec
     source: Path
     name: str
     base_path: Path
     base_data: dict
     fixed: dict[str, Any]
     base: Scenario
+    sweep: SweepSpec | None = None
 
 
-def _read_spec(source: Path) -> SweepSpec | ARPredictionSpec:
+def _read_spec(source: Path) -> SweepSpec | ARPredictionSpec | SpectrumSpec:
     try:
         data = read_yaml(source)
     except ScenarioError as err:
@@ -65,8 +72,8 @@ def _read_spec(source: Path) -> SweepSpec | ARPredictionSpec:
     try:
         return _StudyFile.model_validate({"study": data}).study
     except ValidationError as err:
-        tags = " or ".join(f"kind: {k}" for k in _KINDS)
-        raise SweepError(format_errors(str(source), err, "sweep file", drop=("study", *_KINDS),
+        tags = " or ".join(f"kind: {k}" for k in STUDY_KINDS)
+        raise SweepError(format_errors(str(source), err, "sweep file", drop=("study", *STUDY_KINDS),
                                        tags=tags)) from None
 
 
@@ -75,7 +82,7 @@ def _fixed_overrides(spec, overrides: list[str] | None) -> dict[str, Any]:
     the file already sets (its ``set``, an axis, a derived value, the points' noise seeds) is an
     error: it would be ignored, or silently win over the file."""
     fixed: dict[str, Any] = dict(spec.set)
-    set_by = spec.set_by() if isinstance(spec, SweepSpec) else {}
+    set_by = spec.set_by() if isinstance(spec, (SweepSpec, SpectrumSpec)) else {}
     set_by.update({k: f"set.{k}" for k in spec.set})
     for item in overrides or []:
         try:
@@ -84,15 +91,39 @@ def _fixed_overrides(spec, overrides: list[str] | None) -> dict[str, Any]:
             raise SweepError(str(err)) from None
         if key in set_by:
             why = ("the points' noise seeds derive from the sweep's seed: change `seed:` in the file"
-                   if key == "noise.seed" and isinstance(spec, SweepSpec) else "remove one of the two")
+                   if key == "noise.seed" and isinstance(spec, (SweepSpec, SpectrumSpec))
+                   else "remove one of the two")
             raise SweepError(f"--set {key}: this field is set by the sweep file's {set_by[key]}; {why}")
         fixed[key] = value                      # a repeated --set: the last wins, as for run
     return fixed
 
 
+def _check_spectrum(spec: SpectrumSpec, source: Path, base_path: Path, base: Scenario) -> None:
+    names = [c.name for c in base.controllers]
+    for i, c in enumerate(spec.controllers or []):
+        if c not in names:
+            raise SweepError(f"{source}: controllers.{i}: no controller {c!r} in {base_path} (it has {names})")
+    run = spec.controllers or names
+    for i, c in enumerate(spec.ratio):
+        if c not in run:
+            raise SweepError(f"{source}: ratio.{i}: {c!r} is not run by this study (it runs {run})")
+    if spec.friction >= len(base.friction) or spec.stage >= len(base.friction[spec.friction].stages):
+        raise SweepError(f"{source}: friction/stage: {base_path} has no friction.{spec.friction}.stages."
+                         f"{spec.stage}")
+    if base.friction[spec.friction].stages[spec.stage].kind != "sinusoid":
+        raise SweepError(f"{source}: stage: friction.{spec.friction}.stages.{spec.stage} of {base_path} "
+                         "is not of kind sinusoid")
+    n = len(base.plant.inertias)
+    for i, fig in enumerate(spec.figures):
+        if fig.body >= n:
+            raise SweepError(f"{source}: figures.{i}.body: body {fig.body} is not in the chain of {n} bodies")
+
+
 def _check_controllers(spec, source: Path, base_path: Path, base: Scenario) -> None:
     names = [c.name for c in base.controllers]
-    if isinstance(spec, SweepSpec):
+    if isinstance(spec, SpectrumSpec):
+        _check_spectrum(spec, source, base_path, base)
+    elif isinstance(spec, SweepSpec):
         for i, c in enumerate(spec.controllers or []):
             if c not in names:
                 raise SweepError(f"{source}: controllers.{i}: no controller {c!r} in {base_path} "
@@ -130,5 +161,6 @@ def load_study(path: str | os.PathLike[str], overrides: list[str] | None = None)
     except ScenarioError as err:
         raise SweepError(str(err)) from None
     _check_controllers(spec, source, base_path, base)
+    sweep = spec if isinstance(spec, SweepSpec) else spec.to_sweep(base.Ts) if isinstance(spec, SpectrumSpec) else None
     return Study(spec=spec, source=source, name=spec.name or source.stem, base_path=base_path,
-                 base_data=base_data, fixed=fixed, base=base)
+                 base_data=base_data, fixed=fixed, base=base, sweep=sweep)
