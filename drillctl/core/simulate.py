@@ -12,6 +12,7 @@ from .contract import Controller, Design
 from .friction import FrictionSchedule
 from .integrator import HybridIntegrator, check_substeps
 from .plant import Plant, discretise
+from .refined import Refinement
 from .stages import StageTable
 
 __all__ = ["Problem", "NoiseSpec", "Trace", "simulate", "design_for", "DIVERGED_ERROR",
@@ -86,6 +87,10 @@ class Problem:
     R : control weight [1/V²].
     noise : friction noise.
     substeps : integrator sub-steps per sampling interval.
+    refined : when set, the plant simulated is ``refined.plant`` (Section 4.7): ``plant``,
+        the friction bodies and Q are then the model's, the one the controller is designed on
+        and receives the state of, and the trace records; Jx weighs the simulated state by
+        ``refined.Q``.
     """
 
     plant: Plant
@@ -97,6 +102,7 @@ class Problem:
     R: float
     noise: NoiseSpec = field(default_factory=NoiseSpec)
     substeps: int = 5
+    refined: Refinement | None = None
 
     @property
     def friction_bodies(self) -> tuple[int, ...]:
@@ -112,6 +118,16 @@ class Problem:
         """The friction stages and their operating points (a fresh lookup table)."""
         return StageTable(self.plant, self.omega_d, self.frictions)
 
+    def simulated(self) -> tuple[Plant, tuple[FrictionSchedule, ...], np.ndarray, np.ndarray | None]:
+        """(plant, frictions, Q of Jx, index of the model's state in its state or None) of the
+        plant that is integrated: the problem's own, or the refined string's."""
+        r = self.refined
+        if r is None:
+            return self.plant, self.frictions, self.Q, None
+        frictions = tuple(FrictionSchedule(body=r.node_of_body[fr.body], t_starts=fr.t_starts, laws=fr.laws)
+                          for fr in self.frictions)
+        return r.plant, frictions, r.Q, r.measure
+
 
 @dataclass
 class Trace:
@@ -120,8 +136,9 @@ class Trace:
     Attributes
     ----------
     t : sample times [s].
-    x : plant state [rad, rad/s, N m].
-    eps : error ε = x − x_d [rad, rad/s, N m].
+    x : plant state [rad, rad/s, N m] (of a refined string: where the model's bodies are,
+        the state the controller receives; see :attr:`Problem.refined`).
+    eps : error ε = x − x_d [rad, rad/s, N m], the same entries as ``x``.
     u : voltage applied on [t_k, t_{k+1}) [V]; the last entry is what the controller asks at T.
     f : measured disturbance T_F^ε per friction [N m].
     Jx : cumulative ∫ εᵀQε dt (44) [rad² s + rad²/s for Q = diag(I, 0)].
@@ -225,17 +242,18 @@ def simulate(problem: Problem, controller: Controller, design: Design | None = N
     The :class:`Trace` of samples 0..K, t_k = k Ts; a run whose error exceeds
     :data:`DIVERGED_ERROR` or goes non-finite stops there with status ``diverged``.
     """
-    plant, Ts, K = problem.plant, problem.Ts, problem.n_samples
-    m = len(problem.frictions)
+    Ts, K = problem.Ts, problem.n_samples
+    plant, frictions, Q, measure = problem.simulated()
+    m = len(frictions)
     controller.reset(design or design_for(problem))
-    check_substeps(plant, problem.frictions, Ts, problem.substeps)
-    integ = HybridIntegrator(plant, problem.friction_bodies, Ts, problem.substeps, problem.Q,
+    check_substeps(plant, frictions, Ts, problem.substeps)
+    integ = HybridIntegrator(plant, tuple(fr.body for fr in frictions), Ts, problem.substeps, Q,
                              fast=fast_integrator)
-    stages = problem.stages()
+    stages = StageTable(plant, problem.omega_d, frictions)
     rng = np.random.default_rng(problem.noise.seed)
-    rec = _Recorder(K, Ts, plant.n_states, m, controller.info_fields)
+    rec = _Recorder(K, Ts, problem.plant.n_states, m, controller.info_fields)
     state = integ.initial_state(np.zeros(plant.n_states), stages.at(0.0).laws)
-    vel = [plant.velocity_index(b) for b in problem.friction_bodies]
+    vel = [plant.velocity_index(fr.body) for fr in frictions]
     no_noise = np.zeros(m)
     clock = time.perf_counter_ns
     status, message, last = "ok", "", K
@@ -246,9 +264,10 @@ def simulate(problem: Problem, controller: Controller, design: Design | None = N
         noise = problem.noise.draw(rng, m) if k < K else no_noise
         f = np.array([law.torque_at(x[i], tk) for law, i in zip(stage.laws, vel)]) - stage.ref.friction_d + noise
         eps = x - stage.ref.at(tk)                                      # ε = x − x_d(t_k) (16)
+        x_seen, eps_seen = (x, eps) if measure is None else (x[measure], eps[measure])
         c0 = clock()
-        u = controller.step(eps, f, stage.ref.u_d)
-        rec.sample(k, x, eps, u, f, clock() - c0, controller.info(), state.modes)
+        u = controller.step(eps_seen, f, stage.ref.u_d)
+        rec.sample(k, x_seen, eps_seen, u, f, clock() - c0, controller.info(), state.modes)
         if k == K:
             break
         message = _divergence(u, x, eps, tk)

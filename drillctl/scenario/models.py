@@ -22,6 +22,7 @@ from ..controllers.adaptive import WARMUPS, check_window
 from ..controllers.lqg import READINGS
 from ..core.friction import FrictionLaw, FrictionSchedule, Sinusoid, bad_stage_start
 from ..core.plant import Plant, bad_friction_body
+from ..core.refined import INTERIOR_Q, MAX_ELEMENTS, READINGS as REFINE_READINGS, Refinement, refine
 from ..core.integrator import check_substeps
 from ..core.lqr import horizon_steps
 from ..core.metrics import numeric_metric_names
@@ -55,9 +56,11 @@ PosFloatOrInf = Annotated[float, Field(gt=0)]   # .inf allowed (switches a guard
 
 
 class PlantSpec(StrictModel):
-    """The lumped chain with its DC motor (Section 2); defaults are Table 1."""
+    """The lumped chain with its DC motor (Section 2); defaults are Table 1. With ``kind:
+    refined_chain`` the chain given is the controller's model and the plant simulated has its
+    interior split into ``elements`` elements (Section 4.7, :mod:`drillctl.core.refined`)."""
 
-    kind: Literal["lumped_chain"] = "lumped_chain"
+    kind: Literal["lumped_chain", "refined_chain"] = "lumped_chain"
     inertias: list[PosFloat] = Field(list(_TABLE1.inertias), min_length=2,
                                      description="I_0..I_{n-1} [kg m^2]")
     stiffness: list[PosFloat] = Field(list(_TABLE1.stiffness), description="k_1..k_{n-1} [N m/rad]")
@@ -66,6 +69,14 @@ class PlantSpec(StrictModel):
     L: PosFloat = Field(_TABLE1.L, description="armature inductance [H]")
     K_e: PosFloat = Field(_TABLE1.K_e, description="motor constant [N m/A]")
     u_max: PosFloat = Field(_TABLE1.u_max, description="voltage limit [V]")
+    elements: Annotated[int, Field(ge=1, le=MAX_ELEMENTS)] = Field(
+        1, description="refined_chain: elements of the interior string (1 = the model itself)")
+    reading: Literal[REFINE_READINGS] = Field(
+        "segments", description="refined_chain: segments (every spring split in m) or shaft (I1-k2-I2 "
+                                "split, k1 and k3 kept); see docs/model.md")
+    interior_q: Literal[INTERIOR_Q] = Field(
+        "per_element", description="refined_chain: the interior nodes' entries of Q divided by m "
+                                   "(per_element, the paper's words) or summing to the model's (normalised)")
 
     @model_validator(mode="after")
     def _chain(self):
@@ -75,7 +86,20 @@ class PlantSpec(StrictModel):
             n = len(self.inertias)
             field = "stiffness" if len(self.stiffness) != n - 1 else "damping" if len(self.damping) != n - 1 else ""
             raise ValueError(f"{field}: {err}" if field else str(err)) from None
+        if self.kind == "lumped_chain" and (self.elements != 1 or {"reading", "interior_q"} & self.model_fields_set):
+            raise ValueError("elements: elements, reading and interior_q need kind: refined_chain")
+        if self.kind == "refined_chain":
+            try:
+                self.refine(np.eye(2 * len(self.inertias) + 1))
+            except ValueError as err:
+                raise ValueError(f"reading: {err}") from None
         return self
+
+    def refine(self, Q: np.ndarray) -> Refinement | None:
+        """The refined string simulated in place of the model (None for a lumped chain)."""
+        if self.kind != "refined_chain":
+            return None
+        return refine(self.build(), self.elements, self.reading, Q, self.interior_q)
 
     def build(self) -> Plant:
         return Plant(inertias=tuple(self.inertias), stiffness=tuple(self.stiffness),
@@ -333,7 +357,7 @@ class Scenario(StrictModel):
                        omega_d=self.omega_d, Ts=self.Ts, duration=self.duration, Q=self.Q(),
                        R=self.cost.R, noise=NoiseSpec(self.noise.variance, self.noise.distribution,
                                                       self.noise.seed),
-                       substeps=self.integrator.substeps)
+                       substeps=self.integrator.substeps, refined=self.plant.refine(self.Q()))
 
     def build_controllers(self) -> list[Controller]:
         return [c.build() for c in self.controllers]
