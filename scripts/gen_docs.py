@@ -617,11 +617,11 @@ def studies_blocks(readme: str) -> dict[str, str]:
     paper = _rows(_block(readme, "paper-table"))
     sweep = _rows(_block(readme, "sweep-table"))
     blocks = {}
-    for study in ("4.1", "4.2", "4.3", "4.4", "4.6"):
+    for study in ("4.1", "4.2", "4.3", "4.4", "4.5", "4.6", "4.7"):
         rows = [r for r in paper if r[0] == study] + [r for r in sweep if r[0].split(" ")[0] == study]
         if not rows:
             blocks[f"study-{study}"] = ("No measured numbers in README.md yet: `make paper` (Sections "
-                                        "4.1-4.4) and `make sweeps` (4.2, 4.6) write them.\n")
+                                        "4.1-4.4) and `make sweeps` (4.2, 4.5, 4.6, 4.7) write them.\n")
             continue
         body = ["| study | quantity | paper | measured | claim holds |", "|---|---|---|---|---|"]
         body += ["| " + " | ".join(r) + " |" for r in rows]

@@ -36,6 +36,13 @@ CHOICES: tuple[tuple[str, str, tuple[str, ...], str], ...] = (
     ("another noise seed", "friction_noise_g200", ("noise.seed=7",), "seed unstated"),
     # where each guard matters (scenarios/guard_rho.yaml, scenarios/guard_cond.yaml) and, beside it,
     # the same scenario changed so that it does not
+    # Section 4.5 at 1 Hz (scenarios/sinusoid.yaml): what the spectrum study leaves open
+    ("shipped defaults", "sinusoid", (), ""),
+    ("AR order n = 2 (a sinusoid is exactly AR(2))", "sinusoid", ("controllers.adaptive.n=2",), "n = 3"),
+    ("no cond(H) guard (lambda = inf)", "sinusoid", ("controllers.adaptive.cond_max=.inf",),
+     "λ is the designer's choice"),
+    ("amplitude 100 N m (x10)", "sinusoid", ("friction.0.stages.0.amplitude=100",), "amplitude unstated"),
+    ("track omega_d = 10 rad/s, not the origin", "sinusoid", ("omega_d=10",), "steer to the origin"),
     ("shipped defaults", "guard_rho", (), ""),
     ("no stability guard (rho_max = inf)", "guard_rho", ("controllers.adaptive.rho_max=.inf",), "not in the paper"),
     ("no cond(H) guard (lambda = inf)", "guard_rho", ("controllers.adaptive.cond_max=.inf",), ""),

@@ -1,4 +1,4 @@
-"""The claims of Sections 4.2 and 4.6 (Figs 6, 18a, 18b, 19a, 19b) beside the evidence of the
+"""The claims of Sections 4.2, 4.5, 4.6 and 4.7 (Figs 6, 16-17, 18a, 18b, 19a, 19b, 21) beside the evidence of the
 sweeps' ``summary.csv`` (``make sweeps``); every row states the criterion that decides whether
 the claim holds."""
 from __future__ import annotations
@@ -9,11 +9,13 @@ from pathlib import Path
 import numpy as np
 
 from .markdown import Row, fmt, grade, yes
+from .study_claims import elements_rows, spectrum_rows
 
 __all__ = ["SWEEPS", "SWEEP_BEGIN", "SWEEP_END", "sweep_rows", "missing_sweeps", "load_sweeps"]
 
 #: the sweeps (``drillctl sweep scenarios/sweeps/<name>.yaml``) whose results the claims read
-SWEEPS = ("fig06_noise", "fig18a_window", "fig18b_ts", "fig19a_horizon", "fig19b_ar_order")
+SWEEPS = ("fig06_noise", "fig16_17_spectrum", "fig18a_window", "fig18b_ts", "fig19a_horizon",
+          "fig19b_ar_order", "fig21_elements")
 SWEEP_BEGIN, SWEEP_END = "<!-- sweep-table:begin -->", "<!-- sweep-table:end -->"
 
 #: Spearman rank correlation a trend needs to count as "rising" (Figs 6 and 18b)
@@ -279,8 +281,9 @@ def _ar_rows(df) -> list[Row]:
     return rows
 
 
-_SWEEP_ROWS = {"fig06_noise": _noise_rows, "fig18a_window": _window_rows, "fig18b_ts": _ts_rows,
-               "fig19a_horizon": _horizon_rows, "fig19b_ar_order": _ar_rows}
+_SWEEP_ROWS = {"fig06_noise": _noise_rows, "fig16_17_spectrum": spectrum_rows, "fig18a_window": _window_rows,
+               "fig18b_ts": _ts_rows, "fig19a_horizon": _horizon_rows, "fig19b_ar_order": _ar_rows,
+               "fig21_elements": elements_rows}
 
 
 def sweep_rows(sweeps_dir: Path) -> list[Row]:

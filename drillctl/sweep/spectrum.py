@@ -89,10 +89,17 @@ class SpectrumSpec(StrictModel):
     min_window: float = Field(0.0, ge=0, allow_inf_nan=False,
                               description="measure more whole periods until the window is this long [s]")
     residual_max: PosFloat = Field(0.01, description="fits with a larger relative residual are marked")
-    ratio: list[str] = Field(["lqg", "adaptive"], min_length=2, max_length=2,
-                             description="ratio.csv: amplitude of the first / the second controller")
+    ratio: list[str] = Field(["lqg", "adaptive"], max_length=2,
+                             description="ratio.csv and ratio.png: amplitude of the first / the second "
+                                         "controller; [] for none")
     figures: list[SpectrumFigure] = Field(default_factory=list)
     seed: Annotated[int, Field(ge=0)] = Field(0, description="the points' noise seeds derive from it")
+
+    @model_validator(mode="after")
+    def _ratio(self):
+        if len(self.ratio) == 1 or (len(self.ratio) == 2 and self.ratio[0] == self.ratio[1]):
+            raise ValueError("ratio: name two different controllers, or [] for no ratio")
+        return self
 
     @property
     def path(self) -> str:
@@ -142,15 +149,18 @@ def write_spectrum(summary, spec: SpectrumSpec, out_dir: Path, title: str, plots
     from ..studies.spectrum import ratio_table, spectrum_table
 
     tidy = spectrum_table(summary)
-    files = [out_dir / "spectrum.csv", out_dir / "ratio.csv"]
+    files = [out_dir / "spectrum.csv"]
     write_summary(files[0], tidy)
-    write_summary(files[1], ratio_table(tidy, *spec.ratio))
+    if spec.ratio:
+        files.append(out_dir / "ratio.csv")
+        write_summary(files[1], ratio_table(tidy, *spec.ratio))
     if plots:
         from ..figures.spectrum import plot_ratio, plot_spectrum
 
         for fig in spec.figures:
             files.append(plot_spectrum(tidy, fig.body, out_dir / fig.file, fig.title or title,
                                        spec.residual_max))
-        files.append(plot_ratio(ratio_table(tidy, *spec.ratio), out_dir / "ratio.png",
-                                f"{spec.name or out_dir.name}: amplitude ratio per body", *spec.ratio))
+        if spec.ratio:
+            files.append(plot_ratio(ratio_table(tidy, *spec.ratio), out_dir / "ratio.png",
+                                    f"{spec.name or out_dir.name}: amplitude ratio per body", *spec.ratio))
     return files
