@@ -51,6 +51,7 @@ NOTES = {
     "PlantSpec.kind": "the plant model",
     "FrictionSpec.stages": "friction laws switched in time; stage k acts on [t_start_k, t_start_k+1)",
     "FrictionStageSpec.kind": "the friction law (1)",
+    "SinusoidStageSpec.kind": "a sinusoidal torque a sin(2 pi f t + phase) (Section 4.5)",
     "NoiseSpecModel.distribution": "uniform on ±√(3g), or gaussian with variance g",
     "IntegratorSpec.kind": "the hybrid exponential integrator of drillctl/core/integrator.py",
     "AdaptiveSpec.kind": "selects the adaptive LQR of Algorithms 1-2",

@@ -165,3 +165,15 @@ def test_spectrum_needs_a_sinusoid_stage(tmp_path):
         """))
     with pytest.raises(SweepError, match="not of kind sinusoid"):
         load_study(tmp_path / "s.yaml")
+
+
+def test_compiled_path_equals_the_reference_path_with_a_sinusoid():
+    from drillctl.core.simulate import simulate
+
+    scn = load_scenario("scenarios/sinusoid.yaml", ["duration=2.0", "friction.0.stages.0.frequency=7.0"])
+    pb = scn.to_problem()
+    for name in ("adaptive", "lqg"):
+        fast = simulate(pb, next(c for c in scn.build_controllers() if c.name == name))
+        ref = simulate(pb, next(c for c in scn.build_controllers() if c.name == name), fast_integrator=False)
+        assert np.abs(fast.x - ref.x).max() <= 1e-11 * np.abs(ref.x).max()
+        assert fast.Jx[-1] == pytest.approx(ref.Jx[-1], rel=1e-12)

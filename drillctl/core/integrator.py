@@ -21,7 +21,7 @@ continuous at |ω| = φ_c, so a mode change never makes the torque jump.
 
 A torque that depends on time only (:class:`~drillctl.core.friction.Sinusoid`, Section 4.5) is
 a mode of its own, DRIVEN, that never changes: its quadratic on a sub-step goes through its exact
-values at the three nodes (no iteration), and such sub-steps are taken by the Python path.
+values at the three nodes (no iteration), in the compiled kernel as in the Python path.
 
 Jx is integrated alongside by Simpson's rule on each sub-step (order 4).
 """
@@ -170,8 +170,6 @@ class HybridIntegrator:
             # that the propagators are computed once per mode and not once per interval.
             h = self.h
         x, modes, events = state.x, state.modes, state.events
-        # a torque driven by time is not in the compiled kernel: its sub-steps stay in Python
-        compiled = self.fast and DRIVEN not in modes
         J = 0.0
         t = t0
         noise = np.asarray(noise, dtype=float)
@@ -180,7 +178,7 @@ class HybridIntegrator:
         end = t1
         tol = 1e-15 * max(1.0, abs(end))
         while end - t > tol:
-            if compiled:
+            if self.fast:
                 x, t, dJ, status = self._advance_compiled(x, t, end, h, modes, laws, u, noise, xd0, vd)
                 J += dJ
                 if status == self._DONE:
@@ -222,7 +220,8 @@ class HybridIntegrator:
         args = self._kcache.get(key)
         if args is None:
             E_half, E_full = self._propagators(modes, laws, h)
-            law_par = np.array([[lw.T_C, lw.T_B, lw.c_v, lw.f_T, lw.phi_c] for lw in laws],
+            law_par = np.array([[lw.amplitude, lw.omega, lw.phase, 0.0, 0.0] if isinstance(lw, Sinusoid)
+                                else [lw.T_C, lw.T_B, lw.c_v, lw.f_T, lw.phi_c] for lw in laws],
                                dtype=float).reshape(len(laws), 5)
             args = (np.ascontiguousarray(E_half[:self.nx]), np.ascontiguousarray(E_full[:self.nx]),
                     np.array(modes, dtype=np.int64), law_par)

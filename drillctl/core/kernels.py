@@ -253,13 +253,17 @@ DONE, EVENT, PARTIAL = 0, 1, 2
 
 
 @njit(cache=True)
-def _slip_torques(om, modes, law, noise, out):
-    """Noise plus the slipping branch of (1) for every slipping body (as FrictionLaw.slip_branch);
-    a sticking body's c_s ω already sits in the mode's system matrix."""
+def _slip_torques(om, modes, law, noise, t, out):
+    """Noise plus the slipping branch of (1) for every slipping body (as FrictionLaw.slip_branch)
+    and the sinusoid a sin(ω t + phase) at time ``t`` of every driven body (mode 2, law row
+    (a, ω, phase, 0, 0), as Sinusoid.torque_at); a sticking body's c_s ω already sits in the
+    mode's system matrix."""
     for j in range(modes.size):
         out[j] = noise[j]
         sgn = modes[j]
-        if sgn != 0:
+        if sgn == 2:
+            out[j] += law[j, 0] * math.sin(law[j, 1] * t + law[j, 2])
+        elif sgn != 0:
             T_C, T_B, c_v, f_T = law[j, 0], law[j, 1], law[j, 2], law[j, 3]
             w = om[j]
             out[j] += sgn * (T_C + (T_B - T_C) * math.exp(min(-c_v * (sgn * w), 700.0))) + f_T * w   # MAX_EXP_ARG
@@ -289,7 +293,8 @@ def advance_smooth(x, t, end, h, E_half, E_full, vel, modes, law, u, noise, xd0,
     Each sub-step is ``HybridIntegrator._substep``: input w(s) = [u, T(s)] with T the
     quadratic through the torques at s = 0, h/2, h, found by ``iters`` fixed-point passes;
     z = [x, w, w', w''] propagated by the exact exponentials E_half = e^(M h/2), E_full = e^(M h);
-    Jx by Simpson's rule. ``law[j]`` = (T_C, T_B, c_v, f_T, φ_c).
+    Jx by Simpson's rule. ``law[j]`` = (T_C, T_B, c_v, f_T, φ_c), or (a, ω, phase, 0, 0) for a
+    driven body (mode 2: a torque of time only, whose node values need no iteration).
 
     Returns (x, t, ΔJ, status): DONE when ``end`` is reached; EVENT when the next sub-step has a
     node outside its mode (x, t are its start: the caller integrates and locates it); PARTIAL
@@ -311,7 +316,7 @@ def advance_smooth(x, t, end, h, E_half, E_full, vel, modes, law, u, noise, xd0,
     xf = np.empty(nx)
     slipping = False
     for j in range(m):
-        if modes[j] != 0:
+        if modes[j] == 1 or modes[j] == -1:
             slipping = True
     n_it = iters if slipping else 1
     J = 0.0
@@ -325,10 +330,9 @@ def advance_smooth(x, t, end, h, E_half, E_full, vel, modes, law, u, noise, xd0,
             return x, t, J, PARTIAL
         for j in range(m):
             om_h[j] = x[vel[j]]
-        _slip_torques(om_h, modes, law, noise, T0)
-        for j in range(m):
-            Ta[j] = T0[j]
-            Tb[j] = T0[j]
+        _slip_torques(om_h, modes, law, noise, t, T0)
+        _slip_torques(om_h, modes, law, noise, t + h / 2, Ta)    # first guess: the start's speeds
+        _slip_torques(om_h, modes, law, noise, t + h, Tb)
         for i in range(nx):
             z[i] = x[i]
         z[nx] = u                                           # w = [u, T], w' = [0, T'], w'' = [0, T'']
@@ -351,8 +355,8 @@ def advance_smooth(x, t, end, h, E_half, E_full, vel, modes, law, u, noise, xd0,
                     sf += E_full[r, q] * z[q]
                 om_h[j] = sh
                 om_f[j] = sf
-            _slip_torques(om_h, modes, law, noise, Ta)
-            _slip_torques(om_f, modes, law, noise, Tb)
+            _slip_torques(om_h, modes, law, noise, t + h / 2, Ta)
+            _slip_torques(om_f, modes, law, noise, t + h, Tb)
         for i in range(nx):
             sh = 0.0
             sf = 0.0
@@ -366,7 +370,9 @@ def advance_smooth(x, t, end, h, E_half, E_full, vel, modes, law, u, noise, xd0,
             for j in range(m):
                 w = xs[vel[j]]
                 phi_c = law[j, 4]
-                if modes[j] == 0:
+                if modes[j] == 2:
+                    out = False
+                elif modes[j] == 0:
                     out = abs(w) > phi_c
                 else:
                     out = modes[j] * w < phi_c

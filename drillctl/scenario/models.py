@@ -86,7 +86,8 @@ class PlantSpec(StrictModel):
             n = len(self.inertias)
             field = "stiffness" if len(self.stiffness) != n - 1 else "damping" if len(self.damping) != n - 1 else ""
             raise ValueError(f"{field}: {err}" if field else str(err)) from None
-        if self.kind == "lumped_chain" and (self.elements != 1 or {"reading", "interior_q"} & self.model_fields_set):
+        defaults = {k: PlantSpec.model_fields[k].default for k in ("elements", "reading", "interior_q")}
+        if self.kind == "lumped_chain" and any(getattr(self, k) != v for k, v in defaults.items()):
             raise ValueError("elements: elements, reading and interior_q need kind: refined_chain")
         if self.kind == "refined_chain":
             try:

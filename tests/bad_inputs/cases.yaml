@@ -3474,3 +3474,102 @@
     base: base.yaml
     grid:
       - {name: n, path: controllers.adaptive.n, values: [3, 30]}
+- id: sinusoid-zero-frequency
+  what: "a sinusoidal torque of 0 Hz"
+  command: validate
+  exit: 2
+  message: ["friction.0.stages.0.frequency", "greater than 0"]
+  scenario: |
+    name: sin
+    duration: 1.0
+    omega_d: 0.0
+    friction:
+      - body: 3
+        stages: [{kind: sinusoid, amplitude: 10.0, frequency: 0.0}]
+    controllers: [{kind: lqg}]
+- id: sinusoid-too-fast-for-substeps
+  what: "a 200 Hz sinusoid with 5 sub-steps of 1 ms (2 pi f h = 1.26 rad)"
+  command: validate
+  exit: 2
+  message: ["integrator.substeps", "substeps >= 13"]
+  scenario: |
+    name: sin
+    duration: 1.0
+    omega_d: 0.0
+    friction:
+      - body: 3
+        stages: [{kind: sinusoid, amplitude: 10.0, frequency: 200.0}]
+    controllers: [{kind: lqg}]
+- id: sinusoid-stage-with-friction-keys
+  what: "a sinusoid stage given T_C"
+  command: validate
+  exit: 2
+  message: ["friction.0.stages.0.T_C", "unknown key"]
+  scenario: |
+    name: sin
+    duration: 1.0
+    omega_d: 0.0
+    friction:
+      - body: 3
+        stages: [{kind: sinusoid, amplitude: 10.0, frequency: 1.0, T_C: 60.0}]
+    controllers: [{kind: lqg}]
+- id: elements-on-a-lumped-chain
+  what: "plant.elements without kind: refined_chain"
+  command: validate
+  exit: 2
+  message: ["plant.elements", "refined_chain"]
+  scenario: |
+    name: r
+    duration: 1.0
+    plant: {elements: 3}
+    friction:
+      - body: 3
+        stages: [{T_C: 60.0, T_B: 190.0, c_v: 0.05, f_T: 0.001, phi_c: 1.0e-4}]
+    controllers: [{kind: lqg}]
+- id: refined-too-many-elements
+  what: "a refined string of 1000 elements"
+  command: validate
+  exit: 2
+  message: ["plant.elements", "less than or equal to 100"]
+  scenario: |
+    name: r
+    duration: 1.0
+    plant: {kind: refined_chain, elements: 1000}
+    friction:
+      - body: 3
+        stages: [{T_C: 60.0, T_B: 190.0, c_v: 0.05, f_T: 0.001, phi_c: 1.0e-4}]
+    controllers: [{kind: lqg}]
+- id: spectrum-on-a-friction-stage
+  what: "a spectrum study whose stage is a friction law"
+  command: sweep
+  exit: 2
+  message: ["not of kind sinusoid"]
+  sweep: |
+    kind: spectrum
+    base: base.yaml
+    frequencies: {values: [1.0, 2.0]}
+    settle: 1.0
+    periods: 1
+- id: spectrum-ratio-one-controller-twice
+  what: "a spectrum ratio of lqg over lqg"
+  command: sweep
+  exit: 2
+  message: ["ratio", "two different controllers"]
+  sweep: |
+    kind: spectrum
+    base: base.yaml
+    ratio: [lqg, lqg]
+    frequencies: {values: [1.0, 2.0]}
+    settle: 1.0
+    periods: 1
+- id: spectrum-frequencies-both-forms
+  what: "spectrum frequencies given as values and as a range"
+  command: sweep
+  exit: 2
+  message: ["frequencies", "either values or start"]
+  sweep: |
+    kind: spectrum
+    base: base.yaml
+    frequencies: {values: [1.0], start: 0.1, stop: 2.0, num: 3}
+    settle: 1.0
+    periods: 1
