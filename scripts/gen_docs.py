@@ -375,11 +375,13 @@ def scenario_schema():
 def study_schemas():
     from drillctl.studies.ar_prediction import ARPredictionSpec
     from drillctl.sweep.spec import SweepSpec
+    from drillctl.sweep.spectrum import SpectrumSpec
 
     files = sorted((REPO / "scenarios" / "sweeps").glob("*.yaml"))
     kinds = {p: (yaml.safe_load(p.read_text()) or {}).get("kind") for p in files}
     return (_Schema(SweepSpec, [p for p in files if kinds[p] == "sweep"]),
-            _Schema(ARPredictionSpec, [p for p in files if kinds[p] == "ar_prediction"]))
+            _Schema(ARPredictionSpec, [p for p in files if kinds[p] == "ar_prediction"]),
+            _Schema(SpectrumSpec, [p for p in files if kinds[p] == "spectrum"]))
 
 
 def scenarios_md() -> str:
@@ -390,7 +392,7 @@ def scenarios_md() -> str:
     from drillctl.scenario.yamlfile import MAX_FILE_BYTES
     from drillctl.sweep.spec import RESERVED
 
-    sweep, ar = study_schemas()
+    sweep, ar, spectrum = study_schemas()
     out = [GENERATED + "\n", "# Scenario and study files: every field\n",
            "This page is written by `scripts/gen_docs.py` (`make docs`) from the pydantic models that "
            "validate the files — the schema `drillctl schema` prints — and `tests/test_docs.py` fails "
@@ -447,6 +449,16 @@ def scenarios_md() -> str:
             "signal is forecast by AR(n) models on each window. Every window must fit in the run "
             "(N samples before `t_start`, `t_end` ≤ `duration`) and N ≥ n + 1 for every order.\n"]
     out += ar.tables("###")
+    out += ["## Spectrum study (`kind: spectrum`, Figs 16-17)\n",
+            "Also run by `drillctl sweep FILE`, as a sweep of one point per frequency (parallel, "
+            "resumable, on Dask): the frequency sets `friction[friction].stages[stage].frequency` of the "
+            "base, whose stage must be `kind: sinusoid`; each point runs `settle` seconds and then its "
+            "measurement window, the last `periods` whole periods (more when they last less than "
+            "`min_window`), rounded up to a whole sample. The points' summary rows carry `amp_<q>` and "
+            "`res_<q>` (amplitude and relative residual of the least-squares fit at the forcing "
+            "frequency) for q = `phi<b>`, `dphi<b>` of every body and `u`; the study also writes "
+            "`spectrum.csv`, `ratio.csv`, `ratio.png` and its `figures`.\n"]
+    out += spectrum.tables("###")
     return "\n".join(out)
 
 

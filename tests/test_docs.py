@@ -51,10 +51,9 @@ def test_studies_md_tables_are_the_readmes():
 
 
 def _fields():
-    """(model name, field, has a schema description) of every model of the three file kinds."""
-    sweep, ar = gen_docs.study_schemas()
+    """(model name, field, has a schema description) of every model of the four file kinds."""
     out = []
-    for schema in (gen_docs.scenario_schema(), sweep, ar):
+    for schema in (gen_docs.scenario_schema(), *gen_docs.study_schemas()):
         for name, _ in schema.order():
             for key, prop in schema.node(name).get("properties", {}).items():
                 out.append((name, key, bool(prop.get("description"))))

@@ -17,7 +17,7 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import Field, model_validator
 
-from ..scenario.models import MAX_DESCRIPTION
+from ..scenario.models import MAX_DESCRIPTION, MAX_SEED
 from ..scenario.yamlfile import FILE_NAME, StrictModel
 from .spec import AxisSpec, SweepSpec, ZipSpec
 
@@ -30,11 +30,11 @@ class FrequencySpec(StrictModel):
     """``num`` frequencies from ``start`` to ``stop`` [Hz], both included, evenly spaced on a
     log (default) or linear scale; or an explicit list ``values``."""
 
-    start: PosFloat | None = None
-    stop: PosFloat | None = None
-    num: Annotated[int, Field(ge=1, le=10_000)] | None = None
-    spacing: Literal["log", "linear"] = "log"
-    values: list[PosFloat] | None = Field(None, min_length=1)
+    start: PosFloat | None = Field(None, description="lowest frequency [Hz]")
+    stop: PosFloat | None = Field(None, description="highest frequency [Hz]")
+    num: Annotated[int, Field(ge=1, le=10_000)] | None = Field(None, description="how many frequencies")
+    spacing: Literal["log", "linear"] = Field("log", description="even spacing on a log or a linear scale")
+    values: list[PosFloat] | None = Field(None, min_length=1, description="the frequencies [Hz]")
 
     @model_validator(mode="after")
     def _one_of(self):
@@ -66,23 +66,23 @@ class SpectrumFigure(StrictModel):
     φ̇_b, one line per controller; fits whose residual exceeds the study's ``residual_max``
     are open markers."""
 
-    file: str = Field(..., pattern=FILE_NAME[:-1] + r"\.png$")
-    body: Annotated[int, Field(ge=0)]
-    title: str = ""
+    file: str = Field(..., pattern=FILE_NAME[:-1] + r"\.png$", description="PNG file in the output folder")
+    body: Annotated[int, Field(ge=0)] = Field(..., description="the body whose phi and dphi it shows")
+    title: str = Field("", description="default: the study's description")
 
 
 class SpectrumSpec(StrictModel):
     """Section 4.5: steady-state amplitude spectra under a sinusoidal torque."""
 
-    kind: Literal["spectrum"]
+    kind: Literal["spectrum"] = Field(..., description="selects the spectrum study (Section 4.5)")
     name: str | None = Field(None, pattern=FILE_NAME, description="default: the file's stem")
-    description: str = Field("", max_length=MAX_DESCRIPTION)
+    description: str = Field("", max_length=MAX_DESCRIPTION, description="figure titles")
     base: str = Field(..., min_length=1, description="base scenario, relative to this file")
     friction: Annotated[int, Field(ge=0)] = Field(0, description="the friction entry with the sinusoid")
     stage: Annotated[int, Field(ge=0)] = Field(0, description="its stage of kind sinusoid")
     controllers: list[str] | None = Field(None, min_length=1, description="default: all of the base's")
     set: dict[str, Any] = Field(default_factory=dict, description="dotted field -> value for every point")
-    frequencies: FrequencySpec
+    frequencies: FrequencySpec = Field(..., description="the forcing frequencies, one point each")
     amplitude: PosFloat | None = Field(None, description="[N m]; default: the base scenario's")
     settle: PosFloat = Field(..., description="time before the measurement window [s]")
     periods: Annotated[int, Field(ge=1, le=10_000)] = Field(..., description="whole periods measured")
@@ -92,8 +92,8 @@ class SpectrumSpec(StrictModel):
     ratio: list[str] = Field(["lqg", "adaptive"], max_length=2,
                              description="ratio.csv and ratio.png: amplitude of the first / the second "
                                          "controller; [] for none")
-    figures: list[SpectrumFigure] = Field(default_factory=list)
-    seed: Annotated[int, Field(ge=0)] = Field(0, description="the points' noise seeds derive from it")
+    figures: list[SpectrumFigure] = Field(default_factory=list, description="amplitude-vs-frequency figures, one per body named")
+    seed: Annotated[int, Field(ge=0, le=MAX_SEED)] = Field(0, description="the points' noise seeds derive from it")
 
     @model_validator(mode="after")
     def _ratio(self):
