@@ -40,6 +40,7 @@ from pathlib import Path
 
 import numpy as np
 from table import render   # benchmarks/table.py, beside this script
+from refined import bench_refined   # benchmarks/refined.py
 
 ROOT = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent
@@ -462,7 +463,8 @@ def main(argv=None) -> int:
                  "quick": args.quick, "loadavg": {}}
     sections = [("controller", lambda: bench_controller(args.quick)), ("integrator", bench_integrator),
                 ("whole_run", lambda: bench_whole_run(args.quick)), ("accuracy", lambda: bench_accuracy(args.quick)),
-                ("cli", lambda: bench_cli(args.quick)), ("jit", bench_jit)]
+                ("cli", lambda: bench_cli(args.quick)), ("jit", bench_jit),
+                ("refined", lambda: bench_refined(args.quick))]
     if not args.skip_sweep:
         sections.append(("sweep", lambda: bench_sweep(args.quick)))
     if not args.skip_paper:

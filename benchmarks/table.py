@@ -1,6 +1,8 @@
 """The table ``make bench`` prints and writes into the README, from a run's results."""
 from __future__ import annotations
 
+from refined import render_refined
+
 __all__ = ["render", "status"]
 
 
@@ -93,6 +95,7 @@ def render(res: dict, paper_call_us: float) -> str:
     _accuracy(res, row)
     _processes(res, row)
     _paper(res, row)
+    render_refined(res, row)
     lines.append("-" * 100)
     mach = res["machine"]
     lines.append(f"{mach['cpus']} CPUs, {mach['platform']}, python {mach['python']}, numpy {mach['numpy']}, "
