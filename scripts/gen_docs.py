@@ -51,6 +51,7 @@ NOTES = {
     "PlantSpec.kind": "the plant model",
     "FrictionSpec.stages": "friction laws switched in time; stage k acts on [t_start_k, t_start_k+1)",
     "FrictionStageSpec.kind": "the friction law (1)",
+    "SinusoidStageSpec.kind": "a sinusoidal torque a sin(2 pi f t + phase) (Section 4.5)",
     "NoiseSpecModel.distribution": "uniform on ±√(3g), or gaussian with variance g",
     "IntegratorSpec.kind": "the hybrid exponential integrator of drillctl/core/integrator.py",
     "AdaptiveSpec.kind": "selects the adaptive LQR of Algorithms 1-2",
@@ -374,11 +375,13 @@ def scenario_schema():
 def study_schemas():
     from drillctl.studies.ar_prediction import ARPredictionSpec
     from drillctl.sweep.spec import SweepSpec
+    from drillctl.sweep.spectrum import SpectrumSpec
 
     files = sorted((REPO / "scenarios" / "sweeps").glob("*.yaml"))
     kinds = {p: (yaml.safe_load(p.read_text()) or {}).get("kind") for p in files}
     return (_Schema(SweepSpec, [p for p in files if kinds[p] == "sweep"]),
-            _Schema(ARPredictionSpec, [p for p in files if kinds[p] == "ar_prediction"]))
+            _Schema(ARPredictionSpec, [p for p in files if kinds[p] == "ar_prediction"]),
+            _Schema(SpectrumSpec, [p for p in files if kinds[p] == "spectrum"]))
 
 
 def scenarios_md() -> str:
@@ -389,7 +392,7 @@ def scenarios_md() -> str:
     from drillctl.scenario.yamlfile import MAX_FILE_BYTES
     from drillctl.sweep.spec import RESERVED
 
-    sweep, ar = study_schemas()
+    sweep, ar, spectrum = study_schemas()
     out = [GENERATED + "\n", "# Scenario and study files: every field\n",
            "This page is written by `scripts/gen_docs.py` (`make docs`) from the pydantic models that "
            "validate the files — the schema `drillctl schema` prints — and `tests/test_docs.py` fails "
@@ -446,6 +449,16 @@ def scenarios_md() -> str:
             "signal is forecast by AR(n) models on each window. Every window must fit in the run "
             "(N samples before `t_start`, `t_end` ≤ `duration`) and N ≥ n + 1 for every order.\n"]
     out += ar.tables("###")
+    out += ["## Spectrum study (`kind: spectrum`, Figs 16-17)\n",
+            "Also run by `drillctl sweep FILE`, as a sweep of one point per frequency (parallel, "
+            "resumable, on Dask): the frequency sets `friction[friction].stages[stage].frequency` of the "
+            "base, whose stage must be `kind: sinusoid`; each point runs `settle` seconds and then its "
+            "measurement window, the last `periods` whole periods (more when they last less than "
+            "`min_window`), rounded up to a whole sample. The points' summary rows carry `amp_<q>` and "
+            "`res_<q>` (amplitude and relative residual of the least-squares fit at the forcing "
+            "frequency) for q = `phi<b>`, `dphi<b>` of every body and `u`; the study also writes "
+            "`spectrum.csv`, `ratio.csv`, `ratio.png` and its `figures`.\n"]
+    out += spectrum.tables("###")
     return "\n".join(out)
 
 
@@ -617,11 +630,11 @@ def studies_blocks(readme: str) -> dict[str, str]:
     paper = _rows(_block(readme, "paper-table"))
     sweep = _rows(_block(readme, "sweep-table"))
     blocks = {}
-    for study in ("4.1", "4.2", "4.3", "4.4", "4.6"):
+    for study in ("4.1", "4.2", "4.3", "4.4", "4.5", "4.6", "4.7"):
         rows = [r for r in paper if r[0] == study] + [r for r in sweep if r[0].split(" ")[0] == study]
         if not rows:
             blocks[f"study-{study}"] = ("No measured numbers in README.md yet: `make paper` (Sections "
-                                        "4.1-4.4) and `make sweeps` (4.2, 4.6) write them.\n")
+                                        "4.1-4.4) and `make sweeps` (4.2, 4.5, 4.6, 4.7) write them.\n")
             continue
         body = ["| study | quantity | paper | measured | claim holds |", "|---|---|---|---|---|"]
         body += ["| " + " | ".join(r) + " |" for r in rows]

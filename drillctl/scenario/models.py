@@ -15,20 +15,21 @@ from typing import Annotated, Any, Literal, Union
 
 import numpy as np
 import yaml
-from pydantic import Field, model_validator
+from pydantic import Discriminator, Field, Tag, model_validator
 
 from ..controllers import LQG, AdaptiveLQR, Controller, FiniteHorizonLQR, OpenLoop
 from ..controllers.adaptive import WARMUPS, check_window
 from ..controllers.lqg import READINGS
-from ..core.friction import FrictionLaw, FrictionSchedule, bad_stage_start
+from ..core.friction import FrictionLaw, FrictionSchedule, Sinusoid, bad_stage_start
 from ..core.plant import Plant, bad_friction_body
+from ..core.refined import INTERIOR_Q, MAX_ELEMENTS, READINGS as REFINE_READINGS, Refinement, refine
 from ..core.integrator import check_substeps
 from ..core.lqr import horizon_steps
 from ..core.metrics import numeric_metric_names
 from ..core.simulate import NOISE_DISTRIBUTIONS, NoiseSpec, Problem, check_run_size
 from .yamlfile import FILE_NAME, StrictModel
 
-__all__ = ["Scenario", "PlantSpec", "FrictionSpec", "FrictionStageSpec", "NoiseSpecModel", "CostSpec",
+__all__ = ["Scenario", "PlantSpec", "FrictionSpec", "FrictionStageSpec", "SinusoidStageSpec", "STAGE_KINDS", "NoiseSpecModel", "CostSpec",
            "IntegratorSpec", "AdaptiveSpec", "LQGSpec", "LQRSpec", "OpenLoopSpec", "ControllerSpec"]
 
 _TABLE1 = Plant()
@@ -55,9 +56,11 @@ PosFloatOrInf = Annotated[float, Field(gt=0)]   # .inf allowed (switches a guard
 
 
 class PlantSpec(StrictModel):
-    """The lumped chain with its DC motor (Section 2); defaults are Table 1."""
+    """The lumped chain with its DC motor (Section 2); defaults are Table 1. With ``kind:
+    refined_chain`` the chain given is the controller's model and the plant simulated has its
+    interior split into ``elements`` elements (Section 4.7, :mod:`drillctl.core.refined`)."""
 
-    kind: Literal["lumped_chain"] = "lumped_chain"
+    kind: Literal["lumped_chain", "refined_chain"] = "lumped_chain"
     inertias: list[PosFloat] = Field(list(_TABLE1.inertias), min_length=2,
                                      description="I_0..I_{n-1} [kg m^2]")
     stiffness: list[PosFloat] = Field(list(_TABLE1.stiffness), description="k_1..k_{n-1} [N m/rad]")
@@ -66,6 +69,14 @@ class PlantSpec(StrictModel):
     L: PosFloat = Field(_TABLE1.L, description="armature inductance [H]")
     K_e: PosFloat = Field(_TABLE1.K_e, description="motor constant [N m/A]")
     u_max: PosFloat = Field(_TABLE1.u_max, description="voltage limit [V]")
+    elements: Annotated[int, Field(ge=1, le=MAX_ELEMENTS)] = Field(
+        1, description="refined_chain: elements of the interior string (1 = the model itself)")
+    reading: Literal[REFINE_READINGS] = Field(
+        "segments", description="refined_chain: segments (every spring split in m) or shaft (I1-k2-I2 "
+                                "split, k1 and k3 kept); see docs/model.md")
+    interior_q: Literal[INTERIOR_Q] = Field(
+        "per_element", description="refined_chain: the interior nodes' entries of Q divided by m "
+                                   "(per_element, the paper's words) or summing to the model's (normalised)")
 
     @model_validator(mode="after")
     def _chain(self):
@@ -75,7 +86,21 @@ class PlantSpec(StrictModel):
             n = len(self.inertias)
             field = "stiffness" if len(self.stiffness) != n - 1 else "damping" if len(self.damping) != n - 1 else ""
             raise ValueError(f"{field}: {err}" if field else str(err)) from None
+        defaults = {k: PlantSpec.model_fields[k].default for k in ("elements", "reading", "interior_q")}
+        if self.kind == "lumped_chain" and any(getattr(self, k) != v for k, v in defaults.items()):
+            raise ValueError("elements: elements, reading and interior_q need kind: refined_chain")
+        if self.kind == "refined_chain":
+            try:
+                self.refine(np.eye(2 * len(self.inertias) + 1))
+            except ValueError as err:
+                raise ValueError(f"reading: {err}") from None
         return self
+
+    def refine(self, Q: np.ndarray) -> Refinement | None:
+        """The refined string simulated in place of the model (None for a lumped chain)."""
+        if self.kind != "refined_chain":
+            return None
+        return refine(self.build(), self.elements, self.reading, Q, self.interior_q)
 
     def build(self) -> Plant:
         return Plant(inertias=tuple(self.inertias), stiffness=tuple(self.stiffness),
@@ -98,11 +123,38 @@ class FrictionStageSpec(StrictModel):
         return FrictionLaw(T_C=self.T_C, T_B=self.T_B, c_v=self.c_v, f_T=self.f_T, phi_c=self.phi_c)
 
 
+class SinusoidStageSpec(StrictModel):
+    """A torque a sin(2 pi f t + phase) in place of the friction law, active from ``t_start``
+    (Section 4.5); measured like a friction torque, with mean 0 at the operating point."""
+
+    t_start: NonNegFloat = Field(0.0, description="start of the stage [s]")
+    kind: Literal["sinusoid"]
+    amplitude: float = Field(..., allow_inf_nan=False, description="a [N m]")
+    frequency: PosFloat = Field(..., description="f [Hz]")
+    phase: float = Field(0.0, allow_inf_nan=False, description="phase at t = 0 [rad]")
+
+    def build(self) -> Sinusoid:
+        return Sinusoid(amplitude=self.amplitude, frequency=self.frequency, phase=self.phase)
+
+
+def _stage_kind(v: Any) -> str:
+    """The stage's ``kind``; a stage without one is the friction law (1)."""
+    return v.get("kind", "stribeck") if isinstance(v, dict) else getattr(v, "kind", "stribeck")
+
+
+#: the ``kind`` of every friction stage
+STAGE_KINDS = ("stribeck", "sinusoid")
+StageSpec = Annotated[Union[Annotated[FrictionStageSpec, Tag("stribeck")],
+                            Annotated[SinusoidStageSpec, Tag("sinusoid")]],
+                     Discriminator(_stage_kind, custom_error_type="stage_kind",
+                                   custom_error_message="Input should be 'stribeck' (the default) or 'sinusoid'")]
+
+
 class FrictionSpec(StrictModel):
     """A friction torque on one body, switched in time between stages."""
 
     body: Annotated[int, Field(ge=0)] = Field(..., description="index of the body (0 = motor side)")
-    stages: list[FrictionStageSpec] = Field(..., min_length=1)
+    stages: list[StageSpec] = Field(..., min_length=1)
 
     @model_validator(mode="after")
     def _stages(self):
@@ -281,6 +333,8 @@ class Scenario(StrictModel):
                 if st.t_start >= self.duration:
                     out.append(f"{where}.t_start = {st.t_start:g} s is not before the end of the run "
                                f"({self.duration:g} s): the stage never acts")
+                if st.kind != "stribeck":
+                    continue
                 if st.T_B < 0 or st.T_C < 0:
                     out.append(f"{where}: a negative friction torque (T_C = {st.T_C:g}, T_B = {st.T_B:g} N m)")
                 elif st.T_B < st.T_C:
@@ -304,7 +358,7 @@ class Scenario(StrictModel):
                        omega_d=self.omega_d, Ts=self.Ts, duration=self.duration, Q=self.Q(),
                        R=self.cost.R, noise=NoiseSpec(self.noise.variance, self.noise.distribution,
                                                       self.noise.seed),
-                       substeps=self.integrator.substeps)
+                       substeps=self.integrator.substeps, refined=self.plant.refine(self.Q()))
 
     def build_controllers(self) -> list[Controller]:
         return [c.build() for c in self.controllers]
