@@ -92,7 +92,7 @@ def test_quick_reproduction_matches_the_expected_values(quick):
         assert f"| {c.id} |" in md, c.id
     for f in TABLE.figures:
         assert f"### Fig {f.fig}\n" in md
-    assert md.count("study not available yet") >= 2 or "fig16_17_spectrum" not in md
+    assert "study not available yet" not in md and "not measured yet" not in md
     page = (out / "REPORT.html").read_text()
     assert page.count('src="data:image/png;base64,') == md.count("![Fig ")   # self-contained
     assert 'src="http' not in page and "src=\"fig" not in page
@@ -114,7 +114,7 @@ def test_a_rerun_changes_no_byte(quick):
 def test_the_verdicts_are_the_readme_tables_verdicts(quick):
     """drillctl report computes the same claims with its own code (report/paper.py, claims.py):
     on the same results every verdict must agree."""
-    from drillctl.report import load_runs, paper_rows, sweep_rows
+    from drillctl.report import SWEEPS, load_runs, paper_rows, sweep_rows
 
     out, proc = quick
     assert proc.returncode == 0
@@ -122,13 +122,15 @@ def test_the_verdicts_are_the_readme_tables_verdicts(quick):
     assert not refused
     theirs = [r.holds for r in paper_rows(runs, plants) + sweep_rows(out) if r.holds]
     md = (out / "REPORT.md").read_text()
-    ours = {"runs": [], "sweeps": []}          # drillctl report lists the runs' rows first
-    for c in TABLE.claims:
-        if c.holds and c.studies and TABLE.studies[c.studies[0]].section in ("4.1", "4.2", "4.3", "4.4", "4.6"):
-            row = next(line for line in md.splitlines() if f"| {c.id} |" in line)
-            ours["sweeps" if c.studies[0].startswith("fig") else "runs"].append(row.rstrip(" |").rsplit("| ", 1)[-1])
-    assert len(theirs) == 20
-    assert ours["runs"] + ours["sweeps"] == theirs
+    # drillctl report lists the runs' rows first, then the sweeps' in the order of SWEEPS
+    judged = [c for c in TABLE.claims if c.holds]
+    judged.sort(key=lambda c: SWEEPS.index(c.studies[0]) + 1 if c.studies[0] in SWEEPS else 0)
+    ours = []
+    for c in judged:
+        row = next(line for line in md.splitlines() if f"| {c.id} |" in line)
+        ours.append(row.rstrip(" |").rsplit("| ", 1)[-1])
+    assert len(theirs) == 27 and "not available" not in ours
+    assert ours == theirs
 
 
 # ---- a claim broken on purpose, a changed run refused ------------------------------------------

@@ -21,7 +21,7 @@ def spectrum(res: dict, params: dict) -> dict[str, float]:
     """LQG/adaptive ratio of the steady-state amplitude of φ̇_b per band: below 1 Hz, 1-2.5 Hz,
     above 10 Hz (in steady state the ratio of φ_b is the same), and its geometric mean below
     1 Hz per body."""
-    df = res["spectrum"]
+    df = res["fig16_17_spectrum"]
     if not {"adaptive", "lqg"} <= set(df["controller"]) or (df["status"] != "ok").any():
         raise ValueError("the spectrum study did not finish ok for both controllers")
     bodies = sorted(int(c[len("amp_dphi"):]) for c in df.columns if c.startswith("amp_dphi"))
@@ -47,7 +47,7 @@ def elements(res: dict, params: dict) -> dict[str, float]:
     order): at m = 3 (``at3_i``), its largest value for m ≤ 11 and where (``peak_i``,
     ``mpeak_i``), at m = 11 (``end_i``), and |Jx(m_max)/Jx(11) − 1| (``flat_i``); with the
     counts of variants inside the claim's bands (``params``: peak, end, flat)."""
-    d = res["elements"]
+    d = res["fig21_elements"]
     d = d[d["controller"] == "adaptive"]
     if d.empty or (d["status"] != "ok").any():
         raise ValueError("the elements study did not finish ok")

@@ -79,18 +79,32 @@ def vouch_run(folder: Path, scenario_yaml: str, source: str | None = None) -> st
     return ""
 
 
-def _stale_only(folder: Path, scenario_yaml: str) -> bool:
-    """The folder is empty, or holds a run of this very scenario without --set by other code."""
+def _stale_only(folder: Path, scenario_yaml: str, source: str | None = None) -> bool:
+    """The folder is empty, or holds a run without --set that is this very scenario, or one of
+    the same name made by other code (which may resolve the same file differently: a new
+    schema default; for a study run, one made from the same ``source`` file by other code). The
+    current code resolving it to another scenario means another file."""
     meta = _meta(folder)
     if meta is None:
         return not folder.exists()
-    return not meta.get("overrides") and meta.get("scenario_sha256") == sha256_text(scenario_yaml)
+    if meta.get("overrides"):
+        return False
+    same = meta.get("scenario_sha256") == sha256_text(scenario_yaml)
+    other_code = meta.get("code_fingerprint") != code_fingerprint()
+    if source is not None:
+        return same or (other_code and _norm(meta.get("source", "")) == _norm(source))
+    from ..scenario.yamlfile import load_yaml_text
+    name = load_yaml_text(scenario_yaml).get("name")
+    return same or (other_code and meta.get("scenario") == name)
 
 
 def file_kind(path: str | Path) -> str:
+    """"scenario", or the study kind of a file ``drillctl sweep`` runs."""
+    from ..sweep.study import STUDY_KINDS
+
     data = read_yaml(path)
     kind = data.get("kind") if isinstance(data, dict) else None
-    return kind if kind in ("sweep", "ar_prediction") else "scenario"
+    return kind if kind in STUDY_KINDS else "scenario"
 
 
 def _run_data(folder: Path):
@@ -141,10 +155,12 @@ def quick_study(study, quick: dict[str, Any]):
         data["grid"] = [{**a.model_dump(), "values": list(quick[a.name]), "range": None} if a.name in quick
                         else a.model_dump() for a in spec.grid]
     try:
-        spec = type(spec).model_validate(data)
+        new = type(spec).model_validate(data)
     except ValueError as err:
         raise InputError(f"{study.source}: quick: {err}") from None
-    return dataclasses.replace(study, spec=spec)
+    # the sweep that runs it: the spec itself, or what a study kind expands to (a spectrum's points)
+    sweep = new if study.sweep is spec else new.to_sweep(study.base.Ts) if hasattr(new, "to_sweep") else None
+    return dataclasses.replace(study, spec=new, sweep=sweep)
 
 
 def _foreign_sweep(folder: Path, study) -> str:
@@ -212,7 +228,7 @@ def _ar_study(st: StudyState, study, force: bool) -> None:
 
     yaml_text = study.base.to_yaml()
     why = vouch_run(st.folder, yaml_text, str(study.source))
-    if why and (force or _stale_only(st.folder, yaml_text)):
+    if why and (force or _stale_only(st.folder, yaml_text, str(study.source))):
         run_ar_prediction(study, st.folder, plots=True)
         why = vouch_run(st.folder, yaml_text, str(study.source))
     if why:

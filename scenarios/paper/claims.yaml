@@ -47,11 +47,11 @@ studies:
     file: scenarios/sweeps/fig19a_horizon.yaml
     quick: {T_horizon: [0.1, 0.3, 0.4, 0.5, 0.6, 1.0, 2.0, 3.0]}
   fig19b_ar_order:     {section: "4.6", file: scenarios/sweeps/fig19b_ar_order.yaml}
-  spectrum:
+  fig16_17_spectrum:
     section: "4.5"
     file: scenarios/sweeps/fig16_17_spectrum.yaml
     quick: {frequencies: {start: 0.1, stop: 20.0, num: 13, spacing: log}}
-  elements:
+  fig21_elements:
     section: "4.7"
     file: scenarios/sweeps/fig21_elements.yaml
     quick: {elements: [1, 3, 11, 15]}
@@ -112,11 +112,11 @@ figures:
     file: errors.png
     caption: "Results of the numerical simulation of the proposed control scheme of Algorithm 2: error of the angular displacement of the first mass under algorithm control (a), error of the angular displacement of the fourth mass under algorithm control (b)."
   - fig: "16"
-    studies: [spectrum]
+    studies: [fig16_17_spectrum]
     file: fig16.png
     caption: "Amplitude spectra of the angular deflection φ1 (a) and the angular velocity φ̇1 (b) of the body I1. Results obtained with the adaptive scheme of Algorithm 2 and the LQG regulator of Algorithm 3."
   - fig: "17"
-    studies: [spectrum]
+    studies: [fig16_17_spectrum]
     file: fig17.png
     caption: "Amplitude spectra of the angular deflection φ3 (a) and the angular velocity φ̇3 (b) of the body I3. Results obtained with the use of the adaptive scheme of Algorithm 2 and the LQG regulator of Algorithm 3."
   - fig: "18a"
@@ -136,7 +136,7 @@ figures:
     file: fig19b.png
     caption: "Ability of the disturbance prediction for different orders n of the model (N = 220) (b)."
   - fig: "21"
-    studies: [elements]
+    studies: [fig21_elements]
     file: fig21.png
     caption: "Value of the performance index Jx for different numbers of elements in the model."
 
@@ -273,7 +273,7 @@ claims:
     measured: "{peak:.3g} rad at {t_peak:.3g} s"
   # ---- 4.5 (Figs 16-17): LQG/adaptive amplitude ratio of φ̇_b (= that of φ_b in steady state) --
   - id: "4.5 below 1 Hz"
-    studies: [spectrum]
+    studies: [fig16_17_spectrum]
     evidence: spectrum
     quantity: "LQG/adaptive amplitude of φ̇₁, φ̇₃ below 1 Hz (yes: above 1 at every f < 1 Hz for both bodies; partly: for one)"
     paper: "adaptive 2–10× lower below 1 Hz (10× for φ̇₁ at 0.1 Hz)"
@@ -281,21 +281,21 @@ claims:
     measured: "body 1: {r1_first:.3g} at {f_first:.2g} Hz, {r1_lo_min:.3g}…{r1_lo_max:.3g}; body 3: {r3_first:.3g}, {r3_lo_min:.3g}…{r3_lo_max:.3g}"
     holds: {yes: "k_lo == 2", partly: "k_lo > 0"}
   - id: "4.5 body 1 in 1–2.5 Hz"
-    studies: [spectrum]
+    studies: [fig16_17_spectrum]
     evidence: spectrum
     quantity: "1–2.5 Hz: LQG/adaptive of φ̇₁ (yes: below 1 somewhere in the band while φ̇₃'s stays ≥ 1 throughout)"
     paper: "LQG lower for body 1 in 1–2.5 Hz"
     measured: "body 1 below 1 at {k1_below:.0f}/{n_mid:.0f} frequencies, min {r1_mid_min:.3g}; body 3 {r3_mid_min:.3g}…{r3_mid_max:.3g}"
     holds: {yes: "k1_below > 0 and r3_mid_min >= 1"}
   - id: "4.5 above 10 Hz"
-    studies: [spectrum]
+    studies: [fig16_17_spectrum]
     evidence: spectrum
     quantity: "above 10 Hz: max |LQG/adaptive − 1| of φ̇₁, φ̇₃ (yes: both < 0.1; partly: one)"
     paper: "equal above 10 Hz"
     measured: "body 1: {dev1:.3g}; body 3: {dev3:.3g}"
     holds: {yes: "dev1 < 0.1 and dev3 < 0.1", partly: "dev1 < 0.1 or dev3 < 0.1"}
   - id: "4.5 closer body, larger gain"
-    studies: [spectrum]
+    studies: [fig16_17_spectrum]
     evidence: spectrum
     quantity: "geometric mean of LQG/adaptive below 1 Hz per body (yes: rises from body 0 to body 3)"
     paper: "the closer the body to the disturbance, the better the improvement"
@@ -380,7 +380,7 @@ claims:
   # ---- 4.7 (Fig 21): Jx(m)/Jx(1) of the adaptive LQR, per variant of the study (segments or shaft
   # reading x Q/m or Q normalised, in the order of scenarios/sweeps/fig21_elements.yaml) ----------
   - id: "4.7 peak at 3 elements"
-    studies: [elements]
+    studies: [fig21_elements]
     evidence: elements
     params: {peak: [1.4, 1.6], end: [1.15, 1.35], flat: 0.05}
     quantity: "Jx(3)/Jx(1) per variant: segments Q/m / segments Q normalised / shaft Q/m / shaft Q normalised (yes: some variant peaks at m = 3, m ≤ 11, within 1.4–1.6)"
@@ -389,7 +389,7 @@ claims:
     measured: "{at3_0:.3g} / {at3_1:.3g} / {at3_2:.3g} / {at3_3:.3g}; largest at m = {mpeak_0:.0f} / {mpeak_1:.0f} / {mpeak_2:.0f} / {mpeak_3:.0f}"
     holds: {yes: "k_peak > 0"}
   - id: "4.7 at 11 elements"
-    studies: [elements]
+    studies: [fig21_elements]
     evidence: elements
     params: {peak: [1.4, 1.6], end: [1.15, 1.35], flat: 0.05}
     quantity: "Jx(11)/Jx(1) per variant (yes: some variant within 1.15–1.35)"
@@ -398,7 +398,7 @@ claims:
     measured: "{end_0:.3g} / {end_1:.3g} / {end_2:.3g} / {end_3:.3g}"
     holds: {yes: "k_end > 0"}
   - id: "4.7 flat beyond 11"
-    studies: [elements]
+    studies: [fig21_elements]
     evidence: elements
     params: {peak: [1.4, 1.6], end: [1.15, 1.35], flat: 0.05}
     quantity: "|Jx(m_max)/Jx(11) − 1| per variant (yes: < 5 % for every variant; partly: some)"
