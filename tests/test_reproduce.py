@@ -189,3 +189,27 @@ def test_the_exit_codes_are_the_clis():
 
     assert (command.EXIT_RUN_FAILED, command.EXIT_BAD_INPUT, command.EXIT_INTERRUPTED) == \
         (cli.EXIT_RUN_FAILED, cli.EXIT_BAD_INPUT, cli.EXIT_INTERRUPTED)
+
+
+def test_ctrl_c_keeps_what_is_finished_and_a_rerun_completes(tmp_path):
+    """SIGINT while the Fig 6 sweep runs: exit 130, no report, the finished runs complete, no
+    staging folder, lock or temporary file left; the same command then finishes."""
+    import signal
+
+    from faultlib import Cli, leftovers, run_problems
+
+    tree = _tree(tmp_path)
+    out = tree / "results/reproduction-quick"
+    args = ["reproduce", "--quick", "--jobs", "2", "--study", "single_friction", "--study", "fig06_noise"]
+    with Cli(args, tree) as c:
+        assert c.wait_for(lambda: any((out / "fig06_noise/points").glob("*/point.json")), timeout=120), c.describe()
+        c.send(signal.SIGINT)
+        rc = c.finish()
+    assert rc == 130, c.describe()
+    assert "interrupted" in c.stderr
+    assert not (out / "REPORT.md").exists()
+    assert run_problems(out / "single_friction", ["adaptive", "lqg"]) == []
+    assert leftovers(out, "single_friction") == [] and leftovers(tree / "results", "reproduction-quick") == []
+    again = _reproduce(tree, *args[1:])
+    assert again.returncode == 0, again.stderr[-2000:]
+    assert (out / "REPORT.md").is_file()
