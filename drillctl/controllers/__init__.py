@@ -3,6 +3,8 @@
 from ..core.contract import Controller, Design
 from .adaptive import AdaptiveLQR
 from .baselines import FiniteHorizonLQR, OpenLoop
+from .industry import PISpeed, TorqueFeedback
 from .lqg import LQG
 
-__all__ = ["Controller", "Design", "AdaptiveLQR", "LQG", "FiniteHorizonLQR", "OpenLoop"]
+__all__ = ["Controller", "Design", "AdaptiveLQR", "LQG", "FiniteHorizonLQR", "OpenLoop",
+           "PISpeed", "TorqueFeedback"]

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .plant import Discretisation
+from .plant import Discretisation, Plant
 
 __all__ = ["Controller", "Design"]
 
@@ -26,12 +26,15 @@ class Design:
     Q : state weight of (23).
     R : control weight of (23) [1/V²].
     u_max : voltage limit [V].
+    plant : the physical chain the model was built from (inertias, stiffness, motor constants),
+        for controllers tuned by a rule on the plant data; None when only the model is known.
     """
 
     disc: Discretisation
     Q: np.ndarray
     R: float
     u_max: float
+    plant: Plant | None = None
 
     @property
     def Ts(self) -> float:

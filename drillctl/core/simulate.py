@@ -166,7 +166,7 @@ def design_for(problem: Problem) -> Design:
     with the problem's Q, R [1/V²] and u_max [V]."""
     A, B, D = problem.plant.matrices(problem.friction_bodies)
     return Design(disc=discretise(A, B, D, problem.Ts), Q=problem.Q, R=problem.R,
-                  u_max=problem.plant.u_max)
+                  u_max=problem.plant.u_max, plant=problem.plant)
 
 
 class _Recorder:

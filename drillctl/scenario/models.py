@@ -26,10 +26,12 @@ from ..core.integrator import check_substeps
 from ..core.lqr import horizon_steps
 from ..core.metrics import numeric_metric_names
 from ..core.simulate import NOISE_DISTRIBUTIONS, NoiseSpec, Problem, check_run_size
+from .extra_controllers import PISpeedSpec, PythonSpec, TorqueFeedbackSpec
 from .yamlfile import FILE_NAME, StrictModel
 
 __all__ = ["Scenario", "PlantSpec", "FrictionSpec", "FrictionStageSpec", "NoiseSpecModel", "CostSpec",
-           "IntegratorSpec", "AdaptiveSpec", "LQGSpec", "LQRSpec", "OpenLoopSpec", "ControllerSpec"]
+           "IntegratorSpec", "AdaptiveSpec", "LQGSpec", "LQRSpec", "OpenLoopSpec", "PISpeedSpec",
+           "TorqueFeedbackSpec", "PythonSpec", "ControllerSpec"]
 
 _TABLE1 = Plant()
 #: seeds are stored as 64-bit integers (HDF5 attributes, CSV)
@@ -205,10 +207,10 @@ class OpenLoopSpec(StrictModel):
         return OpenLoop(self.name)
 
 
-ControllerSpec = Annotated[Union[AdaptiveSpec, LQGSpec, LQRSpec, OpenLoopSpec], Field(discriminator="kind")]
+_CONTROLLER_SPECS = (AdaptiveSpec, LQGSpec, LQRSpec, OpenLoopSpec, PISpeedSpec, TorqueFeedbackSpec, PythonSpec)
+ControllerSpec = Annotated[Union[_CONTROLLER_SPECS], Field(discriminator="kind")]
 #: the ``kind`` of every controller spec
-CONTROLLER_KINDS = tuple(typing.get_args(c.model_fields["kind"].annotation)[0]
-                         for c in (AdaptiveSpec, LQGSpec, LQRSpec, OpenLoopSpec))
+CONTROLLER_KINDS = tuple(typing.get_args(c.model_fields["kind"].annotation)[0] for c in _CONTROLLER_SPECS)
 
 
 class Scenario(StrictModel):
@@ -307,7 +309,8 @@ class Scenario(StrictModel):
                        substeps=self.integrator.substeps)
 
     def build_controllers(self) -> list[Controller]:
-        return [c.build() for c in self.controllers]
+        return [c.build(f"controllers.{i}") if c.kind == "python" else c.build()
+                for i, c in enumerate(self.controllers)]
 
     def to_yaml(self) -> str:
         return yaml.safe_dump(self.model_dump(mode="json"), sort_keys=False)

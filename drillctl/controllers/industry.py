@@ -1,0 +1,176 @@
+"""The speed controllers rigs run today, tuned by published rules from the plant data.
+
+The paper's plant is a lab chain driven by a DC motor whose input is a voltage, not a top drive
+commanded in torque. At a fixed voltage the motor is already a stiff speed source: its back-EMF
+acts on body 0 as a damper K_e²/R_DC [N m s/rad] (50.9 for Table 1, about 11 ζ). Both baselines
+therefore work in voltage, through the motor's static model (3) at steady current,
+T_D = (K_e/R_DC)(u − K_e φ̇_0): a speed set-point change Δω_ref [rad/s] is a voltage K_e Δω_ref,
+a torque demand τ [N m] a voltage (R_DC/K_e) τ. Both use the operating-point voltage u_d of (14)
+as feed-forward, as every controller of drillctl does, so the comparison is about the feedback.
+
+Impedance ideas carry over to the lumped chain as in ``/work/shared/notes/baselines.md``: a
+uniform lumped segment has √(k I) = ζ, the pipe's characteristic impedance, and the first mode of
+the chain with the top clamped plays the stick-slip frequency ω_s.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..core.contract import Controller, Design
+from ..core.plant import Plant
+
+__all__ = ["PISpeed", "TorqueFeedback", "impedance", "stick_slip_frequency", "pi_gains",
+           "AARSNES_SHOR_BANDWIDTH", "AARSNES_SHOR_KI_OVER_KP"]
+
+#: Aarsnes & Shor (2018), J. Pet. Sci. Eng. 163:712-721, eqs. 7-9: Kp = 38 kN m s/rad on a
+#: top drive of J_td = 2900 kg m²: the speed loop's bandwidth Kp / J_td [rad/s]
+AARSNES_SHOR_BANDWIDTH = 38e3 / 2900.0
+#: the same paper's Ki / Kp = 100 kN m/rad / 38 kN m s/rad [1/s]
+AARSNES_SHOR_KI_OVER_KP = 100e3 / 38e3
+
+
+def impedance(plant: Plant) -> float:
+    """ζ = √(k_1 I_1) [N m s/rad]: the characteristic impedance of the lumped segment next to the
+    top drive (a uniform segment has k = G J_p/Δx and I = ρ J_p Δx, so √(k I) = J_p √(G ρ))."""
+    return math.sqrt(plant.stiffness[0] * plant.inertias[1])
+
+
+def stick_slip_frequency(plant: Plant) -> float:
+    """ω_s [rad/s]: the lowest natural frequency of the chain with body 0 clamped (the top drive
+    as a velocity source, what a stiff speed loop makes it), damping left out:
+    √(λ_min(M⁻¹K)) over bodies 1..n−1."""
+    _, _, K = plant.chain_matrices()
+    M = np.diag(plant.inertias)
+    lam = np.linalg.eigvals(np.linalg.solve(M[1:, 1:], K[1:, 1:]))
+    return float(math.sqrt(min(lam.real)))
+
+
+def pi_gains(plant: Plant) -> tuple[float, float]:
+    """(Kp [N m s/rad], Ki [N m/rad]) of the rig's speed loop scaled to ``plant``: the bandwidth
+    Kp/J_td and the ratio Ki/Kp of Aarsnes & Shor (2018), with J_td = I_0."""
+    kp = AARSNES_SHOR_BANDWIDTH * plant.inertias[0]
+    return kp, AARSNES_SHOR_KI_OVER_KP * kp
+
+
+def _plant(design: Design) -> Plant:
+    if design.plant is None:
+        raise ValueError("this controller is tuned from the plant data: the design carries no plant")
+    return design.plant
+
+
+class PISpeed(Controller):
+    """PI speed loop on the top drive (body 0) with conditional-integration anti-windup.
+
+    u = u_d + K_e Δω_ref + (R_DC/K_e) (Kp e + Ki I),  e = Δω_ref − ε̇_0,  I_k = I_{k−1} + Ts e_k,
+    where Δω_ref is 0 here (see :class:`TorqueFeedback`). The integrator holds (I_k = I_{k−1})
+    while the voltage would exceed ±u_max and e pushes it further (Åström & Hägglund, *Advanced
+    PID Control*, 2006, §3.5, conditional integration).
+
+    Parameters
+    ----------
+    Kp : proportional gain [N m s/rad]; None: :func:`pi_gains` (Aarsnes & Shor 2018 scaled by
+        J_td = I_0: Kp = 13.1 rad/s · I_0).
+    Ki : integral gain [N m/rad]; None: :func:`pi_gains` (Ki = 2.63 s⁻¹ · Kp).
+    """
+
+    info_fields = {"omega_ref": ()}
+
+    def __init__(self, name: str, Kp: float | None = None, Ki: float | None = None):
+        super().__init__(name)
+        for key, v in (("Kp", Kp), ("Ki", Ki)):
+            if v is not None and not (math.isfinite(v) and v >= 0):
+                raise ValueError(f"{key} must be a finite number >= 0, got {v}")
+        self.Kp_set, self.Ki_set = Kp, Ki
+
+    def _reset_impl(self, design: Design) -> None:
+        plant = _plant(design)
+        kp, ki = pi_gains(plant)
+        self.Kp = kp if self.Kp_set is None else float(self.Kp_set)
+        self.Ki = ki if self.Ki_set is None else float(self.Ki_set)
+        self.n = plant.n_bodies
+        self.K_e, self.R_DC = plant.K_e, plant.R_DC
+        self.I = 0.0
+        self._info = {"omega_ref": np.zeros(())}
+
+    def _reference_shift(self, eps: np.ndarray) -> float:
+        """Δω_ref [rad/s] of this sample."""
+        return 0.0
+
+    def _step_impl(self, eps: np.ndarray, f: np.ndarray, u_d: float) -> float:
+        d_ref = self._reference_shift(eps)
+        e = d_ref - float(eps[self.n])                             # speed error of body 0 [rad/s]
+        g = self.R_DC / self.K_e                                   # torque -> voltage [V/(N m)]
+        base = u_d + self.K_e * d_ref + g * self.Kp * e
+        trial = self.I + self.design.Ts * e
+        v = base + g * self.Ki * trial
+        u_max = self.design.u_max
+        if not ((v > u_max and e > 0) or (v < -u_max and e < 0)):  # conditional integration
+            self.I = trial
+        self._info = {"omega_ref": np.asarray(d_ref)}
+        return base + g * self.Ki * self.I
+
+    def info(self) -> dict[str, np.ndarray]:
+        return self._info
+
+
+class TorqueFeedback(PISpeed):
+    """Torque-feedback stick-slip mitigation (Z-Torque / impedance-matching type): the speed
+    set-point of :class:`PISpeed` is corrected by the filtered string torque at the top,
+
+        Δω_ref = −α LP(HP(τ̃)) / ζ,   τ̃ = k_1 (ε_φ0 − ε_φ1) + c_1 (ε̇_0 − ε̇_1)
+
+    (τ̃: deviation of the top segment's torque from its operating-point value [N m]; ζ from
+    :func:`impedance`). α = 1 would make the top an endless continuation of the pipe (Dwars,
+    SPE/IADC-173037-MS, 2015); the default α = 0.25 and the filters are those of the
+    Simulator4nDOF implementation (``TopdriveController.cs`` type 3, Open Source Drilling
+    Community): first-order filters with coefficient exp(−2π Ts f_c), a high-pass corner at 1/4
+    of the tuning frequency (there 0.05 Hz against 0.2 Hz; here ω_s/4 with ω_s from
+    :func:`stick_slip_frequency`) and a low-pass corner of 200 Hz (their 5 ms).
+
+    Parameters
+    ----------
+    alpha : fraction of the impedance match [-].
+    Kp, Ki : those of :class:`PISpeed`.
+    hp_ratio : high-pass corner / (ω_s / 2π) [-].
+    lp_corner : low-pass corner [Hz].
+    """
+
+    info_fields = {"omega_ref": (), "torque_filtered": ()}
+
+    def __init__(self, name: str, alpha: float = 0.25, Kp: float | None = None, Ki: float | None = None,
+                 hp_ratio: float = 0.25, lp_corner: float = 200.0):
+        super().__init__(name, Kp=Kp, Ki=Ki)
+        for key, v in (("alpha", alpha), ("hp_ratio", hp_ratio), ("lp_corner", lp_corner)):
+            if not (math.isfinite(v) and v >= 0):
+                raise ValueError(f"{key} must be a finite number >= 0, got {v}")
+        self.alpha, self.hp_ratio, self.lp_corner = float(alpha), float(hp_ratio), float(lp_corner)
+
+    def _reset_impl(self, design: Design) -> None:
+        super()._reset_impl(design)
+        plant = design.plant
+        self.zeta = impedance(plant)
+        self.omega_s = stick_slip_frequency(plant)
+        self.k1, self.c1 = plant.stiffness[0], plant.damping[0]
+        f_hp = self.hp_ratio * self.omega_s / (2 * math.pi)            # [Hz]
+        self.a_hp = math.exp(-2 * math.pi * design.Ts * f_hp)
+        self.a_lp = math.exp(-2 * math.pi * design.Ts * self.lp_corner)
+        self._tau_prev = None
+        self._hp = 0.0
+        self._lp = 0.0
+        self._info = {"omega_ref": np.zeros(()), "torque_filtered": np.zeros(())}
+
+    def _reference_shift(self, eps: np.ndarray) -> float:
+        n = self.n
+        tau = self.k1 * (eps[0] - eps[1]) + self.c1 * (eps[n] - eps[n + 1])
+        prev = tau if self._tau_prev is None else self._tau_prev       # no kick at the first sample
+        self._hp = self.a_hp * (self._hp + tau - prev)                   # y_k = a (y_{k-1} + x_k − x_{k-1})
+        self._lp = self.a_lp * self._lp + (1 - self.a_lp) * self._hp     # y_k = a y_{k-1} + (1 − a) x_k
+        self._tau_prev = tau
+        return -self.alpha * self._lp / self.zeta
+
+    def _step_impl(self, eps: np.ndarray, f: np.ndarray, u_d: float) -> float:
+        u = super()._step_impl(eps, f, u_d)
+        self._info["torque_filtered"] = np.asarray(self._lp)
+        return u

@@ -1,0 +1,130 @@
+"""Bring-your-own controllers: a class named ``package.module:Name`` that implements the contract
+of :mod:`drillctl.core.contract` (``reset(design)``, then ``step(eps, f, u_d) -> u`` per sample,
+diagnostics by ``info()`` as declared in ``info_fields``).
+
+:class:`UserController` wraps such a class for a run: it builds it on ``reset`` (so that an error
+in the user's constructor is that run's failure, not drillctl's), hands it copies of the inputs,
+and refuses what the contract does not allow (a list, a NaN, an info array of the wrong shape)
+with a message that names the controller; the base class then saturates as for any controller.
+"""
+from __future__ import annotations
+
+import importlib
+import math
+import numbers
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..core.contract import Controller, Design
+
+__all__ = ["UserController", "import_class", "split_class_path", "check_step_value", "check_info"]
+
+
+def split_class_path(spec: str) -> tuple[str, str]:
+    """``package.module:Name`` -> (module, attribute); ValueError for any other form."""
+    module, sep, attr = spec.partition(":")
+    ok = sep and module and attr and all(p.isidentifier() for p in module.split(".")) \
+        and all(p.isidentifier() for p in attr.split("."))
+    if not ok:
+        raise ValueError(f"{spec!r} is not of the form package.module:ClassName")
+    return module, attr
+
+
+def import_class(spec: str) -> type:
+    """The class ``package.module:Name``, imported with the current folder first on ``sys.path``
+    (as ``python -m`` does), so that ``examples.pi_antiwindup:PIAntiWindup`` works from the
+    repository root. ValueError (with the reason) when it cannot be imported or is not a class
+    with ``reset`` and ``step``."""
+    module, attr = split_class_path(spec)
+    cwd = str(Path.cwd())
+    added = cwd not in sys.path
+    if added:
+        sys.path.insert(0, cwd)
+    try:
+        obj: Any = importlib.import_module(module)
+    except Exception as err:                       # ImportError, or anything the module raised
+        raise ValueError(f"cannot import module {module!r}: {type(err).__name__}: {err}") from None
+    finally:
+        if added:
+            sys.path.remove(cwd)
+    for part in attr.split("."):
+        if not hasattr(obj, part):
+            raise ValueError(f"module {module!r} has no attribute {attr!r}")
+        obj = getattr(obj, part)
+    if not isinstance(obj, type):
+        raise ValueError(f"{spec} is a {type(obj).__name__}, not a class")
+    missing = [m for m in ("reset", "step") if not callable(getattr(obj, m, None))]
+    if missing:
+        raise ValueError(f"{spec} has no {' and no '.join(missing)} method: it does not implement the "
+                         "controller contract (subclass drillctl.Controller)")
+    return obj
+
+
+def check_step_value(u: Any, who: str) -> float:
+    """``u`` as a float if it is a real finite scalar [V]; else TypeError/ValueError naming ``who``."""
+    if isinstance(u, np.ndarray) and u.ndim == 0:
+        u = u[()]
+    if isinstance(u, bool) or not isinstance(u, numbers.Real):
+        raise TypeError(f"{who}: step returned {type(u).__name__} {_short(u)}, expected one float (the "
+                        "voltage u [V])")
+    if not math.isfinite(float(u)):
+        raise ValueError(f"{who}: step returned {float(u)}, expected a finite voltage [V]")
+    return float(u)
+
+
+def check_info(info: Any, fields: dict, who: str) -> dict[str, np.ndarray]:
+    """``info`` checked against ``fields`` (names -> per-step shapes); ValueError naming ``who``."""
+    if not isinstance(info, dict):
+        raise TypeError(f"{who}: info() returned {type(info).__name__}, expected a dict")
+    if set(info) != set(fields):
+        raise ValueError(f"{who}: info() keys {sorted(info)} differ from info_fields {sorted(fields)}")
+    out = {}
+    for key, shape in fields.items():
+        arr = np.asarray(info[key])
+        if arr.shape != tuple(shape):
+            raise ValueError(f"{who}: info()[{key!r}] has shape {arr.shape}, info_fields says {tuple(shape)}")
+        out[key] = arr
+    return out
+
+
+def _short(obj: Any) -> str:
+    text = repr(obj)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+class UserController(Controller):
+    """A user's controller class run under the contract's checks.
+
+    Parameters
+    ----------
+    name : the run's name.
+    cls : the user's class; built as ``cls(name, **params)`` on every ``reset``.
+    params : keyword arguments of the class.
+    where : the scenario key path of its entry (``controllers.2``), for messages.
+    """
+
+    def __init__(self, name: str, cls: type, params: dict[str, Any] | None = None, where: str = ""):
+        super().__init__(name)
+        self.cls, self.params = cls, dict(params or {})
+        self.who = f"{where} ({name}, {cls.__module__}.{cls.__qualname__})" if where else \
+            f"{name} ({cls.__module__}.{cls.__qualname__})"
+        self.info_fields = {}
+
+    def _reset_impl(self, design: Design) -> None:
+        self.inner = self.cls(self.name, **self.params)
+        self.inner.reset(design)
+        fields = getattr(self.inner, "info_fields", {}) or {}
+        self.info_fields = {str(k): tuple(v) for k, v in dict(fields).items()}
+        self._info = {k: np.zeros(s) for k, s in self.info_fields.items()}
+
+    def _step_impl(self, eps: np.ndarray, f: np.ndarray, u_d: float) -> float:
+        u = check_step_value(self.inner.step(eps.copy(), f.copy(), float(u_d)), self.who)
+        info = self.inner.info() if callable(getattr(self.inner, "info", None)) else {}
+        self._info = check_info(info, self.info_fields, self.who)
+        return u
+
+    def info(self) -> dict[str, np.ndarray]:
+        return self._info

@@ -1,0 +1,84 @@
+"""Scenario entries of the industry baselines (``pi_speed``, ``torque_feedback``) and of a user's
+own controller class (``python``); :mod:`.models` puts them into the ``controllers`` union.
+Defaults come from the constructors, as for the paper's controllers."""
+from __future__ import annotations
+
+import inspect
+from typing import Annotated, Any, Literal
+
+from pydantic import ConfigDict, Field, model_validator
+
+from ..controllers import Controller, PISpeed, TorqueFeedback
+from ..controllers.user import UserController, import_class
+from .yamlfile import StrictModel
+
+__all__ = ["PISpeedSpec", "TorqueFeedbackSpec", "PythonSpec"]
+
+
+def _defaults(cls) -> dict[str, Any]:
+    return {k: p.default for k, p in inspect.signature(cls).parameters.items()
+            if p.default is not inspect.Parameter.empty}
+
+
+_PI, _TF = _defaults(PISpeed), _defaults(TorqueFeedback)
+NonNegFloat = Annotated[float, Field(ge=0, allow_inf_nan=False)]
+_KP = "proportional gain [N m s/rad]; default (null): Aarsnes & Shor (2018) scaled to J_td = I_0"
+_KI = "integral gain [N m/rad]; default (null): Aarsnes & Shor (2018) Ki/Kp = 2.63 1/s times Kp"
+
+
+class PISpeedSpec(StrictModel):
+    """PI speed loop on the top drive with anti-windup (a rig's stiff speed controller)."""
+
+    kind: Literal["pi_speed"]
+    name: str = "pi_speed"
+    Kp: NonNegFloat | None = Field(_PI["Kp"], description=_KP)
+    Ki: NonNegFloat | None = Field(_PI["Ki"], description=_KI)
+
+    def build(self, where: str = "") -> Controller:
+        return PISpeed(self.name, Kp=self.Kp, Ki=self.Ki)
+
+
+class TorqueFeedbackSpec(StrictModel):
+    """Torque feedback (Z-Torque / impedance-matching type): the PI's speed set-point corrected by
+    the filtered string torque at the top."""
+
+    kind: Literal["torque_feedback"]
+    name: str = "torque_feedback"
+    alpha: NonNegFloat = Field(_TF["alpha"], description="fraction of the impedance match: "
+                               "delta omega_ref = -alpha * filtered torque / zeta [-]")
+    Kp: NonNegFloat | None = Field(_TF["Kp"], description=_KP)
+    Ki: NonNegFloat | None = Field(_TF["Ki"], description=_KI)
+    hp_ratio: NonNegFloat = Field(_TF["hp_ratio"], description="high-pass corner of the torque filter "
+                                  "as a fraction of the stick-slip frequency omega_s/2pi [-]")
+    lp_corner: NonNegFloat = Field(_TF["lp_corner"], description="low-pass corner of the torque filter [Hz]")
+
+    def build(self, where: str = "") -> Controller:
+        return TorqueFeedback(self.name, alpha=self.alpha, Kp=self.Kp, Ki=self.Ki, hp_ratio=self.hp_ratio,
+                              lp_corner=self.lp_corner)
+
+
+class PythonSpec(StrictModel):
+    """Your own controller: a class implementing the contract of drillctl.core.contract,
+    built as Class(name, **params)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True, populate_by_name=True,
+                              serialize_by_alias=True)
+
+    kind: Literal["python"]
+    name: str = "python"
+    class_: str = Field(..., alias="class", description="package.module:ClassName, imported with the "
+                        "current folder first on sys.path (e.g. examples.pi_antiwindup:PIAntiWindup "
+                        "from the repository root)")
+    params: dict[str, Any] = Field(default_factory=dict,
+                                   description="keyword arguments of the class (a free mapping)")
+
+    @model_validator(mode="after")
+    def _importable(self):
+        try:
+            import_class(self.class_)
+        except ValueError as err:
+            raise ValueError(f"class: {err}") from None
+        return self
+
+    def build(self, where: str = "") -> Controller:
+        return UserController(self.name, import_class(self.class_), self.params, where)

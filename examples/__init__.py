@@ -1,0 +1,1 @@
+"""Worked examples of drillctl's Python interfaces (a user's controller, the API)."""
