@@ -13,7 +13,8 @@ from .plant import Plant
 from .simulate import Trace
 
 __all__ = ["window_slice", "peak_to_peak", "converged", "settling_time", "summary_metrics", "EDGE",
-           "CONVERGED_TOL", "SETTLE_TOL", "numeric_metric_names"]
+           "CONVERGED_TOL", "SETTLE_TOL", "numeric_metric_names", "stick_slip_severity", "time_stuck",
+           "STUCK_SPEED", "peak_current"]
 
 #: relative tolerance of a window's edges: a sample within EDGE·max(|t|, 1) of a window's start
 #: counts as inside it, so that a window of exactly N·Ts holds N + 1 samples despite rounding
@@ -116,10 +117,51 @@ def settling_time(trace: Trace, n_bodies: int, tol: float = SETTLE_TOL, after: f
     return float(trace.t[k]) if k < trace.t.size else float("nan")
 
 
+def _bit_speed(trace: Trace, n_bodies: int) -> np.ndarray:
+    """Absolute speed of the last body (the bit) φ̇_{n-1} [rad/s]."""
+    return trace.x[:, 2 * n_bodies - 1]
+
+
+def stick_slip_severity(trace: Trace, n_bodies: int, window: float = 2.0) -> float:
+    """Stick-slip severity (ω_max − ω_min) / (2 ω̄) of the bit speed over the last ``window``
+    seconds [-], with the factor 2 (so 1 means full stick: minimum 0, maximum twice the mean);
+    NaN for an empty trace or a mean speed ≤ 0 over the window.
+
+    Parameters
+    ----------
+    trace : the run.
+    n_bodies : number of bodies n (the bit is body n − 1).
+    window : length of the trailing window [s]; the whole run if it is shorter.
+    """
+    w = _bit_speed(trace, n_bodies)[window_slice(trace.t, window)]
+    if w.size == 0 or not np.mean(w) > 0:
+        return float("nan")
+    return float((w.max() - w.min()) / (2.0 * w.mean()))
+
+
+#: the bit counts as stuck below this speed [rad/s] (Simulator4nDOF's Detournay.cs threshold)
+STUCK_SPEED = 0.1
+
+
+def time_stuck(trace: Trace, n_bodies: int, threshold: float = STUCK_SPEED) -> float:
+    """Time the bit spends stuck, |φ̇_{n-1}(t_k)| < ``threshold`` [rad/s], counted per sampling
+    interval [t_k, t_{k+1}) [s] (so the start from rest counts); NaN for an empty trace."""
+    if trace.t.size == 0:
+        return float("nan")
+    stuck = np.abs(_bit_speed(trace, n_bodies)[:-1]) < threshold
+    return float(np.sum(np.diff(trace.t)[stuck]))
+
+
+def peak_current(trace: Trace, K_e: float) -> float:
+    """Peak motor current max |T_D| / K_e [A] (T_D = K_e i, the last state); NaN when empty."""
+    return float(np.max(np.abs(trace.x[:, -1])) / K_e) if trace.t.size else float("nan")
+
+
 def numeric_metric_names(n_bodies: int) -> tuple[str, ...]:
     """The numeric keys of :func:`summary_metrics` for a chain of ``n_bodies`` bodies (what a
     scenario's ``paper:`` values may name)."""
-    return ("Jx", "Eu", "t_end", "p2p_body0", f"p2p_body{n_bodies - 1}", "ctrl_us", "events")
+    return ("Jx", "Eu", "t_end", "p2p_body0", f"p2p_body{n_bodies - 1}", "ctrl_us", "events",
+            "ssi", "t_stuck", "i_peak", "u_peak", "t_settle")
 
 
 def summary_metrics(trace: Trace, plant: Plant, tol: float = CONVERGED_TOL, window: float = 2.0) -> dict[str, Any]:
@@ -136,6 +178,11 @@ def summary_metrics(trace: Trace, plant: Plant, tol: float = CONVERGED_TOL, wind
     converged : :func:`converged` with ``tol`` and ``window``.
     ctrl_us : mean wall time of one controller call [µs].
     events : number of friction mode changes.
+    ssi : :func:`stick_slip_severity` of the bit over the last ``window`` [-].
+    t_stuck : :func:`time_stuck`, bit below :data:`STUCK_SPEED` [s].
+    i_peak : :func:`peak_current` [A].
+    u_peak : peak |u| [V].
+    t_settle : :func:`settling_time` (every |ε_φ| < :data:`SETTLE_TOL` from then on) [s]; NaN if never.
     """
     last = plant.n_bodies - 1
     return {
@@ -147,4 +194,9 @@ def summary_metrics(trace: Trace, plant: Plant, tol: float = CONVERGED_TOL, wind
         "converged": converged(trace, plant.n_bodies, tol, window),
         "ctrl_us": float(np.mean(trace.ctrl_ns)) / 1e3 if len(trace.ctrl_ns) else float("nan"),
         "events": int(trace.events),
+        "ssi": stick_slip_severity(trace, plant.n_bodies, window),
+        "t_stuck": time_stuck(trace, plant.n_bodies),
+        "i_peak": peak_current(trace, plant.K_e),
+        "u_peak": float(np.max(np.abs(trace.u))) if len(trace.u) else float("nan"),
+        "t_settle": settling_time(trace, plant.n_bodies) if len(trace.t) else float("nan"),
     }
