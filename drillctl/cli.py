@@ -100,7 +100,10 @@ def _print_run(result, scn, set_: List[str], quiet: bool) -> None:
                    f"{', '.join(str(p) for p in result.files)}")
     for name, tr in result.traces.items():
         if tr.status != "ok":
-            typer.echo(f"{name}: {tr.status}: {tr.message.splitlines()[0] if tr.message else ''}", err=True)
+            # the message up to the traceback of drillctl's own frames (a user controller's error
+            # carries the frames of the user's code before it)
+            shown = tr.message.split("\nTraceback (most recent call last):")[0] if tr.message else ""
+            typer.echo(f"{name}: {tr.status}: {shown}", err=True)
     if not result.ok:
         raise typer.Exit(EXIT_RUN_FAILED)
 
@@ -467,6 +470,11 @@ def _ar_prediction(study, out_dir: Path, dry_run: bool, plots: bool, quiet: bool
                 "rel_rms_first", "signal_rms"]
         typer.echo(summary[cols].to_string(index=False, float_format=lambda v: f"{v:.4g}"))
         typer.echo(f"wrote {', '.join(str(p) for p in files)}")
+
+
+from .commands import register as _register_more   # check-controller, league
+
+_register_more(app)
 
 
 def _quiet_h5py(hook):

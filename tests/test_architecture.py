@@ -24,6 +24,8 @@ LAYERS = (
     ("drillctl.studies",),                                  # single studies built on runs
     ("drillctl.sweep",),                                    # many scenarios
     ("drillctl.report",),                                   # tables from results
+    ("drillctl.checker", "drillctl.league", "drillctl.api"),  # contract checker, league table, Python API
+    ("drillctl.commands",),                                 # check-controller, league commands
     ("drillctl.cli",),                                      # the command line
     ("drillctl.__main__",),                                 # python -m drillctl
 )

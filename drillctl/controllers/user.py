@@ -13,6 +13,7 @@ import importlib
 import math
 import numbers
 import sys
+import traceback
 from pathlib import Path
 from typing import Any
 
@@ -20,7 +21,25 @@ import numpy as np
 
 from ..core.contract import Controller, Design
 
-__all__ = ["UserController", "import_class", "split_class_path", "check_step_value", "check_info"]
+__all__ = ["UserController", "UserCodeError", "RESERVED_INFO", "import_class", "split_class_path", "check_step_value",
+           "check_info"]
+
+
+#: names an ``info_fields`` key may not take: the datasets, scales and attributes of a traces.h5
+#: group (drillctl.io.traces; tests/test_user_controllers.py holds the two lists together)
+RESERVED_INFO = ("x", "eps", "u", "f", "Jx", "Eu", "ctrl_ns", "mode", "state_label", "time", "state",
+                 "friction", "ar_lag", "controller", "status", "message", "events")
+
+
+class UserCodeError(RuntimeError):
+    """An exception raised inside a user's controller, re-raised with the controller's name and the
+    frames of the user's code in its message (what the run's log shows)."""
+
+
+def _user_error(who: str, what: str, err: Exception) -> UserCodeError:
+    frames = traceback.format_exception(type(err), err, err.__traceback__)[1:]   # from the user call down
+    return UserCodeError(f"{who}: {what} raised {type(err).__name__}: {err}\n"
+                         f"  user code (most recent call last):\n" + "".join(frames[1:-1]).rstrip())
 
 
 def split_class_path(spec: str) -> tuple[str, str]:
@@ -77,6 +96,9 @@ def check_step_value(u: Any, who: str) -> float:
 
 def check_info(info: Any, fields: dict, who: str) -> dict[str, np.ndarray]:
     """``info`` checked against ``fields`` (names -> per-step shapes); ValueError naming ``who``."""
+    clash = sorted(set(fields) & set(RESERVED_INFO))
+    if clash:
+        raise ValueError(f"{who}: info_fields {clash} clash with names of the trace file; rename them")
     if not isinstance(info, dict):
         raise TypeError(f"{who}: info() returned {type(info).__name__}, expected a dict")
     if set(info) != set(fields):
@@ -114,15 +136,25 @@ class UserController(Controller):
         self.info_fields = {}
 
     def _reset_impl(self, design: Design) -> None:
-        self.inner = self.cls(self.name, **self.params)
-        self.inner.reset(design)
+        try:
+            self.inner = self.cls(self.name, **self.params)
+        except Exception as err:
+            raise _user_error(self.who, "the constructor", err) from None
+        try:
+            self.inner.reset(design)
+        except Exception as err:
+            raise _user_error(self.who, "reset", err) from None
         fields = getattr(self.inner, "info_fields", {}) or {}
         self.info_fields = {str(k): tuple(v) for k, v in dict(fields).items()}
         self._info = {k: np.zeros(s) for k, s in self.info_fields.items()}
 
     def _step_impl(self, eps: np.ndarray, f: np.ndarray, u_d: float) -> float:
-        u = check_step_value(self.inner.step(eps.copy(), f.copy(), float(u_d)), self.who)
-        info = self.inner.info() if callable(getattr(self.inner, "info", None)) else {}
+        try:
+            raw = self.inner.step(eps.copy(), f.copy(), float(u_d))
+            info = self.inner.info() if callable(getattr(self.inner, "info", None)) else {}
+        except Exception as err:
+            raise _user_error(self.who, "step", err) from None
+        u = check_step_value(raw, self.who)
         self._info = check_info(info, self.info_fields, self.who)
         return u
 

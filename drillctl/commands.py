@@ -1,0 +1,105 @@
+"""The ``check-controller`` and ``league`` commands (registered on the CLI by :func:`register`);
+their work is done by :mod:`drillctl.checker` and :mod:`drillctl.league`."""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import List, Optional
+
+import typer
+
+from .errors import InputError
+
+__all__ = ["register"]
+
+EXIT_FAILED, EXIT_BAD_INPUT = 1, 2
+
+
+def _params(items: List[str]) -> dict:
+    """KEY=VALUE items (VALUE read as YAML) -> a mapping; exit 2 on a malformed item."""
+    from .scenario.yamlfile import load_yaml_text
+
+    out = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or not key.isidentifier():
+            typer.echo(f"--param {item!r}: expected KEY=VALUE with KEY a Python name", err=True)
+            raise typer.Exit(EXIT_BAD_INPUT)
+        try:
+            out[key] = load_yaml_text(value, f"--param {key}")
+        except InputError as err:
+            typer.echo(str(err), err=True)
+            raise typer.Exit(EXIT_BAD_INPUT)
+    return out
+
+
+def check_controller(target: str = typer.Argument(..., metavar="CLASS",
+                                                  help="package.module:ClassName (the current folder is on sys.path)."),
+                     param: List[str] = typer.Option([], "--param", "-p", metavar="KEY=VALUE",
+                                                     help="Keyword argument of the class (VALUE read as YAML). Repeatable."),
+                     seed: int = typer.Option(0, "--seed", min=0, help="Seed of the generator of the test inputs.")):
+    """Check a controller class against the contract: it builds, resets, returns one finite float
+    within ±u_max, its info() matches info_fields, it leaves its inputs alone, is deterministic,
+    forgets everything on reset, takes less than Ts per call, and a 0.5 s closed-loop run ends ok.
+
+    Exit code 0 when every rule passes, 1 when one fails (the report names it), 2 when CLASS cannot
+    be imported. The built-ins are drillctl.controllers:AdaptiveLQR, LQG, FiniteHorizonLQR,
+    OpenLoop, PISpeed and TorqueFeedback.
+    """
+    from .checker import check_controller as check
+
+    params = _params(param)
+    try:
+        report = check(target, params, seed=seed)
+    except ValueError as err:
+        typer.echo(f"{target}: {err}", err=True)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    typer.echo(report.format())
+    if not report.ok:
+        raise typer.Exit(EXIT_FAILED)
+
+
+def league(scenarios: Optional[List[Path]] = typer.Argument(None, metavar="[SCENARIO...]",
+                                                            help="Scenario files [default: the five of Sections 4.1-4.4]."),
+           controller: List[str] = typer.Option([], "--controller", "-c", metavar="CLASS",
+                                                help="Also run this user controller (package.module:ClassName). Repeatable."),
+           out: Path = typer.Option(Path("results/league"), "--out", "-o", metavar="DIR",
+                                    help="Folder for league.csv, league.md and league.png."),
+           readme: Optional[Path] = typer.Option(None, "--readme", metavar="FILE",
+                                                 help="Rewrite the league-table block of this README."),
+           plots: bool = typer.Option(True, "--plots/--no-plots", help="Write league.png."),
+           quiet: bool = typer.Option(False, "--quiet", "-q", help="Print nothing on success.")):
+    """Run every scenario with every built-in controller (adaptive, lqg, lqr, open_loop, pi_speed,
+    torque_feedback) and the user controllers named; write the table (rows scenario x controller,
+    columns Jx, Eu, stick-slip severity, time stuck, peak current and voltage, settling time; the
+    best per scenario in bold) as CSV and Markdown, and a figure.
+
+    A scenario keeps its own controllers' parameters; the built-ins it lacks run with their
+    defaults. Exit code 0 when every run ended ok, 1 when one failed (the table says which),
+    2 for bad input.
+    """
+    from .league import SHIPPED, run_league
+
+    files = list(scenarios or [Path("scenarios") / f"{s}.yaml" for s in SHIPPED])
+    say = None if quiet else (lambda msg: typer.echo(f"  running {msg}", err=True))
+    try:
+        result = run_league(files, controller, out, plots=plots, readme=readme, progress=say)
+    except (InputError, ValueError) as err:
+        typer.echo(str(err), err=True)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    if not quiet:
+        from .league import render_league
+
+        typer.echo(render_league(result.table))
+        typer.echo(f"wrote {', '.join(str(p) for p in result.files)}"
+                   + (f"; {readme}: league table updated" if readme else ""))
+    bad = result.table[result.table["status"] != "ok"]
+    for _, row in bad.iterrows():
+        typer.echo(f"{row['scenario']}: {row['controller']}: {row['status']}: {row['message']}", err=True)
+    if len(bad):
+        raise typer.Exit(EXIT_FAILED)
+
+
+def register(app: typer.Typer) -> None:
+    """Add the commands of this module to ``app``."""
+    app.command("check-controller")(check_controller)
+    app.command("league")(league)

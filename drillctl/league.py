@@ -1,0 +1,163 @@
+"""One league table: every shipped scenario with every built-in controller (and any user
+controllers), rows scenario × controller, columns the metrics, the best per scenario marked.
+
+Each scenario runs its own controllers with the parameters it ships, then every built-in kind
+it does not have with its defaults, then the user controllers; all on the scenario's noise
+sequence, through :func:`drillctl.runner.run_controller` and the same summary code as
+``drillctl run``, so every number is the one ``drillctl run`` writes for that controller.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+import pandas as pd
+
+from .report.markdown import update_block
+from .runner import run_controller
+from .scenario import Scenario, load_scenario, parse_scenario
+
+__all__ = ["SHIPPED", "BUILTIN_KINDS", "METRICS", "league_scenario", "run_league", "render_league",
+           "LEAGUE_BEGIN", "LEAGUE_END", "LeagueResult", "plot_league"]
+
+#: the five scenarios of Sections 4.1-4.4 (the guard_* demos are left out)
+SHIPPED = ("single_friction", "friction_noise_g1", "friction_noise_g200", "step_friction", "two_frictions")
+#: built-in controller kinds, in table order (``python`` is the user's)
+BUILTIN_KINDS = ("adaptive", "lqg", "lqr", "open_loop", "pi_speed", "torque_feedback")
+#: the table's metric columns (all: lower is better) with their headings
+METRICS = {"Jx": "Jx", "Eu": "Eu [J]", "ssi": "SSI", "t_stuck": "stuck [s]", "i_peak": "i peak [A]",
+           "u_peak": "u peak [V]", "t_settle": "settle [s]"}
+LEAGUE_BEGIN, LEAGUE_END = "<!-- league-table:begin -->", "<!-- league-table:end -->"
+
+
+def league_scenario(scn: Scenario, users: list[str] = ()) -> Scenario:
+    """``scn`` with every built-in kind it lacks (default parameters, named by kind) and a
+    ``kind: python`` entry per class path in ``users`` (named by the class)."""
+    data = scn.model_dump(mode="json", by_alias=True)
+    have = {c["kind"] for c in data["controllers"]}
+    names = {c["name"] for c in data["controllers"]}
+    extra = [{"kind": k, "name": k} for k in BUILTIN_KINDS if k not in have and k not in names]
+    for path in users:
+        name = path.rpartition(":")[2].replace(".", "_")
+        while name in names | {e["name"] for e in extra}:
+            name += "_"
+        extra.append({"kind": "python", "name": name, "class": path})
+    data["controllers"] = data["controllers"] + extra
+    return parse_scenario(data, f"league({scn.name})")
+
+
+@dataclass
+class LeagueResult:
+    """The table (one row per scenario × controller) and the files written."""
+
+    table: pd.DataFrame
+    files: list[Path]
+
+
+def _run_one(scn: Scenario, progress: Callable[[str], None] | None) -> pd.DataFrame:
+    from .io.summary import summary_table
+
+    problem = scn.to_problem()
+    kinds = {c.name: c.kind for c in scn.controllers}
+    traces = {}
+    for ctrl in scn.build_controllers():
+        if progress:
+            progress(f"{scn.name}: {ctrl.name}")
+        traces[ctrl.name] = run_controller(problem, ctrl)
+    df = summary_table(scn.name, traces, problem.plant)
+    df.insert(2, "kind", [kinds[n] for n in df["controller"]])
+    df["message"] = [traces[n].message.splitlines()[0] if traces[n].message else "" for n in df["controller"]]
+    return df
+
+
+def _rank(df: pd.DataFrame) -> pd.DataFrame:
+    """``rank_Jx`` per scenario (1 = lowest Jx among the runs that ended ok; failed runs NaN)."""
+    ok = df["status"] == "ok"
+    df["rank_Jx"] = df["Jx"].where(ok).groupby(df["scenario"]).rank(method="min")
+    return df
+
+
+def run_league(scenarios: list[Path], users: list[str] = (), out: Path | None = None, *, plots: bool = True,
+               readme: Path | None = None, progress: Callable[[str], None] | None = None) -> LeagueResult:
+    """Run the league over ``scenarios`` (files) with the built-ins and ``users`` (class paths);
+    write ``league.csv``, ``league.md`` and ``league.png`` into ``out`` (when given) and the table
+    into ``readme``'s league block. Raises InputError for a scenario that cannot be loaded."""
+    from .runner import warm_up_kernels
+
+    warm_up_kernels()
+    frames = [_run_one(league_scenario(load_scenario(p), list(users)), progress) for p in scenarios]
+    table = _rank(pd.concat(frames, ignore_index=True))
+    files: list[Path] = []
+    md = render_league(table)
+    if out is not None:
+        from .atomic import write_text_atomic
+        from .io.summary import write_summary
+
+        out.mkdir(parents=True, exist_ok=True)
+        files.append(write_summary(out / "league.csv", table))
+        write_text_atomic(out / "league.md", md)
+        files.append(out / "league.md")
+        if plots:
+            files.append(plot_league(table, out / "league.png"))
+    if readme is not None:
+        update_block(readme, md, LEAGUE_BEGIN, LEAGUE_END)
+    return LeagueResult(table, files)
+
+
+def _fmt(v: Any) -> str:
+    if isinstance(v, (float, np.floating)) and not np.isfinite(v):
+        return "–"
+    if isinstance(v, (float, np.floating)):
+        return f"{v:.4g}" if abs(v) < 1e4 else f"{v:,.0f}".replace(",", " ")
+    return str(v)
+
+
+def render_league(table: pd.DataFrame) -> str:
+    """The table as Markdown: the best value of each metric per scenario (among runs that ended
+    ok; lower is better for every metric) in bold, ★ on the lowest Jx."""
+    cols = list(METRICS)
+    out = ["| scenario | controller | kind | " + " | ".join(METRICS.values()) + " | status |",
+           "|" + "---|" * (len(cols) + 4)]
+    for _, grp in table.groupby("scenario", sort=False):
+        ok = grp[grp["status"] == "ok"]
+        best = {c: ok[c].min() for c in cols}
+        for _, row in grp.iterrows():
+            cells = []
+            for c in cols:
+                text = _fmt(row[c])
+                if row["status"] == "ok" and np.isfinite(row[c]) and row[c] == best[c]:
+                    text = f"**{text}**"
+                cells.append(text)
+            star = " ★" if row.get("rank_Jx") == 1 else ""
+            out.append(f"| {row['scenario']} | {row['controller']}{star} | {row['kind']} | "
+                       + " | ".join(cells) + f" | {row['status']} |")
+    return "\n".join(out) + "\n"
+
+
+def plot_league(table: pd.DataFrame, path: Path) -> Path:
+    """Bars of Jx (log scale) and of the stick-slip severity, per scenario and controller."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    scen = list(dict.fromkeys(table["scenario"]))
+    ctrls = list(dict.fromkeys(table["controller"]))
+    fig, axes = plt.subplots(2, 1, figsize=(10, 7), sharex=True)
+    width = 0.8 / max(len(ctrls), 1)
+    for j, name in enumerate(ctrls):
+        sub = table[table["controller"] == name].set_index("scenario").reindex(scen)
+        x = np.arange(len(scen)) + (j - (len(ctrls) - 1) / 2) * width
+        axes[0].bar(x, sub["Jx"], width, label=name)
+        axes[1].bar(x, sub["ssi"], width, label=name)
+    axes[0].set_yscale("log")
+    axes[0].set_ylabel("Jx at T (44)")
+    axes[1].set_ylabel("stick-slip severity, last 2 s [-]")
+    axes[1].set_xticks(np.arange(len(scen)), scen, rotation=15)
+    axes[0].legend(ncol=3, fontsize=8)
+    axes[0].set_title("League: every shipped scenario x every controller")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
