@@ -5,7 +5,7 @@ BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 DEV     := $(VENV)/.installed-dev
 
-.PHONY: install run test test-slow paper sweeps bench same-numbers docs clean
+.PHONY: install run test test-slow paper sweeps league bench same-numbers docs clean
 
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
@@ -48,6 +48,9 @@ sweeps: $(STAMP)   ## the Section 4.2/4.6 studies (Figs 6, 18a, 18b, 19a, 19b) i
 	  $(BIN)/drillctl sweep $$f --jobs $(JOBS) --no-progress || status=$$?; done; \
 	$(BIN)/drillctl report --readme README.md || status=$$?; \
 	$(BIN)/python scripts/gen_docs.py || status=$$?; exit $$status
+
+league: $(STAMP)   ## every shipped scenario x every built-in controller and the example user controller; the README's league table
+	$(BIN)/drillctl league -c examples.pi_antiwindup:PIAntiWindup --readme README.md
 
 bench: $(DEV)      ## performance benchmarks: prints a table, writes results/benchmarks/latest.json
 	$(BIN)/python benchmarks/run.py --readme README.md

@@ -319,7 +319,7 @@ class _Schema:
 
     def row(self, model: str, key: str, prop: dict) -> list[str]:
         cls = self.models[model]
-        info = cls.model_fields[key]
+        info = cls.model_fields.get(key) or next(f for f in cls.model_fields.values() if f.alias == key)  # class:
         note = NOTES.get(f"{model}.{key}", "")
         desc = prop.get("description") or note
         if "default" in prop:
@@ -464,6 +464,12 @@ COLUMNS = {
                       "over the last 2 s and the status is ok"),
     "ctrl_us": ("µs", "mean wall time of one controller call"),
     "events": ("", "number of friction mode changes (stick ↔ slip) during the run"),
+    "ssi": ("", "stick-slip severity (max − min)/(2 × mean) of the bit speed (last body) over the last 2 s (1 = full "
+                "stick); empty when the mean is ≤ 0"),
+    "t_stuck": ("s", "time with the bit speed below 0.1 rad/s (the start from rest included)"),
+    "i_peak": ("A", "peak motor current max \\|T_D\\| / K_e"),
+    "u_peak": ("V", "peak \\|u\\|"),
+    "t_settle": ("s", "first time from which every angle error stays below 0.01 rad to the end; empty if never"),
     "status": ("", "`ok`, `diverged` (|ε| > 1e6 or non-finite: stopped), `error` (the controller raised), "
                    "`non_finite` (Jx or Eu not finite)"),
     "paper_<metric>": ("as the metric", "the paper's value, from the scenario's `paper:` (empty for a "

@@ -191,7 +191,8 @@ def test_failed_summary_write_leaves_no_file(tmp_path: Path, monkeypatch: pytest
 def test_summary_matches_trace(problem: Problem, runs: dict[str, Trace]) -> None:
     df = summary_table("tiny", runs, problem.plant)
     assert list(df.columns) == ["scenario", "controller", "Jx", "Eu", "t_end", "p2p_body0", "p2p_body3",
-                                "converged", "ctrl_us", "events", "status"]
+                                "converged", "ctrl_us", "events", "ssi", "t_stuck", "i_peak", "u_peak",
+                                "t_settle", "status"]
     assert list(df["controller"]) == ["adaptive", "lqg"]
     for (_, row), tr in zip(df.iterrows(), runs.values()):
         assert row["scenario"] == "tiny"
@@ -203,6 +204,10 @@ def test_summary_matches_trace(problem: Problem, runs: dict[str, Trace]) -> None
         assert not row["converged"]                     # too short to judge
         assert row["ctrl_us"] == pytest.approx(tr.ctrl_ns.mean() / 1000.0)
         assert row["events"] == tr.events and row["status"] == tr.status
+        assert row["u_peak"] == np.abs(tr.u).max() and row["i_peak"] == np.abs(tr.x[:, 8]).max() / 4.9
+        w = tr.x[:, 7]                                  # bit speed; 0.3 s lies inside the 2 s window
+        assert row["ssi"] == pytest.approx(np.ptp(w) / (2 * w.mean()), rel=1e-14) if w.mean() > 0 \
+            else np.isnan(row["ssi"])
 
 
 def test_peak_to_peak_window(runs: dict[str, Trace]) -> None:

@@ -8,9 +8,9 @@ T_D = (K_e/R_DC)(u − K_e φ̇_0): a speed set-point change Δω_ref [rad/s] is
 a torque demand τ [N m] a voltage (R_DC/K_e) τ. Both use the operating-point voltage u_d of (14)
 as feed-forward, as every controller of drillctl does, so the comparison is about the feedback.
 
-Impedance ideas carry over to the lumped chain as in ``/work/shared/notes/baselines.md``: a
-uniform lumped segment has √(k I) = ζ, the pipe's characteristic impedance, and the first mode of
-the chain with the top clamped plays the stick-slip frequency ω_s.
+Impedance ideas carry over to the lumped chain: a uniform lumped segment has k = G J_p/Δx and
+I = ρ J_p Δx, so √(k I) = J_p √(G ρ) = ζ, the pipe's characteristic impedance, and the first mode
+of the chain with the top clamped plays the stick-slip frequency ω_s.
 """
 from __future__ import annotations
 

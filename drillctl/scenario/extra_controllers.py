@@ -29,8 +29,8 @@ _KI = "integral gain [N m/rad]; default (null): Aarsnes & Shor (2018) Ki/Kp = 2.
 class PISpeedSpec(StrictModel):
     """PI speed loop on the top drive with anti-windup (a rig's stiff speed controller)."""
 
-    kind: Literal["pi_speed"]
-    name: str = "pi_speed"
+    kind: Literal["pi_speed"] = Field(..., description="selects the PI speed loop of drillctl/controllers/industry.py")
+    name: str = Field("pi_speed", description="name of the run (HDF5 group, summary row)")
     Kp: NonNegFloat | None = Field(_PI["Kp"], description=_KP)
     Ki: NonNegFloat | None = Field(_PI["Ki"], description=_KI)
 
@@ -42,8 +42,8 @@ class TorqueFeedbackSpec(StrictModel):
     """Torque feedback (Z-Torque / impedance-matching type): the PI's speed set-point corrected by
     the filtered string torque at the top."""
 
-    kind: Literal["torque_feedback"]
-    name: str = "torque_feedback"
+    kind: Literal["torque_feedback"] = Field(..., description="selects the torque-feedback (Z-Torque type) controller of drillctl/controllers/industry.py")
+    name: str = Field("torque_feedback", description="name of the run (HDF5 group, summary row)")
     alpha: NonNegFloat = Field(_TF["alpha"], description="fraction of the impedance match: "
                                "delta omega_ref = -alpha * filtered torque / zeta [-]")
     Kp: NonNegFloat | None = Field(_TF["Kp"], description=_KP)
@@ -64,8 +64,8 @@ class PythonSpec(StrictModel):
     model_config = ConfigDict(extra="forbid", frozen=True, strict=True, populate_by_name=True,
                               serialize_by_alias=True)
 
-    kind: Literal["python"]
-    name: str = "python"
+    kind: Literal["python"] = Field(..., description="selects your own controller class")
+    name: str = Field("python", description="name of the run (HDF5 group, summary row)")
     class_: str = Field(..., alias="class", description="package.module:ClassName, imported with the "
                         "current folder first on sys.path (e.g. examples.pi_antiwindup:PIAntiWindup "
                         "from the repository root)")

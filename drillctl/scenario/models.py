@@ -207,10 +207,10 @@ class OpenLoopSpec(StrictModel):
         return OpenLoop(self.name)
 
 
-_CONTROLLER_SPECS = (AdaptiveSpec, LQGSpec, LQRSpec, OpenLoopSpec, PISpeedSpec, TorqueFeedbackSpec, PythonSpec)
-ControllerSpec = Annotated[Union[_CONTROLLER_SPECS], Field(discriminator="kind")]
+_CONTROLLER_MODELS = (AdaptiveSpec, LQGSpec, LQRSpec, OpenLoopSpec, PISpeedSpec, TorqueFeedbackSpec, PythonSpec)
+ControllerSpec = Annotated[Union[_CONTROLLER_MODELS], Field(discriminator="kind")]
 #: the ``kind`` of every controller spec
-CONTROLLER_KINDS = tuple(typing.get_args(c.model_fields["kind"].annotation)[0] for c in _CONTROLLER_SPECS)
+CONTROLLER_KINDS = tuple(typing.get_args(c.model_fields["kind"].annotation)[0] for c in _CONTROLLER_MODELS)
 
 
 class Scenario(StrictModel):
