@@ -3474,3 +3474,117 @@
     base: base.yaml
     grid:
       - {name: n, path: controllers.adaptive.n, values: [3, 30]}
+
+# ---- kind: python (your own controller) and the industry baselines
+- id: python-class-not-importable
+  what: "kind: python, class names a module that does not exist"
+  command: validate
+  exit: 2
+  message: ["controllers.1.class", "cannot import module"]
+  scenario: |
+    name: single_friction
+    duration: 1.0
+    Ts: 0.005
+    friction:
+      - body: 3
+        stages:
+          - {t_start: 0.0, kind: stribeck, T_C: 60.0, T_B: 190.0, c_v: 0.05, f_T: 0.001, phi_c: 1.0e-4}
+    controllers:
+      - {name: adaptive, kind: adaptive}
+      - {name: mine, kind: python, class: "no_such_pkg.ctrl:Mine"}
+- id: python-class-bad-form
+  what: "kind: python, class without the module:Name colon"
+  command: validate
+  exit: 2
+  message: ["controllers.1.class", "package.module:ClassName"]
+  scenario: |
+    name: single_friction
+    duration: 1.0
+    Ts: 0.005
+    friction:
+      - body: 3
+        stages:
+          - {t_start: 0.0, kind: stribeck, T_C: 60.0, T_B: 190.0, c_v: 0.05, f_T: 0.001, phi_c: 1.0e-4}
+    controllers:
+      - {name: adaptive, kind: adaptive}
+      - {name: mine, kind: python, class: "no_such_pkg.ctrl.Mine"}
+- id: python-class-not-a-controller
+  what: "kind: python, class names a class without reset and step"
+  command: validate
+  exit: 2
+  message: ["controllers.1.class", "controller contract"]
+  scenario: |
+    name: single_friction
+    duration: 1.0
+    Ts: 0.005
+    friction:
+      - body: 3
+        stages:
+          - {t_start: 0.0, kind: stribeck, T_C: 60.0, T_B: 190.0, c_v: 0.05, f_T: 0.001, phi_c: 1.0e-4}
+    controllers:
+      - {name: adaptive, kind: adaptive}
+      - {name: mine, kind: python, class: "pathlib:PurePath"}
+- id: python-class-missing
+  what: "kind: python without class"
+  command: validate
+  exit: 2
+  message: ["controllers.1.class", "Field required"]
+  scenario: |
+    name: single_friction
+    duration: 1.0
+    Ts: 0.005
+    friction:
+      - body: 3
+        stages:
+          - {t_start: 0.0, kind: stribeck, T_C: 60.0, T_B: 190.0, c_v: 0.05, f_T: 0.001, phi_c: 1.0e-4}
+    controllers:
+      - {name: adaptive, kind: adaptive}
+      - {name: mine, kind: python}
+- id: python-params-not-mapping
+  what: "kind: python, params a list"
+  command: validate
+  exit: 2
+  message: ["controllers.1.params", "dictionary"]
+  scenario: |
+    name: single_friction
+    duration: 1.0
+    Ts: 0.005
+    friction:
+      - body: 3
+        stages:
+          - {t_start: 0.0, kind: stribeck, T_C: 60.0, T_B: 190.0, c_v: 0.05, f_T: 0.001, phi_c: 1.0e-4}
+    controllers:
+      - {name: adaptive, kind: adaptive}
+      - {name: mine, kind: python, class: "pathlib:PurePath", params: [1, 2]}
+- id: pi-speed-negative-gain
+  what: "pi_speed with Kp: -1"
+  command: validate
+  exit: 2
+  message: ["controllers.1.Kp", "greater than or equal"]
+  scenario: |
+    name: single_friction
+    duration: 1.0
+    Ts: 0.005
+    friction:
+      - body: 3
+        stages:
+          - {t_start: 0.0, kind: stribeck, T_C: 60.0, T_B: 190.0, c_v: 0.05, f_T: 0.001, phi_c: 1.0e-4}
+    controllers:
+      - {name: adaptive, kind: adaptive}
+      - {name: pi, kind: pi_speed, Kp: -1.0}
+- id: python-constructor-raises
+  what: "kind: python whose constructor rejects its params: that controller fails (exit 1), the other runs"
+  command: run
+  exit: 1
+  message: ["mine: error", "the constructor raised", "unexpected keyword"]
+  scenario: |
+    name: single_friction
+    duration: 1.0
+    Ts: 0.005
+    friction:
+      - body: 3
+        stages:
+          - {t_start: 0.0, kind: stribeck, T_C: 60.0, T_B: 190.0, c_v: 0.05, f_T: 0.001, phi_c: 1.0e-4}
+    controllers:
+      - {name: adaptive, kind: adaptive}
+      - {name: mine, kind: python, class: "drillctl.controllers:PISpeed", params: {bogus: 1}}
