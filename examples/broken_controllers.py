@@ -66,3 +66,15 @@ class WrongInfo(_Base):
 
     def info(self):
         return {"gain": np.zeros(3)}
+
+
+class Unseeded(_Base):
+    """Adds noise from an unseeded generator: two runs on the same inputs differ (randomness must
+    come from a seed the class is given, e.g. a ``seed`` parameter)."""
+
+    def _reset_impl(self, design):
+        super()._reset_impl(design)
+        self.rng = np.random.default_rng()
+
+    def _step_impl(self, eps, f, u_d):
+        return super()._step_impl(eps, f, u_d) + self.rng.normal()

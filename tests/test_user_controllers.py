@@ -24,7 +24,7 @@ BUILTINS = ["AdaptiveLQR", "LQG", "FiniteHorizonLQR", "OpenLoop", "PISpeed", "To
 EXAMPLE = "examples.pi_antiwindup:PIAntiWindup"
 BROKEN = {"Raises": "step_returns_float", "ReturnsNaN": "step_returns_float",
           "ReturnsList": "step_returns_float", "KeepsState": "reset_forgets_state",
-          "Unsaturated": "saturation", "WrongInfo": "info_matches_fields"}
+          "Unsaturated": "saturation", "WrongInfo": "info_matches_fields", "Unseeded": "deterministic"}
 
 
 @pytest.fixture(autouse=True)
