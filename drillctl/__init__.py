@@ -5,12 +5,16 @@ The packages, lowest layer first (each imports only those below it):
 - :mod:`drillctl.core` — the numerical core: plant, friction, operating point, ZOH model,
   integrator, closed-loop :func:`~drillctl.core.simulate`, metrics (numpy/scipy/numba only)
 - :mod:`drillctl.controllers` — ``AdaptiveLQR`` (Algorithms 1-2), ``LQG`` (Algorithm 3),
-  ``FiniteHorizonLQR``, ``OpenLoop``
+  ``FiniteHorizonLQR``, ``OpenLoop``, the industry baselines ``PISpeed`` and ``TorqueFeedback``,
+  and ``Controller``, the base class of your own (``kind: python``)
 - :mod:`drillctl.io`, :mod:`drillctl.figures` — traces.h5, summary.csv and the figures
 - :mod:`drillctl.scenario` — scenario files: ``load_scenario(path, overrides)`` → ``Scenario``,
   whose ``to_problem()`` and ``build_controllers()`` give the core objects
 - :mod:`drillctl.runner`, :mod:`drillctl.studies`, :mod:`drillctl.sweep`, :mod:`drillctl.report`,
   :mod:`drillctl.cli` — runs, sweeps, the paper-versus-measured tables, the command line
+- :mod:`drillctl.api` (notebooks: traces as xarray, summary as pandas), :mod:`drillctl.checker`
+  (a controller class against the contract), :mod:`drillctl.league` (every controller on every
+  scenario)
 
 Units are SI throughout: angles [rad], angular velocities [rad/s], torques [N m], voltage [V],
 time [s]; every docstring and every HDF5 dataset states its unit. Example::

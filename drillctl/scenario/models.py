@@ -30,8 +30,7 @@ from .extra_controllers import PISpeedSpec, PythonSpec, TorqueFeedbackSpec
 from .yamlfile import FILE_NAME, StrictModel
 
 __all__ = ["Scenario", "PlantSpec", "FrictionSpec", "FrictionStageSpec", "NoiseSpecModel", "CostSpec",
-           "IntegratorSpec", "AdaptiveSpec", "LQGSpec", "LQRSpec", "OpenLoopSpec", "PISpeedSpec",
-           "TorqueFeedbackSpec", "PythonSpec", "ControllerSpec"]
+           "IntegratorSpec", "AdaptiveSpec", "LQGSpec", "LQRSpec", "OpenLoopSpec", "ControllerSpec"]
 
 _TABLE1 = Plant()
 #: seeds are stored as 64-bit integers (HDF5 attributes, CSV)
