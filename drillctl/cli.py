@@ -506,6 +506,10 @@ def main() -> None:
         app()
     except SystemExit as err:
         code = err.code
+        if code == EXIT_INTERRUPTED and isinstance(getattr(err.__context__, "__cause__", None), KeyboardInterrupt):
+            # a Ctrl-C no command caught (while typer parses the command line, or in a command
+            # without its own handler): typer exits 130 silently; say what happened
+            print("interrupted", file=sys.stderr)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     for stream in (sys.stdout, sys.stderr):
         try:
