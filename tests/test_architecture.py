@@ -24,7 +24,7 @@ LAYERS = (
     ("drillctl.studies",),                                  # single studies built on runs
     ("drillctl.sweep",),                                    # many scenarios
     ("drillctl.report",),                                   # tables from results
-    ("drillctl.checker", "drillctl.league", "drillctl.api"),  # contract checker, league table, Python API
+    ("drillctl.checker", "drillctl.league", "drillctl.api", "drillctl.gym_env"),  # checker, league, API, Gymnasium
     ("drillctl.commands",),                                 # check-controller, league commands
     ("drillctl.cli",),                                      # the command line
     ("drillctl.__main__",),                                 # python -m drillctl
