@@ -56,7 +56,7 @@ class DrillStringEnv(gym.Env):
         tk = self.k * p.Ts
         stage = self.stages.at(tk)
         x = self.state.x
-        self.noise = np.zeros(self.m)
+        self.noise = p.noise.draw(self.rng, self.m) if self.k < self.K else np.zeros(self.m)
         f = np.array([law.torque(x[i]) for law, i in zip(stage.laws, self.vel)]) - stage.ref.friction_d + self.noise
         self.eps = x - stage.ref.at(tk)                                  # ε = x − x_d(t_k) (16)
         return np.concatenate([self.eps, f, [stage.ref.u_d]])
@@ -64,7 +64,7 @@ class DrillStringEnv(gym.Env):
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
         p = self.problem
-        self.rng = np.random.default_rng(self._seed)
+        self.rng = np.random.default_rng(self._seed if seed is None else seed)
         self.integ = HybridIntegrator(p.plant, p.friction_bodies, p.Ts, p.substeps, p.Q)
         self.stages = p.stages()
         self.state = self.integ.initial_state(np.zeros(p.plant.n_states), self.stages.at(0.0).laws)
@@ -82,4 +82,4 @@ class DrillStringEnv(gym.Env):
         self.Jx += dJ
         self.k += 1
         obs = self._observe()
-        return obs, dJ, False, self.k >= self.K, {"t": self.k * p.Ts, "Jx": self.Jx, "u": u}
+        return obs, -dJ, False, self.k >= self.K, {"t": self.k * p.Ts, "Jx": self.Jx, "u": u}
