@@ -139,3 +139,8 @@ def test_user_wrapper_gives_the_same_run_as_the_class_itself():
     direct = simulate(problem, PIAntiWindup("mine"))
     np.testing.assert_array_equal(wrapped.u, direct.u)
     np.testing.assert_array_equal(wrapped.info["integral"], direct.info["integral"])
+
+
+def test_the_example_scenario_validates():
+    res = _cli("validate", "examples/byo_single_friction.yaml")
+    assert res.returncode == 0 and "ok, scenario (byo_single_friction, 5 controllers" in res.stdout, res.stderr
