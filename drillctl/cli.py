@@ -100,7 +100,10 @@ def _print_run(result, scn, set_: List[str], quiet: bool) -> None:
                    f"{', '.join(str(p) for p in result.files)}")
     for name, tr in result.traces.items():
         if tr.status != "ok":
-            typer.echo(f"{name}: {tr.status}: {tr.message.splitlines()[0] if tr.message else ''}", err=True)
+            # the message up to the traceback of drillctl's own frames (a user controller's error
+            # carries the frames of the user's code before it)
+            shown = tr.message.split("\nTraceback (most recent call last):")[0] if tr.message else ""
+            typer.echo(f"{name}: {tr.status}: {shown}", err=True)
     if not result.ok:
         raise typer.Exit(EXIT_RUN_FAILED)
 
@@ -470,6 +473,11 @@ def _ar_prediction(study, out_dir: Path, dry_run: bool, plots: bool, quiet: bool
         typer.echo(f"wrote {', '.join(str(p) for p in files)}")
 
 
+from .commands import register as _register_more   # check-controller, league
+
+_register_more(app)
+
+
 def _quiet_h5py(hook):
     """After a failed HDF5 write (a full disk) every h5py object freed later reports 'Can't
     decrement id ref count' as an unraisable exception: dozens of tracebacks after the one error
@@ -499,6 +507,10 @@ def main() -> None:
         app()
     except SystemExit as err:
         code = err.code
+        if code == EXIT_INTERRUPTED and isinstance(getattr(err.__context__, "__cause__", None), KeyboardInterrupt):
+            # a Ctrl-C no command caught (while typer parses the command line, or in a command
+            # without its own handler): typer exits 130 silently; say what happened
+            print("interrupted", file=sys.stderr)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     for stream in (sys.stdout, sys.stderr):
         try:

@@ -27,6 +27,7 @@ from ..core.integrator import check_substeps
 from ..core.lqr import horizon_steps
 from ..core.metrics import numeric_metric_names
 from ..core.simulate import NOISE_DISTRIBUTIONS, NoiseSpec, Problem, check_run_size
+from .extra_controllers import PISpeedSpec, PythonSpec, TorqueFeedbackSpec
 from .yamlfile import FILE_NAME, StrictModel
 
 __all__ = ["Scenario", "PlantSpec", "FrictionSpec", "FrictionStageSpec", "SinusoidStageSpec", "STAGE_KINDS", "NoiseSpecModel", "CostSpec",
@@ -257,10 +258,10 @@ class OpenLoopSpec(StrictModel):
         return OpenLoop(self.name)
 
 
-ControllerSpec = Annotated[Union[AdaptiveSpec, LQGSpec, LQRSpec, OpenLoopSpec], Field(discriminator="kind")]
+_CONTROLLER_MODELS = (AdaptiveSpec, LQGSpec, LQRSpec, OpenLoopSpec, PISpeedSpec, TorqueFeedbackSpec, PythonSpec)
+ControllerSpec = Annotated[Union[_CONTROLLER_MODELS], Field(discriminator="kind")]
 #: the ``kind`` of every controller spec
-CONTROLLER_KINDS = tuple(typing.get_args(c.model_fields["kind"].annotation)[0]
-                         for c in (AdaptiveSpec, LQGSpec, LQRSpec, OpenLoopSpec))
+CONTROLLER_KINDS = tuple(typing.get_args(c.model_fields["kind"].annotation)[0] for c in _CONTROLLER_MODELS)
 
 
 class Scenario(StrictModel):
@@ -361,7 +362,8 @@ class Scenario(StrictModel):
                        substeps=self.integrator.substeps, refined=self.plant.refine(self.Q()))
 
     def build_controllers(self) -> list[Controller]:
-        return [c.build() for c in self.controllers]
+        return [c.build(f"controllers.{i}") if c.kind == "python" else c.build()
+                for i, c in enumerate(self.controllers)]
 
     def to_yaml(self) -> str:
         return yaml.safe_dump(self.model_dump(mode="json"), sort_keys=False)
