@@ -5,7 +5,7 @@ BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 DEV     := $(VENV)/.installed-dev
 
-.PHONY: install run test test-slow paper sweeps reproduce reference bench same-numbers docs clean
+.PHONY: install run test test-slow paper sweeps reproduce reference league bench same-numbers docs clean
 
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
@@ -56,6 +56,9 @@ reproduce: $(STAMP)  ## every study (4.1-4.7) into results/reproduction/, then R
 reference: $(STAMP)  ## rewrite the expected values results/reference/reproduce{,-quick}.json from this code (review the diff)
 	$(BIN)/drillctl reproduce --jobs $(JOBS) --update-reference
 	$(BIN)/drillctl reproduce --quick --jobs $(JOBS) --update-reference
+
+league: $(STAMP)   ## every shipped scenario x every built-in controller and the example user controller; the README's league table
+	$(BIN)/drillctl league -c examples.pi_antiwindup:PIAntiWindup --readme README.md
 
 bench: $(DEV)      ## performance benchmarks: prints a table, writes results/benchmarks/latest.json
 	$(BIN)/python benchmarks/run.py --readme README.md

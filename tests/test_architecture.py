@@ -25,6 +25,8 @@ LAYERS = (
     ("drillctl.sweep",),                                    # many scenarios
     ("drillctl.report",),                                   # tables from results
     ("drillctl.reproduce",),                                # every study, judged against the paper
+    ("drillctl.checker", "drillctl.league", "drillctl.api", "drillctl.gym_env"),  # checker, league, API, Gymnasium
+    ("drillctl.commands",),                                 # check-controller, league commands
     ("drillctl.cli",),                                      # the command line
     ("drillctl.__main__",),                                 # python -m drillctl
 )
