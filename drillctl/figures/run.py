@@ -26,6 +26,11 @@ _STYLES = {"adaptive": dict(color="C0", ls="-", lw=1.6, zorder=3),
 _OTHER_LS = ("-.", ":", (0, (5, 1, 1, 1)), (0, (3, 1)))
 _ALPHA = 0.85
 _JX_UNIT = r"rad$^2$ s + rad$^2$/s"
+# Fixed margins (figure fractions) instead of constrained layout, which cost ~0.1 s a figure
+# (a third of drawing it): room for a y tick label of 6 characters and the y label on the left,
+# the suptitle on top, each panel's title between the panels.
+_MARGINS_COST = dict(left=0.1, right=0.985, bottom=0.06, top=0.955, hspace=0.16)
+_MARGINS_ERRORS = dict(left=0.1, right=0.985, bottom=0.08, top=0.91, hspace=0.17)
 
 
 def _style(i: int, name: str) -> dict:
@@ -59,8 +64,9 @@ def _zoom_limits(traces: Mapping[str, Trace], t_from: float) -> tuple[float, flo
 
 def _cost_control(traces: Mapping[str, Trace], plant: Plant, title: str,
                   stage_starts: tuple[float, ...]) -> Figure:
-    fig = Figure(figsize=(8, 8), layout="constrained")
-    ax_j, ax_u, ax_z = fig.subplots(3, 1, sharex=True, height_ratios=(1.0, 1.0, 1.0))
+    fig = Figure(figsize=(8, 8))
+    ax_j, ax_u, ax_z = fig.subplots(3, 1, sharex=True, height_ratios=(1.0, 1.0, 1.0),
+                                    gridspec_kw=_MARGINS_COST)
     t_end = max((float(tr.t[-1]) for tr in traces.values() if tr.t.size), default=1.0)
     t_zoom = min(2.0, 0.25 * t_end) if not stage_starts else min(2.0, 0.25 * t_end, min(stage_starts))
     for i, (name, tr) in enumerate(traces.items()):
@@ -91,8 +97,8 @@ def _cost_control(traces: Mapping[str, Trace], plant: Plant, title: str,
 def _errors(traces: Mapping[str, Trace], plant: Plant, title: str,
             stage_starts: tuple[float, ...]) -> Figure:
     last = plant.n_bodies - 1
-    fig = Figure(figsize=(8, 6), layout="constrained")
-    axes = fig.subplots(2, 1, sharex=True)
+    fig = Figure(figsize=(8, 6))
+    axes = fig.subplots(2, 1, sharex=True, gridspec_kw=_MARGINS_ERRORS)
     for k, (ax, body) in enumerate(zip(axes, (0, last))):
         col = plant.angle_index(body)
         for i, (name, tr) in enumerate(traces.items()):
