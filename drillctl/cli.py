@@ -7,7 +7,7 @@ from typing import List, Optional
 
 import typer
 
-from . import __version__, interrupts
+from . import __version__, interrupts, prefork
 from .atomic import write_text_atomic
 from .errors import InputError
 
@@ -66,26 +66,27 @@ def run(scenario: Path = typer.Argument(..., metavar="SCENARIO", help="Scenario 
     run).
     """
     interrupts.install()
-    try:
-        from .runner import run_scenario
-        from .scenario import load_scenario
+    with prefork.started(figures=plots):     # matplotlib loads on another CPU meanwhile
+        try:
+            from .runner import run_scenario
+            from .scenario import load_scenario
 
-        try:
-            scn = load_scenario(scenario, set_)
-        except InputError as err:
-            _fail(str(err))
-        for w in scn.warnings():
-            typer.echo(f"warning: {scenario}: {w}", err=True)
-        out_dir = out or Path("results") / scn.name
-        _say_if_compiling(quiet)
-        try:
-            result = run_scenario(scn, out_dir, plots=plots, progress=progress, only=controller or None,
-                                  force=force, overrides=set_)
-        except InputError as err:
-            _fail(f"{scenario}: {err}")
-    except KeyboardInterrupt:
-        typer.echo(f"\ninterrupted: nothing written; {out or 'the output folder'} is as it was", err=True)
-        raise typer.Exit(EXIT_INTERRUPTED)
+            try:
+                scn = load_scenario(scenario, set_)
+            except InputError as err:
+                _fail(str(err))
+            for w in scn.warnings():
+                typer.echo(f"warning: {scenario}: {w}", err=True)
+            out_dir = out or Path("results") / scn.name
+            _say_if_compiling(quiet)
+            try:
+                result = run_scenario(scn, out_dir, plots=plots, progress=progress, only=controller or None,
+                                      force=force, overrides=set_)
+            except InputError as err:
+                _fail(f"{scenario}: {err}")
+        except KeyboardInterrupt:
+            typer.echo(f"\ninterrupted: nothing written; {out or 'the output folder'} is as it was", err=True)
+            raise typer.Exit(EXIT_INTERRUPTED)
     _print_run(result, scn, set_, quiet)
 
 

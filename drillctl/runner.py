@@ -15,7 +15,7 @@ from typing import Any, Callable
 import numpy as np
 import pandas as pd
 
-from . import __version__, interrupts
+from . import __version__, interrupts, prefork
 from .core.contract import Controller
 from .core.simulate import Problem, Trace, simulate
 from .errors import InputError
@@ -145,11 +145,7 @@ def run_scenario(scn: Scenario, out_dir: Path, *, plots: bool = True, progress: 
     Raises InputError before any simulation for an unknown name in ``only``, an existing run
     without ``force``, a folder another process writes, or one that cannot be written.
     """
-    from .atomic import write_json_atomic
     from .io.folder import RunFolder
-    from .io.summary import summary_table, write_summary
-    from .io.traces import write_traces
-    from .provenance import record
 
     controllers = _select(scn, only)
     problem = scn.to_problem()
@@ -160,28 +156,67 @@ def run_scenario(scn: Scenario, out_dir: Path, *, plots: bool = True, progress: 
         scn = scn.model_copy(update={"paper": {}})
         title = f"{title} [changed: --set {' '.join(overrides)}]"
     folder = RunFolder(out_dir, force)
+    helper = prefork.take("figures")    # started by the CLI before its imports (or None)
     with folder as staging:
-        warm_up_kernels()               # so that ctrl_us never counts a compilation
-        traces = _simulate_all(scn, problem, controllers, progress)
-        attrs = root_attrs(scn)
-        prov = record(attrs["scenario_yaml"], overrides, scenario=scn.name, seed=scn.noise.seed,
-                      warnings=scn.warnings(), controllers={k: v.status for k, v in traces.items()},
-                      paper_comparison=("omitted: the scenario was changed by --set" if overrides
-                                        else "shown" if scn.paper else "none"))
-        write_traces(staging / "traces.h5", traces, problem.plant, problem.friction_bodies,
-                     {**attrs, "provenance": json.dumps(prov)})
-        summary = summary_table(scn.name, traces, problem.plant, scn.paper)
-        write_summary(staging / "summary.csv", summary)
-        names = ["traces.h5", "summary.csv"]
-        ok = {k: v for k, v in traces.items() if v.t.size}
-        if plots and ok:
-            from .figures.run import plot_run
-            names += [p.name for p in plot_run(ok, problem.plant, staging, title,
-                                               stage_starts=problem.stages().breaks)]
-        write_json_atomic(staging / "run.json", {**prov, "files": names + ["run.json"]})
-        interrupts.check()              # Ctrl-C swallowed by a callback (e.g. matplotlib's) still counts
-        folder.commit()
+        try:
+            names, summary, traces = _run_into(staging, scn, problem, controllers, title, overrides,
+                                               plots, progress, helper)
+            interrupts.check()          # Ctrl-C swallowed by a callback (e.g. matplotlib's) still counts
+            folder.commit()
+        finally:                        # stopped (and its drawers with it) before the folder is cleaned up
+            if helper is not None:
+                helper.close()
         interrupts.finished()
     out_dir = Path(out_dir)                         # as given (relative paths stay relative)
     files = [out_dir / n for n in names + ["run.json"]]
     return RunResult(out_dir=out_dir, summary=summary, traces=traces, files=files, replaced=folder.replaced)
+
+
+def _run_into(staging: Path, scn: Scenario, problem: Problem, controllers: list[Controller], title: str,
+              overrides, plots: bool, progress: bool, helper: "prefork.Helper | None"):
+    """Simulate and write every file of the run into ``staging``; returns (file names but
+    run.json, summary, traces). The figures are drawn by ``helper`` while traces.h5 and
+    summary.csv are written (in this process when there is no helper, or it is gone)."""
+    from .atomic import write_json_atomic
+    from .io.summary import summary_table, write_summary
+    from .io.traces import write_traces
+    from .provenance import record
+
+    warm_up_kernels()                   # so that ctrl_us never counts a compilation
+    traces = _simulate_all(scn, problem, controllers, progress)
+    ok = {k: v for k, v in traces.items() if v.t.size}
+    job = (ok, problem.plant, staging, title, problem.stages().breaks)
+    drawing = plots and bool(ok) and helper is not None
+    if drawing:      # in a thread: the pipe takes 64 kB at a time, the helper may still be importing
+        import threading
+        threading.Thread(target=helper.send, args=(job,), daemon=True).start()
+    attrs = root_attrs(scn)
+    prov = record(attrs["scenario_yaml"], overrides, scenario=scn.name, seed=scn.noise.seed,
+                  warnings=scn.warnings(), controllers={k: v.status for k, v in traces.items()},
+                  paper_comparison=("omitted: the scenario was changed by --set" if overrides
+                                    else "shown" if scn.paper else "none"))
+    write_traces(staging / "traces.h5", traces, problem.plant, problem.friction_bodies,
+                 {**attrs, "provenance": json.dumps(prov)})
+    summary = summary_table(scn.name, traces, problem.plant, scn.paper)
+    write_summary(staging / "summary.csv", summary)
+    names = ["traces.h5", "summary.csv"]
+    if plots and ok:
+        names += _figures(job, helper if drawing else None)
+    write_json_atomic(staging / "run.json", {**prov, "files": names + ["run.json"]})
+    return names, summary, traces
+
+
+def _figures(job: tuple, helper: "prefork.Helper | None") -> list[str]:
+    """The figures' file names, once they are in the staging folder: drawn by ``helper`` (sent
+    ``job`` already), or here."""
+    if helper is not None:
+        try:
+            status, what = helper.recv()
+        except (EOFError, OSError):                    # the helper died: draw them here
+            pass
+        else:
+            if status == "ok":
+                return list(what)
+            raise RuntimeError(f"drawing the figures failed:\n{what}")
+    from .figures.run import plot_run
+    return [p.name for p in plot_run(*job[:4], stage_starts=job[4])]

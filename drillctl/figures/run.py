@@ -16,9 +16,9 @@ from matplotlib.figure import Figure
 
 from ..core.plant import Plant
 from ..core.simulate import Trace
-from .common import save_png, short_title
+from .common import DPI, save_png, short_title
 
-__all__ = ["plot_run"]
+__all__ = ["plot_run", "plot_one", "FIGURES", "warm_up"]
 
 #: the paper's two controllers first, in the paper's colours order; others after them
 _STYLES = {"adaptive": dict(color="C0", ls="-", lw=1.6, zorder=3),
@@ -114,6 +114,20 @@ def _errors(traces: Mapping[str, Trace], plant: Plant, title: str,
     return fig
 
 
+#: the figures of a run, in the order :func:`plot_run` writes them
+FIGURES = ("cost_control.png", "errors.png")
+
+
+def plot_one(name: str, traces: Mapping[str, Trace], plant: Plant, out_dir: str | os.PathLike[str],
+             title: str, stage_starts: Iterable[float] = ()) -> Path:
+    """Write the figure ``name`` (one of :data:`FIGURES`) into ``out_dir``; returns its path."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    starts = tuple(sorted(float(t) for t in stage_starts))
+    draw = {"cost_control.png": _cost_control, "errors.png": _errors}[name]
+    return save_png(draw(traces, plant, title, starts), out / name)
+
+
 def plot_run(traces: Mapping[str, Trace], plant: Plant, out_dir: str | os.PathLike[str],
              title: str, stage_starts: Iterable[float] = ()) -> list[Path]:
     """Write the figures of one scenario into ``out_dir`` (created if needed).
@@ -126,8 +140,23 @@ def plot_run(traces: Mapping[str, Trace], plant: Plant, out_dir: str | os.PathLi
     ``stage_starts`` are the friction stage switches [s], marked on every panel. Returns the
     paths written, in that order.
     """
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    starts = tuple(sorted(float(t) for t in stage_starts))
-    return [save_png(_cost_control(traces, plant, title, starts), out / "cost_control.png"),
-            save_png(_errors(traces, plant, title, starts), out / "errors.png")]
+    return [plot_one(name, traces, plant, out_dir, title, stage_starts) for name in FIGURES]
+
+
+def warm_up() -> None:
+    """Draw a small figure off screen with the fonts, mathtext and legend of the run figures,
+    so that the first real figure does not pay for loading them (nothing is written; the
+    figures drawn afterwards are the same bytes)."""
+    import io
+
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    fig = Figure(figsize=(2, 2))
+    ax = fig.subplots()
+    ax.plot([0.0, 1.0], [0.0, 1.0], label=r"$\pm u_{max}$")
+    ax.set_ylabel(rf"$J_x$ [{_JX_UNIT}] $\varepsilon_{{\varphi_0}}$")
+    ax.set_title("t [s]", fontsize="small")
+    ax.legend(fontsize="small")
+    fig.suptitle("u [V]", fontsize="medium")
+    FigureCanvasAgg(fig)
+    fig.savefig(io.BytesIO(), format="png", dpi=DPI)

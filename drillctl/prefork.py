@@ -1,0 +1,202 @@
+"""Helper processes forked at the start of a command, before its heavy imports, so that their
+own start-up (importing matplotlib, loading numba's cache) runs on another CPU while this
+process parses the scenario and simulates.
+
+Linux only (fork): elsewhere nothing is started and the callers do the work themselves. A
+helper is forked while this process holds no thread and little memory (the command line only:
+no numpy, numba or matplotlib yet). It ignores Ctrl-C (the command handles it and stops the
+helper, as it stops sweep workers) and dies with this process (PR_SET_PDEATHSIG), also when
+this process is killed. A helper that was started but is not used is stopped by
+:func:`stop_all`. Standard library only.
+"""
+from __future__ import annotations
+
+import importlib
+import os
+import signal
+import sys
+from contextlib import contextmanager
+from typing import Any, Iterator
+
+__all__ = ["can_fork", "die_with_parent", "Helper", "start", "take", "start_pool", "take_pool", "stop_all",
+           "started", "extra_workers", "FIGURES", "SWEEP_WORKER"]
+
+# what the commands start, named (not imported: this module sits below them)
+FIGURES = "drillctl.figures.background:serve"          # draws a run's figures
+SWEEP_WORKER = "drillctl.sweep.engines:_init_prestarted"  # a local sweep's worker
+
+_helpers: dict[str, "Helper"] = {}
+_pool: dict[str, Any] = {}
+
+
+def can_fork() -> bool:
+    """Whether helpers are forked here (Linux; ``DRILLCTL_NO_PREFORK=1`` turns it off)."""
+    return sys.platform.startswith("linux") and hasattr(os, "fork") and not os.environ.get("DRILLCTL_NO_PREFORK")
+
+
+def die_with_parent(parent: int) -> None:
+    """This process gets SIGTERM when ``parent`` dies (Linux: PR_SET_PDEATHSIG); elsewhere a
+    daemon thread polls the parent's pid."""
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        if libc.prctl(1, signal.SIGTERM, 0, 0, 0) == 0:      # PR_SET_PDEATHSIG = 1
+            if os.getppid() != parent:                        # it died before prctl
+                os._exit(1)
+            return
+    except (OSError, AttributeError):  # pragma: no cover - not Linux
+        pass
+    import threading
+    import time
+
+    def watch() -> None:  # pragma: no cover - not Linux
+        while os.getppid() == parent:
+            time.sleep(1.0)
+        os._exit(1)
+
+    threading.Thread(target=watch, daemon=True).start()
+
+
+def _call(target: str, *args: Any) -> Any:
+    """Call ``"package.module:function"`` (imported here, in the helper, by name: this module
+    sits below everything it starts)."""
+    mod, _, fn = target.partition(":")
+    return getattr(importlib.import_module(mod), fn)(*args)
+
+
+def _pool_worker(parent: int, target: str) -> None:
+    """A pool worker's first steps: Ctrl-C ignored and tied to ``parent`` before its imports;
+    then ``target(parent)``."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    die_with_parent(parent)
+    _call(target, parent)
+
+
+class Helper:
+    """A forked child that runs ``target(conn)`` (``"module:function"``) and exits; ``conn`` is
+    its end of a pipe to this process (:meth:`send`, :meth:`recv`)."""
+
+    def __init__(self, target: str):
+        from multiprocessing.connection import Pipe
+
+        here, there = Pipe()
+        parent = os.getpid()
+        pid = os.fork()
+        if pid == 0:                                         # the helper
+            code = 1
+            try:
+                here.close()
+                signal.signal(signal.SIGINT, signal.SIG_IGN)
+                die_with_parent(parent)
+                _call(target, there)
+                code = 0
+            except BaseException:                            # it reports its own failures
+                pass
+            finally:
+                os._exit(code)                               # nothing of the parent's to flush or run
+        there.close()
+        self.pid: int | None = pid
+        self.conn = here
+
+    def send(self, obj: Any) -> bool:
+        """Send ``obj``; False when the helper is gone."""
+        try:
+            self.conn.send(obj)
+            return True
+        except (OSError, ValueError):
+            return False
+
+    def recv(self) -> Any:
+        """The helper's next message (EOFError when it is gone)."""
+        return self.conn.recv()
+
+    def close(self) -> None:
+        """Stop the helper (SIGTERM) and wait until it has exited (with whatever it started)."""
+        if self.pid is None:
+            return
+        pid, self.pid = self.pid, None
+        try:
+            os.kill(pid, signal.SIGTERM)
+        except ProcessLookupError:
+            pass
+        while True:
+            try:
+                os.waitpid(pid, 0)
+                break
+            except ChildProcessError:
+                break
+            except InterruptedError:  # pragma: no cover - retried by Python itself
+                continue
+        self.conn.close()
+
+
+def start(name: str, target: str) -> None:
+    """Fork the helper ``name`` running ``target`` (nothing where :func:`can_fork` is false)."""
+    if can_fork() and name not in _helpers:
+        _helpers[name] = Helper(target)
+
+
+def take(name: str) -> Helper | None:
+    """The helper ``name`` started for this command (the caller closes it), or None."""
+    return _helpers.pop(name, None)
+
+
+def start_pool(workers: int, initializer: str) -> None:
+    """Fork a ProcessPoolExecutor of ``workers`` now (fork context; each runs ``initializer``
+    by name with this process's pid, e.g. imports and loads the compiled kernels, while this
+    process goes on)."""
+    if not can_fork() or workers < 1 or _pool:
+        return
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    ex = ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("fork"),
+                             initializer=_pool_worker, initargs=(os.getpid(), initializer))
+    ex.submit(int)                  # with fork, the pool forks all its workers at the first submit
+    _pool["pool"] = ex
+    _pool["workers"] = workers
+
+
+def take_pool():
+    """The pool :func:`start_pool` started (the caller shuts it down), or None."""
+    ex = _pool.pop("pool", None)
+    _pool.clear()
+    return ex
+
+
+def stop_all() -> None:
+    """Stop every helper and pool started but not taken."""
+    while _helpers:
+        _helpers.popitem()[1].close()
+    ex = _pool.pop("pool", None)
+    _pool.clear()
+    if ex is not None:
+        procs = list((getattr(ex, "_processes", None) or {}).values())
+        ex.shutdown(wait=False, cancel_futures=True)
+        for proc in procs:
+            proc.terminate()
+        for proc in procs:
+            proc.join(timeout=10)
+
+
+def extra_workers(jobs: int | None) -> int:
+    """The worker processes a local sweep of ``jobs`` processes (default: the CPUs this process
+    may use) adds to this one."""
+    if jobs is None:
+        jobs = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else 1
+    return max(jobs - 1, 0)
+
+
+@contextmanager
+def started(figures: bool = False, workers: int = 0) -> Iterator[None]:
+    """Start the figure helper (``figures``) and a pool of ``workers`` sweep workers now; on
+    leaving, stop whatever the command did not take."""
+    if figures:
+        start("figures", FIGURES)
+    if workers > 0:
+        start_pool(workers, SWEEP_WORKER)
+    try:
+        yield
+    finally:
+        stop_all()
