@@ -374,36 +374,37 @@ def sweep(file: Path = typer.Argument(..., metavar="FILE", help="Sweep YAML file
     interrupted (rerun the same command to resume).
     """
     interrupts.install()
-    try:
-        from .sweep import default_out_dir, load_study, plan_sweep, run_sweep
-        from .sweep.run import check_engine
+    with prefork.started(workers=prefork.extra_workers(jobs) if engine == "local" and not dry_run else 0):
+        try:
+            from .sweep import default_out_dir, load_study, plan_sweep, run_sweep
+            from .sweep.run import check_engine
 
-        check_engine(engine, scheduler, jobs)
-        study = load_study(file, set_)
-        out_dir = out or default_out_dir(study)
-        if study.spec.kind == "ar_prediction":
-            _ar_prediction(study, out_dir, dry_run, plots, quiet)
+            check_engine(engine, scheduler, jobs)
+            study = load_study(file, set_)
+            out_dir = out or default_out_dir(study)
+            if study.spec.kind == "ar_prediction":
+                _ar_prediction(study, out_dir, dry_run, plots, quiet)
+                return
+            plan = plan_sweep(study, out_dir)
+        except InputError as err:
+            _fail(str(err))
+        except KeyboardInterrupt:
+            typer.echo("\ninterrupted before any point ran", err=True)
+            raise typer.Exit(EXIT_INTERRUPTED)
+        todo = plan.to_run(retry_failed)
+        if dry_run or not quiet:
+            _print_plan(plan, todo, out_dir)
+        if dry_run:
             return
-        plan = plan_sweep(study, out_dir)
-    except InputError as err:
-        _fail(str(err))
-    except KeyboardInterrupt:
-        typer.echo("\ninterrupted before any point ran", err=True)
-        raise typer.Exit(EXIT_INTERRUPTED)
-    todo = plan.to_run(retry_failed)
-    if dry_run or not quiet:
-        _print_plan(plan, todo, out_dir)
-    if dry_run:
-        return
-    try:
-        result = run_sweep(plan, jobs=jobs, engine=engine, scheduler=scheduler, retry_failed=retry_failed,
-                           progress=progress, plots=plots)
-    except InputError as err:
-        _fail(str(err))
-    except KeyboardInterrupt:
-        typer.echo(f"\ninterrupted: finished points are kept in {out_dir}; run the same command to resume",
-                   err=True)
-        raise typer.Exit(EXIT_INTERRUPTED)
+        try:
+            result = run_sweep(plan, jobs=jobs, engine=engine, scheduler=scheduler, retry_failed=retry_failed,
+                               progress=progress, plots=plots)
+        except InputError as err:
+            _fail(str(err))
+        except KeyboardInterrupt:
+            typer.echo(f"\ninterrupted: finished points are kept in {out_dir}; run the same command to resume",
+                       err=True)
+            raise typer.Exit(EXIT_INTERRUPTED)
     _print_result(result, quiet)
 
 

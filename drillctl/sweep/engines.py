@@ -12,7 +12,7 @@ import sys
 from pathlib import Path
 from typing import Any, Callable
 
-from .. import interrupts
+from .. import interrupts, prefork
 from ..errors import SweepError
 from .point import PointRecord, PointTask, compute_point, remove_partial, run_point, write_point
 
@@ -51,28 +51,20 @@ def _init_worker(parent: int) -> None:
 
 
 def _die_with_parent(parent: int) -> None:
-    """A worker must not outlive the sweep that spawned it (killed with SIGKILL, it cannot stop
-    its workers): on Linux the kernel sends SIGTERM when the parent dies (PR_SET_PDEATHSIG);
-    elsewhere a daemon thread polls the parent's pid."""
-    try:
-        import ctypes
+    """A worker must not outlive the sweep that started it (killed with SIGKILL, it cannot stop
+    its workers): :func:`drillctl.prefork.die_with_parent`."""
+    prefork.die_with_parent(parent)
 
-        libc = ctypes.CDLL(None, use_errno=True)
-        if libc.prctl(1, signal.SIGTERM, 0, 0, 0) == 0:      # PR_SET_PDEATHSIG = 1
-            if os.getppid() != parent:                        # it died before prctl
-                os._exit(1)
-            return
-    except (OSError, AttributeError):  # pragma: no cover - not Linux
-        pass
-    import threading
-    import time
 
-    def watch() -> None:  # pragma: no cover - not Linux
-        while os.getppid() == parent:
-            time.sleep(1.0)
-        os._exit(1)
+def _init_prestarted(parent: int) -> None:
+    """Initializer of a worker forked at the start of ``drillctl sweep``, before the command's
+    own imports (:func:`drillctl.prefork.start_pool`): as :func:`_init_worker`, then import
+    the sweep machinery and load the compiled kernels, on its own CPU while the command reads
+    the sweep file and plans, so that it is ready when the first point is handed out."""
+    _init_worker(parent)
+    from ..runner import warm_up_kernels
 
-    threading.Thread(target=watch, daemon=True).start()
+    warm_up_kernels()
 
 
 def _exit_now() -> None:
@@ -85,9 +77,10 @@ def _exit_now() -> None:
 
 
 def _run_processes(tasks: list[PointTask], out_dir: str, jobs: int, on_done: OnDone) -> None:
-    """Run the points in ``jobs`` processes: this one and ``jobs - 1`` spawned workers (one
-    pool for the whole sweep). Each computes and writes its points; the workers send back
-    only the records.
+    """Run the points in ``jobs`` processes: this one and ``jobs - 1`` workers (one pool for the
+    whole sweep: on Linux the one ``drillctl sweep`` forked before its imports, whose workers
+    import and load the kernels while this process plans; else spawned now). Each computes
+    and writes its points; the workers send back only the records.
 
     All points are queued in the pool, which feeds its workers from the front; this process
     takes points from the back, each one it can still cancel in the pool (one not yet handed
@@ -98,9 +91,10 @@ def _run_processes(tasks: list[PointTask], out_dir: str, jobs: int, on_done: OnD
     import queue
     from concurrent.futures import ProcessPoolExecutor
 
-    # spawn: the same behaviour on every platform, and no fork of a process holding threads
-    ex = ProcessPoolExecutor(max_workers=jobs - 1, mp_context=mp.get_context("spawn"),
-                             initializer=_init_worker, initargs=(os.getpid(),))
+    # the pool the command forked before its imports (Linux), else spawn: the same behaviour on
+    # every platform, and no fork of a process holding threads
+    ex = prefork.take_pool() or ProcessPoolExecutor(max_workers=jobs - 1, mp_context=mp.get_context("spawn"),
+                                                    initializer=_init_worker, initargs=(os.getpid(),))
     finished: queue.SimpleQueue = queue.SimpleQueue()   # pool futures, as they complete
     futures: dict[Any, PointTask] = {}
     outstanding: set = set()                            # pool futures not yet reported
@@ -215,7 +209,7 @@ class DaskEngine:
 
 def run_engine(engine: str | DaskEngine, tasks: list[PointTask], out_dir: str, jobs: int,
                on_done: OnDone) -> None:
-    """Compute and write ``tasks`` in ``jobs`` processes: ``local`` (this process and spawned
+    """Compute and write ``tasks`` in ``jobs`` processes: ``local`` (this process and local
     workers) or on a connected :class:`DaskEngine`."""
     if not tasks:
         return

@@ -212,7 +212,7 @@ def run_sweep(plan: SweepPlan, *, jobs: int | None = None, engine: str = "local"
 
     Parameters
     ----------
-    jobs : processes computing points (``local``: this one and ``jobs - 1`` spawned workers,
+    jobs : processes computing points (``local``: this one and ``jobs - 1`` local workers,
         one pool for the whole sweep) or LocalCluster workers (``dask`` without a scheduler);
         default: the CPUs this process may use. 1 runs in this process only.
     engine : ``local`` (concurrent.futures processes) or ``dask`` (dask.distributed).
