@@ -10,16 +10,18 @@ import json
 import traceback
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable
+from typing import TYPE_CHECKING, Any, Callable
 
 import numpy as np
-import pandas as pd
 
 from . import __version__, interrupts, prefork
 from .core.contract import Controller
 from .core.simulate import Problem, Trace, simulate
 from .errors import InputError
 from .scenario import Scenario
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas as pd
 
 __all__ = ["RunResult", "run_scenario", "run_controller", "root_attrs", "scenario_of", "warm_up_kernels"]
 
@@ -88,7 +90,7 @@ class RunResult:
     """
 
     out_dir: Path
-    summary: pd.DataFrame
+    summary: "pd.DataFrame"
     traces: dict[str, Trace]
     files: list[Path]
     replaced: bool = False
@@ -177,11 +179,6 @@ def _run_into(staging: Path, scn: Scenario, problem: Problem, controllers: list[
     """Simulate and write every file of the run into ``staging``; returns (file names but
     run.json, summary, traces). The figures are drawn by ``helper`` while traces.h5 and
     summary.csv are written (in this process when there is no helper, or it is gone)."""
-    from .atomic import write_json_atomic
-    from .io.summary import summary_table, write_summary
-    from .io.traces import write_traces
-    from .provenance import record
-
     warm_up_kernels()                   # so that ctrl_us never counts a compilation
     traces = _simulate_all(scn, problem, controllers, progress)
     ok = {k: v for k, v in traces.items() if v.t.size}
@@ -190,6 +187,12 @@ def _run_into(staging: Path, scn: Scenario, problem: Problem, controllers: list[
     if drawing:      # in a thread: the pipe takes 64 kB at a time, the helper may still be importing
         import threading
         threading.Thread(target=helper.send, args=(job,), daemon=True).start()
+    # imported only now (h5py, pandas: ~0.2 s), while the helper draws
+    from .atomic import write_json_atomic
+    from .io.summary import summary_table, write_summary
+    from .io.traces import write_traces
+    from .provenance import record
+
     attrs = root_attrs(scn)
     prov = record(attrs["scenario_yaml"], overrides, scenario=scn.name, seed=scn.noise.seed,
                   warnings=scn.warnings(), controllers={k: v.status for k, v in traces.items()},
