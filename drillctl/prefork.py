@@ -30,8 +30,13 @@ _pool: dict[str, Any] = {}
 
 
 def can_fork() -> bool:
-    """Whether helpers are forked here (Linux; ``DRILLCTL_NO_PREFORK=1`` turns it off)."""
-    return sys.platform.startswith("linux") and hasattr(os, "fork") and not os.environ.get("DRILLCTL_NO_PREFORK")
+    """Whether helpers are forked here: on Linux, from a process that runs no other thread
+    (a fork copies only the calling thread, and a lock another one held stays locked in the
+    child); ``DRILLCTL_NO_PREFORK=1`` turns it off."""
+    import threading
+
+    return (sys.platform.startswith("linux") and hasattr(os, "fork") and threading.active_count() == 1
+            and not os.environ.get("DRILLCTL_NO_PREFORK"))
 
 
 def die_with_parent(parent: int) -> None:
