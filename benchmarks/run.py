@@ -13,9 +13,10 @@ against a baseline measured in this same run on this machine:
 - accuracy: Jx of every shipped scenario at its substeps vs 16× as many (and the fast paths vs
   the reference paths);
 - one whole single_friction run per controller in-process, fast vs reference paths, and
-  ``drillctl run`` as a process (start-up, HDF5, CSV and figures included);
-- sweep throughput with 1 and 2 workers (``drillctl sweep --jobs N``), end to end and at steady
-  state (the slope between a sweep of n and of 2n points, which cancels the start-up);
+  ``drillctl run`` as a process (start-up, HDF5, CSV and figures included; also with
+  ``DRILLCTL_NO_PREFORK=1``: the figures drawn in the process after the simulation);
+- sweep throughput with 1 and 2 workers (``drillctl sweep --jobs N``), end to end (2 workers also
+  with ``DRILLCTL_NO_PREFORK=1``: the worker spawned after the imports) and at steady state;
 - ``make paper`` (and ``make sweeps``, Figs 6/18/19) as processes, in a scratch copy of the tree
   (``make paper`` rewrites README.md);
 - the numba JIT cost of a first start (an empty cache) vs a warm start.
@@ -228,8 +229,12 @@ def bench_cli(quick: bool) -> dict:
                              "--no-progress", "--quiet", "--force"], reps)
         run_np = timed_process([DRILLCTL, "run", "scenarios/single_friction.yaml", "--out", f"{tmp}/sf2",
                                 "--no-progress", "--quiet", "--no-plots", "--force"], reps)
+        # the same run with the figures drawn in this process after the simulation (no helper)
+        run_seq = timed_process([DRILLCTL, "run", "scenarios/single_friction.yaml", "--out", f"{tmp}/sf3",
+                                 "--no-progress", "--quiet", "--force"], reps,
+                                env=dict(os.environ, DRILLCTL_NO_PREFORK="1"))
     return {"version_s": med(start), "help_s": med(helps), "validate_s": med(val), "run_s": med(run),
-            "run_no_plots_s": med(run_np)}
+            "run_no_plots_s": med(run_np), "run_no_prefork_s": med(run_seq)}
 
 
 # ---- sweep throughput ------------------------------------------------------------------------
@@ -316,6 +321,7 @@ def bench_sweep(quick: bool) -> dict:
     out = {"points": n, "points_steady": n_steady, "controllers_per_point": 2, "repeats": reps,
            "what": "single_friction (8 s), adaptive + lqg per point, noise.variance varied"}
     e2e = {1: [], 2: []}
+    e2e_spawned: list[float] = []         # 2 workers spawned after the imports (DRILLCTL_NO_PREFORK=1)
     steady = {1: [], 2: []}
     machine = []
     with tempfile.TemporaryDirectory() as tmp:
@@ -331,11 +337,15 @@ def bench_sweep(quick: bool) -> dict:
                 e2e[jobs] += timed_process([DRILLCTL, "sweep", str(files[n]), "--jobs", str(jobs), "--out",
                                             str(o), "--no-plots", "--no-progress", "--quiet"], 1)
                 steady[jobs].append(_pool_throughput(files[n_steady], Path(tmp) / f"pool_{jobs}_{r}", jobs))
+            e2e_spawned += timed_process([DRILLCTL, "sweep", str(files[n]), "--jobs", "2", "--out",
+                                          str(Path(tmp) / f"out_spawned_{r}"), "--no-plots", "--no-progress",
+                                          "--quiet"], 1, env=dict(os.environ, DRILLCTL_NO_PREFORK="1"))
     for jobs in (1, 2):
         out[f"jobs{jobs}"] = {"drillctl_sweep_wall_s": med(e2e[jobs]), "points_per_s_end_to_end": n / med(e2e[jobs]),
                               "points_per_s_steady": med(steady[jobs]), "steady_each": steady[jobs],
                               "drillctl_sweep_each_s": e2e[jobs]}
     out["ratio_end_to_end"] = med([a / b for a, b in zip(e2e[1], e2e[2])])
+    out["ratio_end_to_end_spawned"] = med([a / b for a, b in zip(e2e[1], e2e_spawned)])
     out["ratio_steady"] = med([b / a for a, b in zip(steady[1], steady[2])])
     out["machine_two_process_ratio"] = med(machine)
     out["machine_each"] = machine

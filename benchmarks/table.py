@@ -48,7 +48,8 @@ def _processes(res: dict, row) -> None:
         sim = sum(v["fast_s"] for v in res.get("whole_run", {}).values()) or float("nan")
         row("drillctl run single_friction (process) [s]", f"{p['run_s']:.2f}", f"{sim:.3f} sim",
             f"{p['run_s'] / sim:.0f}x", f"<= 0.8 s: {status(p['run_s'] <= 0.8)}; --no-plots "
-            f"{p['run_no_plots_s']:.2f} s; start-up (--version) {p['version_s']:.2f} s")
+            f"{p['run_no_plots_s']:.2f} s; figures in-process {p.get('run_no_prefork_s', float('nan')):.2f} s; "
+            f"start-up (--version) {p['version_s']:.2f} s")
         if "help_s" in p:
             row("drillctl --help / validate (process) [s]", f"{p['help_s']:.2f}", f"{p['validate_s']:.2f} val",
                 "", f"<= 0.3 s each: {status(p['help_s'] <= 0.3)} / {status(p['validate_s'] <= 0.3)}")
@@ -61,7 +62,8 @@ def _processes(res: dict, row) -> None:
                 f"({s['points']} pts in {v['drillctl_sweep_wall_s']:.1f} s)")
         row("sweep, 2 vs 1 workers", "", "", f"{s['ratio_steady']:.3f}x",
             f">= 1.8x: {status(s['ratio_steady'] >= 1.8)} (steady); end to end {s['ratio_end_to_end']:.2f}x "
-            f"(>= 1.7x: {status(s['ratio_end_to_end'] >= 1.7)}); machine ceiling now {s['machine_two_process_ratio']:.2f}x")
+            f"(>= 1.7x: {status(s['ratio_end_to_end'] >= 1.7)}; workers spawned after the imports "
+            f"{s.get('ratio_end_to_end_spawned', float('nan')):.2f}x); machine ceiling now {s['machine_two_process_ratio']:.2f}x")
 
 
 def _paper(res: dict, row) -> None:
