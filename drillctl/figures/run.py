@@ -16,9 +16,9 @@ from matplotlib.figure import Figure
 
 from ..core.plant import Plant
 from ..core.simulate import Trace
-from .common import save_png, short_title
+from .common import DPI, save_png, short_title
 
-__all__ = ["plot_run"]
+__all__ = ["plot_run", "plot_one", "FIGURES", "warm_up"]
 
 #: the paper's two controllers first, in the paper's colours order; others after them
 _STYLES = {"adaptive": dict(color="C0", ls="-", lw=1.6, zorder=3),
@@ -26,6 +26,11 @@ _STYLES = {"adaptive": dict(color="C0", ls="-", lw=1.6, zorder=3),
 _OTHER_LS = ("-.", ":", (0, (5, 1, 1, 1)), (0, (3, 1)))
 _ALPHA = 0.85
 _JX_UNIT = r"rad$^2$ s + rad$^2$/s"
+# Fixed margins (figure fractions) instead of constrained layout, which cost ~0.1 s a figure
+# (a third of drawing it): room for a y tick label of 6 characters and the y label on the left,
+# the suptitle on top, each panel's title between the panels.
+_MARGINS_COST = dict(left=0.1, right=0.985, bottom=0.06, top=0.955, hspace=0.16)
+_MARGINS_ERRORS = dict(left=0.1, right=0.985, bottom=0.08, top=0.91, hspace=0.17)
 
 
 def _style(i: int, name: str) -> dict:
@@ -59,8 +64,9 @@ def _zoom_limits(traces: Mapping[str, Trace], t_from: float) -> tuple[float, flo
 
 def _cost_control(traces: Mapping[str, Trace], plant: Plant, title: str,
                   stage_starts: tuple[float, ...]) -> Figure:
-    fig = Figure(figsize=(8, 8), layout="constrained")
-    ax_j, ax_u, ax_z = fig.subplots(3, 1, sharex=True, height_ratios=(1.0, 1.0, 1.0))
+    fig = Figure(figsize=(8, 8))
+    ax_j, ax_u, ax_z = fig.subplots(3, 1, sharex=True, height_ratios=(1.0, 1.0, 1.0),
+                                    gridspec_kw=_MARGINS_COST)
     t_end = max((float(tr.t[-1]) for tr in traces.values() if tr.t.size), default=1.0)
     t_zoom = min(2.0, 0.25 * t_end) if not stage_starts else min(2.0, 0.25 * t_end, min(stage_starts))
     for i, (name, tr) in enumerate(traces.items()):
@@ -91,8 +97,8 @@ def _cost_control(traces: Mapping[str, Trace], plant: Plant, title: str,
 def _errors(traces: Mapping[str, Trace], plant: Plant, title: str,
             stage_starts: tuple[float, ...]) -> Figure:
     last = plant.n_bodies - 1
-    fig = Figure(figsize=(8, 6), layout="constrained")
-    axes = fig.subplots(2, 1, sharex=True)
+    fig = Figure(figsize=(8, 6))
+    axes = fig.subplots(2, 1, sharex=True, gridspec_kw=_MARGINS_ERRORS)
     for k, (ax, body) in enumerate(zip(axes, (0, last))):
         col = plant.angle_index(body)
         for i, (name, tr) in enumerate(traces.items()):
@@ -108,6 +114,20 @@ def _errors(traces: Mapping[str, Trace], plant: Plant, title: str,
     return fig
 
 
+#: the figures of a run, in the order :func:`plot_run` writes them
+FIGURES = ("cost_control.png", "errors.png")
+
+
+def plot_one(name: str, traces: Mapping[str, Trace], plant: Plant, out_dir: str | os.PathLike[str],
+             title: str, stage_starts: Iterable[float] = ()) -> Path:
+    """Write the figure ``name`` (one of :data:`FIGURES`) into ``out_dir``; returns its path."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    starts = tuple(sorted(float(t) for t in stage_starts))
+    draw = {"cost_control.png": _cost_control, "errors.png": _errors}[name]
+    return save_png(draw(traces, plant, title, starts), out / name)
+
+
 def plot_run(traces: Mapping[str, Trace], plant: Plant, out_dir: str | os.PathLike[str],
              title: str, stage_starts: Iterable[float] = ()) -> list[Path]:
     """Write the figures of one scenario into ``out_dir`` (created if needed).
@@ -120,8 +140,23 @@ def plot_run(traces: Mapping[str, Trace], plant: Plant, out_dir: str | os.PathLi
     ``stage_starts`` are the friction stage switches [s], marked on every panel. Returns the
     paths written, in that order.
     """
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    starts = tuple(sorted(float(t) for t in stage_starts))
-    return [save_png(_cost_control(traces, plant, title, starts), out / "cost_control.png"),
-            save_png(_errors(traces, plant, title, starts), out / "errors.png")]
+    return [plot_one(name, traces, plant, out_dir, title, stage_starts) for name in FIGURES]
+
+
+def warm_up() -> None:
+    """Draw a small figure off screen with the fonts, mathtext and legend of the run figures,
+    so that the first real figure does not pay for loading them (nothing is written; the
+    figures drawn afterwards are the same bytes)."""
+    import io
+
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    fig = Figure(figsize=(2, 2))
+    ax = fig.subplots()
+    ax.plot([0.0, 1.0], [0.0, 1.0], label=r"$\pm u_{max}$")
+    ax.set_ylabel(rf"$J_x$ [{_JX_UNIT}] $\varepsilon_{{\varphi_0}}$")
+    ax.set_title("t [s]", fontsize="small")
+    ax.legend(fontsize="small")
+    fig.suptitle("u [V]", fontsize="medium")
+    FigureCanvasAgg(fig)
+    fig.savefig(io.BytesIO(), format="png", dpi=DPI)
