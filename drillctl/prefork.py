@@ -18,7 +18,7 @@ import sys
 from contextlib import contextmanager
 from typing import Any, Iterator
 
-__all__ = ["can_fork", "die_with_parent", "Helper", "start", "take", "start_pool", "take_pool", "stop_all",
+__all__ = ["terminate_executor", "can_fork", "die_with_parent", "Helper", "start", "take", "start_pool", "take_pool", "stop_all",
            "started", "extra_workers", "FIGURES", "SWEEP_WORKER"]
 
 # what the commands start, named (not imported: this module sits below them)
@@ -177,12 +177,18 @@ def stop_all() -> None:
     ex = _pool.pop("pool", None)
     _pool.clear()
     if ex is not None:
-        procs = list((getattr(ex, "_processes", None) or {}).values())
-        ex.shutdown(wait=False, cancel_futures=True)
-        for proc in procs:
-            proc.terminate()
-        for proc in procs:
-            proc.join(timeout=10)
+        terminate_executor(ex)
+
+
+def terminate_executor(ex) -> None:
+    """Drop the queued calls of the ProcessPoolExecutor ``ex`` and stop its workers, running
+    calls included (the executor has no public way to stop a running call)."""
+    procs = list((getattr(ex, "_processes", None) or {}).values())
+    ex.shutdown(wait=False, cancel_futures=True)
+    for proc in procs:
+        proc.terminate()
+    for proc in procs:
+        proc.join(timeout=10)
 
 
 def extra_workers(jobs: int | None) -> int:

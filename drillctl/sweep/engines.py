@@ -146,12 +146,7 @@ def _stop_pool(ex, unfinished: list[str], out_dir: str) -> None:
     """Drop the queued points and stop the running ones; ProcessPoolExecutor has no public way
     to stop a running call. A point this process was writing is cleaned up by atomic_path;
     those of the stopped workers here."""
-    procs = list((getattr(ex, "_processes", None) or {}).values())
-    ex.shutdown(wait=False, cancel_futures=True)
-    for proc in procs:
-        proc.terminate()
-    for proc in procs:
-        proc.join(timeout=10)
+    prefork.terminate_executor(ex)
     remove_partial(Path(out_dir), unfinished)
 
 
