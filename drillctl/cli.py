@@ -167,7 +167,8 @@ def _validate_study(path: Path, set_: List[str]) -> str:
 
 
 @app.command()
-def report(results: Path = typer.Option(Path("results"), "--results", metavar="DIR", help="Folder holding results/<scenario>/traces.h5."),
+def report(results: Path = typer.Option(Path("results"), "--results", metavar="DIR",
+                                        help="Folder holding the runs of the scenario studies, DIR/<study>/ (make paper)."),
            readme: Optional[Path] = typer.Option(None, "--readme", metavar="FILE",
                                                  help="Rewrite the paper-table (and sweep-table) block of this README."),
            out: Optional[Path] = typer.Option(None, "--out", metavar="FILE",
@@ -177,81 +178,84 @@ def report(results: Path = typer.Option(Path("results"), "--results", metavar="D
                                              "and tabulate how they move Jx."),
            scenarios: Path = typer.Option(Path("scenarios"), "--scenarios", metavar="DIR", help="Folder of the shipped scenarios."),
            sweeps: Path = typer.Option(Path("results/sweeps"), "--sweeps", metavar="DIR",
-                                       help="Folder holding <sweep name>/summary.csv of the sweeps (make sweeps)."),
+                                       help="Folder holding the sweeps and studies, DIR/<study>/ (make sweeps)."),
            sweep_table: Optional[bool] = typer.Option(
                None, "--sweep-table/--no-sweep-table",
-               help="Also state the claims of Sections 4.2 and 4.6 beside the sweeps' results, into "
+               help="Also judge the claims of Sections 4.2 and 4.5-4.7 on the sweeps' results, into "
                     "SWEEPS/claims_table.md and, with --readme, its sweep-table block "
                     "(default: on when SWEEPS exists).")):
-    """Tabulate Sections 4.1-4.4 (the paper's numbers beside the measured ones) and the claims of
-    Sections 4.2 and 4.6 (beside the sweeps' results).
+    """Tabulate the claims of scenarios/paper/claims.yaml beside the measured numbers: Sections
+    4.1-4.4 from the runs, 4.2 and 4.5-4.7 from the sweeps.
 
-    Reads the traces that `drillctl run` wrote for the five shipped scenarios (`make paper` runs them)
-    and the summary.csv that `drillctl sweep` wrote for the five studies (`make sweeps`). Sweeps without
-    results are skipped with a note; without the traces only the sweep table is written (exit 2 when
-    there is nothing to tabulate).
+    Judges each claim as `drillctl reproduce` does (the same evidence, criterion and verdict), on
+    the runs that `drillctl run` wrote for the five shipped scenarios (`make paper`) and the
+    studies that `drillctl sweep` wrote (`make sweeps`); only results of the shipped files, with no
+    --set, made by the current code are used (the others are named with the reason). Studies
+    without such results are skipped with a note and their block is left as it is; without the
+    runs only the sweep table is written (exit 2 when there is nothing to tabulate).
     """
-    from .report import SCENARIOS, load_runs, paper_rows, render_markdown, update_readme
+    from .reproduce.readme import BEGIN, END, load_states, markdown, unvouched
+    from .reproduce.table import load_table
 
-    runs, plants, refused = load_runs(results, scenarios)
-    for name, why in refused.items():
-        typer.echo(f"{results / name}: not used for the paper table: {why} (make paper reruns it)", err=True)
-    missing = [s for s in SCENARIOS if s not in runs]
+    try:
+        claims = load_table()
+        states = load_states(claims, results, sweeps, scenarios)
+    except InputError as err:
+        _fail(str(err))
+    missing = unvouched(states, runs=True)
+    for sid, why in missing.items():
+        typer.echo(f"{results / sid}: not used for the paper table: {why} (make paper reruns it)", err=True)
     do_sweeps = sweeps.is_dir() if sweep_table is None else sweep_table
     if missing and not do_sweeps:
-        _fail(f"no traces for {', '.join(missing)} under {results}/ (run them first: make paper)")
+        _fail(f"no vouched runs of {', '.join(missing)} under {results}/ (run them first: make paper)")
     if missing:
-        typer.echo(f"Section 4.1-4.4 table skipped: no traces for {', '.join(missing)} under {results}/ "
+        typer.echo(f"Section 4.1-4.4 table skipped: no vouched runs of {', '.join(missing)} under {results}/ "
                    "(make paper)", err=True)
     else:
-        table = render_markdown(paper_rows(runs, plants))
-        target = out or results / "paper_table.md"
-        write_text_atomic(target, table)
+        table = markdown(claims, states, runs=True)
+        write_text_atomic(out or results / "paper_table.md", table)
         typer.echo(table)
         if readme is not None:
-            try:
-                changed = update_readme(readme, table)
-            except ValueError as err:
-                _fail(str(err))
-            typer.echo(f"{readme}: {'updated' if changed else 'already up to date'}")
+            _update(readme, table, BEGIN, END, "")
     if choices:
-        from .report import CHOICES_BEGIN, CHOICES_END, choice_table, update_block
+        from .report import CHOICES_BEGIN, CHOICES_END, choice_table
 
         ctable = choice_table(scenarios, progress=True)
         results.mkdir(parents=True, exist_ok=True)
         write_text_atomic(results / "choices_table.md", ctable)
         typer.echo(ctable)
         if readme is not None:
-            changed = update_block(readme, ctable, CHOICES_BEGIN, CHOICES_END)
-            typer.echo(f"{readme}: choices {'updated' if changed else 'already up to date'}")
+            _update(readme, ctable, CHOICES_BEGIN, CHOICES_END, "choices ")
     if do_sweeps:
-        _sweep_report(sweeps, readme, nothing_else=bool(missing) and not choices)
+        _sweep_report(claims, states, sweeps, readme, nothing_else=bool(missing) and not choices)
 
 
-def _sweep_report(sweeps: Path, readme: Optional[Path], nothing_else: bool) -> None:
-    """The claims table of Sections 4.2 and 4.6 (``drillctl report``)."""
-    from .report import SWEEP_BEGIN, SWEEP_END, missing_sweeps, render_markdown, sweep_rows, update_block
+def _update(readme: Path, table: str, begin: str, end: str, what: str) -> None:
+    from .report import update_block
 
-    rows = sweep_rows(sweeps) if sweeps.is_dir() else []
-    absent = missing_sweeps(sweeps)
-    if not rows:
-        typer.echo(f"sweep table skipped: no sweep results under {sweeps}/ (make sweeps)", err=True)
+    try:
+        changed = update_block(readme, table, begin, end)
+    except ValueError as err:
+        _fail(str(err))
+    typer.echo(f"{readme}: {what}{'updated' if changed else 'already up to date'}")
+
+
+def _sweep_report(claims, states, sweeps: Path, readme: Optional[Path], nothing_else: bool) -> None:
+    """The claims table of Sections 4.2 and 4.5-4.7 (``drillctl report``)."""
+    from .reproduce.readme import SWEEP_BEGIN, SWEEP_END, markdown, unvouched
+
+    for sid, why in unvouched(states, runs=False).items():
+        typer.echo(f"{sweeps / sid}: not used for the sweep table: {why} (make sweeps)", err=True)
+    table = markdown(claims, states, runs=False)
+    if table is None:
+        typer.echo(f"sweep table skipped: no vouched sweep results under {sweeps}/ (make sweeps)", err=True)
         if nothing_else:
             raise typer.Exit(EXIT_BAD_INPUT)
         return
-    table = render_markdown(rows)
-    if absent:
-        typer.echo(f"sweep table: no results for {', '.join(absent)} under {sweeps}/ (skipped; make sweeps)",
-                   err=True)
-        table += f"\nNo results yet for {', '.join(absent)} (`make sweeps`).\n"
     write_text_atomic(sweeps / "claims_table.md", table)
     typer.echo(table)
     if readme is not None:
-        try:
-            changed = update_block(readme, table, SWEEP_BEGIN, SWEEP_END)
-        except ValueError as err:
-            _fail(str(err))
-        typer.echo(f"{readme}: sweep table {'updated' if changed else 'already up to date'}")
+        _update(readme, table, SWEEP_BEGIN, SWEEP_END, "sweep table ")
 
 
 @app.command()

@@ -180,25 +180,31 @@ def test_the_state_axis_has_names_in_xarray(tmp_path):
 def test_the_report_refuses_runs_it_cannot_vouch_for(tmp_path):
     """A run changed by --set, or of a scenario file edited since, does not enter the paper table
     (drillctl report names the reason); the shipped run does."""
-    from drillctl.report.paper import load_runs, vouch
+    from drillctl.reproduce.readme import load_states, unvouched
+    from drillctl.reproduce.table import load_table
     from drillctl.runner import run_scenario
     from drillctl.scenario import load_scenario
 
+    table = load_table()
     scenarios = tmp_path / "scenarios"
     scenarios.mkdir()
     text = (Path("scenarios") / "single_friction.yaml").read_text().replace("duration: 8.0", "duration: 0.5")
     (scenarios / "single_friction.yaml").write_text(text)
     results = tmp_path / "results"
+
+    def state():
+        return load_states(table, results, results / "sweeps", scenarios)["single_friction"]
+
     shipped = load_scenario(scenarios / "single_friction.yaml")
     run_scenario(shipped, results / "single_friction", plots=False, progress=False)
-    runs, _, refused = load_runs(results, scenarios)
-    assert "single_friction" in runs and not refused
+    assert state().data is not None and not state().refused
     changed = load_scenario(scenarios / "single_friction.yaml", ["noise.variance=200"])
     res = run_scenario(changed, results / "single_friction", plots=False, progress=False, force=True,
                        overrides=["noise.variance=200"])
     assert not any(c.startswith("paper_") for c in res.summary.columns)   # no paper comparison
-    runs, _, refused = load_runs(results, scenarios)
-    assert "single_friction" not in runs and "--set noise.variance=200" in refused["single_friction"]
+    st = state()
+    assert st.data is None and "--set noise.variance=200" in st.refused
     run_scenario(shipped, results / "single_friction", plots=False, progress=False, force=True)
     (scenarios / "single_friction.yaml").write_text(text.replace("T_B: 190.0", "T_B: 191.0"))
-    assert "differs" in vouch(results / "single_friction", scenarios / "single_friction.yaml")
+    assert "differs" in state().refused
+    assert "single_friction" in unvouched(load_states(table, results, results / "sweeps", scenarios), runs=True)

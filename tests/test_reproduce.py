@@ -1,11 +1,12 @@
 """drillctl reproduce: the CI run (``--quick``) held against results/reference/, a claim broken on
-purpose, a changed run refused, the same bytes on a rerun, and the verdicts checked against the
-README's tables (drillctl.report, an implementation of the same criteria written separately)."""
+purpose, a changed run refused, the same bytes on a rerun, and the README's tables (drillctl
+report) judged by the same claims on other folders."""
 from __future__ import annotations
 
 import hashlib
 import json
 import math
+import re
 import shutil
 import subprocess
 import sys
@@ -111,26 +112,47 @@ def test_a_rerun_changes_no_byte(quick):
     assert _digests(out) == before
 
 
-def test_the_verdicts_are_the_readme_tables_verdicts(quick):
-    """drillctl report computes the same claims with its own code (report/paper.py, claims.py):
-    on the same results every verdict must agree."""
-    from drillctl.report import SWEEPS, load_runs, paper_rows, sweep_rows
+def _cells(line: str) -> list[str]:
+    return [c.strip() for c in re.split(r"(?<!\\)\|", line.strip())[1:-1]]
+
+
+def _block(text: str, begin: str, end: str) -> list[str]:
+    return text.split(begin + "\n", 1)[1].split(end, 1)[0].splitlines()
+
+
+def test_the_readme_tables_are_the_reports_rows_on_other_folders(quick, tmp_path):
+    """drillctl report judges the claims of the table as reproduce does, on the folders it is
+    given (make paper's and make sweeps' layout; here a copy of the quick reproduction): each
+    4.1-4.4 row is REPORT.md's row of that claim (quantity, paper, measured, verdict of a claim
+    with a criterion). The sweeps of --quick grids are not the shipped sweeps and are refused
+    with the reason; only the AR study (no quick grid) enters the sweep table."""
+    from drillctl.reproduce.readme import BEGIN, END, SWEEP_BEGIN, SWEEP_END, study_label
 
     out, proc = quick
     assert proc.returncode == 0
-    runs, plants, refused = load_runs(out, ROOT / "scenarios")
-    assert not refused
-    theirs = [r.holds for r in paper_rows(runs, plants) + sweep_rows(out) if r.holds]
-    md = (out / "REPORT.md").read_text()
-    # drillctl report lists the runs' rows first, then the sweeps' in the order of SWEEPS
-    judged = [c for c in TABLE.claims if c.holds]
-    judged.sort(key=lambda c: SWEEPS.index(c.studies[0]) + 1 if c.studies[0] in SWEEPS else 0)
-    ours = []
-    for c in judged:
-        row = next(line for line in md.splitlines() if f"| {c.id} |" in line)
-        ours.append(row.rstrip(" |").rsplit("| ", 1)[-1])
-    assert len(theirs) == 27 and "not available" not in ours
-    assert ours == theirs
+    res = tmp_path / "results"
+    shutil.copytree(out, res)
+    readme = tmp_path / "README.md"
+    readme.write_text(f"{BEGIN}\nold\n{END}\n{SWEEP_BEGIN}\nold\n{SWEEP_END}\n")
+    p = subprocess.run([EXE, "report", "--results", str(res), "--sweeps", str(res), "--readme", str(readme)],
+                       cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr[-2000:]
+    report = {c[1]: c for c in map(_cells, (out / "REPORT.md").read_text().splitlines()) if len(c) == 7}
+    runs = {"single_friction", "friction_noise_g1", "friction_noise_g200", "step_friction", "two_frictions"}
+
+    def want(claims, run: bool) -> list[list[str]]:
+        return [[study_label(TABLE, c.studies[0], run), *report[c.id][2:5], report[c.id][6] if c.holds else ""]
+                for c in claims]
+
+    text = readme.read_text()
+    paper = [_cells(line) for line in _block(text, BEGIN, END)[2:]]
+    assert paper == want([c for c in TABLE.claims if c.studies and set(c.studies) <= runs], True)
+    assert len(paper) == 15 and {r[4] for r in paper} == {"yes", ""}
+    lines = _block(text, SWEEP_BEGIN, SWEEP_END)
+    sweep = [_cells(line) for line in lines[2:] if line.startswith("|")]
+    assert sweep == want([c for c in TABLE.claims if c.studies == ["fig19b_ar_order"]], False) and len(sweep) == 4
+    assert lines[-1].startswith("No results yet for fig06_noise, fig18a_window")
+    assert "fig18a_window: not used for the sweep table: refused: its sweep differs" in p.stderr
 
 
 # ---- a claim broken on purpose, a changed run refused ------------------------------------------

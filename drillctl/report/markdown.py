@@ -10,7 +10,7 @@ import numpy as np
 
 from ..atomic import write_text_atomic
 
-__all__ = ["Row", "render_markdown", "update_block", "fmt", "yes", "grade"]
+__all__ = ["Row", "render_markdown", "update_block", "fmt"]
 
 
 @dataclass(frozen=True)
@@ -21,7 +21,7 @@ class Row:
     quantity: str
     paper: str
     measured: str
-    holds: str   # "yes", "no", "partly", or "" when the paper gives a number, not a claim
+    holds: str   # "yes", "no", "partly", "error", or "" when the paper gives a number, not a claim
 
 
 def fmt(v: float, digits: int = 4) -> str:
@@ -29,15 +29,6 @@ def fmt(v: float, digits: int = 4) -> str:
     if not np.isfinite(v):
         return "n/a"
     return f"{v:.{digits}g}" if abs(v) < 1e4 else f"{v:,.0f}".replace(",", " ")
-
-
-def yes(ok: bool) -> str:
-    return "yes" if ok else "no"
-
-
-def grade(k: int, n: int) -> str:
-    """"yes" when all n cases pass, "no" when none does, "partly" in between."""
-    return "yes" if n and k == n else "no" if k == 0 else "partly"
 
 
 def _cell(text: str) -> str:

@@ -10,6 +10,8 @@ the expected values of ``results/reference/``, reported in REPORT.md and REPORT.
 - :mod:`.claims` — each claim judged; the comparison with the expected values
 - :mod:`.derived` — the figures the report draws from several runs (Figs 3, 7-10, 13)
 - :mod:`.report` — REPORT.md, REPORT.html
+- :mod:`.readme` — the same claims judged on ``make paper``'s and ``make sweeps``' folders: the
+  README's tables (``drillctl report``)
 - :mod:`.pipeline` — :func:`~.pipeline.reproduce`, all of it in order
 - :mod:`.command` — the ``drillctl reproduce`` command line
 

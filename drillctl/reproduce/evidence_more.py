@@ -1,6 +1,5 @@
 """The evidence of Sections 4.5 (Figs 16-17, the spectrum study) and 4.7 (Fig 21, the refined
-string): named numbers measured in their sweeps' tidy summaries (study id -> DataFrame), the
-same readings as the README's sweep table (:mod:`drillctl.report.study_claims`)."""
+string): named numbers measured in their sweeps' tidy summaries (study id -> DataFrame)."""
 from __future__ import annotations
 
 import numpy as np

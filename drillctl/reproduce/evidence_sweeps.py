@@ -1,16 +1,36 @@
 """The evidence of Sections 4.2 (Fig 6) and 4.6 (Figs 18a, 18b, 19a, 19b): named numbers
 measured in the sweeps' tidy summaries (one row per point x controller; study id -> DataFrame).
-The same readings as the README's sweep table (:mod:`drillctl.report.claims`): "fails" is read
-as unsettled (status not ok, or ran but not converged)."""
+"Fails" is read as unsettled (status not ok, or ran but not converged)."""
 from __future__ import annotations
 
 import math
 
 import numpy as np
 
-from ..report.claims import _failed, _ok, _spearman
-
 __all__ = ["noise_sweep", "window_sweep", "ts_sweep", "horizon_sweep", "ar_orders"]
+
+
+def _spearman(x, y) -> float:
+    """Spearman's rank correlation (Pearson's on average ranks)."""
+    import pandas as pd
+
+    rx, ry = pd.Series(x).rank().to_numpy(), pd.Series(y).rank().to_numpy()
+    if rx.size < 2 or np.ptp(rx) == 0 or np.ptp(ry) == 0:
+        return float("nan")
+    return float(np.corrcoef(rx, ry)[0, 1])
+
+
+def _ok(df) -> np.ndarray:
+    """Rows whose run finished: status ok and a finite Jx."""
+    return ((df["status"] == "ok") & np.isfinite(df["Jx"].astype(float))).to_numpy()
+
+
+def _failed(df) -> np.ndarray:
+    """Rows that "fail" in the paper's sense of Section 4.6 — here *unsettled*: status not ok
+    (what a sweep counts as failed), or ran but not converged
+    (an angle or velocity error still moves by ≥ 0.01 over the last 2 s)."""
+    conv = df["converged"].astype(str).str.lower() == "true" if "converged" in df else False
+    return ~(_ok(df) & np.asarray(conv))
 
 
 def noise_sweep(res: dict, params: dict) -> dict[str, float]:

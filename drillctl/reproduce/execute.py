@@ -25,7 +25,7 @@ from ..provenance import code_fingerprint, sha256_text
 from ..scenario import read_yaml
 from .table import StudyEntry
 
-__all__ = ["StudyState", "run_study", "vouch_run", "vouch_sweep", "quick_study"]
+__all__ = ["StudyState", "run_study", "look_study", "vouch_run", "vouch_sweep", "quick_study", "file_kind"]
 
 
 @dataclass
@@ -240,20 +240,31 @@ def _ar_study(st: StudyState, study, force: bool) -> None:
 def run_study(sid: str, entry: StudyEntry, out: Path, *, run: bool = True, quick: bool = False,
               jobs: int | None = None, engine: str = "local", force: bool = False) -> StudyState:
     """Bring ``<out>/<sid>`` up to date (unless ``run`` is false: only look) and vouch for it."""
+    if not run:                            # look only: reuse what is vouched, run nothing
+        return look_study(sid, entry, Path(out) / sid, quick)
     st = StudyState(sid, entry, Path(out) / sid)
     if not Path(entry.file).is_file():
         st.available = False
         return st
     kind = file_kind(entry.file)
-    if not run:                            # look only: reuse what is vouched, run nothing
-        if not st.folder.exists():
-            return st
-        return _look(st, kind, quick)
     if kind == "scenario":
         _scenario_study(st, force)
     else:
         _sweep_study(st, quick, jobs, engine, force)
     return st
+
+
+def look_study(sid: str, entry: StudyEntry, folder: Path, quick: bool = False) -> StudyState:
+    """Study ``sid`` as ``folder`` holds it, running nothing: its results loaded when vouched
+    for, else the reason (``drillctl report`` reads the folders of ``make paper`` and ``make
+    sweeps`` so)."""
+    st = StudyState(sid, entry, Path(folder))
+    if not Path(entry.file).is_file():
+        st.available = False
+        return st
+    if not st.folder.exists():
+        return st
+    return _look(st, file_kind(entry.file), quick)
 
 
 def _look(st: StudyState, kind: str, quick: bool) -> StudyState:

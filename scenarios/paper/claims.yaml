@@ -1,7 +1,8 @@
 # What `drillctl reproduce` runs and what it holds the results against: every study of the paper
 # (Section 4), every figure with its caption, and every number and claim of Section 4, each written
-# once. `drillctl reproduce` (drillctl/reproduce/) and the tests read this file; nothing else
-# states a paper value, a criterion or a tolerance of the reproduction.
+# once. `drillctl reproduce` (drillctl/reproduce/), `drillctl report` (the README's tables, judged on
+# results/<study>/ and results/sweeps/<study>/ by the same code) and the tests read this file;
+# nothing else states a paper value, a criterion or a tolerance of the reproduction.
 #
 # studies:  id -> the shipped scenario or study file, run into results/reproduction/<id>/.
 #           `quick:` (reproduce --quick, the CI run) replaces the values of the named grid axes
