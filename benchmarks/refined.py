@@ -40,5 +40,5 @@ def render_refined(res: dict, row) -> None:
     r = res.get("refined")
     if r:
         for m, v in r.items():
-            row(f"4.7 refined string, m = {m} ({v['bodies']} bodies) [s/sim s]", f"{v['s_per_sim_s']:.3f}",
+            row(f"4.7 refined, m = {m} ({v['bodies']} bodies) [s/sim s]", f"{v['s_per_sim_s']:.3f}",
                 f"{r['1']['s_per_sim_s']:.3f} m=1", f"{v['ratio']:.1f}x", "LQG, 4.1 case, segments")

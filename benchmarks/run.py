@@ -17,7 +17,7 @@ against a baseline measured in this same run on this machine:
   ``DRILLCTL_NO_PREFORK=1``: the figures drawn in the process after the simulation);
 - sweep throughput with 1 and 2 workers (``drillctl sweep --jobs N``), end to end (2 workers also
   with ``DRILLCTL_NO_PREFORK=1``: the worker spawned after the imports) and at steady state;
-- ``make paper`` (and ``make sweeps``, Figs 6/18/19) as processes, in a scratch copy of the tree
+- ``make paper`` (and ``make sweeps``, every sweep) as processes, in a scratch copy of the tree
   (``make paper`` rewrites README.md);
 - the numba JIT cost of a first start (an empty cache) vs a warm start.
 

@@ -74,11 +74,11 @@ def _paper(res: dict, row) -> None:
         row("make paper (process) [s]", f"{m['wall_s']:.1f}", "", "", f"<= 300 s: {status(m['wall_s'] <= 300)}")
         if "sweeps_wall_s" in m:
             if "sweeps_jobs1_wall_s" in m:
-                row("make sweeps JOBS=2 (Figs 6/18/19) [s]", f"{m['sweeps_wall_s']:.1f}",
+                row("make sweeps JOBS=2 (every sweep) [s]", f"{m['sweeps_wall_s']:.1f}",
                     f"{m['sweeps_jobs1_wall_s']:.1f} JOBS=1", f"{m['sweeps_ratio_jobs2']:.2f}x",
                     f"paper + sweeps {m['wall_s'] + m['sweeps_wall_s']:.1f} s")
             else:
-                row("make sweeps JOBS=2 (Figs 6/18/19) [s]", f"{m['sweeps_wall_s']:.1f}", "", "",
+                row("make sweeps JOBS=2 (every sweep) [s]", f"{m['sweeps_wall_s']:.1f}", "", "",
                     f"paper + sweeps {m['wall_s'] + m['sweeps_wall_s']:.1f} s")
     jt = res.get("jit")
     if jt:
