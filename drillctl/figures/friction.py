@@ -29,14 +29,8 @@ def plot_friction_laws(laws: Sequence[tuple[str, FrictionLaw]], omega_d: float,
         if abs(omega_d) <= lim:
             ax.axvline(omega_d, color="0.4", ls=":", lw=1.0, label=f"ω_d = {omega_d:g} rad/s")
         ax.set_xlim(-lim, lim)
-        ax.set_xlabel("angular velocity ω [rad/s]")
-        ax.set_ylabel("friction torque $T_F$ [N m]")
-        ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=8)
-    axes[1].set_title("zoom: |ω| ≤ 1 rad/s", fontsize=9)
-    fig.suptitle(short_title(title), fontsize=10)
-    fig.tight_layout()
-    return save_png(fig, path)
+    return _finish(fig, axes, "angular velocity ω [rad/s]", "friction torque $T_F$ [N m]",
+                   "zoom: |ω| ≤ 1 rad/s", title, path)
 
 
 def plot_friction_torque(series: Mapping[str, tuple[np.ndarray, np.ndarray]],
@@ -49,12 +43,19 @@ def plot_friction_torque(series: Mapping[str, tuple[np.ndarray, np.ndarray]],
         for ax, keep in zip(axes, (np.ones_like(t, bool), t >= t[-1] / 2)):
             ax.plot(t[keep], f[keep], color=f"C{i}", lw=0.9, alpha=0.8, label=label,
                     zorder=len(series) - i)          # the first run on top: the quieter one stays visible
+    return _finish(fig, axes, "t [s]", r"$T_F^\varepsilon$ [N m]", "second half of the run", title, path)
+
+
+def _finish(fig: Figure, axes, xlabel: str, ylabel: str, zoom_title: str, title: str,
+            path: str | os.PathLike[str]) -> Path:
+    """What both two-panel figures share: labels and grid on each panel, the legend on the
+    first, the zoom's title on the second, the figure's title; then the PNG."""
     for ax in axes:
-        ax.set_xlabel("t [s]")
-        ax.set_ylabel(r"$T_F^\varepsilon$ [N m]")
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8)
-    axes[1].set_title("second half of the run", fontsize=9)
+    axes[1].set_title(zoom_title, fontsize=9)
     fig.suptitle(short_title(title), fontsize=10)
     fig.tight_layout()
     return save_png(fig, path)
