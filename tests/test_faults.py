@@ -467,3 +467,52 @@ def test_sweep_on_a_full_disk_fails_cleanly_and_a_rerun_succeeds(refs, tmp_path)
     if left := leftovers(tmp_path, out.name):
         problems.append(f"the rerun left: {left}")
     assert not problems, "\n".join([*problems, "--- the sweep on the full disk ---", c.describe()])
+
+
+# ---------------------------------------------------------------- drillctl sweep: a worker dies
+
+_KILLER = '''
+import multiprocessing, os, sys, time
+sys.path.insert(0, {root!r})
+from examples.pi_antiwindup import PIAntiWindup
+
+
+class Killer(PIAntiWindup):
+    """Dies (as a crash would) when a sweep worker runs it; slow in the sweep's own process, so
+    that the worker is started before that process has taken every point."""
+
+    def _reset_impl(self, design):
+        if multiprocessing.parent_process() is not None:
+            os._exit(3)
+        time.sleep(0.3)
+        super()._reset_impl(design)
+'''
+
+
+def test_sweep_worker_that_dies_is_reported_and_its_point_rerun(tmp_path):
+    """A worker that dies in a point: that point (the first, which the worker takes) is
+    `worker_error` and not written, exit 1, no traceback; the sweep's own process computes
+    every other point once the pool is broken, with the numbers of a one-process sweep; a rerun
+    with one process computes the missing point only."""
+    (tmp_path / "killer.py").write_text(_KILLER.format(root=str(ROOT)))
+    base = yaml.safe_load((ROOT / "scenarios" / "single_friction.yaml").read_text())
+    base.update(name="killer_base", duration=0.2,
+                controllers=[{"name": "killer", "kind": "python", "class": "killer:Killer"}])
+    base.pop("paper", None)
+    (tmp_path / "base.yaml").write_text(yaml.safe_dump(base, sort_keys=False))
+    sweep = {"kind": "sweep", "name": "killer", "base": "base.yaml", "controllers": ["killer"],
+             "grid": [{"name": "g", "path": "noise.variance", "values": [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]}]}
+    (tmp_path / "s.yaml").write_text(yaml.safe_dump(sweep, sort_keys=False))
+    c = run_cli(["sweep", "s.yaml", "--out", "out", "--jobs", "2", "--no-progress", "--no-plots"], tmp_path)
+    assert c.proc.returncode == 1, c.describe()
+    assert "Traceback" not in c.stderr, c.describe()
+    s = pd.read_csv(tmp_path / "out" / "summary.csv", keep_default_na=False)
+    assert dict(zip(s.point, s.status)) == {0: "worker_error", **{i: "ok" for i in range(1, 6)}}, c.describe()
+    assert sweep_point_problems(tmp_path / "out") == []
+    assert not (tmp_path / "out" / "points" / s.point_id[0] / "point.json").exists()
+    one = run_cli(["sweep", "s.yaml", "--out", "one", "--jobs", "1", "--no-progress", "--no-plots"], tmp_path)
+    assert one.proc.returncode == 0, one.describe()
+    again = run_cli(["sweep", "s.yaml", "--out", "out", "--jobs", "1", "--no-progress", "--no-plots"], tmp_path)
+    assert again.proc.returncode == 0 and "ran 1 point" in again.stdout, again.describe()
+    pd.testing.assert_frame_equal(numbers(tmp_path / "out" / "summary.csv", SWEEP_TIMING),
+                                  numbers(tmp_path / "one" / "summary.csv", SWEEP_TIMING), check_exact=True)

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import os
 import signal
+import struct
 import sys
 from pathlib import Path
 from typing import Any, Callable
@@ -76,17 +77,89 @@ def _exit_now() -> None:
     os._exit(0)
 
 
+class _Queue:
+    """The points of a local sweep in one list that the processes take from both ends: the
+    workers from the front, this process from the back, each claim made under a lock on a small
+    file that holds the two ends. So a worker takes its next point the moment it is free, with
+    no word from this process, and the processes finish within one point of each other. The
+    points themselves are in a pickle beside it, read once by each worker."""
+
+    def __init__(self, tasks: list[PointTask]):
+        import pickle
+        import tempfile
+
+        self.dir = tempfile.mkdtemp(prefix="drillctl-sweep-")
+        self.ends = os.path.join(self.dir, "ends")
+        self.tasks_file = os.path.join(self.dir, "tasks.pickle")
+        with open(self.tasks_file, "wb") as fh:
+            pickle.dump(tasks, fh, protocol=pickle.HIGHEST_PROTOCOL)
+        with open(self.ends, "wb") as fh:
+            fh.write(struct.pack("<qq", 0, len(tasks)))
+
+    @staticmethod
+    def take(ends: str, front: bool) -> int | None:
+        """The index of the next point from the front (or the back), or None when none is left."""
+        import fcntl
+
+        fd = os.open(ends, os.O_RDWR)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX)
+            lo, hi = struct.unpack("<qq", os.pread(fd, 16, 0))
+            if lo >= hi:
+                return None
+            if front:
+                index, lo = lo, lo + 1
+            else:
+                index = hi = hi - 1
+            os.pwrite(fd, struct.pack("<qq", lo, hi), 0)
+            return index
+        finally:
+            os.close(fd)                                # releases the lock
+
+    def front(self) -> int:
+        """How many points the workers have taken."""
+        with open(self.ends, "rb") as fh:
+            return struct.unpack("<qq", fh.read(16))[0]
+
+    def close(self) -> None:
+        import shutil
+
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+
+_worker_tasks: dict[str, list[PointTask]] = {}        # in a worker: the points of its sweep, by file
+
+
+def _run_next(ends: str, tasks_file: str, out_dir: str):
+    """A worker's call: take the next point from the front of the queue and run it. Returns
+    None when none is left, else ``(index, record, None)`` or ``(index, None, error)``."""
+    import pickle
+
+    tasks = _worker_tasks.get(tasks_file)
+    if tasks is None:
+        with open(tasks_file, "rb") as fh:
+            tasks = _worker_tasks[tasks_file] = pickle.load(fh)
+    index = _Queue.take(ends, front=True)
+    if index is None:
+        return None
+    try:
+        return index, run_point(tasks[index], out_dir), None
+    except Exception as err:                            # the caller reports it as this point's failure
+        return index, None, err
+
+
 def _run_processes(tasks: list[PointTask], out_dir: str, jobs: int, on_done: OnDone) -> None:
     """Run the points in ``jobs`` processes: this one and ``jobs - 1`` workers (one pool for the
     whole sweep: on Linux the one ``drillctl sweep`` forked before its imports, whose workers
     import and load the kernels while this process plans; else spawned now). Each computes
     and writes its points; the workers send back only the records.
 
-    All points are queued in the pool, which feeds its workers from the front; this process
-    takes points from the back, each one it can still cancel in the pool (one not yet handed
-    to a worker), and runs it in-process. So no worker waits for this process, and this
-    process, which has already imported drillctl, computes while the workers start up."""
-    import concurrent.futures.process as cf_process
+    The points wait in a :class:`_Queue`: the pool gets one call per point, each of which takes
+    the next point from the front when a worker runs it (so a call waiting in the pool holds no
+    point), and this process takes points from the back and runs them in-process. So no worker
+    waits for this process, and this process, which has already imported drillctl, computes
+    while the workers start up. A point a worker took and did not report (the worker died) is
+    reported with the pool's error; a rerun tries it again."""
     import multiprocessing as mp
     import queue
     from concurrent.futures import ProcessPoolExecutor
@@ -95,20 +168,23 @@ def _run_processes(tasks: list[PointTask], out_dir: str, jobs: int, on_done: OnD
     # every platform, and no fork of a process holding threads
     ex = prefork.take_pool() or ProcessPoolExecutor(max_workers=jobs - 1, mp_context=mp.get_context("spawn"),
                                                     initializer=_init_worker, initargs=(os.getpid(),))
+    points = _Queue(tasks)
     finished: queue.SimpleQueue = queue.SimpleQueue()   # pool futures, as they complete
-    futures: dict[Any, PointTask] = {}
-    outstanding: set = set()                            # pool futures not yet reported
+    outstanding: set = set()                            # pool calls not yet reported
+    reported: set[int] = set()                          # indices the workers reported
+    pool_error: list[BaseException] = []
 
     def report(fut) -> None:
         outstanding.discard(fut)
-        if fut.cancelled():                             # taken by this process
-            return
         try:
-            rec = fut.result()
-        except Exception as err:                        # the worker failed (died, raised writing, ...)
-            on_done(futures[fut], None, err)
-        else:
-            on_done(futures[fut], rec, None)
+            got = fut.result()
+        except Exception as err:                        # the pool broke (a worker died, ...)
+            pool_error.append(err)
+            return
+        if got is not None:
+            index, rec, err = got
+            reported.add(index)
+            on_done(tasks[index], rec, err)
 
     def drain(block: bool) -> None:
         try:
@@ -120,25 +196,25 @@ def _run_processes(tasks: list[PointTask], out_dir: str, jobs: int, on_done: OnD
             pass
 
     try:
-        # the pool hands out calls ahead (to each worker one, and EXTRA_QUEUED_CALLS more) even
-        # before its workers have started; let those be no-ops, so that no point waits for a
-        # worker still starting while this process could take it
-        for _ in range(jobs - 1 + getattr(cf_process, "EXTRA_QUEUED_CALLS", 1)):
-            ex.submit(int)
-        for t in tasks:
-            fut = ex.submit(run_point, t, out_dir)
-            futures[fut] = t
-            outstanding.add(fut)
-            fut.add_done_callback(finished.put)
-        for fut, t in reversed(list(futures.items())):
+        try:
+            for _ in tasks:
+                fut = ex.submit(_run_next, points.ends, points.tasks_file, out_dir)
+                outstanding.add(fut)
+                fut.add_done_callback(finished.put)
+        except Exception as err:                        # the pool broke already: this process does the rest
+            pool_error.append(err)
+        while (index := _Queue.take(points.ends, front=False)) is not None:
             drain(block=False)
-            if fut.cancel():                            # not yet handed to a worker: take it here
-                _run_serial([t], out_dir, on_done)
+            _run_serial([tasks[index]], out_dir, on_done)
         while outstanding:
             drain(block=True)
+        for index in sorted(set(range(points.front())) - reported):    # taken by a worker that died
+            on_done(tasks[index], None, pool_error[0] if pool_error else RuntimeError("the worker stopped"))
     except BaseException:                               # interrupted, or on_done failed
-        _stop_pool(ex, [t.point_id for f, t in futures.items() if not f.done()], out_dir)
+        _stop_pool(ex, [tasks[i].point_id for i in set(range(points.front())) - reported], out_dir)
         raise
+    finally:
+        points.close()
     ex.shutdown(wait=False)     # all written: the workers exit while the summary and figures are made
 
 
