@@ -211,19 +211,20 @@ def _run_processes(tasks: list[PointTask], out_dir: str, jobs: int, on_done: OnD
         for index in sorted(set(range(points.front())) - reported):    # taken by a worker that died
             on_done(tasks[index], None, pool_error[0] if pool_error else RuntimeError("the worker stopped"))
     except BaseException:                               # interrupted, or on_done failed
-        _stop_pool(ex, [tasks[i].point_id for i in set(range(points.front())) - reported], out_dir)
+        # the workers first: once they are stopped, none takes another point
+        _stop_pool(ex, lambda: [tasks[i].point_id for i in set(range(points.front())) - reported], out_dir)
         raise
     finally:
         points.close()
     ex.shutdown(wait=False)     # all written: the workers exit while the summary and figures are made
 
 
-def _stop_pool(ex, unfinished: list[str], out_dir: str) -> None:
+def _stop_pool(ex, unfinished: Callable[[], list[str]], out_dir: str) -> None:
     """Drop the queued points and stop the running ones; ProcessPoolExecutor has no public way
     to stop a running call. A point this process was writing is cleaned up by atomic_path;
-    those of the stopped workers here."""
+    those the stopped workers had taken (``unfinished()``, asked once they are stopped) here."""
     prefork.terminate_executor(ex)
-    remove_partial(Path(out_dir), unfinished)
+    remove_partial(Path(out_dir), unfinished())
 
 
 class DaskEngine:
