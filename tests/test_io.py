@@ -287,3 +287,59 @@ def test_layers_do_not_leak() -> None:
             "import drillctl.figures.run;"
             "assert 'matplotlib.pyplot' not in sys.modules")
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+# ---------------------------------------------------------------- rows written without pandas
+
+def _random_rows(rng: np.random.Generator) -> list[dict]:
+    """A small table of the values a summary holds, each column of one kind or mixed, with
+    missing values (None, NaN, a missing key) and numpy scalars."""
+    values = {"b": [True, False, np.bool_(True), np.bool_(False)],
+              "i": [0, 1, -3, 10 ** 12, np.int64(7)],
+              "f": [0.1 + 0.2, -0.0, 1e-5, 1e22, np.inf, -np.inf, 8.0, np.float64(3.5700000000000003), -2.5e-300],
+              "s": ["ok", "a,b", 'q"t', "x y", "", "error: x"]}
+    kinds = [str(rng.choice(list("bifs"))) if rng.random() < 0.8 else None for _ in range(rng.integers(1, 6))]
+    rows = []
+    for _ in range(rng.integers(1, 5)):
+        row = {}
+        for j, kind in enumerate(kinds):
+            r = rng.random()
+            if r < 0.05 and j > 0:
+                continue                                      # the key is missing in this row
+            pool = values[kind or str(rng.choice(list("bifs")))]
+            row[f"c{j}"] = [None, np.nan][rng.integers(2)] if r < 0.2 else pool[rng.integers(len(pool))]
+        rows.append(row)
+    return rows
+
+
+def test_rows_are_written_and_printed_as_pandas_writes_and_prints_them():
+    """Against pandas itself on 2000 seeded random tables: the CSV bytes of
+    ``DataFrame(rows).to_csv(index=False)`` and the console table of ``to_string``."""
+    from drillctl.io.rows import columns, csv_text, to_string
+
+    rng = np.random.default_rng(20261214)
+    fmt = lambda v: f"{v:.6g}"      # noqa: E731 - the run table's format
+    for _ in range(2000):
+        rows = _random_rows(rng)
+        df = pd.DataFrame(rows)
+        assert csv_text(rows) == df.to_csv(index=False), rows
+        cols = columns(rows)
+        assert to_string(rows, cols, fmt, "-") == df[cols].to_string(index=False, float_format=fmt, na_rep="-"), rows
+
+
+def test_summary_rows_are_the_summary_table(problem: Problem, runs: dict[str, Trace]) -> None:
+    """summary_rows (what a run writes) and summary_table (pandas) give the same CSV, with the
+    paper's columns, a controller the paper does not give and a failed run."""
+    from drillctl.io.rows import csv_text
+    from drillctl.io.summary import summary_rows
+
+    runs = {**runs, "broken": Trace.empty(problem.plant.n_states, len(problem.frictions), "error", "boom")}
+    paper = {"adaptive": {"Jx": 91.73, "Eu": 88000.0}, "lqg": {"Jx": 105.5}}
+    for p in (paper, None):
+        rows = summary_rows("tiny", runs, problem.plant, p)
+        table = summary_table("tiny", runs, problem.plant, p)
+        assert csv_text(rows) == table.to_csv(index=False)
+        assert list(table.columns) == list(rows[0])
+    assert list(rows[0]) == list(summary_table("tiny", runs, problem.plant).columns)
+    cols = list(summary_rows("tiny", runs, problem.plant, paper)[0])
+    assert cols[cols.index("Jx") + 1:cols.index("Jx") + 3] == ["paper_Jx", "delta_Jx_pct"]

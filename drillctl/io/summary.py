@@ -1,4 +1,8 @@
-"""One row per controller: the measured numbers beside the paper's (the columns: docs/results.md)."""
+"""One row per controller: the measured numbers beside the paper's (the columns: docs/results.md).
+
+:func:`summary_rows` builds the rows without pandas (a run writes them with
+:func:`drillctl.io.rows.write_csv`, the same bytes as pandas would write); :func:`summary_table`
+is the same as a DataFrame."""
 from __future__ import annotations
 
 import math
@@ -6,14 +10,17 @@ import os
 from pathlib import Path
 from typing import Mapping
 
-import pandas as pd
+from typing import TYPE_CHECKING, Any
 
 from ..core.metrics import summary_metrics
 from ..core.plant import Plant
 from ..core.simulate import Trace
 from ..atomic import atomic_path
 
-__all__ = ["summary_table", "write_summary", "relative_difference_pct"]
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas as pd
+
+__all__ = ["summary_rows", "summary_table", "write_summary", "relative_difference_pct"]
 
 
 def relative_difference_pct(measured: float, paper: float) -> float:
@@ -23,8 +30,43 @@ def relative_difference_pct(measured: float, paper: float) -> float:
     return 100.0 * (measured - paper) / abs(paper)
 
 
+def summary_rows(scenario: str, traces: Mapping[str, Trace], plant: Plant,
+                 paper: Mapping[str, Mapping[str, float]] | None = None) -> list[dict[str, Any]]:
+    """Summary of the runs of one scenario, a dict per controller (see :func:`summary_table`)."""
+    rows = []
+    for name, tr in traces.items():
+        row = {"scenario": scenario, "controller": name}
+        row.update(summary_metrics(tr, plant))
+        row["status"] = tr.status
+        rows.append(row)
+    if not rows:
+        return rows
+    paper = paper or {}
+    numeric = [c for c in rows[0] if c not in ("scenario", "controller", "status", "converged")]
+    metrics: list[str] = []
+    for values in paper.values():
+        for metric in values:
+            if metric not in numeric:
+                raise ValueError(f"paper metric {metric!r} is not a summary column; known: {numeric}")
+            if metric not in metrics:
+                metrics.append(metric)
+    if not metrics:
+        return rows
+    out = []
+    for row in rows:
+        new: dict[str, Any] = {}
+        for key, value in row.items():
+            new[key] = value
+            if key in metrics:
+                ref = float(paper.get(row["controller"], {}).get(key, math.nan))
+                new[f"paper_{key}"] = ref
+                new[f"delta_{key}_pct"] = relative_difference_pct(float(value), ref)
+        out.append(new)
+    return out
+
+
 def summary_table(scenario: str, traces: Mapping[str, Trace], plant: Plant,
-                  paper: Mapping[str, Mapping[str, float]] | None = None) -> pd.DataFrame:
+                  paper: Mapping[str, Mapping[str, float]] | None = None) -> "pd.DataFrame":
     """Summary of the runs of one scenario.
 
     Columns: scenario, controller, Jx (Q-weighted, see :func:`drillctl.core.metrics.summary_metrics`),
@@ -42,34 +84,12 @@ def summary_table(scenario: str, traces: Mapping[str, Trace], plant: Plant,
         a metric must be one of the numeric columns above. Controllers not in ``traces``
         are ignored.
     """
-    rows = []
-    for name, tr in traces.items():
-        row = {"scenario": scenario, "controller": name}
-        row.update(summary_metrics(tr, plant))
-        row["status"] = tr.status
-        rows.append(row)
-    df = pd.DataFrame(rows)
-    if df.empty:
-        return df
-    paper = paper or {}
-    numeric = [c for c in df.columns if c not in ("scenario", "controller", "status", "converged")]
-    metrics: list[str] = []
-    for values in paper.values():
-        for metric in values:
-            if metric not in numeric:
-                raise ValueError(f"paper metric {metric!r} is not a summary column; known: {numeric}")
-            if metric not in metrics:
-                metrics.append(metric)
-    for metric in metrics:
-        ref = [float(paper.get(name, {}).get(metric, math.nan)) for name in df["controller"]]
-        delta = [relative_difference_pct(m, p) for m, p in zip(df[metric].astype(float), ref)]
-        at = df.columns.get_loc(metric) + 1
-        df.insert(at, f"paper_{metric}", ref)
-        df.insert(at + 1, f"delta_{metric}_pct", delta)
-    return df
+    import pandas as pd
+
+    return pd.DataFrame(summary_rows(scenario, traces, plant, paper))
 
 
-def write_summary(path: str | os.PathLike[str], df: pd.DataFrame) -> Path:
+def write_summary(path: str | os.PathLike[str], df: "pd.DataFrame") -> Path:
     """Write ``df`` as CSV (no index) atomically: temporary file, fsync, rename."""
     path = Path(path)
     with atomic_path(path) as tmp:

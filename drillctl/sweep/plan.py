@@ -19,7 +19,7 @@ import json
 import os
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Iterable
+from typing import TYPE_CHECKING, Any, Iterable
 
 import numpy as np
 from pydantic import ValidationError
@@ -29,7 +29,9 @@ from ..provenance import code_fingerprint
 from ..scenario import Scenario, scenario_errors, set_field
 from ..studies.expr import ExprError, ExprLimitError
 from .spec import SweepSpec
-from .study import Study
+
+if TYPE_CHECKING:  # pragma: no cover - a worker imports this module without the study kinds (pandas)
+    from .study import Study
 
 __all__ = ["Point", "SweepPlan", "plan_sweep", "point_seed", "point_dir", "read_point_meta",
            "canonical_json"]

@@ -14,8 +14,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Iterable
 
-import pandas as pd
-
 from .. import __version__
 from ..atomic import write_json_atomic
 from ..provenance import code_fingerprint, code_version
@@ -69,12 +67,13 @@ class PointOutcome:
 @dataclass
 class PointRecord:
     """A point as written: its status and message (the first controller that did not finish
-    ok) and its summary rows, as in its summary.csv. This is all the sweep's parent keeps."""
+    ok) and its summary rows (a dict each), as in its summary.csv. This is all the sweep's
+    parent keeps."""
 
     point_id: str
     status: str
     message: str
-    rows: pd.DataFrame
+    rows: list[dict[str, Any]]
     wall_s: float
 
 
@@ -95,7 +94,8 @@ def write_point(out_dir: str | os.PathLike[str], task: PointTask, outcome: Point
     """Write the point's traces.h5, summary.csv and (last) point.json under
     ``out_dir/points/<point_id>``, each atomically. Runs where the point was computed (a local
     worker) or, with Dask, on the client."""
-    from ..io.summary import summary_table, write_summary
+    from ..io.rows import write_csv
+    from ..io.summary import summary_rows
     from ..io.traces import write_traces
 
     d = point_dir(Path(out_dir), task.point_id)
@@ -108,17 +108,18 @@ def write_point(out_dir: str | os.PathLike[str], task: PointTask, outcome: Point
     root = root_attrs(scn, sweep=task.sweep, point_id=task.point_id,
                       point_values=canonical_json(task.values))
     write_traces(d / "traces.h5", outcome.traces, problem.plant, problem.friction_bodies, root)
-    df = summary_table(scn.name, outcome.traces, problem.plant)
+    rows = summary_rows(scn.name, outcome.traces, problem.plant)
     if task.analysis.get("kind") == "spectrum":
         from ..studies.spectrum import amplitude_columns
 
-        amps = pd.DataFrame([amplitude_columns(outcome.traces[c], problem.plant, task.analysis["frequency"],
-                                               task.analysis["t_from"]) for c in df["controller"]])
-        df = pd.concat([df, amps], axis=1)
-    df["message"] = [outcome.traces[c].message.splitlines()[0] if outcome.traces[c].message else ""
-                     for c in df["controller"]]
-    df["wall_s"] = outcome.wall_s
-    write_summary(d / "summary.csv", df)
+        for row in rows:
+            row.update(amplitude_columns(outcome.traces[row["controller"]], problem.plant,
+                                         task.analysis["frequency"], task.analysis["t_from"]))
+    for row in rows:
+        msg = outcome.traces[row["controller"]].message
+        row["message"] = msg.splitlines()[0] if msg else ""
+        row["wall_s"] = outcome.wall_s
+    write_csv(d / "summary.csv", rows)
     bad = [(tr.status, f"{name}: {tr.message.splitlines()[0] if tr.message else tr.status}")
            for name, tr in outcome.traces.items() if tr.status != "ok"]
     status, message = bad[0] if bad else ("ok", "")
@@ -129,7 +130,7 @@ def write_point(out_dir: str | os.PathLike[str], task: PointTask, outcome: Point
         "status": status, "message": message,
         "wall_s": outcome.wall_s, "drillctl_version": __version__,
         "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z")})
-    return PointRecord(task.point_id, status, message, df, outcome.wall_s)
+    return PointRecord(task.point_id, status, message, rows, outcome.wall_s)
 
 
 def run_point(task: PointTask, out_dir: str) -> PointRecord:

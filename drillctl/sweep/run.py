@@ -149,7 +149,7 @@ class _Progress:
         p = self.by_id[task.point_id]
         if rec is not None:        # written (by the worker, or here for Dask)
             status = rec.status
-            self.rows[p.point_id] = rec.rows
+            self.rows[p.point_id] = pd.DataFrame(rec.rows)
         else:                      # not written: a rerun tries the point again
             status = "worker_error"
             self.rows[p.point_id] = pd.DataFrame(
