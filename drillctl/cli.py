@@ -40,12 +40,6 @@ def main(version: bool = typer.Option(False, "--version", callback=_version, is_
     pass
 
 
-def _format_table(summary) -> str:
-    cols = ["controller", "Jx", "paper_Jx", "Eu", "paper_Eu", "converged", "ctrl_us", "status"]
-    df = summary[[c for c in cols if c in summary.columns]].copy()
-    return df.to_string(index=False, float_format=lambda v: f"{v:.6g}", na_rep="-")
-
-
 @app.command()
 def run(scenario: Path = typer.Argument(..., metavar="SCENARIO", help="Scenario YAML file."),
         out: Optional[Path] = typer.Option(None, "--out", "-o", metavar="DIR",
@@ -66,7 +60,7 @@ def run(scenario: Path = typer.Argument(..., metavar="SCENARIO", help="Scenario 
     run).
     """
     interrupts.install()
-    with prefork.started(figures=plots):     # matplotlib loads on another CPU meanwhile
+    with prefork.started(figures=plots, simulator=True):     # numba, matplotlib load on other CPUs meanwhile
         try:
             from .runner import run_scenario
             from .scenario import load_scenario
@@ -87,26 +81,8 @@ def run(scenario: Path = typer.Argument(..., metavar="SCENARIO", help="Scenario 
         except KeyboardInterrupt:
             typer.echo(f"\ninterrupted: nothing written; {out or 'the output folder'} is as it was", err=True)
             raise typer.Exit(EXIT_INTERRUPTED)
-    _print_run(result, scn, set_, quiet)
-
-
-def _print_run(result, scn, set_: List[str], quiet: bool) -> None:
-    """What a run did; exit 1 when a controller failed."""
-    if not quiet:
-        typer.echo(f"{scn.name}: {scn.description}{' [changed by --set]' if set_ else ''}")
-        typer.echo(_format_table(result.summary))
-        if set_ and scn.paper:
-            typer.echo("(the paper's values are not shown: --set changed the scenario they refer to)")
-        typer.echo(f"{'replaced the previous run: ' if result.replaced else ''}wrote "
-                   f"{', '.join(str(p) for p in result.files)}")
-    for name, tr in result.traces.items():
-        if tr.status != "ok":
-            # the message up to the traceback of drillctl's own frames (a user controller's error
-            # carries the frames of the user's code before it)
-            shown = tr.message.split("\nTraceback (most recent call last):")[0] if tr.message else ""
-            typer.echo(f"{name}: {tr.status}: {shown}", err=True)
-    if not result.ok:
-        raise typer.Exit(EXIT_RUN_FAILED)
+    from .commands import print_run
+    print_run(result, scn, set_, quiet)
 
 
 def _say_if_compiling(quiet: bool) -> None:
@@ -522,6 +498,13 @@ def main() -> None:
             # a Ctrl-C no command caught (while typer parses the command line, or in a command
             # without its own handler): typer exits 130 silently; say what happened
             print("interrupted", file=sys.stderr)
+    except BaseException:
+        if not interrupts.requested():
+            raise
+        # a Ctrl-C that surfaced as another exception (in an import, a KeyboardInterrupt inside a
+        # class body's __set_name__ becomes a RuntimeError): an interruption all the same
+        print("\ninterrupted", file=sys.stderr)
+        code = EXIT_INTERRUPTED
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     for stream in (sys.stdout, sys.stderr):
         try:

@@ -1,5 +1,6 @@
-"""The ``check-controller`` and ``league`` commands (registered on the CLI by :func:`register`);
-their work is done by :mod:`drillctl.checker` and :mod:`drillctl.league`."""
+"""The ``check-controller`` and ``league`` commands (registered on the CLI by :func:`register`;
+their work is done by :mod:`drillctl.checker` and :mod:`drillctl.league`), and what ``run``
+prints when it is done (:func:`print_run`)."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -9,9 +10,36 @@ import typer
 
 from .errors import InputError
 
-__all__ = ["register"]
+__all__ = ["register", "print_run"]
 
 EXIT_FAILED, EXIT_BAD_INPUT = 1, 2
+
+
+def _format_table(rows) -> str:
+    from .io.rows import columns, to_string
+
+    cols = [c for c in ("controller", "Jx", "paper_Jx", "Eu", "paper_Eu", "converged", "ctrl_us", "status")
+            if c in columns(rows)]
+    return to_string(rows, cols, float_format=lambda v: f"{v:.6g}", na_rep="-")
+
+
+def print_run(result, scn, set_: List[str], quiet: bool) -> None:
+    """What a run did; exit 1 when a controller failed."""
+    if not quiet:
+        typer.echo(f"{scn.name}: {scn.description}{' [changed by --set]' if set_ else ''}")
+        typer.echo(_format_table(result.rows))
+        if set_ and scn.paper:
+            typer.echo("(the paper's values are not shown: --set changed the scenario they refer to)")
+        typer.echo(f"{'replaced the previous run: ' if result.replaced else ''}wrote "
+                   f"{', '.join(str(p) for p in result.files)}")
+    for name, tr in result.traces.items():
+        if tr.status != "ok":
+            # the message up to the traceback of drillctl's own frames (a user controller's error
+            # carries the frames of the user's code before it)
+            shown = tr.message.split("\nTraceback (most recent call last):")[0] if tr.message else ""
+            typer.echo(f"{name}: {tr.status}: {shown}", err=True)
+    if not result.ok:
+        raise typer.Exit(EXIT_FAILED)
 
 
 def _params(items: List[str]) -> dict:

@@ -1,13 +1,15 @@
 """Helper processes forked at the start of a command, before its heavy imports, so that their
 own start-up (importing matplotlib, loading numba's cache) runs on another CPU while this
-process parses the scenario and simulates.
+process parses the scenario: ``drillctl run`` forks a simulation helper (it simulates the
+controllers) and a figure helper (it draws the figures), ``drillctl sweep`` its pool of workers.
 
 Linux only (fork): elsewhere nothing is started and the callers do the work themselves. A
-helper is forked while this process holds no thread and little memory (the command line only:
-no numpy, numba or matplotlib yet). It ignores Ctrl-C (the command handles it and stops the
-helper, as it stops sweep workers) and dies with this process (PR_SET_PDEATHSIG), also when
-this process is killed. A helper that was started but is not used is stopped by
-:func:`stop_all`. Standard library only.
+helper is forked while this process holds no Python thread and little memory (the command
+line and numpy, which every helper needs: no numba, pandas or matplotlib yet; the threads
+OpenBLAS may hold are stopped across the fork by OpenBLAS itself). It ignores Ctrl-C (the
+command handles it and stops the helper, as it stops sweep workers) and dies with this process
+(PR_SET_PDEATHSIG), also when this process is killed. A helper that was started but is not
+used is stopped by :func:`stop_all`. Standard library only (numpy is imported by name).
 """
 from __future__ import annotations
 
@@ -19,10 +21,11 @@ from contextlib import contextmanager
 from typing import Any, Iterator
 
 __all__ = ["terminate_executor", "can_fork", "die_with_parent", "Helper", "start", "take", "start_pool", "take_pool", "stop_all",
-           "started", "extra_workers", "FIGURES", "SWEEP_WORKER"]
+           "started", "extra_workers", "FIGURES", "SIMULATOR", "SWEEP_WORKER"]
 
 # what the commands start, named (not imported: this module sits below them)
 FIGURES = "drillctl.figures.background:serve"          # draws a run's figures
+SIMULATOR = "drillctl.runner:serve_simulations"         # simulates a run's controllers
 SWEEP_WORKER = "drillctl.sweep.engines:_init_prestarted"  # a local sweep's worker
 
 _helpers: dict[str, "Helper"] = {}
@@ -105,11 +108,14 @@ class Helper:
         self.conn = here
 
     def send(self, obj: Any) -> bool:
-        """Send ``obj``; False when the helper is gone."""
+        """Send ``obj``; False when the helper is gone or ``obj`` cannot be pickled (then
+        nothing was sent)."""
+        import pickle
+
         try:
             self.conn.send(obj)
             return True
-        except (OSError, ValueError):
+        except (OSError, ValueError, pickle.PicklingError, TypeError, AttributeError):
             return False
 
     def recv(self) -> Any:
@@ -200,9 +206,14 @@ def extra_workers(jobs: int | None) -> int:
 
 
 @contextmanager
-def started(figures: bool = False, workers: int = 0) -> Iterator[None]:
-    """Start the figure helper (``figures``) and a pool of ``workers`` sweep workers now; on
-    leaving, stop whatever the command did not take."""
+def started(figures: bool = False, simulator: bool = False, workers: int = 0) -> Iterator[None]:
+    """Start the simulation helper (``simulator``), the figure helper (``figures``) and a pool of
+    ``workers`` sweep workers now; on leaving, stop whatever the command did not take. numpy,
+    which each of them imports, is imported first (~0.05 s), once for all."""
+    if (simulator or figures or workers > 0) and can_fork():
+        importlib.import_module("numpy")
+    if simulator:
+        start("simulator", SIMULATOR)
     if figures:
         start("figures", FIGURES)
     if workers > 0:

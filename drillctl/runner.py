@@ -18,12 +18,14 @@ from . import __version__, interrupts, prefork
 from .core.contract import Controller
 from .core.simulate import Problem, Trace, simulate
 from .errors import InputError
-from .scenario import Scenario
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
 
-__all__ = ["RunResult", "run_scenario", "run_controller", "root_attrs", "scenario_of", "warm_up_kernels"]
+    from .scenario import Scenario      # not imported at run time: the simulation helper imports this module
+
+__all__ = ["RunResult", "run_scenario", "run_controller", "root_attrs", "scenario_of", "warm_up_kernels",
+           "serve_simulations"]
 
 
 def warm_up_kernels() -> None:
@@ -83,21 +85,28 @@ class RunResult:
     Attributes
     ----------
     out_dir : folder holding traces.h5, summary.csv and the figures.
-    summary : one row per controller (see drillctl.io.summary).
+    rows : one dict per controller, the rows of summary.csv (see drillctl.io.summary).
     traces : the trace of each controller, by name.
     files : every file written.
     replaced : whether the folder held a run that this one replaced (``force``).
     """
 
     out_dir: Path
-    summary: "pd.DataFrame"
+    rows: list[dict[str, Any]]
     traces: dict[str, Trace]
     files: list[Path]
     replaced: bool = False
 
     @property
+    def summary(self) -> "pd.DataFrame":
+        """The rows as a DataFrame (pandas is imported on first use: the CLI does not need it)."""
+        import pandas as pd
+
+        return pd.DataFrame(self.rows)
+
+    @property
     def ok(self) -> bool:
-        return bool((self.summary["status"] == "ok").all())
+        return all(row["status"] == "ok" for row in self.rows)
 
 
 def _select(scn: Scenario, only: list[str] | None) -> list[Controller]:
@@ -111,22 +120,105 @@ def _select(scn: Scenario, only: list[str] | None) -> list[Controller]:
     return controllers
 
 
-def _simulate_all(scn: Scenario, problem: Problem, controllers: list[Controller],
-                  progress: bool) -> dict[str, Trace]:
+def serve_simulations(conn) -> None:
+    """The simulation helper of ``drillctl run`` (:mod:`drillctl.prefork`, forked before the
+    command's imports): import numpy and numba and load the compiled kernels (~0.35 s) while
+    the run imports its schema and parses the scenario, then simulate the one job it is sent,
+    ``(name, problem, controllers, progress)`` (None: nothing to do), each controller after
+    the first in a process of its own forked from this one, and answer ``("ok", traces)`` or
+    ``("error", traceback text)`` when the helper itself failed (a controller's failure is in
+    its trace, as in :func:`run_controller`)."""
+    try:
+        warm_up_kernels()
+        job = conn.recv()
+        if job is None:
+            return
+        answer = ("ok", _simulate_all(*job, fork_others=True))
+    except Exception:
+        answer = ("error", traceback.format_exc())
+    conn.send(answer)
+
+
+def _fork_run(problem: Problem, controller: Controller) -> tuple[int, int]:
+    """Run ``controller`` in a forked child that sends back its pickled trace; (pid, read end)."""
+    import os
+    import pickle
+
+    r, w = os.pipe()
+    me = os.getpid()
+    pid = os.fork()
+    if pid == 0:                                   # the child: one run, its trace, exit
+        code = 1
+        try:
+            os.close(r)
+            prefork.die_with_parent(me)
+            data = pickle.dumps(run_controller(problem, controller), protocol=pickle.HIGHEST_PROTOCOL)
+            with os.fdopen(w, "wb") as fh:
+                fh.write(data)
+            code = 0
+        finally:
+            os._exit(code)
+    os.close(w)
+    return pid, r
+
+
+def _join_run(pid: int, r: int) -> Trace | None:
+    """The trace a :func:`_fork_run` child sent (None when it died without sending one)."""
+    import os
+    import pickle
+
+    with os.fdopen(r, "rb") as fh:
+        data = fh.read()
+    _, status = os.waitpid(pid, 0)
+    return pickle.loads(data) if status == 0 and data else None
+
+
+class _NoBar:
+    """The progress bar when none is shown (tqdm is not even imported)."""
+
+    n = 0
+
+    def set_description(self, text: str) -> None:
+        pass
+
+    def update(self, k: int) -> None:
+        self.n += k
+
+    def close(self) -> None:
+        pass
+
+
+def _progress_bar(total: int, progress: bool):
+    if not progress:
+        return _NoBar()
     from tqdm import tqdm
 
+    return tqdm(total=total, disable=None, unit="step", leave=False, dynamic_ncols=True)
+
+
+def _simulate_all(name: str, problem: Problem, controllers: list[Controller],
+                  progress: bool, fork_others: bool = False) -> dict[str, Trace]:
+    """Run every controller, in order (with ``fork_others``, those after the first each in a
+    forked child meanwhile: call only from a process that holds no other thread)."""
+    forked = {c.name: _fork_run(problem, c) for c in controllers[1:]} if fork_others else {}
     traces: dict[str, Trace] = {}
     K = problem.n_samples
-    bar = tqdm(total=K * len(controllers), disable=None if progress else True, unit="step", leave=False,
-               dynamic_ncols=True)
+    bar = _progress_bar(K * len(controllers), progress)
     try:
         for ctrl in controllers:
-            bar.set_description(f"{scn.name}: {ctrl.name}")
+            bar.set_description(f"{name}: {ctrl.name}")
             start = bar.n
-            traces[ctrl.name] = run_controller(problem, ctrl, progress=lambda k: bar.update(start + k - bar.n))
+            if ctrl.name in forked:
+                tr = _join_run(*forked.pop(ctrl.name))
+                traces[ctrl.name] = tr if tr is not None else run_controller(problem, ctrl)
+            else:
+                traces[ctrl.name] = run_controller(problem, ctrl,
+                                                   progress=lambda k: bar.update(start + k - bar.n))
             bar.update(start + K - bar.n)
     finally:
         bar.close()
+        for pid, r in forked.values():             # interrupted: the children stop with this process
+            _join_run(pid, r)
     return traces
 
 
@@ -158,38 +250,41 @@ def run_scenario(scn: Scenario, out_dir: Path, *, plots: bool = True, progress: 
         scn = scn.model_copy(update={"paper": {}})
         title = f"{title} [changed: --set {' '.join(overrides)}]"
     folder = RunFolder(out_dir, force)
-    helper = prefork.take("figures")    # started by the CLI before its imports (or None)
+    # started by the CLI before its imports (or None)
+    helpers = {"simulator": prefork.take("simulator"), "figures": prefork.take("figures")}
     with folder as staging:
         try:
-            names, summary, traces = _run_into(staging, scn, problem, controllers, title, overrides,
-                                               plots, progress, helper)
+            names, rows, traces = _run_into(staging, scn, problem, controllers, title, overrides,
+                                               plots, progress, helpers)
             interrupts.check()          # Ctrl-C swallowed by a callback (e.g. matplotlib's) still counts
             folder.commit()
-        finally:                        # stopped (and its drawers with it) before the folder is cleaned up
-            if helper is not None:
-                helper.close()
+        finally:                        # stopped (and the drawers with them) before the folder is cleaned up
+            for helper in helpers.values():
+                if helper is not None:
+                    helper.close()
         interrupts.finished()
     out_dir = Path(out_dir)                         # as given (relative paths stay relative)
     files = [out_dir / n for n in names + ["run.json"]]
-    return RunResult(out_dir=out_dir, summary=summary, traces=traces, files=files, replaced=folder.replaced)
+    return RunResult(out_dir=out_dir, rows=rows, traces=traces, files=files, replaced=folder.replaced)
 
 
 def _run_into(staging: Path, scn: Scenario, problem: Problem, controllers: list[Controller], title: str,
-              overrides, plots: bool, progress: bool, helper: "prefork.Helper | None"):
+              overrides, plots: bool, progress: bool, helpers: dict[str, "prefork.Helper | None"]):
     """Simulate and write every file of the run into ``staging``; returns (file names but
-    run.json, summary, traces). The figures are drawn by ``helper`` while traces.h5 and
-    summary.csv are written (in this process when there is no helper, or it is gone)."""
-    warm_up_kernels()                   # so that ctrl_us never counts a compilation
-    traces = _simulate_all(scn, problem, controllers, progress)
+    run.json, summary rows, traces). The simulations run in the simulation helper while this process
+    imports the writers; the figures are drawn by the figure helper while traces.h5 and
+    summary.csv are written (either in this process when there is no helper, or it is gone)."""
+    traces = _simulate(scn.name, problem, controllers, progress, helpers["simulator"])
     ok = {k: v for k, v in traces.items() if v.t.size}
     job = (ok, problem.plant, staging, title, problem.stages().breaks)
+    helper = helpers["figures"]
     drawing = plots and bool(ok) and helper is not None
     if drawing:      # in a thread: the pipe takes 64 kB at a time, the helper may still be importing
         import threading
         threading.Thread(target=helper.send, args=(job,), daemon=True).start()
-    # imported only now (h5py, pandas: ~0.2 s), while the helper draws
     from .atomic import write_json_atomic
-    from .io.summary import summary_table, write_summary
+    from .io.rows import write_csv
+    from .io.summary import summary_rows
     from .io.traces import write_traces
     from .provenance import record
 
@@ -200,13 +295,42 @@ def _run_into(staging: Path, scn: Scenario, problem: Problem, controllers: list[
                                     else "shown" if scn.paper else "none"))
     write_traces(staging / "traces.h5", traces, problem.plant, problem.friction_bodies,
                  {**attrs, "provenance": json.dumps(prov)})
-    summary = summary_table(scn.name, traces, problem.plant, scn.paper)
-    write_summary(staging / "summary.csv", summary)
+    rows = summary_rows(scn.name, traces, problem.plant, scn.paper)
+    write_csv(staging / "summary.csv", rows)
     names = ["traces.h5", "summary.csv"]
     if plots and ok:
         names += _figures(job, helper if drawing else None)
     write_json_atomic(staging / "run.json", {**prov, "files": names + ["run.json"]})
-    return names, summary, traces
+    return names, rows, traces
+
+
+def _import_writers() -> None:
+    """Import what writes the results (h5py: ~0.03 s), so that it is done while the simulation
+    helper works."""
+    from . import atomic, provenance  # noqa: F401
+    from .io import summary, traces  # noqa: F401
+
+
+def _simulate(name: str, problem: Problem, controllers: list[Controller], progress: bool,
+              helper: "prefork.Helper | None") -> dict[str, Trace]:
+    """Every controller's trace, simulated by ``helper`` (see :func:`serve_simulations`) while
+    this process imports the writers; here when there is no helper, when a controller is the
+    user's (it stays in the process that imported its module) or when the helper failed."""
+    from .controllers.user import UserController
+
+    job = (name, problem, controllers, progress)
+    if helper is not None and not any(isinstance(c, UserController) for c in controllers) and helper.send(job):
+        _import_writers()
+        try:
+            status, traces = helper.recv()
+        except (EOFError, OSError):                    # the helper died: simulate here
+            status = "gone"
+        if status == "ok":
+            return traces
+    warm_up_kernels()                   # so that ctrl_us never counts a compilation
+    traces = _simulate_all(*job)
+    _import_writers()
+    return traces
 
 
 def _figures(job: tuple, helper: "prefork.Helper | None") -> list[str]:

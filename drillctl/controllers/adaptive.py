@@ -63,16 +63,17 @@ class AdaptiveLQR(Controller):
         if path not in PATHS:
             raise ValueError(f"path must be one of {PATHS}")
         self.path = path
-        if path == "fast":
-            # numba is imported on first use, not with the core (it also imports yaml)
-            from ..core.kernels import ar_forecast_term
-            self._ar_forecast_term = ar_forecast_term
         self.n, self.N, self.N_min = int(n), int(N), int(N_min)
         self.horizon, self.warmup = horizon, warmup
         # plain floats: one compiled specialisation of the kernel serves every scenario
         self.cond_max, self.rho_max = float(cond_max), float(rho_max)
 
     def _reset_impl(self, design: Design) -> None:
+        if self.path == "fast":
+            # numba is imported when the controller is first used, not when it is built (a run
+            # builds its controllers in one process and may simulate them in another)
+            from ..core.kernels import ar_forecast_term
+            self._ar_forecast_term = ar_forecast_term
         self.S = horizon_steps(self.horizon, design.Ts)
         self.gain = StructuredGain.design(design.disc.A_d, design.disc.B_d, design.disc.D_d,
                                           design.Q, design.R, self.S)

@@ -18,6 +18,26 @@ __all__ = ["kernels_cached", "ENTRY_KERNELS"]
 ENTRY_KERNELS = ("ar_forecast_term", "advance_smooth")
 
 
+class _Stub:
+    """What a numba object of the index reads as: anything, built from anything."""
+
+    def __init__(self, *args, **kwargs):
+        pass
+
+    def __setstate__(self, state):
+        pass
+
+
+class _StampReader(pickle.Unpickler):
+    """Reads an index without importing numba (~0.13 s): its numba objects (the compiled
+    overloads, after the stamp) come out as :class:`_Stub`."""
+
+    def find_class(self, module, name):
+        if module.partition(".")[0] in ("builtins", "copyreg", "collections", "_codecs"):
+            return super().find_class(module, name)
+        return _Stub
+
+
 def _stamp_ok(index: Path, src: Path, source: bytes, version: str) -> bool:
     """Whether numba would accept the index file ``index`` for ``src``: the same numba version
     and the same source stamp (numba 0.68: sha256 of the source; older: mtime and size)."""
@@ -25,7 +45,7 @@ def _stamp_ok(index: Path, src: Path, source: bytes, version: str) -> bool:
         with open(index, "rb") as fh:
             if pickle.load(fh) != version:
                 return False
-            stamp = pickle.loads(fh.read())[0]
+            stamp = _StampReader(fh).load()[0]
     except (OSError, EOFError, pickle.UnpicklingError, ValueError, IndexError, TypeError):
         return False
     if isinstance(stamp, bytes):

@@ -18,10 +18,15 @@ __all__ = ["serve", "TARGET"]
 
 #: what :func:`drillctl.prefork.start` runs
 TARGET = "drillctl.figures.background:serve"
+#: the helper's niceness (its drawers inherit it): 10 measured best of 0, 5, 10, 19 (make bench)
+NICE = 10
 
 
 def serve(conn) -> None:
     """The helper: import and warm up matplotlib, then draw the one job it is sent."""
+    # the figures are drawn last: until then this helper yields the CPUs to the simulation
+    # helper and the run, whose start-up is on the way to the figures' data
+    os.nice(NICE)
     from . import run as figrun
 
     figrun.warm_up()

@@ -1,0 +1,147 @@
+"""The helpers `drillctl run` forks before its imports (:mod:`drillctl.prefork`): the simulation
+helper (numba, the simulations) and the figure helper (matplotlib, the figures). What must hold:
+a run gives the same files with them as without them (DRILLCTL_NO_PREFORK=1, everything in one
+process), the run's own process then never imports numba, pandas or matplotlib, a user's
+controller stays in the process that imported it, and a helper that dies is replaced by the run
+itself. Also: whether the compiled kernels are cached is read without importing numba."""
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pandas as pd
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+TIMING = ["ctrl_us"]
+
+# runs `drillctl run` in this process (single-threaded: the helpers are forked), then prints
+# which heavy modules the run's own process imported
+_IN_PROCESS = """
+import json, sys
+from drillctl import prefork
+if len(sys.argv) > 2:
+    prefork.SIMULATOR = sys.argv[2]
+from drillctl.cli import app
+try:
+    app(["run", sys.argv[1], "--out", "out", "--no-progress", "--quiet", "--force"], standalone_mode=False)
+except SystemExit as err:
+    assert not err.code, err.code
+print(json.dumps({m: m in sys.modules for m in ("numba", "pandas", "matplotlib", "scipy.linalg")}))
+"""
+
+
+def _env(prefork: bool) -> dict:
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "DRILLCTL_NO_PREFORK")}
+    if not prefork:
+        env["DRILLCTL_NO_PREFORK"] = "1"
+    return env
+
+
+def _run_here(tmp: Path, scenario: Path, prefork: bool = True, simulator: str | None = None) -> dict:
+    tmp.mkdir(parents=True, exist_ok=True)
+    args = [sys.executable, "-c", _IN_PROCESS, str(scenario)] + ([simulator] if simulator else [])
+    res = subprocess.run(args, cwd=tmp, env=_env(prefork), capture_output=True, text=True, timeout=180)
+    assert res.returncode == 0, res.stdout + res.stderr
+    return json.loads(res.stdout.strip().splitlines()[-1])
+
+
+def _scenario(tmp: Path, controllers: list | None = None) -> Path:
+    import yaml
+
+    data = yaml.safe_load((ROOT / "scenarios" / "step_friction.yaml").read_text())
+    data["duration"] = 3.0
+    if controllers is not None:
+        data["controllers"] = controllers
+        data.pop("paper", None)
+    path = tmp / "scenario.yaml"
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    return path
+
+
+def _same_run(a: Path, b: Path) -> None:
+    """The two runs' summaries (but the timings), every dataset of traces.h5 and the figures
+    are equal, bit for bit."""
+    sa, sb = pd.read_csv(a / "summary.csv"), pd.read_csv(b / "summary.csv")
+    assert (a / "summary.csv").read_text().splitlines()[0] == (b / "summary.csv").read_text().splitlines()[0]
+    pd.testing.assert_frame_equal(sa.drop(columns=TIMING), sb.drop(columns=TIMING), check_exact=True)
+    with h5py.File(a / "traces.h5") as fa, h5py.File(b / "traces.h5") as fb:
+        names = _datasets(fa)
+        assert names and sorted(names) == sorted(_datasets(fb))
+        for n in names:
+            if not n.endswith("ctrl_ns"):                   # the time of each control call
+                np.testing.assert_array_equal(fa[n][()], fb[n][()], err_msg=n)
+    for png in ("cost_control.png", "errors.png"):
+        assert (a / png).read_bytes() == (b / png).read_bytes(), png
+
+
+def _datasets(f) -> list[str]:
+    out: list[str] = []
+    f.visit(lambda n: out.append(n) if isinstance(f[n], h5py.Dataset) else None)
+    return out
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="the helpers are forked on Linux only")
+def test_a_run_with_its_helpers_writes_what_a_run_in_one_process_writes(tmp_path):
+    """Step friction, adaptive and LQG (the LQG's run in a process forked by the simulation
+    helper): the same numbers, traces and PNG bytes as with everything in one process; and the
+    run's own process imported neither numba, pandas nor matplotlib (in one process it did)."""
+    scn = _scenario(tmp_path)
+    helped = _run_here(tmp_path / "helped", scn)
+    alone = _run_here(tmp_path / "alone", scn, prefork=False)
+    assert helped == {"numba": False, "pandas": False, "matplotlib": False, "scipy.linalg": False}
+    assert alone["numba"] and alone["matplotlib"]
+    _same_run(tmp_path / "helped" / "out", tmp_path / "alone" / "out")
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="the helpers are forked on Linux only")
+def test_a_user_controller_is_simulated_in_the_process_that_imported_it(tmp_path):
+    scn = _scenario(tmp_path, [{"name": "adaptive", "kind": "adaptive"},
+                               {"name": "my_pi", "kind": "python", "class": "examples.pi_antiwindup:PIAntiWindup"}])
+    (tmp_path / "helped").mkdir()
+    (tmp_path / "helped" / "examples").symlink_to(ROOT / "examples")     # importable from the run's folder
+    (tmp_path / "alone").mkdir()
+    (tmp_path / "alone" / "examples").symlink_to(ROOT / "examples")
+    helped = _run_here(tmp_path / "helped", scn)
+    _run_here(tmp_path / "alone", scn, prefork=False)
+    assert helped["numba"] and not helped["matplotlib"]          # simulated here, drawn by the helper
+    _same_run(tmp_path / "helped" / "out", tmp_path / "alone" / "out")
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="the helpers are forked on Linux only")
+def test_a_simulation_helper_that_dies_is_replaced_by_the_run(tmp_path):
+    """A simulation helper that exits at once (its target raises): the run simulates in its own
+    process and writes the same run."""
+    scn = _scenario(tmp_path)
+    died = _run_here(tmp_path / "died", scn, simulator="os:_exit")
+    _run_here(tmp_path / "alone", scn, prefork=False)
+    assert died["numba"] and not died["matplotlib"]
+    _same_run(tmp_path / "died" / "out", tmp_path / "alone" / "out")
+
+
+def test_kernels_cached_reads_numbas_index_without_importing_numba():
+    from drillctl.core import jitcache
+    from drillctl.runner import warm_up_kernels
+
+    warm_up_kernels()                                   # the cache exists (compiled if need be)
+    code = "import sys; from drillctl.core.jitcache import kernels_cached as k; print(k(), 'numba' in sys.modules)"
+    res = subprocess.run([sys.executable, "-c", code], cwd=ROOT, env=_env(True), capture_output=True, text=True,
+                         timeout=60)
+    assert res.stdout.split() == ["True", "False"], res.stdout + res.stderr
+    src = Path(jitcache.__file__).with_name("kernels.py")
+    indexes = sorted((src.parent / "__pycache__").glob("kernels.advance_smooth-*.nbi"))   # stale ones too
+    from importlib import metadata
+
+    version = metadata.version("numba")
+
+    def ok(source: bytes, version: str) -> bool:
+        return any(jitcache._stamp_ok(i, src, source, version) for i in indexes)
+
+    assert ok(src.read_bytes(), version)
+    assert not ok(src.read_bytes() + b"\n# changed", version)
+    assert not ok(src.read_bytes(), version + ".other")
