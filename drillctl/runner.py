@@ -9,6 +9,7 @@ from __future__ import annotations
 import json
 import traceback
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Callable
 
@@ -97,7 +98,7 @@ class RunResult:
     files: list[Path]
     replaced: bool = False
 
-    @property
+    @cached_property
     def summary(self) -> "pd.DataFrame":
         """The rows as a DataFrame (pandas is imported on first use: the CLI does not need it)."""
         import pandas as pd
@@ -124,53 +125,19 @@ def serve_simulations(conn) -> None:
     """The simulation helper of ``drillctl run`` (:mod:`drillctl.prefork`, forked before the
     command's imports): import numpy and numba and load the compiled kernels (~0.35 s) while
     the run imports its schema and parses the scenario, then simulate the one job it is sent,
-    ``(name, problem, controllers, progress)`` (None: nothing to do), each controller after
-    the first in a process of its own forked from this one, and answer ``("ok", traces)`` or
-    ``("error", traceback text)`` when the helper itself failed (a controller's failure is in
-    its trace, as in :func:`run_controller`)."""
+    ``(name, problem, controllers, progress)`` (None: nothing to do), one controller after
+    the other (so that each one's ``ctrl_us`` is timed alone, as in one process), and answer
+    ``("ok", traces)`` or ``("error", traceback text)`` when the helper itself failed (a
+    controller's failure is in its trace, as in :func:`run_controller`)."""
     try:
         warm_up_kernels()
         job = conn.recv()
         if job is None:
             return
-        answer = ("ok", _simulate_all(*job, fork_others=True))
+        answer = ("ok", _simulate_all(*job))
     except Exception:
         answer = ("error", traceback.format_exc())
     conn.send(answer)
-
-
-def _fork_run(problem: Problem, controller: Controller) -> tuple[int, int]:
-    """Run ``controller`` in a forked child that sends back its pickled trace; (pid, read end)."""
-    import os
-    import pickle
-
-    r, w = os.pipe()
-    me = os.getpid()
-    pid = os.fork()
-    if pid == 0:                                   # the child: one run, its trace, exit
-        code = 1
-        try:
-            os.close(r)
-            prefork.die_with_parent(me)
-            data = pickle.dumps(run_controller(problem, controller), protocol=pickle.HIGHEST_PROTOCOL)
-            with os.fdopen(w, "wb") as fh:
-                fh.write(data)
-            code = 0
-        finally:
-            os._exit(code)
-    os.close(w)
-    return pid, r
-
-
-def _join_run(pid: int, r: int) -> Trace | None:
-    """The trace a :func:`_fork_run` child sent (None when it died without sending one)."""
-    import os
-    import pickle
-
-    with os.fdopen(r, "rb") as fh:
-        data = fh.read()
-    _, status = os.waitpid(pid, 0)
-    return pickle.loads(data) if status == 0 and data else None
 
 
 class _NoBar:
@@ -197,10 +164,7 @@ def _progress_bar(total: int, progress: bool):
 
 
 def _simulate_all(name: str, problem: Problem, controllers: list[Controller],
-                  progress: bool, fork_others: bool = False) -> dict[str, Trace]:
-    """Run every controller, in order (with ``fork_others``, those after the first each in a
-    forked child meanwhile: call only from a process that holds no other thread)."""
-    forked = {c.name: _fork_run(problem, c) for c in controllers[1:]} if fork_others else {}
+                  progress: bool) -> dict[str, Trace]:
     traces: dict[str, Trace] = {}
     K = problem.n_samples
     bar = _progress_bar(K * len(controllers), progress)
@@ -208,17 +172,10 @@ def _simulate_all(name: str, problem: Problem, controllers: list[Controller],
         for ctrl in controllers:
             bar.set_description(f"{name}: {ctrl.name}")
             start = bar.n
-            if ctrl.name in forked:
-                tr = _join_run(*forked.pop(ctrl.name))
-                traces[ctrl.name] = tr if tr is not None else run_controller(problem, ctrl)
-            else:
-                traces[ctrl.name] = run_controller(problem, ctrl,
-                                                   progress=lambda k: bar.update(start + k - bar.n))
+            traces[ctrl.name] = run_controller(problem, ctrl, progress=lambda k: bar.update(start + k - bar.n))
             bar.update(start + K - bar.n)
     finally:
         bar.close()
-        for pid, r in forked.values():             # interrupted: the children stop with this process
-            _join_run(pid, r)
     return traces
 
 

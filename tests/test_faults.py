@@ -510,6 +510,7 @@ def test_sweep_worker_that_dies_is_reported_and_its_point_rerun(tmp_path):
     assert dict(zip(s.point, s.status)) == {0: "worker_error", **{i: "ok" for i in range(1, 6)}}, c.describe()
     assert sweep_point_problems(tmp_path / "out") == []
     assert not (tmp_path / "out" / "points" / s.point_id[0] / "point.json").exists()
+    assert leftovers(tmp_path, "out") == []              # no temporary file or point queue left
     one = run_cli(["sweep", "s.yaml", "--out", "one", "--jobs", "1", "--no-progress", "--no-plots"], tmp_path)
     assert one.proc.returncode == 0, one.describe()
     again = run_cli(["sweep", "s.yaml", "--out", "out", "--jobs", "1", "--no-progress", "--no-plots"], tmp_path)

@@ -88,9 +88,9 @@ def _datasets(f) -> list[str]:
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="the helpers are forked on Linux only")
 def test_a_run_with_its_helpers_writes_what_a_run_in_one_process_writes(tmp_path):
-    """Step friction, adaptive and LQG (the LQG's run in a process forked by the simulation
-    helper): the same numbers, traces and PNG bytes as with everything in one process; and the
-    run's own process imported neither numba, pandas nor matplotlib (in one process it did)."""
+    """Step friction, adaptive and LQG: the same numbers, traces and PNG bytes as with
+    everything in one process; and the run's own process imported neither numba, pandas nor
+    matplotlib (in one process it did)."""
     scn = _scenario(tmp_path)
     helped = _run_here(tmp_path / "helped", scn)
     alone = _run_here(tmp_path / "alone", scn, prefork=False)

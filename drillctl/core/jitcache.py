@@ -46,7 +46,7 @@ def _stamp_ok(index: Path, src: Path, source: bytes, version: str) -> bool:
             if pickle.load(fh) != version:
                 return False
             stamp = _StampReader(fh).load()[0]
-    except (OSError, EOFError, pickle.UnpicklingError, ValueError, IndexError, TypeError):
+    except Exception:                   # unreadable, or not the index numba writes: not cached
         return False
     if isinstance(stamp, bytes):
         return stamp == hashlib.sha256(source).digest()

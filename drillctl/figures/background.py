@@ -18,15 +18,16 @@ __all__ = ["serve", "TARGET"]
 
 #: what :func:`drillctl.prefork.start` runs
 TARGET = "drillctl.figures.background:serve"
-#: the helper's niceness (its drawers inherit it): 10 measured best of 0, 5, 10, 19 (make bench)
+#: the helper's niceness, for good (an unprivileged process cannot lower it again; its drawers
+#: inherit it): while the run and the simulation helper start up they get the CPUs first, and when
+#: the figures are due the others wait for them, so the drawers still get whole CPUs. 0, 5, 10 and
+#: 19 measured by hand, interleaved on 2 CPUs: 5-19 alike, 0.03-0.05 s faster than 0
 NICE = 10
 
 
 def serve(conn) -> None:
     """The helper: import and warm up matplotlib, then draw the one job it is sent."""
-    # the figures are drawn last: until then this helper yields the CPUs to the simulation
-    # helper and the run, whose start-up is on the way to the figures' data
-    os.nice(NICE)
+    os.nice(NICE)                       # the figures are drawn last (see NICE)
     from . import run as figrun
 
     figrun.warm_up()

@@ -82,13 +82,15 @@ class _Queue:
     workers from the front, this process from the back, each claim made under a lock on a small
     file that holds the two ends. So a worker takes its next point the moment it is free, with
     no word from this process, and the processes finish within one point of each other. The
-    points themselves are in a pickle beside it, read once by each worker."""
+    points themselves are in a pickle beside it, read once by each worker. Both live in the
+    sweep's folder (which the sweep holds locked) in ``.queue-<pid>.tmp/``: removed at the end,
+    and by the next sweep of the folder when this one was killed."""
 
-    def __init__(self, tasks: list[PointTask]):
+    def __init__(self, tasks: list[PointTask], out_dir: str):
         import pickle
-        import tempfile
 
-        self.dir = tempfile.mkdtemp(prefix="drillctl-sweep-")
+        self.dir = os.path.join(out_dir, f".queue-{os.getpid()}.tmp")
+        os.makedirs(self.dir, exist_ok=True)
         self.ends = os.path.join(self.dir, "ends")
         self.tasks_file = os.path.join(self.dir, "tasks.pickle")
         with open(self.tasks_file, "wb") as fh:
@@ -158,8 +160,9 @@ def _run_processes(tasks: list[PointTask], out_dir: str, jobs: int, on_done: OnD
     the next point from the front when a worker runs it (so a call waiting in the pool holds no
     point), and this process takes points from the back and runs them in-process. So no worker
     waits for this process, and this process, which has already imported drillctl, computes
-    while the workers start up. A point a worker took and did not report (the worker died) is
-    reported with the pool's error; a rerun tries it again."""
+    while the workers start up. When a worker dies, the pool stops its other workers too: the
+    points they had taken and not finished are reported with the pool's error (a rerun tries
+    them again), and this process computes the rest."""
     import multiprocessing as mp
     import queue
     from concurrent.futures import ProcessPoolExecutor
@@ -168,7 +171,7 @@ def _run_processes(tasks: list[PointTask], out_dir: str, jobs: int, on_done: OnD
     # every platform, and no fork of a process holding threads
     ex = prefork.take_pool() or ProcessPoolExecutor(max_workers=jobs - 1, mp_context=mp.get_context("spawn"),
                                                     initializer=_init_worker, initargs=(os.getpid(),))
-    points = _Queue(tasks)
+    points = _Queue(tasks, out_dir)
     finished: queue.SimpleQueue = queue.SimpleQueue()   # pool futures, as they complete
     outstanding: set = set()                            # pool calls not yet reported
     reported: set[int] = set()                          # indices the workers reported
@@ -208,8 +211,9 @@ def _run_processes(tasks: list[PointTask], out_dir: str, jobs: int, on_done: OnD
             _run_serial([tasks[index]], out_dir, on_done)
         while outstanding:
             drain(block=True)
-        for index in sorted(set(range(points.front())) - reported):    # taken by a worker that died
-            on_done(tasks[index], None, pool_error[0] if pool_error else RuntimeError("the worker stopped"))
+        if lost := sorted(set(range(points.front())) - reported):
+            _report_lost([tasks[i] for i in lost], ex, out_dir, on_done,
+                         pool_error[0] if pool_error else RuntimeError("the worker stopped"))
     except BaseException:                               # interrupted, or on_done failed
         # the workers first: once they are stopped, none takes another point
         _stop_pool(ex, lambda: [tasks[i].point_id for i in set(range(points.front())) - reported], out_dir)
@@ -217,6 +221,20 @@ def _run_processes(tasks: list[PointTask], out_dir: str, jobs: int, on_done: OnD
     finally:
         points.close()
     ex.shutdown(wait=False)     # all written: the workers exit while the summary and figures are made
+
+
+def _report_lost(lost: list[PointTask], ex, out_dir: str, on_done: OnDone, err: BaseException) -> None:
+    """The points the workers had taken and not reported, when the pool broke (a worker died:
+    ProcessPoolExecutor then stops the others too). Once every worker is gone, a point that was
+    written to the end (its point.json is there) is left as finished (the summary reads it from
+    disk); the others are cleaned up and reported failed with ``err`` (a rerun computes them)."""
+    from .plan import point_dir
+
+    prefork.terminate_executor(ex)
+    failed = [t for t in lost if not (point_dir(Path(out_dir), t.point_id) / "point.json").exists()]
+    remove_partial(Path(out_dir), [t.point_id for t in failed])
+    for t in failed:
+        on_done(t, None, err)
 
 
 def _stop_pool(ex, unfinished: Callable[[], list[str]], out_dir: str) -> None:

@@ -174,8 +174,13 @@ def check_engine(engine: str, scheduler: str | None, jobs: int | None) -> None:
 def _remove_leftovers(out: Path) -> None:
     """Temporary files of writers that were killed (we hold the folder's lock: no live writer
     owns them); every finished file is written by rename, so it is complete or absent."""
+    import shutil
+
     for tmp in [*out.glob(".*.tmp"), *out.glob("points/*/.*.tmp")]:
-        tmp.unlink(missing_ok=True)
+        if tmp.is_dir() and not tmp.is_symlink():       # the point queue of a local sweep (engines._Queue)
+            shutil.rmtree(tmp, ignore_errors=True)
+        else:
+            tmp.unlink(missing_ok=True)
 
 
 def _run(plan: SweepPlan, tasks: list[PointTask], todo: list, engine, jobs: int,
