@@ -14,7 +14,7 @@ against a baseline measured in this same run on this machine:
   the reference paths);
 - one whole single_friction run per controller in-process, fast vs reference paths, and
   ``drillctl run`` as a process (start-up, HDF5, CSV and figures included; also with
-  ``DRILLCTL_NO_PREFORK=1``: the figures drawn in the process after the simulation);
+  ``DRILLCTL_NO_PREFORK=1``: no helper, everything in the one process, one thing after another);
 - sweep throughput with 1 and 2 workers (``drillctl sweep --jobs N``), end to end (2 workers also
   with ``DRILLCTL_NO_PREFORK=1``: the worker spawned after the imports) and at steady state;
 - ``make paper`` (and ``make sweeps``, every sweep) as processes, in a scratch copy of the tree
@@ -221,21 +221,27 @@ def bench_whole_run(quick: bool) -> dict:
 
 
 def bench_cli(quick: bool) -> dict:
-    reps = 1 if quick else 3
+    """The commands as processes. The three ways of running single_friction are measured in
+    interleaved rounds (so that a change in the machine's load hits all three alike); what the
+    second CPU gives (the machine ceiling) is measured before and after the rounds, not between
+    them (right after two spinning processes the runs measured ~0.1 s slower)."""
+    reps = 1 if quick else 5
     with tempfile.TemporaryDirectory() as tmp:
         start = timed_process([DRILLCTL, "--version"], reps)
         helps = timed_process([DRILLCTL, "--help"], reps)
         val = timed_process([DRILLCTL, "validate", "scenarios/single_friction.yaml"], reps)
-        run = timed_process([DRILLCTL, "run", "scenarios/single_friction.yaml", "--out", f"{tmp}/sf",
-                             "--no-progress", "--quiet", "--force"], reps)
-        run_np = timed_process([DRILLCTL, "run", "scenarios/single_friction.yaml", "--out", f"{tmp}/sf2",
-                                "--no-progress", "--quiet", "--no-plots", "--force"], reps)
-        # the same run with the figures drawn in this process after the simulation (no helper)
-        run_seq = timed_process([DRILLCTL, "run", "scenarios/single_friction.yaml", "--out", f"{tmp}/sf3",
-                                 "--no-progress", "--quiet", "--force"], reps,
-                                env=dict(os.environ, DRILLCTL_NO_PREFORK="1"))
+        run, run_np, run_one, machine = [], [], [], []
+        base = [DRILLCTL, "run", "scenarios/single_friction.yaml", "--no-progress", "--quiet", "--force"]
+        machine.append(_machine_parallel_ratio())
+        for _ in range(reps):
+            run += timed_process(base + ["--out", f"{tmp}/sf"], 1)
+            run_np += timed_process(base + ["--out", f"{tmp}/sf2", "--no-plots"], 1)
+            # everything in this one process, one thing after the other (no helper)
+            run_one += timed_process(base + ["--out", f"{tmp}/sf3"], 1, env=dict(os.environ, DRILLCTL_NO_PREFORK="1"))
+        machine.append(_machine_parallel_ratio())
     return {"version_s": med(start), "help_s": med(helps), "validate_s": med(val), "run_s": med(run),
-            "run_no_plots_s": med(run_np), "run_no_prefork_s": med(run_seq)}
+            "run_no_plots_s": med(run_np), "run_no_prefork_s": med(run_one), "run_each_s": run,
+            "machine_two_process_ratio": med(machine), "machine_each": machine}
 
 
 # ---- sweep throughput ------------------------------------------------------------------------

@@ -50,8 +50,9 @@ def _processes(res: dict, row) -> None:
         sim = sum(v["fast_s"] for v in res.get("whole_run", {}).values()) or float("nan")
         row("drillctl run single_friction (process) [s]", f"{p['run_s']:.2f}", f"{sim:.3f} sim",
             f"{p['run_s'] / sim:.0f}x", f"<= 0.8 s: {status(p['run_s'] <= 0.8)}; --no-plots "
-            f"{p['run_no_plots_s']:.2f} s; figures in-process {p.get('run_no_prefork_s', float('nan')):.2f} s; "
-            f"start-up (--version) {p['version_s']:.2f} s")
+            f"{p['run_no_plots_s']:.2f} s; in one process {p.get('run_no_prefork_s', float('nan')):.2f} s; "
+            f"start-up (--version) {p['version_s']:.2f} s"
+            + (f"; machine ceiling now {p['machine_two_process_ratio']:.2f}x" if "machine_two_process_ratio" in p else ""))
         if "help_s" in p:
             row("drillctl --help / validate (process) [s]", f"{p['help_s']:.2f}", f"{p['validate_s']:.2f} val",
                 "", f"<= 0.3 s each: {status(p['help_s'] <= 0.3)} / {status(p['validate_s'] <= 0.3)}")
