@@ -21,7 +21,7 @@ from contextlib import contextmanager
 from typing import Any, Iterator
 
 __all__ = ["terminate_executor", "can_fork", "die_with_parent", "Helper", "start", "take", "start_pool", "take_pool", "stop_all",
-           "started", "extra_workers", "FIGURES", "SIMULATOR", "SWEEP_WORKER"]
+           "started", "start_run_helpers", "extra_workers", "FIGURES", "SIMULATOR", "SWEEP_WORKER"]
 
 # what the commands start, named (not imported: this module sits below them)
 FIGURES = "drillctl.figures.background:serve"          # draws a run's figures
@@ -203,6 +203,16 @@ def extra_workers(jobs: int | None) -> int:
     if jobs is None:
         jobs = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else 1
     return max(jobs - 1, 0)
+
+
+def start_run_helpers(figures: bool) -> None:
+    """The helpers of ``drillctl run``: numpy first (each of them imports it), then the
+    simulation helper and (``figures``) the figure helper."""
+    if can_fork():
+        importlib.import_module("numpy")
+        start("simulator", SIMULATOR)
+        if figures:
+            start("figures", FIGURES)
 
 
 @contextmanager
