@@ -15,14 +15,23 @@ def _early_helpers(argv: list[str]) -> None:
     this process)."""
     if argv[:1] != ["run"] or any(a in ("--help", "-h") for a in argv):
         return
-    from . import interrupts, prefork
+    from . import prefork
 
-    interrupts.install()
     prefork.start_run_helpers(figures="--no-plots" not in argv)
 
 
 def main() -> None:
-    _early_helpers(sys.argv[1:])
-    from .cli import main as cli_main
+    import os
 
+    from . import interrupts
+
+    interrupts.install()
+    try:
+        _early_helpers(sys.argv[1:])
+        from .cli import main as cli_main
+    except BaseException:               # Ctrl-C while the command line is imported: no traceback
+        if not interrupts.requested():
+            raise
+        print("\ninterrupted", file=sys.stderr)
+        os._exit(130)
     cli_main()
