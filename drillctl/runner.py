@@ -212,7 +212,7 @@ def run_scenario(scn: Scenario, out_dir: Path, *, plots: bool = True, progress: 
     with folder as staging:
         try:
             names, rows, traces = _run_into(staging, scn, problem, controllers, title, overrides,
-                                               plots, progress, helpers)
+                                            plots, progress, helpers)
             interrupts.check()          # Ctrl-C swallowed by a callback (e.g. matplotlib's) still counts
             folder.commit()
         finally:                        # stopped (and the drawers with them) before the folder is cleaned up

@@ -430,9 +430,10 @@ def test_sweep_sigkill_of_the_parent_takes_its_workers_down_and_resumes(delay, r
                                     f"{done}/{N_POINTS} points finished", *problems])
 
 
-def test_sweep_on_a_full_disk_fails_cleanly_and_a_rerun_succeeds(refs, tmp_path):
+@pytest.mark.parametrize("jobs", [1, 2])
+def test_sweep_on_a_full_disk_fails_cleanly_and_a_rerun_succeeds(jobs, refs, tmp_path):
     out = tmp_path / "out"
-    args = ["sweep", refs.sweep_small, "--out", out, "--jobs", "1", "--no-progress"]
+    args = ["sweep", refs.sweep_small, "--out", out, "--jobs", str(jobs), "--no-progress"]
     # each point's traces.h5 is ~76 kB; its summary.csv, point.json and the sweep's summary.csv
     # and sweep.json are a few kB: every point fails to write its traces
     with Cli(args, tmp_path, preexec_fn=disk_full(50_000)) as c:
