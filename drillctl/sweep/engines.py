@@ -92,14 +92,17 @@ class _Queue:
         self.dir = os.path.join(out_dir, f".queue-{os.getpid()}.tmp")
         self.ends = os.path.join(self.dir, "ends")
         self.tasks_file = os.path.join(self.dir, "tasks.pickle")
-        os.makedirs(self.dir, exist_ok=True)
         try:
+            os.makedirs(self.dir, exist_ok=True)
             with open(self.tasks_file, "wb") as fh:
                 pickle.dump(tasks, fh, protocol=pickle.HIGHEST_PROTOCOL)
             with open(self.ends, "wb") as fh:
                 fh.write(struct.pack("<qq", 0, len(tasks)))
-        except BaseException:
+        except BaseException as err:
             self.close()
+            if isinstance(err, OSError):                # as a point that cannot be written: the sweep stops
+                raise SweepError(f"cannot write into {out_dir}: {err.strerror or err}; rerun the same "
+                                 "command when there is room") from None
             raise
 
     @staticmethod
@@ -171,16 +174,11 @@ def _run_processes(tasks: list[PointTask], out_dir: str, jobs: int, on_done: OnD
     import queue
     from concurrent.futures import ProcessPoolExecutor
 
+    points = _Queue(tasks, out_dir)                     # first: a sweep that cannot write it starts no pool
     # the pool the command forked before its imports (Linux), else spawn: the same behaviour on
     # every platform, and no fork of a process holding threads
     ex = prefork.take_pool() or ProcessPoolExecutor(max_workers=jobs - 1, mp_context=mp.get_context("spawn"),
                                                     initializer=_init_worker, initargs=(os.getpid(),))
-    try:
-        points = _Queue(tasks, out_dir)
-    except OSError as err:                              # as a point that cannot be written: the sweep stops
-        prefork.terminate_executor(ex)
-        raise SweepError(f"cannot write into {out_dir}: {err.strerror or err}; rerun the same command "
-                         "when there is room") from None
     finished: queue.SimpleQueue = queue.SimpleQueue()   # pool futures, as they complete
     outstanding: set = set()                            # pool calls not yet reported
     reported: set[int] = set()                          # indices the workers reported
