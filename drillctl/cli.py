@@ -60,7 +60,7 @@ def run(scenario: Path = typer.Argument(..., metavar="SCENARIO", help="Scenario 
     run).
     """
     interrupts.install()
-    with prefork.started(figures=plots, simulator=True):     # numba, matplotlib load on other CPUs meanwhile
+    with prefork.started(run=True, figures=plots):     # numba, matplotlib load on other CPUs meanwhile
         try:
             from .runner import run_scenario
             from .scenario import load_scenario

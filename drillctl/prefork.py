@@ -205,28 +205,31 @@ def extra_workers(jobs: int | None) -> int:
     return max(jobs - 1, 0)
 
 
+def _numpy_then_fork() -> bool:
+    """Whether helpers are forked here (:func:`can_fork`); if so numpy, which each of them
+    imports, is imported first (~0.05 s), once for all."""
+    if not can_fork():
+        return False
+    importlib.import_module("numpy")
+    return True
+
+
 def start_run_helpers(figures: bool) -> None:
-    """The helpers of ``drillctl run``: numpy first (each of them imports it), then the
-    simulation helper and (``figures``) the figure helper."""
-    if can_fork():
-        importlib.import_module("numpy")
+    """The helpers of ``drillctl run``: the simulation helper and (``figures``) the figure helper."""
+    if _numpy_then_fork():
         start("simulator", SIMULATOR)
         if figures:
             start("figures", FIGURES)
 
 
 @contextmanager
-def started(figures: bool = False, simulator: bool = False, workers: int = 0) -> Iterator[None]:
-    """Start the simulation helper (``simulator``), the figure helper (``figures``) and a pool of
-    ``workers`` sweep workers now; on leaving, stop whatever the command did not take. numpy,
-    which each of them imports, is imported first (~0.05 s), once for all."""
-    if (simulator or figures or workers > 0) and can_fork():
-        importlib.import_module("numpy")
-    if simulator:
-        start("simulator", SIMULATOR)
-    if figures:
-        start("figures", FIGURES)
-    if workers > 0:
+def started(run: bool = False, figures: bool = False, workers: int = 0) -> Iterator[None]:
+    """Start the helpers of ``drillctl run`` (``run``; the figure helper only with ``figures``)
+    and a pool of ``workers`` sweep workers now (those already started, by the executable, are
+    kept); on leaving, stop whatever the command did not take."""
+    if run:
+        start_run_helpers(figures)
+    if workers > 0 and _numpy_then_fork():
         start_pool(workers, SWEEP_WORKER)
     try:
         yield
