@@ -358,7 +358,7 @@ def sweep(file: Path = typer.Argument(..., metavar="FILE", help="Sweep YAML file
     interrupted (rerun the same command to resume).
     """
     interrupts.install()
-    with prefork.started(workers=prefork.extra_workers(jobs) if engine == "local" and not dry_run else 0):
+    with prefork.started(sweep=engine == "local" and not dry_run and (jobs or prefork.cpu_count()) > 1):
         try:
             from .sweep import default_out_dir, load_study, plan_sweep, run_sweep
             from .sweep.run import check_engine

@@ -10,14 +10,32 @@ __all__ = ["main"]
 
 
 def _early_helpers(argv: list[str]) -> None:
-    """Start the helpers of ``drillctl run`` when the command line names it (not for --help);
-    ``run`` takes them, and stops those it does not need (a helper no command takes dies with
-    this process)."""
-    if argv[:1] != ["run"] or any(a in ("--help", "-h") for a in argv):
+    """Start the helpers of ``drillctl run``, or the fork server of a local sweep's workers,
+    when the command line names the command (not for --help); the command takes them, and
+    stops those it does not need (a helper no command takes dies with this process)."""
+    if argv[:1] not in (["run"], ["sweep"]) or any(a in ("--help", "-h") for a in argv):
         return
     from . import prefork
 
-    prefork.start_run_helpers(figures="--no-plots" not in argv)
+    if argv[0] == "run":
+        prefork.start_run_helpers(figures="--no-plots" not in argv)
+    elif _in_workers(argv[1:], prefork.cpu_count()):
+        prefork.start_sweep_server()
+
+
+def _in_workers(args: list[str], cpus: int) -> bool:
+    """Whether ``drillctl sweep ARGS`` will compute in local worker processes, as far as the
+    raw arguments tell (``cli.sweep`` decides; when unsure, yes): not with --dry-run,
+    --engine dask or --jobs 1."""
+    options = {"--jobs": "jobs", "-j": "jobs", "--engine": "engine"}
+    given = {"jobs": str(cpus), "engine": "local"}
+    for i, a in enumerate(args):
+        name, eq, value = a.partition("=")
+        if name in options:                                 # --jobs 2, --jobs=2
+            given[options[name]] = value if eq else (args[i + 1] if i + 1 < len(args) else "")
+        elif a.startswith("-j") and a[2:].isdigit():        # -j2
+            given["jobs"] = a[2:]
+    return "--dry-run" not in args and given["engine"] == "local" and given["jobs"] != "1"
 
 
 def main() -> None:

@@ -1,15 +1,16 @@
-"""Helper processes forked at the start of a command, before its heavy imports, so that their
+"""Helper processes started at the start of a command, before its heavy imports, so that their
 own start-up (importing matplotlib, loading numba's cache) runs on another CPU while this
-process parses the scenario: ``drillctl run`` forks a simulation helper (it simulates the
-controllers) and a figure helper (it draws the figures), ``drillctl sweep`` its pool of workers.
+process parses its input: ``drillctl run`` forks a simulation helper (it simulates the
+controllers) and a figure helper (it draws the figures); ``drillctl sweep`` starts the fork
+server its workers are forked from (:func:`start_sweep_server`).
 
-Linux only (fork): elsewhere nothing is started and the callers do the work themselves. A
-helper is forked while this process holds no Python thread and little memory (the command
-line and numpy, which every helper needs: no numba, pandas or matplotlib yet; the threads
-OpenBLAS may hold are stopped across the fork by OpenBLAS itself). It ignores Ctrl-C (the
-command handles it and stops the helper, as it stops sweep workers) and dies with this process
-(PR_SET_PDEATHSIG), also when this process is killed. A helper that was started but is not
-used is stopped by :func:`stop_all`. Standard library only (numpy is imported by name).
+Linux only: elsewhere nothing is started and the callers do the work themselves. A helper is
+forked while this process holds no Python thread and little memory (the command line and numpy,
+which every helper needs: no numba, pandas or matplotlib yet; the threads OpenBLAS may hold are
+stopped across the fork by OpenBLAS itself). It ignores Ctrl-C (the command handles it and
+stops the helper, as it stops sweep workers) and dies with this process (PR_SET_PDEATHSIG),
+also when this process is killed. A helper that was started but is not used is stopped by
+:func:`stop_all`. Standard library only (numpy is imported by name).
 """
 from __future__ import annotations
 
@@ -20,16 +21,16 @@ import sys
 from contextlib import contextmanager
 from typing import Any, Iterator
 
-__all__ = ["terminate_executor", "can_fork", "die_with_parent", "Helper", "start", "take", "start_pool", "take_pool", "stop_all",
-           "started", "start_run_helpers", "extra_workers", "FIGURES", "SIMULATOR", "SWEEP_WORKER"]
+__all__ = ["terminate_executor", "can_fork", "die_with_parent", "Helper", "start", "take", "stop_all", "started",
+           "start_run_helpers", "start_sweep_server", "sweep_server", "cpu_count", "FIGURES", "SIMULATOR", "SWEEP_SERVER"]
 
 # what the commands start, named (not imported: this module sits below them)
 FIGURES = "drillctl.figures.background:serve"          # draws a run's figures
 SIMULATOR = "drillctl.runner:serve_simulations"         # simulates a run's controllers
-SWEEP_WORKER = "drillctl.sweep.engines:_init_prestarted"  # a local sweep's worker
+SWEEP_SERVER = "drillctl.sweep.server"                  # what a sweep's fork server imports
 
 _helpers: dict[str, "Helper"] = {}
-_pool: dict[str, Any] = {}
+_server: dict[str, bool] = {}          # "started": the sweep's fork server was started for this command
 
 
 def can_fork() -> bool:
@@ -71,14 +72,6 @@ def _call(target: str, *args: Any) -> Any:
     sits below everything it starts)."""
     mod, _, fn = target.partition(":")
     return getattr(importlib.import_module(mod), fn)(*args)
-
-
-def _pool_worker(parent: int, target: str) -> None:
-    """A pool worker's first steps: Ctrl-C ignored and tied to ``parent`` before its imports;
-    then ``target(parent)``."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    die_with_parent(parent)
-    _call(target, parent)
 
 
 class Helper:
@@ -153,56 +146,65 @@ def take(name: str) -> Helper | None:
     return _helpers.pop(name, None)
 
 
-def start_pool(workers: int, initializer: str) -> None:
-    """Fork a ProcessPoolExecutor of ``workers`` now (fork context; each runs ``initializer``
-    by name with this process's pid, e.g. imports and loads the compiled kernels, while this
-    process goes on)."""
-    if not can_fork() or workers < 1 or _pool:
+def start_sweep_server() -> None:
+    """Start the fork server of a local sweep's workers (multiprocessing's ``forkserver``,
+    :func:`sweep_server`) now, so that it imports numba and loads the compiled kernels on
+    another CPU while this process reads the sweep file and plans: the workers are forked from
+    it, warm, and this process, which only hands out the points, loads no kernels at all (one
+    load for the whole sweep instead of one per process). The server is a fresh interpreter
+    (spawned, so this process may hold threads), started with Ctrl-C ignored (the sweep stops
+    its workers itself) and tied to this process (it imports :data:`SWEEP_SERVER`, which makes
+    it die with this process; its workers die with it). Nothing on platforms without fork or
+    with ``DRILLCTL_NO_PREFORK=1``; started once per process."""
+    if _server or not can_fork():
         return
     import multiprocessing as mp
-    from concurrent.futures import ProcessPoolExecutor
+    from multiprocessing import forkserver
 
-    ex = ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("fork"),
-                             initializer=_pool_worker, initargs=(os.getpid(), initializer))
-    ex.submit(int)                  # with fork, the pool forks all its workers at the first submit
-    _pool["pool"] = ex
-    _pool["workers"] = workers
+    mp.set_forkserver_preload([SWEEP_SERVER])
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)       # inherited by the server
+    try:
+        forkserver.ensure_running()
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    _server["started"] = True
 
 
-def take_pool():
-    """The pool :func:`start_pool` started (the caller shuts it down), or None."""
-    ex = _pool.pop("pool", None)
-    _pool.clear()
-    return ex
+def sweep_server() -> bool:
+    """Whether the workers of this command's local sweep are forked from the fork server
+    (:func:`start_sweep_server` was called for it): then they use the ``forkserver``
+    multiprocessing context."""
+    return bool(_server)
 
 
 def stop_all() -> None:
-    """Stop every helper and pool started but not taken."""
+    """Stop every helper started but not taken; forget the sweep's fork server (which lives on,
+    idle, until this process exits, and serves the next sweep of this process)."""
     while _helpers:
         _helpers.popitem()[1].close()
-    ex = _pool.pop("pool", None)
-    _pool.clear()
-    if ex is not None:
-        terminate_executor(ex)
+    _server.clear()
 
 
 def terminate_executor(ex) -> None:
     """Drop the queued calls of the ProcessPoolExecutor ``ex`` and stop its workers, running
-    calls included (the executor has no public way to stop a running call)."""
+    calls included (the executor has no public way to stop a running call); return once its
+    thread has let go of its queues, whose named semaphores (spawn and forkserver workers) are
+    then released, not reported leaked by multiprocessing's resource tracker when this process
+    leaves with os._exit."""
     procs = list((getattr(ex, "_processes", None) or {}).values())
+    manager = getattr(ex, "_executor_manager_thread", None)
     ex.shutdown(wait=False, cancel_futures=True)
     for proc in procs:
         proc.terminate()
     for proc in procs:
         proc.join(timeout=10)
+    if manager is not None:
+        manager.join(timeout=10)
 
 
-def extra_workers(jobs: int | None) -> int:
-    """The worker processes a local sweep of ``jobs`` processes (default: the CPUs this process
-    may use) adds to this one."""
-    if jobs is None:
-        jobs = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else 1
-    return max(jobs - 1, 0)
+def cpu_count() -> int:
+    """The CPUs this process may use (a local sweep's default number of processes)."""
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
 
 
 def _numpy_then_fork() -> bool:
@@ -223,14 +225,14 @@ def start_run_helpers(figures: bool) -> None:
 
 
 @contextmanager
-def started(run: bool = False, figures: bool = False, workers: int = 0) -> Iterator[None]:
+def started(run: bool = False, figures: bool = False, sweep: bool = False) -> Iterator[None]:
     """Start the helpers of ``drillctl run`` (``run``; the figure helper only with ``figures``)
-    and a pool of ``workers`` sweep workers now (those already started, by the executable, are
-    kept); on leaving, stop whatever the command did not take."""
+    or the fork server of a local sweep's workers (``sweep``) now (those the executable started
+    already are kept); on leaving, stop whatever the command did not take."""
     if run:
         start_run_helpers(figures)
-    if workers > 0 and _numpy_then_fork():
-        start_pool(workers, SWEEP_WORKER)
+    if sweep:
+        start_sweep_server()
     try:
         yield
     finally:

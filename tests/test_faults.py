@@ -176,7 +176,8 @@ def _state(out: Path, before: dict | None, refs: Refs) -> str:
 
 def _no_traceback(cli: Cli) -> list[str]:
     out = cli.stdout + cli.stderr
-    return ["a Python traceback reached the user"] if "Traceback (most recent call last)" in out else []
+    return ((["a Python traceback reached the user"] if "Traceback (most recent call last)" in out else [])
+            + (["multiprocessing's resource tracker warned the user"] if "resource_tracker" in out else []))
 
 
 # ---------------------------------------------------------------- drillctl run: Ctrl-C

@@ -145,3 +145,71 @@ def test_kernels_cached_reads_numbas_index_without_importing_numba():
     assert ok(src.read_bytes(), version)
     assert not ok(src.read_bytes() + b"\n# changed", version)
     assert not ok(src.read_bytes(), version + ".other")
+
+
+# runs `drillctl sweep` in this process (as the executable does), then prints which heavy modules
+# the sweep's own process imported
+_SWEEP_IN_PROCESS = """
+import json, sys
+from drillctl.cli import app
+try:
+    app(["sweep", sys.argv[1], "--out", "out", "--jobs", sys.argv[2], "--no-progress", "--no-plots", "--quiet"],
+        standalone_mode=False)
+except SystemExit as err:
+    assert not err.code, err.code
+print(json.dumps({m: m in sys.modules for m in ("numba", "scipy.linalg")}))
+"""
+SWEEP_TIMING = ["ctrl_us", "wall_s"]
+
+
+def _sweep_here(tmp: Path, sweep: Path, jobs: int, prefork: bool = True) -> tuple[dict, str]:
+    tmp.mkdir(parents=True, exist_ok=True)
+    res = subprocess.run([sys.executable, "-c", _SWEEP_IN_PROCESS, str(sweep), str(jobs)], cwd=tmp,
+                         env=_env(prefork), capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stdout + res.stderr
+    return json.loads(res.stdout.strip().splitlines()[-1]), res.stderr
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="the fork server is used on Linux only")
+def test_a_sweep_of_workers_forked_from_the_fork_server_writes_what_one_process_writes(tmp_path):
+    """Six points, two workers forked from the sweep's fork server: the same summary (but the
+    timings) and the same traces of every point as the whole sweep in one process; the sweep's
+    own process loaded no kernels (numba, scipy), and nothing (multiprocessing's resource
+    tracker reporting leaked semaphores, a traceback) was printed."""
+    import yaml
+
+    sweep = tmp_path / "s.yaml"
+    sweep.write_text(yaml.safe_dump({
+        "kind": "sweep", "name": "served", "base": str(ROOT / "scenarios" / "step_friction.yaml"), "seed": 3,
+        "controllers": ["adaptive", "lqg"], "set": {"duration": 1.0},
+        "grid": [{"name": "g", "path": "noise.variance", "values": [0.0, 1.0, 5.0, 20.0, 50.0, 100.0]}]}))
+    served, err = _sweep_here(tmp_path / "served", sweep, jobs=2)
+    alone, _ = _sweep_here(tmp_path / "alone", sweep, jobs=1, prefork=False)
+    assert served == {"numba": False, "scipy.linalg": False} and alone["numba"]
+    assert err == "", err
+    a, b = tmp_path / "served" / "out", tmp_path / "alone" / "out"
+    sa, sb = pd.read_csv(a / "summary.csv"), pd.read_csv(b / "summary.csv")
+    assert len(sa) == 12 and (sa["status"] == "ok").all()
+    pd.testing.assert_frame_equal(sa.drop(columns=SWEEP_TIMING), sb.drop(columns=SWEEP_TIMING), check_exact=True)
+    points = sorted(p.parent.name for p in b.glob("points/*/traces.h5"))
+    assert len(points) == 6 and sorted(p.parent.name for p in a.glob("points/*/traces.h5")) == points
+    for pid in points:
+        with h5py.File(a / "points" / pid / "traces.h5") as fa, h5py.File(b / "points" / pid / "traces.h5") as fb:
+            names = _datasets(fa)
+            assert names and sorted(names) == sorted(_datasets(fb))
+            for n in names:
+                if not n.endswith("ctrl_ns"):
+                    np.testing.assert_array_equal(fa[n][()], fb[n][()], err_msg=f"{pid}: {n}")
+
+
+@pytest.mark.parametrize("args, cpus, expected", [
+    (["s.yaml"], 2, True), (["s.yaml"], 1, False), (["s.yaml", "--jobs", "1"], 2, False),
+    (["s.yaml", "-j", "1"], 2, False), (["s.yaml", "-j1"], 2, False), (["s.yaml", "--jobs=1"], 2, False),
+    (["s.yaml", "--jobs", "3"], 1, True), (["s.yaml", "-j2"], 1, True), (["s.yaml", "--engine", "dask"], 2, False),
+    (["s.yaml", "--engine=dask"], 2, False), (["s.yaml", "--engine", "local"], 2, True),
+    (["s.yaml", "--dry-run"], 2, False), (["s.yaml", "--set", "duration=1", "-o", "x"], 2, True)])
+def test_the_executable_starts_the_fork_server_only_for_sweeps_in_local_workers(args, cpus, expected):
+    # the option semantics of `drillctl sweep --help`: --jobs defaults to all CPUs, 1 runs in-process
+    from drillctl.entry import _in_workers
+
+    assert _in_workers(args, cpus) is expected

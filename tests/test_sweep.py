@@ -220,6 +220,19 @@ def _trace_arrays(out: Path, point_id: str) -> dict[str, np.ndarray]:
         return {f"{g}/{k}": h5[g][k][()] for g in h5 for k in ("x", "u", "f", "Jx")}
 
 
+def test_a_local_pool_has_let_go_of_its_queues_when_the_sweep_returns(tmp_path):
+    # drillctl leaves with os._exit: a pool thread still holding its queues then leaves their
+    # named semaphores to multiprocessing's resource tracker, which prints "leaked semaphore"
+    # warnings to the user; the sweep waits for the pool to let go of them
+    import threading
+
+    path = write_sweep(tmp_path, SMALL)
+    res = run_sweep(plan_sweep(load_study(path), tmp_path / "out"), jobs=2, progress=False, plots=False)
+    assert len(res.ran) == 4
+    alive = [t.name for t in threading.enumerate() if "ExecutorManager" in type(t).__name__]
+    assert not alive, alive
+
+
 def test_one_two_workers_and_dask_give_identical_numbers(tmp_path):
     distributed = pytest.importorskip("distributed")
     path = write_sweep(tmp_path, SMALL)

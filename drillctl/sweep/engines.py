@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any, Callable
 
 from .. import interrupts, prefork
+from ..prefork import cpu_count
 from ..errors import SweepError
 from .point import PointRecord, PointTask, compute_point, remove_partial, run_point, write_point
 
@@ -57,12 +58,17 @@ def _die_with_parent(parent: int) -> None:
     prefork.die_with_parent(parent)
 
 
-def _init_prestarted(parent: int) -> None:
-    """Initializer of a worker forked at the start of ``drillctl sweep``, before the command's
-    own imports (:func:`drillctl.prefork.start_pool`): as :func:`_init_worker`, then import
-    the sweep machinery and load the compiled kernels, on its own CPU while the command reads
-    the sweep file and plans, so that it is ready when the first point is handed out."""
-    _init_worker(parent)
+def _init_served(parent: int) -> None:
+    """Initializer of a worker forked from the sweep's fork server
+    (:func:`drillctl.prefork.start_sweep_server`), which loaded the kernels already: as
+    :func:`_init_worker`, but tied to the server (its parent, which dies with the sweep
+    ``parent``); then a short warm-up run, so that the pages the fork shares with the server are
+    this worker's own before a controller is timed (milliseconds)."""
+    import atexit
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    atexit.register(_exit_now)
+    _die_with_parent(os.getppid())
     from ..runner import warm_up_kernels
 
     warm_up_kernels()
@@ -158,27 +164,24 @@ def _run_next(ends: str, tasks_file: str, out_dir: str):
 
 
 def _run_processes(tasks: list[PointTask], out_dir: str, jobs: int, on_done: OnDone) -> None:
-    """Run the points in ``jobs`` processes: this one and ``jobs - 1`` workers (one pool for the
-    whole sweep: on Linux the one ``drillctl sweep`` forked before its imports, whose workers
-    import and load the kernels while this process plans; else spawned now). Each computes
-    and writes its points; the workers send back only the records.
+    """Run the points in ``jobs`` processes, one pool for the whole sweep. Each worker computes
+    and writes its points and sends back only the records. On Linux, when ``drillctl sweep``
+    started the fork server (:func:`drillctl.prefork.start_sweep_server`): ``jobs`` workers
+    forked from it, warm, and this process only hands out the points (it loads no kernels).
+    Else this process and ``jobs - 1`` spawned workers: this process computes while the
+    workers start up.
 
     The points wait in a :class:`_Queue`: the pool gets one call per point, each of which takes
     the next point from the front when a worker runs it (so a call waiting in the pool holds no
-    point), and this process takes points from the back and runs them in-process. So no worker
-    waits for this process, and this process, which has already imported drillctl, computes
-    while the workers start up. When a worker dies, the pool stops its other workers too: the
-    points they had taken and not finished are reported with the pool's error (a rerun tries
-    them again), and this process computes the rest."""
-    import multiprocessing as mp
+    point); this process takes points from the back (with spawned workers) and runs them
+    in-process. So no worker waits for this process. When a worker dies, the pool stops its
+    other workers too: the points they had taken and not finished are reported with the pool's
+    error (a rerun tries them again), and this process computes the rest."""
     import queue
-    from concurrent.futures import ProcessPoolExecutor
 
     points = _Queue(tasks, out_dir)                     # first: a sweep that cannot write it starts no pool
-    # the pool the command forked before its imports (Linux), else spawn: the same behaviour on
-    # every platform, and no fork of a process holding threads
-    ex = prefork.take_pool() or ProcessPoolExecutor(max_workers=jobs - 1, mp_context=mp.get_context("spawn"),
-                                                    initializer=_init_worker, initargs=(os.getpid(),))
+    served = prefork.sweep_server()
+    ex = _pool(jobs, served)
     finished: queue.SimpleQueue = queue.SimpleQueue()   # pool futures, as they complete
     outstanding: set = set()                            # pool calls not yet reported
     reported: set[int] = set()                          # indices the workers reported
@@ -205,6 +208,11 @@ def _run_processes(tasks: list[PointTask], out_dir: str, jobs: int, on_done: OnD
         except queue.Empty:
             pass
 
+    def run_from_back() -> None:
+        while (index := _Queue.take(points.ends, front=False)) is not None:
+            drain(block=False)
+            _run_serial([tasks[index]], out_dir, on_done)
+
     try:
         try:
             for _ in tasks:
@@ -213,11 +221,11 @@ def _run_processes(tasks: list[PointTask], out_dir: str, jobs: int, on_done: OnD
                 fut.add_done_callback(finished.put)
         except Exception as err:                        # the pool broke already: this process does the rest
             pool_error.append(err)
-        while (index := _Queue.take(points.ends, front=False)) is not None:
-            drain(block=False)
-            _run_serial([tasks[index]], out_dir, on_done)
+        if not served:
+            run_from_back()
         while outstanding:
             drain(block=True)
+        run_from_back()                                 # what is left when the pool broke
         if lost := sorted(set(range(points.front())) - reported):
             _report_lost([tasks[i] for i in lost], ex, out_dir, on_done,
                          pool_error[0] if pool_error else RuntimeError("the worker stopped"))
@@ -227,7 +235,24 @@ def _run_processes(tasks: list[PointTask], out_dir: str, jobs: int, on_done: OnD
         raise
     finally:
         points.close()
-    ex.shutdown(wait=False)     # all written: the workers exit while the summary and figures are made
+    ex.shutdown(wait=True)      # all written; the workers exit at once (_exit_now): see _pool
+
+
+def _pool(jobs: int, served: bool):
+    """The workers of a sweep of ``jobs`` processes: ``jobs`` forked from the fork server the
+    command started (``served``), else ``jobs - 1`` spawned now (never a fork of this process,
+    which may hold threads by now). Shut down with ``wait=True`` (or
+    :func:`drillctl.prefork.terminate_executor`): that releases the pool's named semaphores,
+    which multiprocessing's resource tracker would else report leaked when this process leaves
+    with os._exit."""
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    if served:
+        return ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context("forkserver"),
+                                   initializer=_init_served, initargs=(os.getpid(),))
+    return ProcessPoolExecutor(max_workers=jobs - 1, mp_context=mp.get_context("spawn"),
+                               initializer=_init_worker, initargs=(os.getpid(),))
 
 
 def _report_lost(lost: list[PointTask], ex, out_dir: str, on_done: OnDone, err: BaseException) -> None:
@@ -317,10 +342,3 @@ def run_engine(engine: str | DaskEngine, tasks: list[PointTask], out_dir: str, j
     else:
         _run_processes(tasks, out_dir, min(jobs, len(tasks)), on_done)
 
-
-def cpu_count() -> int:
-    """The CPUs this process may use."""
-    try:
-        return len(os.sched_getaffinity(0))
-    except AttributeError:  # pragma: no cover - not Linux
-        return os.cpu_count() or 1
