@@ -58,13 +58,18 @@ def code_fingerprint() -> str:
 
 
 def _versions() -> dict[str, str | None]:
-    out: dict[str, str | None] = {"python": platform.python_version()}
+    return dict(_version_items())
+
+
+@lru_cache(maxsize=1)
+def _version_items() -> tuple[tuple[str, str | None], ...]:
+    out: list[tuple[str, str | None]] = [("python", platform.python_version())]
     for lib in _LIBS:
         try:
-            out[lib] = metadata.version(lib)
+            out.append((lib, metadata.version(lib)))
         except metadata.PackageNotFoundError:
-            out[lib] = None
-    return out
+            out.append((lib, None))
+    return tuple(out)
 
 
 def record(scenario_yaml: str, overrides: list[str] | tuple[str, ...] = (), **extra: Any) -> dict[str, Any]:

@@ -262,10 +262,14 @@ def _run_into(staging: Path, scn: Scenario, problem: Problem, controllers: list[
 
 
 def _import_writers() -> None:
-    """Import what writes the results (h5py: ~0.03 s), so that it is done while the simulation
-    helper works."""
+    """Import what writes the results (h5py: ~0.03 s) and gather the parts of the provenance
+    that do not depend on the run (git, the source fingerprint, the libraries' versions: ~0.02
+    s; cached), so that it is done while the simulation helper works, not while the figures
+    are drawn."""
     from . import atomic, provenance  # noqa: F401
     from .io import summary, traces  # noqa: F401
+
+    provenance.code_version(), provenance.code_fingerprint()       # the latter reads the versions
 
 
 def _simulate(name: str, problem: Problem, controllers: list[Controller], progress: bool,
