@@ -506,6 +506,7 @@ def main() -> None:
         print("\ninterrupted", file=sys.stderr)
         code = EXIT_INTERRUPTED
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    prefork.finish_multiprocessing()
     for stream in (sys.stdout, sys.stderr):
         try:
             stream.flush()

@@ -22,7 +22,8 @@ from contextlib import contextmanager
 from typing import Any, Iterator
 
 __all__ = ["terminate_executor", "can_fork", "die_with_parent", "Helper", "start", "take", "stop_all", "started",
-           "start_run_helpers", "start_sweep_server", "sweep_server", "cpu_count", "FIGURES", "SIMULATOR", "SWEEP_SERVER"]
+           "start_run_helpers", "start_sweep_server", "sweep_server", "finish_multiprocessing", "cpu_count",
+           "FIGURES", "SIMULATOR", "SWEEP_SERVER"]
 
 # what the commands start, named (not imported: this module sits below them)
 FIGURES = "drillctl.figures.background:serve"          # draws a run's figures
@@ -200,6 +201,16 @@ def terminate_executor(ex) -> None:
         proc.join(timeout=10)
     if manager is not None:
         manager.join(timeout=10)
+
+
+def finish_multiprocessing() -> None:
+    """What multiprocessing does when an interpreter exits normally and ``os._exit`` (which the
+    command leaves with) skips: run its exit finalizers, which remove its temporary folder (the
+    sweep's fork server listens on a socket in ``$TMPDIR/pymp-*``, which each sweep left behind)
+    and release what its queues still hold. Nothing when multiprocessing was never imported."""
+    util = sys.modules.get("multiprocessing.util")
+    if util is not None:
+        util._run_finalizers()          # what multiprocessing's own atexit hook runs first
 
 
 def cpu_count() -> int:

@@ -213,3 +213,24 @@ def test_the_executable_starts_the_fork_server_only_for_sweeps_in_local_workers(
     from drillctl.entry import _in_workers
 
     assert _in_workers(args, cpus) is expected
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="the fork server is used on Linux only")
+def test_the_drillctl_executable_leaves_nothing_of_multiprocessing_behind_after_a_sweep(tmp_path):
+    # the executable leaves with os._exit, which skips multiprocessing's exit work: its temporary
+    # folder (the fork server's socket in $TMPDIR/pymp-*) was left behind by every sweep
+    import yaml
+
+    sweep = tmp_path / "s.yaml"
+    sweep.write_text(yaml.safe_dump({
+        "kind": "sweep", "name": "tidy", "base": str(ROOT / "scenarios" / "single_friction.yaml"),
+        "controllers": ["lqg"], "set": {"duration": 0.5},
+        "grid": [{"name": "g", "path": "noise.variance", "values": [0.0, 1.0, 2.0]}]}))
+    tmpdir = tmp_path / "tmp"
+    tmpdir.mkdir()
+    res = subprocess.run([str(Path(sys.executable).with_name("drillctl")), "sweep", str(sweep), "--out", "out",
+                          "--jobs", "2", "--no-progress", "--no-plots", "--quiet"], cwd=tmp_path,
+                         env={**_env(True), "TMPDIR": str(tmpdir)}, capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0 and res.stderr == "", res.stdout + res.stderr
+    assert len(list((tmp_path / "out" / "points").glob("*/point.json"))) == 3
+    assert not list(tmpdir.iterdir())
