@@ -28,7 +28,8 @@ __all__ = ["terminate_executor", "can_fork", "die_with_parent", "Helper", "start
 # what the commands start, named (not imported: this module sits below them)
 FIGURES = "drillctl.figures.background:serve"          # draws a run's figures
 SIMULATOR = "drillctl.runner:serve_simulations"         # simulates a run's controllers
-SWEEP_SERVER = "drillctl.sweep.server"                  # what a sweep's fork server imports
+# what a sweep's fork server imports: its own start (drillctl.sweep.server), what its workers run
+SWEEP_SERVER = ("drillctl.sweep.server", "drillctl.sweep.engines")
 
 _helpers: dict[str, "Helper"] = {}
 _server: dict[str, bool] = {}          # "started": the sweep's fork server was started for this command
@@ -153,21 +154,27 @@ def start_sweep_server() -> None:
     another CPU while this process reads the sweep file and plans: the workers are forked from
     it, warm, and this process, which only hands out the points, loads no kernels at all (one
     load for the whole sweep instead of one per process). The server is a fresh interpreter
-    (spawned, so this process may hold threads), started with Ctrl-C ignored (the sweep stops
-    its workers itself) and tied to this process (it imports :data:`SWEEP_SERVER`, which makes
-    it die with this process; its workers die with it). Nothing on platforms without fork or
-    with ``DRILLCTL_NO_PREFORK=1``; started once per process."""
+    (spawned; started, like the other helpers, only from a process that runs no other thread:
+    it dies when the thread that started it ends), with Ctrl-C ignored (the sweep stops its
+    workers itself) and tied to this process (it imports :data:`SWEEP_SERVER`, the first of
+    which makes it die with this process; its workers die with it). Nothing on platforms
+    without fork or with ``DRILLCTL_NO_PREFORK=1``; started once per process."""
     if _server or not can_fork():
         return
     import multiprocessing as mp
     from multiprocessing import forkserver
 
-    mp.set_forkserver_preload([SWEEP_SERVER])
-    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)       # inherited by the server
+    mp.set_forkserver_preload(list(SWEEP_SERVER))
+    # inherited by the server, its workers and multiprocessing's resource tracker: Ctrl-C is the
+    # sweep's to handle; and when a terminal's hang-up kills the sweep, the server and the workers
+    # die with it (PR_SET_PDEATHSIG) while the tracker lives on to remove the pool's named
+    # semaphores (killed by the hang-up too, it left them in /dev/shm)
+    previous = {sig: signal.signal(sig, signal.SIG_IGN) for sig in (signal.SIGINT, signal.SIGHUP)}
     try:
         forkserver.ensure_running()
     finally:
-        signal.signal(signal.SIGINT, previous)
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
     _server["started"] = True
 
 

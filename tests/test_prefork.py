@@ -3,13 +3,17 @@ helper (numba, the simulations) and the figure helper (matplotlib, the figures).
 a run gives the same files with them as without them (DRILLCTL_NO_PREFORK=1, everything in one
 process), the run's own process then never imports numba, pandas or matplotlib, a user's
 controller stays in the process that imported it, and a helper that dies is replaced by the run
-itself. Also: whether the compiled kernels are cached is read without importing numba."""
+itself. Also: whether the compiled kernels are cached is read without importing numba; and the
+fork server of a local sweep (its workers write what one process writes, the sweep's process
+loads no kernels, a worker whose server is gone exits, nothing of multiprocessing is left)."""
 from __future__ import annotations
 
 import json
 import os
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import h5py
@@ -234,3 +238,68 @@ def test_the_drillctl_executable_leaves_nothing_of_multiprocessing_behind_after_
     assert res.returncode == 0 and res.stderr == "", res.stdout + res.stderr
     assert len(list((tmp_path / "out" / "points").glob("*/point.json"))) == 3
     assert not list(tmpdir.iterdir())
+
+
+# a fork server that is gone by the time its worker starts (the sweep died while the worker was
+# being forked): prints the worker's pid; the worker writes "waiting" if it outlives the check
+_ORPHAN = """
+import os, sys, time
+from drillctl.sweep import server          # records this process as the server
+pid = os.fork()
+if pid == 0:                               # the worker: starts once the server is gone
+    while os.getppid() == server.PID:
+        time.sleep(0.01)
+    from drillctl.sweep.engines import _init_served
+    _init_served(0)
+    open(sys.argv[1], "w").write("waiting")
+    time.sleep(15)
+    os._exit(0)
+print(pid, flush=True)
+os._exit(0)
+"""
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="the fork server is used on Linux only")
+def test_a_worker_whose_fork_server_is_already_gone_exits_at_once(tmp_path):
+    flag = tmp_path / "outlived"
+    res = subprocess.run([sys.executable, "-c", _ORPHAN, str(flag)], cwd=tmp_path, env=_env(True),
+                         capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    worker = int(res.stdout.split()[0])
+    deadline = time.monotonic() + 10
+    while time.monotonic() < deadline and _alive(worker):
+        time.sleep(0.05)
+    alive = _alive(worker)
+    if alive:
+        os.kill(worker, signal.SIGKILL)
+    assert not alive and not flag.exists()
+
+
+def _alive(pid: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/stat") as fh:
+            return fh.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except FileNotFoundError:
+        return False
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="the fork server is used on Linux only")
+def test_the_fork_server_and_the_resource_tracker_ignore_ctrl_c_and_a_hang_up():
+    # Ctrl-C is the sweep's to handle; a terminal's hang-up killed the tracker with the sweep, and
+    # the pool's named semaphores stayed in /dev/shm (the server dies with the sweep regardless)
+    code = """
+import signal
+from multiprocessing import forkserver, resource_tracker
+from drillctl import prefork
+prefork.start_sweep_server()
+assert signal.getsignal(signal.SIGINT) is signal.default_int_handler     # this process's own, restored
+for pid in (forkserver._forkserver._forkserver_pid, resource_tracker._resource_tracker._pid):
+    status = open(f"/proc/{pid}/status").read()
+    print(int(status.split("SigIgn:")[1].split()[0], 16))
+"""
+    res = subprocess.run([sys.executable, "-c", code], env=_env(True), capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    masks = [int(m) for m in res.stdout.split()]
+    assert len(masks) == 2
+    for mask in masks:
+        assert mask >> (signal.SIGINT - 1) & 1 and mask >> (signal.SIGHUP - 1) & 1, bin(mask)

@@ -220,6 +220,29 @@ def _trace_arrays(out: Path, point_id: str) -> dict[str, np.ndarray]:
         return {f"{g}/{k}": h5[g][k][()] for g in h5 for k in ("x", "u", "f", "Jx")}
 
 
+def test_ctrl_c_while_the_pool_starts_its_workers_is_handled_once_they_have_started():
+    # a worker interrupted half-way through its start is unknown to the pool, which cannot stop
+    # it: Ctrl-C is held back while the workers start, then raised as usual
+    from drillctl import interrupts
+    from drillctl.sweep.engines import _ctrl_c_held
+
+    before = signal.getsignal(signal.SIGINT)
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+    interrupts.install()
+    reached = False
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            with _ctrl_c_held():
+                os.kill(os.getpid(), signal.SIGINT)
+                time.sleep(0.2)
+                reached = True
+        assert reached and interrupts.requested()
+        assert signal.getsignal(signal.SIGINT) is not signal.SIG_DFL     # drillctl's handler is back
+    finally:
+        signal.signal(signal.SIGINT, before)
+        interrupts._flag.clear()
+
+
 def test_a_local_pool_has_let_go_of_its_queues_when_the_sweep_returns(tmp_path):
     # drillctl leaves with os._exit: a pool thread still holding its queues then leaves their
     # named semaphores to multiprocessing's resource tracker, which prints "leaked semaphore"

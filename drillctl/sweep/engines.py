@@ -10,8 +10,9 @@ import os
 import signal
 import struct
 import sys
+from contextlib import contextmanager
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any, Callable, Iterator
 
 from .. import interrupts, prefork
 from ..prefork import cpu_count
@@ -62,13 +63,18 @@ def _init_served(parent: int) -> None:
     """Initializer of a worker forked from the sweep's fork server
     (:func:`drillctl.prefork.start_sweep_server`), which loaded the kernels already: as
     :func:`_init_worker`, but tied to the server (its parent, which dies with the sweep
-    ``parent``); then a short warm-up run, so that the pages the fork shares with the server are
+    ``parent``: :mod:`drillctl.sweep.server`); then a short warm-up run, so that the pages the fork shares with the server are
     this worker's own before a controller is timed (milliseconds)."""
     import atexit
 
+    from . import server
+
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     atexit.register(_exit_now)
-    _die_with_parent(os.getppid())
+    # the pid the server recorded, not getppid(): if the server is gone already (the sweep died
+    # while this worker was forked), getppid() is 1 and the check that the parent is still
+    # there could never fail, leaving this worker waiting for work for ever
+    _die_with_parent(server.PID)
     from ..runner import warm_up_kernels
 
     warm_up_kernels()
@@ -180,8 +186,7 @@ def _run_processes(tasks: list[PointTask], out_dir: str, jobs: int, on_done: OnD
     import queue
 
     points = _Queue(tasks, out_dir)                     # first: a sweep that cannot write it starts no pool
-    served = prefork.sweep_server()
-    ex = _pool(jobs, served)
+    ex = _pool(jobs, served := prefork.sweep_server())
     finished: queue.SimpleQueue = queue.SimpleQueue()   # pool futures, as they complete
     outstanding: set = set()                            # pool calls not yet reported
     reported: set[int] = set()                          # indices the workers reported
@@ -215,10 +220,11 @@ def _run_processes(tasks: list[PointTask], out_dir: str, jobs: int, on_done: OnD
 
     try:
         try:
-            for _ in tasks:
-                fut = ex.submit(_run_next, points.ends, points.tasks_file, out_dir)
-                outstanding.add(fut)
-                fut.add_done_callback(finished.put)
+            with _ctrl_c_held():                        # the first calls start the workers
+                for _ in tasks:
+                    fut = ex.submit(_run_next, points.ends, points.tasks_file, out_dir)
+                    outstanding.add(fut)
+                    fut.add_done_callback(finished.put)
         except Exception as err:                        # the pool broke already: this process does the rest
             pool_error.append(err)
         if not served:
@@ -236,6 +242,32 @@ def _run_processes(tasks: list[PointTask], out_dir: str, jobs: int, on_done: OnD
     finally:
         points.close()
     ex.shutdown(wait=True)      # all written; the workers exit at once (_exit_now): see _pool
+
+
+@contextmanager
+def _ctrl_c_held() -> Iterator[None]:
+    """Ctrl-C held back (recorded, then handled on leaving) while the pool starts its workers:
+    a worker whose start is interrupted half-way is not yet known to the pool, which then
+    cannot stop it, and it printed a traceback when it found the pool's queues removed. Held
+    at the handler, not by blocking the signal: another thread (tqdm's monitor) may receive it.
+    The hold lasts until the workers are started: with the fork server, until it has loaded the
+    kernels (~0.2 s after the sweep has planned; the compile time, ~5 s, on the first run after
+    installation). Only in the main thread (elsewhere Python runs no signal handler anyway)."""
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    held: list[int] = []
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: held.append(signum))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        if held and callable(previous):
+            previous(signal.SIGINT, None)               # drillctl's handler: raises KeyboardInterrupt
+        elif held and previous == signal.SIG_DFL:
+            raise KeyboardInterrupt
 
 
 def _pool(jobs: int, served: bool):

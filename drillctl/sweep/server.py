@@ -1,8 +1,8 @@
 """What the fork server of a local sweep imports before it forks the sweep's workers
 (:func:`drillctl.prefork.start_sweep_server`; multiprocessing's ``forkserver`` imports the
 modules it is told to preload): importing this module ties the server to the sweep that started
-it, imports what a worker runs and loads the compiled kernels, once, so that every worker forked
-from the server starts warm.
+it and loads the compiled kernels, once, so that every worker forked from the server starts
+warm (the server also preloads what a worker runs, :data:`drillctl.prefork.SWEEP_SERVER`).
 
 Not for import anywhere else: it warms up numba (~0.4 s) as a side effect.
 """
@@ -12,11 +12,13 @@ import os
 
 from ..prefork import die_with_parent
 
+#: the server's pid: each worker ties itself to it (:func:`drillctl.sweep.engines._init_served`)
+PID = os.getpid()
+
 die_with_parent(os.getppid())           # the sweep that spawned the server; its workers die with the server
 
 try:
     from ..runner import warm_up_kernels
-    from . import engines, point  # noqa: F401  (what the workers run)
 
     warm_up_kernels()
 except Exception:                       # the worker that meets the same error reports it, as its point's failure
