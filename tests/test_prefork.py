@@ -250,7 +250,7 @@ if pid == 0:                               # the worker: starts once the server 
     while os.getppid() == server.PID:
         time.sleep(0.01)
     from drillctl.sweep.engines import _init_served
-    _init_served(0)
+    _init_served()
     open(sys.argv[1], "w").write("waiting")
     time.sleep(15)
     os._exit(0)

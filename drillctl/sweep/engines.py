@@ -59,24 +59,20 @@ def _die_with_parent(parent: int) -> None:
     prefork.die_with_parent(parent)
 
 
-def _init_served(parent: int) -> None:
+def _init_served() -> None:
     """Initializer of a worker forked from the sweep's fork server
     (:func:`drillctl.prefork.start_sweep_server`), which loaded the kernels already: as
-    :func:`_init_worker`, but tied to the server (its parent, which dies with the sweep
-    ``parent``: :mod:`drillctl.sweep.server`); then a short warm-up run, so that the pages the fork shares with the server are
-    this worker's own before a controller is timed (milliseconds)."""
-    import atexit
+    :func:`_init_worker`, tied to the server (which dies with the sweep:
+    :mod:`drillctl.sweep.server`); then a short warm-up run, so that the pages the fork shares
+    with the server are this worker's own before a controller is timed (milliseconds).
 
+    Tied to the pid the server recorded, not to getppid(): if the server is gone already (the
+    sweep died while this worker was forked), getppid() is 1 and the check that the parent is
+    still there could never fail, leaving this worker waiting for work for ever."""
+    from ..runner import warm_up_kernels
     from . import server
 
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    atexit.register(_exit_now)
-    # the pid the server recorded, not getppid(): if the server is gone already (the sweep died
-    # while this worker was forked), getppid() is 1 and the check that the parent is still
-    # there could never fail, leaving this worker waiting for work for ever
-    _die_with_parent(server.PID)
-    from ..runner import warm_up_kernels
-
+    _init_worker(server.PID)
     warm_up_kernels()
 
 
@@ -282,7 +278,7 @@ def _pool(jobs: int, served: bool):
 
     if served:
         return ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context("forkserver"),
-                                   initializer=_init_served, initargs=(os.getpid(),))
+                                   initializer=_init_served)
     return ProcessPoolExecutor(max_workers=jobs - 1, mp_context=mp.get_context("spawn"),
                                initializer=_init_worker, initargs=(os.getpid(),))
 
