@@ -492,10 +492,11 @@ class Killer(PIAntiWindup):
 
 
 def test_sweep_worker_that_dies_is_reported_and_its_point_rerun(tmp_path):
-    """A worker that dies in a point: that point (the first, which the worker takes) is
-    `worker_error` and not written, exit 1, no traceback; the sweep's own process computes
-    every other point once the pool is broken, with the numbers of a one-process sweep; a rerun
-    with one process computes the missing point only."""
+    """Workers that die in a point: the points they took (the first, and the second when the
+    other worker took one before the pool stopped it: with the fork server both workers start
+    at once) are `worker_error` and not written, exit 1, no traceback; the sweep's own process
+    computes every other point once the pool is broken, with the numbers of a one-process sweep;
+    a rerun with one process computes the missing points only."""
     (tmp_path / "killer.py").write_text(_KILLER.format(root=str(ROOT)))
     base = yaml.safe_load((ROOT / "scenarios" / "single_friction.yaml").read_text())
     base.update(name="killer_base", duration=0.2,
@@ -509,13 +510,15 @@ def test_sweep_worker_that_dies_is_reported_and_its_point_rerun(tmp_path):
     assert c.proc.returncode == 1, c.describe()
     assert "Traceback" not in c.stderr, c.describe()
     s = pd.read_csv(tmp_path / "out" / "summary.csv", keep_default_na=False)
-    assert dict(zip(s.point, s.status)) == {0: "worker_error", **{i: "ok" for i in range(1, 6)}}, c.describe()
+    lost = [p for p, status in zip(s.point, s.status) if status != "ok"]
+    assert lost in ([0], [0, 1]), c.describe()                  # each worker takes one point and dies
+    assert dict(zip(s.point, s.status)) == {i: "worker_error" if i in lost else "ok" for i in range(6)}
     assert sweep_point_problems(tmp_path / "out") == []
-    assert not (tmp_path / "out" / "points" / s.point_id[0] / "point.json").exists()
+    assert not any((tmp_path / "out" / "points" / s.point_id[i] / "point.json").exists() for i in lost)
     assert leftovers(tmp_path, "out") == []              # no temporary file or point queue left
     one = run_cli(["sweep", "s.yaml", "--out", "one", "--jobs", "1", "--no-progress", "--no-plots"], tmp_path)
     assert one.proc.returncode == 0, one.describe()
     again = run_cli(["sweep", "s.yaml", "--out", "out", "--jobs", "1", "--no-progress", "--no-plots"], tmp_path)
-    assert again.proc.returncode == 0 and "ran 1 point" in again.stdout, again.describe()
+    assert again.proc.returncode == 0 and f"ran {len(lost)} point" in again.stdout, again.describe()
     pd.testing.assert_frame_equal(numbers(tmp_path / "out" / "summary.csv", SWEEP_TIMING),
                                   numbers(tmp_path / "one" / "summary.csv", SWEEP_TIMING), check_exact=True)
