@@ -70,8 +70,8 @@ RUN_SIGKILL = [
 ]
 # `sweep` of N_POINTS points of 0.5 s (~0.035 s each; so many that the computing phase is long
 # enough to hit): the first point is done ~0.8 s after the start, the last ~1.2 s (--jobs 1) /
-# ~0.8 s (--jobs 2: the spawned worker joins ~0.3 s after the first point) later; the delays run
-# from the first finished point and stay inside the computing phase
+# ~0.65 s (--jobs 2: both workers, forked from the fork server, start at once) later; the delays
+# run from the first finished point and stay inside the computing phase (or the test says so)
 N_POINTS = 36
 N_SMALL = 4          # the full-disk sweep: its first points
 SWEEP_SIGINT = [(jobs, float(d)) for jobs, lo, hi in ((1, 0.0, 0.8), (2, 0.3, 0.6))
