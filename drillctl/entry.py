@@ -1,7 +1,8 @@
-"""The ``drillctl`` executable: for ``drillctl run`` the helpers (:mod:`drillctl.prefork`) are
-forked first, before the command line framework is imported (~0.05 s earlier on their way to
-numba and matplotlib), then :func:`drillctl.cli.main` parses and runs the command, which takes
-them. Standard library only until then."""
+"""The ``drillctl`` executable: the helpers of ``drillctl run`` and the fork server of a local
+sweep's workers (:mod:`drillctl.prefork`) are started first, before the command line framework
+is imported (~0.05 s earlier on their way to numba and matplotlib), then
+:func:`drillctl.cli.main` parses and runs the command, which takes them. Standard library only
+until then."""
 from __future__ import annotations
 
 import sys

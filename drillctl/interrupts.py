@@ -13,8 +13,10 @@ from __future__ import annotations
 import signal
 import sys
 import threading
+from contextlib import contextmanager
+from typing import Iterator
 
-__all__ = ["install", "requested", "check", "finished"]
+__all__ = ["install", "requested", "check", "finished", "held"]
 
 _flag = threading.Event()
 
@@ -68,3 +70,25 @@ def check() -> None:
     """Raise KeyboardInterrupt if an interrupt arrived (call before recording a failure)."""
     if _flag.is_set():
         raise KeyboardInterrupt
+
+
+@contextmanager
+def held() -> Iterator[None]:
+    """Ctrl-C held back while a step that must not be cut in two runs (a sweep's pool starting
+    its workers), then handled on leaving as it would have been: by drillctl's handler (the
+    flag, KeyboardInterrupt), or as KeyboardInterrupt under Python's default. Held at the
+    handler, not by blocking the signal: another thread (tqdm's monitor) may be the one that
+    receives it. Main thread only (elsewhere Python runs no signal handler: a no-op)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    got: list[int] = []
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: got.append(signum))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        if got and callable(previous):
+            previous(signal.SIGINT, None)
+        elif got and previous == signal.SIG_DFL:
+            raise KeyboardInterrupt

@@ -224,7 +224,6 @@ def test_ctrl_c_while_the_pool_starts_its_workers_is_handled_once_they_have_star
     # a worker interrupted half-way through its start is unknown to the pool, which cannot stop
     # it: Ctrl-C is held back while the workers start, then raised as usual
     from drillctl import interrupts
-    from drillctl.sweep.engines import _ctrl_c_held
 
     before = signal.getsignal(signal.SIGINT)
     signal.signal(signal.SIGINT, signal.SIG_DFL)
@@ -232,7 +231,7 @@ def test_ctrl_c_while_the_pool_starts_its_workers_is_handled_once_they_have_star
     reached = False
     try:
         with pytest.raises(KeyboardInterrupt):
-            with _ctrl_c_held():
+            with interrupts.held():
                 os.kill(os.getpid(), signal.SIGINT)
                 time.sleep(0.2)
                 reached = True

@@ -10,9 +10,8 @@ import os
 import signal
 import struct
 import sys
-from contextlib import contextmanager
 from pathlib import Path
-from typing import Any, Callable, Iterator
+from typing import Any, Callable
 
 from .. import interrupts, prefork
 from ..prefork import cpu_count
@@ -87,8 +86,8 @@ def _exit_now() -> None:
 
 class _Queue:
     """The points of a local sweep in one list that the processes take from both ends: the
-    workers from the front, this process from the back, each claim made under a lock on a small
-    file that holds the two ends. So a worker takes its next point the moment it is free, with
+    workers from the front, this process (when it computes too) from the back, each claim made
+    under a lock on a small file that holds the two ends. So a worker takes its next point the moment it is free, with
     no word from this process, and the processes finish within one point of each other. The
     points themselves are in a pickle beside it, read once by each worker. Both live in the
     sweep's folder (which the sweep holds locked) in ``.queue-<pid>.tmp/``: removed at the end,
@@ -216,7 +215,7 @@ def _run_processes(tasks: list[PointTask], out_dir: str, jobs: int, on_done: OnD
 
     try:
         try:
-            with _ctrl_c_held():                        # the first calls start the workers
+            with interrupts.held():                     # the first calls start the workers: see _pool
                 for _ in tasks:
                     fut = ex.submit(_run_next, points.ends, points.tasks_file, out_dir)
                     outstanding.add(fut)
@@ -240,39 +239,17 @@ def _run_processes(tasks: list[PointTask], out_dir: str, jobs: int, on_done: OnD
     ex.shutdown(wait=True)      # all written; the workers exit at once (_exit_now): see _pool
 
 
-@contextmanager
-def _ctrl_c_held() -> Iterator[None]:
-    """Ctrl-C held back (recorded, then handled on leaving) while the pool starts its workers:
-    a worker whose start is interrupted half-way is not yet known to the pool, which then
-    cannot stop it, and it printed a traceback when it found the pool's queues removed. Held
-    at the handler, not by blocking the signal: another thread (tqdm's monitor) may receive it.
-    The hold lasts until the workers are started: with the fork server, until it has loaded the
-    kernels (~0.2 s after the sweep has planned; the compile time, ~5 s, on the first run after
-    installation). Only in the main thread (elsewhere Python runs no signal handler anyway)."""
-    import threading
-
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    held: list[int] = []
-    previous = signal.signal(signal.SIGINT, lambda signum, frame: held.append(signum))
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, previous)
-        if held and callable(previous):
-            previous(signal.SIGINT, None)               # drillctl's handler: raises KeyboardInterrupt
-        elif held and previous == signal.SIG_DFL:
-            raise KeyboardInterrupt
-
-
 def _pool(jobs: int, served: bool):
     """The workers of a sweep of ``jobs`` processes: ``jobs`` forked from the fork server the
     command started (``served``), else ``jobs - 1`` spawned now (never a fork of this process,
-    which may hold threads by now). Shut down with ``wait=True`` (or
-    :func:`drillctl.prefork.terminate_executor`): that releases the pool's named semaphores,
-    which multiprocessing's resource tracker would else report leaked when this process leaves
-    with os._exit."""
+    which may hold threads by now). They are started by the first calls submitted, under
+    :func:`drillctl.interrupts.held`: a worker whose start a Ctrl-C cut in two was not yet known
+    to the pool, which could not stop it (it printed a traceback on finding the pool's queues
+    removed); so Ctrl-C waits until they are started (with the fork server, until it has loaded
+    the kernels: ~0.2 s; ~5 s while it compiles after installation). Shut down with
+    ``wait=True`` (or :func:`drillctl.prefork.terminate_executor`): that releases the pool's
+    named semaphores, which multiprocessing's resource tracker would else report leaked when
+    this process leaves with os._exit."""
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor
 
