@@ -42,6 +42,7 @@ from pathlib import Path
 import numpy as np
 from table import render   # benchmarks/table.py, beside this script
 from refined import bench_refined   # benchmarks/refined.py
+from jit import bench_jit   # benchmarks/jit.py
 
 ROOT = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent
@@ -230,7 +231,7 @@ def bench_cli(quick: bool) -> dict:
         start = timed_process([DRILLCTL, "--version"], reps)
         helps = timed_process([DRILLCTL, "--help"], reps)
         val = timed_process([DRILLCTL, "validate", "scenarios/single_friction.yaml"], reps)
-        run, run_np, run_one, machine = [], [], [], []
+        run, run_np, run_one, run_jit, machine = [], [], [], [], []
         base = [DRILLCTL, "run", "scenarios/single_friction.yaml", "--no-progress", "--quiet", "--force"]
         machine.append(_machine_parallel_ratio())
         for _ in range(reps):
@@ -238,9 +239,13 @@ def bench_cli(quick: bool) -> dict:
             run_np += timed_process(base + ["--out", f"{tmp}/sf2", "--no-plots"], 1)
             # everything in this one process, one thing after the other (no helper)
             run_one += timed_process(base + ["--out", f"{tmp}/sf3"], 1, env=dict(os.environ, DRILLCTL_NO_PREFORK="1"))
+            # numba's JIT and its cache instead of the kernels built ahead of time
+            run_jit += timed_process(base + ["--out", f"{tmp}/sf4"], 1, env=dict(os.environ, DRILLCTL_NO_AOT="1"))
         machine.append(_machine_parallel_ratio())
+        kernels = json.loads((Path(tmp) / "sf" / "run.json").read_text())["kernels"]
     return {"version_s": med(start), "help_s": med(helps), "validate_s": med(val), "run_s": med(run),
             "run_no_plots_s": med(run_np), "run_no_prefork_s": med(run_one), "run_each_s": run,
+            "run_jit_s": med(run_jit), "run_kernels": kernels,
             "machine_two_process_ratio": med(machine), "machine_each": machine}
 
 
@@ -390,50 +395,6 @@ def bench_paper(with_sweeps: bool, sweeps_jobs1: bool = False) -> dict:
 
 
 # ---- JIT ---------------------------------------------------------------------------------------
-
-JIT_SCRIPT = """
-import time
-t0 = time.perf_counter()
-import drillctl
-from drillctl.scenario import load_scenario
-from drillctl.core.simulate import simulate
-import dataclasses
-scn = load_scenario({path!r})
-p = dataclasses.replace(scn.to_problem(), duration=0.5)
-t1 = time.perf_counter()
-for c in scn.build_controllers():
-    simulate(p, c)
-t2 = time.perf_counter()
-for c in scn.build_controllers():
-    simulate(p, c)
-t3 = time.perf_counter()
-print(t1 - t0, t2 - t1, t3 - t2)
-"""
-
-
-def bench_jit() -> dict:
-    """A fresh process that runs 0.5 s of single_friction per controller twice: with an empty
-    numba cache (first start after install: compile) and again (the cache is loaded)."""
-    script = JIT_SCRIPT.format(path=str(ROOT / "scenarios" / "single_friction.yaml"))
-    with tempfile.TemporaryDirectory() as cache:
-        env = dict(os.environ, NUMBA_CACHE_DIR=cache)
-        res = []
-        for _ in range(3):
-            r = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True, cwd=ROOT)
-            if r.returncode:
-                raise RuntimeError(r.stderr)
-            res.append([float(v) for v in r.stdout.split()])
-    cold, warm = res[0], res[1:]
-    first_warm = med([w[1] for w in warm])
-    again = med([w[2] for w in res])
-    t_imp = subprocess.run([sys.executable, "-X", "importtime", "-c", "import drillctl.core.kernels"],
-                           capture_output=True, text=True, cwd=ROOT).stderr
-    numba_us = [int(line.split("|")[1]) for line in t_imp.splitlines()
-                if line.count("|") == 2 and line.split("|")[2].strip() == "numba"]
-    return {"first_runs_cold_cache_s": cold[1], "first_runs_warm_cache_s": first_warm,
-            "same_runs_again_s": again, "jit_compile_s": cold[1] - again,
-            "cache_load_s": first_warm - again, "numba_import_s": (numba_us[0] / 1e6) if numba_us else None}
-
 
 def machine() -> dict:
     """The machine and library versions a run was measured on."""

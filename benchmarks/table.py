@@ -50,7 +50,8 @@ def _processes(res: dict, row) -> None:
         sim = sum(v["fast_s"] for v in res.get("whole_run", {}).values()) or float("nan")
         row("drillctl run single_friction (process) [s]", f"{p['run_s']:.2f}", f"{sim:.3f} sim",
             f"{p['run_s'] / sim:.0f}x", f"<= 0.8 s: {status(p['run_s'] <= 0.8)}; --no-plots "
-            f"{p['run_no_plots_s']:.2f} s; in one process {p.get('run_no_prefork_s', float('nan')):.2f} s; "
+            f"{p['run_no_plots_s']:.2f} s; kernels {p.get('run_kernels', '?')} (numba-jit: "
+            f"{p.get('run_jit_s', float('nan')):.2f} s); in one process {p.get('run_no_prefork_s', float('nan')):.2f} s; "
             f"start-up (--version) {p['version_s']:.2f} s"
             + (f"; machine ceiling now {p['machine_two_process_ratio']:.2f}x" if "machine_two_process_ratio" in p else ""))
         if "help_s" in p:
@@ -85,7 +86,8 @@ def _paper(res: dict, row) -> None:
     if jt:
         row("numba first start: compile [s]", f"{jt['jit_compile_s']:.1f}", "", "",
             f"warm start: import numba + load the cache {jt['cache_load_s']:.2f} s "
-            f"(import numba alone {jt['numba_import_s'] or float('nan'):.2f} s)")
+            f"(import numba alone {jt['numba_import_s'] or float('nan'):.2f} s); drillctl compile "
+            f"{jt.get('aot_build_s', float('nan')):.1f} s, loading its build {jt.get('aot_load_s', float('nan')):.3f} s")
 
 
 def render(res: dict, paper_call_us: float) -> str:

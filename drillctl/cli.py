@@ -86,10 +86,12 @@ def run(scenario: Path = typer.Argument(..., metavar="SCENARIO", help="Scenario 
 
 
 def _say_if_compiling(quiet: bool) -> None:
+    from .core.aot import current_path
     from .core.jitcache import kernels_cached
 
-    if not kernels_cached() and not quiet:
-        typer.echo("compiling the numerical kernels (once after installation, about 5 s) ...", err=True)
+    if not quiet and current_path() is None and not kernels_cached():
+        typer.echo("compiling the numerical kernels (once after installation, about 5 s; "
+                   "`drillctl compile` makes every start faster) ...", err=True)
 
 
 @app.command()

@@ -1,5 +1,5 @@
-"""The ``check-controller`` and ``league`` commands (registered on the CLI by :func:`register`;
-their work is done by :mod:`drillctl.checker` and :mod:`drillctl.league`), and what ``run``
+"""The ``check-controller``, ``league`` and ``compile`` commands (registered on the CLI by :func:`register`;
+their work is done by :mod:`drillctl.checker`, :mod:`drillctl.league` and :mod:`drillctl.core.aot`), and what ``run``
 prints when it is done (:func:`print_run`)."""
 from __future__ import annotations
 
@@ -127,7 +127,34 @@ def league(scenarios: Optional[List[Path]] = typer.Argument(None, metavar="[SCEN
         raise typer.Exit(EXIT_FAILED)
 
 
+def compile_kernels(force: bool = typer.Option(False, "--force", "-f", help="Compile again even when the build is current."),
+                    check: bool = typer.Option(False, "--check", help="Only say whether a current build is there (exit 1 if not).")):
+    """Compile the simulation kernels ahead of time for this machine's CPU (numba.pycc; a C
+    compiler is needed): every later run, sweep worker and test then starts without importing
+    numba (~0.3 s of CPU less a process), with the same numbers to the bit. Without a build,
+    numba compiles the kernels on first use and loads its cache in each process. The build is
+    ignored once kernels.py, numba or the CPU change; run this again then. Exit 1 when it cannot
+    build (runs still work)."""
+    import time
+
+    from .core import aot
+
+    path = aot.current_path()
+    if check or (path is not None and not force):
+        typer.echo(f"ahead-of-time kernels: {path if path else 'none current (runs use numba-jit)'}")
+        raise typer.Exit(0 if path else EXIT_FAILED)
+    typer.echo("compiling the numerical kernels ahead of time (about 5 s) ...", err=True)
+    start = time.perf_counter()
+    try:
+        path = aot.build()
+    except RuntimeError as err:
+        typer.echo(f"cannot compile ahead of time: {err}\nruns use numba's JIT (and its cache) instead", err=True)
+        raise typer.Exit(EXIT_FAILED)
+    typer.echo(f"compiled in {time.perf_counter() - start:.1f} s: {path}")
+
+
 def register(app: typer.Typer) -> None:
     """Add the commands of this module to ``app``."""
     app.command("check-controller")(check_controller)
     app.command("league")(league)
+    app.command("compile")(compile_kernels)

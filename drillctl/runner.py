@@ -123,12 +123,13 @@ def _select(scn: Scenario, only: list[str] | None) -> list[Controller]:
 
 def serve_simulations(conn) -> None:
     """The simulation helper of ``drillctl run`` (:mod:`drillctl.prefork`, forked before the
-    command's imports): import numpy and numba and load the compiled kernels (~0.35 s) while
-    the run imports its schema and parses the scenario, then simulate the one job it is sent,
-    ``(name, problem, controllers, progress)`` (None: nothing to do), one controller after
-    the other (so that each one's ``ctrl_us`` is timed alone, as in one process), and answer
-    ``("ok", traces)`` or ``("error", traceback text)`` when the helper itself failed (a
-    controller's failure is in its trace, as in :func:`run_controller`)."""
+    command's imports): load the compiled kernels (built ahead of time: under a millisecond;
+    numba and its cache: ~0.35 s) while the run imports its schema and parses the scenario,
+    then simulate the one job it is sent, ``(name, problem, controllers, progress)`` (None:
+    nothing to do), one controller after the other (so that each one's ``ctrl_us`` is timed
+    alone, as in one process), and answer ``("ok", traces)`` or ``("error", traceback text)``
+    when the helper itself failed (a controller's failure is in its trace, as in
+    :func:`run_controller`)."""
     try:
         warm_up_kernels()
         job = conn.recv()
@@ -240,13 +241,14 @@ def _run_into(staging: Path, scn: Scenario, problem: Problem, controllers: list[
         import threading
         threading.Thread(target=helper.send, args=(job,), daemon=True).start()
     from .atomic import write_json_atomic
+    from .core.aot import which
     from .io.rows import write_csv
     from .io.summary import summary_rows
     from .io.traces import write_traces
     from .provenance import record
 
     attrs = root_attrs(scn)
-    prov = record(attrs["scenario_yaml"], overrides, scenario=scn.name, seed=scn.noise.seed,
+    prov = record(attrs["scenario_yaml"], overrides, scenario=scn.name, seed=scn.noise.seed, kernels=which(),
                   warnings=scn.warnings(), controllers={k: v.status for k, v in traces.items()},
                   paper_comparison=("omitted: the scenario was changed by --set" if overrides
                                     else "shown" if scn.paper else "none"))

@@ -99,7 +99,7 @@ def test_a_run_with_its_helpers_writes_what_a_run_in_one_process_writes(tmp_path
     helped = _run_here(tmp_path / "helped", scn)
     alone = _run_here(tmp_path / "alone", scn, prefork=False)
     assert helped == {"numba": False, "pandas": False, "matplotlib": False, "scipy.linalg": False}
-    assert alone["numba"] and alone["matplotlib"]
+    assert alone["scipy.linalg"] and alone["matplotlib"]        # simulated and drawn here
     _same_run(tmp_path / "helped" / "out", tmp_path / "alone" / "out")
 
 
@@ -113,7 +113,7 @@ def test_a_user_controller_is_simulated_in_the_process_that_imported_it(tmp_path
     (tmp_path / "alone" / "examples").symlink_to(ROOT / "examples")
     helped = _run_here(tmp_path / "helped", scn)
     _run_here(tmp_path / "alone", scn, prefork=False)
-    assert helped["numba"] and not helped["matplotlib"]          # simulated here, drawn by the helper
+    assert helped["scipy.linalg"] and not helped["matplotlib"]   # simulated here, drawn by the helper
     _same_run(tmp_path / "helped" / "out", tmp_path / "alone" / "out")
 
 
@@ -124,7 +124,7 @@ def test_a_simulation_helper_that_dies_is_replaced_by_the_run(tmp_path):
     scn = _scenario(tmp_path)
     died = _run_here(tmp_path / "died", scn, simulator="os:_exit")
     _run_here(tmp_path / "alone", scn, prefork=False)
-    assert died["numba"] and not died["matplotlib"]
+    assert died["scipy.linalg"] and not died["matplotlib"]
     _same_run(tmp_path / "died" / "out", tmp_path / "alone" / "out")
 
 
@@ -189,7 +189,7 @@ def test_a_sweep_of_workers_forked_from_the_fork_server_writes_what_one_process_
         "grid": [{"name": "g", "path": "noise.variance", "values": [0.0, 1.0, 5.0, 20.0, 50.0, 100.0]}]}))
     served, err = _sweep_here(tmp_path / "served", sweep, jobs=2)
     alone, _ = _sweep_here(tmp_path / "alone", sweep, jobs=1, prefork=False)
-    assert served == {"numba": False, "scipy.linalg": False} and alone["numba"]
+    assert served == {"numba": False, "scipy.linalg": False} and alone["scipy.linalg"]
     assert err == "", err
     a, b = tmp_path / "served" / "out", tmp_path / "alone" / "out"
     sa, sb = pd.read_csv(a / "summary.csv"), pd.read_csv(b / "summary.csv")

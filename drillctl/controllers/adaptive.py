@@ -70,10 +70,10 @@ class AdaptiveLQR(Controller):
 
     def _reset_impl(self, design: Design) -> None:
         if self.path == "fast":
-            # numba is imported when the controller is first used, not when it is built (a run
-            # builds its controllers in one process and may simulate them in another)
-            from ..core.kernels import ar_forecast_term
-            self._ar_forecast_term = ar_forecast_term
+            # the kernel is loaded when the controller is first used, not when it is built (a
+            # run builds its controllers in one process and may simulate them in another)
+            from ..core.aot import kernel
+            self._ar_forecast_term = kernel("ar_forecast_term")
         self.S = horizon_steps(self.horizon, design.Ts)
         self.gain = StructuredGain.design(design.disc.A_d, design.disc.B_d, design.disc.D_d,
                                           design.Q, design.R, self.S)

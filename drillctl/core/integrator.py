@@ -132,9 +132,10 @@ class HybridIntegrator:
         self.Q = np.ascontiguousarray(Q, dtype=float)
         self.fast = fast
         if fast:
-            # numba is imported on first use, not with the core (it also imports yaml)
-            from .kernels import DONE, advance_smooth
-            self._advance_smooth, self._DONE = advance_smooth, DONE
+            # compiled ahead of time, or numba's (imported on first use, not with the core)
+            from .aot import kernel
+            from .kernel_codes import DONE
+            self._advance_smooth, self._DONE = kernel("advance_smooth"), DONE
         self._cache: dict = {}
         self._kcache: dict = {}
 

@@ -2,7 +2,7 @@
 
 The first run after installation (or after kernels.py changed) compiles the kernels, about 5 s
 on a 2-core machine; later processes load the cache (about 0.4 s). The CLI says "compiling"
-when this returns False.
+when this returns False and no ahead-of-time build (:mod:`.aot`) is current.
 """
 from __future__ import annotations
 
@@ -12,10 +12,9 @@ import pickle
 from importlib import metadata
 from pathlib import Path
 
-__all__ = ["kernels_cached", "ENTRY_KERNELS"]
+from .aot import ENTRY_KERNELS
 
-#: the kernels the simulation calls directly (the others are compiled into them)
-ENTRY_KERNELS = ("ar_forecast_term", "advance_smooth")
+__all__ = ["kernels_cached", "ENTRY_KERNELS"]
 
 
 class _Stub:

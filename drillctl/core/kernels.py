@@ -11,7 +11,8 @@
   a node leaves its mode (an event) is handed back to the Python path, which locates it.
 
 ``cache=True`` stores the machine code next to this file, so only the first start of a fresh
-install pays the compilation.
+install pays the compilation; :mod:`.aot` compiles the two entry kernels ahead of time, and the
+simulation calls them through :func:`drillctl.core.aot.kernel`.
 """
 from __future__ import annotations
 
@@ -21,6 +22,7 @@ import numpy as np
 from numba import njit
 
 from .ar import RHO_TOL
+from .kernel_codes import DONE, EVENT, PARTIAL
 
 __all__ = ["ar_fit", "ar_forecast_term", "schur_cohn_within", "advance_smooth",
            "EVENT", "DONE", "PARTIAL"]
@@ -248,9 +250,6 @@ def ar_forecast_term(buf, l, n, cond_max, rho_max, beta, order_out, theta_out, c
 
 
 # ---- plant integrator -----------------------------------------------------------------------
-
-DONE, EVENT, PARTIAL = 0, 1, 2
-
 
 @njit(cache=True)
 def _slip_torques(om, modes, law, noise, t, out):

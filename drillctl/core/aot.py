@@ -1,0 +1,173 @@
+"""The compiled kernels a process uses: built ahead of time, or numba's just-in-time compilation.
+
+:mod:`.kernels` is compiled by numba when first called (about 5 s once after installation,
+then cached); loading that cache still costs every process ~0.3 s of CPU (importing numba and
+its implementations). :func:`build` (``drillctl compile``; ``make install`` runs it) compiles the
+same functions ahead of time (numba.pycc, for this machine's CPU, as the JIT does) into an
+extension module in ``core/__pycache__``, which a process loads in under a millisecond without
+importing numba. :func:`kernel` returns the ahead-of-time function when a current build is
+there and numba's otherwise: both compile the same source with the same LLVM for the same CPU,
+and give the same bits (``tests/test_aot.py`` runs every shipped scenario both ways).
+
+A build is current when its *stamp* matches: the sources it was compiled from (kernels.py, the
+constants it reads, this file, which holds the signatures), the numba and llvmlite it was
+compiled with, and the CPU (model and feature flags). A stale or missing build is ignored
+(numba's JIT serves) until ``drillctl compile`` runs again. ``DRILLCTL_NO_AOT=1`` ignores it too.
+Standard library only, but for :func:`build`.
+"""
+from __future__ import annotations
+
+import hashlib
+import importlib.machinery
+import importlib.util
+import os
+import platform
+import tempfile
+from functools import lru_cache
+from pathlib import Path
+from types import ModuleType
+from typing import Any, Callable
+
+__all__ = ["kernel", "which", "current_path", "build", "load", "stamp", "ENTRY_KERNELS", "AOT", "JIT"]
+
+#: the kernels the simulation calls (the others are compiled into them)
+ENTRY_KERNELS = ("ar_forecast_term", "advance_smooth")
+#: what :func:`which` says
+AOT, JIT = "ahead-of-time", "numba-jit"
+
+_HERE = Path(__file__).resolve().parent
+#: what the compiled code depends on besides the compiler: the kernels and what they import
+_SOURCES = ("kernels.py", "kernel_codes.py", "ar.py", "aot.py")
+
+
+def _cpu() -> bytes:
+    """The CPU's model and feature flags (the build targets this CPU's instructions)."""
+    try:
+        with open("/proc/cpuinfo", "rb") as fh:
+            return b"".join(line for line in fh if line.split(b":")[0].strip() in (b"model name", b"flags"))
+    except OSError:                               # not Linux
+        return f"{platform.machine()} {platform.processor()}".encode()
+
+
+def _compiler_versions() -> bytes:
+    out = []
+    for lib in ("numba", "llvmlite"):
+        spec = importlib.util.find_spec(lib)
+        if spec is None or spec.origin is None:
+            raise ImportError(lib)
+        out.append(Path(spec.origin).with_name("_version.py").read_bytes())
+    return b"\0".join(out)
+
+
+@lru_cache(maxsize=1)
+def stamp() -> str | None:
+    """What a current build was made from, hashed; None when numba is not installed."""
+    h = hashlib.sha256()
+    try:
+        for name in _SOURCES:
+            h.update(name.encode() + b"\0" + (_HERE / name).read_bytes() + b"\0")
+        h.update(_compiler_versions() + b"\0" + _cpu())
+    except (OSError, ImportError):
+        return None
+    return h.hexdigest()[:16]
+
+
+def _module_name(st: str) -> str:
+    return f"_kernels_{st}"
+
+
+def _folder() -> Path:
+    return _HERE / "__pycache__"
+
+
+def current_path() -> Path | None:
+    """The current build's file, when there is one (and ``DRILLCTL_NO_AOT`` is not set)."""
+    st = stamp()
+    if st is None or os.environ.get("DRILLCTL_NO_AOT"):
+        return None
+    path = _folder() / (_module_name(st) + importlib.machinery.EXTENSION_SUFFIXES[0])
+    return path if path.is_file() else None
+
+
+def load(path: Path) -> ModuleType | None:
+    """The build in ``path`` as a module (None when it cannot be loaded or lacks a kernel)."""
+    spec = importlib.util.spec_from_file_location(path.name.partition(".")[0], path)
+    try:
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+    except (ImportError, OSError):               # unreadable: numba's JIT serves
+        return None
+    return module if all(hasattr(module, n) for n in ENTRY_KERNELS) else None
+
+
+@lru_cache(maxsize=1)
+def _load() -> ModuleType | None:
+    path = current_path()
+    return None if path is None else load(path)
+
+
+def which() -> str:
+    """Which compiled kernels this process uses: :data:`AOT` or :data:`JIT`."""
+    return AOT if _load() is not None else JIT
+
+
+def kernel(name: str) -> Callable[..., Any]:
+    """The entry kernel ``name`` (one of :data:`ENTRY_KERNELS`): the ahead-of-time build's when
+    it is current, else numba's (compiled on its first call, or loaded from numba's cache)."""
+    module = _load()
+    if module is not None:
+        return getattr(module, name)
+    from . import kernels
+
+    return getattr(kernels, name)
+
+
+def _signatures() -> dict[str, Any]:
+    """The one specialisation of each entry kernel that the simulation calls (the JIT compiles
+    exactly these: ``tests/test_aot.py``); C-contiguous arrays, float64 and int64."""
+    from numba import types as T
+
+    f8, i8 = T.float64, T.int64
+    v, m, iv = T.Array(f8, 1, "C"), T.Array(f8, 2, "C"), T.Array(i8, 1, "C")
+    return {"ar_forecast_term": f8(m, i8, i8, f8, f8, m, iv, m, v),
+            "advance_smooth": T.Tuple((v, f8, f8, i8))(v, f8, f8, f8, m, m, iv, iv, m, f8, v, v, v, m, i8, f8)}
+
+
+def build(folder: Path | None = None) -> Path:
+    """Compile the entry kernels ahead of time into ``folder`` (default: where :func:`kernel`
+    looks) and return the file; builds of other stamps there are removed. Needs numba and a C
+    compiler; raises ``RuntimeError`` with the reason when it cannot build."""
+    st = stamp()
+    if st is None:
+        raise RuntimeError("numba is not installed")
+    folder = Path(folder) if folder is not None else _folder()
+    name = _module_name(st)
+    target = folder / (name + importlib.machinery.EXTENSION_SUFFIXES[0])
+    import warnings
+
+    from . import kernels
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")           # numba.pycc is marked for deprecation
+        from numba.pycc import CC
+
+        cc = CC(name)
+        cc.target_cpu = "host"                    # what numba's JIT compiles for
+        cc.verbose = False
+        for entry, sig in _signatures().items():
+            cc.export(entry, sig)(getattr(kernels, entry).py_func)
+        folder.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryDirectory(dir=folder, prefix=".aot-") as tmp:
+            cc.output_dir = tmp
+            try:
+                cc.compile()
+            except Exception as err:              # no C compiler, or numba cannot build here
+                raise RuntimeError(f"{type(err).__name__}: {err}") from err
+            built = [p for p in Path(tmp).iterdir() if p.name.startswith(name + ".")]
+            if len(built) != 1:
+                raise RuntimeError(f"numba.pycc wrote {[p.name for p in Path(tmp).iterdir()]}")
+            os.replace(built[0], target)
+    for old in folder.glob("_kernels_*"):
+        if old != target:
+            old.unlink(missing_ok=True)
+    return target
