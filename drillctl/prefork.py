@@ -23,13 +23,23 @@ from typing import Any, Iterator
 
 __all__ = ["terminate_executor", "can_fork", "die_with_parent", "Helper", "start", "take", "stop_all", "started",
            "start_run_helpers", "start_sweep_server", "sweep_server", "finish_multiprocessing", "cpu_count",
-           "FIGURES", "SIMULATOR", "SWEEP_SERVER"]
+           "FIGURES", "SIMULATOR", "SWEEP_SERVER", "HELPER_NICE"]
 
 # what the commands start, named (not imported: this module sits below them)
 FIGURES = "drillctl.figures.background:serve"          # draws a run's figures
 SIMULATOR = "drillctl.runner:serve_simulations"         # simulates a run's controllers
 # what a sweep's fork server imports: its own start (drillctl.sweep.server), what its workers run
 SWEEP_SERVER = ("drillctl.sweep.server", "drillctl.sweep.engines")
+
+#: the niceness of the ``drillctl run`` helper on the shorter path to the end, for good (an
+#: unprivileged process cannot lower it again; what it forks inherits it): the three processes
+#: need more CPU than 2 CPUs give while they start, and the one on the longer path should get it
+#: first. With numba's JIT (~0.3 s of CPU to load) that is the simulation, so the figure helper
+#: runs at this niceness; with kernels built ahead of time (:mod:`drillctl.core.aot`) it is the
+#: figure helper's matplotlib (~0.4 s of CPU), so the simulation helper does. Measured by hand,
+#: interleaved on 2 CPUs, both ways round for both kinds of kernels (docs/development.md); 5, 10
+#: and 19 alike.
+HELPER_NICE = 10
 
 _helpers: dict[str, "Helper"] = {}
 _server: dict[str, bool] = {}          # "started": the sweep's fork server was started for this command

@@ -130,7 +130,13 @@ def serve_simulations(conn) -> None:
     alone, as in one process), and answer ``("ok", traces)`` or ``("error", traceback text)``
     when the helper itself failed (a controller's failure is in its trace, as in
     :func:`run_controller`)."""
+    import os
+
+    from .core import aot
+
     try:
+        if aot.which() == aot.AOT:          # the figures are the longer path (prefork.HELPER_NICE)
+            os.nice(prefork.HELPER_NICE)
         warm_up_kernels()
         job = conn.recv()
         if job is None:

@@ -18,16 +18,15 @@ __all__ = ["serve", "TARGET"]
 
 #: what :func:`drillctl.prefork.start` runs
 TARGET = "drillctl.figures.background:serve"
-#: the helper's niceness, for good (an unprivileged process cannot lower it again; its drawers
-#: inherit it): while the run and the simulation helper start up they get the CPUs first, and when
-#: the figures are due the others wait for them, so the drawers still get whole CPUs. 0, 5, 10 and
-#: 19 measured by hand, interleaved on 2 CPUs: 5-19 alike, 0.03-0.05 s faster than 0
-NICE = 10
 
 
 def serve(conn) -> None:
     """The helper: import and warm up matplotlib, then draw the one job it is sent."""
-    os.nice(NICE)                       # the figures are drawn last (see NICE)
+    from ..core.aot import current_path
+    from ..prefork import HELPER_NICE
+
+    if current_path() is None:          # numba's JIT: the simulation is the longer path
+        os.nice(HELPER_NICE)
     from . import run as figrun
 
     figrun.warm_up()
