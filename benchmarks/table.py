@@ -87,7 +87,7 @@ def _paper(res: dict, row) -> None:
         row("numba first start: compile [s]", f"{jt['jit_compile_s']:.1f}", "", "",
             f"warm start: import numba + load the cache {jt['cache_load_s']:.2f} s "
             f"(import numba alone {jt['numba_import_s'] or float('nan'):.2f} s); drillctl compile "
-            f"{jt.get('aot_build_s', float('nan')):.1f} s, loading its build {jt.get('aot_load_s', float('nan')):.3f} s")
+            f"{jt.get('aot_build_s', float('nan')):.1f} s, loading its build {1e3 * jt.get('aot_load_s', float('nan')):.1f} ms")
 
 
 def render(res: dict, paper_call_us: float) -> str:
