@@ -135,12 +135,15 @@ def test_the_build_is_used_only_while_its_sources_compiler_and_cpu_are_the_same(
 
 
 def test_a_build_that_cannot_compile_says_why(tmp_path, monkeypatch):
-    """No C compiler (CC points at a program that fails): RuntimeError with the reason, nothing
-    left in the folder."""
+    """No C compiler (CC points at a program that fails), or a folder that cannot be written:
+    RuntimeError with the reason, nothing left in the folder."""
     monkeypatch.setenv("CC", "/bin/false")
     with pytest.raises(RuntimeError):
         aot.build(tmp_path / "b")
-    assert not any(p.name.startswith("_kernels_") for p in (tmp_path / "b").iterdir())
+    assert not any((tmp_path / "b").iterdir())
+    (tmp_path / "a file").write_text("")                    # a folder that cannot be made
+    with pytest.raises(RuntimeError, match="cannot write into"):
+        aot.build(tmp_path / "a file")
 
 
 @pytest.mark.skipif(aot.current_path() is None, reason="no current build (make install runs drillctl compile)")
@@ -166,3 +169,34 @@ def test_compile_check_says_whether_a_build_is_current():
                          timeout=60)
     assert res.returncode == (0 if aot.current_path() else 1), res.stdout + res.stderr
     assert ("ahead-of-time kernels: " + str(aot.current_path() or "none current")) in res.stdout
+
+
+def test_a_used_controller_and_a_running_environment_pickle_and_go_on_alike():
+    """The kernels are pickled by name (a build's functions cannot be pickled; numba's could):
+    an adaptive controller after a run, and the Gymnasium environment half-way through an
+    episode, come back from pickle with this process's kernels and go on exactly as the
+    originals do."""
+    import pickle
+
+    pytest.importorskip("gymnasium")
+    from drillctl.gym_env import DrillStringEnv
+
+    scn = load_scenario(ROOT / "scenarios" / "single_friction.yaml", ["duration=0.6"])
+    problem = scn.to_problem()
+    ctrl = next(c for c in scn.build_controllers() if c.name == "adaptive")
+    first = simulate(problem, ctrl)
+    again = pickle.loads(pickle.dumps(ctrl))
+    assert again._ar_forecast_term is aot.kernel("ar_forecast_term")
+    np.testing.assert_array_equal(simulate(problem, again).u, first.u)
+
+    env = DrillStringEnv(ROOT / "scenarios" / "single_friction.yaml", ["duration=0.6"])
+    env.reset(seed=1)
+    u = np.array([60.0])
+    for _ in range(30):
+        env.step(u)
+    copy = pickle.loads(pickle.dumps(env))
+    assert copy.integ._advance_smooth is aot.kernel("advance_smooth")
+    for _ in range(30):
+        a, b = env.step(u), copy.step(u)
+        np.testing.assert_array_equal(a[0], b[0])
+        assert a[1:4] == b[1:4]

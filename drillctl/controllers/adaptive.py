@@ -68,6 +68,16 @@ class AdaptiveLQR(Controller):
         # plain floats: one compiled specialisation of the kernel serves every scenario
         self.cond_max, self.rho_max = float(cond_max), float(rho_max)
 
+    def __getstate__(self) -> dict:
+        from ..core.aot import picklable
+
+        return picklable(self.__dict__)       # the kernel by name (a used controller pickles)
+
+    def __setstate__(self, state: dict) -> None:
+        from ..core.aot import unpickled
+
+        self.__dict__.update(unpickled(state))
+
     def _reset_impl(self, design: Design) -> None:
         if self.path == "fast":
             # the kernel is loaded when the controller is first used, not when it is built (a

@@ -28,7 +28,7 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any, Callable
 
-__all__ = ["kernel", "which", "current_path", "build", "load", "stamp", "ENTRY_KERNELS", "AOT", "JIT"]
+__all__ = ["kernel", "which", "current_path", "build", "load", "stamp", "picklable", "unpickled", "ENTRY_KERNELS", "AOT", "JIT"]
 
 #: the kernels the simulation calls (the others are compiled into them)
 ENTRY_KERNELS = ("ar_forecast_term", "advance_smooth")
@@ -122,6 +122,23 @@ def kernel(name: str) -> Callable[..., Any]:
     return getattr(kernels, name)
 
 
+class _ByName(str):
+    """An entry kernel in a pickled object's state: fetched again by name where it is unpickled
+    (a build's function belongs to a module loaded from a path, which pickle cannot name; the
+    other process may use the other kind of kernels)."""
+
+
+def picklable(state: dict[str, Any]) -> dict[str, Any]:
+    """An object's ``__dict__`` for ``__getstate__``: the entry kernels in it by name."""
+    return {k: _ByName(v.__name__) if getattr(v, "__name__", None) in ENTRY_KERNELS and v is kernel(v.__name__)
+            else v for k, v in state.items()}
+
+
+def unpickled(state: dict[str, Any]) -> dict[str, Any]:
+    """The inverse of :func:`picklable`, for ``__setstate__``: the kernels of this process."""
+    return {k: kernel(v) if isinstance(v, _ByName) else v for k, v in state.items()}
+
+
 def _signatures() -> dict[str, Any]:
     """The one specialisation of each entry kernel that the simulation calls (the JIT compiles
     exactly these: ``tests/test_aot.py``); C-contiguous arrays, float64 and int64."""
@@ -141,8 +158,21 @@ def build(folder: Path | None = None) -> Path:
     if st is None:
         raise RuntimeError("numba is not installed")
     folder = Path(folder) if folder is not None else _folder()
-    name = _module_name(st)
-    target = folder / (name + importlib.machinery.EXTENSION_SUFFIXES[0])
+    target = folder / (_module_name(st) + importlib.machinery.EXTENSION_SUFFIXES[0])
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryDirectory(dir=folder, prefix=".aot-") as tmp:
+            os.replace(_compile(_module_name(st), Path(tmp)), target)     # whole, or not at all
+        for old in folder.glob("_kernels_*"):
+            if old != target:
+                old.unlink(missing_ok=True)
+    except OSError as err:
+        raise RuntimeError(f"cannot write into {folder}: {err}") from err
+    return target
+
+
+def _compile(name: str, tmp: Path) -> Path:
+    """numba.pycc's build of the entry kernels as the module ``name``, in ``tmp``."""
     import warnings
 
     from . import kernels
@@ -154,20 +184,14 @@ def build(folder: Path | None = None) -> Path:
         cc = CC(name)
         cc.target_cpu = "host"                    # what numba's JIT compiles for
         cc.verbose = False
+        cc.output_dir = str(tmp)
         for entry, sig in _signatures().items():
             cc.export(entry, sig)(getattr(kernels, entry).py_func)
-        folder.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryDirectory(dir=folder, prefix=".aot-") as tmp:
-            cc.output_dir = tmp
-            try:
-                cc.compile()
-            except Exception as err:              # no C compiler, or numba cannot build here
-                raise RuntimeError(f"{type(err).__name__}: {err}") from err
-            built = [p for p in Path(tmp).iterdir() if p.name.startswith(name + ".")]
-            if len(built) != 1:
-                raise RuntimeError(f"numba.pycc wrote {[p.name for p in Path(tmp).iterdir()]}")
-            os.replace(built[0], target)
-    for old in folder.glob("_kernels_*"):
-        if old != target:
-            old.unlink(missing_ok=True)
-    return target
+        try:
+            cc.compile()
+        except Exception as err:                  # no C compiler, or numba cannot build here
+            raise RuntimeError(f"{type(err).__name__}: {err}") from err
+    built = [p for p in tmp.iterdir() if p.name.startswith(name + ".")]
+    if len(built) != 1:
+        raise RuntimeError(f"numba.pycc wrote {sorted(p.name for p in tmp.iterdir())}")
+    return built[0]

@@ -139,6 +139,16 @@ class HybridIntegrator:
         self._cache: dict = {}
         self._kcache: dict = {}
 
+    def __getstate__(self) -> dict:
+        from .aot import picklable
+
+        return picklable(self.__dict__)       # the kernel by name (see aot.picklable)
+
+    def __setstate__(self, state: dict) -> None:
+        from .aot import unpickled
+
+        self.__dict__.update(unpickled(state))
+
     # ---- public API -------------------------------------------------------------------
     def initial_state(self, x0: np.ndarray, laws: tuple[FrictionLaw, ...]) -> PlantState:
         x0 = np.asarray(x0, dtype=float).copy()
