@@ -117,9 +117,20 @@ def test_the_build_is_used_only_while_its_sources_compiler_and_cpu_are_the_same(
         m.setenv("DRILLCTL_NO_AOT", "1")
         assert aot.current_path() is None
     with monkeypatch.context() as m:
+        m.setenv("NUMBA_DISABLE_JIT", "1")                  # the kernels' Python code, asked for
+        assert aot.current_path() is None
+    with monkeypatch.context() as m:
         m.setattr(aot, "_cpu", lambda: b"model name : another CPU\nflags : sse2\n")
         aot.stamp.cache_clear()
         assert aot.current_path() is None
+    with monkeypatch.context() as m:
+        m.setenv("NUMBA_OPT", "0")                          # numba would compile other code
+        aot.stamp.cache_clear()
+        assert aot.current_path() is None
+        m.setenv("NUMBA_CACHE_DIR", "/elsewhere")           # where its cache lives changes nothing
+        m.delenv("NUMBA_OPT")
+        aot.stamp.cache_clear()
+        assert aot.current_path() == path
     aot.stamp.cache_clear()
     assert aot.current_path() == path
 

@@ -11,8 +11,10 @@ and give the same bits (``tests/test_aot.py`` runs every shipped scenario both w
 
 A build is current when its *stamp* matches: the sources it was compiled from (kernels.py, the
 constants it reads, this file, which holds the signatures), the numba and llvmlite it was
-compiled with, and the CPU (model and feature flags). A stale or missing build is ignored
-(numba's JIT serves) until ``drillctl compile`` runs again. ``DRILLCTL_NO_AOT=1`` ignores it too.
+compiled with, numba's settings in the environment (``NUMBA_OPT``, ``NUMBA_CPU_NAME``, ...) and
+the CPU (model and feature flags). A stale or missing build is ignored (numba's JIT serves)
+until ``drillctl compile`` runs again. ``DRILLCTL_NO_AOT=1`` ignores it too, and so does
+``NUMBA_DISABLE_JIT=1`` (which runs the kernels' Python code).
 Standard library only, but for :func:`build`.
 """
 from __future__ import annotations
@@ -49,6 +51,13 @@ def _cpu() -> bytes:
         return f"{platform.machine()} {platform.processor()}".encode()
 
 
+def _numba_settings() -> bytes:
+    """numba's settings from the environment (NUMBA_OPT, NUMBA_CPU_NAME, ...: they change what it
+    compiles), but where its cache lives."""
+    return repr(sorted((k, v) for k, v in os.environ.items()
+                       if k.startswith("NUMBA_") and k != "NUMBA_CACHE_DIR")).encode()
+
+
 def _compiler_versions() -> bytes:
     out = []
     for lib in ("numba", "llvmlite"):
@@ -66,7 +75,7 @@ def stamp() -> str | None:
     try:
         for name in _SOURCES:
             h.update(name.encode() + b"\0" + (_HERE / name).read_bytes() + b"\0")
-        h.update(_compiler_versions() + b"\0" + _cpu())
+        h.update(_compiler_versions() + b"\0" + _numba_settings() + b"\0" + _cpu())
     except (OSError, ImportError):
         return None
     return h.hexdigest()[:16]
@@ -81,9 +90,10 @@ def _folder() -> Path:
 
 
 def current_path() -> Path | None:
-    """The current build's file, when there is one (and ``DRILLCTL_NO_AOT`` is not set)."""
+    """The current build's file, when there is one (and neither ``DRILLCTL_NO_AOT`` nor
+    ``NUMBA_DISABLE_JIT``, which asks for the kernels' Python code, is set)."""
     st = stamp()
-    if st is None or os.environ.get("DRILLCTL_NO_AOT"):
+    if st is None or any(os.environ.get(v, "0") not in ("", "0") for v in ("DRILLCTL_NO_AOT", "NUMBA_DISABLE_JIT")):
         return None
     path = _folder() / (_module_name(st) + importlib.machinery.EXTENSION_SUFFIXES[0])
     return path if path.is_file() else None
