@@ -12,7 +12,7 @@ from .errors import InputError
 
 __all__ = ["register", "print_run"]
 
-EXIT_FAILED, EXIT_BAD_INPUT = 1, 2
+EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 1, 2, 130
 
 
 def _format_table(rows) -> str:
@@ -128,29 +128,45 @@ def league(scenarios: Optional[List[Path]] = typer.Argument(None, metavar="[SCEN
 
 
 def compile_kernels(force: bool = typer.Option(False, "--force", "-f", help="Compile again even when the build is current."),
-                    check: bool = typer.Option(False, "--check", help="Only say whether a current build is there (exit 1 if not).")):
+                    check: bool = typer.Option(False, "--check", help="Only say whether a current build is there (exit 1 if not)."),
+                    quiet: bool = typer.Option(False, "--quiet", "-q", help="Print nothing but errors.")):
     """Compile the simulation kernels ahead of time for this machine's CPU (numba.pycc; a C
     compiler is needed): every later run, sweep worker and test then starts without importing
     numba (~0.3 s of CPU less a process), with the same numbers to the bit. Without a build,
     numba compiles the kernels on first use and loads its cache in each process. The build is
     ignored once kernels.py, numba or the CPU change; run this again then. Exit 1 when it cannot
     build (runs still work)."""
-    import time
-
     from .core import aot
 
     path = aot.current_path()
     if check or (path is not None and not force):
-        typer.echo(f"ahead-of-time kernels: {path if path else 'none current (runs use numba-jit)'}")
-        raise typer.Exit(0 if path else EXIT_FAILED)
-    typer.echo("compiling the numerical kernels ahead of time (about 5 s) ...", err=True)
+        ok = path is not None and aot.verify(path)
+        if check or ok:
+            if not quiet or not ok:
+                typer.echo(f"ahead-of-time kernels: {path if ok else 'none current (runs use numba-jit)'}")
+            raise typer.Exit(0 if ok else EXIT_FAILED)
+        typer.echo(f"{path} does not load: compiling again", err=True)
+    _compile(quiet)
+
+
+def _compile(quiet: bool) -> None:
+    import time
+
+    from .core import aot
+
+    if not quiet:
+        typer.echo("compiling the numerical kernels ahead of time (about 5 s) ...", err=True)
     start = time.perf_counter()
     try:
         path = aot.build()
     except RuntimeError as err:
         typer.echo(f"cannot compile ahead of time: {err}\nruns use numba's JIT (and its cache) instead", err=True)
         raise typer.Exit(EXIT_FAILED)
-    typer.echo(f"compiled in {time.perf_counter() - start:.1f} s: {path}")
+    except KeyboardInterrupt:
+        typer.echo("\ninterrupted: nothing changed (a build that was there is kept)", err=True)
+        raise typer.Exit(EXIT_INTERRUPTED)
+    if not quiet:
+        typer.echo(f"compiled in {time.perf_counter() - start:.1f} s: {path}")
 
 
 def register(app: typer.Typer) -> None:

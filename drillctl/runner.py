@@ -26,7 +26,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from .scenario import Scenario      # not imported at run time: the simulation helper imports this module
 
 __all__ = ["RunResult", "run_scenario", "run_controller", "root_attrs", "scenario_of", "warm_up_kernels",
-           "serve_simulations"]
+           "kernels_of", "serve_simulations"]
 
 
 def warm_up_kernels() -> None:
@@ -247,15 +247,15 @@ def _run_into(staging: Path, scn: Scenario, problem: Problem, controllers: list[
         import threading
         threading.Thread(target=helper.send, args=(job,), daemon=True).start()
     from .atomic import write_json_atomic
-    from .core.aot import which
     from .io.rows import write_csv
     from .io.summary import summary_rows
     from .io.traces import write_traces
     from .provenance import record
 
     attrs = root_attrs(scn)
-    prov = record(attrs["scenario_yaml"], overrides, scenario=scn.name, seed=scn.noise.seed, kernels=which(),
-                  warnings=scn.warnings(), controllers={k: v.status for k, v in traces.items()},
+    prov = record(attrs["scenario_yaml"], overrides, scenario=scn.name, seed=scn.noise.seed,
+                  kernels=kernels_of(traces), warnings=scn.warnings(),
+                  controllers={k: v.status for k, v in traces.items()},
                   paper_comparison=("omitted: the scenario was changed by --set" if overrides
                                     else "shown" if scn.paper else "none"))
     write_traces(staging / "traces.h5", traces, problem.plant, problem.friction_bodies,
@@ -267,6 +267,12 @@ def _run_into(staging: Path, scn: Scenario, problem: Problem, controllers: list[
         names += _figures(job, helper if drawing else None)
     write_json_atomic(staging / "run.json", {**prov, "files": names + ["run.json"]})
     return names, rows, traces
+
+
+def kernels_of(traces: dict[str, Trace]) -> str:
+    """Which compiled kernels computed ``traces`` (where they were simulated; see
+    :attr:`Trace.kernels`), for the provenance: one name, or several joined by ", "."""
+    return ", ".join(sorted({tr.kernels for tr in traces.values() if tr.kernels}))
 
 
 def _import_writers() -> None:

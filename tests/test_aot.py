@@ -4,6 +4,7 @@ specialisation the simulation calls, a build that no longer matches its sources,
 CPU is not used, and a run records which kernels computed it."""
 from __future__ import annotations
 
+import importlib.machinery
 import json
 import os
 import shutil
@@ -35,21 +36,73 @@ def _can_build() -> bool:
 needs_compiler = pytest.mark.skipif(not _can_build(), reason="no C compiler or no Python headers: numba.pycc cannot build")
 
 
+_BUILD = """
+import sys
+from pathlib import Path
+from drillctl.core import aot
+aot._HERE = Path(sys.argv[1])
+print(aot.build(Path(sys.argv[1]) / "__pycache__"))
+"""
+
+
 @pytest.fixture(scope="module")
 def built(tmp_path_factory):
-    """A copy of the kernels' sources in a folder of its own, with a build beside it (the
-    layout of ``drillctl/core``); ``aot`` reads that folder while the fixture is used."""
-    here = tmp_path_factory.mktemp("core")
+    """A copy of the kernels' sources in a folder of its own (the layout of ``drillctl/core``)
+    and a build beside it, made by another process with a $TMPDIR of its own; in the build's
+    folder beforehand: the working folder of a build killed two hours ago and of one running
+    now, a build of other sources for this environment and one for another environment.
+    Returns (folder, build, $TMPDIR, those four)."""
+    import time
+
+    here, tmp = tmp_path_factory.mktemp("core"), tmp_path_factory.mktemp("tmpdir")
     for name in set(aot._SOURCES) | set(_compiled_from()):
         shutil.copy(aot._HERE / name, here / name)
-    path = aot.build(here / "__pycache__")
-    return here, path
+    cache = here / "__pycache__"
+    cache.mkdir()
+    _, env = _stamp_of(here).split("_")
+    suffix = importlib.machinery.EXTENSION_SUFFIXES[0]
+    before = {"killed": cache / ".aot-killed", "running": cache / ".aot-running",
+              "stale": cache / f"_kernels_000000000000_{env}{suffix}", "other": cache / f"_kernels_000000000000_{'1' * 12}{suffix}"}
+    for name, p in before.items():
+        p.mkdir() if name in ("killed", "running") else p.write_bytes(b"")
+    os.utime(before["killed"], (time.time() - 7200,) * 2)
+    res = subprocess.run([sys.executable, "-c", _BUILD, str(here)], capture_output=True, text=True, timeout=300,
+                         env={**os.environ, "TMPDIR": str(tmp)})
+    assert res.returncode == 0, res.stderr
+    return here, Path(res.stdout.strip().splitlines()[-1]), tmp, before
+
+
+def _stamp_of(folder: Path) -> str:
+    saved = aot._HERE
+    aot._HERE = folder
+    aot.stamp.cache_clear()
+    try:
+        return aot.stamp()
+    finally:
+        aot._HERE = saved
+        aot.stamp.cache_clear()
+
+
+@needs_compiler
+def test_a_build_leaves_only_itself_and_what_is_not_its_own(built):
+    """The build is placed whole and loads; numba.pycc's temporary files went into the build's
+    own working folder ($TMPDIR is empty); a killed build's working folder is removed, a running
+    one's kept; this environment's build of other sources is removed, another environment's kept."""
+    here, path, tmp, before = built
+    assert path.parent == here / "__pycache__" and aot.verify(path)
+    assert list(tmp.iterdir()) == []
+    assert not before["killed"].exists() and before["running"].exists()
+    assert not before["stale"].exists() and before["other"].exists()
+    truncated = here / "truncated" / path.name
+    truncated.parent.mkdir()
+    truncated.write_bytes(path.read_bytes()[:1000])
+    assert not aot.verify(truncated)                        # it would crash a process that loads it
 
 
 @pytest.fixture
 def in_folder(built, monkeypatch):
     """``aot`` looks for its sources and builds in the fixture's folder."""
-    here, _ = built
+    here = built[0]
     monkeypatch.setattr(aot, "_HERE", here)
     monkeypatch.delenv("DRILLCTL_NO_AOT", raising=False)
     aot.stamp.cache_clear(), aot._load.cache_clear()
@@ -176,10 +229,40 @@ def test_a_run_records_which_kernels_computed_it_and_both_give_the_same_files(tm
 
 
 def test_compile_check_says_whether_a_build_is_current():
-    res = subprocess.run([sys.executable, "-m", "drillctl", "compile", "--check"], capture_output=True, text=True,
-                         timeout=60)
+    """``--check`` names the installed build (exit 0) when there is one, and says none (exit 1)
+    where a build is not to be used."""
+    def check(**env):
+        return subprocess.run([sys.executable, "-m", "drillctl", "compile", "--check"], capture_output=True,
+                              text=True, timeout=60, env={**os.environ, **env})
+
+    res = check()
     assert res.returncode == (0 if aot.current_path() else 1), res.stdout + res.stderr
     assert ("ahead-of-time kernels: " + str(aot.current_path() or "none current")) in res.stdout
+    off = check(DRILLCTL_NO_AOT="1")
+    assert off.returncode == 1 and "none current (runs use numba-jit)" in off.stdout, off.stdout + off.stderr
+
+
+def test_the_kernels_recorded_are_those_of_the_process_that_simulated(tmp_path, monkeypatch):
+    """A trace carries the kernels of the process that computed it, and a sweep point's
+    point.json says those, not the kernels of the process that writes it (with Dask, the client)."""
+    from drillctl.sweep import load_study, plan_sweep
+    from drillctl.sweep.point import PointTask, compute_point, write_point
+
+    assert simulate(load_scenario(SCENARIOS[0], ["duration=0.1"]).to_problem(),
+                    load_scenario(SCENARIOS[0]).build_controllers()[0]).kernels == aot.which()
+    sweep = tmp_path / "s.yaml"
+    sweep.write_text(json.dumps({"kind": "sweep", "name": "k", "base": str(ROOT / "scenarios" / "single_friction.yaml"),
+                                 "controllers": ["lqg"], "set": {"duration": 0.2},
+                                 "grid": [{"name": "g", "path": "noise.variance", "values": [0.0]}]}))
+    plan = plan_sweep(load_study(sweep), tmp_path / "out")
+    task = PointTask.of(plan, plan.points[0])
+    saved = aot._load
+    monkeypatch.setattr(aot, "_load", lambda: None)        # computed with numba's JIT ...
+    outcome = compute_point(task)
+    monkeypatch.setattr(aot, "_load", saved)               # ... written where the build is used
+    write_point(tmp_path / "out", task, outcome)
+    meta = json.loads(next((tmp_path / "out").rglob("point.json")).read_text())
+    assert meta["kernels"] == aot.JIT
 
 
 def test_a_used_controller_and_a_running_environment_pickle_and_go_on_alike():
@@ -211,3 +294,33 @@ def test_a_used_controller_and_a_running_environment_pickle_and_go_on_alike():
         a, b = env.step(u), copy.step(u)
         np.testing.assert_array_equal(a[0], b[0])
         assert a[1:4] == b[1:4]
+
+
+_UNPICKLE = """
+import pickle, sys
+import numpy as np
+from drillctl.core import aot
+from drillctl.core.simulate import simulate
+from drillctl.scenario import load_scenario
+ctrl = pickle.loads(sys.stdin.buffer.read())
+problem = load_scenario(sys.argv[1], ["duration=0.6"]).to_problem()
+print(ctrl._ar_forecast_term is aot.kernel("ar_forecast_term"), aot.which())
+np.save(sys.stdout.buffer, simulate(problem, ctrl).u)
+"""
+
+
+def test_a_controller_pickled_here_simulates_alike_in_a_process_with_the_other_kernels():
+    import io
+    import pickle
+
+    path = ROOT / "scenarios" / "single_friction.yaml"
+    scn = load_scenario(path, ["duration=0.6"])
+    ctrl = next(c for c in scn.build_controllers() if c.name == "adaptive")
+    u = simulate(scn.to_problem(), ctrl).u
+    other = {"DRILLCTL_NO_AOT": "1"} if aot.which() == aot.AOT else {}
+    res = subprocess.run([sys.executable, "-c", _UNPICKLE, str(path)], input=pickle.dumps(ctrl), capture_output=True,
+                         timeout=300, env={**os.environ, **other})
+    assert res.returncode == 0, res.stderr.decode()
+    head, _, data = res.stdout.partition(b"\n")
+    assert head.decode().split() == ["True", aot.JIT]
+    np.testing.assert_array_equal(np.load(io.BytesIO(data)), u)

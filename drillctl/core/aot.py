@@ -11,8 +11,8 @@ and give the same bits (``tests/test_aot.py`` runs every shipped scenario both w
 
 A build is current when its *stamp* matches: the sources it was compiled from (kernels.py, the
 constants it reads, this file, which holds the signatures), the numba and llvmlite it was
-compiled with, numba's settings in the environment (``NUMBA_OPT``, ``NUMBA_CPU_NAME``, ...) and
-the CPU (model and feature flags). A stale or missing build is ignored (numba's JIT serves)
+compiled with and the numpy whose headers it includes, numba's settings in the environment
+(``NUMBA_OPT``, ``NUMBA_CPU_NAME``, ...) and the CPU (model and features). A stale or missing build is ignored (numba's JIT serves)
 until ``drillctl compile`` runs again. ``DRILLCTL_NO_AOT=1`` ignores it too, and so does
 ``NUMBA_DISABLE_JIT=1`` (which runs the kernels' Python code).
 Standard library only, but for :func:`build`.
@@ -30,7 +30,8 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any, Callable
 
-__all__ = ["kernel", "which", "current_path", "build", "load", "stamp", "picklable", "unpickled", "ENTRY_KERNELS", "AOT", "JIT"]
+__all__ = ["kernel", "which", "current_path", "build", "load", "verify", "stamp", "picklable", "unpickled",
+           "ENTRY_KERNELS", "AOT", "JIT"]
 
 #: the kernels the simulation calls (the others are compiled into them)
 ENTRY_KERNELS = ("ar_forecast_term", "advance_smooth")
@@ -42,13 +43,24 @@ _HERE = Path(__file__).resolve().parent
 _SOURCES = ("kernels.py", "kernel_codes.py", "ar.py", "aot.py")
 
 
+#: the lines of /proc/cpuinfo that name the CPU's model and instructions (x86, then ARM)
+_CPU_KEYS = (b"vendor_id", b"model name", b"flags", b"CPU implementer", b"CPU architecture",
+             b"CPU variant", b"CPU part", b"Features")
+
+
 def _cpu() -> bytes:
-    """The CPU's model and feature flags (the build targets this CPU's instructions)."""
+    """The CPU's model and features, of its first core (the build targets its instructions)."""
+    out = [f"{platform.machine()} {platform.processor()}".encode()]
     try:
         with open("/proc/cpuinfo", "rb") as fh:
-            return b"".join(line for line in fh if line.split(b":")[0].strip() in (b"model name", b"flags"))
-    except OSError:                               # not Linux
-        return f"{platform.machine()} {platform.processor()}".encode()
+            for line in fh:
+                if not line.strip() and len(out) > 1:      # the end of the first core
+                    break
+                if line.split(b":")[0].strip() in _CPU_KEYS:
+                    out.append(line)
+    except OSError:                               # not Linux: the machine's name only
+        pass
+    return b"".join(out)
 
 
 def _numba_settings() -> bytes:
@@ -58,27 +70,29 @@ def _numba_settings() -> bytes:
                        if k.startswith("NUMBA_") and k != "NUMBA_CACHE_DIR")).encode()
 
 
-def _compiler_versions() -> bytes:
+def _library_versions() -> bytes:
+    """The version files of the compilers and of numpy (whose headers the build includes)."""
     out = []
-    for lib in ("numba", "llvmlite"):
+    for lib, file in (("numba", "_version.py"), ("llvmlite", "_version.py"), ("numpy", "version.py")):
         spec = importlib.util.find_spec(lib)
         if spec is None or spec.origin is None:
             raise ImportError(lib)
-        out.append(Path(spec.origin).with_name("_version.py").read_bytes())
+        out.append(Path(spec.origin).with_name(file).read_bytes())
     return b"\0".join(out)
 
 
 @lru_cache(maxsize=1)
 def stamp() -> str | None:
-    """What a current build was made from, hashed; None when numba is not installed."""
-    h = hashlib.sha256()
+    """What a current build was made from, hashed: ``<sources>_<environment>`` (the sources it
+    compiles; the libraries, numba's settings and the CPU); None when numba is not installed."""
+    src, env = hashlib.sha256(), hashlib.sha256()
     try:
         for name in _SOURCES:
-            h.update(name.encode() + b"\0" + (_HERE / name).read_bytes() + b"\0")
-        h.update(_compiler_versions() + b"\0" + _numba_settings() + b"\0" + _cpu())
+            src.update(name.encode() + b"\0" + (_HERE / name).read_bytes() + b"\0")
+        env.update(_library_versions() + b"\0" + _numba_settings() + b"\0" + _cpu())
     except (OSError, ImportError):
         return None
-    return h.hexdigest()[:16]
+    return f"{src.hexdigest()[:12]}_{env.hexdigest()[:12]}"
 
 
 def _module_name(st: str) -> str:
@@ -108,6 +122,24 @@ def load(path: Path) -> ModuleType | None:
     except (ImportError, OSError):               # unreadable: numba's JIT serves
         return None
     return module if all(hasattr(module, n) for n in ENTRY_KERNELS) else None
+
+
+_LOADS = ("import importlib.util as u, sys; s = u.spec_from_file_location(sys.argv[2], sys.argv[1]); "
+          "m = u.module_from_spec(s); s.loader.exec_module(m); sys.exit(any(not hasattr(m, n) for n in sys.argv[3:]))")
+
+
+def verify(path: Path) -> bool:
+    """Whether the build in ``path`` loads and holds the kernels, tried in a process of its own
+    (a damaged file crashes the process that loads it: a bus error, not an exception)."""
+    import subprocess
+    import sys
+
+    try:
+        res = subprocess.run([sys.executable, "-c", _LOADS, str(path), path.name.partition(".")[0], *ENTRY_KERNELS],
+                             capture_output=True, timeout=120)
+    except (OSError, subprocess.SubprocessError):
+        return False
+    return res.returncode == 0
 
 
 @lru_cache(maxsize=1)
@@ -162,18 +194,28 @@ def _signatures() -> dict[str, Any]:
 
 def build(folder: Path | None = None) -> Path:
     """Compile the entry kernels ahead of time into ``folder`` (default: where :func:`kernel`
-    looks) and return the file; builds of other stamps there are removed. Needs numba and a C
+    looks) and return the file, placed whole once it loads; this environment's builds of other
+    sources there are removed (other Pythons', numbas' and CPUs' are kept). Needs numba and a C
     compiler; raises ``RuntimeError`` with the reason when it cannot build."""
     st = stamp()
     if st is None:
         raise RuntimeError("numba is not installed")
+    if os.environ.get("NUMBA_DISABLE_JIT", "0") not in ("", "0"):
+        raise RuntimeError("NUMBA_DISABLE_JIT is set: numba compiles nothing")
     folder = Path(folder) if folder is not None else _folder()
-    target = folder / (_module_name(st) + importlib.machinery.EXTENSION_SUFFIXES[0])
+    suffix = importlib.machinery.EXTENSION_SUFFIXES[0]
+    target = folder / (_module_name(st) + suffix)
     try:
         folder.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryDirectory(dir=folder, prefix=".aot-") as tmp:
-            os.replace(_compile(_module_name(st), Path(tmp)), target)     # whole, or not at all
-        for old in folder.glob("_kernels_*"):
+        _remove_stale_tmp(folder)
+        with tempfile.TemporaryDirectory(dir=folder, prefix=_TMP_PREFIX) as tmp:
+            built = _compile(_module_name(st), Path(tmp))
+            with open(built, "rb") as fh:
+                os.fsync(fh.fileno())
+            if not verify(built):
+                raise RuntimeError(f"numba.pycc's build {built.name} does not load")
+            os.replace(built, target)                               # whole, or not at all
+        for old in folder.glob(f"_kernels_*_{st.partition('_')[2]}{suffix}"):
             if old != target:
                 old.unlink(missing_ok=True)
     except OSError as err:
@@ -181,8 +223,34 @@ def build(folder: Path | None = None) -> Path:
     return target
 
 
+_TMP_PREFIX = ".aot-"
+
+
+def _remove_stale_tmp(folder: Path, hours: float = 1.0) -> None:
+    """Remove the working folders of builds killed more than ``hours`` ago (a build running now
+    keeps its own)."""
+    import shutil
+    import time
+
+    for old in folder.glob(_TMP_PREFIX + "*"):
+        try:
+            if time.time() - old.stat().st_mtime > 3600 * hours:
+                shutil.rmtree(old, ignore_errors=True)
+        except OSError:
+            pass
+
+
 def _compile(name: str, tmp: Path) -> Path:
-    """numba.pycc's build of the entry kernels as the module ``name``, in ``tmp``."""
+    """numba.pycc's build of the entry kernels as the module ``name``, in ``tmp`` (its own
+    temporary files too: numba.pycc leaves some behind)."""
+    saved, tempfile.tempdir = tempfile.tempdir, str(tmp)
+    try:
+        return _compile_in(name, tmp)
+    finally:
+        tempfile.tempdir = saved
+
+
+def _compile_in(name: str, tmp: Path) -> Path:
     import warnings
 
     from . import kernels
@@ -191,17 +259,24 @@ def _compile(name: str, tmp: Path) -> Path:
         warnings.simplefilter("ignore")           # numba.pycc is marked for deprecation
         from numba.pycc import CC
 
-        cc = CC(name)
-        cc.target_cpu = "host"                    # what numba's JIT compiles for
-        cc.verbose = False
-        cc.output_dir = str(tmp)
-        for entry, sig in _signatures().items():
-            cc.export(entry, sig)(getattr(kernels, entry).py_func)
         try:
+            cc = CC(name)                         # checks the C compiler
+            cc.target_cpu = "host"                # what numba's JIT compiles for
+            cc.verbose = False
+            cc.output_dir = str(tmp)
+            for entry, sig in _signatures().items():
+                dispatcher = getattr(kernels, entry)
+                extra = {k: v for k, v in dispatcher.targetoptions.items()
+                         if (k, v) not in (("nopython", True), ("boundscheck", None))}
+                if extra:                         # fastmath, error_model, ...: pycc would drop them
+                    raise RuntimeError(f"{entry} has options numba.pycc does not apply: {extra}")
+                cc.export(entry, sig)(dispatcher.py_func)
             cc.compile()
+        except RuntimeError:
+            raise
         except Exception as err:                  # no C compiler, or numba cannot build here
             raise RuntimeError(f"{type(err).__name__}: {err}") from err
-    built = [p for p in tmp.iterdir() if p.name.startswith(name + ".")]
+    built = [p for p in tmp.iterdir() if p.name.startswith(name + ".") and p.is_file()]
     if len(built) != 1:
         raise RuntimeError(f"numba.pycc wrote {sorted(p.name for p in tmp.iterdir())}")
     return built[0]

@@ -150,6 +150,8 @@ class Trace:
         −1 backwards; see :mod:`drillctl.core.friction`).
     status : ``ok``, ``diverged`` (stopped early), or a failure recorded by the caller.
     message : why the status is not ``ok``.
+    kernels : which compiled kernels the process that simulated used
+        (:func:`drillctl.core.aot.which`); empty when nothing was simulated.
     """
 
     t: np.ndarray
@@ -165,6 +167,7 @@ class Trace:
     status: str = "ok"
     message: str = ""
     modes: np.ndarray | None = None
+    kernels: str = ""
 
     @classmethod
     def empty(cls, n_states: int, m: int, status: str, message: str) -> "Trace":
@@ -207,8 +210,10 @@ class _Recorder:
         """The trace of samples 0..``last``."""
         sl = slice(0, last + 1)
         cut = {n: getattr(self, n)[sl] for n in ("t", "x", "eps", "u", "f", "Jx", "Eu", "ctrl_ns", "modes")}
+        from .aot import which
+
         return Trace(**cut, info={k: v[sl] for k, v in self.info.items()}, events=events,
-                     status=status, message=message)
+                     status=status, message=message, kernels=which())
 
 
 def _divergence(u: float, x: np.ndarray, eps: np.ndarray, t: float) -> str:

@@ -16,10 +16,9 @@ from typing import Any, Iterable
 
 from .. import __version__
 from ..atomic import write_json_atomic
-from ..core.aot import which
 from ..core.simulate import Trace
 from ..provenance import code_fingerprint, code_version
-from ..runner import root_attrs, run_controller
+from ..runner import kernels_of, root_attrs, run_controller
 from ..scenario import Scenario, parse_scenario
 from .plan import Point, SweepPlan, canonical_json, point_dir
 
@@ -127,7 +126,8 @@ def write_point(out_dir: str | os.PathLike[str], task: PointTask, outcome: Point
     write_json_atomic(d / "point.json", {
         "point_id": task.point_id, "index": task.index, "values": task.values,
         "overrides": task.overrides, "seed": task.seed, "controllers": list(task.controllers),
-        "scenario_sha": task.scenario_sha, "code": code_fingerprint(), **code_version(), "kernels": which(),
+        "scenario_sha": task.scenario_sha, "code": code_fingerprint(), **code_version(),
+        "kernels": kernels_of(outcome.traces),
         "status": status, "message": message,
         "wall_s": outcome.wall_s, "drillctl_version": __version__,
         "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z")})
