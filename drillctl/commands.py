@@ -3,6 +3,7 @@ their work is done by :mod:`drillctl.checker`, :mod:`drillctl.league` and :mod:`
 prints when it is done (:func:`print_run`)."""
 from __future__ import annotations
 
+import os
 from pathlib import Path
 from typing import List, Optional
 
@@ -142,10 +143,18 @@ def compile_kernels(force: bool = typer.Option(False, "--force", "-f", help="Com
     if check or (path is not None and not force):
         ok = path is not None and aot.verify(path)
         if check or ok:
-            if not quiet or not ok:
-                typer.echo(f"ahead-of-time kernels: {path if ok else 'none current (runs use numba-jit)'}")
+            if path is None:
+                typer.echo("ahead-of-time kernels: none current (runs use numba-jit)")
+            elif not ok:
+                typer.echo(f"ahead-of-time kernels: {path} is damaged (it does not load, and a run that "
+                           "loads it crashes): run `drillctl compile`")
+            elif not quiet:
+                typer.echo(f"ahead-of-time kernels: {path}")
             raise typer.Exit(0 if ok else EXIT_FAILED)
         typer.echo(f"{path} does not load: compiling again", err=True)
+    if os.environ.get("NUMBA_DISABLE_JIT", "0") not in ("", "0"):
+        typer.echo("NUMBA_DISABLE_JIT is set: nothing is compiled (runs use the kernels' Python code)", err=True)
+        raise typer.Exit(EXIT_FAILED)
     _compile(quiet)
 
 

@@ -26,7 +26,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from .scenario import Scenario      # not imported at run time: the simulation helper imports this module
 
 __all__ = ["RunResult", "run_scenario", "run_controller", "root_attrs", "scenario_of", "warm_up_kernels",
-           "kernels_of", "serve_simulations"]
+           "kernels_of", "serve_simulations", "refuse_a_damaged_build"]
 
 
 def warm_up_kernels() -> None:
@@ -269,10 +269,11 @@ def _run_into(staging: Path, scn: Scenario, problem: Problem, controllers: list[
     return names, rows, traces
 
 
-def kernels_of(traces: dict[str, Trace]) -> str:
+def kernels_of(traces: dict[str, Trace]) -> str | None:
     """Which compiled kernels computed ``traces`` (where they were simulated; see
-    :attr:`Trace.kernels`), for the provenance: one name, or several joined by ", "."""
-    return ", ".join(sorted({tr.kernels for tr in traces.values() if tr.kernels}))
+    :attr:`Trace.kernels`), for the provenance: one name, or several joined by ", "; None when
+    nothing was simulated."""
+    return ", ".join(sorted({tr.kernels for tr in traces.values() if tr.kernels})) or None
 
 
 def _import_writers() -> None:
@@ -294,18 +295,35 @@ def _simulate(name: str, problem: Problem, controllers: list[Controller], progre
     from .controllers.user import UserController
 
     job = (name, problem, controllers, progress)
-    if helper is not None and not any(isinstance(c, UserController) for c in controllers) and helper.send(job):
-        _import_writers()
-        try:
-            status, traces = helper.recv()
-        except (EOFError, OSError):                    # the helper died: simulate here
-            status = "gone"
-        if status == "ok":
-            return traces
+    if helper is not None and not any(isinstance(c, UserController) for c in controllers):
+        if helper.send(job):
+            _import_writers()
+            try:
+                status, traces = helper.recv()
+            except (EOFError, OSError):                # the helper died: simulate here
+                status = "gone"
+            if status == "ok":
+                return traces
+        refuse_a_damaged_build()                       # what may have killed the helper
     warm_up_kernels()                   # so that ctrl_us never counts a compilation
     traces = _simulate_all(*job)
     _import_writers()
     return traces
+
+
+def refuse_a_damaged_build() -> None:
+    """A process that simulates died (the run's simulation helper, a sweep's workers). If the
+    kernels built ahead of time do not load (a damaged file crashes the process that loads it:
+    a bus error), this process uses numba's JIT instead, and says so."""
+    import sys
+
+    from .core import aot
+
+    path = aot.current_path()
+    if path is not None and not aot.verify(path):
+        aot.refuse(path)
+        print(f"drillctl: the ahead-of-time kernels {path} do not load (damaged?): going on with numba's "
+              "JIT; `drillctl compile` builds them again", file=sys.stderr)
 
 
 def _figures(job: tuple, helper: "prefork.Helper | None") -> list[str]:

@@ -324,3 +324,29 @@ def test_a_controller_pickled_here_simulates_alike_in_a_process_with_the_other_k
     head, _, data = res.stdout.partition(b"\n")
     assert head.decode().split() == ["True", aot.JIT]
     np.testing.assert_array_equal(np.load(io.BytesIO(data)), u)
+
+
+@pytest.mark.skipif(aot.current_path() is None, reason="no current build (make install runs drillctl compile)")
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="the helpers are forked on Linux only")
+def test_a_run_and_a_sweep_with_a_damaged_build_say_so_and_use_numbas_jit(tmp_path):
+    """A copy of the package whose build is cut short (a damaged file crashes the process that
+    loads it: the run's simulation helper, the sweep's workers die of a bus error): the run and
+    a two-worker sweep still end well, on numba's JIT in their own process, say which file to
+    rebuild, and run.json and each point.json say numba-jit."""
+    pkg = tmp_path / "pkg"
+    shutil.copytree(ROOT / "drillctl", pkg / "drillctl")
+    build = pkg / "drillctl" / "core" / "__pycache__" / aot.current_path().name
+    build.write_bytes(build.read_bytes()[:1000])
+    sweep = tmp_path / "s.yaml"
+    sweep.write_text(json.dumps({"kind": "sweep", "name": "d", "base": str(ROOT / "scenarios" / "single_friction.yaml"),
+                                 "controllers": ["lqg"], "set": {"duration": 0.3},
+                                 "grid": [{"name": "g", "path": "noise.variance", "values": [0.0, 1.0, 2.0]}]}))
+    for args in (["run", str(ROOT / "scenarios" / "single_friction.yaml"), "--set", "duration=1.0", "--out", "run"],
+                 ["sweep", str(sweep), "--jobs", "2", "--no-plots", "--out", "sweep"]):
+        res = subprocess.run([sys.executable, "-m", "drillctl", *args, "--quiet", "--no-progress"], cwd=tmp_path,
+                             env={**os.environ, "PYTHONPATH": str(pkg)}, capture_output=True, text=True, timeout=300)
+        assert res.returncode == 0, res.stderr
+        assert f"the ahead-of-time kernels {build} do not load" in res.stderr
+    assert json.loads((tmp_path / "run" / "run.json").read_text())["kernels"] == aot.JIT
+    points = list((tmp_path / "sweep").rglob("point.json"))
+    assert len(points) == 3 and all(json.loads(p.read_text())["kernels"] == aot.JIT for p in points)

@@ -30,7 +30,7 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any, Callable
 
-__all__ = ["kernel", "which", "current_path", "build", "load", "verify", "stamp", "picklable", "unpickled",
+__all__ = ["kernel", "which", "current_path", "build", "load", "verify", "refuse", "stamp", "picklable", "unpickled",
            "ENTRY_KERNELS", "AOT", "JIT"]
 
 #: the kernels the simulation calls (the others are compiled into them)
@@ -103,14 +103,25 @@ def _folder() -> Path:
     return _HERE / "__pycache__"
 
 
+_refused: set[Path] = set()
+
+
 def current_path() -> Path | None:
     """The current build's file, when there is one (and neither ``DRILLCTL_NO_AOT`` nor
-    ``NUMBA_DISABLE_JIT``, which asks for the kernels' Python code, is set)."""
+    ``NUMBA_DISABLE_JIT``, which asks for the kernels' Python code, is set, and this process
+    did not :func:`refuse` it)."""
     st = stamp()
     if st is None or any(os.environ.get(v, "0") not in ("", "0") for v in ("DRILLCTL_NO_AOT", "NUMBA_DISABLE_JIT")):
         return None
     path = _folder() / (_module_name(st) + importlib.machinery.EXTENSION_SUFFIXES[0])
-    return path if path.is_file() else None
+    return path if path.is_file() and path not in _refused else None
+
+
+def refuse(path: Path) -> None:
+    """This process does not use the build ``path`` (it was found damaged): numba's JIT serves.
+    Only before the kernels were first handed out."""
+    _refused.add(path)
+    _load.cache_clear()
 
 
 def load(path: Path) -> ModuleType | None:

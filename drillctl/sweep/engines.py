@@ -164,6 +164,15 @@ def _run_next(ends: str, tasks_file: str, out_dir: str):
         return index, None, err
 
 
+def _check_the_build(broke: bool) -> None:
+    """When the pool broke: a damaged build of the kernels may have killed the workers (see
+    :func:`drillctl.runner.refuse_a_damaged_build`)."""
+    if broke:
+        from ..runner import refuse_a_damaged_build
+
+        refuse_a_damaged_build()
+
+
 def _run_processes(tasks: list[PointTask], out_dir: str, jobs: int, on_done: OnDone) -> None:
     """Run the points in ``jobs`` processes, one pool for the whole sweep. Each worker computes
     and writes its points and sends back only the records. On Linux, when ``drillctl sweep``
@@ -178,6 +187,7 @@ def _run_processes(tasks: list[PointTask], out_dir: str, jobs: int, on_done: OnD
     in-process. So no worker waits for this process. When a worker dies, the pool stops its
     other workers too: the points they had taken and not finished are reported with the pool's
     error (a rerun tries them again), and this process computes the rest."""
+    import contextlib
     import queue
 
     points = _Queue(tasks, out_dir)                     # first: a sweep that cannot write it starts no pool
@@ -200,13 +210,11 @@ def _run_processes(tasks: list[PointTask], out_dir: str, jobs: int, on_done: OnD
             on_done(tasks[index], rec, err)
 
     def drain(block: bool) -> None:
-        try:
+        with contextlib.suppress(queue.Empty):
             fut = finished.get(block=block)
             while True:
                 report(fut)
                 fut = finished.get_nowait()
-        except queue.Empty:
-            pass
 
     def run_from_back() -> None:
         while (index := _Queue.take(points.ends, front=False)) is not None:
@@ -226,6 +234,7 @@ def _run_processes(tasks: list[PointTask], out_dir: str, jobs: int, on_done: OnD
             run_from_back()
         while outstanding:
             drain(block=True)
+        _check_the_build(broke=bool(pool_error))
         run_from_back()                                 # what is left when the pool broke
         if lost := sorted(set(range(points.front())) - reported):
             _report_lost([tasks[i] for i in lost], ex, out_dir, on_done,
