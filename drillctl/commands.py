@@ -3,7 +3,6 @@ their work is done by :mod:`drillctl.checker`, :mod:`drillctl.league` and :mod:`
 prints when it is done (:func:`print_run`)."""
 from __future__ import annotations
 
-import os
 from pathlib import Path
 from typing import List, Optional
 
@@ -152,7 +151,7 @@ def compile_kernels(force: bool = typer.Option(False, "--force", "-f", help="Com
                 typer.echo(f"ahead-of-time kernels: {path}")
             raise typer.Exit(0 if ok else EXIT_FAILED)
         typer.echo(f"{path} does not load: compiling again", err=True)
-    if os.environ.get("NUMBA_DISABLE_JIT", "0") not in ("", "0"):
+    if aot.is_set("NUMBA_DISABLE_JIT"):
         typer.echo("NUMBA_DISABLE_JIT is set: nothing is compiled (runs use the kernels' Python code)", err=True)
         raise typer.Exit(EXIT_FAILED)
     _compile(quiet)

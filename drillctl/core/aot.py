@@ -12,9 +12,10 @@ and give the same bits (``tests/test_aot.py`` runs every shipped scenario both w
 A build is current when its *stamp* matches: the sources it was compiled from (kernels.py, the
 constants it reads, this file, which holds the signatures), the numba and llvmlite it was
 compiled with and the numpy whose headers it includes, numba's settings in the environment
-(``NUMBA_OPT``, ``NUMBA_CPU_NAME``, ...) and the CPU (model and features). A stale or missing build is ignored (numba's JIT serves)
-until ``drillctl compile`` runs again. ``DRILLCTL_NO_AOT=1`` ignores it too, and so does
-``NUMBA_DISABLE_JIT=1`` (which runs the kernels' Python code).
+(``NUMBA_OPT``, ``NUMBA_CPU_NAME``, ...) and the CPU (model and features). A stale or missing
+build is ignored (numba's JIT serves) until ``drillctl compile`` runs again.
+``DRILLCTL_NO_AOT=1`` ignores it too, and so does ``NUMBA_DISABLE_JIT=1`` (which runs the
+kernels' Python code).
 Standard library only, but for :func:`build`.
 """
 from __future__ import annotations
@@ -31,7 +32,7 @@ from types import ModuleType
 from typing import Any, Callable
 
 __all__ = ["kernel", "which", "current_path", "build", "load", "verify", "refuse", "stamp", "picklable", "unpickled",
-           "ENTRY_KERNELS", "AOT", "JIT"]
+           "is_set", "ENTRY_KERNELS", "AOT", "JIT"]
 
 #: the kernels the simulation calls (the others are compiled into them)
 ENTRY_KERNELS = ("ar_forecast_term", "advance_smooth")
@@ -106,12 +107,17 @@ def _folder() -> Path:
 _refused: set[Path] = set()
 
 
+def is_set(var: str) -> bool:
+    """Whether the environment variable ``var`` is set to something but empty or 0."""
+    return os.environ.get(var, "0") not in ("", "0")
+
+
 def current_path() -> Path | None:
     """The current build's file, when there is one (and neither ``DRILLCTL_NO_AOT`` nor
     ``NUMBA_DISABLE_JIT``, which asks for the kernels' Python code, is set, and this process
     did not :func:`refuse` it)."""
     st = stamp()
-    if st is None or any(os.environ.get(v, "0") not in ("", "0") for v in ("DRILLCTL_NO_AOT", "NUMBA_DISABLE_JIT")):
+    if st is None or is_set("DRILLCTL_NO_AOT") or is_set("NUMBA_DISABLE_JIT"):
         return None
     path = _folder() / (_module_name(st) + importlib.machinery.EXTENSION_SUFFIXES[0])
     return path if path.is_file() and path not in _refused else None
@@ -211,7 +217,7 @@ def build(folder: Path | None = None) -> Path:
     st = stamp()
     if st is None:
         raise RuntimeError("numba is not installed")
-    if os.environ.get("NUMBA_DISABLE_JIT", "0") not in ("", "0"):
+    if is_set("NUMBA_DISABLE_JIT"):
         raise RuntimeError("NUMBA_DISABLE_JIT is set: numba compiles nothing")
     folder = Path(folder) if folder is not None else _folder()
     suffix = importlib.machinery.EXTENSION_SUFFIXES[0]
