@@ -18,10 +18,9 @@ import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import numpy as np
-import pandas as pd
 from pydantic import Field, model_validator
 
 from .. import interrupts
@@ -38,6 +37,9 @@ from ..scenario.yamlfile import FILE_NAME, IDENTIFIER, StrictModel
 
 __all__ = ["ARWindowSpec", "ARPredictionSpec", "ARForecast", "ARWindowResult", "ARStudyResult",
            "forecast_window", "run_ar_prediction"]
+
+if TYPE_CHECKING:  # pragma: no cover - pandas is imported where a table is made (not by the sweep's schema)
+    import pandas as pd
 
 
 # ---- the study file ------------------------------------------------------------------------
@@ -202,8 +204,10 @@ def forecast_window(t: np.ndarray, f: np.ndarray, orders: list[int], N: int, t_s
                           forecasts=out)
 
 
-def summary_frame(res: ARStudyResult) -> pd.DataFrame:
+def summary_frame(res: ARStudyResult) -> "pd.DataFrame":
     """One row per window × order."""
+    import pandas as pd
+
     rows = []
     for w in res.windows:
         for fc in w.forecasts:
@@ -216,8 +220,10 @@ def summary_frame(res: ARStudyResult) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def forecast_frame(res: ARStudyResult) -> pd.DataFrame:
+def forecast_frame(res: ARStudyResult) -> "pd.DataFrame":
     """The forecasts, one row per window × forecast sample: t, measurement, ar<n> columns."""
+    import pandas as pd
+
     frames = []
     for w in res.windows:
         d = {"window": w.name, "t": res.t[w.i_start: w.i_end + 1],
@@ -275,6 +281,8 @@ def run_ar_prediction(study: Any, out_dir: str | Path, plots: bool = True):
 def _forecasts(study: Any, trace: Trace, out: Path, Ts: float, K: int, plots: bool):
     """Forecast every window of the run's signal and write the tables and the figure into
     ``out``; (result or None when the run failed, summary, file names)."""
+    import pandas as pd
+
     from ..figures.ar_prediction import plot_ar_prediction
     from ..io.summary import write_summary
 

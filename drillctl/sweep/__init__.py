@@ -20,7 +20,8 @@ _WHERE = {"FAILED": ("..errors", "POINT_FAILED"), "SweepError": ("..errors", "Sw
           **{n: (".plan", n) for n in ("Point", "SweepPlan", "plan_sweep", "point_seed")},
           **{n: (".point", n) for n in ("PointOutcome", "PointRecord", "PointTask", "compute_point", "run_point",
                                         "write_point")},
-          **{n: (".run", n) for n in ("SweepResult", "collect_summary", "default_out_dir", "run_sweep")},
+          **{n: (".run", n) for n in ("SweepResult", "default_out_dir", "run_sweep")},
+          "collect_summary": (".summary", "collect_summary"),
           **{n: (".spec", n) for n in ("AxisSpec", "DerivedSpec", "PlotSpec", "RangeSpec", "SweepSpec", "ZipSpec")},
           **{n: (".study", n) for n in ("Study", "StudySpec", "load_study")}}
 

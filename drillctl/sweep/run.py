@@ -9,16 +9,15 @@ figures. Layout of the output folder::
 from __future__ import annotations
 
 import errno
-import math
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
-
-import pandas as pd
+from typing import TYPE_CHECKING
 
 from .. import __version__, interrupts
 from ..atomic import write_json_atomic
 from ..errors import POINT_FAILED, SweepError
+from ..io.rows import Rows
 from ..io.folder import FolderLock, check_writable_folder
 from .engines import ENGINES, DaskEngine, cpu_count, run_engine
 from .plan import SweepPlan, point_dir, read_point_meta
@@ -26,6 +25,10 @@ from .point import PointRecord, PointTask
 from .spec import SweepSpec
 from .spectrum import SpectrumSpec, write_spectrum
 from .study import Study
+from .summary import collect_summary, failed_points, summary_rows, write_summary_csv
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas as pd
 
 __all__ = ["SweepResult", "run_sweep", "collect_summary", "default_out_dir", "write_sweep_json",
            "check_engine"]
@@ -38,26 +41,39 @@ class SweepResult:
     Attributes
     ----------
     plan : the plan it ran.
-    summary : the tidy table (see :func:`collect_summary`).
+    summary : the tidy table as a DataFrame (see :func:`collect_summary`), made when first
+        asked for (pandas is not imported before).
     ran : point ids computed by this call.
     skipped : point ids already finished before it.
     files : summary.csv and the figures written.
+    rows : the tidy table as rows (:func:`drillctl.sweep.summary.summary_rows`), when every
+        row was at hand; else None (then ``summary`` is made at once).
     """
 
     plan: SweepPlan
-    summary: pd.DataFrame
     ran: list[str] = field(default_factory=list)
     skipped: list[str] = field(default_factory=list)
     files: list[Path] = field(default_factory=list)
+    rows: Rows | None = None
+    computed: dict[str, Rows] = field(default_factory=dict, repr=False)
+    _summary: "pd.DataFrame | None" = field(default=None, repr=False)
+
+    @property
+    def summary(self) -> "pd.DataFrame":
+        if self._summary is None:
+            self._summary = collect_summary(self.plan, self.computed)
+        return self._summary
 
     @property
     def n_failed_points(self) -> int:
+        if self.rows is not None:
+            return failed_points(self.rows)
         bad = self.summary[self.summary["status"].isin(POINT_FAILED)]
         return int(bad["point_id"].nunique())
 
     @property
     def ok(self) -> bool:
-        return not self.summary["status"].isin(POINT_FAILED).any()
+        return self.n_failed_points == 0
 
 
 def default_out_dir(study: Study) -> Path:
@@ -77,50 +93,6 @@ def write_sweep_json(plan: SweepPlan) -> Path:
     return path
 
 
-def _point_rows(plan: SweepPlan, p, extra: dict[str, pd.DataFrame] | None) -> pd.DataFrame | None:
-    """The summary rows of point ``p`` (None when it is not finished)."""
-    if p.error:
-        return pd.DataFrame({"controller": list(plan.controllers), "status": "invalid",
-                             "message": p.error})
-    if extra and p.point_id in extra:
-        return extra[p.point_id]
-    if read_point_meta(plan.out_dir, p) is None:
-        return None
-    return pd.read_csv(point_dir(plan.out_dir, p.point_id) / "summary.csv",
-                       converters={"status": str, "message": str})
-
-
-def collect_summary(plan: SweepPlan, extra: dict[str, pd.DataFrame] | None = None) -> pd.DataFrame:
-    """The tidy table of the sweep: one row per point x controller, in point order, with the
-    point's values as columns. Invalid points get one row per controller with status
-    ``invalid``; points not finished (interrupted) have no rows unless in ``extra`` (point id
-    -> its rows, e.g. those just computed, which are then not read back from disk)."""
-    frames = []
-    names = list(plan.value_names)
-    for p in plan.points:
-        df = _point_rows(plan, p, extra)
-        if df is None:
-            continue
-        df = df.drop(columns=[c for c in ("scenario",) if c in df.columns]).copy()
-        head = {"point": p.index, "point_id": p.point_id}
-        head.update({n: p.values.get(n) for n in names})
-        head["seed"] = p.seed
-        for i, (k, v) in enumerate(head.items()):
-            df.insert(i, k, [v] * len(df))
-        frames.append(df)
-    if not frames:
-        return pd.DataFrame(columns=["point", "point_id", *names, "seed", "controller", "Jx", "Eu",
-                                     "status", "message"])
-    out = pd.concat(frames, ignore_index=True)
-    if "message" in out.columns:
-        out["message"] = ["" if isinstance(m, float) and math.isnan(m) else str(m) for m in out["message"]]
-    lead = ["point", "point_id", *names, "seed", "controller", "Jx", "Eu"]
-    tail = ["status", "message"]
-    cols = [c for c in lead if c in out.columns]
-    cols += [c for c in out.columns if c not in cols and c not in tail] + [c for c in tail if c in out.columns]
-    return out[cols]
-
-
 #: errors of the disk or folder, not of a point: the sweep stops instead of recording each point
 _CANNOT_WRITE = {errno.ENOSPC, errno.EFBIG, errno.EDQUOT, errno.EROFS, errno.EACCES}
 
@@ -133,7 +105,7 @@ class _Progress:
 
         self.plan = plan
         self.by_id = {p.point_id: p for p in todo}
-        self.rows: dict[str, pd.DataFrame] = {}   # point id -> its rows (new points, worker errors)
+        self.rows: dict[str, Rows] = {}         # point id -> its rows (new points, worker errors)
         self.ran: list[str] = []
         self.failed = sum(1 for p in plan.points
                           if p.error or (p.point_id in plan.done_failed and p.point_id not in self.by_id))
@@ -149,12 +121,11 @@ class _Progress:
         p = self.by_id[task.point_id]
         if rec is not None:        # written (by the worker, or here for Dask)
             status = rec.status
-            self.rows[p.point_id] = pd.DataFrame(rec.rows)
+            self.rows[p.point_id] = rec.rows
         else:                      # not written: a rerun tries the point again
             status = "worker_error"
-            self.rows[p.point_id] = pd.DataFrame(
-                {"controller": list(self.plan.controllers), "status": status,
-                 "message": f"{type(err).__name__}: {err}"})
+            self.rows[p.point_id] = [{"controller": c, "status": status, "message": f"{type(err).__name__}: {err}"}
+                                     for c in self.plan.controllers]
         self.ran.append(p.point_id)
         self.failed += status != "ok"
         self.bar.set_postfix(failed=self.failed)
@@ -186,16 +157,15 @@ def _remove_leftovers(out: Path) -> None:
 def _run(plan: SweepPlan, tasks: list[PointTask], todo: list, engine, jobs: int,
          progress: bool) -> SweepResult:
     """Run the tasks and write the summary (also when interrupted: of what is done)."""
-    from ..io.summary import write_summary
-
     state = _Progress(plan, todo, progress)
-    result = SweepResult(plan=plan, summary=pd.DataFrame(), ran=state.ran,
+    result = SweepResult(plan=plan, ran=state.ran, computed=state.rows,
                          skipped=[p.point_id for p in plan.points
                                   if not p.error and p.point_id in plan.done and p.point_id not in state.by_id])
+
     def summarise() -> None:
         state.bar.close()
-        result.summary = collect_summary(plan, state.rows)
-        write_summary(plan.out_dir / "summary.csv", result.summary)
+        result.rows = summary_rows(plan, state.rows)    # None when points done before are read back
+        write_summary_csv(plan.out_dir / "summary.csv", plan, result.summary if result.rows is None else result.rows)
         result.files.append(plan.out_dir / "summary.csv")
 
     try:   # the workers' cwd need not be ours

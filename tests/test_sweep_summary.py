@@ -1,0 +1,129 @@
+"""The tidy summary of a sweep, two ways: rows built without pandas (what ``drillctl sweep``
+writes when it computed every point) and the DataFrame of :func:`collect_summary` (pandas,
+which reads the points done before from their files). Both must give the same bytes; and the
+sweep's own process must not import pandas on its way (~0.2 s of CPU while its workers compute)."""
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+import drillctl.runner as runner_mod
+from drillctl.sweep import collect_summary, load_study, plan_sweep, run_sweep
+from drillctl.sweep.summary import failed_points, summary_rows, write_summary_csv
+
+ROOT = Path(__file__).resolve().parents[1]
+BASE = ROOT / "scenarios" / "single_friction.yaml"
+
+
+def _write(tmp_path: Path, body: dict) -> Path:
+    path = tmp_path / "s.yaml"
+    path.write_text(yaml.safe_dump({"kind": "sweep", "base": str(BASE), **body}, sort_keys=False))
+    return path
+
+
+#: point 0 fine, 1 diverges, 2 is rejected by the validator (invalid), 3 raises in one controller
+FAILS = {"name": "fails", "set": {"duration": 0.3},
+         "zip": [{"axes": [{"name": "omega_d", "path": "omega_d", "values": [10.0, 1.0e200, 10.0, 9.0]},
+                           {"name": "N", "path": "controllers.adaptive.N", "values": [60, 60, 2, 60]}]}],
+         "derived": [{"name": "N_min", "path": "controllers.adaptive.N_min", "expr": "min(N, 40)"}]}
+
+
+@pytest.mark.filterwarnings("ignore:overflow encountered:RuntimeWarning")
+def test_summary_rows_give_the_bytes_pandas_gives(tmp_path, monkeypatch):
+    real = runner_mod.simulate
+
+    def boom(problem, controller, *a, **k):
+        if problem.omega_d == 9.0 and controller.name == "adaptive":
+            raise RuntimeError("injected failure")
+        return real(problem, controller, *a, **k)
+
+    monkeypatch.setattr(runner_mod, "simulate", boom)
+    study = load_study(_write(tmp_path, FAILS))
+    out = tmp_path / "out"
+    res = run_sweep(plan_sweep(study, out), jobs=1, progress=False, plots=False)
+    assert res.rows is not None and res._summary is None      # written from the rows, no DataFrame made
+    text = (out / "summary.csv").read_text()
+    statuses = [r["status"] for r in res.rows]
+    assert statuses == ["ok", "ok", "diverged", "diverged", "invalid", "invalid", "error", "ok"]
+    # the same rows through pandas; and the points read back from their files, as a resumed sweep does
+    assert collect_summary(res.plan, res.computed).to_csv(index=False) == text
+    assert collect_summary(plan_sweep(study, out)).to_csv(index=False) == text
+    assert res.n_failed_points == 3 == int(res.summary.loc[res.summary["status"] != "ok", "point_id"].nunique())
+    assert not res.ok
+
+
+def test_summary_rows_of_mixed_and_missing_columns_match_pandas(tmp_path):
+    # rows the points could give: columns that some points lack, NaN and None, ints and floats in
+    # one column, bools with a gap, a worker's error (three columns only); one point unfinished
+    study = load_study(_write(tmp_path, {
+        "name": "mixed", "grid": [{"name": "g", "path": "noise.variance", "values": [0, 1.5, 2, 3, 4]}]}))
+    plan = plan_sweep(study, tmp_path / "out")
+    rng = np.random.default_rng(7)
+    rows = {}
+    ids = [p.point_id for p in plan.points]
+    for k, pid in enumerate(ids[:4]):
+        rows[pid] = [{"scenario": "x", "controller": c, "Jx": float(rng.normal()), "Eu": int(rng.integers(9)),
+                      "events": (3 if k != 1 else 2.5), "converged": bool(rng.integers(2)),
+                      **({"extra": "only here"} if k == 2 else {}), "status": "ok",
+                      "message": (math.nan if k == 1 else "")} for c in plan.controllers]
+    rows[ids[1]][0].pop("converged")
+    rows[ids[2]][1]["Jx"] = math.nan
+    rows[ids[3]] = [{"controller": c, "status": "worker_error", "message": "BrokenProcessPool: gone"}
+                    for c in plan.controllers]
+    got = summary_rows(plan, rows)
+    assert got is not None and len(got) == 2 * 4
+    write_summary_csv(tmp_path / "rows.csv", plan, got)
+    expected = collect_summary(plan, rows)
+    assert (tmp_path / "rows.csv").read_text() == expected.to_csv(index=False)
+    # the point's columns lead, status and message close, the others as they first appear
+    assert list(got[0]) == ["point", "point_id", "g", "seed", "controller", "Jx", "Eu", "events", "converged",
+                            "extra", "status", "message"]
+    # and the rows are the DataFrame's: gaps NaN, every message a string
+    pd.testing.assert_frame_equal(pd.DataFrame(got), expected, check_dtype=False)
+    assert failed_points(got) == 1
+    # nothing finished: the header only, as pandas writes an empty table
+    write_summary_csv(tmp_path / "empty.csv", plan, summary_rows(plan, {}))
+    assert (tmp_path / "empty.csv").read_text() == collect_summary(plan, {}).to_csv(index=False)
+
+
+def test_points_done_before_are_read_back_with_pandas(tmp_path):
+    path = _write(tmp_path, {"name": "resume", "controllers": ["lqg"], "set": {"duration": 0.2},
+                             "grid": [{"name": "g", "path": "noise.variance", "values": [0, 1, 2]}]})
+    out = tmp_path / "out"
+    first = run_sweep(plan_sweep(load_study(path), out), jobs=1, progress=False, plots=False)
+    text = (out / "summary.csv").read_text()
+    (out / "summary.csv").unlink()
+    again = run_sweep(plan_sweep(load_study(path), out), jobs=1, progress=False, plots=False)
+    assert first.rows is not None and again.rows is None and again.skipped == first.ran
+    assert (out / "summary.csv").read_text() == text
+
+
+_SWEEP_HERE = """
+import json, sys
+from drillctl.cli import app
+try:
+    app(["sweep", sys.argv[1], "--out", "out", "--jobs", sys.argv[2], "--no-plots", "--no-progress", "--quiet"],
+        standalone_mode=False)
+except SystemExit as err:
+    assert not err.code, err.code
+print(json.dumps({m: m in sys.modules for m in ("pandas", "matplotlib")}))
+"""
+
+
+@pytest.mark.parametrize("jobs", ["1", "2"])
+def test_a_sweep_without_figures_never_imports_pandas(tmp_path, jobs):
+    path = _write(tmp_path, {"name": "light", "controllers": ["lqg"], "set": {"duration": 0.2},
+                             "grid": [{"name": "g", "path": "noise.variance", "values": [0, 1, 2]}]})
+    res = subprocess.run([sys.executable, "-c", _SWEEP_HERE, str(path), jobs], cwd=tmp_path,
+                         capture_output=True, text=True, timeout=180)
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert json.loads(res.stdout.strip().splitlines()[-1]) == {"pandas": False, "matplotlib": False}
+    assert len((tmp_path / "out" / "summary.csv").read_text().splitlines()) == 1 + 3
