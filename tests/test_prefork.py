@@ -152,7 +152,8 @@ def test_kernels_cached_reads_numbas_index_without_importing_numba():
 
 
 # runs `drillctl sweep` in this process (as the executable does), then prints which heavy modules
-# the sweep's own process imported
+# the sweep's own process imported (without figures it needs no pandas either: its summary.csv is
+# built from rows, drillctl/sweep/summary.py)
 _SWEEP_IN_PROCESS = """
 import json, sys
 from drillctl.cli import app
@@ -161,7 +162,7 @@ try:
         standalone_mode=False)
 except SystemExit as err:
     assert not err.code, err.code
-print(json.dumps({m: m in sys.modules for m in ("numba", "scipy.linalg")}))
+print(json.dumps({m: m in sys.modules for m in ("numba", "scipy.linalg", "pandas", "matplotlib")}))
 """
 SWEEP_TIMING = ["ctrl_us", "wall_s"]
 
@@ -179,7 +180,8 @@ def test_a_sweep_of_workers_forked_from_the_fork_server_writes_what_one_process_
     """Six points, two workers forked from the sweep's fork server: the same summary (but the
     timings) and the same traces of every point as the whole sweep in one process; the sweep's
     own process loaded no kernels (numba, scipy), and nothing (multiprocessing's resource
-    tracker reporting leaked semaphores, a traceback) was printed."""
+    tracker reporting leaked semaphores, a traceback) was printed. Neither process imported
+    pandas or matplotlib (no figures)."""
     import yaml
 
     sweep = tmp_path / "s.yaml"
@@ -189,7 +191,8 @@ def test_a_sweep_of_workers_forked_from_the_fork_server_writes_what_one_process_
         "grid": [{"name": "g", "path": "noise.variance", "values": [0.0, 1.0, 5.0, 20.0, 50.0, 100.0]}]}))
     served, err = _sweep_here(tmp_path / "served", sweep, jobs=2)
     alone, _ = _sweep_here(tmp_path / "alone", sweep, jobs=1, prefork=False)
-    assert served == {"numba": False, "scipy.linalg": False} and alone["scipy.linalg"]
+    assert served == {"numba": False, "scipy.linalg": False, "pandas": False, "matplotlib": False}
+    assert alone["scipy.linalg"] and not (alone["pandas"] or alone["matplotlib"])
     assert err == "", err
     a, b = tmp_path / "served" / "out", tmp_path / "alone" / "out"
     sa, sb = pd.read_csv(a / "summary.csv"), pd.read_csv(b / "summary.csv")

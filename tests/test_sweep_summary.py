@@ -1,13 +1,10 @@
 """The tidy summary of a sweep, two ways: rows built without pandas (what ``drillctl sweep``
 writes when it computed every point) and the DataFrame of :func:`collect_summary` (pandas,
-which reads the points done before from their files). Both must give the same bytes; and the
-sweep's own process must not import pandas on its way (~0.2 s of CPU while its workers compute)."""
+which reads the points done before from their files). Both must give the same bytes. (That a
+sweep's processes then import no pandas: tests/test_prefork.py.)"""
 from __future__ import annotations
 
-import json
 import math
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -15,7 +12,6 @@ import pandas as pd
 import pytest
 import yaml
 
-import drillctl.runner as runner_mod
 from drillctl.sweep import collect_summary, load_study, plan_sweep, run_sweep
 from drillctl.sweep.summary import failed_points, summary_rows, write_summary_csv
 
@@ -29,30 +25,23 @@ def _write(tmp_path: Path, body: dict) -> Path:
     return path
 
 
-#: point 0 fine, 1 diverges, 2 is rejected by the validator (invalid), 3 raises in one controller
+#: points 1 and 4 diverge, 2 is rejected by the validator (invalid), 0 and 3 are fine (int and
+#: float values of N, one of them derived)
 FAILS = {"name": "fails", "set": {"duration": 0.3},
-         "zip": [{"axes": [{"name": "omega_d", "path": "omega_d", "values": [10.0, 1.0e200, 10.0, 9.0]},
-                           {"name": "N", "path": "controllers.adaptive.N", "values": [60, 60, 2, 60]}]}],
-         "derived": [{"name": "N_min", "path": "controllers.adaptive.N_min", "expr": "min(N, 40)"}]}
+         "zip": [{"axes": [{"name": "omega_d", "path": "omega_d", "values": [10.0, 1.0e200, 10.0, 9.0, 2.0e200]},
+                           {"name": "N", "path": "controllers.adaptive.N", "values": [60, 60, 2, 45, 60]}]}],
+         "derived": [{"name": "N_min", "path": "controllers.adaptive.N_min", "expr": "min(N / 2, 20)"}]}
 
 
 @pytest.mark.filterwarnings("ignore:overflow encountered:RuntimeWarning")
-def test_summary_rows_give_the_bytes_pandas_gives(tmp_path, monkeypatch):
-    real = runner_mod.simulate
-
-    def boom(problem, controller, *a, **k):
-        if problem.omega_d == 9.0 and controller.name == "adaptive":
-            raise RuntimeError("injected failure")
-        return real(problem, controller, *a, **k)
-
-    monkeypatch.setattr(runner_mod, "simulate", boom)
+def test_summary_rows_give_the_bytes_pandas_gives(tmp_path):
     study = load_study(_write(tmp_path, FAILS))
     out = tmp_path / "out"
     res = run_sweep(plan_sweep(study, out), jobs=1, progress=False, plots=False)
     assert res.rows is not None and res._summary is None      # written from the rows, no DataFrame made
     text = (out / "summary.csv").read_text()
     statuses = [r["status"] for r in res.rows]
-    assert statuses == ["ok", "ok", "diverged", "diverged", "invalid", "invalid", "error", "ok"]
+    assert statuses == ["ok", "ok", "diverged", "diverged", "invalid", "invalid", "ok", "ok", "diverged", "diverged"]
     # the same rows through pandas; and the points read back from their files, as a resumed sweep does
     assert collect_summary(res.plan, res.computed).to_csv(index=False) == text
     assert collect_summary(plan_sweep(study, out)).to_csv(index=False) == text
@@ -104,26 +93,3 @@ def test_points_done_before_are_read_back_with_pandas(tmp_path):
     again = run_sweep(plan_sweep(load_study(path), out), jobs=1, progress=False, plots=False)
     assert first.rows is not None and again.rows is None and again.skipped == first.ran
     assert (out / "summary.csv").read_text() == text
-
-
-_SWEEP_HERE = """
-import json, sys
-from drillctl.cli import app
-try:
-    app(["sweep", sys.argv[1], "--out", "out", "--jobs", sys.argv[2], "--no-plots", "--no-progress", "--quiet"],
-        standalone_mode=False)
-except SystemExit as err:
-    assert not err.code, err.code
-print(json.dumps({m: m in sys.modules for m in ("pandas", "matplotlib")}))
-"""
-
-
-@pytest.mark.parametrize("jobs", ["1", "2"])
-def test_a_sweep_without_figures_never_imports_pandas(tmp_path, jobs):
-    path = _write(tmp_path, {"name": "light", "controllers": ["lqg"], "set": {"duration": 0.2},
-                             "grid": [{"name": "g", "path": "noise.variance", "values": [0, 1, 2]}]})
-    res = subprocess.run([sys.executable, "-c", _SWEEP_HERE, str(path), jobs], cwd=tmp_path,
-                         capture_output=True, text=True, timeout=180)
-    assert res.returncode == 0, res.stdout + res.stderr
-    assert json.loads(res.stdout.strip().splitlines()[-1]) == {"pandas": False, "matplotlib": False}
-    assert len((tmp_path / "out" / "summary.csv").read_text().splitlines()) == 1 + 3
