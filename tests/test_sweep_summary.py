@@ -1,9 +1,11 @@
-"""The tidy summary of a sweep, two ways: rows built without pandas (what ``drillctl sweep``
-writes when it computed every point) and the DataFrame of :func:`collect_summary` (pandas,
-which reads the points done before from their files). Both must give the same bytes. (That a
-sweep's processes then import no pandas: tests/test_prefork.py.)"""
+"""The tidy summary of a sweep: rows built without pandas when the sweep computed every point,
+the rows of points finished before read back from their files (pandas) when it resumes, and a
+DataFrame of them on request. A sweep computed at once and one resumed must write the same
+bytes, and those must be what pandas writes of the DataFrame. (That a sweep's processes then
+import no pandas: tests/test_prefork.py.)"""
 from __future__ import annotations
 
+import csv
 import math
 from pathlib import Path
 
@@ -13,7 +15,7 @@ import pytest
 import yaml
 
 from drillctl.sweep import collect_summary, load_study, plan_sweep, run_sweep
-from drillctl.sweep.summary import failed_points, summary_rows, write_summary_csv
+from drillctl.sweep.summary import failed_points, summary_frame, summary_rows, write_summary_csv
 
 ROOT = Path(__file__).resolve().parents[1]
 BASE = ROOT / "scenarios" / "single_friction.yaml"
@@ -38,12 +40,12 @@ def test_summary_rows_give_the_bytes_pandas_gives(tmp_path):
     study = load_study(_write(tmp_path, FAILS))
     out = tmp_path / "out"
     res = run_sweep(plan_sweep(study, out), jobs=1, progress=False, plots=False)
-    assert res.rows is not None and res._summary is None      # written from the rows, no DataFrame made
+    assert res._summary is None                                # written from the rows, no DataFrame made
     text = (out / "summary.csv").read_text()
     statuses = [r["status"] for r in res.rows]
     assert statuses == ["ok", "ok", "diverged", "diverged", "invalid", "invalid", "ok", "ok", "diverged", "diverged"]
-    # the same rows through pandas; and the points read back from their files, as a resumed sweep does
-    assert collect_summary(res.plan, res.computed).to_csv(index=False) == text
+    # what pandas writes of the same rows; and of the points read back from their files
+    assert res.summary.to_csv(index=False) == text
     assert collect_summary(plan_sweep(study, out)).to_csv(index=False) == text
     assert res.n_failed_points == 3 == int(res.summary.loc[res.summary["status"] != "ok", "point_id"].nunique())
     assert not res.ok
@@ -67,29 +69,49 @@ def test_summary_rows_of_mixed_and_missing_columns_match_pandas(tmp_path):
     rows[ids[2]][1]["Jx"] = math.nan
     rows[ids[3]] = [{"controller": c, "status": "worker_error", "message": "BrokenProcessPool: gone"}
                     for c in plan.controllers]
-    got = summary_rows(plan, rows)
+    got = summary_rows(plan, rows, read_back=False)
     assert got is not None and len(got) == 2 * 4
     write_summary_csv(tmp_path / "rows.csv", plan, got)
-    expected = collect_summary(plan, rows)
+    expected = summary_frame(plan, got)
     assert (tmp_path / "rows.csv").read_text() == expected.to_csv(index=False)
     # the point's columns lead, status and message close, the others as they first appear
     assert list(got[0]) == ["point", "point_id", "g", "seed", "controller", "Jx", "Eu", "events", "converged",
                             "extra", "status", "message"]
-    # and the rows are the DataFrame's: gaps NaN, every message a string
-    pd.testing.assert_frame_equal(pd.DataFrame(got), expected, check_dtype=False)
+    # gaps NaN, every message a string; a column of ints with a gap a column of floats
+    assert all(isinstance(r["message"], str) for r in got) and math.isnan(got[2]["converged"])
+    assert expected["point"].dtype == "int64" and expected["Eu"].dtype == "float64"
+    eu = [r["Eu"] for r in csv.DictReader((tmp_path / "rows.csv").open())]
+    assert eu[-2:] == ["", ""] and all(v.endswith(".0") for v in eu[:-2])
     assert failed_points(got) == 1
     # nothing finished: the header only, as pandas writes an empty table
     write_summary_csv(tmp_path / "empty.csv", plan, summary_rows(plan, {}))
     assert (tmp_path / "empty.csv").read_text() == collect_summary(plan, {}).to_csv(index=False)
+    assert (tmp_path / "empty.csv").read_text().startswith("point,point_id,g,seed,controller,Jx,Eu,status")
 
 
-def test_points_done_before_are_read_back_with_pandas(tmp_path):
-    path = _write(tmp_path, {"name": "resume", "controllers": ["lqg"], "set": {"duration": 0.2},
-                             "grid": [{"name": "g", "path": "noise.variance", "values": [0, 1, 2]}]})
+@pytest.mark.parametrize("body", [
+    {"name": "resume", "grid": [{"name": "g", "path": "noise.variance", "values": [0, 1, 2]}]},
+    # a derived value that fails on one point (60 // 0): that point is invalid and has no value of
+    # d, so d is a column of ints with a gap (floats) whether the rows are at hand or read back
+    {"name": "gap", "grid": [{"name": "k", "values": [1, 2, 0]}], "derived": [{"name": "d", "expr": "60 // k"}]},
+])
+def test_a_resumed_sweep_writes_the_summary_a_sweep_at_once_writes(tmp_path, body):
+    path = _write(tmp_path, {**body, "controllers": ["lqg"], "set": {"duration": 0.2}})
     out = tmp_path / "out"
     first = run_sweep(plan_sweep(load_study(path), out), jobs=1, progress=False, plots=False)
     text = (out / "summary.csv").read_text()
     (out / "summary.csv").unlink()
-    again = run_sweep(plan_sweep(load_study(path), out), jobs=1, progress=False, plots=False)
-    assert first.rows is not None and again.rows is None and again.skipped == first.ran
-    assert (out / "summary.csv").read_text() == text
+    plan = plan_sweep(load_study(path), out)
+    assert summary_rows(plan, {}, read_back=False) is None     # finished points: read back from disk
+    again = run_sweep(plan, jobs=1, progress=False, plots=False)
+    assert again.skipped == first.ran and _same_but_nan(again.rows, first.rows)
+    assert (out / "summary.csv").read_text() == text == again.summary.to_csv(index=False)
+    if body["name"] == "gap":
+        assert [r["d"] for r in first.rows] == [60, 30, None] and ",60.0," in text and ",30.0," in text
+
+
+def _same_but_nan(a: list[dict], b: list[dict]) -> bool:
+    """Equal rows, NaN equal to NaN."""
+    def norm(rows):
+        return [{k: ("nan" if isinstance(v, float) and math.isnan(v) else v) for k, v in r.items()} for r in rows]
+    return norm(a) == norm(b)

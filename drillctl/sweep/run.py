@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING
 
 from .. import __version__, interrupts
 from ..atomic import write_json_atomic
-from ..errors import POINT_FAILED, SweepError
+from ..errors import SweepError
 from ..io.rows import Rows
 from ..io.folder import FolderLock, check_writable_folder
 from .engines import ENGINES, DaskEngine, cpu_count, run_engine
@@ -25,7 +25,7 @@ from .point import PointRecord, PointTask
 from .spec import SweepSpec
 from .spectrum import SpectrumSpec, write_spectrum
 from .study import Study
-from .summary import collect_summary, failed_points, summary_rows, write_summary_csv
+from .summary import collect_summary, failed_points, summary_frame, summary_rows, write_summary_csv
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
@@ -41,35 +41,31 @@ class SweepResult:
     Attributes
     ----------
     plan : the plan it ran.
-    summary : the tidy table as a DataFrame (see :func:`collect_summary`), made when first
-        asked for (pandas is not imported before).
+    rows : the tidy table (summary.csv) as rows, a dict each
+        (:func:`drillctl.sweep.summary.summary_rows`).
+    summary : the same table as a DataFrame, made when first asked for (pandas is not imported
+        before: a sweep without figures never imports it).
     ran : point ids computed by this call.
     skipped : point ids already finished before it.
     files : summary.csv and the figures written.
-    rows : the tidy table as rows (:func:`drillctl.sweep.summary.summary_rows`), when every
-        row was at hand; else None (then ``summary`` is made at once).
     """
 
     plan: SweepPlan
+    rows: Rows = field(default_factory=list)
     ran: list[str] = field(default_factory=list)
     skipped: list[str] = field(default_factory=list)
     files: list[Path] = field(default_factory=list)
-    rows: Rows | None = None
-    computed: dict[str, Rows] = field(default_factory=dict, repr=False)
     _summary: "pd.DataFrame | None" = field(default=None, repr=False)
 
     @property
     def summary(self) -> "pd.DataFrame":
         if self._summary is None:
-            self._summary = collect_summary(self.plan, self.computed)
+            self._summary = summary_frame(self.plan, self.rows)
         return self._summary
 
     @property
     def n_failed_points(self) -> int:
-        if self.rows is not None:
-            return failed_points(self.rows)
-        bad = self.summary[self.summary["status"].isin(POINT_FAILED)]
-        return int(bad["point_id"].nunique())
+        return failed_points(self.rows)
 
     @property
     def ok(self) -> bool:
@@ -158,14 +154,15 @@ def _run(plan: SweepPlan, tasks: list[PointTask], todo: list, engine, jobs: int,
          progress: bool) -> SweepResult:
     """Run the tasks and write the summary (also when interrupted: of what is done)."""
     state = _Progress(plan, todo, progress)
-    result = SweepResult(plan=plan, ran=state.ran, computed=state.rows,
+    result = SweepResult(plan=plan, ran=state.ran,
                          skipped=[p.point_id for p in plan.points
                                   if not p.error and p.point_id in plan.done and p.point_id not in state.by_id])
 
     def summarise() -> None:
         state.bar.close()
-        result.rows = summary_rows(plan, state.rows)    # None when points done before are read back
-        write_summary_csv(plan.out_dir / "summary.csv", plan, result.summary if result.rows is None else result.rows)
+        rows = summary_rows(plan, state.rows, read_back=False)   # no pandas when every row is at hand
+        result.rows = summary_rows(plan, state.rows) if rows is None else rows
+        write_summary_csv(plan.out_dir / "summary.csv", plan, result.rows)
         result.files.append(plan.out_dir / "summary.csv")
 
     try:   # the workers' cwd need not be ours

@@ -1,19 +1,20 @@
 """The tidy table of a sweep (``<out>/summary.csv``): one row per point x controller, in point
 order, with the point's values as columns.
 
-Two ways to the same bytes: :func:`collect_summary`, a DataFrame that reads the rows of the
-points finished before this call back from their summary.csv (pandas), and
-:func:`summary_rows`, the same table as rows (dicts) without pandas (~0.2 s of CPU the sweep's
-process would otherwise spend while its workers compute), possible when every row is at hand:
-those of the points this call computed and of the invalid points. :func:`write_summary_csv`
-writes whichever it gets. ``tests/test_sweep_summary.py`` checks that both give the same file.
+The table is rows (dicts, :func:`summary_rows`), written by :mod:`drillctl.io.rows` (the bytes
+pandas writes) and made a DataFrame only when asked (:func:`summary_frame`,
+:func:`collect_summary`). When every row is at hand (those of the points this call computed and
+of the invalid points) no pandas is imported (~0.2 s of CPU the sweep's process would otherwise
+spend while its workers compute); the rows of points finished before are read back from their
+summary.csv with pandas. ``tests/test_sweep_summary.py`` checks that a sweep computed in one
+call and one resumed write the same file.
 """
 from __future__ import annotations
 
 import math
 import os
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Mapping
+from typing import TYPE_CHECKING, Any, Callable, Mapping
 
 from ..io.rows import Rows
 from .plan import Point, SweepPlan, point_dir, read_point_meta
@@ -21,7 +22,7 @@ from .plan import Point, SweepPlan, point_dir, read_point_meta
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
 
-__all__ = ["collect_summary", "summary_rows", "write_summary_csv", "failed_points"]
+__all__ = ["summary_rows", "summary_frame", "collect_summary", "write_summary_csv", "failed_points"]
 
 #: point id -> its rows (those this call computed, or its workers' errors)
 Extra = Mapping[str, Rows]
@@ -34,76 +35,26 @@ def _lead(plan: SweepPlan) -> list[str]:
 _TAIL = ["status", "message"]
 
 
-def _invalid_rows(plan: SweepPlan, p: Point) -> Rows:
-    return [{"controller": c, "status": "invalid", "message": p.error} for c in plan.controllers]
-
-
-def _point_frame(plan: SweepPlan, p: Point, extra: Extra | None) -> "pd.DataFrame | None":
-    """The summary rows of point ``p`` (None when it is not finished)."""
-    import pandas as pd
-
+def _point_rows(plan: SweepPlan, p: Point, extra: Extra | None, read: Callable[[Point], Rows]) -> Rows | None:
+    """The summary rows of point ``p``: its invalid rows, those in ``extra``, those of its
+    summary.csv (``read``), or None when it is not finished."""
     if p.error:
-        return pd.DataFrame(_invalid_rows(plan, p))
+        return [{"controller": c, "status": "invalid", "message": p.error} for c in plan.controllers]
     if extra and p.point_id in extra:
-        return pd.DataFrame(extra[p.point_id])
+        return list(extra[p.point_id])
     if read_point_meta(plan.out_dir, p) is None:
         return None
-    return pd.read_csv(point_dir(plan.out_dir, p.point_id) / "summary.csv",
-                       converters={"status": str, "message": str})
+    return read(p)
 
 
-def collect_summary(plan: SweepPlan, extra: Extra | None = None) -> "pd.DataFrame":
-    """The tidy table of the sweep as a DataFrame. Invalid points get one row per controller
-    with status ``invalid``; points not finished (interrupted) have no rows unless in
-    ``extra`` (point id -> its rows, e.g. those just computed, which are then not read back
-    from disk)."""
-    import pandas as pd
-
-    frames = []
-    for p in plan.points:
-        df = _point_frame(plan, p, extra)
-        if df is None:
-            continue
-        df = df.drop(columns=[c for c in ("scenario",) if c in df.columns]).copy()
-        for i, (k, v) in enumerate(_head(plan, p).items()):
-            df.insert(i, k, [v] * len(df))
-        frames.append(df)
-    if not frames:
-        return pd.DataFrame(columns=_lead(plan) + _TAIL)
-    out = pd.concat(frames, ignore_index=True)
-    if "message" in out.columns:
-        out["message"] = ["" if isinstance(m, float) and math.isnan(m) else str(m) for m in out["message"]]
-    return out[_order(plan, list(out.columns))]
-
-
-def _head(plan: SweepPlan, p: Point) -> dict[str, Any]:
-    """The columns that lead each row of point ``p``: its index, id, values and seed."""
-    return {"point": p.index, "point_id": p.point_id, **{n: p.values.get(n) for n in plan.value_names},
-            "seed": p.seed}
-
-
-def _order(plan: SweepPlan, present: list[str]) -> list[str]:
-    """The columns in the table's order: the lead ones, the others as they first appear, then
-    status and message."""
-    cols = [c for c in _lead(plan) if c in present]
-    return cols + [c for c in present if c not in cols and c not in _TAIL] + [c for c in _TAIL if c in present]
-
-
-def summary_rows(plan: SweepPlan, extra: Extra) -> Rows | None:
-    """:func:`collect_summary` as rows, without pandas; None when a finished point's rows are
-    on disk only (a point done before this call: its summary.csv is read by
-    :func:`collect_summary`)."""
+def _table(plan: SweepPlan, points: list[tuple[Point, Rows]]) -> Rows:
+    """The rows of the tidy table: each point's rows led by its index, id, values and seed, the
+    columns in the table's order (the lead ones, the others as they first appear, then status
+    and message), a gap NaN, every message a string."""
     rows: list[dict[str, Any]] = []
-    for p in plan.points:
-        if p.error:
-            point_rows = _invalid_rows(plan, p)
-        elif p.point_id in extra:
-            point_rows = list(extra[p.point_id])
-        elif read_point_meta(plan.out_dir, p) is None:
-            continue
-        else:
-            return None
-        head = _head(plan, p)
+    for p, point_rows in points:
+        head = {"point": p.index, "point_id": p.point_id, **{n: p.values.get(n) for n in plan.value_names},
+                "seed": p.seed}
         rows += [{**head, **{k: v for k, v in r.items() if k not in head and k != "scenario"}}
                  for r in point_rows]
     present = list(dict.fromkeys(k for r in rows for k in r))
@@ -111,8 +62,54 @@ def summary_rows(plan: SweepPlan, extra: Extra) -> Rows | None:
         for r in rows:
             m = r.get("message", math.nan)
             r["message"] = "" if isinstance(m, float) and math.isnan(m) else str(m)
-    cols = _order(plan, present)
+    cols = [c for c in _lead(plan) if c in present]
+    cols += [c for c in present if c not in cols and c not in _TAIL] + [c for c in _TAIL if c in present]
     return [{c: r.get(c, math.nan) for c in cols} for r in rows]
+
+
+class _OnDisk(Exception):
+    """A finished point whose rows are in its summary.csv only."""
+
+
+def _on_disk(p: Point) -> Rows:
+    raise _OnDisk(p.point_id)
+
+
+def _read_back(plan: SweepPlan) -> Callable[[Point], Rows]:
+    import pandas as pd
+
+    def read(p: Point) -> Rows:
+        return pd.read_csv(point_dir(plan.out_dir, p.point_id) / "summary.csv",
+                           converters={"status": str, "message": str}).to_dict("records")
+    return read
+
+
+def summary_rows(plan: SweepPlan, extra: Extra | None = None, *, read_back: bool = True) -> Rows | None:
+    """The tidy table as rows: one per point x controller, in point order. Invalid points get
+    one row per controller with status ``invalid``; points not finished (interrupted) have no
+    rows unless in ``extra`` (point id -> its rows, e.g. those just computed, which are then not
+    read back from disk). The rows of the points finished before are read back from their
+    summary.csv (pandas); with ``read_back=False`` pandas is not imported and the answer is None
+    when there are such points."""
+    read = _read_back(plan) if read_back else _on_disk
+    try:
+        points = [(p, rows) for p in plan.points if (rows := _point_rows(plan, p, extra, read)) is not None]
+    except _OnDisk:
+        return None
+    return _table(plan, points)
+
+
+def summary_frame(plan: SweepPlan, rows: Rows) -> "pd.DataFrame":
+    """The rows as a DataFrame (the columns of an empty table as pandas reads its header)."""
+    import pandas as pd
+
+    return pd.DataFrame(rows) if rows else pd.DataFrame(columns=_lead(plan) + _TAIL)
+
+
+def collect_summary(plan: SweepPlan, extra: Extra | None = None) -> "pd.DataFrame":
+    """:func:`summary_rows` as a DataFrame. Its column types are inferred over the whole table
+    (not point by point: a column of ints with a gap in one point is a column of floats)."""
+    return summary_frame(plan, summary_rows(plan, extra) or [])
 
 
 def failed_points(rows: Rows) -> int:
@@ -122,20 +119,17 @@ def failed_points(rows: Rows) -> int:
     return len({r["point_id"] for r in rows if r["status"] in POINT_FAILED})
 
 
-def write_summary_csv(path: str | os.PathLike[str], plan: SweepPlan, table: "Rows | pd.DataFrame") -> Path:
-    """Write the table (rows or a DataFrame) as ``path`` atomically: the same bytes either way."""
+def write_summary_csv(path: str | os.PathLike[str], plan: SweepPlan, rows: Rows) -> Path:
+    """Write the rows as CSV atomically, with :mod:`drillctl.io.rows` (the bytes pandas writes
+    of :func:`summary_frame`); an empty table as its header."""
     from ..io.rows import csv_text, write_csv
 
-    if not isinstance(table, list):
-        from ..io.summary import write_summary
-
-        return write_summary(path, table)
-    if table:
-        return write_csv(path, table)
+    if rows:
+        return write_csv(path, rows)
     from ..atomic import atomic_path
 
     path = Path(path)
-    with atomic_path(path) as tmp:       # no rows: the header only, as pandas writes it
+    with atomic_path(path) as tmp:
         with open(tmp, "w", newline="", encoding="utf-8") as fh:
             fh.write(csv_text([dict.fromkeys(_lead(plan) + _TAIL)]).splitlines(keepends=True)[0])
     return path
