@@ -20,7 +20,7 @@ from ..errors import SweepError
 from ..io.rows import Rows
 from ..io.folder import FolderLock, check_writable_folder
 from .engines import ENGINES, DaskEngine, cpu_count, run_engine
-from .plan import SweepPlan, point_dir, read_point_meta
+from .plan import SweepPlan
 from .point import PointRecord, PointTask
 from .spec import SweepSpec
 from .spectrum import SpectrumSpec, write_spectrum
