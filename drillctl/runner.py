@@ -25,8 +25,8 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from .scenario import Scenario      # not imported at run time: the simulation helper imports this module
 
-__all__ = ["RunResult", "run_scenario", "run_controller", "root_attrs", "scenario_of", "warm_up_kernels",
-           "kernels_of", "serve_simulations", "refuse_a_damaged_build"]
+__all__ = ["RunResult", "run_scenario", "run_controller", "root_attrs", "traces_root", "scenario_of",
+           "warm_up_kernels", "kernels_of", "serve_simulations", "refuse_a_damaged_build"]
 
 
 def warm_up_kernels() -> None:
@@ -75,8 +75,13 @@ def scenario_of(traces_path: str | Path) -> Scenario:
 
 def root_attrs(scn: Scenario, **extra: Any) -> dict[str, Any]:
     """The root attributes of a traces.h5 written for ``scn`` (plus ``extra``)."""
-    return {"scenario": scn.name, "scenario_yaml": scn.to_yaml(), "drillctl_version": __version__,
-            "seed": scn.noise.seed, **extra}
+    return traces_root(scn.name, scn.to_yaml(), scn.noise.seed, **extra)
+
+
+def traces_root(name: str, scenario_yaml: str, seed: int | None, **extra: Any) -> dict[str, Any]:
+    """The root attributes of a traces.h5: the scenario's name, YAML and noise seed (plus ``extra``)."""
+    return {"scenario": name, "scenario_yaml": scenario_yaml, "drillctl_version": __version__, "seed": seed,
+            **extra}
 
 
 @dataclass

@@ -17,7 +17,7 @@ import hashlib
 import itertools
 import json
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Iterable
 
@@ -28,6 +28,7 @@ from ..errors import ScenarioError, SweepError
 from ..provenance import code_fingerprint
 from ..scenario import Scenario, scenario_errors, set_field
 from ..studies.expr import ExprError, ExprLimitError
+from .layout import canonical_json, point_dir
 from .spec import SweepSpec
 
 if TYPE_CHECKING:  # pragma: no cover - a worker imports this module without the study kinds (pandas)
@@ -35,10 +36,6 @@ if TYPE_CHECKING:  # pragma: no cover - a worker imports this module without the
 
 __all__ = ["Point", "SweepPlan", "plan_sweep", "point_seed", "point_dir", "read_point_meta",
            "canonical_json"]
-
-
-def canonical_json(obj: Any) -> str:
-    return json.dumps(obj, sort_keys=True, separators=(",", ":"), default=str)
 
 
 def _sha(obj: Any) -> str:
@@ -70,6 +67,8 @@ class Point:
         scenario or by other code is run again.
     error : why the point is invalid (a derived value failed, or the scenario validator
         rejected it); empty otherwise.
+    model : ``scenario`` as the validator read it (None when the point is invalid): what the
+        point's task is built from (:meth:`drillctl.sweep.point.PointTask.of`).
     """
 
     index: int
@@ -80,6 +79,7 @@ class Point:
     scenario: dict | None
     scenario_sha: str
     error: str = ""
+    model: Scenario | None = field(default=None, repr=False, compare=False)
 
 
 @dataclass(frozen=True)
@@ -165,8 +165,9 @@ class _Resolver:
                 raise SweepError(f"{self.src}: {self.where_of[path]}: {path!r} is not a scenario field "
                                  f"(unknown key {bad[0]})") from None
 
-    def resolve(self, overrides: dict[str, Any]) -> tuple[dict | None, str]:
-        """(the point's scenario data, "") or (None, why the validator rejected it)."""
+    def resolve(self, overrides: dict[str, Any]) -> tuple[dict | None, Scenario | None, str]:
+        """(the point's scenario data, the validated scenario, "") or (None, None, why the
+        validator rejected it)."""
         data = copy.deepcopy(self.study.base_data)
         for path, value in overrides.items():
             self._set(data, path, value)
@@ -174,11 +175,11 @@ class _Resolver:
                 self.checked.add(path)
                 self._check_path(path, value)
         try:
-            Scenario.model_validate(data)
+            model = Scenario.model_validate(data)
         except ValidationError as err:
-            return None, "rejected by the scenario validator: " + "; ".join(
+            return None, None, "rejected by the scenario validator: " + "; ".join(
                 line.strip() for line in scenario_errors("", err).splitlines()[1:])
-        return data, ""
+        return data, model, ""
 
 
 def _make_point(index: int, values: dict[str, Any], study: Study, derived, resolver: _Resolver,
@@ -196,12 +197,12 @@ def _make_point(index: int, values: dict[str, Any], study: Study, derived, resol
     seed = point_seed(spec.seed, {"fixed": study.fixed, "overrides": overrides, "free": free})
     overrides["noise.seed"] = seed
     point_id = _sha({"fixed": study.fixed, "overrides": overrides, "free": free})[:16]
-    scenario = None
+    scenario = model = None
     if not error:
-        scenario, error = resolver.resolve(overrides)
+        scenario, model, error = resolver.resolve(overrides)
     sha = _sha({"scenario": scenario, "controllers": controllers, "code": code_fingerprint()}) if scenario else ""
     return Point(index=index, values=dict(values), overrides=overrides, seed=seed,
-                 point_id=point_id, scenario=scenario, scenario_sha=sha, error=error)
+                 point_id=point_id, scenario=scenario, scenario_sha=sha, error=error, model=model)
 
 
 def plan_sweep(study: Study, out_dir: str | os.PathLike[str]) -> SweepPlan:
@@ -237,10 +238,6 @@ def plan_sweep(study: Study, out_dir: str | os.PathLike[str]) -> SweepPlan:
     names = tuple([a.name for a in spec.axes()] + [d.name for d in spec.derived])
     return SweepPlan(study=study, points=points, controllers=controllers, out_dir=out_dir,
                      done=frozenset(done), done_failed=frozenset(failed), value_names=names)
-
-
-def point_dir(out_dir: Path, point_id: str) -> Path:
-    return out_dir / "points" / point_id
 
 
 def read_point_meta(out_dir: Path, p: Point) -> dict | None:

@@ -12,24 +12,95 @@ import os
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Iterable
+from typing import TYPE_CHECKING, Any, Iterable
+
+import yaml
 
 from .. import __version__
 from ..atomic import write_json_atomic
-from ..core.simulate import Trace
+from ..core.contract import Controller
+from ..core.simulate import Problem, Trace
 from ..provenance import code_fingerprint, code_version
-from ..runner import kernels_of, root_attrs, run_controller
-from ..scenario import Scenario, parse_scenario
-from .plan import Point, SweepPlan, canonical_json, point_dir
+from ..runner import kernels_of, run_controller, traces_root
+from .layout import canonical_json, point_dir
 
-__all__ = ["PointTask", "PointOutcome", "PointRecord", "compute_point", "write_point", "run_point",
-           "remove_partial"]
+if TYPE_CHECKING:  # pragma: no cover - a worker imports neither (pydantic, the scenario schema)
+    from ..scenario import Scenario
+    from .plan import Point, SweepPlan
+
+__all__ = ["BuiltScenario", "PointTask", "PointOutcome", "PointRecord", "compute_point", "write_point",
+           "run_point", "remove_partial"]
+
+
+@dataclass(frozen=True)
+class BuiltScenario:
+    """A point's scenario as a worker needs it: the problem and the controllers to simulate,
+    and what its traces.h5 records of it (name, noise seed, the validated data). Built in the
+    sweep's own process from the scenario it validated when planning (:meth:`of`), so that a
+    worker neither validates the scenario again nor imports the schema (pydantic: ~0.1 s in
+    the fork server every worker is forked from); picklable.
+
+    Controllers of ``kind: python`` are not built there (user code, which need not pickle):
+    the point's task then carries only the scenario data, which the worker validates
+    (:meth:`parse`)."""
+
+    name: str
+    seed: int
+    data: dict
+    problem: Problem
+    controllers: tuple[Controller, ...]
+
+    @classmethod
+    def of(cls, scn: "Scenario") -> "BuiltScenario":
+        return cls(scn.name, scn.noise.seed, scn.model_dump(mode="json"), scn.to_problem(),
+                   tuple(scn.build_controllers()))
+
+    @classmethod
+    def parse(cls, data: dict, source: str) -> "BuiltScenario":
+        """Validate ``data`` as a scenario (ScenarioError naming ``source``) and build it."""
+        from ..scenario import parse_scenario
+
+        return cls.of(parse_scenario(data, source))
+
+    def to_yaml(self) -> str:
+        """The scenario as YAML (:meth:`drillctl.scenario.Scenario.to_yaml`)."""
+        return yaml.safe_dump(self.data, sort_keys=False)
+
+    def __setstate__(self, state: dict) -> None:
+        # An object that pickle makes holds its attributes in a dict of its own, which CPython
+        # (3.11) reads more slowly than the attributes __init__ sets: a point simulated with
+        # the unpickled problem and controllers took 2 % longer (1 % each). Made anew here.
+        memo: dict[int, Any] = {}
+        for name, value in state.items():
+            object.__setattr__(self, name, _renewed(value, memo))
+
+
+def _renewed(obj: Any, memo: dict[int, Any]) -> Any:
+    """``obj`` with each drillctl object in it (and in its tuples, lists and dicts) copied into
+    a new instance attribute by attribute; other objects are kept. Shared objects stay shared."""
+    if id(obj) in memo:
+        return memo[id(obj)]
+    cls = type(obj)
+    if cls is tuple or cls is list:
+        new = cls(_renewed(x, memo) for x in obj)
+    elif cls is dict:
+        new = {k: _renewed(v, memo) for k, v in obj.items()}
+    elif cls.__module__.startswith("drillctl.") and hasattr(obj, "__dict__"):
+        new = memo[id(obj)] = cls.__new__(cls)
+        for name, value in vars(obj).items():
+            object.__setattr__(new, name, _renewed(value, memo))
+        return new
+    else:
+        return obj
+    memo[id(obj)] = new
+    return new
 
 
 @dataclass(frozen=True)
 class PointTask:
-    """What a worker needs for one point (picklable). The fields after ``source`` only go into
-    the point's point.json (:func:`write_point`); :func:`compute_point` needs the first five."""
+    """What a worker needs for one point (picklable). The fields from ``sweep`` to ``analysis``
+    only go into the point's files (:func:`write_point`). ``built`` is the scenario built by
+    the sweep's process (None: the worker validates and builds ``scenario`` itself)."""
 
     point_id: str
     index: int
@@ -42,26 +113,29 @@ class PointTask:
     seed: int | None = None
     scenario_sha: str = ""
     analysis: dict = field(default_factory=dict)
+    built: BuiltScenario | None = field(default=None, repr=False)
 
     @classmethod
     def of(cls, plan: SweepPlan, p: Point) -> "PointTask":
         analysis = {}
         if plan.study.spec.kind == "spectrum":      # steady-state amplitudes on the window
             analysis = {"kind": "spectrum", "frequency": p.values["frequency"], "t_from": p.values["t_measure"]}
+        built = None
+        if p.model is not None and all(c.kind != "python" for c in p.model.controllers):
+            built = BuiltScenario.of(p.model)
         return cls(p.point_id, p.index, p.scenario, plan.controllers, str(plan.study.source),
-                   plan.study.name, p.values, p.overrides, p.seed, p.scenario_sha, analysis)
+                   plan.study.name, p.values, p.overrides, p.seed, p.scenario_sha, analysis, built)
 
 
 @dataclass
 class PointOutcome:
     """The runs of one point, by controller, and the wall time of the point [s]; with the
-    parsed scenario and its problem, so that writing the point need not parse it again."""
+    built scenario, so that writing the point need not build it again."""
 
     point_id: str
     traces: dict[str, Trace]
     wall_s: float
-    scenario: Scenario | None = field(default=None, repr=False)
-    problem: Any = field(default=None, repr=False)
+    built: BuiltScenario | None = field(default=None, repr=False)
 
 
 @dataclass
@@ -83,11 +157,16 @@ def compute_point(task: PointTask) -> PointOutcome:
     ``error``, a non-finite Jx or Eu as ``non_finite``, a run whose state or control went
     non-finite as ``diverged``. KeyboardInterrupt propagates."""
     t0 = time.perf_counter()
-    scn = parse_scenario(task.scenario, f"{task.source} point {task.index}")
-    problem = scn.to_problem()
-    traces = {ctrl.name: run_controller(problem, ctrl)
-              for ctrl in scn.build_controllers() if ctrl.name in task.controllers}
-    return PointOutcome(task.point_id, traces, time.perf_counter() - t0, scn, problem)
+    built = _built(task)
+    traces = {ctrl.name: run_controller(built.problem, ctrl)
+              for ctrl in built.controllers if ctrl.name in task.controllers}
+    return PointOutcome(task.point_id, traces, time.perf_counter() - t0, built)
+
+
+def _built(task: PointTask) -> BuiltScenario:
+    if task.built is not None:
+        return task.built
+    return BuiltScenario.parse(task.scenario, f"{task.source} point {task.index}")
 
 
 def write_point(out_dir: str | os.PathLike[str], task: PointTask, outcome: PointOutcome) -> PointRecord:
@@ -100,15 +179,12 @@ def write_point(out_dir: str | os.PathLike[str], task: PointTask, outcome: Point
 
     d = point_dir(Path(out_dir), task.point_id)
     d.mkdir(parents=True, exist_ok=True)
-    scn, problem = outcome.scenario, outcome.problem
-    if scn is None:
-        scn = parse_scenario(task.scenario, f"{task.source} point {task.index}")
-    if problem is None:
-        problem = scn.to_problem()
-    root = root_attrs(scn, sweep=task.sweep, point_id=task.point_id,
-                      point_values=canonical_json(task.values))
+    built = outcome.built or _built(task)
+    problem = built.problem
+    root = traces_root(built.name, built.to_yaml(), built.seed, sweep=task.sweep, point_id=task.point_id,
+                       point_values=canonical_json(task.values))
     write_traces(d / "traces.h5", outcome.traces, problem.plant, problem.friction_bodies, root)
-    rows = summary_rows(scn.name, outcome.traces, problem.plant)
+    rows = summary_rows(built.name, outcome.traces, problem.plant)
     if task.analysis.get("kind") == "spectrum":
         from ..studies.spectrum import amplitude_columns
 
