@@ -43,6 +43,7 @@ import numpy as np
 from table import render   # benchmarks/table.py, beside this script
 from refined import bench_refined   # benchmarks/refined.py
 from jit import bench_jit   # benchmarks/jit.py
+from unpickled import bench_unpickled   # benchmarks/unpickled.py
 
 ROOT = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent
@@ -442,7 +443,7 @@ def main(argv=None) -> int:
     sections = [("controller", lambda: bench_controller(args.quick)), ("integrator", bench_integrator),
                 ("whole_run", lambda: bench_whole_run(args.quick)), ("accuracy", lambda: bench_accuracy(args.quick)),
                 ("cli", lambda: bench_cli(args.quick)), ("jit", bench_jit),
-                ("refined", lambda: bench_refined(args.quick))]
+                ("refined", lambda: bench_refined(args.quick)), ("unpickled", lambda: bench_unpickled(args.quick))]
     if not args.skip_sweep:
         sections.append(("sweep", lambda: bench_sweep(args.quick)))
     if not args.skip_paper:

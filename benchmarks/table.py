@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from refined import render_refined
+from unpickled import render_unpickled
 
 __all__ = ["render", "status"]
 
@@ -101,6 +102,7 @@ def render(res: dict, paper_call_us: float) -> str:
     _processes(res, row)
     _paper(res, row)
     render_refined(res, row)
+    render_unpickled(res, row)
     from reproduce import reproduce_row
     reproduce_row(res, row)
     lines.append("-" * 100)

@@ -19,6 +19,7 @@ from . import __version__, interrupts, prefork
 from .core.contract import Controller
 from .core.simulate import Problem, Trace, simulate
 from .errors import InputError
+from .pickled import renewed
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
@@ -146,6 +147,7 @@ def serve_simulations(conn) -> None:
         job = conn.recv()
         if job is None:
             return
+        job = renewed(job)              # what pickle made simulates more slowly (drillctl.pickled)
         answer = ("ok", _simulate_all(*job))
     except Exception:
         answer = ("error", traceback.format_exc())

@@ -18,6 +18,7 @@ import yaml
 
 from .. import __version__
 from ..atomic import write_json_atomic
+from ..pickled import renewed
 from ..core.contract import Controller
 from ..core.simulate import Problem, Trace
 from ..provenance import code_fingerprint, code_version
@@ -67,33 +68,10 @@ class BuiltScenario:
         return yaml.safe_dump(self.data, sort_keys=False)
 
     def __setstate__(self, state: dict) -> None:
-        # An object that pickle makes holds its attributes in a dict of its own, which CPython
-        # (3.11) reads more slowly than the attributes __init__ sets: a point simulated with
-        # the unpickled problem and controllers took 2 % longer (1 % each). Made anew here.
+        # made anew, attribute by attribute: simulating what pickle made is slower (drillctl.pickled)
         memo: dict[int, Any] = {}
         for name, value in state.items():
-            object.__setattr__(self, name, _renewed(value, memo))
-
-
-def _renewed(obj: Any, memo: dict[int, Any]) -> Any:
-    """``obj`` with each drillctl object in it (and in its tuples, lists and dicts) copied into
-    a new instance attribute by attribute; other objects are kept. Shared objects stay shared."""
-    if id(obj) in memo:
-        return memo[id(obj)]
-    cls = type(obj)
-    if cls is tuple or cls is list:
-        new = cls(_renewed(x, memo) for x in obj)
-    elif cls is dict:
-        new = {k: _renewed(v, memo) for k, v in obj.items()}
-    elif cls.__module__.startswith("drillctl.") and hasattr(obj, "__dict__"):
-        new = memo[id(obj)] = cls.__new__(cls)
-        for name, value in vars(obj).items():
-            object.__setattr__(new, name, _renewed(value, memo))
-        return new
-    else:
-        return obj
-    memo[id(obj)] = new
-    return new
+            object.__setattr__(self, name, renewed(value, memo))
 
 
 @dataclass(frozen=True)

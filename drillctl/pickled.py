@@ -1,0 +1,38 @@
+"""Objects that came through pickle, made anew (standard library only).
+
+An instance that pickle makes gets its attributes through its ``__dict__``, which CPython 3.11
+then keeps as a dict of its own; the attributes ``__init__`` sets on a new instance are kept
+inline, and the interpreter reads those faster. Simulated in the process that unpickled them,
+a problem and its controllers took ~2 % longer (1 % each: one process, interleaved;
+docs/development.md). :func:`renewed` copies them into new instances, attribute by attribute:
+what a sweep's worker (:class:`drillctl.sweep.point.BuiltScenario`) and ``drillctl run``'s
+simulation helper (:func:`drillctl.runner.serve_simulations`) simulate.
+"""
+from __future__ import annotations
+
+from typing import Any
+
+__all__ = ["renewed"]
+
+
+def renewed(obj: Any, memo: dict[int, Any] | None = None) -> Any:
+    """``obj`` with each drillctl object in it (and in its tuples, lists and dicts) copied into
+    a new instance attribute by attribute; other objects are kept as they are. An object met
+    twice is copied once (shared objects stay shared)."""
+    memo = {} if memo is None else memo
+    if id(obj) in memo:
+        return memo[id(obj)]
+    cls = type(obj)
+    if cls is tuple or cls is list:
+        new = cls(renewed(x, memo) for x in obj)
+    elif cls is dict:
+        new = {k: renewed(v, memo) for k, v in obj.items()}
+    elif cls.__module__.startswith("drillctl.") and hasattr(obj, "__dict__"):
+        new = memo[id(obj)] = cls.__new__(cls)
+        for name, value in vars(obj).items():
+            object.__setattr__(new, name, renewed(value, memo))
+        return new
+    else:
+        return obj
+    memo[id(obj)] = new
+    return new
