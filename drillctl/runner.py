@@ -20,6 +20,7 @@ from .core.contract import Controller
 from .core.simulate import Problem, Trace, simulate
 from .errors import InputError
 from .pickled import renewed
+from .progress import progress_bar
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
@@ -154,34 +155,11 @@ def serve_simulations(conn) -> None:
     conn.send(answer)
 
 
-class _NoBar:
-    """The progress bar when none is shown (tqdm is not even imported)."""
-
-    n = 0
-
-    def set_description(self, text: str) -> None:
-        pass
-
-    def update(self, k: int) -> None:
-        self.n += k
-
-    def close(self) -> None:
-        pass
-
-
-def _progress_bar(total: int, progress: bool):
-    if not progress:
-        return _NoBar()
-    from tqdm import tqdm
-
-    return tqdm(total=total, disable=None, unit="step", leave=False, dynamic_ncols=True)
-
-
 def _simulate_all(name: str, problem: Problem, controllers: list[Controller],
                   progress: bool) -> dict[str, Trace]:
     traces: dict[str, Trace] = {}
     K = problem.n_samples
-    bar = _progress_bar(K * len(controllers), progress)
+    bar = progress_bar(progress, total=K * len(controllers), unit="step")
     try:
         for ctrl in controllers:
             bar.set_description(f"{name}: {ctrl.name}")

@@ -162,7 +162,7 @@ try:
         standalone_mode=False)
 except SystemExit as err:
     assert not err.code, err.code
-print(json.dumps({m: m in sys.modules for m in ("numba", "scipy.linalg", "pandas", "matplotlib")}))
+print(json.dumps({m: m in sys.modules for m in ("numba", "scipy.linalg", "pandas", "matplotlib", "tqdm")}))
 """
 SWEEP_TIMING = ["ctrl_us", "wall_s"]
 
@@ -181,7 +181,7 @@ def test_a_sweep_of_workers_forked_from_the_fork_server_writes_what_one_process_
     timings) and the same traces of every point as the whole sweep in one process; the sweep's
     own process loaded no kernels (numba, scipy), and nothing (multiprocessing's resource
     tracker reporting leaked semaphores, a traceback) was printed. Neither process imported
-    pandas or matplotlib (no figures)."""
+    pandas or matplotlib (no figures), nor tqdm (no progress bar)."""
     import yaml
 
     sweep = tmp_path / "s.yaml"
@@ -191,8 +191,8 @@ def test_a_sweep_of_workers_forked_from_the_fork_server_writes_what_one_process_
         "grid": [{"name": "g", "path": "noise.variance", "values": [0.0, 1.0, 5.0, 20.0, 50.0, 100.0]}]}))
     served, err = _sweep_here(tmp_path / "served", sweep, jobs=2)
     alone, _ = _sweep_here(tmp_path / "alone", sweep, jobs=1, prefork=False)
-    assert served == {"numba": False, "scipy.linalg": False, "pandas": False, "matplotlib": False}
-    assert alone["scipy.linalg"] and not (alone["pandas"] or alone["matplotlib"])
+    assert served == {"numba": False, "scipy.linalg": False, "pandas": False, "matplotlib": False, "tqdm": False}
+    assert alone["scipy.linalg"] and not (alone["pandas"] or alone["matplotlib"] or alone["tqdm"])
     assert err == "", err
     a, b = tmp_path / "served" / "out", tmp_path / "alone" / "out"
     sa, sb = pd.read_csv(a / "summary.csv"), pd.read_csv(b / "summary.csv")

@@ -19,6 +19,7 @@ from ..atomic import write_json_atomic
 from ..errors import SweepError
 from ..io.rows import Rows
 from ..io.folder import FolderLock, check_writable_folder
+from ..progress import progress_bar
 from .engines import ENGINES, DaskEngine, cpu_count, run_engine
 from .plan import SweepPlan
 from .point import PointRecord, PointTask
@@ -97,16 +98,13 @@ class _Progress:
     """The progress bar of a sweep and the summary rows of the points this call computed."""
 
     def __init__(self, plan: SweepPlan, todo: list, progress: bool):
-        from tqdm import tqdm
-
         self.plan = plan
         self.by_id = {p.point_id: p for p in todo}
         self.rows: dict[str, Rows] = {}         # point id -> its rows (new points, worker errors)
         self.ran: list[str] = []
         self.failed = sum(1 for p in plan.points
                           if p.error or (p.point_id in plan.done_failed and p.point_id not in self.by_id))
-        self.bar = tqdm(total=len(todo), desc=plan.study.name, unit="pt",
-                        disable=None if progress else True, dynamic_ncols=True, leave=False)
+        self.bar = progress_bar(progress, total=len(todo), desc=plan.study.name, unit="pt")
         self.bar.set_postfix(failed=self.failed)
 
     def on_done(self, task: PointTask, rec: PointRecord | None, err: BaseException | None) -> None:
