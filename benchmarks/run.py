@@ -291,8 +291,7 @@ def _pool_throughput(file: Path, out_dir: Path, jobs: int) -> float:
 
     study = load_study(file)
     plan = plan_sweep(study, out_dir)
-    tasks = [PointTask(p.point_id, p.index, p.scenario, plan.controllers, str(study.source))
-             for p in plan.to_run()]
+    tasks = [PointTask.of(plan, p).prebuilt() for p in plan.to_run()]     # as the local queue hands them out
     with ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context("spawn")) as ex:
         pids = set(ex.map(_warm_worker, range(jobs)))
         t0 = time.perf_counter()

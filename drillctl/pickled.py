@@ -15,10 +15,19 @@ from typing import Any
 __all__ = ["renewed"]
 
 
+def _plain(cls: type) -> bool:
+    """A class of ours whose instances ``object.__new__`` makes and whose attributes are all in
+    their ``__dict__``: not a subclass of a built-in type or an Enum (a ``__new__`` of their
+    own), no slots."""
+    return (cls.__module__.startswith("drillctl.") and cls.__new__ is object.__new__
+            and not any(vars(k).get("__slots__") for k in cls.__mro__))
+
+
 def renewed(obj: Any, memo: dict[int, Any] | None = None) -> Any:
     """``obj`` with each drillctl object in it (and in its tuples, lists and dicts) copied into
-    a new instance attribute by attribute; other objects are kept as they are. An object met
-    twice is copied once (shared objects stay shared)."""
+    a new instance attribute by attribute; other objects (and drillctl objects that are not
+    plain: :func:`_plain`) are kept as they are, as are sets. An object met twice is copied once
+    (shared objects stay shared)."""
     memo = {} if memo is None else memo
     if id(obj) in memo:
         return memo[id(obj)]
@@ -27,7 +36,7 @@ def renewed(obj: Any, memo: dict[int, Any] | None = None) -> Any:
         new = cls(renewed(x, memo) for x in obj)
     elif cls is dict:
         new = {k: renewed(v, memo) for k, v in obj.items()}
-    elif cls.__module__.startswith("drillctl.") and hasattr(obj, "__dict__"):
+    elif _plain(cls) and hasattr(obj, "__dict__"):
         new = memo[id(obj)] = cls.__new__(cls)
         for name, value in vars(obj).items():
             object.__setattr__(new, name, renewed(value, memo))

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import dataclasses
+import enum
 import pickle
 from pathlib import Path
 
@@ -77,3 +78,31 @@ def test_renewed_keeps_shared_objects_shared_and_follows_cycles():
     assert new is not root and new.value[0] is new.value[1] is new.other["a"][0] is not leaf
     assert new.value[2] is new and new.value[0].value == 1.5
     assert renewed("text") == "text" and renewed(None) is None
+
+
+class _Kind(enum.Enum):
+    A = "a"
+
+
+class _Text(str):
+    pass
+
+
+class _Slotted:
+    __slots__ = ("a", "__dict__")
+
+    def __init__(self):
+        self.a, self.b = 1, 2
+
+
+for _cls in (_Kind, _Text, _Slotted):
+    _cls.__module__ = "drillctl.tests_only"
+
+
+def test_renewed_keeps_what_it_cannot_copy_plainly():
+    """An Enum member, a subclass of a built-in type and an object with slots, all of drillctl
+    modules, are kept as they are (copying them attribute by attribute would lose or break them)."""
+    kept = [_Kind.A, _Text("advance_smooth"), _Slotted()]
+    new = renewed(_Node(kept))
+    assert all(a is b for a, b in zip(new.value, kept))
+    assert new.value[1] == "advance_smooth" and new.value[2].a == 1

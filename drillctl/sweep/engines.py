@@ -84,25 +84,47 @@ def _exit_now() -> None:
     os._exit(0)
 
 
+#: a task is handed out with its scenario built (PointTask.prebuilt) when that pickles to at most
+#: this many bytes (~3 KB for the paper's chain); a refined chain's problem is megabytes a point,
+#: which the worker builds from the scenario's data (~1 KB) instead
+BUILT_MAX_BYTES = 64 * 1024
+
+
+def _task_pickle(task: PointTask) -> bytes:
+    import pickle
+
+    built = task.prebuilt()
+    if built is not task:
+        data = pickle.dumps(built, protocol=pickle.HIGHEST_PROTOCOL)
+        if len(data) <= BUILT_MAX_BYTES:
+            return data
+    return pickle.dumps(task, protocol=pickle.HIGHEST_PROTOCOL)
+
+
 class _Queue:
     """The points of a local sweep in one list that the processes take from both ends: the
     workers from the front, this process (when it computes too) from the back, each claim made
-    under a lock on a small file that holds the two ends. So a worker takes its next point the moment it is free, with
-    no word from this process, and the processes finish within one point of each other. The
-    points themselves are in a pickle beside it, read once by each worker. Both live in the
-    sweep's folder (which the sweep holds locked) in ``.queue-<pid>.tmp/``: removed at the end,
-    and by the next sweep of the folder when this one was killed."""
+    under a lock on a small file that holds the two ends. So a worker takes its next point the
+    moment it is free, with no word from this process, and the processes finish within one point
+    of each other. The points themselves are pickled one after the other in a file beside it
+    (each built first: :func:`_task_pickle`), with their offsets: a worker reads only those it
+    takes. All live in the sweep's folder (which the sweep holds locked) in
+    ``.queue-<pid>.tmp/``: removed at the end, and by the next sweep of the folder when this one
+    was killed."""
 
     def __init__(self, tasks: list[PointTask], out_dir: str):
-        import pickle
+        import numpy as np
 
         self.dir = os.path.join(out_dir, f".queue-{os.getpid()}.tmp")
         self.ends = os.path.join(self.dir, "ends")
-        self.tasks_file = os.path.join(self.dir, "tasks.pickle")
+        self.tasks_file = os.path.join(self.dir, "tasks")
         try:
             os.makedirs(self.dir, exist_ok=True)
+            offsets = [0]
             with open(self.tasks_file, "wb") as fh:
-                pickle.dump(tasks, fh, protocol=pickle.HIGHEST_PROTOCOL)
+                for t in tasks:
+                    offsets.append(offsets[-1] + fh.write(_task_pickle(t)))
+            np.asarray(offsets, dtype="<i8").tofile(self.tasks_file + ".offsets")
             with open(self.ends, "wb") as fh:
                 fh.write(struct.pack("<qq", 0, len(tasks)))
         except BaseException as err:
@@ -143,23 +165,30 @@ class _Queue:
         shutil.rmtree(self.dir, ignore_errors=True)
 
 
-_worker_tasks: dict[str, list[PointTask]] = {}        # in a worker: the points of its sweep, by file
+_worker_offsets: dict[str, Any] = {}        # in a worker: where each point of its sweep is, by file
+
+
+def _read_task(tasks_file: str, index: int) -> PointTask:
+    import pickle
+
+    import numpy as np
+
+    offsets = _worker_offsets.get(tasks_file)
+    if offsets is None:
+        offsets = _worker_offsets[tasks_file] = np.fromfile(tasks_file + ".offsets", dtype="<i8")
+    with open(tasks_file, "rb") as fh:
+        fh.seek(int(offsets[index]))
+        return pickle.loads(fh.read(int(offsets[index + 1] - offsets[index])))
 
 
 def _run_next(ends: str, tasks_file: str, out_dir: str):
     """A worker's call: take the next point from the front of the queue and run it. Returns
     None when none is left, else ``(index, record, None)`` or ``(index, None, error)``."""
-    import pickle
-
-    tasks = _worker_tasks.get(tasks_file)
-    if tasks is None:
-        with open(tasks_file, "rb") as fh:
-            tasks = _worker_tasks[tasks_file] = pickle.load(fh)
     index = _Queue.take(ends, front=True)
     if index is None:
         return None
     try:
-        return index, run_point(tasks[index], out_dir), None
+        return index, run_point(_read_task(tasks_file, index), out_dir), None
     except Exception as err:                            # the caller reports it as this point's failure
         return index, None, err
 

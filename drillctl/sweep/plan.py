@@ -17,7 +17,7 @@ import hashlib
 import itertools
 import json
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Iterable
 
@@ -67,8 +67,6 @@ class Point:
         scenario or by other code is run again.
     error : why the point is invalid (a derived value failed, or the scenario validator
         rejected it); empty otherwise.
-    model : ``scenario`` as the validator read it (None when the point is invalid): what the
-        point's task is built from (:meth:`drillctl.sweep.point.PointTask.of`).
     """
 
     index: int
@@ -79,7 +77,6 @@ class Point:
     scenario: dict | None
     scenario_sha: str
     error: str = ""
-    model: Scenario | None = field(default=None, repr=False, compare=False)
 
 
 @dataclass(frozen=True)
@@ -165,9 +162,8 @@ class _Resolver:
                 raise SweepError(f"{self.src}: {self.where_of[path]}: {path!r} is not a scenario field "
                                  f"(unknown key {bad[0]})") from None
 
-    def resolve(self, overrides: dict[str, Any]) -> tuple[dict | None, Scenario | None, str]:
-        """(the point's scenario data, the validated scenario, "") or (None, None, why the
-        validator rejected it)."""
+    def resolve(self, overrides: dict[str, Any]) -> tuple[dict | None, str]:
+        """(the point's scenario data, "") or (None, why the validator rejected it)."""
         data = copy.deepcopy(self.study.base_data)
         for path, value in overrides.items():
             self._set(data, path, value)
@@ -175,11 +171,11 @@ class _Resolver:
                 self.checked.add(path)
                 self._check_path(path, value)
         try:
-            model = Scenario.model_validate(data)
+            Scenario.model_validate(data)
         except ValidationError as err:
-            return None, None, "rejected by the scenario validator: " + "; ".join(
+            return None, "rejected by the scenario validator: " + "; ".join(
                 line.strip() for line in scenario_errors("", err).splitlines()[1:])
-        return data, model, ""
+        return data, ""
 
 
 def _make_point(index: int, values: dict[str, Any], study: Study, derived, resolver: _Resolver,
@@ -197,12 +193,12 @@ def _make_point(index: int, values: dict[str, Any], study: Study, derived, resol
     seed = point_seed(spec.seed, {"fixed": study.fixed, "overrides": overrides, "free": free})
     overrides["noise.seed"] = seed
     point_id = _sha({"fixed": study.fixed, "overrides": overrides, "free": free})[:16]
-    scenario = model = None
+    scenario = None
     if not error:
-        scenario, model, error = resolver.resolve(overrides)
+        scenario, error = resolver.resolve(overrides)
     sha = _sha({"scenario": scenario, "controllers": controllers, "code": code_fingerprint()}) if scenario else ""
     return Point(index=index, values=dict(values), overrides=overrides, seed=seed,
-                 point_id=point_id, scenario=scenario, scenario_sha=sha, error=error, model=model)
+                 point_id=point_id, scenario=scenario, scenario_sha=sha, error=error)
 
 
 def plan_sweep(study: Study, out_dir: str | os.PathLike[str]) -> SweepPlan:

@@ -8,6 +8,7 @@ Layout of a point's folder::
 """
 from __future__ import annotations
 
+import dataclasses
 import os
 import time
 from dataclasses import dataclass, field
@@ -35,15 +36,12 @@ __all__ = ["BuiltScenario", "PointTask", "PointOutcome", "PointRecord", "compute
 
 @dataclass(frozen=True)
 class BuiltScenario:
-    """A point's scenario as a worker needs it: the problem and the controllers to simulate,
-    and what its traces.h5 records of it (name, noise seed, the validated data). Built in the
-    sweep's own process from the scenario it validated when planning (:meth:`of`), so that a
-    worker neither validates the scenario again nor imports the schema (pydantic: ~0.1 s in
-    the fork server every worker is forked from); picklable.
-
-    Controllers of ``kind: python`` are not built there (user code, which need not pickle):
-    the point's task then carries only the scenario data, which the worker validates
-    (:meth:`parse`)."""
+    """A point's scenario as it is simulated: the problem and the controllers, and what its
+    traces.h5 records of it (name, noise seed, the validated data). A local sweep's process
+    builds it for the tasks it hands its workers (:meth:`PointTask.prebuilt`), so that a worker
+    neither validates the scenario again nor imports the schema (pydantic: ~0.1 s in the fork
+    server every worker is forked from); picklable, made anew when unpickled
+    (:mod:`drillctl.pickled`)."""
 
     name: str
     seed: int
@@ -55,6 +53,11 @@ class BuiltScenario:
     def of(cls, scn: "Scenario") -> "BuiltScenario":
         return cls(scn.name, scn.noise.seed, scn.model_dump(mode="json"), scn.to_problem(),
                    tuple(scn.build_controllers()))
+
+    def written(self) -> "BuiltScenario":
+        """What writing the point needs (the controllers dropped: user code need not pickle,
+        and an outcome may travel back from a Dask worker)."""
+        return dataclasses.replace(self, controllers=())
 
     @classmethod
     def parse(cls, data: dict, source: str) -> "BuiltScenario":
@@ -77,8 +80,8 @@ class BuiltScenario:
 @dataclass(frozen=True)
 class PointTask:
     """What a worker needs for one point (picklable). The fields from ``sweep`` to ``analysis``
-    only go into the point's files (:func:`write_point`). ``built`` is the scenario built by
-    the sweep's process (None: the worker validates and builds ``scenario`` itself)."""
+    only go into the point's files (:func:`write_point`). ``built``: the scenario built already
+    (:meth:`prebuilt`); None, the worker validates and builds ``scenario`` itself."""
 
     point_id: str
     index: int
@@ -91,24 +94,39 @@ class PointTask:
     seed: int | None = None
     scenario_sha: str = ""
     analysis: dict = field(default_factory=dict)
-    built: BuiltScenario | None = field(default=None, repr=False)
+    built: BuiltScenario | None = field(default=None, repr=False, compare=False)
 
     @classmethod
     def of(cls, plan: SweepPlan, p: Point) -> "PointTask":
         analysis = {}
         if plan.study.spec.kind == "spectrum":      # steady-state amplitudes on the window
             analysis = {"kind": "spectrum", "frequency": p.values["frequency"], "t_from": p.values["t_measure"]}
-        built = None
-        if p.model is not None and all(c.kind != "python" for c in p.model.controllers):
-            built = BuiltScenario.of(p.model)
         return cls(p.point_id, p.index, p.scenario, plan.controllers, str(plan.study.source),
-                   plan.study.name, p.values, p.overrides, p.seed, p.scenario_sha, analysis, built)
+                   plan.study.name, p.values, p.overrides, p.seed, p.scenario_sha, analysis)
+
+    def prebuilt(self) -> "PointTask":
+        """This task with its scenario built (:class:`BuiltScenario`), for a worker that then
+        needs no schema. Itself when a controller is user code (``kind: python``: it need not
+        pickle, and a user expects it built where it runs) or when validating or building fails
+        (the worker meets the same error and records it as the point's)."""
+        if self.built is not None:
+            return self
+        from ..scenario import parse_scenario
+
+        try:
+            scn = parse_scenario(self.scenario)
+            if any(c.kind == "python" for c in scn.controllers):
+                return self
+            return dataclasses.replace(self, built=BuiltScenario.of(scn))
+        except Exception:
+            return self
 
 
 @dataclass
 class PointOutcome:
     """The runs of one point, by controller, and the wall time of the point [s]; with the
-    built scenario, so that writing the point need not build it again."""
+    built scenario less its controllers (:meth:`BuiltScenario.written`), so that writing the
+    point need not build it again."""
 
     point_id: str
     traces: dict[str, Trace]
@@ -138,7 +156,7 @@ def compute_point(task: PointTask) -> PointOutcome:
     built = _built(task)
     traces = {ctrl.name: run_controller(built.problem, ctrl)
               for ctrl in built.controllers if ctrl.name in task.controllers}
-    return PointOutcome(task.point_id, traces, time.perf_counter() - t0, built)
+    return PointOutcome(task.point_id, traces, time.perf_counter() - t0, built.written())
 
 
 def _built(task: PointTask) -> BuiltScenario:
