@@ -26,16 +26,23 @@ def _plain(cls: type) -> bool:
 def renewed(obj: Any, memo: dict[int, Any] | None = None) -> Any:
     """``obj`` with each drillctl object in it (and in its tuples, lists and dicts) copied into
     a new instance attribute by attribute; other objects (and drillctl objects that are not
-    plain: :func:`_plain`) are kept as they are, as are sets. An object met twice is copied once
-    (shared objects stay shared)."""
+    plain: :func:`_plain`) are kept as they are, as are sets, named tuples and bound methods (which
+    then still refer to the objects as unpickled: none of ours holds one). An object met twice is
+    copied once (shared objects stay shared)."""
     memo = {} if memo is None else memo
     if id(obj) in memo:
         return memo[id(obj)]
     cls = type(obj)
-    if cls is tuple or cls is list:
-        new = cls(renewed(x, memo) for x in obj)
-    elif cls is dict:
-        new = {k: renewed(v, memo) for k, v in obj.items()}
+    if cls is list:                     # in the memo before its items: a cycle through it stays one
+        new = memo[id(obj)] = []
+        new.extend(renewed(x, memo) for x in obj)
+        return new
+    if cls is dict:
+        new = memo[id(obj)] = {}
+        new.update((k, renewed(v, memo)) for k, v in obj.items())
+        return new
+    if cls is tuple:
+        new = tuple(renewed(x, memo) for x in obj)
     elif _plain(cls) and hasattr(obj, "__dict__"):
         new = memo[id(obj)] = cls.__new__(cls)
         for name, value in vars(obj).items():

@@ -74,9 +74,12 @@ def test_renewed_keeps_shared_objects_shared_and_follows_cycles():
     leaf = _Node(1.5)
     root = _Node([leaf, leaf], {"a": (leaf,)})
     root.value.append(root)                            # a cycle through a list
+    root.value.append(root.value)                      # a list in itself
+    leaf.other = root.other                            # a dict met twice
     new = renewed(root)
     assert new is not root and new.value[0] is new.value[1] is new.other["a"][0] is not leaf
     assert new.value[2] is new and new.value[0].value == 1.5
+    assert new.value[3] is new.value is not root.value and new.value[0].other is new.other is not root.other
     assert renewed("text") == "text" and renewed(None) is None
 
 

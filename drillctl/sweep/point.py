@@ -34,7 +34,7 @@ __all__ = ["BuiltScenario", "PointTask", "PointOutcome", "PointRecord", "compute
            "run_point", "remove_partial"]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)      # compared by identity: it holds numpy arrays
 class BuiltScenario:
     """A point's scenario as it is simulated: the problem and the controllers, and what its
     traces.h5 records of it (name, noise seed, the validated data). A local sweep's process
