@@ -19,9 +19,9 @@ import yaml
 
 from .. import __version__
 from ..atomic import write_json_atomic
-from ..pickled import renewed
 from ..core.contract import Controller
 from ..core.simulate import Problem, Trace
+from ..pickled import renewed
 from ..provenance import code_fingerprint, code_version
 from ..runner import kernels_of, run_controller, traces_root
 from .layout import canonical_json, point_dir
