@@ -72,9 +72,8 @@ class BuiltScenario:
 
     def __setstate__(self, state: dict) -> None:
         # made anew, attribute by attribute: simulating what pickle made is slower (drillctl.pickled)
-        memo: dict[int, Any] = {}
-        for name, value in state.items():
-            object.__setattr__(self, name, renewed(value, memo))
+        for name, value in renewed(state).items():
+            object.__setattr__(self, name, value)
 
 
 @dataclass(frozen=True)
