@@ -155,3 +155,13 @@ def test_underdetermined_window_is_not_accepted():
     H2 = np.array([[f[t - 1 - l] for l in range(2)] for t in range(2, 5)])
     np.testing.assert_allclose(fit.theta, np.linalg.lstsq(H2, f[2:], rcond=None)[0], rtol=1e-10)
     assert fit.cond == pytest.approx(np.linalg.cond(H2), rel=1e-10)
+
+
+def test_a_square_H_is_determined_and_accepted():
+    """N − n = n rows: H (3×3 here) is square and regular, Θ = H⁻¹ y; the order is kept."""
+    f = np.array([0.3, -1.2, 0.8, 2.0, -0.5, 1.1])
+    H = np.array([[f[t - 1 - l] for l in range(3)] for t in range(3, 6)])
+    fit = fit_ar(f, 3, cond_max=1e8)
+    assert fit.order == 3
+    np.testing.assert_allclose(fit.theta, np.linalg.solve(H, f[3:]), rtol=1e-10)
+    assert fit.cond == pytest.approx(np.linalg.cond(H), rel=1e-10)

@@ -120,6 +120,24 @@ def test_ar_fit_kernel_edge_cases():
 
 
 
+@pytest.mark.parametrize("n", [1, 2, 3, 4])
+def test_ar_fit_on_a_square_H_kernel_and_fit_ar_agree(n):
+    """N = 2n: H of order n is n×n, as many equations as weights (N − n = n), determined when
+    H is regular. Both paths keep order n and give θ = H⁻¹ y (np.linalg.solve), cond(H) as
+    np.linalg.cond computes it."""
+    f = np.random.default_rng(40 + n).normal(size=2 * n)
+    H = np.array([[f[t - 1 - l] for l in range(n)] for t in range(n, 2 * n)])
+    want, want_cond = np.linalg.solve(H, f[n:]), np.linalg.cond(H)
+    assert want_cond < 1e3                                  # a well-posed system: tight tolerances
+    ref = fit_ar(f, n, 1e8, np.inf)
+    theta = np.zeros(n)
+    order, cond = kernels.ar_fit(f, n, 1e8, np.inf, theta)
+    assert (ref.order, order) == (n, n)
+    np.testing.assert_allclose(ref.theta, want, rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(theta, want, rtol=1e-10, atol=1e-12)
+    assert (ref.cond, cond) == (pytest.approx(want_cond, rel=1e-10), pytest.approx(want_cond, rel=1e-10))
+
+
 def test_schur_cohn_equals_spectral_radius():
     """ρ(G) < r by the Schur–Cohn step-down vs |np.roots| (away from the circle itself)."""
     rng = np.random.default_rng(12)

@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 from scipy.linalg import solve_discrete_are
 
-from drillctl.core.lqr import StructuredGain, augmented_gain, companion, dlqr, finite_horizon_lqr, forecast
+from drillctl.core.lqr import (MAX_HORIZON_STEPS, StructuredGain, augmented_gain, companion, dlqr,
+                               finite_horizon_lqr, forecast, horizon_steps)
 
 from conftest import Q_DEFAULT, R_DEFAULT, random_roots, rel_err, theta_from_roots
 
@@ -87,6 +88,27 @@ def test_scalar_closed_form_mobius(a, b, q, r):
 def test_horizon_validation():
     with pytest.raises(ValueError):
         finite_horizon_lqr(np.eye(1), np.eye(1), np.eye(1), 1.0, 0)
+
+
+@pytest.mark.parametrize("horizon, Ts, steps", [
+    # 1.15 / 0.005 is 229.99999999999997 in floating point: the nearest whole number of samples
+    # is 230 (truncating gives 229)
+    (1.15, 0.005, 230),
+    (1.5, 0.005, 300),             # the paper's horizon
+    (1.152, 0.005, 230),           # 230.4 samples: rounded down (ceil gives 231)
+    (1.148, 0.005, 230),           # 229.6 samples: rounded up
+    (0.001, 0.005, 1),             # shorter than a sample: one step, never zero
+    (0.003, 0.005, 1),             # 0.6 samples
+])
+def test_horizon_steps_is_the_nearest_whole_number_of_samples(horizon, Ts, steps):
+    assert horizon_steps(horizon, Ts) == steps
+
+
+def test_horizon_steps_limit():
+    Ts = 0.005
+    assert horizon_steps(MAX_HORIZON_STEPS * Ts, Ts) == MAX_HORIZON_STEPS
+    with pytest.raises(ValueError, match="at most"):
+        horizon_steps((MAX_HORIZON_STEPS + 1) * Ts, Ts)
 
 
 # ---- companion / forecast ------------------------------------------------------------------

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from drillctl.reproduce.claims import ClaimResult, compare_reference, write_reference
+from drillctl.reproduce.claims import ClaimResult, _deviation, compare_reference, write_reference
 from drillctl.reproduce.criteria import check_expr, evaluate, verdict
 from drillctl.reproduce.table import load_table
 
@@ -67,6 +67,36 @@ def test_a_claims_criterion_is_data_and_only_arithmetic():
     for bad in ("__import__('os')", "x.real > 0", "[1][0]", "'a' < 'b'", "open(1)"):
         with pytest.raises(Exception):
             check_expr(bad, "test")
+
+
+@pytest.mark.parametrize("expr, holds", [
+    ("x <= 2", True), ("x >= 2", True), ("x == 2", True),      # at the threshold: the equal ones hold
+    ("x < 2", False), ("x > 2", False), ("x != 2", False),     # and the strict ones do not
+    ("2 >= x", True), ("2 <= x", True), ("2 > x", False), ("2 < x", False),
+    ("1 < x <= 2", True), ("2 <= x < 3", True), ("1 < x < 2", False),
+])
+def test_each_comparison_of_a_criterion_at_its_threshold(expr, holds):
+    # x equal to the threshold: where `<=` read as `<` (or `>=` as `>`) flips a verdict
+    assert evaluate(expr, {"x": 2.0}) is holds
+    assert verdict(expr, None, {"x": 2.0}) == ("yes" if holds else "no")
+
+
+@pytest.mark.parametrize("expr, holds", [
+    ("x > 1 and x < 0", False), ("x > 1 and x > 0", True),     # `and`: both must hold
+    ("x > 1 or x < 0", True), ("x < 1 or x < 0", False),       # `or`: one is enough
+])
+def test_and_needs_both_sides_or_one(expr, holds):
+    assert evaluate(expr, {"x": 2.0}) is holds
+
+
+def test_the_deviation_is_measured_relative_to_the_paper():
+    # (measured − paper) / paper, written out: +25 % above the paper's value, −25 % below,
+    # −100 % for a measured zero, n/a where the paper's value is zero
+    claim = next(c for c in TABLE.claims if c.paper_values).model_copy(
+        update={"paper_values": {"a": 80.0, "b": 200.0, "c": 40.0, "z": 0.0}})
+    text, devs = _deviation(claim, {"a": 100.0, "b": 150.0, "c": 0.0, "z": 3.0})
+    assert text == "+25.0 % / -25.0 % / -100.0 % / n/a"
+    assert devs[:3] == [0.25, -0.25, -1.0] and math.isnan(devs[3])
 
 
 def test_the_reference_comparison_names_the_claim_and_the_drift(tmp_path):

@@ -1,6 +1,7 @@
 """Scenario files: schema validation, error messages, overrides, and what they build."""
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -8,7 +9,9 @@ import pytest
 import yaml
 
 from drillctl.core.friction import FrictionLaw
+from drillctl.core.simulate import NoiseSpec
 from drillctl.scenario import ScenarioError, apply_overrides, json_schema, load_scenario, parse_scenario
+from drillctl.scenario.yamlfile import load_yaml_text
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 SHIPPED = ["single_friction", "friction_noise_g1", "friction_noise_g200", "step_friction", "two_frictions"]
@@ -126,3 +129,63 @@ def test_schema_is_json_schema():
     s = json.loads(json_schema())
     assert s["additionalProperties"] is False
     assert {"duration", "friction", "controllers"} <= set(s["required"])
+
+
+def _stage(data: dict) -> dict:
+    return data["friction"][0]["stages"][0]
+
+
+def test_a_pure_coulomb_law_is_not_warned_about():
+    # T_B = T_C: no Stribeck drop on purpose (a pure Coulomb law plus viscous friction), not a
+    # static torque below the Coulomb one
+    data = base()
+    _stage(data).update(T_C=60.0, T_B=60.0)
+    assert parse_scenario(data).warnings() == []
+    _stage(data).update(T_B=59.5)                        # just below: the warning, naming the stage
+    warned = parse_scenario(data).warnings()
+    assert len(warned) == 1 and warned[0].startswith("friction.0.stages.0: T_B = 59.5 < T_C = 60 N m"), warned
+
+
+def test_the_seed_bound_is_the_largest_64_bit_signed_integer():
+    # seeds are stored as int64 (HDF5 attributes, CSV columns): the largest is accepted, one
+    # more is refused, naming the key
+    largest = int(np.iinfo(np.int64).max)
+    data = base()
+    data["noise"]["seed"] = largest
+    assert parse_scenario(data).noise.seed == largest
+    data["noise"]["seed"] = largest + 1
+    with pytest.raises(ScenarioError) as err:
+        parse_scenario(data, "bad.yaml")
+    assert "  noise.seed: " in str(err.value) and "less than or equal to" in str(err.value), str(err.value)
+
+
+def test_the_noise_of_the_file_is_the_noise_of_the_problem():
+    data = base()
+    data["noise"] = {"variance": 200.0, "distribution": "gaussian", "seed": 12345}
+    assert parse_scenario(data).to_problem().noise == NoiseSpec(200.0, "gaussian", 12345)
+
+
+@pytest.mark.parametrize("text", ["010", "-010", "+010", "-00"])
+def test_a_signed_number_with_a_leading_zero_is_refused_with_its_key_path(tmp_path, text):
+    # -010 and +010 are as ambiguous as 010 (octal in YAML 1.1): refused, not read as ±10
+    data = base()
+    data["noise"]["seed"] = 0
+    body = yaml.safe_dump(data, sort_keys=False).replace("seed: 0\n", f"seed: {text}\n")
+    assert f"seed: {text}\n" in body
+    bad = tmp_path / "zero.yaml"
+    bad.write_text(body)
+    with pytest.raises(ScenarioError) as err:
+        load_scenario(bad)
+    msg = str(err.value)
+    lineno = body.splitlines().index(f"  seed: {text}") + 1
+    assert f"zero.yaml: not valid YAML (line {lineno}, column 9): noise.seed: {text!r}: " in msg, msg
+    assert "leading zero" in msg
+    with pytest.raises(ScenarioError, match=rf"line 3, column 14\): a\.b\.1\.c: '{re.escape(text)}': .*leading zero"):
+        load_yaml_text(f"x: 1\na:\n  b: [1, {{c: {text}}}]\n")
+
+
+@pytest.mark.parametrize("text, value", [("-10", -10), ("+10", 10), ("0", 0), ("-0", 0), ("0.5", 0.5),
+                                         ("-0.5", -0.5), ("0o10", 8), ("0x10", 16)])
+def test_numbers_without_a_leading_zero_are_read(text, value):
+    got = load_yaml_text(f"a:\n  b: [1, {text}]\n")
+    assert got == {"a": {"b": [1, value]}} and type(got["a"]["b"][1]) is type(value)

@@ -99,14 +99,49 @@ Loader.add_constructor("tag:yaml.org,2002:int", _int)
 Loader.add_constructor("tag:yaml.org,2002:float", _float)
 
 
+def _key_path(text: str, index: int) -> str | None:
+    """The key path (``a.b.0``) of the node of ``text`` that starts at character ``index``, or
+    of the key that does; None when none does (or the text cannot be composed). Each node is
+    visited once (an alias repeats a node, and aliases of aliases would multiply the walk)."""
+    seen: set[int] = set()
+
+    def find(node, path: list[str]) -> list[str] | None:
+        if id(node) in seen:
+            return None
+        seen.add(id(node))
+        if isinstance(node, yaml.MappingNode):
+            for key, value in node.value:
+                name = str(key.value) if isinstance(key, yaml.ScalarNode) else "?"
+                if key.start_mark.index == index:
+                    return [*path, name]
+                if (found := find(value, [*path, name])) is not None:
+                    return found
+        elif isinstance(node, yaml.SequenceNode):
+            for i, item in enumerate(node.value):
+                if (found := find(item, [*path, str(i)])) is not None:
+                    return found
+        elif node.start_mark.index == index:
+            return path
+        return None
+    try:
+        found = find(yaml.compose(text, Loader=Loader), [])
+    except (yaml.YAMLError, RecursionError):
+        return None
+    return ".".join(found) if found else None
+
+
 def load_yaml_text(text: str, source: str = "<yaml>") -> Any:
-    """Parse ``text`` with :class:`Loader`; ScenarioError naming ``source`` (and the line)."""
+    """Parse ``text`` with :class:`Loader`; ScenarioError naming ``source`` (and the line, and
+    for a refused value, its key path)."""
     try:
         return yaml.load(text, Loader=Loader)
     except yaml.YAMLError as err:
         mark = getattr(err, "problem_mark", None)
         where = f" (line {mark.line + 1}, column {mark.column + 1})" if mark else ""
         problem = str(getattr(err, "problem", err))
+        if isinstance(err, yaml.constructor.ConstructorError) and mark is not None:
+            if key := _key_path(text, mark.index):
+                problem = f"{key}: {problem}"
         if "'\\t'" in problem:
             problem += " (a tab: YAML indents with spaces only)"
         raise ScenarioError(f"{source}: not valid YAML{where}: {problem}") from None
