@@ -24,16 +24,43 @@ TIMEOUT = 120.0          # generous: the machine may be busy with other test run
 
 # ---------------------------------------------------------------- a drillctl subprocess
 
+#: the signals the tests send to a child (Ctrl-C, a hang-up, a polite kill)
+SENT_SIGNALS = (signal.SIGINT, signal.SIGHUP, signal.SIGTERM)
+
+
+def default_signals() -> None:
+    """A ``preexec_fn``: the child starts with the default disposition of every signal the tests
+    send, unblocked. A test run started in the background (``cmd &``, ``nohup``) has SIGINT and
+    SIGHUP ignored, and an ignored disposition survives exec: the child would not see the
+    Ctrl-C (Python installs its KeyboardInterrupt handler only where SIGINT is not ignored) and
+    would run to the end. Every test that signals a child starts it with this."""
+    for sig in SENT_SIGNALS:
+        signal.signal(sig, signal.SIG_DFL)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, SENT_SIGNALS)
+
+
+def with_default_signals(preexec_fn: Callable[[], None] | None = None) -> Callable[[], None]:
+    """:func:`default_signals`, then ``preexec_fn`` (if any)."""
+    if preexec_fn is None:
+        return default_signals
+
+    def pre() -> None:
+        default_signals()
+        preexec_fn()
+    return pre
+
+
 class Cli:
     """``drillctl ARGS`` in its own session (so its process group can be signalled and cleaned
-    up), stdout and stderr collected by threads while it runs. Use as a context manager: on
-    exit, whatever is left of its session is killed."""
+    up), with the default disposition of the signals tests send (:func:`default_signals`, then
+    ``preexec_fn``), stdout and stderr collected by threads while it runs. Use as a context
+    manager: on exit, whatever is left of its session is killed."""
 
     def __init__(self, args: list[str], cwd: Path, preexec_fn: Callable[[], None] | None = None):
         self.args = [str(DRILLCTL), *map(str, args)]
         self.t0 = time.monotonic()
         self.proc = subprocess.Popen(self.args, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                                     start_new_session=True, preexec_fn=preexec_fn)
+                                     start_new_session=True, preexec_fn=with_default_signals(preexec_fn))
         self.pid = self.proc.pid
         self._out: list[bytes] = []
         self._err: list[bytes] = []

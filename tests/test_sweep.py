@@ -25,6 +25,8 @@ from drillctl.studies.ar_prediction import forecast_window
 from drillctl.studies.expr import Expr, ExprError
 from drillctl.sweep import RangeSpec, SweepError, load_study, plan_sweep, point_seed, run_sweep
 
+from faultlib import default_signals
+
 ROOT = Path(__file__).resolve().parents[1]
 BASE = ROOT / "scenarios" / "single_friction.yaml"
 SHIPPED = sorted((ROOT / "scenarios" / "sweeps").glob("*.yaml"))
@@ -294,10 +296,12 @@ def _stamp(out: Path, point_id: str) -> dict[str, tuple[int, int]]:
 
 
 def _start_sweep_and_wait_for_a_point(path: Path, out: Path, cwd: Path, jobs: int) -> subprocess.Popen:
-    """Start `drillctl sweep` in its own process group; return once a point has finished."""
+    """Start `drillctl sweep` in its own process group, with the default disposition of the
+    signals a test sends (also when this test run was started in the background); return once
+    a point has finished."""
     proc = subprocess.Popen([str(DRILLCTL), "sweep", str(path), "--out", str(out), "--jobs", str(jobs),
                              "--no-progress", "--no-plots"], cwd=cwd, start_new_session=True,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, preexec_fn=default_signals)
     deadline = time.monotonic() + 60
     while not list(out.glob("points/*/point.json")):
         if proc.poll() is not None:
