@@ -5,7 +5,7 @@ BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 DEV     := $(VENV)/.installed-dev
 
-.PHONY: install kernels run test test-slow paper sweeps reproduce reference league bench same-numbers docs clean
+.PHONY: install kernels run test test-slow paper sweeps reproduce reference league bench same-numbers docs mutants clean
 
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
@@ -71,6 +71,9 @@ docs: $(STAMP)     ## docs/scenarios.md and the generated tables of docs/results
 
 same-numbers: $(DEV)  ## every shipped scenario's and sweep's CSV identical to REF's (timing columns aside)
 	$(BIN)/python scripts/same_numbers.py --ref $(REF) --jobs $(JOBS)
+
+mutants: $(DEV)  ## apply each bug of scripts/mutants.yaml alone to a scratch copy, run the tests covering its file: killed/survived, kill rate (exit 1 if one survived)
+	$(BIN)/python scripts/mutants.py
 
 clean:
 	rm -rf results/*/ .pytest_cache
