@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from drillctl.controllers import LQG, AdaptiveLQR, FiniteHorizonLQR, OpenLoop
+from drillctl.core.contract import NotDesignedError
 from drillctl.core.lqr import augmented_gain, dlqr, finite_horizon_lqr
 from drillctl.core.simulate import NoiseSpec, design_for, simulate
 
@@ -41,11 +42,13 @@ def test_lqg_builds_stable_loops(design_single, reading):
     c = LQG("lqg", reading=reading)
     c.reset(design_single)
     A, B = design_single.disc.A_d, design_single.disc.B_d
-    assert np.all(np.isfinite(c.S_lqg)) and c.S_lqg.shape == (9, 9)
-    assert spectral_radius(A - B @ c.K[None, :]) < 1.0                  # LQR loop
-    assert spectral_radius((np.eye(9) - c.S_lqg @ c.L) @ A) < 1.0       # Kalman error dynamics
+    assert np.all(np.isfinite(c.L)) and c.L.shape == (9, 9)
+    assert c.K.shape == (1, 9) and c.B.shape == (9, 1)
+    np.testing.assert_array_equal(c.C, np.eye(9))
+    assert spectral_radius(A - B @ c.K) < 1.0                           # LQR loop
+    assert spectral_radius((np.eye(9) - c.L @ c.C) @ A) < 1.0           # Kalman error dynamics
     K_ref, _ = dlqr(A, B, Q_DEFAULT, R_DEFAULT)
-    np.testing.assert_allclose(c.K, K_ref.ravel(), rtol=1e-12)
+    np.testing.assert_allclose(c.K, K_ref, rtol=1e-12)
 
 
 @pytest.mark.parametrize("reading", ["printed", "textbook"])
@@ -62,7 +65,7 @@ def test_lqg_gain_solves_the_filter_riccati_equation(design_single, reading):
         Qn, Rn = W * np.eye(9), V * np.eye(9)
     else:
         Qn, Rn = V * D @ D.T, W * np.eye(9)
-    S = c.S_lqg
+    S = c.L
     Sig = np.linalg.solve(np.eye(9) - S, S @ Rn)
     assert np.abs(Sig - Sig.T).max() < 1e-8 * np.abs(Sig).max()
     assert np.linalg.eigvalsh(0.5 * (Sig + Sig.T)).min() > -1e-8 * np.abs(Sig).max()
@@ -80,7 +83,7 @@ def test_lqg_gain_solves_the_filter_riccati_equation(design_single, reading):
 def test_lqg_readings_differ_and_validate(design_single):
     a, b = LQG("a", reading="printed"), LQG("b", reading="textbook")
     a.reset(design_single); b.reset(design_single)
-    assert rel_err(a.S_lqg, b.S_lqg) > 1e-2
+    assert rel_err(a.L, b.L) > 1e-2
     with pytest.raises(ValueError):
         LQG("x", reading="other")
     with pytest.raises(ValueError):
@@ -93,7 +96,7 @@ def test_lqg_filter_step_by_hand(design_single):
     """Algorithm 3 written out: x̂_k = p + S(y_k − p), p = A x̂_{k−1} + B u^ε_{k−1}; u = u_d − K x̂."""
     c = LQG("lqg")
     c.reset(design_single)
-    A, B, K, S = design_single.disc.A_d, design_single.disc.B_d[:, 0], c.K.copy(), c.S_lqg.copy()
+    A, B, K, S = design_single.disc.A_d, design_single.disc.B_d[:, 0], c.K[0].copy(), c.L.copy()
     rng = np.random.default_rng(8)
     x_hat, u_prev, u_d = np.zeros(9), 0.0, 66.0
     for _ in range(20):
@@ -103,6 +106,29 @@ def test_lqg_filter_step_by_hand(design_single):
         u = float(np.clip(u_d - K @ x_hat, -200.0, 200.0))
         assert c.step(y, np.zeros(1), u_d) == pytest.approx(u, rel=1e-12, abs=1e-12)
         u_prev = u - u_d
+
+
+@pytest.mark.parametrize("make, gains", [
+    (lambda: LQG("lqg"), {"K": (1, 9), "L": (9, 9), "C": (9, 9), "A": (9, 9), "B": (9, 1)}),
+    (lambda: FiniteHorizonLQR("lqr"), {"K": (1, 9)}),
+    (lambda: AdaptiveLQR("ad"), {"K_x": (1, 9), "beta": (1, 300)}),
+])
+def test_gains_are_2d_and_exist_after_design(design_single, make, gains):
+    """python-control's shapes (K: (nu, nx)); before the first reset a clear error, not a bare
+    AttributeError (hasattr stays False); the 2-D K is the finite-horizon recursion's K_0."""
+    c = make()
+    for key in gains:
+        with pytest.raises(NotDesignedError, match=rf"{key} is computed by reset\(design\)"):
+            getattr(c, key)
+        assert not hasattr(c, key)
+    c.reset(design_single)
+    assert {key: np.shape(getattr(c, key)) for key in gains} == gains
+    d = design_single.disc
+    K_fh, _ = finite_horizon_lqr(d.A_d, d.B_d, design_single.Q, design_single.R, 300)
+    if "K_x" in gains:
+        np.testing.assert_array_equal(c.K_x, K_fh[0])
+    elif isinstance(c, FiniteHorizonLQR):
+        np.testing.assert_array_equal(c.K, K_fh[0])
 
 
 # ---- saturation / validation --------------------------------------------------------------

@@ -95,10 +95,10 @@ def _lqg_amplitudes(f: float) -> tuple[np.ndarray, float]:
     Phi, Gw, Gu = E[:nx, :nx], E[:nx, nx:nx + 2], E[:nx, nx + 2]
     # loop state z_k = [x_k, x̂_{k-1}, u_{k-1}]: pred = A_d x̂ + B_d u, x̂_k = pred + S (x_k − pred)
     n = 2 * nx + 1
-    P = np.hstack([np.zeros((nx, nx)), lqg.A, lqg.B[:, None]])
+    P = np.hstack([np.zeros((nx, nx)), lqg.A, lqg.B])
     X = np.hstack([np.eye(nx), np.zeros((nx, nx + 1))])
-    XH = P + lqg.S_lqg @ (X - P)
-    U = -lqg.K @ XH
+    XH = P + lqg.L @ (X - P)
+    U = -lqg.K[0] @ XH
     F = np.vstack([Phi @ X + np.outer(Gu, U), XH, U[None, :]])
     G = np.vstack([Gw, np.zeros((nx + 1, 2))])
     Z = np.linalg.solve(np.exp(1j * w * Ts) * np.eye(n) - F, G @ np.array([-1j, 1.0]))

@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..core.ar import fit_ar
-from ..core.contract import Controller, Design
+from ..core.contract import Controller, Design, designed
 from ..core.lqr import T_HORIZON, StructuredGain, augmented_gain, companion, forecast, horizon_steps
 
 __all__ = ["AdaptiveLQR", "check_window", "WARMUPS", "PATHS"]
@@ -50,9 +50,28 @@ class AdaptiveLQR(Controller):
         ``lfilter`` forecast weighted by β;
         ``augmented`` — the plain reference: ``fit_ar`` and K_0 of the finite-horizon Riccati
         recursion on the augmented system (32)-(33) every sample (``augmented_gain``), O(S (9+n)³).
+
+    Attributes
+    ----------
+    K_x : ndarray, shape (1, nx)
+        State gain K_x,0 of K_0 = [K_x,0, K_f] (34), fixed for the run: u^ε = −K_x ε − K_f F
+        [V per rad, rad/s, N m of ε].
+    beta : ndarray, shape (m, S)
+        β_{k,j}: the weight of the forecast f̂_k(i+j) [N m] in u^ε, so K_f F = Σ_j β_j f̂(i+j).
+    S : int
+        Horizon S = T_horizon/Ts [samples].
+    gain : StructuredGain
+        The three above as designed (:class:`drillctl.core.lqr.StructuredGain`).
+
+    These exist after the first ``reset(design)`` (each run resets); reading one before raises
+    :class:`~drillctl.core.contract.NotDesignedError`. K_f changes every sample with the AR fit.
     """
 
     info_fields = {}
+    K_x = designed("state gain K_x,0 (34), shape (1, nx)")
+    beta = designed("forecast weights β_{k,j}, shape (m, S)")
+    S = designed("horizon S = T_horizon/Ts [samples]")
+    gain = designed("the structured gain (K_x,0 and β) of the design")
 
     def __init__(self, name: str, n: int = 3, N: int = 220, N_min: int = 40, horizon: float = T_HORIZON,
                  cond_max: float = 1e8, rho_max: float = 1.0, warmup: str = "lqr", path: str = "fast"):
@@ -87,8 +106,9 @@ class AdaptiveLQR(Controller):
         self.S = horizon_steps(self.horizon, design.Ts)
         self.gain = StructuredGain.design(design.disc.A_d, design.disc.B_d, design.disc.D_d,
                                           design.Q, design.R, self.S)
-        self.K_x = np.ascontiguousarray(self.gain.K_x.ravel())
-        self._beta = np.ascontiguousarray(self.gain.beta)
+        self.K_x = np.ascontiguousarray(self.gain.K_x)                 # (1, nx)
+        self._k_x = self.K_x[0]                                          # 1-D view for the step
+        self.beta = self._beta = np.ascontiguousarray(self.gain.beta)
         self._beta_sum = self._beta.sum(axis=1)
         m = self.m = design.n_disturbances
         self._buf = np.zeros((m, self.N))      # window of each disturbance, newest last
@@ -110,7 +130,7 @@ class AdaptiveLQR(Controller):
         l = min(self._count, self.N)
         info = self._empty_info()
         self._info = info
-        u_eps = -float(self.K_x @ eps)
+        u_eps = -float(self._k_x @ eps)
         if self._count < self.N_min:
             if self.warmup == "open_loop":
                 return u_d

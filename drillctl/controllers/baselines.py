@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..core.contract import Controller, Design
+from ..core.contract import Controller, Design, designed
 from ..core.lqr import T_HORIZON, finite_horizon_lqr, horizon_steps
 
 __all__ = ["OpenLoop", "FiniteHorizonLQR"]
@@ -25,7 +25,16 @@ class FiniteHorizonLQR(Controller):
     Parameters
     ----------
     horizon : T_horizon = S·Ts [s].
+
+    Attributes
+    ----------
+    K : ndarray, shape (1, nx)
+        K_0 of (29), the first gain of the recursion over S = T_horizon/Ts steps: u^ε = −K ε
+        [V per rad, rad/s, N m of ε]. Exists after the first ``reset(design)``; reading it
+        before raises :class:`~drillctl.core.contract.NotDesignedError`.
     """
+
+    K = designed("K_0 of the finite-horizon recursion (29), shape (1, nx)")
 
     def __init__(self, name: str, horizon: float = T_HORIZON):
         super().__init__(name)
@@ -34,7 +43,8 @@ class FiniteHorizonLQR(Controller):
     def _reset_impl(self, design: Design) -> None:
         S = horizon_steps(self.horizon, design.Ts)
         K, _ = finite_horizon_lqr(design.disc.A_d, design.disc.B_d, design.Q, design.R, S)
-        self.K = K[0].ravel()
+        self.K = K[0]
+        self._k = self.K[0]                                    # 1-D view for the step
 
     def _step_impl(self, eps: np.ndarray, f: np.ndarray, u_d: float) -> float:
-        return u_d - float(self.K @ eps)                       # (28)
+        return u_d - float(self._k @ eps)                      # (28)

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..core.contract import Controller, Design
+from ..core.contract import Controller, Design, designed
 from ..core.lqr import dlqr
 
 __all__ = ["LQG", "READINGS"]
@@ -12,18 +12,44 @@ READINGS = ("printed", "textbook")
 
 
 class LQG(Controller):
-    """Steady-state Kalman filter with full measurement (L = I) and infinite-horizon LQR.
+    """Steady-state Kalman filter with full measurement (C = I) and infinite-horizon LQR.
+
+    The names are python-control's (C the output matrix, L the estimator gain): the paper's
+    output matrix L of (41) is :attr:`C` here and its Kalman gain S_LQG of (42) is :attr:`L`.
 
     Parameters
     ----------
     V : scalar of (47).
     W : scalar of (47); W·I.
     reading : how (43) is read.
-        ``printed`` — as printed: Σ = AΣAᵀ − AΣLᵀ(V + LΣLᵀ)⁻¹LΣAᵀ + W, i.e. process-noise
+        ``printed`` — as printed (with C for its L): Σ = AΣAᵀ − AΣCᵀ(V + CΣCᵀ)⁻¹CΣAᵀ + W, i.e.
+        process-noise
         covariance W·I on every state and measurement covariance V·I;
         ``textbook`` — as the text names the noises: system noise v of variance V enters
         through D_d (process covariance V D_d D_dᵀ) and measurement noise w has covariance W·I.
+
+    Attributes
+    ----------
+    K : ndarray, shape (1, nx)
+        LQR gain K_LQG of (42): u^ε = −K x̂ [V per rad, rad/s, N m of ε].
+    L : ndarray, shape (nx, nx)
+        Steady-state Kalman (estimator) gain, the paper's S_LQG of (42), in the filter form of
+        Algorithm 3: x̂_k = p + L (y_k − C p), p = A x̂_{k−1} + B u_{k−1}. python-control's
+        ``dlqe`` returns the predictor-form gain of the same filter, ``A @ L``.
+    C : ndarray, shape (nx, nx)
+        Output matrix of y = C ε + w, the paper's L of (41): the identity (full measurement).
+    A, B : ndarray, shapes (nx, nx) and (nx, 1)
+        The design model A_d, B_d (21) the filter predicts with.
+
+    These exist after the first ``reset(design)`` (each run resets); reading one before raises
+    :class:`~drillctl.core.contract.NotDesignedError`.
     """
+
+    K = designed("LQR gain K_LQG of (42), shape (1, nx)")
+    L = designed("Kalman (estimator) gain S_LQG of (42), shape (nx, nx)")
+    C = designed("output matrix of (41), the identity, shape (nx, nx)")
+    A = designed("A_d of the design model (21), shape (nx, nx)")
+    B = designed("B_d of the design model (21), shape (nx, 1)")
 
     def __init__(self, name: str, V: float = 1.0, W: float = 5.5, reading: str = "printed"):
         super().__init__(name)
@@ -36,7 +62,7 @@ class LQG(Controller):
     def _reset_impl(self, design: Design) -> None:
         A, B, D = design.disc.A_d, design.disc.B_d, design.disc.D_d
         nx = A.shape[0]
-        L = np.eye(nx)
+        C = np.eye(nx)                                                   # the paper's L of (41)
         if self.reading == "printed":
             Qn, Rn = self.W * np.eye(nx), self.V * np.eye(nx)
         else:
@@ -44,16 +70,17 @@ class LQG(Controller):
         K, _ = dlqr(A, B, design.Q, design.R)                           # (42)
         from scipy.linalg import solve_discrete_are   # on first use: ~0.2 s to import
 
-        Sigma = solve_discrete_are(A.T, L.T, Qn, Rn)                     # (43)
-        self.S_lqg = Sigma @ L.T @ np.linalg.inv(Rn + L @ Sigma @ L.T)   # (42)
-        self.K = K.ravel()
-        self.A, self.B, self.L = A, B.ravel(), L
+        Sigma = solve_discrete_are(A.T, C.T, Qn, Rn)                     # (43)
+        self.L = Sigma @ C.T @ np.linalg.inv(Rn + C @ Sigma @ C.T)       # (42) S_LQG
+        self.K, self.A, self.B, self.C = K, A, B, C
+        self._k, self._b = K[0], B[:, 0]                                 # 1-D views for the step
         self.x_hat = np.zeros(nx)
         self.u_prev = 0.0
 
     def _step_impl(self, eps: np.ndarray, f: np.ndarray, u_d: float) -> float:
-        pred = self.A @ self.x_hat + self.B * self.u_prev               # A x̂_{k−1} + B u_{k−1}
-        self.x_hat = pred + self.S_lqg @ (eps - self.L @ pred)          # Algorithm 3, line 2
-        u = self.saturate(u_d - float(self.K @ self.x_hat))             # line 3
+        d = self.__dict__                                               # the designed values, unwrapped
+        pred = d["A"] @ self.x_hat + self._b * self.u_prev              # A x̂_{k−1} + B u_{k−1}
+        self.x_hat = pred + d["L"] @ (eps - d["C"] @ pred)              # Algorithm 3, line 2
+        u = self.saturate(u_d - float(self._k @ self.x_hat))            # line 3
         self.u_prev = u - u_d                                           # the u^ε actually applied (saturated)
         return u

@@ -13,7 +13,43 @@ import numpy as np
 
 from .plant import Discretisation, Plant
 
-__all__ = ["Controller", "Design"]
+__all__ = ["Controller", "Design", "designed", "NotDesignedError"]
+
+
+class NotDesignedError(AttributeError):
+    """A designed value (a gain, a model matrix) was read before the controller's first
+    ``reset(design)``."""
+
+
+class designed:
+    """A controller attribute that ``reset(design)`` computes: ``self.K = ...`` in
+    ``_reset_impl`` sets it, and reading it before the first reset raises
+    :class:`NotDesignedError` naming the controller, instead of a bare AttributeError.
+    The value is kept in the instance ``__dict__`` under the same name (pickles unchanged).
+
+    Parameters
+    ----------
+    doc : what the value is, its shape and unit (the attribute's docstring).
+    """
+
+    def __init__(self, doc: str = ""):
+        self.__doc__ = doc
+
+    def __set_name__(self, owner: type, name: str) -> None:
+        self.name = name
+
+    def __get__(self, obj, owner=None):
+        if obj is None:
+            return self
+        try:
+            return obj.__dict__[self.name]
+        except KeyError:
+            raise NotDesignedError(f"{type(obj).__name__} {getattr(obj, 'name', '')!r}: {self.name} is computed "
+                                   "by reset(design); call reset(design_for(problem)) or run the controller "
+                                   "first") from None
+
+    def __set__(self, obj, value) -> None:
+        obj.__dict__[self.name] = value
 
 
 @dataclass(frozen=True)
