@@ -1,7 +1,8 @@
 """The numerical core: numpy and scipy only (numba for the compiled kernels of :mod:`.kernels`,
 imported on first use), no I/O, no knowledge of files, schemas or the controllers above it.
 
-- :mod:`.plant` — the chain and its DC motor (4), the operating point (13), ZOH (22)
+- :mod:`.plant` — the chain and its DC motor (4) (also as a labelled state-space model), the
+  operating point (13), ZOH (22)
 - :mod:`.friction` — the friction law (1) and its time-switched stages; :mod:`.stages` — the
   laws and operating point in force at t
 - :mod:`.integrator` — the hybrid exponential integrator; :mod:`.kernels` — its compiled loops
@@ -13,11 +14,11 @@ imported on first use), no I/O, no knowledge of files, schemas or the controller
 from .contract import Controller, Design
 from .friction import FrictionLaw, FrictionSchedule
 from .metrics import converged, peak_to_peak, settling_time, summary_metrics
-from .plant import Discretisation, Plant, Reference, discretise, reference
+from .plant import Discretisation, Plant, Reference, StateSpace, discretise, reference
 from .simulate import NoiseSpec, Problem, Trace, design_for, simulate
 from .stages import Stage, StageTable
 
-__all__ = ["Controller", "Design", "FrictionLaw", "FrictionSchedule", "Plant", "Reference",
+__all__ = ["Controller", "Design", "FrictionLaw", "FrictionSchedule", "Plant", "StateSpace", "Reference",
            "Discretisation", "discretise", "reference", "NoiseSpec", "Problem", "Trace", "simulate",
            "design_for", "Stage", "StageTable", "converged", "peak_to_peak", "settling_time",
            "summary_metrics"]

@@ -51,6 +51,15 @@ def finite_horizon_lqr(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarra
 
     Returns ``(K, P)``: K[i] = (R + Bᵀ P_{i+1} B)⁻¹ Bᵀ P_{i+1} A  (29) for i = 0..S−1 and
     P[i] for i = 0..S.
+
+    Examples
+    --------
+    The scalar x⁺ = x + u with Q = R = 1 over S = 2 steps: P_2 = 0, P_1 = Q = 1, so
+    K_0 = P_1 / (R + P_1) = 1/2 (and K_1 = 0, nothing is left to weigh).
+
+    >>> K, P = finite_horizon_lqr(np.eye(1), np.eye(1), np.eye(1), 1.0, 2)
+    >>> K.shape, float(K[0, 0, 0]), float(K[1, 0, 0])
+    ((2, 1, 1), 0.5, 0.0)
     """
     if S < 1:
         raise ValueError("the horizon S must be ≥ 1 step")
@@ -69,7 +78,19 @@ def finite_horizon_lqr(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarra
 
 
 def dlqr(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray):
-    """Infinite-horizon discrete LQR: returns K, P with P the stabilising DARE solution."""
+    """Infinite-horizon discrete LQR, u = −K x: returns ``(K, P)`` with P the stabilising
+    solution of the DARE and K = (R + Bᵀ P B)⁻¹ Bᵀ P A of shape (nu, nx), as
+    ``control.dlqr`` (whose third output, the closed-loop poles, is left out).
+
+    Examples
+    --------
+    The scalar x⁺ = x + u with Q = R = 1: the DARE reads P² = P + 1, so P is the golden
+    ratio 1.618… and K = P / (1 + P) = 0.618….
+
+    >>> K, P = dlqr(np.eye(1), np.eye(1), np.eye(1), 1.0)
+    >>> round(float(P[0, 0]), 6), round(float(K[0, 0]), 6)
+    (1.618034, 0.618034)
+    """
     R = np.atleast_2d(R)
     from scipy.linalg import solve_discrete_are   # on first use: ~0.2 s to import
 

@@ -12,8 +12,8 @@ import numpy as np
 
 from .friction import FrictionLaw
 
-__all__ = ["Plant", "Reference", "Discretisation", "discretise", "reference", "check_friction_bodies",
-           "expm"]
+__all__ = ["Plant", "StateSpace", "Reference", "Discretisation", "discretise", "reference",
+           "check_friction_bodies", "expm", "state_labels", "state_units"]
 
 def expm(M: np.ndarray) -> np.ndarray:
     """scipy.linalg.expm, imported on first use: scipy.linalg costs ~0.2 s to import, which
@@ -22,6 +22,27 @@ def expm(M: np.ndarray) -> np.ndarray:
 
     return _expm(M)
 
+
+def state_labels(n_bodies: int) -> list[str]:
+    """Names of the state entries of a chain of ``n_bodies`` bodies: phi0.., dphi0.., T_D.
+
+    Examples
+    --------
+    >>> state_labels(2)
+    ['phi0', 'phi1', 'dphi0', 'dphi1', 'T_D']
+    """
+    return [f"phi{i}" for i in range(n_bodies)] + [f"dphi{i}" for i in range(n_bodies)] + ["T_D"]
+
+
+def state_units(n_bodies: int) -> list[str]:
+    """Unit of each state entry: rad for the angles, rad/s for the velocities, N m for T_D.
+
+    Examples
+    --------
+    >>> state_units(2)
+    ['rad', 'rad', 'rad/s', 'rad/s', 'N m']
+    """
+    return ["rad"] * n_bodies + ["rad/s"] * n_bodies + ["N m"]
 
 
 def bad_friction_body(bodies, n_bodies: int) -> tuple[int, str] | None:
@@ -119,6 +140,43 @@ class Plant:
         the integrator all ask for them); the arrays are read-only."""
         return _matrices(self, tuple(int(b) for b in friction_bodies))
 
+    def ss(self, friction_bodies: tuple[int, ...] = (3,)) -> "StateSpace":
+        """(4) as a labelled state-space model ẋ = A x + B [u; T_F], y = C x + D [u; T_F] in
+        python-control's sense (:class:`StateSpace`): B = [B D] of (8), (9), C = I, D = 0.
+
+        Parameters
+        ----------
+        friction_bodies : tuple of int
+            The body of each friction torque T_F [N m], in the order of the inputs after u [V]
+            (default: one friction on body 3, the paper's).
+
+        Returns
+        -------
+        StateSpace
+            States phi0.., dphi0.., T_D; inputs u, T_F<body>..; outputs the full state.
+
+        See Also
+        --------
+        matrices : the same A and the paper's B, D, which the simulation uses.
+        drillctl.api.to_control : the model as a python-control ``StateSpace``.
+
+        Examples
+        --------
+        >>> sys = Plant().ss()
+        >>> sys.A.shape, sys.B.shape, sys.C.shape, sys.D.shape
+        ((9, 9), (9, 2), (9, 9), (9, 2))
+        >>> sys.inputs
+        ('u', 'T_F3')
+        >>> round(float(sys.B[8, 0]), 1)              # K_e / L [N m/(V s)]
+        624.2
+        """
+        bodies = tuple(int(b) for b in friction_bodies)
+        A, B, D = self.matrices(bodies)
+        nx = self.n_states
+        labels = tuple(state_labels(self.n_bodies))
+        return StateSpace(A=A, B=np.hstack([B, D]), C=np.eye(nx), D=np.zeros((nx, 1 + len(bodies))),
+                          states=labels, inputs=("u",) + tuple(f"T_F{b}" for b in bodies), outputs=labels)
+
     def _build_matrices(self, friction_bodies: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         n = self.n_bodies
         check_friction_bodies(friction_bodies, n)
@@ -137,6 +195,61 @@ class Plant:
         for col, body in enumerate(friction_bodies):
             D[n + body, col] = -1.0 / self.inertias[body]  # (9), (49)
         return A, B, D
+
+
+@dataclass(frozen=True)
+class StateSpace:
+    """A continuous linear model ẋ = A x + B w, y = C x + D w with labels, in python-control's
+    names (what ``control.ss`` takes): here w = [u; T_F] stacks the motor voltage u [V] and
+    one friction torque T_F [N m] per friction body, so B = [B D] of the paper's (4) and D is
+    the feedthrough (0), not the paper's disturbance matrix.
+
+    Attributes
+    ----------
+    A : ndarray, shape (nx, nx)
+        State matrix (7); x = [φ_0..φ_{n-1} [rad], φ̇_0..φ̇_{n-1} [rad/s], T_D [N m]].
+    B : ndarray, shape (nx, 1 + m)
+        Input matrix: column 0 maps u [V] (8), column 1 + k maps the k-th T_F [N m] (9), (49).
+    C : ndarray, shape (ny, nx)
+        Output matrix; the full state by default (C = I).
+    D : ndarray, shape (ny, 1 + m)
+        Feedthrough; 0.
+    states, inputs, outputs : tuple of str
+        Labels: ``phi0``.. [rad], ``dphi0``.. [rad/s], ``T_D`` [N m]; ``u`` [V] and
+        ``T_F<body>`` [N m]; the outputs as the states they measure.
+
+    See Also
+    --------
+    drillctl.api.to_control : the model as a python-control ``StateSpace`` (the core imports
+        numpy and scipy only), ``control.ss(A, B, C, D, states=..., inputs=..., outputs=...)``.
+
+    Examples
+    --------
+    >>> sys = Plant(inertias=(1.0, 2.0), stiffness=(10.0,), damping=(0.0,)).ss(friction_bodies=(1,))
+    >>> sys.states, sys.inputs
+    (('phi0', 'phi1', 'dphi0', 'dphi1', 'T_D'), ('u', 'T_F1'))
+    >>> float(sys.B[3, 1])                           # −1/I_1 [1/(kg m^2)]
+    -0.5
+    """
+
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    D: np.ndarray
+    states: tuple[str, ...]
+    inputs: tuple[str, ...]
+    outputs: tuple[str, ...]
+
+    def __post_init__(self) -> None:
+        for key in ("states", "inputs", "outputs"):
+            object.__setattr__(self, key, tuple(str(v) for v in getattr(self, key)))
+        nx, nw, ny = len(self.states), len(self.inputs), len(self.outputs)
+        for key, shape in (("A", (nx, nx)), ("B", (nx, nw)), ("C", (ny, nx)), ("D", (ny, nw))):
+            arr = np.array(getattr(self, key), dtype=float)         # a copy, made read-only
+            if arr.shape != shape:
+                raise ValueError(f"{key} has shape {arr.shape}; the labels need {shape}")
+            arr.setflags(write=False)
+            object.__setattr__(self, key, arr)
 
 
 @lru_cache(maxsize=64)

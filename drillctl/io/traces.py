@@ -30,15 +30,19 @@ from typing import Any, Mapping
 import h5py
 import numpy as np
 
-from ..core.plant import Plant
+from ..core.plant import Plant, state_labels, state_units
 from ..core.simulate import Trace
 from ..atomic import atomic_path
 
-__all__ = ["write_traces", "read_traces", "read_attrs", "load_traces", "state_labels", "state_units"]
+__all__ = ["write_traces", "read_traces", "read_attrs", "load_traces", "state_labels", "state_units",
+           "group_layout", "scale_attrs", "GROUP_ATTRS", "STATE_LABEL", "STATE_LABEL_DESCRIPTION"]
 
 TIME, STATE, FRICTION, AR_LAG = "time", "state", "friction", "ar_lag"
 SCALES = (TIME, STATE, FRICTION, AR_LAG)
 GROUP_ATTRS = ("controller", "status", "message", "events")
+#: the coordinate that names each state entry, and its description
+STATE_LABEL = "state_label"
+STATE_LABEL_DESCRIPTION = "name of each state entry (phi_j angle, dphi_j velocity, T_D motor torque)"
 
 
 @dataclass(frozen=True)
@@ -46,16 +50,6 @@ class _Meta:
     dims: tuple[str, ...]
     units: str
     description: str
-
-
-def state_labels(n_bodies: int) -> list[str]:
-    """Names of the state entries: phi0.., dphi0.., T_D."""
-    return ([f"phi{i}" for i in range(n_bodies)] + [f"dphi{i}" for i in range(n_bodies)] + ["T_D"])
-
-
-def state_units(n_bodies: int) -> list[str]:
-    """Unit of each state entry: rad for angles, rad/s for velocities, N m for T_D."""
-    return ["rad"] * n_bodies + ["rad/s"] * n_bodies + ["N m"]
 
 
 _STATE_UNITS = "rad | rad/s | N m"
@@ -128,14 +122,11 @@ def _attr_value(key: str, value: Any) -> Any:
     raise TypeError(f"attribute {key!r}: cannot store a {type(value).__name__} in HDF5")
 
 
-def _write_group(grp: h5py.Group, name: str, tr: Trace, plant: Plant,
-                 friction_bodies: tuple[int, ...]) -> None:
-    n = plant.n_bodies
-    grp.attrs["controller"] = name
-    grp.attrs["status"] = tr.status
-    grp.attrs["message"] = tr.message
-    grp.attrs["events"] = int(tr.events)
-
+def group_layout(name: str, tr: Trace, n_states: int, friction_bodies: tuple[int, ...]
+                 ) -> tuple[dict[str, tuple[np.ndarray, _Meta]], dict[str, np.ndarray]]:
+    """What the group of ``tr`` holds: ``(data, scales)`` with data = dataset name → (array,
+    dims, units, description) and scales = dimension → its coordinate values, in file order.
+    The one definition :func:`write_traces` and :func:`drillctl.io.frames.trace_dataset` share."""
     data: dict[str, tuple[np.ndarray, _Meta]] = {
         key: (np.asarray(getattr(tr, _ATTR.get(key, key))), meta) for key, meta in _CORE.items()
         if getattr(tr, _ATTR.get(key, key)) is not None}
@@ -144,25 +135,44 @@ def _write_group(grp: h5py.Group, name: str, tr: Trace, plant: Plant,
         data[key] = (arr, _info_meta(key, arr))
 
     # dimension sizes, checked for agreement between every dataset that uses a dimension
-    sizes: dict[str, int] = {TIME: len(tr.t), STATE: plant.n_states, FRICTION: len(friction_bodies)}
+    sizes: dict[str, int] = {TIME: len(tr.t), STATE: n_states, FRICTION: len(friction_bodies)}
     for key, (arr, meta) in data.items():
         for dim, size in zip(meta.dims, arr.shape):
             if sizes.setdefault(dim, size) != size:
                 raise ValueError(f"{name}/{key}: dimension {dim!r} has size {size}, "
                                  f"other datasets have {sizes[dim]}")
 
-    scales: dict[str, h5py.Dataset] = {}
+    scales: dict[str, np.ndarray] = {}
     for dim, size in sizes.items():
         if dim == TIME:
-            values = np.asarray(tr.t, dtype=float)
+            scales[dim] = np.asarray(tr.t, dtype=float)
         elif dim == FRICTION:
-            values = np.asarray(friction_bodies, dtype=np.int64)
+            scales[dim] = np.asarray(friction_bodies, dtype=np.int64)
         elif dim == AR_LAG:
-            values = np.arange(1, size + 1, dtype=np.int64)
+            scales[dim] = np.arange(1, size + 1, dtype=np.int64)
         else:
-            values = np.arange(size, dtype=np.int64)
+            scales[dim] = np.arange(size, dtype=np.int64)
+    return data, scales
+
+
+def scale_attrs(dim: str) -> tuple[str, str]:
+    """(units, description) of the dimension scale ``dim``."""
+    return _SCALE_META.get(dim, ("1", f"index along {dim}"))
+
+
+def _write_group(grp: h5py.Group, name: str, tr: Trace, plant: Plant,
+                 friction_bodies: tuple[int, ...]) -> None:
+    n = plant.n_bodies
+    grp.attrs["controller"] = name
+    grp.attrs["status"] = tr.status
+    grp.attrs["message"] = tr.message
+    grp.attrs["events"] = int(tr.events)
+
+    data, scale_values = group_layout(name, tr, plant.n_states, friction_bodies)
+    scales: dict[str, h5py.Dataset] = {}
+    for dim, values in scale_values.items():
         ds = grp.create_dataset(dim, data=values)
-        units, description = _SCALE_META.get(dim, ("1", f"index along {dim}"))
+        units, description = scale_attrs(dim)
         ds.attrs["units"] = units
         ds.attrs["description"] = description
         if dim == STATE:
@@ -170,9 +180,9 @@ def _write_group(grp: h5py.Group, name: str, tr: Trace, plant: Plant,
             ds.attrs["units_per_state"] = np.array(state_units(n), dtype=h5py.string_dtype())
         ds.make_scale(dim)
         scales[dim] = ds
-    labels = grp.create_dataset("state_label", data=np.array(state_labels(n), dtype=h5py.string_dtype()))
+    labels = grp.create_dataset(STATE_LABEL, data=np.array(state_labels(n), dtype=h5py.string_dtype()))
     labels.attrs["units"] = "1"
-    labels.attrs["description"] = "name of each state entry (phi_j angle, dphi_j velocity, T_D motor torque)"
+    labels.attrs["description"] = STATE_LABEL_DESCRIPTION
     labels.dims[0].attach_scale(scales[STATE])
 
     for key, (arr, meta) in data.items():
@@ -181,7 +191,7 @@ def _write_group(grp: h5py.Group, name: str, tr: Trace, plant: Plant,
         ds.attrs["description"] = meta.description
         if STATE in meta.dims:
             ds.attrs["units_per_state"] = np.array(state_units(n), dtype=h5py.string_dtype())
-            ds.attrs["coordinates"] = "state_label"         # CF: xarray shows the names on the axis
+            ds.attrs["coordinates"] = STATE_LABEL           # CF: xarray shows the names on the axis
         for axis, dim in enumerate(meta.dims):
             ds.dims[axis].attach_scale(scales[dim])
 
