@@ -23,28 +23,70 @@ def test_gymnasiums_env_checker_passes():
     check_env(env, skip_render_check=True)
 
 
-@pytest.mark.parametrize("make", [lambda: FiniteHorizonLQR("lqr"), lambda: AdaptiveLQR("adaptive")])
-def test_a_controllers_actions_reproduce_simulate(make):
-    """Noise on (g = 200): ε, u and the return −Jx(T) equal simulate()'s, sample for sample."""
-    env = DrillStringEnv(ROOT / "scenarios" / "friction_noise_g200.yaml", ["duration=1.0"])
-    ref = simulate(env.problem, make())
-    ctrl = make()
+SHIPPED = sorted(p.name for p in (ROOT / "scenarios").glob("*.yaml"))
+#: each shipped scenario, cut short, and the refined string of Section 4.7 (the plant simulated
+#: is not the controller's model: the environment must integrate the refined one)
+CASES = [(name, ["duration=0.6"]) for name in SHIPPED] + [
+    ("single_friction.yaml", ["duration=0.6", "plant.kind=refined_chain", "plant.elements=5"])]
+
+
+def _episode(env, ctrl):
+    """Drive ``env`` with ``ctrl``'s voltages; returns (voltages, observed ε, return, last info, terminated)."""
     ctrl.reset(design_for(env.problem))
     obs, _ = env.reset()
     nx = env.problem.plant.n_states
     total, us, eps = 0.0, [], [obs[:nx]]
-    done = False
+    done, term, info = False, False, {}
     while not done:
         u = ctrl.step(obs[:nx], obs[nx:-1], obs[-1])
         obs, reward, term, trunc, info = env.step(np.array([u]))
         us.append(u)
-        eps.append(obs[:nx])
+        if not term:
+            eps.append(obs[:nx])
         total += reward
         done = term or trunc
+    return np.array(us), np.array(eps), total, info, term
+
+
+@pytest.mark.parametrize("name,sets", CASES, ids=[" ".join([n, *s[1:]]) for n, s in CASES])
+def test_every_shipped_scenario_episode_equals_simulate(name, sets):
+    """A built-in controller's actions through the environment: ε and u sample for sample and
+    the return −Jx(T) equal simulate()'s (to 1e-12), on every shipped scenario and on a refined
+    string (where the environment once simulated the 4-body model)."""
+    from drillctl.scenario import load_scenario
+
+    scn = load_scenario(ROOT / "scenarios" / name, sets)
+    env = DrillStringEnv(scn)
+    ref = simulate(env.problem, scn.build_controllers()[0])
+    us, eps, total, info, term = _episode(env, scn.build_controllers()[0])
+    assert ref.status == "ok" and not term
+    np.testing.assert_array_equal(us, ref.u[:-1])
+    np.testing.assert_array_equal(eps, ref.eps)
+    assert -total == pytest.approx(ref.Jx[-1], rel=1e-12, abs=1e-12) and info["Jx"] == ref.Jx[-1]
+
+
+@pytest.mark.parametrize("make", [lambda: FiniteHorizonLQR("lqr"), lambda: AdaptiveLQR("adaptive")])
+def test_a_controllers_actions_reproduce_simulate_with_noise(make):
+    """Noise on (g = 200): ε, u and the return −Jx(T) equal simulate()'s, sample for sample."""
+    env = DrillStringEnv(ROOT / "scenarios" / "friction_noise_g200.yaml", ["duration=1.0"])
+    ref = simulate(env.problem, make())
+    us, eps, total, info, term = _episode(env, make())
     assert not term
-    np.testing.assert_array_equal(np.array(us), ref.u[:-1])
-    np.testing.assert_array_equal(np.array(eps), ref.eps)
+    np.testing.assert_array_equal(us, ref.u[:-1])
+    np.testing.assert_array_equal(eps, ref.eps)
     assert -total == pytest.approx(ref.Jx[-1], rel=1e-12) and info["Jx"] == ref.Jx[-1]
+
+
+def test_a_run_that_diverges_terminates_where_simulate_stops():
+    """Voltages of alternating sign at the limit drive nothing to divergence, so force it:
+    a non-finite action stops the episode (terminated), as a non-finite u stops simulate."""
+    env = DrillStringEnv(ROOT / "scenarios" / "single_friction.yaml", ["duration=0.1"])
+    env.reset()
+    env.step(np.array([10.0]))
+    obs, reward, term, trunc, info = env.step(np.array([np.nan]))
+    assert term and not trunc and info["diverged"] and reward == 0.0 and "non-finite" in info["message"]
+    with pytest.raises(RuntimeError, match="reset"):
+        env.step(np.array([0.0]))
 
 
 def test_reset_seed_reseeds_the_noise():

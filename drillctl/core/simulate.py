@@ -15,7 +15,7 @@ from .plant import Plant, discretise
 from .refined import Refinement
 from .stages import StageTable
 
-__all__ = ["Problem", "NoiseSpec", "Trace", "simulate", "design_for", "DIVERGED_ERROR",
+__all__ = ["Problem", "NoiseSpec", "Trace", "Observation", "ClosedLoop", "simulate", "design_for", "DIVERGED_ERROR",
            "NOISE_DISTRIBUTIONS", "check_run_size", "MAX_SAMPLES", "MAX_SUBSTEPS"]
 
 NOISE_DISTRIBUTIONS = ("uniform", "gaussian")
@@ -150,8 +150,6 @@ class Trace:
         −1 backwards; see :mod:`drillctl.core.friction`).
     status : ``ok``, ``diverged`` (stopped early), or a failure recorded by the caller.
     message : why the status is not ``ok``.
-    kernels : which compiled kernels the process that simulated used
-        (:func:`drillctl.core.aot.which`); empty when nothing was simulated.
     """
 
     t: np.ndarray
@@ -167,7 +165,6 @@ class Trace:
     status: str = "ok"
     message: str = ""
     modes: np.ndarray | None = None
-    kernels: str = ""
 
     @classmethod
     def empty(cls, n_states: int, m: int, status: str, message: str) -> "Trace":
@@ -200,8 +197,8 @@ class _Recorder:
         self.modes = np.zeros((K + 1, m), dtype=np.int8)
         self.info = {k: np.zeros((K + 1,) + shp) for k, shp in info_fields.items()}
 
-    def sample(self, k: int, x, eps, u: float, f, ns: int, info: dict[str, np.ndarray], modes) -> None:
-        self.x[k], self.eps[k], self.u[k], self.f[k], self.ctrl_ns[k] = x, eps, u, f, ns
+    def sample(self, k: int, obs: "Observation", u: float, ns: int, info: dict[str, np.ndarray], modes) -> None:
+        self.x[k], self.eps[k], self.u[k], self.f[k], self.ctrl_ns[k] = obs.x, obs.eps, u, obs.f, ns
         self.modes[k] = modes
         for key, val in info.items():
             self.info[key][k] = val
@@ -210,10 +207,132 @@ class _Recorder:
         """The trace of samples 0..``last``."""
         sl = slice(0, last + 1)
         cut = {n: getattr(self, n)[sl] for n in ("t", "x", "eps", "u", "f", "Jx", "Eu", "ctrl_ns", "modes")}
-        from .aot import which
-
         return Trace(**cut, info={k: v[sl] for k, v in self.info.items()}, events=events,
-                     status=status, message=message, kernels=which())
+                     status=status, message=message)
+
+
+@dataclass(frozen=True)
+class Observation:
+    """What the controller is given at sample t_k.
+
+    Attributes
+    ----------
+    k : sample index.
+    t : t_k [s].
+    x : measured state [rad, rad/s, N m] (of a refined string: at the model's bodies).
+    eps : measured error ε_k = x − x_d(t_k) [rad, rad/s, N m], the entries of ``x``.
+    f : measured disturbance T_F^ε of each friction [N m], shape (m,).
+    u_d : operating-point voltage of the stage at t_k [V].
+    """
+
+    k: int
+    t: float
+    x: np.ndarray
+    eps: np.ndarray
+    f: np.ndarray
+    u_d: float
+
+
+class ClosedLoop:
+    """The closed loop of ``problem`` in stepping form, the one definition every caller drives
+    (:func:`simulate`, the Gymnasium environment, the API): ``reset()`` gives the observation
+    at t_0, then ``advance(u)`` holds the voltage over [t_k, t_k+1), integrates the plant and
+    gives the observation at t_k+1, until :attr:`done`.
+
+    Each sample k: the plant state at t_k gives ε_k and f_k = T_F(φ̇_b(t_k)) − T_F(ω_d) + n_k
+    (n_k the friction noise drawn for [t_k, t_k+1) from the problem's seeded Generator; none at
+    T); the voltage is clipped to ±u_max, held over the interval while the plant is integrated
+    (split at friction stage switches), with Jx (44) and Eu (45) accumulated alongside.
+
+    Parameters
+    ----------
+    problem : the plant, frictions, set point, Ts [s], duration [s], Q, R and noise.
+    fast_integrator : take the smooth sub-steps in the compiled kernel; ``False`` keeps every
+        sub-step in Python (the reference path).
+
+    Attributes
+    ----------
+    plant : the plant that is integrated (the problem's, or the refined string's).
+    K : number of sampling intervals.
+    Jx, Eu : the cost (44) [rad² s] and energy (45) [J] so far.
+    u, dJ : the voltage last applied [V] (clipped) and the cost of its interval.
+    status, message : ``ok``, or ``diverged`` and why (set by :meth:`advance`).
+    """
+
+    def __init__(self, problem: Problem, *, fast_integrator: bool = True):
+        self.problem = problem
+        self.plant, self._frictions, Q, self._measure = problem.simulated()
+        check_substeps(self.plant, self._frictions, problem.Ts, problem.substeps)
+        self._integ = HybridIntegrator(self.plant, tuple(fr.body for fr in self._frictions), problem.Ts,
+                                       problem.substeps, Q, fast=fast_integrator)
+        self._vel = [self.plant.velocity_index(fr.body) for fr in self._frictions]
+        self.m = len(self._frictions)
+        self.K = problem.n_samples
+        self.u_max = problem.plant.u_max
+
+    def reset(self, seed: int | None = None) -> Observation:
+        """Start again at rest at t = 0; ``seed`` reseeds the friction noise (default: the
+        problem's ``noise.seed``). Returns the observation at t_0."""
+        self._stages = StageTable(self.plant, self.problem.omega_d, self._frictions)
+        self._rng = np.random.default_rng(self.problem.noise.seed if seed is None else seed)
+        self._state = self._integ.initial_state(np.zeros(self.plant.n_states), self._stages.at(0.0).laws)
+        self.k, self.Jx, self.Eu = 0, 0.0, 0.0
+        self.status, self.message = "ok", ""
+        return self._observe()
+
+    @property
+    def done(self) -> bool:
+        """Whether the run is over: at T, or stopped as diverged."""
+        return self.k >= self.K or self.status != "ok"
+
+    @property
+    def modes(self) -> tuple[int, ...]:
+        """The friction mode of each friction body now (see :mod:`drillctl.core.friction`)."""
+        return self._state.modes
+
+    @property
+    def events(self) -> int:
+        """The friction mode changes so far."""
+        return self._state.events
+
+    def t_at(self, k: int) -> float:
+        """t_k = k Ts [s]."""
+        return float(k * self.problem.Ts)
+
+    def _observe(self) -> Observation:
+        """The measurement at t_k; draws the noise of [t_k, t_k+1) (none at T)."""
+        tk = self.t_at(self.k)
+        stage = self._stages.at(tk)
+        x = self._state.x
+        self._noise = self.problem.noise.draw(self._rng, self.m) if self.k < self.K else np.zeros(self.m)
+        f = np.array([law.torque_at(x[i], tk) for law, i in zip(stage.laws, self._vel)]) \
+            - stage.ref.friction_d + self._noise
+        eps = x - stage.ref.at(tk)                                      # ε = x − x_d(t_k) (16)
+        self._x, self._eps = x, eps
+        if self._measure is not None:
+            x, eps = x[self._measure], eps[self._measure]
+        self.observation = Observation(self.k, tk, x, eps, f, stage.ref.u_d)
+        return self.observation
+
+    def advance(self, u: float) -> Observation | None:
+        """Hold ``u`` [V] (clipped to ±u_max) over [t_k, t_k+1) and integrate; returns the
+        observation at t_k+1, or None when the run stopped as diverged at t_k (a non-finite
+        state or voltage, or |ε| > :data:`DIVERGED_ERROR`: nothing is integrated)."""
+        if self.done:
+            raise RuntimeError("the run is over: reset() starts it again")
+        u = min(max(float(u), -self.u_max), self.u_max)
+        tk = self.t_at(self.k)
+        self.message = _divergence(u, self._x, self._eps, tk)
+        if self.message:
+            self.status = "diverged"
+            return None
+        self._state, dJ = self._integ.advance_sample(self._state, tk, self.t_at(self.k + 1), u,
+                                                     self._noise, self._stages)
+        self.u, self.dJ = u, dJ
+        self.Jx += dJ
+        self.Eu += u * u / self.plant.R_DC * self.problem.Ts            # (45), u held
+        self.k += 1
+        return self._observe()
 
 
 def _divergence(u: float, x: np.ndarray, eps: np.ndarray, t: float) -> str:
@@ -227,12 +346,8 @@ def _divergence(u: float, x: np.ndarray, eps: np.ndarray, t: float) -> str:
 
 def simulate(problem: Problem, controller: Controller, design: Design | None = None,
              progress: Callable[[int], None] | None = None, *, fast_integrator: bool = True) -> Trace:
-    """Run ``controller`` on ``problem``; ``progress(k)`` is called after each sample.
-
-    Each sample k: the plant state at t_k gives ε_k and f_k = T_F(φ̇_b(t_k)) − T_F(ω_d) + n_k
-    (n_k the friction noise drawn for [t_k, t_{k+1})); the controller returns u_k, held over
-    the interval while the plant is integrated (split at friction stage switches).
-    ``fast_integrator=False`` keeps every integrator sub-step in Python (the reference path).
+    """Run ``controller`` on ``problem`` through the :class:`ClosedLoop`; ``progress(k)`` is
+    called after each sample.
 
     Parameters
     ----------
@@ -241,47 +356,28 @@ def simulate(problem: Problem, controller: Controller, design: Design | None = N
     design : the model the controller is designed on; default :func:`design_for` (the simulated
         plant).
     progress : called with the number of samples done.
+    fast_integrator : ``False`` keeps every integrator sub-step in Python (the reference path).
 
     Returns
     -------
     The :class:`Trace` of samples 0..K, t_k = k Ts; a run whose error exceeds
     :data:`DIVERGED_ERROR` or goes non-finite stops there with status ``diverged``.
     """
-    Ts, K = problem.Ts, problem.n_samples
-    plant, frictions, Q, measure = problem.simulated()
-    m = len(frictions)
+    loop = ClosedLoop(problem, fast_integrator=fast_integrator)
     controller.reset(design or design_for(problem))
-    check_substeps(plant, frictions, Ts, problem.substeps)
-    integ = HybridIntegrator(plant, tuple(fr.body for fr in frictions), Ts, problem.substeps, Q,
-                             fast=fast_integrator)
-    stages = StageTable(plant, problem.omega_d, frictions)
-    rng = np.random.default_rng(problem.noise.seed)
-    rec = _Recorder(K, Ts, problem.plant.n_states, m, controller.info_fields)
-    state = integ.initial_state(np.zeros(plant.n_states), stages.at(0.0).laws)
-    vel = [plant.velocity_index(fr.body) for fr in frictions]
-    no_noise = np.zeros(m)
+    rec = _Recorder(loop.K, problem.Ts, problem.plant.n_states, loop.m, controller.info_fields)
+    obs = loop.reset()
     clock = time.perf_counter_ns
-    status, message, last = "ok", "", K
-    for k in range(K + 1):
-        tk = float(rec.t[k])
-        stage = stages.at(tk)
-        x = state.x
-        noise = problem.noise.draw(rng, m) if k < K else no_noise
-        f = np.array([law.torque_at(x[i], tk) for law, i in zip(stage.laws, vel)]) - stage.ref.friction_d + noise
-        eps = x - stage.ref.at(tk)                                      # ε = x − x_d(t_k) (16)
-        x_seen, eps_seen = (x, eps) if measure is None else (x[measure], eps[measure])
+    while True:
         c0 = clock()
-        u = controller.step(eps_seen, f, stage.ref.u_d)
-        rec.sample(k, x_seen, eps_seen, u, f, clock() - c0, controller.info(), state.modes)
-        if k == K:
+        u = controller.step(obs.eps, obs.f, obs.u_d)
+        rec.sample(obs.k, obs, u, clock() - c0, controller.info(), loop.modes)
+        if obs.k == loop.K:
             break
-        message = _divergence(u, x, eps, tk)
-        if message:
-            status, last = "diverged", k
+        obs = loop.advance(u)
+        if obs is None:
             break
-        state, dJ = integ.advance_sample(state, tk, float(rec.t[k + 1]), u, noise, stages)
-        rec.Jx[k + 1] = rec.Jx[k] + dJ
-        rec.Eu[k + 1] = rec.Eu[k] + u * u / plant.R_DC * Ts            # (45), u held
+        rec.Jx[obs.k], rec.Eu[obs.k] = loop.Jx, loop.Eu
         if progress is not None:
-            progress(k + 1)
-    return rec.trace(last, state.events, status, message)
+            progress(obs.k)
+    return rec.trace(loop.k, loop.events, loop.status, loop.message)
