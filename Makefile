@@ -5,7 +5,7 @@ BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 DEV     := $(VENV)/.installed-dev
 
-.PHONY: install kernels run test test-slow paper sweeps reproduce reference league bench same-numbers docs mutants clean
+.PHONY: install run test test-slow paper sweeps reproduce reference league bench same-numbers docs mutants clean
 
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
@@ -17,15 +17,12 @@ $(DEV): $(STAMP)
 	$(BIN)/pip install -q -e ".[dev]"
 	touch $(DEV)
 
-install: $(DEV) kernels  ## create .venv and install drillctl with its test tools (pytest, xarray, dask, hypothesis)
+install: $(DEV)  ## create .venv and install drillctl with its test tools (pytest, xarray, dask, hypothesis)
 
-kernels: $(STAMP)  ## compile the simulation kernels ahead of time when they changed (drillctl compile; needs a C compiler, else runs use numba's JIT)
-	-@$(BIN)/drillctl compile
-
-run: $(STAMP) kernels  ## install drillctl alone and run the main job on a shipped scenario
+run: $(STAMP)  ## install drillctl alone and run the main job on a shipped scenario
 	$(BIN)/drillctl run scenarios/step_friction.yaml --force
 
-test: $(DEV) kernels   ## the default test run (about four minutes on 2 cores)
+test: $(DEV)   ## the default test run (about four minutes on 2 cores)
 	$(BIN)/python -m pytest -q
 
 test-slow: $(DEV)  ## the long checks marked slow (stability, faults)
@@ -63,7 +60,7 @@ reference: $(STAMP)  ## rewrite the expected values results/reference/reproduce{
 league: $(STAMP)   ## every shipped scenario x every built-in controller and the example user controller; the README's league table
 	$(BIN)/drillctl league -c examples.pi_antiwindup:PIAntiWindup --readme README.md
 
-bench: $(DEV) kernels  ## performance benchmarks: prints a table, writes results/benchmarks/latest.json
+bench: $(DEV)  ## performance benchmarks: prints a table, writes results/benchmarks/latest.json
 	$(BIN)/python benchmarks/run.py --readme README.md
 
 docs: $(STAMP)     ## docs/scenarios.md and the generated tables of docs/results.md and docs/studies.md

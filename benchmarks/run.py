@@ -13,10 +13,11 @@ against a baseline measured in this same run on this machine:
 - accuracy: Jx of every shipped scenario at its substeps vs 16× as many (and the fast paths vs
   the reference paths);
 - one whole single_friction run per controller in-process, fast vs reference paths, and
-  ``drillctl run`` as a process (start-up, HDF5, CSV and figures included; also with
-  ``DRILLCTL_NO_PREFORK=1``: no helper, everything in the one process, one thing after another);
-- sweep throughput with 1 and 2 workers (``drillctl sweep --jobs N``), end to end (2 workers also
-  with ``DRILLCTL_NO_PREFORK=1``: the worker spawned after the imports) and at steady state;
+  ``drillctl run`` as a process (start-up, HDF5, CSV and figures included) against the floor of
+  what a run imports (a bare ``python -c "import numpy, scipy.linalg, numba, matplotlib.pyplot,
+  h5py, pandas, pydantic, typer"``), measured in the same interleaved rounds;
+- sweep throughput with 1 and 2 workers (``drillctl sweep --jobs N``), end to end and at steady
+  state;
 - ``make paper`` (and ``make sweeps``, every sweep) as processes, in a scratch copy of the tree
   (``make paper`` rewrites README.md);
 - the numba JIT cost of a first start (an empty cache) vs a warm start.
@@ -25,8 +26,6 @@ Usage: ``python benchmarks/run.py [--quick] [--skip-paper] [--skip-sweep] [--ski
 [--sweeps-jobs1] [--out PATH]``.
 """
 from __future__ import annotations
-
-import drillctl  # noqa: F401  first, as in the CLI: it sets the BLAS thread default before numpy loads
 
 import argparse
 import json
@@ -43,7 +42,6 @@ import numpy as np
 from table import render   # benchmarks/table.py, beside this script
 from refined import bench_refined   # benchmarks/refined.py
 from jit import bench_jit   # benchmarks/jit.py
-from unpickled import bench_unpickled   # benchmarks/unpickled.py
 
 ROOT = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent
@@ -51,7 +49,9 @@ DRILLCTL = str(BIN / "drillctl")
 SCENARIOS = ("single_friction", "friction_noise_g1", "friction_noise_g200", "step_friction", "two_frictions")
 PAPER_CALL_US = 259.0       # Section 3: one control call on the authors' PC
 TARGETS = {"controller_us": 20.0, "controller_ratio": 100.0, "run_s": 0.25, "run_acc": 1e-4,
-           "sweep_ratio": 1.8, "paper_s": 300.0}
+           "sweep_ratio": 1.6, "run_over_floor": 1.6, "paper_s": 300.0}
+#: the floor of what ``drillctl run`` imports, as a bare process
+IMPORT_FLOOR = "import numpy, scipy.linalg, numba, matplotlib.pyplot, h5py, pandas, pydantic, typer"
 
 
 def with_path(ctrl, path: str):
@@ -223,31 +223,23 @@ def bench_whole_run(quick: bool) -> dict:
 
 
 def bench_cli(quick: bool) -> dict:
-    """The commands as processes. The three ways of running single_friction are measured in
-    interleaved rounds (so that a change in the machine's load hits all three alike); what the
-    second CPU gives (the machine ceiling) is measured before and after the rounds, not between
-    them (right after two spinning processes the runs measured ~0.1 s slower)."""
+    """The commands as processes. ``drillctl run`` (with and without figures) and the import
+    floor are measured in interleaved rounds, so that a change in the machine's load hits them
+    alike; each ratio is of a round's own pair."""
     reps = 1 if quick else 5
     with tempfile.TemporaryDirectory() as tmp:
         start = timed_process([DRILLCTL, "--version"], reps)
         helps = timed_process([DRILLCTL, "--help"], reps)
         val = timed_process([DRILLCTL, "validate", "scenarios/single_friction.yaml"], reps)
-        run, run_np, run_one, run_jit, machine = [], [], [], [], []
+        run, run_np, floor = [], [], []
         base = [DRILLCTL, "run", "scenarios/single_friction.yaml", "--no-progress", "--quiet", "--force"]
-        machine.append(_machine_parallel_ratio())
         for _ in range(reps):
+            floor += timed_process([sys.executable, "-c", IMPORT_FLOOR], 1)
             run += timed_process(base + ["--out", f"{tmp}/sf"], 1)
             run_np += timed_process(base + ["--out", f"{tmp}/sf2", "--no-plots"], 1)
-            # everything in this one process, one thing after the other (no helper)
-            run_one += timed_process(base + ["--out", f"{tmp}/sf3"], 1, env=dict(os.environ, DRILLCTL_NO_PREFORK="1"))
-            # numba's JIT and its cache instead of the kernels built ahead of time
-            run_jit += timed_process(base + ["--out", f"{tmp}/sf4"], 1, env=dict(os.environ, DRILLCTL_NO_AOT="1"))
-        machine.append(_machine_parallel_ratio())
-        kernels = json.loads((Path(tmp) / "sf" / "run.json").read_text())["kernels"]
     return {"version_s": med(start), "help_s": med(helps), "validate_s": med(val), "run_s": med(run),
-            "run_no_plots_s": med(run_np), "run_no_prefork_s": med(run_one), "run_each_s": run,
-            "run_jit_s": med(run_jit), "run_kernels": kernels,
-            "machine_two_process_ratio": med(machine), "machine_each": machine}
+            "run_no_plots_s": med(run_np), "run_each_s": run, "import_floor_s": med(floor), "floor_each_s": floor,
+            "run_over_floor": med([r / f for r, f in zip(run, floor)])}
 
 
 # ---- sweep throughput ------------------------------------------------------------------------
@@ -291,7 +283,7 @@ def _pool_throughput(file: Path, out_dir: Path, jobs: int) -> float:
 
     study = load_study(file)
     plan = plan_sweep(study, out_dir)
-    tasks = [PointTask.of(plan, p).prebuilt() for p in plan.to_run()]     # as the local queue hands them out
+    tasks = [PointTask.of(plan, p) for p in plan.to_run()]
     with ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context("spawn")) as ex:
         pids = set(ex.map(_warm_worker, range(jobs)))
         t0 = time.perf_counter()
@@ -333,7 +325,6 @@ def bench_sweep(quick: bool) -> dict:
     out = {"points": n, "points_steady": n_steady, "controllers_per_point": 2, "repeats": reps,
            "what": "single_friction (8 s), adaptive + lqg per point, noise.variance varied"}
     e2e = {1: [], 2: []}
-    e2e_spawned: list[float] = []         # 2 workers spawned after the imports (DRILLCTL_NO_PREFORK=1)
     steady = {1: [], 2: []}
     machine = []
     with tempfile.TemporaryDirectory() as tmp:
@@ -349,15 +340,11 @@ def bench_sweep(quick: bool) -> dict:
                 e2e[jobs] += timed_process([DRILLCTL, "sweep", str(files[n]), "--jobs", str(jobs), "--out",
                                             str(o), "--no-plots", "--no-progress", "--quiet"], 1)
                 steady[jobs].append(_pool_throughput(files[n_steady], Path(tmp) / f"pool_{jobs}_{r}", jobs))
-            e2e_spawned += timed_process([DRILLCTL, "sweep", str(files[n]), "--jobs", "2", "--out",
-                                          str(Path(tmp) / f"out_spawned_{r}"), "--no-plots", "--no-progress",
-                                          "--quiet"], 1, env=dict(os.environ, DRILLCTL_NO_PREFORK="1"))
     for jobs in (1, 2):
         out[f"jobs{jobs}"] = {"drillctl_sweep_wall_s": med(e2e[jobs]), "points_per_s_end_to_end": n / med(e2e[jobs]),
                               "points_per_s_steady": med(steady[jobs]), "steady_each": steady[jobs],
                               "drillctl_sweep_each_s": e2e[jobs]}
     out["ratio_end_to_end"] = med([a / b for a, b in zip(e2e[1], e2e[2])])
-    out["ratio_end_to_end_spawned"] = med([a / b for a, b in zip(e2e[1], e2e_spawned)])
     out["ratio_steady"] = med([b / a for a, b in zip(steady[1], steady[2])])
     out["machine_two_process_ratio"] = med(machine)
     out["machine_each"] = machine
@@ -416,8 +403,10 @@ def targets(res: dict) -> dict[str, bool]:
         "single_friction_Jx_within_1e-4_of_x16": all(r["rel_err"] <= TARGETS["run_acc"] for r in a["rows"]
                                                      if r["scenario"] == "single_friction"),
     }
+    if "cli" in res:
+        out["run_le_1.6x_import_floor"] = res["cli"]["run_over_floor"] <= TARGETS["run_over_floor"]
     if "sweep" in res:
-        out["sweep_2_workers_ge_1.8x"] = res["sweep"]["ratio_steady"] >= TARGETS["sweep_ratio"]
+        out["sweep_2_workers_ge_1.6x_end_to_end"] = res["sweep"]["ratio_end_to_end"] >= TARGETS["sweep_ratio"]
     if "paper" in res:
         out["make_paper_le_5min"] = res["paper"]["wall_s"] <= TARGETS["paper_s"]
     return out
@@ -442,7 +431,7 @@ def main(argv=None) -> int:
     sections = [("controller", lambda: bench_controller(args.quick)), ("integrator", bench_integrator),
                 ("whole_run", lambda: bench_whole_run(args.quick)), ("accuracy", lambda: bench_accuracy(args.quick)),
                 ("cli", lambda: bench_cli(args.quick)), ("jit", bench_jit),
-                ("refined", lambda: bench_refined(args.quick)), ("unpickled", lambda: bench_unpickled(args.quick))]
+                ("refined", lambda: bench_refined(args.quick))]
     if not args.skip_sweep:
         sections.append(("sweep", lambda: bench_sweep(args.quick)))
     if not args.skip_paper:

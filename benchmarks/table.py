@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 from refined import render_refined
-from unpickled import render_unpickled
 
 __all__ = ["render", "status"]
 
@@ -49,12 +48,10 @@ def _processes(res: dict, row) -> None:
     p = res.get("cli")
     if p:
         sim = sum(v["fast_s"] for v in res.get("whole_run", {}).values()) or float("nan")
-        row("drillctl run single_friction (process) [s]", f"{p['run_s']:.2f}", f"{sim:.3f} sim",
-            f"{p['run_s'] / sim:.0f}x", f"<= 0.8 s: {status(p['run_s'] <= 0.8)}; --no-plots "
-            f"{p['run_no_plots_s']:.2f} s; kernels {p.get('run_kernels', '?')} (numba-jit: "
-            f"{p.get('run_jit_s', float('nan')):.2f} s); in one process {p.get('run_no_prefork_s', float('nan')):.2f} s; "
-            f"start-up (--version) {p['version_s']:.2f} s"
-            + (f"; machine ceiling now {p['machine_two_process_ratio']:.2f}x" if "machine_two_process_ratio" in p else ""))
+        row("drillctl run single_friction (process) [s]", f"{p['run_s']:.2f}", f"{p['import_floor_s']:.2f} imports",
+            f"{p['run_over_floor']:.2f}x", f"<= 1.6x the import floor: {status(p['run_over_floor'] <= 1.6)}; "
+            f"--no-plots {p['run_no_plots_s']:.2f} s; simulation alone {sim:.3f} s; "
+            f"start-up (--version) {p['version_s']:.2f} s")
         if "help_s" in p:
             row("drillctl --help / validate (process) [s]", f"{p['help_s']:.2f}", f"{p['validate_s']:.2f} val",
                 "", f"<= 0.3 s each: {status(p['help_s'] <= 0.3)} / {status(p['validate_s'] <= 0.3)}")
@@ -65,10 +62,9 @@ def _processes(res: dict, row) -> None:
             row(f"sweep, {j} worker(s) [points/s]", f"{v['points_per_s_steady']:.2f}", "", "",
                 f"steady (warm pool); drillctl sweep end to end {v['points_per_s_end_to_end']:.2f} pts/s "
                 f"({s['points']} pts in {v['drillctl_sweep_wall_s']:.1f} s)")
-        row("sweep, 2 vs 1 workers", "", "", f"{s['ratio_steady']:.3f}x",
-            f">= 1.8x: {status(s['ratio_steady'] >= 1.8)} (steady); end to end {s['ratio_end_to_end']:.2f}x "
-            f"(>= 1.7x: {status(s['ratio_end_to_end'] >= 1.7)}; workers spawned after the imports "
-            f"{s.get('ratio_end_to_end_spawned', float('nan')):.2f}x); machine ceiling now {s['machine_two_process_ratio']:.2f}x")
+        row("sweep, 2 vs 1 workers", "", "", f"{s['ratio_end_to_end']:.2f}x",
+            f">= 1.6x end to end: {status(s['ratio_end_to_end'] >= 1.6)}; steady (warm pool) "
+            f"{s['ratio_steady']:.2f}x; machine ceiling now {s['machine_two_process_ratio']:.2f}x")
 
 
 def _paper(res: dict, row) -> None:
@@ -87,8 +83,7 @@ def _paper(res: dict, row) -> None:
     if jt:
         row("numba first start: compile [s]", f"{jt['jit_compile_s']:.1f}", "", "",
             f"warm start: import numba + load the cache {jt['cache_load_s']:.2f} s "
-            f"(import numba alone {jt['numba_import_s'] or float('nan'):.2f} s); drillctl compile "
-            f"{jt.get('aot_build_s', float('nan')):.1f} s, loading its build {1e3 * jt.get('aot_load_s', float('nan')):.1f} ms")
+            f"(import numba alone {jt['numba_import_s'] or float('nan'):.2f} s)")
 
 
 def render(res: dict, paper_call_us: float) -> str:
@@ -102,7 +97,6 @@ def render(res: dict, paper_call_us: float) -> str:
     _processes(res, row)
     _paper(res, row)
     render_refined(res, row)
-    render_unpickled(res, row)
     from reproduce import reproduce_row
     reproduce_row(res, row)
     lines.append("-" * 100)

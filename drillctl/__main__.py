@@ -1,6 +1,5 @@
 """``python -m drillctl``: the same command line as ``drillctl``."""
-from .cli import app, interrupts
+from .cli import main
 
 if __name__ == "__main__":
-    interrupts.install()
-    app(prog_name="drillctl")
+    main()

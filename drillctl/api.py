@@ -215,7 +215,7 @@ def run(scenario: Scenario | str | Path, overrides: Iterable[str] = (), *,
         ``non_finite`` in the summary and a trace only as far as it ran (empty when it raised).
     """
     from .io.summary import summary_rows
-    from .runner import run_controller, run_scenario
+    from .runner import run_scenario, simulate_all
 
     overrides = list(overrides)
     given = _scenario(scenario, overrides)
@@ -234,7 +234,7 @@ def run(scenario: Scenario | str | Path, overrides: Iterable[str] = (), *,
                       problem.friction_bodies, result.out_dir)
     if plots:
         raise ValueError("plots= draws figure files: give out= as well")
-    traces = {c.name: run_controller(problem, c) for c in ctrls}     # each: a fresh noise Generator
+    traces = simulate_all(scn.name, problem, ctrls, progress=False)   # each: a fresh noise Generator
     # the paper's values by name, for objects too (as run_scenario: none once --set changed the scenario)
     paper = {} if overrides else {k: v for k, v in given.paper.items() if k in traces}
     rows = summary_rows(scn.name, traces, problem.plant, paper)

@@ -7,7 +7,7 @@ from typing import List, Optional
 
 import typer
 
-from . import __version__, interrupts, prefork
+from . import __version__, interrupts
 from .atomic import write_text_atomic
 from .errors import InputError
 
@@ -60,38 +60,35 @@ def run(scenario: Path = typer.Argument(..., metavar="SCENARIO", help="Scenario 
     run).
     """
     interrupts.install()
-    with prefork.started(run=True, figures=plots):     # numba, matplotlib load on other CPUs meanwhile
-        try:
-            from .runner import run_scenario
-            from .scenario import load_scenario
+    try:
+        from .runner import run_scenario
+        from .scenario import load_scenario
 
-            try:
-                scn = load_scenario(scenario, set_)
-            except InputError as err:
-                _fail(str(err))
-            for w in scn.warnings():
-                typer.echo(f"warning: {scenario}: {w}", err=True)
-            out_dir = out or Path("results") / scn.name
-            _say_if_compiling(quiet)
-            try:
-                result = run_scenario(scn, out_dir, plots=plots, progress=progress, only=controller or None,
-                                      force=force, overrides=set_)
-            except InputError as err:
-                _fail(f"{scenario}: {err}")
-        except KeyboardInterrupt:
-            typer.echo(f"\ninterrupted: nothing written; {out or 'the output folder'} is as it was", err=True)
-            raise typer.Exit(EXIT_INTERRUPTED)
+        try:
+            scn = load_scenario(scenario, set_)
+        except InputError as err:
+            _fail(str(err))
+        for w in scn.warnings():
+            typer.echo(f"warning: {scenario}: {w}", err=True)
+        out_dir = out or Path("results") / scn.name
+        _say_if_compiling(quiet)
+        try:
+            result = run_scenario(scn, out_dir, plots=plots, progress=progress, only=controller or None,
+                                  force=force, overrides=set_)
+        except InputError as err:
+            _fail(f"{scenario}: {err}")
+    except KeyboardInterrupt:
+        typer.echo(f"\ninterrupted: nothing written; {out or 'the output folder'} is as it was", err=True)
+        raise typer.Exit(EXIT_INTERRUPTED)
     from .commands import print_run
     print_run(result, scn, set_, quiet)
 
 
 def _say_if_compiling(quiet: bool) -> None:
-    from .core.aot import current_path
-    from .core.jitcache import kernels_cached
+    from .runner import kernels_cached
 
-    if not quiet and current_path() is None and not kernels_cached():
-        typer.echo("compiling the numerical kernels (once after installation, about 5 s; "
-                   "`drillctl compile` makes every start faster) ...", err=True)
+    if not quiet and not kernels_cached():
+        typer.echo("compiling the numerical kernels (once after installation, about 10 s) ...", err=True)
 
 
 @app.command()
@@ -360,37 +357,36 @@ def sweep(file: Path = typer.Argument(..., metavar="FILE", help="Sweep YAML file
     interrupted (rerun the same command to resume).
     """
     interrupts.install()
-    with prefork.started(sweep=engine == "local" and not dry_run and (jobs or prefork.cpu_count()) > 1):
-        try:
-            from .sweep import default_out_dir, load_study, plan_sweep, run_sweep
-            from .sweep.run import check_engine
+    try:
+        from .sweep import default_out_dir, load_study, plan_sweep, run_sweep
+        from .sweep.run import check_engine
 
-            check_engine(engine, scheduler, jobs)
-            study = load_study(file, set_)
-            out_dir = out or default_out_dir(study)
-            if study.spec.kind == "ar_prediction":
-                _ar_prediction(study, out_dir, dry_run, plots, quiet)
-                return
-            plan = plan_sweep(study, out_dir)
-        except InputError as err:
-            _fail(str(err))
-        except KeyboardInterrupt:
-            typer.echo("\ninterrupted before any point ran", err=True)
-            raise typer.Exit(EXIT_INTERRUPTED)
-        todo = plan.to_run(retry_failed)
-        if dry_run or not quiet:
-            _print_plan(plan, todo, out_dir)
-        if dry_run:
+        check_engine(engine, scheduler, jobs)
+        study = load_study(file, set_)
+        out_dir = out or default_out_dir(study)
+        if study.spec.kind == "ar_prediction":
+            _ar_prediction(study, out_dir, dry_run, plots, quiet)
             return
-        try:
-            result = run_sweep(plan, jobs=jobs, engine=engine, scheduler=scheduler, retry_failed=retry_failed,
-                               progress=progress, plots=plots)
-        except InputError as err:
-            _fail(str(err))
-        except KeyboardInterrupt:
-            typer.echo(f"\ninterrupted: finished points are kept in {out_dir}; run the same command to resume",
-                       err=True)
-            raise typer.Exit(EXIT_INTERRUPTED)
+        plan = plan_sweep(study, out_dir)
+    except InputError as err:
+        _fail(str(err))
+    except KeyboardInterrupt:
+        typer.echo("\ninterrupted before any point ran", err=True)
+        raise typer.Exit(EXIT_INTERRUPTED)
+    todo = plan.to_run(retry_failed)
+    if dry_run or not quiet:
+        _print_plan(plan, todo, out_dir)
+    if dry_run:
+        return
+    try:
+        result = run_sweep(plan, jobs=jobs, engine=engine, scheduler=scheduler, retry_failed=retry_failed,
+                           progress=progress, plots=plots)
+    except InputError as err:
+        _fail(str(err))
+    except KeyboardInterrupt:
+        typer.echo(f"\ninterrupted: finished points are kept in {out_dir}; run the same command to resume",
+                   err=True)
+        raise typer.Exit(EXIT_INTERRUPTED)
     _print_result(result, quiet)
 
 
@@ -467,30 +463,24 @@ from .commands import register as _register_more   # check-controller, league
 _register_more(app)
 
 
-def _quiet_h5py(hook):
-    """After a failed HDF5 write (a full disk) every h5py object freed later reports 'Can't
-    decrement id ref count' as an unraisable exception: dozens of tracebacks after the one error
-    the command already reports. Those are dropped; every other unraisable goes to ``hook``."""
-    def quiet(info):
-        if info.exc_type is RuntimeError and "h5py" in repr(info.object) + str(info.err_msg or ""):
-            return
-        hook(info)
-    return quiet
-
-
 def main() -> None:
     """The ``drillctl`` command: Ctrl-C is routed through :mod:`drillctl.interrupts` from the
     start, so that it is never mistaken for a result.
 
     When the command is done, every result file is complete, closed and renamed: the process
-    then ignores Ctrl-C and leaves without tearing its modules down (as the sweep workers do), so
-    that neither a late Ctrl-C nor an HDF5 object freed after the library closed (after a write
-    error) can turn a finished command into a signal death or a segmentation fault."""
+    then ignores Ctrl-C, so that a late one cannot turn a finished command into a signal death.
+
+    Every matrix drillctl factors is at most a few dozen rows, where a multi-threaded BLAS only
+    costs (on a busy machine OpenBLAS's thread hand-offs turn an 18×18 expm from ~50 µs into
+    ~8 ms; sweeps parallelise over processes instead): the command, and the sweep workers it
+    starts, use one BLAS thread unless the environment says otherwise. Set here, before numpy
+    is imported, and only for the command's own process: importing drillctl changes nothing."""
     import os
     import signal
 
+    for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(var, "1")
     interrupts.install()
-    sys.unraisablehook = _quiet_h5py(sys.unraisablehook)
     code: int | str | None = 0
     try:
         app()
@@ -507,17 +497,15 @@ def main() -> None:
         # class body's __set_name__ becomes a RuntimeError): an interruption all the same
         print("\ninterrupted", file=sys.stderr)
         code = EXIT_INTERRUPTED
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    prefork.finish_multiprocessing()
-    for stream in (sys.stdout, sys.stderr):
-        try:
-            stream.flush()
-        except Exception:               # closed or replaced
-            pass
+    signal.signal(signal.SIGINT, signal.SIG_IGN)     # done: a late Ctrl-C changes nothing now
     if isinstance(code, str):
         print(code, file=sys.stderr)
         code = 1
-    os._exit(code or 0)
+    try:
+        sys.stdout.flush()
+    except OSError:                     # a closed pipe (`drillctl ... | head`): nothing more to say
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+    sys.exit(code or 0)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -1,5 +1,5 @@
-"""The ``check-controller``, ``league`` and ``compile`` commands (registered on the CLI by :func:`register`;
-their work is done by :mod:`drillctl.checker`, :mod:`drillctl.league` and :mod:`drillctl.core.aot`), and what ``run``
+"""The ``check-controller`` and ``league`` commands (registered on the CLI by :func:`register`;
+their work is done by :mod:`drillctl.checker` and :mod:`drillctl.league`), and what ``run``
 prints when it is done (:func:`print_run`)."""
 from __future__ import annotations
 
@@ -127,58 +127,7 @@ def league(scenarios: Optional[List[Path]] = typer.Argument(None, metavar="[SCEN
         raise typer.Exit(EXIT_FAILED)
 
 
-def compile_kernels(force: bool = typer.Option(False, "--force", "-f", help="Compile again even when the build is current."),
-                    check: bool = typer.Option(False, "--check", help="Only say whether a current build is there (exit 1 if not)."),
-                    quiet: bool = typer.Option(False, "--quiet", "-q", help="Print nothing but errors.")):
-    """Compile the simulation kernels ahead of time for this machine's CPU (numba.pycc; a C
-    compiler is needed): every later run, sweep worker and test then starts without importing
-    numba (~0.3 s of CPU less a process), with the same numbers to the bit. Without a build,
-    numba compiles the kernels on first use and loads its cache in each process. The build is
-    ignored once kernels.py, numba or the CPU change; run this again then. Exit 1 when it cannot
-    build (runs still work)."""
-    from .core import aot
-
-    path = aot.current_path()
-    if check or (path is not None and not force):
-        ok = path is not None and aot.verify(path)
-        if check or ok:
-            if path is None:
-                typer.echo("ahead-of-time kernels: none current (runs use numba-jit)")
-            elif not ok:
-                typer.echo(f"ahead-of-time kernels: {path} is damaged (it does not load, and a run that "
-                           "loads it crashes): run `drillctl compile`")
-            elif not quiet:
-                typer.echo(f"ahead-of-time kernels: {path}")
-            raise typer.Exit(0 if ok else EXIT_FAILED)
-        typer.echo(f"{path} does not load: compiling again", err=True)
-    if aot.is_set("NUMBA_DISABLE_JIT"):
-        typer.echo("NUMBA_DISABLE_JIT is set: nothing is compiled (runs use the kernels' Python code)", err=True)
-        raise typer.Exit(EXIT_FAILED)
-    _compile(quiet)
-
-
-def _compile(quiet: bool) -> None:
-    import time
-
-    from .core import aot
-
-    if not quiet:
-        typer.echo("compiling the numerical kernels ahead of time (about 5 s) ...", err=True)
-    start = time.perf_counter()
-    try:
-        path = aot.build()
-    except RuntimeError as err:
-        typer.echo(f"cannot compile ahead of time: {err}\nruns use numba's JIT (and its cache) instead", err=True)
-        raise typer.Exit(EXIT_FAILED)
-    except KeyboardInterrupt:
-        typer.echo("\ninterrupted: nothing changed (a build that was there is kept)", err=True)
-        raise typer.Exit(EXIT_INTERRUPTED)
-    if not quiet:
-        typer.echo(f"compiled in {time.perf_counter() - start:.1f} s: {path}")
-
-
 def register(app: typer.Typer) -> None:
     """Add the commands of this module to ``app``."""
     app.command("check-controller")(check_controller)
     app.command("league")(league)
-    app.command("compile")(compile_kernels)

@@ -15,20 +15,19 @@ from typing import TYPE_CHECKING, Any, Callable
 
 import numpy as np
 
-from . import __version__, interrupts, prefork
+from . import __version__, interrupts
 from .core.contract import Controller
 from .core.simulate import Problem, Trace, simulate
 from .errors import InputError
-from .pickled import renewed
 from .progress import progress_bar
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
 
-    from .scenario import Scenario      # not imported at run time: the simulation helper imports this module
+    from .scenario import Scenario
 
 __all__ = ["RunResult", "run_scenario", "run_controller", "root_attrs", "traces_root", "scenario_of",
-           "warm_up_kernels", "kernels_of", "serve_simulations", "refuse_a_damaged_build"]
+           "warm_up_kernels", "kernels_cached", "simulate_all"]
 
 
 def warm_up_kernels() -> None:
@@ -43,6 +42,15 @@ def warm_up_kernels() -> None:
     problem = Problem(plant=Plant(), frictions=(FrictionSchedule.constant(3, law),), omega_d=10.0,
                       Ts=0.005, duration=0.3, Q=np.diag([1.0] * 8 + [0.0]), R=1e-4)
     simulate(problem, AdaptiveLQR("warm-up", n=2, N=20, N_min=10))
+
+
+def kernels_cached() -> bool:
+    """Whether numba's on-disk cache of :mod:`drillctl.core.kernels` holds its two entry
+    kernels (numba writes an index ``kernels.<name>-<line>.py*.nbi`` beside the module): when not,
+    the first run compiles them (about 10 s on 2 CPUs). A cache that no longer matches
+    kernels.py still counts: numba then compiles again, without this notice."""
+    folder = Path(__file__).parent / "core" / "__pycache__"
+    return all(any(folder.glob(f"kernels.{name}-*.nbi")) for name in ("ar_forecast_term", "advance_smooth"))
 
 
 def run_controller(problem: Problem, controller: Controller,
@@ -128,35 +136,12 @@ def _select(scn: Scenario, only: list[str] | None) -> list[Controller]:
     return controllers
 
 
-def serve_simulations(conn) -> None:
-    """The simulation helper of ``drillctl run`` (:mod:`drillctl.prefork`, forked before the
-    command's imports): load the compiled kernels (built ahead of time: under a millisecond;
-    numba and its cache: ~0.35 s) while the run imports its schema and parses the scenario,
-    then simulate the one job it is sent, ``(name, problem, controllers, progress)`` (None:
-    nothing to do), one controller after the other (so that each one's ``ctrl_us`` is timed
-    alone, as in one process), and answer ``("ok", traces)`` or ``("error", traceback text)``
-    when the helper itself failed (a controller's failure is in its trace, as in
-    :func:`run_controller`)."""
-    import os
-
-    from .core import aot
-
-    try:
-        if aot.which() == aot.AOT:          # the figures are the longer path (prefork.HELPER_NICE)
-            os.nice(prefork.HELPER_NICE)
-        warm_up_kernels()
-        job = conn.recv()
-        if job is None:
-            return
-        job = renewed(job)              # what pickle made simulates more slowly (drillctl.pickled)
-        answer = ("ok", _simulate_all(*job))
-    except Exception:
-        answer = ("error", traceback.format_exc())
-    conn.send(answer)
-
-
-def _simulate_all(name: str, problem: Problem, controllers: list[Controller],
-                  progress: bool) -> dict[str, Trace]:
+def simulate_all(name: str, problem: Problem, controllers: list[Controller],
+                 progress: bool) -> dict[str, Trace]:
+    """Every controller's trace on ``problem``, one after the other (each one's ``ctrl_us`` timed
+    alone), behind one progress bar; the kernels are loaded (or compiled) first, so that no
+    timed controller call pays for it."""
+    warm_up_kernels()
     traces: dict[str, Trace] = {}
     K = problem.n_samples
     bar = progress_bar(progress, total=K * len(controllers), unit="step")
@@ -199,18 +184,10 @@ def run_scenario(scn: Scenario, out_dir: Path, *, plots: bool = True, progress: 
         scn = scn.model_copy(update={"paper": {}})
         title = f"{title} [changed: --set {' '.join(overrides)}]"
     folder = RunFolder(out_dir, force)
-    # started by the CLI before its imports (or None)
-    helpers = {"simulator": prefork.take("simulator"), "figures": prefork.take("figures")}
     with folder as staging:
-        try:
-            names, rows, traces = _run_into(staging, scn, problem, controllers, title, overrides,
-                                            plots, progress, helpers)
-            interrupts.check()          # Ctrl-C swallowed by a callback (e.g. matplotlib's) still counts
-            folder.commit()
-        finally:                        # stopped (and the drawers with them) before the folder is cleaned up
-            for helper in helpers.values():
-                if helper is not None:
-                    helper.close()
+        names, rows, traces = _run_into(staging, scn, problem, controllers, title, overrides, plots, progress)
+        interrupts.check()          # Ctrl-C swallowed by a callback (e.g. matplotlib's) still counts
+        folder.commit()
         interrupts.finished()
     out_dir = Path(out_dir)                         # as given (relative paths stay relative)
     files = [out_dir / n for n in names + ["run.json"]]
@@ -218,29 +195,19 @@ def run_scenario(scn: Scenario, out_dir: Path, *, plots: bool = True, progress: 
 
 
 def _run_into(staging: Path, scn: Scenario, problem: Problem, controllers: list[Controller], title: str,
-              overrides, plots: bool, progress: bool, helpers: dict[str, "prefork.Helper | None"]):
+              overrides, plots: bool, progress: bool):
     """Simulate and write every file of the run into ``staging``; returns (file names but
-    run.json, summary rows, traces). The simulations run in the simulation helper while this process
-    imports the writers; the figures are drawn by the figure helper while traces.h5 and
-    summary.csv are written (either in this process when there is no helper, or it is gone)."""
-    traces = _simulate(scn.name, problem, controllers, progress, helpers["simulator"])
-    ok = {k: v for k, v in traces.items() if v.t.size}
-    job = (ok, problem.plant, staging, title, problem.stages().breaks)
-    helper = helpers["figures"]
-    drawing = plots and bool(ok) and helper is not None
-    if drawing:      # in a thread: the pipe takes 64 kB at a time, the helper may still be importing
-        import threading
-        threading.Thread(target=helper.send, args=(job,), daemon=True).start()
+    run.json, summary rows, traces)."""
     from .atomic import write_json_atomic
     from .io.rows import write_csv
     from .io.summary import summary_rows
     from .io.traces import write_traces
     from .provenance import record
 
+    traces = simulate_all(scn.name, problem, controllers, progress)
     attrs = root_attrs(scn)
     prov = record(attrs["scenario_yaml"], overrides, scenario=scn.name, seed=scn.noise.seed,
-                  kernels=kernels_of(traces), warnings=scn.warnings(),
-                  controllers={k: v.status for k, v in traces.items()},
+                  warnings=scn.warnings(), controllers={k: v.status for k, v in traces.items()},
                   paper_comparison=("omitted: the scenario was changed by --set" if overrides
                                     else "shown" if scn.paper else "none"))
     write_traces(staging / "traces.h5", traces, problem.plant, problem.friction_bodies,
@@ -248,80 +215,10 @@ def _run_into(staging: Path, scn: Scenario, problem: Problem, controllers: list[
     rows = summary_rows(scn.name, traces, problem.plant, scn.paper)
     write_csv(staging / "summary.csv", rows)
     names = ["traces.h5", "summary.csv"]
+    ok = {k: v for k, v in traces.items() if v.t.size}
     if plots and ok:
-        names += _figures(job, helper if drawing else None)
+        from .figures.run import plot_run
+
+        names += [f.name for f in plot_run(ok, problem.plant, staging, title, stage_starts=problem.stages().breaks)]
     write_json_atomic(staging / "run.json", {**prov, "files": names + ["run.json"]})
     return names, rows, traces
-
-
-def kernels_of(traces: dict[str, Trace]) -> str | None:
-    """Which compiled kernels computed ``traces`` (where they were simulated; see
-    :attr:`Trace.kernels`), for the provenance: one name, or several joined by ", "; None when
-    nothing was simulated."""
-    return ", ".join(sorted({tr.kernels for tr in traces.values() if tr.kernels})) or None
-
-
-def _import_writers() -> None:
-    """Import what writes the results (h5py: ~0.03 s) and gather the parts of the provenance
-    that do not depend on the run (git, the source fingerprint, the libraries' versions: ~0.02
-    s; cached), so that it is done while the simulation helper works, not while the figures
-    are drawn."""
-    from . import atomic, provenance  # noqa: F401
-    from .io import summary, traces  # noqa: F401
-
-    provenance.code_version(), provenance.code_fingerprint()       # the latter reads the versions
-
-
-def _simulate(name: str, problem: Problem, controllers: list[Controller], progress: bool,
-              helper: "prefork.Helper | None") -> dict[str, Trace]:
-    """Every controller's trace, simulated by ``helper`` (see :func:`serve_simulations`) while
-    this process imports the writers; here when there is no helper, when a controller is the
-    user's (it stays in the process that imported its module) or when the helper failed."""
-    from .controllers.user import UserController
-
-    job = (name, problem, controllers, progress)
-    if helper is not None and not any(isinstance(c, UserController) for c in controllers):
-        if helper.send(job):
-            _import_writers()
-            try:
-                status, traces = helper.recv()
-            except (EOFError, OSError):                # the helper died: simulate here
-                status = "gone"
-            if status == "ok":
-                return traces
-        refuse_a_damaged_build()                       # what may have killed the helper
-    warm_up_kernels()                   # so that ctrl_us never counts a compilation
-    traces = _simulate_all(*job)
-    _import_writers()
-    return traces
-
-
-def refuse_a_damaged_build() -> None:
-    """A process that simulates died (the run's simulation helper, a sweep's workers). If the
-    kernels built ahead of time do not load (a damaged file crashes the process that loads it:
-    a bus error), this process uses numba's JIT instead, and says so."""
-    import sys
-
-    from .core import aot
-
-    path = aot.current_path()
-    if path is not None and not aot.verify(path):
-        aot.refuse(path)
-        print(f"drillctl: the ahead-of-time kernels {path} do not load (damaged?): going on with numba's "
-              "JIT; `drillctl compile` builds them again", file=sys.stderr)
-
-
-def _figures(job: tuple, helper: "prefork.Helper | None") -> list[str]:
-    """The figures' file names, once they are in the staging folder: drawn by ``helper`` (sent
-    ``job`` already), or here."""
-    if helper is not None:
-        try:
-            status, what = helper.recv()
-        except (EOFError, OSError):                    # the helper died: draw them here
-            pass
-        else:
-            if status == "ok":
-                return list(what)
-            raise RuntimeError(f"drawing the figures failed:\n{what}")
-    from .figures.run import plot_run
-    return [p.name for p in plot_run(*job[:4], stage_starts=job[4])]

@@ -6,8 +6,7 @@ The copy holds the files git knows of (``git ls-files``: tracked, and untracked 
 ignored), as the working tree has them, or with ``--ref REV`` as commit REV has them. It is
 what the tests import: they run from the copy's root with the copy first on PYTHONPATH (the
 virtualenv's editable install points at the repository; the script checks that
-``drillctl.__file__`` lies inside the copy), and without the ahead-of-time kernels
-(``DRILLCTL_NO_AOT=1``: a mutated kernels.py is compiled by numba).
+``drillctl.__file__`` lies inside the copy); a mutated kernels.py is compiled by numba there.
 
 Before the mutants, the selected tests run once on the unmutated copy: a test that fails there
 would "kill" every mutant. A mutant whose original text is not found exactly once in its file
@@ -99,7 +98,6 @@ def copy_tree(dest: Path, ref: str | None) -> None:
 def environment(copy: Path) -> dict[str, str]:
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join([str(copy), *filter(None, [env.get("PYTHONPATH")])])
-    env["DRILLCTL_NO_AOT"] = "1"
     env.pop("PYTHONSAFEPATH", None)
     return env
 

@@ -2,7 +2,6 @@
 Problems of its scenarios (SPEC §6), plus a few small numerical helpers."""
 from __future__ import annotations
 
-import signal
 
 import numpy as np
 import pytest
@@ -94,21 +93,3 @@ def single_friction_traces():
 
     problem = make_problem("single_friction", 8.0)
     return {"adaptive": simulate(problem, AdaptiveLQR("adaptive")), "lqg": simulate(problem, LQG("lqg"))}
-
-
-#: tests whose child inherits this process's SIGINT disposition and asserts it is Python's
-#: default (they cannot restore it themselves: their file is about to be replaced)
-_INHERIT_SIGINT = ("test_prefork.py::test_the_fork_server_and_the_resource_tracker_ignore_ctrl_c_and_a_hang_up",)
-
-
-def pytest_collection_modifyitems(config, items):
-    """Started in the background (``cmd &``, ``nohup``), this process has SIGINT ignored, and a
-    child it starts without restoring the default (tests/faultlib.py: ``default_signals``)
-    inherits that: the tests of :data:`_INHERIT_SIGINT` are skipped then, saying why."""
-    if signal.getsignal(signal.SIGINT) is not signal.SIG_IGN:
-        return
-    skip = pytest.mark.skip(reason="SIGINT is ignored in this test run (started in the background): "
-                                   "the child inherits SIG_IGN and this test does not restore the default")
-    for item in items:
-        if item.nodeid.endswith(_INHERIT_SIGINT):
-            item.add_marker(skip)

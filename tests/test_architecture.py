@@ -28,7 +28,7 @@ LAYERS = (
     ("drillctl.checker", "drillctl.league", "drillctl.api", "drillctl.gym_env"),  # checker, league, API, Gymnasium
     ("drillctl.commands",),                                 # check-controller, league commands
     ("drillctl.cli",),                                      # the command line
-    ("drillctl.__main__", "drillctl.entry"),                # python -m drillctl; the drillctl executable
+    ("drillctl.__main__",),                                 # python -m drillctl
 )
 CORE_THIRD_PARTY = {"numpy", "scipy", "numba"}
 

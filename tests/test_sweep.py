@@ -245,9 +245,9 @@ def test_ctrl_c_while_the_pool_starts_its_workers_is_handled_once_they_have_star
 
 
 def test_a_local_pool_has_let_go_of_its_queues_when_the_sweep_returns(tmp_path):
-    # drillctl leaves with os._exit: a pool thread still holding its queues then leaves their
-    # named semaphores to multiprocessing's resource tracker, which prints "leaked semaphore"
-    # warnings to the user; the sweep waits for the pool to let go of them
+    # a pool thread still holding its queues when the process leaves leaves their named
+    # semaphores to multiprocessing's resource tracker, which prints "leaked semaphore" warnings
+    # to the user; the sweep waits for the pool to let go of them
     import threading
 
     path = write_sweep(tmp_path, SMALL)
@@ -345,8 +345,7 @@ def test_killed_sweep_resumes_without_recomputing(tmp_path):
 
 
 def test_ctrl_c_with_two_workers_exits_130_and_resumes(tmp_path):
-    # --jobs 2: two workers forked from the sweep's fork server compute and write points (this
-    # process and one spawned worker without it); Ctrl-C (SIGINT to the process group, as a
+    # --jobs 2: two workers started by the fork server compute and write points; Ctrl-C (SIGINT to the process group, as a
     # terminal sends it) stops them, keeps what is finished and leaves no half-written file
     Ns = [40, 50, 60, 70, 80, 90, 100, 110]
     body = {"name": "ctrlc", "seed": 6, "controllers": ["adaptive"], "set": {"duration": 3.0},

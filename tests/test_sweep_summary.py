@@ -1,8 +1,7 @@
 """The tidy summary of a sweep: rows built without pandas when the sweep computed every point,
 the rows of points finished before read back from their files (pandas) when it resumes, and a
 DataFrame of them on request. A sweep computed at once and one resumed must write the same
-bytes, and those must be what pandas writes of the DataFrame. (That a sweep's processes then
-import no pandas: tests/test_prefork.py.)"""
+bytes, and those must be what pandas writes of the DataFrame."""
 from __future__ import annotations
 
 import csv

@@ -87,22 +87,7 @@ class AdaptiveLQR(Controller):
         # plain floats: one compiled specialisation of the kernel serves every scenario
         self.cond_max, self.rho_max = float(cond_max), float(rho_max)
 
-    def __getstate__(self) -> dict:
-        from ..core.aot import picklable
-
-        return picklable(self.__dict__)       # the kernel by name (a used controller pickles)
-
-    def __setstate__(self, state: dict) -> None:
-        from ..core.aot import unpickled
-
-        self.__dict__.update(unpickled(state))
-
     def _reset_impl(self, design: Design) -> None:
-        if self.path == "fast":
-            # the kernel is loaded when the controller is first used, not when it is built (a
-            # run builds its controllers in one process and may simulate them in another)
-            from ..core.aot import kernel
-            self._ar_forecast_term = kernel("ar_forecast_term")
         self.S = horizon_steps(self.horizon, design.Ts)
         self.gain = StructuredGain.design(design.disc.A_d, design.disc.B_d, design.disc.D_d,
                                           design.Q, design.R, self.S)
@@ -138,8 +123,10 @@ class AdaptiveLQR(Controller):
                 u_eps -= float(self._beta_sum @ f)              # f̂(i+j) = f_i for all j
         elif self.path == "fast":
             # (37)-(40) and (34) for every disturbance in one compiled call: −K_f F = −Σ β_j f̂(i+j)
-            u_eps -= self._ar_forecast_term(buf, l, self.n, self.cond_max, self.rho_max, self._beta,
-                                             info["ar_order"], info["ar_theta"], info["ar_cond"])
+            from ..core.kernels import ar_forecast_term     # numba, on first use (not with the core)
+
+            u_eps -= ar_forecast_term(buf, l, self.n, self.cond_max, self.rho_max, self._beta,
+                                    info["ar_order"], info["ar_theta"], info["ar_cond"])
         else:
             fits = [fit_ar(buf[k, self.N - l:], self.n, self.cond_max, self.rho_max) for k in range(self.m)]
             for k, fit in enumerate(fits):

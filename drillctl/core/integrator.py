@@ -33,6 +33,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from .kernel_codes import DONE
 from .friction import DRIVEN, SLIP_NEG, SLIP_POS, STICK, FrictionLaw, Sinusoid
 from .plant import Plant, expm
 from .stages import StageTable
@@ -131,23 +132,8 @@ class HybridIntegrator:
         self.h = Ts / substeps
         self.Q = np.ascontiguousarray(Q, dtype=float)
         self.fast = fast
-        if fast:
-            # compiled ahead of time, or numba's (imported on first use, not with the core)
-            from .aot import kernel
-            from .kernel_codes import DONE
-            self._advance_smooth, self._DONE = kernel("advance_smooth"), DONE
         self._cache: dict = {}
         self._kcache: dict = {}
-
-    def __getstate__(self) -> dict:
-        from .aot import picklable
-
-        return picklable(self.__dict__)       # the kernel by name (see aot.picklable)
-
-    def __setstate__(self, state: dict) -> None:
-        from .aot import unpickled
-
-        self.__dict__.update(unpickled(state))
 
     # ---- public API -------------------------------------------------------------------
     def initial_state(self, x0: np.ndarray, laws: tuple[FrictionLaw, ...]) -> PlantState:
@@ -192,7 +178,7 @@ class HybridIntegrator:
             if self.fast:
                 x, t, dJ, status = self._advance_compiled(x, t, end, h, modes, laws, u, noise, xd0, vd)
                 J += dJ
-                if status == self._DONE:
+                if status == DONE:
                     break
                 # EVENT or PARTIAL: this one sub-step is taken by the Python path below
             rest = end - t
@@ -240,7 +226,9 @@ class HybridIntegrator:
                 self._kcache.clear()
             self._kcache[key] = args
         E_half, E_full, modes_arr, law_par = args
-        return self._advance_smooth(x, t, end, h, E_half, E_full, self.vel_idx, modes_arr, law_par,
+        from .kernels import advance_smooth     # numba, imported on first use (not with the core)
+
+        return advance_smooth(x, t, end, h, E_half, E_full, self.vel_idx, modes_arr, law_par,
                                     float(u), noise, np.asarray(xd0, dtype=float),
                                     np.asarray(vd, dtype=float), self.Q, _FIXED_POINT_ITERS,
                                     _SAME_STEP)

@@ -11,8 +11,7 @@
   a node leaves its mode (an event) is handed back to the Python path, which locates it.
 
 ``cache=True`` stores the machine code next to this file, so only the first start of a fresh
-install pays the compilation; :mod:`.aot` compiles the two entry kernels ahead of time, and the
-simulation calls them through :func:`drillctl.core.aot.kernel`.
+install pays the compilation (about 10 s on 2 CPUs); later processes load the cache.
 """
 from __future__ import annotations
 

@@ -18,7 +18,7 @@ from ..core.plant import Plant
 from ..core.simulate import Trace
 from .common import DPI, save_png, short_title
 
-__all__ = ["plot_run", "plot_one", "FIGURES", "warm_up"]
+__all__ = ["plot_run", "plot_one", "FIGURES"]
 
 #: the paper's two controllers first, in the paper's colours order; others after them
 _STYLES = {"adaptive": dict(color="C0", ls="-", lw=1.6, zorder=3),
@@ -142,21 +142,3 @@ def plot_run(traces: Mapping[str, Trace], plant: Plant, out_dir: str | os.PathLi
     """
     return [plot_one(name, traces, plant, out_dir, title, stage_starts) for name in FIGURES]
 
-
-def warm_up() -> None:
-    """Draw a small figure off screen with the fonts, mathtext and legend of the run figures,
-    so that the first real figure does not pay for loading them (nothing is written; the
-    figures drawn afterwards are the same bytes)."""
-    import io
-
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-
-    fig = Figure(figsize=(2, 2))
-    ax = fig.subplots()
-    ax.plot([0.0, 1.0], [0.0, 1.0], label=r"$\pm u_{max}$")
-    ax.set_ylabel(rf"$J_x$ [{_JX_UNIT}] $\varepsilon_{{\varphi_0}}$")
-    ax.set_title("t [s]", fontsize="small")
-    ax.legend(fontsize="small")
-    fig.suptitle("u [V]", fontsize="medium")
-    FigureCanvasAgg(fig)
-    fig.savefig(io.BytesIO(), format="png", dpi=DPI)

@@ -22,6 +22,7 @@ dimension scale attached with h5py's dims API, so
 """
 from __future__ import annotations
 
+import io
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -223,62 +224,20 @@ def write_traces(path: str | os.PathLike[str], traces: Mapping[str, Trace], plan
         raise ValueError(f"root attributes {sorted(reserved)} are written by write_traces")
     attrs = {k: _attr_value(k, v) for k, v in root_attrs.items() if v is not None}
     path = Path(path)
-    with atomic_path(path) as tmp, _dealloc_noise() as noise:
-        try:
-            with h5py.File(tmp, "w", track_order=True) as h5:
-                h5.attrs["n_bodies"] = plant.n_bodies
-                h5.attrs["friction_bodies"] = np.asarray(friction_bodies, dtype=np.int64)
-                for key, value in attrs.items():
-                    h5.attrs[key] = value
-                for name, tr in traces.items():
-                    _write_group(h5.create_group(name, track_order=True), name, tr, plant,
-                                 friction_bodies)
-        except (OSError, RuntimeError) as err:
-            # a failed write (disk full) makes h5py's File.__exit__ raise RuntimeError ("Can't
-            # decrement id ref count") over the OSError that caused it, and every h5py object of
-            # the file prints that again when it is freed: free them here, quietly, and report the
-            # OSError alone
-            cause = err if isinstance(err, OSError) else err.__context__
-            if not isinstance(cause, OSError):
-                raise
-            failure = (cause.errno, cause.strerror or str(cause), str(tmp))
-            cause = None                                    # drop the frames that hold the objects
-        else:
-            failure = None
-        if failure is not None:
-            h5 = None                                       # noqa: F841 - the last reference
-            noise.drop()
-            raise OSError(*failure)
+    # built in memory and written to disk in one plain write: HDF5 never meets a failed write
+    # (a full disk), after which closing the file crashed the process inside libhdf5; a failed
+    # write is then an ordinary OSError, and atomic_path removes the partial file
+    image = io.BytesIO()
+    with h5py.File(image, "w", track_order=True) as h5:
+        h5.attrs["n_bodies"] = plant.n_bodies
+        h5.attrs["friction_bodies"] = np.asarray(friction_bodies, dtype=np.int64)
+        for key, value in attrs.items():
+            h5.attrs[key] = value
+        for name, tr in traces.items():
+            _write_group(h5.create_group(name, track_order=True), name, tr, plant, friction_bodies)
+    with atomic_path(path) as tmp:
+        tmp.write_bytes(image.getbuffer())
     return path
-
-
-class _dealloc_noise:
-    """Collects what is printed to stderr while a file is written: after a failed HDF5 write (a
-    full disk) every h5py object freed prints "Can't decrement id ref count" with a traceback,
-    dozens of them after the one error the caller reports. On failure the objects are freed here
-    and the text is dropped (:meth:`drop`); otherwise it is passed on to stderr unchanged."""
-
-    def __enter__(self):
-        import contextlib
-        import io
-
-        self._buf = io.StringIO()
-        self._redirect = contextlib.redirect_stderr(self._buf)
-        self._redirect.__enter__()
-        self._keep = True
-        return self
-
-    def drop(self) -> None:
-        import gc
-
-        gc.collect()                    # free the failed file's objects while stderr is captured
-        self._keep = False
-
-    def __exit__(self, *exc) -> None:
-        self._redirect.__exit__(*exc)
-        if self._keep and self._buf.getvalue():
-            import sys
-            sys.stderr.write(self._buf.getvalue())
 
 
 def _decode(value: Any) -> Any:

@@ -34,15 +34,14 @@ def reproduce(quick: bool = typer.Option(False, "--quick", help="Coarser sweep g
     every verdict and number is as in results/reference/ (within each claim's tolerance), 1 when one
     differs (named) or a study was refused, 2 for bad input, 130 when interrupted.
     """
-    from .. import interrupts, prefork
+    from .. import interrupts
     from ..errors import InputError
     from .pipeline import reproduce as run_all
 
     interrupts.install()
     try:
-        with prefork.started(sweep=engine == "local" and (jobs or prefork.cpu_count()) > 1):
-            outcome = run_all(out, quick=quick, jobs=jobs, engine=engine, force=force, only=study or None,
-                              update_reference=update_reference, echo=typer.echo)
+        outcome = run_all(out, quick=quick, jobs=jobs, engine=engine, force=force, only=study or None,
+                          update_reference=update_reference, echo=typer.echo)
     except InputError as err:
         typer.echo(str(err), err=True)
         raise typer.Exit(EXIT_BAD_INPUT)

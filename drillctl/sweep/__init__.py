@@ -18,7 +18,7 @@ import importlib
 _WHERE = {"FAILED": ("..errors", "POINT_FAILED"), "SweepError": ("..errors", "SweepError"),
           "ARPredictionSpec": ("..studies.ar_prediction", "ARPredictionSpec"), "ENGINES": (".engines", "ENGINES"),
           **{n: (".plan", n) for n in ("Point", "SweepPlan", "plan_sweep", "point_seed")},
-          **{n: (".point", n) for n in ("BuiltScenario", "PointOutcome", "PointRecord", "PointTask", "compute_point",
+          **{n: (".point", n) for n in ("PointOutcome", "PointRecord", "PointTask", "compute_point",
                                         "run_point", "write_point")},
           **{n: (".run", n) for n in ("SweepResult", "default_out_dir", "run_sweep")},
           "collect_summary": (".summary", "collect_summary"),
@@ -26,7 +26,7 @@ _WHERE = {"FAILED": ("..errors", "POINT_FAILED"), "SweepError": ("..errors", "Sw
           **{n: (".study", n) for n in ("Study", "StudySpec", "load_study")}}
 
 __all__ = ["SweepSpec", "RangeSpec", "AxisSpec", "ZipSpec", "DerivedSpec", "PlotSpec", "ARPredictionSpec",
-           "Study", "StudySpec", "SweepError", "Point", "PointTask", "BuiltScenario", "PointOutcome", "PointRecord",
+           "Study", "StudySpec", "SweepError", "Point", "PointTask", "PointOutcome", "PointRecord",
            "SweepPlan", "SweepResult", "load_study", "plan_sweep", "compute_point", "write_point",
            "run_point", "run_sweep", "collect_summary", "point_seed", "default_out_dir", "ENGINES",
            "FAILED"]

@@ -8,79 +8,32 @@ Layout of a point's folder::
 """
 from __future__ import annotations
 
-import dataclasses
 import os
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Iterable
 
-import yaml
-
 from .. import __version__
 from ..atomic import write_json_atomic
-from ..core.contract import Controller
 from ..core.simulate import Problem, Trace
-from ..pickled import renewed
 from ..provenance import code_fingerprint, code_version
-from ..runner import kernels_of, run_controller, traces_root
+from ..runner import root_attrs, run_controller
+from ..scenario import Scenario, parse_scenario
 from .layout import canonical_json, point_dir
 
-if TYPE_CHECKING:  # pragma: no cover - a worker imports neither (pydantic, the scenario schema)
-    from ..scenario import Scenario
+if TYPE_CHECKING:  # pragma: no cover
     from .plan import Point, SweepPlan
 
-__all__ = ["BuiltScenario", "PointTask", "PointOutcome", "PointRecord", "compute_point", "write_point",
+__all__ = ["PointTask", "PointOutcome", "PointRecord", "compute_point", "write_point",
            "run_point", "remove_partial"]
-
-
-@dataclass(frozen=True, eq=False)      # compared by identity: it holds numpy arrays
-class BuiltScenario:
-    """A point's scenario as it is simulated: the problem and the controllers, and what its
-    traces.h5 records of it (name, noise seed, the validated data). A local sweep's process
-    builds it for the tasks it hands its workers (:meth:`PointTask.prebuilt`), so that a worker
-    neither validates the scenario again nor imports the schema (pydantic: ~0.1 s in the fork
-    server every worker is forked from); picklable, made anew when unpickled
-    (:mod:`drillctl.pickled`)."""
-
-    name: str
-    seed: int
-    data: dict
-    problem: Problem
-    controllers: tuple[Controller, ...]
-
-    @classmethod
-    def of(cls, scn: "Scenario") -> "BuiltScenario":
-        return cls(scn.name, scn.noise.seed, scn.model_dump(mode="json"), scn.to_problem(),
-                   tuple(scn.build_controllers()))
-
-    def written(self) -> "BuiltScenario":
-        """What writing the point needs (the controllers dropped: user code need not pickle,
-        and an outcome may travel back from a Dask worker)."""
-        return dataclasses.replace(self, controllers=())
-
-    @classmethod
-    def parse(cls, data: dict, source: str) -> "BuiltScenario":
-        """Validate ``data`` as a scenario (ScenarioError naming ``source``) and build it."""
-        from ..scenario import parse_scenario
-
-        return cls.of(parse_scenario(data, source))
-
-    def to_yaml(self) -> str:
-        """The scenario as YAML (:meth:`drillctl.scenario.Scenario.to_yaml`)."""
-        return yaml.safe_dump(self.data, sort_keys=False)
-
-    def __setstate__(self, state: dict) -> None:
-        # made anew, attribute by attribute: simulating what pickle made is slower (drillctl.pickled)
-        for name, value in renewed(state).items():
-            object.__setattr__(self, name, value)
 
 
 @dataclass(frozen=True)
 class PointTask:
-    """What a worker needs for one point (picklable). The fields from ``sweep`` to ``analysis``
-    only go into the point's files (:func:`write_point`). ``built``: the scenario built already
-    (:meth:`prebuilt`); None, the worker validates and builds ``scenario`` itself."""
+    """What a worker needs for one point (picklable): the point's scenario as data, which the
+    worker validates and builds. The fields from ``sweep`` to ``analysis`` only go into the
+    point's files (:func:`write_point`)."""
 
     point_id: str
     index: int
@@ -93,7 +46,6 @@ class PointTask:
     seed: int | None = None
     scenario_sha: str = ""
     analysis: dict = field(default_factory=dict)
-    built: BuiltScenario | None = field(default=None, repr=False, compare=False)
 
     @classmethod
     def of(cls, plan: SweepPlan, p: Point) -> "PointTask":
@@ -103,34 +55,19 @@ class PointTask:
         return cls(p.point_id, p.index, p.scenario, plan.controllers, str(plan.study.source),
                    plan.study.name, p.values, p.overrides, p.seed, p.scenario_sha, analysis)
 
-    def prebuilt(self) -> "PointTask":
-        """This task with its scenario built (:class:`BuiltScenario`), for a worker that then
-        needs no schema. Itself when a controller is user code (``kind: python``: it need not
-        pickle, and a user expects it built where it runs) or when validating or building fails
-        (the worker meets the same error and records it as the point's)."""
-        if self.built is not None:
-            return self
-        from ..scenario import parse_scenario
-
-        try:
-            scn = parse_scenario(self.scenario)
-            if any(c.kind == "python" for c in scn.controllers):
-                return self
-            return dataclasses.replace(self, built=BuiltScenario.of(scn))
-        except Exception:
-            return self
-
 
 @dataclass
 class PointOutcome:
     """The runs of one point, by controller, and the wall time of the point [s]; with the
-    built scenario less its controllers (:meth:`BuiltScenario.written`), so that writing the
-    point need not build it again."""
+    validated scenario and its problem, so that writing the point need not build them again
+    (never the controllers: user code need not pickle, and an outcome may travel back from a
+    Dask worker)."""
 
     point_id: str
     traces: dict[str, Trace]
     wall_s: float
-    built: BuiltScenario | None = field(default=None, repr=False)
+    scenario: Scenario | None = field(default=None, repr=False)
+    problem: Problem | None = field(default=None, repr=False)
 
 
 @dataclass
@@ -152,16 +89,15 @@ def compute_point(task: PointTask) -> PointOutcome:
     ``error``, a non-finite Jx or Eu as ``non_finite``, a run whose state or control went
     non-finite as ``diverged``. KeyboardInterrupt propagates."""
     t0 = time.perf_counter()
-    built = _built(task)
-    traces = {ctrl.name: run_controller(built.problem, ctrl)
-              for ctrl in built.controllers if ctrl.name in task.controllers}
-    return PointOutcome(task.point_id, traces, time.perf_counter() - t0, built.written())
+    scn = _scenario(task)
+    problem = scn.to_problem()
+    traces = {ctrl.name: run_controller(problem, ctrl)
+              for ctrl in scn.build_controllers() if ctrl.name in task.controllers}
+    return PointOutcome(task.point_id, traces, time.perf_counter() - t0, scn, problem)
 
 
-def _built(task: PointTask) -> BuiltScenario:
-    if task.built is not None:
-        return task.built
-    return BuiltScenario.parse(task.scenario, f"{task.source} point {task.index}")
+def _scenario(task: PointTask) -> Scenario:
+    return parse_scenario(task.scenario, f"{task.source} point {task.index}")
 
 
 def write_point(out_dir: str | os.PathLike[str], task: PointTask, outcome: PointOutcome) -> PointRecord:
@@ -174,12 +110,11 @@ def write_point(out_dir: str | os.PathLike[str], task: PointTask, outcome: Point
 
     d = point_dir(Path(out_dir), task.point_id)
     d.mkdir(parents=True, exist_ok=True)
-    built = outcome.built or _built(task)
-    problem = built.problem
-    root = traces_root(built.name, built.to_yaml(), built.seed, sweep=task.sweep, point_id=task.point_id,
-                       point_values=canonical_json(task.values))
+    scn = _scenario(task) if outcome.scenario is None else outcome.scenario
+    problem = scn.to_problem() if outcome.problem is None else outcome.problem
+    root = root_attrs(scn, sweep=task.sweep, point_id=task.point_id, point_values=canonical_json(task.values))
     write_traces(d / "traces.h5", outcome.traces, problem.plant, problem.friction_bodies, root)
-    rows = summary_rows(built.name, outcome.traces, problem.plant)
+    rows = summary_rows(scn.name, outcome.traces, problem.plant)
     if task.analysis.get("kind") == "spectrum":
         from ..studies.spectrum import amplitude_columns
 
@@ -198,7 +133,6 @@ def write_point(out_dir: str | os.PathLike[str], task: PointTask, outcome: Point
         "point_id": task.point_id, "index": task.index, "values": task.values,
         "overrides": task.overrides, "seed": task.seed, "controllers": list(task.controllers),
         "scenario_sha": task.scenario_sha, "code": code_fingerprint(), **code_version(),
-        "kernels": kernels_of(outcome.traces),
         "status": status, "message": message,
         "wall_s": outcome.wall_s, "drillctl_version": __version__,
         "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z")})

@@ -142,14 +142,14 @@ def _remove_leftovers(out: Path) -> None:
     import shutil
 
     for tmp in [*out.glob(".*.tmp"), *out.glob("points/*/.*.tmp")]:
-        if tmp.is_dir() and not tmp.is_symlink():       # the point queue of a local sweep (engines._Queue)
+        if tmp.is_dir() and not tmp.is_symlink():       # a point queue an earlier drillctl left
             shutil.rmtree(tmp, ignore_errors=True)
         else:
             tmp.unlink(missing_ok=True)
 
 
 def _run(plan: SweepPlan, tasks: list[PointTask], todo: list, engine, jobs: int,
-         progress: bool) -> SweepResult:
+         progress: bool, start_method: str | None) -> SweepResult:
     """Run the tasks and write the summary (also when interrupted: of what is done)."""
     state = _Progress(plan, todo, progress)
     result = SweepResult(plan=plan, ran=state.ran,
@@ -164,7 +164,7 @@ def _run(plan: SweepPlan, tasks: list[PointTask], todo: list, engine, jobs: int,
         result.files.append(plan.out_dir / "summary.csv")
 
     try:   # the workers' cwd need not be ours
-        run_engine(engine, tasks, os.path.abspath(plan.out_dir), jobs, state.on_done)
+        run_engine(engine, tasks, os.path.abspath(plan.out_dir), jobs, state.on_done, start_method=start_method)
         interrupts.check()              # Ctrl-C swallowed by a callback still counts
     except BaseException:
         try:                            # the summary of what is done, if it can be written
@@ -178,18 +178,20 @@ def _run(plan: SweepPlan, tasks: list[PointTask], todo: list, engine, jobs: int,
 
 def run_sweep(plan: SweepPlan, *, jobs: int | None = None, engine: str = "local",
               scheduler: str | None = None, retry_failed: bool = False, progress: bool = True,
-              plots: bool = True) -> SweepResult:
+              plots: bool = True, start_method: str | None = None) -> SweepResult:
     """Run the unfinished points of ``plan`` and write the summary and figures.
 
     Parameters
     ----------
-    jobs : processes computing points (``local``: this one and ``jobs - 1`` local workers,
-        one pool for the whole sweep) or LocalCluster workers (``dask`` without a scheduler);
-        default: the CPUs this process may use. 1 runs in this process only.
+    jobs : processes computing points (``local``: ``jobs`` worker processes, one pool for the
+        whole sweep) or LocalCluster workers (``dask`` without a scheduler); default: the CPUs
+        this process may use. 1 runs in this process only.
     engine : ``local`` (concurrent.futures processes) or ``dask`` (dask.distributed).
     scheduler : address of a running Dask scheduler, e.g. ``tcp://10.0.0.5:8786``; with the
         dask engine and no address a LocalCluster of ``jobs`` workers is started.
     retry_failed : also rerun points recorded as failed.
+    start_method : how local workers are started: ``forkserver`` (the default where the
+        platform has it) or ``spawn`` (:func:`drillctl.sweep.engines.start_methods`).
 
     Each point is written as soon as it is computed, by the process that computed it (with
     ``local``; with Dask by this process, so the workers need no disk shared with it), and only
@@ -213,7 +215,7 @@ def run_sweep(plan: SweepPlan, *, jobs: int | None = None, engine: str = "local"
         lock.acquire()                  # one sweep writes a folder at a time
         _remove_leftovers(out)
         write_sweep_json(plan)
-        result = _run(plan, tasks, todo, runner, jobs, progress)
+        result = _run(plan, tasks, todo, runner, jobs, progress, start_method)
     finally:
         if isinstance(runner, DaskEngine):
             runner.close()
