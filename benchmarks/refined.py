@@ -12,7 +12,7 @@ ELEMENTS = (1, 2, 3, 5, 11, 30)
 
 
 def bench_refined(quick: bool) -> dict:
-    from drillctl.runner import run_controller
+    from drillctl.run.scenario import run_controller
     from drillctl.scenario import load_scenario
 
     repeats = 1 if quick else 3

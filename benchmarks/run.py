@@ -456,7 +456,7 @@ def main(argv=None) -> int:
     os.replace(tmp, args.out)
     print(f"wrote {args.out}")
     if args.readme is not None:
-        from drillctl.report import update_block
+        from drillctl.paper.markdown import update_block
 
         block = (f"Measured by `make bench` on {res['started'][:10]} "
                  f"({'quick run' if args.quick else 'full run'}):\n\n```\n{table}\n```\n")

@@ -10,10 +10,10 @@ The packages, lowest layer first (each imports only those below it):
 - :mod:`drillctl.io`, :mod:`drillctl.figures` — traces.h5, summary.csv and the figures
 - :mod:`drillctl.scenario` — scenario files: ``load_scenario(path, overrides)`` → ``Scenario``,
   whose ``to_problem()`` and ``build_controllers()`` give the core objects
-- :mod:`drillctl.runner`, :mod:`drillctl.studies`, :mod:`drillctl.sweep`, :mod:`drillctl.report`,
+- :mod:`drillctl.run.scenario`, :mod:`drillctl.studies`, :mod:`drillctl.sweep`, :mod:`drillctl.paper`,
   :mod:`drillctl.cli` — runs, sweeps, the paper-versus-measured tables, the command line
-- :mod:`drillctl.api` (notebooks: traces as xarray, summary as pandas), :mod:`drillctl.checker`
-  (a controller class against the contract), :mod:`drillctl.league` (every controller on every
+- :mod:`drillctl.api` (notebooks: traces as xarray, summary as pandas), :mod:`drillctl.league.checker`
+  (a controller class against the contract), :mod:`drillctl.league.table` (every controller on every
   scenario)
 
 Units are SI throughout: angles [rad], angular velocities [rad/s], torques [N m], voltage [V],

@@ -200,7 +200,7 @@ def run(scenario: Scenario | str | Path, overrides: Iterable[str] = (), *,
         controller object (a :class:`drillctl.core.contract.Controller`, e.g. ``LQG("lqg")``).
     extra : entries of the same two sorts, appended.
     out : a folder: the run is also written there (traces.h5, summary.csv, run.json and, with
-        ``plots``, the figures) by :func:`drillctl.runner.run_scenario`, as ``drillctl run
+        ``plots``, the figures) by :func:`drillctl.run.scenario.run_scenario`, as ``drillctl run
         --out`` writes it. Only dict entries can be written (the files record the scenario that
         rebuilds them). Default None: nothing is written.
     plots : draw the figures into ``out`` (needs ``out``).
@@ -215,7 +215,7 @@ def run(scenario: Scenario | str | Path, overrides: Iterable[str] = (), *,
         ``non_finite`` in the summary and a trace only as far as it ran (empty when it raised).
     """
     from .io.summary import summary_rows
-    from .runner import run_scenario, simulate_all
+    from .run.scenario import run_scenario, simulate_all
 
     overrides = list(overrides)
     given = _scenario(scenario, overrides)

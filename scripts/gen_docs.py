@@ -503,7 +503,7 @@ def _column_key(col: str) -> str:
 
 def _sample_run(tmp: Path):
     """A short run of scenarios/single_friction.yaml (both controllers), written like drillctl run."""
-    from drillctl.runner import run_scenario
+    from drillctl.run.scenario import run_scenario
     from drillctl.scenario import load_scenario
 
     scn = load_scenario(REPO / "scenarios" / "single_friction.yaml", ["duration=0.3"])
@@ -606,7 +606,7 @@ def _effect(v: str, base: str) -> str:
 
 
 def choices_effect(readme: str) -> str:
-    from drillctl.report.choices import CHOICES
+    from drillctl.paper.choices import CHOICES
 
     measured = {(r[0], r[1]): r for r in _rows(_block(readme, "choices-table")) if len(r) >= 5}
     out = ["| scenario | variant | compared with | adaptive Jx | change | LQG Jx | change | moves Jx by ≥ 1 %? |",

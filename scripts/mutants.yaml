@@ -97,7 +97,7 @@
   why: "the refusal no longer names the key path"
 
 - id: criterion-le-as-lt
-  file: drillctl/reproduce/criteria.py
+  file: drillctl/paper/criteria.py
   original: "ast.LtE: operator.le"
   mutant: "ast.LtE: operator.lt"
   tests: [tests/test_reproduce.py::test_each_comparison_of_a_criterion_at_its_threshold,
@@ -106,7 +106,7 @@
     (test_reproduce::test_each_comparison_of_a_criterion_at_its_threshold)"
 
 - id: criterion-ge-as-gt
-  file: drillctl/reproduce/criteria.py
+  file: drillctl/paper/criteria.py
   original: "ast.GtE: operator.ge"
   mutant: "ast.GtE: operator.gt"
   tests: [tests/test_reproduce.py::test_each_comparison_of_a_criterion_at_its_threshold,
@@ -114,7 +114,7 @@
   why: "a claim's `>=` evaluated as `>`"
 
 - id: criterion-and-or
-  file: drillctl/reproduce/criteria.py
+  file: drillctl/paper/criteria.py
   original: "return all(vals) if isinstance(node.op, ast.And) else any(vals)"
   mutant: "return any(vals) if isinstance(node.op, ast.And) else all(vals)"
   tests: [tests/test_reproduce.py::test_each_comparison_of_a_criterion_at_its_threshold,
@@ -138,7 +138,7 @@
   why: "the largest int64 seed refused"
 
 - id: deviation-sign
-  file: drillctl/reproduce/claims.py
+  file: drillctl/paper/claims.py
   original: "values[k] / p - 1 if p else math.nan"
   mutant: "1 - values[k] / p if p else math.nan"
   tests: [tests/test_reproduce.py::test_the_deviation_is_measured_relative_to_the_paper]
@@ -146,7 +146,7 @@
     (test_reproduce::test_the_deviation_is_measured_relative_to_the_paper)"
 
 - id: deviation-inverted
-  file: drillctl/reproduce/claims.py
+  file: drillctl/paper/claims.py
   original: "values[k] / p - 1 if p else math.nan"
   mutant: "p / values[k] - 1 if p else math.nan"
   tests: [tests/test_reproduce.py::test_the_deviation_is_measured_relative_to_the_paper]

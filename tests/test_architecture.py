@@ -15,19 +15,18 @@ ROOT = Path(__file__).resolve().parents[1] / "drillctl"
 
 #: lowest first; a module may import its own package and the layers below its own
 LAYERS = (
-    ("drillctl", "drillctl.atomic", "drillctl.errors", "drillctl.interrupts"),   # stdlib-only utilities
+    ("drillctl", "drillctl.errors"),                        # the version, the error kinds (stdlib only)
     ("drillctl.core",),                                     # the numerical core
     ("drillctl.controllers",),                              # implement core.contract
-    ("drillctl.io", "drillctl.figures"),                    # result files and figures of core objects
+    ("drillctl.io",),                                       # result files, written atomically; provenance
+    ("drillctl.figures",),                                  # figures of core objects
     ("drillctl.scenario",),                                 # the scenario schema -> core objects
-    ("drillctl.runner",),                                   # one scenario
+    ("drillctl.run",),                                      # one scenario; Ctrl-C; the progress bar
     ("drillctl.studies",),                                  # single studies built on runs
     ("drillctl.sweep",),                                    # many scenarios
-    ("drillctl.report",),                                   # tables from results
-    ("drillctl.reproduce",),                                # every study, judged against the paper
-    ("drillctl.checker", "drillctl.league", "drillctl.api", "drillctl.gym_env"),  # checker, league, API, Gymnasium
-    ("drillctl.commands",),                                 # check-controller, league commands
-    ("drillctl.cli",),                                      # the command line
+    ("drillctl.paper",),                                    # every study judged against the paper; its tables
+    ("drillctl.league", "drillctl.api", "drillctl.gym_env"),  # controllers checked and ranked, the API, Gymnasium
+    ("drillctl.cli",),                                      # every command, the exit codes
     ("drillctl.__main__",),                                 # python -m drillctl
 )
 CORE_THIRD_PARTY = {"numpy", "scipy", "numba"}

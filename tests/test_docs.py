@@ -203,7 +203,7 @@ def test_nothing_points_outside_the_repository():
 def test_the_snippets_of_results_md_run(tmp_path, monkeypatch, capsys):
     pytest.importorskip("xarray")
     pytest.importorskip("h5netcdf")
-    from drillctl.runner import run_scenario
+    from drillctl.run.scenario import run_scenario
     from drillctl.scenario import load_scenario
 
     scn = load_scenario(REPO / "scenarios" / "single_friction.yaml", ["duration=0.5"])

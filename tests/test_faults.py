@@ -474,18 +474,18 @@ def test_sweep_on_a_full_disk_fails_cleanly_and_a_rerun_succeeds(jobs, refs, tmp
 # ---------------------------------------------------------------- drillctl sweep: a worker dies
 
 _KILLER = '''
-import multiprocessing, os, sys, time
+import multiprocessing, os, signal, sys, time
 sys.path.insert(0, {root!r})
 from examples.pi_antiwindup import PIAntiWindup
 
 
 class Killer(PIAntiWindup):
-    """Dies (as a crash would) when a sweep worker runs it; slow in the sweep's own process, so
-    that the worker is started before that process has taken every point."""
+    """Dies (killed, as by a crash or the OOM killer) when a sweep worker runs it; slow in the
+    sweep's own process."""
 
     def _reset_impl(self, design):
         if multiprocessing.parent_process() is not None:
-            os._exit(3)
+            os.kill(os.getpid(), signal.SIGKILL)
         time.sleep(0.3)
         super()._reset_impl(design)
 '''

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from drillctl import interrupts
+from drillctl.run import interrupts
 from drillctl.errors import InputError
 from drillctl.io.folder import FolderLock, RunFolder
 
@@ -104,7 +104,7 @@ def test_lock_release_is_idempotent(tmp_path):
 
 
 def test_run_json_is_the_provenance_of_the_run(tmp_path):
-    from drillctl.runner import run_scenario
+    from drillctl.run.scenario import run_scenario
     from drillctl.scenario import load_scenario
 
     scn = load_scenario("scenarios/single_friction.yaml", ["duration=0.5"])
@@ -126,7 +126,7 @@ def test_an_interrupt_inside_a_kernel_is_not_recorded_as_a_failure(monkeypatch):
     """Ctrl-C inside a numba kernel surfaces as SystemError ('returned a result with an
     exception set'); with the interrupt flag set, run_controller raises KeyboardInterrupt
     instead of returning a trace with status 'error'."""
-    import drillctl.runner as runner_mod
+    import drillctl.run.scenario as runner_mod
     from drillctl.scenario import load_scenario
 
     scn = load_scenario("scenarios/single_friction.yaml", ["duration=0.1"])
@@ -149,7 +149,7 @@ def test_an_interrupt_inside_a_kernel_is_not_recorded_as_a_failure(monkeypatch):
 def test_friction_modes_are_recorded_and_agree_with_the_velocities():
     """mode[k] is the friction body's mode at t_k: sticking exactly when |ω| < φ_c (checked on
     the recorded state, an independent reading of the same instants)."""
-    from drillctl.runner import run_controller
+    from drillctl.run.scenario import run_controller
     from drillctl.scenario import load_scenario
 
     scn = load_scenario("scenarios/step_friction.yaml", ["duration=3.0"])
@@ -166,7 +166,7 @@ def test_friction_modes_are_recorded_and_agree_with_the_velocities():
 
 def test_the_state_axis_has_names_in_xarray(tmp_path):
     xr = pytest.importorskip("xarray")
-    from drillctl.runner import run_scenario
+    from drillctl.run.scenario import run_scenario
     from drillctl.scenario import load_scenario
 
     scn = load_scenario("scenarios/single_friction.yaml", ["duration=0.2"])
@@ -180,9 +180,9 @@ def test_the_state_axis_has_names_in_xarray(tmp_path):
 def test_the_report_refuses_runs_it_cannot_vouch_for(tmp_path):
     """A run changed by --set, or of a scenario file edited since, does not enter the paper table
     (drillctl report names the reason); the shipped run does."""
-    from drillctl.reproduce.readme import load_states, unvouched
-    from drillctl.reproduce.table import load_table
-    from drillctl.runner import run_scenario
+    from drillctl.paper.readme import load_states, unvouched
+    from drillctl.paper.table import load_table
+    from drillctl.run.scenario import run_scenario
     from drillctl.scenario import load_scenario
 
     table = load_table()

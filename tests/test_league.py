@@ -10,9 +10,9 @@ import pandas as pd
 import pytest
 import yaml
 
-from drillctl.league import (BUILTIN_KINDS, LEAGUE_BEGIN, LEAGUE_END, METRICS, SHIPPED, render_league,
+from drillctl.league.table import (BUILTIN_KINDS, LEAGUE_BEGIN, LEAGUE_END, METRICS, SHIPPED, render_league,
                              run_league)
-from drillctl.runner import run_scenario
+from drillctl.run.scenario import run_scenario
 from drillctl.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -9,7 +9,7 @@ from scipy.linalg import eigh
 
 from drillctl.core.plant import Plant
 from drillctl.core.refined import refine
-from drillctl.runner import run_controller
+from drillctl.run.scenario import run_controller
 from drillctl.scenario import load_scenario
 from drillctl.errors import ScenarioError
 

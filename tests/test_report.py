@@ -1,5 +1,5 @@
 """drillctl report: the paper-vs-measured tables of the README — the claims of
-scenarios/paper/claims.yaml judged by drillctl.reproduce — on synthetic traces and sweep results
+scenarios/paper/claims.yaml judged by drillctl.paper — on synthetic traces and sweep results
 whose answers are known by construction."""
 from __future__ import annotations
 
@@ -15,11 +15,11 @@ from drillctl.cli import app
 from drillctl.core.simulate import Trace
 from drillctl.core.metrics import settling_time
 from drillctl.core.plant import Plant
-from drillctl.report import Row, render_markdown, update_block
-from drillctl.reproduce.evidence import RunData
-from drillctl.reproduce.execute import StudyState
-from drillctl.reproduce.readme import BEGIN, END, SWEEP_BEGIN, SWEEP_END, study_label, table_rows, unvouched
-from drillctl.reproduce.table import load_table
+from drillctl.paper.markdown import Row, render_markdown, update_block
+from drillctl.paper.evidence_runs import RunData
+from drillctl.paper.execute import StudyState
+from drillctl.paper.readme import BEGIN, END, SWEEP_BEGIN, SWEEP_END, study_label, table_rows, unvouched
+from drillctl.paper.table import load_table
 
 TABLE = load_table()
 SWEEPS = [sid for sid, e in TABLE.studies.items() if "sweeps/" in e.file]

@@ -14,9 +14,9 @@ from pathlib import Path
 
 import pytest
 
-from drillctl.reproduce.claims import ClaimResult, _deviation, compare_reference, write_reference
-from drillctl.reproduce.criteria import check_expr, evaluate, verdict
-from drillctl.reproduce.table import load_table
+from drillctl.paper.claims import ClaimResult, _deviation, compare_reference, write_reference
+from drillctl.paper.criteria import check_expr, evaluate, verdict
+from drillctl.paper.table import load_table
 
 ROOT = Path(__file__).resolve().parents[1]
 EXE = str(Path(sys.executable).with_name("drillctl"))
@@ -156,7 +156,7 @@ def test_the_readme_tables_are_the_reports_rows_on_other_folders(quick, tmp_path
     4.1-4.4 row is REPORT.md's row of that claim (quantity, paper, measured, verdict of a claim
     with a criterion). The sweeps of --quick grids are not the shipped sweeps and are refused
     with the reason; only the AR study (no quick grid) enters the sweep table."""
-    from drillctl.reproduce.readme import BEGIN, END, SWEEP_BEGIN, SWEEP_END, study_label
+    from drillctl.paper.readme import BEGIN, END, SWEEP_BEGIN, SWEEP_END, study_label
 
     out, proc = quick
     assert proc.returncode == 0
@@ -233,14 +233,6 @@ def test_a_run_by_other_code_is_run_again_and_a_changed_study_refused(tmp_path):
     proc = _reproduce(tree, "--quick", "--study", "fig19b_ar_order")
     assert proc.returncode == 1
     assert "fig19b_ar_order: its scenario differs from the shipped file" in proc.stderr
-
-
-def test_the_exit_codes_are_the_clis():
-    from drillctl import cli
-    from drillctl.reproduce import command
-
-    assert (command.EXIT_RUN_FAILED, command.EXIT_BAD_INPUT, command.EXIT_INTERRUPTED) == \
-        (cli.EXIT_RUN_FAILED, cli.EXIT_BAD_INPUT, cli.EXIT_INTERRUPTED)
 
 
 def test_ctrl_c_keeps_what_is_finished_and_a_rerun_completes(tmp_path):

@@ -11,7 +11,7 @@ from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from drillctl.errors import ScenarioError
-from drillctl.runner import run_controller
+from drillctl.run.scenario import run_controller
 from drillctl.scenario import parse_scenario
 
 TS = 0.005

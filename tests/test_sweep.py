@@ -18,7 +18,7 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
-import drillctl.runner as runner_mod
+import drillctl.run.scenario as runner_mod
 import drillctl.sweep.point as point_mod
 from drillctl.cli import app
 from drillctl.studies.ar_prediction import forecast_window
@@ -225,7 +225,7 @@ def _trace_arrays(out: Path, point_id: str) -> dict[str, np.ndarray]:
 def test_ctrl_c_while_the_pool_starts_its_workers_is_handled_once_they_have_started():
     # a worker interrupted half-way through its start is unknown to the pool, which cannot stop
     # it: Ctrl-C is held back while the workers start, then raised as usual
-    from drillctl import interrupts
+    from drillctl.run import interrupts
 
     before = signal.getsignal(signal.SIGINT)
     signal.signal(signal.SIGINT, signal.SIG_DFL)

@@ -12,7 +12,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from drillctl.checker import RULES, assert_controller, check_controller
+from drillctl.league.checker import RULES, assert_controller, check_controller
 from drillctl.controllers.user import RESERVED_INFO
 from drillctl.core.simulate import simulate
 from drillctl.io import traces as traces_mod

@@ -9,7 +9,7 @@ from pathlib import Path
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from ..atomic import atomic_path
+from ..io.atomic import atomic_path
 
 __all__ = ["save_png", "short_title", "DPI"]
 

@@ -17,7 +17,7 @@ import os
 from pathlib import Path
 from typing import Any, Callable, Iterable, Mapping
 
-from ..atomic import atomic_path
+from .atomic import atomic_path
 
 __all__ = ["Rows", "columns", "csv_text", "write_csv", "to_string"]
 

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any
 from ..core.metrics import summary_metrics
 from ..core.plant import Plant
 from ..core.simulate import Trace
-from ..atomic import atomic_path
+from .atomic import atomic_path
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd

@@ -33,7 +33,7 @@ import numpy as np
 
 from ..core.plant import Plant, state_labels, state_units
 from ..core.simulate import Trace
-from ..atomic import atomic_path
+from .atomic import atomic_path
 
 __all__ = ["write_traces", "read_traces", "read_attrs", "load_traces", "state_labels", "state_units",
            "group_layout", "scale_attrs", "GROUP_ATTRS", "STATE_LABEL", "STATE_LABEL_DESCRIPTION"]

@@ -23,16 +23,16 @@ from typing import TYPE_CHECKING, Annotated, Any, Literal
 import numpy as np
 from pydantic import Field, model_validator
 
-from .. import interrupts
-from ..atomic import write_json_atomic
+from ..run import interrupts
+from ..io.atomic import write_json_atomic
 from ..core.ar import fit_ar
 from ..core.lqr import forecast
 from ..core.metrics import EDGE
 from ..core.simulate import Trace
 from ..errors import SweepError
 from ..io.folder import RunFolder
-from ..provenance import record
-from ..runner import root_attrs, run_controller
+from ..io.provenance import record
+from ..run.scenario import root_attrs, run_controller
 from ..scenario.yamlfile import FILE_NAME, IDENTIFIER, StrictModel
 
 __all__ = ["ARWindowSpec", "ARPredictionSpec", "ARForecast", "ARWindowResult", "ARStudyResult",

@@ -12,7 +12,7 @@ import threading
 from pathlib import Path
 from typing import Callable
 
-from .. import interrupts
+from ..run import interrupts
 from ..errors import SweepError
 from .point import PointRecord, PointTask, compute_point, remove_partial, run_point, write_point
 
@@ -67,7 +67,7 @@ def _init_worker() -> None:
             os.kill(os.getpid(), signal.SIGTERM)
 
         threading.Thread(target=orphaned, daemon=True, name="drillctl-parent-watch").start()
-    from ..runner import warm_up_kernels
+    from ..run.scenario import warm_up_kernels
 
     warm_up_kernels()
 

@@ -25,7 +25,7 @@ import numpy as np
 from pydantic import ValidationError
 
 from ..errors import ScenarioError, SweepError
-from ..provenance import code_fingerprint
+from ..io.provenance import code_fingerprint
 from ..scenario import Scenario, scenario_errors, set_field
 from ..studies.expr import ExprError, ExprLimitError
 from .layout import canonical_json, point_dir
@@ -63,7 +63,7 @@ class Point:
     point_id : stable hash of the resolved overrides (and the values without a path).
     scenario : the resolved scenario data; None when the point is invalid.
     scenario_sha : hash of ``scenario``, the controllers run and the code that computes them
-        (:func:`drillctl.provenance.code_fingerprint`): a point finished with another base
+        (:func:`drillctl.io.provenance.code_fingerprint`): a point finished with another base
         scenario or by other code is run again.
     error : why the point is invalid (a derived value failed, or the scenario validator
         rejected it); empty otherwise.

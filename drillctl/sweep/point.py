@@ -15,10 +15,10 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, Iterable
 
 from .. import __version__
-from ..atomic import write_json_atomic
+from ..io.atomic import write_json_atomic
 from ..core.simulate import Problem, Trace
-from ..provenance import code_fingerprint, code_version
-from ..runner import root_attrs, run_controller
+from ..io.provenance import code_fingerprint, code_version
+from ..run.scenario import root_attrs, run_controller
 from ..scenario import Scenario, parse_scenario
 from .layout import canonical_json, point_dir
 
@@ -85,7 +85,7 @@ class PointRecord:
 
 def compute_point(task: PointTask) -> PointOutcome:
     """Simulate each controller of the point (no file I/O), each by
-    :func:`drillctl.runner.run_controller`: a controller that raises is recorded with status
+    :func:`drillctl.run.scenario.run_controller`: a controller that raises is recorded with status
     ``error``, a non-finite Jx or Eu as ``non_finite``, a run whose state or control went
     non-finite as ``diverged``. KeyboardInterrupt propagates."""
     t0 = time.perf_counter()

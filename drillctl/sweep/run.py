@@ -14,12 +14,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from .. import __version__, interrupts
-from ..atomic import write_json_atomic
+from .. import __version__
+from ..run import interrupts
+from ..io.atomic import write_json_atomic
 from ..errors import SweepError
 from ..io.rows import Rows
 from ..io.folder import FolderLock, check_writable_folder
-from ..progress import progress_bar
+from ..run.progress import progress_bar
 from .engines import ENGINES, DaskEngine, cpu_count, run_engine
 from .plan import SweepPlan
 from .point import PointRecord, PointTask

@@ -126,7 +126,7 @@ def write_summary_csv(path: str | os.PathLike[str], plan: SweepPlan, rows: Rows)
 
     if rows:
         return write_csv(path, rows)
-    from ..atomic import atomic_path
+    from ..io.atomic import atomic_path
 
     path = Path(path)
     with atomic_path(path) as tmp:

@@ -1,6 +1,6 @@
 # What `drillctl reproduce` runs and what it holds the results against: every study of the paper
 # (Section 4), every figure with its caption, and every number and claim of Section 4, each written
-# once. `drillctl reproduce` (drillctl/reproduce/), `drillctl report` (the README's tables, judged on
+# once. `drillctl reproduce` (drillctl/paper/), `drillctl report` (the README's tables, judged on
 # results/<study>/ and results/sweeps/<study>/ by the same code) and the tests read this file;
 # nothing else states a paper value, a criterion or a tolerance of the reproduction.
 #
@@ -11,9 +11,9 @@
 #           available yet" (never left out).
 # figures:  the paper's figure number, the study (or studies) it is drawn from, and either the
 #           file that study writes or `make:` a figure drawn by the report from the studies'
-#           traces (drillctl/reproduce/derived.py); the caption is the paper's.
+#           traces (drillctl/paper/derived.py); the caption is the paper's.
 # claims:   one row of the report each. `evidence` names the function of
-#           drillctl/reproduce/evidence*.py that measures named numbers in the studies'
+#           drillctl/paper/evidence*.py that measures named numbers in the studies'
 #           results (with `params`, thresholds that belong to the criterion); `measured` is the
 #           measured cell (str.format over those numbers); `paper_values` are the paper's
 #           numbers beside the measured ones (the deviation is measured / paper − 1 and the

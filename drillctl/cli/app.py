@@ -1,4 +1,6 @@
-"""The ``drillctl`` command line."""
+"""The ``drillctl`` typer application and its entry point :func:`main`; the commands over
+scenarios, sweeps and results (run, validate, schema, sweep, report, compare). check-controller
+and league are in :mod:`.controllers`, reproduce in :mod:`.reproduce`."""
 from __future__ import annotations
 
 import sys
@@ -7,17 +9,16 @@ from typing import List, Optional
 
 import typer
 
-from . import __version__, interrupts
-from .atomic import write_text_atomic
-from .errors import InputError
+from .. import __version__
+from ..run import interrupts
+from ..io.atomic import write_text_atomic
+from ..errors import InputError
+from .exits import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False, rich_markup_mode=None,
                   help="Simulate a DC-motor-driven drill string under adaptive LQR and LQG control "
                        "(Wasilewski et al. 2019): run scenarios, sweep parameters, write HDF5/CSV/PNG.")
 
-EXIT_BAD_INPUT = 2
-EXIT_RUN_FAILED = 1
-EXIT_INTERRUPTED = 130
 
 _SET_HELP = ("Override a field: path.to.key=value (value read as YAML). List items by index or name, "
              "e.g. --set controllers.adaptive.n=2 --set noise.variance=200. Repeatable.")
@@ -61,8 +62,8 @@ def run(scenario: Path = typer.Argument(..., metavar="SCENARIO", help="Scenario 
     """
     interrupts.install()
     try:
-        from .runner import run_scenario
-        from .scenario import load_scenario
+        from ..run.scenario import run_scenario
+        from ..scenario import load_scenario
 
         try:
             scn = load_scenario(scenario, set_)
@@ -80,12 +81,12 @@ def run(scenario: Path = typer.Argument(..., metavar="SCENARIO", help="Scenario 
     except KeyboardInterrupt:
         typer.echo(f"\ninterrupted: nothing written; {out or 'the output folder'} is as it was", err=True)
         raise typer.Exit(EXIT_INTERRUPTED)
-    from .commands import print_run
+    from .controllers import print_run
     print_run(result, scn, set_, quiet)
 
 
 def _say_if_compiling(quiet: bool) -> None:
-    from .runner import kernels_cached
+    from ..run.scenario import kernels_cached
 
     if not quiet and not kernels_cached():
         typer.echo("compiling the numerical kernels (once after installation, about 10 s) ...", err=True)
@@ -100,7 +101,7 @@ def validate(files: List[Path] = typer.Argument(..., metavar="FILE...", help="Sc
     and every point it expands to (a point the scenario validator would reject fails the check);
     warnings are printed but do not fail it.
     """
-    from .scenario import load_scenario, read_yaml
+    from ..scenario import load_scenario, read_yaml
 
     bad = 0
     for path in files:
@@ -123,8 +124,8 @@ def validate(files: List[Path] = typer.Argument(..., metavar="FILE...", help="Sc
 
 
 def _validate_study(path: Path, set_: List[str]) -> str:
-    from .sweep import load_study, plan_sweep
-    from .sweep.run import default_out_dir
+    from ..sweep import load_study, plan_sweep
+    from ..sweep.run import default_out_dir
 
     study = load_study(path, set_)
     if study.spec.kind == "ar_prediction":
@@ -169,8 +170,8 @@ def report(results: Path = typer.Option(Path("results"), "--results", metavar="D
     without such results are skipped with a note and their block is left as it is; without the
     runs only the sweep table is written (exit 2 when there is nothing to tabulate).
     """
-    from .reproduce.readme import BEGIN, END, load_states, markdown, unvouched
-    from .reproduce.table import load_table
+    from ..paper.readme import BEGIN, END, load_states, markdown, unvouched
+    from ..paper.table import load_table
 
     try:
         claims = load_table()
@@ -193,7 +194,7 @@ def report(results: Path = typer.Option(Path("results"), "--results", metavar="D
         if readme is not None:
             _update(readme, table, BEGIN, END, "")
     if choices:
-        from .report import CHOICES_BEGIN, CHOICES_END, choice_table
+        from ..paper.choices import CHOICES_BEGIN, CHOICES_END, choice_table
 
         ctable = choice_table(scenarios, progress=True)
         results.mkdir(parents=True, exist_ok=True)
@@ -206,7 +207,7 @@ def report(results: Path = typer.Option(Path("results"), "--results", metavar="D
 
 
 def _update(readme: Path, table: str, begin: str, end: str, what: str) -> None:
-    from .report import update_block
+    from ..paper.markdown import update_block
 
     try:
         changed = update_block(readme, table, begin, end)
@@ -217,7 +218,7 @@ def _update(readme: Path, table: str, begin: str, end: str, what: str) -> None:
 
 def _sweep_report(claims, states, sweeps: Path, readme: Optional[Path], nothing_else: bool) -> None:
     """The claims table of Sections 4.2 and 4.5-4.7 (``drillctl report``)."""
-    from .reproduce.readme import SWEEP_BEGIN, SWEEP_END, markdown, unvouched
+    from ..paper.readme import SWEEP_BEGIN, SWEEP_END, markdown, unvouched
 
     for sid, why in unvouched(states, runs=False).items():
         typer.echo(f"{sweeps / sid}: not used for the sweep table: {why} (make sweeps)", err=True)
@@ -247,9 +248,9 @@ def compare(runs: List[Path] = typer.Argument(..., metavar="DIR...", help="Resul
     or by its folder name when nothing but the name differs; every run must use the same chain
     of bodies. The folder is written like a run's: complete or not at all, --force to replace.
     """
-    from .figures.run import plot_run
-    from .io.traces import load_traces
-    from .runner import scenario_of
+    from ..figures.run import plot_run
+    from ..io.traces import load_traces
+    from ..run.scenario import scenario_of
 
     scenarios = []
     for folder in runs:
@@ -271,7 +272,7 @@ def compare(runs: List[Path] = typer.Argument(..., metavar="DIR...", help="Resul
     if not merged:
         _fail(f"no controller named {controller} in these runs")
     breaks = sorted({t for s in scenarios for t in s.to_problem().stages().breaks})
-    from .io.folder import RunFolder
+    from ..io.folder import RunFolder
 
     folder = RunFolder(out, force)
     try:
@@ -321,7 +322,7 @@ def _run_labels(scenarios, folders: list[str], controller: str | None = None) ->
 @app.command()
 def schema():
     """Print the JSON Schema of scenario files."""
-    from .scenario import json_schema
+    from ..scenario import json_schema
 
     typer.echo(json_schema())
 
@@ -358,8 +359,8 @@ def sweep(file: Path = typer.Argument(..., metavar="FILE", help="Sweep YAML file
     """
     interrupts.install()
     try:
-        from .sweep import default_out_dir, load_study, plan_sweep, run_sweep
-        from .sweep.run import check_engine
+        from ..sweep import default_out_dir, load_study, plan_sweep, run_sweep
+        from ..sweep.run import check_engine
 
         check_engine(engine, scheduler, jobs)
         study = load_study(file, set_)
@@ -398,7 +399,7 @@ def _print_result(result, quiet: bool) -> None:
                    f"{n_bad} failed; wrote {', '.join(str(p) for p in result.files)}")
     if n_bad:
         _print_failures(result.summary, result.plan.value_names)
-        raise typer.Exit(EXIT_RUN_FAILED)
+        raise typer.Exit(EXIT_FAILED)
 
 
 def _print_plan(plan, todo: list, out_dir: Path) -> None:
@@ -426,7 +427,7 @@ def _print_failures(summary, value_names) -> None:
 
 
 def _ar_prediction(study, out_dir: Path, dry_run: bool, plots: bool, quiet: bool) -> None:
-    from .studies.ar_prediction import run_ar_prediction
+    from ..studies.ar_prediction import run_ar_prediction
 
     spec = study.spec
     if dry_run or not quiet:
@@ -445,7 +446,7 @@ def _ar_prediction(study, out_dir: Path, dry_run: bool, plots: bool, quiet: bool
         raise typer.Exit(EXIT_INTERRUPTED)
     if res is None:
         typer.echo(f"the {spec.controller} run failed: {summary['message'].iloc[0]}", err=True)
-        raise typer.Exit(EXIT_RUN_FAILED)
+        raise typer.Exit(EXIT_FAILED)
     if not quiet:
         cols = ["window", "t_start", "t_end", "N", "n", "order_fitted", "rms", "rms_first", "rel_rms",
                 "rel_rms_first", "signal_rms"]
@@ -453,18 +454,18 @@ def _ar_prediction(study, out_dir: Path, dry_run: bool, plots: bool, quiet: bool
         typer.echo(f"wrote {', '.join(str(p) for p in files)}")
 
 
-# drillctl reproduce: the command lives with the pipeline it drives (drillctl/reproduce/command.py)
-from .reproduce.command import reproduce as _reproduce  # noqa: E402  (imports typer only)
+# drillctl reproduce, check-controller and league: their own modules of this package
+from .reproduce import reproduce as _reproduce  # noqa: E402  (imports typer only)
 
 app.command(name="reproduce")(_reproduce)
 
-from .commands import register as _register_more   # check-controller, league
+from .controllers import register as _register_more   # check-controller, league
 
 _register_more(app)
 
 
 def main() -> None:
-    """The ``drillctl`` command: Ctrl-C is routed through :mod:`drillctl.interrupts` from the
+    """The ``drillctl`` command: Ctrl-C is routed through :mod:`drillctl.run.interrupts` from the
     start, so that it is never mistaken for a result.
 
     When the command is done, every result file is complete, closed and renamed: the process

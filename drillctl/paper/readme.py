@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..report.markdown import Row, render_markdown
+from .markdown import Row, render_markdown
 from .claims import judge
 from .execute import StudyState, file_kind, look_study
 from .table import StudyEntry, Table

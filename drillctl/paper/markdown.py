@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..atomic import write_text_atomic
+from ..io.atomic import write_text_atomic
 
 __all__ = ["Row", "render_markdown", "update_block", "fmt"]
 

@@ -3,7 +3,7 @@ controllers), rows scenario × controller, columns the metrics, the best per sce
 
 Each scenario runs its own controllers with the parameters it ships, then every built-in kind
 it does not have with its defaults, then the user controllers; all on the scenario's noise
-sequence, through :func:`drillctl.runner.run_controller` and the same summary code as
+sequence, through :func:`drillctl.run.scenario.run_controller` and the same summary code as
 ``drillctl run``, so every number is the one ``drillctl run`` writes for that controller.
 """
 from __future__ import annotations
@@ -15,9 +15,9 @@ from typing import Any, Callable
 import numpy as np
 import pandas as pd
 
-from .report.markdown import update_block
-from .runner import run_controller
-from .scenario import Scenario, load_scenario, parse_scenario
+from ..paper.markdown import update_block
+from ..run.scenario import run_controller
+from ..scenario import Scenario, load_scenario, parse_scenario
 
 __all__ = ["SHIPPED", "BUILTIN_KINDS", "METRICS", "league_scenario", "run_league", "render_league",
            "LEAGUE_BEGIN", "LEAGUE_END", "LeagueResult", "plot_league"]
@@ -57,7 +57,7 @@ class LeagueResult:
 
 
 def _run_one(scn: Scenario, progress: Callable[[str], None] | None) -> pd.DataFrame:
-    from .io.summary import summary_table
+    from ..io.summary import summary_table
 
     problem = scn.to_problem()
     kinds = {c.name: c.kind for c in scn.controllers}
@@ -84,7 +84,7 @@ def run_league(scenarios: list[Path], users: list[str] = (), out: Path | None = 
     """Run the league over ``scenarios`` (files) with the built-ins and ``users`` (class paths);
     write ``league.csv``, ``league.md`` and ``league.png`` into ``out`` (when given) and the table
     into ``readme``'s league block. Raises InputError for a scenario that cannot be loaded."""
-    from .runner import warm_up_kernels
+    from ..run.scenario import warm_up_kernels
 
     warm_up_kernels()
     frames = [_run_one(league_scenario(load_scenario(p), list(users)), progress) for p in scenarios]
@@ -92,8 +92,8 @@ def run_league(scenarios: list[Path], users: list[str] = (), out: Path | None = 
     files: list[Path] = []
     md = render_league(table)
     if out is not None:
-        from .atomic import write_text_atomic
-        from .io.summary import write_summary
+        from ..io.atomic import write_text_atomic
+        from ..io.summary import write_summary
 
         out.mkdir(parents=True, exist_ok=True)
         files.append(write_summary(out / "league.csv", table))

@@ -8,7 +8,7 @@ import shutil
 import tempfile
 from pathlib import Path
 
-from .evidence import RunData
+from .evidence_runs import RunData
 from .table import FigureEntry
 
 __all__ = ["MAKERS", "draw"]

@@ -9,8 +9,8 @@ import base64
 import html
 from pathlib import Path
 
-from ..atomic import write_text_atomic
-from ..report.markdown import _cell
+from ..io.atomic import write_text_atomic
+from .markdown import _cell
 from .claims import ClaimResult
 from .execute import StudyState
 from .table import FigureEntry

@@ -7,9 +7,9 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..atomic import write_text_atomic
+from ..io.atomic import write_text_atomic
 from .criteria import render, verdict
-from .evidence import evidence
+from .evidence_runs import evidence
 from .execute import StudyState
 from .table import ClaimEntry, Table
 
@@ -47,7 +47,7 @@ def _unmeasured(claim: ClaimEntry, states: dict[str, StudyState]) -> tuple[str, 
     if claim.note:
         return claim.note, "not measured"
     if evidence(claim.evidence) is None:
-        return f"not measured yet: no evidence function {claim.evidence!r} (drillctl/reproduce/evidence.py)", \
+        return f"not measured yet: no evidence function {claim.evidence!r} (drillctl/paper/evidence_runs.py)", \
             "not measured"
     return None
 

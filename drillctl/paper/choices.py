@@ -62,7 +62,7 @@ CHOICES: tuple[tuple[str, str, tuple[str, ...], str], ...] = (
 
 def choice_table(scenario_dir: Path, progress: bool = False) -> str:
     """Run every entry of CHOICES in-process and tabulate Jx of both controllers."""
-    from ..runner import run_controller
+    from ..run.scenario import run_controller
     from ..scenario import load_scenario
 
     out = ["| scenario | variant | paper's text | adaptive Jx | LQG Jx |", "|---|---|---|---|---|"]

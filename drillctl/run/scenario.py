@@ -15,16 +15,17 @@ from typing import TYPE_CHECKING, Any, Callable
 
 import numpy as np
 
-from . import __version__, interrupts
-from .core.contract import Controller
-from .core.simulate import Problem, Trace, simulate
-from .errors import InputError
+from .. import __version__
+from . import interrupts
+from ..core.contract import Controller
+from ..core.simulate import Problem, Trace, simulate
+from ..errors import InputError
 from .progress import progress_bar
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
 
-    from .scenario import Scenario
+    from ..scenario import Scenario
 
 __all__ = ["RunResult", "run_scenario", "run_controller", "root_attrs", "traces_root", "scenario_of",
            "warm_up_kernels", "kernels_cached", "simulate_all"]
@@ -34,9 +35,9 @@ def warm_up_kernels() -> None:
     """Compile (the first time) or load from numba's cache the compiled kernels, by a 0.3 s run
     that goes through both (AR forecast and slipping sub-steps), so that no timed controller
     call of a real run pays for it. Milliseconds once the cache is there."""
-    from .controllers import AdaptiveLQR
-    from .core.friction import FrictionLaw, FrictionSchedule
-    from .core.plant import Plant
+    from ..controllers import AdaptiveLQR
+    from ..core.friction import FrictionLaw, FrictionSchedule
+    from ..core.plant import Plant
 
     law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)     # Table 2
     problem = Problem(plant=Plant(), frictions=(FrictionSchedule.constant(3, law),), omega_d=10.0,
@@ -75,8 +76,8 @@ def scenario_of(traces_path: str | Path) -> Scenario:
     """The resolved scenario a traces.h5 was written for (its ``scenario_yaml`` attribute)."""
     import h5py
 
-    from .scenario import parse_scenario
-    from .scenario.yamlfile import load_yaml_text
+    from ..scenario import parse_scenario
+    from ..scenario.yamlfile import load_yaml_text
 
     with h5py.File(traces_path, "r") as f:
         text = f.attrs["scenario_yaml"]
@@ -173,7 +174,7 @@ def run_scenario(scn: Scenario, out_dir: Path, *, plots: bool = True, progress: 
     Raises InputError before any simulation for an unknown name in ``only``, an existing run
     without ``force``, a folder another process writes, or one that cannot be written.
     """
-    from .io.folder import RunFolder
+    from ..io.folder import RunFolder
 
     controllers = _select(scn, only)
     problem = scn.to_problem()
@@ -198,11 +199,11 @@ def _run_into(staging: Path, scn: Scenario, problem: Problem, controllers: list[
               overrides, plots: bool, progress: bool):
     """Simulate and write every file of the run into ``staging``; returns (file names but
     run.json, summary rows, traces)."""
-    from .atomic import write_json_atomic
-    from .io.rows import write_csv
-    from .io.summary import summary_rows
-    from .io.traces import write_traces
-    from .provenance import record
+    from ..io.atomic import write_json_atomic
+    from ..io.rows import write_csv
+    from ..io.summary import summary_rows
+    from ..io.traces import write_traces
+    from ..io.provenance import record
 
     traces = simulate_all(scn.name, problem, controllers, progress)
     attrs = root_attrs(scn)
@@ -217,7 +218,7 @@ def _run_into(staging: Path, scn: Scenario, problem: Problem, controllers: list[
     names = ["traces.h5", "summary.csv"]
     ok = {k: v for k, v in traces.items() if v.t.size}
     if plots and ok:
-        from .figures.run import plot_run
+        from ..figures.run import plot_run
 
         names += [f.name for f in plot_run(ok, problem.plant, staging, title, stage_starts=problem.stages().breaks)]
     write_json_atomic(staging / "run.json", {**prov, "files": names + ["run.json"]})

@@ -1,5 +1,5 @@
 """The ``check-controller`` and ``league`` commands (registered on the CLI by :func:`register`;
-their work is done by :mod:`drillctl.checker` and :mod:`drillctl.league`), and what ``run``
+their work is done by :mod:`drillctl.league.checker` and :mod:`drillctl.league.table`), and what ``run``
 prints when it is done (:func:`print_run`)."""
 from __future__ import annotations
 
@@ -8,15 +8,15 @@ from typing import List, Optional
 
 import typer
 
-from .errors import InputError
+from ..errors import InputError
+from .exits import EXIT_BAD_INPUT, EXIT_FAILED
 
 __all__ = ["register", "print_run"]
 
-EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 1, 2, 130
 
 
 def _format_table(rows) -> str:
-    from .io.rows import columns, to_string
+    from ..io.rows import columns, to_string
 
     cols = [c for c in ("controller", "Jx", "paper_Jx", "Eu", "paper_Eu", "converged", "ctrl_us", "status")
             if c in columns(rows)]
@@ -44,7 +44,7 @@ def print_run(result, scn, set_: List[str], quiet: bool) -> None:
 
 def _params(items: List[str]) -> dict:
     """KEY=VALUE items (VALUE read as YAML) -> a mapping; exit 2 on a malformed item."""
-    from .scenario.yamlfile import load_yaml_text
+    from ..scenario.yamlfile import load_yaml_text
 
     out = {}
     for item in items:
@@ -73,7 +73,7 @@ def check_controller(target: str = typer.Argument(..., metavar="CLASS",
     be imported. The built-ins are drillctl.controllers:AdaptiveLQR, LQG, FiniteHorizonLQR,
     OpenLoop, PISpeed and TorqueFeedback.
     """
-    from .checker import check_controller as check
+    from ..league.checker import check_controller as check
 
     params = _params(param)
     try:
@@ -105,7 +105,7 @@ def league(scenarios: Optional[List[Path]] = typer.Argument(None, metavar="[SCEN
     defaults. Exit code 0 when every run ended ok, 1 when one failed (the table says which),
     2 for bad input.
     """
-    from .league import SHIPPED, run_league
+    from ..league.table import SHIPPED, run_league
 
     files = list(scenarios or [Path("scenarios") / f"{s}.yaml" for s in SHIPPED])
     say = None if quiet else (lambda msg: typer.echo(f"  running {msg}", err=True))
@@ -115,7 +115,7 @@ def league(scenarios: Optional[List[Path]] = typer.Argument(None, metavar="[SCEN
         typer.echo(str(err), err=True)
         raise typer.Exit(EXIT_BAD_INPUT)
     if not quiet:
-        from .league import render_league
+        from ..league.table import render_league
 
         typer.echo(render_league(result.table))
         typer.echo(f"wrote {', '.join(str(p) for p in result.files)}"

@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
-from ..provenance import code_fingerprint, sha256_text
+from ..io.provenance import code_fingerprint, sha256_text
 from ..scenario import read_yaml
 from .table import StudyEntry
 
@@ -109,15 +109,15 @@ def file_kind(path: str | Path) -> str:
 
 def _run_data(folder: Path):
     from ..io.traces import load_traces
-    from ..runner import scenario_of
-    from .evidence import RunData
+    from ..run.scenario import scenario_of
+    from .evidence_runs import RunData
 
     scn = scenario_of(folder / "traces.h5")
     return RunData(traces=load_traces(folder / "traces.h5"), plant=scn.plant.build(), scenario=scn)
 
 
 def _scenario_study(st: StudyState, force: bool) -> None:
-    from ..runner import run_scenario
+    from ..run.scenario import run_scenario
     from ..scenario import load_scenario
 
     scn = load_scenario(st.entry.file)

@@ -16,9 +16,9 @@ from typing import Any, Callable
 
 import numpy as np
 
-from .controllers.user import check_info, check_step_value, import_class
-from .core.contract import Design
-from .core.simulate import Problem, design_for
+from ..controllers.user import check_info, check_step_value, import_class
+from ..core.contract import Design
+from ..core.simulate import Problem, design_for
 
 __all__ = ["check_controller", "assert_controller", "CheckReport", "RuleResult", "RULES", "default_problem"]
 
@@ -62,8 +62,8 @@ class CheckReport:
 def default_problem(duration: float = 0.5) -> Problem:
     """Section 4.1's problem (Table 1 plant, Table 2 friction on body 3, ω_d = 10 rad/s,
     Ts = 5 ms), ``duration`` [s] long."""
-    from .core.friction import FrictionLaw, FrictionSchedule
-    from .core.plant import Plant
+    from ..core.friction import FrictionLaw, FrictionSchedule
+    from ..core.plant import Plant
 
     law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)
     return Problem(plant=Plant(), frictions=(FrictionSchedule.constant(3, law),), omega_d=10.0, Ts=0.005,
@@ -174,8 +174,8 @@ class _Checker:
         return f"median {med:.1f} µs per call (Ts = {self.design.Ts * 1e6:g} µs)"
 
     def closed_loop(self) -> str:
-        from .controllers.user import UserController
-        from .runner import run_controller
+        from ..controllers.user import UserController
+        from ..run.scenario import run_controller
 
         tr = run_controller(self.problem, UserController("check", self.cls, self.params))
         if tr.status != "ok":

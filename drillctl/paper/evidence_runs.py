@@ -70,7 +70,7 @@ def run_4_4(res: dict[str, RunData], params: dict) -> dict[str, float]:
 
 
 def _sweep_evidence() -> dict[str, Callable]:
-    from . import evidence_more as m
+    from . import evidence_spectrum_refined as m
     from . import evidence_sweeps as s
 
     return {"noise_sweep": s.noise_sweep, "window_sweep": s.window_sweep, "ts_sweep": s.ts_sweep,

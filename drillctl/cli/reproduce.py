@@ -8,10 +8,9 @@ from typing import List, Optional
 
 import typer
 
-__all__ = ["reproduce", "EXIT_RUN_FAILED", "EXIT_BAD_INPUT", "EXIT_INTERRUPTED"]
+from .exits import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED
 
-#: the exit codes of every drillctl command (drillctl.cli; a test holds them equal)
-EXIT_RUN_FAILED, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 1, 2, 130
+__all__ = ["reproduce"]
 
 
 def reproduce(quick: bool = typer.Option(False, "--quick", help="Coarser sweep grids (claims.yaml quick:), a few minutes on 2 cores: the CI run."),
@@ -34,9 +33,9 @@ def reproduce(quick: bool = typer.Option(False, "--quick", help="Coarser sweep g
     every verdict and number is as in results/reference/ (within each claim's tolerance), 1 when one
     differs (named) or a study was refused, 2 for bad input, 130 when interrupted.
     """
-    from .. import interrupts
+    from ..run import interrupts
     from ..errors import InputError
-    from .pipeline import reproduce as run_all
+    from ..paper.pipeline import reproduce as run_all
 
     interrupts.install()
     try:
@@ -55,4 +54,4 @@ def reproduce(quick: bool = typer.Option(False, "--quick", help="Coarser sweep g
     for line in outcome.drift:
         typer.echo(line, err=True)
     if outcome.drift or outcome.refused:
-        raise typer.Exit(EXIT_RUN_FAILED)
+        raise typer.Exit(EXIT_FAILED)
