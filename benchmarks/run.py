@@ -39,9 +39,9 @@ import time
 from pathlib import Path
 
 import numpy as np
-from table import render   # benchmarks/table.py, beside this script
-from refined import bench_refined   # benchmarks/refined.py
-from jit import bench_jit   # benchmarks/jit.py
+from jit import bench_jit  # benchmarks/jit.py
+from refined import bench_refined  # benchmarks/refined.py
+from table import render  # benchmarks/table.py, beside this script
 
 ROOT = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent
@@ -209,7 +209,7 @@ def bench_whole_run(quick: bool) -> dict:
     reps, reps_ref = (3, 1) if quick else (7, 3)
     out = {}
     for ctrl in scn.build_controllers():
-        def run(fast: bool):
+        def run(fast: bool, ctrl=ctrl):
             """One run: shipped paths, or the reference paths (structured controller, Python
             integrator sub-steps)."""
             c = with_path(ctrl, "fast" if fast else "structured")
@@ -260,9 +260,9 @@ def _warm_worker(_: int) -> int:
     that each warm-up task lands on a different worker."""
     import dataclasses
 
+    import drillctl.sweep  # noqa: F401
     from drillctl.core.simulate import simulate
     from drillctl.scenario import load_scenario
-    import drillctl.sweep  # noqa: F401
 
     scn = load_scenario(ROOT / "scenarios" / "single_friction.yaml")
     p = dataclasses.replace(scn.to_problem(), duration=0.3)

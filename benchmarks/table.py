@@ -13,7 +13,7 @@ def status(ok: bool | None) -> str:
 def _head(res: dict, row, paper_call_us: float) -> None:
     c = res.get("controller")
     if c:
-        row("controller step [µs/call]", f"{c['fast_us']:.1f}", f"{c['augmented_us']:.0f} aug", 
+        row("controller step [µs/call]", f"{c['fast_us']:.1f}", f"{c['augmented_us']:.0f} aug",
             f"{c['ratio_augmented_over_fast']:.0f}x",
             f"<= 20 µs, >= 100x: {status(c['fast_us'] <= 20 and c['ratio_augmented_over_fast'] >= 100)}"
             f"  (paper: {paper_call_us:.0f} µs)")

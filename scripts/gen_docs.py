@@ -656,7 +656,7 @@ def fill_blocks(text: str, blocks: dict[str, str], source: str) -> str:
         begin, end = f"<!-- {name}:begin -->", f"<!-- {name}:end -->"
         if begin not in text or end not in text:
             raise SystemExit(f"gen_docs: {source} has no {begin} … {end} block")
-        text = re.sub(re.escape(begin) + ".*?" + re.escape(end), lambda _: f"{begin}\n{body}{end}", text,
+        text = re.sub(re.escape(begin) + ".*?" + re.escape(end), lambda _, begin=begin, body=body, end=end: f"{begin}\n{body}{end}", text,
                       flags=re.S)
     return text
 

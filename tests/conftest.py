@@ -2,7 +2,6 @@
 Problems of its scenarios (SPEC §6), plus a few small numerical helpers."""
 from __future__ import annotations
 
-
 import numpy as np
 import pytest
 

@@ -99,7 +99,8 @@ def test_without_out_nothing_is_written(tmp_path, monkeypatch):
     import tempfile
 
     cwd, tmp = tmp_path / "cwd", tmp_path / "tmp"
-    cwd.mkdir(); tmp.mkdir()
+    cwd.mkdir()
+    tmp.mkdir()
     monkeypatch.chdir(cwd)
     monkeypatch.setattr(tempfile, "tempdir", str(tmp))
     out = api.run(BASE, ["duration=0.5"], extra=[{"kind": "pi_speed", "name": "pi"}])

@@ -3,10 +3,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import TS, random_roots, theta_from_roots
 
 from drillctl.core.ar import fit_ar, hankel_lags, spectral_radius
-
-from conftest import TS, random_roots, theta_from_roots
 
 
 def ar_sequence(theta, init, N) -> np.ndarray:

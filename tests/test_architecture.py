@@ -129,7 +129,9 @@ def test_the_import_graph_has_no_cycle():
     # Tarjan's strongly connected components; any component of size > 1 is a cycle
     index, low, stack, on_stack, cycles = {}, {}, [], set(), []
 
-    def visit(v, counter=[0]):
+    counter = [0]
+
+    def visit(v):
         index[v] = low[v] = counter[0]
         counter[0] += 1
         stack.append(v)

@@ -3,13 +3,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import Q_DEFAULT, R_DEFAULT, make_problem, rel_err
 
 from drillctl.controllers import LQG, AdaptiveLQR, FiniteHorizonLQR, OpenLoop
 from drillctl.core.contract import NotDesignedError
 from drillctl.core.lqr import augmented_gain, dlqr, finite_horizon_lqr
 from drillctl.core.simulate import NoiseSpec, design_for, simulate
-
-from conftest import Q_DEFAULT, R_DEFAULT, make_problem, rel_err
 
 
 @pytest.fixture(scope="module")
@@ -82,7 +81,8 @@ def test_lqg_gain_solves_the_filter_riccati_equation(design_single, reading):
 
 def test_lqg_readings_differ_and_validate(design_single):
     a, b = LQG("a", reading="printed"), LQG("b", reading="textbook")
-    a.reset(design_single); b.reset(design_single)
+    a.reset(design_single)
+    b.reset(design_single)
     assert rel_err(a.L, b.L) > 1e-2
     with pytest.raises(ValueError):
         LQG("x", reading="other")
@@ -139,7 +139,7 @@ def test_saturation(design_single, make):
     c = make()
     c.reset(design_single)
     rng = np.random.default_rng(1)
-    for k in range(60):
+    for _ in range(60):
         eps = rng.normal(scale=50.0, size=9)
         u = c.step(eps, rng.normal(scale=500.0, size=1), rng.choice([-500.0, 66.0, 500.0]))
         assert abs(u) <= design_single.u_max
@@ -179,9 +179,10 @@ def test_adaptive_edge_of_validation(design_single):
 def test_warmup_lqr_equals_finite_horizon_lqr(design_single, horizon):
     ad = AdaptiveLQR("ad", N_min=40, horizon=horizon, warmup="lqr")
     fh = FiniteHorizonLQR("lqr", horizon=horizon)
-    ad.reset(design_single); fh.reset(design_single)
+    ad.reset(design_single)
+    fh.reset(design_single)
     rng = np.random.default_rng(2)
-    for k in range(39):                          # samples 1..39 < N_min
+    for _ in range(39):                          # samples 1..39 < N_min
         eps = rng.normal(scale=0.05, size=9)
         f = rng.normal(scale=30.0, size=1)
         assert ad.step(eps, f, 66.0) == pytest.approx(fh.step(eps, f, 66.0), rel=1e-13, abs=1e-12)
@@ -192,8 +193,10 @@ def test_warmup_open_loop_and_hold(design_single):
     A_d, B_d, D_d = design_single.disc.A_d, design_single.disc.B_d, design_single.disc.D_d
     S = int(round(1.5 / design_single.Ts))
     K_hold = augmented_gain(A_d, B_d, D_d, Q_DEFAULT, R_DEFAULT, [np.eye(1)], S).ravel()  # G = [[1]]
-    ol = AdaptiveLQR("ol", warmup="open_loop"); ol.reset(design_single)
-    hold = AdaptiveLQR("hold", warmup="hold"); hold.reset(design_single)
+    ol = AdaptiveLQR("ol", warmup="open_loop")
+    ol.reset(design_single)
+    hold = AdaptiveLQR("hold", warmup="hold")
+    hold.reset(design_single)
     rng = np.random.default_rng(3)
     for _ in range(10):
         eps, f = rng.normal(scale=0.05, size=9), rng.normal(scale=30.0, size=1)
@@ -285,8 +288,9 @@ def test_noise_statistics():
 
 def test_trace_bookkeeping(single_friction_traces):
     """ε = x − x_d(t); f = T_F(φ̇_3) − T_F(ω_d); Eu = Σ u² Ts / R_DC; ε(0) = −x_d(0)."""
-    from drillctl.core.plant import Plant, reference
     from conftest import TABLE2
+
+    from drillctl.core.plant import Plant, reference
 
     tr = single_friction_traces["lqg"]
     ref = reference(Plant(), 10.0, (TABLE2,), (3,))

@@ -6,8 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from drillctl.core.metrics import (STUCK_SPEED, peak_current, stick_slip_severity, summary_metrics,
-                                   time_stuck)
+from drillctl.core.metrics import STUCK_SPEED, peak_current, stick_slip_severity, summary_metrics, time_stuck
 from drillctl.core.plant import Plant
 from drillctl.core.simulate import Trace
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import OMEGA_D, Q_DEFAULT, TABLE2, TABLE4_T1, TABLE4_T2, TS, make_problem, rel_err
 
 from drillctl.controllers import AdaptiveLQR
 from drillctl.core import kernels
@@ -13,9 +14,6 @@ from drillctl.core.ar import fit_ar, spectral_radius
 from drillctl.core.integrator import HybridIntegrator
 from drillctl.core.plant import reference
 from drillctl.core.simulate import design_for, simulate
-
-from conftest import OMEGA_D, Q_DEFAULT, TABLE2, TABLE4_T1, TABLE4_T2, TS, make_problem, rel_err
-
 
 # ---- random windows -----------------------------------------------------------------------
 

@@ -22,9 +22,20 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
-
-from faultlib import (TIMEOUT, Cli, disk_full, kill_session, leftover_processes, leftovers, numbers,
-                      run_cli, run_problems, same_numbers, snapshot, sweep_point_problems)
+from faultlib import (
+    TIMEOUT,
+    Cli,
+    disk_full,
+    kill_session,
+    leftover_processes,
+    leftovers,
+    numbers,
+    run_cli,
+    run_problems,
+    same_numbers,
+    snapshot,
+    sweep_point_problems,
+)
 from test_sweep import _start_sweep_and_wait_for_a_point
 
 ROOT = Path(__file__).resolve().parents[1]

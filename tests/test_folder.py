@@ -11,9 +11,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from drillctl.run import interrupts
 from drillctl.errors import InputError
 from drillctl.io.folder import FolderLock, RunFolder
+from drillctl.run import interrupts
 
 
 def _fill(d: Path, text: str) -> None:

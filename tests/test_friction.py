@@ -5,10 +5,9 @@ import math
 
 import numpy as np
 import pytest
+from conftest import ALL_LAWS, TABLE2, TABLE3_STAGE1, TABLE3_STAGE2
 
 from drillctl.core.friction import SLIP_NEG, SLIP_POS, STICK, FrictionLaw, FrictionSchedule
-
-from conftest import ALL_LAWS, TABLE2, TABLE3_STAGE1, TABLE3_STAGE2
 
 LAWS = pytest.mark.parametrize("law", list(ALL_LAWS.values()), ids=list(ALL_LAWS))
 

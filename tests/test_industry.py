@@ -10,8 +10,13 @@ import pytest
 from scipy import signal
 
 from drillctl.controllers import PISpeed, TorqueFeedback
-from drillctl.controllers.industry import (AARSNES_SHOR_BANDWIDTH, AARSNES_SHOR_KI_OVER_KP, impedance,
-                                           pi_gains, stick_slip_frequency)
+from drillctl.controllers.industry import (
+    AARSNES_SHOR_BANDWIDTH,
+    AARSNES_SHOR_KI_OVER_KP,
+    impedance,
+    pi_gains,
+    stick_slip_frequency,
+)
 from drillctl.core.friction import FrictionLaw, FrictionSchedule
 from drillctl.core.plant import Plant
 from drillctl.core.simulate import Problem, design_for, simulate

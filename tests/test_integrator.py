@@ -4,17 +4,26 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import (
+    OMEGA_D,
+    Q_DEFAULT,
+    TABLE2,
+    TABLE3_STAGE1,
+    TABLE3_STAGE2,
+    TABLE4_T1,
+    TABLE4_T2,
+    TS,
+    make_problem,
+    rel_err,
+)
 from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
 from drillctl.controllers import AdaptiveLQR
 from drillctl.core.friction import STICK, FrictionLaw
 from drillctl.core.integrator import HybridIntegrator
-from drillctl.core.plant import Plant, reference
+from drillctl.core.plant import reference
 from drillctl.core.simulate import simulate
-
-from conftest import (OMEGA_D, Q_DEFAULT, TABLE2, TABLE3_STAGE1, TABLE3_STAGE2, TABLE4_T1, TABLE4_T2, TS,
-                      make_problem, rel_err)
 
 T_END = 0.3
 N_SAMPLES = int(round(T_END / TS))

@@ -237,7 +237,8 @@ def test_converged_on_synthetic_traces() -> None:
 def test_summary_last_body_name_follows_chain() -> None:
     plant = Plant(inertias=(1.0, 1.0, 1.0), stiffness=(1.0, 1.0), damping=(1.0, 1.0))
     t = np.arange(4) * 0.1
-    eps = np.zeros((4, 7)); eps[:, 2] = [0.0, 1.0, -0.5, 0.2]
+    eps = np.zeros((4, 7))
+    eps[:, 2] = [0.0, 1.0, -0.5, 0.2]
     m = summary_metrics(synthetic(t, eps), plant)
     assert "p2p_body2" in m and "p2p_body3" not in m and m["p2p_body2"] == 1.5
 

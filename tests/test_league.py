@@ -10,8 +10,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from drillctl.league.table import (BUILTIN_KINDS, LEAGUE_BEGIN, LEAGUE_END, METRICS, SHIPPED, render_league,
-                             run_league)
+from drillctl.league.table import BUILTIN_KINDS, LEAGUE_BEGIN, LEAGUE_END, METRICS, SHIPPED, render_league, run_league
 from drillctl.run.scenario import run_scenario
 from drillctl.scenario import load_scenario
 

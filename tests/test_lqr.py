@@ -3,12 +3,19 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import Q_DEFAULT, R_DEFAULT, random_roots, rel_err, theta_from_roots
 from scipy.linalg import solve_discrete_are
 
-from drillctl.core.lqr import (MAX_HORIZON_STEPS, StructuredGain, augmented_gain, companion, dlqr,
-                               finite_horizon_lqr, forecast, horizon_steps)
-
-from conftest import Q_DEFAULT, R_DEFAULT, random_roots, rel_err, theta_from_roots
+from drillctl.core.lqr import (
+    MAX_HORIZON_STEPS,
+    StructuredGain,
+    augmented_gain,
+    companion,
+    dlqr,
+    finite_horizon_lqr,
+    forecast,
+    horizon_steps,
+)
 
 
 def companion_by_hand(theta) -> np.ndarray:

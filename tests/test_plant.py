@@ -3,11 +3,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import OMEGA_D, TABLE2, TABLE4_T1, TABLE4_T2, TS
 from scipy.signal import cont2discrete
 
 from drillctl.core.plant import Plant, discretise, reference
-
-from conftest import OMEGA_D, TABLE2, TABLE4_T1, TABLE4_T2, TS
 
 
 def random_plant(rng: np.random.Generator, n_bodies: int) -> Plant:
@@ -34,8 +33,10 @@ def test_matrices_structure(plant):
     assert A[8, 8] == pytest.approx(-plant.R_DC / plant.L, rel=1e-15)
     np.testing.assert_array_equal(A[:4, 4:8], np.eye(4))
     # (8), (9)
-    expect_B = np.zeros(9); expect_B[8] = plant.K_e / plant.L
-    expect_D = np.zeros(9); expect_D[7] = -1.0 / I[3]
+    expect_B = np.zeros(9)
+    expect_B[8] = plant.K_e / plant.L
+    expect_D = np.zeros(9)
+    expect_D[7] = -1.0 / I[3]
     np.testing.assert_allclose(B[:, 0], expect_B, rtol=1e-15)
     np.testing.assert_allclose(D[:, 0], expect_D, rtol=1e-15)
     # (49): one column per friction body
@@ -51,7 +52,8 @@ def test_rigid_mode(n_bodies):
     ones = np.ones(n_bodies)
     np.testing.assert_allclose(K @ ones, 0.0, atol=1e-12)      # springs do not resist a rigid rotation
     np.testing.assert_allclose(C @ ones, 0.0, atol=1e-12)
-    np.testing.assert_allclose(K, K.T); np.testing.assert_allclose(C, C.T)
+    np.testing.assert_allclose(K, K.T)
+    np.testing.assert_allclose(C, C.T)
     assert np.all(np.linalg.eigvalsh(K)[1:] > 0)                # only one rigid mode
     A, _, _ = p.matrices((n_bodies - 1,))
     x_rigid = np.concatenate([ones, np.zeros(n_bodies + 1)])

@@ -9,9 +9,9 @@ from scipy.linalg import eigh
 
 from drillctl.core.plant import Plant
 from drillctl.core.refined import refine
+from drillctl.errors import ScenarioError
 from drillctl.run.scenario import run_controller
 from drillctl.scenario import load_scenario
-from drillctl.errors import ScenarioError
 
 Q9 = np.diag([1.0] * 8 + [0.0])
 

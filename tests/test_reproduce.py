@@ -14,6 +14,7 @@ from pathlib import Path
 
 import pytest
 
+from drillctl.errors import InputError
 from drillctl.paper.claims import ClaimResult, _deviation, compare_reference, write_reference
 from drillctl.paper.criteria import check_expr, evaluate, verdict
 from drillctl.paper.table import load_table
@@ -65,7 +66,7 @@ def test_a_claims_criterion_is_data_and_only_arithmetic():
     assert verdict("k == n", "k > 0", {"k": 1.0, "n": 3.0}) == "partly"
     assert verdict("k == n", "k > 0", {"k": 0.0, "n": 3.0}) == "no"
     for bad in ("__import__('os')", "x.real > 0", "[1][0]", "'a' < 'b'", "open(1)"):
-        with pytest.raises(Exception):
+        with pytest.raises(InputError):
             check_expr(bad, "test")
 
 

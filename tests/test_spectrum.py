@@ -3,7 +3,6 @@ independent references (closed forms, the exact solution of the linear plant wit
 input, and the LQG closed loop's frequency response)."""
 from __future__ import annotations
 
-import math
 import textwrap
 
 import numpy as np

@@ -3,7 +3,6 @@ failure recording, and the Fig 19b AR prediction study."""
 from __future__ import annotations
 
 import json
-import math
 import os
 import signal
 import subprocess
@@ -16,6 +15,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from faultlib import default_signals
 from typer.testing import CliRunner
 
 import drillctl.run.scenario as runner_mod
@@ -23,9 +23,7 @@ import drillctl.sweep.point as point_mod
 from drillctl.cli import app
 from drillctl.studies.ar_prediction import forecast_window
 from drillctl.studies.expr import Expr, ExprError
-from drillctl.sweep import RangeSpec, SweepError, load_study, plan_sweep, point_seed, run_sweep
-
-from faultlib import default_signals
+from drillctl.sweep import RangeSpec, load_study, plan_sweep, point_seed, run_sweep
 
 ROOT = Path(__file__).resolve().parents[1]
 BASE = ROOT / "scenarios" / "single_friction.yaml"

@@ -12,10 +12,10 @@ import pandas as pd
 import pytest
 import yaml
 
-from drillctl.league.checker import RULES, assert_controller, check_controller
 from drillctl.controllers.user import RESERVED_INFO
 from drillctl.core.simulate import simulate
 from drillctl.io import traces as traces_mod
+from drillctl.league.checker import RULES, assert_controller, check_controller
 from drillctl.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]

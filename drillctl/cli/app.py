@@ -10,10 +10,12 @@ from typing import List, Optional
 import typer
 
 from .. import __version__
-from ..run import interrupts
-from ..io.atomic import write_text_atomic
 from ..errors import InputError
+from ..io.atomic import write_text_atomic
+from ..run import interrupts
+from .controllers import register as register_controller_commands
 from .exits import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED
+from .reproduce import reproduce
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False, rich_markup_mode=None,
                   help="Simulate a DC-motor-driven drill string under adaptive LQR and LQG control "
@@ -36,7 +38,7 @@ def _version(value: bool):
 
 
 @app.callback()
-def main(version: bool = typer.Option(False, "--version", callback=_version, is_eager=True,
+def _root(version: bool = typer.Option(False, "--version", callback=_version, is_eager=True,
                                       help="Print the version and exit.")):
     pass
 
@@ -455,13 +457,8 @@ def _ar_prediction(study, out_dir: Path, dry_run: bool, plots: bool, quiet: bool
 
 
 # drillctl reproduce, check-controller and league: their own modules of this package
-from .reproduce import reproduce as _reproduce  # noqa: E402  (imports typer only)
-
-app.command(name="reproduce")(_reproduce)
-
-from .controllers import register as _register_more   # check-controller, league
-
-_register_more(app)
+app.command(name="reproduce")(reproduce)
+register_controller_commands(app)
 
 
 def main() -> None:

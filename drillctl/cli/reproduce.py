@@ -33,9 +33,9 @@ def reproduce(quick: bool = typer.Option(False, "--quick", help="Coarser sweep g
     every verdict and number is as in results/reference/ (within each claim's tolerance), 1 when one
     differs (named) or a study was refused, 2 for bad input, 130 when interrupted.
     """
-    from ..run import interrupts
     from ..errors import InputError
     from ..paper.pipeline import reproduce as run_all
+    from ..run import interrupts
 
     interrupts.install()
     try:

@@ -123,7 +123,7 @@ class AdaptiveLQR(Controller):
                 u_eps -= float(self._beta_sum @ f)              # f̂(i+j) = f_i for all j
         elif self.path == "fast":
             # (37)-(40) and (34) for every disturbance in one compiled call: −K_f F = −Σ β_j f̂(i+j)
-            from ..core.kernels import ar_forecast_term     # numba, on first use (not with the core)
+            from ..core.kernels import ar_forecast_term  # numba, on first use (not with the core)
 
             u_eps -= ar_forecast_term(buf, l, self.n, self.cond_max, self.rho_max, self._beta,
                                     info["ar_order"], info["ar_theta"], info["ar_cond"])

@@ -68,7 +68,7 @@ class LQG(Controller):
         else:
             Qn, Rn = self.V * D @ D.T, self.W * np.eye(nx)
         K, _ = dlqr(A, B, design.Q, design.R)                           # (42)
-        from scipy.linalg import solve_discrete_are   # on first use: ~0.2 s to import
+        from scipy.linalg import solve_discrete_are  # on first use: ~0.2 s to import
 
         Sigma = solve_discrete_are(A.T, C.T, Qn, Rn)                     # (43)
         self.L = Sigma @ C.T @ np.linalg.inv(Rn + C @ Sigma @ C.T)       # (42) S_LQG

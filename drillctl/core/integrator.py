@@ -29,12 +29,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import lru_cache
 
 import numpy as np
 
-from .kernel_codes import DONE
 from .friction import DRIVEN, SLIP_NEG, SLIP_POS, STICK, FrictionLaw, Sinusoid
+from .kernel_codes import DONE
 from .plant import Plant, expm
 from .stages import StageTable
 
@@ -226,7 +225,7 @@ class HybridIntegrator:
                 self._kcache.clear()
             self._kcache[key] = args
         E_half, E_full, modes_arr, law_par = args
-        from .kernels import advance_smooth     # numba, imported on first use (not with the core)
+        from .kernels import advance_smooth  # numba, imported on first use (not with the core)
 
         return advance_smooth(x, t, end, h, E_half, E_full, self.vel_idx, modes_arr, law_par,
                                     float(u), noise, np.asarray(xd0, dtype=float),
@@ -296,7 +295,7 @@ class HybridIntegrator:
     def _substep(self, x, t, h, modes, laws, w_const):
         """One collocation sub-step from time ``t``; returns x(h), x(h/2), the input
         coefficients and the first node that left its mode's region (or None)."""
-        nx, p, m = self.nx, self.p, self.m
+        nx, p = self.nx, self.p
         E_half, E_full = self._propagators(modes, laws, h)
         u, noise = w_const[:1], w_const[1:]
         om0 = x[self.vel_idx]

@@ -96,7 +96,7 @@ def _jacobi_svd(R, V):
     for i in range(n):
         for j in range(n):
             V[i, j] = 1.0 if i == j else 0.0
-    for sweep in range(60):
+    for _ in range(60):
         rotated = False
         for p in range(n - 1):
             for q in range(p + 1, n):

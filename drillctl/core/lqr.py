@@ -92,7 +92,7 @@ def dlqr(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray):
     (1.618034, 0.618034)
     """
     R = np.atleast_2d(R)
-    from scipy.linalg import solve_discrete_are   # on first use: ~0.2 s to import
+    from scipy.linalg import solve_discrete_are  # on first use: ~0.2 s to import
 
     P = solve_discrete_are(A, B, Q, R)
     K = np.linalg.solve(R + B.T @ P @ B, B.T @ P @ A)

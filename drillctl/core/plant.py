@@ -126,8 +126,14 @@ class Plant:
         C = np.zeros((n, n))
         for j, (k, c) in enumerate(zip(self.stiffness, self.damping)):
             a, b = j, j + 1
-            K[a, a] += k; K[b, b] += k; K[a, b] -= k; K[b, a] -= k
-            C[a, a] += c; C[b, b] += c; C[a, b] -= c; C[b, a] -= c
+            K[a, a] += k
+            K[b, b] += k
+            K[a, b] -= k
+            K[b, a] -= k
+            C[a, a] += c
+            C[b, b] += c
+            C[a, b] -= c
+            C[b, a] -= c
         return M, C, K
 
     def matrices(self, friction_bodies: tuple[int, ...] = (3,)) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

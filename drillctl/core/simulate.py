@@ -191,8 +191,12 @@ class _Recorder:
 
     def __init__(self, K: int, Ts: float, nx: int, m: int, info_fields: dict[str, tuple[int, ...]]):
         self.t = np.arange(K + 1) * Ts
-        self.x = np.zeros((K + 1, nx)); self.eps = np.zeros((K + 1, nx)); self.u = np.zeros(K + 1)
-        self.f = np.zeros((K + 1, m)); self.Jx = np.zeros(K + 1); self.Eu = np.zeros(K + 1)
+        self.x = np.zeros((K + 1, nx))
+        self.eps = np.zeros((K + 1, nx))
+        self.u = np.zeros(K + 1)
+        self.f = np.zeros((K + 1, m))
+        self.Jx = np.zeros(K + 1)
+        self.Eu = np.zeros(K + 1)
         self.ctrl_ns = np.zeros(K + 1, dtype=np.int64)
         self.modes = np.zeros((K + 1, m), dtype=np.int8)
         self.info = {k: np.zeros((K + 1,) + shp) for k, shp in info_fields.items()}

@@ -16,7 +16,7 @@ from matplotlib.figure import Figure
 
 from ..core.plant import Plant
 from ..core.simulate import Trace
-from .common import DPI, save_png, short_title
+from .common import save_png, short_title
 
 __all__ = ["plot_run", "plot_one", "FIGURES"]
 

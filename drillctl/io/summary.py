@@ -8,9 +8,7 @@ from __future__ import annotations
 import math
 import os
 from pathlib import Path
-from typing import Mapping
-
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Mapping
 
 from ..core.metrics import summary_metrics
 from ..core.plant import Plant

@@ -8,9 +8,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .markdown import Row, render_markdown
 from .claims import judge
 from .execute import StudyState, file_kind, look_study
+from .markdown import Row, render_markdown
 from .table import StudyEntry, Table
 
 __all__ = ["BEGIN", "END", "SWEEP_BEGIN", "SWEEP_END", "load_states", "is_run", "table_rows", "unvouched",

@@ -10,9 +10,9 @@ import html
 from pathlib import Path
 
 from ..io.atomic import write_text_atomic
-from .markdown import _cell
 from .claims import ClaimResult
 from .execute import StudyState
+from .markdown import _cell
 from .table import FigureEntry
 
 __all__ = ["FigureRow", "write_reports"]

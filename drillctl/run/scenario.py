@@ -16,10 +16,10 @@ from typing import TYPE_CHECKING, Any, Callable
 import numpy as np
 
 from .. import __version__
-from . import interrupts
 from ..core.contract import Controller
 from ..core.simulate import Problem, Trace, simulate
 from ..errors import InputError
+from . import interrupts
 from .progress import progress_bar
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -150,7 +150,7 @@ def simulate_all(name: str, problem: Problem, controllers: list[Controller],
         for ctrl in controllers:
             bar.set_description(f"{name}: {ctrl.name}")
             start = bar.n
-            traces[ctrl.name] = run_controller(problem, ctrl, progress=lambda k: bar.update(start + k - bar.n))
+            traces[ctrl.name] = run_controller(problem, ctrl, progress=lambda k, start=start: bar.update(start + k - bar.n))
             bar.update(start + K - bar.n)
     finally:
         bar.close()
@@ -200,10 +200,10 @@ def _run_into(staging: Path, scn: Scenario, problem: Problem, controllers: list[
     """Simulate and write every file of the run into ``staging``; returns (file names but
     run.json, summary rows, traces)."""
     from ..io.atomic import write_json_atomic
+    from ..io.provenance import record
     from ..io.rows import write_csv
     from ..io.summary import summary_rows
     from ..io.traces import write_traces
-    from ..io.provenance import record
 
     traces = simulate_all(scn.name, problem, controllers, progress)
     attrs = root_attrs(scn)

@@ -21,11 +21,12 @@ from ..controllers import LQG, AdaptiveLQR, Controller, FiniteHorizonLQR, OpenLo
 from ..controllers.adaptive import WARMUPS, check_window
 from ..controllers.lqg import READINGS
 from ..core.friction import FrictionLaw, FrictionSchedule, Sinusoid, bad_stage_start
-from ..core.plant import Plant, bad_friction_body
-from ..core.refined import INTERIOR_Q, MAX_ELEMENTS, READINGS as REFINE_READINGS, Refinement, refine
 from ..core.integrator import check_substeps
 from ..core.lqr import horizon_steps
 from ..core.metrics import numeric_metric_names
+from ..core.plant import Plant, bad_friction_body
+from ..core.refined import INTERIOR_Q, MAX_ELEMENTS, Refinement, refine
+from ..core.refined import READINGS as REFINE_READINGS
 from ..core.simulate import NOISE_DISTRIBUTIONS, NoiseSpec, Problem, check_run_size
 from .extra_controllers import PISpeedSpec, PythonSpec, TorqueFeedbackSpec
 from .yamlfile import FILE_NAME, StrictModel

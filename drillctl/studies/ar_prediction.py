@@ -23,15 +23,15 @@ from typing import TYPE_CHECKING, Annotated, Any, Literal
 import numpy as np
 from pydantic import Field, model_validator
 
-from ..run import interrupts
-from ..io.atomic import write_json_atomic
 from ..core.ar import fit_ar
 from ..core.lqr import forecast
 from ..core.metrics import EDGE
 from ..core.simulate import Trace
 from ..errors import SweepError
+from ..io.atomic import write_json_atomic
 from ..io.folder import RunFolder
 from ..io.provenance import record
+from ..run import interrupts
 from ..run.scenario import root_attrs, run_controller
 from ..scenario.yamlfile import FILE_NAME, IDENTIFIER, StrictModel
 

@@ -12,8 +12,8 @@ import threading
 from pathlib import Path
 from typing import Callable
 
-from ..run import interrupts
 from ..errors import SweepError
+from ..run import interrupts
 from .point import PointRecord, PointTask, compute_point, remove_partial, run_point, write_point
 
 __all__ = ["ENGINES", "OnDone", "DaskEngine", "run_engine", "cpu_count", "start_methods", "PRELOAD"]

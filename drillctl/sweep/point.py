@@ -15,8 +15,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, Iterable
 
 from .. import __version__
-from ..io.atomic import write_json_atomic
 from ..core.simulate import Problem, Trace
+from ..io.atomic import write_json_atomic
 from ..io.provenance import code_fingerprint, code_version
 from ..run.scenario import root_attrs, run_controller
 from ..scenario import Scenario, parse_scenario

@@ -15,11 +15,11 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from .. import __version__
-from ..run import interrupts
-from ..io.atomic import write_json_atomic
 from ..errors import SweepError
-from ..io.rows import Rows
+from ..io.atomic import write_json_atomic
 from ..io.folder import FolderLock, check_writable_folder
+from ..io.rows import Rows
+from ..run import interrupts
 from ..run.progress import progress_bar
 from .engines import ENGINES, DaskEngine, cpu_count, run_engine
 from .plan import SweepPlan
