@@ -23,6 +23,7 @@ run: $(STAMP)  ## install drillctl alone and run the main job on a shipped scena
 	$(BIN)/drillctl run scenarios/step_friction.yaml --force
 
 test: $(DEV)   ## the default test run (about four minutes on 2 cores)
+	$(BIN)/ruff check drillctl tests benchmarks scripts examples
 	$(BIN)/python -m pytest -q
 
 test-slow: $(DEV)  ## the long checks marked slow (stability, faults)

@@ -18,7 +18,8 @@ def _head(res: dict, row, paper_call_us: float) -> None:
             f"<= 20 µs, >= 100x: {status(c['fast_us'] <= 20 and c['ratio_augmented_over_fast'] >= 100)}"
             f"  (paper: {paper_call_us:.0f} µs)")
         row("  vs numpy structured path [µs/call]", f"{c['fast_us']:.1f}", f"{c['structured_us']:.1f} str",
-            f"{c['ratio_structured_over_fast']:.1f}x", f"max |Δu|/max(1,|u|) = {c['max_rel_du_fast_vs_structured']:.1e}")
+            f"{c['ratio_structured_over_fast']:.1f}x",
+            f"max |Δu|/max(1,|u|) = {c['max_rel_du_fast_vs_structured']:.1e}")
     i = res.get("integrator")
     if i:
         row("plant integration [µs/sample interval]", f"{i['fast_us']:.1f}", f"{i['python_us']:.1f} py",

@@ -2,9 +2,10 @@
 trained on drillctl's plant (``pip install 'drillctl[gym]'``).
 
 One episode is one run of the scenario, one ``step`` one sampling interval of the one closed
-loop :class:`drillctl.core.simulate.ClosedLoop` that :func:`~drillctl.core.simulate.simulate` drives: at t_k the observation holds the measured error ε_k
-[rad, rad/s, N m], the measured disturbance f_k of each friction [N m] and the operating-point
-voltage u_d [V]; the action is the voltage u_k [V] (clipped to ±u_max), held over [t_k, t_k+1);
+loop :class:`drillctl.core.simulate.ClosedLoop` that :func:`~drillctl.core.simulate.simulate`
+drives: at t_k the observation holds the measured error ε_k [rad, rad/s, N m], the measured
+disturbance f_k of each friction [N m] and the operating-point voltage u_d [V]; the action is
+the voltage u_k [V] (clipped to ±u_max), held over [t_k, t_k+1);
 the reward is −∫ εᵀQε dt over the interval, so the return of an episode is −Jx(T) (44). The
 episode is truncated at T and terminated when the run diverges (as ``simulate`` stops it).
 ``reset(seed=s)`` reseeds the friction noise (default: the scenario's ``noise.seed``); with the

@@ -656,8 +656,8 @@ def fill_blocks(text: str, blocks: dict[str, str], source: str) -> str:
         begin, end = f"<!-- {name}:begin -->", f"<!-- {name}:end -->"
         if begin not in text or end not in text:
             raise SystemExit(f"gen_docs: {source} has no {begin} … {end} block")
-        text = re.sub(re.escape(begin) + ".*?" + re.escape(end), lambda _, begin=begin, body=body, end=end: f"{begin}\n{body}{end}", text,
-                      flags=re.S)
+        text = re.sub(re.escape(begin) + ".*?" + re.escape(end),
+                      lambda _, begin=begin, body=body, end=end: f"{begin}\n{body}{end}", text, flags=re.S)
     return text
 
 
@@ -685,7 +685,8 @@ def main(argv: list[str] | None = None) -> int:
         if not args.check:
             path.write_text(text)
     verb = "differ from the code (run make docs)" if args.check else "rewritten"
-    print(f"{', '.join(stale)}: {verb}" if stale else "docs: up to date", file=sys.stderr if stale and args.check else sys.stdout)
+    print(f"{', '.join(stale)}: {verb}" if stale else "docs: up to date",
+          file=sys.stderr if stale and args.check else sys.stdout)
     return 1 if stale and args.check else 0
 
 

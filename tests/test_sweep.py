@@ -343,8 +343,8 @@ def test_killed_sweep_resumes_without_recomputing(tmp_path):
 
 
 def test_ctrl_c_with_two_workers_exits_130_and_resumes(tmp_path):
-    # --jobs 2: two workers started by the fork server compute and write points; Ctrl-C (SIGINT to the process group, as a
-    # terminal sends it) stops them, keeps what is finished and leaves no half-written file
+    # --jobs 2: two workers started by the fork server compute and write points; Ctrl-C (SIGINT to the process group,
+    # as a terminal sends it) stops them, keeps what is finished and leaves no half-written file
     Ns = [40, 50, 60, 70, 80, 90, 100, 110]
     body = {"name": "ctrlc", "seed": 6, "controllers": ["adaptive"], "set": {"duration": 3.0},
             "grid": [{"name": "N", "path": "controllers.adaptive.N", "values": Ns}]}

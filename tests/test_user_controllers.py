@@ -122,7 +122,9 @@ def test_validate_names_the_key_of_a_class_that_cannot_be_imported(tmp_path):
 
 def test_the_scenario_round_trips_the_class_key():
     """The stored scenario (traces.h5's scenario_yaml) writes ``class:``, not the field's name."""
-    scn = load_scenario(BASE, ["paper={}", "controllers.lqg={name: mine, kind: python, class: 'examples.pi_antiwindup:PIAntiWindup'}"])
+    scn = load_scenario(BASE, ["paper={}",
+                               "controllers.lqg={name: mine, kind: python, "
+                               "class: 'examples.pi_antiwindup:PIAntiWindup'}"])
     text = scn.to_yaml()
     assert "class: examples.pi_antiwindup:PIAntiWindup" in text and "class_" not in text
     assert load_scenario(BASE).model_validate(yaml.safe_load(text)).to_yaml() == text
@@ -133,7 +135,8 @@ def test_user_wrapper_gives_the_same_run_as_the_class_itself():
     from examples.pi_antiwindup import PIAntiWindup
 
     scn = load_scenario(BASE, ["duration=1.0", "paper={}",
-                               "controllers.lqg={name: mine, kind: python, class: 'examples.pi_antiwindup:PIAntiWindup'}"])
+                               "controllers.lqg={name: mine, kind: python, "
+                               "class: 'examples.pi_antiwindup:PIAntiWindup'}"])
     problem = scn.to_problem()
     wrapped = simulate(problem, scn.build_controllers()[1])
     direct = simulate(problem, PIAntiWindup("mine"))

@@ -146,15 +146,18 @@ def _validate_study(path: Path, set_: List[str]) -> str:
 
 @app.command()
 def report(results: Path = typer.Option(Path("results"), "--results", metavar="DIR",
-                                        help="Folder holding the runs of the scenario studies, DIR/<study>/ (make paper)."),
+                                        help="Folder holding the runs of the scenario studies, "
+                                             "DIR/<study>/ (make paper)."),
            readme: Optional[Path] = typer.Option(None, "--readme", metavar="FILE",
-                                                 help="Rewrite the paper-table (and sweep-table) block of this README."),
+                                                 help="Rewrite the paper-table (and sweep-table) block "
+                                                      "of this README."),
            out: Optional[Path] = typer.Option(None, "--out", metavar="FILE",
                                               help="Write the 4.1-4.4 table here (default: RESULTS/paper_table.md)."),
            choices: bool = typer.Option(False, "--choices",
                                         help="Also rerun the choices the paper leaves open (about a minute) "
                                              "and tabulate how they move Jx."),
-           scenarios: Path = typer.Option(Path("scenarios"), "--scenarios", metavar="DIR", help="Folder of the shipped scenarios."),
+           scenarios: Path = typer.Option(Path("scenarios"), "--scenarios", metavar="DIR",
+                                          help="Folder of the shipped scenarios."),
            sweeps: Path = typer.Option(Path("results/sweeps"), "--sweeps", metavar="DIR",
                                        help="Folder holding the sweeps and studies, DIR/<study>/ (make sweeps)."),
            sweep_table: Optional[bool] = typer.Option(
@@ -237,7 +240,8 @@ def _sweep_report(claims, states, sweeps: Path, readme: Optional[Path], nothing_
 
 
 @app.command()
-def compare(runs: List[Path] = typer.Argument(..., metavar="DIR...", help="Result folders written by `drillctl run` (each with traces.h5)."),
+def compare(runs: List[Path] = typer.Argument(..., metavar="DIR...",
+                                              help="Result folders written by `drillctl run` (each with traces.h5)."),
             out: Path = typer.Option(..., "--out", "-o", metavar="DIR", help="Folder for the figures."),
             controller: List[str] = typer.Option([], "--controller", "-c", metavar="NAME",
                                                  help="Only these controllers (by name). Repeatable."),
@@ -331,7 +335,8 @@ def schema():
 
 
 @app.command()
-def sweep(file: Path = typer.Argument(..., metavar="FILE", help="Sweep YAML file (kind: sweep, ar_prediction or spectrum)."),
+def sweep(file: Path = typer.Argument(..., metavar="FILE",
+                                      help="Sweep YAML file (kind: sweep, ar_prediction or spectrum)."),
           out: Optional[Path] = typer.Option(None, "--out", "-o", metavar="DIR",
                                              help="Output folder [default: results/sweeps/<sweep name>]."),
           jobs: Optional[int] = typer.Option(None, "--jobs", "-j", min=1, metavar="N",

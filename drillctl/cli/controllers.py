@@ -63,7 +63,8 @@ def _params(items: List[str]) -> dict:
 def check_controller(target: str = typer.Argument(..., metavar="CLASS",
                                                   help="package.module:ClassName (the current folder is on sys.path)."),
                      param: List[str] = typer.Option([], "--param", "-p", metavar="KEY=VALUE",
-                                                     help="Keyword argument of the class (VALUE read as YAML). Repeatable."),
+                                                     help="Keyword argument of the class (VALUE read as YAML). "
+                                                          "Repeatable."),
                      seed: int = typer.Option(0, "--seed", min=0, help="Seed of the generator of the test inputs.")):
     """Check a controller class against the contract: it builds, resets, returns one finite float
     within ±u_max, its info() matches info_fields, it leaves its inputs alone, is deterministic,
@@ -87,9 +88,11 @@ def check_controller(target: str = typer.Argument(..., metavar="CLASS",
 
 
 def league(scenarios: Optional[List[Path]] = typer.Argument(None, metavar="[SCENARIO...]",
-                                                            help="Scenario files [default: the five of Sections 4.1-4.4]."),
+                                                            help="Scenario files [default: the five of "
+                                                                 "Sections 4.1-4.4]."),
            controller: List[str] = typer.Option([], "--controller", "-c", metavar="CLASS",
-                                                help="Also run this user controller (package.module:ClassName). Repeatable."),
+                                                help="Also run this user controller (package.module:ClassName). "
+                                                     "Repeatable."),
            out: Path = typer.Option(Path("results/league"), "--out", "-o", metavar="DIR",
                                     help="Folder for league.csv, league.md and league.png."),
            readme: Optional[Path] = typer.Option(None, "--readme", metavar="FILE",

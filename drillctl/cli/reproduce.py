@@ -13,18 +13,23 @@ from .exits import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED
 __all__ = ["reproduce"]
 
 
-def reproduce(quick: bool = typer.Option(False, "--quick", help="Coarser sweep grids (claims.yaml quick:), a few minutes on 2 cores: the CI run."),
+def reproduce(quick: bool = typer.Option(False, "--quick",
+                                         help="Coarser sweep grids (claims.yaml quick:), a few minutes on 2 cores: "
+                                              "the CI run."),
               out: Optional[Path] = typer.Option(None, "--out", "-o", metavar="DIR",
-                                                 help="Folder [default: results/reproduction, results/reproduction-quick with --quick]."),
+                                                 help="Folder [default: results/reproduction, "
+                                                      "results/reproduction-quick with --quick]."),
               jobs: Optional[int] = typer.Option(None, "--jobs", "-j", min=1, metavar="N",
                                                  help="Parallel workers of the sweeps [default: all CPUs]."),
               engine: str = typer.Option("local", "--engine", metavar="local|dask", help="Engine of the sweeps."),
               study: List[str] = typer.Option([], "--study", metavar="ID",
-                                              help="Run only this study (the others are read if vouched for). Repeatable."),
+                                              help="Run only this study (the others are read if vouched for). "
+                                                   "Repeatable."),
               force: bool = typer.Option(False, "--force", "-f",
                                          help="Replace what a study folder holds that is not the shipped study."),
               update_reference: bool = typer.Option(False, "--update-reference",
-                                                    help="Write the expected values into results/reference/ instead of comparing.")):
+                                                    help="Write the expected values into results/reference/ "
+                                                         "instead of comparing.")):
     """Run every study of the paper (scenarios/paper/claims.yaml) and write REPORT.md and REPORT.html.
 
     Each study goes into <out>/<study>/ as drillctl run / sweep write it (reused when it holds the

@@ -73,7 +73,8 @@ _ATTR = {"mode": "modes"}
 #: diagnostics the controllers record (drillctl.controllers.AdaptiveLQR); others get generic dims
 _INFO: dict[str, _Meta] = {
     "ar_order": _Meta((TIME, FRICTION), "1",
-                      "order of the AR model used at t_k, after the cond(H) and rho(G) guards; 0 = no model yet, or no forecast beyond f_i"),
+                      "order of the AR model used at t_k, after the cond(H) and rho(G) guards; "
+                      "0 = no model yet, or no forecast beyond f_i"),
     "ar_theta": _Meta((TIME, FRICTION, AR_LAG), "1",
                       "AR weights theta (37), theta_j multiplies f_(i-j+1); zero beyond ar_order"),
     "ar_cond": _Meta((TIME, FRICTION), "1", "condition number of the Hankel matrix H (38); NaN = no fit"),

@@ -103,7 +103,8 @@ def compare_reference(path: Path, results: list[ClaimResult], table: Table) -> l
     try:
         ref = json.loads(Path(path).read_text())
     except FileNotFoundError:
-        return [f"no expected values at {path} (write them: drillctl reproduce{' --quick' if 'quick' in Path(path).name else ''} --update-reference)"]
+        return [f"no expected values at {path} (write them: drillctl reproduce"
+                f"{' --quick' if 'quick' in Path(path).name else ''} --update-reference)"]
     out = []
     for r in results:
         if r.verdict == "not run":

@@ -26,9 +26,11 @@ def friction_laws(fig: FigureEntry, runs: list[RunData], path: Path) -> Path:
     laws = []
     for j, fr in enumerate(problem.frictions):
         for k, (t0, law) in enumerate(zip(fr.t_starts, fr.laws)):
-            label = f"T{j + 1} (body {fr.body})" if len(problem.frictions) > 1 else f"T{k + 1}" if len(fr.laws) > 1 else "T_F"
+            label = (f"T{j + 1} (body {fr.body})" if len(problem.frictions) > 1
+                     else f"T{k + 1}" if len(fr.laws) > 1 else "T_F")
             laws.append((label + (f", t ≥ {t0:g} s" if len(fr.laws) > 1 else ""), law))
-    return plot_friction_laws(laws, problem.omega_d, path, f"Fig {fig.fig}: friction characteristics, {run.scenario.name}")
+    return plot_friction_laws(laws, problem.omega_d, path,
+                              f"Fig {fig.fig}: friction characteristics, {run.scenario.name}")
 
 
 def friction_torque(fig: FigureEntry, runs: list[RunData], path: Path) -> Path:

@@ -43,7 +43,8 @@ def _lead(quick: bool, reference: str, drift: list[str]) -> list[str]:
 
 
 def _study_rows(states: list[StudyState]) -> list[list[str]]:
-    return [[s.id, s.entry.section, f"`{s.entry.file}`", f"`{s.id}/`", s.status + (f"; failed runs: {s.failed}" if s.failed else "")]
+    return [[s.id, s.entry.section, f"`{s.entry.file}`", f"`{s.id}/`",
+             s.status + (f"; failed runs: {s.failed}" if s.failed else "")]
             for s in states]
 
 

@@ -1,6 +1,7 @@
 """The reproduction as data: ``scenarios/paper/claims.yaml`` — the studies ``drillctl
 reproduce`` runs, the paper's figures with their captions, and every number and claim of the
-paper with its criterion and tolerance (what the paper reports in Section 4). Read by :mod:`.report` and by the tests."""
+paper with its criterion and tolerance (what the paper reports in Section 4). Read by :mod:`.report` and
+by the tests."""
 from __future__ import annotations
 
 import ast

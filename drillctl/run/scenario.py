@@ -150,7 +150,8 @@ def simulate_all(name: str, problem: Problem, controllers: list[Controller],
         for ctrl in controllers:
             bar.set_description(f"{name}: {ctrl.name}")
             start = bar.n
-            traces[ctrl.name] = run_controller(problem, ctrl, progress=lambda k, start=start: bar.update(start + k - bar.n))
+            traces[ctrl.name] = run_controller(problem, ctrl,
+                                               progress=lambda k, start=start: bar.update(start + k - bar.n))
             bar.update(start + K - bar.n)
     finally:
         bar.close()

@@ -42,7 +42,8 @@ class TorqueFeedbackSpec(StrictModel):
     """Torque feedback (Z-Torque / impedance-matching type): the PI's speed set-point corrected by
     the filtered string torque at the top."""
 
-    kind: Literal["torque_feedback"] = Field(..., description="selects the torque-feedback (Z-Torque type) controller of drillctl/controllers/industry.py")
+    kind: Literal["torque_feedback"] = Field(..., description="selects the torque-feedback (Z-Torque type) "
+                                                              "controller of drillctl/controllers/industry.py")
     name: str = Field("torque_feedback", description="name of the run (HDF5 group, summary row)")
     alpha: NonNegFloat = Field(_TF["alpha"], description="fraction of the impedance match: "
                                "delta omega_ref = -alpha * filtered torque / zeta [-]")

@@ -31,8 +31,9 @@ from ..core.simulate import NOISE_DISTRIBUTIONS, NoiseSpec, Problem, check_run_s
 from .extra_controllers import PISpeedSpec, PythonSpec, TorqueFeedbackSpec
 from .yamlfile import FILE_NAME, StrictModel
 
-__all__ = ["Scenario", "PlantSpec", "FrictionSpec", "FrictionStageSpec", "SinusoidStageSpec", "STAGE_KINDS", "NoiseSpecModel", "CostSpec",
-           "IntegratorSpec", "AdaptiveSpec", "LQGSpec", "LQRSpec", "OpenLoopSpec", "ControllerSpec"]
+__all__ = ["Scenario", "PlantSpec", "FrictionSpec", "FrictionStageSpec", "SinusoidStageSpec", "STAGE_KINDS",
+           "NoiseSpecModel", "CostSpec", "IntegratorSpec", "AdaptiveSpec", "LQGSpec", "LQRSpec", "OpenLoopSpec",
+           "ControllerSpec"]
 
 _TABLE1 = Plant()
 #: seeds are stored as 64-bit integers (HDF5 attributes, CSV)

@@ -92,7 +92,8 @@ class SpectrumSpec(StrictModel):
     ratio: list[str] = Field(["lqg", "adaptive"], max_length=2,
                              description="ratio.csv and ratio.png: amplitude of the first / the second "
                                          "controller; [] for none")
-    figures: list[SpectrumFigure] = Field(default_factory=list, description="amplitude-vs-frequency figures, one per body named")
+    figures: list[SpectrumFigure] = Field(default_factory=list,
+                                          description="amplitude-vs-frequency figures, one per body named")
     seed: Annotated[int, Field(ge=0, le=MAX_SEED)] = Field(0, description="the points' noise seeds derive from it")
 
     @model_validator(mode="after")
