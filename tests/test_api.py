@@ -134,13 +134,23 @@ def test_the_in_memory_dataset_is_the_file_group(tmp_path):
     assert "ar_theta_1_2" in out.to_pandas("adaptive")
 
 
+#: every module of the numerical core with Examples sections (one per public function); numpy only
+CORE_DOCTESTED = ("drillctl.core.plant", "drillctl.core.friction", "drillctl.core.stages", "drillctl.core.ar",
+                  "drillctl.core.lqr", "drillctl.core.contract", "drillctl.core.simulate", "drillctl.core.metrics")
+
+
 def test_the_doctests_run():
-    """The Examples sections of the modules this API leans on (numpydoc, ``>>>``)."""
+    """The Examples sections of the core and of the modules this API leans on (numpydoc, ``>>>``)."""
     import doctest
     import importlib
 
-    pytest.importorskip("control")
-    pytest.importorskip("xarray")
-    for name in ("drillctl.core.plant", "drillctl.core.lqr", "drillctl.io.frames", "drillctl.api"):
+    def check(name):
         res = doctest.testmod(importlib.import_module(name))
         assert res.attempted > 0 and res.failed == 0, (name, res)
+
+    for name in CORE_DOCTESTED:
+        check(name)
+    pytest.importorskip("control")
+    pytest.importorskip("xarray")
+    for name in ("drillctl.io.frames", "drillctl.api"):
+        check(name)

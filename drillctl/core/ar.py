@@ -36,6 +36,12 @@ def hankel_lags(f: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
     """H of (38) and the target vector of (37) from the window f (oldest first).
 
     Row t of H is [f_{t−1}, f_{t−2}, …, f_{t−n}] and the target is f_t, t = n..len(f)−1.
+
+    Examples
+    --------
+    >>> H, y = hankel_lags(np.arange(5.0), 2)
+    >>> H.tolist(), y.tolist()
+    ([[1.0, 0.0], [2.0, 1.0], [3.0, 2.0]], [2.0, 3.0, 4.0])
     """
     f = np.asarray(f, dtype=float)
     N = f.size
@@ -46,7 +52,15 @@ def hankel_lags(f: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
 
 
 def spectral_radius(theta: np.ndarray) -> float:
-    """Largest |root| of z^n − θ_1 z^(n−1) − … − θ_n, i.e. ρ(G)."""
+    """Largest |root| of z^n − θ_1 z^(n−1) − … − θ_n, i.e. ρ(G).
+
+    Examples
+    --------
+    z² − 0.25 has the roots ±0.5; z − 0.9 the root 0.9:
+
+    >>> round(spectral_radius(np.array([0.0, 0.25])), 6), spectral_radius(np.array([0.9]))
+    (0.5, 0.9)
+    """
     theta = np.asarray(theta, dtype=float)
     if theta.size == 0:
         return 0.0
@@ -59,7 +73,19 @@ def fit_ar(f: np.ndarray, n: int, cond_max: float = np.inf, rho_max: float = np.
     """Least-squares AR(n) fit (37), Θ = H⁺ [f_n … f_{N−1}]ᵀ, lowering n while
     cond(H) > cond_max (multicollinearity, Section 3.2) or ρ(G) > rho_max (an unstable
     forecast whose gain grows over the horizon). A rank-deficient H (cond(H) = ∞: Θ is not
-    determined) always lowers the order, also with cond_max = ∞. Order 0 means no forecast."""
+    determined) always lowers the order, also with cond_max = ∞. Order 0 means no forecast.
+
+    Examples
+    --------
+    A sampled sinusoid is exactly AR(2): f_t = 2 cos(w) f_{t−1} − f_{t−2}, with both roots on the
+    unit circle:
+
+    >>> fit = fit_ar(np.sin(0.3 * np.arange(50)), 2)
+    >>> fit.order, np.allclose(fit.theta, [2 * np.cos(0.3), -1.0]), round(fit.rho, 6)
+    (2, True, 1.0)
+    >>> fit_ar(np.zeros(50), 2).order                 # nothing to fit: no forecast
+    0
+    """
     f = np.asarray(f, dtype=float)
     for order in range(n, 0, -1):
         if f.size < order + 1:

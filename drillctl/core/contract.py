@@ -64,6 +64,13 @@ class Design:
     u_max : voltage limit [V].
     plant : the physical chain the model was built from (inertias, stiffness, motor constants),
         for controllers tuned by a rule on the plant data; None when only the model is known.
+
+    Examples
+    --------
+    >>> disc = Discretisation(A_d=np.eye(2), B_d=np.ones((2, 1)), D_d=np.zeros((2, 3)), Ts=0.005)
+    >>> design = Design(disc, Q=np.eye(2), R=1.0, u_max=200.0)
+    >>> design.Ts, design.n_disturbances
+    (0.005, 3)
     """
 
     disc: Discretisation
@@ -90,6 +97,19 @@ class Controller(ABC):
     ``reset(design)`` designs the controller and forgets every past measurement; then
     ``step(eps, f, u_d)`` is called once per sample. Subclasses implement
     :meth:`_reset_impl` and :meth:`_step_impl`; the base keeps ``design`` and saturates.
+
+    Examples
+    --------
+    A proportional controller on the first error entry; ``step`` clips its voltage to ±u_max:
+
+    >>> class Proportional(Controller):
+    ...     def _reset_impl(self, design): self.k = 1000.0          # [V/rad]
+    ...     def _step_impl(self, eps, f, u_d): return u_d - self.k * eps[0]
+    >>> disc = Discretisation(A_d=np.eye(1), B_d=np.eye(1), D_d=np.eye(1), Ts=0.005)
+    >>> c = Proportional("p")
+    >>> c.reset(Design(disc, Q=np.eye(1), R=1.0, u_max=200.0))
+    >>> c.step(np.array([0.01]), np.zeros(1), 5.0), c.step(np.array([1.0]), np.zeros(1), 5.0)
+    (-5.0, -200.0)
     """
 
     #: names and per-step shapes of the diagnostics this controller records

@@ -32,7 +32,15 @@ STAGE_TOL = 1e-12
 
 def bad_stage_start(t_starts) -> tuple[int, str] | None:
     """(index, problem) of the first stage start time [s] that is wrong — the first is not 0,
-    or one does not exceed the one before — or None."""
+    or one does not exceed the one before — or None.
+
+    Examples
+    --------
+    >>> bad_stage_start((0.0, 2.0, 1.0))
+    (2, 'stage t_start values must increase strictly (1 <= 2)')
+    >>> bad_stage_start((0.0, 1.0)) is None
+    True
+    """
     if not len(t_starts) or t_starts[0] != 0.0:
         return 0, "the first stage must start at t_start = 0"
     for j in range(1, len(t_starts)):
@@ -42,7 +50,15 @@ def bad_stage_start(t_starts) -> tuple[int, str] | None:
 
 
 def check_stage_starts(t_starts) -> None:
-    """Raise ValueError unless the stage start times begin at 0 and increase strictly [s]."""
+    """Raise ValueError unless the stage start times begin at 0 and increase strictly [s].
+
+    Examples
+    --------
+    >>> check_stage_starts((1.0, 2.0))
+    Traceback (most recent call last):
+        ...
+    ValueError: the first stage must start at t_start = 0
+    """
     bad = bad_stage_start(t_starts)
     if bad is not None:
         raise ValueError(bad[1])
@@ -59,6 +75,12 @@ class FrictionLaw:
     c_v : Stribeck steepness [s/rad].
     f_T : viscous friction coefficient [N m s/rad].
     phi_c : half-width of the sticking band [rad/s].
+
+    Examples
+    --------
+    >>> law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)   # Table 2
+    >>> law.T_B - law.T_C                             # breakaway excess [N m]
+    130.0
     """
 
     T_C: float
@@ -76,24 +98,59 @@ class FrictionLaw:
 
     @property
     def stick_slope(self) -> float:
-        """Slope of the law inside the sticking band, c_s [N m s/rad]."""
+        """Slope of the law inside the sticking band, c_s [N m s/rad].
+
+        Examples
+        --------
+        The law is continuous at the band's edge, so c_s φ_c is the slipping torque there:
+
+        >>> law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)   # Table 2
+        >>> math.isclose(law.stick_slope * law.phi_c, law.slip_branch(law.phi_c, 1))
+        True
+        """
         # (1), |ω| < φ_c: T_F = (ω/φ_c)(T_C + (T_B − T_C) e^(−c_v φ_c) + f_T φ_c)
         return self.slip_branch(self.phi_c, 1) / self.phi_c
 
     def slip_branch(self, omega: float, sign: int) -> float:
         """The slipping branch of (1) for direction ``sign`` (±1) at angular velocity ``omega``
-        [rad/s], extended analytically to every ω so that it is smooth inside one mode [N m]."""
+        [rad/s], extended analytically to every ω so that it is smooth inside one mode [N m].
+
+        Examples
+        --------
+        >>> law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)   # Table 2
+        >>> law.slip_branch(10.0, 1) == law.torque(10.0), law.slip_branch(-10.0, -1) == law.torque(-10.0)
+        (True, True)
+        """
         a = sign * omega
         return sign * (self.T_C + (self.T_B - self.T_C) * math.exp(min(-self.c_v * a, MAX_EXP_ARG))) + self.f_T * omega
 
     def torque(self, omega: float) -> float:
-        """Friction torque T_F(ω) of (1) [N m] for angular velocity ``omega`` [rad/s]."""
+        """Friction torque T_F(ω) of (1) [N m] for angular velocity ``omega`` [rad/s].
+
+        Examples
+        --------
+        Outside the band (|ω| ≥ φ_c) T_F = T_C + (T_B − T_C) e^(−c_v ω) + f_T ω, and the law is odd:
+
+        >>> law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)   # Table 2
+        >>> math.isclose(law.torque(10.0), 60.0 + 130.0 * math.exp(-0.05 * 10.0) + 0.001 * 10.0)
+        True
+        >>> law.torque(-10.0) == -law.torque(10.0), law.torque(0.0)
+        (True, 0.0)
+        """
         if abs(omega) >= self.phi_c:
             return self.slip_branch(omega, 1 if omega > 0 else -1)
         return omega * self.stick_slope
 
     def torque_array(self, omega: np.ndarray) -> np.ndarray:
-        """Vectorised :meth:`torque`: T_F [N m] of every angular velocity in ``omega`` [rad/s]."""
+        """Vectorised :meth:`torque`: T_F [N m] of every angular velocity in ``omega`` [rad/s].
+
+        Examples
+        --------
+        >>> law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)   # Table 2
+        >>> omega = [-10.0, -1e-4, 0.0, 5e-5, 1e-4, 10.0]
+        >>> np.allclose(law.torque_array(omega), [law.torque(w) for w in omega])
+        True
+        """
         omega = np.asarray(omega, dtype=float)
         a = np.abs(omega)
         slip = (self.T_C + (self.T_B - self.T_C) * np.exp(-self.c_v * a)) * np.sign(omega) + self.f_T * omega
@@ -101,16 +158,37 @@ class FrictionLaw:
 
     def torque_at(self, omega: float, t: float) -> float:
         """T_F [N m] at angular velocity ``omega`` [rad/s]; the law does not depend on the time
-        ``t`` [s] (the common interface with :class:`Sinusoid`)."""
+        ``t`` [s] (the common interface with :class:`Sinusoid`).
+
+        Examples
+        --------
+        >>> law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)   # Table 2
+        >>> law.torque_at(10.0, t=3.0) == law.torque(10.0)
+        True
+        """
         return self.torque(omega)
 
     def operating_torque(self, omega_d: float) -> float:
         """The torque the operating point of (13) carries at set-point speed ``omega_d``:
-        T_F(ω_d) [N m]."""
+        T_F(ω_d) [N m].
+
+        Examples
+        --------
+        >>> law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)   # Table 2
+        >>> law.operating_torque(10.0) == law.torque(10.0)
+        True
+        """
         return self.torque(omega_d)
 
     def mode(self, omega: float) -> int:
-        """Mode of a body moving at ``omega``: STICK inside the band, else the slip direction."""
+        """Mode of a body moving at ``omega``: STICK inside the band, else the slip direction.
+
+        Examples
+        --------
+        >>> law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)   # Table 2
+        >>> law.mode(0.5e-4), law.mode(1.0), law.mode(-1.0)   # STICK, SLIP_POS, SLIP_NEG
+        (0, 1, -1)
+        """
         if abs(omega) < self.phi_c:
             return STICK
         return SLIP_POS if omega > 0 else SLIP_NEG
@@ -129,6 +207,15 @@ class Sinusoid:
     amplitude : a [N m].
     frequency : f [Hz].
     phase : [rad], at t = 0.
+
+    Examples
+    --------
+    A quarter period after t = 0 the torque is at its amplitude; it has no friction modes and
+    a zero mean:
+
+    >>> s = Sinusoid(amplitude=2.0, frequency=5.0)
+    >>> round(s.torque_at(0.0, t=0.05), 6), s.mode(10.0) == DRIVEN, s.operating_torque(10.0)
+    (2.0, True, 0.0)
     """
 
     amplitude: float
@@ -169,6 +256,16 @@ class FrictionSchedule:
     body : index of the body the torque acts on (0 = motor side).
     t_starts : start time of each stage [s]; the first is 0, strictly increasing.
     laws : the friction law of each stage (or a :class:`Sinusoid` torque).
+
+    Examples
+    --------
+    Table 3: one law until t = 1 s, another from then on (stages are half-open):
+
+    >>> law1 = FrictionLaw(200.0, 210.0, 0.05, 0.001, 1e-4)
+    >>> law2 = FrictionLaw(45.0, 310.5518, 0.05, 0.001, 1e-4)
+    >>> fr = FrictionSchedule(body=3, t_starts=(0.0, 1.0), laws=(law1, law2))
+    >>> fr.stage_at(0.5), fr.stage_at(1.0), fr.law_at(2.0) is law2
+    (0, 1, True)
     """
 
     body: int
@@ -182,11 +279,27 @@ class FrictionSchedule:
 
     @classmethod
     def constant(cls, body: int, law: FrictionLaw) -> "FrictionSchedule":
-        """One ``law`` acting on ``body`` for the whole run (a single stage from t = 0)."""
+        """One ``law`` acting on ``body`` for the whole run (a single stage from t = 0).
+
+        Examples
+        --------
+        >>> law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)   # Table 2
+        >>> fr = FrictionSchedule.constant(3, law)
+        >>> fr.body, fr.t_starts, fr.law_at(100.0) is law
+        (3, (0.0,), True)
+        """
         return cls(body=body, t_starts=(0.0,), laws=(law,))
 
     def stage_at(self, t: float) -> int:
-        """Index of the stage active at time ``t`` [s] (stages are half-open [t_s, t_next))."""
+        """Index of the stage active at time ``t`` [s] (stages are half-open [t_s, t_next)).
+
+        Examples
+        --------
+        >>> law = FrictionLaw(60.0, 190.0, 0.05, 0.001, 1e-4)
+        >>> fr = FrictionSchedule(body=3, t_starts=(0.0, 1.0, 2.0), laws=(law, law, law))
+        >>> [fr.stage_at(t) for t in (0.0, 0.999, 1.0, 1.5, 2.0, 9.0)]
+        [0, 0, 1, 1, 2, 2]
+        """
         idx = 0
         for j, ts in enumerate(self.t_starts):
             if t >= ts - STAGE_TOL:
@@ -194,5 +307,13 @@ class FrictionSchedule:
         return idx
 
     def law_at(self, t: float) -> FrictionLaw:
-        """The law of the stage active at time ``t`` [s]."""
+        """The law of the stage active at time ``t`` [s].
+
+        Examples
+        --------
+        >>> law1, law2 = FrictionLaw(60.0, 190.0, 0.05, 0.001, 1e-4), FrictionLaw(100.0, 160.0, 0.05, 0.001, 1e-4)
+        >>> fr = FrictionSchedule(body=3, t_starts=(0.0, 1.0), laws=(law1, law2))
+        >>> fr.law_at(0.5) is law1, fr.law_at(1.0) is law2
+        (True, True)
+        """
         return self.laws[self.stage_at(t)]

@@ -38,6 +38,13 @@ def horizon_steps(horizon: float, Ts: float) -> int:
     ----------
     horizon : T_horizon [s].
     Ts : sampling period [s].
+
+    Examples
+    --------
+    The paper's 1.5 s at Ts = 5 ms, and a horizon shorter than one sample:
+
+    >>> horizon_steps(T_HORIZON, 0.005), horizon_steps(0.001, 0.005)
+    (300, 1)
     """
     S = max(1, int(round(horizon / Ts)))
     if S > MAX_HORIZON_STEPS:
@@ -100,7 +107,13 @@ def dlqr(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray):
 
 
 def companion(theta: np.ndarray) -> np.ndarray:
-    """Companion matrix G of the AR model (40): first row θ, ones on the sub-diagonal."""
+    """Companion matrix G of the AR model (40): first row θ, ones on the sub-diagonal.
+
+    Examples
+    --------
+    >>> companion(np.array([0.5, 0.25, 0.125])).tolist()
+    [[0.5, 0.25, 0.125], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]
+    """
     theta = np.asarray(theta, dtype=float)
     n = theta.size
     G = np.zeros((n, n))
@@ -114,6 +127,15 @@ def augmented_gain(A_d, B_d, D_d, Q, R, Gs: list[np.ndarray], S: int) -> np.ndar
     """Reference path: K_0 of the plain finite-horizon recursion on the augmented system (32)-(33).
 
     ``Gs`` holds one companion matrix per disturbance (column of D_d). Cost O(S (9+n)³).
+
+    Examples
+    --------
+    The scalar x⁺ = x + u + f with Q = R = 1 over S = 2 steps: minimising x_0² + u_0² + x_1²
+    with x_1 = x_0 + u_0 + f_0 gives u_0 = −(x_0 + f_0)/2, so K_0 = [1/2, 1/2]:
+
+    >>> K0 = augmented_gain(np.eye(1), np.eye(1), np.eye(1), np.eye(1), 1.0, [companion(np.array([0.5]))], 2)
+    >>> K0.tolist()
+    [[0.5, 0.5]]
     """
     nx = A_d.shape[0]
     sizes = [G.shape[0] for G in Gs]
@@ -150,6 +172,22 @@ class StructuredGain:
 
     @classmethod
     def design(cls, A_d, B_d, D_d, Q, R, S: int) -> "StructuredGain":
+        """K_x,0 and the β_j of each disturbance (column of D_d) for the model (21), the weights
+        Q, R [1/V²] of (23) and a horizon of S steps (the recursion of the module docstring).
+
+        Examples
+        --------
+        The scalar x⁺ = x + u + f with Q = R = 1 over S = 2 steps (see :func:`augmented_gain`):
+        K_x,0 = 1/2, β = [1/2, 0], and K_f agrees with the plain augmented recursion:
+
+        >>> g = StructuredGain.design(np.eye(1), np.eye(1), np.eye(1), np.eye(1), 1.0, 2)
+        >>> g.K_x.tolist(), g.beta.tolist()
+        ([[0.5]], [[0.5, 0.0]])
+        >>> theta = np.array([0.5])
+        >>> K0 = augmented_gain(np.eye(1), np.eye(1), np.eye(1), np.eye(1), 1.0, [companion(theta)], 2)
+        >>> np.allclose(g.K_f(0, theta), K0[0, 1:])
+        True
+        """
         K, X = finite_horizon_lqr(A_d, B_d, Q, R, S)
         R = np.atleast_2d(R)
         c = np.linalg.inv(R + B_d.T @ X[1] @ B_d)              # (R + Bᵀ X_1 B)⁻¹
@@ -175,7 +213,20 @@ class StructuredGain:
 
 
 def forecast(theta: np.ndarray, F: np.ndarray, S: int) -> np.ndarray:
-    """AR forecast f̂(i+j), j = 0..S−1, from F = [f_i, f_{i−1}, …, f_{i−n+1}] (36), (40)."""
+    """AR forecast f̂(i+j), j = 0..S−1, from F = [f_i, f_{i−1}, …, f_{i−n+1}] (36), (40).
+
+    Examples
+    --------
+    AR(1) with θ = 1/2 halves the disturbance at every step; the forecast is the first entry of
+    G^j F:
+
+    >>> forecast(np.array([0.5]), np.array([8.0]), 4).tolist()
+    [8.0, 4.0, 2.0, 1.0]
+    >>> theta, F = np.array([0.5, 0.25]), np.array([1.0, 2.0])
+    >>> G = companion(theta)
+    >>> np.allclose(forecast(theta, F, 5), [(np.linalg.matrix_power(G, j) @ F)[0] for j in range(5)])
+    True
+    """
     theta = np.asarray(theta, dtype=float)
     F = np.asarray(F, dtype=float)
     out = np.empty(S)

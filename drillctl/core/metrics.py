@@ -32,6 +32,14 @@ def window_slice(t: np.ndarray, window: float) -> slice:
     ----------
     t : sample times, increasing [s].
     window : length of the trailing window [s]; longer than the run means the whole run.
+
+    Examples
+    --------
+    A window of 2 s at 0.5 s per sample holds its N + 1 = 5 samples, the edges included:
+
+    >>> sl = window_slice(np.arange(11) * 0.5, 2.0)
+    >>> sl.start, sl.stop, sl.stop - sl.start
+    (6, 11, 5)
     """
     if window <= 0:
         raise ValueError(f"window must be > 0 s, got {window}")
@@ -57,6 +65,15 @@ def peak_to_peak(trace: Trace, body: int, window: float = 2.0) -> float:
     Returns
     -------
     max ε_φb − min ε_φb over the window [rad]; NaN for an empty trace.
+
+    Examples
+    --------
+    >>> t, z = np.linspace(0.0, 2.0, 5), np.zeros((5, 5))             # [s]; x = [φ0, φ1, φ̇0, φ̇1, T_D]
+    >>> x = z.copy(); x[:, 1] = [0.0, 0.3, -0.1, 0.2, 0.0]            # ε_φ1 [rad]
+    >>> trace = Trace(t=t, x=x, eps=x, u=z[:, 0], f=z[:, :1], Jx=z[:, 0], Eu=z[:, 0],
+    ...               ctrl_ns=np.zeros(5, dtype=np.int64), info={}, events=0)
+    >>> round(peak_to_peak(trace, 1), 6), round(peak_to_peak(trace, 1, window=0.5), 6)
+    (0.4, 0.2)
     """
     sl = window_slice(trace.t, window)
     return _p2p(trace.eps[sl, body])
@@ -81,6 +98,20 @@ def converged(trace: Trace, n_bodies: int, tol: float = CONVERGED_TOL, window: f
     n_bodies : number of bodies n of the chain (state size 2n + 1).
     tol : threshold on each peak-to-peak [rad] and [rad/s].
     window : length of the trailing window [s].
+
+    Examples
+    --------
+    A constant angle offset has settled; an oscillation of 0.02 rad peak-to-peak has not:
+
+    >>> t, z = np.linspace(0.0, 2.0, 5), np.zeros((5, 5))             # [s]; x = [φ0, φ1, φ̇0, φ̇1, T_D]
+    >>> x = z.copy(); x[:, 1] = 0.5                                   # ε_φ1 [rad]
+    >>> trace = Trace(t=t, x=x, eps=x, u=z[:, 0], f=z[:, :1], Jx=z[:, 0], Eu=z[:, 0],
+    ...               ctrl_ns=np.zeros(5, dtype=np.int64), info={}, events=0)
+    >>> converged(trace, 2)
+    True
+    >>> x[:, 1] = [0.5, 0.51, 0.49, 0.5, 0.5]                       # the trace's ε_φ1 [rad]
+    >>> converged(trace, 2)
+    False
     """
     if trace.status != "ok" or len(trace.t) == 0:
         return False
@@ -108,6 +139,18 @@ def settling_time(trace: Trace, n_bodies: int, tol: float = SETTLE_TOL, after: f
     n_bodies : number of bodies n of the chain (the angle errors are ε[:, :n]).
     tol : threshold on every |ε_φ| [rad].
     after : earliest time considered [s].
+
+    Examples
+    --------
+    The last sample with |ε_φ| ≥ 0.01 rad is at t = 1 s, so the run has settled from the next,
+    t = 1.5 s:
+
+    >>> t, z = np.linspace(0.0, 2.0, 5), np.zeros((5, 5))             # [s]; x = [φ0, φ1, φ̇0, φ̇1, T_D]
+    >>> x = z.copy(); x[:, 0] = [1.0, 0.2, 0.05, 0.001, 0.0]          # ε_φ0 [rad]
+    >>> trace = Trace(t=t, x=x, eps=x, u=z[:, 0], f=z[:, :1], Jx=z[:, 0], Eu=z[:, 0],
+    ...               ctrl_ns=np.zeros(5, dtype=np.int64), info={}, events=0)
+    >>> settling_time(trace, 2)
+    1.5
     """
     err = np.max(np.abs(trace.eps[:, :n_bodies]), axis=1)
     bad = np.nonzero((err >= tol) & (trace.t >= after - _edge_tol(after)))[0]
@@ -132,6 +175,17 @@ def stick_slip_severity(trace: Trace, n_bodies: int, window: float = 2.0) -> flo
     trace : the run.
     n_bodies : number of bodies n (the bit is body n − 1).
     window : length of the trailing window [s]; the whole run if it is shorter.
+
+    Examples
+    --------
+    A bit speed between 0 and 20 rad/s around a mean of 10 rad/s is full stick-slip, severity 1:
+
+    >>> t, z = np.linspace(0.0, 2.0, 5), np.zeros((5, 5))             # [s]; x = [φ0, φ1, φ̇0, φ̇1, T_D]
+    >>> x = z.copy(); x[:, 3] = [10.0, 20.0, 10.0, 0.0, 10.0]         # φ̇1, the bit [rad/s]
+    >>> trace = Trace(t=t, x=x, eps=x, u=z[:, 0], f=z[:, :1], Jx=z[:, 0], Eu=z[:, 0],
+    ...               ctrl_ns=np.zeros(5, dtype=np.int64), info={}, events=0)
+    >>> round(stick_slip_severity(trace, 2), 6)
+    1.0
     """
     w = _bit_speed(trace, n_bodies)[window_slice(trace.t, window)]
     if w.size == 0 or not np.mean(w) > 0:
@@ -145,7 +199,19 @@ STUCK_SPEED = 0.1
 
 def time_stuck(trace: Trace, n_bodies: int, threshold: float = STUCK_SPEED) -> float:
     """Time the bit spends stuck, |φ̇_{n-1}(t_k)| < ``threshold`` [rad/s], counted per sampling
-    interval [t_k, t_{k+1}) [s] (so the start from rest counts); NaN for an empty trace."""
+    interval [t_k, t_{k+1}) [s] (so the start from rest counts); NaN for an empty trace.
+
+    Examples
+    --------
+    The bit is below 0.1 rad/s at t = 0 and t = 1 s, each for one interval of 0.5 s:
+
+    >>> t, z = np.linspace(0.0, 2.0, 5), np.zeros((5, 5))             # [s]; x = [φ0, φ1, φ̇0, φ̇1, T_D]
+    >>> x = z.copy(); x[:, 3] = [0.0, 5.0, 0.05, 5.0, 5.0]            # φ̇1, the bit [rad/s]
+    >>> trace = Trace(t=t, x=x, eps=x, u=z[:, 0], f=z[:, :1], Jx=z[:, 0], Eu=z[:, 0],
+    ...               ctrl_ns=np.zeros(5, dtype=np.int64), info={}, events=0)
+    >>> time_stuck(trace, 2)
+    1.0
+    """
     if trace.t.size == 0:
         return float("nan")
     stuck = np.abs(_bit_speed(trace, n_bodies)[:-1]) < threshold
@@ -153,13 +219,29 @@ def time_stuck(trace: Trace, n_bodies: int, threshold: float = STUCK_SPEED) -> f
 
 
 def peak_current(trace: Trace, K_e: float) -> float:
-    """Peak motor current max |T_D| / K_e [A] (T_D = K_e i, the last state); NaN when empty."""
+    """Peak motor current max |T_D| / K_e [A] (T_D = K_e i, the last state); NaN when empty.
+
+    Examples
+    --------
+    >>> t, z = np.linspace(0.0, 2.0, 5), np.zeros((5, 5))             # [s]; x = [φ0, φ1, φ̇0, φ̇1, T_D]
+    >>> x = z.copy(); x[:, 4] = [0.0, 49.0, -98.0, 10.0, 0.0]         # T_D [N m]
+    >>> trace = Trace(t=t, x=x, eps=x, u=z[:, 0], f=z[:, :1], Jx=z[:, 0], Eu=z[:, 0],
+    ...               ctrl_ns=np.zeros(5, dtype=np.int64), info={}, events=0)
+    >>> round(peak_current(trace, K_e=4.9), 6)                        # 98 N m / 4.9 N m/A [A]
+    20.0
+    """
     return float(np.max(np.abs(trace.x[:, -1])) / K_e) if trace.t.size else float("nan")
 
 
 def numeric_metric_names(n_bodies: int) -> tuple[str, ...]:
     """The numeric keys of :func:`summary_metrics` for a chain of ``n_bodies`` bodies (what a
-    scenario's ``paper:`` values may name)."""
+    scenario's ``paper:`` values may name).
+
+    Examples
+    --------
+    >>> len(numeric_metric_names(4)), numeric_metric_names(4)[3:5]
+    (12, ('p2p_body0', 'p2p_body3'))
+    """
     return ("Jx", "Eu", "t_end", "p2p_body0", f"p2p_body{n_bodies - 1}", "ctrl_us", "events",
             "ssi", "t_stuck", "i_peak", "u_peak", "t_settle")
 
@@ -183,6 +265,18 @@ def summary_metrics(trace: Trace, plant: Plant, tol: float = CONVERGED_TOL, wind
     i_peak : :func:`peak_current` [A].
     u_peak : peak |u| [V].
     t_settle : :func:`settling_time` (every |ε_φ| < :data:`SETTLE_TOL` from then on) [s]; NaN if never.
+
+    Examples
+    --------
+    >>> t, z = np.linspace(0.0, 2.0, 5), np.zeros((5, 5))             # [s]; x = [φ0, φ1, φ̇0, φ̇1, T_D]
+    >>> x = z.copy(); x[:, 1] = [0.0, 0.3, -0.1, 0.2, 0.0]            # ε_φ1 [rad]
+    >>> trace = Trace(t=t, x=x, eps=x, u=z[:, 0], f=z[:, :1], Jx=z[:, 0], Eu=z[:, 0],
+    ...               ctrl_ns=np.zeros(5, dtype=np.int64), info={}, events=0)
+    >>> m = summary_metrics(trace, Plant(inertias=(1.0, 1.0), stiffness=(1.0,), damping=(0.0,)))
+    >>> sorted(m) == sorted(numeric_metric_names(2) + ("converged",))
+    True
+    >>> round(m["p2p_body1"], 6), m["t_end"], m["events"], m["converged"]
+    (0.4, 2.0, 0, False)
     """
     last = plant.n_bodies - 1
     return {

@@ -17,7 +17,15 @@ __all__ = ["Plant", "StateSpace", "Reference", "Discretisation", "discretise", "
 
 def expm(M: np.ndarray) -> np.ndarray:
     """scipy.linalg.expm, imported on first use: scipy.linalg costs ~0.2 s to import, which
-    commands that only read or validate files should not pay."""
+    commands that only read or validate files should not pay.
+
+    Examples
+    --------
+    The exponential of a diagonal matrix is the diagonal of the exponentials:
+
+    >>> np.allclose(expm(np.diag([0.0, np.log(2.0)])), np.diag([1.0, 2.0]))
+    True
+    """
     from scipy.linalg import expm as _expm
 
     return _expm(M)
@@ -47,7 +55,15 @@ def state_units(n_bodies: int) -> list[str]:
 
 def bad_friction_body(bodies, n_bodies: int) -> tuple[int, str] | None:
     """(index into ``bodies``, problem) of the first friction body that is not in the chain of
-    ``n_bodies`` bodies or carries a second friction; None when all are fine."""
+    ``n_bodies`` bodies or carries a second friction; None when all are fine.
+
+    Examples
+    --------
+    >>> bad_friction_body((1, 4), 4)
+    (1, 'friction body 4 is not in the chain of 4 bodies (0..3)')
+    >>> bad_friction_body((3,), 4) is None
+    True
+    """
     seen = set()
     for i, b in enumerate(bodies):
         if not 0 <= b < n_bodies:
@@ -60,7 +76,15 @@ def bad_friction_body(bodies, n_bodies: int) -> tuple[int, str] | None:
 
 def check_friction_bodies(bodies, n_bodies: int) -> None:
     """Raise ValueError unless every friction body is in the chain of ``n_bodies`` bodies and no
-    body carries two frictions (:func:`bad_friction_body`)."""
+    body carries two frictions (:func:`bad_friction_body`).
+
+    Examples
+    --------
+    >>> check_friction_bodies((3, 3), 4)
+    Traceback (most recent call last):
+        ...
+    ValueError: body 3 already has a friction: at most one friction per body
+    """
     bad = bad_friction_body(bodies, n_bodies)
     if bad is not None:
         raise ValueError(bad[1])
@@ -79,6 +103,12 @@ class Plant:
     L : armature inductance [H].
     K_e : motor constant (torque and back-emf) [N m/A] = [V s/rad].
     u_max : voltage limit |u| ≤ u_max [V].
+
+    Examples
+    --------
+    >>> p = Plant()                                   # Table 1: four bodies
+    >>> p.n_bodies, p.n_states, p.angle_index(3), p.velocity_index(3)
+    (4, 9, 3, 7)
     """
 
     inertias: tuple[float, ...] = (5.56e-2, 0.1, 0.1, 1.2114)
@@ -119,7 +149,16 @@ class Plant:
         return self.n_bodies + body
 
     def chain_matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """M, C, K of (2): diagonal inertia and tridiagonal chain matrices."""
+        """M, C, K of (2): diagonal inertia and tridiagonal chain matrices.
+
+        Examples
+        --------
+        K and C are symmetric and a rigid rotation (all angles equal) stretches no spring:
+
+        >>> M, C, K = Plant().chain_matrices()
+        >>> np.allclose(K, K.T), np.allclose(K @ np.ones(4), 0.0), np.allclose(C @ np.ones(4), 0.0)
+        (True, True, True)
+        """
         n = self.n_bodies
         M = np.diag(np.asarray(self.inertias, dtype=float))
         K = np.zeros((n, n))
@@ -143,7 +182,17 @@ class Plant:
         of D (default: one friction on body 3, the paper's). A is (2n+1)×(2n+1) (7) with x in
         [rad, rad/s, N m]; B (8) maps u [V]; D (9), (49) maps each T_F [N m], −1/I_b in the row of
         φ̇_b. Computed once per plant and set of friction bodies (the reference, the design model and
-        the integrator all ask for them); the arrays are read-only."""
+        the integrator all ask for them); the arrays are read-only.
+
+        Examples
+        --------
+        >>> p = Plant()
+        >>> A, B, D = p.matrices((3,))
+        >>> A.shape, B.shape, D.shape
+        ((9, 9), (9, 1), (9, 1))
+        >>> float(D[7, 0]) == -1.0 / p.inertias[3], float(B[8, 0]) == p.K_e / p.L   # (9), (8)
+        (True, True)
+        """
         return _matrices(self, tuple(int(b) for b in friction_bodies))
 
     def ss(self, friction_bodies: tuple[int, ...] = (3,)) -> "StateSpace":
@@ -288,7 +337,17 @@ class Reference:
     friction_d: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     def at(self, t: float) -> np.ndarray:
-        """x_d(t) = x0 + v t [rad, rad/s, N m] at time ``t`` [s]."""
+        """x_d(t) = x0 + v t [rad, rad/s, N m] at time ``t`` [s].
+
+        Examples
+        --------
+        Every angle advances by ω_d t from its static twist; velocities and T_D stay put:
+
+        >>> law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)   # Table 2
+        >>> ref = reference(Plant(), 10.0, (law,), (3,))
+        >>> np.allclose(ref.at(2.0)[:4], ref.xi + 20.0), np.allclose(ref.at(2.0)[4:], ref.x0[4:])
+        (True, True)
+        """
         return self.x0 + self.v * t
 
 
@@ -311,6 +370,19 @@ def reference(plant: Plant, omega_d: float, laws: tuple[FrictionLaw, ...],
     Returns
     -------
     The :class:`Reference`: x_d(0), ẋ_d, u_d [V], the twists ξ [rad] and T_F(ω_d) [N m].
+
+    Examples
+    --------
+    At the operating point the motor torque T_D carries the friction T_F(ω_d), the last spring
+    is twisted by T_F(ω_d)/k_3, and u_d = R_DC T_F(ω_d)/K_e + K_e ω_d (the back-emf):
+
+    >>> law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)   # Table 2
+    >>> p = Plant()
+    >>> ref = reference(p, 10.0, (law,), (3,))
+    >>> T_F = law.torque(10.0)
+    >>> closed_form = [T_F, T_F / p.stiffness[2], p.R_DC * T_F / p.K_e + p.K_e * 10.0]
+    >>> np.allclose([ref.x0[-1], ref.xi[2] - ref.xi[3], ref.u_d], closed_form)
+    True
     """
     n = plant.n_bodies
     A, B, D = plant.matrices(friction_bodies)
@@ -352,7 +424,19 @@ def discretise(A: np.ndarray, B: np.ndarray, D: np.ndarray, Ts: float) -> Discre
     """(22): A_d = e^(A Ts), [B_d D_d] = ∫_0^Ts e^(A t) dt [B D], by one block exponential.
 
     ``A``, ``B``, ``D`` are the continuous matrices of (4) (:meth:`Plant.matrices`) and ``Ts`` the
-    sampling period [s]; returns the :class:`Discretisation` of (21)."""
+    sampling period [s]; returns the :class:`Discretisation` of (21).
+
+    Examples
+    --------
+    The scalar system ẋ = a x + b u + d T_F: A_d = e^(a Ts), B_d = (e^(a Ts) − 1) b / a, and
+    D_d likewise with d:
+
+    >>> a, b, d, Ts = -2.0, 3.0, 0.5, 0.1
+    >>> zoh = discretise(np.array([[a]]), np.array([[b]]), np.array([[d]]), Ts)
+    >>> e = np.exp(a * Ts)
+    >>> np.allclose(zoh.A_d, e), np.allclose(zoh.B_d, (e - 1) * b / a), np.allclose(zoh.D_d, (e - 1) * d / a)
+    (True, True, True)
+    """
     nx, nb, nd = A.shape[0], B.shape[1], D.shape[1]
     blk = np.zeros((nx + nb + nd, nx + nb + nd))
     blk[:nx, :nx] = A

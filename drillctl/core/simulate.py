@@ -29,7 +29,16 @@ MAX_SUBSTEPS = 50_000_000
 
 def check_run_size(duration: float, Ts: float, substeps: int = 1) -> None:
     """Raise ValueError when a run of ``duration`` [s] at ``Ts`` [s] would be out of proportion:
-    more than :data:`MAX_SAMPLES` samples or :data:`MAX_SUBSTEPS` integrator sub-steps."""
+    more than :data:`MAX_SAMPLES` samples or :data:`MAX_SUBSTEPS` integrator sub-steps.
+
+    Examples
+    --------
+    >>> check_run_size(16.0, 0.005)                   # 3 200 samples: fine
+    >>> check_run_size(1e4, 0.005)
+    Traceback (most recent call last):
+        ...
+    ValueError: duration / Ts = 2,000,000 samples (about 0.596 GiB of traces per controller); at most 1,000,000
+    """
     K = duration / Ts
     if K > MAX_SAMPLES:
         raise ValueError(f"duration / Ts = {K:,.0f} samples (about {K * 8 * 40 / 2**30:.3g} GiB of traces "
@@ -61,7 +70,18 @@ class NoiseSpec:
 
     def draw(self, rng: np.random.Generator, m: int) -> np.ndarray:
         """One sample's noise on each of ``m`` friction torques [N m], drawn from ``rng`` (a
-        ``numpy.random.Generator``); zeros, and no draw, when the variance is 0."""
+        ``numpy.random.Generator``); zeros, and no draw, when the variance is 0.
+
+        Examples
+        --------
+        Uniform noise of variance g = 3 N² m² lies on ±√(3g) = ±3 N m:
+
+        >>> NoiseSpec().draw(np.random.default_rng(0), 2).tolist()
+        [0.0, 0.0]
+        >>> n = NoiseSpec(variance=3.0).draw(np.random.default_rng(0), 1000)
+        >>> n.shape, bool(np.all(np.abs(n) <= 3.0))
+        ((1000,), True)
+        """
         if self.variance == 0.0:
             return np.zeros(m)
         if self.distribution == "uniform":
@@ -91,6 +111,15 @@ class Problem:
         the friction bodies and Q are then the model's, the one the controller is designed on
         and receives the state of, and the trace records; Jx weighs the simulated state by
         ``refined.Q``.
+
+    Examples
+    --------
+    >>> from drillctl.core import FrictionLaw
+    >>> law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)   # Table 2
+    >>> problem = Problem(Plant(), (FrictionSchedule.constant(3, law),), omega_d=10.0, Ts=0.005,
+    ...                   duration=0.05, Q=np.eye(9), R=1.0)
+    >>> problem.n_samples, problem.friction_bodies
+    (10, (3,))
     """
 
     plant: Plant
@@ -180,7 +209,18 @@ class Trace:
 
 def design_for(problem: Problem) -> Design:
     """The design model a controller gets for ``problem``: the simulated plant, ZOH at Ts (22),
-    with the problem's Q, R [1/V²] and u_max [V]."""
+    with the problem's Q, R [1/V²] and u_max [V].
+
+    Examples
+    --------
+    >>> from drillctl.core import FrictionLaw
+    >>> law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)   # Table 2
+    >>> problem = Problem(Plant(), (FrictionSchedule.constant(3, law),), omega_d=10.0, Ts=0.005,
+    ...                   duration=0.05, Q=np.eye(9), R=1.0)
+    >>> design = design_for(problem)
+    >>> design.Ts, design.n_disturbances, design.disc.A_d.shape, design.u_max
+    (0.005, 1, (9, 9), 200.0)
+    """
     A, B, D = problem.plant.matrices(problem.friction_bodies)
     return Design(disc=discretise(A, B, D, problem.Ts), Q=problem.Q, R=problem.R,
                   u_max=problem.plant.u_max, plant=problem.plant)
@@ -261,6 +301,21 @@ class ClosedLoop:
     Jx, Eu : the cost (44) [rad² s] and energy (45) [J] so far.
     u, dJ : the voltage last applied [V] (clipped) and the cost of its interval.
     status, message : ``ok``, or ``diverged`` and why (set by :meth:`advance`).
+
+    Examples
+    --------
+    Hold the operating-point voltage u_d for the K = 0.05 s / 5 ms = 10 intervals of the run:
+
+    >>> from drillctl.core import FrictionLaw
+    >>> law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)   # Table 2
+    >>> problem = Problem(Plant(), (FrictionSchedule.constant(3, law),), omega_d=10.0, Ts=0.005,
+    ...                   duration=0.05, Q=np.eye(9), R=1.0)
+    >>> loop = ClosedLoop(problem)
+    >>> obs = loop.reset()
+    >>> while not loop.done:
+    ...     obs = loop.advance(obs.u_d)
+    >>> obs.k, loop.K, round(obs.t, 6), loop.status, loop.Jx > 0.0
+    (10, 10, 0.05, 'ok', True)
     """
 
     def __init__(self, problem: Problem, *, fast_integrator: bool = True):
@@ -276,7 +331,21 @@ class ClosedLoop:
 
     def reset(self, seed: int | None = None) -> Observation:
         """Start again at rest at t = 0; ``seed`` reseeds the friction noise (default: the
-        problem's ``noise.seed``). Returns the observation at t_0."""
+        problem's ``noise.seed``). Returns the observation at t_0.
+
+        Examples
+        --------
+        The plant starts at rest, so the error is −x_d(0) and nothing has been spent:
+
+        >>> from drillctl.core import FrictionLaw
+        >>> law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)   # Table 2
+        >>> problem = Problem(Plant(), (FrictionSchedule.constant(3, law),), omega_d=10.0, Ts=0.005,
+        ...                   duration=0.05, Q=np.eye(9), R=1.0)
+        >>> loop = ClosedLoop(problem)
+        >>> obs = loop.reset()
+        >>> obs.k, obs.t, loop.Jx, bool(np.all(obs.x == 0.0)), loop.done
+        (0, 0.0, 0.0, True, False)
+        """
         self._stages = StageTable(self.plant, self.problem.omega_d, self._frictions)
         self._rng = np.random.default_rng(self.problem.noise.seed if seed is None else seed)
         self._state = self._integ.initial_state(np.zeros(self.plant.n_states), self._stages.at(0.0).laws)
@@ -321,7 +390,22 @@ class ClosedLoop:
     def advance(self, u: float) -> Observation | None:
         """Hold ``u`` [V] (clipped to ±u_max) over [t_k, t_k+1) and integrate; returns the
         observation at t_k+1, or None when the run stopped as diverged at t_k (a non-finite
-        state or voltage, or |ε| > :data:`DIVERGED_ERROR`: nothing is integrated)."""
+        state or voltage, or |ε| > :data:`DIVERGED_ERROR`: nothing is integrated).
+
+        Examples
+        --------
+        The voltage is clipped to ±u_max = ±200 V; one call advances one sample:
+
+        >>> from drillctl.core import FrictionLaw
+        >>> law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)   # Table 2
+        >>> problem = Problem(Plant(), (FrictionSchedule.constant(3, law),), omega_d=10.0, Ts=0.005,
+        ...                   duration=0.05, Q=np.eye(9), R=1.0)
+        >>> loop = ClosedLoop(problem)
+        >>> _ = loop.reset()
+        >>> obs = loop.advance(1e4)
+        >>> obs.k, round(obs.t, 6), loop.u, round(loop.Eu, 6) == round(200.0 ** 2 / 0.472 * 0.005, 6)
+        (1, 0.005, 200.0, True)
+        """
         if self.done:
             raise RuntimeError("the run is over: reset() starts it again")
         u = min(max(float(u), -self.u_max), self.u_max)
@@ -366,6 +450,21 @@ def simulate(problem: Problem, controller: Controller, design: Design | None = N
     -------
     The :class:`Trace` of samples 0..K, t_k = k Ts; a run whose error exceeds
     :data:`DIVERGED_ERROR` or goes non-finite stops there with status ``diverged``.
+
+    Examples
+    --------
+    A controller that applies the operating-point voltage u_d, on a run of K = 10 samples:
+
+    >>> from drillctl.core import FrictionLaw
+    >>> law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)   # Table 2
+    >>> problem = Problem(Plant(), (FrictionSchedule.constant(3, law),), omega_d=10.0, Ts=0.005,
+    ...                   duration=0.05, Q=np.eye(9), R=1.0)
+    >>> class Hold(Controller):
+    ...     def _reset_impl(self, design): pass
+    ...     def _step_impl(self, eps, f, u_d): return u_d
+    >>> trace = simulate(problem, Hold("hold"))
+    >>> trace.status, trace.t.size, trace.x.shape, float(trace.Jx[0]), bool(np.all(np.diff(trace.Jx) >= 0))
+    ('ok', 11, (11, 9), 0.0, True)
     """
     loop = ClosedLoop(problem, fast_integrator=fast_integrator)
     controller.reset(design or design_for(problem))

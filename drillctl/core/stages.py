@@ -24,6 +24,13 @@ class Stage:
     ----------
     laws : the friction law of each friction torque.
     ref : the operating point for these laws.
+
+    Examples
+    --------
+    >>> law = FrictionLaw(60.0, 190.0, 0.05, 0.001, 1e-4)           # Table 2
+    >>> stage = Stage(laws=(law,), ref=reference(Plant(), 10.0, (law,), (3,)))
+    >>> float(stage.ref.friction_d[0]) == law.torque(10.0)          # T_F(ω_d) [N m]
+    True
     """
 
     laws: tuple[FrictionLaw, ...]
@@ -32,7 +39,21 @@ class Stage:
 
 class StageTable:
     """The stages of a set of friction schedules ``frictions`` on ``plant`` at set-point speed
-    ``omega_d`` [rad/s]; stage starts are half-open, [t_s, t_next), within :data:`STAGE_TOL`."""
+    ``omega_d`` [rad/s]; stage starts are half-open, [t_s, t_next), within :data:`STAGE_TOL`.
+
+    Examples
+    --------
+    Table 3 switches the law on body 3 at t = 1 s; both laws give the same T_F(ω_d), so the two
+    stages share the operating point:
+
+    >>> law1 = FrictionLaw(200.0, 210.0, 0.05, 0.001, 1e-4)
+    >>> law2 = FrictionLaw(45.0, 310.5518, 0.05, 0.001, 1e-4)
+    >>> table = StageTable(Plant(), 10.0, (FrictionSchedule(3, (0.0, 1.0), (law1, law2)),))
+    >>> table.at(0.5).laws[0] is law1, table.at(1.0).laws[0] is law2
+    (True, True)
+    >>> abs(table.at(0.5).ref.u_d - table.at(1.0).ref.u_d) < 1e-3       # u_d [V]
+    True
+    """
 
     def __init__(self, plant: Plant, omega_d: float, frictions: tuple[FrictionSchedule, ...]):
         self.plant, self.omega_d, self.frictions = plant, omega_d, tuple(frictions)
@@ -44,7 +65,16 @@ class StageTable:
         self._stages: dict[int, Stage] = {}
 
     def at(self, t: float) -> Stage:
-        """The stage in force at time ``t`` [s]."""
+        """The stage in force at time ``t`` [s].
+
+        Examples
+        --------
+        >>> law1 = FrictionLaw(60.0, 190.0, 0.05, 0.001, 1e-4)
+        >>> law2 = FrictionLaw(100.0, 160.0, 0.05, 0.001, 1e-4)
+        >>> table = StageTable(Plant(), 10.0, (FrictionSchedule(3, (0.0, 2.0), (law1, law2)),))
+        >>> table.at(1.0).laws[0] is law1, table.at(2.0).laws[0] is law2, table.at(0.0) is table.at(1.9)
+        (True, True, True)
+        """
         i = bisect_right(self._passed_at, t)
         stage = self._stages.get(i)
         if stage is None:
@@ -53,7 +83,18 @@ class StageTable:
         return stage
 
     def segments(self, t0: float, t1: float) -> list[tuple[float, float, Stage]]:
-        """[t0, t1] split where a stage starts strictly inside it: (start, end, stage) each."""
+        """[t0, t1] split where a stage starts strictly inside it: (start, end, stage) each.
+
+        Examples
+        --------
+        >>> law1 = FrictionLaw(60.0, 190.0, 0.05, 0.001, 1e-4)
+        >>> law2 = FrictionLaw(100.0, 160.0, 0.05, 0.001, 1e-4)
+        >>> table = StageTable(Plant(), 10.0, (FrictionSchedule(3, (0.0, 1.0), (law1, law2)),))
+        >>> [(a, b, stage.laws[0] is law2) for a, b, stage in table.segments(0.995, 1.005)]
+        [(0.995, 1.0, False), (1.0, 1.005, True)]
+        >>> len(table.segments(0.5, 0.505))
+        1
+        """
         ends = [b for b in self.breaks if t0 + STAGE_TOL < b < t1 - STAGE_TOL] + [t1]
         out, a = [], t0
         for b in ends:
