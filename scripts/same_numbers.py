@@ -33,8 +33,8 @@ CRASH = 3                           # our exit code for a traceback (Python itse
 LAUNCH = f"""import sys, traceback
 sys.argv = ['drillctl', *sys.argv[1:]]
 try:
-    from drillctl.cli import app
-    app()
+    from drillctl.cli import main            # the drillctl executable's entry point
+    main()
 except Exception:
     traceback.print_exc()
     sys.exit({CRASH})

@@ -87,3 +87,26 @@ def test_refined_fields_need_the_refined_kind():
     with pytest.raises(ScenarioError, match="uniform shaft"):
         load_scenario("scenarios/single_friction.yaml", ["plant.kind=refined_chain", "plant.elements=2",
                                                           "plant.stiffness=[200, 300, 200]"])
+
+
+def test_a_refined_string_gives_the_clis_bits_in_any_process(tmp_path):
+    """The same refined-string scenario run by ``drillctl run`` (one BLAS thread) and here (a
+    test process whose BLAS may use every CPU): Jx and Eu equal to the bit. The large matrices
+    of a refined string are factored in another order by a multi-threaded LAPACK."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    import h5py
+
+    root = Path(__file__).resolve().parents[1]
+    sets = ["duration=0.6", "plant.kind=refined_chain", "plant.elements=40"]
+    cli = subprocess.run([sys.executable, "-m", "drillctl", "run", "scenarios/single_friction.yaml", "-c", "lqg",
+                          *sum((["--set", s] for s in sets), []), "--out", str(tmp_path / "r"), "--no-plots",
+                          "--no-progress", "--quiet"], cwd=root, capture_output=True, text=True, timeout=300)
+    assert cli.returncode == 0, cli.stderr
+    scn = load_scenario(root / "scenarios" / "single_friction.yaml", sets)
+    here = run_controller(scn.to_problem(), [c for c in scn.build_controllers() if c.name == "lqg"][0])
+    with h5py.File(tmp_path / "r" / "traces.h5") as f:
+        np.testing.assert_array_equal(here.Jx, f["lqg"]["Jx"][()])
+        np.testing.assert_array_equal(here.Eu, f["lqg"]["Eu"][()])

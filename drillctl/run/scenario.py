@@ -59,9 +59,17 @@ def run_controller(problem: Problem, controller: Controller,
     """:func:`drillctl.core.simulate.simulate`, with failures recorded in the trace's status:
     ``error`` when the controller (or the integrator) raised, with the exception and the last
     frames of its traceback as message; ``non_finite`` when the run ended with a non-finite
-    Jx or Eu; ``diverged`` as set by ``simulate``. KeyboardInterrupt propagates."""
+    Jx or Eu; ``diverged`` as set by ``simulate``. KeyboardInterrupt propagates.
+
+    The run is computed with one BLAS thread (``threadpoolctl``; the caller's setting is back
+    afterwards, ~0.3 ms): a multi-threaded LAPACK factors the large matrices of a refined
+    string in another order, and the same scenario and seed would give other bits (1e-14) in a
+    notebook than in ``drillctl run`` or a sweep's worker."""
+    from threadpoolctl import threadpool_limits
+
     try:
-        tr = simulate(problem, controller, progress=progress)
+        with threadpool_limits(limits=1, user_api="blas"):
+            tr = simulate(problem, controller, progress=progress)
     except Exception as err:                                 # recorded; the other runs go on
         interrupts.check()            # unless it was Ctrl-C inside a compiled kernel
         return Trace.empty(problem.plant.n_states, len(problem.frictions), "error",
