@@ -1,20 +1,24 @@
 """drillctl: adaptive LQR vs LQG control of stick-slip in a drill string (Wasilewski et al. 2019).
 
-The packages, lowest layer first (each imports only those below it):
+The packages, lowest layer first (each imports only those below it; docs/development.md is
+the map):
 
-- :mod:`drillctl.core` — the numerical core: plant, friction, operating point, ZOH model,
-  integrator, closed-loop :func:`~drillctl.core.simulate`, metrics (numpy/scipy/numba only)
+- :mod:`drillctl.core` — the numerical core: plant (and its state-space model), friction,
+  operating point, ZOH model, integrator, the one closed loop (:class:`~drillctl.core.ClosedLoop`,
+  driven by :func:`~drillctl.core.simulate`), metrics (numpy/scipy/numba only)
 - :mod:`drillctl.controllers` — ``AdaptiveLQR`` (Algorithms 1-2), ``LQG`` (Algorithm 3),
   ``FiniteHorizonLQR``, ``OpenLoop``, the industry baselines ``PISpeed`` and ``TorqueFeedback``,
   and ``Controller``, the base class of your own (``kind: python``)
-- :mod:`drillctl.io`, :mod:`drillctl.figures` — traces.h5, summary.csv and the figures
+- :mod:`drillctl.io`, :mod:`drillctl.figures` — traces.h5, summary.csv, provenance; the figures
 - :mod:`drillctl.scenario` — scenario files: ``load_scenario(path, overrides)`` → ``Scenario``,
   whose ``to_problem()`` and ``build_controllers()`` give the core objects
-- :mod:`drillctl.run.scenario`, :mod:`drillctl.studies`, :mod:`drillctl.sweep`, :mod:`drillctl.paper`,
-  :mod:`drillctl.cli` — runs, sweeps, the paper-versus-measured tables, the command line
-- :mod:`drillctl.api` (notebooks: traces as xarray, summary as pandas), :mod:`drillctl.league.checker`
-  (a controller class against the contract), :mod:`drillctl.league.table` (every controller on every
-  scenario)
+- :mod:`drillctl.run`, :mod:`drillctl.studies`, :mod:`drillctl.sweep` — one scenario, single
+  studies, sweeps; :mod:`drillctl.paper` — the paper's studies judged, the reports and tables
+- :mod:`drillctl.api` (notebooks: controllers as objects, traces as xarray or pandas),
+  :mod:`drillctl.gym_env` (Gymnasium), :mod:`drillctl.league` (your controller checked and ranked)
+- :mod:`drillctl.cli` — every command and its exit codes
+
+Importing drillctl changes nothing in the importing process.
 
 Units are SI throughout: angles [rad], angular velocities [rad/s], torques [N m], voltage [V],
 time [s]; every docstring and every HDF5 dataset states its unit. Example::
