@@ -130,12 +130,29 @@ def test_quick_reproduction_matches_the_expected_values(quick):
     assert 'src="http' not in page and "src=\"fig" not in page
 
 
+def test_reproduce_prints_a_line_per_study_when_piped(quick):
+    """Its stdout a pipe (capture_output): one line per study as it finishes, what was done —
+    ran (a sweep: how many points) with the time, reused, refused — and a line before a sweep's
+    points are computed (issue #24: it printed only "vouched: ..." even for what it had just run)."""
+    out, proc = quick
+    lines = proc.stdout.splitlines()
+    for sid in TABLE.studies:
+        done = [ln for ln in lines if ln.startswith(f"study {sid}: ran ")]
+        assert len(done) == 1, (sid, proc.stdout)
+        assert re.fullmatch(rf"study {sid}: ran( \d+ points?)? in \d+\.\d s", done[0]), done[0]
+    assert any(re.fullmatch(r"study fig06_noise: running \d+ of \d+ points \(local engine\)", ln) for ln in lines)
+    assert lines.index(next(ln for ln in lines if ln.startswith("study fig06_noise: running"))) < \
+        lines.index(next(ln for ln in lines if ln.startswith("study fig06_noise: ran")))
+
+
 def test_a_rerun_changes_no_byte(quick):
     out, proc = quick
     assert proc.returncode == 0
     before = _digests(out)
     again = _reproduce(ROOT, "--quick", "--jobs", "1", "--out", str(out))
     assert again.returncode == 0, again.stderr[-2000:]
+    assert [ln for ln in again.stdout.splitlines() if ln.startswith("study ")] == \
+        [f"study {sid}: reused (vouched)" for sid in TABLE.studies]
     assert _digests(out) == before
     # and a run drawn again from scratch gives the same figures and report
     forced = _reproduce(ROOT, "--quick", "--out", str(out), "--study", "single_friction", "--force")

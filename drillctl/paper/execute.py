@@ -16,9 +16,10 @@ from __future__ import annotations
 import dataclasses
 import json
 import os
+import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 from ..errors import InputError
 from ..io.provenance import code_fingerprint, sha256_text
@@ -40,6 +41,10 @@ class StudyState:
     data: Any = None
     refused: str = ""
     failed: str = ""
+    #: what this reproduce computed ("" when it ran nothing: reused, or only looked at): the
+    #: number of sweep points, "" for the one run of a scenario or AR study; and the wall time [s]
+    ran: str | None = None
+    seconds: float = 0.0
 
     @property
     def status(self) -> str:
@@ -48,6 +53,18 @@ class StudyState:
         if self.refused:
             return f"refused: {self.refused}"
         return "no results" if self.data is None else "vouched: the shipped file, no --set, the current code"
+
+    @property
+    def log_line(self) -> str:
+        """The line reproduce prints as the study finishes: ``study <id>: ran N points in T s``
+        (a scenario or AR study: ``ran in T s``), ``reused (vouched)``, ``refused: why``, ..."""
+        if not self.available or self.refused:
+            what = self.status
+        elif self.ran is not None:
+            what = f"ran{' ' + self.ran if self.ran else ''} in {self.seconds:.1f} s"
+        else:
+            what = "reused (vouched)" if self.data is not None else "no results"
+        return f"study {self.id}: {what}" + (f"; failed runs: {self.failed}" if self.failed else "")
 
 
 def _meta(folder: Path) -> dict | None:
@@ -124,11 +141,13 @@ def _scenario_study(st: StudyState, force: bool) -> None:
     yaml_text = scn.to_yaml()
     why = vouch_run(st.folder, yaml_text)
     if why and (force or _stale_only(st.folder, yaml_text)):
+        t0 = time.perf_counter()
         try:
             run_scenario(scn, st.folder, plots=True, progress=False, force=True)
         except InputError as err:
             st.refused = str(err)
             return
+        st.ran, st.seconds = "", time.perf_counter() - t0
         why = vouch_run(st.folder, yaml_text)
     if why:
         st.refused = why + ("" if force else " (reproduce --force replaces it)")
@@ -199,7 +218,8 @@ def vouch_sweep(folder: Path, study) -> tuple[str, Any]:
     return "", collect_summary(plan)
 
 
-def _sweep_study(st: StudyState, quick: bool, jobs: int | None, engine: str, force: bool) -> None:
+def _sweep_study(st: StudyState, quick: bool, jobs: int | None, engine: str, force: bool,
+                 echo: Callable[[str], None]) -> None:
     from ..sweep import load_study, plan_sweep, run_sweep
 
     study = load_study(st.entry.file)
@@ -213,7 +233,14 @@ def _sweep_study(st: StudyState, quick: bool, jobs: int | None, engine: str, for
         return
     why, _ = vouch_sweep(st.folder, study)
     if why:
-        run_sweep(plan_sweep(study, st.folder), jobs=jobs, engine=engine, progress=False, plots=True)
+        plan = plan_sweep(study, st.folder)
+        todo = sum(1 for p in plan.points if not p.error and p.point_id not in plan.done)
+        echo(f"study {st.id}: running {todo} of {len(plan.points)} points ({engine} engine)")
+        t0 = time.perf_counter()
+        res = run_sweep(plan, jobs=jobs, engine=engine, progress=False, plots=True)
+        st.ran, st.seconds = f"{len(res.ran)} point{'s' * (len(res.ran) != 1)}", time.perf_counter() - t0
+        if res.skipped:
+            st.ran += f" ({len(res.skipped)} reused)"
         why, _ = vouch_sweep(st.folder, study)
     if why:
         st.refused = why
@@ -229,7 +256,9 @@ def _ar_study(st: StudyState, study, force: bool) -> None:
     yaml_text = study.base.to_yaml()
     why = vouch_run(st.folder, yaml_text, str(study.source))
     if why and (force or _stale_only(st.folder, yaml_text, str(study.source))):
+        t0 = time.perf_counter()
         run_ar_prediction(study, st.folder, plots=True)
+        st.ran, st.seconds = "", time.perf_counter() - t0
         why = vouch_run(st.folder, yaml_text, str(study.source))
     if why:
         st.refused = why + ("" if force else " (reproduce --force replaces it)")
@@ -238,8 +267,10 @@ def _ar_study(st: StudyState, study, force: bool) -> None:
 
 
 def run_study(sid: str, entry: StudyEntry, out: Path, *, run: bool = True, quick: bool = False,
-              jobs: int | None = None, engine: str = "local", force: bool = False) -> StudyState:
-    """Bring ``<out>/<sid>`` up to date (unless ``run`` is false: only look) and vouch for it."""
+              jobs: int | None = None, engine: str = "local", force: bool = False,
+              echo: Callable[[str], None] = lambda s: None) -> StudyState:
+    """Bring ``<out>/<sid>`` up to date (unless ``run`` is false: only look) and vouch for it;
+    ``echo`` gets a line before a sweep's points are computed."""
     if not run:                            # look only: reuse what is vouched, run nothing
         return look_study(sid, entry, Path(out) / sid, quick)
     st = StudyState(sid, entry, Path(out) / sid)
@@ -250,7 +281,7 @@ def run_study(sid: str, entry: StudyEntry, out: Path, *, run: bool = True, quick
     if kind == "scenario":
         _scenario_study(st, force)
     else:
-        _sweep_study(st, quick, jobs, engine, force)
+        _sweep_study(st, quick, jobs, engine, force, echo)
     return st
 
 

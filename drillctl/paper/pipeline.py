@@ -94,8 +94,8 @@ def reproduce(out: Path | None = None, *, quick: bool = False, jobs: int | None 
         states = {}
         for sid, entry in table.studies.items():
             states[sid] = run_study(sid, entry, out, run=only is None or sid in only, quick=quick,
-                                    jobs=jobs, engine=engine, force=force)
-            echo(f"{sid}: {states[sid].status}")
+                                    jobs=jobs, engine=engine, force=force, echo=echo)
+            echo(states[sid].log_line)
         figures = _figures(table, states, out)
         results = [judge(c, table, states) for c in table.claims]
         ref = reference_path(reference_dir, quick)
