@@ -286,6 +286,46 @@ def test_one_two_workers_and_dask_give_identical_numbers(tmp_path):
     assert not np.array_equal(f[0], f[1])
 
 
+def test_a_dask_worker_that_cannot_import_the_users_controller_names_itself_and_the_fix(tmp_path, monkeypatch):
+    """A ``kind: python`` controller importable where the sweep is planned but not on the workers
+    (their folder and sys.path lack its package): each point fails naming the worker's address,
+    the module and the fix (PYTHONPATH when starting the workers); workers started with the
+    package on their path compute it (issue #24: the error named neither)."""
+    distributed = pytest.importorskip("distributed")
+    proj = tmp_path / "proj"
+    (proj / "userctl_issue24").mkdir(parents=True)
+    (proj / "userctl_issue24" / "__init__.py").write_text("")
+    (proj / "userctl_issue24" / "pi.py").write_text((ROOT / "examples" / "pi_antiwindup.py").read_text())
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:   # started before the package is on the path
+        monkeypatch.chdir(proj)                  # where the user plans the sweep: the package imports
+        base = tmp_path / "base.yaml"
+        base.write_text(BASE.read_text().replace("controllers:", "controllers:\n  - {name: my_pi, kind: python, "
+                                                 "class: 'userctl_issue24.pi:PIAntiWindup'}", 1))
+        path = write_sweep(tmp_path, {"name": "user", "base": str(base), "controllers": ["my_pi"],
+                                      "set": {"duration": 0.2},
+                                      "grid": [{"name": "Kp", "path": "controllers.my_pi.params.Kp",
+                                                "values": [1.0, 2.0]}]})
+        study = load_study(path)
+        res = run_sweep(plan_sweep(study, tmp_path / "out"), engine="dask", scheduler=cluster.scheduler_address,
+                        progress=False, plots=False)
+        worker = next(iter(cluster.scheduler_info["workers"]))
+    msgs = list(res.summary["message"])
+    assert list(res.summary["status"]) == ["worker_error"] * 2, msgs
+    for m in msgs:
+        assert m.startswith(f"SweepError: worker {worker}: cannot import 'userctl_issue24.pi' "
+                            "(No module named 'userctl_issue24'): start the workers with that package's "
+                            "folder on their PYTHONPATH"), m
+        assert f"this worker's folder: {elsewhere}" in m
+    # workers that have the package on their path (here: a LocalCluster started from its folder)
+    monkeypatch.syspath_prepend(str(proj))
+    again = run_sweep(plan_sweep(study, tmp_path / "out"), engine="dask", jobs=1, progress=False, plots=False)
+    assert list(again.summary["status"]) == ["ok"] * 2, list(again.summary["message"])
+
+
 # ---------------------------------------------------------------- resume
 
 def _stamp(out: Path, point_id: str) -> dict[str, tuple[int, int]]:

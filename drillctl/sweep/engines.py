@@ -16,7 +16,8 @@ from ..errors import SweepError
 from ..run import interrupts
 from .point import PointRecord, PointTask, compute_point, remove_partial, run_point, write_point
 
-__all__ = ["ENGINES", "OnDone", "DaskEngine", "run_engine", "cpu_count", "start_methods", "PRELOAD"]
+__all__ = ["ENGINES", "OnDone", "DaskEngine", "run_engine", "cpu_count", "start_methods", "PRELOAD",
+           "compute_on_worker"]
 
 ENGINES = ("local", "dask")
 OnDone = Callable[[PointTask, "PointRecord | None", "BaseException | None"], None]
@@ -153,6 +154,63 @@ def _stop(ex, before: set) -> None:
     ex.shutdown(wait=True)
 
 
+#: what a Dask worker's import failure tells the user to do (each worker imports the module
+#: itself: drillctl uploads nothing to the workers)
+WORKER_PATH_FIX = "start the workers with that package's folder on their PYTHONPATH"
+
+
+def _user_modules(scenario: dict) -> list[str]:
+    """The modules of the scenario's ``kind: python`` controllers (``package.module`` of the class)."""
+    ctrls = scenario.get("controllers") if isinstance(scenario, dict) else None
+    return [str(c.get("class", c.get("class_", ""))).partition(":")[0] for c in ctrls or []
+            if isinstance(c, dict) and c.get("kind") == "python"]
+
+
+def _unimportable(modules: list[str]) -> tuple[str, BaseException] | None:
+    """The first module that this process cannot import (as :func:`drillctl.controllers.user.import_class`
+    does: its current folder first on sys.path), with the ImportError."""
+    import importlib
+    import sys
+
+    cwd = os.getcwd()
+    added = cwd not in sys.path
+    if added:
+        sys.path.insert(0, cwd)
+    try:
+        for module in modules:
+            try:
+                importlib.import_module(module)
+            except ImportError as err:
+                return module, err
+            except Exception:       # it imports but raises: the point's own error says so
+                continue
+    finally:
+        if added:
+            sys.path.remove(cwd)
+    return None
+
+
+def compute_on_worker(task: PointTask):
+    """:func:`compute_point` as a Dask worker runs it: a point that fails because a user's
+    controller module cannot be imported on this worker fails naming the worker, the module, the
+    worker's folder and the fix (the module is importable where the sweep was planned)."""
+    try:
+        return compute_point(task)
+    except Exception as err:
+        missing = _unimportable(_user_modules(task.scenario))
+        if missing is None:
+            raise
+        from distributed import get_worker
+
+        try:
+            where = f"worker {get_worker().address}"
+        except ValueError:          # pragma: no cover - not on a worker
+            where = "this process"
+        module, why = missing
+        raise SweepError(f"{where}: cannot import {module!r} ({why}): {WORKER_PATH_FIX} "
+                         f"(PYTHONPATH=/path/to/project dask worker ...; this worker's folder: {os.getcwd()})") from err
+
+
 class DaskEngine:
     """A connection to a Dask cluster: the scheduler at ``scheduler``, or a LocalCluster of
     ``jobs`` workers. Connecting happens here, before anything is written, so an address that
@@ -183,12 +241,18 @@ class DaskEngine:
 
         futures = []
         try:
-            futures = self.client.map(compute_point, tasks, pure=False)
+            futures = self.client.map(compute_on_worker, tasks, pure=False)
             by_key = {f.key: t for f, t in zip(futures, tasks)}
             for fut in as_completed(futures):
                 task = by_key[fut.key]
                 try:
                     rec = write_point(out_dir, task, fut.result())
+                except ImportError as err:      # the worker could not even load drillctl's function
+                    interrupts.check()
+                    on_done(task, None, SweepError(
+                        f"a Dask worker cannot import {err.name or err} ({type(err).__name__}: {err}): install "
+                        f"drillctl (the same version) in the workers' environment, and for a user's controller "
+                        f"{WORKER_PATH_FIX}"))
                 except Exception as err:
                     interrupts.check()
                     on_done(task, None, err)
