@@ -111,6 +111,30 @@ def test_without_out_nothing_is_written(tmp_path, monkeypatch):
         api.run(BASE, ["duration=0.5"], plots=True)
 
 
+def test_a_state_is_selected_by_its_name_and_its_names_read_as_str(tmp_path):
+    """``.sel(state="dphi3")`` on the Dataset of drillctl.api and on xarray's reading of traces.h5;
+    the names as str from drillctl's reader, and from h5py with ``.asstr()`` (issue #24: the state
+    axis was an integer index, so a name could not be selected, and the names read as bytes)."""
+    xr = pytest.importorskip("xarray")
+    pytest.importorskip("h5netcdf")
+    from drillctl.core.plant import state_labels
+    from drillctl.io.traces import read_traces
+
+    out = api.run(BASE, ["duration=0.3"], out=tmp_path / "r")
+    names = state_labels(4)
+    tr = out.runs["adaptive"]
+    np.testing.assert_array_equal(out.traces["adaptive"]["x"].sel(state="dphi3").values, tr.x[:, 7])
+    with xr.open_dataset(tmp_path / "r" / "traces.h5", group="adaptive", engine="h5netcdf") as ds:
+        np.testing.assert_array_equal(ds["x"].sel(state="dphi3").values, tr.x[:, 7])
+        np.testing.assert_array_equal(ds["eps"].sel(state=["phi0", "T_D"]).values, tr.eps[:, [0, 8]])
+        assert list(ds["state"].values) == names == list(ds["state_label"].values)
+    data = read_traces(tmp_path / "r" / "traces.h5")["adaptive"]
+    assert [type(v) for v in data["state"]] == [str] * 9 and list(data["state"]) == names
+    assert list(data["state_label"]) == names
+    with h5py.File(tmp_path / "r" / "traces.h5", "r") as h5:
+        assert list(h5["adaptive/state"].asstr()[()]) == names
+
+
 def test_the_in_memory_dataset_is_the_file_group(tmp_path):
     """Trace -> xarray.Dataset (drillctl.io.frames) equals xarray's reading of traces.h5 —
     values, coordinates, attributes — for every controller of a short run (AR diagnostics and

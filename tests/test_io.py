@@ -15,7 +15,7 @@ import drillctl.io.traces as traces_mod
 from drillctl.controllers import LQG, AdaptiveLQR
 from drillctl.core.friction import FrictionLaw, FrictionSchedule
 from drillctl.core.metrics import CONVERGED_TOL, converged, peak_to_peak, summary_metrics
-from drillctl.core.plant import Plant
+from drillctl.core.plant import Plant, state_labels
 from drillctl.core.simulate import Problem, Trace, simulate
 from drillctl.figures.run import plot_run
 from drillctl.io.summary import summary_table, write_summary
@@ -69,7 +69,7 @@ def test_arrays_round_trip_exactly(h5file: Path, runs: dict[str, Trace]) -> None
         for key, ref in tr.info.items():
             assert d[key].dtype == ref.dtype
             assert np.array_equal(d[key], ref, equal_nan=True), key
-        np.testing.assert_array_equal(d["state"], np.arange(9))
+        assert list(d["state"]) == list(d["state_label"]) == state_labels(4)      # names, as str
         np.testing.assert_array_equal(d["friction"], [3])
     np.testing.assert_array_equal(data["adaptive"]["ar_lag"], [1, 2, 3])
 

@@ -5,7 +5,8 @@ Layout of a file written by :func:`write_traces`::
     /                         root attributes (scenario, resolved YAML, version, seed, ...)
     /<controller>/            attributes: controller, status, message, events
         time      (time)              [s]     dimension scale
-        state     (state)             index   dimension scale; attrs labels, units_per_state
+        state     (state)             str     dimension scale: phi0.., dphi0.., T_D; attrs labels, units_per_state
+        state_label (state)           str     the same names (a coordinate of x and eps)
         friction  (friction)          index   dimension scale: body of each friction torque
         ar_lag    (ar_lag)            index   dimension scale (when an AR diagnostic is present)
         x, eps    (time, state)       [rad | rad/s | N m]
@@ -18,7 +19,10 @@ Layout of a file written by :func:`write_traces`::
 
 Every dataset has ``units`` and ``description`` attributes and every dimension is a
 dimension scale attached with h5py's dims API, so
-``xarray.open_dataset(path, group=name, engine="h5netcdf")`` gives named dimensions.
+``xarray.open_dataset(path, group=name, engine="h5netcdf")`` gives named dimensions, and a state
+is selected by its name: ``ds["x"].sel(state="dphi3")``. The names are variable-length UTF-8
+strings: xarray and :func:`read_traces` give str, h5py itself bytes unless read with
+``.asstr()`` (``h5["adaptive/state"].asstr()[()]``).
 """
 from __future__ import annotations
 
@@ -82,7 +86,7 @@ _INFO: dict[str, _Meta] = {
 
 _SCALE_META: dict[str, tuple[str, str]] = {
     TIME: ("s", "sample time t_k = k Ts"),
-    STATE: ("1", "index into the state vector x = [phi_0.., dphi_0.., T_D]"),
+    STATE: ("1", "name of each entry of the state vector x = [phi_0.., dphi_0.., T_D]"),
     FRICTION: ("1", "index of the body each friction torque acts on (0 = motor side)"),
     AR_LAG: ("1", "lag j of the AR weight theta_j"),
 }
@@ -152,6 +156,8 @@ def group_layout(name: str, tr: Trace, n_states: int, friction_bodies: tuple[int
             scales[dim] = np.asarray(friction_bodies, dtype=np.int64)
         elif dim == AR_LAG:
             scales[dim] = np.arange(1, size + 1, dtype=np.int64)
+        elif dim == STATE:              # the names, so that a state is selected by name in xarray
+            scales[dim] = np.array(state_labels((size - 1) // 2), dtype=object)
         else:
             scales[dim] = np.arange(size, dtype=np.int64)
     return data, scales
@@ -173,7 +179,7 @@ def _write_group(grp: h5py.Group, name: str, tr: Trace, plant: Plant,
     data, scale_values = group_layout(name, tr, plant.n_states, friction_bodies)
     scales: dict[str, h5py.Dataset] = {}
     for dim, values in scale_values.items():
-        ds = grp.create_dataset(dim, data=values)
+        ds = grp.create_dataset(dim, data=values, dtype=h5py.string_dtype() if values.dtype == object else None)
         units, description = scale_attrs(dim)
         ds.attrs["units"] = units
         ds.attrs["description"] = description
@@ -253,13 +259,18 @@ def _decode(value: Any) -> Any:
 
 def read_traces(path: str | os.PathLike[str]) -> dict[str, dict[str, np.ndarray]]:
     """Every dataset of every controller group: ``{controller: {dataset: array}}``, in
-    file order; includes the dimension scales (``time``, ``state``, ``friction``, ...)."""
+    file order; includes the dimension scales (``time``, ``state``, ``friction``, ...). String
+    datasets (``state``, ``state_label``) are arrays of str, not of the bytes h5py gives."""
     out: dict[str, dict[str, np.ndarray]] = {}
     with h5py.File(path, "r") as h5:
         for name, grp in h5.items():
             if isinstance(grp, h5py.Group):
-                out[name] = {key: ds[()] for key, ds in grp.items() if isinstance(ds, h5py.Dataset)}
+                out[name] = {key: _read(ds) for key, ds in grp.items() if isinstance(ds, h5py.Dataset)}
     return out
+
+
+def _read(ds: h5py.Dataset) -> np.ndarray:
+    return ds.asstr()[()] if h5py.check_string_dtype(ds.dtype) is not None else ds[()]
 
 
 def read_attrs(path: str | os.PathLike[str]) -> dict[str, dict[str, Any]]:
