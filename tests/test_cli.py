@@ -33,7 +33,8 @@ def test_run_writes_the_three_outputs(tmp_path):
     out = tmp_path / "out"
     res = runner.invoke(app, ["run", str(scn), "--out", str(out), "--no-progress"])
     assert res.exit_code == 0, res.output
-    assert {"traces.h5", "summary.csv", "cost_control.png", "errors.png"} <= {p.name for p in out.iterdir()}
+    assert {"traces.h5", "summary.csv", "speeds.png", "phase_portrait.png", "cost_control.png",
+            "errors.png"} <= {p.name for p in out.iterdir()}
     df = pd.read_csv(out / "summary.csv")
     assert list(df["controller"]) == ["adaptive", "lqg"]
     with h5py.File(out / "traces.h5") as f:
@@ -46,6 +47,33 @@ def test_run_writes_the_three_outputs(tmp_path):
             assert np.all(np.diff(Jx) >= 0)                 # a cost of squares never decreases
     # the paper's values are printed beside the measured ones
     assert "paper_Jx" in res.output and "82.25" in res.output
+
+
+def test_a_set_run_titles_its_figures_with_every_change_in_full(tmp_path, monkeypatch):
+    import drillctl.figures.run as figures
+
+    titles, legends, save = {}, {}, figures.save_png
+
+    def record(fig, path):
+        titles[Path(path).name] = fig._suptitle.get_text()
+        legends[Path(path).name] = [t.get_text() for ax in fig.axes if ax.get_legend()
+                                    for t in ax.get_legend().get_texts()]
+        return save(fig, path)
+
+    monkeypatch.setattr(figures, "save_png", record)
+    changes = ["friction.0.stages.1.t_start=0.5", "controllers.adaptive.N=200", "noise.variance=50",
+               "controllers.lqg.W=6.5"]
+    res = runner.invoke(app, ["run", str(ROOT / "scenarios" / "step_friction.yaml"), "--out", str(tmp_path / "o"),
+                              "--no-progress", "--set", "duration=1.0"]
+                        + [a for c in changes for a in ("--set", c)])
+    assert res.exit_code == 0, res.output
+    assert list(titles) == ["speeds.png", "phase_portrait.png", "cost_control.png", "errors.png"]
+    for name, title in titles.items():
+        assert "…" not in title and "changed by --set:" in title, title
+        for item in ["duration=1.0", *changes]:
+            assert item in title.replace("\n", " "), (name, item, title)
+        if name != "phase_portrait.png":       # the switch as it was run, not as the description says
+            assert "friction stage switch at t = 0.5 s" in legends[name], legends[name]
 
 
 def test_run_set_override_and_controller_filter(tmp_path):
@@ -127,7 +155,8 @@ def test_compare_overlays_runs(tmp_path):
         outs.append(str(out))
     res = runner.invoke(app, ["compare", *outs, "-c", "adaptive", "--out", str(tmp_path / "cmp")])
     assert res.exit_code == 0, res.output
-    assert {p.name for p in (tmp_path / "cmp").iterdir()} == {"cost_control.png", "errors.png"}
+    assert {p.name for p in (tmp_path / "cmp").iterdir()} == {"speeds.png", "phase_portrait.png",
+                                                              "cost_control.png", "errors.png"}
     res = runner.invoke(app, ["compare", outs[0], str(tmp_path / "nowhere"), "--out", str(tmp_path / "c2")])
     assert res.exit_code == 2 and "no traces.h5" in res.output
     res = runner.invoke(app, ["compare", outs[0], "-c", "pid", "--out", str(tmp_path / "c3")])

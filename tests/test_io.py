@@ -1,6 +1,7 @@
 """Output layer: metrics, HDF5 traces, CSV summary, plots."""
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -17,7 +18,7 @@ from drillctl.core.friction import FrictionLaw, FrictionSchedule
 from drillctl.core.metrics import CONVERGED_TOL, converged, peak_to_peak, summary_metrics
 from drillctl.core.plant import Plant, state_labels
 from drillctl.core.simulate import Problem, Trace, simulate
-from drillctl.figures.run import plot_run
+from drillctl.figures.run import FIGURES, draw_figure, plot_run
 from drillctl.io.summary import summary_table, write_summary
 from drillctl.io.traces import load_traces, read_attrs, read_traces, write_traces
 
@@ -273,12 +274,62 @@ def test_summary_csv_round_trip(tmp_path: Path, problem: Problem, runs: dict[str
 def test_plots_are_pngs_and_deterministic(tmp_path: Path, problem: Problem, runs: dict[str, Trace]) -> None:
     first = plot_run(runs, problem.plant, tmp_path / "a", "tiny")
     second = plot_run(runs, problem.plant, tmp_path / "b", "tiny")
-    assert [p.name for p in first] == ["cost_control.png", "errors.png"]
+    names = ["speeds.png", "phase_portrait.png", "cost_control.png", "errors.png"]
+    assert [p.name for p in first] == names == list(FIGURES)
     for p, q in zip(first, second):
         data = p.read_bytes()
         assert data.startswith(PNG_SIGNATURE) and len(data) > 10_000
         assert data == q.read_bytes()
-    assert sorted(p.name for p in (tmp_path / "a").iterdir()) == ["cost_control.png", "errors.png"]
+    assert sorted(p.name for p in (tmp_path / "a").iterdir()) == sorted(names)
+
+
+def _line(ax, label: str):
+    (line,) = [ln for ln in ax.lines if ln.get_label() == label]
+    return line
+
+
+def test_speeds_show_the_bit_and_the_top_drive_in_rad_s_and_rpm(problem: Problem, runs: dict[str, Trace]) -> None:
+    plant = problem.plant
+    fig = draw_figure("speeds.png", runs, plant, "tiny")
+    bit, top = fig.axes[0], fig.axes[1]
+    for name, tr in runs.items():
+        np.testing.assert_array_equal(_line(bit, name).get_ydata(), tr.x[:, 2 * plant.n_bodies - 1])  # φ̇_3
+        np.testing.assert_array_equal(_line(top, name).get_ydata(), tr.x[:, plant.n_bodies])   # φ̇_0
+        np.testing.assert_array_equal(_line(bit, name).get_xdata(), tr.t)
+    ref = _line(bit, r"set point $\omega_d$").get_ydata()
+    np.testing.assert_allclose(ref[-1], problem.omega_d)
+    for ax in (bit, top):             # the second axis reads rpm = rad/s · 60 / (2π)
+        (sec,) = ax.child_axes
+        assert sec.get_ylabel() == "speed [rpm]"
+        assert sec._functions[0](problem.omega_d) == pytest.approx(problem.omega_d * 60 / (2 * np.pi))
+
+
+def test_phase_portrait_is_bit_speed_against_twist(problem: Problem, runs: dict[str, Trace]) -> None:
+    plant, last = problem.plant, problem.plant.n_bodies - 1
+    ax = draw_figure("phase_portrait.png", runs, plant, "tiny").axes[0]
+    for name, tr in runs.items():
+        line = _line(ax, name)
+        np.testing.assert_array_equal(line.get_xdata(), tr.x[:, 0] - tr.x[:, last])          # φ_0 − φ_3 [rad]
+        np.testing.assert_array_equal(line.get_ydata(), tr.x[:, 2 * plant.n_bodies - 1])     # φ̇_3 [rad/s]
+    assert "twist" in ax.get_xlabel() and "[rad]" in ax.get_xlabel() and "[rad/s]" in ax.get_ylabel()
+
+
+@pytest.mark.parametrize("name", FIGURES)
+def test_every_axis_has_a_unit_and_the_title_every_change(name: str, problem: Problem,
+                                                           runs: dict[str, Trace]) -> None:
+    changes = ["friction.0.stages.1.t_start=2.0", "controllers.adaptive.N=200", "noise.variance=50",
+               "plant.inertias=[0.0556, 0.1, 0.1, 1.5]", "controllers.lqg.W=5.5", "Ts=0.004"]
+    fig = draw_figure(name, runs, problem.plant, "Paper 4.3: stage 1 for t < 1 s\nsecond line", [2.0], changes)
+    title = fig._suptitle.get_text()
+    assert title.startswith("Paper 4.3: stage 1 for t < 1 s:") and "second line" not in title
+    assert "…" not in title and " ".join(title.split("\n")[1:]).startswith("changed by --set:")
+    for item in changes:             # wrapped at spaces, never cut
+        assert item in title.replace("\n", " "), item
+    for ax in fig.axes + [c for a in fig.axes for c in a.child_axes]:
+        assert re.search(r"\[[^\]]+\]", ax.get_ylabel()), (name, ax.get_ylabel())
+    labels = [t.get_text() for ax in fig.axes if ax.get_legend() for t in ax.get_legend().get_texts()]
+    if name != "phase_portrait.png":        # the stage switch is marked at its own time
+        assert "friction stage switch at t = 2 s" in labels, labels
 
 
 def test_layers_do_not_leak() -> None:

@@ -1,15 +1,19 @@
-"""Figures of a run in the style of the paper's Figs 4-5, 11-12, 14-15 (see :mod:`.common`).
+"""Figures of a run in the style of the paper's Figs 4-5, 11-12, 14-15 (see :mod:`.common`), and
+the two a stick-slip researcher reads first: the speeds of the bit and of the top drive against
+time, and the bit's phase portrait.
 
 Drawn for a control engineer: every controller stays visible where the lines overlap (its own
 line style, drawn in a fixed order, slightly transparent), the voltage is shown twice — whole,
 with the limits ±u_max, and zoomed on the operating point after the start-up transient — the
-friction stage switches are marked, and every axis has its unit.
+friction stage switches are marked with their times, every axis has its unit, and the changes
+a run was made with (``--set``) are written out in full under each figure's title.
 """
 from __future__ import annotations
 
 import os
+import textwrap
 from pathlib import Path
-from typing import Iterable, Mapping
+from typing import Iterable, Mapping, Sequence
 
 import numpy as np
 from matplotlib.figure import Figure
@@ -18,7 +22,7 @@ from ..core.plant import Plant
 from ..core.simulate import Trace
 from .common import save_png, short_title
 
-__all__ = ["plot_run", "plot_one", "FIGURES"]
+__all__ = ["plot_run", "plot_one", "draw_figure", "FIGURES"]
 
 #: the paper's two controllers first, in the paper's colours order; others after them
 _STYLES = {"adaptive": dict(color="C0", ls="-", lw=1.6, zorder=3),
@@ -31,6 +35,31 @@ _JX_UNIT = r"rad$^2$ s + rad$^2$/s"
 # the suptitle on top, each panel's title between the panels.
 _MARGINS_COST = dict(left=0.1, right=0.985, bottom=0.06, top=0.955, hspace=0.16)
 _MARGINS_ERRORS = dict(left=0.1, right=0.985, bottom=0.08, top=0.91, hspace=0.17)
+# the speeds and the phase portrait have a second y axis in rpm on the right
+_MARGINS_SPEEDS = dict(left=0.1, right=0.9, bottom=0.08, top=0.91, hspace=0.17)
+_MARGINS_PHASE = dict(left=0.1, right=0.97, bottom=0.1, top=0.9)
+#: the height of one more title line [in] (fontsize medium)
+_TITLE_LINE = 0.19
+_RPM = 60.0 / (2.0 * np.pi)          # rpm per rad/s
+
+
+def _add_rpm_axis(ax) -> None:
+    """A second y axis on the right in rpm = rad/s · 60/(2π)."""
+    sec = ax.secondary_yaxis("right", functions=(lambda w: w * _RPM, lambda n: n / _RPM))
+    sec.set_ylabel("speed [rpm]")
+
+
+def _suptitle(fig: Figure, heading: str, changes: Sequence[str], margins: dict) -> dict:
+    """Write ``heading`` and, on their own lines, the ``--set`` items in full (wrapped to the
+    figure's width, never cut) as the figure's title; returns ``margins`` with ``top`` lowered
+    by the extra lines."""
+    lines = [heading]
+    if changes:
+        width = int(fig.get_figwidth() * 13)
+        lines += textwrap.wrap("changed by --set: " + "  ".join(changes), width=width)
+    fig.suptitle("\n".join(lines), fontsize="medium")
+    extra = (len(lines) - 1) * _TITLE_LINE / fig.get_figheight()
+    return {**margins, "top": margins["top"] - extra}
 
 
 def _style(i: int, name: str) -> dict:
@@ -44,10 +73,16 @@ def _label(name: str, tr: Trace) -> str:
     return name if tr.status == "ok" else f"{name} ({tr.status})"
 
 
-def _mark_stages(ax, stage_starts: Iterable[float], label: bool) -> None:
+def _stage_label(stage_starts: Sequence[float]) -> str:
+    """The legend entry of the stage marks, with the switch times of the run itself."""
+    times = ", ".join(f"{t:g}" for t in stage_starts)
+    return f"friction stage switch{'es' if len(stage_starts) > 1 else ''} at t = {times} s"
+
+
+def _mark_stages(ax, stage_starts: Sequence[float], label: bool) -> None:
     for j, t in enumerate(stage_starts):
         ax.axvline(t, color="0.35", ls=":", lw=1.0, zorder=1,
-                   label="friction stage switch" if label and j == 0 else None)
+                   label=_stage_label(stage_starts) if label and j == 0 else None)
 
 
 def _zoom_limits(traces: Mapping[str, Trace], t_from: float) -> tuple[float, float] | None:
@@ -63,10 +98,10 @@ def _zoom_limits(traces: Mapping[str, Trace], t_from: float) -> tuple[float, flo
 
 
 def _cost_control(traces: Mapping[str, Trace], plant: Plant, title: str,
-                  stage_starts: tuple[float, ...]) -> Figure:
+                  stage_starts: tuple[float, ...], changes: Sequence[str] = ()) -> Figure:
     fig = Figure(figsize=(8, 8))
-    ax_j, ax_u, ax_z = fig.subplots(3, 1, sharex=True, height_ratios=(1.0, 1.0, 1.0),
-                                    gridspec_kw=_MARGINS_COST)
+    margins = _suptitle(fig, f"{short_title(title)}: cost and control", changes, _MARGINS_COST)
+    ax_j, ax_u, ax_z = fig.subplots(3, 1, sharex=True, height_ratios=(1.0, 1.0, 1.0), gridspec_kw=margins)
     t_end = max((float(tr.t[-1]) for tr in traces.values() if tr.t.size), default=1.0)
     t_zoom = min(2.0, 0.25 * t_end) if not stage_starts else min(2.0, 0.25 * t_end, min(stage_starts))
     for i, (name, tr) in enumerate(traces.items()):
@@ -90,15 +125,15 @@ def _cost_control(traces: Mapping[str, Trace], plant: Plant, title: str,
         _mark_stages(ax, stage_starts, label=k == 0)
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize="small")
-    fig.suptitle(f"{short_title(title)}: cost and control", fontsize="medium")
     return fig
 
 
 def _errors(traces: Mapping[str, Trace], plant: Plant, title: str,
-            stage_starts: tuple[float, ...]) -> Figure:
+            stage_starts: tuple[float, ...], changes: Sequence[str] = ()) -> Figure:
     last = plant.n_bodies - 1
     fig = Figure(figsize=(8, 6))
-    axes = fig.subplots(2, 1, sharex=True, gridspec_kw=_MARGINS_ERRORS)
+    margins = _suptitle(fig, f"{short_title(title)}: angle errors", changes, _MARGINS_ERRORS)
+    axes = fig.subplots(2, 1, sharex=True, gridspec_kw=margins)
     for k, (ax, body) in enumerate(zip(axes, (0, last))):
         col = plant.angle_index(body)
         for i, (name, tr) in enumerate(traces.items()):
@@ -110,35 +145,103 @@ def _errors(traces: Mapping[str, Trace], plant: Plant, title: str,
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize="small")
     axes[-1].set_xlabel("t [s]")
-    fig.suptitle(f"{short_title(title)}: angle errors", fontsize="medium")
     return fig
 
 
+def _speeds(traces: Mapping[str, Trace], plant: Plant, title: str,
+            stage_starts: tuple[float, ...], changes: Sequence[str] = ()) -> Figure:
+    """φ̇ of the bit (last body) and of the top drive (body 0) against t, in rad/s and rpm, with
+    the set point (x_d's speed, x − ε) as a reference."""
+    last = plant.n_bodies - 1
+    fig = Figure(figsize=(8, 6))
+    margins = _suptitle(fig, f"{short_title(title)}: speeds", changes, _MARGINS_SPEEDS)
+    axes = fig.subplots(2, 1, sharex=True, gridspec_kw=margins)
+    ref = next(iter(traces.values()))
+    for k, (ax, body, what) in enumerate(zip(axes, (last, 0), ("bit", "top drive"))):
+        col = plant.velocity_index(body)
+        ax.plot(ref.t, ref.x[:, col] - ref.eps[:, col], color="k", lw=0.9, ls=(0, (6, 3)), zorder=1,
+                label=r"set point $\omega_d$")
+        for i, (name, tr) in enumerate(traces.items()):
+            ax.plot(tr.t, tr.x[:, col], alpha=_ALPHA, label=_label(name, tr), **_style(i, name))
+        _mark_stages(ax, stage_starts, label=k == 0)
+        ax.axhline(0.0, color="0.6", lw=0.6, zorder=0)
+        ax.set_ylabel(rf"{what} speed $\dot\varphi_{body}$ [rad/s]")
+        _add_rpm_axis(ax)
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(fontsize="small")          # one legend: the same lines in both panels
+    axes[-1].set_xlabel("t [s]")
+    return fig
+
+
+def _phase_portrait(traces: Mapping[str, Trace], plant: Plant, title: str,
+                    stage_starts: tuple[float, ...], changes: Sequence[str] = ()) -> Figure:
+    """The bit's phase portrait as stick-slip studies draw it: bit speed φ̇_bit [rad/s] against
+    the twist of the string φ_0 − φ_bit [rad] (stick-slip is a closed orbit that touches
+    φ̇_bit = 0; a controlled run spirals into the point (T_F(ω_d)/k, ω_d)); a dot marks each
+    run's start and a cross its end; the set point is given in rad/s and rpm. ``stage_starts`` is
+    unused (no time axis)."""
+    last = plant.n_bodies - 1
+    fig = Figure(figsize=(7.5, 6))
+    margins = _suptitle(fig, f"{short_title(title)}: bit phase portrait", changes, _MARGINS_PHASE)
+    ax = fig.subplots(gridspec_kw=margins)
+    a0, ab, wb = plant.angle_index(0), plant.angle_index(last), plant.velocity_index(last)
+    ref = next(iter(traces.values()))
+    w_d = float(ref.x[-1, wb] - ref.eps[-1, wb])
+    ax.axhline(w_d, color="k", lw=0.9, ls=(0, (6, 3)), zorder=1,
+               label=rf"set point $\omega_d$ = {w_d:.3g} rad/s = {w_d * _RPM:.3g} rpm")
+    ax.axhline(0.0, color="0.6", lw=0.6, zorder=0)
+    for i, (name, tr) in enumerate(traces.items()):
+        st = _style(i, name)
+        twist, speed = tr.x[:, a0] - tr.x[:, ab], tr.x[:, wb]
+        ax.plot(twist, speed, alpha=_ALPHA, label=_label(name, tr), **st)
+        ax.plot(twist[:1], speed[:1], ls="none", marker="o", ms=5, color=st["color"], zorder=4)
+        ax.plot(twist[-1:], speed[-1:], ls="none", marker="x", ms=7, mew=2, color=st["color"], zorder=4)
+    ax.set_xlabel(rf"twist $\varphi_0 - \varphi_{last}$ [rad]")
+    ax.set_ylabel(rf"bit speed $\dot\varphi_{last}$ [rad/s]")      # rpm in the legend: a second axis costs ~0.04 s
+    ax.set_title("o: start of a run, x: its end", fontsize="small")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize="small")
+    return fig
+
+
+_DRAW = {"speeds.png": _speeds, "phase_portrait.png": _phase_portrait,
+         "cost_control.png": _cost_control, "errors.png": _errors}
 #: the figures of a run, in the order :func:`plot_run` writes them
-FIGURES = ("cost_control.png", "errors.png")
+FIGURES = tuple(_DRAW)
+
+
+def draw_figure(name: str, traces: Mapping[str, Trace], plant: Plant, title: str,
+                stage_starts: Iterable[float] = (), changes: Sequence[str] = ()) -> Figure:
+    """The Figure ``name`` (one of :data:`FIGURES`), drawn but not rendered (see :func:`plot_run`)."""
+    starts = tuple(sorted(float(t) for t in stage_starts))
+    return _DRAW[name](traces, plant, title, starts, tuple(changes))
 
 
 def plot_one(name: str, traces: Mapping[str, Trace], plant: Plant, out_dir: str | os.PathLike[str],
-             title: str, stage_starts: Iterable[float] = ()) -> Path:
+             title: str, stage_starts: Iterable[float] = (), changes: Sequence[str] = ()) -> Path:
     """Write the figure ``name`` (one of :data:`FIGURES`) into ``out_dir``; returns its path."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    starts = tuple(sorted(float(t) for t in stage_starts))
-    draw = {"cost_control.png": _cost_control, "errors.png": _errors}[name]
-    return save_png(draw(traces, plant, title, starts), out / name)
+    return save_png(draw_figure(name, traces, plant, title, stage_starts, changes), out / name)
 
 
 def plot_run(traces: Mapping[str, Trace], plant: Plant, out_dir: str | os.PathLike[str],
-             title: str, stage_starts: Iterable[float] = ()) -> list[Path]:
+             title: str, stage_starts: Iterable[float] = (), changes: Sequence[str] = ()) -> list[Path]:
     """Write the figures of one scenario into ``out_dir`` (created if needed).
 
+    - ``speeds.png``: the speed φ̇ [rad/s, and rpm on the right axis] of the bit (last body)
+      and of the top drive (body 0) vs t [s], with the set point ω_d;
+    - ``phase_portrait.png``: the bit speed φ̇_bit [rad/s, rpm] against the twist
+      φ_0 − φ_bit [rad] of the string;
     - ``cost_control.png``: Jx(t) (44) [rad² s + rad²/s], the voltage u(t) [V] with ±u_max, and
       u(t) zoomed after the start-up transient (cf. the paper's Figs 4, 11, 14);
     - ``errors.png``: angle error ε_φ [rad] of body 0 and of the last body vs t [s]
       (cf. Figs 5, 12, 15).
 
-    ``stage_starts`` are the friction stage switches [s], marked on every panel. Returns the
-    paths written, in that order.
+    ``title`` is the run's description (its first line is shown); ``changes`` are the ``--set``
+    items the run was made with, written out in full under it. ``stage_starts`` are the
+    friction stage switches [s], marked on every panel against time with their times in the
+    legend. Returns the paths written, in that order.
     """
-    return [plot_one(name, traces, plant, out_dir, title, stage_starts) for name in FIGURES]
+    return [plot_one(name, traces, plant, out_dir, title, stage_starts, changes) for name in FIGURES]
 

@@ -41,11 +41,11 @@ def friction_torque(fig: FigureEntry, runs: list[RunData], path: Path) -> Path:
 
 
 def overlay_adaptive(fig: FigureEntry, runs: list[RunData], path: Path) -> Path:
-    from ..figures.run import plot_run
+    from ..figures.run import plot_one
 
     merged = {f"adaptive, {_g(r)}": r.traces["adaptive"] for r in runs}
-    with tempfile.TemporaryDirectory(dir=path.parent) as tmp:
-        plot_run(merged, runs[0].plant, tmp, f"Figs 8-9: adaptive, {' vs '.join(_g(r) for r in runs)}")
+    with tempfile.TemporaryDirectory(dir=path.parent) as tmp:       # only the figure asked for
+        plot_one(fig.file, merged, runs[0].plant, tmp, f"Figs 8-9: adaptive, {' vs '.join(_g(r) for r in runs)}")
         shutil.move(str(Path(tmp) / fig.file), path)
     return path
 

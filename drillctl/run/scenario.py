@@ -190,9 +190,8 @@ def run_scenario(scn: Scenario, out_dir: Path, *, plots: bool = True, progress: 
     title = scn.description or scn.name
     if overrides:
         # the paper's values refer to the shipped scenario: the run that was changed keeps none,
-        # also in the scenario it stores, and its figures say it was changed
+        # also in the scenario it stores; its figures list the changes in full under the title
         scn = scn.model_copy(update={"paper": {}})
-        title = f"{title} [changed: --set {' '.join(overrides)}]"
     folder = RunFolder(out_dir, force)
     with folder as staging:
         names, rows, traces = _run_into(staging, scn, problem, controllers, title, overrides, plots, progress)
@@ -229,6 +228,7 @@ def _run_into(staging: Path, scn: Scenario, problem: Problem, controllers: list[
     if plots and ok:
         from ..figures.run import plot_run
 
-        names += [f.name for f in plot_run(ok, problem.plant, staging, title, stage_starts=problem.stages().breaks)]
+        names += [f.name for f in plot_run(ok, problem.plant, staging, title, stage_starts=problem.stages().breaks,
+                                           changes=overrides)]
     write_json_atomic(staging / "run.json", {**prov, "files": names + ["run.json"]})
     return names, rows, traces
