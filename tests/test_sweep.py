@@ -181,6 +181,15 @@ def test_fig18a_derives_a_valid_window_for_every_point():
     ({"grid": [{"name": "x", "values": [1]}], "controllers": ["pid"]}, "controllers.0"),
     ({"grid": [{"name": "x", "values": [1]}], "plots": [{"kind": "bar", "x": "x", "file": "a.png"}]}, "plots.0.kind"),
     ({"grid": [{"name": "Jx", "values": [1]}]}, "cannot name a value"),
+    ({"grid": [{"name": "ssi", "values": [1]}]}, "cannot name a value"),
+    ({"grid": [{"name": "p2p_body3", "values": [1]}]}, "cannot name a value"),
+    # a column the summary of the 4-body chain lacks: refused when loaded, before any point runs
+    ({"grid": [{"name": "x", "values": [1]}],
+      "plots": [{"kind": "line", "x": "x", "y": "p2p_body9", "file": "a.png"}]}, "plots.0.y: 'p2p_body9'"),
+    ({"grid": [{"name": "x", "values": [1]}],
+      "plots": [{"kind": "line", "x": "x", "y": "status", "file": "a.png"}]}, "plots.0.y: 'status'"),
+    ({"grid": [{"name": "v", "values": ["a", "b"]}],
+      "plots": [{"kind": "line", "x": "v", "file": "a.png"}]}, "plots.0.x: 'v' takes non-numeric values"),
     ({"grid": [{"name": "s", "path": "noise.seed", "values": [1]}]}, "noise.seed"),
     ({"zip": [{"axes": [{"name": "a", "values": [1, 2]}, {"name": "b", "values": [1]}]}]}, "zip.0"),
     ({"grid": []}, "at least one axis"),
@@ -191,6 +200,27 @@ def test_bad_sweep_file_exits_2_naming_the_key(tmp_path, body, needle):
     assert res.exit_code == 2, res.output
     assert str(path) in res.output and needle in res.output, res.output
     assert not (tmp_path / "o").exists()
+
+
+def test_a_sweep_plots_the_stick_slip_metrics(tmp_path, monkeypatch):
+    import drillctl.figures.sweep as figures
+
+    drawn, save = {}, figures.save_png
+    monkeypatch.setattr(figures, "save_png",
+                        lambda fig, path: drawn.setdefault(Path(path).name, fig) and save(fig, path))
+    path = write_sweep(tmp_path, {
+        "name": "ssi", "set": {"duration": 0.6}, "controllers": ["lqg"],
+        "grid": [{"name": "W", "path": "controllers.lqg.W", "values": [1.0, 5.5]}],
+        "plots": [{"kind": "line", "x": "W", "y": y, "file": f"{y}.png", "mark_unsettled": False}
+                  for y in ("ssi", "t_stuck", "t_settle")]})
+    res = cli("sweep", str(path), "--out", str(tmp_path / "o"), "--jobs", "1", "--no-progress")
+    assert res.exit_code == 0, res.output
+    s = pd.read_csv(tmp_path / "o" / "summary.csv")
+    for y in ("ssi", "t_stuck", "t_settle"):
+        assert (tmp_path / "o" / f"{y}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+        (line,) = drawn[f"{y}.png"].axes[0].lines
+        np.testing.assert_array_equal(line.get_xdata(), s["W"])
+        np.testing.assert_array_equal(line.get_ydata(), s[y])
 
 
 def test_bad_kind_and_missing_base_exit_2(tmp_path):

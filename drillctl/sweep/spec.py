@@ -8,22 +8,34 @@ any scenario file (:mod:`.plan`).
 from __future__ import annotations
 
 import math
+import re
 from typing import Annotated, Any, Literal, Union
 
 import numpy as np
 from pydantic import Field, field_validator, model_validator
 
+from ..core.metrics import numeric_metric_names
 from ..scenario.models import MAX_DESCRIPTION, MAX_SEED
 from ..scenario.yamlfile import FILE_NAME, IDENTIFIER, StrictModel
 from ..studies.expr import FUNCTIONS, Expr, ExprError
 
-__all__ = ["RangeSpec", "AxisSpec", "ZipSpec", "DerivedSpec", "PlotSpec", "SweepSpec", "RESERVED"]
+__all__ = ["RangeSpec", "AxisSpec", "ZipSpec", "DerivedSpec", "PlotSpec", "SweepSpec", "RESERVED",
+           "metric_columns"]
 
 _NAME = IDENTIFIER
-#: columns of summary.csv that no axis or derived value may take as its name
-RESERVED = frozenset({"point", "point_id", "seed", "controller", "scenario", "Jx", "Eu", "t_end",
-                      "converged", "ctrl_us", "events", "status", "message", "wall_s"})
-_METRIC = r"^(Jx|Eu|t_end|ctrl_us|wall_s|p2p_body[0-9]+)$"
+
+
+def metric_columns(n_bodies: int) -> tuple[str, ...]:
+    """The numeric result columns of a sweep's summary.csv on a chain of ``n_bodies`` bodies (what
+    a plot's ``y`` may name): each run's metrics (:func:`drillctl.core.metrics.numeric_metric_names`)
+    and the point's wall time ``wall_s`` [s]."""
+    return (*numeric_metric_names(n_bodies), "wall_s")
+
+
+#: columns of summary.csv that no axis or derived value may take as its name (the peak-to-peak
+#: columns ``p2p_body<i>`` depend on the chain and are refused by their pattern)
+RESERVED = frozenset({"point", "point_id", "seed", "controller", "scenario", "converged", "status", "message",
+                      *(c for c in metric_columns(2) if not c.startswith("p2p_body"))})
 Scalar = Union[bool, int, float, str]
 
 
@@ -125,7 +137,7 @@ class PlotSpec(StrictModel):
 
     kind: Literal["line"]
     x: str
-    y: str = Field("Jx", pattern=_METRIC)
+    y: str = Field("Jx", pattern=_NAME)         # one of metric_columns(n), checked by load_study
     hue: str | None = None
     controllers: list[str] | None = None
     file: str = Field(..., pattern=FILE_NAME[:-1] + r"\.png$")
@@ -183,7 +195,7 @@ class SweepSpec(StrictModel):
         keyed = self._keys()                        # (key of this file, value name, scenario path)
         names = [n for _, n, _ in keyed]
         for key, n, _ in keyed:
-            if n in RESERVED or n in FUNCTIONS:
+            if n in RESERVED or n in FUNCTIONS or re.fullmatch(r"p2p_body[0-9]+", n):
                 raise ValueError(f"{key}.name: {n!r} cannot name a value (reserved: "
                                  f"{', '.join(sorted(RESERVED | set(FUNCTIONS)))})")
         for j, (key, n, _) in enumerate(keyed):
@@ -205,10 +217,23 @@ class SweepSpec(StrictModel):
                 raise ValueError(f"derived.{i}.expr: unknown name(s) {missing} in {d.name}; "
                                  f"known here: {sorted(known)}")
             known.add(d.name)
+        numeric = {d.name for d in self.derived} | {
+            a.name for a in self.axes() if all(isinstance(v, (int, float)) for v in a.points())}
         for i, p in enumerate(self.plots):
-            for key in ("x", "hue"):
-                v = getattr(p, key)
-                if v is not None and v not in known and v != "controller":
-                    raise ValueError(f"plots.{i}.{key}: {v!r} is neither a value of the sweep nor 'controller'")
+            if p.x not in numeric:
+                why = "takes non-numeric values" if p.x in known else "is not a value of the sweep"
+                raise ValueError(f"plots.{i}.x: {p.x!r} {why}; x must be a numeric value of the sweep "
+                                 f"({', '.join(sorted(numeric)) or 'none here'})")
+            if p.hue is not None and p.hue not in known and p.hue != "controller":
+                raise ValueError(f"plots.{i}.hue: {p.hue!r} is neither a value of the sweep nor 'controller'")
         return self
+
+    def check_plot_columns(self, n_bodies: int) -> None:
+        """Raise ValueError naming ``plots.<i>.y`` when a plot's ``y`` is not a numeric result
+        column of the summary this sweep writes on a chain of ``n_bodies`` bodies."""
+        columns = metric_columns(n_bodies)
+        for i, p in enumerate(self.plots):
+            if p.y not in columns:
+                raise ValueError(f"plots.{i}.y: {p.y!r} is not a numeric column of this sweep's summary.csv "
+                                 f"({n_bodies} bodies: {', '.join(columns)})")
 

@@ -132,6 +132,10 @@ def _check_controllers(spec, source: Path, base_path: Path, base: Scenario) -> N
             for j, c in enumerate(p.controllers or []):
                 if c not in (spec.controllers or names):
                     raise SweepError(f"{source}: plots.{i}.controllers.{j}: {c!r} is not run by this sweep")
+        try:
+            spec.check_plot_columns(len(base.plant.inertias))      # before any point runs
+        except ValueError as err:
+            raise SweepError(f"{source}: {err}") from None
     elif spec.controller not in names:
         raise SweepError(f"{source}: controller: no controller {spec.controller!r} in {base_path} "
                          f"(it has {names})")
