@@ -11,15 +11,15 @@
 # value and the adaptive controller raises (the run is recorded with status "error"). With Table 2's
 # viscous term f_T = 0.001 N m s/rad the disturbance is small but not exactly 0, H keeps its rank
 # and lambda changes nothing (rows of the choices table: drillctl report --choices, make paper).
+#
+# single_friction.yaml (base:) with that friction and the guards written out; the paper has no
+# numbers for this case (its paper: values are not inherited).
+base: single_friction.yaml
 name: guard_cond
 description: "Order guard: 4.1 with pure Coulomb friction on body 3 (T_B = T_C = 60 N m, f_T = 0): the disturbance becomes exactly 0 (T = 8 s)"
-duration: 8.0            # [s]
-omega_d: 10.0            # [rad/s]
-Ts: 0.005                # [s]
 friction:
   - body: 3
     stages:
       - {t_start: 0.0, kind: stribeck, T_C: 60.0, T_B: 60.0, c_v: 0.05, f_T: 0.0, phi_c: 1.0e-4}
 controllers:
-  - {name: adaptive, kind: adaptive, n: 3, N: 220, N_min: 40, horizon: 1.5, cond_max: 1.0e8, rho_max: 1.0}
-  - {name: lqg, kind: lqg, V: 1.0, W: 5.5, reading: printed}
+  - {name: adaptive, cond_max: 1.0e8, rho_max: 1.0}     # merged into the base's adaptive entry

@@ -9,11 +9,12 @@
 # rho_max = .inf the adaptive controller falls into stick-slip (compare the guard_rho rows of the
 # choices table: drillctl report --choices, make paper). With the switch at 1.5 s instead of 2 s
 # the guard changes nothing (a row of the same table).
+#
+# two_frictions.yaml (base:) with T1's second stage and the guards written out (a friction list
+# is replaced whole, so both frictions are given); the paper has no numbers for this case.
+base: two_frictions.yaml
 name: guard_rho
 description: "Stability guard: Table 4 frictions on bodies 3 and 2; at 2 s T1 switches to Table 3's second stage (T = 15 s)"
-duration: 15.0           # [s]
-omega_d: 10.0            # [rad/s]
-Ts: 0.005                # [s]
 friction:
   - body: 3
     stages:
@@ -23,5 +24,4 @@ friction:
     stages:
       - {t_start: 0.0, kind: stribeck, T_C: 100.0, T_B: 160.0, c_v: 0.05, f_T: 0.001, phi_c: 1.0e-4}
 controllers:
-  - {name: adaptive, kind: adaptive, n: 3, N: 220, N_min: 40, horizon: 1.5, cond_max: 1.0e8, rho_max: 1.0}
-  - {name: lqg, kind: lqg, V: 1.0, W: 5.5, reading: printed}
+  - {name: adaptive, cond_max: 1.0e8, rho_max: 1.0}     # merged into the base's adaptive entry

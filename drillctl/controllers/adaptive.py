@@ -18,7 +18,7 @@ def check_window(n: int, N: int, N_min: int) -> None:
     if N < n + 1:
         raise ValueError(f"N = {N} must be >= n + 1 = {n + 1} (39)")
     if not n < N_min <= N:
-        raise ValueError(f"N_min = {N_min} must satisfy n < N_min <= N")
+        raise ValueError(f"N_min = {N_min} must satisfy n < N_min <= N (n = {n}, N = {N})")
 
 
 class AdaptiveLQR(Controller):

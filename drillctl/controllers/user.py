@@ -9,7 +9,9 @@ with a message that names the controller; the base class then saturates as for a
 """
 from __future__ import annotations
 
+import difflib
 import importlib
+import inspect
 import math
 import numbers
 import sys
@@ -22,7 +24,7 @@ import numpy as np
 from ..core.contract import Controller, Design
 
 __all__ = ["UserController", "UserCodeError", "RESERVED_INFO", "import_class", "split_class_path", "check_step_value",
-           "check_info"]
+           "check_info", "check_params"]
 
 
 #: names an ``info_fields`` key may not take: the datasets, scales and attributes of a traces.h5
@@ -38,8 +40,11 @@ class UserCodeError(RuntimeError):
 
 def _user_error(who: str, what: str, err: Exception) -> UserCodeError:
     frames = traceback.format_exception(type(err), err, err.__traceback__)[1:]   # from the user call down
-    return UserCodeError(f"{who}: {what} raised {type(err).__name__}: {err}\n"
-                         f"  user code (most recent call last):\n" + "".join(frames[1:-1]).rstrip())
+    user = "".join(frames[1:-1]).rstrip()
+    # no frame of the user's code when the call itself failed (Class(name, **params) with a
+    # keyword the class does not take): no empty block under the heading
+    tail = f"\n  user code (most recent call last):\n{user}" if user else ""
+    return UserCodeError(f"{who}: {what} raised {type(err).__name__}: {err}{tail}")
 
 
 def split_class_path(spec: str) -> tuple[str, str]:
@@ -80,6 +85,28 @@ def import_class(spec: str) -> type:
         raise ValueError(f"{spec} has no {' and no '.join(missing)} method: it does not implement the "
                          "controller contract (subclass drillctl.Controller)")
     return obj
+
+
+def check_params(cls: type, params: dict[str, Any]) -> None:
+    """ValueError unless ``cls(name, **params)`` matches the signature of ``cls`` (the call is
+    bound, not made: nothing of the user's code runs). The message names the parameter and, for
+    a misspelt one, the closest the class takes."""
+    try:
+        sig = inspect.signature(cls)
+    except (TypeError, ValueError):                 # no signature to read (a C extension): not checked
+        return
+    try:
+        sig.bind("name", **params)
+    except TypeError as err:
+        taken = [k for k, p in list(sig.parameters.items())[1:]
+                 if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)]
+        hint = ""
+        for key in params:
+            if key not in sig.parameters and (close := difflib.get_close_matches(key, taken, n=1)):
+                hint = f"; did you mean {close[0]!r}?"
+                break
+        raise ValueError(f"{cls.__module__}.{cls.__qualname__}(name, **params): {err} "
+                         f"(it takes {', '.join(taken) or 'no parameters'}){hint}") from None
 
 
 def check_step_value(u: Any, who: str) -> float:

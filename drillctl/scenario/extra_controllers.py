@@ -9,7 +9,7 @@ from typing import Annotated, Any, Literal
 from pydantic import ConfigDict, Field, model_validator
 
 from ..controllers import Controller, PISpeed, TorqueFeedback
-from ..controllers.user import UserController, import_class
+from ..controllers.user import UserController, check_params, import_class
 from .yamlfile import StrictModel
 
 __all__ = ["PISpeedSpec", "TorqueFeedbackSpec", "PythonSpec"]
@@ -71,14 +71,19 @@ class PythonSpec(StrictModel):
                         "current folder first on sys.path (e.g. examples.pi_antiwindup:PIAntiWindup "
                         "from the repository root)")
     params: dict[str, Any] = Field(default_factory=dict,
-                                   description="keyword arguments of the class (a free mapping)")
+                                   description="keyword arguments of the class, checked against its "
+                                               "signature when the scenario is validated")
 
     @model_validator(mode="after")
     def _importable(self):
         try:
-            import_class(self.class_)
+            cls = import_class(self.class_)
         except ValueError as err:
             raise ValueError(f"class: {err}") from None
+        try:
+            check_params(cls, self.params)          # the call bound to the signature, not made
+        except ValueError as err:
+            raise ValueError(f"params: {self.name}: {err}") from None
         return self
 
     def build(self, where: str = "") -> Controller:

@@ -1,4 +1,5 @@
-"""``--set path.to.key=value``: overriding any field of a scenario (or of a sweep's base)."""
+"""``--set path.to.key=value``: overriding any field of a scenario (or of a sweep's base);
+``--add-controller ENTRY``: one more controller entry."""
 from __future__ import annotations
 
 import copy
@@ -7,7 +8,10 @@ from typing import Any
 from ..errors import ScenarioError
 from .yamlfile import load_yaml_text
 
-__all__ = ["parse_override", "apply_overrides", "set_field"]
+__all__ = ["parse_override", "apply_overrides", "set_field", "parse_controller_entry", "ADD_CONTROLLER"]
+
+#: the option of ``drillctl run`` that adds a controller (how the run records the change)
+ADD_CONTROLLER = "--add-controller"
 
 
 def parse_override(item: str) -> tuple[str, Any]:
@@ -23,6 +27,25 @@ def parse_override(item: str) -> tuple[str, Any]:
         return path, load_yaml_text(raw, f"--set {item!r}")
     except ScenarioError as err:
         raise ScenarioError(f"--set {item!r}: value is not valid YAML ({str(err).split(': ', 1)[-1]})") from None
+
+
+def parse_controller_entry(item: str) -> dict:
+    """``--add-controller`` ``ITEM``: a controller entry as a YAML flow mapping, written as in a
+    scenario file (``{kind: pi_speed, name: pi, Kp: 3}``), or just its kind (``pi_speed``);
+    ScenarioError for anything else. The entry is validated with the scenario."""
+    label = f"{ADD_CONTROLLER} {item!r}"
+    try:
+        entry = load_yaml_text(item, label)
+    except ScenarioError as err:
+        raise ScenarioError(f"{label}: not valid YAML ({str(err).split(': ', 1)[-1]})") from None
+    if isinstance(entry, str) and entry:
+        entry = {"kind": entry}
+    if not isinstance(entry, dict):
+        raise ScenarioError(f"{label}: expected a controller entry as a YAML mapping, e.g. "
+                            "'{kind: pi_speed, name: pi}', or a kind")
+    if isinstance(entry.get("kind"), str) and "name" not in entry:
+        entry = {**entry, "name": entry["kind"]}    # every kind's default name: so --set can name it
+    return entry
 
 
 def apply_overrides(data: dict, overrides: list[str], source: str = "<scenario>") -> dict:

@@ -12,7 +12,10 @@ and merge keys ``<<`` (keys that arrive from elsewhere).
 """
 from __future__ import annotations
 
+import difflib
 import re
+import types
+import typing
 from pathlib import Path
 from typing import Any, Iterable
 
@@ -21,8 +24,8 @@ from pydantic import BaseModel, ConfigDict, ValidationError
 
 from ..errors import ScenarioError
 
-__all__ = ["StrictModel", "Loader", "load_yaml_text", "read_yaml", "format_errors", "IDENTIFIER",
-           "FILE_NAME", "MAX_FILE_BYTES"]
+__all__ = ["StrictModel", "Loader", "load_yaml_text", "read_yaml", "format_errors", "keys_at", "did_you_mean",
+           "IDENTIFIER", "FILE_NAME", "MAX_FILE_BYTES"]
 
 #: larger input files are refused before they are parsed [bytes]
 MAX_FILE_BYTES = 1_000_000
@@ -169,15 +172,64 @@ def read_yaml(path: str | Path) -> Any:
     return load_yaml_text(text, str(path))
 
 
+def _kind_of(tp: Any) -> str | None:
+    """The ``kind`` literal of a model (a member of a tagged union), or None."""
+    field = getattr(tp, "model_fields", {}).get("kind")
+    args = typing.get_args(field.annotation) if field is not None else ()
+    return args[0] if len(args) == 1 and isinstance(args[0], str) else None
+
+
+def keys_at(tp: Any, loc: Iterable[Any]) -> list[str] | None:
+    """The keys the model reached from ``tp`` by the pydantic error location ``loc`` allows
+    (aliases as the file writes them); None when ``loc`` does not lead to a model. A union's tag
+    in ``loc`` (``controllers.0.adaptive``) picks the member of that ``kind``."""
+    loc = list(loc)
+    while typing.get_origin(tp) is typing.Annotated:
+        tp = typing.get_args(tp)[0]
+    origin, args = typing.get_origin(tp), typing.get_args(tp)
+    if isinstance(tp, type) and issubclass(tp, BaseModel):
+        fields = {(f.alias or k): f for k, f in tp.model_fields.items()}
+        if not loc:
+            return list(fields)
+        field = fields.get(loc[0]) or tp.model_fields.get(loc[0])
+        return keys_at(field.annotation, loc[1:]) if field is not None else None
+    if origin in (list, tuple) and args and loc and isinstance(loc[0], int):
+        return keys_at(args[0], loc[1:])
+    if origin is dict and len(args) == 2 and loc:
+        return keys_at(args[1], loc[1:])
+    if origin in (typing.Union, types.UnionType):
+        members = [a for a in args if a is not type(None)]
+        if loc:
+            for m in members:
+                inner = m
+                while typing.get_origin(inner) is typing.Annotated:
+                    inner = typing.get_args(inner)[0]
+                if _kind_of(inner) == loc[0]:
+                    return keys_at(inner, loc[1:])
+        for m in members:
+            if (found := keys_at(m, loc)) is not None:
+                return found
+    return None
+
+
+def did_you_mean(key: str, allowed: Iterable[str]) -> str:
+    """`` (did you mean 'x'?)`` for the allowed key closest to ``key`` (difflib), else ""."""
+    close = difflib.get_close_matches(str(key), list(allowed), n=1, cutoff=0.6)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
 def format_errors(source: str, err: ValidationError, what: str = "scenario", *,
-                  drop: Iterable[str] = (), tags: str = "", union_tags: Iterable[str] = ()) -> str:
+                  drop: Iterable[str] = (), tags: str = "", union_tags: Iterable[str] = (),
+                  model: Any = None, prefix: str = "") -> str:
     """One line per error: ``  key.path: problem``, under ``source: invalid <what>``; the key
     path is the one ``--set`` takes.
 
     ``drop`` are leading path components to leave out (a wrapper's field, a union's
     discriminator tag); ``tags`` names the valid ``kind`` values for a bad discriminator at the
     top; ``union_tags`` are the ``kind`` values of a list of tagged items (e.g. controllers),
-    which pydantic puts into the path after the item's index and which are left out."""
+    which pydantic puts into the path after the item's index and which are left out. With
+    ``model`` (the class validated), an unknown key names the closest allowed key; ``prefix``
+    is the key path of what was validated inside its file (``controllers.3``)."""
     drop, union_tags = set(drop), set(union_tags)
     lines = [f"{source}: invalid {what}"]
     for e in err.errors():
@@ -187,6 +239,8 @@ def format_errors(source: str, err: ValidationError, what: str = "scenario", *,
         while loc and loc[0] in drop:
             loc = loc[1:]
         msg = "unknown key" if e["type"] == "extra_forbidden" else e["msg"]
+        if e["type"] == "extra_forbidden" and model is not None:
+            msg += did_you_mean(raw[-1], keys_at(model, raw[:-1]) or ())
         if e["type"] == "value_error":
             msg = str(e.get("ctx", {}).get("error", msg))
             # a check of several fields names the one it blames first: "key.path: problem"
@@ -195,6 +249,7 @@ def format_errors(source: str, err: ValidationError, what: str = "scenario", *,
                 loc, msg = loc + head.group(1).split("."), head.group(2)
         if e["type"] in ("union_tag_invalid", "union_tag_not_found", "stage_kind"):
             loc, msg = (["kind"], f"{msg} ({tags})") if tags and not loc else (loc + ["kind"], msg)
+        loc = [*prefix.split("."), *loc] if prefix else loc
         lines.append(f"  {'.'.join(loc) or '(top level)'}: {msg}")
     return "\n".join(lines)
 

@@ -159,8 +159,12 @@ class _Resolver:
         except ValidationError as err:
             bad = _unknown_key_locs(err)
             if bad:
+                from ..scenario.yamlfile import did_you_mean, keys_at
+
+                loc = next(e["loc"] for e in err.errors() if e["type"] == "extra_forbidden")
+                hint = did_you_mean(loc[-1], keys_at(Scenario, loc[:-1]) or ())
                 raise SweepError(f"{self.src}: {self.where_of[path]}: {path!r} is not a scenario field "
-                                 f"(unknown key {bad[0]})") from None
+                                 f"(unknown key {bad[0]}){hint}") from None
 
     def resolve(self, overrides: dict[str, Any]) -> tuple[dict | None, str]:
         """(the point's scenario data, "") or (None, why the validator rejected it)."""

@@ -18,7 +18,7 @@ from typing import Annotated, Any, Union
 from pydantic import Field, ValidationError
 
 from ..errors import ScenarioError, SweepError
-from ..scenario import Scenario, parse_override, parse_scenario, read_yaml, set_field
+from ..scenario import Scenario, parse_override, parse_scenario, read_scenario_data, read_yaml, set_field
 from ..scenario.yamlfile import StrictModel, format_errors
 from ..studies.ar_prediction import ARPredictionSpec
 from .spec import SweepSpec
@@ -62,6 +62,13 @@ class Study:
     sweep: SweepSpec | None = None
 
 
+def _is_scenario(data: dict) -> bool:
+    """A mapping without a study ``kind`` whose keys are a scenario's (and not only the ones a
+    study file shares with it: base, name, description)."""
+    keys = set(data) - {"base", "name", "description"}
+    return "kind" not in data and bool(keys) and keys <= set(Scenario.model_fields)
+
+
 def _read_spec(source: Path) -> SweepSpec | ARPredictionSpec | SpectrumSpec:
     try:
         data = read_yaml(source)
@@ -69,12 +76,15 @@ def _read_spec(source: Path) -> SweepSpec | ARPredictionSpec | SpectrumSpec:
         raise SweepError(str(err)) from None
     if not isinstance(data, dict):
         raise SweepError(f"{source}: a sweep file must be a mapping of keys")
+    if _is_scenario(data):
+        raise SweepError(f"{source}: a scenario file (no kind: sweep, ar_prediction or spectrum at the top), "
+                         f"not a study: run it with drillctl run {source}")
     try:
         return _StudyFile.model_validate({"study": data}).study
     except ValidationError as err:
         tags = " or ".join(f"kind: {k}" for k in STUDY_KINDS)
         raise SweepError(format_errors(str(source), err, "sweep file", drop=("study", *STUDY_KINDS),
-                                       tags=tags)) from None
+                                       tags=tags, model=_StudyFile)) from None
 
 
 def _fixed_overrides(spec, overrides: list[str] | None) -> dict[str, Any]:
@@ -151,7 +161,7 @@ def load_study(path: str | os.PathLike[str], overrides: list[str] | None = None)
     spec = _read_spec(source)
     base_path = Path(os.path.normpath(source.parent / spec.base))
     try:
-        base_data = read_yaml(base_path)
+        base_data = read_scenario_data(base_path)       # a scenario's own base: resolved
     except ScenarioError as err:
         raise SweepError(f"{source}: base: {err}") from None
     if not isinstance(base_data, dict):

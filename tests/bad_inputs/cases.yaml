@@ -3671,11 +3671,11 @@
     controllers:
       - {name: adaptive, kind: adaptive}
       - {name: pi, kind: pi_speed, Kp: -1.0}
-- id: python-constructor-raises
-  what: "kind: python whose constructor rejects its params: that controller fails (exit 1), the other runs"
+- id: python-params-not-in-signature
+  what: "kind: python whose class does not take a param: refused when validated (its signature), nothing runs"
   command: run
-  exit: 1
-  message: ["mine: error", "the constructor raised", "unexpected keyword"]
+  exit: 2
+  message: ["controllers.1.params: mine:", "unexpected keyword argument 'bogus'", "it takes Kp, Ki"]
   scenario: |
     name: single_friction
     duration: 1.0
@@ -3687,3 +3687,20 @@
     controllers:
       - {name: adaptive, kind: adaptive}
       - {name: mine, kind: python, class: "drillctl.controllers:PISpeed", params: {bogus: 1}}
+
+- id: python-constructor-raises
+  what: "kind: python whose constructor raises on its params: that controller fails (exit 1), the other runs"
+  command: run
+  exit: 1
+  message: ["mine: error", "the constructor raised ValueError", "Kp must be a finite number"]
+  scenario: |
+    name: single_friction
+    duration: 1.0
+    Ts: 0.005
+    friction:
+      - body: 3
+        stages:
+          - {t_start: 0.0, kind: stribeck, T_C: 60.0, T_B: 190.0, c_v: 0.05, f_T: 0.001, phi_c: 1.0e-4}
+    controllers:
+      - {name: adaptive, kind: adaptive}
+      - {name: mine, kind: python, class: "drillctl.controllers:PISpeed", params: {Kp: -1.0}}
