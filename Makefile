@@ -8,13 +8,18 @@ DEV     := $(VENV)/.installed-dev
 .PHONY: install run test test-slow paper sweeps reproduce reference league bench same-numbers docs mutants clean
 
 $(STAMP): pyproject.toml
+	@echo "install: creating $(VENV) with $(PY)"
 	$(PY) -m venv $(VENV)
+	@echo "install: upgrading pip"
 	$(BIN)/pip install -q --upgrade pip
-	$(BIN)/pip install -q -e .
+	@echo "install: drillctl and its dependencies (numpy, scipy, numba, h5py, matplotlib, ...), pip listing each package"
+	$(BIN)/pip install -e .
 	touch $(STAMP)
 
 $(DEV): $(STAMP)
-	$(BIN)/pip install -q -e ".[dev]"
+	@echo "install: the test tools (pytest, hypothesis, xarray, h5netcdf, dask, gymnasium, control, ruff)"
+	$(BIN)/pip install -e ".[dev]"
+	@echo "install: done; the drillctl command is $(BIN)/drillctl"
 	touch $(DEV)
 
 install: $(DEV)  ## create .venv and install drillctl with its test tools (pytest, xarray, dask, hypothesis)
@@ -22,7 +27,7 @@ install: $(DEV)  ## create .venv and install drillctl with its test tools (pytes
 run: $(STAMP)  ## install drillctl alone and run the main job on a shipped scenario
 	$(BIN)/drillctl run scenarios/step_friction.yaml --force
 
-test: $(DEV)   ## the default test run (about four minutes on 2 cores)
+test: $(DEV)   ## ruff, then the default test run (pytest -q: a dot per test; make bench does not time it)
 	$(BIN)/ruff check drillctl tests benchmarks scripts examples
 	$(BIN)/python -m pytest -q
 

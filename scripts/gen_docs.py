@@ -481,8 +481,11 @@ COLUMNS = {
                       "over the last 2 s and the status is ok"),
     "ctrl_us": ("µs", "mean wall time of one controller call"),
     "events": ("", "number of friction mode changes (stick ↔ slip) during the run"),
-    "ssi": ("", "stick-slip severity (max − min)/(2 × mean) of the bit speed (last body) over the last 2 s (1 = full "
-                "stick); empty when the mean is ≤ 0"),
+    "ssi": ("", "stick-slip severity (max − min)/(2 × mean) of the bit speed (last body) over the last 2 s (0: a "
+                "steady speed; 1 when the bit speed swings between 0 and twice its mean, a symmetric full "
+                "stick-slip; above 1 when the swing exceeds twice the mean: the bit stays stuck for most of "
+                "each cycle and slips in short bursts faster than 2 ω̄, or turns backwards (ω_min < 0); no "
+                "upper bound); empty when the mean is ≤ 0"),
     "t_stuck": ("s", "time with the bit speed below 0.1 rad/s (the start from rest included)"),
     "i_peak": ("A", "peak motor current max \\|T_D\\| / K_e"),
     "u_peak": ("V", "peak \\|u\\|"),

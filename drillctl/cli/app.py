@@ -91,7 +91,7 @@ def _say_if_compiling(quiet: bool) -> None:
     from ..run.scenario import kernels_cached
 
     if not quiet and not kernels_cached():
-        typer.echo("compiling the numerical kernels (once after installation, about 10 s) ...", err=True)
+        typer.echo("compiling the numerical kernels (once after installation; the next runs load them) ...", err=True)
 
 
 @app.command()

@@ -14,8 +14,7 @@ __all__ = ["reproduce"]
 
 
 def reproduce(quick: bool = typer.Option(False, "--quick",
-                                         help="Coarser sweep grids (claims.yaml quick:), a few minutes on 2 cores: "
-                                              "the CI run."),
+                                         help="Coarser sweep grids (claims.yaml quick:): the CI run."),
               out: Optional[Path] = typer.Option(None, "--out", "-o", metavar="DIR",
                                                  help="Folder [default: results/reproduction, "
                                                       "results/reproduction-quick with --quick]."),

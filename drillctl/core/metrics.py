@@ -167,8 +167,11 @@ def _bit_speed(trace: Trace, n_bodies: int) -> np.ndarray:
 
 def stick_slip_severity(trace: Trace, n_bodies: int, window: float = 2.0) -> float:
     """Stick-slip severity (ω_max − ω_min) / (2 ω̄) of the bit speed over the last ``window``
-    seconds [-], with the factor 2 (so 1 means full stick: minimum 0, maximum twice the mean);
-    NaN for an empty trace or a mean speed ≤ 0 over the window.
+    seconds [-], with the factor 2: 0 for a steady speed, 1 when the speed swings between 0 and
+    twice its mean (a symmetric full stick-slip), above 1 when the swing exceeds twice the mean
+    (the bit stuck for most of each cycle and slipping in short bursts faster than twice the
+    mean, or turning backwards: minimum < 0); no upper bound. NaN for an empty trace or a mean
+    speed ≤ 0 over the window.
 
     Parameters
     ----------

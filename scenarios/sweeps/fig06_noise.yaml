@@ -1,4 +1,5 @@
-# Fig 6 (Section 4.2, SPEC §6 friction_noise): Jx at 8 s against the variance g of the zero-mean
+# Fig 6 (Section 4.2; study fig06_noise of scenarios/paper/claims.yaml, described in
+# docs/studies.md): Jx at 8 s against the variance g of the zero-mean
 # uniform noise added to the friction torque (drawn per sample, held, acting on the plant and
 # measured), adaptive LQR and LQG, Section 4.1 case otherwise.
 #
@@ -28,4 +29,4 @@ plots:
     errorbars: sem
     mark_unsettled: false
     xlabel: "g [N$^2$ m$^2$]"
-    ylabel: "$J_x$(8 s) (44)"
+    ylabel: "$J_x$(8 s) (44) [rad$^2$ s + rad$^2$/s]"
