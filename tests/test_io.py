@@ -395,3 +395,19 @@ def test_summary_rows_are_the_summary_table(problem: Problem, runs: dict[str, Tr
     assert list(rows[0]) == list(summary_table("tiny", runs, problem.plant).columns)
     cols = list(summary_rows("tiny", runs, problem.plant, paper)[0])
     assert cols[cols.index("Jx") + 1:cols.index("Jx") + 3] == ["paper_Jx", "delta_Jx_pct"]
+
+
+def test_friction_law_ticks_do_not_run_together(tmp_path: Path, monkeypatch) -> None:
+    """Fig 3's zoom panel (|ω| ≤ 1 rad/s) had labels -1.00-0.75-0.50... touching each other."""
+    import drillctl.figures.friction as friction
+
+    drawn, save = [], friction.save_png
+    monkeypatch.setattr(friction, "save_png", lambda fig, path: drawn.append(fig) or save(fig, path))
+    law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)        # Table 2
+    friction.plot_friction_laws([("T_F", law)], 10.0, tmp_path / "fig03.png", "Fig 3")
+    renderer = drawn[0].canvas.get_renderer()
+    for ax in drawn[0].axes:
+        boxes = sorted((t.get_window_extent(renderer) for t in ax.get_xticklabels() if t.get_text()),
+                       key=lambda b: b.x0)
+        gaps = [b.x0 - a.x1 for a, b in zip(boxes, boxes[1:])]
+        assert min(gaps) > 5, (ax.get_title(), [t.get_text() for t in ax.get_xticklabels()], gaps)

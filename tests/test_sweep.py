@@ -223,6 +223,45 @@ def test_a_sweep_plots_the_stick_slip_metrics(tmp_path, monkeypatch):
         np.testing.assert_array_equal(line.get_ydata(), s[y])
 
 
+def _drawn_sweep(monkeypatch, tmp_path, rows: list[dict], plot):
+    import drillctl.figures.sweep as figures
+
+    drawn, save = [], figures.save_png
+    monkeypatch.setattr(figures, "save_png", lambda fig, path: drawn.append(fig) or save(fig, path))
+    figures.plot_sweep(pd.DataFrame(rows), plot, tmp_path / "f.png", "t")
+    return drawn[0]
+
+
+def test_sweep_figures_keep_error_bars_legends_and_units_readable(tmp_path, monkeypatch):
+    from drillctl.sweep.spec import SweepSpec
+
+    def shipped_plot(name: str):
+        return SweepSpec.model_validate(yaml.safe_load((ROOT / "scenarios" / "sweeps" / name).read_text())).plots[0]
+
+    for path in SHIPPED:                   # every Jx axis with its unit
+        for plot in getattr(SweepSpec.model_validate(yaml.safe_load(path.read_text())) if "kind: sweep" in
+                            path.read_text() else None, "plots", []):
+            assert "[rad$^2$ s + rad$^2$/s]" in plot.ylabel, (path.name, plot.ylabel)
+    rng = np.random.default_rng(0)
+    gs = [0, 1, 2, 5, 10, 20, 50, 100, 200]
+    rows = [{"g": g, "rep": r, "controller": c, "Jx": 80 + 0.1 * g + rng.normal(0, 3), "status": "ok",
+             "converged": True} for g in gs for r in range(4) for c in ("adaptive", "lqg")]
+    fig = _drawn_sweep(monkeypatch, tmp_path, rows, shipped_plot("fig06_noise.yaml"))
+    ax = fig.axes[0]
+    xa, xl = (np.asarray(c.lines[0].get_xdata()) for c in ax.containers)   # the two controllers' error bars
+    assert np.all(xl - xa > 0.005 * 200) and np.all(np.abs((xa + xl) / 2 - gs) < 1e-9 * 200)   # apart, centred
+    renderer = fig.canvas.get_renderer()
+    assert not ax.get_legend().get_window_extent(renderer).overlaps(ax.get_window_extent(renderer))
+    rows = [{"T_N": t, "Ts": ts, "controller": "adaptive", "Jx": 1.0, "status": "ok", "converged": True}
+            for t in (0.5, 1.0) for ts in (0.004, 0.005)]
+    fig = _drawn_sweep(monkeypatch, tmp_path, rows, shipped_plot("fig18a_window.yaml"))
+    assert [t.get_text() for t in fig.axes[0].get_legend().get_texts()] == ["Ts = 0.004 s", "Ts = 0.005 s"]
+    plot = SweepSpec.model_validate({"kind": "sweep", "base": "b.yaml", "grid": [{"name": "W", "values": [1]}],
+                                     "plots": [{"kind": "line", "x": "W", "y": "t_stuck", "file": "a.png"}]}).plots[0]
+    rows = [{"W": 1.0, "controller": "lqg", "t_stuck": 0.2, "status": "ok", "converged": True}]
+    assert _drawn_sweep(monkeypatch, tmp_path, rows, plot).axes[0].get_ylabel() == "t_stuck [s]"
+
+
 def test_bad_kind_and_missing_base_exit_2(tmp_path):
     p = tmp_path / "k.yaml"
     p.write_text("kind: grid\nbase: x.yaml\n")

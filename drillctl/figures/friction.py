@@ -8,6 +8,7 @@ from typing import Mapping, Sequence
 
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 
 from ..core.friction import FrictionLaw
 from .common import save_png, short_title
@@ -29,6 +30,7 @@ def plot_friction_laws(laws: Sequence[tuple[str, FrictionLaw]], omega_d: float,
         if abs(omega_d) <= lim:
             ax.axvline(omega_d, color="0.4", ls=":", lw=1.0, label=f"ω_d = {omega_d:g} rad/s")
         ax.set_xlim(-lim, lim)
+        ax.xaxis.set_major_locator(MaxNLocator(nbins=5, steps=[1, 2, 2.5, 5, 10]))  # labels that do not touch
     return _finish(fig, axes, "angular velocity ω [rad/s]", "friction torque $T_F$ [N m]",
                    "zoom: |ω| ≤ 1 rad/s", title, path)
 

@@ -20,6 +20,27 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = ["plot_sweep"]
 
 _LINESTYLES = ("-", "--", ":", "-.")
+#: the unit of each numeric summary column, for a y label the plot does not give
+_UNITS = {"Jx": "rad$^2$ s + rad$^2$/s", "Eu": "J", "t_end": "s", "ctrl_us": "µs", "wall_s": "s", "events": "-",
+          "ssi": "-", "t_stuck": "s", "t_settle": "s", "i_peak": "A", "u_peak": "V"}
+#: lines with error bars at the same x are drawn this fraction of the x span apart
+_DODGE = 0.008
+
+
+def _unit(column: str) -> str:
+    return "rad" if column.startswith("p2p_body") else _UNITS.get(column, "")
+
+
+def _dodged(x: np.ndarray, k: int, n: int, log: bool) -> np.ndarray:
+    """``x`` moved by the k-th of n offsets (centred on 0), so that error bars do not hide each other."""
+    if n < 2 or x.size < 1:
+        return x
+    shift = _DODGE * (k - (n - 1) / 2)
+    finite = x[np.isfinite(x) & (x > 0)] if log else x[np.isfinite(x)]
+    if log and finite.size:
+        return x * 10 ** (shift * max(np.log10(finite.max() / finite.min()), 1.0))
+    span = float(finite.max() - finite.min()) if finite.size else 0.0
+    return x + shift * (span or 1.0)
 
 
 def _fmt(v: Any) -> str:
@@ -39,7 +60,8 @@ def _hue_colors(df: pd.DataFrame, spec: "PlotSpec") -> tuple[list, dict]:
     return hue_vals, {v: cycle[i % 10] for i, v in enumerate(hue_vals)}
 
 
-def _draw_line(ax, sub: pd.DataFrame, spec: "PlotSpec", color, ls: str, label: str) -> tuple[int, int]:
+def _draw_line(ax, sub: pd.DataFrame, spec: "PlotSpec", color, ls: str, label: str,
+               dodge: tuple[int, int] = (0, 1)) -> tuple[int, int]:
     """One line: the mean of the ok rows at each x (error bars: their spread), open markers on
     the unsettled runs, red crosses on the x axis for the failed ones. Returns the numbers of
     unsettled and failed rows drawn."""
@@ -54,6 +76,7 @@ def _draw_line(ax, sub: pd.DataFrame, spec: "PlotSpec", color, ls: str, label: s
         es.append({"sd": sd, "sem": sd / np.sqrt(max(len(vals), 1)), "none": 0.0}[spec.errorbars])
     x_arr, y_arr, e_arr = np.asarray(xs, dtype=float), np.asarray(ys), np.asarray(es)
     if np.any(e_arr > 0):
+        x_arr = _dodged(x_arr, *dodge, log=spec.xscale == "log")
         ax.errorbar(x_arr, y_arr, yerr=e_arr, color=color, ls=ls, marker="o", ms=4, capsize=2, label=label)
     else:
         ax.plot(x_arr, y_arr, color=color, ls=ls, marker="o", ms=4, label=label)
@@ -78,39 +101,42 @@ def plot_sweep(summary: pd.DataFrame, spec: "PlotSpec", path: str | Path, title:
     Rows with a failed status are red crosses on the x axis (their y is missing); rows that ran
     but did not settle (``converged`` false) are open markers (``mark_unsettled``). Rows sharing
     x, hue and controller (other axes, e.g. replicates) are averaged; their standard deviation
-    (``errorbars: sd``) or the standard error of the mean (``sem``) is drawn as error bars.
+    (``errorbars: sd``) or the standard error of the mean (``sem``) is drawn as error bars; the
+    lines with error bars are set a little apart along x (0.8 % of its span each) so that no
+    bar hides another. The legend stands beside the axes, where it covers no curve.
     """
     path = Path(path)
     df = summary.copy()
     if spec.controllers:
         df = df[df["controller"].isin(spec.controllers)]
-    fig = Figure(figsize=(7.5, 5), layout="constrained")
+    fig = Figure(figsize=(9, 5), layout="constrained")
     ax = fig.subplots()
     controllers = list(dict.fromkeys(df["controller"])) if len(df) else []
     by_ctrl = len(controllers) > 1 and spec.hue != "controller"
     hue_vals, colors = _hue_colors(df, spec)
     n_failed = n_unsettled = 0
-    for hv in hue_vals:
-        for ci, ctrl in enumerate(controllers if by_ctrl else [None]):
-            sub = df
-            if spec.hue:
-                sub = sub[sub[spec.hue] == hv]
-            if ctrl is not None:
-                sub = sub[sub["controller"] == ctrl]
-            if sub.empty:
-                continue
-            label_parts = []
-            if spec.hue:
-                label_parts.append(str(hv) if spec.hue == "controller" else f"{spec.hue} = {_fmt(hv)}")
-            if ctrl is not None:
-                label_parts.append(str(ctrl))
-            u, f = _draw_line(ax, sub, spec, colors[hv], _LINESTYLES[ci % len(_LINESTYLES)],
-                              ", ".join(label_parts) or spec.y)
-            n_unsettled, n_failed = n_unsettled + u, n_failed + f
+    groups = [(hv, ci, ctrl) for hv in hue_vals for ci, ctrl in enumerate(controllers if by_ctrl else [None])]
+    for k, (hv, ci, ctrl) in enumerate(groups):
+        sub = df
+        if spec.hue:
+            sub = sub[sub[spec.hue] == hv]
+        if ctrl is not None:
+            sub = sub[sub["controller"] == ctrl]
+        if sub.empty:
+            continue
+        label_parts = []
+        if spec.hue:
+            unit = f" {spec.hue_unit}" if spec.hue_unit else ""
+            label_parts.append(str(hv) if spec.hue == "controller" else f"{spec.hue} = {_fmt(hv)}{unit}")
+        if ctrl is not None:
+            label_parts.append(str(ctrl))
+        u, f = _draw_line(ax, sub, spec, colors[hv], _LINESTYLES[ci % len(_LINESTYLES)],
+                          ", ".join(label_parts) or spec.y, dodge=(k, len(groups)))
+        n_unsettled, n_failed = n_unsettled + u, n_failed + f
     ax.set_xscale(spec.xscale)
     ax.set_yscale(spec.yscale)
     ax.set_xlabel(spec.xlabel or spec.x)
-    ax.set_ylabel(spec.ylabel or spec.y)
+    ax.set_ylabel(spec.ylabel or (f"{spec.y} [{_unit(spec.y)}]" if _unit(spec.y) else spec.y))
     ax.grid(True, alpha=0.3)
     handles, labels = ax.get_legend_handles_labels()
     if n_unsettled:
@@ -119,7 +145,7 @@ def plot_sweep(summary: pd.DataFrame, spec: "PlotSpec", path: str | Path, title:
     if n_failed:
         handles.append(Line2D([], [], ls="none", marker="x", ms=8, mew=2, color="red"))
         labels.append(f"failed, no value ({n_failed})")
-    if handles:
-        ax.legend(handles, labels, fontsize="small")
+    if handles:          # beside the axes: a legend inside covers the curves somewhere (Fig 21)
+        ax.legend(handles, labels, fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
     ax.set_title(short_title(title), fontsize="medium")
     return save_png(fig, path)

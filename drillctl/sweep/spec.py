@@ -139,6 +139,7 @@ class PlotSpec(StrictModel):
     x: str
     y: str = Field("Jx", pattern=_NAME)         # one of metric_columns(n), checked by load_study
     hue: str | None = None
+    hue_unit: str = Field("", max_length=40, description="unit of the hue values in the legend ('Ts = 0.005 s')")
     controllers: list[str] | None = None
     file: str = Field(..., pattern=FILE_NAME[:-1] + r"\.png$")
     title: str = ""

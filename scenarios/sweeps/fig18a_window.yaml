@@ -32,7 +32,8 @@ plots:
     x: T_N
     y: Jx
     hue: Ts
+    hue_unit: s
     file: fig18a.png
     title: "Fig 18a: adaptive LQR, Jx(8 s) vs T_N = N Ts (T_horizon = 1.5 s, n = 3)"
     xlabel: "$T_N = N\\,T_s$ [s]"
-    ylabel: "$J_x$(8 s) (44)"
+    ylabel: "$J_x$(8 s) (44) [rad$^2$ s + rad$^2$/s]"

@@ -30,4 +30,4 @@ plots:
     file: fig18b.png
     title: "Fig 18b: adaptive LQR, Jx(8 s) vs Ts (T_N = 1.5 s, n = 3, T_horizon = 1.5 s)"
     xlabel: "$T_s$ [s]"
-    ylabel: "$J_x$(8 s) (44)"
+    ylabel: "$J_x$(8 s) (44) [rad$^2$ s + rad$^2$/s]"

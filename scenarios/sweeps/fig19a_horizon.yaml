@@ -16,5 +16,5 @@ plots:
     file: fig19a.png
     title: "Fig 19a: adaptive LQR, Jx(8 s) vs T_horizon (n = 3, N = 220, Ts = 5 ms)"
     xlabel: "$T_{horizon}$ [s]"
-    ylabel: "$J_x$(8 s) (44)"
+    ylabel: "$J_x$(8 s) (44) [rad$^2$ s + rad$^2$/s]"
     yscale: log            # Jx grows by an order of magnitude where short horizons fail

@@ -27,4 +27,4 @@ plots:
     file: fig21.png
     title: "Fig 21: adaptive LQR, Jx(8 s) vs elements of the simulated string"
     xlabel: "elements m of the interior string"
-    ylabel: "$J_x$(8 s) (44), interior entries of Q scaled"
+    ylabel: "$J_x$(8 s) (44) [rad$^2$ s + rad$^2$/s], interior entries of Q scaled"
