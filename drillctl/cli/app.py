@@ -48,6 +48,11 @@ def run(scenario: Path = typer.Argument(..., metavar="SCENARIO", help="Scenario 
         out: Optional[Path] = typer.Option(None, "--out", "-o", metavar="DIR",
                                            help="Output folder [default: results/<scenario name>]."),
         set_: List[str] = typer.Option([], "--set", "-s", metavar="PATH=VALUE", help=_SET_HELP),
+        add_controller: List[str] = typer.Option(
+            [], "--add-controller", metavar="ENTRY",
+            help="Add a controller: its entry as in a scenario file, a YAML mapping, or just its kind, "
+                 "e.g. --add-controller '{kind: pi_speed, name: pi, Kp: 3}' or --add-controller lqr. "
+                 "Added before --set applies (which may name it). Repeatable."),
         controller: List[str] = typer.Option([], "--controller", "-c", metavar="NAME",
                                              help="Run only this controller (by name). Repeatable."),
         force: bool = typer.Option(False, "--force", "-f",
@@ -58,33 +63,37 @@ def run(scenario: Path = typer.Argument(..., metavar="SCENARIO", help="Scenario 
     """Run every controller of SCENARIO; write traces.h5, summary.csv, figures and run.json.
 
     The output folder always holds one complete run: the new one is built beside it and swapped in
-    when done. Exit code 0 when every controller ran, 1 when one failed or diverged, 2 for bad input
-    (an existing run without --force included), 130 when interrupted (the folder keeps its previous
-    run).
+    when done. A run changed by --set or --add-controller records the changes in run.json and shows
+    none of the paper's values. Exit code 0 when every controller ran, 1 when one failed or
+    diverged, 2 for bad input (an existing run without --force included), 130 when interrupted (the
+    folder keeps its previous run).
     """
     interrupts.install()
     try:
         from ..run.scenario import run_scenario
         from ..scenario import load_scenario
+        from ..scenario.overrides import ADD_CONTROLLER
 
         try:
-            scn = load_scenario(scenario, set_)
+            scn = load_scenario(scenario, set_, add_controller)
         except InputError as err:
             _fail(str(err))
         for w in scn.warnings():
             typer.echo(f"warning: {scenario}: {w}", err=True)
         out_dir = out or Path("results") / scn.name
         _say_if_compiling(quiet)
+        # the changes as run.json records them: the --set items, then each added entry
+        changes = [*set_, *(f"{ADD_CONTROLLER} {a}" for a in add_controller)]
         try:
             result = run_scenario(scn, out_dir, plots=plots, progress=progress, only=controller or None,
-                                  force=force, overrides=set_)
+                                  force=force, overrides=changes)
         except InputError as err:
             _fail(f"{scenario}: {err}")
     except KeyboardInterrupt:
         typer.echo(f"\ninterrupted: nothing written; {out or 'the output folder'} is as it was", err=True)
         raise typer.Exit(EXIT_INTERRUPTED)
     from .controllers import print_run
-    print_run(result, scn, set_, quiet)
+    print_run(result, scn, changes, quiet)
 
 
 def _say_if_compiling(quiet: bool) -> None:

@@ -24,12 +24,15 @@ def _format_table(rows) -> str:
 
 
 def print_run(result, scn, set_: List[str], quiet: bool) -> None:
-    """What a run did; exit 1 when a controller failed."""
+    """What a run did; exit 1 when a controller failed. ``set_``: the changes of the scenario
+    (--set items, ``--add-controller ENTRY`` items)."""
     if not quiet:
-        typer.echo(f"{scn.name}: {scn.description}{' [changed by --set]' if set_ else ''}")
+        how = "--add-controller" if set_ and all(c.startswith("--add-controller") for c in set_) else "--set"
+        how = "--set and --add-controller" if how == "--set" and any(c.startswith("--") for c in set_) else how
+        typer.echo(f"{scn.name}: {scn.description}{f' [changed by {how}]' if set_ else ''}")
         typer.echo(_format_table(result.rows))
         if set_ and scn.paper:
-            typer.echo("(the paper's values are not shown: --set changed the scenario they refer to)")
+            typer.echo(f"(the paper's values are not shown: {how} changed the scenario they refer to)")
         typer.echo(f"{'replaced the previous run: ' if result.replaced else ''}wrote "
                    f"{', '.join(str(p) for p in result.files)}")
     for name, tr in result.traces.items():
@@ -58,6 +61,26 @@ def _params(items: List[str]) -> dict:
             typer.echo(str(err), err=True)
             raise typer.Exit(EXIT_BAD_INPUT)
     return out
+
+
+def _user_entry(item: str) -> tuple[str, dict]:
+    """``pkg.mod:Class`` or ``pkg.mod:Class{Kp: 3, Ki: 5}`` (a YAML flow mapping of keyword
+    arguments) -> (class path, params); exit 2 on a malformed item."""
+    from ..scenario.yamlfile import load_yaml_text
+
+    path, brace, rest = item.partition("{")
+    if not brace:
+        return item.strip(), {}
+    try:
+        params = load_yaml_text(brace + rest, f"-c {item!r}")
+    except InputError as err:
+        typer.echo(str(err), err=True)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    if not isinstance(params, dict) or not all(isinstance(k, str) and k.isidentifier() for k in params):
+        typer.echo(f"-c {item!r}: expected package.module:ClassName{{KEY: VALUE, ...}} with each KEY a Python name",
+                   err=True)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    return path.strip(), params
 
 
 def check_controller(target: str = typer.Argument(..., metavar="CLASS",
@@ -90,8 +113,10 @@ def check_controller(target: str = typer.Argument(..., metavar="CLASS",
 def league(scenarios: Optional[List[Path]] = typer.Argument(None, metavar="[SCENARIO...]",
                                                             help="Scenario files [default: the five of "
                                                                  "Sections 4.1-4.4]."),
-           controller: List[str] = typer.Option([], "--controller", "-c", metavar="CLASS",
-                                                help="Also run this user controller (package.module:ClassName). "
+           controller: List[str] = typer.Option([], "--controller", "-c", metavar="CLASS[{PARAMS}]",
+                                                help="Also run this user controller: package.module:ClassName, "
+                                                     "imported from the current folder, with keyword arguments "
+                                                     "as a YAML mapping after it: 'mypkg.ctrl:Mine{Kp: 3, Ki: 5}'. "
                                                      "Repeatable."),
            out: Path = typer.Option(Path("results/league"), "--out", "-o", metavar="DIR",
                                     help="Folder for league.csv, league.md and league.png."),
@@ -105,15 +130,18 @@ def league(scenarios: Optional[List[Path]] = typer.Argument(None, metavar="[SCEN
     best per scenario in bold) as CSV and Markdown, and a figure.
 
     A scenario keeps its own controllers' parameters; the built-ins it lacks run with their
-    defaults. Exit code 0 when every run ended ok, 1 when one failed (the table says which),
-    2 for bad input.
+    defaults. The default scenarios are those of the repository that holds drillctl, wherever the
+    command runs (run it from the folder that holds your package). Exit code 0 when every run
+    ended ok, 1 when one failed (the table says which), 2 for bad input (a class whose signature
+    does not take the parameters given included).
     """
-    from ..league.table import SHIPPED, run_league
+    from ..league.table import run_league, shipped_scenarios
 
-    files = list(scenarios or [Path("scenarios") / f"{s}.yaml" for s in SHIPPED])
+    users = [_user_entry(c) for c in controller]
     say = None if quiet else (lambda msg: typer.echo(f"  running {msg}", err=True))
     try:
-        result = run_league(files, controller, out, plots=plots, readme=readme, progress=say)
+        files = list(scenarios or shipped_scenarios())
+        result = run_league(files, users, out, plots=plots, readme=readme, progress=say)
     except (InputError, ValueError) as err:
         typer.echo(str(err), err=True)
         raise typer.Exit(EXIT_BAD_INPUT)

@@ -10,16 +10,17 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any, Callable, Union
 
 import numpy as np
 import pandas as pd
 
+from ..errors import InputError
 from ..paper.markdown import update_block
 from ..run.scenario import run_controller
 from ..scenario import Scenario, load_scenario, parse_scenario
 
-__all__ = ["SHIPPED", "BUILTIN_KINDS", "METRICS", "league_scenario", "run_league", "render_league",
+__all__ = ["SHIPPED", "shipped_scenarios", "BUILTIN_KINDS", "METRICS", "league_scenario", "run_league", "render_league",
            "LEAGUE_BEGIN", "LEAGUE_END", "LeagueResult", "plot_league"]
 
 #: the five scenarios of Sections 4.1-4.4 (the guard_* demos are left out)
@@ -32,18 +33,38 @@ METRICS = {"Jx": "Jx", "Eu": "Eu [J]", "ssi": "SSI", "t_stuck": "stuck [s]", "i_
 LEAGUE_BEGIN, LEAGUE_END = "<!-- league-table:begin -->", "<!-- league-table:end -->"
 
 
-def league_scenario(scn: Scenario, users: list[str] = ()) -> Scenario:
+def shipped_scenarios() -> list[Path]:
+    """The files of :data:`SHIPPED`, in the repository that holds the imported drillctl package
+    (``<repository>/scenarios/``), whatever the current folder: the user's controller is imported
+    from the current folder, the benchmark is the repository's. InputError when they are not
+    there (a drillctl installed without its repository: name the scenario files)."""
+    folder = Path(__file__).resolve().parents[2] / "scenarios"
+    files = [folder / f"{s}.yaml" for s in SHIPPED]
+    missing = [f.name for f in files if not f.is_file()]
+    if missing:
+        raise InputError(f"the shipped scenarios are not beside the installed drillctl ({folder} lacks "
+                         f"{', '.join(missing)}): name the scenario files on the command line")
+    return files
+
+
+#: a user controller of the league: a class path, or (class path, keyword arguments)
+UserEntry = Union[str, tuple[str, dict[str, Any]]]
+
+
+def league_scenario(scn: Scenario, users: list[UserEntry] = ()) -> Scenario:
     """``scn`` with every built-in kind it lacks (default parameters, named by kind) and a
-    ``kind: python`` entry per class path in ``users`` (named by the class)."""
+    ``kind: python`` entry per user controller in ``users`` (named by the class): a class path,
+    or (class path, params)."""
     data = scn.model_dump(mode="json", by_alias=True)
     have = {c["kind"] for c in data["controllers"]}
     names = {c["name"] for c in data["controllers"]}
     extra = [{"kind": k, "name": k} for k in BUILTIN_KINDS if k not in have and k not in names]
-    for path in users:
+    for user in users:
+        path, params = (user, {}) if isinstance(user, str) else user
         name = path.rpartition(":")[2].replace(".", "_")
         while name in names | {e["name"] for e in extra}:
             name += "_"
-        extra.append({"kind": "python", "name": name, "class": path})
+        extra.append({"kind": "python", "name": name, "class": path, **({"params": params} if params else {})})
     data["controllers"] = data["controllers"] + extra
     return parse_scenario(data, f"league({scn.name})")
 
@@ -79,9 +100,10 @@ def _rank(df: pd.DataFrame) -> pd.DataFrame:
     return df
 
 
-def run_league(scenarios: list[Path], users: list[str] = (), out: Path | None = None, *, plots: bool = True,
+def run_league(scenarios: list[Path], users: list[UserEntry] = (), out: Path | None = None, *, plots: bool = True,
                readme: Path | None = None, progress: Callable[[str], None] | None = None) -> LeagueResult:
-    """Run the league over ``scenarios`` (files) with the built-ins and ``users`` (class paths);
+    """Run the league over ``scenarios`` (files) with the built-ins and ``users`` (class paths,
+    or (class path, params) pairs);
     write ``league.csv``, ``league.md`` and ``league.png`` into ``out`` (when given) and the table
     into ``readme``'s league block. Raises InputError for a scenario that cannot be loaded."""
     from ..run.scenario import warm_up_kernels
