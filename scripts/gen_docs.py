@@ -202,7 +202,7 @@ class _Schema:
     """One file kind: its JSON schema, its pydantic models by name, examples from shipped files."""
 
     def __init__(self, root, files: list[Path]):
-        from drillctl.scenario.yamlfile import read_yaml
+        from drillctl.scenario import read_scenario_data  # a file with base: as it resolves
 
         self.root = root
         self.schema = root.model_json_schema()
@@ -210,7 +210,7 @@ class _Schema:
         self.models = _models(root)
         self.examples: dict[tuple[str, str], tuple[Any, str]] = {}
         for path in files:
-            data = read_yaml(path)
+            data = read_scenario_data(path)
             self._collect(root.__name__, data, path.relative_to(REPO).as_posix())
 
     def node(self, name: str) -> dict:
@@ -409,7 +409,8 @@ def scenarios_md() -> str:
            "- YAML 1.2 core schema: only `true`/`false` are booleans, `5e-3` is a number, `.inf` is "
            "infinity; a key given twice, an integer with a leading zero and merge keys (`<<`) are "
            f"errors. Files larger than {MAX_FILE_BYTES:,} bytes are refused.\n"
-           "- Unknown keys are errors, and values are taken as typed: `8.0` is a number, `\"8.0\"` is "
+           "- Unknown keys are errors (naming the closest known key: `noise.varience: unknown key (did you "
+           "mean 'variance'?)`), and values are taken as typed: `8.0` is a number, `\"8.0\"` is "
            "not (an integer is accepted where a number is asked).\n"
            "- Models and controllers are chosen by an explicit `kind:`.\n"
            "- Every error names the file, the key path (`controllers.0.adaptive.n`) and the problem; "
@@ -417,7 +418,17 @@ def scenarios_md() -> str:
            "- `--set path.to.key=value` (on `run`, `validate`, `sweep`) overrides any key; the value "
            "is read as YAML (`1e-3`, `[1, 2]`, `.inf`) and the result is validated like the file. "
            "List items are addressed by index or by their `name` (`controllers.adaptive.n=2`, "
-           "`friction.0.stages.1.T_B=300`).\n",
+           "`friction.0.stages.1.T_B=300`). `run --add-controller ENTRY` appends a controller entry "
+           "(a YAML mapping as in the file, or a kind) before the `--set` items apply.\n"
+           "- `base: other.yaml` makes a scenario a variation of another (the path relative to the "
+           "file, as a sweep's `base:`; the base may have its own): mappings are merged key by key "
+           "(the file's value wins), `controllers` are merged by name (an entry updates the base's "
+           "entry of its name with the keys it gives, or replaces it when its `kind` differs; new "
+           "names are appended), every other list (`friction`, `stages`, ...) and value is replaced. "
+           "`paper:` is not inherited (the paper's values belong to the scenario that states them), "
+           "and the file must give its own `name:`. A cycle is an error. What runs, and what "
+           "traces.h5 stores as the resolved scenario, is the merged scenario without `base:` "
+           "(`scenarios/friction_noise_g1.yaml`, `guard_cond.yaml` are written so).\n",
            "## Checks that relate several keys\n",
            "- The chain needs at least 2 bodies, n − 1 springs and n − 1 dampers; inertias and "
            "stiffnesses > 0, damping ≥ 0; `R_DC`, `L`, `K_e`, `u_max` > 0 (`Plant`).\n"
