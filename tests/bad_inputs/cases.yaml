@@ -3237,7 +3237,7 @@
   what: "a plot of y: foo, not a summary metric"
   command: sweep
   exit: 2
-  message: ["plots.0.y", "pattern"]
+  message: ["plots.0.y", "not a numeric column", "ssi"]
   sweep: |
     kind: sweep
     name: noise_sweep
