@@ -282,3 +282,80 @@ def test_report_command_leaves_blocks_without_vouched_results_as_they_are(tmp_pa
     res = runner.invoke(app, ["report", "--results", str(tmp_path / "none"), "--sweeps", str(sweeps),
                               "--no-sweep-table"])
     assert res.exit_code == 2 and "no vouched runs of single_friction" in res.output
+
+
+# ---- a README block keeps the rows of the studies without new results (issue #23) ----------
+README = Path(__file__).resolve().parents[1] / "README.md"
+
+
+def _block_lines(text: str, begin: str, end: str) -> list[str]:
+    return text.split(begin, 1)[1].split(end, 1)[0].strip("\n").splitlines()
+
+
+def test_sweep_block_keeps_the_rows_of_studies_without_results():
+    """make paper → one sweep → report --readme: only that study's rows change; the other
+    studies' rows are kept byte for byte and no "No results yet" note names them."""
+    from drillctl.paper.markdown import read_block
+    from drillctl.paper.readme import markdown
+
+    kept = read_block(README, SWEEP_BEGIN, SWEEP_END)
+    states = _states(fig19a_horizon=_sweep({"T_horizon": H}, 90.0 + 0 * H))
+    new = markdown(TABLE, states, runs=False, kept=kept)
+    old_lines, new_lines = kept.strip("\n").splitlines(), new.strip("\n").splitlines()
+    assert len(new_lines) == len(old_lines) and "No results yet" not in new
+    changed = [(a, b) for a, b in zip(old_lines, new_lines) if a != b]
+    assert changed and all(a.startswith("| 4.6 (Fig 19a) |") and b.startswith("| 4.6 (Fig 19a) |")
+                           for a, b in changed)
+    assert [a for a in old_lines if "(Fig 19a)" not in a] == [b for b in new_lines if "(Fig 19a)" not in b]
+    # a study with neither results nor a row in the block is still named in the note
+    trimmed = "\n".join(line for line in kept.splitlines() if "(Fig 21)" not in line)
+    new = markdown(TABLE, states, runs=False, kept=trimmed)
+    assert new.endswith("\nNo results yet for fig21_elements (`make sweeps`).\n")
+    assert "(Fig 21)" not in new and "| 4.6 (Fig 18a) |" in new
+    # without a block the table is the study's rows only, and the note names every other study
+    alone = markdown(TABLE, states, runs=False)
+    assert {r.study for r in table_rows(TABLE, states, runs=False)} == {"4.6 (Fig 19a)"}
+    assert all(s in alone for s in SWEEPS if s != "fig19a_horizon")
+
+
+def test_paper_block_keeps_the_rows_of_runs_without_results():
+    from drillctl.paper.markdown import read_block
+    from drillctl.paper.readme import markdown
+
+    kept = read_block(README, BEGIN, END)
+    t = np.linspace(0.0, 8.0, 801)
+    states = _states(single_friction=RunData({"adaptive": _trace(t, np.exp(-t), 50.0, 1.0),
+                                              "lqg": _trace(t, np.exp(-t), 60.0, 1.0)}, Plant(), None))
+    new = markdown(TABLE, states, runs=True, kept=kept)
+    old_lines, new_lines = kept.strip("\n").splitlines(), new.strip("\n").splitlines()
+    assert len(new_lines) == len(old_lines)
+    assert [a for a in old_lines if not a.startswith("| 4.1 |")] == [b for b in new_lines
+                                                                    if not b.startswith("| 4.1 |")]
+    assert old_lines != new_lines
+
+
+def test_report_readme_changes_only_the_rows_of_the_new_sweep(tmp_path, monkeypatch):
+    """The CLI path: the README's own blocks, results for Fig 19a only (the vouched state faked:
+    test_reproduce.py runs real sweeps)."""
+    import drillctl.paper.readme as readme_mod
+
+    states = _states(fig19a_horizon=_sweep({"T_horizon": H}, 90.0 + 0 * H))
+    monkeypatch.setattr(readme_mod, "load_states", lambda *a, **k: states)
+    readme = tmp_path / "README.md"
+    before = README.read_text()
+    readme.write_text(before)
+    (tmp_path / "sweeps").mkdir()
+    res = CliRunner().invoke(app, ["report", "--results", str(tmp_path / "none"), "--sweeps",
+                                   str(tmp_path / "sweeps"), "--readme", str(readme)])
+    assert res.exit_code == 0, res.output
+    after = readme.read_text()
+    assert _block_lines(after, BEGIN, END) == _block_lines(before, BEGIN, END)
+    old, new = _block_lines(before, SWEEP_BEGIN, SWEEP_END), _block_lines(after, SWEEP_BEGIN, SWEEP_END)
+    assert len(old) == len(new) and "No results yet" not in after
+    assert [a for a in old if "(Fig 19a)" not in a] == [b for b in new if "(Fig 19a)" not in b]
+    assert any(a != b for a, b in zip(old, new))
+    head, tail = before.split(SWEEP_BEGIN)[0], before.split(SWEEP_END)[1]
+    assert after.startswith(head) and after.endswith(tail)
+    # the sweeps' own claims table holds the new study's rows only
+    assert {line.split("|")[1].strip() for line in (tmp_path / "sweeps" / "claims_table.md").read_text()
+            .splitlines()[2:] if line.startswith("|")} == {"4.6 (Fig 19a)"}

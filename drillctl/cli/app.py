@@ -206,7 +206,7 @@ def report(results: Path = typer.Option(Path("results"), "--results", metavar="D
         write_text_atomic(out or results / "paper_table.md", table)
         typer.echo(table)
         if readme is not None:
-            _update(readme, table, BEGIN, END, "")
+            _update(readme, claims, states, True, BEGIN, END, "")
     if choices:
         from ..paper.choices import CHOICES_BEGIN, CHOICES_END, choice_table
 
@@ -215,12 +215,23 @@ def report(results: Path = typer.Option(Path("results"), "--results", metavar="D
         write_text_atomic(results / "choices_table.md", ctable)
         typer.echo(ctable)
         if readme is not None:
-            _update(readme, ctable, CHOICES_BEGIN, CHOICES_END, "choices ")
+            _update_block(readme, ctable, CHOICES_BEGIN, CHOICES_END, "choices ")
     if do_sweeps:
         _sweep_report(claims, states, sweeps, readme, nothing_else=bool(missing) and not choices)
 
 
-def _update(readme: Path, table: str, begin: str, end: str, what: str) -> None:
+def _update(readme: Path, claims, states, runs: bool, begin: str, end: str, what: str) -> None:
+    """The README's block of the runs' (``runs``) or the sweeps' claims: the rows of the studies
+    with vouched results judged anew, the others' rows kept as the block has them."""
+    from ..paper.markdown import read_block
+    from ..paper.readme import markdown
+
+    table = markdown(claims, states, runs, kept=read_block(readme, begin, end))
+    if table is not None:
+        _update_block(readme, table, begin, end, what)
+
+
+def _update_block(readme: Path, table: str, begin: str, end: str, what: str) -> None:
     from ..paper.markdown import update_block
 
     try:
@@ -245,7 +256,7 @@ def _sweep_report(claims, states, sweeps: Path, readme: Optional[Path], nothing_
     write_text_atomic(sweeps / "claims_table.md", table)
     typer.echo(table)
     if readme is not None:
-        _update(readme, table, SWEEP_BEGIN, SWEEP_END, "sweep table ")
+        _update(readme, claims, states, False, SWEEP_BEGIN, SWEEP_END, "sweep table ")
 
 
 @app.command()

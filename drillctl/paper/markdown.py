@@ -10,7 +10,7 @@ import numpy as np
 
 from ..io.atomic import write_text_atomic
 
-__all__ = ["Row", "render_markdown", "update_block", "fmt"]
+__all__ = ["Row", "render_markdown", "update_block", "read_block", "block_rows", "row_key", "fmt"]
 
 
 @dataclass(frozen=True)
@@ -36,11 +36,50 @@ def _cell(text: str) -> str:
     return re.sub(r"(?<!\\)\|", r"\\|", str(text)).replace("\n", " ")
 
 
-def render_markdown(rows: list[Row]) -> str:
-    out = ["| study | quantity | paper | measured | claim holds |", "|---|---|---|---|---|"]
-    out += ["| " + " | ".join(_cell(c) for c in (r.study, r.quantity, r.paper, r.measured, r.holds)) + " |"
+HEADER = ("| study | quantity | paper | measured | claim holds |", "|---|---|---|---|---|")
+
+
+def render_markdown(rows: list[Row | str]) -> str:
+    """The table of ``rows``; a ``str`` is a row line kept as it is (one of :func:`block_rows`)."""
+    out = list(HEADER)
+    out += [r if isinstance(r, str) else
+            "| " + " | ".join(_cell(c) for c in (r.study, r.quantity, r.paper, r.measured, r.holds)) + " |"
             for r in rows]
     return "\n".join(out) + "\n"
+
+
+def _cells(line: str) -> list[str]:
+    """The cells of a markdown table line, split at the ``|`` that are not escaped."""
+    return [c.strip() for c in re.split(r"(?<!\\)\|", line.strip())[1:-1]]
+
+
+def block_rows(block: str) -> dict[tuple[str, str], str]:
+    """The row lines of a table that :func:`render_markdown` wrote, by (study, quantity) as their
+    first two cells read (escapes kept, as :func:`_cell` writes them); the header, the separator
+    and any other line are left out."""
+    rows = {}
+    for line in block.splitlines():
+        if not line.startswith("|") or line in HEADER:
+            continue
+        cells = _cells(line)
+        if len(cells) == len(HEADER[0].split("|")) - 2:
+            rows.setdefault((cells[0], cells[1]), line)
+    return rows
+
+
+def row_key(r: Row) -> tuple[str, str]:
+    """The key of ``r`` in :func:`block_rows`."""
+    return _cell(r.study).strip(), _cell(r.quantity).strip()
+
+
+def read_block(readme: Path, begin: str, end: str) -> str:
+    """What lies between ``begin`` and ``end`` in ``readme`` ("" without the file or the block)."""
+    try:
+        text = readme.read_text()
+    except FileNotFoundError:
+        return ""
+    m = re.search(re.escape(begin) + "(.*?)" + re.escape(end), text, flags=re.S)
+    return m.group(1) if m else ""
 
 
 def update_block(readme: Path, table: str, begin: str, end: str) -> bool:

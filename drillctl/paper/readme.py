@@ -10,7 +10,7 @@ from pathlib import Path
 
 from .claims import judge
 from .execute import StudyState, file_kind, look_study
-from .markdown import Row, render_markdown
+from .markdown import Row, block_rows, render_markdown, row_key
 from .table import StudyEntry, Table
 
 __all__ = ["BEGIN", "END", "SWEEP_BEGIN", "SWEEP_END", "load_states", "is_run", "table_rows", "unvouched",
@@ -54,21 +54,28 @@ def study_label(table: Table, sid: str, run: bool) -> str:
     return f"{section} (Fig {figs[0]})" if len(figs) == 1 else f"{section} (Figs {figs[0]}–{figs[-1]})"
 
 
-def table_rows(table: Table, states: dict[str, StudyState], runs: bool) -> list[Row]:
+def table_rows(table: Table, states: dict[str, StudyState], runs: bool, kept: str = "") -> list[Row | str]:
     """One row per claim of the scenario studies (``runs``) or of the sweeps whose studies all
     have vouched results, in the table's order: the quantity with its criterion, the paper's
     value, the measured cell, and the verdict of a claim with a criterion (empty for a number
-    of the paper, unless it could not be measured)."""
+    of the paper, unless it could not be measured). A claim without vouched results keeps its row
+    of ``kept`` (the block already in the README), as a line left as it is, where it has one: a
+    README's block changes only in the rows of the studies that have new results."""
     run = {sid: is_run(st.entry) for sid, st in states.items()}
-    rows = []
+    old = block_rows(kept)
+    rows: list[Row | str] = []
     for c in table.claims:
         if not c.studies or all(run[s] for s in c.studies) != runs:
             continue
+        label = study_label(table, c.studies[0], runs)
         if any(states[s].data is None for s in c.studies):
+            line = old.get(row_key(Row(label, c.quantity, "", "", "")))
+            if line is not None:
+                rows.append(line)
             continue
         r = judge(c, table, states)
         holds = r.verdict if c.holds or r.verdict == "error" else ""
-        rows.append(Row(study_label(table, c.studies[0], runs), c.quantity, c.paper, r.measured, holds))
+        rows.append(Row(label, c.quantity, c.paper, r.measured, holds))
     return rows
 
 
@@ -77,12 +84,17 @@ def unvouched(states: dict[str, StudyState], runs: bool) -> dict[str, str]:
     return {sid: st.status for sid, st in states.items() if is_run(st.entry) == runs and st.data is None}
 
 
-def markdown(table: Table, states: dict[str, StudyState], runs: bool) -> str | None:
-    """The table of :func:`table_rows` (None when it has no row); the sweep table ends with a
-    note naming the studies without vouched results."""
-    rows = table_rows(table, states, runs)
-    if not rows:
+def markdown(table: Table, states: dict[str, StudyState], runs: bool, kept: str = "") -> str | None:
+    """The table of :func:`table_rows` (None when no study has vouched results, whatever ``kept``
+    holds); the sweep table ends with a note naming the studies that have neither vouched results
+    nor a row kept from ``kept``."""
+    rows = table_rows(table, states, runs, kept)
+    if not any(isinstance(r, Row) for r in rows):
         return None
-    absent = unvouched(states, runs)
+    old = block_rows(kept)
+    covered = {s for c in table.claims if c.studies for s in c.studies
+               if any(states[x].data is None for x in c.studies)
+               and row_key(Row(study_label(table, c.studies[0], runs), c.quantity, "", "", "")) in old}
+    absent = [sid for sid in unvouched(states, runs) if sid not in covered]
     note = f"\nNo results yet for {', '.join(absent)} (`make sweeps`).\n" if absent and not runs else ""
     return render_markdown(rows) + note
