@@ -8,7 +8,8 @@ from typing import Any
 from ..errors import ScenarioError
 from .yamlfile import load_yaml_text
 
-__all__ = ["parse_override", "apply_overrides", "set_field", "parse_controller_entry", "ADD_CONTROLLER"]
+__all__ = ["parse_override", "apply_overrides", "set_field", "canonical_path", "parse_controller_entry",
+           "ADD_CONTROLLER"]
 
 #: the option of ``drillctl run`` that adds a controller (how the run records the change)
 ADD_CONTROLLER = "--add-controller"
@@ -73,6 +74,7 @@ def set_field(data: Any, path: str, value: Any, source: str = "<scenario>", labe
         last = depth == len(keys) - 1
         where = ".".join(keys[:depth + 1])
         if isinstance(node, list):
+            _refuse_negative(key, where, source, label)
             idx = _list_index(node, key)
             if idx is None:
                 raise ScenarioError(f"{source}: {label} {where}: no list item {key!r} "
@@ -93,10 +95,39 @@ def set_field(data: Any, path: str, value: Any, source: str = "<scenario>", labe
                                 f"{type(node).__name__}, not a mapping or list")
 
 
+def canonical_path(data: Any, path: str, source: str = "<scenario>", label: str = "--set") -> str:
+    """The canonical spelling of the dotted ``path`` in ``data``: every list item addressed by
+    its index (``controllers.adaptive.n`` and ``controllers.0.n`` are both ``controllers.0.n``
+    when ``adaptive`` is the first controller), so that two spellings of one field compare
+    equal. The part of the path that does not resolve is kept as written (setting it reports
+    it); a negative list index is refused (ScenarioError naming ``source``, ``label`` and the key)."""
+    keys = path.split(".")
+    node: Any = data
+    for depth, key in enumerate(keys):
+        if isinstance(node, list):
+            _refuse_negative(key, ".".join(keys[:depth + 1]), source, label)
+            idx = _list_index(node, key)
+            if idx is None:
+                break
+            keys[depth] = str(idx)
+            node = node[idx]
+        elif isinstance(node, dict) and key in node:
+            node = node[key]
+        else:
+            break
+    return ".".join(keys)
+
+
+def _refuse_negative(key: str, where: str, source: str, label: str) -> None:
+    if key.startswith("-") and key[1:].isascii() and key[1:].isdigit():
+        raise ScenarioError(f"{source}: {label} {where}: negative list index {key} (use an index from 0, "
+                            "or an item's name)")
+
+
 def _list_index(node: list, key: str) -> int | None:
-    if key.lstrip("-").isdigit():
+    if key.isascii() and key.isdigit():
         i = int(key)
-        return i if -len(node) <= i < len(node) else None
+        return i if i < len(node) else None
     for i, item in enumerate(node):
         if isinstance(item, dict) and item.get("name") == key:
             return i

@@ -19,6 +19,7 @@ from pydantic import Field, ValidationError
 
 from ..errors import ScenarioError, SweepError
 from ..scenario import Scenario, parse_override, parse_scenario, read_scenario_data, read_yaml, set_field
+from ..scenario.overrides import canonical_path
 from ..scenario.yamlfile import StrictModel, format_errors
 from ..studies.ar_prediction import ARPredictionSpec
 from .spec import SweepSpec
@@ -87,23 +88,46 @@ def _read_spec(source: Path) -> SweepSpec | ARPredictionSpec | SpectrumSpec:
                                        tags=tags, model=_StudyFile)) from None
 
 
-def _fixed_overrides(spec, overrides: list[str] | None) -> dict[str, Any]:
-    """The file's ``set`` followed by the ``--set`` items, path -> value. A ``--set`` of a path
-    the file already sets (its ``set``, an axis, a derived value, the points' noise seeds) is an
-    error: it would be ignored, or silently win over the file."""
-    fixed: dict[str, Any] = dict(spec.set)
+def _file_paths(spec, base_data: dict, source: Path) -> dict[str, tuple[str, str]]:
+    """Canonical path (:func:`canonical_path`: list items by index) -> (the key of the file that
+    sets it, the path as written there), for every path the file sets: axes, derived values,
+    the points' noise seeds, ``set``. One field spelled two ways (``controllers.0.n`` and
+    ``controllers.adaptive.n``) is refused: one value would be silently dropped."""
     set_by = spec.set_by() if isinstance(spec, (SweepSpec, SpectrumSpec)) else {}
     set_by.update({k: f"set.{k}" for k in spec.set})
+    out: dict[str, tuple[str, str]] = {}
+    for path, key in set_by.items():
+        try:
+            canon = canonical_path(base_data, path, str(source), label=key)
+        except ScenarioError as err:
+            raise SweepError(str(err)) from None
+        if canon in out:
+            other_key, other = out[canon]
+            raise SweepError(f"{source}: {key}: {path!r} is the same field as {other!r} of {other_key} "
+                             f"({canon} of the base); a field may be set only once")
+        out[canon] = (key, path)
+    return out
+
+
+def _fixed_overrides(spec, overrides: list[str] | None, base_data: dict, source: Path) -> dict[str, Any]:
+    """The file's ``set`` followed by the ``--set`` items, path -> value. A ``--set`` of a field
+    the file already sets (its ``set``, an axis, a derived value, the points' noise seeds), in
+    any spelling, is an error: it would be ignored, or silently win over the file."""
+    fixed: dict[str, Any] = dict(spec.set)
+    set_by = _file_paths(spec, base_data, source)
     for item in overrides or []:
         try:
             key, value = parse_override(item)
+            canon = canonical_path(base_data, key, str(source))
         except ScenarioError as err:
             raise SweepError(str(err)) from None
-        if key in set_by:
+        if canon in set_by:
+            where, spelled = set_by[canon]
             why = ("the points' noise seeds derive from the sweep's seed: change `seed:` in the file"
-                   if key == "noise.seed" and isinstance(spec, (SweepSpec, SpectrumSpec))
+                   if canon == "noise.seed" and isinstance(spec, (SweepSpec, SpectrumSpec))
                    else "remove one of the two")
-            raise SweepError(f"--set {key}: this field is set by the sweep file's {set_by[key]}; {why}")
+            also = f" (as {spelled!r})" if spelled != key else ""
+            raise SweepError(f"--set {key}: this field is set by the sweep file's {where}{also}; {why}")
         fixed[key] = value                      # a repeated --set: the last wins, as for run
     return fixed
 
@@ -166,7 +190,7 @@ def load_study(path: str | os.PathLike[str], overrides: list[str] | None = None)
         raise SweepError(f"{source}: base: {err}") from None
     if not isinstance(base_data, dict):
         raise SweepError(f"{source}: base: {base_path} is not a scenario mapping")
-    fixed = _fixed_overrides(spec, overrides)
+    fixed = _fixed_overrides(spec, overrides, base_data, source)
     base_data = copy.deepcopy(base_data)
     try:
         for key, value in fixed.items():

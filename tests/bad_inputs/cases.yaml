@@ -2789,7 +2789,36 @@
       adaptive: {Jx: 91.73, Eu: 88000}
       lqg: {Jx: 105.5, Eu: 83000}
 
-# ---- --out problems and -c: refused before the simulation
+- id: set-negative-index
+  what: "--set controllers.-1.V=2: a negative list index (refused, not the last item)"
+  command: validate
+  args: ["--set", "controllers.-1.V=2"]
+  exit: 2
+  message: ["controllers.-1", "negative list index"]
+  scenario: |
+    name: single_friction
+    description: "Paper 4.1: Table 2 friction on body 3, adaptive LQR vs LQG, T = 8 s"
+    duration: 8.0
+    omega_d: 10.0
+    Ts: 0.005
+    plant:
+      kind: lumped_chain
+      inertias: [5.56e-2, 0.1, 0.1, 1.2114]
+      stiffness: [200.0, 200.0, 200.0]
+      damping: [1.0, 1.0, 1.0]
+    friction:
+      - body: 3
+        stages:
+          - {t_start: 0.0, kind: stribeck, T_C: 60.0, T_B: 190.0, c_v: 0.05, f_T: 0.001, phi_c: 1.0e-4}
+    noise: {variance: 0.0, distribution: uniform, seed: 0}
+    cost: {R: 1.0e-4}
+    integrator: {kind: hybrid_exponential, substeps: 5}
+    controllers:
+      - {name: adaptive, kind: adaptive, n: 3, N: 220, N_min: 40, horizon: 1.5}
+      - {name: lqg, kind: lqg, V: 1.0, W: 5.5, reading: printed}
+    paper:
+      adaptive: {Jx: 91.73, Eu: 88000}
+      lqg: {Jx: 105.5, Eu: 83000}
 - id: out-is-file
   what: "--out names an existing regular file"
   command: run
@@ -3381,6 +3410,72 @@
       - {name: g, path: noise.variance, values: [0.0, 50.0]}
     plots:
       - {kind: line, x: g, y: Jx, hue: controller, file: noise.png}
+
+- id: sweep-spelling-grid-set
+  what: "one field spelled two ways: grid controllers.0.n and set: controllers.adaptive.n"
+  command: sweep
+  exit: 2
+  message: ["controllers.0.n", "controllers.adaptive.n", "same field"]
+  sweep: |
+    kind: sweep
+    name: noise_sweep
+    base: base.yaml
+    seed: 7
+    controllers: [adaptive, lqg]
+    set:
+      controllers.adaptive.n: 2
+    grid:
+      - {name: n, path: controllers.0.n, values: [3, 4]}
+    plots:
+      - {kind: line, x: n, y: Jx, hue: controller, file: noise.png}
+- id: sweep-spelling-set-axis
+  what: "--set controllers.0.n=5 where an axis sets controllers.adaptive.n (the same field)"
+  command: sweep
+  args: ["--set", "controllers.0.n=5"]
+  exit: 2
+  message: ["controllers.0.n", "controllers.adaptive.n", "set by"]
+  sweep: |
+    kind: sweep
+    name: noise_sweep
+    base: base.yaml
+    seed: 7
+    controllers: [adaptive, lqg]
+    grid:
+      - {name: n, path: controllers.adaptive.n, values: [3, 4]}
+    plots:
+      - {kind: line, x: n, y: Jx, hue: controller, file: noise.png}
+- id: sweep-set-negative-index
+  what: "--set controllers.-2.n=5 on a sweep: a negative list index"
+  command: sweep
+  args: ["--set", "controllers.-2.n=5"]
+  exit: 2
+  message: ["controllers.-2", "negative"]
+  sweep: |
+    kind: sweep
+    name: noise_sweep
+    base: base.yaml
+    seed: 7
+    controllers: [adaptive, lqg]
+    grid:
+      - {name: n, path: controllers.adaptive.n, values: [3, 4]}
+    plots:
+      - {kind: line, x: n, y: Jx, hue: controller, file: noise.png}
+- id: sweep-grid-negative-index
+  what: "a grid path controllers.-1.V: a negative list index"
+  command: sweep
+  exit: 2
+  message: ["grid.0.path", "controllers.-1", "negative"]
+  sweep: |
+    kind: sweep
+    name: noise_sweep
+    base: base.yaml
+    seed: 7
+    controllers: [adaptive, lqg]
+    grid:
+      - {name: V, path: controllers.-1.V, values: [1.0, 2.0]}
+    plots:
+      - {kind: line, x: V, y: Jx, hue: controller, file: noise.png}
+
 
 # ---- expression cost: exit 2 naming the derived value, within seconds
 - id: expr-round-int-ndigits
