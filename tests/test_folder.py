@@ -208,3 +208,148 @@ def test_the_report_refuses_runs_it_cannot_vouch_for(tmp_path):
     (scenarios / "single_friction.yaml").write_text(text.replace("T_B: 190.0", "T_B: 191.0"))
     assert "differs" in state().refused
     assert "single_friction" in unvouched(load_states(table, results, results / "sweeps", scenarios), runs=True)
+
+
+# ---- no output target destroys input (issue #23) --------------------------------------------
+def _tree(d: Path) -> dict[str, bytes]:
+    """Every file under ``d``, by its path relative to ``d``, with its bytes."""
+    return {str(p.relative_to(d)): p.read_bytes() for p in sorted(d.rglob("*")) if p.is_file()}
+
+
+def _short_scenario(path: Path) -> Path:
+    import yaml
+
+    data = yaml.safe_load((Path(__file__).resolve().parents[1] / "scenarios" / "step_friction.yaml").read_text())
+    data.update(duration=0.3)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def _cli(*args: str):
+    from typer.testing import CliRunner
+
+    from drillctl.cli import app
+
+    return CliRunner().invoke(app, [*args])
+
+
+@pytest.fixture(scope="module")
+def one_run(tmp_path_factory) -> Path:
+    """A real run folder (step_friction for 0.3 s, the LQG only, no figures)."""
+    root = tmp_path_factory.mktemp("one_run")
+    scn = _short_scenario(root / "short.yaml")
+    res = _cli("run", str(scn), "--out", str(root / "run"), "-c", "lqg", "--no-plots", "--no-progress", "--quiet")
+    assert res.exit_code == 0, res.output
+    return root / "run"
+
+
+def _refused(res, folder: Path, before: dict[str, bytes], why: str) -> None:
+    assert res.exit_code == 2, res.output
+    assert f"{folder}" in res.output and "refused" in res.output and why in res.output, res.output
+    assert _tree(folder) == before
+
+
+def test_run_force_refuses_the_folder_of_the_scenario_it_runs(tmp_path):
+    scn = _short_scenario(tmp_path / "inner" / "base.yaml")
+    before = _tree(tmp_path / "inner")
+    res = _cli("run", str(scn), "--out", str(tmp_path / "inner"), "--force", "--no-plots", "--no-progress")
+    _refused(res, tmp_path / "inner", before, "it holds")
+    # at any depth, and by the resolved paths
+    deep = _short_scenario(tmp_path / "top" / "a" / "b.yaml")
+    before = _tree(tmp_path / "top")
+    res = _cli("run", str(deep), "--out", str(tmp_path / "top" / "a" / ".." / ".."), "--force", "--no-progress")
+    assert res.exit_code == 2 and "an input of this command" in res.output and _tree(tmp_path / "top") == before
+
+
+def test_run_force_refuses_a_sweep_folder_and_a_folder_of_other_files(tmp_path):
+    scn = _short_scenario(tmp_path / "short.yaml")
+    sweep = tmp_path / "sweep"
+    (sweep / "points" / "00ab").mkdir(parents=True)
+    (sweep / "sweep.json").write_text('{"name": "s"}')
+    (sweep / "summary.csv").write_text("point,Jx\n0,1\n")
+    (sweep / "points" / "00ab" / "row.json").write_text("{}")
+    before = _tree(sweep)
+    _refused(_cli("run", str(scn), "--out", str(sweep), "--force", "--no-progress"), sweep, before, "a sweep")
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "thesis.tex").write_text("years of work")
+    (mine / "summary.csv").write_text("mine too")
+    before = _tree(mine)
+    _refused(_cli("run", str(scn), "--out", str(mine), "--force", "--no-progress"), mine, before,
+             "files that drillctl did not write (thesis.tex)")
+
+
+def test_run_force_still_replaces_a_run(one_run, tmp_path):
+    out = tmp_path / "run"
+    import shutil
+
+    shutil.copytree(one_run, out)
+    (out / "old_figure.png").write_bytes(b"png")
+    scn = _short_scenario(tmp_path / "short.yaml")
+    res = _cli("run", str(scn), "--out", str(out), "-c", "adaptive", "--force", "--no-plots", "--no-progress")
+    assert res.exit_code == 0, res.output
+    assert sorted(_tree(out)) == ["run.json", "summary.csv", "traces.h5"]
+    assert "adaptive" in (out / "summary.csv").read_text()
+
+
+def test_compare_refuses_an_output_that_is_or_holds_or_lies_in_an_input(one_run, tmp_path):
+    import shutil
+
+    a, b = tmp_path / "a", tmp_path / "b"
+    shutil.copytree(one_run, a)
+    shutil.copytree(one_run, b)
+    before = _tree(tmp_path)
+    for out in (a, tmp_path, a / "figs"):
+        res = _cli("compare", str(a), str(b), "--out", str(out), "--force")
+        assert res.exit_code == 2 and "an input of this command" in res.output, res.output
+        assert _tree(tmp_path) == before and not (a / "figs").exists()
+    # an ordinary compare, then --force over its own figures
+    for _ in range(2):
+        res = _cli("compare", str(a), str(b), "--out", str(tmp_path / "cmp"), "--force")
+        assert res.exit_code == 0, res.output
+    assert _tree(a) == {k[2:]: v for k, v in before.items() if k.startswith("a/")}
+    assert sorted(_tree(tmp_path / "cmp")) and all(n.endswith(".png") for n in _tree(tmp_path / "cmp"))
+
+
+def test_sweep_refuses_a_run_folder_and_another_sweeps_folder(one_run, tmp_path):
+    import shutil
+
+    root = Path(__file__).resolve().parents[1]
+    run = tmp_path / "run"
+    shutil.copytree(one_run, run)
+    before = _tree(run)
+    res = _cli("sweep", str(root / "scenarios" / "sweeps" / "fig19a_horizon.yaml"), "--out", str(run), "--quiet")
+    _refused(res, run, before, "a run of drillctl run (run.json)")
+    other = tmp_path / "other"
+    other.mkdir()
+    (other / "sweep.json").write_text(json.dumps({"name": "fig18b_ts"}))
+    (other / "summary.csv").write_text("point,Jx\n0,1\n")
+    before = _tree(other)
+    res = _cli("sweep", str(root / "scenarios" / "sweeps" / "fig19a_horizon.yaml"), "--out", str(other), "--quiet")
+    _refused(res, other, before, "the sweep 'fig18b_ts'")
+    from drillctl.io.folder import check_sweep_folder
+
+    check_sweep_folder(other, "fig18b_ts")                        # its own folder: resumed
+    check_sweep_folder(tmp_path / "absent", "fig18b_ts")
+
+
+def test_a_rerun_replaces_the_files_its_run_json_lists(tmp_path):
+    """An AR study's folder (forecast.csv besides a run's files, listed in its run.json) is
+    brought up to date by a rerun, as before; a file it does not list stops the rerun."""
+    import yaml
+
+    root = Path(__file__).resolve().parents[1]
+    path = tmp_path / "ar.yaml"
+    path.write_text(yaml.safe_dump({
+        "kind": "ar_prediction", "name": "ar", "base": str(root / "scenarios" / "single_friction.yaml"),
+        "set": {"duration": 1.6}, "controller": "adaptive", "orders": [1, 2], "N": 100,
+        "windows": [{"name": "w", "t_start": 1.0, "t_end": 1.6}], "file": "ar.png"}))
+    out = tmp_path / "out"
+    for _ in range(2):
+        res = _cli("sweep", str(path), "--out", str(out), "--quiet")
+        assert res.exit_code == 0, res.output
+    assert "forecast.csv" in json.loads((out / "run.json").read_text())["files"]
+    (out / "notes.txt").write_text("mine")
+    before = _tree(out)
+    _refused(_cli("sweep", str(path), "--out", str(out), "--quiet"), out, before, "(notes.txt)")

@@ -86,7 +86,7 @@ def run(scenario: Path = typer.Argument(..., metavar="SCENARIO", help="Scenario 
         changes = [*set_, *(f"{ADD_CONTROLLER} {a}" for a in add_controller)]
         try:
             result = run_scenario(scn, out_dir, plots=plots, progress=progress, only=controller or None,
-                                  force=force, overrides=changes)
+                                  force=force, overrides=changes, inputs=[scenario])
         except InputError as err:
             _fail(f"{scenario}: {err}")
     except KeyboardInterrupt:
@@ -300,8 +300,8 @@ def compare(runs: List[Path] = typer.Argument(..., metavar="DIR...",
     breaks = sorted({t for s in scenarios for t in s.to_problem().stages().breaks})
     from ..io.folder import RunFolder
 
-    folder = RunFolder(out, force)
     try:
+        folder = RunFolder(out, force, inputs=runs)
         with folder as staging:
             names = [p.name for p in plot_run(merged, plants[0], staging,
                                               title or " vs ".join(_run_labels(scenarios, folders)),

@@ -23,7 +23,7 @@ from pathlib import Path
 
 from ..errors import InputError
 
-__all__ = ["RunFolder", "FolderLock", "check_writable_folder"]
+__all__ = ["RunFolder", "FolderLock", "check_writable_folder", "check_sweep_folder"]
 
 
 def _alive(pid: int) -> bool:
@@ -95,17 +95,50 @@ def check_writable_folder(out: Path, label: str = "--out") -> Path:
     return out
 
 
+def _inside(a: Path, b: Path) -> bool:
+    """Whether ``a`` is ``b`` or lies inside it (resolved paths)."""
+    return a == b or b in a.parents
+
+
+def check_sweep_folder(out: Path, name: str, label: str = "--out") -> None:
+    """InputError when ``out`` holds what a sweep named ``name`` must not write over: a run
+    (run.json at its top) or another sweep (a sweep.json of another name). A sweep.json of the
+    same name is this sweep's folder, which the sweep resumes."""
+    out = Path(out)
+    if (out / "run.json").is_file():
+        raise InputError(f"{label} {out}: refused: it holds a run of drillctl run (run.json), not a sweep; "
+                         "nothing was changed; choose another folder")
+    meta = out / "sweep.json"
+    if not meta.is_file():
+        return
+    try:
+        other = json.loads(meta.read_text()).get("name")
+    except (OSError, ValueError, AttributeError):
+        other = None
+    if other != name:
+        what = f"the sweep {other!r}" if isinstance(other, str) else "a sweep.json that cannot be read"
+        raise InputError(f"{label} {out}: refused: it holds {what}, not {name!r} (its summary would be "
+                         "overwritten); nothing was changed; choose another folder")
+
+
 class RunFolder:
     """Context manager: ``with RunFolder(out, force) as staging: write into staging;
     folder.commit()``. Without ``commit`` (an exception, Ctrl-C) the staging folder is removed
     and ``out`` is left as it was. Raises InputError (before any work) when ``out`` holds a run
-    and ``force`` is false, when another process writes it, or when it cannot be written."""
+    and ``force`` is false, when another process writes it, or when it cannot be written.
+
+    ``force`` replaces only what drillctl wrote: a folder of a run's files (traces.h5,
+    summary.csv, run.json, figures, and what its run.json lists), never a sweep's folder, a
+    folder with any other file, one that holds an ``inputs`` path of the command (the scenario
+    being run, a compared run) or one inside such an input (refused with or without ``force``)."""
 
     MARKERS = ("traces.h5", "summary.csv", "run.json")
 
-    def __init__(self, out: str | os.PathLike[str], force: bool = False):
+    def __init__(self, out: str | os.PathLike[str], force: bool = False,
+                 inputs: tuple[str | os.PathLike[str], ...] | list = ()):
         self.out = check_writable_folder(Path(out))
         self.force = force
+        self.inputs = [Path(p) for p in inputs]
         self.name = self.out.name
         self.parent = self.out.parent
         self.staging = self.parent / f".{self.name}.staging-{os.getpid()}"
@@ -115,7 +148,36 @@ class RunFolder:
     def _holds_something(self) -> bool:
         return self.out.is_dir() and any(self.out.iterdir())
 
+    def _refused(self) -> str | None:
+        """Why ``out`` must not be replaced (None when it may)."""
+        out = self.out.resolve()
+        for p in self.inputs:
+            q = Path(os.path.abspath(p)).resolve()
+            if _inside(q, out):
+                return f"it holds {p}, an input of this command"
+            if _inside(out, q):
+                return f"it lies inside {p}, an input of this command"
+        if not self._holds_something() or not self.force:
+            return None
+        names = sorted(p.name for p in self.out.iterdir())
+        if "sweep.json" in names or "points" in names:
+            return "it holds a sweep (sweep.json, points/), not a run"
+        listed = set(self.MARKERS)
+        try:                              # the files a run.json says its command wrote
+            meta = json.loads((self.out / "run.json").read_text())
+            listed |= {str(n) for n in meta.get("files", [])} if isinstance(meta, dict) else set()
+        except (OSError, ValueError, TypeError):
+            pass
+        foreign = [n for n in names if not ((n in listed or n.endswith(".png")) and (self.out / n).is_file())]
+        if foreign:
+            more = f" and {len(foreign) - 5} more" if len(foreign) > 5 else ""
+            return f"it holds files that drillctl did not write ({', '.join(foreign[:5])}{more})"
+        return None
+
     def __enter__(self) -> Path:
+        why = self._refused()
+        if why is not None:
+            raise InputError(f"{self.out}: refused: {why}; nothing was deleted; --out DIR writes somewhere else")
         if self._holds_something() and not self.force:
             what = ("a run" if any((self.out / m).exists() for m in self.MARKERS) else "files")
             raise InputError(f"{self.out} already holds {what}; --force replaces it, "

@@ -168,7 +168,7 @@ def simulate_all(name: str, problem: Problem, controllers: list[Controller],
 
 def run_scenario(scn: Scenario, out_dir: Path, *, plots: bool = True, progress: bool = True,
                  only: list[str] | None = None, force: bool = False,
-                 overrides: list[str] | tuple[str, ...] = ()) -> RunResult:
+                 overrides: list[str] | tuple[str, ...] = (), inputs: tuple | list = ()) -> RunResult:
     """Simulate each controller of ``scn`` (or those named in ``only``) and write
     ``traces.h5``, ``summary.csv``, the figures and (last) ``run.json`` into ``out_dir``.
 
@@ -177,8 +177,9 @@ def run_scenario(scn: Scenario, out_dir: Path, *, plots: bool = True, progress: 
     others still run. The folder is built beside ``out_dir`` and swapped in when complete
     (:class:`drillctl.io.folder.RunFolder`): ``out_dir`` always holds one complete run, the
     previous one until this one is done. A folder that holds a run is replaced only with
-    ``force``. ``overrides`` (the ``--set`` items) are recorded in run.json; with any, the
-    summary carries no ``paper_*`` columns (the paper's values refer to the shipped scenario).
+    ``force``, and never one that holds ``inputs`` (the scenario file). ``overrides`` (the
+    ``--set`` items) are recorded in run.json; with any, the summary carries no ``paper_*``
+    columns (the paper's values refer to the shipped scenario).
 
     Raises InputError before any simulation for an unknown name in ``only``, an existing run
     without ``force``, a folder another process writes, or one that cannot be written.
@@ -192,7 +193,7 @@ def run_scenario(scn: Scenario, out_dir: Path, *, plots: bool = True, progress: 
         # the paper's values refer to the shipped scenario: the run that was changed keeps none,
         # also in the scenario it stores; its figures list the changes in full under the title
         scn = scn.model_copy(update={"paper": {}})
-    folder = RunFolder(out_dir, force)
+    folder = RunFolder(out_dir, force, inputs)
     with folder as staging:
         names, rows, traces = _run_into(staging, scn, problem, controllers, title, overrides, plots, progress)
         interrupts.check()          # Ctrl-C swallowed by a callback (e.g. matplotlib's) still counts

@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING
 from .. import __version__
 from ..errors import SweepError
 from ..io.atomic import write_json_atomic
-from ..io.folder import FolderLock, check_writable_folder
+from ..io.folder import FolderLock, check_sweep_folder, check_writable_folder
 from ..io.rows import Rows
 from ..run import interrupts
 from ..run.progress import progress_bar
@@ -206,6 +206,7 @@ def run_sweep(plan: SweepPlan, *, jobs: int | None = None, engine: str = "local"
     todo = plan.to_run(retry_failed)
     tasks = [PointTask.of(plan, p) for p in todo]
     out = check_writable_folder(plan.out_dir)
+    check_sweep_folder(out, plan.study.name)
     runner = DaskEngine(scheduler, jobs) if engine == "dask" and tasks else engine   # connect first
     lock = FolderLock(out.parent / f".{out.name}.lock", str(out))
     try:
