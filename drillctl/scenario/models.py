@@ -38,6 +38,8 @@ __all__ = ["Scenario", "PlantSpec", "FrictionSpec", "FrictionStageSpec", "Sinuso
 _TABLE1 = Plant()
 #: seeds are stored as 64-bit integers (HDF5 attributes, CSV)
 MAX_SEED = 2**63 - 1
+#: an adaptive controller's window may be longer than the run only up to this many samples
+SMALL_WINDOW = 10_000
 #: a description becomes figure titles and file attributes: a paragraph, not a document [characters]
 MAX_DESCRIPTION = 2000
 _NOISE = NoiseSpec()
@@ -201,7 +203,8 @@ class AdaptiveSpec(StrictModel):
     kind: Literal["adaptive"]
     name: str = "adaptive"
     n: Annotated[int, Field(ge=1, le=20)] = Field(_ADAPTIVE["n"], description="AR order")
-    N: Annotated[int, Field(ge=2)] = Field(_ADAPTIVE["N"], description="window length [samples]")
+    N: Annotated[int, Field(ge=2)] = Field(_ADAPTIVE["N"], description="window length [samples]; no longer than "
+                                           f"the run, unless at most {SMALL_WINDOW}")
     N_min: Annotated[int, Field(ge=2)] = Field(_ADAPTIVE["N_min"], description="samples before the AR model is used")
     horizon: PosFloat = Field(_ADAPTIVE["horizon"], description="T_horizon [s]")
     cond_max: PosFloatOrInf = Field(_ADAPTIVE["cond_max"],
@@ -309,6 +312,11 @@ class Scenario(StrictModel):
         except ValueError as err:
             raise ValueError(f"integrator.substeps: {err}") from None
         for i, c in enumerate(self.controllers):
+            # the window's buffer is allocated whole (10^8 samples would hang): no longer than the run,
+            # unless it is small (the paper's window on a short run simply never fills)
+            if isinstance(c, AdaptiveSpec) and c.N > max(round(steps), SMALL_WINDOW):
+                raise ValueError(f"controllers.{i}.N: the AR window of {c.N} samples is longer than the run "
+                                 f"({round(steps)} samples of Ts = {self.Ts} s in {self.duration} s)")
             if hasattr(c, "horizon"):
                 try:
                     horizon_steps(c.horizon, self.Ts)

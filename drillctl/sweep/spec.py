@@ -19,7 +19,10 @@ from ..scenario.models import MAX_DESCRIPTION, MAX_SEED
 from ..scenario.yamlfile import FILE_NAME, IDENTIFIER, StrictModel
 from ..studies.expr import FUNCTIONS, Expr, ExprError
 
-__all__ = ["RangeSpec", "AxisSpec", "ZipSpec", "DerivedSpec", "PlotSpec", "SweepSpec", "RESERVED",
+#: the most points a sweep may have unless its file raises ``max_points``
+MAX_POINTS = 100_000
+
+__all__ = ["MAX_POINTS", "RangeSpec", "AxisSpec", "ZipSpec", "DerivedSpec", "PlotSpec", "SweepSpec", "RESERVED",
            "metric_columns"]
 
 _NAME = IDENTIFIER
@@ -60,6 +63,12 @@ class RangeSpec(StrictModel):
             raise ValueError("more than 100000 values")
         return self
 
+    def count(self) -> int:
+        """How many values :meth:`values` gives, without making them."""
+        if self.num is not None:
+            return self.num
+        return int(math.floor((self.stop - self.start) / self.step + 1e-9)) + 1
+
     def values(self) -> list[int] | list[float]:
         if self.num is not None:
             raw = np.linspace(self.start, self.stop, self.num)
@@ -89,6 +98,10 @@ class AxisSpec(StrictModel):
 
     def points(self) -> list[Scalar]:
         return list(self.values) if self.values is not None else self.range.values()
+
+    def count(self) -> int:
+        """How many values the axis takes, without making them."""
+        return len(self.values) if self.values is not None else self.range.count()
 
 
 class ZipSpec(StrictModel):
@@ -167,6 +180,10 @@ class SweepSpec(StrictModel):
     zip: list[ZipSpec] = Field(default_factory=list)
     derived: list[DerivedSpec] = Field(default_factory=list)
     plots: list[PlotSpec] = Field(default_factory=list)
+    max_points: Annotated[int, Field(ge=1)] = Field(
+        MAX_POINTS, description=f"the most points this sweep may have (default {MAX_POINTS}): the product of the "
+                                "grid axes' lengths and the zip groups' lengths, checked before any point is made; "
+                                "raise it here to run a larger sweep")
 
     def axes(self) -> list[AxisSpec]:
         return list(self.grid) + [a for z in self.zip for a in z.axes]
@@ -176,6 +193,11 @@ class SweepSpec(StrictModel):
         out = [(f"grid.{i}", a.name, a.path) for i, a in enumerate(self.grid)]
         out += [(f"zip.{i}.axes.{j}", a.name, a.path) for i, z in enumerate(self.zip) for j, a in enumerate(z.axes)]
         return out + [(f"derived.{i}", d.name, d.path) for i, d in enumerate(self.derived)]
+
+    def n_points(self) -> int:
+        """The number of points: the product of the grid axes' and the zip groups' lengths,
+        counted without enumerating them."""
+        return math.prod([a.count() for a in self.grid] + [z.axes[0].count() for z in self.zip])
 
     def set_by(self) -> dict[str, str]:
         """Scenario path -> the key of this file that sets it for every point (axes, derived
@@ -188,6 +210,12 @@ class SweepSpec(StrictModel):
     def _names(self):
         if not self.grid and not self.zip:
             raise ValueError("a sweep needs at least one axis in grid or zip")
+        n = self.n_points()
+        if n > self.max_points:                     # before any axis is expanded: 10^7 points would hang
+            sizes = " x ".join(str(a.count()) for a in self.grid) or "1"
+            zips = "".join(f" x {z.axes[0].count()} (zip.{i})" for i, z in enumerate(self.zip))
+            raise ValueError(f"max_points: {n} points ({sizes}{zips}) exceed the cap of {self.max_points}; "
+                             f"set max_points: {n} in the sweep file to run them")
         for i, a in enumerate(self.grid):
             vals = [repr(v) for v in a.points()]
             if len(set(vals)) != len(vals):

@@ -2819,6 +2819,37 @@
     paper:
       adaptive: {Jx: 91.73, Eu: 88000}
       lqg: {Jx: 105.5, Eu: 83000}
+
+- id: adaptive-window-longer-than-run
+  what: "N = N_min = 10^8 on a 200-sample run: refused, not a hang"
+  command: validate
+  exit: 2
+  message: ["controllers.0.N", "samples"]
+  scenario: |
+    name: single_friction
+    description: "Paper 4.1: Table 2 friction on body 3, adaptive LQR vs LQG, T = 8 s"
+    duration: 1.0
+    omega_d: 10.0
+    Ts: 0.005
+    plant:
+      kind: lumped_chain
+      inertias: [5.56e-2, 0.1, 0.1, 1.2114]
+      stiffness: [200.0, 200.0, 200.0]
+      damping: [1.0, 1.0, 1.0]
+    friction:
+      - body: 3
+        stages:
+          - {t_start: 0.0, kind: stribeck, T_C: 60.0, T_B: 190.0, c_v: 0.05, f_T: 0.001, phi_c: 1.0e-4}
+    noise: {variance: 0.0, distribution: uniform, seed: 0}
+    cost: {R: 1.0e-4}
+    integrator: {kind: hybrid_exponential, substeps: 5}
+    controllers:
+      - {name: adaptive, kind: adaptive, n: 3, N: 100000000, N_min: 100000000, horizon: 1.5}
+      - {name: lqg, kind: lqg, V: 1.0, W: 5.5, reading: printed}
+    paper:
+      adaptive: {Jx: 91.73, Eu: 88000}
+      lqg: {Jx: 105.5, Eu: 83000}
+# ---- --out problems and -c: refused before the simulation
 - id: out-is-file
   what: "--out names an existing regular file"
   command: run
@@ -3476,6 +3507,59 @@
     plots:
       - {kind: line, x: V, y: Jx, hue: controller, file: noise.png}
 
+
+- id: sweep-points-cap-dry-run
+  what: "a grid of 10 000 x 1 000 = 10^7 points: refused before enumerating, naming the count and max_points"
+  command: sweep
+  exit: 2
+  message: ["10000000 points", "max_points"]
+  sweep: |
+    kind: sweep
+    name: big_sweep
+    base: base.yaml
+    seed: 7
+    grid:
+      - {name: a, range: {start: 0.0, stop: 1.0, num: 10000}}
+      - {name: b, range: {start: 0.0, stop: 1.0, num: 1000}}
+- id: sweep-points-cap-validate
+  what: "drillctl validate of a 10^7-point sweep: refused before enumerating"
+  command: validate
+  exit: 2
+  message: ["10000000 points", "max_points"]
+  sweep: |
+    kind: sweep
+    name: big_sweep
+    base: base.yaml
+    seed: 7
+    grid:
+      - {name: a, range: {start: 0.0, stop: 1.0, num: 10000}}
+      - {name: b, range: {start: 0.0, stop: 1.0, num: 1000}}
+- id: sweep-points-cap-zip
+  what: "a 2 x 100 000-value zip (2 * 10^5 points) over the default cap"
+  command: sweep
+  exit: 2
+  message: ["200000 points", "max_points"]
+  sweep: |
+    kind: sweep
+    name: big_sweep
+    base: base.yaml
+    grid:
+      - {name: a, values: [1, 2]}
+    zip:
+      - axes:
+          - {name: b, range: {start: 0, stop: 99999, step: 1}}
+- id: sweep-max-points-raised
+  what: "max_points: 20 lowers the cap: 40 points refused, naming max_points 20"
+  command: sweep
+  exit: 2
+  message: ["40 points", "max_points", "20"]
+  sweep: |
+    kind: sweep
+    name: big_sweep
+    base: base.yaml
+    max_points: 20
+    grid:
+      - {name: a, range: {start: 1, stop: 40, step: 1}}
 
 # ---- expression cost: exit 2 naming the derived value, within seconds
 - id: expr-round-int-ndigits
