@@ -393,7 +393,7 @@ def scenarios_md() -> str:
     from drillctl.core.lqr import MAX_HORIZON_STEPS
     from drillctl.core.simulate import MAX_SAMPLES, MAX_SUBSTEPS
     from drillctl.scenario.models import MAX_DESCRIPTION, MAX_SEED
-    from drillctl.scenario.yamlfile import MAX_FILE_BYTES
+    from drillctl.scenario.yamlfile import MAX_FILE_BYTES, MAX_INT_DIGITS, MAX_NODES
     from drillctl.sweep.spec import RESERVED
 
     sweep, ar, spectrum = study_schemas()
@@ -408,7 +408,9 @@ def scenarios_md() -> str:
            "## Reading the files\n",
            "- YAML 1.2 core schema: only `true`/`false` are booleans, `5e-3` is a number, `.inf` is "
            "infinity; a key given twice, an integer with a leading zero and merge keys (`<<`) are "
-           f"errors. Files larger than {MAX_FILE_BYTES:,} bytes are refused.\n"
+           f"errors. Refused too: files larger than {MAX_FILE_BYTES:,} bytes, anything but a regular file "
+           f"(`/dev/zero`, a FIFO), integers of more than {MAX_INT_DIGITS} digits, a circular alias, and "
+           f"aliases that expand to more than {MAX_NODES:,} values.\n"
            "- Unknown keys are errors (naming the closest known key: `noise.varience: unknown key (did you "
            "mean 'variance'?)`), and values are taken as typed: `8.0` is a number, `\"8.0\"` is "
            "not (an integer is accepted where a number is asked).\n"

@@ -126,3 +126,29 @@ def test_corpus_is_well_formed():
         assert c["command"] in ("run", "validate", "sweep"), c["id"]
         assert isinstance(c["exit"], int) and c["message"] and c["what"], c["id"]
         assert "base" not in c or "sweep" in c, c["id"]
+
+
+def _fifo(tmp: Path) -> Path:
+    path = tmp / "fifo.yaml"
+    os.mkfifo(path)
+    return path
+
+
+@pytest.mark.parametrize("make", [lambda tmp: Path("/dev/zero"), _fifo], ids=["dev-zero", "fifo"])
+@pytest.mark.parametrize("command", ["validate", "run"])
+def test_not_a_regular_file(make, command, tmp_path):
+    """/dev/zero (endless) and a FIFO with no writer (blocks on open) as a scenario: exit 2 at
+    once naming the file, not a hang or a traceback."""
+    path = make(tmp_path)
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    env.update(COLUMNS="250", NO_COLOR="1", TERM="dumb")
+    extra = ["--no-progress", "--no-plots"] if command == "run" else []
+    try:
+        proc = subprocess.run([sys.executable, "-m", "drillctl", command, str(path), *extra], cwd=tmp_path,
+                              env=env, capture_output=True, text=True, timeout=30, preexec_fn=_limit_memory)
+    except subprocess.TimeoutExpired:
+        pytest.fail(f"{command} {path}: no answer within 30 s")
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 2, out
+    assert str(path) in out and "not a regular file" in out, out
+    assert "Traceback" not in out, out

@@ -8,12 +8,17 @@ mistake. So ``yes``/``no``/``on``/``off`` are strings (only ``true``/``false`` a
 ``5e-3`` is a number (YAML 1.1 needs ``5.0e-3``), ``1:30`` and ``2026-01-01`` are strings (YAML
 1.1 reads 90 and a date), and these are errors: a key given twice in one mapping (YAML keeps
 the last silently), an integer with a leading zero (``010``: octal 8 in YAML 1.1, ten in 1.2),
-and merge keys ``<<`` (keys that arrive from elsewhere).
+and merge keys ``<<`` (keys that arrive from elsewhere). Hostile input fails fast: an integer
+of more than :data:`MAX_INT_DIGITS` digits, aliases that would expand to more than
+:data:`MAX_NODES` values (a "billion laughs") and a circular alias are errors, and only regular
+files are read (not ``/dev/zero`` or a FIFO), at most :data:`MAX_FILE_BYTES` of them.
 """
 from __future__ import annotations
 
 import difflib
+import os
 import re
+import stat
 import types
 import typing
 from pathlib import Path
@@ -25,10 +30,15 @@ from pydantic import BaseModel, ConfigDict, ValidationError
 from ..errors import ScenarioError
 
 __all__ = ["StrictModel", "Loader", "load_yaml_text", "read_yaml", "format_errors", "keys_at", "did_you_mean",
-           "IDENTIFIER", "FILE_NAME", "MAX_FILE_BYTES"]
+           "IDENTIFIER", "FILE_NAME", "MAX_FILE_BYTES", "MAX_INT_DIGITS", "MAX_NODES"]
 
 #: larger input files are refused before they are parsed [bytes]
 MAX_FILE_BYTES = 1_000_000
+#: longer integers are refused (a seed has at most 19 digits; int() of 10^5 digits takes seconds)
+MAX_INT_DIGITS = 100
+#: a document whose aliases expand to more values than this is refused (a file without aliases
+#: of at most MAX_FILE_BYTES has fewer)
+MAX_NODES = 1_000_000
 
 
 class StrictModel(BaseModel):
@@ -44,6 +54,12 @@ class Loader(yaml.SafeLoader):
     (see the module docstring)."""
 
     yaml_implicit_resolvers: dict = {}
+
+    def get_single_node(self):
+        node = super().get_single_node()
+        if node is not None:
+            _check_expansion(node)
+        return node
 
     def construct_mapping(self, node, deep=False):
         if not isinstance(node, yaml.MappingNode):
@@ -65,6 +81,46 @@ class Loader(yaml.SafeLoader):
                     None, None, f"duplicate key {key!r} (first on line {seen[key] + 1})", key_node.start_mark)
             seen[key] = key_node.start_mark.line
         return super().construct_mapping(node, deep)
+
+
+def _children(node) -> list:
+    if isinstance(node, yaml.MappingNode):
+        return [n for pair in node.value for n in pair]
+    return list(node.value) if isinstance(node, yaml.SequenceNode) else []
+
+
+def _check_expansion(root) -> None:
+    """Raise a ComposerError when the node graph has a cycle (a circular alias) or expands to
+    more than :data:`MAX_NODES` values; each node is visited once (sizes are memoised), so an
+    alias bomb is counted, not expanded."""
+    size: dict[int, int] = {}                   # finished nodes: id -> expanded size
+    acc, on_path = {id(root): 1}, {id(root)}
+    stack = [(root, iter(_children(root)))]
+    while stack:
+        node, it = stack[-1]
+        child = next(it, None)
+        if child is None:
+            stack.pop()
+            on_path.discard(id(node))
+            size[id(node)] = acc[id(node)]
+            if stack:
+                add, node = size[id(node)], stack[-1][0]
+            else:
+                continue
+        elif id(child) in on_path:
+            raise yaml.composer.ComposerError(None, None, "a circular alias (a value that contains itself)",
+                                              child.start_mark)
+        elif id(child) in size:
+            add = size[id(child)]
+        else:
+            on_path.add(id(child))
+            acc[id(child)] = 1
+            stack.append((child, iter(_children(child))))
+            continue
+        acc[id(node)] += add
+        if acc[id(node)] > MAX_NODES:
+            raise yaml.composer.ComposerError(None, None, f"aliases expand to more than {MAX_NODES} values "
+                                              "(an alias bomb?); write the values out", node.start_mark)
 
 
 def _leading_zero(loader: Loader, node) -> None:
@@ -89,6 +145,9 @@ Loader.add_implicit_resolver(
     list("-+.0123456789"))
 def _int(loader: Loader, node) -> int:
     text = loader.construct_scalar(node)
+    if len(text) > MAX_INT_DIGITS:
+        raise yaml.constructor.ConstructorError(
+            None, None, f"an integer of {len(text)} digits; at most {MAX_INT_DIGITS} are read", node.start_mark)
     return int(text, 0) if text.startswith(("0o", "0x")) else int(text)
 
 
@@ -157,12 +216,15 @@ def read_yaml(path: str | Path) -> Any:
     :func:`load_yaml_text`; ScenarioError naming the file (and line)."""
     path = Path(path)
     try:
-        if path.is_file() and path.stat().st_size > MAX_FILE_BYTES:
-            raise ScenarioError(f"{path}: {path.stat().st_size} bytes; an input file may have at most "
-                                f"{MAX_FILE_BYTES}")
-        data = path.read_bytes()
+        if not stat.S_ISREG(os.stat(path).st_mode):        # /dev/zero never ends, a FIFO blocks on open
+            raise ScenarioError(f"{path}: not a regular file; an input must be a regular file")
+        with open(path, "rb") as f:
+            data = f.read(MAX_FILE_BYTES + 1)               # the cap applied while reading
     except OSError as err:
         raise ScenarioError(f"{path}: cannot read: {err.strerror or err}") from None
+    if len(data) > MAX_FILE_BYTES:
+        raise ScenarioError(f"{path}: more than {MAX_FILE_BYTES} bytes; an input file may have at most "
+                            f"{MAX_FILE_BYTES}")
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as err:
