@@ -604,3 +604,42 @@ def test_ar_prediction_study_from_the_cli(tmp_path):
     path.write_text(path.read_text().replace("t_end: 1.6", "t_end: 2.0"))
     res = cli("sweep", str(path), "--out", str(out))
     assert res.exit_code == 2 and "windows.0.t_end" in res.output
+
+
+def test_a_dask_scheduler_that_accepts_and_never_answers_times_out(monkeypatch):
+    """A listener on 127.0.0.1 that accepts the TCP connection and never speaks: connecting
+    gives up after DASK_CONNECT_TIMEOUT with a SweepError naming the address, not a hang."""
+    pytest.importorskip("distributed")
+    import socket
+    import threading
+
+    import drillctl.sweep.engines as engines_mod
+    from drillctl.errors import SweepError
+
+    monkeypatch.setattr(engines_mod, "DASK_CONNECT_TIMEOUT", 3.0)
+    srv = socket.socket()
+    srv.bind(("127.0.0.1", 0))
+    srv.listen(8)
+    accepted: list[socket.socket] = []
+
+    def accept() -> None:
+        while True:
+            try:
+                accepted.append(srv.accept()[0])
+            except OSError:                     # the socket was closed: the test is over
+                return
+
+    thread = threading.Thread(target=accept, daemon=True)
+    thread.start()
+    address = f"tcp://127.0.0.1:{srv.getsockname()[1]}"
+    try:
+        t0 = time.monotonic()
+        with pytest.raises(SweepError, match="no answer within") as err:
+            engines_mod.DaskEngine(address, 1)
+        assert address in str(err.value)
+        assert time.monotonic() - t0 < 20
+    finally:
+        srv.close()
+        for conn in accepted:
+            conn.close()
+        thread.join(5)

@@ -211,6 +211,35 @@ def compute_on_worker(task: PointTask):
                          f"(PYTHONPATH=/path/to/project dask worker ...; this worker's folder: {os.getcwd()})") from err
 
 
+#: [s] the most a connection to a Dask scheduler may take, handshake included
+DASK_CONNECT_TIMEOUT = 30.0
+
+
+def _connect(client_cls, scheduler: str):
+    """``Client(scheduler)`` within :data:`DASK_CONNECT_TIMEOUT` seconds, or TimeoutError: Dask's
+    own ``timeout`` bounds the TCP connect, not the handshake, so a listener that accepts the
+    connection and never answers would hang the sweep for good. The attempt runs in a daemon
+    thread, which a process that gives up does not wait for."""
+    import threading
+
+    done = threading.Event()
+    result: dict = {}
+
+    def attempt() -> None:
+        try:
+            result["client"] = client_cls(scheduler, timeout="20s")
+        except BaseException as err:   # noqa: BLE001 - handed to the caller
+            result["error"] = err
+        done.set()
+
+    threading.Thread(target=attempt, name="drillctl-dask-connect", daemon=True).start()
+    if not done.wait(DASK_CONNECT_TIMEOUT):
+        raise TimeoutError(f"no answer within {DASK_CONNECT_TIMEOUT:g} s (is it a Dask scheduler?)")
+    if "error" in result:
+        raise result["error"]
+    return result["client"]
+
+
 class DaskEngine:
     """A connection to a Dask cluster: the scheduler at ``scheduler``, or a LocalCluster of
     ``jobs`` workers. Connecting happens here, before anything is written, so an address that
@@ -228,7 +257,7 @@ class DaskEngine:
             self.client = Client(self.cluster)
             return
         try:
-            self.client = Client(scheduler, timeout="20s")
+            self.client = _connect(Client, scheduler)
         except Exception as err:         # refused, timed out, or something that is not Dask
             interrupts.check()
             raise SweepError(f"--scheduler {scheduler}: cannot connect to a Dask scheduler there "
