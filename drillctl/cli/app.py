@@ -15,6 +15,7 @@ from ..io.atomic import write_text_atomic
 from ..run import interrupts
 from .controllers import register as register_controller_commands
 from .exits import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED
+from .output import print_plan, print_result
 from .reproduce import reproduce
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False, rich_markup_mode=None,
@@ -218,6 +219,11 @@ def report(results: Path = typer.Option(Path("results"), "--results", metavar="D
             _update_block(readme, ctable, CHOICES_BEGIN, CHOICES_END, "choices ")
     if do_sweeps:
         _sweep_report(claims, states, sweeps, readme, nothing_else=bool(missing) and not choices)
+    damaged = [st for st in states.values() if st.damaged]
+    if damaged:        # their rows were kept as they were; never judged on what was changed
+        _fail(f"refused {len(damaged)} result folder{'s' * (len(damaged) > 1)} whose files were changed after "
+              f"drillctl wrote them ({', '.join(str(st.folder) for st in damaged)}); their rows are not "
+              "judged; rerun them (make paper, drillctl sweep, or drillctl reproduce) to compute them again")
 
 
 def _update(readme: Path, claims, states, runs: bool, begin: str, end: str, what: str) -> None:
@@ -403,7 +409,7 @@ def sweep(file: Path = typer.Argument(..., metavar="FILE",
         raise typer.Exit(EXIT_INTERRUPTED)
     todo = plan.to_run(retry_failed)
     if dry_run or not quiet:
-        _print_plan(plan, todo, out_dir)
+        print_plan(plan, todo, out_dir)
     if dry_run:
         return
     try:
@@ -415,42 +421,7 @@ def sweep(file: Path = typer.Argument(..., metavar="FILE",
         typer.echo(f"\ninterrupted: finished points are kept in {out_dir}; run the same command to resume",
                    err=True)
         raise typer.Exit(EXIT_INTERRUPTED)
-    _print_result(result, quiet)
-
-
-def _print_result(result, quiet: bool) -> None:
-    """What a sweep did; exit 1 when a point failed."""
-    n_bad = result.n_failed_points
-    if not quiet:
-        typer.echo(f"ran {len(result.ran)} points, skipped {len(result.skipped)} finished, "
-                   f"{n_bad} failed; wrote {', '.join(str(p) for p in result.files)}")
-    if n_bad:
-        _print_failures(result.summary, result.plan.value_names)
-        raise typer.Exit(EXIT_FAILED)
-
-
-def _print_plan(plan, todo: list, out_dir: Path) -> None:
-    """What a sweep will do: its points and axes, what is done, what will run."""
-    spec = plan.study.sweep
-    axes = " x ".join(f"{a.name} ({len(a.points())})" for a in spec.grid)
-    zips = " x ".join("zip(" + ", ".join(a.name for a in z.axes) + f") ({len(z.axes[0].points())})"
-                      for z in spec.zip)
-    derived = ", ".join(d.name for d in spec.derived)
-    typer.echo(f"{plan.study.name}: {len(plan.points)} points [{' x '.join(s for s in (axes, zips) if s)}"
-               f"{'; derived ' + derived if derived else ''}], controllers {', '.join(plan.controllers)}, "
-               f"base {plan.study.base_path}")
-    typer.echo(f"  done: {len(plan.done)} ({len(plan.done_failed)} failed), invalid: {len(plan.invalid)}, "
-               f"to run: {len(todo)}  -> {out_dir}")
-
-
-def _print_failures(summary, value_names) -> None:
-    """The first ten points that did not finish ok, on stderr."""
-    bad = summary[summary["status"] != "ok"].drop_duplicates("point_id")
-    for _, row in bad.head(10).iterrows():
-        vals = ", ".join(f"{n}={row[n]}" for n in value_names)
-        typer.echo(f"point {row['point']} ({vals}): {row['status']}: {str(row['message'])[:200]}", err=True)
-    if len(bad) > 10:
-        typer.echo(f"... and {len(bad) - 10} more (see summary.csv)", err=True)
+    print_result(result, quiet)
 
 
 def _ar_prediction(study, out_dir: Path, dry_run: bool, plots: bool, quiet: bool) -> None:

@@ -22,6 +22,7 @@ import time
 from pathlib import Path
 
 from ..errors import InputError
+from .digest import seal_run
 
 __all__ = ["RunFolder", "FolderLock", "check_writable_folder", "check_sweep_folder"]
 
@@ -203,7 +204,10 @@ class RunFolder:
                 shutil.rmtree(p, ignore_errors=True)
 
     def commit(self) -> Path:
-        """Swap the staging folder in; returns ``out``."""
+        """Swap the staging folder in; returns ``out``. Its run.json (when it has one) first gets
+        the sha256 of every other file (:func:`drillctl.io.digest.seal_run`), by which a report
+        tells a run as written from one edited or damaged since."""
+        seal_run(self.staging)
         old = self.parent / f".{self.name}.old-{os.getpid()}"
         if self.out.exists():
             os.replace(self.out, old)

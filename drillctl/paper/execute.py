@@ -5,7 +5,8 @@ complete run, swapped in when done), a sweep a resumable ``drillctl sweep`` fold
 study a run folder too. What a folder holds is *vouched for* (:func:`vouch_run`,
 :func:`vouch_sweep`) before it is used: the shipped file, no ``--set``, the current code.
 
-- a vouched folder is reused as it is;
+- a vouched folder is reused as it is; only while its files are those it recorded the sha256 of
+  (a run in run.json, a sweep point in point.json): one edited or damaged since is computed again;
 - a run of the shipped scenario without ``--set`` made by other code is stale: it is run again
   (as a sweep recomputes its stale points);
 - anything else (a changed scenario, ``--set``, another file) is left alone and refused, with
@@ -22,11 +23,17 @@ from pathlib import Path
 from typing import Any, Callable
 
 from ..errors import InputError
+from ..io.digest import run_damage
 from ..io.provenance import code_fingerprint, sha256_text
 from ..scenario import read_yaml
 from .table import StudyEntry
 
-__all__ = ["StudyState", "run_study", "look_study", "vouch_run", "vouch_sweep", "quick_study", "file_kind"]
+__all__ = ["StudyState", "run_study", "look_study", "vouch_run", "vouch_sweep", "quick_study", "file_kind",
+           "DAMAGED"]
+
+#: how a reason starts when a result's files are not those it recorded the sha256 of (edited or
+#: damaged since drillctl wrote them): report refuses it (exit 2), reproduce computes it again
+DAMAGED = "damaged: "
 
 
 @dataclass
@@ -45,6 +52,11 @@ class StudyState:
     #: number of sweep points, "" for the one run of a scenario or AR study; and the wall time [s]
     ran: str | None = None
     seconds: float = 0.0
+
+    @property
+    def damaged(self) -> bool:
+        """Refused because a file was changed after drillctl wrote it (:data:`DAMAGED`)."""
+        return self.refused.startswith(DAMAGED)
 
     @property
     def status(self) -> str:
@@ -93,7 +105,8 @@ def vouch_run(folder: Path, scenario_yaml: str, source: str | None = None) -> st
         return f"made from {meta.get('source')}, not {source}"
     if meta.get("code_fingerprint") != code_fingerprint():
         return f"made by other code (fingerprint {meta.get('code_fingerprint')}, now {code_fingerprint()})"
-    return ""
+    damage = run_damage(folder, meta)
+    return DAMAGED + damage if damage else ""
 
 
 def _stale_only(folder: Path, scenario_yaml: str, source: str | None = None) -> bool:
@@ -212,6 +225,9 @@ def vouch_sweep(folder: Path, study) -> tuple[str, Any]:
     if meta.get("spec") != study.spec.model_dump(mode="json"):
         return "its sweep differs from the shipped file as it is now (or --quick was not the same)", None
     plan = plan_sweep(study, folder)
+    if plan.damaged:
+        more = f" (and {len(plan.damaged) - 1} more points)" if len(plan.damaged) > 1 else ""
+        return DAMAGED + next(iter(plan.damaged.values())) + more, None
     missing = [p for p in plan.points if not p.error and p.point_id not in plan.done]
     if missing:
         return f"{len(missing)} of {len(plan.points)} points not computed by the current code", None

@@ -7,7 +7,10 @@ import json
 from pathlib import Path
 from typing import Any
 
-__all__ = ["canonical_json", "point_dir"]
+__all__ = ["canonical_json", "point_dir", "POINT_FILES"]
+
+#: the files of a finished point besides its point.json, which records their sha256
+POINT_FILES = ("summary.csv", "traces.h5")
 
 
 def canonical_json(obj: Any) -> str:

@@ -4,7 +4,8 @@ and find the points already finished in the output folder.
 ``point_id`` is a hash of the point's resolved overrides (the file's ``set``, the command's
 ``--set``, the axis and derived values, the derived noise seed), so rerunning a sweep finds
 the points it already finished and skips them; a point whose base scenario changed since
-(``point.json`` keeps a hash of the whole resolved scenario) is run again.
+(``point.json`` keeps a hash of the whole resolved scenario) is run again, and so is one whose
+files are not those its ``point.json`` records the sha256 of (edited or damaged since).
 
 Every point's noise seed is derived from the sweep's ``seed`` and the point's values with
 ``numpy.random.SeedSequence``, so results depend neither on the number of workers nor on the
@@ -17,7 +18,7 @@ import hashlib
 import itertools
 import json
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Iterable
 
@@ -25,17 +26,18 @@ import numpy as np
 from pydantic import ValidationError
 
 from ..errors import ScenarioError, SweepError
+from ..io.digest import mismatch
 from ..io.provenance import code_fingerprint
 from ..scenario import Scenario, scenario_errors, set_field
 from ..studies.expr import ExprError, ExprLimitError
-from .layout import canonical_json, point_dir
+from .layout import POINT_FILES, canonical_json, point_dir
 from .spec import SweepSpec
 
 if TYPE_CHECKING:  # pragma: no cover - a worker imports this module without the study kinds (pandas)
     from .study import Study
 
 __all__ = ["Point", "SweepPlan", "plan_sweep", "point_seed", "point_dir", "read_point_meta",
-           "canonical_json"]
+           "point_damage", "canonical_json"]
 
 
 def _sha(obj: Any) -> str:
@@ -90,6 +92,9 @@ class SweepPlan:
     done: frozenset[str]            # point ids finished with a matching scenario
     done_failed: frozenset[str]     # ... of which recorded as failed
     value_names: tuple[str, ...]
+    #: point id -> why its files are not those its point.json records (edited or damaged since
+    #: they were written): such a point is not done, and is computed again
+    damaged: dict[str, str] = field(default_factory=dict)
 
     @property
     def invalid(self) -> list[Point]:
@@ -228,30 +233,53 @@ def plan_sweep(study: Study, out_dir: str | os.PathLike[str]) -> SweepPlan:
                              f"same scenario values {p.values}")
         seen[p.point_id] = p.index
     out_dir = Path(out_dir)
-    done, failed = set(), set()
+    done, failed, damaged = set(), set(), {}
     for p in points:
         meta = read_point_meta(out_dir, p)
         if meta is not None:
             done.add(p.point_id)
             if meta.get("status") != "ok":
                 failed.add(p.point_id)
+        elif why := point_damage(out_dir, p):
+            damaged[p.point_id] = why
     names = tuple([a.name for a in spec.axes()] + [d.name for d in spec.derived])
     return SweepPlan(study=study, points=points, controllers=controllers, out_dir=out_dir,
-                     done=frozenset(done), done_failed=frozenset(failed), value_names=names)
+                     done=frozenset(done), done_failed=frozenset(failed), value_names=names,
+                     damaged=damaged)
+
+
+def _point_json(out_dir: Path, p: Point) -> dict | None:
+    """point.json of point ``p`` computed with its scenario (by the current code), else None."""
+    if p.error:
+        return None
+    try:
+        meta = json.loads((point_dir(out_dir, p.point_id) / "point.json").read_text())
+    except (OSError, ValueError):
+        return None
+    return meta if isinstance(meta, dict) and meta.get("scenario_sha") == p.scenario_sha else None
+
+
+def point_damage(out_dir: Path, p: Point) -> str:
+    """Why point ``p``, finished with its scenario, does not hold the files its point.json
+    records (one missing, or edited or damaged since: its sha256 differs), naming the file;
+    "" when it holds them, or when it is not such a point."""
+    meta = _point_json(out_dir, p)
+    return "" if meta is None else _damage(out_dir, p, meta)
+
+
+def _damage(out_dir: Path, p: Point, meta: dict) -> str:
+    d = point_dir(out_dir, p.point_id)
+    recorded = meta.get("sha256")
+    if not isinstance(recorded, dict) or set(recorded) != set(POINT_FILES):
+        return mismatch(d, {}, "point.json")
+    return mismatch(d, recorded, "point.json")
 
 
 def read_point_meta(out_dir: Path, p: Point) -> dict | None:
-    """point.json of a finished point with the same scenario, else None."""
-    if p.error:
-        return None
-    d = point_dir(out_dir, p.point_id)
-    try:
-        meta = json.loads((d / "point.json").read_text())
-    except (OSError, ValueError):
-        return None
-    if meta.get("scenario_sha") != p.scenario_sha:
-        return None
-    if not all((d / f).is_file() for f in ("summary.csv", "traces.h5")):
+    """point.json of a finished point with the same scenario whose files are those it records
+    (:func:`point_damage`), else None."""
+    meta = _point_json(out_dir, p)
+    if meta is None or _damage(out_dir, p, meta):
         return None
     return meta
 

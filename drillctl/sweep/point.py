@@ -4,7 +4,8 @@ Layout of a point's folder::
 
     <out>/points/<point_id>/traces.h5      the traces of the point's runs
     <out>/points/<point_id>/summary.csv    its summary rows
-    <out>/points/<point_id>/point.json     written last: the point is finished
+    <out>/points/<point_id>/point.json     written last: the point is finished, with the sha256
+                                           of the two files above (``sha256``)
 """
 from __future__ import annotations
 
@@ -17,10 +18,11 @@ from typing import TYPE_CHECKING, Any, Iterable
 from .. import __version__
 from ..core.simulate import Problem, Trace
 from ..io.atomic import write_json_atomic
+from ..io.digest import digests
 from ..io.provenance import code_fingerprint, code_version
 from ..run.scenario import root_attrs, run_controller
 from ..scenario import Scenario, parse_scenario
-from .layout import canonical_json, point_dir
+from .layout import POINT_FILES, canonical_json, point_dir
 
 if TYPE_CHECKING:  # pragma: no cover
     from .plan import Point, SweepPlan
@@ -133,7 +135,7 @@ def write_point(out_dir: str | os.PathLike[str], task: PointTask, outcome: Point
         "point_id": task.point_id, "index": task.index, "values": task.values,
         "overrides": task.overrides, "seed": task.seed, "controllers": list(task.controllers),
         "scenario_sha": task.scenario_sha, "code": code_fingerprint(), **code_version(),
-        "status": status, "message": message,
+        "status": status, "message": message, "sha256": digests(d, POINT_FILES),
         "wall_s": outcome.wall_s, "drillctl_version": __version__,
         "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z")})
     return PointRecord(task.point_id, status, message, rows, outcome.wall_s)
