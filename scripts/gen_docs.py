@@ -228,6 +228,9 @@ class _Schema:
             out += [("list", n) for _, n in self._targets(items)]
             if "oneOf" in items:
                 out += [("list", _ref(o)) for o in items["oneOf"] if _ref(o)]
+        extra = prop.get("additionalProperties")
+        if isinstance(extra, dict):                     # a mapping of name -> model
+            out += [("mapping", n) for _, n in self._targets(extra)]
         return out
 
     def _collect(self, model: str, data: Any, file: str) -> None:
@@ -263,7 +266,7 @@ class _Schema:
                 for how, target in self._targets(prop):
                     const = self.node(target).get("properties", {}).get("kind", {}).get("const")
                     sub = f"{path}.{key}" if path else key
-                    sub += "[]" if how == "list" else ""
+                    sub += "[]" if how == "list" else ".<name>" if how == "mapping" else ""
                     visit(target, sub + (f" (kind: {const})" if const and how == "list" else ""))
 
         visit(self.root.__name__, "")
@@ -448,7 +451,13 @@ def scenarios_md() -> str:
            "the numeric summary metrics (`Jx`, `Eu`, `t_end`, `p2p_body0`, `p2p_body<n-1>`, `ctrl_us`, "
            "`events`).\n"
            f"- `description` is at most {MAX_DESCRIPTION} characters; `noise.seed` at most {MAX_SEED}.\n"
-           "- A negative friction torque or T_B < T_C is valid but reported as a warning.\n",
+           "- A negative friction torque or T_B < T_C is valid but reported as a warning.\n"
+           "- `sensors`: each `measured` signal exists on the chain and is listed once; `models` names "
+           "a measured signal, or `accelerometer` / `strain_gauge` with `disturbance: estimated`; a "
+           "sensor's `delay` and `every` are shorter than the run; `disturbance: estimated` needs "
+           "every friction away from body 0 (which also carries the motor torque); and when not every "
+           "state is measured (or `filter: kalman`), the state must be observable from the measured "
+           "set: the error names the states that cannot be seen.\n",
            "## Scenario file\n"]
     out += scenario_schema().tables("###")
     out += ["## Sweep file (`kind: sweep`)\n",

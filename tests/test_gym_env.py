@@ -34,7 +34,8 @@ def _episode(env, ctrl):
     """Drive ``env`` with ``ctrl``'s voltages; returns (voltages, observed ε, return, last info, terminated)."""
     ctrl.reset(design_for(env.problem))
     obs, _ = env.reset()
-    nx = env.problem.plant.n_states
+    sensors = env.problem.sensors           # with sensors, the observation is what they measure
+    nx = env.problem.plant.n_states if sensors is None else len(sensors.measured)
     total, us, eps = 0.0, [], [obs[:nx]]
     done, term, info = False, False, {}
     while not done:
@@ -50,9 +51,10 @@ def _episode(env, ctrl):
 
 @pytest.mark.parametrize("name,sets", CASES, ids=[" ".join([n, *s[1:]]) for n, s in CASES])
 def test_every_shipped_scenario_episode_equals_simulate(name, sets):
-    """A built-in controller's actions through the environment: ε and u sample for sample and
-    the return −Jx(T) equal simulate()'s (to 1e-12), on every shipped scenario and on a refined
-    string (where the environment once simulated the 4-body model)."""
+    """A built-in controller's actions through the environment: ε (with sensors, the measured
+    outputs) and u sample for sample and the return −Jx(T) equal simulate()'s (to 1e-12), on
+    every shipped scenario and on a refined string (where the environment once simulated the
+    4-body model)."""
     from drillctl.scenario import load_scenario
 
     scn = load_scenario(ROOT / "scenarios" / name, sets)
@@ -61,7 +63,7 @@ def test_every_shipped_scenario_episode_equals_simulate(name, sets):
     us, eps, total, info, term = _episode(env, scn.build_controllers()[0])
     assert ref.status == "ok" and not term
     np.testing.assert_array_equal(us, ref.u[:-1])
-    np.testing.assert_array_equal(eps, ref.eps)
+    np.testing.assert_array_equal(eps, ref.eps if ref.y is None else ref.y)
     assert -total == pytest.approx(ref.Jx[-1], rel=1e-12, abs=1e-12) and info["Jx"] == ref.Jx[-1]
 
 

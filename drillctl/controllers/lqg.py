@@ -4,6 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..core.contract import Controller, Design, designed
+from ..core.estimator import kalman_gain
 from ..core.lqr import dlqr
 
 __all__ = ["LQG", "READINGS"]
@@ -12,7 +13,9 @@ READINGS = ("printed", "textbook")
 
 
 class LQG(Controller):
-    """Steady-state Kalman filter with full measurement (C = I) and infinite-horizon LQR.
+    """Steady-state Kalman filter and infinite-horizon LQR; the filter measures the whole state
+(C = I, the paper's) or, with a scenario's ``sensors:``, the measured set (C the rows of the
+identity of the measured states, ``design.outputs``).
 
     The names are python-control's (C the output matrix, L the estimator gain): the paper's
     output matrix L of (41) is :attr:`C` here and its Kalman gain S_LQG of (42) is :attr:`L`.
@@ -32,12 +35,13 @@ class LQG(Controller):
     ----------
     K : ndarray, shape (1, nx)
         LQR gain K_LQG of (42): u^ε = −K x̂ [V per rad, rad/s, N m of ε].
-    L : ndarray, shape (nx, nx)
+    L : ndarray, shape (nx, p)
         Steady-state Kalman (estimator) gain, the paper's S_LQG of (42), in the filter form of
         Algorithm 3: x̂_k = p + L (y_k − C p), p = A x̂_{k−1} + B u_{k−1}. python-control's
         ``dlqe`` returns the predictor-form gain of the same filter, ``A @ L``.
-    C : ndarray, shape (nx, nx)
-        Output matrix of y = C ε + w, the paper's L of (41): the identity (full measurement).
+    C : ndarray, shape (p, nx)
+        Output matrix of y = C ε + w, the paper's L of (41): the identity (full measurement), or
+        the measured states' rows of it.
     A, B : ndarray, shapes (nx, nx) and (nx, 1)
         The design model A_d, B_d (21) the filter predicts with.
 
@@ -45,9 +49,10 @@ class LQG(Controller):
     :class:`~drillctl.core.contract.NotDesignedError`.
     """
 
+    output_feedback = True
     K = designed("LQR gain K_LQG of (42), shape (1, nx)")
-    L = designed("Kalman (estimator) gain S_LQG of (42), shape (nx, nx)")
-    C = designed("output matrix of (41), the identity, shape (nx, nx)")
+    L = designed("Kalman (estimator) gain S_LQG of (42), shape (nx, p)")
+    C = designed("output matrix of (41), the identity or its measured rows, shape (p, nx)")
     A = designed("A_d of the design model (21), shape (nx, nx)")
     B = designed("B_d of the design model (21), shape (nx, 1)")
 
@@ -62,24 +67,26 @@ class LQG(Controller):
     def _reset_impl(self, design: Design) -> None:
         A, B, D = design.disc.A_d, design.disc.B_d, design.disc.D_d
         nx = A.shape[0]
-        C = np.eye(nx)                                                   # the paper's L of (41)
+        C = np.eye(nx) if design.outputs is None else design.outputs.C  # the paper's L of (41)
+        p = C.shape[0]
         if self.reading == "printed":
-            Qn, Rn = self.W * np.eye(nx), self.V * np.eye(nx)
+            Qn, Rn = self.W * np.eye(nx), self.V * np.eye(p)
         else:
-            Qn, Rn = self.V * D @ D.T, self.W * np.eye(nx)
+            Qn, Rn = self.V * D @ D.T, self.W * np.eye(p)
         K, _ = dlqr(A, B, design.Q, design.R)                           # (42)
-        from scipy.linalg import solve_discrete_are  # on first use: ~0.2 s to import
-
-        Sigma = solve_discrete_are(A.T, C.T, Qn, Rn)                     # (43)
-        self.L = Sigma @ C.T @ np.linalg.inv(Rn + C @ Sigma @ C.T)       # (42) S_LQG
+        self.L, _ = kalman_gain(A, C, Qn, Rn)                           # (42) S_LQG, (43)
         self.K, self.A, self.B, self.C = K, A, B, C
         self._k, self._b = K[0], B[:, 0]                                 # 1-D views for the step
-        self.x_hat = np.zeros(nx)
+        # the prediction at t_0: a rig at rest, −x_d(0), when it is measured through outputs
+        # (the whole state measured: x̂_{−1} = 0, the paper's start)
+        self._pred0 = np.zeros(nx) if design.outputs is None else np.asarray(design.outputs.prior, dtype=float)
+        self.x_hat = None
         self.u_prev = 0.0
 
     def _step_impl(self, eps: np.ndarray, f: np.ndarray, u_d: float) -> float:
         d = self.__dict__                                               # the designed values, unwrapped
-        pred = d["A"] @ self.x_hat + self._b * self.u_prev              # A x̂_{k−1} + B u_{k−1}
+        # A x̂_{k−1} + B u_{k−1}
+        pred = self._pred0 if self.x_hat is None else d["A"] @ self.x_hat + self._b * self.u_prev
         self.x_hat = pred + d["L"] @ (eps - d["C"] @ pred)              # Algorithm 3, line 2
         u = self.saturate(u_d - float(self._k @ self.x_hat))            # line 3
         self.u_prev = u - u_d                                           # the u^ε actually applied (saturated)

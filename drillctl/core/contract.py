@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .estimator import Outputs, StateEstimator
 from .plant import Discretisation, Plant
 
 __all__ = ["Controller", "Design", "designed", "NotDesignedError"]
@@ -64,6 +65,8 @@ class Design:
     u_max : voltage limit [V].
     plant : the physical chain the model was built from (inertias, stiffness, motor constants),
         for controllers tuned by a rule on the plant data; None when only the model is known.
+    outputs : what is measured when it is not the whole state (:class:`~drillctl.core.estimator.Outputs`:
+        y = C ε + w); None: the controller gets ε itself.
 
     Examples
     --------
@@ -78,6 +81,7 @@ class Design:
     R: float
     u_max: float
     plant: Plant | None = None
+    outputs: Outputs | None = None
 
     @property
     def Ts(self) -> float:
@@ -98,6 +102,11 @@ class Controller(ABC):
     ``step(eps, f, u_d)`` is called once per sample. Subclasses implement
     :meth:`_reset_impl` and :meth:`_step_impl`; the base keeps ``design`` and saturates.
 
+    When ``design.outputs`` is set (not every state is measured, ``sensors:`` of a scenario),
+    ``step`` is given the measured outputs y instead of ε; unless the class sets
+    :attr:`output_feedback`, the base then runs the Kalman estimator of
+    :mod:`drillctl.core.estimator` and ``_step_impl`` receives its estimate ε̂.
+
     Examples
     --------
     A proportional controller on the first error entry; ``step`` clips its voltage to ±u_max:
@@ -114,6 +123,9 @@ class Controller(ABC):
 
     #: names and per-step shapes of the diagnostics this controller records
     info_fields: dict[str, tuple[int, ...]] = {}
+    #: whether ``_step_impl`` reads the measured outputs y itself (an output-feedback law such as
+    #: the LQG); otherwise the base estimates ε from y when not every state is measured
+    output_feedback: bool = False
 
     def __init__(self, name: str):
         """``name``: the run's name (its HDF5 group and summary row)."""
@@ -123,6 +135,8 @@ class Controller(ABC):
     def reset(self, design: Design) -> None:
         """Design for ``design`` and forget every past measurement."""
         self.design = design
+        self._estimator = (StateEstimator(design) if design.outputs is not None and not self.output_feedback
+                           else None)
         self._reset_impl(design)
 
     def step(self, eps: np.ndarray, f: np.ndarray, u_d: float) -> float:
@@ -130,11 +144,17 @@ class Controller(ABC):
 
         Parameters
         ----------
-        eps : error ε = x − x_d(t_k) [rad, rad/s, N m], shape (2n + 1,).
+        eps : error ε = x − x_d(t_k) [rad, rad/s, N m], shape (2n + 1,); with
+            ``design.outputs``, the measured outputs y = C ε + w, shape (p,).
         f : measured disturbance T_F^ε of each friction [N m], shape (m,).
         u_d : operating-point voltage [V].
         """
-        return self.saturate(self._step_impl(eps, f, u_d))
+        est = self.__dict__.get("_estimator")
+        if est is None:
+            return self.saturate(self._step_impl(eps, f, u_d))
+        u = self.saturate(self._step_impl(est.update(eps, f), f, u_d))
+        est.applied(u - u_d)
+        return u
 
     @abstractmethod
     def _reset_impl(self, design: Design) -> None:

@@ -9,10 +9,12 @@ from typing import Callable
 import numpy as np
 
 from .contract import Controller, Design
+from .estimator import Outputs
 from .friction import FrictionSchedule
 from .integrator import HybridIntegrator, check_substeps
 from .plant import Plant, discretise
 from .refined import Refinement
+from .sensors import Readout, Sensors
 from .stages import StageTable
 
 __all__ = ["Problem", "NoiseSpec", "Trace", "Observation", "ClosedLoop", "simulate", "design_for", "DIVERGED_ERROR",
@@ -111,6 +113,8 @@ class Problem:
         the friction bodies and Q are then the model's, the one the controller is designed on
         and receives the state of, and the trace records; Jx weighs the simulated state by
         ``refined.Q``.
+    sensors : what is measured and how (:mod:`drillctl.core.sensors`); None: the controllers
+        read the whole state and the disturbance off the plant.
 
     Examples
     --------
@@ -132,6 +136,7 @@ class Problem:
     noise: NoiseSpec = field(default_factory=NoiseSpec)
     substeps: int = 5
     refined: Refinement | None = None
+    sensors: Sensors | None = None
 
     @property
     def friction_bodies(self) -> tuple[int, ...]:
@@ -179,6 +184,8 @@ class Trace:
         −1 backwards; see :mod:`drillctl.core.friction`).
     status : ``ok``, ``diverged`` (stopped early), or a failure recorded by the caller.
     message : why the status is not ``ok``.
+    y : with sensors, the measured outputs the controller was given (:attr:`Observation.y`),
+        shape (K + 1, p); None without.
     """
 
     t: np.ndarray
@@ -194,6 +201,7 @@ class Trace:
     status: str = "ok"
     message: str = ""
     modes: np.ndarray | None = None
+    y: np.ndarray | None = None
 
     @classmethod
     def empty(cls, n_states: int, m: int, status: str, message: str) -> "Trace":
@@ -222,14 +230,23 @@ def design_for(problem: Problem) -> Design:
     (0.005, 1, (9, 9), 200.0)
     """
     A, B, D = problem.plant.matrices(problem.friction_bodies)
-    return Design(disc=discretise(A, B, D, problem.Ts), Q=problem.Q, R=problem.R,
-                  u_max=problem.plant.u_max, plant=problem.plant)
+    disc = discretise(A, B, D, problem.Ts)
+    sensors, n = problem.sensors, problem.plant.n_bodies
+    outputs = None
+    if sensors is not None and sensors.output_feedback(n):
+        outputs = Outputs(C=sensors.output_matrix(n), names=sensors.measured,
+                          noise_cov=sensors.noise_cov(problem.plant), process_cov=sensors.process_cov(disc.D_d),
+                          prior=-problem.stages().at(0.0).ref.at(0.0))
+    return Design(disc=disc, Q=problem.Q, R=problem.R, u_max=problem.plant.u_max, plant=problem.plant,
+                  outputs=outputs)
 
 
 class _Recorder:
     """The arrays of a run, filled sample by sample and cut where the run stopped."""
 
-    def __init__(self, K: int, Ts: float, nx: int, m: int, info_fields: dict[str, tuple[int, ...]]):
+    def __init__(self, K: int, Ts: float, nx: int, m: int, info_fields: dict[str, tuple[int, ...]],
+                 p: int | None = None):
+        self.y = None if p is None else np.zeros((K + 1, p))
         self.t = np.arange(K + 1) * Ts
         self.x = np.zeros((K + 1, nx))
         self.eps = np.zeros((K + 1, nx))
@@ -244,6 +261,8 @@ class _Recorder:
     def sample(self, k: int, obs: "Observation", u: float, ns: int, info: dict[str, np.ndarray], modes) -> None:
         self.x[k], self.eps[k], self.u[k], self.f[k], self.ctrl_ns[k] = obs.x, obs.eps, u, obs.f, ns
         self.modes[k] = modes
+        if self.y is not None:
+            self.y[k] = obs.y
         for key, val in info.items():
             self.info[key][k] = val
 
@@ -252,7 +271,7 @@ class _Recorder:
         sl = slice(0, last + 1)
         cut = {n: getattr(self, n)[sl] for n in ("t", "x", "eps", "u", "f", "Jx", "Eu", "ctrl_ns", "modes")}
         return Trace(**cut, info={k: v[sl] for k, v in self.info.items()}, events=events,
-                     status=status, message=message)
+                     status=status, message=message, y=None if self.y is None else self.y[sl])
 
 
 @dataclass(frozen=True)
@@ -263,10 +282,13 @@ class Observation:
     ----------
     k : sample index.
     t : t_k [s].
-    x : measured state [rad, rad/s, N m] (of a refined string: at the model's bodies).
-    eps : measured error ε_k = x − x_d(t_k) [rad, rad/s, N m], the entries of ``x``.
-    f : measured disturbance T_F^ε of each friction [N m], shape (m,).
+    x : the state [rad, rad/s, N m] (of a refined string: at the model's bodies).
+    eps : the error ε_k = x − x_d(t_k) [rad, rad/s, N m], the entries of ``x``.
+    f : measured disturbance T_F^ε of each friction [N m], shape (m,) (with sensors: as they
+        read it, by (24)-(25) when ``disturbance: estimated``).
     u_d : operating-point voltage of the stage at t_k [V].
+    y : with sensors, the measured outputs' errors y = C ε + w in state units, shape (p,);
+        None when the controllers read the state itself.
     """
 
     k: int
@@ -275,6 +297,12 @@ class Observation:
     eps: np.ndarray
     f: np.ndarray
     u_d: float
+    y: np.ndarray | None = None
+
+    @property
+    def measured(self) -> np.ndarray:
+        """What the controller is given for the state: ``y`` with sensors, else ``eps``."""
+        return self.eps if self.y is None else self.y
 
 
 class ClosedLoop:
@@ -328,6 +356,9 @@ class ClosedLoop:
         self.m = len(self._frictions)
         self.K = problem.n_samples
         self.u_max = problem.plant.u_max
+        sensors = problem.sensors
+        self._readout = None if sensors is None else Readout(
+            sensors, self.plant, tuple(fr.body for fr in self._frictions), problem.plant.n_bodies, problem.Ts)
 
     def reset(self, seed: int | None = None) -> Observation:
         """Start again at rest at t = 0; ``seed`` reseeds the friction noise (default: the
@@ -351,6 +382,8 @@ class ClosedLoop:
         self._state = self._integ.initial_state(np.zeros(self.plant.n_states), self._stages.at(0.0).laws)
         self.k, self.Jx, self.Eu = 0, 0.0, 0.0
         self.status, self.message = "ok", ""
+        if self._readout is not None:
+            self._readout.reset()
         return self._observe()
 
     @property
@@ -378,13 +411,18 @@ class ClosedLoop:
         stage = self._stages.at(tk)
         x = self._state.x
         self._noise = self.problem.noise.draw(self._rng, self.m) if self.k < self.K else np.zeros(self.m)
-        f = np.array([law.torque_at(x[i], tk) for law, i in zip(stage.laws, self._vel)]) \
-            - stage.ref.friction_d + self._noise
-        eps = x - stage.ref.at(tk)                                      # ε = x − x_d(t_k) (16)
+        torque = np.array([law.torque_at(x[i], tk) for law, i in zip(stage.laws, self._vel)])
+        f = torque - stage.ref.friction_d + self._noise
+        x_d = stage.ref.at(tk)
+        eps = x - x_d                                                   # ε = x − x_d(t_k) (16)
         self._x, self._eps = x, eps
         if self._measure is not None:
-            x, eps = x[self._measure], eps[self._measure]
-        self.observation = Observation(self.k, tk, x, eps, f, stage.ref.u_d)
+            x, eps, x_d = x[self._measure], eps[self._measure], x_d[self._measure]
+        y = None
+        if self._readout is not None:
+            y, f = self._readout.read(self.k, self._x, x, x_d, f, torque + self._noise,
+                                      np.asarray(stage.ref.friction_d, dtype=float))
+        self.observation = Observation(self.k, tk, x, eps, f, stage.ref.u_d, y)
         return self.observation
 
     def advance(self, u: float) -> Observation | None:
@@ -468,12 +506,13 @@ def simulate(problem: Problem, controller: Controller, design: Design | None = N
     """
     loop = ClosedLoop(problem, fast_integrator=fast_integrator)
     controller.reset(design or design_for(problem))
-    rec = _Recorder(loop.K, problem.Ts, problem.plant.n_states, loop.m, controller.info_fields)
+    rec = _Recorder(loop.K, problem.Ts, problem.plant.n_states, loop.m, controller.info_fields,
+                    None if problem.sensors is None else len(problem.sensors.measured))
     obs = loop.reset()
     clock = time.perf_counter_ns
     while True:
         c0 = clock()
-        u = controller.step(obs.eps, obs.f, obs.u_d)
+        u = controller.step(obs.measured, obs.f, obs.u_d)
         rec.sample(obs.k, obs, u, clock() - c0, controller.info(), loop.modes)
         if obs.k == loop.K:
             break

@@ -27,13 +27,23 @@ from ..core.metrics import numeric_metric_names
 from ..core.plant import Plant, bad_friction_body
 from ..core.refined import INTERIOR_Q, MAX_ELEMENTS, Refinement, refine
 from ..core.refined import READINGS as REFINE_READINGS
+from ..core.sensors import (
+    DISTURBANCE_READINGS,
+    FILTERS,
+    PAIR_SIGNALS,
+    SENSOR_NOISES,
+    SensorModel,
+    Sensors,
+    observability_problem,
+    signal_names,
+)
 from ..core.simulate import NOISE_DISTRIBUTIONS, NoiseSpec, Problem, check_run_size
 from .extra_controllers import PISpeedSpec, PythonSpec, TorqueFeedbackSpec
-from .yamlfile import FILE_NAME, StrictModel
+from .yamlfile import FILE_NAME, StrictModel, did_you_mean
 
 __all__ = ["Scenario", "PlantSpec", "FrictionSpec", "FrictionStageSpec", "SinusoidStageSpec", "STAGE_KINDS",
            "NoiseSpecModel", "CostSpec", "IntegratorSpec", "AdaptiveSpec", "LQGSpec", "LQRSpec", "OpenLoopSpec",
-           "ControllerSpec"]
+           "ControllerSpec", "SensorModelSpec", "SensorsSpec"]
 
 _TABLE1 = Plant()
 #: seeds are stored as 64-bit integers (HDF5 attributes, CSV)
@@ -181,6 +191,90 @@ class NoiseSpecModel(StrictModel):
     seed: Annotated[int, Field(ge=0, le=MAX_SEED)] = Field(_NOISE.seed, description="seed of the numpy Generator")
 
 
+_SENSOR = SensorModel()
+_SENSORS = {f.name: f.default for f in dataclasses.fields(Sensors) if f.default is not dataclasses.MISSING}
+
+
+class SensorModelSpec(StrictModel):
+    """One sensor's imperfections (drillctl.core.sensors, applied in this order: low-pass,
+    bias, noise, quantisation, update rate, delay), in the signal's unit."""
+
+    cutoff: PosFloatOrInf = Field(_SENSOR.cutoff, description="corner frequency of a first-order low-pass "
+                                  "[Hz]; .inf: none")
+    bias: float = Field(_SENSOR.bias, allow_inf_nan=False, description="added to every reading [unit]")
+    variance: NonNegFloat = Field(_SENSOR.variance, description="of the additive noise [unit^2]")
+    distribution: Literal[SENSOR_NOISES] = _SENSOR.distribution
+    resolution: NonNegFloat = Field(_SENSOR.resolution, description="quantisation step [unit]; 0: none")
+    every: Annotated[int, Field(ge=1)] = Field(_SENSOR.every, description="a new reading every this many "
+                                               "samples, held between")
+    delay: Annotated[int, Field(ge=0)] = Field(_SENSOR.delay, description="samples from reading to arrival")
+
+    def build(self) -> SensorModel:
+        return SensorModel(variance=self.variance, distribution=self.distribution, bias=self.bias,
+                           resolution=self.resolution, cutoff=self.cutoff, delay=self.delay, every=self.every)
+
+
+class SensorsSpec(StrictModel):
+    """What the rig measures (the paper's Section 2, Fig. 2, (24)-(25)): the state signals
+    measured, each signal's sensor, and how the disturbance is read. Without this section
+    the controllers read the whole state and the disturbance off the plant."""
+
+    measured: list[str] | None = Field(None, description="state signals measured: the angles phi<i>, "
+                                       "the speeds dphi<i>, the motor current; default all of them")
+    disturbance: Literal[DISTURBANCE_READINGS] = Field(
+        _SENSORS["disturbance"], description="direct: read off the plant; estimated: T_dist = I_b a/l - T_B (25) "
+        "from an accelerometer and a strain gauge on each friction body")
+    radius: PosFloat = Field(_SENSORS["radius"], description="l of (24): the accelerometer's distance from the "
+                             "bit's axis [m]")
+    seed: Annotated[int, Field(ge=0, le=MAX_SEED)] = Field(_SENSORS["seed"], description="seed of the sensors' "
+                                                           "numpy Generator (independent of noise.seed)")
+    filter: Literal[FILTERS] = Field(_SENSORS["filter"], description="auto: a Kalman estimator for the "
+                                     "state-feedback controllers when not every state is measured; kalman: always")
+    disturbance_variance: PosFloat = Field(_SENSORS["disturbance_variance"],
+                                           description="the estimator's process noise on each disturbance [N^2 m^2]")
+    state_variance: PosFloat = Field(_SENSORS["state_variance"],
+                                     description="the estimator's process noise on every state [state unit^2]")
+    models: dict[str, SensorModelSpec] = Field(
+        default_factory=dict, description="sensor of each signal: a measured one (phi<i> in rad, "
+                                          "dphi<i> in rad/s, current in A), accelerometer (m/s^2), strain_gauge "
+                                          "(N m); default perfect")
+
+    def check(self, n_bodies: int, n_samples: int, friction_bodies: list[int]) -> None:
+        """Raise ValueError (with the key path below ``sensors``) for settings the chain refuses."""
+        names = signal_names(n_bodies)
+        measured = names if self.measured is None else self.measured
+        for j, s in enumerate(measured):
+            if s not in names:
+                raise ValueError(f"measured.{j}: no signal {s!r} on {n_bodies} bodies{did_you_mean(s, names)} "
+                                 f"(signals: {', '.join(names)})")
+            if s in measured[:j]:
+                raise ValueError(f"measured.{j}: {s!r} is listed twice")
+        if not measured:
+            raise ValueError("measured: at least one signal")
+        for s, model in self.models.items():
+            if s in PAIR_SIGNALS:
+                if self.disturbance != "estimated":
+                    raise ValueError(f"models.{s}: the {s} is read only with disturbance: estimated")
+            elif s not in measured:
+                known = [*measured, *PAIR_SIGNALS]
+                raise ValueError(f"models.{s}: not a measured signal{did_you_mean(s, known)} "
+                                 f"(measured: {', '.join(measured)})")
+            for key in ("delay", "every"):
+                if getattr(model, key) >= n_samples:
+                    raise ValueError(f"models.{s}.{key}: {getattr(model, key)} samples is not shorter than "
+                                     f"the run ({n_samples} samples)")
+        if self.disturbance == "estimated" and 0 in friction_bodies:
+            raise ValueError("disturbance: estimated needs the friction bodies away from the motor (body 0 "
+                             "also carries the motor torque, which a strain gauge does not see)")
+
+    def build(self, n_bodies: int) -> Sensors:
+        names = signal_names(n_bodies)
+        measured = names if self.measured is None else sorted(self.measured, key=names.index)
+        return Sensors(measured=tuple(measured), models={k: v.build() for k, v in self.models.items()},
+                       disturbance=self.disturbance, radius=self.radius, seed=self.seed, filter=self.filter,
+                       disturbance_variance=self.disturbance_variance, state_variance=self.state_variance)
+
+
 class CostSpec(StrictModel):
     """Weights of (23); Q also weighs Jx (44)."""
 
@@ -283,6 +377,8 @@ class Scenario(StrictModel):
     cost: CostSpec = CostSpec()
     integrator: IntegratorSpec = IntegratorSpec()
     controllers: list[ControllerSpec] = Field(..., min_length=1)
+    sensors: SensorsSpec | None = Field(None, description="what the rig measures; none: the whole state "
+                                        "and the disturbance, read off the plant")
     paper: dict[str, dict[str, float]] = Field(
         default_factory=dict, description="the paper's values per controller name, e.g. {adaptive: {Jx: 91.73}}")
 
@@ -322,8 +418,20 @@ class Scenario(StrictModel):
                     horizon_steps(c.horizon, self.Ts)
                 except ValueError as err:
                     raise ValueError(f"controllers.{i}.horizon: {err}") from None
+        if self.sensors is not None:
+            self._check_sensors(n, round(steps))
         self._check_paper(n, names)
         return self
+
+    def _check_sensors(self, n_bodies: int, n_samples: int) -> None:
+        bodies = [f.body for f in self.friction]
+        try:
+            self.sensors.check(n_bodies, n_samples, bodies)
+        except ValueError as err:
+            raise ValueError(f"sensors.{err}") from None
+        why = observability_problem(self.sensors.build(n_bodies), self.plant.build(), tuple(bodies))
+        if why:
+            raise ValueError(f"sensors.measured: {why}")
 
     def _check_paper(self, n_bodies: int, names: list[str]) -> None:
         known = numeric_metric_names(n_bodies)
@@ -369,7 +477,8 @@ class Scenario(StrictModel):
                        omega_d=self.omega_d, Ts=self.Ts, duration=self.duration, Q=self.Q(),
                        R=self.cost.R, noise=NoiseSpec(self.noise.variance, self.noise.distribution,
                                                       self.noise.seed),
-                       substeps=self.integrator.substeps, refined=self.plant.refine(self.Q()))
+                       substeps=self.integrator.substeps, refined=self.plant.refine(self.Q()),
+                       sensors=None if self.sensors is None else self.sensors.build(len(self.plant.inertias)))
 
     def build_controllers(self) -> list[Controller]:
         return [c.build(f"controllers.{i}") if c.kind == "python" else c.build()

@@ -1,0 +1,353 @@
+"""What a rig measures: sensor models, the measured set, and the disturbance of (24)-(25).
+
+The paper's controllers read the whole state and the bit's disturbance torque straight off the
+plant. Section 2 says how a rig would get them: encoders give the angles and speeds, the motor
+current gives T_D = K_e i, and the disturbance on the bit comes from two sensors (Fig. 2): an
+accelerometer at distance l from the bit's axis gives φ̈_b = a / l (24), and a strain gauge at
+the joint of bit and string gives the torque T_B the string applies to the bit, so that
+
+    T_dist = I_b φ̈_b − T_B                                                       (25)
+
+With the plant's sign convention (I_b φ̈_b = T_B − T_F − n, the friction T_F and its noise n
+resisting), −T_dist = T_B − I_b φ̈_b is the friction torque the bit feels, and the disturbance
+the controllers use is its deviation from the operating point, f = −T_dist − T_F(ω_d).
+
+Every signal passes through its :class:`SensorModel`, in this order (a sensor's chain from
+the physical quantity to the number the controller gets):
+
+1. a first-order low-pass of corner frequency ``cutoff`` [Hz] (the sensor's bandwidth):
+   y_k = y_{k−1} + α (s_k − y_{k−1}), α = 1 − exp(−2π f_c Ts), started at s_0;
+2. a constant ``bias``;
+3. additive zero-mean noise of ``variance`` (``uniform`` on ±√(3 var) or ``gaussian``), drawn
+   every sample from the sensors' own seeded Generator, independent of the friction noise;
+4. quantisation to the ``resolution``: round(v / q) q;
+5. a slower update: a new value every ``every`` samples (k = 0, every, 2 every, ...), held
+   between;
+6. a ``delay`` of d samples (telemetry): the value the controller gets at t_k is the one
+   produced at t_{k−d}; before the first arrives, the value at t_0 (the rig is at rest then).
+
+Units are the signal's own: rad (``phi<i>``), rad/s (``dphi<i>``), A (``current``), m/s²
+(``accelerometer``), N m (``strain_gauge``).
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .plant import Plant, state_labels
+
+__all__ = ["SensorModel", "Sensors", "SensorBank", "Readout", "DISTURBANCE_READINGS", "FILTERS", "PAIR_SIGNALS",
+           "SENSOR_NOISES", "signal_names", "unobservable_states", "observability_problem"]
+
+#: how the adaptive controller's disturbance is read: straight off the plant, or by (24)-(25)
+DISTURBANCE_READINGS = ("direct", "estimated")
+#: when a state estimator runs: only when the measured set is not the whole state, or always
+FILTERS = ("auto", "kalman")
+#: the two downhole sensors of (24)-(25), one pair on each friction body
+PAIR_SIGNALS = ("accelerometer", "strain_gauge")
+SENSOR_NOISES = ("uniform", "gaussian")
+#: a zero variance of a measurement is taken as this in the estimator [unit²], so that its
+#: Riccati equation stays well posed with perfect sensors
+VARIANCE_FLOOR = 1e-12
+
+
+def signal_names(n_bodies: int) -> list[str]:
+    """The state signals a chain of ``n_bodies`` bodies offers, in state order: each body's
+    angle and speed, then the motor current.
+
+    Examples
+    --------
+    >>> signal_names(2)
+    ['phi0', 'phi1', 'dphi0', 'dphi1', 'current']
+    """
+    return state_labels(n_bodies)[:-1] + ["current"]
+
+
+@dataclass(frozen=True)
+class SensorModel:
+    """How one sensor turns a physical quantity into a number (the module's steps 1-6).
+
+    Attributes
+    ----------
+    variance : of the additive noise [unit²]; 0: none.
+    distribution : ``uniform`` or ``gaussian``.
+    bias : added to every reading [unit].
+    resolution : quantisation step q [unit]; 0: none.
+    cutoff : corner frequency of the first-order low-pass [Hz]; ``inf``: none.
+    delay : samples between a reading and its arrival.
+    every : a new reading every this many samples, held between.
+
+    Examples
+    --------
+    >>> SensorModel().perfect, SensorModel(resolution=0.1).perfect
+    (True, False)
+    >>> SensorModel(variance=2.0, resolution=0.3).variance_seen   # 2 + q²/12
+    2.0075
+    """
+
+    variance: float = 0.0
+    distribution: str = "gaussian"
+    bias: float = 0.0
+    resolution: float = 0.0
+    cutoff: float = math.inf
+    delay: int = 0
+    every: int = 1
+
+    def __post_init__(self) -> None:
+        if not (self.variance >= 0 and math.isfinite(self.variance)):
+            raise ValueError(f"variance must be >= 0 and finite, got {self.variance}")
+        if self.distribution not in SENSOR_NOISES:
+            raise ValueError(f"distribution must be one of {SENSOR_NOISES}")
+        if not (self.resolution >= 0 and math.isfinite(self.resolution)):
+            raise ValueError(f"resolution must be >= 0 and finite, got {self.resolution}")
+        if not self.cutoff > 0:
+            raise ValueError(f"cutoff must be > 0 Hz, got {self.cutoff}")
+        if self.delay < 0 or self.every < 1:
+            raise ValueError("delay must be >= 0 and every >= 1 samples")
+        if not math.isfinite(self.bias):
+            raise ValueError("bias must be finite")
+
+    @property
+    def perfect(self) -> bool:
+        """Whether the reading is the quantity itself at t_k."""
+        return self == SensorModel(distribution=self.distribution)
+
+    @property
+    def variance_seen(self) -> float:
+        """The variance of the reading's error the estimator assumes: the noise's plus the
+        quantisation's q²/12 [unit²] (bias, lag and delay are not noise)."""
+        return self.variance + self.resolution ** 2 / 12.0
+
+
+@dataclass(frozen=True)
+class Sensors:
+    """The sensor setup of a run (``sensors:`` of a scenario).
+
+    Attributes
+    ----------
+    measured : the state signals measured (names of :func:`signal_names`), in state order.
+    models : the :class:`SensorModel` of each signal that is not perfect (signal name → model);
+        ``accelerometer`` and ``strain_gauge`` apply to the pair on every friction body.
+    disturbance : ``direct`` (read off the plant, as without sensors) or ``estimated`` by (25).
+    radius : l of (24), the accelerometer's distance from the bit's axis [m].
+    seed : seed of the sensors' ``numpy.random.Generator`` (their noise only).
+    filter : ``auto`` (a Kalman estimator only when ``measured`` is not the whole state) or
+        ``kalman`` (always).
+    disturbance_variance : the estimator's process noise on each disturbance input [N² m²].
+    state_variance : the estimator's process noise on every state [unit²].
+    """
+
+    measured: tuple[str, ...]
+    models: dict[str, SensorModel] = field(default_factory=dict)
+    disturbance: str = "direct"
+    radius: float = 0.1
+    seed: int = 0
+    filter: str = "auto"
+    disturbance_variance: float = 1.0
+    state_variance: float = 1e-6
+
+    def model(self, signal: str) -> SensorModel:
+        """The sensor model of ``signal`` (perfect unless given)."""
+        return self.models.get(signal, _PERFECT)
+
+    def measured_index(self, n_bodies: int) -> np.ndarray:
+        """Index in the state of each measured signal (``current`` measures T_D)."""
+        names = signal_names(n_bodies)
+        return np.array([names.index(s) for s in self.measured], dtype=np.int64)
+
+    def full_state(self, n_bodies: int) -> bool:
+        """Whether every state is measured."""
+        return len(set(self.measured)) == 2 * n_bodies + 1
+
+    def output_feedback(self, n_bodies: int) -> bool:
+        """Whether the state-feedback controllers get a state estimator."""
+        return self.filter == "kalman" or not self.full_state(n_bodies)
+
+    def output_matrix(self, n_bodies: int) -> np.ndarray:
+        """C of y = C ε + w: the rows of the identity of the measured states."""
+        return np.eye(2 * n_bodies + 1)[self.measured_index(n_bodies)]
+
+    def noise_cov(self, plant: Plant) -> np.ndarray:
+        """The covariance of the measured outputs' errors, in state units (a current's [A²]
+        times K_e²), each at least :data:`VARIANCE_FLOOR`."""
+        v = [self.model(s).variance_seen * (plant.K_e ** 2 if s == "current" else 1.0) for s in self.measured]
+        return np.diag(np.maximum(v, VARIANCE_FLOOR))
+
+    def process_cov(self, D_d: np.ndarray) -> np.ndarray:
+        """The estimator's process covariance: the disturbances' through D_d plus every state's."""
+        nx = D_d.shape[0]
+        return self.disturbance_variance * D_d @ D_d.T + self.state_variance * np.eye(nx)
+
+
+_PERFECT = SensorModel()
+
+
+def unobservable_states(A: np.ndarray, C: np.ndarray, labels: list[str], tol: float = 1e-9) -> list[str]:
+    """The states that cannot be seen from y = C x (Popov–Belevitch–Hautus test): the labels of
+    the entries of every eigenvector v of A with ‖C v‖ ≤ tol ‖v‖; empty when (A, C) is observable.
+
+    Examples
+    --------
+    Speeds alone do not see where a free chain is (the rigid rotation moves every angle):
+
+    >>> from drillctl.core.plant import Plant, state_labels
+    >>> A, _, _ = Plant().matrices((3,))
+    >>> speeds = np.eye(9)[4:8]
+    >>> unobservable_states(A, speeds, state_labels(4))
+    ['phi0', 'phi1', 'phi2', 'phi3']
+    >>> unobservable_states(A, np.eye(9)[[0]], state_labels(4))   # the motor's angle sees it all
+    []
+    """
+    w, V = np.linalg.eig(A)
+    seen: set[int] = set()
+    for j in range(len(w)):
+        v = V[:, j]
+        if np.linalg.norm(C @ v) <= tol * np.linalg.norm(v):
+            big = np.abs(v) > 1e-6 * np.abs(v).max()
+            seen.update(np.flatnonzero(big).tolist())
+    return [labels[i] for i in sorted(seen)]
+
+
+def observability_problem(sensors: Sensors, plant: Plant, friction_bodies: tuple[int, ...]) -> str:
+    """Why the measured set cannot give the state ("" when it can): the unobservable states."""
+    if not sensors.output_feedback(plant.n_bodies):
+        return ""
+    A, _, _ = plant.matrices(friction_bodies)
+    hidden = unobservable_states(A, sensors.output_matrix(plant.n_bodies), state_labels(plant.n_bodies))
+    if not hidden:
+        return ""
+    return (f"the state cannot be estimated from {list(sensors.measured)}: {', '.join(hidden)} cannot be "
+            "seen (measure an angle, e.g. phi0)")
+
+
+class SensorBank:
+    """The sensor models of several signals, run sample by sample (steps 1-6 of the module).
+
+    Parameters
+    ----------
+    models : one :class:`SensorModel` per channel.
+    Ts : sampling period [s].
+
+    Examples
+    --------
+    A delay of two samples hands on the value of t_{k−2}, and the value at t_0 before:
+
+    >>> bank = SensorBank([SensorModel(delay=2)], Ts=0.005)
+    >>> bank.reset(np.random.default_rng(0))
+    >>> [float(bank.read(k, np.array([10.0 * k]))[0]) for k in range(5)]
+    [0.0, 0.0, 0.0, 10.0, 20.0]
+    """
+
+    def __init__(self, models: list[SensorModel], Ts: float):
+        self.models = list(models)
+        c = len(self.models)
+        self.alpha = np.array([1.0 - math.exp(-2.0 * math.pi * m.cutoff * Ts) if math.isfinite(m.cutoff) else 1.0
+                               for m in self.models])
+        self._lag = self.alpha < 1.0
+        self._no_lag = not self._lag.any()
+        self.bias = np.array([m.bias for m in self.models])
+        self.q = np.array([m.resolution for m in self.models])
+        self.every = np.array([m.every for m in self.models], dtype=np.int64)
+        self.delay = np.array([m.delay for m in self.models], dtype=np.int64)
+        self._noisy = [j for j, m in enumerate(self.models) if m.variance > 0]
+        self._uniform = np.array([self.models[j].distribution == "uniform" for j in self._noisy], dtype=bool)
+        sd = np.array([math.sqrt(self.models[j].variance) for j in self._noisy])
+        self._scale = np.where(self._uniform, math.sqrt(3.0) * sd, sd)
+        self._ring = int(self.delay.max(initial=0)) + 1
+        self._cols = np.arange(c)
+
+    def reset(self, rng: np.random.Generator) -> None:
+        """Forget every past reading; noise is drawn from ``rng``."""
+        self.rng = rng
+        self._lp = self._held = self._hist = None
+
+    def read(self, k: int, true: np.ndarray) -> np.ndarray:
+        """The readings at sample ``k`` of the physical values ``true`` (one per channel)."""
+        if k == 0 or self._no_lag:
+            self._lp = np.array(true, dtype=float)
+        else:                                   # lp + (s − lp) is not s in floating point: not for α = 1
+            self._lp = np.where(self._lag, self._lp + self.alpha * (true - self._lp), true)
+        v = self._lp + self.bias
+        if self._noisy:
+            u = self.rng.uniform(-1.0, 1.0, size=len(self._noisy))
+            g = self.rng.standard_normal(len(self._noisy))
+            v[self._noisy] += self._scale * np.where(self._uniform, u, g)
+        q = self.q
+        v = np.where(q > 0, np.round(v / np.where(q > 0, q, 1.0)) * q, v)
+        self._held = v if k == 0 else np.where(k % self.every == 0, v, self._held)
+        if k == 0:
+            self._hist = np.tile(self._held, (self._ring, 1))
+        self._hist[k % self._ring] = self._held
+        return self._hist[(k - self.delay) % self._ring, self._cols] if k >= 1 else self._hist[0].copy()
+
+
+def _scaled(model: SensorModel, c: float) -> SensorModel:
+    """``model`` for the quantity times ``c``: its bias, noise and resolution scaled."""
+    if model.perfect:
+        return model
+    return dataclasses.replace(model, variance=model.variance * c * c, bias=model.bias * c,
+                               resolution=model.resolution * c)
+
+
+class Readout:
+    """The measurement step of :class:`~drillctl.core.simulate.ClosedLoop` when a run has
+    sensors: from the simulated plant at t_k to the outputs y and the disturbance f the
+    controllers get.
+
+    Parameters
+    ----------
+    sensors : the setup.
+    plant : the plant that is integrated (a refined string's, or the model itself).
+    nodes : the body of ``plant`` each friction acts on.
+    n_bodies : bodies of the model the controllers are designed on (its states are measured).
+    Ts : sampling period [s].
+    """
+
+    def __init__(self, sensors: Sensors, plant: Plant, nodes: tuple[int, ...], n_bodies: int, Ts: float):
+        self.sensors = sensors
+        self.index = sensors.measured_index(n_bodies)
+        self.estimated = sensors.disturbance == "estimated"
+        self.nodes = np.array(nodes, dtype=np.int64)
+        A, _, D = plant.matrices(tuple(nodes))
+        vel = np.array([plant.velocity_index(b) for b in nodes], dtype=np.int64)
+        self._acc_rows = A[vel]                     # φ̈_b = (A x + D w)_b
+        self._acc_D = D[vel]
+        _, Cm, Km = plant.chain_matrices()
+        n = plant.n_bodies
+        # string torque on each friction body: −(K φ + C φ̇)_b, both joints of an interior body
+        self._gauge = -np.hstack([Km[self.nodes], Cm[self.nodes], np.zeros((len(nodes), 1))])[:, :2 * n + 1]
+        self.I_b = np.array([plant.inertias[b] for b in nodes])
+        m = len(nodes)
+        # the current's sensor [A] acts on T_D = K_e i [N m]: its model in N m (the same readings)
+        models = [sensors.model(s) if s != "current" else _scaled(sensors.model(s), plant.K_e)
+                  for s in sensors.measured]
+        if self.estimated:
+            models += [sensors.model("accelerometer")] * m + [sensors.model("strain_gauge")] * m
+        self.bank = SensorBank(models, Ts)
+        self.p, self.m = len(self.index), m
+
+    def reset(self) -> None:
+        """Start again; the sensors' noise restarts from their seed."""
+        self.bank.reset(np.random.default_rng(self.sensors.seed))
+
+    def read(self, k: int, x_sim: np.ndarray, x: np.ndarray, x_d: np.ndarray, f_direct: np.ndarray,
+             w: np.ndarray, friction_d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(y, f) at sample ``k``: the measured outputs' errors in state units and the
+        disturbance T_F^ε of each friction [N m].
+
+        ``x_sim`` is the simulated plant's state, ``x`` and ``x_d`` the model's state and its
+        reference, ``f_direct`` the disturbance read off the plant, ``w`` the torque on each
+        friction body (T_F + noise) [N m], ``friction_d`` T_F(ω_d) of each friction [N m]."""
+        true = x[self.index]
+        if self.estimated:
+            acc = self._acc_rows @ x_sim + self._acc_D @ w                 # φ̈_b [rad/s²]
+            true = np.concatenate([true, self.sensors.radius * acc, self._gauge @ x_sim])   # a (24), T_B
+        r = self.bank.read(k, true)
+        y = r[:self.p] - x_d[self.index]
+        if not self.estimated:
+            return y, f_direct
+        a, T_B = r[self.p:self.p + self.m], r[self.p + self.m:]
+        return y, T_B - self.I_b * a / self.sensors.radius - friction_d   # (25): f = −T_dist − T_F(ω_d)
