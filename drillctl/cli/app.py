@@ -185,10 +185,12 @@ def report(results: Path = typer.Option(Path("results"), "--results", metavar="D
     without such results are skipped with a note and their block is left as it is; without the
     runs only the sweep table is written (exit 2 when there is nothing to tabulate).
     """
-    from ..paper.readme import BEGIN, END, load_states, markdown, unvouched
+    from ..paper.markdown import readme_text
+    from ..paper.readme import BEGIN, END, SWEEP_BEGIN, SWEEP_END, damaged_note, load_states, markdown, unvouched
     from ..paper.table import load_table
 
-    try:
+    try:                 # before any work: a README that cannot be rewritten is bad input
+        readme_text(readme, [(BEGIN, END), (SWEEP_BEGIN, SWEEP_END)]) if readme is not None else None
         claims = load_table()
         states = load_states(claims, results, sweeps, scenarios)
     except InputError as err:
@@ -219,11 +221,8 @@ def report(results: Path = typer.Option(Path("results"), "--results", metavar="D
             _update_block(readme, ctable, CHOICES_BEGIN, CHOICES_END, "choices ")
     if do_sweeps:
         _sweep_report(claims, states, sweeps, readme, nothing_else=bool(missing) and not choices)
-    damaged = [st for st in states.values() if st.damaged]
-    if damaged:        # their rows were kept as they were; never judged on what was changed
-        _fail(f"refused {len(damaged)} result folder{'s' * (len(damaged) > 1)} whose files were changed after "
-              f"drillctl wrote them ({', '.join(str(st.folder) for st in damaged)}); their rows are not "
-              "judged; rerun them (make paper, drillctl sweep, or drillctl reproduce) to compute them again")
+    if damaged_note(states):        # their rows were kept as they were; never judged on what was changed
+        _fail(damaged_note(states))
 
 
 def _update(readme: Path, claims, states, runs: bool, begin: str, end: str, what: str) -> None:
@@ -242,7 +241,7 @@ def _update_block(readme: Path, table: str, begin: str, end: str, what: str) -> 
 
     try:
         changed = update_block(readme, table, begin, end)
-    except ValueError as err:
+    except (ValueError, InputError) as err:
         _fail(str(err))
     typer.echo(f"{readme}: {what}{'updated' if changed else 'already up to date'}")
 
@@ -281,14 +280,18 @@ def compare(runs: List[Path] = typer.Argument(..., metavar="DIR...",
     of bodies. The folder is written like a run's: complete or not at all, --force to replace.
     """
     from ..figures.run import plot_run
-    from ..io.traces import load_traces
+    from ..io.traces import check_traces, load_traces
     from ..run.scenario import scenario_of
 
     scenarios = []
     for folder in runs:
         if not (folder / "traces.h5").is_file():
             _fail(f"{folder}: no traces.h5 (run `drillctl run` into it first)")
-        scenarios.append(scenario_of(folder / "traces.h5"))
+        try:                                 # damaged or no run: exit 2 naming the file, before any work
+            check_traces(folder / "traces.h5")
+            scenarios.append(scenario_of(folder / "traces.h5"))
+        except (InputError, ValueError) as err:
+            _fail(str(err))
     plants = [s.plant.build() for s in scenarios]
     for folder, p in zip(runs, plants):
         if p.n_bodies != plants[0].n_bodies:

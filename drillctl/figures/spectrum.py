@@ -19,6 +19,17 @@ def _style(name: str, i: int):
     return _STYLE.get(name, (f"C{(i + 4) % 10}", ":", "^", 1))
 
 
+def _log_log(ax, y: pd.Series) -> None:
+    """Both axes log-scaled, when there is a positive value to draw; else (every run of the study
+    failed) linear axes that say so: matplotlib cannot log-scale an empty axis."""
+    if (pd.to_numeric(y, errors="coerce") > 0).any():
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+    else:
+        ax.text(0.5, 0.5, "no value: every run failed (see summary.csv)", ha="center", va="center",
+                transform=ax.transAxes, color="red")
+
+
 def plot_spectrum(tidy: pd.DataFrame, body: int, path: str | Path, title: str,
                   residual_max: float) -> Path:
     """Amplitude of φ_body and φ̇_body against frequency, log-log, one line per controller;
@@ -41,8 +52,7 @@ def plot_spectrum(tidy: pd.DataFrame, body: int, path: str | Path, title: str,
                     mfc="none", mec=color, zorder=z)
             label = name + (f" ({int(bad.sum())} not steady)" if bad.any() else "")
             handles.append(Line2D([], [], color=color, ls=ls, marker=marker, ms=4, label=label))
-        ax.set_xscale("log")
-        ax.set_yscale("log")
+        _log_log(ax, df.loc[df["quantity"] == q, "amplitude"])
         ax.set_xlabel("forcing frequency $f$ [Hz]")
         ax.set_ylabel(f"amplitude of ${sym}_{body}$ [{unit}]")
         ax.grid(True, which="both", alpha=0.3)
@@ -65,8 +75,7 @@ def plot_ratio(ratios: pd.DataFrame, path: str | Path, title: str, num: str, den
         gb = gb.sort_values("frequency")
         ax.plot(gb["frequency"], gb["ratio"], marker=".", ms=3, lw=1.2, label=f"body {body}")
     ax.axhline(1.0, color="k", lw=0.8)
-    ax.set_xscale("log")
-    ax.set_yscale("log")
+    _log_log(ax, g["ratio"])
     ax.set_xlabel("forcing frequency $f$ [Hz]")
     ax.set_ylabel(f"amplitude of $\\dot\\varphi_b$: {num} / {den} [-]")
     ax.grid(True, which="both", alpha=0.3)

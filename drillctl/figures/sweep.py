@@ -109,6 +109,8 @@ def plot_sweep(summary: pd.DataFrame, spec: "PlotSpec", path: str | Path, title:
     df = summary.copy()
     if spec.controllers:
         df = df[df["controller"].isin(spec.controllers)]
+    if spec.y not in df.columns:           # no point finished (every one invalid or failed): crosses only
+        df[spec.y] = np.nan
     fig = Figure(figsize=(9, 5), layout="constrained")
     ax = fig.subplots()
     controllers = list(dict.fromkeys(df["controller"])) if len(df) else []

@@ -39,7 +39,7 @@ from ..core.plant import Plant, state_labels, state_units
 from ..core.simulate import Trace
 from .atomic import atomic_path
 
-__all__ = ["write_traces", "read_traces", "read_attrs", "load_traces", "state_labels", "state_units",
+__all__ = ["write_traces", "read_traces", "read_attrs", "load_traces", "check_traces", "state_labels", "state_units",
            "group_layout", "scale_attrs", "GROUP_ATTRS", "STATE_LABEL", "STATE_LABEL_DESCRIPTION"]
 
 TIME, STATE, FRICTION, AR_LAG = "time", "state", "friction", "ar_lag"
@@ -299,3 +299,35 @@ def load_traces(path: str | os.PathLike[str]) -> dict[str, Trace]:
                               Eu=d["Eu"], ctrl_ns=d["ctrl_ns"], info=info, events=int(a["events"]),
                               status=str(a["status"]), message=str(a["message"]), modes=d.get("mode"))
     return out
+
+
+def check_traces(path: str | os.PathLike[str]) -> None:
+    """InputError naming ``path`` unless it is a traces.h5 that :func:`load_traces` reads: an
+    HDF5 file (not cut short, e.g. to 0 bytes by a full disk or an editor) with the resolved
+    scenario drillctl stores and, in each controller's group, every dataset of a run. When the
+    folder's run.json records the file's sha256 (:mod:`drillctl.io.digest`), that is checked
+    too: a file changed since it was written is refused even when it still reads."""
+    from ..errors import InputError
+    from .digest import run_damage
+
+    path = Path(path)
+    folder = path.parent
+    if (folder / "run.json").is_file():
+        damage = run_damage(folder)
+        if damage and "records no sha256" not in damage:
+            raise InputError(f"{damage}; run `drillctl run` into {folder} again (--force)")
+    try:
+        with h5py.File(path, "r") as h5:
+            if "scenario_yaml" not in h5.attrs:
+                raise InputError(f"{path}: not a traces.h5 written by drillctl (no scenario_yaml attribute)")
+            for name, grp in h5.items():
+                missing = [k for k in (TIME, *(c for c in _CORE if c != "mode"))
+                           if isinstance(grp, h5py.Group) and k not in grp]
+                missing += [f"attribute {a}" for a in ("events", "status", "message")
+                            if isinstance(grp, h5py.Group) and a not in grp.attrs]
+                if missing:
+                    raise InputError(f"{path}: the run {name!r} lacks {', '.join(missing)}: not a complete "
+                                     "traces.h5 of drillctl")
+    except OSError as err:
+        raise InputError(f"{path}: cannot be read as HDF5 ({err}): it is damaged, cut short or no "
+                         "traces.h5 of drillctl") from None

@@ -8,9 +8,10 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import InputError
 from ..io.atomic import write_text_atomic
 
-__all__ = ["Row", "render_markdown", "update_block", "read_block", "block_rows", "row_key", "fmt"]
+__all__ = ["Row", "render_markdown", "update_block", "read_block", "block_rows", "row_key", "fmt", "readme_text"]
 
 
 @dataclass(frozen=True)
@@ -82,9 +83,26 @@ def read_block(readme: Path, begin: str, end: str) -> str:
     return m.group(1) if m else ""
 
 
+def readme_text(readme: Path, blocks: list[tuple[str, str]]) -> str:
+    """The text of ``readme``, or InputError naming it when it cannot be the README a report
+    rewrites (checked before any work): not an existing regular file, unreadable, not UTF-8,
+    or holding none of the ``(begin, end)`` blocks."""
+    if not readme.is_file():
+        why = "no such file" if not readme.exists() else "not a regular file"
+        raise InputError(f"--readme {readme}: {why}; give the README that holds the tables' blocks")
+    try:
+        text = readme.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as err:
+        raise InputError(f"--readme {readme}: cannot be read as UTF-8 text: {err}") from None
+    if blocks and not any(b in text and e in text for b, e in blocks):
+        raise InputError(f"--readme {readme}: holds none of the blocks a report rewrites "
+                         f"({', '.join(f'{b} … {e}' for b, e in blocks)})")
+    return text
+
+
 def update_block(readme: Path, table: str, begin: str, end: str) -> bool:
     """Replace the block between ``begin`` and ``end`` in ``readme``; returns whether it changed."""
-    text = readme.read_text()
+    text = readme_text(readme, [])
     if begin not in text or end not in text:
         raise ValueError(f"{readme} has no {begin} … {end} block")
     new = re.sub(re.escape(begin) + ".*?" + re.escape(end), lambda _: f"{begin}\n{table}{end}", text,

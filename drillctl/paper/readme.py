@@ -14,7 +14,7 @@ from .markdown import Row, block_rows, render_markdown, row_key
 from .table import StudyEntry, Table
 
 __all__ = ["BEGIN", "END", "SWEEP_BEGIN", "SWEEP_END", "load_states", "is_run", "table_rows", "unvouched",
-           "study_label", "markdown"]
+           "study_label", "markdown", "damaged_note"]
 
 BEGIN, END = "<!-- paper-table:begin -->", "<!-- paper-table:end -->"
 SWEEP_BEGIN, SWEEP_END = "<!-- sweep-table:begin -->", "<!-- sweep-table:end -->"
@@ -77,6 +77,17 @@ def table_rows(table: Table, states: dict[str, StudyState], runs: bool, kept: st
         holds = r.verdict if c.holds or r.verdict == "error" else ""
         rows.append(Row(label, c.quantity, c.paper, r.measured, holds))
     return rows
+
+
+def damaged_note(states: dict[str, StudyState]) -> str:
+    """Why a report refuses the studies whose files were changed after drillctl wrote them
+    (:attr:`.execute.StudyState.damaged`), naming their folders; "" when there is none."""
+    damaged = [st for st in states.values() if st.damaged]
+    if not damaged:
+        return ""
+    return (f"refused {len(damaged)} result folder{'s' * (len(damaged) > 1)} whose files were changed after "
+            f"drillctl wrote them ({', '.join(str(st.folder) for st in damaged)}); their rows are not "
+            "judged; rerun them (make paper, drillctl sweep, or drillctl reproduce) to compute them again")
 
 
 def unvouched(states: dict[str, StudyState], runs: bool) -> dict[str, str]:

@@ -42,12 +42,16 @@ class FrequencySpec(StrictModel):
         if self.values is not None:
             if any(v is not None for v in ranged):
                 raise ValueError("give either values or start, stop and num")
-            if len(set(self.values)) != len(self.values):
-                raise ValueError("values: frequencies must be unique")
         elif any(v is None for v in ranged):
             raise ValueError("give start, stop and num (or values)")
         elif self.stop < self.start:
             raise ValueError(f"stop {self.stop} < start {self.start}")
+        points = self.points()
+        twice = sorted({f for f in points if points.count(f) > 1})
+        if twice:      # one point each: the same frequency twice would be the same point
+            what = "values" if self.values is not None else f"start {self.start}, stop {self.stop}, num {self.num}"
+            raise ValueError(f"{what}: the frequencies must differ (to 12 significant digits), "
+                             f"{', '.join(f'{f:g}' for f in twice)} Hz comes more than once")
         return self
 
     def points(self) -> list[float]:

@@ -3965,3 +3965,44 @@
     controllers:
       - {name: adaptive, kind: adaptive}
       - {name: mine, kind: python, class: "drillctl.controllers:PISpeed", params: {Kp: -1.0}}
+
+# ---- late errors (issue #23): found when the study is read, not after its points ran
+- id: spectrum-equal-frequencies-range
+  what: "a spectrum range from 1 Hz to 1 Hz in two steps: the same frequency twice"
+  command: sweep
+  exit: 2
+  message: ["frequencies", "start 1.0, stop 1.0, num 2", "must differ", "1 Hz comes more than once"]
+  sweep: |
+    kind: spectrum
+    base: base.yaml
+    ratio: []
+    controllers: [adaptive]
+    frequencies: {start: 1.0, stop: 1.0, num: 2}
+    settle: 1.0
+    periods: 1
+- id: spectrum-equal-frequencies-rounded
+  what: "two spectrum frequencies equal to 12 significant digits (the same point id)"
+  command: sweep
+  exit: 2
+  message: ["frequencies.values", "must differ", "1 Hz comes more than once"]
+  sweep: |
+    kind: spectrum
+    base: base.yaml
+    ratio: []
+    controllers: [adaptive]
+    frequencies: {values: [1.0, 1.0000000000001]}
+    settle: 1.0
+    periods: 1
+- id: sweep-string-axis-as-plot-x
+  what: "a plot whose x is an axis of strings (the LQG's reading)"
+  command: sweep
+  exit: 2
+  message: ["plots.0.x", "'reading' takes non-numeric values"]
+  sweep: |
+    kind: sweep
+    base: base.yaml
+    set: {duration: 0.3}
+    grid:
+      - {name: reading, path: controllers.lqg.reading, values: [printed, textbook]}
+    plots:
+      - {kind: line, file: a.png, x: reading, y: Jx}
