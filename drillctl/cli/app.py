@@ -15,7 +15,7 @@ from ..io.atomic import write_text_atomic
 from ..run import interrupts
 from .controllers import register as register_controller_commands
 from .exits import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED
-from .output import print_plan, print_result
+from .output import SafeStream, print_plan, print_result
 from .reproduce import reproduce
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False, rich_markup_mode=None,
@@ -471,12 +471,17 @@ def main() -> None:
     costs (on a busy machine OpenBLAS's thread hand-offs turn an 18×18 expm from ~50 µs into
     ~8 ms; sweeps parallelise over processes instead): the command, and the sweep workers it
     starts, use one BLAS thread unless the environment says otherwise. Set here, before numpy
-    is imported, and only for the command's own process: importing drillctl changes nothing."""
+    is imported, and only for the command's own process: importing drillctl changes nothing.
+
+    What the command prints goes through :class:`.output.SafeStream`: the terminal control
+    characters of user text are shown escaped (``\\x1b``, ``\\r``), never executed."""
     import os
     import signal
 
     for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
         os.environ.setdefault(var, "1")
+    # user text (names, descriptions, file names, keys echoed from YAML) is shown, never executed
+    sys.stdout, sys.stderr = SafeStream(sys.stdout), SafeStream(sys.stderr)
     interrupts.install()
     code: int | str | None = 0
     try:

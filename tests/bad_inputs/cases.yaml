@@ -4006,3 +4006,40 @@
       - {name: reading, path: controllers.lqg.reading, values: [printed, textbook]}
     plots:
       - {kind: line, file: a.png, x: reading, y: Jx}
+
+# ---- terminal control characters in user text are shown escaped, never executed (issue #23)
+- id: control-characters-in-a-key
+  what: "an unknown key holding an OSC sequence (set the window title) and a carriage return"
+  command: validate
+  exit: 2
+  message: ["bogus\\x1b]0;t\\x07\\rfake", "unknown key"]
+  must_not: ["\e", "\r"]
+  scenario: |
+    name: single_friction
+    duration: 1.0
+    Ts: 0.005
+    "bogus\e]0;t\a\rfake": 1
+    friction:
+      - body: 3
+        stages:
+          - {t_start: 0.0, kind: stribeck, T_C: 60.0, T_B: 190.0, c_v: 0.05, f_T: 0.001, phi_c: 1.0e-4}
+    controllers:
+      - {name: adaptive, kind: adaptive}
+- id: control-characters-in-a-controller-name
+  what: "a paper: value for a controller named with a carriage return and a right-to-left override"
+  command: validate
+  exit: 2
+  message: ["no controller named", "ad\\rfake\\u202e"]
+  must_not: ["\r", "\u202e"]
+  scenario: |
+    name: single_friction
+    duration: 1.0
+    Ts: 0.005
+    friction:
+      - body: 3
+        stages:
+          - {t_start: 0.0, kind: stribeck, T_C: 60.0, T_B: 190.0, c_v: 0.05, f_T: 0.001, phi_c: 1.0e-4}
+    controllers:
+      - {name: adaptive, kind: adaptive}
+    paper:
+      "ad\rfake\u202e": {Jx: 1.0}
