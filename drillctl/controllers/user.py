@@ -6,6 +6,8 @@ diagnostics by ``info()`` as declared in ``info_fields``).
 in the user's constructor is that run's failure, not drillctl's), hands it copies of the inputs,
 and refuses what the contract does not allow (a list, a NaN, an info array of the wrong shape)
 with a message that names the controller; the base class then saturates as for any controller.
+A ``kind: python`` entry runs it in a process of its own (:mod:`.isolated`), so that an exit, a
+hang or a flood of output of the user's code is that controller's failure too.
 """
 from __future__ import annotations
 
@@ -150,7 +152,7 @@ class UserController(Controller):
     Parameters
     ----------
     name : the run's name.
-    cls : the user's class; built as ``cls(name, **params)`` on every ``reset``.
+    cls : the user's class; built as ``cls(name, **params)`` on every ``reset`` (or by ``build``).
     params : keyword arguments of the class.
     where : the scenario key path of its entry (``controllers.2``), for messages.
     """
@@ -162,11 +164,18 @@ class UserController(Controller):
             f"{name} ({cls.__module__}.{cls.__qualname__})"
         self.info_fields = {}
 
-    def _reset_impl(self, design: Design) -> None:
+    def build(self) -> None:
+        """Build the user's instance (the next ``reset`` uses it instead of building another)."""
         try:
             self.inner = self.cls(self.name, **self.params)
         except Exception as err:
             raise _user_error(self.who, "the constructor", err) from None
+        self._fresh = True
+
+    def _reset_impl(self, design: Design) -> None:
+        if not getattr(self, "_fresh", False):
+            self.build()
+        self._fresh = False
         try:
             self.inner.reset(design)
         except Exception as err:

@@ -58,14 +58,18 @@ def run_controller(problem: Problem, controller: Controller,
                    progress: Callable[[int], None] | None = None) -> Trace:
     """:func:`drillctl.core.simulate.simulate`, with failures recorded in the trace's status:
     ``error`` when the controller (or the integrator) raised, with the exception and the last
-    frames of its traceback as message; ``non_finite`` when the run ended with a non-finite
-    Jx or Eu; ``diverged`` as set by ``simulate``. KeyboardInterrupt propagates.
+    frames of its traceback as message (for a user's class run in its own process, also when that
+    process ended or ran past a time limit: :mod:`drillctl.controllers.isolated`, which is closed
+    when the run is over); ``non_finite`` when the run ended with a non-finite Jx or Eu;
+    ``diverged`` as set by ``simulate``. KeyboardInterrupt propagates.
 
     The run is computed with one BLAS thread (``threadpoolctl``; the caller's setting is back
     afterwards, ~0.3 ms): a multi-threaded LAPACK factors the large matrices of a refined
     string in another order, and the same scenario and seed would give other bits (1e-14) in a
     notebook than in ``drillctl run`` or a sweep's worker."""
     from threadpoolctl import threadpool_limits
+
+    from ..controllers.isolated import IsolatedController
 
     try:
         with threadpool_limits(limits=1, user_api="blas"):
@@ -74,6 +78,9 @@ def run_controller(problem: Problem, controller: Controller,
         interrupts.check()            # unless it was Ctrl-C inside a compiled kernel
         return Trace.empty(problem.plant.n_states, len(problem.frictions), "error",
                            f"{type(err).__name__}: {err}\n{traceback.format_exc(limit=3)}")
+    finally:
+        if isinstance(controller, IsolatedController):     # a user's class: its process ends with the run
+            controller.close()
     interrupts.check()
     if tr.status == "ok" and not (np.isfinite(tr.Jx[-1]) and np.isfinite(tr.Eu[-1])):
         tr.status, tr.message = "non_finite", f"Jx = {tr.Jx[-1]}, Eu = {tr.Eu[-1]} at t = {tr.t[-1]:.4f} s"

@@ -9,7 +9,8 @@ from typing import Annotated, Any, Literal
 from pydantic import ConfigDict, Field, model_validator
 
 from ..controllers import Controller, PISpeed, TorqueFeedback
-from ..controllers.user import UserController, check_params, import_class
+from ..controllers.isolated import RUN_TIMEOUT, STEP_TIMEOUT, IsolatedController
+from ..controllers.user import check_params, import_class
 from .yamlfile import StrictModel
 
 __all__ = ["PISpeedSpec", "TorqueFeedbackSpec", "PythonSpec"]
@@ -22,6 +23,7 @@ def _defaults(cls) -> dict[str, Any]:
 
 _PI, _TF = _defaults(PISpeed), _defaults(TorqueFeedback)
 NonNegFloat = Annotated[float, Field(ge=0, allow_inf_nan=False)]
+PosSeconds = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 _KP = "proportional gain [N m s/rad]; default (null): Aarsnes & Shor (2018) scaled to J_td = I_0"
 _KI = "integral gain [N m/rad]; default (null): Aarsnes & Shor (2018) Ki/Kp = 2.63 1/s times Kp"
 
@@ -60,7 +62,8 @@ class TorqueFeedbackSpec(StrictModel):
 
 class PythonSpec(StrictModel):
     """Your own controller: a class implementing the contract of drillctl.core.contract,
-    built as Class(name, **params)."""
+    built as Class(name, **params), run in a process of its own (an exit, a hang or a flood of
+    output of its code ends only its run, with status error)."""
 
     model_config = ConfigDict(extra="forbid", frozen=True, strict=True, populate_by_name=True,
                               serialize_by_alias=True)
@@ -73,6 +76,12 @@ class PythonSpec(StrictModel):
     params: dict[str, Any] = Field(default_factory=dict,
                                    description="keyword arguments of the class, checked against its "
                                                "signature when the scenario is validated")
+    step_timeout: PosSeconds = Field(STEP_TIMEOUT, description="the most one call into the class may take "
+                                     "(its constructor, reset, one step) [s]; past it the controller's "
+                                     "process is killed and its run ends with status error")
+    run_timeout: PosSeconds = Field(RUN_TIMEOUT, description="the most all calls of one run may take together "
+                                    "[s]; past it the controller's process is killed and its run ends "
+                                    "with status error")
 
     @model_validator(mode="after")
     def _importable(self):
@@ -87,4 +96,5 @@ class PythonSpec(StrictModel):
         return self
 
     def build(self, where: str = "") -> Controller:
-        return UserController(self.name, import_class(self.class_), self.params, where)
+        return IsolatedController(self.name, import_class(self.class_), self.params, where, target=self.class_,
+                                  step_timeout=self.step_timeout, run_timeout=self.run_timeout)
