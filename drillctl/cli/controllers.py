@@ -63,6 +63,21 @@ def _params(items: List[str]) -> dict:
     return out
 
 
+_STEP_HELP = ("The most one call into {what} may take [s] (it runs in a process of its own, killed past it) "
+              "[default: as for a kind: python entry, 10]")
+_RUN_HELP = "The most all calls of {what} may take together [s] [default: as for a kind: python entry, 600]"
+
+
+def _limits(step_timeout: Optional[float], run_timeout: Optional[float]) -> dict:
+    """The time limits given (the others keep their defaults); exit 2 for one that is not > 0."""
+    given = {k: v for k, v in (("step_timeout", step_timeout), ("run_timeout", run_timeout)) if v is not None}
+    for key, v in given.items():
+        if not v > 0 or v != v or v == float("inf"):
+            typer.echo(f"--{key.replace('_', '-')} {v:g}: must be a finite number of seconds > 0", err=True)
+            raise typer.Exit(EXIT_BAD_INPUT)
+    return given
+
+
 def _user_entry(item: str) -> tuple[str, dict]:
     """``pkg.mod:Class`` or ``pkg.mod:Class{Kp: 3, Ki: 5}`` (a YAML flow mapping of keyword
     arguments) -> (class path, params); exit 2 on a malformed item."""
@@ -88,20 +103,27 @@ def check_controller(target: str = typer.Argument(..., metavar="CLASS",
                      param: List[str] = typer.Option([], "--param", "-p", metavar="KEY=VALUE",
                                                      help="Keyword argument of the class (VALUE read as YAML). "
                                                           "Repeatable."),
-                     seed: int = typer.Option(0, "--seed", min=0, help="Seed of the generator of the test inputs.")):
+                     seed: int = typer.Option(0, "--seed", min=0, help="Seed of the generator of the test inputs."),
+                     step_timeout: Optional[float] = typer.Option(None, "--step-timeout", metavar="S",
+                                                                  help=_STEP_HELP.format(what="the class")),
+                     run_timeout: Optional[float] = typer.Option(None, "--run-timeout", metavar="S",
+                                                                 help=_RUN_HELP.format(what="one instance"))):
     """Check a controller class against the contract: it builds, resets, returns one finite float
     within ±u_max, its info() matches info_fields, it leaves its inputs alone, is deterministic,
     forgets everything on reset, takes less than Ts per call, and a 0.5 s closed-loop run ends ok.
 
+    Each instance runs in a process of its own: an exit of its code (sys.exit, os._exit, a
+    signal, a crash) or a call past --step-timeout fails the rule it happened in.
+
     Exit code 0 when every rule passes, 1 when one fails (the report names it), 2 when CLASS cannot
-    be imported. The built-ins are drillctl.controllers:AdaptiveLQR, LQG, FiniteHorizonLQR,
-    OpenLoop, PISpeed and TorqueFeedback.
+    be imported or a time limit is not > 0. The built-ins are drillctl.controllers:AdaptiveLQR,
+    LQG, FiniteHorizonLQR, OpenLoop, PISpeed and TorqueFeedback.
     """
     from ..league.checker import check_controller as check
 
     params = _params(param)
     try:
-        report = check(target, params, seed=seed)
+        report = check(target, params, seed=seed, **_limits(step_timeout, run_timeout))
     except ValueError as err:
         typer.echo(f"{target}: {err}", err=True)
         raise typer.Exit(EXIT_BAD_INPUT)
@@ -123,7 +145,11 @@ def league(scenarios: Optional[List[Path]] = typer.Argument(None, metavar="[SCEN
            readme: Optional[Path] = typer.Option(None, "--readme", metavar="FILE",
                                                  help="Rewrite the league-table block of this README."),
            plots: bool = typer.Option(True, "--plots/--no-plots", help="Write league.png."),
-           quiet: bool = typer.Option(False, "--quiet", "-q", help="Print nothing on success.")):
+           quiet: bool = typer.Option(False, "--quiet", "-q", help="Print nothing on success."),
+           step_timeout: Optional[float] = typer.Option(None, "--step-timeout", metavar="S",
+                                                        help=_STEP_HELP.format(what="a -c controller")),
+           run_timeout: Optional[float] = typer.Option(None, "--run-timeout", metavar="S",
+                                                       help=_RUN_HELP.format(what="one run of a -c controller"))):
     """Run every scenario with every built-in controller (adaptive, lqg, lqr, open_loop, pi_speed,
     torque_feedback) and the user controllers named; write the table (rows scenario x controller,
     columns Jx, Eu, stick-slip severity, time stuck, peak current and voltage, settling time; the
@@ -131,9 +157,10 @@ def league(scenarios: Optional[List[Path]] = typer.Argument(None, metavar="[SCEN
 
     A scenario keeps its own controllers' parameters; the built-ins it lacks run with their
     defaults. The default scenarios are those of the repository that holds drillctl, wherever the
-    command runs (run it from the folder that holds your package). Exit code 0 when every run
-    ended ok, 1 when one failed (the table says which), 2 for bad input (a class whose signature
-    does not take the parameters given included).
+    command runs (run it from the folder that holds your package). A -c controller runs in a
+    process of its own: an exit of its code or a call past --step-timeout is that run's error.
+    Exit code 0 when every run ended ok, 1 when one failed (the table says which), 2 for bad
+    input (a class whose signature does not take the parameters given included).
     """
     from ..league.table import run_league, shipped_scenarios
 
@@ -141,7 +168,8 @@ def league(scenarios: Optional[List[Path]] = typer.Argument(None, metavar="[SCEN
     say = None if quiet else (lambda msg: typer.echo(f"  running {msg}", err=True))
     try:
         files = list(scenarios or shipped_scenarios())
-        result = run_league(files, users, out, plots=plots, readme=readme, progress=say)
+        result = run_league(files, users, out, plots=plots, readme=readme, progress=say,
+                            limits=_limits(step_timeout, run_timeout))
     except (InputError, ValueError) as err:
         typer.echo(str(err), err=True)
         raise typer.Exit(EXIT_BAD_INPUT)

@@ -6,16 +6,19 @@ every rule of :mod:`drillctl.core.contract` on the class: it builds as ``Class(n
 ``info_fields``, the inputs are not modified, two fresh instances given the same inputs give the
 same outputs, ``reset`` forgets everything before it, a call takes less than one sampling period,
 and a short closed-loop run ends ``ok``. Inputs are drawn from ``numpy.random.default_rng(seed)``.
+Every instance runs in a process of its own (:mod:`drillctl.controllers.isolated`): an exit, a
+hang past ``step_timeout`` or a crash of the class's code is the finding of the rule it happened
+in, never the end of the check.
 """
 from __future__ import annotations
 
-import time
 import traceback
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
 import numpy as np
 
+from ..controllers.isolated import RUN_TIMEOUT, STEP_TIMEOUT, IsolatedController, RemoteInstance, class_path
 from ..controllers.user import check_info, check_step_value, import_class
 from ..core.contract import Design
 from ..core.simulate import Problem, design_for
@@ -84,14 +87,18 @@ def _run(ctrl, design: Design, inputs: list[tuple]) -> list[float]:
 
 
 def _short_tb(err: BaseException) -> str:
+    if getattr(err, "short", None):             # raised in the instance's process: said there
+        return err.short
     frames = traceback.extract_tb(err.__traceback__)[-1:]
     where = f" (at {frames[0].filename}:{frames[0].lineno})" if frames else ""
     return f"{type(err).__name__}: {err}{where}"
 
 
 class _Checker:
-    def __init__(self, cls: type, params: dict, problem: Problem, seed: int, steps: int):
-        self.cls, self.params, self.problem = cls, params, problem
+    def __init__(self, cls: type, params: dict, problem: Problem, seed: int, steps: int, target: str,
+                 limits: dict[str, float]):
+        self.cls, self.params, self.problem, self.target, self.limits = cls, params, problem, target, limits
+        self.live: list[RemoteInstance] = []
         self.design = design_for(problem)
         u_d = problem.stages().at(0.0).ref.u_d
         rng = np.random.default_rng(seed)
@@ -99,8 +106,15 @@ class _Checker:
         self.b = _inputs(rng, self.design, steps, u_d)
         self.big = [(e * 1e3, f * 1e3, u) for e, f, u in self.a[:20]]
 
-    def new(self):
-        return self.cls("check", **self.params)
+    def new(self) -> RemoteInstance:
+        """A fresh instance, in a process of its own (ended by :meth:`close` after the rule)."""
+        inst = RemoteInstance(self.cls, "check", self.params, target=self.target, label=self.target, **self.limits)
+        self.live.append(inst)
+        return inst
+
+    def close(self) -> None:
+        while self.live:
+            self.live.pop().close()
 
     def construct(self) -> str:
         self.new()
@@ -139,7 +153,7 @@ class _Checker:
         for e, f, u in self.a[:50]:
             e2, f2 = e.copy(), f.copy()
             ctrl.step(e2, f2, u)
-            if not (np.array_equal(e2, e) and np.array_equal(f2, f)):
+            if ctrl.changed_inputs or not (np.array_equal(e2, e) and np.array_equal(f2, f)):
                 raise AssertionError("step modified its eps or f argument")
         return ""
 
@@ -165,19 +179,18 @@ class _Checker:
         ctrl.reset(self.design)
         ns = []
         for e, f, u in self.a:
-            t0 = time.perf_counter_ns()
             ctrl.step(e, f, u)
-            ns.append(time.perf_counter_ns() - t0)
+            ns.append(ctrl.last_ns)             # the call in its process, without the pipe
         med = float(np.median(ns)) / 1e3
         if med * 1e-6 > self.design.Ts:
             raise AssertionError(f"median {med:.1f} µs per call exceeds Ts = {self.design.Ts * 1e6:g} µs")
         return f"median {med:.1f} µs per call (Ts = {self.design.Ts * 1e6:g} µs)"
 
     def closed_loop(self) -> str:
-        from ..controllers.user import UserController
         from ..run.scenario import run_controller
 
-        tr = run_controller(self.problem, UserController("check", self.cls, self.params))
+        tr = run_controller(self.problem, IsolatedController("check", self.cls, self.params, target=self.target,
+                                                             **self.limits))
         if tr.status != "ok":
             raise AssertionError(f"a {self.problem.duration:g} s run ended {tr.status}: "
                                  f"{tr.message.splitlines()[0] if tr.message else ''}")
@@ -185,15 +198,22 @@ class _Checker:
 
 
 def check_controller(target: str | type, params: dict[str, Any] | None = None, *, problem: Problem | None = None,
-                     seed: int = 0, steps: int = 200) -> CheckReport:
+                     seed: int = 0, steps: int = 200, step_timeout: float = STEP_TIMEOUT,
+                     run_timeout: float = RUN_TIMEOUT) -> CheckReport:
     """Run every rule of :data:`RULES` on the controller class ``target`` (a class or
     ``package.module:Name``), built as ``Class(name, **params)``; designed on ``problem``
     (default :func:`default_problem`), inputs from ``default_rng(seed)``, ``steps`` samples per rule.
+    Each instance runs in a process of its own, each call within ``step_timeout`` [s] and all
+    calls of one instance within ``run_timeout`` [s]; an exit or a time limit fails the rule.
     A rule that fails skips those after it that need it (construct, reset, step_returns_float).
-    ValueError when ``target`` cannot be imported."""
+    ValueError when ``target`` cannot be imported or a limit is not > 0."""
+    for key, v in (("step_timeout", step_timeout), ("run_timeout", run_timeout)):
+        if not v > 0:
+            raise ValueError(f"{key} must be > 0 s, not {v!r}")
     cls = import_class(target) if isinstance(target, str) else target
-    name = target if isinstance(target, str) else f"{cls.__module__}:{cls.__qualname__}"
-    checker = _Checker(cls, dict(params or {}), problem or default_problem(), seed, steps)
+    name = target if isinstance(target, str) else class_path(cls)
+    checker = _Checker(cls, dict(params or {}), problem or default_problem(), seed, steps, name,
+                       {"step_timeout": step_timeout, "run_timeout": run_timeout})
     report = CheckReport(name)
     blocked = False
     for rule in RULES:
@@ -206,6 +226,8 @@ def check_controller(target: str | type, params: dict[str, Any] | None = None, *
         except Exception as err:                     # the user's error is the rule's finding
             report.results.append(RuleResult(rule, False, _short_tb(err)))
             blocked = rule in ("construct", "reset", "step_returns_float")
+        finally:
+            checker.close()
     return report
 
 

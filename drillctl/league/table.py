@@ -51,10 +51,11 @@ def shipped_scenarios() -> list[Path]:
 UserEntry = Union[str, tuple[str, dict[str, Any]]]
 
 
-def league_scenario(scn: Scenario, users: list[UserEntry] = ()) -> Scenario:
+def league_scenario(scn: Scenario, users: list[UserEntry] = (), limits: dict[str, float] | None = None) -> Scenario:
     """``scn`` with every built-in kind it lacks (default parameters, named by kind) and a
     ``kind: python`` entry per user controller in ``users`` (named by the class): a class path,
-    or (class path, params)."""
+    or (class path, params); ``limits``: their ``step_timeout`` and ``run_timeout`` [s] (default:
+    those of a ``kind: python`` entry)."""
     data = scn.model_dump(mode="json", by_alias=True)
     have = {c["kind"] for c in data["controllers"]}
     names = {c["name"] for c in data["controllers"]}
@@ -64,7 +65,8 @@ def league_scenario(scn: Scenario, users: list[UserEntry] = ()) -> Scenario:
         name = path.rpartition(":")[2].replace(".", "_")
         while name in names | {e["name"] for e in extra}:
             name += "_"
-        extra.append({"kind": "python", "name": name, "class": path, **({"params": params} if params else {})})
+        extra.append({"kind": "python", "name": name, "class": path, **({"params": params} if params else {}),
+                      **(limits or {})})
     data["controllers"] = data["controllers"] + extra
     return parse_scenario(data, f"league({scn.name})")
 
@@ -101,15 +103,17 @@ def _rank(df: pd.DataFrame) -> pd.DataFrame:
 
 
 def run_league(scenarios: list[Path], users: list[UserEntry] = (), out: Path | None = None, *, plots: bool = True,
-               readme: Path | None = None, progress: Callable[[str], None] | None = None) -> LeagueResult:
+               readme: Path | None = None, progress: Callable[[str], None] | None = None,
+               limits: dict[str, float] | None = None) -> LeagueResult:
     """Run the league over ``scenarios`` (files) with the built-ins and ``users`` (class paths,
-    or (class path, params) pairs);
+    or (class path, params) pairs; each in a process of its own, within ``limits``: see
+    :func:`league_scenario`);
     write ``league.csv``, ``league.md`` and ``league.png`` into ``out`` (when given) and the table
     into ``readme``'s league block. Raises InputError for a scenario that cannot be loaded."""
     from ..run.scenario import warm_up_kernels
 
     warm_up_kernels()
-    frames = [_run_one(league_scenario(load_scenario(p), list(users)), progress) for p in scenarios]
+    frames = [_run_one(league_scenario(load_scenario(p), list(users), limits), progress) for p in scenarios]
     table = _rank(pd.concat(frames, ignore_index=True))
     files: list[Path] = []
     md = render_league(table)
