@@ -27,7 +27,8 @@ def scenario_errors(source: str, err: ValidationError) -> str:
 def _check_mapping(data: Any, source: str) -> None:
     """ScenarioError unless ``data`` is a mapping (an empty file and a study file say so)."""
     if data is None:
-        raise ScenarioError(f"{source}: the file is empty (a scenario is a mapping of keys)")
+        raise ScenarioError(f"{source}: the file is empty: it holds no YAML document (nothing, or only "
+                            "comments and markers); a scenario is a mapping of keys")
     if not isinstance(data, dict):
         raise ScenarioError(f"{source}: a scenario must be a mapping of keys, got {type(data).__name__}")
     if data.get("kind") in ("sweep", "ar_prediction", "spectrum"):

@@ -12,6 +12,13 @@ and merge keys ``<<`` (keys that arrive from elsewhere). Hostile input fails fas
 of more than :data:`MAX_INT_DIGITS` digits, aliases that would expand to more than
 :data:`MAX_NODES` values (a "billion laughs") and a circular alias are errors, and only regular
 files are read (not ``/dev/zero`` or a FIFO), at most :data:`MAX_FILE_BYTES` of them.
+
+The stream is read as YAML 1.2 says (§5.2 character encodings, §9 streams): UTF-8, UTF-16 or
+UTF-32, told by a byte-order mark or by the NUL bytes around the first character; a byte-order
+mark may begin each document prefix (the file's start, or after a document end marker ``...``,
+before comment lines) and nowhere else; directives (``%YAML 1.2``, ``%TAG``), the markers ``---``
+and ``...`` and comments before or after the document are accepted. A drillctl file is one
+document: a stream of two or more is refused, naming the line where the second one starts.
 """
 from __future__ import annotations
 
@@ -192,28 +199,70 @@ def _key_path(text: str, index: int) -> str | None:
     return ".".join(found) if found else None
 
 
+#: a document end marker (YAML 1.2 [204] c-document-end): ``...`` at the start of a line, then
+#: white space, a comment or the end of the line
+_DOCUMENT_END = re.compile(r"^\.\.\.(?:[ \t]|$)")
+
+
+def _document_prefixes(text: str, source: str) -> str:
+    """``text`` without the byte-order marks YAML 1.2 allows ([202] l-document-prefix ::=
+    c-byte-order-mark? l-comment*: at the start of the stream, or after a document end marker,
+    on the lines before the next document's content); ScenarioError naming the line of one
+    anywhere else (inside a document, where [27] nb-char excludes it)."""
+    if "\ufeff" not in text:
+        return text
+    lines = text.split("\n")
+    prefix = True
+    for i, line in enumerate(lines):
+        if prefix:
+            line = lines[i] = line.lstrip("\ufeff")
+            content = line.strip(" \t\r")
+            prefix = not content or content.startswith("#")
+        if "\ufeff" in line:
+            raise ScenarioError(f"{source}: a byte-order mark (U+FEFF) on line {i + 1}, inside the document; "
+                                "YAML allows one only before a document (at the start of the file)")
+        prefix = prefix or bool(_DOCUMENT_END.match(line))
+    return "\n".join(lines)
+
+
 def load_yaml_text(text: str, source: str = "<yaml>") -> Any:
     """Parse ``text`` with :class:`Loader`; ScenarioError naming ``source`` (and the line, and
-    for a refused value, its key path)."""
+    for a refused value, its key path). ``text`` is one YAML 1.2 stream of at most one document
+    (see the module docstring)."""
+    text = _document_prefixes(text, source)
     try:
         return yaml.load(text, Loader=Loader)
+    except yaml.composer.ComposerError as err:
+        mark = err.problem_mark
+        if err.problem != "but found another document" or mark is None:
+            return _yaml_error(err, text, source)
+        raise ScenarioError(f"{source}: more than one YAML document: a second one starts on line "
+                            f"{mark.line + 1} (after a --- or ... marker); a drillctl file holds one "
+                            "document: remove the others, or put each in a file of its own") from None
     except yaml.YAMLError as err:
-        mark = getattr(err, "problem_mark", None)
-        where = f" (line {mark.line + 1}, column {mark.column + 1})" if mark else ""
-        problem = str(getattr(err, "problem", err))
-        if isinstance(err, yaml.constructor.ConstructorError) and mark is not None:
-            if key := _key_path(text, mark.index):
-                problem = f"{key}: {problem}"
-        if "'\\t'" in problem:
-            problem += " (a tab: YAML indents with spaces only)"
-        raise ScenarioError(f"{source}: not valid YAML{where}: {problem}") from None
+        return _yaml_error(err, text, source)
     except RecursionError:
         raise ScenarioError(f"{source}: not valid YAML: nested too deeply") from None
 
 
+def _yaml_error(err: yaml.YAMLError, text: str, source: str):
+    """Raise the ScenarioError of a YAML error: the file, the line and column, the problem (and
+    for a refused value, its key path)."""
+    mark = getattr(err, "problem_mark", None)
+    where = f" (line {mark.line + 1}, column {mark.column + 1})" if mark else ""
+    problem = str(getattr(err, "problem", err))
+    if isinstance(err, yaml.constructor.ConstructorError) and mark is not None:
+        if key := _key_path(text, mark.index):
+            problem = f"{key}: {problem}"
+    if "'\\t'" in problem:
+        problem += " (a tab: YAML indents with spaces only)"
+    raise ScenarioError(f"{source}: not valid YAML{where}: {problem}") from None
+
+
 def read_yaml(path: str | Path) -> Any:
-    """The YAML document in ``path`` (UTF-8, at most :data:`MAX_FILE_BYTES`), read by
-    :func:`load_yaml_text`; ScenarioError naming the file (and line)."""
+    """The YAML document in ``path`` (UTF-8, UTF-16 or UTF-32 as YAML 1.2 tells them, at most
+    :data:`MAX_FILE_BYTES` bytes), read by :func:`load_yaml_text`; ScenarioError naming the file
+    (and line)."""
     path = Path(path)
     try:
         if not stat.S_ISREG(os.stat(path).st_mode):        # /dev/zero never ends, a FIFO blocks on open
@@ -225,13 +274,39 @@ def read_yaml(path: str | Path) -> Any:
     if len(data) > MAX_FILE_BYTES:
         raise ScenarioError(f"{path}: more than {MAX_FILE_BYTES} bytes; an input file may have at most "
                             f"{MAX_FILE_BYTES}")
+    encoding = _encoding(data)
     try:
-        text = data.decode("utf-8")
+        text = data.decode(encoding)
     except UnicodeDecodeError as err:
-        raise ScenarioError(f"{path}: not UTF-8 text (byte {err.start}); save the file as UTF-8") from None
-    if text.startswith("\ufeff") or "\x00" in text:
-        raise ScenarioError(f"{path}: not plain UTF-8 text (a byte-order mark or NUL bytes)")
+        raise ScenarioError(f"{path}: not {encoding.upper()} text (byte {err.start}); YAML files are UTF-8 "
+                            "(or UTF-16/32 with a byte-order mark): save the file as UTF-8") from None
+    if "\x00" in text:
+        raise ScenarioError(f"{path}: not plain UTF-8 text: it holds NUL characters (a binary file?)")
     return load_yaml_text(text, str(path))
+
+
+#: the byte-order marks of YAML 1.2 §5.2, longest first (UTF-32LE's begins as UTF-16LE's)
+_BOMS = ((b"\x00\x00\xfe\xff", "utf-32-be"), (b"\xff\xfe\x00\x00", "utf-32-le"), (b"\xfe\xff", "utf-16-be"),
+         (b"\xff\xfe", "utf-16-le"), (b"\xef\xbb\xbf", "utf-8"))
+
+
+def _encoding(data: bytes) -> str:
+    """The character encoding of a YAML stream (1.2 §5.2): its byte-order mark's, else the one
+    the NUL bytes around an ASCII first character show, else UTF-8. Decoded with it, the text
+    keeps its byte-order mark, which :func:`load_yaml_text` drops where YAML allows one."""
+    for bom, encoding in _BOMS:
+        if data.startswith(bom):
+            return encoding
+    head = data[:4]
+    if len(head) == 4 and head[:3] == b"\x00\x00\x00":
+        return "utf-32-be"
+    if len(head) == 4 and head[1:] == b"\x00\x00\x00":
+        return "utf-32-le"
+    if len(head) >= 2 and head[0] == 0:
+        return "utf-16-be"
+    if len(head) >= 2 and head[1] == 0:
+        return "utf-16-le"
+    return "utf-8"
 
 
 def _kind_of(tp: Any) -> str | None:

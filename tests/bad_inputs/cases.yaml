@@ -2044,10 +2044,10 @@
   message: ["case.yaml", "UTF-8"]
   raw_hex: 6e616d653a20780000010203040a6475726174696f6e3a20382e300a
 - id: file-utf16-bom
-  what: "UTF-16 (little endian) with a byte-order mark"
+  what: "UTF-16 (little endian) with a byte-order mark: read, as YAML 1.2 5.2 asks, then refused for what it lacks"
   command: validate
   exit: 2
-  message: ["case.yaml", "UTF-8"]
+  message: ["case.yaml", "friction: field required", "controllers: field required"]
   raw_hex: fffe6e0061006d0065003a002000730069006e0067006c0065005f006600720069006300740069006f006e000a006400750072006100740069006f006e003a00200038002e0030000a00
 - id: file-latin1
   what: "latin-1 bytes (caf\\xe9 in the description)"
@@ -4043,3 +4043,58 @@
       - {name: adaptive, kind: adaptive}
     paper:
       "ad\rfake\u202e": {Jx: 1.0}
+
+# ---- YAML 1.2 streams (chapter 9): one document per file; a byte-order mark only before it
+- id: yaml-two-documents
+  what: "a scenario file of two documents (a second after ---)"
+  command: validate
+  exit: 2
+  message: ["case.yaml", "more than one yaml document", "line 12", "holds one document"]
+  scenario: |
+    name: single_friction
+    duration: 1.0
+    Ts: 0.005
+    friction:
+      - body: 3
+        stages:
+          - {t_start: 0.0, kind: stribeck, T_C: 60.0, T_B: 190.0, c_v: 0.05, f_T: 0.001, phi_c: 1.0e-4}
+    controllers:
+      - {name: adaptive, kind: adaptive}
+    ...
+    # the next run
+    ---
+    name: other
+- id: yaml-bom-inside-the-document
+  what: "a byte-order mark at the start of line 2, inside the document"
+  command: validate
+  exit: 2
+  message: ["case.yaml", "byte-order mark", "line 2", "inside the document"]
+  raw_hex: 6e616d653a2073696e676c655f6672696374696f6e0aefbbbf6475726174696f6e3a20312e300a
+- id: yaml-version-2
+  what: "a %YAML 2.0 directive (a higher major version: the spec says reject)"
+  command: validate
+  exit: 2
+  message: ["case.yaml", "line 1", "version 1.* is required"]
+  scenario: |
+    %YAML 2.0
+    ---
+    name: single_friction
+- id: yaml-two-version-directives
+  what: "two %YAML directives for one document"
+  command: validate
+  exit: 2
+  message: ["case.yaml", "duplicate yaml directive"]
+  scenario: |
+    %YAML 1.2
+    %YAML 1.2
+    ---
+    name: single_friction
+- id: yaml-comments-only
+  what: "a stream of comments and markers only (no document)"
+  command: validate
+  exit: 2
+  message: ["case.yaml", "empty", "no yaml document"]
+  scenario: |
+    # a scenario will be here
+    ---
+    ...
