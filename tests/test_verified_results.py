@@ -212,3 +212,44 @@ def test_reproduce_recomputes_a_damaged_run(tmp_path):
     meta = json.loads((folder / "run.json").read_text())
     assert meta["sha256"]["traces.h5"] == _sha(folder / "traces.h5")
     assert (folder.parent / "REPORT.md").read_bytes() == report
+
+
+def test_a_dask_scheduler_without_workers_ends_the_sweep_keeping_nothing_lost(small_sweep, tmp_path, monkeypatch):
+    """After connecting, no Dask operation waits for good: a scheduler with no worker (none
+    started, or all died) ends the sweep after DASK_NO_WORKER_TIMEOUT with a SweepError naming
+    the scheduler; the folder's finished points are kept and the lock released."""
+    pytest.importorskip("distributed")
+    import threading
+
+    from distributed import LocalCluster
+
+    import drillctl.sweep.engines as engines_mod
+    from drillctl.errors import SweepError
+    from drillctl.sweep import load_study, plan_sweep, run_sweep
+
+    monkeypatch.setattr(engines_mod, "DASK_NO_WORKER_TIMEOUT", 3.0)
+    path, out = _copy(small_sweep, tmp_path)
+    a = _points(out)[0]
+    (a / "traces.h5").write_bytes(b"")                      # one point to compute again
+    kept = (_points(out)[1] / "point.json").read_bytes()
+    cluster = LocalCluster(n_workers=0, processes=False, dashboard_address=None)
+    try:
+        plan = plan_sweep(load_study(path), out)
+        errors: list[BaseException] = []
+
+        def sweep() -> None:
+            try:
+                run_sweep(plan, engine="dask", scheduler=cluster.scheduler_address, progress=False, plots=False)
+            except BaseException as e:          # noqa: BLE001 - looked at below
+                errors.append(e)
+
+        thread = threading.Thread(target=sweep, daemon=True)
+        thread.start()
+        thread.join(60)
+        assert not thread.is_alive(), "the sweep still waits for a worker after 60 s"
+        assert len(errors) == 1 and isinstance(errors[0], SweepError), errors
+        assert f"no Dask worker at {cluster.scheduler_address} for 3 s" in str(errors[0])
+    finally:
+        cluster.close()
+    assert (_points(out)[1] / "point.json").read_bytes() == kept
+    assert not (out.parent / f".{out.name}.lock").exists()

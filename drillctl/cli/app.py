@@ -73,6 +73,7 @@ def run(scenario: Path = typer.Argument(..., metavar="SCENARIO", help="Scenario 
     try:
         from ..run.scenario import run_scenario
         from ..scenario import load_scenario
+        from ..scenario.inherit import scenario_files
         from ..scenario.overrides import ADD_CONTROLLER
 
         try:
@@ -87,7 +88,7 @@ def run(scenario: Path = typer.Argument(..., metavar="SCENARIO", help="Scenario 
         changes = [*set_, *(f"{ADD_CONTROLLER} {a}" for a in add_controller)]
         try:
             result = run_scenario(scn, out_dir, plots=plots, progress=progress, only=controller or None,
-                                  force=force, overrides=changes, inputs=[scenario])
+                                  force=force, overrides=changes, inputs=scenario_files(scenario))
         except InputError as err:
             _fail(f"{scenario}: {err}")
     except KeyboardInterrupt:

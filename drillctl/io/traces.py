@@ -321,7 +321,7 @@ def check_traces(path: str | os.PathLike[str]) -> None:
             if "scenario_yaml" not in h5.attrs:
                 raise InputError(f"{path}: not a traces.h5 written by drillctl (no scenario_yaml attribute)")
             for name, grp in h5.items():
-                missing = [k for k in (TIME, *(c for c in _CORE if c != "mode"))
+                missing = [k for k in (TIME, "x", "eps", "u", "f", "Jx", "Eu", "ctrl_ns")   # what load_traces reads
                            if isinstance(grp, h5py.Group) and k not in grp]
                 missing += [f"attribute {a}" for a in ("events", "status", "message")
                             if isinstance(grp, h5py.Group) and a not in grp.attrs]

@@ -27,7 +27,7 @@ from typing import Any
 from ..errors import ScenarioError
 from .yamlfile import read_yaml
 
-__all__ = ["read_scenario_data", "merge_scenario", "NOT_INHERITED"]
+__all__ = ["read_scenario_data", "merge_scenario", "scenario_files", "NOT_INHERITED"]
 
 #: top-level keys a variation does not take from its base
 NOT_INHERITED = ("paper",)
@@ -107,3 +107,22 @@ def read_scenario_data(path: str | Path, _chain: tuple[Path, ...] = ()) -> Any:
         what = f"a study file (kind: {base['kind']})" if isinstance(base, dict) else "not a scenario mapping"
         raise ScenarioError(f"{source}: base: {base_path} is {what}; a base must be a scenario")
     return merge_scenario(base, data)
+
+
+def scenario_files(path: str | Path) -> list[Path]:
+    """The files a scenario is read from: ``path``, its ``base:``, that one's ``base:``, ...
+    (the inputs a command's ``--out``/``--force`` must never replace). Call it on a file
+    :func:`read_scenario_data` has read: a base that cannot be read ends the list."""
+    files: list[Path] = []
+    here = Path(path)
+    while here.resolve() not in {f.resolve() for f in files}:
+        files.append(here)
+        try:
+            data = read_yaml(here)
+        except ScenarioError:
+            break
+        ref = data.get("base") if isinstance(data, dict) and data.get("kind") not in _STUDY_KINDS else None
+        if not isinstance(ref, str) or not ref.strip():
+            break
+        here = Path(os.path.normpath(here.parent / ref))
+    return files

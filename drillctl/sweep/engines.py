@@ -213,6 +213,14 @@ def compute_on_worker(task: PointTask):
 
 #: [s] the most a connection to a Dask scheduler may take, handshake included
 DASK_CONNECT_TIMEOUT = 30.0
+#: [s] after connecting: the most fetching a finished point's outcome, or closing the
+#: connection, may take
+DASK_OP_TIMEOUT = 60.0
+#: [s] how long points may wait with no Dask worker to compute them (the workers died, or none
+#: was started) before the sweep gives up; the finished points are kept
+DASK_NO_WORKER_TIMEOUT = 120.0
+#: [s] how often the sweep looks at the scheduler while it waits for the next point
+_DASK_POLL = 2.0
 
 
 def _connect(client_cls, scheduler: str):
@@ -250,7 +258,7 @@ class DaskEngine:
             from distributed import Client, LocalCluster
         except ImportError:  # pragma: no cover - depends on the install
             raise SweepError("--engine dask needs dask.distributed: pip install 'drillctl[dask]'") from None
-        self.cluster = None
+        self.cluster, self.scheduler = None, scheduler
         if scheduler is None:
             self.cluster = LocalCluster(n_workers=jobs, threads_per_worker=1, processes=True,
                                         dashboard_address=None)
@@ -266,16 +274,14 @@ class DaskEngine:
     def run(self, tasks: list[PointTask], out_dir: str, on_done: OnDone) -> None:
         """The workers compute (they need no disk shared with this process) and return the
         outcomes; this process writes each point as it arrives."""
-        from distributed import as_completed
-
         futures = []
         try:
             futures = self.client.map(compute_on_worker, tasks, pure=False)
             by_key = {f.key: t for f, t in zip(futures, tasks)}
-            for fut in as_completed(futures):
+            for fut in self._completed(futures):
                 task = by_key[fut.key]
                 try:
-                    rec = write_point(out_dir, task, fut.result())
+                    rec = write_point(out_dir, task, fut.result(timeout=DASK_OP_TIMEOUT))
                 except ImportError as err:      # the worker could not even load drillctl's function
                     interrupts.check()
                     on_done(task, None, SweepError(
@@ -292,10 +298,49 @@ class DaskEngine:
             self.client.cancel(futures)
             raise
 
+    def _completed(self, futures: list):
+        """The futures as they finish, like ``distributed.as_completed``, but never waiting for
+        good: SweepError when the connection to the scheduler is lost, or when no worker has
+        been there for :data:`DASK_NO_WORKER_TIMEOUT` seconds."""
+        import time
+
+        from distributed import wait
+
+        pending, since = set(futures), None
+        while pending:
+            try:
+                done, pending = wait(pending, timeout=_DASK_POLL, return_when="FIRST_COMPLETED")
+            except TimeoutError:
+                done = set()
+            yield from done
+            if done or not pending:
+                since = None
+                continue
+            interrupts.check()
+            if self.client.status != "running":
+                raise SweepError(f"lost the connection to the Dask scheduler {self.address} "
+                                 f"({self.client.status}); the finished points are kept, rerun to resume")
+            if self.client.scheduler_info().get("workers"):
+                since = None
+            elif since is None:
+                since = time.monotonic()
+            elif time.monotonic() - since > DASK_NO_WORKER_TIMEOUT:
+                raise SweepError(f"no Dask worker at {self.address} for {DASK_NO_WORKER_TIMEOUT:g} s, "
+                                 f"{len(pending)} points waiting; start workers (dask worker "
+                                 f"{self.address}) and rerun: the finished points are kept")
+
+    @property
+    def address(self) -> str:
+        return self.scheduler or "the LocalCluster"
+
     def close(self) -> None:
-        self.client.close()
+        """Close the connection (and the LocalCluster), each within :data:`DASK_OP_TIMEOUT`."""
+        try:
+            self.client.close(timeout=DASK_OP_TIMEOUT)
+        except Exception:               # noqa: BLE001 - closing: nothing more to do with it
+            pass
         if self.cluster is not None:
-            self.cluster.close()
+            self.cluster.close(timeout=DASK_OP_TIMEOUT)
 
 
 def run_engine(engine: str | DaskEngine, tasks: list[PointTask], out_dir: str, jobs: int,
