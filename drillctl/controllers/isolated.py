@@ -332,6 +332,7 @@ class _Child:
                 raise ControllerProcessError(f"{self.label}: its process did not start within {START_TIMEOUT:g} s")
             self._reply("while starting", [])
         except BaseException:
+            self.kill()
             self.close()
             raise
 
@@ -361,6 +362,7 @@ class _Child:
                                              "its process was killed")
             reply = self._reply(phase, layout or [])
         except BaseException:                # Ctrl-C included: nothing of it is left running
+            self.kill()
             self.close()
             raise
         if reply[0] == "raised":
