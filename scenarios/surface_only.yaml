@@ -27,7 +27,7 @@ noise: {variance: 0.0, distribution: uniform, seed: 0}
 cost: {R: 1.0e-4}      # Q = diag(I_8, 0) by default (46)
 integrator: {kind: hybrid_exponential, substeps: 5}
 sensors:
-  measured: [phi0, dphi0, current]
+  measured: surface         # phi0, dphi0, current: the top drive's angle and speed, the motor current
   disturbance: estimated   # T_dist = I_3 a / l - T_B (25)
   radius: 0.1              # l of (24) [m]: the accelerometer 10 cm off the bit's axis
   seed: 1                  # the sensors' own noise stream
@@ -38,9 +38,9 @@ sensors:
     dphi0: {variance: 1.0e-4, cutoff: 100.0}           # [(rad/s)^2], [Hz]
     # a current sensor: 0.03 A rms on a 12-bit converter over +-20 A
     current: {variance: 9.0e-4, resolution: 0.01}      # [A^2], [A]
-    # downhole: 0.05 m/s^2 rms and 0.5 N m rms, 10 samples (50 ms) of telemetry latency,
-    # of the order of a wired drill pipe's (mud-pulse telemetry, seconds, is far slower: the
-    # delay study, scenarios/sweeps/sensing_delay.yaml, shows what a longer latency costs)
+    # downhole: 0.05 m/s^2 rms and 0.5 N m rms, 10 samples (50 ms) of telemetry latency: a
+    # fast downhole link (mud-pulse telemetry takes seconds); scenarios/sweeps/sensing_delay.yaml
+    # and sensing_surface.yaml show what each latency costs
     accelerometer: {variance: 2.5e-3, delay: 10}        # [(m/s^2)^2], [samples]
     strain_gauge: {variance: 0.25, delay: 10}           # [(N m)^2], [samples]
 controllers:

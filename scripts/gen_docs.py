@@ -453,10 +453,11 @@ def scenarios_md() -> str:
            f"- `description` is at most {MAX_DESCRIPTION} characters; `noise.seed` at most {MAX_SEED}.\n"
            "- A negative friction torque or T_B < T_C is valid but reported as a warning.\n"
            "- `sensors`: each `measured` signal exists on the chain and is listed once; `models` names "
-           "a measured signal, or `accelerometer` / `strain_gauge` with `disturbance: estimated`; a "
-           "sensor's `delay` and `every` are shorter than the run; `disturbance: estimated` needs "
-           "every friction away from body 0 (which also carries the motor torque); and when not every "
-           "state is measured (or `filter: kalman`), the state must be observable from the measured "
+           "a signal of the chain (one that is not measured is a warning: its sensor is not used), or "
+           "`accelerometer` / `strain_gauge` with `disturbance: estimated`; a sensor's `delay` and "
+           "`every` are shorter than the run; `disturbance: estimated` needs every friction away from "
+           "body 0 (which also carries the motor torque); and when not every state is measured (or "
+           "`filter: kalman`), the state must be observable from the measured "
            "set: the error names the states that cannot be seen.\n",
            "## Scenario file\n"]
     out += scenario_schema().tables("###")
@@ -665,8 +666,11 @@ def studies_blocks(readme: str) -> dict[str, str]:
     paper = _rows(_block(readme, "paper-table"))
     sweep = _rows(_block(readme, "sweep-table"))
     blocks = {}
-    for study in ("4.1", "4.2", "4.3", "4.4", "4.5", "4.6", "4.7"):
+    for study in ("4.1", "4.2", "4.3", "4.4", "4.5", "4.6", "4.7", "beyond"):
         rows = [r for r in paper if r[0] == study] + [r for r in sweep if r[0].split(" ")[0] == study]
+        if not rows and study == "beyond":
+            blocks["study-beyond"] = "No measured numbers in README.md yet: `make sweeps` writes them.\n"
+            continue
         if not rows:
             blocks[f"study-{study}"] = ("No measured numbers in README.md yet: `make paper` (Sections "
                                         "4.1-4.4) and `make sweeps` (4.2, 4.5, 4.6, 4.7) write them.\n")

@@ -55,7 +55,11 @@ def test_the_table_has_every_figure_and_every_row_of_spec_section_7():
     want = {str(n) for n in range(3, 18)} | {"18a", "18b", "19a", "19b", "21"}
     assert figs == want
     sections = {c.id.split()[0] for c in TABLE.claims}
-    assert sections == {"3", "4.1", "4.2", "4.3", "4.4", "4.5", "4.6", "4.7"}
+    assert sections == {"3", "4.1", "4.2", "4.3", "4.4", "4.5", "4.6", "4.7", "beyond"}
+    # the rows beyond the paper (issue #25) state no paper number: there is none to compare with
+    beyond = [c for c in TABLE.claims if c.id.startswith("beyond")]
+    assert beyond and all(not c.paper_values and TABLE.studies[c.studies[0]].section == "beyond the paper"
+                          for c in beyond)
     for f in TABLE.figures:
         assert f.caption and f.caption[0].isupper()
 

@@ -230,10 +230,6 @@ def test_sensor_noise_is_independent_of_the_friction_noise():
     assert 0.07 < err.std() < 0.13
 
 
-@pytest.mark.xfail(strict=True, reason="Readout.reset seeds the sensors with default_rng(sensors.seed), the "
-                   "friction noise with default_rng(noise.seed): with equal seeds (both default to 0) the sensors' "
-                   "noise is the friction noise's own stream (the sensor draw of sample k is the friction draw of "
-                   "sample 2k), not an independent one")
 def test_equal_seeds_do_not_make_the_sensor_noise_a_copy_of_the_friction_noise():
     """Independent continuous draws never coincide; with noise.seed = sensors.seed = 7 every
     normalised uniform sensor draw is one of the friction noise's draws."""
@@ -435,12 +431,13 @@ def test_a_delay_just_shorter_than_the_run_is_accepted():
 
 
 def test_a_model_for_an_unmeasured_signal_is_named():
-    """A model of a state signal that is not measured: refused (exit 2) as the committed check
-    does, or — the working tree's later reading — accepted with a warning that it is not used;
-    either way the key path is named."""
+    """A model of a state signal that is not measured is valid (a sweep may switch the measured
+    set, as sensing_surface.yaml does) but reported as a warning naming its key path; a model of
+    a signal the chain does not have is refused."""
     res = validate("surface_only.yaml", "sensors.measured=[phi0, dphi0, current]", "sensors.models.dphi3.variance=1.0")
-    assert "sensors.models.dphi3" in res.output, res.output
-    assert res.exit_code == 2 or (res.exit_code == 0 and "not used" in res.output), res.output
+    assert res.exit_code == 0 and "sensors.models.dphi3" in res.output and "not used" in res.output, res.output
+    res = validate("surface_only.yaml", "sensors.models.dphi7.variance=1.0")
+    assert res.exit_code == 2 and "sensors.models.dphi7" in res.output, res.output
 
 
 # --- 6. without sensors: nothing changes --------------------------------------------------------------

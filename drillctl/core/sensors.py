@@ -330,8 +330,10 @@ class Readout:
         self.p, self.m = len(self.index), m
 
     def reset(self) -> None:
-        """Start again; the sensors' noise restarts from their seed."""
-        self.bank.reset(np.random.default_rng(self.sensors.seed))
+        """Start again; the sensors' noise restarts from their seed. Their stream is
+        ``SeedSequence(seed, spawn_key=(1,))``, never the friction noise's (``default_rng(seed)``),
+        even when the two seeds are equal."""
+        self.bank.reset(np.random.default_rng(np.random.SeedSequence(self.sensors.seed, spawn_key=(1,))))
 
     def read(self, k: int, x_sim: np.ndarray, x: np.ndarray, x_d: np.ndarray, f_direct: np.ndarray,
              w: np.ndarray, friction_d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -42,8 +42,8 @@ from .atomic import atomic_path
 __all__ = ["write_traces", "read_traces", "read_attrs", "load_traces", "check_traces", "state_labels", "state_units",
            "group_layout", "scale_attrs", "GROUP_ATTRS", "STATE_LABEL", "STATE_LABEL_DESCRIPTION"]
 
-TIME, STATE, FRICTION, AR_LAG = "time", "state", "friction", "ar_lag"
-SCALES = (TIME, STATE, FRICTION, AR_LAG)
+TIME, STATE, FRICTION, AR_LAG, OUTPUT = "time", "state", "friction", "ar_lag", "output"
+SCALES = (TIME, STATE, FRICTION, AR_LAG, OUTPUT)
 GROUP_ATTRS = ("controller", "status", "message", "events")
 #: the coordinate that names each state entry, and its description
 STATE_LABEL = "state_label"
@@ -70,6 +70,8 @@ _CORE: dict[str, _Meta] = {
     "ctrl_ns": _Meta((TIME,), "ns", "wall time of the controller call at t_k"),
     "mode": _Meta((TIME, FRICTION), "1", "friction mode of each friction body at t_k: 0 sticking "
                   "(|w| < phi_c), +1 slipping forwards, -1 slipping backwards"),
+    "y": _Meta((TIME, OUTPUT), _STATE_UNITS, "with sensors: the measured outputs y = C eps + w the controller "
+               "was given at t_k, in state units, one per signal of the scenario's sensors.measured"),
 }
 #: the Trace attribute behind each core dataset whose name differs
 _ATTR = {"mode": "modes"}
@@ -89,6 +91,7 @@ _SCALE_META: dict[str, tuple[str, str]] = {
     STATE: ("1", "name of each entry of the state vector x = [phi_0.., dphi_0.., T_D]"),
     FRICTION: ("1", "index of the body each friction torque acts on (0 = motor side)"),
     AR_LAG: ("1", "lag j of the AR weight theta_j"),
+    OUTPUT: ("1", "index of each measured signal, in the order of the scenario's sensors.measured (state order)"),
 }
 
 
@@ -297,7 +300,8 @@ def load_traces(path: str | os.PathLike[str]) -> dict[str, Trace]:
             a = {k: _decode(v) for k, v in grp.attrs.items()}
             out[name] = Trace(t=d[TIME], x=d["x"], eps=d["eps"], u=d["u"], f=d["f"], Jx=d["Jx"],
                               Eu=d["Eu"], ctrl_ns=d["ctrl_ns"], info=info, events=int(a["events"]),
-                              status=str(a["status"]), message=str(a["message"]), modes=d.get("mode"))
+                              status=str(a["status"]), message=str(a["message"]), modes=d.get("mode"),
+                              y=d.get("y"))
     return out
 
 

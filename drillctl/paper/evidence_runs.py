@@ -70,12 +70,14 @@ def run_4_4(res: dict[str, RunData], params: dict) -> dict[str, float]:
 
 
 def _sweep_evidence() -> dict[str, Callable]:
+    from . import evidence_sensing as b
     from . import evidence_spectrum_refined as m
     from . import evidence_sweeps as s
 
     return {"noise_sweep": s.noise_sweep, "window_sweep": s.window_sweep, "ts_sweep": s.ts_sweep,
             "horizon_sweep": s.horizon_sweep, "ar_orders": s.ar_orders, "spectrum": m.spectrum,
-            "elements": m.elements}
+            "elements": m.elements, "sensing_noise": b.sensing_noise, "sensing_delay": b.sensing_delay,
+            "sensing_surface": b.sensing_surface}
 
 
 #: evidence name (``evidence:`` of a claim) -> function; a claim whose evidence is not here is

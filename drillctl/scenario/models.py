@@ -192,6 +192,8 @@ class NoiseSpecModel(StrictModel):
 
 
 _SENSOR = SensorModel()
+#: named measured sets: every state, or what a rig has at the surface
+MEASURED_SETS = ("full", "surface")
 _SENSORS = {f.name: f.default for f in dataclasses.fields(Sensors) if f.default is not dataclasses.MISSING}
 
 
@@ -203,7 +205,8 @@ class SensorModelSpec(StrictModel):
                                   "[Hz]; .inf: none")
     bias: float = Field(_SENSOR.bias, allow_inf_nan=False, description="added to every reading [unit]")
     variance: NonNegFloat = Field(_SENSOR.variance, description="of the additive noise [unit^2]")
-    distribution: Literal[SENSOR_NOISES] = _SENSOR.distribution
+    distribution: Literal[SENSOR_NOISES] = Field(_SENSOR.distribution, description="of the noise: uniform on "
+                                                 "+-sqrt(3 variance), or gaussian")
     resolution: NonNegFloat = Field(_SENSOR.resolution, description="quantisation step [unit]; 0: none")
     every: Annotated[int, Field(ge=1)] = Field(_SENSOR.every, description="a new reading every this many "
                                                "samples, held between")
@@ -219,8 +222,10 @@ class SensorsSpec(StrictModel):
     measured, each signal's sensor, and how the disturbance is read. Without this section
     the controllers read the whole state and the disturbance off the plant."""
 
-    measured: list[str] | None = Field(None, description="state signals measured: the angles phi<i>, "
-                                       "the speeds dphi<i>, the motor current; default all of them")
+    measured: list[str] | Literal[MEASURED_SETS] | None = Field(
+        None, description="state signals measured: the angles phi<i>, the speeds dphi<i>, the motor current; "
+        "or full (all of them, the default) or surface (phi0, dphi0, current: the top drive's angle and speed "
+        "and the motor current)")
     disturbance: Literal[DISTURBANCE_READINGS] = Field(
         _SENSORS["disturbance"], description="direct: read off the plant; estimated: T_dist = I_b a/l - T_B (25) "
         "from an accelerometer and a strain gauge on each friction body")
@@ -239,10 +244,19 @@ class SensorsSpec(StrictModel):
                                           "dphi<i> in rad/s, current in A), accelerometer (m/s^2), strain_gauge "
                                           "(N m); default perfect")
 
+    def signals(self, n_bodies: int) -> list[str]:
+        """The measured signals as listed (a named set spelled out)."""
+        names = signal_names(n_bodies)
+        if self.measured is None or self.measured == "full":
+            return names
+        if self.measured == "surface":
+            return ["phi0", "dphi0", "current"]
+        return list(self.measured)
+
     def check(self, n_bodies: int, n_samples: int, friction_bodies: list[int]) -> None:
         """Raise ValueError (with the key path below ``sensors``) for settings the chain refuses."""
         names = signal_names(n_bodies)
-        measured = names if self.measured is None else self.measured
+        measured = self.signals(n_bodies)
         for j, s in enumerate(measured):
             if s not in names:
                 raise ValueError(f"measured.{j}: no signal {s!r} on {n_bodies} bodies{did_you_mean(s, names)} "
@@ -255,10 +269,10 @@ class SensorsSpec(StrictModel):
             if s in PAIR_SIGNALS:
                 if self.disturbance != "estimated":
                     raise ValueError(f"models.{s}: the {s} is read only with disturbance: estimated")
-            elif s not in measured:
-                known = [*measured, *PAIR_SIGNALS]
-                raise ValueError(f"models.{s}: not a measured signal{did_you_mean(s, known)} "
-                                 f"(measured: {', '.join(measured)})")
+            elif s not in names:
+                known = [*names, *PAIR_SIGNALS]
+                raise ValueError(f"models.{s}: no signal {s!r} on {n_bodies} bodies{did_you_mean(s, known)} "
+                                 f"(signals: {', '.join(known)})")
             for key in ("delay", "every"):
                 if getattr(model, key) >= n_samples:
                     raise ValueError(f"models.{s}.{key}: {getattr(model, key)} samples is not shorter than "
@@ -269,7 +283,7 @@ class SensorsSpec(StrictModel):
 
     def build(self, n_bodies: int) -> Sensors:
         names = signal_names(n_bodies)
-        measured = names if self.measured is None else sorted(self.measured, key=names.index)
+        measured = sorted(self.signals(n_bodies), key=names.index)
         return Sensors(measured=tuple(measured), models={k: v.build() for k, v in self.models.items()},
                        disturbance=self.disturbance, radius=self.radius, seed=self.seed, filter=self.filter,
                        disturbance_variance=self.disturbance_variance, state_variance=self.state_variance)
@@ -459,6 +473,12 @@ class Scenario(StrictModel):
                 elif st.T_B < st.T_C:
                     out.append(f"{where}: T_B = {st.T_B:g} < T_C = {st.T_C:g} N m: the static torque is "
                                "below the Coulomb torque (no Stribeck drop)")
+        if self.sensors is not None:
+            measured = self.sensors.signals(len(self.plant.inertias))
+            for sig in self.sensors.models:
+                if sig not in measured and sig not in PAIR_SIGNALS:
+                    out.append(f"sensors.models.{sig}: {sig} is not measured (sensors.measured): its sensor "
+                               "is not used")
         for i, c in enumerate(self.controllers):
             if hasattr(c, "horizon") and c.horizon < self.Ts:
                 out.append(f"controllers.{i}.horizon = {c.horizon:g} s is shorter than Ts = {self.Ts:g} s: "

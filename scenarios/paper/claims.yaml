@@ -56,6 +56,19 @@ studies:
     section: "4.7"
     file: scenarios/sweeps/fig21_elements.yaml
     quick: {elements: [1, 3, 11, 15]}
+  # beyond the paper: what a rig can measure (issue #25; docs/studies.md, "Sensing")
+  sensing_noise:
+    section: "beyond the paper"
+    file: scenarios/sweeps/sensing_noise.yaml
+    quick: {s: [0, 2, 10], rep: [0, 1]}
+  sensing_delay:
+    section: "beyond the paper"
+    file: scenarios/sweeps/sensing_delay.yaml
+    quick: {d: [0, 5, 20], rep: [0]}
+  sensing_surface:
+    section: "beyond the paper"
+    file: scenarios/sweeps/sensing_surface.yaml
+    quick: {d: [0, 10], rep: [0]}
 
 figures:
   - fig: "3"
@@ -406,6 +419,32 @@ claims:
     paper: "more elements do not change Jx significantly"
     measured: "m_max = {m_max:.0f}: {flat_0:.2%} / {flat_1:.2%} / {flat_2:.2%} / {flat_3:.2%}"
     holds: {yes: "k_flat == n_var", partly: "k_flat > 0"}
+  # ---- beyond the paper: sensing (issue #25) -------------------------------------------------
+  # Not the paper's claims: the question it leaves open, whether its advantage survives real
+  # sensors. "yes" is the expectation a reader would bring (the advantage survives modest
+  # imperfection); the measured numbers say where it breaks.
+  - id: "beyond sensor noise"
+    studies: [sensing_noise]
+    evidence: sensing_noise
+    quantity: "noise s [N m rms] on each (25) sensor from which the adaptive LQR's mean Jx(8 s) exceeds the plain LQR's / the LQG's (yes: both above 1 N m)"
+    paper: "— (every state and T_dist measured exactly)"
+    measured: "{x_lqr:g} / {x_lqg:g} N m (adaptive {lo:.4g} at s = 0, {hi:.4g} at {x_max:g} N m; LQR {lqr:.4g}, LQG {lqg:.4g})"
+    holds: {yes: "x_lqr > 1 and x_lqg > 1"}
+  - id: "beyond disturbance delay"
+    studies: [sensing_delay]
+    evidence: sensing_delay
+    quantity: "delay [ms] of the (25) disturbance from which the adaptive LQR's mean Jx(8 s) exceeds the plain LQR's / the LQG's (yes: both above 10 ms, two samples)"
+    paper: "— (T_dist measured at the sample)"
+    measured: "{x_lqr:g} / {x_lqg:g} ms (adaptive {lo:.4g} at 0 ms, {hi:.4g} at {x_max:g} ms)"
+    holds: {yes: "x_lqr > 10 and x_lqg > 10"}
+  - id: "beyond surface-only"
+    studies: [sensing_surface]
+    evidence: sensing_surface
+    params: {delay_ms: 50}
+    quantity: "Jx(8 s) surface-only / full measurement at 50 ms telemetry: adaptive, LQG, LQR (yes: the adaptive LQR best with surface-only sensing)"
+    paper: "— (every state measured)"
+    measured: "{a_s:.4g} / {a_f:.4g}, {g_s:.4g} / {g_f:.4g}, {r_s:.4g} / {r_f:.4g}"
+    holds: {yes: "a_s < g_s and a_s < r_s and bad == 0"}
   # ---- Section 3 ---------------------------------------------------------------------------
   - id: "3 control call"
     studies: []
