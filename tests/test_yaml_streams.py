@@ -38,6 +38,8 @@ ALLOWED = {
     "bom-per-document-prefix": BOM + "# a\n" + BOM + "# b\n" + BODY,   # l-document-prefix*
     "bom-after-the-end-marker": BODY + "...\n" + BOM + "# trailing comment\n",
     "crlf-line-breaks": BODY.replace("\n", "\r\n"),
+    "end-marker-before-the-document": "...\n" + BODY,         # [211]: l-document-suffix+ first
+    "prefixes-and-end-markers-before": BOM + "# a\n...\n" + BOM + "...\n# b\n" + BODY,
 }
 ENCODINGS = {   # §5.2: UTF-8, UTF-16 and UTF-32, by byte-order mark or by the NULs of the first character
     "utf-8-bom": b"\xef\xbb\xbf" + BODY.encode(),
@@ -78,8 +80,10 @@ def test_every_single_document_stream_the_spec_allows_is_read_as_the_document(da
     ("%YAML 2.0\n---\n" + BODY, "version 1.* is required"),
     ("%YAML 1.2\n%YAML 1.2\n---\n" + BODY, "duplicate YAML directive"),
     ("%YAML 1.2\n" + BODY, "line 2"),                         # a directive needs the --- marker
+    ("%YAML 1.2\n...\n" + BODY, "line 2"),                    # ... a directive ends no document
 ], ids=["second-after-start", "second-after-end", "empty-second", "second-with-directive", "bom-inside",
-        "bom-in-a-value", "bom-after-a-directive", "yaml-2.0", "two-yaml-directives", "directive-without-marker"])
+        "bom-in-a-value", "bom-after-a-directive", "yaml-2.0", "two-yaml-directives", "directive-without-marker",
+        "directive-then-end-marker"])
 def test_what_the_spec_refuses_is_refused_naming_the_file(text, needle, tmp_path):
     path = tmp_path / "s.yaml"
     path.write_text(text)

@@ -205,19 +205,26 @@ _DOCUMENT_END = re.compile(r"^\.\.\.(?:[ \t]|$)")
 
 
 def _document_prefixes(text: str, source: str) -> str:
-    """``text`` without the byte-order marks YAML 1.2 allows ([202] l-document-prefix ::=
-    c-byte-order-mark? l-comment*: at the start of the stream, or after a document end marker,
-    on the lines before the next document's content); ScenarioError naming the line of one
-    anywhere else (inside a document, where [27] nb-char excludes it)."""
-    if "\ufeff" not in text:
+    """``text`` as PyYAML reads the stream YAML 1.2 allows ([211] l-yaml-stream): without the
+    byte-order marks of document prefixes ([202] l-document-prefix ::= c-byte-order-mark?
+    l-comment*: at the start of the stream, or after a document end marker, on the lines before
+    the next document's content), and with the document end markers that precede every document
+    (``...`` then a document: an l-document-suffix with no document before it) blanked, lines
+    kept. ScenarioError naming the line of a byte-order mark anywhere else (inside a document,
+    where [27] nb-char excludes it)."""
+    if "\ufeff" not in text and "..." not in text:
         return text
     lines = text.split("\n")
-    prefix = True
+    prefix, started = True, False
     for i, line in enumerate(lines):
         if prefix:
             line = lines[i] = line.lstrip("\ufeff")
             content = line.strip(" \t\r")
+            if not started and _DOCUMENT_END.match(line):
+                line = lines[i] = ""                  # no document before it: it ends none
+                continue
             prefix = not content or content.startswith("#")
+            started = started or not prefix
         if "\ufeff" in line:
             raise ScenarioError(f"{source}: a byte-order mark (U+FEFF) on line {i + 1}, inside the document; "
                                 "YAML allows one only before a document (at the start of the file)")
