@@ -124,6 +124,11 @@ def test_the_report_refuses_an_edited_sweep_point_naming_the_file(small_sweep, t
     study = load_study(path)
     why, data = vouch_sweep(out, study)
     assert why == "" and len(data) == 4
+    top = pd.read_csv(out / "summary.csv")                       # the sweep's own table: never read back
+    top.loc[0, "Jx"] = 1e9
+    top.to_csv(out / "summary.csv", index=False)
+    why, again = vouch_sweep(out, study)
+    assert why == "" and again["Jx"].tolist() == data["Jx"].tolist() and 1e9 not in again["Jx"].tolist()
     d = _points(out)[1]
     rows = pd.read_csv(d / "summary.csv")
     rows.loc[0, "Jx"] = 1e9
