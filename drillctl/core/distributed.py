@@ -1,0 +1,460 @@
+"""A field-scale drill string: the distributed torsional model (issue #27, first part).
+
+The torsional wave equation of a string of sections (drill pipe, collars), after Aarsnes &
+Shor, "Torsional vibrations with bit off bottom: modeling, characterization and field data
+validation", J. Petroleum Sci. Eng. 163 (2018) 712–721 (their eqs. for the pipe and the side
+friction; the scheme, the cell count and the time step here are ours):
+
+    ∂τ/∂t + G J ∂ω/∂x = 0,      ρ J ∂ω/∂t + ∂τ/∂x = −c ω − F(x, ω)
+
+with τ the torque, ω the angular velocity, G, ρ, J the shear modulus, density and polar moment of
+each section, c a distributed viscous damping [N m s/rad per m] and F the Coulomb side friction
+of the inclined hole: a torque per metre of threshold F_s(x) = μ g sin θ(x) ρ A r_o (the weight
+of the pipe pressed on the wall times the friction coefficient μ times the outer radius; A&S,
+no buoyancy). Their Coulomb inclusion: while |ω| < ω_s the friction holds the string up to F_s
+(it cancels the net torque up to that threshold); at |ω| ≥ ω_s it is kinetic, r F_s sign(ω), r the
+ratio of dynamic to static friction.
+
+**Discretisation (ours).** Each section is split into cells of length Δx (cells in proportion to
+the section's length); cell e is an element of stiffness G J / Δx between two nodes, its inertia
+ρ J Δx shared half and half by them (a lumped chain of N + 1 nodes: node 0 the top drive, node N
+the bit). The side friction and the damping of each cell go half and half to its nodes. The top
+drive's inertia sits on node 0, the bit's (if given) on node N. Time stepping is symplectic Euler
+(velocities from the torques at the current angles, then angles from the new velocities), stable
+for dt ω_max < 2 with ω_max the chain's highest natural frequency, which a uniform chain puts at
+2c/Δx: the condition is the CFL condition dt < Δx / c of the wave equation. The chain converges
+to the wave equation as Δx → 0 (second order in Δx for its natural frequencies).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+__all__ = ["Section", "Inclination", "SideFriction", "DistributedString", "Drive", "OperatingPoint", "WaveIntegrator",
+           "frequency_equation_roots",
+           "G_ACCEL"]
+
+#: acceleration of gravity [m/s²]
+G_ACCEL = 9.81
+
+
+@dataclass(frozen=True)
+class Section:
+    """A length of uniform tube.
+
+    Attributes
+    ----------
+    length : [m]; od, id : outer and inner diameters [m]; G : shear modulus [Pa];
+    rho : density [kg/m³].
+
+    Examples
+    --------
+    >>> s = Section(length=1000.0, od=0.1397, id=0.1186, G=77e9, rho=7850.0)
+    >>> round(s.J * 1e6, 3), round(s.c, 1)                 # polar moment [10⁻⁶ m⁴], wave speed [m/s]
+    (17.969, 3131.9)
+    """
+
+    length: float
+    od: float
+    id: float
+    G: float
+    rho: float
+
+    def __post_init__(self) -> None:
+        if not self.length > 0:
+            raise ValueError(f"length must be > 0 m, got {self.length}")
+        if not 0 <= self.id < self.od:
+            raise ValueError(f"need 0 <= id < od, got id = {self.id}, od = {self.od}")
+        if not (self.G > 0 and self.rho > 0):
+            raise ValueError("G and rho must be > 0")
+
+    @property
+    def J(self) -> float:
+        """Polar moment of area π (od⁴ − id⁴) / 32 [m⁴]."""
+        return math.pi * (self.od ** 4 - self.id ** 4) / 32.0
+
+    @property
+    def area(self) -> float:
+        """Cross-section π (od² − id²) / 4 [m²]."""
+        return math.pi * (self.od ** 2 - self.id ** 2) / 4.0
+
+    @property
+    def c(self) -> float:
+        """Torsional wave speed √(G/ρ) [m/s]."""
+        return math.sqrt(self.G / self.rho)
+
+    @property
+    def impedance(self) -> float:
+        """Characteristic impedance ζ = J √(G ρ) [N m s/rad]."""
+        return self.J * math.sqrt(self.G * self.rho)
+
+
+@dataclass(frozen=True)
+class Inclination:
+    """The hole's inclination θ against measured depth, linear between the points.
+
+    Attributes
+    ----------
+    md : measured depths [m], strictly increasing from 0.
+    degrees : inclination at each depth [°], 0 vertical.
+    """
+
+    md: tuple[float, ...] = (0.0,)
+    degrees: tuple[float, ...] = (0.0,)
+
+    def __post_init__(self) -> None:
+        if len(self.md) != len(self.degrees) or not self.md:
+            raise ValueError("md and degrees need the same number (>= 1) of points")
+        if self.md[0] != 0.0:
+            raise ValueError("the profile starts at md = 0")
+        if any(b <= a for a, b in zip(self.md, self.md[1:])):
+            raise ValueError("md must increase strictly (the profile is out of order)")
+        if any(not 0.0 <= d <= 180.0 for d in self.degrees):
+            raise ValueError("inclinations lie in 0..180 degrees")
+
+    def at(self, x: np.ndarray) -> np.ndarray:
+        """θ [rad] at depths ``x`` [m] (held beyond the last point)."""
+        return np.deg2rad(np.interp(x, self.md, self.degrees))
+
+
+@dataclass(frozen=True)
+class SideFriction:
+    """The Coulomb side friction of Aarsnes & Shor: threshold μ g sin θ ρ A r_o per metre.
+
+    Attributes
+    ----------
+    mu : static friction coefficient μ.
+    ratio : dynamic / static friction r.
+    omega_s : speed [rad/s] below which the friction holds (static), above which it is kinetic.
+    inclination : the hole's profile.
+    """
+
+    mu: float = 0.0
+    ratio: float = 1.0
+    omega_s: float = 0.1
+    inclination: Inclination = field(default_factory=Inclination)
+
+    def __post_init__(self) -> None:
+        if not (self.mu >= 0 and 0 <= self.ratio <= 1 and self.omega_s > 0):
+            raise ValueError("need mu >= 0, 0 <= ratio <= 1, omega_s > 0")
+
+
+@dataclass(frozen=True)
+class DistributedString:
+    """Sections from the top drive down to the bit, discretised into ``cells`` cells.
+
+    Attributes
+    ----------
+    sections : from the top down.
+    top_inertia : the top drive's inertia [kg m²] (on node 0).
+    cells : number of cells N (N + 1 nodes).
+    damping : distributed viscous damping c [N m s/rad per m of string].
+    side : the side friction.
+    bit_inertia : a lumped inertia at the bit [kg m²] (on node N).
+
+    Examples
+    --------
+    A 1000 m pipe in 100 cells has 101 nodes; the wave takes L / c to travel it:
+
+    >>> pipe = Section(1000.0, 0.1397, 0.1186, 77e9, 7850.0)
+    >>> s = DistributedString((pipe,), top_inertia=500.0, cells=100)
+    >>> s.n_nodes, round(s.travel_time, 4)
+    (101, 0.3193)
+    """
+
+    sections: tuple[Section, ...]
+    top_inertia: float
+    cells: int = 200
+    damping: float = 0.0
+    side: SideFriction = field(default_factory=SideFriction)
+    bit_inertia: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not self.sections:
+            raise ValueError("at least one section")
+        if self.cells < len(self.sections):
+            raise ValueError(f"cells = {self.cells}: at least one per section ({len(self.sections)})")
+        if not (self.top_inertia > 0 and self.bit_inertia >= 0 and self.damping >= 0):
+            raise ValueError("need top_inertia > 0, bit_inertia >= 0, damping >= 0")
+
+    # ---- geometry -------------------------------------------------------------------------
+    @property
+    def length(self) -> float:
+        """Measured depth of the bit [m]."""
+        return sum(s.length for s in self.sections)
+
+    @property
+    def n_nodes(self) -> int:
+        return self.cells + 1
+
+    @property
+    def travel_time(self) -> float:
+        """Σ L_i / c_i: the time a torsional wave takes from the top drive to the bit [s]."""
+        return sum(s.length / s.c for s in self.sections)
+
+    def cells_per_section(self) -> list[int]:
+        """Cells of each section, in proportion to its length (largest remainders), >= 1 each."""
+        L = np.array([s.length for s in self.sections])
+        want = self.cells * L / L.sum()
+        n = np.maximum(np.floor(want).astype(int), 1)
+        while n.sum() < self.cells:
+            n[np.argmax(want - n)] += 1
+        while n.sum() > self.cells:
+            n[np.argmax(np.where(n > 1, n - want, -np.inf))] -= 1
+        return n.tolist()
+
+    def elements(self) -> tuple[np.ndarray, np.ndarray, list[Section]]:
+        """(Δx of each cell [m], depth of each node [m], the section of each cell)."""
+        dx, secs = [], []
+        for s, n in zip(self.sections, self.cells_per_section()):
+            dx += [s.length / n] * n
+            secs += [s] * n
+        dx = np.array(dx)
+        return dx, np.concatenate([[0.0], np.cumsum(dx)]), secs
+
+    def chain(self) -> dict[str, np.ndarray]:
+        """The lumped chain of the discretisation: node ``inertia`` [kg m²], element ``stiffness``
+        [N m/rad], node ``damping`` to the ground [N m s/rad], node side-friction ``threshold``
+        [N m], node ``depth`` [m]."""
+        dx, depth, secs = self.elements()
+        k = np.array([s.G * s.J / d for s, d in zip(secs, dx)])
+        cell_I = np.array([s.rho * s.J * d for s, d in zip(secs, dx)])
+        # side friction per metre at the cell's middle
+        mid = 0.5 * (depth[:-1] + depth[1:])
+        theta = self.side.inclination.at(mid)
+        per_m = np.array([self.side.mu * G_ACCEL * math.sin(th) * s.rho * s.area * s.od / 2.0
+                          for th, s in zip(theta, secs)])
+        n = self.n_nodes
+        inertia, damping, threshold = np.zeros(n), np.zeros(n), np.zeros(n)
+        for arr, cell in ((inertia, cell_I), (damping, self.damping * dx), (threshold, np.abs(per_m) * dx)):
+            arr[:-1] += cell / 2.0
+            arr[1:] += cell / 2.0
+        inertia[0] += self.top_inertia
+        inertia[-1] += self.bit_inertia
+        return {"inertia": inertia, "stiffness": k, "damping": damping, "threshold": threshold, "depth": depth}
+
+    # ---- linear analysis ------------------------------------------------------------------
+    def natural_frequencies(self, bit: str = "free", count: int = 3) -> np.ndarray:
+        """The lowest ``count`` non-zero natural frequencies [rad/s] of the discretised chain,
+        undamped, the top drive free to turn, the bit ``free`` or ``fixed``."""
+        from scipy.linalg import eigh_tridiagonal
+
+        ch = self.chain()
+        I, k = ch["inertia"], ch["stiffness"]
+        diag = np.zeros(len(I))
+        diag[:-1] += k
+        diag[1:] += k
+        off = -k
+        if bit == "fixed":                          # the bit node held: drop it
+            I, diag, off = I[:-1], diag[:-1], off[:-1]
+        elif bit != "free":
+            raise ValueError("bit must be 'free' or 'fixed'")
+        s = 1.0 / np.sqrt(I)                        # M^-1/2 K M^-1/2, tridiagonal and symmetric
+        w2 = eigh_tridiagonal(diag * s * s, off * s[:-1] * s[1:], eigvals_only=True)
+        w = np.sqrt(np.clip(w2, 0.0, None))
+        w = w[w > 1e-6 * max(w.max(), 1.0)]         # the rigid rotation of a free string
+        return w[:count]
+
+    def max_frequency(self) -> float:
+        """ω_max [rad/s], the highest natural frequency of the chain (bit free)."""
+        from scipy.linalg import eigh_tridiagonal
+
+        ch = self.chain()
+        I, k = ch["inertia"], ch["stiffness"]
+        diag = np.zeros(len(I))
+        diag[:-1] += k
+        diag[1:] += k
+        s = 1.0 / np.sqrt(I)
+        w2 = eigh_tridiagonal(diag * s * s, -k * s[:-1] * s[1:], eigvals_only=True, select="i",
+                              select_range=(len(I) - 1, len(I) - 1))
+        return float(math.sqrt(w2[-1]))
+
+    def stable_step(self) -> float:
+        """The largest stable time step of the scheme, 2 / ω_max [s] (≈ Δx / c)."""
+        return 2.0 / self.max_frequency()
+
+
+def frequency_equation_roots(sections: tuple[Section, ...], top_inertia: float, bit: str = "free",
+                             count: int = 3, bit_inertia: float = 0.0, omega_max: float | None = None) -> np.ndarray:
+    """The lowest ``count`` non-zero natural frequencies [rad/s] of the continuous string, the
+    roots of its frequency equation: the mode shape θ(x) carries the state [θ, T = G J θ'] across
+    a section of length l as [[cos βl, sin βl / (G J β)], [−G J β sin βl, cos βl]], β = Ω/c; the
+    top drive gives T(0) = −I_top Ω² θ(0), and the bit T(L) = I_bit Ω² θ(L) (free) or θ(L) = 0
+    (fixed). Found on a fine grid and refined by Brent's method.
+
+    Examples
+    --------
+    A free–free uniform shaft without end inertias: Ω_k = k π c / L.
+
+    >>> s = Section(1000.0, 0.14, 0.12, 77e9, 7850.0)
+    >>> w = frequency_equation_roots((s,), top_inertia=0.0, count=2)
+    >>> np.allclose(w, [np.pi * s.c / 1000.0, 2 * np.pi * s.c / 1000.0])
+    True
+    """
+    from scipy.optimize import brentq
+
+    def end(W: float) -> float:
+        th, T = 1.0, -top_inertia * W * W
+        for s in sections:
+            GJ, beta = s.G * s.J, W / s.c
+            cb, sb = math.cos(beta * s.length), math.sin(beta * s.length)
+            th, T = cb * th + sb / (GJ * beta) * T, -GJ * beta * sb * th + cb * T
+            scale = max(abs(th), abs(T) / GJ, 1e-300)
+            th, T = th / scale, T / scale          # a root does not depend on the scale
+        return th if bit == "fixed" else T - bit_inertia * W * W * th
+
+    if omega_max is None:
+        omega_max = (count + 2) * math.pi / sum(s.length / s.c for s in sections)
+    grid = np.linspace(1e-6 * omega_max, omega_max, 20000)
+    vals = np.array([end(w) for w in grid])
+    roots = []
+    for a, b, fa, fb in zip(grid[:-1], grid[1:], vals[:-1], vals[1:]):
+        if fa == 0.0 or fa * fb < 0:
+            r = brentq(end, a, b, xtol=1e-12) if fa != 0.0 else a
+            # a sign change across a pole of the normalised residual is not a root
+            if abs(end(r)) < 1e-6:
+                roots.append(r)
+        if len(roots) == count:
+            break
+    return np.array(roots)
+
+
+@dataclass(frozen=True)
+class Drive:
+    """The top drive's motor: dT_D/dt = a T_D + b u + c ω_0.
+
+    ``dc_motor`` is the paper's DC motor, L di/dt = u − R i − K_e ω_0 with T_D = K_e i, driven by
+    the voltage u [V]; ``torque`` is a drive that follows its torque command u [N m] with a first-
+    order lag ``lag`` [s] (a VFD's current loop). ``u_max`` bounds |u| [V or N m].
+
+    Examples
+    --------
+    >>> Drive.torque(lag=0.005, u_max=60e3).coefficients()
+    (-200.0, 200.0, 0.0)
+    """
+
+    kind: str
+    u_max: float
+    lag: float = 0.0
+    R: float = 0.0
+    L: float = 0.0
+    K_e: float = 0.0
+
+    @classmethod
+    def torque(cls, lag: float, u_max: float) -> "Drive":
+        if not (lag > 0 and u_max > 0):
+            raise ValueError("a torque drive needs lag > 0 s and u_max > 0 N m")
+        return cls("torque", u_max=u_max, lag=lag)
+
+    @classmethod
+    def dc_motor(cls, R: float, L: float, K_e: float, u_max: float) -> "Drive":
+        if not (R > 0 and L > 0 and K_e > 0 and u_max > 0):
+            raise ValueError("a DC motor needs R, L, K_e, u_max > 0")
+        return cls("dc_motor", u_max=u_max, R=R, L=L, K_e=K_e)
+
+    def coefficients(self) -> tuple[float, float, float]:
+        """(a, b, c) of dT_D/dt = a T_D + b u + c ω_0."""
+        if self.kind == "torque":
+            return (-1.0 / self.lag, 1.0 / self.lag, 0.0)
+        return (-self.R / self.L, self.K_e / self.L, -self.K_e ** 2 / self.L)
+
+    def input_at(self, T_D: float, omega_0: float) -> float:
+        """The u that holds T_D steady at top-drive speed ω_0."""
+        a, b, c = self.coefficients()
+        return -(a * T_D + c * omega_0) / b
+
+
+@dataclass(frozen=True)
+class OperatingPoint:
+    """Every node turning at ω_d with the steady torques along the string.
+
+    Attributes
+    ----------
+    omega_d : [rad/s]; phi0 : node angles at t = 0 [rad] (φ_0 = 0, each lower node behind by
+    the twist of the elements above it); torque : torque carried by each element [N m];
+    T_D : the drive torque [N m]; u_d : the drive input that holds it; bit_torque : T_F(ω_d) [N m].
+    """
+
+    omega_d: float
+    phi0: np.ndarray
+    torque: np.ndarray
+    T_D: float
+    u_d: float
+    bit_torque: float
+
+
+class WaveIntegrator:
+    """Integrates a :class:`DistributedString` driven by a :class:`Drive`, with a friction law at
+    the bit, by the scheme of the module (compiled, :mod:`drillctl.core.wave_kernel`).
+
+    Parameters
+    ----------
+    string, drive : the plant.
+    dt : time step [s]; refused unless dt < 2 / ω_max (the stability condition, ≈ Δx / c).
+    """
+
+    def __init__(self, string: DistributedString, drive: Drive, dt: float):
+        limit = string.stable_step()
+        if not 0 < dt < limit:
+            raise ValueError(f"dt = {dt:g} s breaks the scheme's stability condition dt < 2 / omega_max = "
+                             f"{limit:.4g} s (about dx / c; omega_max = {2 / limit:.4g} rad/s is the highest "
+                             f"natural frequency of {string.cells} cells)")
+        self.string, self.drive, self.dt = string, drive, dt
+        ch = string.chain()
+        self.inv_I = 1.0 / ch["inertia"]
+        self.k, self.c, self.thr = ch["stiffness"], ch["damping"], ch["threshold"]
+        self.depth = ch["depth"]
+        self.drive_coef = np.array(drive.coefficients())
+
+    def operating_point(self, omega_d: float, bit_torque: float) -> OperatingPoint:
+        """The steady rotation at ω_d with the bit's friction T_F(ω_d) = ``bit_torque`` [N m]:
+        each element carries the losses of every node below it (damping c ω_d, kinetic side
+        friction r F_s, the bit's torque). Needs |ω_d| >= omega_s (below, the side friction holds
+        the string and the steady state is not unique)."""
+        side = self.string.side
+        if np.any(self.thr > 0) and abs(omega_d) < side.omega_s:
+            raise ValueError(f"omega_d = {omega_d:g} rad/s is below the side friction's omega_s = "
+                             f"{side.omega_s:g} rad/s: no unique steady rotation")
+        sg = 1.0 if omega_d >= 0 else -1.0
+        loss = self.c * omega_d + side.ratio * self.thr * sg
+        loss[-1] += bit_torque
+        below = np.cumsum(loss[::-1])[::-1]                  # losses of node i and every node below
+        torque = below[1:]                                   # element e carries what is below node e
+        phi0 = np.concatenate([[0.0], -np.cumsum(torque / self.k)])
+        T_D = float(below[0])
+        return OperatingPoint(omega_d, phi0, torque, T_D, self.drive.input_at(T_D, omega_d), bit_torque)
+
+    def steps_per(self, Ts: float) -> int:
+        """Steps of at most ``dt`` in one interval ``Ts``."""
+        return max(1, math.ceil(Ts / self.dt - 1e-9))
+
+    def advance(self, phi: np.ndarray, om: np.ndarray, T_D: float, t0: float, span: float, u: float,
+                law=None, noise: float = 0.0, ref: OperatingPoint | None = None,
+                meas: np.ndarray | None = None, q: np.ndarray | None = None):
+        """Advance by ``span`` [s] (in equal steps of at most dt) with u held; ``law`` the bit's
+        :class:`~drillctl.core.friction.FrictionLaw` (None: the bit is off bottom). Returns
+        (T_D, ∫ εᵀQε dt over the measured nodes ``meas`` with the weights ``q`` = (q_φ, q_ω, q_T)
+        against ``ref``, events, the bit's mode); ``phi`` and ``om`` change in place."""
+        from .wave_kernel import wave_advance
+
+        nsteps = self.steps_per(span)
+        dt = span / nsteps
+        lawv = np.zeros(6) if law is None else np.array([law.T_C, law.T_B, law.c_v, law.f_T, law.phi_c, 1.0])
+        if lawv[4] == 0.0:
+            lawv[4] = 1.0                                   # no law: the band's width is unused
+        if meas is None:
+            meas, q = np.zeros(0, dtype=np.int64), (np.zeros(0), np.zeros(0), 0.0)
+        xd0 = ref.phi0[meas] if ref is not None else np.zeros(len(meas))
+        omega_d = ref.omega_d if ref is not None else 0.0
+        TD_d = ref.T_D if ref is not None else 0.0
+        return wave_advance(phi, om, float(T_D), nsteps, dt, self.inv_I, self.k, self.c, self.thr,
+                            self.string.side.ratio, self.string.side.omega_s, lawv, float(noise), float(u),
+                            self.drive_coef, float(t0), np.asarray(xd0, dtype=float), float(omega_d),
+                            float(TD_d), np.asarray(meas, dtype=np.int64), np.asarray(q[0], dtype=float),
+                            np.asarray(q[1], dtype=float), float(q[2]))
+
+    def energy(self, phi: np.ndarray, om: np.ndarray) -> float:
+        """Kinetic plus elastic energy of the chain [J]."""
+        return float(0.5 * np.sum(om ** 2 / self.inv_I) + 0.5 * np.sum(self.k * np.diff(phi) ** 2))

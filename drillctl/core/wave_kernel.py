@@ -1,0 +1,89 @@
+"""The compiled time stepping of :class:`drillctl.core.distributed.WaveIntegrator` (numba,
+imported on first use). One call advances the node chain by ``nsteps`` steps of ``dt`` with the
+drive's input held; the formulas are those of the module docstring of
+:mod:`drillctl.core.distributed`, written once here (the tests hold them to closed forms)."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+__all__ = ["wave_advance"]
+
+
+@njit(cache=True)
+def wave_advance(phi, om, TD, nsteps, dt, inv_I, k, c, thr, ratio, om_s, law, noise, u, drive,
+                 t0, xd0, omega_d, TD_d, meas, q_phi, q_om, q_TD):
+    """Advance ``phi``, ``om`` (node angles [rad] and speeds [rad/s], in place) and the drive
+    torque ``TD`` [N m] by ``nsteps`` steps of ``dt`` [s]; returns (TD, ∫ εᵀQε dt, mode changes
+    of the bit, the bit's mode).
+
+    ``law`` = (T_C, T_B, c_v, f_T, phi_c, on) of the bit's friction law (on = 0: none);
+    ``noise`` its noise [N m]; ``drive`` = (a, b, c) of dT_D/dt = a T_D + b u + c ω_0 (a < 0),
+    integrated exactly over each step with ω_0 held; ``meas`` the nodes Jx weighs, ``q_phi``,
+    ``q_om`` their weights and ``q_TD`` T_D's; ``xd0`` the reference angles at t = 0 of those
+    nodes, turning at ``omega_d``; ``TD_d`` the reference drive torque."""
+    n = phi.shape[0]
+    T_C, T_B, c_v, f_T, phi_c, on = law[0], law[1], law[2], law[3], law[4], law[5]
+    c_s = (T_C + (T_B - T_C) * math.exp(-c_v * phi_c) + f_T * phi_c) / phi_c   # the band's slope
+    a, b, cw = drive[0], drive[1], drive[2]
+    ea = math.exp(a * dt)
+    net = np.empty(n)
+    bit = n - 1
+    mode = 0 if abs(om[bit]) < phi_c else (1 if om[bit] > 0 else -1)
+    events = 0
+    J = 0.0
+    e_prev = _cost(phi, om, TD, t0, xd0, omega_d, TD_d, meas, q_phi, q_om, q_TD)
+    for s in range(nsteps):
+        for i in range(n):
+            net[i] = -c[i] * om[i]
+        for e in range(n - 1):                       # element e joins node e and node e + 1
+            tq = k[e] * (phi[e] - phi[e + 1])
+            net[e] -= tq
+            net[e + 1] += tq
+        net[0] += TD
+        for i in range(n):
+            T_s = thr[i]
+            if T_s > 0.0:
+                if abs(om[i]) < om_s:                # the Coulomb inclusion holds up to T_s
+                    f = min(max(net[i], -T_s), T_s)
+                else:
+                    f = ratio * T_s * (1.0 if om[i] > 0 else -1.0)
+                net[i] -= f
+        for i in range(n - 1):
+            om[i] += dt * inv_I[i] * net[i]
+        w = om[bit]
+        if on == 0.0:
+            w += dt * inv_I[bit] * (net[bit] - noise)
+        elif mode == 0:                              # inside the band T_F = c_s ω: implicit
+            w = (w + dt * inv_I[bit] * (net[bit] - noise)) / (1.0 + dt * inv_I[bit] * c_s)
+        else:
+            sg = 1.0 if w > 0 else -1.0
+            T_F = sg * (T_C + (T_B - T_C) * math.exp(-c_v * sg * w)) + f_T * w
+            w += dt * inv_I[bit] * (net[bit] - T_F - noise)
+        om[bit] = w
+        new_mode = 0 if abs(w) < phi_c else (1 if w > 0 else -1)
+        if on != 0.0 and new_mode != mode:
+            events += 1
+        mode = new_mode
+        for i in range(n):
+            phi[i] += dt * om[i]
+        T_inf = -(b * u + cw * om[0]) / a
+        TD = T_inf + (TD - T_inf) * ea
+        e_new = _cost(phi, om, TD, t0 + (s + 1) * dt, xd0, omega_d, TD_d, meas, q_phi, q_om, q_TD)
+        J += 0.5 * dt * (e_prev + e_new)
+        e_prev = e_new
+    return TD, J, events, mode
+
+
+@njit(cache=True)
+def _cost(phi, om, TD, t, xd0, omega_d, TD_d, meas, q_phi, q_om, q_TD):
+    """εᵀQε at the measured nodes (Q diagonal)."""
+    s = q_TD * (TD - TD_d) ** 2
+    for j in range(meas.shape[0]):
+        i = meas[j]
+        ep = phi[i] - (xd0[j] + omega_d * t)
+        ew = om[i] - omega_d
+        s += q_phi[j] * ep * ep + q_om[j] * ew * ew
+    return s

@@ -1,0 +1,185 @@
+"""The distributed torsional string (drillctl.core.distributed, issue #27): the discretised
+wave equation against closed forms — the wave's travel time L/c, the natural frequencies of
+pipe + collars + top drive against the roots of the analytic frequency equation, energy without
+damping or friction, convergence as the cells double, the operating point, the Coulomb side
+friction's hold — and the refusals."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from drillctl.core.distributed import (
+    DistributedString,
+    Drive,
+    Inclination,
+    Section,
+    SideFriction,
+    WaveIntegrator,
+    frequency_equation_roots,
+)
+from drillctl.core.friction import FrictionLaw
+
+# Well B of Aarsnes & Shor (2018), their parameters_WellB.m: 5.8" pipe (OD 146.529 mm, ID 123.024 mm,
+# G = 61 GPa), four BHA components (lengths 48.7, 114.8, 56.7, 38.88 m; G = 67 GPa), rho = 7850 kg/m3,
+# top drive 2900 kg m2, measured depth 2500 m, inclination 0 deg to 500 m, 60 deg from 1600 m.
+BHA = [(48.7, 0.150473, 0.096207), (114.8, 0.187322, 0.098912), (56.7, 0.209550, 0.071438),
+       (38.88, 0.247280, 0.123391)]
+MD = 2500.0
+
+
+def well_b(cells: int = 1000, **kw) -> DistributedString:
+    pipe = Section(MD - sum(b[0] for b in BHA), 0.146529, 0.123024, 61e9, 7850.0)
+    collars = tuple(Section(L, od, i, 67e9, 7850.0) for L, od, i in BHA)
+    return DistributedString((pipe, *collars), top_inertia=2900.0, cells=cells, **kw)
+
+
+def test_the_wave_speed_and_travel_time_are_the_closed_forms():
+    s = well_b()
+    assert s.sections[0].c == pytest.approx(math.sqrt(61e9 / 7850.0), rel=1e-15)
+    assert s.travel_time == pytest.approx(sum(x.length / math.sqrt(x.G / x.rho) for x in s.sections), rel=1e-12)
+
+
+def test_a_twist_released_at_the_top_reaches_the_bit_after_L_over_c():
+    """A velocity pulse given to the top cells of a uniform pipe, no top-drive inertia to speak
+    of: its front reaches the far end after L/c (within a few cells' travel)."""
+    pipe = Section(3000.0, 0.1397, 0.1186, 77e9, 7850.0)
+    s = DistributedString((pipe,), top_inertia=1e-6, cells=1500)
+    w = WaveIntegrator(s, Drive.torque(0.005, 1.0), dt=0.5 * s.stable_step())
+    phi, om = np.zeros(s.n_nodes), np.zeros(s.n_nodes)
+    om[:5] = 1.0
+    t, step, arrival = 0.0, 2e-3, None
+    while t < 2.0 and arrival is None:
+        w.advance(phi, om, 0.0, t, step, 0.0)
+        t += step
+        if abs(om[-1]) > 0.05:
+            arrival = t
+    cell_time = pipe.length / s.cells / pipe.c
+    assert arrival is not None and abs(arrival - pipe.length / pipe.c) < 10 * cell_time + step
+
+
+@pytest.mark.parametrize("bit", ["free", "fixed"])
+def test_the_first_three_natural_frequencies_are_the_frequency_equations_roots(bit):
+    """Pipe + four collar sections + the top drive's inertia, bit free or held: the discretised
+    chain's three lowest frequencies within 1 % of the analytic ones at 1000 cells (much closer,
+    in fact: second order in Δx)."""
+    s = well_b(1000)
+    exact = frequency_equation_roots(s.sections, s.top_inertia, bit, count=3)
+    assert len(exact) == 3 and np.all(np.diff(exact) > 0)
+    np.testing.assert_allclose(s.natural_frequencies(bit, 3), exact, rtol=1e-2)
+    # and the error falls like Δx²: a quarter (or less) when the cells double
+    e1 = np.abs(well_b(100).natural_frequencies(bit, 3) - exact)
+    e2 = np.abs(well_b(200).natural_frequencies(bit, 3) - exact)
+    assert np.all(e2 < 0.35 * e1)
+
+
+def test_the_frequency_equation_of_a_shaft_with_an_end_inertia():
+    """Fixed–free shaft with the inertia at the free end: β L tan(β L) = I_shaft / I_end, the
+    classic closed form (I_shaft = ρ J L); checked at the first root."""
+    sec = Section(1000.0, 0.14, 0.12, 77e9, 7850.0)
+    I_shaft, I_end = sec.rho * sec.J * sec.length, 2.0 * sec.rho * sec.J * sec.length
+    (w,) = frequency_equation_roots((sec,), top_inertia=I_end, bit="fixed", count=1)
+    bl = w * sec.length / sec.c
+    assert bl * math.tan(bl) == pytest.approx(I_shaft / I_end, rel=1e-9)
+
+
+def test_energy_is_conserved_without_damping_or_friction():
+    """Symplectic Euler keeps the energy of the undamped, frictionless chain within O(dt) of its
+    start (no drift): the error is small and halves with dt."""
+    s = well_b(400)
+    errs = []
+    for frac in (0.5, 0.25):
+        w = WaveIntegrator(s, Drive.torque(0.005, 1.0), dt=frac * s.stable_step())
+        phi, om = np.zeros(s.n_nodes), np.zeros(s.n_nodes)
+        om[:40] = 1.0
+        E0 = w.energy(phi, om)
+        dev = 0.0
+        for k in range(20):
+            w.advance(phi, om, 0.0, 0.5 * k, 0.5, 0.0)
+            dev = max(dev, abs(w.energy(phi, om) / E0 - 1.0))
+        errs.append(dev)
+    assert errs[0] < 1e-3 and errs[1] < 0.7 * errs[0]
+
+
+def test_the_bit_speed_converges_as_the_cells_double():
+    """The top drive steps its torque through a 0.2 s lag; the bit, starting stuck in a Coulomb
+    law, breaks away. The bit speed over 4 s at 125, 250, 500 and 1000 cells converges: the
+    difference between successive doublings falls at an observed order log2(d_i / d_i+1) of at
+    least 0.75 each time (first order: the stick-to-slip switch is not smooth, so second order,
+    which the natural frequencies show, cannot be had)."""
+    law = FrictionLaw(T_C=2000.0, T_B=2000.0, c_v=0.0, f_T=50.0, phi_c=1e-3)
+    traces = []
+    for cells in (125, 250, 500, 1000):
+        s = well_b(cells, damping=1.0)
+        w = WaveIntegrator(s, Drive.torque(0.2, 60e3), dt=0.5 * s.stable_step())
+        phi, om, TD = np.zeros(s.n_nodes), np.zeros(s.n_nodes), 0.0
+        out = []
+        for k in range(80):
+            TD, _, _, _ = w.advance(phi, om, TD, 0.05 * k, 0.05, 20e3, law)
+            out.append(om[-1])
+        traces.append(np.array(out))
+    d = [np.abs(b - a).max() for a, b in zip(traces, traces[1:])]
+    orders = [math.log2(a / b) for a, b in zip(d, d[1:])]
+    assert all(p > 0.75 for p in orders), (d, orders)
+
+
+def test_a_run_started_at_the_operating_point_stays_there():
+    """Side friction in the 60 degree section, distributed damping, a friction law at the bit:
+    every node at omega_d with the twist of the steady torques stays there for 20 s, to rounding:
+    the angles reach omega_d t ≈ 84 rad (an ulp of 1.4e-14 rad), which the collars' k/I ≈ 1e6 s^-2
+    turn into accelerations of order 1e-8 rad/s^2, a random walk below 1e-6 rad/s in 20 s."""
+    s = well_b(1000, damping=2.0, side=SideFriction(0.3, 0.65, 1.5, Inclination((0, 500, 1600, 4000),
+                                                                                 (0, 0, 60, 60))))
+    w = WaveIntegrator(s, Drive.torque(0.005, 60e3), dt=0.9 * s.stable_step())
+    law = FrictionLaw(T_C=3000.0, T_B=5000.0, c_v=0.5, f_T=10.0, phi_c=1e-3)
+    omega_d = 40 / 60 * 2 * math.pi
+    op = w.operating_point(omega_d, law.torque(omega_d))
+    # the top drive carries everything: the damping, the kinetic side friction and the bit
+    ch = s.chain()
+    assert op.T_D == pytest.approx(omega_d * ch["damping"].sum() + 0.65 * ch["threshold"].sum()
+                                   + law.torque(omega_d), rel=1e-12)
+    phi, om = op.phi0.copy(), np.full(s.n_nodes, omega_d)
+    TD, J, events, _ = w.advance(phi, om, op.T_D, 0.0, 20.0, op.u_d, law, 0.0, op,
+                                 np.array([0, s.cells]), (np.ones(2), np.ones(2), 0.0))
+    assert np.abs(om - omega_d).max() < 1e-6
+    assert np.abs(phi - (op.phi0 + omega_d * 20.0)).max() < 1e-6
+    assert abs(TD - op.T_D) < 1e-6 and events == 0 and J < 1e-10
+
+
+def test_the_side_friction_holds_a_string_below_its_threshold():
+    """A deviated string at rest, a top-drive torque below the side friction's total static hold:
+    no node moves; above the hold, the string turns."""
+    s = well_b(200, side=SideFriction(0.3, 0.65, 1.5, Inclination((0, 500, 1600, 4000), (0, 0, 60, 60))))
+    hold = s.chain()["threshold"].sum()
+    for torque, moves in ((0.3 * hold, False), (3.0 * hold, True)):
+        w = WaveIntegrator(s, Drive.torque(0.01, 1e6), dt=0.5 * s.stable_step())
+        phi, om = np.zeros(s.n_nodes), np.zeros(s.n_nodes)
+        TD = 0.0
+        for k in range(40):
+            TD, *_ = w.advance(phi, om, TD, 0.1 * k, 0.1, torque)
+        assert (np.abs(om[-1]) > 0.1) == moves
+
+
+def test_the_reduced_model_keeps_the_first_frequency_within_2_percent():
+    """The design model: the same string lumped into 10 elements (11 bodies) — its first natural
+    frequency within 2 % of the 1000-cell string's, bit free and fixed."""
+    for bit in ("free", "fixed"):
+        fine = well_b(1000).natural_frequencies(bit, 1)[0]
+        coarse = well_b(10).natural_frequencies(bit, 1)[0]
+        assert abs(coarse / fine - 1.0) < 0.02
+
+
+def test_bad_input_is_refused_saying_why():
+    with pytest.raises(ValueError, match="length must be > 0"):
+        Section(-10.0, 0.14, 0.12, 77e9, 7850.0)
+    with pytest.raises(ValueError, match="out of order"):
+        Inclination((0.0, 1600.0, 500.0), (0.0, 60.0, 0.0))
+    s = well_b(1000)
+    with pytest.raises(ValueError, match=r"stability condition dt < 2 / omega_max"):
+        WaveIntegrator(s, Drive.torque(0.005, 1.0), dt=1.01 * s.stable_step())
+    assert s.stable_step() < min(x.length / n / x.c for x, n in zip(s.sections, s.cells_per_section())) * 1.01
+    w = WaveIntegrator(well_b(100, side=SideFriction(0.3, 0.65, 1.5, Inclination((0, 500), (0, 60)))),
+                       Drive.torque(0.005, 1.0), dt=0.001)
+    with pytest.raises(ValueError, match="below the side friction's omega_s"):
+        w.operating_point(1.0, 0.0)
