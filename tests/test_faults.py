@@ -485,18 +485,21 @@ def test_sweep_on_a_full_disk_fails_cleanly_and_a_rerun_succeeds(jobs, refs, tmp
 # ---------------------------------------------------------------- drillctl sweep: a worker dies
 
 _KILLER = '''
-import multiprocessing, os, signal, sys, time
+import os, signal, sys, time
 sys.path.insert(0, {root!r})
 from examples.pi_antiwindup import PIAntiWindup
 
 
 class Killer(PIAntiWindup):
-    """Dies (killed, as by a crash or the OOM killer) when a sweep worker runs it; slow in the
-    sweep's own process."""
+    """Kills the sweep worker that runs it (as a crash or the OOM killer would); slow in the
+    sweep's own process. It runs in a process of its own (issue #23), whose parent is the
+    process that runs the point: a worker, unless that is the sweep's process (the session's
+    leader: the test starts drillctl in a session of its own)."""
 
     def _reset_impl(self, design):
-        if multiprocessing.parent_process() is not None:
-            os.kill(os.getpid(), signal.SIGKILL)
+        if os.getppid() != os.getsid(0):
+            os.kill(os.getppid(), signal.SIGKILL)
+            time.sleep(10)
         time.sleep(0.3)
         super()._reset_impl(design)
 '''

@@ -21,8 +21,8 @@ The child is started by ``fork`` on Linux (a copy of drillctl's process: it star
 milliseconds, imports nothing again, and a class of ``__main__`` or a notebook is there as it is
 here; ``spawn`` elsewhere), ignores Ctrl-C (drillctl handles it and kills the child) and ends
 itself when drillctl's process is gone.
-The numbers are those of an in-process run, to the bit: the same inputs are pickled across and
-the same float comes back.
+The numbers are those of an in-process run, to the bit: a step's inputs go across as their
+float64 bytes and the voltage and info arrays come back the same way (anything else pickled).
 """
 from __future__ import annotations
 
