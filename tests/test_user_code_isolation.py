@@ -256,3 +256,30 @@ def test_league_user_controllers_that_exit_or_hang_are_their_rows_errors(proj):
     assert (table.drop(index=names)["status"] == "ok").all()         # the built-ins and the scenario's own
     assert "its output was cut" in cli.stderr
     assert leftover_processes(cli.pid, str(proj), within=10) == []
+
+
+# ---------------------------------------------------------------- the same numbers
+
+def test_a_well_behaved_class_gives_the_numbers_it_gives_in_process(proj, monkeypatch):
+    """In its own process and in drillctl's, the same class gives the same trace, to the bit:
+    the state, the voltage, Jx, Eu and the info arrays (only ctrl_ns, the timing, differs)."""
+    import numpy as np
+
+    from drillctl.controllers.isolated import IsolatedController
+    from drillctl.controllers.user import UserController
+    from drillctl.run.scenario import run_controller
+    from drillctl.scenario import load_scenario
+
+    monkeypatch.chdir(proj)
+    monkeypatch.syspath_prepend(str(proj))
+    scn = load_scenario(_scenario(proj, None), ["noise.variance=50.0", "duration=0.5"])
+    problem = scn.to_problem()
+    isolated = scn.build_controllers()[1]
+    assert isinstance(isolated, IsolatedController)
+    a = run_controller(problem, isolated)
+    b = run_controller(problem, UserController("good", isolated.cls, {"how": "none"}, "controllers.1"))
+    assert a.status == b.status == "ok"
+    for key in ("t", "x", "eps", "u", "f", "Jx", "Eu"):
+        np.testing.assert_array_equal(getattr(a, key), getattr(b, key), err_msg=key)
+    np.testing.assert_array_equal(a.info["k"], b.info["k"])
+    assert isolated._child is None                       # its process ended with the run
