@@ -91,6 +91,11 @@ class PISpeed(Controller):
         self.Ki = ki if self.Ki_set is None else float(self.Ki_set)
         self.n = plant.n_bodies
         self.K_e, self.R_DC = plant.K_e, plant.R_DC
+        # torque -> drive input, and the feed-forward of a set-point change: through the DC
+        # motor's static model in volts; a torque drive takes the torque itself
+        torque_drive = plant.drive_lag > 0
+        self._g = 1.0 if torque_drive else self.R_DC / self.K_e     # [V/(N m)] or 1
+        self._k_ref = 0.0 if torque_drive else self.K_e             # [V s/rad] or 0
         self.I = 0.0
         self._info = {"omega_ref": np.zeros(())}
 
@@ -101,8 +106,8 @@ class PISpeed(Controller):
     def _step_impl(self, eps: np.ndarray, f: np.ndarray, u_d: float) -> float:
         d_ref = self._reference_shift(eps)
         e = d_ref - float(eps[self.n])                             # speed error of body 0 [rad/s]
-        g = self.R_DC / self.K_e                                   # torque -> voltage [V/(N m)]
-        base = u_d + self.K_e * d_ref + g * self.Kp * e
+        g = self._g                                                # torque -> voltage [V/(N m)]
+        base = u_d + self._k_ref * d_ref + g * self.Kp * e
         trial = self.I + self.design.Ts * e
         v = base + g * self.Ki * trial
         u_max = self.design.u_max

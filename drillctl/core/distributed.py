@@ -27,13 +27,16 @@ to the wave equation as Δx → 0 (second order in Δx for its natural frequenci
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from .plant import Plant
+
 __all__ = ["Section", "Inclination", "SideFriction", "DistributedString", "Drive", "OperatingPoint", "WaveIntegrator",
-           "frequency_equation_roots",
+           "FieldString", "FieldIntegrator", "field_reference", "frequency_equation_roots",
            "G_ACCEL"]
 
 #: acceleration of gravity [m/s²]
@@ -458,3 +461,119 @@ class WaveIntegrator:
     def energy(self, phi: np.ndarray, om: np.ndarray) -> float:
         """Kinetic plus elastic energy of the chain [J]."""
         return float(0.5 * np.sum(om ** 2 / self.inv_I) + 0.5 * np.sum(self.k * np.diff(phi) ** 2))
+
+
+@dataclass(frozen=True)
+class FieldString:
+    """A distributed string as the plant of a closed-loop run (``plant: {kind: distributed}``):
+    the string simulated cell by cell, and the design model the controllers get, the same string
+    lumped into ``model_elements`` elements (``model_elements + 1`` bodies: the top drive, the
+    bit and the nodes between), whose bodies are measured at the nearest nodes of the string.
+
+    Attributes
+    ----------
+    string : the distributed string.
+    drive : the top drive's motor.
+    model_elements : elements of the design model.
+    dt : the time step [s] of the string (0: 90 % of the stable step).
+    """
+
+    string: DistributedString
+    drive: Drive
+    model_elements: int = 10
+    dt: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.model_elements < len(self.string.sections):
+            raise ValueError(f"model_elements = {self.model_elements}: at least one per section "
+                             f"({len(self.string.sections)})")
+        if self.model_elements > self.string.cells:
+            raise ValueError("the design model cannot have more elements than the string has cells")
+
+    @property
+    def step(self) -> float:
+        """The time step [s]."""
+        return self.dt if self.dt > 0 else 0.9 * self.string.stable_step()
+
+    def _plant(self, chain: dict) -> Plant:
+        d = self.drive
+        kw = (dict(drive_lag=d.lag) if d.kind == "torque" else dict(R_DC=d.R, L=d.L, K_e=d.K_e))
+        return Plant(inertias=tuple(chain["inertia"]), stiffness=tuple(chain["stiffness"]),
+                     damping=(0.0,) * len(chain["stiffness"]), u_max=d.u_max, **kw)
+
+    def model_plant(self) -> Plant:
+        """The design model: the string lumped into ``model_elements`` elements (no distributed
+        damping or side friction: at the operating point the kinetic side friction is constant,
+        so it drops out of the error dynamics, and the damping is left to the feedback)."""
+        return self._plant(dataclasses.replace(self.string, cells=self.model_elements).chain())
+
+    def chain_plant(self) -> Plant:
+        """The string's own node chain as a :class:`Plant` (its labels, indices, the drive)."""
+        return self._plant(self.string.chain())
+
+    def model_nodes(self) -> np.ndarray:
+        """The node of the string nearest to each body of the design model (by depth)."""
+        fine = self.string.elements()[1]
+        coarse = dataclasses.replace(self.string, cells=self.model_elements).elements()[1]
+        return np.array([int(np.argmin(np.abs(fine - z))) for z in coarse], dtype=np.int64)
+
+    def measure_index(self) -> np.ndarray:
+        """Index into the string's state [φ_0..φ_N, φ̇_0..φ̇_N, T_D] of each entry of the model's."""
+        nodes, n = self.model_nodes(), self.string.n_nodes
+        return np.concatenate([nodes, n + nodes, [2 * n]]).astype(np.int64)
+
+    def integrator(self) -> WaveIntegrator:
+        return WaveIntegrator(self.string, self.drive, self.step)
+
+
+class FieldIntegrator:
+    """The :class:`~drillctl.core.integrator.HybridIntegrator` interface of a :class:`FieldString`
+    for :class:`~drillctl.core.simulate.ClosedLoop`: a sampling interval split at stage starts,
+    each segment stepped by :class:`WaveIntegrator`, Jx weighing the model's Q at the measured
+    nodes."""
+
+    def __init__(self, field_: FieldString, Q: np.ndarray):
+        self.field = field_
+        self.wave = field_.integrator()
+        self.nodes = field_.model_nodes()
+        q = np.diag(np.asarray(Q, dtype=float))
+        m = len(self.nodes)
+        self.q = (q[:m].copy(), q[m:2 * m].copy(), float(q[2 * m]))
+        self.n = field_.string.n_nodes
+
+    def initial_state(self, x0: np.ndarray, laws):
+        from .integrator import PlantState
+
+        x0 = np.array(x0, dtype=float)
+        law = laws[0]
+        return PlantState(x=x0, modes=(law.mode(x0[2 * self.n - 1]),))
+
+    def advance_sample(self, state, t0: float, t1: float, u: float, noise: np.ndarray, stages):
+        from .integrator import PlantState
+
+        n, x = self.n, state.x.copy()
+        phi, om = x[:n], x[n:2 * n]                       # views: stepped in place
+        T_D, J, events, mode = x[2 * n], 0.0, state.events, state.modes[0]
+        for a, b, stage in stages.segments(t0, t1):
+            ref = stage.ref
+            op = OperatingPoint(ref.omega_d, ref.x0[:n], np.zeros(0), float(ref.x0[2 * n]), ref.u_d, 0.0)
+            T_D, dJ, ev, mode = self.wave.advance(phi, om, T_D, a, b - a, u, stage.laws[0], float(noise[0]), op,
+                                                  self.nodes, self.q)
+            J += dJ
+            events += ev
+        x[2 * n] = T_D
+        return PlantState(x=x, modes=(int(mode),), events=events), J
+
+
+def field_reference(field_: FieldString, omega_d: float, laws, friction_bodies):
+    """The :class:`~drillctl.core.plant.Reference` of the string's state at ω_d: every node at
+    ω_d, the twists of :meth:`WaveIntegrator.operating_point`, T_D and u_d holding them."""
+    from .plant import Reference
+
+    wave = WaveIntegrator(field_.string, field_.drive, field_.step)
+    f_d = np.array([law.operating_torque(omega_d) for law in laws], dtype=float)
+    op = wave.operating_point(omega_d, float(f_d[0]))
+    n = field_.string.n_nodes
+    x0 = np.concatenate([op.phi0, np.full(n, omega_d), [op.T_D]])
+    v = np.concatenate([np.full(n, omega_d), np.zeros(n + 1)])
+    return Reference(omega_d=omega_d, x0=x0, v=v, u_d=op.u_d, xi=op.phi0, friction_d=f_d)

@@ -102,7 +102,10 @@ class Plant:
     R_DC : armature resistance [Ω].
     L : armature inductance [H].
     K_e : motor constant (torque and back-emf) [N m/A] = [V s/rad].
-    u_max : voltage limit |u| ≤ u_max [V].
+    u_max : voltage limit |u| ≤ u_max [V] (a torque drive's: its torque limit [N m]).
+    drive_lag : 0 for the paper's DC motor driven by the voltage u; > 0 for a torque drive (a rig's
+        top drive) that follows its torque command u [N m] with this first-order lag [s]:
+        Ṫ_D = (u − T_D) / drive_lag (R_DC, L and K_e are then unused).
 
     Examples
     --------
@@ -118,6 +121,7 @@ class Plant:
     L: float = 7.85e-3
     K_e: float = 4.9
     u_max: float = 200.0
+    drive_lag: float = 0.0
 
     def __post_init__(self) -> None:
         n = len(self.inertias)
@@ -129,6 +133,8 @@ class Plant:
             raise ValueError("inertias and stiffnesses must be > 0, damping ≥ 0")
         if self.R_DC <= 0 or self.L <= 0 or self.K_e <= 0 or self.u_max <= 0:
             raise ValueError("R_DC, L, K_e and u_max must be > 0")
+        if not self.drive_lag >= 0:
+            raise ValueError("drive_lag must be >= 0 s")
 
     @property
     def n_bodies(self) -> int:
@@ -242,10 +248,14 @@ class Plant:
         A[n:2 * n, :n] = -Minv @ K                       # (7) row 2: −M⁻¹K
         A[n:2 * n, n:2 * n] = -Minv @ C                  #            −M⁻¹C
         A[n:2 * n, 2 * n] = Minv[:, 0]                   #            M⁻¹F_DC
-        A[2 * n, n] = -self.K_e ** 2 / self.L            # (3) −(K_e²/L) E φ̇
-        A[2 * n, 2 * n] = -self.R_DC / self.L            #     −(R_DC/L) T_D
         B = np.zeros((2 * n + 1, 1))
-        B[2 * n, 0] = self.K_e / self.L                  # (8)
+        if self.drive_lag > 0:                           # a torque drive: Ṫ_D = (u − T_D) / lag
+            A[2 * n, 2 * n] = -1.0 / self.drive_lag
+            B[2 * n, 0] = 1.0 / self.drive_lag
+        else:
+            A[2 * n, n] = -self.K_e ** 2 / self.L        # (3) −(K_e²/L) E φ̇
+            A[2 * n, 2 * n] = -self.R_DC / self.L        #     −(R_DC/L) T_D
+            B[2 * n, 0] = self.K_e / self.L              # (8)
         D = np.zeros((2 * n + 1, len(friction_bodies)))
         for col, body in enumerate(friction_bodies):
             D[n + body, col] = -1.0 / self.inertias[body]  # (9), (49)

@@ -4,7 +4,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
@@ -12,10 +12,13 @@ from .contract import Controller, Design
 from .estimator import Outputs
 from .friction import FrictionSchedule
 from .integrator import HybridIntegrator, check_substeps
-from .plant import Plant, discretise
+from .plant import Plant, discretise, reference
 from .refined import Refinement
 from .sensors import Readout, Sensors
 from .stages import StageTable
+
+if TYPE_CHECKING:
+    from .distributed import FieldString
 
 __all__ = ["Problem", "NoiseSpec", "Trace", "Observation", "ClosedLoop", "simulate", "design_for", "DIVERGED_ERROR",
            "NOISE_DISTRIBUTIONS", "check_run_size", "MAX_SAMPLES", "MAX_SUBSTEPS"]
@@ -115,6 +118,9 @@ class Problem:
         ``refined.Q``.
     sensors : what is measured and how (:mod:`drillctl.core.sensors`); None: the controllers
         read the whole state and the disturbance off the plant.
+    distributed : when set, the plant simulated is this distributed string
+        (:class:`~drillctl.core.distributed.FieldString`), and ``plant`` is its design model
+        (``distributed.model_plant()``), measured at the string's nodes nearest its bodies.
 
     Examples
     --------
@@ -137,6 +143,7 @@ class Problem:
     substeps: int = 5
     refined: Refinement | None = None
     sensors: Sensors | None = None
+    distributed: "FieldString | None" = None
 
     @property
     def friction_bodies(self) -> tuple[int, ...]:
@@ -155,6 +162,11 @@ class Problem:
     def simulated(self) -> tuple[Plant, tuple[FrictionSchedule, ...], np.ndarray, np.ndarray | None]:
         """(plant, frictions, Q of Jx, index of the model's state in its state or None) of the
         plant that is integrated: the problem's own, or the refined string's."""
+        if self.distributed is not None:
+            fs = self.distributed
+            bit = fs.string.cells
+            frictions = tuple(FrictionSchedule(body=bit, t_starts=fr.t_starts, laws=fr.laws) for fr in self.frictions)
+            return fs.chain_plant(), frictions, self.Q, fs.measure_index()
         r = self.refined
         if r is None:
             return self.plant, self.frictions, self.Q, None
@@ -349,9 +361,17 @@ class ClosedLoop:
     def __init__(self, problem: Problem, *, fast_integrator: bool = True):
         self.problem = problem
         self.plant, self._frictions, Q, self._measure = problem.simulated()
-        check_substeps(self.plant, self._frictions, problem.Ts, problem.substeps)
-        self._integ = HybridIntegrator(self.plant, tuple(fr.body for fr in self._frictions), problem.Ts,
-                                       problem.substeps, Q, fast=fast_integrator)
+        self._reference_of = reference
+        if problem.distributed is not None:
+            from .distributed import FieldIntegrator, field_reference
+
+            fs = problem.distributed
+            self._integ = FieldIntegrator(fs, Q)
+            self._reference_of = lambda plant, omega_d, laws, bodies: field_reference(fs, omega_d, laws, bodies)
+        else:
+            check_substeps(self.plant, self._frictions, problem.Ts, problem.substeps)
+            self._integ = HybridIntegrator(self.plant, tuple(fr.body for fr in self._frictions), problem.Ts,
+                                           problem.substeps, Q, fast=fast_integrator)
         self._vel = [self.plant.velocity_index(fr.body) for fr in self._frictions]
         self.m = len(self._frictions)
         self.K = problem.n_samples
@@ -377,7 +397,7 @@ class ClosedLoop:
         >>> obs.k, obs.t, loop.Jx, bool(np.all(obs.x == 0.0)), loop.done
         (0, 0.0, 0.0, True, False)
         """
-        self._stages = StageTable(self.plant, self.problem.omega_d, self._frictions)
+        self._stages = StageTable(self.plant, self.problem.omega_d, self._frictions, self._reference_of)
         self._rng = np.random.default_rng(self.problem.noise.seed if seed is None else seed)
         self._state = self._integ.initial_state(np.zeros(self.plant.n_states), self._stages.at(0.0).laws)
         self.k, self.Jx, self.Eu = 0, 0.0, 0.0
@@ -456,7 +476,10 @@ class ClosedLoop:
                                                      self._noise, self._stages)
         self.u, self.dJ = u, dJ
         self.Jx += dJ
-        self.Eu += u * u / self.plant.R_DC * self.problem.Ts            # (45), u held
+        if self.plant.drive_lag > 0:                                    # a torque drive: its work
+            self.Eu += abs(u * self._x[self.plant.n_bodies]) * self.problem.Ts
+        else:
+            self.Eu += u * u / self.plant.R_DC * self.problem.Ts        # (45), u held
         self.k += 1
         return self._observe()
 

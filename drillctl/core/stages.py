@@ -55,8 +55,12 @@ class StageTable:
     True
     """
 
-    def __init__(self, plant: Plant, omega_d: float, frictions: tuple[FrictionSchedule, ...]):
+    def __init__(self, plant: Plant, omega_d: float, frictions: tuple[FrictionSchedule, ...],
+                 reference_of=reference):
+        """``reference_of(plant, omega_d, laws, bodies)`` computes a stage's operating point
+        (default :func:`~drillctl.core.plant.reference`; a distributed string has its own)."""
         self.plant, self.omega_d, self.frictions = plant, omega_d, tuple(frictions)
+        self._reference = reference_of
         self.bodies = tuple(fr.body for fr in self.frictions)
         #: every stage start after t = 0, sorted [s]
         self.breaks = sorted({t for fr in self.frictions for t in fr.t_starts if t > 0})
@@ -79,7 +83,7 @@ class StageTable:
         stage = self._stages.get(i)
         if stage is None:
             laws = tuple(fr.law_at(t) for fr in self.frictions)
-            stage = self._stages[i] = Stage(laws, reference(self.plant, self.omega_d, laws, self.bodies))
+            stage = self._stages[i] = Stage(laws, self._reference(self.plant, self.omega_d, laws, self.bodies))
         return stage
 
     def segments(self, t0: float, t1: float) -> list[tuple[float, float, Stage]]:

@@ -21,7 +21,8 @@ def scenario_errors(source: str, err: ValidationError) -> str:
     """A scenario's validation errors as ``source: invalid scenario`` and one line per key path."""
     from .models import CONTROLLER_KINDS, STAGE_KINDS
 
-    return format_errors(source, err, "scenario", union_tags=(*CONTROLLER_KINDS, *STAGE_KINDS), model=Scenario)
+    return format_errors(source, err, "scenario", union_tags=(*CONTROLLER_KINDS, *STAGE_KINDS), model=Scenario,
+                         field_tags={"plant": ("chain", "distributed")})
 
 
 def _check_mapping(data: Any, source: str) -> None:

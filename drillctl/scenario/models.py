@@ -20,6 +20,7 @@ from pydantic import Discriminator, Field, Tag, model_validator
 from ..controllers import LQG, AdaptiveLQR, Controller, FiniteHorizonLQR, OpenLoop
 from ..controllers.adaptive import WARMUPS, check_window
 from ..controllers.lqg import READINGS
+from ..core.distributed import DistributedString, Drive, FieldString, Inclination, Section, SideFriction
 from ..core.friction import FrictionLaw, FrictionSchedule, Sinusoid, bad_stage_start
 from ..core.integrator import check_substeps
 from ..core.lqr import horizon_steps
@@ -43,7 +44,8 @@ from .yamlfile import FILE_NAME, StrictModel, did_you_mean
 
 __all__ = ["Scenario", "PlantSpec", "FrictionSpec", "FrictionStageSpec", "SinusoidStageSpec", "STAGE_KINDS",
            "NoiseSpecModel", "CostSpec", "IntegratorSpec", "AdaptiveSpec", "LQGSpec", "LQRSpec", "OpenLoopSpec",
-           "ControllerSpec", "SensorModelSpec", "SensorsSpec"]
+           "ControllerSpec", "SensorModelSpec", "SensorsSpec", "DistributedPlantSpec", "SectionSpec", "DriveSpec",
+           "SideFrictionSpec", "InclinationSpec"]
 
 _TABLE1 = Plant()
 #: seeds are stored as 64-bit integers (HDF5 attributes, CSV)
@@ -121,6 +123,137 @@ class PlantSpec(StrictModel):
         return Plant(inertias=tuple(self.inertias), stiffness=tuple(self.stiffness),
                      damping=tuple(self.damping), R_DC=self.R_DC, L=self.L, K_e=self.K_e,
                      u_max=self.u_max)
+
+
+class SectionSpec(StrictModel):
+    """A length of uniform tube of the string (drill pipe, a collar), top down."""
+
+    name: str = Field("", max_length=100, description="what it is (pipe, collar, ...): a label only")
+    length: PosFloat = Field(..., description="[m]")
+    od: PosFloat = Field(..., description="outer diameter [m]")
+    id: NonNegFloat = Field(..., description="inner diameter [m], below od")
+    G: PosFloat = Field(..., description="shear modulus [Pa]")
+    rho: PosFloat = Field(..., description="density [kg/m^3]")
+
+    def build(self) -> Section:
+        return Section(length=self.length, od=self.od, id=self.id, G=self.G, rho=self.rho)
+
+
+class InclinationSpec(StrictModel):
+    """The hole's inclination against measured depth, linear between the points."""
+
+    md: list[NonNegFloat] = Field([0.0], min_length=1, description="measured depths [m], from 0, increasing")
+    degrees: list[Annotated[float, Field(ge=0, le=180, allow_inf_nan=False)]] = Field(
+        [0.0], min_length=1, description="inclination at each depth [deg], 0 vertical")
+
+    def build(self) -> Inclination:
+        return Inclination(md=tuple(self.md), degrees=tuple(self.degrees))
+
+
+class SideFrictionSpec(StrictModel):
+    """The Coulomb side friction of Aarsnes & Shor (2018): mu g sin(theta) rho A r_o per metre."""
+
+    mu: NonNegFloat = Field(0.0, description="static friction coefficient")
+    ratio: Annotated[float, Field(ge=0, le=1, allow_inf_nan=False)] = Field(
+        1.0, description="dynamic / static friction")
+    omega_s: PosFloat = Field(0.1, description="speed below which the friction holds [rad/s]")
+    inclination: InclinationSpec = Field(InclinationSpec(), description="the hole's profile; vertical by default")
+
+    def build(self) -> SideFriction:
+        return SideFriction(mu=self.mu, ratio=self.ratio, omega_s=self.omega_s, inclination=self.inclination.build())
+
+
+class DriveSpec(StrictModel):
+    """The top drive's motor: a torque drive (its command u in N m, followed with a lag) or the
+    paper's DC motor (the voltage u)."""
+
+    kind: Literal["torque", "dc_motor"] = Field("torque", description="torque: a torque drive; dc_motor: "
+                                                "the paper's DC motor")
+    u_max: PosFloat = Field(..., description="torque limit [N m] (dc_motor: voltage limit [V])")
+    lag: PosFloat = Field(0.005, description="torque: the drive's first-order lag [s]")
+    R_DC: PosFloat = Field(_TABLE1.R_DC, description="dc_motor: armature resistance [Ohm]")
+    L: PosFloat = Field(_TABLE1.L, description="dc_motor: armature inductance [H]")
+    K_e: PosFloat = Field(_TABLE1.K_e, description="dc_motor: motor constant [N m/A]")
+
+    def build(self) -> Drive:
+        if self.kind == "torque":
+            return Drive.torque(lag=self.lag, u_max=self.u_max)
+        return Drive.dc_motor(R=self.R_DC, L=self.L, K_e=self.K_e, u_max=self.u_max)
+
+
+class DistributedPlantSpec(StrictModel):
+    """A field-scale string (issue #27, drillctl.core.distributed): the torsional wave equation of
+    its sections, discretised into ``cells`` cells, with distributed damping, the side friction of
+    an inclined hole and a top drive; the controllers are designed on the same string lumped into
+    ``model_elements`` elements and measure it at the nodes nearest that model's bodies."""
+
+    kind: Literal["distributed"] = Field(..., description="selects the distributed string")
+    sections: list[SectionSpec] = Field(..., min_length=1, description="top down")
+    top_inertia: PosFloat = Field(..., description="the top drive's inertia [kg m^2]")
+    bit_inertia: NonNegFloat = Field(0.0, description="a lumped inertia at the bit [kg m^2]")
+    cells: Annotated[int, Field(ge=1, le=20_000)] = Field(500, description="cells of the discretisation")
+    damping: NonNegFloat = Field(0.0, description="distributed viscous damping [N m s/rad per m]")
+    side_friction: SideFrictionSpec = Field(SideFrictionSpec(), description="the Coulomb side friction; none "
+                                            "by default (mu = 0)")
+    drive: DriveSpec = Field(..., description="the top drive's motor")
+    model_elements: Annotated[int, Field(ge=1, le=200)] = Field(
+        10, description="elements of the controllers' design model (model_elements + 1 bodies)")
+    dt: NonNegFloat = Field(0.0, description="time step of the string [s]; 0: 90 % of the stable step")
+
+    @model_validator(mode="after")
+    def _string(self):
+        for i, sec in enumerate(self.sections):
+            try:
+                sec.build()
+            except ValueError as err:
+                raise ValueError(f"sections.{i}: {err}") from None
+        try:
+            self.side_friction.inclination.build()
+        except ValueError as err:
+            raise ValueError(f"side_friction.inclination: {err}") from None
+        try:
+            fs = self.field()
+        except ValueError as err:
+            key = "model_elements" if "model_elements" in str(err) or "design model" in str(err) else "cells"
+            raise ValueError(f"{key}: {err}") from None
+        if self.dt > 0:
+            limit = fs.string.stable_step()
+            if self.dt >= limit:
+                raise ValueError(f"dt: {self.dt:g} s breaks the scheme's stability condition dt < 2 / omega_max = "
+                                 f"{limit:.4g} s (about dx / c for {self.cells} cells)")
+        return self
+
+    def field(self) -> FieldString:
+        string = DistributedString(sections=tuple(s.build() for s in self.sections), top_inertia=self.top_inertia,
+                                   cells=self.cells, damping=self.damping, side=self.side_friction.build(),
+                                   bit_inertia=self.bit_inertia)
+        return FieldString(string, self.drive.build(), model_elements=self.model_elements, dt=self.dt)
+
+    @property
+    def n_bodies(self) -> int:
+        return self.model_elements + 1
+
+    @property
+    def inertias(self) -> list[float]:
+        """The design model's inertias [kg m^2] (one per body)."""
+        return list(self.build().inertias)
+
+    def build(self) -> Plant:
+        """The design model."""
+        return self.field().model_plant()
+
+    def refine(self, Q: np.ndarray) -> None:
+        return None
+
+
+def _plant_kind(v: Any) -> str:
+    """``distributed`` for a distributed string, else the lumped chain's schema (its own kinds)."""
+    kind = v.get("kind") if isinstance(v, dict) else getattr(v, "kind", None)
+    return "distributed" if kind == "distributed" else "chain"
+
+
+AnyPlantSpec = Annotated[Union[Annotated[PlantSpec, Tag("chain")], Annotated[DistributedPlantSpec, Tag("distributed")]],
+                         Discriminator(_plant_kind)]
 
 
 class FrictionStageSpec(StrictModel):
@@ -385,7 +518,7 @@ class Scenario(StrictModel):
     duration: PosFloat = Field(..., description="simulated time T [s]")
     omega_d: float = Field(10.0, allow_inf_nan=False, description="set-point speed [rad/s]")
     Ts: PosFloat = Field(0.005, description="sampling period [s]")
-    plant: PlantSpec = PlantSpec()
+    plant: AnyPlantSpec = PlantSpec()
     friction: list[FrictionSpec] = Field(..., min_length=1)
     noise: NoiseSpecModel = NoiseSpecModel()
     cost: CostSpec = CostSpec()
@@ -416,11 +549,14 @@ class Scenario(StrictModel):
             check_run_size(self.duration, self.Ts, self.integrator.substeps)
         except ValueError as err:
             raise ValueError(f"duration: {err}") from None
-        try:
-            check_substeps(self.plant.build(), [f.build() for f in self.friction], self.Ts,
-                           self.integrator.substeps)
-        except ValueError as err:
-            raise ValueError(f"integrator.substeps: {err}") from None
+        if self.plant.kind == "distributed":
+            self._check_distributed(n)
+        else:
+            try:
+                check_substeps(self.plant.build(), [f.build() for f in self.friction], self.Ts,
+                               self.integrator.substeps)
+            except ValueError as err:
+                raise ValueError(f"integrator.substeps: {err}") from None
         for i, c in enumerate(self.controllers):
             # the window's buffer is allocated whole (10^8 samples would hang): no longer than the run,
             # unless it is small (the paper's window on a short run simply never fills)
@@ -436,6 +572,24 @@ class Scenario(StrictModel):
             self._check_sensors(n, round(steps))
         self._check_paper(n, names)
         return self
+
+    def _check_distributed(self, n_bodies: int) -> None:
+        """A distributed string: one friction, at the bit (the last body of the design model),
+        Stribeck stages only; the set-point speed above the side friction's hold; no (25)
+        estimate (its accelerometer would need the string's side friction)."""
+        if len(self.friction) != 1 or self.friction[0].body != n_bodies - 1:
+            raise ValueError(f"friction: a distributed string takes one friction, at the bit: body {n_bodies - 1} "
+                             f"(model_elements + 1 bodies; the side friction is plant.side_friction)")
+        for j, st in enumerate(self.friction[0].stages):
+            if st.kind != "stribeck":
+                raise ValueError(f"friction.0.stages.{j}.kind: a distributed string takes the friction law (1) "
+                                 "at the bit")
+        sf = self.plant.side_friction
+        if sf.mu > 0 and abs(self.omega_d) < sf.omega_s:
+            raise ValueError(f"omega_d: {self.omega_d:g} rad/s is below plant.side_friction.omega_s = "
+                             f"{sf.omega_s:g} rad/s: the side friction holds the string, no unique operating point")
+        if self.sensors is not None and self.sensors.disturbance == "estimated":
+            raise ValueError("sensors.disturbance: estimated is not available on a distributed string yet")
 
     def _check_sensors(self, n_bodies: int, n_samples: int) -> None:
         bodies = [f.body for f in self.friction]
@@ -498,7 +652,8 @@ class Scenario(StrictModel):
                        R=self.cost.R, noise=NoiseSpec(self.noise.variance, self.noise.distribution,
                                                       self.noise.seed),
                        substeps=self.integrator.substeps, refined=self.plant.refine(self.Q()),
-                       sensors=None if self.sensors is None else self.sensors.build(len(self.plant.inertias)))
+                       sensors=None if self.sensors is None else self.sensors.build(len(self.plant.inertias)),
+                       distributed=self.plant.field() if self.plant.kind == "distributed" else None)
 
     def build_controllers(self) -> list[Controller]:
         return [c.build(f"controllers.{i}") if c.kind == "python" else c.build()

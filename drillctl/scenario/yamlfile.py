@@ -364,6 +364,7 @@ def did_you_mean(key: str, allowed: Iterable[str]) -> str:
 
 def format_errors(source: str, err: ValidationError, what: str = "scenario", *,
                   drop: Iterable[str] = (), tags: str = "", union_tags: Iterable[str] = (),
+                  field_tags: dict[str, tuple[str, ...]] | None = None,
                   model: Any = None, prefix: str = "") -> str:
     """One line per error: ``  key.path: problem``, under ``source: invalid <what>``; the key
     path is the one ``--set`` takes.
@@ -371,15 +372,17 @@ def format_errors(source: str, err: ValidationError, what: str = "scenario", *,
     ``drop`` are leading path components to leave out (a wrapper's field, a union's
     discriminator tag); ``tags`` names the valid ``kind`` values for a bad discriminator at the
     top; ``union_tags`` are the ``kind`` values of a list of tagged items (e.g. controllers),
+    ``field_tags`` the tags of a field holding a union (``plant``: ``chain``, ``distributed``),
     which pydantic puts into the path after the item's index and which are left out. With
     ``model`` (the class validated), an unknown key names the closest allowed key; ``prefix``
     is the key path of what was validated inside its file (``controllers.3``)."""
-    drop, union_tags = set(drop), set(union_tags)
+    drop, union_tags, field_tags = set(drop), set(union_tags), dict(field_tags or {})
     lines = [f"{source}: invalid {what}"]
     for e in err.errors():
         raw = list(e["loc"])
         loc = [str(p) for j, p in enumerate(raw)
-               if not (p in union_tags and j and isinstance(raw[j - 1], int))]
+               if not (p in union_tags and j and isinstance(raw[j - 1], int))
+               and not (j and p in field_tags.get(raw[j - 1], ()))]
         while loc and loc[0] in drop:
             loc = loc[1:]
         msg = "unknown key" if e["type"] == "extra_forbidden" else e["msg"]

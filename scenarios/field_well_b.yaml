@@ -1,0 +1,49 @@
+# Beyond the paper (issue #27): a field-scale string. Well B of Aarsnes & Shor, "Torsional
+# vibrations with bit off bottom: modeling, characterization and field data validation",
+# J. Petroleum Sci. Eng. 163 (2018) 712-721, as their published parameters give it
+# (Open-Source-Drilling-Community/Aarsnes-and-Shor-Torsional-Model, parameters_WellB.m and
+# MAIN.m): the string at 2500 m measured depth, the top drive of the rig, the side friction of
+# the 60 degree hole. The bit friction is ours: A&S's Well B is off bottom (no bit torque); here
+# the bit is on bottom with a Stribeck law of 3-4 kN m (their well gives no bit data), so that
+# the LQR-type controllers have a disturbance to measure. Read drillctl/core/distributed.py for
+# the model and docs/model.md (section 15) for the scheme.
+name: field_well_b
+description: "Well B of Aarsnes & Shor (2018): 2500 m string, 2900 kg m^2 top drive, 60 deg hole; every controller, 40 rpm, T = 30 s"
+duration: 30.0         # [s]
+omega_d: 4.1887902     # [rad/s] = 40 rpm, A&S's set-point (MAIN.m: omega_stat = 40/60*2*pi)
+Ts: 0.01               # [s], A&S's control step (MAIN.m: p.dt = .01)
+plant:
+  kind: distributed
+  sections:
+    # 5.8" drill pipe, OD 146.529 mm, ID 123.024 mm, G = 61 GPa (parameters_WellB.m), the rest of the 2500 m
+    - {name: drill pipe, length: 2240.92, od: 0.146529, id: 0.123024, G: 61.0e9, rho: 7850.0}
+    # the BHA's four components, lengths and diameters of parameters_WellB.m (LcV, ODV, IDV), G = 67 GPa.
+    # A&S lump them into one collar of 230 m with an averaged polar moment; here each is a section
+    # (259.08 m in all), their J = pi (od^4 - id^4) / 32 (parameters_WellB.m's average carries an
+    # extra factor pi: docs/model.md says what that would change)
+    - {name: BHA 1, length: 48.70, od: 0.150473, id: 0.096207, G: 67.0e9, rho: 7850.0}
+    - {name: BHA 2, length: 114.80, od: 0.187322, id: 0.098912, G: 67.0e9, rho: 7850.0}
+    - {name: BHA 3, length: 56.70, od: 0.209550, id: 0.071438, G: 67.0e9, rho: 7850.0}
+    - {name: BHA 4, length: 38.88, od: 0.247280, id: 0.123391, G: 67.0e9, rho: 7850.0}
+  top_inertia: 2900.0  # [kg m^2], "actual top drive measured mass moment of inertia" (parameters_WellB.m)
+  cells: 500           # about 5 m a cell: the first three frequencies within 0.1 % of the frequency equation's
+  damping: 1.0         # [N m s/rad per m]: ours (A&S's k_t enters their scheme per time step, not as a c)
+  side_friction:
+    mu: 0.3            # A&S's static friction (MAIN.m)
+    ratio: 0.65        # dynamic / static (MAIN.m: fRat)
+    omega_s: 1.5       # [rad/s] (MAIN.m: oThres)
+    inclination: {md: [0.0, 500.0, 1600.0, 4000.0], degrees: [0.0, 0.0, 60.0, 60.0]}   # parameters_WellB.m
+  drive: {kind: torque, u_max: 60000.0, lag: 0.005}   # 60 kN m (Simulator4nDOF's clip), a 5 ms VFD torque loop
+  model_elements: 10   # the design model: 11 bodies; its first frequency within 2 % of the string's
+friction:
+  - body: 10           # the bit: the last body of the design model
+    stages:
+      - {t_start: 0.0, kind: stribeck, T_C: 3000.0, T_B: 4000.0, c_v: 0.3, f_T: 10.0, phi_c: 0.01}
+noise: {variance: 0.0, distribution: uniform, seed: 0}
+cost: {R: 1.0e-8}      # [1/(N m)^2]: u is a torque of kN m here, Q = diag(I_22, 0) (46)
+controllers:
+  - {name: adaptive, kind: adaptive, n: 3, N: 220, N_min: 40, horizon: 1.5}
+  - {name: lqg, kind: lqg, V: 1.0, W: 5.5, reading: printed}
+  - {name: lqr, kind: lqr, horizon: 1.5}
+  - {name: pi_speed, kind: pi_speed}
+  - {name: torque_feedback, kind: torque_feedback}
