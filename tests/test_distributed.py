@@ -183,3 +183,92 @@ def test_bad_input_is_refused_saying_why():
                        Drive.torque(0.005, 1.0), dt=0.001)
     with pytest.raises(ValueError, match="below the side friction's omega_s"):
         w.operating_point(1.0, 0.0)
+
+
+# ---- the field scenario in the closed loop ---------------------------------------------------------
+
+from pathlib import Path  # noqa: E402
+
+from typer.testing import CliRunner  # noqa: E402
+
+from drillctl.cli import app  # noqa: E402
+from drillctl.controllers import OpenLoop  # noqa: E402
+from drillctl.core.simulate import simulate  # noqa: E402
+from drillctl.scenario import load_scenario  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+FIELD = ROOT / "scenarios" / "field_well_b.yaml"
+runner = CliRunner()
+
+
+def test_the_shipped_field_scenario_is_well_b_and_its_model_keeps_the_first_frequency():
+    """The file's string is the one of this module's well_b() (the numbers of parameters_WellB.m),
+    and its 10-element design model's first frequency is within 2 % of the 500-cell string's."""
+    scn = load_scenario(FIELD)
+    fs = scn.to_problem().distributed
+    ref = well_b(scn.plant.cells)
+    assert fs.string.sections == ref.sections and fs.string.top_inertia == ref.top_inertia
+    model = fs.model_plant()
+    assert model.n_bodies == 11 and model.drive_lag > 0
+    M, _, K = model.chain_matrices()
+    lam = np.sort(np.linalg.eigvals(np.linalg.solve(M, K)).real)
+    first_model = math.sqrt(lam[1])                                    # lam[0]: the rigid rotation
+    first_string = fs.string.natural_frequencies("free", 1)[0]
+    assert abs(first_model / first_string - 1.0) < 0.02
+    # the first three frequencies of the shipped string within 1 % of the frequency equation's
+    exact = frequency_equation_roots(fs.string.sections, fs.string.top_inertia, "free", count=3)
+    np.testing.assert_allclose(fs.string.natural_frequencies("free", 3), exact, rtol=1e-2)
+
+
+def test_a_field_run_held_at_the_operating_point_stays_there():
+    """Open loop (u = u_d, the torque that holds the steady rotation) from the operating point
+    itself: the bit and the top drive stay at omega_d. A run from rest instead, through the same
+    loop, is what every controller faces; this checks the loop's reference and integrator agree."""
+    from drillctl.core.simulate import ClosedLoop
+
+    scn = load_scenario(FIELD, ["duration=5.0"])
+    problem = scn.to_problem()
+    loop = ClosedLoop(problem)
+    loop.reset()
+    ref = loop._stages.at(0.0).ref
+    loop._state.x[:] = ref.x0
+    loop._state = loop._integ.initial_state(ref.x0, loop._stages.at(0.0).laws)
+    obs = loop._observe()
+    while not loop.done:
+        obs = loop.advance(obs.u_d)
+    assert np.abs(obs.eps).max() < 1e-5, np.abs(obs.eps).max()
+
+
+def test_every_controller_runs_the_field_case_from_the_cli(tmp_path):
+    """drillctl run of the field scenario: every controller ends ok, the summary has a row each."""
+    out = tmp_path / "wb"
+    res = runner.invoke(app, ["run", str(FIELD), "--out", str(out), "--no-plots", "--set", "duration=5.0"])
+    assert res.exit_code == 0, res.output
+    rows = (out / "summary.csv").read_text().splitlines()[1:]
+    assert sorted(r.split(",")[1] for r in rows) == ["adaptive", "lqg", "lqr", "pi_speed", "torque_feedback"]
+    assert all(",ok" in r for r in rows)
+
+
+def test_an_open_loop_from_rest_sticks_and_slips():
+    """The field case in open loop from rest: the bit sticks (mode 0) and slips, as Well B does."""
+    scn = load_scenario(FIELD, ["duration=20.0"])
+    tr = simulate(scn.to_problem(), OpenLoop("ol"))
+    assert tr.status == "ok" and (tr.modes == 0).any() and (tr.modes != 0).any() and tr.events > 2
+
+
+@pytest.mark.parametrize("sets, where, what", [
+    (["plant.sections.0.length=-5"], "plant.sections.0.length", "greater than 0"),
+    (["plant.sections.1.id=0.3"], "plant.sections.1", "id < od"),
+    (["plant.dt=0.01"], "plant.dt", "stability condition dt < 2 / omega_max"),
+    (["plant.side_friction.inclination.md=[0, 1600, 500, 4000]"], "plant.side_friction.inclination", "out of order"),
+    (["plant.model_elements=3"], "plant.model_elements", "at least one per section"),
+    (["omega_d=1.0"], "omega_d", "below plant.side_friction.omega_s"),
+    (["friction.0.body=3"], "friction", "at the bit: body 10"),
+])
+def test_bad_field_input_is_refused_before_any_work(sets, where, what):
+    args = ["validate", str(FIELD)]
+    for s in sets:
+        args += ["--set", s]
+    res = runner.invoke(app, args)
+    assert res.exit_code == 2, res.output
+    assert f"{where}" in res.output and what in res.output, res.output

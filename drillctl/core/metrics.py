@@ -293,7 +293,8 @@ def summary_metrics(trace: Trace, plant: Plant, tol: float = CONVERGED_TOL, wind
         "events": int(trace.events),
         "ssi": stick_slip_severity(trace, plant.n_bodies, window),
         "t_stuck": time_stuck(trace, plant.n_bodies),
-        "i_peak": peak_current(trace, plant.K_e),
+        # a torque drive has no motor current to speak of
+        "i_peak": peak_current(trace, plant.K_e) if plant.drive_lag == 0 else float("nan"),
         "u_peak": float(np.max(np.abs(trace.u))) if len(trace.u) else float("nan"),
         "t_settle": settling_time(trace, plant.n_bodies) if len(trace.t) else float("nan"),
     }

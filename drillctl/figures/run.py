@@ -104,21 +104,23 @@ def _cost_control(traces: Mapping[str, Trace], plant: Plant, title: str,
     ax_j, ax_u, ax_z = fig.subplots(3, 1, sharex=True, height_ratios=(1.0, 1.0, 1.0), gridspec_kw=margins)
     t_end = max((float(tr.t[-1]) for tr in traces.values() if tr.t.size), default=1.0)
     t_zoom = min(2.0, 0.25 * t_end) if not stage_starts else min(2.0, 0.25 * t_end, min(stage_starts))
+    # a torque drive's command is a torque: drawn in kN m, as a driller reads it
+    scale, unit, what = (1e-3, "kN m", "torque") if plant.drive_lag > 0 else (1.0, "V", "voltage")
     for i, (name, tr) in enumerate(traces.items()):
         st = _style(i, name)
         ax_j.plot(tr.t, tr.Jx, alpha=_ALPHA, label=_label(name, tr), **st)
         for ax in (ax_u, ax_z):
-            ax.plot(tr.t, tr.u, drawstyle="steps-post", alpha=_ALPHA, label=_label(name, tr), **st)
+            ax.plot(tr.t, tr.u * scale, drawstyle="steps-post", alpha=_ALPHA, label=_label(name, tr), **st)
     for sign in (1, -1):
-        ax_u.axhline(sign * plant.u_max, color="k", lw=0.8, ls="--", zorder=1,
+        ax_u.axhline(sign * plant.u_max * scale, color="k", lw=0.8, ls="--", zorder=1,
                      label=r"$\pm u_{max}$" if sign > 0 else None)
     zoom = _zoom_limits(traces, t_zoom)
     if zoom is not None:
-        ax_z.set_ylim(*zoom)
+        ax_z.set_ylim(zoom[0] * scale, zoom[1] * scale)
     ax_j.set_ylabel(f"$J_x$ [{_JX_UNIT}]")
-    ax_u.set_ylabel("u [V]")
-    ax_z.set_ylabel("u [V], zoomed")
-    ax_z.set_title(f"voltage on the scale of its values after t = {t_zoom:g} s (the start-up is clipped)",
+    ax_u.set_ylabel(f"u [{unit}]")
+    ax_z.set_ylabel(f"u [{unit}], zoomed")
+    ax_z.set_title(f"{what} on the scale of its values after t = {t_zoom:g} s (the start-up is clipped)",
                    fontsize="small")
     ax_z.set_xlabel("t [s]")
     for k, ax in enumerate((ax_j, ax_u, ax_z)):

@@ -23,8 +23,10 @@ from ..scenario import Scenario, load_scenario, parse_scenario
 __all__ = ["SHIPPED", "shipped_scenarios", "BUILTIN_KINDS", "METRICS", "league_scenario", "run_league", "render_league",
            "LEAGUE_BEGIN", "LEAGUE_END", "LeagueResult", "plot_league"]
 
-#: the five scenarios of Sections 4.1-4.4 (the guard_* demos are left out)
-SHIPPED = ("single_friction", "friction_noise_g1", "friction_noise_g200", "step_friction", "two_frictions")
+#: the five scenarios of Sections 4.1-4.4 and the field case beyond the paper, Well B of Aarsnes &
+#: Shor (2018) on a distributed string (the guard_* demos and the sensing demo are left out)
+SHIPPED = ("single_friction", "friction_noise_g1", "friction_noise_g200", "step_friction", "two_frictions",
+           "field_well_b")
 #: built-in controller kinds, in table order (``python`` is the user's)
 BUILTIN_KINDS = ("adaptive", "lqg", "lqr", "open_loop", "pi_speed", "torque_feedback")
 #: the table's metric columns (all: lower is better) with their headings
