@@ -26,11 +26,11 @@ def _ok(df: pd.DataFrame) -> pd.DataFrame:
     return df[(df["status"] == "ok") & df["Jx"].notna()]
 
 
-def _lines(ax, df: pd.DataFrame, x: str, style: str = "-", label: str = "") -> None:
+def _lines(ax, df: pd.DataFrame, x: str, style: str = "-", label: str = "", hollow: bool = False) -> None:
     stats = _ok(df).groupby(["controller", x])["Jx"].agg(["mean", "std", "count"]).reset_index()
     for c, g in stats.groupby("controller"):
-        ax.errorbar(g[x], g["mean"], yerr=g["std"].fillna(0.0), fmt="o" + style, ms=3.5, capsize=2,
-                    color=COLORS.get(c), label=f"{NAMES.get(c, c)}{label}")
+        ax.errorbar(g[x], g["mean"], yerr=g["std"].fillna(0.0), fmt=("s" if hollow else "o") + style, ms=4.5,
+                    capsize=2, color=COLORS.get(c), mfc="white" if hollow else None, label=f"{NAMES.get(c, c)}{label}")
 
 
 def draw(sweeps: Path, out: Path) -> None:
@@ -44,10 +44,18 @@ def draw(sweeps: Path, out: Path) -> None:
     axes[0].set(xlabel="rms torque error of each (25) sensor, s [N m]", title="(a) noise on the (25) sensors")
     _lines(axes[1], delay, "delay_ms")
     axes[1].set(xlabel="delay of the (25) disturbance [ms]", title="(b) disturbance delay (s = 1 N m)")
-    _lines(axes[2], surface[surface["measured"] == "full"], "delay_ms", "--", ", full")
+    _lines(axes[2], surface[surface["measured"] == "full"], "delay_ms", ":", ", full (hollow)", hollow=True)
     _lines(axes[2], surface[surface["measured"] == "surface"], "delay_ms", "-", ", surface only")
     axes[2].set(xlabel="telemetry delay of the (25) sensors [ms]", title="(c) surface-only vs full measurement")
-    axes[1].set_ylim(top=min(axes[1].get_ylim()[1], 130))
+    top = 130.0
+    if axes[1].get_ylim()[1] > top:                 # the longest delays are off this scale: say where
+        axes[1].set_ylim(top=top)
+        m = _ok(delay).groupby(["controller", "delay_ms"])["Jx"].mean()
+        off = [(d, v) for (c, d), v in m.items() if c == "adaptive" and v > top]
+        if off:
+            axes[1].annotate("off scale: " + ", ".join(f"{v:.0f} at {d:g} ms" for d, v in off),
+                             xy=(0.97, 0.95), xycoords="axes fraction", ha="right", va="top", fontsize=8,
+                             color=COLORS["adaptive"])
     for ax in axes:
         ax.set_ylabel("$J_x$(8 s) (44)")
         ax.grid(alpha=0.3)

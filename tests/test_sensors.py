@@ -110,7 +110,7 @@ def test_a_biased_pair_sensor_shifts_the_disturbance_by_25(model, radius, shift)
 
 def read_all(models, inputs, seed=0) -> np.ndarray:
     bank = SensorBank(models, TS)
-    bank.reset(np.random.default_rng(seed))
+    bank.reset(seed)
     return np.array([bank.read(k, np.atleast_1d(np.asarray(s, dtype=float))).copy() for k, s in enumerate(inputs)])
 
 
@@ -316,12 +316,16 @@ def reference_lqg_jx(problem, start_at_prior: bool) -> float:
     return loop.Jx
 
 
-def test_the_lqg_with_outputs_is_algorithm_3_started_at_rest():
+def test_the_lqg_with_every_state_measured_is_algorithm_3_started_at_0():
+    """Algorithm 3 written out reproduces the LQG without sensors, and with filter: kalman on
+    every state (nearly noise-free sensors) too: with C = I the LQG keeps the paper's start
+    x̂_{−1} = 0 (the at-rest prior is for a measured subset only); the at-rest start would differ."""
     full, est = jx_of(), jx_of("sensors.filter=kalman", f"sensors.models={TINY}")
     bare = scenario("single_friction.yaml", "duration=2.0").to_problem()
     assert abs(reference_lqg_jx(bare, False) - full["lqg"]) <= 1e-8 * full["lqg"]
     with_outputs = scenario("single_friction.yaml", "duration=2.0", "sensors.filter=kalman").to_problem()
-    assert abs(reference_lqg_jx(with_outputs, True) - est["lqg"]) <= 1e-6 * est["lqg"]
+    assert abs(reference_lqg_jx(with_outputs, False) - est["lqg"]) <= 1e-6 * est["lqg"]
+    assert abs(reference_lqg_jx(with_outputs, True) - est["lqg"]) > 1e-5 * est["lqg"]
 
 
 # --- 4. the estimator gain against python-control ---------------------------------------------------
@@ -477,3 +481,40 @@ def test_surface_only_runs_end_to_end_and_reproducibly(tmp_path):
     assert all(r["status"] == "ok" for r in rows[0])
     assert all(math.isfinite(float(r["Jx"])) and float(r["Jx"]) > 10.0 for r in rows[0])
     assert rows[0] == rows[1]                                           # the same text, byte for byte
+
+
+# --- found by a stranger's campaign -----------------------------------------------------------------
+
+def test_one_channels_noise_does_not_move_another_channels():
+    """Each noisy channel has a stream of its own: making the strain gauge noisy, or noise-free,
+    leaves dphi0's readings (and so the LQG, which reads no disturbance) exactly as they were."""
+    runs = [simulate(scenario("surface_only.yaml", "duration=1.0", f"sensors.models.strain_gauge.variance={v}")
+                     .to_problem(), LQG("lqg")) for v in (0.25, 0.0, 1.0)]
+    for tr in runs[1:]:
+        np.testing.assert_array_equal(tr.y, runs[0].y)
+        assert tr.Jx[-1] == runs[0].Jx[-1]
+
+
+def test_filter_kalman_leaves_the_lqg_the_papers():
+    """With every state measured the LQG's own filter is the paper's (C = I, started at 0):
+    filter: kalman gives the state-feedback controllers an estimator, not the LQG a new prior."""
+    bare = simulate(scenario("single_friction.yaml", "duration=1.0").to_problem(), LQG("lqg"))
+    kal = simulate(scenario("single_friction.yaml", "duration=1.0", "sensors.filter=kalman").to_problem(), LQG("lqg"))
+    np.testing.assert_array_equal(kal.x, bare.x)
+
+
+def test_reset_with_a_seed_reseeds_the_sensors_too():
+    """ClosedLoop.reset(seed) (the Gymnasium environment's reset(seed=s)) draws new sensor noise."""
+    loop = ClosedLoop(scenario("surface_only.yaml", "duration=0.2").to_problem())
+    a = [loop.reset(0).y.copy()] + [loop.advance(0.0).y.copy() for _ in range(5)]
+    b = [loop.reset(5).y.copy()] + [loop.advance(0.0).y.copy() for _ in range(5)]
+    c = [loop.reset(0).y.copy()] + [loop.advance(0.0).y.copy() for _ in range(5)]
+    assert not np.array_equal(np.array(a), np.array(b))
+    np.testing.assert_array_equal(np.array(a), np.array(c))
+
+
+@pytest.mark.parametrize("setting", ["sensors.models.phi0.resolution=1e300", "sensors.models.current.resolution=1e160",
+                                     "sensors.models.current.variance=1e308"])
+def test_a_sensor_whose_noise_overflows_is_refused_by_validate(setting):
+    res = validate("surface_only.yaml", setting)
+    assert res.exit_code == 2 and setting.split("=")[0].rsplit(".", 1)[0] in res.output, res.output

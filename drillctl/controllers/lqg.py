@@ -67,7 +67,10 @@ identity of the measured states, ``design.outputs``).
     def _reset_impl(self, design: Design) -> None:
         A, B, D = design.disc.A_d, design.disc.B_d, design.disc.D_d
         nx = A.shape[0]
-        C = np.eye(nx) if design.outputs is None else design.outputs.C  # the paper's L of (41)
+        # the paper's L of (41): the measured states' rows; with every state measured the LQG is
+        # the paper's (its own filter already weighs the measurement: C = I, x̂_{−1} = 0)
+        outputs = design.outputs if design.outputs is not None and design.outputs.C.shape[0] < nx else None
+        C = np.eye(nx) if outputs is None else outputs.C
         p = C.shape[0]
         if self.reading == "printed":
             Qn, Rn = self.W * np.eye(nx), self.V * np.eye(p)
@@ -79,7 +82,7 @@ identity of the measured states, ``design.outputs``).
         self._k, self._b = K[0], B[:, 0]                                 # 1-D views for the step
         # the prediction at t_0: a rig at rest, −x_d(0), when it is measured through outputs
         # (the whole state measured: x̂_{−1} = 0, the paper's start)
-        self._pred0 = np.zeros(nx) if design.outputs is None else np.asarray(design.outputs.prior, dtype=float)
+        self._pred0 = np.zeros(nx) if outputs is None else np.asarray(outputs.prior, dtype=float)
         self.x_hat = None
         self.u_prev = 0.0
 

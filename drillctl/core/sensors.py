@@ -19,7 +19,8 @@ the physical quantity to the number the controller gets):
    y_k = y_{k−1} + α (s_k − y_{k−1}), α = 1 − exp(−2π f_c Ts), started at s_0;
 2. a constant ``bias``;
 3. additive zero-mean noise of ``variance`` (``uniform`` on ±√(3 var) or ``gaussian``), drawn
-   every sample from the sensors' own seeded Generator, independent of the friction noise;
+   every sample from the channel's own seeded stream, independent of the friction noise and of
+   the other channels';
 4. quantisation to the ``resolution``: round(v / q) q;
 5. a slower update: a new value every ``every`` samples (k = 0, every, 2 every, ...), held
    between;
@@ -231,19 +232,26 @@ class SensorBank:
     models : one :class:`SensorModel` per channel.
     Ts : sampling period [s].
 
+    keys : a fixed number per channel that names its noise stream (default 0, 1, ...): each
+        noisy channel draws from ``SeedSequence(seed, spawn_key=(1, key))`` of its own, so a
+        channel's noise does not change when another channel is added, removed or made noisy.
+
     Examples
     --------
     A delay of two samples hands on the value of t_{k−2}, and the value at t_0 before:
 
     >>> bank = SensorBank([SensorModel(delay=2)], Ts=0.005)
-    >>> bank.reset(np.random.default_rng(0))
+    >>> bank.reset(seed=0)
     >>> [float(bank.read(k, np.array([10.0 * k]))[0]) for k in range(5)]
     [0.0, 0.0, 0.0, 10.0, 20.0]
     """
 
-    def __init__(self, models: list[SensorModel], Ts: float):
+    def __init__(self, models: list[SensorModel], Ts: float, keys: list[int] | None = None):
         self.models = list(models)
         c = len(self.models)
+        self.keys = list(range(c)) if keys is None else list(keys)
+        if len(self.keys) != c or len(set(self.keys)) != c:
+            raise ValueError("one distinct key per channel")
         self.alpha = np.array([1.0 - math.exp(-2.0 * math.pi * m.cutoff * Ts) if math.isfinite(m.cutoff) else 1.0
                                for m in self.models])
         self._lag = self.alpha < 1.0
@@ -259,9 +267,10 @@ class SensorBank:
         self._ring = int(self.delay.max(initial=0)) + 1
         self._cols = np.arange(c)
 
-    def reset(self, rng: np.random.Generator) -> None:
-        """Forget every past reading; noise is drawn from ``rng``."""
-        self.rng = rng
+    def reset(self, seed: int) -> None:
+        """Forget every past reading; each noisy channel's stream restarts from ``seed``."""
+        self._rngs = [np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(1, self.keys[j])))
+                      for j in self._noisy]
         self._lp = self._held = self._hist = None
 
     def read(self, k: int, true: np.ndarray) -> np.ndarray:
@@ -272,9 +281,9 @@ class SensorBank:
             self._lp = np.where(self._lag, self._lp + self.alpha * (true - self._lp), true)
         v = self._lp + self.bias
         if self._noisy:
-            u = self.rng.uniform(-1.0, 1.0, size=len(self._noisy))
-            g = self.rng.standard_normal(len(self._noisy))
-            v[self._noisy] += self._scale * np.where(self._uniform, u, g)
+            draws = [rng.uniform(-1.0, 1.0) if uni else rng.standard_normal()
+                     for rng, uni in zip(self._rngs, self._uniform)]
+            v[self._noisy] += self._scale * np.array(draws)
         q = self.q
         v = np.where(q > 0, np.round(v / np.where(q > 0, q, 1.0)) * q, v)
         self._held = v if k == 0 else np.where(k % self.every == 0, v, self._held)
@@ -324,16 +333,18 @@ class Readout:
         # the current's sensor [A] acts on T_D = K_e i [N m]: its model in N m (the same readings)
         models = [sensors.model(s) if s != "current" else _scaled(sensors.model(s), plant.K_e)
                   for s in sensors.measured]
+        keys = [int(i) for i in self.index]                 # a state signal's stream: its state index
         if self.estimated:
             models += [sensors.model("accelerometer")] * m + [sensors.model("strain_gauge")] * m
-        self.bank = SensorBank(models, Ts)
+            keys += [1000 + j for j in range(m)] + [2000 + j for j in range(m)]
+        self.bank = SensorBank(models, Ts, keys)
         self.p, self.m = len(self.index), m
 
-    def reset(self) -> None:
-        """Start again; the sensors' noise restarts from their seed. Their stream is
-        ``SeedSequence(seed, spawn_key=(1,))``, never the friction noise's (``default_rng(seed)``),
-        even when the two seeds are equal."""
-        self.bank.reset(np.random.default_rng(np.random.SeedSequence(self.sensors.seed, spawn_key=(1,))))
+    def reset(self, seed: int | None = None) -> None:
+        """Start again; the sensors' noise restarts from ``seed`` (default: ``sensors.seed``).
+        Each channel's stream is ``SeedSequence(seed, spawn_key=(1, key))``, never the friction
+        noise's (``default_rng(seed)``), even when the two seeds are equal."""
+        self.bank.reset(self.sensors.seed if seed is None else seed)
 
     def read(self, k: int, x_sim: np.ndarray, x: np.ndarray, x_d: np.ndarray, f_direct: np.ndarray,
              w: np.ndarray, friction_d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

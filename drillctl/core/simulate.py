@@ -381,8 +381,8 @@ class ClosedLoop:
             sensors, self.plant, tuple(fr.body for fr in self._frictions), problem.plant.n_bodies, problem.Ts)
 
     def reset(self, seed: int | None = None) -> Observation:
-        """Start again at rest at t = 0; ``seed`` reseeds the friction noise (default: the
-        problem's ``noise.seed``). Returns the observation at t_0.
+        """Start again at rest at t = 0; ``seed`` reseeds the friction noise and the sensors'
+        (default: the problem's ``noise.seed`` and ``sensors.seed``). Returns the observation at t_0.
 
         Examples
         --------
@@ -403,7 +403,7 @@ class ClosedLoop:
         self.k, self.Jx, self.Eu = 0, 0.0, 0.0
         self.status, self.message = "ok", ""
         if self._readout is not None:
-            self._readout.reset()
+            self._readout.reset(seed)
         return self._observe()
 
     @property

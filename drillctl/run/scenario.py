@@ -50,7 +50,7 @@ def kernels_cached() -> bool:
     kernels (numba writes an index ``kernels.<name>-<line>.py*.nbi`` beside the module): when not,
     the first run compiles them (about 10 s on 2 CPUs). A cache that no longer matches
     kernels.py still counts: numba then compiles again, without this notice."""
-    folder = Path(__file__).parent / "core" / "__pycache__"
+    folder = Path(__file__).resolve().parents[1] / "core" / "__pycache__"
     return all(any(folder.glob(f"kernels.{name}-*.nbi")) for name in ("ar_forecast_term", "advance_smooth"))
 
 

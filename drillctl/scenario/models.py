@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import inspect
+import math
 import typing
 from typing import Annotated, Any, Literal, Union
 
@@ -325,6 +326,9 @@ class NoiseSpecModel(StrictModel):
 
 
 _SENSOR = SensorModel()
+#: the largest error variance a sensor may have [unit² of its signal]: the bound keeps the
+#: estimator's arithmetic (times K_e² for a current) far from overflow
+MAX_SENSOR_VARIANCE = 1e60
 #: named measured sets: every state, or what a rig has at the surface
 MEASURED_SETS = ("full", "surface")
 _SENSORS = {f.name: f.default for f in dataclasses.fields(Sensors) if f.default is not dataclasses.MISSING}
@@ -334,8 +338,8 @@ class SensorModelSpec(StrictModel):
     """One sensor's imperfections (drillctl.core.sensors, applied in this order: low-pass,
     bias, noise, quantisation, update rate, delay), in the signal's unit."""
 
-    cutoff: PosFloatOrInf = Field(_SENSOR.cutoff, description="corner frequency of a first-order low-pass "
-                                  "[Hz]; .inf: none")
+    cutoff: PosFloatOrInf | None = Field(None, description="corner frequency of a first-order low-pass [Hz]; "
+                                         "null (the default) or .inf: none")
     bias: float = Field(_SENSOR.bias, allow_inf_nan=False, description="added to every reading [unit]")
     variance: NonNegFloat = Field(_SENSOR.variance, description="of the additive noise [unit^2]")
     distribution: Literal[SENSOR_NOISES] = Field(_SENSOR.distribution, description="of the noise: uniform on "
@@ -347,7 +351,8 @@ class SensorModelSpec(StrictModel):
 
     def build(self) -> SensorModel:
         return SensorModel(variance=self.variance, distribution=self.distribution, bias=self.bias,
-                           resolution=self.resolution, cutoff=self.cutoff, delay=self.delay, every=self.every)
+                           resolution=self.resolution, cutoff=_SENSOR.cutoff if self.cutoff is None else self.cutoff,
+                           delay=self.delay, every=self.every)
 
 
 class SensorsSpec(StrictModel):
@@ -406,6 +411,14 @@ class SensorsSpec(StrictModel):
                 known = [*names, *PAIR_SIGNALS]
                 raise ValueError(f"models.{s}: no signal {s!r} on {n_bodies} bodies{did_you_mean(s, known)} "
                                  f"(signals: {', '.join(known)})")
+            # the estimator's variance of the reading: finite and of a sane size
+            try:
+                seen = model.variance + model.resolution ** 2 / 12.0
+            except OverflowError:
+                seen = math.inf
+            if not seen < MAX_SENSOR_VARIANCE:
+                raise ValueError(f"models.{s}: variance + resolution^2/12 = {seen:.3g} is beyond "
+                                 f"{MAX_SENSOR_VARIANCE:.3g} (the signal's unit^2): no sensor reads that badly")
             for key in ("delay", "every"):
                 if getattr(model, key) >= n_samples:
                     raise ValueError(f"models.{s}.{key}: {getattr(model, key)} samples is not shorter than "
