@@ -49,9 +49,10 @@ SWEEPS  := scenarios/sweeps/fig06_noise.yaml scenarios/sweeps/fig18a_window.yaml
            scenarios/sweeps/fig18b_ts.yaml scenarios/sweeps/fig19a_horizon.yaml \
            scenarios/sweeps/fig19b_ar_order.yaml scenarios/sweeps/fig16_17_spectrum.yaml \
            scenarios/sweeps/fig21_elements.yaml scenarios/sweeps/sensing_noise.yaml \
-           scenarios/sweeps/sensing_delay.yaml scenarios/sweeps/sensing_surface.yaml
+           scenarios/sweeps/sensing_delay.yaml scenarios/sweeps/sensing_surface.yaml \
+           scenarios/sweeps/field_speed_length.yaml
 
-sweeps: $(STAMP)   ## the Section 4.2/4.5/4.6/4.7 studies (Figs 6, 16-17, 18a, 18b, 19a, 19b, 21) and the sensing study (beyond the paper) into results/sweeps/; resumable; then the README tables
+sweeps: $(STAMP)   ## the Section 4.2/4.5/4.6/4.7 studies (Figs 6, 16-17, 18a, 18b, 19a, 19b, 21) and the sensing and field studies (beyond the paper) into results/sweeps/; resumable; then the README tables
 	@status=0; for f in $(SWEEPS); do \
 	  $(BIN)/drillctl sweep $$f --jobs $(JOBS) --no-progress || status=$$?; done; \
 	$(BIN)/drillctl report --readme README.md || status=$$?; \
