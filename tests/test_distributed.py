@@ -5,6 +5,7 @@ damping or friction, convergence as the cells double, the operating point, the C
 friction's hold — and the refusals."""
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -220,13 +221,18 @@ def test_the_shipped_field_scenario_is_well_b_and_its_model_keeps_the_first_freq
     np.testing.assert_allclose(fs.string.natural_frequencies("free", 3), exact, rtol=1e-2)
 
 
-def test_a_field_run_held_at_the_operating_point_stays_there():
-    """Open loop (u = u_d, the torque that holds the steady rotation) from the operating point
-    itself: the bit and the top drive stay at omega_d. A run from rest instead, through the same
-    loop, is what every controller faces; this checks the loop's reference and integrator agree."""
+DC_MOTOR = ["plant.drive={kind: dc_motor, u_max: 800.0, R_DC: 0.05, L: 0.002, K_e: 20.0}"]
+
+
+@pytest.mark.parametrize("sets", [[], DC_MOTOR], ids=["torque drive", "dc motor"])
+def test_a_field_run_held_at_the_operating_point_stays_there(sets):
+    """Open loop (u = u_d, the torque command or the voltage that holds the steady rotation)
+    from the operating point itself: every measured point stays at omega_d. A run from rest
+    instead, through the same loop, is what every controller faces; this checks that the loop's
+    reference and the integrator agree, for both drives."""
     from drillctl.core.simulate import ClosedLoop
 
-    scn = load_scenario(FIELD, ["duration=5.0"])
+    scn = load_scenario(FIELD, ["duration=5.0", *sets])
     problem = scn.to_problem()
     loop = ClosedLoop(problem)
     loop.reset()
@@ -239,10 +245,14 @@ def test_a_field_run_held_at_the_operating_point_stays_there():
     assert np.abs(obs.eps).max() < 1e-5, np.abs(obs.eps).max()
 
 
-def test_every_controller_runs_the_field_case_from_the_cli(tmp_path):
+@pytest.mark.parametrize("sets", [[], DC_MOTOR], ids=["torque drive", "dc motor"])
+def test_every_controller_runs_the_field_case_from_the_cli(tmp_path, sets):
     """drillctl run of the field scenario: every controller ends ok, the summary has a row each."""
     out = tmp_path / "wb"
-    res = runner.invoke(app, ["run", str(FIELD), "--out", str(out), "--no-plots", "--set", "duration=5.0"])
+    args = ["run", str(FIELD), "--out", str(out), "--no-plots", "--set", "duration=5.0"]
+    for s_ in sets:
+        args += ["--set", s_]
+    res = runner.invoke(app, args)
     assert res.exit_code == 0, res.output
     rows = (out / "summary.csv").read_text().splitlines()[1:]
     assert sorted(r.split(",")[1] for r in rows) == ["adaptive", "lqg", "lqr", "pi_speed", "torque_feedback"]
@@ -272,3 +282,24 @@ def test_bad_field_input_is_refused_before_any_work(sets, where, what):
     res = runner.invoke(app, args)
     assert res.exit_code == 2, res.output
     assert f"{where}" in res.output and what in res.output, res.output
+
+
+def test_the_model_is_measured_at_its_own_points_of_the_string():
+    """The design model's body j is read at the string's node nearest its depth: body 0 at the
+    top drive (node 0), the last body at the bit (node N), the depths in order, T_D as T_D."""
+    from drillctl.core.simulate import ClosedLoop
+
+    problem = load_scenario(FIELD, ["duration=0.5"]).to_problem()
+    fs = problem.distributed
+    nodes = fs.model_nodes()
+    depth = fs.string.elements()[1]
+    model_depth = dataclasses.replace(fs.string, cells=fs.model_elements).elements()[1]
+    assert nodes[0] == 0 and nodes[-1] == fs.string.cells and np.all(np.diff(nodes) > 0)
+    assert np.abs(depth[nodes] - model_depth).max() <= np.diff(depth).max()
+    loop = ClosedLoop(problem)
+    obs = loop.reset()
+    for _ in range(20):
+        obs = loop.advance(obs.u_d + 5e3)
+    x, N, n = loop._state.x, fs.string.n_nodes, problem.plant.n_bodies
+    assert obs.x[n] == x[N] and obs.x[2 * n - 1] == x[2 * N - 1] and obs.x[-1] == x[-1]
+    assert obs.x[0] == x[0] and obs.x[n - 1] == x[N - 1]
