@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import dataclasses
 import inspect
-import math
 import typing
 from typing import Annotated, Any, Literal, Union
 
@@ -21,7 +20,6 @@ from pydantic import Discriminator, Field, Tag, model_validator
 from ..controllers import LQG, AdaptiveLQR, Controller, FiniteHorizonLQR, OpenLoop
 from ..controllers.adaptive import WARMUPS, check_window
 from ..controllers.lqg import READINGS
-from ..core.distributed import DistributedString, Drive, FieldString, Inclination, Section, SideFriction
 from ..core.friction import FrictionLaw, FrictionSchedule, Sinusoid, bad_stage_start
 from ..core.integrator import check_substeps
 from ..core.lqr import horizon_steps
@@ -30,18 +28,15 @@ from ..core.plant import Plant, bad_friction_body
 from ..core.refined import INTERIOR_Q, MAX_ELEMENTS, Refinement, refine
 from ..core.refined import READINGS as REFINE_READINGS
 from ..core.sensors import (
-    DISTURBANCE_READINGS,
-    FILTERS,
     PAIR_SIGNALS,
-    SENSOR_NOISES,
-    SensorModel,
-    Sensors,
     observability_problem,
-    signal_names,
 )
 from ..core.simulate import NOISE_DISTRIBUTIONS, NoiseSpec, Problem, check_run_size
 from .extra_controllers import PISpeedSpec, PythonSpec, TorqueFeedbackSpec
-from .yamlfile import FILE_NAME, StrictModel, did_you_mean
+from .field_plant import DistributedPlantSpec, DriveSpec, InclinationSpec, SectionSpec, SideFrictionSpec
+from .fields import MAX_SEED, NonNegFloat, PosFloat, PosFloatOrInf
+from .sensing import SensorModelSpec, SensorsSpec
+from .yamlfile import FILE_NAME, StrictModel
 
 __all__ = ["Scenario", "PlantSpec", "FrictionSpec", "FrictionStageSpec", "SinusoidStageSpec", "STAGE_KINDS",
            "NoiseSpecModel", "CostSpec", "IntegratorSpec", "AdaptiveSpec", "LQGSpec", "LQRSpec", "OpenLoopSpec",
@@ -49,8 +44,6 @@ __all__ = ["Scenario", "PlantSpec", "FrictionSpec", "FrictionStageSpec", "Sinuso
            "SideFrictionSpec", "InclinationSpec"]
 
 _TABLE1 = Plant()
-#: seeds are stored as 64-bit integers (HDF5 attributes, CSV)
-MAX_SEED = 2**63 - 1
 #: an adaptive controller's window may be longer than the run only up to this many samples
 SMALL_WINDOW = 10_000
 #: a description becomes figure titles and file attributes: a paragraph, not a document [characters]
@@ -68,9 +61,6 @@ def _defaults(cls) -> dict[str, Any]:
 
 _ADAPTIVE, _LQG, _LQR = _defaults(AdaptiveLQR), _defaults(LQG), _defaults(FiniteHorizonLQR)
 
-PosFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
-NonNegFloat = Annotated[float, Field(ge=0, allow_inf_nan=False)]
-PosFloatOrInf = Annotated[float, Field(gt=0)]   # .inf allowed (switches a guard off), NaN is not
 
 
 class PlantSpec(StrictModel):
@@ -124,127 +114,6 @@ class PlantSpec(StrictModel):
         return Plant(inertias=tuple(self.inertias), stiffness=tuple(self.stiffness),
                      damping=tuple(self.damping), R_DC=self.R_DC, L=self.L, K_e=self.K_e,
                      u_max=self.u_max)
-
-
-class SectionSpec(StrictModel):
-    """A length of uniform tube of the string (drill pipe, a collar), top down."""
-
-    name: str = Field("", max_length=100, description="what it is (pipe, collar, ...): a label only")
-    length: PosFloat = Field(..., description="[m]")
-    od: PosFloat = Field(..., description="outer diameter [m]")
-    id: NonNegFloat = Field(..., description="inner diameter [m], below od")
-    G: PosFloat = Field(..., description="shear modulus [Pa]")
-    rho: PosFloat = Field(..., description="density [kg/m^3]")
-
-    def build(self) -> Section:
-        return Section(length=self.length, od=self.od, id=self.id, G=self.G, rho=self.rho)
-
-
-class InclinationSpec(StrictModel):
-    """The hole's inclination against measured depth, linear between the points."""
-
-    md: list[NonNegFloat] = Field([0.0], min_length=1, description="measured depths [m], from 0, increasing")
-    degrees: list[Annotated[float, Field(ge=0, le=180, allow_inf_nan=False)]] = Field(
-        [0.0], min_length=1, description="inclination at each depth [deg], 0 vertical")
-
-    def build(self) -> Inclination:
-        return Inclination(md=tuple(self.md), degrees=tuple(self.degrees))
-
-
-class SideFrictionSpec(StrictModel):
-    """The Coulomb side friction of Aarsnes & Shor (2018): mu g sin(theta) rho A r_o per metre."""
-
-    mu: NonNegFloat = Field(0.0, description="static friction coefficient")
-    ratio: Annotated[float, Field(ge=0, le=1, allow_inf_nan=False)] = Field(
-        1.0, description="dynamic / static friction")
-    omega_s: PosFloat = Field(0.1, description="speed below which the friction holds [rad/s]")
-    inclination: InclinationSpec = Field(InclinationSpec(), description="the hole's profile; vertical by default")
-
-    def build(self) -> SideFriction:
-        return SideFriction(mu=self.mu, ratio=self.ratio, omega_s=self.omega_s, inclination=self.inclination.build())
-
-
-class DriveSpec(StrictModel):
-    """The top drive's motor: a torque drive (its command u in N m, followed with a lag) or the
-    paper's DC motor (the voltage u)."""
-
-    kind: Literal["torque", "dc_motor"] = Field("torque", description="torque: a torque drive; dc_motor: "
-                                                "the paper's DC motor")
-    u_max: PosFloat = Field(..., description="torque limit [N m] (dc_motor: voltage limit [V])")
-    lag: PosFloat = Field(0.005, description="torque: the drive's first-order lag [s]")
-    R_DC: PosFloat = Field(_TABLE1.R_DC, description="dc_motor: armature resistance [Ohm]")
-    L: PosFloat = Field(_TABLE1.L, description="dc_motor: armature inductance [H]")
-    K_e: PosFloat = Field(_TABLE1.K_e, description="dc_motor: motor constant [N m/A]")
-
-    def build(self) -> Drive:
-        if self.kind == "torque":
-            return Drive.torque(lag=self.lag, u_max=self.u_max)
-        return Drive.dc_motor(R=self.R_DC, L=self.L, K_e=self.K_e, u_max=self.u_max)
-
-
-class DistributedPlantSpec(StrictModel):
-    """A field-scale string (issue #27, drillctl.core.distributed): the torsional wave equation of
-    its sections, discretised into ``cells`` cells, with distributed damping, the side friction of
-    an inclined hole and a top drive; the controllers are designed on the same string lumped into
-    ``model_elements`` elements and measure it at the nodes nearest that model's bodies."""
-
-    kind: Literal["distributed"] = Field(..., description="selects the distributed string")
-    sections: list[SectionSpec] = Field(..., min_length=1, description="top down")
-    top_inertia: PosFloat = Field(..., description="the top drive's inertia [kg m^2]")
-    bit_inertia: NonNegFloat = Field(0.0, description="a lumped inertia at the bit [kg m^2]")
-    cells: Annotated[int, Field(ge=1, le=20_000)] = Field(500, description="cells of the discretisation")
-    damping: NonNegFloat = Field(0.0, description="distributed viscous damping [N m s/rad per m]")
-    side_friction: SideFrictionSpec = Field(SideFrictionSpec(), description="the Coulomb side friction; none "
-                                            "by default (mu = 0)")
-    drive: DriveSpec = Field(..., description="the top drive's motor")
-    model_elements: Annotated[int, Field(ge=1, le=200)] = Field(
-        10, description="elements of the controllers' design model (model_elements + 1 bodies)")
-    dt: NonNegFloat = Field(0.0, description="time step of the string [s]; 0: 90 % of the stable step")
-
-    @model_validator(mode="after")
-    def _string(self):
-        for i, sec in enumerate(self.sections):
-            try:
-                sec.build()
-            except ValueError as err:
-                raise ValueError(f"sections.{i}: {err}") from None
-        try:
-            self.side_friction.inclination.build()
-        except ValueError as err:
-            raise ValueError(f"side_friction.inclination: {err}") from None
-        try:
-            fs = self.field()
-        except ValueError as err:
-            key = "model_elements" if "model_elements" in str(err) or "design model" in str(err) else "cells"
-            raise ValueError(f"{key}: {err}") from None
-        if self.dt > 0:
-            limit = fs.string.stable_step()
-            if self.dt >= limit:
-                raise ValueError(f"dt: {self.dt:g} s breaks the scheme's stability condition dt < 2 / omega_max = "
-                                 f"{limit:.4g} s (about dx / c for {self.cells} cells)")
-        return self
-
-    def field(self) -> FieldString:
-        string = DistributedString(sections=tuple(s.build() for s in self.sections), top_inertia=self.top_inertia,
-                                   cells=self.cells, damping=self.damping, side=self.side_friction.build(),
-                                   bit_inertia=self.bit_inertia)
-        return FieldString(string, self.drive.build(), model_elements=self.model_elements, dt=self.dt)
-
-    @property
-    def n_bodies(self) -> int:
-        return self.model_elements + 1
-
-    @property
-    def inertias(self) -> list[float]:
-        """The design model's inertias [kg m^2] (one per body)."""
-        return list(self.build().inertias)
-
-    def build(self) -> Plant:
-        """The design model."""
-        return self.field().model_plant()
-
-    def refine(self, Q: np.ndarray) -> None:
-        return None
 
 
 def _plant_kind(v: Any) -> str:
@@ -323,116 +192,6 @@ class NoiseSpecModel(StrictModel):
     variance: NonNegFloat = Field(_NOISE.variance, description="g [N^2 m^2]")
     distribution: Literal[NOISE_DISTRIBUTIONS] = _NOISE.distribution
     seed: Annotated[int, Field(ge=0, le=MAX_SEED)] = Field(_NOISE.seed, description="seed of the numpy Generator")
-
-
-_SENSOR = SensorModel()
-#: the largest error variance a sensor may have [unit² of its signal]: the bound keeps the
-#: estimator's arithmetic (times K_e² for a current) far from overflow
-MAX_SENSOR_VARIANCE = 1e60
-#: named measured sets: every state, or what a rig has at the surface
-MEASURED_SETS = ("full", "surface")
-_SENSORS = {f.name: f.default for f in dataclasses.fields(Sensors) if f.default is not dataclasses.MISSING}
-
-
-class SensorModelSpec(StrictModel):
-    """One sensor's imperfections (drillctl.core.sensors, applied in this order: low-pass,
-    bias, noise, quantisation, update rate, delay), in the signal's unit."""
-
-    cutoff: PosFloatOrInf | None = Field(None, description="corner frequency of a first-order low-pass [Hz]; "
-                                         "null (the default) or .inf: none")
-    bias: float = Field(_SENSOR.bias, allow_inf_nan=False, description="added to every reading [unit]")
-    variance: NonNegFloat = Field(_SENSOR.variance, description="of the additive noise [unit^2]")
-    distribution: Literal[SENSOR_NOISES] = Field(_SENSOR.distribution, description="of the noise: uniform on "
-                                                 "+-sqrt(3 variance), or gaussian")
-    resolution: NonNegFloat = Field(_SENSOR.resolution, description="quantisation step [unit]; 0: none")
-    every: Annotated[int, Field(ge=1)] = Field(_SENSOR.every, description="a new reading every this many "
-                                               "samples, held between")
-    delay: Annotated[int, Field(ge=0)] = Field(_SENSOR.delay, description="samples from reading to arrival")
-
-    def build(self) -> SensorModel:
-        return SensorModel(variance=self.variance, distribution=self.distribution, bias=self.bias,
-                           resolution=self.resolution, cutoff=_SENSOR.cutoff if self.cutoff is None else self.cutoff,
-                           delay=self.delay, every=self.every)
-
-
-class SensorsSpec(StrictModel):
-    """What the rig measures (the paper's Section 2, Fig. 2, (24)-(25)): the state signals
-    measured, each signal's sensor, and how the disturbance is read. Without this section
-    the controllers read the whole state and the disturbance off the plant."""
-
-    measured: list[str] | Literal[MEASURED_SETS] | None = Field(
-        None, description="state signals measured: the angles phi<i>, the speeds dphi<i>, the motor current; "
-        "or full (all of them, the default) or surface (phi0, dphi0, current: the top drive's angle and speed "
-        "and the motor current)")
-    disturbance: Literal[DISTURBANCE_READINGS] = Field(
-        _SENSORS["disturbance"], description="direct: read off the plant; estimated: T_dist = I_b a/l - T_B (25) "
-        "from an accelerometer and a strain gauge on each friction body")
-    radius: PosFloat = Field(_SENSORS["radius"], description="l of (24): the accelerometer's distance from the "
-                             "bit's axis [m]")
-    seed: Annotated[int, Field(ge=0, le=MAX_SEED)] = Field(_SENSORS["seed"], description="seed of the sensors' "
-                                                           "numpy Generator (independent of noise.seed)")
-    filter: Literal[FILTERS] = Field(_SENSORS["filter"], description="auto: a Kalman estimator for the "
-                                     "state-feedback controllers when not every state is measured; kalman: always")
-    disturbance_variance: PosFloat = Field(_SENSORS["disturbance_variance"],
-                                           description="the estimator's process noise on each disturbance [N^2 m^2]")
-    state_variance: PosFloat = Field(_SENSORS["state_variance"],
-                                     description="the estimator's process noise on every state [state unit^2]")
-    models: dict[str, SensorModelSpec] = Field(
-        default_factory=dict, description="sensor of each signal: a measured one (phi<i> in rad, "
-                                          "dphi<i> in rad/s, current in A), accelerometer (m/s^2), strain_gauge "
-                                          "(N m); default perfect")
-
-    def signals(self, n_bodies: int) -> list[str]:
-        """The measured signals as listed (a named set spelled out)."""
-        names = signal_names(n_bodies)
-        if self.measured is None or self.measured == "full":
-            return names
-        if self.measured == "surface":
-            return ["phi0", "dphi0", "current"]
-        return list(self.measured)
-
-    def check(self, n_bodies: int, n_samples: int, friction_bodies: list[int]) -> None:
-        """Raise ValueError (with the key path below ``sensors``) for settings the chain refuses."""
-        names = signal_names(n_bodies)
-        measured = self.signals(n_bodies)
-        for j, s in enumerate(measured):
-            if s not in names:
-                raise ValueError(f"measured.{j}: no signal {s!r} on {n_bodies} bodies{did_you_mean(s, names)} "
-                                 f"(signals: {', '.join(names)})")
-            if s in measured[:j]:
-                raise ValueError(f"measured.{j}: {s!r} is listed twice")
-        if not measured:
-            raise ValueError("measured: at least one signal")
-        for s, model in self.models.items():
-            if s in PAIR_SIGNALS:
-                if self.disturbance != "estimated":
-                    raise ValueError(f"models.{s}: the {s} is read only with disturbance: estimated")
-            elif s not in names:
-                known = [*names, *PAIR_SIGNALS]
-                raise ValueError(f"models.{s}: no signal {s!r} on {n_bodies} bodies{did_you_mean(s, known)} "
-                                 f"(signals: {', '.join(known)})")
-            # the estimator's variance of the reading: finite and of a sane size
-            try:
-                seen = model.variance + model.resolution ** 2 / 12.0
-            except OverflowError:
-                seen = math.inf
-            if not seen < MAX_SENSOR_VARIANCE:
-                raise ValueError(f"models.{s}: variance + resolution^2/12 = {seen:.3g} is beyond "
-                                 f"{MAX_SENSOR_VARIANCE:.3g} (the signal's unit^2): no sensor reads that badly")
-            for key in ("delay", "every"):
-                if getattr(model, key) >= n_samples:
-                    raise ValueError(f"models.{s}.{key}: {getattr(model, key)} samples is not shorter than "
-                                     f"the run ({n_samples} samples)")
-        if self.disturbance == "estimated" and 0 in friction_bodies:
-            raise ValueError("disturbance: estimated needs the friction bodies away from the motor (body 0 "
-                             "also carries the motor torque, which a strain gauge does not see)")
-
-    def build(self, n_bodies: int) -> Sensors:
-        names = signal_names(n_bodies)
-        measured = sorted(self.signals(n_bodies), key=names.index)
-        return Sensors(measured=tuple(measured), models={k: v.build() for k, v in self.models.items()},
-                       disturbance=self.disturbance, radius=self.radius, seed=self.seed, filter=self.filter,
-                       disturbance_variance=self.disturbance_variance, state_variance=self.state_variance)
 
 
 class CostSpec(StrictModel):

@@ -1,0 +1,138 @@
+"""``plant: {kind: distributed}`` of a scenario (issue #27): a field-scale string, its sections,
+side friction, top drive and design model; it builds :class:`drillctl.core.distributed.FieldString`."""
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+import numpy as np
+from pydantic import Field, model_validator
+
+from ..core.distributed import DistributedString, Drive, FieldString, Inclination, Section, SideFriction
+from ..core.plant import Plant
+from .fields import NonNegFloat, PosFloat
+from .yamlfile import StrictModel
+
+__all__ = ["SectionSpec", "InclinationSpec", "SideFrictionSpec", "DriveSpec", "DistributedPlantSpec"]
+
+_TABLE1 = Plant()
+
+
+class SectionSpec(StrictModel):
+    """A length of uniform tube of the string (drill pipe, a collar), top down."""
+
+    name: str = Field("", max_length=100, description="what it is (pipe, collar, ...): a label only")
+    length: PosFloat = Field(..., description="[m]")
+    od: PosFloat = Field(..., description="outer diameter [m]")
+    id: NonNegFloat = Field(..., description="inner diameter [m], below od")
+    G: PosFloat = Field(..., description="shear modulus [Pa]")
+    rho: PosFloat = Field(..., description="density [kg/m^3]")
+
+    def build(self) -> Section:
+        return Section(length=self.length, od=self.od, id=self.id, G=self.G, rho=self.rho)
+
+
+class InclinationSpec(StrictModel):
+    """The hole's inclination against measured depth, linear between the points."""
+
+    md: list[NonNegFloat] = Field([0.0], min_length=1, description="measured depths [m], from 0, increasing")
+    degrees: list[Annotated[float, Field(ge=0, le=180, allow_inf_nan=False)]] = Field(
+        [0.0], min_length=1, description="inclination at each depth [deg], 0 vertical")
+
+    def build(self) -> Inclination:
+        return Inclination(md=tuple(self.md), degrees=tuple(self.degrees))
+
+
+class SideFrictionSpec(StrictModel):
+    """The Coulomb side friction of Aarsnes & Shor (2018): mu g sin(theta) rho A r_o per metre."""
+
+    mu: NonNegFloat = Field(0.0, description="static friction coefficient")
+    ratio: Annotated[float, Field(ge=0, le=1, allow_inf_nan=False)] = Field(
+        1.0, description="dynamic / static friction")
+    omega_s: PosFloat = Field(0.1, description="speed below which the friction holds [rad/s]")
+    inclination: InclinationSpec = Field(InclinationSpec(), description="the hole's profile; vertical by default")
+
+    def build(self) -> SideFriction:
+        return SideFriction(mu=self.mu, ratio=self.ratio, omega_s=self.omega_s, inclination=self.inclination.build())
+
+
+class DriveSpec(StrictModel):
+    """The top drive's motor: a torque drive (its command u in N m, followed with a lag) or the
+    paper's DC motor (the voltage u)."""
+
+    kind: Literal["torque", "dc_motor"] = Field("torque", description="torque: a torque drive; dc_motor: "
+                                                "the paper's DC motor")
+    u_max: PosFloat = Field(..., description="torque limit [N m] (dc_motor: voltage limit [V])")
+    lag: PosFloat = Field(0.005, description="torque: the drive's first-order lag [s]")
+    R_DC: PosFloat = Field(_TABLE1.R_DC, description="dc_motor: armature resistance [Ohm]")
+    L: PosFloat = Field(_TABLE1.L, description="dc_motor: armature inductance [H]")
+    K_e: PosFloat = Field(_TABLE1.K_e, description="dc_motor: motor constant [N m/A]")
+
+    def build(self) -> Drive:
+        if self.kind == "torque":
+            return Drive.torque(lag=self.lag, u_max=self.u_max)
+        return Drive.dc_motor(R=self.R_DC, L=self.L, K_e=self.K_e, u_max=self.u_max)
+
+
+class DistributedPlantSpec(StrictModel):
+    """A field-scale string (issue #27, drillctl.core.distributed): the torsional wave equation of
+    its sections, discretised into ``cells`` cells, with distributed damping, the side friction of
+    an inclined hole and a top drive; the controllers are designed on the same string lumped into
+    ``model_elements`` elements and measure it at the nodes nearest that model's bodies."""
+
+    kind: Literal["distributed"] = Field(..., description="selects the distributed string")
+    sections: list[SectionSpec] = Field(..., min_length=1, description="top down")
+    top_inertia: PosFloat = Field(..., description="the top drive's inertia [kg m^2]")
+    bit_inertia: NonNegFloat = Field(0.0, description="a lumped inertia at the bit [kg m^2]")
+    cells: Annotated[int, Field(ge=1, le=20_000)] = Field(500, description="cells of the discretisation")
+    damping: NonNegFloat = Field(0.0, description="distributed viscous damping [N m s/rad per m]")
+    side_friction: SideFrictionSpec = Field(SideFrictionSpec(), description="the Coulomb side friction; none "
+                                            "by default (mu = 0)")
+    drive: DriveSpec = Field(..., description="the top drive's motor")
+    model_elements: Annotated[int, Field(ge=1, le=200)] = Field(
+        10, description="elements of the controllers' design model (model_elements + 1 bodies)")
+    dt: NonNegFloat = Field(0.0, description="time step of the string [s]; 0: 90 % of the stable step")
+
+    @model_validator(mode="after")
+    def _string(self):
+        for i, sec in enumerate(self.sections):
+            try:
+                sec.build()
+            except ValueError as err:
+                raise ValueError(f"sections.{i}: {err}") from None
+        try:
+            self.side_friction.inclination.build()
+        except ValueError as err:
+            raise ValueError(f"side_friction.inclination: {err}") from None
+        try:
+            fs = self.field()
+        except ValueError as err:
+            key = "model_elements" if "model_elements" in str(err) or "design model" in str(err) else "cells"
+            raise ValueError(f"{key}: {err}") from None
+        if self.dt > 0:
+            limit = fs.string.stable_step()
+            if self.dt >= limit:
+                raise ValueError(f"dt: {self.dt:g} s breaks the scheme's stability condition dt < 2 / omega_max = "
+                                 f"{limit:.4g} s (about dx / c for {self.cells} cells)")
+        return self
+
+    def field(self) -> FieldString:
+        string = DistributedString(sections=tuple(s.build() for s in self.sections), top_inertia=self.top_inertia,
+                                   cells=self.cells, damping=self.damping, side=self.side_friction.build(),
+                                   bit_inertia=self.bit_inertia)
+        return FieldString(string, self.drive.build(), model_elements=self.model_elements, dt=self.dt)
+
+    @property
+    def n_bodies(self) -> int:
+        return self.model_elements + 1
+
+    @property
+    def inertias(self) -> list[float]:
+        """The design model's inertias [kg m^2] (one per body)."""
+        return list(self.build().inertias)
+
+    def build(self) -> Plant:
+        """The design model."""
+        return self.field().model_plant()
+
+    def refine(self, Q: np.ndarray) -> None:
+        return None
