@@ -79,3 +79,22 @@ def test_readme_league_block_is_what_the_league_writes():
     res = run_league([ROOT / "scenarios" / f"{s}.yaml" for s in SHIPPED],
                      ["examples.pi_antiwindup:PIAntiWindup"])
     assert block.group(1) == render_league(res.table)
+
+
+def test_league_refuses_an_out_that_is_a_file_or_a_readme_without_the_block_before_any_work(tmp_path):
+    """league --out onto a file ran every controller and then raised FileExistsError (issue #23);
+    now both are refused at once, exit 2 naming the path, and nothing runs."""
+    from typer.testing import CliRunner
+
+    from drillctl.cli import app
+
+    a_file = tmp_path / "taken.txt"
+    a_file.write_text("mine\n")
+    no_block = tmp_path / "README.md"
+    no_block.write_text("# no league here\n")
+    scenario = str(ROOT / "scenarios" / "single_friction.yaml")
+    for args, named in ((["--out", str(a_file)], "taken.txt"), (["--readme", str(no_block)], "README.md")):
+        res = CliRunner().invoke(app, ["league", scenario, *args, "--no-plots"])
+        assert res.exit_code == 2 and named in res.output and "Traceback" not in res.output, res.output
+        assert "running" not in res.output
+    assert a_file.read_text() == "mine\n"

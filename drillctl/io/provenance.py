@@ -28,7 +28,7 @@ def sha256_text(text: str) -> str:
 def code_version() -> dict[str, Any]:
     """drillctl's version, and its git commit (with a ``dirty`` flag) when it runs from a checkout."""
     out: dict[str, Any] = {"drillctl": __version__, "git_commit": None, "git_dirty": None}
-    root = Path(__file__).resolve().parents[1]
+    root = Path(__file__).resolve().parents[2]                 # the checkout: drillctl/io/ is two below
     if not (root / ".git").exists():
         return out
     try:

@@ -16,7 +16,7 @@ import numpy as np
 import pandas as pd
 
 from ..errors import InputError
-from ..paper.markdown import update_block
+from ..paper.markdown import readme_text, update_block
 from ..run.scenario import run_controller
 from ..scenario import Scenario, load_scenario, parse_scenario
 
@@ -111,9 +111,15 @@ def run_league(scenarios: list[Path], users: list[UserEntry] = (), out: Path | N
     or (class path, params) pairs; each in a process of its own, within ``limits``: see
     :func:`league_scenario`);
     write ``league.csv``, ``league.md`` and ``league.png`` into ``out`` (when given) and the table
-    into ``readme``'s league block. Raises InputError for a scenario that cannot be loaded."""
+    into ``readme``'s league block. Raises InputError, before any work, for a scenario that
+    cannot be loaded, an ``out`` that cannot be a folder or a ``readme`` without the block."""
+    from ..io.folder import check_writable_folder
     from ..run.scenario import warm_up_kernels
 
+    if out is not None:
+        check_writable_folder(out)
+    if readme is not None:
+        readme_text(readme, [(LEAGUE_BEGIN, LEAGUE_END)])
     warm_up_kernels()
     frames = [_run_one(league_scenario(load_scenario(p), list(users), limits), progress) for p in scenarios]
     table = _rank(pd.concat(frames, ignore_index=True))
