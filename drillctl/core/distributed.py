@@ -239,23 +239,28 @@ class DistributedString:
         return {"inertia": inertia, "stiffness": k, "damping": damping, "threshold": threshold, "depth": depth}
 
     # ---- linear analysis ------------------------------------------------------------------
-    def natural_frequencies(self, bit: str = "free", count: int = 3) -> np.ndarray:
-        """The lowest ``count`` non-zero natural frequencies [rad/s] of the discretised chain,
-        undamped, the top drive free to turn, the bit ``free`` or ``fixed``."""
-        from scipy.linalg import eigh_tridiagonal
-
+    def _scaled_stiffness(self, bit: str) -> tuple[np.ndarray, np.ndarray]:
+        """(diagonal, off-diagonal) of M^-1/2 K M^-1/2, tridiagonal and symmetric, of the chain
+        with the bit ``free`` or ``fixed`` (its node dropped)."""
         ch = self.chain()
         I, k = ch["inertia"], ch["stiffness"]
         diag = np.zeros(len(I))
         diag[:-1] += k
         diag[1:] += k
         off = -k
-        if bit == "fixed":                          # the bit node held: drop it
+        if bit == "fixed":
             I, diag, off = I[:-1], diag[:-1], off[:-1]
         elif bit != "free":
             raise ValueError("bit must be 'free' or 'fixed'")
-        s = 1.0 / np.sqrt(I)                        # M^-1/2 K M^-1/2, tridiagonal and symmetric
-        w2 = eigh_tridiagonal(diag * s * s, off * s[:-1] * s[1:], eigvals_only=True)
+        s = 1.0 / np.sqrt(I)
+        return diag * s * s, off * s[:-1] * s[1:]
+
+    def natural_frequencies(self, bit: str = "free", count: int = 3) -> np.ndarray:
+        """The lowest ``count`` non-zero natural frequencies [rad/s] of the discretised chain,
+        undamped, the top drive free to turn, the bit ``free`` or ``fixed``."""
+        from scipy.linalg import eigh_tridiagonal
+
+        w2 = eigh_tridiagonal(*self._scaled_stiffness(bit), eigvals_only=True)
         w = np.sqrt(np.clip(w2, 0.0, None))
         w = w[w > 1e-6 * max(w.max(), 1.0)]         # the rigid rotation of a free string
         return w[:count]
@@ -264,14 +269,8 @@ class DistributedString:
         """ω_max [rad/s], the highest natural frequency of the chain (bit free)."""
         from scipy.linalg import eigh_tridiagonal
 
-        ch = self.chain()
-        I, k = ch["inertia"], ch["stiffness"]
-        diag = np.zeros(len(I))
-        diag[:-1] += k
-        diag[1:] += k
-        s = 1.0 / np.sqrt(I)
-        w2 = eigh_tridiagonal(diag * s * s, -k * s[:-1] * s[1:], eigvals_only=True, select="i",
-                              select_range=(len(I) - 1, len(I) - 1))
+        d, e = self._scaled_stiffness("free")
+        w2 = eigh_tridiagonal(d, e, eigvals_only=True, select="i", select_range=(len(d) - 1, len(d) - 1))
         return float(math.sqrt(w2[-1]))
 
     def stable_step(self) -> float:
@@ -570,7 +569,7 @@ def field_reference(field_: FieldString, omega_d: float, laws, friction_bodies):
     ω_d, the twists of :meth:`WaveIntegrator.operating_point`, T_D and u_d holding them."""
     from .plant import Reference
 
-    wave = WaveIntegrator(field_.string, field_.drive, field_.step)
+    wave = field_.integrator()
     f_d = np.array([law.operating_torque(omega_d) for law in laws], dtype=float)
     op = wave.operating_point(omega_d, float(f_d[0]))
     n = field_.string.n_nodes
