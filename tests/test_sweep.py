@@ -238,10 +238,13 @@ def test_sweep_figures_keep_error_bars_legends_and_units_readable(tmp_path, monk
     def shipped_plot(name: str):
         return SweepSpec.model_validate(yaml.safe_load((ROOT / "scenarios" / "sweeps" / name).read_text())).plots[0]
 
-    for path in SHIPPED:                   # every Jx axis with its unit
+    for path in SHIPPED:                   # every Jx axis with its unit, every other metric named
         for plot in getattr(SweepSpec.model_validate(yaml.safe_load(path.read_text())) if "kind: sweep" in
                             path.read_text() else None, "plots", []):
-            assert "[rad$^2$ s + rad$^2$/s]" in plot.ylabel, (path.name, plot.ylabel)
+            if plot.y == "Jx":
+                assert "[rad$^2$ s + rad$^2$/s]" in plot.ylabel, (path.name, plot.ylabel)
+            else:
+                assert plot.ylabel and plot.y.upper() in plot.ylabel.upper(), (path.name, plot.ylabel)
     rng = np.random.default_rng(0)
     gs = [0, 1, 2, 5, 10, 20, 50, 100, 200]
     rows = [{"g": g, "rep": r, "controller": c, "Jx": 80 + 0.1 * g + rng.normal(0, 3), "status": "ok",

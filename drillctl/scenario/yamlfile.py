@@ -345,10 +345,11 @@ def keys_at(tp: Any, loc: Iterable[Any]) -> list[str] | None:
         members = [a for a in args if a is not type(None)]
         if loc:
             for m in members:
-                inner = m
+                inner, tags = m, []
                 while typing.get_origin(inner) is typing.Annotated:
+                    tags += [getattr(x, "tag", None) for x in typing.get_args(inner)[1:]]
                     inner = typing.get_args(inner)[0]
-                if _kind_of(inner) == loc[0]:
+                if _kind_of(inner) == loc[0] or loc[0] in tags:      # its kind, or its union Tag
                     return keys_at(inner, loc[1:])
         for m in members:
             if (found := keys_at(m, loc)) is not None:
