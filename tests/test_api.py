@@ -161,7 +161,8 @@ def test_the_in_memory_dataset_is_the_file_group(tmp_path):
 #: every module of the numerical core with Examples sections (one per public function); numpy only
 CORE_DOCTESTED = ("drillctl.core.plant", "drillctl.core.friction", "drillctl.core.stages", "drillctl.core.ar",
                   "drillctl.core.lqr", "drillctl.core.contract", "drillctl.core.simulate", "drillctl.core.metrics",
-                  "drillctl.core.sensors", "drillctl.core.estimator", "drillctl.core.distributed")
+                  "drillctl.core.sensors", "drillctl.core.estimator", "drillctl.core.distributed",
+                  "drillctl.core.stats")
 
 
 def test_the_doctests_run():

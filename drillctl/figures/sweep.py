@@ -73,7 +73,13 @@ def _draw_line(ax, sub: pd.DataFrame, spec: "PlotSpec", color, ls: str, label: s
         vals = ok.loc[ok[spec.x] == x, spec.y].astype(float)
         ys.append(vals.mean() if len(vals) else np.nan)
         sd = vals.std(ddof=1) if len(vals) > 1 else 0.0
-        es.append({"sd": sd, "sem": sd / np.sqrt(max(len(vals), 1)), "none": 0.0}[spec.errorbars])
+        if spec.errorbars == "ci95":              # the half-width of the t interval of the mean
+            from ..core.stats import t_interval
+
+            mean, lo, hi = t_interval(vals.to_numpy())
+            es.append((hi - mean) if np.isfinite(hi) else 0.0)
+        else:
+            es.append({"sd": sd, "sem": sd / np.sqrt(max(len(vals), 1)), "none": 0.0}[spec.errorbars])
     x_arr, y_arr, e_arr = np.asarray(xs, dtype=float), np.asarray(ys), np.asarray(es)
     if np.any(e_arr > 0):
         x_arr = _dodged(x_arr, *dodge, log=spec.xscale == "log")
@@ -101,7 +107,8 @@ def plot_sweep(summary: pd.DataFrame, spec: "PlotSpec", path: str | Path, title:
     Rows with a failed status are red crosses on the x axis (their y is missing); rows that ran
     but did not settle (``converged`` false) are open markers (``mark_unsettled``). Rows sharing
     x, hue and controller (other axes, e.g. replicates) are averaged; their standard deviation
-    (``errorbars: sd``) or the standard error of the mean (``sem``) is drawn as error bars; the
+    (``errorbars: sd``), the standard error of the mean (``sem``) or the half-width of the 95 % t
+    interval of the mean (``ci95``) is drawn as error bars; the
     lines with error bars are set a little apart along x (0.8 % of its span each) so that no
     bar hides another. The legend stands beside the axes, where it covers no curve.
     """

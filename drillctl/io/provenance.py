@@ -15,7 +15,7 @@ from typing import Any
 
 from .. import __version__
 
-__all__ = ["record", "sha256_text", "code_version", "code_fingerprint"]
+__all__ = ["record", "sha256_text", "code_version", "code_fingerprint", "package_root", "source_files"]
 
 _LIBS = ("numpy", "scipy", "numba", "pydantic", "h5py")
 
@@ -45,13 +45,23 @@ def code_version() -> dict[str, Any]:
 
 
 @lru_cache(maxsize=1)
+def package_root() -> Path:
+    """The drillctl package's folder (this module is in its ``io/``)."""
+    return Path(__file__).resolve().parents[1]
+
+
+def source_files() -> list[Path]:
+    """Every Python source file of the package, sorted: what :func:`code_fingerprint` hashes."""
+    return sorted(package_root().rglob("*.py"))
+
+
 def code_fingerprint() -> str:
     """sha256 of every Python source file of the drillctl package (paths and contents) and of
     the numerical libraries' versions: what computes a result. A sweep point computed by other
     code is computed again."""
-    root = Path(__file__).resolve().parent
+    root = package_root()
     h = hashlib.sha256()
-    for path in sorted(root.rglob("*.py")):
+    for path in source_files():
         h.update(str(path.relative_to(root)).encode() + b"\0" + path.read_bytes() + b"\0")
     h.update(repr(sorted(_versions().items())).encode())
     return h.hexdigest()[:16]

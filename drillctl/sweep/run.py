@@ -223,6 +223,11 @@ def run_sweep(plan: SweepPlan, *, jobs: int | None = None, engine: str = "local"
             runner.close()
         lock.release()
     spec = plan.study.spec
+    if isinstance(spec, SweepSpec) and any(a.name == "replicate" for a in spec.axes()):
+        from .stats import write_replicate_stats  # (a DataFrame only when there are replicates)
+
+        result.files += write_replicate_stats(result.summary, [a.name for a in spec.axes()],
+                                              list(plan.controllers), plan.out_dir)
     if plots and isinstance(spec, SweepSpec):
         from ..figures.sweep import plot_sweep
         for ps in spec.plots:

@@ -160,8 +160,9 @@ class PlotSpec(StrictModel):
     ylabel: str | None = None
     xscale: Literal["linear", "log"] = "linear"
     yscale: Literal["linear", "log"] = "linear"
-    errorbars: Literal["sd", "sem", "none"] = Field(
-        "sd", description="spread of the averaged rows: standard deviation, standard error of the mean, none")
+    errorbars: Literal["sd", "sem", "ci95", "none"] = Field(
+        "sd", description="spread of the averaged rows: standard deviation, standard error of the mean, the "
+                          "95 % Student-t confidence interval of the mean, none")
     mark_unsettled: bool = Field(True, description="open markers on runs that did not settle "
                                                    "(meaningless with noise: the errors never stop moving)")
 
@@ -180,10 +181,29 @@ class SweepSpec(StrictModel):
     zip: list[ZipSpec] = Field(default_factory=list)
     derived: list[DerivedSpec] = Field(default_factory=list)
     plots: list[PlotSpec] = Field(default_factory=list)
+    replicates: Annotated[int, Field(ge=1, le=100_000)] = Field(
+        1, description="runs of each point, each with its own noise seed (every controller of a replicate on "
+                       "the same noise): read as a last grid axis {name: replicate, range: 0..k-1}, and the sweep "
+                       "writes stats.csv (mean and 95 % t interval per point and controller) and paired.csv "
+                       "(paired differences, win rates)")
     max_points: Annotated[int, Field(ge=1)] = Field(
         MAX_POINTS, description=f"the most points this sweep may have (default {MAX_POINTS}): the product of the "
                                 "grid axes' lengths and the zip groups' lengths, checked before any point is made; "
                                 "raise it here to run a larger sweep")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _replicates(cls, data: Any) -> Any:
+        """``replicates: k`` (k > 1) as the last grid axis ``replicate`` = 0..k−1; what is stored
+        (sweep.json) is that axis with ``replicates: 1``, which reads back the same."""
+        if not (isinstance(data, dict) and isinstance(data.get("replicates"), int) and data["replicates"] > 1):
+            return data
+        grid = list(data.get("grid") or [])
+        if any(isinstance(a, dict) and a.get("name") == "replicate" for a in grid):
+            raise ValueError("replicates: a grid axis is already named replicate")
+        k = data["replicates"]
+        return {**data, "replicates": 1, "grid": [*grid, {"name": "replicate", "range": {"start": 0, "stop": k - 1,
+                                                                                          "step": 1}}]}
 
     def axes(self) -> list[AxisSpec]:
         return list(self.grid) + [a for z in self.zip for a in z.axes]
