@@ -4,8 +4,8 @@
 # (Open-Source-Drilling-Community/Aarsnes-and-Shor-Torsional-Model, parameters_WellB.m and
 # MAIN.m): the string at 2500 m measured depth, the top drive of the rig, the side friction of
 # the 60 degree hole. The bit friction is ours: A&S's Well B is off bottom (no bit torque); here
-# the bit is on bottom with a Stribeck law of 3-4 kN m (their well gives no bit data), so that
-# the LQR-type controllers have a disturbance to measure. Read drillctl/core/distributed.py for
+# the bit is on bottom with a velocity-weakening Stribeck law falling from 6 to 3 kN m (their
+# well gives no bit data), so that there is stick-slip to cure and a disturbance to measure. Read drillctl/core/distributed.py for
 # the model and docs/model.md (section 15) for the scheme.
 name: field_well_b
 description: "Well B of Aarsnes & Shor (2018): 2500 m string, 2900 kg m^2 top drive, 60 deg hole; every controller, 40 rpm, T = 30 s"
@@ -26,8 +26,13 @@ plant:
     - {name: BHA 3, length: 56.70, od: 0.209550, id: 0.071438, G: 67.0e9, rho: 7850.0}
     - {name: BHA 4, length: 38.88, od: 0.247280, id: 0.123391, G: 67.0e9, rho: 7850.0}
   top_inertia: 2900.0  # [kg m^2], "actual top drive measured mass moment of inertia" (parameters_WellB.m)
+  # ours: the bit with its near-bit sub and stabiliser lumped, the inertia of 7.4 m of the last
+  # collar. A bit node of half a cell only (bit_inertia 0) shrinks with the cells, and under a
+  # velocity-weakening bit law it drives the grid's highest mode instead of the string's (the
+  # results then depend on the cell count: docs/model.md, section 15)
+  bit_inertia: 20.0    # [kg m^2]
   cells: 500           # about 5 m a cell: the first three frequencies within 0.1 % of the frequency equation's
-  damping: 1.0         # [N m s/rad per m]: ours (A&S's k_t enters their scheme per time step, not as a c)
+  damping: 0.1         # [N m s/rad per m]: ours (A&S's k_t enters their scheme per time step, not as a c)
   side_friction:
     mu: 0.3            # A&S's static friction (MAIN.m)
     ratio: 0.65        # dynamic / static (MAIN.m: fRat)
@@ -38,7 +43,7 @@ plant:
 friction:
   - body: 10           # the bit: the last body of the design model
     stages:
-      - {t_start: 0.0, kind: stribeck, T_C: 3000.0, T_B: 4000.0, c_v: 0.3, f_T: 10.0, phi_c: 0.01}
+      - {t_start: 0.0, kind: stribeck, T_C: 3000.0, T_B: 6000.0, c_v: 1.0, f_T: 10.0, phi_c: 0.01}
 noise: {variance: 0.0, distribution: uniform, seed: 0}
 cost: {R: 1.0e-8}      # [1/(N m)^2]: u is a torque of kN m here, Q = diag(I_22, 0) (46)
 controllers:

@@ -204,7 +204,8 @@ runner = CliRunner()
 
 def test_the_shipped_field_scenario_is_well_b_and_its_model_keeps_the_first_frequency():
     """The file's string is the one of this module's well_b() (the numbers of parameters_WellB.m),
-    and its 10-element design model's first frequency is within 2 % of the 500-cell string's."""
+    and its 10-element design model's first frequency is within 2 % of the 500-cell string's; the
+    string's first three within 1 % of the frequency equation's, the bit's inertia at its end."""
     scn = load_scenario(FIELD)
     fs = scn.to_problem().distributed
     ref = well_b(scn.plant.cells)
@@ -217,7 +218,9 @@ def test_the_shipped_field_scenario_is_well_b_and_its_model_keeps_the_first_freq
     first_string = fs.string.natural_frequencies("free", 1)[0]
     assert abs(first_model / first_string - 1.0) < 0.02
     # the first three frequencies of the shipped string within 1 % of the frequency equation's
-    exact = frequency_equation_roots(fs.string.sections, fs.string.top_inertia, "free", count=3)
+    exact = frequency_equation_roots(fs.string.sections, fs.string.top_inertia, "free", count=3,
+                                     bit_inertia=fs.string.bit_inertia)
+    assert fs.string.bit_inertia > 0
     np.testing.assert_allclose(fs.string.natural_frequencies("free", 3), exact, rtol=1e-2)
 
 
@@ -303,3 +306,41 @@ def test_the_model_is_measured_at_its_own_points_of_the_string():
     x, N, n = loop._state.x, fs.string.n_nodes, problem.plant.n_bodies
     assert obs.x[n] == x[N] and obs.x[2 * n - 1] == x[2 * N - 1] and obs.x[-1] == x[-1]
     assert obs.x[0] == x[0] and obs.x[n - 1] == x[N - 1]
+
+
+def test_the_field_case_converges_in_cells_under_a_velocity_weakening_bit():
+    """The shipped Well B (a bit law falling from 6 to 3 kN m, the bit's own inertia) under the
+    rig's PI: the bit sticks and slips, and its stick-slip severity is the same at 250, 500 and
+    1000 cells (a bit node of half a cell only once drove the grid's highest mode instead, so
+    the severity followed the cell count). The LQR damps it at every cell count."""
+    from drillctl.controllers import FiniteHorizonLQR
+    from drillctl.controllers.industry import PISpeed
+    from drillctl.core.metrics import stick_slip_severity
+
+    ssi = {}
+    for cells in (250, 500, 1000):
+        problem = load_scenario(FIELD, [f"plant.cells={cells}"]).to_problem()
+        n = problem.plant.n_bodies
+        ssi[cells] = [stick_slip_severity(simulate(problem, c), n, 10.0)
+                      for c in (PISpeed("pi"), FiniteHorizonLQR("lqr"))]
+    assert all(v[0] > 0.3 for v in ssi.values()), ssi                     # stick-slip under the PI
+    assert max(v[0] for v in ssi.values()) - min(v[0] for v in ssi.values()) < 0.05, ssi
+    assert all(v[1] < 0.05 for v in ssi.values()), ssi                    # damped by the LQR
+
+
+def test_a_dc_motor_whose_back_emf_breaks_the_step_is_refused():
+    res = runner.invoke(app, ["validate", str(FIELD), "--set",
+                              "plant.drive={kind: dc_motor, u_max: 600, R_DC: 1e-6, L: 1e-9, K_e: 1000}"])
+    assert res.exit_code == 2 and "plant.drive" in res.output and "2 I_top R_DC / K_e^2" in res.output, res.output
+    res = runner.invoke(app, ["validate", str(FIELD), "--set", "plant.drive={kind: torque, u_max: 60000, R_DC: 3}"])
+    assert res.exit_code == 2 and "plant.drive.R_DC" in res.output and "not a setting" in res.output, res.output
+
+
+def test_a_field_runs_resolved_scenario_reads_back():
+    """What traces.h5 stores as the resolved scenario (every field, the drive's unused ones at
+    their defaults) is a valid scenario again: the figure scripts and compare read it."""
+    from drillctl.scenario import parse_scenario
+
+    scn = load_scenario(FIELD)
+    again = parse_scenario(scn.model_dump(mode="json", by_alias=True), "resolved")
+    assert again.to_problem().distributed == scn.to_problem().distributed

@@ -134,7 +134,7 @@ def check_controller(target: str = typer.Argument(..., metavar="CLASS",
 
 def league(scenarios: Optional[List[Path]] = typer.Argument(None, metavar="[SCENARIO...]",
                                                             help="Scenario files [default: the five of "
-                                                                 "Sections 4.1-4.4]."),
+                                                                 "Sections 4.1-4.4 and field_well_b]."),
            controller: List[str] = typer.Option([], "--controller", "-c", metavar="CLASS[{PARAMS}]",
                                                 help="Also run this user controller: package.module:ClassName, "
                                                      "imported from the current folder, with keyword arguments "

@@ -362,6 +362,12 @@ class Drive:
             return (-1.0 / self.lag, 1.0 / self.lag, 0.0)
         return (-self.R / self.L, self.K_e / self.L, -self.K_e ** 2 / self.L)
 
+    def stable_step(self, top_inertia: float) -> float:
+        """The largest step [s] the drive's coupling to the top drive allows: a DC motor's back-emf
+        acts on the top drive as a damper K_e²/R (stepped explicitly: dt < 2 I_top R / K_e²); a
+        torque drive adds no bound."""
+        return math.inf if self.kind == "torque" else 2.0 * top_inertia * self.R / self.K_e ** 2
+
     def input_at(self, T_D: float, omega_0: float) -> float:
         """The u that holds T_D steady at top-drive speed ω_0."""
         a, b, c = self.coefficients()
@@ -403,6 +409,10 @@ class WaveIntegrator:
             raise ValueError(f"dt = {dt:g} s breaks the scheme's stability condition dt < 2 / omega_max = "
                              f"{limit:.4g} s (about dx / c; omega_max = {2 / limit:.4g} rad/s is the highest "
                              f"natural frequency of {string.cells} cells)")
+        motor = drive.stable_step(string.chain()["inertia"][0])
+        if not dt < motor:
+            raise ValueError(f"dt = {dt:g} s breaks the DC motor's stability condition dt < 2 I_top R_DC / K_e^2 = "
+                             f"{motor:.4g} s (its back-emf damps the top drive by K_e^2/R_DC)")
         self.string, self.drive, self.dt = string, drive, dt
         ch = string.chain()
         self.inv_I = 1.0 / ch["inertia"]
@@ -491,8 +501,10 @@ class FieldString:
 
     @property
     def step(self) -> float:
-        """The time step [s]."""
-        return self.dt if self.dt > 0 else 0.9 * self.string.stable_step()
+        """The largest time step [s]: ``dt``, or 90 % of what the scheme and the drive allow."""
+        if self.dt > 0:
+            return self.dt
+        return 0.9 * min(self.string.stable_step(), self.drive.stable_step(self.string.chain()["inertia"][0]))
 
     def _plant(self, chain: dict) -> Plant:
         d = self.drive

@@ -220,8 +220,10 @@ def observability_problem(sensors: Sensors, plant: Plant, friction_bodies: tuple
     hidden = unobservable_states(A, sensors.output_matrix(plant.n_bodies), state_labels(plant.n_bodies))
     if not hidden:
         return ""
+    hint = ("measure an angle, e.g. phi0" if not any(s.startswith("phi") for s in sensors.measured)
+            else "measure more of the chain: these modes barely move the points measured")
     return (f"the state cannot be estimated from {list(sensors.measured)}: {', '.join(hidden)} cannot be "
-            "seen (measure an angle, e.g. phi0)")
+            f"seen ({hint})")
 
 
 class SensorBank:

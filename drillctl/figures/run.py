@@ -141,7 +141,7 @@ def _errors(traces: Mapping[str, Trace], plant: Plant, title: str,
         for i, (name, tr) in enumerate(traces.items()):
             ax.plot(tr.t, tr.eps[:, col], alpha=_ALPHA, label=_label(name, tr), **_style(i, name))
         _mark_stages(ax, stage_starts, label=k == 0)
-        ax.set_ylabel(rf"$\varepsilon_{{\varphi_{body}}}$ [rad]")
+        ax.set_ylabel(rf"$\varepsilon_{{\varphi_{{{body}}}}}$ [rad]")
         ax.set_title(f"angle error of body {body}" + (" (motor side)" if body == 0 else " (bit)"),
                      fontsize="small")
         ax.grid(True, alpha=0.3)
@@ -167,7 +167,7 @@ def _speeds(traces: Mapping[str, Trace], plant: Plant, title: str,
             ax.plot(tr.t, tr.x[:, col], alpha=_ALPHA, label=_label(name, tr), **_style(i, name))
         _mark_stages(ax, stage_starts, label=k == 0)
         ax.axhline(0.0, color="0.6", lw=0.6, zorder=0)
-        ax.set_ylabel(rf"{what} speed $\dot\varphi_{body}$ [rad/s]")
+        ax.set_ylabel(rf"{what} speed $\dot\varphi_{{{body}}}$ [rad/s]")
         _add_rpm_axis(ax)
         ax.grid(True, alpha=0.3)
     axes[0].legend(fontsize="small")          # one legend: the same lines in both panels
@@ -198,8 +198,8 @@ def _phase_portrait(traces: Mapping[str, Trace], plant: Plant, title: str,
         ax.plot(twist, speed, alpha=_ALPHA, label=_label(name, tr), **st)
         ax.plot(twist[:1], speed[:1], ls="none", marker="o", ms=5, color=st["color"], zorder=4)
         ax.plot(twist[-1:], speed[-1:], ls="none", marker="x", ms=7, mew=2, color=st["color"], zorder=4)
-    ax.set_xlabel(rf"twist $\varphi_0 - \varphi_{last}$ [rad]")
-    ax.set_ylabel(rf"bit speed $\dot\varphi_{last}$ [rad/s]")      # rpm in the legend: a second axis costs ~0.04 s
+    ax.set_xlabel(rf"twist $\varphi_0 - \varphi_{{{last}}}$ [rad]")
+    ax.set_ylabel(rf"bit speed $\dot\varphi_{{{last}}}$ [rad/s]")      # rpm in the legend: a second axis costs ~0.04 s
     ax.set_title("o: start of a run, x: its end", fontsize="small")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small")

@@ -67,6 +67,16 @@ class DriveSpec(StrictModel):
     L: PosFloat = Field(_TABLE1.L, description="dc_motor: armature inductance [H]")
     K_e: PosFloat = Field(_TABLE1.K_e, description="dc_motor: motor constant [N m/A]")
 
+    @model_validator(mode="after")
+    def _relevant(self):
+        # a setting the kind does not use, given a value of its own (its default, as a resolved
+        # scenario writes it back, is fine)
+        unused = {"torque": ("R_DC", "L", "K_e"), "dc_motor": ("lag",)}[self.kind]
+        given = [k for k in unused if getattr(self, k) != type(self).model_fields[k].default]
+        if given:
+            raise ValueError(f"{given[0]}: not a setting of a {self.kind} drive")
+        return self
+
     def build(self) -> Drive:
         if self.kind == "torque":
             return Drive.torque(lag=self.lag, u_max=self.u_max)
@@ -90,7 +100,8 @@ class DistributedPlantSpec(StrictModel):
     drive: DriveSpec = Field(..., description="the top drive's motor")
     model_elements: Annotated[int, Field(ge=1, le=200)] = Field(
         10, description="elements of the controllers' design model (model_elements + 1 bodies)")
-    dt: NonNegFloat = Field(0.0, description="time step of the string [s]; 0: 90 % of the stable step")
+    dt: NonNegFloat = Field(0.0, description="the string's largest time step [s] (each sampling period is split "
+                            "into equal steps no longer than it); 0: 90 % of the stable step")
 
     @model_validator(mode="after")
     def _string(self):
@@ -109,10 +120,16 @@ class DistributedPlantSpec(StrictModel):
             key = "model_elements" if "model_elements" in str(err) or "design model" in str(err) else "cells"
             raise ValueError(f"{key}: {err}") from None
         if self.dt > 0:
-            limit = fs.string.stable_step()
-            if self.dt >= limit:
-                raise ValueError(f"dt: {self.dt:g} s breaks the scheme's stability condition dt < 2 / omega_max = "
-                                 f"{limit:.4g} s (about dx / c for {self.cells} cells)")
+            try:
+                fs.integrator()
+            except ValueError as err:
+                raise ValueError(f"dt: {err}") from None
+        else:
+            wave, motor = fs.string.stable_step(), fs.drive.stable_step(fs.string.chain()["inertia"][0])
+            if motor < 0.01 * wave:
+                raise ValueError(f"drive: the DC motor's stability condition dt < 2 I_top R_DC / K_e^2 = {motor:.3g} s "
+                                 f"is over 100 times below the string's ({wave:.3g} s): its back-emf K_e^2/R_DC "
+                                 "would need that many steps; a torque drive, or a larger R_DC / smaller K_e")
         return self
 
     def field(self) -> FieldString:

@@ -399,6 +399,14 @@ class Scenario(StrictModel):
                 elif st.T_B < st.T_C:
                     out.append(f"{where}: T_B = {st.T_B:g} < T_C = {st.T_C:g} N m: the static torque is "
                                "below the Coulomb torque (no Stribeck drop)")
+        if self.plant.kind == "distributed":
+            from ..core.distributed import field_reference
+
+            fs = self.plant.field()
+            ref = field_reference(fs, self.omega_d, (self.friction[0].stages[0].build(),), ())
+            if abs(ref.u_d) > fs.drive.u_max:
+                out.append(f"plant.drive.u_max = {fs.drive.u_max:g} is below the {ref.u_d:.4g} the operating point "
+                           f"needs at omega_d = {self.omega_d:g} rad/s: every controller saturates")
         if self.sensors is not None:
             measured = self.sensors.signals(len(self.plant.inertias))
             for sig in self.sensors.models:
