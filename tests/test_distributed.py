@@ -344,3 +344,9 @@ def test_a_field_runs_resolved_scenario_reads_back():
     scn = load_scenario(FIELD)
     again = parse_scenario(scn.model_dump(mode="json", by_alias=True), "resolved")
     assert again.to_problem().distributed == scn.to_problem().distributed
+
+
+def test_a_bit_without_inertia_under_a_weakening_law_is_warned_about():
+    res = runner.invoke(app, ["validate", str(FIELD), "--set", "plant.bit_inertia=0"])
+    assert res.exit_code == 0 and "plant.bit_inertia = 0" in res.output and "cells" in res.output, res.output
+    assert "plant.bit_inertia" not in runner.invoke(app, ["validate", str(FIELD)]).output

@@ -404,6 +404,11 @@ class Scenario(StrictModel):
 
             fs = self.plant.field()
             ref = field_reference(fs, self.omega_d, (self.friction[0].stages[0].build(),), ())
+            law, w, h = self.friction[0].stages[0].build(), self.omega_d, 1e-6 * max(abs(self.omega_d), 1.0)
+            if self.plant.bit_inertia == 0 and law.torque(w + h) < law.torque(w - h):
+                out.append("plant.bit_inertia = 0 under a bit law that weakens with speed at omega_d: the bit node "
+                           "is half a cell, and the grid's highest mode may grow (results then follow plant.cells); "
+                           "give the bit an inertia of its own (docs/model.md, section 15)")
             if abs(ref.u_d) > fs.drive.u_max:
                 out.append(f"plant.drive.u_max = {fs.drive.u_max:g} is below the {ref.u_d:.4g} the operating point "
                            f"needs at omega_d = {self.omega_d:g} rad/s: every controller saturates")
