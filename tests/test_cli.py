@@ -161,3 +161,13 @@ def test_compare_overlays_runs(tmp_path):
     assert res.exit_code == 2 and "no traces.h5" in res.output
     res = runner.invoke(app, ["compare", outs[0], "-c", "pid", "--out", str(tmp_path / "c3")])
     assert res.exit_code == 2 and "no controller named" in res.output
+
+
+def test_every_controller_of_a_run_figure_has_a_colour_of_its_own():
+    """The adaptive LQR and the LQG keep their colours; the others never take one of theirs (the
+    plain LQR was drawn in the LQG's red)."""
+    from drillctl.figures.run import _style
+
+    names = ["adaptive", "lqg", "lqr", "pi_speed", "torque_feedback", "open_loop"]
+    colours = [_style(i, n)["color"] for i, n in enumerate(names)]
+    assert len(set(colours)) == len(colours), colours

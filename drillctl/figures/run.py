@@ -28,6 +28,8 @@ __all__ = ["plot_run", "plot_one", "draw_figure", "FIGURES"]
 _STYLES = {"adaptive": dict(color="C0", ls="-", lw=1.6, zorder=3),
            "lqg": dict(color="C3", ls="--", lw=1.4, zorder=2)}
 _OTHER_LS = ("-.", ":", (0, (5, 1, 1, 1)), (0, (3, 1)))
+#: the other controllers' colours: the cycle without the adaptive LQR's and the LQG's own
+_OTHER_COLORS = tuple(f"C{k}" for k in range(10) if f"C{k}" not in {st["color"] for st in _STYLES.values()})
 _ALPHA = 0.85
 _JX_UNIT = r"rad$^2$ s + rad$^2$/s"
 # Fixed margins (figure fractions) instead of constrained layout, which cost ~0.1 s a figure
@@ -66,7 +68,7 @@ def _style(i: int, name: str) -> dict:
     base = name.rsplit("/", 1)[-1]
     if base in _STYLES and "/" not in name:
         return dict(_STYLES[base])
-    return dict(color=f"C{(i + 1) % 10}", ls=_OTHER_LS[i % len(_OTHER_LS)], lw=1.4, zorder=2)
+    return dict(color=_OTHER_COLORS[i % len(_OTHER_COLORS)], ls=_OTHER_LS[i % len(_OTHER_LS)], lw=1.4, zorder=2)
 
 
 def _label(name: str, tr: Trace) -> str:
