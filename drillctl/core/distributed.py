@@ -197,6 +197,11 @@ class DistributedString:
         """Σ L_i / c_i: the time a torsional wave takes from the top drive to the bit [s]."""
         return sum(s.length / s.c for s in self.sections)
 
+    def held_at(self, omega_d: float) -> bool:
+        """Whether the side friction holds the string at ω_d [rad/s]: somewhere it has a
+        threshold and |ω_d| < ω_s, so that no steady rotation is unique."""
+        return bool(np.any(self.chain()["threshold"] > 0)) and abs(omega_d) < self.side.omega_s
+
     def cells_per_section(self) -> list[int]:
         """Cells of each section, in proportion to its length (largest remainders), >= 1 each."""
         L = np.array([s.length for s in self.sections])
@@ -426,7 +431,7 @@ class WaveIntegrator:
         friction r F_s, the bit's torque). Needs |ω_d| >= omega_s (below, the side friction holds
         the string and the steady state is not unique)."""
         side = self.string.side
-        if np.any(self.thr > 0) and abs(omega_d) < side.omega_s:
+        if self.string.held_at(omega_d):
             raise ValueError(f"omega_d = {omega_d:g} rad/s is below the side friction's omega_s = "
                              f"{side.omega_s:g} rad/s: no unique steady rotation")
         sg = 1.0 if omega_d >= 0 else -1.0

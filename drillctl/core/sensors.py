@@ -327,9 +327,8 @@ class Readout:
         self._acc_rows = A[vel]                     # φ̈_b = (A x + D w)_b
         self._acc_D = D[vel]
         _, Cm, Km = plant.chain_matrices()
-        n = plant.n_bodies
         # string torque on each friction body: −(K φ + C φ̇)_b, both joints of an interior body
-        self._gauge = -np.hstack([Km[self.nodes], Cm[self.nodes], np.zeros((len(nodes), 1))])[:, :2 * n + 1]
+        self._gauge = -np.hstack([Km[self.nodes], Cm[self.nodes], np.zeros((len(nodes), 1))])
         self.I_b = np.array([plant.inertias[b] for b in nodes])
         m = len(nodes)
         # the current's sensor [A] acts on T_D = K_e i [N m]: its model in N m (the same readings)

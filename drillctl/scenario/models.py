@@ -357,7 +357,7 @@ class Scenario(StrictModel):
                 raise ValueError(f"friction.0.stages.{j}.kind: a distributed string takes the friction law (1) "
                                  "at the bit")
         sf = self.plant.side_friction
-        if sf.mu > 0 and abs(self.omega_d) < sf.omega_s:
+        if self.plant.field().string.held_at(self.omega_d):
             raise ValueError(f"omega_d: {self.omega_d:g} rad/s is below plant.side_friction.omega_s = "
                              f"{sf.omega_s:g} rad/s: the side friction holds the string, no unique operating point")
         if self.sensors is not None and self.sensors.disturbance == "estimated":

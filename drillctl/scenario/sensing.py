@@ -110,7 +110,7 @@ class SensorsSpec(StrictModel):
                                  f"(signals: {', '.join(known)})")
             # the estimator's variance of the reading: finite and of a sane size
             try:
-                seen = model.variance + model.resolution ** 2 / 12.0
+                seen = model.build().variance_seen
             except OverflowError:
                 seen = math.inf
             if not seen < MAX_SENSOR_VARIANCE:
