@@ -513,7 +513,9 @@ COLUMNS = {
     "p2p_body<n-1>": ("rad", "the same for the last body (`p2p_body3` for the Table 1 chain)"),
     "converged": ("", "`True` when every angle and velocity error moves by less than 0.01 rad, rad/s "
                       "over the last 2 s and the status is ok"),
-    "ctrl_us": ("µs", "mean wall time of one controller call"),
+    "ctrl_us": ("µs", "mean wall time of one controller call; empty (NaN) for a built-in controller run on "
+                      "the compiled path, which times no single call (the league runs every controller on "
+                      "the Python loop and times each call)"),
     "events": ("", "number of friction mode changes (stick ↔ slip) during the run"),
     "ssi": ("", "stick-slip severity (max − min)/(2 × mean) of the bit speed (last body) over the last 2 s (0: a "
                 "steady speed; 1 when the bit speed swings between 0 and twice its mean, a symmetric full "

@@ -189,6 +189,15 @@ def test_failed_summary_write_leaves_no_file(tmp_path: Path, monkeypatch: pytest
 
 # ---------------------------------------------------------------- metrics and summary
 
+def test_the_summary_times_the_controller_calls_of_the_python_loop(problem: Problem) -> None:
+    from drillctl.controllers import LQG
+    from drillctl.core.simulate import simulate
+
+    tr = simulate(problem, LQG("lqg"), compiled=False)
+    row = summary_table("tiny", {"lqg": tr}, problem.plant).iloc[0]
+    assert np.all(tr.ctrl_ns > 0) and row["ctrl_us"] == pytest.approx(tr.ctrl_ns.mean() / 1000.0)
+
+
 def test_summary_matches_trace(problem: Problem, runs: dict[str, Trace]) -> None:
     df = summary_table("tiny", runs, problem.plant)
     assert list(df.columns) == ["scenario", "controller", "Jx", "Eu", "t_end", "p2p_body0", "p2p_body3",
@@ -203,7 +212,8 @@ def test_summary_matches_trace(problem: Problem, runs: dict[str, Trace]) -> None
         assert row["p2p_body0"] == np.ptp(tr.eps[:, 0])
         assert row["p2p_body3"] == np.ptp(tr.eps[:, 3])
         assert not row["converged"]                     # too short to judge
-        assert row["ctrl_us"] == pytest.approx(tr.ctrl_ns.mean() / 1000.0)
+        # the compiled path times no single controller call (ctrl_ns -1): no mean time is claimed
+        assert np.all(tr.ctrl_ns == -1) and np.isnan(row["ctrl_us"])
         assert row["events"] == tr.events and row["status"] == tr.status
         assert row["u_peak"] == np.abs(tr.u).max() and row["i_peak"] == np.abs(tr.x[:, 8]).max() / 4.9
         w = tr.x[:, 7]                                  # bit speed; 0.3 s lies inside the 2 s window

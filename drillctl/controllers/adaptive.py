@@ -5,6 +5,8 @@ import numpy as np
 
 from ..core.ar import fit_ar
 from ..core.contract import Controller, Design, designed
+from ..core.fastloop import CompiledLaw
+from ..core.kernel_codes import LAW_ADAPTIVE, WARMUP_CODES
 from ..core.lqr import T_HORIZON, StructuredGain, augmented_gain, companion, forecast, horizon_steps
 
 __all__ = ["AdaptiveLQR", "check_window", "WARMUPS", "PATHS"]
@@ -149,3 +151,16 @@ class AdaptiveLQR(Controller):
 
     def info(self) -> dict[str, np.ndarray]:
         return self._info
+
+    def _compiled_law(self) -> CompiledLaw | None:
+        """This law for the compiled loop (path ``fast`` only): its window is this one's ``_buf``."""
+        if self.path != "fast":
+            return None
+
+        def restore(law: CompiledLaw, info: dict) -> None:
+            self._count, self._info = int(law.ints[5]), info
+
+        return CompiledLaw.of(LAW_ADAPTIVE, self.design.u_max, n=self.n, N=self.N, N_min=self.N_min,
+                              warmup=WARMUP_CODES[self.warmup], count=self._count, cond_max=self.cond_max,
+                              rho_max=self.rho_max, k_x=self._k_x, beta=self._beta, beta_sum=self._beta_sum,
+                              buf=self._buf, restore=restore)

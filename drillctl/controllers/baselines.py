@@ -4,6 +4,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..core.contract import Controller, Design, designed
+from ..core.fastloop import CompiledLaw
+from ..core.kernel_codes import LAW_LQR, LAW_OPEN_LOOP
 from ..core.lqr import T_HORIZON, finite_horizon_lqr, horizon_steps
 
 __all__ = ["OpenLoop", "FiniteHorizonLQR"]
@@ -17,6 +19,10 @@ class OpenLoop(Controller):
 
     def _step_impl(self, eps: np.ndarray, f: np.ndarray, u_d: float) -> float:
         return u_d
+
+    def _compiled_law(self) -> CompiledLaw:
+        """This law for the compiled loop."""
+        return CompiledLaw.of(LAW_OPEN_LOOP, self.design.u_max)
 
 
 class FiniteHorizonLQR(Controller):
@@ -48,3 +54,7 @@ class FiniteHorizonLQR(Controller):
 
     def _step_impl(self, eps: np.ndarray, f: np.ndarray, u_d: float) -> float:
         return u_d - float(self._k @ eps)                      # (28)
+
+    def _compiled_law(self) -> CompiledLaw:
+        """This law for the compiled loop."""
+        return CompiledLaw.of(LAW_LQR, self.design.u_max, k_x=self._k)

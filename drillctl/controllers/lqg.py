@@ -5,6 +5,8 @@ import numpy as np
 
 from ..core.contract import Controller, Design, designed
 from ..core.estimator import kalman_gain
+from ..core.fastloop import CompiledLaw
+from ..core.kernel_codes import LAW_LQG
 from ..core.lqr import dlqr
 
 __all__ = ["LQG", "READINGS"]
@@ -94,3 +96,17 @@ identity of the measured states, ``design.outputs``).
         u = self.saturate(u_d - float(self._k @ self.x_hat))            # line 3
         self.u_prev = u - u_d                                           # the u^ε actually applied (saturated)
         return u
+
+    def _compiled_law(self) -> CompiledLaw | None:
+        """This law for the compiled loop, when it measures every state (C = I)."""
+        if self.C.shape[0] != self.C.shape[1]:
+            return None
+
+        def restore(law: CompiledLaw, info: dict) -> None:
+            self.x_hat = law.x_hat.copy() if law.floats[4] else None
+            self.u_prev = float(law.floats[3])
+
+        x_hat = np.zeros_like(self._pred0) if self.x_hat is None else self.x_hat.copy()
+        return CompiledLaw.of(LAW_LQG, self.design.u_max, u_prev=self.u_prev, has_x_hat=self.x_hat is not None,
+                              k_x=self._k, A=self.A, b=self._b, L=self.L, C=self.C, pred0=self._pred0,
+                              x_hat=x_hat, restore=restore)

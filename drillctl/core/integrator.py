@@ -212,6 +212,17 @@ class HybridIntegrator:
     def _advance_compiled(self, x, t, end, h, modes, laws, u, noise, xd0, vd):
         """Whole sub-steps in one mode by :func:`kernels.advance_smooth`, from t towards end;
         returns (x, t, ΔJ, status) where it stopped (see there)."""
+        E_half, E_full, modes_arr, law_par = self.kernel_args(modes, laws, h)
+        from .kernels import advance_smooth  # numba, imported on first use (not with the core)
+
+        return advance_smooth(x, t, end, h, E_half, E_full, self.vel_idx, modes_arr, law_par,
+                                    float(u), noise, np.asarray(xd0, dtype=float),
+                                    np.asarray(vd, dtype=float), self.Q, _FIXED_POINT_ITERS,
+                                    _SAME_STEP)
+
+    def kernel_args(self, modes: tuple[int, ...], laws: tuple[FrictionLaw, ...], h: float):
+        """(E_half, E_full, modes, law rows) that :func:`kernels.advance_smooth` takes for the
+        friction ``modes`` under ``laws`` with sub-step ``h`` [s] (cached per mode)."""
         key = (modes, laws, h)
         args = self._kcache.get(key)
         if args is None:
@@ -224,13 +235,7 @@ class HybridIntegrator:
             if len(self._kcache) > 256:
                 self._kcache.clear()
             self._kcache[key] = args
-        E_half, E_full, modes_arr, law_par = args
-        from .kernels import advance_smooth  # numba, imported on first use (not with the core)
-
-        return advance_smooth(x, t, end, h, E_half, E_full, self.vel_idx, modes_arr, law_par,
-                                    float(u), noise, np.asarray(xd0, dtype=float),
-                                    np.asarray(vd, dtype=float), self.Q, _FIXED_POINT_ITERS,
-                                    _SAME_STEP)
+        return args
 
     def _mode_matrix(self, modes: tuple[int, ...], laws: tuple[FrictionLaw, ...]) -> np.ndarray:
         A_m = self.A.copy()

@@ -261,7 +261,8 @@ def summary_metrics(trace: Trace, plant: Plant, tol: float = CONVERGED_TOL, wind
     p2p_body0 : peak-to-peak of the angle error of body 0 over the last ``window`` [rad].
     p2p_body{n-1} : the same for the last body [rad].
     converged : :func:`converged` with ``tol`` and ``window``.
-    ctrl_us : mean wall time of one controller call [µs].
+    ctrl_us : mean wall time of one controller call [µs]; NaN when the calls were not timed
+        (the compiled path of :func:`~drillctl.core.simulate.simulate`, ``ctrl_ns`` −1).
     events : number of friction mode changes.
     ssi : :func:`stick_slip_severity` of the bit over the last ``window`` [-].
     t_stuck : :func:`time_stuck`, bit below :data:`STUCK_SPEED` [s].
@@ -289,7 +290,8 @@ def summary_metrics(trace: Trace, plant: Plant, tol: float = CONVERGED_TOL, wind
         "p2p_body0": peak_to_peak(trace, 0, window),
         f"p2p_body{last}": peak_to_peak(trace, last, window),
         "converged": converged(trace, plant.n_bodies, tol, window),
-        "ctrl_us": float(np.mean(trace.ctrl_ns)) / 1e3 if len(trace.ctrl_ns) else float("nan"),
+        "ctrl_us": (float(np.mean(trace.ctrl_ns)) / 1e3 if len(trace.ctrl_ns) and trace.ctrl_ns.min() >= 0
+                    else float("nan")),
         "events": int(trace.events),
         "ssi": stick_slip_severity(trace, plant.n_bodies, window),
         "t_stuck": time_stuck(trace, plant.n_bodies),

@@ -10,6 +10,7 @@ import numpy as np
 
 from .contract import Controller, Design
 from .estimator import Outputs
+from .fastloop import compiled_law_of, run_compiled
 from .friction import FrictionSchedule
 from .integrator import HybridIntegrator, check_substeps
 from .plant import Plant, discretise, reference
@@ -73,9 +74,11 @@ class NoiseSpec:
     distribution: str = "uniform"
     seed: int = 0
 
-    def draw(self, rng: np.random.Generator, m: int) -> np.ndarray:
+    def draw(self, rng: np.random.Generator, m: int, samples: int | None = None) -> np.ndarray:
         """One sample's noise on each of ``m`` friction torques [N m], drawn from ``rng`` (a
-        ``numpy.random.Generator``); zeros, and no draw, when the variance is 0.
+        ``numpy.random.Generator``); zeros, and no draw, when the variance is 0. With
+        ``samples``, that many samples' noise at once, shape (samples, m): the same numbers, in
+        the same order, as ``samples`` draws of one sample each (a test holds them to the byte).
 
         Examples
         --------
@@ -87,13 +90,14 @@ class NoiseSpec:
         >>> n.shape, bool(np.all(np.abs(n) <= 3.0))
         ((1000,), True)
         """
+        size = m if samples is None else (samples, m)
         if self.variance == 0.0:
-            return np.zeros(m)
+            return np.zeros(size)
         if self.distribution == "uniform":
             a = np.sqrt(3.0 * self.variance)
-            return rng.uniform(-a, a, size=m)
+            return rng.uniform(-a, a, size=size)
         if self.distribution == "gaussian":
-            return rng.normal(0.0, np.sqrt(self.variance), size=m)
+            return rng.normal(0.0, np.sqrt(self.variance), size=size)
         raise ValueError(f"unknown noise distribution {self.distribution!r}")
 
 
@@ -189,7 +193,8 @@ class Trace:
     f : measured disturbance T_F^ε per friction [N m].
     Jx : cumulative ∫ εᵀQε dt (44) [rad² s + rad²/s for Q = diag(I, 0)].
     Eu : cumulative ∫ u²/R_DC dt (45) [J].
-    ctrl_ns : wall time of each controller call [ns].
+    ctrl_ns : wall time of each controller call [ns]; −1 where no call was timed (the
+        compiled path, :data:`~drillctl.core.fastloop.NOT_TIMED`).
     info : controller diagnostics per sample.
     events : friction mode changes during the run.
     modes : friction mode of each friction body at t_k (0 sticking, +1 slipping forwards,
@@ -399,6 +404,7 @@ class ClosedLoop:
         """
         self._stages = StageTable(self.plant, self.problem.omega_d, self._frictions, self._reference_of)
         self._rng = np.random.default_rng(self.problem.noise.seed if seed is None else seed)
+        self._noise_block = None
         self._state = self._integ.initial_state(np.zeros(self.plant.n_states), self._stages.at(0.0).laws)
         self.k, self.Jx, self.Eu = 0, 0.0, 0.0
         self.status, self.message = "ok", ""
@@ -430,7 +436,10 @@ class ClosedLoop:
         tk = self.t_at(self.k)
         stage = self._stages.at(tk)
         x = self._state.x
-        self._noise = self.problem.noise.draw(self._rng, self.m) if self.k < self.K else np.zeros(self.m)
+        if self._noise_block is not None:
+            self._noise = self._noise_block[self.k]
+        else:
+            self._noise = self.problem.noise.draw(self._rng, self.m) if self.k < self.K else np.zeros(self.m)
         torque = np.array([law.torque_at(x[i], tk) for law, i in zip(stage.laws, self._vel)])
         f = torque - stage.ref.friction_d + self._noise
         x_d = stage.ref.at(tk)
@@ -444,6 +453,19 @@ class ClosedLoop:
                                       np.asarray(stage.ref.friction_d, dtype=float))
         self.observation = Observation(self.k, tk, x, eps, f, stage.ref.u_d, y)
         return self.observation
+
+    def predraw_noise(self) -> np.ndarray:
+        """Draw now, from the same Generator, the noise of every sample still to come, and read
+        it from there from now on; right after :meth:`reset`. Returns it, shape (K + 1, m)
+        [N m] (row k the noise of [t_k, t_k+1), row K zeros): the numbers per-sample draws give."""
+        if self.k != 0 or self._noise_block is not None:
+            raise RuntimeError("predraw_noise() follows reset()")
+        block = np.zeros((self.K + 1, self.m))
+        block[0] = self._noise
+        if self.K > 1:
+            block[1:self.K] = self.problem.noise.draw(self._rng, self.m, self.K - 1)
+        self._noise_block = block
+        return block
 
     def advance(self, u: float) -> Observation | None:
         """Hold ``u`` [V] (clipped to ±u_max) over [t_k, t_k+1) and integrate; returns the
@@ -494,9 +516,16 @@ def _divergence(u: float, x: np.ndarray, eps: np.ndarray, t: float) -> str:
 
 
 def simulate(problem: Problem, controller: Controller, design: Design | None = None,
-             progress: Callable[[int], None] | None = None, *, fast_integrator: bool = True) -> Trace:
+             progress: Callable[[int], None] | None = None, *, fast_integrator: bool = True,
+             compiled: bool = True) -> Trace:
     """Run ``controller`` on ``problem`` through the :class:`ClosedLoop`; ``progress(k)`` is
-    called after each sample.
+    called after each sample (on the compiled path, every few hundred samples).
+
+    A built-in controller (exactly AdaptiveLQR with path ``fast``, FiniteHorizonLQR, LQG
+    measuring every state, OpenLoop) on a lumped chain without sensors runs on the compiled path
+    (:mod:`drillctl.core.fastloop`: the same loop in one kernel, to 1e-12 of this one; its
+    ``ctrl_ns`` are :data:`~drillctl.core.fastloop.NOT_TIMED`); every other run, and every run
+    with ``compiled=False`` or ``fast_integrator=False``, takes the Python loop, the reference.
 
     Parameters
     ----------
@@ -506,6 +535,8 @@ def simulate(problem: Problem, controller: Controller, design: Design | None = N
         plant).
     progress : called with the number of samples done.
     fast_integrator : ``False`` keeps every integrator sub-step in Python (the reference path).
+    compiled : ``False`` keeps the Python loop for a built-in controller too (it times each
+        controller call).
 
     Returns
     -------
@@ -532,6 +563,10 @@ def simulate(problem: Problem, controller: Controller, design: Design | None = N
     rec = _Recorder(loop.K, problem.Ts, problem.plant.n_states, loop.m, controller.info_fields,
                     None if problem.sensors is None else len(problem.sensors.measured))
     obs = loop.reset()
+    law = compiled_law_of(problem, controller) if compiled and fast_integrator else None
+    if law is not None:
+        run_compiled(loop, law, rec, DIVERGED_ERROR, progress)
+        return rec.trace(loop.k, loop.events, loop.status, loop.message)
     clock = time.perf_counter_ns
     while True:
         c0 = clock()

@@ -67,7 +67,8 @@ _CORE: dict[str, _Meta] = {
     "f": _Meta((TIME, FRICTION), "N m", "measured disturbance T_F^eps = T_F(w_b) - T_F(w_d) + noise (20)"),
     "Jx": _Meta((TIME,), _JX_UNITS, "cumulative cost Jx(t) = int_0^t eps' Q eps ds (44)"),
     "Eu": _Meta((TIME,), "J", "cumulative energy Eu(t) = int_0^t u^2 / R_DC ds (45)"),
-    "ctrl_ns": _Meta((TIME,), "ns", "wall time of the controller call at t_k"),
+    "ctrl_ns": _Meta((TIME,), "ns", "wall time of the controller call at t_k; -1: not timed (a built-in "
+                     "controller on the compiled path)"),
     "mode": _Meta((TIME, FRICTION), "1", "friction mode of each friction body at t_k: 0 sticking "
                   "(|w| < phi_c), +1 slipping forwards, -1 slipping backwards"),
     "y": _Meta((TIME, OUTPUT), _STATE_UNITS, "with sensors: the measured outputs y = C eps + w the controller "

@@ -90,7 +90,8 @@ def _run_one(scn: Scenario, progress: Callable[[str], None] | None) -> pd.DataFr
     for ctrl in scn.build_controllers():
         if progress:
             progress(f"{scn.name}: {ctrl.name}")
-        traces[ctrl.name] = run_controller(problem, ctrl)
+        # the Python loop for every controller: the league's ctrl_us compares timed calls
+        traces[ctrl.name] = run_controller(problem, ctrl, compiled=False)
     df = summary_table(scn.name, traces, problem.plant)
     df.insert(2, "kind", [kinds[n] for n in df["controller"]])
     df["message"] = [traces[n].message.splitlines()[0] if traces[n].message else "" for n in df["controller"]]

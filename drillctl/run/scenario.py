@@ -33,8 +33,9 @@ __all__ = ["RunResult", "run_scenario", "run_controller", "root_attrs", "traces_
 
 def warm_up_kernels() -> None:
     """Compile (the first time) or load from numba's cache the compiled kernels, by a 0.3 s run
-    that goes through both (AR forecast and slipping sub-steps), so that no timed controller
-    call of a real run pays for it. Milliseconds once the cache is there."""
+    on each path (the Python loop, through the AR forecast and slipping sub-steps, and the
+    compiled loop), so that no timed controller call of a real run pays for it. Milliseconds
+    once the cache is there."""
     from ..controllers import AdaptiveLQR
     from ..core.friction import FrictionLaw, FrictionSchedule
     from ..core.plant import Plant
@@ -42,20 +43,23 @@ def warm_up_kernels() -> None:
     law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)     # Table 2
     problem = Problem(plant=Plant(), frictions=(FrictionSchedule.constant(3, law),), omega_d=10.0,
                       Ts=0.005, duration=0.3, Q=np.diag([1.0] * 8 + [0.0]), R=1e-4)
-    simulate(problem, AdaptiveLQR("warm-up", n=2, N=20, N_min=10))
+    for compiled in (False, True):
+        simulate(problem, AdaptiveLQR("warm-up", n=2, N=20, N_min=10), compiled=compiled)
 
 
 def kernels_cached() -> bool:
-    """Whether numba's on-disk cache of :mod:`drillctl.core.kernels` holds its two entry
-    kernels (numba writes an index ``kernels.<name>-<line>.py*.nbi`` beside the module): when not,
-    the first run compiles them (about 10 s on 2 CPUs). A cache that no longer matches
-    kernels.py still counts: numba then compiles again, without this notice."""
+    """Whether numba's on-disk cache holds the entry kernels of :mod:`drillctl.core.kernels` and
+    :mod:`drillctl.core.loop_kernel` (numba writes an index ``<module>.<name>-<line>.py*.nbi``
+    beside the module): when not, the first run compiles them (tens of seconds on 2 CPUs). A
+    cache that no longer matches the source still counts: numba then compiles again, without
+    this notice."""
     folder = Path(__file__).resolve().parents[1] / "core" / "__pycache__"
-    return all(any(folder.glob(f"kernels.{name}-*.nbi")) for name in ("ar_forecast_term", "advance_smooth"))
+    entries = ("kernels.ar_forecast_term", "kernels.advance_smooth", "loop_kernel.run_samples")
+    return all(any(folder.glob(f"{name}-*.nbi")) for name in entries)
 
 
 def run_controller(problem: Problem, controller: Controller,
-                   progress: Callable[[int], None] | None = None) -> Trace:
+                   progress: Callable[[int], None] | None = None, *, compiled: bool = True) -> Trace:
     """:func:`drillctl.core.simulate.simulate`, with failures recorded in the trace's status:
     ``error`` when the controller (or the integrator) raised, with the exception and the last
     frames of its traceback as message (for a user's class run in its own process, also when that
@@ -66,14 +70,15 @@ def run_controller(problem: Problem, controller: Controller,
     The run is computed with one BLAS thread (``threadpoolctl``; the caller's setting is back
     afterwards, ~0.3 ms): a multi-threaded LAPACK factors the large matrices of a refined
     string in another order, and the same scenario and seed would give other bits (1e-14) in a
-    notebook than in ``drillctl run`` or a sweep's worker."""
+    notebook than in ``drillctl run`` or a sweep's worker. ``compiled=False`` keeps a built-in
+    controller on the Python loop, which times each call (``ctrl_ns``)."""
     from threadpoolctl import threadpool_limits
 
     from ..controllers.isolated import IsolatedController
 
     try:
         with threadpool_limits(limits=1, user_api="blas"):
-            tr = simulate(problem, controller, progress=progress)
+            tr = simulate(problem, controller, progress=progress, compiled=compiled)
     except Exception as err:                                 # recorded; the other runs go on
         interrupts.check()            # unless it was Ctrl-C inside a compiled kernel
         return Trace.empty(problem.plant.n_states, len(problem.frictions), "error",
