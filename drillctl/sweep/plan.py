@@ -18,9 +18,10 @@ import hashlib
 import itertools
 import json
 import os
+import pickle
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Iterable
+from typing import TYPE_CHECKING, Any, Iterator
 
 import numpy as np
 from pydantic import ValidationError
@@ -105,15 +106,30 @@ class SweepPlan:
         return [p for p in self.points if not p.error and p.point_id not in skip]
 
 
-def _expand(spec: SweepSpec) -> Iterable[dict[str, Any]]:
-    factors: list[list[dict[str, Any]]] = [[{a.name: v} for v in a.points()] for a in spec.grid]
-    for z in spec.zip:
-        cols = [a.points() for a in z.axes]
-        factors.append([{a.name: c[i] for a, c in zip(z.axes, cols)} for i in range(len(cols[0]))])
-    for combo in itertools.product(*factors):
+class _Columns:
+    """Values walked together, as a sequence of dicts made when asked for (a sample of 10^5
+    points is kept as its columns, not as 10^5 dicts)."""
+
+    def __init__(self, names: list[str], columns: list[list[Any]]):
+        self.names, self.columns = names, columns
+
+    def __len__(self) -> int:
+        return len(self.columns[0])
+
+    def __getitem__(self, i: int) -> dict[str, Any]:
+        return {n: c[i] for n, c in zip(self.names, self.columns)}
+
+
+def _expand(spec: SweepSpec) -> Iterator[dict[str, Any]]:
+    """The points' values, the first factor slowest: the grid axes, the zip groups, the sample."""
+    factors = [_Columns([a.name], [a.points()]) for a in spec.grid]
+    factors += [_Columns([a.name for a in z.axes], [a.points() for a in z.axes]) for z in spec.zip]
+    if spec.sample is not None:
+        factors.append(_Columns([p.name for p in spec.sample.parameters], spec.sample.columns(spec.seed)))
+    for idx in itertools.product(*[range(len(f)) for f in factors]):
         values: dict[str, Any] = {}
-        for part in combo:
-            values.update(part)
+        for f, i in zip(factors, idx):
+            values.update(f[i])
         yield values
 
 
@@ -139,6 +155,12 @@ def _derive(values: dict[str, Any], derived) -> str:
         # depend on the last bit of a platform's arithmetic
         values[d.name] = float(f"{v:.12g}") if isinstance(v, float) else v
     return ""
+
+
+def _copy(data: dict) -> dict:
+    """A deep copy of scenario data (YAML's dicts, lists and scalars): pickle's round trip,
+    ~6x faster than copy.deepcopy, which was half of a plan's time."""
+    return pickle.loads(pickle.dumps(data, pickle.HIGHEST_PROTOCOL))
 
 
 class _Resolver:
@@ -173,7 +195,7 @@ class _Resolver:
 
     def resolve(self, overrides: dict[str, Any]) -> tuple[dict | None, str]:
         """(the point's scenario data, "") or (None, why the validator rejected it)."""
-        data = copy.deepcopy(self.study.base_data)
+        data = _copy(self.study.base_data)
         for path, value in overrides.items():
             self._set(data, path, value)
             if path not in self.checked:        # unknown keys are the file's fault, not the value's
