@@ -268,10 +268,9 @@ def _slip_torques(om, modes, law, noise, t, out):
 
 
 @njit(cache=True)
-def _eps_q(x, xd0, vd, t, Q):
-    """εᵀQε with ε = x − (xd0 + vd t)."""
+def _eps_q(x, xd0, vd, t, Q, e):
+    """εᵀQε with ε = x − (xd0 + vd t); ``e`` is scratch of x's size (ε is written there)."""
     nx = x.size
-    e = np.empty(nx)
     for i in range(nx):
         e[i] = x[i] - (xd0[i] + vd[i] * t)
     acc = 0.0
@@ -312,6 +311,7 @@ def advance_smooth(x, t, end, h, E_half, E_full, vel, modes, law, u, noise, xd0,
     om_f = np.empty(m)
     xh = np.empty(nx)
     xf = np.empty(nx)
+    e = np.empty(nx)
     slipping = False
     for j in range(m):
         if modes[j] == 1 or modes[j] == -1:
@@ -376,8 +376,8 @@ def advance_smooth(x, t, end, h, E_half, E_full, vel, modes, law, u, noise, xd0,
                     out = modes[j] * w < phi_c
                 if out:
                     return x, t, J, EVENT
-        J += h / 6.0 * (_eps_q(x, xd0, vd, t, Q) + 4.0 * _eps_q(xh, xd0, vd, t + h / 2, Q)
-                        + _eps_q(xf, xd0, vd, t + h, Q))
+        J += h / 6.0 * (_eps_q(x, xd0, vd, t, Q, e) + 4.0 * _eps_q(xh, xd0, vd, t + h / 2, Q, e)
+                        + _eps_q(xf, xd0, vd, t + h, Q, e))
         for i in range(nx):
             x[i] = xf[i]
         t = t_next

@@ -77,9 +77,12 @@ def finite_horizon_lqr(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarra
     for i in range(S - 1, -1, -1):
         Pn = P[i + 1]
         BtP = B.T @ Pn
-        Ki = np.linalg.solve(R + BtP @ B, BtP @ A)             # (29)
+        G, BtPA = R + BtP @ B, BtP @ A
+        # (29); one input: the reciprocal, what LAPACK's solve of the 1 × 1 system computes
+        Ki = BtPA * (1.0 / G[0, 0]) if nu == 1 else np.linalg.solve(G, BtPA)
         K[i] = Ki
-        Pi = Q + A.T @ Pn @ A - A.T @ Pn @ B @ Ki              # (30)
+        AtP = A.T @ Pn                                         # Aᵀ P_{i+1}, once for both terms
+        Pi = Q + AtP @ A - AtP @ B @ Ki                        # (30)
         P[i] = 0.5 * (Pi + Pi.T)
     return K, P
 
