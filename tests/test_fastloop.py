@@ -126,13 +126,28 @@ class _Unstable(FiniteHorizonLQR):
     _compiled_law = FiniteHorizonLQR._compiled_law
 
 
-def test_a_diverging_run_stops_at_the_same_sample_with_the_same_message(spy):
+class _Runaway(FiniteHorizonLQR):
+    """Positive feedback on the motor speed alone: the chain runs away in one direction, no
+    friction mode changes on the way, so the kernel itself must see the divergence."""
+
+    def _reset_impl(self, design):
+        super()._reset_impl(design)
+        self._k = np.zeros_like(self._k)
+        self._k[4] = -6.0                   # [V per rad/s] of the motor speed error: beats the back-emf 4.9
+
+    _compiled_law = FiniteHorizonLQR._compiled_law
+
+
+@pytest.mark.parametrize("make", [_Unstable, _Runaway])
+def test_a_diverging_run_stops_at_the_same_sample_with_the_same_message(spy, make):
     problem = _tiny_problem(20.0, u_max=1e12)
-    ref = simulate(problem, _Unstable("bad"), compiled=False)
-    fast = simulate(problem, _Unstable("bad"))
+    ref = simulate(problem, make("bad"), compiled=False)
+    fast = simulate(problem, make("bad"))
     assert ref.status == "diverged" and len(ref.t) < problem.n_samples
     assert spy and spy[0].handed_back >= 1
     assert_same(ref, fast)
+    if make is _Runaway:                                        # the kernel saw it, not an event
+        assert spy[0].handed_back <= fast.events + 1 and len(fast.t) > 50
 
 
 def test_user_controllers_sensors_and_subclasses_take_the_python_loop(spy):
