@@ -155,8 +155,15 @@ def test_shipped_sweep_files_are_valid(shipped, tmp_path):
     study = load_study(shipped)
     if study.spec.kind == "sweep":
         plan = plan_sweep(study, tmp_path / "o")
-        assert not plan.invalid and len(plan.points) >= 10
-        assert f"{len(plan.points)} points" in res.output and f"to run: {len(plan.points)}" in res.output
+        if study.sweep.summary_only:             # the atlas: a dry run validates its first points and corners
+            from drillctl.sweep.stream import count_stream
+
+            c = count_stream(plan)
+            assert c.invalid == 0 == c.corners_invalid and c.validated == min(plan.n_points, 1000)
+        else:
+            assert not plan.invalid
+        assert plan.n_points >= 10
+        assert f"{plan.n_points} points" in res.output and f"to run: {plan.n_points}" in res.output
 
 
 def test_fig18a_derives_a_valid_window_for_every_point():

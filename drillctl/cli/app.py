@@ -15,7 +15,7 @@ from ..io.atomic import write_text_atomic
 from ..run import interrupts
 from .controllers import register as register_controller_commands
 from .exits import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED
-from .output import SafeStream, print_plan, print_result
+from .output import SafeStream, print_plan, print_result, print_stream_plan
 from .reproduce import reproduce
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False, rich_markup_mode=None,
@@ -411,9 +411,13 @@ def sweep(file: Path = typer.Argument(..., metavar="FILE",
     except KeyboardInterrupt:
         typer.echo("\ninterrupted before any point ran", err=True)
         raise typer.Exit(EXIT_INTERRUPTED)
-    todo = plan.to_run(retry_failed)
-    if dry_run or not quiet:
-        print_plan(plan, todo, out_dir)
+    from ..sweep.stream import StreamPlan
+
+    if isinstance(plan, StreamPlan):
+        if dry_run or not quiet:
+            print_stream_plan(plan, out_dir, dry_run, retry_failed)
+    elif dry_run or not quiet:
+        print_plan(plan, plan.to_run(retry_failed), out_dir)
     if dry_run:
         return
     try:

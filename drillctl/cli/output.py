@@ -84,6 +84,32 @@ def print_plan(plan, todo: list, out_dir: Path) -> None:
         typer.echo(f"  ... and {len(plan.damaged) - 5} more points to run again", err=True)
 
 
+def print_stream_plan(plan, out_dir: Path, count: bool, retry_failed: bool) -> None:
+    """What a summary-only sweep will do; with ``count`` (--dry-run) every point is resolved
+    and validated to count what is done, invalid and to run."""
+    spec = plan.study.sweep
+    parts = [f"{a.name} ({len(a.points())})" for a in spec.grid]
+    parts += ["zip(" + ", ".join(a.name for a in z.axes) + f") ({len(z.axes[0].points())})" for z in spec.zip]
+    if spec.sample is not None:
+        parts.append(f"{spec.sample.method} sample of {', '.join(p.name for p in spec.sample.parameters)} "
+                     f"({spec.sample.n})")
+    typer.echo(f"{plan.study.name}: {plan.n_points} points [{' x '.join(parts)}], controllers "
+               f"{', '.join(plan.controllers)}, base {plan.study.base_path}; summary only "
+               f"(journal.jsonl, summary.parquet)")
+    if not count:
+        typer.echo(f"  recorded before: {len(plan.recorded)} points  -> {out_dir}")
+        return
+    from ..sweep.stream import count_stream
+
+    c = count_stream(plan, retry_failed)
+    typer.echo(f"  done: {c.done} ({c.done_failed} failed), invalid: {c.invalid}, to run: {c.to_run}  -> {out_dir}")
+    corners = f" and the {c.corners} corners of the box ({c.corners_invalid} invalid)" if c.corners else ""
+    typer.echo(f"  validated: the first {c.validated} points to run{corners}; each point is validated again "
+               "before it runs")
+    for why in c.first_invalid:
+        typer.echo(f"  invalid: {why}", err=True)
+
+
 def print_failures(summary, value_names) -> None:
     """The first ten points that did not finish ok, on stderr."""
     bad = summary[summary["status"] != "ok"].drop_duplicates("point_id")
@@ -91,4 +117,4 @@ def print_failures(summary, value_names) -> None:
         vals = ", ".join(f"{n}={row[n]}" for n in value_names)
         typer.echo(f"point {row['point']} ({vals}): {row['status']}: {str(row['message'])[:200]}", err=True)
     if len(bad) > 10:
-        typer.echo(f"... and {len(bad) - 10} more (see summary.csv)", err=True)
+        typer.echo(f"... and {len(bad) - 10} more (see the summary)", err=True)

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-__all__ = ["LEVEL", "t_interval", "wilson_interval"]
+__all__ = ["LEVEL", "t_interval", "wilson_interval", "bin_codes", "first_order_index", "first_order_interval"]
 
 #: confidence level of every interval
 LEVEL = 0.95
@@ -51,4 +51,69 @@ def wilson_interval(wins: int, n: int, level: float = LEVEL) -> tuple[float, flo
     p = wins / n
     centre = (p + z * z / (2 * n)) / (1 + z * z / n)
     half = z / (1 + z * z / n) * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
-    return p, centre - half, centre + half
+    return p, max(0.0, centre - half), min(1.0, centre + half)      # (the rounding of 0 and 1)
+
+
+def bin_codes(x: np.ndarray, bins: int) -> np.ndarray:
+    """The bin of each value of ``x``: its rank in ``bins`` equal-count (quantile) bins, or the
+    index of its distinct value when ``x`` takes at most ``bins`` values (a choice parameter).
+
+    Examples
+    --------
+    >>> bin_codes(np.array([0.1, 0.9, 0.5, 0.3]), 2).tolist(), bin_codes(np.array([2, 1, 2]), 5).tolist()
+    ([0, 1, 1, 0], [1, 0, 1])
+    """
+    x = np.asarray(x)
+    values, codes = np.unique(x, return_inverse=True)
+    if values.size <= bins:
+        return codes.reshape(-1)
+    ranks = np.argsort(np.argsort(x, kind="stable"), kind="stable")
+    return (ranks * bins // x.size).astype(np.int64)
+
+
+def first_order_index(codes: np.ndarray, y: np.ndarray) -> float:
+    """The first-order Sobol' index S = Var(E[y | X]) / Var(y) of a parameter X from given data,
+    by binning X (``codes``, :func:`bin_codes`): the correlation ratio η² = Σ_b n_b (ȳ_b − ȳ)² /
+    Σ (y − ȳ)² (Pearson; as a Sobol' estimator, Plischke, Borgonovo & Smith 2013, "Global
+    sensitivity measures from given data"), less its bias under independence, (B − 1)/(n − 1)
+    for B bins, adjusted as R² is. Any sample of the box serves (Sobol', Latin hypercube),
+    without the N (d + 2) runs of Saltelli's design. NaN when y does not vary, or with fewer
+    than two samples a bin (n < 2B).
+
+    Examples
+    --------
+    y = x1 + 2 x2 with independent uniform x1, x2: S_1 = 1/5, S_2 = 4/5.
+
+    >>> rng = np.random.default_rng(0)
+    >>> x1, x2 = rng.random(20000), rng.random(20000)
+    >>> y = x1 + 2 * x2
+    >>> s1, s2 = (first_order_index(bin_codes(x, 20), y) for x in (x1, x2))
+    >>> abs(s1 - 0.2) < 0.01, abs(s2 - 0.8) < 0.01
+    (True, True)
+    """
+    y = np.asarray(y, dtype=float)
+    n = y.size
+    codes = np.asarray(codes)
+    B = int(codes.max()) + 1 if n else 0
+    total = float(((y - y.mean()) ** 2).sum()) if n else 0.0
+    if n < 2 * B or B < 2 or total == 0.0:
+        return math.nan
+    counts = np.bincount(codes, minlength=B)
+    means = np.bincount(codes, weights=y, minlength=B) / np.maximum(counts, 1)
+    eta2 = float((counts * (means - y.mean()) ** 2).sum()) / total
+    bias = (B - 1) / (n - 1)
+    return (eta2 - bias) / (1.0 - bias)
+
+
+def first_order_interval(codes: np.ndarray, y: np.ndarray, rng: np.random.Generator, resamples: int = 200,
+                         level: float = LEVEL) -> tuple[float, float, float]:
+    """(S, low, high): :func:`first_order_index` with a percentile bootstrap interval (the
+    samples drawn with replacement ``resamples`` times from ``rng``)."""
+    y = np.asarray(y, dtype=float)
+    s = first_order_index(codes, y)
+    if math.isnan(s):
+        return s, math.nan, math.nan
+    idx = rng.integers(0, y.size, size=(resamples, y.size))
+    boot = np.array([first_order_index(codes[i], y[i]) for i in idx])
+    lo, hi = np.nanquantile(boot, [0.5 - level / 2, 0.5 + level / 2])
+    return s, float(lo), float(hi)

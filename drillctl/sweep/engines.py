@@ -10,7 +10,7 @@ import os
 import signal
 import threading
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Iterable, Iterator
 
 from ..errors import SweepError
 from ..run import interrupts
@@ -41,7 +41,7 @@ def start_methods() -> tuple[str, ...]:
     return tuple(m for m in ("forkserver", "spawn") if m in mp.get_all_start_methods())
 
 
-def _run_serial(tasks: list[PointTask], out_dir: str, on_done: OnDone) -> None:
+def _run_serial(tasks: Iterable[PointTask], out_dir: str, on_done: OnDone) -> None:
     for t in tasks:
         try:
             rec = run_point(t, out_dir)
@@ -86,7 +86,7 @@ def _pool(jobs: int, start_method: str | None):
     return ProcessPoolExecutor(max_workers=jobs, mp_context=ctx, initializer=_init_worker)
 
 
-def _run_processes(tasks: list[PointTask], out_dir: str, jobs: int, on_done: OnDone,
+def _run_processes(tasks: Iterable[PointTask], out_dir: str, jobs: int, on_done: OnDone,
                    start_method: str | None = None) -> None:
     """Run the points in a pool of ``jobs`` processes, each of which computes and writes its
     points and sends back only the records. The pool holds one point per worker at a time:
@@ -105,7 +105,9 @@ def _run_processes(tasks: list[PointTask], out_dir: str, jobs: int, on_done: OnD
 
     from .plan import point_dir
 
-    todo = list(reversed(tasks))                         # popped from the end: in order
+    todo = _Lookahead(tasks)                             # made as they are needed (a streamed plan)
+    if not todo:
+        return
     before = set(mp.active_children())
     ex = _pool(jobs, start_method)
     running: dict = {}                                   # future -> task
@@ -114,7 +116,7 @@ def _run_processes(tasks: list[PointTask], out_dir: str, jobs: int, on_done: OnD
         while (todo or running) and broken is None:
             while todo and len(running) < jobs:
                 with interrupts.held():                  # a worker being started is not cut in two
-                    fut = ex.submit(run_point, todo[-1], out_dir)
+                    fut = ex.submit(run_point, todo.peek(), out_dir)
                 running[fut] = todo.pop()
             done, _ = wait(running, return_when=FIRST_COMPLETED)
             for fut in done:
@@ -139,7 +141,32 @@ def _run_processes(tasks: list[PointTask], out_dir: str, jobs: int, on_done: OnD
     remove_partial(Path(out_dir), [t.point_id for t in lost])
     for task in lost:
         on_done(task, None, broken)
-    _run_serial(list(reversed(todo)), out_dir, on_done)
+    _run_serial(todo.rest(), out_dir, on_done)
+
+
+class _Lookahead:
+    """The tasks of an iterable one at a time, with the next one at hand (``peek``) before it
+    is taken (``pop``): a task is taken only once a worker has it."""
+
+    _END = object()
+
+    def __init__(self, tasks: Iterable[PointTask]):
+        self._it = iter(tasks)
+        self._next = next(self._it, self._END)
+
+    def __bool__(self) -> bool:
+        return self._next is not self._END
+
+    def peek(self) -> PointTask:
+        return self._next
+
+    def pop(self) -> PointTask:
+        task, self._next = self._next, next(self._it, self._END)
+        return task
+
+    def rest(self) -> Iterator[PointTask]:
+        while self:
+            yield self.pop()
 
 
 def _stop(ex, before: set) -> None:
@@ -219,6 +246,8 @@ DASK_OP_TIMEOUT = 60.0
 #: [s] how long points may wait with no Dask worker to compute them (the workers died, or none
 #: was started) before the sweep gives up; the finished points are kept
 DASK_NO_WORKER_TIMEOUT = 120.0
+#: points submitted ahead per Dask worker (the rest of a streamed plan waits as data, unmade)
+DASK_WINDOW = 4
 #: [s] how often the sweep looks at the scheduler while it waits for the next point
 _DASK_POLL = 2.0
 
@@ -271,15 +300,23 @@ class DaskEngine:
             raise SweepError(f"--scheduler {scheduler}: cannot connect to a Dask scheduler there "
                              f"({type(err).__name__}: {str(err)[:200]})") from None
 
-    def run(self, tasks: list[PointTask], out_dir: str, on_done: OnDone) -> None:
+    def run(self, tasks: Iterable[PointTask], out_dir: str, on_done: OnDone) -> None:
         """The workers compute (they need no disk shared with this process) and return the
-        outcomes; this process writes each point as it arrives."""
-        futures = []
+        outcomes; this process writes each point as it arrives. At most :data:`DASK_WINDOW`
+        points per worker are submitted ahead, so a streamed plan is read as it is needed."""
+        todo = _Lookahead(tasks)
+        window = DASK_WINDOW * max(1, len(self.client.scheduler_info().get("workers", {})))
+        pending: dict = {}                      # future -> task
+
+        def fill() -> None:
+            while todo and len(pending) < window:
+                fut = self.client.submit(compute_on_worker, todo.peek(), pure=False)
+                pending[fut] = todo.pop()
+
         try:
-            futures = self.client.map(compute_on_worker, tasks, pure=False)
-            by_key = {f.key: t for f, t in zip(futures, tasks)}
-            for fut in self._completed(futures):
-                task = by_key[fut.key]
+            fill()
+            for fut in self._completed(pending):
+                task = pending.pop(fut)
                 try:
                     rec = write_point(out_dir, task, fut.result(timeout=DASK_OP_TIMEOUT))
                 except ImportError as err:      # the worker could not even load drillctl's function
@@ -294,25 +331,27 @@ class DaskEngine:
                 else:
                     on_done(task, rec, None)
                 fut.release()
+                fill()
         except BaseException:
-            self.client.cancel(futures)
+            self.client.cancel(list(pending))
             raise
 
-    def _completed(self, futures: list):
-        """The futures as they finish, like ``distributed.as_completed``, but never waiting for
-        good: SweepError when the connection to the scheduler is lost, or when no worker has
-        been there for :data:`DASK_NO_WORKER_TIMEOUT` seconds."""
+    def _completed(self, pending: dict):
+        """The futures of ``pending`` as they finish (the caller removes each and may add more),
+        like ``distributed.as_completed``, but never waiting for good: SweepError when the
+        connection to the scheduler is lost, or when no worker has been there for
+        :data:`DASK_NO_WORKER_TIMEOUT` seconds."""
         import time
 
         from distributed import wait
 
-        pending, since = set(futures), None
+        since = None
         while pending:
             try:
-                done, pending = wait(pending, timeout=_DASK_POLL, return_when="FIRST_COMPLETED")
+                done, _ = wait(list(pending), timeout=_DASK_POLL, return_when="FIRST_COMPLETED")
             except TimeoutError:
                 done = set()
-            yield from done
+            yield from [f for f in done if f in pending]
             if done or not pending:
                 since = None
                 continue
@@ -343,17 +382,19 @@ class DaskEngine:
             self.cluster.close(timeout=DASK_OP_TIMEOUT)
 
 
-def run_engine(engine: str | DaskEngine, tasks: list[PointTask], out_dir: str, jobs: int,
+def run_engine(engine: str | DaskEngine, tasks: Iterable[PointTask], out_dir: str, jobs: int,
                on_done: OnDone, *, start_method: str | None = None) -> None:
-    """Compute and write ``tasks`` in ``jobs`` processes: ``local`` (this process when
-    ``jobs`` is 1, else worker processes started with ``start_method``: see
-    :func:`start_methods`) or on a connected :class:`DaskEngine`."""
-    if not tasks:
-        return
+    """Compute and write ``tasks`` (a list, or an iterable read as workers need them) in
+    ``jobs`` processes: ``local`` (this process when ``jobs`` is 1, else worker processes
+    started with ``start_method``: see :func:`start_methods`) or on a connected :class:`DaskEngine`."""
+    if isinstance(tasks, list):
+        if not tasks:
+            return
+        jobs = min(jobs, len(tasks))
     if isinstance(engine, DaskEngine):
         engine.run(tasks, out_dir, on_done)
-    elif jobs == 1 or len(tasks) == 1:
+    elif jobs == 1:
         _run_serial(tasks, out_dir, on_done)
     else:
-        _run_processes(tasks, out_dir, min(jobs, len(tasks)), on_done, start_method)
+        _run_processes(tasks, out_dir, jobs, on_done, start_method)
 

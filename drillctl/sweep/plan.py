@@ -17,11 +17,12 @@ import copy
 import hashlib
 import itertools
 import json
+import math
 import os
 import pickle
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Iterator
+from typing import TYPE_CHECKING, Any, Callable, Iterator
 
 import numpy as np
 from pydantic import ValidationError
@@ -37,8 +38,8 @@ from .spec import SweepSpec
 if TYPE_CHECKING:  # pragma: no cover - a worker imports this module without the study kinds (pandas)
     from .study import Study
 
-__all__ = ["Point", "SweepPlan", "plan_sweep", "point_seed", "point_dir", "read_point_meta",
-           "point_damage", "canonical_json"]
+__all__ = ["Point", "SweepPlan", "plan_sweep", "iter_points", "value_names", "Resolution", "corner_points",
+           "point_seed", "point_dir", "read_point_meta", "point_damage", "canonical_json"]
 
 
 def _sha(obj: Any) -> str:
@@ -96,6 +97,10 @@ class SweepPlan:
     #: point id -> why its files are not those its point.json records (edited or damaged since
     #: they were written): such a point is not done, and is computed again
     damaged: dict[str, str] = field(default_factory=dict)
+
+    @property
+    def n_points(self) -> int:
+        return len(self.points)
 
     @property
     def invalid(self) -> list[Point]:
@@ -197,6 +202,8 @@ class _Resolver:
         """(the point's scenario data, "") or (None, why the validator rejected it)."""
         data = _copy(self.study.base_data)
         for path, value in overrides.items():
+            if isinstance(value, (dict, list)):  # a choice's value: later paths set into it, a copy
+                value = _copy(value)
             self._set(data, path, value)
             if path not in self.checked:        # unknown keys are the file's fault, not the value's
                 self.checked.add(path)
@@ -209,27 +216,88 @@ class _Resolver:
         return data, ""
 
 
-def _make_point(index: int, values: dict[str, Any], study: Study, derived, resolver: _Resolver,
-                controllers: tuple[str, ...]) -> Point:
+def _items(spec: SweepSpec) -> list[tuple[str, str | None, Any]]:
+    """(name, path, what the path is set to for a column value, or None: the value itself) of
+    every axis, sampled parameter and derived value."""
+    return [(a.name, a.path, getattr(a, "value_for", None) if getattr(a, "labels", None) else None)
+            for a in [*spec.axes(), *spec.derived]]
+
+
+def _make_point(index: int, values: dict[str, Any], study: Study, derived, items: list,
+                key: Callable[[str], str] | None = None) -> Point:
+    """The point's values (the derived ones added), overrides, seed and id; not yet resolved
+    (its ``scenario_sha`` is ``key(point_id)``, or empty)."""
     spec = study.sweep
     error = _derive(values, derived)
     overrides: dict[str, Any] = {}              # path -> value, set on the base scenario
     free: dict[str, Any] = {}                   # values without a path (still part of the id)
-    for item in [*spec.axes(), *(d for d, _ in derived)]:
-        if item.name in values:
-            if item.path:
-                overrides[item.path] = values[item.name]
+    for name, path, value_for in items:
+        if name in values:
+            if path:
+                overrides[path] = value_for(values[name]) if value_for else values[name]
             else:
-                free[item.name] = values[item.name]
+                free[name] = values[name]
     seed = point_seed(spec.seed, {"fixed": study.fixed, "overrides": overrides, "free": free})
     overrides["noise.seed"] = seed
     point_id = _sha({"fixed": study.fixed, "overrides": overrides, "free": free})[:16]
-    scenario = None
-    if not error:
-        scenario, error = resolver.resolve(overrides)
-    sha = _sha({"scenario": scenario, "controllers": controllers, "code": code_fingerprint()}) if scenario else ""
     return Point(index=index, values=dict(values), overrides=overrides, seed=seed,
-                 point_id=point_id, scenario=scenario, scenario_sha=sha, error=error)
+                 point_id=point_id, scenario=None, scenario_sha=key(point_id) if key else "", error=error)
+
+
+class Resolution:
+    """Resolves and validates points of one study (:func:`iter_points` made them unresolved)."""
+
+    def __init__(self, study: Study, controllers: tuple[str, ...]):
+        self.resolver, self.controllers = _Resolver(study, study.sweep.set_by()), controllers
+
+    def __call__(self, p: Point) -> Point:
+        """``p`` with its scenario and its hash (of the scenario, the controllers and the code),
+        or with the error that makes it invalid."""
+        if p.error:
+            return p
+        scenario, error = self.resolver.resolve(p.overrides)
+        sha = _sha({"scenario": scenario, "controllers": self.controllers, "code": code_fingerprint()}
+                   ) if scenario else ""
+        return replace(p, scenario=scenario, scenario_sha=sha, error=error)
+
+
+def value_names(spec: SweepSpec) -> tuple[str, ...]:
+    """The names of a point's values: the axes (and sampled parameters), then the derived values."""
+    return tuple([a.name for a in spec.axes()] + [d.name for d in spec.derived])
+
+
+def iter_points(study: Study, controllers: tuple[str, ...], resolve: bool = True,
+                key: Callable[[str], str] | None = None) -> Iterator[Point]:
+    """The sweep's points in order, each made (values, overrides, seed, id) only when it is
+    asked for, and resolved and validated (:class:`Resolution`) unless ``resolve`` is False
+    (its ``scenario_sha`` is then ``key(point_id)``)."""
+    spec = study.sweep
+    derived = [(d, d.compiled()) for d in spec.derived]
+    items = _items(spec)
+    resolution = Resolution(study, controllers) if resolve else None
+    for i, values in enumerate(_expand(spec)):
+        p = _make_point(i, values, study, derived, items, key)
+        yield resolution(p) if resolution else p
+
+
+def corner_points(study: Study, controllers: tuple[str, ...], limit: int = 4096) -> Iterator[Point]:
+    """The corners of a sampled sweep's box, resolved and validated: each parameter at its low
+    and high end (or each of its values), the grid and zip axes at their first values; none
+    when there are more than ``limit`` corners (or no sample)."""
+    spec = study.sweep
+    if spec.sample is None:
+        return
+    ends = [p.labels or p.values or [p.low, p.high] for p in spec.sample.parameters]
+    if math.prod(len(e) for e in ends) > limit:
+        return
+    first = {a.name: a.points()[0] for a in spec.grid}
+    first.update({a.name: a.points()[0] for z in spec.zip for a in z.axes})
+    derived = [(d, d.compiled()) for d in spec.derived]
+    items = _items(spec)
+    resolution = Resolution(study, controllers)
+    names = [p.name for p in spec.sample.parameters]
+    for combo in itertools.product(*ends):
+        yield resolution(_make_point(-1, {**first, **dict(zip(names, combo))}, study, derived, items))
 
 
 def plan_sweep(study: Study, out_dir: str | os.PathLike[str]) -> SweepPlan:
@@ -239,15 +307,19 @@ def plan_sweep(study: Study, out_dir: str | os.PathLike[str]) -> SweepPlan:
     A path that does not resolve in the base scenario (or names an unknown key) is an error
     of the file (:class:`SweepError`); a value the scenario validator rejects, or a derived
     value that cannot be computed, makes only that point invalid.
+
+    A summary-only sweep (``store: summary``, the default with ``sample:``) is planned as it
+    runs: the answer is then a :class:`drillctl.sweep.stream.StreamPlan`.
     """
     spec = study.sweep
     if spec is None:
         raise SweepError(f"{study.source}: a kind: {study.spec.kind} study is not a sweep")
+    if spec.summary_only:                       # made as it runs, recorded in one journal
+        from .stream import plan_stream
+
+        return plan_stream(study, out_dir)
     controllers = tuple(spec.controllers or [c.name for c in study.base.controllers])
-    resolver = _Resolver(study, spec.set_by())
-    derived = [(d, d.compiled()) for d in spec.derived]
-    points = [_make_point(i, values, study, derived, resolver, controllers)
-              for i, values in enumerate(_expand(spec))]
+    points = list(iter_points(study, controllers))
     seen: dict[str, int] = {}
     for p in points:
         if p.point_id in seen:
@@ -264,9 +336,8 @@ def plan_sweep(study: Study, out_dir: str | os.PathLike[str]) -> SweepPlan:
                 failed.add(p.point_id)
         elif why := point_damage(out_dir, p):
             damaged[p.point_id] = why
-    names = tuple([a.name for a in spec.axes()] + [d.name for d in spec.derived])
     return SweepPlan(study=study, points=points, controllers=controllers, out_dir=out_dir,
-                     done=frozenset(done), done_failed=frozenset(failed), value_names=names,
+                     done=frozenset(done), done_failed=frozenset(failed), value_names=value_names(spec),
                      damaged=damaged)
 
 

@@ -27,7 +27,7 @@ from .layout import POINT_FILES, canonical_json, point_dir
 if TYPE_CHECKING:  # pragma: no cover
     from .plan import Point, SweepPlan
 
-__all__ = ["PointTask", "PointOutcome", "PointRecord", "compute_point", "write_point",
+__all__ = ["PointTask", "PointOutcome", "PointRecord", "compute_point", "write_point", "point_rows",
            "run_point", "remove_partial"]
 
 
@@ -48,14 +48,18 @@ class PointTask:
     seed: int | None = None
     scenario_sha: str = ""
     analysis: dict = field(default_factory=dict)
+    #: keep only the summary rows: no folder, no traces (``store: summary``)
+    summary_only: bool = False
 
     @classmethod
     def of(cls, plan: SweepPlan, p: Point) -> "PointTask":
         analysis = {}
         if plan.study.spec.kind == "spectrum":      # steady-state amplitudes on the window
             analysis = {"kind": "spectrum", "frequency": p.values["frequency"], "t_from": p.values["t_measure"]}
+        sweep = plan.study.sweep
         return cls(p.point_id, p.index, p.scenario, plan.controllers, str(plan.study.source),
-                   plan.study.name, p.values, p.overrides, p.seed, p.scenario_sha, analysis)
+                   plan.study.name, p.values, p.overrides, p.seed, p.scenario_sha, analysis,
+                   summary_only=bool(sweep and sweep.summary_only))
 
 
 @dataclass
@@ -102,20 +106,13 @@ def _scenario(task: PointTask) -> Scenario:
     return parse_scenario(task.scenario, f"{task.source} point {task.index}")
 
 
-def write_point(out_dir: str | os.PathLike[str], task: PointTask, outcome: PointOutcome) -> PointRecord:
-    """Write the point's traces.h5, summary.csv and (last) point.json under
-    ``out_dir/points/<point_id>``, each atomically. Runs where the point was computed (a local
-    worker) or, with Dask, on the client."""
-    from ..io.rows import write_csv
+def point_rows(task: PointTask, outcome: PointOutcome) -> list[dict[str, Any]]:
+    """The point's summary rows, a dict per controller: its runs' metrics, the spectrum's
+    amplitudes for a spectrum study, the first line of each run's message and the point's wall time."""
     from ..io.summary import summary_rows
-    from ..io.traces import write_traces
 
-    d = point_dir(Path(out_dir), task.point_id)
-    d.mkdir(parents=True, exist_ok=True)
     scn = _scenario(task) if outcome.scenario is None else outcome.scenario
     problem = scn.to_problem() if outcome.problem is None else outcome.problem
-    root = root_attrs(scn, sweep=task.sweep, point_id=task.point_id, point_values=canonical_json(task.values))
-    write_traces(d / "traces.h5", outcome.traces, problem.plant, problem.friction_bodies, root)
     rows = summary_rows(scn.name, outcome.traces, problem.plant)
     if task.analysis.get("kind") == "spectrum":
         from ..studies.spectrum import amplitude_columns
@@ -127,10 +124,35 @@ def write_point(out_dir: str | os.PathLike[str], task: PointTask, outcome: Point
         msg = outcome.traces[row["controller"]].message
         row["message"] = msg.splitlines()[0] if msg else ""
         row["wall_s"] = outcome.wall_s
-    write_csv(d / "summary.csv", rows)
+    return rows
+
+
+def _status(outcome: PointOutcome) -> tuple[str, str]:
+    """The point's status and message: those of its first run that did not end ok."""
     bad = [(tr.status, f"{name}: {tr.message.splitlines()[0] if tr.message else tr.status}")
            for name, tr in outcome.traces.items() if tr.status != "ok"]
-    status, message = bad[0] if bad else ("ok", "")
+    return bad[0] if bad else ("ok", "")
+
+
+def write_point(out_dir: str | os.PathLike[str], task: PointTask, outcome: PointOutcome) -> PointRecord:
+    """Write the point's traces.h5, summary.csv and (last) point.json under
+    ``out_dir/points/<point_id>``, each atomically; a ``summary_only`` point writes nothing (its
+    record's rows go to the sweep's journal). Runs where the point was computed (a local worker)
+    or, with Dask, on the client."""
+    from ..io.rows import write_csv
+    from ..io.traces import write_traces
+
+    rows = point_rows(task, outcome)
+    status, message = _status(outcome)
+    if task.summary_only:
+        return PointRecord(task.point_id, status, message, rows, outcome.wall_s)
+    d = point_dir(Path(out_dir), task.point_id)
+    d.mkdir(parents=True, exist_ok=True)
+    scn = _scenario(task) if outcome.scenario is None else outcome.scenario
+    problem = scn.to_problem() if outcome.problem is None else outcome.problem
+    root = root_attrs(scn, sweep=task.sweep, point_id=task.point_id, point_values=canonical_json(task.values))
+    write_traces(d / "traces.h5", outcome.traces, problem.plant, problem.friction_bodies, root)
+    write_csv(d / "summary.csv", rows)
     write_json_atomic(d / "point.json", {
         "point_id": task.point_id, "index": task.index, "values": task.values,
         "overrides": task.overrides, "seed": task.seed, "controllers": list(task.controllers),

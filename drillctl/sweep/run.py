@@ -26,6 +26,7 @@ from .plan import SweepPlan
 from .point import PointRecord, PointTask
 from .spec import SweepSpec
 from .spectrum import SpectrumSpec, write_spectrum
+from .stream import StreamPlan, StreamResult, run_stream
 from .study import Study
 from .summary import collect_summary, failed_points, summary_frame, summary_rows, write_summary_csv
 
@@ -86,7 +87,7 @@ def write_sweep_json(plan: SweepPlan) -> Path:
     plan.out_dir.mkdir(parents=True, exist_ok=True)
     write_json_atomic(path, {"name": s.name, "source": str(s.source), "base": str(s.base_path),
                              "fixed": s.fixed, "controllers": list(plan.controllers),
-                             "n_points": len(plan.points), "spec": s.spec.model_dump(mode="json"),
+                             "n_points": plan.n_points, "spec": s.spec.model_dump(mode="json"),
                              "drillctl_version": __version__})
     return path
 
@@ -177,9 +178,9 @@ def _run(plan: SweepPlan, tasks: list[PointTask], todo: list, engine, jobs: int,
     return result
 
 
-def run_sweep(plan: SweepPlan, *, jobs: int | None = None, engine: str = "local",
+def run_sweep(plan: SweepPlan | StreamPlan, *, jobs: int | None = None, engine: str = "local",
               scheduler: str | None = None, retry_failed: bool = False, progress: bool = True,
-              plots: bool = True, start_method: str | None = None) -> SweepResult:
+              plots: bool = True, start_method: str | None = None) -> SweepResult | StreamResult:
     """Run the unfinished points of ``plan`` and write the summary and figures.
 
     Parameters
@@ -194,6 +195,10 @@ def run_sweep(plan: SweepPlan, *, jobs: int | None = None, engine: str = "local"
     start_method : how local workers are started: ``forkserver`` (the default where the
         platform has it) or ``spawn`` (:func:`drillctl.sweep.engines.start_methods`).
 
+    A summary-only sweep (:class:`drillctl.sweep.stream.StreamPlan`) runs by
+    :func:`drillctl.sweep.stream.run_stream`: its points' rows go to one journal and
+    summary.parquet, not to a folder each.
+
     Each point is written as soon as it is computed, by the process that computed it (with
     ``local``; with Dask by this process, so the workers need no disk shared with it), and only
     its summary rows are kept here. On KeyboardInterrupt the finished points are kept, the
@@ -201,6 +206,12 @@ def run_sweep(plan: SweepPlan, *, jobs: int | None = None, engine: str = "local"
     at a time (a second one gets an InputError naming the first); temporary files that killed
     writers left are removed first.
     """
+    if isinstance(plan, StreamPlan):
+        result = run_stream(plan, jobs=jobs, engine=engine, scheduler=scheduler, retry_failed=retry_failed,
+                            progress=progress, start_method=start_method)
+        result.files += write_outputs(plan, result, plots)
+        interrupts.finished()
+        return result
     check_engine(engine, scheduler, jobs)
     jobs = jobs or cpu_count()
     todo = plan.to_run(retry_failed)
@@ -222,19 +233,30 @@ def run_sweep(plan: SweepPlan, *, jobs: int | None = None, engine: str = "local"
         if isinstance(runner, DaskEngine):
             runner.close()
         lock.release()
-    spec = plan.study.spec
+    result.files += write_outputs(plan, result, plots)
+    interrupts.finished()
+    return result
+
+
+def write_outputs(plan, result: SweepResult | StreamResult, plots: bool) -> list[Path]:
+    """What a sweep writes from its summary (``result.summary``, made only if one is needed):
+    the replicates' statistics, the atlas of a sampled sweep, the figures named in the file, a
+    spectrum's tables."""
+    spec, out = plan.study.spec, plan.out_dir
+    files: list[Path] = []
     if isinstance(spec, SweepSpec) and any(a.name == "replicate" for a in spec.axes()):
         from .stats import write_replicate_stats  # (a DataFrame only when there are replicates)
 
-        result.files += write_replicate_stats(result.summary, [a.name for a in spec.axes()],
-                                              list(plan.controllers), plan.out_dir)
+        files += write_replicate_stats(result.summary, [a.name for a in spec.axes()], list(plan.controllers), out)
+    if isinstance(spec, SweepSpec) and spec.sample is not None and not result.summary.empty:
+        from .atlas import write_atlas
+
+        files += write_atlas(result.summary, spec, list(plan.controllers), out, plots)
     if plots and isinstance(spec, SweepSpec):
         from ..figures.sweep import plot_sweep
         for ps in spec.plots:
-            result.files.append(plot_sweep(result.summary, ps, plan.out_dir / ps.file,
-                                           ps.title or spec.description or plan.study.name))
+            files.append(plot_sweep(result.summary, ps, out / ps.file,
+                                    ps.title or spec.description or plan.study.name))
     if isinstance(spec, SpectrumSpec) and not result.summary.empty:
-        result.files += write_spectrum(result.summary, spec, plan.out_dir,
-                                       spec.description or plan.study.name, plots)
-    interrupts.finished()
-    return result
+        files += write_spectrum(result.summary, spec, out, spec.description or plan.study.name, plots)
+    return files

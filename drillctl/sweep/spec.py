@@ -18,6 +18,7 @@ from ..core.metrics import numeric_metric_names
 from ..scenario.models import MAX_DESCRIPTION, MAX_SEED
 from ..scenario.yamlfile import FILE_NAME, IDENTIFIER, StrictModel
 from ..studies.expr import FUNCTIONS, Expr, ExprError
+from .sampling import SampleSpec
 
 #: the most points a sweep may have unless its file raises ``max_points``
 MAX_POINTS = 100_000
@@ -181,6 +182,13 @@ class SweepSpec(StrictModel):
     zip: list[ZipSpec] = Field(default_factory=list)
     derived: list[DerivedSpec] = Field(default_factory=list)
     plots: list[PlotSpec] = Field(default_factory=list)
+    sample: SampleSpec | None = Field(
+        None, description="quasi-random points of a box of parameters (drillctl.sweep.sampling): a factor of the "
+                          "sweep's points like a zip group")
+    store: Literal["points", "summary"] | None = Field(
+        None, description="points: a folder per point with its traces; summary: only each point's summary rows, "
+                          "appended to one journal and written to summary.parquet (default: summary with sample, "
+                          "else points)")
     replicates: Annotated[int, Field(ge=1, le=100_000)] = Field(
         1, description="runs of each point, each with its own noise seed (every controller of a replicate on "
                        "the same noise): read as a last grid axis {name: replicate, range: 0..k-1}, and the sweep "
@@ -206,18 +214,28 @@ class SweepSpec(StrictModel):
                                                                                           "step": 1}}]}
 
     def axes(self) -> list[AxisSpec]:
-        return list(self.grid) + [a for z in self.zip for a in z.axes]
+        """The grid and zip axes and the sampled parameters (each has a name and a path)."""
+        return list(self.grid) + [a for z in self.zip for a in z.axes] + list(self.sample.parameters if self.sample
+                                                                           else [])
+
+    @property
+    def summary_only(self) -> bool:
+        """Whether a point keeps only its summary rows (``store: summary``, the default with ``sample``)."""
+        return (self.store or ("summary" if self.sample else "points")) == "summary"
 
     def _keys(self) -> list[tuple[str, str, str | None]]:
         """(key in this file, value name, scenario path) of every axis and derived value."""
         out = [(f"grid.{i}", a.name, a.path) for i, a in enumerate(self.grid)]
         out += [(f"zip.{i}.axes.{j}", a.name, a.path) for i, z in enumerate(self.zip) for j, a in enumerate(z.axes)]
+        if self.sample:
+            out += [(f"sample.parameters.{i}", p.name, p.path) for i, p in enumerate(self.sample.parameters)]
         return out + [(f"derived.{i}", d.name, d.path) for i, d in enumerate(self.derived)]
 
     def n_points(self) -> int:
         """The number of points: the product of the grid axes' and the zip groups' lengths,
         counted without enumerating them."""
-        return math.prod([a.count() for a in self.grid] + [z.axes[0].count() for z in self.zip])
+        return math.prod([a.count() for a in self.grid] + [z.axes[0].count() for z in self.zip]
+                         + ([self.sample.n] if self.sample else []))
 
     def set_by(self) -> dict[str, str]:
         """Scenario path -> the key of this file that sets it for every point (axes, derived
@@ -228,12 +246,13 @@ class SweepSpec(StrictModel):
 
     @model_validator(mode="after")
     def _names(self):
-        if not self.grid and not self.zip:
-            raise ValueError("a sweep needs at least one axis in grid or zip")
+        if not self.grid and not self.zip and not self.sample:
+            raise ValueError("a sweep needs at least one axis in grid or zip, or a sample")
         n = self.n_points()
         if n > self.max_points:                     # before any axis is expanded: 10^7 points would hang
             sizes = " x ".join(str(a.count()) for a in self.grid) or "1"
             zips = "".join(f" x {z.axes[0].count()} (zip.{i})" for i, z in enumerate(self.zip))
+            zips += f" x {self.sample.n} (sample)" if self.sample else ""
             raise ValueError(f"max_points: {n} points ({sizes}{zips}) exceed the cap of {self.max_points}; "
                              f"set max_points: {n} in the sweep file to run them")
         for i, a in enumerate(self.grid):
@@ -267,7 +286,8 @@ class SweepSpec(StrictModel):
                                  f"known here: {sorted(known)}")
             known.add(d.name)
         numeric = {d.name for d in self.derived} | {
-            a.name for a in self.axes() if all(isinstance(v, (int, float)) for v in a.points())}
+            a.name for a in self.axes() if all(isinstance(v, (int, float)) for v in
+                                               (a.points() if isinstance(a, AxisSpec) else a.values or [0.0]))}
         for i, p in enumerate(self.plots):
             if p.x not in numeric:
                 why = "takes non-numeric values" if p.x in known else "is not a value of the sweep"

@@ -1,0 +1,120 @@
+"""Quasi-random samples of a sweep's parameters (``sample:`` of a sweep file; issue #26).
+
+A sweep may draw its points from a box of parameters instead of (or besides) a grid: each
+parameter is a scenario field with a range, linear or logarithmic, or a list of values to choose
+from. ``scipy.stats.qmc`` gives ``n`` points of the unit cube, a scrambled Sobol' sequence or a
+Latin hypercube, seeded by the file's ``seed`` (the same file gives the same points, on any
+machine and with any number of workers); coordinate j of a point is mapped to parameter j:
+
+- a range: ``low + u (high − low)``, or ``low (high/low)^u`` with ``scale: log``;
+- values: the ``floor(u k)``-th of the k values (each with probability 1/k).
+
+The sample is one factor of the sweep's points, like a ``zip`` group: with grid axes as well,
+every sample meets every grid value. The values are rounded to 12 significant digits, as a
+range's are, so that the ids of points do not depend on the last bit of a platform.
+"""
+from __future__ import annotations
+
+import math
+from typing import Annotated, Any, Literal
+
+import numpy as np
+from pydantic import Field, model_validator
+
+from ..scenario.yamlfile import IDENTIFIER, StrictModel
+
+__all__ = ["ParameterSpec", "SampleSpec", "MAX_SAMPLES", "unit_sample"]
+
+#: the most samples a sweep file may draw (the sweep's own max_points also applies)
+MAX_SAMPLES = 1_000_000
+
+
+class ParameterSpec(StrictModel):
+    """One sampled quantity: ``low``..``high`` (``scale``: linear or log), or one of ``values``."""
+
+    name: str = Field(..., pattern=IDENTIFIER, description="column name and expression variable")
+    path: str | None = Field(None, min_length=1, description="dotted scenario field it sets")
+    low: float | None = Field(None, allow_inf_nan=False, description="lower end of the range")
+    high: float | None = Field(None, allow_inf_nan=False, description="upper end of the range")
+    scale: Literal["linear", "log"] = Field("linear", description="log: uniform in log(value) (low > 0)")
+    values: list[Any] | None = Field(None, min_length=1, description="choices, each drawn with probability 1/k")
+    labels: list[str] | None = Field(None, description="a name for each of values: the column holds the name "
+                                                       "(a value may then be a list or a mapping)")
+    why: str = Field("", max_length=2000, description="the reasoning for the range (kept in sweep.json)")
+
+    @model_validator(mode="after")
+    def _source(self):
+        if (self.values is None) == (self.low is None or self.high is None):
+            raise ValueError("give either low and high, or values")
+        if self.values is None:
+            if not self.low < self.high:
+                raise ValueError(f"low {self.low} must be < high {self.high}")
+            if self.scale == "log" and self.low <= 0:
+                raise ValueError(f"scale: log needs low > 0, got {self.low}")
+        elif len({repr(v) for v in self.values}) != len(self.values):
+            raise ValueError("values must be unique (a repeated one is drawn twice as often)")
+        if self.labels is not None and (self.values is None or len(self.labels) != len(self.values)
+                                        or len(set(self.labels)) != len(self.labels)):
+            raise ValueError("labels: give one unique name for each of values")
+        return self
+
+    def value_for(self, column_value: Any) -> Any:
+        """What the parameter sets in the scenario for the value its column holds."""
+        return self.values[self.labels.index(column_value)] if self.labels is not None else column_value
+
+    def at(self, u: np.ndarray) -> list[Any]:
+        """The parameter's values at unit coordinates ``u`` (in [0, 1))."""
+        if self.values is not None:
+            shown = self.labels if self.labels is not None else self.values
+            k = len(shown)
+            return [shown[min(int(x * k), k - 1)] for x in u]
+        if self.scale == "log":
+            raw = self.low * (self.high / self.low) ** u
+        else:
+            raw = self.low + u * (self.high - self.low)
+        return [float(f"{v:.12g}") for v in raw]
+
+
+class SampleSpec(StrictModel):
+    """``n`` quasi-random points of the box of ``parameters``."""
+
+    method: Literal["sobol", "lhs"] = Field("sobol", description="scrambled Sobol' sequence or Latin hypercube")
+    n: Annotated[int, Field(ge=1, le=MAX_SAMPLES)] = Field(..., description="number of samples")
+    parameters: list[ParameterSpec] = Field(..., min_length=1, description="the sampled quantities, one "
+                                                                           "coordinate of the unit cube each")
+    focus: str | None = Field(None, description="the controller whose wins the atlas maps (default: the first run)")
+
+    @model_validator(mode="after")
+    def _unique(self):
+        names = [p.name for p in self.parameters]
+        for i, n in enumerate(names):
+            if n in names[:i]:
+                raise ValueError(f"parameters.{i}.name: {n!r} is repeated")
+        return self
+
+    def columns(self, seed: int) -> list[list[Any]]:
+        """The sampled values, one list per parameter (n values each)."""
+        u = unit_sample(self.method, len(self.parameters), self.n, seed)
+        return [p.at(u[:, j]) for j, p in enumerate(self.parameters)]
+
+
+def unit_sample(method: str, d: int, n: int, seed: int) -> np.ndarray:
+    """``n`` points of the unit cube [0, 1)^d, shape (n, d): the first n of a scrambled Sobol'
+    sequence of 2^ceil(log2 n) points (its balance needs a power of 2; a prefix keeps the
+    low discrepancy), or a Latin hypercube of n points; seeded by ``seed``.
+
+    Examples
+    --------
+    A Latin hypercube has one point in each of the n strata of every coordinate:
+
+    >>> u = unit_sample("lhs", 2, 8, seed=1)
+    >>> sorted(np.floor(u[:, 0] * 8).astype(int).tolist()) == list(range(8))
+    True
+    """
+    from scipy.stats import qmc
+
+    rng = np.random.default_rng(seed)
+    if method == "lhs":
+        return qmc.LatinHypercube(d=d, rng=rng).random(n)
+    m = max(0, math.ceil(math.log2(n)))
+    return qmc.Sobol(d=d, scramble=True, rng=rng).random_base2(m)[:n]

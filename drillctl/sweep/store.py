@@ -1,0 +1,158 @@
+"""The summary store of a sweep whose points keep only their summary rows (``store: summary``,
+the default with ``sample:``; issue #26).
+
+Layout of the output folder::
+
+    <out>/journal.jsonl      a line per point as it finishes: its id, index, scenario hash and rows
+    <out>/summary.parquet    every finished point's rows, in point order (pyarrow, zstd)
+    <out>/summary.csv        the same table, for sweeps of at most CSV_MAX_POINTS points
+
+The journal is the record while the sweep runs: the sweep's process appends one line per point
+with a single ``write`` on a file opened for appending, so a process killed at any moment (even
+SIGKILL: the kernel keeps what was written) leaves every finished point but the one being
+written, whose partial line a reader drops. When the sweep ends (or is interrupted) the
+journal's rows and those of the previous summary.parquet are written to a new summary.parquet
+(by rename), and only then is the journal emptied; a point in both is read once. Resuming reads
+the two and skips every point recorded with the scenario hash it has now.
+
+Rows carry no wall times (``wall_s``, ``ctrl_us``): the same sweep file gives the same bytes of
+summary.parquet however it was computed, interrupted or resumed, on any number of workers.
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Iterator
+
+from ..io.atomic import atomic_path
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas as pd
+
+__all__ = ["JOURNAL", "PARQUET", "CSV_MAX_POINTS", "TIMING_COLUMNS", "Journal", "recorded", "read_table",
+           "compact"]
+
+JOURNAL = "journal.jsonl"
+PARQUET = "summary.parquet"
+#: summary.csv is written besides summary.parquet for sweeps of at most this many points
+CSV_MAX_POINTS = 20_000
+#: columns that differ from one computation of a point to the next; not stored
+TIMING_COLUMNS = ("wall_s", "ctrl_us")
+
+
+def _clean(v: Any) -> Any:
+    """A value as JSON keeps it (NaN as null: JSON has no NaN)."""
+    if isinstance(v, float) and not math.isfinite(v):
+        return None if math.isnan(v) else v
+    if hasattr(v, "item"):                      # a numpy scalar
+        return _clean(v.item())
+    return v
+
+
+class Journal:
+    """The journal of a sweep's finished points, opened for appending."""
+
+    def __init__(self, out_dir: Path):
+        self.path = Path(out_dir) / JOURNAL
+        self._fd = os.open(self.path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
+        if os.fstat(self._fd).st_size:          # a partial last line (a killed writer): end it
+            with open(self.path, "rb") as fh:
+                fh.seek(-1, os.SEEK_END)
+                if fh.read(1) != b"\n":
+                    os.write(self._fd, b"\n")
+
+    def append(self, point_id: str, index: int, scenario_sha: str, rows: list[dict[str, Any]]) -> None:
+        """Record one finished point (one write of one line)."""
+        rows = [{k: _clean(v) for k, v in r.items() if k not in TIMING_COLUMNS} for r in rows]
+        line = json.dumps({"point_id": point_id, "point": index, "scenario_sha": scenario_sha, "rows": rows},
+                          separators=(",", ":"), allow_nan=False)
+        os.write(self._fd, line.encode() + b"\n")
+
+    def close(self) -> None:
+        if self._fd >= 0:
+            os.close(self._fd)
+            self._fd = -1
+
+
+def _journal_entries(out_dir: Path) -> Iterator[dict]:
+    """The journal's complete lines (a partial or damaged one is dropped)."""
+    path = Path(out_dir) / JOURNAL
+    if not path.exists():
+        return
+    with open(path, "rb") as fh:
+        for line in fh:
+            if not line.endswith(b"\n"):
+                break
+            try:
+                entry = json.loads(line)
+            except ValueError:
+                continue
+            if isinstance(entry, dict) and {"point_id", "point", "scenario_sha", "rows"} <= set(entry):
+                yield entry
+
+
+def recorded(out_dir: Path) -> dict[str, tuple[str, bool]]:
+    """Point id -> (the key it was computed with, whether it failed), of every point in
+    summary.parquet and the journal (the journal's, newer, wins)."""
+    from ..errors import POINT_FAILED
+
+    out: dict[str, tuple[str, bool]] = {}
+    path = Path(out_dir) / PARQUET
+    if path.exists():
+        import pyarrow.parquet as pq
+
+        t = pq.read_table(path, columns=["point_id", "scenario_sha", "status"]).to_pydict()
+        for pid, sha, status in zip(t["point_id"], t["scenario_sha"], t["status"]):
+            failed = out.get(pid, ("", False))[1] or status in POINT_FAILED
+            out[pid] = (sha, failed)
+    for e in _journal_entries(out_dir):
+        out[e["point_id"]] = (e["scenario_sha"], any(r.get("status") in POINT_FAILED for r in e["rows"]))
+    return out
+
+
+def _journal_frame(out_dir: Path) -> "pd.DataFrame":
+    import pandas as pd
+
+    rows = [{"point_id": e["point_id"], "point": e["point"], "scenario_sha": e["scenario_sha"], **r}
+            for e in _journal_entries(out_dir) for r in e["rows"]]
+    return pd.DataFrame(rows)
+
+
+def read_table(out_dir: Path) -> "pd.DataFrame":
+    """summary.parquet and the journal as one table, a point's newest rows only, in point order."""
+    import pandas as pd
+
+    parts = []
+    path = Path(out_dir) / PARQUET
+    if path.exists():
+        parts.append(pd.read_parquet(path))
+    parts.append(_journal_frame(out_dir))
+    parts = [p for p in parts if not p.empty]
+    if not parts:
+        return pd.DataFrame()
+    table = pd.concat(parts, ignore_index=True) if len(parts) > 1 else parts[0]
+    newest = ~table.duplicated(subset=["point_id", "controller"], keep="last")
+    return table[newest].sort_values("point", kind="stable").reset_index(drop=True)
+
+
+def compact(out_dir: Path, keep: set[str] | None, columns: list[str], n_points: int) -> list[Path]:
+    """Write summary.parquet (and summary.csv for a small sweep) from the previous one and the
+    journal, then empty the journal. ``keep``: the point ids of this sweep (rows of other points,
+    e.g. from before a change of the file, are dropped); ``columns``: the leading columns in order."""
+    table = read_table(out_dir)
+    if keep is not None and not table.empty:
+        table = table[table["point_id"].isin(keep)].reset_index(drop=True)
+    lead = [c for c in columns if c in table.columns]
+    table = table[lead + [c for c in table.columns if c not in lead]]
+    out_dir = Path(out_dir)
+    with atomic_path(out_dir / PARQUET) as tmp:
+        table.to_parquet(tmp, engine="pyarrow", compression="zstd", index=False)
+    files = [out_dir / PARQUET]
+    if n_points <= CSV_MAX_POINTS:
+        from ..io.summary import write_summary
+
+        files.append(write_summary(out_dir / "summary.csv", table.drop(columns=["scenario_sha"], errors="ignore")))
+    (out_dir / JOURNAL).write_bytes(b"")
+    return files

@@ -1,0 +1,79 @@
+# Where does the adaptive LQR win? (issue #26, beyond the paper; described in docs/studies.md)
+#
+# A scrambled Sobol' sample of the friction space around the paper's cases: every sample is a
+# 9 s run from rest of the Table 1 chain under a friction on the bit that switches once, with
+# or without 4.4's second friction on body 2, and every controller runs on the same noise.
+# The ranges bracket each of the paper's cases (4.1-4.4) with room on each side; each range's
+# reasoning is in its `why`. The atlas writes wins.csv, binned.csv, outcomes.csv,
+# sensitivity.csv, headline.md and atlas_<rival>.png beside summary.parquet.
+kind: sweep
+name: atlas
+description: "Atlas: where the adaptive LQR beats the LQG and the plain LQR over the friction space"
+base: ../atlas_base.yaml
+seed: 2026
+controllers: [adaptive, lqg, lqr]
+sample:
+  method: sobol
+  n: 10000
+  focus: adaptive
+  parameters:
+    - name: frictions
+      path: friction
+      labels: [one, two]
+      values:
+        - [{body: 3, stages: [{t_start: 0.0, T_C: 60.0, T_B: 190.0, c_v: 0.05, f_T: 0.001, phi_c: 1.0e-4},
+                              {t_start: 1.0, T_C: 60.0, T_B: 190.0, c_v: 0.05, f_T: 0.001, phi_c: 1.0e-4}]}]
+        - [{body: 3, stages: [{t_start: 0.0, T_C: 60.0, T_B: 190.0, c_v: 0.05, f_T: 0.001, phi_c: 1.0e-4},
+                              {t_start: 1.0, T_C: 60.0, T_B: 190.0, c_v: 0.05, f_T: 0.001, phi_c: 1.0e-4}]},
+           {body: 2, stages: [{t_start: 0.0, T_C: 100.0, T_B: 160.0, c_v: 0.05, f_T: 0.001, phi_c: 1.0e-4}]}]
+      why: "4.1-4.3 have one friction, on the bit; 4.4 adds T2 = Table 4's law on body 2"
+    - name: T_C
+      path: friction.0.stages.0.T_C
+      low: 20.0
+      high: 200.0
+      why: "Coulomb torque before the switch [N m]: the paper's 45 (4.3 after), 60 (4.1, 4.2, 4.4), 100 (4.4 T2), 200 (4.3 before)"
+    - name: dT
+      low: 0.0
+      high: 300.0
+      why: "T_B - T_C [N m], the stick-slip drive: the paper's 10 (4.3 before), 60, 130 (4.1), 140 (4.4), 266 (4.3 after)"
+    - name: c_v
+      path: friction.0.stages.0.c_v
+      low: 0.01
+      high: 0.25
+      scale: log
+      why: "Stribeck steepness [s/rad], one value for both stages: the paper's 0.05 throughout, a factor 5 each way"
+    - name: f_T
+      path: friction.0.stages.0.f_T
+      low: 0.0002
+      high: 0.005
+      scale: log
+      why: "viscous coefficient [N m s/rad], both stages: the paper's 0.001, a factor 5 each way"
+    - name: omega_d
+      path: omega_d
+      low: 5.0
+      high: 20.0
+      why: "set point [rad/s]: the paper's 10 (every case), half and twice it"
+    - name: t_switch
+      path: friction.0.stages.1.t_start
+      low: 1.0
+      high: 5.0
+      why: "time of the friction switch [s]: the paper's 1 s (4.3) to 5 s, which leaves 4 s of the 9 s run after it"
+    - name: T_C2
+      path: friction.0.stages.1.T_C
+      low: 20.0
+      high: 200.0
+      why: "Coulomb torque after the switch [N m], the range of T_C"
+    - name: dT2
+      low: 0.0
+      high: 300.0
+      why: "T_B - T_C after the switch [N m], the range of dT (T_C2 = T_C and dT2 = dT is no switch)"
+    - name: g
+      path: noise.variance
+      low: 0.0
+      high: 200.0
+      why: "variance of the friction noise [N^2 m^2]: the paper's 0 (4.1), 1 and 200 (4.2)"
+derived:
+  - {name: T_B, path: friction.0.stages.0.T_B, expr: "T_C + dT"}
+  - {name: T_B2, path: friction.0.stages.1.T_B, expr: "T_C2 + dT2"}
+  - {name: c_v2, path: friction.0.stages.1.c_v, expr: "c_v"}
+  - {name: f_T2, path: friction.0.stages.1.f_T, expr: "f_T"}

@@ -1,0 +1,203 @@
+"""Sampled sweeps and the atlas (issue #26): the sample's mapping, the first-order indices against
+closed forms, the summary store (journal and Parquet), resume after SIGKILL to the same Parquet
+content, the Dask engine's identical numbers, the dry run of a 10^5-point plan, and the atlas's
+tables against the summary they come from."""
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from drillctl.cli import app
+from drillctl.core.stats import bin_codes, first_order_index
+from drillctl.sweep import load_study, plan_sweep, store
+from drillctl.sweep.sampling import ParameterSpec, unit_sample
+
+ROOT = Path(__file__).resolve().parents[1]
+runner = CliRunner()
+
+CONTROLLERS = [{"name": "adaptive", "kind": "adaptive"}, {"name": "lqg", "kind": "lqg"},
+               {"name": "lqr", "kind": "lqr"}]
+ATLAS = {
+    "kind": "sweep", "name": "mini", "base": str(ROOT / "scenarios" / "atlas_base.yaml"), "seed": 5,
+    "set": {"duration": 0.6, "controllers": CONTROLLERS},
+    "sample": {"method": "sobol", "n": 8, "parameters": [
+        {"name": "frictions", "path": "friction", "labels": ["one", "two"], "values": [
+            [{"body": 3, "stages": [{"T_C": 60.0, "T_B": 190.0, "c_v": 0.05, "f_T": 0.001, "phi_c": 1e-4},
+                                    {"t_start": 0.3, "T_C": 60.0, "T_B": 190.0, "c_v": 0.05, "f_T": 0.001,
+                                     "phi_c": 1e-4}]}],
+            [{"body": 3, "stages": [{"T_C": 60.0, "T_B": 190.0, "c_v": 0.05, "f_T": 0.001, "phi_c": 1e-4},
+                                    {"t_start": 0.3, "T_C": 60.0, "T_B": 190.0, "c_v": 0.05, "f_T": 0.001,
+                                     "phi_c": 1e-4}]},
+             {"body": 2, "stages": [{"T_C": 100.0, "T_B": 160.0, "c_v": 0.05, "f_T": 0.001, "phi_c": 1e-4}]}]]},
+        {"name": "T_C", "path": "friction.0.stages.0.T_C", "low": 20.0, "high": 200.0},
+        {"name": "c_v", "path": "friction.0.stages.0.c_v", "low": 0.01, "high": 0.25, "scale": "log"},
+        {"name": "g", "path": "noise.variance", "low": 0.0, "high": 200.0}]},
+}
+
+
+def _write(tmp_path: Path, spec: dict, name: str = "atlas") -> Path:
+    f = tmp_path / f"{name}.yaml"
+    f.write_text(yaml.safe_dump(spec))
+    return f
+
+
+def _sweep(f: Path, out: Path, *args: str):
+    return runner.invoke(app, ["sweep", str(f), "--out", str(out), "--no-progress", *args])
+
+
+def test_a_latin_hypercube_fills_every_stratum_and_a_sobol_sample_is_seeded():
+    u = unit_sample("lhs", 3, 50, seed=9)
+    for j in range(3):
+        assert sorted(np.floor(u[:, j] * 50).astype(int)) == list(range(50))
+    a, b, c = unit_sample("sobol", 4, 100, 1), unit_sample("sobol", 4, 100, 1), unit_sample("sobol", 4, 100, 2)
+    assert np.array_equal(a, b) and not np.array_equal(a, c) and a.shape == (100, 4)
+    assert ((a >= 0) & (a < 1)).all()
+
+
+def test_parameters_map_the_unit_interval_linearly_logarithmically_and_onto_choices():
+    u = np.array([0.0, 0.5, 0.999999])
+    lin = ParameterSpec(name="x", low=2.0, high=4.0).at(u)
+    log = ParameterSpec(name="y", low=0.01, high=1.0, scale="log").at(u)
+    pick = ParameterSpec(name="z", values=["a", "b", "c"]).at(np.array([0.0, 0.34, 0.67, 0.999]))
+    assert lin[:2] == [2.0, 3.0] and abs(lin[2] - 4.0) < 1e-5
+    assert log[:2] == [0.01, 0.1] and abs(log[2] - 1.0) < 1e-5       # the geometric middle
+    assert pick == ["a", "b", "c", "c"]
+    with pytest.raises(ValueError, match="low > 0"):
+        ParameterSpec(name="y", low=0.0, high=1.0, scale="log")
+    with pytest.raises(ValueError, match="labels"):
+        ParameterSpec(name="z", values=[1, 2], labels=["one"])
+
+
+def test_the_first_order_index_recovers_the_ishigami_functions_known_indices():
+    """Ishigami (a = 7, b = 0.1) on [-pi, pi]^3: S1 = 0.3139, S2 = 0.4424, S3 = 0 (x3 acts only
+    with x1), a closed form independent of the estimator (Ishigami & Homma 1990)."""
+    x = (unit_sample("lhs", 3, 40000, seed=11) * 2 - 1) * np.pi
+    y = np.sin(x[:, 0]) + 7 * np.sin(x[:, 1]) ** 2 + 0.1 * x[:, 2] ** 4 * np.sin(x[:, 0])
+    s = [first_order_index(bin_codes(x[:, j], 20), y) for j in range(3)]
+    assert abs(s[0] - 0.3139) < 0.02 and abs(s[1] - 0.4424) < 0.02 and abs(s[2]) < 0.01
+    # noise unrelated to the output: no index beyond its sampling error
+    assert abs(first_order_index(bin_codes(np.random.default_rng(3).random(40000), 20), y)) < 0.005
+
+
+def test_a_sampled_point_sets_its_values_and_a_labelled_choice_sets_the_value_it_names(tmp_path):
+    study = load_study(_write(tmp_path, ATLAS))
+    plan = plan_sweep(study, tmp_path / "out")
+    points = list(plan.points())
+    assert len(points) == 8 == plan.n_points
+    from drillctl.sweep.plan import Resolution
+
+    resolve = Resolution(study, plan.controllers)
+    for p in points:
+        q = resolve(p)
+        fr = q.scenario["friction"]
+        assert len(fr) == {"one": 1, "two": 2}[p.values["frictions"]]
+        assert fr[0]["stages"][0]["T_C"] == p.values["T_C"] and q.scenario["noise"]["variance"] == p.values["g"]
+        assert 20.0 <= p.values["T_C"] <= 200.0 and 0.01 <= p.values["c_v"] <= 0.25
+    assert {p.values["frictions"] for p in points} == {"one", "two"}
+
+
+def test_the_journal_drops_a_partial_line_and_the_store_reads_a_point_once(tmp_path):
+    j = store.Journal(tmp_path)
+    j.append("p1", 1, "k1", [{"controller": "a", "Jx": 1.0, "status": "ok", "wall_s": 3.0}])
+    j.append("p0", 0, "k0", [{"controller": "a", "Jx": float("nan"), "status": "diverged"}])
+    j.close()
+    with open(tmp_path / store.JOURNAL, "ab") as fh:
+        fh.write(b'{"point_id": "p2", "point": 2, "scen')          # a writer killed mid-line
+    assert store.recorded(tmp_path) == {"p1": ("k1", False), "p0": ("k0", True)}
+    j = store.Journal(tmp_path)                                    # ends the partial line first
+    j.append("p1", 1, "k1b", [{"controller": "a", "Jx": 2.0, "status": "ok"}])
+    j.close()
+    table = store.read_table(tmp_path)
+    assert table["point"].tolist() == [0, 1] and table["Jx"].tolist()[1] == 2.0   # newest, in order
+    assert "wall_s" not in table and np.isnan(table["Jx"][0])
+    store.compact(tmp_path, None, ["point", "point_id"], n_points=3)
+    assert (tmp_path / store.JOURNAL).read_bytes() == b""
+    assert store.recorded(tmp_path) == {"p1": ("k1b", False), "p0": ("k0", True)}
+
+
+def test_an_atlas_runs_resumes_and_writes_its_tables_from_its_summary(tmp_path):
+    f, out = _write(tmp_path, ATLAS), tmp_path / "out"
+    res = _sweep(f, out, "--jobs", "1")
+    assert res.exit_code == 0, res.output
+    for name in ("summary.parquet", "summary.csv", "wins.csv", "binned.csv", "outcomes.csv", "sensitivity.csv",
+                 "headline.md", "atlas_lqg.png", "atlas_lqr.png"):
+        assert (out / name).is_file(), name
+    assert not (out / "points").exists()                           # no folder per point
+    table = pd.read_parquet(out / "summary.parquet")
+    assert len(table) == 24 and (table["status"] == "ok").all()
+    # the win table against a count made here from the summary
+    wide = table.pivot(index="point_id", columns="controller", values="Jx")
+    wins = pd.read_csv(out / "wins.csv").set_index("rival")
+    for rival in ("lqg", "lqr"):
+        assert wins.loc[rival, "wins"] == int((wide["adaptive"] < wide[rival]).sum())
+        assert wins.loc[rival, "n"] == 8
+    assert f"{100 * wins.loc['lqg', 'win_rate']:.1f} %" in (out / "headline.md").read_text()
+    first = (out / "summary.parquet").read_bytes()
+    res = _sweep(f, out, "--jobs", "1")
+    assert res.exit_code == 0 and "ran 0 points, skipped 8 finished" in res.output, res.output
+    assert (out / "summary.parquet").read_bytes() == first       # the same bytes
+
+
+def test_a_killed_atlas_resumes_to_the_same_parquet_content(tmp_path):
+    """SIGKILL of the sweep's process while it runs (its workers end themselves): the rerun
+    computes only the points the journal lacks, and summary.parquet is the uninterrupted one's."""
+    spec = {**ATLAS, "sample": {**ATLAS["sample"], "n": 24}}
+    f = _write(tmp_path, spec)
+    ref = tmp_path / "ref"
+    assert _sweep(f, ref, "--jobs", "1").exit_code == 0
+    out = tmp_path / "out"
+    proc = subprocess.Popen([sys.executable, "-m", "drillctl", "sweep", str(f), "--out", str(out), "--jobs", "2",
+                             "--no-progress", "--quiet"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    journal = out / store.JOURNAL
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and proc.poll() is None:
+        if journal.exists() and journal.read_bytes().count(b"\n") >= 4:
+            break
+        time.sleep(0.05)
+    assert proc.poll() is None, "the sweep finished before it could be killed"
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    kept = journal.read_bytes().count(b"\n")
+    assert 4 <= kept < 24 and not (out / "summary.parquet").exists()
+    res = _sweep(f, out, "--jobs", "2")
+    assert res.exit_code == 0, res.output
+    assert f"skipped {kept} finished" in res.output
+    pd.testing.assert_frame_equal(pd.read_parquet(out / "summary.parquet"), pd.read_parquet(ref / "summary.parquet"))
+
+
+def test_the_atlas_on_a_dask_local_cluster_equals_the_local_one(tmp_path):
+    pytest.importorskip("distributed")
+    f = _write(tmp_path, ATLAS)
+    assert _sweep(f, tmp_path / "local", "--jobs", "2").exit_code == 0
+    res = _sweep(f, tmp_path / "dask", "--engine", "dask", "--jobs", "2")
+    assert res.exit_code == 0, res.output
+    assert ((tmp_path / "dask" / "summary.parquet").read_bytes()
+            == (tmp_path / "local" / "summary.parquet").read_bytes())
+
+
+def test_a_dry_run_of_a_100000_point_atlas_counts_validates_its_corners_and_runs_nothing(tmp_path):
+    spec = {**ATLAS, "sample": {**ATLAS["sample"], "n": 100_000}}
+    spec["sample"]["parameters"] = [*ATLAS["sample"]["parameters"],
+                                    {"name": "cv2", "path": "friction.0.stages.1.c_v", "low": 0.01, "high": 400.0}]
+    out = tmp_path / "out"
+    res = _sweep(_write(tmp_path, spec), out, "--dry-run")
+    assert res.exit_code == 0, res.output
+    import re
+
+    done, invalid, to_run = map(int, re.search(r"done: (\d+) .*invalid: (\d+), to run: (\d+)", res.output).groups())
+    assert "100000 points" in res.output and done == 0 and invalid + to_run == 100_000
+    # c_v = 400 s/rad after the switch breaks the sub-step bound: of the first 1000 points those
+    # with c_v > 4.66 s/rad (h c_v (T_B - T_C)/I > 0.5), and half the corners, are refused
+    assert 0 < invalid < 1000 and "validated: the first 1000 points" in res.output
+    assert "the 32 corners of the box (16 invalid)" in res.output
+    assert not out.exists()
