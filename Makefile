@@ -5,7 +5,7 @@ BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 DEV     := $(VENV)/.installed-dev
 
-.PHONY: install run test test-slow paper sweeps reproduce reference league bench same-numbers docs mutants clean
+.PHONY: install run test test-slow paper sweeps atlas reproduce reference league bench same-numbers docs mutants clean
 
 $(STAMP): pyproject.toml
 	@echo "install: creating $(VENV) with $(PY)"
@@ -57,6 +57,11 @@ sweeps: $(STAMP)   ## the Section 4.2/4.5/4.6/4.7 studies (Figs 6, 16-17, 18a, 1
 	  $(BIN)/drillctl sweep $$f --jobs $(JOBS) --no-progress || status=$$?; done; \
 	$(BIN)/drillctl report --readme README.md || status=$$?; \
 	$(BIN)/python scripts/gen_docs.py || status=$$?; exit $$status
+
+atlas: $(STAMP)    ## the atlas (beyond the paper: 10^4 Sobol samples of the friction space, adaptive vs LQG vs LQR) into results/sweeps/atlas/; resumable; then its figures into docs/img and the README's atlas block
+	$(BIN)/drillctl sweep scenarios/sweeps/atlas.yaml --jobs $(JOBS) --no-progress
+	cp results/sweeps/atlas/atlas_lqg.png results/sweeps/atlas/atlas_lqr.png docs/img/
+	$(BIN)/drillctl report --readme README.md
 
 reproduce: $(STAMP)  ## every study (4.1-4.7) into results/reproduction/, then REPORT.md and REPORT.html; exit 1 when a claim moved from results/reference/
 	$(BIN)/drillctl reproduce --jobs $(JOBS)

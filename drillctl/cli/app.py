@@ -222,6 +222,8 @@ def report(results: Path = typer.Option(Path("results"), "--results", metavar="D
             _update_block(readme, ctable, CHOICES_BEGIN, CHOICES_END, "choices ")
     if do_sweeps:
         _sweep_report(claims, states, sweeps, readme, nothing_else=bool(missing) and not choices)
+        if readme is not None:
+            _atlas_block(readme, sweeps, scenarios)
     if damaged_note(states):        # their rows were kept as they were; never judged on what was changed
         _fail(damaged_note(states))
 
@@ -245,6 +247,20 @@ def _update_block(readme: Path, table: str, begin: str, end: str, what: str) -> 
     except (ValueError, InputError) as err:
         _fail(str(err))
     typer.echo(f"{readme}: {what}{'updated' if changed else 'already up to date'}")
+
+
+def _atlas_block(readme: Path, sweeps: Path, scenarios: Path) -> None:
+    """The README's atlas block: the headline of the shipped atlas's run, when it is vouched for
+    (the shipped file, every point, the current code); else the block is kept, and why is said."""
+    from ..sweep.atlas import ATLAS_BEGIN, ATLAS_END, vouched_headline
+
+    if ATLAS_BEGIN not in readme.read_text():
+        return
+    text, why = vouched_headline(sweeps / "atlas", scenarios / "sweeps" / "atlas.yaml")
+    if text is None:
+        typer.echo(f"{sweeps / 'atlas'}: not used for the atlas block: {why}", err=True)
+        return
+    _update_block(readme, text + "\n", ATLAS_BEGIN, ATLAS_END, "atlas ")
 
 
 def _sweep_report(claims, states, sweeps: Path, readme: Optional[Path], nothing_else: bool) -> None:

@@ -34,7 +34,10 @@ if TYPE_CHECKING:  # pragma: no cover
     from .spec import SweepSpec
 
 __all__ = ["STICK_SSI", "BINS", "MAP_BINS", "paired_outcomes", "win_table", "binned_wins", "outcome_table",
-           "sensitivity_table", "headline", "write_atlas"]
+           "sensitivity_table", "headline", "write_atlas", "vouched_headline", "ATLAS_BEGIN", "ATLAS_END"]
+
+#: the README's block that holds the shipped atlas's headline (``drillctl report --readme``)
+ATLAS_BEGIN, ATLAS_END = "<!-- atlas:begin -->", "<!-- atlas:end -->"
 
 #: a run whose bit speed swings by at least its mean over the last 2 s (SSI ≥ 0.5: the swing is
 #: at least the mean speed, (max − min) ≥ ω̄) counts as still in stick-slip at the end
@@ -150,7 +153,10 @@ def sensitivity_table(summary: "pd.DataFrame", params: list[str], focus: str, ri
 
 
 def _pct(v: float) -> str:
-    return "n/a" if math.isnan(v) else f"{100 * v:.1f} %"
+    """A share as a percentage: one decimal, two significant digits below 1 %."""
+    if math.isnan(v):
+        return "n/a"
+    return f"{100 * v:.1f} %" if abs(v) >= 0.01 or v == 0 else f"{100 * v:.2g} %"
 
 
 def headline(spec: "SweepSpec", wins: "pd.DataFrame", binned: "pd.DataFrame", sens: "pd.DataFrame",
@@ -161,19 +167,22 @@ def headline(spec: "SweepSpec", wins: "pd.DataFrame", binned: "pd.DataFrame", se
     parts = [f"Over this space ({sample.n} {'Sobol' if sample.method == 'sobol' else 'Latin hypercube'} samples "
              f"of {names}), {focus} beats"]
     parts.append(" and".join(f" {r.rival} in {_pct(r.win_rate)} of {r.n} cases (95 % CI {_pct(r.win_ci_low)}"
-                             f"–{_pct(r.win_ci_high)})" for r in wins.itertuples()) + ".")
+                             f"–{_pct(r.win_ci_high)}; (Jx_a − Jx_b)/Jx_b: median {_pct(r.rel_diff_median)}, "
+                             f"quartiles {_pct(r.rel_diff_q25)} and {_pct(r.rel_diff_q75)})"
+                             for r in wins.itertuples()) + ".")
     for r in wins.itertuples():
         s = sens[(sens["rival"] == r.rival) & (sens["outcome"] == "win")].sort_values("S1", ascending=False)
         if s.empty or math.isnan(r.win_rate):
             continue
-        top = s.iloc[0]
-        bins = binned[(binned["rival"] == r.rival) & (binned["parameter"] == top["parameter"])]
-        worst, best = bins.loc[bins["win_rate"].idxmin()], bins.loc[bins["win_rate"].idxmax()]
-        parts.append(f" Against {r.rival} it loses most where {top['parameter']} is {worst['range']} (wins "
-                     f"{_pct(worst['win_rate'])}) and wins most where it is {best['range']} "
-                     f"({_pct(best['win_rate'])}); "
-                     f"{top['parameter']} explains the most of who wins (first-order index {top['S1']:.2f}, "
-                     f"{100 * LEVEL:.0f} % CI {top['S1_ci_low']:.2f}–{top['S1_ci_high']:.2f}).")
+        said = []
+        for top in s.head(2).itertuples():
+            bins = binned[(binned["rival"] == r.rival) & (binned["parameter"] == top.parameter)]
+            worst, best = bins.loc[bins["win_rate"].idxmin()], bins.loc[bins["win_rate"].idxmax()]
+            said.append(f"{top.parameter} (first-order index {top.S1:.2f}, {100 * LEVEL:.0f} % CI "
+                        f"{top.S1_ci_low:.2f}–{top.S1_ci_high:.2f}): it wins {_pct(best['win_rate'])} where "
+                        f"{top.parameter} is {best['range']} and {_pct(worst['win_rate'])} where it is "
+                        f"{worst['range']}")
+        parts.append(f" Against {r.rival}, who wins depends most on " + "; then on ".join(said) + ".")
     fails = "; ".join(f"{o.controller} {_pct(o.failed_rate)} failed, {_pct(o.stick_slip_rate)} in stick-slip at "
                       f"the end" for o in outcomes.itertuples())
     parts.append(f" Runs: {fails}.")
@@ -206,3 +215,29 @@ def write_atlas(summary: "pd.DataFrame", spec: "SweepSpec", controllers: list[st
             if len(d):
                 files.append(plot_win_map(d, params, focus, b, out_dir / f"atlas_{b}.png", MAP_BINS))
     return files
+
+
+def vouched_headline(out_dir: Path, shipped: Path) -> tuple[str | None, str]:
+    """(the headline of the atlas in ``out_dir``, "") when it is the shipped file's (``shipped``,
+    no --set), every point is in its summary.parquet and the current code computed it; else
+    (None, why not)."""
+    import json
+
+    from ..io.provenance import code_fingerprint
+    from . import store
+    from .study import load_study
+
+    try:
+        meta = json.loads((Path(out_dir) / "sweep.json").read_text())
+        text = (Path(out_dir) / "headline.md").read_text().strip()
+    except (OSError, ValueError) as err:
+        return None, f"no finished atlas there ({err})"
+    spec = load_study(shipped).spec.model_dump(mode="json")
+    if meta.get("spec") != spec or meta.get("fixed"):
+        return None, f"not the shipped {shipped} (its file differs, or it ran with --set)"
+    if meta.get("code") != code_fingerprint():
+        return None, "computed by other code (rerun it: make atlas)"
+    recorded = store.recorded(Path(out_dir))
+    if (Path(out_dir) / store.JOURNAL).stat().st_size or len(recorded) != meta.get("n_points"):
+        return None, f"{len(recorded)} of {meta.get('n_points')} points in its summary (rerun it to finish)"
+    return text, ""

@@ -303,13 +303,19 @@ class DaskEngine:
     def run(self, tasks: Iterable[PointTask], out_dir: str, on_done: OnDone) -> None:
         """The workers compute (they need no disk shared with this process) and return the
         outcomes; this process writes each point as it arrives. At most :data:`DASK_WINDOW`
-        points per worker are submitted ahead, so a streamed plan is read as it is needed."""
+        points per worker (counted every few seconds) are submitted ahead, so a streamed plan is
+        read as it is needed."""
+        import time
+
         todo = _Lookahead(tasks)
-        window = DASK_WINDOW * max(1, len(self.client.scheduler_info().get("workers", {})))
         pending: dict = {}                      # future -> task
+        window = {"size": 0, "at": -1e9}        # workers come and go (batch jobs start late)
 
         def fill() -> None:
-            while todo and len(pending) < window:
+            if time.monotonic() - window["at"] > _DASK_POLL:
+                window["size"] = DASK_WINDOW * max(1, len(self.client.scheduler_info().get("workers", {})))
+                window["at"] = time.monotonic()
+            while todo and len(pending) < window["size"]:
                 fut = self.client.submit(compute_on_worker, todo.peek(), pure=False)
                 pending[fut] = todo.pop()
 

@@ -18,6 +18,7 @@ from .. import __version__
 from ..errors import SweepError
 from ..io.atomic import write_json_atomic
 from ..io.folder import FolderLock, check_sweep_folder, check_writable_folder
+from ..io.provenance import code_fingerprint
 from ..io.rows import Rows
 from ..run import interrupts
 from ..run.progress import progress_bar
@@ -88,7 +89,7 @@ def write_sweep_json(plan: SweepPlan) -> Path:
     write_json_atomic(path, {"name": s.name, "source": str(s.source), "base": str(s.base_path),
                              "fixed": s.fixed, "controllers": list(plan.controllers),
                              "n_points": plan.n_points, "spec": s.spec.model_dump(mode="json"),
-                             "drillctl_version": __version__})
+                             "code": code_fingerprint(), "drillctl_version": __version__})
     return path
 
 
