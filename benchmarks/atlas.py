@@ -2,15 +2,19 @@
 
 - ``--dry-run-points N`` (default 100 000): ``drillctl sweep --dry-run`` of the shipped atlas with
   its sample raised to N points, as a process (start-up included); the median of ``--rounds``.
+- ``--throughput``: points per second per core of an 8 s single_friction point, the Python loop
+  against the compiled path in one run (:mod:`throughput`, beside this file).
 - ``--atlas``: the shipped atlas (scenarios/sweeps/atlas.yaml, or ``--n`` samples of it) end to end
   into a scratch folder with ``--jobs`` workers, as a process: its wall time, points per second,
   the disk it leaves per point (the folder's bytes over its points), and the sweep process's own
   memory (its VmRSS read from /proc every second, and its peak VmHWM: the workers are other
   processes) at each tenth of the run, to show that it does not grow with the points done.
 
-    .venv/bin/python benchmarks/atlas.py [--dry-run-points 100000] [--atlas] [--n 10000] [--jobs 2]
+    .venv/bin/python benchmarks/atlas.py [--dry-run-points 100000] [--throughput] [--atlas] [--n 10000]
+        [--jobs 2] [--readme README.md]
 
-Prints a table and writes ``results/benchmarks/atlas.json``.
+Prints a table, writes ``results/benchmarks/atlas.json`` and, with ``--readme``, the README's
+scale-bench block (the rows measured in this run).
 """
 from __future__ import annotations
 
@@ -74,9 +78,15 @@ def _lines(path: Path) -> int:
         return 0
 
 
-def atlas_run(n: int | None, jobs: int) -> dict:
+def atlas_run(n: int | None, jobs: int, into: Path | None = None) -> dict:
+    """The atlas end to end, into ``into`` (it must not exist: a resume measures nothing) or a
+    scratch folder."""
+    if into is not None and into.exists():
+        raise SystemExit(f"{into} exists: the run would resume, not run; remove it first")
     with tempfile.TemporaryDirectory() as tmp:
-        f, out = atlas_file(Path(tmp), n), Path(tmp) / "out"
+        f, out = atlas_file(Path(tmp), n), into or Path(tmp) / "out"
+        if into is not None and n is None:       # the shipped file itself: its results are the shipped run's
+            f = ATLAS
         points = yaml.safe_load(f.read_text())["sample"]["n"]
         t0 = time.perf_counter()
         proc = subprocess.Popen([*DRILLCTL, "sweep", str(f), "--out", str(out), "--jobs", str(jobs),
@@ -109,6 +119,11 @@ def main() -> None:
     ap.add_argument("--atlas", action="store_true", help="also run the atlas end to end (minutes)")
     ap.add_argument("--n", type=int, default=None, help="samples of the atlas run [default: the file's]")
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--atlas-out", type=Path, default=None,
+                    help="run the atlas into this new folder (results/sweeps/atlas: the shipped run) "
+                         "[default: scratch]")
+    ap.add_argument("--throughput", action="store_true", help="also points/s/core, Python loop vs compiled")
+    ap.add_argument("--readme", type=Path, default=None, help="write the README's scale-bench block")
     ap.add_argument("--out", type=Path, default=ROOT / "results" / "benchmarks" / "atlas.json")
     args = ap.parse_args()
     res = {"machine": {"cpu": platform.processor() or platform.machine(), "cpus": os.cpu_count(),
@@ -116,15 +131,58 @@ def main() -> None:
     res["dry_run"] = dry_run(args.dry_run_points, args.rounds)
     print(f"dry run of {args.dry_run_points} points: {res['dry_run']['median_s']:.2f} s (median of {args.rounds})")
     if args.atlas:
-        a = res["atlas"] = atlas_run(args.n, args.jobs)
+        a = res["atlas"] = atlas_run(args.n, args.jobs, args.atlas_out)
         print(f"atlas of {a['points']} points, {a['jobs']} workers: {a['wall_s'] / 60:.1f} min, "
               f"{a['points_per_s_per_core']:.2f} points/s/core, {a['disk_per_point_bytes']:.0f} B a point on disk "
               f"(summary.parquet {a['parquet_per_point_bytes']:.0f} B), the sweep process's peak "
               f"{a['sweep_process_peak_mib']:.0f} MiB; RSS by tenth of the run: "
               f"{', '.join(str(t['rss_mib']) for t in a['rss_by_tenth'])} MiB")
+    if args.throughput:
+        sys.path.insert(0, str(Path(__file__).parent))
+        from throughput import measure
+
+        t = res["throughput"] = measure(rounds=5, points=3)
+        print(f"points/s/core, 8 s single_friction point: Python loop {t['python_points_per_s']:.1f}, compiled "
+              f"{t['compiled_points_per_s']:.1f}: {t['ratio']:.2f}x")
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(res, indent=2))
     print(f"wrote {args.out}")
+    if args.readme is not None:
+        from drillctl.paper.markdown import update_block
+
+        update_block(args.readme, readme_block(res), BEGIN, END)
+        print(f"{args.readme}: scale-bench block written")
+
+
+BEGIN, END = "<!-- scale-bench:begin -->", "<!-- scale-bench:end -->"
+
+
+def readme_block(res: dict) -> str:
+    """The README's rows of this run: what was measured, against the issue's goals."""
+    m = res["machine"]
+    rows = [f"Measured by `benchmarks/atlas.py` on {time.strftime('%Y-%m-%d')} ({m['cpus']} CPUs, {m['cpu']}):", "",
+            "| what | measured | goal |", "|---|---|---|"]
+    if "throughput" in res:
+        t = res["throughput"]
+        rows.append(f"| points/s/core, 8 s single_friction point (adaptive, lqg, lqr) | Python loop "
+                    f"{t['python_points_per_s']:.1f}, compiled {t['compiled_points_per_s']:.1f}: "
+                    f"**{t['ratio']:.2f}x** | ≥ 4x |")
+        rows.append(f"| one sample on the compiled path against its flops floor | "
+                    f"{t['compiled_us_per_sample']:.1f} µs, "
+                    f"floor {t['floor_us_per_sample']:.2f} µs ({t['mean_flops_per_sample']:.0f} flops at "
+                    f"{t['core_gflops']:.1f} GFLOP/s) | |")
+    if "atlas" in res:
+        a = res["atlas"]
+        rows.append(f"| atlas of {a['points']} points end to end, {a['jobs']} workers | "
+                    f"{a['wall_s'] / 60:.1f} min ({a['points_per_s_per_core']:.2f} points/s/core) | ≤ 15 min |")
+        rows.append(f"| its disk a point (no traces) | {a['disk_per_point_bytes']:.0f} B (summary.parquet "
+                    f"{a['parquet_per_point_bytes']:.0f} B) | ≤ 2 KB |")
+        tenths = ", ".join(f"{t['rss_mib']:.0f}" for t in a["rss_by_tenth"])
+        rows.append(f"| the sweep process's memory | peak {a['sweep_process_peak_mib']:.0f} MiB; RSS at each tenth "
+                    f"of the run {tenths} MiB | bounded |")
+    d = res["dry_run"]
+    rows.append(f"| `--dry-run` of a {d['points']}-point atlas (process) | {d['median_s']:.1f} s | < 10 s |")
+    return "\n".join(rows) + "\n"
 
 
 if __name__ == "__main__":

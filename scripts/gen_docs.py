@@ -692,6 +692,8 @@ def studies_blocks(readme: str) -> dict[str, str]:
         body += ["| " + " | ".join(r) + " |" for r in rows]
         blocks[f"study-{study}"] = "\n".join(body) + "\n"
     blocks["choices-effect"] = choices_effect(readme)
+    atlas = _block(readme, "atlas")                 # the atlas's headline (drillctl report --readme)
+    blocks["atlas"] = atlas if atlas and atlas.strip() else "No atlas in README.md yet: `make atlas` writes it.\n"
     return blocks
 
 

@@ -4,6 +4,7 @@ content, the Dask engine's identical numbers, the dry run of a 10^5-point plan, 
 tables against the summary they come from."""
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -201,3 +202,19 @@ def test_a_dry_run_of_a_100000_point_atlas_counts_validates_its_corners_and_runs
     assert 0 < invalid < 1000 and "validated: the first 1000 points" in res.output
     assert "the 32 corners of the box (16 invalid)" in res.output
     assert not out.exists()
+
+
+def test_only_a_complete_run_of_the_shipped_file_gives_the_readme_its_headline(tmp_path):
+    from drillctl.sweep.atlas import vouched_headline
+
+    f, out = _write(tmp_path, ATLAS), tmp_path / "out"
+    assert _sweep(f, out, "--jobs", "1").exit_code == 0
+    text, why = vouched_headline(out, f)
+    assert why == "" and text == (out / "headline.md").read_text().strip() and "adaptive beats lqg" in text
+    other = _write(tmp_path, {**ATLAS, "seed": 6}, "other")          # another file: refused
+    assert vouched_headline(out, other)[0] is None and "not the shipped" in vouched_headline(out, other)[1]
+    assert _sweep(f, tmp_path / "set", "--jobs", "1", "--set", "Ts=0.005").exit_code == 0
+    assert "--set" in vouched_headline(tmp_path / "set", f)[1]
+    meta = json.loads((out / "sweep.json").read_text())
+    (out / "sweep.json").write_text(json.dumps({**meta, "code": "0" * 16}))   # as if older code ran it
+    assert "other code" in vouched_headline(out, f)[1]

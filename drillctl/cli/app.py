@@ -256,7 +256,10 @@ def _atlas_block(readme: Path, sweeps: Path, scenarios: Path) -> None:
 
     if ATLAS_BEGIN not in readme.read_text():
         return
-    text, why = vouched_headline(sweeps / "atlas", scenarios / "sweeps" / "atlas.yaml")
+    try:
+        text, why = vouched_headline(sweeps / "atlas", scenarios / "sweeps" / "atlas.yaml")
+    except InputError as err:                   # the shipped file itself cannot be read
+        text, why = None, str(err)
     if text is None:
         typer.echo(f"{sweeps / 'atlas'}: not used for the atlas block: {why}", err=True)
         return

@@ -232,8 +232,9 @@ def vouched_headline(out_dir: Path, shipped: Path) -> tuple[str | None, str]:
         text = (Path(out_dir) / "headline.md").read_text().strip()
     except (OSError, ValueError) as err:
         return None, f"no finished atlas there ({err})"
-    spec = load_study(shipped).spec.model_dump(mode="json")
-    if meta.get("spec") != spec or meta.get("fixed"):
+    study = load_study(shipped)
+    if meta.get("spec") != study.spec.model_dump(mode="json") or meta.get("fixed") != json.loads(
+            json.dumps(study.fixed)):
         return None, f"not the shipped {shipped} (its file differs, or it ran with --set)"
     if meta.get("code") != code_fingerprint():
         return None, "computed by other code (rerun it: make atlas)"
