@@ -9,7 +9,7 @@ from __future__ import annotations
 import json
 import traceback
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Callable
 
@@ -58,6 +58,17 @@ def kernels_cached() -> bool:
     return all(any(folder.glob(f"{name}-*.nbi")) for name in entries)
 
 
+@lru_cache(maxsize=1)
+def _blas_pools():
+    """threadpoolctl's controller of the BLAS libraries numpy and scipy load, found once per
+    process: the search reads every loaded library (2 ms a run once numba is loaded, where the
+    run itself is 10-30 ms), and the two are loaded once scipy.linalg is imported, here first."""
+    import scipy.linalg  # noqa: F401  (loads scipy's BLAS, which the designs and the kernels use)
+    from threadpoolctl import ThreadpoolController
+
+    return ThreadpoolController()
+
+
 def run_controller(problem: Problem, controller: Controller,
                    progress: Callable[[int], None] | None = None, *, compiled: bool = True) -> Trace:
     """:func:`drillctl.core.simulate.simulate`, with failures recorded in the trace's status:
@@ -68,16 +79,14 @@ def run_controller(problem: Problem, controller: Controller,
     ``diverged`` as set by ``simulate``. KeyboardInterrupt propagates.
 
     The run is computed with one BLAS thread (``threadpoolctl``; the caller's setting is back
-    afterwards, ~0.3 ms): a multi-threaded LAPACK factors the large matrices of a refined
-    string in another order, and the same scenario and seed would give other bits (1e-14) in a
-    notebook than in ``drillctl run`` or a sweep's worker. ``compiled=False`` keeps a built-in
-    controller on the Python loop, which times each call (``ctrl_ns``)."""
-    from threadpoolctl import threadpool_limits
-
+    afterwards): a multi-threaded LAPACK factors the large matrices of a refined string in
+    another order, and the same scenario and seed would give other bits (1e-14) in a notebook
+    than in ``drillctl run`` or a sweep's worker. ``compiled=False`` keeps a built-in controller
+    on the Python loop, which times each call (``ctrl_ns``)."""
     from ..controllers.isolated import IsolatedController
 
     try:
-        with threadpool_limits(limits=1, user_api="blas"):
+        with _blas_pools().limit(limits=1, user_api="blas"):
             tr = simulate(problem, controller, progress=progress, compiled=compiled)
     except Exception as err:                                 # recorded; the other runs go on
         interrupts.check()            # unless it was Ctrl-C inside a compiled kernel

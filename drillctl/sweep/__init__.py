@@ -4,7 +4,10 @@ The parts, in the order a sweep uses them:
 
 - :mod:`.spec` — the schema of a ``kind: sweep`` file; :mod:`.study` — the study kinds
   ``drillctl sweep`` accepts and :func:`load_study`
-- :mod:`.plan` — points, their ids and seeds, what is already done
+- :mod:`.plan` — points, their ids and seeds, what is already done; :mod:`.sampling` — a
+  sweep's quasi-random sample
+- :mod:`.stream` — a summary-only sweep, planned as it runs, into :mod:`.store` (journal,
+  Parquet); :mod:`.atlas` — where a controller wins
 - :mod:`.point` — compute one point and write it
 - :mod:`.engines` — in-process, local worker processes, Dask
 - :mod:`.run` — :func:`run_sweep`: run the plan, write the summary and the figures
@@ -17,7 +20,8 @@ import importlib
 #: unpickles a point task imports :mod:`.point` without the rest (pandas comes with :mod:`.run`)
 _WHERE = {"FAILED": ("..errors", "POINT_FAILED"), "SweepError": ("..errors", "SweepError"),
           "ARPredictionSpec": ("..studies.ar_prediction", "ARPredictionSpec"), "ENGINES": (".engines", "ENGINES"),
-          **{n: (".plan", n) for n in ("Point", "SweepPlan", "plan_sweep", "point_seed")},
+          **{n: (".plan", n) for n in ("Point", "SweepPlan", "point_seed")},
+          "plan_sweep": (".stream", "plan_sweep"), "StreamPlan": (".stream", "StreamPlan"),
           **{n: (".point", n) for n in ("PointOutcome", "PointRecord", "PointTask", "compute_point",
                                         "run_point", "write_point")},
           **{n: (".run", n) for n in ("SweepResult", "default_out_dir", "run_sweep")},

@@ -16,7 +16,7 @@ from ..errors import SweepError
 from ..run import interrupts
 from .point import PointRecord, PointTask, compute_point, remove_partial, run_point, write_point
 
-__all__ = ["ENGINES", "OnDone", "DaskEngine", "run_engine", "cpu_count", "start_methods", "PRELOAD",
+__all__ = ["ENGINES", "check_engine", "OnDone", "DaskEngine", "run_engine", "cpu_count", "start_methods", "PRELOAD",
            "compute_on_worker"]
 
 ENGINES = ("local", "dask")
@@ -25,6 +25,16 @@ OnDone = Callable[[PointTask, "PointRecord | None", "BaseException | None"], Non
 #: what the fork server imports once, before it forks the workers: what a worker runs (the
 #: scenario schema, the core, h5py's writers) and numba with the kernels' module
 PRELOAD = ["drillctl.sweep.point", "drillctl.io.traces", "drillctl.core.kernels"]
+
+
+def check_engine(engine: str, scheduler: str | None, jobs: int | None) -> None:
+    """SweepError for an engine, scheduler or job count that cannot be used (before any work)."""
+    if engine not in ENGINES:
+        raise SweepError(f"--engine {engine!r}: choose one of {', '.join(ENGINES)}")
+    if scheduler is not None and engine != "dask":
+        raise SweepError("--scheduler needs --engine dask")
+    if jobs is not None and jobs < 1:
+        raise SweepError(f"--jobs {jobs}: need at least 1")
 
 
 def cpu_count() -> int:

@@ -308,16 +308,12 @@ def plan_sweep(study: Study, out_dir: str | os.PathLike[str]) -> SweepPlan:
     of the file (:class:`SweepError`); a value the scenario validator rejects, or a derived
     value that cannot be computed, makes only that point invalid.
 
-    A summary-only sweep (``store: summary``, the default with ``sample:``) is planned as it
-    runs: the answer is then a :class:`drillctl.sweep.stream.StreamPlan`.
+    The planner of a grid sweep; ``drillctl.sweep.plan_sweep`` (:func:`drillctl.sweep.stream.plan_sweep`)
+    gives a summary-only sweep's plan instead.
     """
     spec = study.sweep
     if spec is None:
         raise SweepError(f"{study.source}: a kind: {study.spec.kind} study is not a sweep")
-    if spec.summary_only:                       # made as it runs, recorded in one journal
-        from .stream import plan_stream
-
-        return plan_stream(study, out_dir)
     controllers = tuple(spec.controllers or [c.name for c in study.base.controllers])
     points = list(iter_points(study, controllers))
     seen: dict[str, int] = {}

@@ -14,15 +14,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from .. import __version__
 from ..errors import SweepError
-from ..io.atomic import write_json_atomic
 from ..io.folder import FolderLock, check_sweep_folder, check_writable_folder
-from ..io.provenance import code_fingerprint
 from ..io.rows import Rows
 from ..run import interrupts
 from ..run.progress import progress_bar
-from .engines import ENGINES, DaskEngine, cpu_count, run_engine
+from .engines import DaskEngine, check_engine, cpu_count, run_engine
+from .layout import write_sweep_json
 from .plan import SweepPlan
 from .point import PointRecord, PointTask
 from .spec import SweepSpec
@@ -81,16 +79,6 @@ def default_out_dir(study: Study) -> Path:
     return Path("results") / "sweeps" / study.name
 
 
-def write_sweep_json(plan: SweepPlan) -> Path:
-    """<out>/sweep.json: the resolved sweep, for provenance."""
-    s = plan.study
-    path = plan.out_dir / "sweep.json"
-    plan.out_dir.mkdir(parents=True, exist_ok=True)
-    write_json_atomic(path, {"name": s.name, "source": str(s.source), "base": str(s.base_path),
-                             "fixed": s.fixed, "controllers": list(plan.controllers),
-                             "n_points": plan.n_points, "spec": s.spec.model_dump(mode="json"),
-                             "code": code_fingerprint(), "drillctl_version": __version__})
-    return path
 
 
 #: errors of the disk or folder, not of a point: the sweep stops instead of recording each point
@@ -127,16 +115,6 @@ class _Progress:
         self.failed += status != "ok"
         self.bar.set_postfix(failed=self.failed)
         self.bar.update(1)
-
-
-def check_engine(engine: str, scheduler: str | None, jobs: int | None) -> None:
-    """SweepError for an engine, scheduler or job count that cannot be used (before any work)."""
-    if engine not in ENGINES:
-        raise SweepError(f"--engine {engine!r}: choose one of {', '.join(ENGINES)}")
-    if scheduler is not None and engine != "dask":
-        raise SweepError("--scheduler needs --engine dask")
-    if jobs is not None and jobs < 1:
-        raise SweepError(f"--jobs {jobs}: need at least 1")
 
 
 def _remove_leftovers(out: Path) -> None:

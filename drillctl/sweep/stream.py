@@ -21,16 +21,17 @@ from ..io.folder import FolderLock, check_sweep_folder, check_writable_folder
 from ..run import interrupts
 from ..run.progress import progress_bar
 from . import store
-from .engines import DaskEngine, cpu_count, run_engine
-from .layout import canonical_json
-from .plan import Point, Resolution, iter_points, value_names
+from .engines import DaskEngine, check_engine, cpu_count, run_engine
+from .layout import canonical_json, write_sweep_json
+from .plan import Point, Resolution, SweepPlan, iter_points, value_names
+from .plan import plan_sweep as plan_grid
 from .point import PointRecord, PointTask
 from .study import Study
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
 
-__all__ = ["StreamPlan", "StreamResult", "plan_stream", "run_stream", "count_stream"]
+__all__ = ["StreamPlan", "StreamResult", "plan_sweep", "plan_stream", "run_stream", "count_stream"]
 
 
 @dataclass(frozen=True)
@@ -61,6 +62,15 @@ class StreamPlan:
     def is_done(self, p: Point, retry_failed: bool = False) -> bool:
         hit = self.recorded.get(p.point_id)
         return hit is not None and hit[0] == p.scenario_sha and not (retry_failed and hit[1])
+
+
+def plan_sweep(study: Study, out_dir: str | os.PathLike[str]) -> SweepPlan | StreamPlan:
+    """The plan of any sweep: :func:`drillctl.sweep.plan.plan_sweep` for a grid sweep that writes
+    a folder per point, :func:`plan_stream` for a summary-only one (``store: summary``, the
+    default with ``sample:``), which is made as it runs. (``drillctl.sweep.plan_sweep``.)"""
+    if study.sweep is not None and study.sweep.summary_only:
+        return plan_stream(study, out_dir)
+    return plan_grid(study, out_dir)
 
 
 def plan_stream(study: Study, out_dir: str | os.PathLike[str]) -> StreamPlan:
@@ -218,8 +228,6 @@ def run_stream(plan: StreamPlan, *, jobs: int | None = None, engine: str = "loca
     then write summary.parquet (and summary.csv for a small sweep). On KeyboardInterrupt the
     summary of what is done is written and the interrupt propagates; after SIGKILL the next run
     finds every point the journal recorded."""
-    from .run import check_engine, write_sweep_json
-
     check_engine(engine, scheduler, jobs)
     jobs = jobs or cpu_count()
     out = check_writable_folder(plan.out_dir)
