@@ -2,8 +2,11 @@
 
 - ``--dry-run-points N`` (default 100 000): ``drillctl sweep --dry-run`` of the shipped atlas with
   its sample raised to N points, as a process (start-up included); the median of ``--rounds``.
-- ``--throughput``: points per second per core of an 8 s single_friction point, the Python loop
-  against the compiled path in one run (:mod:`throughput`, beside this file).
+- ``--throughput``: points per second per core of an 8 s single_friction point (adaptive, lqg,
+  lqr), the Python loop against the compiled path in one run (:mod:`throughput`, beside this
+  file), and the code before issue #26 (``--old``, a git revision checked out into a scratch
+  worktree) against this code, each point computed as a sweep's worker does, in interleaved
+  processes (their numba caches warmed first).
 - ``--atlas``: the shipped atlas (scenarios/sweeps/atlas.yaml, or ``--n`` samples of it) end to end
   into a scratch folder with ``--jobs`` workers, as a process: its wall time, points per second,
   the disk it leaves per point (the folder's bytes over its points), and the sweep process's own
@@ -58,6 +61,49 @@ def dry_run(n: int, rounds: int) -> dict:
                            check=True, capture_output=True)
             times.append(time.perf_counter() - t0)
     return {"points": n, "rounds": rounds, "median_s": statistics.median(times), "times_s": times}
+
+
+POINT_SNIPPET = """
+import json, statistics, sys, time, yaml
+from drillctl.run.scenario import run_controller, warm_up_kernels
+from drillctl.scenario import parse_scenario
+data = yaml.safe_load(open(sys.argv[1]))
+data["controllers"].append({"name": "lqr", "kind": "lqr"})
+def point():
+    scn = parse_scenario(data, "bench")
+    problem = scn.to_problem()
+    return [run_controller(problem, c) for c in scn.build_controllers()]
+warm_up_kernels(); point()
+times = []
+for _ in range(int(sys.argv[2])):
+    t0 = time.perf_counter()
+    for _ in range(int(sys.argv[3])):
+        point()
+    times.append((time.perf_counter() - t0) / int(sys.argv[3]))
+print(json.dumps(statistics.median(times)))
+"""
+
+
+def old_against_new(rev: str, rounds: int = 3, points: int = 5) -> dict:
+    """Seconds a point with the code at ``rev`` and with this code, medians of interleaved processes."""
+    scenario = str(ROOT / "scenarios" / "single_friction.yaml")
+    with tempfile.TemporaryDirectory() as tmp:
+        old = Path(tmp) / "old"
+        subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", str(old), rev], check=True,
+                       capture_output=True)
+        try:
+            per: dict[str, list[float]] = {"old": [], "new": []}
+            for _ in range(rounds):
+                for name, tree in (("old", old), ("new", ROOT)):
+                    out = subprocess.run([sys.executable, "-c", POINT_SNIPPET, scenario, "3", str(points)],
+                                         check=True, capture_output=True, text=True,
+                                         env={**os.environ, "PYTHONPATH": str(tree)}, cwd=str(tree))
+                    per[name].append(json.loads(out.stdout.strip().splitlines()[-1]))
+        finally:
+            subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(old)], capture_output=True)
+    o, n = statistics.median(per["old"]), statistics.median(per["new"])
+    return {"rev": rev, "old_s": o, "new_s": n, "old_points_per_s": 1 / o, "new_points_per_s": 1 / n,
+            "ratio": o / n, "rounds": per}
 
 
 def _kib(pid: int, key: str) -> int | None:
@@ -123,6 +169,7 @@ def main() -> None:
                     help="run the atlas into this new folder (results/sweeps/atlas: the shipped run) "
                          "[default: scratch]")
     ap.add_argument("--throughput", action="store_true", help="also points/s/core, Python loop vs compiled")
+    ap.add_argument("--old", default="32e65a9", help="the code before issue #26 to compare with [32e65a9]")
     ap.add_argument("--readme", type=Path, default=None, help="write the README's scale-bench block")
     ap.add_argument("--out", type=Path, default=ROOT / "results" / "benchmarks" / "atlas.json")
     args = ap.parse_args()
@@ -144,6 +191,9 @@ def main() -> None:
         t = res["throughput"] = measure(rounds=5, points=3)
         print(f"points/s/core, 8 s single_friction point: Python loop {t['python_points_per_s']:.1f}, compiled "
               f"{t['compiled_points_per_s']:.1f}: {t['ratio']:.2f}x")
+        o = res["old_against_new"] = old_against_new(args.old)
+        print(f"points/s/core, the code at {args.old} {o['old_points_per_s']:.1f}, this code "
+              f"{o['new_points_per_s']:.1f}: {o['ratio']:.2f}x")
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(res, indent=2))
     print(f"wrote {args.out}")
@@ -164,9 +214,12 @@ def readme_block(res: dict) -> str:
             "| what | measured | goal |", "|---|---|---|"]
     if "throughput" in res:
         t = res["throughput"]
-        rows.append(f"| points/s/core, 8 s single_friction point (adaptive, lqg, lqr) | Python loop "
+        rows.append(f"| points/s/core, 8 s single_friction point (adaptive, lqg, lqr), this code | Python loop "
                     f"{t['python_points_per_s']:.1f}, compiled {t['compiled_points_per_s']:.1f}: "
                     f"**{t['ratio']:.2f}x** | ≥ 4x |")
+        o = res["old_against_new"]
+        rows.append(f"| points/s/core, the same point, the code before issue #26 ({o['rev']}) against this code | "
+                    f"{o['old_points_per_s']:.1f} → {o['new_points_per_s']:.1f}: **{o['ratio']:.2f}x** | ≥ 4x |")
         rows.append(f"| one sample on the compiled path against its flops floor | "
                     f"{t['compiled_us_per_sample']:.1f} µs, "
                     f"floor {t['floor_us_per_sample']:.2f} µs ({t['mean_flops_per_sample']:.0f} flops at "
