@@ -200,3 +200,26 @@ def test_the_noise_drawn_at_once_is_the_noise_drawn_per_sample(distribution):
             a._observe(), b._observe()
         assert a._noise.tobytes() == b._noise.tobytes() == block[k].tobytes()
     assert not block[-1].any()
+
+
+@pytest.mark.parametrize("name", ["single_friction", "two_frictions"])
+def test_the_design_recursions_are_their_textbook_loops(name):
+    """finite_horizon_lqr (Aᵀ P once, the reciprocal for one input) and the β of
+    StructuredGain.design (the products stacked) against the plain per-step loops, to 1e-12."""
+    from drillctl.core.lqr import StructuredGain, finite_horizon_lqr
+    from drillctl.core.simulate import design_for
+
+    d = design_for(problem_of(name))
+    A, B, D, Q, R, S = d.disc.A_d, d.disc.B_d, d.disc.D_d, d.Q, np.atleast_2d(d.R), 300
+    P, K = np.zeros((S + 1, 9, 9)), np.zeros((S, 1, 9))
+    for i in range(S - 1, -1, -1):                                  # (29)-(30) as printed
+        K[i] = np.linalg.solve(R + B.T @ P[i + 1] @ B, B.T @ P[i + 1] @ A)
+        Pi = Q + A.T @ P[i + 1] @ A - A.T @ P[i + 1] @ B @ K[i]
+        P[i] = 0.5 * (Pi + Pi.T)
+    c, r, beta = np.linalg.inv(R + B.T @ P[1] @ B), B.copy(), np.zeros((D.shape[1], S))
+    for j in range(S):
+        r = r if j == 0 else (A - B @ K[j]) @ r
+        beta[:, j] = (c @ r.T @ P[j + 1] @ D).ravel()
+    K_f, P_f = finite_horizon_lqr(A, B, Q, d.R, S)
+    gain = StructuredGain.design(A, B, D, Q, d.R, S)
+    assert close(K_f, K) and close(P_f, P) and close(gain.K_x, K[0]) and close(gain.beta, beta)

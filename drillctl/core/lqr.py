@@ -194,14 +194,15 @@ class StructuredGain:
         K, X = finite_horizon_lqr(A_d, B_d, Q, R, S)
         R = np.atleast_2d(R)
         c = np.linalg.inv(R + B_d.T @ X[1] @ B_d)              # (R + Bᵀ X_1 B)⁻¹
-        m = D_d.shape[1]
-        beta = np.zeros((m, S))
+        Phi = A_d - B_d @ K[1:]                                # Φ_j = A_d − B_d K_j, j = 1..S−1
         r = B_d.copy()                                         # r_0 = B_d
-        for j in range(S):
-            if j >= 1:
-                r = (A_d - B_d @ K[j]) @ r                     # r_j = Φ_j r_{j−1}
-            beta[:, j] = (c @ r.T @ X[j + 1] @ D_d).ravel()    # β_j = c r_jᵀ X_{j+1} D_d
-        return cls(K_x=K[0], beta=beta, S=S)
+        r_t = np.empty((S, 1, B_d.shape[0]))                   # r_jᵀ, stacked
+        r_t[0] = r.T
+        for j in range(1, S):
+            r = Phi[j - 1] @ r                                 # r_j = Φ_j r_{j−1}
+            r_t[j] = r.T
+        beta = (c @ r_t @ X[1:S + 1] @ D_d)[:, 0, :].T          # β_j = c r_jᵀ X_{j+1} D_d, all j at once
+        return cls(K_x=K[0], beta=np.ascontiguousarray(beta), S=S)
 
     def K_f(self, k: int, theta: np.ndarray) -> np.ndarray:
         """K_f of disturbance k for AR weights θ: Σ_j β_j e_1ᵀ G^j, shape (n,)."""
