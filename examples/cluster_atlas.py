@@ -31,7 +31,7 @@ def make_cluster(kind: str, args: argparse.Namespace):
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("kind", choices=["slurm", "pbs"])
     ap.add_argument("sweep", type=Path)
     ap.add_argument("--jobs", type=int, default=4, help="batch jobs (nodes)")

@@ -121,9 +121,15 @@ def test_the_journal_drops_a_partial_line_and_the_store_reads_a_point_once(tmp_p
     table = store.read_table(tmp_path)
     assert table["point"].tolist() == [0, 1] and table["Jx"].tolist()[1] == 2.0   # newest, in order
     assert "wall_s" not in table and np.isnan(table["Jx"][0])
-    store.compact(tmp_path, None, ["point", "point_id"], n_points=3)
+    store.compact(tmp_path, {"p0": 1, "p1": 0}, ["point", "point_id"], n_points=3)   # p0 and p1 swapped places
     assert (tmp_path / store.JOURNAL).read_bytes() == b""
     assert store.recorded(tmp_path) == {"p1": ("k1b", False), "p0": ("k0", True)}
+    assert store.read_table(tmp_path)["point_id"].tolist() == ["p1", "p0"]           # renumbered, in order
+    store.compact(tmp_path, {"p1": 0}, ["point", "point_id"], n_points=3)            # p0 is no longer a point
+    assert store.read_table(tmp_path)["point_id"].tolist() == ["p1"]
+    (tmp_path / store.PARQUET).write_bytes(b"PAR1 cut short")                         # damaged: computed again
+    assert store.recorded(tmp_path) == {} and store.read_table(tmp_path).empty
+    assert store.compact(tmp_path, {}, ["point"], n_points=3) == []                  # nothing to write
 
 
 def test_an_atlas_runs_resumes_and_writes_its_tables_from_its_summary(tmp_path):
@@ -218,3 +224,45 @@ def test_only_a_complete_run_of_the_shipped_file_gives_the_readme_its_headline(t
     meta = json.loads((out / "sweep.json").read_text())
     (out / "sweep.json").write_text(json.dumps({**meta, "code": "0" * 16}))   # as if older code ran it
     assert "other code" in vouched_headline(out, f)[1]
+
+
+def _params(*extra: dict) -> list[dict]:
+    return [*ATLAS["sample"]["parameters"][1:3], *extra]
+
+
+@pytest.mark.parametrize("sample, why", [
+    ({"n": 4, "parameters": _params({"name": "x", "path": "friction.0.stages.0.T_Cx", "low": 1.0, "high": 2.0})},
+     "T_Cx"),
+    ({"n": 4, "focus": "nosuch", "parameters": _params()}, "sample.focus: 'nosuch' is not run"),
+    ({"n": 4, "parameters": _params({"name": "scenario_sha", "low": 0.0, "high": 1.0})}, "reserved"),
+    ({"n": 8, "parameters": [{"name": "T_C", "path": "friction.0.stages.0.T_C", "values": [40.0, 60.0]}]},
+     "every one is a choice"),
+    ({"n": 4, "parameters": _params({"name": "I", "path": "plant.inertias", "values": [[1, 1, 1, 1], [2, 2, 2, 2]]})},
+     "needs labels"),
+    ({"n": 4, "parameters": _params({"name": "v", "path": "omega_d", "values": [20, 20.0]})}, "unique"),
+    ({"n": 4, "parameters": _params({"name": "v", "path": "omega_d", "values": [5.0, 9.0], "low": 1.0})}, "not both"),
+])
+def test_a_bad_sample_is_refused_before_anything_is_written(tmp_path, sample, why):
+    out = tmp_path / "out"
+    for args in (("--dry-run",), ("--jobs", "1")):
+        res = _sweep(_write(tmp_path, {**ATLAS, "sample": sample}), out, *args)
+        assert res.exit_code == 2 and why in res.output, res.output
+    assert not out.exists()
+
+
+def test_odd_but_valid_atlases_finish_without_a_traceback(tmp_path):
+    # one sampled parameter beside a grid axis: no pair to map, the tables still written
+    one = {**ATLAS, "grid": [{"name": "w", "path": "omega_d", "values": [8.0, 12.0]}],
+           "sample": {"n": 3, "parameters": [ATLAS["sample"]["parameters"][1]]}}
+    res = _sweep(_write(tmp_path, one, "one"), tmp_path / "one", "--jobs", "1")
+    assert res.exit_code == 0, res.output
+    assert (tmp_path / "one" / "wins.csv").exists() and not list((tmp_path / "one").glob("*.png"))
+    assert "6 points in all" in (tmp_path / "one" / "headline.md").read_text()
+    # every point rejected by the validator: exit 1 naming them, no atlas
+    bad = {**ATLAS, "sample": {"n": 4, "parameters": _params({"name": "g", "path": "noise.variance",
+                                                                "low": -200.0, "high": -1.0})}}
+    bad["sample"]["parameters"] = [p for p in bad["sample"]["parameters"] if p["name"] != "g"][:1] + \
+        [{"name": "g", "path": "noise.variance", "low": -200.0, "high": -1.0}]
+    res = _sweep(_write(tmp_path, bad, "bad"), tmp_path / "bad", "--jobs", "1")
+    assert res.exit_code == 1 and "invalid" in res.output and "Traceback" not in res.output, res.output
+    assert not (tmp_path / "bad" / "wins.csv").exists()

@@ -15,7 +15,7 @@ from ..io.atomic import write_text_atomic
 from ..run import interrupts
 from .controllers import register as register_controller_commands
 from .exits import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED
-from .output import SafeStream, print_plan, print_result, print_stream_plan
+from .output import SafeStream, print_any_plan, print_result
 from .reproduce import reproduce
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False, rich_markup_mode=None,
@@ -256,10 +256,7 @@ def _atlas_block(readme: Path, sweeps: Path, scenarios: Path) -> None:
 
     if ATLAS_BEGIN not in readme.read_text():
         return
-    try:
-        text, why = vouched_headline(sweeps / "atlas", scenarios / "sweeps" / "atlas.yaml")
-    except InputError as err:                   # the shipped file itself cannot be read
-        text, why = None, str(err)
+    text, why = vouched_headline(sweeps / "atlas", scenarios / "sweeps" / "atlas.yaml")
     if text is None:
         typer.echo(f"{sweeps / 'atlas'}: not used for the atlas block: {why}", err=True)
         return
@@ -409,7 +406,10 @@ def sweep(file: Path = typer.Argument(..., metavar="FILE",
     """Run every point of the sweep FILE in parallel; finished points are kept and skipped on a rerun.
 
     Writes <out>/summary.csv (one row per point x controller), points/<id>/{traces.h5,summary.csv}
-    and the figures named in the file. Exit code 0 when every point ran, 1 when a point failed
+    and the figures named in the file; a summary-only sweep (store: summary, the default with a
+    sample:) writes journal.jsonl as it runs, then summary.parquet (and summary.csv up to 20 000
+    points) and, with a sample, the atlas (wins.csv, binned.csv, outcomes.csv, sensitivity.csv,
+    headline.md, atlas_<rival>.png). Exit code 0 when every point ran, 1 when a point failed
     (diverged, raised, NaN, rejected by the scenario validator), 2 for bad input, 130 when
     interrupted (rerun the same command to resume).
     """
@@ -430,13 +430,11 @@ def sweep(file: Path = typer.Argument(..., metavar="FILE",
     except KeyboardInterrupt:
         typer.echo("\ninterrupted before any point ran", err=True)
         raise typer.Exit(EXIT_INTERRUPTED)
-    from ..sweep.stream import StreamPlan
-
-    if isinstance(plan, StreamPlan):
-        if dry_run or not quiet:
-            print_stream_plan(plan, out_dir, dry_run, retry_failed)
-    elif dry_run or not quiet:
-        print_plan(plan, plan.to_run(retry_failed), out_dir)
+    if dry_run or not quiet:
+        try:                                    # a dry run resolves points: the file's errors show there
+            print_any_plan(plan, out_dir, dry_run, retry_failed)
+        except InputError as err:
+            _fail(str(err))
     if dry_run:
         return
     try:

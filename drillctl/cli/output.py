@@ -84,6 +84,16 @@ def print_plan(plan, todo: list, out_dir: Path) -> None:
         typer.echo(f"  ... and {len(plan.damaged) - 5} more points to run again", err=True)
 
 
+def print_any_plan(plan, out_dir: Path, count: bool, retry_failed: bool) -> None:
+    """:func:`print_plan` of a grid sweep, :func:`print_stream_plan` of a summary-only one."""
+    from ..sweep.stream import StreamPlan
+
+    if isinstance(plan, StreamPlan):
+        print_stream_plan(plan, out_dir, count, retry_failed)
+    else:
+        print_plan(plan, plan.to_run(retry_failed), out_dir)
+
+
 def print_stream_plan(plan, out_dir: Path, count: bool, retry_failed: bool) -> None:
     """What a summary-only sweep will do; with ``count`` (--dry-run) every point is resolved
     and validated to count what is done, invalid and to run."""
@@ -104,8 +114,8 @@ def print_stream_plan(plan, out_dir: Path, count: bool, retry_failed: bool) -> N
     c = count_stream(plan, retry_failed)
     typer.echo(f"  done: {c.done} ({c.done_failed} failed), invalid: {c.invalid}, to run: {c.to_run}  -> {out_dir}")
     corners = f" and the {c.corners} corners of the box ({c.corners_invalid} invalid)" if c.corners else ""
-    typer.echo(f"  validated: the first {c.validated} points to run{corners}; each point is validated again "
-               "before it runs")
+    first = f"the first {c.validated} points to run" if c.validated != 1 else "the first point to run"
+    typer.echo(f"  validated: {first}{corners}; each point is validated again before it runs")
     for why in c.first_invalid:
         typer.echo(f"  invalid: {why}", err=True)
 

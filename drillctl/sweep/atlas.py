@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..core.stats import LEVEL, bin_codes, first_order_interval, wilson_interval
-from ..errors import POINT_FAILED
+from ..errors import POINT_FAILED, SweepError
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
@@ -83,8 +83,10 @@ def _bins(x: "pd.Series", bins: int) -> tuple[np.ndarray, list[str]]:
     labels = []
     for c in range(int(codes.max()) + 1 if codes.size else 0):
         v = values[codes == c]
-        if not numeric or len(np.unique(v)) == 1:
+        if not numeric:
             labels.append(str(v[0]))
+        elif len(np.unique(v)) == 1:
+            labels.append(f"{v[0]:.4g}")
         else:
             labels.append(f"[{v.min():.4g}, {v.max():.4g}]")
     return codes, labels
@@ -160,19 +162,26 @@ def _pct(v: float) -> str:
 
 
 def headline(spec: "SweepSpec", wins: "pd.DataFrame", binned: "pd.DataFrame", sens: "pd.DataFrame",
-             outcomes: "pd.DataFrame", focus: str) -> str:
-    """The paragraph the README prints, every number from the tables."""
+             outcomes: "pd.DataFrame", focus: str, n_points: int) -> str:
+    """The paragraph the README prints, every number from the tables. A parameter is said to
+    matter only when its first-order index's interval lies above 0."""
     sample = spec.sample
     names = ", ".join(p.name for p in sample.parameters)
-    parts = [f"Over this space ({sample.n} {'Sobol' if sample.method == 'sobol' else 'Latin hypercube'} samples "
-             f"of {names}), {focus} beats"]
+    method = "Sobol'" if sample.method == "sobol" else "Latin hypercube"
+    extra = f", {n_points} points in all" if n_points != sample.n else ""
+    parts = [f"Over this space ({sample.n} {method} samples of {names}{extra}), {focus} beats"]
     parts.append(" and".join(f" {r.rival} in {_pct(r.win_rate)} of {r.n} cases (95 % CI {_pct(r.win_ci_low)}"
                              f"–{_pct(r.win_ci_high)}; (Jx_a − Jx_b)/Jx_b: median {_pct(r.rel_diff_median)}, "
                              f"quartiles {_pct(r.rel_diff_q25)} and {_pct(r.rel_diff_q75)})"
                              for r in wins.itertuples()) + ".")
     for r in wins.itertuples():
-        s = sens[(sens["rival"] == r.rival) & (sens["outcome"] == "win")].sort_values("S1", ascending=False)
-        if s.empty or math.isnan(r.win_rate):
+        s = sens[(sens["rival"] == r.rival) & (sens["outcome"] == "win") & (sens["S1_ci_low"] > 0)]
+        s = s.sort_values("S1", ascending=False)
+        if math.isnan(r.win_rate):
+            continue
+        if s.empty:
+            parts.append(f" Against {r.rival}, no single parameter explains who wins (no first-order index's "
+                         f"interval lies above 0).")
             continue
         said = []
         for top in s.head(2).itertuples():
@@ -192,22 +201,26 @@ def headline(spec: "SweepSpec", wins: "pd.DataFrame", binned: "pd.DataFrame", se
 def write_atlas(summary: "pd.DataFrame", spec: "SweepSpec", controllers: list[str], out_dir: Path,
                 plots: bool = True) -> list[Path]:
     """The atlas's tables, headline and figures (see the module's docstring)."""
-    from ..io.atomic import write_text_atomic
+    from ..io.atomic import write_json_atomic, write_text_atomic
     from ..io.summary import write_summary
 
     out_dir = Path(out_dir)
     params = [p.name for p in spec.sample.parameters]
     focus = spec.sample.focus or controllers[0]
     rivals = [c for c in controllers if c != focus]
+    if not rivals or "Jx" not in summary or not (summary["status"] == "ok").any():
+        return []                               # nothing to compare: one controller, or no run ended ok
     wins = win_table(summary, params, focus, rivals)
     binned = binned_wins(summary, params, focus, rivals)
     outcomes = outcome_table(summary, controllers)
     sens = sensitivity_table(summary, params, focus, rivals, spec.seed)
     files = [write_summary(out_dir / "wins.csv", wins), write_summary(out_dir / "binned.csv", binned),
              write_summary(out_dir / "outcomes.csv", outcomes), write_summary(out_dir / "sensitivity.csv", sens)]
-    text = headline(spec, wins, binned, sens, outcomes, focus)
+    text = headline(spec, wins, binned, sens, outcomes, focus, summary["point_id"].nunique())
     files.append(write_text_atomic(out_dir / "headline.md", text + "\n"))
-    if plots:
+    files.append(write_json_atomic(out_dir / "atlas.json", {"summary_sha256": _sha256(out_dir / "summary.parquet"),
+                                                            "headline": text}))
+    if plots and len(params) > 1:               # a map needs a pair of parameters
         from ..figures.atlas import plot_win_map
 
         for b in rivals:
@@ -225,20 +238,39 @@ def vouched_headline(out_dir: Path, shipped: Path) -> tuple[str | None, str]:
 
     from ..io.provenance import code_fingerprint
     from . import store
+    from .stream import plan_stream
     from .study import load_study
 
+    out_dir = Path(out_dir)
     try:
-        meta = json.loads((Path(out_dir) / "sweep.json").read_text())
-        text = (Path(out_dir) / "headline.md").read_text().strip()
+        meta = json.loads((out_dir / "sweep.json").read_text())
+        atlas = json.loads((out_dir / "atlas.json").read_text())
     except (OSError, ValueError) as err:
         return None, f"no finished atlas there ({err})"
-    study = load_study(shipped)
+    try:
+        study = load_study(shipped)
+    except SweepError as err:                   # the shipped file itself cannot be read
+        return None, str(err)
     if meta.get("spec") != study.spec.model_dump(mode="json") or meta.get("fixed") != json.loads(
             json.dumps(study.fixed)):
         return None, f"not the shipped {shipped} (its file differs, or it ran with --set)"
     if meta.get("code") != code_fingerprint():
         return None, "computed by other code (rerun it: make atlas)"
-    recorded = store.recorded(Path(out_dir))
-    if (Path(out_dir) / store.JOURNAL).stat().st_size or len(recorded) != meta.get("n_points"):
-        return None, f"{len(recorded)} of {meta.get('n_points')} points in its summary (rerun it to finish)"
-    return text, ""
+    journal = out_dir / store.JOURNAL
+    if (journal.exists() and journal.stat().st_size) or atlas.get("summary_sha256") != _sha256(
+            out_dir / "summary.parquet"):
+        return None, "its summary.parquet is not the one its atlas was written from (rerun it to finish)"
+    plan = plan_stream(study, out_dir)
+    stale = sum(1 for p in plan.points() if plan.recorded.get(p.point_id, ("",))[0] != p.scenario_sha)
+    if stale:
+        return None, f"{stale} of {plan.n_points} points not computed by this code for this file (rerun it)"
+    return str(atlas.get("headline", "")).strip() or None, ""
+
+
+def _sha256(path: Path) -> str:
+    import hashlib
+
+    try:
+        return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+    except OSError:
+        return ""

@@ -44,6 +44,8 @@ class ParameterSpec(StrictModel):
 
     @model_validator(mode="after")
     def _source(self):
+        if self.values is not None and (self.low is not None or self.high is not None):
+            raise ValueError("give either low and high, or values, not both")
         if (self.values is None) == (self.low is None or self.high is None):
             raise ValueError("give either low and high, or values")
         if self.values is None:
@@ -51,8 +53,11 @@ class ParameterSpec(StrictModel):
                 raise ValueError(f"low {self.low} must be < high {self.high}")
             if self.scale == "log" and self.low <= 0:
                 raise ValueError(f"scale: log needs low > 0, got {self.low}")
-        elif len({repr(v) for v in self.values}) != len(self.values):
+        elif any(v == w for i, v in enumerate(self.values) for w in self.values[:i]):
             raise ValueError("values must be unique (a repeated one is drawn twice as often)")
+        elif self.labels is None and not all(isinstance(v, (bool, int, float, str)) for v in self.values):
+            raise ValueError("a list or mapping among values needs labels: a name for each value, which the "
+                             "summary's column holds")
         if self.labels is not None and (self.values is None or len(self.labels) != len(self.values)
                                         or len(set(self.labels)) != len(self.labels)):
             raise ValueError("labels: give one unique name for each of values")
@@ -90,6 +95,9 @@ class SampleSpec(StrictModel):
         for i, n in enumerate(names):
             if n in names[:i]:
                 raise ValueError(f"parameters.{i}.name: {n!r} is repeated")
+        if all(p.values is not None for p in self.parameters):
+            raise ValueError("parameters: every one is a choice, so samples would repeat points; sweep choices "
+                             "with grid axes, and sample ranges")
         return self
 
     def columns(self, seed: int) -> list[list[Any]]:

@@ -93,6 +93,20 @@ def _journal_entries(out_dir: Path) -> Iterator[dict]:
                 yield entry
 
 
+def _parquet(path: Path, columns: list[str] | None = None):
+    """summary.parquet as an Arrow table, or None when it is absent or cannot be read (cut short,
+    damaged, without the store's columns): its points are then computed again."""
+    if not path.exists():
+        return None
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    try:
+        return pq.read_table(path, columns=columns)
+    except (OSError, ValueError, pa.ArrowException):
+        return None
+
+
 def recorded(out_dir: Path) -> dict[str, tuple[str, bool]]:
     """Point id -> (the key it was computed with, whether it failed), of every point in
     summary.parquet and the journal (the journal's, newer, wins)."""
@@ -100,10 +114,9 @@ def recorded(out_dir: Path) -> dict[str, tuple[str, bool]]:
 
     out: dict[str, tuple[str, bool]] = {}
     path = Path(out_dir) / PARQUET
-    if path.exists():
-        import pyarrow.parquet as pq
-
-        t = pq.read_table(path, columns=["point_id", "scenario_sha", "status"]).to_pydict()
+    t = _parquet(path, ["point_id", "scenario_sha", "status"])
+    if t is not None:
+        t = t.to_pydict()
         for pid, sha, status in zip(t["point_id"], t["scenario_sha"], t["status"]):
             failed = out.get(pid, ("", False))[1] or status in POINT_FAILED
             out[pid] = (sha, failed)
@@ -115,7 +128,7 @@ def recorded(out_dir: Path) -> dict[str, tuple[str, bool]]:
 def _journal_frame(out_dir: Path) -> "pd.DataFrame":
     import pandas as pd
 
-    rows = [{"point_id": e["point_id"], "point": e["point"], "scenario_sha": e["scenario_sha"], **r}
+    rows = [{**r, "point_id": e["point_id"], "point": e["point"], "scenario_sha": e["scenario_sha"]}
             for e in _journal_entries(out_dir) for r in e["rows"]]
     return pd.DataFrame(rows)
 
@@ -125,9 +138,9 @@ def read_table(out_dir: Path) -> "pd.DataFrame":
     import pandas as pd
 
     parts = []
-    path = Path(out_dir) / PARQUET
-    if path.exists():
-        parts.append(pd.read_parquet(path))
+    t = _parquet(Path(out_dir) / PARQUET)
+    if t is not None and "point_id" in t.column_names:
+        parts.append(t.to_pandas())
     parts.append(_journal_frame(out_dir))
     parts = [p for p in parts if not p.empty]
     if not parts:
@@ -137,16 +150,22 @@ def read_table(out_dir: Path) -> "pd.DataFrame":
     return table[newest].sort_values("point", kind="stable").reset_index(drop=True)
 
 
-def compact(out_dir: Path, keep: set[str] | None, columns: list[str], n_points: int) -> list[Path]:
+def compact(out_dir: Path, index_of: dict[str, int], columns: list[str], n_points: int) -> list[Path]:
     """Write summary.parquet (and summary.csv for a small sweep) from the previous one and the
-    journal, then empty the journal. ``keep``: the point ids of this sweep (rows of other points,
-    e.g. from before a change of the file, are dropped); ``columns``: the leading columns in order."""
+    journal, then empty the journal. ``index_of``: point id -> index of every point of this
+    sweep: rows of other points (from before a change of the file) are dropped, and each point
+    takes its index in this sweep (a reordered grid renumbers them); ``columns``: the leading
+    columns in order. Nothing is written while no point is recorded."""
     table = read_table(out_dir)
-    if keep is not None and not table.empty:
-        table = table[table["point_id"].isin(keep)].reset_index(drop=True)
+    out_dir = Path(out_dir)
+    if not table.empty:
+        table = table[table["point_id"].isin(index_of.keys())].copy()
+        table["point"] = table["point_id"].map(index_of)
+        table = table.sort_values("point", kind="stable").reset_index(drop=True)
+    if table.empty:
+        return []
     lead = [c for c in columns if c in table.columns]
     table = table[lead + [c for c in table.columns if c not in lead]]
-    out_dir = Path(out_dir)
     with atomic_path(out_dir / PARQUET) as tmp:
         table.to_parquet(tmp, engine="pyarrow", compression="zstd", index=False)
     files = [out_dir / PARQUET]

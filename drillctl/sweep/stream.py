@@ -59,6 +59,10 @@ class StreamPlan:
         together determine its resolved scenario; computed without resolving it."""
         return hashlib.sha256(f"{self.context}:{point_id}".encode()).hexdigest()[:32]
 
+    def index_of(self) -> dict[str, int]:
+        """Point id -> its index, of every point (made, not resolved)."""
+        return {p.point_id: p.index for p in self.points()}
+
     def is_done(self, p: Point, retry_failed: bool = False) -> bool:
         hit = self.recorded.get(p.point_id)
         return hit is not None and hit[0] == p.scenario_sha and not (retry_failed and hit[1])
@@ -81,6 +85,9 @@ def plan_stream(study: Study, out_dir: str | os.PathLike[str]) -> StreamPlan:
 
     context = hashlib.sha256(canonical_json({"base": study.base_data, "controllers": controllers,
                                              "code": code_fingerprint()}).encode()).hexdigest()
+    first = next(iter_points(study, controllers, resolve=False), None)
+    if first is not None:                       # a path that does not resolve: the file's error, now
+        Resolution(study, controllers)(first)
     return StreamPlan(study=study, out_dir=Path(out_dir), controllers=controllers, value_names=value_names(spec),
                       n_points=spec.n_points(), recorded=store.recorded(Path(out_dir)), context=context)
 
@@ -118,7 +125,12 @@ def count_stream(plan: StreamPlan, retry_failed: bool = False) -> StreamCount:
 
     c = StreamCount()
     resolve = Resolution(plan.study, plan.controllers)
+    seen: set[str] = set()
     for p in plan.points():
+        if p.point_id in seen:
+            raise SweepError(f"{plan.study.source}: point {p.index} resolves to the same scenario values as an "
+                             f"earlier one ({p.values})")
+        seen.add(p.point_id)
         c.n_points += 1
         if not p.error and plan.is_done(p, retry_failed):
             c.done += 1
@@ -256,7 +268,7 @@ def run_stream(plan: StreamPlan, *, jobs: int | None = None, engine: str = "loca
             rec.bar.close()
             rec.journal.close()
             try:                                # what is done, also when interrupted
-                files = store.compact(out, rec.seen if complete else None, _lead(plan), plan.n_points)
+                files = store.compact(out, plan.index_of(), _lead(plan), plan.n_points)
             except OSError:
                 if complete:
                     raise

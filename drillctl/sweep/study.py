@@ -166,6 +166,10 @@ def _check_controllers(spec, source: Path, base_path: Path, base: Scenario) -> N
             for j, c in enumerate(p.controllers or []):
                 if c not in (spec.controllers or names):
                     raise SweepError(f"{source}: plots.{i}.controllers.{j}: {c!r} is not run by this sweep")
+        focus = spec.sample.focus if spec.sample is not None else None
+        if focus is not None and focus not in (spec.controllers or names):
+            raise SweepError(f"{source}: sample.focus: {focus!r} is not run by this sweep "
+                             f"(it runs {spec.controllers or names})")
         try:
             spec.check_plot_columns(len(base.plant.inertias))      # before any point runs
         except ValueError as err:
