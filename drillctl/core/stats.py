@@ -51,7 +51,8 @@ def wilson_interval(wins: int, n: int, level: float = LEVEL) -> tuple[float, flo
     p = wins / n
     centre = (p + z * z / (2 * n)) / (1 + z * z / n)
     half = z / (1 + z * z / n) * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
-    return p, max(0.0, centre - half), min(1.0, centre + half)      # (the rounding of 0 and 1)
+    low = 0.0 if wins == 0 else max(0.0, centre - half)                # exactly 0 and 1 at the ends
+    return p, low, 1.0 if wins == n else min(1.0, centre + half)
 
 
 def bin_codes(x: np.ndarray, bins: int) -> np.ndarray:
