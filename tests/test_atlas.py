@@ -266,3 +266,20 @@ def test_odd_but_valid_atlases_finish_without_a_traceback(tmp_path):
     res = _sweep(_write(tmp_path, bad, "bad"), tmp_path / "bad", "--jobs", "1")
     assert res.exit_code == 1 and "invalid" in res.output and "Traceback" not in res.output, res.output
     assert not (tmp_path / "bad" / "wins.csv").exists()
+
+
+def test_report_writes_the_atlas_block_of_the_shipped_atlas_into_the_readme(tmp_path):
+    import shutil
+
+    shutil.copytree(ROOT / "scenarios", tmp_path / "scenarios")      # the claims' files, a small atlas
+    shipped = tmp_path / "scenarios" / "sweeps" / "atlas.yaml"
+    shipped.write_text(yaml.safe_dump({**ATLAS, "name": "atlas"}))
+    sweeps = tmp_path / "sweeps"
+    assert _sweep(shipped, sweeps / "atlas", "--jobs", "1").exit_code == 0
+    readme = tmp_path / "README.md"
+    readme.write_text((ROOT / "README.md").read_text())
+    res = runner.invoke(app, ["report", "--readme", str(readme), "--results", str(tmp_path / "results"),
+                              "--sweeps", str(sweeps), "--scenarios", str(tmp_path / "scenarios")])
+    assert "atlas updated" in res.output, res.output
+    headline = (sweeps / "atlas" / "headline.md").read_text()
+    assert f"<!-- atlas:begin -->\n{headline}<!-- atlas:end -->" in readme.read_text()

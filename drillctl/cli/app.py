@@ -221,9 +221,8 @@ def report(results: Path = typer.Option(Path("results"), "--results", metavar="D
         if readme is not None:
             _update_block(readme, ctable, CHOICES_BEGIN, CHOICES_END, "choices ")
     if do_sweeps:
-        _sweep_report(claims, states, sweeps, readme, nothing_else=bool(missing) and not choices)
-        if readme is not None:
-            _atlas_block(readme, sweeps, scenarios)
+        atlas = readme is not None and _atlas_block(readme, sweeps, scenarios)
+        _sweep_report(claims, states, sweeps, readme, nothing_else=bool(missing) and not choices and not atlas)
     if damaged_note(states):        # their rows were kept as they were; never judged on what was changed
         _fail(damaged_note(states))
 
@@ -249,18 +248,20 @@ def _update_block(readme: Path, table: str, begin: str, end: str, what: str) -> 
     typer.echo(f"{readme}: {what}{'updated' if changed else 'already up to date'}")
 
 
-def _atlas_block(readme: Path, sweeps: Path, scenarios: Path) -> None:
+def _atlas_block(readme: Path, sweeps: Path, scenarios: Path) -> bool:
     """The README's atlas block: the headline of the shipped atlas's run, when it is vouched for
-    (the shipped file, every point, the current code); else the block is kept, and why is said."""
+    (the shipped file, every point, the current code); else the block is kept, and why is said.
+    Whether it was written."""
     from ..sweep.atlas import ATLAS_BEGIN, ATLAS_END, vouched_headline
 
     if ATLAS_BEGIN not in readme.read_text():
-        return
+        return False
     text, why = vouched_headline(sweeps / "atlas", scenarios / "sweeps" / "atlas.yaml")
     if text is None:
         typer.echo(f"{sweeps / 'atlas'}: not used for the atlas block: {why}", err=True)
-        return
+        return False
     _update_block(readme, text + "\n", ATLAS_BEGIN, ATLAS_END, "atlas ")
+    return True
 
 
 def _sweep_report(claims, states, sweeps: Path, readme: Optional[Path], nothing_else: bool) -> None:
