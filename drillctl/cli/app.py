@@ -139,20 +139,19 @@ def validate(files: List[Path] = typer.Argument(..., metavar="FILE...", help="Sc
 def _validate_study(path: Path, set_: List[str]) -> str:
     from ..sweep import load_study, plan_sweep
     from ..sweep.run import default_out_dir
+    from ..sweep.stream import check_points
 
     study = load_study(path, set_)
     if study.spec.kind == "ar_prediction":
         return f"{path}: ok, ar_prediction study ({study.name}, base {study.base_path})"
-    plan = plan_sweep(study, default_out_dir(study))
-    if plan.invalid:
-        lines = [f"{path}: {len(plan.invalid)} of {len(plan.points)} points would be rejected by the scenario "
-                 "validator (the sweep would exit 1):"]
-        lines += [f"  point {p.index} ({', '.join(f'{k}={v}' for k, v in p.values.items())}): {p.error}"
-                  for p in plan.invalid[:5]]
-        lines += [f"  ... and {len(plan.invalid) - 5} more"] if len(plan.invalid) > 5 else []
+    n, bad, why, checked = check_points(plan_sweep(study, default_out_dir(study)))
+    if bad:
+        lines = [f"{path}: {bad} of {n} points would be rejected by the scenario validator (the sweep would "
+                 f"exit 1; validated: {checked}):"]
+        lines += [f"  {w}" for w in why] + ([f"  ... and {bad - len(why)} more"] if bad > len(why) else [])
         raise InputError("\n".join(lines))
     what = "sweep" if study.spec.kind == "sweep" else f"{study.spec.kind} study"
-    return f"{path}: ok, {what} ({study.name}, {len(plan.points)} points, base {study.base_path})"
+    return f"{path}: ok, {what} ({study.name}, {n} points, validated: {checked}; base {study.base_path})"
 
 
 @app.command()

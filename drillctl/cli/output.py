@@ -95,8 +95,8 @@ def print_any_plan(plan, out_dir: Path, count: bool, retry_failed: bool) -> None
 
 
 def print_stream_plan(plan, out_dir: Path, count: bool, retry_failed: bool) -> None:
-    """What a summary-only sweep will do; with ``count`` (--dry-run) every point is resolved
-    and validated to count what is done, invalid and to run."""
+    """What a summary-only sweep will do; with ``count`` (--dry-run) every point is counted (done,
+    invalid, to run) and the first 1000 to run and the box's corners are validated."""
     spec = plan.study.sweep
     parts = [f"{a.name} ({len(a.points())})" for a in spec.grid]
     parts += ["zip(" + ", ".join(a.name for a in z.axes) + f") ({len(z.axes[0].points())})" for z in spec.zip]
@@ -107,7 +107,8 @@ def print_stream_plan(plan, out_dir: Path, count: bool, retry_failed: bool) -> N
                f"{', '.join(plan.controllers)}, base {plan.study.base_path}; summary only "
                f"(journal.jsonl, summary.parquet)")
     if not count:
-        typer.echo(f"  recorded before: {len(plan.recorded)} points  -> {out_dir}")
+        typer.echo(f"  in the store already: {len(plan.recorded)} points (those of this file's points computed by "
+                   f"this code are skipped)  -> {out_dir}")
         return
     from ..sweep.stream import count_stream
 

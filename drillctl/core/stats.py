@@ -56,20 +56,25 @@ def wilson_interval(wins: int, n: int, level: float = LEVEL) -> tuple[float, flo
 
 
 def bin_codes(x: np.ndarray, bins: int) -> np.ndarray:
-    """The bin of each value of ``x``: its rank in ``bins`` equal-count (quantile) bins, or the
-    index of its distinct value when ``x`` takes at most ``bins`` values (a choice parameter).
+    """The bin of each value of ``x``: ``bins`` equal-count (quantile) bins of its values, equal
+    values always in the same bin; the index of its distinct value when ``x`` takes at most
+    ``bins`` values or is not numeric (a choice). Codes are 0, 1, ... without gaps.
 
     Examples
     --------
     >>> bin_codes(np.array([0.1, 0.9, 0.5, 0.3]), 2).tolist(), bin_codes(np.array([2, 1, 2]), 5).tolist()
     ([0, 1, 1, 0], [1, 0, 1])
+    >>> bin_codes(np.array([1.0, 1.0, 1.0, 2.0, 3.0, 4.0]), 2).tolist()     # the tie stays together
+    [0, 0, 0, 1, 1, 1]
     """
     x = np.asarray(x)
-    values, codes = np.unique(x, return_inverse=True)
-    if values.size <= bins:
-        return codes.reshape(-1)
-    ranks = np.argsort(np.argsort(x, kind="stable"), kind="stable")
-    return (ranks * bins // x.size).astype(np.int64)
+    values, inverse, counts = np.unique(x, return_inverse=True, return_counts=True)
+    inverse = inverse.reshape(-1)
+    if values.size <= bins or not np.issubdtype(values.dtype, np.number):
+        return inverse
+    before = np.cumsum(counts) - counts                   # values below each distinct value
+    code_of_value = before * bins // x.size
+    return np.unique(code_of_value, return_inverse=True)[1].reshape(-1)[inverse]
 
 
 def first_order_index(codes: np.ndarray, y: np.ndarray) -> float:
@@ -79,7 +84,7 @@ def first_order_index(codes: np.ndarray, y: np.ndarray) -> float:
     sensitivity measures from given data"), less its bias under independence, (B − 1)/(n − 1)
     for B bins, adjusted as R² is. Any sample of the box serves (Sobol', Latin hypercube),
     without the N (d + 2) runs of Saltelli's design. NaN when y does not vary, or with fewer
-    than two samples a bin (n < 2B).
+    than two samples a bin on average (n < 2B).
 
     Examples
     --------
@@ -114,7 +119,9 @@ def first_order_interval(codes: np.ndarray, y: np.ndarray, rng: np.random.Genera
     s = first_order_index(codes, y)
     if math.isnan(s):
         return s, math.nan, math.nan
-    idx = rng.integers(0, y.size, size=(resamples, y.size))
-    boot = np.array([first_order_index(codes[i], y[i]) for i in idx])
+    boot = np.empty(resamples)
+    for r in range(resamples):                  # one resample at a time: (resamples, n) would be GBs at 10^6
+        i = rng.integers(0, y.size, size=y.size)
+        boot[r] = first_order_index(codes[i], y[i])
     lo, hi = np.nanquantile(boot, [0.5 - level / 2, 0.5 + level / 2])
     return s, float(lo), float(hi)

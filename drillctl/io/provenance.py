@@ -60,7 +60,9 @@ def code_fingerprint() -> str:
     """sha256 of every Python source file of the drillctl package (paths and contents) and of
     the numerical libraries' versions: what computes a result. A sweep point computed by other
     code is computed again. Computed once per process (the code a process runs is what it
-    imported): hashing the package costs ~5 ms, and a plan asks once per point."""
+    imported): hashing the package costs ~5 ms, and a plan asks once per point. A long-lived
+    process that reloads edited modules (a notebook) keeps the first fingerprint:
+    ``code_fingerprint.cache_clear()`` after the reload."""
     root = package_root()
     h = hashlib.sha256()
     for path in source_files():

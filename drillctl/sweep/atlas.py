@@ -40,7 +40,8 @@ __all__ = ["STICK_SSI", "BINS", "MAP_BINS", "paired_outcomes", "win_table", "bin
 ATLAS_BEGIN, ATLAS_END = "<!-- atlas:begin -->", "<!-- atlas:end -->"
 
 #: a run whose bit speed swings by at least its mean over the last 2 s (SSI ≥ 0.5: the swing is
-#: at least the mean speed, (max − min) ≥ ω̄) counts as still in stick-slip at the end
+#: at least the mean speed, (max − min) ≥ ω̄), or whose bit has a mean speed ≤ 0 there (SSI NaN:
+#: stuck), counts as still in stick-slip at the end
 STICK_SSI = 0.5
 #: bins of each parameter for binned.csv and the sensitivity indices
 BINS = 10
@@ -124,7 +125,8 @@ def outcome_table(summary: "pd.DataFrame", controllers: list[str]) -> "pd.DataFr
         g = ran[ran["controller"] == c]
         failed = int(g["status"].isin(POINT_FAILED).sum())
         ok = g[g["status"] == "ok"]
-        stuck = int((ok["ssi"].astype(float) >= STICK_SSI).sum()) if "ssi" in ok else 0
+        # SSI is NaN when the bit's mean speed over the window is <= 0: stuck, the worst case
+        stuck = int((~(ok["ssi"].astype(float) < STICK_SSI)).sum()) if "ssi" in ok else 0
         f, flo, fhi = wilson_interval(failed, len(g))
         s, slo, shi = wilson_interval(stuck, len(ok))
         rows.append({"controller": c, "runs": len(g), "failed": failed, "failed_rate": f, "failed_ci_low": flo,
@@ -175,10 +177,11 @@ def headline(spec: "SweepSpec", wins: "pd.DataFrame", binned: "pd.DataFrame", se
                              f"quartiles {_pct(r.rel_diff_q25)} and {_pct(r.rel_diff_q75)})"
                              for r in wins.itertuples()) + ".")
     for r in wins.itertuples():
-        s = sens[(sens["rival"] == r.rival) & (sens["outcome"] == "win") & (sens["S1_ci_low"] > 0)]
-        s = s.sort_values("S1", ascending=False)
         if math.isnan(r.win_rate):
             continue
+        s = sens[(sens["rival"] == r.rival) & (sens["outcome"] == "win") & (sens["S1_ci_low"] > 0)] \
+            if not sens.empty else sens
+        s = s.sort_values("S1", ascending=False) if not s.empty else s
         if s.empty:
             parts.append(f" Against {r.rival}, no single parameter explains who wins (no first-order index's "
                          f"interval lies above 0).")

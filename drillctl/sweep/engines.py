@@ -323,7 +323,7 @@ class DaskEngine:
 
         def fill() -> None:
             if time.monotonic() - window["at"] > _DASK_POLL:
-                window["size"] = DASK_WINDOW * max(1, len(self.client.scheduler_info().get("workers", {})))
+                window["size"] = DASK_WINDOW * max(1, len(self.client.nthreads()))   # every worker
                 window["at"] = time.monotonic()
             while todo and len(pending) < window["size"]:
                 fut = self.client.submit(compute_on_worker, todo.peek(), pure=False)

@@ -58,6 +58,10 @@ class ParameterSpec(StrictModel):
         elif self.labels is None and not all(isinstance(v, (bool, int, float, str)) for v in self.values):
             raise ValueError("a list or mapping among values needs labels: a name for each value, which the "
                              "summary's column holds")
+        elif self.labels is None and len({bool if isinstance(v, bool) else str if isinstance(v, str) else float
+                                          for v in self.values}) > 1:
+            raise ValueError("values of mixed types (numbers, strings, booleans) need labels: a summary's "
+                             "column holds one type")
         if self.labels is not None and (self.values is None or len(self.labels) != len(self.values)
                                         or len(set(self.labels)) != len(self.labels)):
             raise ValueError("labels: give one unique name for each of values")

@@ -288,7 +288,8 @@ class SweepSpec(StrictModel):
             known.add(d.name)
         numeric = {d.name for d in self.derived} | {
             a.name for a in self.axes() if all(isinstance(v, (int, float)) for v in
-                                               (a.points() if isinstance(a, AxisSpec) else a.values or [0.0]))}
+                                               (a.points() if isinstance(a, AxisSpec)
+                                                else a.labels or a.values or [0.0]))}
         for i, p in enumerate(self.plots):
             if p.x not in numeric:
                 why = "takes non-numeric values" if p.x in known else "is not a value of the sweep"

@@ -67,8 +67,10 @@ class Journal:
         """Record one finished point (one write of one line)."""
         rows = [{k: _clean(v) for k, v in r.items() if k not in TIMING_COLUMNS} for r in rows]
         line = json.dumps({"point_id": point_id, "point": index, "scenario_sha": scenario_sha, "rows": rows},
-                          separators=(",", ":"), allow_nan=False)
-        os.write(self._fd, line.encode() + b"\n")
+                          separators=(",", ":"))               # ±inf as Infinity, which json reads back
+        data = memoryview(line.encode() + b"\n")
+        while data:                             # a short write (a full disk) writes the rest or raises
+            data = data[os.write(self._fd, data):]
 
     def close(self) -> None:
         if self._fd >= 0:
@@ -126,10 +128,13 @@ def recorded(out_dir: Path) -> dict[str, tuple[str, bool]]:
 
 
 def _journal_frame(out_dir: Path) -> "pd.DataFrame":
+    """The journal's rows, of each point its last entry only (a point recomputed after a change of
+    the file's controllers keeps none of its old rows)."""
     import pandas as pd
 
+    last = {e["point_id"]: e for e in _journal_entries(out_dir)}
     rows = [{**r, "point_id": e["point_id"], "point": e["point"], "scenario_sha": e["scenario_sha"]}
-            for e in _journal_entries(out_dir) for r in e["rows"]]
+            for e in last.values() for r in e["rows"]]
     return pd.DataFrame(rows)
 
 
@@ -137,25 +142,28 @@ def read_table(out_dir: Path) -> "pd.DataFrame":
     """summary.parquet and the journal as one table, a point's newest rows only, in point order."""
     import pandas as pd
 
+    journal = _journal_frame(out_dir)
     parts = []
     t = _parquet(Path(out_dir) / PARQUET)
     if t is not None and "point_id" in t.column_names:
-        parts.append(t.to_pandas())
-    parts.append(_journal_frame(out_dir))
-    parts = [p for p in parts if not p.empty]
+        old = t.to_pandas()                     # a point in the journal is newer: all its rows are
+        parts.append(old[~old["point_id"].isin(journal["point_id"])] if not journal.empty else old)
+    parts = [p for p in (*parts, journal) if not p.empty]
     if not parts:
         return pd.DataFrame()
     table = pd.concat(parts, ignore_index=True) if len(parts) > 1 else parts[0]
-    newest = ~table.duplicated(subset=["point_id", "controller"], keep="last")
-    return table[newest].sort_values("point", kind="stable").reset_index(drop=True)
+    return table.sort_values("point", kind="stable").reset_index(drop=True)
 
 
-def compact(out_dir: Path, index_of: dict[str, int], columns: list[str], n_points: int) -> list[Path]:
+def compact(out_dir: Path, index_of: dict[str, int], columns: list[str], n_points: int,
+            controllers: list[str] | tuple[str, ...] | None = None) -> list[Path]:
     """Write summary.parquet (and summary.csv for a small sweep) from the previous one and the
     journal, then empty the journal. ``index_of``: point id -> index of every point of this
     sweep: rows of other points (from before a change of the file) are dropped, and each point
     takes its index in this sweep (a reordered grid renumbers them); ``columns``: the leading
-    columns in order. Nothing is written while no point is recorded."""
+    columns in order (the others follow sorted by name, then status, message, scenario_sha);
+    ``controllers``: those the sweep runs (rows of others are dropped). Nothing is written while
+    no point is recorded."""
     table = read_table(out_dir)
     out_dir = Path(out_dir)
     if not table.empty:
@@ -164,8 +172,12 @@ def compact(out_dir: Path, index_of: dict[str, int], columns: list[str], n_point
         table = table.sort_values("point", kind="stable").reset_index(drop=True)
     if table.empty:
         return []
+    if controllers is not None:                 # a controller the file no longer runs
+        table = table[table["controller"].isin(controllers)].reset_index(drop=True)
     lead = [c for c in columns if c in table.columns]
-    table = table[lead + [c for c in table.columns if c not in lead]]
+    tail = [c for c in ("status", "message", "scenario_sha") if c in table.columns]
+    # one column order whatever the order the rows arrived in (an invalid point's rows lack the metrics)
+    table = table[lead + sorted(c for c in table.columns if c not in lead and c not in tail) + tail]
     with atomic_path(out_dir / PARQUET) as tmp:
         table.to_parquet(tmp, engine="pyarrow", compression="zstd", index=False)
     files = [out_dir / PARQUET]
@@ -173,5 +185,7 @@ def compact(out_dir: Path, index_of: dict[str, int], columns: list[str], n_point
         from ..io.summary import write_summary
 
         files.append(write_summary(out_dir / "summary.csv", table.drop(columns=["scenario_sha"], errors="ignore")))
+    else:                                       # an earlier, smaller version of the file wrote one
+        (out_dir / "summary.csv").unlink(missing_ok=True)
     (out_dir / JOURNAL).write_bytes(b"")
     return files

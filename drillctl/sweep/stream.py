@@ -31,7 +31,7 @@ from .study import Study
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
 
-__all__ = ["StreamPlan", "StreamResult", "plan_sweep", "plan_stream", "run_stream", "count_stream"]
+__all__ = ["StreamPlan", "StreamResult", "plan_sweep", "plan_stream", "run_stream", "count_stream", "check_points"]
 
 
 @dataclass(frozen=True)
@@ -152,6 +152,18 @@ def count_stream(plan: StreamPlan, retry_failed: bool = False) -> StreamCount:
     return c
 
 
+def check_points(plan: "SweepPlan | StreamPlan") -> tuple[int, int, list[str], str]:
+    """(points, invalid points, why for the first five, what was validated) of any sweep's plan:
+    every point of a grid sweep; the first points and the box's corners of a summary-only one."""
+    if isinstance(plan, StreamPlan):
+        c = count_stream(plan)
+        checked = f"the first {c.validated} points" + (f" and the {c.corners} corners of the box" if c.corners else "")
+        return c.n_points, c.invalid + c.corners_invalid, c.first_invalid, checked
+    why = [f"point {p.index} ({', '.join(f'{k}={v}' for k, v in p.values.items())}): {p.error}"
+           for p in plan.invalid[:5]]
+    return plan.n_points, len(plan.invalid), why, "every point"
+
+
 @dataclass
 class StreamResult:
     """What a summary-only sweep produced: the whole table (read back from the store), the
@@ -268,7 +280,7 @@ def run_stream(plan: StreamPlan, *, jobs: int | None = None, engine: str = "loca
             rec.bar.close()
             rec.journal.close()
             try:                                # what is done, also when interrupted
-                files = store.compact(out, plan.index_of(), _lead(plan), plan.n_points)
+                files = store.compact(out, plan.index_of(), _lead(plan), plan.n_points, plan.controllers)
             except OSError:
                 if complete:
                     raise
