@@ -171,8 +171,15 @@ def main() -> None:
     ap.add_argument("--throughput", action="store_true", help="also points/s/core, Python loop vs compiled")
     ap.add_argument("--old", default="32e65a9", help="the code before issue #26 to compare with [32e65a9]")
     ap.add_argument("--readme", type=Path, default=None, help="write the README's scale-bench block")
+    ap.add_argument("--readme-only", action="store_true", help="only write --readme's block from --out's JSON")
     ap.add_argument("--out", type=Path, default=ROOT / "results" / "benchmarks" / "atlas.json")
     args = ap.parse_args()
+    if args.readme_only:                        # the block from the JSON an earlier run wrote
+        from drillctl.paper.markdown import update_block
+
+        update_block(args.readme, readme_block(json.loads(args.out.read_text())), BEGIN, END)
+        print(f"{args.readme}: scale-bench block written from {args.out}")
+        return
     res = {"machine": {"cpu": platform.processor() or platform.machine(), "cpus": os.cpu_count(),
                        "python": platform.python_version()}}
     res["dry_run"] = dry_run(args.dry_run_points, args.rounds)
