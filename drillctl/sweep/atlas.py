@@ -187,7 +187,7 @@ def headline(spec: "SweepSpec", wins: "pd.DataFrame", binned: "pd.DataFrame", se
                          f"interval lies above 0).")
             continue
         said = []
-        for top in s.head(2).itertuples():
+        for top in s.head(2 if len(wins) <= 2 else 1).itertuples():     # a long list of rivals: one each
             bins = binned[(binned["rival"] == r.rival) & (binned["parameter"] == top.parameter)]
             worst, best = bins.loc[bins["win_rate"].idxmin()], bins.loc[bins["win_rate"].idxmax()]
             said.append(f"{top.parameter} (first-order index {top.S1:.2f}, {100 * LEVEL:.0f} % CI "
