@@ -2,9 +2,10 @@
 # steered from rest to omega_d, with one friction on the bit (body 3) that switches at t = 1 s to a
 # second law (4.3's form). The atlas samples every friction value, the switch time, the speed,
 # the noise and whether a second friction (4.4's T2 on body 2) acts; the values here are 4.3's
-# and are only the atlas's placeholders. Every built-in controller runs: the three of the
-# paper's kind (adaptive LQR, LQG, plain LQR) and the baselines (open loop, a rig's PI on the
-# speed, torque feedback), with their default settings.
+# and are only the atlas's placeholders. The three controllers of the paper's kind run (adaptive
+# LQR, LQG, plain LQR); the baselines (open loop, a rig's PI, torque feedback) are left out of the
+# shipped atlas: on the Python loop, and sticking and slipping through about 45 friction events a
+# run, they make a point three times as long (docs/studies.md). Add them here to include them.
 name: atlas_base
 description: "Atlas base: Table 1 chain, a switched friction on the bit (4.3), T = 9 s"
 duration: 9.0          # [s], as 4.3
@@ -31,6 +32,3 @@ controllers:
   - {name: adaptive, kind: adaptive, n: 3, N: 220, N_min: 40, horizon: 1.5}
   - {name: lqg, kind: lqg, V: 1.0, W: 5.5, reading: printed}
   - {name: lqr, kind: lqr, horizon: 1.5}
-  - {name: open_loop, kind: open_loop}
-  - {name: pi_speed, kind: pi_speed}
-  - {name: torque_feedback, kind: torque_feedback}

@@ -2,7 +2,8 @@
 #
 # A scrambled Sobol' sample of the friction space around the paper's cases: every sample is a
 # 9 s run from rest of the Table 1 chain under a friction on the bit that switches once, with
-# or without 4.4's second friction on body 2, and every built-in controller runs on the same noise.
+# or without 4.4's second friction on body 2, and the adaptive LQR, the LQG and the plain LQR run on
+# the same noise.
 # The ranges bracket each of the paper's cases (4.1-4.4) with room on each side; each range's
 # reasoning is in its `why`. The atlas writes wins.csv, binned.csv, outcomes.csv,
 # sensitivity.csv, headline.md and atlas_<rival>.png beside summary.parquet.
@@ -11,7 +12,7 @@ name: atlas
 description: "Atlas: where the adaptive LQR beats the LQG and the plain LQR over the friction space"
 base: ../atlas_base.yaml
 seed: 2026
-controllers: [adaptive, lqg, lqr, open_loop, pi_speed, torque_feedback]
+controllers: [adaptive, lqg, lqr]
 sample:
   method: sobol
   n: 10000
