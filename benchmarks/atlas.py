@@ -238,10 +238,13 @@ def readme_block(res: dict) -> str:
         rows.append(f"| its disk a point (no traces) | {a['disk_per_point_bytes']:.0f} B (summary.parquet "
                     f"{a['parquet_per_point_bytes']:.0f} B) | ≤ 2 KB |")
         tenths = ", ".join(f"{t['rss_mib']:.0f}" for t in a["rss_by_tenth"])
-        rows.append(f"| the sweep process's memory | peak {a['sweep_process_peak_mib']:.0f} MiB; RSS at each tenth "
-                    f"of the run {tenths} MiB | bounded |")
+        rows.append(f"| the sweep process's memory | RSS at each tenth of the run {tenths} MiB; peak "
+                    f"{a['sweep_process_peak_mib']:.0f} MiB at the end (the atlas's tables from the summary) | "
+                    "bounded |")
     d = res["dry_run"]
-    rows.append(f"| `--dry-run` of a {d['points']}-point atlas (process) | {d['median_s']:.1f} s | < 10 s |")
+    loaded = res.get("dry_run_under_load")
+    also = f" ({loaded['median_s']:.1f} s beside the atlas's run, under load)" if loaded else ""
+    rows.append(f"| `--dry-run` of a {d['points']}-point atlas (process) | {d['median_s']:.1f} s{also} | < 10 s |")
     return "\n".join(rows) + "\n"
 
 
