@@ -10,7 +10,16 @@ import pandas as pd
 import pytest
 import yaml
 
-from drillctl.league.table import BUILTIN_KINDS, LEAGUE_BEGIN, LEAGUE_END, METRICS, SHIPPED, render_league, run_league
+from drillctl.league.table import (
+    BUILTIN_KINDS,
+    LEAGUE_BEGIN,
+    LEAGUE_END,
+    METRICS,
+    SHIPPED,
+    blas_kernels,
+    render_league,
+    run_league,
+)
 from drillctl.run.scenario import run_scenario
 from drillctl.scenario import load_scenario
 
@@ -78,7 +87,15 @@ def test_readme_league_block_is_what_the_league_writes():
     assert block, "README.md has no league-table block"
     res = run_league([ROOT / "scenarios" / f"{s}.yaml" for s in SHIPPED],
                      ["examples.pi_antiwindup:PIAntiWindup"])
-    assert block.group(1) == render_league(res.table)
+    new = render_league(res.table)
+    kernels = re.search(r"BLAS kernels `([^`]*)`", block.group(1))
+    assert kernels, "the league block does not name the BLAS kernels that computed it"
+    if kernels.group(1) == blas_kernels():
+        assert block.group(1) == new
+    else:   # another CPU's kernels: the chaotic field case's rows move; every other row is the same
+        def rows(text: str) -> list[str]:
+            return [r for r in text.splitlines() if r.startswith("|") and not r.startswith("| field_well_b |")]
+        assert rows(block.group(1)) == rows(new)
 
 
 def test_league_refuses_an_out_that_is_a_file_or_a_readme_without_the_block_before_any_work(tmp_path):

@@ -78,7 +78,7 @@ def finite_horizon_lqr(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarra
         Pn = P[i + 1]
         BtP = B.T @ Pn
         G, BtPA = R + BtP @ B, BtP @ A
-        # (29); one input: the reciprocal, what LAPACK's solve of the 1 × 1 system computes
+        # (29); one input: the reciprocal, what OpenBLAS's solve of the 1 × 1 system computes
         Ki = BtPA * (1.0 / G[0, 0]) if nu == 1 else np.linalg.solve(G, BtPA)
         K[i] = Ki
         AtP = A.T @ Pn                                         # Aᵀ P_{i+1}, once for both terms

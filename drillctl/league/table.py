@@ -20,7 +20,8 @@ from ..paper.markdown import readme_text, update_block
 from ..run.scenario import run_controller
 from ..scenario import Scenario, load_scenario, parse_scenario
 
-__all__ = ["SHIPPED", "shipped_scenarios", "BUILTIN_KINDS", "METRICS", "league_scenario", "run_league", "render_league",
+__all__ = ["SHIPPED", "shipped_scenarios", "blas_kernels", "KERNELS_NOTE", "BUILTIN_KINDS", "METRICS",
+           "league_scenario", "run_league", "render_league",
            "LEAGUE_BEGIN", "LEAGUE_END", "LeagueResult", "plot_league"]
 
 #: the five scenarios of Sections 4.1-4.4 and the field case beyond the paper, Well B of Aarsnes &
@@ -149,9 +150,25 @@ def _fmt(v: Any) -> str:
     return str(v)
 
 
+def blas_kernels() -> str:
+    """The BLAS library and the kernels it chose for this CPU (threadpoolctl), e.g. ``openblas
+    Haswell``: a chaotic run (the field case's stick-slip) moves in its printed digits when another
+    CPU's kernels round the same products differently."""
+    from threadpoolctl import threadpool_info
+
+    blas = [i for i in threadpool_info() if i.get("user_api") == "blas"]
+    return f"{blas[0].get('internal_api')} {blas[0].get('architecture')}" if blas else "unknown"
+
+
+#: the line under the league's table that names the BLAS kernels the rows were computed with
+KERNELS_NOTE = ("Computed with the BLAS kernels `{}`; the field case's stick-slip is chaotic, and another CPU's "
+                "kernels move its digits.")
+
+
 def render_league(table: pd.DataFrame) -> str:
     """The table as Markdown: the best value of each metric per scenario (among runs that ended
-    ok; lower is better for every metric) in bold, ★ on the lowest Jx."""
+    ok; lower is better for every metric) in bold, ★ on the lowest Jx; then the BLAS kernels that
+    computed it (:func:`blas_kernels`)."""
     cols = list(METRICS)
     out = ["| scenario | controller | kind | " + " | ".join(METRICS.values()) + " | status |",
            "|" + "---|" * (len(cols) + 4)]
@@ -168,7 +185,7 @@ def render_league(table: pd.DataFrame) -> str:
             star = " ★" if row.get("rank_Jx") == 1 else ""
             out.append(f"| {row['scenario']} | {row['controller']}{star} | {row['kind']} | "
                        + " | ".join(cells) + f" | {row['status']} |")
-    return "\n".join(out) + "\n"
+    return "\n".join(out) + "\n\n" + KERNELS_NOTE.format(blas_kernels()) + "\n"
 
 
 def plot_league(table: pd.DataFrame, path: Path) -> Path:
