@@ -58,8 +58,9 @@ sweeps: $(STAMP)   ## the Section 4.2/4.5/4.6/4.7 studies (Figs 6, 16-17, 18a, 1
 	$(BIN)/drillctl report --readme README.md || status=$$?; \
 	$(BIN)/python scripts/gen_docs.py || status=$$?; exit $$status
 
-atlas: $(STAMP)    ## the atlas (beyond the paper: 10^4 Sobol samples of the friction space, adaptive vs LQG vs LQR) into results/sweeps/atlas/; resumable; then its figures into docs/img and the README's atlas block
+atlas: $(STAMP)    ## the atlas (beyond the paper: 10^4 Sobol samples of the friction space, adaptive vs LQG vs LQR; and 1024 of them with every built-in controller) into results/sweeps/atlas*/; resumable; then its figures into docs/img and the README's atlas block
 	$(BIN)/drillctl sweep scenarios/sweeps/atlas.yaml --jobs $(JOBS) --no-progress
+	$(BIN)/drillctl sweep scenarios/sweeps/atlas_baselines.yaml --jobs $(JOBS) --no-progress
 	cp results/sweeps/atlas/atlas_lqg.png results/sweeps/atlas/atlas_lqr.png docs/img/
 	$(BIN)/drillctl report --readme README.md
 
