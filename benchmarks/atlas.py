@@ -106,6 +106,31 @@ def old_against_new(rev: str, rounds: int = 3, points: int = 5) -> dict:
             "ratio": o / n, "rounds": per}
 
 
+FIRST_TASK_SNIPPET = """
+import json, pathlib, sys, tempfile, time
+t0 = time.perf_counter()
+from drillctl.sweep import load_study, plan_sweep, store
+from drillctl.sweep.stream import _Recorder
+study = load_study(sys.argv[1])
+t1 = time.perf_counter()
+out = pathlib.Path(tempfile.mkdtemp())
+plan = plan_sweep(study, out)
+next(_Recorder(plan, store.Journal(out), False).tasks(False))
+print(json.dumps({"import_s": t1 - t0, "plan_to_first_task_s": time.perf_counter() - t1}))
+"""
+
+
+def first_task(n: int, rounds: int) -> dict:
+    """Seconds from the loaded study to the first point handed to a worker, of an n-point atlas
+    (the median of ``rounds`` processes; importing drillctl apart)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        f = atlas_file(Path(tmp), n)
+        runs = [json.loads(subprocess.run([sys.executable, "-c", FIRST_TASK_SNIPPET, str(f)], check=True,
+                                          capture_output=True, text=True).stdout) for _ in range(rounds)]
+    return {"points": n, "median_s": statistics.median(r["plan_to_first_task_s"] for r in runs),
+            "import_s": statistics.median(r["import_s"] for r in runs)}
+
+
 def _kib(pid: int, key: str) -> int | None:
     try:
         for line in Path(f"/proc/{pid}/status").read_text().splitlines():
@@ -183,6 +208,9 @@ def main() -> None:
     res = {"machine": {"cpu": platform.processor() or platform.machine(), "cpus": os.cpu_count(),
                        "python": platform.python_version()}}
     res["dry_run"] = dry_run(args.dry_run_points, args.rounds)
+    res["first_task"] = first_task(args.dry_run_points, args.rounds)
+    print(f"first point of {args.dry_run_points} handed to a worker {res['first_task']['median_s']:.2f} s after "
+          f"the study is loaded")
     print(f"dry run of {args.dry_run_points} points: {res['dry_run']['median_s']:.2f} s (median of {args.rounds})")
     if args.atlas:
         a = res["atlas"] = atlas_run(args.n, args.jobs, args.atlas_out)
@@ -241,6 +269,10 @@ def readme_block(res: dict) -> str:
         rows.append(f"| the sweep process's memory | RSS at each tenth of the run {tenths} MiB; peak "
                     f"{a['sweep_process_peak_mib']:.0f} MiB at the end (the atlas's tables from the summary) | "
                     "bounded |")
+    if "first_task" in res:
+        ft = res["first_task"]
+        rows.append(f"| the first point of a {ft['points']}-point atlas handed to a worker, from the loaded "
+                    f"study | {ft['median_s']:.2f} s (drillctl's imports {ft['import_s']:.2f} s) | < 1 s |")
     d = res["dry_run"]
     loaded = res.get("dry_run_under_load")
     also = f" ({loaded['median_s']:.1f} s beside the atlas's run, under load)" if loaded else ""

@@ -115,7 +115,7 @@ class _Columns:
     """Values walked together, as a sequence of dicts made when asked for (a sample of 10^5
     points is kept as its columns, not as 10^5 dicts)."""
 
-    def __init__(self, names: list[str], columns: list[list[Any]]):
+    def __init__(self, names: list[str], columns: list):
         self.names, self.columns = names, columns
 
     def __len__(self) -> int:

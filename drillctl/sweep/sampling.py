@@ -23,7 +23,7 @@ from pydantic import Field, model_validator
 
 from ..scenario.yamlfile import IDENTIFIER, StrictModel
 
-__all__ = ["ParameterSpec", "SampleSpec", "MAX_SAMPLES", "unit_sample"]
+__all__ = ["ParameterSpec", "SampleSpec", "SampledColumn", "MAX_SAMPLES", "unit_sample"]
 
 #: the most samples a sweep file may draw (the sweep's own max_points also applies)
 MAX_SAMPLES = 1_000_000
@@ -73,15 +73,31 @@ class ParameterSpec(StrictModel):
 
     def at(self, u: np.ndarray) -> list[Any]:
         """The parameter's values at unit coordinates ``u`` (in [0, 1))."""
-        if self.values is not None:
-            shown = self.labels if self.labels is not None else self.values
-            k = len(shown)
-            return [shown[min(int(x * k), k - 1)] for x in u]
-        if self.scale == "log":
-            raw = self.low * (self.high / self.low) ** u
+        return list(SampledColumn(self, u))
+
+
+class SampledColumn:
+    """One parameter's values at the unit coordinates ``u``, each made when it is asked for: the
+    range is mapped for all of them at once (numpy), the rounding to 12 digits (a string format,
+    the slow part: 10^6 of them take seconds) and the choice are done one value at a time."""
+
+    def __init__(self, param: ParameterSpec, u: np.ndarray):
+        self.param, self.u = param, np.asarray(u, dtype=float)
+        if param.values is not None:
+            self.shown = param.labels if param.labels is not None else param.values
+        elif param.scale == "log":
+            self.raw = param.low * (param.high / param.low) ** self.u
         else:
-            raw = self.low + u * (self.high - self.low)
-        return [float(f"{v:.12g}") for v in raw]
+            self.raw = param.low + self.u * (param.high - param.low)
+
+    def __len__(self) -> int:
+        return self.u.size
+
+    def __getitem__(self, i: int) -> Any:
+        if self.param.values is not None:
+            k = len(self.shown)
+            return self.shown[min(int(self.u[i] * k), k - 1)]
+        return float(f"{self.raw[i]:.12g}")
 
 
 class SampleSpec(StrictModel):
@@ -104,10 +120,10 @@ class SampleSpec(StrictModel):
                              "with grid axes, and sample ranges")
         return self
 
-    def columns(self, seed: int) -> list[list[Any]]:
-        """The sampled values, one list per parameter (n values each)."""
+    def columns(self, seed: int) -> list[SampledColumn]:
+        """The sampled values, one column per parameter (n values each, made when asked for)."""
         u = unit_sample(self.method, len(self.parameters), self.n, seed)
-        return [p.at(u[:, j]) for j, p in enumerate(self.parameters)]
+        return [SampledColumn(p, u[:, j]) for j, p in enumerate(self.parameters)]
 
 
 def unit_sample(method: str, d: int, n: int, seed: int) -> np.ndarray:
