@@ -251,13 +251,14 @@ class Resolution:
         self.resolver, self.controllers = _Resolver(study, study.sweep.set_by()), controllers
 
     def __call__(self, p: Point) -> Point:
-        """``p`` with its scenario and its hash (of the scenario, the controllers and the code),
-        or with the error that makes it invalid."""
+        """``p`` with its scenario and, unless it has one already (a summary-only sweep's key),
+        its hash (of the scenario, the controllers and the code); or with the error that makes
+        it invalid."""
         if p.error:
             return p
         scenario, error = self.resolver.resolve(p.overrides)
-        sha = _sha({"scenario": scenario, "controllers": self.controllers, "code": code_fingerprint()}
-                   ) if scenario else ""
+        sha = p.scenario_sha or (_sha({"scenario": scenario, "controllers": self.controllers,
+                                       "code": code_fingerprint()}) if scenario else "")
         return replace(p, scenario=scenario, scenario_sha=sha, error=error)
 
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import hashlib
 import os
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Iterator
 
@@ -49,9 +49,15 @@ class StreamPlan:
     context: str = ""
 
     def points(self) -> Iterator[Point]:
-        """Every point, made one at a time and not yet resolved (:meth:`resolve`), with its
-        :meth:`key` as its ``scenario_sha``."""
-        return iter_points(self.study, self.controllers, resolve=False, key=self.key)
+        """Every point, made one at a time and not yet resolved (:class:`Resolution` keeps its
+        :meth:`key` as its ``scenario_sha``); SweepError at a point with the values of an earlier one."""
+        seen: set[str] = set()
+        for p in iter_points(self.study, self.controllers, resolve=False, key=self.key):
+            if p.point_id in seen:
+                raise SweepError(f"{self.study.source}: point {p.index} resolves to the same scenario values as "
+                                 f"an earlier one ({p.values})")
+            seen.add(p.point_id)
+            yield p
 
     def key(self, point_id: str) -> str:
         """What the store records a point computed with: the hash of the base scenario, the
@@ -125,12 +131,7 @@ def count_stream(plan: StreamPlan, retry_failed: bool = False) -> StreamCount:
 
     c = StreamCount()
     resolve = Resolution(plan.study, plan.controllers)
-    seen: set[str] = set()
     for p in plan.points():
-        if p.point_id in seen:
-            raise SweepError(f"{plan.study.source}: point {p.index} resolves to the same scenario values as an "
-                             f"earlier one ({p.values})")
-        seen.add(p.point_id)
         c.n_points += 1
         if not p.error and plan.is_done(p, retry_failed):
             c.done += 1
@@ -202,7 +203,7 @@ class _Recorder:
         self.points: dict[str, Point] = {}      # in flight: id -> point
         self.ran: list[str] = []
         self.skipped: list[str] = []
-        self.seen: set[str] = set()
+        self.index_of: dict[str, int] = {}      # every point seen: id -> index
         self.failed = 0
         self.bar = progress_bar(progress, total=plan.n_points, desc=plan.study.name, unit="pt")
 
@@ -218,15 +219,12 @@ class _Recorder:
         """The points to compute, each resolved and validated as a worker is ready for it."""
         resolve = Resolution(self.plan.study, self.plan.controllers)
         for p in self.plan.points():
-            if p.point_id in self.seen:
-                raise SweepError(f"{self.plan.study.source}: point {p.index} resolves to the same scenario "
-                                 f"values as an earlier one ({p.values})")
-            self.seen.add(p.point_id)
+            self.index_of[p.point_id] = p.index
             if self.plan.is_done(p, retry_failed):
                 self.skipped.append(p.point_id)
                 self.bar.update(1)
                 continue
-            p = replace(resolve(p), scenario_sha=p.scenario_sha)
+            p = resolve(p)
             if p.error:
                 self.record(p, _invalid_rows(self.plan, p), "invalid")
             else:
@@ -280,7 +278,8 @@ def run_stream(plan: StreamPlan, *, jobs: int | None = None, engine: str = "loca
             rec.bar.close()
             rec.journal.close()
             try:                                # what is done, also when interrupted
-                files = store.compact(out, plan.index_of(), _lead(plan), plan.n_points, plan.controllers)
+                index_of = rec.index_of if complete else plan.index_of()     # (interrupted: not all seen)
+                files = store.compact(out, index_of, _lead(plan), plan.n_points, plan.controllers)
             except OSError:
                 if complete:
                     raise
