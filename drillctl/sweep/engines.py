@@ -9,6 +9,7 @@ from __future__ import annotations
 import os
 import signal
 import threading
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Callable, Iterable, Iterator
 
@@ -16,8 +17,8 @@ from ..errors import SweepError
 from ..run import interrupts
 from .point import PointRecord, PointTask, compute_point, remove_partial, run_point, write_point
 
-__all__ = ["ENGINES", "check_engine", "OnDone", "DaskEngine", "run_engine", "cpu_count", "start_methods", "PRELOAD",
-           "compute_on_worker"]
+__all__ = ["ENGINES", "check_engine", "sweep_folder", "OnDone", "DaskEngine", "run_engine", "cpu_count",
+           "start_methods", "PRELOAD", "compute_on_worker"]
 
 ENGINES = ("local", "dask")
 OnDone = Callable[[PointTask, "PointRecord | None", "BaseException | None"], None]
@@ -414,3 +415,45 @@ def run_engine(engine: str | DaskEngine, tasks: Iterable[PointTask], out_dir: st
     else:
         _run_processes(tasks, out_dir, jobs, on_done, start_method)
 
+
+def _remove_leftovers(out: Path) -> None:
+    """Temporary files of writers that were killed (we hold the folder's lock: no live writer
+    owns them); every finished file is written by rename, so it is complete or absent."""
+    import shutil
+
+    for tmp in [*out.glob(".*.tmp"), *out.glob("points/*/.*.tmp")]:
+        if tmp.is_dir() and not tmp.is_symlink():       # a point queue an earlier drillctl left
+            shutil.rmtree(tmp, ignore_errors=True)
+        else:
+            tmp.unlink(missing_ok=True)
+
+
+@contextmanager
+def sweep_folder(plan, engine: str, scheduler: str | None, jobs: int, connect: bool = True) -> Iterator[tuple]:
+    """The sweep's output folder, ready to be written, and its engine: (engine or connected
+    :class:`~drillctl.sweep.engines.DaskEngine`, folder). Checked writable and the sweep's own
+    before anything (Dask connected first, when ``connect``: a wrong address leaves no file),
+    created, locked (one sweep writes a folder at a time), rid of killed writers' temporary
+    files, and given its sweep.json; on the way out the Dask connection is closed and the lock
+    released."""
+    from ..errors import SweepError
+    from ..io.folder import FolderLock, check_sweep_folder, check_writable_folder
+    from .layout import write_sweep_json
+
+    out = check_writable_folder(plan.out_dir)
+    check_sweep_folder(out, plan.study.name)
+    runner = DaskEngine(scheduler, jobs) if engine == "dask" and connect else engine
+    lock = FolderLock(out.parent / f".{out.name}.lock", str(out))
+    try:
+        try:
+            out.mkdir(parents=True, exist_ok=True)
+        except OSError as err:
+            raise SweepError(f"cannot create {out}: {err.strerror or err}") from None
+        lock.acquire()
+        _remove_leftovers(out)
+        write_sweep_json(plan)
+        yield runner, out
+    finally:
+        if isinstance(runner, DaskEngine):
+            runner.close()
+        lock.release()

@@ -38,3 +38,4 @@ def write_sweep_json(plan) -> Path:
                              "n_points": plan.n_points, "spec": s.spec.model_dump(mode="json"),
                              "code": code_fingerprint(), "drillctl_version": __version__})
     return path
+

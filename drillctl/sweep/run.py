@@ -15,11 +15,10 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from ..errors import SweepError
-from ..io.folder import FolderLock, check_sweep_folder, check_writable_folder
 from ..io.rows import Rows
 from ..run import interrupts
 from ..run.progress import progress_bar
-from .engines import DaskEngine, check_engine, cpu_count, run_engine
+from .engines import check_engine, cpu_count, run_engine, sweep_folder
 from .layout import write_sweep_json
 from .plan import SweepPlan
 from .point import PointRecord, PointTask
@@ -117,18 +116,6 @@ class _Progress:
         self.bar.update(1)
 
 
-def _remove_leftovers(out: Path) -> None:
-    """Temporary files of writers that were killed (we hold the folder's lock: no live writer
-    owns them); every finished file is written by rename, so it is complete or absent."""
-    import shutil
-
-    for tmp in [*out.glob(".*.tmp"), *out.glob("points/*/.*.tmp")]:
-        if tmp.is_dir() and not tmp.is_symlink():       # a point queue an earlier drillctl left
-            shutil.rmtree(tmp, ignore_errors=True)
-        else:
-            tmp.unlink(missing_ok=True)
-
-
 def _run(plan: SweepPlan, tasks: list[PointTask], todo: list, engine, jobs: int,
          progress: bool, start_method: str | None) -> SweepResult:
     """Run the tasks and write the summary (also when interrupted: of what is done)."""
@@ -195,23 +182,8 @@ def run_sweep(plan: SweepPlan | StreamPlan, *, jobs: int | None = None, engine: 
     jobs = jobs or cpu_count()
     todo = plan.to_run(retry_failed)
     tasks = [PointTask.of(plan, p) for p in todo]
-    out = check_writable_folder(plan.out_dir)
-    check_sweep_folder(out, plan.study.name)
-    runner = DaskEngine(scheduler, jobs) if engine == "dask" and tasks else engine   # connect first
-    lock = FolderLock(out.parent / f".{out.name}.lock", str(out))
-    try:
-        try:
-            out.mkdir(parents=True, exist_ok=True)
-        except OSError as err:
-            raise SweepError(f"cannot create {out}: {err.strerror or err}") from None
-        lock.acquire()                  # one sweep writes a folder at a time
-        _remove_leftovers(out)
-        write_sweep_json(plan)
+    with sweep_folder(plan, engine, scheduler, jobs, connect=bool(tasks)) as (runner, _):
         result = _run(plan, tasks, todo, runner, jobs, progress, start_method)
-    finally:
-        if isinstance(runner, DaskEngine):
-            runner.close()
-        lock.release()
     result.files += write_outputs(plan, result, plots)
     interrupts.finished()
     return result

@@ -17,12 +17,11 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Iterator
 
 from ..errors import POINT_FAILED, SweepError
-from ..io.folder import FolderLock, check_sweep_folder, check_writable_folder
 from ..run import interrupts
 from ..run.progress import progress_bar
 from . import store
-from .engines import DaskEngine, check_engine, cpu_count, run_engine
-from .layout import canonical_json, write_sweep_json
+from .engines import check_engine, cpu_count, run_engine, sweep_folder
+from .layout import canonical_json
 from .plan import Point, Resolution, SweepPlan, iter_points, value_names
 from .plan import plan_sweep as plan_grid
 from .point import PointRecord, PointTask
@@ -252,21 +251,8 @@ def run_stream(plan: StreamPlan, *, jobs: int | None = None, engine: str = "loca
     finds every point the journal recorded."""
     check_engine(engine, scheduler, jobs)
     jobs = jobs or cpu_count()
-    out = check_writable_folder(plan.out_dir)
-    check_sweep_folder(out, plan.study.name)
-    runner = DaskEngine(scheduler, jobs) if engine == "dask" else engine
-    lock = FolderLock(out.parent / f".{out.name}.lock", str(out))
     files: list[Path] = []
-    rec: _Recorder | None = None
-    try:
-        try:
-            out.mkdir(parents=True, exist_ok=True)
-        except OSError as err:
-            raise SweepError(f"cannot create {out}: {err.strerror or err}") from None
-        lock.acquire()
-        for tmp in out.glob(".*.tmp"):          # of writers that were killed (we hold the lock)
-            tmp.unlink(missing_ok=True)
-        write_sweep_json(plan)
+    with sweep_folder(plan, engine, scheduler, jobs) as (runner, out):
         rec = _Recorder(plan, store.Journal(out), progress)
         complete = False
         try:
@@ -283,8 +269,4 @@ def run_stream(plan: StreamPlan, *, jobs: int | None = None, engine: str = "loca
             except OSError:
                 if complete:
                     raise
-    finally:
-        if isinstance(runner, DaskEngine):
-            runner.close()
-        lock.release()
     return StreamResult(plan=plan, summary=store.read_table(out), ran=rec.ran, skipped=rec.skipped, files=files)
