@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import resource
 import signal
 import subprocess
@@ -20,6 +21,8 @@ import psutil
 
 DRILLCTL = Path(sys.executable).with_name("drillctl")
 TIMEOUT = 120.0          # generous: the machine may be busy with other test runs
+IMPORT_TRACE = "import time:"                 # the lines of Python's -X importtime
+ENTRY_IMPORTED = re.compile(rb"\| +drillctl\n")  # ... the one for the package drillctl
 
 
 # ---------------------------------------------------------------- a drillctl subprocess
@@ -56,10 +59,14 @@ class Cli:
     ``preexec_fn``), stdout and stderr collected by threads while it runs. Use as a context
     manager: on exit, whatever is left of its session is killed."""
 
-    def __init__(self, args: list[str], cwd: Path, preexec_fn: Callable[[], None] | None = None):
-        self.args = [str(DRILLCTL), *map(str, args)]
+    def __init__(self, args: list[str], cwd: Path, preexec_fn: Callable[[], None] | None = None,
+                 module: bool = False):
+        self.args = [*((sys.executable, "-m", "drillctl") if module else (str(DRILLCTL),)), *map(str, args)]
         self.t0 = time.monotonic()
-        self.proc = subprocess.Popen(self.args, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+        # Python's own import trace (-X importtime) on stderr tells when the entry point is
+        # reached (:attr:`entered`); :attr:`stderr` leaves its lines out
+        env = {**os.environ, "PYTHONPROFILEIMPORTTIME": "1"}
+        self.proc = subprocess.Popen(self.args, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env,
                                      start_new_session=True, preexec_fn=with_default_signals(preexec_fn))
         self.pid = self.proc.pid
         self._out: list[bytes] = []
@@ -81,7 +88,14 @@ class Cli:
 
     @property
     def stderr(self) -> str:
-        return b"".join(self._err).decode(errors="replace")
+        text = b"".join(self._err).decode(errors="replace")
+        return "".join(line for line in text.splitlines(keepends=True) if not line.startswith(IMPORT_TRACE))
+
+    def entered(self) -> bool:
+        """Whether the interpreter has started, run ``site`` and begun the command's own code:
+        the import-trace line of the package :mod:`drillctl` (written when its light
+        ``__init__`` is done, as the entry point's module :mod:`drillctl.cli` begins)."""
+        return ENTRY_IMPORTED.search(b"".join(self._err)) is not None
 
     def wait_for(self, cond: Callable[[], bool], timeout: float = TIMEOUT) -> bool:
         """Poll ``cond`` (every ms) until it holds (True) or the process has exited (False)."""

@@ -48,6 +48,7 @@ SEED = 20261214
 @dataclass(frozen=True)
 class Moment:
     """Signal ``delay`` seconds after ``anchor`` is reached: ``start`` (the process started),
+    ``entry`` (the interpreter has started and imported drillctl, whose entry point comes next),
     ``staging`` (its staging folder exists), ``staging/<file>`` (that file is complete in the
     staging folder), ``stdout:<text>`` (the output shows that text)."""
 
@@ -64,7 +65,7 @@ _rng = np.random.default_rng(SEED)
 # cost_control.png (~0.35 s) and errors.png (~0.2 s); the swap at ~1.5 s; the summary is
 # printed and the interpreter exits at ~1.7 s.
 RUN_SIGINT = [
-    Moment("startup", "start", float(_rng.uniform(0.02, 0.30))),
+    Moment("startup", "entry", float(_rng.uniform(0.0, 0.30))),
     Moment("numba-cache-load", "staging", float(_rng.uniform(0.0, 0.20)), previous=True),
     Moment("simulation", "staging", float(_rng.uniform(0.20, 0.30))),
     Moment("figure-cost-control", "staging/summary.csv", float(_rng.uniform(0.0, 0.15)), previous=True),
@@ -136,6 +137,8 @@ def _anchor(anchor: str, cli: Cli, out: Path):
     staging = out.parent / f".{out.name}.staging-{cli.pid}"
     if anchor == "start":
         return lambda: True
+    if anchor == "entry":
+        return cli.entered
     if anchor == "staging":
         return staging.exists
     if anchor.startswith("staging/"):
@@ -227,6 +230,26 @@ def test_run_ctrl_c_leaves_the_previous_run_or_none(m: Moment, refs, tmp_path):
         problems.append(f"left behind: {left}")
     assert not problems, "\n".join([f"moment {m}", note, f"{out.name} afterwards: {state}", *problems,
                                     c.describe()])
+
+
+@pytest.mark.parametrize("delay", [0.010, 0.050, 0.100], ids=["10ms", "50ms", "100ms"])
+@pytest.mark.parametrize("module", [False, True], ids=["drillctl", "python-m-drillctl"])
+def test_ctrl_c_while_the_command_loads_is_interrupted_130(module: bool, delay: float, refs, tmp_path):
+    """A Ctrl-C 10, 50 and 100 ms after the entry point is called (the console script and
+    ``python -m drillctl``): the command's modules (typer, numpy, scipy, numba, ...) are still
+    being imported, so before the fix this was a KeyboardInterrupt traceback and death by SIGINT.
+    What runs before the entry point (the interpreter's start-up and ``site``) is out of any
+    program's reach (docs/usage.md): the moment is counted from the entry point."""
+    out = tmp_path / "D"
+    with Cli(["run", refs.scenario, "--out", out, "--no-progress"], tmp_path, module=module) as c:
+        assert c.wait_for(c.entered), c.describe()
+        time.sleep(delay)
+        assert c.send(signal.SIGINT, group=False), c.describe()
+        rc = c.finish()
+    assert rc == 130, c.describe()
+    assert c.stderr.strip() == "interrupted", c.describe()
+    assert c.stdout == "", c.describe()
+    assert not out.exists() and not leftovers(tmp_path, out.name), c.describe()
 
 
 # ---------------------------------------------------------------- drillctl run: SIGKILL

@@ -115,4 +115,5 @@ def test_the_code_fingerprint_covers_the_whole_package():
     from drillctl.io.provenance import package_root, source_files
 
     names = {p.relative_to(package_root()).as_posix() for p in source_files()}
-    assert {"core/simulate.py", "core/sensors.py", "controllers/adaptive.py", "cli/app.py", "io/provenance.py"} <= names
+    assert {"core/simulate.py", "core/sensors.py", "controllers/adaptive.py", "cli/commands.py",
+            "io/provenance.py"} <= names

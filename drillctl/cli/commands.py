@@ -483,28 +483,20 @@ register_controller_commands(app)
 
 
 def main() -> None:
-    """The ``drillctl`` command: Ctrl-C is routed through :mod:`drillctl.run.interrupts` from the
-    start, so that it is never mistaken for a result.
+    """Run one command; the ``drillctl`` executable is :func:`drillctl.cli.main`, which routes
+    Ctrl-C through :mod:`drillctl.run.interrupts` and sets one BLAS thread before it imports this
+    module.
 
     When the command is done, every result file is complete, closed and renamed: the process
     then ignores Ctrl-C, so that a late one cannot turn a finished command into a signal death.
-
-    Every matrix drillctl factors is at most a few dozen rows, where a multi-threaded BLAS only
-    costs (on a busy machine OpenBLAS's thread hand-offs turn an 18×18 expm from ~50 µs into
-    ~8 ms; sweeps parallelise over processes instead): the command, and the sweep workers it
-    starts, use one BLAS thread unless the environment says otherwise. Set here, before numpy
-    is imported, and only for the command's own process: importing drillctl changes nothing.
 
     What the command prints goes through :class:`.output.SafeStream`: the terminal control
     characters of user text are shown escaped (``\\x1b``, ``\\r``), never executed."""
     import os
     import signal
 
-    for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
-        os.environ.setdefault(var, "1")
     # user text (names, descriptions, file names, keys echoed from YAML) is shown, never executed
     sys.stdout, sys.stderr = SafeStream(sys.stdout), SafeStream(sys.stderr)
-    interrupts.install()
     code: int | str | None = 0
     try:
         app()
@@ -531,6 +523,3 @@ def main() -> None:
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
     sys.exit(code or 0)
 
-
-if __name__ == "__main__":  # pragma: no cover
-    main()
