@@ -16,7 +16,6 @@ from drillctl.league.table import (
     LEAGUE_END,
     METRICS,
     SHIPPED,
-    blas_kernels,
     render_league,
     run_league,
 )
@@ -80,22 +79,28 @@ def test_the_marks_are_each_columns_minimum(tmp_path):
         assert star == [int(np.nanargmin(np.where(grp["status"] == "ok", grp["Jx"], np.nan)))]
 
 
+def _rows(text: str) -> list[list[str]]:
+    return [[c.strip() for c in r.strip("|").split("|")] for r in text.splitlines()
+            if r.startswith("| ") and not r.startswith("| scenario |")]
+
+
 def test_readme_league_block_is_what_the_league_writes():
-    """The README's table is generated (make league): rerun the shipped league and compare."""
+    """The README's table is generated (make league): rerun the shipped league and compare what
+    does not depend on the CPU. The lab-chain rows (a smooth, non-chaotic trajectory; independent
+    checks agree to ~1e-6) are compared as printed, to the digit. The field case's stick-slip is
+    chaotic: another CPU's last bits move its digits (adaptive Jx 13 005 against 12 985 on two
+    machines with the same BLAS kernel name, issue #33), so its rows are compared by their
+    controllers, kinds and statuses only, and the block says so."""
     text = (ROOT / "README.md").read_text()
     block = re.search(re.escape(LEAGUE_BEGIN) + r"\n(.*?)" + re.escape(LEAGUE_END), text, re.S)
     assert block, "README.md has no league-table block"
     res = run_league([ROOT / "scenarios" / f"{s}.yaml" for s in SHIPPED],
                      ["examples.pi_antiwindup:PIAntiWindup"])
-    new = render_league(res.table)
-    kernels = re.search(r"BLAS kernels `([^`]*)`", block.group(1))
-    assert kernels, "the league block does not name the BLAS kernels that computed it"
-    if kernels.group(1) == blas_kernels():
-        assert block.group(1) == new
-    else:   # another CPU's kernels: the chaotic field case's rows move; every other row is the same
-        def rows(text: str) -> list[str]:
-            return [r for r in text.splitlines() if r.startswith("|") and not r.startswith("| field_well_b |")]
-        assert rows(block.group(1)) == rows(new)
+    old, new = _rows(block.group(1)), _rows(render_league(res.table))
+    assert [r for r in old if r[0] != "field_well_b"] == [r for r in new if r[0] != "field_well_b"]
+    identity = lambda rows: [(r[0], r[1].removesuffix(" ★"), r[2], r[-1]) for r in rows if r[0] == "field_well_b"]
+    assert identity(old) and identity(old) == identity(new)
+    assert "chaotic" in block.group(1) and re.search(r"BLAS kernels `[^`]+`", block.group(1))
 
 
 def test_league_refuses_an_out_that_is_a_file_or_a_readme_without_the_block_before_any_work(tmp_path):
