@@ -22,7 +22,7 @@ import psutil
 DRILLCTL = Path(sys.executable).with_name("drillctl")
 TIMEOUT = 120.0          # generous: the machine may be busy with other test runs
 IMPORT_TRACE = "import time:"                 # the lines of Python's -X importtime
-ENTRY_IMPORTED = re.compile(rb"\| +drillctl\n")  # ... the one for the package drillctl
+ENTRY_IMPORTED = re.compile(rb"\| +drillctl\.cli\n")  # ... the one for the entry point's package
 
 
 # ---------------------------------------------------------------- a drillctl subprocess
@@ -92,9 +92,9 @@ class Cli:
         return "".join(line for line in text.splitlines(keepends=True) if not line.startswith(IMPORT_TRACE))
 
     def entered(self) -> bool:
-        """Whether the interpreter has started, run ``site`` and begun the command's own code:
-        the import-trace line of the package :mod:`drillctl` (written when its light
-        ``__init__`` is done, as the entry point's module :mod:`drillctl.cli` begins)."""
+        """Whether the interpreter has started, run ``site`` and is about to call the entry point:
+        the import-trace line of :mod:`drillctl.cli` (written when that light package, which
+        holds ``main``, is imported; the console script and ``python -m drillctl`` call it next)."""
         return ENTRY_IMPORTED.search(b"".join(self._err)) is not None
 
     def wait_for(self, cond: Callable[[], bool], timeout: float = TIMEOUT) -> bool:

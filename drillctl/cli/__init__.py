@@ -19,11 +19,13 @@ __all__ = ["app", "main"]
 def main() -> None:
     """The ``drillctl`` command.
 
-    Its first instructions, before any import beyond the standard library's:
+    Its first instructions, before any import beyond the standard library's, all inside one
+    ``try``:
 
     - SIGINT goes through :mod:`drillctl.run.interrupts` (a flag, and KeyboardInterrupt); a
-      Ctrl-C while the command's modules are imported prints "interrupted" and exits 130,
-      with no traceback and nothing written;
+      Ctrl-C while the command's modules are imported — or while that module itself is, under
+      Python's default handler — prints "interrupted" and exits 130, with no traceback and
+      nothing written;
     - one BLAS thread unless the environment says otherwise: every matrix drillctl factors is
       at most a few dozen rows, where a multi-threaded BLAS only costs (on a busy machine
       OpenBLAS's thread hand-offs turn an 18×18 expm from ~50 µs into ~8 ms; sweeps parallelise
@@ -33,26 +35,43 @@ def main() -> None:
     What a Ctrl-C cannot reach is what runs before this function: the interpreter's own
     start-up and its ``site`` import (docs/usage.md, "Ctrl-C"). SIGTERM and SIGHUP keep their
     default action (the process ends; a run's staging folder is never renamed into place)."""
-    import os
+    try:
+        import os
+
+        from ..run import interrupts
+
+        interrupts.install()
+        for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+            os.environ.setdefault(var, "1")
+        from .commands import main as run_command
+    except BaseException as exc:
+        # Python's own KeyboardInterrupt until install() ran (a Ctrl-C while its imports load),
+        # drillctl's after it, or what an import made of it (a RuntimeError from a class body's
+        # __set_name__, seen by the flag): nothing has run, nothing was written
+        if not isinstance(exc, KeyboardInterrupt) and not _interrupt_requested():
+            raise
+        _interrupted()
+    run_command()
+
+
+def _interrupt_requested() -> bool:
     import sys
 
-    from ..run import interrupts
-    from .exits import EXIT_INTERRUPTED
+    interrupts = sys.modules.get("drillctl.run.interrupts")     # absent if its import was cut short
+    return interrupts is not None and interrupts.requested()
 
-    interrupts.install()
-    for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
-        os.environ.setdefault(var, "1")
-    try:
-        from .commands import main as run_command
-    except BaseException:
-        if not interrupts.requested():
-            raise
-        # a KeyboardInterrupt, or what an import made of it (a RuntimeError from a class
-        # body's __set_name__): nothing has run, nothing was written
-        interrupts.finished()
-        print("interrupted", file=sys.stderr)
-        sys.exit(EXIT_INTERRUPTED)
-    run_command()
+
+def _interrupted() -> None:
+    """Exit 130 saying "interrupted" (a second Ctrl-C now changes nothing; :func:`.exits.leave`
+    says why it is not a plain ``sys.exit``)."""
+    import _signal
+    import sys
+
+    _signal.signal(_signal.SIGINT, _signal.SIG_IGN)
+    from .exits import EXIT_INTERRUPTED, leave
+
+    print("interrupted", file=sys.stderr)
+    leave(EXIT_INTERRUPTED)
 
 
 def __getattr__(name: str):

@@ -14,7 +14,7 @@ from ..errors import InputError
 from ..io.atomic import write_text_atomic
 from ..run import interrupts
 from .controllers import register as register_controller_commands
-from .exits import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED
+from .exits import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED, leave
 from .output import SafeStream, print_any_plan, print_result
 from .reproduce import reproduce
 
@@ -521,5 +521,5 @@ def main() -> None:
         sys.stdout.flush()
     except OSError:                     # a closed pipe (`drillctl ... | head`): nothing more to say
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-    sys.exit(code or 0)
+    leave(code or 0)
 
