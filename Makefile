@@ -17,7 +17,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 $(DEV): $(STAMP)
-	@echo "install: the test tools (pytest, hypothesis, xarray, h5netcdf, dask, gymnasium, control, ruff)"
+	@echo "install: the test tools (pytest, pytest-xdist, hypothesis, xarray, h5netcdf, dask, gymnasium, control, ruff)"
 	$(BIN)/pip install -e ".[dev]"
 	@echo "install: done; the drillctl command is $(BIN)/drillctl"
 	touch $(DEV)
@@ -27,12 +27,14 @@ install: $(DEV)  ## create .venv and install drillctl with its test tools (pytes
 run: $(STAMP)  ## install drillctl alone and run the main job on a shipped scenario
 	$(BIN)/drillctl run scenarios/step_friction.yaml --force
 
-test: $(DEV)   ## ruff, then the default test run (pytest -q: a dot per test; make bench does not time it)
-	$(BIN)/ruff check drillctl tests benchmarks scripts examples
-	$(BIN)/python -m pytest -q
+TEST_JOBS ?= 2
 
-test-slow: $(DEV)  ## the long checks marked slow (stability, faults)
-	$(BIN)/python -m pytest -q -m slow
+test: $(DEV)   ## ruff, then the default test run on TEST_JOBS processes (pytest-xdist): a line per test file as it completes
+	$(BIN)/ruff check drillctl tests benchmarks scripts examples
+	$(BIN)/python -m pytest -q -n $(TEST_JOBS)
+
+test-slow: $(DEV)  ## the long checks marked slow: the CI reproduction, the README's commands, fault injection at every moment, Dask, stability
+	$(BIN)/python -m pytest -q -n $(TEST_JOBS) -m slow
 
 paper: $(STAMP)    ## run every Section 4.1-4.4 scenario into results/
 	for f in scenarios/single_friction.yaml scenarios/friction_noise_g1.yaml scenarios/friction_noise_g200.yaml \

@@ -2,6 +2,8 @@
 Problems of its scenarios (SPEC §6), plus a few small numerical helpers."""
 from __future__ import annotations
 
+import time
+
 import numpy as np
 import pytest
 
@@ -92,3 +94,57 @@ def single_friction_traces():
 
     problem = make_problem("single_friction", 8.0)
     return {"adaptive": simulate(problem, AdaptiveLQR("adaptive")), "lqg": simulate(problem, LQG("lqg"))}
+
+
+# ---- progress: a line per test file -------------------------------------------------------------
+# `make test` runs the suite on every CPU (pytest-xdist); a person reads one line per test file as
+# it completes, its counts and the whole run's share done, instead of 900 dots. A failure's letter
+# still shows at once (and its report at the end, as always).
+class _FileProgress:
+    def __init__(self, config: pytest.Config) -> None:
+        self.config, self.left, self.counts, self.done, self.total = config, {}, {}, 0, 0
+        self.start = time.monotonic()
+
+    def expect(self, nodeids) -> None:
+        if self.total:                       # each xdist worker reports the same collection
+            return
+        for nid in nodeids:
+            f = nid.split("::")[0]
+            self.left[f] = self.left.get(f, 0) + 1
+        self.total = len(nodeids)
+
+    def pytest_collection_finish(self, session: pytest.Session) -> None:
+        self.expect([item.nodeid for item in session.items])
+
+    @pytest.hookimpl(optionalhook=True)
+    def pytest_xdist_node_collection_finished(self, node, ids) -> None:
+        self.expect(ids)
+
+    def pytest_report_teststatus(self, report, config):
+        if report.when == "call" and report.passed:
+            return "passed", "", "PASSED"    # no dot: the file's line says it
+
+    def pytest_runtest_logreport(self, report) -> None:
+        f = report.nodeid.split("::")[0]
+        if report.failed:
+            outcome = "failed" if report.when == "call" else "error"
+        else:
+            outcome = "skipped" if report.skipped else "passed" if report.when == "call" else None
+        if outcome:
+            c = self.counts.setdefault(f, {})
+            c[outcome] = c.get(outcome, 0) + 1
+        if report.when != "teardown" or f not in self.left:
+            return
+        self.left[f] -= 1
+        self.done += 1
+        if self.left[f] == 0:
+            said = ", ".join(f"{n} {k}" for k, n in self.counts.get(f, {}).items())
+            tr = self.config.pluginmanager.get_plugin("terminalreporter")
+            if tr is not None:
+                m, sec = divmod(int(time.monotonic() - self.start), 60)
+                tr.write_line(f"[{100 * self.done // max(self.total, 1):3d} %  {m:2d}:{sec:02d}] {f}: {said}")
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    if config.getoption("verbose") <= 0 and not hasattr(config, "workerinput"):
+        config.pluginmanager.register(_FileProgress(config), "drillctl-file-progress")

@@ -23,6 +23,7 @@ def _env() -> dict:
     return {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
 
 
+@pytest.mark.slow
 def test_api_returns_the_numbers_of_the_cli(tmp_path):
     """The same scenario and --set: summary.csv cell by cell (timing aside) and every trace array."""
     cli = subprocess.run([sys.executable, "-m", "drillctl", "run", str(BASE), *sum((["--set", s] for s in SETS), []),

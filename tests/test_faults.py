@@ -254,6 +254,7 @@ def test_ctrl_c_while_the_command_loads_is_interrupted_130(module: bool, delay: 
 
 # ---------------------------------------------------------------- drillctl run: SIGKILL
 
+@pytest.mark.slow
 def test_run_sigkill_during_force_rerun_keeps_the_previous_run_and_next_run_cleans_up(refs, tmp_path):
     out = tmp_path / "D"
     shutil.copytree(refs.old, out)
@@ -441,6 +442,7 @@ def test_sweep_ctrl_c_after_it_finished_exits_0_or_130(refs, tmp_path):
     assert not problems, "\n".join([note, *problems, c.describe()])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("delay", _slow_after_first(SWEEP_SIGKILL), ids=[f"{d:.2f}s" for d in SWEEP_SIGKILL])
 def test_sweep_sigkill_of_the_parent_takes_its_workers_down_and_resumes(delay, refs, tmp_path):
     out = tmp_path / "out"
@@ -465,6 +467,7 @@ def test_sweep_sigkill_of_the_parent_takes_its_workers_down_and_resumes(delay, r
                                     f"{done}/{N_POINTS} points finished", *problems])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("jobs", [1, 2])
 def test_sweep_on_a_full_disk_fails_cleanly_and_a_rerun_succeeds(jobs, refs, tmp_path):
     out = tmp_path / "out"
@@ -528,6 +531,7 @@ class Killer(PIAntiWindup):
 '''
 
 
+@pytest.mark.slow
 def test_sweep_worker_that_dies_is_reported_and_its_point_rerun(tmp_path):
     """Workers that die in a point: the points they took (the first, and the second when the
     other worker took one before the pool stopped it: with the fork server both workers start

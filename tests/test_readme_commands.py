@@ -11,6 +11,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[1]
 
 #: what the output of a README command must contain, by the command's start
@@ -41,6 +43,7 @@ def test_the_readme_shows_commands():
     assert any(c.startswith("drillctl run") for c in cmds) and "make test" in cmds
 
 
+@pytest.mark.slow
 def test_the_readme_commands_work_as_written(tmp_path):
     for name in ("scenarios", "README.md", "Makefile", "pyproject.toml"):
         src = ROOT / name

@@ -120,6 +120,7 @@ def test_the_reference_comparison_names_the_claim_and_the_drift(tmp_path):
 
 
 # ---- the CI run ------------------------------------------------------------------------------
+@pytest.mark.slow
 def test_quick_reproduction_matches_the_expected_values(quick):
     out, proc = quick
     assert proc.returncode == 0, proc.stderr[-3000:]
@@ -134,6 +135,7 @@ def test_quick_reproduction_matches_the_expected_values(quick):
     assert 'src="http' not in page and "src=\"fig" not in page
 
 
+@pytest.mark.slow
 def test_reproduce_prints_a_line_per_study_when_piped(quick):
     """Its stdout a pipe (capture_output): one line per study as it finishes, what was done —
     ran (a sweep: how many points) with the time, reused, refused — and a line before a sweep's
@@ -149,6 +151,7 @@ def test_reproduce_prints_a_line_per_study_when_piped(quick):
         lines.index(next(ln for ln in lines if ln.startswith("study fig06_noise: ran")))
 
 
+@pytest.mark.slow
 def test_a_rerun_changes_no_byte(quick):
     out, proc = quick
     assert proc.returncode == 0
@@ -172,6 +175,7 @@ def _block(text: str, begin: str, end: str) -> list[str]:
     return text.split(begin + "\n", 1)[1].split(end, 1)[0].splitlines()
 
 
+@pytest.mark.slow
 def test_the_readme_tables_are_the_reports_rows_on_other_folders(quick, tmp_path):
     """drillctl report judges the claims of the table as reproduce does, on the folders it is
     given (make paper's and make sweeps' layout; here a copy of the quick reproduction): each
@@ -208,6 +212,7 @@ def test_the_readme_tables_are_the_reports_rows_on_other_folders(quick, tmp_path
 
 
 # ---- a claim broken on purpose, a changed run refused ------------------------------------------
+@pytest.mark.slow
 def test_a_broken_claim_fails_naming_it(tmp_path):
     """The adaptive controller without its AR model (cond_max below 1: every fit lowers the order
     to 0, no forecast): reproduce fails and names the Section 4.1 claims that moved."""
@@ -223,6 +228,7 @@ def test_a_broken_claim_fails_naming_it(tmp_path):
     assert "differences" in (tree / "results/reproduction-quick/REPORT.md").read_text().lower()
 
 
+@pytest.mark.slow
 def test_a_changed_run_in_the_default_folder_is_refused(tmp_path):
     tree = _tree(tmp_path)
     folder = tree / "results/reproduction-quick/single_friction"
@@ -239,6 +245,7 @@ def test_a_changed_run_in_the_default_folder_is_refused(tmp_path):
     assert json.loads((folder / "run.json").read_text())["overrides"] == []
 
 
+@pytest.mark.slow
 def test_a_run_by_other_code_is_run_again_and_a_changed_study_refused(tmp_path):
     tree = _tree(tmp_path)
     out = tree / "results/reproduction-quick"
@@ -257,6 +264,7 @@ def test_a_run_by_other_code_is_run_again_and_a_changed_study_refused(tmp_path):
     assert "fig19b_ar_order: its scenario differs from the shipped file" in proc.stderr
 
 
+@pytest.mark.slow
 def test_ctrl_c_keeps_what_is_finished_and_a_rerun_completes(tmp_path):
     """SIGINT while the Fig 6 sweep runs: exit 130, no report, the finished runs complete, no
     staging folder, lock or temporary file left; the same command then finishes."""

@@ -321,6 +321,7 @@ def test_ctrl_c_while_the_pool_starts_its_workers_is_handled_once_they_have_star
         interrupts._flag.clear()
 
 
+@pytest.mark.slow
 def test_a_local_pool_has_let_go_of_its_queues_when_the_sweep_returns(tmp_path):
     # a pool thread still holding its queues when the process leaves leaves their named
     # semaphores to multiprocessing's resource tracker, which prints "leaked semaphore" warnings
@@ -365,6 +366,7 @@ def test_one_two_workers_and_dask_give_identical_numbers(tmp_path):
     assert not np.array_equal(f[0], f[1])
 
 
+@pytest.mark.slow
 def test_a_dask_worker_that_cannot_import_the_users_controller_names_itself_and_the_fix(tmp_path, monkeypatch):
     """A ``kind: python`` controller importable where the sweep is planned but not on the workers
     (their folder and sys.path lack its package): each point fails naming the worker's address,
@@ -461,6 +463,7 @@ def test_killed_sweep_resumes_without_recomputing(tmp_path):
     assert not list(out.rglob("*.tmp"))                  # no half-written file was left to read
 
 
+@pytest.mark.slow
 def test_ctrl_c_with_two_workers_exits_130_and_resumes(tmp_path):
     # --jobs 2: two workers started by the fork server compute and write points; Ctrl-C (SIGINT to the process group,
     # as a terminal sends it) stops them, keeps what is finished and leaves no half-written file
@@ -616,6 +619,7 @@ def test_ar_prediction_study_from_the_cli(tmp_path):
     assert res.exit_code == 2 and "windows.0.t_end" in res.output
 
 
+@pytest.mark.slow
 def test_a_dask_scheduler_that_accepts_and_never_answers_times_out(monkeypatch):
     """A listener on 127.0.0.1 that accepts the TCP connection and never speaks: connecting
     gives up after DASK_CONNECT_TIMEOUT with a SweepError naming the address, not a hang."""

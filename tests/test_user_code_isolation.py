@@ -187,6 +187,7 @@ def test_ctrl_c_while_a_controller_hangs_stops_the_run_and_its_process(proj):
 
 # ---------------------------------------------------------------- sweep
 
+@pytest.mark.slow
 @pytest.mark.parametrize("jobs", [1, 2])
 def test_a_sweep_point_whose_controller_exits_or_hangs_fails_and_the_sweep_goes_on(proj, ref, jobs):
     hows = ["none", *sorted(EXITS), "flood"]
@@ -239,6 +240,7 @@ def test_check_controller_refuses_a_limit_that_is_not_positive(proj):
 
 # ---------------------------------------------------------------- league
 
+@pytest.mark.slow
 def test_league_user_controllers_that_exit_or_hang_are_their_rows_errors(proj):
     hows = sorted(EXITS)
     args = ["league", str(_scenario(proj, None)), "--out", str(proj / "lg"), "--no-plots", "--step-timeout", "1"]

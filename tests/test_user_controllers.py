@@ -103,6 +103,7 @@ def test_user_controller_info_is_written_to_the_traces(tmp_path):
         assert integral.shape == (101,) and integral[0] == pytest.approx(0.005 * 5.0 * 10.0, rel=1e-12)
 
 
+@pytest.mark.slow
 def test_check_controller_cli_exit_codes():
     ok = _cli("check-controller", EXAMPLE)
     assert ok.returncode == 0 and "ok" in ok.stdout.splitlines()[-1], ok.stdout + ok.stderr

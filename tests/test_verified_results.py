@@ -198,6 +198,7 @@ def test_report_exits_2_naming_damaged_results_and_keeps_their_rows(tmp_path, mo
     assert [r for r in old if "(Fig 18b)" in r] == [r for r in new if "(Fig 18b)" in r] != []
 
 
+@pytest.mark.slow
 def test_reproduce_recomputes_a_damaged_run(tmp_path):
     shutil.copytree(ROOT / "scenarios", tmp_path / "scenarios")
     shutil.copytree(ROOT / "results/reference", tmp_path / "results/reference")
