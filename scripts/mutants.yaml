@@ -194,3 +194,169 @@
   mutant: "if not n <= N_min <= N:"
   tests: [tests/test_scenario.py, tests/test_controllers.py]
   why: "N_min = n accepted (the AR fit needs more than n values)"
+
+# issue #41: the atlas's tables and headline, its statistics and the sample (tests/test_atlas_tables.py)
+- id: atlas-tie-is-a-win
+  file: drillctl/sweep/atlas.py
+  original: 'both["win"] = (both["Jx"] < both["Jx_b"]).astype(float)'
+  mutant: 'both["win"] = (both["Jx"] <= both["Jx_b"]).astype(float)'
+  tests: [tests/test_atlas_tables.py]
+  why: "a tie (Jx_a == Jx_b) counted as a win of the focus
+    (test_atlas_tables::test_a_tie_is_no_win_and_the_margin_is_relative_to_the_rival)"
+
+- id: atlas-margin-over-focus
+  file: drillctl/sweep/atlas.py
+  original: 'both["rel"] = (both["Jx"] - both["Jx_b"]) / both["Jx_b"]'
+  mutant: 'both["rel"] = (both["Jx"] - both["Jx_b"]) / both["Jx"]'
+  tests: [tests/test_atlas_tables.py]
+  why: "the relative margin divided by the focus's Jx, not the rival's: the README's medians change
+    (test_atlas_tables::test_a_tie_is_no_win_and_the_margin_is_relative_to_the_rival)"
+
+- id: atlas-nonfinite-jx-a-case
+  file: drillctl/sweep/atlas.py
+  original: 'ok = summary[(summary["status"] == "ok") & np.isfinite(summary["Jx"].astype(float))]'
+  mutant: 'ok = summary[summary["status"] == "ok"]'
+  tests: [tests/test_atlas_tables.py]
+  why: "a run without a finite Jx paired as a case: a lost comparison, a NaN margin
+    (test_atlas_tables::test_a_run_without_a_finite_Jx_is_no_case)"
+
+- id: atlas-stuck-not-stick-slip
+  file: drillctl/sweep/atlas.py
+  original: 'stuck = int((~(ok["ssi"].astype(float) < STICK_SSI)).sum())'
+  mutant: 'stuck = int((ok["ssi"].astype(float) >= STICK_SSI).sum())'
+  tests: [tests/test_atlas_tables.py]
+  why: "a run ending stuck (SSI NaN) not counted in the stick-slip rate
+    (test_atlas_tables::test_a_stuck_bit_and_one_at_the_threshold_count_as_stick_slip_and_invalid_runs_not_at_all)"
+
+- id: atlas-stick-threshold-exclusive
+  file: drillctl/sweep/atlas.py
+  original: 'stuck = int((~(ok["ssi"].astype(float) < STICK_SSI)).sum())'
+  mutant: 'stuck = int((~(ok["ssi"].astype(float) <= STICK_SSI)).sum())'
+  tests: [tests/test_atlas_tables.py]
+  why: "SSI exactly at the threshold 0.5 not counted as stick-slip"
+
+- id: atlas-invalid-is-a-run
+  file: drillctl/sweep/atlas.py
+  original: 'ran = summary[summary["status"] != "invalid"]'
+  mutant: 'ran = summary'
+  tests: [tests/test_atlas_tables.py]
+  why: "a point the scenario refused (invalid) counted as a run in the failed rate's denominator"
+
+- id: atlas-failed-over-ok-runs
+  file: drillctl/sweep/atlas.py
+  original: 'f, flo, fhi = wilson_interval(failed, len(g))'
+  mutant: 'f, flo, fhi = wilson_interval(failed, len(ok))'
+  tests: [tests/test_atlas_tables.py]
+  why: "the failed share taken of the runs that ended ok"
+
+- id: atlas-stick-slip-over-all-runs
+  file: drillctl/sweep/atlas.py
+  original: 's, slo, shi = wilson_interval(stuck, len(ok))'
+  mutant: 's, slo, shi = wilson_interval(stuck, len(g))'
+  tests: [tests/test_atlas_tables.py]
+  why: "the stick-slip share taken of every run, failed ones included"
+
+- id: atlas-matters-by-point-estimate
+  file: drillctl/sweep/atlas.py
+  original: '(sens["S1_ci_low"] > 0)]'
+  mutant: '(sens["S1"] > 0)]'
+  tests: [tests/test_atlas_tables.py]
+  why: "a parameter said to matter while its interval spans 0
+    (test_atlas_tables::test_a_parameter_matters_only_when_its_win_index_interval_lies_above_0)"
+
+- id: atlas-matters-at-zero
+  file: drillctl/sweep/atlas.py
+  original: '(sens["S1_ci_low"] > 0)]'
+  mutant: '(sens["S1_ci_low"] >= 0)]'
+  tests: [tests/test_atlas_tables.py]
+  why: "an interval starting at 0 taken as lying above it"
+
+- id: atlas-matters-any-outcome
+  file: drillctl/sweep/atlas.py
+  original: '(sens["rival"] == r.rival) & (sens["outcome"] == "win") & '
+  mutant: '(sens["rival"] == r.rival) & '
+  tests: [tests/test_atlas_tables.py]
+  why: "the index of the margin (rel) taken as the index of who wins"
+
+- id: stats-index-without-bias
+  file: drillctl/core/stats.py
+  original: "bias = (B - 1) / (n - 1)"
+  mutant: "bias = 0.0"
+  tests: [tests/test_atlas_tables.py]
+  why: "the first-order index without its small-sample bias term: an irrelevant parameter scores ~0.09 at n = 100
+    (test_atlas_tables::test_the_first_order_index_of_an_unrelated_parameter_is_zero_on_average)"
+
+- id: stats-bootstrap-y-apart
+  file: drillctl/core/stats.py
+  original: "boot[r] = first_order_index(codes[i], y[i])"
+  mutant: "boot[r] = first_order_index(codes, y[i])"
+  tests: [tests/test_atlas_tables.py]
+  why: "the bootstrap resamples y apart from its bins: the interval collapses onto 0
+    (test_atlas_tables::test_the_bootstrap_resamples_x_and_y_together)"
+
+- id: stats-bootstrap-narrow-quantiles
+  file: drillctl/core/stats.py
+  original: "np.nanquantile(boot, [0.5 - level / 2, 0.5 + level / 2])"
+  mutant: "np.nanquantile(boot, [level / 2, 1 - level / 2])"
+  tests: [tests/test_atlas_tables.py]
+  why: "the percentile interval at 47.5 % and 52.5 %, not 2.5 % and 97.5 %: 20 times too narrow"
+
+- id: stats-t-n-dof
+  file: drillctl/core/stats.py
+  original: "t.ppf(0.5 + level / 2, n - 1)"
+  mutant: "t.ppf(0.5 + level / 2, n)"
+  tests: [tests/test_atlas_tables.py]
+  why: "the t interval with n, not n − 1, degrees of freedom
+    (test_atlas_tables::test_the_t_interval_has_n_minus_1_degrees_of_freedom)"
+
+- id: stats-t-population-sd
+  file: drillctl/core/stats.py
+  original: "x.std(ddof=1)"
+  mutant: "x.std()"
+  tests: [tests/test_atlas_tables.py]
+  why: "the t interval from the population standard deviation (ddof 0)"
+
+- id: stats-wilson-centre
+  file: drillctl/core/stats.py
+  original: "centre = (p + z * z / (2 * n)) / (1 + z * z / n)"
+  mutant: "centre = (p + z * z / n) / (1 + z * z / n)"
+  tests: [tests/test_atlas_tables.py]
+  why: "the Wilson interval's centre with z²/n for z²/(2n)"
+
+- id: stats-bins-split-ties
+  file: drillctl/core/stats.py
+  original: "before = np.cumsum(counts) - counts"
+  mutant: "before = np.arange(counts.size) * x.size // counts.size"
+  tests: [tests/test_atlas_tables.py]
+  why: "bins of equal numbers of distinct values, not of samples (a heavy tie unbalances them)"
+
+- id: sampling-choice-by-rounding
+  file: drillctl/sweep/sampling.py
+  original: "return self.shown[min(int(self.u[i] * k), k - 1)]"
+  mutant: "return self.shown[int(round(self.u[i] * (k - 1)))]"
+  tests: [tests/test_atlas_tables.py]
+  why: "u mapped onto k choices by rounding u (k − 1): the end choices drawn half as often
+    (test_atlas_tables::test_a_fine_grid_of_u_picks_each_of_three_choices_a_third_of_the_time)"
+
+- id: sampling-log-as-linear
+  file: drillctl/sweep/sampling.py
+  original: "elif param.scale == \"log\":"
+  mutant: "elif param.scale == \"logarithmic\":"
+  tests: [tests/test_atlas_tables.py]
+  why: "scale: log ignored, the range mapped linearly
+    (test_atlas_tables::test_a_range_maps_u_linearly_or_geometrically_rounded_to_12_digits)"
+
+- id: sampling-lhs-unseeded
+  file: drillctl/sweep/sampling.py
+  original: "return qmc.LatinHypercube(d=d, rng=rng).random(n)"
+  mutant: "return qmc.LatinHypercube(d=d).random(n)"
+  tests: [tests/test_atlas_tables.py]
+  why: "the Latin hypercube ignores the file's seed: other points on every run, a resumed sweep's points differ
+    (test_atlas_tables::test_a_latin_hypercube_and_a_sobol_sample_are_their_seeds)"
+
+- id: sampling-sobol-unseeded
+  file: drillctl/sweep/sampling.py
+  original: "qmc.Sobol(d=d, scramble=True, rng=rng)"
+  mutant: "qmc.Sobol(d=d, scramble=True)"
+  tests: [tests/test_atlas_tables.py]
+  why: "the Sobol' scrambling ignores the file's seed"

@@ -12,8 +12,9 @@ import pandas as pd
 import pytest
 
 from drillctl.core.stats import bin_codes, first_order_index, first_order_interval, t_interval, wilson_interval
-from drillctl.sweep.atlas import binned_wins, outcome_table, paired_outcomes, win_table
+from drillctl.sweep.atlas import binned_wins, headline, outcome_table, paired_outcomes, win_table
 from drillctl.sweep.sampling import ParameterSpec, unit_sample
+from drillctl.sweep.spec import SweepSpec
 
 #: the standard normal's 97.5 % quantile (a table value, not scipy's)
 Z975 = 1.959963984540054
@@ -55,6 +56,14 @@ def test_a_tie_is_no_win_and_the_margin_is_relative_to_the_rival():
     assert d["rel"].tolist() == [-0.5, 0.0, 1.0, -0.75]
 
 
+def test_a_run_without_a_finite_Jx_is_no_case():
+    rows = [("p0", 0.1, "u", "a", "ok", 1.0, 0.1), ("p0", 0.1, "u", "b", "ok", math.nan, 0.1),
+            ("p1", 0.2, "u", "a", "ok", math.inf, 0.1), ("p1", 0.2, "u", "b", "ok", 2.0, 0.1),
+            ("p2", 0.3, "u", "a", "ok", 1.0, 0.1), ("p2", 0.3, "u", "b", "ok", 2.0, 0.1)]
+    d = paired_outcomes(pd.DataFrame(rows, columns=_summary().columns), ["x"], "a", "b")
+    assert d.index.tolist() == ["p2"] and d["rel"].tolist() == [-0.5]
+
+
 def test_the_win_table_counts_cases_wins_quartiles_and_the_wilson_interval():
     w = win_table(_summary(), ["x"], "a", ["b"]).iloc[0]
     assert (w["n"], w["wins"], w["win_rate"]) == (4, 2, 0.5)
@@ -88,6 +97,39 @@ def test_a_stuck_bit_and_one_at_the_threshold_count_as_stick_slip_and_invalid_ru
     # b: p5 invalid is not a run; p4 diverged is 1 failed of 5; of its 4 ok runs only 0.9 is stick-slip
     assert (o.loc["b", "runs"], o.loc["b", "failed"], o.loc["b", "stick_slip"]) == (5, 1, 1)
     assert o.loc["b", "failed_rate"] == 0.2 and o.loc["b", "stick_slip_rate"] == 0.25
+
+
+def _headline(sens_rows: list[tuple[str, str, float, float, float]]) -> str:
+    """The headline of the six-point summary with a hand-made sensitivity table: rows of
+    (outcome, parameter, S1, S1_ci_low, S1_ci_high) against rival b."""
+    spec = SweepSpec.model_validate({"kind": "sweep", "base": "base.yaml", "sample": {"method": "lhs", "n": 6,
+                                     "parameters": [{"name": "x", "low": 0.0, "high": 1.0},
+                                                    {"name": "mode", "values": ["u", "v"]}]}})
+    s, params = _summary(), ["x", "mode"]
+    sens = pd.DataFrame([{"focus": "a", "rival": "b", "outcome": o, "parameter": p, "S1": v, "S1_ci_low": lo,
+                          "S1_ci_high": hi} for o, p, v, lo, hi in sens_rows])
+    return headline(spec, win_table(s, params, "a", ["b"]), binned_wins(s, params, "a", ["b"], bins=2), sens,
+                    outcome_table(s, ["a", "b"]), "a", 6)
+
+
+def test_the_headline_says_the_hand_computed_numbers():
+    text = _headline([("win", "x", 0.2, 0.05, 0.35)])
+    # 2 wins of 4: Wilson centre 1/2, half-width z/(1 + z²/4)·√(1/16 + z²/64) = 0.3499
+    assert "a beats b in 50.0 % of 4 cases (95 % CI 15.0 %–85.0 %; (Jx_a − Jx_b)/Jx_b: median -25.0 %, " \
+           "quartiles -56.2 % and 25.0 %)." in text
+    assert "it wins 100.0 % where x is [0.1, 0.2] and 0.0 % where it is [0.3, 0.4]" in text
+    assert text.endswith(" Runs: a 0.0 % failed, 50.0 % in stick-slip at the end; b 20.0 % failed, 25.0 % in "
+                         "stick-slip at the end.")
+
+
+def test_a_parameter_matters_only_when_its_win_index_interval_lies_above_0():
+    # mode has the larger index but its interval spans 0; its index of the margin (rel) is no index of who wins
+    text = _headline([("win", "x", 0.2, 0.05, 0.35), ("win", "mode", 0.3, -0.02, 0.6), ("rel", "mode", 0.9, 0.5, 1.0)])
+    assert "who wins depends most on x (first-order index 0.20, 95 % CI 0.05–0.35)" in text
+    assert "mode (first-order" not in text and "then on" not in text
+    # an interval that starts at 0 does not lie above it
+    text = _headline([("win", "x", 0.2, 0.0, 0.4), ("win", "mode", 0.3, -0.1, 0.5), ("rel", "x", 0.9, 0.5, 1.0)])
+    assert "Against b, no single parameter explains who wins" in text and "first-order index 0" not in text
 
 
 @pytest.mark.parametrize("k, n", [(1, 3), (2, 4), (8, 10), (5, 37), (36, 37)])
@@ -152,7 +194,15 @@ def test_the_bootstrap_resamples_x_and_y_together():
     y = x + rng.random(2000)
     s, lo, hi = first_order_interval(bin_codes(x, 10), y, np.random.default_rng(1))
     assert 0.44 < s < 0.52 and lo < s < hi
-    assert 0.4 < lo and hi < 0.56 and hi - lo < 0.1
+    assert 0.4 < lo and hi < 0.56
+    # its width is that of S over fresh samples of the same law (0.054; the bootstrap's 0.051)
+    rng = np.random.default_rng(8)
+    fresh = []
+    for _ in range(200):
+        x = rng.random(2000)
+        fresh.append(first_order_index(bin_codes(x, 10), x + rng.random(2000)))
+    width = np.diff(np.quantile(fresh, [0.025, 0.975]))[0]
+    assert 0.7 < (hi - lo) / width < 1.4
 
 
 def test_a_fine_grid_of_u_picks_each_of_three_choices_a_third_of_the_time():
@@ -162,6 +212,13 @@ def test_a_fine_grid_of_u_picks_each_of_three_choices_a_third_of_the_time():
     assert picks[999:1001] == ["a", "b"] and picks[1999:2001] == ["b", "c"]      # floor(u k): 1/3 is "b"
     labelled = ParameterSpec(name="z", values=[[1], [2]], labels=["one", "two"]).at(np.array([0.49, 0.5]))
     assert labelled == ["one", "two"]
+
+
+def test_a_range_maps_u_linearly_or_geometrically_rounded_to_12_digits():
+    u = np.array([0.0, 0.25, 0.5])
+    assert ParameterSpec(name="z", low=2.0, high=10.0).at(u) == [2.0, 4.0, 6.0]
+    assert ParameterSpec(name="z", low=0.01, high=100.0, scale="log").at(u) == [0.01, 0.1, 1.0]   # 0.01·10⁴ᵘ
+    assert ParameterSpec(name="z", low=0.0, high=1.0).at(np.array([1 / 3])) == [0.333333333333]
 
 
 def test_a_latin_hypercube_and_a_sobol_sample_are_their_seeds():
