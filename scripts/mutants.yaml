@@ -360,3 +360,120 @@
   mutant: "qmc.Sobol(d=d, scramble=True)"
   tests: [tests/test_atlas_tables.py]
   why: "the Sobol' scrambling ignores the file's seed"
+
+# issue #41: the summary store and the summary-only sweep (tests/test_store_stream.py)
+- id: store-parquet-wins
+  file: drillctl/sweep/store.py
+  original: 'out[e["point_id"]] = (e["scenario_sha"], any(r.get("status") in POINT_FAILED for r in e["rows"]))'
+  mutant: 'out.setdefault(e["point_id"], (e["scenario_sha"], any(r.get("status") in POINT_FAILED for r in e["rows"])))'
+  tests: [tests/test_store_stream.py]
+  why: "a point both compacted and journalled recorded with its older, compacted key: a stale result kept
+    (test_store_stream::test_the_journal_wins_over_the_parquet_and_a_point_in_both_is_read_once)"
+
+- id: store-failed-by-last-row
+  file: drillctl/sweep/store.py
+  original: 'failed = out.get(pid, ("", False))[1] or status in POINT_FAILED'
+  mutant: 'failed = status in POINT_FAILED'
+  tests: [tests/test_store_stream.py]
+  why: "a compacted point failed only when its last controller's run failed (--retry-failed skips it)"
+
+- id: store-journal-failed-all
+  file: drillctl/sweep/store.py
+  original: 'any(r.get("status") in POINT_FAILED for r in e["rows"])'
+  mutant: 'all(r.get("status") in POINT_FAILED for r in e["rows"])'
+  tests: [tests/test_store_stream.py]
+  why: "a journalled point failed only when every controller's run failed"
+
+- id: store-point-twice
+  file: drillctl/sweep/store.py
+  original: 'parts.append(old[~old["point_id"].isin(journal["point_id"])] if not journal.empty else old)'
+  mutant: 'parts.append(old)'
+  tests: [tests/test_store_stream.py]
+  why: "a point in both summary.parquet and the journal appears twice in the table (old rows and new)"
+
+- id: store-journal-first-entry
+  file: drillctl/sweep/store.py
+  original: 'last = {e["point_id"]: e for e in _journal_entries(out_dir)}'
+  mutant: 'last = {e["point_id"]: e for e in reversed(list(_journal_entries(out_dir)))}'
+  tests: [tests/test_store_stream.py]
+  why: "of a point journalled twice, the first (older) rows are kept"
+
+- id: store-old-points-kept
+  file: drillctl/sweep/store.py
+  original: 'table = table[table["point_id"].isin(index_of.keys())].copy()'
+  mutant: 'table = table.copy()'
+  tests: [tests/test_store_stream.py]
+  why: "rows of a point the file no longer has kept by the compaction"
+
+- id: store-old-controllers-kept
+  file: drillctl/sweep/store.py
+  original: 'table = table[table["controller"].isin(controllers)].reset_index(drop=True)'
+  mutant: 'table = table.reset_index(drop=True)'
+  tests: [tests/test_store_stream.py]
+  why: "rows of a controller the file no longer runs kept by the compaction"
+
+- id: store-csv-threshold
+  file: drillctl/sweep/store.py
+  original: 'if n_points <= CSV_MAX_POINTS:'
+  mutant: 'if n_points < CSV_MAX_POINTS:'
+  tests: [tests/test_store_stream.py]
+  why: "no summary.csv for a sweep of exactly CSV_MAX_POINTS points"
+
+- id: store-journal-not-emptied
+  file: drillctl/sweep/store.py
+  original: '(out_dir / JOURNAL).write_bytes(b"")'
+  mutant: 'pass'
+  tests: [tests/test_store_stream.py]
+  why: "the journal not emptied once its rows are in summary.parquet"
+
+- id: stream-key-without-base
+  file: drillctl/sweep/stream.py
+  original: '{"base": study.base_data, "controllers": controllers,'
+  mutant: '{"controllers": controllers,'
+  tests: [tests/test_store_stream.py]
+  why: "the store's key without the base scenario: a stale result after editing the base (survived all 1257
+    tests; test_store_stream::test_the_store_key_depends_on_the_base_as_set_the_controllers_the_code_and_the_point)"
+
+- id: stream-key-without-controllers
+  file: drillctl/sweep/stream.py
+  original: '{"base": study.base_data, "controllers": controllers,'
+  mutant: '{"base": study.base_data,'
+  tests: [tests/test_store_stream.py]
+  why: "the store's key without the controllers the file runs"
+
+- id: stream-key-without-code
+  file: drillctl/sweep/stream.py
+  original: '"code": code_fingerprint()}'
+  mutant: '"code": ""}'
+  tests: [tests/test_store_stream.py]
+  why: "the store's key without the code: results of older code kept"
+
+- id: stream-key-without-point
+  file: drillctl/sweep/stream.py
+  original: 'hashlib.sha256(f"{self.context}:{point_id}".encode())'
+  mutant: 'hashlib.sha256(f"{self.context}".encode())'
+  tests: [tests/test_store_stream.py]
+  why: "every point of the sweep under one key"
+
+- id: stream-done-ignores-key
+  file: drillctl/sweep/stream.py
+  original: 'return hit is not None and hit[0] == p.scenario_sha and not (retry_failed and hit[1])'
+  mutant: 'return hit is not None and not (retry_failed and hit[1])'
+  tests: [tests/test_store_stream.py]
+  why: "a point recorded under another key skipped as done
+    (test_store_stream::test_a_point_is_computed_again_after_its_base_is_edited_and_not_otherwise)"
+
+- id: stream-retry-failed-ignored
+  file: drillctl/sweep/stream.py
+  original: 'return hit is not None and hit[0] == p.scenario_sha and not (retry_failed and hit[1])'
+  mutant: 'return hit is not None and hit[0] == p.scenario_sha'
+  tests: [tests/test_store_stream.py]
+  why: "--retry-failed does not compute a failed point again"
+
+- id: stream-interrupt-compacts-seen-only
+  file: drillctl/sweep/stream.py
+  original: 'index_of = rec.index_of if complete else plan.index_of()'
+  mutant: 'index_of = rec.index_of'
+  tests: [tests/test_store_stream.py]
+  why: "an interrupted run compacts with the points it saw only: the points an earlier run finished are dropped
+    (test_store_stream::test_an_interrupted_run_keeps_the_points_an_earlier_run_finished)"

@@ -1,0 +1,152 @@
+"""The summary store and the summary-only sweep on hand-made records (issue #41): which record
+of a point wins when it is both in summary.parquet and in the journal (the journal's, newer),
+that such a point is read once, that a point failed when any of its runs failed, what the
+compaction keeps (this sweep's points and controllers, renumbered, in one column order), what
+the store's key depends on (the base scenario as set, the controllers, the code, the point), and
+that an interrupted run keeps the points an earlier run finished. No point is simulated: the
+engine is replaced by one that records each point as a worker error."""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+import yaml
+
+from drillctl.sweep import load_study, store
+from drillctl.sweep import stream as stream_module
+from drillctl.sweep.stream import plan_stream, run_stream
+
+ROOT = Path(__file__).resolve().parents[1]
+LEAD = ["point", "point_id", "controller", "Jx"]
+
+
+def _journal(out: Path, *entries: tuple[str, int, str, list[dict]]) -> None:
+    j = store.Journal(out)
+    for e in entries:
+        j.append(*e)
+    j.close()
+
+
+def _ok(controller: str, jx: float) -> dict:
+    return {"controller": controller, "Jx": jx, "status": "ok"}
+
+
+def _diverged(controller: str) -> dict:
+    return {"controller": controller, "Jx": math.nan, "status": "diverged"}
+
+
+def test_the_journal_wins_over_the_parquet_and_a_point_in_both_is_read_once(tmp_path):
+    _journal(tmp_path, ("p0", 0, "k0", [_ok("a", 1.0), _ok("b", 2.0)]),
+             ("p1", 1, "k1", [_diverged("a"), _ok("b", 3.0)]))           # p1 failed in its first run only
+    store.compact(tmp_path, {"p0": 0, "p1": 1}, LEAD, n_points=2)
+    assert (tmp_path / store.JOURNAL).read_bytes() == b""
+    assert store.recorded(tmp_path) == {"p0": ("k0", False), "p1": ("k1", True)}
+    # p0 computed again twice (its base edited, say): the last entry is its record
+    _journal(tmp_path, ("p0", 0, "k0a", [_ok("a", 4.0), _ok("b", 4.0)]),
+             ("p0", 0, "k0b", [_ok("a", 5.0), _diverged("b")]))
+    assert store.recorded(tmp_path) == {"p0": ("k0b", True), "p1": ("k1", True)}
+    table = store.read_table(tmp_path)
+    assert table["point_id"].tolist() == ["p0", "p0", "p1", "p1"]
+    assert table["scenario_sha"].tolist() == ["k0b", "k0b", "k1", "k1"]
+    assert table["Jx"].tolist()[0] == 5.0 and math.isnan(table["Jx"][1]) and table["Jx"].tolist()[3] == 3.0
+    store.compact(tmp_path, {"p0": 0, "p1": 1}, LEAD, n_points=2)      # the same table, from the parquet alone
+    assert (tmp_path / store.JOURNAL).read_bytes() == b""
+    assert store.read_table(tmp_path)["scenario_sha"].tolist() == ["k0b", "k0b", "k1", "k1"]
+
+
+def test_compaction_keeps_this_sweeps_points_and_controllers_renumbered_in_one_column_order(tmp_path):
+    _journal(tmp_path,
+             ("p0", 0, "k0", [{**_ok("a", 1.0), "ssi": 0.1, "Eu": 7.0}, {**_ok("b", 2.0), "ssi": 0.2, "Eu": 8.0}]),
+             ("p1", 1, "k1", [{"controller": c, "status": "invalid", "message": "no"} for c in "ab"]),
+             ("p2", 2, "k2", [_ok("a", 3.0), _ok("b", 4.0)]))
+    # p2 is no longer a point of the file, the grid put p1 first, and only b still runs
+    files = store.compact(tmp_path, {"p1": 0, "p0": 1}, LEAD, n_points=store.CSV_MAX_POINTS, controllers=["b"])
+    assert files == [tmp_path / store.PARQUET, tmp_path / "summary.csv"]
+    t = store.read_table(tmp_path)
+    assert t.columns.tolist() == LEAD + ["Eu", "ssi", "status", "message", "scenario_sha"]
+    assert t["point_id"].tolist() == ["p1", "p0"] and t["point"].tolist() == [0, 1]
+    assert t["controller"].tolist() == ["b", "b"] and t["status"].tolist() == ["invalid", "ok"]
+    # one point more than summary.csv is written for: the earlier one is removed
+    assert store.compact(tmp_path, {"p1": 0, "p0": 1}, LEAD, n_points=store.CSV_MAX_POINTS + 1) == \
+        [tmp_path / store.PARQUET]
+    assert not (tmp_path / "summary.csv").exists()
+
+
+# -- the summary-only sweep ------------------------------------------------------------------
+
+SWEEP = {"kind": "sweep", "name": "mini", "base": "base.yaml", "seed": 5,
+         "sample": {"method": "sobol", "n": 4, "parameters": [
+             {"name": "T_C", "path": "friction.0.stages.0.T_C", "low": 20.0, "high": 200.0}]}}
+
+
+def _files(tmp_path: Path, base_edit: tuple[str, str] | None = None, **sweep) -> Path:
+    """A sweep of 4 sampled points of the atlas's base (edited: the line ``base_edit[0]`` replaced)."""
+    text = (ROOT / "scenarios" / "atlas_base.yaml").read_text()
+    if base_edit:
+        assert base_edit[0] in text
+        text = text.replace(*base_edit)
+    (tmp_path / "base.yaml").write_text(text)
+    f = tmp_path / "sweep.yaml"
+    f.write_text(yaml.safe_dump({**SWEEP, **sweep}))
+    return f
+
+
+def _keys(f: Path) -> dict[str, str]:
+    """Point id -> the key the store records it with."""
+    return {p.point_id: p.scenario_sha for p in plan_stream(load_study(f), f.parent / "out").points()}
+
+
+def test_the_store_key_depends_on_the_base_as_set_the_controllers_the_code_and_the_point(tmp_path, monkeypatch):
+    same = _keys(_files(tmp_path))
+    assert len(same) == 4 and len(set(same.values())) == 4                 # one key per point
+    assert _keys(_files(tmp_path)) == same                                  # the same files: the same keys
+    # the file's set is in the point's id (its overrides), so in its key
+    assert not set(_keys(_files(tmp_path, set={"duration": 8.0})).values()) & set(same.values())
+    changed = {"base edited": _keys(_files(tmp_path, ("omega_d: 10.0 ", "omega_d: 11.0 "))),
+               "controllers": _keys(_files(tmp_path, controllers=["adaptive", "lqr"]))}
+    import drillctl.io.provenance as provenance
+
+    monkeypatch.setattr(provenance, "code_fingerprint", lambda: "other code")
+    changed["code"] = _keys(_files(tmp_path))
+    for what, keys in changed.items():
+        assert keys.keys() == same.keys(), what                             # the same points (ids) ...
+        assert not set(keys.values()) & set(same.values()), what            # ... none with its old key
+
+
+def _run(f: Path, monkeypatch, label: str, stop_after: int | None = None, retry_failed: bool = False):
+    """run_stream with an engine that records each point as a worker error (its message
+    ``label``) and raises KeyboardInterrupt after ``stop_after`` points."""
+    def run_engine(engine, tasks, out_dir, jobs, on_done, start_method=None):
+        for done, t in enumerate(tasks, 1):
+            on_done(t, None, RuntimeError(label))
+            if done == stop_after:
+                raise KeyboardInterrupt
+
+    monkeypatch.setattr(stream_module, "run_engine", run_engine)
+    return run_stream(plan_stream(load_study(f), f.parent / "out"), jobs=1, progress=False,
+                      retry_failed=retry_failed)
+
+
+def test_a_point_is_computed_again_after_its_base_is_edited_and_not_otherwise(tmp_path, monkeypatch):
+    f = _files(tmp_path)
+    first = _run(f, monkeypatch, "first")
+    assert len(first.ran) == 4 and first.summary["point_id"].nunique() == 4
+    again = _run(f, monkeypatch, "again")
+    assert again.ran == [] and again.skipped == first.ran
+    assert set(again.summary["message"]) == {"RuntimeError: first"}
+    f = _files(tmp_path, ("omega_d: 10.0 ", "omega_d: 11.0 "))
+    edited = _run(f, monkeypatch, "edited")
+    assert edited.ran == first.ran and len(edited.summary) == len(first.summary) == 12     # 4 points × 3 runs
+    assert set(edited.summary["message"]) == {"RuntimeError: edited"}
+
+
+def test_an_interrupted_run_keeps_the_points_an_earlier_run_finished(tmp_path, monkeypatch):
+    f = _files(tmp_path)
+    first = _run(f, monkeypatch, "first")                                   # 4 points, each a worker error
+    with pytest.raises(KeyboardInterrupt):
+        _run(f, monkeypatch, "retried", stop_after=1, retry_failed=True)   # the first is retried, then ^C
+    assert (f.parent / "out" / store.JOURNAL).read_bytes() == b""          # compacted on the way out
+    table = store.read_table(f.parent / "out")
+    assert table["point_id"].tolist() == [pid for pid in first.ran for _ in range(3)]
+    assert table["message"].tolist() == ["RuntimeError: retried"] * 3 + ["RuntimeError: first"] * 9
