@@ -477,3 +477,50 @@
   tests: [tests/test_store_stream.py]
   why: "an interrupted run compacts with the points it saw only: the points an earlier run finished are dropped
     (test_store_stream::test_an_interrupted_run_keeps_the_points_an_earlier_run_finished)"
+
+# issue #41: sensing (tests/test_sensors.py)
+- id: sensors-quantise-before-noise
+  file: drillctl/core/sensors.py
+  original: "if k == 0 or self._no_lag:\n            self._lp = np.array(true, dtype=float)\n        else:                                   # lp + (s − lp) is not s in floating point: not for α = 1\n            self._lp = np.where(self._lag, self._lp + self.alpha * (true - self._lp), true)\n        v = self._lp + self.bias\n        if self._noisy:\n            draws = [rng.uniform(-1.0, 1.0) if uni else rng.standard_normal()\n                     for rng, uni in zip(self._rngs, self._uniform)]\n            v[self._noisy] += self._scale * np.array(draws)\n        q = self.q\n        v = np.where(q > 0, np.round(v / np.where(q > 0, q, 1.0)) * q, v)"
+  mutant: "if k == 0 or self._no_lag:\n            self._lp = np.array(true, dtype=float)\n        else:                                   # lp + (s − lp) is not s in floating point: not for α = 1\n            self._lp = np.where(self._lag, self._lp + self.alpha * (true - self._lp), true)\n        v = self._lp + self.bias\n        q = self.q\n        v = np.where(q > 0, np.round(v / np.where(q > 0, q, 1.0)) * q, v)\n        if self._noisy:\n            draws = [rng.uniform(-1.0, 1.0) if uni else rng.standard_normal()\n                     for rng, uni in zip(self._rngs, self._uniform)]\n            v[self._noisy] += self._scale * np.array(draws)"
+  tests: [tests/test_sensors.py::test_the_noise_comes_after_the_low_pass_and_before_the_quantisation,
+          tests/test_sensors.py::test_the_whole_chain_against_a_loop_of_the_docstring]
+  why: "the noise added after the quantisation, not before (the documented order; caught only end to end before: test_sensors::test_the_noise_comes_after_the_low_pass_and_before_the_quantisation)"
+
+- id: sensors-bias-after-quantise
+  file: drillctl/core/sensors.py
+  original: "v = np.where(q > 0, np.round(v / np.where(q > 0, q, 1.0)) * q, v)"
+  mutant: "v = np.where(q > 0, np.round((v - self.bias) / np.where(q > 0, q, 1.0)) * q + self.bias, v)"
+  tests: [tests/test_sensors.py::test_the_bias_is_added_before_the_quantisation,
+          tests/test_sensors.py::test_the_whole_chain_against_a_loop_of_the_docstring]
+  why: "the bias added after the quantisation: readings off the grid by the bias
+    (test_sensors::test_the_bias_is_added_before_the_quantisation)"
+
+- id: sensors-noise-filtered
+  file: drillctl/core/sensors.py
+  original: "if k == 0 or self._no_lag:\n            self._lp = np.array(true, dtype=float)\n        else:                                   # lp + (s − lp) is not s in floating point: not for α = 1\n            self._lp = np.where(self._lag, self._lp + self.alpha * (true - self._lp), true)\n        v = self._lp + self.bias\n        if self._noisy:\n            draws = [rng.uniform(-1.0, 1.0) if uni else rng.standard_normal()\n                     for rng, uni in zip(self._rngs, self._uniform)]\n            v[self._noisy] += self._scale * np.array(draws)\n        q = self.q\n        v = np.where(q > 0, np.round(v / np.where(q > 0, q, 1.0)) * q, v)"
+  mutant: "if self._noisy:\n            draws = [rng.uniform(-1.0, 1.0) if uni else rng.standard_normal()\n                     for rng, uni in zip(self._rngs, self._uniform)]\n            true = np.array(true, dtype=float)\n            true[self._noisy] += self._scale * np.array(draws)\n        if k == 0 or self._no_lag:\n            self._lp = np.array(true, dtype=float)\n        else:                                   # lp + (s − lp) is not s in floating point: not for α = 1\n            self._lp = np.where(self._lag, self._lp + self.alpha * (true - self._lp), true)\n        v = self._lp + self.bias\n        q = self.q\n        v = np.where(q > 0, np.round(v / np.where(q > 0, q, 1.0)) * q, v)"
+  tests: [tests/test_sensors.py::test_the_noise_comes_after_the_low_pass_and_before_the_quantisation]
+  why: "the noise added before the low-pass, so filtered by it (the documented order: after)"
+
+- id: sensors-full-state-without-current
+  file: drillctl/core/sensors.py
+  original: "return len(set(self.measured)) == 2 * n_bodies + 1"
+  mutant: "return len(set(self.measured)) >= 2 * n_bodies"
+  tests: [tests/test_sensors.py::test_every_angle_and_speed_without_the_current_is_not_the_full_state]
+  why: "every angle and speed but no current counted as the full state: no estimator, every controller fails
+    (8 outputs against 9 states)"
+
+- id: sensors-current-variance-unscaled
+  file: drillctl/core/sensors.py
+  original: 'plant.K_e ** 2 if s == "current" else 1.0'
+  mutant: 'plant.K_e if s == "current" else 1.0'
+  tests: [tests/test_sensors.py::test_the_current_sensors_variance_is_in_state_units]
+  why: "the current's noise variance scaled by K_e, not K_e², into N² m²"
+
+- id: sensors-variance-without-quantisation
+  file: drillctl/core/sensors.py
+  original: "return self.variance + self.resolution ** 2 / 12.0"
+  mutant: "return self.variance"
+  tests: [tests/test_sensors.py::test_the_current_sensors_variance_is_in_state_units]
+  why: "the estimator not told of the quantisation's q²/12"

@@ -16,7 +16,8 @@ from typer.testing import CliRunner
 from drillctl.cli import app
 from drillctl.controllers import LQG, OpenLoop
 from drillctl.core.estimator import StateEstimator, kalman_gain
-from drillctl.core.sensors import SensorBank, SensorModel
+from drillctl.core.plant import Plant
+from drillctl.core.sensors import SensorBank, SensorModel, Sensors
 from drillctl.core.simulate import ClosedLoop, NoiseSpec, design_for, simulate
 from drillctl.scenario import load_scenario
 
@@ -178,6 +179,46 @@ def test_the_whole_chain_against_a_loop_of_the_docstring():
     s = [2.0 * math.sin(0.07 * k) + 0.01 * k for k in range(60)]
     got = read_all([m], s)[:, 0]
     np.testing.assert_allclose(got, reference_chain(m, s), rtol=0, atol=1e-12)
+
+
+def test_the_bias_is_added_before_the_quantisation():
+    # bias first: round((s + 0.1)/0.25)·0.25 (0.2 -> 0.25, 0.4 -> 0.5, -0.1 -> 0); after: 0.1, 0.6, -0.15
+    got = read_all([SensorModel(bias=0.1, resolution=0.25)], [0.1, 0.3, -0.2])[:, 0]
+    assert got.tolist() == [0.25, 0.5, 0.0]
+
+
+def test_the_noise_comes_after_the_low_pass_and_before_the_quantisation():
+    """A constant 0.1 with gaussian noise of sd 0.2, a 2 Hz low-pass and a resolution of 0.5:
+    every reading is on the grid, and it is 0.5 when 0.1 + n > 0.25, with probability
+    1 − Φ(0.75) = 0.2266, and −0.5 when n < −0.35, Φ(−1.75) = 0.0401 (the noise unfiltered;
+    through the low-pass its sd would be 0.2 √(α/(2 − α)) = 0.035 and every reading 0)."""
+    n, q, sd = 4000, 0.5, 0.2
+    got = read_all([SensorModel(variance=sd * sd, resolution=q, cutoff=2.0)], [0.1] * n, seed=5)[:, 0]
+    assert np.array_equal(got, np.round(got / q) * q)
+    def phi(z: float) -> float:                                          # the standard normal's cdf
+        return 0.5 * math.erfc(-z / math.sqrt(2.0))
+
+    for value, p in ((0.5, 1 - phi(0.15 / sd)), (-0.5, phi(-0.35 / sd))):
+        assert abs(np.mean(got == value) - p) < 5 * math.sqrt(p * (1 - p) / n), value
+
+
+def test_every_angle_and_speed_without_the_current_is_not_the_full_state():
+    eight = Sensors(measured=tuple(SIGNALS[:-1]))
+    assert not eight.full_state(4) and eight.output_feedback(4)             # 8 outputs, 9 states: estimated
+    assert eight.output_matrix(4).shape == (8, 9)
+    every = Sensors(measured=tuple(SIGNALS))
+    assert every.full_state(4) and not every.output_feedback(4)
+    assert every.measured_index(4).tolist() == list(range(9))
+    assert Sensors(measured=tuple(SIGNALS), filter="kalman").output_feedback(4)
+
+
+def test_the_current_sensors_variance_is_in_state_units():
+    """The current's noise [A²] on T_D = K_e i is K_e² times it [N² m²]; a perfect sensor gets
+    the floor, and quantisation adds q²/12."""
+    sensors = Sensors(measured=("phi0", "dphi0", "current"),
+                      models={"current": SensorModel(variance=0.01), "dphi0": SensorModel(resolution=0.3)})
+    np.testing.assert_allclose(np.diag(sensors.noise_cov(Plant())), [1e-12, 0.09 / 12, 0.01 * K_E ** 2],
+                               rtol=1e-12, atol=0)
 
 
 N_DRAWS = 20000
