@@ -524,3 +524,47 @@
   mutant: "return self.variance"
   tests: [tests/test_sensors.py::test_the_current_sensors_variance_is_in_state_units]
   why: "the estimator not told of the quantisation's q²/12"
+
+# issue #41: the distributed string (tests/test_distributed.py)
+- id: distributed-step-at-the-bound
+  file: drillctl/core/distributed.py
+  original: "if not 0 < dt < limit:"
+  mutant: "if not 0 < dt <= limit:"
+  tests: [tests/test_distributed.py::test_the_step_at_either_stability_bound_itself_is_refused]
+  why: "dt = 2 / omega_max accepted: symplectic Euler is marginal there (a mode grows linearly)"
+
+- id: distributed-motor-step-at-the-bound
+  file: drillctl/core/distributed.py
+  original: "if not dt < motor:"
+  mutant: "if not dt <= motor:"
+  tests: [tests/test_distributed.py::test_the_step_at_either_stability_bound_itself_is_refused]
+  why: "dt = 2 I_top R / K_e² accepted for a DC motor's explicit back-emf"
+
+- id: distributed-motor-bound-without-the-cell
+  file: drillctl/core/distributed.py
+  original: 'motor = drive.stable_step(string.chain()["inertia"][0])'
+  mutant: 'motor = drive.stable_step(string.top_inertia)'
+  tests: [tests/test_distributed.py::test_the_step_at_either_stability_bound_itself_is_refused]
+  why: "the motor's bound from the top drive's inertia alone, not its node's (with half the first cell):
+    steps the scheme takes stably refused"
+
+- id: distributed-vertical-beyond-the-survey
+  file: drillctl/core/distributed.py
+  original: "np.deg2rad(np.interp(x, self.md, self.degrees))"
+  mutant: "np.deg2rad(np.interp(x, self.md, self.degrees, right=0.0))"
+  tests: [tests/test_distributed.py::test_the_side_friction_is_taken_at_each_cells_middle_and_held_beyond_the_last_station]
+  why: "the inclination not held beyond the last survey station (vertical there: no side friction)"
+
+- id: distributed-side-friction-at-the-node
+  file: drillctl/core/distributed.py
+  original: "theta = self.side.inclination.at(mid)"
+  mutant: "theta = self.side.inclination.at(depth[:-1])"
+  tests: [tests/test_distributed.py::test_the_side_friction_is_taken_at_each_cells_middle_and_held_beyond_the_last_station]
+  why: "a cell's inclination taken at its top node, not its middle"
+
+- id: distributed-side-friction-diameter
+  file: drillctl/core/distributed.py
+  original: "s.rho * s.area * s.od / 2.0"
+  mutant: "s.rho * s.area * s.od"
+  tests: [tests/test_distributed.py::test_the_side_friction_is_taken_at_each_cells_middle_and_held_beyond_the_last_station]
+  why: "the side friction's lever the outer diameter, not the radius r_o"

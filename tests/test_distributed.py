@@ -186,6 +186,49 @@ def test_bad_input_is_refused_saying_why():
         w.operating_point(1.0, 0.0)
 
 
+
+def test_the_step_at_either_stability_bound_itself_is_refused():
+    """Symplectic Euler is stable for dt ω_max < 2 only (at equality a mode grows linearly), and
+    a DC motor's back-emf for dt < 2 I_top R / K_e²; the bounds themselves are refused."""
+    s = well_b(40)
+    limit = s.stable_step()
+    # ω_max from the generalised eigenproblem K v = ω² M v of the chain, dense
+    ch = s.chain()
+    n, k = s.n_nodes, ch["stiffness"]
+    K = np.zeros((n, n))
+    for e in range(n - 1):
+        K[e:e + 2, e:e + 2] += k[e] * np.array([[1.0, -1.0], [-1.0, 1.0]])
+    w2 = np.linalg.eigvalsh(K / np.sqrt(np.outer(ch["inertia"], ch["inertia"])))
+    assert limit == pytest.approx(2.0 / math.sqrt(w2.max()), rel=1e-10)
+    torque = Drive.torque(0.005, 1.0)
+    with pytest.raises(ValueError, match="stability condition dt < 2 / omega_max"):
+        WaveIntegrator(s, torque, dt=limit)
+    WaveIntegrator(s, torque, dt=limit * (1 - 1e-9))
+    # the top node carries the top drive and half the first cell: 2900 + ρ J Δx / 2
+    pipe, dx = s.sections[0], s.elements()[0][0]
+    I_top = 2900.0 + pipe.rho * pipe.J * dx / 2.0
+    motor = Drive.dc_motor(R=0.01, L=1e-3, K_e=1000.0, u_max=1e3)            # 2 I_top R / K_e² ≈ 6e-5 s
+    bound = motor.stable_step(ch["inertia"][0])
+    assert bound == pytest.approx(2.0 * I_top * 0.01 / 1000.0 ** 2, rel=1e-12) and bound < limit
+    with pytest.raises(ValueError, match="the DC motor's stability condition"):
+        WaveIntegrator(s, motor, dt=bound)
+    WaveIntegrator(s, motor, dt=bound * (1 - 1e-9))
+
+
+def test_the_side_friction_is_taken_at_each_cells_middle_and_held_beyond_the_last_station():
+    """1000 m of pipe in 4 cells, surveyed 0° at 0 m and 60° at 500 m: the cells' middles at
+    125, 375, 625 and 875 m lie at 15°, 45°, 60° and 60° (held), each cell's threshold
+    μ g sin θ ρ A r_o Δx shared half and half by its nodes."""
+    pipe = Section(1000.0, 0.1397, 0.1186, 77e9, 7850.0)
+    inc = Inclination((0.0, 500.0), (0.0, 60.0))
+    np.testing.assert_allclose(inc.at(np.array([250.0, 500.0, 600.0, 5000.0])), np.deg2rad([30, 60, 60, 60]),
+                               rtol=1e-15)
+    s = DistributedString((pipe,), top_inertia=500.0, cells=4, side=SideFriction(mu=0.3, inclination=inc))
+    per_m = 0.3 * 9.81 * pipe.rho * (math.pi * (0.1397 ** 2 - 0.1186 ** 2) / 4) * 0.1397 / 2
+    cell = [per_m * math.sin(math.radians(d)) * 250.0 for d in (15.0, 45.0, 60.0, 60.0)]
+    want = [cell[0] / 2, (cell[0] + cell[1]) / 2, (cell[1] + cell[2]) / 2, (cell[2] + cell[3]) / 2, cell[3] / 2]
+    np.testing.assert_allclose(s.chain()["threshold"], want, rtol=1e-12)
+
 # ---- the field scenario in the closed loop ---------------------------------------------------------
 
 from pathlib import Path  # noqa: E402
