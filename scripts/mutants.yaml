@@ -568,3 +568,47 @@
   mutant: "s.rho * s.area * s.od"
   tests: [tests/test_distributed.py::test_the_side_friction_is_taken_at_each_cells_middle_and_held_beyond_the_last_station]
   why: "the side friction's lever the outer diameter, not the radius r_o"
+
+# issue #41: base: inheritance (tests/test_scenario_base.py)
+- id: inherit-by-position
+  file: drillctl/scenario/inherit.py
+  original: "i = index.get(name) if name is not None else None"
+  mutant: "i = child.index(item) if child.index(item) < len(base) else None"
+  tests: [tests/test_scenario_base.py::test_controllers_are_merged_by_name_whatever_their_order]
+  why: "controllers merged by position, not by name: a child listing them in another order updates the wrong ones
+    (test_scenario_base::test_controllers_are_merged_by_name_whatever_their_order)"
+
+- id: inherit-no-kind-fallback
+  file: drillctl/scenario/inherit.py
+  original: '_NAMED_LISTS = {"controllers": "kind"}'
+  mutant: '_NAMED_LISTS = {"controllers": None}'
+  tests: [tests/test_scenario_base.py::test_controllers_are_merged_by_name_whatever_their_order]
+  why: "a controller without a name not named by its kind: the whole list replaced"
+
+- id: inherit-other-kind-merged
+  file: drillctl/scenario/inherit.py
+  original: 'elif isinstance(item, dict) and "kind" in item and item["kind"] != out[i].get("kind"):'
+  mutant: 'elif False:'
+  tests: [tests/test_scenario_base.py::test_controllers_are_merged_by_name_whatever_their_order]
+  why: "an entry of another kind merged into the base's, keeping keys of the old kind"
+
+- id: inherit-mapping-replaced
+  file: drillctl/scenario/inherit.py
+  original: "out[k] = _merge(base[k], v, k) if k in base else copy.deepcopy(v)"
+  mutant: "out[k] = copy.deepcopy(v)"
+  tests: [tests/test_scenario_base.py::test_controllers_are_merged_by_name_whatever_their_order]
+  why: "a mapping replaced, not merged key by key"
+
+- id: inherit-paper-inherited
+  file: drillctl/scenario/inherit.py
+  original: "kept = {k: v for k, v in base.items() if k not in NOT_INHERITED}"
+  mutant: "kept = dict(base)"
+  tests: [tests/test_scenario_base.py::test_controllers_are_merged_by_name_whatever_their_order]
+  why: "paper: inherited by a variation"
+
+- id: inherit-base-changed
+  file: drillctl/scenario/inherit.py
+  original: "out = copy.deepcopy(base)\n        for k, v in child.items():"
+  mutant: "out = base\n        for k, v in child.items():"
+  tests: [tests/test_scenario_base.py::test_controllers_are_merged_by_name_whatever_their_order]
+  why: "the merge writes into the base's mapping (a base read once and shared is changed)"

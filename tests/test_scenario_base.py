@@ -2,6 +2,7 @@
 did-you-mean on an unknown key, a scenario given to ``drillctl sweep``, the N_min check with N."""
 from __future__ import annotations
 
+import copy
 from pathlib import Path
 
 import pytest
@@ -10,6 +11,7 @@ from typer.testing import CliRunner
 
 from drillctl.cli import app
 from drillctl.scenario import ScenarioError, load_scenario, parse_scenario
+from drillctl.scenario.inherit import merge_scenario
 from drillctl.sweep import load_study
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -44,6 +46,36 @@ def test_a_variation_is_its_base_with_its_keys_merged_over_it(tmp_path):
     assert scn.to_yaml() == parse_scenario(want).to_yaml()
     assert "base" not in yaml.safe_load(scn.to_yaml())
 
+
+
+BASE = {"name": "b", "duration": 9.0, "paper": {"adaptive": {"Jx": 1.0}},
+        "noise": {"variance": 0.0, "law": {"kind": "uniform", "seed": 4}},
+        "friction": [{"body": 3}, {"body": 2}],
+        "controllers": [{"name": "first", "kind": "lqr", "horizon": 1.0, "cond_max": 2.0},
+                        {"name": "second", "kind": "lqg", "V": 1.0},
+                        {"kind": "adaptive", "n": 3}]}
+
+
+def test_controllers_are_merged_by_name_whatever_their_order():
+    """The child lists its controllers in another order than the base: each entry updates the
+    base's entry of its name (``kind`` when it has none), a new name is appended, the base's
+    order is kept; mappings merge key by key, other lists are replaced, paper is not inherited."""
+    base = copy.deepcopy(BASE)
+    child = {"base": "b.yaml", "name": "c", "noise": {"law": {"seed": 5}}, "friction": [{"body": 1}],
+             "controllers": [{"kind": "adaptive", "N": 100}, {"name": "second", "V": 2.0},
+                             {"name": "new", "kind": "pi"}, {"name": "first", "horizon": 3.0}]}
+    assert merge_scenario(base, child) == {
+        "name": "c", "duration": 9.0, "noise": {"variance": 0.0, "law": {"kind": "uniform", "seed": 5}},
+        "friction": [{"body": 1}],
+        "controllers": [{"name": "first", "kind": "lqr", "horizon": 3.0, "cond_max": 2.0},
+                        {"name": "second", "kind": "lqg", "V": 2.0},
+                        {"kind": "adaptive", "n": 3, "N": 100},
+                        {"name": "new", "kind": "pi"}]}
+    assert base == BASE                                                 # the base is not changed
+    # an entry of another kind replaces the base's entry of its name: lqr's keys would not fit an lqg
+    out = merge_scenario(base, {"name": "c", "controllers": [{"name": "first", "kind": "lqg", "V": 1.5}]})
+    assert out["controllers"][0] == {"name": "first", "kind": "lqg", "V": 1.5} and out["controllers"][1:] == \
+        BASE["controllers"][1:]
 
 def test_the_shipped_variations_resolve_to_the_scenarios_they_were_written_out_as():
     """friction_noise_g1/g200 and guard_cond/guard_rho are written with base:; their resolved YAML
