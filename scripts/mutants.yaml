@@ -612,3 +612,42 @@
   mutant: "out = base\n        for k, v in child.items():"
   tests: [tests/test_scenario_base.py::test_controllers_are_merged_by_name_whatever_their_order]
   why: "the merge writes into the base's mapping (a base read once and shared is changed)"
+
+# issue #41: digests (tests/test_digest.py)
+- id: digest-first-chunk-only
+  file: drillctl/io/digest.py
+  original: "while chunk := fh.read(_CHUNK):"
+  mutant: "if chunk := fh.read(_CHUNK):"
+  tests: [tests/test_digest.py]
+  why: "only the first MiB of a file hashed: damage past it unseen
+    (test_digest::test_a_flipped_byte_past_the_first_mib_changes_the_digest)"
+
+- id: digest-cache-ignores-mtime
+  file: drillctl/io/digest.py
+  original: "return _sha256_of(os.path.abspath(path), st.st_size, st.st_mtime_ns, st.st_ino)"
+  mutant: "return _sha256_of(os.path.abspath(path), st.st_size, 0, st.st_ino)"
+  tests: [tests/test_digest.py]
+  why: "the remembered digest keyed without the mtime: a same-size edit in place served the stale digest
+    (test_digest::test_a_same_size_edit_is_not_served_the_remembered_digest)"
+
+- id: digest-cache-ignores-inode
+  file: drillctl/io/digest.py
+  original: "return _sha256_of(os.path.abspath(path), st.st_size, st.st_mtime_ns, st.st_ino)"
+  mutant: "return _sha256_of(os.path.abspath(path), st.st_size, st.st_mtime_ns, 0)"
+  tests: [tests/test_digest.py]
+  why: "the remembered digest keyed without the inode: a file renamed over it with the same size and mtime
+    served the stale digest"
+
+- id: digest-seal-includes-run-json
+  file: drillctl/io/digest.py
+  original: 'names = [p.name for p in folder.iterdir() if p.is_file() and p.name != "run.json"]'
+  mutant: 'names = [p.name for p in folder.iterdir() if p.is_file()]'
+  tests: [tests/test_digest.py]
+  why: "run.json's own digest sealed into it: a run is damaged the moment it is sealed"
+
+- id: digest-mismatch-first-file-only
+  file: drillctl/io/digest.py
+  original: "for name, sha in sorted(recorded.items()):"
+  mutant: "for name, sha in sorted(recorded.items())[:1]:"
+  tests: [tests/test_digest.py]
+  why: "only the first recorded file checked: damage to another unseen"
