@@ -651,3 +651,27 @@
   mutant: "for name, sha in sorted(recorded.items())[:1]:"
   tests: [tests/test_digest.py]
   why: "only the first recorded file checked: damage to another unseen"
+
+# issue #41: isolation's time limits (tests/test_isolated_limits.py)
+- id: isolated-constructor-unlimited
+  file: drillctl/controllers/isolated.py
+  original: "limit = min(self.step_timeout, self.run_timeout - self.used)"
+  mutant: 'limit = min(self.step_timeout, self.run_timeout - self.used) if msg[0] != "construct" else START_TIMEOUT'
+  tests: [tests/test_isolated_limits.py]
+  why: "the step limit not applied to the constructor: a class that hangs while it is built holds the run
+    (test_isolated_limits::test_the_step_limit_applies_to_the_constructor)"
+
+- id: isolated-run-limit-per-call
+  file: drillctl/controllers/isolated.py
+  original: "self.used += time.monotonic() - t0"
+  mutant: "self.used = time.monotonic() - t0"
+  tests: [tests/test_isolated_limits.py]
+  why: "the run limit applied to each call, not to all calls of the run together
+    (test_isolated_limits::test_the_run_limit_counts_every_call_of_a_run_and_starts_again_at_reset)"
+
+- id: isolated-run-limit-not-reset
+  file: drillctl/controllers/isolated.py
+  original: "self._child.used, self._k = 0.0, 0"
+  mutant: "self._k = 0"
+  tests: [tests/test_isolated_limits.py]
+  why: "the run limit counted over every run of the process, not from each reset"
