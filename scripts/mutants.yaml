@@ -675,3 +675,32 @@
   mutant: "self._k = 0"
   tests: [tests/test_isolated_limits.py]
   why: "the run limit counted over every run of the process, not from each reset"
+
+# issue #41: a sweep's replicate and paired statistics (tests/test_sweep_stats.py)
+- id: paired-tie-is-a-win
+  file: drillctl/sweep/stats.py
+  original: "rate, rlo, rhi = wilson_interval(int((d < 0).sum()), d.size)"
+  mutant: "rate, rlo, rhi = wilson_interval(int((d <= 0).sum()), d.size)"
+  tests: [tests/test_sweep_stats.py::test_paired_differences_and_win_rates_by_hand]
+  why: "a replicate where a and b tie counted as a win of a (identical controllers would win every time)"
+
+- id: paired-difference-reversed
+  file: drillctl/sweep/stats.py
+  original: "d = (wide[a] - wide[b]).dropna().to_numpy(dtype=float)"
+  mutant: "d = (wide[b] - wide[a]).dropna().to_numpy(dtype=float)"
+  tests: [tests/test_sweep_stats.py::test_paired_differences_and_win_rates_by_hand]
+  why: "the paired difference Jx_b − Jx_a: its mean's sign and a's win rate flipped"
+
+- id: stats-nonfinite-jx-kept
+  file: drillctl/sweep/stats.py
+  original: 'return summary[(summary["status"] == "ok") & np.isfinite(summary["Jx"].astype(float))]'
+  mutant: 'return summary[summary["status"] == "ok"]'
+  tests: [tests/test_sweep_stats.py::test_replicate_statistics_by_hand]
+  why: "a run ok without a finite Jx counted as a replicate (a NaN mean)"
+
+- id: replicate-population-sd
+  file: drillctl/sweep/stats.py
+  original: "float(x.std(ddof=1)) if x.size > 1 else math.nan"
+  mutant: "float(x.std()) if x.size > 1 else math.nan"
+  tests: [tests/test_sweep_stats.py::test_replicate_statistics_by_hand]
+  why: "the replicates' sd with ddof 0"

@@ -3,6 +3,7 @@ intervals against their nominal coverage on synthetic data, replicates that repr
 byte, paired differences on the same noise (zero for two identical controllers)."""
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
@@ -45,6 +46,65 @@ def test_intervals_of_too_little_data_are_nan_and_of_constant_data_zero_width():
     assert np.isnan(t_interval(np.array([1.0]))[1]) and np.isnan(wilson_interval(0, 0)[0])
     assert t_interval(np.array([2.0, 2.0, 2.0])) == (2.0, 2.0, 2.0)
 
+
+
+#: Student's t quantiles at 97.5 % in closed form: 1 degree of freedom tan(π (p − 1/2)), 2 (2p − 1)/√(2p(1 − p))
+T1 = math.tan(math.pi * 0.475)                                          # 12.706
+T2 = 0.95 / math.sqrt(2 * 0.975 * 0.025)                                # 4.303
+#: the standard normal's 97.5 % quantile (a table value)
+Z = 1.959963984540054
+
+
+def _wilson(k: int, n: int) -> tuple[float, float]:
+    p, z2 = k / n, Z * Z
+    centre, half = (p + z2 / (2 * n)) / (1 + z2 / n), Z / (1 + z2 / n) * math.sqrt(p * (1 - p) / n + z2 / (4 * n * n))
+    return (0.0 if k == 0 else centre - half), (1.0 if k == n else centre + half)
+
+
+def _replicates() -> pd.DataFrame:
+    """Point g = 1 over 3 replicates: a 1, 2, 6; b 2, 2, 3 (a tie at replicate 1); c 5, diverged,
+    1; and a run ok without a finite Jx. Point g = 2: one replicate, a 1 and b 2."""
+    rows = [(1, 0, "a", "ok", 1.0), (1, 1, "a", "ok", 2.0), (1, 2, "a", "ok", 6.0),
+            (1, 0, "b", "ok", 2.0), (1, 1, "b", "ok", 2.0), (1, 2, "b", "ok", 3.0),
+            (1, 0, "c", "ok", 5.0), (1, 1, "c", "diverged", math.nan), (1, 2, "c", "ok", 1.0),
+            (2, 0, "a", "ok", 1.0), (2, 0, "b", "ok", 2.0), (2, 0, "c", "ok", math.nan)]
+    return pd.DataFrame(rows, columns=["g", "replicate", "controller", "status", "Jx"])
+
+
+def test_replicate_statistics_by_hand():
+    from drillctl.sweep.stats import replicate_stats
+
+    t = replicate_stats(_replicates(), ["g"]).set_index(["g", "controller"])
+    assert t["n"].tolist() == [3, 3, 2, 1, 1]                          # c: its failed run and NaN Jx left out
+    a = t.loc[(1, "a")]                                                 # mean 3, sd √7
+    assert (a["Jx_mean"], a["Jx_sd"]) == (3.0, pytest.approx(math.sqrt(7.0), rel=1e-12))
+    half = T2 * math.sqrt(7.0) / math.sqrt(3.0)
+    assert (a["Jx_ci_low"], a["Jx_ci_high"]) == (pytest.approx(3 - half, rel=1e-12), pytest.approx(3 + half))
+    c = t.loc[(1, "c")]                                                 # 5 and 1: mean 3, sd 2√2, 1 dof
+    half = T1 * 2 * math.sqrt(2.0) / math.sqrt(2.0)
+    assert c["Jx_mean"] == 3.0 and c["Jx_ci_low"] == pytest.approx(3 - half, rel=1e-12)
+    assert math.isnan(t.loc[(2, "a"), "Jx_sd"]) and math.isnan(t.loc[(2, "a"), "Jx_ci_low"])
+
+
+def test_paired_differences_and_win_rates_by_hand():
+    """d(a, b) = −1, 0, 3: mean 2/3, sd √(13/3), a wins 1 of 3 (the tie is no win); d(a, c)
+    over the replicates both finished = −4, 5; d(b, c) = −3, 2."""
+    from drillctl.sweep.stats import paired_stats
+
+    t = paired_stats(_replicates(), ["g"], ["a", "b", "c"]).set_index(["g", "a", "b"])
+    assert t.index.tolist() == [(1, "a", "b"), (1, "a", "c"), (1, "b", "c"), (2, "a", "b")]
+    assert t["n"].tolist() == [3, 2, 2, 1]
+    ab = t.loc[(1, "a", "b")]
+    half = T2 * math.sqrt(13 / 3) / math.sqrt(3.0)
+    assert ab["Jx_diff_mean"] == pytest.approx(2 / 3, rel=1e-12)
+    assert ab["Jx_diff_ci_low"] == pytest.approx(2 / 3 - half, rel=1e-12)
+    assert ab["Jx_diff_ci_high"] == pytest.approx(2 / 3 + half, rel=1e-12)
+    assert ab["win_rate_a"] == 1 / 3
+    assert (ab["win_ci_low"], ab["win_ci_high"]) == tuple(pytest.approx(v, abs=1e-12) for v in _wilson(1, 3))
+    assert t["Jx_diff_mean"].tolist()[1:3] == [0.5, -0.5] and t["win_rate_a"].tolist()[1:] == [0.5, 0.5, 1.0]
+    ac = t.loc[(1, "a", "c")]                                           # sd of (−4, 5): √40.5
+    assert ac["Jx_diff_ci_high"] == pytest.approx(0.5 + T1 * math.sqrt(40.5) / math.sqrt(2.0), rel=1e-12)
+    assert math.isnan(t.loc[(2, "a", "b"), "Jx_diff_ci_low"])
 
 SWEEP = {
     "kind": "sweep", "name": "reps", "base": str(ROOT / "scenarios" / "friction_noise_g200.yaml"), "seed": 3,
