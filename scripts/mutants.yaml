@@ -704,3 +704,25 @@
   mutant: "float(x.std()) if x.size > 1 else math.nan"
   tests: [tests/test_sweep_stats.py::test_replicate_statistics_by_hand]
   why: "the replicates' sd with ddof 0"
+
+# issue #41: the state estimator (tests/test_sensors.py's filter-form test, against python-control's dlqe)
+- id: estimator-f-of-now
+  file: drillctl/core/estimator.py
+  original: "pred = self.A @ self.eps_hat + self.B * self.u_prev + self.D @ self.f_prev"
+  mutant: "pred = self.A @ self.eps_hat + self.B * self.u_prev + self.D @ np.asarray(f, dtype=float).reshape(-1)"
+  tests: [tests/test_sensors.py::test_the_estimator_gain_is_dlqe_in_filter_form]
+  why: "the prediction from f_k, not f_{k−1}"
+
+- id: estimator-prior-zero
+  file: drillctl/core/estimator.py
+  original: "pred, self.started = self.prior, True"
+  mutant: "pred, self.started = np.zeros_like(self.prior), True"
+  tests: [tests/test_sensors.py::test_the_estimator_gain_is_dlqe_in_filter_form]
+  why: "the first prediction 0, not the at-rest prior −x_d(0)"
+
+- id: estimator-predictor-gain
+  file: drillctl/core/estimator.py
+  original: "return Sigma @ C.T @ np.linalg.inv(Rw + C @ Sigma @ C.T), Sigma"
+  mutant: "return A @ Sigma @ C.T @ np.linalg.inv(Rw + C @ Sigma @ C.T), Sigma"
+  tests: [tests/test_sensors.py::test_the_estimator_gain_is_dlqe_in_filter_form]
+  why: "the predictor-form gain A L used in the filter form"
