@@ -726,3 +726,11 @@
   mutant: "return A @ Sigma @ C.T @ np.linalg.inv(Rw + C @ Sigma @ C.T), Sigma"
   tests: [tests/test_sensors.py::test_the_estimator_gain_is_dlqe_in_filter_form]
   why: "the predictor-form gain A L used in the filter form"
+
+- id: sampling-sobol-too-short
+  file: drillctl/sweep/sampling.py
+  original: "m = max(0, math.ceil(math.log2(n)))"
+  mutant: "m = max(0, math.floor(math.log2(n)))"
+  tests: [tests/test_atlas_tables.py]
+  why: "the Sobol' sequence drawn to 2^floor(log2 n) points: fewer than n samples
+    (test_atlas_tables::test_a_sobol_sample_of_n_points_is_the_first_n_of_its_power_of_2)"

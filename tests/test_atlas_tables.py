@@ -226,3 +226,12 @@ def test_a_latin_hypercube_and_a_sobol_sample_are_their_seeds():
         a, b, c = (unit_sample(method, 2, 16, seed) for seed in (4, 4, 5))
         assert np.array_equal(a, b), method                        # the file's seed: the same points
         assert not np.array_equal(a, c), method                    # another seed: other points
+
+
+def test_a_sobol_sample_of_n_points_is_the_first_n_of_its_power_of_2():
+    """10 points are the first 10 of the 16-point scrambled sequence of the same seed, so a
+    sweep grown from 10 to 16 samples keeps its first 10 points."""
+    ten, sixteen = unit_sample("sobol", 3, 10, 8), unit_sample("sobol", 3, 16, 8)
+    assert ten.shape == (10, 3) and np.array_equal(ten, sixteen[:10])
+    # a whole power of 2 is balanced: each half of every coordinate holds half the points
+    assert (np.sort((sixteen < 0.5).sum(axis=0)) == [8, 8, 8]).all()
