@@ -478,6 +478,21 @@
   why: "an interrupted run compacts with the points it saw only: the points an earlier run finished are dropped
     (test_store_stream::test_an_interrupted_run_keeps_the_points_an_earlier_run_finished)"
 
+- id: stream-count-ignores-retry
+  file: drillctl/sweep/stream.py
+  original: "if not p.error and plan.is_done(p, retry_failed):"
+  mutant: "if not p.error and plan.is_done(p):"
+  tests: [tests/test_store_stream.py]
+  why: "a dry run with --retry-failed counts the failed points as done, not as to run
+    (test_store_stream::test_a_dry_run_counts_what_the_store_holds)"
+
+- id: stream-count-failed-not-counted
+  file: drillctl/sweep/stream.py
+  original: "c.done_failed += plan.recorded[p.point_id][1]"
+  mutant: "c.done_failed += 0"
+  tests: [tests/test_store_stream.py]
+  why: "a dry run does not say how many of the points done failed"
+
 # issue #41: sensing (tests/test_sensors.py)
 - id: sensors-quantise-before-noise
   file: drillctl/core/sensors.py

@@ -150,3 +150,17 @@ def test_an_interrupted_run_keeps_the_points_an_earlier_run_finished(tmp_path, m
     table = store.read_table(f.parent / "out")
     assert table["point_id"].tolist() == [pid for pid in first.ran for _ in range(3)]
     assert table["message"].tolist() == ["RuntimeError: retried"] * 3 + ["RuntimeError: first"] * 9
+
+
+def test_a_dry_run_counts_what_the_store_holds(tmp_path, monkeypatch):
+    from drillctl.sweep.stream import count_stream
+
+    f = _files(tmp_path)
+    _run(f, monkeypatch, "first")                                           # 4 points, each a worker error
+    plan = plan_stream(load_study(f), f.parent / "out")
+    c = count_stream(plan)
+    assert (c.n_points, c.done, c.done_failed, c.to_run, c.validated, c.invalid) == (4, 4, 4, 0, 0, 0)
+    c = count_stream(plan, retry_failed=True)                               # the failed ones would run again
+    assert (c.n_points, c.done, c.done_failed, c.to_run, c.validated, c.invalid) == (4, 0, 0, 4, 4, 0)
+    assert (c.corners, c.corners_invalid) == (2, 0)                         # T_C at 20 and at 200
+
