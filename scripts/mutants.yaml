@@ -493,6 +493,29 @@
   tests: [tests/test_store_stream.py]
   why: "a dry run does not say how many of the points done failed"
 
+- id: vouch-journal-ignored
+  file: drillctl/sweep/atlas.py
+  original: 'if (journal.exists() and journal.stat().st_size) or atlas.get("summary_sha256") != _sha256('
+  mutant: 'if atlas.get("summary_sha256") != _sha256('
+  tests: [tests/test_store_stream.py]
+  why: "the README's headline vouched for while the journal holds rows the atlas was not written from
+    (test_store_stream::test_the_readme_headline_is_vouched_for_only_while_every_point_is_this_files_and_codes)"
+
+- id: vouch-summary-sha-ignored
+  file: drillctl/sweep/atlas.py
+  original: 'if (journal.exists() and journal.stat().st_size) or atlas.get("summary_sha256") != _sha256('
+  mutant: 'if (journal.exists() and journal.stat().st_size) or False and _sha256('
+  tests: [tests/test_store_stream.py]
+  why: "the headline vouched for though summary.parquet is not the one the atlas was written from"
+
+- id: vouch-points-present-only
+  file: drillctl/sweep/atlas.py
+  original: 'stale = sum(1 for p in plan.points() if plan.recorded.get(p.point_id, ("",))[0] != p.scenario_sha)'
+  mutant: 'stale = sum(1 for p in plan.points() if p.point_id not in plan.recorded)'
+  tests: [tests/test_store_stream.py]
+  why: "every point present taken as computed for this file: a headline of the old base vouched for after the
+    base is edited"
+
 # issue #41: sensing (tests/test_sensors.py)
 - id: sensors-quantise-before-noise
   file: drillctl/core/sensors.py

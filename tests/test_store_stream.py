@@ -164,3 +164,29 @@ def test_a_dry_run_counts_what_the_store_holds(tmp_path, monkeypatch):
     assert (c.n_points, c.done, c.done_failed, c.to_run, c.validated, c.invalid) == (4, 0, 0, 4, 4, 0)
     assert (c.corners, c.corners_invalid) == (2, 0)                         # T_C at 20 and at 200
 
+
+def test_the_readme_headline_is_vouched_for_only_while_every_point_is_this_files_and_codes(tmp_path, monkeypatch):
+    """vouched_headline (drillctl.sweep.atlas) of a finished run: refused while the journal holds
+    rows, when summary.parquet is not the one the atlas was written from, and after the base is
+    edited (every point's key changes: 4 stale points), though the sweep file is the same."""
+    import hashlib
+    import json
+
+    from drillctl.sweep.atlas import vouched_headline
+
+    f = _files(tmp_path)
+    out = f.parent / "out"
+    _run(f, monkeypatch, "first")
+    sha = hashlib.sha256((out / store.PARQUET).read_bytes()).hexdigest()
+    (out / "atlas.json").write_text(json.dumps({"summary_sha256": sha, "headline": "H"}))
+    assert vouched_headline(out, f) == ("H", "")
+    store.Journal(out).append("p", 0, "k", [{"controller": "a", "status": "ok"}])     # a run not yet compacted
+    assert vouched_headline(out, f)[0] is None and "not the one its atlas was written from" in \
+        vouched_headline(out, f)[1]
+    (out / store.JOURNAL).write_bytes(b"")
+    (out / "atlas.json").write_text(json.dumps({"summary_sha256": "0" * 64, "headline": "H"}))
+    assert vouched_headline(out, f)[0] is None
+    (out / "atlas.json").write_text(json.dumps({"summary_sha256": sha, "headline": "H"}))
+    _files(tmp_path, ("omega_d: 10.0 ", "omega_d: 11.0 "))                 # the same sweep file, its base edited
+    assert vouched_headline(out, f) == (None, "4 of 4 points not computed by this code for this file (rerun it)")
+
