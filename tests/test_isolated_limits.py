@@ -4,6 +4,7 @@ limit applies to each call, the constructor's included; the run limit to all cal
 together, counted again from each reset."""
 from __future__ import annotations
 
+import re
 import time
 
 import numpy as np
@@ -55,16 +56,18 @@ def test_the_step_limit_applies_to_the_constructor(design):
 
 
 def test_the_run_limit_counts_every_call_of_a_run_and_starts_again_at_reset(design):
-    """Steps of 0.02 s under a run limit of 0.2 s (and a step limit of 1 s): six steps, a reset,
-    six more, fine (0.24 s in all, 0.12 s a run); a run past 0.2 s ends at about its tenth step."""
-    c = IsolatedController("slow", Sleepy, {"step": 0.02}, step_timeout=1.0, run_timeout=0.2)
+    """Steps of 0.02 s under a run limit of 0.3 s (and a step limit of 1 s): eight steps, a reset,
+    eight more, fine (0.32 s in all, 0.16 s a run); a run past 0.3 s ends by its sixteenth step
+    (15 steps sleep 0.30 s), and not before its eighth however slow the machine (0.037 s a call)."""
+    c = IsolatedController("slow", Sleepy, {"step": 0.02}, step_timeout=1.0, run_timeout=0.3)
     try:
         c.reset(design)
-        _steps(c, 6)
+        _steps(c, 8)
         c.reset(design)
-        _steps(c, 6)
-        with pytest.raises(ControllerProcessError, match=r"ran past run_timeout = 0.2 s \(all its calls in this "
-                                                         r"run\) at step (9|10|11): its process was killed"):
+        _steps(c, 8)
+        with pytest.raises(ControllerProcessError, match=r"ran past run_timeout = 0.3 s \(all its calls in this "
+                                                         r"run\) at step \d+: its process was killed") as err:
             _steps(c, 20)
+        assert 8 <= int(re.search(r"at step (\d+)", str(err.value)).group(1)) <= 16
     finally:
         c.close()
