@@ -194,3 +194,581 @@
   mutant: "if not n <= N_min <= N:"
   tests: [tests/test_scenario.py, tests/test_controllers.py]
   why: "N_min = n accepted (the AR fit needs more than n values)"
+
+# issue #41: the atlas's tables and headline, its statistics and the sample (tests/test_atlas_tables.py)
+- id: atlas-tie-is-a-win
+  file: drillctl/sweep/atlas.py
+  original: 'both["win"] = (both["Jx"] < both["Jx_b"]).astype(float)'
+  mutant: 'both["win"] = (both["Jx"] <= both["Jx_b"]).astype(float)'
+  tests: [tests/test_atlas_tables.py]
+  why: "a tie (Jx_a == Jx_b) counted as a win of the focus
+    (test_atlas_tables::test_a_tie_is_no_win_and_the_margin_is_relative_to_the_rival)"
+
+- id: atlas-margin-over-focus
+  file: drillctl/sweep/atlas.py
+  original: 'both["rel"] = (both["Jx"] - both["Jx_b"]) / both["Jx_b"]'
+  mutant: 'both["rel"] = (both["Jx"] - both["Jx_b"]) / both["Jx"]'
+  tests: [tests/test_atlas_tables.py]
+  why: "the relative margin divided by the focus's Jx, not the rival's: the README's medians change
+    (test_atlas_tables::test_a_tie_is_no_win_and_the_margin_is_relative_to_the_rival)"
+
+- id: atlas-nonfinite-jx-a-case
+  file: drillctl/sweep/atlas.py
+  original: 'ok = summary[(summary["status"] == "ok") & np.isfinite(summary["Jx"].astype(float))]'
+  mutant: 'ok = summary[summary["status"] == "ok"]'
+  tests: [tests/test_atlas_tables.py]
+  why: "a run without a finite Jx paired as a case: a lost comparison, a NaN margin
+    (test_atlas_tables::test_a_run_without_a_finite_Jx_is_no_case)"
+
+- id: atlas-stuck-not-stick-slip
+  file: drillctl/sweep/atlas.py
+  original: 'stuck = int((~(ok["ssi"].astype(float) < STICK_SSI)).sum())'
+  mutant: 'stuck = int((ok["ssi"].astype(float) >= STICK_SSI).sum())'
+  tests: [tests/test_atlas_tables.py]
+  why: "a run ending stuck (SSI NaN) not counted in the stick-slip rate
+    (test_atlas_tables::test_a_stuck_bit_and_one_at_the_threshold_count_as_stick_slip_and_invalid_runs_not_at_all)"
+
+- id: atlas-stick-threshold-exclusive
+  file: drillctl/sweep/atlas.py
+  original: 'stuck = int((~(ok["ssi"].astype(float) < STICK_SSI)).sum())'
+  mutant: 'stuck = int((~(ok["ssi"].astype(float) <= STICK_SSI)).sum())'
+  tests: [tests/test_atlas_tables.py]
+  why: "SSI exactly at the threshold 0.5 not counted as stick-slip"
+
+- id: atlas-invalid-is-a-run
+  file: drillctl/sweep/atlas.py
+  original: 'ran = summary[summary["status"] != "invalid"]'
+  mutant: 'ran = summary'
+  tests: [tests/test_atlas_tables.py]
+  why: "a point the scenario refused (invalid) counted as a run in the failed rate's denominator"
+
+- id: atlas-failed-over-ok-runs
+  file: drillctl/sweep/atlas.py
+  original: 'f, flo, fhi = wilson_interval(failed, len(g))'
+  mutant: 'f, flo, fhi = wilson_interval(failed, len(ok))'
+  tests: [tests/test_atlas_tables.py]
+  why: "the failed share taken of the runs that ended ok"
+
+- id: atlas-stick-slip-over-all-runs
+  file: drillctl/sweep/atlas.py
+  original: 's, slo, shi = wilson_interval(stuck, len(ok))'
+  mutant: 's, slo, shi = wilson_interval(stuck, len(g))'
+  tests: [tests/test_atlas_tables.py]
+  why: "the stick-slip share taken of every run, failed ones included"
+
+- id: atlas-matters-by-point-estimate
+  file: drillctl/sweep/atlas.py
+  original: '(sens["S1_ci_low"] > 0)]'
+  mutant: '(sens["S1"] > 0)]'
+  tests: [tests/test_atlas_tables.py]
+  why: "a parameter said to matter while its interval spans 0
+    (test_atlas_tables::test_a_parameter_matters_only_when_its_win_index_interval_lies_above_0)"
+
+- id: atlas-matters-at-zero
+  file: drillctl/sweep/atlas.py
+  original: '(sens["S1_ci_low"] > 0)]'
+  mutant: '(sens["S1_ci_low"] >= 0)]'
+  tests: [tests/test_atlas_tables.py]
+  why: "an interval starting at 0 taken as lying above it"
+
+- id: atlas-matters-any-outcome
+  file: drillctl/sweep/atlas.py
+  original: '(sens["rival"] == r.rival) & (sens["outcome"] == "win") & '
+  mutant: '(sens["rival"] == r.rival) & '
+  tests: [tests/test_atlas_tables.py]
+  why: "the index of the margin (rel) taken as the index of who wins"
+
+- id: stats-index-without-bias
+  file: drillctl/core/stats.py
+  original: "bias = (B - 1) / (n - 1)"
+  mutant: "bias = 0.0"
+  tests: [tests/test_atlas_tables.py]
+  why: "the first-order index without its small-sample bias term: an irrelevant parameter scores ~0.09 at n = 100
+    (test_atlas_tables::test_the_first_order_index_of_an_unrelated_parameter_is_zero_on_average)"
+
+- id: stats-bootstrap-y-apart
+  file: drillctl/core/stats.py
+  original: "boot[r] = first_order_index(codes[i], y[i])"
+  mutant: "boot[r] = first_order_index(codes, y[i])"
+  tests: [tests/test_atlas_tables.py]
+  why: "the bootstrap resamples y apart from its bins: the interval collapses onto 0
+    (test_atlas_tables::test_the_bootstrap_resamples_x_and_y_together)"
+
+- id: stats-bootstrap-narrow-quantiles
+  file: drillctl/core/stats.py
+  original: "np.nanquantile(boot, [0.5 - level / 2, 0.5 + level / 2])"
+  mutant: "np.nanquantile(boot, [level / 2, 1 - level / 2])"
+  tests: [tests/test_atlas_tables.py]
+  why: "the percentile interval at 47.5 % and 52.5 %, not 2.5 % and 97.5 %: 20 times too narrow"
+
+- id: stats-t-n-dof
+  file: drillctl/core/stats.py
+  original: "t.ppf(0.5 + level / 2, n - 1)"
+  mutant: "t.ppf(0.5 + level / 2, n)"
+  tests: [tests/test_atlas_tables.py]
+  why: "the t interval with n, not n − 1, degrees of freedom
+    (test_atlas_tables::test_the_t_interval_has_n_minus_1_degrees_of_freedom)"
+
+- id: stats-t-population-sd
+  file: drillctl/core/stats.py
+  original: "x.std(ddof=1)"
+  mutant: "x.std()"
+  tests: [tests/test_atlas_tables.py]
+  why: "the t interval from the population standard deviation (ddof 0)"
+
+- id: stats-wilson-centre
+  file: drillctl/core/stats.py
+  original: "centre = (p + z * z / (2 * n)) / (1 + z * z / n)"
+  mutant: "centre = (p + z * z / n) / (1 + z * z / n)"
+  tests: [tests/test_atlas_tables.py]
+  why: "the Wilson interval's centre with z²/n for z²/(2n)"
+
+- id: stats-bins-split-ties
+  file: drillctl/core/stats.py
+  original: "before = np.cumsum(counts) - counts"
+  mutant: "before = np.arange(counts.size) * x.size // counts.size"
+  tests: [tests/test_atlas_tables.py]
+  why: "bins of equal numbers of distinct values, not of samples (a heavy tie unbalances them)"
+
+- id: sampling-choice-by-rounding
+  file: drillctl/sweep/sampling.py
+  original: "return self.shown[min(int(self.u[i] * k), k - 1)]"
+  mutant: "return self.shown[int(round(self.u[i] * (k - 1)))]"
+  tests: [tests/test_atlas_tables.py]
+  why: "u mapped onto k choices by rounding u (k − 1): the end choices drawn half as often
+    (test_atlas_tables::test_a_fine_grid_of_u_picks_each_of_three_choices_a_third_of_the_time)"
+
+- id: sampling-log-as-linear
+  file: drillctl/sweep/sampling.py
+  original: "elif param.scale == \"log\":"
+  mutant: "elif param.scale == \"logarithmic\":"
+  tests: [tests/test_atlas_tables.py]
+  why: "scale: log ignored, the range mapped linearly
+    (test_atlas_tables::test_a_range_maps_u_linearly_or_geometrically_rounded_to_12_digits)"
+
+- id: sampling-lhs-unseeded
+  file: drillctl/sweep/sampling.py
+  original: "return qmc.LatinHypercube(d=d, rng=rng).random(n)"
+  mutant: "return qmc.LatinHypercube(d=d).random(n)"
+  tests: [tests/test_atlas_tables.py]
+  why: "the Latin hypercube ignores the file's seed: other points on every run, a resumed sweep's points differ
+    (test_atlas_tables::test_a_latin_hypercube_and_a_sobol_sample_are_their_seeds)"
+
+- id: sampling-sobol-unseeded
+  file: drillctl/sweep/sampling.py
+  original: "qmc.Sobol(d=d, scramble=True, rng=rng)"
+  mutant: "qmc.Sobol(d=d, scramble=True)"
+  tests: [tests/test_atlas_tables.py]
+  why: "the Sobol' scrambling ignores the file's seed"
+
+# issue #41: the summary store and the summary-only sweep (tests/test_store_stream.py)
+- id: store-parquet-wins
+  file: drillctl/sweep/store.py
+  original: 'out[e["point_id"]] = (e["scenario_sha"], any(r.get("status") in POINT_FAILED for r in e["rows"]))'
+  mutant: 'out.setdefault(e["point_id"], (e["scenario_sha"], any(r.get("status") in POINT_FAILED for r in e["rows"])))'
+  tests: [tests/test_store_stream.py]
+  why: "a point both compacted and journalled recorded with its older, compacted key: a stale result kept
+    (test_store_stream::test_the_journal_wins_over_the_parquet_and_a_point_in_both_is_read_once)"
+
+- id: store-failed-by-last-row
+  file: drillctl/sweep/store.py
+  original: 'failed = out.get(pid, ("", False))[1] or status in POINT_FAILED'
+  mutant: 'failed = status in POINT_FAILED'
+  tests: [tests/test_store_stream.py]
+  why: "a compacted point failed only when its last controller's run failed (--retry-failed skips it)"
+
+- id: store-journal-failed-all
+  file: drillctl/sweep/store.py
+  original: 'any(r.get("status") in POINT_FAILED for r in e["rows"])'
+  mutant: 'all(r.get("status") in POINT_FAILED for r in e["rows"])'
+  tests: [tests/test_store_stream.py]
+  why: "a journalled point failed only when every controller's run failed"
+
+- id: store-point-twice
+  file: drillctl/sweep/store.py
+  original: 'parts.append(old[~old["point_id"].isin(journal["point_id"])] if not journal.empty else old)'
+  mutant: 'parts.append(old)'
+  tests: [tests/test_store_stream.py]
+  why: "a point in both summary.parquet and the journal appears twice in the table (old rows and new)"
+
+- id: store-journal-first-entry
+  file: drillctl/sweep/store.py
+  original: 'last = {e["point_id"]: e for e in _journal_entries(out_dir)}'
+  mutant: 'last = {e["point_id"]: e for e in reversed(list(_journal_entries(out_dir)))}'
+  tests: [tests/test_store_stream.py]
+  why: "of a point journalled twice, the first (older) rows are kept"
+
+- id: store-old-points-kept
+  file: drillctl/sweep/store.py
+  original: 'table = table[table["point_id"].isin(index_of.keys())].copy()'
+  mutant: 'table = table.copy()'
+  tests: [tests/test_store_stream.py]
+  why: "rows of a point the file no longer has kept by the compaction"
+
+- id: store-old-controllers-kept
+  file: drillctl/sweep/store.py
+  original: 'table = table[table["controller"].isin(controllers)].reset_index(drop=True)'
+  mutant: 'table = table.reset_index(drop=True)'
+  tests: [tests/test_store_stream.py]
+  why: "rows of a controller the file no longer runs kept by the compaction"
+
+- id: store-csv-threshold
+  file: drillctl/sweep/store.py
+  original: 'if n_points <= CSV_MAX_POINTS:'
+  mutant: 'if n_points < CSV_MAX_POINTS:'
+  tests: [tests/test_store_stream.py]
+  why: "no summary.csv for a sweep of exactly CSV_MAX_POINTS points"
+
+- id: store-journal-not-emptied
+  file: drillctl/sweep/store.py
+  original: '(out_dir / JOURNAL).write_bytes(b"")'
+  mutant: 'pass'
+  tests: [tests/test_store_stream.py]
+  why: "the journal not emptied once its rows are in summary.parquet"
+
+- id: stream-key-without-base
+  file: drillctl/sweep/stream.py
+  original: '{"base": study.base_data, "controllers": controllers,'
+  mutant: '{"controllers": controllers,'
+  tests: [tests/test_store_stream.py]
+  why: "the store's key without the base scenario: a stale result after editing the base (survived all 1257
+    tests; test_store_stream::test_the_store_key_depends_on_the_base_as_set_the_controllers_the_code_and_the_point)"
+
+- id: stream-key-without-controllers
+  file: drillctl/sweep/stream.py
+  original: '{"base": study.base_data, "controllers": controllers,'
+  mutant: '{"base": study.base_data,'
+  tests: [tests/test_store_stream.py]
+  why: "the store's key without the controllers the file runs"
+
+- id: stream-key-without-code
+  file: drillctl/sweep/stream.py
+  original: '"code": code_fingerprint()}'
+  mutant: '"code": ""}'
+  tests: [tests/test_store_stream.py]
+  why: "the store's key without the code: results of older code kept"
+
+- id: stream-key-without-point
+  file: drillctl/sweep/stream.py
+  original: 'hashlib.sha256(f"{self.context}:{point_id}".encode())'
+  mutant: 'hashlib.sha256(f"{self.context}".encode())'
+  tests: [tests/test_store_stream.py]
+  why: "every point of the sweep under one key"
+
+- id: stream-done-ignores-key
+  file: drillctl/sweep/stream.py
+  original: 'return hit is not None and hit[0] == p.scenario_sha and not (retry_failed and hit[1])'
+  mutant: 'return hit is not None and not (retry_failed and hit[1])'
+  tests: [tests/test_store_stream.py]
+  why: "a point recorded under another key skipped as done
+    (test_store_stream::test_a_point_is_computed_again_after_its_base_is_edited_and_not_otherwise)"
+
+- id: stream-retry-failed-ignored
+  file: drillctl/sweep/stream.py
+  original: 'return hit is not None and hit[0] == p.scenario_sha and not (retry_failed and hit[1])'
+  mutant: 'return hit is not None and hit[0] == p.scenario_sha'
+  tests: [tests/test_store_stream.py]
+  why: "--retry-failed does not compute a failed point again"
+
+- id: stream-interrupt-compacts-seen-only
+  file: drillctl/sweep/stream.py
+  original: 'index_of = rec.index_of if complete else plan.index_of()'
+  mutant: 'index_of = rec.index_of'
+  tests: [tests/test_store_stream.py]
+  why: "an interrupted run compacts with the points it saw only: the points an earlier run finished are dropped
+    (test_store_stream::test_an_interrupted_run_keeps_the_points_an_earlier_run_finished)"
+
+- id: stream-count-ignores-retry
+  file: drillctl/sweep/stream.py
+  original: "if not p.error and plan.is_done(p, retry_failed):"
+  mutant: "if not p.error and plan.is_done(p):"
+  tests: [tests/test_store_stream.py]
+  why: "a dry run with --retry-failed counts the failed points as done, not as to run
+    (test_store_stream::test_a_dry_run_counts_what_the_store_holds)"
+
+- id: stream-count-failed-not-counted
+  file: drillctl/sweep/stream.py
+  original: "c.done_failed += plan.recorded[p.point_id][1]"
+  mutant: "c.done_failed += 0"
+  tests: [tests/test_store_stream.py]
+  why: "a dry run does not say how many of the points done failed"
+
+- id: vouch-journal-ignored
+  file: drillctl/sweep/atlas.py
+  original: 'if (journal.exists() and journal.stat().st_size) or atlas.get("summary_sha256") != _sha256('
+  mutant: 'if atlas.get("summary_sha256") != _sha256('
+  tests: [tests/test_store_stream.py]
+  why: "the README's headline vouched for while the journal holds rows the atlas was not written from
+    (test_store_stream::test_the_readme_headline_is_vouched_for_only_while_every_point_is_this_files_and_codes)"
+
+- id: vouch-summary-sha-ignored
+  file: drillctl/sweep/atlas.py
+  original: 'if (journal.exists() and journal.stat().st_size) or atlas.get("summary_sha256") != _sha256('
+  mutant: 'if (journal.exists() and journal.stat().st_size) or False and _sha256('
+  tests: [tests/test_store_stream.py]
+  why: "the headline vouched for though summary.parquet is not the one the atlas was written from"
+
+- id: vouch-points-present-only
+  file: drillctl/sweep/atlas.py
+  original: 'stale = sum(1 for p in plan.points() if plan.recorded.get(p.point_id, ("",))[0] != p.scenario_sha)'
+  mutant: 'stale = sum(1 for p in plan.points() if p.point_id not in plan.recorded)'
+  tests: [tests/test_store_stream.py]
+  why: "every point present taken as computed for this file: a headline of the old base vouched for after the
+    base is edited"
+
+# issue #41: sensing (tests/test_sensors.py)
+- id: sensors-quantise-before-noise
+  file: drillctl/core/sensors.py
+  original: "if k == 0 or self._no_lag:\n            self._lp = np.array(true, dtype=float)\n        else:                                   # lp + (s − lp) is not s in floating point: not for α = 1\n            self._lp = np.where(self._lag, self._lp + self.alpha * (true - self._lp), true)\n        v = self._lp + self.bias\n        if self._noisy:\n            draws = [rng.uniform(-1.0, 1.0) if uni else rng.standard_normal()\n                     for rng, uni in zip(self._rngs, self._uniform)]\n            v[self._noisy] += self._scale * np.array(draws)\n        q = self.q\n        v = np.where(q > 0, np.round(v / np.where(q > 0, q, 1.0)) * q, v)"
+  mutant: "if k == 0 or self._no_lag:\n            self._lp = np.array(true, dtype=float)\n        else:                                   # lp + (s − lp) is not s in floating point: not for α = 1\n            self._lp = np.where(self._lag, self._lp + self.alpha * (true - self._lp), true)\n        v = self._lp + self.bias\n        q = self.q\n        v = np.where(q > 0, np.round(v / np.where(q > 0, q, 1.0)) * q, v)\n        if self._noisy:\n            draws = [rng.uniform(-1.0, 1.0) if uni else rng.standard_normal()\n                     for rng, uni in zip(self._rngs, self._uniform)]\n            v[self._noisy] += self._scale * np.array(draws)"
+  tests: [tests/test_sensors.py::test_the_noise_comes_after_the_low_pass_and_before_the_quantisation,
+          tests/test_sensors.py::test_the_whole_chain_against_a_loop_of_the_docstring]
+  why: "the noise added after the quantisation, not before (the documented order; caught only end to end before: test_sensors::test_the_noise_comes_after_the_low_pass_and_before_the_quantisation)"
+
+- id: sensors-bias-after-quantise
+  file: drillctl/core/sensors.py
+  original: "v = np.where(q > 0, np.round(v / np.where(q > 0, q, 1.0)) * q, v)"
+  mutant: "v = np.where(q > 0, np.round((v - self.bias) / np.where(q > 0, q, 1.0)) * q + self.bias, v)"
+  tests: [tests/test_sensors.py::test_the_bias_is_added_before_the_quantisation,
+          tests/test_sensors.py::test_the_whole_chain_against_a_loop_of_the_docstring]
+  why: "the bias added after the quantisation: readings off the grid by the bias
+    (test_sensors::test_the_bias_is_added_before_the_quantisation)"
+
+- id: sensors-noise-filtered
+  file: drillctl/core/sensors.py
+  original: "if k == 0 or self._no_lag:\n            self._lp = np.array(true, dtype=float)\n        else:                                   # lp + (s − lp) is not s in floating point: not for α = 1\n            self._lp = np.where(self._lag, self._lp + self.alpha * (true - self._lp), true)\n        v = self._lp + self.bias\n        if self._noisy:\n            draws = [rng.uniform(-1.0, 1.0) if uni else rng.standard_normal()\n                     for rng, uni in zip(self._rngs, self._uniform)]\n            v[self._noisy] += self._scale * np.array(draws)\n        q = self.q\n        v = np.where(q > 0, np.round(v / np.where(q > 0, q, 1.0)) * q, v)"
+  mutant: "if self._noisy:\n            draws = [rng.uniform(-1.0, 1.0) if uni else rng.standard_normal()\n                     for rng, uni in zip(self._rngs, self._uniform)]\n            true = np.array(true, dtype=float)\n            true[self._noisy] += self._scale * np.array(draws)\n        if k == 0 or self._no_lag:\n            self._lp = np.array(true, dtype=float)\n        else:                                   # lp + (s − lp) is not s in floating point: not for α = 1\n            self._lp = np.where(self._lag, self._lp + self.alpha * (true - self._lp), true)\n        v = self._lp + self.bias\n        q = self.q\n        v = np.where(q > 0, np.round(v / np.where(q > 0, q, 1.0)) * q, v)"
+  tests: [tests/test_sensors.py::test_the_noise_comes_after_the_low_pass_and_before_the_quantisation]
+  why: "the noise added before the low-pass, so filtered by it (the documented order: after)"
+
+- id: sensors-full-state-without-current
+  file: drillctl/core/sensors.py
+  original: "return len(set(self.measured)) == 2 * n_bodies + 1"
+  mutant: "return len(set(self.measured)) >= 2 * n_bodies"
+  tests: [tests/test_sensors.py::test_every_angle_and_speed_without_the_current_is_not_the_full_state]
+  why: "every angle and speed but no current counted as the full state: no estimator, every controller fails
+    (8 outputs against 9 states)"
+
+- id: sensors-current-variance-unscaled
+  file: drillctl/core/sensors.py
+  original: 'plant.K_e ** 2 if s == "current" else 1.0'
+  mutant: 'plant.K_e if s == "current" else 1.0'
+  tests: [tests/test_sensors.py::test_the_current_sensors_variance_is_in_state_units]
+  why: "the current's noise variance scaled by K_e, not K_e², into N² m²"
+
+- id: sensors-variance-without-quantisation
+  file: drillctl/core/sensors.py
+  original: "return self.variance + self.resolution ** 2 / 12.0"
+  mutant: "return self.variance"
+  tests: [tests/test_sensors.py::test_the_current_sensors_variance_is_in_state_units]
+  why: "the estimator not told of the quantisation's q²/12"
+
+# issue #41: the distributed string (tests/test_distributed.py)
+- id: distributed-step-at-the-bound
+  file: drillctl/core/distributed.py
+  original: "if not 0 < dt < limit:"
+  mutant: "if not 0 < dt <= limit:"
+  tests: [tests/test_distributed.py::test_the_step_at_either_stability_bound_itself_is_refused]
+  why: "dt = 2 / omega_max accepted: symplectic Euler is marginal there (a mode grows linearly)"
+
+- id: distributed-motor-step-at-the-bound
+  file: drillctl/core/distributed.py
+  original: "if not dt < motor:"
+  mutant: "if not dt <= motor:"
+  tests: [tests/test_distributed.py::test_the_step_at_either_stability_bound_itself_is_refused]
+  why: "dt = 2 I_top R / K_e² accepted for a DC motor's explicit back-emf"
+
+- id: distributed-motor-bound-without-the-cell
+  file: drillctl/core/distributed.py
+  original: 'motor = drive.stable_step(string.chain()["inertia"][0])'
+  mutant: 'motor = drive.stable_step(string.top_inertia)'
+  tests: [tests/test_distributed.py::test_the_step_at_either_stability_bound_itself_is_refused]
+  why: "the motor's bound from the top drive's inertia alone, not its node's (with half the first cell):
+    steps the scheme takes stably refused"
+
+- id: distributed-vertical-beyond-the-survey
+  file: drillctl/core/distributed.py
+  original: "np.deg2rad(np.interp(x, self.md, self.degrees))"
+  mutant: "np.deg2rad(np.interp(x, self.md, self.degrees, right=0.0))"
+  tests: [tests/test_distributed.py::test_the_side_friction_is_taken_at_each_cells_middle_and_held_beyond_the_last_station]
+  why: "the inclination not held beyond the last survey station (vertical there: no side friction)"
+
+- id: distributed-side-friction-at-the-node
+  file: drillctl/core/distributed.py
+  original: "theta = self.side.inclination.at(mid)"
+  mutant: "theta = self.side.inclination.at(depth[:-1])"
+  tests: [tests/test_distributed.py::test_the_side_friction_is_taken_at_each_cells_middle_and_held_beyond_the_last_station]
+  why: "a cell's inclination taken at its top node, not its middle"
+
+- id: distributed-side-friction-diameter
+  file: drillctl/core/distributed.py
+  original: "s.rho * s.area * s.od / 2.0"
+  mutant: "s.rho * s.area * s.od"
+  tests: [tests/test_distributed.py::test_the_side_friction_is_taken_at_each_cells_middle_and_held_beyond_the_last_station]
+  why: "the side friction's lever the outer diameter, not the radius r_o"
+
+# issue #41: base: inheritance (tests/test_scenario_base.py)
+- id: inherit-by-position
+  file: drillctl/scenario/inherit.py
+  original: "i = index.get(name) if name is not None else None"
+  mutant: "i = child.index(item) if child.index(item) < len(base) else None"
+  tests: [tests/test_scenario_base.py::test_controllers_are_merged_by_name_whatever_their_order]
+  why: "controllers merged by position, not by name: a child listing them in another order updates the wrong ones
+    (test_scenario_base::test_controllers_are_merged_by_name_whatever_their_order)"
+
+- id: inherit-no-kind-fallback
+  file: drillctl/scenario/inherit.py
+  original: '_NAMED_LISTS = {"controllers": "kind"}'
+  mutant: '_NAMED_LISTS = {"controllers": None}'
+  tests: [tests/test_scenario_base.py::test_controllers_are_merged_by_name_whatever_their_order]
+  why: "a controller without a name not named by its kind: the whole list replaced"
+
+- id: inherit-other-kind-merged
+  file: drillctl/scenario/inherit.py
+  original: 'elif isinstance(item, dict) and "kind" in item and item["kind"] != out[i].get("kind"):'
+  mutant: 'elif False:'
+  tests: [tests/test_scenario_base.py::test_controllers_are_merged_by_name_whatever_their_order]
+  why: "an entry of another kind merged into the base's, keeping keys of the old kind"
+
+- id: inherit-mapping-replaced
+  file: drillctl/scenario/inherit.py
+  original: "out[k] = _merge(base[k], v, k) if k in base else copy.deepcopy(v)"
+  mutant: "out[k] = copy.deepcopy(v)"
+  tests: [tests/test_scenario_base.py::test_controllers_are_merged_by_name_whatever_their_order]
+  why: "a mapping replaced, not merged key by key"
+
+- id: inherit-paper-inherited
+  file: drillctl/scenario/inherit.py
+  original: "kept = {k: v for k, v in base.items() if k not in NOT_INHERITED}"
+  mutant: "kept = dict(base)"
+  tests: [tests/test_scenario_base.py::test_controllers_are_merged_by_name_whatever_their_order]
+  why: "paper: inherited by a variation"
+
+- id: inherit-base-changed
+  file: drillctl/scenario/inherit.py
+  original: "out = copy.deepcopy(base)\n        for k, v in child.items():"
+  mutant: "out = base\n        for k, v in child.items():"
+  tests: [tests/test_scenario_base.py::test_controllers_are_merged_by_name_whatever_their_order]
+  why: "the merge writes into the base's mapping (a base read once and shared is changed)"
+
+# issue #41: digests (tests/test_digest.py)
+- id: digest-first-chunk-only
+  file: drillctl/io/digest.py
+  original: "while chunk := fh.read(_CHUNK):"
+  mutant: "if chunk := fh.read(_CHUNK):"
+  tests: [tests/test_digest.py]
+  why: "only the first MiB of a file hashed: damage past it unseen
+    (test_digest::test_a_flipped_byte_past_the_first_mib_changes_the_digest)"
+
+- id: digest-cache-ignores-mtime
+  file: drillctl/io/digest.py
+  original: "return _sha256_of(os.path.abspath(path), st.st_size, st.st_mtime_ns, st.st_ino)"
+  mutant: "return _sha256_of(os.path.abspath(path), st.st_size, 0, st.st_ino)"
+  tests: [tests/test_digest.py]
+  why: "the remembered digest keyed without the mtime: a same-size edit in place served the stale digest
+    (test_digest::test_a_same_size_edit_is_not_served_the_remembered_digest)"
+
+- id: digest-cache-ignores-inode
+  file: drillctl/io/digest.py
+  original: "return _sha256_of(os.path.abspath(path), st.st_size, st.st_mtime_ns, st.st_ino)"
+  mutant: "return _sha256_of(os.path.abspath(path), st.st_size, st.st_mtime_ns, 0)"
+  tests: [tests/test_digest.py]
+  why: "the remembered digest keyed without the inode: a file renamed over it with the same size and mtime
+    served the stale digest"
+
+- id: digest-seal-includes-run-json
+  file: drillctl/io/digest.py
+  original: 'names = [p.name for p in folder.iterdir() if p.is_file() and p.name != "run.json"]'
+  mutant: 'names = [p.name for p in folder.iterdir() if p.is_file()]'
+  tests: [tests/test_digest.py]
+  why: "run.json's own digest sealed into it: a run is damaged the moment it is sealed"
+
+- id: digest-mismatch-first-file-only
+  file: drillctl/io/digest.py
+  original: "for name, sha in sorted(recorded.items()):"
+  mutant: "for name, sha in sorted(recorded.items())[:1]:"
+  tests: [tests/test_digest.py]
+  why: "only the first recorded file checked: damage to another unseen"
+
+# issue #41: isolation's time limits (tests/test_isolated_limits.py)
+- id: isolated-constructor-unlimited
+  file: drillctl/controllers/isolated.py
+  original: "limit = min(self.step_timeout, self.run_timeout - self.used)"
+  mutant: 'limit = min(self.step_timeout, self.run_timeout - self.used) if msg[0] != "construct" else START_TIMEOUT'
+  tests: [tests/test_isolated_limits.py]
+  why: "the step limit not applied to the constructor: a class that hangs while it is built holds the run
+    (test_isolated_limits::test_the_step_limit_applies_to_the_constructor)"
+
+- id: isolated-run-limit-per-call
+  file: drillctl/controllers/isolated.py
+  original: "self.used += time.monotonic() - t0"
+  mutant: "self.used = time.monotonic() - t0"
+  tests: [tests/test_isolated_limits.py]
+  why: "the run limit applied to each call, not to all calls of the run together
+    (test_isolated_limits::test_the_run_limit_counts_every_call_of_a_run_and_starts_again_at_reset)"
+
+- id: isolated-run-limit-not-reset
+  file: drillctl/controllers/isolated.py
+  original: "self._child.used, self._k = 0.0, 0"
+  mutant: "self._k = 0"
+  tests: [tests/test_isolated_limits.py]
+  why: "the run limit counted over every run of the process, not from each reset"
+
+# issue #41: a sweep's replicate and paired statistics (tests/test_sweep_stats.py)
+- id: paired-tie-is-a-win
+  file: drillctl/sweep/stats.py
+  original: "rate, rlo, rhi = wilson_interval(int((d < 0).sum()), d.size)"
+  mutant: "rate, rlo, rhi = wilson_interval(int((d <= 0).sum()), d.size)"
+  tests: [tests/test_sweep_stats.py::test_paired_differences_and_win_rates_by_hand]
+  why: "a replicate where a and b tie counted as a win of a (identical controllers would win every time)"
+
+- id: paired-difference-reversed
+  file: drillctl/sweep/stats.py
+  original: "d = (wide[a] - wide[b]).dropna().to_numpy(dtype=float)"
+  mutant: "d = (wide[b] - wide[a]).dropna().to_numpy(dtype=float)"
+  tests: [tests/test_sweep_stats.py::test_paired_differences_and_win_rates_by_hand]
+  why: "the paired difference Jx_b − Jx_a: its mean's sign and a's win rate flipped"
+
+- id: stats-nonfinite-jx-kept
+  file: drillctl/sweep/stats.py
+  original: 'return summary[(summary["status"] == "ok") & np.isfinite(summary["Jx"].astype(float))]'
+  mutant: 'return summary[summary["status"] == "ok"]'
+  tests: [tests/test_sweep_stats.py::test_replicate_statistics_by_hand]
+  why: "a run ok without a finite Jx counted as a replicate (a NaN mean)"
+
+- id: replicate-population-sd
+  file: drillctl/sweep/stats.py
+  original: "float(x.std(ddof=1)) if x.size > 1 else math.nan"
+  mutant: "float(x.std()) if x.size > 1 else math.nan"
+  tests: [tests/test_sweep_stats.py::test_replicate_statistics_by_hand]
+  why: "the replicates' sd with ddof 0"
+
+# issue #41: the state estimator (tests/test_sensors.py's filter-form test, against python-control's dlqe)
+- id: estimator-f-of-now
+  file: drillctl/core/estimator.py
+  original: "pred = self.A @ self.eps_hat + self.B * self.u_prev + self.D @ self.f_prev"
+  mutant: "pred = self.A @ self.eps_hat + self.B * self.u_prev + self.D @ np.asarray(f, dtype=float).reshape(-1)"
+  tests: [tests/test_sensors.py::test_the_estimator_gain_is_dlqe_in_filter_form]
+  why: "the prediction from f_k, not f_{k−1}"
+
+- id: estimator-prior-zero
+  file: drillctl/core/estimator.py
+  original: "pred, self.started = self.prior, True"
+  mutant: "pred, self.started = np.zeros_like(self.prior), True"
+  tests: [tests/test_sensors.py::test_the_estimator_gain_is_dlqe_in_filter_form]
+  why: "the first prediction 0, not the at-rest prior −x_d(0)"
+
+- id: estimator-predictor-gain
+  file: drillctl/core/estimator.py
+  original: "return Sigma @ C.T @ np.linalg.inv(Rw + C @ Sigma @ C.T), Sigma"
+  mutant: "return A @ Sigma @ C.T @ np.linalg.inv(Rw + C @ Sigma @ C.T), Sigma"
+  tests: [tests/test_sensors.py::test_the_estimator_gain_is_dlqe_in_filter_form]
+  why: "the predictor-form gain A L used in the filter form"
+
+- id: sampling-sobol-too-short
+  file: drillctl/sweep/sampling.py
+  original: "m = max(0, math.ceil(math.log2(n)))"
+  mutant: "m = max(0, math.floor(math.log2(n)))"
+  tests: [tests/test_atlas_tables.py]
+  why: "the Sobol' sequence drawn to 2^floor(log2 n) points: fewer than n samples
+    (test_atlas_tables::test_a_sobol_sample_of_n_points_is_the_first_n_of_its_power_of_2)"
