@@ -132,6 +132,84 @@ def test_the_journal_drops_a_partial_line_and_the_store_reads_a_point_once(tmp_p
     assert store.compact(tmp_path, {}, ["point"], n_points=3) == []                  # nothing to write
 
 
+def _tamper_parquet(path: Path, point_id: str, controller: str, column: str, value) -> None:
+    """Set one value of summary.parquet by hand (its row's sha256 kept), as an editor would."""
+    t = pd.read_parquet(path)
+    t.loc[(t["point_id"] == point_id) & (t["controller"] == controller), column] = value
+    t.to_parquet(path, engine="pyarrow", index=False)
+
+
+def _tamper_journal(path: Path, point_id: str, controller: str, column: str, value) -> None:
+    """Set one value of a point's journal line by hand (its row's sha256 kept)."""
+    lines = path.read_bytes().splitlines(keepends=True)
+    for i, line in enumerate(lines):
+        e = json.loads(line)
+        if e["point_id"] == point_id:
+            for r in e["rows"]:
+                if r["controller"] == controller:
+                    r[column] = value
+            lines[i] = json.dumps(e).encode() + b"\n"
+    path.write_bytes(b"".join(lines))
+
+
+def test_a_row_edited_by_hand_is_not_trusted_and_its_point_not_recorded(tmp_path):
+    """Each row carries the sha256 of its content: a value changed in the journal or in
+    summary.parquet (its digest kept) leaves that point unrecorded (computed again), names the
+    file and the point, and leaves every other point as it was."""
+    rows = {"p0": [{"controller": "a", "Jx": 1.5, "Eu": 2, "status": "ok"},
+                   {"controller": "b", "Jx": float("nan"), "status": "diverged", "message": "x"}],
+            "p1": [{"controller": "a", "Jx": 3.0, "Eu": 4, "status": "ok"},
+                   {"controller": "b", "Jx": 3.5, "Eu": 4, "status": "ok"}]}
+    j = store.Journal(tmp_path)
+    for i, (pid, r) in enumerate(rows.items()):
+        j.append(pid, i, f"k{i}", r)
+    j.close()
+    whole = {"p0": ("k0", True), "p1": ("k1", False)}
+    assert store.read_store(tmp_path).damaged == {} and store.recorded(tmp_path) == whole
+    journal = tmp_path / store.JOURNAL
+    untouched = journal.read_bytes()
+    _tamper_journal(journal, "p1", "b", "Jx", 0.5)
+    held = store.read_store(tmp_path)
+    assert held.recorded() == {"p0": ("k0", True)} and list(held.damaged) == ["p1"]
+    assert f"{journal}: point p1: the row of 'b' does not match its sha256" in held.damaged["p1"]
+    _tamper_journal(journal, "p1", "b", "Jx", 3.5)                 # put back: trusted again
+    assert store.recorded(tmp_path) == whole
+    journal.write_bytes(untouched)
+    store.compact(tmp_path, {"p0": 0, "p1": 1}, ["point", "point_id"], n_points=2)   # the digests sealed
+    parquet = tmp_path / store.PARQUET
+    assert pd.read_parquet(parquet)[store.ROW_SHA].str.fullmatch("[0-9a-f]{64}").all()
+    assert store.ROW_SHA not in pd.read_csv(tmp_path / "summary.csv")
+    assert store.recorded(tmp_path) == whole and store.read_store(tmp_path).damaged == {}
+    for column, value in (("Jx", 2.9), ("status", "ok"), ("Eu", None), ("scenario_sha", "k9")):
+        sealed = parquet.read_bytes()
+        _tamper_parquet(parquet, "p0" if column != "Eu" else "p1", "a" if column != "status" else "b",
+                        column, value)
+        held = store.read_store(tmp_path)
+        pid = "p1" if column == "Eu" else "p0"
+        assert set(held.recorded()) == {"p0", "p1"} - {pid}, column
+        assert held.damaged[pid].startswith(f"{parquet}: point {pid}: the row of "), held.damaged
+        parquet.write_bytes(sealed)
+    # sealed: while its bytes are the seal's, its rows are not checked again (10^5 points: seconds)
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(store, "_row_damage", lambda *a: pytest.fail("a sealed row checked again"))
+        assert store.recorded(tmp_path) == whole
+        (tmp_path / store.SEAL).write_text("0" * 64 + "  summary.parquet\n")      # a seal of other bytes
+        mp.setattr(store, "_row_damage", lambda *a: "checked")
+        assert store.recorded(tmp_path) == {}
+    # a newer journal line of the point replaces the tampered row: trusted again
+    _tamper_parquet(parquet, "p0", "a", "Jx", 2.9)
+    j = store.Journal(tmp_path)
+    j.append("p0", 0, "k0", rows["p0"])
+    j.close()
+    assert store.recorded(tmp_path) == whole and store.read_store(tmp_path).damaged == {}
+    # a damaged-but-parseable journal line: not trusted, nothing raised
+    journal.write_bytes(b'{"point_id": "p1", "point": "one", "scenario_sha": "k1", "rows": []}\n'
+                        b'{"point_id": "p0", "point": 0, "scenario_sha": "k0", "rows": [7]}\n')
+    held = store.read_store(tmp_path)
+    assert held.recorded() == {} and "no point of type int" in held.damaged["p1"], held.damaged
+    assert "is not a controller's" in held.damaged["p0"]
+
+
 def test_an_atlas_runs_resumes_and_writes_its_tables_from_its_summary(tmp_path):
     f, out = _write(tmp_path, ATLAS), tmp_path / "out"
     res = _sweep(f, out, "--jobs", "1")
@@ -153,6 +231,43 @@ def test_an_atlas_runs_resumes_and_writes_its_tables_from_its_summary(tmp_path):
     res = _sweep(f, out, "--jobs", "1")
     assert res.exit_code == 0 and "ran 0 points, skipped 8 finished" in res.output, res.output
     assert (out / "summary.parquet").read_bytes() == first       # the same bytes
+
+
+def test_a_tampered_row_is_computed_again_on_resume_and_the_atlas_is_the_untouched_ones(tmp_path):
+    """A Jx set by hand in summary.parquet, then in a journal line left by a killed sweep (each
+    with its row's sha256 kept): the headline is refused naming the file and point, a resume
+    computes that point alone again, and summary.parquet, wins.csv and the headline are those of
+    the untouched run."""
+    from drillctl.sweep.atlas import vouched_headline
+
+    f, out = _write(tmp_path, ATLAS), tmp_path / "out"
+    assert _sweep(f, out, "--jobs", "1").exit_code == 0
+    ref = {n: (out / n).read_bytes() for n in ("summary.parquet", "wins.csv", "headline.md")}
+    table = pd.read_parquet(out / "summary.parquet")
+    wide = table.pivot(index="point_id", columns="controller", values="Jx")
+    pid = wide.index[0]                         # make adaptive lose to lqg where it won, or win where it lost
+    forged = wide.loc[pid, "lqg"] * (10.0 if wide.loc[pid, "adaptive"] < wide.loc[pid, "lqg"] else 0.1)
+    _tamper_parquet(out / "summary.parquet", pid, "adaptive", "Jx", forged)
+    text, why = vouched_headline(out, f)
+    assert text is None and f"{out / store.PARQUET}: point {pid}: the row of 'adaptive' does not match" in why
+    res = _sweep(f, out, "--jobs", "1")
+    assert res.exit_code == 0 and "ran 1 points, skipped 7 finished" in res.output, res.output
+    assert f"to run again: {out / store.PARQUET}: point {pid}:" in res.output
+    assert {n: (out / n).read_bytes() for n in ref} == ref
+    assert vouched_headline(out, f) == (ref["headline.md"].decode().strip(), "")
+    # the journal a killed sweep leaves (its rows as the sweep wrote them), one line edited
+    j = store.Journal(out)
+    for (p, i, sha), g in table.groupby(["point_id", "point", "scenario_sha"], sort=False):
+        j.append(p, int(i), sha, [{k: v for k, v in r.items() if k not in ("point_id", "point", "scenario_sha",
+                                                                          store.ROW_SHA)}
+                                  for r in g.to_dict("records")])
+    j.close()
+    (out / "summary.parquet").unlink()
+    _tamper_journal(out / store.JOURNAL, pid, "adaptive", "Jx", forged)
+    res = _sweep(f, out, "--jobs", "1")
+    assert res.exit_code == 0 and "ran 1 points, skipped 7 finished" in res.output, res.output
+    assert f"to run again: {out / store.JOURNAL}: point {pid}:" in res.output
+    assert {n: (out / n).read_bytes() for n in ref} == ref
 
 
 def test_a_killed_atlas_resumes_to_the_same_parquet_content(tmp_path):
@@ -283,3 +398,12 @@ def test_report_writes_the_atlas_block_of_the_shipped_atlas_into_the_readme(tmp_
     assert "atlas updated" in res.output, res.output
     headline = (sweeps / "atlas" / "headline.md").read_text()
     assert f"<!-- atlas:begin -->\n{headline}<!-- atlas:end -->" in readme.read_text()
+    # a Jx edited by hand: the store is refused, naming the file, and the block kept
+    parquet = sweeps / "atlas" / store.PARQUET
+    pid = pd.read_parquet(parquet)["point_id"].iloc[0]
+    _tamper_parquet(parquet, pid, "lqg", "Jx", 1e-6)
+    readme.write_text(readme.read_text().replace(headline, "the block as it was\n"))
+    res = runner.invoke(app, ["report", "--readme", str(readme), "--results", str(tmp_path / "results"),
+                              "--sweeps", str(sweeps), "--scenarios", str(tmp_path / "scenarios")])
+    assert f"not used for the atlas block: {parquet}: point {pid}: the row of 'lqg'" in res.output, res.output
+    assert "<!-- atlas:begin -->\nthe block as it was\n<!-- atlas:end -->" in readme.read_text()

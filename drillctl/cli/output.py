@@ -106,6 +106,10 @@ def print_stream_plan(plan, out_dir: Path, count: bool, retry_failed: bool) -> N
     typer.echo(f"{plan.study.name}: {plan.n_points} points [{' x '.join(parts)}], controllers "
                f"{', '.join(plan.controllers)}, base {plan.study.base_path}; summary only "
                f"(journal.jsonl, summary.parquet)")
+    for why in list(plan.damaged.values())[:5]:       # rows that do not match their sha256
+        typer.echo(f"  to run again: {why}", err=True)
+    if len(plan.damaged) > 5:
+        typer.echo(f"  ... and {len(plan.damaged) - 5} more points to run again", err=True)
     if not count:
         typer.echo(f"  in the store already: {len(plan.recorded)} points (those of this file's points computed by "
                    f"this code are skipped)  -> {out_dir}")

@@ -235,8 +235,8 @@ def write_atlas(summary: "pd.DataFrame", spec: "SweepSpec", controllers: list[st
 
 def vouched_headline(out_dir: Path, shipped: Path) -> tuple[str | None, str]:
     """(the headline of the atlas in ``out_dir``, "") when it is the shipped file's (``shipped``,
-    no --set), every point is in its summary.parquet and the current code computed it; else
-    (None, why not)."""
+    no --set), every point is in its summary.parquet, every row matches its sha256 and the
+    current code computed it; else (None, why not)."""
     import json
 
     from ..io.provenance import code_fingerprint
@@ -259,11 +259,13 @@ def vouched_headline(out_dir: Path, shipped: Path) -> tuple[str | None, str]:
         return None, f"not the shipped {shipped} (its file differs, or it ran with --set)"
     if meta.get("code") != code_fingerprint():
         return None, "computed by other code (rerun it: make atlas)"
+    plan = plan_stream(study, out_dir)
+    if plan.damaged:                            # rows that do not match their sha256
+        return None, f"{next(iter(plan.damaged.values()))} (rerun it to compute them again)"
     journal = out_dir / store.JOURNAL
     if (journal.exists() and journal.stat().st_size) or atlas.get("summary_sha256") != _sha256(
             out_dir / "summary.parquet"):
         return None, "its summary.parquet is not the one its atlas was written from (rerun it to finish)"
-    plan = plan_stream(study, out_dir)
     stale = sum(1 for p in plan.points() if plan.recorded.get(p.point_id, ("",))[0] != p.scenario_sha)
     if stale:
         return None, f"{stale} of {plan.n_points} points not computed by this code for this file (rerun it)"

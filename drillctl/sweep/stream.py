@@ -46,6 +46,8 @@ class StreamPlan:
     recorded: dict[str, tuple[str, bool]]
     #: sha256 of the base scenario (with the file's set and --set), the controllers and the code
     context: str = ""
+    #: what the store holds that does not match its sha256 (:attr:`store.Store.damaged`): not recorded
+    damaged: dict[str, str] = field(default_factory=dict)
 
     def points(self) -> Iterator[Point]:
         """Every point, made one at a time and not yet resolved (:class:`Resolution` keeps its
@@ -93,8 +95,9 @@ def plan_stream(study: Study, out_dir: str | os.PathLike[str]) -> StreamPlan:
     first = next(iter_points(study, controllers, resolve=False), None)
     if first is not None:                       # a path that does not resolve: the file's error, now
         Resolution(study, controllers)(first)
+    held = store.read_store(Path(out_dir))
     return StreamPlan(study=study, out_dir=Path(out_dir), controllers=controllers, value_names=value_names(spec),
-                      n_points=spec.n_points(), recorded=store.recorded(Path(out_dir)), context=context)
+                      n_points=spec.n_points(), recorded=held.recorded(), context=context, damaged=held.damaged)
 
 
 #: how many of its first points a dry run of a summary-only sweep resolves and validates (every
