@@ -353,3 +353,57 @@ def test_a_rerun_replaces_the_files_its_run_json_lists(tmp_path):
     (out / "notes.txt").write_text("mine")
     before = _tree(out)
     _refused(_cli("sweep", str(path), "--out", str(out), "--quiet"), out, before, "(notes.txt)")
+
+
+def test_the_lock_is_the_folders_whatever_the_spelling_of_its_path(tmp_path):
+    """One folder, one lock: a symlink to it, a path through a symlinked parent and a path with
+    '..' lead to the lock beside the folder itself (not beside the symlink)."""
+    real = tmp_path / "a" / "real"
+    real.mkdir(parents=True)
+    (tmp_path / "link").symlink_to(real)
+    (tmp_path / "alias").symlink_to(tmp_path / "a")
+    lock = tmp_path / "a" / ".real.lock"
+    for spelling in (real, tmp_path / "link", tmp_path / "alias" / "real", tmp_path / "a" / ".." / "a" / "real"):
+        assert FolderLock.of(spelling).path == lock, spelling
+    assert FolderLock.of(tmp_path / "alias" / "new").path == tmp_path / "a" / ".new.lock"   # not there yet
+    with RunFolder(real):
+        with pytest.raises(InputError, match=f"being written by pid {os.getpid()}"):
+            with RunFolder(tmp_path / "link", force=True):
+                pass
+
+
+def test_a_second_sweep_or_run_into_a_symlink_of_the_folder_is_refused_naming_the_holder(tmp_path):
+    """A sweep into a symlink of a folder another sweep holds exits 2 naming the holder and
+    changes nothing there (before, its lock was beside the symlink and it went ahead); so does a
+    run."""
+    from typer.testing import CliRunner
+
+    from drillctl.cli import app
+
+    root = Path(__file__).resolve().parents[1]
+    sweep = tmp_path / "s.yaml"
+    sweep.write_text(f"kind: sweep\nname: tiny\nbase: {root / 'scenarios' / 'single_friction.yaml'}\n"
+                     "store: summary\nset: {duration: 0.3, paper: {}, controllers: [{name: lqr, kind: lqr}]}\n"
+                     "grid:\n  - {name: w, path: omega_d, values: [8.0, 12.0]}\n")
+    real, link = tmp_path / "real", tmp_path / "link"
+    runner = CliRunner()
+    assert runner.invoke(app, ["sweep", str(sweep), "--out", str(real), "--no-progress", "--jobs", "1"]).exit_code == 0
+    link.symlink_to(real)
+    before = {p.name: p.read_bytes() for p in real.iterdir()}
+    run_real, run_link = tmp_path / "run", tmp_path / "run_link"
+    run_real.mkdir()
+    run_link.symlink_to(run_real)
+    holders = [FolderLock.of(real), FolderLock.of(run_real)]        # what the first sweep and run hold
+    for h in holders:
+        h.acquire()
+    try:
+        res = runner.invoke(app, ["sweep", str(sweep), "--out", str(link), "--no-progress", "--jobs", "1",
+                                  "--retry-failed"])
+        assert res.exit_code == 2 and f"being written by pid {os.getpid()}" in res.output, res.output
+        res = runner.invoke(app, ["run", str(root / "scenarios" / "single_friction.yaml"), "--out", str(run_link),
+                                  "--no-progress", "--no-plots", "--set", "duration=0.1"])
+        assert res.exit_code == 2 and f"being written by pid {os.getpid()}" in res.output, res.output
+    finally:
+        for h in holders:
+            h.release()
+    assert {p.name: p.read_bytes() for p in real.iterdir()} == before and not any(run_real.iterdir())

@@ -8,8 +8,10 @@ the new complete run, never a mix; a crash leaves at most a staging folder, whic
 into the same place removes.
 
 An existing run is replaced only with ``force``; a second command writing the same folder at the
-same time is refused while the first holds the lock ``.<name>.lock`` (it names the holder's pid
-and command; a lock whose process is gone is taken over).
+same time is refused while the first holds the lock ``.<name>.lock`` beside the folder itself
+(:meth:`FolderLock.of`: its path with every symlink resolved, so a symlink to the folder or a
+path through one takes the same lock; it names the holder's pid and command; a lock whose
+process is gone is taken over).
 """
 from __future__ import annotations
 
@@ -43,6 +45,14 @@ class FolderLock:
     def __init__(self, path: Path, what: str):
         self.path, self.what = Path(path), what
         self.held = False
+
+    @classmethod
+    def of(cls, folder: str | os.PathLike[str]) -> "FolderLock":
+        """The lock of a results folder (existing or not): ``.<name>.lock`` beside the folder
+        its path leads to, every symlink resolved, so each spelling of one folder (a symlink to
+        it, a path through a symlinked parent, ``..``) takes the same lock."""
+        real = Path(os.path.realpath(folder))
+        return cls(real.parent / f".{real.name}.lock", str(folder))
 
     def _holder(self) -> dict | None:
         try:
@@ -143,7 +153,7 @@ class RunFolder:
         self.name = self.out.name
         self.parent = self.out.parent
         self.staging = self.parent / f".{self.name}.staging-{os.getpid()}"
-        self.lock = FolderLock(self.parent / f".{self.name}.lock", str(self.out))
+        self.lock = FolderLock.of(self.out)
         self.replaced = False
 
     def _holds_something(self) -> bool:

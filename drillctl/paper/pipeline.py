@@ -88,7 +88,7 @@ def reproduce(out: Path | None = None, *, quick: bool = False, jobs: int | None 
     out = Path(out or default_out(quick))             # as given (relative paths stay relative)
     check_writable_folder(out)
     out.mkdir(parents=True, exist_ok=True)
-    lock = FolderLock(out.parent / f".{out.name}.lock", str(out))
+    lock = FolderLock.of(out)
     lock.acquire()                          # one reproduce writes a folder at a time
     try:
         states = {}

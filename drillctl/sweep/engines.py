@@ -443,7 +443,7 @@ def sweep_folder(plan, engine: str, scheduler: str | None, jobs: int, connect: b
     out = check_writable_folder(plan.out_dir)
     check_sweep_folder(out, plan.study.name)
     runner = DaskEngine(scheduler, jobs) if engine == "dask" and connect else engine
-    lock = FolderLock(out.parent / f".{out.name}.lock", str(out))
+    lock = FolderLock.of(out)
     try:
         try:
             out.mkdir(parents=True, exist_ok=True)
