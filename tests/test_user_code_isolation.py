@@ -30,6 +30,10 @@ HOSTILE = textwrap.dedent('''
     from drillctl.controllers import Controller
 
 
+    class NotAnException(BaseException):
+        """Raised by a user's code: no Exception, as SystemExit and KeyboardInterrupt are not."""
+
+
     class Hostile(Controller):
         info_fields = {"k": ()}
 
@@ -38,6 +42,8 @@ HOSTILE = textwrap.dedent('''
             self.how, self.at = how, at
             if how == "exit_init":
                 os._exit(0)
+            if how == "base_init":
+                raise NotAnException("in the constructor")
 
         def _reset_impl(self, design):
             self.n, self.k = design.disc.A_d.shape[0] // 2, 0
@@ -54,6 +60,10 @@ HOSTILE = textwrap.dedent('''
                 if self.how == "sleep":
                     print("sleeping", flush=True)
                     time.sleep(20)
+                if self.how == "keyboard_interrupt":
+                    raise KeyboardInterrupt("raised by the code, not Ctrl-C")
+                if self.how == "generator_exit":
+                    raise GeneratorExit
             if self.how == "flood":
                 print("flood " * 2000)
             return u_d - 2.0 * float(eps[self.n])
@@ -132,6 +142,46 @@ def test_run_a_controller_that_exits_or_hangs_is_its_error_exit_1(proj, ref, how
     _others_intact(got, ref)
     assert json.loads((proj / "out" / "run.json").read_text())["controllers"]["x"] == "error"
     _no_leftovers(cli, proj, "out")
+
+
+def test_run_a_controller_that_raises_what_is_no_exception_is_its_error_exit_1(proj, ref):
+    """KeyboardInterrupt and GeneratorExit raised at a step and a BaseException of the user's own
+    in the constructor: each that controller's error, named, with the others' results intact."""
+    path = _scenario(proj, "keyboard_interrupt")
+    data = yaml.safe_load(path.read_text())
+    data["controllers"][2:2] = [_entry("y", "generator_exit"), _entry("z", "base_init")]
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    cli = run_cli(["run", str(path), "--out", str(proj / "out"), "--no-plots", "--no-progress"], proj)
+    assert cli.proc.returncode == 1, cli.describe()
+    for name, i, what in (("x", 1, "step raised KeyboardInterrupt: raised by the code, not Ctrl-C"),
+                          ("y", 2, "step raised GeneratorExit"),
+                          ("z", 3, "the constructor raised NotAnException: in the constructor")):
+        assert f"{name}: error: UserCodeError: controllers.{i} ({name}, hostile.Hostile): {what}" in cli.stderr, \
+            cli.describe()
+    got = pd.read_csv(proj / "out" / "summary.csv")
+    assert list(got["controller"]) == ["lqr", "x", "y", "z", "good"]
+    assert list(got.set_index("controller").loc[["x", "y", "z"], "status"]) == ["error"] * 3
+    _others_intact(got, ref)
+    _no_leftovers(cli, proj, "out")
+
+
+@pytest.mark.parametrize("top, what", [("import sys\nsys.exit(0)", "SystemExit: 0"),
+                                       ("raise SystemExit(3)", "SystemExit: 3"),
+                                       ("raise GeneratorExit('at the top')", "GeneratorExit: at the top")])
+def test_a_module_that_exits_at_import_is_bad_input_not_the_commands_exit(proj, top, what):
+    """sys.exit(0) at the top of the class's module made validate and run exit 0 with nothing
+    written (SystemExit is no Exception): now validate, run and check-controller exit 2 naming
+    the key and what the module raised."""
+    (proj / "quits.py").write_text(top + "\n")
+    path = _scenario(proj, "none")
+    path.write_text(path.read_text().replace("class: hostile:Hostile", "class: quits:Q", 1))
+    message = f"controllers.1.class: cannot import module 'quits': {what}"
+    for args in (["validate", str(path)], ["run", str(path), "--out", str(proj / "out"), "--no-plots"]):
+        cli = run_cli(args, proj)
+        assert cli.proc.returncode == 2 and message in cli.stderr, cli.describe()
+    cli = run_cli(["check-controller", "quits:Q"], proj)
+    assert cli.proc.returncode == 2 and f"cannot import module 'quits': {what}" in cli.stderr, cli.describe()
+    assert not (proj / "out").exists()
 
 
 def test_run_a_controller_that_floods_its_output_is_capped(proj, ref):

@@ -257,8 +257,10 @@ def _child_main(ends: tuple, spec: dict) -> None:
             return
         try:
             reply = failed or getattr(server, msg[0])(*msg[1:])
-        except Exception as err:            # the user's error (or a contract check): the reply
-            reply = ("raised", type(err).__name__, str(err), _where(err))
+        except SystemExit:                  # sys.exit in the user's code: this process ends with its code
+            raise
+        except BaseException as err:        # the user's error (or a contract check): the reply; Ctrl-C
+            reply = ("raised", type(err).__name__, str(err), _where(err))     # is ignored here: the user's too
         try:
             _send_output(rep, *reply[1:]) if reply[0] == "step-output" else _send_obj(rep, reply)
         except Exception as err:            # a value that does not pickle

@@ -40,7 +40,7 @@ class UserCodeError(RuntimeError):
     frames of the user's code in its message (what the run's log shows)."""
 
 
-def _user_error(who: str, what: str, err: Exception) -> UserCodeError:
+def _user_error(who: str, what: str, err: BaseException) -> UserCodeError:
     frames = traceback.format_exception(type(err), err, err.__traceback__)[1:]   # from the user call down
     user = "".join(frames[1:-1]).rstrip()
     # no frame of the user's code when the call itself failed (Class(name, **params) with a
@@ -62,8 +62,9 @@ def split_class_path(spec: str) -> tuple[str, str]:
 def import_class(spec: str) -> type:
     """The class ``package.module:Name``, imported with the current folder first on ``sys.path``
     (as ``python -m`` does), so that ``examples.pi_antiwindup:PIAntiWindup`` works from the
-    repository root. ValueError (with the reason) when it cannot be imported or is not a class
-    with ``reset`` and ``step``."""
+    repository root. ValueError (with the reason) when it cannot be imported (whatever the module
+    raises, ``sys.exit()`` included, but KeyboardInterrupt) or is not a class with ``reset`` and
+    ``step``."""
     module, attr = split_class_path(spec)
     cwd = str(Path.cwd())
     added = cwd not in sys.path
@@ -71,7 +72,10 @@ def import_class(spec: str) -> type:
         sys.path.insert(0, cwd)
     try:
         obj: Any = importlib.import_module(module)
-    except Exception as err:                       # ImportError, or anything the module raised
+    except KeyboardInterrupt:                      # Ctrl-C while it imports: the command's, as anywhere
+        raise
+    except BaseException as err:                   # ImportError, or anything the module raised: an
+        # exception, sys.exit() at its top (SystemExit is no Exception), GeneratorExit, ...
         raise ValueError(f"cannot import module {module!r}: {type(err).__name__}: {err}") from None
     finally:
         if added:
@@ -155,6 +159,10 @@ class UserController(Controller):
     cls : the user's class; built as ``cls(name, **params)`` on every ``reset`` (or by ``build``).
     params : keyword arguments of the class.
     where : the scenario key path of its entry (``controllers.2``), for messages.
+
+    Whatever the user's code raises in its constructor, ``reset`` or ``step`` becomes a
+    :class:`UserCodeError` naming the call (KeyboardInterrupt and GeneratorExit included: its
+    process ignores Ctrl-C), but SystemExit, which ends its process as ``os._exit`` would.
     """
 
     def __init__(self, name: str, cls: type, params: dict[str, Any] | None = None, where: str = ""):
@@ -168,7 +176,9 @@ class UserController(Controller):
         """Build the user's instance (the next ``reset`` uses it instead of building another)."""
         try:
             self.inner = self.cls(self.name, **self.params)
-        except Exception as err:
+        except SystemExit:                          # the end of its process (isolated.py says how)
+            raise
+        except BaseException as err:                # KeyboardInterrupt, GeneratorExit, ... included
             raise _user_error(self.who, "the constructor", err) from None
         self._fresh = True
 
@@ -178,7 +188,9 @@ class UserController(Controller):
         self._fresh = False
         try:
             self.inner.reset(design)
-        except Exception as err:
+        except SystemExit:                          # the end of its process (isolated.py says how)
+            raise
+        except BaseException as err:                # KeyboardInterrupt, GeneratorExit, ... included
             raise _user_error(self.who, "reset", err) from None
         fields = getattr(self.inner, "info_fields", {}) or {}
         self.info_fields = {str(k): tuple(v) for k, v in dict(fields).items()}
@@ -188,7 +200,9 @@ class UserController(Controller):
         try:
             raw = self.inner.step(eps.copy(), f.copy(), float(u_d))
             info = self.inner.info() if callable(getattr(self.inner, "info", None)) else {}
-        except Exception as err:
+        except SystemExit:                          # the end of its process (isolated.py says how)
+            raise
+        except BaseException as err:                # KeyboardInterrupt, GeneratorExit, ... included
             raise _user_error(self.who, "step", err) from None
         u = check_step_value(raw, self.who)
         self._info = check_info(info, self.info_fields, self.who)

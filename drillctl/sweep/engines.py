@@ -220,7 +220,9 @@ def _unimportable(modules: list[str]) -> tuple[str, BaseException] | None:
                 importlib.import_module(module)
             except ImportError as err:
                 return module, err
-            except Exception:       # it imports but raises: the point's own error says so
+            except KeyboardInterrupt:
+                raise
+            except BaseException:   # it imports but raises (sys.exit included): the point's own error says so
                 continue
     finally:
         if added:
