@@ -38,6 +38,7 @@ import numpy as np
 from ..core.plant import Plant, state_labels, state_units
 from ..core.simulate import Trace
 from .atomic import atomic_path
+from .names import group_name_problem
 
 __all__ = ["write_traces", "read_traces", "read_attrs", "load_traces", "check_traces", "state_labels", "state_units",
            "group_layout", "scale_attrs", "GROUP_ATTRS", "STATE_LABEL", "STATE_LABEL_DESCRIPTION"]
@@ -245,6 +246,8 @@ def write_traces(path: str | os.PathLike[str], traces: Mapping[str, Trace], plan
         for key, value in attrs.items():
             h5.attrs[key] = value
         for name, tr in traces.items():
+            if why := group_name_problem(name):
+                raise ValueError(f"controller name {name!r} {why}")
             _write_group(h5.create_group(name, track_order=True), name, tr, plant, friction_bodies)
     with atomic_path(path) as tmp:
         tmp.write_bytes(image.getbuffer())

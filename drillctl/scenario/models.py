@@ -32,6 +32,7 @@ from ..core.sensors import (
     observability_problem,
 )
 from ..core.simulate import NOISE_DISTRIBUTIONS, NoiseSpec, Problem, check_run_size
+from ..io.names import group_name_problem
 from .extra_controllers import PISpeedSpec, PythonSpec, TorqueFeedbackSpec
 from .field_plant import DistributedPlantSpec, DriveSpec, InclinationSpec, SectionSpec, SideFrictionSpec
 from .fields import MAX_SEED, NonNegFloat, PosFloat, PosFloatOrInf
@@ -311,6 +312,8 @@ class Scenario(StrictModel):
             raise ValueError(f"cost.Q_diag: needs 2n+1 = {2 * n + 1} values for {n} bodies")
         names = [c.name for c in self.controllers]
         for j, name in enumerate(names):
+            if why := group_name_problem(name):     # it names the run's group in traces.h5
+                raise ValueError(f"controllers.{j}.name: {name!r} {why}; choose another name")
             if name in names[:j]:
                 raise ValueError(f"controllers.{j}.name: {name!r} is taken by controllers.{names.index(name)}; "
                                  "controller names must be unique")

@@ -4098,3 +4098,83 @@
     # a scenario will be here
     ---
     ...
+
+# ---- hardening round 3 (issue #39): found at validation, not after the simulation
+- id: controller-name-slash
+  what: "a controller name with '/' (HDF5 would write group b inside group a, after the whole run)"
+  command: validate
+  exit: 2
+  message: ["controllers.1.name", "'/'"]
+  scenario: |
+    name: single_friction
+    description: "Paper 4.1: Table 2 friction on body 3, adaptive LQR vs LQG, T = 8 s"
+    duration: 8.0
+    omega_d: 10.0
+    Ts: 0.005
+    plant:
+      kind: lumped_chain
+      inertias: [5.56e-2, 0.1, 0.1, 1.2114]
+      stiffness: [200.0, 200.0, 200.0]
+      damping: [1.0, 1.0, 1.0]
+    friction:
+      - body: 3
+        stages:
+          - {t_start: 0.0, kind: stribeck, T_C: 60.0, T_B: 190.0, c_v: 0.05, f_T: 0.001, phi_c: 1.0e-4}
+    noise: {variance: 0.0, distribution: uniform, seed: 0}
+    cost: {R: 1.0e-4}
+    integrator: {kind: hybrid_exponential, substeps: 5}
+    controllers:
+      - {name: adaptive, kind: adaptive, n: 3, N: 220, N_min: 40, horizon: 1.5}
+      - {name: "a/b", kind: lqg, V: 1.0, W: 5.5, reading: printed}
+- id: controller-name-empty
+  what: "an empty controller name (HDF5 takes no empty group name: the run failed after simulating)"
+  command: validate
+  exit: 2
+  message: ["controllers.1.name", "empty"]
+  scenario: |
+    name: single_friction
+    description: "Paper 4.1: Table 2 friction on body 3, adaptive LQR vs LQG, T = 8 s"
+    duration: 8.0
+    omega_d: 10.0
+    Ts: 0.005
+    plant:
+      kind: lumped_chain
+      inertias: [5.56e-2, 0.1, 0.1, 1.2114]
+      stiffness: [200.0, 200.0, 200.0]
+      damping: [1.0, 1.0, 1.0]
+    friction:
+      - body: 3
+        stages:
+          - {t_start: 0.0, kind: stribeck, T_C: 60.0, T_B: 190.0, c_v: 0.05, f_T: 0.001, phi_c: 1.0e-4}
+    noise: {variance: 0.0, distribution: uniform, seed: 0}
+    cost: {R: 1.0e-4}
+    integrator: {kind: hybrid_exponential, substeps: 5}
+    controllers:
+      - {name: adaptive, kind: adaptive, n: 3, N: 220, N_min: 40, horizon: 1.5}
+      - {name: "", kind: lqg, V: 1.0, W: 5.5, reading: printed}
+- id: controller-name-nul
+  what: "a controller name with a NUL character (HDF5 ends the name there)"
+  command: validate
+  exit: 2
+  message: ["controllers.1.name", "NUL"]
+  scenario: |
+    name: single_friction
+    description: "Paper 4.1: Table 2 friction on body 3, adaptive LQR vs LQG, T = 8 s"
+    duration: 8.0
+    omega_d: 10.0
+    Ts: 0.005
+    plant:
+      kind: lumped_chain
+      inertias: [5.56e-2, 0.1, 0.1, 1.2114]
+      stiffness: [200.0, 200.0, 200.0]
+      damping: [1.0, 1.0, 1.0]
+    friction:
+      - body: 3
+        stages:
+          - {t_start: 0.0, kind: stribeck, T_C: 60.0, T_B: 190.0, c_v: 0.05, f_T: 0.001, phi_c: 1.0e-4}
+    noise: {variance: 0.0, distribution: uniform, seed: 0}
+    cost: {R: 1.0e-4}
+    integrator: {kind: hybrid_exponential, substeps: 5}
+    controllers:
+      - {name: adaptive, kind: adaptive, n: 3, N: 220, N_min: 40, horizon: 1.5}
+      - {name: "a\0b", kind: lqg, V: 1.0, W: 5.5, reading: printed}
