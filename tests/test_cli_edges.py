@@ -145,3 +145,15 @@ def test_run_add_controller_errors_name_the_option_and_the_key_path(tmp_path):
         res = runner.invoke(app, ["run", scn, "-o", str(tmp_path / "x"), "--add-controller", entry])
         assert res.exit_code == 2 and what in res.output, (entry, res.output)
         assert not (tmp_path / "x").exists()
+
+
+def test_a_league_of_one_scenario_given_twice_or_two_of_one_name_is_refused_before_any_run(tmp_path):
+    """`league s.yaml s.yaml` ran every controller twice, then failed on the table ('cannot
+    reindex on an axis with duplicate labels'): a league row is known by its scenario's name."""
+    twin = tmp_path / "twin.yaml"
+    twin.write_text(SINGLE.read_text())                     # another file, the same name
+    res = runner.invoke(app, ["league", str(SINGLE), str(SINGLE), "--out", str(tmp_path / "l")])
+    assert res.exit_code == 2 and f"{SINGLE}: given twice" in res.output, res.output
+    res = runner.invoke(app, ["league", str(SINGLE), str(twin), "--out", str(tmp_path / "l")])
+    assert res.exit_code == 2 and f"{twin}: its name 'single_friction' is that of {SINGLE}" in res.output
+    assert "running" not in res.output and not (tmp_path / "l").exists()

@@ -114,7 +114,8 @@ def run_league(scenarios: list[Path], users: list[UserEntry] = (), out: Path | N
     :func:`league_scenario`);
     write ``league.csv``, ``league.md`` and ``league.png`` into ``out`` (when given) and the table
     into ``readme``'s league block. Raises InputError, before any work, for a scenario that
-    cannot be loaded, an ``out`` that cannot be a folder or a ``readme`` without the block."""
+    cannot be loaded, one given twice or named as another, an ``out`` that cannot be a folder or
+    a ``readme`` without the block."""
     from ..io.folder import check_writable_folder
     from ..run.scenario import warm_up_kernels
 
@@ -122,8 +123,17 @@ def run_league(scenarios: list[Path], users: list[UserEntry] = (), out: Path | N
         check_writable_folder(out)
     if readme is not None:
         readme_text(readme, [(LEAGUE_BEGIN, LEAGUE_END)])
+    entries = [league_scenario(load_scenario(p), list(users), limits) for p in scenarios]
+    seen: dict[str, Path] = {}
+    for p, scn in zip(scenarios, entries):      # a league row per scenario name
+        if scn.name in seen:
+            same = Path(p).resolve() == Path(seen[scn.name]).resolve()
+            raise InputError(f"{p}: given twice" if same else
+                             f"{p}: its name {scn.name!r} is that of {seen[scn.name]} (a scenario's rows are "
+                             "known by its name): rename one")
+        seen[scn.name] = Path(p)
     warm_up_kernels()
-    frames = [_run_one(league_scenario(load_scenario(p), list(users), limits), progress) for p in scenarios]
+    frames = [_run_one(scn, progress) for scn in entries]
     table = _rank(pd.concat(frames, ignore_index=True))
     files: list[Path] = []
     md = render_league(table)
