@@ -270,6 +270,27 @@ def test_a_tampered_row_is_computed_again_on_resume_and_the_atlas_is_the_untouch
     assert {n: (out / n).read_bytes() for n in ref} == ref
 
 
+def test_a_damaged_but_parseable_journal_line_is_computed_again_not_a_traceback(tmp_path):
+    """A journal line that is JSON but not of the store's shape (a point index that is text, a
+    row that is a number) blocked every later resume with a traceback; now its point is run
+    again, named, and the summary is the untouched run's."""
+    f = _write(tmp_path, {"kind": "sweep", "name": "tiny", "base": str(ROOT / "scenarios" / "single_friction.yaml"),
+                          "store": "summary", "set": {"duration": 0.3, "paper": {},
+                                                      "controllers": [{"name": "lqr", "kind": "lqr"}]},
+                          "grid": [{"name": "w", "path": "omega_d", "values": [8.0, 12.0]}]})
+    out = tmp_path / "out"
+    assert _sweep(f, out, "--jobs", "1").exit_code == 0
+    ref = pd.read_parquet(out / store.PARQUET)
+    pid = ref["point_id"].iloc[1]
+    for line in (f'{{"point_id": "{pid}", "point": "one", "scenario_sha": "x", "rows": []}}',
+                 f'{{"point_id": "{pid}", "point": 1, "scenario_sha": "x", "rows": [7]}}'):
+        (out / store.JOURNAL).write_text(line + "\n")
+        res = _sweep(f, out, "--jobs", "1")
+        assert res.exit_code == 0 and "ran 1 points, skipped 1 finished" in res.output, res.output
+        assert f"to run again: {out / store.JOURNAL}: point {pid}: " in res.output
+        pd.testing.assert_frame_equal(pd.read_parquet(out / store.PARQUET), ref)
+
+
 def test_a_killed_atlas_resumes_to_the_same_parquet_content(tmp_path):
     """SIGKILL of the sweep's process while it runs (its workers end themselves): the rerun
     computes only the points the journal lacks, and summary.parquet is the uninterrupted one's."""

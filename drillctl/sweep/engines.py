@@ -437,7 +437,7 @@ def sweep_folder(plan, engine: str, scheduler: str | None, jobs: int, connect: b
     before anything (Dask connected first, when ``connect``: a wrong address leaves no file),
     created, locked (one sweep writes a folder at a time), rid of killed writers' temporary
     files, and given its sweep.json; on the way out the Dask connection is closed and the lock
-    released."""
+    released. An OSError of the folder's files (not Dask's) becomes SweepError (exit 2)."""
     from ..errors import SweepError
     from ..io.folder import FolderLock, check_sweep_folder, check_writable_folder
     from .layout import write_sweep_json
@@ -455,6 +455,13 @@ def sweep_folder(plan, engine: str, scheduler: str | None, jobs: int, connect: b
         _remove_leftovers(out)
         write_sweep_json(plan)
         yield runner, out
+    except (ConnectionError, TimeoutError):     # Dask's, a closed pipe: not the folder's
+        raise
+    except OSError as err:                      # a file of the folder that cannot be written (a full
+        # disk, a folder where a file belongs): the user's environment; every finished point is on disk
+        name = err.filename2 or err.filename     # os.replace(tmp, name): the file it was to become
+        raise SweepError(f"cannot write into {out}: {err.strerror or err}{f' ({name})' if name else ''}; "
+                         "the finished points are kept, rerun the same command once it can be written") from None
     finally:
         if isinstance(runner, DaskEngine):
             runner.close()

@@ -4178,3 +4178,35 @@
     controllers:
       - {name: adaptive, kind: adaptive, n: 3, N: 220, N_min: 40, horizon: 1.5}
       - {name: "a\0b", kind: lqg, V: 1.0, W: 5.5, reading: printed}
+- id: store-journal-is-a-folder
+  what: "the summary store's journal.jsonl is a folder (was: a traceback)"
+  command: sweep
+  dry_run: false
+  args: ["--out", "{tmp}/out", "--jobs", "1", "--no-progress"]
+  setup: [{mkdir: out/journal.jsonl}]
+  exit: 2
+  message: ["cannot write into", "out/journal.jsonl", "is a directory", "the finished points are kept"]
+  sweep: |
+    kind: sweep
+    name: tiny
+    base: base.yaml
+    store: summary
+    set: {duration: 0.3, paper: {}, controllers: [{name: lqr, kind: lqr}]}
+    grid:
+      - {name: w, path: omega_d, values: [8.0]}
+- id: store-parquet-is-a-folder
+  what: "the summary store's summary.parquet is a folder (was: a traceback after the points ran)"
+  command: sweep
+  dry_run: false
+  args: ["--out", "{tmp}/out", "--jobs", "1", "--no-progress"]
+  setup: [{mkdir: out/summary.parquet}]
+  exit: 2
+  message: ["summary.parquet is not a regular file", "cannot write into", "out/summary.parquet", "is a directory", "the finished points are kept"]
+  sweep: |
+    kind: sweep
+    name: tiny
+    base: base.yaml
+    store: summary
+    set: {duration: 0.3, paper: {}, controllers: [{name: lqr, kind: lqr}]}
+    grid:
+      - {name: w, path: omega_d, values: [8.0]}
