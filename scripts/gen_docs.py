@@ -404,6 +404,7 @@ def study_schemas():
 
 def scenarios_md() -> str:
     """docs/scenarios.md, whole."""
+    from drillctl.core.distributed import MAX_CELL_STEPS
     from drillctl.core.lqr import MAX_HORIZON_STEPS
     from drillctl.core.simulate import MAX_SAMPLES, MAX_SUBSTEPS
     from drillctl.scenario.models import MAX_DESCRIPTION, MAX_SEED
@@ -454,11 +455,13 @@ def scenarios_md() -> str:
            "- `cost.Q_diag` has 2n + 1 values for n bodies.\n"
            "- `duration` is a whole number of samples `Ts` (within 1e-6 of a sample), at most "
            f"{MAX_SAMPLES:,} samples and {MAX_SUBSTEPS:,} integrator sub-steps (samples × "
-           "`integrator.substeps`).\n"
+           "`integrator.substeps`); on a distributed string (`plant.kind: distributed`) at most "
+           f"{MAX_CELL_STEPS:,} cell-steps (samples × the string's steps per sample × its nodes).\n"
            "- Adaptive controller: N ≥ n + 1 (39) and n < N_min ≤ N. Every `horizon` is at most "
            f"{MAX_HORIZON_STEPS:,} samples of `Ts` (one shorter than `Ts` is a warning: taken as one "
            "step).\n"
-           "- Controller names are unique; `paper` names only controllers of the scenario and only "
+           "- Controller names are unique, not empty or `.`, without `/` or NUL (each names its "
+           "group in traces.h5); `paper` names only controllers of the scenario and only "
            "the numeric summary metrics (`Jx`, `Eu`, `t_end`, `p2p_body0`, `p2p_body<n-1>`, `ctrl_us`, "
            "`events`).\n"
            f"- `description` is at most {MAX_DESCRIPTION} characters; `noise.seed` at most {MAX_SEED}.\n"

@@ -350,3 +350,22 @@ def test_a_bit_without_inertia_under_a_weakening_law_is_warned_about():
     res = runner.invoke(app, ["validate", str(FIELD), "--set", "plant.bit_inertia=0"])
     assert res.exit_code == 0 and "plant.bit_inertia = 0" in res.output and "cells" in res.output, res.output
     assert "plant.bit_inertia" not in runner.invoke(app, ["validate", str(FIELD)]).output
+
+
+def test_the_work_of_a_distributed_run_is_bounded_before_it_starts():
+    """plant.dt: 1e-9 on the field case (3000 samples of Ts = 0.01 s, 501 nodes) is 10^7 steps a
+    sample: 3000 x 10^7 x 501 = 1.503e13 cell-steps, days of work that validation let through
+    (nothing bounded steps x cells, unlike the lumped chain's sub-steps). Refused now, naming the
+    count and the limit; the bound's edge from the same count by hand."""
+    from drillctl.core.distributed import MAX_CELL_STEPS
+    from drillctl.errors import InputError
+
+    with pytest.raises(InputError, match="plant.dt: 3,000 samples x 10,000,000 steps of dt = 1e-09 s x 501 nodes = "
+                                         "15,030,000,000,000 cell-steps; at most 20,000,000,000"):
+        load_scenario(FIELD, ["plant.dt=1e-9"])
+    per = MAX_CELL_STEPS // (3000 * 501)            # 13306 steps a sample is the most
+    load_scenario(FIELD, [f"plant.dt={0.01 / (per - 0.5)!r}"])          # ceil: 13306 steps, at the bound
+    with pytest.raises(InputError, match=f"{per + 1:,} steps"):
+        load_scenario(FIELD, [f"plant.dt={0.01 / (per + 0.5)!r}"])      # 13307 steps
+    with pytest.raises(InputError, match="plant.cells: .* 20,001 nodes"):
+        load_scenario(FIELD, ["plant.cells=20000", "duration=60"])       # the default dt: its own bound

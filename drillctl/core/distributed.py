@@ -37,7 +37,18 @@ from .plant import Plant
 
 __all__ = ["Section", "Inclination", "SideFriction", "DistributedString", "Drive", "OperatingPoint", "WaveIntegrator",
            "FieldString", "FieldIntegrator", "field_reference", "frequency_equation_roots",
-           "G_ACCEL"]
+           "G_ACCEL", "MAX_CELL_STEPS"]
+
+#: the most cell-steps (samples × the string's steps per sample × its nodes) one run may take: about
+#: 100 s of the compiled kernel (5 ns a cell-step, the field case at 5000 cells); the field case
+#: itself takes 1.05e7
+MAX_CELL_STEPS = 20_000_000_000
+
+
+def _steps_per(span: float, dt: float) -> int:
+    """Steps of at most ``dt`` [s] in ``span`` [s]."""
+    return max(1, math.ceil(span / dt - 1e-9))
+
 
 #: acceleration of gravity [m/s²]
 G_ACCEL = 9.81
@@ -445,7 +456,7 @@ class WaveIntegrator:
 
     def steps_per(self, Ts: float) -> int:
         """Steps of at most ``dt`` in one interval ``Ts``."""
-        return max(1, math.ceil(Ts / self.dt - 1e-9))
+        return _steps_per(Ts, self.dt)
 
     def advance(self, phi: np.ndarray, om: np.ndarray, T_D: float, t0: float, span: float, u: float,
                 law=None, noise: float = 0.0, ref: OperatingPoint | None = None,
@@ -540,6 +551,16 @@ class FieldString:
 
     def integrator(self) -> WaveIntegrator:
         return WaveIntegrator(self.string, self.drive, self.step)
+
+    def check_run_size(self, duration: float, Ts: float) -> None:
+        """ValueError when a run of ``duration`` [s] sampled every ``Ts`` [s] would take more than
+        :data:`MAX_CELL_STEPS` cell-steps, before it starts (the string's bound, as
+        :func:`drillctl.core.simulate.check_run_size` bounds the lumped chain's sub-steps)."""
+        K, per, nodes = duration / Ts, _steps_per(Ts, self.step), self.string.n_nodes
+        if K * per * nodes > MAX_CELL_STEPS:
+            raise ValueError(f"{K:,.0f} samples x {per:,} steps of dt = {self.step:.3g} s x {nodes:,} nodes = "
+                             f"{K * per * nodes:,.0f} cell-steps; at most {MAX_CELL_STEPS:,} (a larger dt, fewer "
+                             "cells or a shorter run)")
 
 
 class FieldIntegrator:

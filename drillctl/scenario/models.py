@@ -360,6 +360,10 @@ class Scenario(StrictModel):
                 raise ValueError(f"friction.0.stages.{j}.kind: a distributed string takes the friction law (1) "
                                  "at the bit")
         sf = self.plant.side_friction
+        try:
+            self.plant.field().check_run_size(self.duration, self.Ts)
+        except ValueError as err:
+            raise ValueError(f"plant.{'dt' if self.plant.dt > 0 else 'cells'}: {err}") from None
         if self.plant.field().string.held_at(self.omega_d):
             raise ValueError(f"omega_d: {self.omega_d:g} rad/s is below plant.side_friction.omega_s = "
                              f"{sf.omega_s:g} rad/s: the side friction holds the string, no unique operating point")
