@@ -4,6 +4,7 @@ content, the Dask engine's identical numbers, the dry run of a 10^5-point plan, 
 tables against the summary they come from."""
 from __future__ import annotations
 
+import itertools
 import json
 import os
 import signal
@@ -316,6 +317,41 @@ def test_a_killed_atlas_resumes_to_the_same_parquet_content(tmp_path):
     assert res.exit_code == 0, res.output
     assert f"skipped {kept} finished" in res.output
     pd.testing.assert_frame_equal(pd.read_parquet(out / "summary.parquet"), pd.read_parquet(ref / "summary.parquet"))
+
+
+def test_ctrl_c_on_a_huge_sweep_writes_what_it_finished_without_making_the_points_it_did_not_reach(
+        tmp_path, monkeypatch):
+    """Ctrl-C after 3 of 100 000 points: the summary of those 3 is written (numbered as the plan
+    numbers them) and no other point is made (the interrupt made all 10^6 of a 10^6-point plan
+    again, which took minutes); a resume skips the 3."""
+    from drillctl.sweep import stream
+
+    f = _write(tmp_path, {**ATLAS, "sample": {**ATLAS["sample"], "n": 100_000}})
+    out = tmp_path / "out"
+    plan = stream.plan_stream(load_study(f), out)
+    made = []
+
+    def counted(*args, **kw):
+        for p in iter_points(*args, **kw):
+            made.append(p.index)
+            yield p
+
+    def interrupted_engine(runner, tasks, out_dir, jobs, on_done, **kw):
+        for i, task in enumerate(tasks):         # as a worker would report a point it could not compute
+            on_done(task, None, RuntimeError("not computed"))
+            if i == 2:
+                raise KeyboardInterrupt
+
+    iter_points = stream.iter_points
+    monkeypatch.setattr(stream, "iter_points", counted)
+    monkeypatch.setattr(stream, "run_engine", interrupted_engine)
+    with pytest.raises(KeyboardInterrupt):
+        stream.run_stream(plan, jobs=1, progress=False)
+    assert made == [0, 1, 2]
+    table = pd.read_parquet(out / store.PARQUET)
+    assert sorted(set(table["point"])) == [0, 1, 2] and (table["status"] == "worker_error").all()
+    again = stream.plan_stream(load_study(f), out)
+    assert sum(again.is_done(p) for p in itertools.islice(again.points(), 5)) == 3
 
 
 def test_the_atlas_on_a_dask_local_cluster_equals_the_local_one(tmp_path):

@@ -287,19 +287,24 @@ def read_table(out_dir: Path) -> "pd.DataFrame":
 
 
 def compact(out_dir: Path, index_of: dict[str, int], columns: list[str], n_points: int,
-            controllers: list[str] | tuple[str, ...] | None = None) -> list[Path]:
+            controllers: list[str] | tuple[str, ...] | None = None, reached_only: bool = False) -> list[Path]:
     """Write summary.parquet (and summary.csv for a small sweep) from the previous one and the
     journal, then empty the journal. ``index_of``: point id -> index of every point of this
     sweep: rows of other points (from before a change of the file) are dropped, and each point
     takes its index in this sweep (a reordered grid renumbers them); ``columns``: the leading
     columns in order (the others follow sorted by name, then status, message, scenario_sha,
-    row_sha256); ``controllers``: those the sweep runs (rows of others are dropped). Nothing is
-    written while no point is recorded."""
+    row_sha256); ``controllers``: those the sweep runs (rows of others are dropped);
+    ``reached_only``: ``index_of`` holds only the points an interrupted run reached, and the
+    rows of the others are kept as they were (the next complete run drops or renumbers them).
+    Nothing is written while no point is recorded."""
     table = read_table(out_dir)
     out_dir = Path(out_dir)
     if not table.empty:
-        table = table[table["point_id"].isin(index_of.keys())].copy()
-        table["point"] = table["point_id"].map(index_of)
+        if not reached_only:
+            table = table[table["point_id"].isin(index_of.keys())]
+        table = table.copy()
+        reached = table["point_id"].isin(index_of.keys())
+        table.loc[reached, "point"] = table.loc[reached, "point_id"].map(index_of)
         table = table.sort_values("point", kind="stable").reset_index(drop=True)
     if table.empty:
         return []

@@ -66,10 +66,6 @@ class StreamPlan:
         together determine its resolved scenario; computed without resolving it."""
         return hashlib.sha256(f"{self.context}:{point_id}".encode()).hexdigest()[:32]
 
-    def index_of(self) -> dict[str, int]:
-        """Point id -> its index, of every point (made, not resolved)."""
-        return {p.point_id: p.index for p in self.points()}
-
     def is_done(self, p: Point, retry_failed: bool = False) -> bool:
         hit = self.recorded.get(p.point_id)
         return hit is not None and hit[0] == p.scenario_sha and not (retry_failed and hit[1])
@@ -266,9 +262,10 @@ def run_stream(plan: StreamPlan, *, jobs: int | None = None, engine: str = "loca
         finally:
             rec.bar.close()
             rec.journal.close()
-            try:                                # what is done, also when interrupted
-                index_of = rec.index_of if complete else plan.index_of()     # (interrupted: not all seen)
-                files = store.compact(out, index_of, _lead(plan), plan.n_points, plan.controllers)
+            try:                                # what is done, also when interrupted (without making
+                # the points it did not reach: 10^6 of them took minutes)
+                files = store.compact(out, rec.index_of, _lead(plan), plan.n_points, plan.controllers,
+                                      reached_only=not complete)
             except OSError:
                 if complete:
                     raise
