@@ -292,6 +292,33 @@ def test_a_damaged_but_parseable_journal_line_is_computed_again_not_a_traceback(
         pd.testing.assert_frame_equal(pd.read_parquet(out / store.PARQUET), ref)
 
 
+def test_a_full_disk_in_a_summary_only_sweep_is_exit_2_and_the_finished_points_are_kept(tmp_path):
+    """Files limited to 3000 bytes (RLIMIT_FSIZE: EFBIG, as ENOSPC would be) while the journal
+    grows: was a traceback; now exit 2 saying so, and a rerun with room keeps the points the
+    journal holds whole and computes the rest."""
+    import resource
+
+    f = _write(tmp_path, {"kind": "sweep", "name": "tiny", "base": str(ROOT / "scenarios" / "single_friction.yaml"),
+                          "store": "summary", "set": {"duration": 0.3, "paper": {},
+                                                      "controllers": [{"name": "lqr", "kind": "lqr"}]},
+                          "grid": [{"name": "w", "path": "omega_d", "values": [8.0, 9.0, 10.0, 11.0, 12.0, 13.0]}]})
+    out = tmp_path / "out"
+
+    def small_files():
+        resource.setrlimit(resource.RLIMIT_FSIZE, (3000, 3000))
+
+    proc = subprocess.run([sys.executable, "-m", "drillctl", "sweep", str(f), "--out", str(out), "--jobs", "1",
+                           "--no-progress"], preexec_fn=small_files, capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2, proc.stderr
+    assert f"cannot write into {out}: File too large; the finished points are kept" in proc.stderr
+    assert "Traceback" not in proc.stderr
+    kept = len(store.recorded(out))
+    assert 1 <= kept < 6
+    res = _sweep(f, out, "--jobs", "1")
+    assert res.exit_code == 0 and f"ran {6 - kept} points, skipped {kept} finished" in res.output, res.output
+    assert pd.read_parquet(out / store.PARQUET)["point"].tolist() == list(range(6))
+
+
 def test_a_killed_atlas_resumes_to_the_same_parquet_content(tmp_path):
     """SIGKILL of the sweep's process while it runs (its workers end themselves): the rerun
     computes only the points the journal lacks, and summary.parquet is the uninterrupted one's."""
