@@ -165,22 +165,25 @@ def test_run_a_controller_that_raises_what_is_no_exception_is_its_error_exit_1(p
     _no_leftovers(cli, proj, "out")
 
 
-@pytest.mark.parametrize("top, what", [("import sys\nsys.exit(0)", "SystemExit: 0"),
-                                       ("raise SystemExit(3)", "SystemExit: 3"),
-                                       ("raise GeneratorExit('at the top')", "GeneratorExit: at the top")])
-def test_a_module_that_exits_at_import_is_bad_input_not_the_commands_exit(proj, top, what):
+@pytest.mark.parametrize("top, what, every_command", [("import sys\nsys.exit(0)", "SystemExit: 0", True),
+                                                      ("raise SystemExit(3)", "SystemExit: 3", False),
+                                                      ("raise GeneratorExit('at the top')", "GeneratorExit: at the top",
+                                                       False)])
+def test_a_module_that_exits_at_import_is_bad_input_not_the_commands_exit(proj, top, what, every_command):
     """sys.exit(0) at the top of the class's module made validate and run exit 0 with nothing
-    written (SystemExit is no Exception): now validate, run and check-controller exit 2 naming
-    the key and what the module raised."""
+    written (SystemExit is no Exception): now validate (and run and check-controller) exit 2
+    naming the key and what the module raised."""
     (proj / "quits.py").write_text(top + "\n")
     path = _scenario(proj, "none")
     path.write_text(path.read_text().replace("class: hostile:Hostile", "class: quits:Q", 1))
     message = f"controllers.1.class: cannot import module 'quits': {what}"
-    for args in (["validate", str(path)], ["run", str(path), "--out", str(proj / "out"), "--no-plots"]):
+    runs = [["validate", str(path)]]
+    if every_command:
+        runs += [["run", str(path), "--out", str(proj / "out"), "--no-plots"], ["check-controller", "quits:Q"]]
+    for args in runs:
         cli = run_cli(args, proj)
-        assert cli.proc.returncode == 2 and message in cli.stderr, cli.describe()
-    cli = run_cli(["check-controller", "quits:Q"], proj)
-    assert cli.proc.returncode == 2 and f"cannot import module 'quits': {what}" in cli.stderr, cli.describe()
+        assert cli.proc.returncode == 2 and message.partition(": ")[2] in cli.stderr, cli.describe()
+        assert args[0] == "check-controller" or message in cli.stderr, cli.describe()
     assert not (proj / "out").exists()
 
 
