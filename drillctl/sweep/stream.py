@@ -46,6 +46,8 @@ class StreamPlan:
     recorded: dict[str, tuple[str, bool]]
     #: sha256 of the base scenario (with the file's set and --set), the controllers and the code
     context: str = ""
+    #: what the store holds that does not match its sha256 (:attr:`store.Store.damaged`): not recorded
+    damaged: dict[str, str] = field(default_factory=dict)
 
     def points(self) -> Iterator[Point]:
         """Every point, made one at a time and not yet resolved (:class:`Resolution` keeps its
@@ -63,10 +65,6 @@ class StreamPlan:
         controllers and the code (:attr:`context`) and the point's id (its overrides), which
         together determine its resolved scenario; computed without resolving it."""
         return hashlib.sha256(f"{self.context}:{point_id}".encode()).hexdigest()[:32]
-
-    def index_of(self) -> dict[str, int]:
-        """Point id -> its index, of every point (made, not resolved)."""
-        return {p.point_id: p.index for p in self.points()}
 
     def is_done(self, p: Point, retry_failed: bool = False) -> bool:
         hit = self.recorded.get(p.point_id)
@@ -93,8 +91,9 @@ def plan_stream(study: Study, out_dir: str | os.PathLike[str]) -> StreamPlan:
     first = next(iter_points(study, controllers, resolve=False), None)
     if first is not None:                       # a path that does not resolve: the file's error, now
         Resolution(study, controllers)(first)
+    held = store.read_store(Path(out_dir))
     return StreamPlan(study=study, out_dir=Path(out_dir), controllers=controllers, value_names=value_names(spec),
-                      n_points=spec.n_points(), recorded=store.recorded(Path(out_dir)), context=context)
+                      n_points=spec.n_points(), recorded=held.recorded(), context=context, damaged=held.damaged)
 
 
 #: how many of its first points a dry run of a summary-only sweep resolves and validates (every
@@ -263,9 +262,10 @@ def run_stream(plan: StreamPlan, *, jobs: int | None = None, engine: str = "loca
         finally:
             rec.bar.close()
             rec.journal.close()
-            try:                                # what is done, also when interrupted
-                index_of = rec.index_of if complete else plan.index_of()     # (interrupted: not all seen)
-                files = store.compact(out, index_of, _lead(plan), plan.n_points, plan.controllers)
+            try:                                # what is done, also when interrupted (without making
+                # the points it did not reach: 10^6 of them took minutes)
+                files = store.compact(out, rec.index_of, _lead(plan), plan.n_points, plan.controllers,
+                                      reached_only=not complete)
             except OSError:
                 if complete:
                     raise
