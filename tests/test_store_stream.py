@@ -62,14 +62,14 @@ def test_compaction_keeps_this_sweeps_points_and_controllers_renumbered_in_one_c
              ("p2", 2, "k2", [_ok("a", 3.0), _ok("b", 4.0)]))
     # p2 is no longer a point of the file, the grid put p1 first, and only b still runs
     files = store.compact(tmp_path, {"p1": 0, "p0": 1}, LEAD, n_points=store.CSV_MAX_POINTS, controllers=["b"])
-    assert files == [tmp_path / store.PARQUET, tmp_path / "summary.csv"]
+    assert files == [tmp_path / store.PARQUET, tmp_path / store.SEAL, tmp_path / "summary.csv"]
     t = store.read_table(tmp_path)
-    assert t.columns.tolist() == LEAD + ["Eu", "ssi", "status", "message", "scenario_sha"]
+    assert t.columns.tolist() == LEAD + ["Eu", "ssi", "status", "message", "scenario_sha", store.ROW_SHA]
     assert t["point_id"].tolist() == ["p1", "p0"] and t["point"].tolist() == [0, 1]
     assert t["controller"].tolist() == ["b", "b"] and t["status"].tolist() == ["invalid", "ok"]
     # one point more than summary.csv is written for: the earlier one is removed
     assert store.compact(tmp_path, {"p1": 0, "p0": 1}, LEAD, n_points=store.CSV_MAX_POINTS + 1) == \
-        [tmp_path / store.PARQUET]
+        [tmp_path / store.PARQUET, tmp_path / store.SEAL]
     assert not (tmp_path / "summary.csv").exists()
 
 
