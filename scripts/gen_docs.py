@@ -479,7 +479,13 @@ def scenarios_md() -> str:
             "variable of the expressions; a replicate axis gives each point its own noise seed). "
             "Expressions use numbers, + - * / // % **, round, min, max, int, float, abs, floor, ceil. "
             "A field may be set once (by `set`, an axis or a derived value); `noise.seed` is derived "
-            "from the sweep's `seed` and may not be set. These names cannot name a value: "
+            "from the sweep's `seed` and may not be set. `--sweep-set path=value` (on `sweep` and "
+            "`validate`) changes a field of the sweep file itself, before it is validated: "
+            "`--sweep-set sample.n=64` shrinks a sample, `grid.Ts.values=[0.004, 0.005]` an axis (an "
+            "axis given `values` drops its `range`, and the other way round), `replicates=3`, `seed=7`, "
+            "`set.duration=2` one entry of `set`; the kind cannot change. The items are recorded in "
+            "sweep.json (`sweep_set`), and a folder swept with them is not the shipped study for "
+            "`report`. These names cannot name a value: "
             + ", ".join(f"`{n}`" for n in sorted(RESERVED)) + ".\n"]
     out += sweep.tables("###")
     out += ["## AR prediction study (`kind: ar_prediction`, Fig 19b)\n",

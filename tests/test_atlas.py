@@ -221,6 +221,18 @@ def test_only_a_complete_run_of_the_shipped_file_gives_the_readme_its_headline(t
     assert vouched_headline(out, other)[0] is None and "not the shipped" in vouched_headline(out, other)[1]
     assert _sweep(f, tmp_path / "set", "--jobs", "1", "--set", "Ts=0.005").exit_code == 0
     assert "--set" in vouched_headline(tmp_path / "set", f)[1]
+    # --sweep-set, even of the file's own value (the same spec): refused, here and by report
+    import shutil
+
+    shutil.copytree(out, tmp_path / "ss")
+    meta = json.loads((out / "sweep.json").read_text())
+    (tmp_path / "ss" / "sweep.json").write_text(json.dumps({**meta, "sweep_set": {"seed": ATLAS["seed"]}}))
+    assert "--sweep-set" in vouched_headline(tmp_path / "ss", f)[1]
+    from drillctl.paper.execute import _foreign_sweep
+    from drillctl.sweep import load_study
+
+    assert _foreign_sweep(tmp_path / "ss", load_study(f)) == f"swept with --sweep-set seed={ATLAS['seed']}"
+    assert _foreign_sweep(out, load_study(f)) == ""
     meta = json.loads((out / "sweep.json").read_text())
     (out / "sweep.json").write_text(json.dumps({**meta, "code": "0" * 16}))   # as if older code ran it
     assert "other code" in vouched_headline(out, f)[1]

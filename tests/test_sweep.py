@@ -288,6 +288,85 @@ def test_bad_engine_options_exit_2(tmp_path):
     assert cli("sweep", str(path), "--scheduler", "tcp://x:1", "--out", str(tmp_path / "o")).exit_code == 2
 
 
+# ---------------------------------------------------------------- --sweep-set: the sweep file's own fields
+
+def _plan_rows(study, out):
+    plan = plan_sweep(study, out)
+    return plan.n_points, [(p.point_id, p.seed, p.values) for p in plan.points]
+
+
+@pytest.mark.parametrize("items, edit", [
+    (["seed=7"], lambda d: d.update(seed=7)),
+    (["replicates=3"], lambda d: d.update(replicates=3)),
+    (["grid.g.values=[5.0]"], lambda d: d["grid"][1].update(values=[5.0])),
+    (["grid.1.values=[5.0, 9.0, 20.0]", "grid.N.values=[45]"],
+     lambda d: (d["grid"][1].update(values=[5.0, 9.0, 20.0]), d["grid"][0].update(values=[45]))),
+    (["set.duration=0.3"], lambda d: d["set"].update(duration=0.3)),
+    (["set.Ts=0.004"], lambda d: d["set"].update(Ts=0.004)),
+    (["set.controllers.adaptive.n=3"], lambda d: d["set"].update({"controllers.adaptive.n": 3})),
+])
+def test_a_sweep_set_item_is_the_file_edited_by_hand(tmp_path, items, edit):
+    """--sweep-set gives the points (ids, seeds, values) of the same file edited by hand."""
+    body = json.loads(json.dumps(SMALL))
+    edit(body)
+    by_hand = load_study(write_sweep(tmp_path, body, "edited.yaml"))
+    study = load_study(write_sweep(tmp_path, SMALL), sweep_set=items)
+    assert _plan_rows(study, tmp_path / "o") == _plan_rows(by_hand, tmp_path / "o")
+    assert study.spec == by_hand.spec and study.fixed == by_hand.fixed
+    assert list(study.sweep_set) == [i.split("=")[0] for i in items]
+    assert _plan_rows(study, tmp_path / "o") != _plan_rows(load_study(write_sweep(tmp_path, SMALL)), tmp_path / "o")
+
+
+def test_a_sweep_set_of_an_axis_values_replaces_its_range_and_shrinks_the_atlas():
+    study = load_study(ROOT / "scenarios/sweeps/fig18b_ts.yaml", sweep_set=["grid.Ts.values=[0.004, 0.005]"])
+    assert [p.values["Ts"] for p in plan_sweep(study, "/nonexistent").points] == [0.004, 0.005]
+    assert study.spec.grid[0].range is None
+    back = load_study(ROOT / "scenarios/sweeps/fig18b_ts.yaml",
+                      sweep_set=["grid.Ts.values=[1]", "grid.Ts.range={start: 0.004, stop: 0.006, step: 0.001}"])
+    assert back.spec.grid[0].values is None and back.spec.grid[0].points() == [0.004, 0.005, 0.006]
+    atlas = load_study(ROOT / "scenarios/sweeps/atlas.yaml", sweep_set=["sample.n=64"])
+    assert atlas.spec.sample.n == 64 and plan_sweep(atlas, "/nonexistent").n_points == 64
+    full = load_study(ROOT / "scenarios/sweeps/atlas.yaml")
+    assert full.spec.sample.n == 10000 and full.sweep_set == {}
+    assert atlas.spec.model_dump() == {**full.spec.model_dump(), "sample": {**full.spec.sample.model_dump(), "n": 64}}
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--set", "sample.n=64"], "'sample' is a field of the sweep file, not of its base scenario (--set changes "
+                               "the base); use --sweep-set sample.n=64"),
+    (["--set", "replicates=2"], "use --sweep-set replicates=2"),
+    (["--sweep-set", "sample.n=64"], "--sweep-set sample.n: the file has no 'sample' to change (give it "
+                                      "whole: --sweep-set sample={...})"),    # SMALL has no sample
+    (["--sweep-set", "grid.N.valuez=[1]"], "grid.0.valuez: unknown key (did you mean 'values'?)"),
+    (["--sweep-set", "replicates=0"], "invalid sweep file (with --sweep-set replicates)\n  replicates: Input "
+                                      "should be greater than or equal to 1"),
+    (["--sweep-set", "grid.nosuch.values=[1]"], "--sweep-set grid.nosuch: no list item 'nosuch'"),
+    (["--sweep-set", "kind=spectrum"], "the kind of a study cannot be changed"),
+    (["--sweep-set", "seed"], "--sweep-set 'seed': expected path.to.key=value"),
+    (["--sweep-set", "seed=[1"], "--sweep-set 'seed=[1': value is not valid YAML"),
+    (["--set", "noise.seed=3"], "change it (--sweep-set seed=N)"),
+    (["--set", "duration=1"], "set by the sweep file's set.duration; change it with --sweep-set set.duration=1"),
+])
+def test_a_bad_sweep_set_or_a_set_of_the_file_exits_2_naming_it(tmp_path, args, message):
+    path = write_sweep(tmp_path, SMALL)
+    for command in (["validate", str(path)], ["sweep", str(path), "--dry-run", "--out", str(tmp_path / "o")]):
+        res = cli(*command, *args)
+        assert res.exit_code == 2 and message in res.output, res.output
+
+
+def test_a_sweep_set_is_recorded_in_sweep_json_and_refused_on_a_scenario(tmp_path):
+    path = write_sweep(tmp_path, SMALL)
+    res = cli("sweep", str(path), "--out", str(tmp_path / "o"), "--no-progress", "--jobs", "1", "--no-plots",
+              "--sweep-set", "grid.N.values=[30]", "--sweep-set", "grid.g.values=[1.0]", "--set", "Ts=0.004")
+    assert res.exit_code == 0, res.output
+    meta = json.loads((tmp_path / "o" / "sweep.json").read_text())
+    assert meta["sweep_set"] == {"grid.N.values": [30], "grid.g.values": [1.0]}
+    assert meta["fixed"] == {"duration": 0.4, "Ts": 0.004} and meta["n_points"] == 1
+    assert meta["spec"]["grid"][0]["values"] == [30] and meta["spec"]["grid"][1]["values"] == [1.0]
+    res = cli("validate", str(BASE), "--sweep-set", "seed=1")
+    assert res.exit_code == 2 and "this is a scenario (use --set)" in res.output
+
+
 # ---------------------------------------------------------------- the same numbers everywhere
 
 def _numbers(summary: pd.DataFrame) -> pd.DataFrame:

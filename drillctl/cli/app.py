@@ -25,6 +25,8 @@ app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_
 
 _SET_HELP = ("Override a field: path.to.key=value (value read as YAML). List items by index or name, "
              "e.g. --set controllers.adaptive.n=2 --set noise.variance=200. Repeatable.")
+_SWEEP_SET_HELP = ("Override a field of the sweep file itself (not of its base): sample.n=64, grid.Ts.values=[0.004], "
+                   "replicates=3, seed=7, set.duration=2; validated as the file is, kept in sweep.json. Repeatable.")
 
 
 def _fail(message: str) -> None:
@@ -107,7 +109,8 @@ def _say_if_compiling(quiet: bool) -> None:
 
 @app.command()
 def validate(files: List[Path] = typer.Argument(..., metavar="FILE...", help="Scenario or sweep YAML file(s)."),
-             set_: List[str] = typer.Option([], "--set", "-s", metavar="PATH=VALUE", help=_SET_HELP)):
+             set_: List[str] = typer.Option([], "--set", "-s", metavar="PATH=VALUE", help=_SET_HELP),
+             sweep_set: List[str] = typer.Option([], "--sweep-set", metavar="PATH=VALUE", help=_SWEEP_SET_HELP)):
     """Check scenario and sweep files without running them (exit 2 if one is invalid).
 
     A sweep file (kind: sweep, ar_prediction or spectrum) is checked with its base scenario
@@ -121,8 +124,11 @@ def validate(files: List[Path] = typer.Argument(..., metavar="FILE...", help="Sc
         try:
             data = read_yaml(path)
             if isinstance(data, dict) and data.get("kind") in ("sweep", "ar_prediction", "spectrum"):
-                typer.echo(_validate_study(path, set_))
+                typer.echo(_validate_study(path, set_, sweep_set))
                 continue
+            if sweep_set:
+                raise InputError(f"{path}: --sweep-set changes a sweep file's own fields; this is a scenario "
+                                 "(use --set)")
             scn = load_scenario(path, set_)
         except InputError as err:
             typer.echo(str(err), err=True)
@@ -136,12 +142,12 @@ def validate(files: List[Path] = typer.Argument(..., metavar="FILE...", help="Sc
         raise typer.Exit(EXIT_BAD_INPUT)
 
 
-def _validate_study(path: Path, set_: List[str]) -> str:
+def _validate_study(path: Path, set_: List[str], sweep_set: List[str]) -> str:
     from ..sweep import load_study, plan_sweep
     from ..sweep.run import default_out_dir
     from ..sweep.stream import check_points
 
-    study = load_study(path, set_)
+    study = load_study(path, set_, sweep_set)
     if study.spec.kind == "ar_prediction":
         return f"{path}: ok, ar_prediction study ({study.name}, base {study.base_path})"
     n, bad, why, checked = check_points(plan_sweep(study, default_out_dir(study)))
@@ -395,6 +401,7 @@ def sweep(file: Path = typer.Argument(..., metavar="FILE",
           set_: List[str] = typer.Option([], "--set", "-s", metavar="PATH=VALUE",
                                          help="Override a field of the base scenario for every point "
                                               "(path.to.key=value, as for run). Repeatable."),
+          sweep_set: List[str] = typer.Option([], "--sweep-set", metavar="PATH=VALUE", help=_SWEEP_SET_HELP),
           dry_run: bool = typer.Option(False, "--dry-run",
                                        help="Print how many points there are, are done and will run; run nothing."),
           retry_failed: bool = typer.Option(False, "--retry-failed",
@@ -419,7 +426,7 @@ def sweep(file: Path = typer.Argument(..., metavar="FILE",
         from ..sweep.run import check_engine
 
         check_engine(engine, scheduler, jobs)
-        study = load_study(file, set_)
+        study = load_study(file, set_, sweep_set)
         out_dir = out or default_out_dir(study)
         if study.spec.kind == "ar_prediction":
             _ar_prediction(study, out_dir, dry_run, plots, quiet)

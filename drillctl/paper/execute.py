@@ -197,7 +197,7 @@ def quick_study(study, quick: dict[str, Any]):
 
 def _foreign_sweep(folder: Path, study) -> str:
     """Why the sweep in ``folder`` is another sweep than ``study`` ("" if none is there or it
-    is this one): made from another file, or with --set."""
+    is this one): made from another file, or with --set or --sweep-set."""
     try:
         meta = json.loads((folder / "sweep.json").read_text())
     except (OSError, ValueError):
@@ -207,6 +207,8 @@ def _foreign_sweep(folder: Path, study) -> str:
     if meta.get("fixed") != json.loads(json.dumps(study.fixed)):
         extra = {k: v for k, v in (meta.get("fixed") or {}).items() if study.fixed.get(k) != v}
         return f"swept with --set {' '.join(f'{k}={v}' for k, v in extra.items())}"
+    if meta.get("sweep_set"):
+        return f"swept with --sweep-set {' '.join(f'{k}={v}' for k, v in meta['sweep_set'].items())}"
     return ""
 
 

@@ -15,19 +15,20 @@ __all__ = ["parse_override", "apply_overrides", "set_field", "canonical_path", "
 ADD_CONTROLLER = "--add-controller"
 
 
-def parse_override(item: str) -> tuple[str, Any]:
+def parse_override(item: str, label: str = "--set") -> tuple[str, Any]:
     """``path.to.key=value`` → (path, value), the value read as YAML by the same reader as the
-    files (``1e-3``, ``[1, 2]``, ``true``, ``.inf``); ScenarioError for a malformed item."""
+    files (``1e-3``, ``[1, 2]``, ``true``, ``.inf``); ScenarioError for a malformed item, naming
+    ``label`` (the option that gave it: ``--set`` or ``--sweep-set``)."""
     if "=" not in item:
-        raise ScenarioError(f"--set {item!r}: expected path.to.key=value")
+        raise ScenarioError(f"{label} {item!r}: expected path.to.key=value")
     path, raw = item.split("=", 1)
     path = path.strip()
     if not all(path.split(".")):
-        raise ScenarioError(f"--set {item!r}: empty key in path {path!r}")
+        raise ScenarioError(f"{label} {item!r}: empty key in path {path!r}")
     try:
-        return path, load_yaml_text(raw, f"--set {item!r}")
+        return path, load_yaml_text(raw, f"{label} {item!r}")
     except ScenarioError as err:
-        raise ScenarioError(f"--set {item!r}: value is not valid YAML ({str(err).split(': ', 1)[-1]})") from None
+        raise ScenarioError(f"{label} {item!r}: value is not valid YAML ({str(err).split(': ', 1)[-1]})") from None
 
 
 def parse_controller_entry(item: str) -> dict:

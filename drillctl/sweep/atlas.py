@@ -235,7 +235,7 @@ def write_atlas(summary: "pd.DataFrame", spec: "SweepSpec", controllers: list[st
 
 def vouched_headline(out_dir: Path, shipped: Path) -> tuple[str | None, str]:
     """(the headline of the atlas in ``out_dir``, "") when it is the shipped file's (``shipped``,
-    no --set), every point is in its summary.parquet and the current code computed it; else
+    no --set or --sweep-set), every point is in its summary.parquet and the current code computed it; else
     (None, why not)."""
     import json
 
@@ -255,8 +255,8 @@ def vouched_headline(out_dir: Path, shipped: Path) -> tuple[str | None, str]:
     except SweepError as err:                   # the shipped file itself cannot be read
         return None, str(err)
     if meta.get("spec") != study.spec.model_dump(mode="json") or meta.get("fixed") != json.loads(
-            json.dumps(study.fixed)):
-        return None, f"not the shipped {shipped} (its file differs, or it ran with --set)"
+            json.dumps(study.fixed)) or meta.get("sweep_set"):
+        return None, f"not the shipped {shipped} (its file differs, or it ran with --set or --sweep-set)"
     if meta.get("code") != code_fingerprint():
         return None, "computed by other code (rerun it: make atlas)"
     journal = out_dir / store.JOURNAL

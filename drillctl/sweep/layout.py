@@ -25,7 +25,8 @@ def point_dir(out_dir: Path, point_id: str) -> Path:
 
 def write_sweep_json(plan) -> Path:
     """<out>/sweep.json: the resolved sweep, for provenance (with the fingerprint of the code
-    that runs it)."""
+    that runs it): ``fixed`` holds the base's overrides (the file's ``set`` and ``--set``),
+    ``sweep_set`` the file's own (``--sweep-set``), ``spec`` the file as they left it."""
     from .. import __version__
     from ..io.atomic import write_json_atomic
     from ..io.provenance import code_fingerprint
@@ -34,7 +35,7 @@ def write_sweep_json(plan) -> Path:
     path = plan.out_dir / "sweep.json"
     plan.out_dir.mkdir(parents=True, exist_ok=True)
     write_json_atomic(path, {"name": s.name, "source": str(s.source), "base": str(s.base_path),
-                             "fixed": s.fixed, "controllers": list(plan.controllers),
+                             "fixed": s.fixed, "sweep_set": s.sweep_set, "controllers": list(plan.controllers),
                              "n_points": plan.n_points, "spec": s.spec.model_dump(mode="json"),
                              "code": code_fingerprint(), "drillctl_version": __version__})
     return path

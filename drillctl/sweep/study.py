@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import copy
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Annotated, Any, Union
 
@@ -25,7 +25,7 @@ from ..studies.ar_prediction import ARPredictionSpec
 from .spec import SweepSpec
 from .spectrum import SpectrumSpec
 
-__all__ = ["StudySpec", "Study", "load_study", "STUDY_KINDS"]
+__all__ = ["StudySpec", "Study", "load_study", "STUDY_KINDS", "SWEEP_SET"]
 
 StudySpec = Annotated[Union[SweepSpec, ARPredictionSpec, SpectrumSpec], Field(discriminator="kind")]
 #: the ``kind`` of every study file
@@ -49,6 +49,8 @@ class Study:
     base_data : the base scenario as read, with the file's ``set`` and the ``--set`` overrides.
     fixed : the overrides applied to the base, path -> value, in order (part of every point id).
     base : the validated base scenario.
+    sweep_set : the overrides of the study file's own fields (``--sweep-set``), path -> value, in
+        order; already applied to ``spec``.
     sweep : the sweep that runs it (the spec itself for ``kind: sweep``; None for a study that
         is not a sweep).
     """
@@ -61,6 +63,7 @@ class Study:
     fixed: dict[str, Any]
     base: Scenario
     sweep: SweepSpec | None = None
+    sweep_set: dict[str, Any] = field(default_factory=dict)
 
 
 def _is_scenario(data: dict) -> bool:
@@ -70,7 +73,75 @@ def _is_scenario(data: dict) -> bool:
     return "kind" not in data and bool(keys) and keys <= set(Scenario.model_fields)
 
 
-def _read_spec(source: Path) -> SweepSpec | ARPredictionSpec | SpectrumSpec:
+#: the option of ``drillctl sweep`` (and ``validate``) that overrides a field of the study file itself
+SWEEP_SET = "--sweep-set"
+
+
+def _sweep_overrides(data: dict, items: list[str], source: Path) -> tuple[dict, dict[str, Any]]:
+    """The study file's mapping with the ``--sweep-set`` items applied, and those items, path ->
+    value (a repeated path: the last wins, as for ``--set``). The result is validated as the
+    file is.
+
+    A path is one of the file's own (``sample.n=64``, ``replicates=3``, ``seed=7``; list items by
+    index or name, ``grid.Ts.values=[0.004, 0.005]``), except that ``set.<field>`` is one entry of
+    the file's ``set`` (``set.duration=2``: its fields are dotted) and that giving an axis
+    ``values`` drops its ``range`` (and ``range`` its ``values``): an axis has one of the two.
+    """
+    data, applied = copy.deepcopy(data), {}
+    for item in items:
+        try:
+            key, value = parse_override(item, SWEEP_SET)
+            head, _, rest = key.partition(".")
+            if head == "kind":
+                raise ScenarioError(f"{SWEEP_SET} {item!r}: the kind of a study cannot be changed")
+            if head == "set" and rest:
+                if not isinstance(data.setdefault("set", {}), dict):
+                    raise ScenarioError(f"{source}: {SWEEP_SET} {key}: the file's set is not a mapping")
+                data["set"][rest] = value
+            else:
+                _refuse_new_mapping(data, key, source)
+                set_field(data, key, value, str(source), label=SWEEP_SET)
+                _drop_other_of_axis(data, key)
+        except ScenarioError as err:
+            raise SweepError(str(err)) from None
+        applied[key] = value
+    return data, applied
+
+
+def _refuse_new_mapping(data: dict, key: str, source: Path) -> None:
+    """A ``--sweep-set`` path changes what the file has: ``sample.n`` of a file without
+    ``sample`` would make a mapping that fails as "sample.parameters: Field required"."""
+    keys = key.split(".")
+    node: Any = data
+    for depth, k in enumerate(keys[:-1]):
+        if isinstance(node, dict) and node.get(k) is None:
+            have = ".".join(keys[:depth]) or "the file"
+            raise ScenarioError(f"{source}: {SWEEP_SET} {key}: {have} has no {k!r} to change (give it whole: "
+                                f"{SWEEP_SET} {'.'.join(keys[:depth + 1])}={{...}})")
+        if isinstance(node, list):
+            return                              # set_field names a list item that is not there
+        node = node[k]
+        if not isinstance(node, (dict, list)):
+            return                              # set_field says what it is
+
+
+def _drop_other_of_axis(data: dict, key: str) -> None:
+    """After ``key`` (``grid.Ts.values``) was set: drop the axis's ``range`` (or, for ``...range``,
+    its ``values``), so that the axis keeps the one it was given."""
+    *parent, last = canonical_path(data, key).split(".")
+    other = {"values": "range", "range": "values"}.get(last)
+    if other is None or parent[:1] not in (["grid"], ["zip"]):
+        return
+    node: Any = data
+    for k in parent:
+        node = node[int(k)] if isinstance(node, list) else node[k]
+    if isinstance(node, dict):
+        node.pop(other, None)
+
+
+def _read_spec(source: Path, sweep_set: list[str] | None = None
+               ) -> tuple[SweepSpec | ARPredictionSpec | SpectrumSpec, dict[str, Any]]:
+    """The validated study file, with the ``--sweep-set`` items applied first, and those items."""
     try:
         data = read_yaml(source)
     except ScenarioError as err:
@@ -80,11 +151,13 @@ def _read_spec(source: Path) -> SweepSpec | ARPredictionSpec | SpectrumSpec:
     if _is_scenario(data):
         raise SweepError(f"{source}: a scenario file (no kind: sweep, ar_prediction or spectrum at the top), "
                          f"not a study: run it with drillctl run {source}")
+    data, applied = _sweep_overrides(data, list(sweep_set or []), source)
     try:
-        return _StudyFile.model_validate({"study": data}).study
+        return _StudyFile.model_validate({"study": data}).study, applied
     except ValidationError as err:
         tags = " or ".join(f"kind: {k}" for k in STUDY_KINDS)
-        raise SweepError(format_errors(str(source), err, "sweep file", drop=("study", *STUDY_KINDS),
+        what = f"sweep file (with {SWEEP_SET} {', '.join(applied)})" if applied else "sweep file"
+        raise SweepError(format_errors(str(source), err, what, drop=("study", *STUDY_KINDS),
                                        tags=tags, model=_StudyFile)) from None
 
 
@@ -121,11 +194,16 @@ def _fixed_overrides(spec, overrides: list[str] | None, base_data: dict, source:
             canon = canonical_path(base_data, key, str(source))
         except ScenarioError as err:
             raise SweepError(str(err)) from None
+        head = key.split(".")[0]
+        if head in type(spec).model_fields and head not in Scenario.model_fields:
+            raise SweepError(f"--set {key}: {head!r} is a field of the sweep file, not of its base scenario "
+                             f"(--set changes the base); use {SWEEP_SET} {item}")
         if canon in set_by:
             where, spelled = set_by[canon]
-            why = ("the points' noise seeds derive from the sweep's seed: change `seed:` in the file"
+            why = (f"the points' noise seeds derive from the sweep's seed: change it ({SWEEP_SET} seed=N)"
                    if canon == "noise.seed" and isinstance(spec, (SweepSpec, SpectrumSpec))
-                   else "remove one of the two")
+                   else f"change it with {SWEEP_SET} set.{spelled}={item.split('=', 1)[1]}"
+                   if where.startswith("set.") else "remove one of the two")
             also = f" (as {spelled!r})" if spelled != key else ""
             raise SweepError(f"--set {key}: this field is set by the sweep file's {where}{also}; {why}")
         fixed[key] = value                      # a repeated --set: the last wins, as for run
@@ -179,14 +257,17 @@ def _check_controllers(spec, source: Path, base_path: Path, base: Scenario) -> N
                          f"(it has {names})")
 
 
-def load_study(path: str | os.PathLike[str], overrides: list[str] | None = None) -> Study:
+def load_study(path: str | os.PathLike[str], overrides: list[str] | None = None,
+               sweep_set: list[str] | None = None) -> Study:
     """Read and validate a sweep file and its base scenario.
 
     ``overrides`` are ``path=value`` strings (``--set``) applied to the base scenario after the
-    file's ``set``. Raises :class:`SweepError` naming the file and the key path.
+    file's ``set``; ``sweep_set`` are ``path=value`` strings (``--sweep-set``) applied to the
+    study file itself before it is validated (``sample.n=64``). Raises :class:`SweepError`
+    naming the file and the key path.
     """
     source = Path(path)
-    spec = _read_spec(source)
+    spec, applied = _read_spec(source, sweep_set)
     base_path = Path(os.path.normpath(source.parent / spec.base))
     try:
         base_data = read_scenario_data(base_path)       # a scenario's own base: resolved
@@ -205,4 +286,4 @@ def load_study(path: str | os.PathLike[str], overrides: list[str] | None = None)
     _check_controllers(spec, source, base_path, base)
     sweep = spec if isinstance(spec, SweepSpec) else spec.to_sweep(base.Ts) if isinstance(spec, SpectrumSpec) else None
     return Study(spec=spec, source=source, name=spec.name or source.stem, base_path=base_path,
-                 base_data=base_data, fixed=fixed, base=base, sweep=sweep)
+                 base_data=base_data, fixed=fixed, base=base, sweep=sweep, sweep_set=applied)
