@@ -116,3 +116,111 @@ def test_the_code_fingerprint_covers_the_whole_package():
 
     names = {p.relative_to(package_root()).as_posix() for p in source_files()}
     assert {"core/simulate.py", "core/sensors.py", "controllers/adaptive.py", "cli/app.py", "io/provenance.py"} <= names
+
+
+# ---------------------------------------------------------------- the atlas's statistics on synthetic data
+
+from drillctl.core.stats import bin_codes, first_order_interval, first_order_p, holm  # noqa: E402
+from drillctl.sweep import atlas  # noqa: E402
+
+PARAMS = ["x1", "x2", "x3", "x4", "choice"]
+
+
+def _summary(n: int, seed: int, win_of=None) -> pd.DataFrame:
+    """n samples of four uniform parameters and a three-way choice; Jx of adaptive, lqg and lqr
+    lognormal and independent of them, unless ``win_of(samples)`` gives P(adaptive wins)."""
+    rng = np.random.default_rng(seed)
+    x = pd.DataFrame({f"x{i}": rng.random(n) for i in range(1, 5)})
+    x["choice"] = rng.choice(["a", "b", "c"], size=n)
+    x["point_id"] = [f"p{i}" for i in range(n)]
+    rows = []
+    for c in ("adaptive", "lqg", "lqr"):
+        rows.append(x.assign(controller=c, status="ok", Jx=rng.lognormal(0.0, 0.3, n), ssi=rng.random(n)))
+    out = pd.concat(rows, ignore_index=True)
+    if win_of is not None:                      # adaptive's Jx below or above both rivals' with P = win_of
+        wins = rng.random(n) < win_of(x)
+        a = out["controller"] == "adaptive"
+        out.loc[a, "Jx"] = np.where(wins, 0.1, 10.0)
+    return out
+
+
+def _atlas(summary: pd.DataFrame, seed: int = 1):
+    spec = SweepSpec.model_validate({"kind": "sweep", "base": "b.yaml", "seed": seed, "sample": {
+        "n": summary["point_id"].nunique(),
+        "parameters": [{"name": f"x{i}", "low": 0.0, "high": 1.0} for i in range(1, 5)]
+        + [{"name": "choice", "values": ["a", "b", "c"]}]}})
+    rivals = ["lqg", "lqr"]
+    wins = atlas.win_table(summary, PARAMS, "adaptive", rivals)
+    binned = atlas.binned_wins(summary, PARAMS, "adaptive", rivals)
+    sens = atlas.sensitivity_table(summary, PARAMS, "adaptive", rivals, seed)
+    outcomes = atlas.outcome_table(summary, ["adaptive", *rivals])
+    text = atlas.headline(spec, wins, binned, sens, outcomes, "adaptive", summary["point_id"].nunique())
+    return text, sens, binned
+
+
+def test_every_sensitivity_estimate_lies_inside_its_own_interval():
+    """Near S1 = 0 (no dependence, 64 samples: the case of the 64-sample atlas, where 4 of 40
+    percentile intervals missed their estimate) and far from it (a step in the win rate)."""
+    rng = np.random.default_rng(4)
+    for _ in range(40):
+        codes = bin_codes(rng.random(64), 10)
+        for y in ((rng.random(64) < 0.5).astype(float), rng.normal(size=64), (codes >= 5) + rng.normal(0, 0.3, 64)):
+            s, lo, hi, se = first_order_interval(codes, y, rng, resamples=50)
+            assert lo <= s <= hi and se > 0
+    _, sens, _ = _atlas(_summary(64, 0))
+    assert sens["S1"].notna().sum() == 20
+    assert ((sens["S1_sim_low"] <= sens["S1_ci_low"]) & (sens["S1_ci_low"] <= sens["S1"])
+            & (sens["S1"] <= sens["S1_ci_high"]) & (sens["S1_ci_high"] <= sens["S1_sim_high"])).all()
+
+
+def test_the_no_dependence_p_value_is_uniform_and_holm_keeps_the_family_error():
+    """Under independence P(p < 0.05) is 5 % ± 3 binomial se, for a 0/1 outcome (χ²) and a
+    continuous one (F); Holm over 10 such p-values rejects any in at most 5 % of families."""
+    rng = np.random.default_rng(40)
+    hits, families, runs = {"win": 0, "rel": 0}, 0, 1000
+    for _ in range(runs):
+        codes = bin_codes(rng.random(300), 10)
+        hits["win"] += first_order_p(codes, (rng.random(300) < 0.4).astype(float)) < 0.05
+        hits["rel"] += first_order_p(codes, rng.normal(size=300)) < 0.05
+    for _ in range(200):
+        p = [first_order_p(bin_codes(rng.random(200), 10), rng.normal(size=200)) for _ in range(10)]
+        families += (holm(np.array(p)) < 0.05).any()
+    se = np.sqrt(0.05 * 0.95 / runs)
+    assert abs(hits["win"] / runs - 0.05) < 3 * se and abs(hits["rel"] / runs - 0.05) < 3 * se
+    assert families / 200 < 0.05 + 3 * np.sqrt(0.05 * 0.95 / 200)
+
+
+def test_an_atlas_of_noise_names_no_driver_and_a_small_one_says_it_is_too_small():
+    """Wins independent of every parameter, 300 samples, seeds 1 and 3 (the 95 % percentile
+    intervals of the code before put 2 win indices above 0 in each, and it named them)."""
+    for seed in (1, 3):
+        text, sens, _ = _atlas(_summary(300, seed))
+        assert "depends most on" not in text and text.count("no single parameter explains who wins") == 2
+        assert not sens["matters"].any()
+    small, _, _ = _atlas(_summary(64, 7, lambda x: 0.05 + 0.9 * (x["x1"] > 0.5)))     # a real, strong driver
+    assert "depends most on" not in small and "64 paired samples are too few to say what the win depends on" in small
+    assert "adaptive 0.0 % (95 % CI 0.0 %–5.7 %) failed" in small                     # Wilson(0, 64): 3.84/67.84
+    at_min, _, _ = _atlas(_summary(atlas.MIN_SAMPLES, 7, lambda x: 0.05 + 0.9 * (x["x1"] > 0.5)))
+    assert "who wins depends most on x1 (" in at_min and "too few" not in at_min
+
+
+def test_a_driver_is_named_with_bins_that_hold_enough_samples_and_differ():
+    """The win depends on the choice: 'a' 80 %, 'b' 20 %, and its rare value 'c' (12 of the
+    samples, every one a win) is too small a bin to quote: no '100.0 %'."""
+    def win_of(x):
+        return np.select([x["choice"] == "a", x["choice"] == "b"], [0.8, 0.2], 1.0)
+
+    s = _summary(600, 3, win_of)
+    keep = (s["choice"] != "c") | s["point_id"].isin(s[s["choice"] == "c"]["point_id"].unique()[:12])
+    s = s[keep]
+    text, sens, binned = _atlas(s)
+    assert "who wins depends most on choice (" in text and "100.0 %" not in text
+    assert set(sens[sens["matters"]]["parameter"]) == {"choice"}
+    c = binned[(binned["parameter"] == "choice") & (binned["range"] == "c")]
+    assert (c["n"] == 12).all() and (c["win_rate"] == 1.0).all() and c["p_vs_rest"].isna().all()
+    # the bins quoted: a and b, their win rates counted here
+    pairs = s.pivot(index="point_id", columns="controller", values="Jx")
+    choice = s.drop_duplicates("point_id").set_index("point_id")["choice"].loc[pairs.index]
+    rates = (pairs["adaptive"] < pairs["lqg"]).groupby(choice.to_numpy()).mean()
+    assert (f"it wins {100 * rates['a']:.1f} % where choice is a and {100 * rates['b']:.1f} % where it is b"
+            in text)

@@ -6,7 +6,8 @@ import math
 
 import numpy as np
 
-__all__ = ["LEVEL", "t_interval", "wilson_interval", "bin_codes", "first_order_index", "first_order_interval"]
+__all__ = ["LEVEL", "t_interval", "wilson_interval", "bin_codes", "first_order_index", "first_order_interval",
+           "first_order_p", "holm", "two_proportion_p"]
 
 #: confidence level of every interval
 LEVEL = 0.95
@@ -112,16 +113,90 @@ def first_order_index(codes: np.ndarray, y: np.ndarray) -> float:
 
 
 def first_order_interval(codes: np.ndarray, y: np.ndarray, rng: np.random.Generator, resamples: int = 200,
-                         level: float = LEVEL) -> tuple[float, float, float]:
-    """(S, low, high): :func:`first_order_index` with a percentile bootstrap interval (the
-    samples drawn with replacement ``resamples`` times from ``rng``)."""
+                         level: float = LEVEL) -> tuple[float, float, float, float]:
+    """(S, low, high, se): :func:`first_order_index` with its bootstrap standard error ``se``
+    (the samples drawn with replacement ``resamples`` times from ``rng``) and the normal
+    interval S ± z_{(1+level)/2} se, which holds S by construction. (A percentile interval
+    does not: a resample repeats samples, which raises its η² above the (B − 1)/(n − 1) the
+    estimator subtracts, so near S = 0 the percentiles lie above the estimate.)"""
+    from scipy.stats import norm
+
     y = np.asarray(y, dtype=float)
     s = first_order_index(codes, y)
     if math.isnan(s):
-        return s, math.nan, math.nan
+        return s, math.nan, math.nan, math.nan
     boot = np.empty(resamples)
     for r in range(resamples):                  # one resample at a time: (resamples, n) would be GBs at 10^6
         i = rng.integers(0, y.size, size=y.size)
         boot[r] = first_order_index(codes[i], y[i])
-    lo, hi = np.nanquantile(boot, [0.5 - level / 2, 0.5 + level / 2])
-    return s, float(lo), float(hi)
+    se = float(np.nanstd(boot, ddof=1))
+    half = float(norm.ppf(0.5 + level / 2)) * se
+    return s, s - half, s + half, se
+
+
+def first_order_p(codes: np.ndarray, y: np.ndarray) -> float:
+    """The p-value of "y does not depend on the bins" (every bin's mean the same) from the
+    correlation ratio η² of :func:`first_order_index`: for a 0/1 outcome Pearson's χ² test of
+    the B × 2 table, χ² = n η² with B − 1 degrees of freedom; otherwise the one-way ANOVA F test,
+    F = (η²/(B − 1)) / ((1 − η²)/(n − B)). NaN where the index is NaN.
+
+    Examples
+    --------
+    >>> round(first_order_p(np.array([0, 0, 1, 1]), np.array([0.0, 0.0, 1.0, 1.0])), 4)  # χ² = 4, 1 dof
+    0.0455
+    """
+    from scipy.stats import chi2, f
+
+    y = np.asarray(y, dtype=float)
+    codes = np.asarray(codes)
+    n = y.size
+    if math.isnan(first_order_index(codes, y)):
+        return math.nan
+    B = int(codes.max()) + 1
+    counts = np.bincount(codes, minlength=B)
+    means = np.bincount(codes, weights=y, minlength=B) / np.maximum(counts, 1)
+    eta2 = float((counts * (means - y.mean()) ** 2).sum()) / float(((y - y.mean()) ** 2).sum())
+    if np.isin(y, (0.0, 1.0)).all():
+        return float(chi2.sf(n * eta2, B - 1))
+    if eta2 >= 1.0:
+        return 0.0
+    return float(f.sf((eta2 / (B - 1)) / ((1.0 - eta2) / (n - B)), B - 1, n - B))
+
+
+def holm(p: np.ndarray) -> np.ndarray:
+    """Holm's step-down adjustment of the p-values ``p`` (NaN kept, and not counted): reject
+    where the adjusted value < α and the family-wise error rate is at most α.
+
+    Examples
+    --------
+    >>> holm(np.array([0.01, 0.04, 0.03, np.nan])).round(2).tolist()
+    [0.03, 0.06, 0.06, nan]
+    """
+    p = np.asarray(p, dtype=float)
+    out = np.full(p.shape, math.nan)
+    ok = np.flatnonzero(~np.isnan(p))
+    order = ok[np.argsort(p[ok], kind="stable")]
+    m = order.size
+    adjusted = np.minimum(1.0, np.maximum.accumulate((m - np.arange(m)) * p[order]))
+    out[order] = adjusted
+    return out
+
+
+def two_proportion_p(k1: int, n1: int, k2: int, n2: int) -> float:
+    """Two-sided p-value of "the rates k1/n1 and k2/n2 are the same": the pooled z test (NaN
+    when a group is empty; 1 when the pooled rate is 0 or 1).
+
+    Examples
+    --------
+    >>> round(two_proportion_p(30, 50, 20, 50), 4)          # z = 0.2 / √(0.25 · 0.04) = 2
+    0.0455
+    """
+    from scipy.stats import norm
+
+    if n1 == 0 or n2 == 0:
+        return math.nan
+    pooled = (k1 + k2) / (n1 + n2)
+    if pooled in (0.0, 1.0):
+        return 1.0
+    z = (k1 / n1 - k2 / n2) / math.sqrt(pooled * (1 - pooled) * (1 / n1 + 1 / n2))
+    return float(2 * norm.sf(abs(z)))

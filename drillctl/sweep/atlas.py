@@ -8,13 +8,15 @@ win). Written into the sweep's folder:
 - ``wins.csv``: per rival, the cases, a's win rate with its Wilson interval, and the median and
   quartiles of the relative difference (Jx_a − Jx_b)/Jx_b;
 - ``binned.csv``: the same win rate per bin of each parameter (quantile bins, or each value of
-  a choice);
+  a choice), tested against the rest of the parameter's samples (Holm-adjusted);
 - ``outcomes.csv``: per controller, the share of samples whose run failed (diverged, raised,
   non-finite) and whose bit is still in stick-slip at the end (SSI ≥ :data:`STICK_SSI`), each
   with its Wilson interval;
 - ``sensitivity.csv``: per rival and parameter, the first-order index of a's win (0/1) and of
-  the relative difference, with bootstrap intervals (:func:`drillctl.core.stats.first_order_index`);
-- ``headline.md``: the paragraph the README prints;
+  the relative difference, with bootstrap intervals (:func:`drillctl.core.stats.first_order_index`),
+  its test of no dependence and the multiplicity correction over rivals x parameters;
+- ``headline.md``: the paragraph the README prints: it names what the win depends on only from
+  :data:`MIN_SAMPLES` samples on and only for indices that pass the correction;
 - ``atlas_<rival>.png``: a's win rate over each pair of parameters, as heat maps.
 """
 from __future__ import annotations
@@ -25,7 +27,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..core.stats import LEVEL, bin_codes, first_order_interval, wilson_interval
+from ..core.stats import LEVEL, bin_codes, first_order_interval, first_order_p, holm, two_proportion_p, wilson_interval
 from ..errors import POINT_FAILED, SweepError
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -33,8 +35,9 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from .spec import SweepSpec
 
-__all__ = ["STICK_SSI", "BINS", "MAP_BINS", "paired_outcomes", "win_table", "binned_wins", "outcome_table",
-           "sensitivity_table", "headline", "write_atlas", "vouched_headline", "ATLAS_BEGIN", "ATLAS_END"]
+__all__ = ["STICK_SSI", "BINS", "MAP_BINS", "MIN_PER_BIN", "MIN_SAMPLES", "paired_outcomes", "win_table",
+           "binned_wins", "outcome_table", "sensitivity_table", "headline", "write_atlas", "vouched_headline",
+           "ATLAS_BEGIN", "ATLAS_END"]
 
 #: the README's block that holds the shipped atlas's headline (``drillctl report --readme``)
 ATLAS_BEGIN, ATLAS_END = "<!-- atlas:begin -->", "<!-- atlas:end -->"
@@ -47,6 +50,11 @@ STICK_SSI = 0.5
 BINS = 10
 #: bins of each parameter of a heat map
 MAP_BINS = 5
+#: the fewest samples a bin needs before its win rate is set against another's
+MIN_PER_BIN = 20
+#: the fewest paired samples from which the atlas names what the win depends on: MIN_PER_BIN in
+#: each of the BINS bins (64 samples put 6 in a bin, and the bins' 95 % intervals span ±40 %)
+MIN_SAMPLES = MIN_PER_BIN * BINS
 
 
 def paired_outcomes(summary: "pd.DataFrame", params: list[str], focus: str, rival: str) -> "pd.DataFrame":
@@ -95,22 +103,32 @@ def _bins(x: "pd.Series", bins: int) -> tuple[np.ndarray, list[str]]:
 
 def binned_wins(summary: "pd.DataFrame", params: list[str], focus: str, rivals: list[str],
                 bins: int = BINS) -> "pd.DataFrame":
-    """Per rival, parameter and bin: cases and the win rate with its Wilson interval."""
+    """Per rival, parameter and bin: cases, the win rate with its Wilson interval, and whether it
+    differs from the rate of the parameter's other bins: ``p_vs_rest`` (two-proportion z test;
+    NaN for a bin, or a rest, of fewer than :data:`MIN_PER_BIN` samples), ``p_holm`` (Holm across
+    the rival's bins of every parameter) and ``differs`` (p_holm < 5 %)."""
     import pandas as pd
 
     rows = []
     for b in rivals:
         d = paired_outcomes(summary, params, focus, b)
+        first = len(rows)
         for p in params:
             if d.empty:
                 continue
             codes, labels = _bins(d[p], bins)
             win = d["win"].to_numpy()
             for c, label in enumerate(labels):
-                sel = win[codes == c]
+                sel, rest = win[codes == c], win[codes != c]
                 rate, lo, hi = wilson_interval(int(sel.sum()), sel.size)
+                p_rest = two_proportion_p(int(sel.sum()), sel.size, int(rest.sum()), rest.size) \
+                    if min(sel.size, rest.size) >= MIN_PER_BIN else math.nan
                 rows.append({"focus": focus, "rival": b, "parameter": p, "bin": c, "range": label, "n": sel.size,
-                             "win_rate": rate, "win_ci_low": lo, "win_ci_high": hi})
+                             "wins": int(sel.sum()), "win_rate": rate, "win_ci_low": lo, "win_ci_high": hi,
+                             "p_vs_rest": p_rest})
+        adjusted = holm(np.array([r["p_vs_rest"] for r in rows[first:]]))
+        for r, q in zip(rows[first:], adjusted):    # Holm across this rival's bins of every parameter
+            r["p_holm"], r["differs"] = q, bool(q < 1 - LEVEL)
     return pd.DataFrame(rows)
 
 
@@ -137,9 +155,14 @@ def outcome_table(summary: "pd.DataFrame", controllers: list[str]) -> "pd.DataFr
 
 def sensitivity_table(summary: "pd.DataFrame", params: list[str], focus: str, rivals: list[str],
                       seed: int, bins: int = BINS) -> "pd.DataFrame":
-    """Per rival, outcome (win, rel) and parameter: the first-order index with its bootstrap
-    interval (resamples from a Generator seeded by the sweep's seed)."""
+    """Per rival, outcome (win, rel) and parameter: n, the first-order index S1 with its bootstrap
+    standard error and 95 % normal interval (resamples from a Generator seeded by the sweep's
+    seed; the interval holds S1), the p-value of no dependence (:func:`first_order_p`), and,
+    over the family of one outcome's rivals x parameters (m indices), Bonferroni-simultaneous
+    intervals S1 ± z_{1−0.05/(2m)} se (``S1_sim_*``) and Holm-adjusted p-values. ``matters``:
+    n ≥ :data:`MIN_SAMPLES`, p_holm < 5 % and the simultaneous interval above 0."""
     import pandas as pd
+    from scipy.stats import norm
 
     rows = []
     rng = np.random.default_rng(seed)
@@ -150,10 +173,21 @@ def sensitivity_table(summary: "pd.DataFrame", params: list[str], focus: str, ri
                 continue
             codes, _ = _bins(d[p], bins)
             for outcome in ("win", "rel"):
-                s, lo, hi = first_order_interval(codes, d[outcome].to_numpy(), rng)
-                rows.append({"focus": focus, "rival": b, "outcome": outcome, "parameter": p, "S1": s,
-                             "S1_ci_low": lo, "S1_ci_high": hi})
-    return pd.DataFrame(rows)
+                y = d[outcome].to_numpy()
+                s, lo, hi, se = first_order_interval(codes, y, rng)
+                rows.append({"focus": focus, "rival": b, "outcome": outcome, "parameter": p, "n": len(d), "S1": s,
+                             "S1_ci_low": lo, "S1_ci_high": hi, "S1_se": se, "p_value": first_order_p(codes, y)})
+    table = pd.DataFrame(rows)
+    if table.empty:
+        return table
+    for _, g in table.groupby("outcome"):     # the family: every rival x parameter of one outcome
+        z = float(norm.ppf(1 - (1 - LEVEL) / (2 * len(g))))
+        table.loc[g.index, "S1_sim_low"] = g["S1"] - z * g["S1_se"]
+        table.loc[g.index, "S1_sim_high"] = g["S1"] + z * g["S1_se"]
+        table.loc[g.index, "p_holm"] = holm(g["p_value"].to_numpy())
+    table["matters"] = ((table["n"] >= MIN_SAMPLES) & (table["p_holm"] < 1 - LEVEL)
+                        & (table["S1_sim_low"] > 0))
+    return table
 
 
 def _pct(v: float) -> str:
@@ -165,8 +199,10 @@ def _pct(v: float) -> str:
 
 def headline(spec: "SweepSpec", wins: "pd.DataFrame", binned: "pd.DataFrame", sens: "pd.DataFrame",
              outcomes: "pd.DataFrame", focus: str, n_points: int) -> str:
-    """The paragraph the README prints, every number from the tables. A parameter is said to
-    matter only when its first-order index's interval lies above 0."""
+    """The paragraph the README prints, every number from the tables. Under MIN_SAMPLES paired
+    samples it names no parameter (and gives each run outcome's interval); from there on a
+    parameter is said to matter only when its index ``matters`` (sensitivity_table), and two
+    of its bins are set against each other only when both hold MIN_PER_BIN samples and differ."""
     sample = spec.sample
     names = ", ".join(p.name for p in sample.parameters)
     method = "Sobol'" if sample.method == "sobol" else "Latin hypercube"
@@ -176,29 +212,46 @@ def headline(spec: "SweepSpec", wins: "pd.DataFrame", binned: "pd.DataFrame", se
                              f"–{_pct(r.win_ci_high)}; (Jx_a − Jx_b)/Jx_b: median {_pct(r.rel_diff_median)}, "
                              f"quartiles {_pct(r.rel_diff_q25)} and {_pct(r.rel_diff_q75)})"
                              for r in wins.itertuples()) + ".")
-    for r in wins.itertuples():
-        if math.isnan(r.win_rate):
-            continue
-        s = sens[(sens["rival"] == r.rival) & (sens["outcome"] == "win") & (sens["S1_ci_low"] > 0)] \
-            if not sens.empty else sens
-        s = s.sort_values("S1", ascending=False) if not s.empty else s
-        if s.empty:
-            parts.append(f" Against {r.rival}, no single parameter explains who wins (no first-order index's "
-                         f"interval lies above 0).")
-            continue
-        said = []
-        for top in s.head(2 if len(wins) <= 2 else 1).itertuples():     # a long list of rivals: one each
-            bins = binned[(binned["rival"] == r.rival) & (binned["parameter"] == top.parameter)]
-            worst, best = bins.loc[bins["win_rate"].idxmin()], bins.loc[bins["win_rate"].idxmax()]
-            said.append(f"{top.parameter} (first-order index {top.S1:.2f}, {100 * LEVEL:.0f} % CI "
-                        f"{top.S1_ci_low:.2f}–{top.S1_ci_high:.2f}): it wins {_pct(best['win_rate'])} where "
-                        f"{top.parameter} is {best['range']} and {_pct(worst['win_rate'])} where it is "
-                        f"{worst['range']}")
-        parts.append(f" Against {r.rival}, who wins depends most on " + "; then on ".join(said) + ".")
-    fails = "; ".join(f"{o.controller} {_pct(o.failed_rate)} failed, {_pct(o.stick_slip_rate)} in stick-slip at "
-                      f"the end" for o in outcomes.itertuples())
+    if not wins.empty and int(wins["n"].min()) < MIN_SAMPLES:
+        parts.append(f" {int(wins['n'].min())} paired samples are too few to say what the win depends on (the atlas "
+                     f"names a parameter from {MIN_SAMPLES} on: {MIN_PER_BIN} in each of its {BINS} bins).")
+    else:
+        parts += [_drivers(r.rival, sens, binned, 2 if len(wins) <= 2 else 1)      # a long list of rivals: one each
+                  for r in wins.itertuples() if not math.isnan(r.win_rate)]
+    small = not outcomes.empty and int(outcomes["runs"].min()) < MIN_SAMPLES     # then each share with its interval
+    ci = (lambda o, k: f" (95 % CI {_pct(getattr(o, k + '_ci_low'))}–{_pct(getattr(o, k + '_ci_high'))})"
+          if small else "")
+    fails = "; ".join(f"{o.controller} {_pct(o.failed_rate)}{ci(o, 'failed')} failed, {_pct(o.stick_slip_rate)}"
+                      f"{ci(o, 'stick_slip')} in stick-slip at the end" for o in outcomes.itertuples())
     parts.append(f" Runs: {fails}.")
     return "".join(parts)
+
+
+def _drivers(rival: str, sens: "pd.DataFrame", binned: "pd.DataFrame", top: int) -> str:
+    """The headline's sentence on what the win against ``rival`` depends on: the ``top``
+    parameters whose index ``matters`` (sensitivity_table), each with its two most different
+    bins of at least MIN_PER_BIN samples when their win rates differ (two-proportion test,
+    Bonferroni over the pairs of such bins)."""
+    s = sens[(sens["rival"] == rival) & (sens["outcome"] == "win") & sens["matters"].astype(bool)] \
+        if not sens.empty else sens
+    if s.empty:
+        m = int((sens["outcome"] == "win").sum()) if not sens.empty else 0
+        return (f" Against {rival}, no single parameter explains who wins (no first-order index is above 0 "
+                f"after a Holm correction over the {m} indices).")
+    said = []
+    for t in s.sort_values("S1", ascending=False).head(top).itertuples():
+        text = (f"{t.parameter} (first-order index {t.S1:.2f}, {100 * LEVEL:.0f} % CI {t.S1_ci_low:.2f}–"
+                f"{t.S1_ci_high:.2f})")
+        bins = binned[(binned["rival"] == rival) & (binned["parameter"] == t.parameter)
+                      & (binned["n"] >= MIN_PER_BIN)]
+        if len(bins) >= 2:
+            worst, best = bins.loc[bins["win_rate"].idxmin()], bins.loc[bins["win_rate"].idxmax()]
+            p = two_proportion_p(int(best["wins"]), int(best["n"]), int(worst["wins"]), int(worst["n"]))
+            if p * len(bins) * (len(bins) - 1) / 2 < 1 - LEVEL:
+                text += (f": it wins {_pct(best['win_rate'])} where {t.parameter} is {best['range']} and "
+                         f"{_pct(worst['win_rate'])} where it is {worst['range']}")
+        said.append(text)
+    return f" Against {rival}, who wins depends most on " + "; then on ".join(said) + "."
 
 
 def write_atlas(summary: "pd.DataFrame", spec: "SweepSpec", controllers: list[str], out_dir: Path,
