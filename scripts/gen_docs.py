@@ -266,7 +266,8 @@ class _Schema:
 
         def visit(name: str, path: str) -> None:
             if name in paths:
-                paths[name].append(path)
+                if path not in paths[name]:         # a union reached twice (its mapping and its list): once
+                    paths[name].append(path)
                 return
             paths[name] = [path]
             out.append((name, path))

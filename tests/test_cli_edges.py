@@ -145,3 +145,42 @@ def test_run_add_controller_errors_name_the_option_and_the_key_path(tmp_path):
         res = runner.invoke(app, ["run", scn, "-o", str(tmp_path / "x"), "--add-controller", entry])
         assert res.exit_code == 2 and what in res.output, (entry, res.output)
         assert not (tmp_path / "x").exists()
+
+
+# ---------------------------------------------------------------- papercuts of a fresh clone (issue #40)
+
+def test_a_misspelt_kind_names_the_closest_not_pydantic_internals(tmp_path):
+    res = runner.invoke(app, ["run", str(SINGLE), "--add-controller", "lqrr", "-o", str(tmp_path / "o")])
+    assert res.exit_code == 2
+    assert "controllers.2.kind: unknown kind 'lqrr' (did you mean 'lqr'?); the kinds: adaptive," in res.output
+    assert "Input tag" not in res.output
+    study = tmp_path / "s.yaml"
+    study.write_text(f"kind: swep\nname: s\nbase: {SINGLE}\n")
+    res = runner.invoke(app, ["validate", str(study)])
+    assert res.exit_code == 2
+    assert "kind: unknown kind 'swep' (did you mean 'sweep'?); the kinds: sweep, ar_prediction, spectrum" in res.output
+
+
+def test_check_controller_refuses_a_misspelt_param_as_bad_input():
+    res = _cli("check-controller", EXAMPLE, "--param", "Kpp=5")
+    assert res.returncode == 2, res.stdout + res.stderr
+    assert "got an unexpected keyword argument 'Kpp' (it takes Kp, Ki, Tt); did you mean 'Kp'?" in res.stderr
+    assert "TypeError" not in res.stdout + res.stderr
+
+
+def test_report_reads_the_claims_of_its_scenarios_folder_and_its_help_names_every_block(tmp_path):
+    (tmp_path / "paper").mkdir()
+    (tmp_path / "paper" / "claims.yaml").write_text("claims: 3\n")
+    res = runner.invoke(app, ["report", "--scenarios", str(tmp_path), "--results", str(tmp_path / "r"),
+                              "--sweeps", str(tmp_path / "s")])
+    assert res.exit_code == 2 and f"{tmp_path / 'paper' / 'claims.yaml'}: invalid claims file" in res.output
+    text = " ".join(runner.invoke(app, ["report", "--help"]).output.split())
+    assert "atlas headline" in text and "choices" in text
+
+
+def test_the_league_help_counts_its_default_scenarios():
+    from drillctl.league.table import shipped_scenarios
+
+    words = {5: "five", 6: "six", 7: "seven"}
+    text = " ".join(runner.invoke(app, ["league", "--help"]).output.split())
+    assert f"the {words[len(shipped_scenarios())]} shipped" in text

@@ -261,3 +261,15 @@ def test_what_drillctl_core_exports_is_documented():
     assert inspect.getdoc(drillctl) and inspect.getdoc(core)
     missing = [m for name in core.__all__ for m in _missing(name, getattr(core, name))]
     assert not missing, missing
+
+
+def test_no_heading_of_the_field_reference_names_a_path_twice_and_gitignore_keeps_only_what_exists():
+    """Issue #40: "`controllers[] (kind: adaptive)`, `controllers[] (kind: adaptive)`" headed
+    each union's table; .gitignore un-ignored a results/README.md that does not exist."""
+    for line in (DOCS / "scenarios.md").read_text().splitlines():
+        if line.startswith("### "):
+            paths = re.findall(r"`([^`]+)`", line.split(" — ")[0])
+            assert len(paths) == len(set(paths)), line
+    for line in (REPO / ".gitignore").read_text().splitlines():
+        if line.startswith("!"):
+            assert (REPO / line[1:].rstrip("/")).exists(), line

@@ -55,7 +55,14 @@ def test_default_plant_is_table1_and_Q_is_46():
     (lambda d: d.update(duration="long"), "duration", "valid number"),
     (lambda d: d.update(Ts=-1), "Ts", "greater than 0"),
     (lambda d: d["controllers"][0].update(n=0), "controllers.0.n", "greater than or equal to 1"),
-    (lambda d: d["controllers"][0].update(kind="pid"), "controllers.0.kind", "does not match any of the expected tags"),
+    (lambda d: d["controllers"][0].update(kind="pid"), "controllers.0.kind",
+     "unknown kind 'pid'; the kinds: adaptive, lqg, lqr, open_loop, pi_speed, torque_feedback, python"),
+    (lambda d: d["controllers"][0].update(kind="adaptiv"), "controllers.0.kind",
+     "unknown kind 'adaptiv' (did you mean 'adaptive'?); the kinds: adaptive, lqg,"),
+    (lambda d: d.update(sensors={"measured": "surfce"}), "sensors.measured",
+     "'surfce' is not a named set (did you mean 'surface'?): give full or surface, or a list of signals"),
+    (lambda d: d["friction"][0]["stages"][0].update(T_b=1.0), "friction.0.stages.0.T_b",
+     "unknown key (did you mean 'T_B'?)"),
     (lambda d: d["controllers"][1].update(reading="maybe"), "controllers.1.reading", "printed"),
     (lambda d: d["friction"][0].update(body=7), "friction.0.body", "not in the chain"),
     (lambda d: d["noise"].update(distribution="cauchy"), "noise.distribution", "uniform"),
@@ -73,6 +80,7 @@ def test_bad_scenarios_name_the_key(mutate, where, what):
     msg = str(err.value)
     assert msg.startswith("bad.yaml: invalid scenario")
     assert f"  {where}: " in msg and what in msg, msg
+    assert "list[str]" not in msg and "Input tag" not in msg, msg
 
 
 def test_overrides_by_index_and_name():

@@ -123,7 +123,7 @@ def validate(files: List[Path] = typer.Argument(..., metavar="FILE...", help="Sc
     for path in files:
         try:
             data = read_yaml(path)
-            if isinstance(data, dict) and data.get("kind") in ("sweep", "ar_prediction", "spectrum"):
+            if isinstance(data, dict) and "kind" in data:         # a scenario has no kind: a study, or a typo of one
                 typer.echo(_validate_study(path, set_, sweep_set))
                 continue
             if sweep_set:
@@ -165,15 +165,15 @@ def report(results: Path = typer.Option(Path("results"), "--results", metavar="D
                                         help="Folder holding the runs of the scenario studies, "
                                              "DIR/<study>/ (make paper)."),
            readme: Optional[Path] = typer.Option(None, "--readme", metavar="FILE",
-                                                 help="Rewrite the paper-table (and sweep-table) block "
-                                                      "of this README."),
+                                                 help="Rewrite the README's blocks: the paper table, and the sweep "
+                                                      "table, choices and atlas headline when vouched for."),
            out: Optional[Path] = typer.Option(None, "--out", metavar="FILE",
                                               help="Write the 4.1-4.4 table here (default: RESULTS/paper_table.md)."),
            choices: bool = typer.Option(False, "--choices",
                                         help="Also rerun the choices the paper leaves open (about a minute) "
                                              "and tabulate how they move Jx."),
            scenarios: Path = typer.Option(Path("scenarios"), "--scenarios", metavar="DIR",
-                                          help="Folder of the shipped scenarios."),
+                                          help="Folder of the shipped scenarios (and of paper/claims.yaml)."),
            sweeps: Path = typer.Option(Path("results/sweeps"), "--sweeps", metavar="DIR",
                                        help="Folder holding the sweeps and studies, DIR/<study>/ (make sweeps)."),
            sweep_table: Optional[bool] = typer.Option(
@@ -197,7 +197,7 @@ def report(results: Path = typer.Option(Path("results"), "--results", metavar="D
 
     try:                 # before any work: a README that cannot be rewritten is bad input
         readme_text(readme, [(BEGIN, END), (SWEEP_BEGIN, SWEEP_END)]) if readme is not None else None
-        claims = load_table()
+        claims = load_table(scenarios / "paper" / "claims.yaml")
         states = load_states(claims, results, sweeps, scenarios)
     except InputError as err:
         _fail(str(err))

@@ -116,8 +116,8 @@ def check_controller(target: str = typer.Argument(..., metavar="CLASS",
     signal, a crash) or a call past --step-timeout fails the rule it happened in.
 
     Exit code 0 when every rule passes, 1 when one fails (the report names it), 2 when CLASS cannot
-    be imported or a time limit is not > 0. The built-ins are drillctl.controllers:AdaptiveLQR,
-    LQG, FiniteHorizonLQR, OpenLoop, PISpeed and TorqueFeedback.
+    be imported, its signature does not take a --param or a time limit is not > 0. The built-ins
+    are drillctl.controllers:AdaptiveLQR, LQG, FiniteHorizonLQR, OpenLoop, PISpeed and TorqueFeedback.
     """
     from ..league.checker import check_controller as check
 
@@ -133,7 +133,7 @@ def check_controller(target: str = typer.Argument(..., metavar="CLASS",
 
 
 def league(scenarios: Optional[List[Path]] = typer.Argument(None, metavar="[SCENARIO...]",
-                                                            help="Scenario files [default: the five of "
+                                                            help="Scenario files [default: the six shipped, "
                                                                  "Sections 4.1-4.4 and field_well_b]."),
            controller: List[str] = typer.Option([], "--controller", "-c", metavar="CLASS[{PARAMS}]",
                                                 help="Also run this user controller: package.module:ClassName, "

@@ -19,7 +19,7 @@ from typing import Any, Callable
 import numpy as np
 
 from ..controllers.isolated import RUN_TIMEOUT, STEP_TIMEOUT, IsolatedController, RemoteInstance, class_path
-from ..controllers.user import check_info, check_step_value, import_class
+from ..controllers.user import check_info, check_params, check_step_value, import_class
 from ..core.contract import Design
 from ..core.simulate import Problem, design_for
 
@@ -206,12 +206,14 @@ def check_controller(target: str | type, params: dict[str, Any] | None = None, *
     Each instance runs in a process of its own, each call within ``step_timeout`` [s] and all
     calls of one instance within ``run_timeout`` [s]; an exit or a time limit fails the rule.
     A rule that fails skips those after it that need it (construct, reset, step_returns_float).
-    ValueError when ``target`` cannot be imported or a limit is not > 0."""
+    ValueError when ``target`` cannot be imported, its signature does not take ``params`` or a
+    limit is not > 0."""
     for key, v in (("step_timeout", step_timeout), ("run_timeout", run_timeout)):
         if not v > 0:
             raise ValueError(f"{key} must be > 0 s, not {v!r}")
     cls = import_class(target) if isinstance(target, str) else target
     name = target if isinstance(target, str) else class_path(cls)
+    check_params(cls, dict(params or {}))       # a misspelt parameter: bad input, as for run (not a failed rule)
     checker = _Checker(cls, dict(params or {}), problem or default_problem(), seed, steps, name,
                        {"step_timeout": step_timeout, "run_timeout": run_timeout})
     report = CheckReport(name)

@@ -6,7 +6,7 @@ import dataclasses
 import math
 from typing import Annotated, Literal
 
-from pydantic import Field
+from pydantic import Field, field_validator
 
 from ..core.sensors import (
     DISTURBANCE_READINGS,
@@ -78,6 +78,16 @@ class SensorsSpec(StrictModel):
         default_factory=dict, description="sensor of each signal: a measured one (phi<i> in rad, "
                                           "dphi<i> in rad/s, current in A), accelerometer (m/s^2), strain_gauge "
                                           "(N m); default perfect")
+
+    @field_validator("measured", mode="before")
+    @classmethod
+    def _named_set(cls, v):
+        """A string is one of the named sets (else pydantic reports both arms of the union, with
+        its internals in the key path: ``sensors.measured.list[str]``)."""
+        if isinstance(v, str) and v not in MEASURED_SETS:
+            raise ValueError(f"{v!r} is not a named set{did_you_mean(v, MEASURED_SETS)}: give "
+                             f"{' or '.join(MEASURED_SETS)}, or a list of signals, e.g. [phi0, dphi0, current]")
+        return v
 
     def signals(self, n_bodies: int) -> list[str]:
         """The measured signals as listed (a named set spelled out)."""

@@ -358,8 +358,11 @@ def keys_at(tp: Any, loc: Iterable[Any]) -> list[str] | None:
 
 
 def did_you_mean(key: str, allowed: Iterable[str]) -> str:
-    """`` (did you mean 'x'?)`` for the allowed key closest to ``key`` (difflib), else ""."""
-    close = difflib.get_close_matches(str(key), list(allowed), n=1, cutoff=0.6)
+    """`` (did you mean 'x'?)`` for the allowed key closest to ``key``: one that differs only in
+    case, else the closest by difflib; "" when none is close."""
+    allowed = list(allowed)
+    same = [a for a in allowed if str(a).lower() == str(key).lower()]     # T_b: T_B, not T_C
+    close = same or difflib.get_close_matches(str(key), allowed, n=1, cutoff=0.6)
     return f" (did you mean {close[0]!r}?)" if close else ""
 
 
@@ -395,7 +398,11 @@ def format_errors(source: str, err: ValidationError, what: str = "scenario", *,
             head = re.match(r"^([A-Za-z_][A-Za-z0-9_]*(?:\.[A-Za-z0-9_]+)*): (.*)$", msg, re.S)
             if head:
                 loc, msg = loc + head.group(1).split("."), head.group(2)
-        if e["type"] in ("union_tag_invalid", "union_tag_not_found", "stage_kind"):
+        if e["type"] == "union_tag_invalid" and "expected_tags" in e.get("ctx", {}):
+            tag, kinds = e["ctx"]["tag"], re.findall(r"'([^']*)'", e["ctx"]["expected_tags"])
+            msg = f"unknown kind {tag!r}{did_you_mean(tag, kinds)}; the kinds: {', '.join(kinds)}"
+            loc = ["kind"] if tags and not loc else loc + ["kind"]
+        elif e["type"] in ("union_tag_invalid", "union_tag_not_found", "stage_kind"):
             loc, msg = (["kind"], f"{msg} ({tags})") if tags and not loc else (loc + ["kind"], msg)
         loc = [*prefix.split("."), *loc] if prefix else loc
         lines.append(f"  {'.'.join(loc) or '(top level)'}: {msg}")
