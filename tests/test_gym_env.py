@@ -98,3 +98,51 @@ def test_reset_seed_reseeds_the_noise():
     c, _ = env.reset(seed=6)
     np.testing.assert_array_equal(a, b)
     assert not np.array_equal(a, c)
+
+
+def test_an_action_is_one_voltage_and_one_beyond_u_max_is_clipped_with_a_word():
+    env = DrillStringEnv(ROOT / "scenarios" / "single_friction.yaml", ["duration=0.1"])
+    env.reset()
+    for bad in ([1.0, 2.0], [], [[1.0]] * 2):
+        with pytest.raises(ValueError, match=r"one voltage u \[V\] \(shape \(1,\)\)"):
+            env.step(np.array(bad))
+    with pytest.warns(UserWarning, match="clipped"):
+        obs_big, _, _, _, info = env.step(np.array([1e6]))
+    assert info["clipped"] and info["u"] == env.loop.u_max == 200.0
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")          # warned once: a second clip says it in info only
+        assert env.step(-1e6)[4]["clipped"] and not env.step(np.float64(3.0))[4]["clipped"]
+    env.reset()
+    obs_max, *_, info = env.step([200.0])       # the clipped step is the step at the limit, to the bit
+    assert not info["clipped"]
+    np.testing.assert_array_equal(obs_big, obs_max)
+
+
+def test_reset_without_a_seed_does_not_replay_the_episode():
+    """Gymnasium: a seeded environment is not reseeded by reset(seed=None). The first reset()
+    is the scenario's own seed (simulate's run); the next draws a new one from np_random,
+    reproducibly after a given seed."""
+    path = ROOT / "scenarios" / "friction_noise_g200.yaml"
+    env = DrillStringEnv(path, ["duration=0.1"])
+    first, info = env.reset()
+    second, info2 = env.reset()
+    assert info["seed"] is None and isinstance(info2["seed"], int) and not np.array_equal(first, second)
+    np.testing.assert_array_equal(first, env.reset(seed=env.problem.noise.seed)[0])
+    again = DrillStringEnv(path, ["duration=0.1"])
+    np.testing.assert_array_equal(again.reset()[0], first)
+    np.testing.assert_array_equal(again.reset()[0], second)       # the same stream of episodes
+    seeded = [env.reset(seed=5)[0], env.reset()[0], env.reset(seed=5)[0], env.reset()[0]]
+    np.testing.assert_array_equal(seeded[0], seeded[2])
+    np.testing.assert_array_equal(seeded[1], seeded[3])
+    assert not np.array_equal(seeded[0], seeded[1])
+
+
+def test_gymnasium_make_builds_it_and_its_checker_passes():
+    from gymnasium.utils.env_checker import check_env
+
+    env = gym.make("drillctl.gym_env:DrillString-v0", scenario=str(ROOT / "scenarios" / "friction_noise_g200.yaml"),
+                   overrides=["duration=0.2"])
+    assert isinstance(env.unwrapped, DrillStringEnv) and env.spec.id == "DrillString-v0"
+    check_env(env.unwrapped, skip_render_check=True)
