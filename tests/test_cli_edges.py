@@ -168,12 +168,7 @@ def test_check_controller_refuses_a_misspelt_param_as_bad_input():
     assert "TypeError" not in res.stdout + res.stderr
 
 
-def test_report_reads_the_claims_of_its_scenarios_folder_and_its_help_names_every_block(tmp_path):
-    (tmp_path / "paper").mkdir()
-    (tmp_path / "paper" / "claims.yaml").write_text("claims: 3\n")
-    res = runner.invoke(app, ["report", "--scenarios", str(tmp_path), "--results", str(tmp_path / "r"),
-                              "--sweeps", str(tmp_path / "s")])
-    assert res.exit_code == 2 and f"{tmp_path / 'paper' / 'claims.yaml'}: invalid claims file" in res.output
+def test_the_report_help_names_every_block_it_rewrites():
     text = " ".join(runner.invoke(app, ["report", "--help"]).output.split())
     assert "atlas headline" in text and "choices" in text
 

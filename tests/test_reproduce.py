@@ -279,3 +279,20 @@ def test_ctrl_c_keeps_what_is_finished_and_a_rerun_completes(tmp_path):
     again = _reproduce(tree, *args[1:])
     assert again.returncode == 0, again.stderr[-2000:]
     assert (out / "REPORT.md").is_file()
+
+
+def test_a_quick_study_says_in_its_titles_what_it_cut():
+    """Issue #40: reproduce --quick's sensing figure said "mean of 5 sensor seeds" over one."""
+    from drillctl.paper.execute import quick_study
+    from drillctl.sweep import load_study
+
+    entry = next(e for e in TABLE.studies.values() if Path(e.file).name == "sensing_delay.yaml")
+    study = load_study(ROOT / entry.file)
+    quick = quick_study(study, entry.quick)
+    n_d = len(study.spec.grid[0].points())
+    assert [p.title for p in quick.spec.plots] == [
+        f"{p.title} [--quick: d {len(entry.quick['d'])} of {n_d} values, rep 1 of 5 values]"
+        for p in study.spec.plots]
+    assert "mean of 5 sensor seeds" in study.spec.plots[0].title
+    full = quick_study(study, {"d": study.spec.grid[0].points()})       # nothing cut: titles as shipped
+    assert [p.title for p in full.spec.plots] == [p.title for p in study.spec.plots]

@@ -173,7 +173,7 @@ def report(results: Path = typer.Option(Path("results"), "--results", metavar="D
                                         help="Also rerun the choices the paper leaves open (about a minute) "
                                              "and tabulate how they move Jx."),
            scenarios: Path = typer.Option(Path("scenarios"), "--scenarios", metavar="DIR",
-                                          help="Folder of the shipped scenarios (and of paper/claims.yaml)."),
+                                          help="Folder of the shipped scenarios."),
            sweeps: Path = typer.Option(Path("results/sweeps"), "--sweeps", metavar="DIR",
                                        help="Folder holding the sweeps and studies, DIR/<study>/ (make sweeps)."),
            sweep_table: Optional[bool] = typer.Option(
@@ -197,7 +197,7 @@ def report(results: Path = typer.Option(Path("results"), "--results", metavar="D
 
     try:                 # before any work: a README that cannot be rewritten is bad input
         readme_text(readme, [(BEGIN, END), (SWEEP_BEGIN, SWEEP_END)]) if readme is not None else None
-        claims = load_table(scenarios / "paper" / "claims.yaml")
+        claims = load_table()
         states = load_states(claims, results, sweeps, scenarios)
     except InputError as err:
         _fail(str(err))

@@ -186,6 +186,12 @@ def quick_study(study, quick: dict[str, Any]):
     if axes:
         data["grid"] = [{**a.model_dump(), "values": list(quick[a.name]), "range": None} if a.name in quick
                         else a.model_dump() for a in spec.grid]
+        # a title that counts the shipped axis ("mean of 5 sensor seeds") says what --quick ran
+        cut = ", ".join(f"{a.name} {len(quick[a.name])} of {a.count()} values" for a in spec.grid
+                        if a.name in quick and len(quick[a.name]) != a.count())
+        if cut and data.get("plots"):
+            data["plots"] = [{**p, "title": f"{p['title']} [--quick: {cut}]"} if p.get("title") else p
+                             for p in data["plots"]]
     try:
         new = type(spec).model_validate(data)
     except ValueError as err:
