@@ -224,3 +224,20 @@ def test_a_driver_is_named_with_bins_that_hold_enough_samples_and_differ():
     rates = (pairs["adaptive"] < pairs["lqg"]).groupby(choice.to_numpy()).mean()
     assert (f"it wins {100 * rates['a']:.1f} % where choice is a and {100 * rates['b']:.1f} % where it is b"
             in text)
+
+
+def test_outcomes_compare_stick_slip_with_the_focus_on_the_same_samples():
+    """Exact McNemar: 10 samples, the focus never in stick-slip, the rival in 8 of them (and the
+    third controller in none): p = 2 · 0.5⁸ = 0.0078125; below MIN_SAMPLES it is not a finding."""
+    ids = [f"p{i}" for i in range(10)]
+    ssi = {"adaptive": [0.1] * 10, "lqg": [0.9] * 8 + [0.1] * 2, "lqr": [0.1] * 10}
+    s = pd.DataFrame([{"point_id": i, "controller": c, "status": "ok", "Jx": 1.0, "ssi": v}
+                      for c, vs in ssi.items() for i, v in zip(ids, vs)])
+    t = atlas.outcome_table(s, ["adaptive", "lqg", "lqr"], "adaptive").set_index("controller")
+    assert t.loc["lqg", "stick_slip_p"] == pytest.approx(2 * 0.5 ** 8, rel=1e-12)
+    assert t.loc["lqr", "stick_slip_p"] == 1.0 and np.isnan(t.loc["adaptive", "stick_slip_p"])
+    assert t.loc["lqg", "stick_slip_p_holm"] == pytest.approx(2 * 2 * 0.5 ** 8, rel=1e-12)   # Holm over 2
+    assert not t["stick_slip_differs"].any()                            # 10 paired samples: too few
+    big = pd.concat([s.assign(point_id=s["point_id"] + f"_{r}") for r in range(20)], ignore_index=True)
+    t = atlas.outcome_table(big, ["adaptive", "lqg", "lqr"], "adaptive").set_index("controller")
+    assert t["stick_slip_differs"].tolist() == [False, True, False] and (t["paired"] == 200).all()

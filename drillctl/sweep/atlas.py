@@ -11,7 +11,7 @@ win). Written into the sweep's folder:
   a choice), tested against the rest of the parameter's samples (Holm-adjusted);
 - ``outcomes.csv``: per controller, the share of samples whose run failed (diverged, raised,
   non-finite) and whose bit is still in stick-slip at the end (SSI ≥ :data:`STICK_SSI`), each
-  with its Wilson interval;
+  with its Wilson interval, and a rival's stick-slip share against the focus's (paired test);
 - ``sensitivity.csv``: per rival and parameter, the first-order index of a's win (0/1) and of
   the relative difference, with bootstrap intervals (:func:`drillctl.core.stats.first_order_index`),
   its test of no dependence and the multiplicity correction over rivals x parameters;
@@ -132,24 +132,43 @@ def binned_wins(summary: "pd.DataFrame", params: list[str], focus: str, rivals: 
     return pd.DataFrame(rows)
 
 
-def outcome_table(summary: "pd.DataFrame", controllers: list[str]) -> "pd.DataFrame":
+def outcome_table(summary: "pd.DataFrame", controllers: list[str], focus: str | None = None) -> "pd.DataFrame":
     """Per controller: runs, the share failed and the share still in stick-slip at the end (of
-    the runs that ended ok), each with its Wilson interval."""
+    the runs that ended ok), each with its Wilson interval; and for a rival of ``focus``, whether
+    its stick-slip share differs from the focus's on the same samples: ``stick_slip_p`` (exact
+    McNemar test: of the samples where one of the two ends in stick-slip, how many are the
+    focus's), Holm across the rivals (``stick_slip_p_holm``), and ``stick_slip_differs``
+    (p_holm < 5 % on at least :data:`MIN_SAMPLES` paired samples, the headline's rule)."""
     import pandas as pd
 
-    rows = []
+    rows, stuck_of = [], {}
     ran = summary[summary["status"] != "invalid"]
     for c in controllers:
         g = ran[ran["controller"] == c]
         failed = int(g["status"].isin(POINT_FAILED).sum())
         ok = g[g["status"] == "ok"]
         # SSI is NaN when the bit's mean speed over the window is <= 0: stuck, the worst case
-        stuck = int((~(ok["ssi"].astype(float) < STICK_SSI)).sum()) if "ssi" in ok else 0
+        is_stuck = ~(ok["ssi"].astype(float) < STICK_SSI) if "ssi" in ok else pd.Series(False, index=ok.index)
+        stuck_of[c] = pd.Series(is_stuck.to_numpy(), index=ok["point_id"].to_numpy())
+        stuck = int(is_stuck.sum())
         f, flo, fhi = wilson_interval(failed, len(g))
         s, slo, shi = wilson_interval(stuck, len(ok))
         rows.append({"controller": c, "runs": len(g), "failed": failed, "failed_rate": f, "failed_ci_low": flo,
                      "failed_ci_high": fhi, "stick_slip": stuck, "stick_slip_rate": s, "stick_slip_ci_low": slo,
                      "stick_slip_ci_high": shi})
+    if focus in stuck_of:
+        from scipy.stats import binomtest
+
+        for r in rows:
+            a, b = stuck_of[focus].align(stuck_of[r["controller"]], join="inner")
+            only_a, only_b = int((a & ~b).sum()), int((b & ~a).sum())
+            r["paired"] = len(a)
+            r["stick_slip_p"] = (math.nan if r["controller"] == focus else 1.0 if only_a + only_b == 0
+                                 else float(binomtest(only_a, only_a + only_b, 0.5).pvalue))
+        adjusted = holm(np.array([r["stick_slip_p"] for r in rows]))
+        for r, q in zip(rows, adjusted):
+            r["stick_slip_p_holm"] = q
+            r["stick_slip_differs"] = bool(q < 1 - LEVEL and r["paired"] >= MIN_SAMPLES)
     return pd.DataFrame(rows)
 
 
@@ -268,7 +287,7 @@ def write_atlas(summary: "pd.DataFrame", spec: "SweepSpec", controllers: list[st
         return []                               # nothing to compare: one controller, or no run ended ok
     wins = win_table(summary, params, focus, rivals)
     binned = binned_wins(summary, params, focus, rivals)
-    outcomes = outcome_table(summary, controllers)
+    outcomes = outcome_table(summary, controllers, focus)
     sens = sensitivity_table(summary, params, focus, rivals, spec.seed)
     files = [write_summary(out_dir / "wins.csv", wins), write_summary(out_dir / "binned.csv", binned),
              write_summary(out_dir / "outcomes.csv", outcomes), write_summary(out_dir / "sensitivity.csv", sens)]
