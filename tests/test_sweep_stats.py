@@ -196,7 +196,7 @@ def test_an_atlas_of_noise_names_no_driver_and_a_small_one_says_it_is_too_small(
     for seed in (1, 3):
         text, sens, _ = _atlas(_summary(300, seed))
         assert "depends most on" not in text and text.count("no single parameter explains who wins") == 2
-        assert not sens["matters"].any()
+        assert not sens[sens["outcome"] == "win"]["matters"].any()
     small, _, _ = _atlas(_summary(64, 7, lambda x: 0.05 + 0.9 * (x["x1"] > 0.5)))     # a real, strong driver
     assert "depends most on" not in small and "64 paired samples are too few to say what the win depends on" in small
     assert "adaptive 0.0 % (95 % CI 0.0 %–5.7 %) failed" in small                     # Wilson(0, 64): 3.84/67.84
@@ -241,3 +241,16 @@ def test_outcomes_compare_stick_slip_with_the_focus_on_the_same_samples():
     big = pd.concat([s.assign(point_id=s["point_id"] + f"_{r}") for r in range(20)], ignore_index=True)
     t = atlas.outcome_table(big, ["adaptive", "lqg", "lqr"], "adaptive").set_index("controller")
     assert t["stick_slip_differs"].tolist() == [False, True, False] and (t["paired"] == 200).all()
+
+
+def test_a_real_driver_is_named_where_the_wald_interval_still_reaches_0():
+    """256 samples, the win 70 % where choice is 'a' and 35 % elsewhere (seed 3): the χ² test is
+    sure (Holm-adjusted p = 5.8e-5 over the 10 indices), while S1 ± z se, whose se is large for a small index, dips
+    below 0 after the Bonferroni widening; the headline names it (as the 256-sample atlas names
+    frictions: p_holm 8e-8, wins 34 % vs 71 %, simultaneous low −0.001)."""
+    text, sens, _ = _atlas(_summary(256, 3, lambda x: 0.35 + 0.35 * (x["choice"] == "a")))
+    row = sens[(sens["parameter"] == "choice") & (sens["outcome"] == "win")]
+    assert (row["S1_sim_low"] < 0).all() and (row["p_holm"] < 1e-3).all() and row["matters"].all()
+    p = float(row["p_holm"].iloc[0])
+    assert text.count(f"who wins depends most on choice (first-order index 0.09, p = {p:.2g} after a Holm "
+                      "correction over 10)") == 2                        # 2 rivals x 5 parameters

@@ -135,17 +135,18 @@ def first_order_interval(codes: np.ndarray, y: np.ndarray, rng: np.random.Genera
 
 
 def first_order_p(codes: np.ndarray, y: np.ndarray) -> float:
-    """The p-value of "y does not depend on the bins" (every bin's mean the same) from the
-    correlation ratio η² of :func:`first_order_index`: for a 0/1 outcome Pearson's χ² test of
-    the B × 2 table, χ² = n η² with B − 1 degrees of freedom; otherwise the one-way ANOVA F test,
-    F = (η²/(B − 1)) / ((1 − η²)/(n − B)). NaN where the index is NaN.
+    """The p-value of "y does not depend on the bins" (every bin the same distribution): for a
+    0/1 outcome Pearson's χ² test of the B × 2 table, χ² = n η² (the correlation ratio of
+    :func:`first_order_index`) with B − 1 degrees of freedom; otherwise the Kruskal-Wallis test
+    of the bins' ranks, which a heavy tail (a ratio of two Jx) does not fool as it does the
+    F test. NaN where the index is NaN.
 
     Examples
     --------
     >>> round(first_order_p(np.array([0, 0, 1, 1]), np.array([0.0, 0.0, 1.0, 1.0])), 4)  # χ² = 4, 1 dof
     0.0455
     """
-    from scipy.stats import chi2, f
+    from scipy.stats import chi2, kruskal
 
     y = np.asarray(y, dtype=float)
     codes = np.asarray(codes)
@@ -153,14 +154,12 @@ def first_order_p(codes: np.ndarray, y: np.ndarray) -> float:
     if math.isnan(first_order_index(codes, y)):
         return math.nan
     B = int(codes.max()) + 1
-    counts = np.bincount(codes, minlength=B)
-    means = np.bincount(codes, weights=y, minlength=B) / np.maximum(counts, 1)
-    eta2 = float((counts * (means - y.mean()) ** 2).sum()) / float(((y - y.mean()) ** 2).sum())
     if np.isin(y, (0.0, 1.0)).all():
+        counts = np.bincount(codes, minlength=B)
+        means = np.bincount(codes, weights=y, minlength=B) / np.maximum(counts, 1)
+        eta2 = float((counts * (means - y.mean()) ** 2).sum()) / float(((y - y.mean()) ** 2).sum())
         return float(chi2.sf(n * eta2, B - 1))
-    if eta2 >= 1.0:
-        return 0.0
-    return float(f.sf((eta2 / (B - 1)) / ((1.0 - eta2) / (n - B)), B - 1, n - B))
+    return float(kruskal(*(y[codes == b] for b in range(B) if (codes == b).any())).pvalue)
 
 
 def holm(p: np.ndarray) -> np.ndarray:

@@ -179,7 +179,7 @@ def sensitivity_table(summary: "pd.DataFrame", params: list[str], focus: str, ri
     seed; the interval holds S1), the p-value of no dependence (:func:`first_order_p`), and,
     over the family of one outcome's rivals x parameters (m indices), Bonferroni-simultaneous
     intervals S1 ± z_{1−0.05/(2m)} se (``S1_sim_*``) and Holm-adjusted p-values. ``matters``:
-    n ≥ :data:`MIN_SAMPLES`, p_holm < 5 % and the simultaneous interval above 0."""
+    n ≥ :data:`MIN_SAMPLES` and p_holm < 5 %."""
     import pandas as pd
     from scipy.stats import norm
 
@@ -204,9 +204,15 @@ def sensitivity_table(summary: "pd.DataFrame", params: list[str], focus: str, ri
         table.loc[g.index, "S1_sim_low"] = g["S1"] - z * g["S1_se"]
         table.loc[g.index, "S1_sim_high"] = g["S1"] + z * g["S1_se"]
         table.loc[g.index, "p_holm"] = holm(g["p_value"].to_numpy())
-    table["matters"] = ((table["n"] >= MIN_SAMPLES) & (table["p_holm"] < 1 - LEVEL)
-                        & (table["S1_sim_low"] > 0))
+    # the test, not the Wald interval, decides: its interval by inversion excludes 0 exactly when
+    # p < the level, where S1 ± z se, whose se shrinks near 0, missed a driver of p = 4e-9
+    table["matters"] = (table["n"] >= MIN_SAMPLES) & (table["p_holm"] < 1 - LEVEL)
     return table
+
+
+def _p(v: float) -> str:
+    """A p-value as the headline gives it: "= 0.012", or "< 1e-6"."""
+    return "< 1e-6" if v < 1e-6 else f"= {v:.2g}"
 
 
 def _pct(v: float) -> str:
@@ -248,7 +254,8 @@ def headline(spec: "SweepSpec", wins: "pd.DataFrame", binned: "pd.DataFrame", se
 
 def _drivers(rival: str, sens: "pd.DataFrame", binned: "pd.DataFrame", top: int) -> str:
     """The headline's sentence on what the win against ``rival`` depends on: the ``top``
-    parameters whose index ``matters`` (sensitivity_table), each with its two most different
+    parameters whose index ``matters`` (sensitivity_table), each with its Holm-adjusted p-value
+    (not the interval S1 ± 1.96 se, which may span 0 where the test is sure), its two most different
     bins of at least MIN_PER_BIN samples when their win rates differ (two-proportion test,
     Bonferroni over the pairs of such bins)."""
     s = sens[(sens["rival"] == rival) & (sens["outcome"] == "win") & sens["matters"].astype(bool)] \
@@ -259,8 +266,8 @@ def _drivers(rival: str, sens: "pd.DataFrame", binned: "pd.DataFrame", top: int)
                 f"after a Holm correction over the {m} indices).")
     said = []
     for t in s.sort_values("S1", ascending=False).head(top).itertuples():
-        text = (f"{t.parameter} (first-order index {t.S1:.2f}, {100 * LEVEL:.0f} % CI {t.S1_ci_low:.2f}–"
-                f"{t.S1_ci_high:.2f})")
+        m = int((sens["outcome"] == "win").sum())
+        text = f"{t.parameter} (first-order index {t.S1:.2f}, p {_p(t.p_holm)} after a Holm correction over {m})"
         bins = binned[(binned["rival"] == rival) & (binned["parameter"] == t.parameter)
                       & (binned["n"] >= MIN_PER_BIN)]
         if len(bins) >= 2:

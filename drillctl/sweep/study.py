@@ -109,8 +109,9 @@ def _sweep_overrides(data: dict, items: list[str], source: Path) -> tuple[dict, 
 
 
 def _refuse_new_mapping(data: dict, key: str, source: Path) -> None:
-    """A ``--sweep-set`` path changes what the file has: ``sample.n`` of a file without
-    ``sample`` would make a mapping that fails as "sample.parameters: Field required"."""
+    """ScenarioError unless every mapping on ``key``'s way is in the file: ``--sweep-set`` changes
+    what the file has (``sample.n`` of a file without ``sample`` would make a new mapping, which
+    then fails as "sample.parameters: Field required")."""
     keys = key.split(".")
     node: Any = data
     for depth, k in enumerate(keys[:-1]):
