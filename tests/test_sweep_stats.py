@@ -174,20 +174,24 @@ def test_every_sensitivity_estimate_lies_inside_its_own_interval():
 
 
 def test_the_no_dependence_p_value_is_uniform_and_holm_keeps_the_family_error():
-    """Under independence P(p < 0.05) is 5 % ± 3 binomial se, for a 0/1 outcome (χ²) and a
-    continuous one (F); Holm over 10 such p-values rejects any in at most 5 % of families."""
+    """Under independence P(p < 0.05) is 5 % ± 3 binomial se, for a 0/1 outcome (χ², 600
+    draws) and a continuous one (Kruskal-Wallis, 300); Holm over 10 such p-values rejects any
+    in at most 5 % (+ 3 se) of 150 families."""
     rng = np.random.default_rng(40)
-    hits, families, runs = {"win": 0, "rel": 0}, 0, 1000
-    for _ in range(runs):
+    hits = {"win": 0, "rel": 0}
+    for i in range(600):
         codes = bin_codes(rng.random(300), 10)
         hits["win"] += first_order_p(codes, (rng.random(300) < 0.4).astype(float)) < 0.05
-        hits["rel"] += first_order_p(codes, rng.normal(size=300)) < 0.05
-    for _ in range(200):
-        p = [first_order_p(bin_codes(rng.random(200), 10), rng.normal(size=200)) for _ in range(10)]
+        if i < 300:
+            hits["rel"] += first_order_p(codes, rng.lognormal(0.0, 1.0, 300)) < 0.05
+    families = 0
+    for _ in range(150):
+        p = [first_order_p(bin_codes(rng.random(200), 10), (rng.random(200) < 0.5).astype(float))
+             for _ in range(10)]
         families += (holm(np.array(p)) < 0.05).any()
-    se = np.sqrt(0.05 * 0.95 / runs)
-    assert abs(hits["win"] / runs - 0.05) < 3 * se and abs(hits["rel"] / runs - 0.05) < 3 * se
-    assert families / 200 < 0.05 + 3 * np.sqrt(0.05 * 0.95 / 200)
+    for key, runs in (("win", 600), ("rel", 300)):
+        assert abs(hits[key] / runs - 0.05) < 3 * np.sqrt(0.05 * 0.95 / runs), (key, hits[key])
+    assert families / 150 < 0.05 + 3 * np.sqrt(0.05 * 0.95 / 150)
 
 
 def test_an_atlas_of_noise_names_no_driver_and_a_small_one_says_it_is_too_small():

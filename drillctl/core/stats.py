@@ -146,7 +146,8 @@ def first_order_p(codes: np.ndarray, y: np.ndarray) -> float:
     >>> round(first_order_p(np.array([0, 0, 1, 1]), np.array([0.0, 0.0, 1.0, 1.0])), 4)  # χ² = 4, 1 dof
     0.0455
     """
-    from scipy.stats import chi2, kruskal
+    from scipy.special import chdtrc  # chi2.sf(x, k) without scipy.stats' per-call overhead
+    from scipy.stats import kruskal
 
     y = np.asarray(y, dtype=float)
     codes = np.asarray(codes)
@@ -158,7 +159,7 @@ def first_order_p(codes: np.ndarray, y: np.ndarray) -> float:
         counts = np.bincount(codes, minlength=B)
         means = np.bincount(codes, weights=y, minlength=B) / np.maximum(counts, 1)
         eta2 = float((counts * (means - y.mean()) ** 2).sum()) / float(((y - y.mean()) ** 2).sum())
-        return float(chi2.sf(n * eta2, B - 1))
+        return float(chdtrc(B - 1, n * eta2))
     return float(kruskal(*(y[codes == b] for b in range(B) if (codes == b).any())).pvalue)
 
 
