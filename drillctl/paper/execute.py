@@ -186,6 +186,12 @@ def quick_study(study, quick: dict[str, Any]):
     if axes:
         data["grid"] = [{**a.model_dump(), "values": list(quick[a.name]), "range": None} if a.name in quick
                         else a.model_dump() for a in spec.grid]
+        # a title that counts the shipped axis ("mean of 5 sensor seeds") says what --quick ran
+        cut = ", ".join(f"{a.name} {len(quick[a.name])} of {a.count()} values" for a in spec.grid
+                        if a.name in quick and len(quick[a.name]) != a.count())
+        if cut and data.get("plots"):
+            data["plots"] = [{**p, "title": f"{p['title']} [--quick: {cut}]"} if p.get("title") else p
+                             for p in data["plots"]]
     try:
         new = type(spec).model_validate(data)
     except ValueError as err:
@@ -197,7 +203,7 @@ def quick_study(study, quick: dict[str, Any]):
 
 def _foreign_sweep(folder: Path, study) -> str:
     """Why the sweep in ``folder`` is another sweep than ``study`` ("" if none is there or it
-    is this one): made from another file, or with --set."""
+    is this one): made from another file, or with --set or --sweep-set."""
     try:
         meta = json.loads((folder / "sweep.json").read_text())
     except (OSError, ValueError):
@@ -207,6 +213,8 @@ def _foreign_sweep(folder: Path, study) -> str:
     if meta.get("fixed") != json.loads(json.dumps(study.fixed)):
         extra = {k: v for k, v in (meta.get("fixed") or {}).items() if study.fixed.get(k) != v}
         return f"swept with --set {' '.join(f'{k}={v}' for k, v in extra.items())}"
+    if meta.get("sweep_set"):
+        return f"swept with --sweep-set {' '.join(f'{k}={v}' for k, v in meta['sweep_set'].items())}"
     return ""
 
 
