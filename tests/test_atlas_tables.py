@@ -99,37 +99,57 @@ def test_a_stuck_bit_and_one_at_the_threshold_count_as_stick_slip_and_invalid_ru
     assert o.loc["b", "failed_rate"] == 0.2 and o.loc["b", "stick_slip_rate"] == 0.25
 
 
-def _headline(sens_rows: list[tuple[str, str, float, float, float]]) -> str:
+def _headline(sens_rows: list[tuple]) -> str:
     """The headline of the six-point summary with a hand-made sensitivity table: rows of
-    (outcome, parameter, S1, S1_ci_low, S1_ci_high) against rival b."""
+    (outcome, parameter, S1, S1_ci_low, S1_ci_high, p_holm, matters) against rival b."""
     spec = SweepSpec.model_validate({"kind": "sweep", "base": "base.yaml", "sample": {"method": "lhs", "n": 6,
                                      "parameters": [{"name": "x", "low": 0.0, "high": 1.0},
                                                     {"name": "mode", "values": ["u", "v"]}]}})
     s, params = _summary(), ["x", "mode"]
     sens = pd.DataFrame([{"focus": "a", "rival": "b", "outcome": o, "parameter": p, "S1": v, "S1_ci_low": lo,
-                          "S1_ci_high": hi} for o, p, v, lo, hi in sens_rows])
+                          "S1_ci_high": hi, "p_holm": ph, "matters": m} for o, p, v, lo, hi, ph, m in sens_rows])
     return headline(spec, win_table(s, params, "a", ["b"]), binned_wins(s, params, "a", ["b"], bins=2), sens,
                     outcome_table(s, ["a", "b"]), "a", 6)
 
 
 def test_the_headline_says_the_hand_computed_numbers():
-    text = _headline([("win", "x", 0.2, 0.05, 0.35)])
+    text = _headline([("win", "x", 0.2, 0.05, 0.35, 1e-3, True)])
     # 2 wins of 4: Wilson centre 1/2, half-width z/(1 + z²/4)·√(1/16 + z²/64) = 0.3499
     assert "a beats b in 50.0 % of 4 cases (95 % CI 15.0 %–85.0 %; (Jx_a − Jx_b)/Jx_b: median -25.0 %, " \
            "quartiles -56.2 % and 25.0 %)." in text
-    assert "it wins 100.0 % where x is [0.1, 0.2] and 0.0 % where it is [0.3, 0.4]" in text
-    assert text.endswith(" Runs: a 0.0 % failed, 50.0 % in stick-slip at the end; b 20.0 % failed, 25.0 % in "
-                         "stick-slip at the end.")
+    # 4 paired samples: below 200 (20 in each of 10 bins) no parameter is named, whatever its index
+    assert " 4 paired samples are too few to say what the win depends on" in text and "depends most" not in text
+    # each outcome's share with its Wilson interval (the roots of the quadratic): a 0 of 6 failed,
+    # 3 of 6 in stick-slip; b 1 of 5 failed, 1 of its 4 ok runs in stick-slip
+    ci = lambda k, n: "(95 % CI {:.1f} %–{:.1f} %)".format(*(100 * v for v in _wilson_by_quadratic(k, n)))
+    assert text.endswith(f" Runs: a 0.0 % {ci(0, 6)} failed, 50.0 % {ci(3, 6)} in stick-slip at the end; "
+                         f"b 20.0 % {ci(1, 5)} failed, 25.0 % {ci(1, 4)} in stick-slip at the end.")
 
 
-def test_a_parameter_matters_only_when_its_win_index_interval_lies_above_0():
-    # mode has the larger index but its interval spans 0; its index of the margin (rel) is no index of who wins
-    text = _headline([("win", "x", 0.2, 0.05, 0.35), ("win", "mode", 0.3, -0.02, 0.6), ("rel", "mode", 0.9, 0.5, 1.0)])
-    assert "who wins depends most on x (first-order index 0.20, 95 % CI 0.05–0.35)" in text
-    assert "mode (first-order" not in text and "then on" not in text
-    # an interval that starts at 0 does not lie above it
-    text = _headline([("win", "x", 0.2, 0.0, 0.4), ("win", "mode", 0.3, -0.1, 0.5), ("rel", "x", 0.9, 0.5, 1.0)])
-    assert "Against b, no single parameter explains who wins" in text and "first-order index 0" not in text
+def test_a_parameter_matters_only_when_its_test_says_so_and_bins_are_contrasted_only_when_full():
+    """The sentence on what the win depends on (past the sample-size rule): only parameters whose
+    index ``matters`` (its Holm-corrected test), the larger index first, never an index of the
+    margin; two bins only when each holds 20 samples and their win rates differ (two-proportion
+    test: 18 of 20 against 2 of 20, z = 5.06, p = 4e-7)."""
+    from drillctl.sweep.atlas import _drivers
+
+    sens = pd.DataFrame([
+        {"rival": "b", "outcome": "win", "parameter": "x", "S1": 0.2, "p_holm": 0.012, "matters": True},
+        {"rival": "b", "outcome": "win", "parameter": "mode", "S1": 0.3, "p_holm": 0.3, "matters": False},
+        {"rival": "b", "outcome": "rel", "parameter": "mode", "S1": 0.9, "p_holm": 1e-9, "matters": True}])
+    binned = pd.DataFrame([
+        {"rival": "b", "parameter": "x", "range": "[0, 0.5]", "n": 20, "wins": 18, "win_rate": 0.9},
+        {"rival": "b", "parameter": "x", "range": "[0.5, 1]", "n": 20, "wins": 2, "win_rate": 0.1},
+        {"rival": "b", "parameter": "x", "range": "[1, 2]", "n": 19, "wins": 0, "win_rate": 0.0}])
+    text = _drivers("b", sens, binned, 2)
+    assert text == (" Against b, who wins depends most on x (first-order index 0.20, p = 0.012 after a Holm "
+                    "correction over 2): it wins 90.0 % where x is [0, 0.5] and 10.0 % where it is [0.5, 1].")
+    # bins of 20 that do not differ (11 of 20 against 9 of 20: p = 0.53) are not set against each other
+    even = binned.iloc[:2].assign(wins=[11, 9], win_rate=[0.55, 0.45])
+    assert _drivers("b", sens, even, 2).endswith("after a Holm correction over 2).")
+    none = sens.assign(matters=[False, False, True])
+    assert _drivers("b", none, binned, 2) == (" Against b, no single parameter explains who wins (no first-order "
+                                              "index is above 0 after a Holm correction over the 2 indices).")
 
 
 @pytest.mark.parametrize("k, n", [(1, 3), (2, 4), (8, 10), (5, 37), (36, 37)])
@@ -192,7 +212,7 @@ def test_the_bootstrap_resamples_x_and_y_together():
     rng = np.random.default_rng(7)
     x = rng.random(2000)
     y = x + rng.random(2000)
-    s, lo, hi = first_order_interval(bin_codes(x, 10), y, np.random.default_rng(1))
+    s, lo, hi, _ = first_order_interval(bin_codes(x, 10), y, np.random.default_rng(1))
     assert 0.44 < s < 0.52 and lo < s < hi
     assert 0.4 < lo and hi < 0.56
     # its width is that of S over fresh samples of the same law (0.054; the bootstrap's 0.051)
