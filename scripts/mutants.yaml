@@ -772,3 +772,314 @@
   tests: [tests/test_atlas_tables.py]
   why: "the Sobol' sequence drawn to 2^floor(log2 n) points: fewer than n samples
     (test_atlas_tables::test_a_sobol_sample_of_n_points_is_the_first_n_of_its_power_of_2)"
+
+# issue #41, build item 2: the modules added or rewritten since this list was first written
+# (git log --diff-filter=A after fc3c2eb, or rewritten since: core metrics, plant, simulate; io
+# frames, traces; sweep engines, plan, point; scenario yamlfile, overrides, field_plant; figures)
+- id: metrics-ssi-no-factor-2
+  file: drillctl/core/metrics.py
+  original: "return float((w.max() - w.min()) / (2.0 * w.mean()))"
+  mutant: "return float((w.max() - w.min()) / w.mean())"
+  tests: [tests/test_engineer_metrics.py]
+  why: "the stick-slip severity without its factor 2: a full stick-slip scores 2, not 1"
+
+- id: metrics-stuck-signed
+  file: drillctl/core/metrics.py
+  original: "stuck = np.abs(_bit_speed(trace, n_bodies)[:-1]) < threshold"
+  mutant: "stuck = _bit_speed(trace, n_bodies)[:-1] < threshold"
+  tests: [tests/test_engineer_metrics.py]
+  why: "a bit turning backwards (negative speed) counted as stuck"
+
+- id: metrics-converged-angles-only
+  file: drillctl/core/metrics.py
+  original: "block = trace.eps[sl, : 2 * n_bodies]"
+  mutant: "block = trace.eps[sl, :n_bodies]"
+  tests: [tests/test_engineer_metrics.py]
+  why: "convergence judged on the angle errors only: a velocity oscillation passes"
+
+- id: metrics-current-of-a-torque-drive
+  file: drillctl/core/metrics.py
+  original: "if plant.drive_lag == 0 else float(\"nan\")"
+  mutant: "if plant.drive_lag >= 0 else float(\"nan\")"
+  tests: [tests/test_engineer_metrics.py]
+  why: "a torque drive (no motor current) reports a peak current T_D / K_e"
+
+- id: plant-torque-drive-command-sign
+  file: drillctl/core/plant.py
+  original: "B[2 * n, 0] = 1.0 / self.drive_lag"
+  mutant: "B[2 * n, 0] = -1.0 / self.drive_lag"
+  tests: [tests/test_plant.py]
+  why: "the torque drive follows −u: Ṫ_D = (−u − T_D) / lag"
+
+- id: plant-torque-drive-lag-as-rate
+  file: drillctl/core/plant.py
+  original: "A[2 * n, 2 * n] = -1.0 / self.drive_lag"
+  mutant: "A[2 * n, 2 * n] = -1.0 * self.drive_lag"
+  tests: [tests/test_plant.py]
+  why: "the lag [s] used as a rate [1/s]: the drive's pole at −lag, not −1/lag"
+
+- id: plant-friction-body-past-the-chain
+  file: drillctl/core/plant.py
+  original: "if not 0 <= b < n_bodies:"
+  mutant: "if not 0 <= b <= n_bodies:"
+  tests: [tests/test_plant.py]
+  why: "a friction on body n (one past the last) accepted"
+
+- id: plant-ss-inputs-swapped
+  file: drillctl/core/plant.py
+  original: "B=np.hstack([B, D])"
+  mutant: "B=np.hstack([D, B])"
+  tests: [tests/test_plant.py, tests/test_state_space.py]
+  why: "the state-space model's input columns in the wrong order (T_F first, u second)"
+
+- id: sim-torque-drive-work-of-an-angle
+  file: drillctl/core/simulate.py
+  original: "self.Eu += abs(u * self._x[self.plant.n_bodies]) * self.problem.Ts"
+  mutant: "self.Eu += abs(u * self._x[self.plant.n_bodies - 1]) * self.problem.Ts"
+  tests: [tests/test_integrator.py, tests/test_fastloop.py]
+  why: "a torque drive's work from the last angle, not the top drive's speed φ̇_0 (index n)"
+
+- id: sim-noise-drawn-at-T
+  file: drillctl/core/simulate.py
+  original: "if self.k < self.K else np.zeros(self.m)"
+  mutant: "if self.k <= self.K else np.zeros(self.m)"
+  tests: [tests/test_integrator.py, tests/test_fastloop.py]
+  why: "friction noise added at the last sample T, which has no interval after it"
+
+- id: sim-clip-one-sided
+  file: drillctl/core/simulate.py
+  original: "u = min(max(float(u), -self.u_max), self.u_max)"
+  mutant: "u = min(float(u), self.u_max)"
+  tests: [tests/test_integrator.py, tests/test_fastloop.py]
+  why: "the voltage clipped at +u_max only: −1e4 V applied as such"
+
+- id: sim-predraw-one-short
+  file: drillctl/core/simulate.py
+  original: "block[1:self.K] = self.problem.noise.draw(self._rng, self.m, self.K - 1)"
+  mutant: "block[1:self.K - 1] = self.problem.noise.draw(self._rng, self.m, self.K - 2)"
+  tests: [tests/test_integrator.py, tests/test_fastloop.py]
+  why: "the pre-drawn noise of the compiled path stops one interval early (the last one noise-free)"
+
+- id: frames-n-bodies-rounded-up
+  file: drillctl/io/frames.py
+  original: "return (nx - 1) // 2"
+  mutant: "return (nx + 1) // 2"
+  tests: [tests/test_io.py]
+  why: "n = (2n + 1 + 1) / 2: one body too many, so the state labels do not fit"
+
+- id: frames-mode-of-the-first-friction
+  file: drillctl/io/frames.py
+  original: "cols[f\"mode_{tag}\"], units[f\"mode_{tag}\"] = modes[:, j], \"1\""
+  mutant: "cols[f\"mode_{tag}\"], units[f\"mode_{tag}\"] = modes[:, 0], \"1\""
+  tests: [tests/test_io.py]
+  why: "every friction's mode column holds the first friction's modes"
+
+- id: frames-diagnostic-columns-from-1
+  file: drillctl/io/frames.py
+  original: "col = key + \"\".join(f\"_{i}\" for i in idx)"
+  mutant: "col = key + \"\".join(f\"_{i + 1}\" for i in idx)"
+  tests: [tests/test_io.py]
+  why: "diagnostic columns named from 1 (as the file's ar_lag scale): ar_theta_1_2 is then column 0, lag 1"
+
+- id: traces-ar-lag-from-0
+  file: drillctl/io/traces.py
+  original: "scales[dim] = np.arange(1, size + 1, dtype=np.int64)"
+  mutant: "scales[dim] = np.arange(size, dtype=np.int64)"
+  tests: [tests/test_io.py]
+  why: "the ar_lag scale from 0: θ_j of (37) is labelled j − 1"
+
+- id: traces-load-drops-modes
+  file: drillctl/io/traces.py
+  original: "modes=d.get(\"mode\"),"
+  mutant: "modes=None,"
+  tests: [tests/test_io.py]
+  why: "load_traces loses the friction modes the file holds"
+
+- id: traces-state-label-read-as-a-diagnostic
+  file: drillctl/io/traces.py
+  original: "if k not in _CORE and k != \"state_label\" and not h5py.h5ds.is_scale(grp[k].id)}"
+  mutant: "if k not in _CORE and not h5py.h5ds.is_scale(grp[k].id)}"
+  tests: [tests/test_io.py]
+  why: "the state_label coordinate loaded into the trace's info as if a controller diagnostic"
+
+- id: engines-jobs-zero-accepted
+  file: drillctl/sweep/engines.py
+  original: "if jobs is not None and jobs < 1:"
+  mutant: "if jobs is not None and jobs < 0:"
+  tests: [tests/test_sweep.py]
+  why: "--jobs 0 accepted"
+
+- id: engines-finished-points-lost
+  file: drillctl/sweep/engines.py
+  original: "lost = [t for t in running.values() if not (point_dir(Path(out_dir), t.point_id) / \"point.json\").exists()]"
+  mutant: "lost = [t for t in running.values() if (point_dir(Path(out_dir), t.point_id) / \"point.json\").exists()]"
+  tests: [tests/test_sweep.py]
+  why: "when a worker dies, the points written to the end reported failed and the half-done ones kept"
+
+- id: engines-leftovers-top-only
+  file: drillctl/sweep/engines.py
+  original: "for tmp in [*out.glob(\".*.tmp\"), *out.glob(\"points/*/.*.tmp\")]:"
+  mutant: "for tmp in [*out.glob(\".*.tmp\")]:"
+  tests: [tests/test_sweep.py]
+  why: "a killed worker's temporary files in the point folders left behind"
+
+- id: plan-retry-failed-inverted
+  file: drillctl/sweep/plan.py
+  original: "skip = self.done - (self.done_failed if retry_failed else frozenset())"
+  mutant: "skip = self.done - (frozenset() if retry_failed else self.done_failed)"
+  tests: [tests/test_sweep.py]
+  why: "--retry-failed the wrong way round: failed points rerun without it, kept with it"
+
+- id: plan-failed-means-error-only
+  file: drillctl/sweep/plan.py
+  original: "if meta.get(\"status\") != \"ok\":"
+  mutant: "if meta.get(\"status\") == \"error\":"
+  tests: [tests/test_sweep.py]
+  why: "a diverged or non-finite point not counted as failed (--retry-failed skips it)"
+
+- id: plan-corners-at-the-last-grid-value
+  file: drillctl/sweep/plan.py
+  original: "first = {a.name: a.points()[0] for a in spec.grid}"
+  mutant: "first = {a.name: a.points()[-1] for a in spec.grid}"
+  tests: [tests/test_sweep.py]
+  why: "the sample's corners checked at the grid axes' last values, not their first"
+
+- id: plan-seed-without-free-values
+  file: drillctl/sweep/plan.py
+  original: "seed = point_seed(spec.seed, {\"fixed\": study.fixed, \"overrides\": overrides, \"free\": free})"
+  mutant: "seed = point_seed(spec.seed, {\"fixed\": study.fixed, \"overrides\": overrides})"
+  tests: [tests/test_sweep.py]
+  why: "points that differ only in a value without a path (a repetition axis) share one noise seed"
+
+- id: point-status-of-the-last-bad-run
+  file: drillctl/sweep/point.py
+  original: "return bad[0] if bad else (\"ok\", \"\")"
+  mutant: "return bad[-1] if bad else (\"ok\", \"\")"
+  tests: [tests/test_sweep_point.py]
+  why: "the point's status from its last failed run, not its first"
+
+- id: point-message-last-line
+  file: drillctl/sweep/point.py
+  original: "row[\"message\"] = msg.splitlines()[0] if msg else \"\""
+  mutant: "row[\"message\"] = msg.splitlines()[-1] if msg else \"\""
+  tests: [tests/test_sweep_point.py]
+  why: "a row's message the last line of the run's message (a traceback's tail), not the first"
+
+- id: point-runs-every-controller
+  file: drillctl/sweep/point.py
+  original: "for ctrl in scn.build_controllers() if ctrl.name in task.controllers}"
+  mutant: "for ctrl in scn.build_controllers()}"
+  tests: [tests/test_sweep_point.py]
+  why: "the sweep's controllers: list ignored, every controller of the base run"
+
+- id: yaml-utf32le-bom-read-as-utf16
+  file: drillctl/scenario/yamlfile.py
+  original: "(b\"\\xff\\xfe\\x00\\x00\", \"utf-32-le\"), "
+  mutant: ""
+  tests: [tests/test_yaml_streams.py]
+  why: "the UTF-32LE byte-order mark not tried before UTF-16LE's, which it begins with"
+
+- id: yaml-utf16be-without-bom
+  file: drillctl/scenario/yamlfile.py
+  original: "if len(head) >= 2 and head[0] == 0:"
+  mutant: "if len(head) >= 2 and head[1] == 0:"
+  tests: [tests/test_yaml_streams.py]
+  why: "a UTF-16BE file without a byte-order mark (NUL first) read as UTF-16LE"
+
+- id: yaml-duplicate-key-line-from-0
+  file: drillctl/scenario/yamlfile.py
+  original: "(first on line {seen[key] + 1})"
+  mutant: "(first on line {seen[key]})"
+  tests: [tests/test_yaml_streams.py, tests/test_scenario.py]
+  why: "a duplicate key's first line counted from 0 (the mark's line, not the editor's)"
+
+- id: yaml-octal-not-read
+  file: drillctl/scenario/yamlfile.py
+  original: "int(text, 0) if text.startswith((\"0o\", \"0x\")) else int(text)"
+  mutant: "int(text, 0) if text.startswith(\"0x\") else int(text)"
+  tests: [tests/test_scenario.py]
+  why: "0o10 (YAML 1.2 octal) not read as 8"
+
+- id: overrides-split-at-the-last-equals
+  file: drillctl/scenario/overrides.py
+  original: "path, raw = item.split(\"=\", 1)"
+  mutant: "path, raw = item.rsplit(\"=\", 1)"
+  tests: [tests/test_scenario.py]
+  why: "--set key=a=b split at the last '=': the path takes part of the value"
+
+- id: overrides-index-one-past-the-end
+  file: drillctl/scenario/overrides.py
+  original: "return i if i < len(node) else None"
+  mutant: "return i if i <= len(node) else None"
+  tests: [tests/test_scenario.py]
+  why: "a list index equal to the length taken as an item: an IndexError, not the ScenarioError naming the key"
+
+- id: overrides-add-controller-renamed
+  file: drillctl/scenario/overrides.py
+  original: "if isinstance(entry.get(\"kind\"), str) and \"name\" not in entry:"
+  mutant: "if isinstance(entry.get(\"kind\"), str):"
+  tests: [tests/test_scenario.py]
+  why: "--add-controller '{kind: pi_speed, name: pi}' renamed pi_speed: the given name lost"
+
+- id: overrides-canonical-keeps-names
+  file: drillctl/scenario/overrides.py
+  original: "keys[depth] = str(idx)"
+  mutant: "keys[depth] = key"
+  tests: [tests/test_scenario.py]
+  why: "controllers.adaptive.n and controllers.0.n not the same canonical path"
+
+- id: field-plant-bodies-are-elements
+  file: drillctl/scenario/field_plant.py
+  original: "return self.model_elements + 1"
+  mutant: "return self.model_elements"
+  tests: [tests/test_distributed.py]
+  why: "the design model's bodies counted as its elements (one too few)"
+
+- id: field-plant-unused-settings-swapped
+  file: drillctl/scenario/field_plant.py
+  original: "unused = {\"torque\": (\"R_DC\", \"L\", \"K_e\"), \"dc_motor\": (\"lag\",)}[self.kind]"
+  mutant: "unused = {\"torque\": (\"lag\",), \"dc_motor\": (\"R_DC\", \"L\", \"K_e\")}[self.kind]"
+  tests: [tests/test_distributed.py]
+  why: "a drive's own settings refused and the other kind's accepted"
+
+- id: field-plant-motor-ratio-10
+  file: drillctl/scenario/field_plant.py
+  original: "if motor < 0.01 * wave:"
+  mutant: "if motor < 0.1 * wave:"
+  tests: [tests/test_distributed.py]
+  why: "a DC motor refused when its stable step is 10 times below the string's, not 100"
+
+- id: field-plant-dc-motor-R-L-swapped
+  file: drillctl/scenario/field_plant.py
+  original: "Drive.dc_motor(R=self.R_DC, L=self.L, K_e=self.K_e, u_max=self.u_max)"
+  mutant: "Drive.dc_motor(R=self.L, L=self.R_DC, K_e=self.K_e, u_max=self.u_max)"
+  tests: [tests/test_distributed.py]
+  why: "the DC motor's resistance and inductance swapped"
+
+- id: figures-win-count-transposed
+  file: drillctl/figures/atlas.py
+  original: "np.add.at(count, (codes_y, codes_x), 1.0)"
+  mutant: "np.add.at(count, (codes_x, codes_y), 1.0)"
+  tests: [tests/test_atlas.py]
+  why: "the samples per cell counted with x and y swapped: the win rate of a cell over another's count"
+
+- id: figures-win-rate-over-all-samples
+  file: drillctl/figures/atlas.py
+  original: "wins / np.maximum(count, 1.0)"
+  mutant: "wins / np.maximum(count.sum(), 1.0)"
+  tests: [tests/test_atlas.py]
+  why: "the win rate of a cell over every sample, not the cell's"
+
+- id: figures-sem-over-n-minus-1
+  file: drillctl/figures/sweep.py
+  original: "\"sem\": sd / np.sqrt(max(len(vals), 1))"
+  mutant: "\"sem\": sd / np.sqrt(max(len(vals) - 1, 1))"
+  tests: [tests/test_sweep.py]
+  why: "the standard error of the mean over sqrt(n − 1), not sqrt(n)"
+
+- id: figures-mean-includes-failed
+  file: drillctl/figures/sweep.py
+  original: "vals = ok.loc[ok[spec.x] == x, spec.y].astype(float)"
+  mutant: "vals = sub.loc[sub[spec.x] == x, spec.y].astype(float)"
+  tests: [tests/test_sweep.py]
+  why: "the failed rows averaged into a sweep plot's line"
