@@ -58,3 +58,18 @@ def test_peaks_of_current_and_voltage():
     assert peak_current(tr, 4.9) == pytest.approx(20.0, rel=1e-15)
     row = summary_metrics(tr, Plant())
     assert row["i_peak"] == pytest.approx(20.0, rel=1e-15) and row["u_peak"] == 199.0
+
+
+def test_a_bit_turning_backwards_is_not_stuck():
+    """|φ̇| < 0.1 rad/s is stuck whatever the sign: 4 intervals at −5 rad/s (turning backwards)
+    and 3 at −0.05 rad/s (stuck, just behind zero) give 3 Ts stuck, not 7 Ts."""
+    bit = np.concatenate([np.full(4, -5.0), np.full(3, -0.05), [10.0]])
+    assert time_stuck(_trace(bit), 4) == pytest.approx(3 * TS, rel=1e-12)
+
+
+def test_a_torque_drive_reports_no_motor_current():
+    """A torque drive (drive_lag > 0) has no armature: i_peak is NaN, while the DC motor of the
+    same trace gives max |T_D| / K_e = 49 / 4.9 = 10 A."""
+    tr = _trace(np.ones(3), T_D=np.array([0.0, -49.0, 20.0]))
+    assert math.isnan(summary_metrics(tr, Plant(drive_lag=0.02))["i_peak"])
+    assert summary_metrics(tr, Plant())["i_peak"] == pytest.approx(10.0, rel=1e-15)
