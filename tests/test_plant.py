@@ -158,3 +158,17 @@ def test_discretise_semigroup(plant):
 def test_plant_validation(kw):
     with pytest.raises(ValueError):
         Plant(**kw)
+
+
+def test_a_torque_drive_follows_its_command_with_its_lag():
+    """drive_lag = 0.02 s: the T_D row is Ṫ_D = (u − T_D) / 0.02 s = 50 u − 50 T_D, with no
+    back-emf; so at the operating point T_D = u_d = T_F(ω_d), the friction the motor carries."""
+    p = Plant(drive_lag=0.02)
+    A, B, _ = p.matrices((3,))
+    expect = np.zeros(9)
+    expect[8] = -50.0
+    np.testing.assert_allclose(A[8], expect, rtol=1e-12)
+    np.testing.assert_allclose(B[:, 0], 50.0 * np.eye(9)[8], rtol=1e-12)
+    ref = reference(p, OMEGA_D, (TABLE2,), (3,))
+    T_F = TABLE2.torque(OMEGA_D)
+    assert ref.u_d == pytest.approx(T_F, rel=1e-12) and ref.x0[8] == pytest.approx(T_F, rel=1e-12)
