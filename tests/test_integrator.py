@@ -279,3 +279,21 @@ def test_grazing_event_is_taken_at_the_node(plant):
     coeffs = np.concatenate([[60.0], [TABLE2.slip_branch(10.0, 1)], [0.0, 0.0], [0.0, 0.0]])
     tau, j, new_mode = integ._locate(x, integ.h, (1,), (TABLE2,), coeffs, 1.0)
     assert (tau, j, new_mode) == (integ.h, 0, STICK)
+
+
+@pytest.mark.parametrize("asked, applied", [(1e4, 200.0), (-1e4, -200.0), (-150.0, -150.0)])
+def test_the_loop_clips_the_voltage_both_ways(asked, applied):
+    """ClosedLoop.advance holds u clipped to ±u_max = ±200 V (Table 1); the energy (45) of the
+    interval is then u²/R_DC · Ts with the applied u."""
+    from drillctl.core.friction import FrictionSchedule
+    from drillctl.core.plant import Plant
+    from drillctl.core.simulate import ClosedLoop, Problem
+
+    p = Plant()
+    problem = Problem(p, (FrictionSchedule.constant(3, FrictionLaw(60.0, 190.0, 0.05, 0.001, 1e-4)),),
+                      omega_d=10.0, Ts=0.005, duration=0.02, Q=np.eye(9), R=1.0)
+    loop = ClosedLoop(problem)
+    loop.reset()
+    loop.advance(asked)
+    assert loop.u == applied
+    assert loop.Eu == pytest.approx(applied ** 2 / p.R_DC * 0.005, rel=1e-12)
