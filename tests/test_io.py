@@ -421,3 +421,43 @@ def test_friction_law_ticks_do_not_run_together(tmp_path: Path, monkeypatch) -> 
                        key=lambda b: b.x0)
         gaps = [b.x0 - a.x1 for a, b in zip(boxes, boxes[1:])]
         assert min(gaps) > 5, (ax.get_title(), [t.get_text() for t in ax.get_xticklabels()], gaps)
+
+
+def _two_friction_trace() -> Trace:
+    """3 samples of a 2-body chain (x = [φ0, φ1, φ̇0, φ̇1, T_D]) with frictions on bodies 1 and 0:
+    every entry a different number, the modes of the two frictions different, and an AR
+    diagnostic of shape (3 samples, 2 frictions, 3 lags) holding 100 k + 10 j + lag."""
+    K = 3
+    x = np.arange(K * 5, dtype=float).reshape(K, 5)
+    theta = np.array([[[100 * k + 10 * j + lag for lag in range(3)] for j in range(2)] for k in range(K)],
+                     dtype=float)
+    modes = np.array([[1, 0], [0, -1], [1, 1]], dtype=np.int8)
+    return Trace(t=np.arange(K) * 0.5, x=x, eps=-x, u=np.array([1.0, 2.0, 3.0]),
+                 f=np.array([[10.0, 20.0], [11.0, 21.0], [12.0, 22.0]]), Jx=np.zeros(K), Eu=np.zeros(K),
+                 ctrl_ns=np.zeros(K, dtype=np.int64), info={"ar_theta": theta}, events=2, modes=modes)
+
+
+def test_the_frame_names_each_column_by_its_body_label_and_index() -> None:
+    """drillctl.io.frames.trace_frame on a hand-made trace: x_dphi1 is state entry 3 (2 bodies),
+    mode_body0 is the second friction's modes, ar_theta_1_2 is friction column 1, lag index 2
+    (so 100 k + 12), each diagnostic index counted from 0."""
+    from drillctl.io.frames import trace_frame
+
+    tr = _two_friction_trace()
+    df = trace_frame(tr, friction_bodies=(1, 0))
+    assert [c for c in df.columns if c.startswith("x_")] == ["x_phi0", "x_phi1", "x_dphi0", "x_dphi1", "x_T_D"]
+    np.testing.assert_array_equal(df["x_dphi1"], [3.0, 8.0, 13.0])
+    np.testing.assert_array_equal(df["f_body0"], [20.0, 21.0, 22.0])
+    np.testing.assert_array_equal(df["mode_body1"], [1, 0, 1])
+    np.testing.assert_array_equal(df["mode_body0"], [0, -1, 1])
+    np.testing.assert_array_equal(df["ar_theta_1_2"], [12.0, 112.0, 212.0])
+    np.testing.assert_array_equal(df["ar_theta_0_0"], [0.0, 100.0, 200.0])
+    assert "ar_theta_2_3" not in df.columns and df.attrs["units"]["x_dphi1"] == "rad/s"
+
+
+def test_the_friction_modes_are_read_back(tmp_path: Path) -> None:
+    """load_traces gives back the modes write_traces stored (the hand-made trace's, per friction)."""
+    tr = _two_friction_trace()
+    plant = Plant(inertias=(1.0, 1.0), stiffness=(1.0,), damping=(0.0,))
+    path = write_traces(tmp_path / "m.h5", {"hand": tr}, plant, (1, 0), ROOT)
+    np.testing.assert_array_equal(load_traces(path)["hand"].modes, tr.modes)
