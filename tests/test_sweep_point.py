@@ -71,3 +71,28 @@ def test_workers_started_either_way_give_the_numbers_of_one_process(method, tmp_
     assert len(two.ran) == len(one.ran) == 2
     pd.testing.assert_frame_equal(two.summary.drop(columns=list(TIMING)), one.summary.drop(columns=list(TIMING)),
                                   check_exact=True)
+
+
+def test_a_point_runs_only_the_sweeps_controllers(tmp_path):
+    """A task naming one of the base's two controllers (the sweep's ``controllers:``) simulates that one only."""
+    from dataclasses import replace
+
+    task = replace(_tasks(tmp_path)[0], controllers=("lqg",))
+    assert list(compute_point(task).traces) == ["lqg"]
+
+
+def test_a_points_status_is_its_first_failed_run_and_each_row_the_first_line_of_its_message(tmp_path):
+    """Two runs that fail differently, adaptive (diverged, a two-line message) before lqg (error):
+    the point is ``diverged`` with adaptive's first line; each row carries the first line of its
+    own run's message."""
+    from dataclasses import replace
+
+    task = replace(_tasks(tmp_path)[0], summary_only=True)
+    outcome = compute_point(task)
+    outcome.traces["adaptive"] = replace(outcome.traces["adaptive"], status="diverged",
+                                         message="error |e| > 1e6 at t = 0.3 s\nsecond line")
+    outcome.traces["lqg"] = replace(outcome.traces["lqg"], status="error", message="ValueError: boom\nTraceback")
+    rec = write_point(tmp_path / "out", task, outcome)
+    assert (rec.status, rec.message) == ("diverged", "adaptive: error |e| > 1e6 at t = 0.3 s")
+    assert {r["controller"]: r["message"] for r in rec.rows} == {"adaptive": "error |e| > 1e6 at t = 0.3 s",
+                                                                 "lqg": "ValueError: boom"}
