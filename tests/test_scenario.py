@@ -189,3 +189,25 @@ def test_a_signed_number_with_a_leading_zero_is_refused_with_its_key_path(tmp_pa
 def test_numbers_without_a_leading_zero_are_read(text, value):
     got = load_yaml_text(f"a:\n  b: [1, {text}]\n")
     assert got == {"a": {"b": [1, value]}} and type(got["a"]["b"][1]) is type(value)
+
+
+def test_override_edges_are_read_as_written():
+    """``--set`` splits at the first '=' (the value keeps the rest); a list index equal to the
+    list's length (2 controllers: index 2) is no item; ``--add-controller`` keeps a given name and
+    names a bare kind after itself; ``controllers.lqg.W`` and ``controllers.1.W`` are one field."""
+    from drillctl.scenario.overrides import canonical_path, parse_controller_entry, parse_override
+
+    assert parse_override("controllers.adaptive.name=a=b") == ("controllers.adaptive.name", "a=b")
+    assert len(base()["controllers"]) == 2
+    with pytest.raises(ScenarioError, match="no list item '2'"):
+        apply_overrides(base(), ["controllers.2.n=2"], "f.yaml")
+    assert parse_controller_entry("{kind: pi_speed, name: pi}") == {"kind": "pi_speed", "name": "pi"}
+    assert parse_controller_entry("pi_speed") == {"kind": "pi_speed", "name": "pi_speed"}
+    assert base()["controllers"][1]["name"] == "lqg"
+    assert canonical_path(base(), "controllers.lqg.W") == canonical_path(base(), "controllers.1.W") == "controllers.1.W"
+
+
+def test_a_duplicate_key_names_the_line_of_its_first_use():
+    """Lines counted from 1, as an editor shows them: 'a' first on line 1, again on line 3."""
+    with pytest.raises(ScenarioError, match=r"line 3, column 1\): a: duplicate key 'a' \(first on line 1\)"):
+        load_yaml_text("a: 1\nb: 2\na: 3\n", "x.yaml")
