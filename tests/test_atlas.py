@@ -283,3 +283,16 @@ def test_report_writes_the_atlas_block_of_the_shipped_atlas_into_the_readme(tmp_
     assert "atlas updated" in res.output, res.output
     headline = (sweeps / "atlas" / "headline.md").read_text()
     assert f"<!-- atlas:begin -->\n{headline}<!-- atlas:end -->" in readme.read_text()
+
+
+def test_the_win_map_rate_is_each_cells_wins_over_its_samples():
+    """drillctl.figures.atlas.win_grid on 5 hand-placed samples in a 3 x 3 grid: cell (y, x) =
+    (0, 0) one win of 1, (1, 0) one loss, (1, 1) one win, (2, 2) one win and one loss (0.5);
+    the other five cells empty (NaN, count 0)."""
+    from drillctl.figures.atlas import win_grid
+
+    rate, count = win_grid(np.array([0, 0, 1, 2, 2]), np.array([0, 1, 1, 2, 2]), np.array([1.0, 0.0, 1.0, 1.0, 0.0]),
+                           3, 3)
+    nan = np.nan
+    np.testing.assert_array_equal(rate, [[1.0, nan, nan], [0.0, 1.0, nan], [nan, nan, 0.5]])
+    np.testing.assert_array_equal(count, [[1, 0, 0], [1, 1, 0], [0, 0, 2]])
