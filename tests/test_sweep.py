@@ -657,3 +657,62 @@ def test_a_dask_scheduler_that_accepts_and_never_answers_times_out(monkeypatch):
         for conn in accepted:
             conn.close()
         thread.join(5)
+
+
+def test_a_sweep_line_is_the_mean_of_the_ok_rows_with_their_standard_error():
+    """drillctl.figures.sweep._draw_line on hand-made rows: at x = 1 the ok values 1, 2, 3 (mean
+    2, sd 1, sem 1/√3), at x = 2 the ok values 4, 6 (mean 5, sd √2, sem 1) and a failed row of
+    100 left out of the mean (a cross on the axis instead)."""
+    from matplotlib.figure import Figure
+
+    from drillctl.figures.sweep import _draw_line
+    from drillctl.sweep.spec import PlotSpec
+
+    rows = pd.DataFrame({"x": [1.0, 1.0, 1.0, 2.0, 2.0, 2.0], "Jx": [1.0, 2.0, 3.0, 4.0, 6.0, 100.0],
+                         "status": ["ok"] * 5 + ["error"], "converged": [True] * 6})
+    spec = PlotSpec(kind="line", x="x", y="Jx", file="a.png", errorbars="sem", mark_unsettled=False)
+    ax = Figure().subplots()
+    assert _draw_line(ax, rows, spec, "C0", "-", "hand") == (0, 1)
+    np.testing.assert_allclose(ax.lines[0].get_ydata(), [2.0, 5.0], rtol=1e-15)
+    bars = [np.asarray(seg) for seg in ax.collections[0].get_segments()]    # (x, y − e) to (x, y + e)
+    np.testing.assert_allclose([(b[1, 1] - b[0, 1]) / 2 for b in bars], [1 / np.sqrt(3), 1.0], rtol=1e-12)
+
+
+def test_engine_options_need_a_job_and_leftovers_go_from_every_point_folder(tmp_path):
+    """--jobs 0 is refused, 1 is not; a killed writer's temporary files (.name.tmp) go, from the
+    sweep folder and from each point's folder, and the finished files stay."""
+    from drillctl.errors import SweepError
+    from drillctl.sweep.engines import _remove_leftovers, check_engine
+
+    with pytest.raises(SweepError, match="--jobs 0: need at least 1"):
+        check_engine("local", None, 0)
+    check_engine("local", None, 1)
+    point = tmp_path / "points" / "abc"
+    point.mkdir(parents=True)
+    for name in (".summary.csv.1.tmp", "points/abc/.traces.h5.2.tmp", "points/abc/summary.csv", "summary.csv"):
+        (tmp_path / name).write_text("x")
+    _remove_leftovers(tmp_path)
+    assert sorted(str(p.relative_to(tmp_path)) for p in tmp_path.rglob("*") if p.is_file()) == [
+        "points/abc/summary.csv", "summary.csv"]
+
+
+def test_the_corners_of_a_sample_hold_the_grid_at_its_first_value_and_failed_points_are_rerun_on_request(tmp_path):
+    """corner_points: a parameter sampled on [20, 50] N m beside a grid axis of 1 and 50 gives
+    the corners T_C = 20 and 50, each with the grid axis at its first value, 1. SweepPlan.to_run:
+    of the points a (done), b (done, failed) and c, c runs; with retry_failed, b and c."""
+    from dataclasses import replace
+
+    from drillctl.sweep.plan import corner_points
+
+    path = write_sweep(tmp_path, {"name": "c", "grid": [{"name": "g", "path": "noise.variance", "values": [1.0, 50.0]}],
+                                  "sample": {"method": "sobol", "n": 4, "parameters": [
+                                      {"name": "T_C", "path": "friction.0.stages.0.T_C", "low": 20.0, "high": 50.0}]}})
+    study = load_study(path)
+    corners = list(corner_points(study, ("adaptive",)))
+    assert [c.values for c in corners] == [{"g": 1.0, "T_C": 20.0}, {"g": 1.0, "T_C": 50.0}]
+    assert not any(c.error for c in corners)
+    plan = plan_sweep(load_study(write_sweep(tmp_path, SMALL, "grid.yaml")), tmp_path / "out")
+    a, b, c = (replace(plan.points[0], point_id=i) for i in "abc")
+    plan = replace(plan, points=[a, b, c], done=frozenset("ab"), done_failed=frozenset("b"))
+    assert [p.point_id for p in plan.to_run()] == ["c"]
+    assert [p.point_id for p in plan.to_run(retry_failed=True)] == ["b", "c"]
