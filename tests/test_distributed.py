@@ -393,3 +393,29 @@ def test_a_bit_without_inertia_under_a_weakening_law_is_warned_about():
     res = runner.invoke(app, ["validate", str(FIELD), "--set", "plant.bit_inertia=0"])
     assert res.exit_code == 0 and "plant.bit_inertia = 0" in res.output and "cells" in res.output, res.output
     assert "plant.bit_inertia" not in runner.invoke(app, ["validate", str(FIELD)]).output
+
+
+def test_the_field_plants_design_model_has_its_elements_plus_one_bodies_and_the_drive_as_given():
+    """plant.model_elements = 10 in the shipped file: 11 bodies, in the spec and in the model it
+    builds; a DC motor's R_DC = 0.05 Ohm, L = 0.002 H, K_e = 20 N m/A, u_max = 800 V as written."""
+    spec = load_scenario(FIELD, DC_MOTOR).plant
+    model = spec.build()
+    assert spec.model_elements == 10 and spec.n_bodies == 11 == model.n_bodies == len(spec.inertias)
+    assert (model.R_DC, model.L, model.K_e, model.u_max, model.drive_lag) == (0.05, 0.002, 20.0, 800.0, 0.0)
+
+
+@pytest.mark.parametrize("ratio, refused", [(0.05, False), (0.005, True)])
+def test_a_dc_motor_is_refused_only_when_its_step_is_over_100_times_below_the_strings(ratio, refused):
+    """The DC motor's stable step 2 I_top R_DC / K_e² set to 1/20 of the string's (accepted) and to
+    1/200 (refused) by choosing R_DC = ratio · dt_wave · K_e² / (2 I_top), K_e = 20 N m/A."""
+    from drillctl.scenario import ScenarioError
+
+    fs = load_scenario(FIELD).to_problem().distributed
+    I_top = fs.string.chain()["inertia"][0]
+    R = float(ratio * fs.string.stable_step() * 20.0 ** 2 / (2.0 * I_top))
+    sets = [f"plant.drive={{kind: dc_motor, u_max: 800.0, R_DC: {R!r}, L: 0.002, K_e: 20.0}}"]
+    if refused:
+        with pytest.raises(ScenarioError, match="over 100 times below"):
+            load_scenario(FIELD, sets)
+    else:
+        assert load_scenario(FIELD, sets).plant.drive.R_DC == R
