@@ -913,7 +913,7 @@
   file: drillctl/sweep/engines.py
   original: "lost = [t for t in running.values() if not (point_dir(Path(out_dir), t.point_id) / \"point.json\").exists()]"
   mutant: "lost = [t for t in running.values() if (point_dir(Path(out_dir), t.point_id) / \"point.json\").exists()]"
-  tests: [tests/test_sweep.py, tests/test_faults.py::test_sweep_worker_that_dies_is_reported_and_its_point_rerun]
+  tests: [tests/test_sweep.py]
   why: "when a worker dies, the points written to the end reported failed and the half-done ones kept"
 
 - id: engines-leftovers-top-only

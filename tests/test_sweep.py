@@ -716,3 +716,33 @@ def test_the_corners_of_a_sample_hold_the_grid_at_its_first_value_and_failed_poi
     plan = replace(plan, points=[a, b, c], done=frozenset("ab"), done_failed=frozenset("b"))
     assert [p.point_id for p in plan.to_run()] == ["c"]
     assert [p.point_id for p in plan.to_run(retry_failed=True)] == ["b", "c"]
+
+
+def test_when_a_worker_dies_the_points_not_written_are_reported_and_the_rest_computed_here(tmp_path, monkeypatch):
+    """_run_processes with 2 workers whose pool breaks on p0 while p1 has written its point.json
+    (the pool replaced by one that says so; no process started): p0 is reported with the pool's
+    error, p1 is left as finished (not reported: the summary reads it from disk), p2 and p3 are
+    computed in this process."""
+    from concurrent.futures import Future
+    from concurrent.futures.process import BrokenProcessPool
+
+    import drillctl.sweep.engines as engines
+    from drillctl.sweep.point import PointRecord, PointTask
+
+    class BrokenPool:
+        def submit(self, fn, task, out_dir):
+            fut = Future()
+            if task.point_id == "p0":
+                fut.set_exception(BrokenProcessPool("a worker died"))
+            return fut                                   # p1: still running when the pool broke
+
+    tasks = [PointTask(f"p{i}", i, {}, ("a",), "s.yaml") for i in range(4)]
+    (tmp_path / "points" / "p1").mkdir(parents=True)
+    (tmp_path / "points" / "p1" / "point.json").write_text("{}")
+    monkeypatch.setattr(engines, "_pool", lambda jobs, method: BrokenPool())
+    monkeypatch.setattr(engines, "_stop", lambda ex, before: None)
+    monkeypatch.setattr(engines, "run_point", lambda t, out: PointRecord(t.point_id, "ok", "", [], 0.0))
+    done = []
+    engines._run_processes(tasks, str(tmp_path), 2, lambda t, rec, err: done.append(
+        (t.point_id, rec.status if rec else type(err).__name__)))
+    assert done == [("p0", "BrokenProcessPool"), ("p2", "ok"), ("p3", "ok")]
