@@ -1060,14 +1060,16 @@
   file: drillctl/figures/atlas.py
   original: "np.add.at(count, (codes_y, codes_x), 1.0)"
   mutant: "np.add.at(count, (codes_x, codes_y), 1.0)"
-  tests: [tests/test_atlas.py]
+  tests: [tests/test_atlas.py::test_the_win_map_rate_is_each_cells_wins_over_its_samples,
+          tests/test_atlas.py::test_an_atlas_runs_resumes_and_writes_its_tables_from_its_summary]
   why: "the samples per cell counted with x and y swapped: the win rate of a cell over another's count"
 
 - id: figures-win-rate-over-all-samples
   file: drillctl/figures/atlas.py
   original: "wins / np.maximum(count, 1.0)"
   mutant: "wins / np.maximum(count.sum(), 1.0)"
-  tests: [tests/test_atlas.py]
+  tests: [tests/test_atlas.py::test_the_win_map_rate_is_each_cells_wins_over_its_samples,
+          tests/test_atlas.py::test_an_atlas_runs_resumes_and_writes_its_tables_from_its_summary]
   why: "the win rate of a cell over every sample, not the cell's"
 
 - id: figures-sem-over-n-minus-1
