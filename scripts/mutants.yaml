@@ -788,35 +788,40 @@
   original: "stuck = np.abs(_bit_speed(trace, n_bodies)[:-1]) < threshold"
   mutant: "stuck = _bit_speed(trace, n_bodies)[:-1] < threshold"
   tests: [tests/test_engineer_metrics.py]
-  why: "a bit turning backwards (negative speed) counted as stuck"
+  why: "a bit turning backwards (negative speed) counted as stuck
+    (test_engineer_metrics::test_a_bit_turning_backwards_is_not_stuck)"
 
 - id: metrics-converged-angles-only
   file: drillctl/core/metrics.py
   original: "block = trace.eps[sl, : 2 * n_bodies]"
   mutant: "block = trace.eps[sl, :n_bodies]"
   tests: [tests/test_engineer_metrics.py, tests/test_io.py::test_converged_on_synthetic_traces]
-  why: "convergence judged on the angle errors only: a velocity oscillation passes"
+  why: "convergence judged on the angle errors only: a velocity oscillation passes
+    (test_io::test_converged_on_synthetic_traces)"
 
 - id: metrics-current-of-a-torque-drive
   file: drillctl/core/metrics.py
   original: "if plant.drive_lag == 0 else float(\"nan\")"
   mutant: "if plant.drive_lag >= 0 else float(\"nan\")"
   tests: [tests/test_engineer_metrics.py]
-  why: "a torque drive (no motor current) reports a peak current T_D / K_e"
+  why: "a torque drive (no motor current) reports a peak current T_D / K_e
+    (test_engineer_metrics::test_a_torque_drive_reports_no_motor_current)"
 
 - id: plant-torque-drive-command-sign
   file: drillctl/core/plant.py
   original: "B[2 * n, 0] = 1.0 / self.drive_lag"
   mutant: "B[2 * n, 0] = -1.0 / self.drive_lag"
   tests: [tests/test_plant.py]
-  why: "the torque drive follows −u: Ṫ_D = (−u − T_D) / lag"
+  why: "the torque drive follows −u: Ṫ_D = (−u − T_D) / lag
+    (test_plant::test_a_torque_drive_follows_its_command_with_its_lag)"
 
 - id: plant-torque-drive-lag-as-rate
   file: drillctl/core/plant.py
   original: "A[2 * n, 2 * n] = -1.0 / self.drive_lag"
   mutant: "A[2 * n, 2 * n] = -1.0 * self.drive_lag"
   tests: [tests/test_plant.py]
-  why: "the lag [s] used as a rate [1/s]: the drive's pole at −lag, not −1/lag"
+  why: "the lag [s] used as a rate [1/s]: the drive's pole at −lag, not −1/lag
+    (test_plant::test_a_torque_drive_follows_its_command_with_its_lag)"
 
 - id: plant-friction-body-past-the-chain
   file: drillctl/core/plant.py
@@ -851,7 +856,8 @@
   original: "u = min(max(float(u), -self.u_max), self.u_max)"
   mutant: "u = min(float(u), self.u_max)"
   tests: [tests/test_integrator.py, tests/test_fastloop.py]
-  why: "the voltage clipped at +u_max only: −1e4 V applied as such"
+  why: "the voltage clipped at +u_max only: −1e4 V applied as such
+    (test_integrator::test_the_loop_clips_the_voltage_both_ways)"
 
 - id: sim-predraw-one-short
   file: drillctl/core/simulate.py
@@ -865,21 +871,24 @@
   original: "return (nx - 1) // 2"
   mutant: "return (nx + 1) // 2"
   tests: [tests/test_io.py]
-  why: "n = (2n + 1 + 1) / 2: one body too many, so the state labels do not fit"
+  why: "n = (2n + 1 + 1) / 2: one body too many, so the state labels do not fit
+    (test_io::test_the_frame_names_each_column_by_its_body_label_and_index)"
 
 - id: frames-mode-of-the-first-friction
   file: drillctl/io/frames.py
   original: "cols[f\"mode_{tag}\"], units[f\"mode_{tag}\"] = modes[:, j], \"1\""
   mutant: "cols[f\"mode_{tag}\"], units[f\"mode_{tag}\"] = modes[:, 0], \"1\""
   tests: [tests/test_io.py]
-  why: "every friction's mode column holds the first friction's modes"
+  why: "every friction's mode column holds the first friction's modes
+    (test_io::test_the_frame_names_each_column_by_its_body_label_and_index)"
 
 - id: frames-diagnostic-columns-from-1
   file: drillctl/io/frames.py
   original: "col = key + \"\".join(f\"_{i}\" for i in idx)"
   mutant: "col = key + \"\".join(f\"_{i + 1}\" for i in idx)"
   tests: [tests/test_io.py]
-  why: "diagnostic columns named from 1 (as the file's ar_lag scale): ar_theta_1_2 is then column 0, lag 1"
+  why: "diagnostic columns named from 1 (as the file's ar_lag scale): ar_theta_1_2 is then column 0, lag 1
+    (test_io::test_the_frame_names_each_column_by_its_body_label_and_index)"
 
 - id: traces-ar-lag-from-0
   file: drillctl/io/traces.py
@@ -893,7 +902,8 @@
   original: "modes=d.get(\"mode\"),"
   mutant: "modes=None,"
   tests: [tests/test_io.py]
-  why: "load_traces loses the friction modes the file holds"
+  why: "load_traces loses the friction modes the file holds
+    (test_io::test_the_friction_modes_are_read_back)"
 
 - id: traces-state-label-read-as-a-diagnostic
   file: drillctl/io/traces.py
@@ -907,21 +917,24 @@
   original: "if jobs is not None and jobs < 1:"
   mutant: "if jobs is not None and jobs < 0:"
   tests: [tests/test_sweep.py]
-  why: "--jobs 0 accepted"
+  why: "--jobs 0 accepted
+    (test_sweep::test_engine_options_need_a_job_and_leftovers_go_from_every_point_folder)"
 
 - id: engines-finished-points-lost
   file: drillctl/sweep/engines.py
   original: "lost = [t for t in running.values() if not (point_dir(Path(out_dir), t.point_id) / \"point.json\").exists()]"
   mutant: "lost = [t for t in running.values() if (point_dir(Path(out_dir), t.point_id) / \"point.json\").exists()]"
   tests: [tests/test_sweep.py]
-  why: "when a worker dies, the points written to the end reported failed and the half-done ones kept"
+  why: "when a worker dies, the points written to the end reported failed and the half-done ones kept
+    (test_sweep::test_when_a_worker_dies_the_points_not_written_are_reported_and_the_rest_computed_here)"
 
 - id: engines-leftovers-top-only
   file: drillctl/sweep/engines.py
   original: "for tmp in [*out.glob(\".*.tmp\"), *out.glob(\"points/*/.*.tmp\")]:"
   mutant: "for tmp in [*out.glob(\".*.tmp\")]:"
   tests: [tests/test_sweep.py]
-  why: "a killed worker's temporary files in the point folders left behind"
+  why: "a killed worker's temporary files in the point folders left behind
+    (test_sweep::test_engine_options_need_a_job_and_leftovers_go_from_every_point_folder)"
 
 - id: plan-retry-failed-inverted
   file: drillctl/sweep/plan.py
@@ -942,7 +955,8 @@
   original: "first = {a.name: a.points()[0] for a in spec.grid}"
   mutant: "first = {a.name: a.points()[-1] for a in spec.grid}"
   tests: [tests/test_sweep.py]
-  why: "the sample's corners checked at the grid axes' last values, not their first"
+  why: "the sample's corners checked at the grid axes' last values, not their first
+    (test_sweep::test_the_corners_of_a_sample_hold_the_grid_at_its_first_value_and_failed_points_are_rerun_on_request)"
 
 - id: plan-seed-without-free-values
   file: drillctl/sweep/plan.py
@@ -956,21 +970,24 @@
   original: "return bad[0] if bad else (\"ok\", \"\")"
   mutant: "return bad[-1] if bad else (\"ok\", \"\")"
   tests: [tests/test_sweep_point.py]
-  why: "the point's status from its last failed run, not its first"
+  why: "the point's status from its last failed run, not its first
+    (test_sweep_point::test_a_points_status_is_its_first_failed_run_and_each_row_the_first_line_of_its_message)"
 
 - id: point-message-last-line
   file: drillctl/sweep/point.py
   original: "row[\"message\"] = msg.splitlines()[0] if msg else \"\""
   mutant: "row[\"message\"] = msg.splitlines()[-1] if msg else \"\""
   tests: [tests/test_sweep_point.py]
-  why: "a row's message the last line of the run's message (a traceback's tail), not the first"
+  why: "a row's message the last line of the run's message (a traceback's tail), not the first
+    (test_sweep_point::test_a_points_status_is_its_first_failed_run_and_each_row_the_first_line_of_its_message)"
 
 - id: point-runs-every-controller
   file: drillctl/sweep/point.py
   original: "for ctrl in scn.build_controllers() if ctrl.name in task.controllers}"
   mutant: "for ctrl in scn.build_controllers()}"
   tests: [tests/test_sweep_point.py]
-  why: "the sweep's controllers: list ignored, every controller of the base run"
+  why: "the sweep's controllers: list ignored, every controller of the base run
+    (test_sweep_point::test_a_point_runs_only_the_sweeps_controllers)"
 
 - id: yaml-utf32le-bom-read-as-utf16
   file: drillctl/scenario/yamlfile.py
@@ -991,7 +1008,8 @@
   original: "(first on line {seen[key] + 1})"
   mutant: "(first on line {seen[key]})"
   tests: [tests/test_yaml_streams.py, tests/test_scenario.py]
-  why: "a duplicate key's first line counted from 0 (the mark's line, not the editor's)"
+  why: "a duplicate key's first line counted from 0 (the mark's line, not the editor's)
+    (test_scenario::test_a_duplicate_key_names_the_line_of_its_first_use)"
 
 - id: yaml-octal-not-read
   file: drillctl/scenario/yamlfile.py
@@ -1005,35 +1023,40 @@
   original: "path, raw = item.split(\"=\", 1)"
   mutant: "path, raw = item.rsplit(\"=\", 1)"
   tests: [tests/test_scenario.py]
-  why: "--set key=a=b split at the last '=': the path takes part of the value"
+  why: "--set key=a=b split at the last '=': the path takes part of the value
+    (test_scenario::test_override_edges_are_read_as_written)"
 
 - id: overrides-index-one-past-the-end
   file: drillctl/scenario/overrides.py
   original: "return i if i < len(node) else None"
   mutant: "return i if i <= len(node) else None"
   tests: [tests/test_scenario.py]
-  why: "a list index equal to the length taken as an item: an IndexError, not the ScenarioError naming the key"
+  why: "a list index equal to the length taken as an item: an IndexError, not the ScenarioError naming the key
+    (test_scenario::test_override_edges_are_read_as_written)"
 
 - id: overrides-add-controller-renamed
   file: drillctl/scenario/overrides.py
   original: "if isinstance(entry.get(\"kind\"), str) and \"name\" not in entry:"
   mutant: "if isinstance(entry.get(\"kind\"), str):"
   tests: [tests/test_scenario.py]
-  why: "--add-controller '{kind: pi_speed, name: pi}' renamed pi_speed: the given name lost"
+  why: "--add-controller '{kind: pi_speed, name: pi}' renamed pi_speed: the given name lost
+    (test_scenario::test_override_edges_are_read_as_written)"
 
 - id: overrides-canonical-keeps-names
   file: drillctl/scenario/overrides.py
   original: "keys[depth] = str(idx)"
   mutant: "keys[depth] = key"
   tests: [tests/test_scenario.py]
-  why: "controllers.adaptive.n and controllers.0.n not the same canonical path"
+  why: "controllers.adaptive.n and controllers.0.n not the same canonical path
+    (test_scenario::test_override_edges_are_read_as_written)"
 
 - id: field-plant-bodies-are-elements
   file: drillctl/scenario/field_plant.py
   original: "return self.model_elements + 1"
   mutant: "return self.model_elements"
   tests: [tests/test_distributed.py]
-  why: "the design model's bodies counted as its elements (one too few)"
+  why: "the design model's bodies counted as its elements (one too few)
+    (test_distributed::test_the_field_plants_design_model_has_its_elements_plus_one_bodies_and_the_drive_as_given)"
 
 - id: field-plant-unused-settings-swapped
   file: drillctl/scenario/field_plant.py
@@ -1047,14 +1070,16 @@
   original: "if motor < 0.01 * wave:"
   mutant: "if motor < 0.1 * wave:"
   tests: [tests/test_distributed.py]
-  why: "a DC motor refused when its stable step is 10 times below the string's, not 100"
+  why: "a DC motor refused when its stable step is 10 times below the string's, not 100
+    (test_distributed::test_a_dc_motor_is_refused_only_when_its_step_is_over_100_times_below_the_strings)"
 
 - id: field-plant-dc-motor-R-L-swapped
   file: drillctl/scenario/field_plant.py
   original: "Drive.dc_motor(R=self.R_DC, L=self.L, K_e=self.K_e, u_max=self.u_max)"
   mutant: "Drive.dc_motor(R=self.L, L=self.R_DC, K_e=self.K_e, u_max=self.u_max)"
   tests: [tests/test_distributed.py]
-  why: "the DC motor's resistance and inductance swapped"
+  why: "the DC motor's resistance and inductance swapped
+    (test_distributed::test_the_field_plants_design_model_has_its_elements_plus_one_bodies_and_the_drive_as_given)"
 
 - id: figures-win-count-transposed
   file: drillctl/figures/atlas.py
@@ -1070,18 +1095,21 @@
   mutant: "wins / np.maximum(count.sum(), 1.0)"
   tests: [tests/test_atlas.py::test_the_win_map_rate_is_each_cells_wins_over_its_samples,
           tests/test_atlas.py::test_an_atlas_runs_resumes_and_writes_its_tables_from_its_summary]
-  why: "the win rate of a cell over every sample, not the cell's"
+  why: "the win rate of a cell over every sample, not the cell's
+    (test_atlas::test_the_win_map_rate_is_each_cells_wins_over_its_samples)"
 
 - id: figures-sem-over-n-minus-1
   file: drillctl/figures/sweep.py
   original: "\"sem\": sd / np.sqrt(max(len(vals), 1))"
   mutant: "\"sem\": sd / np.sqrt(max(len(vals) - 1, 1))"
   tests: [tests/test_sweep.py]
-  why: "the standard error of the mean over sqrt(n − 1), not sqrt(n)"
+  why: "the standard error of the mean over sqrt(n − 1), not sqrt(n)
+    (test_sweep::test_a_sweep_line_is_the_mean_of_the_ok_rows_with_their_standard_error)"
 
 - id: figures-mean-includes-failed
   file: drillctl/figures/sweep.py
   original: "vals = ok.loc[ok[spec.x] == x, spec.y].astype(float)"
   mutant: "vals = sub.loc[sub[spec.x] == x, spec.y].astype(float)"
   tests: [tests/test_sweep.py]
-  why: "the failed rows averaged into a sweep plot's line"
+  why: "the failed rows averaged into a sweep plot's line
+    (test_sweep::test_a_sweep_line_is_the_mean_of_the_ok_rows_with_their_standard_error)"
