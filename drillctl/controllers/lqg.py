@@ -97,6 +97,10 @@ identity of the measured states, ``design.outputs``).
         self.u_prev = u - u_d                                           # the u^ε actually applied (saturated)
         return u
 
+    def estimate(self) -> np.ndarray | None:
+        """x̂ of Algorithm 3, line 2 (an error estimate, ε̂) [rad, rad/s, N m] of the last step."""
+        return self.x_hat
+
     def _compiled_law(self) -> CompiledLaw | None:
         """This law for the compiled loop, when it measures every state (C = I)."""
         if self.C.shape[0] != self.C.shape[1]:

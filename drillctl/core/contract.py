@@ -156,6 +156,13 @@ class Controller(ABC):
         est.applied(u - u_d)
         return u
 
+    def estimate(self) -> np.ndarray | None:
+        """The error estimate ε̂ [rad, rad/s, N m] the last :meth:`step` acted on: the base's
+        Kalman estimate when the controller is given outputs; None when it was given ε itself,
+        or when an output-feedback law keeps no estimate (such a law overrides this)."""
+        est = self.__dict__.get("_estimator")
+        return None if est is None else est.eps_hat
+
     @abstractmethod
     def _reset_impl(self, design: Design) -> None:
         """Design for ``design`` (``self.design`` is already set) and clear all state."""

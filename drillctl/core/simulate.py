@@ -203,6 +203,13 @@ class Trace:
     message : why the status is not ``ok``.
     y : with sensors, the measured outputs the controller was given (:attr:`Observation.y`),
         shape (K + 1, p); None without.
+    outputs : with sensors, the name of each column of ``y`` (``sensors.measured``); None without.
+    x_hat : with sensors, the state estimate x̂ = ε̂ + x_d(t_k) [rad, rad/s, N m] the controller
+        acted on at t_k (ε̂ its Kalman estimate, or y itself when it was given every state
+        unfiltered); NaN for an output-feedback law that keeps no estimate; None without sensors.
+    f_true : with sensors, the disturbance read off the plant [N m] (what the controllers
+        would be given without sensors, :attr:`Observation.f_true`); ``f`` is then what they
+        were given; None without sensors.
     """
 
     t: np.ndarray
@@ -219,6 +226,9 @@ class Trace:
     message: str = ""
     modes: np.ndarray | None = None
     y: np.ndarray | None = None
+    outputs: tuple[str, ...] | None = None
+    x_hat: np.ndarray | None = None
+    f_true: np.ndarray | None = None
 
     @classmethod
     def empty(cls, n_states: int, m: int, status: str, message: str) -> "Trace":
@@ -262,8 +272,11 @@ class _Recorder:
     """The arrays of a run, filled sample by sample and cut where the run stopped."""
 
     def __init__(self, K: int, Ts: float, nx: int, m: int, info_fields: dict[str, tuple[int, ...]],
-                 p: int | None = None):
-        self.y = None if p is None else np.zeros((K + 1, p))
+                 outputs: tuple[str, ...] | None = None):
+        self.outputs = outputs
+        self.y = None if outputs is None else np.zeros((K + 1, len(outputs)))
+        self.x_hat = None if outputs is None else np.zeros((K + 1, nx))
+        self.f_true = None if outputs is None else np.zeros((K + 1, m))
         self.t = np.arange(K + 1) * Ts
         self.x = np.zeros((K + 1, nx))
         self.eps = np.zeros((K + 1, nx))
@@ -275,11 +288,14 @@ class _Recorder:
         self.modes = np.zeros((K + 1, m), dtype=np.int8)
         self.info = {k: np.zeros((K + 1,) + shp) for k, shp in info_fields.items()}
 
-    def sample(self, k: int, obs: "Observation", u: float, ns: int, info: dict[str, np.ndarray], modes) -> None:
+    def sample(self, k: int, obs: "Observation", u: float, ns: int, info: dict[str, np.ndarray], modes,
+               eps_hat: np.ndarray | None = None) -> None:
+        """Record sample ``k``; with sensors, ``eps_hat`` is the ε̂ the controller acted on."""
         self.x[k], self.eps[k], self.u[k], self.f[k], self.ctrl_ns[k] = obs.x, obs.eps, u, obs.f, ns
         self.modes[k] = modes
         if self.y is not None:
-            self.y[k] = obs.y
+            self.y[k], self.f_true[k] = obs.y, obs.f_true
+            self.x_hat[k] = obs.x_d + eps_hat                           # x̂ = ε̂ + x_d(t_k)
         for key, val in info.items():
             self.info[key][k] = val
 
@@ -287,8 +303,10 @@ class _Recorder:
         """The trace of samples 0..``last``."""
         sl = slice(0, last + 1)
         cut = {n: getattr(self, n)[sl] for n in ("t", "x", "eps", "u", "f", "Jx", "Eu", "ctrl_ns", "modes")}
+        sensed = {} if self.y is None else {"y": self.y[sl], "outputs": self.outputs, "x_hat": self.x_hat[sl],
+                                            "f_true": self.f_true[sl]}
         return Trace(**cut, info={k: v[sl] for k, v in self.info.items()}, events=events,
-                     status=status, message=message, y=None if self.y is None else self.y[sl])
+                     status=status, message=message, **sensed)
 
 
 @dataclass(frozen=True)
@@ -306,6 +324,9 @@ class Observation:
     u_d : operating-point voltage of the stage at t_k [V].
     y : with sensors, the measured outputs' errors y = C ε + w in state units, shape (p,);
         None when the controllers read the state itself.
+    x_d : with sensors, the reference x_d(t_k) of ``x`` [rad, rad/s, N m]; None without.
+    f_true : with sensors, the disturbance read off the plant [N m] (what ``f`` is without
+        sensors); None without.
     """
 
     k: int
@@ -315,6 +336,8 @@ class Observation:
     f: np.ndarray
     u_d: float
     y: np.ndarray | None = None
+    x_d: np.ndarray | None = None
+    f_true: np.ndarray | None = None
 
     @property
     def measured(self) -> np.ndarray:
@@ -447,11 +470,13 @@ class ClosedLoop:
         self._x, self._eps = x, eps
         if self._measure is not None:
             x, eps, x_d = x[self._measure], eps[self._measure], x_d[self._measure]
-        y = None
+        y = f_true = None
         if self._readout is not None:
+            f_true = f
             y, f = self._readout.read(self.k, self._x, x, x_d, f, torque + self._noise,
                                       np.asarray(stage.ref.friction_d, dtype=float))
-        self.observation = Observation(self.k, tk, x, eps, f, stage.ref.u_d, y)
+        self.observation = Observation(self.k, tk, x, eps, f, stage.ref.u_d, y,
+                                       None if y is None else x_d, f_true)
         return self.observation
 
     def predraw_noise(self) -> np.ndarray:
@@ -515,6 +540,27 @@ def _divergence(u: float, x: np.ndarray, eps: np.ndarray, t: float) -> str:
     return ""
 
 
+def _estimate_of(controller: Controller, index: np.ndarray, nx: int) -> Callable[[np.ndarray], np.ndarray]:
+    """The ε̂ ``controller`` acted on, as a function of this sample's outputs y (called after
+    its step): its own estimate (:meth:`Controller.estimate`) when it keeps one; y put back in
+    state order when it was given every state unfiltered (no ``design.outputs``); NaN for an
+    output-feedback law that keeps none."""
+    unfiltered = controller.design.outputs is None
+    nan = np.full(nx, np.nan)
+
+    def estimate(y: np.ndarray) -> np.ndarray:
+        eps_hat = controller.estimate()
+        if eps_hat is not None:
+            return eps_hat
+        if not unfiltered:
+            return nan
+        eps_hat = np.empty(nx)
+        eps_hat[index] = y
+        return eps_hat
+
+    return estimate
+
+
 def simulate(problem: Problem, controller: Controller, design: Design | None = None,
              progress: Callable[[int], None] | None = None, *, fast_integrator: bool = True,
              compiled: bool = True) -> Trace:
@@ -560,8 +606,11 @@ def simulate(problem: Problem, controller: Controller, design: Design | None = N
     """
     loop = ClosedLoop(problem, fast_integrator=fast_integrator)
     controller.reset(design or design_for(problem))
+    sensors = problem.sensors
     rec = _Recorder(loop.K, problem.Ts, problem.plant.n_states, loop.m, controller.info_fields,
-                    None if problem.sensors is None else len(problem.sensors.measured))
+                    None if sensors is None else tuple(sensors.measured))
+    estimate = None if sensors is None else _estimate_of(controller, sensors.measured_index(problem.plant.n_bodies),
+                                                         problem.plant.n_states)
     obs = loop.reset()
     law = compiled_law_of(problem, controller) if compiled and fast_integrator else None
     if law is not None:
@@ -571,7 +620,8 @@ def simulate(problem: Problem, controller: Controller, design: Design | None = N
     while True:
         c0 = clock()
         u = controller.step(obs.measured, obs.f, obs.u_d)
-        rec.sample(obs.k, obs, u, clock() - c0, controller.info(), loop.modes)
+        rec.sample(obs.k, obs, u, clock() - c0, controller.info(), loop.modes,
+                   None if estimate is None else estimate(obs.y))
         if obs.k == loop.K:
             break
         obs = loop.advance(u)

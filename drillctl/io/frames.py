@@ -16,7 +16,7 @@ import numpy as np
 
 from ..core.plant import state_labels, state_units
 from ..core.simulate import Trace
-from .traces import STATE, STATE_LABEL, STATE_LABEL_DESCRIPTION, group_layout, scale_attrs
+from .traces import OUTPUT, STATE, STATE_LABEL, STATE_LABEL_DESCRIPTION, group_layout, output_units, scale_attrs
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
@@ -93,6 +93,8 @@ def trace_dataset(tr: Trace, friction_bodies: Sequence[int] | None = None, name:
         attrs = {"units": meta.units, "description": meta.description}
         if STATE in meta.dims:
             attrs["units_per_state"] = list(units_per_state)
+        if OUTPUT in meta.dims and tr.outputs is not None:
+            attrs["units_per_output"] = output_units(tr.outputs)
         variables[key] = xr.Variable(meta.dims, arr, attrs)
     return xr.Dataset(variables, coords=coords,
                       attrs={"controller": name, "status": tr.status, "message": tr.message,
@@ -107,7 +109,10 @@ def trace_frame(tr: Trace, friction_bodies: Sequence[int] | None = None) -> "pd.
     N m]), ``f_<j>`` [N m] and ``mode_<j>`` for every friction torque (``j`` the body of the
     friction when ``friction_bodies`` is given, ``f_body3``, else its column index, ``f_0``),
     and each controller diagnostic flattened by index (``ar_theta_0_2``: friction column 0,
-    third lag). The unit of each column is in ``df.attrs["units"]``.
+    third lag). With sensors also ``x_hat_<label>`` (the state estimate the controller acted
+    on), ``f_true_<j>`` (the disturbance read off the plant; ``f_<j>`` is the measured one) and
+    ``y_<signal>`` (the measured outputs by name, ``y_phi0``, ``y_current`` [N m: T_D]). The
+    unit of each column is in ``df.attrs["units"]``.
 
     Examples
     --------
@@ -128,13 +133,23 @@ def trace_frame(tr: Trace, friction_bodies: Sequence[int] | None = None) -> "pd.
     units = {"t": scale_attrs("time")[0]}
     for key in ("u", "Jx", "Eu", "ctrl_ns"):
         cols[key], units[key] = data[key][0], data[key][1].units
-    for var in ("x", "eps"):
+    for var in ("x", "eps", "x_hat"):
+        if getattr(tr, var) is None:
+            continue
         arr = np.asarray(getattr(tr, var))
         for i, (label, unit) in enumerate(zip(labels, units_per_state)):
             cols[f"{var}_{label}"], units[f"{var}_{label}"] = arr[:, i], unit
-    f = np.asarray(tr.f)
-    for j, tag in enumerate(fric):
-        cols[f"f_{tag}"], units[f"f_{tag}"] = f[:, j], "N m"
+    for var in ("f", "f_true"):
+        if getattr(tr, var) is None:
+            continue
+        f = np.asarray(getattr(tr, var))
+        for j, tag in enumerate(fric):
+            cols[f"{var}_{tag}"], units[f"{var}_{tag}"] = f[:, j], "N m"
+    if tr.y is not None:
+        y = np.asarray(tr.y)
+        names = list(tr.outputs) if tr.outputs is not None else [str(i) for i in range(y.shape[1])]
+        for i, (sig, unit) in enumerate(zip(names, output_units(names))):
+            cols[f"y_{sig}"], units[f"y_{sig}"] = y[:, i], unit
     if tr.modes is not None:
         modes = np.asarray(tr.modes)
         for j, tag in enumerate(fric):

@@ -30,7 +30,7 @@ import io
 import os
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any, Mapping, Sequence
 
 import h5py
 import numpy as np
@@ -74,6 +74,11 @@ _CORE: dict[str, _Meta] = {
                   "(|w| < phi_c), +1 slipping forwards, -1 slipping backwards"),
     "y": _Meta((TIME, OUTPUT), _STATE_UNITS, "with sensors: the measured outputs y = C eps + w the controller "
                "was given at t_k, in state units, one per signal of the scenario's sensors.measured"),
+    "x_hat": _Meta((TIME, STATE), _STATE_UNITS, "with sensors: the state estimate x_hat = eps_hat + x_d(t_k) the "
+                   "controller acted on at t_k (eps_hat its Kalman estimate, or y itself when it was given every "
+                   "state unfiltered; NaN for an output-feedback law that keeps no estimate)"),
+    "f_true": _Meta((TIME, FRICTION), "N m", "with sensors: the true disturbance T_F^eps read off the plant, what "
+                    "the controllers would be given without sensors (f is what they were given)"),
 }
 #: the Trace attribute behind each core dataset whose name differs
 _ATTR = {"mode": "modes"}
@@ -93,7 +98,7 @@ _SCALE_META: dict[str, tuple[str, str]] = {
     STATE: ("1", "name of each entry of the state vector x = [phi_0.., dphi_0.., T_D]"),
     FRICTION: ("1", "index of the body each friction torque acts on (0 = motor side)"),
     AR_LAG: ("1", "lag j of the AR weight theta_j"),
-    OUTPUT: ("1", "index of each measured signal, in the order of the scenario's sensors.measured (state order)"),
+    OUTPUT: ("1", "name of each measured signal, in the order of the scenario's sensors.measured (state order)"),
 }
 
 
@@ -163,9 +168,17 @@ def group_layout(name: str, tr: Trace, n_states: int, friction_bodies: tuple[int
             scales[dim] = np.arange(1, size + 1, dtype=np.int64)
         elif dim == STATE:              # the names, so that a state is selected by name in xarray
             scales[dim] = np.array(state_labels((size - 1) // 2), dtype=object)
+        elif dim == OUTPUT and tr.outputs is not None:      # the signals, selected by name: sel(output="phi0")
+            scales[dim] = np.array(list(tr.outputs), dtype=object)
         else:
             scales[dim] = np.arange(size, dtype=np.int64)
     return data, scales
+
+
+def output_units(outputs: Sequence[str]) -> list[str]:
+    """The unit of each measured output of y, in state units: rad (phi), rad/s (dphi), N m
+    (``current``: y holds the motor torque T_D = K_e i, not the current in A)."""
+    return ["N m" if s == "current" else "rad/s" if s.startswith("dphi") else "rad" for s in outputs]
 
 
 def scale_attrs(dim: str) -> tuple[str, str]:
@@ -205,6 +218,8 @@ def _write_group(grp: h5py.Group, name: str, tr: Trace, plant: Plant,
         if STATE in meta.dims:
             ds.attrs["units_per_state"] = np.array(state_units(n), dtype=h5py.string_dtype())
             ds.attrs["coordinates"] = STATE_LABEL           # CF: xarray shows the names on the axis
+        if OUTPUT in meta.dims and tr.outputs is not None:
+            ds.attrs["units_per_output"] = np.array(output_units(tr.outputs), dtype=h5py.string_dtype())
         for axis, dim in enumerate(meta.dims):
             ds.dims[axis].attach_scale(scales[dim])
 
@@ -276,6 +291,13 @@ def read_traces(path: str | os.PathLike[str]) -> dict[str, dict[str, np.ndarray]
     return out
 
 
+def _outputs(grp: h5py.Group) -> tuple[str, ...] | None:
+    """The names of y's columns (None without sensors, or in a file whose output scale is numbered)."""
+    if OUTPUT not in grp or h5py.check_string_dtype(grp[OUTPUT].dtype) is None:
+        return None
+    return tuple(grp[OUTPUT].asstr()[()].tolist())
+
+
 def _read(ds: h5py.Dataset) -> np.ndarray:
     return ds.asstr()[()] if h5py.check_string_dtype(ds.dtype) is not None else ds[()]
 
@@ -305,7 +327,8 @@ def load_traces(path: str | os.PathLike[str]) -> dict[str, Trace]:
             out[name] = Trace(t=d[TIME], x=d["x"], eps=d["eps"], u=d["u"], f=d["f"], Jx=d["Jx"],
                               Eu=d["Eu"], ctrl_ns=d["ctrl_ns"], info=info, events=int(a["events"]),
                               status=str(a["status"]), message=str(a["message"]), modes=d.get("mode"),
-                              y=d.get("y"))
+                              y=d.get("y"), x_hat=d.get("x_hat"), f_true=d.get("f_true"),
+                              outputs=_outputs(grp))
     return out
 
 
