@@ -22,7 +22,7 @@ from ..core.plant import Plant
 from ..core.simulate import Trace
 from .common import save_png, short_title
 
-__all__ = ["plot_run", "plot_one", "draw_figure", "FIGURES"]
+__all__ = ["plot_run", "plot_one", "draw_figure", "FIGURES", "SENSING_FIGURE"]
 
 #: the paper's two controllers first, in the paper's colours order; others after them
 _STYLES = {"adaptive": dict(color="C0", ls="-", lw=1.6, zorder=3),
@@ -40,6 +40,7 @@ _MARGINS_ERRORS = dict(left=0.1, right=0.985, bottom=0.08, top=0.91, hspace=0.17
 # the speeds and the phase portrait have a second y axis in rpm on the right
 _MARGINS_SPEEDS = dict(left=0.1, right=0.9, bottom=0.08, top=0.91, hspace=0.17)
 _MARGINS_PHASE = dict(left=0.1, right=0.97, bottom=0.1, top=0.9)
+_MARGINS_SENSING = dict(left=0.1, right=0.985, bottom=0.06, top=0.93, hspace=0.22)
 #: the height of one more title line [in] (fontsize medium)
 _TITLE_LINE = 0.19
 _RPM = 60.0 / (2.0 * np.pi)          # rpm per rad/s
@@ -208,15 +209,63 @@ def _phase_portrait(traces: Mapping[str, Trace], plant: Plant, title: str,
     return fig
 
 
+def _sensing(traces: Mapping[str, Trace], plant: Plant, title: str,
+             stage_starts: tuple[float, ...], changes: Sequence[str] = ()) -> Figure:
+    """What the controllers knew against what was: per controller, the truth (solid) and its
+    estimate x̂ (dashed, same colour) of the top drive's angle error ε_φ0 [rad], its speed φ̇_0
+    and the bit's speed φ̇_bit [rad/s], then the disturbance the controllers were given (f,
+    dashed) against the one read off the plant (f_true, solid) [N m], each friction. Only the
+    runs that recorded an estimate (sensors on) are drawn."""
+    sensed = {name: tr for name, tr in traces.items() if tr.x_hat is not None}
+    last = plant.n_bodies - 1
+    a0, w0, wb = plant.angle_index(0), plant.velocity_index(0), plant.velocity_index(last)
+    fig = Figure(figsize=(8, 10))
+    margins = _suptitle(fig, f"{short_title(title)}: estimate vs truth", changes, _MARGINS_SENSING)
+    axes = fig.subplots(4, 1, sharex=True, gridspec_kw=margins)
+    panels = ((a0, True, r"$\varepsilon_{\varphi_0}$ [rad]", "top-drive angle error (x - x_d)"),
+              (w0, False, r"$\dot\varphi_0$ [rad/s]", "top-drive speed"),
+              (wb, False, rf"$\dot\varphi_{{{last}}}$ [rad/s]", f"bit speed (body {last})"))
+    for ax, (col, error, ylabel, what) in zip(axes, panels):
+        for i, (name, tr) in enumerate(sensed.items()):
+            st = _style(i, name)
+            x_d = tr.x[:, col] - tr.eps[:, col]
+            true, est = (tr.eps[:, col], tr.x_hat[:, col] - x_d) if error else (tr.x[:, col], tr.x_hat[:, col])
+            ax.plot(tr.t, true, alpha=_ALPHA, label=f"{_label(name, tr)}: true", **{**st, "ls": "-"})
+            ax.plot(tr.t, est, alpha=_ALPHA, label=f"{_label(name, tr)}: estimate", **{**st, "ls": "--"})
+        ax.set_ylabel(ylabel)
+        ax.set_title(f"{what}: true (solid) and estimated (dashed)", fontsize="small")
+    ax_f = axes[-1]
+    for i, (name, tr) in enumerate(sensed.items()):
+        st = _style(i, name)
+        for j in range(tr.f.shape[1]):
+            tag = f" [{j}]" if tr.f.shape[1] > 1 else ""
+            ax_f.plot(tr.t, tr.f_true[:, j], alpha=_ALPHA, label=f"{_label(name, tr)}{tag}: true",
+                      **{**st, "ls": "-"})
+            ax_f.plot(tr.t, tr.f[:, j], alpha=_ALPHA, label=f"{_label(name, tr)}{tag}: measured",
+                      **{**st, "ls": "--", "lw": 0.9})
+    ax_f.set_ylabel(r"$T_F^\varepsilon$ [N m]")
+    ax_f.set_title("disturbance: read off the plant (solid) and as the controllers got it (dashed)", fontsize="small")
+    ax_f.set_xlabel("t [s]")
+    for k, ax in enumerate(axes):
+        _mark_stages(ax, stage_starts, label=k == 0)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize="x-small", ncol=2)
+    return fig
+
+
 _DRAW = {"speeds.png": _speeds, "phase_portrait.png": _phase_portrait,
          "cost_control.png": _cost_control, "errors.png": _errors}
 #: the figures of a run, in the order :func:`plot_run` writes them
 FIGURES = tuple(_DRAW)
+#: the figure :func:`plot_run` adds after them when a run has sensors (its traces hold x̂)
+SENSING_FIGURE = "sensing.png"
+_DRAW[SENSING_FIGURE] = _sensing
 
 
 def draw_figure(name: str, traces: Mapping[str, Trace], plant: Plant, title: str,
                 stage_starts: Iterable[float] = (), changes: Sequence[str] = ()) -> Figure:
-    """The Figure ``name`` (one of :data:`FIGURES`), drawn but not rendered (see :func:`plot_run`)."""
+    """The Figure ``name`` (one of :data:`FIGURES` or :data:`SENSING_FIGURE`), drawn but not
+    rendered (see :func:`plot_run`)."""
     starts = tuple(sorted(float(t) for t in stage_starts))
     return _DRAW[name](traces, plant, title, starts, tuple(changes))
 
@@ -240,12 +289,16 @@ def plot_run(traces: Mapping[str, Trace], plant: Plant, out_dir: str | os.PathLi
     - ``cost_control.png``: Jx(t) (44) [rad² s + rad²/s], the voltage u(t) [V] with ±u_max, and
       u(t) zoomed after the start-up transient (cf. the paper's Figs 4, 11, 14);
     - ``errors.png``: angle error ε_φ [rad] of body 0 and of the last body vs t [s]
-      (cf. Figs 5, 12, 15).
+      (cf. Figs 5, 12, 15);
+    - ``sensing.png``, only when a run has sensors (a trace holds ``x_hat``): the estimate x̂
+      against the true state (top-drive angle error, top-drive and bit speed) and the measured
+      disturbance against the true one (:data:`SENSING_FIGURE`).
 
     ``title`` is the run's description (its first line is shown); ``changes`` are the ``--set``
     items the run was made with, written out in full under it. ``stage_starts`` are the
     friction stage switches [s], marked on every panel against time with their times in the
     legend. Returns the paths written, in that order.
     """
-    return [plot_one(name, traces, plant, out_dir, title, stage_starts, changes) for name in FIGURES]
+    names = FIGURES + ((SENSING_FIGURE,) if any(tr.x_hat is not None for tr in traces.values()) else ())
+    return [plot_one(name, traces, plant, out_dir, title, stage_starts, changes) for name in names]
 
