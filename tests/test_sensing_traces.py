@@ -173,3 +173,20 @@ def test_the_sensing_figure_is_drawn_for_a_sensing_run_only(sensing_run, tmp_pat
     p, ctrls = problem_and_controllers("single_friction.yaml", "duration=0.05")
     figures.plot_run({c.name: simulate(p, c) for c in ctrls}, p.plant, tmp_path, "t")
     assert drawn == list(figures.FIGURES)
+
+
+def test_the_state_feedback_estimate_is_the_kalman_filter_fed_the_recorded_signals(sensing_run):
+    """Surface-only: the LQR acts on the base's Kalman estimate; a fresh filter fed the trace's y,
+    f and u^ε here gives the x̂ − x_d the trace recorded, sample by sample (not one sample late)."""
+    from drillctl.core.estimator import StateEstimator
+    from drillctl.core.simulate import design_for
+
+    result, _ = sensing_run
+    p = result.scenario.to_problem()
+    tr = result.runs["lqr"]
+    est, u_d, rows = StateEstimator(design_for(p)), p.stages().at(0.0).ref.u_d, []
+    for k in range(len(tr.t)):
+        rows.append(est.update(tr.y[k], tr.f[k]).copy())
+        est.applied(tr.u[k] - u_d)
+    np.testing.assert_allclose(tr.x_hat - (tr.x - tr.eps), np.array(rows), rtol=0, atol=1e-9)
+    assert np.abs(tr.x_hat - tr.x)[:, 7].max() > 0.1                  # the bit's speed is not measured
