@@ -16,6 +16,11 @@ Layout of a file written by :func:`write_traces`::
         Eu        (time)              [J]
         ctrl_ns   (time)              [ns]
         <info>    (time, ...)         controller diagnostics (ar_order, ar_theta, ar_cond)
+    with sensors (a scenario's ``sensors:``), also:
+        output    (output)            str     dimension scale: the measured signals (sensors.measured)
+        y         (time, output)      [rad | rad/s | N m]  measured outputs; attr units_per_output
+        x_hat     (time, state)       [rad | rad/s | N m]  state estimate eps_hat + x_d acted on
+        f_true    (time, friction)    [N m]   disturbance read off the plant (f: the measured one)
 
 Every dataset has ``units`` and ``description`` attributes and every dimension is a
 dimension scale attached with h5py's dims API, so
