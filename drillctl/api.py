@@ -127,7 +127,10 @@ class ApiRun:
 
     def to_pandas(self, controller: str) -> pd.DataFrame:
         """The run of ``controller`` as a DataFrame, one row per sample: t [s], u [V], Jx, Eu
-        [J], x_<state>, eps_<state>, f_body<b> [N m], ... (:func:`drillctl.io.frames.trace_frame`)."""
+        [J], x_<state>, eps_<state>, f_body<b> [N m], ...; with sensors also y_<signal> (the measured
+        outputs by name), x_hat_<state> (the estimate the controller acted on) and f_true_body<b>
+        (the disturbance read off the plant; f_body<b> is the measured one)
+        (:func:`drillctl.io.frames.trace_frame`)."""
         from .io.frames import trace_frame
 
         return trace_frame(self._run(controller), self.friction_bodies)
