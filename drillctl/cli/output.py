@@ -1,34 +1,20 @@
 """What the CLI prints: every line through :class:`SafeStream`, which escapes the terminal control
 characters of user text (a scenario's description, a controller's name, a file name, a key of a
-YAML file echoed in an error), so that an ESC sequence or a carriage return in them is shown, not
-executed by the terminal; and what a sweep prints: its plan (points, done, to run, the points
-computed again because their files changed) and its result (exit 1 when a point failed)."""
+YAML file echoed in an error; :func:`drillctl.text.terminal_safe`), so that an ESC sequence or a
+carriage return in them is shown, not executed by the terminal; and what a sweep prints: its plan
+(points, done, to run, the points computed again because their files changed) and its result
+(exit 1 when a point failed)."""
 from __future__ import annotations
 
-import re
 from pathlib import Path
 from typing import TextIO
 
 import typer
 
+from ..text import terminal_safe
 from .exits import EXIT_FAILED
 
 __all__ = ["terminal_safe", "SafeStream", "print_plan", "print_result", "print_failures"]
-
-#: C0 controls but tab and newline, DEL, C1 controls, and the bidirectional overrides and marks
-#: (which reorder what a terminal shows: U+202E makes "gpj.exe" read "exe.jpg")
-_UNSAFE = re.compile("[\x00-\x08\x0b-\x1f\x7f-\x9f\u061c\u200e\u200f\u2028\u2029"
-                     "\u202a-\u202e\u2066-\u2069]")
-
-
-def terminal_safe(text: str) -> str:
-    r"""``text`` with each terminal control character written as its Python escape (``\x1b``,
-    ``\r``, ``\u202e``), as ``repr`` writes it; tabs and newlines are kept.
-
-    >>> terminal_safe("adaptive\x1b[2J\r")
-    'adaptive\\x1b[2J\\r'
-    """
-    return _UNSAFE.sub(lambda m: m.group().encode("unicode_escape").decode("ascii"), text)
 
 
 class SafeStream:

@@ -1,5 +1,5 @@
-"""A user's controller class run in a process of its own, so that nothing its code does can end,
-hang or flood drillctl.
+"""A user's controller class run in a process of its own, so that what its code does by mistake
+(an exit, a crash, a hang, a flood of output) cannot end, hang or flood drillctl.
 
 :class:`IsolatedController` is the controller a ``kind: python`` entry builds: a proxy that
 forwards ``reset`` and each ``step`` over a pipe to a child process (standard library
@@ -12,10 +12,18 @@ What the child's end becomes, for the controller that ran there (drillctl goes o
 - any exit (``sys.exit``, ``os._exit``, a signal, a crash of the interpreter): a
   :class:`ControllerProcessError` naming the controller, the exit code or signal and the call
   (``at step 11``, ``in its constructor``);
-- a call that takes longer than ``step_timeout`` [s], or a run whose calls take longer than
-  ``run_timeout`` [s] in all: the child is killed (SIGKILL) and the error says which limit;
+- a call that takes longer than ``step_timeout`` [s] (its reply read whole within it: a length
+  with no body behind it is no hang), or a run whose calls take longer than ``run_timeout`` [s]
+  in all: the child is killed (SIGKILL) and the error says which limit;
 - what it prints (its stdout and stderr, file descriptors 1 and 2): passed on to drillctl's
-  stderr up to :data:`OUTPUT_CAP` bytes per process, the rest counted and dropped, with a note.
+  stderr up to :data:`OUTPUT_CAP` bytes per process, the rest counted and dropped, with a note,
+  its terminal control characters escaped by the process that relays it.
+
+The child leads a process group of its own, and a kill is of the group: a process the user's
+code starts (``subprocess``, ``os.fork``) ends with it, when drillctl kills it, closes it, or is
+itself gone. What this does not stop, and nothing short of another user account can: code that
+means harm (a process that leaves the group with ``setsid``, a signal to drillctl's pid, a
+reply pickled to run code in drillctl when it is read, files written anywhere the user may).
 
 The child is started by ``fork`` on Linux (a copy of drillctl's process: it starts in
 milliseconds, imports nothing again, and a class of ``__main__`` or a notebook is there as it is
@@ -33,7 +41,6 @@ import os
 import pickle
 import select
 import signal
-import struct
 import sys
 import threading
 import time
@@ -45,7 +52,9 @@ from typing import Any
 import numpy as np
 
 from ..core.contract import Controller, Design
+from ..text import terminal_safe
 from .user import UserCodeError, UserController, check_step_value, import_class
+from .wire import _LEN, _decode_output, _decode_step, _layout, _recv, _send_obj, _send_output, _send_step
 
 __all__ = ["IsolatedController", "RemoteInstance", "ControllerProcessError", "STEP_TIMEOUT", "RUN_TIMEOUT",
            "OUTPUT_CAP", "class_path"]
@@ -60,6 +69,8 @@ OUTPUT_CAP = 64 * 1024
 START_TIMEOUT = 60.0
 #: [s] what a child is given to end by itself when it is closed, before it is killed
 EXIT_GRACE = 2.0
+#: [bytes] the longest reply a child may send (its length is read first): a longer one is an error
+REPLY_CAP = 256 * 1024 * 1024
 
 
 class ControllerProcessError(UserCodeError):
@@ -82,76 +93,6 @@ class RemoteError(UserCodeError):
 def class_path(cls: type) -> str:
     """``package.module:Qualified.Name`` of a class."""
     return f"{cls.__module__}:{cls.__qualname__}"
-
-
-# ------------------------------------------------------------------ the wire
-
-_LEN, _STEP, _U = struct.Struct("<I"), struct.Struct("<dII"), struct.Struct("<d")
-
-
-def _send(fd: int, kind: bytes, body: bytes) -> None:
-    """One message: its length, a kind byte (``P`` pickled, ``S`` a step's inputs, ``U`` its output)."""
-    data = memoryview(_LEN.pack(len(body) + 1) + kind + body)
-    while data:
-        data = data[os.write(fd, data):]
-
-
-def _send_obj(fd: int, obj: Any) -> None:
-    _send(fd, b"P", pickle.dumps(obj, protocol=pickle.HIGHEST_PROTOCOL))
-
-
-def _recv(fd: int) -> tuple[bytes, memoryview] | None:
-    """(kind, body) of the next message (the body a view of a buffer of its own, writable); None
-    when the other end is gone."""
-    buf = bytearray()
-    while len(buf) < 4 or len(buf) < _LEN.unpack_from(buf)[0] + 4:
-        more = os.read(fd, 1 << 16)
-        if not more:
-            return None
-        buf += more
-    return bytes(buf[4:5]), memoryview(buf)[5:]
-
-
-_F64 = np.dtype(np.float64)
-
-
-def _floats(a: Any) -> bool:
-    return isinstance(a, np.ndarray) and a.dtype == _F64
-
-
-def _send_step(fd: int, eps: np.ndarray, f: np.ndarray, u_d: float) -> None:
-    """A step's inputs, as raw float64 bytes (pickled when they are not float64 vectors)."""
-    if _floats(eps) and _floats(f) and eps.ndim == f.ndim == 1:
-        _send(fd, b"S", _STEP.pack(u_d, eps.size, f.size) + eps.tobytes() + f.tobytes())
-    else:
-        _send_obj(fd, ("step", eps, f, u_d))
-
-
-def _decode_step(body: memoryview) -> tuple:
-    u_d, ne, nf = _STEP.unpack_from(body)
-    return ("step", np.ndarray((ne,), _F64, body, _STEP.size), np.ndarray((nf,), _F64, body, _STEP.size + 8 * ne),
-            u_d)
-
-
-def _send_output(fd: int, u: float, info: dict[str, np.ndarray]) -> None:
-    """A step's voltage and info arrays (in ``info_fields`` order) as raw float64 bytes, else pickled."""
-    if all(_floats(a) for a in info.values()):
-        _send(fd, b"U", _U.pack(u) + b"".join(a.tobytes() for a in info.values()))
-    else:
-        _send_obj(fd, ("ok", u, info))
-
-
-def _layout(fields: dict[str, tuple]) -> list[tuple[str, tuple, int]]:
-    """(key, shape, byte offset) of each info array in a step's output."""
-    out, at = [], _U.size
-    for key, shape in fields.items():
-        out.append((key, tuple(shape), at))
-        at += 8 * int(np.prod(shape, dtype=np.int64))
-    return out
-
-
-def _decode_output(body: memoryview, layout: list[tuple[str, tuple, int]]) -> tuple:
-    return "ok", _U.unpack_from(body)[0], {key: np.ndarray(shape, _F64, body, at) for key, shape, at in layout}
 
 
 # ------------------------------------------------------------------ the child's side
@@ -218,7 +159,8 @@ def _watch_parent() -> None:
 
     def orphaned() -> None:
         parent.join()
-        os._exit(70)
+        os.killpg(0, signal.SIGKILL)        # this process and all it started (its group)
+        os._exit(70)                        # pragma: no cover - killed the line before
 
     threading.Thread(target=orphaned, daemon=True, name="drillctl-parent-watch").start()
 
@@ -230,7 +172,11 @@ def _child_main(ends: tuple, spec: dict) -> None:
     ``spec``: the class (or None: import ``target``), ``mode``, the constructor's ``name`` and
     ``params``, the scenario key ``where``, the ``label`` of messages, drillctl's ``cwd`` and
     ``path`` (sys.path)."""
+    os.setpgid(0, 0)                        # a group of its own: what it starts is killed with it
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    null = os.open(os.devnull, os.O_RDONLY)  # out of the terminal's foreground group: no terminal input
+    os.dup2(null, 0)
+    os.close(null)
     req, rep, out = (e if isinstance(e, int) else e.fileno() for e in ends[:3])
     for fd in ends[3:]:                     # drillctl's ends (a forked copy): EOF must mean it is gone
         os.close(fd)
@@ -280,8 +226,15 @@ def _context():
 
 
 def _kill(proc) -> None:
-    """SIGKILL ``proc`` (if it still runs) and reap it."""
-    if proc.pid is not None and proc.exitcode is None:
+    """SIGKILL ``proc``'s process group (``proc`` and every process it started that stayed in the
+    group, also when ``proc`` itself has ended) and reap ``proc``."""
+    if proc.pid is None:
+        return
+    try:
+        os.killpg(proc.pid, signal.SIGKILL)
+    except (ProcessLookupError, PermissionError):   # the group is empty (or never formed)
+        pass
+    if proc.exitcode is None:
         try:
             os.kill(proc.pid, signal.SIGKILL)
         except ProcessLookupError:
@@ -321,6 +274,10 @@ class _Child:
         self.proc = ctx.Process(target=_child_main, args=(ends, spec), name=f"drillctl-user {self.name}")
         try:
             _start(self.proc)
+            try:                             # as the child does (whichever runs first): a kill
+                os.setpgid(self.proc.pid, self.proc.pid)    # of the group never misses it
+            except OSError:                  # it did already (EACCES), or it ended (ESRCH)
+                pass
         finally:
             for end in ends[:3]:             # the child's ends: only the child holds them now
                 os.close(end) if fork else end.close()
@@ -329,10 +286,9 @@ class _Child:
         for fd in (self.rep, self.out):
             self.poller.register(fd, select.POLLIN)
         try:
-            if not self._wait(START_TIMEOUT):
+            if self._receive(START_TIMEOUT, "while starting", []) is None:
                 self.kill()
                 raise ControllerProcessError(f"{self.label}: its process did not start within {START_TIMEOUT:g} s")
-            self._reply("while starting", [])
         except BaseException:
             self.kill()
             self.close()
@@ -354,15 +310,14 @@ class _Child:
                 _send_step(self.req, *msg[1:]) if msg[0] == "step" else _send_obj(self.req, msg)
             except OSError:                  # it is gone already: say how
                 raise self._ended(phase) from None
-            got = self._wait(limit)
+            reply = self._receive(limit, phase, layout or [])
             self.used += time.monotonic() - t0
-            if not got or self.used > self.run_timeout:
+            if reply is None or self.used > self.run_timeout:
                 self.kill()
-                which = (f"step_timeout = {self.step_timeout:g} s" if not got and limit == self.step_timeout
+                which = (f"step_timeout = {self.step_timeout:g} s" if reply is None and limit == self.step_timeout
                          else f"run_timeout = {self.run_timeout:g} s (all its calls in this run)")
                 raise ControllerProcessError(f"{self.label}: controller {self.name!r} ran past {which} {phase}: "
                                              "its process was killed")
-            reply = self._reply(phase, layout or [])
         except BaseException:                # Ctrl-C included: nothing of it is left running
             self.kill()
             self.close()
@@ -371,14 +326,39 @@ class _Child:
             raise RemoteError(*reply[1:])
         return reply
 
-    def _reply(self, phase: str, layout: list) -> tuple:
+    def _receive(self, timeout: float, phase: str, layout: list) -> tuple | None:
+        """The next reply, decoded (``layout``: as :meth:`call` takes it), read whole within
+        ``timeout`` [s] (its length, then its body: a length with no body behind it is a
+        timeout), the child's output passed on meanwhile; None at the time limit.
+        :class:`ControllerProcessError` when the child is gone or sent what is no reply."""
+        deadline = time.monotonic() + max(timeout, 0.0)
+        buf = bytearray()
+        while len(buf) < 4 or len(buf) < _LEN.unpack_from(buf)[0] + 4:
+            if len(buf) >= 4 and _LEN.unpack_from(buf)[0] > REPLY_CAP:
+                self.kill()
+                raise ControllerProcessError(f"{self.label}: controller {self.name!r} sent a reply of "
+                                             f"{_LEN.unpack_from(buf)[0]} bytes {phase}, more than the "
+                                             f"{REPLY_CAP} a reply may have: its process was killed")
+            ready = self.poller.poll(max(math.ceil((deadline - time.monotonic()) * 1000), 0))
+            if not ready:
+                return None
+            if any(fd == self.out for fd, _ in ready):
+                self._read_output()
+            if any(fd == self.rep for fd, _ in ready):
+                try:
+                    more = os.read(self.rep, 1 << 16)
+                except OSError:
+                    more = b""
+                if not more:
+                    raise self._ended(phase)
+                buf += more
+        kind, body = bytes(buf[4:5]), memoryview(buf)[5:]
         try:
-            msg = _recv(self.rep)
-        except OSError:
-            msg = None
-        if msg is None:
-            raise self._ended(phase)
-        return _decode_output(msg[1], layout) if msg[0] == b"U" else pickle.loads(msg[1])
+            return _decode_output(body, layout) if kind == b"U" else pickle.loads(body)
+        except Exception as err:
+            self.kill()
+            raise ControllerProcessError(f"{self.label}: controller {self.name!r} sent a reply drillctl cannot "
+                                         f"read {phase} ({type(err).__name__}): its process was killed") from None
 
     def _ended(self, phase: str) -> ControllerProcessError:
         """The error for a child that is gone (its last output drained first)."""
@@ -396,20 +376,10 @@ class _Child:
         return ControllerProcessError(f"{self.label}: controller {self.name!r} {how} {phase} (its process ended: "
                                       "sys.exit, os._exit, a signal or a crash)")
 
-    def _wait(self, timeout: float) -> bool:
-        """Wait up to ``timeout`` [s] for a reply, passing on the child's output meanwhile; whether
-        one came (or the replies' pipe ended)."""
-        deadline = time.monotonic() + max(timeout, 0.0)
-        while True:
-            ready = self.poller.poll(max(math.ceil((deadline - time.monotonic()) * 1000), 0))
-            if any(fd == self.rep for fd, _ in ready):
-                return True
-            if not ready:
-                return False
-            self._read_output()
-
     def _read_output(self) -> None:
-        """One read of the child's output: shown up to :data:`OUTPUT_CAP` bytes, the rest counted."""
+        """One read of the child's output: shown up to :data:`OUTPUT_CAP` bytes, the rest counted;
+        its terminal control characters escaped here (:func:`drillctl.text.terminal_safe`), in
+        whichever process relays it (a sweep's worker too, whose streams are not the CLI's)."""
         try:
             data = os.read(self.out, 1 << 16)
         except OSError:
@@ -422,7 +392,7 @@ class _Child:
         keep = data[:max(OUTPUT_CAP - self.kept, 0)]
         self.kept, self.total = self.kept + len(keep), self.total + len(data)
         if keep:
-            sys.stderr.write(self._decode.decode(keep))
+            sys.stderr.write(terminal_safe(self._decode.decode(keep)))
             sys.stderr.flush()
 
     def _drain(self, timeout: float) -> None:
@@ -445,8 +415,10 @@ class _Child:
                 _send_obj(self.req, ("exit",))
             except OSError:
                 pass
-            self._drain(EXIT_GRACE)
-            self.proc.join(EXIT_GRACE)
+            deadline = time.monotonic() + EXIT_GRACE    # its output read until it ends (not until
+            while self.out is not None and self.proc.exitcode is None and time.monotonic() < deadline:
+                self._drain(0.02)                       # the pipe closes: what it started holds it)
+            self.proc.join(max(deadline - time.monotonic(), 0.0))
         self.kill()
         self._drain(0.0)
         self._finalizer.cancel()
