@@ -156,6 +156,23 @@ def test_a_reply_longer_than_the_cap_is_refused_at_once(design, monkeypatch):
         c.close()
 
 
+def test_a_reply_that_does_not_decode_is_the_controllers_error(design, monkeypatch):
+    """A step's reply of the right length whose body is no pickle: the controller's error (its
+    process killed), not an UnpicklingError out of drillctl's reading."""
+    def garbage(fd, u, info):
+        os.write(fd, isolated._LEN.pack(4) + b"Pnot")
+
+    monkeypatch.setattr(isolated, "_send_output", garbage)
+    c = IsolatedController("garbage", Painter, step_timeout=30.0)
+    try:
+        c.reset(design)
+        with pytest.raises(ControllerProcessError, match=r"sent a reply drillctl cannot read at step 1 "
+                                                         r"\(UnpicklingError\): its process was killed"):
+            _step(c)
+    finally:
+        c.close()
+
+
 def test_the_relay_escapes_terminal_control_characters_on_any_stream(design, capsys):
     """sys.stderr here is pytest's capture, not the CLI's SafeStream (as in a sweep worker): the
     ESC, the carriage return and U+202E are shown as escapes all the same, the text kept."""
