@@ -151,6 +151,39 @@ def test_update_block_replaces_only_between_markers(tmp_path):
     assert readme.read_text() == "<!-- a:begin -->\nonly the start\n"
 
 
+
+def test_update_block_keeps_crlf_outside_the_block(tmp_path):
+    """A README with CRLF line endings: every byte outside the block as it was (it was
+    rewritten with LF), the block's own text the table's (issue #39)."""
+    readme = tmp_path / "README.md"
+    head, tail = b"# title\r\ntext\r\n<!-- a:begin -->", b"<!-- a:end -->\r\ntail\r\n"
+    readme.write_bytes(head + b"\r\nold\r\n" + tail)
+    assert update_block(readme, "new\n", "<!-- a:begin -->", "<!-- a:end -->") is True
+    assert readme.read_bytes() == head + b"\nnew\n" + tail
+    assert update_block(readme, "new\n", "<!-- a:begin -->", "<!-- a:end -->") is False
+
+
+def test_update_block_writes_a_symlinked_readme_through(tmp_path):
+    """README.md a symlink to a file elsewhere: the target is rewritten, the link kept."""
+    (tmp_path / "docs").mkdir()
+    target, link = tmp_path / "docs" / "README.md", tmp_path / "README.md"
+    target.write_text("<!-- a:begin -->\nold\n<!-- a:end -->\n")
+    link.symlink_to(target)
+    assert update_block(link, "new\n", "<!-- a:begin -->", "<!-- a:end -->") is True
+    assert link.is_symlink() and link.resolve() == target.resolve()
+    assert target.read_text() == "<!-- a:begin -->\nnew\n<!-- a:end -->\n"
+    assert sorted(p.name for p in tmp_path.rglob("*")) == ["README.md", "README.md", "docs"]   # no temp left
+
+
+def test_update_block_refuses_an_end_marker_before_its_begin_marker(tmp_path):
+    readme = tmp_path / "README.md"
+    before = "<!-- a:end -->\nold\n<!-- a:begin -->\n"
+    readme.write_text(before)
+    with pytest.raises(ValueError, match="its <!-- a:end --> comes before its <!-- a:begin -->"):
+        update_block(readme, "new\n", "<!-- a:begin -->", "<!-- a:end -->")
+    assert readme.read_text() == before
+
+
 # ---- synthetic sweep results -------------------------------------------------------------
 def _sweep(values: dict, Jx, converged=True, status="ok", controller="adaptive") -> pd.DataFrame:
     """A tidy summary shaped like drillctl sweep's: point, point_id, the values, seed, controller,
@@ -359,3 +392,21 @@ def test_report_readme_changes_only_the_rows_of_the_new_sweep(tmp_path, monkeypa
     # the sweeps' own claims table holds the new study's rows only
     assert {line.split("|")[1].strip() for line in (tmp_path / "sweeps" / "claims_table.md").read_text()
             .splitlines()[2:] if line.startswith("|")} == {"4.6 (Fig 19a)"}
+
+
+def test_report_readme_whose_end_marker_comes_first_is_bad_input(tmp_path, monkeypatch):
+    """The sweep block's end marker before its begin marker: exit 2 naming both, before any work,
+    the README unchanged (it said "already up to date" and exited 0; issue #39)."""
+    import drillctl.paper.readme as readme_mod
+
+    states = _states(fig19a_horizon=_sweep({"T_horizon": H}, 90.0 + 0 * H))
+    monkeypatch.setattr(readme_mod, "load_states", lambda *a, **k: states)
+    readme = tmp_path / "README.md"
+    before = f"head\n{SWEEP_END}\nold sweeps\n{SWEEP_BEGIN}\nfoot\n"
+    readme.write_text(before)
+    (tmp_path / "sweeps").mkdir()
+    res = CliRunner().invoke(app, ["report", "--results", str(tmp_path / "none"), "--sweeps",
+                                   str(tmp_path / "sweeps"), "--readme", str(readme)])
+    assert res.exit_code == 2, res.output
+    assert f"its {SWEEP_END} comes before its {SWEEP_BEGIN}" in res.output and "up to date" not in res.output
+    assert readme.read_text() == before and not (tmp_path / "sweeps" / "claims_table.md").exists()

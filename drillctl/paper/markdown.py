@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
-from ..io.atomic import write_text_atomic
+from ..io.atomic import atomic_path
 
 __all__ = ["Row", "render_markdown", "update_block", "read_block", "block_rows", "row_key", "fmt", "readme_text"]
 
@@ -83,17 +83,30 @@ def read_block(readme: Path, begin: str, end: str) -> str:
     return m.group(1) if m else ""
 
 
+def _block(text: str, begin: str, end: str) -> re.Match | None:
+    """The first ``begin`` … ``end`` block of ``text`` (None when no ``end`` follows a ``begin``)."""
+    return re.search(re.escape(begin) + ".*?" + re.escape(end), text, flags=re.S)
+
+
+def _out_of_order(readme: Path, begin: str, end: str) -> str:
+    return f"--readme {readme}: its {end} comes before its {begin}; put the end marker after the begin marker"
+
+
 def readme_text(readme: Path, blocks: list[tuple[str, str]]) -> str:
-    """The text of ``readme``, or InputError naming it when it cannot be the README a report
-    rewrites (checked before any work): not an existing regular file, unreadable, not UTF-8,
-    or holding none of the ``(begin, end)`` blocks."""
+    """The text of ``readme`` (its line endings as they are: CRLF is kept), or InputError naming
+    it when it cannot be the README a report rewrites (checked before any work): not an
+    existing regular file, unreadable, not UTF-8, holding none of the ``(begin, end)`` blocks,
+    or one whose end marker comes before its begin marker."""
     if not readme.is_file():
         why = "no such file" if not readme.exists() else "not a regular file"
         raise InputError(f"--readme {readme}: {why}; give the README that holds the tables' blocks")
     try:
-        text = readme.read_text(encoding="utf-8")
+        text = readme.read_bytes().decode("utf-8")
     except (OSError, UnicodeDecodeError) as err:
         raise InputError(f"--readme {readme}: cannot be read as UTF-8 text: {err}") from None
+    for b, e in blocks:
+        if b in text and e in text and _block(text, b, e) is None:
+            raise InputError(_out_of_order(readme, b, e))
     if blocks and not any(b in text and e in text for b, e in blocks):
         raise InputError(f"--readme {readme}: holds none of the blocks a report rewrites "
                          f"({', '.join(f'{b} … {e}' for b, e in blocks)})")
@@ -101,12 +114,18 @@ def readme_text(readme: Path, blocks: list[tuple[str, str]]) -> str:
 
 
 def update_block(readme: Path, table: str, begin: str, end: str) -> bool:
-    """Replace the block between ``begin`` and ``end`` in ``readme``; returns whether it changed."""
+    """Replace the block between ``begin`` and ``end`` in ``readme``; returns whether it changed.
+    Every byte outside the block is kept (CRLF line endings too), and a symlinked README is
+    written through (its target replaced, the link kept). ValueError when ``readme`` has no
+    such block, or its end marker comes before its begin marker."""
     text = readme_text(readme, [])
     if begin not in text or end not in text:
         raise ValueError(f"{readme} has no {begin} … {end} block")
+    if _block(text, begin, end) is None:
+        raise ValueError(_out_of_order(readme, begin, end))
     new = re.sub(re.escape(begin) + ".*?" + re.escape(end), lambda _: f"{begin}\n{table}{end}", text,
                  flags=re.S)
     if new != text:
-        write_text_atomic(readme, new)
+        with atomic_path(readme.resolve()) as tmp:
+            tmp.write_bytes(new.encode("utf-8"))
     return new != text
