@@ -559,3 +559,16 @@ def test_reset_with_a_seed_reseeds_the_sensors_too():
 def test_a_sensor_whose_noise_overflows_is_refused_by_validate(setting):
     res = validate("surface_only.yaml", setting)
     assert res.exit_code == 2 and setting.split("=")[0].rsplit(".", 1)[0] in res.output, res.output
+
+
+@pytest.mark.parametrize("setting", ["sensors.models.phi0.bias=1e300", "sensors.models.current.bias=-1e300",
+                                     "sensors.models.dphi0.bias=1.0000001e30"])
+def test_a_sensor_bias_beyond_the_bound_is_refused_by_validate(setting):
+    """|bias| <= 1e30 = sqrt(MAX_SENSOR_VARIANCE) (issue #39: 1e300 was accepted)."""
+    res = validate("surface_only.yaml", setting)
+    key = setting.split("=")[0]
+    assert res.exit_code == 2 and f"{key}: " in res.output and "beyond +-1e+30" in res.output, res.output
+
+
+def test_a_sensor_bias_at_the_bound_is_accepted():
+    assert validate("surface_only.yaml", "sensors.models.phi0.bias=-1e30").exit_code == 0

@@ -20,12 +20,15 @@ from ..core.sensors import (
 from .fields import MAX_SEED, NonNegFloat, PosFloat, PosFloatOrInf
 from .yamlfile import StrictModel, did_you_mean
 
-__all__ = ["SensorModelSpec", "SensorsSpec", "MEASURED_SETS", "MAX_SENSOR_VARIANCE"]
+__all__ = ["SensorModelSpec", "SensorsSpec", "MEASURED_SETS", "MAX_SENSOR_VARIANCE", "MAX_SENSOR_BIAS"]
 
 _SENSOR = SensorModel()
 #: the largest error variance a sensor may have [unit² of its signal]: the bound keeps the
 #: estimator's arithmetic (times K_e² for a current) far from overflow
 MAX_SENSOR_VARIANCE = 1e60
+#: the largest |bias| a sensor may have [unit of its signal]: the standard deviation of the
+#: largest variance (a bias of 1e300 turns every reading and what is computed of it into inf)
+MAX_SENSOR_BIAS = math.sqrt(MAX_SENSOR_VARIANCE)
 #: named measured sets: every state, or what a rig has at the surface
 MEASURED_SETS = ("full", "surface")
 _SENSORS = {f.name: f.default for f in dataclasses.fields(Sensors) if f.default is not dataclasses.MISSING}
@@ -126,6 +129,9 @@ class SensorsSpec(StrictModel):
             if not seen < MAX_SENSOR_VARIANCE:
                 raise ValueError(f"models.{s}: variance + resolution^2/12 = {seen:.3g} is beyond "
                                  f"{MAX_SENSOR_VARIANCE:.3g} (the signal's unit^2): no sensor reads that badly")
+            if not abs(model.bias) <= MAX_SENSOR_BIAS:
+                raise ValueError(f"models.{s}.bias: {model.bias:.3g} is beyond +-{MAX_SENSOR_BIAS:.3g} (the signal's "
+                                 "unit): no sensor reads that badly")
             for key in ("delay", "every"):
                 if getattr(model, key) >= n_samples:
                     raise ValueError(f"models.{s}.{key}: {getattr(model, key)} samples is not shorter than "
