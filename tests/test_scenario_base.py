@@ -113,6 +113,36 @@ def test_a_cycle_is_refused_naming_the_chain(tmp_path):
     assert "base: a cycle:" in res.output and "a.yaml -> " in res.output and "b.yaml -> " in res.output
 
 
+def _chain(tmp_path: Path, n: int) -> Path:
+    """f0.yaml -> f1.yaml -> ... -> f{n-1}.yaml, the last a full scenario: n files in all."""
+    for i in range(n - 1):
+        (tmp_path / f"f{i}.yaml").write_text(f"base: f{i + 1}.yaml\nname: f{i}\n")
+    _write(tmp_path / f"f{n - 1}.yaml", _full("single_friction.yaml"))
+    return tmp_path / "f0.yaml"
+
+
+def test_a_chain_of_1200_bases_is_refused_in_one_line_naming_the_first_file(tmp_path):
+    """It blamed a valid file with a 16 kB message (every file's name added; issue #39)."""
+    from drillctl.scenario.inherit import MAX_BASE_CHAIN
+
+    res = runner.invoke(app, ["validate", str(_chain(tmp_path, 1200))])
+    assert res.exit_code == 2, res.output[:2000]
+    first = str((tmp_path / "f0.yaml").resolve())
+    assert res.output.startswith(f"{first}: base: a chain of more than {MAX_BASE_CHAIN} files ({first} -> "), \
+        res.output[:2000]
+    assert f"f{MAX_BASE_CHAIN}.yaml); write a shorter one" in res.output                # the first one too many
+    assert len(res.output) < 800 and res.output.count("\n") <= 2, res.output[:2000]
+
+
+def test_a_chain_of_as_many_bases_as_allowed_is_read(tmp_path):
+    from drillctl.scenario.inherit import MAX_BASE_CHAIN
+
+    assert load_scenario(_chain(tmp_path, MAX_BASE_CHAIN)).name == "f0"
+    (tmp_path / "more").mkdir()
+    res = runner.invoke(app, ["validate", str(_chain(tmp_path / "more", MAX_BASE_CHAIN + 1))])
+    assert res.exit_code == 2 and f"more than {MAX_BASE_CHAIN} files" in res.output, res.output
+
+
 @pytest.mark.parametrize("data, what", [
     ({"base": "nowhere.yaml", "name": "x"}, "base: "),
     ({"base": 3, "name": "x"}, "base: expected the path of a scenario file"),

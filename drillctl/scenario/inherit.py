@@ -15,7 +15,8 @@ first; the file's keys are then merged over it:
 
 The result is the scenario without ``base:``: what is validated, run, stored as the resolved
 YAML of traces.h5 and hashed by a sweep, the same as had the file been written out in full.
-A cycle (a.yaml -> b.yaml -> a.yaml) is refused with the chain.
+A cycle (a.yaml -> b.yaml -> a.yaml) is refused with the chain, and so is a chain of more than
+:data:`MAX_BASE_CHAIN` files (with a message of one line, naming the first file and the last).
 """
 from __future__ import annotations
 
@@ -27,13 +28,21 @@ from typing import Any
 from ..errors import ScenarioError
 from .yamlfile import read_yaml
 
-__all__ = ["read_scenario_data", "merge_scenario", "scenario_files", "NOT_INHERITED"]
+__all__ = ["read_scenario_data", "merge_scenario", "scenario_files", "NOT_INHERITED", "MAX_BASE_CHAIN"]
+
+#: the most files one scenario may be read from (itself, its base, that one's base, ...)
+MAX_BASE_CHAIN = 32
 
 #: top-level keys a variation does not take from its base
 NOT_INHERITED = ("paper",)
 #: lists merged by item name, and the key that names an item when ``name`` is absent
 _NAMED_LISTS = {"controllers": "kind"}
 _STUDY_KINDS = ("sweep", "ar_prediction", "spectrum")
+
+
+class _ChainTooLong(ScenarioError):
+    """A chain of bases past :data:`MAX_BASE_CHAIN`: passed up as it is (each file of the chain
+    would add its name to the message)."""
 
 
 def _item_name(item: Any, fallback: str | None) -> str | None:
@@ -99,8 +108,13 @@ def read_scenario_data(path: str | Path, _chain: tuple[Path, ...] = ()) -> Any:
     if base_path.resolve() in chain:
         names = " -> ".join(str(p) for p in (*chain, base_path.resolve()))
         raise ScenarioError(f"{source}: base: a cycle: {names}")
+    if len(chain) >= MAX_BASE_CHAIN:
+        raise _ChainTooLong(f"{chain[0]}: base: a chain of more than {MAX_BASE_CHAIN} files ({chain[0]} -> "
+                            f"{chain[1]} -> ... -> {here} -> {base_path}); write a shorter one")
     try:
         base = read_scenario_data(base_path, (*chain, base_path.resolve()))
+    except _ChainTooLong:
+        raise
     except ScenarioError as err:
         raise ScenarioError(f"{source}: base: {err}") from None
     if not isinstance(base, dict) or base.get("kind") in _STUDY_KINDS:
