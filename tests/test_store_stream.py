@@ -55,6 +55,22 @@ def test_the_journal_wins_over_the_parquet_and_a_point_in_both_is_read_once(tmp_
     assert store.read_table(tmp_path)["scenario_sha"].tolist() == ["k0b", "k0b", "k1", "k1"]
 
 
+def test_compaction_replaces_a_symlinked_journal_and_leaves_its_target_as_it_was(tmp_path):
+    """journal.jsonl a link to a file outside the folder: compaction emptied that file (issue
+    #39); now the link is replaced by an empty journal, the outside file keeps its bytes."""
+    out, elsewhere = tmp_path / "out", tmp_path / "elsewhere"
+    out.mkdir()
+    elsewhere.mkdir()
+    _journal(elsewhere, ("p0", 0, "k0", [_ok("a", 1.0)]))
+    target = elsewhere / store.JOURNAL
+    before = target.read_bytes()
+    (out / store.JOURNAL).symlink_to(target)
+    store.compact(out, {"p0": 0}, LEAD, n_points=1)
+    assert target.read_bytes() == before and before.count(b"\n") == 1
+    assert not (out / store.JOURNAL).is_symlink() and (out / store.JOURNAL).read_bytes() == b""
+    assert store.recorded(out) == {"p0": ("k0", False)}                  # its rows are in summary.parquet
+
+
 def test_compaction_keeps_this_sweeps_points_and_controllers_renumbered_in_one_column_order(tmp_path):
     _journal(tmp_path,
              ("p0", 0, "k0", [{**_ok("a", 1.0), "ssi": 0.1, "Eu": 7.0}, {**_ok("b", 2.0), "ssi": 0.2, "Eu": 8.0}]),

@@ -296,7 +296,8 @@ def compact(out_dir: Path, index_of: dict[str, int], columns: list[str], n_point
     row_sha256); ``controllers``: those the sweep runs (rows of others are dropped);
     ``reached_only``: ``index_of`` holds only the points an interrupted run reached, and the
     rows of the others are kept as they were (the next complete run drops or renumbers them).
-    Nothing is written while no point is recorded."""
+    Nothing is written while no point is recorded. The journal is emptied by putting an empty
+    file in its place (a journal that is a symlink is replaced, its target left as it is)."""
     table = read_table(out_dir)
     out_dir = Path(out_dir)
     if not table.empty:
@@ -329,5 +330,6 @@ def compact(out_dir: Path, index_of: dict[str, int], columns: list[str], n_point
         files.append(write_summary(out_dir / "summary.csv", csv))
     else:                                       # an earlier, smaller version of the file wrote one
         (out_dir / "summary.csv").unlink(missing_ok=True)
-    (out_dir / JOURNAL).write_bytes(b"")
+    with atomic_path(out_dir / JOURNAL):        # an empty file in its place: a link is replaced, not
+        pass                                    # written through (a file elsewhere is never emptied)
     return files
