@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -736,3 +737,27 @@ def test_a_dask_scheduler_that_accepts_and_never_answers_times_out(monkeypatch):
         for conn in accepted:
             conn.close()
         thread.join(5)
+
+
+def test_a_point_whose_folder_became_a_file_is_computed_again(tmp_path):
+    """A finished point's folder replaced by a file: the next run computes it again into a
+    folder (it failed at every run, the file in the way; issue #39), with the numbers of the
+    first run; the other point is skipped."""
+    from drillctl.sweep.layout import point_dir
+
+    path = tmp_path / "s.yaml"
+    path.write_text(yaml.safe_dump({"kind": "sweep", "base": str(BASE), "controllers": ["lqg"],
+                                    "set": {"duration": 0.1},
+                                    "grid": [{"name": "g", "path": "noise.variance", "values": [0, 1]}]}))
+    first = run_sweep(plan_sweep(load_study(path), tmp_path / "o"), jobs=1, progress=False, plots=False)
+    pid = first.summary["point_id"].iloc[0]
+    d = point_dir(tmp_path / "o", pid)
+    shutil.rmtree(d)
+    d.write_text("not a folder\n")
+    plan = plan_sweep(load_study(path), tmp_path / "o")
+    assert [p.point_id for p in plan.to_run()] == [pid]
+    again = run_sweep(plan, jobs=1, progress=False, plots=False)
+    assert again.ok and len(again.ran) == 1 and len(again.skipped) == 1, again.summary.to_dict("records")
+    assert d.is_dir() and (d / "point.json").is_file()
+    assert len(plan_sweep(load_study(path), tmp_path / "o").to_run()) == 0
+    pd.testing.assert_frame_equal(_numbers(again.summary), _numbers(first.summary))

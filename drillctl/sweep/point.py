@@ -147,6 +147,8 @@ def write_point(out_dir: str | os.PathLike[str], task: PointTask, outcome: Point
     if task.summary_only:
         return PointRecord(task.point_id, status, message, rows, outcome.wall_s)
     d = point_dir(Path(out_dir), task.point_id)
+    if not d.is_dir() and (d.exists() or d.is_symlink()):    # a file (or a link to none) in the
+        d.unlink()                                           # point's place: it is computed anew
     d.mkdir(parents=True, exist_ok=True)
     scn = _scenario(task) if outcome.scenario is None else outcome.scenario
     problem = scn.to_problem() if outcome.problem is None else outcome.problem
