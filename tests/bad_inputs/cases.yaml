@@ -4210,3 +4210,34 @@
     set: {duration: 0.3, paper: {}, controllers: [{name: lqr, kind: lqr}]}
     grid:
       - {name: w, path: omega_d, values: [8.0]}
+
+# ---- issue #39, item 7: a sensor bias no sensor has
+- id: sensor-bias-1e300
+  what: "a sensor bias of 1e300 (was accepted; every reading and what is computed of it inf)"
+  command: validate
+  exit: 2
+  message: ["sensors.models.phi0.bias", "beyond +-1e+30"]
+  scenario: |
+    name: single_friction
+    description: "Paper 4.1: Table 2 friction on body 3, adaptive LQR vs LQG, T = 8 s"
+    duration: 8.0
+    omega_d: 10.0
+    Ts: 0.005
+    plant:
+      kind: lumped_chain
+      inertias: [5.56e-2, 0.1, 0.1, 1.2114]
+      stiffness: [200.0, 200.0, 200.0]
+      damping: [1.0, 1.0, 1.0]
+    friction:
+      - body: 3
+        stages:
+          - {t_start: 0.0, kind: stribeck, T_C: 60.0, T_B: 190.0, c_v: 0.05, f_T: 0.001, phi_c: 1.0e-4}
+    noise: {variance: 0.0, distribution: uniform, seed: 0}
+    cost: {R: 1.0e-4}
+    integrator: {kind: hybrid_exponential, substeps: 5}
+    sensors:
+      models:
+        phi0: {bias: 1.0e+300}
+    controllers:
+      - {name: adaptive, kind: adaptive, n: 3, N: 220, N_min: 40, horizon: 1.5}
+      - {name: lqg, kind: lqg, V: 1.0, W: 5.5, reading: printed}
