@@ -71,6 +71,23 @@ def test_compaction_replaces_a_symlinked_journal_and_leaves_its_target_as_it_was
     assert store.recorded(out) == {"p0": ("k0", False)}                  # its rows are in summary.parquet
 
 
+def test_a_symlinked_journal_is_not_appended_to(tmp_path):
+    """Opening the journal for a sweep never writes through a link to a file outside the folder
+    (its rows were appended there): OSError ELOOP naming it, which the sweep reports as
+    "cannot write into <out>", exit 2 (issue #39)."""
+    import errno
+
+    out = tmp_path / "out"
+    out.mkdir()
+    target = tmp_path / "elsewhere.jsonl"
+    target.write_bytes(b'{"x": 1}')                     # no newline: the journal would end the line
+    (out / store.JOURNAL).symlink_to(target)
+    with pytest.raises(OSError, match="it is a symlink; the journal must be a file of the folder itself") as err:
+        store.Journal(out)
+    assert err.value.errno == errno.ELOOP and err.value.filename == str(out / store.JOURNAL)
+    assert target.read_bytes() == b'{"x": 1}'
+
+
 def test_compaction_keeps_this_sweeps_points_and_controllers_renumbered_in_one_column_order(tmp_path):
     _journal(tmp_path,
              ("p0", 0, "k0", [{**_ok("a", 1.0), "ssi": 0.1, "Eu": 7.0}, {**_ok("b", 2.0), "ssi": 0.2, "Eu": 8.0}]),

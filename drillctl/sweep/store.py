@@ -30,6 +30,7 @@ so summary.parquet is sealed when written: while its bytes are those its seal re
 """
 from __future__ import annotations
 
+import errno
 import json
 import math
 import os
@@ -99,7 +100,13 @@ class Journal:
 
     def __init__(self, out_dir: Path):
         self.path = Path(out_dir) / JOURNAL
-        self._fd = os.open(self.path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
+        try:                                    # never through a link: a file elsewhere is not the store's
+            self._fd = os.open(self.path, os.O_WRONLY | os.O_APPEND | os.O_CREAT | os.O_NOFOLLOW, 0o644)
+        except OSError as err:
+            if err.errno != errno.ELOOP:
+                raise
+            raise OSError(errno.ELOOP, "it is a symlink; the journal must be a file of the folder itself",
+                          str(self.path)) from None
         if os.fstat(self._fd).st_size:          # a partial last line (a killed writer): end it
             with open(self.path, "rb") as fh:
                 fh.seek(-1, os.SEEK_END)
