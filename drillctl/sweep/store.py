@@ -30,6 +30,7 @@ so summary.parquet is sealed when written: while its bytes are those its seal re
 """
 from __future__ import annotations
 
+import errno
 import json
 import math
 import os
@@ -99,7 +100,13 @@ class Journal:
 
     def __init__(self, out_dir: Path):
         self.path = Path(out_dir) / JOURNAL
-        self._fd = os.open(self.path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
+        try:                                    # never through a link: a file elsewhere is not the store's
+            self._fd = os.open(self.path, os.O_WRONLY | os.O_APPEND | os.O_CREAT | os.O_NOFOLLOW, 0o644)
+        except OSError as err:
+            if err.errno != errno.ELOOP:
+                raise
+            raise OSError(errno.ELOOP, "it is a symlink; the journal must be a file of the folder itself",
+                          str(self.path)) from None
         if os.fstat(self._fd).st_size:          # a partial last line (a killed writer): end it
             with open(self.path, "rb") as fh:
                 fh.seek(-1, os.SEEK_END)
@@ -296,7 +303,8 @@ def compact(out_dir: Path, index_of: dict[str, int], columns: list[str], n_point
     row_sha256); ``controllers``: those the sweep runs (rows of others are dropped);
     ``reached_only``: ``index_of`` holds only the points an interrupted run reached, and the
     rows of the others are kept as they were (the next complete run drops or renumbers them).
-    Nothing is written while no point is recorded."""
+    Nothing is written while no point is recorded. The journal is emptied by putting an empty
+    file in its place (a journal that is a symlink is replaced, its target left as it is)."""
     table = read_table(out_dir)
     out_dir = Path(out_dir)
     if not table.empty:
@@ -329,5 +337,6 @@ def compact(out_dir: Path, index_of: dict[str, int], columns: list[str], n_point
         files.append(write_summary(out_dir / "summary.csv", csv))
     else:                                       # an earlier, smaller version of the file wrote one
         (out_dir / "summary.csv").unlink(missing_ok=True)
-    (out_dir / JOURNAL).write_bytes(b"")
+    with atomic_path(out_dir / JOURNAL):        # an empty file in its place: a link is replaced, not
+        pass                                    # written through (a file elsewhere is never emptied)
     return files
