@@ -31,10 +31,10 @@ TEST_JOBS ?= 2
 
 test: $(DEV)   ## ruff, then the default test run on TEST_JOBS processes (pytest-xdist): a line per test file as it completes
 	$(BIN)/ruff check drillctl tests benchmarks scripts examples
-	$(BIN)/python -m pytest -q -n $(TEST_JOBS)
+	$(BIN)/python -m pytest -q -n $(TEST_JOBS) --dist worksteal
 
 test-slow: $(DEV)  ## the long checks marked slow: the CI reproduction, the README's commands, fault injection at every moment, Dask, stability
-	$(BIN)/python -m pytest -q -n $(TEST_JOBS) -m slow
+	$(BIN)/python -m pytest -q -n $(TEST_JOBS) --dist worksteal -m slow
 
 paper: $(STAMP)    ## run every Section 4.1-4.4 scenario into results/
 	for f in scenarios/single_friction.yaml scenarios/friction_noise_g1.yaml scenarios/friction_noise_g200.yaml \

@@ -292,6 +292,7 @@ def test_a_damaged_but_parseable_journal_line_is_computed_again_not_a_traceback(
         pd.testing.assert_frame_equal(pd.read_parquet(out / store.PARQUET), ref)
 
 
+@pytest.mark.slow
 def test_a_full_disk_in_a_summary_only_sweep_is_exit_2_and_the_finished_points_are_kept(tmp_path):
     """Files limited to 3000 bytes (RLIMIT_FSIZE: EFBIG, as ENOSPC would be) while the journal
     grows: was a traceback; now exit 2 saying so, and a rerun with room keeps the points the

@@ -419,6 +419,7 @@ def test_sweep_ctrl_c_keeps_complete_points_stops_workers_and_resumes(jobs, dela
                                     f"{done}/{N_POINTS} points finished", *problems, f"stderr:\n{err[-3000:]}"])
 
 
+@pytest.mark.slow
 def test_sweep_ctrl_c_after_it_finished_exits_0_or_130(refs, tmp_path):
     # the moment `run` is tested at last ("after-it-wrote-everything"), for a sweep: every point
     # and the summary are written and reported, the interpreter is exiting

@@ -415,6 +415,7 @@ def test_a_local_pool_has_let_go_of_its_queues_when_the_sweep_returns(tmp_path):
     assert not alive, alive
 
 
+@pytest.mark.slow
 def test_one_two_workers_and_dask_give_identical_numbers(tmp_path):
     distributed = pytest.importorskip("distributed")
     path = write_sweep(tmp_path, SMALL)
