@@ -60,12 +60,13 @@ class Cli:
     manager: on exit, whatever is left of its session is killed."""
 
     def __init__(self, args: list[str], cwd: Path, preexec_fn: Callable[[], None] | None = None,
-                 module: bool = False):
+                 module: bool = False, trace_imports: bool = False):
         self.args = [*((sys.executable, "-m", "drillctl") if module else (str(DRILLCTL),)), *map(str, args)]
         self.t0 = time.monotonic()
-        # Python's own import trace (-X importtime) on stderr tells when the entry point is
-        # reached (:attr:`entered`); :attr:`stderr` leaves its lines out
-        env = {**os.environ, "PYTHONPROFILEIMPORTTIME": "1"}
+        # with ``trace_imports``, Python's own import trace (-X importtime) on stderr tells when
+        # the entry point is reached (:meth:`entered`); :attr:`stderr` leaves its lines out
+        self.trace_imports, self._entered = trace_imports, False
+        env = {**os.environ, **({"PYTHONPROFILEIMPORTTIME": "1"} if trace_imports else {})}
         self.proc = subprocess.Popen(self.args, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env,
                                      start_new_session=True, preexec_fn=with_default_signals(preexec_fn))
         self.pid = self.proc.pid
@@ -94,8 +95,12 @@ class Cli:
     def entered(self) -> bool:
         """Whether the interpreter has started, run ``site`` and is about to call the entry point:
         the import-trace line of :mod:`drillctl.cli` (written when that light package, which
-        holds ``main``, is imported; the console script and ``python -m drillctl`` call it next)."""
-        return ENTRY_IMPORTED.search(b"".join(self._err)) is not None
+        holds ``main``, is imported; the console script and ``python -m drillctl`` call it next).
+        Needs ``trace_imports``; once seen, remembered (the trace grows to ~100 kB)."""
+        if not self.trace_imports:
+            raise ValueError("Cli.entered needs Cli(..., trace_imports=True)")
+        self._entered = self._entered or ENTRY_IMPORTED.search(b"".join(self._err)) is not None
+        return self._entered
 
     def wait_for(self, cond: Callable[[], bool], timeout: float = TIMEOUT) -> bool:
         """Poll ``cond`` (every ms) until it holds (True) or the process has exited (False)."""

@@ -202,7 +202,8 @@ def test_run_ctrl_c_leaves_the_previous_run_or_none(m: Moment, refs, tmp_path):
     if m.previous:
         shutil.copytree(refs.old, out)
     before = snapshot(out)
-    with Cli(["run", refs.scenario, "--out", out, "--force", "--no-progress"], tmp_path) as c:
+    with Cli(["run", refs.scenario, "--out", out, "--force", "--no-progress"], tmp_path,
+             trace_imports=m.anchor == "entry") as c:
         note, swapped = _signal_at(c, m, out, signal.SIGINT)
         rc = c.finish()
     problems = []
@@ -241,7 +242,7 @@ def test_ctrl_c_while_the_command_loads_is_interrupted_130(module: bool, delay: 
     What runs before the entry point (the interpreter's start-up and ``site``) is out of any
     program's reach (docs/usage.md): the moment is counted from the entry point."""
     out = tmp_path / "D"
-    with Cli(["run", refs.scenario, "--out", out, "--no-progress"], tmp_path, module=module) as c:
+    with Cli(["run", refs.scenario, "--out", out, "--no-progress"], tmp_path, module=module, trace_imports=True) as c:
         assert c.wait_for(c.entered), c.describe()
         time.sleep(delay)
         assert c.send(signal.SIGINT, group=False), c.describe()

@@ -322,11 +322,11 @@ def compact(out_dir: Path, index_of: dict[str, int], columns: list[str], n_point
     tail = [c for c in ("status", "message", "scenario_sha", ROW_SHA) if c in table.columns]
     # one column order whatever the order the rows arrived in (an invalid point's rows lack the metrics)
     table = table[lead + sorted(c for c in table.columns if c not in lead and c not in tail) + tail]
-    import hashlib
+    from ..io.digest import file_sha256
 
     with atomic_path(out_dir / PARQUET) as tmp:
         table.to_parquet(tmp, engine="pyarrow", compression="zstd", index=False)
-        sha256 = hashlib.sha256(Path(tmp).read_bytes()).hexdigest()
+        sha256 = file_sha256(tmp)
     with atomic_path(out_dir / SEAL) as tmp:    # after it: a kill between leaves a seal that does not match
         Path(tmp).write_text(f"{sha256}  {PARQUET}\n")
     files = [out_dir / PARQUET, out_dir / SEAL]
