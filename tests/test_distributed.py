@@ -354,8 +354,10 @@ def test_the_model_is_measured_at_its_own_points_of_the_string():
 def test_the_field_case_converges_in_cells_under_a_velocity_weakening_bit():
     """The shipped Well B (a bit law falling from 6 to 3 kN m, the bit's own inertia) under the
     rig's PI: the bit sticks and slips, and its stick-slip severity is the same at 250, 500 and
-    1000 cells (a bit node of half a cell only once drove the grid's highest mode instead, so
-    the severity followed the cell count). The LQR damps it at every cell count."""
+    1000 cells, within 7 % of its mean (a bit node of half a cell only once drove the grid's
+    highest mode instead, so the severity followed the cell count; 7 % was 0.05 on the 0.7 of the
+    side friction's old static band, about 2.4 under A&S's band, issue #35). The LQR damps it at
+    every cell count."""
     from drillctl.controllers import FiniteHorizonLQR
     from drillctl.controllers.industry import PISpeed
     from drillctl.core.metrics import stick_slip_severity
@@ -367,7 +369,8 @@ def test_the_field_case_converges_in_cells_under_a_velocity_weakening_bit():
         ssi[cells] = [stick_slip_severity(simulate(problem, c), n, 10.0)
                       for c in (PISpeed("pi"), FiniteHorizonLQR("lqr"))]
     assert all(v[0] > 0.3 for v in ssi.values()), ssi                     # stick-slip under the PI
-    assert max(v[0] for v in ssi.values()) - min(v[0] for v in ssi.values()) < 0.05, ssi
+    pi = [v[0] for v in ssi.values()]
+    assert max(pi) - min(pi) < 0.07 * np.mean(pi), ssi
     assert all(v[1] < 0.05 for v in ssi.values()), ssi                    # damped by the LQR
 
 

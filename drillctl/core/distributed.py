@@ -11,9 +11,12 @@ with τ the torque, ω the angular velocity, G, ρ, J the shear modulus, density
 each section, c a distributed viscous damping [N m s/rad per m] and F the Coulomb side friction
 of the inclined hole: a torque per metre of threshold F_s(x) = μ g sin θ(x) ρ A r_o (the weight
 of the pipe pressed on the wall times the friction coefficient μ times the outer radius; A&S,
-no buoyancy). Their Coulomb inclusion: while |ω| < ω_s the friction holds the string up to F_s
-(it cancels the net torque up to that threshold); at |ω| ≥ ω_s it is kinetic, r F_s sign(ω), r the
-ratio of dynamic to static friction.
+no buoyancy). Their Coulomb inclusion (their eq. 4) as their scheme takes it (eqs. 20–22): in
+each step the friction on an element is F̃, the torque that brings the element to rest within the
+step (its net torque plus its inertia times ω / dt), limited to ±F_s while |ω| ≤ ω_s (static) and
+to ±r F_s above (kinetic, r the ratio of dynamic to static friction; at any step the scheme can
+take that is r F_s sign(ω)). So a slow element under a net torque below the threshold stops and
+stays stopped, and the friction never does positive work.
 
 **Discretisation (ours).** Each section is split into cells of length Δx (cells in proportion to
 the section's length); cell e is an element of stiffness G J / Δx between two nodes, its inertia
@@ -141,7 +144,8 @@ class SideFriction:
     ----------
     mu : static friction coefficient μ.
     ratio : dynamic / static friction r.
-    omega_s : speed [rad/s] below which the friction holds (static), above which it is kinetic.
+    omega_s : speed [rad/s] up to which the friction is static (limited to ±F_s, A&S's ω_c of
+        eq. 22), above which it is kinetic (±r F_s).
     inclination : the hole's profile.
     """
 
@@ -210,7 +214,8 @@ class DistributedString:
 
     def held_at(self, omega_d: float) -> bool:
         """Whether the side friction holds the string at ω_d [rad/s]: somewhere it has a
-        threshold and |ω_d| < ω_s, so that no steady rotation is unique."""
+        threshold and |ω_d| < ω_s (inside the static band, eq. 22), so that no steady rotation is
+        unique."""
         return bool(np.any(self.chain()["threshold"] > 0)) and abs(omega_d) < self.side.omega_s
 
     def cells_per_section(self) -> list[int]:

@@ -43,25 +43,18 @@ def wave_advance(phi, om, TD, nsteps, dt, inv_I, k, c, thr, ratio, om_s, law, no
             net[e] -= tq
             net[e + 1] += tq
         net[0] += TD
-        for i in range(n):
-            T_s = thr[i]
-            if T_s > 0.0:
-                if abs(om[i]) < om_s:                # the Coulomb inclusion holds up to T_s
-                    f = min(max(net[i], -T_s), T_s)
-                else:
-                    f = ratio * T_s * (1.0 if om[i] > 0 else -1.0)
-                net[i] -= f
         for i in range(n - 1):
-            om[i] += dt * inv_I[i] * net[i]
+            f = _side(thr[i], om[i], net[i] + om[i] / (dt * inv_I[i]), om_s, ratio)
+            om[i] += dt * inv_I[i] * (net[i] - f)
         w = om[bit]
-        if on == 0.0:
-            w += dt * inv_I[bit] * (net[bit] - noise)
-        elif mode == 0:                              # inside the band T_F = c_s ω: implicit
-            w = (w + dt * inv_I[bit] * (net[bit] - noise)) / (1.0 + dt * inv_I[bit] * c_s)
-        else:
+        nb = net[bit] - noise                        # the bit: its law's explicit part first
+        if on != 0.0 and mode != 0:
             sg = 1.0 if w > 0 else -1.0
-            T_F = sg * (T_C + (T_B - T_C) * math.exp(-c_v * sg * w)) + f_T * w
-            w += dt * inv_I[bit] * (net[bit] - T_F - noise)
+            nb -= sg * (T_C + (T_B - T_C) * math.exp(-c_v * sg * w)) + f_T * w
+        f = _side(thr[bit], w, nb + w / (dt * inv_I[bit]), om_s, ratio)
+        w += dt * inv_I[bit] * (nb - f)
+        if on != 0.0 and mode == 0:                  # inside the law's band T_F = c_s ω: implicit
+            w /= 1.0 + dt * inv_I[bit] * c_s
         om[bit] = w
         new_mode = 0 if abs(w) < phi_c else (1 if w > 0 else -1)
         if on != 0.0 and new_mode != mode:
@@ -75,6 +68,19 @@ def wave_advance(phi, om, TD, nsteps, dt, inv_I, k, c, thr, ratio, om_s, law, no
         J += 0.5 * dt * (e_prev + e_new)
         e_prev = e_new
     return TD, J, events, mode
+
+
+@njit(cache=True)
+def _side(T_s, w, F, om_s, ratio):
+    """The side friction [N m] on a node of threshold ``T_s`` turning at ``w`` [rad/s], Aarsnes &
+    Shor's (2018) eqs. (20)–(22): ``F`` = F̃, the torque that brings the node to rest within the
+    step (its net torque plus I ω / dt, eqs. 20–21), limited by (22) to ±T_s while |ω| ≤ ω_s
+    and to ±r T_s above. So the friction stops a node it can stop and is never larger than that:
+    the node's new speed has the sign of F̃ − f, and the friction never does positive work."""
+    if T_s <= 0.0:
+        return 0.0
+    lim = T_s if abs(w) <= om_s else ratio * T_s
+    return min(max(F, -lim), lim)
 
 
 @njit(cache=True)
