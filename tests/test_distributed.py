@@ -303,6 +303,10 @@ def test_every_controller_runs_the_field_case_from_the_cli(tmp_path, sets):
     rows = (out / "summary.csv").read_text().splitlines()[1:]
     assert sorted(r.split(",")[1] for r in rows) == ["adaptive", "lqg", "lqr", "pi_speed", "torque_feedback"]
     assert all(",ok" in r for r in rows)
+    # a driller's summary (issue #35): the field metrics, and "steady" for the chain's "converged"
+    head = next(line.split() for line in res.output.splitlines() if line.split()[:1] == ["controller"])
+    assert head == ["controller", "Jx", "Eu", "Jw", "ssi_cycles", "t_stuck", "tq_p2p", "E_drive", "steady",
+                    "ctrl_us", "status"], head
 
 
 def test_an_open_loop_from_rest_sticks_and_slips():

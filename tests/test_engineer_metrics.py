@@ -73,3 +73,104 @@ def test_a_torque_drive_reports_no_motor_current():
     tr = _trace(np.ones(3), T_D=np.array([0.0, -49.0, 20.0]))
     assert math.isnan(summary_metrics(tr, Plant(drive_lag=0.02))["i_peak"])
     assert summary_metrics(tr, Plant())["i_peak"] == pytest.approx(10.0, rel=1e-15)
+
+
+# ---------------------------------------------------------------- the field metrics (issue #35)
+
+def _with_top(bit_err: np.ndarray, top: np.ndarray, T_D: np.ndarray, omega_d: float = 4.0) -> Trace:
+    """A Table 1 trace whose bit speed error is ``bit_err`` around ``omega_d``, top speed ``top``,
+    drive torque ``T_D``."""
+    K = bit_err.size
+    x = np.zeros((K, 9))
+    x[:, 7], x[:, 4], x[:, 8] = omega_d + bit_err, top, T_D
+    eps = np.zeros((K, 9))
+    eps[:, 7] = bit_err
+    z = np.zeros(K)
+    return Trace(t=np.arange(K) * TS, x=x, eps=eps, u=z, f=np.zeros((K, 1)), Jx=z, Eu=z,
+                 ctrl_ns=np.zeros(K, dtype=np.int64), info={}, events=0)
+
+
+def test_the_first_mode_period_is_the_clamped_chains_closed_form():
+    """Body 0 clamped, two equal bodies I on two springs k: ω² = (3 ∓ √5)/2 · k/I, the lower
+    the first mode; the window is two of its periods."""
+    from drillctl.core.metrics import CYCLES, cycles_window, first_mode_period
+
+    I, k = 0.5, 200.0
+    p = Plant(inertias=(1.0, I, I), stiffness=(k, k), damping=(0.0, 0.0))
+    w1 = math.sqrt((3 - math.sqrt(5)) / 2 * k / I)
+    assert first_mode_period(p) == pytest.approx(2 * math.pi / w1, rel=1e-12)
+    assert cycles_window(p) == pytest.approx(CYCLES * 2 * math.pi / w1, rel=1e-12) and CYCLES >= 2
+
+
+def test_the_bit_speed_cost_drive_energy_and_torque_swing_are_their_integrals():
+    """ε_bit = A sin(2π t / P) over 4 whole periods: ∫ε² dt = A² T / 2 (trapezoid on 200 samples
+    a period: exact for a sampled sinusoid over whole periods); T_D ω_0 = 50 N m × 3 rad/s over
+    T = 4 s: 600 J; T_D swinging between 20 and 80 N m in the last 2 s: 60 N m."""
+    from drillctl.core.metrics import drive_energy, speed_error_cost, surface_torque_p2p
+
+    P, A = 1.0, 0.7
+    t = np.arange(801) * TS                                      # 4 s
+    T_D = np.where(t >= 2.0, 50.0 + 30.0 * np.cos(2 * math.pi * t), 50.0)
+    tr = _with_top(A * np.sin(2 * math.pi * t / P), np.full(t.size, 3.0), np.full(t.size, 50.0))
+    assert speed_error_cost(tr, 4) == pytest.approx(A * A * 4.0 / 2, rel=1e-12)
+    assert drive_energy(tr, 4) == pytest.approx(600.0, rel=1e-12)
+    tr = _with_top(np.zeros(t.size), np.zeros(t.size), T_D)
+    assert surface_torque_p2p(tr, 2.0) == pytest.approx(60.0, rel=1e-12)
+    assert surface_torque_p2p(tr, 1.0) == pytest.approx(60.0, rel=1e-12)
+
+
+def test_ssi_over_whole_cycles_sees_a_long_cycle_a_2_s_window_misses():
+    """A stick-slip cycle of 6 s (stuck 3 s, then 3 s at 2 ω_d) on a chain whose first mode has
+    that period (three unit bodies clamped at body 0: λ_1 = (2 − 2 cos(π/7)) k/I, k chosen for
+    6 s): over the two whole periods (12 s) half the samples slip, SSI = (2 ω_d − 0)/(2 ω_d) = 1;
+    the fixed 2 s window, all slip, sees a steady bit."""
+    from drillctl.core.metrics import cycles_window, summary_metrics
+
+    omega_d = 4.0
+    k = (2 * math.pi / 6.0) ** 2 / (2 - 2 * math.cos(math.pi / 7))
+    p = Plant(inertias=(1.0, 1.0, 1.0, 1.0), stiffness=(k, k, k), damping=(0.0, 0.0, 0.0))
+    assert cycles_window(p) == pytest.approx(12.0, rel=1e-12)
+    t = np.arange(int(23.5 / TS) + 1) * TS
+    bit = np.where((t % 6.0) < 3.0, 0.0, 2 * omega_d)
+    m = summary_metrics(_with_top(bit - omega_d, np.zeros(t.size), np.zeros(t.size), omega_d), p)
+    assert m["ssi_cycles"] == pytest.approx(1.0, rel=2e-3)
+    assert m["ssi"] == 0.0                                      # the last 2 s are all slip
+    assert not m["steady"]
+
+
+def test_steady_asks_the_bit_to_stay_within_10_percent_of_its_set_point():
+    """The bit within ±9 % of ω_d over the window is steady; one sample at −11 % is not; and a run
+    shorter than the window is not judged steady."""
+    from drillctl.core.metrics import steady
+
+    t = np.arange(401) * TS
+    err = 0.09 * 4.0 * np.sin(2 * math.pi * t)
+    assert steady(_with_top(err, t, t), 4, 2.0)
+    err[300] = -0.11 * 4.0
+    assert not steady(_with_top(err, t, t), 4, 2.0)
+    assert not steady(_with_top(np.zeros(401), t, t), 4, 2.5)
+
+
+def test_run_prints_the_lab_chains_ssi_over_whole_cycles_and_its_time_stuck(tmp_path):
+    """`drillctl run` on a paper scenario prints its numbers and, beside them, SSI over two
+    periods of the chain's first mode and the time stuck, the values of summary.csv."""
+    import csv
+
+    from typer.testing import CliRunner
+
+    from drillctl.cli import app
+
+    out = tmp_path / "run"
+    res = CliRunner().invoke(app, ["run", "scenarios/single_friction.yaml", "--out", str(out), "--no-plots",
+                                   "--set", "duration=2.0"])
+    assert res.exit_code == 0, res.output
+    lines = res.output.splitlines()
+    k = next(i for i, line in enumerate(lines) if line.split()[:1] == ["controller"])
+    head = lines[k].split()
+    assert head == ["controller", "Jx", "Eu", "converged", "ssi_cycles", "t_stuck", "ctrl_us", "status"], head
+    rows = {r["controller"]: r for r in csv.DictReader((out / "summary.csv").open())}
+    for line in lines[k + 1:k + 1 + len(rows)]:
+        cells = dict(zip(head, line.split()))
+        row = rows[cells["controller"]]
+        assert float(cells["ssi_cycles"]) == pytest.approx(float(row["ssi_cycles"]), rel=1e-5)
+        assert float(cells["t_stuck"]) == pytest.approx(float(row["t_stuck"]), rel=1e-5)

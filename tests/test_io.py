@@ -202,7 +202,7 @@ def test_summary_matches_trace(problem: Problem, runs: dict[str, Trace]) -> None
     df = summary_table("tiny", runs, problem.plant)
     assert list(df.columns) == ["scenario", "controller", "Jx", "Eu", "t_end", "p2p_body0", "p2p_body3",
                                 "converged", "ctrl_us", "events", "ssi", "t_stuck", "i_peak", "u_peak",
-                                "t_settle", "status"]
+                                "t_settle", "ssi_cycles", "Jw", "tq_p2p", "E_drive", "steady", "status"]
     assert list(df["controller"]) == ["adaptive", "lqg"]
     for (_, row), tr in zip(df.iterrows(), runs.values()):
         assert row["scenario"] == "tiny"

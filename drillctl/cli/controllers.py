@@ -15,11 +15,22 @@ __all__ = ["register", "print_run"]
 
 
 
-def _format_table(rows) -> str:
+#: what ``run`` prints of the summary, per plant: the paper's numbers on the lumped chain with its
+#: stick-slip severity over whole cycles and its time stuck; a driller's on a distributed string
+#: (bit-speed error cost, SSI over whole cycles, time stuck, surface-torque swing, drive energy,
+#: whether the bit ends steady) instead of ``converged``, which asks every node to stop moving
+RUN_COLUMNS = {
+    "chain": ("controller", "Jx", "paper_Jx", "Eu", "paper_Eu", "converged", "ssi_cycles", "t_stuck", "ctrl_us",
+              "status"),
+    "distributed": ("controller", "Jx", "Eu", "Jw", "ssi_cycles", "t_stuck", "tq_p2p", "E_drive", "steady",
+                    "ctrl_us", "status"),
+}
+
+
+def _format_table(rows, plant: str = "chain") -> str:
     from ..io.rows import columns, to_string
 
-    cols = [c for c in ("controller", "Jx", "paper_Jx", "Eu", "paper_Eu", "converged", "ctrl_us", "status")
-            if c in columns(rows)]
+    cols = [c for c in RUN_COLUMNS[plant] if c in columns(rows)]
     return to_string(rows, cols, float_format=lambda v: f"{v:.6g}", na_rep="-")
 
 
@@ -30,7 +41,7 @@ def print_run(result, scn, set_: List[str], quiet: bool) -> None:
         how = "--add-controller" if set_ and all(c.startswith("--add-controller") for c in set_) else "--set"
         how = "--set and --add-controller" if how == "--set" and any(c.startswith("--") for c in set_) else how
         typer.echo(f"{scn.name}: {scn.description}{f' [changed by {how}]' if set_ else ''}")
-        typer.echo(_format_table(result.rows))
+        typer.echo(_format_table(result.rows, "distributed" if scn.plant.kind == "distributed" else "chain"))
         if set_ and scn.paper:
             typer.echo(f"(the paper's values are not shown: {how} changed the scenario they refer to)")
         typer.echo(f"{'replaced the previous run: ' if result.replaced else ''}wrote "

@@ -14,7 +14,8 @@ from .simulate import Trace
 
 __all__ = ["window_slice", "peak_to_peak", "converged", "settling_time", "summary_metrics", "EDGE",
            "CONVERGED_TOL", "SETTLE_TOL", "numeric_metric_names", "stick_slip_severity", "time_stuck",
-           "STUCK_SPEED", "peak_current"]
+           "STUCK_SPEED", "peak_current", "first_mode_period", "cycles_window", "CYCLES", "speed_error_cost",
+           "surface_torque_p2p", "drive_energy", "steady", "STEADY_BAND"]
 
 #: relative tolerance of a window's edges: a sample within EDGE·max(|t|, 1) of a window's start
 #: counts as inside it, so that a window of exactly N·Ts holds N + 1 samples despite rounding
@@ -236,6 +237,113 @@ def peak_current(trace: Trace, K_e: float) -> float:
     return float(np.max(np.abs(trace.x[:, -1])) / K_e) if trace.t.size else float("nan")
 
 
+#: whole periods of the string's first mode in the window of the field metrics
+#: (:func:`cycles_window`): at least two, so that a stick-slip cycle is seen whole
+CYCLES = 2
+
+
+def first_mode_period(plant: Plant) -> float:
+    """2π / ω_1 [s], ω_1 the lowest natural frequency of the chain with body 0 clamped (the top
+    drive as the velocity source a stiff speed loop makes it; the mode stick-slip rings in),
+    undamped: √(λ_min(M⁻¹K)) over bodies 1..n−1.
+
+    Examples
+    --------
+    Two bodies, the second of 1 kg m² on a 4 N m/rad spring: ω_1 = 2 rad/s, a period of π s.
+
+    >>> round(first_mode_period(Plant(inertias=(1.0, 1.0), stiffness=(4.0,), damping=(0.0,))), 6)
+    3.141593
+    """
+    _, _, K = plant.chain_matrices()
+    I = np.asarray(plant.inertias[1:], dtype=float)
+    s = 1.0 / np.sqrt(I)
+    lam = np.linalg.eigvalsh(K[1:, 1:] * s[:, None] * s[None, :])      # M^-1/2 K M^-1/2, symmetric
+    return float(2.0 * np.pi / np.sqrt(lam.min()))
+
+
+def cycles_window(plant: Plant) -> float:
+    """The window of the field metrics: :data:`CYCLES` whole periods of the first mode
+    (:func:`first_mode_period`) [s] — 1.73 s on the paper's chain, 11 s on Well B: it follows
+    the string, where a fixed 2 s window sees a fifth of a Well B cycle."""
+    return CYCLES * first_mode_period(plant)
+
+
+def speed_error_cost(trace: Trace, n_bodies: int) -> float:
+    """∫ (ω_bit − ω_d)² dt over the run [rad²/s] (trapezoid on the samples; ε of the bit's
+    speed); NaN for an empty trace.
+
+    Examples
+    --------
+    A bit 2 rad/s behind its set-point for 2 s: 4 rad²/s² × 2 s = 8 rad²/s.
+
+    >>> t, z = np.linspace(0.0, 2.0, 5), np.zeros((5, 5))             # [s]; x = [φ0, φ1, φ̇0, φ̇1, T_D]
+    >>> x = z.copy(); x[:, 3] = -2.0                                  # ε of φ̇1, the bit [rad/s]
+    >>> trace = Trace(t=t, x=x, eps=x, u=z[:, 0], f=z[:, :1], Jx=z[:, 0], Eu=z[:, 0],
+    ...               ctrl_ns=np.zeros(5, dtype=np.int64), info={}, events=0)
+    >>> speed_error_cost(trace, 2)
+    8.0
+    """
+    if trace.t.size == 0:
+        return float("nan")
+    e2 = trace.eps[:, 2 * n_bodies - 1] ** 2
+    return float(np.sum(0.5 * (e2[1:] + e2[:-1]) * np.diff(trace.t)))
+
+
+def surface_torque_p2p(trace: Trace, window: float) -> float:
+    """Peak-to-peak of the drive torque T_D (the surface torque) over the last ``window`` [N m]."""
+    return _p2p(trace.x[window_slice(trace.t, window), -1])
+
+
+def drive_energy(trace: Trace, n_bodies: int) -> float:
+    """∫ T_D ω_0 dt [J]: the work the drive's torque does on the top of the string (trapezoid);
+    NaN for an empty trace.
+
+    Examples
+    --------
+    100 N m at 3 rad/s for 2 s: 600 J.
+
+    >>> t, z = np.linspace(0.0, 2.0, 5), np.zeros((5, 5))             # [s]; x = [φ0, φ1, φ̇0, φ̇1, T_D]
+    >>> x = z.copy(); x[:, 2] = 3.0; x[:, 4] = 100.0
+    >>> trace = Trace(t=t, x=x, eps=x, u=z[:, 0], f=z[:, :1], Jx=z[:, 0], Eu=z[:, 0],
+    ...               ctrl_ns=np.zeros(5, dtype=np.int64), info={}, events=0)
+    >>> drive_energy(trace, 2)
+    600.0
+    """
+    if trace.t.size == 0:
+        return float("nan")
+    p = trace.x[:, -1] * trace.x[:, n_bodies]
+    return float(np.sum(0.5 * (p[1:] + p[:-1]) * np.diff(trace.t)))
+
+
+#: :func:`steady`'s band on the bit speed, a fraction of ω_d
+STEADY_BAND = 0.1
+
+
+def steady(trace: Trace, n_bodies: int, window: float, band: float = STEADY_BAND) -> bool:
+    """Whether the bit turns steadily at the end: the run ended ``ok``, is at least ``window``
+    long, and over its last ``window`` [s] the bit speed stays within ``band`` ω_d of ω_d (so
+    it neither sticks nor slips). What "converged" means to a driller: :func:`converged` asks
+    every angle and speed of the chain to stop moving by 0.01, which the field string's own
+    higher modes (absent from the design model) never do.
+
+    Examples
+    --------
+    >>> t, z = np.linspace(0.0, 2.0, 5), np.zeros((5, 5))             # [s]; x = [φ0, φ1, φ̇0, φ̇1, T_D]
+    >>> x = z.copy(); x[:, 3] = 10.0; e = z.copy(); e[:, 3] = [0.0, 0.5, -0.9, 0.2, 0.0]
+    >>> trace = Trace(t=t, x=x, eps=e, u=z[:, 0], f=z[:, :1], Jx=z[:, 0], Eu=z[:, 0],
+    ...               ctrl_ns=np.zeros(5, dtype=np.int64), info={}, events=0)
+    >>> steady(trace, 2, 2.0), steady(trace, 2, 2.0, band=0.05)       # ω_d = 10 rad/s
+    (True, False)
+    """
+    if trace.status != "ok" or trace.t.size == 0 or trace.t[-1] - trace.t[0] < window * (1.0 - EDGE):
+        return False
+    j = 2 * n_bodies - 1
+    sl = window_slice(trace.t, window)
+    omega_d = abs(float(trace.x[-1, j] - trace.eps[-1, j]))
+    err = trace.eps[sl, j]
+    return bool(np.all(np.isfinite(err)) and np.abs(err).max() <= band * omega_d)
+
+
 def numeric_metric_names(n_bodies: int) -> tuple[str, ...]:
     """The numeric keys of :func:`summary_metrics` for a chain of ``n_bodies`` bodies (what a
     scenario's ``paper:`` values may name).
@@ -243,10 +351,10 @@ def numeric_metric_names(n_bodies: int) -> tuple[str, ...]:
     Examples
     --------
     >>> len(numeric_metric_names(4)), numeric_metric_names(4)[3:5]
-    (12, ('p2p_body0', 'p2p_body3'))
+    (16, ('p2p_body0', 'p2p_body3'))
     """
     return ("Jx", "Eu", "t_end", "p2p_body0", f"p2p_body{n_bodies - 1}", "ctrl_us", "events",
-            "ssi", "t_stuck", "i_peak", "u_peak", "t_settle")
+            "ssi", "t_stuck", "i_peak", "u_peak", "t_settle", "ssi_cycles", "Jw", "tq_p2p", "E_drive")
 
 
 def summary_metrics(trace: Trace, plant: Plant, tol: float = CONVERGED_TOL, window: float = 2.0) -> dict[str, Any]:
@@ -269,6 +377,12 @@ def summary_metrics(trace: Trace, plant: Plant, tol: float = CONVERGED_TOL, wind
     i_peak : :func:`peak_current` [A].
     u_peak : peak |u| [V].
     t_settle : :func:`settling_time` (every |ε_φ| < :data:`SETTLE_TOL` from then on) [s]; NaN if never.
+    ssi_cycles : :func:`stick_slip_severity` over :func:`cycles_window`, whole periods of the
+        string's first mode [-].
+    Jw : :func:`speed_error_cost`, ∫ (ω_bit − ω_d)² dt [rad²/s].
+    tq_p2p : :func:`surface_torque_p2p` over :func:`cycles_window` [N m].
+    E_drive : :func:`drive_energy`, ∫ T_D ω_0 dt [J].
+    steady : :func:`steady` over :func:`cycles_window`.
 
     Examples
     --------
@@ -277,12 +391,13 @@ def summary_metrics(trace: Trace, plant: Plant, tol: float = CONVERGED_TOL, wind
     >>> trace = Trace(t=t, x=x, eps=x, u=z[:, 0], f=z[:, :1], Jx=z[:, 0], Eu=z[:, 0],
     ...               ctrl_ns=np.zeros(5, dtype=np.int64), info={}, events=0)
     >>> m = summary_metrics(trace, Plant(inertias=(1.0, 1.0), stiffness=(1.0,), damping=(0.0,)))
-    >>> sorted(m) == sorted(numeric_metric_names(2) + ("converged",))
+    >>> sorted(m) == sorted(numeric_metric_names(2) + ("converged", "steady"))
     True
     >>> round(m["p2p_body1"], 6), m["t_end"], m["events"], m["converged"]
     (0.4, 2.0, 0, False)
     """
-    last = plant.n_bodies - 1
+    last, n = plant.n_bodies - 1, plant.n_bodies
+    cycles = cycles_window(plant)
     return {
         "Jx": float(trace.Jx[-1]) if len(trace.Jx) else float("nan"),
         "Eu": float(trace.Eu[-1]) if len(trace.Eu) else float("nan"),
@@ -299,4 +414,9 @@ def summary_metrics(trace: Trace, plant: Plant, tol: float = CONVERGED_TOL, wind
         "i_peak": peak_current(trace, plant.K_e) if plant.drive_lag == 0 else float("nan"),
         "u_peak": float(np.max(np.abs(trace.u))) if len(trace.u) else float("nan"),
         "t_settle": settling_time(trace, plant.n_bodies) if len(trace.t) else float("nan"),
+        "ssi_cycles": stick_slip_severity(trace, n, cycles),
+        "Jw": speed_error_cost(trace, n),
+        "tq_p2p": surface_torque_p2p(trace, cycles),
+        "E_drive": drive_energy(trace, n),
+        "steady": steady(trace, n, cycles),
     }

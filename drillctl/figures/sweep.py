@@ -22,7 +22,8 @@ __all__ = ["plot_sweep"]
 _LINESTYLES = ("-", "--", ":", "-.")
 #: the unit of each numeric summary column, for a y label the plot does not give
 _UNITS = {"Jx": "rad$^2$ s + rad$^2$/s", "Eu": "J", "t_end": "s", "ctrl_us": "µs", "wall_s": "s", "events": "-",
-          "ssi": "-", "t_stuck": "s", "t_settle": "s", "i_peak": "A", "u_peak": "V"}
+          "ssi": "-", "t_stuck": "s", "t_settle": "s", "i_peak": "A", "u_peak": "V",
+          "ssi_cycles": "-", "Jw": "rad$^2$/s", "tq_p2p": "N m", "E_drive": "J"}
 #: lines with error bars at the same x are drawn this fraction of the x span apart
 _DODGE = 0.008
 

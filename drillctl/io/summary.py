@@ -40,7 +40,7 @@ def summary_rows(scenario: str, traces: Mapping[str, Trace], plant: Plant,
     if not rows:
         return rows
     paper = paper or {}
-    numeric = [c for c in rows[0] if c not in ("scenario", "controller", "status", "converged")]
+    numeric = [c for c in rows[0] if c not in ("scenario", "controller", "status", "converged", "steady")]
     metrics: list[str] = []
     for values in paper.values():
         for metric in values:
@@ -69,7 +69,9 @@ def summary_table(scenario: str, traces: Mapping[str, Trace], plant: Plant,
 
     Columns: scenario, controller, Jx (Q-weighted, see :func:`drillctl.core.metrics.summary_metrics`),
     Eu [J], t_end [s], p2p_body0 [rad], p2p_body{n-1} [rad], converged, ctrl_us [µs], events,
-    status. For every metric that ``paper`` gives for some controller, two columns follow
+    ssi [-], t_stuck [s], i_peak [A], u_peak [V or N m], t_settle [s], the field metrics ssi_cycles
+    [-], Jw [rad²/s], tq_p2p [N m], E_drive [J], steady, and status. For every metric that
+    ``paper`` gives for some controller, two columns follow
     that metric: ``paper_<metric>`` (the paper's value, NaN for a controller it does not give)
     and ``delta_<metric>_pct`` = 100 (measured − paper)/|paper| [%].
 

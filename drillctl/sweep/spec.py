@@ -38,8 +38,8 @@ def metric_columns(n_bodies: int) -> tuple[str, ...]:
 
 #: columns of summary.csv that no axis or derived value may take as its name (the peak-to-peak
 #: columns ``p2p_body<i>`` depend on the chain and are refused by their pattern)
-RESERVED = frozenset({"point", "point_id", "seed", "controller", "scenario", "scenario_sha", "converged", "status",
-                      "message",
+RESERVED = frozenset({"point", "point_id", "seed", "controller", "scenario", "scenario_sha", "converged", "steady",
+                      "status", "message",
                       *(c for c in metric_columns(2) if not c.startswith("p2p_body"))})
 Scalar = Union[bool, int, float, str]
 
