@@ -536,6 +536,13 @@ COLUMNS = {
     "i_peak": ("A", "peak motor current max \\|T_D\\| / K_e"),
     "u_peak": ("V", "peak \\|u\\|"),
     "t_settle": ("s", "first time from which every angle error stays below 0.01 rad to the end; empty if never"),
+    "ssi_cycles": ("", "the stick-slip severity over two whole periods of the string's first mode (body 0 clamped: "
+                       "1.73 s on the paper's chain, 11 s on Well B), the window following the string"),
+    "Jw": ("rad²/s", "bit-speed error cost ∫ (ω_bit − ω_d)² dt over the run"),
+    "tq_p2p": ("N m", "peak-to-peak of the drive (surface) torque T_D over the `ssi_cycles` window"),
+    "E_drive": ("J", "∫ T_D ω_0 dt, the work of the drive's torque on the top of the string"),
+    "steady": ("", "the bit speed within 10 % of ω_d over the `ssi_cycles` window, the run ok and that long: "
+                   "`converged` for a driller (the field string's higher modes never let `converged` hold)"),
     "status": ("", "`ok`, `diverged` (|ε| > 1e6 or non-finite: stopped), `error` (the controller raised), "
                    "`non_finite` (Jx or Eu not finite)"),
     "paper_<metric>": ("as the metric", "the paper's value, from the scenario's `paper:` (empty for a "
