@@ -45,6 +45,12 @@ friction:
     stages:
       - {t_start: 0.0, kind: stribeck, T_C: 3000.0, T_B: 6000.0, c_v: 1.0, f_T: 10.0, phi_c: 0.01}
 noise: {variance: 0.0, distribution: uniform, seed: 0}
+# the league ranks this case by the bit-speed error cost Jw = int (w_bit - w_d)^2 dt (Jx weighs 11 design-body
+# angles, and a stick-slipping PI can lead on it), and each of its rows is the mean with its 95 % interval over 10
+# replicates: the stick-slip is chaotic (one ulp in a speed moves a run's peak bit speed by ~10 %), so one run
+# is not a result. Replicate r: a bit-torque noise of variance 1 N^2 m^2 (1 N m rms against the 3-6 kN m of the
+# bit law), seed r -- a tiny perturbation that leaves the settled runs where they are (docs/studies.md)
+league: {rank_by: Jw, replicates: 10, noise_variance: 1.0}
 cost: {R: 1.0e-8}      # [1/(N m)^2]: u is a torque of kN m here, Q = diag(I_22, 0) (46)
 controllers:
   - {name: adaptive, kind: adaptive, n: 3, N: 220, N_min: 40, horizon: 1.5}

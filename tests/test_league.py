@@ -76,7 +76,8 @@ def test_the_marks_are_each_columns_minimum(tmp_path):
             best = np.nanmin(np.where(ok, values, np.nan)) if np.isfinite(values[ok]).any() else np.nan
             assert bold == [i for i in range(len(grp)) if ok[i] and values[i] == best], (scen, col)
         star = [i for i, r in enumerate(rows) if "★" in r]
-        assert star == [int(np.nanargmin(np.where(grp["status"] == "ok", grp["Jx"], np.nan)))]
+        key = grp.iloc[0]["rank_by"]
+        assert star == [int(np.nanargmin(np.where(grp["status"] == "ok", grp[key], np.nan)))]
 
 
 def _rows(text: str) -> list[list[str]]:
@@ -84,23 +85,67 @@ def _rows(text: str) -> list[list[str]]:
             if r.startswith("| ") and not r.startswith("| scenario |")]
 
 
-def test_readme_league_block_is_what_the_league_writes():
-    """The README's table is generated (make league): rerun the shipped league and compare what
-    does not depend on the CPU. The lab-chain rows (a smooth, non-chaotic trajectory; independent
-    checks agree to ~1e-6) are compared as printed, to the digit. The field case's stick-slip is
-    chaotic: another CPU's last bits move its digits (adaptive Jx 13 005 against 12 985 on two
-    machines with the same BLAS kernel name, issue #33), so its rows are compared by their
-    controllers, kinds and statuses only, and the block says so."""
+def _readme_block() -> str:
     text = (ROOT / "README.md").read_text()
     block = re.search(re.escape(LEAGUE_BEGIN) + r"\n(.*?)" + re.escape(LEAGUE_END), text, re.S)
     assert block, "README.md has no league-table block"
-    res = run_league([ROOT / "scenarios" / f"{s}.yaml" for s in SHIPPED],
-                     ["examples.pi_antiwindup:PIAntiWindup"])
-    old, new = _rows(block.group(1)), _rows(render_league(res.table))
-    assert [r for r in old if r[0] != "field_well_b"] == [r for r in new if r[0] != "field_well_b"]
-    identity = lambda rows: [(r[0], r[1].removesuffix(" ★"), r[2], r[-1]) for r in rows if r[0] == "field_well_b"]
-    assert identity(old) and identity(old) == identity(new)
-    assert "chaotic" in block.group(1) and re.search(r"BLAS kernels `[^`]+`", block.group(1))
+    return block.group(1)
+
+
+def test_readme_league_block_is_what_the_league_writes():
+    """The README's table is generated (make league): rerun the shipped paper scenarios and
+    compare their rows as printed, to the digit (a smooth, non-chaotic trajectory; independent
+    checks agree to ~1e-6). The field case's stick-slip is chaotic (one run's digits move with
+    another CPU's last bits, issue #33), so its rows are ensemble statistics, mean ± 95 %
+    half-width over the replicates its scenario names, rerun and compared within those intervals
+    by the slow test below; here only its controllers, kinds and statuses, and that every metric
+    it prints carries its interval."""
+    block = _readme_block()
+    lab = [s for s in SHIPPED if s != "field_well_b"]
+    res = run_league([ROOT / "scenarios" / f"{s}.yaml" for s in lab], ["examples.pi_antiwindup:PIAntiWindup"])
+    old, new = _rows(block), _rows(render_league(res.table))
+    assert [r for r in old if r[0] != "field_well_b"] == new
+    field = [r for r in old if r[0] == "field_well_b"]
+    assert [r[1].removesuffix(" ★") for r in field] == ["adaptive", "lqg", "lqr", "pi_speed", "torque_feedback",
+                                                       "open_loop", "PIAntiWindup"]
+    assert all(r[-1] == "ok" for r in field)
+    assert all(" ± " in c for r in field for c, col in zip(r[3:-1], METRICS) if c != "–"), field
+    assert "**field_well_b**: ranked by Jw" in block and "over 10 replicates" in block
+    assert re.search(r"BLAS kernels `[^`]+`", block)
+
+
+def _field_ensemble(tmp: Path, **changes) -> dict:
+    """The field case's league rows (every controller, the example user controller, its 10
+    replicates) with ``changes`` made to its YAML, parsed as printed."""
+    from drillctl.league.table import parse_league
+
+    data = yaml.safe_load((ROOT / "scenarios" / "field_well_b.yaml").read_text())
+    for key, value in changes.items():
+        node = data
+        *path, last = key.split(".")
+        for p in path:
+            node = node[p]
+        node[last] = value(node[last])
+    path = tmp / "field_well_b.yaml"
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    res = run_league([path], ["examples.pi_antiwindup:PIAntiWindup"])
+    return parse_league(render_league(res.table))
+
+
+@pytest.mark.slow
+def test_the_readme_field_rows_survive_one_ulp_and_not_a_1_percent_change_of_the_law(tmp_path):
+    """What another CPU does to the field case, simulated: the set-point moved by one ulp
+    (np.nextafter: every error, every controller's input moves in its last bit, and the chaotic
+    runs then go their own way). Its ensemble agrees with the README's field rows within their
+    intervals (:func:`ensembles_agree`). A real change, the side friction's μ 1 % higher, does not:
+    it moves the settled controllers' start-up and the stick-slip far outside their intervals."""
+    from drillctl.league.table import ensembles_agree, parse_league
+
+    readme = {k: v for k, v in parse_league(_readme_block()).items() if k[0] == "field_well_b"}
+    ulp = _field_ensemble(tmp_path, omega_d=lambda w: float(np.nextafter(w, np.inf)))
+    assert ensembles_agree(readme, ulp, 10) == []
+    law = _field_ensemble(tmp_path, **{"plant.side_friction.mu": lambda mu: 1.01 * mu})
+    assert len(ensembles_agree(readme, law, 10)) > 0
 
 
 def test_league_refuses_an_out_that_is_a_file_or_a_readme_without_the_block_before_any_work(tmp_path):

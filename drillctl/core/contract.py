@@ -14,7 +14,7 @@ import numpy as np
 from .estimator import Outputs, StateEstimator
 from .plant import Discretisation, Plant
 
-__all__ = ["Controller", "Design", "designed", "NotDesignedError"]
+__all__ = ["Controller", "Design", "designed", "NotDesignedError", "drive_kind", "U_UNITS"]
 
 
 class NotDesignedError(AttributeError):
@@ -53,6 +53,23 @@ class designed:
         obj.__dict__[self.name] = value
 
 
+#: the unit of u on each kind of drive
+U_UNITS = {"torque": "N m", "dc_motor": "V"}
+
+
+def drive_kind(plant: Plant | None) -> str:
+    """What u drives on ``plant``: ``"torque"``, a drive that follows a torque command u [N m] with
+    a lag (a rig's top drive: ``drive_lag`` > 0), or ``"dc_motor"``, the paper's DC motor driven by
+    its voltage u [V] (also for no plant: the paper's).
+
+    Examples
+    --------
+    >>> drive_kind(Plant()), drive_kind(Plant(drive_lag=0.005))
+    ('dc_motor', 'torque')
+    """
+    return "torque" if plant is not None and plant.drive_lag > 0 else "dc_motor"
+
+
 @dataclass(frozen=True)
 class Design:
     """What a controller is designed on.
@@ -61,8 +78,8 @@ class Design:
     ----------
     disc : ZOH model (A_d, B_d, D_d, Ts) of the error dynamics (21).
     Q : state weight of (23).
-    R : control weight of (23) [1/V²].
-    u_max : voltage limit [V].
+    R : control weight of (23) [1/V², or 1/(N m)² on a torque drive].
+    u_max : limit of |u| [V, or N m on a torque drive: :attr:`u_unit`].
     plant : the physical chain the model was built from (inertias, stiffness, motor constants),
         for controllers tuned by a rule on the plant data; None when only the model is known.
     outputs : what is measured when it is not the whole state (:class:`~drillctl.core.estimator.Outputs`:
@@ -87,6 +104,16 @@ class Design:
     def Ts(self) -> float:
         """Sampling period [s]."""
         return self.disc.Ts
+
+    @property
+    def drive(self) -> str:
+        """What u drives (:func:`drive_kind` of the plant): ``"torque"`` or ``"dc_motor"``."""
+        return drive_kind(self.plant)
+
+    @property
+    def u_unit(self) -> str:
+        """The unit of u, ``u_d`` and ``u_max``: ``"N m"`` on a torque drive, ``"V"`` on a DC motor."""
+        return U_UNITS[self.drive]
 
     @property
     def n_disturbances(self) -> int:

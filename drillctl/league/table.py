@@ -21,7 +21,8 @@ from ..run.scenario import run_controller
 from ..scenario import Scenario, load_scenario, parse_scenario
 
 __all__ = ["SHIPPED", "shipped_scenarios", "blas_kernels", "KERNELS_NOTE", "BUILTIN_KINDS", "METRICS",
-           "league_scenario", "run_league", "render_league",
+           "league_scenario", "run_league", "render_league", "replicate_scenarios", "ensemble_rows",
+           "parse_league", "ensembles_agree", "u_unit",
            "LEAGUE_BEGIN", "LEAGUE_END", "LeagueResult", "plot_league"]
 
 #: the five scenarios of Sections 4.1-4.4 and the field case beyond the paper, Well B of Aarsnes &
@@ -30,9 +31,11 @@ SHIPPED = ("single_friction", "friction_noise_g1", "friction_noise_g200", "step_
            "field_well_b")
 #: built-in controller kinds, in table order (``python`` is the user's)
 BUILTIN_KINDS = ("adaptive", "lqg", "lqr", "open_loop", "pi_speed", "torque_feedback")
-#: the table's metric columns (all: lower is better) with their headings
-METRICS = {"Jx": "Jx", "Eu": "Eu [J]", "ssi": "SSI", "t_stuck": "stuck [s]", "i_peak": "i peak [A]",
-           "u_peak": "u peak [V]", "t_settle": "settle [s]"}
+#: the table's metric columns (all: lower is better) with their headings; u peak's unit is the
+#: scenario's (:func:`u_unit`)
+METRICS = {"Jx": "Jx", "Eu": "Eu [J]", "Jw": "Jw [rad²/s]", "ssi": "SSI", "ssi_cycles": "SSI 2 periods",
+           "t_stuck": "stuck [s]", "tq_p2p": "torque p2p [N m]", "E_drive": "E drive [J]", "i_peak": "i peak [A]",
+           "u_peak": "u peak [{unit}]", "t_settle": "settle [s]"}
 LEAGUE_BEGIN, LEAGUE_END = "<!-- league-table:begin -->", "<!-- league-table:end -->"
 
 
@@ -82,7 +85,33 @@ class LeagueResult:
     files: list[Path]
 
 
-def _run_one(scn: Scenario, progress: Callable[[str], None] | None) -> pd.DataFrame:
+def u_unit(scn: Scenario) -> str:
+    """The unit of the drive input u of ``scn`` as the contract tells its controllers
+    (:attr:`drillctl.core.contract.Design.u_unit`): ``N m`` on a torque drive, ``V`` on the
+    paper's DC motor."""
+    from ..core.contract import U_UNITS, drive_kind
+
+    return U_UNITS[drive_kind(scn.to_problem().plant)]
+
+
+def replicate_scenarios(scn: Scenario) -> list[Scenario]:
+    """The runs behind each league row of ``scn``: itself when ``league.replicates`` is 1; else one
+    scenario per replicate r = 0..R−1 with ``noise.seed = r`` and, when ``league.noise_variance``
+    > 0, that noise variance."""
+    spec = scn.league
+    if spec.replicates == 1:
+        return [scn]
+    out = []
+    for r in range(spec.replicates):
+        data = scn.model_dump(mode="json", by_alias=True)
+        data["noise"]["seed"] = r
+        if spec.noise_variance > 0:
+            data["noise"]["variance"] = spec.noise_variance
+        out.append(parse_scenario(data, f"{scn.name} replicate {r}"))
+    return out
+
+
+def _run_once(scn: Scenario, progress: Callable[[str], None] | None, tag: str = "") -> pd.DataFrame:
     from ..io.summary import summary_table
 
     problem = scn.to_problem()
@@ -90,7 +119,7 @@ def _run_one(scn: Scenario, progress: Callable[[str], None] | None) -> pd.DataFr
     traces = {}
     for ctrl in scn.build_controllers():
         if progress:
-            progress(f"{scn.name}: {ctrl.name}")
+            progress(f"{scn.name}{tag}: {ctrl.name}")
         # the Python loop for every controller: the league's ctrl_us compares timed calls
         traces[ctrl.name] = run_controller(problem, ctrl, compiled=False)
     df = summary_table(scn.name, traces, problem.plant)
@@ -99,10 +128,45 @@ def _run_one(scn: Scenario, progress: Callable[[str], None] | None) -> pd.DataFr
     return df
 
 
+def ensemble_rows(runs: list[pd.DataFrame]) -> pd.DataFrame:
+    """One row per controller from the summaries of the replicates ``runs``: each metric of
+    :data:`METRICS` the mean over the replicates, with ``<metric>_lo`` and ``<metric>_hi`` its 95 %
+    Student-t interval (:func:`drillctl.core.stats.t_interval`); the status ``ok`` when every
+    replicate ended ok, else the first other; ``replicates`` their number."""
+    from ..core.stats import t_interval
+
+    first = runs[0].copy()
+    if len(runs) == 1:
+        first["replicates"] = 1
+        return first
+    for col in METRICS:
+        vals = np.array([r[col].to_numpy(dtype=float) for r in runs])         # replicates × controllers
+        stats = [t_interval(v[np.isfinite(v)]) if np.isfinite(v).all() else (np.nan,) * 3 for v in vals.T]
+        first[col] = [m for m, _, _ in stats]
+        first[f"{col}_lo"] = [lo for _, lo, _ in stats]
+        first[f"{col}_hi"] = [hi for _, _, hi in stats]
+    status = np.array([r["status"].to_numpy() for r in runs])
+    first["status"] = [next((x for x in col if x != "ok"), "ok") for col in status.T]
+    first["replicates"] = len(runs)
+    return first
+
+
+def _run_one(scn: Scenario, progress: Callable[[str], None] | None) -> pd.DataFrame:
+    reps = replicate_scenarios(scn)
+    runs = [_run_once(r, progress, f" [{k + 1}/{len(reps)}]" if len(reps) > 1 else "") for k, r in enumerate(reps)]
+    df = ensemble_rows(runs)
+    df["rank_by"] = scn.league.rank_by
+    df["u_unit"] = u_unit(scn)
+    return df
+
+
 def _rank(df: pd.DataFrame) -> pd.DataFrame:
-    """``rank_Jx`` per scenario (1 = lowest Jx among the runs that ended ok; failed runs NaN)."""
+    """``rank`` per scenario by the metric it names (``rank_by``; 1 = lowest among the runs that
+    ended ok; failed runs NaN), and ``rank_Jx`` by Jx."""
     ok = df["status"] == "ok"
     df["rank_Jx"] = df["Jx"].where(ok).groupby(df["scenario"]).rank(method="min")
+    key = pd.Series([row[row["rank_by"]] for _, row in df.iterrows()], index=df.index, dtype=float)
+    df["rank"] = key.where(ok).groupby(df["scenario"]).rank(method="min")
     return df
 
 
@@ -175,27 +239,124 @@ KERNELS_NOTE = ("Computed with the BLAS kernels `{}`; the field case's stick-sli
                 "kernels move its digits.")
 
 
+#: a spread below this fraction of the mean is rounding, not chaos: printed ± 0
+TINY_SPREAD = 1e-9
+
+
+def _decimals(m: float, half: float) -> int | None:
+    """Decimals that show ``half`` (an interval's half-width) to two significant digits, the mean
+    to at most 8; None for a half-width below :data:`TINY_SPREAD` of the mean (printed ± 0)."""
+    if not half > TINY_SPREAD * abs(m):
+        return None
+    d = 1 - int(np.floor(np.log10(half)))
+    top = 7 - int(np.floor(np.log10(abs(m)))) if m != 0 else d
+    return max(0, min(d, top))
+
+
+def _fmt_mean(m: float, half: float) -> str:
+    """``m ± half``: the mean to the decimal of the half-width's second digit (at most 8
+    significant digits), or to 4 significant digits ``± 0`` when every replicate is the same."""
+    if not (np.isfinite(m) and np.isfinite(half)):
+        return "–"
+    d = _decimals(m, half)
+    if d is None:
+        return f"{_fmt(float(m))} ± 0"
+    return f"{m:,.{d}f}".replace(",", " ") + f" ± {half:.2g}"
+
+
+def _cell(row: pd.Series, col: str) -> str:
+    if row.get("replicates", 1) > 1 and f"{col}_hi" in row:
+        return _fmt_mean(row[col], row[f"{col}_hi"] - row[col])
+    return _fmt(row[col])
+
+
 def render_league(table: pd.DataFrame) -> str:
-    """The table as Markdown: the best value of each metric per scenario (among runs that ended
-    ok; lower is better for every metric) in bold, ★ on the lowest Jx; then the BLAS kernels that
-    computed it (:func:`blas_kernels`)."""
+    """The table as Markdown, one table per scenario (each with the unit of its u peak): the best
+    value of each metric per scenario (among runs that ended ok; lower is better for every metric)
+    in bold, ★ on the lowest of the metric the scenario ranks by; the rows of a scenario with
+    replicates are their means ± the 95 % half-width; then the BLAS kernels that computed it
+    (:func:`blas_kernels`)."""
     cols = list(METRICS)
-    out = ["| scenario | controller | kind | " + " | ".join(METRICS.values()) + " | status |",
-           "|" + "---|" * (len(cols) + 4)]
-    for _, grp in table.groupby("scenario", sort=False):
+    out = []
+    for scen, grp in table.groupby("scenario", sort=False):
         ok = grp[grp["status"] == "ok"]
         best = {c: ok[c].min() for c in cols}
+        first = grp.iloc[0]
+        reps = int(first.get("replicates", 1))
+        how = (f"; each row the mean ± 95 % half-width over {reps} replicates (their own noise seeds)"
+               if reps > 1 else "")
+        out += [f"**{scen}**: ranked by {first['rank_by']} (★){how}", "",
+                "| scenario | controller | kind | "
+                + " | ".join(h.format(unit=first["u_unit"]) for h in METRICS.values()) + " | status |",
+                "|" + "---|" * (len(cols) + 4)]
         for _, row in grp.iterrows():
             cells = []
             for c in cols:
-                text = _fmt(row[c])
+                text = _cell(row, c)
                 if row["status"] == "ok" and np.isfinite(row[c]) and row[c] == best[c]:
                     text = f"**{text}**"
                 cells.append(text)
-            star = " ★" if row.get("rank_Jx") == 1 else ""
+            star = " ★" if row.get("rank") == 1 else ""
             out.append(f"| {row['scenario']} | {row['controller']}{star} | {row['kind']} | "
                        + " | ".join(cells) + f" | {row['status']} |")
-    return "\n".join(out) + "\n\n" + KERNELS_NOTE.format(blas_kernels()) + "\n"
+        out.append("")
+    return "\n".join(out) + "\n" + KERNELS_NOTE.format(blas_kernels()) + "\n"
+
+
+def parse_league(text: str) -> dict[tuple[str, str], dict[str, tuple[float, float]]]:
+    """The rows of a rendered league (:func:`render_league`): (scenario, controller) → metric →
+    (value, half-width) as printed (half-width 0 for a single run, NaN for "–")."""
+    out: dict[tuple[str, str], dict[str, tuple[float, float]]] = {}
+    for line in text.splitlines():
+        if not line.startswith("| ") or line.startswith("| scenario |"):
+            continue
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        vals = {}
+        for col, cell in zip(METRICS, cells[3:-1]):
+            cell = cell.strip("*")
+            if cell == "–":
+                vals[col] = (float("nan"), float("nan"))
+                continue
+            m, _, h = cell.partition(" ± ")
+            vals[col] = (float(m.replace(" ", "")), float(h.replace(" ", "")) if h else 0.0)
+        out[(cells[0], cells[1].removesuffix(" ★"))] = vals
+    return out
+
+
+def _print_unit(m: float, half: float) -> float:
+    """Half the last printed digit of ``m ± half`` as :func:`_fmt_mean` prints it (its rounding)."""
+    d = _decimals(m, half)
+    if d is not None:
+        return 0.5 * 10.0 ** (-d)
+    return 0.5 * 10.0 ** (int(np.floor(np.log10(abs(m)))) - 3) if abs(m) < 1e4 and m != 0 else 0.5
+
+
+def ensembles_agree(old: dict, new: dict, replicates: int, level: float = 0.95) -> list[str]:
+    """Where two printed ensembles (:func:`parse_league` of two renderings) disagree: for each
+    row and metric, the means may differ by the half-width of their difference,
+    k·√(h_old² + h_new²), with k the ratio of the Student-t quantile at a Bonferroni level over
+    every compared cell (2R − 2 degrees of freedom) to the 95 % one the half-widths carry
+    (R − 1), plus the printed rounding of both. Returns the disagreements (empty: they agree); a
+    row missing from either side is one."""
+    from scipy.stats import t
+
+    keys = sorted(set(old) | set(new))
+    cells = sum(len(old.get(k, {})) for k in keys)
+    alpha = (1 - level) / max(cells, 1)
+    k_ = t.ppf(1 - alpha / 2, 2 * replicates - 2) / t.ppf(0.5 + level / 2, replicates - 1)
+    bad = []
+    for key in keys:
+        if key not in old or key not in new:
+            bad.append(f"{key}: only in {'the new' if key in new else 'the old'} table")
+            continue
+        for col, (m0, h0) in old[key].items():
+            m1, h1 = new[key][col]
+            if np.isnan(m0) and np.isnan(m1):
+                continue
+            tol = k_ * np.hypot(h0, h1) + _print_unit(m0, h0) + _print_unit(m1, h1)
+            if not abs(m1 - m0) <= tol:
+                bad.append(f"{key} {col}: {m0} ± {h0} against {m1} ± {h1} (allowed {tol:.3g})")
+    return bad
 
 
 def plot_league(table: pd.DataFrame, path: Path) -> Path:
@@ -212,10 +373,10 @@ def plot_league(table: pd.DataFrame, path: Path) -> Path:
         sub = table[table["controller"] == name].set_index("scenario").reindex(scen)
         x = np.arange(len(scen)) + (j - (len(ctrls) - 1) / 2) * width
         axes[0].bar(x, sub["Jx"], width, label=name)
-        axes[1].bar(x, sub["ssi"], width, label=name)
+        axes[1].bar(x, sub["ssi_cycles"], width, label=name)
     axes[0].set_yscale("log")
     axes[0].set_ylabel("Jx at T (44)")
-    axes[1].set_ylabel("stick-slip severity, last 2 s [-]")
+    axes[1].set_ylabel("stick-slip severity, last 2 periods [-]")
     axes[1].set_xticks(np.arange(len(scen)), scen, rotation=15)
     axes[0].legend(ncol=3, fontsize=8)
     axes[0].set_title("League: every shipped scenario x every controller")

@@ -42,7 +42,7 @@ from .yamlfile import FILE_NAME, StrictModel
 __all__ = ["Scenario", "PlantSpec", "FrictionSpec", "FrictionStageSpec", "SinusoidStageSpec", "STAGE_KINDS",
            "NoiseSpecModel", "CostSpec", "IntegratorSpec", "AdaptiveSpec", "LQGSpec", "LQRSpec", "OpenLoopSpec",
            "ControllerSpec", "SensorModelSpec", "SensorsSpec", "DistributedPlantSpec", "SectionSpec", "DriveSpec",
-           "SideFrictionSpec", "InclinationSpec"]
+           "SideFrictionSpec", "InclinationSpec", "LeagueSpec"]
 
 _TABLE1 = Plant()
 #: an adaptive controller's window may be longer than the run only up to this many samples
@@ -203,6 +203,21 @@ class CostSpec(StrictModel):
     R: PosFloat = Field(1e-4, description="control weight [1/V^2] (46)")
 
 
+class LeagueSpec(StrictModel):
+    """How the league ranks this scenario and how many runs each of its rows stands for."""
+
+    rank_by: str = Field("Jx", pattern=r"^[A-Za-z][A-Za-z0-9_]*$",
+                         description="the summary metric (lower is better) the league ranks this scenario's "
+                                     "controllers by: Jx for the paper's cases, a field metric (Jw) for a field case")
+    replicates: Annotated[int, Field(ge=1, le=1000)] = Field(
+        1, description="runs per controller; above 1 each league row is the mean with its 95 % interval over "
+                       "them, replicate r with noise.seed = r and noise.variance = noise_variance (for a chaotic "
+                       "case, whose one run another CPU's last bits would move)")
+    noise_variance: NonNegFloat = Field(
+        0.0, description="the noise variance of the replicates [N^2 m^2] (0: the scenario's own noise, its seed "
+                         "varied); a tiny one perturbs a noiseless case")
+
+
 class IntegratorSpec(StrictModel):
     """Plant integrator (drillctl.core.integrator)."""
 
@@ -296,6 +311,7 @@ class Scenario(StrictModel):
     noise: NoiseSpecModel = NoiseSpecModel()
     cost: CostSpec = CostSpec()
     integrator: IntegratorSpec = IntegratorSpec()
+    league: LeagueSpec = LeagueSpec()
     controllers: list[ControllerSpec] = Field(..., min_length=1)
     sensors: SensorsSpec | None = Field(None, description="what the rig measures; none: the whole state "
                                         "and the disturbance, read off the plant")
@@ -382,6 +398,9 @@ class Scenario(StrictModel):
 
     def _check_paper(self, n_bodies: int, names: list[str]) -> None:
         known = numeric_metric_names(n_bodies)
+        if self.league.rank_by not in known:
+            raise ValueError(f"league.rank_by: {self.league.rank_by!r} is not a summary metric (known: "
+                             f"{', '.join(known)})")
         for ctrl, values in self.paper.items():
             if ctrl not in names:
                 raise ValueError(f"paper.{ctrl}: no controller named {ctrl!r} (the scenario has {names})")
