@@ -235,8 +235,9 @@ def blas_kernels() -> str:
 
 
 #: the line under the league's table that names the BLAS kernels the rows were computed with
-KERNELS_NOTE = ("Computed with the BLAS kernels `{}`; the field case's stick-slip is chaotic, and another CPU's "
-                "kernels move its digits.")
+KERNELS_NOTE = ("Computed with the BLAS kernels `{}`. A scenario with replicates (the field case: its stick-slip "
+                "turns on when the bit breaks away, and a perturbation of 1e-6 moves a run by a whole slip) is "
+                "given as ensemble means with their 95 % intervals, which another CPU's last bits do not move.")
 
 
 #: a spread below this fraction of the mean is rounding, not chaos: printed ± 0
