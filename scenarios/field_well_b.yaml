@@ -7,6 +7,24 @@
 # the bit is on bottom with a velocity-weakening Stribeck law falling from 6 to 3 kN m (their
 # well gives no bit data), so that there is stick-slip to cure and a disturbance to measure. Read drillctl/core/distributed.py for
 # the model and docs/model.md (section 15) for the scheme.
+#
+# Which source each number comes from (issue #35). The paper and the public code differ, and this file takes the
+# public code's set (parameters_WellB.m, MAIN.m), the one set published as runnable numbers:
+#   side friction  code: mu = 0.3, fRat = 0.65, oThres = 1.5 rad/s (MAIN.m)   <- shipped
+#                  paper: mu_s = 0.885, mu_d = 0.425 (f_rat = 0.48), omega_threshold = 0.9 rad/s, fitted to
+#                  Well B's surface torque at 1714-1733 m and 2235 m (captions of its Figs. 15 and 16)
+#   inclination    code: 0 deg to 500 m, 60 deg from 1600 m (parameters_WellB.m)   <- shipped
+#                  paper: Well B's survey (Fig. 12a) is vertical to 300 m and holds 45 (then 40) deg beyond
+#                  ~1250 m; "the tangent section of [Well C] is 60 deg instead of the 45 deg as in Well B" (sec. 5.4),
+#                  so the code's profile is Well C's tangent angle on Well B's string
+#   depth          code: MD = 2500 m (MAIN.m)   <- shipped; paper: Well B fitted at 1714-2235 m
+#   BHA            code: four components (LcV, ODV, IDV) averaged into one 230 m collar; paper: "a 230 meter
+#                  5 3/4 in OD BHA"; here the four components as sections (259.08 m: departure (1) below)
+#   PI, top drive  both: Kp = 38 kN m s/rad, Ki = 100 kN m/rad (paper eqs. 7-9, MAIN.m), I_TD = 2900 kg m^2
+#   grid           paper: 500 cells; code: 1000 cells; here 500
+# Why the code's set: the paper gives its fit only as three numbers for a survey it draws but does not tabulate,
+# and a mu of 0.885 stands for the normal forces its torsional-only model leaves out (tortuosity, axial load,
+# sec. 2.3); the code's set is the one its authors run. docs/model.md (section 15) keeps this table.
 name: field_well_b
 description: "Well B of Aarsnes & Shor (2018): 2500 m string, 2900 kg m^2 top drive, 60 deg hole; every controller, 40 rpm, T = 30 s"
 duration: 30.0         # [s]

@@ -2,14 +2,20 @@
 # and the string's length. scenarios/field_well_b.yaml (Well B of Aarsnes & Shor 2018 on a
 # distributed string) with every controller; the set-point from 30 to 120 rpm and the measured
 # depth from 1500 to 3500 m (the drill pipe's length changes, the 259 m BHA stays; the hole's
-# profile is Well B's, vertical to 500 m and 60 degrees from 1600 m). SSI is the stick-slip
-# severity (max - min)/(2 mean) of the bit speed over the last part of the run
-# (docs/model.md, metrics); Jx weighs the design model's 11 bodies.
+# profile is Well B's, vertical to 500 m and 60 degrees from 1600 m). ssi_cycles is the stick-slip
+# severity (max - min)/(2 mean) of the bit speed over the last two periods of the string's first
+# mode (11 s at 2500 m: the window follows the string); Jx weighs the design model's 11 bodies.
+# The stick-slip is sensitive (a perturbation of 1e-6 moves a run by a whole slip), so every point
+# is 5 replicates, each with its own seed of a tiny bit-torque noise (1 N m rms against the 3-6 kN m
+# of the bit law, as the league's ensemble of the case), and each figure gives the mean with its
+# 95 % interval (stats.csv: per point and controller).
 kind: sweep
 name: field_speed_length
 description: "Beyond the paper: stick-slip severity and Jx on Well B vs bit-speed set-point and measured depth"
 base: ../field_well_b.yaml
 seed: 27
+replicates: 5
+set: {noise.variance: 1.0}
 grid:
   - {name: rpm, values: [30, 60, 90, 120]}
   - {name: md, values: [1500, 2500, 3500]}               # [m]
@@ -19,7 +25,7 @@ derived:
 plots:
   - kind: line
     x: rpm
-    y: ssi
+    y: ssi_cycles
     hue: md
     hue_unit: "m"
     controllers: [adaptive]
@@ -27,10 +33,10 @@ plots:
     title: "Well B, adaptive LQR: stick-slip severity vs set-point, per measured depth"
     mark_unsettled: false
     xlabel: "bit-speed set-point [rpm]"
-    ylabel: "SSI (max - min) / (2 mean) of the bit speed"
+    ylabel: "SSI over 2 first-mode periods"
   - kind: line
     x: rpm
-    y: ssi
+    y: ssi_cycles
     hue: md
     hue_unit: "m"
     controllers: [pi_speed]
@@ -38,14 +44,14 @@ plots:
     title: "Well B, the rig's stiff PI: stick-slip severity vs set-point, per measured depth"
     mark_unsettled: false
     xlabel: "bit-speed set-point [rpm]"
-    ylabel: "SSI (max - min) / (2 mean) of the bit speed"
+    ylabel: "SSI over 2 first-mode periods"
   - kind: line
     x: rpm
-    y: ssi
+    y: ssi_cycles
     hue: controller
     file: ssi_controllers.png
-    title: "Well B: stick-slip severity vs set-point, every controller (mean over 1500-3500 m, +- sd)"
-    errorbars: sd
+    title: "Well B: stick-slip severity vs set-point, every controller (mean over 1500-3500 m and replicates, 95 % CI)"
+    errorbars: ci95
     mark_unsettled: false
     xlabel: "bit-speed set-point [rpm]"
-    ylabel: "SSI (max - min) / (2 mean) of the bit speed"
+    ylabel: "SSI over 2 first-mode periods"
