@@ -311,7 +311,8 @@ class Scenario(StrictModel):
     noise: NoiseSpecModel = NoiseSpecModel()
     cost: CostSpec = CostSpec()
     integrator: IntegratorSpec = IntegratorSpec()
-    league: LeagueSpec = LeagueSpec()
+    league: LeagueSpec = Field(LeagueSpec(), description="how the league ranks this scenario (rank_by) and how many "
+                               "replicates each of its rows stands for")
     controllers: list[ControllerSpec] = Field(..., min_length=1)
     sensors: SensorsSpec | None = Field(None, description="what the rig measures; none: the whole state "
                                         "and the disturbance, read off the plant")
