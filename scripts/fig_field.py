@@ -18,6 +18,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
+from drillctl.core.stats import t_interval
 from drillctl.figures.common import save_png
 from drillctl.io.traces import load_traces
 from drillctl.run.scenario import scenario_of
@@ -56,11 +57,13 @@ def draw(run: Path, sweep: Path, out: Path) -> None:
             continue
         color, _ = STYLE[name]
         ls = {1500: ":", 2500: "-", 3500: "--"}.get(int(md), "-")
-        g = g.sort_values("rpm")
-        ax_s.plot(g["rpm"], g["ssi"], ls=ls, marker="o", ms=3, color=color,
-                  label=f"{name}, {md:g} m" if md == 2500 else None)
-    ax_s.set(xlabel="set-point [rpm]", ylabel="SSI (max - min)/(2 mean) of the bit speed",
-             title="(d) stick-slip severity (1500 m dotted, 2500 m solid, 3500 m dashed)")
+        stats = [(rpm, *t_interval(r["ssi_cycles"].to_numpy())) for rpm, r in g.groupby("rpm")]
+        rpm, m, lo, hi = (np.array(v) for v in zip(*stats))
+        ax_s.errorbar(rpm, m, yerr=np.nan_to_num([m - lo, hi - m]), ls=ls, marker="o", ms=3, color=color,
+                      capsize=2, label=f"{name}, {md:g} m" if md == 2500 else None)
+    ax_s.set(xlabel="set-point [rpm]", ylabel="SSI over two first-mode periods",
+             title="(d) stick-slip severity, mean and 95 % CI over 5 replicates\n(1500 m dotted, 2500 m solid, "
+                   "3500 m dashed)")
     for ax in (ax_b, ax_t, ax_q, ax_s):
         ax.grid(alpha=0.3)
     ax_b.legend(fontsize=7, loc="upper left")
