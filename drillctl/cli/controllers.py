@@ -163,8 +163,12 @@ def league(scenarios: Optional[List[Path]] = typer.Argument(None, metavar="[SCEN
                                                        help=_RUN_HELP.format(what="one run of a -c controller"))):
     """Run every scenario with every built-in controller (adaptive, lqg, lqr, open_loop, pi_speed,
     torque_feedback) and the user controllers named; write the table (rows scenario x controller,
-    columns Jx, Eu, stick-slip severity, time stuck, peak current and voltage, settling time; the
-    best per scenario in bold) as CSV and Markdown, and a figure.
+    columns Jx, Eu, the bit-speed error cost Jw, stick-slip severity over 2 s and over two periods
+    of the string's first mode, time stuck, surface-torque swing, drive energy, peak current and
+    u (in the scenario's unit), settling time; the best per scenario in bold, a star on the best by
+    the metric the scenario ranks by, its league.rank_by) as CSV and Markdown, and a figure. A
+    scenario with league.replicates above 1 is run that many times with its own noise seeds and
+    its rows are the means with their 95 % intervals.
 
     A scenario keeps its own controllers' parameters; the built-ins it lacks run with their
     defaults. The default scenarios are those of the repository that holds drillctl, wherever the
