@@ -194,3 +194,14 @@ def test_the_off_bottom_stick_slip_cycle_converges_as_the_cells_double():
     assert np.all(stuck > 0.4), out
     assert np.ptp(period) <= 0.0101 and np.ptp(stuck) < 0.02 and np.ptp(swing) < 0.06 * swing.mean(), out
     np.testing.assert_allclose(swing, 2 * tau_m * (1 - WELL_B_SIDE.ratio), rtol=0.1)
+
+
+def test_a_set_point_at_omega_s_itself_is_inside_the_static_band():
+    """(22) limits the friction to ±F_s while |ω| ≤ ω_s: at ω_d = ω_s the string can be held at any
+    twist below the threshold, so no steady rotation is unique and the operating point is refused;
+    just above it is the kinetic one."""
+    s = horizontal()
+    w = WaveIntegrator(s, Drive.torque(0.005, 1e6), dt=0.5 * s.stable_step())
+    assert s.held_at(1.5) and not s.held_at(float(np.nextafter(1.5, 2.0)))
+    with pytest.raises(ValueError, match="at or below the side friction's omega_s"):
+        w.operating_point(1.5, 0.0)

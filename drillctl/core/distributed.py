@@ -214,9 +214,9 @@ class DistributedString:
 
     def held_at(self, omega_d: float) -> bool:
         """Whether the side friction holds the string at ω_d [rad/s]: somewhere it has a
-        threshold and |ω_d| < ω_s (inside the static band, eq. 22), so that no steady rotation is
+        threshold and |ω_d| ≤ ω_s (inside the static band, eq. 22), so that no steady rotation is
         unique."""
-        return bool(np.any(self.chain()["threshold"] > 0)) and abs(omega_d) < self.side.omega_s
+        return bool(np.any(self.chain()["threshold"] > 0)) and abs(omega_d) <= self.side.omega_s
 
     def cells_per_section(self) -> list[int]:
         """Cells of each section, in proportion to its length (largest remainders), >= 1 each."""
@@ -444,11 +444,11 @@ class WaveIntegrator:
     def operating_point(self, omega_d: float, bit_torque: float) -> OperatingPoint:
         """The steady rotation at ω_d with the bit's friction T_F(ω_d) = ``bit_torque`` [N m]:
         each element carries the losses of every node below it (damping c ω_d, kinetic side
-        friction r F_s, the bit's torque). Needs |ω_d| >= omega_s (below, the side friction holds
+        friction r F_s, the bit's torque). Needs |ω_d| > omega_s (at or below, the side friction holds
         the string and the steady state is not unique)."""
         side = self.string.side
         if self.string.held_at(omega_d):
-            raise ValueError(f"omega_d = {omega_d:g} rad/s is below the side friction's omega_s = "
+            raise ValueError(f"omega_d = {omega_d:g} rad/s is at or below the side friction's omega_s = "
                              f"{side.omega_s:g} rad/s: no unique steady rotation")
         sg = 1.0 if omega_d >= 0 else -1.0
         loss = self.c * omega_d + side.ratio * self.thr * sg

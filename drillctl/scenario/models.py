@@ -382,7 +382,7 @@ class Scenario(StrictModel):
         except ValueError as err:
             raise ValueError(f"plant.{'dt' if self.plant.dt > 0 else 'cells'}: {err}") from None
         if self.plant.field().string.held_at(self.omega_d):
-            raise ValueError(f"omega_d: {self.omega_d:g} rad/s is below plant.side_friction.omega_s = "
+            raise ValueError(f"omega_d: {self.omega_d:g} rad/s is at or below plant.side_friction.omega_s = "
                              f"{sf.omega_s:g} rad/s: the side friction holds the string, no unique operating point")
         if self.sensors is not None and self.sensors.disturbance == "estimated":
             raise ValueError("sensors.disturbance: estimated is not available on a distributed string yet")
