@@ -2,6 +2,7 @@
 marks point at each metric's minimum, and the README's block is what the league writes."""
 from __future__ import annotations
 
+import math
 import re
 from pathlib import Path
 
@@ -165,3 +166,59 @@ def test_league_refuses_an_out_that_is_a_file_or_a_readme_without_the_block_befo
         assert res.exit_code == 2 and named in res.output and "Traceback" not in res.output, res.output
         assert "running" not in res.output
     assert a_file.read_text() == "mine\n"
+
+
+def _table(values: dict[str, list[float]], status=None) -> pd.DataFrame:
+    """A one-scenario league table of two controllers whose every metric is ``values[c]``."""
+    rows = []
+    for j, (name, v) in enumerate(values.items()):
+        row = {"scenario": "s", "controller": name, "kind": name, **{m: v[0] for m in METRICS}}
+        row["status"] = (status or ["ok", "ok"])[j]
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def test_an_ensemble_row_is_the_mean_with_its_t_interval_and_prints_to_its_second_digit():
+    """Three replicates 1, 2, 3 of every metric: mean 2, half-width t_{0.975,2} · 1/√3 = 2.484;
+    a replicate that failed makes the row's status its status; printed and parsed back, the
+    row gives 2.0 ± 2.5."""
+    from scipy.stats import t
+
+    from drillctl.league.table import ensemble_rows, parse_league
+
+    runs = [_table({"a": [x], "b": [10.0]}, ["ok", "ok" if x < 3 else "diverged"]) for x in (1.0, 2.0, 3.0)]
+    row = ensemble_rows(runs).set_index("controller")
+    half = t.ppf(0.975, 2) / math.sqrt(3)
+    assert row.loc["a", "Jw"] == 2.0 and row.loc["a", "Jw_hi"] - 2.0 == pytest.approx(half, rel=1e-12)
+    assert row.loc["b", "Jw_hi"] == row.loc["b", "Jw"] == 10.0 and row.loc["b", "status"] == "diverged"
+    table = ensemble_rows(runs).assign(rank_by="Jw", u_unit="N m", rank=[1, 2])
+    parsed = parse_league(render_league(table))
+    assert parsed[("s", "a")]["Jw"] == (2.0, 2.5) and parsed[("s", "b")]["Jw"] == (10.0, 0.0)
+    assert "u peak [N m]" in render_league(table)
+
+
+def test_replicates_differ_only_by_their_seed_and_the_stated_noise():
+    from drillctl.league.table import replicate_scenarios
+
+    scn = load_scenario(ROOT / "scenarios" / "field_well_b.yaml")
+    reps = replicate_scenarios(scn)
+    assert len(reps) == scn.league.replicates == 10
+    assert [r.noise.seed for r in reps] == list(range(10))
+    assert all(r.noise.variance == scn.league.noise_variance == 1.0 for r in reps)
+    strip = lambda s: {k: v for k, v in s.model_dump().items() if k != "noise"}
+    assert all(strip(r) == strip(scn) for r in reps)
+    lab = load_scenario(ROOT / "scenarios" / "single_friction.yaml")
+    assert replicate_scenarios(lab) == [lab] and lab.league.rank_by == "Jx"
+
+
+def test_two_ensembles_agree_within_their_intervals_and_not_beyond():
+    """Printed means 100 ± 2 and 102.5 ± 2 over 10 replicates: the difference 2.5 is inside
+    k √(2² + 2²) + the printed rounding, 2.73 (one cell: k = t_0.975,18 / t_0.975,9 = 0.93); 103
+    and 110 are not."""
+    from drillctl.league.table import ensembles_agree
+
+    old = {("s", "a"): {"Jw": (100.0, 2.0)}}
+    assert ensembles_agree(old, {("s", "a"): {"Jw": (102.5, 2.0)}}, 10) == []
+    assert len(ensembles_agree(old, {("s", "a"): {"Jw": (103.0, 2.0)}}, 10)) == 1
+    assert len(ensembles_agree(old, {("s", "a"): {"Jw": (110.0, 2.0)}}, 10)) == 1
+    assert len(ensembles_agree(old, {("s", "b"): {"Jw": (100.0, 2.0)}}, 10)) == 2        # rows differ
