@@ -33,7 +33,7 @@ plots:
     title: "Well B, adaptive LQR: stick-slip severity vs set-point, per measured depth"
     mark_unsettled: false
     xlabel: "bit-speed set-point [rpm]"
-    ylabel: "SSI over 2 first-mode periods"
+    ylabel: "ssi_cycles: SSI over 2 first-mode periods [-]"
   - kind: line
     x: rpm
     y: ssi_cycles
@@ -44,7 +44,7 @@ plots:
     title: "Well B, the rig's stiff PI: stick-slip severity vs set-point, per measured depth"
     mark_unsettled: false
     xlabel: "bit-speed set-point [rpm]"
-    ylabel: "SSI over 2 first-mode periods"
+    ylabel: "ssi_cycles: SSI over 2 first-mode periods [-]"
   - kind: line
     x: rpm
     y: ssi_cycles
@@ -54,4 +54,4 @@ plots:
     errorbars: ci95
     mark_unsettled: false
     xlabel: "bit-speed set-point [rpm]"
-    ylabel: "SSI over 2 first-mode periods"
+    ylabel: "ssi_cycles: SSI over 2 first-mode periods [-]"
