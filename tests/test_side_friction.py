@@ -13,6 +13,7 @@ at the step's start (elastic, damping, drive) less its inertia times its change 
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -33,6 +34,7 @@ BHA = [(48.7, 0.150473, 0.096207), (114.8, 0.187322, 0.098912), (56.7, 0.209550,
 WELL_B_SIDE = SideFriction(0.3, 0.65, 1.5, Inclination((0.0, 500.0, 1600.0, 4000.0), (0.0, 0.0, 60.0, 60.0)))
 OMEGA_D = 40 / 60 * 2 * math.pi                    # [rad/s], MAIN.m's set-point
 PIPE = Section(1000.0, 0.1397, 0.1186, 77e9, 7850.0)
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def well_b(cells: int) -> DistributedString:
@@ -205,3 +207,32 @@ def test_a_set_point_at_omega_s_itself_is_inside_the_static_band():
     assert s.held_at(1.5) and not s.held_at(float(np.nextafter(1.5, 2.0)))
     with pytest.raises(ValueError, match="at or below the side friction's omega_s"):
         w.operating_point(1.5, 0.0)
+
+
+@pytest.mark.slow
+def test_the_rigs_pi_on_the_shipped_field_case_sticks_for_a_large_share_of_the_run():
+    """The shipped Well B under the rig's PI, 5 replicates of the league's ensemble (noise seeds 0..4
+    of 1 N m rms): the bit is stuck (below 0.1 rad/s) at least 40 % of the 30 s by the lower end of
+    the 95 % interval, and sticks again after it first breaks free; the plain LQR ends steady in
+    every replicate. Under the old band (a slow node coasting) the PI's bit was stuck 2.3 s."""
+    from drillctl.controllers import FiniteHorizonLQR
+    from drillctl.controllers.industry import PISpeed
+    from drillctl.core.metrics import summary_metrics
+    from drillctl.core.simulate import simulate
+    from drillctl.core.stats import t_interval
+    from drillctl.scenario import load_scenario
+
+    stuck, steady = [], []
+    for seed in range(5):
+        problem = load_scenario(ROOT / "scenarios" / "field_well_b.yaml",
+                                ["noise.variance=1.0", f"noise.seed={seed}"]).to_problem()
+        n = problem.plant.n_bodies
+        tr = simulate(problem, PISpeed("pi"))
+        bit = tr.x[:, 2 * n - 1]
+        free = int(np.argmax(bit > 1.0))
+        assert free > 0 and np.any(np.abs(bit[free:]) < 0.1)
+        stuck.append(summary_metrics(tr, problem.plant)["t_stuck"])
+        steady.append(summary_metrics(simulate(problem, FiniteHorizonLQR("lqr")), problem.plant)["steady"])
+    mean, lo, _ = t_interval(np.array(stuck))
+    assert lo > 0.4 * 30.0, stuck
+    assert all(steady)
