@@ -236,3 +236,41 @@ def test_the_rigs_pi_on_the_shipped_field_case_sticks_for_a_large_share_of_the_r
     mean, lo, _ = t_interval(np.array(stuck))
     assert lo > 0.4 * 30.0, stuck
     assert all(steady)
+
+
+def _reference_steps(w: WaveIntegrator, phi, om, T_D, nsteps, dt, u):
+    """The scheme of drillctl.core.distributed written out in numpy, bit off bottom: the node
+    torques at the current angles, the side friction of A&S's (20)–(22) per node (F̃ = net +
+    I ω / dt, clipped to ±T_s inside |ω| ≤ ω_s and ±r T_s above), the new speeds, then the angles
+    from them, and T_D exactly over the step (dT_D/dt = (u − T_D)/lag)."""
+    side = w.string.side
+    I = 1.0 / w.inv_I
+    a = w.drive_coef[0]
+    for _ in range(nsteps):
+        net = net_torque(w, phi, om, T_D)
+        F = net + I * om / dt
+        lim = np.where(np.abs(om) <= side.omega_s, w.thr, side.ratio * w.thr)
+        f = np.clip(F, -lim, lim)
+        om = om + dt * (net - f) / I
+        phi = phi + dt * om
+        T_D = u + (T_D - u) * math.exp(a * dt)
+    return phi, om, T_D
+
+
+def test_the_compiled_scheme_is_the_reference_transcription_of_the_law():
+    """A&S's off-bottom Well B (100 cells) from rest under a constant 25 kN m command: 2 s of
+    break-away, sticking and slipping, stepped by the compiled kernel and by the numpy
+    transcription above: the same angles and speeds to 1e-9 of their scale."""
+    s = well_b(100)
+    w = WaveIntegrator(s, Drive.torque(0.005, 1e9), dt=0.9 * s.stable_step())
+    phi, om = np.zeros(s.n_nodes), np.zeros(s.n_nodes)
+    ref = (phi.copy(), om.copy(), 0.0)
+    T_D, t = 0.0, 0.0
+    for _ in range(200):
+        T_D, *_ = w.advance(phi, om, T_D, t, 0.01, 25e3)
+        ref = _reference_steps(w, *ref, w.steps_per(0.01), 0.01 / w.steps_per(0.01), 25e3)
+        t += 0.01
+    assert np.abs(om).max() > WELL_B_SIDE.omega_s and np.any(om == 0.0)        # slipping and stuck nodes
+    np.testing.assert_allclose(om, ref[1], rtol=0, atol=1e-9 * np.abs(om).max())
+    np.testing.assert_allclose(phi, ref[0], rtol=0, atol=1e-9 * np.abs(phi).max())
+    assert T_D == pytest.approx(ref[2], rel=1e-12)
