@@ -54,7 +54,8 @@ def test_league_rows_are_the_runs_summaries(tmp_path):
         default_flow_style=True).strip()])
     ref = run_scenario(scn, tmp_path / "run", plots=False, progress=False).summary.set_index("controller")
     got = table.set_index("controller")
-    for col in ["Jx", "Eu", "ssi", "t_stuck", "i_peak", "u_peak", "t_settle", "status"]:
+    for col in ["Jx", "Eu", "ssi", "t_stuck", "i_peak", "u_peak", "t_settle", "ssi_cycles", "Jw", "tq_p2p", "E_drive",
+                "steady", "status"]:
         pd.testing.assert_series_equal(got[col], ref[col], check_names=False)
     assert {p.name for p in res.files} == {"league.csv", "league.md", "league.png"}
     text = readme.read_text()
