@@ -19,6 +19,7 @@ from .sensors import Readout, Sensors
 from .stages import StageTable
 
 if TYPE_CHECKING:
+    from .bitrock import BitRock
     from .distributed import FieldString
 
 __all__ = ["Problem", "NoiseSpec", "Trace", "Observation", "ClosedLoop", "simulate", "design_for", "DIVERGED_ERROR",
@@ -125,6 +126,10 @@ class Problem:
     distributed : when set, the plant simulated is this distributed string
         (:class:`~drillctl.core.distributed.FieldString`), and ``plant`` is its design model
         (``distributed.model_plant()``), measured at the string's nodes nearest its bodies.
+    bit_rock : when set, the bit drills under the RGD bit–rock law with its axial motion
+        (:class:`~drillctl.core.bitrock.BitRock`, stepped by
+        :class:`~drillctl.core.bitrock_step.BitRockIntegrator`); ``frictions`` is then its one
+        schedule, the BitRock as its law.
 
     Examples
     --------
@@ -148,6 +153,7 @@ class Problem:
     refined: Refinement | None = None
     sensors: Sensors | None = None
     distributed: "FieldString | None" = None
+    bit_rock: "BitRock | None" = None
 
     @property
     def friction_bodies(self) -> tuple[int, ...]:
@@ -272,8 +278,10 @@ class _Recorder:
     """The arrays of a run, filled sample by sample and cut where the run stopped."""
 
     def __init__(self, K: int, Ts: float, nx: int, m: int, info_fields: dict[str, tuple[int, ...]],
-                 outputs: tuple[str, ...] | None = None):
+                 outputs: tuple[str, ...] | None = None, bit: bool = False):
         self.outputs = outputs
+        #: with a bit-rock plant, its recorded values per sample (bitrock_step.RECORDED)
+        self.bit = None if not bit else {}
         self.y = None if outputs is None else np.zeros((K + 1, len(outputs)))
         self.x_hat = None if outputs is None else np.zeros((K + 1, nx))
         self.f_true = None if outputs is None else np.zeros((K + 1, m))
@@ -299,13 +307,22 @@ class _Recorder:
         for key, val in info.items():
             self.info[key][k] = val
 
+    def sample_bit(self, k: int, values: dict[str, float]) -> None:
+        """Record the bit's values of sample ``k`` (a bit-rock plant)."""
+        for key, val in values.items():
+            if key not in self.bit:
+                self.bit[key] = np.zeros(self.t.size)
+            self.bit[key][k] = val
+
     def trace(self, last: int, events: int, status: str, message: str) -> Trace:
         """The trace of samples 0..``last``."""
         sl = slice(0, last + 1)
         cut = {n: getattr(self, n)[sl] for n in ("t", "x", "eps", "u", "f", "Jx", "Eu", "ctrl_ns", "modes")}
         sensed = {} if self.y is None else {"y": self.y[sl], "outputs": self.outputs, "x_hat": self.x_hat[sl],
                                             "f_true": self.f_true[sl]}
-        return Trace(**cut, info={k: v[sl] for k, v in self.info.items()}, events=events,
+        info = {k: v[sl] for k, v in self.info.items()}
+        info.update({k: v[sl] for k, v in (self.bit or {}).items()})
+        return Trace(**cut, info=info, events=events,
                      status=status, message=message, **sensed)
 
 
@@ -396,6 +413,10 @@ class ClosedLoop:
             fs = problem.distributed
             self._integ = FieldIntegrator(fs, Q)
             self._reference_of = lambda plant, omega_d, laws, bodies: field_reference(fs, omega_d, laws, bodies)
+        elif problem.bit_rock is not None:
+            from .bitrock_step import BitRockIntegrator
+
+            self._integ = BitRockIntegrator(self.plant, problem.bit_rock, problem.omega_d, problem.Ts, Q)
         else:
             check_substeps(self.plant, self._frictions, problem.Ts, problem.substeps)
             self._integ = HybridIntegrator(self.plant, tuple(fr.body for fr in self._frictions), problem.Ts,
@@ -450,6 +471,12 @@ class ClosedLoop:
         """The friction mode changes so far."""
         return self._state.events
 
+    def bit_values(self) -> dict[str, float] | None:
+        """A bit-rock plant's ROP, WOB, TOB, depth of cut, delay and position now
+        (:data:`~drillctl.core.bitrock_step.RECORDED`); None for any other plant."""
+        recorded = getattr(self._state, "recorded", None)
+        return None if recorded is None else recorded()
+
     def t_at(self, k: int) -> float:
         """t_k = k Ts [s]."""
         return float(k * self.problem.Ts)
@@ -463,7 +490,9 @@ class ClosedLoop:
             self._noise = self._noise_block[self.k]
         else:
             self._noise = self.problem.noise.draw(self._rng, self.m) if self.k < self.K else np.zeros(self.m)
-        torque = np.array([law.torque_at(x[i], tk) for law, i in zip(stage.laws, self._vel)])
+        torque = getattr(self._state, "torques", None)                 # a bit-rock plant's: from its cut
+        if torque is None:
+            torque = np.array([law.torque_at(x[i], tk) for law, i in zip(stage.laws, self._vel)])
         f = torque - stage.ref.friction_d + self._noise
         x_d = stage.ref.at(tk)
         eps = x - x_d                                                   # ε = x − x_d(t_k) (16)
@@ -608,7 +637,7 @@ def simulate(problem: Problem, controller: Controller, design: Design | None = N
     controller.reset(design or design_for(problem))
     sensors = problem.sensors
     rec = _Recorder(loop.K, problem.Ts, problem.plant.n_states, loop.m, controller.info_fields,
-                    None if sensors is None else tuple(sensors.measured))
+                    None if sensors is None else tuple(sensors.measured), bit=problem.bit_rock is not None)
     estimate = None if sensors is None else _estimate_of(controller, sensors.measured_index(problem.plant.n_bodies),
                                                          problem.plant.n_states)
     obs = loop.reset()
@@ -622,6 +651,8 @@ def simulate(problem: Problem, controller: Controller, design: Design | None = N
         u = controller.step(obs.measured, obs.f, obs.u_d)
         rec.sample(obs.k, obs, u, clock() - c0, controller.info(), loop.modes,
                    None if estimate is None else estimate(obs.y))
+        if rec.bit is not None:
+            rec.sample_bit(obs.k, loop.bit_values())
         if obs.k == loop.K:
             break
         obs = loop.advance(u)
