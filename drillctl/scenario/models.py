@@ -33,6 +33,7 @@ from ..core.sensors import (
 )
 from ..core.simulate import NOISE_DISTRIBUTIONS, NoiseSpec, Problem, check_run_size
 from ..io.names import group_name_problem
+from .bitrock_spec import BitRockSpec, HookSpec
 from .extra_controllers import PISpeedSpec, PythonSpec, TorqueFeedbackSpec
 from .field_plant import DistributedPlantSpec, DriveSpec, InclinationSpec, SectionSpec, SideFrictionSpec
 from .fields import MAX_SEED, NonNegFloat, PosFloat, PosFloatOrInf
@@ -42,7 +43,7 @@ from .yamlfile import FILE_NAME, StrictModel
 __all__ = ["Scenario", "PlantSpec", "FrictionSpec", "FrictionStageSpec", "SinusoidStageSpec", "STAGE_KINDS",
            "NoiseSpecModel", "CostSpec", "IntegratorSpec", "AdaptiveSpec", "LQGSpec", "LQRSpec", "OpenLoopSpec",
            "ControllerSpec", "SensorModelSpec", "SensorsSpec", "DistributedPlantSpec", "SectionSpec", "DriveSpec",
-           "SideFrictionSpec", "InclinationSpec"]
+           "SideFrictionSpec", "InclinationSpec", "BitRockSpec", "HookSpec"]
 
 _TABLE1 = Plant()
 #: an adaptive controller's window may be longer than the run only up to this many samples
@@ -187,6 +188,16 @@ class FrictionSpec(StrictModel):
                                 laws=tuple(s.build() for s in self.stages))
 
 
+def _friction_kind(v: Any) -> str:
+    """``bit_rock`` for the bit-rock law, else a friction schedule (its stages carry the kinds)."""
+    kind = v.get("kind") if isinstance(v, dict) else getattr(v, "kind", None)
+    return "bit_rock" if kind == "bit_rock" else "schedule"
+
+
+AnyFrictionSpec = Annotated[Union[Annotated[FrictionSpec, Tag("schedule")], Annotated[BitRockSpec, Tag("bit_rock")]],
+                            Discriminator(_friction_kind)]
+
+
 class NoiseSpecModel(StrictModel):
     """Zero-mean noise on every friction torque, drawn per sample and held (Section 4.2)."""
 
@@ -292,7 +303,7 @@ class Scenario(StrictModel):
     omega_d: float = Field(10.0, allow_inf_nan=False, description="set-point speed [rad/s]")
     Ts: PosFloat = Field(0.005, description="sampling period [s]")
     plant: AnyPlantSpec = PlantSpec()
-    friction: list[FrictionSpec] = Field(..., min_length=1)
+    friction: list[AnyFrictionSpec] = Field(..., min_length=1)
     noise: NoiseSpecModel = NoiseSpecModel()
     cost: CostSpec = CostSpec()
     integrator: IntegratorSpec = IntegratorSpec()
@@ -324,7 +335,10 @@ class Scenario(StrictModel):
             check_run_size(self.duration, self.Ts, self.integrator.substeps)
         except ValueError as err:
             raise ValueError(f"duration: {err}") from None
-        if self.plant.kind == "distributed":
+        bits = [i for i, f in enumerate(self.friction) if isinstance(f, BitRockSpec)]
+        if bits:
+            self._check_bit_rock(bits, n)
+        elif self.plant.kind == "distributed":
             self._check_distributed(n)
         else:
             try:
@@ -347,6 +361,17 @@ class Scenario(StrictModel):
             self._check_sensors(n, round(steps))
         self._check_paper(n, names)
         return self
+
+    def _check_bit_rock(self, bits: list[int], n_bodies: int) -> None:
+        """A bit-rock law: the one friction, on the last body, where it can run (its own check)."""
+        i = bits[0]
+        if len(self.friction) != 1:
+            raise ValueError(f"friction.{i}: a bit_rock law is the scenario's one friction (for now)")
+        if self.friction[i].body != n_bodies - 1:
+            raise ValueError(f"friction.{i}.body: the bit is the last body, {n_bodies - 1}")
+        bad = self.friction[i].check(self.omega_d, self.Ts, n_bodies, self.plant.kind, self.sensors is not None)
+        if bad is not None:
+            raise ValueError(f"friction.{i}.{bad[0]}: {bad[1]}")
 
     def _check_distributed(self, n_bodies: int) -> None:
         """A distributed string: one friction, at the bit (the last body of the design model),
@@ -394,7 +419,7 @@ class Scenario(StrictModel):
         with the run."""
         out = []
         for i, fr in enumerate(self.friction):
-            for j, st in enumerate(fr.stages):
+            for j, st in enumerate(getattr(fr, "stages", ())):
                 where = f"friction.{i}.stages.{j}"
                 if st.t_start >= self.duration:
                     out.append(f"{where}.t_start = {st.t_start:g} s is not before the end of the run "
@@ -445,7 +470,8 @@ class Scenario(StrictModel):
                                                       self.noise.seed),
                        substeps=self.integrator.substeps, refined=self.plant.refine(self.Q()),
                        sensors=None if self.sensors is None else self.sensors.build(len(self.plant.inertias)),
-                       distributed=self.plant.field() if self.plant.kind == "distributed" else None)
+                       distributed=self.plant.field() if self.plant.kind == "distributed" else None,
+                       bit_rock=next((f.model() for f in self.friction if isinstance(f, BitRockSpec)), None))
 
     def build_controllers(self) -> list[Controller]:
         return [c.build(f"controllers.{i}") if c.kind == "python" else c.build()
