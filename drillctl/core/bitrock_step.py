@@ -41,9 +41,9 @@ __all__ = ["BitRockIntegrator", "BitRockState", "RECORDED"]
 
 #: what each step leaves on the state for the trace: name → (unit, description)
 RECORDED = {
-    "bit_rop": ("m/s", "rate of penetration V = dU/dt of the bit"),
-    "bit_wob": ("N", "weight on bit W = W_c + W_f over the last step"),
-    "bit_tob": ("N m", "torque on bit over the last step (the bit-rock law's, without friction noise)"),
+    "bit_rop": ("m/s", "rate of penetration over the sampling interval to t_k, (U(t_k) - U(t_k - Ts)) / Ts"),
+    "bit_wob": ("N", "weight on bit W = W_c + W_f, mean over the sampling interval to t_k"),
+    "bit_tob": ("N m", "torque on bit, mean over the sampling interval to t_k (the law's, without friction noise)"),
     "bit_depth": ("m", "depth of cut per revolution d = n (U(t) - U(t - t_n))"),
     "bit_delay": ("s", "t_n, the time of the last 2 pi/n of the bit's rotation"),
     "bit_position": ("m", "axial position U of the bit (down positive, 0 at t = 0)"),
@@ -70,10 +70,13 @@ class BitRockState:
     wob: float = 0.0
     depth: float = 0.0
     delay: float = 0.0
+    #: means over the sampling interval that ended at t: ROP [m/s], WOB [N], TOB [N m]
+    means: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
     def recorded(self) -> dict[str, float]:
         """The values of :data:`RECORDED` now."""
-        return {"bit_rop": self.V, "bit_wob": self.wob, "bit_tob": float(self.torques[0]),
+        rop, wob, tob = self.means
+        return {"bit_rop": rop, "bit_wob": wob, "bit_tob": tob,
                 "bit_depth": self.depth, "bit_delay": self.delay, "bit_position": self.U}
 
 
@@ -126,6 +129,7 @@ class BitRockIntegrator:
             W_c, T_c = self.law.cutting(d)
             W_f, T_f = self.law.contact
             state.torques, state.wob = np.array([T_c + T_f]), W_c + W_f
+            state.means = (float(V0), W_c + W_f, T_c + T_f)
         return state
 
     def _lookup(self, state: BitRockState, theta: float) -> tuple[float, float]:
@@ -224,8 +228,10 @@ class BitRockIntegrator:
         ref = stages.at(t0).ref
         new = BitRockState(x=state.x.copy(), modes=state.modes, events=state.events, U=state.U, V=state.V,
                            t=t0, k_hi=state.k_hi, prof_U=state.prof_U.copy(), prof_t=state.prof_t.copy())
-        J = 0.0
+        J = wob = tob = 0.0
         for _ in range(self.steps):
             J += self.step(new, float(u), float(noise[0]), ref.x0, ref.v)
+            wob, tob = wob + new.wob, tob + float(new.torques[0])
         new.t = t1
+        new.means = ((new.U - state.U) / (t1 - t0), wob / self.steps, tob / self.steps)
         return new, J

@@ -12,7 +12,7 @@ import numpy as np
 from .plant import Plant
 from .simulate import Trace
 
-__all__ = ["window_slice", "peak_to_peak", "converged", "settling_time", "summary_metrics", "EDGE",
+__all__ = ["window_slice", "peak_to_peak", "converged", "settling_time", "summary_metrics", "bit_metrics", "EDGE",
            "CONVERGED_TOL", "SETTLE_TOL", "numeric_metric_names", "stick_slip_severity", "time_stuck",
            "STUCK_SPEED", "peak_current"]
 
@@ -247,6 +247,33 @@ def numeric_metric_names(n_bodies: int) -> tuple[str, ...]:
     """
     return ("Jx", "Eu", "t_end", "p2p_body0", f"p2p_body{n_bodies - 1}", "ctrl_us", "events",
             "ssi", "t_stuck", "i_peak", "u_peak", "t_settle")
+
+
+def bit_metrics(trace: Trace) -> dict[str, float]:
+    """A bit-rock run's means over the run (:mod:`drillctl.core.bitrock_step`); {} for any other.
+
+    Keys
+    ----
+    rop : mean rate of penetration U(T)/T [m/s] (U(0) = 0).
+    wob : mean weight on bit over the run [N].
+    tob : mean torque on bit over the run [N m].
+
+    Examples
+    --------
+    >>> t, z = np.linspace(0.0, 2.0, 3), np.zeros((3, 5))
+    >>> info = {"bit_position": np.array([0.0, 1e-3, 3e-3]), "bit_wob": np.array([0.0, 900.0, 1100.0]),
+    ...         "bit_tob": np.array([0.0, 40.0, 60.0])}
+    >>> trace = Trace(t=t, x=z, eps=z, u=z[:, 0], f=z[:, :1], Jx=z[:, 0], Eu=z[:, 0],
+    ...               ctrl_ns=np.zeros(3, dtype=np.int64), info=info, events=0)
+    >>> bit_metrics(trace)
+    {'rop': 0.0015, 'wob': 1000.0, 'tob': 50.0}
+    """
+    U = trace.info.get("bit_position")
+    if U is None or len(trace.t) < 2:
+        return {}
+    # samples 1..K hold the means over the intervals that end there: the run's mean is theirs
+    return {"rop": float(U[-1] - U[0]) / float(trace.t[-1] - trace.t[0]),
+            "wob": float(np.mean(trace.info["bit_wob"][1:])), "tob": float(np.mean(trace.info["bit_tob"][1:]))}
 
 
 def summary_metrics(trace: Trace, plant: Plant, tol: float = CONVERGED_TOL, window: float = 2.0) -> dict[str, Any]:

@@ -10,7 +10,7 @@ import os
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Mapping
 
-from ..core.metrics import summary_metrics
+from ..core.metrics import bit_metrics, summary_metrics
 from ..core.plant import Plant
 from ..core.simulate import Trace
 from .atomic import atomic_path
@@ -35,6 +35,7 @@ def summary_rows(scenario: str, traces: Mapping[str, Trace], plant: Plant,
     for name, tr in traces.items():
         row = {"scenario": scenario, "controller": name}
         row.update(summary_metrics(tr, plant))
+        row.update(bit_metrics(tr))                   # a bit-rock run: ROP, WOB, TOB; nothing else
         row["status"] = tr.status
         rows.append(row)
     if not rows:
