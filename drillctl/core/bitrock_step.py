@@ -13,9 +13,10 @@ One step of length h = ``dt``, from t_j to t_j+1 = t_j + h:
    rest at t_j+1, clamped to that interval (the set-valued contact at ω = 0, taken as
    Aarsnes & Shor take their static band); off bottom the torque is 0. The chain is then
    advanced *exactly* with the voltage and that torque held (the ZOH matrices (22) at h).
-3. **Axial motion**, symplectic Euler: M (V_j+1 − V_j)/h = F_hook − c_a V_j − W_c(d_j) − W_f,
+3. **Axial motion**, symplectic Euler: M (V_j+1 − V_j)/h = F_hook − c_a V_j+1 − W_c(d_j) − W_f,
    U_j+1 = U_j + h V_j+1, where W_f ∈ [0, a ℓ σ] is the contact force that brings V to rest
-   within the step, clamped (on bottom; 0 off bottom). Stable for h ω_a < 2,
+   within the step, clamped (on bottom; 0 off bottom); the damping is implicit, so it only adds
+   dissipation. Stable for h ω_a < 2,
    ω_a = √((n ζ a ε + k_hook)/M) the instantaneous stiffness of the cut and the hook over M; the
    scheme is refused beyond h ω_a = 1 (:meth:`BitRock.stability_problem`).
 4. **History.** Each θ_k the bit passed during the step (Φ above every angle stored) is stored
@@ -172,14 +173,14 @@ class BitRockIntegrator:
         return min(max(T_rest, -T_f), T_cut + T_f)
 
     def _axial(self, state: BitRockState, on_bottom: bool, W_c: float) -> tuple[float, float, float]:
-        """(U, V, WOB) after the step: symplectic Euler with the contact force that brings V to
-        rest within the step, clamped to [0, a ℓ σ] (0 off bottom)."""
+        """(U, V, WOB) after the step: symplectic Euler, the damping implicit, with the contact
+        force that brings V to rest within the step, clamped to [0, a ℓ σ] (0 off bottom)."""
         M, h, V = self.bit.mass, self.h, state.V
-        F = self._hook_force(state) - self.bit.damping * V - W_c
+        F = self._hook_force(state) - W_c
         W_f = 0.0
         if on_bottom:
             W_f = min(max(M * V / h + F, 0.0), self.law.contact[0])
-        V_new = V + h * (F - W_f) / M
+        V_new = (V + h * (F - W_f) / M) / (1.0 + h * self.bit.damping / M)   # M ΔV/h = F − W_f − c_a V_j+1
         return state.U + h * V_new, V_new, W_c + W_f
 
     def _record(self, state: BitRockState, phi_a: float, U_a: float, t_a: float) -> None:

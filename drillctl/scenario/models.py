@@ -194,6 +194,8 @@ def _friction_kind(v: Any) -> str:
     return "bit_rock" if kind == "bit_rock" else "schedule"
 
 
+#: the tags of the friction entries' union (a friction schedule, the bit-rock law)
+FRICTION_KINDS = ("schedule", "bit_rock")
 AnyFrictionSpec = Annotated[Union[Annotated[FrictionSpec, Tag("schedule")], Annotated[BitRockSpec, Tag("bit_rock")]],
                             Discriminator(_friction_kind)]
 
