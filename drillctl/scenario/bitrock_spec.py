@@ -35,7 +35,8 @@ class BitRockSpec(StrictModel):
     (zeta a epsilon d, a^2 epsilon d / 2) and wear-flat contact (a ell sigma, mu gamma a W_f / 2)
     with the depth of cut d = n (U(t) - U(t - t_n)), the bit's axial motion under the hook."""
 
-    kind: Literal["bit_rock"]
+    kind: Literal["bit_rock"] = Field(..., description="selects the bit-rock law of drillctl/core/bitrock.py "
+                                      "in place of a friction schedule")
     body: Annotated[int, Field(ge=0)] = Field(..., description="index of the bit body (0 = motor side)")
     a: PosFloat = Field(..., description="bit radius [m]")
     epsilon: NonNegFloat = Field(..., description="intrinsic specific energy of the rock [Pa]")
@@ -47,7 +48,7 @@ class BitRockSpec(StrictModel):
     n_blades: Annotated[int, Field(ge=1, le=100)] = Field(..., description="number of blades n [-]")
     mass: PosFloat = Field(..., description="axial mass of the bit and BHA [kg]")
     damping: NonNegFloat = Field(0.0, description="axial viscous damping to the hole [N s/m]")
-    hook: HookSpec
+    hook: HookSpec = Field(..., description="the hook's boundary condition: a constant load or a set ROP")
     dt: PosFloat = Field(..., description="time step of the bit-rock scheme, also the history's sampling "
                          "interval [s]; Ts a whole multiple; dt sqrt((n zeta a epsilon + k_hook)/mass) <= 1")
     history_cells: Annotated[int, Field(ge=2, le=100_000)] = Field(
