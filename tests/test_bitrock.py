@@ -147,6 +147,37 @@ def test_a_bit_off_bottom_feels_no_rock():
     assert state.U + 5e-3 == pytest.approx(W_S * t * t / 100.0, rel=0.06)      # U to O(dt/t) = 5 %
 
 
+def test_a_bit_in_the_air_leaves_the_rock_as_it_was():
+    """Turning 1 m above the bottom for 0.2 s (more than one blade pass, less than two), the
+    profile keeps the rock the blades passed over: the surface under the blade is the steady
+    history's, one sector further back, U = V_d (θ − Φ_0)/ω_d, not the bit's height in the air."""
+    bit = _bit()
+    stages = StageTable(PLANT, OMEGA_D, (FrictionSchedule(3, (0.0,), (bit,)),))
+    ref = stages.at(0.0).ref
+    integ = BitRockIntegrator(PLANT, bit, OMEGA_D, TS, Q)
+    state = integ.initial_state(ref.x0, None)
+    state.U = -1.0
+    for k in range(40):
+        state, _ = integ.advance_sample(state, k * TS, (k + 1) * TS, ref.u_d, np.zeros(1), stages)
+    sector, phi0, phi = 2 * math.pi / N, ref.x0[3], state.x[3]
+    assert phi0 < phi - sector < phi0 + sector and state.wob == 0.0 and state.U < -0.3
+    surface = bit.steady(OMEGA_D).V * (phi - 2 * sector - phi0) / OMEGA_D
+    d, _ = integ._depth(state)
+    assert d == pytest.approx(N * (state.U - surface), rel=1e-12)
+
+
+def test_a_bit_turned_back_rides_on_its_own_cut():
+    """Turned back by 0.2 rad (less than a blade pass) after steady drilling, the blade sits on
+    the rock it cut itself 0.2/ω_d ago: d = n V 0.2/ω_d, not the full chip; t_n = 0.2/ω_d."""
+    bit = _bit()
+    state, _, _ = _from_steady(bit, 10)
+    integ = BitRockIntegrator(PLANT, bit, OMEGA_D, TS, Q)
+    state.x[3] -= 0.2
+    d, delay = integ._depth(state)
+    V = bit.steady(OMEGA_D).V
+    assert d == pytest.approx(N * V * 0.2 / OMEGA_D, rel=1e-9) and delay == pytest.approx(0.2 / OMEGA_D, rel=1e-9)
+
+
 def test_traces_converge_as_the_step_and_the_history_cell_halve():
     """From the steady state, 20 V above u_d for 0.24 s (past one delay): the differences of
     bit speed, U and d between dt, dt/2 and dt/4 (history cells 12, 24, 48) shrink at least as

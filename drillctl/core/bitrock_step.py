@@ -4,10 +4,13 @@
 One step of length h = ``dt``, from t_j to t_j+1 = t_j + h:
 
 1. **Depth of cut.** The profile holds the bit's axial position U and the time at the angles
-   θ_k = k Δθ, Δθ = 2π/(n · history_cells), the last time the bit passed each. The delayed
-   point is θ* = Φ(t_j) − 2π/n; U(t_j − t_n) and t_j − t_n are the linear interpolations of the
-   profile at θ* (second order in Δθ; a convex combination, so it cannot amplify anything), and
-   d_j = n (U_j − U(t_j − t_n)).
+   θ_k = k Δθ, Δθ = 2π/(n · history_cells), when the bit first reached each, and at the furthest
+   angle Φ_max it has reached (the head). The surface under a blade is the last pass over it:
+   turning into new rock (Φ ≥ Φ_max) that of the blade ahead, θ* = Φ(t_j) − 2π/n; back on rock it
+   has cut (Φ < Φ_max, after turning backwards), the latest of its own passes,
+   θ* = Φ + (2π/n) ⌊(Φ_max − Φ) n/2π⌋, so a bit that turns back loses its chip and does not cut.
+   U(t_j − t_n) and t_j − t_n are the linear interpolations of the profile at θ* (second order in
+   Δθ; a convex combination, so it cannot amplify anything), and d_j = n (U_j − U(t_j − t_n)).
 2. **Torque on bit, held over the step** (first order in h). With the bit on bottom (d_j > 0)
    the bit takes any torque in [−T_f, T_c(d_j) + T_f]: it is the torque that brings the bit to
    rest at t_j+1, clamped to that interval (the set-valued contact at ω = 0, taken as
@@ -19,8 +22,11 @@ One step of length h = ``dt``, from t_j to t_j+1 = t_j + h:
    dissipation. Stable for h ω_a < 2,
    ω_a = √((n ζ a ε + k_hook)/M) the instantaneous stiffness of the cut and the hook over M; the
    scheme is refused beyond h ω_a = 1 (:meth:`BitRock.stability_problem`).
-4. **History.** Each θ_k the bit passed during the step (Φ above every angle stored) is stored
-   with U and t interpolated linearly in the step. The ring holds 2 · history_cells + 8 angles.
+4. **History.** Each θ_k the bit passed during the step beyond Φ_max is stored with U and t
+   interpolated linearly in the step, U no higher than the surface the blade passed over
+   (max(U, S(θ_k − 2π/n)): a bit off bottom leaves the rock as it was), and the head moves to the
+   step's end. The ring holds
+   2 · history_cells + 8 angles (θ* never lies more than 2π/n + Δθ behind the head).
 
 Steady drilling (constant ω and V, U and Φ linear in t) is reproduced to rounding: the held
 torque and force are the exact ones, linear interpolation is exact on a linear profile, and the
@@ -65,6 +71,8 @@ class BitRockState:
     V: float = 0.0
     t: float = 0.0
     k_hi: int = 0
+    #: (Φ_max [rad], U [m], t [s]) where the bit has turned furthest
+    head: tuple[float, float, float] = (0.0, 0.0, 0.0)
     prof_U: np.ndarray = field(default_factory=lambda: np.zeros(0))
     prof_t: np.ndarray = field(default_factory=lambda: np.zeros(0))
     torques: np.ndarray = field(default_factory=lambda: np.zeros(1))
@@ -123,7 +131,7 @@ class BitRockIntegrator:
         prof_U, prof_t = np.zeros(self.ring), np.zeros(self.ring)
         prof_U[ks % self.ring], prof_t[ks % self.ring] = s.V * times, times
         state = BitRockState(x=x0, modes=(self.bit.mode(float(x0[self.i_om])),), U=0.0, V=float(V0), t=0.0,
-                             k_hi=k_hi, prof_U=prof_U, prof_t=prof_t)
+                             k_hi=k_hi, head=(phi0, 0.0, 0.0), prof_U=prof_U, prof_t=prof_t)
         d, delay = self._depth(state)
         state.depth, state.delay = d, delay
         if d > 0 and x0[self.i_om] > 0:                                 # drilling: the law's torque and force
@@ -142,15 +150,25 @@ class BitRockIntegrator:
         oldest = state.k_hi - self.ring + 1
         if k < oldest:
             k, frac = oldest, 0.0
-        if k + 1 > state.k_hi:                                          # cannot happen: Δθ ≤ 2π/n
-            k, frac = state.k_hi - 1, 1.0
+        if k >= state.k_hi:                                             # between θ_k_hi and the head
+            i = state.k_hi % self.ring
+            phi_h, U_h, t_h = state.head
+            span = phi_h - state.k_hi * self.bit.cell
+            w = min(max((theta - state.k_hi * self.bit.cell) / span, 0.0), 1.0) if span > 0 else 0.0
+            return state.prof_U[i] + w * (U_h - state.prof_U[i]), state.prof_t[i] + w * (t_h - state.prof_t[i])
         i, j = k % self.ring, (k + 1) % self.ring
         return (state.prof_U[i] + frac * (state.prof_U[j] - state.prof_U[i]),
                 state.prof_t[i] + frac * (state.prof_t[j] - state.prof_t[i]))
 
     def _depth(self, state: BitRockState) -> tuple[float, float]:
-        """(d [m], t_n [s]) now: d = n (U(t) − U(t − t_n)), Φ(t) − Φ(t − t_n) = 2π/n."""
-        U_past, t_past = self._lookup(state, float(state.x[self.i_phi]) - self.sector)
+        """(d [m], t_n [s]) now: d = n (U(t) − U(t − t_n)), t − t_n the last pass over the
+        surface under the blade (Φ(t) − Φ(t − t_n) = 2π/n while the bit turns into new rock)."""
+        phi, phi_max = float(state.x[self.i_phi]), state.head[0]
+        if phi >= phi_max:
+            theta = phi - self.sector
+        else:                                                           # back on its own cut
+            theta = phi + self.sector * math.floor((phi_max - phi) / self.sector)
+        U_past, t_past = self._lookup(state, theta)
         return self.law.n_blades * (state.U - U_past), state.t - t_past
 
     def _hook_force(self, state: BitRockState) -> float:
@@ -186,13 +204,18 @@ class BitRockIntegrator:
     def _record(self, state: BitRockState, phi_a: float, U_a: float, t_a: float) -> None:
         """Store every θ_k the step passed above the newest (U, t linear in the step)."""
         phi_b, cell = float(state.x[self.i_phi]), self.bit.cell
+        if phi_b <= state.head[0]:
+            return
         k_new = math.floor(phi_b / cell)
         for k in range(state.k_hi + 1, k_new + 1):
             s = (k * cell - phi_a) / (phi_b - phi_a)
             i = k % self.ring
-            state.prof_U[i] = U_a + s * (state.U - U_a)
+            # the rock left behind the blade: its cut, or the surface it passed above (off bottom)
+            ahead, _ = self._lookup(state, k * cell - self.sector)
+            state.prof_U[i] = max(U_a + s * (state.U - U_a), ahead)
             state.prof_t[i] = t_a + s * (state.t - t_a)
         state.k_hi = max(state.k_hi, k_new)
+        state.head = (phi_b, state.U, state.t)
 
     def step(self, state: BitRockState, u: float, noise: float, xd0: np.ndarray, vd: np.ndarray) -> float:
         """Advance ``state`` in place by one step h with the voltage ``u`` [V] and the friction
@@ -228,7 +251,8 @@ class BitRockIntegrator:
         [N m] held; returns the new state and ∫ εᵀQε dt (against the stage's reference)."""
         ref = stages.at(t0).ref
         new = BitRockState(x=state.x.copy(), modes=state.modes, events=state.events, U=state.U, V=state.V,
-                           t=t0, k_hi=state.k_hi, prof_U=state.prof_U.copy(), prof_t=state.prof_t.copy())
+                           t=t0, k_hi=state.k_hi, head=state.head, prof_U=state.prof_U.copy(),
+                           prof_t=state.prof_t.copy())
         J = wob = tob = 0.0
         for _ in range(self.steps):
             J += self.step(new, float(u), float(noise[0]), ref.x0, ref.v)
