@@ -41,8 +41,10 @@ friction:
     # [ours] 1528 N on the bit: a depth of cut of 0.143 mm a revolution, 0.82 m/h at 10 rad/s,
     # and a steady TOB of 81.5 N m (cutting 50 + contact 31.5), inside the rig motor's range
     hook: {kind: load, wob: 1528.0}
-    dt: 5.0e-4         # [s] [ours] dt omega_a = 0.28 (omega_a = sqrt(n zeta a epsilon / M) = 558 rad/s)
-    history_cells: 50  # [ours] 50 cells per blade sector; omega_max dt = 0.025 <= 2 pi/(4 x 50) = 0.031
+    # [s] [ours] dt omega_a = 0.14 (omega_a = sqrt(n zeta a epsilon / M) = 558 rad/s); the bit speed
+    # converges here (SSI over the last 2 s: 0.102, 0.019, 0.017 at dt = 5e-4, 2.5e-4, 1e-4 s under the PI)
+    dt: 2.5e-4
+    history_cells: 100 # [ours] per blade sector; omega_max dt = 0.0125 <= 2 pi/(4 x 100) = 0.0157
     omega_max: 50.0    # [rad/s] 5 omega_d [AvdW's omegaMAX = 5 omega0]
 noise: {variance: 0.0, distribution: uniform, seed: 0}
 cost: {R: 1.0e-4}      # Q = diag(I_8, 0) (46), as the paper's
