@@ -190,12 +190,66 @@ def test_traces_converge_as_the_step_and_the_history_cell_halve():
     assert fine[0] < 1e-6                                                # rad/s, of ≈ 10 rad/s
 
 
+def _axial_deviation(damping: float, T: float, eps: float) -> np.ndarray:
+    """|V − V_s| [m/s] each sample of a run from the steady state with V perturbed by ``eps``."""
+    bit = _bit(damping=damping)
+    stages = StageTable(PLANT, OMEGA_D, (FrictionSchedule(3, (0.0,), (bit,)),))
+    ref = stages.at(0.0).ref
+    integ = BitRockIntegrator(PLANT, bit, OMEGA_D, TS, Q)
+    V = bit.steady(OMEGA_D).V
+    state, dev = integ.initial_state(ref.x0, None, V0=V * (1 + eps)), []
+    for k in range(int(round(T / TS))):
+        state, _ = integ.advance_sample(state, k * TS, (k + 1) * TS, ref.u_d, np.zeros(1), stages)
+        dev.append(abs(state.V - V))
+    return np.array(dev)
+
+
+def test_axial_roots_cross_the_axis_on_the_boundary_of_the_delay_equation():
+    """On the stability boundary s = iΩ of M s² + c s + K (1 − e^(−sτ)) = 0: −MΩ² + K(1 − cos Ωτ) = 0
+    and c = −K sin(Ωτ)/Ω. At that c, the computed root at Ω has real part 0."""
+    K, M, tau = N * ZETA * A * EPS, 50.0, 2 * math.pi / (N * OMEGA_D)
+    lo, hi = 30.0, 2 * math.pi / tau - 1e-9                # the first crossing, below 2π/τ: bisection
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if -M * mid * mid + K * (1 - math.cos(mid * tau)) > 0 else (lo, mid)
+    W = 0.5 * (lo + hi)
+    c = -K * math.sin(W * tau) / W
+    roots = _bit(damping=c).axial_roots(OMEGA_D, count=50)
+    near = min(roots, key=lambda r: abs(r.imag - W))
+    assert abs(near.imag - W) < 1e-6 * W and abs(near.real) < 1e-9
+
+
+def test_the_undamped_axial_motion_grows_at_the_delay_equations_rate():
+    """RGD's finding: without damping steady drilling is unstable. A 1e-6 perturbation of V
+    grows at the rightmost root's rate (17.4 1/s here), measured between the envelopes over one
+    delay at 0.1 s and 0.7 s, within 15 % (the simulation carries the torsional coupling the
+    linear equation holds steady, and dt ω_a = 0.28)."""
+    dev, tau = _axial_deviation(0.0, 0.9, 1e-6), 2 * math.pi / (N * OMEGA_D)
+    t = np.arange(1, dev.size + 1) * TS
+    env = [dev[(t >= a) & (t < a + tau)].max() for a in (0.1, 0.7)]
+    sigma = _bit().axial_roots(OMEGA_D)[0].real
+    assert sigma == pytest.approx(17.38, abs=0.01)
+    assert math.log(env[1] / env[0]) / 0.6 == pytest.approx(sigma, rel=0.15)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("damping,grows", [(2e4, True), (6e4, False)])
+def test_damping_either_side_of_the_linear_boundary(damping, grows):
+    """The linear boundary is c* = 3.94e4 N s/m here (max over the crossings of −K sin(Ωτ)/Ω);
+    half of it leaves the perturbation growing over 2 s, one and a half damps it."""
+    assert (_bit(damping=damping).axial_roots(OMEGA_D)[0].real > 0) == grows
+    dev, tau = _axial_deviation(damping, 2.5, 1e-3), 2 * math.pi / (N * OMEGA_D)
+    t = np.arange(1, dev.size + 1) * TS
+    env = [dev[(t >= a) & (t < a + tau)].max() for a in (0.3, 2.3)]
+    assert (env[1] > 3 * env[0]) if grows else (env[1] < env[0] / 3)
+
+
 @pytest.mark.parametrize("setting,where", [
     ("friction.0.epsilon=-1", "friction.0.epsilon: Input should be greater than or equal to 0"),
     ("friction.0.zeta=-0.1", "friction.0.zeta: Input should be greater than or equal to 0"),
     ("friction.0.n_blades=0", "friction.0.n_blades: Input should be greater than or equal to 1"),
     ("friction.0.dt=0.0025", "friction.0.dt: dt = 0.0025 s breaks the axial step's stability condition"),
-    ("friction.0.history_cells=100", "friction.0.history_cells: history_cells = 100 is finer than the step"),
+    ("friction.0.history_cells=200", "friction.0.history_cells: history_cells = 200 is finer than the step"),
     ("friction.0.hook.wob=900", "friction.0.hook.wob: hook wob = 900 N does not exceed the contact force"),
     ("friction.0.dt=0.0003", "friction.0.dt: Ts = 0.005 s is not a whole number of bit-rock steps"),
 ])

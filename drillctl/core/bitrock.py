@@ -19,6 +19,7 @@ operating point every controller is designed around.
 """
 from __future__ import annotations
 
+import cmath
 import math
 from dataclasses import dataclass
 
@@ -250,6 +251,33 @@ class BitRock:
         d, W, T = law.steady(V, omega)
         stretch = (W + self.damping * V) / hook.stiffness if hook.kind == "rop" else 0.0
         return SteadyDrilling(V=V, d=d, W=W, T=T, t_n=2.0 * math.pi / (law.n_blades * omega), stretch=stretch)
+
+    def axial_roots(self, omega: float, count: int = 3) -> list[complex]:
+        """The rightmost roots s [1/s] of the axial motion linearised about steady drilling at
+        the bit speed ``omega`` [rad/s] > 0, the rotation held steady (RGD's delay equation):
+
+            M s² + c_a s + k_h + K (1 − e^(−s t_n)) = 0,   K = n ζ a ε,  t_n = 2π/(n ω),
+
+        each found by Newton's method from the ℑ-axis crossing of a delay branch, 2π j/t_n and
+        the axial frequency √((K + k_h)/M); the steady state is linearly stable when every
+        real part is < 0 (RGD: never, for c_a = 0 and k_h = 0)."""
+        K, M, c = self.law.axial_stiffness, self.mass, self.damping
+        k_h = self.hook.stiffness if self.hook.kind == "rop" else 0.0
+        tau = 2.0 * math.pi / (self.law.n_blades * omega)
+        w_a = math.sqrt((K + k_h) / M)
+        starts = [complex(0.0, 2.0 * math.pi * j / tau) for j in range(1, int(2 * w_a * tau / (2 * math.pi)) + 2)]
+        found: list[complex] = []
+        for s in starts + [complex(0.0, w_a)]:
+            for _ in range(100):                                        # Newton on f(s) = 0
+                e = cmath.exp(-s * tau)
+                f = M * s * s + c * s + k_h + K * (1.0 - e)
+                step = f / (2.0 * M * s + c + K * tau * e)
+                s -= step
+                if abs(step) < 1e-12 * max(1.0, abs(s)):
+                    break
+            if s.imag > 0 and all(abs(s - r) > 1e-6 * max(1.0, abs(r)) for r in found):
+                found.append(s)
+        return sorted(found, key=lambda r: -r.real)[:count]
 
     # ---- what a friction law offers the loop (the stage table, the initial mode) ----------
     def operating_torque(self, omega_d: float) -> float:
