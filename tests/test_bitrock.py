@@ -178,6 +178,22 @@ def test_a_bit_turned_back_rides_on_its_own_cut():
     assert d == pytest.approx(N * V * 0.2 / OMEGA_D, rel=1e-9) and delay == pytest.approx(0.2 / OMEGA_D, rel=1e-9)
 
 
+def test_a_bit_held_by_the_rock_while_the_string_winds_up_keeps_its_cut():
+    """From rest under u_d, the bit is held (ω = 0) while the string winds up; it neither sinks
+    nor loses its chip: U = 0 and d = d(ω_d), the rock carrying the hook load W_s exactly."""
+    from drillctl.controllers import OpenLoop
+
+    bit = _bit()
+    prob = Problem(PLANT, (FrictionSchedule(3, (0.0,), (bit,)),), omega_d=OMEGA_D, Ts=TS, duration=0.05, Q=Q,
+                   R=1e-4, bit_rock=bit)
+    tr = simulate(prob, OpenLoop("ol"))
+    held = np.nonzero(tr.x[:, 7] == 0.0)[0]
+    assert held.size > 5 and np.all(np.diff(held) == 1)
+    assert np.all(tr.info["bit_position"][held] == 0.0)
+    assert np.allclose(tr.info["bit_depth"][held], bit.steady(OMEGA_D).d, rtol=1e-12)
+    assert np.allclose(tr.info["bit_wob"][held[1:]], W_S, rtol=1e-12)
+
+
 def test_traces_converge_as_the_step_and_the_history_cell_halve():
     """From the steady state, 20 V above u_d for 0.24 s (past one delay): the differences of
     bit speed, U and d between dt, dt/2 and dt/4 (history cells 12, 24, 48) shrink at least as

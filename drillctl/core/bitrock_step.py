@@ -6,8 +6,9 @@ One step of length h = ``dt``, from t_j to t_j+1 = t_j + h:
 1. **Depth of cut.** The profile holds the bit's axial position U and the time at the angles
    θ_k = k Δθ, Δθ = 2π/(n · history_cells), when the bit first reached each, and at the furthest
    angle Φ_max it has reached (the head). The surface under a blade is the last pass over it:
-   turning into new rock (Φ ≥ Φ_max) that of the blade ahead, θ* = Φ(t_j) − 2π/n; back on rock it
-   has cut (Φ < Φ_max, after turning backwards), the latest of its own passes,
+   turning into new rock (Φ ≥ Φ_max − Δθ: at its chip within a cell, so a held bit whose angle
+   creeps by rounding keeps its cut) that of the blade ahead, θ* = Φ(t_j) − 2π/n; back on rock it
+   has cut (Φ < Φ_max − Δθ, after turning backwards), the latest of its own passes,
    θ* = Φ + (2π/n) ⌊(Φ_max − Φ) n/2π⌋, so a bit that turns back loses its chip and does not cut.
    U(t_j − t_n) and t_j − t_n are the linear interpolations of the profile at θ* (second order in
    Δθ; a convex combination, so it cannot amplify anything), and d_j = n (U_j − U(t_j − t_n)).
@@ -164,7 +165,7 @@ class BitRockIntegrator:
         """(d [m], t_n [s]) now: d = n (U(t) − U(t − t_n)), t − t_n the last pass over the
         surface under the blade (Φ(t) − Φ(t − t_n) = 2π/n while the bit turns into new rock)."""
         phi, phi_max = float(state.x[self.i_phi]), state.head[0]
-        if phi >= phi_max:
+        if phi >= phi_max - self.bit.cell:                              # at its chip (within a cell)
             theta = phi - self.sector
         else:                                                           # back on its own cut
             theta = phi + self.sector * math.floor((phi_max - phi) / self.sector)
