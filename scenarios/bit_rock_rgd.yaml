@@ -42,7 +42,8 @@ friction:
     # and a steady TOB of 81.5 N m (cutting 50 + contact 31.5), inside the rig motor's range
     hook: {kind: load, wob: 1528.0}
     # [s] [ours] dt omega_a = 0.14 (omega_a = sqrt(n zeta a epsilon / M) = 558 rad/s); the bit speed
-    # converges here (SSI over the last 2 s: 0.102, 0.019, 0.017 at dt = 5e-4, 2.5e-4, 1e-4 s under the PI)
+    # converges here (under the PI: SSI over the last 2 s 0.095, 0.020, 0.019 and mean ROP 1.152, 1.211,
+    # 1.219 m/h at dt = 5e-4, 2.5e-4, 1e-4 s with 50, 100, 250 cells)
     dt: 2.5e-4
     history_cells: 100 # [ours] per blade sector; omega_max dt = 0.0125 <= 2 pi/(4 x 100) = 0.0157
     omega_max: 50.0    # [rad/s] 5 omega_d [AvdW's omegaMAX = 5 omega0]
