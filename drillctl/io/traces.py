@@ -21,6 +21,9 @@ Layout of a file written by :func:`write_traces`::
         y         (time, output)      [rad | rad/s | N m]  measured outputs; attr units_per_output
         x_hat     (time, state)       [rad | rad/s | N m]  state estimate eps_hat + x_d acted on
         f_true    (time, friction)    [N m]   disturbance read off the plant (f: the measured one)
+    with a bit-rock law (``friction: [{kind: bit_rock}]``), also:
+        bit_rop, bit_wob, bit_tob (time)   [m/s, N, N m]  means over the interval to t_k
+        bit_depth, bit_delay, bit_position (time)  [m, s, m]  depth of cut, t_n, U at t_k
 
 Every dataset has ``units`` and ``description`` attributes and every dimension is a
 dimension scale attached with h5py's dims API, so
