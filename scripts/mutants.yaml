@@ -1113,3 +1113,75 @@
   tests: [tests/test_sweep.py]
   why: "the failed rows averaged into a sweep plot's line
     (test_sweep::test_a_sweep_line_is_the_mean_of_the_ok_rows_with_their_standard_error)"
+
+# ---- the RGD bit-rock law (issue #37) -------------------------------------------------------
+- id: bitrock-wrong-sector
+  file: drillctl/core/bitrock_step.py
+  original: "self.sector = 2.0 * math.pi / self.law.n_blades"
+  mutant: "self.sector = 2.0 * math.pi / (self.law.n_blades + 1)"
+  tests: [tests/test_bitrock.py]
+  why: "the delay over 2 pi/(n+1) of rotation, not 2 pi/n (test_delay_is_one_blade_pass_at_steady_rotation)"
+
+- id: bitrock-nearest-history
+  file: drillctl/core/bitrock_step.py
+  original: "return (state.prof_U[i] + frac * (state.prof_U[j] - state.prof_U[i]),"
+  mutant: "return (state.prof_U[i],"
+  tests: [tests/test_bitrock.py]
+  why: "the profile read at the cell below instead of interpolated (test_steady_drilling_is_an_exact_equilibrium)"
+
+- id: bitrock-cutting-torque-factor
+  file: drillctl/core/bitrock.py
+  original: "return self.zeta * self.a * self.epsilon * d, 0.5 * self.a * self.a * self.epsilon * d"
+  mutant: "return self.zeta * self.a * self.epsilon * d, self.a * self.a * self.epsilon * d"
+  tests: [tests/test_bitrock.py]
+  why: "T_c = a^2 eps d, not a^2 eps d / 2 (test_steady_state_follows_the_closed_forms)"
+
+- id: bitrock-no-torsional-hold
+  file: drillctl/core/bitrock_step.py
+  original: "return min(max(T_rest, -T_f), T_cut + T_f)"
+  mutant: "return T_cut + T_f"
+  tests: [tests/test_bitrock.py]
+  why: "the law's torque on a bit at rest, which turns it backwards (test_zero_cutting_coefficient_is_the_contact_friction)"
+
+- id: bitrock-no-axial-hold
+  file: drillctl/core/bitrock_step.py
+  original: "W_f = min(max(M * V / h + F, 0.0), self.law.contact[0])"
+  mutant: "W_f = self.law.contact[0]"
+  tests: [tests/test_bitrock.py]
+  why: "the contact force always full, so it lifts a bit at rest (test_the_rock_holds_a_bit_that_neither_turns_nor_cuts_through)"
+
+- id: bitrock-air-surface
+  file: drillctl/core/bitrock_step.py
+  original: "state.prof_U[i] = max(U_a + s * (state.U - U_a), ahead)"
+  mutant: "state.prof_U[i] = U_a + s * (state.U - U_a)"
+  tests: [tests/test_bitrock.py]
+  why: "a bit in the air records its height as the rock (test_a_bit_in_the_air_leaves_the_rock_as_it_was)"
+
+- id: bitrock-backwards-full-chip
+  file: drillctl/core/bitrock_step.py
+  original: "            theta = phi + self.sector * math.floor((phi_max - phi) / self.sector)"
+  mutant: "            theta = phi - self.sector"
+  tests: [tests/test_bitrock.py]
+  why: "a bit turned back reads the chip of the blade ahead (test_a_bit_turned_back_rides_on_its_own_cut)"
+
+- id: bitrock-held-bit-loses-chip
+  file: drillctl/core/bitrock_step.py
+  original: "if phi >= phi_max - self.bit.cell:"
+  mutant: "if phi >= phi_max:"
+  tests: [tests/test_bitrock.py]
+  why: "a held bit whose angle creeps by rounding loses its cut and sinks
+    (test_a_bit_held_by_the_rock_while_the_string_winds_up_keeps_its_cut)"
+
+- id: bitrock-no-stability-check
+  file: drillctl/core/bitrock.py
+  original: "        if self.dt * wa > STABILITY_MARGIN:"
+  mutant: "        if False:"
+  tests: [tests/test_bitrock.py]
+  why: "a step beyond dt omega_a <= 1 accepted (test_the_scheme_refuses_a_step_beyond_its_stability_condition)"
+
+- id: bitrock-no-damping
+  file: drillctl/core/bitrock_step.py
+  original: "V_new = (V + h * (F - W_f) / M) / (1.0 + h * self.bit.damping / M)"
+  mutant: "V_new = (V + h * (F - W_f) / M)"
+  tests: [tests/test_bitrock.py]
+  why: "the axial damping dropped (test_steady_drilling_is_an_exact_equilibrium, the damped case)"
