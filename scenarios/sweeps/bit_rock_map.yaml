@@ -4,8 +4,13 @@
 # replicates that differ in the friction noise on the bit torque (its seed from the sweep's).
 # Fixed for every point, ours: an axial damping of 5e3 N s/m, an eighth of the linear boundary
 # c* = 3.94e4 N s/m of the axial delay equation (docs/model.md, section 16), so the axial steady
-# state is unstable at every point (as RGD's) but the bit's bounces stay bounded up to 4 kN
-# (without damping they do not from 2.5 kN on); noise of variance 1 N^2 m^2 (Section 4.2's g = 1).
+# state is unstable at every point (as RGD's); without damping the bit's bounces grow without
+# bound from 2.5 kN on, with it they stay within 2 cm of the start up to 3 kN (at 4 kN and 20
+# rad/s the PI's and torque feedback's bit still ends above its start). Noise of variance
+# 1 N^2 m^2 (Section 4.2's g = 1). Where the bit sticks and slips (3-4 kN) its SSI converges in
+# dt within about 20 % (PI at 3 kN, 10 rad/s: 0.725 at dt = 2.5e-4 s, 0.608 at 1.25e-4 s) and its
+# mean ROP does not (the bounces are chaotic); below the onset both converge (PI at 2 kN,
+# 5 rad/s: SSI 0.305, 0.309). docs/studies.md has the map.
 kind: sweep
 name: bit_rock_map
 description: "Beyond the paper: stick-slip severity of the RGD bit on the Table 1 rig vs WOB and set-point, PI, torque feedback, LQR, adaptive LQR"
