@@ -268,10 +268,14 @@ def test_damping_either_side_of_the_linear_boundary(damping, grows):
     ("friction.0.history_cells=200", "friction.0.history_cells: history_cells = 200 is finer than the step"),
     ("friction.0.hook.wob=900", "friction.0.hook.wob: hook wob = 900 N does not exceed the contact force"),
     ("friction.0.dt=0.0003", "friction.0.dt: Ts = 0.005 s is not a whole number of bit-rock steps"),
+    ("friction.0.body=2", "friction.0.body: the bit is the last body, 3"),
+    ("omega_d=0", "friction.0.kind: bit_rock needs omega_d > 0 rad/s"),
+    ("plant.kind=refined_chain;plant.elements=2", "friction.0.kind: bit_rock needs plant kind lumped_chain"),
+    ("sensors={measured: [dphi0, dphi3]}", "friction.0.kind: bit_rock with sensors is not available yet"),
 ])
 def test_bad_bit_rock_input_is_refused_with_its_key(setting, where):
     with pytest.raises(InputError) as err:
-        load_scenario(SCENARIO, [setting])
+        load_scenario(SCENARIO, setting.split(";"))
     assert where in str(err.value)
 
 
