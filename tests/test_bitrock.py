@@ -332,3 +332,24 @@ def test_the_shipped_scenario_runs_from_the_cli_for_every_controller(tmp_path):
         # bit's momentum change M ΔV/T (≤ 50 kg × 20 mm/s / 8 s = 0.13 N)
         assert abs(float(cells["wob"]) - W_S) < 0.2
     assert (out / "bit_rock.png").exists()
+
+
+@pytest.mark.slow
+def test_stick_slip_sets_in_with_the_weight_on_bit():
+    """The map's onset (docs/studies.md) on an ensemble of its own: the PI at 10 rad/s with the
+    sweep's axial damping and noise, three seeds of its own. At 1.2 kN the bit turns smoothly
+    (SSI < 0.05 for every seed), at 3 kN it sticks and slips (SSI > 0.5 for every seed)."""
+    from drillctl.core.metrics import summary_metrics
+
+    ssi = {}
+    for wob in (1200.0, 3000.0):
+        for seed in (1, 2, 3):
+            sets = ["friction.0.damping=5000", f"friction.0.hook.wob={wob}", "noise.variance=1.0",
+                    f"noise.seed={seed}", "controllers=[{kind: pi_speed}]"]
+            scn = load_scenario(SCENARIO, sets)
+            prob = scn.to_problem()
+            tr = simulate(prob, scn.build_controllers()[0])
+            assert tr.status == "ok"
+            ssi[wob, seed] = summary_metrics(tr, prob.plant)["ssi"]
+    assert all(ssi[1200.0, s] < 0.05 for s in (1, 2, 3)), ssi
+    assert all(ssi[3000.0, s] > 0.5 for s in (1, 2, 3)), ssi
