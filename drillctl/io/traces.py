@@ -21,6 +21,9 @@ Layout of a file written by :func:`write_traces`::
         y         (time, output)      [rad | rad/s | N m]  measured outputs; attr units_per_output
         x_hat     (time, state)       [rad | rad/s | N m]  state estimate eps_hat + x_d acted on
         f_true    (time, friction)    [N m]   disturbance read off the plant (f: the measured one)
+    with a bit-rock law (``friction: [{kind: bit_rock}]``), also:
+        bit_rop, bit_wob, bit_tob (time)   [m/s, N, N m]  means over the interval to t_k
+        bit_depth, bit_delay, bit_position (time)  [m, s, m]  depth of cut, t_n, U at t_k
 
 Every dataset has ``units`` and ``description`` attributes and every dimension is a
 dimension scale attached with h5py's dims API, so
@@ -40,6 +43,7 @@ from typing import Any, Mapping, Sequence
 import h5py
 import numpy as np
 
+from ..core.bitrock_step import RECORDED as BIT_RECORDED
 from ..core.plant import Plant, state_labels, state_units
 from ..core.simulate import Trace
 from .atomic import atomic_path
@@ -97,6 +101,9 @@ _INFO: dict[str, _Meta] = {
                       "AR weights theta (37), theta_j multiplies f_(i-j+1); zero beyond ar_order"),
     "ar_cond": _Meta((TIME, FRICTION), "1", "condition number of the Hankel matrix H (38); NaN = no fit"),
 }
+
+# a bit-rock plant's values (drillctl.core.bitrock_step.RECORDED): per sample, with their units
+_INFO.update({key: _Meta((TIME,), units, description) for key, (units, description) in BIT_RECORDED.items()})
 
 _SCALE_META: dict[str, tuple[str, str]] = {
     TIME: ("s", "sample time t_k = k Ts"),
