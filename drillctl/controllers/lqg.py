@@ -12,6 +12,9 @@ from ..core.lqr import dlqr
 __all__ = ["LQG", "READINGS"]
 
 READINGS = ("printed", "textbook")
+#: the filter's noise covariances: the paper's V, W (47) or the sensors' (issue #36); ``auto``: the
+#: sensors' when the filter works on a modal truncation or is delay-aware, else the paper's
+NOISES = ("auto", "paper", "sensors")
 
 
 class LQG(Controller):
@@ -58,13 +61,16 @@ identity of the measured states, ``design.outputs``).
     A = designed("A_d of the design model (21), shape (nx, nx)")
     B = designed("B_d of the design model (21), shape (nx, 1)")
 
-    def __init__(self, name: str, V: float = 1.0, W: float = 5.5, reading: str = "printed"):
+    def __init__(self, name: str, V: float = 1.0, W: float = 5.5, reading: str = "printed",
+                 noise: str = "auto"):
         super().__init__(name)
         if reading not in READINGS:
             raise ValueError(f"reading must be one of {READINGS}")
+        if noise not in NOISES:
+            raise ValueError(f"noise must be one of {NOISES}")
         if V <= 0 or W <= 0:
             raise ValueError("V and W must be > 0")
-        self.V, self.W, self.reading = V, W, reading
+        self.V, self.W, self.reading, self.noise = V, W, reading, noise
 
     def _reset_impl(self, design: Design) -> None:
         A, B, D = design.disc.A_d, design.disc.B_d, design.disc.D_d
@@ -79,6 +85,20 @@ identity of the measured states, ``design.outputs``).
         else:
             Qn, Rn = self.V * D @ D.T, self.W * np.eye(p)
         K, _ = dlqr(A, B, design.Q, design.R)                           # (42)
+        self._est = None
+        if outputs is not None and (outputs.modal is not None or outputs.delay_aware or self.noise == "sensors"):
+            # issue #36: the filter on the estimator's design model (a truncation, delay-aware), its
+            # covariances the sensors' unless the scenario asks for the paper's V, W
+            from ..core.estimator import make_estimator
+
+            if self.noise == "paper":
+                r = outputs.model(design.disc)
+                nr = r[0].shape[0]
+                Qr, Rr = ((self.W * np.eye(nr), self.V * np.eye(p)) if self.reading == "printed"
+                          else (self.V * r[2] @ r[2].T, self.W * np.eye(p)))
+                self._est = make_estimator(design, Qr, Rr)
+            else:
+                self._est = make_estimator(design)
         self.L, _ = kalman_gain(A, C, Qn, Rn)                           # (42) S_LQG, (43)
         self.K, self.A, self.B, self.C = K, A, B, C
         self._k, self._b = K[0], B[:, 0]                                 # 1-D views for the step
@@ -90,6 +110,12 @@ identity of the measured states, ``design.outputs``).
 
     def _step_impl(self, eps: np.ndarray, f: np.ndarray, u_d: float) -> float:
         d = self.__dict__                                               # the designed values, unwrapped
+        if self._est is not None:                                       # issue #36's estimator
+            self.x_hat = self._est.update(eps, f)
+            u = self.saturate(u_d - float(self._k @ self.x_hat))
+            self.u_prev = u - u_d
+            self._est.applied(self.u_prev)
+            return u
         # A x̂_{k−1} + B u_{k−1}
         pred = self._pred0 if self.x_hat is None else d["A"] @ self.x_hat + self._b * self.u_prev
         self.x_hat = pred + d["L"] @ (eps - d["C"] @ pred)              # Algorithm 3, line 2
@@ -103,7 +129,7 @@ identity of the measured states, ``design.outputs``).
 
     def _compiled_law(self) -> CompiledLaw | None:
         """This law for the compiled loop, when it measures every state (C = I)."""
-        if self.C.shape[0] != self.C.shape[1]:
+        if self.C.shape[0] != self.C.shape[1] or self._est is not None:
             return None
 
         def restore(law: CompiledLaw, info: dict) -> None:

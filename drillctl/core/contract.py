@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .estimator import Outputs, StateEstimator
+from .estimator import Outputs, make_estimator
 from .plant import Discretisation, Plant
 
 __all__ = ["Controller", "Design", "designed", "NotDesignedError"]
@@ -135,7 +135,7 @@ class Controller(ABC):
     def reset(self, design: Design) -> None:
         """Design for ``design`` and forget every past measurement."""
         self.design = design
-        self._estimator = (StateEstimator(design) if design.outputs is not None and not self.output_feedback
+        self._estimator = (make_estimator(design) if design.outputs is not None and not self.output_feedback
                            else None)
         self._reset_impl(design)
 

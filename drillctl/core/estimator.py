@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Outputs", "kalman_gain", "StateEstimator"]
+__all__ = ["Outputs", "kalman_gain", "StateEstimator", "DelayAwareEstimator", "make_estimator"]
 
 
 def kalman_gain(A: np.ndarray, C: np.ndarray, Qw: np.ndarray, Rw: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -57,6 +57,12 @@ class Outputs:
     noise_cov : covariance R_w (p, p) of w [state units²].
     process_cov : the estimator's process covariance Q_w (nx, nx).
     prior : the error at t_0 of a rig at rest, −x_d(0) (the estimators' prior ε̂⁻_0).
+    modal : the estimator's design model when it is a modal truncation
+        (:class:`~drillctl.core.reduced.ModalDesign`); None: the controllers' own model.
+    every, delay : each output's update period and delay [samples] (its sensor's).
+    f_delay : the disturbance reading's delay [samples] (0 when read off the plant).
+    delay_aware : whether the estimator uses each reading for the instant it was taken
+        (:class:`DelayAwareEstimator`).
     """
 
     C: np.ndarray
@@ -64,6 +70,29 @@ class Outputs:
     noise_cov: np.ndarray
     process_cov: np.ndarray
     prior: np.ndarray
+    modal: object = None
+    every: tuple[int, ...] = ()
+    delay: tuple[int, ...] = ()
+    f_delay: int = 0
+    delay_aware: bool = False
+
+    def model(self, disc):
+        """(A, B, D, C, prior, lift) the estimator works on: the controllers' model ``disc`` and C,
+        or the modal truncation's (ZOH at the same Ts) with C V and the prior projected; ``lift``
+        the matrix that takes its state to the controllers' ε (None: the identity)."""
+        if self.modal is None:
+            return disc.A_d, disc.B_d[:, 0], disc.D_d, self.C, np.asarray(self.prior, dtype=float), None
+        md = self.modal
+        r = md.disc(disc.Ts)
+        return r.A_d, r.B_d[:, 0], r.D_d, self.C @ md.V, md.W @ np.asarray(self.prior, dtype=float), md.V
+
+    def reduced_process_cov(self, D_d: np.ndarray) -> np.ndarray:
+        """Q_w in the estimator's coordinates: that of the controllers' model projected (W Q Wᵀ)
+        when it is a truncation."""
+        if self.modal is None:
+            return self.process_cov
+        W = self.modal.W
+        return W @ self.process_cov @ W.T
 
 
 class StateEstimator:
@@ -84,27 +113,171 @@ class StateEstimator:
     True
     """
 
-    def __init__(self, design):
+    def __init__(self, design, process_cov: np.ndarray | None = None, noise_cov: np.ndarray | None = None):
         d, out = design.disc, design.outputs
-        self.A, self.B, self.D, self.C = d.A_d, d.B_d[:, 0], d.D_d, out.C
-        self.L, self.Sigma = kalman_gain(self.A, self.C, out.process_cov, out.noise_cov)
-        self.prior = np.asarray(out.prior, dtype=float)
-        self.eps_hat = np.zeros(self.A.shape[0])
+        self.A, self.B, self.D, self.C, self.prior, self.lift = out.model(d)
+        Qw = out.reduced_process_cov(d.D_d) if process_cov is None else process_cov
+        Rw = out.noise_cov if noise_cov is None else noise_cov
+        self.L, self.Sigma = kalman_gain(self.A, self.C, Qw, Rw)
+        self.z = np.zeros(self.A.shape[0])
+        self.eps_hat = self._lifted(self.z)
         self.u_prev = 0.0
         self.f_prev = np.zeros(self.D.shape[1])
         self.started = False
+
+    def _lifted(self, z: np.ndarray) -> np.ndarray:
+        return z if self.lift is None else self.lift @ z
 
     def update(self, y: np.ndarray, f: np.ndarray) -> np.ndarray:
         """ε̂_k from the outputs y_k and the disturbance f_k measured now (used from the next
         prediction on); the prior at t_0 is that of a rig at rest, ε̂⁻_0 = −x_d(0)."""
         if self.started:
-            pred = self.A @ self.eps_hat + self.B * self.u_prev + self.D @ self.f_prev
+            pred = self.A @ self.z + self.B * self.u_prev + self.D @ self.f_prev
         else:
             pred, self.started = self.prior, True
-        self.eps_hat = pred + self.L @ (y - self.C @ pred)
+        self.z = pred + self.L @ (y - self.C @ pred)
+        self.eps_hat = self._lifted(self.z)
         self.f_prev = np.asarray(f, dtype=float).reshape(-1)
         return self.eps_hat
 
     def applied(self, u_eps: float) -> None:
         """The u^ε [V] applied this sample (after saturation), for the next prediction."""
         self.u_prev = float(u_eps)
+
+
+class DelayAwareEstimator:
+    """A Kalman filter that uses each reading for the instant it was taken (issue #36).
+
+    Each output j has its sensor's update period N_j and delay d_j [samples]: its reading that
+    arrives at t_k is the one taken at t_{k−d_j} (a fresh one when (k − d_j) is a multiple of N_j);
+    the disturbance reading arrives d_f samples late. With H = max(d_j, d_f) the filter runs in
+    two parts:
+
+    * a *lagged* filter at s = k − H, where every reading taken at t_s has arrived: the exact
+      disturbance f_{s−1} in its prediction, and an update with the outputs that were read at t_s
+      (time-varying covariance: P⁻ = A P Aᵀ + Q_w, then the update of those rows; its first P⁻ the
+      steady-state Σ of every output every sample);
+    * a *forward pass* from t_s to t_k with the outputs that arrive every sample undelayed (the
+      surface's), through their steady-state gain L_F, and the latest disturbance that has arrived
+      standing in for the ones still on their way: with M = (I − L_F C_F) A and
+      w_j = (I − L_F C_F)(B u_{j−1} + D f̃_{j−1}) + L_F y_{F,j},
+
+          ε̂_k = M^H ε̂_s + Σ_{j=s+1}^{k} M^{k−j} w_j,
+
+      the sum kept by S_k = M S_{k−1} + w_k − M^H w_{k−H} (one product a sample, not H).
+
+    Before t_H the estimate is the forward pass alone from the prior. With no delay and every
+    output every sample (H = 0) it is the time-varying Kalman filter itself. The same interface as
+    :class:`StateEstimator` (``update``, ``applied``, ``eps_hat``).
+    """
+
+    def __init__(self, design, process_cov: np.ndarray | None = None, noise_cov: np.ndarray | None = None):
+        d, out = design.disc, design.outputs
+        self.A, self.B, self.D, self.C, self.prior, self.lift = out.model(d)
+        self.Qw = out.reduced_process_cov(d.D_d) if process_cov is None else process_cov
+        self.Rw = out.noise_cov if noise_cov is None else noise_cov
+        p = self.C.shape[0]
+        self.every = np.array(out.every if out.every else (1,) * p, dtype=np.int64)
+        self.delay = np.array(out.delay if out.delay else (0,) * p, dtype=np.int64)
+        self.H = int(max(self.delay.max(initial=0), out.f_delay))
+        self.f_delay = int(out.f_delay)
+        _, self.Sigma = kalman_gain(self.A, self.C, self.Qw, self.Rw)
+        fast = np.flatnonzero((self.delay == 0) & (self.every == 1))
+        nx = self.A.shape[0]
+        self.fast = fast
+        if fast.size:
+            CF = self.C[fast]
+            self.LF, _ = kalman_gain(self.A, CF, self.Qw, self.Rw[np.ix_(fast, fast)])
+            self.G = np.eye(nx) - self.LF @ CF
+        else:
+            self.LF, self.G = np.zeros((nx, 0)), np.eye(nx)
+        self.M = self.G @ self.A
+        self.MH = np.linalg.matrix_power(self.M, self.H)
+        self.reset()
+
+    def reset(self) -> None:
+        nx, m = self.A.shape[0], self.D.shape[1]
+        ring = self.H + 2
+        self.k = -1
+        self.y_hist = np.zeros((ring, self.C.shape[0]))
+        self.f_hist = np.zeros((ring, m))       # the disturbance reading received at each sample
+        self.u_hist = np.zeros(ring)
+        self.w_hist = np.zeros((ring, nx))
+        self.S = np.zeros(nx)
+        self.z_fast = np.zeros(nx)
+        self.z_lag = np.zeros(nx)
+        self.P = self.Sigma.copy()
+        self.u_prev = 0.0
+        self.z = np.zeros(nx)
+        self.eps_hat = self._lifted(self.z)
+
+    def _lifted(self, z: np.ndarray) -> np.ndarray:
+        return z if self.lift is None else self.lift @ z
+
+    def _fresh(self, s: int) -> np.ndarray:
+        """The outputs read (a new value taken) at t_s."""
+        return np.flatnonzero(s % self.every == 0)
+
+    def _lagged(self, s: int) -> None:
+        """Advance the lagged filter to t_s (its readings have all arrived)."""
+        ring = self.H + 2
+        if s == 0:
+            pred = self.prior
+            P = self.P
+        else:
+            f_true = self.f_hist[(s - 1 + self.f_delay) % ring]          # f_{s−1}, arrived d_f later
+            pred = self.A @ self.z_lag + self.B * self.u_hist[(s - 1) % ring] + self.D @ f_true
+            P = self.A @ self.P @ self.A.T + self.Qw
+        rows = self._fresh(s)
+        # output j's reading taken at t_s arrived at t_{s+d_j}
+        y = np.array([self.y_hist[(s + self.delay[j]) % ring, j] for j in rows])
+        if rows.size:
+            C, R = self.C[rows], self.Rw[np.ix_(rows, rows)]
+            Kg = P @ C.T @ np.linalg.inv(C @ P @ C.T + R)
+            self.z_lag = pred + Kg @ (y - C @ pred)
+            P = P - Kg @ C @ P
+        else:
+            self.z_lag = pred
+        self.P = 0.5 * (P + P.T)
+
+    def update(self, y: np.ndarray, f: np.ndarray) -> np.ndarray:
+        """ε̂_k from the readings that arrive at t_k: the outputs y_k and the disturbance f."""
+        self.k += 1
+        k, ring = self.k, self.H + 2
+        self.y_hist[k % ring] = y
+        f = np.asarray(f, dtype=float).reshape(-1)
+        yF = np.asarray(y, dtype=float)[self.fast]
+        if k == 0:
+            pred = self.prior
+            w = np.zeros_like(self.S)
+        else:
+            u, f_prev = self.u_hist[(k - 1) % ring], self.f_hist[(k - 1) % ring]
+            w = self.G @ (self.B * u + self.D @ f_prev) + self.LF @ yF
+            pred = self.A @ self.z_fast + self.B * u + self.D @ f_prev
+        self.f_hist[k % ring] = f
+        self.z_fast = pred + self.LF @ (yF - self.C[self.fast] @ pred)
+        if k >= 1:
+            old = self.w_hist[(k - self.H) % ring] if k - self.H >= 1 else 0.0
+            self.S = self.M @ self.S + w - self.MH @ old
+            self.w_hist[k % ring] = w
+        s = k - self.H
+        if s >= 0:
+            self._lagged(s)
+            self.z = self.MH @ self.z_lag + (self.S if self.H > 0 else 0.0)
+        else:
+            self.z = self.z_fast
+        self.eps_hat = self._lifted(self.z)
+        return self.eps_hat
+
+    def applied(self, u_eps: float) -> None:
+        """The u^ε applied this sample, for the predictions."""
+        self.u_prev = float(u_eps)
+        self.u_hist[self.k % (self.H + 2)] = self.u_prev
+
+
+def make_estimator(design, process_cov: np.ndarray | None = None, noise_cov: np.ndarray | None = None):
+    """The estimator ``design.outputs`` asks for: :class:`DelayAwareEstimator` or
+    :class:`StateEstimator`, on the controllers' model or its modal truncation; ``process_cov``
+    and ``noise_cov`` override the sensors' covariances (in the estimator's coordinates)."""
+    cls = DelayAwareEstimator if design.outputs.delay_aware else StateEstimator
+    return cls(design, process_cov, noise_cov)

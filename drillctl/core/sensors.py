@@ -41,7 +41,7 @@ import numpy as np
 from .plant import Plant, state_labels
 
 __all__ = ["SensorModel", "Sensors", "SensorBank", "Readout", "DISTURBANCE_READINGS", "FILTERS", "PAIR_SIGNALS",
-           "SENSOR_NOISES", "signal_names", "unobservable_states", "observability_problem"]
+           "SENSOR_NOISES", "signal_names", "unobservable_states", "observability_problem", "current_scale"]
 
 #: how the adaptive controller's disturbance is read: straight off the plant, or by (24)-(25)
 DISTURBANCE_READINGS = ("direct", "estimated")
@@ -139,6 +139,12 @@ class Sensors:
         ``kalman`` (always).
     disturbance_variance : the estimator's process noise on each disturbance input [N² m²].
     state_variance : the estimator's process noise on every state [unit²].
+    design_model : the estimator's design model: ``full`` (the controllers' model), ``auto`` (the
+        largest modal truncation the measured set sees, :mod:`drillctl.core.reduced`) or a number
+        of flexible modes.
+    estimator : ``steady`` (a steady-state Kalman filter on the readings as they arrive) or
+        ``delay_aware`` (each reading used for the instant it was taken,
+        :class:`~drillctl.core.estimator.DelayAwareEstimator`).
     """
 
     measured: tuple[str, ...]
@@ -149,6 +155,8 @@ class Sensors:
     filter: str = "auto"
     disturbance_variance: float = 1.0
     state_variance: float = 1e-6
+    design_model: str | int = "full"
+    estimator: str = "steady"
 
     def model(self, signal: str) -> SensorModel:
         """The sensor model of ``signal`` (perfect unless given)."""
@@ -174,7 +182,8 @@ class Sensors:
     def noise_cov(self, plant: Plant) -> np.ndarray:
         """The covariance of the measured outputs' errors, in state units (a current's [A²]
         times K_e²), each at least :data:`VARIANCE_FLOOR`."""
-        v = [self.model(s).variance_seen * (plant.K_e ** 2 if s == "current" else 1.0) for s in self.measured]
+        g = current_scale(plant)
+        v = [self.model(s).variance_seen * (g ** 2 if s == "current" else 1.0) for s in self.measured]
         return np.diag(np.maximum(v, VARIANCE_FLOOR))
 
     def process_cov(self, D_d: np.ndarray) -> np.ndarray:
@@ -184,6 +193,12 @@ class Sensors:
 
 
 _PERFECT = SensorModel()
+
+
+def current_scale(plant: Plant) -> float:
+    """T_D per unit of the ``current`` reading: K_e [N m/A] of the paper's DC motor; 1 on a torque
+    drive, whose ``current`` signal is the drive's torque reading itself [N m]."""
+    return plant.K_e if plant.drive_lag == 0 else 1.0
 
 
 def unobservable_states(A: np.ndarray, C: np.ndarray, labels: list[str], tol: float = 1e-9) -> list[str]:
@@ -332,7 +347,7 @@ class Readout:
         self.I_b = np.array([plant.inertias[b] for b in nodes])
         m = len(nodes)
         # the current's sensor [A] acts on T_D = K_e i [N m]: its model in N m (the same readings)
-        models = [sensors.model(s) if s != "current" else _scaled(sensors.model(s), plant.K_e)
+        models = [sensors.model(s) if s != "current" else _scaled(sensors.model(s), current_scale(plant))
                   for s in sensors.measured]
         keys = [int(i) for i in self.index]                 # a state signal's stream: its state index
         if self.estimated:

@@ -15,7 +15,7 @@ from .friction import FrictionSchedule
 from .integrator import HybridIntegrator, check_substeps
 from .plant import Plant, discretise, reference
 from .refined import Refinement
-from .sensors import Readout, Sensors
+from .sensors import PAIR_SIGNALS, Readout, Sensors
 from .stages import StageTable
 
 if TYPE_CHECKING:
@@ -263,9 +263,33 @@ def design_for(problem: Problem) -> Design:
     if sensors is not None and sensors.output_feedback(n):
         outputs = Outputs(C=sensors.output_matrix(n), names=sensors.measured,
                           noise_cov=sensors.noise_cov(problem.plant), process_cov=sensors.process_cov(disc.D_d),
-                          prior=-problem.stages().at(0.0).ref.at(0.0))
+                          prior=-problem.stages().at(0.0).ref.at(0.0), **estimator_setup(sensors, problem))
     return Design(disc=disc, Q=problem.Q, R=problem.R, u_max=problem.plant.u_max, plant=problem.plant,
                   outputs=outputs)
+
+
+def estimator_setup(sensors: Sensors, problem: Problem) -> dict:
+    """The :class:`~drillctl.core.estimator.Outputs` fields of issue #36: the modal truncation the
+    estimator works on (``sensors.design_model``), each output's update period and delay, the
+    disturbance reading's delay, and whether the estimator is delay-aware."""
+    from .reduced import largest_seen, modal_design
+
+    n, bodies = problem.plant.n_bodies, problem.friction_bodies
+    choice, modal = sensors.design_model, None
+    if choice == "auto":
+        choice = largest_seen(problem.plant, bodies, sensors.measured, sensors.output_matrix(n))
+        if choice is None:
+            raise ValueError(f"no modal truncation of the design model is seen from {list(sensors.measured)}")
+        if choice == n - 1:
+            choice = None                       # every mode seen: the controllers' own model
+    if choice is not None and choice != "full":
+        modal = modal_design(problem.plant, bodies, int(choice), sensors.measured)
+    models = [sensors.model(s) for s in sensors.measured]
+    f_delay = 0
+    if sensors.disturbance == "estimated":
+        f_delay = max(sensors.model(s).delay for s in PAIR_SIGNALS)
+    return dict(modal=modal, every=tuple(m.every for m in models), delay=tuple(m.delay for m in models),
+                f_delay=f_delay, delay_aware=sensors.estimator == "delay_aware")
 
 
 class _Recorder:

@@ -19,12 +19,14 @@ from pydantic import Discriminator, Field, Tag, model_validator
 
 from ..controllers import LQG, AdaptiveLQR, Controller, FiniteHorizonLQR, OpenLoop
 from ..controllers.adaptive import WARMUPS, check_window
+from ..controllers.lqg import NOISES as LQG_NOISES
 from ..controllers.lqg import READINGS
 from ..core.friction import FrictionLaw, FrictionSchedule, Sinusoid, bad_stage_start
 from ..core.integrator import check_substeps
 from ..core.lqr import horizon_steps
 from ..core.metrics import numeric_metric_names
 from ..core.plant import Plant, bad_friction_body
+from ..core.reduced import MIN_MARGIN, largest_seen
 from ..core.refined import INTERIOR_Q, MAX_ELEMENTS, Refinement, refine
 from ..core.refined import READINGS as REFINE_READINGS
 from ..core.sensors import (
@@ -252,8 +254,12 @@ class LQGSpec(StrictModel):
         _LQG["reading"], description="printed: W process / V measurement covariance as (43) is printed; "
                                "textbook: V through D_d as system noise, W as measurement noise")
 
+    noise: Literal[LQG_NOISES] = Field(
+        "auto", description="the filter's covariances: paper (V, W of (47)), sensors (the sensors' variances, "
+        "issue #36), auto (the sensors' when the filter works on a modal truncation or is delay-aware)")
+
     def build(self) -> Controller:
-        return LQG(self.name, V=self.V, W=self.W, reading=self.reading)
+        return LQG(self.name, V=self.V, W=self.W, reading=self.reading, noise=self.noise)
 
 
 class LQRSpec(StrictModel):
@@ -370,15 +376,37 @@ class Scenario(StrictModel):
         if self.sensors is not None and self.sensors.disturbance == "estimated":
             raise ValueError("sensors.disturbance: estimated is not available on a distributed string yet")
 
+    def _built_sensors(self):
+        return self.sensors.build(len(self.plant.inertias), self.Ts, distributed=self.plant.kind == "distributed")
+
     def _check_sensors(self, n_bodies: int, n_samples: int) -> None:
         bodies = [f.body for f in self.friction]
         try:
-            self.sensors.check(n_bodies, n_samples, bodies)
+            self.sensors.check(n_bodies, n_samples, bodies, self.Ts)
         except ValueError as err:
             raise ValueError(f"sensors.{err}") from None
-        why = observability_problem(self.sensors.build(n_bodies), self.plant.build(), tuple(bodies))
-        if why:
-            raise ValueError(f"sensors.measured: {why}")
+        sensors, plant = self._built_sensors(), self.plant.build()
+        if not sensors.output_feedback(n_bodies):
+            return
+        choice = sensors.design_model
+        if choice == "full":
+            why = observability_problem(sensors, plant, tuple(bodies))
+            if why:
+                best = largest_seen(plant, tuple(bodies), sensors.measured, sensors.output_matrix(n_bodies))
+                hint = ("" if best is None else f"; sensors.design_model: auto (or at most {best} flexible modes) "
+                        "estimates what it can see")
+                raise ValueError(f"sensors.measured: {why}{hint}")
+            return
+        best = largest_seen(plant, tuple(bodies), sensors.measured, sensors.output_matrix(n_bodies))
+        if best is None:
+            raise ValueError(f"sensors.measured: no modal truncation of the design model is seen from "
+                             f"{list(sensors.measured)} (not even the rigid rotation and the static mode: measure "
+                             "an angle, e.g. phi0)")
+        if choice != "auto" and choice > best:
+            top = "" if choice <= n_bodies - 1 else f" (the design model has {n_bodies - 1})"
+            raise ValueError(f"sensors.design_model: {choice} flexible modes{top} cannot be seen from "
+                             f"{list(sensors.measured)}: the largest truncation it sees keeps {best} (every kept "
+                             f"shape moves the measured bodies by at least {MIN_MARGIN:g} of its largest motion)")
 
     def _check_paper(self, n_bodies: int, names: list[str]) -> None:
         known = numeric_metric_names(n_bodies)
@@ -444,7 +472,7 @@ class Scenario(StrictModel):
                        R=self.cost.R, noise=NoiseSpec(self.noise.variance, self.noise.distribution,
                                                       self.noise.seed),
                        substeps=self.integrator.substeps, refined=self.plant.refine(self.Q()),
-                       sensors=None if self.sensors is None else self.sensors.build(len(self.plant.inertias)),
+                       sensors=None if self.sensors is None else self._built_sensors(),
                        distributed=self.plant.field() if self.plant.kind == "distributed" else None)
 
     def build_controllers(self) -> list[Controller]:

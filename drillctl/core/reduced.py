@@ -1,0 +1,190 @@
+"""The estimator's design model when the measured set cannot see the controllers' whole model
+(issue #36): a modal truncation of the chain, chosen by what the sensors see.
+
+A rig measures the top drive (its angle, speed and torque or current) and at best a downhole
+tool's speed. On a field string the controllers' design model has a dozen bodies spread over
+kilometres; its higher modes barely move the top drive (a 2900 kg m² top drive is almost a node
+of them), so a Kalman filter on that model would be asked to estimate what it cannot see: the
+Popov–Belevitch–Hautus test of :func:`drillctl.core.sensors.unobservable_states` refuses it.
+
+The truncation. The undamped chain M φ̈ + K φ = … has mass-normalised modes Φ (Φᵀ M Φ = I,
+Φᵀ K Φ = diag ω_i²), the first of them the rigid rotation (ω_0 = 0). The design model keeps the
+rigid rotation, the first ``k`` flexible modes and the *static mode*: the shape the string
+takes under a steady torque at the bit with the top held (K ψ = e_bit on bodies 1..n−1,
+ψ_0 = 0), made M-orthogonal to the kept modes and normalised (the classical static correction
+of a modal truncation: it carries the quasi-static twist of the modes left out, so that a
+steady change of the bit torque is represented exactly). With the basis V = blkdiag(Ψ, Ψ, 1)
+(Ψ the n × (k + 2) shapes, the 1 the drive's torque T_D) and its M-projector
+W = blkdiag(Ψᵀ M, Ψᵀ M, 1) (W V = I), the reduced model is the Galerkin projection
+
+    A_r = W A V,   B_r = W B,   D_r = W D,   C_r = C V,
+
+and an estimate z of its state is lifted back to the controllers' state as ε̂ = V z: the modes
+left out are estimated as zero.
+
+The margin. A shape is seen by the measured set when the bodies measured move in it: the margin
+of shape i is max over the measured bodies b of |Ψ_bi| / max_j |Ψ_ji|, the share of the shape's
+largest motion the sensors see (angles and speeds of a body see the same shape; the rigid
+rotation's angle is seen only through a measured angle). ``auto`` keeps the largest k for which
+every kept shape's margin is at least :data:`MIN_MARGIN` and the reduced pair (A_r, C_r) passes
+the PBH test. The limits (docs/model.md, section 16): what is left out is not estimated at all,
+and the margin is a statement about shapes, not about the noise (a mode the top moves by 2 % of
+its largest amplitude is "seen", however noisy the readings).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .plant import Plant, discretise, state_labels
+
+__all__ = ["ModalDesign", "MIN_MARGIN", "modal_shapes", "shape_margins", "modal_design", "largest_seen",
+           "measured_bodies"]
+
+#: the least share of a shape's largest motion the measured bodies must see for ``auto`` to keep it
+MIN_MARGIN = 0.01
+
+
+@dataclass(frozen=True)
+class ModalDesign:
+    """A modal truncation of a chain: the basis, its projector and the reduced model.
+
+    Attributes
+    ----------
+    flexible : k, the flexible modes kept (the rigid rotation and the static mode come with them).
+    V : (nx, r) basis: ε ≈ V z.
+    W : (r, nx) projector, W V = I.
+    A, B, D : the reduced continuous model (r × r, r × 1, r × m).
+    frequencies : the kept flexible modes' natural frequencies [rad/s].
+    margins : each kept shape's margin (rigid, the k flexible, static).
+    """
+
+    flexible: int
+    V: np.ndarray
+    W: np.ndarray
+    A: np.ndarray
+    B: np.ndarray
+    D: np.ndarray
+    frequencies: np.ndarray
+    margins: np.ndarray
+
+    @property
+    def size(self) -> int:
+        """r, the reduced state's size."""
+        return self.V.shape[1]
+
+    def disc(self, Ts: float):
+        """The reduced model ZOH at ``Ts`` (22)."""
+        return discretise(self.A, self.B, self.D, Ts)
+
+
+def modal_shapes(plant: Plant) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(Φ, ω, ψ): the mass-normalised undamped modes of the chain (columns, rigid rotation first),
+    their natural frequencies [rad/s], and the static shape under a unit torque on the last body
+    with the top held (not yet orthogonalised).
+
+    Examples
+    --------
+    Two equal bodies on one spring: the rigid rotation and one mode at √(2k/I):
+
+    >>> p = Plant(inertias=(1.0, 1.0), stiffness=(4.0,), damping=(0.0,), drive_lag=0.01, u_max=1.0)
+    >>> Phi, w, psi = modal_shapes(p)
+    >>> np.round(w, 9).tolist(), np.round(np.abs(Phi[:, 0]), 6).tolist()
+    ([0.0, 2.828427125], [0.707107, 0.707107])
+    """
+    from scipy.linalg import eigh
+
+    _, _, K = plant.chain_matrices()
+    M = np.diag(plant.inertias)
+    lam, Phi = eigh(K, M)
+    lam = np.clip(lam, 0.0, None)
+    n = plant.n_bodies
+    psi = np.zeros(n)
+    if n > 1:
+        e = np.zeros(n - 1)
+        e[-1] = 1.0
+        psi[1:] = np.linalg.solve(K[1:, 1:], e)
+    return Phi, np.sqrt(lam), psi
+
+
+def measured_bodies(measured: tuple[str, ...] | list[str], n_bodies: int) -> tuple[set[int], bool]:
+    """(bodies whose angle or speed is measured, whether an angle is among them)."""
+    bodies, angle = set(), False
+    for s in measured:
+        if s.startswith("dphi"):
+            bodies.add(int(s[4:]))
+        elif s.startswith("phi"):
+            bodies.add(int(s[3:]))
+            angle = True
+    return bodies, angle
+
+
+def _basis(plant: Plant, k: int) -> tuple[np.ndarray, np.ndarray]:
+    """(Ψ, ω of the kept flexible modes): the rigid rotation, k flexible modes, the static shape."""
+    Phi, w, psi = modal_shapes(plant)
+    M = np.diag(plant.inertias)
+    kept = Phi[:, :k + 1]
+    s = psi - kept @ (kept.T @ M @ psi)                 # M-orthogonal to the kept modes
+    norm = float(np.sqrt(s @ M @ s))
+    shapes = [kept]
+    if norm > 1e-9 * float(np.sqrt(psi @ M @ psi)) and k + 1 < plant.n_bodies:
+        shapes.append((s / norm)[:, None])
+    return np.hstack(shapes), w[1:k + 1]
+
+
+def shape_margins(shapes: np.ndarray, measured, n_bodies: int) -> np.ndarray:
+    """Each shape's margin: max over measured bodies of |Ψ_bi| / max_j |Ψ_ji|; the rigid rotation
+    (the first column) 0 unless an angle is measured."""
+    bodies, angle = measured_bodies(measured, n_bodies)
+    idx = sorted(bodies)
+    big = np.abs(shapes).max(axis=0)
+    m = np.abs(shapes[idx]).max(axis=0) / big if idx else np.zeros(shapes.shape[1])
+    if not angle:
+        m[0] = 0.0
+    return m
+
+
+def modal_design(plant: Plant, friction_bodies: tuple[int, ...], k: int, measured) -> ModalDesign:
+    """The truncation keeping ``k`` flexible modes (:class:`ModalDesign`)."""
+    n = plant.n_bodies
+    if not 0 <= k <= n - 1:
+        raise ValueError(f"{k} flexible modes: the chain of {n} bodies has {n - 1}")
+    shapes, freqs = _basis(plant, k)
+    M = np.diag(plant.inertias)
+    q = shapes.shape[1]
+    V = np.zeros((2 * n + 1, 2 * q + 1))
+    W = np.zeros((2 * q + 1, 2 * n + 1))
+    V[:n, :q] = V[n:2 * n, q:2 * q] = shapes
+    W[:q, :n] = W[q:2 * q, n:2 * n] = shapes.T @ M
+    V[2 * n, 2 * q] = W[2 * q, 2 * n] = 1.0
+    A, B, D = plant.matrices(tuple(friction_bodies))
+    return ModalDesign(flexible=k, V=V, W=W, A=W @ A @ V, B=W @ B, D=W @ D, frequencies=freqs,
+                       margins=shape_margins(shapes, measured, n))
+
+
+def _observable(md: ModalDesign, C: np.ndarray) -> bool:
+    from .sensors import unobservable_states
+
+    labels = [f"z{i}" for i in range(md.size)]
+    return not unobservable_states(md.A, C @ md.V, labels)
+
+
+def largest_seen(plant: Plant, friction_bodies: tuple[int, ...], measured, C: np.ndarray) -> int | None:
+    """The largest k whose truncation the measured set sees (every margin >= :data:`MIN_MARGIN`
+    and (A_r, C V) observable); None when not even the rigid rotation and the static mode are."""
+    best = None
+    for k in range(plant.n_bodies):
+        md = modal_design(plant, friction_bodies, k, measured)
+        if md.margins.min() >= MIN_MARGIN and _observable(md, C):
+            best = k
+        elif best is not None:
+            break
+    return best
+
+
+def describe(md: ModalDesign, n_bodies: int) -> str:
+    """One line: what the truncation keeps."""
+    f = ", ".join(f"{w / (2 * np.pi):.3g}" for w in md.frequencies)
+    return (f"{md.flexible} flexible mode(s) of {n_bodies - 1} ({f} Hz) with the rigid rotation and the static "
+            f"mode: {md.size} states of {len(state_labels(n_bodies))}")
