@@ -257,8 +257,9 @@ class DelayAwareEstimator:
         self.f_hist[k % ring] = f
         self.z_fast = pred + self.LF @ (yF - self.C[self.fast] @ pred)
         if k >= 1:
-            old = self.w_hist[(k - self.H) % ring] if k - self.H >= 1 else 0.0
-            self.S = self.M @ self.S + w - self.MH @ old
+            self.S = self.M @ self.S + w
+            if k - self.H >= 1:
+                self.S -= self.MH @ self.w_hist[(k - self.H) % ring]
             self.w_hist[k % ring] = w
         s = k - self.H
         if s >= 0:

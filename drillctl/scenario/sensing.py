@@ -72,6 +72,10 @@ LINKS = {
     "wired_pipe": TelemetryLink(period=0.01, latency=0.02, bits=16,
                                 source="57 600 bit/s wired drill pipe (Hernandez et al., SPE 113157, 2008)"),
 }
+#: the estimator's process noise on the bit's disturbance on a distributed string [N^2 m^2]: 1 kN m
+#: rms, the uncertainty of a bit torque of kN m that the design model takes as known (the lab's 1 N^2 m^2
+#: would make the filter trust a linear model of a 2.5 km string to the N m)
+FIELD_DISTURBANCE_VARIANCE = 1.0e6
 _SENSORS = {f.name: f.default for f in dataclasses.fields(Sensors) if f.default is not dataclasses.MISSING}
 
 
@@ -181,8 +185,10 @@ class SensorsSpec(StrictModel):
                                                            "numpy Generator (independent of noise.seed)")
     filter: Literal[FILTERS] = Field(_SENSORS["filter"], description="auto: a Kalman estimator for the "
                                      "state-feedback controllers when not every state is measured; kalman: always")
-    disturbance_variance: PosFloat = Field(_SENSORS["disturbance_variance"],
-                                           description="the estimator's process noise on each disturbance [N^2 m^2]")
+    disturbance_variance: PosFloat | None = Field(
+        None, description="the estimator's process noise on each disturbance [N^2 m^2]; default "
+        f"{_SENSORS['disturbance_variance']:g} on a lumped chain, {FIELD_DISTURBANCE_VARIANCE:g} (1 kN m rms, a third "
+        "of the field case's bit torque) on a distributed string")
     state_variance: PosFloat = Field(_SENSORS["state_variance"],
                                      description="the estimator's process noise on every state [state unit^2]")
     design_model: Literal[DESIGN_MODELS] | Annotated[int, Field(ge=0, le=200)] | None = Field(
@@ -274,7 +280,10 @@ class SensorsSpec(StrictModel):
         measured = sorted(self.signals(n_bodies), key=names.index)
         return Sensors(measured=tuple(measured), models={k: v.build(Ts) for k, v in self.models.items()},
                        disturbance=self.disturbance, radius=self.radius, seed=self.seed, filter=self.filter,
-                       disturbance_variance=self.disturbance_variance, state_variance=self.state_variance,
+                       disturbance_variance=((FIELD_DISTURBANCE_VARIANCE if distributed else
+                                              _SENSORS["disturbance_variance"]) if self.disturbance_variance is None
+                                             else self.disturbance_variance),
+                       state_variance=self.state_variance,
                        design_model=(("auto" if distributed else "full") if self.design_model is None
                                      else self.design_model),
                        estimator=("delay_aware" if distributed else "steady") if self.estimator is None else self.estimator)

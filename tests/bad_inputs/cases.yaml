@@ -4241,3 +4241,144 @@
     controllers:
       - {name: adaptive, kind: adaptive, n: 3, N: 220, N_min: 40, horizon: 1.5}
       - {name: lqg, kind: lqg, V: 1.0, W: 5.5, reading: printed}
+
+# ---- issue #36: telemetry and the estimator's design model, refused before any work
+- id: telemetry-period-below-sample
+  what: "a telemetry period (1 ms) shorter than the sampling period Ts = 5 ms"
+  command: run
+  exit: 2
+  message: ["sensors.models.dphi0.period", "shorter than the sample"]
+  must_not: ["Traceback", "adaptive:"]
+  scenario: |
+    name: surface_only
+    description: "lab chain, surface sensing"
+    duration: 8.0
+    omega_d: 10.0
+    Ts: 0.005
+    plant:
+      kind: lumped_chain
+      inertias: [5.56e-2, 0.1, 0.1, 1.2114]
+      stiffness: [200.0, 200.0, 200.0]
+      damping: [1.0, 1.0, 1.0]
+    friction:
+      - body: 3
+        stages:
+          - {t_start: 0.0, kind: stribeck, T_C: 60.0, T_B: 190.0, c_v: 0.05, f_T: 0.001, phi_c: 1.0e-4}
+    noise: {variance: 0.0, distribution: uniform, seed: 0}
+    cost: {R: 1.0e-4}
+    integrator: {kind: hybrid_exponential, substeps: 5}
+    sensors:
+      measured: surface
+      models:
+        dphi0: {variance: 1.0e-4, period: 0.001}
+    controllers:
+      - {name: adaptive, kind: adaptive, n: 3, N: 220, N_min: 40, horizon: 1.5}
+      - {name: lqg, kind: lqg, V: 1.0, W: 5.5, reading: printed}
+
+- id: telemetry-latency-beyond-run
+  what: "a telemetry latency (mud pulse, 10 s) longer than the 8 s run"
+  command: run
+  exit: 2
+  message: ["sensors.models.dphi0.latency", "not shorter than the run"]
+  must_not: ["Traceback", "adaptive:"]
+  scenario: |
+    name: surface_only
+    description: "lab chain, surface sensing"
+    duration: 8.0
+    omega_d: 10.0
+    Ts: 0.005
+    plant:
+      kind: lumped_chain
+      inertias: [5.56e-2, 0.1, 0.1, 1.2114]
+      stiffness: [200.0, 200.0, 200.0]
+      damping: [1.0, 1.0, 1.0]
+    friction:
+      - body: 3
+        stages:
+          - {t_start: 0.0, kind: stribeck, T_C: 60.0, T_B: 190.0, c_v: 0.05, f_T: 0.001, phi_c: 1.0e-4}
+    noise: {variance: 0.0, distribution: uniform, seed: 0}
+    cost: {R: 1.0e-4}
+    integrator: {kind: hybrid_exponential, substeps: 5}
+    sensors:
+      measured: surface
+      models:
+        dphi0: {variance: 1.0e-4, latency: 10.0}
+    controllers:
+      - {name: adaptive, kind: adaptive, n: 3, N: 220, N_min: 40, horizon: 1.5}
+      - {name: lqg, kind: lqg, V: 1.0, W: 5.5, reading: printed}
+
+- id: telemetry-word-without-range
+  what: "a word length without the range it spans"
+  command: validate
+  exit: 2
+  message: ["sensors.models.dphi0", "full_scale"]
+  scenario: |
+    name: surface_only
+    description: "lab chain, surface sensing"
+    duration: 8.0
+    omega_d: 10.0
+    Ts: 0.005
+    plant:
+      kind: lumped_chain
+      inertias: [5.56e-2, 0.1, 0.1, 1.2114]
+      stiffness: [200.0, 200.0, 200.0]
+      damping: [1.0, 1.0, 1.0]
+    friction:
+      - body: 3
+        stages:
+          - {t_start: 0.0, kind: stribeck, T_C: 60.0, T_B: 190.0, c_v: 0.05, f_T: 0.001, phi_c: 1.0e-4}
+    noise: {variance: 0.0, distribution: uniform, seed: 0}
+    cost: {R: 1.0e-4}
+    integrator: {kind: hybrid_exponential, substeps: 5}
+    sensors:
+      measured: surface
+      models:
+        dphi0: {variance: 1.0e-4, bits: 12}
+    controllers:
+      - {name: adaptive, kind: adaptive, n: 3, N: 220, N_min: 40, horizon: 1.5}
+      - {name: lqg, kind: lqg, V: 1.0, W: 5.5, reading: printed}
+
+- id: design-model-not-seen-from-surface
+  what: "an estimator design model of 5 flexible modes on the field string measured at the surface only"
+  command: run
+  exit: 2
+  message: ["sensors.design_model", "cannot be seen", "the largest truncation it sees keeps 2"]
+  must_not: ["Traceback", "adaptive:"]
+  scenario: |
+    name: field_well_b
+    description: "Well B of Aarsnes & Shor (2018): 2500 m string, 2900 kg m^2 top drive, 60 deg hole; every controller, 40 rpm, T = 30 s"
+    duration: 30.0
+    omega_d: 4.1887902
+    Ts: 0.01
+    plant:
+      kind: distributed
+      sections:
+        - {name: drill pipe, length: 2240.92, od: 0.146529, id: 0.123024, G: 61.0e9, rho: 7850.0}
+        - {name: BHA 1, length: 48.70, od: 0.150473, id: 0.096207, G: 67.0e9, rho: 7850.0}
+        - {name: BHA 2, length: 114.80, od: 0.187322, id: 0.098912, G: 67.0e9, rho: 7850.0}
+        - {name: BHA 3, length: 56.70, od: 0.209550, id: 0.071438, G: 67.0e9, rho: 7850.0}
+        - {name: BHA 4, length: 38.88, od: 0.247280, id: 0.123391, G: 67.0e9, rho: 7850.0}
+      top_inertia: 2900.0
+      bit_inertia: 20.0
+      cells: 500
+      damping: 0.1
+      side_friction:
+        mu: 0.3
+        ratio: 0.65
+        omega_s: 1.5
+        inclination: {md: [0.0, 500.0, 1600.0, 4000.0], degrees: [0.0, 0.0, 60.0, 60.0]}
+      drive: {kind: torque, u_max: 60000.0, lag: 0.005}
+      model_elements: 10
+    friction:
+      - body: 10
+        stages:
+          - {t_start: 0.0, kind: stribeck, T_C: 3000.0, T_B: 6000.0, c_v: 1.0, f_T: 10.0, phi_c: 0.01}
+    noise: {variance: 0.0, distribution: uniform, seed: 0}
+    cost: {R: 1.0e-8}
+    sensors: {measured: surface, design_model: 5}
+    controllers:
+      - {name: adaptive, kind: adaptive, n: 3, N: 220, N_min: 40, horizon: 1.5}
+      - {name: lqg, kind: lqg, V: 1.0, W: 5.5, reading: printed}
+      - {name: lqr, kind: lqr, horizon: 1.5}
+      - {name: pi_speed, kind: pi_speed}
+      - {name: torque_feedback, kind: torque_feedback}

@@ -1,0 +1,234 @@
+"""Rig sensing on the distributed string (issue #36): telemetry in seconds, the estimator's design
+model chosen by what the sensors see, and the delay-aware Kalman filter. Each test holds the code
+to something independent of it: a closed form, a brute-force filter written out step by step, the
+exact response of a linear model."""
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from drillctl.core.contract import Design
+from drillctl.core.estimator import DelayAwareEstimator, Outputs, StateEstimator, kalman_gain
+from drillctl.core.plant import Plant, discretise
+from drillctl.core.reduced import MIN_MARGIN, largest_seen, modal_design, modal_shapes
+from drillctl.core.sensors import SensorBank, SensorModel, Sensors
+from drillctl.scenario.sensing import LINKS, SensorModelSpec
+
+ROOT = Path(__file__).resolve().parent.parent
+TS = 0.005
+
+
+# ---- telemetry in seconds --------------------------------------------------------------------
+def test_mud_pulse_link_gives_its_period_latency_and_word_in_samples():
+    link = LINKS["mud_pulse"]
+    m = SensorModelSpec(link="mud_pulse", full_scale=10.0).build(Ts=0.01)
+    assert (m.every, m.delay) == (round(link.period / 0.01), round(link.latency / 0.01))
+    assert m.resolution == pytest.approx(20.0 / 2 ** link.bits)       # 2 full_scale / 2^bits
+    # a setting given wins over the link's
+    m = SensorModelSpec(link="mud_pulse", full_scale=10.0, latency=1.0, bits=8).build(Ts=0.01)
+    assert (m.every, m.delay, m.resolution) == (400, 100, pytest.approx(20.0 / 256))
+
+
+def test_period_shorter_than_the_sample_and_fractional_samples_are_refused():
+    with pytest.raises(ValueError, match="shorter than the sample"):
+        SensorModelSpec(period=0.001).samples(TS)
+    with pytest.raises(ValueError, match="whole number of samples"):
+        SensorModelSpec(latency=0.0123).samples(TS)
+    assert SensorModelSpec(period=TS, latency=0.05).samples(TS) == (1, 10)
+
+
+# ---- the modal truncation ---------------------------------------------------------------------
+def _chain(n=3, I=1.0, k=4.0):
+    return Plant(inertias=(I,) * n, stiffness=(k,) * (n - 1), damping=(0.0,) * (n - 1), drive_lag=0.01, u_max=1.0)
+
+
+def test_kept_modes_keep_their_frequencies_and_the_whole_basis_is_the_model():
+    # a uniform free chain of 3 equal bodies: ω² = k/I (1, 3) (eigenvalues of [[1,-1,0],[-1,2,-1],[0,-1,1]])
+    p = _chain()
+    _, w, _ = modal_shapes(p)
+    assert w == pytest.approx([0.0, 2.0, 2.0 * np.sqrt(3.0)], abs=1e-6)   # √ of a round-off 0: 1e-8
+    md = modal_design(p, (2,), 1, ("phi0", "dphi0", "current"))
+    im = np.sort(np.abs(np.linalg.eigvals(md.A).imag))
+    assert np.any(np.isclose(im, 2.0, atol=1e-9))                # the kept flexible mode, exactly
+    assert np.allclose(md.W @ md.V, np.eye(md.size), atol=1e-12)
+    full = modal_design(p, (2,), 2, ("phi0",))                   # every mode: similar to A itself
+    A, _, _ = p.matrices((2,))
+    assert np.allclose(full.V @ full.A @ full.W, A, atol=1e-9)
+
+
+def test_a_mode_with_a_node_at_the_measured_body_is_not_seen():
+    # measured at the middle body of the symmetric chain: the antisymmetric shape (1, 0, -1) (and the
+    # static shape under a bit torque, which is that shape once the rigid rotation is taken out) do not
+    # move it, so no truncation is seen; measured at the top every shape moves it
+    p = _chain()
+    mid = ("phi1", "dphi1")
+    C_mid = Sensors(measured=mid).output_matrix(3)
+    assert modal_design(p, (2,), 1, mid).margins[1] < 1e-12
+    assert largest_seen(p, (2,), mid, C_mid) is None
+    top = ("phi0", "dphi0", "current")
+    assert largest_seen(p, (2,), top, Sensors(measured=top).output_matrix(3)) == 2
+
+
+def test_speeds_alone_do_not_see_the_rigid_rotation():
+    p = _chain()
+    assert modal_design(p, (2,), 0, ("dphi0",)).margins[0] == 0.0
+    assert largest_seen(p, (2,), ("dphi0",), Sensors(measured=("dphi0",)).output_matrix(3)) is None
+    assert MIN_MARGIN > 0
+
+
+# ---- the delay-aware filter against a brute-force one ------------------------------------------
+def _lab(delays, everys, f_delay=0, measured=("phi0", "dphi0", "current")):
+    plant = Plant()
+    A, B, D = plant.matrices((3,))
+    disc = discretise(A, B, D, TS)
+    sensors = Sensors(measured=measured, models={s: SensorModel(variance=1e-4, delay=d, every=e)
+                                                 for s, d, e in zip(measured, delays, everys)})
+    C = sensors.output_matrix(plant.n_bodies)
+    out = Outputs(C=C, names=measured, noise_cov=sensors.noise_cov(plant), process_cov=sensors.process_cov(disc.D_d),
+                  prior=np.zeros(9), every=tuple(everys), delay=tuple(delays), f_delay=f_delay, delay_aware=True)
+    return Design(disc, np.eye(9), 1e-4, 200.0, plant=plant, outputs=out), sensors
+
+
+def _linear_run(design, sensors, K=400, seed=3):
+    """A noise-free run of the design model itself, its readings through the sensors' delays and
+    hold: (true states, readings, inputs u, disturbances f as they arrive, f true)."""
+    rng = np.random.default_rng(seed)
+    d = design.disc
+    x = rng.normal(0.0, 0.1, 9)
+    u = rng.normal(0.0, 5.0, K)
+    f = rng.normal(0.0, 2.0, (K, 1))
+    models = [sensors.model(s) for s in sensors.measured]
+    bank = SensorBank([SensorModel(delay=m.delay, every=m.every) for m in models], TS)
+    bank.reset(0)
+    fbank = SensorBank([SensorModel(delay=design.outputs.f_delay)], TS)
+    fbank.reset(0)
+    xs, ys, fs = [], [], []
+    for k in range(K):
+        xs.append(x.copy())
+        ys.append(bank.read(k, design.outputs.C @ x))
+        fs.append(fbank.read(k, f[k]))
+        x = d.A_d @ x + d.B_d[:, 0] * u[k] + d.D_d @ f[k]
+    return np.array(xs), np.array(ys), u, np.array(fs), f
+
+
+def _brute(design, ys, u, fs, f_true):
+    """The estimate at every k by re-filtering: a time-varying Kalman filter at s = k − H over
+    every reading taken at t_s, then the fast outputs' steady filter from s to k, written out."""
+    out, d = design.outputs, design.disc
+    A, B, D, C = d.A_d, d.B_d[:, 0], d.D_d, out.C
+    every, delay = np.array(out.every), np.array(out.delay)
+    H = int(max(delay.max(), out.f_delay))
+    Qw, Rw = out.process_cov, out.noise_cov
+    _, Sigma = kalman_gain(A, C, Qw, Rw)
+    fast = np.flatnonzero((delay == 0) & (every == 1))
+    LF = kalman_gain(A, C[fast], Qw, Rw[np.ix_(fast, fast)])[0] if fast.size else np.zeros((9, 0))
+    K = len(u)
+    lag = []                              # x̂_{s|s}
+    z, P = None, Sigma.copy()
+    for s in range(K):
+        pred = out.prior if s == 0 else A @ z + B * u[s - 1] + D @ f_true[s - 1]
+        if s > 0:
+            P = A @ P @ A.T + Qw
+        rows = [j for j in range(C.shape[0]) if s % every[j] == 0]
+        if rows:
+            y = np.array([ys[s + delay[j], j] if s + delay[j] < K else np.nan for j in rows])
+            Cr = C[rows]
+            G = P @ Cr.T @ np.linalg.inv(Cr @ P @ Cr.T + Rw[np.ix_(rows, rows)])
+            z = pred + G @ (y - Cr @ pred)
+            P = P - G @ Cr @ P
+            P = 0.5 * (P + P.T)
+        else:
+            z = pred
+        lag.append(z)
+    est = []
+    for k in range(K):
+        s = k - H
+        if s >= 0:
+            e, j0 = lag[s], s + 1
+        else:
+            e = out.prior + LF @ (ys[0, fast] - C[fast] @ out.prior)
+            j0 = 1
+        for j in range(j0, k + 1):
+            pred = A @ e + B * u[j - 1] + D @ fs[j - 1]
+            e = pred + LF @ (ys[j, fast] - C[fast] @ pred)
+        est.append(e)
+    return np.array(est)
+
+
+@pytest.mark.parametrize("delays, everys, f_delay", [((0, 0, 0), (1, 1, 1), 0), ((0, 7, 0), (1, 4, 1), 0),
+                                                     ((0, 0, 0), (1, 1, 1), 10), ((12, 12, 12), (1, 1, 1), 0)])
+def test_delay_aware_filter_is_the_refiltering_it_stands_for(delays, everys, f_delay):
+    design, sensors = _lab(delays, everys, f_delay)
+    xs, ys, u, fs, f = _linear_run(design, sensors, K=120)
+    est = DelayAwareEstimator(design)
+    got = []
+    for k in range(len(u)):
+        got.append(est.update(ys[k], fs[k]).copy())
+        est.applied(u[k])
+    ref = _brute(design, ys, u, fs, f)
+    H = max(max(delays), f_delay)
+    # the lagged filter's readings must all exist: the last H samples of the brute force peek past the end
+    n = len(u) - H
+    assert np.allclose(np.array(got)[:n], ref[:n], rtol=1e-9, atol=1e-9)
+
+
+def test_known_delay_gives_back_the_estimate_a_steady_filter_loses():
+    # every reading 12 samples late (60 ms), no noise: the delay-aware estimate converges to the true
+    # state; the steady filter, which uses each reading as if it were now, keeps an error
+    design, sensors = _lab((12, 12, 12), (1, 1, 1))
+    xs, ys, u, fs, f = _linear_run(design, sensors, K=800)
+    aware, steady = DelayAwareEstimator(design), StateEstimator(design)
+    err_a, err_s = [], []
+    for k in range(len(u)):
+        err_a.append(np.abs(aware.update(ys[k], fs[k]) - xs[k])[4])      # the bit's speed dphi3
+        err_s.append(np.abs(steady.update(ys[k], fs[k]) - xs[k])[4])
+        aware.applied(u[k])
+        steady.applied(u[k])
+    late = slice(600, None)                                              # after 3 s
+    assert max(err_a[late]) < 1e-3
+    assert max(err_s[late]) > 10 * max(err_a[late])
+
+
+# ---- the field string under surface sensing -----------------------------------------------------
+def _field(*sets):
+    from drillctl.scenario.load import load_scenario
+
+    return load_scenario(ROOT / "scenarios" / "field_well_b.yaml", list(sets))
+
+
+@pytest.mark.slow
+def test_surface_design_model_on_the_field_string_is_observable_and_its_estimate_converges():
+    # the bit on bottom with a constant torque (no Stribeck drop) and the string above ω_s: a run the
+    # linear design model describes up to the modes it leaves out; no noise. The estimate of the bit's
+    # speed from the top drive's angle, speed and torque must converge: within 0.05 rad/s of the bit
+    # speed after 20 s of 30 s (measured: 0.04 over 20-25 s, 0.018 over 25-30 s; the residual is the
+    # 1.2 Hz mode the truncation leaves out, decaying)
+    from drillctl.core.sensors import unobservable_states
+    from drillctl.core.simulate import design_for, simulate
+
+    sc = _field("sensors.measured=surface", "friction.0.stages.0.T_B=3000.0", "controllers=[{kind: lqr}]")
+    problem = sc.to_problem()
+    design = design_for(problem)
+    md = design.outputs.modal
+    assert md is not None and md.flexible == 2 and md.margins.min() >= MIN_MARGIN
+    assert not unobservable_states(md.A, design.outputs.C @ md.V, [f"z{i}" for i in range(md.size)])
+    trace = simulate(problem, sc.build_controllers()[0])
+    n = problem.plant.n_bodies
+    late = trace.t >= 20.0
+    err = np.abs(trace.x_hat[late, 2 * n - 1] - trace.x[late, 2 * n - 1])
+    assert trace.status == "ok" and err.max() < 0.05
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("measured", ["surface", "surface_downhole"])
+def test_field_well_b_runs_every_controller_from_rig_sensing(measured, tmp_path):
+    r = subprocess.run([sys.executable, "-m", "drillctl", "run", str(ROOT / "scenarios" / "field_well_b.yaml"),
+                        "--set", f"sensors.measured={measured}", "--set", "duration=5.0", "--out", str(tmp_path),
+                        "--no-progress", "--no-plots"], capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    for name in ("adaptive", "lqg", "lqr", "pi_speed", "torque_feedback"):
+        assert name in r.stdout
