@@ -22,7 +22,81 @@ from ..core.contract import Controller, Design
 from ..core.plant import Plant
 
 __all__ = ["PISpeed", "TorqueFeedback", "impedance", "stick_slip_frequency", "pi_gains",
-           "AARSNES_SHOR_BANDWIDTH", "AARSNES_SHOR_KI_OVER_KP"]
+           "AARSNES_SHOR_BANDWIDTH", "AARSNES_SHOR_KI_OVER_KP", "PI_RULES", "TF_RULES", "clamped_top_frequency",
+           "string_data", "rule_gains", "SOFT_SPEED_CORNER"]
+
+#: how :class:`PISpeed` is tuned: ``rig`` the stiff PI of Aarsnes & Shor (2018) scaled to the top
+#: drive (the lab tuning, the default); ``soft_speed`` impedance matched (Kp = ζ, the integral corner
+#: Ki/Kp = ω_s · SOFT_SPEED_CORNER below the first mode); ``soft_torque`` Kyllingstad & Nessjøen,
+#: SPE/IADC 119660 (2009): Kp = ζ and Ki = ω_s² J_td, so that the top drive's impedance
+#: Z(iω) = Kp + i(ω J_td − Ki/ω) is the pure resistance ζ at the stick-slip frequency (its reactance
+#: cancelled there) and the up-going wave of the first mode is absorbed, not reflected
+PI_RULES = ("rig", "soft_speed", "soft_torque")
+#: how :class:`TorqueFeedback` is tuned: ``lab`` (α = 0.25, Simulator4nDOF's, the default) or
+#: ``z_torque``: Dwars, SPE/IADC 173037 (2015): α = 1, the top made an endless continuation of the
+#: pipe (oscillating top speed = −oscillating torque / ζ), ζ and ω_s those of the string
+TF_RULES = ("lab", "z_torque")
+#: soft speed's integral corner Ki/Kp as a fraction of ω_s (ours: "below the first mode", a quarter of
+#: it, the ratio of Simulator4nDOF's torque high-pass corner to its tuning frequency, 0.05 / 0.2 Hz)
+SOFT_SPEED_CORNER = 0.25
+
+
+def clamped_top_frequency(sections, bit_inertia: float = 0.0) -> float:
+    """ω_1 [rad/s], the first natural frequency of the string with its top clamped (the top drive
+    a velocity source) and its bit free with a lumped ``bit_inertia`` [kg m²]: the lowest root of
+    the transfer-matrix frequency equation, θ(0) = 0, T(0) = 1 carried across each section by
+    [[cos βl, sin βl/(G J β)], [−G J β sin βl, cos βl]] (β = Ω/c), and T(L) = I_bit Ω² θ(L) at the bit.
+    For one uniform pipe this is β L tan β L = I_pipe / I_bit (π c / 2L without a bit inertia).
+
+    Examples
+    --------
+    >>> from drillctl.core.distributed import Section
+    >>> s = Section(1000.0, 0.14, 0.12, 77e9, 7850.0)
+    >>> round(clamped_top_frequency((s,)) / (np.pi * s.c / 2000.0), 9)
+    1.0
+    """
+    from scipy.optimize import brentq
+
+    def end(W: float) -> float:
+        th, T = 0.0, 1.0
+        for s in sections:
+            GJ, beta = s.G * s.J, W / s.c
+            cb, sb = math.cos(beta * s.length), math.sin(beta * s.length)
+            th, T = cb * th + sb / (GJ * beta) * T, -GJ * beta * sb * th + cb * T
+        return T - bit_inertia * W * W * th
+
+    top = 1.01 * math.pi / (2.0 * sum(s.length / s.c for s in sections))   # above the bare pipe's quarter wave
+    grid = np.linspace(1e-6 * top, top, 4001)
+    vals = [end(w) for w in grid]
+    for a, b, fa, fb in zip(grid[:-1], grid[1:], vals[:-1], vals[1:]):
+        if fa * fb <= 0:
+            return float(brentq(end, a, b, xtol=1e-13))
+    raise ValueError("no first mode below the bare pipe's quarter-wave frequency")
+
+
+def string_data(design: Design) -> tuple[float, float, float]:
+    """(ζ [N m s/rad], ω_s [rad/s], J_td [kg m²]) the rules tune on: on a distributed string the
+    drill pipe's impedance J √(G ρ) (its top section), the clamped-top first mode of the string
+    (:func:`clamped_top_frequency`) and the top drive's inertia; on a lumped chain
+    :func:`impedance`, :func:`stick_slip_frequency` and I_0."""
+    field = getattr(design, "field", None)
+    if field is not None:
+        st = field.string
+        return st.sections[0].impedance, clamped_top_frequency(st.sections, st.bit_inertia), st.top_inertia
+    plant = _plant(design)
+    return impedance(plant), stick_slip_frequency(plant), plant.inertias[0]
+
+
+def rule_gains(rule: str, design: Design) -> tuple[float, float]:
+    """(Kp [N m s/rad], Ki [N m/rad]) of a :data:`PI_RULES` rule on ``design``."""
+    if rule == "rig":
+        return pi_gains(_plant(design))
+    zeta, omega_s, J_td = string_data(design)
+    if rule == "soft_speed":
+        return zeta, zeta * SOFT_SPEED_CORNER * omega_s
+    if rule == "soft_torque":
+        return zeta, omega_s ** 2 * J_td
+    raise ValueError(f"rule must be one of {PI_RULES}")
 
 #: Aarsnes & Shor (2018), J. Pet. Sci. Eng. 163:712-721, eqs. 7-9: Kp = 38 kN m s/rad on a
 #: top drive of J_td = 2900 kg m²: the speed loop's bandwidth Kp / J_td [rad/s]
@@ -77,16 +151,18 @@ class PISpeed(Controller):
 
     info_fields = {"omega_ref": ()}
 
-    def __init__(self, name: str, Kp: float | None = None, Ki: float | None = None):
+    def __init__(self, name: str, Kp: float | None = None, Ki: float | None = None, rule: str = "rig"):
         super().__init__(name)
         for key, v in (("Kp", Kp), ("Ki", Ki)):
             if v is not None and not (math.isfinite(v) and v >= 0):
                 raise ValueError(f"{key} must be a finite number >= 0, got {v}")
-        self.Kp_set, self.Ki_set = Kp, Ki
+        if rule not in PI_RULES:
+            raise ValueError(f"rule must be one of {PI_RULES}")
+        self.Kp_set, self.Ki_set, self.rule = Kp, Ki, rule
 
     def _reset_impl(self, design: Design) -> None:
         plant = _plant(design)
-        kp, ki = pi_gains(plant)
+        kp, ki = rule_gains(self.rule, design)
         self.Kp = kp if self.Kp_set is None else float(self.Kp_set)
         self.Ki = ki if self.Ki_set is None else float(self.Ki_set)
         self.n = plant.n_bodies
@@ -144,19 +220,27 @@ class TorqueFeedback(PISpeed):
 
     info_fields = {"omega_ref": (), "torque_filtered": ()}
 
-    def __init__(self, name: str, alpha: float = 0.25, Kp: float | None = None, Ki: float | None = None,
-                 hp_ratio: float = 0.25, lp_corner: float = 200.0):
+    def __init__(self, name: str, alpha: float | None = None, Kp: float | None = None, Ki: float | None = None,
+                 hp_ratio: float = 0.25, lp_corner: float = 200.0, tf_rule: str = "lab"):
         super().__init__(name, Kp=Kp, Ki=Ki)
+        if tf_rule not in TF_RULES:
+            raise ValueError(f"tf_rule must be one of {TF_RULES}")
+        if alpha is None:
+            alpha = 1.0 if tf_rule == "z_torque" else 0.25
         for key, v in (("alpha", alpha), ("hp_ratio", hp_ratio), ("lp_corner", lp_corner)):
             if not (math.isfinite(v) and v >= 0):
                 raise ValueError(f"{key} must be a finite number >= 0, got {v}")
         self.alpha, self.hp_ratio, self.lp_corner = float(alpha), float(hp_ratio), float(lp_corner)
+        self.tf_rule = tf_rule
 
     def _reset_impl(self, design: Design) -> None:
         super()._reset_impl(design)
         plant = design.plant
-        self.zeta = impedance(plant)
-        self.omega_s = stick_slip_frequency(plant)
+        if self.tf_rule == "z_torque":
+            self.zeta, self.omega_s, _ = string_data(design)
+        else:
+            self.zeta = impedance(plant)
+            self.omega_s = stick_slip_frequency(plant)
         self.k1, self.c1 = plant.stiffness[0], plant.damping[0]
         f_hp = self.hp_ratio * self.omega_s / (2 * math.pi)            # [Hz]
         self.a_hp = math.exp(-2 * math.pi * design.Ts * f_hp)

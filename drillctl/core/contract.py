@@ -67,6 +67,9 @@ class Design:
         for controllers tuned by a rule on the plant data; None when only the model is known.
     outputs : what is measured when it is not the whole state (:class:`~drillctl.core.estimator.Outputs`:
         y = C ε + w); None: the controller gets ε itself.
+    field : the distributed string (:class:`~drillctl.core.distributed.FieldString`) when the plant
+        is one, for controllers tuned by a rule on the string (its impedance, its first mode); None
+        on a lumped chain.
 
     Examples
     --------
@@ -82,6 +85,7 @@ class Design:
     u_max: float
     plant: Plant | None = None
     outputs: Outputs | None = None
+    field: object = None
 
     @property
     def Ts(self) -> float:

@@ -265,7 +265,7 @@ def design_for(problem: Problem) -> Design:
                           noise_cov=sensors.noise_cov(problem.plant), process_cov=sensors.process_cov(disc.D_d),
                           prior=-problem.stages().at(0.0).ref.at(0.0), **estimator_setup(sensors, problem))
     return Design(disc=disc, Q=problem.Q, R=problem.R, u_max=problem.plant.u_max, plant=problem.plant,
-                  outputs=outputs)
+                  outputs=outputs, field=problem.distributed)
 
 
 def estimator_setup(sensors: Sensors, problem: Problem) -> dict:

@@ -9,6 +9,7 @@ from typing import Annotated, Any, Literal
 from pydantic import ConfigDict, Field, model_validator
 
 from ..controllers import Controller, PISpeed, TorqueFeedback
+from ..controllers.industry import PI_RULES, TF_RULES
 from ..controllers.isolated import RUN_TIMEOUT, STEP_TIMEOUT, IsolatedController
 from ..controllers.user import check_params, import_class
 from .yamlfile import StrictModel
@@ -35,9 +36,14 @@ class PISpeedSpec(StrictModel):
     name: str = Field("pi_speed", description="name of the run (HDF5 group, summary row)")
     Kp: NonNegFloat | None = Field(_PI["Kp"], description=_KP)
     Ki: NonNegFloat | None = Field(_PI["Ki"], description=_KI)
+    rule: Literal[PI_RULES] = Field(_PI["rule"], description="tuning rule of the gains not given: rig (Aarsnes & "
+                                    "Shor's stiff PI scaled to the top drive), soft_speed (Kp = zeta, integral corner "
+                                    "omega_s/4), soft_torque (Kyllingstad & Nessjoen 2009: Kp = zeta, Ki = omega_s^2 "
+                                    "J_td); zeta and omega_s the string's on a distributed plant "
+                                    "(drillctl/controllers/industry.py)")
 
     def build(self, where: str = "") -> Controller:
-        return PISpeed(self.name, Kp=self.Kp, Ki=self.Ki)
+        return PISpeed(self.name, Kp=self.Kp, Ki=self.Ki, rule=self.rule)
 
 
 class TorqueFeedbackSpec(StrictModel):
@@ -47,8 +53,12 @@ class TorqueFeedbackSpec(StrictModel):
     kind: Literal["torque_feedback"] = Field(..., description="selects the torque-feedback (Z-Torque type) "
                                                               "controller of drillctl/controllers/industry.py")
     name: str = Field("torque_feedback", description="name of the run (HDF5 group, summary row)")
-    alpha: NonNegFloat = Field(_TF["alpha"], description="fraction of the impedance match: "
-                               "delta omega_ref = -alpha * filtered torque / zeta [-]")
+    alpha: NonNegFloat | None = Field(_TF["alpha"], description="fraction of the impedance match: "
+                                      "delta omega_ref = -alpha * filtered torque / zeta [-]; default (null): "
+                                      "0.25 (lab), 1 (z_torque)")
+    tf_rule: Literal[TF_RULES] = Field(_TF["tf_rule"], description="lab (Simulator4nDOF's alpha 0.25 on the "
+                                       "lumped chain's zeta, omega_s) or z_torque (Dwars 2015: alpha = 1, zeta and "
+                                       "omega_s of the string on a distributed plant)")
     Kp: NonNegFloat | None = Field(_TF["Kp"], description=_KP)
     Ki: NonNegFloat | None = Field(_TF["Ki"], description=_KI)
     hp_ratio: NonNegFloat = Field(_TF["hp_ratio"], description="high-pass corner of the torque filter "
@@ -57,7 +67,7 @@ class TorqueFeedbackSpec(StrictModel):
 
     def build(self, where: str = "") -> Controller:
         return TorqueFeedback(self.name, alpha=self.alpha, Kp=self.Kp, Ki=self.Ki, hp_ratio=self.hp_ratio,
-                              lp_corner=self.lp_corner)
+                              lp_corner=self.lp_corner, tf_rule=self.tf_rule)
 
 
 class PythonSpec(StrictModel):

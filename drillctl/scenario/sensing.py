@@ -286,6 +286,7 @@ class SensorsSpec(StrictModel):
                        state_variance=self.state_variance,
                        design_model=(("auto" if distributed else "full") if self.design_model is None
                                      else self.design_model),
-                       estimator=("delay_aware" if distributed else "steady") if self.estimator is None else self.estimator)
+                       estimator=(("delay_aware" if distributed else "steady") if self.estimator is None
+                                  else self.estimator))
 
 
