@@ -213,7 +213,7 @@ class SensorsSpec(StrictModel):
         its internals in the key path: ``sensors.measured.list[str]``)."""
         if isinstance(v, str) and v not in MEASURED_SETS:
             raise ValueError(f"{v!r} is not a named set{did_you_mean(v, MEASURED_SETS)}: give "
-                             f"{' or '.join(MEASURED_SETS)}, or a list of signals, e.g. [phi0, dphi0, current]")
+                             f"{', '.join(MEASURED_SETS[:-1])} or {MEASURED_SETS[-1]}, or a list of signals, e.g. [phi0, dphi0, current]")
         return v
 
     def signals(self, n_bodies: int) -> list[str]:
