@@ -193,6 +193,31 @@ def test_known_delay_gives_back_the_estimate_a_steady_filter_loses():
     assert max(err_s[late]) > 10 * max(err_a[late])
 
 
+@pytest.mark.parametrize("aware", [False, True])
+def test_observer_recovers_an_unmeasured_constant_bit_torque(aware):
+    # disturbance: observer: the filter carries the bit's disturbance as a random-walk state. On a
+    # noise-free run of the linear model with a constant disturbance it is never told, from the top
+    # drive's angle, speed and current alone, its estimate converges to that disturbance and the
+    # bit's speed estimate to the bit's speed
+    import dataclasses
+
+    design, sensors = _lab((0, 0, 0), (1, 1, 1))
+    design = dataclasses.replace(design, outputs=dataclasses.replace(design.outputs, f_variance=1e-2,
+                                                                     delay_aware=aware))
+    d = design.disc
+    x, f = np.zeros(9), np.array([7.5])                              # [N m], never read by the filter
+    rng = np.random.default_rng(1)
+    est = DelayAwareEstimator(design) if aware else StateEstimator(design)
+    for _ in range(1600):                                            # 8 s
+        y = design.outputs.C @ x
+        eps_hat, x_now = est.update(y, np.zeros(1)), x
+        u = float(rng.normal(0.0, 2.0))
+        est.applied(u)
+        x = d.A_d @ x + d.B_d[:, 0] * u + d.D_d @ f
+    assert est.f_hat == pytest.approx(f, abs=1e-3)
+    assert abs(eps_hat[7] - x_now[7]) < 1e-3                         # the bit's speed dphi3 [rad/s]
+
+
 # ---- the field string under surface sensing -----------------------------------------------------
 def _field(*sets):
     from drillctl.scenario.load import load_scenario
@@ -221,6 +246,22 @@ def test_surface_design_model_on_the_field_string_is_observable_and_its_estimate
     late = trace.t >= 20.0
     err = np.abs(trace.x_hat[late, 2 * n - 1] - trace.x[late, 2 * n - 1])
     assert trace.status == "ok" and err.max() < 0.05
+
+
+@pytest.mark.slow
+def test_surface_observer_on_the_field_string_estimates_bit_speed_without_the_bit_torque():
+    # as above, but the bit's disturbance is not given to anyone: the filter estimates it
+    # (disturbance: observer); measured 0.045 rad/s over 15-20 s, 0.018 over 20-25 s, 0.007 over 25-30 s
+    from drillctl.core.simulate import simulate
+
+    sc = _field("sensors.measured=surface", "sensors.disturbance=observer", "friction.0.stages.0.T_B=3000.0",
+                "controllers=[{kind: lqr}]")
+    problem = sc.to_problem()
+    trace = simulate(problem, sc.build_controllers()[0])
+    n = problem.plant.n_bodies
+    late = trace.t >= 20.0
+    assert trace.status == "ok"
+    assert np.abs(trace.x_hat[late, 2 * n - 1] - trace.x[late, 2 * n - 1]).max() < 0.05
 
 
 @pytest.mark.slow

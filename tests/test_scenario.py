@@ -60,7 +60,8 @@ def test_default_plant_is_table1_and_Q_is_46():
     (lambda d: d["controllers"][0].update(kind="adaptiv"), "controllers.0.kind",
      "unknown kind 'adaptiv' (did you mean 'adaptive'?); the kinds: adaptive, lqg,"),
     (lambda d: d.update(sensors={"measured": "surfce"}), "sensors.measured",
-     "'surfce' is not a named set (did you mean 'surface'?): give full, surface or surface_downhole, or a list of signals"),
+     "'surfce' is not a named set (did you mean 'surface'?): give full, surface or surface_downhole, or a list of "
+     "signals"),
     (lambda d: d["friction"][0]["stages"][0].update(T_b=1.0), "friction.0.stages.0.T_b",
      "unknown key (did you mean 'T_B'?)"),
     (lambda d: d["controllers"][1].update(reading="maybe"), "controllers.1.reading", "printed"),

@@ -86,7 +86,8 @@ identity of the measured states, ``design.outputs``).
             Qn, Rn = self.V * D @ D.T, self.W * np.eye(p)
         K, _ = dlqr(A, B, design.Q, design.R)                           # (42)
         self._est = None
-        if outputs is not None and (outputs.modal is not None or outputs.delay_aware or self.noise == "sensors"):
+        if outputs is not None and (outputs.modal is not None or outputs.delay_aware or outputs.observes_f
+                                    or self.noise == "sensors"):
             # issue #36: the filter on the estimator's design model (a truncation, delay-aware), its
             # covariances the sensors' unless the scenario asks for the paper's V, W
             from ..core.estimator import make_estimator

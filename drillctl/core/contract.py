@@ -156,7 +156,9 @@ class Controller(ABC):
         est = self.__dict__.get("_estimator")
         if est is None:
             return self.saturate(self._step_impl(eps, f, u_d))
-        u = self.saturate(self._step_impl(est.update(eps, f), f, u_d))
+        eps_hat = est.update(eps, f)
+        f_hat = est.f_hat                      # the filter's disturbance estimate (disturbance: observer)
+        u = self.saturate(self._step_impl(eps_hat, f if f_hat is None else f_hat.copy(), u_d))
         est.applied(u - u_d)
         return u
 

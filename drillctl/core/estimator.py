@@ -75,24 +75,44 @@ class Outputs:
     delay: tuple[int, ...] = ()
     f_delay: int = 0
     delay_aware: bool = False
+    f_variance: float = 0.0
+
+    @property
+    def observes_f(self) -> bool:
+        """Whether the filter estimates the disturbance (a random-walk state of variance
+        ``f_variance`` a sample [N² m²]) instead of taking it as a known input."""
+        return self.f_variance > 0
 
     def model(self, disc):
         """(A, B, D, C, prior, lift) the estimator works on: the controllers' model ``disc`` and C,
         or the modal truncation's (ZOH at the same Ts) with C V and the prior projected; ``lift``
         the matrix that takes its state to the controllers' ε (None: the identity)."""
         if self.modal is None:
-            return disc.A_d, disc.B_d[:, 0], disc.D_d, self.C, np.asarray(self.prior, dtype=float), None
-        md = self.modal
-        r = md.disc(disc.Ts)
-        return r.A_d, r.B_d[:, 0], r.D_d, self.C @ md.V, md.W @ np.asarray(self.prior, dtype=float), md.V
+            A, B, D, C, prior, lift = (disc.A_d, disc.B_d[:, 0], disc.D_d, self.C, np.asarray(self.prior, dtype=float),
+                                       None)
+        else:
+            md = self.modal
+            r = md.disc(disc.Ts)
+            A, B, D, C, prior, lift = (r.A_d, r.B_d[:, 0], r.D_d, self.C @ md.V,
+                                       md.W @ np.asarray(self.prior, dtype=float), md.V)
+        if not self.observes_f:
+            return A, B, D, C, prior, lift
+        # the disturbance as a state: f_{k+1} = f_k + w_f, entering through D; no known input left
+        nz, m = A.shape[0], D.shape[1]
+        Aa = np.block([[A, D], [np.zeros((m, nz)), np.eye(m)]])
+        lift_z = np.eye(nz) if lift is None else lift
+        lift_a = np.hstack([lift_z, np.zeros((lift_z.shape[0], m))])
+        return (Aa, np.concatenate([B, np.zeros(m)]), np.zeros((nz + m, m)), np.hstack([C, np.zeros((C.shape[0], m))]),
+                np.concatenate([prior, np.zeros(m)]), lift_a)
 
     def reduced_process_cov(self, D_d: np.ndarray) -> np.ndarray:
         """Q_w in the estimator's coordinates: that of the controllers' model projected (W Q Wᵀ)
         when it is a truncation."""
-        if self.modal is None:
-            return self.process_cov
-        W = self.modal.W
-        return W @ self.process_cov @ W.T
+        Q = self.process_cov if self.modal is None else self.modal.W @ self.process_cov @ self.modal.W.T
+        if not self.observes_f:
+            return Q
+        m = D_d.shape[1]
+        return np.block([[Q, np.zeros((Q.shape[0], m))], [np.zeros((m, Q.shape[0])), self.f_variance * np.eye(m)]])
 
 
 class StateEstimator:
@@ -124,6 +144,12 @@ class StateEstimator:
         self.u_prev = 0.0
         self.f_prev = np.zeros(self.D.shape[1])
         self.started = False
+        self._nf = self.D.shape[1] if out.observes_f else 0
+
+    @property
+    def f_hat(self) -> np.ndarray | None:
+        """The disturbance estimate [N m] when the filter estimates it (``disturbance: observer``)."""
+        return self.z[self.z.shape[0] - self._nf:] if self._nf else None
 
     def _lifted(self, z: np.ndarray) -> np.ndarray:
         return z if self.lift is None else self.lift @ z
@@ -193,7 +219,13 @@ class DelayAwareEstimator:
             self.LF, self.G = np.zeros((nx, 0)), np.eye(nx)
         self.M = self.G @ self.A
         self.MH = np.linalg.matrix_power(self.M, self.H)
+        self._nf = self.D.shape[1] if out.observes_f else 0
         self.reset()
+
+    @property
+    def f_hat(self) -> np.ndarray | None:
+        """The disturbance estimate [N m] when the filter estimates it (``disturbance: observer``)."""
+        return self.z[self.z.shape[0] - self._nf:] if self._nf else None
 
     def reset(self) -> None:
         nx, m = self.A.shape[0], self.D.shape[1]

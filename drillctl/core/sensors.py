@@ -43,8 +43,10 @@ from .plant import Plant, state_labels
 __all__ = ["SensorModel", "Sensors", "SensorBank", "Readout", "DISTURBANCE_READINGS", "FILTERS", "PAIR_SIGNALS",
            "SENSOR_NOISES", "signal_names", "unobservable_states", "observability_problem", "current_scale"]
 
-#: how the adaptive controller's disturbance is read: straight off the plant, or by (24)-(25)
-DISTURBANCE_READINGS = ("direct", "estimated")
+#: how the adaptive controller's disturbance is read: straight off the plant, by (24)-(25), or
+#: estimated by the Kalman filter from the other readings (``observer``, issue #36: a random-walk
+#: disturbance state of the filter; what a rig without a downhole torque reading has)
+DISTURBANCE_READINGS = ("direct", "estimated", "observer")
 #: when a state estimator runs: only when the measured set is not the whole state, or always
 FILTERS = ("auto", "kalman")
 #: the two downhole sensors of (24)-(25), one pair on each friction body
@@ -139,6 +141,8 @@ class Sensors:
         ``kalman`` (always).
     disturbance_variance : the estimator's process noise on each disturbance input [N² m²].
     state_variance : the estimator's process noise on every state [unit²].
+    disturbance_walk : with ``disturbance: observer``, the variance of the disturbance state's
+        random walk a sample [N² m²].
     design_model : the estimator's design model: ``full`` (the controllers' model), ``auto`` (the
         largest modal truncation the measured set sees, :mod:`drillctl.core.reduced`) or a number
         of flexible modes.
@@ -157,6 +161,7 @@ class Sensors:
     state_variance: float = 1e-6
     design_model: str | int = "full"
     estimator: str = "steady"
+    disturbance_walk: float = 1e-2
 
     def model(self, signal: str) -> SensorModel:
         """The sensor model of ``signal`` (perfect unless given)."""
@@ -172,8 +177,9 @@ class Sensors:
         return len(set(self.measured)) == 2 * n_bodies + 1
 
     def output_feedback(self, n_bodies: int) -> bool:
-        """Whether the state-feedback controllers get a state estimator."""
-        return self.filter == "kalman" or not self.full_state(n_bodies)
+        """Whether the state-feedback controllers get a state estimator (always when the
+        disturbance is the estimator's to estimate)."""
+        return self.filter == "kalman" or self.disturbance == "observer" or not self.full_state(n_bodies)
 
     def output_matrix(self, n_bodies: int) -> np.ndarray:
         """C of y = C ε + w: the rows of the identity of the measured states."""

@@ -289,7 +289,8 @@ def estimator_setup(sensors: Sensors, problem: Problem) -> dict:
     if sensors.disturbance == "estimated":
         f_delay = max(sensors.model(s).delay for s in PAIR_SIGNALS)
     return dict(modal=modal, every=tuple(m.every for m in models), delay=tuple(m.delay for m in models),
-                f_delay=f_delay, delay_aware=sensors.estimator == "delay_aware")
+                f_delay=f_delay, delay_aware=sensors.estimator == "delay_aware",
+                f_variance=sensors.disturbance_walk if sensors.disturbance == "observer" else 0.0)
 
 
 class _Recorder:

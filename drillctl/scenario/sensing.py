@@ -76,6 +76,11 @@ LINKS = {
 #: rms, the uncertainty of a bit torque of kN m that the design model takes as known (the lab's 1 N^2 m^2
 #: would make the filter trust a linear model of a 2.5 km string to the N m)
 FIELD_DISTURBANCE_VARIANCE = 1.0e6
+#: ``disturbance: observer``: the random walk of the bit's disturbance a sample [N^2 m^2], ours: 10 N m a
+#: sample on the field string (100 N m in a second of 100 samples, against a bit torque of kN m), 0.1 N m
+#: on the lab chain (against its 60-190 N m)
+FIELD_DISTURBANCE_WALK = 1.0e2
+LAB_DISTURBANCE_WALK = 1.0e-2
 _SENSORS = {f.name: f.default for f in dataclasses.fields(Sensors) if f.default is not dataclasses.MISSING}
 
 
@@ -178,7 +183,9 @@ class SensorsSpec(StrictModel):
         "bit's speed dphi<n-1>, an at-bit tool's)")
     disturbance: Literal[DISTURBANCE_READINGS] = Field(
         _SENSORS["disturbance"], description="direct: read off the plant; estimated: T_dist = I_b a/l - T_B (25) "
-        "from an accelerometer and a strain gauge on each friction body")
+        "from an accelerometer and a strain gauge on each friction body; observer: estimated by the Kalman filter "
+        "from the measured signals (a random-walk state of variance disturbance_variance a sample), what a rig "
+        "without a downhole torque reading has")
     radius: PosFloat = Field(_SENSORS["radius"], description="l of (24): the accelerometer's distance from the "
                              "bit's axis [m]")
     seed: Annotated[int, Field(ge=0, le=MAX_SEED)] = Field(_SENSORS["seed"], description="seed of the sensors' "
@@ -189,6 +196,10 @@ class SensorsSpec(StrictModel):
         None, description="the estimator's process noise on each disturbance [N^2 m^2]; default "
         f"{_SENSORS['disturbance_variance']:g} on a lumped chain, {FIELD_DISTURBANCE_VARIANCE:g} (1 kN m rms, a third "
         "of the field case's bit torque) on a distributed string")
+    disturbance_walk: PosFloat | None = Field(
+        None, description="disturbance: observer: the variance of the disturbance's random walk a sample [N^2 m^2]; "
+        f"default {FIELD_DISTURBANCE_WALK:g} (10 N m a sample) on a distributed string, {LAB_DISTURBANCE_WALK:g} "
+        "(0.1 N m) on a lumped chain")
     state_variance: PosFloat = Field(_SENSORS["state_variance"],
                                      description="the estimator's process noise on every state [state unit^2]")
     design_model: Literal[DESIGN_MODELS] | Annotated[int, Field(ge=0, le=200)] | None = Field(
@@ -213,7 +224,8 @@ class SensorsSpec(StrictModel):
         its internals in the key path: ``sensors.measured.list[str]``)."""
         if isinstance(v, str) and v not in MEASURED_SETS:
             raise ValueError(f"{v!r} is not a named set{did_you_mean(v, MEASURED_SETS)}: give "
-                             f"{', '.join(MEASURED_SETS[:-1])} or {MEASURED_SETS[-1]}, or a list of signals, e.g. [phi0, dphi0, current]")
+                             f"{', '.join(MEASURED_SETS[:-1])} or {MEASURED_SETS[-1]}, or a list of signals, "
+                             "e.g. [phi0, dphi0, current]")
         return v
 
     def signals(self, n_bodies: int) -> list[str]:
@@ -284,6 +296,8 @@ class SensorsSpec(StrictModel):
                                               _SENSORS["disturbance_variance"]) if self.disturbance_variance is None
                                              else self.disturbance_variance),
                        state_variance=self.state_variance,
+                       disturbance_walk=((FIELD_DISTURBANCE_WALK if distributed else LAB_DISTURBANCE_WALK)
+                                         if self.disturbance_walk is None else self.disturbance_walk),
                        design_model=(("auto" if distributed else "full") if self.design_model is None
                                      else self.design_model),
                        estimator=(("delay_aware" if distributed else "steady") if self.estimator is None
