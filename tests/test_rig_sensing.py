@@ -218,6 +218,28 @@ def test_observer_recovers_an_unmeasured_constant_bit_torque(aware):
     assert abs(eps_hat[7] - x_now[7]) < 1e-3                         # the bit's speed dphi3 [rad/s]
 
 
+def test_controllers_act_on_the_observed_disturbance_not_on_the_reading():
+    import dataclasses
+
+    from drillctl.core.contract import Controller
+
+    class Record(Controller):
+        def _reset_impl(self, design):
+            self.seen = []
+
+        def _step_impl(self, eps, f, u_d):
+            self.seen.append(f.copy())
+            return u_d
+
+    design, _ = _lab((0, 0, 0), (1, 1, 1))
+    design = dataclasses.replace(design, outputs=dataclasses.replace(design.outputs, f_variance=1e-2))
+    c = Record("r")
+    c.reset(design)
+    c.step(np.zeros(3), np.array([1e9]), 0.0)          # the plant's value must not reach the law
+    assert c.seen[0] == pytest.approx(c._estimator.f_hat)
+    assert abs(c.seen[0][0]) < 1.0
+
+
 # ---- the field string under surface sensing -----------------------------------------------------
 def _field(*sets):
     from drillctl.scenario.load import load_scenario
