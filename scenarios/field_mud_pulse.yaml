@@ -2,8 +2,8 @@
 # At the surface, every control step: the top drive's angle (an encoder), its speed and the drive's
 # torque reading (a torque drive: the signal `current` is its torque in N m). Downhole, an at-bit tool's
 # speed sent up by mud-pulse telemetry: a new value every 4 s, 6 s late, 12-bit words (the mud_pulse link
-# of drillctl/scenario/sensing.py, whose numbers it cites). The bit's disturbance is read off the plant
-# (a rig has no reading of it: what that costs is not asked here). The estimator works on the largest
+# of drillctl/scenario/sensing.py, whose numbers it cites). No one reads the bit's torque: the Kalman filter
+# estimates it (disturbance: observer) and the adaptive LQR's AR model is fed that. The estimator works on the largest
 # modal truncation of the design model these signals see (sensors.design_model: auto; docs/model.md,
 # section 16) and uses each reading for the instant it was taken (sensors.estimator: delay_aware). The
 # industry controllers are tuned for the string: soft speed and soft torque (Kyllingstad & Nessjoen
@@ -14,6 +14,7 @@ base: field_well_b.yaml
 sensors:
   measured: surface_downhole     # phi0, dphi0, current (the drive's torque), dphi10 (the bit's speed)
   seed: 1
+  disturbance: observer          # the bit's torque estimated by the filter, never read
   models:
     phi0: {resolution: 1.534e-3}                       # 4096 counts a turn [rad]
     dphi0: {variance: 1.0e-4, cutoff: 50.0}            # 0.01 rad/s rms, 50 Hz [(rad/s)^2, Hz]

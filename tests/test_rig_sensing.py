@@ -73,6 +73,19 @@ def test_a_mode_with_a_node_at_the_measured_body_is_not_seen():
     assert largest_seen(p, (2,), top, Sensors(measured=top).output_matrix(3)) == 2
 
 
+def test_a_slow_telemetry_reading_sees_only_the_modes_below_its_nyquist_frequency():
+    # the middle body's angle misses the antisymmetric mode (ω = 2 rad/s); the bit body's speed sees it
+    # when read every sample, but not when read so rarely that its Nyquist frequency is below 2 rad/s:
+    # then only the rigid rotation and the (quasi-static) static mode are seen
+    p = _chain()
+    meas = ("phi1", "dphi2")
+    C = Sensors(measured=meas).output_matrix(3)
+    assert largest_seen(p, (2,), meas, C, {"phi1": 1e3, "dphi2": 1e3}) == 2
+    assert largest_seen(p, (2,), meas, C, {"phi1": 1e3, "dphi2": 1.0}) == 0
+    slow = Sensors(measured=meas, models={"dphi2": SensorModel(every=400)})
+    assert slow.nyquist(0.01)["dphi2"] == pytest.approx(np.pi / 4.0)         # a value every 4 s
+
+
 def test_speeds_alone_do_not_see_the_rigid_rotation():
     p = _chain()
     assert modal_design(p, (2,), 0, ("dphi0",)).margins[0] == 0.0

@@ -133,20 +133,32 @@ def _basis(plant: Plant, k: int) -> tuple[np.ndarray, np.ndarray]:
     return np.hstack(shapes), w[1:k + 1]
 
 
-def shape_margins(shapes: np.ndarray, measured, n_bodies: int) -> np.ndarray:
+def shape_margins(shapes: np.ndarray, measured, n_bodies: int, omegas: np.ndarray | None = None,
+                  nyquist: dict[str, float] | None = None) -> np.ndarray:
     """Each shape's margin: max over measured bodies of |Ψ_bi| / max_j |Ψ_ji|; the rigid rotation
-    (the first column) 0 unless an angle is measured."""
-    bodies, angle = measured_bodies(measured, n_bodies)
-    idx = sorted(bodies)
+    (the first column) 0 unless an angle is measured. With each shape's frequency ``omegas``
+    [rad/s] and each signal's Nyquist frequency π / (its update period) in ``nyquist`` [rad/s], a
+    signal sees only the shapes below its Nyquist frequency (a mud-pulse value every 4 s sees no
+    flexible mode of a string whose first is at 0.18 Hz, only the quasi-static ones)."""
+    q = shapes.shape[1]
+    om = np.zeros(q) if omegas is None else np.asarray(omegas, dtype=float)
     big = np.abs(shapes).max(axis=0)
-    m = np.abs(shapes[idx]).max(axis=0) / big if idx else np.zeros(shapes.shape[1])
-    if not angle:
-        m[0] = 0.0
+    m = np.zeros(q)
+    for i in range(q):
+        seen = [s for s in measured if nyquist is None or om[i] < nyquist.get(s, np.inf)]
+        bodies, angle = measured_bodies(seen, n_bodies)
+        idx = sorted(bodies)
+        if idx:
+            m[i] = np.abs(shapes[idx, i]).max() / big[i]
+        if i == 0 and not angle:
+            m[i] = 0.0
     return m
 
 
-def modal_design(plant: Plant, friction_bodies: tuple[int, ...], k: int, measured) -> ModalDesign:
-    """The truncation keeping ``k`` flexible modes (:class:`ModalDesign`)."""
+def modal_design(plant: Plant, friction_bodies: tuple[int, ...], k: int, measured,
+                 nyquist: dict[str, float] | None = None) -> ModalDesign:
+    """The truncation keeping ``k`` flexible modes (:class:`ModalDesign`); ``nyquist`` as in
+    :func:`shape_margins`."""
     n = plant.n_bodies
     if not 0 <= k <= n - 1:
         raise ValueError(f"{k} flexible modes: the chain of {n} bodies has {n - 1}")
@@ -159,8 +171,9 @@ def modal_design(plant: Plant, friction_bodies: tuple[int, ...], k: int, measure
     W[:q, :n] = W[q:2 * q, n:2 * n] = shapes.T @ M
     V[2 * n, 2 * q] = W[2 * q, 2 * n] = 1.0
     A, B, D = plant.matrices(tuple(friction_bodies))
+    omegas = np.concatenate([[0.0], freqs, np.zeros(q - 1 - len(freqs))])   # the static shape: 0
     return ModalDesign(flexible=k, V=V, W=W, A=W @ A @ V, B=W @ B, D=W @ D, frequencies=freqs,
-                       margins=shape_margins(shapes, measured, n))
+                       margins=shape_margins(shapes, measured, n, omegas, nyquist))
 
 
 def _observable(md: ModalDesign, C: np.ndarray) -> bool:
@@ -170,12 +183,14 @@ def _observable(md: ModalDesign, C: np.ndarray) -> bool:
     return not unobservable_states(md.A, C @ md.V, labels)
 
 
-def largest_seen(plant: Plant, friction_bodies: tuple[int, ...], measured, C: np.ndarray) -> int | None:
+def largest_seen(plant: Plant, friction_bodies: tuple[int, ...], measured, C: np.ndarray,
+                 nyquist: dict[str, float] | None = None) -> int | None:
     """The largest k whose truncation the measured set sees (every margin >= :data:`MIN_MARGIN`
-    and (A_r, C V) observable); None when not even the rigid rotation and the static mode are."""
+    and (A_r, C V) observable); None when not even the rigid rotation and the static mode are.
+    ``nyquist`` as in :func:`shape_margins`."""
     best = None
     for k in range(plant.n_bodies):
-        md = modal_design(plant, friction_bodies, k, measured)
+        md = modal_design(plant, friction_bodies, k, measured, nyquist)
         if md.margins.min() >= MIN_MARGIN and _observable(md, C):
             best = k
         elif best is not None:

@@ -181,6 +181,11 @@ class Sensors:
         disturbance is the estimator's to estimate)."""
         return self.filter == "kalman" or self.disturbance == "observer" or not self.full_state(n_bodies)
 
+    def nyquist(self, Ts: float) -> dict[str, float]:
+        """Each measured signal's Nyquist frequency π / (every Ts) [rad/s]: the fastest mode its
+        readings can see."""
+        return {s: math.pi / (self.model(s).every * Ts) for s in self.measured}
+
     def output_matrix(self, n_bodies: int) -> np.ndarray:
         """C of y = C ε + w: the rows of the identity of the measured states."""
         return np.eye(2 * n_bodies + 1)[self.measured_index(n_bodies)]

@@ -277,13 +277,14 @@ def estimator_setup(sensors: Sensors, problem: Problem) -> dict:
     n, bodies = problem.plant.n_bodies, problem.friction_bodies
     choice, modal = sensors.design_model, None
     if choice == "auto":
-        choice = largest_seen(problem.plant, bodies, sensors.measured, sensors.output_matrix(n))
+        choice = largest_seen(problem.plant, bodies, sensors.measured, sensors.output_matrix(n),
+                              sensors.nyquist(problem.Ts))
         if choice is None:
             raise ValueError(f"no modal truncation of the design model is seen from {list(sensors.measured)}")
         if choice == n - 1:
             choice = None                       # every mode seen: the controllers' own model
     if choice is not None and choice != "full":
-        modal = modal_design(problem.plant, bodies, int(choice), sensors.measured)
+        modal = modal_design(problem.plant, bodies, int(choice), sensors.measured, sensors.nyquist(problem.Ts))
     models = [sensors.model(s) for s in sensors.measured]
     f_delay = 0
     if sensors.disturbance == "estimated":

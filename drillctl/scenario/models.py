@@ -392,12 +392,14 @@ class Scenario(StrictModel):
         if choice == "full":
             why = observability_problem(sensors, plant, tuple(bodies))
             if why:
-                best = largest_seen(plant, tuple(bodies), sensors.measured, sensors.output_matrix(n_bodies))
+                best = largest_seen(plant, tuple(bodies), sensors.measured, sensors.output_matrix(n_bodies),
+                                sensors.nyquist(self.Ts))
                 hint = ("" if best is None else f"; sensors.design_model: auto (or at most {best} flexible modes) "
                         "estimates what it can see")
                 raise ValueError(f"sensors.measured: {why}{hint}")
             return
-        best = largest_seen(plant, tuple(bodies), sensors.measured, sensors.output_matrix(n_bodies))
+        best = largest_seen(plant, tuple(bodies), sensors.measured, sensors.output_matrix(n_bodies),
+                                sensors.nyquist(self.Ts))
         if best is None:
             raise ValueError(f"sensors.measured: no modal truncation of the design model is seen from "
                              f"{list(sensors.measured)} (not even the rigid rotation and the static mode: measure "
