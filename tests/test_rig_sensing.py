@@ -86,6 +86,17 @@ def test_a_slow_telemetry_reading_sees_only_the_modes_below_its_nyquist_frequenc
     assert slow.nyquist(0.01)["dphi2"] == pytest.approx(np.pi / 4.0)         # a value every 4 s
 
 
+def test_the_observer_sees_a_bit_torque_through_the_motion_only():
+    from drillctl.core.reduced import disturbance_seen
+
+    p = _chain()                                                   # a torque drive: T_D follows u alone
+    torque = Sensors(measured=("current",)).output_matrix(3)
+    top = Sensors(measured=("phi0", "dphi0", "current")).output_matrix(3)
+    assert not disturbance_seen(p, (2,), torque, None)
+    assert disturbance_seen(p, (2,), top, None)
+    assert disturbance_seen(p, (2,), top, 1, ("phi0", "dphi0", "current"))
+
+
 def test_speeds_alone_do_not_see_the_rigid_rotation():
     p = _chain()
     assert modal_design(p, (2,), 0, ("dphi0",)).margins[0] == 0.0

@@ -198,6 +198,25 @@ def largest_seen(plant: Plant, friction_bodies: tuple[int, ...], measured, C: np
     return best
 
 
+def disturbance_seen(plant: Plant, friction_bodies: tuple[int, ...], C: np.ndarray, k: int | None,
+                     measured=(), nyquist: dict[str, float] | None = None) -> bool:
+    """Whether the filter of ``disturbance: observer`` can see the disturbance: the model (its
+    truncation to k flexible modes, or the whole with ``k`` None) with each disturbance a constant
+    state, ḟ = 0, passes the PBH test from C."""
+    from .sensors import unobservable_states
+
+    if k is None:
+        A, _, D = plant.matrices(tuple(friction_bodies))
+        Cz = C
+    else:
+        md = modal_design(plant, friction_bodies, k, measured, nyquist)
+        A, D, Cz = md.A, md.D, C @ md.V
+    nz, m = A.shape[0], D.shape[1]
+    Aa = np.block([[A, D], [np.zeros((m, nz)), np.zeros((m, m))]])
+    Ca = np.hstack([Cz, np.zeros((Cz.shape[0], m))])
+    return not unobservable_states(Aa, Ca, [f"z{i}" for i in range(nz + m)])
+
+
 def describe(md: ModalDesign, n_bodies: int) -> str:
     """One line: what the truncation keeps."""
     f = ", ".join(f"{w / (2 * np.pi):.3g}" for w in md.frequencies)

@@ -26,7 +26,7 @@ from ..core.integrator import check_substeps
 from ..core.lqr import horizon_steps
 from ..core.metrics import numeric_metric_names
 from ..core.plant import Plant, bad_friction_body
-from ..core.reduced import MIN_MARGIN, largest_seen
+from ..core.reduced import MIN_MARGIN, disturbance_seen, largest_seen
 from ..core.refined import INTERIOR_Q, MAX_ELEMENTS, Refinement, refine
 from ..core.refined import READINGS as REFINE_READINGS
 from ..core.sensors import (
@@ -409,6 +409,12 @@ class Scenario(StrictModel):
             raise ValueError(f"sensors.design_model: {choice} flexible modes{top} cannot be seen from "
                              f"{list(sensors.measured)}: the largest truncation it sees keeps {best} (every kept "
                              f"shape moves the measured bodies by at least {MIN_MARGIN:g} of its largest motion)")
+        k = best if choice == "auto" else choice
+        if sensors.disturbance == "observer" and not disturbance_seen(
+                plant, tuple(bodies), sensors.output_matrix(n_bodies), None if k == n_bodies - 1 else k,
+                sensors.measured, sensors.nyquist(self.Ts)):
+            raise ValueError(f"sensors.disturbance: observer: the bit's disturbance cannot be told from the "
+                             f"string's motion in {list(sensors.measured)} (measure an angle, e.g. phi0)")
 
     def _check_paper(self, n_bodies: int, names: list[str]) -> None:
         known = numeric_metric_names(n_bodies)
