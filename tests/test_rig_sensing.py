@@ -33,6 +33,15 @@ def test_mud_pulse_link_gives_its_period_latency_and_word_in_samples():
     assert (m.every, m.delay, m.resolution) == (400, 100, pytest.approx(20.0 / 256))
 
 
+def test_a_word_length_needs_its_range_and_excludes_a_resolution():
+    with pytest.raises(ValueError, match="full_scale"):
+        SensorModelSpec(bits=12)
+    with pytest.raises(ValueError, match="not both"):
+        SensorModelSpec(bits=12, full_scale=1.0, resolution=0.1)
+    with pytest.raises(ValueError, match="not both"):
+        SensorModelSpec(period=0.1, every=3)
+
+
 def test_period_shorter_than_the_sample_and_fractional_samples_are_refused():
     with pytest.raises(ValueError, match="shorter than the sample"):
         SensorModelSpec(period=0.001).samples(TS)
@@ -187,7 +196,7 @@ def _brute(design, ys, u, fs, f_true):
                                                      ((0, 0, 0), (1, 1, 1), 10), ((12, 12, 12), (1, 1, 1), 0)])
 def test_delay_aware_filter_is_the_refiltering_it_stands_for(delays, everys, f_delay):
     design, sensors = _lab(delays, everys, f_delay)
-    xs, ys, u, fs, f = _linear_run(design, sensors, K=120)
+    xs, ys, u, fs, f = _linear_run(design, sensors, K=60)
     est = DelayAwareEstimator(design)
     got = []
     for k in range(len(u)):

@@ -4307,37 +4307,6 @@
       - {name: adaptive, kind: adaptive, n: 3, N: 220, N_min: 40, horizon: 1.5}
       - {name: lqg, kind: lqg, V: 1.0, W: 5.5, reading: printed}
 
-- id: telemetry-word-without-range
-  what: "a word length without the range it spans"
-  command: validate
-  exit: 2
-  message: ["sensors.models.dphi0", "full_scale"]
-  scenario: |
-    name: surface_only
-    description: "lab chain, surface sensing"
-    duration: 8.0
-    omega_d: 10.0
-    Ts: 0.005
-    plant:
-      kind: lumped_chain
-      inertias: [5.56e-2, 0.1, 0.1, 1.2114]
-      stiffness: [200.0, 200.0, 200.0]
-      damping: [1.0, 1.0, 1.0]
-    friction:
-      - body: 3
-        stages:
-          - {t_start: 0.0, kind: stribeck, T_C: 60.0, T_B: 190.0, c_v: 0.05, f_T: 0.001, phi_c: 1.0e-4}
-    noise: {variance: 0.0, distribution: uniform, seed: 0}
-    cost: {R: 1.0e-4}
-    integrator: {kind: hybrid_exponential, substeps: 5}
-    sensors:
-      measured: surface
-      models:
-        dphi0: {variance: 1.0e-4, bits: 12}
-    controllers:
-      - {name: adaptive, kind: adaptive, n: 3, N: 220, N_min: 40, horizon: 1.5}
-      - {name: lqg, kind: lqg, V: 1.0, W: 5.5, reading: printed}
-
 - id: design-model-not-seen-from-surface
   what: "an estimator design model of 5 flexible modes on the field string measured at the surface only"
   command: run
