@@ -193,7 +193,8 @@ def _brute(design, ys, u, fs, f_true):
 
 
 @pytest.mark.parametrize("delays, everys, f_delay", [((0, 0, 0), (1, 1, 1), 0), ((0, 7, 0), (1, 4, 1), 0),
-                                                     ((0, 0, 0), (1, 1, 1), 10), ((12, 12, 12), (1, 1, 1), 0)])
+                                                     ((0, 0, 0), (1, 1, 1), 10), ((12, 12, 12), (1, 1, 1), 0),
+                                                     ((5, 0, 0), (1, 1, 1), 3)])
 def test_delay_aware_filter_is_the_refiltering_it_stands_for(delays, everys, f_delay):
     design, sensors = _lab(delays, everys, f_delay)
     xs, ys, u, fs, f = _linear_run(design, sensors, K=60)

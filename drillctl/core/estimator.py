@@ -210,13 +210,17 @@ class DelayAwareEstimator:
         _, self.Sigma = kalman_gain(self.A, self.C, self.Qw, self.Rw)
         fast = np.flatnonzero((self.delay == 0) & (self.every == 1))
         nx = self.A.shape[0]
-        self.fast = fast
+        self.LF, self.G = np.zeros((nx, 0)), np.eye(nx)
         if fast.size:
             CF = self.C[fast]
-            self.LF, _ = kalman_gain(self.A, CF, self.Qw, self.Rw[np.ix_(fast, fast)])
-            self.G = np.eye(nx) - self.LF @ CF
-        else:
-            self.LF, self.G = np.zeros((nx, 0)), np.eye(nx)
+            try:
+                self.LF, _ = kalman_gain(self.A, CF, self.Qw, self.Rw[np.ix_(fast, fast)])
+                self.G = np.eye(nx) - self.LF @ CF
+            except (np.linalg.LinAlgError, ValueError):
+                # the undelayed outputs alone do not see the model (e.g. the angle is the late one): the
+                # forward pass is then a prediction over the delay, the lagged filter doing all the seeing
+                fast = fast[:0]
+        self.fast = fast
         self.M = self.G @ self.A
         self.MH = np.linalg.matrix_power(self.M, self.H)
         self._nf = self.D.shape[1] if out.observes_f else 0
