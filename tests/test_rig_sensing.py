@@ -283,41 +283,47 @@ def _field(*sets):
 
 @pytest.mark.slow
 def test_surface_design_model_on_the_field_string_is_observable_and_its_estimate_converges():
-    # the bit on bottom with a constant torque (no Stribeck drop) and the string above ω_s: a run the
-    # linear design model describes up to the modes it leaves out; no noise. The estimate of the bit's
-    # speed from the top drive's angle, speed and torque must converge: within 0.05 rad/s of the bit
-    # speed after 20 s of 30 s (measured: 0.04 over 20-25 s, 0.018 over 25-30 s; the residual is the
-    # 1.2 Hz mode the truncation leaves out, decaying)
+    # the bit on bottom with a constant torque (no Stribeck drop) and no side friction (the static band
+    # is not the linear model's, and its law is not this test's): a run the linear design model describes
+    # up to the modes it leaves out; no noise. The estimate of the bit's speed from the top drive's angle,
+    # speed and torque must converge: its largest error in each 5 s window from 5 s on at most 0.7 of the
+    # window's before, and below 0.05 rad/s after 20 s (measured: 0.39, 0.16, 0.077, 0.038, 0.020 rad/s
+    # over 5-10 ... 25-30 s, halving every 5 s; the residual is the 1.2 Hz mode the truncation leaves out)
     from drillctl.core.sensors import unobservable_states
     from drillctl.core.simulate import design_for, simulate
 
-    sc = _field("sensors.measured=surface", "friction.0.stages.0.T_B=3000.0", "controllers=[{kind: lqr}]")
+    sc = _field("sensors.measured=surface", "friction.0.stages.0.T_B=3000.0", "plant.side_friction.mu=0.0",
+                "controllers=[{kind: lqr}]")
     problem = sc.to_problem()
     design = design_for(problem)
     md = design.outputs.modal
     assert md is not None and md.flexible == 2 and md.margins.min() >= MIN_MARGIN
     assert not unobservable_states(md.A, design.outputs.C @ md.V, [f"z{i}" for i in range(md.size)])
     trace = simulate(problem, sc.build_controllers()[0])
-    n = problem.plant.n_bodies
-    late = trace.t >= 20.0
-    err = np.abs(trace.x_hat[late, 2 * n - 1] - trace.x[late, 2 * n - 1])
-    assert trace.status == "ok" and err.max() < 0.05
+    assert trace.status == "ok"
+    _assert_converges(trace, problem.plant.n_bodies)
+
+
+def _assert_converges(trace, n):
+    """The bit-speed estimate's error shrinks window by window (5 s each, from 5 s) and ends small."""
+    err = np.abs(trace.x_hat[:, 2 * n - 1] - trace.x[:, 2 * n - 1])
+    peaks = [err[(trace.t >= t0) & (trace.t < t0 + 5.0)].max() for t0 in (5.0, 10.0, 15.0, 20.0, 25.0)]
+    assert all(b < 0.7 * a for a, b in zip(peaks, peaks[1:])), peaks
+    assert err[trace.t >= 20.0].max() < 0.05, peaks
 
 
 @pytest.mark.slow
 def test_surface_observer_on_the_field_string_estimates_bit_speed_without_the_bit_torque():
     # as above, but the bit's disturbance is not given to anyone: the filter estimates it
-    # (disturbance: observer); measured 0.045 rad/s over 15-20 s, 0.018 over 20-25 s, 0.007 over 25-30 s
+    # (disturbance: observer); measured 0.61, 0.17, 0.065, 0.027, 0.012 rad/s over 5-10 ... 25-30 s
     from drillctl.core.simulate import simulate
 
     sc = _field("sensors.measured=surface", "sensors.disturbance=observer", "friction.0.stages.0.T_B=3000.0",
-                "controllers=[{kind: lqr}]")
+                "plant.side_friction.mu=0.0", "controllers=[{kind: lqr}]")
     problem = sc.to_problem()
     trace = simulate(problem, sc.build_controllers()[0])
-    n = problem.plant.n_bodies
-    late = trace.t >= 20.0
     assert trace.status == "ok"
-    assert np.abs(trace.x_hat[late, 2 * n - 1] - trace.x[late, 2 * n - 1]).max() < 0.05
+    _assert_converges(trace, problem.plant.n_bodies)
 
 
 @pytest.mark.slow
