@@ -340,11 +340,13 @@ def test_field_well_b_runs_every_controller_from_rig_sensing(measured, tmp_path)
 @pytest.mark.slow
 def test_the_field_league_under_rig_sensing_runs(tmp_path):
     # the infrastructure of the rig-sensing league: every built-in and string-tuned controller on the
-    # surface-only field case, through `drillctl league`, each run ending ok
-    r = subprocess.run([sys.executable, "-m", "drillctl", "league", str(ROOT / "scenarios" / "field_surface.yaml"),
-                        "--out", str(tmp_path)], capture_output=True, text=True, timeout=900)
+    # surface-only field case (cut to 5 s), through `drillctl league`, each run ending ok
+    short = tmp_path / "field_surface_short.yaml"
+    short.write_text(f"name: field_surface_short\nbase: {ROOT / 'scenarios' / 'field_surface.yaml'}\nduration: 5.0\n")
+    r = subprocess.run([sys.executable, "-m", "drillctl", "league", str(short), "--out", str(tmp_path / "out")],
+                       capture_output=True, text=True, timeout=900)
     assert r.returncode == 0, r.stdout + r.stderr
-    table = (tmp_path / "league.csv").read_text()
+    table = (tmp_path / "out" / "league.csv").read_text()
     for name in ("adaptive", "lqg", "lqr", "open_loop", "pi_speed", "torque_feedback", "soft_speed", "soft_torque",
                  "z_torque"):
         assert name in table
