@@ -52,7 +52,13 @@ def _episode(env, ctrl):
     return np.array(us), np.array(eps), total, info, term
 
 
-@pytest.mark.parametrize("name,sets", CASES, ids=[" ".join([n, *s[1:]]) for n, s in CASES])
+#: the rig-sensing field cases (issue #36) each take seconds (a distributed string with an estimator on
+#: every one of eight controllers): make test-slow runs them
+RIG = ("field_mud_pulse.yaml", "field_surface.yaml")
+
+
+@pytest.mark.parametrize("name,sets", [pytest.param(n, s, marks=pytest.mark.slow) if n in RIG else (n, s)
+                                       for n, s in CASES], ids=[" ".join([n, *s[1:]]) for n, s in CASES])
 def test_every_shipped_scenario_episode_equals_simulate(name, sets):
     """A built-in controller's actions through the environment: ε (with sensors, the measured
     outputs) and u sample for sample and the return −Jx(T) equal simulate()'s (to 1e-12), on
