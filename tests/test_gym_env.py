@@ -26,7 +26,10 @@ def test_gymnasiums_env_checker_passes():
 SHIPPED = sorted(p.name for p in (ROOT / "scenarios").glob("*.yaml"))
 #: each shipped scenario, cut short, and the refined string of Section 4.7 (the plant simulated
 #: is not the controller's model: the environment must integrate the refined one)
-CASES = [(name, ["duration=0.6"]) for name in SHIPPED] + [
+#: what a scenario cut to 0.6 s must change besides: a telemetry latency (mud pulse, 6 s) no shorter
+#: than the run is refused, so the mud-pulse case's downhole link becomes a wired pipe's
+SHORTER = {"field_mud_pulse.yaml": ["sensors.models.dphi10.link=wired_pipe"]}
+CASES = [(name, ["duration=0.6", *SHORTER.get(name, [])]) for name in SHIPPED] + [
     ("single_friction.yaml", ["duration=0.6", "plant.kind=refined_chain", "plant.elements=5"])]
 
 
@@ -49,7 +52,13 @@ def _episode(env, ctrl):
     return np.array(us), np.array(eps), total, info, term
 
 
-@pytest.mark.parametrize("name,sets", CASES, ids=[" ".join([n, *s[1:]]) for n, s in CASES])
+#: the rig-sensing field cases (issue #36) each take seconds (a distributed string with an estimator on
+#: every one of eight controllers): make test-slow runs them
+RIG = ("field_mud_pulse.yaml", "field_surface.yaml")
+
+
+@pytest.mark.parametrize("name,sets", [pytest.param(n, s, marks=pytest.mark.slow) if n in RIG else (n, s)
+                                       for n, s in CASES], ids=[" ".join([n, *s[1:]]) for n, s in CASES])
 def test_every_shipped_scenario_episode_equals_simulate(name, sets):
     """A built-in controller's actions through the environment: ε (with sensors, the measured
     outputs) and u sample for sample and the return −Jx(T) equal simulate()'s (to 1e-12), on

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .estimator import Outputs, StateEstimator
+from .estimator import Outputs, make_estimator
 from .plant import Discretisation, Plant
 
 __all__ = ["Controller", "Design", "designed", "NotDesignedError", "drive_kind", "U_UNITS"]
@@ -84,6 +84,9 @@ class Design:
         for controllers tuned by a rule on the plant data; None when only the model is known.
     outputs : what is measured when it is not the whole state (:class:`~drillctl.core.estimator.Outputs`:
         y = C ε + w); None: the controller gets ε itself.
+    field : the distributed string (:class:`~drillctl.core.distributed.FieldString`) when the plant
+        is one, for controllers tuned by a rule on the string (its impedance, its first mode); None
+        on a lumped chain.
 
     Examples
     --------
@@ -99,6 +102,7 @@ class Design:
     u_max: float
     plant: Plant | None = None
     outputs: Outputs | None = None
+    field: object = None
 
     @property
     def Ts(self) -> float:
@@ -162,7 +166,7 @@ class Controller(ABC):
     def reset(self, design: Design) -> None:
         """Design for ``design`` and forget every past measurement."""
         self.design = design
-        self._estimator = (StateEstimator(design) if design.outputs is not None and not self.output_feedback
+        self._estimator = (make_estimator(design) if design.outputs is not None and not self.output_feedback
                            else None)
         self._reset_impl(design)
 
@@ -179,7 +183,9 @@ class Controller(ABC):
         est = self.__dict__.get("_estimator")
         if est is None:
             return self.saturate(self._step_impl(eps, f, u_d))
-        u = self.saturate(self._step_impl(est.update(eps, f), f, u_d))
+        eps_hat = est.update(eps, f)
+        f_hat = est.f_hat                      # the filter's disturbance estimate (disturbance: observer)
+        u = self.saturate(self._step_impl(eps_hat, f if f_hat is None else f_hat.copy(), u_d))
         est.applied(u - u_d)
         return u
 

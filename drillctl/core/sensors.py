@@ -41,10 +41,12 @@ import numpy as np
 from .plant import Plant, state_labels
 
 __all__ = ["SensorModel", "Sensors", "SensorBank", "Readout", "DISTURBANCE_READINGS", "FILTERS", "PAIR_SIGNALS",
-           "SENSOR_NOISES", "signal_names", "unobservable_states", "observability_problem"]
+           "SENSOR_NOISES", "signal_names", "unobservable_states", "observability_problem", "current_scale"]
 
-#: how the adaptive controller's disturbance is read: straight off the plant, or by (24)-(25)
-DISTURBANCE_READINGS = ("direct", "estimated")
+#: how the adaptive controller's disturbance is read: straight off the plant, by (24)-(25), or
+#: estimated by the Kalman filter from the other readings (``observer``, issue #36: a random-walk
+#: disturbance state of the filter; what a rig without a downhole torque reading has)
+DISTURBANCE_READINGS = ("direct", "estimated", "observer")
 #: when a state estimator runs: only when the measured set is not the whole state, or always
 FILTERS = ("auto", "kalman")
 #: the two downhole sensors of (24)-(25), one pair on each friction body
@@ -139,6 +141,14 @@ class Sensors:
         ``kalman`` (always).
     disturbance_variance : the estimator's process noise on each disturbance input [N² m²].
     state_variance : the estimator's process noise on every state [unit²].
+    disturbance_walk : with ``disturbance: observer``, the variance of the disturbance state's
+        random walk a sample [N² m²].
+    design_model : the estimator's design model: ``full`` (the controllers' model), ``auto`` (the
+        largest modal truncation the measured set sees, :mod:`drillctl.core.reduced`) or a number
+        of flexible modes.
+    estimator : ``steady`` (a steady-state Kalman filter on the readings as they arrive) or
+        ``delay_aware`` (each reading used for the instant it was taken,
+        :class:`~drillctl.core.estimator.DelayAwareEstimator`).
     """
 
     measured: tuple[str, ...]
@@ -149,6 +159,9 @@ class Sensors:
     filter: str = "auto"
     disturbance_variance: float = 1.0
     state_variance: float = 1e-6
+    design_model: str | int = "full"
+    estimator: str = "steady"
+    disturbance_walk: float = 1e-2
 
     def model(self, signal: str) -> SensorModel:
         """The sensor model of ``signal`` (perfect unless given)."""
@@ -164,8 +177,14 @@ class Sensors:
         return len(set(self.measured)) == 2 * n_bodies + 1
 
     def output_feedback(self, n_bodies: int) -> bool:
-        """Whether the state-feedback controllers get a state estimator."""
-        return self.filter == "kalman" or not self.full_state(n_bodies)
+        """Whether the state-feedback controllers get a state estimator (always when the
+        disturbance is the estimator's to estimate)."""
+        return self.filter == "kalman" or self.disturbance == "observer" or not self.full_state(n_bodies)
+
+    def nyquist(self, Ts: float) -> dict[str, float]:
+        """Each measured signal's Nyquist frequency π / (every Ts) [rad/s]: the fastest mode its
+        readings can see."""
+        return {s: math.pi / (self.model(s).every * Ts) for s in self.measured}
 
     def output_matrix(self, n_bodies: int) -> np.ndarray:
         """C of y = C ε + w: the rows of the identity of the measured states."""
@@ -174,7 +193,8 @@ class Sensors:
     def noise_cov(self, plant: Plant) -> np.ndarray:
         """The covariance of the measured outputs' errors, in state units (a current's [A²]
         times K_e²), each at least :data:`VARIANCE_FLOOR`."""
-        v = [self.model(s).variance_seen * (plant.K_e ** 2 if s == "current" else 1.0) for s in self.measured]
+        g = current_scale(plant)
+        v = [self.model(s).variance_seen * (g ** 2 if s == "current" else 1.0) for s in self.measured]
         return np.diag(np.maximum(v, VARIANCE_FLOOR))
 
     def process_cov(self, D_d: np.ndarray) -> np.ndarray:
@@ -184,6 +204,12 @@ class Sensors:
 
 
 _PERFECT = SensorModel()
+
+
+def current_scale(plant: Plant) -> float:
+    """T_D per unit of the ``current`` reading: K_e [N m/A] of the paper's DC motor; 1 on a torque
+    drive, whose ``current`` signal is the drive's torque reading itself [N m]."""
+    return plant.K_e if plant.drive_lag == 0 else 1.0
 
 
 def unobservable_states(A: np.ndarray, C: np.ndarray, labels: list[str], tol: float = 1e-9) -> list[str]:
@@ -332,7 +358,7 @@ class Readout:
         self.I_b = np.array([plant.inertias[b] for b in nodes])
         m = len(nodes)
         # the current's sensor [A] acts on T_D = K_e i [N m]: its model in N m (the same readings)
-        models = [sensors.model(s) if s != "current" else _scaled(sensors.model(s), plant.K_e)
+        models = [sensors.model(s) if s != "current" else _scaled(sensors.model(s), current_scale(plant))
                   for s in sensors.measured]
         keys = [int(i) for i in self.index]                 # a state signal's stream: its state index
         if self.estimated:
