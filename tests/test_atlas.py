@@ -401,13 +401,29 @@ def test_a_dry_run_of_a_100000_point_atlas_counts_validates_its_corners_and_runs
     assert res.exit_code == 0, res.output
     import re
 
-    done, invalid, to_run = map(int, re.search(r"done: (\d+) .*invalid: (\d+), to run: (\d+)", res.output).groups())
-    assert "100000 points" in res.output and done == 0 and invalid + to_run == 100_000
-    # c_v = 400 s/rad after the switch breaks the sub-step bound: of the first 1000 points those
-    # with c_v > 4.66 s/rad (h c_v (T_B - T_C)/I > 0.5), and half the corners, are refused
-    assert 0 < invalid < 1000 and "validated: the first 1000 points" in res.output
-    assert "the 32 corners of the box (16 invalid)" in res.output
+    done, to_run = map(int, re.search(r"done: (\d+) .*to run: (\d+)", res.output).groups())
+    assert "100000 points" in res.output and done == 0 and to_run == 100_000
+    # c_v = 400 s/rad after the switch breaks the sub-step bound: the points with c_v > 4.66 s/rad
+    # (h c_v (T_B - T_C)/I > 0.5; 98.8 % of the range, so 246-256 of 256 draws at 5 sigma), and half
+    # the corners, are refused
+    inside, bad = map(int, re.search(r"(\d+) points drawn inside the box \((\d+) invalid\)", res.output).groups())
+    assert inside == 256 and 246 <= bad < 256, res.output
+    assert "its 32 corners (16 invalid)" in res.output and f"invalid: {bad + 16} of those" in res.output
     assert not out.exists()
+
+
+def test_a_sample_whose_points_are_invalid_is_refused_by_validate_and_shown_by_a_dry_run(tmp_path):
+    """Only the upper half of c_v after the switch, [2, 8] s/rad, crosses the sub-step bound
+    (4.66 s/rad with T_B - T_C = 130 N m): the dry run finds both, validate exits 2."""
+    spec = {**ATLAS, "sample": {**ATLAS["sample"], "n": 50_000}}
+    spec["sample"]["parameters"] = [*ATLAS["sample"]["parameters"],
+                                    {"name": "cv2", "path": "friction.0.stages.1.c_v", "low": 2.0, "high": 8.0}]
+    f = _write(tmp_path, spec)
+    res = _sweep(f, tmp_path / "out", "--dry-run")
+    assert res.exit_code == 0 and "cv2" in res.output and "rejected by the scenario validator" in res.output
+    res = runner.invoke(app, ["validate", str(f)])
+    assert res.exit_code == 2 and "would be rejected by the scenario validator" in res.output, res.output
+    assert "of 50000 points" in res.output
 
 
 def test_only_a_complete_run_of_the_shipped_file_gives_the_readme_its_headline(tmp_path):

@@ -192,10 +192,19 @@ def test_a_dry_run_counts_what_the_store_holds(tmp_path, monkeypatch):
     _run(f, monkeypatch, "first")                                           # 4 points, each a worker error
     plan = plan_stream(load_study(f), f.parent / "out")
     c = count_stream(plan)
-    assert (c.n_points, c.done, c.done_failed, c.to_run, c.validated, c.invalid) == (4, 4, 4, 0, 0, 0)
+    assert (c.n_points, c.done, c.done_failed, c.to_run, c.inside, c.invalid) == (4, 4, 4, 0, 4, 0)
+    assert (c.verified, c.foreign) == (4, 0)                                # made again from the file: its own
     c = count_stream(plan, retry_failed=True)                               # the failed ones would run again
-    assert (c.n_points, c.done, c.done_failed, c.to_run, c.validated, c.invalid) == (4, 0, 0, 4, 4, 0)
+    assert (c.n_points, c.done, c.done_failed, c.to_run, c.inside, c.invalid) == (4, 0, 0, 4, 4, 0)
     assert (c.corners, c.corners_invalid) == (2, 0)                         # T_C at 20 and at 200
+    # the same base, controllers and code (the store's keys match) but another sample: not done
+    other = plan_stream(load_study(_files(tmp_path, seed=6)), f.parent / "out")
+    c = count_stream(other)
+    assert (c.done, c.to_run, c.verified, c.foreign) == (0, 4, 4, 4)
+    # a store of more points of the same file (n = 4, then n = 2): the first two are done
+    fewer = plan_stream(load_study(_files(tmp_path, sample={**SWEEP["sample"], "n": 2})), f.parent / "out")
+    c = count_stream(fewer)
+    assert (c.n_points, c.done, c.to_run, c.foreign) == (2, 2, 0, 2)
 
 
 def test_the_readme_headline_is_vouched_for_only_while_every_point_is_this_files_and_codes(tmp_path, monkeypatch):

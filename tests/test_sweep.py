@@ -160,7 +160,7 @@ def test_shipped_sweep_files_are_valid(shipped, tmp_path):
             from drillctl.sweep.stream import count_stream
 
             c = count_stream(plan)
-            assert c.invalid == 0 == c.corners_invalid and c.validated == min(plan.n_points, 1000)
+            assert c.invalid == 0 == c.corners_invalid and c.inside == min(plan.n_points, 256) and c.corners
         else:
             assert not plan.invalid
         assert plan.n_points >= 10

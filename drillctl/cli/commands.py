@@ -402,8 +402,12 @@ def sweep(file: Path = typer.Argument(..., metavar="FILE",
                                          help="Override a field of the base scenario for every point "
                                               "(path.to.key=value, as for run). Repeatable."),
           sweep_set: List[str] = typer.Option([], "--sweep-set", metavar="PATH=VALUE", help=_SWEEP_SET_HELP),
-          dry_run: bool = typer.Option(False, "--dry-run",
-                                       help="Print how many points there are, are done and will run; run nothing."),
+          dry_run: bool = typer.Option(
+              False, "--dry-run",
+              help="Print how many points there are, are done and will run; run nothing. A grid sweep's points are "
+                   "each made and validated; a summary-only sweep (a sample) is counted without making every point: "
+                   "exact counts of its points and of the store's, and validation of points drawn inside the box and "
+                   "of its corners (each point is validated again before it runs)."),
           retry_failed: bool = typer.Option(False, "--retry-failed",
                                             help="Also rerun the points recorded as failed."),
           plots: bool = typer.Option(True, "--plots/--no-plots", help="Write the figures."),

@@ -81,8 +81,9 @@ def print_any_plan(plan, out_dir: Path, count: bool, retry_failed: bool) -> None
 
 
 def print_stream_plan(plan, out_dir: Path, count: bool, retry_failed: bool) -> None:
-    """What a summary-only sweep will do; with ``count`` (--dry-run) every point is counted (done,
-    invalid, to run) and the first 1000 to run and the box's corners are validated."""
+    """What a summary-only sweep will do; with ``count`` (--dry-run) what the store holds is
+    counted and the box's corners and points drawn inside it are validated, without making every
+    point (:func:`drillctl.sweep.stream.count_stream` says what is exact)."""
     spec = plan.study.sweep
     parts = [f"{a.name} ({len(a.points())})" for a in spec.grid]
     parts += ["zip(" + ", ".join(a.name for a in z.axes) + f") ({len(z.axes[0].points())})" for z in spec.zip]
@@ -100,13 +101,15 @@ def print_stream_plan(plan, out_dir: Path, count: bool, retry_failed: bool) -> N
         typer.echo(f"  in the store already: {len(plan.recorded)} points (those of this file's points computed by "
                    f"this code are skipped)  -> {out_dir}")
         return
-    from ..sweep.stream import count_stream
+    from ..sweep.stream import checked_text, count_stream
 
     c = count_stream(plan, retry_failed)
-    typer.echo(f"  done: {c.done} ({c.done_failed} failed), invalid: {c.invalid}, to run: {c.to_run}  -> {out_dir}")
-    corners = f" and the {c.corners} corners of the box ({c.corners_invalid} invalid)" if c.corners else ""
-    first = f"the first {c.validated} points to run" if c.validated != 1 else "the first point to run"
-    typer.echo(f"  validated: {first}{corners}; each point is validated again before it runs")
+    verified = (f"; {c.verified} of them made again from this file: "
+                + (f"{c.foreign} are not its points, so each was checked" if c.foreign else "all are its points")
+                if c.verified else "")
+    typer.echo(f"  done: {c.done} ({c.done_failed} failed){verified}; to run: {c.to_run}  -> {out_dir}")
+    typer.echo(f"  checked (a dry run does not make every point): {checked_text(c)}; invalid: {c.invalid} of "
+               f"those; each point is validated again before it runs (an invalid one is recorded, not run)")
     for why in c.first_invalid:
         typer.echo(f"  invalid: {why}", err=True)
 

@@ -39,6 +39,7 @@ if TYPE_CHECKING:  # pragma: no cover - a worker imports this module without the
     from .study import Study
 
 __all__ = ["Point", "SweepPlan", "plan_sweep", "iter_points", "value_names", "Resolution", "corner_points",
+           "points_at", "inside_points", "n_corners",
            "point_seed", "point_dir", "read_point_meta", "point_damage", "canonical_json"]
 
 
@@ -125,12 +126,18 @@ class _Columns:
         return {n: c[i] for n, c in zip(self.names, self.columns)}
 
 
-def _expand(spec: SweepSpec) -> Iterator[dict[str, Any]]:
-    """The points' values, the first factor slowest: the grid axes, the zip groups, the sample."""
+def _factors(spec: SweepSpec) -> list[_Columns]:
+    """The factors of the points, the first slowest: the grid axes, the zip groups, the sample."""
     factors = [_Columns([a.name], [a.points()]) for a in spec.grid]
     factors += [_Columns([a.name for a in z.axes], [a.points() for a in z.axes]) for z in spec.zip]
     if spec.sample is not None:
         factors.append(_Columns([p.name for p in spec.sample.parameters], spec.sample.columns(spec.seed)))
+    return factors
+
+
+def _expand(spec: SweepSpec) -> Iterator[dict[str, Any]]:
+    """The points' values, the first factor slowest: the grid axes, the zip groups, the sample."""
+    factors = _factors(spec)
     for idx in itertools.product(*[range(len(f)) for f in factors]):
         values: dict[str, Any] = {}
         for f, i in zip(factors, idx):
@@ -281,24 +288,97 @@ def iter_points(study: Study, controllers: tuple[str, ...], resolve: bool = True
         yield resolution(p) if resolution else p
 
 
-def corner_points(study: Study, controllers: tuple[str, ...], limit: int = 4096) -> Iterator[Point]:
+def points_at(study: Study, indices, key: Callable[[str], str] | None = None) -> Iterator[Point]:
+    """The points at positions ``indices`` of the sweep's order (as :func:`iter_points` makes
+    them, not resolved; its ``scenario_sha`` is ``key(point_id)``), each made without the others.
+    An index beyond the last point is skipped."""
+    spec = study.sweep
+    factors = _factors(spec)
+    sizes = [len(f) for f in factors]
+    n = math.prod(sizes)
+    derived = [(d, d.compiled()) for d in spec.derived]
+    items = _items(spec)
+    for index in indices:
+        if not 0 <= index < n:
+            continue
+        values: dict[str, Any] = {}
+        rest = index
+        for f, size in zip(reversed(factors), reversed(sizes)):   # the last factor fastest
+            rest, i = divmod(rest, size)
+            values.update(f[i])
+        yield _make_point(index, {k: values[k] for f in factors for k in f.names}, study, derived, items, key)
+
+
+def inside_points(study: Study, controllers: tuple[str, ...], n: int, seed: int) -> Iterator[Point]:
+    """``n`` points drawn at random inside the box of the sweep's axes, resolved and validated:
+    each grid and zip axis at one of its values, each sampled parameter anywhere in its range (or
+    at one of its values), uniformly (in log(value) with ``scale: log``), rounded as the sample's
+    values are; drawn by ``numpy.random.default_rng(seed)``. They are points of the box, not of
+    the file's sample: the sample itself is not computed (a dry run's check of a large sample)."""
+    from .sampling import SampledColumn
+
+    spec = study.sweep
+    rng = np.random.default_rng(seed)
+    columns: dict[str, Any] = {}
+    for a in spec.grid:
+        vals = a.points()
+        columns[a.name] = [vals[i] for i in rng.integers(0, len(vals), n)]
+    for z in spec.zip:
+        picks = rng.integers(0, len(z.axes[0].points()), n)
+        for a in z.axes:
+            vals = a.points()
+            columns[a.name] = [vals[i] for i in picks]
+    if spec.sample is not None:
+        for p in spec.sample.parameters:
+            columns[p.name] = SampledColumn(p, rng.random(n))
+    derived = [(d, d.compiled()) for d in spec.derived]
+    items = _items(spec)
+    resolution = Resolution(study, controllers)
+    for i in range(n):
+        yield resolution(_make_point(-1, {k: col[i] for k, col in columns.items()}, study, derived, items))
+
+
+def n_corners(study: Study) -> int:
+    """How many corners the box of a sampled sweep has (:func:`corner_points`; 0 without a sample)."""
+    spec = study.sweep
+    if spec.sample is None:
+        return 0
+    return math.prod(len(p.labels or p.values or (p.low, p.high)) for p in spec.sample.parameters)
+
+
+def corner_points(study: Study, controllers: tuple[str, ...], most: int | None = None,
+                  seed: int = 0) -> Iterator[Point]:
     """The corners of a sampled sweep's box, resolved and validated: each parameter at its low
     and high end (or each of its values), the grid and zip axes at their first values; none
-    when there are more than ``limit`` corners (or no sample)."""
+    without a sample. With more than ``most`` corners, ``most`` of them drawn at random
+    (``numpy.random.default_rng(seed)``, without repeats)."""
     spec = study.sweep
     if spec.sample is None:
         return
     ends = [p.labels or p.values or [p.low, p.high] for p in spec.sample.parameters]
-    if math.prod(len(e) for e in ends) > limit:
-        return
+    total = n_corners(study)
+    if most is None or total <= most:
+        combos: Iterator = itertools.product(*ends)
+    else:
+        picks = sorted(int(k) for k in np.random.default_rng(seed).choice(total, size=most, replace=False))
+        combos = (_corner(ends, k) for k in picks)
     first = {a.name: a.points()[0] for a in spec.grid}
     first.update({a.name: a.points()[0] for z in spec.zip for a in z.axes})
     derived = [(d, d.compiled()) for d in spec.derived]
     items = _items(spec)
     resolution = Resolution(study, controllers)
     names = [p.name for p in spec.sample.parameters]
-    for combo in itertools.product(*ends):
+    for combo in combos:
         yield resolution(_make_point(-1, {**first, **dict(zip(names, combo))}, study, derived, items))
+
+
+def _corner(ends: list, k: int) -> tuple:
+    """The ``k``-th corner in :func:`itertools.product` order of ``ends``."""
+    out = []
+    for e in reversed(ends):
+        k, i = divmod(k, len(e))
+        out.append(e[i])
+    return tuple(reversed(out))
 
 
 def plan_sweep(study: Study, out_dir: str | os.PathLike[str]) -> SweepPlan:

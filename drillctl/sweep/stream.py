@@ -22,7 +22,7 @@ from ..run.progress import progress_bar
 from . import store
 from .engines import check_engine, cpu_count, run_engine, sweep_folder
 from .layout import canonical_json
-from .plan import Point, Resolution, SweepPlan, iter_points, value_names
+from .plan import Point, Resolution, SweepPlan, inside_points, iter_points, value_names
 from .plan import plan_sweep as plan_grid
 from .point import PointRecord, PointTask
 from .study import Study
@@ -30,7 +30,8 @@ from .study import Study
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
 
-__all__ = ["StreamPlan", "StreamResult", "plan_sweep", "plan_stream", "run_stream", "count_stream", "check_points"]
+__all__ = ["StreamPlan", "StreamResult", "plan_sweep", "plan_stream", "run_stream", "count_stream", "check_points",
+           "checked_text"]
 
 
 @dataclass(frozen=True)
@@ -48,6 +49,8 @@ class StreamPlan:
     context: str = ""
     #: what the store holds that does not match its sha256 (:attr:`store.Store.damaged`): not recorded
     damaged: dict[str, str] = field(default_factory=dict)
+    #: point id -> its index when the store recorded it (of each point in ``recorded``)
+    recorded_at: dict[str, int] = field(default_factory=dict)
 
     def points(self) -> Iterator[Point]:
         """Every point, made one at a time and not yet resolved (:class:`Resolution` keeps its
@@ -88,62 +91,112 @@ def plan_stream(study: Study, out_dir: str | os.PathLike[str]) -> StreamPlan:
 
     context = hashlib.sha256(canonical_json({"base": study.base_data, "controllers": controllers,
                                              "code": code_fingerprint()}).encode()).hexdigest()
-    first = next(iter_points(study, controllers, resolve=False), None)
-    if first is not None:                       # a path that does not resolve: the file's error, now
-        Resolution(study, controllers)(first)
-    held = store.read_store(Path(out_dir))
+    # a path that does not resolve: the file's error, now (a point of the box: the sample, which
+    # needs scipy.stats, is made when the points are)
+    next(inside_points(study, controllers, 1, spec.seed), None)
+    out = Path(out_dir)
+    # no store yet (nothing to read, and no pandas to import): nothing recorded
+    held = store.read_store(out) if any(os.path.lexists(out / f) for f in (store.JOURNAL, store.PARQUET)) else None
+    if held is None:
+        return StreamPlan(study=study, out_dir=out, controllers=controllers, value_names=value_names(spec),
+                          n_points=spec.n_points(), recorded={}, context=context)
+    at = {} if held.table.empty else held.table.groupby("point_id", sort=False)["point"].first().to_dict()
     return StreamPlan(study=study, out_dir=Path(out_dir), controllers=controllers, value_names=value_names(spec),
-                      n_points=spec.n_points(), recorded=held.recorded(), context=context, damaged=held.damaged)
+                      n_points=spec.n_points(), recorded=held.recorded(), context=context, damaged=held.damaged,
+                      recorded_at={k: int(v) for k, v in at.items()})
 
 
-#: how many of its first points a dry run of a summary-only sweep resolves and validates (every
-#: point is validated as it is about to run)
-DRY_RUN_VALIDATED = 1000
+#: how many points a dry run of a summary-only sweep draws inside the box of its axes and
+#: validates (besides the box's corners); every point is validated as it is about to run
+DRY_RUN_INSIDE = 256
+#: how many of the store's points a dry run makes again from the file, to check they are its points
+DRY_RUN_VERIFIED = 256
+#: the most corners of the box a dry run validates (drawn at random among them when it has more)
+DRY_RUN_CORNERS = 256
 
 
 @dataclass
 class StreamCount:
-    """What a summary-only sweep holds and will do (``--dry-run``): its points counted (done,
-    to run, invalid by a derived value) and, of its first :data:`DRY_RUN_VALIDATED` points and
-    of the corners of its box, how many the scenario validator rejects."""
+    """What a summary-only sweep holds and will do (``--dry-run``), found without making every
+    point (10^5 of them took 20 s; the sample alone needs scipy.stats, ~1 s to import):
+
+    - ``n_points``: exact, from the axes' lengths and the sample's size;
+    - ``done``, ``done_failed``: the store's points computed with this base scenario, these
+      controllers and this code (their key says so, :meth:`StreamPlan.key`), exact; of those,
+      ``verified`` were made again from the file at their index and ``foreign`` of them are not
+      its points (then every stored point is checked: ``done`` is exact again);
+    - ``to_run``: the points not done (each is validated as it is about to run: one the scenario
+      validator refuses is recorded invalid instead);
+    - ``inside``, ``inside_invalid``: points drawn at random inside the box
+      (:func:`drillctl.sweep.plan.inside_points`) and how many of them are invalid; ``corners``,
+      ``corners_invalid``: the same of the box's corners (:func:`drillctl.sweep.plan.corner_points`;
+      :data:`DRY_RUN_CORNERS` of its ``corners_of`` drawn at random when it has more).
+    """
 
     n_points: int = 0
     done: int = 0
     done_failed: int = 0
     to_run: int = 0
-    invalid: int = 0
-    validated: int = 0
+    verified: int = 0
+    foreign: int = 0
+    inside: int = 0
+    inside_invalid: int = 0
     corners: int = 0
+    corners_of: int = 0
     corners_invalid: int = 0
     first_invalid: list[str] = field(default_factory=list)
+
+    @property
+    def invalid(self) -> int:
+        """Invalid points among those checked (inside the box and its corners)."""
+        return self.inside_invalid + self.corners_invalid
 
     def _invalid(self, p: Point, where: str) -> None:
         if len(self.first_invalid) < 5:
             self.first_invalid.append(f"{where} ({p.values}): {p.error}")
 
 
-def count_stream(plan: StreamPlan, retry_failed: bool = False) -> StreamCount:
-    """Count the points of ``plan`` (made, not resolved: 10^5 in seconds), validate the first
-    :data:`DRY_RUN_VALIDATED` of those to run and the corners of the box."""
-    from .plan import corner_points
+def _done(plan: StreamPlan, retry_failed: bool, c: StreamCount) -> dict[str, bool]:
+    """The store's points done for ``plan`` (id -> failed): computed with its base, controllers
+    and code, and, checked on up to :data:`DRY_RUN_VERIFIED` of them (all of them when one is
+    not), points of its file at their index."""
+    from .plan import points_at
 
-    c = StreamCount()
-    resolve = Resolution(plan.study, plan.controllers)
-    for p in plan.points():
-        c.n_points += 1
-        if not p.error and plan.is_done(p, retry_failed):
-            c.done += 1
-            c.done_failed += plan.recorded[p.point_id][1]
-            continue
-        if not p.error and c.validated < DRY_RUN_VALIDATED:
-            c.validated += 1
-            p = resolve(p)
+    keyed = {pid: failed for pid, (sha, failed) in plan.recorded.items()
+             if sha == plan.key(pid) and not (retry_failed and failed)}
+    if not keyed:
+        return keyed
+    ids = sorted(keyed, key=lambda pid: plan.recorded_at.get(pid, -1))
+    step = max(1, len(ids) // DRY_RUN_VERIFIED)
+    sample = ids[::step][:DRY_RUN_VERIFIED]
+
+    def mine(pids):
+        made = {p.index: p.point_id for p in points_at(plan.study, [plan.recorded_at.get(pid, -1) for pid in pids])}
+        return {pid for pid in pids if made.get(plan.recorded_at.get(pid, -1)) == pid}
+
+    ok = mine(sample)
+    c.verified, c.foreign = len(sample), len(sample) - len(ok)
+    if c.foreign:                                # another file's points: check each of them
+        ok = mine(ids)
+    return {pid: keyed[pid] for pid in (ok if c.foreign else ids)}
+
+
+def count_stream(plan: StreamPlan, retry_failed: bool = False, inside: int = DRY_RUN_INSIDE) -> StreamCount:
+    """Count what a summary-only sweep holds and will do (:class:`StreamCount`) without making
+    every point: validate the box's corners and ``inside`` points drawn at random inside it."""
+    from .plan import corner_points, inside_points, n_corners
+
+    c = StreamCount(n_points=plan.n_points)
+    done = _done(plan, retry_failed, c)
+    c.done, c.done_failed = len(done), sum(done.values())
+    c.to_run = c.n_points - c.done
+    for p in inside_points(plan.study, plan.controllers, min(inside, plan.n_points), plan.study.sweep.seed):
+        c.inside += 1
         if p.error:
-            c.invalid += 1
-            c._invalid(p, f"point {p.index}")
-        else:
-            c.to_run += 1
-    for p in corner_points(plan.study, plan.controllers):
+            c.inside_invalid += 1
+            c._invalid(p, "inside the box")
+    c.corners_of = n_corners(plan.study)
+    for p in corner_points(plan.study, plan.controllers, DRY_RUN_CORNERS, plan.study.sweep.seed):
         c.corners += 1
         if p.error:
             c.corners_invalid += 1
@@ -151,13 +204,22 @@ def count_stream(plan: StreamPlan, retry_failed: bool = False) -> StreamCount:
     return c
 
 
+def checked_text(c: StreamCount) -> str:
+    """What a dry run (and ``validate``) of a summary-only sweep checked, in words."""
+    parts = [f"{c.inside} points drawn inside the box ({c.inside_invalid} invalid)"]
+    if c.corners:
+        which = f"{c.corners} of its {c.corners_of} corners drawn at random" if c.corners < c.corners_of \
+            else f"its {c.corners} corners"
+        parts.append(f"{which} ({c.corners_invalid} invalid)")
+    return " and ".join(parts)
+
+
 def check_points(plan: "SweepPlan | StreamPlan") -> tuple[int, int, list[str], str]:
     """(points, invalid points, why for the first five, what was validated) of any sweep's plan:
-    every point of a grid sweep; the first points and the box's corners of a summary-only one."""
+    every point of a grid sweep; points inside the box and its corners of a summary-only one."""
     if isinstance(plan, StreamPlan):
         c = count_stream(plan)
-        checked = f"the first {c.validated} points" + (f" and the {c.corners} corners of the box" if c.corners else "")
-        return c.n_points, c.invalid + c.corners_invalid, c.first_invalid, checked
+        return c.n_points, c.invalid, c.first_invalid, checked_text(c)
     why = [f"point {p.index} ({', '.join(f'{k}={v}' for k, v in p.values.items())}): {p.error}"
            for p in plan.invalid[:5]]
     return plan.n_points, len(plan.invalid), why, "every point"
