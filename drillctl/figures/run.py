@@ -20,7 +20,7 @@ from matplotlib.figure import Figure
 
 from ..core.plant import Plant
 from ..core.simulate import Trace
-from .common import save_png, short_title
+from .common import DPI, decimate, save_png, short_title
 
 __all__ = ["plot_run", "plot_one", "draw_figure", "FIGURES", "SENSING_FIGURE"]
 
@@ -44,6 +44,12 @@ _MARGINS_SENSING = dict(left=0.1, right=0.985, bottom=0.06, top=0.93, hspace=0.2
 #: the height of one more title line [in] (fontsize medium)
 _TITLE_LINE = 0.19
 _RPM = 60.0 / (2.0 * np.pi)          # rpm per rad/s
+
+
+def _thin(fig: Figure, t: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(t, y)`` decimated to the figure's pixel columns (:func:`.common.decimate`: every
+    column's extremes kept)."""
+    return decimate(t, y, int(fig.get_figwidth() * DPI))
 
 
 def _add_rpm_axis(ax) -> None:
@@ -111,9 +117,10 @@ def _cost_control(traces: Mapping[str, Trace], plant: Plant, title: str,
     scale, unit, what = (1e-3, "kN m", "torque") if plant.drive_lag > 0 else (1.0, "V", "voltage")
     for i, (name, tr) in enumerate(traces.items()):
         st = _style(i, name)
-        ax_j.plot(tr.t, tr.Jx, alpha=_ALPHA, label=_label(name, tr), **st)
+        ax_j.plot(*_thin(fig, tr.t, tr.Jx), alpha=_ALPHA, label=_label(name, tr), **st)
+        t_u, u = _thin(fig, tr.t, tr.u * scale)
         for ax in (ax_u, ax_z):
-            ax.plot(tr.t, tr.u * scale, drawstyle="steps-post", alpha=_ALPHA, label=_label(name, tr), **st)
+            ax.plot(t_u, u, drawstyle="steps-post", alpha=_ALPHA, label=_label(name, tr), **st)
     for sign in (1, -1):
         ax_u.axhline(sign * plant.u_max * scale, color="k", lw=0.8, ls="--", zorder=1,
                      label=r"$\pm u_{max}$" if sign > 0 else None)
@@ -142,7 +149,7 @@ def _errors(traces: Mapping[str, Trace], plant: Plant, title: str,
     for k, (ax, body) in enumerate(zip(axes, (0, last))):
         col = plant.angle_index(body)
         for i, (name, tr) in enumerate(traces.items()):
-            ax.plot(tr.t, tr.eps[:, col], alpha=_ALPHA, label=_label(name, tr), **_style(i, name))
+            ax.plot(*_thin(fig, tr.t, tr.eps[:, col]), alpha=_ALPHA, label=_label(name, tr), **_style(i, name))
         _mark_stages(ax, stage_starts, label=k == 0)
         ax.set_ylabel(rf"$\varepsilon_{{\varphi_{{{body}}}}}$ [rad]")
         ax.set_title(f"angle error of body {body}" + (" (motor side)" if body == 0 else " (bit)"),
@@ -164,10 +171,10 @@ def _speeds(traces: Mapping[str, Trace], plant: Plant, title: str,
     ref = next(iter(traces.values()))
     for k, (ax, body, what) in enumerate(zip(axes, (last, 0), ("bit", "top drive"))):
         col = plant.velocity_index(body)
-        ax.plot(ref.t, ref.x[:, col] - ref.eps[:, col], color="k", lw=0.9, ls=(0, (6, 3)), zorder=1,
+        ax.plot(*_thin(fig, ref.t, ref.x[:, col] - ref.eps[:, col]), color="k", lw=0.9, ls=(0, (6, 3)), zorder=1,
                 label=r"set point $\omega_d$")
         for i, (name, tr) in enumerate(traces.items()):
-            ax.plot(tr.t, tr.x[:, col], alpha=_ALPHA, label=_label(name, tr), **_style(i, name))
+            ax.plot(*_thin(fig, tr.t, tr.x[:, col]), alpha=_ALPHA, label=_label(name, tr), **_style(i, name))
         _mark_stages(ax, stage_starts, label=k == 0)
         ax.axhline(0.0, color="0.6", lw=0.6, zorder=0)
         ax.set_ylabel(rf"{what} speed $\dot\varphi_{{{body}}}$ [rad/s]")
@@ -230,8 +237,8 @@ def _sensing(traces: Mapping[str, Trace], plant: Plant, title: str,
             st = _style(i, name)
             x_d = tr.x[:, col] - tr.eps[:, col]
             true, est = (tr.eps[:, col], tr.x_hat[:, col] - x_d) if error else (tr.x[:, col], tr.x_hat[:, col])
-            ax.plot(tr.t, true, alpha=_ALPHA, label=f"{_label(name, tr)}: true", **{**st, "ls": "-"})
-            ax.plot(tr.t, est, alpha=_ALPHA, label=f"{_label(name, tr)}: estimate", **{**st, "ls": "--"})
+            ax.plot(*_thin(fig, tr.t, true), alpha=_ALPHA, label=f"{_label(name, tr)}: true", **{**st, "ls": "-"})
+            ax.plot(*_thin(fig, tr.t, est), alpha=_ALPHA, label=f"{_label(name, tr)}: estimate", **{**st, "ls": "--"})
         ax.set_ylabel(ylabel)
         ax.set_title(f"{what}: true (solid) and estimated (dashed)", fontsize="small")
     ax_f = axes[-1]
@@ -239,9 +246,9 @@ def _sensing(traces: Mapping[str, Trace], plant: Plant, title: str,
         st = _style(i, name)
         for j in range(tr.f.shape[1]):
             tag = f" [{j}]" if tr.f.shape[1] > 1 else ""
-            ax_f.plot(tr.t, tr.f_true[:, j], alpha=_ALPHA, label=f"{_label(name, tr)}{tag}: true",
+            ax_f.plot(*_thin(fig, tr.t, tr.f_true[:, j]), alpha=_ALPHA, label=f"{_label(name, tr)}{tag}: true",
                       **{**st, "ls": "-"})
-            ax_f.plot(tr.t, tr.f[:, j], alpha=_ALPHA, label=f"{_label(name, tr)}{tag}: measured",
+            ax_f.plot(*_thin(fig, tr.t, tr.f[:, j]), alpha=_ALPHA, label=f"{_label(name, tr)}{tag}: measured",
                       **{**st, "ls": "--", "lw": 0.9})
     ax_f.set_ylabel(r"$T_F^\varepsilon$ [N m]")
     ax_f.set_title("disturbance: read off the plant (solid) and as the controllers got it (dashed)", fontsize="small")
