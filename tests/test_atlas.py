@@ -533,3 +533,53 @@ def test_the_win_map_rate_is_each_cells_wins_over_its_samples():
     nan = np.nan
     np.testing.assert_array_equal(rate, [[1.0, nan, nan], [0.0, 1.0, nan], [nan, nan, 0.5]])
     np.testing.assert_array_equal(count, [[1, 0, 0], [1, 1, 0], [0, 0, 2]])
+
+
+@pytest.mark.slow          # three sweeps of the mini atlas (~5 s idle, 12 s under load)
+def test_a_rerun_that_computed_nothing_keeps_the_maps_and_a_damaged_map_is_drawn_again(tmp_path):
+    """The maps are drawn from summary.parquet, the file and the code: a rerun with all three the
+    same leaves each map as it is (not rewritten); one whose bytes changed is drawn again, to the
+    same bytes."""
+    f, out = _write(tmp_path, ATLAS), tmp_path / "out"
+    assert _sweep(f, out, "--jobs", "1").exit_code == 0
+    png = out / "atlas_lqg.png"
+    first, stat = png.read_bytes(), png.stat()
+    meta = json.loads((out / "atlas.json").read_text())
+    import hashlib
+
+    assert meta["maps"]["atlas_lqg.png"] == hashlib.sha256(first).hexdigest()
+    again = _sweep(f, out, "--jobs", "1")
+    assert again.exit_code == 0 and "ran 0 points" in again.output and str(png) in again.output
+    assert (png.stat().st_ino, png.stat().st_mtime_ns) == (stat.st_ino, stat.st_mtime_ns)
+    png.write_bytes(first + b"x")                                         # damaged: drawn again
+    assert _sweep(f, out, "--jobs", "1").exit_code == 0 and png.read_bytes() == first
+
+
+def test_the_win_map_counts_the_samples_of_every_cell_and_labels_the_units(tmp_path):
+    import pandas as pd
+
+    from drillctl.figures.atlas import plot_win_map
+
+    rng = np.random.default_rng(3)
+    n, params = 300, ["a", "b", "c"]
+    d = pd.DataFrame({p: rng.random(n) for p in params})
+    d["win"] = rng.random(n) < 0.5
+    captured = {}
+    import drillctl.figures.atlas as fa
+
+    def keep(fig, path):
+        captured["fig"] = fig
+        return path
+
+    orig, fa.save_png = fa.save_png, keep
+    try:
+        plot_win_map(d, params, "adaptive", "lqg", tmp_path / "m.png", 4, units={"a": "N m", "c": "s"})
+    finally:
+        fa.save_png = orig
+    fig = captured["fig"]
+    panels = [ax for ax in fig.axes if ax.images]
+    assert len(panels) == 3                                               # the lower triangle of 2 x 2
+    for ax in panels:                                                     # every sample in one cell
+        assert sum(int(t.get_text()) for t in ax.texts) == n
+    labels = {ax.get_xlabel() for ax in panels} | {ax.get_ylabel() for ax in panels}
+    assert {"a [N m]", "b", "c [s]"} <= labels

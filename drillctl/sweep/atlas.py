@@ -300,16 +300,53 @@ def write_atlas(summary: "pd.DataFrame", spec: "SweepSpec", controllers: list[st
              write_summary(out_dir / "outcomes.csv", outcomes), write_summary(out_dir / "sensitivity.csv", sens)]
     text = headline(spec, wins, binned, sens, outcomes, focus, summary["point_id"].nunique())
     files.append(write_text_atomic(out_dir / "headline.md", text + "\n"))
-    files.append(write_json_atomic(out_dir / "atlas.json", {"summary_sha256": _sha256(out_dir / "summary.parquet"),
-                                                            "headline": text}))
+    summary_sha = _sha256(out_dir / "summary.parquet")
+    maps: dict[str, str] = {}                   # file name -> sha256, of the maps in the folder
     if plots and len(params) > 1:               # a map needs a pair of parameters
         from ..figures.atlas import plot_win_map
 
+        drawn = _drawn_maps(out_dir, summary_sha, spec)
         for b in rivals:
-            d = paired_outcomes(summary, params, focus, b)
-            if len(d):
-                files.append(plot_win_map(d, params, focus, b, out_dir / f"atlas_{b}.png", MAP_BINS))
-    return files
+            name = f"atlas_{b}.png"
+            if name not in drawn:               # else: the same summary, file and code, the same map
+                d = paired_outcomes(summary, params, focus, b)
+                if not len(d):
+                    continue
+                plot_win_map(d, params, focus, b, out_dir / name, MAP_BINS,
+                             units={p.name: p.unit for p in spec.sample.parameters})
+            maps[name] = drawn.get(name) or _sha256(out_dir / name)
+    files.append(write_json_atomic(out_dir / "atlas.json", {"summary_sha256": summary_sha, "headline": text,
+                                                            "maps": maps, "maps_of": _maps_of(spec)}))
+    return files + [out_dir / name for name in maps]
+
+
+def _maps_of(spec: "SweepSpec") -> str:
+    """What the maps are drawn from besides the summary: the sweep file and the code."""
+    import hashlib
+    import json
+
+    from ..io.provenance import code_fingerprint
+
+    return hashlib.sha256(json.dumps([spec.model_dump(mode="json"), code_fingerprint(), MAP_BINS],
+                                     sort_keys=True).encode()).hexdigest()
+
+
+def _drawn_maps(out_dir: Path, summary_sha: str, spec: "SweepSpec") -> dict[str, str]:
+    """The maps already in ``out_dir`` that an earlier call drew from this summary.parquet
+    (``summary_sha``), sweep file and code, and that are still the files it wrote (name ->
+    sha256): a rerun that computed nothing does not draw them again (~2.5 s each)."""
+    import json
+
+    try:
+        atlas = json.loads((out_dir / "atlas.json").read_text())
+    except (OSError, ValueError):
+        return {}
+    maps = atlas.get("maps") if isinstance(atlas, dict) else None
+    if (not isinstance(maps, dict) or not summary_sha or atlas.get("summary_sha256") != summary_sha
+            or atlas.get("maps_of") != _maps_of(spec)):
+        return {}
+    return {n: sha for n, sha in maps.items() if isinstance(n, str) and isinstance(sha, str) and sha
+            and "/" not in n and _sha256(out_dir / n) == sha}
 
 
 def vouched_headline(out_dir: Path, shipped: Path) -> tuple[str | None, str]:

@@ -16,6 +16,7 @@ range's are, so that the ids of points do not depend on the last bit of a platfo
 from __future__ import annotations
 
 import math
+import re
 from typing import Annotated, Any, Literal
 
 import numpy as np
@@ -66,6 +67,13 @@ class ParameterSpec(StrictModel):
                                         or len(set(self.labels)) != len(self.labels)):
             raise ValueError("labels: give one unique name for each of values")
         return self
+
+    @property
+    def unit(self) -> str:
+        """The parameter's unit as its ``why`` states it, by the convention of the shipped files:
+        the first ``[...]`` (``"Coulomb torque [N m]: ..."`` -> ``"N m"``); "" when it states none."""
+        m = re.search(r"\[([^\[\]]+)\]", self.why)
+        return m.group(1) if m else ""
 
     def value_for(self, column_value: Any) -> Any:
         """What the parameter sets in the scenario for the value its column holds."""
