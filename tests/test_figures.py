@@ -3,6 +3,8 @@ line lands on keeps every column's extremes, so a peak never disappears; titles 
 whole."""
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -84,3 +86,88 @@ def test_a_long_runs_figure_draws_the_decimated_line_with_its_peak():
     line = fig.axes[1].get_lines()[0]
     assert line.get_xdata().size <= 4 * fig.get_figwidth() * 120
     assert np.max(line.get_ydata()) == 150.0 and np.min(line.get_ydata()) == u.min()
+
+
+# ---- #40's papercuts ----------------------------------------------------------------------------
+
+def _trace(plant, n: int = 201, Jx_end: float = 1.0):
+    from drillctl.core.simulate import Trace
+
+    t = np.linspace(0.0, 2.0, n)
+    x = np.outer(np.sin(t), np.arange(1, plant.n_states + 1))
+    return Trace(t=t, x=x, eps=0.1 * x, u=np.cos(t), f=np.zeros((n, 1)), Jx=np.linspace(0.0, Jx_end, n),
+                 Eu=np.zeros(n), ctrl_ns=np.zeros(n), info={}, events=0)
+
+
+def _inside(fig, artist, draw: bool = False) -> bool:
+    """Whether ``artist`` lies within the figure (no pixel cut at an edge); ``draw`` first for an
+    axis label, which takes its place from the tick labels when drawn (a title has its own)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    canvas = FigureCanvasAgg(fig)
+    if draw:
+        canvas.draw()
+    box = artist.get_window_extent(canvas.get_renderer())
+    return box.x0 >= 0.0 and box.x1 <= fig.bbox.width and box.y0 >= 0.0 and box.y1 <= fig.bbox.height
+
+
+SHIPPED = sorted((Path(__file__).resolve().parents[1] / "scenarios").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("name", ["phase_portrait.png", "cost_control.png"])   # 7.5 and 8 in wide
+def test_every_shipped_description_titles_every_figure_whole(name):
+    """The title of each figure of each shipped scenario lies inside the figure (the field
+    string's phase portrait title was cut at both edges)."""
+    from drillctl.core.plant import Plant
+    from drillctl.figures.common import short_title
+    from drillctl.figures.run import draw_figure
+    from drillctl.scenario import read_yaml
+
+    plant = Plant()
+    for path in SHIPPED:
+        description = read_yaml(path).get("description") or path.stem
+        fig = draw_figure(name, {"adaptive": _trace(plant)}, plant, description, changes=("noise.variance=5",))
+        assert _inside(fig, fig._suptitle), (path.name, name)
+        assert short_title(description) in fig._suptitle.get_text().replace("\n", " ")
+
+
+def test_a_jx_of_a_field_string_keeps_its_label_on_the_figure():
+    """Jx of 1.8e5 (the field case's torque feedback): the label stays inside the figure."""
+    from drillctl.core.plant import Plant
+    from drillctl.figures.run import draw_figure
+
+    plant = Plant()
+    fig = draw_figure("cost_control.png", {"adaptive": _trace(plant, Jx_end=1.8e5)}, plant, "field")
+    ax_j = fig.axes[0]
+    assert "J_x" in ax_j.get_ylabel() and _inside(fig, ax_j.yaxis.label, draw=True)
+
+
+def test_a_variation_without_its_own_description_is_titled_by_its_name(tmp_path):
+    """``base:`` does not hand the base's description (its figures' title) to a variation."""
+    from drillctl.scenario import load_scenario
+
+    root = Path(__file__).resolve().parents[1] / "scenarios"
+    (tmp_path / "v.yaml").write_text(f"base: {root / 'single_friction.yaml'}\nname: noisier\n"
+                                     "noise: {variance: 5.0}\n")
+    scn = load_scenario(tmp_path / "v.yaml")
+    assert scn.description == "" and (scn.description or scn.name) == "noisier"
+    (tmp_path / "w.yaml").write_text(f"base: {root / 'single_friction.yaml'}\nname: mine\ndescription: my own\n")
+    assert load_scenario(tmp_path / "w.yaml").description == "my own"
+
+
+def test_a_single_controllers_sweep_figure_names_the_controller_in_its_legend(tmp_path):
+    import pandas as pd
+
+    from drillctl.figures import sweep as fs
+    from drillctl.sweep.spec import PlotSpec
+
+    summary = pd.DataFrame({"N": [100, 200, 300], "controller": ["adaptive"] * 3, "Jx": [3.0, 2.0, 1.5],
+                            "status": ["ok"] * 3})
+    captured = {}
+    orig, fs.save_png = fs.save_png, lambda fig, path: captured.setdefault("fig", fig) and path
+    try:
+        fs.plot_sweep(summary, PlotSpec(kind="line", x="N", file="a.png"), tmp_path / "a.png", "one controller")
+    finally:
+        fs.save_png = orig
+    labels = [t.get_text() for t in captured["fig"].axes[0].get_legend().get_texts()]
+    assert labels == ["adaptive"]

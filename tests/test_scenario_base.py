@@ -31,7 +31,8 @@ def _full(name: str) -> dict:
 
 def test_a_variation_is_its_base_with_its_keys_merged_over_it(tmp_path):
     """Mappings merged (child wins), controllers merged by name (the keys given change, new names
-    appended), other lists replaced, paper not inherited, base: gone from the resolved scenario."""
+    appended), other lists replaced, paper and description not inherited, base: gone from the
+    resolved scenario."""
     _write(tmp_path / "base" / "b.yaml", _full("single_friction.yaml"))
     child = _write(tmp_path / "child.yaml", {
         "base": "base/b.yaml", "name": "child", "noise": {"variance": 4.0},
@@ -39,7 +40,7 @@ def test_a_variation_is_its_base_with_its_keys_merged_over_it(tmp_path):
         "controllers": [{"name": "adaptive", "n": 2}, {"name": "lqg", "kind": "lqr"}, {"kind": "pi_speed"}]})
     scn = load_scenario(child)
     want = _full("single_friction.yaml")
-    want.update(name="child", paper={}, friction=[{"body": 2, "stages": [
+    want.update(name="child", paper={}, description="", friction=[{"body": 2, "stages": [
         {"kind": "sinusoid", "amplitude": 1.0, "frequency": 2.0}]}])
     want["noise"]["variance"] = 4.0
     want["controllers"] = [{**want["controllers"][0], "n": 2}, {"name": "lqg", "kind": "lqr"}, {"kind": "pi_speed"}]

@@ -43,6 +43,8 @@ _MARGINS_PHASE = dict(left=0.1, right=0.97, bottom=0.1, top=0.9)
 _MARGINS_SENSING = dict(left=0.1, right=0.985, bottom=0.06, top=0.93, hspace=0.22)
 #: the height of one more title line [in] (fontsize medium)
 _TITLE_LINE = 0.19
+#: characters of a line of --set changes (fontsize medium) per inch of figure width
+_CHARS_PER_INCH = 13
 _RPM = 60.0 / (2.0 * np.pi)          # rpm per rad/s
 
 
@@ -59,14 +61,20 @@ def _add_rpm_axis(ax) -> None:
 
 
 def _suptitle(fig: Figure, heading: str, changes: Sequence[str], margins: dict) -> dict:
-    """Write ``heading`` and, on their own lines, the ``--set`` items in full (wrapped to the
-    figure's width, never cut) as the figure's title; returns ``margins`` with ``top`` lowered
-    by the extra lines."""
-    lines = [heading]
+    """Write ``heading`` and, on their own lines, the ``--set`` items in full as the figure's
+    title, each wrapped to the figure's width (never cut at its edges: the heading is measured
+    once, and wrapped when it is wider than the figure); returns ``margins`` with ``top``
+    lowered by the extra lines."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    title = fig.suptitle(heading, fontsize="medium")
+    room = 0.96 * fig.bbox.width                    # [px]
+    wide = title.get_window_extent(FigureCanvasAgg(fig).get_renderer()).width
+    lines = [heading] if wide <= room else textwrap.wrap(heading, width=max(20, int(len(heading) * room / wide)))
     if changes:
-        width = int(fig.get_figwidth() * 13)
+        width = int(fig.get_figwidth() * _CHARS_PER_INCH)
         lines += textwrap.wrap("changed by --set: " + "  ".join(changes), width=width)
-    fig.suptitle("\n".join(lines), fontsize="medium")
+    title.set_text("\n".join(lines))
     extra = (len(lines) - 1) * _TITLE_LINE / fig.get_figheight()
     return {**margins, "top": margins["top"] - extra}
 
@@ -128,6 +136,9 @@ def _cost_control(traces: Mapping[str, Trace], plant: Plant, title: str,
     if zoom is not None:
         ax_z.set_ylim(zoom[0] * scale, zoom[1] * scale)
     ax_j.set_ylabel(f"$J_x$ [{_JX_UNIT}]")
+    # a Jx of 10^5 (the field string) as 1.5 with ×10^5 above the axis: tick labels of six digits
+    # pushed the label off the figure's fixed left margin
+    ax_j.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4))
     ax_u.set_ylabel(f"u [{unit}]")
     ax_z.set_ylabel(f"u [{unit}], zoomed")
     ax_z.set_title(f"{what} on the scale of its values after t = {t_zoom:g} s (the start-up is clipped)",

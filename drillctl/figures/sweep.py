@@ -140,7 +140,7 @@ def plot_sweep(summary: pd.DataFrame, spec: "PlotSpec", path: str | Path, title:
         if ctrl is not None:
             label_parts.append(str(ctrl))
         u, f = _draw_line(ax, sub, spec, colors[hv], _LINESTYLES[ci % len(_LINESTYLES)],
-                          ", ".join(label_parts) or spec.y, dodge=(k, len(groups)))
+                          ", ".join(label_parts) or _only(controllers) or spec.y, dodge=(k, len(groups)))
         n_unsettled, n_failed = n_unsettled + u, n_failed + f
     ax.set_xscale(spec.xscale)
     ax.set_yscale(spec.yscale)
@@ -158,3 +158,8 @@ def plot_sweep(summary: pd.DataFrame, spec: "PlotSpec", path: str | Path, title:
         ax.legend(handles, labels, fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
     ax.set_title(short_title(title), fontsize="medium")
     return save_png(fig, path)
+
+
+def _only(controllers: list) -> str:
+    """The one controller's name, a line's label when nothing else tells the lines apart; else ""."""
+    return str(controllers[0]) if len(controllers) == 1 else ""

@@ -11,6 +11,8 @@ first; the file's keys are then merged over it:
 - every other list (``friction``, ``stages``, ``inertias``, ...) and every value is replaced;
 - ``paper:`` is not inherited: the paper's values belong to the scenario that states them, and
   a variation is another scenario (write its own ``paper:`` when the paper has numbers for it);
+  nor is ``description:``, for the same reason: it titles the figures, and "Paper 4.1" over a
+  run with other noise would be false (without its own, a variation is titled by its name);
 - the file must give its own ``name:`` (the results folder ``results/<name>``).
 
 The result is the scenario without ``base:``: what is validated, run, stored as the resolved
@@ -34,7 +36,7 @@ __all__ = ["read_scenario_data", "merge_scenario", "scenario_files", "NOT_INHERI
 MAX_BASE_CHAIN = 32
 
 #: top-level keys a variation does not take from its base
-NOT_INHERITED = ("paper",)
+NOT_INHERITED = ("paper", "description")
 #: lists merged by item name, and the key that names an item when ``name`` is absent
 _NAMED_LISTS = {"controllers": "kind"}
 _STUDY_KINDS = ("sweep", "ar_prediction", "spectrum")
