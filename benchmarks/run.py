@@ -12,10 +12,10 @@ against a baseline measured in this same run on this machine:
   (``HybridIntegrator(fast=False)``), replaying the controls of a single_friction run;
 - accuracy: Jx of every shipped scenario at its substeps vs 16× as many (and the fast paths vs
   the reference paths);
-- one whole single_friction run per controller in-process, fast vs reference paths, and
-  ``drillctl run`` as a process (start-up, HDF5, CSV and figures included) against the floor of
-  what a run imports (a bare ``python -c "import numpy, scipy.linalg, numba, matplotlib.pyplot,
-  h5py, pandas, pydantic, typer"``), measured in the same interleaved rounds;
+- one whole single_friction run per controller in-process, fast vs reference paths;
+- what a user waits for (:mod:`latency`): ``drillctl run`` with figures against the LSODA reference
+  model (:mod:`reference_model`), ``--no-plots`` against the import floor of what it needs, a
+  failing ``validate`` (a test_bad_inputs subprocess), and ``sweep --dry-run`` of 10^5 and 10^7 points;
 - sweep throughput with 1 and 2 workers (``drillctl sweep --jobs N``), end to end and at steady
   state;
 - ``make paper`` (and ``make sweeps``, every sweep) as processes, in a scratch copy of the tree
@@ -40,6 +40,8 @@ from pathlib import Path
 
 import numpy as np
 from jit import bench_jit  # benchmarks/jit.py
+from latency import bench_latency  # benchmarks/latency.py
+from latency import targets as latency_targets
 from refined import bench_refined  # benchmarks/refined.py
 from table import render  # benchmarks/table.py, beside this script
 
@@ -49,9 +51,7 @@ DRILLCTL = str(BIN / "drillctl")
 SCENARIOS = ("single_friction", "friction_noise_g1", "friction_noise_g200", "step_friction", "two_frictions")
 PAPER_CALL_US = 259.0       # Section 3: one control call on the authors' PC
 TARGETS = {"controller_us": 20.0, "controller_ratio": 100.0, "run_s": 0.25, "run_acc": 1e-4,
-           "sweep_ratio": 1.6, "run_over_floor": 1.6, "paper_s": 300.0}
-#: the floor of what ``drillctl run`` imports, as a bare process
-IMPORT_FLOOR = "import numpy, scipy.linalg, numba, matplotlib.pyplot, h5py, pandas, pydantic, typer"
+           "sweep_ratio": 1.6, "paper_s": 300.0}
 
 
 def with_path(ctrl, path: str):
@@ -223,23 +223,13 @@ def bench_whole_run(quick: bool) -> dict:
 
 
 def bench_cli(quick: bool) -> dict:
-    """The commands as processes. ``drillctl run`` (with and without figures) and the import
-    floor are measured in interleaved rounds, so that a change in the machine's load hits them
-    alike; each ratio is of a round's own pair."""
+    """Start-up, --help and validate as processes (``drillctl run`` against the reference model
+    and its import floor: :mod:`latency`)."""
     reps = 1 if quick else 5
-    with tempfile.TemporaryDirectory() as tmp:
-        start = timed_process([DRILLCTL, "--version"], reps)
-        helps = timed_process([DRILLCTL, "--help"], reps)
-        val = timed_process([DRILLCTL, "validate", "scenarios/single_friction.yaml"], reps)
-        run, run_np, floor = [], [], []
-        base = [DRILLCTL, "run", "scenarios/single_friction.yaml", "--no-progress", "--quiet", "--force"]
-        for _ in range(reps):
-            floor += timed_process([sys.executable, "-c", IMPORT_FLOOR], 1)
-            run += timed_process(base + ["--out", f"{tmp}/sf"], 1)
-            run_np += timed_process(base + ["--out", f"{tmp}/sf2", "--no-plots"], 1)
-    return {"version_s": med(start), "help_s": med(helps), "validate_s": med(val), "run_s": med(run),
-            "run_no_plots_s": med(run_np), "run_each_s": run, "import_floor_s": med(floor), "floor_each_s": floor,
-            "run_over_floor": med([r / f for r, f in zip(run, floor)])}
+    start = timed_process([DRILLCTL, "--version"], reps)
+    helps = timed_process([DRILLCTL, "--help"], reps)
+    val = timed_process([DRILLCTL, "validate", "scenarios/single_friction.yaml"], reps)
+    return {"version_s": med(start), "help_s": med(helps), "validate_s": med(val)}
 
 
 # ---- sweep throughput ------------------------------------------------------------------------
@@ -403,8 +393,8 @@ def targets(res: dict) -> dict[str, bool]:
         "single_friction_Jx_within_1e-4_of_x16": all(r["rel_err"] <= TARGETS["run_acc"] for r in a["rows"]
                                                      if r["scenario"] == "single_friction"),
     }
-    if "cli" in res:
-        out["run_le_1.6x_import_floor"] = res["cli"]["run_over_floor"] <= TARGETS["run_over_floor"]
+    if "latency" in res:
+        out.update(latency_targets(res["latency"]))
     if "sweep" in res:
         out["sweep_2_workers_ge_1.6x_end_to_end"] = res["sweep"]["ratio_end_to_end"] >= TARGETS["sweep_ratio"]
     if "paper" in res:
@@ -430,7 +420,8 @@ def main(argv=None) -> int:
                  "quick": args.quick, "loadavg": {}}
     sections = [("controller", lambda: bench_controller(args.quick)), ("integrator", bench_integrator),
                 ("whole_run", lambda: bench_whole_run(args.quick)), ("accuracy", lambda: bench_accuracy(args.quick)),
-                ("cli", lambda: bench_cli(args.quick)), ("jit", bench_jit),
+                ("cli", lambda: bench_cli(args.quick)), ("latency", lambda: bench_latency(args.quick)),
+                ("jit", bench_jit),
                 ("refined", lambda: bench_refined(args.quick))]
     if not args.skip_sweep:
         sections.append(("sweep", lambda: bench_sweep(args.quick)))

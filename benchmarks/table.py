@@ -48,14 +48,14 @@ def _accuracy(res: dict, row) -> None:
 def _processes(res: dict, row) -> None:
     p = res.get("cli")
     if p:
-        sim = sum(v["fast_s"] for v in res.get("whole_run", {}).values()) or float("nan")
-        row("drillctl run single_friction (process) [s]", f"{p['run_s']:.2f}", f"{p['import_floor_s']:.2f} imports",
-            f"{p['run_over_floor']:.2f}x", f"<= 1.6x the import floor: {status(p['run_over_floor'] <= 1.6)}; "
-            f"--no-plots {p['run_no_plots_s']:.2f} s; simulation alone {sim:.3f} s; "
-            f"start-up (--version) {p['version_s']:.2f} s")
         if "help_s" in p:
             row("drillctl --help / validate (process) [s]", f"{p['help_s']:.2f}", f"{p['validate_s']:.2f} val",
-                "", f"<= 0.3 s each: {status(p['help_s'] <= 0.3)} / {status(p['validate_s'] <= 0.3)}")
+                "", f"<= 0.3 s each: {status(p['help_s'] <= 0.3)} / {status(p['validate_s'] <= 0.3)}; "
+                f"start-up (--version) {p['version_s']:.2f} s")
+    if res.get("latency"):
+        from latency import rows as latency_rows  # benchmarks/latency.py
+
+        latency_rows(res["latency"], row, status)
     s = res.get("sweep")
     if s:
         for j in (1, 2):

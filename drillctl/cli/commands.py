@@ -28,6 +28,11 @@ _SET_HELP = ("Override a field: path.to.key=value (value read as YAML). List ite
 _SWEEP_SET_HELP = ("Override a field of the sweep file itself (not of its base): sample.n=64, grid.Ts.values=[0.004], "
                    "replicates=3, seed=7, set.duration=2; validated as the file is, kept in sweep.json. Repeatable.")
 
+_DRY_RUN_HELP = ("Print how many points there are, are done and will run; run nothing. A grid sweep's points are "
+                 "each made and validated; a summary-only sweep (a sample) is counted without making every point: "
+                 "exact counts of its points and of the store's, and validation of points drawn inside the box and "
+                 "of its corners (each point is validated again before it runs).")
+
 
 def _fail(message: str) -> None:
     typer.echo(message, err=True)
@@ -402,12 +407,7 @@ def sweep(file: Path = typer.Argument(..., metavar="FILE",
                                          help="Override a field of the base scenario for every point "
                                               "(path.to.key=value, as for run). Repeatable."),
           sweep_set: List[str] = typer.Option([], "--sweep-set", metavar="PATH=VALUE", help=_SWEEP_SET_HELP),
-          dry_run: bool = typer.Option(
-              False, "--dry-run",
-              help="Print how many points there are, are done and will run; run nothing. A grid sweep's points are "
-                   "each made and validated; a summary-only sweep (a sample) is counted without making every point: "
-                   "exact counts of its points and of the store's, and validation of points drawn inside the box and "
-                   "of its corners (each point is validated again before it runs)."),
+          dry_run: bool = typer.Option(False, "--dry-run", help=_DRY_RUN_HELP),
           retry_failed: bool = typer.Option(False, "--retry-failed",
                                             help="Also rerun the points recorded as failed."),
           plots: bool = typer.Option(True, "--plots/--no-plots", help="Write the figures."),
