@@ -36,7 +36,6 @@ from __future__ import annotations
 
 import codecs
 import math
-import multiprocessing as mp
 import os
 import pickle
 import select
@@ -45,8 +44,6 @@ import sys
 import threading
 import time
 import traceback
-from multiprocessing import connection as mpc
-from multiprocessing import util as mputil
 from typing import Any
 
 import numpy as np
@@ -153,6 +150,8 @@ class _Raw:
 
 def _watch_parent() -> None:
     """End this process when the one that started it is gone (killed before it could stop us)."""
+    import multiprocessing as mp
+
     parent = mp.parent_process()
     if parent is None:                      # pragma: no cover - always started by multiprocessing
         return
@@ -220,6 +219,7 @@ def _context():
     """The multiprocessing context of a child: ``fork`` on Linux (a copy of this process: nothing
     is imported again, nothing of ``__main__`` runs again, and a class of a notebook or a script
     is there as it is here), else ``spawn`` (the class is imported by its path)."""
+    import multiprocessing as mp  # imported when a controller is started: validate does not need it
     if sys.platform.startswith("linux") and "fork" in mp.get_all_start_methods():
         return mp.get_context("fork")
     return mp.get_context("spawn")
@@ -245,6 +245,8 @@ def _kill(proc) -> None:
 def _start(proc) -> None:
     """``proc.start()``, also from a daemonic process (a Dask worker), which multiprocessing
     refuses children: the child ends itself when its parent is gone (:func:`_watch_parent`)."""
+    import multiprocessing as mp
+
     config = mp.current_process()._config
     daemonic = config.get("daemon", False)
     config["daemon"] = False
@@ -260,6 +262,9 @@ class _Child:
     output. ``spec``: as :func:`_child_main` takes it."""
 
     def __init__(self, spec: dict, step_timeout: float, run_timeout: float):
+        from multiprocessing.connection import Connection
+        from multiprocessing.util import Finalize
+
         ctx = _context()
         fork = ctx.get_start_method() == "fork"          # the class travels in memory, else by its path
         spec = {**{k: v for k, v in spec.items() if k != "cls_object"}, "cls": spec["cls_object"] if fork else None}
@@ -270,7 +275,7 @@ class _Child:
         (req_r, self.req), (self.rep, rep_w), (self.out, out_w) = os.pipe(), os.pipe(), os.pipe()
         theirs = (req_r, rep_w, out_w)
         ends = (*theirs, self.req, self.rep, self.out) if fork else \
-            tuple(mpc.Connection(fd, readable=fd == req_r, writable=fd != req_r) for fd in theirs)
+            tuple(Connection(fd, readable=fd == req_r, writable=fd != req_r) for fd in theirs)
         self.proc = ctx.Process(target=_child_main, args=(ends, spec), name=f"drillctl-user {self.name}")
         try:
             _start(self.proc)
@@ -281,7 +286,7 @@ class _Child:
         finally:
             for end in ends[:3]:             # the child's ends: only the child holds them now
                 os.close(end) if fork else end.close()
-        self._finalizer = mputil.Finalize(self, _kill, (self.proc,), exitpriority=10)
+        self._finalizer = Finalize(self, _kill, (self.proc,), exitpriority=10)
         self.poller = select.poll()
         for fd in (self.rep, self.out):
             self.poller.register(fd, select.POLLIN)
