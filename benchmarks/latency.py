@@ -37,10 +37,20 @@ TARGETS = {"run_over_reference": 0.4, "no_plots_over_floor": 1.2, "dry_run_1e5_s
 BAD_SCENARIO = (ROOT / "scenarios" / "single_friction.yaml").read_text().replace("omega_d:", "omega_dd:", 1)
 
 
+#: CPU seconds (user + system) of the last :func:`_timed` process: on a machine shared with
+#: other work the wall time also measures the others (and the disk's queue, for fsync)
+LAST_CPU = [0.0]
+
+
 def _timed(cmd: list[str], cwd: Path = ROOT, ok: tuple[int, ...] = (0,)) -> float:
+    import resource
+
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     res = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
     wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    LAST_CPU[0] = after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime
     if res.returncode not in ok:
         raise RuntimeError(f"{' '.join(cmd)} failed ({res.returncode}):\n{res.stderr[-2000:]}")
     return wall
@@ -69,6 +79,12 @@ def bench_latency(quick: bool) -> dict:
     keys = ("reference", "run", "run_no_plots", "run_floor", "validate_bad", "validate_floor", "dry_run_1e5",
             "dry_run_1e7")
     t: dict[str, list[float]] = {k: [] for k in keys}
+    cpu: dict[str, list[float]] = {k: [] for k in keys}
+
+    def timed(key: str, cmd: list[str], ok: tuple[int, ...] = (0,)) -> None:
+        t[key].append(_timed(cmd, ok=ok))
+        cpu[key].append(LAST_CPU[0])
+
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         bad = tmp / "bad.yaml"
@@ -77,19 +93,22 @@ def bench_latency(quick: bool) -> dict:
         base = [DRILLCTL, "run", "scenarios/single_friction.yaml", "--no-progress", "--quiet", "--force"]
         _timed(base + ["--out", str(tmp / "warm")])                       # the kernels' cache loaded once
         for _ in range(rounds):
-            t["reference"].append(_timed([sys.executable, str(ROOT / "benchmarks" / "reference_model.py")]))
-            t["run"].append(_timed(base + ["--out", str(tmp / "sf")]))
-            t["run_no_plots"].append(_timed(base + ["--out", str(tmp / "sf2"), "--no-plots"]))
-            t["run_floor"].append(_timed([sys.executable, "-c", RUN_FLOOR]))
-            t["validate_bad"].append(_timed([sys.executable, "-m", "drillctl", "validate", str(bad)], ok=(2,)))
-            t["validate_floor"].append(_timed([sys.executable, "-c", VALIDATE_FLOOR]))
-            t["dry_run_1e5"].append(_timed([DRILLCTL, "sweep", str(f5), "--dry-run", "--out", str(tmp / "d5")]))
-            t["dry_run_1e7"].append(_timed([DRILLCTL, "sweep", str(f7), "--dry-run", "--out", str(tmp / "d7")]))
+            timed("reference", [sys.executable, str(ROOT / "benchmarks" / "reference_model.py")])
+            timed("run", base + ["--out", str(tmp / "sf")])
+            timed("run_no_plots", base + ["--out", str(tmp / "sf2"), "--no-plots"])
+            timed("run_floor", [sys.executable, "-c", RUN_FLOOR])
+            timed("validate_bad", [sys.executable, "-m", "drillctl", "validate", str(bad)], ok=(2,))
+            timed("validate_floor", [sys.executable, "-c", VALIDATE_FLOOR])
+            timed("dry_run_1e5", [DRILLCTL, "sweep", str(f5), "--dry-run", "--out", str(tmp / "d5")])
+            timed("dry_run_1e7", [DRILLCTL, "sweep", str(f7), "--dry-run", "--out", str(tmp / "d7")])
     out = {f"{k}_s": _med(v) for k, v in t.items()}
-    out["each"] = t
-    out["run_over_reference"] = _med([a / b for a, b in zip(t["run"], t["reference"])])
-    out["no_plots_over_floor"] = _med([a / b for a, b in zip(t["run_no_plots"], t["run_floor"])])
-    out["validate_over_floor"] = _med([a / b for a, b in zip(t["validate_bad"], t["validate_floor"])])
+    out.update({f"{k}_cpu_s": _med(v) for k, v in cpu.items()})
+    out["each"], out["each_cpu"] = t, cpu
+    pairs = {"run_over_reference": ("run", "reference"), "no_plots_over_floor": ("run_no_plots", "run_floor"),
+             "validate_over_floor": ("validate_bad", "validate_floor")}
+    for name, (a, b) in pairs.items():
+        out[name] = _med([x / y for x, y in zip(t[a], t[b])])
+        out[f"{name}_cpu"] = _med([x / y for x, y in zip(cpu[a], cpu[b])])
     out["run_floor"], out["validate_floor"] = RUN_FLOOR, VALIDATE_FLOOR
     out["rounds"] = rounds
     try:
@@ -109,13 +128,16 @@ def rows(lat: dict, row, status) -> None:
     """The table's rows of :func:`bench_latency`."""
     row("drillctl run single_friction vs LSODA reference [s]", f"{lat['run_s']:.2f}",
         f"{lat['reference_s']:.2f} ref", f"{lat['run_over_reference']:.2f}x",
-        f"<= 0.4x: {status(lat['run_over_reference'] <= TARGETS['run_over_reference'])}")
+        f"<= 0.4x: {status(lat['run_over_reference'] <= TARGETS['run_over_reference'])}; CPU "
+        f"{lat['run_cpu_s']:.2f} vs {lat['reference_cpu_s']:.2f} s, {lat['run_over_reference_cpu']:.2f}x")
     row("drillctl run --no-plots vs import floor [s]", f"{lat['run_no_plots_s']:.2f}",
         f"{lat['run_floor_s']:.2f} floor", f"{lat['no_plots_over_floor']:.2f}x",
-        f"<= 1.2x: {status(lat['no_plots_over_floor'] <= TARGETS['no_plots_over_floor'])} (floor: {lat['run_floor']})")
+        f"<= 1.2x: {status(lat['no_plots_over_floor'] <= TARGETS['no_plots_over_floor'])}; CPU "
+        f"{lat['no_plots_over_floor_cpu']:.2f}x (floor: {lat['run_floor']})")
     row("validate of a bad scenario vs its floor [s]", f"{lat['validate_bad_s']:.2f}",
         f"{lat['validate_floor_s']:.2f} floor", f"{lat['validate_over_floor']:.2f}x",
-        f"each of test_bad_inputs' subprocesses (floor: {lat['validate_floor']})")
+        f"each of test_bad_inputs' subprocesses; CPU {lat['validate_bad_cpu_s']:.2f} s, "
+        f"{lat['validate_over_floor_cpu']:.2f}x (floor: {lat['validate_floor']})")
     row("sweep --dry-run, 10^5 / 10^7 points [s]", f"{lat['dry_run_1e5_s']:.2f}", f"{lat['dry_run_1e7_s']:.2f}",
         "", f"10^5 <= 2 s: {status(lat['dry_run_1e5_s'] <= TARGETS['dry_run_1e5_s'])}")
 
