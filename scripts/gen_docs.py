@@ -443,8 +443,10 @@ def scenarios_md() -> str:
            "(the file's value wins), `controllers` are merged by name (an entry updates the base's "
            "entry of its name with the keys it gives, or replaces it when its `kind` differs; new "
            "names are appended), every other list (`friction`, `stages`, ...) and value is replaced. "
-           "`paper:` is not inherited (the paper's values belong to the scenario that states them), "
-           "and the file must give its own `name:`. A cycle is an error. What runs, and what "
+           "`paper:` and `description:` are not inherited (the paper's values belong to the scenario "
+           "that states them, and the description titles its figures: without its own, a variation "
+           "is titled by its `name:`), and the file must give its own `name:`. A cycle is an error. "
+           "What runs, and what "
            "traces.h5 stores as the resolved scenario, is the merged scenario without `base:` "
            "(`scenarios/friction_noise_g1.yaml`, `guard_cond.yaml` are written so).\n",
            "## Checks that relate several keys\n",
