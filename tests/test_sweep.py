@@ -799,6 +799,23 @@ def test_the_corners_of_a_sample_hold_the_grid_at_its_first_value_and_failed_poi
     assert [p.point_id for p in plan.to_run(retry_failed=True)] == ["b", "c"]
 
 
+def test_a_box_with_more_corners_than_a_dry_run_checks_gives_that_many_of_its_corners(tmp_path):
+    """corner_points with ``most`` below the box's 2^3 corners: that many, distinct, each one of
+    the corners (the k-th of itertools.product decoded right), the same for the same seed."""
+    from drillctl.sweep.plan import corner_points, n_corners
+
+    path = write_sweep(tmp_path, {"name": "c", "sample": {"method": "sobol", "n": 4, "parameters": [
+        {"name": "T_C", "path": "friction.0.stages.0.T_C", "low": 20.0, "high": 50.0},
+        {"name": "w", "path": "omega_d", "low": 5.0, "high": 20.0},
+        {"name": "g", "path": "noise.variance", "low": 0.0, "high": 200.0}]}})
+    study = load_study(path)
+    every = [tuple(c.values.items()) for c in corner_points(study, ("adaptive",))]
+    some = [tuple(c.values.items()) for c in corner_points(study, ("adaptive",), most=3, seed=1)]
+    assert n_corners(study) == 8 == len(set(every))
+    assert len(set(some)) == 3 and set(some) <= set(every)
+    assert some == [tuple(c.values.items()) for c in corner_points(study, ("adaptive",), most=3, seed=1)]
+
+
 def test_when_a_worker_dies_the_points_not_written_are_reported_and_the_rest_computed_here(tmp_path, monkeypatch):
     """_run_processes with 2 workers whose pool breaks on p0 while p1 has written its point.json
     (the pool replaced by one that says so; no process started): p0 is reported with the pool's
