@@ -480,18 +480,40 @@
 
 - id: stream-count-ignores-retry
   file: drillctl/sweep/stream.py
-  original: "if not p.error and plan.is_done(p, retry_failed):"
-  mutant: "if not p.error and plan.is_done(p):"
+  original: "if sha == plan.key(pid) and not (retry_failed and failed)}"
+  mutant: "if sha == plan.key(pid)}"
   tests: [tests/test_store_stream.py]
   why: "a dry run with --retry-failed counts the failed points as done, not as to run
     (test_store_stream::test_a_dry_run_counts_what_the_store_holds)"
 
 - id: stream-count-failed-not-counted
   file: drillctl/sweep/stream.py
-  original: "c.done_failed += plan.recorded[p.point_id][1]"
-  mutant: "c.done_failed += 0"
+  original: "c.done, c.done_failed = len(done), sum(done.values())"
+  mutant: "c.done, c.done_failed = len(done), 0"
   tests: [tests/test_store_stream.py]
   why: "a dry run does not say how many of the points done failed"
+
+- id: stream-count-trusts-foreign-points
+  file: drillctl/sweep/stream.py
+  original: "return {pid: keyed[pid] for pid in (ok if c.foreign else ids)}"
+  mutant: "return {pid: keyed[pid] for pid in ids}"
+  tests: [tests/test_store_stream.py]
+  why: "a dry run counts as done the store's points of another sample of the same base (issue #38 item 5:
+    test_store_stream::test_a_dry_run_counts_what_the_store_holds, the seed-6 plan)"
+
+- id: stream-count-checks-nothing-inside
+  file: drillctl/sweep/stream.py
+  original: "for p in inside_points(plan.study, plan.controllers, min(inside, plan.n_points), plan.study.sweep.seed):"
+  mutant: "for p in inside_points(plan.study, plan.controllers, 0, plan.study.sweep.seed):"
+  tests: [tests/test_atlas.py]
+  why: "a dry run validates no point inside the box (test_atlas::test_a_dry_run_of_a_100000_point_atlas...)"
+
+- id: decimate-drops-maxima
+  file: drillctl/figures/common.py
+  original: "keep = np.concatenate([starts, ends, order[starts], order[ends]])"
+  mutant: "keep = np.concatenate([starts, ends, order[starts]])"
+  tests: [tests/test_figures.py]
+  why: "decimation loses each pixel column's largest sample: a peak disappears from the figure (issue #38 item 4)"
 
 - id: vouch-journal-ignored
   file: drillctl/sweep/atlas.py
