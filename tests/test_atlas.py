@@ -401,13 +401,29 @@ def test_a_dry_run_of_a_100000_point_atlas_counts_validates_its_corners_and_runs
     assert res.exit_code == 0, res.output
     import re
 
-    done, invalid, to_run = map(int, re.search(r"done: (\d+) .*invalid: (\d+), to run: (\d+)", res.output).groups())
-    assert "100000 points" in res.output and done == 0 and invalid + to_run == 100_000
-    # c_v = 400 s/rad after the switch breaks the sub-step bound: of the first 1000 points those
-    # with c_v > 4.66 s/rad (h c_v (T_B - T_C)/I > 0.5), and half the corners, are refused
-    assert 0 < invalid < 1000 and "validated: the first 1000 points" in res.output
-    assert "the 32 corners of the box (16 invalid)" in res.output
+    done, to_run = map(int, re.search(r"done: (\d+) .*to run: (\d+)", res.output).groups())
+    assert "100000 points" in res.output and done == 0 and to_run == 100_000
+    # c_v = 400 s/rad after the switch breaks the sub-step bound: the points with c_v > 4.66 s/rad
+    # (h c_v (T_B - T_C)/I > 0.5; 98.8 % of the range, so 246-256 of 256 draws at 5 sigma), and half
+    # the corners, are refused
+    inside, bad = map(int, re.search(r"(\d+) points drawn inside the box \((\d+) invalid\)", res.output).groups())
+    assert inside == 256 and 246 <= bad < 256, res.output
+    assert "its 32 corners (16 invalid)" in res.output and f"invalid: {bad + 16} of those" in res.output
     assert not out.exists()
+
+
+def test_a_sample_whose_points_are_invalid_is_refused_by_validate_and_shown_by_a_dry_run(tmp_path):
+    """Only the upper half of c_v after the switch, [2, 8] s/rad, crosses the sub-step bound
+    (4.66 s/rad with T_B - T_C = 130 N m): the dry run finds both, validate exits 2."""
+    spec = {**ATLAS, "sample": {**ATLAS["sample"], "n": 50_000}}
+    spec["sample"]["parameters"] = [*ATLAS["sample"]["parameters"],
+                                    {"name": "cv2", "path": "friction.0.stages.1.c_v", "low": 2.0, "high": 8.0}]
+    f = _write(tmp_path, spec)
+    res = _sweep(f, tmp_path / "out", "--dry-run")
+    assert res.exit_code == 0 and "cv2" in res.output and "rejected by the scenario validator" in res.output
+    res = runner.invoke(app, ["validate", str(f)])
+    assert res.exit_code == 2 and "would be rejected by the scenario validator" in res.output, res.output
+    assert "of 50000 points" in res.output
 
 
 def test_only_a_complete_run_of_the_shipped_file_gives_the_readme_its_headline(tmp_path):
@@ -517,3 +533,53 @@ def test_the_win_map_rate_is_each_cells_wins_over_its_samples():
     nan = np.nan
     np.testing.assert_array_equal(rate, [[1.0, nan, nan], [0.0, 1.0, nan], [nan, nan, 0.5]])
     np.testing.assert_array_equal(count, [[1, 0, 0], [1, 1, 0], [0, 0, 2]])
+
+
+@pytest.mark.slow          # three sweeps of the mini atlas (~5 s idle, 12 s under load)
+def test_a_rerun_that_computed_nothing_keeps_the_maps_and_a_damaged_map_is_drawn_again(tmp_path):
+    """The maps are drawn from summary.parquet, the file and the code: a rerun with all three the
+    same leaves each map as it is (not rewritten); one whose bytes changed is drawn again, to the
+    same bytes."""
+    f, out = _write(tmp_path, ATLAS), tmp_path / "out"
+    assert _sweep(f, out, "--jobs", "1").exit_code == 0
+    png = out / "atlas_lqg.png"
+    first, stat = png.read_bytes(), png.stat()
+    meta = json.loads((out / "atlas.json").read_text())
+    import hashlib
+
+    assert meta["maps"]["atlas_lqg.png"] == hashlib.sha256(first).hexdigest()
+    again = _sweep(f, out, "--jobs", "1")
+    assert again.exit_code == 0 and "ran 0 points" in again.output and str(png) in again.output
+    assert (png.stat().st_ino, png.stat().st_mtime_ns) == (stat.st_ino, stat.st_mtime_ns)
+    png.write_bytes(first + b"x")                                         # damaged: drawn again
+    assert _sweep(f, out, "--jobs", "1").exit_code == 0 and png.read_bytes() == first
+
+
+def test_the_win_map_counts_the_samples_of_every_cell_and_labels_the_units(tmp_path):
+    import pandas as pd
+
+    from drillctl.figures.atlas import plot_win_map
+
+    rng = np.random.default_rng(3)
+    n, params = 300, ["a", "b", "c"]
+    d = pd.DataFrame({p: rng.random(n) for p in params})
+    d["win"] = rng.random(n) < 0.5
+    captured = {}
+    import drillctl.figures.atlas as fa
+
+    def keep(fig, path):
+        captured["fig"] = fig
+        return path
+
+    orig, fa.save_png = fa.save_png, keep
+    try:
+        plot_win_map(d, params, "adaptive", "lqg", tmp_path / "m.png", 4, units={"a": "N m", "c": "s"})
+    finally:
+        fa.save_png = orig
+    fig = captured["fig"]
+    panels = [ax for ax in fig.axes if ax.images]
+    assert len(panels) == 3                                               # the lower triangle of 2 x 2
+    for ax in panels:                                                     # every sample in one cell
+        assert sum(int(t.get_text()) for t in ax.texts) == n
+    labels = {ax.get_xlabel() for ax in panels} | {ax.get_ylabel() for ax in panels}
+    assert {"a [N m]", "b", "c [s]"} <= labels

@@ -160,7 +160,7 @@ def test_shipped_sweep_files_are_valid(shipped, tmp_path):
             from drillctl.sweep.stream import count_stream
 
             c = count_stream(plan)
-            assert c.invalid == 0 == c.corners_invalid and c.validated == min(plan.n_points, 1000)
+            assert c.invalid == 0 == c.corners_invalid and c.inside == min(plan.n_points, 256) and c.corners
         else:
             assert not plan.invalid
         assert plan.n_points >= 10
@@ -797,6 +797,23 @@ def test_the_corners_of_a_sample_hold_the_grid_at_its_first_value_and_failed_poi
     plan = replace(plan, points=[a, b, c], done=frozenset("ab"), done_failed=frozenset("b"))
     assert [p.point_id for p in plan.to_run()] == ["c"]
     assert [p.point_id for p in plan.to_run(retry_failed=True)] == ["b", "c"]
+
+
+def test_a_box_with_more_corners_than_a_dry_run_checks_gives_that_many_of_its_corners(tmp_path):
+    """corner_points with ``most`` below the box's 2^3 corners: that many, distinct, each one of
+    the corners (the k-th of itertools.product decoded right), the same for the same seed."""
+    from drillctl.sweep.plan import corner_points, n_corners
+
+    path = write_sweep(tmp_path, {"name": "c", "sample": {"method": "sobol", "n": 4, "parameters": [
+        {"name": "T_C", "path": "friction.0.stages.0.T_C", "low": 20.0, "high": 50.0},
+        {"name": "w", "path": "omega_d", "low": 5.0, "high": 20.0},
+        {"name": "g", "path": "noise.variance", "low": 0.0, "high": 200.0}]}})
+    study = load_study(path)
+    every = [tuple(c.values.items()) for c in corner_points(study, ("adaptive",))]
+    some = [tuple(c.values.items()) for c in corner_points(study, ("adaptive",), most=3, seed=1)]
+    assert n_corners(study) == 8 == len(set(every))
+    assert len(set(some)) == 3 and set(some) <= set(every)
+    assert some == [tuple(c.values.items()) for c in corner_points(study, ("adaptive",), most=3, seed=1)]
 
 
 def test_when_a_worker_dies_the_points_not_written_are_reported_and_the_rest_computed_here(tmp_path, monkeypatch):
