@@ -232,6 +232,12 @@ def test_an_atlas_runs_resumes_and_writes_its_tables_from_its_summary(tmp_path):
     res = _sweep(f, out, "--jobs", "1")
     assert res.exit_code == 0 and "ran 0 points, skipped 8 finished" in res.output, res.output
     assert (out / "summary.parquet").read_bytes() == first       # the same bytes
+    (out / "atlas.json").unlink()
+    (out / "atlas.json").mkdir()                                  # a folder where the atlas writes a file
+    res = _sweep(f, out, "--jobs", "1")
+    assert res.exit_code == 2 and isinstance(res.exception, (SystemExit, type(None))), res.output
+    assert "cannot write into" in res.output and "atlas.json" in res.output and "points are kept" in res.output
+    assert (out / "summary.parquet").read_bytes() == first
 
 
 def test_a_tampered_row_is_computed_again_on_resume_and_the_atlas_is_the_untouched_ones(tmp_path):
@@ -433,7 +439,15 @@ def test_only_a_complete_run_of_the_shipped_file_gives_the_readme_its_headline(t
 
     assert _foreign_sweep(tmp_path / "ss", load_study(f)) == f"swept with --sweep-set seed={ATLAS['seed']}"
     assert _foreign_sweep(out, load_study(f)) == ""
+    atlas = (out / "atlas.json").read_text()
+    for bad in ("[1]", "null", json.dumps({**json.loads(atlas), "headline": ["adaptive wins"]})):
+        (out / "atlas.json").write_text(bad)                      # read back as the wrong type (#39)
+        text, why = vouched_headline(out, f)
+        assert text is None and "atlas.json" in why and "\n" not in why, why
+    (out / "atlas.json").write_text(atlas)
     meta = json.loads((out / "sweep.json").read_text())
+    (out / "sweep.json").write_text("[1]")
+    assert vouched_headline(out, f)[0] is None and "sweep.json" in vouched_headline(out, f)[1]
     (out / "sweep.json").write_text(json.dumps({**meta, "code": "0" * 16}))   # as if older code ran it
     assert "other code" in vouched_headline(out, f)[1]
 

@@ -313,6 +313,8 @@ def compare(runs: List[Path] = typer.Argument(..., metavar="DIR...",
         try:                                 # damaged or no run: exit 2 naming the file, before any work
             check_traces(folder / "traces.h5")
             scenarios.append(scenario_of(folder / "traces.h5"))
+            plant = scenarios[-1].plant.build()
+            check_traces(folder / "traces.h5", n_states=plant.n_states)     # its states are its plant's
         except (InputError, ValueError) as err:
             _fail(str(err))
     plants = [s.plant.build() for s in scenarios]
@@ -328,7 +330,8 @@ def compare(runs: List[Path] = typer.Argument(..., metavar="DIR...",
                 label = labels.setdefault(name, _run_labels(scenarios, folders, name))[i]
                 merged[f"{name}, {label}" if len(runs) > 1 else name] = tr
     if not merged:
-        _fail(f"no controller named {controller} in these runs")
+        _fail(f"no controller named {', '.join(controller)} in these runs" if controller
+              else "these traces.h5 hold no controller's run")
     breaks = sorted({t for s in scenarios for t in s.to_problem().stages().breaks})
     from ..io.folder import RunFolder
 

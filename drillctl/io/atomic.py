@@ -11,7 +11,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Iterator
 
-__all__ = ["atomic_path", "write_text_atomic", "write_json_atomic"]
+__all__ = ["atomic_path", "write_text_atomic", "write_json_atomic", "read_json_object"]
 
 
 def _fsync_path(path: Path) -> None:
@@ -69,3 +69,15 @@ def write_text_atomic(path: str | os.PathLike[str], text: str) -> Path:
 def write_json_atomic(path: str | os.PathLike[str], obj: object) -> Path:
     """Write ``obj`` as indented JSON (non-JSON values by ``str``) through :func:`atomic_path`."""
     return write_text_atomic(path, json.dumps(obj, indent=2, sort_keys=False, default=str) + "\n")
+
+
+def read_json_object(path: str | os.PathLike[str]) -> dict | None:
+    """The JSON object (a dict) in the file ``path``, as :func:`write_json_atomic` wrote it; None
+    when there is none to read: no such file, a folder, bytes that are not JSON or not UTF-8,
+    or JSON of another type (a list, a number). A caller treats None as "not written by
+    drillctl", and checks the type of each value it then uses."""
+    try:
+        obj = json.loads(Path(path).read_text())
+    except (OSError, ValueError):
+        return None
+    return obj if isinstance(obj, dict) else None

@@ -55,10 +55,17 @@ class FolderLock:
         return cls(real.parent / f".{real.name}.lock", str(folder))
 
     def _holder(self) -> dict | None:
+        """The lock's {pid, host, command, since} as :meth:`acquire` wrote them, else None (a
+        lock being written, damaged, a folder, or written by something else)."""
         try:
-            return json.loads(self.path.read_text())
+            holder = json.loads(self.path.read_text())
         except (OSError, ValueError):
             return None
+        if not isinstance(holder, dict) or not all(isinstance(holder.get(k), str)
+                                                   for k in ("host", "command", "since")):
+            return None
+        pid = holder.get("pid")
+        return holder if isinstance(pid, int) and not isinstance(pid, bool) and 0 < pid < 1 << 31 else None
 
     def acquire(self) -> None:
         info = {"pid": os.getpid(), "host": socket.gethostname(), "command": " ".join(sys.argv),
@@ -68,12 +75,16 @@ class FolderLock:
                 fd = os.open(self.path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
             except FileExistsError:
                 holder = self._holder()
-                if holder and holder.get("host") == info["host"] and not _alive(int(holder.get("pid", 0))):
-                    self.path.unlink(missing_ok=True)           # its process is gone: stale
-                    continue
-                if holder is None and time.time() - self.path.stat().st_mtime > 60:
-                    self.path.unlink(missing_ok=True)           # unreadable and old: stale
-                    continue
+                try:
+                    if holder and holder["host"] == info["host"] and not _alive(holder["pid"]):
+                        self.path.unlink(missing_ok=True)           # its process is gone: stale
+                        continue
+                    if holder is None and time.time() - self.path.stat().st_mtime > 60:
+                        self.path.unlink(missing_ok=True)           # unreadable and old: stale
+                        continue
+                except OSError as err:                              # a folder in the lock's place
+                    raise InputError(f"cannot take the lock {self.path}: {err.strerror or err}; remove it "
+                                     "if no drillctl writes there") from None
                 who = (f"pid {holder['pid']} on {holder['host']} ({holder['command']}, since {holder['since']})"
                        if holder else "another process")
                 raise InputError(f"{self.what} is being written by {who}; wait for it, or remove "

@@ -337,11 +337,47 @@ def load_traces(path: str | os.PathLike[str]) -> dict[str, Trace]:
     return out
 
 
-def check_traces(path: str | os.PathLike[str]) -> None:
+#: what load_traces reads of each controller's group: dataset -> its dimensions; the optional
+#: ones are there with sensors (y, x_hat, f_true) or friction modes
+_N, _NX, _M, _P = "samples", "states", "frictions", "outputs"
+_READ_SHAPES = {TIME: (_N,), "x": (_N, _NX), "eps": (_N, _NX), "u": (_N,), "f": (_N, _M),
+                "Jx": (_N,), "Eu": (_N,), "ctrl_ns": (_N,)}
+_READ_OPTIONAL = {"mode": (_N, _M), "y": (_N, _P), "x_hat": (_N, _NX), "f_true": (_N, _M)}
+
+
+def _group_problem(grp: h5py.Group, n_states: int | None) -> str:
+    """Why the controller group ``grp`` is not one :func:`load_traces` reads ("" when it is):
+    a dataset missing, not numeric, or of a shape that disagrees with the others; an attribute
+    missing or of the wrong type."""
+    missing = [k for k in _READ_SHAPES if k not in grp]
+    missing += [f"attribute {a}" for a in ("events", "status", "message") if a not in grp.attrs]
+    if missing:
+        return f"lacks {', '.join(missing)}"
+    sizes: dict[str, int] = {} if n_states is None else {_NX: n_states}
+    for key, dims in [*_READ_SHAPES.items(), *((k, d) for k, d in _READ_OPTIONAL.items() if k in grp)]:
+        ds = grp[key]
+        if not isinstance(ds, h5py.Dataset) or ds.dtype.kind not in "biuf":
+            return f"has {key!r} that is not a numeric dataset"
+        if len(ds.shape) != len(dims):
+            return f"has {key!r} of shape {ds.shape}, expected {len(dims)} dimension(s) ({', '.join(dims)})"
+        for dim, size in zip(dims, ds.shape):
+            if sizes.setdefault(dim, size) != size:
+                return f"has {key!r} of shape {ds.shape}: {size} {dim}, where the run has {sizes[dim]}"
+    if sizes[_N] == 0:
+        return "has no samples"
+    events = grp.attrs["events"]
+    if not isinstance(events, (int, np.integer)) or isinstance(events, bool):
+        return f"has events = {_decode(events)!r}, not an integer"
+    bad = [a for a in ("status", "message") if not isinstance(_decode(grp.attrs[a]), str)]
+    return f"has a {bad[0]} that is not text" if bad else ""
+
+
+def check_traces(path: str | os.PathLike[str], n_states: int | None = None) -> None:
     """InputError naming ``path`` unless it is a traces.h5 that :func:`load_traces` reads: an
     HDF5 file (not cut short, e.g. to 0 bytes by a full disk or an editor) with the resolved
-    scenario drillctl stores and, in each controller's group, every dataset of a run. When the
-    folder's run.json records the file's sha256 (:mod:`drillctl.io.digest`), that is checked
+    scenario drillctl stores as text and, in each controller's group, every dataset of a run,
+    numeric, of shapes that agree (``n_states`` states when given: the scenario's plant). When
+    the folder's run.json records the file's sha256 (:mod:`drillctl.io.digest`), that is checked
     too: a file changed since it was written is refused even when it still reads."""
     from ..errors import InputError
     from .digest import run_damage
@@ -354,16 +390,12 @@ def check_traces(path: str | os.PathLike[str]) -> None:
             raise InputError(f"{damage}; run `drillctl run` into {folder} again (--force)")
     try:
         with h5py.File(path, "r") as h5:
-            if "scenario_yaml" not in h5.attrs:
-                raise InputError(f"{path}: not a traces.h5 written by drillctl (no scenario_yaml attribute)")
+            if not isinstance(_decode(h5.attrs.get("scenario_yaml")), str):
+                raise InputError(f"{path}: not a traces.h5 written by drillctl (no scenario_yaml text attribute)")
             for name, grp in h5.items():
-                missing = [k for k in (TIME, "x", "eps", "u", "f", "Jx", "Eu", "ctrl_ns")   # what load_traces reads
-                           if isinstance(grp, h5py.Group) and k not in grp]
-                missing += [f"attribute {a}" for a in ("events", "status", "message")
-                            if isinstance(grp, h5py.Group) and a not in grp.attrs]
-                if missing:
-                    raise InputError(f"{path}: the run {name!r} lacks {', '.join(missing)}: not a complete "
-                                     "traces.h5 of drillctl")
+                why = _group_problem(grp, n_states) if isinstance(grp, h5py.Group) else ""
+                if why:
+                    raise InputError(f"{path}: the run {name!r} {why}: not a complete traces.h5 of drillctl")
     except OSError as err:
         raise InputError(f"{path}: cannot be read as HDF5 ({err}): it is damaged, cut short or no "
                          "traces.h5 of drillctl") from None

@@ -105,6 +105,10 @@ def compare_reference(path: Path, results: list[ClaimResult], table: Table) -> l
     except FileNotFoundError:
         return [f"no expected values at {path} (write them: drillctl reproduce"
                 f"{' --quick' if 'quick' in Path(path).name else ''} --update-reference)"]
+    except (OSError, ValueError) as err:        # a folder, bytes that are not JSON: damaged
+        return [f"{path}: cannot be read as JSON ({err}): damaged (--update-reference writes it anew)"]
+    if not isinstance(ref, dict):
+        return [f"{path}: not a JSON object of claims: damaged (--update-reference writes it anew)"]
     out = []
     for r in results:
         if r.verdict == "not run":
@@ -113,12 +117,20 @@ def compare_reference(path: Path, results: list[ClaimResult], table: Table) -> l
         if cid not in ref:
             out.append(f"claim {cid!r}: not in {path}")
             continue
-        if ref[cid]["verdict"] != r.verdict:
-            out.append(f"claim {cid!r}: verdict {ref[cid]['verdict'] or '(a number)'!s} -> {r.verdict or '(a number)'} "
-                       f"({r.measured})")
+        entry = ref[cid]
+        if not isinstance(entry, dict) or not isinstance(entry.get("values"), dict):
+            out.append(f"claim {cid!r}: its entry in {path} is not {{verdict, values}}: damaged")
+            continue
+        if entry.get("verdict") != r.verdict:
+            was = entry.get("verdict") or "(a number)"
+            out.append(f"claim {cid!r}: verdict {was!s} -> {r.verdict or '(a number)'} ({r.measured})")
         tol = r.claim.tol or table.defaults.tol
         for k, v in r.values.items():
-            want = float(ref[cid]["values"].get(k, "nan"))
+            try:
+                want = float(entry["values"].get(k, "nan"))
+            except (TypeError, ValueError):
+                out.append(f"claim {cid!r}: {k} in {path} is {entry['values'][k]!r}, not a number: damaged")
+                continue
             if not _close(v, want, tol):
                 rel = abs(v - want) / abs(want) if want else math.inf
                 out.append(f"claim {cid!r}: {k} = {v:.10g}, expected {want:.10g} (drift {100 * rel:.3g} %, "

@@ -23,6 +23,7 @@ from pathlib import Path
 from typing import Any, Callable
 
 from ..errors import InputError
+from ..io.atomic import read_json_object
 from ..io.digest import run_damage
 from ..io.provenance import code_fingerprint, sha256_text
 from ..scenario import read_yaml
@@ -80,10 +81,7 @@ class StudyState:
 
 
 def _meta(folder: Path) -> dict | None:
-    try:
-        return json.loads((folder / "run.json").read_text())
-    except (OSError, ValueError):
-        return None
+    return read_json_object(folder / "run.json")
 
 
 def _norm(path: str | Path) -> str:
@@ -97,8 +95,9 @@ def vouch_run(folder: Path, scenario_yaml: str, source: str | None = None) -> st
     meta = _meta(folder)
     if meta is None:
         return "no run.json (not a complete run of drillctl)"
-    if meta.get("overrides"):
-        return f"run with --set {' '.join(meta['overrides'])}"
+    if overrides := meta.get("overrides"):
+        said = " ".join(map(str, overrides)) if isinstance(overrides, list) else repr(overrides)
+        return f"run with --set {said}"
     if meta.get("scenario_sha256") != sha256_text(scenario_yaml):
         return "its scenario differs from the shipped file as it is now"
     if source is not None and _norm(meta.get("source", "")) != _norm(source):
@@ -204,17 +203,18 @@ def quick_study(study, quick: dict[str, Any]):
 def _foreign_sweep(folder: Path, study) -> str:
     """Why the sweep in ``folder`` is another sweep than ``study`` ("" if none is there or it
     is this one): made from another file, or with --set or --sweep-set."""
-    try:
-        meta = json.loads((folder / "sweep.json").read_text())
-    except (OSError, ValueError):
+    meta = read_json_object(folder / "sweep.json")
+    if meta is None:
         return ""
     if _norm(meta.get("source", "")) != _norm(study.source):
         return f"swept from {meta.get('source')}, not {study.source}"
     if meta.get("fixed") != json.loads(json.dumps(study.fixed)):
-        extra = {k: v for k, v in (meta.get("fixed") or {}).items() if study.fixed.get(k) != v}
-        return f"swept with --set {' '.join(f'{k}={v}' for k, v in extra.items())}"
-    if meta.get("sweep_set"):
-        return f"swept with --sweep-set {' '.join(f'{k}={v}' for k, v in meta['sweep_set'].items())}"
+        fixed = meta.get("fixed")
+        extra = {k: v for k, v in fixed.items() if study.fixed.get(k) != v} if isinstance(fixed, dict) else {}
+        return f"swept with --set {' '.join(f'{k}={v}' for k, v in extra.items()) or repr(fixed)}"
+    if sweep_set := meta.get("sweep_set"):
+        items = sweep_set.items() if isinstance(sweep_set, dict) else [("?", sweep_set)]
+        return f"swept with --sweep-set {' '.join(f'{k}={v}' for k, v in items)}"
     return ""
 
 
@@ -223,10 +223,9 @@ def vouch_sweep(folder: Path, study) -> tuple[str, Any]:
     points the current code computed for the shipped file without --set)."""
     from ..sweep import collect_summary, plan_sweep
 
-    try:
-        meta = json.loads((folder / "sweep.json").read_text())
-    except (OSError, ValueError):
-        return "no sweep.json (not a drillctl sweep)", None
+    meta = read_json_object(folder / "sweep.json")
+    if meta is None:
+        return "no sweep.json that can be read (not a drillctl sweep)", None
     foreign = _foreign_sweep(folder, study)
     if foreign:
         return foreign, None

@@ -109,7 +109,9 @@ def scenario_of(traces_path: str | Path) -> Scenario:
     from ..scenario.yamlfile import load_yaml_text
 
     with h5py.File(traces_path, "r") as f:
-        text = f.attrs["scenario_yaml"]
+        text = f.attrs.get("scenario_yaml")
+    if not isinstance(text, str):           # an int, bytes, an array: written by something else
+        raise InputError(f"{traces_path}: not a traces.h5 written by drillctl (no scenario_yaml text attribute)")
     return parse_scenario(load_yaml_text(text, str(traces_path)), str(traces_path))
 
 

@@ -318,17 +318,17 @@ def vouched_headline(out_dir: Path, shipped: Path) -> tuple[str | None, str]:
     and the current code computed it; else (None, why not)."""
     import json
 
+    from ..io.atomic import read_json_object
     from ..io.provenance import code_fingerprint
     from . import store
     from .stream import plan_stream
     from .study import load_study
 
     out_dir = Path(out_dir)
-    try:
-        meta = json.loads((out_dir / "sweep.json").read_text())
-        atlas = json.loads((out_dir / "atlas.json").read_text())
-    except (OSError, ValueError) as err:
-        return None, f"no finished atlas there ({err})"
+    meta, atlas = read_json_object(out_dir / "sweep.json"), read_json_object(out_dir / "atlas.json")
+    if meta is None or atlas is None:
+        name = "sweep.json" if meta is None else "atlas.json"
+        return None, f"no finished atlas there (no {out_dir / name} that can be read as a JSON object)"
     try:
         study = load_study(shipped)
     except SweepError as err:                   # the shipped file itself cannot be read
@@ -348,7 +348,10 @@ def vouched_headline(out_dir: Path, shipped: Path) -> tuple[str | None, str]:
     stale = sum(1 for p in plan.points() if plan.recorded.get(p.point_id, ("",))[0] != p.scenario_sha)
     if stale:
         return None, f"{stale} of {plan.n_points} points not computed by this code for this file (rerun it)"
-    return str(atlas.get("headline", "")).strip() or None, ""
+    text = atlas.get("headline")
+    if not isinstance(text, str) or not text.strip():
+        return None, f"{out_dir / 'atlas.json'} holds no headline text (rerun it)"
+    return text.strip(), ""
 
 
 def _sha256(path: Path) -> str:

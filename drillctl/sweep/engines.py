@@ -430,6 +430,16 @@ def _remove_leftovers(out: Path) -> None:
             tmp.unlink(missing_ok=True)
 
 
+def cannot_write(out, err: OSError):
+    """The SweepError (exit 2) of a file of the sweep's folder ``out`` that cannot be written
+    (a full disk, a folder where a file belongs), naming the file: the finished points are on disk."""
+    from ..errors import SweepError
+
+    name = err.filename2 or err.filename         # os.replace(tmp, name): the file it was to become
+    return SweepError(f"cannot write into {out}: {err.strerror or err}{f' ({name})' if name else ''}; "
+                      "the finished points are kept, rerun the same command once it can be written")
+
+
 @contextmanager
 def sweep_folder(plan, engine: str, scheduler: str | None, jobs: int, connect: bool = True) -> Iterator[tuple]:
     """The sweep's output folder, ready to be written, and its engine: (engine or connected
@@ -459,9 +469,7 @@ def sweep_folder(plan, engine: str, scheduler: str | None, jobs: int, connect: b
         raise
     except OSError as err:                      # a file of the folder that cannot be written (a full
         # disk, a folder where a file belongs): the user's environment; every finished point is on disk
-        name = err.filename2 or err.filename     # os.replace(tmp, name): the file it was to become
-        raise SweepError(f"cannot write into {out}: {err.strerror or err}{f' ({name})' if name else ''}; "
-                         "the finished points are kept, rerun the same command once it can be written") from None
+        raise cannot_write(out, err) from None
     finally:
         if isinstance(runner, DaskEngine):
             runner.close()

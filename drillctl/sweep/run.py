@@ -14,11 +14,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from ..errors import SweepError
 from ..io.rows import Rows
 from ..run import interrupts
 from ..run.progress import progress_bar
-from .engines import check_engine, cpu_count, run_engine, sweep_folder
+from .engines import cannot_write, check_engine, cpu_count, run_engine, sweep_folder
 from .layout import write_sweep_json
 from .plan import SweepPlan
 from .point import PointRecord, PointTask
@@ -81,7 +80,7 @@ def default_out_dir(study: Study) -> Path:
 
 
 #: errors of the disk or folder, not of a point: the sweep stops instead of recording each point
-_CANNOT_WRITE = {errno.ENOSPC, errno.EFBIG, errno.EDQUOT, errno.EROFS, errno.EACCES}
+_CANNOT_WRITE = {errno.ENOSPC, errno.EFBIG, errno.EDQUOT, errno.EROFS, errno.EACCES, errno.EISDIR, errno.ENOTDIR}
 
 
 class _Progress:
@@ -99,9 +98,9 @@ class _Progress:
 
     def on_done(self, task: PointTask, rec: PointRecord | None, err: BaseException | None) -> None:
         if isinstance(err, OSError) and err.errno in _CANNOT_WRITE:
-            # every other point would fail the same way: stop the sweep (finished points are kept)
-            raise SweepError(f"cannot write into {self.plan.out_dir}: {err.strerror or err}; the finished "
-                             "points are kept, rerun the same command when there is room")
+            # the user's environment (a full disk, a folder where the point's file belongs): stop the
+            # sweep, naming the file (finished points are kept)
+            raise cannot_write(self.plan.out_dir, err)
         p = self.by_id[task.point_id]
         if rec is not None:        # written (by the worker, or here for Dask)
             status = rec.status
@@ -175,7 +174,7 @@ def run_sweep(plan: SweepPlan | StreamPlan, *, jobs: int | None = None, engine: 
     if isinstance(plan, StreamPlan):
         result = run_stream(plan, jobs=jobs, engine=engine, scheduler=scheduler, retry_failed=retry_failed,
                             progress=progress, start_method=start_method)
-        result.files += write_outputs(plan, result, plots)
+        result.files += _write_outputs(plan, result, plots)
         interrupts.finished()
         return result
     check_engine(engine, scheduler, jobs)
@@ -184,9 +183,18 @@ def run_sweep(plan: SweepPlan | StreamPlan, *, jobs: int | None = None, engine: 
     tasks = [PointTask.of(plan, p) for p in todo]
     with sweep_folder(plan, engine, scheduler, jobs, connect=bool(tasks)) as (runner, _):
         result = _run(plan, tasks, todo, runner, jobs, progress, start_method)
-    result.files += write_outputs(plan, result, plots)
+    result.files += _write_outputs(plan, result, plots)
     interrupts.finished()
     return result
+
+
+def _write_outputs(plan, result: SweepResult | StreamResult, plots: bool) -> list[Path]:
+    """:func:`write_outputs`, a file that cannot be written (a folder in atlas.json's place, a
+    full disk) being a SweepError naming it (exit 2): the points are kept."""
+    try:
+        return write_outputs(plan, result, plots)
+    except OSError as err:
+        raise cannot_write(plan.out_dir, err) from None
 
 
 def write_outputs(plan, result: SweepResult | StreamResult, plots: bool) -> list[Path]:
