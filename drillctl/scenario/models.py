@@ -166,7 +166,8 @@ STAGE_KINDS = ("stribeck", "sinusoid")
 StageSpec = Annotated[Union[Annotated[FrictionStageSpec, Tag("stribeck")],
                             Annotated[SinusoidStageSpec, Tag("sinusoid")]],
                      Discriminator(_stage_kind, custom_error_type="stage_kind",
-                                   custom_error_message="Input should be 'stribeck' (the default) or 'sinusoid'")]
+                                   custom_error_message="Input should be 'stribeck' (the default) or 'sinusoid'",
+                                   custom_error_context={"expected_tags": ", ".join(map(repr, STAGE_KINDS))})]
 
 
 class FrictionSpec(StrictModel):

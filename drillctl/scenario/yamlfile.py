@@ -398,6 +398,9 @@ def format_errors(source: str, err: ValidationError, what: str = "scenario", *,
             head = re.match(r"^([A-Za-z_][A-Za-z0-9_]*(?:\.[A-Za-z0-9_]+)*): (.*)$", msg, re.S)
             if head:
                 loc, msg = loc + head.group(1).split("."), head.group(2)
+        if e["type"] == "stage_kind" and isinstance(e.get("input"), dict) and "expected_tags" in e.get("ctx", {}):
+            # a friction stage's kind: pydantic's context has the kinds, the stage its kind
+            e = {**e, "type": "union_tag_invalid", "ctx": {**e["ctx"], "tag": e["input"].get("kind")}}
         if e["type"] == "union_tag_invalid" and "expected_tags" in e.get("ctx", {}):
             tag, kinds = e["ctx"]["tag"], re.findall(r"'([^']*)'", e["ctx"]["expected_tags"])
             msg = f"unknown kind {tag!r}{did_you_mean(tag, kinds)}; the kinds: {', '.join(kinds)}"
