@@ -41,7 +41,7 @@ plant:
   drive: {kind: torque, u_max: 60000.0, lag: 0.005}   # 60 kN m (Simulator4nDOF's clip), a 5 ms VFD torque loop
   model_elements: 10   # the design model: 11 bodies; its first frequency within 2 % of the string's
 friction:
-  - body: 10           # the bit: the last body of the design model
+  - body: bit          # the last body of the design model (body 10 of its 11); follows plant.model_elements
     stages:
       - {t_start: 0.0, kind: stribeck, T_C: 3000.0, T_B: 6000.0, c_v: 1.0, f_T: 10.0, phi_c: 0.01}
 noise: {variance: 0.0, distribution: uniform, seed: 0}

@@ -87,6 +87,26 @@ def test_bad_scenarios_name_the_key(mutate, where, what):
     assert "list[str]" not in msg and "Input tag" not in msg, msg
 
 
+def test_a_friction_on_the_bit_follows_the_design_models_bodies(tmp_path):
+    """``body: bit`` is the last body of the chain the controllers model (issue #40): the field
+    case with 5 design elements puts its friction on body 5 (before: "friction body 10 is not in
+    the chain of 6 bodies"); the shipped file resolves to the scenario it was with body: 10, so
+    its runs (and their hash) are unchanged; on the lumped chain of Table 1 the bit is body 3."""
+    field = SCENARIOS / "field_well_b.yaml"
+    five = load_scenario(field, ["plant.model_elements=5"])
+    assert five.friction[0].body == 5 and five.plant.n_bodies == 6
+    old = tmp_path / "field_well_b.yaml"
+    old.write_text(re.sub(r"(?m)^  - body: bit\b", "  - body: 10", field.read_text()))
+    assert "body: 10" in old.read_text()
+    assert load_scenario(field).to_yaml() == load_scenario(old).to_yaml()
+    data = base()
+    data["friction"][0]["body"] = "bit"
+    assert parse_scenario(data).friction[0].body == 3
+    data["friction"][0]["body"] = "bt"
+    with pytest.raises(ScenarioError, match=r"friction.0.body: 'bt' is not a body \(did you mean 'bit'\?\)"):
+        parse_scenario(data, "bad.yaml")
+
+
 def test_overrides_by_index_and_name():
     data = apply_overrides(base(), ["controllers.adaptive.n=2", "controllers.1.W=3.0", "noise.variance=1e2",
                                     "friction.0.stages.0.T_B=180", "controllers.adaptive.rho_max=.inf"])

@@ -15,7 +15,7 @@ from typing import Annotated, Any, Literal, Union
 
 import numpy as np
 import yaml
-from pydantic import Discriminator, Field, Tag, model_validator
+from pydantic import BeforeValidator, Discriminator, Field, Tag, TypeAdapter, model_validator
 
 from ..controllers import LQG, AdaptiveLQR, Controller, FiniteHorizonLQR, OpenLoop
 from ..controllers.adaptive import WARMUPS, check_window
@@ -37,7 +37,7 @@ from .extra_controllers import PISpeedSpec, PythonSpec, TorqueFeedbackSpec
 from .field_plant import DistributedPlantSpec, DriveSpec, InclinationSpec, SectionSpec, SideFrictionSpec
 from .fields import MAX_SEED, NonNegFloat, PosFloat, PosFloatOrInf
 from .sensing import SensorModelSpec, SensorsSpec
-from .yamlfile import FILE_NAME, StrictModel
+from .yamlfile import FILE_NAME, StrictModel, did_you_mean
 
 __all__ = ["Scenario", "PlantSpec", "FrictionSpec", "FrictionStageSpec", "SinusoidStageSpec", "STAGE_KINDS",
            "NoiseSpecModel", "CostSpec", "IntegratorSpec", "AdaptiveSpec", "LQGSpec", "LQRSpec", "OpenLoopSpec",
@@ -170,10 +170,26 @@ StageSpec = Annotated[Union[Annotated[FrictionStageSpec, Tag("stribeck")],
                                    custom_error_context={"expected_tags": ", ".join(map(repr, STAGE_KINDS))})]
 
 
+#: ``body: bit``: the last body of the chain the controllers model, whatever the plant's count
+BIT = "bit"
+
+
+def _body(v: Any) -> Any:
+    """A friction's body as given: an index >= 0 or ``bit``; anything else is one error (not
+    one per member of the union)."""
+    if isinstance(v, int) and not isinstance(v, bool) and v >= 0 or v == BIT:
+        return v
+    if isinstance(v, str):
+        raise ValueError(f"{v!r} is not a body{did_you_mean(v, [BIT])}: give its index (0 = motor side) or bit")
+    raise ValueError(f"{v!r} is not a body: give its index (an integer >= 0, 0 = motor side) or bit")
+
+
 class FrictionSpec(StrictModel):
     """A friction torque on one body, switched in time between stages."""
 
-    body: Annotated[int, Field(ge=0)] = Field(..., description="index of the body (0 = motor side)")
+    body: Annotated[Union[Annotated[int, Field(ge=0)], Literal["bit"]], BeforeValidator(_body)] = Field(
+        ..., description="index of the body (0 = motor side), or bit: the last body of the chain the controllers "
+                         "model (model_elements on a distributed string), resolved to its index")
     stages: list[StageSpec] = Field(..., min_length=1)
 
     @model_validator(mode="after")
@@ -284,6 +300,10 @@ ControllerSpec = Annotated[Union[_CONTROLLER_MODELS], Field(discriminator="kind"
 CONTROLLER_KINDS = tuple(typing.get_args(c.model_fields["kind"].annotation)[0] for c in _CONTROLLER_MODELS)
 
 
+#: the plant of a scenario validated alone (to resolve ``body: bit`` before the friction)
+_PLANT = TypeAdapter(AnyPlantSpec)
+
+
 class Scenario(StrictModel):
     """A drillctl scenario."""
 
@@ -302,6 +322,23 @@ class Scenario(StrictModel):
                                         "and the disturbance, read off the plant")
     paper: dict[str, dict[str, float]] = Field(
         default_factory=dict, description="the paper's values per controller name, e.g. {adaptive: {Jx: 91.73}}")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _bit(cls, data: Any) -> Any:
+        """Each friction's ``body: bit`` replaced by the index of the chain's last body, so that
+        ``--set plant.model_elements=5`` moves the bit's friction with it; left as it is when the
+        plant does not validate (its errors are then reported)."""
+        frictions = data.get("friction") if isinstance(data, dict) else None
+        if not isinstance(frictions, list) or not any(isinstance(f, dict) and f.get("body") == BIT for f in frictions):
+            return data
+        try:
+            plant = _PLANT.validate_python(data.get("plant", {}))
+        except ValueError:
+            return data
+        last = len(plant.inertias) - 1
+        return {**data, "friction": [{**f, "body": last} if isinstance(f, dict) and f.get("body") == BIT else f
+                                     for f in frictions]}
 
     @model_validator(mode="after")
     def _consistent(self):
@@ -355,7 +392,7 @@ class Scenario(StrictModel):
         estimate (its accelerometer would need the string's side friction)."""
         if len(self.friction) != 1 or self.friction[0].body != n_bodies - 1:
             raise ValueError(f"friction: a distributed string takes one friction, at the bit: body {n_bodies - 1} "
-                             f"(model_elements + 1 bodies; the side friction is plant.side_friction)")
+                             f"or body: bit (model_elements + 1 bodies; the side friction is plant.side_friction)")
         for j, st in enumerate(self.friction[0].stages):
             if st.kind != "stribeck":
                 raise ValueError(f"friction.0.stages.{j}.kind: a distributed string takes the friction law (1) "
