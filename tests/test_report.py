@@ -410,3 +410,20 @@ def test_report_readme_whose_end_marker_comes_first_is_bad_input(tmp_path, monke
     assert res.exit_code == 2, res.output
     assert f"its {SWEEP_END} comes before its {SWEEP_BEGIN}" in res.output and "up to date" not in res.output
     assert readme.read_text() == before and not (tmp_path / "sweeps" / "claims_table.md").exists()
+
+
+def test_report_reads_the_claims_of_its_scenarios_folder(tmp_path):
+    """``report --scenarios DIR`` judges DIR/paper/claims.yaml (issue #40; before: always the
+    working folder's scenarios/paper/claims.yaml); a DIR without one is judged by the shipped claims."""
+    from drillctl.paper.table import CLAIMS_FILE, claims_file
+
+    own = tmp_path / "mine"
+    (own / "paper").mkdir(parents=True)
+    assert claims_file(own) == CLAIMS_FILE                      # a paper/ folder without claims
+    (own / "paper" / "claims.yaml").write_text("studies: {}\nfigures: []\nclaims: [{id: x}]\n")
+    assert claims_file(own) == own / "paper" / "claims.yaml"
+    assert claims_file(tmp_path / "other") == CLAIMS_FILE
+    res = CliRunner().invoke(app, ["report", "--scenarios", str(own), "--results", str(tmp_path / "r"),
+                                   "--no-sweep-table"])
+    assert res.exit_code == 2, res.output
+    assert f"{own / 'paper' / 'claims.yaml'}: invalid claims file" in res.output, res.output

@@ -173,7 +173,8 @@ def report(results: Path = typer.Option(Path("results"), "--results", metavar="D
                                         help="Also rerun the choices the paper leaves open (about a minute) "
                                              "and tabulate how they move Jx."),
            scenarios: Path = typer.Option(Path("scenarios"), "--scenarios", metavar="DIR",
-                                          help="Folder of the shipped scenarios."),
+                                          help="Folder of the shipped scenarios; the claims are DIR/paper/claims.yaml "
+                                               "(where DIR has none: scenarios/paper/claims.yaml)."),
            sweeps: Path = typer.Option(Path("results/sweeps"), "--sweeps", metavar="DIR",
                                        help="Folder holding the sweeps and studies, DIR/<study>/ (make sweeps)."),
            sweep_table: Optional[bool] = typer.Option(
@@ -193,11 +194,11 @@ def report(results: Path = typer.Option(Path("results"), "--results", metavar="D
     """
     from ..paper.markdown import readme_text
     from ..paper.readme import BEGIN, END, SWEEP_BEGIN, SWEEP_END, damaged_note, load_states, markdown, unvouched
-    from ..paper.table import load_table
+    from ..paper.table import claims_file, load_table
 
     try:                 # before any work: a README that cannot be rewritten is bad input
         readme_text(readme, [(BEGIN, END), (SWEEP_BEGIN, SWEEP_END)]) if readme is not None else None
-        claims = load_table()
+        claims = load_table(claims_file(scenarios))
         states = load_states(claims, results, sweeps, scenarios)
     except InputError as err:
         _fail(str(err))

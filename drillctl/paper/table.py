@@ -15,7 +15,7 @@ from ..errors import InputError, ScenarioError
 from ..scenario import read_yaml
 from ..scenario.yamlfile import StrictModel, format_errors
 
-__all__ = ["CLAIMS_FILE", "StudyEntry", "FigureEntry", "ClaimEntry", "Table", "load_table"]
+__all__ = ["CLAIMS_FILE", "StudyEntry", "FigureEntry", "ClaimEntry", "Table", "load_table", "claims_file"]
 
 #: where the table lives, relative to the directory reproduce runs in
 CLAIMS_FILE = Path("scenarios/paper/claims.yaml")
@@ -102,6 +102,14 @@ class Table(StrictModel):
                 if s not in self.studies:
                     raise ValueError(f"{getattr(where, 'id', None) or 'Fig ' + where.fig}: unknown study {s!r}")
         return self
+
+
+def claims_file(scenarios: str | Path) -> Path:
+    """The claims of a folder of scenarios (``report --scenarios DIR``): ``DIR/paper/claims.yaml``
+    when there is one, else :data:`CLAIMS_FILE` (a folder of a few scenarios of one's own, judged
+    by the shipped claims)."""
+    own = Path(scenarios) / "paper" / "claims.yaml"
+    return own if own.is_file() else CLAIMS_FILE
 
 
 def load_table(path: str | Path = CLAIMS_FILE) -> Table:
