@@ -210,6 +210,26 @@ def test_bad_sweep_file_exits_2_naming_the_key(tmp_path, body, needle):
     assert not (tmp_path / "o").exists()
 
 
+def test_validate_reports_every_mistake_of_a_sweep_file_at_once(tmp_path):
+    """A sweep file's mistakes come in one ``validate`` (issue #40; before: one per run): the
+    file's own (a repeated value, a repeated name, a plot of no value, a hue of no value), then,
+    once those are fixed, every controller its base lacks — each line naming its key."""
+    body = {"grid": [{"name": "g", "path": "noise.variance", "values": [0, 1]},
+                     {"name": "g", "path": "omega_d", "values": [1]}, {"name": "h", "values": [1, 1]}],
+            "plots": [{"kind": "line", "x": "gg", "y": "Jx", "file": "a.png", "hue": "zz"}]}
+    res = cli("validate", str(write_sweep(tmp_path, body)))
+    assert res.exit_code == 2, res.output
+    for line in ("  grid.2.values: values of axis h must be unique", "  grid.1.name: value names must be unique",
+                 "  plots.0.x: 'gg' is not a value of the sweep", "  plots.0.hue: 'zz' is neither"):
+        assert line in res.output, res.output
+    body = {"grid": [{"name": "g", "path": "noise.variance", "values": [0, 1]}],
+            "controllers": ["adaptive", "lqgg", "pid"]}
+    res = cli("validate", str(write_sweep(tmp_path, body)))
+    assert res.exit_code == 2, res.output
+    assert "invalid sweep file\n  controllers.1: no controller 'lqgg'" in res.output, res.output
+    assert "\n  controllers.2: no controller 'pid'" in res.output, res.output
+
+
 def test_a_sweep_plots_the_stick_slip_metrics(tmp_path, monkeypatch):
     import drillctl.figures.sweep as figures
 

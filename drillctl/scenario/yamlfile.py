@@ -366,6 +366,15 @@ def did_you_mean(key: str, allowed: Iterable[str]) -> str:
     return f" (did you mean {close[0]!r}?)" if close else ""
 
 
+def _value_error_line(loc: list[str], msg: str, prefix: str) -> str:
+    """The line of one problem a value check found at ``loc`` (``key.path: problem`` names its key)."""
+    head = re.match(r"^([A-Za-z_][A-Za-z0-9_]*(?:\.[A-Za-z0-9_]+)*): (.*)$", msg, re.S)
+    if head:
+        loc, msg = loc + head.group(1).split("."), head.group(2)
+    loc = [*prefix.split("."), *loc] if prefix else loc
+    return f"  {'.'.join(loc) or '(top level)'}: {msg}"
+
+
 def format_errors(source: str, err: ValidationError, what: str = "scenario", *,
                   drop: Iterable[str] = (), tags: str = "", union_tags: Iterable[str] = (),
                   field_tags: dict[str, tuple[str, ...]] | None = None,
@@ -394,7 +403,11 @@ def format_errors(source: str, err: ValidationError, what: str = "scenario", *,
             msg += did_you_mean(raw[-1], keys_at(model, raw[:-1]) or ())
         if e["type"] == "value_error":
             msg = str(e.get("ctx", {}).get("error", msg))
-            # a check of several fields names the one it blames first: "key.path: problem"
+            # a check of several fields names the one it blames first: "key.path: problem"; a
+            # check that found several problems gives one such line each
+            *more, msg = msg.split("\n")
+            for one in more:
+                lines.append(_value_error_line(loc, one, prefix))
             head = re.match(r"^([A-Za-z_][A-Za-z0-9_]*(?:\.[A-Za-z0-9_]+)*): (.*)$", msg, re.S)
             if head:
                 loc, msg = loc + head.group(1).split("."), head.group(2)

@@ -256,35 +256,36 @@ class SweepSpec(StrictModel):
             zips += f" x {self.sample.n} (sample)" if self.sample else ""
             raise ValueError(f"max_points: {n} points ({sizes}{zips}) exceed the cap of {self.max_points}; "
                              f"set max_points: {n} in the sweep file to run them")
+        problems: list[str] = []                    # every problem of the file, not only the first
         for i, a in enumerate(self.grid):
             vals = [repr(v) for v in a.points()]
             if len(set(vals)) != len(vals):
-                raise ValueError(f"grid.{i}.values: values of axis {a.name} must be unique (a repeated one "
-                                 "is the same point)")
+                problems.append(f"grid.{i}.values: values of axis {a.name} must be unique (a repeated one "
+                                "is the same point)")
         keyed = self._keys()                        # (key of this file, value name, scenario path)
         names = [n for _, n, _ in keyed]
         for key, n, _ in keyed:
             if n in RESERVED or n in FUNCTIONS or re.fullmatch(r"p2p_body[0-9]+", n):
-                raise ValueError(f"{key}.name: {n!r} cannot name a value (reserved: "
-                                 f"{', '.join(sorted(RESERVED | set(FUNCTIONS)))})")
+                problems.append(f"{key}.name: {n!r} cannot name a value (reserved: "
+                                f"{', '.join(sorted(RESERVED | set(FUNCTIONS)))})")
         for j, (key, n, _) in enumerate(keyed):
             if n in names[:j]:
-                raise ValueError(f"{key}.name: value names must be unique, {n!r} is repeated")
+                problems.append(f"{key}.name: value names must be unique, {n!r} is repeated")
         paths = [(key + ".path", p) for key, _, p in keyed if p] + [(f"set.{p}", p) for p in self.set]
         seen: dict[str, str] = {}
         for key, p in paths:
             if p == "noise.seed":
-                raise ValueError(f"{key}: noise.seed is derived from the sweep's seed; use a value without "
-                                 "a path (e.g. a replicate axis) to vary it")
+                problems.append(f"{key}: noise.seed is derived from the sweep's seed; use a value without "
+                                "a path (e.g. a replicate axis) to vary it")
             if p in seen:
-                raise ValueError(f"{key}: {p!r} is set by {seen[p]} already; a field may be set only once")
+                problems.append(f"{key}: {p!r} is set by {seen[p]} already; a field may be set only once")
             seen[p] = key
         known = {a.name for a in self.axes()}
         for i, d in enumerate(self.derived):
             missing = sorted(d.compiled().names - known)
             if missing:
-                raise ValueError(f"derived.{i}.expr: unknown name(s) {missing} in {d.name}; "
-                                 f"known here: {sorted(known)}")
+                problems.append(f"derived.{i}.expr: unknown name(s) {missing} in {d.name}; "
+                                f"known here: {sorted(known)}")
             known.add(d.name)
         numeric = {d.name for d in self.derived} | {
             a.name for a in self.axes() if all(isinstance(v, (int, float)) for v in
@@ -293,10 +294,12 @@ class SweepSpec(StrictModel):
         for i, p in enumerate(self.plots):
             if p.x not in numeric:
                 why = "takes non-numeric values" if p.x in known else "is not a value of the sweep"
-                raise ValueError(f"plots.{i}.x: {p.x!r} {why}; x must be a numeric value of the sweep "
-                                 f"({', '.join(sorted(numeric)) or 'none here'})")
+                problems.append(f"plots.{i}.x: {p.x!r} {why}; x must be a numeric value of the sweep "
+                                f"({', '.join(sorted(numeric)) or 'none here'})")
             if p.hue is not None and p.hue not in known and p.hue != "controller":
-                raise ValueError(f"plots.{i}.hue: {p.hue!r} is neither a value of the sweep nor 'controller'")
+                problems.append(f"plots.{i}.hue: {p.hue!r} is neither a value of the sweep nor 'controller'")
+        if problems:
+            raise ValueError("\n".join(problems))
         return self
 
     def check_plot_columns(self, n_bodies: int) -> None:

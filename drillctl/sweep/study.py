@@ -211,51 +211,52 @@ def _fixed_overrides(spec, overrides: list[str] | None, base_data: dict, source:
     return fixed
 
 
-def _check_spectrum(spec: SpectrumSpec, source: Path, base_path: Path, base: Scenario) -> None:
+def _spectrum_problems(spec: SpectrumSpec, base_path: Path, base: Scenario) -> list[str]:
+    out: list[str] = []
     names = [c.name for c in base.controllers]
     for i, c in enumerate(spec.controllers or []):
         if c not in names:
-            raise SweepError(f"{source}: controllers.{i}: no controller {c!r} in {base_path} (it has {names})")
+            out.append(f"controllers.{i}: no controller {c!r} in {base_path} (it has {names})")
     run = spec.controllers or names
     for i, c in enumerate(spec.ratio):
         if c not in run:
-            raise SweepError(f"{source}: ratio.{i}: {c!r} is not run by this study (it runs {run})")
+            out.append(f"ratio.{i}: {c!r} is not run by this study (it runs {run})")
     if spec.friction >= len(base.friction) or spec.stage >= len(base.friction[spec.friction].stages):
-        raise SweepError(f"{source}: friction/stage: {base_path} has no friction.{spec.friction}.stages."
-                         f"{spec.stage}")
-    if base.friction[spec.friction].stages[spec.stage].kind != "sinusoid":
-        raise SweepError(f"{source}: stage: friction.{spec.friction}.stages.{spec.stage} of {base_path} "
-                         "is not of kind sinusoid")
+        out.append(f"friction/stage: {base_path} has no friction.{spec.friction}.stages.{spec.stage}")
+    elif base.friction[spec.friction].stages[spec.stage].kind != "sinusoid":
+        out.append(f"stage: friction.{spec.friction}.stages.{spec.stage} of {base_path} is not of kind sinusoid")
     n = len(base.plant.inertias)
     for i, fig in enumerate(spec.figures):
         if fig.body >= n:
-            raise SweepError(f"{source}: figures.{i}.body: body {fig.body} is not in the chain of {n} bodies")
+            out.append(f"figures.{i}.body: body {fig.body} is not in the chain of {n} bodies")
+    return out
 
 
-def _check_controllers(spec, source: Path, base_path: Path, base: Scenario) -> None:
+def _base_problems(spec, base_path: Path, base: Scenario) -> list[str]:
+    """Every ``key: problem`` of the study file against its base scenario: controllers it does
+    not have, plots of columns its summary will not have, a spectrum's friction stage."""
+    out: list[str] = []
     names = [c.name for c in base.controllers]
     if isinstance(spec, SpectrumSpec):
-        _check_spectrum(spec, source, base_path, base)
+        out += _spectrum_problems(spec, base_path, base)
     elif isinstance(spec, SweepSpec):
         for i, c in enumerate(spec.controllers or []):
             if c not in names:
-                raise SweepError(f"{source}: controllers.{i}: no controller {c!r} in {base_path} "
-                                 f"(it has {names})")
+                out.append(f"controllers.{i}: no controller {c!r} in {base_path} (it has {names})")
         for i, p in enumerate(spec.plots):
             for j, c in enumerate(p.controllers or []):
                 if c not in (spec.controllers or names):
-                    raise SweepError(f"{source}: plots.{i}.controllers.{j}: {c!r} is not run by this sweep")
+                    out.append(f"plots.{i}.controllers.{j}: {c!r} is not run by this sweep")
         focus = spec.sample.focus if spec.sample is not None else None
         if focus is not None and focus not in (spec.controllers or names):
-            raise SweepError(f"{source}: sample.focus: {focus!r} is not run by this sweep "
-                             f"(it runs {spec.controllers or names})")
+            out.append(f"sample.focus: {focus!r} is not run by this sweep (it runs {spec.controllers or names})")
         try:
             spec.check_plot_columns(len(base.plant.inertias))      # before any point runs
         except ValueError as err:
-            raise SweepError(f"{source}: {err}") from None
+            out.append(str(err))
     elif spec.controller not in names:
-        raise SweepError(f"{source}: controller: no controller {spec.controller!r} in {base_path} "
-                         f"(it has {names})")
+        out.append(f"controller: no controller {spec.controller!r} in {base_path} (it has {names})")
+    return out
 
 
 def load_study(path: str | os.PathLike[str], overrides: list[str] | None = None,
@@ -284,7 +285,11 @@ def load_study(path: str | os.PathLike[str], overrides: list[str] | None = None,
         base = parse_scenario(base_data, f"{base_path} (base of {source})")
     except ScenarioError as err:
         raise SweepError(str(err)) from None
-    _check_controllers(spec, source, base_path, base)
+    problems = _base_problems(spec, base_path, base)
+    if len(problems) == 1:
+        raise SweepError(f"{source}: {problems[0]}")
+    if problems:                                # every one, not only the first (issue #40)
+        raise SweepError("\n".join([f"{source}: invalid sweep file", *(f"  {p}" for p in problems)]))
     sweep = spec if isinstance(spec, SweepSpec) else spec.to_sweep(base.Ts) if isinstance(spec, SpectrumSpec) else None
     return Study(spec=spec, source=source, name=spec.name or source.stem, base_path=base_path,
                  base_data=base_data, fixed=fixed, base=base, sweep=sweep, sweep_set=applied)
