@@ -415,7 +415,7 @@ def scenarios_md() -> str:
     sweep, ar, spectrum = study_schemas()
     out = [GENERATED + "\n", "# Scenario and study files: every field\n",
            "This page is written by `scripts/gen_docs.py` (`make docs`) from the pydantic models that "
-           "validate the files — the schema `drillctl schema` prints — and `tests/test_docs.py` fails "
+           "validate the files — the schemas `drillctl schema` and `drillctl schema sweep` print — and `tests/test_docs.py` fails "
            "when it differs from what the code would write. Each table lists a key with its type, its "
            "unit (the bracket of the field's description), its default (*required* when it has none), "
            "the bounds the validator enforces, and an example taken from a shipped file under "

@@ -113,6 +113,38 @@ def test_validate_and_schema(tmp_path):
     assert res.exit_code == 0 and '"additionalProperties": false' in res.output
 
 
+def test_schema_of_sweep_files_is_the_models_that_validate_them():
+    """``drillctl schema sweep`` (issue #40): one schema per study kind, chosen by ``kind``, each
+    with the keys its model validates and no others; every key of every shipped study file is one
+    of its kind's properties, every required key is there."""
+    import json
+
+    import yaml
+
+    from drillctl.studies.ar_prediction import ARPredictionSpec
+    from drillctl.sweep.spec import SweepSpec
+    from drillctl.sweep.spectrum import SpectrumSpec
+    from drillctl.sweep.study import STUDY_KINDS
+
+    res = runner.invoke(app, ["schema", "sweep"])
+    assert res.exit_code == 0, res.output
+    schema = json.loads(res.output)
+    mapping = schema["discriminator"]["mapping"]
+    assert schema["discriminator"]["propertyName"] == "kind" and set(mapping) == set(STUDY_KINDS)
+    models = {"sweep": SweepSpec, "ar_prediction": ARPredictionSpec, "spectrum": SpectrumSpec}
+    for kind, ref in mapping.items():
+        d = schema["$defs"][ref.rsplit("/", 1)[1]]
+        assert d["additionalProperties"] is False and set(d["properties"]) == set(models[kind].model_fields), kind
+    shipped = sorted((ROOT / "scenarios" / "sweeps").glob("*.yaml"))
+    assert len(shipped) >= 10
+    for path in shipped:
+        data = yaml.safe_load(path.read_text())
+        d = schema["$defs"][mapping[data["kind"]].rsplit("/", 1)[1]]
+        assert set(data) <= set(d["properties"]) and set(d.get("required", [])) <= set(data), path.name
+    res = runner.invoke(app, ["schema", "swep"])
+    assert res.exit_code == 2 and "did you mean 'sweep'" in res.output, res.output
+
+
 def test_console_script_runs_as_a_process(tmp_path):
     """`drillctl` as installed: bad input gives exit 2 and one clean message on stderr."""
     exe = Path(sys.executable).with_name("drillctl")

@@ -382,11 +382,22 @@ def _run_labels(scenarios, folders: list[str], controller: str | None = None) ->
 
 
 @app.command()
-def schema():
-    """Print the JSON Schema of scenario files."""
+def schema(of: str = typer.Argument("scenario", metavar="[scenario|sweep]",
+                                    help="scenario: a scenario file; sweep: a study file (kind: sweep, "
+                                         "ar_prediction or spectrum).")):
+    """Print the JSON Schema of scenario files, or of sweep and study files (docs/scenarios.md
+    describes both, with the checks that relate several keys)."""
     from ..scenario import json_schema
+    from ..scenario.yamlfile import did_you_mean
 
-    typer.echo(json_schema())
+    if of not in ("scenario", "sweep"):
+        _fail(f"schema: unknown file kind {of!r}{did_you_mean(of, ['scenario', 'sweep'])}; give scenario or sweep")
+    if of == "sweep":
+        from ..sweep.study import study_json_schema
+
+        typer.echo(study_json_schema())
+    else:
+        typer.echo(json_schema())
 
 
 

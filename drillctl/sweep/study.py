@@ -36,6 +36,19 @@ class _StudyFile(StrictModel):
     study: StudySpec
 
 
+def study_json_schema() -> str:
+    """The JSON Schema of a study file, one of ``kind: sweep``, ``ar_prediction`` or ``spectrum``
+    by its ``kind`` (``drillctl schema sweep``): from the models that validate the files
+    (:func:`load_study`) and write docs/scenarios.md. Checks that relate several keys (a plot's
+    x is a value of the sweep, a field set once) are the models' own, not in the schema."""
+    import json
+
+    from pydantic import TypeAdapter
+
+    schema = TypeAdapter(StudySpec).json_schema()
+    return json.dumps({"title": "drillctl study file", **schema}, indent=2)
+
+
 @dataclass(frozen=True)
 class Study:
     """A loaded sweep file: its spec, where it came from, and its base scenario.
