@@ -302,7 +302,8 @@ def load_study(path: str | os.PathLike[str], overrides: list[str] | None = None,
     if len(problems) == 1:
         raise SweepError(f"{source}: {problems[0]}")
     if problems:                                # every one, not only the first (issue #40)
-        raise SweepError("\n".join([f"{source}: invalid sweep file", *(f"  {p}" for p in problems)]))
+        what = f"sweep file (with {SWEEP_SET} {', '.join(applied)})" if applied else "sweep file"
+        raise SweepError("\n".join([f"{source}: invalid {what}", *(f"  {p}" for p in problems)]))
     sweep = spec if isinstance(spec, SweepSpec) else spec.to_sweep(base.Ts) if isinstance(spec, SpectrumSpec) else None
     return Study(spec=spec, source=source, name=spec.name or source.stem, base_path=base_path,
                  base_data=base_data, fixed=fixed, base=base, sweep=sweep, sweep_set=applied)
