@@ -210,6 +210,36 @@ def test_bad_sweep_file_exits_2_naming_the_key(tmp_path, body, needle):
     assert not (tmp_path / "o").exists()
 
 
+def test_a_variant_of_a_sweep_is_refused_the_folder_of_the_sweep_and_the_sweep_that_of_a_variant(tmp_path):
+    """``--set`` or ``--sweep-set`` into the folder of the sweep made without them (the default
+    results/sweeps/<name> of a shipped study, say) is refused before anything is written: its
+    compaction would drop the sweep's points from the summary (found by hand: 8 rows of an atlas
+    became 4). The same changes again resume; the plain sweep into a variant's folder is refused."""
+    from drillctl.errors import InputError
+    from drillctl.sweep.engines import sweep_folder
+
+    path = write_sweep(tmp_path, SMALL)
+    out = tmp_path / "o"
+
+    def enter(overrides=(), sweep_set=()):
+        plan = plan_sweep(load_study(path, list(overrides), list(sweep_set)), out)
+        with sweep_folder(plan, "local", None, 1):
+            pass
+
+    enter()                                             # writes sweep.json, runs no point
+    before = (out / "sweep.json").read_bytes()
+    for overrides, sweep_set, said in ((["Ts=0.004"], [], "--set Ts=0.004"), ([], ["seed=12"], "--sweep-set seed=12")):
+        with pytest.raises(InputError, match=f"made with no --set or --sweep-set, this one has {said}"):
+            enter(overrides, sweep_set)
+        assert (out / "sweep.json").read_bytes() == before
+    enter()                                             # the sweep itself resumes
+    out = tmp_path / "variant"
+    enter(["Ts=0.004"])
+    enter(["Ts=0.004"])                                 # the variant resumes in its own folder
+    with pytest.raises(InputError, match="made with --set Ts=0.004, this one has no --set or --sweep-set"):
+        enter()
+
+
 def test_validate_reports_every_mistake_of_a_sweep_file_at_once(tmp_path):
     """A sweep file's mistakes come in one ``validate`` (issue #40; before: one per run): the
     file's own (a repeated value, a repeated name, a plot of no value, a hue of no value), then,

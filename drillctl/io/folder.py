@@ -24,6 +24,7 @@ import time
 from pathlib import Path
 
 from ..errors import InputError
+from .atomic import read_json_object
 from .digest import seal_run
 
 __all__ = ["RunFolder", "FolderLock", "check_writable_folder", "check_sweep_folder"]
@@ -122,10 +123,28 @@ def _inside(a: Path, b: Path) -> bool:
     return a == b or b in a.parents
 
 
-def check_sweep_folder(out: Path, name: str, label: str = "--out") -> None:
+def _command_line_changes(meta: dict) -> dict:
+    """What a sweep.json records of its command line: ``--set`` items (the base's overrides
+    that are not the file's own ``set``) and ``--sweep-set`` items."""
+    fixed, spec, sweep_set = meta.get("fixed"), meta.get("spec"), meta.get("sweep_set")
+    own = spec.get("set") if isinstance(spec, dict) and isinstance(spec.get("set"), dict) else {}
+    return {"--set": {k: v for k, v in fixed.items() if k not in own} if isinstance(fixed, dict) else fixed,
+            "--sweep-set": sweep_set or {}}
+
+
+def _said(changes: dict) -> str:
+    items = [f"{opt} {k}={v}" for opt, kv in changes.items() if kv
+             for k, v in (kv.items() if isinstance(kv, dict) else [("?", kv)])]
+    return " ".join(items) or "no --set or --sweep-set"
+
+
+def check_sweep_folder(out: Path, name: str, label: str = "--out", changes: dict | None = None) -> None:
     """InputError when ``out`` holds what a sweep named ``name`` must not write over: a run
-    (run.json at its top) or another sweep (a sweep.json of another name). A sweep.json of the
-    same name is this sweep's folder, which the sweep resumes."""
+    (run.json at its top), another sweep (a sweep.json of another name), or, given this run's
+    ``changes`` (``{"--set": {...}, "--sweep-set": {...}}``), the same sweep made with other
+    command-line changes: a variant (``--sweep-set sample.n=64`` into the shipped atlas's
+    folder) would drop that sweep's points from its summary. A sweep.json of the same name and
+    changes is this sweep's folder, which the sweep resumes."""
     out = Path(out)
     if (out / "run.json").is_file():
         raise InputError(f"{label} {out}: refused: it holds a run of drillctl run (run.json), not a sweep; "
@@ -141,6 +160,13 @@ def check_sweep_folder(out: Path, name: str, label: str = "--out") -> None:
         what = f"the sweep {other!r}" if isinstance(other, str) else "a sweep.json that cannot be read"
         raise InputError(f"{label} {out}: refused: it holds {what}, not {name!r} (its summary would be "
                          "overwritten); nothing was changed; choose another folder")
+    meta = read_json_object(meta)
+    if changes is not None and meta is not None:
+        recorded = _command_line_changes(meta)
+        if json.loads(json.dumps(recorded, default=str)) != json.loads(json.dumps(changes, default=str)):
+            raise InputError(f"{label} {out}: refused: it holds the sweep {name!r} made with {_said(recorded)}, "
+                             f"this one has {_said(changes)} (its points would be dropped from the summary); "
+                             "nothing was changed; give this one a folder of its own with --out DIR")
 
 
 class RunFolder:

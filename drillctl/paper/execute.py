@@ -254,6 +254,8 @@ def _sweep_study(st: StudyState, quick: bool, jobs: int | None, engine: str, for
     if foreign and not force:
         st.refused = foreign + " (reproduce --force replaces it)"
         return
+    if foreign:                 # --force: the variant's sweep.json goes (its points' files are reused where they match)
+        (st.folder / "sweep.json").unlink(missing_ok=True)
     why, _ = vouch_sweep(st.folder, study)
     if why:
         plan = plan_sweep(study, st.folder)

@@ -453,7 +453,9 @@ def sweep_folder(plan, engine: str, scheduler: str | None, jobs: int, connect: b
     from .layout import write_sweep_json
 
     out = check_writable_folder(plan.out_dir)
-    check_sweep_folder(out, plan.study.name)
+    study = plan.study                          # a variant of the sweep never writes into the sweep's folder
+    cli_set = {k: v for k, v in study.fixed.items() if k not in study.spec.set}
+    check_sweep_folder(out, study.name, changes={"--set": cli_set, "--sweep-set": study.sweep_set})
     runner = DaskEngine(scheduler, jobs) if engine == "dask" and connect else engine
     lock = FolderLock.of(out)
     try:
