@@ -240,6 +240,23 @@ def test_a_variant_of_a_sweep_is_refused_the_folder_of_the_sweep_and_the_sweep_t
         enter()
 
 
+def test_a_folder_where_a_points_file_belongs_is_exit_2_naming_it(tmp_path):
+    """A point's point.json replaced by a folder, then the point run again (its files no longer
+    match): "cannot write into ..., the finished points are kept", exit 2, naming the file
+    (issue #39 item 4; before: exit 1, the point failed with a worker_error)."""
+    path = write_sweep(tmp_path, {"name": "one", "set": {"duration": 0.1},
+                                  "grid": [{"name": "g", "path": "noise.variance", "values": [0.0]}]})
+    out = tmp_path / "o"
+    assert cli("sweep", str(path), "--out", str(out), "--jobs", "1", "--no-progress", "--no-plots").exit_code == 0
+    (point,) = (out / "points").iterdir()
+    (point / "point.json").unlink()
+    (point / "point.json").mkdir()
+    res = cli("sweep", str(path), "--out", str(out), "--jobs", "1", "--no-progress", "--no-plots")
+    assert res.exit_code == 2, res.output
+    assert "cannot write into" in res.output and str(point / "point.json") in res.output, res.output
+    assert "points are kept" in res.output and "Traceback" not in res.output
+
+
 def test_validate_reports_every_mistake_of_a_sweep_file_at_once(tmp_path):
     """A sweep file's mistakes come in one ``validate`` (issue #40; before: one per run): the
     file's own (a repeated value, a repeated name, a plot of no value, a hue of no value), then,
