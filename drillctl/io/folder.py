@@ -128,8 +128,8 @@ def _command_line_changes(meta: dict) -> dict:
     that are not the file's own ``set``) and ``--sweep-set`` items."""
     fixed, spec, sweep_set = meta.get("fixed"), meta.get("spec"), meta.get("sweep_set")
     own = spec.get("set") if isinstance(spec, dict) and isinstance(spec.get("set"), dict) else {}
-    return {"--set": {k: v for k, v in fixed.items() if k not in own} if isinstance(fixed, dict) else fixed,
-            "--sweep-set": sweep_set or {}}
+    return {"--set": {k: v for k, v in fixed.items() if k not in own} if isinstance(fixed, dict) else fixed or {},
+            "--sweep-set": sweep_set or {}}          # (an older sweep.json may lack either: none)
 
 
 def _said(changes: dict) -> str:
