@@ -180,8 +180,9 @@ def _body(v: Any) -> Any:
     if isinstance(v, int) and not isinstance(v, bool) and v >= 0 or v == BIT:
         return v
     if isinstance(v, str):
-        raise ValueError(f"{v!r} is not a body{did_you_mean(v, [BIT])}: give its index (0 = motor side) or bit")
-    raise ValueError(f"{v!r} is not a body: give its index (an integer >= 0, 0 = motor side) or bit")
+        raise ValueError(f"{v!r} is not a body{did_you_mean(v, [BIT])}: give its index, a valid integer "
+                         "(0 = motor side, unquoted), or bit")
+    raise ValueError(f"{v!r} is not a body: give its index, a valid integer >= 0 (0 = motor side), or bit")
 
 
 class FrictionSpec(StrictModel):
