@@ -233,6 +233,8 @@ def test_a_variant_of_a_sweep_is_refused_the_folder_of_the_sweep_and_the_sweep_t
             enter(overrides, sweep_set)
         assert (out / "sweep.json").read_bytes() == before
     enter()                                             # the sweep itself resumes
+    res = cli("sweep", str(path), "--out", str(out), "--set", "Ts=0.004", "--dry-run")
+    assert res.exit_code == 2 and "this one has --set Ts=0.004" in res.output, res.output   # as the run would
     out = tmp_path / "variant"
     enter(["Ts=0.004"])
     enter(["Ts=0.004"])                                 # the variant resumes in its own folder

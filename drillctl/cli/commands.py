@@ -454,6 +454,10 @@ def sweep(file: Path = typer.Argument(..., metavar="FILE",
         raise typer.Exit(EXIT_INTERRUPTED)
     if dry_run or not quiet:
         try:                                    # a dry run resolves points: the file's errors show there
+            if dry_run:                         # and refuses the folder the run would refuse
+                from ..io.folder import check_sweep_folder
+
+                check_sweep_folder(out_dir, study.name, changes=study.changes)
             print_any_plan(plan, out_dir, dry_run, retry_failed)
         except InputError as err:
             _fail(str(err))

@@ -453,9 +453,8 @@ def sweep_folder(plan, engine: str, scheduler: str | None, jobs: int, connect: b
     from .layout import write_sweep_json
 
     out = check_writable_folder(plan.out_dir)
-    study = plan.study                          # a variant of the sweep never writes into the sweep's folder
-    cli_set = {k: v for k, v in study.fixed.items() if k not in study.spec.set}
-    check_sweep_folder(out, study.name, changes={"--set": cli_set, "--sweep-set": study.sweep_set})
+    # a variant of the sweep (--set, --sweep-set) never writes into the sweep's folder, nor the reverse
+    check_sweep_folder(out, plan.study.name, changes=plan.study.changes)
     runner = DaskEngine(scheduler, jobs) if engine == "dask" and connect else engine
     lock = FolderLock.of(out)
     try:

@@ -78,6 +78,14 @@ class Study:
     sweep: SweepSpec | None = None
     sweep_set: dict[str, Any] = field(default_factory=dict)
 
+    @property
+    def changes(self) -> dict[str, dict[str, Any]]:
+        """What the command line changed, as a folder's sweep.json records it
+        (:func:`drillctl.io.folder.check_sweep_folder`): ``--set`` (the base's overrides that are
+        not the file's own ``set``) and ``--sweep-set``."""
+        return {"--set": {k: v for k, v in self.fixed.items() if k not in self.spec.set},
+                "--sweep-set": dict(self.sweep_set)}
+
 
 def _is_scenario(data: dict) -> bool:
     """A mapping without a study ``kind`` whose keys are a scenario's (and not only the ones a
