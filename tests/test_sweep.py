@@ -240,6 +240,14 @@ def test_a_variant_of_a_sweep_is_refused_the_folder_of_the_sweep_and_the_sweep_t
     enter(["Ts=0.004"])                                 # the variant resumes in its own folder
     with pytest.raises(InputError, match="made with --set Ts=0.004, this one has no --set or --sweep-set"):
         enter()
+    from drillctl.sweep import default_out_dir
+
+    # without --out, a variant has a folder of its own
+    assert default_out_dir(load_study(path)) == Path("results/sweeps/small")
+    variant = default_out_dir(load_study(path, ["Ts=0.004"]))
+    assert variant.parent == Path("results/sweeps") and variant.name.startswith("small-")
+    assert variant == default_out_dir(load_study(path, ["Ts=0.004"])) != default_out_dir(load_study(path, ["Ts=0.002"]))
+    assert default_out_dir(load_study(path, [], ["seed=12"])) not in (variant, Path("results/sweeps/small"))
 
 
 def test_a_folder_where_a_points_file_belongs_is_exit_2_naming_it(tmp_path):

@@ -73,8 +73,17 @@ class SweepResult:
 
 
 def default_out_dir(study: Study) -> Path:
-    """results/sweeps/<study name>."""
-    return Path("results") / "sweeps" / study.name
+    """results/sweeps/<study name>; for a variant (``--set``, ``--sweep-set``)
+    results/sweeps/<study name>-<8 hex digits of its changes>: the same changes find their folder
+    again, and never the sweep's own (which :func:`drillctl.io.folder.check_sweep_folder` refuses them)."""
+    import json
+
+    from ..io.provenance import sha256_text
+
+    if not any(study.changes.values()):
+        return Path("results") / "sweeps" / study.name
+    tag = sha256_text(json.dumps(study.changes, sort_keys=True, default=str))[:8]
+    return Path("results") / "sweeps" / f"{study.name}-{tag}"
 
 
 
