@@ -15,11 +15,22 @@ __all__ = ["register", "print_run"]
 
 
 
-def _format_table(rows) -> str:
+#: what ``run`` prints of the summary, per plant: the paper's numbers on the lumped chain with its
+#: stick-slip severity over whole cycles and its time stuck; a driller's on a distributed string
+#: (bit-speed error cost, SSI over whole cycles, time stuck, surface-torque swing, drive energy,
+#: whether the bit ends steady) instead of ``converged``, which asks every node to stop moving
+RUN_COLUMNS = {
+    "chain": ("controller", "Jx", "paper_Jx", "Eu", "paper_Eu", "converged", "ssi_cycles", "t_stuck", "ctrl_us",
+              "status"),
+    "distributed": ("controller", "Jx", "Eu", "Jw", "ssi_cycles", "t_stuck", "tq_p2p", "E_drive", "steady",
+                    "ctrl_us", "status"),
+}
+
+
+def _format_table(rows, plant: str = "chain") -> str:
     from ..io.rows import columns, to_string
 
-    cols = [c for c in ("controller", "Jx", "paper_Jx", "Eu", "paper_Eu", "converged", "ctrl_us", "status")
-            if c in columns(rows)]
+    cols = [c for c in RUN_COLUMNS[plant] if c in columns(rows)]
     return to_string(rows, cols, float_format=lambda v: f"{v:.6g}", na_rep="-")
 
 
@@ -30,7 +41,7 @@ def print_run(result, scn, set_: List[str], quiet: bool) -> None:
         how = "--add-controller" if set_ and all(c.startswith("--add-controller") for c in set_) else "--set"
         how = "--set and --add-controller" if how == "--set" and any(c.startswith("--") for c in set_) else how
         typer.echo(f"{scn.name}: {scn.description}{f' [changed by {how}]' if set_ else ''}")
-        typer.echo(_format_table(result.rows))
+        typer.echo(_format_table(result.rows, "distributed" if scn.plant.kind == "distributed" else "chain"))
         if set_ and scn.paper:
             typer.echo(f"(the paper's values are not shown: {how} changed the scenario they refer to)")
         typer.echo(f"{'replaced the previous run: ' if result.replaced else ''}wrote "
@@ -152,8 +163,12 @@ def league(scenarios: Optional[List[Path]] = typer.Argument(None, metavar="[SCEN
                                                        help=_RUN_HELP.format(what="one run of a -c controller"))):
     """Run every scenario with every built-in controller (adaptive, lqg, lqr, open_loop, pi_speed,
     torque_feedback) and the user controllers named; write the table (rows scenario x controller,
-    columns Jx, Eu, stick-slip severity, time stuck, peak current and voltage, settling time; the
-    best per scenario in bold) as CSV and Markdown, and a figure.
+    columns Jx, Eu, the bit-speed error cost Jw, stick-slip severity over 2 s and over two periods
+    of the string's first mode, time stuck, surface-torque swing, drive energy, peak current and
+    u (in the scenario's unit), settling time; the best per scenario in bold, a star on the best by
+    the metric the scenario ranks by, its league.rank_by) as CSV and Markdown, and a figure. A
+    scenario with league.replicates above 1 is run that many times with its own noise seeds and
+    its rows are the means with their 95 % intervals.
 
     A scenario keeps its own controllers' parameters; the built-ins it lacks run with their
     defaults. The default scenarios are those of the repository that holds drillctl, wherever the

@@ -10,7 +10,7 @@ import os
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Mapping
 
-from ..core.metrics import summary_metrics
+from ..core.metrics import bit_metrics, summary_metrics
 from ..core.plant import Plant
 from ..core.simulate import Trace
 from .atomic import atomic_path
@@ -35,12 +35,13 @@ def summary_rows(scenario: str, traces: Mapping[str, Trace], plant: Plant,
     for name, tr in traces.items():
         row = {"scenario": scenario, "controller": name}
         row.update(summary_metrics(tr, plant))
+        row.update(bit_metrics(tr))                   # a bit-rock run: ROP, WOB, TOB; nothing else
         row["status"] = tr.status
         rows.append(row)
     if not rows:
         return rows
     paper = paper or {}
-    numeric = [c for c in rows[0] if c not in ("scenario", "controller", "status", "converged")]
+    numeric = [c for c in rows[0] if c not in ("scenario", "controller", "status", "converged", "steady")]
     metrics: list[str] = []
     for values in paper.values():
         for metric in values:
@@ -69,7 +70,9 @@ def summary_table(scenario: str, traces: Mapping[str, Trace], plant: Plant,
 
     Columns: scenario, controller, Jx (Q-weighted, see :func:`drillctl.core.metrics.summary_metrics`),
     Eu [J], t_end [s], p2p_body0 [rad], p2p_body{n-1} [rad], converged, ctrl_us [µs], events,
-    status. For every metric that ``paper`` gives for some controller, two columns follow
+    ssi [-], t_stuck [s], i_peak [A], u_peak [V or N m], t_settle [s], the field metrics ssi_cycles
+    [-], Jw [rad²/s], tq_p2p [N m], E_drive [J], steady, and status. For every metric that
+    ``paper`` gives for some controller, two columns follow
     that metric: ``paper_<metric>`` (the paper's value, NaN for a controller it does not give)
     and ``delta_<metric>_pct`` = 100 (measured − paper)/|paper| [%].
 

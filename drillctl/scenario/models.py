@@ -19,12 +19,14 @@ from pydantic import BeforeValidator, Discriminator, Field, Tag, TypeAdapter, mo
 
 from ..controllers import LQG, AdaptiveLQR, Controller, FiniteHorizonLQR, OpenLoop
 from ..controllers.adaptive import WARMUPS, check_window
+from ..controllers.lqg import NOISES as LQG_NOISES
 from ..controllers.lqg import READINGS
 from ..core.friction import FrictionLaw, FrictionSchedule, Sinusoid, bad_stage_start
 from ..core.integrator import check_substeps
 from ..core.lqr import horizon_steps
 from ..core.metrics import numeric_metric_names
 from ..core.plant import Plant, bad_friction_body
+from ..core.reduced import MIN_MARGIN, disturbance_seen, largest_seen
 from ..core.refined import INTERIOR_Q, MAX_ELEMENTS, Refinement, refine
 from ..core.refined import READINGS as REFINE_READINGS
 from ..core.sensors import (
@@ -33,6 +35,7 @@ from ..core.sensors import (
 )
 from ..core.simulate import NOISE_DISTRIBUTIONS, NoiseSpec, Problem, check_run_size
 from ..io.names import group_name_problem
+from .bitrock_spec import BitRockSpec, HookSpec
 from .extra_controllers import PISpeedSpec, PythonSpec, TorqueFeedbackSpec
 from .field_plant import DistributedPlantSpec, DriveSpec, InclinationSpec, SectionSpec, SideFrictionSpec
 from .fields import MAX_SEED, NonNegFloat, PosFloat, PosFloatOrInf
@@ -42,7 +45,7 @@ from .yamlfile import FILE_NAME, StrictModel, did_you_mean
 __all__ = ["Scenario", "PlantSpec", "FrictionSpec", "FrictionStageSpec", "SinusoidStageSpec", "STAGE_KINDS",
            "NoiseSpecModel", "CostSpec", "IntegratorSpec", "AdaptiveSpec", "LQGSpec", "LQRSpec", "OpenLoopSpec",
            "ControllerSpec", "SensorModelSpec", "SensorsSpec", "DistributedPlantSpec", "SectionSpec", "DriveSpec",
-           "SideFrictionSpec", "InclinationSpec"]
+           "SideFrictionSpec", "InclinationSpec", "LeagueSpec", "BitRockSpec", "HookSpec"]
 
 _TABLE1 = Plant()
 #: an adaptive controller's window may be longer than the run only up to this many samples
@@ -205,6 +208,18 @@ class FrictionSpec(StrictModel):
                                 laws=tuple(s.build() for s in self.stages))
 
 
+def _friction_kind(v: Any) -> str:
+    """``bit_rock`` for the bit-rock law, else a friction schedule (its stages carry the kinds)."""
+    kind = v.get("kind") if isinstance(v, dict) else getattr(v, "kind", None)
+    return "bit_rock" if kind == "bit_rock" else "schedule"
+
+
+#: the tags of the friction entries' union (a friction schedule, the bit-rock law)
+FRICTION_KINDS = ("schedule", "bit_rock")
+AnyFrictionSpec = Annotated[Union[Annotated[FrictionSpec, Tag("schedule")], Annotated[BitRockSpec, Tag("bit_rock")]],
+                            Discriminator(_friction_kind)]
+
+
 class NoiseSpecModel(StrictModel):
     """Zero-mean noise on every friction torque, drawn per sample and held (Section 4.2)."""
 
@@ -219,6 +234,21 @@ class CostSpec(StrictModel):
     Q_diag: list[NonNegFloat] | None = Field(
         None, description="diagonal of Q (2n+1 values); default 1 on angles and velocities, 0 on T_D (46)")
     R: PosFloat = Field(1e-4, description="control weight [1/V^2] (46)")
+
+
+class LeagueSpec(StrictModel):
+    """How the league ranks this scenario and how many runs each of its rows stands for."""
+
+    rank_by: str = Field("Jx", pattern=r"^[A-Za-z][A-Za-z0-9_]*$",
+                         description="the summary metric (lower is better) the league ranks this scenario's "
+                                     "controllers by: Jx for the paper's cases, a field metric (Jw) for a field case")
+    replicates: Annotated[int, Field(ge=1, le=1000)] = Field(
+        1, description="runs per controller; above 1 each league row is the mean with its 95 % interval over "
+                       "them, replicate r with noise.seed = r and noise.variance = noise_variance (for a chaotic "
+                       "case, whose one run another CPU's last bits would move)")
+    noise_variance: NonNegFloat = Field(
+        0.0, description="the noise variance of the replicates [N^2 m^2] (0: the scenario's own noise, its seed "
+                         "varied); a tiny one perturbs a noiseless case")
 
 
 class IntegratorSpec(StrictModel):
@@ -270,8 +300,12 @@ class LQGSpec(StrictModel):
         _LQG["reading"], description="printed: W process / V measurement covariance as (43) is printed; "
                                "textbook: V through D_d as system noise, W as measurement noise")
 
+    noise: Literal[LQG_NOISES] = Field(
+        "auto", description="the filter's covariances: paper (V, W of (47)), sensors (the sensors' variances, "
+        "issue #36), auto (the sensors' when the filter works on a modal truncation or is delay-aware)")
+
     def build(self) -> Controller:
-        return LQG(self.name, V=self.V, W=self.W, reading=self.reading)
+        return LQG(self.name, V=self.V, W=self.W, reading=self.reading, noise=self.noise)
 
 
 class LQRSpec(StrictModel):
@@ -314,10 +348,12 @@ class Scenario(StrictModel):
     omega_d: float = Field(10.0, allow_inf_nan=False, description="set-point speed [rad/s]")
     Ts: PosFloat = Field(0.005, description="sampling period [s]")
     plant: AnyPlantSpec = PlantSpec()
-    friction: list[FrictionSpec] = Field(..., min_length=1)
+    friction: list[AnyFrictionSpec] = Field(..., min_length=1)
     noise: NoiseSpecModel = NoiseSpecModel()
     cost: CostSpec = CostSpec()
     integrator: IntegratorSpec = IntegratorSpec()
+    league: LeagueSpec = Field(LeagueSpec(), description="how the league ranks this scenario (rank_by) and how many "
+                               "replicates each of its rows stands for")
     controllers: list[ControllerSpec] = Field(..., min_length=1)
     sensors: SensorsSpec | None = Field(None, description="what the rig measures; none: the whole state "
                                         "and the disturbance, read off the plant")
@@ -363,7 +399,10 @@ class Scenario(StrictModel):
             check_run_size(self.duration, self.Ts, self.integrator.substeps)
         except ValueError as err:
             raise ValueError(f"duration: {err}") from None
-        if self.plant.kind == "distributed":
+        bits = [i for i, f in enumerate(self.friction) if isinstance(f, BitRockSpec)]
+        if bits:
+            self._check_bit_rock(bits, n)
+        elif self.plant.kind == "distributed":
             self._check_distributed(n)
         else:
             try:
@@ -387,6 +426,17 @@ class Scenario(StrictModel):
         self._check_paper(n, names)
         return self
 
+    def _check_bit_rock(self, bits: list[int], n_bodies: int) -> None:
+        """A bit-rock law: the one friction, on the last body, where it can run (its own check)."""
+        i = bits[0]
+        if len(self.friction) != 1:
+            raise ValueError(f"friction.{i}: a bit_rock law is the scenario's one friction (for now)")
+        if self.friction[i].body != n_bodies - 1:
+            raise ValueError(f"friction.{i}.body: the bit is the last body, {n_bodies - 1}")
+        bad = self.friction[i].check(self.omega_d, self.Ts, n_bodies, self.plant.kind, self.sensors is not None)
+        if bad is not None:
+            raise ValueError(f"friction.{i}.{bad[0]}: {bad[1]}")
+
     def _check_distributed(self, n_bodies: int) -> None:
         """A distributed string: one friction, at the bit (the last body of the design model),
         Stribeck stages only; the set-point speed above the side friction's hold; no (25)
@@ -404,23 +454,56 @@ class Scenario(StrictModel):
         except ValueError as err:
             raise ValueError(f"plant.{'dt' if self.plant.dt > 0 else 'cells'}: {err}") from None
         if self.plant.field().string.held_at(self.omega_d):
-            raise ValueError(f"omega_d: {self.omega_d:g} rad/s is below plant.side_friction.omega_s = "
+            raise ValueError(f"omega_d: {self.omega_d:g} rad/s is at or below plant.side_friction.omega_s = "
                              f"{sf.omega_s:g} rad/s: the side friction holds the string, no unique operating point")
         if self.sensors is not None and self.sensors.disturbance == "estimated":
             raise ValueError("sensors.disturbance: estimated is not available on a distributed string yet")
 
+    def _built_sensors(self):
+        return self.sensors.build(len(self.plant.inertias), self.Ts, distributed=self.plant.kind == "distributed")
+
     def _check_sensors(self, n_bodies: int, n_samples: int) -> None:
         bodies = [f.body for f in self.friction]
         try:
-            self.sensors.check(n_bodies, n_samples, bodies)
+            self.sensors.check(n_bodies, n_samples, bodies, self.Ts)
         except ValueError as err:
             raise ValueError(f"sensors.{err}") from None
-        why = observability_problem(self.sensors.build(n_bodies), self.plant.build(), tuple(bodies))
-        if why:
-            raise ValueError(f"sensors.measured: {why}")
+        sensors, plant = self._built_sensors(), self.plant.build()
+        if not sensors.output_feedback(n_bodies):
+            return
+        choice = sensors.design_model
+        if choice == "full":
+            why = observability_problem(sensors, plant, tuple(bodies))
+            if why:
+                best = largest_seen(plant, tuple(bodies), sensors.measured, sensors.output_matrix(n_bodies),
+                                sensors.nyquist(self.Ts))
+                hint = ("" if best is None else f"; sensors.design_model: auto (or at most {best} flexible modes) "
+                        "estimates what it can see")
+                raise ValueError(f"sensors.measured: {why}{hint}")
+            return
+        best = largest_seen(plant, tuple(bodies), sensors.measured, sensors.output_matrix(n_bodies),
+                                sensors.nyquist(self.Ts))
+        if best is None:
+            raise ValueError(f"sensors.measured: no modal truncation of the design model is seen from "
+                             f"{list(sensors.measured)} (not even the rigid rotation and the static mode: measure "
+                             "an angle, e.g. phi0)")
+        if choice != "auto" and choice > best:
+            top = "" if choice <= n_bodies - 1 else f" (the design model has {n_bodies - 1})"
+            raise ValueError(f"sensors.design_model: {choice} flexible modes{top} cannot be seen from "
+                             f"{list(sensors.measured)}: the largest truncation it sees keeps {best} (every kept "
+                             f"shape moves the measured bodies by at least {MIN_MARGIN:g} of its largest motion)")
+        k = best if choice == "auto" else choice
+        if sensors.disturbance == "observer" and not disturbance_seen(
+                plant, tuple(bodies), sensors.output_matrix(n_bodies), None if k == n_bodies - 1 else k,
+                sensors.measured, sensors.nyquist(self.Ts)):
+            raise ValueError(f"sensors.disturbance: observer: the bit's disturbance cannot be told from the "
+                             f"string's motion in {list(sensors.measured)} (measure an angle, e.g. phi0)")
 
     def _check_paper(self, n_bodies: int, names: list[str]) -> None:
         known = numeric_metric_names(n_bodies)
+        if self.league.rank_by not in known:
+            raise ValueError(f"league.rank_by: {self.league.rank_by!r} is not a summary metric (known: "
+                             f"{', '.join(known)})")
         for ctrl, values in self.paper.items():
             if ctrl not in names:
                 raise ValueError(f"paper.{ctrl}: no controller named {ctrl!r} (the scenario has {names})")
@@ -433,7 +516,7 @@ class Scenario(StrictModel):
         with the run."""
         out = []
         for i, fr in enumerate(self.friction):
-            for j, st in enumerate(fr.stages):
+            for j, st in enumerate(getattr(fr, "stages", ())):
                 where = f"friction.{i}.stages.{j}"
                 if st.t_start >= self.duration:
                     out.append(f"{where}.t_start = {st.t_start:g} s is not before the end of the run "
@@ -483,8 +566,9 @@ class Scenario(StrictModel):
                        R=self.cost.R, noise=NoiseSpec(self.noise.variance, self.noise.distribution,
                                                       self.noise.seed),
                        substeps=self.integrator.substeps, refined=self.plant.refine(self.Q()),
-                       sensors=None if self.sensors is None else self.sensors.build(len(self.plant.inertias)),
-                       distributed=self.plant.field() if self.plant.kind == "distributed" else None)
+                       sensors=None if self.sensors is None else self._built_sensors(),
+                       distributed=self.plant.field() if self.plant.kind == "distributed" else None,
+                       bit_rock=next((f.model() for f in self.friction if isinstance(f, BitRockSpec)), None))
 
     def build_controllers(self) -> list[Controller]:
         return [c.build(f"controllers.{i}") if c.kind == "python" else c.build()
