@@ -62,6 +62,10 @@ def test_default_plant_is_table1_and_Q_is_46():
     (lambda d: d.update(sensors={"measured": "surfce"}), "sensors.measured",
      "'surfce' is not a named set (did you mean 'surface'?): give full, surface or surface_downhole, or a list of "
      "signals"),
+    (lambda d: d["friction"][0]["stages"][0].update(kind="sinusiod"), "friction.0.stages.0.kind",
+     "unknown kind 'sinusiod' (did you mean 'sinusoid'?); the kinds: stribeck, sinusoid"),
+    (lambda d: d["friction"][0]["stages"][0].update(kind="Stribeck"), "friction.0.stages.0.kind",
+     "unknown kind 'Stribeck' (did you mean 'stribeck'?)"),
     (lambda d: d["friction"][0]["stages"][0].update(T_b=1.0), "friction.0.stages.0.T_b",
      "unknown key (did you mean 'T_B'?)"),
     (lambda d: d["controllers"][1].update(reading="maybe"), "controllers.1.reading", "printed"),
@@ -82,6 +86,26 @@ def test_bad_scenarios_name_the_key(mutate, where, what):
     assert msg.startswith("bad.yaml: invalid scenario")
     assert f"  {where}: " in msg and what in msg, msg
     assert "list[str]" not in msg and "Input tag" not in msg, msg
+
+
+def test_a_friction_on_the_bit_follows_the_design_models_bodies(tmp_path):
+    """``body: bit`` is the last body of the chain the controllers model (issue #40): the field
+    case with 5 design elements puts its friction on body 5 (before: "friction body 10 is not in
+    the chain of 6 bodies"); the shipped file resolves to the scenario it was with body: 10, so
+    its runs (and their hash) are unchanged; on the lumped chain of Table 1 the bit is body 3."""
+    field = SCENARIOS / "field_well_b.yaml"
+    five = load_scenario(field, ["plant.model_elements=5"])
+    assert five.friction[0].body == 5 and five.plant.n_bodies == 6
+    old = tmp_path / "field_well_b.yaml"
+    old.write_text(re.sub(r"(?m)^  - body: bit\b", "  - body: 10", field.read_text()))
+    assert "body: 10" in old.read_text()
+    assert load_scenario(field).to_yaml() == load_scenario(old).to_yaml()
+    data = base()
+    data["friction"][0]["body"] = "bit"
+    assert parse_scenario(data).friction[0].body == 3
+    data["friction"][0]["body"] = "bt"
+    with pytest.raises(ScenarioError, match=r"friction.0.body: 'bt' is not a body \(did you mean 'bit'\?\)"):
+        parse_scenario(data, "bad.yaml")
 
 
 def test_overrides_by_index_and_name():

@@ -210,6 +210,83 @@ def test_bad_sweep_file_exits_2_naming_the_key(tmp_path, body, needle):
     assert not (tmp_path / "o").exists()
 
 
+def test_a_variant_of_a_sweep_is_refused_the_folder_of_the_sweep_and_the_sweep_that_of_a_variant(tmp_path):
+    """``--set`` or ``--sweep-set`` into the folder of the sweep made without them (the default
+    results/sweeps/<name> of a shipped study, say) is refused before anything is written: its
+    compaction would drop the sweep's points from the summary (found by hand: 8 rows of an atlas
+    became 4). The same changes again resume; the plain sweep into a variant's folder is refused."""
+    from drillctl.errors import InputError
+    from drillctl.sweep.engines import sweep_folder
+
+    path = write_sweep(tmp_path, SMALL)
+    out = tmp_path / "o"
+
+    def enter(overrides=(), sweep_set=()):
+        plan = plan_sweep(load_study(path, list(overrides), list(sweep_set)), out)
+        with sweep_folder(plan, "local", None, 1):
+            pass
+
+    enter()                                             # writes sweep.json, runs no point
+    before = (out / "sweep.json").read_bytes()
+    for overrides, sweep_set, said in ((["Ts=0.004"], [], "--set Ts=0.004"), ([], ["seed=12"], "--sweep-set seed=12")):
+        with pytest.raises(InputError, match=f"made with no --set or --sweep-set, this one has {said}"):
+            enter(overrides, sweep_set)
+        assert (out / "sweep.json").read_bytes() == before
+    enter()                                             # the sweep itself resumes
+    res = cli("sweep", str(path), "--out", str(out), "--set", "Ts=0.004", "--dry-run")
+    assert res.exit_code == 2 and "this one has --set Ts=0.004" in res.output, res.output   # as the run would
+    out = tmp_path / "variant"
+    enter(["Ts=0.004"])
+    enter(["Ts=0.004"])                                 # the variant resumes in its own folder
+    with pytest.raises(InputError, match="made with --set Ts=0.004, this one has no --set or --sweep-set"):
+        enter()
+    from drillctl.sweep import default_out_dir
+
+    # without --out, a variant has a folder of its own
+    assert default_out_dir(load_study(path)) == Path("results/sweeps/small")
+    variant = default_out_dir(load_study(path, ["Ts=0.004"]))
+    assert variant.parent == Path("results/sweeps") and variant.name.startswith("small-")
+    assert variant == default_out_dir(load_study(path, ["Ts=0.004"])) != default_out_dir(load_study(path, ["Ts=0.002"]))
+    assert default_out_dir(load_study(path, [], ["seed=12"])) not in (variant, Path("results/sweeps/small"))
+
+
+def test_a_folder_where_a_points_file_belongs_is_exit_2_naming_it(tmp_path):
+    """A point's point.json replaced by a folder, then the point run again (its files no longer
+    match): "cannot write into ..., the finished points are kept", exit 2, naming the file
+    (issue #39 item 4; before: exit 1, the point failed with a worker_error)."""
+    path = write_sweep(tmp_path, {"name": "one", "set": {"duration": 0.1},
+                                  "grid": [{"name": "g", "path": "noise.variance", "values": [0.0]}]})
+    out = tmp_path / "o"
+    assert cli("sweep", str(path), "--out", str(out), "--jobs", "1", "--no-progress", "--no-plots").exit_code == 0
+    (point,) = (out / "points").iterdir()
+    (point / "point.json").unlink()
+    (point / "point.json").mkdir()
+    res = cli("sweep", str(path), "--out", str(out), "--jobs", "1", "--no-progress", "--no-plots")
+    assert res.exit_code == 2, res.output
+    assert "cannot write into" in res.output and str(point / "point.json") in res.output, res.output
+    assert "points are kept" in res.output and "Traceback" not in res.output
+
+
+def test_validate_reports_every_mistake_of_a_sweep_file_at_once(tmp_path):
+    """A sweep file's mistakes come in one ``validate`` (issue #40; before: one per run): the
+    file's own (a repeated value, a repeated name, a plot of no value, a hue of no value), then,
+    once those are fixed, every controller its base lacks — each line naming its key."""
+    body = {"grid": [{"name": "g", "path": "noise.variance", "values": [0, 1]},
+                     {"name": "g", "path": "omega_d", "values": [1]}, {"name": "h", "values": [1, 1]}],
+            "plots": [{"kind": "line", "x": "gg", "y": "Jx", "file": "a.png", "hue": "zz"}]}
+    res = cli("validate", str(write_sweep(tmp_path, body)))
+    assert res.exit_code == 2, res.output
+    for line in ("  grid.2.values: values of axis h must be unique", "  grid.1.name: value names must be unique",
+                 "  plots.0.x: 'gg' is not a value of the sweep", "  plots.0.hue: 'zz' is neither"):
+        assert line in res.output, res.output
+    body = {"grid": [{"name": "g", "path": "noise.variance", "values": [0, 1]}],
+            "controllers": ["adaptive", "lqgg", "pid"]}
+    res = cli("validate", str(write_sweep(tmp_path, body)))
+    assert res.exit_code == 2, res.output
+    assert "invalid sweep file\n  controllers.1: no controller 'lqgg'" in res.output, res.output
+    assert "\n  controllers.2: no controller 'pid'" in res.output, res.output
+
+
 def test_a_sweep_plots_the_stick_slip_metrics(tmp_path, monkeypatch):
     import drillctl.figures.sweep as figures
 
