@@ -13,6 +13,7 @@ from .. import __version__
 from ..errors import InputError
 from ..io.atomic import write_text_atomic
 from ..run import interrupts
+from . import readme_blocks
 from .controllers import register as register_controller_commands
 from .exits import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED, leave
 from .output import SafeStream, print_any_plan, print_result
@@ -221,7 +222,7 @@ def report(results: Path = typer.Option(Path("results"), "--results", metavar="D
         write_text_atomic(out or results / "paper_table.md", table)
         typer.echo(table)
         if readme is not None:
-            _update(readme, claims, states, True, BEGIN, END, "")
+            readme_blocks.update(readme, claims, states, True, BEGIN, END, "")
     if choices:
         from ..paper.choices import CHOICES_BEGIN, CHOICES_END, choice_table
 
@@ -230,67 +231,12 @@ def report(results: Path = typer.Option(Path("results"), "--results", metavar="D
         write_text_atomic(results / "choices_table.md", ctable)
         typer.echo(ctable)
         if readme is not None:
-            _update_block(readme, ctable, CHOICES_BEGIN, CHOICES_END, "choices ")
+            readme_blocks.update_block(readme, ctable, CHOICES_BEGIN, CHOICES_END, "choices ")
     if do_sweeps:
-        atlas = readme is not None and _atlas_block(readme, sweeps, scenarios)
-        _sweep_report(claims, states, sweeps, readme, nothing_else=bool(missing) and not choices and not atlas)
+        atlas = readme is not None and readme_blocks.atlas_block(readme, sweeps, scenarios)
+        readme_blocks.sweep_report(claims, states, sweeps, readme, bool(missing) and not choices and not atlas)
     if damaged_note(states):        # their rows were kept as they were; never judged on what was changed
         _fail(damaged_note(states))
-
-
-def _update(readme: Path, claims, states, runs: bool, begin: str, end: str, what: str) -> None:
-    """The README's block of the runs' (``runs``) or the sweeps' claims: the rows of the studies
-    with vouched results judged anew, the others' rows kept as the block has them."""
-    from ..paper.markdown import read_block
-    from ..paper.readme import markdown
-
-    table = markdown(claims, states, runs, kept=read_block(readme, begin, end))
-    if table is not None:
-        _update_block(readme, table, begin, end, what)
-
-
-def _update_block(readme: Path, table: str, begin: str, end: str, what: str) -> None:
-    from ..paper.markdown import update_block
-
-    try:
-        changed = update_block(readme, table, begin, end)
-    except (ValueError, InputError) as err:
-        _fail(str(err))
-    typer.echo(f"{readme}: {what}{'updated' if changed else 'already up to date'}")
-
-
-def _atlas_block(readme: Path, sweeps: Path, scenarios: Path) -> bool:
-    """The README's atlas block: the headline of the shipped atlas's run, when it is vouched for
-    (the shipped file, every point, the current code); else the block is kept, and why is said.
-    Whether it was written."""
-    from ..sweep.atlas import ATLAS_BEGIN, ATLAS_END, vouched_headline
-
-    if ATLAS_BEGIN not in readme.read_text():
-        return False
-    text, why = vouched_headline(sweeps / "atlas", scenarios / "sweeps" / "atlas.yaml")
-    if text is None:
-        typer.echo(f"{sweeps / 'atlas'}: not used for the atlas block: {why}", err=True)
-        return False
-    _update_block(readme, text + "\n", ATLAS_BEGIN, ATLAS_END, "atlas ")
-    return True
-
-
-def _sweep_report(claims, states, sweeps: Path, readme: Optional[Path], nothing_else: bool) -> None:
-    """The claims table of Sections 4.2 and 4.5-4.7 (``drillctl report``)."""
-    from ..paper.readme import SWEEP_BEGIN, SWEEP_END, markdown, unvouched
-
-    for sid, why in unvouched(states, runs=False).items():
-        typer.echo(f"{sweeps / sid}: not used for the sweep table: {why} (make sweeps)", err=True)
-    table = markdown(claims, states, runs=False)
-    if table is None:
-        typer.echo(f"sweep table skipped: no vouched sweep results under {sweeps}/ (make sweeps)", err=True)
-        if nothing_else:
-            raise typer.Exit(EXIT_BAD_INPUT)
-        return
-    write_text_atomic(sweeps / "claims_table.md", table)
-    typer.echo(table)
-    if readme is not None:
-        _update(readme, claims, states, False, SWEEP_BEGIN, SWEEP_END, "sweep table ")
 
 
 @app.command()

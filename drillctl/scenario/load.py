@@ -19,7 +19,8 @@ __all__ = ["parse_scenario", "load_scenario", "json_schema", "scenario_errors"]
 
 def scenario_errors(source: str, err: ValidationError) -> str:
     """A scenario's validation errors as ``source: invalid scenario`` and one line per key path."""
-    from .models import CONTROLLER_KINDS, FRICTION_KINDS, STAGE_KINDS
+    from .friction_spec import FRICTION_KINDS, STAGE_KINDS
+    from .models import CONTROLLER_KINDS
 
     return format_errors(source, err, "scenario", union_tags=(*CONTROLLER_KINDS, *STAGE_KINDS, *FRICTION_KINDS),
                          model=Scenario,
