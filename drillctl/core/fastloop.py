@@ -2,12 +2,14 @@
 
 :func:`drillctl.core.simulate.simulate` drives :class:`~drillctl.core.simulate.ClosedLoop` sample
 by sample in Python; for a lumped chain without sensors and a controller of exactly one of the
-built-in classes, it hands the run to :func:`run_compiled` instead, which takes consecutive
-samples in the compiled kernel :func:`drillctl.core.loop_kernel.run_samples` and gives each sample
-the kernel cannot integrate (a friction mode change, a stage start, a divergence) to
-``ClosedLoop.advance``, then goes on in the kernel. The controller's state lives in the arrays of
-its :class:`CompiledLaw`, read and written by the kernel, and is handed back to the controller
-when the run ends. The Python loop stays the reference and the only path for other controllers.
+built-in classes, it hands the run to :func:`run_compiled` instead, which runs every sample in
+the compiled kernel :func:`drillctl.core.loop_kernel.run_samples`: measurement, control law and
+the interval's integration with its friction events and stage starts
+(:mod:`drillctl.core.hybrid_kernel`). Only a sample that is to stop the run (a divergence, too
+many events) goes to ``ClosedLoop.advance``, which writes the message or raises. The
+controller's state lives in the arrays of its :class:`CompiledLaw`, read and written by the
+kernel, and is handed back to the controller when the run ends. The Python loop stays the
+reference and the only path for other controllers.
 """
 from __future__ import annotations
 
@@ -17,13 +19,12 @@ from typing import TYPE_CHECKING, Callable
 import numpy as np
 
 from .friction import STAGE_TOL, FrictionLaw, Sinusoid
-from .integrator import _FIXED_POINT_ITERS, _SAME_STEP, PlantState
+from .integrator import _FIXED_POINT_ITERS, _MAX_EVENTS_PER_INTERVAL, _SAME_STEP, PlantState
 from .kernel_codes import LOOP_END, LOOP_HAND_BACK, LOOP_PAUSE
 
 if TYPE_CHECKING:
     from .contract import Controller
     from .simulate import ClosedLoop, Problem, _Recorder
-    from .stages import StageTable
 
 __all__ = ["CompiledLaw", "compiled_law_of", "run_compiled", "LoopStats", "NOT_TIMED", "PROGRESS_EVERY"]
 
@@ -93,6 +94,8 @@ def compiled_law_of(problem: "Problem", controller: "Controller") -> CompiledLaw
         return None
     if any(type(law) not in (FrictionLaw, Sinusoid) for fr in problem.frictions for law in fr.laws):
         return None
+    if any(len({type(law) for law in fr.laws}) > 1 for fr in problem.frictions):
+        return None                     # a friction law in one stage and a driven torque in another
     return hook(controller)
 
 
@@ -102,23 +105,6 @@ class LoopStats:
 
     calls: int = 0
     handed_back: int = 0
-
-
-def _hand_back_sample(stages: "StageTable", k0: int, K: int, Ts: float) -> int:
-    """The first sample from k0 whose interval a stage start splits, or whose end lies in the
-    next stage (ClosedLoop.advance integrates it, StageTable.segments splits it); K if none."""
-    t0 = k0 * Ts
-    stage = stages.at(t0)
-    for b in stages.breaks:
-        if b - STAGE_TOL <= t0:                                 # passed: t0 is in its stage
-            continue
-        k = max(k0, int(b / Ts) - 2)
-        while k < K:
-            if len(stages.segments(k * Ts, (k + 1) * Ts)) > 1 or stages.at((k + 1) * Ts) is not stage:
-                return k
-            k += 1
-        return K
-    return K
 
 
 def _measured_laws(laws) -> tuple[np.ndarray, np.ndarray]:
@@ -138,6 +124,49 @@ def _info_arrays(rec: "_Recorder", K: int):
     return np.zeros((K + 1, 1)), np.zeros((K + 1, 1, 1)), np.zeros((K + 1, 1))     # float, as _Recorder
 
 
+@dataclass
+class _Tables:
+    """What the kernel reads of the stages, indexed [stage] and [stage, friction mode code]
+    (:func:`drillctl.core.hybrid_kernel.mode_code`): the propagators of the sub-step h (scipy's,
+    as the Python path caches them), the mode matrices, the law rows, the measurement's law rows
+    and the operating points (u_d, T_F(ω_d), x_d(0), v_d)."""
+
+    half: np.ndarray
+    full: np.ndarray
+    Mz: np.ndarray
+    law: np.ndarray
+    kind: np.ndarray
+    par: np.ndarray
+    u_d: np.ndarray
+    friction_d: np.ndarray
+    xd0: np.ndarray
+    vd: np.ndarray
+    breaks: np.ndarray
+    passed_at: np.ndarray
+
+
+def _tables(loop: "ClosedLoop") -> _Tables:
+    """The kernel's tables of every stage of ``loop`` and every friction mode set its frictions
+    can take (3 modes a friction law, 1 a driven torque)."""
+    st_table, integ, m = loop._stages, loop._integ, loop.m
+    stages = [st_table.at(0.0)] + [st_table.at(b) for b in st_table.breaks]
+    nx, nz, nc, ns = integ.nx, integ.nx + 3 * integ.p, 3 ** m, len(stages)
+    half, full = np.zeros((ns, nc, nx, nz)), np.zeros((ns, nc, nx, nz))
+    Mz, law = np.zeros((ns, nc, nz, nz)), np.zeros((ns, m, 5))
+    par, u_d, friction_d = np.zeros((ns, m, 6)), np.zeros(ns), np.zeros((ns, m))
+    xd0, vd = np.zeros((ns, nx)), np.zeros((ns, nx))
+    kind = np.zeros(m, dtype=np.int64)
+    for s, stage in enumerate(stages):
+        h_s, f_s, Mz_s, law[s] = integ.mode_tables(stage.laws)
+        half[s], full[s], Mz[s] = h_s[0], f_s[0], Mz_s[0]
+        kind, par[s] = _measured_laws(stage.laws)
+        u_d[s], friction_d[s] = stage.ref.u_d, np.asarray(stage.ref.friction_d, dtype=float)
+        xd0[s], vd[s] = np.asarray(stage.ref.x0, dtype=float), np.asarray(stage.ref.v, dtype=float)
+    breaks = np.array(st_table.breaks, dtype=float).reshape(-1)
+    passed_at = np.array(st_table._passed_at, dtype=float).reshape(-1)
+    return _Tables(half, full, Mz, law, kind, par, u_d, friction_d, xd0, vd, breaks, passed_at)
+
+
 def run_compiled(loop: "ClosedLoop", law: CompiledLaw, rec: "_Recorder", limit: float,
                  progress: Callable[[int], None] | None = None) -> LoopStats:
     """Run the loop (just reset) to its end on the compiled path, filling ``rec``; ``limit`` is
@@ -149,30 +178,29 @@ def run_compiled(loop: "ClosedLoop", law: CompiledLaw, rec: "_Recorder", limit: 
     integ, K, Ts, stats = loop._integ, loop.K, loop.problem.Ts, LoopStats()
     measure = np.arange(loop.plant.n_states) if loop._measure is None else np.asarray(loop._measure)
     info = _info_arrays(rec, K)
-    plant_i = np.array([_FIXED_POINT_ITERS, loop.plant.n_bodies, int(loop.plant.drive_lag > 0)], dtype=np.int64)
-    out = np.zeros(4)
+    tab = _tables(loop)
+    plant_i = np.array([_FIXED_POINT_ITERS, loop.plant.n_bodies, int(loop.plant.drive_lag > 0),
+                        _MAX_EVENTS_PER_INTERVAL], dtype=np.int64)
+    out, out_i = np.zeros(4), np.zeros(1, dtype=np.int64)
     while True:
         k0, state = loop.k, loop._state
-        stage = loop._stages.at(loop.t_at(k0))
-        E_half, E_full, modes, law_par = integ.kernel_args(state.modes, stage.laws, integ.h)
-        kind, par = _measured_laws(stage.laws)
-        meas_f = np.concatenate([[limit, stage.ref.u_d], np.asarray(stage.ref.friction_d, dtype=float)])
-        plant_f = np.array([loop.u_max, loop.plant.R_DC, integ.h, _SAME_STEP, loop.Jx, loop.Eu])
-        x = np.array(state.x, dtype=float)
+        plant_f = np.array([loop.u_max, loop.plant.R_DC, integ.h, _SAME_STEP, loop.Jx, loop.Eu, STAGE_TOL, limit])
+        x, modes = np.array(state.x, dtype=float), np.array(state.modes, dtype=np.int64)
+        out_i[0] = 0
         k_stop = k0 + PROGRESS_EVERY if progress is not None else -1
         k, u, code = run_samples(
-            k0, _hand_back_sample(loop._stages, k0, K, Ts), k_stop, K, Ts, x, plant_f, plant_i, E_half, E_full,
-            integ.vel_idx, modes, law_par, integ.Q, kind, par, meas_f, np.asarray(stage.ref.x0, dtype=float),
-            np.asarray(stage.ref.v, dtype=float), measure, noise, law.ints, law.floats, law.k_x, law.beta,
-            law.beta_sum, law.buf, law.A, law.b, law.L, law.C, law.pred0, law.x_hat, rec.x, rec.eps, rec.u,
-            rec.f, rec.Jx, rec.Eu, *info, out)
+            k0, k_stop, K, Ts, x, modes, plant_f, plant_i, tab.breaks, tab.passed_at, tab.half, tab.full,
+            tab.Mz, tab.law, integ.vel_idx, integ.Q, tab.kind, tab.par, tab.u_d, tab.friction_d, tab.xd0,
+            tab.vd, measure, noise, law.ints, law.floats, law.k_x, law.beta, law.beta_sum, law.buf, law.A,
+            law.b, law.L, law.C, law.pred0, law.x_hat, rec.x, rec.eps, rec.u, rec.f, rec.Jx, rec.Eu,
+            rec.modes, *info, out, out_i)
         stats.calls += 1
         last = k if code != LOOP_PAUSE else k - 1
-        rec.modes[k0:last + 1], rec.ctrl_ns[k0:last + 1] = state.modes, NOT_TIMED
+        rec.ctrl_ns[k0:last + 1] = NOT_TIMED
         if k > k0:
             loop.u, loop.dJ = float(out[2]), float(out[3])
         loop.k, loop.Jx, loop.Eu = k, float(out[0]), float(out[1])
-        loop._state = PlantState(x=x, modes=state.modes, events=state.events)
+        loop._state = PlantState(x=x, modes=tuple(int(v) for v in modes), events=state.events + int(out_i[0]))
         if code == LOOP_END:
             if progress is not None:
                 progress(loop.k)

@@ -33,7 +33,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from .friction import DRIVEN, SLIP_NEG, SLIP_POS, STICK, FrictionLaw, Sinusoid
-from .kernel_codes import DONE
 from .plant import Plant, expm
 from .stages import StageTable
 
@@ -112,9 +111,9 @@ class HybridIntegrator:
     Ts : sampling period [s]; sub-steps are Ts/substeps long.
     substeps : number of sub-steps per sampling interval.
     Q : weight of the cost Jx (44) on the plant state.
-    fast : take the sub-steps that stay in one mode in the compiled kernel
-        :func:`drillctl.core.kernels.advance_smooth` (the same formulas); ``False`` keeps
-        every sub-step in Python (the reference path the kernel is tested against).
+    fast : integrate in the compiled kernel :func:`drillctl.core.hybrid_kernel.segment`, events
+        included (the same steps and formulas; the compiled loop uses it too); ``False`` keeps
+        every sub-step and event in Python (the reference path the kernel is tested against).
     """
 
     def __init__(self, plant: Plant, friction_bodies: tuple[int, ...], Ts: float, substeps: int,
@@ -133,6 +132,7 @@ class HybridIntegrator:
         self.fast = fast
         self._cache: dict = {}
         self._kcache: dict = {}
+        self._tcache: dict = {}
 
     # ---- public API -------------------------------------------------------------------
     def initial_state(self, x0: np.ndarray, laws: tuple[FrictionLaw, ...]) -> PlantState:
@@ -159,6 +159,8 @@ class HybridIntegrator:
         span = t1 - t0
         if span <= 0:
             return state, 0.0
+        if self.fast:
+            return self._advance_compiled(state, t0, t1, u, noise, laws, xd0, vd)
         nsub = max(1, int(np.ceil(span / self.h - 1e-9)))
         h = span / nsub
         if abs(h - self.h) <= _SAME_STEP * self.h:
@@ -174,12 +176,6 @@ class HybridIntegrator:
         end = t1
         tol = 1e-15 * max(1.0, abs(end))
         while end - t > tol:
-            if self.fast:
-                x, t, dJ, status = self._advance_compiled(x, t, end, h, modes, laws, u, noise, xd0, vd)
-                J += dJ
-                if status == DONE:
-                    break
-                # EVENT or PARTIAL: this one sub-step is taken by the Python path below
             rest = end - t
             if abs(rest - h) <= _SAME_STEP * h:
                 # the last sub-step: rest differs from h only by the rounding of t
@@ -194,8 +190,7 @@ class HybridIntegrator:
                 continue
             n_events += 1
             if n_events > _MAX_EVENTS_PER_INTERVAL:
-                raise IntegrationError(f"more than {_MAX_EVENTS_PER_INTERVAL} friction mode changes "
-                                       f"in one sampling interval at t = {t:.6f} s")
+                raise IntegrationError(_too_many_events(t))
             tau, j, new_mode = self._locate(x, step, modes, laws, coeffs, event)
             E_tau = self._expm_aug(modes, laws, tau)
             E_half = self._expm_aug(modes, laws, tau / 2)
@@ -209,16 +204,46 @@ class HybridIntegrator:
         return PlantState(x=x, modes=modes, events=events), J
 
     # ---- internals --------------------------------------------------------------------
-    def _advance_compiled(self, x, t, end, h, modes, laws, u, noise, xd0, vd):
-        """Whole sub-steps in one mode by :func:`kernels.advance_smooth`, from t towards end;
-        returns (x, t, ΔJ, status) where it stopped (see there)."""
-        E_half, E_full, modes_arr, law_par = self.kernel_args(modes, laws, h)
-        from .kernels import advance_smooth  # numba, imported on first use (not with the core)
+    def _advance_compiled(self, state, t0, t1, u, noise, laws, xd0, vd):
+        """:meth:`advance` by :func:`drillctl.core.hybrid_kernel.segment`: the smooth sub-steps
+        and the events (the same steps as below, compiled; the compiled loop integrates with it
+        too)."""
+        from .hybrid_kernel import segment  # numba, imported on first use (not with the core)
 
-        return advance_smooth(x, t, end, h, E_half, E_full, self.vel_idx, modes_arr, law_par,
-                                    float(u), noise, np.asarray(xd0, dtype=float),
-                                    np.asarray(vd, dtype=float), self.Q, _FIXED_POINT_ITERS,
-                                    _SAME_STEP)
+        half, full, Mz, law_par = self.mode_tables(laws)
+        x = np.array(state.x, dtype=float)
+        modes = np.array(state.modes, dtype=np.int64)
+        J, n_events, failed, t = segment(x, float(t0), float(t1), self.h, float(u), np.asarray(noise, dtype=float),
+                                         modes, 0, half, full, Mz, law_par, np.asarray(xd0, dtype=float),
+                                         np.asarray(vd, dtype=float), self.Q, self.vel_idx, _FIXED_POINT_ITERS,
+                                         _SAME_STEP, _MAX_EVENTS_PER_INTERVAL, np.empty((5, self.m)))
+        if failed:
+            raise IntegrationError(_too_many_events(t))
+        return PlantState(x=x, modes=tuple(int(v) for v in modes), events=state.events + n_events), J
+
+    def mode_tables(self, laws: tuple[FrictionLaw, ...]):
+        """(E_half, E_full, M_z, law rows) of every friction mode set under ``laws`` with the
+        nominal sub-step, indexed [0, code] by :func:`drillctl.core.hybrid_kernel.mode_code` (a
+        friction law takes 3 modes, a driven torque 1; codes no mode set has are zeros)."""
+        hit = self._tcache.get(laws)
+        if hit is None:
+            m, nz = self.m, self.nx + 3 * self.p
+            nc = 3 ** m
+            half, full = np.zeros((1, nc, self.nx, nz)), np.zeros((1, nc, self.nx, nz))
+            Mz, law_par = np.zeros((1, nc, nz, nz)), np.zeros((m, 5))
+            driven = [isinstance(lw, Sinusoid) for lw in laws]
+            for code in range(nc):
+                digits = [(code // 3 ** j) % 3 for j in range(m)]
+                if any(d and dr for d, dr in zip(digits, driven)):
+                    continue                                    # a driven torque's digit is 0
+                modes = tuple(DRIVEN if dr else d - 1 for d, dr in zip(digits, driven))
+                half[0, code], full[0, code], _, law_par = self.kernel_args(modes, laws, self.h)
+                Mz[0, code] = self._aug_matrix(modes, laws)
+            hit = (half, full, Mz, law_par)
+            if len(self._tcache) > 64:
+                self._tcache.clear()
+            self._tcache[laws] = hit
+        return hit
 
     def kernel_args(self, modes: tuple[int, ...], laws: tuple[FrictionLaw, ...], h: float):
         """(E_half, E_full, modes, law rows) that :func:`kernels.advance_smooth` takes for the
@@ -386,6 +411,10 @@ class HybridIntegrator:
             new_mode = (SLIP_POS if om > 0 else SLIP_NEG) if modes[j] == STICK else STICK
             best = (hi, j, new_mode)
         return best
+
+
+def _too_many_events(t: float) -> str:
+    return f"more than {_MAX_EVENTS_PER_INTERVAL} friction mode changes in one sampling interval at t = {t:.6f} s"
 
 
 def _illinois(fun, a: float, b: float, tol: float = 1e-14, maxiter: int = 100) -> float:

@@ -4,14 +4,15 @@ without returning to Python. Each line mirrors its Python definition, named in i
 Python loop stays the reference (:mod:`drillctl.core.fastloop` drives this kernel and hands the
 samples it cannot take back to ``ClosedLoop.advance``).
 
-A call runs samples k0, k0 + 1, … of one friction stage in one set of friction modes and returns
-(k, u, exit):
+A call runs samples k0, k0 + 1, … through every friction stage and mode change
+(:func:`hybrid_kernel.interval` integrates each interval, events and stage starts included)
+and returns (k, u, exit):
 
 - ``END``: sample K is measured, controlled and recorded; the run is over;
 - ``HAND_BACK``: sample k is measured, controlled and recorded, and u is its voltage, but the
-  integration of [t_k, t_k+1) is for ``ClosedLoop.advance(u)``: a friction mode changes in it
-  (:func:`kernels.advance_smooth` did not reach DONE), a stage starts in it or at t_k+1, or the
-  run is to stop as diverged there (the message is Python's);
+  integration of [t_k, t_k+1) is for ``ClosedLoop.advance(u)``: the run is to stop as diverged
+  there (the message is Python's), or the interval has more mode changes than the Python path
+  allows (it raises IntegrationError);
 - ``PAUSE``: samples up to k − 1 are done and the state is at t_k (a progress report is due).
 """
 from __future__ import annotations
@@ -21,11 +22,12 @@ import math
 import numpy as np
 from numba import njit
 
-from .kernel_codes import DONE, LAW_ADAPTIVE, LAW_LQG, LAW_LQR, WARMUP_CODES
+from .hybrid_kernel import INTERVAL_OK, _stage_at, interval
+from .kernel_codes import LAW_ADAPTIVE, LAW_LQG, LAW_LQR, WARMUP_CODES
 from .kernel_codes import LOOP_END as END
 from .kernel_codes import LOOP_HAND_BACK as HAND_BACK
 from .kernel_codes import LOOP_PAUSE as PAUSE
-from .kernels import advance_smooth, ar_forecast_term
+from .kernels import ar_forecast_term
 
 __all__ = ["run_samples"]
 
@@ -135,69 +137,63 @@ def _control(eps, f, u_d, ci, cf, k_x, beta, beta_sum, buf, A, b, L, C, pred0, x
 
 
 @njit(cache=True)
-def _substep_h(k, Ts, h, same_step):
-    """(t_k, t_k+1, the sub-step HybridIntegrator.advance takes, whether it is the nominal h)."""
-    t0 = k * Ts
-    t1 = (k + 1) * Ts
-    span = t1 - t0
-    nsub = max(1, int(np.ceil(span / h - 1e-9)))
-    hs = span / nsub
-    return t0, t1, abs(hs - h) <= same_step * h
-
-
-@njit(cache=True)
-def run_samples(k0, k_hand, k_stop, K, Ts, x, plant_f, integ_i, E_half, E_full, vel, modes, law_par, Q,
-                kind, par, meas_f, xd0, vd, measure, noise, ci, cf, k_x, beta, beta_sum, buf, A, b, L, C,
-                pred0, x_hat, rec_x, rec_eps, rec_u, rec_f, rec_Jx, rec_Eu, info_order, info_theta, info_cond,
-                out):
+def run_samples(k0, k_stop, K, Ts, x, modes, plant_f, integ_i, breaks, passed_at, tab_half, tab_full, tab_Mz,
+                tab_law, vel, Q, kind, tab_par, tab_ud, tab_fd, tab_xd0, tab_vd, measure, noise, ci, cf, k_x, beta,
+                beta_sum, buf, A, b, L, C, pred0, x_hat, rec_x, rec_eps, rec_u, rec_f, rec_Jx, rec_Eu, rec_modes,
+                info_order, info_theta, info_cond, out, out_i):
     """Samples k0, k0 + 1, … of ClosedLoop + simulate (see the module); ``x`` (the state at
-    t_k0) is advanced in place; ``out`` returns (Jx, Eu, u applied, ΔJ of the last interval).
+    t_k0) and ``modes`` (its friction modes) are advanced in place; ``out`` returns (Jx, Eu, u
+    applied, ΔJ of the last interval), ``out_i[0]`` counts the mode changes.
 
-    ``plant_f`` = (u_max of the plant [V], R_DC [Ω], h [s], same-step tolerance, Jx, Eu);
-    ``integ_i`` = (fixed-point iterations, index of the drive's state, whether the drive has a lag);
-    ``meas_f`` = (divergence limit, u_d [V], T_F(ω_d) of each friction [N m] …)."""
+    ``plant_f`` = (u_max of the plant [V], R_DC [Ω], h [s], same-step tolerance, Jx, Eu, stage
+    tolerance [s], divergence limit); ``integ_i`` = (fixed-point iterations, index of the drive's
+    state, whether the drive has a lag, mode changes allowed per segment); the ``tab_*`` tables
+    are indexed by stage (and friction mode code, :func:`hybrid_kernel.mode_code`): propagators
+    of h, mode matrices, law rows, the measurement's law rows, u_d, T_F(ω_d), x_d(0), v_d."""
     nx = x.size
     m = vel.size
     eps_full = np.empty(nx)
     f = np.empty(m)
     x_obs = np.empty(measure.size)
     eps_obs = np.empty(measure.size)
-    friction_d = meas_f[2:]
+    work = np.empty((5, m))
     Jx, Eu = plant_f[4], plant_f[5]
     k = k0
     while True:
         if k == k_stop and k > k0:
             break
         tk = k * Ts
-        _measure(x, tk, vel, kind, par, friction_d, noise[k], xd0, vd, measure, eps_full, f, x_obs, eps_obs)
-        u = _control(eps_obs, f, meas_f[1], ci, cf, k_x, beta, beta_sum, buf, A, b, L, C, pred0, x_hat,
+        s = _stage_at(passed_at, tk)
+        _measure(x, tk, vel, kind, tab_par[s], tab_fd[s], noise[k], tab_xd0[s], tab_vd[s], measure, eps_full, f,
+                 x_obs, eps_obs)
+        u = _control(eps_obs, f, tab_ud[s], ci, cf, k_x, beta, beta_sum, buf, A, b, L, C, pred0, x_hat,
                      info_order[k], info_theta[k], info_cond[k])
         rec_x[k, :] = x_obs                                     # _Recorder.sample
         rec_eps[k, :] = eps_obs
         rec_u[k] = u
         rec_f[k, :] = f
+        for j in range(m):
+            rec_modes[k, j] = modes[j]
         if k == K:
             out[0], out[1] = Jx, Eu
             return k, u, END
         u = _clip(u, plant_f[0])                                # ClosedLoop.advance
-        if k == k_hand or _diverged(u, x, eps_full, meas_f[0]):
+        if _diverged(u, x, eps_full, plant_f[7]):
             out[0], out[1] = Jx, Eu
             return k, u, HAND_BACK
-        t0, t1, nominal = _substep_h(k, Ts, plant_f[2], plant_f[3])
-        if not nominal:
+        w_drive = x[integ_i[1]]                                 # φ̇_0(t_k), before the interval
+        dJ, n_ev, status = interval(x, modes, tk, (k + 1) * Ts, u, noise[k], breaks, passed_at, plant_f[6],
+                                    plant_f[2], tab_half, tab_full, tab_Mz, tab_law, tab_xd0, tab_vd, Q, vel,
+                                    integ_i[0], plant_f[3], integ_i[3], work)
+        if status != INTERVAL_OK:                               # HybridIntegrator.advance raises there
             out[0], out[1] = Jx, Eu
             return k, u, HAND_BACK
-        x_new, _, dJ, status = advance_smooth(x, t0, t1, plant_f[2], E_half, E_full, vel, modes, law_par, u,
-                                              noise[k], xd0, vd, Q, integ_i[0], plant_f[3])
-        if status != DONE:                                      # an event: HybridIntegrator.advance
-            out[0], out[1] = Jx, Eu
-            return k, u, HAND_BACK
+        out_i[0] += n_ev
         Jx += dJ
         if integ_i[2] > 0:                                      # a torque drive: its work
-            Eu += abs(u * x[integ_i[1]]) * Ts
+            Eu += abs(u * w_drive) * Ts
         else:
             Eu += u * u / plant_f[1] * Ts                       # (45), u held
-        x[:] = x_new
         out[2], out[3] = u, dJ
         k += 1
         rec_Jx[k], rec_Eu[k] = Jx, Eu

@@ -1,0 +1,438 @@
+"""One sampling interval of :meth:`drillctl.core.integrator.HybridIntegrator.advance_sample`,
+events included, compiled (numba), for :mod:`drillctl.core.loop_kernel` (issue #38).
+
+:func:`drillctl.core.kernels.advance_smooth` takes the sub-steps that stay in one friction mode;
+where a node leaves its mode it stops, and the Python path (``HybridIntegrator.advance``) takes
+the sub-step, locates the crossing by regula falsi on the exact solution (``_locate``, a matrix
+exponential per trial) and goes on in the new mode. Here the same steps are compiled, line by
+line in the order of the Python path:
+
+- :func:`interval` is ``advance_sample``: the interval split where a stage starts
+  (``StageTable.segments``), each segment integrated by :func:`segment` (``advance``);
+- :func:`_substep` is ``_substep`` (the collocation sub-step and ``_check``), :func:`_locate`
+  is ``_locate`` with :func:`_illinois` (``_illinois``), :func:`_simpson` is ``_simpson``;
+- :func:`expm` replaces ``scipy.linalg.expm`` where the Python path computes an exponential
+  on the way (the crossing's τ, a short sub-step, a sub-step other than h): Padé 13 with
+  scaling and squaring (Higham, SIAM J. Matrix Anal. Appl. 26, 2005), the lower degrees for
+  small norms. It differs from scipy's by rounding (~1e-16 of the norm), so the compiled path
+  equals the Python path to rounding, not bit for bit; the exponentials of the nominal
+  sub-step h, which every smooth sub-step uses, are scipy's, computed once per friction mode
+  and handed in (``E_half``, ``E_full``).
+
+A friction mode set is coded as Σ_j (mode_j + 1)·3^j (:func:`mode_code`; a driven body, mode 2,
+counts as 0); the tables are indexed [stage, code].
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .kernel_codes import DONE
+from .kernels import _eps_q, _slip_torques, advance_smooth
+
+__all__ = ["expm", "mode_code", "segment", "interval", "INTERVAL_OK", "INTERVAL_FAILED"]
+
+#: :func:`interval` integrated the interval; or it met more than ``max_events`` mode changes
+#: (the state is left as it was: the Python path raises IntegrationError there)
+INTERVAL_OK, INTERVAL_FAILED = 0, 1
+
+_B3 = (120.0, 60.0, 12.0, 1.0)
+_B5 = (30240.0, 15120.0, 3360.0, 420.0, 30.0, 1.0)
+_B7 = (17297280.0, 8648640.0, 1995840.0, 277200.0, 25200.0, 1512.0, 56.0, 1.0)
+_B9 = (17643225600.0, 8821612800.0, 2075673600.0, 302702400.0, 30270240.0, 2162160.0, 110880.0,
+       3960.0, 90.0, 1.0)
+_B13 = (64764752532480000.0, 32382376266240000.0, 7771770303897600.0, 1187353796428800.0,
+        129060195264000.0, 10559470521600.0, 670442572800.0, 33522128640.0, 1323241920.0,
+        40840800.0, 960960.0, 16380.0, 182.0, 1.0)
+_THETA = (1.495585217958292e-2, 2.539398330063230e-1, 9.504178996162932e-1, 2.097847961257068e0,
+          5.371920351148152e0)
+
+
+@njit(cache=True)
+def _norm1(A):
+    """The 1-norm (largest column sum) of A."""
+    nrm = 0.0
+    for j in range(A.shape[1]):
+        s = 0.0
+        for i in range(A.shape[0]):
+            s += abs(A[i, j])
+        if s > nrm:
+            nrm = s
+    return nrm
+
+
+@njit(cache=True)
+def expm(A):
+    """e^A of the square ``A``: a Padé approximant of degree 3, 5, 7, 9 or 13 with scaling and
+    squaring, the degree and the scaling chosen from d_k = ‖A^k‖₁^(1/k) rather than ‖A‖₁ (Al-Mohy
+    & Higham, SIAM J. Matrix Anal. Appl. 31, 2009, Algorithm 5.1, without the ℓ correction; the
+    powers' norms computed, not estimated): a stiff mode matrix is not over-scaled."""
+    n = A.shape[0]
+    eye = np.eye(n)
+    A2 = A @ A
+    A4 = A2 @ A2
+    A6 = A4 @ A2
+    d4 = _norm1(A4) ** 0.25
+    d6 = _norm1(A6) ** (1.0 / 6.0)
+    eta1 = max(d4, d6)
+    if eta1 <= _THETA[0]:
+        U = A @ (_B3[3] * A2 + _B3[1] * eye)
+        V = _B3[2] * A2 + _B3[0] * eye
+        return np.linalg.solve(V - U, V + U)
+    if eta1 <= _THETA[1]:
+        U = A @ (_B5[5] * A4 + _B5[3] * A2 + _B5[1] * eye)
+        V = _B5[4] * A4 + _B5[2] * A2 + _B5[0] * eye
+        return np.linalg.solve(V - U, V + U)
+    A8 = A4 @ A4
+    d8 = _norm1(A8) ** 0.125
+    eta3 = max(d6, d8)
+    if eta3 <= _THETA[2]:
+        U = A @ (_B7[7] * A6 + _B7[5] * A4 + _B7[3] * A2 + _B7[1] * eye)
+        V = _B7[6] * A6 + _B7[4] * A4 + _B7[2] * A2 + _B7[0] * eye
+        return np.linalg.solve(V - U, V + U)
+    if eta3 <= _THETA[3]:
+        U = A @ (_B9[9] * A8 + _B9[7] * A6 + _B9[5] * A4 + _B9[3] * A2 + _B9[1] * eye)
+        V = _B9[8] * A8 + _B9[6] * A6 + _B9[4] * A4 + _B9[2] * A2 + _B9[0] * eye
+        return np.linalg.solve(V - U, V + U)
+    d10 = _norm1(A4 @ A6) ** 0.1
+    eta5 = min(eta3, max(d8, d10))
+    s = 0
+    if eta5 > _THETA[4]:
+        s = max(0, int(math.ceil(math.log2(eta5 / _THETA[4]))))
+    if s > 0:
+        As = A * math.ldexp(1.0, -s)                            # exact: a power of 2
+        A2 = A2 * math.ldexp(1.0, -2 * s)
+        A4 = A4 * math.ldexp(1.0, -4 * s)
+        A6 = A6 * math.ldexp(1.0, -6 * s)
+    else:
+        As = A
+    U = As @ (A6 @ (_B13[13] * A6 + _B13[11] * A4 + _B13[9] * A2) + _B13[7] * A6 + _B13[5] * A4
+              + _B13[3] * A2 + _B13[1] * eye)
+    V = A6 @ (_B13[12] * A6 + _B13[10] * A4 + _B13[8] * A2) + _B13[6] * A6 + _B13[4] * A4 + _B13[2] * A2 \
+        + _B13[0] * eye
+    R = np.linalg.solve(V - U, V + U)
+    for _ in range(s):
+        R = np.ascontiguousarray(R) @ np.ascontiguousarray(R)
+    return R
+
+
+@njit(cache=True)
+def mode_code(modes):
+    """Σ_j (mode_j + 1)·3^j; a driven body (mode 2) counts as 0 (its mode never changes)."""
+    c = 0
+    p = 1
+    for j in range(modes.size):
+        if modes[j] != 2:
+            c += (modes[j] + 1) * p
+        p *= 3
+    return c
+
+
+@njit(cache=True)
+def _stage_at(passed_at, t):
+    """StageTable.at's index: how many stage starts t has passed (bisect_right)."""
+    i = 0
+    while i < passed_at.size and passed_at[i] <= t:
+        i += 1
+    return i
+
+
+@njit(cache=True)
+def _outside(w, mode, phi_c):
+    """HybridIntegrator._outside."""
+    if mode == 2:
+        return False
+    if mode == 0:
+        return abs(w) > phi_c
+    return mode * w < phi_c
+
+
+@njit(cache=True)
+def _rows_dot(E, z, out):
+    for i in range(out.size):
+        acc = 0.0
+        for q in range(z.size):
+            acc += E[i, q] * z[q]
+        out[i] = acc
+
+
+@njit(cache=True)
+def _substep(x, t, h, E_half, E_full, vel, modes, law, noise, u, iters, z, x_half, x_full, w):
+    """HybridIntegrator._substep: one collocation sub-step of length h from t with the
+    propagators of h (their first nx rows); fills z = [x, coefficients], x_half, x_full and
+    returns the node that left its mode (0.5, 1.0), or 0.0 when none did. ``w`` is scratch
+    (5, m)."""
+    nx = x.size
+    m = modes.size
+    p = 1 + m
+    T0, Ta, Tb, om_h, om_f = w[0], w[1], w[2], w[3], w[4]
+    for j in range(m):
+        om_h[j] = x[vel[j]]
+    _slip_torques(om_h, modes, law, noise, t, T0)
+    driven = False
+    slipping = False
+    for j in range(m):
+        if modes[j] == 2:
+            driven = True
+        elif modes[j] != 0:
+            slipping = True
+    if driven:
+        _slip_torques(om_h, modes, law, noise, t + h / 2, Ta)
+        _slip_torques(om_h, modes, law, noise, t + h, Tb)
+    else:
+        for j in range(m):
+            Ta[j] = T0[j]
+            Tb[j] = T0[j]
+    for i in range(nx):
+        z[i] = x[i]
+    z[nx] = u
+    z[nx + p] = 0.0
+    z[nx + 2 * p] = 0.0
+    n_it = iters if slipping else 1
+    for _ in range(n_it):
+        for j in range(m):                                      # HybridIntegrator._quadratic
+            a, b, c = T0[j], Ta[j], Tb[j]
+            z[nx + 1 + j] = a
+            z[nx + p + 1 + j] = (4 * b - 3 * a - c) / h
+            z[nx + 2 * p + 1 + j] = 2 * (2 * (a - 2 * b + c) / (h * h))
+        if not slipping:
+            break
+        for j in range(m):                                      # ω at the nodes s = h/2, h
+            r = vel[j]
+            sh = 0.0
+            sf = 0.0
+            for q in range(z.size):
+                sh += E_half[r, q] * z[q]
+                sf += E_full[r, q] * z[q]
+            om_h[j] = sh
+            om_f[j] = sf
+        _slip_torques(om_h, modes, law, noise, t + h / 2, Ta)
+        _slip_torques(om_f, modes, law, noise, t + h, Tb)
+    _rows_dot(E_half, z, x_half)
+    _rows_dot(E_full, z, x_full)
+    for node in range(2):                                       # HybridIntegrator._check
+        xs = x_half if node == 0 else x_full
+        for j in range(m):
+            if _outside(xs[vel[j]], modes[j], law[j, 4]):
+                return 0.5 if node == 0 else 1.0
+    return 0.0
+
+
+@njit(cache=True)
+def _simpson(xa, xm, xb, t, h, xd0, vd, Q, e):
+    """HybridIntegrator._simpson: ∫ εᵀQε over [t, t + h] by Simpson's rule."""
+    return h / 6.0 * (_eps_q(xa, xd0, vd, t, Q, e) + 4.0 * _eps_q(xm, xd0, vd, t + h / 2, Q, e)
+                      + _eps_q(xb, xd0, vd, t + h, Q, e))
+
+
+@njit(cache=True)
+def _state_at(Mz, z0, tau, nx, out):
+    """(expm(Mz τ) z0)[:nx] into ``out``: the state τ into the sub-step."""
+    E = expm(Mz * tau)
+    _rows_dot(E, z0, out[:nx])
+
+
+@njit(cache=True)
+def _crossing(Mz, z0, s, vi, mode, sgn, phi_c, xs):
+    """The function _locate hands _illinois: > 0 on the new side of the boundary."""
+    _state_at(Mz, z0, s, xs.size, xs)
+    if mode == 0:
+        return sgn * xs[vi] - phi_c
+    return phi_c - mode * xs[vi]
+
+
+@njit(cache=True)
+def _illinois(Mz, z0, vi, mode, sgn, phi_c, a, b, xs):
+    """integrator._illinois on :func:`_crossing` (tol 1e-14, at most 100 iterations)."""
+    tol = 1e-14
+    fa = _crossing(Mz, z0, a, vi, mode, sgn, phi_c, xs)
+    fb = _crossing(Mz, z0, b, vi, mode, sgn, phi_c, xs)
+    if fb <= 0:
+        return b
+    if fa > 0:
+        return a
+    side = 0
+    for _ in range(100):
+        if b - a <= tol * max(abs(b), 1e-12) + 1e-18:
+            break
+        c = b - fb * (b - a) / (fb - fa)
+        if not a < c < b:
+            c = 0.5 * (a + b)
+        fc = _crossing(Mz, z0, c, vi, mode, sgn, phi_c, xs)
+        if fc > 0:
+            b, fb = c, fc
+            if side == 1:
+                fa *= 0.5
+            side = 1
+        else:
+            a, fa = c, fc
+            if side == -1:
+                fb *= 0.5
+            side = -1
+    return b
+
+
+@njit(cache=True)
+def _locate(x, h, modes, law, vel, Mz, z0, node_frac, xs):
+    """HybridIntegrator._locate: the earliest crossing in (0, node·h]: (τ, friction, new mode)."""
+    nx = x.size
+    m = modes.size
+    hi = node_frac * h
+    x_hi = np.empty(nx)
+    _state_at(Mz, z0, hi, nx, x_hi)
+    found = False
+    best_tau, best_j, best_mode = hi, 0, 0
+    for j in range(m):
+        vi = vel[j]
+        mode = modes[j]
+        phi_c = law[j, 4]
+        if not _outside(x_hi[vi], mode, phi_c):
+            continue
+        sgn = 1.0 if x_hi[vi] > 0 else -1.0
+        tau = _illinois(Mz, z0, vi, mode, sgn, phi_c, 0.0, hi, xs)
+        if not found or tau < best_tau:
+            new_mode = (1 if sgn > 0 else -1) if mode == 0 else 0
+            best_tau, best_j, best_mode = tau, j, new_mode
+            found = True
+    if not found:
+        # a grazing contact: the node was outside only by rounding; the friction closest to
+        # its boundary changes mode at the node itself
+        best_margin = np.inf
+        for j in range(m):
+            if modes[j] == 2:
+                continue
+            om = x_hi[vel[j]]
+            margin = law[j, 4] - abs(om) if modes[j] == 0 else modes[j] * om - law[j, 4]
+            if margin < best_margin:
+                best_margin = margin
+                best_j = j
+        om = x_hi[vel[best_j]]
+        best_mode = (1 if om > 0 else -1) if modes[best_j] == 0 else 0
+        best_tau = hi
+    return best_tau, best_j, best_mode
+
+
+@njit(cache=True)
+def _propagators_of(Mz, h, nx, E_half, E_full):
+    """The first nx rows of expm(Mz h/2) and expm(Mz h) (HybridIntegrator._propagators)."""
+    Eh = expm(Mz * (h / 2))
+    Ef = expm(Mz * h)
+    for i in range(nx):
+        for q in range(Mz.shape[0]):
+            E_half[i, q] = Eh[i, q]
+            E_full[i, q] = Ef[i, q]
+
+
+@njit(cache=True)
+def segment(x, t0, t1, h_nom, u, noise, modes, stage, tab_half, tab_full, tab_Mz, law, xd0, vd, Q, vel,
+             iters, same_step, max_events, work):
+    """HybridIntegrator.advance over [t0, t1] in one stage; ``x`` and ``modes`` are advanced in
+    place. Returns (∫ εᵀQε, mode changes, failed, t where it stopped)."""
+    nx = x.size
+    nz = tab_Mz.shape[2]
+    span = t1 - t0
+    if span <= 0:
+        return 0.0, 0, False, t0
+    nsub = max(1, int(np.ceil(span / h_nom - 1e-9)))
+    h = span / nsub
+    nominal = abs(h - h_nom) <= same_step * h_nom
+    if nominal:
+        h = h_nom
+    E_half_h = np.empty((nx, nz))          # the propagators of h when h is not the nominal one
+    E_full_h = np.empty((nx, nz))
+    code_h = -1
+    E_half_s = np.empty((nx, nz))          # those of a sub-step shorter than h
+    E_full_s = np.empty((nx, nz))
+    z = np.empty(nz)
+    x_half = np.empty(nx)
+    x_full = np.empty(nx)
+    e = np.empty(nx)
+    xs = np.empty(nx)
+    J = 0.0
+    t = t0
+    events = 0
+    end = t1
+    tol = 1e-15 * max(1.0, abs(end))
+    while end - t > tol:
+        code = mode_code(modes)
+        if nominal:
+            Eh = tab_half[stage, code]
+            Ef = tab_full[stage, code]
+        else:
+            if code != code_h:
+                _propagators_of(tab_Mz[stage, code], h, nx, E_half_h, E_full_h)
+                code_h = code
+            Eh = E_half_h
+            Ef = E_full_h
+        x_new, t, dJ, status = advance_smooth(x, t, end, h, Eh, Ef, vel, modes, law, u, noise, xd0, vd, Q,
+                                              iters, same_step)
+        x[:] = x_new
+        J += dJ
+        if status == DONE:
+            break
+        rest = end - t                                          # EVENT or PARTIAL: one sub-step here
+        if abs(rest - h) <= same_step * h:
+            step, t_next = h, end
+        else:
+            step = min(h, rest)
+            t_next = t + step
+        if step == h:
+            Eh_s, Ef_s = Eh, Ef
+        else:
+            _propagators_of(tab_Mz[stage, code], step, nx, E_half_s, E_full_s)
+            Eh_s, Ef_s = E_half_s, E_full_s
+        node = _substep(x, t, step, Eh_s, Ef_s, vel, modes, law, noise, u, iters, z, x_half, x_full, work)
+        if node == 0.0:
+            J += _simpson(x, x_half, x_full, t, step, xd0, vd, Q, e)
+            x[:] = x_full
+            t = t_next
+            continue
+        events += 1
+        if events > max_events:
+            return J, events, True, t
+        Mz = tab_Mz[stage, code]
+        tau, j, new_mode = _locate(x, step, modes, law, vel, Mz, z, node, xs)
+        _state_at(Mz, z, tau, nx, x_full)
+        _state_at(Mz, z, tau / 2, nx, x_half)
+        J += _simpson(x, x_half, x_full, t, tau, xd0, vd, Q, e)
+        x[:] = x_full
+        t = t + tau
+        modes[j] = new_mode
+    return J, events, False, t
+
+
+@njit(cache=True)
+def interval(x, modes, t0, t1, u, noise, breaks, passed_at, stage_tol, h_nom, tab_half, tab_full, tab_Mz,
+             tab_law, tab_xd0, tab_vd, Q, vel, iters, same_step, max_events, work):
+    """HybridIntegrator.advance_sample over [t0, t1] with the held u [V] and noise [N m]: split
+    where a stage starts strictly inside (StageTable.segments), each segment in its stage.
+    ``x`` and ``modes`` are advanced in place unless the interval fails. Returns (∫ εᵀQε,
+    mode changes, status)."""
+    x_w = x.copy()
+    modes_w = modes.copy()
+    J = 0.0
+    events = 0
+    a = t0
+    nb = breaks.size
+    i = 0
+    while True:
+        while i < nb and not (t0 + stage_tol < breaks[i] < t1 - stage_tol):
+            i += 1
+        b = breaks[i] if i < nb else t1
+        s = _stage_at(passed_at, a)
+        dJ, n_ev, failed, _ = segment(x_w, a, b, h_nom, u, noise, modes_w, s, tab_half, tab_full, tab_Mz,
+                                    tab_law[s], tab_xd0[s], tab_vd[s], Q, vel, iters, same_step,
+                                    max_events, work)
+        J += dJ
+        events += n_ev
+        if failed:
+            return J, events, INTERVAL_FAILED
+        if i >= nb:
+            break
+        a = b
+        i += 1
+    x[:] = x_w
+    modes[:] = modes_w
+    return J, events, INTERVAL_OK
