@@ -54,7 +54,7 @@ def kernels_cached() -> bool:
     cache that no longer matches the source still counts: numba then compiles again, without
     this notice."""
     folder = Path(__file__).resolve().parents[1] / "core" / "__pycache__"
-    entries = ("kernels.ar_forecast_term", "kernels.advance_smooth", "loop_kernel.run_samples")
+    entries = ("kernels.ar_forecast_term", "kernels.advance_smooth", "hybrid_kernel.segment", "loop_kernel.run_samples")
     return all(any(folder.glob(f"{name}-*.nbi")) for name in entries)
 
 

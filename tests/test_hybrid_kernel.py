@@ -1,0 +1,149 @@
+"""The compiled interval of drillctl.core.hybrid_kernel (friction events and stage starts inside
+the kernel, issue #38) against the Python reference path of HybridIntegrator (fast=False: numpy
+sub-steps, scipy's expm, regula falsi in Python), on generated stick-slip inputs with many mode
+changes per run; and the compiled loop, which integrates with it, never handing a stick-slip
+run back to Python."""
+from __future__ import annotations
+
+import sys
+
+import numpy as np
+import pytest
+from conftest import OMEGA_D, Q_DEFAULT, TS, rel_err
+from scipy.linalg import expm as scipy_expm
+
+from drillctl.controllers import AdaptiveLQR, FiniteHorizonLQR, OpenLoop
+from drillctl.core import fastloop
+from drillctl.core.friction import FrictionLaw, FrictionSchedule, Sinusoid
+from drillctl.core.hybrid_kernel import expm
+from drillctl.core.integrator import HybridIntegrator
+from drillctl.core.plant import Plant
+from drillctl.core.simulate import NoiseSpec, Problem, simulate
+from drillctl.core.stages import StageTable
+
+
+def _law(rng) -> FrictionLaw:
+    """A law of the atlas's ranges, with a sticking band up to 1000 times Table 2's."""
+    T_C = rng.uniform(20.0, 120.0)
+    return FrictionLaw(T_C, T_C + rng.uniform(0.0, 300.0), rng.uniform(0.01, 0.25), rng.uniform(2e-4, 5e-3),
+                       10 ** rng.uniform(-3.0, -1.0))
+
+
+def jitter_case(seed: int, n: int, bodies=(3,), stages: int = 1):
+    """Voltages of ±40 V and friction noise of 150 N m rms: the frictions stay near zero speed and
+    change mode tens of times in 0.5 s. ``stages`` laws a friction, switching inside samples."""
+    rng = np.random.default_rng(seed)
+    frictions = []
+    for body in bodies:
+        starts = (0.0,) + tuple(sorted(rng.uniform(0.05, n * TS * 0.9, stages - 1)))
+        frictions.append(FrictionSchedule(body, starts, tuple(_law(rng) for _ in range(stages))))
+    return tuple(frictions), rng.uniform(-40.0, 40.0, n), rng.normal(0.0, 150.0, (n, len(bodies)))
+
+
+def integrate(frictions, u_seq, noise, fast: bool):
+    """Sample by sample through HybridIntegrator.advance_sample: states, modes, ∫εᵀQε, events."""
+    plant = Plant()
+    integ = HybridIntegrator(plant, tuple(fr.body for fr in frictions), TS, 5, Q_DEFAULT, fast=fast)
+    stages = StageTable(plant, OMEGA_D, frictions)
+    st = integ.initial_state(np.zeros(plant.n_states), stages.at(0.0).laws)
+    X, modes, J = [st.x], [st.modes], [0.0]
+    for k, u in enumerate(u_seq):
+        st, dJ = integ.advance_sample(st, k * TS, (k + 1) * TS, u, noise[k], stages)
+        X.append(st.x)
+        modes.append(st.modes)
+        J.append(J[-1] + dJ)
+    return np.array(X), modes, np.array(J), st.events
+
+
+def assert_same_run(fast, ref, min_events: int) -> None:
+    X_f, modes_f, J_f, ev_f = fast
+    X_r, modes_r, J_r, ev_r = ref
+    assert ev_f == ev_r >= min_events
+    assert modes_f == modes_r                                   # the same mode at every sample
+    assert rel_err(X_f, X_r) < 1e-12
+    np.testing.assert_allclose(J_f, J_r, rtol=1e-12, atol=1e-12 * J_r[-1])
+
+
+@pytest.mark.parametrize("seed", [2])
+def test_many_events_in_the_kernel_equal_the_python_path(seed):
+    frictions, u_seq, noise = jitter_case(seed, 100)
+    assert_same_run(integrate(frictions, u_seq, noise, True), integrate(frictions, u_seq, noise, False), 40)
+
+
+def test_two_frictions_and_stage_starts_inside_samples_equal_the_python_path():
+    frictions, u_seq, noise = jitter_case(3, 60, bodies=(3, 2), stages=3)
+    starts = [t for fr in frictions for t in fr.t_starts[1:]]
+    assert all(abs(t / TS - round(t / TS)) > 1e-3 for t in starts)  # every stage starts inside a sample
+    assert_same_run(integrate(frictions, u_seq, noise, True), integrate(frictions, u_seq, noise, False), 20)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", range(10))
+def test_many_generated_stick_slip_runs_equal_the_python_path(seed):
+    frictions, u_seq, noise = jitter_case(100 + seed, 200, bodies=((3,), (3, 2))[seed % 2], stages=1 + seed % 3)
+    assert_same_run(integrate(frictions, u_seq, noise, True), integrate(frictions, u_seq, noise, False), 1)
+
+
+def test_the_compiled_expm_is_scipys_to_rounding():
+    """The exponentials the kernel takes on the way (τ of a crossing, a short sub-step) against
+    scipy.linalg.expm, in every mode of the Table 1 chain, for τ from 0 to 2 h."""
+    law = FrictionLaw(60.0, 190.0, 0.05, 0.001, 1e-4)
+    integ = HybridIntegrator(Plant(), (3,), TS, 5, Q_DEFAULT)
+    for modes in [(0,), (1,), (-1,)]:
+        Mz = integ._aug_matrix(modes, (law,))
+        assert np.array_equal(expm(Mz * 0.0), np.eye(len(Mz)))
+        for tau in np.geomspace(1e-9, 2 * integ.h, 12):
+            ref = scipy_expm(Mz * tau)
+            assert np.abs(expm(Mz * tau) - ref).max() <= 1e-13 * np.abs(ref).max()
+
+
+@pytest.fixture
+def spy(monkeypatch):
+    runs = []
+    real = fastloop.run_compiled
+
+    def counted(*args, **kwargs):
+        runs.append(real(*args, **kwargs))
+        return runs[-1]
+
+    monkeypatch.setattr(sys.modules["drillctl.core.simulate"], "run_compiled", counted)
+    return runs
+
+
+def _stick_slip_problem(duration: float) -> Problem:
+    """Stick-slip from rest under two frictions whose laws switch inside samples; a driven torque
+    on body 1."""
+    law1, law2 = FrictionLaw(60.0, 190.0, 0.05, 0.001, 1e-4), FrictionLaw(100.0, 320.0, 0.08, 0.002, 1e-3)
+    frictions = (FrictionSchedule(3, (0.0, 0.3123), (law1, law2)),
+                 FrictionSchedule(2, (0.0, 0.2071), (FrictionLaw(100.0, 160.0, 0.05, 0.001, 1e-4), law1)),
+                 FrictionSchedule.constant(1, Sinusoid(30.0, 7.0)))
+    return Problem(Plant(), frictions, omega_d=10.0, Ts=TS, duration=duration, Q=np.diag([1.0] * 8 + [0.0]),
+                   R=1e-4, noise=NoiseSpec(variance=50.0, seed=7))
+
+
+@pytest.mark.parametrize("make", [lambda: OpenLoop("ol"), lambda: FiniteHorizonLQR("lqr"),
+                                  lambda: AdaptiveLQR("a")])
+def test_a_stick_slip_run_never_leaves_the_compiled_loop(spy, make):
+    problem = _stick_slip_problem(0.6)
+    fast = simulate(problem, make())
+    assert spy and spy[0].handed_back == 0 and spy[0].calls == 1
+    assert fast.events >= 10
+    ref = simulate(problem, make(), compiled=False)              # the Python loop: the same numbers
+    assert ref.events == fast.events
+    for key in ("x", "eps", "u", "f", "Jx", "Eu", "modes"):
+        np.testing.assert_array_equal(getattr(fast, key), getattr(ref, key), err_msg=key)
+
+
+def test_the_compiled_loop_equals_the_python_reference_integrator(spy):
+    """Open loop (no feedback to amplify rounding) on the compiled path against the Python loop
+    with the Python integrator (fast_integrator=False), through a stage start and the first
+    events. Not longer: an exponential of a sticking mode is good to ~5e-14 of its norm, in
+    scipy's Padé as in the kernel's, each off in its own way, and stick-slip grows that by a
+    factor ~10 an event (0.4 s: 1.3e-12)."""
+    problem = _stick_slip_problem(0.22)
+    fast = simulate(problem, OpenLoop("ol"))
+    ref = simulate(problem, OpenLoop("ol"), fast_integrator=False)
+    assert len(spy) == 1 and fast.events == ref.events >= 2
+    np.testing.assert_array_equal(fast.modes, ref.modes)
+    assert rel_err(fast.x, ref.x) < 1e-12
+    np.testing.assert_allclose(fast.Jx, ref.Jx, rtol=1e-12, atol=1e-12 * ref.Jx[-1])
