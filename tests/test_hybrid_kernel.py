@@ -13,6 +13,7 @@ from conftest import OMEGA_D, Q_DEFAULT, TS, rel_err
 from scipy.linalg import expm as scipy_expm
 
 from drillctl.controllers import AdaptiveLQR, FiniteHorizonLQR, OpenLoop
+from drillctl.controllers.industry import PISpeed, TorqueFeedback
 from drillctl.core import fastloop
 from drillctl.core.friction import FrictionLaw, FrictionSchedule, Sinusoid
 from drillctl.core.hybrid_kernel import expm
@@ -110,14 +111,14 @@ def spy(monkeypatch):
     return runs
 
 
-def _stick_slip_problem(duration: float) -> Problem:
+def _stick_slip_problem(duration: float, u_max: float = 200.0) -> Problem:
     """Stick-slip from rest under two frictions whose laws switch inside samples; a driven torque
     on body 1."""
     law1, law2 = FrictionLaw(60.0, 190.0, 0.05, 0.001, 1e-4), FrictionLaw(100.0, 320.0, 0.08, 0.002, 1e-3)
     frictions = (FrictionSchedule(3, (0.0, 0.3123), (law1, law2)),
                  FrictionSchedule(2, (0.0, 0.2071), (FrictionLaw(100.0, 160.0, 0.05, 0.001, 1e-4), law1)),
                  FrictionSchedule.constant(1, Sinusoid(30.0, 7.0)))
-    return Problem(Plant(), frictions, omega_d=10.0, Ts=TS, duration=duration, Q=np.diag([1.0] * 8 + [0.0]),
+    return Problem(Plant(u_max=u_max), frictions, omega_d=10.0, Ts=TS, duration=duration, Q=np.diag([1.0] * 8 + [0.0]),
                    R=1e-4, noise=NoiseSpec(variance=50.0, seed=7))
 
 
@@ -147,3 +148,26 @@ def test_the_compiled_loop_equals_the_python_reference_integrator(spy):
     np.testing.assert_array_equal(fast.modes, ref.modes)
     assert rel_err(fast.x, ref.x) < 1e-12
     np.testing.assert_allclose(fast.Jx, ref.Jx, rtol=1e-12, atol=1e-12 * ref.Jx[-1])
+
+
+@pytest.mark.parametrize("make", [lambda: PISpeed("pi"), lambda: TorqueFeedback("tf")])
+def test_the_baselines_take_the_compiled_loop_with_the_python_numbers(spy, make):
+    """The PI speed loop and torque feedback compiled (issue #38): the same trace, info and end
+    state as their Python step, on a stick-slip run whose voltage saturates (conditional
+    integration holds the integrator there)."""
+    problem = _stick_slip_problem(0.6, u_max=75.0)
+    ref_ctrl, fast_ctrl = make(), make()
+    ref = simulate(problem, ref_ctrl, compiled=False)
+    fast = simulate(problem, fast_ctrl)
+    assert spy and spy[0].handed_back == 0 and fast.events >= 5
+    for key in ("x", "eps", "u", "f", "Jx", "Eu", "modes"):
+        np.testing.assert_array_equal(getattr(fast, key), getattr(ref, key), err_msg=key)
+    assert ref.info.keys() == fast.info.keys() and ref.info
+    for key in ref.info:
+        np.testing.assert_array_equal(fast.info[key], ref.info[key], err_msg=key)
+    assert np.any(np.abs(ref.u) == problem.plant.u_max)        # saturated: the anti-windup acts
+    for key in ("I", "_hp", "_lp", "_tau_prev"):
+        if key in ref_ctrl.__dict__:
+            assert getattr(fast_ctrl, key) == getattr(ref_ctrl, key), key
+    for key, val in ref_ctrl.info().items():
+        np.testing.assert_array_equal(fast_ctrl.info()[key], val)

@@ -19,6 +19,8 @@ import math
 import numpy as np
 
 from ..core.contract import Controller, Design
+from ..core.fastloop import CompiledLaw
+from ..core.kernel_codes import LAW_PI, LAW_TORQUE_FEEDBACK
 from ..core.plant import Plant
 
 __all__ = ["PISpeed", "TorqueFeedback", "impedance", "stick_slip_frequency", "pi_gains",
@@ -119,6 +121,21 @@ class PISpeed(Controller):
     def info(self) -> dict[str, np.ndarray]:
         return self._info
 
+    def _pi_row(self) -> np.ndarray:
+        """The settings and state the compiled loop reads (:attr:`CompiledLaw.pi`)."""
+        row = np.zeros(16)
+        row[:6] = self.Kp, self.Ki, self._g, self._k_ref, self.design.Ts, self.I
+        return row
+
+    def _take_back(self, law: CompiledLaw, info: dict) -> None:
+        """The state the compiled loop leaves in ``law``, as this controller's own."""
+        self.I = float(law.pi[5])
+        self._info = {key: np.asarray(val) for key, val in info.items()}
+
+    def _compiled_law(self) -> CompiledLaw:
+        """This law for the compiled loop."""
+        return CompiledLaw.of(LAW_PI, self.design.u_max, n=self.n, pi=self._pi_row(), restore=self._take_back)
+
 
 class TorqueFeedback(PISpeed):
     """Torque-feedback stick-slip mitigation (Z-Torque / impedance-matching type): the speed
@@ -179,3 +196,20 @@ class TorqueFeedback(PISpeed):
         u = super()._step_impl(eps, f, u_d)
         self._info["torque_filtered"] = np.asarray(self._lp)
         return u
+
+    def _pi_row(self) -> np.ndarray:
+        row = super()._pi_row()
+        has_prev = self._tau_prev is not None
+        row[6:] = (self.k1, self.c1, self.a_hp, self.a_lp, self.alpha, self.zeta, self._hp, self._lp,
+                   self._tau_prev if has_prev else 0.0, 1.0 if has_prev else 0.0)
+        return row
+
+    def _take_back(self, law: CompiledLaw, info: dict) -> None:
+        super()._take_back(law, info)
+        self._hp, self._lp = float(law.pi[12]), float(law.pi[13])
+        self._tau_prev = float(law.pi[14]) if law.pi[15] else None
+
+    def _compiled_law(self) -> CompiledLaw:
+        """This law for the compiled loop."""
+        return CompiledLaw.of(LAW_TORQUE_FEEDBACK, self.design.u_max, n=self.n, pi=self._pi_row(),
+                              restore=self._take_back)

@@ -51,6 +51,9 @@ class CompiledLaw:
         its own array (the kernel moves it in place).
     A, b, L, C, pred0, x_hat : the LQG's A_d, B_d[:, 0], Kalman gain, output matrix, first
         prediction and estimate [rad, rad/s, N m].
+    pi : the PI speed loop's and torque feedback's settings and state (Kp, Ki, g, k_ref, Ts, I,
+        k_1, c_1, a_hp, a_lp, α, ζ, hp, lp, τ_prev, 1.0 once τ_prev exists), read and written by
+        the kernel (:func:`drillctl.core.loop_kernel._pi_speed`).
     restore : called with this law and the last sample's info when the run ends: the
         controller takes its state back (sample count, x̂, u_prev, info).
     """
@@ -67,6 +70,7 @@ class CompiledLaw:
     C: np.ndarray = field(default_factory=lambda: _empty(1, 1))
     pred0: np.ndarray = field(default_factory=_empty)
     x_hat: np.ndarray = field(default_factory=_empty)
+    pi: np.ndarray = field(default_factory=lambda: _empty(16))
     restore: Callable[["CompiledLaw", dict], None] | None = None
 
     @classmethod
@@ -118,10 +122,14 @@ def _measured_laws(laws) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _info_arrays(rec: "_Recorder", K: int):
-    """The adaptive LQR's info rows of the recorder, or stand-ins for a law without info."""
-    if "ar_order" in rec.info:
-        return rec.info["ar_order"], rec.info["ar_theta"], rec.info["ar_cond"]
-    return np.zeros((K + 1, 1)), np.zeros((K + 1, 1, 1)), np.zeros((K + 1, 1))     # float, as _Recorder
+    """The info rows of the recorder the kernel writes, or stand-ins for a law without them: the
+    adaptive LQR's (order, θ, cond) and the PI's (Δω_ref, filtered torque) side by side."""
+    info = rec.info
+    if "ar_order" in info:
+        ar = info["ar_order"], info["ar_theta"], info["ar_cond"]
+    else:
+        ar = np.zeros((K + 1, 1)), np.zeros((K + 1, 1, 1)), np.zeros((K + 1, 1))     # float, as _Recorder
+    return (*ar, np.zeros((K + 1, 2)))
 
 
 @dataclass
@@ -192,11 +200,14 @@ def run_compiled(loop: "ClosedLoop", law: CompiledLaw, rec: "_Recorder", limit: 
             k0, k_stop, K, Ts, x, modes, plant_f, plant_i, tab.breaks, tab.passed_at, tab.half, tab.full,
             tab.Mz, tab.law, integ.vel_idx, integ.Q, tab.kind, tab.par, tab.u_d, tab.friction_d, tab.xd0,
             tab.vd, measure, noise, law.ints, law.floats, law.k_x, law.beta, law.beta_sum, law.buf, law.A,
-            law.b, law.L, law.C, law.pred0, law.x_hat, rec.x, rec.eps, rec.u, rec.f, rec.Jx, rec.Eu,
+            law.b, law.L, law.C, law.pred0, law.x_hat, law.pi, rec.x, rec.eps, rec.u, rec.f, rec.Jx, rec.Eu,
             rec.modes, *info, out, out_i)
         stats.calls += 1
         last = k if code != LOOP_PAUSE else k - 1
         rec.ctrl_ns[k0:last + 1] = NOT_TIMED
+        for j, key in enumerate(("omega_ref", "torque_filtered")):
+            if key in rec.info:
+                rec.info[key][k0:last + 1] = info[-1][k0:last + 1, j]
         if k > k0:
             loop.u, loop.dJ = float(out[2]), float(out[3])
         loop.k, loop.Jx, loop.Eu = k, float(out[0]), float(out[1])

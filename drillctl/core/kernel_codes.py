@@ -9,5 +9,5 @@ DONE, EVENT, PARTIAL = 0, 1, 2
 #: whose interval ClosedLoop.advance integrates, or paused for a progress report
 LOOP_END, LOOP_HAND_BACK, LOOP_PAUSE = 0, 1, 2
 #: the control laws the compiled loop runs, and the adaptive LQR's warm-ups (as ``AdaptiveLQR.warmup``)
-LAW_OPEN_LOOP, LAW_LQR, LAW_ADAPTIVE, LAW_LQG = 0, 1, 2, 3
+LAW_OPEN_LOOP, LAW_LQR, LAW_ADAPTIVE, LAW_LQG, LAW_PI, LAW_TORQUE_FEEDBACK = 0, 1, 2, 3, 4, 5
 WARMUP_CODES = {"lqr": 0, "open_loop": 1, "hold": 2}

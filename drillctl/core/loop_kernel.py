@@ -23,7 +23,7 @@ import numpy as np
 from numba import njit
 
 from .hybrid_kernel import INTERVAL_OK, _stage_at, interval
-from .kernel_codes import LAW_ADAPTIVE, LAW_LQG, LAW_LQR, WARMUP_CODES
+from .kernel_codes import LAW_ADAPTIVE, LAW_LQG, LAW_LQR, LAW_PI, LAW_TORQUE_FEEDBACK, WARMUP_CODES
 from .kernel_codes import LOOP_END as END
 from .kernel_codes import LOOP_HAND_BACK as HAND_BACK
 from .kernel_codes import LOOP_PAUSE as PAUSE
@@ -122,7 +122,36 @@ def _lqg(eps, u_d, cf, k_x, A, b, L, C, pred0, x_hat):
 
 
 @njit(cache=True)
-def _control(eps, f, u_d, ci, cf, k_x, beta, beta_sum, buf, A, b, L, C, pred0, x_hat, order, theta, cond):
+def _pi_speed(eps, u_d, ci, cf, pi, info_pi):
+    """PISpeed._step_impl, and TorqueFeedback's reference shift when ``ci[0]`` is its code;
+    ``ci[1]`` is the number of bodies n, ``pi`` = (Kp, Ki, g, k_ref, Ts, I, k_1, c_1, a_hp, a_lp,
+    α, ζ, hp, lp, τ_prev, 1.0 once τ_prev exists); writes (Δω_ref, LP) into ``info_pi``."""
+    n = ci[1]
+    d_ref = 0.0
+    if ci[0] == LAW_TORQUE_FEEDBACK:                            # TorqueFeedback._reference_shift
+        tau = pi[6] * (eps[0] - eps[1]) + pi[7] * (eps[n] - eps[n + 1])
+        prev = tau if pi[15] == 0.0 else pi[14]                 # no kick at the first sample
+        pi[12] = pi[8] * (pi[12] + tau - prev)
+        pi[13] = pi[9] * pi[13] + (1 - pi[9]) * pi[12]
+        pi[14] = tau
+        pi[15] = 1.0
+        d_ref = -pi[10] * pi[13] / pi[11]
+    e = d_ref - eps[n]                                          # speed error of body 0 [rad/s]
+    g = pi[2]
+    base = u_d + pi[3] * d_ref + g * pi[0] * e
+    trial = pi[5] + pi[4] * e
+    v = base + g * pi[1] * trial
+    u_max = cf[0]
+    if not ((v > u_max and e > 0) or (v < -u_max and e < 0)):  # conditional integration
+        pi[5] = trial
+    info_pi[0] = d_ref
+    info_pi[1] = pi[13]
+    return base + g * pi[1] * pi[5]
+
+
+@njit(cache=True)
+def _control(eps, f, u_d, ci, cf, k_x, beta, beta_sum, buf, A, b, L, C, pred0, x_hat, pi, order, theta, cond,
+             info_pi):
     """Controller.step of the law ``ci[0]``: its _step_impl, then saturate to ±u_max (``cf[0]``)."""
     kind = ci[0]
     if kind == LAW_LQR:
@@ -131,6 +160,8 @@ def _control(eps, f, u_d, ci, cf, k_x, beta, beta_sum, buf, A, b, L, C, pred0, x
         u = _adaptive(eps, f, u_d, ci, cf, k_x, beta, beta_sum, buf, order, theta, cond)
     elif kind == LAW_LQG:
         u = _lqg(eps, u_d, cf, k_x, A, b, L, C, pred0, x_hat)
+    elif kind == LAW_PI or kind == LAW_TORQUE_FEEDBACK:
+        u = _pi_speed(eps, u_d, ci, cf, pi, info_pi)
     else:
         u = u_d
     return _clip(u, cf[0])
@@ -139,8 +170,8 @@ def _control(eps, f, u_d, ci, cf, k_x, beta, beta_sum, buf, A, b, L, C, pred0, x
 @njit(cache=True)
 def run_samples(k0, k_stop, K, Ts, x, modes, plant_f, integ_i, breaks, passed_at, tab_half, tab_full, tab_Mz,
                 tab_law, vel, Q, kind, tab_par, tab_ud, tab_fd, tab_xd0, tab_vd, measure, noise, ci, cf, k_x, beta,
-                beta_sum, buf, A, b, L, C, pred0, x_hat, rec_x, rec_eps, rec_u, rec_f, rec_Jx, rec_Eu, rec_modes,
-                info_order, info_theta, info_cond, out, out_i):
+                beta_sum, buf, A, b, L, C, pred0, x_hat, pi, rec_x, rec_eps, rec_u, rec_f, rec_Jx, rec_Eu, rec_modes,
+                info_order, info_theta, info_cond, info_pi, out, out_i):
     """Samples k0, k0 + 1, … of ClosedLoop + simulate (see the module); ``x`` (the state at
     t_k0) and ``modes`` (its friction modes) are advanced in place; ``out`` returns (Jx, Eu, u
     applied, ΔJ of the last interval), ``out_i[0]`` counts the mode changes.
@@ -166,8 +197,8 @@ def run_samples(k0, k_stop, K, Ts, x, modes, plant_f, integ_i, breaks, passed_at
         s = _stage_at(passed_at, tk)
         _measure(x, tk, vel, kind, tab_par[s], tab_fd[s], noise[k], tab_xd0[s], tab_vd[s], measure, eps_full, f,
                  x_obs, eps_obs)
-        u = _control(eps_obs, f, tab_ud[s], ci, cf, k_x, beta, beta_sum, buf, A, b, L, C, pred0, x_hat,
-                     info_order[k], info_theta[k], info_cond[k])
+        u = _control(eps_obs, f, tab_ud[s], ci, cf, k_x, beta, beta_sum, buf, A, b, L, C, pred0, x_hat, pi,
+                     info_order[k], info_theta[k], info_cond[k], info_pi[k])
         rec_x[k, :] = x_obs                                     # _Recorder.sample
         rec_eps[k, :] = eps_obs
         rec_u[k] = u
