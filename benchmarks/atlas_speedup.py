@@ -75,12 +75,15 @@ def main() -> None:
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--rounds", type=int, default=1)
     ap.add_argument("--spec", default="scenarios/sweeps/atlas.yaml")
+    ap.add_argument("--old-tree", type=Path, default=None,
+                    help="an existing checkout of --old to use (its numba cache kept) instead of a scratch worktree")
     ap.add_argument("--out", type=Path, default=ROOT / "results" / "benchmarks" / "atlas_speedup.json")
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
-        old = Path(tmp) / "old"
-        subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", str(old), args.old], check=True,
-                       capture_output=True)
+        old = args.old_tree or Path(tmp) / "old"
+        if args.old_tree is None:
+            subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", str(old), args.old], check=True,
+                           capture_output=True)
         try:
             for name, tree in (("old", old), ("new", ROOT)):          # numba caches, not timed
                 sweep(tree, args.spec, 2, 1, Path(tmp) / f"warm_{name}")
@@ -95,7 +98,9 @@ def main() -> None:
                           f"{loads[-1]['load_after']:.1f}", flush=True)
             same = compare(Path(tmp) / "old0", Path(tmp) / "new0")
         finally:
-            subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(old)], capture_output=True)
+            if args.old_tree is None:
+                subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(old)],
+                               capture_output=True)
     o, n = statistics.median(walls["old"]), statistics.median(walls["new"])
     res = {"old": args.old, "points": args.n, "jobs": args.jobs, "cpus": os.cpu_count(), "walls_s": walls,
            "old_points_per_s_per_core": args.n / o / args.jobs, "new_points_per_s_per_core": args.n / n / args.jobs,

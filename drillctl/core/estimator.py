@@ -23,9 +23,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .memo import same_inputs_once
+
 __all__ = ["Outputs", "kalman_gain", "StateEstimator"]
 
 
+@same_inputs_once()
 def kalman_gain(A: np.ndarray, C: np.ndarray, Qw: np.ndarray, Rw: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(L, Σ): the steady-state Kalman gain in filter form and the a-priori covariance Σ that
     solves Σ = A Σ Aᵀ − A Σ Cᵀ (C Σ Cᵀ + R_w)⁻¹ C Σ Aᵀ + Q_w (43). python-control's ``dlqe``

@@ -28,6 +28,7 @@ Jx is integrated alongside by Simpson's rule on each sub-step (order 4).
 from __future__ import annotations
 
 import math
+from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
@@ -42,6 +43,8 @@ __all__ = ["HybridIntegrator", "PlantState", "IntegrationError", "check_substeps
 _FIXED_POINT_ITERS = 4
 _MAX_EVENTS_PER_INTERVAL = 200
 _SAME_STEP = 1e-9          # a step within this relative distance of h is taken as h
+#: HybridIntegrator.mode_tables of the last few (plant, bodies, h, laws), for every integrator
+_MODE_TABLES: OrderedDict = OrderedDict()
 
 
 #: the fixed-point iteration of a slipping sub-step contracts by about h·|g'|/I per iteration
@@ -132,7 +135,7 @@ class HybridIntegrator:
         self.fast = fast
         self._cache: dict = {}
         self._kcache: dict = {}
-        self._tcache: dict = {}
+        self._plant = plant
 
     # ---- public API -------------------------------------------------------------------
     def initial_state(self, x0: np.ndarray, laws: tuple[FrictionLaw, ...]) -> PlantState:
@@ -224,8 +227,14 @@ class HybridIntegrator:
     def mode_tables(self, laws: tuple[FrictionLaw, ...]):
         """(E_half, E_full, M_z, law rows) of every friction mode set under ``laws`` with the
         nominal sub-step, indexed [0, code] by :func:`drillctl.core.hybrid_kernel.mode_code` (a
-        friction law takes 3 modes, a driven torque 1; codes no mode set has are zeros)."""
-        hit = self._tcache.get(laws)
+        friction law takes 3 modes, a driven torque 1; codes no mode set has are zeros). Kept
+        per process for the last few (plant, bodies, h, laws): the controllers of a sweep point
+        share them; the kernels only read them."""
+        try:
+            key = (self._plant, self.bodies, self.h, laws)
+            hit = _MODE_TABLES.get(key)
+        except TypeError:                                   # a plant that does not hash: no sharing
+            key, hit = None, None
         if hit is None:
             m, nz = self.m, self.nx + 3 * self.p
             nc = 3 ** m
@@ -240,9 +249,10 @@ class HybridIntegrator:
                 half[0, code], full[0, code], _, law_par = self.kernel_args(modes, laws, self.h)
                 Mz[0, code] = self._aug_matrix(modes, laws)
             hit = (half, full, Mz, law_par)
-            if len(self._tcache) > 64:
-                self._tcache.clear()
-            self._tcache[laws] = hit
+            if key is not None:
+                _MODE_TABLES[key] = hit
+                if len(_MODE_TABLES) > 32:
+                    _MODE_TABLES.popitem(last=False)
         return hit
 
     def kernel_args(self, modes: tuple[int, ...], laws: tuple[FrictionLaw, ...], h: float):

@@ -20,6 +20,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .memo import same_inputs_once
+
 __all__ = ["finite_horizon_lqr", "dlqr", "augmented_gain", "StructuredGain", "companion", "forecast",
            "horizon_steps", "T_HORIZON", "MAX_HORIZON_STEPS"]
 
@@ -53,6 +55,7 @@ def horizon_steps(horizon: float, Ts: float) -> int:
     return S
 
 
+@same_inputs_once()
 def finite_horizon_lqr(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray, S: int):
     """Backward Riccati recursion (30) with P_S = 0.
 
@@ -87,6 +90,7 @@ def finite_horizon_lqr(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarra
     return K, P
 
 
+@same_inputs_once()
 def dlqr(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray):
     """Infinite-horizon discrete LQR, u = −K x: returns ``(K, P)`` with P the stabilising
     solution of the DARE and K = (R + Bᵀ P B)⁻¹ Bᵀ P A of shape (nu, nx), as
@@ -191,18 +195,8 @@ class StructuredGain:
         >>> np.allclose(g.K_f(0, theta), K0[0, 1:])
         True
         """
-        K, X = finite_horizon_lqr(A_d, B_d, Q, R, S)
-        R = np.atleast_2d(R)
-        c = np.linalg.inv(R + B_d.T @ X[1] @ B_d)              # (R + Bᵀ X_1 B)⁻¹
-        Phi = A_d - B_d @ K[1:]                                # Φ_j = A_d − B_d K_j, j = 1..S−1
-        r = B_d.copy()                                         # r_0 = B_d
-        r_t = np.empty((S, 1, B_d.shape[0]))                   # r_jᵀ, stacked
-        r_t[0] = r.T
-        for j in range(1, S):
-            r = Phi[j - 1] @ r                                 # r_j = Φ_j r_{j−1}
-            r_t[j] = r.T
-        beta = (c @ r_t @ X[1:S + 1] @ D_d)[:, 0, :].T          # β_j = c r_jᵀ X_{j+1} D_d, all j at once
-        return cls(K_x=K[0], beta=np.ascontiguousarray(beta), S=S)
+        K_x, beta = _structured(A_d, B_d, D_d, Q, R, S)
+        return cls(K_x=K_x, beta=beta, S=S)
 
     def K_f(self, k: int, theta: np.ndarray) -> np.ndarray:
         """K_f of disturbance k for AR weights θ: Σ_j β_j e_1ᵀ G^j, shape (n,)."""
@@ -214,6 +208,24 @@ class StructuredGain:
             F[l] = 1.0
             out[l] = self.beta[k] @ forecast(theta, F, self.S)
         return out
+
+
+
+@same_inputs_once()
+def _structured(A_d, B_d, D_d, Q, R, S: int) -> tuple[np.ndarray, np.ndarray]:
+    """(K_x,0, β) of :meth:`StructuredGain.design`."""
+    K, X = finite_horizon_lqr(A_d, B_d, Q, R, S)
+    R = np.atleast_2d(R)
+    c = np.linalg.inv(R + B_d.T @ X[1] @ B_d)              # (R + Bᵀ X_1 B)⁻¹
+    Phi = A_d - B_d @ K[1:]                                # Φ_j = A_d − B_d K_j, j = 1..S−1
+    r = B_d.copy()                                         # r_0 = B_d
+    r_t = np.empty((S, 1, B_d.shape[0]))                   # r_jᵀ, stacked
+    r_t[0] = r.T
+    for j in range(1, S):
+        r = Phi[j - 1] @ r                                 # r_j = Φ_j r_{j−1}
+        r_t[j] = r.T
+    beta = (c @ r_t @ X[1:S + 1] @ D_d)[:, 0, :].T          # β_j = c r_jᵀ X_{j+1} D_d, all j at once
+    return K[0], np.ascontiguousarray(beta)
 
 
 def forecast(theta: np.ndarray, F: np.ndarray, S: int) -> np.ndarray:
