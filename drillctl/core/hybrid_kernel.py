@@ -244,14 +244,28 @@ def _crossing(Mz, z0, s, vi, mode, sgn, phi_c, xs):
 
 
 @njit(cache=True)
-def _illinois(Mz, z0, vi, mode, sgn, phi_c, a, b, xs):
-    """integrator._illinois on :func:`_crossing` (tol 1e-14, at most 100 iterations)."""
+def _side(w, mode, sgn, phi_c):
+    """_crossing's value at a state whose friction speed is w."""
+    if mode == 0:
+        return sgn * w - phi_c
+    return phi_c - mode * w
+
+
+@njit(cache=True)
+def _illinois(Mz, z0, vi, mode, sgn, phi_c, hi, x_hi, xs, x_b):
+    """integrator._illinois on :func:`_crossing` over [0, hi] (tol 1e-14, at most 100
+    iterations); the state at the returned τ goes into ``x_b``. The ends' states are not
+    computed again: at 0 it is z0's (e^0 = I exactly), at hi ``x_hi``."""
+    nx = x_b.size
     tol = 1e-14
-    fa = _crossing(Mz, z0, a, vi, mode, sgn, phi_c, xs)
-    fb = _crossing(Mz, z0, b, vi, mode, sgn, phi_c, xs)
+    a, b = 0.0, hi
+    fa = _side(z0[vi], mode, sgn, phi_c)
+    fb = _side(x_hi[vi], mode, sgn, phi_c)
+    x_b[:] = x_hi
     if fb <= 0:
         return b
     if fa > 0:
+        x_b[:] = z0[:nx]
         return a
     side = 0
     for _ in range(100):
@@ -263,6 +277,7 @@ def _illinois(Mz, z0, vi, mode, sgn, phi_c, a, b, xs):
         fc = _crossing(Mz, z0, c, vi, mode, sgn, phi_c, xs)
         if fc > 0:
             b, fb = c, fc
+            x_b[:] = xs
             if side == 1:
                 fa *= 0.5
             side = 1
@@ -275,12 +290,14 @@ def _illinois(Mz, z0, vi, mode, sgn, phi_c, a, b, xs):
 
 
 @njit(cache=True)
-def _locate(x, h, modes, law, vel, Mz, z0, node_frac, xs):
-    """HybridIntegrator._locate: the earliest crossing in (0, node·h]: (τ, friction, new mode)."""
+def _locate(x, h, modes, law, vel, Mz, z0, node_frac, xs, x_tau):
+    """HybridIntegrator._locate: the earliest crossing in (0, node·h]: (τ, friction, new mode),
+    and the state at τ in ``x_tau``."""
     nx = x.size
     m = modes.size
     hi = node_frac * h
     x_hi = np.empty(nx)
+    x_b = np.empty(nx)
     _state_at(Mz, z0, hi, nx, x_hi)
     found = False
     best_tau, best_j, best_mode = hi, 0, 0
@@ -291,10 +308,11 @@ def _locate(x, h, modes, law, vel, Mz, z0, node_frac, xs):
         if not _outside(x_hi[vi], mode, phi_c):
             continue
         sgn = 1.0 if x_hi[vi] > 0 else -1.0
-        tau = _illinois(Mz, z0, vi, mode, sgn, phi_c, 0.0, hi, xs)
+        tau = _illinois(Mz, z0, vi, mode, sgn, phi_c, hi, x_hi, xs, x_b)
         if not found or tau < best_tau:
             new_mode = (1 if sgn > 0 else -1) if mode == 0 else 0
             best_tau, best_j, best_mode = tau, j, new_mode
+            x_tau[:] = x_b
             found = True
     if not found:
         # a grazing contact: the node was outside only by rounding; the friction closest to
@@ -311,6 +329,7 @@ def _locate(x, h, modes, law, vel, Mz, z0, node_frac, xs):
         om = x_hi[vel[best_j]]
         best_mode = (1 if om > 0 else -1) if modes[best_j] == 0 else 0
         best_tau = hi
+        x_tau[:] = x_hi
     return best_tau, best_j, best_mode
 
 
@@ -323,6 +342,37 @@ def _propagators_of(Mz, h, nx, E_half, E_full):
         for q in range(Mz.shape[0]):
             E_half[i, q] = Eh[i, q]
             E_full[i, q] = Ef[i, q]
+
+
+@njit(cache=True)
+def _leftover_step(x, t, end, h, Eh, Ef, Mz, modes, law, noise, u, xd0, vd, Q, vel, iters, same_step, z,
+                   x_half, x_full, e, xs, E_half_s, E_full_s, work):
+    """The sub-step advance_smooth leaves (EVENT or PARTIAL), as the loop of
+    HybridIntegrator.advance takes it: a whole one, or the crossing located and the state taken
+    there in the new mode. ``x`` and ``modes`` advance in place; returns (ΔJ, t, an event)."""
+    nx = x.size
+    rest = end - t
+    if abs(rest - h) <= same_step * h:                      # the last sub-step: rest ≈ h
+        step, t_next = h, end
+    else:
+        step = min(h, rest)
+        t_next = t + step
+    if step == h:
+        Eh_s, Ef_s = Eh, Ef
+    else:
+        _propagators_of(Mz, step, nx, E_half_s, E_full_s)
+        Eh_s, Ef_s = E_half_s, E_full_s
+    node = _substep(x, t, step, Eh_s, Ef_s, vel, modes, law, noise, u, iters, z, x_half, x_full, work)
+    if node == 0.0:
+        dJ = _simpson(x, x_half, x_full, t, step, xd0, vd, Q, e)
+        x[:] = x_full
+        return dJ, t_next, False
+    tau, j, new_mode = _locate(x, step, modes, law, vel, Mz, z, node, xs, x_full)
+    _state_at(Mz, z, tau / 2, nx, x_half)
+    dJ = _simpson(x, x_half, x_full, t, tau, xd0, vd, Q, e)
+    x[:] = x_full
+    modes[j] = new_mode
+    return dJ, t + tau, True
 
 
 @njit(cache=True)
@@ -372,34 +422,15 @@ def segment(x, t0, t1, h_nom, u, noise, modes, stage, tab_half, tab_full, tab_Mz
         J += dJ
         if status == DONE:
             break
-        rest = end - t                                          # EVENT or PARTIAL: one sub-step here
-        if abs(rest - h) <= same_step * h:
-            step, t_next = h, end
-        else:
-            step = min(h, rest)
-            t_next = t + step
-        if step == h:
-            Eh_s, Ef_s = Eh, Ef
-        else:
-            _propagators_of(tab_Mz[stage, code], step, nx, E_half_s, E_full_s)
-            Eh_s, Ef_s = E_half_s, E_full_s
-        node = _substep(x, t, step, Eh_s, Ef_s, vel, modes, law, noise, u, iters, z, x_half, x_full, work)
-        if node == 0.0:
-            J += _simpson(x, x_half, x_full, t, step, xd0, vd, Q, e)
-            x[:] = x_full
-            t = t_next
-            continue
-        events += 1
-        if events > max_events:
-            return J, events, True, t
-        Mz = tab_Mz[stage, code]
-        tau, j, new_mode = _locate(x, step, modes, law, vel, Mz, z, node, xs)
-        _state_at(Mz, z, tau, nx, x_full)
-        _state_at(Mz, z, tau / 2, nx, x_half)
-        J += _simpson(x, x_half, x_full, t, tau, xd0, vd, Q, e)
-        x[:] = x_full
-        t = t + tau
-        modes[j] = new_mode
+        t_start = t
+        dJ, t, event = _leftover_step(x, t, end, h, Eh, Ef, tab_Mz[stage, code], modes, law, noise, u, xd0, vd,
+                                      Q, vel, iters, same_step, z, x_half, x_full, e, xs, E_half_s, E_full_s,
+                                      work)
+        J += dJ
+        if event:
+            events += 1
+            if events > max_events:
+                return J, events, True, t_start
     return J, events, False, t
 
 
