@@ -28,6 +28,11 @@ _SET_HELP = ("Override a field: path.to.key=value (value read as YAML). List ite
 _SWEEP_SET_HELP = ("Override a field of the sweep file itself (not of its base): sample.n=64, grid.Ts.values=[0.004], "
                    "replicates=3, seed=7, set.duration=2; validated as the file is, kept in sweep.json. Repeatable.")
 
+_DRY_RUN_HELP = ("Print how many points there are, are done and will run; run nothing. A grid sweep's points are "
+                 "each made and validated; a summary-only sweep (a sample) is counted without making every point: "
+                 "exact counts of its points and of the store's, and validation of points drawn inside the box and "
+                 "of its corners (each point is validated again before it runs).")
+
 
 def _fail(message: str) -> None:
     typer.echo(message, err=True)
@@ -173,7 +178,8 @@ def report(results: Path = typer.Option(Path("results"), "--results", metavar="D
                                         help="Also rerun the choices the paper leaves open (about a minute) "
                                              "and tabulate how they move Jx."),
            scenarios: Path = typer.Option(Path("scenarios"), "--scenarios", metavar="DIR",
-                                          help="Folder of the shipped scenarios."),
+                                          help="Folder of the shipped scenarios; the claims are DIR/paper/claims.yaml "
+                                               "(where DIR has none: scenarios/paper/claims.yaml)."),
            sweeps: Path = typer.Option(Path("results/sweeps"), "--sweeps", metavar="DIR",
                                        help="Folder holding the sweeps and studies, DIR/<study>/ (make sweeps)."),
            sweep_table: Optional[bool] = typer.Option(
@@ -193,11 +199,11 @@ def report(results: Path = typer.Option(Path("results"), "--results", metavar="D
     """
     from ..paper.markdown import readme_text
     from ..paper.readme import BEGIN, END, SWEEP_BEGIN, SWEEP_END, damaged_note, load_states, markdown, unvouched
-    from ..paper.table import load_table
+    from ..paper.table import claims_file, load_table
 
     try:                 # before any work: a README that cannot be rewritten is bad input
         readme_text(readme, [(BEGIN, END), (SWEEP_BEGIN, SWEEP_END)]) if readme is not None else None
-        claims = load_table()
+        claims = load_table(claims_file(scenarios))
         states = load_states(claims, results, sweeps, scenarios)
     except InputError as err:
         _fail(str(err))
@@ -313,6 +319,8 @@ def compare(runs: List[Path] = typer.Argument(..., metavar="DIR...",
         try:                                 # damaged or no run: exit 2 naming the file, before any work
             check_traces(folder / "traces.h5")
             scenarios.append(scenario_of(folder / "traces.h5"))
+            plant = scenarios[-1].plant.build()
+            check_traces(folder / "traces.h5", n_states=plant.n_states)     # its states are its plant's
         except (InputError, ValueError) as err:
             _fail(str(err))
     plants = [s.plant.build() for s in scenarios]
@@ -328,7 +336,8 @@ def compare(runs: List[Path] = typer.Argument(..., metavar="DIR...",
                 label = labels.setdefault(name, _run_labels(scenarios, folders, name))[i]
                 merged[f"{name}, {label}" if len(runs) > 1 else name] = tr
     if not merged:
-        _fail(f"no controller named {controller} in these runs")
+        _fail(f"no controller named {', '.join(controller)} in these runs" if controller
+              else "these traces.h5 hold no controller's run")
     breaks = sorted({t for s in scenarios for t in s.to_problem().stages().breaks})
     from ..io.folder import RunFolder
 
@@ -378,11 +387,22 @@ def _run_labels(scenarios, folders: list[str], controller: str | None = None) ->
 
 
 @app.command()
-def schema():
-    """Print the JSON Schema of scenario files."""
+def schema(of: str = typer.Argument("scenario", metavar="[scenario|sweep]",
+                                    help="scenario: a scenario file; sweep: a study file (kind: sweep, "
+                                         "ar_prediction or spectrum).")):
+    """Print the JSON Schema of scenario files, or of sweep and study files (docs/scenarios.md
+    describes both, with the checks that relate several keys)."""
     from ..scenario import json_schema
+    from ..scenario.yamlfile import did_you_mean
 
-    typer.echo(json_schema())
+    if of not in ("scenario", "sweep"):
+        _fail(f"schema: unknown file kind {of!r}{did_you_mean(of, ['scenario', 'sweep'])}; give scenario or sweep")
+    if of == "sweep":
+        from ..sweep.study import study_json_schema
+
+        typer.echo(study_json_schema())
+    else:
+        typer.echo(json_schema())
 
 
 
@@ -402,8 +422,7 @@ def sweep(file: Path = typer.Argument(..., metavar="FILE",
                                          help="Override a field of the base scenario for every point "
                                               "(path.to.key=value, as for run). Repeatable."),
           sweep_set: List[str] = typer.Option([], "--sweep-set", metavar="PATH=VALUE", help=_SWEEP_SET_HELP),
-          dry_run: bool = typer.Option(False, "--dry-run",
-                                       help="Print how many points there are, are done and will run; run nothing."),
+          dry_run: bool = typer.Option(False, "--dry-run", help=_DRY_RUN_HELP),
           retry_failed: bool = typer.Option(False, "--retry-failed",
                                             help="Also rerun the points recorded as failed."),
           plots: bool = typer.Option(True, "--plots/--no-plots", help="Write the figures."),
@@ -439,6 +458,10 @@ def sweep(file: Path = typer.Argument(..., metavar="FILE",
         raise typer.Exit(EXIT_INTERRUPTED)
     if dry_run or not quiet:
         try:                                    # a dry run resolves points: the file's errors show there
+            if dry_run:                         # and refuses the folder the run would refuse
+                from ..io.folder import check_sweep_folder
+
+                check_sweep_folder(out_dir, study.name, changes=study.changes)
             print_any_plan(plan, out_dir, dry_run, retry_failed)
         except InputError as err:
             _fail(str(err))

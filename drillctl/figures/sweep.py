@@ -22,7 +22,8 @@ __all__ = ["plot_sweep"]
 _LINESTYLES = ("-", "--", ":", "-.")
 #: the unit of each numeric summary column, for a y label the plot does not give
 _UNITS = {"Jx": "rad$^2$ s + rad$^2$/s", "Eu": "J", "t_end": "s", "ctrl_us": "µs", "wall_s": "s", "events": "-",
-          "ssi": "-", "t_stuck": "s", "t_settle": "s", "i_peak": "A", "u_peak": "V"}
+          "ssi": "-", "t_stuck": "s", "t_settle": "s", "i_peak": "A", "u_peak": "V",
+          "ssi_cycles": "-", "Jw": "rad$^2$/s", "tq_p2p": "N m", "E_drive": "J"}
 #: lines with error bars at the same x are drawn this fraction of the x span apart
 _DODGE = 0.008
 
@@ -140,7 +141,7 @@ def plot_sweep(summary: pd.DataFrame, spec: "PlotSpec", path: str | Path, title:
         if ctrl is not None:
             label_parts.append(str(ctrl))
         u, f = _draw_line(ax, sub, spec, colors[hv], _LINESTYLES[ci % len(_LINESTYLES)],
-                          ", ".join(label_parts) or spec.y, dodge=(k, len(groups)))
+                          ", ".join(label_parts) or _only(controllers) or spec.y, dodge=(k, len(groups)))
         n_unsettled, n_failed = n_unsettled + u, n_failed + f
     ax.set_xscale(spec.xscale)
     ax.set_yscale(spec.yscale)
@@ -158,3 +159,8 @@ def plot_sweep(summary: pd.DataFrame, spec: "PlotSpec", path: str | Path, title:
         ax.legend(handles, labels, fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
     ax.set_title(short_title(title), fontsize="medium")
     return save_png(fig, path)
+
+
+def _only(controllers: list) -> str:
+    """The one controller's name, a line's label when nothing else tells the lines apart; else ""."""
+    return str(controllers[0]) if len(controllers) == 1 else ""

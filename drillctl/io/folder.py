@@ -24,6 +24,7 @@ import time
 from pathlib import Path
 
 from ..errors import InputError
+from .atomic import read_json_object
 from .digest import seal_run
 
 __all__ = ["RunFolder", "FolderLock", "check_writable_folder", "check_sweep_folder"]
@@ -55,10 +56,17 @@ class FolderLock:
         return cls(real.parent / f".{real.name}.lock", str(folder))
 
     def _holder(self) -> dict | None:
+        """The lock's {pid, host, command, since} as :meth:`acquire` wrote them, else None (a
+        lock being written, damaged, a folder, or written by something else)."""
         try:
-            return json.loads(self.path.read_text())
+            holder = json.loads(self.path.read_text())
         except (OSError, ValueError):
             return None
+        if not isinstance(holder, dict) or not all(isinstance(holder.get(k), str)
+                                                   for k in ("host", "command", "since")):
+            return None
+        pid = holder.get("pid")
+        return holder if isinstance(pid, int) and not isinstance(pid, bool) and 0 < pid < 1 << 31 else None
 
     def acquire(self) -> None:
         info = {"pid": os.getpid(), "host": socket.gethostname(), "command": " ".join(sys.argv),
@@ -68,12 +76,16 @@ class FolderLock:
                 fd = os.open(self.path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
             except FileExistsError:
                 holder = self._holder()
-                if holder and holder.get("host") == info["host"] and not _alive(int(holder.get("pid", 0))):
-                    self.path.unlink(missing_ok=True)           # its process is gone: stale
-                    continue
-                if holder is None and time.time() - self.path.stat().st_mtime > 60:
-                    self.path.unlink(missing_ok=True)           # unreadable and old: stale
-                    continue
+                try:
+                    if holder and holder["host"] == info["host"] and not _alive(holder["pid"]):
+                        self.path.unlink(missing_ok=True)           # its process is gone: stale
+                        continue
+                    if holder is None and time.time() - self.path.stat().st_mtime > 60:
+                        self.path.unlink(missing_ok=True)           # unreadable and old: stale
+                        continue
+                except OSError as err:                              # a folder in the lock's place
+                    raise InputError(f"cannot take the lock {self.path}: {err.strerror or err}; remove it "
+                                     "if no drillctl writes there") from None
                 who = (f"pid {holder['pid']} on {holder['host']} ({holder['command']}, since {holder['since']})"
                        if holder else "another process")
                 raise InputError(f"{self.what} is being written by {who}; wait for it, or remove "
@@ -111,10 +123,28 @@ def _inside(a: Path, b: Path) -> bool:
     return a == b or b in a.parents
 
 
-def check_sweep_folder(out: Path, name: str, label: str = "--out") -> None:
+def _command_line_changes(meta: dict) -> dict:
+    """What a sweep.json records of its command line: ``--set`` items (the base's overrides
+    that are not the file's own ``set``) and ``--sweep-set`` items."""
+    fixed, spec, sweep_set = meta.get("fixed"), meta.get("spec"), meta.get("sweep_set")
+    own = spec.get("set") if isinstance(spec, dict) and isinstance(spec.get("set"), dict) else {}
+    return {"--set": {k: v for k, v in fixed.items() if k not in own} if isinstance(fixed, dict) else fixed or {},
+            "--sweep-set": sweep_set or {}}          # (an older sweep.json may lack either: none)
+
+
+def _said(changes: dict) -> str:
+    items = [f"{opt} {k}={v}" for opt, kv in changes.items() if kv
+             for k, v in (kv.items() if isinstance(kv, dict) else [("?", kv)])]
+    return " ".join(items) or "no --set or --sweep-set"
+
+
+def check_sweep_folder(out: Path, name: str, label: str = "--out", changes: dict | None = None) -> None:
     """InputError when ``out`` holds what a sweep named ``name`` must not write over: a run
-    (run.json at its top) or another sweep (a sweep.json of another name). A sweep.json of the
-    same name is this sweep's folder, which the sweep resumes."""
+    (run.json at its top), another sweep (a sweep.json of another name), or, given this run's
+    ``changes`` (``{"--set": {...}, "--sweep-set": {...}}``), the same sweep made with other
+    command-line changes: a variant (``--sweep-set sample.n=64`` into the shipped atlas's
+    folder) would drop that sweep's points from its summary. A sweep.json of the same name and
+    changes is this sweep's folder, which the sweep resumes."""
     out = Path(out)
     if (out / "run.json").is_file():
         raise InputError(f"{label} {out}: refused: it holds a run of drillctl run (run.json), not a sweep; "
@@ -130,6 +160,13 @@ def check_sweep_folder(out: Path, name: str, label: str = "--out") -> None:
         what = f"the sweep {other!r}" if isinstance(other, str) else "a sweep.json that cannot be read"
         raise InputError(f"{label} {out}: refused: it holds {what}, not {name!r} (its summary would be "
                          "overwritten); nothing was changed; choose another folder")
+    meta = read_json_object(meta)
+    if changes is not None and meta is not None:
+        recorded = _command_line_changes(meta)
+        if json.loads(json.dumps(recorded, default=str)) != json.loads(json.dumps(changes, default=str)):
+            raise InputError(f"{label} {out}: refused: it holds the sweep {name!r} made with {_said(recorded)}, "
+                             f"this one has {_said(changes)} (its points would be dropped from the summary); "
+                             "nothing was changed; give this one a folder of its own with --out DIR")
 
 
 class RunFolder:

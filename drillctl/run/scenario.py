@@ -109,7 +109,9 @@ def scenario_of(traces_path: str | Path) -> Scenario:
     from ..scenario.yamlfile import load_yaml_text
 
     with h5py.File(traces_path, "r") as f:
-        text = f.attrs["scenario_yaml"]
+        text = f.attrs.get("scenario_yaml")
+    if not isinstance(text, str):           # an int, bytes, an array: written by something else
+        raise InputError(f"{traces_path}: not a traces.h5 written by drillctl (no scenario_yaml text attribute)")
     return parse_scenario(load_yaml_text(text, str(traces_path)), str(traces_path))
 
 
@@ -252,5 +254,10 @@ def _run_into(staging: Path, scn: Scenario, problem: Problem, controllers: list[
 
         names += [f.name for f in plot_run(ok, problem.plant, staging, title, stage_starts=problem.stages().breaks,
                                            changes=overrides)]
+        if problem.bit_rock is not None:                # a bit-rock run: its speed, WOB and ROP
+            from ..figures.bitrock import plot_bit
+
+            names += [f.name for f in plot_bit(ok, problem.plant, staging, title,
+                                               problem.bit_rock.steady(problem.omega_d), problem.omega_d)]
     write_json_atomic(staging / "run.json", {**prov, "files": names + ["run.json"]})
     return names, rows, traces
