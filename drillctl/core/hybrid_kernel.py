@@ -9,7 +9,8 @@ line in the order of the Python path:
 
 - :func:`interval` is ``advance_sample``: the interval split where a stage starts
   (``StageTable.segments``), each segment integrated by :func:`segment` (``advance``);
-- :func:`_substep` is ``_substep`` (the collocation sub-step and ``_check``), :func:`_locate`
+- :func:`drillctl.core.kernels._substep` is ``_substep`` (the collocation sub-step and ``_check``;
+  one definition, which :func:`~drillctl.core.kernels.advance_smooth` takes too), :func:`_locate`
   is ``_locate`` with :func:`_illinois` (``_illinois``), :func:`_simpson` is ``_simpson``;
 - :func:`expm` replaces ``scipy.linalg.expm`` where the Python path computes an exponential
   on the way (the crossing's τ, a short sub-step, a sub-step other than h): Padé 13 with
@@ -30,7 +31,7 @@ import numpy as np
 from numba import njit
 
 from .kernel_codes import DONE
-from .kernels import _eps_q, _slip_torques, advance_smooth
+from .kernels import _eps_q, _outside, _rows_dot, _substep, advance_smooth
 
 __all__ = ["expm", "mode_code", "segment", "interval", "INTERVAL_OK", "INTERVAL_FAILED"]
 
@@ -137,87 +138,6 @@ def _stage_at(passed_at, t):
     while i < passed_at.size and passed_at[i] <= t:
         i += 1
     return i
-
-
-@njit(cache=True)
-def _outside(w, mode, phi_c):
-    """HybridIntegrator._outside."""
-    if mode == 2:
-        return False
-    if mode == 0:
-        return abs(w) > phi_c
-    return mode * w < phi_c
-
-
-@njit(cache=True)
-def _rows_dot(E, z, out):
-    for i in range(out.size):
-        acc = 0.0
-        for q in range(z.size):
-            acc += E[i, q] * z[q]
-        out[i] = acc
-
-
-@njit(cache=True)
-def _substep(x, t, h, E_half, E_full, vel, modes, law, noise, u, iters, z, x_half, x_full, w):
-    """HybridIntegrator._substep: one collocation sub-step of length h from t with the
-    propagators of h (their first nx rows); fills z = [x, coefficients], x_half, x_full and
-    returns the node that left its mode (0.5, 1.0), or 0.0 when none did. ``w`` is scratch
-    (5, m)."""
-    nx = x.size
-    m = modes.size
-    p = 1 + m
-    T0, Ta, Tb, om_h, om_f = w[0], w[1], w[2], w[3], w[4]
-    for j in range(m):
-        om_h[j] = x[vel[j]]
-    _slip_torques(om_h, modes, law, noise, t, T0)
-    driven = False
-    slipping = False
-    for j in range(m):
-        if modes[j] == 2:
-            driven = True
-        elif modes[j] != 0:
-            slipping = True
-    if driven:
-        _slip_torques(om_h, modes, law, noise, t + h / 2, Ta)
-        _slip_torques(om_h, modes, law, noise, t + h, Tb)
-    else:
-        for j in range(m):
-            Ta[j] = T0[j]
-            Tb[j] = T0[j]
-    for i in range(nx):
-        z[i] = x[i]
-    z[nx] = u
-    z[nx + p] = 0.0
-    z[nx + 2 * p] = 0.0
-    n_it = iters if slipping else 1
-    for _ in range(n_it):
-        for j in range(m):                                      # HybridIntegrator._quadratic
-            a, b, c = T0[j], Ta[j], Tb[j]
-            z[nx + 1 + j] = a
-            z[nx + p + 1 + j] = (4 * b - 3 * a - c) / h
-            z[nx + 2 * p + 1 + j] = 2 * (2 * (a - 2 * b + c) / (h * h))
-        if not slipping:
-            break
-        for j in range(m):                                      # ω at the nodes s = h/2, h
-            r = vel[j]
-            sh = 0.0
-            sf = 0.0
-            for q in range(z.size):
-                sh += E_half[r, q] * z[q]
-                sf += E_full[r, q] * z[q]
-            om_h[j] = sh
-            om_f[j] = sf
-        _slip_torques(om_h, modes, law, noise, t + h / 2, Ta)
-        _slip_torques(om_f, modes, law, noise, t + h, Tb)
-    _rows_dot(E_half, z, x_half)
-    _rows_dot(E_full, z, x_full)
-    for node in range(2):                                       # HybridIntegrator._check
-        xs = x_half if node == 0 else x_full
-        for j in range(m):
-            if _outside(xs[vel[j]], modes[j], law[j, 4]):
-                return 0.5 if node == 0 else 1.0
-    return 0.0
 
 
 @njit(cache=True)

@@ -287,8 +287,9 @@ def advance_smooth(x, t, end, h, E_half, E_full, vel, modes, law, u, noise, xd0,
                    same_step):
     """Full sub-steps of length h from t towards ``end`` while every node stays in its mode.
 
-    Each sub-step is ``HybridIntegrator._substep``: input w(s) = [u, T(s)] with T the
-    quadratic through the torques at s = 0, h/2, h, found by ``iters`` fixed-point passes;
+    Each sub-step is :func:`_substep` (``HybridIntegrator._substep``; its one compiled copy,
+    which :mod:`drillctl.core.hybrid_kernel` takes for an event's sub-step too): input
+    w(s) = [u, T(s)] with T the quadratic through the torques at s = 0, h/2, h, found by ``iters`` fixed-point passes;
     z = [x, w, w', w''] propagated by the exact exponentials E_half = e^(M h/2), E_full = e^(M h);
     Jx by Simpson's rule. ``law[j]`` = (T_C, T_B, c_v, f_T, φ_c), or (a, ω, phase, 0, 0) for a
     driven body (mode 2: a torque of time only, whose node values need no iteration).
@@ -298,25 +299,13 @@ def advance_smooth(x, t, end, h, E_half, E_full, vel, modes, law, u, noise, xd0,
     when less than h is left (the caller takes the short step). A rest within ``same_step``
     (relative) of h is the last sub-step, taken with h, ending exactly at ``end``."""
     nx = x.size
-    m = modes.size
-    p = 1 + m
-    nz = nx + 3 * p
     tol = 1e-15 * max(1.0, abs(end))
     x = x.copy()
-    z = np.zeros(nz)
-    T0 = np.empty(m)
-    Ta = np.empty(m)
-    Tb = np.empty(m)
-    om_h = np.empty(m)
-    om_f = np.empty(m)
+    z = np.zeros(nx + 3 * (1 + modes.size))
     xh = np.empty(nx)
     xf = np.empty(nx)
     e = np.empty(nx)
-    slipping = False
-    for j in range(m):
-        if modes[j] == 1 or modes[j] == -1:
-            slipping = True
-    n_it = iters if slipping else 1
+    w = np.empty((5, modes.size))
     J = 0.0
     while end - t > tol:
         rest = end - t
@@ -326,59 +315,92 @@ def advance_smooth(x, t, end, h, E_half, E_full, vel, modes, law, u, noise, xd0,
             t_next = t + h
         else:
             return x, t, J, PARTIAL
-        for j in range(m):
-            om_h[j] = x[vel[j]]
-        _slip_torques(om_h, modes, law, noise, t, T0)
-        _slip_torques(om_h, modes, law, noise, t + h / 2, Ta)    # first guess: the start's speeds
-        _slip_torques(om_h, modes, law, noise, t + h, Tb)
-        for i in range(nx):
-            z[i] = x[i]
-        z[nx] = u                                           # w = [u, T], w' = [0, T'], w'' = [0, T'']
-        z[nx + p] = 0.0
-        z[nx + 2 * p] = 0.0
-        for it in range(n_it):
-            for j in range(m):                              # quadratic through (0,T0), (h/2,Ta), (h,Tb)
-                a, b, c = T0[j], Ta[j], Tb[j]
-                z[nx + 1 + j] = a
-                z[nx + p + 1 + j] = (4 * b - 3 * a - c) / h
-                z[nx + 2 * p + 1 + j] = 2 * (2 * (a - 2 * b + c) / (h * h))
-            if it == n_it - 1:                              # the last pass's node torques are unused
-                break
-            for j in range(m):                              # ω at the nodes s = h/2, h
-                r = vel[j]
-                sh = 0.0
-                sf = 0.0
-                for q in range(nz):
-                    sh += E_half[r, q] * z[q]
-                    sf += E_full[r, q] * z[q]
-                om_h[j] = sh
-                om_f[j] = sf
-            _slip_torques(om_h, modes, law, noise, t + h / 2, Ta)
-            _slip_torques(om_f, modes, law, noise, t + h, Tb)
-        for i in range(nx):
-            sh = 0.0
-            sf = 0.0
-            for q in range(nz):
-                sh += E_half[i, q] * z[q]
-                sf += E_full[i, q] * z[q]
-            xh[i] = sh
-            xf[i] = sf
-        for node in range(2):                               # HybridIntegrator._check
-            xs = xh if node == 0 else xf
-            for j in range(m):
-                w = xs[vel[j]]
-                phi_c = law[j, 4]
-                if modes[j] == 2:
-                    out = False
-                elif modes[j] == 0:
-                    out = abs(w) > phi_c
-                else:
-                    out = modes[j] * w < phi_c
-                if out:
-                    return x, t, J, EVENT
+        if _substep(x, t, h, E_half, E_full, vel, modes, law, noise, u, iters, z, xh, xf, w) != 0.0:
+            return x, t, J, EVENT
         J += h / 6.0 * (_eps_q(x, xd0, vd, t, Q, e) + 4.0 * _eps_q(xh, xd0, vd, t + h / 2, Q, e)
                         + _eps_q(xf, xd0, vd, t + h, Q, e))
         for i in range(nx):
             x[i] = xf[i]
         t = t_next
     return x, t, J, DONE
+
+
+@njit(cache=True)
+def _outside(w, mode, phi_c):
+    """HybridIntegrator._outside."""
+    if mode == 2:
+        return False
+    if mode == 0:
+        return abs(w) > phi_c
+    return mode * w < phi_c
+
+
+@njit(cache=True)
+def _rows_dot(E, z, out):
+    for i in range(out.size):
+        acc = 0.0
+        for q in range(z.size):
+            acc += E[i, q] * z[q]
+        out[i] = acc
+
+
+@njit(cache=True)
+def _substep(x, t, h, E_half, E_full, vel, modes, law, noise, u, iters, z, x_half, x_full, w):
+    """HybridIntegrator._substep: one collocation sub-step of length h from t with the
+    propagators of h (their first nx rows); fills z = [x, coefficients], x_half, x_full and
+    returns the node that left its mode (0.5, 1.0), or 0.0 when none did. ``w`` is scratch
+    (5, m)."""
+    nx = x.size
+    m = modes.size
+    p = 1 + m
+    T0, Ta, Tb, om_h, om_f = w[0], w[1], w[2], w[3], w[4]
+    for j in range(m):
+        om_h[j] = x[vel[j]]
+    _slip_torques(om_h, modes, law, noise, t, T0)
+    driven = False
+    slipping = False
+    for j in range(m):
+        if modes[j] == 2:
+            driven = True
+        elif modes[j] != 0:
+            slipping = True
+    if driven:
+        _slip_torques(om_h, modes, law, noise, t + h / 2, Ta)
+        _slip_torques(om_h, modes, law, noise, t + h, Tb)
+    else:
+        for j in range(m):
+            Ta[j] = T0[j]
+            Tb[j] = T0[j]
+    for i in range(nx):
+        z[i] = x[i]
+    z[nx] = u
+    z[nx + p] = 0.0
+    z[nx + 2 * p] = 0.0
+    n_it = iters if slipping else 1
+    for _ in range(n_it):
+        for j in range(m):                                      # HybridIntegrator._quadratic
+            a, b, c = T0[j], Ta[j], Tb[j]
+            z[nx + 1 + j] = a
+            z[nx + p + 1 + j] = (4 * b - 3 * a - c) / h
+            z[nx + 2 * p + 1 + j] = 2 * (2 * (a - 2 * b + c) / (h * h))
+        if not slipping:
+            break
+        for j in range(m):                                      # ω at the nodes s = h/2, h
+            r = vel[j]
+            sh = 0.0
+            sf = 0.0
+            for q in range(z.size):
+                sh += E_half[r, q] * z[q]
+                sf += E_full[r, q] * z[q]
+            om_h[j] = sh
+            om_f[j] = sf
+        _slip_torques(om_h, modes, law, noise, t + h / 2, Ta)
+        _slip_torques(om_f, modes, law, noise, t + h, Tb)
+    _rows_dot(E_half, z, x_half)
+    _rows_dot(E_full, z, x_full)
+    for node in range(2):                                       # HybridIntegrator._check
+        xs = x_half if node == 0 else x_full
+        for j in range(m):
+            if _outside(xs[vel[j]], modes[j], law[j, 4]):
+                return 0.5 if node == 0 else 1.0
+    return 0.0
