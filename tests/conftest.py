@@ -148,3 +148,23 @@ class _FileProgress:
 def pytest_configure(config: pytest.Config) -> None:
     if config.getoption("verbose") <= 0 and not hasattr(config, "workerinput"):
         config.pluginmanager.register(_FileProgress(config), "drillctl-file-progress")
+
+
+@pytest.fixture
+def spy(monkeypatch):
+    """Counts the compiled runs (drillctl.core.fastloop.run_compiled) and their samples handed
+    back to ClosedLoop.advance: the list of their results, in order."""
+    import sys
+
+    from drillctl.core import fastloop
+
+    runs = []
+    real = fastloop.run_compiled
+
+    def counted(*args, **kwargs):
+        runs.append(real(*args, **kwargs))
+        return runs[-1]
+
+    monkeypatch.setattr(fastloop, "run_compiled", counted)
+    monkeypatch.setattr(sys.modules["drillctl.core.simulate"], "run_compiled", counted)
+    return runs

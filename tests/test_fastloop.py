@@ -4,7 +4,6 @@ trace array, the status, the message and the events; it is taken where it applie
 where it does not (user controllers, sensors, subclasses)."""
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -54,21 +53,6 @@ def assert_same(ref, fast) -> None:
     assert ref.info.keys() == fast.info.keys()
     for key in ref.info:
         assert close(fast.info[key], ref.info[key]), key
-
-
-@pytest.fixture
-def spy(monkeypatch):
-    """Counts the compiled runs and their samples handed back to ClosedLoop.advance."""
-    runs = []
-    real = fastloop.run_compiled
-
-    def counted(*args, **kwargs):
-        runs.append(real(*args, **kwargs))
-        return runs[-1]
-
-    monkeypatch.setattr(fastloop, "run_compiled", counted)
-    monkeypatch.setattr(sys.modules["drillctl.core.simulate"], "run_compiled", counted)
-    return runs
 
 
 @pytest.mark.parametrize("name", COMPILED)

@@ -5,8 +5,6 @@ changes per run; and the compiled loop, which integrates with it, never handing 
 run back to Python."""
 from __future__ import annotations
 
-import sys
-
 import numpy as np
 import pytest
 from conftest import OMEGA_D, Q_DEFAULT, TS, rel_err
@@ -14,7 +12,6 @@ from scipy.linalg import expm as scipy_expm
 
 from drillctl.controllers import AdaptiveLQR, FiniteHorizonLQR, OpenLoop
 from drillctl.controllers.industry import PISpeed, TorqueFeedback
-from drillctl.core import fastloop
 from drillctl.core.friction import FrictionLaw, FrictionSchedule, Sinusoid
 from drillctl.core.hybrid_kernel import expm
 from drillctl.core.integrator import HybridIntegrator
@@ -96,19 +93,6 @@ def test_the_compiled_expm_is_scipys_to_rounding():
         for tau in np.geomspace(1e-9, 2 * integ.h, 12):
             ref = scipy_expm(Mz * tau)
             assert np.abs(expm(Mz * tau) - ref).max() <= 1e-13 * np.abs(ref).max()
-
-
-@pytest.fixture
-def spy(monkeypatch):
-    runs = []
-    real = fastloop.run_compiled
-
-    def counted(*args, **kwargs):
-        runs.append(real(*args, **kwargs))
-        return runs[-1]
-
-    monkeypatch.setattr(sys.modules["drillctl.core.simulate"], "run_compiled", counted)
-    return runs
 
 
 def _stick_slip_problem(duration: float, u_max: float = 200.0) -> Problem:
