@@ -18,7 +18,7 @@ import time
 t0 = time.perf_counter()
 import drillctl
 from drillctl.scenario import load_scenario
-from drillctl.core.simulate import simulate
+from drillctl.sim.simulate import simulate
 import dataclasses
 scn = load_scenario({path!r})
 p = dataclasses.replace(scn.to_problem(), duration=0.5)
@@ -48,7 +48,7 @@ def bench_jit() -> dict:
     cold, warm = res[0], res[1:]
     first_warm = statistics.median([w[1] for w in warm])
     again = statistics.median([w[2] for w in res])
-    t_imp = subprocess.run([sys.executable, "-X", "importtime", "-c", "import drillctl.core.kernels"],
+    t_imp = subprocess.run([sys.executable, "-X", "importtime", "-c", "import drillctl.plant.kernels"],
                            capture_output=True, text=True, cwd=ROOT).stderr
     numba_us = [int(line.split("|")[1]) for line in t_imp.splitlines()
                 if line.count("|") == 2 and line.split("|")[2].strip() == "numba"]

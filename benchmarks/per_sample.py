@@ -49,8 +49,8 @@ def measure(rounds: int) -> dict:
     from threadpoolctl import threadpool_limits
     from throughput import core_gflops, sample_flops
 
-    from drillctl.core.simulate import design_for, simulate
     from drillctl.run.scenario import warm_up_kernels
+    from drillctl.sim.simulate import design_for, simulate
 
     warm_up_kernels()
     flops = sample_flops()

@@ -52,9 +52,9 @@ def run(problem, controller) -> float:
     """Jx (44) at the end of ``controller``'s run of ``problem`` on the LSODA plant: at each
     sample t_k the controller gets ε_k = x − x_d(t_k) and f_k = T_F(φ̇_b) − T_F(ω_d) + n_k, as in
     drillctl's loop (the same noise Generator), and its voltage is held over [t_k, t_k+1)."""
-    from drillctl.core.plant import reference
-    from drillctl.core.simulate import design_for
-    from drillctl.core.stages import StageTable
+    from drillctl.plant.chain import reference
+    from drillctl.plant.stages import StageTable
+    from drillctl.sim.simulate import design_for
 
     plant, frictions, Q, _ = problem.simulated()
     stages = StageTable(plant, problem.omega_d, frictions, reference)
@@ -90,7 +90,7 @@ def main(argv=None) -> int:
         Jx = run(problem, ctrl)
         line = f"{ctrl.name}: Jx = {Jx:.6g} (LSODA, {time.perf_counter() - t0:.2f} s)"
         if args.compare:
-            from drillctl.core.simulate import simulate
+            from drillctl.sim.simulate import simulate
 
             line += f"; drillctl {float(simulate(problem, ctrl).Jx[-1]):.6g}"
         print(line)

@@ -94,7 +94,7 @@ def timed_process(cmd: list[str], repeats: int, cwd: Path = ROOT, env: dict | No
 
 def bench_controller(quick: bool) -> dict:
     from drillctl.controllers import AdaptiveLQR
-    from drillctl.core.simulate import design_for, simulate
+    from drillctl.sim.simulate import design_for, simulate
 
     problem = load("single_friction").to_problem()
     design = design_for(problem)
@@ -137,8 +137,8 @@ def bench_controller(quick: bool) -> dict:
 
 def bench_integrator() -> dict:
     from drillctl.controllers import AdaptiveLQR
-    from drillctl.core.integrator import HybridIntegrator
-    from drillctl.core.simulate import simulate
+    from drillctl.plant.integrator import HybridIntegrator
+    from drillctl.sim.simulate import simulate
 
     problem = load("single_friction").to_problem()
     tr = simulate(problem, AdaptiveLQR("adaptive"))
@@ -173,7 +173,7 @@ def bench_accuracy(quick: bool) -> dict:
     import dataclasses
 
     from drillctl.controllers import AdaptiveLQR
-    from drillctl.core.simulate import simulate
+    from drillctl.sim.simulate import simulate
 
     rows = []
     for name in SCENARIOS:
@@ -202,7 +202,7 @@ def bench_accuracy(quick: bool) -> dict:
 # ---- whole runs ---------------------------------------------------------------------------------
 
 def bench_whole_run(quick: bool) -> dict:
-    from drillctl.core.simulate import simulate
+    from drillctl.sim.simulate import simulate
 
     scn = load("single_friction")
     problem = scn.to_problem()
@@ -251,8 +251,8 @@ def _warm_worker(_: int) -> int:
     import dataclasses
 
     import drillctl.sweep  # noqa: F401
-    from drillctl.core.simulate import simulate
     from drillctl.scenario import load_scenario
+    from drillctl.sim.simulate import simulate
 
     scn = load_scenario(ROOT / "scenarios" / "single_friction.yaml")
     p = dataclasses.replace(scn.to_problem(), duration=0.3)

@@ -51,8 +51,8 @@ def design_s(data: dict) -> float:
     """Seconds to design the point's controllers (design_for + reset each), median of 5."""
     from threadpoolctl import threadpool_limits
 
-    from drillctl.core.simulate import design_for
     from drillctl.scenario import parse_scenario
+    from drillctl.sim.simulate import design_for
 
     scn = parse_scenario(data, "throughput")
     problem = scn.to_problem()

@@ -3,9 +3,13 @@
 The packages, lowest layer first (each imports only those below it; docs/development.md is
 the map):
 
-- :mod:`drillctl.core` — the numerical core: plant (and its state-space model), friction,
-  operating point, ZOH model, integrator, the one closed loop (:class:`~drillctl.core.ClosedLoop`,
-  driven by :func:`~drillctl.core.simulate`), metrics (numpy/scipy/numba only)
+- the numerical core (numpy/scipy/numba only), in five domain packages, lowest first:
+  :mod:`drillctl.plant` (the chain and its motor, friction and stages, the integrators, the
+  refined chain, the distributed string, the bit–rock law), :mod:`drillctl.sensing` (sensors,
+  telemetry, readout), :mod:`drillctl.control` (the controller contract, LQR/AR/Kalman design),
+  :mod:`drillctl.sim` (the problem, the one closed loop :class:`~drillctl.sim.ClosedLoop`, driven
+  by :func:`~drillctl.sim.simulate`, and its compiled twin), :mod:`drillctl.analysis` (metrics,
+  interval statistics); ``drillctl.core`` re-exports their old names for one release, deprecated
 - :mod:`drillctl.controllers` — ``AdaptiveLQR`` (Algorithms 1-2), ``LQG`` (Algorithm 3),
   ``FiniteHorizonLQR``, ``OpenLoop``, the industry baselines ``PISpeed`` and ``TorqueFeedback``,
   and ``Controller``, the base class of your own (``kind: python``)
@@ -24,7 +28,8 @@ Units are SI throughout: angles [rad], angular velocities [rad/s], torques [N m]
 time [s]; every docstring and every HDF5 dataset states its unit. Example::
 
     from drillctl.scenario import load_scenario
-    from drillctl.core import simulate, summary_metrics
+    from drillctl.analysis import summary_metrics
+    from drillctl.sim import simulate
 
     scn = load_scenario("scenarios/single_friction.yaml", ["duration=2.0"])
     problem = scn.to_problem()

@@ -27,10 +27,10 @@ from typing import Any, Iterable, Mapping, Sequence, Union
 
 import pandas as pd
 
-from .core.contract import Controller
-from .core.plant import StateSpace
-from .core.simulate import Trace, design_for
+from .control.contract import Controller
+from .plant.chain import StateSpace
 from .scenario import Scenario, apply_overrides, load_scenario, parse_scenario
+from .sim.simulate import Trace, design_for
 
 __all__ = ["load", "run", "with_controllers", "to_control", "ApiRun"]
 
@@ -59,12 +59,12 @@ def with_controllers(scn: Scenario, controllers: list[Mapping[str, Any]] | None 
 
 
 def to_control(model: StateSpace):
-    """``model`` (e.g. :meth:`drillctl.core.plant.Plant.ss`) as a python-control ``StateSpace``:
+    """``model`` (e.g. :meth:`drillctl.plant.chain.Plant.ss`) as a python-control ``StateSpace``:
     ``control.ss(A, B, C, D, states=..., inputs=..., outputs=...)``. Needs python-control.
 
     Examples
     --------
-    >>> from drillctl.core.plant import Plant
+    >>> from drillctl.plant.chain import Plant
     >>> plant = to_control(Plant().ss(friction_bodies=(3,)))
     >>> plant.input_labels, plant.nstates
     (['u', 'T_F3'], 9)
@@ -89,7 +89,7 @@ class ApiRun:
         every controller was given as an object).
     summary : one row per controller, the rows summary.csv holds
         (:func:`drillctl.io.summary.summary_rows`).
-    runs : controller name -> its :class:`~drillctl.core.simulate.Trace` (numpy arrays).
+    runs : controller name -> its :class:`~drillctl.sim.simulate.Trace` (numpy arrays).
     controllers : controller name -> the controller object, designed for the scenario (its
         gains, e.g. ``LQG.K``, ``LQG.L``, are set): the object that ran, or with ``out=`` one
         built from the same entry and given the same design.
@@ -157,7 +157,7 @@ def _scenario(scenario: Scenario | str | Path, overrides: list[str]) -> Scenario
 def _check_entries(entries: Sequence[Any], where: str) -> None:
     for i, e in enumerate(entries):
         if not isinstance(e, (Mapping, Controller)):
-            raise TypeError(f"{where}[{i}]: a scenario entry (dict) or a drillctl.core.contract.Controller, "
+            raise TypeError(f"{where}[{i}]: a scenario entry (dict) or a drillctl.control.contract.Controller, "
                             f"not {type(e).__name__}")
 
 
@@ -200,7 +200,7 @@ def run(scenario: Scenario | str | Path, overrides: Iterable[str] = (), *,
         ``paper_*`` columns (the paper's values refer to the shipped scenario), as the CLI's.
     controllers : replaces the scenario's controllers; each entry a dict as in a scenario file
         (``{"kind": "lqr"}``, ``{"kind": "python", "name": ..., "class": "pkg.mod:Cls"}``) or a
-        controller object (a :class:`drillctl.core.contract.Controller`, e.g. ``LQG("lqg")``).
+        controller object (a :class:`drillctl.control.contract.Controller`, e.g. ``LQG("lqg")``).
     extra : entries of the same two sorts, appended.
     out : a folder: the run is also written there (traces.h5, summary.csv, run.json and, with
         ``plots``, the figures) by :func:`drillctl.run.scenario.run_scenario`, as ``drillctl run

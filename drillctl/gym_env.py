@@ -2,7 +2,7 @@
 trained on drillctl's plant (``pip install 'drillctl[gym]'``).
 
 One episode is one run of the scenario, one ``step`` one sampling interval of the one closed
-loop :class:`drillctl.core.simulate.ClosedLoop` that :func:`~drillctl.core.simulate.simulate`
+loop :class:`drillctl.sim.simulate.ClosedLoop` that :func:`~drillctl.sim.simulate.simulate`
 drives: at t_k the observation holds the measured error ε_k [rad, rad/s, N m] (with a
 scenario's ``sensors:``, the measured outputs y_k as the sensors read them), the measured
 disturbance f_k of each friction [N m] and the operating-point voltage u_d [V]; the action is
@@ -29,8 +29,8 @@ from typing import Any, Iterable
 import gymnasium as gym
 import numpy as np
 
-from .core.simulate import ClosedLoop, Observation
 from .scenario import Scenario, load_scenario
+from .sim.simulate import ClosedLoop, Observation
 
 __all__ = ["DrillStringEnv", "ENV_ID"]
 

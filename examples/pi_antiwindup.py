@@ -9,7 +9,7 @@ Use it in a scenario (run drillctl from the repository root, so that ``examples`
 
 and check it against the contract with ``drillctl check-controller examples.pi_antiwindup:PIAntiWindup``.
 
-The contract (drillctl.core.contract): ``__init__(name, **params)``; ``_reset_impl(design)``
+The contract (drillctl.control.contract): ``__init__(name, **params)``; ``_reset_impl(design)``
 designs the controller and clears every state; ``_step_impl(eps, f, u_d)`` returns the voltage
 before saturation [V]; the base class's ``step`` saturates to ±u_max. ``eps`` is the error
 x − x_d = [φ_0..φ_3, φ̇_0..φ̇_3, T_D] [rad, rad/s, N m], ``f`` the measured friction disturbance

@@ -13,9 +13,9 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from drillctl.core.plant import Plant
-from drillctl.core.refined import refine
 from drillctl.figures.common import save_png
+from drillctl.plant.chain import Plant
+from drillctl.plant.refined import refine
 
 REPO = Path(__file__).resolve().parent.parent
 

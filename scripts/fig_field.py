@@ -18,7 +18,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
-from drillctl.core.stats import t_interval
+from drillctl.analysis.stats import t_interval
 from drillctl.figures.common import save_png
 from drillctl.io.traces import load_traces
 from drillctl.run.scenario import scenario_of

@@ -15,9 +15,9 @@ from pathlib import Path
 
 from matplotlib.figure import Figure
 
-from drillctl.core.simulate import simulate
 from drillctl.figures.common import save_png
 from drillctl.scenario.load import load_scenario
+from drillctl.sim.simulate import simulate
 
 REPO = Path(__file__).resolve().parent.parent
 FIELD = REPO / "scenarios" / "field_well_b.yaml"

@@ -56,7 +56,7 @@ NOTES = {
     "FrictionStageSpec.kind": "the friction law (1)",
     "SinusoidStageSpec.kind": "a sinusoidal torque a sin(2 pi f t + phase) (Section 4.5)",
     "NoiseSpecModel.distribution": "uniform on ±√(3g), or gaussian with variance g",
-    "IntegratorSpec.kind": "the hybrid exponential integrator of drillctl/core/integrator.py",
+    "IntegratorSpec.kind": "the hybrid exponential integrator of drillctl/plant/integrator.py",
     "AdaptiveSpec.kind": "selects the adaptive LQR of Algorithms 1-2",
     "AdaptiveSpec.name": "name of the run (HDF5 group, summary row, --set controllers.<name>.…)",
     "LQGSpec.kind": "selects the LQG of Algorithm 3",
@@ -405,11 +405,11 @@ def study_schemas():
 
 def scenarios_md() -> str:
     """docs/scenarios.md, whole."""
-    from drillctl.core.distributed import MAX_CELL_STEPS
-    from drillctl.core.lqr import MAX_HORIZON_STEPS
-    from drillctl.core.simulate import MAX_SAMPLES, MAX_SUBSTEPS
+    from drillctl.control.lqr import MAX_HORIZON_STEPS
+    from drillctl.plant.distributed import MAX_CELL_STEPS
     from drillctl.scenario.models import MAX_DESCRIPTION, MAX_SEED
     from drillctl.scenario.yamlfile import MAX_FILE_BYTES, MAX_INT_DIGITS, MAX_NODES
+    from drillctl.sim.simulate import MAX_SAMPLES, MAX_SUBSTEPS
     from drillctl.sweep.spec import RESERVED
 
     sweep, ar, spectrum = study_schemas()

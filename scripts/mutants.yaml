@@ -14,7 +14,7 @@
 #   why:      the bug in words (and, for the issue's survivors, the test that kills it)
 
 - id: horizon-truncates
-  file: drillctl/core/lqr.py
+  file: drillctl/control/lqr.py
   original: "S = max(1, int(round(horizon / Ts)))"
   mutant: "S = max(1, int(horizon / Ts))"
   tests: [tests/test_lqr.py]
@@ -22,21 +22,21 @@
     (test_lqr::test_horizon_steps_is_the_nearest_whole_number_of_samples)"
 
 - id: horizon-ceil
-  file: drillctl/core/lqr.py
+  file: drillctl/control/lqr.py
   original: "S = max(1, int(round(horizon / Ts)))"
   mutant: "S = max(1, int(np.ceil(horizon / Ts)))"
   tests: [tests/test_lqr.py]
   why: "rounding up: 230.4 samples -> 231"
 
 - id: horizon-zero-steps
-  file: drillctl/core/lqr.py
+  file: drillctl/control/lqr.py
   original: "S = max(1, int(round(horizon / Ts)))"
   mutant: "S = max(0, int(round(horizon / Ts)))"
   tests: [tests/test_lqr.py]
   why: "a horizon shorter than half a sample gives S = 0 instead of one step"
 
 - id: kernel-refuses-square-H
-  file: drillctl/core/kernels.py
+  file: drillctl/plant/kernels.py
   original: "if m < order:           # fewer equations than weights"
   mutant: "if m <= order:          # fewer equations than weights"
   tests: [tests/test_fast_paths.py::test_ar_fit_on_a_square_H_kernel_and_fit_ar_agree,
@@ -46,21 +46,21 @@
     (test_fast_paths::test_ar_fit_on_a_square_H_kernel_and_fit_ar_agree)"
 
 - id: fit-ar-refuses-square-H
-  file: drillctl/core/ar.py
+  file: drillctl/control/ar.py
   original: "rank_deficient = H.shape[0] < order or"
   mutant: "rank_deficient = H.shape[0] <= order or"
   tests: [tests/test_ar.py]
   why: "fit_ar rejects a square H (test_ar::test_a_square_H_is_determined_and_accepted)"
 
 - id: fit-ar-accepts-underdetermined
-  file: drillctl/core/ar.py
+  file: drillctl/control/ar.py
   original: "rank_deficient = H.shape[0] < order or"
   mutant: "rank_deficient = H.shape[0] < order - 1 or"
   tests: [tests/test_ar.py]
   why: "fewer equations than weights taken as determined"
 
 - id: rho-slack-sign
-  file: drillctl/core/ar.py
+  file: drillctl/control/ar.py
   original: "if rho > rho_max * (1.0 + RHO_TOL) or"
   mutant: "if rho > rho_max * (1.0 - RHO_TOL) or"
   tests: [tests/test_ar.py, tests/test_fast_paths.py::test_pure_sinusoids_at_the_default_guard]
@@ -161,28 +161,28 @@
     (test_scenario::test_the_noise_of_the_file_is_the_noise_of_the_problem)"
 
 - id: friction-viscous-sign
-  file: drillctl/core/friction.py
+  file: drillctl/plant/friction.py
   original: "MAX_EXP_ARG))) + self.f_T * omega"
   mutant: "MAX_EXP_ARG))) - self.f_T * omega"
   tests: [tests/test_friction.py]
   why: "the viscous term of (1) with the wrong sign"
 
 - id: friction-stick-slope-direction
-  file: drillctl/core/friction.py
+  file: drillctl/plant/friction.py
   original: "return self.slip_branch(self.phi_c, 1) / self.phi_c"
   mutant: "return self.slip_branch(self.phi_c, -1) / self.phi_c"
   tests: [tests/test_friction.py]
   why: "the sticking band's slope from the negative branch: the law jumps at +phi_c"
 
 - id: riccati-sign
-  file: drillctl/core/lqr.py
+  file: drillctl/control/lqr.py
   original: "Pi = Q + A.T @ Pn @ A - A.T @ Pn @ B @ Ki"
   mutant: "Pi = Q + A.T @ Pn @ A + A.T @ Pn @ B @ Ki"
   tests: [tests/test_lqr.py]
   why: "the Riccati recursion (30) with the feedback term's sign flipped"
 
 - id: riccati-one-step-short
-  file: drillctl/core/lqr.py
+  file: drillctl/control/lqr.py
   original: "for i in range(S - 1, -1, -1):"
   mutant: "for i in range(S - 1, 0, -1):"
   tests: [tests/test_lqr.py]
@@ -279,7 +279,7 @@
   why: "the index of the margin (rel) taken as the index of who wins"
 
 - id: stats-index-without-bias
-  file: drillctl/core/stats.py
+  file: drillctl/analysis/stats.py
   original: "bias = (B - 1) / (n - 1)"
   mutant: "bias = 0.0"
   tests: [tests/test_atlas_tables.py]
@@ -287,7 +287,7 @@
     (test_atlas_tables::test_the_first_order_index_of_an_unrelated_parameter_is_zero_on_average)"
 
 - id: stats-bootstrap-y-apart
-  file: drillctl/core/stats.py
+  file: drillctl/analysis/stats.py
   original: "boot[r] = first_order_index(codes[i], y[i])"
   mutant: "boot[r] = first_order_index(codes, y[i])"
   tests: [tests/test_atlas_tables.py]
@@ -295,14 +295,14 @@
     (test_atlas_tables::test_the_bootstrap_resamples_x_and_y_together)"
 
 - id: stats-bootstrap-narrow-quantiles
-  file: drillctl/core/stats.py
+  file: drillctl/analysis/stats.py
   original: "np.nanquantile(boot, [0.5 - level / 2, 0.5 + level / 2])"
   mutant: "np.nanquantile(boot, [level / 2, 1 - level / 2])"
   tests: [tests/test_atlas_tables.py]
   why: "the percentile interval at 47.5 % and 52.5 %, not 2.5 % and 97.5 %: 20 times too narrow"
 
 - id: stats-t-n-dof
-  file: drillctl/core/stats.py
+  file: drillctl/analysis/stats.py
   original: "t.ppf(0.5 + level / 2, n - 1)"
   mutant: "t.ppf(0.5 + level / 2, n)"
   tests: [tests/test_atlas_tables.py]
@@ -310,21 +310,21 @@
     (test_atlas_tables::test_the_t_interval_has_n_minus_1_degrees_of_freedom)"
 
 - id: stats-t-population-sd
-  file: drillctl/core/stats.py
+  file: drillctl/analysis/stats.py
   original: "x.std(ddof=1)"
   mutant: "x.std()"
   tests: [tests/test_atlas_tables.py]
   why: "the t interval from the population standard deviation (ddof 0)"
 
 - id: stats-wilson-centre
-  file: drillctl/core/stats.py
+  file: drillctl/analysis/stats.py
   original: "centre = (p + z * z / (2 * n)) / (1 + z * z / n)"
   mutant: "centre = (p + z * z / n) / (1 + z * z / n)"
   tests: [tests/test_atlas_tables.py]
   why: "the Wilson interval's centre with z²/n for z²/(2n)"
 
 - id: stats-bins-split-ties
-  file: drillctl/core/stats.py
+  file: drillctl/analysis/stats.py
   original: "before = np.cumsum(counts) - counts"
   mutant: "before = np.arange(counts.size) * x.size // counts.size"
   tests: [tests/test_atlas_tables.py]
@@ -540,7 +540,7 @@
 
 # issue #41: sensing (tests/test_sensors.py)
 - id: sensors-quantise-before-noise
-  file: drillctl/core/sensors.py
+  file: drillctl/sensing/sensors.py
   original: "if k == 0 or self._no_lag:\n            self._lp = np.array(true, dtype=float)\n        else:                                   # lp + (s − lp) is not s in floating point: not for α = 1\n            self._lp = np.where(self._lag, self._lp + self.alpha * (true - self._lp), true)\n        v = self._lp + self.bias\n        if self._noisy:\n            draws = [rng.uniform(-1.0, 1.0) if uni else rng.standard_normal()\n                     for rng, uni in zip(self._rngs, self._uniform)]\n            v[self._noisy] += self._scale * np.array(draws)\n        q = self.q\n        v = np.where(q > 0, np.round(v / np.where(q > 0, q, 1.0)) * q, v)"
   mutant: "if k == 0 or self._no_lag:\n            self._lp = np.array(true, dtype=float)\n        else:                                   # lp + (s − lp) is not s in floating point: not for α = 1\n            self._lp = np.where(self._lag, self._lp + self.alpha * (true - self._lp), true)\n        v = self._lp + self.bias\n        q = self.q\n        v = np.where(q > 0, np.round(v / np.where(q > 0, q, 1.0)) * q, v)\n        if self._noisy:\n            draws = [rng.uniform(-1.0, 1.0) if uni else rng.standard_normal()\n                     for rng, uni in zip(self._rngs, self._uniform)]\n            v[self._noisy] += self._scale * np.array(draws)"
   tests: [tests/test_sensors.py::test_the_noise_comes_after_the_low_pass_and_before_the_quantisation,
@@ -548,7 +548,7 @@
   why: "the noise added after the quantisation, not before (the documented order; caught only end to end before: test_sensors::test_the_noise_comes_after_the_low_pass_and_before_the_quantisation)"
 
 - id: sensors-bias-after-quantise
-  file: drillctl/core/sensors.py
+  file: drillctl/sensing/sensors.py
   original: "v = np.where(q > 0, np.round(v / np.where(q > 0, q, 1.0)) * q, v)"
   mutant: "v = np.where(q > 0, np.round((v - self.bias) / np.where(q > 0, q, 1.0)) * q + self.bias, v)"
   tests: [tests/test_sensors.py::test_the_bias_is_added_before_the_quantisation,
@@ -557,14 +557,14 @@
     (test_sensors::test_the_bias_is_added_before_the_quantisation)"
 
 - id: sensors-noise-filtered
-  file: drillctl/core/sensors.py
+  file: drillctl/sensing/sensors.py
   original: "if k == 0 or self._no_lag:\n            self._lp = np.array(true, dtype=float)\n        else:                                   # lp + (s − lp) is not s in floating point: not for α = 1\n            self._lp = np.where(self._lag, self._lp + self.alpha * (true - self._lp), true)\n        v = self._lp + self.bias\n        if self._noisy:\n            draws = [rng.uniform(-1.0, 1.0) if uni else rng.standard_normal()\n                     for rng, uni in zip(self._rngs, self._uniform)]\n            v[self._noisy] += self._scale * np.array(draws)\n        q = self.q\n        v = np.where(q > 0, np.round(v / np.where(q > 0, q, 1.0)) * q, v)"
   mutant: "if self._noisy:\n            draws = [rng.uniform(-1.0, 1.0) if uni else rng.standard_normal()\n                     for rng, uni in zip(self._rngs, self._uniform)]\n            true = np.array(true, dtype=float)\n            true[self._noisy] += self._scale * np.array(draws)\n        if k == 0 or self._no_lag:\n            self._lp = np.array(true, dtype=float)\n        else:                                   # lp + (s − lp) is not s in floating point: not for α = 1\n            self._lp = np.where(self._lag, self._lp + self.alpha * (true - self._lp), true)\n        v = self._lp + self.bias\n        q = self.q\n        v = np.where(q > 0, np.round(v / np.where(q > 0, q, 1.0)) * q, v)"
   tests: [tests/test_sensors.py::test_the_noise_comes_after_the_low_pass_and_before_the_quantisation]
   why: "the noise added before the low-pass, so filtered by it (the documented order: after)"
 
 - id: sensors-full-state-without-current
-  file: drillctl/core/sensors.py
+  file: drillctl/sensing/sensors.py
   original: "return len(set(self.measured)) == 2 * n_bodies + 1"
   mutant: "return len(set(self.measured)) >= 2 * n_bodies"
   tests: [tests/test_sensors.py::test_every_angle_and_speed_without_the_current_is_not_the_full_state]
@@ -572,14 +572,14 @@
     (8 outputs against 9 states)"
 
 - id: sensors-current-variance-unscaled
-  file: drillctl/core/sensors.py
+  file: drillctl/sensing/sensors.py
   original: 'plant.K_e ** 2 if s == "current" else 1.0'
   mutant: 'plant.K_e if s == "current" else 1.0'
   tests: [tests/test_sensors.py::test_the_current_sensors_variance_is_in_state_units]
   why: "the current's noise variance scaled by K_e, not K_e², into N² m²"
 
 - id: sensors-variance-without-quantisation
-  file: drillctl/core/sensors.py
+  file: drillctl/sensing/sensors.py
   original: "return self.variance + self.resolution ** 2 / 12.0"
   mutant: "return self.variance"
   tests: [tests/test_sensors.py::test_the_current_sensors_variance_is_in_state_units]
@@ -587,21 +587,21 @@
 
 # issue #41: the distributed string (tests/test_distributed.py)
 - id: distributed-step-at-the-bound
-  file: drillctl/core/distributed.py
+  file: drillctl/plant/distributed.py
   original: "if not 0 < dt < limit:"
   mutant: "if not 0 < dt <= limit:"
   tests: [tests/test_distributed.py::test_the_step_at_either_stability_bound_itself_is_refused]
   why: "dt = 2 / omega_max accepted: symplectic Euler is marginal there (a mode grows linearly)"
 
 - id: distributed-motor-step-at-the-bound
-  file: drillctl/core/distributed.py
+  file: drillctl/plant/distributed.py
   original: "if not dt < motor:"
   mutant: "if not dt <= motor:"
   tests: [tests/test_distributed.py::test_the_step_at_either_stability_bound_itself_is_refused]
   why: "dt = 2 I_top R / K_e² accepted for a DC motor's explicit back-emf"
 
 - id: distributed-motor-bound-without-the-cell
-  file: drillctl/core/distributed.py
+  file: drillctl/plant/distributed.py
   original: 'motor = drive.stable_step(string.chain()["inertia"][0])'
   mutant: 'motor = drive.stable_step(string.top_inertia)'
   tests: [tests/test_distributed.py::test_the_step_at_either_stability_bound_itself_is_refused]
@@ -609,21 +609,21 @@
     steps the scheme takes stably refused"
 
 - id: distributed-vertical-beyond-the-survey
-  file: drillctl/core/distributed.py
+  file: drillctl/plant/distributed.py
   original: "np.deg2rad(np.interp(x, self.md, self.degrees))"
   mutant: "np.deg2rad(np.interp(x, self.md, self.degrees, right=0.0))"
   tests: [tests/test_distributed.py::test_the_side_friction_is_taken_at_each_cells_middle_and_held_beyond_the_last_station]
   why: "the inclination not held beyond the last survey station (vertical there: no side friction)"
 
 - id: distributed-side-friction-at-the-node
-  file: drillctl/core/distributed.py
+  file: drillctl/plant/distributed.py
   original: "theta = self.side.inclination.at(mid)"
   mutant: "theta = self.side.inclination.at(depth[:-1])"
   tests: [tests/test_distributed.py::test_the_side_friction_is_taken_at_each_cells_middle_and_held_beyond_the_last_station]
   why: "a cell's inclination taken at its top node, not its middle"
 
 - id: distributed-side-friction-diameter
-  file: drillctl/core/distributed.py
+  file: drillctl/plant/distributed.py
   original: "s.rho * s.area * s.od / 2.0"
   mutant: "s.rho * s.area * s.od"
   tests: [tests/test_distributed.py::test_the_side_friction_is_taken_at_each_cells_middle_and_held_beyond_the_last_station]
@@ -767,21 +767,21 @@
 
 # issue #41: the state estimator (tests/test_sensors.py's filter-form test, against python-control's dlqe)
 - id: estimator-f-of-now
-  file: drillctl/core/estimator.py
+  file: drillctl/control/estimator.py
   original: "pred = self.A @ self.eps_hat + self.B * self.u_prev + self.D @ self.f_prev"
   mutant: "pred = self.A @ self.eps_hat + self.B * self.u_prev + self.D @ np.asarray(f, dtype=float).reshape(-1)"
   tests: [tests/test_sensors.py::test_the_estimator_gain_is_dlqe_in_filter_form]
   why: "the prediction from f_k, not f_{k−1}"
 
 - id: estimator-prior-zero
-  file: drillctl/core/estimator.py
+  file: drillctl/control/estimator.py
   original: "pred, self.started = self.prior, True"
   mutant: "pred, self.started = np.zeros_like(self.prior), True"
   tests: [tests/test_sensors.py::test_the_estimator_gain_is_dlqe_in_filter_form]
   why: "the first prediction 0, not the at-rest prior −x_d(0)"
 
 - id: estimator-predictor-gain
-  file: drillctl/core/estimator.py
+  file: drillctl/control/estimator.py
   original: "return Sigma @ C.T @ np.linalg.inv(Rw + C @ Sigma @ C.T), Sigma"
   mutant: "return A @ Sigma @ C.T @ np.linalg.inv(Rw + C @ Sigma @ C.T), Sigma"
   tests: [tests/test_sensors.py::test_the_estimator_gain_is_dlqe_in_filter_form]
@@ -799,14 +799,14 @@
 # (git log --diff-filter=A after fc3c2eb, or rewritten since: core metrics, plant, simulate; io
 # frames, traces; sweep engines, plan, point; scenario yamlfile, overrides, field_plant; figures)
 - id: metrics-ssi-no-factor-2
-  file: drillctl/core/metrics.py
+  file: drillctl/analysis/metrics.py
   original: "return float((w.max() - w.min()) / (2.0 * w.mean()))"
   mutant: "return float((w.max() - w.min()) / w.mean())"
   tests: [tests/test_engineer_metrics.py]
   why: "the stick-slip severity without its factor 2: a full stick-slip scores 2, not 1"
 
 - id: metrics-stuck-signed
-  file: drillctl/core/metrics.py
+  file: drillctl/analysis/metrics.py
   original: "stuck = np.abs(_bit_speed(trace, n_bodies)[:-1]) < threshold"
   mutant: "stuck = _bit_speed(trace, n_bodies)[:-1] < threshold"
   tests: [tests/test_engineer_metrics.py]
@@ -814,7 +814,7 @@
     (test_engineer_metrics::test_a_bit_turning_backwards_is_not_stuck)"
 
 - id: metrics-converged-angles-only
-  file: drillctl/core/metrics.py
+  file: drillctl/analysis/metrics.py
   original: "block = trace.eps[sl, : 2 * n_bodies]"
   mutant: "block = trace.eps[sl, :n_bodies]"
   tests: [tests/test_engineer_metrics.py, tests/test_io.py::test_converged_on_synthetic_traces]
@@ -822,7 +822,7 @@
     (test_io::test_converged_on_synthetic_traces)"
 
 - id: metrics-current-of-a-torque-drive
-  file: drillctl/core/metrics.py
+  file: drillctl/analysis/metrics.py
   original: "if plant.drive_lag == 0 else float(\"nan\")"
   mutant: "if plant.drive_lag >= 0 else float(\"nan\")"
   tests: [tests/test_engineer_metrics.py]
@@ -830,7 +830,7 @@
     (test_engineer_metrics::test_a_torque_drive_reports_no_motor_current)"
 
 - id: plant-torque-drive-command-sign
-  file: drillctl/core/plant.py
+  file: drillctl/plant/chain.py
   original: "B[2 * n, 0] = 1.0 / self.drive_lag"
   mutant: "B[2 * n, 0] = -1.0 / self.drive_lag"
   tests: [tests/test_plant.py]
@@ -838,7 +838,7 @@
     (test_plant::test_a_torque_drive_follows_its_command_with_its_lag)"
 
 - id: plant-torque-drive-lag-as-rate
-  file: drillctl/core/plant.py
+  file: drillctl/plant/chain.py
   original: "A[2 * n, 2 * n] = -1.0 / self.drive_lag"
   mutant: "A[2 * n, 2 * n] = -1.0 * self.drive_lag"
   tests: [tests/test_plant.py]
@@ -846,35 +846,35 @@
     (test_plant::test_a_torque_drive_follows_its_command_with_its_lag)"
 
 - id: plant-friction-body-past-the-chain
-  file: drillctl/core/plant.py
+  file: drillctl/plant/chain.py
   original: "if not 0 <= b < n_bodies:"
   mutant: "if not 0 <= b <= n_bodies:"
   tests: [tests/test_plant.py]
   why: "a friction on body n (one past the last) accepted"
 
 - id: plant-ss-inputs-swapped
-  file: drillctl/core/plant.py
+  file: drillctl/plant/chain.py
   original: "B=np.hstack([B, D])"
   mutant: "B=np.hstack([D, B])"
   tests: [tests/test_plant.py, tests/test_state_space.py]
   why: "the state-space model's input columns in the wrong order (T_F first, u second)"
 
 - id: sim-torque-drive-work-of-an-angle
-  file: drillctl/core/simulate.py
+  file: drillctl/sim/simulate.py
   original: "self.Eu += abs(u * self._x[self.plant.n_bodies]) * self.problem.Ts"
   mutant: "self.Eu += abs(u * self._x[self.plant.n_bodies - 1]) * self.problem.Ts"
   tests: [tests/test_integrator.py, tests/test_fastloop.py]
   why: "a torque drive's work from the last angle, not the top drive's speed φ̇_0 (index n)"
 
 - id: sim-noise-drawn-at-T
-  file: drillctl/core/simulate.py
+  file: drillctl/sim/simulate.py
   original: "if self.k < self.K else np.zeros(self.m)"
   mutant: "if self.k <= self.K else np.zeros(self.m)"
   tests: [tests/test_integrator.py, tests/test_fastloop.py]
   why: "friction noise added at the last sample T, which has no interval after it"
 
 - id: sim-clip-one-sided
-  file: drillctl/core/simulate.py
+  file: drillctl/sim/simulate.py
   original: "u = min(max(float(u), -self.u_max), self.u_max)"
   mutant: "u = min(float(u), self.u_max)"
   tests: [tests/test_integrator.py, tests/test_fastloop.py]
@@ -882,7 +882,7 @@
     (test_integrator::test_the_loop_clips_the_voltage_both_ways)"
 
 - id: sim-predraw-one-short
-  file: drillctl/core/simulate.py
+  file: drillctl/sim/simulate.py
   original: "block[1:self.K] = self.problem.noise.draw(self._rng, self.m, self.K - 1)"
   mutant: "block[1:self.K - 1] = self.problem.noise.draw(self._rng, self.m, self.K - 2)"
   tests: [tests/test_integrator.py, tests/test_fastloop.py]
@@ -1138,56 +1138,56 @@
 
 # ---- the RGD bit-rock law (issue #37) -------------------------------------------------------
 - id: bitrock-wrong-sector
-  file: drillctl/core/bitrock_step.py
+  file: drillctl/plant/bitrock_step.py
   original: "self.sector = 2.0 * math.pi / self.law.n_blades"
   mutant: "self.sector = 2.0 * math.pi / (self.law.n_blades + 1)"
   tests: [tests/test_bitrock.py]
   why: "the delay over 2 pi/(n+1) of rotation, not 2 pi/n (test_delay_is_one_blade_pass_at_steady_rotation)"
 
 - id: bitrock-nearest-history
-  file: drillctl/core/bitrock_step.py
+  file: drillctl/plant/bitrock_step.py
   original: "return (state.prof_U[i] + frac * (state.prof_U[j] - state.prof_U[i]),"
   mutant: "return (state.prof_U[i],"
   tests: [tests/test_bitrock.py]
   why: "the profile read at the cell below instead of interpolated (test_steady_drilling_is_an_exact_equilibrium)"
 
 - id: bitrock-cutting-torque-factor
-  file: drillctl/core/bitrock.py
+  file: drillctl/plant/bitrock.py
   original: "return self.zeta * self.a * self.epsilon * d, 0.5 * self.a * self.a * self.epsilon * d"
   mutant: "return self.zeta * self.a * self.epsilon * d, self.a * self.a * self.epsilon * d"
   tests: [tests/test_bitrock.py]
   why: "T_c = a^2 eps d, not a^2 eps d / 2 (test_steady_state_follows_the_closed_forms)"
 
 - id: bitrock-no-torsional-hold
-  file: drillctl/core/bitrock_step.py
+  file: drillctl/plant/bitrock_step.py
   original: "return min(max(T_rest, -T_f), T_cut + T_f)"
   mutant: "return T_cut + T_f"
   tests: [tests/test_bitrock.py]
   why: "the law's torque on a bit at rest, which turns it backwards (test_zero_cutting_coefficient_is_the_contact_friction)"
 
 - id: bitrock-no-axial-hold
-  file: drillctl/core/bitrock_step.py
+  file: drillctl/plant/bitrock_step.py
   original: "W_f = min(max(M * V / h + F, 0.0), self.law.contact[0])"
   mutant: "W_f = self.law.contact[0]"
   tests: [tests/test_bitrock.py]
   why: "the contact force always full, so it lifts a bit at rest (test_the_rock_holds_a_bit_that_neither_turns_nor_cuts_through)"
 
 - id: bitrock-air-surface
-  file: drillctl/core/bitrock_step.py
+  file: drillctl/plant/bitrock_step.py
   original: "state.prof_U[i] = max(U_a + s * (state.U - U_a), ahead)"
   mutant: "state.prof_U[i] = U_a + s * (state.U - U_a)"
   tests: [tests/test_bitrock.py]
   why: "a bit in the air records its height as the rock (test_a_bit_in_the_air_leaves_the_rock_as_it_was)"
 
 - id: bitrock-backwards-full-chip
-  file: drillctl/core/bitrock_step.py
+  file: drillctl/plant/bitrock_step.py
   original: "            theta = phi + self.sector * math.floor((phi_max - phi) / self.sector)"
   mutant: "            theta = phi - self.sector"
   tests: [tests/test_bitrock.py]
   why: "a bit turned back reads the chip of the blade ahead (test_a_bit_turned_back_rides_on_its_own_cut)"
 
 - id: bitrock-held-bit-loses-chip
-  file: drillctl/core/bitrock_step.py
+  file: drillctl/plant/bitrock_step.py
   original: "if phi >= phi_max - self.bit.cell:"
   mutant: "if phi >= phi_max:"
   tests: [tests/test_bitrock.py]
@@ -1195,14 +1195,14 @@
     (test_a_bit_held_by_the_rock_while_the_string_winds_up_keeps_its_cut)"
 
 - id: bitrock-no-stability-check
-  file: drillctl/core/bitrock.py
+  file: drillctl/plant/bitrock.py
   original: "        if self.dt * wa > STABILITY_MARGIN:"
   mutant: "        if False:"
   tests: [tests/test_bitrock.py]
   why: "a step beyond dt omega_a <= 1 accepted (test_the_scheme_refuses_a_step_beyond_its_stability_condition)"
 
 - id: bitrock-no-damping
-  file: drillctl/core/bitrock_step.py
+  file: drillctl/plant/bitrock_step.py
   original: "V_new = (V + h * (F - W_f) / M) / (1.0 + h * self.bit.damping / M)"
   mutant: "V_new = (V + h * (F - W_f) / M)"
   tests: [tests/test_bitrock.py]

@@ -7,9 +7,9 @@ import time
 import numpy as np
 import pytest
 
-from drillctl.core.friction import FrictionLaw, FrictionSchedule
-from drillctl.core.plant import Plant, discretise
-from drillctl.core.simulate import NoiseSpec, Problem
+from drillctl.plant.chain import Plant, discretise
+from drillctl.plant.friction import FrictionLaw, FrictionSchedule
+from drillctl.sim.simulate import NoiseSpec, Problem
 
 # Friction tables of SPEC §6 (T_C, T_B [N m], c_v [s/rad], f_T [N m s/rad], φ_c [rad/s]).
 C_V, F_T, PHI_C = 0.05, 0.001, 1e-4
@@ -90,7 +90,7 @@ def disc_two(plant):
 def single_friction_traces():
     """Section 4.1 (Table 2, ω_d = 10 rad/s, T = 8 s): adaptive and LQG traces, run once."""
     from drillctl.controllers import LQG, AdaptiveLQR
-    from drillctl.core.simulate import simulate
+    from drillctl.sim.simulate import simulate
 
     problem = make_problem("single_friction", 8.0)
     return {"adaptive": simulate(problem, AdaptiveLQR("adaptive")), "lqg": simulate(problem, LQG("lqg"))}
@@ -152,11 +152,11 @@ def pytest_configure(config: pytest.Config) -> None:
 
 @pytest.fixture
 def spy(monkeypatch):
-    """Counts the compiled runs (drillctl.core.fastloop.run_compiled) and their samples handed
+    """Counts the compiled runs (drillctl.sim.fastloop.run_compiled) and their samples handed
     back to ClosedLoop.advance: the list of their results, in order."""
     import sys
 
-    from drillctl.core import fastloop
+    from drillctl.sim import fastloop
 
     runs = []
     real = fastloop.run_compiled
@@ -166,5 +166,5 @@ def spy(monkeypatch):
         return runs[-1]
 
     monkeypatch.setattr(fastloop, "run_compiled", counted)
-    monkeypatch.setattr(sys.modules["drillctl.core.simulate"], "run_compiled", counted)
+    monkeypatch.setattr(sys.modules["drillctl.sim.simulate"], "run_compiled", counted)
     return runs

@@ -118,8 +118,8 @@ def test_a_state_is_selected_by_its_name_and_its_names_read_as_str(tmp_path):
     axis was an integer index, so a name could not be selected, and the names read as bytes)."""
     xr = pytest.importorskip("xarray")
     pytest.importorskip("h5netcdf")
-    from drillctl.core.plant import state_labels
     from drillctl.io.traces import read_traces
+    from drillctl.plant.chain import state_labels
 
     out = api.run(BASE, ["duration=0.3"], out=tmp_path / "r")
     names = state_labels(4)
@@ -160,10 +160,10 @@ def test_the_in_memory_dataset_is_the_file_group(tmp_path):
 
 
 #: every module of the numerical core with Examples sections (one per public function); numpy only
-CORE_DOCTESTED = ("drillctl.core.plant", "drillctl.core.friction", "drillctl.core.stages", "drillctl.core.ar",
-                  "drillctl.core.lqr", "drillctl.core.contract", "drillctl.core.simulate", "drillctl.core.metrics",
-                  "drillctl.core.sensors", "drillctl.core.estimator", "drillctl.core.distributed",
-                  "drillctl.core.stats")
+CORE_DOCTESTED = ("drillctl.plant.chain", "drillctl.plant.friction", "drillctl.plant.stages",
+                  "drillctl.plant.distributed", "drillctl.sensing.sensors", "drillctl.control.ar",
+                  "drillctl.control.lqr", "drillctl.control.contract", "drillctl.control.estimator",
+                  "drillctl.sim.simulate", "drillctl.analysis.metrics", "drillctl.analysis.stats")
 
 
 def test_the_doctests_run():

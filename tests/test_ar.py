@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from conftest import TS, random_roots, theta_from_roots
 
-from drillctl.core.ar import fit_ar, hankel_lags, spectral_radius
+from drillctl.control.ar import fit_ar, hankel_lags, spectral_radius
 
 
 def ar_sequence(theta, init, N) -> np.ndarray:

@@ -16,8 +16,13 @@ ROOT = Path(__file__).resolve().parents[1] / "drillctl"
 #: lowest first; a module may import its own package and the layers below its own
 LAYERS = (
     ("drillctl", "drillctl.errors"),                        # the version, the error kinds (stdlib only)
-    ("drillctl.core",),                                     # the numerical core
-    ("drillctl.controllers",),                              # implement core.contract
+    ("drillctl.plant",),                                    # what is integrated: chain, friction, strings
+    ("drillctl.sensing",),                                  # what is measured
+    ("drillctl.control",),                                  # the controller contract; LQR, AR, Kalman design
+    ("drillctl.sim",),                                      # the problem, the one closed loop, the trace
+    ("drillctl.analysis",),                                 # metrics and interval statistics
+    ("drillctl.core",),                                     # deprecated re-exports of the five above
+    ("drillctl.controllers",),                              # implement control.contract
     ("drillctl.io",),                                       # result files, written atomically; provenance
     ("drillctl.figures",),                                  # figures of core objects
     ("drillctl.scenario",),                                 # the scenario schema -> core objects
@@ -30,6 +35,12 @@ LAYERS = (
     ("drillctl.__main__",),                                 # python -m drillctl
 )
 CORE_THIRD_PARTY = {"numpy", "scipy", "numba"}
+#: the numerical core: numpy, scipy, numba and the standard library only
+CORE = ("drillctl.plant", "drillctl.sensing", "drillctl.control", "drillctl.sim", "drillctl.analysis")
+
+
+def _in_core(name: str) -> bool:
+    return any(name == c or name.startswith(c + ".") for c in CORE)
 
 
 def _modules() -> dict[str, Path]:
@@ -114,12 +125,12 @@ def test_no_import_points_up_a_layer(name):
 def test_the_core_imports_only_numpy_scipy_numba_and_the_standard_library():
     std = sys.stdlib_module_names
     for name in MODULES:
-        if not name.startswith("drillctl.core"):
+        if not _in_core(name):
             continue
         for target in imports_of(name):
             top = target.split(".")[0]
             if top == "drillctl":
-                assert target.startswith("drillctl.core") or target == "drillctl", (name, target)
+                assert _in_core(target) or target == "drillctl", (name, target)
             elif top != "__future__":
                 assert top in std or top in CORE_THIRD_PARTY, f"{name} imports {target}"
 
@@ -166,21 +177,23 @@ def test_the_checker_sees_a_cycle_and_an_upward_import(tmp_path, monkeypatch):
     fake = dict(MODULES)
     up = tmp_path / "up.py"
     up.write_text("def f():\n    from ..sweep.plan import plan_sweep\n")
-    fake["drillctl.core.up"] = up
+    fake["drillctl.plant.up"] = up
     a, b = tmp_path / "a.py", tmp_path / "b.py"
     a.write_text("from .b import x\n")
     b.write_text("def g():\n    from .a import y\n")
     fake["drillctl.io.a"], fake["drillctl.io.b"] = a, b
     monkeypatch.setattr(sys.modules[__name__], "MODULES", fake)
     with pytest.raises(AssertionError, match="imports drillctl.sweep.plan"):
-        test_no_import_points_up_a_layer("drillctl.core.up")
+        test_no_import_points_up_a_layer("drillctl.plant.up")
     with pytest.raises(AssertionError, match="import cycles"):
         test_the_import_graph_has_no_cycle()
 
 
-def test_importing_the_core_loads_nothing_above_it():
-    code = ("import sys, drillctl.core;"
-            "bad = sorted(m for m in sys.modules if m.startswith('drillctl.') and not m.startswith('drillctl.core'));"
+@pytest.mark.parametrize("package", CORE)
+def test_importing_a_core_package_loads_nothing_above_it(package):
+    below = CORE[:CORE.index(package) + 1]
+    code = (f"import sys, {package};"
+            f"bad = sorted(m for m in sys.modules if m.startswith('drillctl.') and not m.startswith({below!r}));"
             "bad += [m for m in ('yaml', 'pydantic', 'h5py', 'pandas', 'matplotlib', 'numba') if m in sys.modules];"
             "assert not bad, bad")
     subprocess.run([sys.executable, "-c", code], check=True)
@@ -190,7 +203,7 @@ def test_importing_the_core_loads_nothing_above_it():
 MAX_MODULE_LINES = 400      # lines of code: no blank, comment-only or docstring lines
 MAX_FUNCTION_LINES = 60     # from the def to the last line, less the docstring
 #: longer on purpose; each is named, with the reason, in the README's development map
-LONGER = {"drillctl.core.kernels.ar_fit", "drillctl.core.kernels.advance_smooth"}
+LONGER = {"drillctl.control.ar_kernel.ar_fit"}
 SOURCES = {**MODULES, **{f"benchmarks.{p.stem}": p for p in (ROOT.parent / "benchmarks").glob("*.py")}}
 
 

@@ -19,8 +19,8 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
+from drillctl.analysis.stats import bin_codes, first_order_index
 from drillctl.cli import app
-from drillctl.core.stats import bin_codes, first_order_index
 from drillctl.sweep import load_study, plan_sweep, store
 from drillctl.sweep.sampling import ParameterSpec, unit_sample
 

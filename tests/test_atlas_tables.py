@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from drillctl.core.stats import bin_codes, first_order_index, first_order_interval, t_interval, wilson_interval
+from drillctl.analysis.stats import bin_codes, first_order_index, first_order_interval, t_interval, wilson_interval
 from drillctl.sweep.atlas import binned_wins, headline, outcome_table, paired_outcomes, win_table
 from drillctl.sweep.sampling import ParameterSpec, unit_sample
 from drillctl.sweep.spec import SweepSpec

@@ -12,12 +12,13 @@ import pytest
 from typer.testing import CliRunner
 
 from drillctl.cli import app
-from drillctl.core import FrictionLaw, FrictionSchedule, Plant, Problem, reference, simulate
-from drillctl.core.bitrock import BitRock, BitRockLaw, Hook
-from drillctl.core.bitrock_step import BitRockIntegrator
-from drillctl.core.stages import StageTable
 from drillctl.errors import InputError
+from drillctl.plant import FrictionLaw, FrictionSchedule, Plant, reference
+from drillctl.plant.bitrock import BitRock, BitRockLaw, Hook
+from drillctl.plant.bitrock_step import BitRockIntegrator
+from drillctl.plant.stages import StageTable
 from drillctl.scenario.load import load_scenario
+from drillctl.sim import Problem, simulate
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENARIO = ROOT / "scenarios" / "bit_rock_rgd.yaml"
@@ -339,7 +340,7 @@ def test_stick_slip_sets_in_with_the_weight_on_bit():
     """The map's onset (docs/studies.md) on an ensemble of its own: the PI at 10 rad/s with the
     sweep's axial damping and noise, three seeds of its own. At 1.2 kN the bit turns smoothly
     (SSI < 0.05 for every seed), at 3 kN it sticks and slips (SSI > 0.5 for every seed)."""
-    from drillctl.core.metrics import summary_metrics
+    from drillctl.analysis.metrics import summary_metrics
 
     ssi = {}
     for wob in (1200.0, 3000.0):

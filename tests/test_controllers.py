@@ -5,10 +5,10 @@ import numpy as np
 import pytest
 from conftest import Q_DEFAULT, R_DEFAULT, make_problem, rel_err
 
+from drillctl.control.contract import NotDesignedError
+from drillctl.control.lqr import augmented_gain, dlqr, finite_horizon_lqr
 from drillctl.controllers import LQG, AdaptiveLQR, FiniteHorizonLQR, OpenLoop
-from drillctl.core.contract import NotDesignedError
-from drillctl.core.lqr import augmented_gain, dlqr, finite_horizon_lqr
-from drillctl.core.simulate import NoiseSpec, design_for, simulate
+from drillctl.sim.simulate import NoiseSpec, design_for, simulate
 
 
 @pytest.fixture(scope="module")
@@ -290,7 +290,7 @@ def test_trace_bookkeeping(single_friction_traces):
     """ε = x − x_d(t); f = T_F(φ̇_3) − T_F(ω_d); Eu = Σ u² Ts / R_DC; ε(0) = −x_d(0)."""
     from conftest import TABLE2
 
-    from drillctl.core.plant import Plant, reference
+    from drillctl.plant.chain import Plant, reference
 
     tr = single_friction_traces["lqg"]
     ref = reference(Plant(), 10.0, (TABLE2,), (3,))
@@ -375,10 +375,10 @@ def test_a_diverging_run_is_stopped_and_marked():
     stops there with status 'diverged' and the trace ends at that sample."""
     import numpy as np
 
-    from drillctl.core.contract import Controller
-    from drillctl.core.friction import FrictionLaw, FrictionSchedule
-    from drillctl.core.plant import Plant
-    from drillctl.core.simulate import DIVERGED_ERROR, Problem, simulate
+    from drillctl.control.contract import Controller
+    from drillctl.plant.chain import Plant
+    from drillctl.plant.friction import FrictionLaw, FrictionSchedule
+    from drillctl.sim.simulate import DIVERGED_ERROR, Problem, simulate
 
     class Runaway(Controller):
         def _reset_impl(self, design):

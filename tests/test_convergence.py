@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from drillctl.core.simulate import simulate
 from drillctl.scenario import load_scenario
+from drillctl.sim.simulate import simulate
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 SHIPPED = ["single_friction", "friction_noise_g1", "friction_noise_g200", "step_friction", "two_frictions"]

@@ -1,4 +1,4 @@
-"""The distributed torsional string (drillctl.core.distributed, issue #27): the discretised
+"""The distributed torsional string (drillctl.plant.distributed, issue #27): the discretised
 wave equation against closed forms — the wave's travel time L/c, the natural frequencies of
 pipe + collars + top drive against the roots of the analytic frequency equation, energy without
 damping or friction, convergence as the cells double, the operating point, the Coulomb side
@@ -11,7 +11,7 @@ import math
 import numpy as np
 import pytest
 
-from drillctl.core.distributed import (
+from drillctl.plant.distributed import (
     DistributedString,
     Drive,
     Inclination,
@@ -20,7 +20,7 @@ from drillctl.core.distributed import (
     WaveIntegrator,
     frequency_equation_roots,
 )
-from drillctl.core.friction import FrictionLaw
+from drillctl.plant.friction import FrictionLaw
 
 # Well B of Aarsnes & Shor (2018), their parameters_WellB.m: 5.8" pipe (OD 146.529 mm, ID 123.024 mm,
 # G = 61 GPa), four BHA components (lengths 48.7, 114.8, 56.7, 38.88 m; G = 67 GPa), rho = 7850 kg/m3,
@@ -237,8 +237,8 @@ from typer.testing import CliRunner  # noqa: E402
 
 from drillctl.cli import app  # noqa: E402
 from drillctl.controllers import OpenLoop  # noqa: E402
-from drillctl.core.simulate import simulate  # noqa: E402
 from drillctl.scenario import load_scenario  # noqa: E402
+from drillctl.sim.simulate import simulate  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 FIELD = ROOT / "scenarios" / "field_well_b.yaml"
@@ -276,7 +276,7 @@ def test_a_field_run_held_at_the_operating_point_stays_there(sets):
     from the operating point itself: every measured point stays at omega_d. A run from rest
     instead, through the same loop, is what every controller faces; this checks that the loop's
     reference and the integrator agree, for both drives."""
-    from drillctl.core.simulate import ClosedLoop
+    from drillctl.sim.simulate import ClosedLoop
 
     scn = load_scenario(FIELD, ["duration=5.0", *sets])
     problem = scn.to_problem()
@@ -337,7 +337,7 @@ def test_bad_field_input_is_refused_before_any_work(sets, where, what):
 def test_the_model_is_measured_at_its_own_points_of_the_string():
     """The design model's body j is read at the string's node nearest its depth: body 0 at the
     top drive (node 0), the last body at the bit (node N), the depths in order, T_D as T_D."""
-    from drillctl.core.simulate import ClosedLoop
+    from drillctl.sim.simulate import ClosedLoop
 
     problem = load_scenario(FIELD, ["duration=0.5"]).to_problem()
     fs = problem.distributed
@@ -362,9 +362,9 @@ def test_the_field_case_converges_in_cells_under_a_velocity_weakening_bit():
     highest mode instead, so the severity followed the cell count; 7 % was 0.05 on the 0.7 of the
     side friction's old static band, about 2.4 under A&S's band, issue #35). The LQR damps it at
     every cell count."""
+    from drillctl.analysis.metrics import stick_slip_severity
     from drillctl.controllers import FiniteHorizonLQR
     from drillctl.controllers.industry import PISpeed
-    from drillctl.core.metrics import stick_slip_severity
 
     ssi = {}
     for cells in (250, 500, 1000):
@@ -407,8 +407,8 @@ def test_the_work_of_a_distributed_run_is_bounded_before_it_starts():
     sample: 3000 x 10^7 x 501 = 1.503e13 cell-steps, days of work that validation let through
     (nothing bounded steps x cells, unlike the lumped chain's sub-steps). Refused now, naming the
     count and the limit; the bound's edge from the same count by hand."""
-    from drillctl.core.distributed import MAX_CELL_STEPS
     from drillctl.errors import InputError
+    from drillctl.plant.distributed import MAX_CELL_STEPS
 
     with pytest.raises(InputError, match="plant.dt: 3,000 samples x 10,000,000 steps of dt = 1e-09 s x 501 nodes = "
                                          "15,030,000,000,000 cell-steps; at most 20,000,000,000"):

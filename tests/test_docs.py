@@ -1,6 +1,6 @@
 """The documentation stands on its own: the generated pages match the code, every link and every
 repository path named in README.md and docs/ exists in a clean clone, nothing points outside the
-repository, the snippets of docs/results.md run, and what drillctl.core exports is documented."""
+repository, the snippets of docs/results.md run, and what each domain package exports is documented."""
 from __future__ import annotations
 
 import dataclasses
@@ -252,14 +252,17 @@ def _missing(name: str, obj) -> list[str]:
     return out
 
 
-def test_what_drillctl_core_exports_is_documented():
+@pytest.mark.parametrize("package", ["plant", "sensing", "control", "sim", "analysis"])
+def test_what_each_domain_package_exports_is_documented(package):
     """help() in a notebook tells enough: every exported class and function has a docstring that
     names each of its arguments (or dataclass fields), and every public method has one."""
-    import drillctl
-    import drillctl.core as core
+    import importlib
 
-    assert inspect.getdoc(drillctl) and inspect.getdoc(core)
-    missing = [m for name in core.__all__ for m in _missing(name, getattr(core, name))]
+    import drillctl
+
+    pkg = importlib.import_module(f"drillctl.{package}")
+    assert inspect.getdoc(drillctl) and inspect.getdoc(pkg)
+    missing = [m for name in pkg.__all__ for m in _missing(name, getattr(pkg, name))]
     assert not missing, missing
 
 

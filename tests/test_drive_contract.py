@@ -7,11 +7,11 @@ from pathlib import Path
 
 import numpy as np
 
-from drillctl.core.contract import Controller, Design, drive_kind
-from drillctl.core.plant import Plant
-from drillctl.core.simulate import design_for, simulate
+from drillctl.control.contract import Controller, Design, drive_kind
 from drillctl.league.table import u_unit
+from drillctl.plant.chain import Plant
 from drillctl.scenario import load_scenario
+from drillctl.sim.simulate import design_for, simulate
 
 ROOT = Path(__file__).resolve().parents[1]
 

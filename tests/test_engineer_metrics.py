@@ -1,4 +1,4 @@
-"""The engineers' metrics of summary.csv (drillctl.core.metrics) on traces with closed-form answers."""
+"""The engineers' metrics of summary.csv (drillctl.analysis.metrics) on traces with closed-form answers."""
 from __future__ import annotations
 
 import math
@@ -6,9 +6,9 @@ import math
 import numpy as np
 import pytest
 
-from drillctl.core.metrics import STUCK_SPEED, peak_current, stick_slip_severity, summary_metrics, time_stuck
-from drillctl.core.plant import Plant
-from drillctl.core.simulate import Trace
+from drillctl.analysis.metrics import STUCK_SPEED, peak_current, stick_slip_severity, summary_metrics, time_stuck
+from drillctl.plant.chain import Plant
+from drillctl.sim.simulate import Trace
 
 TS = 0.005
 
@@ -93,7 +93,7 @@ def _with_top(bit_err: np.ndarray, top: np.ndarray, T_D: np.ndarray, omega_d: fl
 def test_the_first_mode_period_is_the_clamped_chains_closed_form():
     """Body 0 clamped, two equal bodies I on two springs k: ω² = (3 ∓ √5)/2 · k/I, the lower
     the first mode; the window is two of its periods."""
-    from drillctl.core.metrics import CYCLES, cycles_window, first_mode_period
+    from drillctl.analysis.metrics import CYCLES, cycles_window, first_mode_period
 
     I, k = 0.5, 200.0
     p = Plant(inertias=(1.0, I, I), stiffness=(k, k), damping=(0.0, 0.0))
@@ -106,7 +106,7 @@ def test_the_bit_speed_cost_drive_energy_and_torque_swing_are_their_integrals():
     """ε_bit = A sin(2π t / P) over 4 whole periods: ∫ε² dt = A² T / 2 (trapezoid on 200 samples
     a period: exact for a sampled sinusoid over whole periods); T_D ω_0 = 50 N m × 3 rad/s over
     T = 4 s: 600 J; T_D swinging between 20 and 80 N m in the last 2 s: 60 N m."""
-    from drillctl.core.metrics import drive_energy, speed_error_cost, surface_torque_p2p
+    from drillctl.analysis.metrics import drive_energy, speed_error_cost, surface_torque_p2p
 
     P, A = 1.0, 0.7
     t = np.arange(801) * TS                                      # 4 s
@@ -124,7 +124,7 @@ def test_ssi_over_whole_cycles_sees_a_long_cycle_a_2_s_window_misses():
     that period (three unit bodies clamped at body 0: λ_1 = (2 − 2 cos(π/7)) k/I, k chosen for
     6 s): over the two whole periods (12 s) half the samples slip, SSI = (2 ω_d − 0)/(2 ω_d) = 1;
     the fixed 2 s window, all slip, sees a steady bit."""
-    from drillctl.core.metrics import cycles_window, summary_metrics
+    from drillctl.analysis.metrics import cycles_window, summary_metrics
 
     omega_d = 4.0
     k = (2 * math.pi / 6.0) ** 2 / (2 - 2 * math.cos(math.pi / 7))
@@ -141,7 +141,7 @@ def test_ssi_over_whole_cycles_sees_a_long_cycle_a_2_s_window_misses():
 def test_steady_asks_the_bit_to_stay_within_10_percent_of_its_set_point():
     """The bit within ±9 % of ω_d over the window is steady; one sample at −11 % is not; and a run
     shorter than the window is not judged steady."""
-    from drillctl.core.metrics import steady
+    from drillctl.analysis.metrics import steady
 
     t = np.arange(401) * TS
     err = 0.09 * 4.0 * np.sin(2 * math.pi * t)

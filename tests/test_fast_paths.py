@@ -1,4 +1,4 @@
-"""The compiled fast paths (drillctl.core.kernels) against the slow reference paths kept in the
+"""The compiled fast paths (drillctl.plant.kernels) against the slow reference paths kept in the
 code: the adaptive controller's AR fit and gain (fit_ar by SVD + np.roots, the lfilter forecast,
 the plain augmented Riccati recursion) and the hybrid integrator's Python sub-steps; plus the
 integrator against itself at 16× more sub-steps. No timing here: speed is measured in benchmarks/."""
@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 from conftest import OMEGA_D, Q_DEFAULT, TABLE2, TABLE4_T1, TABLE4_T2, TS, make_problem, rel_err
 
+from drillctl.control import ar_kernel
+from drillctl.control.ar import fit_ar, spectral_radius
 from drillctl.controllers import AdaptiveLQR
-from drillctl.core import kernels
-from drillctl.core.ar import fit_ar, spectral_radius
-from drillctl.core.integrator import HybridIntegrator
-from drillctl.core.plant import reference
-from drillctl.core.simulate import design_for, simulate
+from drillctl.plant.chain import reference
+from drillctl.plant.integrator import HybridIntegrator
+from drillctl.sim.simulate import design_for, simulate
 
 # ---- random windows -----------------------------------------------------------------------
 
@@ -65,7 +65,7 @@ def test_ar_fit_kernel_equals_fit_ar(kind):
         f = random_window(rng, kind, int(rng.integers(41, 221)))
         ref = fit_ar(f, 3, cond_max=1e8, rho_max=1.0)
         theta = np.zeros(3)
-        order, cond = kernels.ar_fit(f, 3, 1e8, 1.0, theta)
+        order, cond = ar_kernel.ar_fit(f, 3, 1e8, 1.0, theta)
         assert order == ref.order
         orders.append(order)
         if order:
@@ -91,7 +91,7 @@ def test_ar_fit_kernel_on_closed_loop_windows():
             w = tr.f[max(0, k - 219):k + 1, j]
             ref = fit_ar(w, 3, cond_max=1e8, rho_max=1.0)
             theta = np.zeros(3)
-            order, cond = kernels.ar_fit(w, 3, 1e8, 1.0, theta)
+            order, cond = ar_kernel.ar_fit(w, 3, 1e8, 1.0, theta)
             assert order == ref.order
             assert rel_err(theta[:order], ref.theta) < theta_tol(ref.cond)
             assert cond == pytest.approx(ref.cond, rel=1e-15 * ref.cond + 1e-10)
@@ -101,20 +101,20 @@ def test_ar_fit_kernel_on_closed_loop_windows():
 
 def test_ar_fit_kernel_edge_cases():
     theta = np.zeros(3)
-    assert kernels.ar_fit(np.zeros(50), 3, 1e8, 1.0, theta) == (0, np.inf)
+    assert ar_kernel.ar_fit(np.zeros(50), 3, 1e8, 1.0, theta) == (0, np.inf)
     f = np.zeros(50)
     f[-1] = 2.0                                             # H = 0 at every order
-    assert kernels.ar_fit(f, 3, 1e8, 1.0, theta)[0] == fit_ar(f, 3, 1e8, 1.0).order == 0
+    assert ar_kernel.ar_fit(f, 3, 1e8, 1.0, theta)[0] == fit_ar(f, 3, 1e8, 1.0).order == 0
     f = np.full(50, 3.0)                                    # rank 1: orders 3, 2 have cond = ∞
-    assert kernels.ar_fit(f, 3, 1e8, 2.0, theta)[0] == fit_ar(f, 3, 1e8, 2.0).order == 1
+    assert ar_kernel.ar_fit(f, 3, 1e8, 2.0, theta)[0] == fit_ar(f, 3, 1e8, 2.0).order == 1
     assert theta[0] == pytest.approx(1.0, rel=1e-13)
     f = np.full(50, 1.0)
     f[10] = np.nan                                          # a diverged loop: no model, NaN cond
-    order, cond = kernels.ar_fit(f, 3, 1e8, 1.0, theta)
+    order, cond = ar_kernel.ar_fit(f, 3, 1e8, 1.0, theta)
     assert order == 0 and np.isnan(cond)
     f = np.sin(0.3 * np.arange(5.0))                        # N = 5: order 3 has N − n = 2 < 3 equations
     ref = fit_ar(f, 3, np.inf, np.inf)
-    assert kernels.ar_fit(f, 3, np.inf, np.inf, theta)[0] == ref.order == 2   # lowered, even with λ = ∞
+    assert ar_kernel.ar_fit(f, 3, np.inf, np.inf, theta)[0] == ref.order == 2   # lowered, even with λ = ∞
 
 
 
@@ -129,7 +129,7 @@ def test_ar_fit_on_a_square_H_kernel_and_fit_ar_agree(n):
     assert want_cond < 1e3                                  # a well-posed system: tight tolerances
     ref = fit_ar(f, n, 1e8, np.inf)
     theta = np.zeros(n)
-    order, cond = kernels.ar_fit(f, n, 1e8, np.inf, theta)
+    order, cond = ar_kernel.ar_fit(f, n, 1e8, np.inf, theta)
     assert (ref.order, order) == (n, n)
     np.testing.assert_allclose(ref.theta, want, rtol=1e-10, atol=1e-12)
     np.testing.assert_allclose(theta, want, rtol=1e-10, atol=1e-12)
@@ -147,10 +147,10 @@ def test_schur_cohn_equals_spectral_radius():
         rho = spectral_radius(theta)
         if abs(rho - r) < 1e-9 * r:
             continue
-        assert kernels.schur_cohn_within(theta, n, r) == (rho < r)
+        assert ar_kernel.schur_cohn_within(theta, n, r) == (rho < r)
         checked += 1
     assert checked > 1900
-    assert kernels.schur_cohn_within(np.array([5.0, 3.0]), 2, np.inf)
+    assert ar_kernel.schur_cohn_within(np.array([5.0, 3.0]), 2, np.inf)
 
 
 # ---- controller step -------------------------------------------------------------------------
@@ -211,7 +211,7 @@ def test_adaptive_path_validation():
 # ---- integrator --------------------------------------------------------------------------------
 
 def run_samples(bodies, laws, u_seq, noise_seq, substeps, fast, x0=None):
-    from drillctl.core.plant import Plant
+    from drillctl.plant.chain import Plant
     plant = Plant()
     integ = HybridIntegrator(plant, bodies, TS, substeps, Q_DEFAULT, fast=fast)
     ref = reference(plant, OMEGA_D, laws, bodies)
@@ -300,7 +300,7 @@ def test_pure_sinusoids_at_the_default_guard(n):
         f = 40.0 * np.sin(w * t + 0.3)
         ref = fit_ar(f, n, cond_max=1e8, rho_max=1.0)
         theta = np.zeros(n)
-        order, _ = kernels.ar_fit(f, n, 1e8, 1.0, theta)
+        order, _ = ar_kernel.ar_fit(f, n, 1e8, 1.0, theta)
         assert ref.order == order == 2, freq
         np.testing.assert_allclose(ref.theta, [2 * np.cos(w * Ts), -1.0], rtol=1e-6, atol=1e-7)
         np.testing.assert_allclose(theta[:2], ref.theta, rtol=1e-6, atol=1e-9)
@@ -312,8 +312,8 @@ def test_a_rank_deficient_window_lowers_the_order_even_without_the_cond_guard():
     raise (ZeroDivisionError in the kernel, LinAlgError in fit_ar); a rank-deficient H now
     always lowers the order, and the two paths still agree."""
     from drillctl.controllers import AdaptiveLQR
-    from drillctl.core.simulate import simulate
     from drillctl.scenario import load_scenario
+    from drillctl.sim.simulate import simulate
 
     scn = load_scenario("scenarios/guard_cond.yaml", ["duration=2.0", "controllers.adaptive.cond_max=.inf"])
     problem = scn.to_problem()

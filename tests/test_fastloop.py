@@ -1,4 +1,4 @@
-"""The compiled path of the closed loop (drillctl.core.fastloop) against the Python loop, the
+"""The compiled path of the closed loop (drillctl.sim.fastloop) against the Python loop, the
 reference: every shipped scenario it applies to, every built-in controller, to 1e-12 in every
 trace array, the status, the message and the events; it is taken where it applies and not
 where it does not (user controllers, sensors, subclasses)."""
@@ -10,11 +10,11 @@ import numpy as np
 import pytest
 
 from drillctl.controllers import LQG, AdaptiveLQR, FiniteHorizonLQR, OpenLoop
-from drillctl.core import fastloop
-from drillctl.core.friction import FrictionLaw, FrictionSchedule
-from drillctl.core.plant import Plant
-from drillctl.core.simulate import ClosedLoop, NoiseSpec, Problem, simulate
+from drillctl.plant.chain import Plant
+from drillctl.plant.friction import FrictionLaw, FrictionSchedule
 from drillctl.scenario import load_scenario
+from drillctl.sim import fastloop
+from drillctl.sim.simulate import ClosedLoop, NoiseSpec, Problem, simulate
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 #: the shipped scenarios of a lumped chain without sensors; 3 s covers their stage starts (1 s, 2 s)
@@ -190,8 +190,8 @@ def test_the_noise_drawn_at_once_is_the_noise_drawn_per_sample(distribution):
 def test_the_design_recursions_are_their_textbook_loops(name):
     """finite_horizon_lqr (Aᵀ P once, the reciprocal for one input) and the β of
     StructuredGain.design (the products stacked) against the plain per-step loops, to 1e-12."""
-    from drillctl.core.lqr import StructuredGain, finite_horizon_lqr
-    from drillctl.core.simulate import design_for
+    from drillctl.control.lqr import StructuredGain, finite_horizon_lqr
+    from drillctl.sim.simulate import design_for
 
     d = design_for(problem_of(name))
     A, B, D, Q, R, S = d.disc.A_d, d.disc.B_d, d.disc.D_d, d.Q, np.atleast_2d(d.R), 300

@@ -70,9 +70,9 @@ def test_a_short_a_diverged_or_an_unordered_series_is_drawn_whole():
 def test_a_long_runs_figure_draws_the_decimated_line_with_its_peak():
     """The cost-and-control figure of a 100 000-sample run draws at most 4 points a pixel
     column, and its voltage line still reaches the run's one-sample peak."""
-    from drillctl.core.plant import Plant
-    from drillctl.core.simulate import Trace
     from drillctl.figures.run import draw_figure
+    from drillctl.plant.chain import Plant
+    from drillctl.sim.simulate import Trace
 
     plant = Plant()
     n = 100_001
@@ -91,7 +91,7 @@ def test_a_long_runs_figure_draws_the_decimated_line_with_its_peak():
 # ---- #40's papercuts ----------------------------------------------------------------------------
 
 def _trace(plant, n: int = 201, Jx_end: float = 1.0):
-    from drillctl.core.simulate import Trace
+    from drillctl.sim.simulate import Trace
 
     t = np.linspace(0.0, 2.0, n)
     x = np.outer(np.sin(t), np.arange(1, plant.n_states + 1))
@@ -118,9 +118,9 @@ SHIPPED = sorted((Path(__file__).resolve().parents[1] / "scenarios").glob("*.yam
 def test_every_shipped_description_titles_every_figure_whole(name):
     """The title of each figure of each shipped scenario lies inside the figure (the field
     string's phase portrait title was cut at both edges)."""
-    from drillctl.core.plant import Plant
     from drillctl.figures.common import short_title
     from drillctl.figures.run import draw_figure
+    from drillctl.plant.chain import Plant
     from drillctl.scenario import read_yaml
 
     plant = Plant()
@@ -133,8 +133,8 @@ def test_every_shipped_description_titles_every_figure_whole(name):
 
 def test_a_jx_of_a_field_string_keeps_its_label_on_the_figure():
     """Jx of 1.8e5 (the field case's torque feedback): the label stays inside the figure."""
-    from drillctl.core.plant import Plant
     from drillctl.figures.run import draw_figure
+    from drillctl.plant.chain import Plant
 
     plant = Plant()
     fig = draw_figure("cost_control.png", {"adaptive": _trace(plant, Jx_end=1.8e5)}, plant, "field")

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from conftest import ALL_LAWS, TABLE2, TABLE3_STAGE1, TABLE3_STAGE2
 
-from drillctl.core.friction import SLIP_NEG, SLIP_POS, STICK, FrictionLaw, FrictionSchedule
+from drillctl.plant.friction import SLIP_NEG, SLIP_POS, STICK, FrictionLaw, FrictionSchedule
 
 LAWS = pytest.mark.parametrize("law", list(ALL_LAWS.values()), ids=list(ALL_LAWS))
 

@@ -10,8 +10,8 @@ import pytest
 gym = pytest.importorskip("gymnasium")
 
 from drillctl.controllers import AdaptiveLQR, FiniteHorizonLQR  # noqa: E402
-from drillctl.core.simulate import design_for, simulate  # noqa: E402
 from drillctl.gym_env import DrillStringEnv  # noqa: E402
+from drillctl.sim.simulate import design_for, simulate  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -1,4 +1,4 @@
-"""The compiled interval of drillctl.core.hybrid_kernel (friction events and stage starts inside
+"""The compiled interval of drillctl.plant.hybrid_kernel (friction events and stage starts inside
 the kernel, issue #38) against the Python reference path of HybridIntegrator (fast=False: numpy
 sub-steps, scipy's expm, regula falsi in Python), on generated stick-slip inputs with many mode
 changes per run; and the compiled loop, which integrates with it, never handing a stick-slip
@@ -12,12 +12,12 @@ from scipy.linalg import expm as scipy_expm
 
 from drillctl.controllers import AdaptiveLQR, FiniteHorizonLQR, OpenLoop
 from drillctl.controllers.industry import PISpeed, TorqueFeedback
-from drillctl.core.friction import FrictionLaw, FrictionSchedule, Sinusoid
-from drillctl.core.hybrid_kernel import expm
-from drillctl.core.integrator import HybridIntegrator
-from drillctl.core.plant import Plant
-from drillctl.core.simulate import NoiseSpec, Problem, simulate
-from drillctl.core.stages import StageTable
+from drillctl.plant.chain import Plant
+from drillctl.plant.friction import FrictionLaw, FrictionSchedule, Sinusoid
+from drillctl.plant.hybrid_kernel import expm
+from drillctl.plant.integrator import HybridIntegrator
+from drillctl.plant.stages import StageTable
+from drillctl.sim.simulate import NoiseSpec, Problem, simulate
 
 
 def _law(rng) -> FrictionLaw:

@@ -17,9 +17,9 @@ from drillctl.controllers.industry import (
     pi_gains,
     stick_slip_frequency,
 )
-from drillctl.core.friction import FrictionLaw, FrictionSchedule
-from drillctl.core.plant import Plant
-from drillctl.core.simulate import Problem, design_for, simulate
+from drillctl.plant.chain import Plant
+from drillctl.plant.friction import FrictionLaw, FrictionSchedule
+from drillctl.sim.simulate import Problem, design_for, simulate
 
 F_T = 0.5                        # viscous friction only: T_F(ω) = f_T ω, a linear plant [N m s/rad]
 

@@ -18,7 +18,7 @@ from drillctl.controllers.industry import (
     stick_slip_frequency,
     string_data,
 )
-from drillctl.core.distributed import DistributedString, Drive, FieldString, Section
+from drillctl.plant.distributed import DistributedString, Drive, FieldString, Section
 
 ROOT = Path(__file__).resolve().parent.parent
 PIPE = Section(length=2000.0, od=0.127, id=0.1086, G=77e9, rho=7850.0)        # 5" drill pipe
@@ -104,11 +104,11 @@ def test_z_torque_matches_the_impedance_fully_and_lab_tunings_stay():
 
 
 def test_controllers_take_the_rule_gains_on_reset():
-    from drillctl.core.plant import discretise
+    from drillctl.plant.chain import discretise
 
     design, fs = _field_design()
     A, B, D = design.plant.matrices((design.plant.n_bodies - 1,))
-    from drillctl.core.contract import Design
+    from drillctl.control.contract import Design
 
     real = Design(discretise(A, B, D, 0.01), np.eye(A.shape[0]), 1e-8, 6e4, plant=design.plant, field=fs)
     for rule in ("soft_speed", "soft_torque"):

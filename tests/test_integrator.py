@@ -20,10 +20,10 @@ from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
 from drillctl.controllers import AdaptiveLQR
-from drillctl.core.friction import STICK, FrictionLaw
-from drillctl.core.integrator import HybridIntegrator
-from drillctl.core.plant import reference
-from drillctl.core.simulate import simulate
+from drillctl.plant.chain import reference
+from drillctl.plant.friction import STICK, FrictionLaw
+from drillctl.plant.integrator import HybridIntegrator
+from drillctl.sim.simulate import simulate
 
 T_END = 0.3
 N_SAMPLES = int(round(T_END / TS))
@@ -285,9 +285,9 @@ def test_grazing_event_is_taken_at_the_node(plant):
 def test_the_loop_clips_the_voltage_both_ways(asked, applied):
     """ClosedLoop.advance holds u clipped to ±u_max = ±200 V (Table 1); the energy (45) of the
     interval is then u²/R_DC · Ts with the applied u."""
-    from drillctl.core.friction import FrictionSchedule
-    from drillctl.core.plant import Plant
-    from drillctl.core.simulate import ClosedLoop, Problem
+    from drillctl.plant.chain import Plant
+    from drillctl.plant.friction import FrictionSchedule
+    from drillctl.sim.simulate import ClosedLoop, Problem
 
     p = Plant()
     problem = Problem(p, (FrictionSchedule.constant(3, FrictionLaw(60.0, 190.0, 0.05, 0.001, 1e-4)),),

@@ -13,14 +13,14 @@ import pytest
 import xarray as xr
 
 import drillctl.io.traces as traces_mod
+from drillctl.analysis.metrics import CONVERGED_TOL, converged, peak_to_peak, summary_metrics
 from drillctl.controllers import LQG, AdaptiveLQR
-from drillctl.core.friction import FrictionLaw, FrictionSchedule
-from drillctl.core.metrics import CONVERGED_TOL, converged, peak_to_peak, summary_metrics
-from drillctl.core.plant import Plant, state_labels
-from drillctl.core.simulate import Problem, Trace, simulate
 from drillctl.figures.run import FIGURES, draw_figure, plot_run
 from drillctl.io.summary import summary_table, write_summary
 from drillctl.io.traces import load_traces, read_attrs, read_traces, write_traces
+from drillctl.plant.chain import Plant, state_labels
+from drillctl.plant.friction import FrictionLaw, FrictionSchedule
+from drillctl.sim.simulate import Problem, Trace, simulate
 
 TABLE2 = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)   # SPEC §6, Table 2
 ROOT = {"scenario": "tiny", "scenario_yaml": "name: tiny\nduration: 0.3\n", "drillctl_version": "0.1.0",
@@ -191,7 +191,7 @@ def test_failed_summary_write_leaves_no_file(tmp_path: Path, monkeypatch: pytest
 
 def test_the_summary_times_the_controller_calls_of_the_python_loop(problem: Problem) -> None:
     from drillctl.controllers import LQG
-    from drillctl.core.simulate import simulate
+    from drillctl.sim.simulate import simulate
 
     tr = simulate(problem, LQG("lqg"), compiled=False)
     row = summary_table("tiny", {"lqg": tr}, problem.plant).iloc[0]
@@ -343,7 +343,7 @@ def test_every_axis_has_a_unit_and_the_title_every_change(name: str, problem: Pr
 
 
 def test_layers_do_not_leak() -> None:
-    code = ("import sys, drillctl.core.metrics, drillctl.core.simulate;"
+    code = ("import sys, drillctl.analysis.metrics, drillctl.sim.simulate;"
             "bad = [m for m in ('h5py', 'pandas', 'matplotlib', 'yaml') if m in sys.modules];"
             "assert not bad, bad;"
             "import drillctl.figures.run;"

@@ -12,8 +12,8 @@ import pytest
 
 from drillctl.controllers import Controller
 from drillctl.controllers.isolated import ControllerProcessError, IsolatedController
-from drillctl.core import FrictionLaw, FrictionSchedule, Plant
-from drillctl.core.simulate import Problem, design_for
+from drillctl.plant import FrictionLaw, FrictionSchedule, Plant
+from drillctl.sim.simulate import Problem, design_for
 
 
 class Sleepy(Controller):

@@ -19,8 +19,8 @@ import pytest
 import drillctl.controllers.isolated as isolated
 from drillctl.controllers import Controller
 from drillctl.controllers.isolated import ControllerProcessError, IsolatedController
-from drillctl.core import FrictionLaw, FrictionSchedule, Plant
-from drillctl.core.simulate import Problem, design_for
+from drillctl.plant import FrictionLaw, FrictionSchedule, Plant
+from drillctl.sim.simulate import Problem, design_for
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -6,7 +6,7 @@ import pytest
 from conftest import Q_DEFAULT, R_DEFAULT, random_roots, rel_err, theta_from_roots
 from scipy.linalg import solve_discrete_are
 
-from drillctl.core.lqr import (
+from drillctl.control.lqr import (
     MAX_HORIZON_STEPS,
     StructuredGain,
     augmented_gain,

@@ -1,11 +1,11 @@
-"""The designs computed once per process (drillctl.core.memo, issue #38): the same numbers as a
+"""The designs computed once per process (drillctl.control.memo, issue #38): the same numbers as a
 fresh computation, copies that a caller may write into, and a new computation for new inputs."""
 from __future__ import annotations
 
 import numpy as np
 
-from drillctl.core import lqr
-from drillctl.core.memo import same_inputs_once
+from drillctl.control import lqr
+from drillctl.control.memo import same_inputs_once
 
 
 def test_a_remembered_result_is_a_copy_of_the_first():

@@ -8,9 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from drillctl.core.metrics import converged
-from drillctl.core.simulate import simulate
+from drillctl.analysis.metrics import converged
 from drillctl.scenario import load_scenario
+from drillctl.sim.simulate import simulate
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 

@@ -6,7 +6,7 @@ import pytest
 from conftest import OMEGA_D, TABLE2, TABLE4_T1, TABLE4_T2, TS
 from scipy.signal import cont2discrete
 
-from drillctl.core.plant import Plant, discretise, reference
+from drillctl.plant.chain import Plant, discretise, reference
 
 
 def random_plant(rng: np.random.Generator, n_bodies: int) -> Plant:

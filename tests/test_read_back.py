@@ -18,12 +18,12 @@ import pytest
 from typer.testing import CliRunner
 
 from drillctl.cli import app
-from drillctl.core.plant import Plant
-from drillctl.core.simulate import Trace
 from drillctl.errors import InputError
 from drillctl.io.atomic import read_json_object
 from drillctl.io.folder import FolderLock
 from drillctl.io.traces import check_traces, load_traces, write_traces
+from drillctl.plant.chain import Plant
+from drillctl.sim.simulate import Trace
 
 ROOT = Path(__file__).resolve().parents[1]
 K = 11                                              # samples of the synthetic runs

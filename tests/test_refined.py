@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 from scipy.linalg import eigh
 
-from drillctl.core.plant import Plant
-from drillctl.core.refined import refine
 from drillctl.errors import ScenarioError
+from drillctl.plant.chain import Plant
+from drillctl.plant.refined import refine
 from drillctl.run.scenario import run_controller
 from drillctl.scenario import load_scenario
 

@@ -11,15 +11,15 @@ import pandas as pd
 import pytest
 from typer.testing import CliRunner
 
+from drillctl.analysis.metrics import settling_time
 from drillctl.cli import app
-from drillctl.core.metrics import settling_time
-from drillctl.core.plant import Plant
-from drillctl.core.simulate import Trace
 from drillctl.paper.evidence_runs import RunData
 from drillctl.paper.execute import StudyState
 from drillctl.paper.markdown import Row, render_markdown, update_block
 from drillctl.paper.readme import BEGIN, END, SWEEP_BEGIN, SWEEP_END, study_label, table_rows, unvouched
 from drillctl.paper.table import load_table
+from drillctl.plant.chain import Plant
+from drillctl.sim.simulate import Trace
 
 TABLE = load_table()
 SWEEPS = [sid for sid, e in TABLE.studies.items() if "sweeps/" in e.file]

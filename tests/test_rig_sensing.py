@@ -11,12 +11,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from drillctl.core.contract import Design
-from drillctl.core.estimator import DelayAwareEstimator, Outputs, StateEstimator, kalman_gain
-from drillctl.core.plant import Plant, discretise
-from drillctl.core.reduced import MIN_MARGIN, largest_seen, modal_design, modal_shapes
-from drillctl.core.sensors import SensorBank, SensorModel, Sensors
+from drillctl.control.contract import Design
+from drillctl.control.estimator import DelayAwareEstimator, Outputs, StateEstimator, kalman_gain
+from drillctl.control.reduced import MIN_MARGIN, largest_seen, modal_design, modal_shapes
+from drillctl.plant.chain import Plant, discretise
 from drillctl.scenario.sensing import LINKS, SensorModelSpec
+from drillctl.sensing.sensors import SensorBank, SensorModel, Sensors
 
 ROOT = Path(__file__).resolve().parent.parent
 TS = 0.005
@@ -96,7 +96,7 @@ def test_a_slow_telemetry_reading_sees_only_the_modes_below_its_nyquist_frequenc
 
 
 def test_the_observer_sees_a_bit_torque_through_the_motion_only():
-    from drillctl.core.reduced import disturbance_seen
+    from drillctl.control.reduced import disturbance_seen
 
     p = _chain()                                                   # a torque drive: T_D follows u alone
     torque = Sensors(measured=("current",)).output_matrix(3)
@@ -255,7 +255,7 @@ def test_observer_recovers_an_unmeasured_constant_bit_torque(aware):
 def test_controllers_act_on_the_observed_disturbance_not_on_the_reading():
     import dataclasses
 
-    from drillctl.core.contract import Controller
+    from drillctl.control.contract import Controller
 
     class Record(Controller):
         def _reset_impl(self, design):
@@ -289,8 +289,8 @@ def test_surface_design_model_on_the_field_string_is_observable_and_its_estimate
     # speed and torque must converge: its largest error in each 5 s window from 5 s on at most 0.7 of the
     # window's before, and below 0.05 rad/s after 20 s (measured: 0.39, 0.16, 0.077, 0.038, 0.020 rad/s
     # over 5-10 ... 25-30 s, halving every 5 s; the residual is the 1.2 Hz mode the truncation leaves out)
-    from drillctl.core.sensors import unobservable_states
-    from drillctl.core.simulate import design_for, simulate
+    from drillctl.sensing.sensors import unobservable_states
+    from drillctl.sim.simulate import design_for, simulate
 
     sc = _field("sensors.measured=surface", "friction.0.stages.0.T_B=3000.0", "plant.side_friction.mu=0.0",
                 "controllers=[{kind: lqr}]")
@@ -316,7 +316,7 @@ def _assert_converges(trace, n):
 def test_surface_observer_on_the_field_string_estimates_bit_speed_without_the_bit_torque():
     # as above, but the bit's disturbance is not given to anyone: the filter estimates it
     # (disturbance: observer); measured 0.61, 0.17, 0.065, 0.027, 0.012 rad/s over 5-10 ... 25-30 s
-    from drillctl.core.simulate import simulate
+    from drillctl.sim.simulate import simulate
 
     sc = _field("sensors.measured=surface", "sensors.disturbance=observer", "friction.0.stages.0.T_B=3000.0",
                 "plant.side_friction.mu=0.0", "controllers=[{kind: lqr}]")

@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 import yaml
 
-from drillctl.core.friction import FrictionLaw
-from drillctl.core.simulate import NoiseSpec
+from drillctl.plant.friction import FrictionLaw
 from drillctl.scenario import ScenarioError, apply_overrides, json_schema, load_scenario, parse_scenario
 from drillctl.scenario.yamlfile import load_yaml_text
+from drillctl.sim.simulate import NoiseSpec
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 SHIPPED = ["single_friction", "friction_noise_g1", "friction_noise_g200", "step_friction", "two_frictions"]

@@ -14,8 +14,8 @@ import pytest
 
 from drillctl import api
 from drillctl.controllers import LQG
-from drillctl.core.simulate import simulate
 from drillctl.scenario import load_scenario
+from drillctl.sim.simulate import simulate
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENARIOS = ROOT / "scenarios"
@@ -178,8 +178,8 @@ def test_the_sensing_figure_is_drawn_for_a_sensing_run_only(sensing_run, tmp_pat
 def test_the_state_feedback_estimate_is_the_kalman_filter_fed_the_recorded_signals(sensing_run):
     """Surface-only: the LQR acts on the base's Kalman estimate; a fresh filter fed the trace's y,
     f and u^ε here gives the x̂ − x_d the trace recorded, sample by sample (not one sample late)."""
-    from drillctl.core.estimator import StateEstimator
-    from drillctl.core.simulate import design_for
+    from drillctl.control.estimator import StateEstimator
+    from drillctl.sim.simulate import design_for
 
     result, _ = sensing_run
     p = result.scenario.to_problem()

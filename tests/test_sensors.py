@@ -14,12 +14,12 @@ import pytest
 from typer.testing import CliRunner
 
 from drillctl.cli import app
+from drillctl.control.estimator import StateEstimator, kalman_gain
 from drillctl.controllers import LQG, OpenLoop
-from drillctl.core.estimator import StateEstimator, kalman_gain
-from drillctl.core.plant import Plant
-from drillctl.core.sensors import SensorBank, SensorModel, Sensors
-from drillctl.core.simulate import ClosedLoop, NoiseSpec, design_for, simulate
+from drillctl.plant.chain import Plant
 from drillctl.scenario import load_scenario
+from drillctl.sensing.sensors import SensorBank, SensorModel, Sensors
+from drillctl.sim.simulate import ClosedLoop, NoiseSpec, design_for, simulate
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENARIOS = ROOT / "scenarios"

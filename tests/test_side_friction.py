@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from drillctl.core.distributed import (
+from drillctl.plant.distributed import (
     G_ACCEL,
     DistributedString,
     Drive,
@@ -215,12 +215,12 @@ def test_the_rigs_pi_on_the_shipped_field_case_sticks_for_a_large_share_of_the_r
     of 1 N m rms): the bit is stuck (below 0.1 rad/s) at least 40 % of the 30 s by the lower end of
     the 95 % interval, and sticks again after it first breaks free; the plain LQR ends steady in
     every replicate. Under the old band (a slow node coasting) the PI's bit was stuck 2.3 s."""
+    from drillctl.analysis.metrics import summary_metrics
+    from drillctl.analysis.stats import t_interval
     from drillctl.controllers import FiniteHorizonLQR
     from drillctl.controllers.industry import PISpeed
-    from drillctl.core.metrics import summary_metrics
-    from drillctl.core.simulate import simulate
-    from drillctl.core.stats import t_interval
     from drillctl.scenario import load_scenario
+    from drillctl.sim.simulate import simulate
 
     stuck, steady = [], []
     for seed in range(5):
@@ -239,7 +239,7 @@ def test_the_rigs_pi_on_the_shipped_field_case_sticks_for_a_large_share_of_the_r
 
 
 def _reference_steps(w: WaveIntegrator, phi, om, T_D, nsteps, dt, u):
-    """The scheme of drillctl.core.distributed written out in numpy, bit off bottom: the node
+    """The scheme of drillctl.plant.distributed written out in numpy, bit off bottom: the node
     torques at the current angles, the side friction of A&S's (20)–(22) per node (F̃ = net +
     I ω / dt, clipped to ±T_s inside |ω| ≤ ω_s and ±r T_s above), the new speeds, then the angles
     from them, and T_D exactly over the step (dT_D/dt = (u − T_D)/lag)."""

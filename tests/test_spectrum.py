@@ -10,12 +10,12 @@ import pandas as pd
 import pytest
 from scipy.linalg import expm
 
-from drillctl.core.friction import FrictionSchedule, Sinusoid
-from drillctl.core.integrator import HybridIntegrator, check_substeps
-from drillctl.core.plant import Plant
-from drillctl.core.simulate import design_for
-from drillctl.core.stages import StageTable
+from drillctl.plant.chain import Plant
+from drillctl.plant.friction import FrictionSchedule, Sinusoid
+from drillctl.plant.integrator import HybridIntegrator, check_substeps
+from drillctl.plant.stages import StageTable
 from drillctl.scenario import load_scenario
+from drillctl.sim.simulate import design_for
 from drillctl.studies.spectrum import fit_sinusoid, ratio_table, spectrum_table
 from drillctl.sweep import load_study, plan_sweep
 from drillctl.sweep.run import run_sweep
@@ -167,7 +167,7 @@ def test_spectrum_needs_a_sinusoid_stage(tmp_path):
 
 
 def test_compiled_path_equals_the_reference_path_with_a_sinusoid():
-    from drillctl.core.simulate import simulate
+    from drillctl.sim.simulate import simulate
 
     scn = load_scenario("scenarios/sinusoid.yaml", ["duration=2.0", "friction.0.stages.0.frequency=7.0"])
     pb = scn.to_problem()

@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 
 from drillctl.api import to_control
+from drillctl.control.contract import Design
+from drillctl.control.lqr import dlqr
 from drillctl.controllers import LQG
-from drillctl.core.contract import Design
-from drillctl.core.lqr import dlqr
-from drillctl.core.plant import Plant, discretise
+from drillctl.plant.chain import Plant, discretise
 
 control = pytest.importorskip("control")
 
@@ -95,7 +95,7 @@ def test_labels_round_trip():
 
 
 def test_a_state_space_checks_its_shapes():
-    from drillctl.core.plant import StateSpace
+    from drillctl.plant.chain import StateSpace
 
     with pytest.raises(ValueError, match="B has shape"):
         StateSpace(A=np.eye(2), B=np.ones((2, 2)), C=np.eye(2), D=np.zeros((2, 1)),

@@ -12,8 +12,8 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
+from drillctl.analysis.stats import t_interval, wilson_interval
 from drillctl.cli import app
-from drillctl.core.stats import t_interval, wilson_interval
 from drillctl.sweep.spec import SweepSpec
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -175,13 +175,13 @@ def test_the_code_fingerprint_covers_the_whole_package():
     from drillctl.io.provenance import package_root, source_files
 
     names = {p.relative_to(package_root()).as_posix() for p in source_files()}
-    assert {"core/simulate.py", "core/sensors.py", "controllers/adaptive.py", "cli/commands.py",
+    assert {"sim/simulate.py", "sensing/sensors.py", "controllers/adaptive.py", "cli/commands.py",
             "io/provenance.py"} <= names
 
 
 # ---------------------------------------------------------------- the atlas's statistics on synthetic data
 
-from drillctl.core.stats import bin_codes, first_order_interval, first_order_p, holm  # noqa: E402
+from drillctl.analysis.stats import bin_codes, first_order_interval, first_order_p, holm  # noqa: E402
 from drillctl.sweep import atlas  # noqa: E402
 
 PARAMS = ["x1", "x2", "x3", "x4", "choice"]

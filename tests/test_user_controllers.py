@@ -13,10 +13,10 @@ import pytest
 import yaml
 
 from drillctl.controllers.user import RESERVED_INFO
-from drillctl.core.simulate import simulate
 from drillctl.io import traces as traces_mod
 from drillctl.league.checker import RULES, assert_controller, check_controller
 from drillctl.scenario import load_scenario
+from drillctl.sim.simulate import simulate
 
 ROOT = Path(__file__).resolve().parents[1]
 BASE = ROOT / "scenarios" / "single_friction.yaml"

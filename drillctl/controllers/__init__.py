@@ -1,6 +1,6 @@
-"""The controllers, each implementing the contract of :mod:`drillctl.core.contract`
+"""The controllers, each implementing the contract of :mod:`drillctl.control.contract`
 (``reset(design)``, then ``step(eps, f, u_d) -> u`` per sample)."""
-from ..core.contract import Controller, Design
+from ..control.contract import Controller, Design
 from .adaptive import AdaptiveLQR
 from .baselines import FiniteHorizonLQR, OpenLoop
 from .industry import PISpeed, TorqueFeedback

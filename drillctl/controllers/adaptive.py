@@ -3,11 +3,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..core.ar import fit_ar
-from ..core.contract import Controller, Design, designed
-from ..core.fastloop import CompiledLaw
-from ..core.kernel_codes import LAW_ADAPTIVE, WARMUP_CODES
-from ..core.lqr import T_HORIZON, StructuredGain, augmented_gain, companion, forecast, horizon_steps
+from ..control.ar import fit_ar
+from ..control.contract import Controller, Design, designed
+from ..control.lqr import T_HORIZON, StructuredGain, augmented_gain, companion, forecast, horizon_steps
+from ..sim.codes import LAW_ADAPTIVE, WARMUP_CODES
+from ..sim.fastloop import CompiledLaw
 
 __all__ = ["AdaptiveLQR", "check_window", "WARMUPS", "PATHS"]
 
@@ -29,7 +29,7 @@ class AdaptiveLQR(Controller):
     Each sample: keep the last N values of every disturbance f_k; once l ≥ N_min values
     exist, fit AR(n) by least squares (37), lowering the order while cond(H) > cond_max or
     ρ(G) > rho_max; build the augmented model (32) and apply u^ε = −K_0 z (34), with K_0
-    from the structured finite-horizon recursion (see :mod:`drillctl.core.lqr`), then
+    from the structured finite-horizon recursion (see :mod:`drillctl.control.lqr`), then
     saturate u = clip(u_d + u^ε, ±u_max).
 
     Parameters
@@ -45,7 +45,7 @@ class AdaptiveLQR(Controller):
         ``open_loop`` — u = u_d;
         ``hold`` — the disturbance is forecast as constant (AR(1), θ = 1).
     path : how K_0 z is computed each sample (the same control law, three implementations):
-        ``fast`` — the compiled kernel :func:`drillctl.core.kernels.ar_forecast_term`: QR of
+        ``fast`` — the compiled kernel :func:`drillctl.control.ar_kernel.ar_forecast_term`: QR of
         [H y] and SVD of the small R for the fit, a Schur–Cohn test for ρ(G), and the
         β-weighted AR forecast (the default);
         ``structured`` — the numpy reference: ``fit_ar`` (SVD of H, ``np.roots``) and the
@@ -63,10 +63,10 @@ class AdaptiveLQR(Controller):
     S : int
         Horizon S = T_horizon/Ts [samples].
     gain : StructuredGain
-        The three above as designed (:class:`drillctl.core.lqr.StructuredGain`).
+        The three above as designed (:class:`drillctl.control.lqr.StructuredGain`).
 
     These exist after the first ``reset(design)`` (each run resets); reading one before raises
-    :class:`~drillctl.core.contract.NotDesignedError`. K_f changes every sample with the AR fit.
+    :class:`~drillctl.control.contract.NotDesignedError`. K_f changes every sample with the AR fit.
     """
 
     info_fields = {}
@@ -125,7 +125,7 @@ class AdaptiveLQR(Controller):
                 u_eps -= float(self._beta_sum @ f)              # f̂(i+j) = f_i for all j
         elif self.path == "fast":
             # (37)-(40) and (34) for every disturbance in one compiled call: −K_f F = −Σ β_j f̂(i+j)
-            from ..core.kernels import ar_forecast_term  # numba, on first use (not with the core)
+            from ..control.ar_kernel import ar_forecast_term  # numba, on first use (not with the core)
 
             u_eps -= ar_forecast_term(buf, l, self.n, self.cond_max, self.rho_max, self._beta,
                                     info["ar_order"], info["ar_theta"], info["ar_cond"])

@@ -3,10 +3,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..core.contract import Controller, Design, designed
-from ..core.fastloop import CompiledLaw
-from ..core.kernel_codes import LAW_LQR, LAW_OPEN_LOOP
-from ..core.lqr import T_HORIZON, finite_horizon_lqr, horizon_steps
+from ..control.contract import Controller, Design, designed
+from ..control.lqr import T_HORIZON, finite_horizon_lqr, horizon_steps
+from ..sim.codes import LAW_LQR, LAW_OPEN_LOOP
+from ..sim.fastloop import CompiledLaw
 
 __all__ = ["OpenLoop", "FiniteHorizonLQR"]
 
@@ -37,7 +37,7 @@ class FiniteHorizonLQR(Controller):
     K : ndarray, shape (1, nx)
         K_0 of (29), the first gain of the recursion over S = T_horizon/Ts steps: u^ε = −K ε
         [V per rad, rad/s, N m of ε]. Exists after the first ``reset(design)``; reading it
-        before raises :class:`~drillctl.core.contract.NotDesignedError`.
+        before raises :class:`~drillctl.control.contract.NotDesignedError`.
     """
 
     K = designed("K_0 of the finite-horizon recursion (29), shape (1, nx)")

@@ -18,10 +18,10 @@ import math
 
 import numpy as np
 
-from ..core.contract import Controller, Design
-from ..core.fastloop import CompiledLaw
-from ..core.kernel_codes import LAW_PI, LAW_TORQUE_FEEDBACK
-from ..core.plant import Plant
+from ..control.contract import Controller, Design
+from ..plant.chain import Plant
+from ..sim.codes import LAW_PI, LAW_TORQUE_FEEDBACK
+from ..sim.fastloop import CompiledLaw
 
 __all__ = ["PISpeed", "TorqueFeedback", "impedance", "stick_slip_frequency", "pi_gains",
            "AARSNES_SHOR_BANDWIDTH", "AARSNES_SHOR_KI_OVER_KP", "PI_RULES", "TF_RULES", "clamped_top_frequency",
@@ -52,7 +52,7 @@ def clamped_top_frequency(sections, bit_inertia: float = 0.0) -> float:
 
     Examples
     --------
-    >>> from drillctl.core.distributed import Section
+    >>> from drillctl.plant.distributed import Section
     >>> s = Section(1000.0, 0.14, 0.12, 77e9, 7850.0)
     >>> round(clamped_top_frequency((s,)) / (np.pi * s.c / 2000.0), 9)
     1.0

@@ -48,7 +48,7 @@ from typing import Any
 
 import numpy as np
 
-from ..core.contract import Controller, Design
+from ..control.contract import Controller, Design
 from ..text import terminal_safe
 from .user import UserCodeError, UserController, check_step_value, import_class
 from .wire import _LEN, _decode_output, _decode_step, _layout, _recv, _send_obj, _send_output, _send_step

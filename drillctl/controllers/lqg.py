@@ -3,11 +3,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..core.contract import Controller, Design, designed
-from ..core.estimator import kalman_gain
-from ..core.fastloop import CompiledLaw
-from ..core.kernel_codes import LAW_LQG
-from ..core.lqr import dlqr
+from ..control.contract import Controller, Design, designed
+from ..control.estimator import kalman_gain
+from ..control.lqr import dlqr
+from ..sim.codes import LAW_LQG
+from ..sim.fastloop import CompiledLaw
 
 __all__ = ["LQG", "READINGS"]
 
@@ -51,7 +51,7 @@ identity of the measured states, ``design.outputs``).
         The design model A_d, B_d (21) the filter predicts with.
 
     These exist after the first ``reset(design)`` (each run resets); reading one before raises
-    :class:`~drillctl.core.contract.NotDesignedError`.
+    :class:`~drillctl.control.contract.NotDesignedError`.
     """
 
     output_feedback = True
@@ -90,7 +90,7 @@ identity of the measured states, ``design.outputs``).
                                     or self.noise == "sensors"):
             # issue #36: the filter on the estimator's design model (a truncation, delay-aware), its
             # covariances the sensors' unless the scenario asks for the paper's V, W
-            from ..core.estimator import make_estimator
+            from ..control.estimator import make_estimator
 
             if self.noise == "paper":
                 r = outputs.model(design.disc)

@@ -1,5 +1,5 @@
 """Bring-your-own controllers: a class named ``package.module:Name`` that implements the contract
-of :mod:`drillctl.core.contract` (``reset(design)``, then ``step(eps, f, u_d) -> u`` per sample,
+of :mod:`drillctl.control.contract` (``reset(design)``, then ``step(eps, f, u_d) -> u`` per sample,
 diagnostics by ``info()`` as declared in ``info_fields``).
 
 :class:`UserController` wraps such a class for a run: it builds it on ``reset`` (so that an error
@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from ..core.contract import Controller, Design
+from ..control.contract import Controller, Design
 
 __all__ = ["UserController", "UserCodeError", "RESERVED_INFO", "import_class", "split_class_path", "check_step_value",
            "check_info", "check_params"]

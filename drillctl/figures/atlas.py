@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from matplotlib.figure import Figure
 
-from ..core.stats import bin_codes
+from ..analysis.stats import bin_codes
 from .common import save_png
 
 if TYPE_CHECKING:  # pragma: no cover

@@ -9,9 +9,9 @@ from typing import Mapping
 
 from matplotlib.figure import Figure
 
-from ..core.bitrock import SteadyDrilling
-from ..core.plant import Plant
-from ..core.simulate import Trace
+from ..plant.bitrock import SteadyDrilling
+from ..plant.chain import Plant
+from ..sim.simulate import Trace
 from .common import save_png, short_title
 
 __all__ = ["plot_bit", "BIT_FIGURE"]

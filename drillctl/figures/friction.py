@@ -10,7 +10,7 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
-from ..core.friction import FrictionLaw
+from ..plant.friction import FrictionLaw
 from .common import save_png, short_title
 
 __all__ = ["plot_friction_laws", "plot_friction_torque"]

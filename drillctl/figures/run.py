@@ -18,8 +18,8 @@ from typing import Iterable, Mapping, Sequence
 import numpy as np
 from matplotlib.figure import Figure
 
-from ..core.plant import Plant
-from ..core.simulate import Trace
+from ..plant.chain import Plant
+from ..sim.simulate import Trace
 from .common import DPI, decimate, save_png, short_title
 
 __all__ = ["plot_run", "plot_one", "draw_figure", "FIGURES", "SENSING_FIGURE"]

@@ -75,7 +75,7 @@ def _draw_line(ax, sub: pd.DataFrame, spec: "PlotSpec", color, ls: str, label: s
         ys.append(vals.mean() if len(vals) else np.nan)
         sd = vals.std(ddof=1) if len(vals) > 1 else 0.0
         if spec.errorbars == "ci95":              # the half-width of the t interval of the mean
-            from ..core.stats import t_interval
+            from ..analysis.stats import t_interval
 
             mean, lo, hi = t_interval(vals.to_numpy())
             es.append((hi - mean) if np.isfinite(hi) else 0.0)

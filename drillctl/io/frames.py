@@ -4,7 +4,7 @@ that ``xarray.open_dataset(path, group=name, engine="h5netcdf")`` gives) and a p
 with one row per sample (:func:`trace_frame`).
 
 xarray and pandas are imported inside the functions (``pip install 'drillctl[api]'`` for
-xarray). The core's :class:`~drillctl.core.simulate.Trace` has no ``to_xarray`` method of its
+xarray). The core's :class:`~drillctl.sim.simulate.Trace` has no ``to_xarray`` method of its
 own: the core imports no layer above it (tests/test_architecture.py); :class:`drillctl.api.ApiRun`
 offers ``to_xarray`` / ``to_pandas`` by controller name.
 """
@@ -14,8 +14,8 @@ from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
 
-from ..core.plant import state_labels, state_units
-from ..core.simulate import Trace
+from ..plant.chain import state_labels, state_units
+from ..sim.simulate import Trace
 from .traces import OUTPUT, STATE, STATE_LABEL, STATE_LABEL_DESCRIPTION, group_layout, output_units, scale_attrs
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -67,7 +67,7 @@ def trace_dataset(tr: Trace, friction_bodies: Sequence[int] | None = None, name:
 
     Examples
     --------
-    >>> from drillctl.core.simulate import Trace
+    >>> from drillctl.sim.simulate import Trace
     >>> ds = trace_dataset(Trace.empty(9, 1, "error", "raised"), friction_bodies=(3,), name="mine")
     >>> dict(ds.sizes), ds.attrs["status"], ds["u"].attrs["units"]
     ({'time': 0, 'state': 9, 'friction': 1}, 'error', 'V')
@@ -116,7 +116,7 @@ def trace_frame(tr: Trace, friction_bodies: Sequence[int] | None = None) -> "pd.
 
     Examples
     --------
-    >>> from drillctl.core.simulate import Trace
+    >>> from drillctl.sim.simulate import Trace
     >>> df = trace_frame(Trace.empty(9, 1, "error", "raised"), friction_bodies=(3,))
     >>> list(df.columns[:7]), df.attrs["units"]["x_dphi3"]
     (['t', 'u', 'Jx', 'Eu', 'ctrl_ns', 'x_phi0', 'x_phi1'], 'rad/s')

@@ -10,9 +10,9 @@ import os
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Mapping
 
-from ..core.metrics import bit_metrics, summary_metrics
-from ..core.plant import Plant
-from ..core.simulate import Trace
+from ..analysis.metrics import bit_metrics, summary_metrics
+from ..plant.chain import Plant
+from ..sim.simulate import Trace
 from .atomic import atomic_path
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -68,7 +68,7 @@ def summary_table(scenario: str, traces: Mapping[str, Trace], plant: Plant,
                   paper: Mapping[str, Mapping[str, float]] | None = None) -> "pd.DataFrame":
     """Summary of the runs of one scenario.
 
-    Columns: scenario, controller, Jx (Q-weighted, see :func:`drillctl.core.metrics.summary_metrics`),
+    Columns: scenario, controller, Jx (Q-weighted, see :func:`drillctl.analysis.metrics.summary_metrics`),
     Eu [J], t_end [s], p2p_body0 [rad], p2p_body{n-1} [rad], converged, ctrl_us [µs], events,
     ssi [-], t_stuck [s], i_peak [A], u_peak [V or N m], t_settle [s], the field metrics ssi_cycles
     [-], Jw [rad²/s], tq_p2p [N m], E_drive [J], steady, and status. For every metric that

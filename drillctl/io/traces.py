@@ -43,9 +43,9 @@ from typing import Any, Mapping, Sequence
 import h5py
 import numpy as np
 
-from ..core.bitrock_step import RECORDED as BIT_RECORDED
-from ..core.plant import Plant, state_labels, state_units
-from ..core.simulate import Trace
+from ..plant.bitrock_step import RECORDED as BIT_RECORDED
+from ..plant.chain import Plant, state_labels, state_units
+from ..sim.simulate import Trace
 from .atomic import atomic_path
 from .names import group_name_problem
 
@@ -102,7 +102,7 @@ _INFO: dict[str, _Meta] = {
     "ar_cond": _Meta((TIME, FRICTION), "1", "condition number of the Hankel matrix H (38); NaN = no fit"),
 }
 
-# a bit-rock plant's values (drillctl.core.bitrock_step.RECORDED): per sample, with their units
+# a bit-rock plant's values (drillctl.plant.bitrock_step.RECORDED): per sample, with their units
 _INFO.update({key: _Meta((TIME,), units, description) for key, (units, description) in BIT_RECORDED.items()})
 
 _SCALE_META: dict[str, tuple[str, str]] = {

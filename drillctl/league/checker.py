@@ -1,7 +1,7 @@
 """Check a controller class against the contract, in the spirit of Gymnasium's env checker.
 
 ``drillctl check-controller package.module:Name`` and :func:`check_controller` (for tests) run
-every rule of :mod:`drillctl.core.contract` on the class: it builds as ``Class(name, **params)``,
+every rule of :mod:`drillctl.control.contract` on the class: it builds as ``Class(name, **params)``,
 ``reset(design)`` works, ``step`` returns one finite float [V] within ±u_max, ``info()`` matches
 ``info_fields``, the inputs are not modified, two fresh instances given the same inputs give the
 same outputs, ``reset`` forgets everything before it, a call takes less than one sampling period,
@@ -18,10 +18,10 @@ from typing import Any, Callable
 
 import numpy as np
 
+from ..control.contract import Design
 from ..controllers.isolated import RUN_TIMEOUT, STEP_TIMEOUT, IsolatedController, RemoteInstance, class_path
 from ..controllers.user import check_info, check_params, check_step_value, import_class
-from ..core.contract import Design
-from ..core.simulate import Problem, design_for
+from ..sim.simulate import Problem, design_for
 
 __all__ = ["check_controller", "assert_controller", "CheckReport", "RuleResult", "RULES", "default_problem"]
 
@@ -65,8 +65,8 @@ class CheckReport:
 def default_problem(duration: float = 0.5) -> Problem:
     """Section 4.1's problem (Table 1 plant, Table 2 friction on body 3, ω_d = 10 rad/s,
     Ts = 5 ms), ``duration`` [s] long."""
-    from ..core.friction import FrictionLaw, FrictionSchedule
-    from ..core.plant import Plant
+    from ..plant.chain import Plant
+    from ..plant.friction import FrictionLaw, FrictionSchedule
 
     law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)
     return Problem(plant=Plant(), frictions=(FrictionSchedule.constant(3, law),), omega_d=10.0, Ts=0.005,

@@ -87,9 +87,9 @@ class LeagueResult:
 
 def u_unit(scn: Scenario) -> str:
     """The unit of the drive input u of ``scn`` as the contract tells its controllers
-    (:attr:`drillctl.core.contract.Design.u_unit`): ``N m`` on a torque drive, ``V`` on the
+    (:attr:`drillctl.control.contract.Design.u_unit`): ``N m`` on a torque drive, ``V`` on the
     paper's DC motor."""
-    from ..core.contract import U_UNITS, drive_kind
+    from ..control.contract import U_UNITS, drive_kind
 
     return U_UNITS[drive_kind(scn.to_problem().plant)]
 
@@ -131,9 +131,9 @@ def _run_once(scn: Scenario, progress: Callable[[str], None] | None, tag: str = 
 def ensemble_rows(runs: list[pd.DataFrame]) -> pd.DataFrame:
     """One row per controller from the summaries of the replicates ``runs``: each metric of
     :data:`METRICS` the mean over the replicates, with ``<metric>_lo`` and ``<metric>_hi`` its 95 %
-    Student-t interval (:func:`drillctl.core.stats.t_interval`); the status ``ok`` when every
+    Student-t interval (:func:`drillctl.analysis.stats.t_interval`); the status ``ok`` when every
     replicate ended ok, else the first other; ``replicates`` their number."""
-    from ..core.stats import t_interval
+    from ..analysis.stats import t_interval
 
     first = runs[0].copy()
     if len(runs) == 1:

@@ -10,9 +10,9 @@ from typing import Any, Callable
 
 import numpy as np
 
-from ..core.metrics import peak_to_peak, settling_time
-from ..core.plant import Plant
-from ..core.simulate import Trace
+from ..analysis.metrics import peak_to_peak, settling_time
+from ..plant.chain import Plant
+from ..sim.simulate import Trace
 
 __all__ = ["RunData", "EVIDENCE", "evidence"]
 

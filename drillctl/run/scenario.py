@@ -16,9 +16,9 @@ from typing import TYPE_CHECKING, Any, Callable
 import numpy as np
 
 from .. import __version__
-from ..core.contract import Controller
-from ..core.simulate import Problem, Trace, simulate
+from ..control.contract import Controller
 from ..errors import InputError
+from ..sim.simulate import Problem, Trace, simulate
 from . import interrupts
 from .progress import progress_bar
 
@@ -37,8 +37,8 @@ def warm_up_kernels() -> None:
     compiled loop), so that no timed controller call of a real run pays for it. Milliseconds
     once the cache is there."""
     from ..controllers import AdaptiveLQR
-    from ..core.friction import FrictionLaw, FrictionSchedule
-    from ..core.plant import Plant
+    from ..plant.chain import Plant
+    from ..plant.friction import FrictionLaw, FrictionSchedule
 
     law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)     # Table 2
     problem = Problem(plant=Plant(), frictions=(FrictionSchedule.constant(3, law),), omega_d=10.0,
@@ -48,14 +48,15 @@ def warm_up_kernels() -> None:
 
 
 def kernels_cached() -> bool:
-    """Whether numba's on-disk cache holds the entry kernels of :mod:`drillctl.core.kernels` and
-    :mod:`drillctl.core.loop_kernel` (numba writes an index ``<module>.<name>-<line>.py*.nbi``
-    beside the module): when not, the first run compiles them (tens of seconds on 2 CPUs). A
-    cache that no longer matches the source still counts: numba then compiles again, without
-    this notice."""
-    folder = Path(__file__).resolve().parents[1] / "core" / "__pycache__"
-    entries = ("kernels.ar_forecast_term", "kernels.advance_smooth", "hybrid_kernel.segment", "loop_kernel.run_samples")
-    return all(any(folder.glob(f"{name}-*.nbi")) for name in entries)
+    """Whether numba's on-disk cache holds the entry kernels (numba writes an index
+    ``<module>.<name>-<line>.py*.nbi`` for each, in :func:`drillctl.plant.jit.cache_dir`, a
+    folder named by the digest of the kernel sources): when not, the first run compiles them
+    (tens of seconds on 2 CPUs)."""
+    from ..plant.jit import cache_dir
+
+    entries = ("ar_kernel.ar_forecast_term", "kernels.advance_smooth", "hybrid_kernel.segment",
+               "loop_kernel.run_samples")
+    return all(any(cache_dir().glob(f"*/{name}-*.nbi")) for name in entries)
 
 
 @lru_cache(maxsize=1)
@@ -71,7 +72,7 @@ def _blas_pools():
 
 def run_controller(problem: Problem, controller: Controller,
                    progress: Callable[[int], None] | None = None, *, compiled: bool = True) -> Trace:
-    """:func:`drillctl.core.simulate.simulate`, with failures recorded in the trace's status:
+    """:func:`drillctl.sim.simulate.simulate`, with failures recorded in the trace's status:
     ``error`` when the controller (or the integrator) raised, with the exception and the last
     frames of its traceback as message (for a user's class run in its own process, also when that
     process ended or ran past a time limit: :mod:`drillctl.controllers.isolated`, which is closed

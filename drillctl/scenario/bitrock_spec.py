@@ -1,6 +1,6 @@
 """``friction: [{kind: bit_rock, ...}]`` of a scenario (issue #37): the bit drills under the
 bit–rock law of Richard, Germay & Detournay (2007) with its axial motion; it builds
-:class:`drillctl.core.bitrock.BitRock`. Why a friction entry and not a plant section: it takes
+:class:`drillctl.plant.bitrock.BitRock`. Why a friction entry and not a plant section: it takes
 the place of the friction law on the bit body (the torque the controllers see as disturbance is
 its TOB, as before), and the chain and its motor stay the plant they were."""
 from __future__ import annotations
@@ -9,8 +9,8 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
-from ..core.bitrock import HOOK_KINDS, BitRock, BitRockLaw, Hook
-from ..core.friction import FrictionSchedule
+from ..plant.bitrock import HOOK_KINDS, BitRock, BitRockLaw, Hook
+from ..plant.friction import FrictionSchedule
 from .fields import NonNegFloat, PosFloat
 from .yamlfile import StrictModel
 
@@ -35,7 +35,7 @@ class BitRockSpec(StrictModel):
     (zeta a epsilon d, a^2 epsilon d / 2) and wear-flat contact (a ell sigma, mu gamma a W_f / 2)
     with the depth of cut d = n (U(t) - U(t - t_n)), the bit's axial motion under the hook."""
 
-    kind: Literal["bit_rock"] = Field(..., description="selects the bit-rock law of drillctl/core/bitrock.py "
+    kind: Literal["bit_rock"] = Field(..., description="selects the bit-rock law of drillctl/plant/bitrock.py "
                                       "in place of a friction schedule")
     body: Annotated[int, Field(ge=0)] = Field(..., description="index of the bit body (0 = motor side)")
     a: PosFloat = Field(..., description="bit radius [m]")

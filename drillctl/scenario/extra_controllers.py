@@ -71,7 +71,7 @@ class TorqueFeedbackSpec(StrictModel):
 
 
 class PythonSpec(StrictModel):
-    """Your own controller: a class implementing the contract of drillctl.core.contract,
+    """Your own controller: a class implementing the contract of drillctl.control.contract,
     built as Class(name, **params), run in a process of its own (an exit, a hang or a flood of
     output of its code ends only its run, with status error)."""
 

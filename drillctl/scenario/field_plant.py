@@ -1,5 +1,5 @@
 """``plant: {kind: distributed}`` of a scenario (issue #27): a field-scale string, its sections,
-side friction, top drive and design model; it builds :class:`drillctl.core.distributed.FieldString`."""
+side friction, top drive and design model; it builds :class:`drillctl.plant.distributed.FieldString`."""
 from __future__ import annotations
 
 from typing import Annotated, Literal
@@ -7,8 +7,8 @@ from typing import Annotated, Literal
 import numpy as np
 from pydantic import Field, model_validator
 
-from ..core.distributed import DistributedString, Drive, FieldString, Inclination, Section, SideFriction
-from ..core.plant import Plant
+from ..plant.chain import Plant
+from ..plant.distributed import DistributedString, Drive, FieldString, Inclination, Section, SideFriction
 from .fields import NonNegFloat, PosFloat
 from .yamlfile import StrictModel
 
@@ -84,7 +84,7 @@ class DriveSpec(StrictModel):
 
 
 class DistributedPlantSpec(StrictModel):
-    """A field-scale string (issue #27, drillctl.core.distributed): the torsional wave equation of
+    """A field-scale string (issue #27, drillctl.plant.distributed): the torsional wave equation of
     its sections, discretised into ``cells`` cells, with distributed damping, the side friction of
     an inclined hole and a top drive; the controllers are designed on the same string lumped into
     ``model_elements`` elements and measure it at the nodes nearest that model's bodies."""

@@ -7,7 +7,7 @@ from typing import Annotated, Any, Literal, Union
 
 from pydantic import BeforeValidator, Discriminator, Field, Tag, model_validator
 
-from ..core.friction import FrictionLaw, FrictionSchedule, Sinusoid, bad_stage_start
+from ..plant.friction import FrictionLaw, FrictionSchedule, Sinusoid, bad_stage_start
 from .bitrock_spec import BitRockSpec
 from .fields import NonNegFloat, PosFloat
 from .yamlfile import StrictModel, did_you_mean

@@ -17,23 +17,23 @@ import numpy as np
 import yaml
 from pydantic import Discriminator, Field, Tag, TypeAdapter, model_validator
 
+from ..analysis.metrics import numeric_metric_names
+from ..control.lqr import horizon_steps
+from ..control.reduced import MIN_MARGIN, disturbance_seen, largest_seen
 from ..controllers import LQG, AdaptiveLQR, Controller, FiniteHorizonLQR, OpenLoop
 from ..controllers.adaptive import WARMUPS, check_window
 from ..controllers.lqg import NOISES as LQG_NOISES
 from ..controllers.lqg import READINGS
-from ..core.integrator import check_substeps
-from ..core.lqr import horizon_steps
-from ..core.metrics import numeric_metric_names
-from ..core.plant import Plant, bad_friction_body
-from ..core.reduced import MIN_MARGIN, disturbance_seen, largest_seen
-from ..core.refined import INTERIOR_Q, MAX_ELEMENTS, Refinement, refine
-from ..core.refined import READINGS as REFINE_READINGS
-from ..core.sensors import (
+from ..io.names import group_name_problem
+from ..plant.chain import Plant, bad_friction_body
+from ..plant.integrator import check_substeps
+from ..plant.refined import INTERIOR_Q, MAX_ELEMENTS, Refinement, refine
+from ..plant.refined import READINGS as REFINE_READINGS
+from ..sensing.sensors import (
     PAIR_SIGNALS,
     observability_problem,
 )
-from ..core.simulate import NOISE_DISTRIBUTIONS, NoiseSpec, Problem, check_run_size
-from ..io.names import group_name_problem
+from ..sim.simulate import NOISE_DISTRIBUTIONS, NoiseSpec, Problem, check_run_size
 from .bitrock_spec import BitRockSpec, HookSpec
 from .extra_controllers import PISpeedSpec, PythonSpec, TorqueFeedbackSpec
 from .field_plant import DistributedPlantSpec, DriveSpec, InclinationSpec, SectionSpec, SideFrictionSpec
@@ -77,7 +77,7 @@ _ADAPTIVE, _LQG, _LQR = _defaults(AdaptiveLQR), _defaults(LQG), _defaults(Finite
 class PlantSpec(StrictModel):
     """The lumped chain with its DC motor (Section 2); defaults are Table 1. With ``kind:
     refined_chain`` the chain given is the controller's model and the plant simulated has its
-    interior split into ``elements`` elements (Section 4.7, :mod:`drillctl.core.refined`)."""
+    interior split into ``elements`` elements (Section 4.7, :mod:`drillctl.plant.refined`)."""
 
     kind: Literal["lumped_chain", "refined_chain"] = "lumped_chain"
     inertias: list[PosFloat] = Field(list(_TABLE1.inertias), min_length=2,
@@ -169,7 +169,7 @@ class LeagueSpec(StrictModel):
 
 
 class IntegratorSpec(StrictModel):
-    """Plant integrator (drillctl.core.integrator)."""
+    """Plant integrator (drillctl.plant.integrator)."""
 
     kind: Literal["hybrid_exponential"] = "hybrid_exponential"
     substeps: Annotated[int, Field(ge=1, le=1000)] = Field(_PROBLEM_DEFAULTS["substeps"],
@@ -446,7 +446,7 @@ class Scenario(StrictModel):
                     out.append(f"{where}: T_B = {st.T_B:g} < T_C = {st.T_C:g} N m: the static torque is "
                                "below the Coulomb torque (no Stribeck drop)")
         if self.plant.kind == "distributed":
-            from ..core.distributed import field_reference
+            from ..plant.distributed import field_reference
 
             fs = self.plant.field()
             ref = field_reference(fs, self.omega_d, (self.friction[0].stages[0].build(),), ())

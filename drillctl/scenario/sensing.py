@@ -1,5 +1,5 @@
 """The ``sensors:`` section of a scenario (issue #25): what the rig measures and how; it builds
-:class:`drillctl.core.sensors.Sensors`."""
+:class:`drillctl.sensing.sensors.Sensors`."""
 from __future__ import annotations
 
 import dataclasses
@@ -8,7 +8,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, field_validator, model_validator
 
-from ..core.sensors import (
+from ..sensing.sensors import (
     DISTURBANCE_READINGS,
     FILTERS,
     PAIR_SIGNALS,
@@ -85,7 +85,7 @@ _SENSORS = {f.name: f.default for f in dataclasses.fields(Sensors) if f.default 
 
 
 class SensorModelSpec(StrictModel):
-    """One sensor's imperfections (drillctl.core.sensors, applied in this order: low-pass,
+    """One sensor's imperfections (drillctl.sensing.sensors, applied in this order: low-pass,
     bias, noise, quantisation, update rate, delay), in the signal's unit."""
 
     cutoff: PosFloatOrInf | None = Field(None, description="corner frequency of a first-order low-pass [Hz]; "

@@ -2,9 +2,9 @@
 
 The signal is ``trace.f`` of one controller's run of a scenario (the paper: the adaptive run of
 Section 4.1). For each window (t_start, t_end) and order n: fit AR(n) by least squares (37) on
-the N samples ending at t_start with :func:`drillctl.core.ar.fit_ar`, then run the model free
+the N samples ending at t_start with :func:`drillctl.control.ar.fit_ar`, then run the model free
 from the last n samples, f̂(t_start + j Ts) = e_1ᵀ G^j F (40), with
-:func:`drillctl.core.lqr.forecast`, up to t_end. The error is reported as an RMS over the whole
+:func:`drillctl.control.lqr.forecast`, up to t_end. The error is reported as an RMS over the whole
 forecast span and over its first ``first_span`` seconds, in N m and relative to the RMS of the
 signal over the same span (1 = no better than forecasting zero).
 
@@ -23,10 +23,9 @@ from typing import TYPE_CHECKING, Annotated, Any, Literal
 import numpy as np
 from pydantic import Field, model_validator
 
-from ..core.ar import fit_ar
-from ..core.lqr import forecast
-from ..core.metrics import EDGE
-from ..core.simulate import Trace
+from ..analysis.metrics import EDGE
+from ..control.ar import fit_ar
+from ..control.lqr import forecast
 from ..errors import SweepError
 from ..io.atomic import write_json_atomic
 from ..io.folder import RunFolder
@@ -34,6 +33,7 @@ from ..io.provenance import record
 from ..run import interrupts
 from ..run.scenario import root_attrs, run_controller
 from ..scenario.yamlfile import FILE_NAME, IDENTIFIER, StrictModel
+from ..sim.simulate import Trace
 
 __all__ = ["ARWindowSpec", "ARPredictionSpec", "ARForecast", "ARWindowResult", "ARStudyResult",
            "forecast_window", "run_ar_prediction"]
@@ -171,7 +171,7 @@ def forecast_window(t: np.ndarray, f: np.ndarray, orders: list[int], N: int, t_s
     N : fit window [samples], the N samples ending at t_start.
     t_start, t_end : forecast start (last fitted sample) and end [s].
     first_span : length of the short error span [s].
-    cond_max, rho_max : the order guards of :func:`drillctl.core.ar.fit_ar` (inf: none).
+    cond_max, rho_max : the order guards of :func:`drillctl.control.ar.fit_ar` (inf: none).
     """
     t = np.asarray(t, dtype=float)
     f = np.asarray(f, dtype=float)

@@ -23,9 +23,9 @@ import re
 import numpy as np
 import pandas as pd
 
-from ..core.metrics import EDGE
-from ..core.plant import Plant
-from ..core.simulate import Trace
+from ..analysis.metrics import EDGE
+from ..plant.chain import Plant
+from ..sim.simulate import Trace
 
 __all__ = ["SineFit", "fit_sinusoid", "amplitude_columns", "spectrum_table", "ratio_table",
            "QUANTITIES"]

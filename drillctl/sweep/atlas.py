@@ -13,7 +13,7 @@ win). Written into the sweep's folder:
   non-finite) and whose bit is still in stick-slip at the end (SSI ≥ :data:`STICK_SSI`), each
   with its Wilson interval, and a rival's stick-slip share against the focus's (paired test);
 - ``sensitivity.csv``: per rival and parameter, the first-order index of a's win (0/1) and of
-  the relative difference, with bootstrap intervals (:func:`drillctl.core.stats.first_order_index`),
+  the relative difference, with bootstrap intervals (:func:`drillctl.analysis.stats.first_order_index`),
   its test of no dependence and the multiplicity correction over rivals x parameters;
 - ``headline.md``: the paragraph the README prints: it names what the win depends on only from
   :data:`MIN_SAMPLES` samples on and only for indices that pass the correction;
@@ -27,7 +27,15 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..core.stats import LEVEL, bin_codes, first_order_interval, first_order_p, holm, two_proportion_p, wilson_interval
+from ..analysis.stats import (
+    LEVEL,
+    bin_codes,
+    first_order_interval,
+    first_order_p,
+    holm,
+    two_proportion_p,
+    wilson_interval,
+)
 from ..errors import POINT_FAILED, SweepError
 
 if TYPE_CHECKING:  # pragma: no cover

@@ -25,7 +25,7 @@ OnDone = Callable[[PointTask, "PointRecord | None", "BaseException | None"], Non
 
 #: what the fork server imports once, before it forks the workers: what a worker runs (the
 #: scenario schema, the core, h5py's writers) and numba with the kernels' module
-PRELOAD = ["drillctl.sweep.point", "drillctl.io.traces", "drillctl.core.kernels"]
+PRELOAD = ["drillctl.sweep.point", "drillctl.io.traces", "drillctl.plant.kernels"]
 
 
 def check_engine(engine: str, scheduler: str | None, jobs: int | None) -> None:

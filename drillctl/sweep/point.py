@@ -16,12 +16,12 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, Iterable
 
 from .. import __version__
-from ..core.simulate import Problem, Trace
 from ..io.atomic import write_json_atomic
 from ..io.digest import digests
 from ..io.provenance import code_fingerprint, code_version
 from ..run.scenario import root_attrs, run_controller
 from ..scenario import Scenario, parse_scenario
+from ..sim.simulate import Problem, Trace
 from .layout import POINT_FILES, canonical_json, point_dir
 
 if TYPE_CHECKING:  # pragma: no cover

@@ -14,7 +14,7 @@ from typing import Annotated, Any, Literal, Union
 import numpy as np
 from pydantic import Field, field_validator, model_validator
 
-from ..core.metrics import numeric_metric_names
+from ..analysis.metrics import numeric_metric_names
 from ..scenario.models import MAX_DESCRIPTION, MAX_SEED
 from ..scenario.yamlfile import FILE_NAME, IDENTIFIER, StrictModel
 from ..studies.expr import FUNCTIONS, Expr, ExprError
@@ -31,7 +31,7 @@ _NAME = IDENTIFIER
 
 def metric_columns(n_bodies: int) -> tuple[str, ...]:
     """The numeric result columns of a sweep's summary.csv on a chain of ``n_bodies`` bodies (what
-    a plot's ``y`` may name): each run's metrics (:func:`drillctl.core.metrics.numeric_metric_names`)
+    a plot's ``y`` may name): each run's metrics (:func:`drillctl.analysis.metrics.numeric_metric_names`)
     and the point's wall time ``wall_s`` [s]."""
     return (*numeric_metric_names(n_bodies), "wall_s")
 

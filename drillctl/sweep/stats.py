@@ -25,7 +25,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..core.stats import t_interval, wilson_interval
+from ..analysis.stats import t_interval, wilson_interval
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd

@@ -1,18 +1,19 @@
-"""The compiled time stepping of :class:`drillctl.core.distributed.WaveIntegrator` (numba,
+"""The compiled time stepping of :class:`drillctl.plant.distributed.WaveIntegrator` (numba,
 imported on first use). One call advances the node chain by ``nsteps`` steps of ``dt`` with the
 drive's input held; the formulas are those of the module docstring of
-:mod:`drillctl.core.distributed`, written once here (the tests hold them to closed forms)."""
+:mod:`drillctl.plant.distributed`, written once here (the tests hold them to closed forms)."""
 from __future__ import annotations
 
 import math
 
 import numpy as np
-from numba import njit
+
+from .jit import njit
 
 __all__ = ["wave_advance"]
 
 
-@njit(cache=True)
+@njit
 def wave_advance(phi, om, TD, nsteps, dt, inv_I, k, c, thr, ratio, om_s, law, noise, u, drive,
                  t0, xd0, omega_d, TD_d, meas, q_phi, q_om, q_TD):
     """Advance ``phi``, ``om`` (node angles [rad] and speeds [rad/s], in place) and the drive
@@ -70,7 +71,7 @@ def wave_advance(phi, om, TD, nsteps, dt, inv_I, k, c, thr, ratio, om_s, law, no
     return TD, J, events, mode
 
 
-@njit(cache=True)
+@njit
 def _side(T_s, w, F, om_s, ratio):
     """The side friction [N m] on a node of threshold ``T_s`` turning at ``w`` [rad/s], Aarsnes &
     Shor's (2018) eqs. (20)–(22): ``F`` = F̃, the torque that brings the node to rest within the
@@ -83,7 +84,7 @@ def _side(T_s, w, F, om_s, ratio):
     return min(max(F, -lim), lim)
 
 
-@njit(cache=True)
+@njit
 def _cost(phi, om, TD, t, xd0, omega_d, TD_d, meas, q_phi, q_om, q_TD):
     """εᵀQε at the measured nodes (Q diagonal)."""
     s = q_TD * (TD - TD_d) ** 2

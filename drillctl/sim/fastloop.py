@@ -1,11 +1,11 @@
 """The compiled path of the one closed loop, for the built-in control laws.
 
-:func:`drillctl.core.simulate.simulate` drives :class:`~drillctl.core.simulate.ClosedLoop` sample
+:func:`drillctl.sim.simulate.simulate` drives :class:`~drillctl.sim.simulate.ClosedLoop` sample
 by sample in Python; for a lumped chain without sensors and a controller of exactly one of the
 built-in classes, it hands the run to :func:`run_compiled` instead, which runs every sample in
-the compiled kernel :func:`drillctl.core.loop_kernel.run_samples`: measurement, control law and
+the compiled kernel :func:`drillctl.sim.loop_kernel.run_samples`: measurement, control law and
 the interval's integration with its friction events and stage starts
-(:mod:`drillctl.core.hybrid_kernel`). Only a sample that is to stop the run (a divergence, too
+(:mod:`drillctl.plant.hybrid_kernel`). Only a sample that is to stop the run (a divergence, too
 many events) goes to ``ClosedLoop.advance``, which writes the message or raises. The
 controller's state lives in the arrays of its :class:`CompiledLaw`, read and written by the
 kernel, and is handed back to the controller when the run ends. The Python loop stays the
@@ -18,12 +18,12 @@ from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
-from .friction import STAGE_TOL, FrictionLaw, Sinusoid
-from .integrator import _FIXED_POINT_ITERS, _MAX_EVENTS_PER_INTERVAL, _SAME_STEP, PlantState
-from .kernel_codes import LOOP_END, LOOP_HAND_BACK, LOOP_PAUSE
+from ..plant.friction import STAGE_TOL, FrictionLaw, Sinusoid
+from ..plant.integrator import _FIXED_POINT_ITERS, _MAX_EVENTS_PER_INTERVAL, _SAME_STEP, PlantState
+from .codes import LOOP_END, LOOP_HAND_BACK, LOOP_PAUSE
 
 if TYPE_CHECKING:
-    from .contract import Controller
+    from ..control.contract import Controller
     from .simulate import ClosedLoop, Problem, _Recorder
 
 __all__ = ["CompiledLaw", "compiled_law_of", "run_compiled", "LoopStats", "NOT_TIMED", "PROGRESS_EVERY"]
@@ -53,7 +53,7 @@ class CompiledLaw:
         prediction and estimate [rad, rad/s, N m].
     pi : the PI speed loop's and torque feedback's settings and state (Kp, Ki, g, k_ref, Ts, I,
         k_1, c_1, a_hp, a_lp, α, ζ, hp, lp, τ_prev, 1.0 once τ_prev exists), read and written by
-        the kernel (:func:`drillctl.core.loop_kernel._pi_speed`).
+        the kernel (:func:`drillctl.sim.loop_kernel._pi_speed`).
     restore : called with this law and the last sample's info when the run ends: the
         controller takes its state back (sample count, x̂, u_prev, info).
     """
@@ -77,7 +77,7 @@ class CompiledLaw:
     def of(cls, code: int, u_max: float, *, n: int = 0, N: int = 1, N_min: int = 0, warmup: int = 0,
            count: int = 0, cond_max: float = 0.0, rho_max: float = 0.0, u_prev: float = 0.0,
            has_x_hat: bool = False, **arrays) -> "CompiledLaw":
-        """The law ``code`` (:mod:`drillctl.core.kernel_codes`) with its settings; ``arrays``
+        """The law ``code`` (:mod:`drillctl.sim.codes`) with its settings; ``arrays``
         are the fields above (float64, C-contiguous)."""
         ints = np.array([code, n, N, N_min, warmup, count], dtype=np.int64)
         floats = np.array([u_max, cond_max, rho_max, u_prev, 1.0 if has_x_hat else 0.0])
@@ -135,7 +135,7 @@ def _info_arrays(rec: "_Recorder", K: int):
 @dataclass
 class _Tables:
     """What the kernel reads of the stages, indexed [stage] and [stage, friction mode code]
-    (:func:`drillctl.core.hybrid_kernel.mode_code`): the propagators of the sub-step h (scipy's,
+    (:func:`drillctl.plant.hybrid_kernel.mode_code`): the propagators of the sub-step h (scipy's,
     as the Python path caches them), the mode matrices, the law rows, the measurement's law rows
     and the operating points (u_d, T_F(ω_d), x_d(0), v_d)."""
 

@@ -1,4 +1,4 @@
-"""The controller contract: what :func:`drillctl.core.simulate.simulate` drives.
+"""The controller contract: what :func:`drillctl.sim.simulate.simulate` drives.
 
 Like scipy's ``OdeSolver`` (``step()`` does the bookkeeping, ``_step_impl()`` the maths), the
 base class does what every controller shares — it keeps the design and saturates the voltage —
@@ -11,8 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..plant.chain import Discretisation, Plant
 from .estimator import Outputs, make_estimator
-from .plant import Discretisation, Plant
 
 __all__ = ["Controller", "Design", "designed", "NotDesignedError", "drive_kind", "U_UNITS"]
 
@@ -82,9 +82,9 @@ class Design:
     u_max : limit of |u| [V, or N m on a torque drive: :attr:`u_unit`].
     plant : the physical chain the model was built from (inertias, stiffness, motor constants),
         for controllers tuned by a rule on the plant data; None when only the model is known.
-    outputs : what is measured when it is not the whole state (:class:`~drillctl.core.estimator.Outputs`:
+    outputs : what is measured when it is not the whole state (:class:`~drillctl.control.estimator.Outputs`:
         y = C ε + w); None: the controller gets ε itself.
-    field : the distributed string (:class:`~drillctl.core.distributed.FieldString`) when the plant
+    field : the distributed string (:class:`~drillctl.plant.distributed.FieldString`) when the plant
         is one, for controllers tuned by a rule on the string (its impedance, its first mode); None
         on a lumped chain.
 
@@ -136,7 +136,7 @@ class Controller(ABC):
     When ``design.outputs`` is set (not every state is measured, ``sensors:`` of a scenario),
     ``step`` is given the measured outputs y instead of ε; unless the class sets
     :attr:`output_feedback`, the base then runs the Kalman estimator of
-    :mod:`drillctl.core.estimator` and ``_step_impl`` receives its estimate ε̂.
+    :mod:`drillctl.control.estimator` and ``_step_impl`` receives its estimate ε̂.
 
     Examples
     --------

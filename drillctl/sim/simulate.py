@@ -8,19 +8,19 @@ from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
-from .contract import Controller, Design
-from .estimator import Outputs
+from ..control.contract import Controller, Design
+from ..control.estimator import Outputs
+from ..plant.chain import Plant, discretise, reference
+from ..plant.friction import FrictionSchedule
+from ..plant.integrator import HybridIntegrator, check_substeps
+from ..plant.refined import Refinement
+from ..plant.stages import StageTable
+from ..sensing.sensors import PAIR_SIGNALS, Readout, Sensors
 from .fastloop import compiled_law_of, run_compiled
-from .friction import FrictionSchedule
-from .integrator import HybridIntegrator, check_substeps
-from .plant import Plant, discretise, reference
-from .refined import Refinement
-from .sensors import PAIR_SIGNALS, Readout, Sensors
-from .stages import StageTable
 
 if TYPE_CHECKING:
-    from .bitrock import BitRock
-    from .distributed import FieldString
+    from ..plant.bitrock import BitRock
+    from ..plant.distributed import FieldString
 
 __all__ = ["Problem", "NoiseSpec", "Trace", "Observation", "ClosedLoop", "simulate", "design_for", "DIVERGED_ERROR",
            "NOISE_DISTRIBUTIONS", "check_run_size", "MAX_SAMPLES", "MAX_SUBSTEPS"]
@@ -121,19 +121,19 @@ class Problem:
         the friction bodies and Q are then the model's, the one the controller is designed on
         and receives the state of, and the trace records; Jx weighs the simulated state by
         ``refined.Q``.
-    sensors : what is measured and how (:mod:`drillctl.core.sensors`); None: the controllers
+    sensors : what is measured and how (:mod:`drillctl.sensing.sensors`); None: the controllers
         read the whole state and the disturbance off the plant.
     distributed : when set, the plant simulated is this distributed string
-        (:class:`~drillctl.core.distributed.FieldString`), and ``plant`` is its design model
+        (:class:`~drillctl.plant.distributed.FieldString`), and ``plant`` is its design model
         (``distributed.model_plant()``), measured at the string's nodes nearest its bodies.
     bit_rock : when set, the bit drills under the RGD bit–rock law with its axial motion
-        (:class:`~drillctl.core.bitrock.BitRock`, stepped by
-        :class:`~drillctl.core.bitrock_step.BitRockIntegrator`); ``frictions`` is then its one
+        (:class:`~drillctl.plant.bitrock.BitRock`, stepped by
+        :class:`~drillctl.plant.bitrock_step.BitRockIntegrator`); ``frictions`` is then its one
         schedule, the BitRock as its law.
 
     Examples
     --------
-    >>> from drillctl.core import FrictionLaw
+    >>> from drillctl.plant import FrictionLaw
     >>> law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)   # Table 2
     >>> problem = Problem(Plant(), (FrictionSchedule.constant(3, law),), omega_d=10.0, Ts=0.005,
     ...                   duration=0.05, Q=np.eye(9), R=1.0)
@@ -200,11 +200,11 @@ class Trace:
     Jx : cumulative ∫ εᵀQε dt (44) [rad² s + rad²/s for Q = diag(I, 0)].
     Eu : cumulative ∫ u²/R_DC dt (45) [J].
     ctrl_ns : wall time of each controller call [ns]; −1 where no call was timed (the
-        compiled path, :data:`~drillctl.core.fastloop.NOT_TIMED`).
+        compiled path, :data:`~drillctl.sim.fastloop.NOT_TIMED`).
     info : controller diagnostics per sample.
     events : friction mode changes during the run.
     modes : friction mode of each friction body at t_k (0 sticking, +1 slipping forwards,
-        −1 backwards; see :mod:`drillctl.core.friction`).
+        −1 backwards; see :mod:`drillctl.plant.friction`).
     status : ``ok``, ``diverged`` (stopped early), or a failure recorded by the caller.
     message : why the status is not ``ok``.
     y : with sensors, the measured outputs the controller was given (:attr:`Observation.y`),
@@ -254,7 +254,7 @@ def design_for(problem: Problem) -> Design:
 
     Examples
     --------
-    >>> from drillctl.core import FrictionLaw
+    >>> from drillctl.plant import FrictionLaw
     >>> law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)   # Table 2
     >>> problem = Problem(Plant(), (FrictionSchedule.constant(3, law),), omega_d=10.0, Ts=0.005,
     ...                   duration=0.05, Q=np.eye(9), R=1.0)
@@ -275,10 +275,10 @@ def design_for(problem: Problem) -> Design:
 
 
 def estimator_setup(sensors: Sensors, problem: Problem) -> dict:
-    """The :class:`~drillctl.core.estimator.Outputs` fields of issue #36: the modal truncation the
+    """The :class:`~drillctl.control.estimator.Outputs` fields of issue #36: the modal truncation the
     estimator works on (``sensors.design_model``), each output's update period and delay, the
     disturbance reading's delay, and whether the estimator is delay-aware."""
-    from .reduced import largest_seen, modal_design
+    from ..control.reduced import largest_seen, modal_design
 
     n, bodies = problem.plant.n_bodies, problem.friction_bodies
     choice, modal = sensors.design_model, None
@@ -417,7 +417,7 @@ class ClosedLoop:
     --------
     Hold the operating-point voltage u_d for the K = 0.05 s / 5 ms = 10 intervals of the run:
 
-    >>> from drillctl.core import FrictionLaw
+    >>> from drillctl.plant import FrictionLaw
     >>> law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)   # Table 2
     >>> problem = Problem(Plant(), (FrictionSchedule.constant(3, law),), omega_d=10.0, Ts=0.005,
     ...                   duration=0.05, Q=np.eye(9), R=1.0)
@@ -434,13 +434,13 @@ class ClosedLoop:
         self.plant, self._frictions, Q, self._measure = problem.simulated()
         self._reference_of = reference
         if problem.distributed is not None:
-            from .distributed import FieldIntegrator, field_reference
+            from ..plant.distributed import FieldIntegrator, field_reference
 
             fs = problem.distributed
             self._integ = FieldIntegrator(fs, Q)
             self._reference_of = lambda plant, omega_d, laws, bodies: field_reference(fs, omega_d, laws, bodies)
         elif problem.bit_rock is not None:
-            from .bitrock_step import BitRockIntegrator
+            from ..plant.bitrock_step import BitRockIntegrator
 
             self._integ = BitRockIntegrator(self.plant, problem.bit_rock, problem.omega_d, problem.Ts, Q)
         else:
@@ -463,7 +463,7 @@ class ClosedLoop:
         --------
         The plant starts at rest, so the error is −x_d(0) and nothing has been spent:
 
-        >>> from drillctl.core import FrictionLaw
+        >>> from drillctl.plant import FrictionLaw
         >>> law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)   # Table 2
         >>> problem = Problem(Plant(), (FrictionSchedule.constant(3, law),), omega_d=10.0, Ts=0.005,
         ...                   duration=0.05, Q=np.eye(9), R=1.0)
@@ -489,7 +489,7 @@ class ClosedLoop:
 
     @property
     def modes(self) -> tuple[int, ...]:
-        """The friction mode of each friction body now (see :mod:`drillctl.core.friction`)."""
+        """The friction mode of each friction body now (see :mod:`drillctl.plant.friction`)."""
         return self._state.modes
 
     @property
@@ -499,7 +499,7 @@ class ClosedLoop:
 
     def bit_values(self) -> dict[str, float] | None:
         """A bit-rock plant's ROP, WOB, TOB, depth of cut, delay and position now
-        (:data:`~drillctl.core.bitrock_step.RECORDED`); None for any other plant."""
+        (:data:`~drillctl.plant.bitrock_step.RECORDED`); None for any other plant."""
         recorded = getattr(self._state, "recorded", None)
         return None if recorded is None else recorded()
 
@@ -556,7 +556,7 @@ class ClosedLoop:
         --------
         The voltage is clipped to ±u_max = ±200 V; one call advances one sample:
 
-        >>> from drillctl.core import FrictionLaw
+        >>> from drillctl.plant import FrictionLaw
         >>> law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)   # Table 2
         >>> problem = Problem(Plant(), (FrictionSchedule.constant(3, law),), omega_d=10.0, Ts=0.005,
         ...                   duration=0.05, Q=np.eye(9), R=1.0)
@@ -624,8 +624,8 @@ def simulate(problem: Problem, controller: Controller, design: Design | None = N
 
     A built-in controller (exactly AdaptiveLQR with path ``fast``, FiniteHorizonLQR, LQG
     measuring every state, OpenLoop) on a lumped chain without sensors runs on the compiled path
-    (:mod:`drillctl.core.fastloop`: the same loop in one kernel, to 1e-12 of this one; its
-    ``ctrl_ns`` are :data:`~drillctl.core.fastloop.NOT_TIMED`); every other run, and every run
+    (:mod:`drillctl.sim.fastloop`: the same loop in one kernel, to 1e-12 of this one; its
+    ``ctrl_ns`` are :data:`~drillctl.sim.fastloop.NOT_TIMED`); every other run, and every run
     with ``compiled=False`` or ``fast_integrator=False``, takes the Python loop, the reference.
 
     Parameters
@@ -648,7 +648,7 @@ def simulate(problem: Problem, controller: Controller, design: Design | None = N
     --------
     A controller that applies the operating-point voltage u_d, on a run of K = 10 samples:
 
-    >>> from drillctl.core import FrictionLaw
+    >>> from drillctl.plant import FrictionLaw
     >>> law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)   # Table 2
     >>> problem = Problem(Plant(), (FrictionSchedule.constant(3, law),), omega_d=10.0, Ts=0.005,
     ...                   duration=0.05, Q=np.eye(9), R=1.0)

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .plant import Plant
+from .chain import Plant
 
 __all__ = ["Refinement", "refine", "READINGS", "INTERIOR_Q", "MAX_ELEMENTS"]
 

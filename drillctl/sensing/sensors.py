@@ -38,7 +38,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .plant import Plant, state_labels
+from ..plant.chain import Plant, state_labels
 
 __all__ = ["SensorModel", "Sensors", "SensorBank", "Readout", "DISTURBANCE_READINGS", "FILTERS", "PAIR_SIGNALS",
            "SENSOR_NOISES", "signal_names", "unobservable_states", "observability_problem", "current_scale"]
@@ -144,11 +144,11 @@ class Sensors:
     disturbance_walk : with ``disturbance: observer``, the variance of the disturbance state's
         random walk a sample [N² m²].
     design_model : the estimator's design model: ``full`` (the controllers' model), ``auto`` (the
-        largest modal truncation the measured set sees, :mod:`drillctl.core.reduced`) or a number
+        largest modal truncation the measured set sees, :mod:`drillctl.control.reduced`) or a number
         of flexible modes.
     estimator : ``steady`` (a steady-state Kalman filter on the readings as they arrive) or
         ``delay_aware`` (each reading used for the instant it was taken,
-        :class:`~drillctl.core.estimator.DelayAwareEstimator`).
+        :class:`~drillctl.control.estimator.DelayAwareEstimator`).
     """
 
     measured: tuple[str, ...]
@@ -168,17 +168,18 @@ class Sensors:
         return self.models.get(signal, _PERFECT)
 
     def measured_index(self, n_bodies: int) -> np.ndarray:
-        """Index in the state of each measured signal (``current`` measures T_D)."""
+        """Index in the state of a chain of ``n_bodies`` bodies of each measured signal (``current``
+        measures T_D)."""
         names = signal_names(n_bodies)
         return np.array([names.index(s) for s in self.measured], dtype=np.int64)
 
     def full_state(self, n_bodies: int) -> bool:
-        """Whether every state is measured."""
+        """Whether every state of a chain of ``n_bodies`` bodies is measured."""
         return len(set(self.measured)) == 2 * n_bodies + 1
 
     def output_feedback(self, n_bodies: int) -> bool:
-        """Whether the state-feedback controllers get a state estimator (always when the
-        disturbance is the estimator's to estimate)."""
+        """Whether the state-feedback controllers on a chain of ``n_bodies`` bodies get a state
+        estimator (always when the disturbance is the estimator's to estimate)."""
         return self.filter == "kalman" or self.disturbance == "observer" or not self.full_state(n_bodies)
 
     def nyquist(self, Ts: float) -> dict[str, float]:
@@ -187,12 +188,13 @@ class Sensors:
         return {s: math.pi / (self.model(s).every * Ts) for s in self.measured}
 
     def output_matrix(self, n_bodies: int) -> np.ndarray:
-        """C of y = C ε + w: the rows of the identity of the measured states."""
+        """C of y = C ε + w on a chain of ``n_bodies`` bodies: the rows of the identity of the
+        measured states."""
         return np.eye(2 * n_bodies + 1)[self.measured_index(n_bodies)]
 
     def noise_cov(self, plant: Plant) -> np.ndarray:
         """The covariance of the measured outputs' errors, in state units (a current's [A²]
-        times K_e²), each at least :data:`VARIANCE_FLOOR`."""
+        times K_e², K_e the ``plant``'s), each at least :data:`VARIANCE_FLOOR`."""
         g = current_scale(plant)
         v = [self.model(s).variance_seen * (g ** 2 if s == "current" else 1.0) for s in self.measured]
         return np.diag(np.maximum(v, VARIANCE_FLOOR))
@@ -220,7 +222,7 @@ def unobservable_states(A: np.ndarray, C: np.ndarray, labels: list[str], tol: fl
     --------
     Speeds alone do not see where a free chain is (the rigid rotation moves every angle):
 
-    >>> from drillctl.core.plant import Plant, state_labels
+    >>> from drillctl.plant.chain import Plant, state_labels
     >>> A, _, _ = Plant().matrices((3,))
     >>> speeds = np.eye(9)[4:8]
     >>> unobservable_states(A, speeds, state_labels(4))
@@ -330,7 +332,7 @@ def _scaled(model: SensorModel, c: float) -> SensorModel:
 
 
 class Readout:
-    """The measurement step of :class:`~drillctl.core.simulate.ClosedLoop` when a run has
+    """The measurement step of :class:`~drillctl.sim.simulate.ClosedLoop` when a run has
     sensors: from the simulated plant at t_k to the outputs y and the disturbance f the
     controllers get.
 

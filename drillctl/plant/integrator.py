@@ -19,7 +19,7 @@ by regula falsi (Illinois) on the exact solution of the sub-step, the state is t
 new side of the boundary, and integration restarts there in the new mode. Friction is
 continuous at |ω| = φ_c, so a mode change never makes the torque jump.
 
-A torque that depends on time only (:class:`~drillctl.core.friction.Sinusoid`, Section 4.5) is
+A torque that depends on time only (:class:`~drillctl.plant.friction.Sinusoid`, Section 4.5) is
 a mode of its own, DRIVEN, that never changes: its quadratic on a sub-step goes through its exact
 values at the three nodes (no iteration), in the compiled kernel as in the Python path.
 
@@ -33,8 +33,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .chain import Plant, expm
 from .friction import DRIVEN, SLIP_NEG, SLIP_POS, STICK, FrictionLaw, Sinusoid
-from .plant import Plant, expm
 from .stages import StageTable
 
 __all__ = ["HybridIntegrator", "PlantState", "IntegrationError", "check_substeps", "MAX_CONTRACTION",
@@ -114,7 +114,7 @@ class HybridIntegrator:
     Ts : sampling period [s]; sub-steps are Ts/substeps long.
     substeps : number of sub-steps per sampling interval.
     Q : weight of the cost Jx (44) on the plant state.
-    fast : integrate in the compiled kernel :func:`drillctl.core.hybrid_kernel.segment`, events
+    fast : integrate in the compiled kernel :func:`drillctl.plant.hybrid_kernel.segment`, events
         included (the same steps and formulas; the compiled loop uses it too); ``False`` keeps
         every sub-step and event in Python (the reference path the kernel is tested against).
     """
@@ -208,7 +208,7 @@ class HybridIntegrator:
 
     # ---- internals --------------------------------------------------------------------
     def _advance_compiled(self, state, t0, t1, u, noise, laws, xd0, vd):
-        """:meth:`advance` by :func:`drillctl.core.hybrid_kernel.segment`: the smooth sub-steps
+        """:meth:`advance` by :func:`drillctl.plant.hybrid_kernel.segment`: the smooth sub-steps
         and the events (the same steps as below, compiled; the compiled loop integrates with it
         too)."""
         from .hybrid_kernel import segment  # numba, imported on first use (not with the core)
@@ -226,7 +226,7 @@ class HybridIntegrator:
 
     def mode_tables(self, laws: tuple[FrictionLaw, ...]):
         """(E_half, E_full, M_z, law rows) of every friction mode set under ``laws`` with the
-        nominal sub-step, indexed [0, code] by :func:`drillctl.core.hybrid_kernel.mode_code` (a
+        nominal sub-step, indexed [0, code] by :func:`drillctl.plant.hybrid_kernel.mode_code` (a
         friction law takes 3 modes, a driven torque 1; codes no mode set has are zeros). Kept
         per process for the last few (plant, bodies, h, laws): the controllers of a sweep point
         share them; the kernels only read them."""

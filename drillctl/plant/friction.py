@@ -2,7 +2,7 @@
 
 The law is continuous at |ω| = φ_c but its slope inside the sticking band is
 ``T_B/φ_c`` (≈ 2·10⁶ N m s for Table 2): the integrator treats the band as its own
-linear mode, see :mod:`drillctl.core.integrator`.
+linear mode, see :mod:`drillctl.plant.integrator`.
 """
 from __future__ import annotations
 

@@ -12,7 +12,7 @@ The law (RGD section 2; the notation of the issue and of docs/model.md, section 
 - the bit is on bottom while d > 0; with d ≤ 0 it has left the bottom and W = T = 0.
 
 The contact is set-valued where the motion it resists stops: a bit at rest holds any torque in
-[−T_f, T_c + T_f] and any contact force in [0, a ℓ σ] (:mod:`drillctl.core.bitrock_step` says how
+[−T_f, T_c + T_f] and any contact force in [0, a ℓ σ] (:mod:`drillctl.plant.bitrock_step` says how
 the scheme takes that). A steady drilling state at bit speed ω and rate of penetration V has
 d = 2π V / ω (t_n = 2π/(n ω)), W = ζ a ε d + a ℓ σ and T = ½ a² ε d + ½ μ γ a² ℓ σ: the
 operating point every controller is designed around.
@@ -155,7 +155,7 @@ class BitRock:
     """The bit of a lumped chain drilling under the RGD law, with its axial motion.
 
     It takes the place of a friction law on ``body`` (the torque it puts there is the TOB), and
-    is stepped by :class:`drillctl.core.bitrock_step.BitRockIntegrator`.
+    is stepped by :class:`drillctl.plant.bitrock_step.BitRockIntegrator`.
 
     Attributes
     ----------

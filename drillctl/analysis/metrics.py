@@ -1,6 +1,6 @@
 """Scalar figures of merit of one run (Section 4 of the paper); numpy only.
 
-The state is laid out as x = [φ_0..φ_{n-1}, φ̇_0..φ̇_{n-1}, T_D] (see :mod:`drillctl.core.plant`),
+The state is laid out as x = [φ_0..φ_{n-1}, φ̇_0..φ̇_{n-1}, T_D] (see :mod:`drillctl.plant.chain`),
 so the angle error of body b is ε[:, b] and its velocity error ε[:, n + b].
 """
 from __future__ import annotations
@@ -9,8 +9,8 @@ from typing import Any
 
 import numpy as np
 
-from .plant import Plant
-from .simulate import Trace
+from ..plant.chain import Plant
+from ..sim.simulate import Trace
 
 __all__ = ["window_slice", "peak_to_peak", "converged", "settling_time", "summary_metrics", "bit_metrics", "EDGE",
            "CONVERGED_TOL", "SETTLE_TOL", "numeric_metric_names", "stick_slip_severity", "time_stuck",
@@ -358,7 +358,7 @@ def numeric_metric_names(n_bodies: int) -> tuple[str, ...]:
 
 
 def bit_metrics(trace: Trace) -> dict[str, float]:
-    """A bit-rock run's means over the run (:mod:`drillctl.core.bitrock_step`); {} for any other.
+    """A bit-rock run's means over the run (:mod:`drillctl.plant.bitrock_step`); {} for any other.
 
     Keys
     ----
@@ -397,7 +397,7 @@ def summary_metrics(trace: Trace, plant: Plant, tol: float = CONVERGED_TOL, wind
     p2p_body{n-1} : the same for the last body [rad].
     converged : :func:`converged` with ``tol`` and ``window``.
     ctrl_us : mean wall time of one controller call [µs]; NaN when the calls were not timed
-        (the compiled path of :func:`~drillctl.core.simulate.simulate`, ``ctrl_ns`` −1).
+        (the compiled path of :func:`~drillctl.sim.simulate.simulate`, ``ctrl_ns`` −1).
     events : number of friction mode changes.
     ssi : :func:`stick_slip_severity` of the bit over the last ``window`` [-].
     t_stuck : :func:`time_stuck`, bit below :data:`STUCK_SPEED` [s].

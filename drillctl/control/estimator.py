@@ -61,7 +61,7 @@ class Outputs:
     process_cov : the estimator's process covariance Q_w (nx, nx).
     prior : the error at t_0 of a rig at rest, −x_d(0) (the estimators' prior ε̂⁻_0).
     modal : the estimator's design model when it is a modal truncation
-        (:class:`~drillctl.core.reduced.ModalDesign`); None: the controllers' own model.
+        (:class:`~drillctl.control.reduced.ModalDesign`); None: the controllers' own model.
     every, delay : each output's update period and delay [samples] (its sensor's).
     f_delay : the disturbance reading's delay [samples] (0 when read off the plant).
     delay_aware : whether the estimator uses each reading for the instant it was taken
@@ -125,8 +125,8 @@ class StateEstimator:
     --------
     With every state measured and vanishing measurement noise the estimate is the measurement:
 
-    >>> from drillctl.core import Plant, discretise
-    >>> from drillctl.core.contract import Design
+    >>> from drillctl.plant import Plant, discretise
+    >>> from drillctl.control.contract import Design
     >>> A, B, D = Plant().matrices((3,))
     >>> disc = discretise(A, B, D, 0.005)
     >>> out = Outputs(np.eye(9), tuple("abcdefghi"), 1e-14 * np.eye(9), 1e-6 * np.eye(9), np.zeros(9))

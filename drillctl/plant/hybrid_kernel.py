@@ -1,7 +1,7 @@
-"""One sampling interval of :meth:`drillctl.core.integrator.HybridIntegrator.advance_sample`,
-events included, compiled (numba), for :mod:`drillctl.core.loop_kernel` (issue #38).
+"""One sampling interval of :meth:`drillctl.plant.integrator.HybridIntegrator.advance_sample`,
+events included, compiled (numba), for :mod:`drillctl.sim.loop_kernel` (issue #38).
 
-:func:`drillctl.core.kernels.advance_smooth` takes the sub-steps that stay in one friction mode;
+:func:`drillctl.plant.kernels.advance_smooth` takes the sub-steps that stay in one friction mode;
 where a node leaves its mode it stops, and the Python path (``HybridIntegrator.advance``) takes
 the sub-step, locates the crossing by regula falsi on the exact solution (``_locate``, a matrix
 exponential per trial) and goes on in the new mode. Here the same steps are compiled, line by
@@ -9,8 +9,8 @@ line in the order of the Python path:
 
 - :func:`interval` is ``advance_sample``: the interval split where a stage starts
   (``StageTable.segments``), each segment integrated by :func:`segment` (``advance``);
-- :func:`drillctl.core.kernels._substep` is ``_substep`` (the collocation sub-step and ``_check``;
-  one definition, which :func:`~drillctl.core.kernels.advance_smooth` takes too), :func:`_locate`
+- :func:`drillctl.plant.kernels._substep` is ``_substep`` (the collocation sub-step and ``_check``;
+  one definition, which :func:`~drillctl.plant.kernels.advance_smooth` takes too), :func:`_locate`
   is ``_locate`` with :func:`_illinois` (``_illinois``), :func:`_simpson` is ``_simpson``;
 - :func:`expm` replaces ``scipy.linalg.expm`` where the Python path computes an exponential
   on the way (the crossing's τ, a short sub-step, a sub-step other than h): Padé 13 with
@@ -28,8 +28,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from .jit import njit
 from .kernel_codes import DONE
 from .kernels import _eps_q, _outside, _rows_dot, _substep, advance_smooth
 
@@ -51,7 +51,7 @@ _THETA = (1.495585217958292e-2, 2.539398330063230e-1, 9.504178996162932e-1, 2.09
           5.371920351148152e0)
 
 
-@njit(cache=True)
+@njit
 def _norm1(A):
     """The 1-norm (largest column sum) of A."""
     nrm = 0.0
@@ -64,7 +64,7 @@ def _norm1(A):
     return nrm
 
 
-@njit(cache=True)
+@njit
 def expm(A):
     """e^A of the square ``A``: a Padé approximant of degree 3, 5, 7, 9 or 13 with scaling and
     squaring, the degree and the scaling chosen from d_k = ‖A^k‖₁^(1/k) rather than ‖A‖₁ (Al-Mohy
@@ -119,7 +119,7 @@ def expm(A):
     return R
 
 
-@njit(cache=True)
+@njit
 def mode_code(modes):
     """Σ_j (mode_j + 1)·3^j; a driven body (mode 2) counts as 0 (its mode never changes)."""
     c = 0
@@ -131,7 +131,7 @@ def mode_code(modes):
     return c
 
 
-@njit(cache=True)
+@njit
 def _stage_at(passed_at, t):
     """StageTable.at's index: how many stage starts t has passed (bisect_right)."""
     i = 0
@@ -140,21 +140,21 @@ def _stage_at(passed_at, t):
     return i
 
 
-@njit(cache=True)
+@njit
 def _simpson(xa, xm, xb, t, h, xd0, vd, Q, e):
     """HybridIntegrator._simpson: ∫ εᵀQε over [t, t + h] by Simpson's rule."""
     return h / 6.0 * (_eps_q(xa, xd0, vd, t, Q, e) + 4.0 * _eps_q(xm, xd0, vd, t + h / 2, Q, e)
                       + _eps_q(xb, xd0, vd, t + h, Q, e))
 
 
-@njit(cache=True)
+@njit
 def _state_at(Mz, z0, tau, nx, out):
     """(expm(Mz τ) z0)[:nx] into ``out``: the state τ into the sub-step."""
     E = expm(Mz * tau)
     _rows_dot(E, z0, out[:nx])
 
 
-@njit(cache=True)
+@njit
 def _crossing(Mz, z0, s, vi, mode, sgn, phi_c, xs):
     """The function _locate hands _illinois: > 0 on the new side of the boundary."""
     _state_at(Mz, z0, s, xs.size, xs)
@@ -163,7 +163,7 @@ def _crossing(Mz, z0, s, vi, mode, sgn, phi_c, xs):
     return phi_c - mode * xs[vi]
 
 
-@njit(cache=True)
+@njit
 def _side(w, mode, sgn, phi_c):
     """_crossing's value at a state whose friction speed is w."""
     if mode == 0:
@@ -171,7 +171,7 @@ def _side(w, mode, sgn, phi_c):
     return phi_c - mode * w
 
 
-@njit(cache=True)
+@njit
 def _illinois(Mz, z0, vi, mode, sgn, phi_c, hi, x_hi, xs, x_b):
     """integrator._illinois on :func:`_crossing` over [0, hi] (tol 1e-14, at most 100
     iterations); the state at the returned τ goes into ``x_b``. The ends' states are not
@@ -209,7 +209,7 @@ def _illinois(Mz, z0, vi, mode, sgn, phi_c, hi, x_hi, xs, x_b):
     return b
 
 
-@njit(cache=True)
+@njit
 def _locate(x, h, modes, law, vel, Mz, z0, node_frac, xs, x_tau):
     """HybridIntegrator._locate: the earliest crossing in (0, node·h]: (τ, friction, new mode),
     and the state at τ in ``x_tau``."""
@@ -253,7 +253,7 @@ def _locate(x, h, modes, law, vel, Mz, z0, node_frac, xs, x_tau):
     return best_tau, best_j, best_mode
 
 
-@njit(cache=True)
+@njit
 def _propagators_of(Mz, h, nx, E_half, E_full):
     """The first nx rows of expm(Mz h/2) and expm(Mz h) (HybridIntegrator._propagators)."""
     Eh = expm(Mz * (h / 2))
@@ -264,7 +264,7 @@ def _propagators_of(Mz, h, nx, E_half, E_full):
             E_full[i, q] = Ef[i, q]
 
 
-@njit(cache=True)
+@njit
 def _leftover_step(x, t, end, h, Eh, Ef, Mz, modes, law, noise, u, xd0, vd, Q, vel, iters, same_step, z,
                    x_half, x_full, e, xs, E_half_s, E_full_s, work):
     """The sub-step advance_smooth leaves (EVENT or PARTIAL), as the loop of
@@ -295,7 +295,7 @@ def _leftover_step(x, t, end, h, Eh, Ef, Mz, modes, law, noise, u, xd0, vd, Q, v
     return dJ, t + tau, True
 
 
-@njit(cache=True)
+@njit
 def segment(x, t0, t1, h_nom, u, noise, modes, stage, tab_half, tab_full, tab_Mz, law, xd0, vd, Q, vel,
              iters, same_step, max_events, work):
     """HybridIntegrator.advance over [t0, t1] in one stage; ``x`` and ``modes`` are advanced in
@@ -354,7 +354,7 @@ def segment(x, t0, t1, h_nom, u, noise, modes, stage, tab_half, tab_full, tab_Mz
     return J, events, False, t
 
 
-@njit(cache=True)
+@njit
 def interval(x, modes, t0, t1, u, noise, breaks, passed_at, stage_tol, h_nom, tab_half, tab_full, tab_Mz,
              tab_law, tab_xd0, tab_vd, Q, vel, iters, same_step, max_events, work):
     """HybridIntegrator.advance_sample over [t0, t1] with the held u [V] and noise [N m]: split

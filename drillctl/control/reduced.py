@@ -5,7 +5,7 @@ A rig measures the top drive (its angle, speed and torque or current) and at bes
 tool's speed. On a field string the controllers' design model has a dozen bodies spread over
 kilometres; its higher modes barely move the top drive (a 2900 kg m² top drive is almost a node
 of them), so a Kalman filter on that model would be asked to estimate what it cannot see: the
-Popov–Belevitch–Hautus test of :func:`drillctl.core.sensors.unobservable_states` refuses it.
+Popov–Belevitch–Hautus test of :func:`drillctl.sensing.sensors.unobservable_states` refuses it.
 
 The truncation. The undamped chain M φ̈ + K φ = … has mass-normalised modes Φ (Φᵀ M Φ = I,
 Φᵀ K Φ = diag ω_i²), the first of them the rigid rotation (ω_0 = 0). The design model keeps the
@@ -37,7 +37,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .plant import Plant, discretise, state_labels
+from ..plant.chain import Plant, discretise, state_labels
 
 __all__ = ["ModalDesign", "MIN_MARGIN", "modal_shapes", "shape_margins", "modal_design", "largest_seen",
            "measured_bodies"]
@@ -177,7 +177,7 @@ def modal_design(plant: Plant, friction_bodies: tuple[int, ...], k: int, measure
 
 
 def _observable(md: ModalDesign, C: np.ndarray) -> bool:
-    from .sensors import unobservable_states
+    from ..sensing.sensors import unobservable_states
 
     labels = [f"z{i}" for i in range(md.size)]
     return not unobservable_states(md.A, C @ md.V, labels)
@@ -203,7 +203,7 @@ def disturbance_seen(plant: Plant, friction_bodies: tuple[int, ...], C: np.ndarr
     """Whether the filter of ``disturbance: observer`` can see the disturbance: the model (its
     truncation to k flexible modes, or the whole with ``k`` None) with each disturbance a constant
     state, ḟ = 0, passes the PBH test from C."""
-    from .sensors import unobservable_states
+    from ..sensing.sensors import unobservable_states
 
     if k is None:
         A, _, D = plant.matrices(tuple(friction_bodies))

@@ -1,7 +1,7 @@
-"""The closed loop of :class:`drillctl.core.simulate.ClosedLoop` with a built-in control law,
+"""The closed loop of :class:`drillctl.sim.simulate.ClosedLoop` with a built-in control law,
 compiled (numba): consecutive samples of measurement, control law, recording and integration
 without returning to Python. Each line mirrors its Python definition, named in its comment; the
-Python loop stays the reference (:mod:`drillctl.core.fastloop` drives this kernel and hands the
+Python loop stays the reference (:mod:`drillctl.sim.fastloop` drives this kernel and hands the
 samples it cannot take back to ``ClosedLoop.advance``).
 
 A call runs samples k0, k0 + 1, … through every friction stage and mode change
@@ -20,21 +20,21 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
-from .hybrid_kernel import INTERVAL_OK, _stage_at, interval
-from .kernel_codes import LAW_ADAPTIVE, LAW_LQG, LAW_LQR, LAW_PI, LAW_TORQUE_FEEDBACK, WARMUP_CODES
-from .kernel_codes import LOOP_END as END
-from .kernel_codes import LOOP_HAND_BACK as HAND_BACK
-from .kernel_codes import LOOP_PAUSE as PAUSE
-from .kernels import ar_forecast_term
+from ..control.ar_kernel import ar_forecast_term
+from ..plant.hybrid_kernel import INTERVAL_OK, _stage_at, interval
+from ..plant.jit import njit
+from .codes import LAW_ADAPTIVE, LAW_LQG, LAW_LQR, LAW_PI, LAW_TORQUE_FEEDBACK, WARMUP_CODES
+from .codes import LOOP_END as END
+from .codes import LOOP_HAND_BACK as HAND_BACK
+from .codes import LOOP_PAUSE as PAUSE
 
 __all__ = ["run_samples"]
 
 WARMUP_OPEN_LOOP, WARMUP_HOLD = WARMUP_CODES["open_loop"], WARMUP_CODES["hold"]
 
 
-@njit(cache=True)
+@njit
 def _clip(u, u_max):
     """min(max(u, −u_max), u_max) as Python evaluates it (NaN stays NaN): Controller.saturate."""
     if -u_max > u:
@@ -44,7 +44,7 @@ def _clip(u, u_max):
     return u
 
 
-@njit(cache=True)
+@njit
 def _measure(x, tk, vel, kind, par, friction_d, noise, xd0, vd, measure, eps_full, f, x_obs, eps_obs):
     """ClosedLoop._observe: ε = x − x_d(t_k) (16) and f = T_F(φ̇_b(t_k)) − T_F(ω_d) + n_k."""
     for i in range(x.size):
@@ -67,7 +67,7 @@ def _measure(x, tk, vel, kind, par, friction_d, noise, xd0, vd, measure, eps_ful
         eps_obs[i] = eps_full[measure[i]]
 
 
-@njit(cache=True)
+@njit
 def _diverged(u, x, eps, limit):
     """simulate._divergence as a yes/no (the message is written by the Python path)."""
     if not math.isfinite(u):
@@ -81,7 +81,7 @@ def _diverged(u, x, eps, limit):
     return False
 
 
-@njit(cache=True)
+@njit
 def _adaptive(eps, f, u_d, ci, cf, k_x, beta, beta_sum, buf, order, theta, cond):
     """AdaptiveLQR._step_impl with path ``fast``: shift the window, fit and forecast (37)-(40),
     (34); ``ci[5]`` is the sample count, the other entries of ``ci``/``cf`` its settings."""
@@ -107,7 +107,7 @@ def _adaptive(eps, f, u_d, ci, cf, k_x, beta, beta_sum, buf, order, theta, cond)
     return u_d + u_eps
 
 
-@njit(cache=True)
+@njit
 def _lqg(eps, u_d, cf, k_x, A, b, L, C, pred0, x_hat):
     """LQG._step_impl (Algorithm 3); ``cf[3]`` is u_prev, ``cf[4]`` 1 once x̂ exists."""
     if cf[4] == 0.0:
@@ -121,7 +121,7 @@ def _lqg(eps, u_d, cf, k_x, A, b, L, C, pred0, x_hat):
     return u
 
 
-@njit(cache=True)
+@njit
 def _pi_speed(eps, u_d, ci, cf, pi, info_pi):
     """PISpeed._step_impl, and TorqueFeedback's reference shift when ``ci[0]`` is its code;
     ``ci[1]`` is the number of bodies n, ``pi`` = (Kp, Ki, g, k_ref, Ts, I, k_1, c_1, a_hp, a_lp,
@@ -149,7 +149,7 @@ def _pi_speed(eps, u_d, ci, cf, pi, info_pi):
     return base + g * pi[1] * pi[5]
 
 
-@njit(cache=True)
+@njit
 def _control(eps, f, u_d, ci, cf, k_x, beta, beta_sum, buf, A, b, L, C, pred0, x_hat, pi, order, theta, cond,
              info_pi):
     """Controller.step of the law ``ci[0]``: its _step_impl, then saturate to ±u_max (``cf[0]``)."""
@@ -167,7 +167,7 @@ def _control(eps, f, u_d, ci, cf, k_x, beta, beta_sum, buf, A, b, L, C, pred0, x
     return _clip(u, cf[0])
 
 
-@njit(cache=True)
+@njit
 def run_samples(k0, k_stop, K, Ts, x, modes, plant_f, integ_i, breaks, passed_at, tab_half, tab_full, tab_Mz,
                 tab_law, vel, Q, kind, tab_par, tab_ud, tab_fd, tab_xd0, tab_vd, measure, noise, ci, cf, k_x, beta,
                 beta_sum, buf, A, b, L, C, pred0, x_hat, pi, rec_x, rec_eps, rec_u, rec_f, rec_Jx, rec_Eu, rec_modes,

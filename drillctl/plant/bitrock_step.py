@@ -1,5 +1,5 @@
 """The fixed-step scheme of a lumped chain drilling under the RGD bit–rock law
-(:mod:`drillctl.core.bitrock`), with the bottom-hole profile as its history buffer.
+(:mod:`drillctl.plant.bitrock`), with the bottom-hole profile as its history buffer.
 
 One step of length h = ``dt``, from t_j to t_j+1 = t_j + h:
 
@@ -42,8 +42,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .bitrock import BitRock
+from .chain import Plant, discretise
 from .friction import SLIP_NEG, SLIP_POS, STICK
-from .plant import Plant, discretise
 
 __all__ = ["BitRockIntegrator", "BitRockState", "RECORDED"]
 
@@ -61,7 +61,7 @@ RECORDED = {
 @dataclass
 class BitRockState:
     """The plant state of a bit drilling: the chain's ``x`` [rad, rad/s, N m] and ``modes``
-    (STICK while the bit is held at rest) as :class:`~drillctl.core.integrator.PlantState` has
+    (STICK while the bit is held at rest) as :class:`~drillctl.plant.integrator.PlantState` has
     them, the axial U [m] and V [m/s], the time t [s], the profile ring (``prof_U`` [m],
     ``prof_t`` [s] at θ_k, ``k_hi`` the newest k) and what the last step did."""
 
@@ -91,14 +91,14 @@ class BitRockState:
 
 
 class BitRockIntegrator:
-    """The :class:`~drillctl.core.integrator.HybridIntegrator` interface (``initial_state``,
-    ``advance_sample``) for :class:`~drillctl.core.simulate.ClosedLoop`, stepping a chain with an
+    """The :class:`~drillctl.plant.integrator.HybridIntegrator` interface (``initial_state``,
+    ``advance_sample``) for :class:`~drillctl.sim.simulate.ClosedLoop`, stepping a chain with an
     RGD bit by the scheme of this module.
 
     Parameters
     ----------
     plant : the chain (its DC motor drives body 0).
-    bit : the :class:`~drillctl.core.bitrock.BitRock` (its ``body`` is the friction body).
+    bit : the :class:`~drillctl.plant.bitrock.BitRock` (its ``body`` is the friction body).
     omega_d : the set-point speed [rad/s]; the history before t = 0 is steady drilling there.
     Ts : the sampling period [s], a whole number of steps ``bit.dt``.
     Q : the weight of Jx (44).

@@ -10,8 +10,8 @@ from __future__ import annotations
 from bisect import bisect_right
 from dataclasses import dataclass
 
+from .chain import Plant, Reference, reference
 from .friction import STAGE_TOL, FrictionLaw, FrictionSchedule
-from .plant import Plant, Reference, reference
 
 __all__ = ["Stage", "StageTable"]
 
@@ -58,7 +58,7 @@ class StageTable:
     def __init__(self, plant: Plant, omega_d: float, frictions: tuple[FrictionSchedule, ...],
                  reference_of=reference):
         """``reference_of(plant, omega_d, laws, bodies)`` computes a stage's operating point
-        (default :func:`~drillctl.core.plant.reference`; a distributed string has its own)."""
+        (default :func:`~drillctl.plant.chain.reference`; a distributed string has its own)."""
         self.plant, self.omega_d, self.frictions = plant, omega_d, tuple(frictions)
         self._reference = reference_of
         self.bodies = tuple(fr.body for fr in self.frictions)

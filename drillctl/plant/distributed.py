@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .plant import Plant
+from .chain import Plant
 
 __all__ = ["Section", "Inclination", "SideFriction", "DistributedString", "Drive", "OperatingPoint", "WaveIntegrator",
            "FieldString", "FieldIntegrator", "field_reference", "frequency_equation_roots",
@@ -416,7 +416,7 @@ class OperatingPoint:
 
 class WaveIntegrator:
     """Integrates a :class:`DistributedString` driven by a :class:`Drive`, with a friction law at
-    the bit, by the scheme of the module (compiled, :mod:`drillctl.core.wave_kernel`).
+    the bit, by the scheme of the module (compiled, :mod:`drillctl.plant.wave_kernel`).
 
     Parameters
     ----------
@@ -467,7 +467,7 @@ class WaveIntegrator:
                 law=None, noise: float = 0.0, ref: OperatingPoint | None = None,
                 meas: np.ndarray | None = None, q: np.ndarray | None = None):
         """Advance by ``span`` [s] (in equal steps of at most dt) with u held; ``law`` the bit's
-        :class:`~drillctl.core.friction.FrictionLaw` (None: the bit is off bottom). Returns
+        :class:`~drillctl.plant.friction.FrictionLaw` (None: the bit is off bottom). Returns
         (T_D, ∫ εᵀQε dt over the measured nodes ``meas`` with the weights ``q`` = (q_φ, q_ω, q_T)
         against ``ref``, events, the bit's mode); ``phi`` and ``om`` change in place."""
         from .wave_kernel import wave_advance
@@ -560,7 +560,7 @@ class FieldString:
     def check_run_size(self, duration: float, Ts: float) -> None:
         """ValueError when a run of ``duration`` [s] sampled every ``Ts`` [s] would take more than
         :data:`MAX_CELL_STEPS` cell-steps, before it starts (the string's bound, as
-        :func:`drillctl.core.simulate.check_run_size` bounds the lumped chain's sub-steps)."""
+        :func:`drillctl.sim.simulate.check_run_size` bounds the lumped chain's sub-steps)."""
         K, per, nodes = duration / Ts, _steps_per(Ts, self.step), self.string.n_nodes
         if K * per * nodes > MAX_CELL_STEPS:
             raise ValueError(f"{K:,.0f} samples x {per:,} steps of dt = {self.step:.3g} s x {nodes:,} nodes = "
@@ -569,8 +569,8 @@ class FieldString:
 
 
 class FieldIntegrator:
-    """The :class:`~drillctl.core.integrator.HybridIntegrator` interface of a :class:`FieldString`
-    for :class:`~drillctl.core.simulate.ClosedLoop`: a sampling interval split at stage starts,
+    """The :class:`~drillctl.plant.integrator.HybridIntegrator` interface of a :class:`FieldString`
+    for :class:`~drillctl.sim.simulate.ClosedLoop`: a sampling interval split at stage starts,
     each segment stepped by :class:`WaveIntegrator`, Jx weighing the model's Q at the measured
     nodes."""
 
@@ -608,9 +608,9 @@ class FieldIntegrator:
 
 
 def field_reference(field_: FieldString, omega_d: float, laws, friction_bodies):
-    """The :class:`~drillctl.core.plant.Reference` of the string's state at ω_d: every node at
+    """The :class:`~drillctl.plant.chain.Reference` of the string's state at ω_d: every node at
     ω_d, the twists of :meth:`WaveIntegrator.operating_point`, T_D and u_d holding them."""
-    from .plant import Reference
+    from .chain import Reference
 
     wave = field_.integrator()
     f_d = np.array([law.operating_torque(omega_d) for law in laws], dtype=float)
