@@ -3,7 +3,7 @@
 # cause of stick-slip vibrations in drilling systems with drag bits", J. Sound Vib. 305 (2007)
 # 432-456: the depth of cut d = n (U(t) - U(t - t_n)) over the last 2 pi/n of the bit's rotation
 # (a state-dependent delay) gives the weight and torque on bit; the bit's axial motion is its own.
-# Read drillctl/core/bitrock.py and bitrock_step.py for the model and docs/model.md (section 16)
+# Read drillctl/plant/bitrock.py and bitrock_step.py for the model and docs/model.md (section 16)
 # for the scheme. Where each number comes from:
 #   [AvdW] the RGD law's parameters as Aarsnes & van de Wouw (J. Sound Vib. 444 (2019) 127-151)
 #          publish them with their code (ulfjakob/AxialTorsionalDrillString, Coupled/parameters.m);

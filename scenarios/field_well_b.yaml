@@ -5,7 +5,7 @@
 # MAIN.m): the string at 2500 m measured depth, the top drive of the rig, the side friction of
 # the 60 degree hole. The bit friction is ours: A&S's Well B is off bottom (no bit torque); here
 # the bit is on bottom with a velocity-weakening Stribeck law falling from 6 to 3 kN m (their
-# well gives no bit data), so that there is stick-slip to cure and a disturbance to measure. Read drillctl/core/distributed.py for
+# well gives no bit data), so that there is stick-slip to cure and a disturbance to measure. Read drillctl/plant/distributed.py for
 # the model and docs/model.md (section 15) for the scheme.
 #
 # Which source each number comes from (issue #35). The paper and the public code differ, and this file takes the

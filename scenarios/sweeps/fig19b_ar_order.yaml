@@ -1,9 +1,9 @@
 # Fig 19b (Section 4.6, SPEC §6 ar_order): prediction of the measured friction signal by AR(n)
 # models. The signal is trace.f of the adaptive run of scenarios/single_friction.yaml (Section 4.1:
 # T_F^eps(phi3'(t)) of (20), no noise). For each window: fit AR(n) by least squares (37) on the N
-# samples ending at t_start (drillctl.core.ar.fit_ar, no order guard: cond_max = rho_max = inf, so
+# samples ending at t_start (drillctl.control.ar.fit_ar, no order guard: cond_max = rho_max = inf, so
 # the order asked for is the order fitted), then run the model free from there to t_end
-# (drillctl.core.lqr.forecast); the error is the RMS over (t_start, t_end] and over its first
+# (drillctl.control.lqr.forecast); the error is the RMS over (t_start, t_end] and over its first
 # first_span seconds.
 #
 # Windows: "paper" is the paper's span [3.5, 7] s with N = 220. In our 4.1 run the adaptive

@@ -1,6 +1,6 @@
 # Fig 21 (Section 4.7, SPEC §6 elements): Jx(8 s) of the Section 4.1 case when the simulated
 # string's interior is split into m elements while both controllers stay designed on the
-# 4-body model, measured at 1/3 and 2/3 of the string (drillctl.core.refined, docs/model.md).
+# 4-body model, measured at 1/3 and 2/3 of the string (drillctl.plant.refined, docs/model.md).
 # The paper does not say how the shaft is discretised nor how "inversely proportional to the
 # number of elements" sums up: two readings x two weightings of the interior's Q entries,
 # m = 1..11 as the paper and up to 30 to show where the curve goes. m = 1 is the 4-body model.
