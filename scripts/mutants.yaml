@@ -36,7 +36,7 @@
   why: "a horizon shorter than half a sample gives S = 0 instead of one step"
 
 - id: kernel-refuses-square-H
-  file: drillctl/plant/kernels.py
+  file: drillctl/control/ar_kernel.py
   original: "if m < order:           # fewer equations than weights"
   mutant: "if m <= order:          # fewer equations than weights"
   tests: [tests/test_fast_paths.py::test_ar_fit_on_a_square_H_kernel_and_fit_ar_agree,
@@ -161,9 +161,9 @@
     (test_scenario::test_the_noise_of_the_file_is_the_noise_of_the_problem)"
 
 - id: friction-viscous-sign
-  file: drillctl/plant/friction.py
-  original: "MAX_EXP_ARG))) + self.f_T * omega"
-  mutant: "MAX_EXP_ARG))) - self.f_T * omega"
+  file: drillctl/plant/laws.py
+  original: "math.exp(e)) + f_T * omega"
+  mutant: "math.exp(e)) - f_T * omega"
   tests: [tests/test_friction.py]
   why: "the viscous term of (1) with the wrong sign"
 
@@ -874,9 +874,9 @@
   why: "friction noise added at the last sample T, which has no interval after it"
 
 - id: sim-clip-one-sided
-  file: drillctl/sim/simulate.py
-  original: "u = min(max(float(u), -self.u_max), self.u_max)"
-  mutant: "u = min(float(u), self.u_max)"
+  file: drillctl/plant/laws.py
+  original: "if -u_max > u:"
+  mutant: "if False:"
   tests: [tests/test_integrator.py, tests/test_fastloop.py]
   why: "the voltage clipped at +u_max only: −1e4 V applied as such
     (test_integrator::test_the_loop_clips_the_voltage_both_ways)"

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..plant.chain import Discretisation, Plant
+from ..plant.laws import saturate
 from .estimator import Outputs, make_estimator
 
 __all__ = ["Controller", "Design", "designed", "NotDesignedError", "drive_kind", "U_UNITS"]
@@ -210,5 +211,4 @@ class Controller(ABC):
 
     def saturate(self, u: float) -> float:
         """clip(u, ±u_max) [V] (NaN stays NaN)."""
-        u_max = self.design.u_max
-        return min(max(float(u), -u_max), u_max)
+        return saturate(float(u), self.design.u_max)

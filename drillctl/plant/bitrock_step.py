@@ -44,6 +44,7 @@ import numpy as np
 from .bitrock import BitRock
 from .chain import Plant, discretise
 from .friction import SLIP_NEG, SLIP_POS, STICK
+from .laws import reference_at
 
 __all__ = ["BitRockIntegrator", "BitRockState", "RECORDED"]
 
@@ -234,7 +235,8 @@ class BitRockIntegrator:
         phi_a, U_a, t_a = float(x[self.i_phi]), state.U, state.t
         state.U, state.V, state.wob = self._axial(state, on_bottom, W_c)
         t = state.t
-        ea, em, eb = x - (xd0 + vd * t), x_mid - (xd0 + vd * (t + h / 2)), x_new - (xd0 + vd * (t + h))
+        ea, em, eb = (x - reference_at(xd0, vd, t), x_mid - reference_at(xd0, vd, t + h / 2),
+                      x_new - reference_at(xd0, vd, t + h))
         dJ = h / 6.0 * (ea @ self.Q @ ea + 4.0 * (em @ self.Q @ em) + eb @ self.Q @ eb)
         state.x, state.t = x_new, t + h
         state.torques, state.depth, state.delay = np.array([T]), d, delay

@@ -11,6 +11,7 @@ from functools import lru_cache
 import numpy as np
 
 from .friction import FrictionLaw
+from .laws import reference_at
 
 __all__ = ["Plant", "StateSpace", "Reference", "Discretisation", "discretise", "reference",
            "check_friction_bodies", "expm", "state_labels", "state_units"]
@@ -358,7 +359,7 @@ class Reference:
         >>> np.allclose(ref.at(2.0)[:4], ref.xi + 20.0), np.allclose(ref.at(2.0)[4:], ref.x0[4:])
         (True, True)
         """
-        return self.x0 + self.v * t
+        return reference_at(self.x0, self.v, t)
 
 
 def reference(plant: Plant, omega_d: float, laws: tuple[FrictionLaw, ...],

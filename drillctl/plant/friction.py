@@ -11,6 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .laws import MAX_EXP_ARG, sinusoid, slip_branch
+
 __all__ = ["FrictionLaw", "Sinusoid", "FrictionSchedule", "STICK", "SLIP_POS", "SLIP_NEG", "DRIVEN",
            "STAGE_TOL", "check_stage_starts", "bad_stage_start", "MAX_EXP_ARG"]
 
@@ -18,12 +20,6 @@ __all__ = ["FrictionLaw", "Sinusoid", "FrictionSchedule", "STICK", "SLIP_POS", "
 STICK, SLIP_POS, SLIP_NEG = 0, 1, -1
 #: the "mode" of a torque that is a function of time only (:class:`Sinusoid`): it never changes
 DRIVEN = 2
-
-#: the slipping branch is extended analytically past its own direction (see slip_branch), where
-#: its exponential grows; the integrator's trial nodes can land far out there before the mode
-#: change is found. The exponent is capped here, so a trial never overflows a float (e^700 ≈
-#: 1e304). Inside the branch's own region the exponent is ≤ 0 and the cap never acts.
-MAX_EXP_ARG = 700.0
 
 #: a time within this of a stage's start counts as inside that stage [s], so that a start
 #: time computed as k·Ts switches at sample k whatever the rounding of k·Ts
@@ -121,8 +117,7 @@ class FrictionLaw:
         >>> law.slip_branch(10.0, 1) == law.torque(10.0), law.slip_branch(-10.0, -1) == law.torque(-10.0)
         (True, True)
         """
-        a = sign * omega
-        return sign * (self.T_C + (self.T_B - self.T_C) * math.exp(min(-self.c_v * a, MAX_EXP_ARG))) + self.f_T * omega
+        return slip_branch(self.T_C, self.T_B, self.c_v, self.f_T, omega, sign)
 
     def torque(self, omega: float) -> float:
         """Friction torque T_F(ω) of (1) [N m] for angular velocity ``omega`` [rad/s].
@@ -152,9 +147,7 @@ class FrictionLaw:
         True
         """
         omega = np.asarray(omega, dtype=float)
-        a = np.abs(omega)
-        slip = (self.T_C + (self.T_B - self.T_C) * np.exp(-self.c_v * a)) * np.sign(omega) + self.f_T * omega
-        return np.where(a >= self.phi_c, slip, omega * self.stick_slope)
+        return np.array([self.torque(float(w)) for w in omega.ravel()]).reshape(omega.shape)
 
     def torque_at(self, omega: float, t: float) -> float:
         """T_F [N m] at angular velocity ``omega`` [rad/s]; the law does not depend on the time
@@ -236,7 +229,7 @@ class Sinusoid:
 
     def torque_at(self, omega: float, t: float) -> float:
         """a sin(2π f t + phase) [N m] at time ``t`` [s], whatever the speed ``omega``."""
-        return self.amplitude * math.sin(self.omega * t + self.phase)
+        return sinusoid(self.amplitude, self.omega, self.phase, t)
 
     def operating_torque(self, omega_d: float) -> float:
         """The mean of the sinusoid, 0 [N m]: the operating point does not follow it."""

@@ -35,6 +35,7 @@ import numpy as np
 
 from .chain import Plant, expm
 from .friction import DRIVEN, SLIP_NEG, SLIP_POS, STICK, FrictionLaw, Sinusoid
+from .laws import reference_at
 from .stages import StageTable
 
 __all__ = ["HybridIntegrator", "PlantState", "IntegrationError", "check_substeps", "MAX_CONTRACTION",
@@ -308,9 +309,9 @@ class HybridIntegrator:
 
     def _simpson(self, xa, xm, xb, t, h, xd0, vd) -> float:
         """∫ εᵀQε over [t, t+h] by Simpson's rule, ε = x − (xd0 + vd t)."""
-        ea = xa - (xd0 + vd * t)
-        em = xm - (xd0 + vd * (t + h / 2))
-        eb = xb - (xd0 + vd * (t + h))
+        ea = xa - reference_at(xd0, vd, t)
+        em = xm - reference_at(xd0, vd, t + h / 2)
+        eb = xb - reference_at(xd0, vd, t + h)
         Q = self.Q
         return h / 6.0 * (ea @ Q @ ea + 4.0 * (em @ Q @ em) + eb @ Q @ eb)
 

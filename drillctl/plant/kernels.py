@@ -14,14 +14,23 @@ drillctl.plant.integrator.HybridIntegrator : the numpy/scipy reference (``fast=F
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
+from . import laws
 from .jit import njit
 from .kernel_codes import DONE, EVENT, PARTIAL
 
-__all__ = ["advance_smooth", "EVENT", "DONE", "PARTIAL"]
+__all__ = ["advance_smooth", "EVENT", "DONE", "PARTIAL", "slip_branch", "sinusoid", "reference_at", "saturate",
+           "drive_work"]
+
+#: the model's laws (:mod:`drillctl.plant.laws`), compiled as they are written there: every
+#: kernel calls these, the Python classes the originals
+slip_branch = njit(laws.slip_branch)
+sinusoid = njit(laws.sinusoid)
+reference_at = njit(laws.reference_at)
+saturate = njit(laws.saturate)
+drive_work = njit(laws.drive_work)
+
 
 @njit
 def _slip_torques(om, modes, law, noise, t, out):
@@ -33,11 +42,9 @@ def _slip_torques(om, modes, law, noise, t, out):
         out[j] = noise[j]
         sgn = modes[j]
         if sgn == 2:
-            out[j] += law[j, 0] * math.sin(law[j, 1] * t + law[j, 2])
+            out[j] += sinusoid(law[j, 0], law[j, 1], law[j, 2], t)
         elif sgn != 0:
-            T_C, T_B, c_v, f_T = law[j, 0], law[j, 1], law[j, 2], law[j, 3]
-            w = om[j]
-            out[j] += sgn * (T_C + (T_B - T_C) * math.exp(min(-c_v * (sgn * w), 700.0))) + f_T * w   # MAX_EXP_ARG
+            out[j] += slip_branch(law[j, 0], law[j, 1], law[j, 2], law[j, 3], om[j], sgn)
 
 
 @njit
@@ -45,7 +52,7 @@ def _eps_q(x, xd0, vd, t, Q, e):
     """εᵀQε with ε = x − (xd0 + vd t); ``e`` is scratch of x's size (ε is written there)."""
     nx = x.size
     for i in range(nx):
-        e[i] = x[i] - (xd0[i] + vd[i] * t)
+        e[i] = x[i] - reference_at(xd0[i], vd[i], t)
     acc = 0.0
     for i in range(nx):
         row = 0.0

@@ -9,6 +9,7 @@ import math
 import numpy as np
 
 from .jit import njit
+from .kernels import reference_at, slip_branch
 
 __all__ = ["wave_advance"]
 
@@ -27,7 +28,7 @@ def wave_advance(phi, om, TD, nsteps, dt, inv_I, k, c, thr, ratio, om_s, law, no
     nodes, turning at ``omega_d``; ``TD_d`` the reference drive torque."""
     n = phi.shape[0]
     T_C, T_B, c_v, f_T, phi_c, on = law[0], law[1], law[2], law[3], law[4], law[5]
-    c_s = (T_C + (T_B - T_C) * math.exp(-c_v * phi_c) + f_T * phi_c) / phi_c   # the band's slope
+    c_s = slip_branch(T_C, T_B, c_v, f_T, phi_c, 1.0) / phi_c          # the band's slope (stick_slope)
     a, b, cw = drive[0], drive[1], drive[2]
     ea = math.exp(a * dt)
     net = np.empty(n)
@@ -51,7 +52,7 @@ def wave_advance(phi, om, TD, nsteps, dt, inv_I, k, c, thr, ratio, om_s, law, no
         nb = net[bit] - noise                        # the bit: its law's explicit part first
         if on != 0.0 and mode != 0:
             sg = 1.0 if w > 0 else -1.0
-            nb -= sg * (T_C + (T_B - T_C) * math.exp(-c_v * sg * w)) + f_T * w
+            nb -= slip_branch(T_C, T_B, c_v, f_T, w, sg)
         f = _side(thr[bit], w, nb + w / (dt * inv_I[bit]), om_s, ratio)
         w += dt * inv_I[bit] * (nb - f)
         if on != 0.0 and mode == 0:                  # inside the law's band T_F = c_s ω: implicit
@@ -90,7 +91,7 @@ def _cost(phi, om, TD, t, xd0, omega_d, TD_d, meas, q_phi, q_om, q_TD):
     s = q_TD * (TD - TD_d) ** 2
     for j in range(meas.shape[0]):
         i = meas[j]
-        ep = phi[i] - (xd0[j] + omega_d * t)
+        ep = phi[i] - reference_at(xd0[j], omega_d, t)
         ew = om[i] - omega_d
         s += q_phi[j] * ep * ep + q_om[j] * ew * ew
     return s

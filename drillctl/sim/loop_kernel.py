@@ -24,6 +24,7 @@ import numpy as np
 from ..control.ar_kernel import ar_forecast_term
 from ..plant.hybrid_kernel import INTERVAL_OK, _stage_at, interval
 from ..plant.jit import njit
+from ..plant.kernels import drive_work, reference_at, saturate, sinusoid, slip_branch
 from .codes import LAW_ADAPTIVE, LAW_LQG, LAW_LQR, LAW_PI, LAW_TORQUE_FEEDBACK, WARMUP_CODES
 from .codes import LOOP_END as END
 from .codes import LOOP_HAND_BACK as HAND_BACK
@@ -35,30 +36,16 @@ WARMUP_OPEN_LOOP, WARMUP_HOLD = WARMUP_CODES["open_loop"], WARMUP_CODES["hold"]
 
 
 @njit
-def _clip(u, u_max):
-    """min(max(u, −u_max), u_max) as Python evaluates it (NaN stays NaN): Controller.saturate."""
-    if -u_max > u:
-        u = -u_max
-    if u_max < u:
-        u = u_max
-    return u
-
-
-@njit
 def _measure(x, tk, vel, kind, par, friction_d, noise, xd0, vd, measure, eps_full, f, x_obs, eps_obs):
     """ClosedLoop._observe: ε = x − x_d(t_k) (16) and f = T_F(φ̇_b(t_k)) − T_F(ω_d) + n_k."""
     for i in range(x.size):
-        eps_full[i] = x[i] - (xd0[i] + vd[i] * tk)              # Reference.at: x0 + v t
+        eps_full[i] = x[i] - reference_at(xd0[i], vd[i], tk)
     for j in range(vel.size):
         w = x[vel[j]]
         if kind[j] == 1:                                        # Sinusoid.torque_at
-            torque = par[j, 0] * math.sin(par[j, 1] * tk + par[j, 2])
+            torque = sinusoid(par[j, 0], par[j, 1], par[j, 2], tk)
         elif abs(w) >= par[j, 4]:                               # FrictionLaw.torque: slip_branch
-            sgn = 1.0 if w > 0 else -1.0
-            e = -par[j, 2] * (sgn * w)
-            if 700.0 < e:                                       # min(·, MAX_EXP_ARG)
-                e = 700.0
-            torque = sgn * (par[j, 0] + (par[j, 1] - par[j, 0]) * math.exp(e)) + par[j, 3] * w
+            torque = slip_branch(par[j, 0], par[j, 1], par[j, 2], par[j, 3], w, 1.0 if w > 0 else -1.0)
         else:
             torque = w * par[j, 5]                              # ω c_s in the band
         f[j] = torque - friction_d[j] + noise[j]
@@ -115,7 +102,7 @@ def _lqg(eps, u_d, cf, k_x, A, b, L, C, pred0, x_hat):
     else:
         pred = np.dot(A, x_hat) + b * cf[3]                    # A x̂_{k−1} + B u_{k−1}
     x_hat[:] = pred + np.dot(L, eps - np.dot(C, pred))          # line 2
-    u = _clip(u_d - np.dot(k_x, x_hat), cf[0])                  # line 3
+    u = saturate(u_d - np.dot(k_x, x_hat), cf[0])                  # line 3
     cf[3] = u - u_d
     cf[4] = 1.0
     return u
@@ -164,7 +151,7 @@ def _control(eps, f, u_d, ci, cf, k_x, beta, beta_sum, buf, A, b, L, C, pred0, x
         u = _pi_speed(eps, u_d, ci, cf, pi, info_pi)
     else:
         u = u_d
-    return _clip(u, cf[0])
+    return saturate(u, cf[0])
 
 
 @njit
@@ -208,7 +195,7 @@ def run_samples(k0, k_stop, K, Ts, x, modes, plant_f, integ_i, breaks, passed_at
         if k == K:
             out[0], out[1] = Jx, Eu
             return k, u, END
-        u = _clip(u, plant_f[0])                                # ClosedLoop.advance
+        u = saturate(u, plant_f[0])                                # ClosedLoop.advance
         if _diverged(u, x, eps_full, plant_f[7]):
             out[0], out[1] = Jx, Eu
             return k, u, HAND_BACK
@@ -224,7 +211,7 @@ def run_samples(k0, k_stop, K, Ts, x, modes, plant_f, integ_i, breaks, passed_at
         if integ_i[2] > 0:                                      # a torque drive: its work
             Eu += abs(u * w_drive) * Ts
         else:
-            Eu += u * u / plant_f[1] * Ts                       # (45), u held
+            Eu += drive_work(u, plant_f[1], Ts)                 # (45), u held
         out[2], out[3] = u, dJ
         k += 1
         rec_Jx[k], rec_Eu[k] = Jx, Eu

@@ -13,6 +13,7 @@ from ..control.estimator import Outputs
 from ..plant.chain import Plant, discretise, reference
 from ..plant.friction import FrictionSchedule
 from ..plant.integrator import HybridIntegrator, check_substeps
+from ..plant.laws import drive_work, saturate
 from ..plant.refined import Refinement
 from ..plant.stages import StageTable
 from ..sensing.sensors import PAIR_SIGNALS, Readout, Sensors
@@ -568,7 +569,7 @@ class ClosedLoop:
         """
         if self.done:
             raise RuntimeError("the run is over: reset() starts it again")
-        u = min(max(float(u), -self.u_max), self.u_max)
+        u = saturate(float(u), self.u_max)
         tk = self.t_at(self.k)
         self.message = _divergence(u, self._x, self._eps, tk)
         if self.message:
@@ -581,7 +582,7 @@ class ClosedLoop:
         if self.plant.drive_lag > 0:                                    # a torque drive: its work
             self.Eu += abs(u * self._x[self.plant.n_bodies]) * self.problem.Ts
         else:
-            self.Eu += u * u / self.plant.R_DC * self.problem.Ts        # (45), u held
+            self.Eu += drive_work(u, self.plant.R_DC, self.problem.Ts)  # (45), u held
         self.k += 1
         return self._observe()
 

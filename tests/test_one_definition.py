@@ -1,0 +1,97 @@
+"""Each law of the model is written once (issue #34), in drillctl/plant/laws.py: the Python
+classes call it and every compiled kernel compiles that same function. These tests read the
+package's code (comments and strings left out) and fail when a second implementation of a law
+appears outside its home, and when a law's pattern no longer finds its home (a pattern that
+finds nothing could not fail)."""
+from __future__ import annotations
+
+import io
+import math
+import re
+import tokenize
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1] / "drillctl"
+HOME = ROOT / "plant" / "laws.py"
+
+#: law -> what its formula looks like in code
+LAWS = {
+    # sign (T_C + (T_B − T_C) e^(−c_v sign ω)) + f_T ω, in any spelling of its parameters
+    "the slipping branch of (1)": re.compile(r"(T_B|T_C|par\[\w+, *[01]\]).*\bexp\(|\bexp\(.*(T_B|T_C)"),
+    # a sin(ω t + phase)
+    "the sinusoid of Section 4.5": re.compile(r"\bsin\(\s*[\w.\[\], ]*\*\s*t\w*\s*\+"),
+    # x_d(t) = x_d(0) + v t
+    "the reference x_d(t) (13)": re.compile(r"\bx(?:_?d)?0\b(?:\[[^\]]*\])?\s*\+\s*[\w.\[\], ]+?\*\s*\(?\s*t\w*\b"),
+    # clip(u, ±u_max) (other clamps, the side friction's band for one, are laws of their own)
+    "the saturation clip(u, ±u_max)":
+        re.compile(r"\bmin\(\s*max\(\s*(float\()?u\b|\bclip\([^)]*u_max|-\s*u_max\s*>\s*u\b"),
+    # u² / R_DC · Ts
+    "the energy (45)": re.compile(r"\bu\s*\*\s*u\s*/|\bu\s*\*\*\s*2\s*/"),
+}
+
+
+def code_lines(text: str) -> list[tuple[int, str]]:
+    """(line number, code) of ``text`` with every comment and string token blanked out."""
+    lines = text.splitlines()
+    keep = [list(line) for line in lines]
+    for tok in tokenize.generate_tokens(io.StringIO(text).readline):
+        if tok.type in (tokenize.COMMENT, tokenize.STRING) or tok.type == getattr(tokenize, "FSTRING_MIDDLE", -1):
+            (r0, c0), (r1, c1) = tok.start, tok.end
+            for r in range(r0, r1 + 1):
+                row = keep[r - 1]
+                lo = c0 if r == r0 else 0
+                hi = c1 if r == r1 else len(row)
+                row[lo:hi] = " " * (hi - lo)
+    return [(i + 1, "".join(row)) for i, row in enumerate(keep)]
+
+
+def matches(path: Path, pattern: re.Pattern) -> list[str]:
+    return [f"{path.relative_to(ROOT.parent)}:{n}: {line.strip()}"
+            for n, line in code_lines(path.read_text()) if pattern.search(line)]
+
+
+@pytest.mark.parametrize("law", sorted(LAWS))
+def test_each_law_has_one_home(law):
+    pattern = LAWS[law]
+    assert matches(HOME, pattern), f"{law}: the pattern no longer finds its home in {HOME.name}"
+    elsewhere = [m for path in sorted(ROOT.rglob("*.py")) if path != HOME for m in matches(path, pattern)]
+    assert not elsewhere, f"{law} is written again outside plant/laws.py: {elsewhere}"
+
+
+def test_the_checker_sees_a_second_copy(tmp_path):
+    """Each pattern finds the law as the code wrote it before it had one home."""
+    before = {
+        "the slipping branch of (1)": "nb -= sg * (T_C + (T_B - T_C) * math.exp(-c_v * sg * w)) + f_T * w",
+        "the sinusoid of Section 4.5": "torque = par[j, 0] * math.sin(par[j, 1] * tk + par[j, 2])",
+        "the reference x_d(t) (13)": "eps_full[i] = x[i] - (xd0[i] + vd[i] * tk)",
+        "the saturation clip(u, ±u_max)": "u = min(max(float(u), -self.u_max), self.u_max)",
+        "the energy (45)": "self.Eu += u * u / self.plant.R_DC * self.problem.Ts",
+    }
+    assert set(before) == set(LAWS)
+    for law, line in before.items():
+        f = tmp_path / "copy.py"
+        f.write_text(f"x = 1\n{line}  # {law}\ns = '{line}'\n")
+        found = [ln for _, ln in code_lines(f.read_text()) if LAWS[law].search(ln)]
+        assert len(found) == 1, (law, found)          # the code line, not its comment or string
+
+
+def test_the_python_and_the_compiled_laws_agree_to_the_bit():
+    """The kernels compile the very functions the Python classes call: on a grid of inputs
+    (both slip directions, the exponent's cap, NaN) the two give the same bits."""
+    from drillctl.plant import kernels, laws
+
+    grid = [-1e4, -10.0, -1e-3, -0.0, 0.0, 1e-3, 0.7, 10.0, 1e4]
+    for w in grid:
+        for sign in (1.0, -1.0):
+            a = laws.slip_branch(60.0, 190.0, 0.05, 0.001, w, sign)
+            b = kernels.slip_branch(60.0, 190.0, 0.05, 0.001, w, sign)
+            assert a == b or (math.isnan(a) and math.isnan(b)), (w, sign, a, b)
+        assert laws.reference_at(0.3, 10.0, w) == kernels.reference_at(0.3, 10.0, w)
+        assert laws.sinusoid(2.0, 3.0, 0.1, w) == kernels.sinusoid(2.0, 3.0, 0.1, w)
+        assert laws.drive_work(w, 0.472, 0.005) == kernels.drive_work(w, 0.472, 0.005)
+        for u_max in (200.0, 1e-3):
+            assert laws.saturate(w, u_max) == kernels.saturate(w, u_max)
+    assert math.isnan(kernels.saturate(math.nan, 200.0)) and math.isnan(laws.saturate(math.nan, 200.0))
+
