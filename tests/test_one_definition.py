@@ -95,3 +95,31 @@ def test_the_python_and_the_compiled_laws_agree_to_the_bit():
             assert laws.saturate(w, u_max) == kernels.saturate(w, u_max)
     assert math.isnan(kernels.saturate(math.nan, 200.0)) and math.isnan(laws.saturate(math.nan, 200.0))
 
+
+def test_a_field_run_builds_its_strings_chain_once(monkeypatch, tmp_path):
+    """Issue #34: validation, the warnings, the problem, the loop and its reset all asked for
+    the field string's chain (~25 builds and ~7 eigen-solves a run); now the string is built once
+    per distinct spec and caches its chain and its highest frequency."""
+    from drillctl.plant import distributed
+    from drillctl.run.scenario import run_scenario
+    from drillctl.scenario import field_plant, load_scenario
+
+    builds, solves = [], []
+    build, w_max = distributed.DistributedString._build_chain, distributed.DistributedString.max_frequency
+
+    def counted_build(self):
+        builds.append(self.cells)
+        return build(self)
+
+    def counted_w_max(self):
+        solves.append(self.cells) if "_w_max" not in self.__dict__ else None
+        return w_max(self)
+
+    monkeypatch.setattr(field_plant, "_FIELDS", {})            # nothing built by an earlier test
+    monkeypatch.setattr(distributed.DistributedString, "_build_chain", counted_build)
+    monkeypatch.setattr(distributed.DistributedString, "max_frequency", counted_w_max)
+    scn = load_scenario(str(Path(__file__).resolve().parents[1] / "scenarios" / "field_well_b.yaml"),
+                        ["duration=0.05", "controllers=[{kind: lqr}]"])
+    cells = scn.plant.cells
+    run_scenario(scn, tmp_path / "run", plots=False, progress=False)
+    assert builds.count(cells) == 1 and solves.count(cells) == 1, (builds, solves)

@@ -241,7 +241,15 @@ class DistributedString:
     def chain(self) -> dict[str, np.ndarray]:
         """The lumped chain of the discretisation: node ``inertia`` [kg m²], element ``stiffness``
         [N m/rad], node ``damping`` to the ground [N m s/rad], node side-friction ``threshold``
-        [N m], node ``depth`` [m]."""
+        [N m], node ``depth`` [m]. Built once per string (it is frozen); each call hands out
+        copies, so no caller writes into another's."""
+        built = self.__dict__.get("_chain")
+        if built is None:
+            built = self._build_chain()
+            object.__setattr__(self, "_chain", built)
+        return {name: a.copy() for name, a in built.items()}
+
+    def _build_chain(self) -> dict[str, np.ndarray]:
         dx, depth, secs = self.elements()
         k = np.array([s.G * s.J / d for s, d in zip(secs, dx)])
         cell_I = np.array([s.rho * s.J * d for s, d in zip(secs, dx)])
@@ -287,12 +295,17 @@ class DistributedString:
         return w[:count]
 
     def max_frequency(self) -> float:
-        """ω_max [rad/s], the highest natural frequency of the chain (bit free)."""
+        """ω_max [rad/s], the highest natural frequency of the chain (bit free); solved once per
+        string."""
         from scipy.linalg import eigh_tridiagonal
 
-        d, e = self._scaled_stiffness("free")
-        w2 = eigh_tridiagonal(d, e, eigvals_only=True, select="i", select_range=(len(d) - 1, len(d) - 1))
-        return float(math.sqrt(w2[-1]))
+        w_max = self.__dict__.get("_w_max")
+        if w_max is None:
+            d, e = self._scaled_stiffness("free")
+            w2 = eigh_tridiagonal(d, e, eigvals_only=True, select="i", select_range=(len(d) - 1, len(d) - 1))
+            w_max = float(math.sqrt(w2[-1]))
+            object.__setattr__(self, "_w_max", w_max)
+        return w_max
 
     def stable_step(self) -> float:
         """The largest stable time step of the scheme, 2 / ω_max [s] (≈ Δx / c)."""

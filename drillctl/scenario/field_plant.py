@@ -83,6 +83,10 @@ class DriveSpec(StrictModel):
         return Drive.dc_motor(R=self.R_DC, L=self.L, K_e=self.K_e, u_max=self.u_max)
 
 
+#: the field strings built so far, by their spec's JSON (:meth:`DistributedPlantSpec.field`)
+_FIELDS: dict[str, FieldString] = {}
+
+
 class DistributedPlantSpec(StrictModel):
     """A field-scale string (issue #27, drillctl.plant.distributed): the torsional wave equation of
     its sections, discretised into ``cells`` cells, with distributed damping, the side friction of
@@ -133,10 +137,20 @@ class DistributedPlantSpec(StrictModel):
         return self
 
     def field(self) -> FieldString:
-        string = DistributedString(sections=tuple(s.build() for s in self.sections), top_inertia=self.top_inertia,
-                                   cells=self.cells, damping=self.damping, side=self.side_friction.build(),
-                                   bit_inertia=self.bit_inertia)
-        return FieldString(string, self.drive.build(), model_elements=self.model_elements, dt=self.dt)
+        """The field string this spec describes, built once per distinct spec: validation, the
+        warnings, the problem and the loop share it (with the chain and the eigen-solve it
+        caches). Keyed by the spec's JSON, so a changed copy gets its own."""
+        key = self.model_dump_json()
+        hit = _FIELDS.get(key)
+        if hit is None:
+            string = DistributedString(sections=tuple(s.build() for s in self.sections), top_inertia=self.top_inertia,
+                                       cells=self.cells, damping=self.damping, side=self.side_friction.build(),
+                                       bit_inertia=self.bit_inertia)
+            hit = FieldString(string, self.drive.build(), model_elements=self.model_elements, dt=self.dt)
+            while len(_FIELDS) >= 8:                        # a sweep's points: the last few specs
+                _FIELDS.pop(next(iter(_FIELDS)))
+            _FIELDS[key] = hit
+        return hit
 
     @property
     def n_bodies(self) -> int:
