@@ -253,3 +253,23 @@ def test_the_size_check_counts_code_not_docstrings():
     text = f'def f():\n    """doc\n\n    more doc\n    """\n{body}\n'
     assert long_functions("m", text) == {"m.f": 62}
     assert code_lines(text) == 62
+
+
+def test_drillctl_core_is_a_deprecated_alias_of_the_domain_packages():
+    """Issue #34, one release of compatibility: a notebook's ``from drillctl.core import ...``
+    and ``from drillctl.core.plant import Plant`` keep working, with a DeprecationWarning."""
+    code = ("import warnings\n"
+            "with warnings.catch_warnings(record=True) as w:\n"
+            "    warnings.simplefilter('always')\n"
+            "    from drillctl.core import simulate, FrictionLaw, summary_metrics\n"
+            "    from drillctl.core.plant import Plant\n"
+            "    from drillctl.core.simulate import Problem\n"
+            "import sys, drillctl.sim, drillctl.plant, drillctl.analysis, drillctl.core as core\n"
+            "assert any(issubclass(x.category, DeprecationWarning) and 'drillctl.core' in str(x.message) for x in w)\n"
+            "assert simulate is drillctl.sim.simulate and Problem is drillctl.sim.Problem\n"
+            "assert Plant is drillctl.plant.Plant and FrictionLaw is drillctl.plant.FrictionLaw\n"
+            "assert summary_metrics is drillctl.analysis.summary_metrics\n"
+            "assert sorted(core.__all__) == sorted(core.PUBLIC)\n"
+            "for old, new in core.MOVED.items():\n"
+            "    assert sys.modules[f'drillctl.core.{old}'].__name__ == new, (old, new)\n")
+    subprocess.run([sys.executable, "-c", code], check=True)
