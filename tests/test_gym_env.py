@@ -27,8 +27,8 @@ SHIPPED = sorted(p.name for p in (ROOT / "scenarios").glob("*.yaml"))
 #: each shipped scenario, cut short, and the refined string of Section 4.7 (the plant simulated
 #: is not the controller's model: the environment must integrate the refined one)
 #: what a scenario cut to 0.6 s must change besides: a telemetry latency (mud pulse, 6 s) no shorter
-#: than the run is refused, so the mud-pulse case's downhole link becomes a wired pipe's
-SHORTER = {"field_mud_pulse.yaml": ["sensors.models.dphi10.link=wired_pipe"]}
+#: than the run is refused, so the mud-pulse case's downhole links (speed, torque) become a wired pipe's
+SHORTER = {"field_mud_pulse.yaml": ["sensors.models.dphi10.link=wired_pipe", "sensors.models.tob.link=wired_pipe"]}
 CASES = [(name, ["duration=0.6", *SHORTER.get(name, [])]) for name in SHIPPED] + [
     ("single_friction.yaml", ["duration=0.6", "plant.kind=refined_chain", "plant.elements=5"])]
 

@@ -139,7 +139,11 @@ def shape_margins(shapes: np.ndarray, measured, n_bodies: int, omegas: np.ndarra
     (the first column) 0 unless an angle is measured. With each shape's frequency ``omegas``
     [rad/s] and each signal's Nyquist frequency π / (its update period) in ``nyquist`` [rad/s], a
     signal sees only the shapes below its Nyquist frequency (a mud-pulse value every 4 s sees no
-    flexible mode of a string whose first is at 0.18 Hz, only the quasi-static ones)."""
+    flexible mode of a string whose first is at 0.18 Hz, only the quasi-static ones). The downhole
+    torque ``tob`` sees a shape by the twist of the bit's joint, |Ψ_{n−2,i} − Ψ_{n−1,i}| / max_j |Ψ_ji|
+    (it never sees the rigid rotation, which twists nothing)."""
+    from .sensors import TOB
+
     q = shapes.shape[1]
     om = np.zeros(q) if omegas is None else np.asarray(omegas, dtype=float)
     big = np.abs(shapes).max(axis=0)
@@ -150,6 +154,8 @@ def shape_margins(shapes: np.ndarray, measured, n_bodies: int, omegas: np.ndarra
         idx = sorted(bodies)
         if idx:
             m[i] = np.abs(shapes[idx, i]).max() / big[i]
+        if TOB in seen and n_bodies > 1:                # the bit's torque sees the twist of the last joint
+            m[i] = max(m[i], abs(shapes[n_bodies - 2, i] - shapes[n_bodies - 1, i]) / big[i])
         if i == 0 and not angle:
             m[i] = 0.0
     return m

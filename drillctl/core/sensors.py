@@ -28,7 +28,14 @@ the physical quantity to the number the controller gets):
    produced at t_{k−d}; before the first arrives, the value at t_0 (the rig is at rest then).
 
 Units are the signal's own: rad (``phi<i>``), rad/s (``dphi<i>``), A (``current``), m/s²
-(``accelerometer``), N m (``strain_gauge``).
+(``accelerometer``), N m (``strain_gauge``, ``tob``).
+
+Every measured signal but one is a state of the chain. ``tob`` (issue #36) is a downhole tool's
+torque reading: the strain gauge of a near-bit sub, which reads the torque the string applies to
+the bit, T_B = k_{n−1} (φ_{n−2} − φ_{n−1}) + c_{n−1} (φ̇_{n−2} − φ̇_{n−1}) (the last joint's spring
+and damper; in steady rotation it is the torque on bit). It is an *output*, a row of C that is not
+a row of the identity: y = C ε + w with C's ``tob`` row −(K, C, 0)_{n−1} of the design chain
+(:meth:`Sensors.output_matrix`), read on the simulated plant at its bit (:class:`Readout`).
 """
 from __future__ import annotations
 
@@ -41,7 +48,8 @@ import numpy as np
 from .plant import Plant, state_labels
 
 __all__ = ["SensorModel", "Sensors", "SensorBank", "Readout", "DISTURBANCE_READINGS", "FILTERS", "PAIR_SIGNALS",
-           "SENSOR_NOISES", "signal_names", "unobservable_states", "observability_problem", "current_scale"]
+           "SENSOR_NOISES", "OUTPUT_SIGNALS", "TOB", "signal_names", "measurable_names", "bit_torque_row",
+           "unobservable_states", "observability_problem", "current_scale"]
 
 #: how the adaptive controller's disturbance is read: straight off the plant, by (24)-(25), or
 #: estimated by the Kalman filter from the other readings (``observer``, issue #36: a random-walk
@@ -52,6 +60,11 @@ FILTERS = ("auto", "kalman")
 #: the two downhole sensors of (24)-(25), one pair on each friction body
 PAIR_SIGNALS = ("accelerometer", "strain_gauge")
 SENSOR_NOISES = ("uniform", "gaussian")
+#: the downhole torque reading (issue #36): the torque the string applies to the bit [N m], a
+#: near-bit sub's strain gauge; a linear output of the state, not a state
+TOB = "tob"
+#: the measured signals that are outputs, not states (listed after the state signals, in this order)
+OUTPUT_SIGNALS = (TOB,)
 #: a zero variance of a measurement is taken as this in the estimator [unit²], so that its
 #: Riccati equation stays well posed with perfect sensors
 VARIANCE_FLOOR = 1e-12
@@ -67,6 +80,35 @@ def signal_names(n_bodies: int) -> list[str]:
     ['phi0', 'phi1', 'dphi0', 'dphi1', 'current']
     """
     return state_labels(n_bodies)[:-1] + ["current"]
+
+
+def measurable_names(n_bodies: int) -> list[str]:
+    """Every signal ``measured`` may list, in the order the outputs y take: the state signals of
+    :func:`signal_names`, then the outputs that are not states (:data:`OUTPUT_SIGNALS`).
+
+    Examples
+    --------
+    >>> measurable_names(2)
+    ['phi0', 'phi1', 'dphi0', 'dphi1', 'current', 'tob']
+    """
+    return signal_names(n_bodies) + list(OUTPUT_SIGNALS)
+
+
+def bit_torque_row(plant: Plant) -> np.ndarray:
+    """The row c of T_B = c x, the torque the string applies to the last body (the bit) [N m]:
+    −(K φ + C φ̇) of the last body, i.e. k_{n−1} (φ_{n−2} − φ_{n−1}) + c_{n−1} (φ̇_{n−2} − φ̇_{n−1}).
+
+    Examples
+    --------
+    Two bodies on a spring of 4 N m/rad and a damper of 0.5 N m s/rad: twisted by 0.1 rad with the
+    top 2 rad/s faster, the string drives the bit with 4·0.1 + 0.5·2 = 1.4 N m:
+
+    >>> p = Plant(inertias=(1.0, 1.0), stiffness=(4.0,), damping=(0.5,), drive_lag=0.01, u_max=1.0)
+    >>> float(bit_torque_row(p) @ np.array([0.1, 0.0, 2.0, 0.0, 0.0]))
+    1.4
+    """
+    _, Cm, Km = plant.chain_matrices()
+    return -np.concatenate([Km[-1], Cm[-1], [0.0]])
 
 
 @dataclass(frozen=True)
@@ -131,7 +173,8 @@ class Sensors:
 
     Attributes
     ----------
-    measured : the state signals measured (names of :func:`signal_names`), in state order.
+    measured : the signals measured (names of :func:`measurable_names`): the state signals in state
+        order, then ``tob`` (the downhole torque reading, an output that is not a state).
     models : the :class:`SensorModel` of each signal that is not perfect (signal name → model);
         ``accelerometer`` and ``strain_gauge`` apply to the pair on every friction body.
     disturbance : ``direct`` (read off the plant, as without sensors) or ``estimated`` by (25).
@@ -163,22 +206,39 @@ class Sensors:
     estimator: str = "steady"
     disturbance_walk: float = 1e-2
 
+    def __post_init__(self) -> None:
+        states = [i for i, s in enumerate(self.measured) if s not in OUTPUT_SIGNALS]
+        if states and max(states) > len(states) - 1:
+            raise ValueError(f"measured: the state signals come first, then {', '.join(OUTPUT_SIGNALS)} "
+                             f"(got {list(self.measured)})")
+
     def model(self, signal: str) -> SensorModel:
         """The sensor model of ``signal`` (perfect unless given)."""
         return self.models.get(signal, _PERFECT)
 
+    @property
+    def states_measured(self) -> tuple[str, ...]:
+        """The measured signals that are states (all but :data:`OUTPUT_SIGNALS`), first in y."""
+        return tuple(s for s in self.measured if s not in OUTPUT_SIGNALS)
+
+    @property
+    def tob(self) -> bool:
+        """Whether the downhole torque reading ``tob`` is measured (the last entry of y)."""
+        return TOB in self.measured
+
     def measured_index(self, n_bodies: int) -> np.ndarray:
-        """Index in the state of each measured signal (``current`` measures T_D)."""
+        """Index in the state of each measured state signal (``current`` measures T_D); an output
+        that is not a state (``tob``) has none."""
         names = signal_names(n_bodies)
-        return np.array([names.index(s) for s in self.measured], dtype=np.int64)
+        return np.array([names.index(s) for s in self.states_measured], dtype=np.int64)
 
     def full_state(self, n_bodies: int) -> bool:
-        """Whether every state is measured."""
-        return len(set(self.measured)) == 2 * n_bodies + 1
+        """Whether every state is measured and nothing else (y is then ε itself, in state order)."""
+        return len(set(self.states_measured)) == 2 * n_bodies + 1 and not self.tob
 
     def output_feedback(self, n_bodies: int) -> bool:
         """Whether the state-feedback controllers get a state estimator (always when the
-        disturbance is the estimator's to estimate)."""
+        disturbance is the estimator's to estimate, or an output that is not a state is read)."""
         return self.filter == "kalman" or self.disturbance == "observer" or not self.full_state(n_bodies)
 
     def nyquist(self, Ts: float) -> dict[str, float]:
@@ -186,13 +246,19 @@ class Sensors:
         readings can see."""
         return {s: math.pi / (self.model(s).every * Ts) for s in self.measured}
 
-    def output_matrix(self, n_bodies: int) -> np.ndarray:
-        """C of y = C ε + w: the rows of the identity of the measured states."""
-        return np.eye(2 * n_bodies + 1)[self.measured_index(n_bodies)]
+    def output_matrix(self, n_bodies: int, plant: Plant | None = None) -> np.ndarray:
+        """C of y = C ε + w: the rows of the identity of the measured states, then with ``tob``
+        the row :func:`bit_torque_row` of the design chain ``plant`` (needed then)."""
+        C = np.eye(2 * n_bodies + 1)[self.measured_index(n_bodies)]
+        if not self.tob:
+            return C
+        if plant is None or plant.n_bodies != n_bodies:
+            raise ValueError("the tob row of C needs the design chain (its last joint's stiffness and damping)")
+        return np.vstack([C, bit_torque_row(plant)])
 
     def noise_cov(self, plant: Plant) -> np.ndarray:
         """The covariance of the measured outputs' errors, in state units (a current's [A²]
-        times K_e²), each at least :data:`VARIANCE_FLOOR`."""
+        times K_e²; ``tob``'s [N² m²]), each at least :data:`VARIANCE_FLOOR`."""
         g = current_scale(plant)
         v = [self.model(s).variance_seen * (g ** 2 if s == "current" else 1.0) for s in self.measured]
         return np.diag(np.maximum(v, VARIANCE_FLOOR))
@@ -243,7 +309,7 @@ def observability_problem(sensors: Sensors, plant: Plant, friction_bodies: tuple
     if not sensors.output_feedback(plant.n_bodies):
         return ""
     A, _, _ = plant.matrices(friction_bodies)
-    hidden = unobservable_states(A, sensors.output_matrix(plant.n_bodies), state_labels(plant.n_bodies))
+    hidden = unobservable_states(A, sensors.output_matrix(plant.n_bodies, plant), state_labels(plant.n_bodies))
     if not hidden:
         return ""
     hint = ("measure an angle, e.g. phi0" if not any(s.startswith("phi") for s in sensors.measured)
@@ -341,11 +407,19 @@ class Readout:
     nodes : the body of ``plant`` each friction acts on.
     n_bodies : bodies of the model the controllers are designed on (its states are measured).
     Ts : sampling period [s].
+
+    The ``tob`` reading is the torque the string applies to the last body of ``plant`` (the bit
+    of the simulated string, :func:`bit_torque_row`); its error is the reading less the same torque
+    in the reference state x_d of the simulated plant (what the bit's torque is when the string
+    turns as it should), as a state signal's error is its reading less its reference.
     """
 
     def __init__(self, sensors: Sensors, plant: Plant, nodes: tuple[int, ...], n_bodies: int, Ts: float):
         self.sensors = sensors
         self.index = sensors.measured_index(n_bodies)
+        self.tob = sensors.tob
+        if self.tob:
+            self._tob = bit_torque_row(plant)                          # T_B on the simulated plant's bit
         self.estimated = sensors.disturbance == "estimated"
         self.nodes = np.array(nodes, dtype=np.int64)
         A, _, D = plant.matrices(tuple(nodes))
@@ -361,11 +435,13 @@ class Readout:
         models = [sensors.model(s) if s != "current" else _scaled(sensors.model(s), current_scale(plant))
                   for s in sensors.measured]
         keys = [int(i) for i in self.index]                 # a state signal's stream: its state index
+        if self.tob:
+            keys.append(3000)                               # the torque reading's own stream
         if self.estimated:
             models += [sensors.model("accelerometer")] * m + [sensors.model("strain_gauge")] * m
             keys += [1000 + j for j in range(m)] + [2000 + j for j in range(m)]
         self.bank = SensorBank(models, Ts, keys)
-        self.p, self.m = len(self.index), m
+        self.p, self.m = len(self.index) + int(self.tob), m
 
     def reset(self, seed: int | None = None) -> None:
         """Start again; the sensors' noise restarts from ``seed`` (default: ``sensors.seed``).
@@ -374,19 +450,25 @@ class Readout:
         self.bank.reset(self.sensors.seed if seed is None else seed)
 
     def read(self, k: int, x_sim: np.ndarray, x: np.ndarray, x_d: np.ndarray, f_direct: np.ndarray,
-             w: np.ndarray, friction_d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+             w: np.ndarray, friction_d: np.ndarray, x_d_sim: np.ndarray | None = None
+             ) -> tuple[np.ndarray, np.ndarray]:
         """(y, f) at sample ``k``: the measured outputs' errors in state units and the
         disturbance T_F^ε of each friction [N m].
 
         ``x_sim`` is the simulated plant's state, ``x`` and ``x_d`` the model's state and its
         reference, ``f_direct`` the disturbance read off the plant, ``w`` the torque on each
-        friction body (T_F + noise) [N m], ``friction_d`` T_F(ω_d) of each friction [N m]."""
+        friction body (T_F + noise) [N m], ``friction_d`` T_F(ω_d) of each friction [N m],
+        ``x_d_sim`` the simulated plant's reference (default ``x_d``: the model is the plant)."""
         true = x[self.index]
+        ref = x_d[self.index]
+        if self.tob:                                                       # T_B at the bit [N m]
+            true = np.append(true, self._tob @ x_sim)
+            ref = np.append(ref, self._tob @ (x_d if x_d_sim is None else x_d_sim))
         if self.estimated:
             acc = self._acc_rows @ x_sim + self._acc_D @ w                 # φ̈_b [rad/s²]
             true = np.concatenate([true, self.sensors.radius * acc, self._gauge @ x_sim])   # a (24), T_B
         r = self.bank.read(k, true)
-        y = r[:self.p] - x_d[self.index]
+        y = r[:self.p] - ref
         if not self.estimated:
             return y, f_direct
         a, T_B = r[self.p:self.p + self.m], r[self.p + self.m:]

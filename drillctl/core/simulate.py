@@ -267,7 +267,7 @@ def design_for(problem: Problem) -> Design:
     sensors, n = problem.sensors, problem.plant.n_bodies
     outputs = None
     if sensors is not None and sensors.output_feedback(n):
-        outputs = Outputs(C=sensors.output_matrix(n), names=sensors.measured,
+        outputs = Outputs(C=sensors.output_matrix(n, problem.plant), names=sensors.measured,
                           noise_cov=sensors.noise_cov(problem.plant), process_cov=sensors.process_cov(disc.D_d),
                           prior=-problem.stages().at(0.0).ref.at(0.0), **estimator_setup(sensors, problem))
     return Design(disc=disc, Q=problem.Q, R=problem.R, u_max=problem.plant.u_max, plant=problem.plant,
@@ -283,7 +283,7 @@ def estimator_setup(sensors: Sensors, problem: Problem) -> dict:
     n, bodies = problem.plant.n_bodies, problem.friction_bodies
     choice, modal = sensors.design_model, None
     if choice == "auto":
-        choice = largest_seen(problem.plant, bodies, sensors.measured, sensors.output_matrix(n),
+        choice = largest_seen(problem.plant, bodies, sensors.measured, sensors.output_matrix(n, problem.plant),
                               sensors.nyquist(problem.Ts))
         if choice is None:
             raise ValueError(f"no modal truncation of the design model is seen from {list(sensors.measured)}")
@@ -523,13 +523,14 @@ class ClosedLoop:
         x_d = stage.ref.at(tk)
         eps = x - x_d                                                   # ε = x − x_d(t_k) (16)
         self._x, self._eps = x, eps
+        x_d_sim = x_d
         if self._measure is not None:
             x, eps, x_d = x[self._measure], eps[self._measure], x_d[self._measure]
         y = f_true = None
         if self._readout is not None:
             f_true = f
             y, f = self._readout.read(self.k, self._x, x, x_d, f, torque + self._noise,
-                                      np.asarray(stage.ref.friction_d, dtype=float))
+                                      np.asarray(stage.ref.friction_d, dtype=float), x_d_sim)
         self.observation = Observation(self.k, tk, x, eps, f, stage.ref.u_d, y,
                                        None if y is None else x_d, f_true)
         return self.observation

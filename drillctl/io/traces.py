@@ -189,8 +189,9 @@ def group_layout(name: str, tr: Trace, n_states: int, friction_bodies: tuple[int
 
 def output_units(outputs: Sequence[str]) -> list[str]:
     """The unit of each measured output of y, in state units: rad (phi), rad/s (dphi), N m
-    (``current``: y holds the motor torque T_D = K_e i, not the current in A)."""
-    return ["N m" if s == "current" else "rad/s" if s.startswith("dphi") else "rad" for s in outputs]
+    (``current``: y holds the motor torque T_D = K_e i, not the current in A; ``tob``: the
+    string's torque at the bit)."""
+    return ["N m" if s in ("current", "tob") else "rad/s" if s.startswith("dphi") else "rad" for s in outputs]
 
 
 def scale_attrs(dim: str) -> tuple[str, str]:

@@ -392,13 +392,13 @@ class Scenario(StrictModel):
         if choice == "full":
             why = observability_problem(sensors, plant, tuple(bodies))
             if why:
-                best = largest_seen(plant, tuple(bodies), sensors.measured, sensors.output_matrix(n_bodies),
+                best = largest_seen(plant, tuple(bodies), sensors.measured, sensors.output_matrix(n_bodies, plant),
                                 sensors.nyquist(self.Ts))
                 hint = ("" if best is None else f"; sensors.design_model: auto (or at most {best} flexible modes) "
                         "estimates what it can see")
                 raise ValueError(f"sensors.measured: {why}{hint}")
             return
-        best = largest_seen(plant, tuple(bodies), sensors.measured, sensors.output_matrix(n_bodies),
+        best = largest_seen(plant, tuple(bodies), sensors.measured, sensors.output_matrix(n_bodies, plant),
                                 sensors.nyquist(self.Ts))
         if best is None:
             raise ValueError(f"sensors.measured: no modal truncation of the design model is seen from "
@@ -411,7 +411,7 @@ class Scenario(StrictModel):
                              f"shape moves the measured bodies by at least {MIN_MARGIN:g} of its largest motion)")
         k = best if choice == "auto" else choice
         if sensors.disturbance == "observer" and not disturbance_seen(
-                plant, tuple(bodies), sensors.output_matrix(n_bodies), None if k == n_bodies - 1 else k,
+                plant, tuple(bodies), sensors.output_matrix(n_bodies, plant), None if k == n_bodies - 1 else k,
                 sensors.measured, sensors.nyquist(self.Ts)):
             raise ValueError(f"sensors.disturbance: observer: the bit's disturbance cannot be told from the "
                              f"string's motion in {list(sensors.measured)} (measure an angle, e.g. phi0)")

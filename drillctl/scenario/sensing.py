@@ -13,8 +13,10 @@ from ..core.sensors import (
     FILTERS,
     PAIR_SIGNALS,
     SENSOR_NOISES,
+    TOB,
     SensorModel,
     Sensors,
+    measurable_names,
     signal_names,
 )
 from .fields import MAX_SEED, NonNegFloat, PosFloat, PosFloatOrInf
@@ -31,7 +33,7 @@ MAX_SENSOR_VARIANCE = 1e60
 #: largest variance (a bias of 1e300 turns every reading and what is computed of it into inf)
 MAX_SENSOR_BIAS = math.sqrt(MAX_SENSOR_VARIANCE)
 #: named measured sets: every state, what a rig has at the surface, or that plus a downhole tool's
-#: speed at the bit (an at-bit / near-bit tool: ``dphi<n-1>``)
+#: speed and torque at the bit (an at-bit / near-bit tool: ``dphi<n-1>`` and ``tob``)
 MEASURED_SETS = ("full", "surface", "surface_downhole")
 #: how the estimator's design model is chosen (``sensors.design_model``): ``full`` the controllers'
 #: own model (today's), ``auto`` the largest modal truncation the measured set sees, or a number of
@@ -179,8 +181,9 @@ class SensorsSpec(StrictModel):
     measured: list[str] | Literal[MEASURED_SETS] | None = Field(
         None, description="state signals measured: the angles phi<i>, the speeds dphi<i>, the motor current; "
         "or full (all of them, the default), surface (phi0, dphi0, current: the top drive's angle and speed "
-        "and the motor current, on a torque drive its torque in N m) or surface_downhole (surface and the "
-        "bit's speed dphi<n-1>, an at-bit tool's)")
+        "and the motor current, on a torque drive its torque in N m) or surface_downhole (surface and an "
+        "at-bit tool's speed dphi<n-1> and torque tob); tob: the torque the string applies to the bit [N m], a "
+        "near-bit sub's strain gauge (an output, not a state)")
     disturbance: Literal[DISTURBANCE_READINGS] = Field(
         _SENSORS["disturbance"], description="direct: read off the plant; estimated: T_dist = I_b a/l - T_B (25) "
         "from an accelerometer and a strain gauge on each friction body; observer: estimated by the Kalman filter "
@@ -214,8 +217,8 @@ class SensorsSpec(StrictModel):
         "run behind by the longest delay over the readings taken then, predicted forward over the delay)")
     models: dict[str, SensorModelSpec] = Field(
         default_factory=dict, description="sensor of each signal: a measured one (phi<i> in rad, "
-                                          "dphi<i> in rad/s, current in A), accelerometer (m/s^2), strain_gauge "
-                                          "(N m); default perfect")
+                                          "dphi<i> in rad/s, current in A, tob in N m), accelerometer (m/s^2), "
+                                          "strain_gauge (N m); default perfect")
 
     @field_validator("measured", mode="before")
     @classmethod
@@ -236,12 +239,12 @@ class SensorsSpec(StrictModel):
         if self.measured == "surface":
             return ["phi0", "dphi0", "current"]
         if self.measured == "surface_downhole":
-            return ["phi0", "dphi0", f"dphi{n_bodies - 1}", "current"]
+            return ["phi0", "dphi0", f"dphi{n_bodies - 1}", "current", TOB]
         return list(self.measured)
 
     def check(self, n_bodies: int, n_samples: int, friction_bodies: list[int], Ts: float | None = None) -> None:
         """Raise ValueError (with the key path below ``sensors``) for settings the chain refuses."""
-        names = signal_names(n_bodies)
+        names = measurable_names(n_bodies)
         measured = self.signals(n_bodies)
         for j, s in enumerate(measured):
             if s not in names:
@@ -288,7 +291,7 @@ class SensorsSpec(StrictModel):
         """The sensors; ``Ts`` [s] turns telemetry periods and latencies into samples; on a
         ``distributed`` string the design model defaults to ``auto`` and the estimator to
         ``delay_aware``."""
-        names = signal_names(n_bodies)
+        names = measurable_names(n_bodies)
         measured = sorted(self.signals(n_bodies), key=names.index)
         return Sensors(measured=tuple(measured), models={k: v.build(Ts) for k, v in self.models.items()},
                        disturbance=self.disturbance, radius=self.radius, seed=self.seed, filter=self.filter,
