@@ -24,8 +24,8 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
-from drillctl.core.metrics import STUCK_SPEED, cycles_window, window_slice
-from drillctl.core.stats import t_interval, wilson_interval
+from drillctl.analysis.metrics import STUCK_SPEED, cycles_window, window_slice
+from drillctl.analysis.stats import t_interval, wilson_interval
 from drillctl.figures.common import save_png
 from drillctl.io.traces import load_traces
 from drillctl.run.scenario import scenario_of

@@ -11,12 +11,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from drillctl.core.contract import Design
-from drillctl.core.estimator import Outputs, StateEstimator
-from drillctl.core.plant import Plant, discretise, state_labels
-from drillctl.core.reduced import largest_seen
-from drillctl.core.sensors import SensorModel, Sensors, bit_torque_row, observability_problem, unobservable_states
+from drillctl.control.contract import Design
+from drillctl.control.estimator import Outputs, StateEstimator
+from drillctl.control.reduced import largest_seen
 from drillctl.errors import ScenarioError
+from drillctl.plant.chain import Plant, discretise, state_labels
+from drillctl.sensing.sensors import SensorModel, Sensors, bit_torque_row, observability_problem, unobservable_states
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -45,8 +45,8 @@ def test_on_the_lab_chain_the_reading_at_rest_is_minus_the_bits_friction_at_the_
     # the reference is the chain turning steadily at ω_d: the bit does not accelerate, so the string
     # carries its friction, T_B(x_d) = T_F(ω_d) (Table 2's law); at rest T_B = 0, so y_tob = −T_F(ω_d).
     # A hold of u_d then twists the string: the reading follows k_3 (φ2 − φ3) + c_3 (φ̇2 − φ̇3)
-    from drillctl.core.friction import FrictionLaw, FrictionSchedule
-    from drillctl.core.simulate import ClosedLoop, Problem
+    from drillctl.plant.friction import FrictionLaw, FrictionSchedule
+    from drillctl.sim.simulate import ClosedLoop, Problem
 
     law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)
     plant = Plant()
@@ -70,7 +70,7 @@ def test_on_the_field_string_the_reading_is_g_j_over_dx_times_the_last_cells_twi
     # at-bit tool (surface_downhole, perfect): after 1.5 s of a constant
     # torque at the top (the wave reaches the bit in 0.89 s) the reading's change is the
     # torque in the last cell, G J / Δx (θ_{N−1} − θ_N), from the scenario's BHA 4 section by hand
-    from drillctl.core.simulate import ClosedLoop
+    from drillctl.sim.simulate import ClosedLoop
 
     sc = _load("field_well_b.yaml", "sensors.measured=surface_downhole", "plant.side_friction.mu=0.0",
                "controllers=[{kind: pi_speed}]")

@@ -5,7 +5,7 @@ A rig measures the top drive (its angle, speed and torque or current) and at bes
 tool's speed. On a field string the controllers' design model has a dozen bodies spread over
 kilometres; its higher modes barely move the top drive (a 2900 kg m² top drive is almost a node
 of them), so a Kalman filter on that model would be asked to estimate what it cannot see: the
-Popov–Belevitch–Hautus test of :func:`drillctl.core.sensors.unobservable_states` refuses it.
+Popov–Belevitch–Hautus test of :func:`drillctl.sensing.sensors.unobservable_states` refuses it.
 
 The truncation. The undamped chain M φ̈ + K φ = … has mass-normalised modes Φ (Φᵀ M Φ = I,
 Φᵀ K Φ = diag ω_i²), the first of them the rigid rotation (ω_0 = 0). The design model keeps the
@@ -37,7 +37,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .plant import Plant, discretise, state_labels
+from ..plant.chain import Plant, discretise, state_labels
 
 __all__ = ["ModalDesign", "MIN_MARGIN", "modal_shapes", "shape_margins", "modal_design", "largest_seen",
            "measured_bodies"]
@@ -142,7 +142,7 @@ def shape_margins(shapes: np.ndarray, measured, n_bodies: int, omegas: np.ndarra
     flexible mode of a string whose first is at 0.18 Hz, only the quasi-static ones). The downhole
     torque ``tob`` sees a shape by the twist of the bit's joint, |Ψ_{n−2,i} − Ψ_{n−1,i}| / max_j |Ψ_ji|
     (it never sees the rigid rotation, which twists nothing)."""
-    from .sensors import TOB
+    from ..sensing.sensors import TOB
 
     q = shapes.shape[1]
     om = np.zeros(q) if omegas is None else np.asarray(omegas, dtype=float)
@@ -183,7 +183,7 @@ def modal_design(plant: Plant, friction_bodies: tuple[int, ...], k: int, measure
 
 
 def _observable(md: ModalDesign, C: np.ndarray) -> bool:
-    from .sensors import unobservable_states
+    from ..sensing.sensors import unobservable_states
 
     labels = [f"z{i}" for i in range(md.size)]
     return not unobservable_states(md.A, C @ md.V, labels)
@@ -209,7 +209,7 @@ def disturbance_seen(plant: Plant, friction_bodies: tuple[int, ...], C: np.ndarr
     """Whether the filter of ``disturbance: observer`` can see the disturbance: the model (its
     truncation to k flexible modes, or the whole with ``k`` None) with each disturbance a constant
     state, ḟ = 0, passes the PBH test from C."""
-    from .sensors import unobservable_states
+    from ..sensing.sensors import unobservable_states
 
     if k is None:
         A, _, D = plant.matrices(tuple(friction_bodies))
