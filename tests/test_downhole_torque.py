@@ -175,6 +175,15 @@ def test_bad_torque_readings_are_refused_before_any_work(sets, match):
         _load("field_surface.yaml", *sets)
 
 
+def test_a_whole_model_the_filter_cannot_solve_for_is_refused_with_the_largest_it_can():
+    # perfect sensors (field_well_b's): the 11-body model passes PBH from the surface and tob, but the
+    # Riccati equation with their variance floor is too ill-conditioned to solve (found by running it);
+    # with field_surface's noisy sensors the same model is solved and accepted
+    with pytest.raises(ScenarioError, match="cannot be computed.*at most 4 flexible modes"):
+        _load("field_well_b.yaml", "sensors.measured=[phi0, dphi0, current, tob]", "sensors.design_model=full")
+    _load("field_surface.yaml", "sensors.measured=[phi0, dphi0, current, tob]", "sensors.design_model=full")
+
+
 def test_the_torque_comes_after_the_states_and_its_row_needs_the_chain():
     with pytest.raises(ValueError, match="state signals come first"):
         Sensors(measured=("tob", "phi0"))

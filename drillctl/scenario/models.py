@@ -256,6 +256,25 @@ CONTROLLER_KINDS = tuple(typing.get_args(c.model_fields["kind"].annotation)[0] f
 _PLANT = TypeAdapter(AnyPlantSpec)
 
 
+
+def _filter_problem(sensors, plant: Plant, bodies: tuple[int, ...], Ts: float) -> str:
+    """Why the Kalman filter of the whole design model cannot be computed from the sensors ("" when
+    it can): the PBH test passes, but the Riccati equation (43) with the sensors' covariances is too
+    ill-conditioned to solve (modes the readings barely see: the top drive's speed and torque and the
+    bit's torque on a field string, issue #36)."""
+    from ..control.estimator import kalman_gain
+    from ..plant.chain import discretise
+
+    A, B, D = plant.matrices(bodies)
+    disc = discretise(A, B, D, Ts)
+    try:
+        kalman_gain(disc.A_d, sensors.output_matrix(plant.n_bodies, plant), sensors.process_cov(disc.D_d),
+                    sensors.noise_cov(plant))
+    except (ValueError, np.linalg.LinAlgError):
+        return (f"the Kalman filter of the whole design model cannot be computed from {list(sensors.measured)}: "
+                "its Riccati equation is too ill-conditioned (modes these readings barely see)")
+    return ""
+
 class Scenario(StrictModel):
     """A drillctl scenario."""
 
@@ -390,7 +409,8 @@ class Scenario(StrictModel):
             return
         choice = sensors.design_model
         if choice == "full":
-            why = observability_problem(sensors, plant, tuple(bodies))
+            why = observability_problem(sensors, plant, tuple(bodies)) or _filter_problem(sensors, plant, tuple(bodies),
+                                                                                          self.Ts)
             if why:
                 best = largest_seen(plant, tuple(bodies), sensors.measured, sensors.output_matrix(n_bodies, plant),
                                 sensors.nyquist(self.Ts))
