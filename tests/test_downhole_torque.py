@@ -190,3 +190,28 @@ def test_the_torque_comes_after_the_states_and_its_row_needs_the_chain():
     with pytest.raises(ValueError, match="needs the design chain"):
         Sensors(measured=("phi0", "tob")).output_matrix(3)
     assert not Sensors(measured=(*state_labels(3)[:-1], "current", "tob")).full_state(3)
+
+
+@pytest.mark.slow
+def test_on_the_field_string_the_bits_torque_speeds_up_the_estimate_of_the_bits_speed():
+    # the noise-free field run of tests/test_rig_sensing.py (constant bit torque, no side friction, the LQR
+    # on the estimate): the largest bit-speed error in each 5 s window from the surface alone (measured
+    # 0.39, 0.16, 0.077, 0.038, 0.020 rad/s over 5-10 ... 25-30 s) and with tob read every sample as well
+    # (0.33, 0.072, 0.025, 0.0057, 0.0013 rad/s: the truncation keeps 4 modes, not 2); with tob each window
+    # from 10 s on is below half of the surface's, and the last below 0.005 rad/s
+    from drillctl.sim.simulate import simulate
+
+    peaks = {}
+    for measured in ("surface", "[phi0, dphi0, current, tob]"):
+        sc = _load("field_well_b.yaml", f"sensors.measured={measured}", "friction.0.stages.0.T_B=3000.0",
+                   "plant.side_friction.mu=0.0", "controllers=[{kind: lqr}]")
+        problem = sc.to_problem()
+        trace = simulate(problem, sc.build_controllers()[0])
+        assert trace.status == "ok"
+        n = problem.plant.n_bodies
+        err = np.abs(trace.x_hat[:, 2 * n - 1] - trace.x[:, 2 * n - 1])
+        peaks[measured] = np.array([err[(trace.t >= t0) & (trace.t < t0 + 5.0)].max() for t0 in (10.0, 15.0, 20.0,
+                                                                                                    25.0)])
+    surface, tob = peaks["surface"], peaks["[phi0, dphi0, current, tob]"]
+    assert np.all(tob < 0.5 * surface), peaks
+    assert tob[-1] < 0.005, peaks
