@@ -55,7 +55,8 @@ class Outputs:
 
     Attributes
     ----------
-    C : output matrix (p, nx) of y = C ε + w (rows of the identity: the measured states).
+    C : output matrix (p, nx) of y = C ε + w (rows of the identity for the measured states, then the
+        downhole torque's row, :func:`~drillctl.sensing.sensors.bit_torque_row`, when it is read).
     names : the p measured signals.
     noise_cov : covariance R_w (p, p) of w [state units²].
     process_cov : the estimator's process covariance Q_w (nx, nx).

@@ -57,7 +57,7 @@ identity of the measured states, ``design.outputs``).
     output_feedback = True
     K = designed("LQR gain K_LQG of (42), shape (1, nx)")
     L = designed("Kalman (estimator) gain S_LQG of (42), shape (nx, p)")
-    C = designed("output matrix of (41), the identity or its measured rows, shape (p, nx)")
+    C = designed("output matrix of (41), the identity or its measured rows (and tob's), shape (p, nx)")
     A = designed("A_d of the design model (21), shape (nx, nx)")
     B = designed("B_d of the design model (21), shape (nx, 1)")
 
