@@ -9,7 +9,8 @@
 # with its own seed of a tiny bit-torque noise (1 N m rms, as the field sweep's) and its own seed of
 # the sensors' noise. scripts/fig_rig_map.py draws the stick-slip map (docs/img/rig_speed_depth.png):
 # a replicate is in stick-slip when its bit stops (below 0.1 rad/s) in the last two first-mode periods.
-# Small enough for 2 CPUs: 27 points x 6 controllers, about 10 min of CPU.
+# 27 points x 6 controllers: 11.5 min wall with --jobs 2 on 2 CPUs shared with other work (measured once;
+# the points' own wall times sum to 21.6 min).
 kind: sweep
 name: rig_speed_depth
 description: "Beyond the paper: stick-slip on Well B under rig sensing (surface only) vs set-point and measured depth"

@@ -4,7 +4,8 @@
 # holding it) at 0, 30 and 60 degrees (60: the shipped case; the side friction grows with sin of the
 # angle, 0 has none), against the bit-speed set-point. 3 replicates a point, each with its own seed of
 # the 1 N m rms bit-torque noise and of the sensors' noise; scripts/fig_rig_map.py --axis inclination
-# draws its map (docs/img/rig_speed_inclination.png). 27 points x 6 controllers.
+# draws its map (docs/img/rig_speed_inclination.png). 27 points x 6 controllers: 8.5 min wall with
+# --jobs 2 on 2 shared CPUs (measured once; the points' own wall times sum to 16.1 min).
 kind: sweep
 name: rig_speed_inclination
 description: "Beyond the paper: stick-slip on Well B under rig sensing (surface only) vs set-point and hole inclination"
