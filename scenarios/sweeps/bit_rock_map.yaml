@@ -30,8 +30,8 @@ plots:
     y: ssi
     hue: controller
     file: ssi_wob.png
-    title: "RGD bit on the Table 1 rig: stick-slip severity vs WOB (mean over set-points and replicates, +- sd)"
-    errorbars: sd
+    title: "RGD bit on the Table 1 rig: stick-slip severity vs WOB (mean over set-points and replicates, 95 % t interval)"
+    errorbars: ci95
     mark_unsettled: false
     xlabel: "weight on bit (hook load) [N]"
     ylabel: "SSI (max - min) / (2 mean) of the bit speed"
@@ -43,7 +43,7 @@ plots:
     controllers: [pi_speed]
     file: ssi_pi_speed.png
     title: "RGD bit, the rig's PI: stick-slip severity vs WOB, per set-point"
-    errorbars: sd
+    errorbars: ci95
     mark_unsettled: false
     xlabel: "weight on bit (hook load) [N]"
     ylabel: "SSI (max - min) / (2 mean) of the bit speed"
