@@ -193,3 +193,45 @@ def test_the_schemes_growth_converges_to_the_linearisations_as_dt_halves():
             dev.append(abs(state.V - V))
         gaps.append(abs(envelope_rate(ts, np.array(dev), dde.tau) - linear))
     assert gaps[0] > gaps[1] > gaps[2] and gaps[2] < 0.01 * linear, gaps
+
+
+def test_damping_crossings_of_the_axial_limit_are_the_closed_form():
+    """D-subdivision in c_a with the coupling dropped: the crossings below 130 rad/s are RGD's
+    closed form (zeros of −MΩ² + K(1 − cos Ωτ), c_a = −K sin(Ωτ)/Ω; the largest, 3.94e4 N s/m at
+    39.36 rad/s, is test_bitrock's c* = 3.94e4), each a pair leaving the right half-plane as c_a grows."""
+    from scipy.optimize import brentq
+
+    omega, K, M = 10.0, LAW.axial_stiffness, 50.0
+    tau = 2 * math.pi / (LAW.n_blades * omega)
+    f = lambda w: -M * w * w + K * (1 - math.cos(w * tau))            # noqa: E731
+    grid = np.linspace(1.0, 130.0, 5201)
+    exact = sorted((-K * math.sin(w * tau) / w, w) for w in
+                   (brentq(f, a, b) for a, b in zip(grid[:-1], grid[1:]) if f(a) * f(b) < 0))
+    found = bs.damping_crossings(PLANT, _bit(damping=MAP_DAMPING), omega, "open_loop", omega_max=130.0,
+                                 grid=5201, coupling=0.0)
+    positive = [(c, w) for c, w in exact if c > 0]
+    assert len(found) == len(positive) == 3
+    for (c, w, direction), (c_ex, w_ex) in zip(found, positive):
+        assert c == pytest.approx(c_ex, rel=1e-8) and w == pytest.approx(w_ex, rel=1e-8) and direction == -1
+    assert found[-1][0] == pytest.approx(3.9387e4, rel=1e-4)
+
+
+def test_coupled_damping_crossing_puts_a_root_of_det_on_the_axis():
+    """The coupled D-subdivision (from the eliminated χ, its c_φ at its own c_a) and det Δ agree:
+    at each crossing below 130 rad/s, with the rig's PI at 3 kN, the root of det Δ near iΩ has
+    ℜs < 1e-6 1/s. The coupling moves the axial crossings (at 39.4 rad/s, next to the chain's
+    44 rad/s mode, by more than 1 % from the closed form's) and adds one the axial limit lacks: the
+    torsion's mode (~7 rad/s) entering the right half-plane at a large damping (> 1e5 N s/m), where
+    the damper, not the load, sets the ROP and the cut's torque weakens with the bit's speed."""
+    bit = _bit(wob=3000.0, damping=MAP_DAMPING)
+    found = bs.damping_crossings(PLANT, bit, 10.0, "pi_speed", omega_max=130.0, grid=5201)
+    alone = bs.damping_crossings(PLANT, bit, 10.0, "pi_speed", omega_max=130.0, grid=5201, coupling=0.0)
+    assert len(found) == 4 and len(alone) == 3
+    tors = min(found, key=lambda r: r[1])
+    assert tors[1] < 10.0 and tors[2] == 1 and tors[0] > 1e5
+    found.remove(tors)
+    for c, w, _ in found:
+        r = bs.newton_root(bs.linearise(PLANT, bs._with_damping(bit, c), 10.0, "pi_speed"), complex(0.0, w))
+        assert abs(r.real) < 1e-6 and abs(r.imag - w) < 1e-6 * w
+    low = min(found, key=lambda r: r[1])
+    assert abs(low[0] / min(alone, key=lambda r: r[1])[0] - 1) > 0.01

@@ -326,7 +326,8 @@ def _with_damping(bit: BitRock, c: float) -> BitRock:
 
 
 def damping_crossings(plant: Plant, bit: BitRock, omega: float, controller: str = "pi_speed",
-                      omega_max: float = 1000.0, grid: int = 20001) -> list[tuple[float, float, int]]:
+                      omega_max: float = 1000.0, grid: int = 20001,
+                      coupling: float = 1.0) -> list[tuple[float, float, int]]:
     """(c [N s/m], Ω [rad/s], direction) of every axial damping at which a root of the
     linearisation crosses the imaginary axis at s = iΩ, lowest c first (D-subdivision in c_a);
     direction +1 where the root enters the right half-plane as c_a grows, −1 where it leaves.
@@ -334,12 +335,14 @@ def damping_crossings(plant: Plant, bit: BitRock, omega: float, controller: str 
     c_a enters P = M s² + c_a s + k_h and, under a load hook, V (so c_φ). With c_φ held,
     χ(iΩ) = 0 gives P(iΩ) = −K E/(1 − c_φ E g): −MΩ² + k_h is its real part and c_a = ℑ/Ω; each
     crossing is then iterated with c_φ taken at its own c_a (a fixed point, to 1e-10 relative).
-    The direction is the sign of dℜs/dc_a of the root there (Newton on det Δ at c(1 ± 10⁻⁴))."""
+    The direction is the sign of dℜs/dc_a of the root there (Newton on det Δ at c(1 ± 10⁻⁴)).
+    ``coupling`` as :func:`linearise`'s (0: RGD's axial equation, whose crossings are the closed
+    form −MΩ² + K(1 − cos Ωτ) = 0, c_a = −K sin(Ωτ)/Ω)."""
     M, K = bit.mass, bit.law.axial_stiffness
     k_h = bit.hook.stiffness if bit.hook.kind == "rop" else 0.0
 
     def crossings(c_held: float) -> list[tuple[float, float]]:
-        dde = linearise(plant, _with_damping(bit, c_held), omega, controller)
+        dde = linearise(plant, _with_damping(bit, c_held), omega, controller, coupling)
         c_phi, tau = dde.c[dde.i_phi], dde.tau
 
         def R(W: np.ndarray) -> np.ndarray:
@@ -365,7 +368,7 @@ def damping_crossings(plant: Plant, bit: BitRock, omega: float, controller: str 
                 break
         side = []
         for f in (1.0 - 1e-4, 1.0 + 1e-4):
-            r = newton_root(linearise(plant, _with_damping(bit, c * f), omega, controller), complex(0.0, W))
+            r = newton_root(linearise(plant, _with_damping(bit, c * f), omega, controller, coupling), complex(0.0, W))
             side.append(np.nan if r is None else r.real)
         out.append((c, W, int(np.sign(side[1] - side[0]))))
     return sorted(set(out))

@@ -1,0 +1,92 @@
+#!/usr/bin/env python3
+"""The tables of docs/studies.md's RGD section (issue #37), printed as markdown:
+
+- ``linear``: what the linearisation of drillctl/studies/bitrock_stability.py says of each
+  set-point of the stick-slip map (scenarios/sweeps/bit_rock_map.yaml: the Table 1 rig, the RGD
+  bit, c_a = 5e3 N s/m): the rightmost root, the first hook load at which another root crosses
+  the axis, and the axial damping's crossings (the least damping that stabilises steady drilling,
+  and the one beyond which the torsion loses it);
+- ``map``: the map's SSI per point and controller, the mean over the replicates and its 95 %
+  Student-t interval (drillctl.core.stats.t_interval), from the sweep's summary.csv.
+
+  scripts/bitrock_tables.py linear
+  scripts/bitrock_tables.py map [--sweep results/sweeps/bit_rock_map]
+"""
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+
+from drillctl.core.bitrock import BitRock
+from drillctl.core.stats import t_interval
+from drillctl.scenario.load import load_scenario
+from drillctl.studies import bitrock_stability as bs
+
+REPO = Path(__file__).resolve().parent.parent
+SCENARIO = REPO / "scenarios" / "bit_rock_rgd.yaml"
+MAP_DAMPING = 5000.0                                     # [N s/m], the map's friction.0.damping
+SET_POINTS = (5.0, 10.0, 20.0)                           # [rad/s], the map's omega_d
+WOBS = (1200.0, 2000.0, 3000.0, 4000.0)                  # [N], the map's hook loads
+CONTROLLERS = ("pi_speed", "torque_feedback", "lqr", "adaptive")
+
+
+def _bit(wob: float, damping: float) -> tuple:
+    scn = load_scenario(SCENARIO, [f"friction.0.hook.wob={wob}", f"friction.0.damping={damping}"])
+    prob = scn.to_problem()
+    assert isinstance(prob.bit_rock, BitRock)
+    return prob.plant, prob.bit_rock
+
+
+def linear_table() -> str:
+    rows = ["| ω_d [rad/s] | controller | rightmost root at 1.2 / 4 kN [1/s] | first hook load another root crosses at [kN] (Ω [rad/s]) "
+            "| least damping that stabilises, c* [N s/m] (Ω) | damping beyond which the torsion is unstable [N s/m] (Ω) |",
+            "|---|---|---|---|---|---|"]
+    for omega in SET_POINTS:
+        for ctrl in ("open_loop", "pi_speed", "torque_feedback"):
+            roots = []
+            for wob in (1200.0, 4000.0):
+                plant, bit = _bit(wob, MAP_DAMPING)
+                roots.append(bs.newton_root(bs.linearise(plant, bit, omega, ctrl), bit.axial_roots(omega)[0]))
+            plant, bit = _bit(3000.0, MAP_DAMPING)
+            W, Om = bs.wob_crossings(plant, bit, omega, ctrl)[0]
+            cross = bs.damping_crossings(plant, bit, omega, ctrl)
+            leave = [c for c in cross if c[2] < 0]
+            enter = [c for c in cross if c[2] > 0]
+            c_star = max(leave) if leave else (np.nan, np.nan, 0)
+            c_tors = min(enter) if enter else (np.nan, np.nan, 0)
+            rows.append(f"| {omega:g} | {ctrl} | {roots[0].real:.3f} ± {roots[0].imag:.1f}i / {roots[1].real:.3f} ± "
+                        f"{roots[1].imag:.1f}i | {W / 1e3:.1f} ({Om:.2f}) | {c_star[0]:.4g} ({c_star[1]:.1f}) | "
+                        f"{c_tors[0]:.4g} ({c_tors[1]:.2f}) |")
+    return "\n".join(rows)
+
+
+def map_table(sweep: Path) -> str:
+    import pandas as pd
+
+    df = pd.read_csv(sweep / "summary.csv")
+    df = df[df["status"] == "ok"]
+    head = "| WOB [N] | ω_d [rad/s] | " + " | ".join(CONTROLLERS) + " |"
+    rows = [head, "|" + "---|" * (2 + len(CONTROLLERS))]
+    for wob in WOBS:
+        for omega in SET_POINTS:
+            cells = []
+            for ctrl in CONTROLLERS:
+                vals = df[(df["wob"] == wob) & (df["omega_d"] == omega) & (df["controller"] == ctrl)]["ssi"].to_numpy()
+                m, lo, hi = t_interval(vals)
+                cells.append(f"{m:.3f} [{max(lo, 0.0):.3f}, {hi:.3f}] ({vals.size})")
+            rows.append(f"| {wob:g} | {omega:g} | " + " | ".join(cells) + " |")
+    return "\n".join(rows)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("table", choices=("linear", "map"))
+    ap.add_argument("--sweep", type=Path, default=REPO / "results" / "sweeps" / "bit_rock_map")
+    args = ap.parse_args()
+    print(linear_table() if args.table == "linear" else map_table(args.sweep))
+
+
+if __name__ == "__main__":
+    main()
