@@ -147,16 +147,20 @@ def test_the_map_is_linearly_unstable_at_every_point_and_no_root_crosses_in_its_
     rig's PI, 1.2–4 kN, 5–20 rad/s): under a load hook the axial equation holds no hook load
     (M, c_a, K and τ do not depend on it), so the rightmost root is the same at 1.2 and 4 kN to
     0.1 % and positive at every set-point, and the first hook load at which another root crosses
-    the axis (D-subdivision in the load) lies above the map's 4 kN: the onset of stick-slip the map
+    the axis (D-subdivision in the load; at that load det Δ has its root on the axis) lies above
+    the map's 4 kN: the onset of stick-slip the map
     finds between 1.2 and 3 kN is not a change of linear stability."""
     for omega in (5.0, 10.0, 20.0):
         start = _bit(damping=MAP_DAMPING).axial_roots(omega)[0]
         right = [bs.newton_root(bs.linearise(PLANT, _bit(wob=w, damping=MAP_DAMPING), omega, "pi_speed"), start)
                  for w in (1200.0, 4000.0)]
         assert right[0].real > 1.0 and abs(right[1] - right[0]) < 1e-3 * abs(right[0])
-        first, _ = bs.wob_crossings(PLANT, _bit(wob=3000.0, damping=MAP_DAMPING), omega, "pi_speed",
+        first, w = bs.wob_crossings(PLANT, _bit(wob=3000.0, damping=MAP_DAMPING), omega, "pi_speed",
                                     grid=8001)[0]
         assert first > 4000.0
+        on_axis = bs.newton_root(bs.linearise(PLANT, _bit(wob=first, damping=MAP_DAMPING), omega, "pi_speed"),
+                                 complex(0.0, w))
+        assert abs(on_axis.real) < 1e-6 and abs(on_axis.imag - w) < 1e-6 * w     # the load's root is on the axis
 
 
 @pytest.mark.slow
@@ -235,3 +239,46 @@ def test_coupled_damping_crossing_puts_a_root_of_det_on_the_axis():
         assert abs(r.real) < 1e-6 and abs(r.imag - w) < 1e-6 * w
     low = min(found, key=lambda r: r[1])
     assert abs(low[0] / min(alone, key=lambda r: r[1])[0] - 1) > 0.01
+
+
+@pytest.mark.parametrize("controller,gains,top_tol", [("pi_speed", None, 0.02), ("pi_speed", (0.0, 100.0), 0.02),
+                                                     ("torque_feedback", None, 0.1)])
+def test_continuous_controller_forms_follow_the_sampled_controllers(controller, gains, top_tol):
+    """The linearisation's controllers against drillctl's own (sampled at 5 ms, no saturation) on
+    the chain with a linear viscous bit friction (0.5 N m s/rad): from rest to 10 rad/s, the
+    continuous closed loop (expm) follows the simulated run's bit speed within 1 % and the top's
+    within ``top_tol`` of the 10 rad/s swing (the torque feedback's 200 Hz low-pass and the
+    sampling are left out of its form). The rig's PI barely integrates (Ki = 1.9 N m/rad): a
+    pure integral PI (Ki = 100) tests that part."""
+    from scipy.linalg import expm
+
+    from drillctl.controllers import PISpeed, TorqueFeedback
+    from drillctl.core.friction import FrictionLaw
+    from drillctl.core.simulate import Problem, simulate
+
+    f_t, plant = 0.5, Plant(u_max=1e6)
+    law = FrictionLaw(T_C=0.0, T_B=0.0, c_v=0.05, f_T=f_t, phi_c=1e-4)
+    prob = Problem(plant=plant, frictions=(FrictionSchedule.constant(3, law),), omega_d=10.0, Ts=TS,
+                   duration=1.5, Q=Q, R=1e-4)
+    kw = {} if gains is None else {"Kp": gains[0], "Ki": gains[1]}
+    ctrl = PISpeed("pi", **kw) if controller == "pi_speed" else TorqueFeedback("tf")
+    tr = simulate(prob, ctrl)
+    ref = prob.stages().at(0.0).ref
+    eps = tr.x - np.array([ref.at(t) for t in tr.t])
+    n = plant.n_bodies
+    A, B, D = plant.matrices((3,))
+    A = A + f_t * D @ np.eye(1, 2 * n + 1, n + 3)                     # −f_T φ̇_3 on the bit
+    Ax, Bx, Kx, Kxi = bs._controller(controller, plant, gains)
+    nx = 2 * n + 1
+    Acl = np.block([[A - np.outer(B[:, 0], Kx), -np.outer(B[:, 0], Kxi)], [Bx, Ax]])
+    z0 = np.zeros(Acl.shape[0])
+    z0[:nx] = eps[0]
+    if controller == "torque_feedback":                                # the high-pass starts without a kick
+        z0[nx + 1] = Bx[1] @ eps[0] / -Ax[1, 1]
+    step = expm(Acl * TS)
+    Z = [z0]
+    for _ in tr.t[1:]:
+        Z.append(step @ Z[-1])
+    Z = np.array(Z)
+    assert np.abs(Z[:, n + 3] - eps[:, n + 3]).max() < 0.01 * 10.0
+    assert np.abs(Z[:, n] - eps[:, n]).max() < top_tol * 10.0
