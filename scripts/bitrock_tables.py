@@ -17,8 +17,6 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-import numpy as np
-
 from drillctl.core.bitrock import BitRock
 from drillctl.core.stats import t_interval
 from drillctl.scenario.load import load_scenario
@@ -40,8 +38,11 @@ def _bit(wob: float, damping: float) -> tuple:
 
 
 def linear_table() -> str:
-    rows = ["| ω_d [rad/s] | controller | rightmost root at 1.2 / 4 kN [1/s] | first hook load another root crosses at [kN] (Ω [rad/s]) "
-            "| least damping that stabilises, c* [N s/m] (Ω) | damping beyond which the torsion is unstable [N s/m] (Ω) |",
+    """One row per set-point and controller; c* checked by the spectral method (every root but the
+    trivial in the left half-plane at 1.02 c*, one in the right at 0.98 c*)."""
+    rows = ["| ω_d [rad/s] | controller | rightmost root at 1.2 / 4 kN [1/s] "
+            "| first load another root crosses at [kN] (Ω [rad/s]) | c* [N s/m] (Ω) "
+            "| torsion unstable beyond c_a [N s/m] (Ω) |",
             "|---|---|---|---|---|---|"]
     for omega in SET_POINTS:
         for ctrl in ("open_loop", "pi_speed", "torque_feedback"):
@@ -54,11 +55,15 @@ def linear_table() -> str:
             cross = bs.damping_crossings(plant, bit, omega, ctrl)
             leave = [c for c in cross if c[2] < 0]
             enter = [c for c in cross if c[2] > 0]
-            c_star = max(leave) if leave else (np.nan, np.nan, 0)
-            c_tors = min(enter) if enter else (np.nan, np.nan, 0)
+            c_star = max(leave)
+            tors = f"{min(enter)[0]:.4g} ({min(enter)[1]:.2f})" if enter else "–"
+            for f, stable in ((1.02, True), (0.98, False)):
+                dde = bs.linearise(plant, bs._with_damping(bit, f * c_star[0]), omega, ctrl)
+                right = bs.roots(dde, nodes=int(250.0 * dde.tau) + 20)[0]      # resolves ℑs up to ~250 1/s
+                assert (right.real < 0) == stable, (omega, ctrl, f, right)
             rows.append(f"| {omega:g} | {ctrl} | {roots[0].real:.3f} ± {roots[0].imag:.1f}i / {roots[1].real:.3f} ± "
                         f"{roots[1].imag:.1f}i | {W / 1e3:.1f} ({Om:.2f}) | {c_star[0]:.4g} ({c_star[1]:.1f}) | "
-                        f"{c_tors[0]:.4g} ({c_tors[1]:.2f}) |")
+                        f"{tors} |")
     return "\n".join(rows)
 
 
