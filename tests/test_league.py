@@ -101,12 +101,17 @@ def test_readme_league_block_is_what_the_league_writes():
     another CPU's last bits, issue #33), so its rows are ensemble statistics, mean ± 95 %
     half-width over the replicates its scenario names, rerun and compared within those intervals
     by the slow test below; here only its controllers, kinds and statuses, and that every metric
-    it prints carries its interval."""
+    it prints carries its interval. The bit–rock case's rows (one noiseless run, ~40 s) are rerun
+    by a slow test too; here only its controllers and statuses."""
     block = _readme_block()
-    lab = [s for s in SHIPPED if s != "field_well_b"]
+    lab = [s for s in SHIPPED if s not in ("field_well_b", "bit_rock_rgd")]
     res = run_league([ROOT / "scenarios" / f"{s}.yaml" for s in lab], ["examples.pi_antiwindup:PIAntiWindup"])
     old, new = _rows(block), _rows(render_league(res.table))
-    assert [r for r in old if r[0] != "field_well_b"] == new
+    assert [r for r in old if r[0] not in ("field_well_b", "bit_rock_rgd")] == new
+    bit = [r for r in old if r[0] == "bit_rock_rgd"]                  # rerun by the slow test below
+    assert [r[1].removesuffix(" ★") for r in bit] == ["adaptive", "lqg", "lqr", "pi_speed", "torque_feedback",
+                                                     "open_loop", "PIAntiWindup"]
+    assert all(r[-1] == "ok" and " ± " not in "".join(r) for r in bit)
     field = [r for r in old if r[0] == "field_well_b"]
     assert [r[1].removesuffix(" ★") for r in field] == ["adaptive", "lqg", "lqr", "pi_speed", "torque_feedback",
                                                        "open_loop", "PIAntiWindup"]
@@ -148,6 +153,26 @@ def test_the_readme_field_rows_survive_one_ulp_and_not_a_1_percent_change_of_the
     assert ensembles_agree(readme, ulp, 10) == []
     law = _field_ensemble(tmp_path, **{"plant.side_friction.mu": lambda mu: 1.01 * mu})
     assert len(ensembles_agree(readme, law, 10)) > 0
+
+
+@pytest.mark.slow
+def test_the_readme_bit_rock_rows_are_what_the_league_writes():
+    """The bit–rock case (scenarios/bit_rock_rgd.yaml, noiseless, one run) rerun: each printed
+    number within one unit of its last printed digit of the README's (one ulp on ω_d moves the
+    unrounded numbers by ≤ 9e-5 relative, below that unit; docs/controllers.md)."""
+    from drillctl.league.table import _print_unit, parse_league
+
+    readme = {k: v for k, v in parse_league(_readme_block()).items() if k[0] == "bit_rock_rgd"}
+    res = run_league([ROOT / "scenarios" / "bit_rock_rgd.yaml"], ["examples.pi_antiwindup:PIAntiWindup"])
+    new = parse_league(render_league(res.table))
+    assert sorted(readme) == sorted(new) and len(readme) == 7
+    for key, cols in readme.items():
+        for col, (m0, _) in cols.items():
+            m1 = new[key][col][0]
+            if np.isnan(m0):
+                assert np.isnan(m1), (key, col)
+                continue
+            assert abs(m1 - m0) <= 2 * (_print_unit(m0, 0.0) + _print_unit(m1, 0.0)), (key, col, m0, m1)
 
 
 def test_league_refuses_an_out_that_is_a_file_or_a_readme_without_the_block_before_any_work(tmp_path):

@@ -25,10 +25,11 @@ __all__ = ["SHIPPED", "shipped_scenarios", "blas_kernels", "KERNELS_NOTE", "BUIL
            "parse_league", "ensembles_agree", "u_unit",
            "LEAGUE_BEGIN", "LEAGUE_END", "LeagueResult", "plot_league"]
 
-#: the five scenarios of Sections 4.1-4.4 and the field case beyond the paper, Well B of Aarsnes &
-#: Shor (2018) on a distributed string (the guard_* demos and the sensing demo are left out)
+#: the five scenarios of Sections 4.1-4.4 and two cases beyond the paper: the field case, Well B of
+#: Aarsnes & Shor (2018) on a distributed string, and the Table 1 rig drilling under the bit-rock law
+#: of Richard, Germay & Detournay (2007) (the guard_* demos and the sensing demos are left out)
 SHIPPED = ("single_friction", "friction_noise_g1", "friction_noise_g200", "step_friction", "two_frictions",
-           "field_well_b")
+           "field_well_b", "bit_rock_rgd")
 #: built-in controller kinds, in table order (``python`` is the user's)
 BUILTIN_KINDS = ("adaptive", "lqg", "lqr", "open_loop", "pi_speed", "torque_feedback")
 #: the table's metric columns (all: lower is better) with their headings; u peak's unit is the
