@@ -7,7 +7,7 @@
   the axis, and the axial damping's crossings (the least damping that stabilises steady drilling,
   and the one beyond which the torsion loses it);
 - ``map``: the map's SSI per point and controller, the mean over the replicates and its 95 %
-  Student-t interval (drillctl.core.stats.t_interval), from the sweep's summary.csv.
+  Student-t interval (drillctl.analysis.stats.t_interval), from the sweep's summary.csv.
 
   scripts/bitrock_tables.py linear
   scripts/bitrock_tables.py map [--sweep results/sweeps/bit_rock_map]
@@ -17,8 +17,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from drillctl.core.bitrock import BitRock
-from drillctl.core.stats import t_interval
+from drillctl.analysis.stats import t_interval
+from drillctl.plant.bitrock import BitRock
 from drillctl.scenario.load import load_scenario
 from drillctl.studies import bitrock_stability as bs
 

@@ -13,10 +13,10 @@ import numpy as np
 import pytest
 from scipy.special import lambertw
 
-from drillctl.core import FrictionSchedule, Plant
-from drillctl.core.bitrock import BitRock, BitRockLaw, Hook
-from drillctl.core.bitrock_step import BitRockIntegrator
-from drillctl.core.stages import StageTable
+from drillctl.plant import FrictionSchedule, Plant
+from drillctl.plant.bitrock import BitRock, BitRockLaw, Hook
+from drillctl.plant.bitrock_step import BitRockIntegrator
+from drillctl.plant.stages import StageTable
 from drillctl.studies import bitrock_stability as bs
 
 # the shipped scenario's bit (scenarios/bit_rock_rgd.yaml) and the map's axial damping
@@ -170,7 +170,7 @@ def test_the_schemes_growth_converges_to_the_linearisations_as_dt_halves():
     gives 16.38 1/s, not the rightmost root's 17.38 (the next roots, 14.2 and 12.4 1/s, still
     weigh in over 0.6 s); the full scheme's measure approaches it as dt and the cell halve, the
     gap shrinking each time, and within 1 % at dt = 1.25e-4 s."""
-    from drillctl.core.bitrock_step import BitRockIntegrator as Integ
+    from drillctl.plant.bitrock_step import BitRockIntegrator as Integ
 
     def envelope_rate(t, dev, tau):
         env = [dev[(t >= a) & (t < a + tau)].max() for a in (0.1, 0.7)]
@@ -253,8 +253,8 @@ def test_continuous_controller_forms_follow_the_sampled_controllers(controller, 
     from scipy.linalg import expm
 
     from drillctl.controllers import PISpeed, TorqueFeedback
-    from drillctl.core.friction import FrictionLaw
-    from drillctl.core.simulate import Problem, simulate
+    from drillctl.plant.friction import FrictionLaw
+    from drillctl.sim.simulate import Problem, simulate
 
     f_t, plant = 0.5, Plant(u_max=1e6)
     law = FrictionLaw(T_C=0.0, T_B=0.0, c_v=0.05, f_T=f_t, phi_c=1e-4)

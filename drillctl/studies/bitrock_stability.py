@@ -27,7 +27,7 @@ and G(s) the closed torsional loop's transfer from a torque on the bit to the bi
     P(s) + K E(s) − (n V/ω) ½ a² ε E(s) P(s) G(s) = 0,
 
 which for V/ω → 0 (or G → 0, a torsionally rigid string) is RGD's axial delay equation
-M s² + c_a s + k_h + K (1 − e^(−sτ)) = 0 of :meth:`drillctl.core.bitrock.BitRock.axial_roots`.
+M s² + c_a s + k_h + K (1 − e^(−sτ)) = 0 of :meth:`drillctl.plant.bitrock.BitRock.axial_roots`.
 
 Roots: the infinitesimal generator of the DDE discretised by Chebyshev collocation on [−τ, 0]
 (Breda, Maset & Vermiglio, SIAM J. Sci. Comput. 27 (2005) 482–495; the method DDE-BIFTOOL's
@@ -47,8 +47,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..core.bitrock import BitRock
-from ..core.plant import Plant
+from ..plant.bitrock import BitRock
+from ..plant.chain import Plant
 
 __all__ = ["LinearDDE", "linearise", "CONTROLLERS", "roots", "newton_root", "rightmost", "generator_eigenvalues",
            "simulate_linear", "char_function", "scalar_characteristic", "wob_crossings", "damping_crossings"]
@@ -86,15 +86,17 @@ class LinearDDE:
         return s * np.eye(self.size) - self.A0 - self.A1 * np.exp(-s * self.tau)
 
 
-def _controller(name: str, plant: Plant) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def _controller(name: str, plant: Plant, gains: tuple[float, float] | None = None
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """(A_ξ, B_ξ, K_x, K_ξ) of the controller ``name`` on ``plant``: ξ̇ = A_ξ ξ + B_ξ x and the
-    voltage's deviation v = −K_x x − K_ξ ξ [V]."""
+    voltage's deviation v = −K_x x − K_ξ ξ [V]; ``gains`` = (Kp, Ki) of the PI in place of the
+    rig's rule (:func:`~drillctl.controllers.industry.pi_gains`, what the scenarios run)."""
     from ..controllers.industry import impedance, pi_gains, stick_slip_frequency
 
     nx, n = plant.n_states, plant.n_bodies
     if name == "open_loop":
         return np.zeros((0, 0)), np.zeros((0, nx)), np.zeros(nx), np.zeros(0)
-    kp, ki = pi_gains(plant)
+    kp, ki = pi_gains(plant) if gains is None else gains
     g = plant.R_DC / plant.K_e                                          # torque -> voltage [V/(N m)]
     if name == "pi_speed":                                              # e = −ẋ_0, İ = e, v = g (Kp e + Ki I)
         B = np.zeros((1, nx))
