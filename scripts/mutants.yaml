@@ -1207,3 +1207,29 @@
   mutant: "V_new = (V + h * (F - W_f) / M)"
   tests: [tests/test_bitrock.py]
   why: "the axial damping dropped (test_steady_drilling_is_an_exact_equilibrium, the damped case)"
+
+- id: bitrock-linear-delay-term-sign
+  file: drillctl/studies/bitrock_stability.py
+  original: "c[i_phi] = -coupling * law.n_blades * s.V / omega"
+  mutant: "c[i_phi] = coupling * law.n_blades * s.V / omega"
+  tests: [tests/test_bitrock_stability.py]
+  why: "the delay's own variation with the wrong sign (a bit that speeds up cutting deeper): the
+    full scheme's U - Vt no longer follows the DDE
+    (test_bitrock_stability::test_the_scheme_follows_the_linearisation_and_its_delay_term)"
+
+- id: bitrock-linear-generator-drops-delay
+  file: drillctl/studies/bitrock_stability.py
+  original: "M[:d, nodes * d:] = dde.A1"
+  mutant: "M[:d, nodes * d:] = 0.0 * dde.A1"
+  tests: [tests/test_bitrock_stability.py]
+  why: "the collocated generator without its delayed term: the Lambert-W branches are not found
+    (test_bitrock_stability::test_roots_of_a_scalar_delay_equation_are_its_lambert_w_branches)"
+
+- id: bitrock-linear-pi-integrator-sign
+  file: drillctl/studies/bitrock_stability.py
+  original: "return np.zeros((1, 1)), B, Kx, np.array([-g * ki])"
+  mutant: "return np.zeros((1, 1)), B, Kx, np.array([g * ki])"
+  tests: [tests/test_bitrock_stability.py]
+  why: "the PI's integral fed back with the wrong sign; the rig's PI barely integrates, so only the
+    pure-integral case sees it
+    (test_bitrock_stability::test_continuous_controller_forms_follow_the_sampled_controllers)"
