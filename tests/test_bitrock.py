@@ -239,8 +239,9 @@ def test_axial_roots_cross_the_axis_on_the_boundary_of_the_delay_equation():
 def test_the_undamped_axial_motion_grows_at_the_delay_equations_rate():
     """RGD's finding: without damping steady drilling is unstable. A 1e-6 perturbation of V
     grows at the rightmost root's rate (17.4 1/s here), measured between the envelopes over one
-    delay at 0.1 s and 0.7 s, within 15 % (the simulation carries the torsional coupling the
-    linear equation holds steady, and dt ω_a = 0.28)."""
+    delay at 0.1 s and 0.7 s, within 15 % (not the torsional coupling, which moves the root by
+    1e-3 1/s: this measure gives 16.38 1/s on the linearised DDE itself, the next roots still
+    weighing in, and the scheme at dt ω_a = 0.28 is 7 % below that; test_bitrock_stability)."""
     dev, tau = _axial_deviation(0.0, 0.9, 1e-6), 2 * math.pi / (N * OMEGA_D)
     t = np.arange(1, dev.size + 1) * TS
     env = [dev[(t >= a) & (t < a + tau)].max() for a in (0.1, 0.7)]
