@@ -282,3 +282,37 @@ def test_continuous_controller_forms_follow_the_sampled_controllers(controller, 
     Z = np.array(Z)
     assert np.abs(Z[:, n + 3] - eps[:, n + 3]).max() < 0.01 * 10.0
     assert np.abs(Z[:, n] - eps[:, n]).max() < top_tol * 10.0
+
+
+@pytest.mark.slow
+def test_above_the_linear_damping_boundary_the_heaviest_map_points_do_not_stick_and_slip():
+    """Where the linearisation has a boundary, along the axial damping, it bounds the onset from
+    above: with c_a = 1.1 c* (c* from the D-subdivision, every root then in the left half-plane)
+    the map's heaviest points (4 kN, 5/10/20 rad/s, the PI, the map's noise, seed 1, runs from
+    rest as the map's) turn smoothly (SSI < 0.1; the map's smooth points are below 0.08 and its
+    stick-slip above 0.2), while at the map's 5e3 N s/m the same point sticks and slips
+    (SSI > 0.5). The onset itself lies far below c* (docs/studies.md: between 5e3 and 1e4 N s/m at
+    3 kN, 10 rad/s)."""
+    from pathlib import Path
+
+    from drillctl.analysis.metrics import summary_metrics
+    from drillctl.scenario.load import load_scenario
+    from drillctl.sim.simulate import simulate
+
+    scenario = Path(__file__).resolve().parents[1] / "scenarios" / "bit_rock_rgd.yaml"
+
+    def ssi(c: float, omega: float) -> float:
+        sets = [f"friction.0.damping={c}", "friction.0.hook.wob=4000.0", f"omega_d={omega}",
+                "noise.variance=1.0", "noise.seed=1", "controllers=[{kind: pi_speed}]"]
+        scn = load_scenario(scenario, sets)
+        prob = scn.to_problem()
+        tr = simulate(prob, scn.build_controllers()[0])
+        assert tr.status == "ok"
+        return summary_metrics(tr, prob.plant)["ssi"]
+
+    for omega in (5.0, 10.0, 20.0):
+        c_star = max(c for c, _, d in bs.damping_crossings(PLANT, _bit(wob=4000.0, damping=MAP_DAMPING), omega,
+                                                             "pi_speed", omega_max=300.0, grid=12001) if d < 0)
+        assert 3.8e4 < c_star < 4.0e4
+        assert ssi(1.1 * c_star, omega) < 0.1, omega
+    assert ssi(MAP_DAMPING, 10.0) > 0.5
