@@ -177,7 +177,10 @@ def generator_eigenvalues(dde: LinearDDE, nodes: int) -> np.ndarray:
     M[:d, :] = 0.0
     M[:d, :d] = dde.A0                                                  # x_0 = 1: θ = 0
     M[:d, nodes * d:] = dde.A1                                          # x_N = −1: θ = −τ
-    return np.linalg.eigvals(M)
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(limits=1, user_api="blas"):                 # a few hundred rows: threads only cost
+        return np.linalg.eigvals(M)
 
 
 def char_function(dde: LinearDDE, s: complex) -> complex:
