@@ -164,19 +164,22 @@ def test_the_map_is_linearly_unstable_at_every_point_and_no_root_crosses_in_its_
 
 
 @pytest.mark.slow
-def test_the_schemes_growth_converges_to_the_linearisations_as_dt_halves():
+@pytest.mark.parametrize("damping,wob,linear_rate,tol", [(0.0, 1528.0, 16.38, 0.01),
+                                                          (MAP_DAMPING, 1200.0, 10.18, 0.015)])
+def test_the_schemes_growth_converges_to_the_linearisations_as_dt_halves(damping, wob, linear_rate, tol):
     """test_bitrock's measure of the growth (envelopes over one delay at 0.1 and 0.7 s after V is
-    perturbed by 1e-6 of itself, no damping, 1528 N, 10 rad/s, u_d held) on the linearised DDE
-    gives 16.38 1/s, not the rightmost root's 17.38 (the next roots, 14.2 and 12.4 1/s, still
-    weigh in over 0.6 s); the full scheme's measure approaches it as dt and the cell halve, the
-    gap shrinking each time, and within 1 % at dt = 1.25e-4 s."""
+    perturbed by 1e-6 of itself, 10 rad/s, u_d held) on the linearised DDE: without damping at
+    1528 N (test_bitrock's case) 16.38 1/s, not the rightmost root's 17.38 (the next roots, 14.2
+    and 12.4 1/s, still weigh in over 0.6 s); at the map's damping and lightest load, below the
+    onset of stick-slip, 10.18 1/s. The full scheme's measure approaches it as dt and the cell
+    halve, the gap shrinking each time, and within 1 % (1.5 % damped) at dt = 1.25e-4 s."""
     from drillctl.plant.bitrock_step import BitRockIntegrator as Integ
 
     def envelope_rate(t, dev, tau):
         env = [dev[(t >= a) & (t < a + tau)].max() for a in (0.1, 0.7)]
         return math.log(env[1] / env[0]) / 0.6
 
-    bit = _bit()
+    bit = _bit(wob=wob, damping=damping)
     dde = bs.linearise(PLANT, bit, 10.0, "open_loop")
     V = bit.steady(10.0).V
     z0 = np.zeros(dde.size)
@@ -184,10 +187,10 @@ def test_the_schemes_growth_converges_to_the_linearisations_as_dt_halves():
     t, Z = bs.simulate_linear(dde, z0, 0.9, 3200, past=np.zeros(dde.size))
     ts = TS * np.arange(1, 181)
     linear = envelope_rate(ts, np.abs(np.interp(ts, t, Z[:, dde.i_u + 1])), dde.tau)
-    assert linear == pytest.approx(16.38, abs=0.01)
+    assert linear == pytest.approx(linear_rate, abs=0.01)
     gaps = []
     for m in (1, 2, 4):
-        b = _bit(dt=5e-4 / m, cells=50 * m)
+        b = _bit(wob=wob, damping=damping, dt=5e-4 / m, cells=50 * m)
         stages = StageTable(PLANT, 10.0, (FrictionSchedule(3, (0.0,), (b,)),))
         ref = stages.at(0.0).ref
         integ = Integ(PLANT, b, 10.0, TS, Q)
@@ -196,7 +199,7 @@ def test_the_schemes_growth_converges_to_the_linearisations_as_dt_halves():
             state, _ = integ.advance_sample(state, k * TS, (k + 1) * TS, ref.u_d, np.zeros(1), stages)
             dev.append(abs(state.V - V))
         gaps.append(abs(envelope_rate(ts, np.array(dev), dde.tau) - linear))
-    assert gaps[0] > gaps[1] > gaps[2] and gaps[2] < 0.01 * linear, gaps
+    assert gaps[0] > gaps[1] > gaps[2] and gaps[2] < tol * linear, gaps
 
 
 def test_damping_crossings_of_the_axial_limit_are_the_closed_form():
