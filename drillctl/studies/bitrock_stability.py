@@ -209,7 +209,9 @@ def newton_root(dde: LinearDDE, s: complex, tol: float = 1e-12, iters: int = 50)
 
 def roots(dde: LinearDDE, nodes: int = 60, above: float = -50.0, trivial: float = 1e-7) -> list[complex]:
     """The roots with ℜs > ``above`` [1/s] and ℑs ≥ 0, rightmost first: the generator's
-    eigenvalues refined by Newton, duplicates and the trivial roots at 0 dropped."""
+    eigenvalues refined by Newton, duplicates and the trivial roots at 0 dropped. ``nodes``
+    resolves roots up to about |ℑs| τ ≈ ``nodes`` (40 nodes: every Lambert-W branch with
+    ℑs τ < 45 in the tests); roots beyond are missed or found only by chance."""
     found: list[complex] = []
     for lam in generator_eigenvalues(dde, nodes):
         if lam.real <= above - 10.0 or lam.imag < -1e-9:
