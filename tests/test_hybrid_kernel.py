@@ -150,8 +150,7 @@ def test_the_baselines_take_the_compiled_loop_with_the_python_numbers(spy, make)
     for key in ref.info:
         np.testing.assert_array_equal(fast.info[key], ref.info[key], err_msg=key)
     assert np.any(np.abs(ref.u) == problem.plant.u_max)        # saturated: the anti-windup acts
-    for key in ("I", "_hp", "_lp", "_tau_prev"):
-        if key in ref_ctrl.__dict__:
-            assert getattr(fast_ctrl, key) == getattr(ref_ctrl, key), key
+    np.testing.assert_array_equal(fast_ctrl._pi, ref_ctrl._pi)   # the state record: I, filters, τ_prev
+    assert fast_ctrl.I == ref_ctrl.I
     for key, val in ref_ctrl.info().items():
         np.testing.assert_array_equal(fast_ctrl.info()[key], val)

@@ -18,6 +18,7 @@ import math
 
 import numpy as np
 
+from ..control import pi_law
 from ..control.contract import Controller, Design
 from ..plant.chain import Plant
 from ..sim.codes import LAW_PI, LAW_TORQUE_FEEDBACK
@@ -174,43 +175,39 @@ class PISpeed(Controller):
         torque_drive = plant.drive_lag > 0
         self._g = 1.0 if torque_drive else self.R_DC / self.K_e     # [V/(N m)] or 1
         self._k_ref = 0.0 if torque_drive else self.K_e             # [V s/rad] or 0
-        self.I = 0.0
+        # the state record the step works on, here and in the compiled loop (pi_law's layout)
+        self._pi = np.zeros(pi_law.ROW)
+        self._pi[:6] = self.Kp, self.Ki, self._g, self._k_ref, design.Ts, 0.0
+        self._out = np.zeros(2)                                    # (Δω_ref, LP) of the last step
         self._info = {"omega_ref": np.zeros(())}
 
-    def _reference_shift(self, eps: np.ndarray) -> float:
-        """Δω_ref [rad/s] of this sample."""
-        return 0.0
+    @property
+    def I(self) -> float:  # noqa: E743 (the integral's name in the docs)
+        """The integral of the speed error [rad] (conditional integration)."""
+        return float(self._pi[pi_law.I])
 
     def _step_impl(self, eps: np.ndarray, f: np.ndarray, u_d: float) -> float:
-        d_ref = self._reference_shift(eps)
-        e = d_ref - float(eps[self.n])                             # speed error of body 0 [rad/s]
-        g = self._g                                                # torque -> voltage [V/(N m)]
-        base = u_d + self._k_ref * d_ref + g * self.Kp * e
-        trial = self.I + self.design.Ts * e
-        v = base + g * self.Ki * trial
-        u_max = self.design.u_max
-        if not ((v > u_max and e > 0) or (v < -u_max and e < 0)):  # conditional integration
-            self.I = trial
-        self._info = {"omega_ref": np.asarray(d_ref)}
-        return base + g * self.Ki * self.I
+        u = pi_law.pi_step(eps, self.n, self._torque_feedback, u_d, self.design.u_max, self._pi, self._out)
+        self._set_info()
+        return float(u)
+
+    def _set_info(self) -> None:
+        self._info = {"omega_ref": np.asarray(float(self._out[0]))}
 
     def info(self) -> dict[str, np.ndarray]:
         return self._info
 
-    def _pi_row(self) -> np.ndarray:
-        """The settings and state the compiled loop reads (:attr:`CompiledLaw.pi`)."""
-        row = np.zeros(16)
-        row[:6] = self.Kp, self.Ki, self._g, self._k_ref, self.design.Ts, self.I
-        return row
+    #: whether the step shifts the set point by the filtered top torque (TorqueFeedback)
+    _torque_feedback = False
 
     def _take_back(self, law: CompiledLaw, info: dict) -> None:
-        """The state the compiled loop leaves in ``law``, as this controller's own."""
-        self.I = float(law.pi[5])
+        """The last sample's diagnostics (the state record itself is the one the loop updated)."""
         self._info = {key: np.asarray(val) for key, val in info.items()}
 
     def _compiled_law(self) -> CompiledLaw:
-        """This law for the compiled loop."""
-        return CompiledLaw.of(LAW_PI, self.design.u_max, n=self.n, pi=self._pi_row(), restore=self._take_back)
+        """This law for the compiled loop, on this controller's own state record."""
+        code = LAW_TORQUE_FEEDBACK if self._torque_feedback else LAW_PI
+        return CompiledLaw.of(code, self.design.u_max, n=self.n, pi=self._pi, restore=self._take_back)
 
 
 class TorqueFeedback(PISpeed):
@@ -262,38 +259,16 @@ class TorqueFeedback(PISpeed):
         f_hp = self.hp_ratio * self.omega_s / (2 * math.pi)            # [Hz]
         self.a_hp = math.exp(-2 * math.pi * design.Ts * f_hp)
         self.a_lp = math.exp(-2 * math.pi * design.Ts * self.lp_corner)
-        self._tau_prev = None
-        self._hp = 0.0
-        self._lp = 0.0
+        self._pi[6:12] = self.k1, self.c1, self.a_hp, self.a_lp, self.alpha, self.zeta   # hp, lp, τ_prev: 0
         self._info = {"omega_ref": np.zeros(()), "torque_filtered": np.zeros(())}
 
-    def _reference_shift(self, eps: np.ndarray) -> float:
-        n = self.n
-        tau = self.k1 * (eps[0] - eps[1]) + self.c1 * (eps[n] - eps[n + 1])
-        prev = tau if self._tau_prev is None else self._tau_prev       # no kick at the first sample
-        self._hp = self.a_hp * (self._hp + tau - prev)                   # y_k = a (y_{k-1} + x_k − x_{k-1})
-        self._lp = self.a_lp * self._lp + (1 - self.a_lp) * self._hp     # y_k = a y_{k-1} + (1 − a) x_k
-        self._tau_prev = tau
-        return -self.alpha * self._lp / self.zeta
+    _torque_feedback = True
 
-    def _step_impl(self, eps: np.ndarray, f: np.ndarray, u_d: float) -> float:
-        u = super()._step_impl(eps, f, u_d)
-        self._info["torque_filtered"] = np.asarray(self._lp)
-        return u
-
-    def _pi_row(self) -> np.ndarray:
-        row = super()._pi_row()
-        has_prev = self._tau_prev is not None
-        row[6:] = (self.k1, self.c1, self.a_hp, self.a_lp, self.alpha, self.zeta, self._hp, self._lp,
-                   self._tau_prev if has_prev else 0.0, 1.0 if has_prev else 0.0)
-        return row
-
-    def _take_back(self, law: CompiledLaw, info: dict) -> None:
-        super()._take_back(law, info)
-        self._hp, self._lp = float(law.pi[12]), float(law.pi[13])
-        self._tau_prev = float(law.pi[14]) if law.pi[15] else None
+    def _set_info(self) -> None:
+        self._info = {"omega_ref": np.asarray(float(self._out[0])),
+                      "torque_filtered": np.asarray(float(self._out[1]))}
 
     def _compiled_law(self) -> CompiledLaw:
-        """This law for the compiled loop."""
-        return CompiledLaw.of(LAW_TORQUE_FEEDBACK, self.design.u_max, n=self.n, pi=self._pi_row(),
-                              restore=self._take_back)
+        """This law for the compiled loop (defined by each built-in class: a subclass of one runs
+        on the Python loop, :func:`drillctl.sim.fastloop.compiled_law_of`)."""
+        return super()._compiled_law()

@@ -25,8 +25,8 @@ __all__ = ["njit", "cache_dir", "kernel_digest", "KERNEL_SOURCES"]
 PACKAGE = Path(__file__).resolve().parents[1]
 #: the compiled modules and the constants they inline, relative to the package
 KERNEL_SOURCES = ("plant/jit.py", "plant/laws.py", "plant/kernel_codes.py", "plant/kernels.py",
-                  "plant/hybrid_kernel.py", "plant/wave_kernel.py", "control/ar_kernel.py", "sim/codes.py",
-                  "sim/loop_kernel.py")
+                  "plant/hybrid_kernel.py", "plant/wave_kernel.py", "control/ar_kernel.py", "control/pi_law.py",
+                  "sim/codes.py", "sim/loop_kernel.py")
 
 
 def kernel_digest() -> str:

@@ -21,6 +21,7 @@ import math
 
 import numpy as np
 
+from ..control import pi_law
 from ..control.ar_kernel import ar_forecast_term
 from ..plant.hybrid_kernel import INTERVAL_OK, _stage_at, interval
 from ..plant.jit import njit
@@ -108,32 +109,14 @@ def _lqg(eps, u_d, cf, k_x, A, b, L, C, pred0, x_hat):
     return u
 
 
+_pi_step = njit(pi_law.pi_step)
+
+
 @njit
 def _pi_speed(eps, u_d, ci, cf, pi, info_pi):
-    """PISpeed._step_impl, and TorqueFeedback's reference shift when ``ci[0]`` is its code;
-    ``ci[1]`` is the number of bodies n, ``pi`` = (Kp, Ki, g, k_ref, Ts, I, k_1, c_1, a_hp, a_lp,
-    α, ζ, hp, lp, τ_prev, 1.0 once τ_prev exists); writes (Δω_ref, LP) into ``info_pi``."""
-    n = ci[1]
-    d_ref = 0.0
-    if ci[0] == LAW_TORQUE_FEEDBACK:                            # TorqueFeedback._reference_shift
-        tau = pi[6] * (eps[0] - eps[1]) + pi[7] * (eps[n] - eps[n + 1])
-        prev = tau if pi[15] == 0.0 else pi[14]                 # no kick at the first sample
-        pi[12] = pi[8] * (pi[12] + tau - prev)
-        pi[13] = pi[9] * pi[13] + (1 - pi[9]) * pi[12]
-        pi[14] = tau
-        pi[15] = 1.0
-        d_ref = -pi[10] * pi[13] / pi[11]
-    e = d_ref - eps[n]                                          # speed error of body 0 [rad/s]
-    g = pi[2]
-    base = u_d + pi[3] * d_ref + g * pi[0] * e
-    trial = pi[5] + pi[4] * e
-    v = base + g * pi[1] * trial
-    u_max = cf[0]
-    if not ((v > u_max and e > 0) or (v < -u_max and e < 0)):  # conditional integration
-        pi[5] = trial
-    info_pi[0] = d_ref
-    info_pi[1] = pi[13]
-    return base + g * pi[1] * pi[5]
+    """PISpeed's and TorqueFeedback's step (:func:`drillctl.control.pi_law.pi_step`, compiled):
+    ``ci`` = (law code, number of bodies n), ``cf[0]`` = u_max, ``pi`` their state record."""
+    return _pi_step(eps, ci[1], ci[0] == LAW_TORQUE_FEEDBACK, u_d, cf[0], pi, info_pi)
 
 
 @njit
