@@ -223,3 +223,19 @@ def test_two_ensembles_agree_within_their_intervals_and_not_beyond():
     assert len(ensembles_agree(old, {("s", "a"): {"Jw": (103.0, 2.0)}}, 10)) == 1
     assert len(ensembles_agree(old, {("s", "a"): {"Jw": (110.0, 2.0)}}, 10)) == 1
     assert len(ensembles_agree(old, {("s", "b"): {"Jw": (100.0, 2.0)}}, 10)) == 2        # rows differ
+
+
+@pytest.mark.parametrize("name", ["field_surface", "field_mud_pulse"])
+def test_the_rig_sensing_cases_parse_back_into_the_league_with_their_sensors(name):
+    """The league rebuilds each scenario from its dump (the missing built-ins added, a seed per
+    replicate). field_mud_pulse reads the bit's speed in mud-pulse words, which refuse a resolution
+    beside them, and the full dump spells out the default resolution: the league refused the case
+    (issue #36). Each replicate keeps the scenario's sensors, telemetry included, and its controllers."""
+    from drillctl.league.table import league_scenario, replicate_scenarios
+
+    scn = load_scenario(ROOT / "scenarios" / f"{name}.yaml")
+    entry = league_scenario(scn)
+    assert [c.name for c in entry.controllers] == [c.name for c in scn.controllers] + ["open_loop"]
+    reps = replicate_scenarios(entry)
+    assert len(reps) == 10 and all(r.sensors == scn.sensors for r in reps)
+    assert [r.noise.seed for r in reps] == list(range(10))

@@ -144,8 +144,10 @@ def check_controller(target: str = typer.Argument(..., metavar="CLASS",
 
 
 def league(scenarios: Optional[List[Path]] = typer.Argument(None, metavar="[SCENARIO...]",
-                                                            help="Scenario files [default: the six shipped, "
-                                                                 "Sections 4.1-4.4 and field_well_b]."),
+                                                            help="Scenario files [default: the eight shipped, "
+                                                                 "Sections 4.1-4.4, field_well_b and it under "
+                                                                 "rig sensing, field_surface and "
+                                                                 "field_mud_pulse]."),
            controller: List[str] = typer.Option([], "--controller", "-c", metavar="CLASS[{PARAMS}]",
                                                 help="Also run this user controller: package.module:ClassName, "
                                                      "imported from the current folder, with keyword arguments "

@@ -20,15 +20,19 @@ from ..paper.markdown import readme_text, update_block
 from ..run.scenario import run_controller
 from ..scenario import Scenario, load_scenario, parse_scenario
 
-__all__ = ["SHIPPED", "shipped_scenarios", "blas_kernels", "KERNELS_NOTE", "BUILTIN_KINDS", "METRICS",
+__all__ = ["SHIPPED", "FIELD", "shipped_scenarios", "blas_kernels", "KERNELS_NOTE", "BUILTIN_KINDS", "METRICS",
            "league_scenario", "run_league", "render_league", "replicate_scenarios", "ensemble_rows",
            "parse_league", "ensembles_agree", "u_unit",
            "LEAGUE_BEGIN", "LEAGUE_END", "LeagueResult", "plot_league"]
 
 #: the five scenarios of Sections 4.1-4.4 and the field case beyond the paper, Well B of Aarsnes &
-#: Shor (2018) on a distributed string (the guard_* demos and the sensing demo are left out)
+#: Shor (2018) on a distributed string, read off the plant and under rig sensing (the surface alone,
+#: and the surface with a mud-pulse bit speed; issue #36); the guard_* demos and the sensing demo are
+#: left out
 SHIPPED = ("single_friction", "friction_noise_g1", "friction_noise_g200", "step_friction", "two_frictions",
-           "field_well_b")
+           "field_well_b", "field_surface", "field_mud_pulse")
+#: the field scenarios of :data:`SHIPPED`: chaotic, their rows ensembles
+FIELD = ("field_well_b", "field_surface", "field_mud_pulse")
 #: built-in controller kinds, in table order (``python`` is the user's)
 BUILTIN_KINDS = ("adaptive", "lqg", "lqr", "open_loop", "pi_speed", "torque_feedback")
 #: the table's metric columns (all: lower is better) with their headings; u peak's unit is the
@@ -57,12 +61,23 @@ def shipped_scenarios() -> list[Path]:
 UserEntry = Union[str, tuple[str, dict[str, Any]]]
 
 
+def _scenario_data(scn: Scenario) -> dict:
+    """``scn`` as the data that parses back to it. The sensors' section keeps only the keys that were
+    given: a sensor read by telemetry words (bits, or a link's) refuses a ``resolution`` beside them,
+    and the full dump would spell out its default (``drillctl league`` on field_mud_pulse.yaml was
+    refused so, issue #36)."""
+    data = scn.model_dump(mode="json", by_alias=True)
+    if scn.sensors is not None:
+        data["sensors"] = scn.sensors.model_dump(mode="json", by_alias=True, exclude_unset=True)
+    return data
+
+
 def league_scenario(scn: Scenario, users: list[UserEntry] = (), limits: dict[str, float] | None = None) -> Scenario:
     """``scn`` with every built-in kind it lacks (default parameters, named by kind) and a
     ``kind: python`` entry per user controller in ``users`` (named by the class): a class path,
     or (class path, params); ``limits``: their ``step_timeout`` and ``run_timeout`` [s] (default:
     those of a ``kind: python`` entry)."""
-    data = scn.model_dump(mode="json", by_alias=True)
+    data = _scenario_data(scn)
     have = {c["kind"] for c in data["controllers"]}
     names = {c["name"] for c in data["controllers"]}
     extra = [{"kind": k, "name": k} for k in BUILTIN_KINDS if k not in have and k not in names]
@@ -103,7 +118,7 @@ def replicate_scenarios(scn: Scenario) -> list[Scenario]:
         return [scn]
     out = []
     for r in range(spec.replicates):
-        data = scn.model_dump(mode="json", by_alias=True)
+        data = _scenario_data(scn)
         data["noise"]["seed"] = r
         if spec.noise_variance > 0:
             data["noise"]["variance"] = spec.noise_variance
