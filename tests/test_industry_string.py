@@ -118,3 +118,86 @@ def test_controllers_take_the_rule_gains_on_reset():
     z = TorqueFeedback("z", tf_rule="z_torque")
     z.reset(real)
     assert z.zeta == pytest.approx(fs.string.sections[0].impedance)
+
+
+# -- each industry controller removes stick-slip on a case its source says it should (issue #36, item 3) --------
+#
+# The sources' claim is about the string's first mode: a top drive whose impedance at the stick-slip frequency
+# is the pipe's characteristic impedance ζ absorbs the first mode's up-going wave instead of reflecting it, and
+# the damping that adds outweighs a velocity-weakening bit, which a stiff speed loop (a reflecting top) leaves
+# in stick-slip. Soft torque (Kyllingstad & Nessjøen, SPE/IADC 119660, 2009) makes Kp + i(ω J_td − Ki/ω) = ζ
+# at ω_s; Z-Torque (Dwars, SPE/IADC 173037, 2015) makes the top an endless pipe (α = 1); soft speed, Kp = ζ
+# with a low integral corner, is that match only where the top drive's own reactance ω_s J_td is small against
+# ζ. The case: field_well_b's string, its velocity-weakening bit (6 -> 3 kN m) at 40 rpm, in a vertical hole
+# (the sources' models carry bit friction only: with the inclination 0 the side-friction law of
+# core/wave_kernel._side is in the run but its normal force, and so its torque, is zero). On the shipped 60°
+# hole no tuning claims, and none does, break the string free of the side friction's hold (the league).
+# The stick-slip is chaotic: every claim is over 5 replicates of a 1 N m rms bit-torque noise (the league's
+# perturbation), each the whole run from rest.
+
+VERTICAL = ["plant.side_friction.inclination.degrees=[0.0, 0.0, 0.0, 0.0]", "noise.variance=1.0"]
+#: the end state the claims ask: the stick-slip severity over the last two periods of the first mode below
+#: this, and the bit within 10 % of ω_d over them (``steady``)
+CURED_SSI = 0.05
+
+
+def _ensemble(make, sets, replicates=5):
+    """(ssi_cycles, steady, least bit speed over the last 10 s [rad/s]) of ``make()`` on field_well_b with
+    ``sets``, per replicate (noise seed r)."""
+    from drillctl.core.metrics import summary_metrics
+    from drillctl.core.simulate import simulate
+    from drillctl.scenario import load_scenario
+
+    out = []
+    for seed in range(replicates):
+        problem = load_scenario(ROOT / "scenarios" / "field_well_b.yaml", [*sets, f"noise.seed={seed}"]).to_problem()
+        n = problem.plant.n_bodies
+        tr = simulate(problem, make())
+        m = summary_metrics(tr, problem.plant)
+        out.append((m["ssi_cycles"], m["steady"], float(tr.x[-int(10.0 / problem.Ts):, 2 * n - 1].min())))
+    return out
+
+
+def _stick_slips(runs):
+    """The stiff loop's runs: in stick-slip to the end, the bit stopping (below 0.1 rad/s) in the last 10 s of
+    every replicate, and the severity's 95 % interval above 0.8 (a full stick-slip is 1)."""
+    from drillctl.core.stats import t_interval
+
+    ssi = np.array([r[0] for r in runs])
+    assert all(r[2] < 0.1 for r in runs) and not any(r[1] for r in runs), runs
+    assert t_interval(ssi)[1] > 0.8, runs
+
+
+def _cured(runs):
+    assert all(r[0] < CURED_SSI and r[1] for r in runs), runs
+
+
+@pytest.mark.slow
+def test_soft_torque_and_z_torque_remove_the_stick_slip_the_stiff_loop_leaves_on_the_vertical_string():
+    """90 s from rest (the soft torque's top absorbs at ω_s only, and the stick-slip decays over ~60 s:
+    its severity per 10 s window falls 0.8, 0.5, 0.4, 0.17, 0.07, 0.03, 0.015 on one replicate). The stiff
+    rig loop (Aarsnes & Shor's, Kp 76 ζ) keeps the bit sticking and slipping to the end; both tuned
+    controllers end steady with the severity below CURED_SSI in every replicate."""
+    sets = [*VERTICAL, "duration=90"]
+    _stick_slips(_ensemble(lambda: PISpeed("rig"), sets))
+    _cured(_ensemble(lambda: PISpeed("soft_torque", rule="soft_torque"), sets))
+    _cured(_ensemble(lambda: TorqueFeedback("z_torque", tf_rule="z_torque"), sets))
+
+
+@pytest.mark.slow
+def test_soft_speed_removes_the_stick_slip_where_it_is_an_impedance_match():
+    """A light top drive (100 kg m², a rotary table's order: ω_s J_td = 0.23 ζ, so Kp = ζ leaves
+    |Z(iω_s) − ζ| under a fifth of ζ), 60 s: Aarsnes & Shor's stiff PI, their gains as published
+    (Kp 38 kN m s/rad, Ki 100 kN m/rad), stick-slips to the end; soft speed ends steady in every replicate.
+    (On the 2900 kg m² top drive of the shipped string ω_s J_td is 6.7 ζ, the top stays a reflecting mass,
+    and soft speed does not cure the case above: the rule is not a match there, which soft torque's Ki is for.)"""
+    sets = [*VERTICAL, "duration=60", "plant.top_inertia=100.0"]
+    from drillctl.scenario import load_scenario
+
+    fs = load_scenario(ROOT / "scenarios" / "field_well_b.yaml", sets).plant.field()
+    design = _Design(field=fs, plant=fs.model_plant())
+    zeta, omega_s, J_td = string_data(design)
+    kp, ki = rule_gains("soft_speed", design)
+    _stick_slips(_ensemble(lambda: PISpeed("stiff", Kp=38e3, Ki=100e3), sets))
+    _cured(_ensemble(lambda: PISpeed("soft_speed", rule="soft_speed"), sets))
+    assert abs(kp + 1j * (omega_s * J_td - ki / omega_s) - zeta) < 0.2 * zeta
