@@ -13,6 +13,7 @@ import yaml
 
 from drillctl.league.table import (
     BUILTIN_KINDS,
+    FIELD,
     LEAGUE_BEGIN,
     LEAGUE_END,
     METRICS,
@@ -97,38 +98,49 @@ def _readme_block() -> str:
 def test_readme_league_block_is_what_the_league_writes():
     """The README's table is generated (make league): rerun the shipped paper scenarios and
     compare their rows as printed, to the digit (a smooth, non-chaotic trajectory; independent
-    checks agree to ~1e-6). The field case's stick-slip is chaotic (one run's digits move with
-    another CPU's last bits, issue #33), so its rows are ensemble statistics, mean ± 95 %
-    half-width over the replicates its scenario names, rerun and compared within those intervals
-    by the slow test below; here only its controllers, kinds and statuses, and that every metric
-    it prints carries its interval."""
+    checks agree to ~1e-6). The field cases' stick-slip is chaotic (one run's digits move with
+    another CPU's last bits, issue #33), so their rows are ensemble statistics, mean ± 95 %
+    half-width over the replicates their scenarios name, rerun and compared within those intervals
+    by the slow tests below; here only their controllers, kinds and statuses, and that every metric
+    they print carries its interval. field_surface and field_mud_pulse are field_well_b under rig
+    sensing (issue #36): its controllers, then the industry ones tuned for the string."""
     block = _readme_block()
-    lab = [s for s in SHIPPED if s != "field_well_b"]
+    lab = [s for s in SHIPPED if s not in FIELD]
     res = run_league([ROOT / "scenarios" / f"{s}.yaml" for s in lab], ["examples.pi_antiwindup:PIAntiWindup"])
     old, new = _rows(block), _rows(render_league(res.table))
-    assert [r for r in old if r[0] != "field_well_b"] == new
-    field = [r for r in old if r[0] == "field_well_b"]
-    assert [r[1].removesuffix(" ★") for r in field] == ["adaptive", "lqg", "lqr", "pi_speed", "torque_feedback",
-                                                       "open_loop", "PIAntiWindup"]
-    assert all(r[-1] == "ok" for r in field)
-    assert all(" ± " in c for r in field for c, col in zip(r[3:-1], METRICS) if c != "–"), field
-    assert "**field_well_b**: ranked by Jw" in block and "over 10 replicates" in block
+    assert [r for r in old if r[0] not in FIELD] == new
+    assert [r[0] for r in old if r[0] in FIELD] == [s for s in FIELD for r in old if r[0] == s]  # in order, whole
+    well_b = ["adaptive", "lqg", "lqr", "pi_speed", "torque_feedback"]
+    tuned = ["soft_speed", "soft_torque", "z_torque"]
+    for scen, names in (("field_well_b", well_b), ("field_surface", well_b + tuned),
+                        ("field_mud_pulse", well_b + tuned)):
+        field = [r for r in old if r[0] == scen]
+        assert [r[1].removesuffix(" ★") for r in field] == [*names, "open_loop", "PIAntiWindup"], scen
+        assert all(r[-1] == "ok" for r in field), scen
+        assert all(" ± " in c for r in field for c, col in zip(r[3:-1], METRICS) if c != "–"), field
+        assert f"**{scen}**: ranked by Jw" in block and sum(r[1].endswith(" ★") for r in field) == 1, scen
+    assert block.count("over 10 replicates") == len(FIELD)
     assert re.search(r"BLAS kernels `[^`]+`", block)
 
 
-def _field_ensemble(tmp: Path, **changes) -> dict:
-    """The field case's league rows (every controller, the example user controller, its 10
-    replicates) with ``changes`` made to its YAML, parsed as printed."""
+def _field_ensemble(tmp: Path, name: str = "field_well_b", **changes) -> dict:
+    """A field case's league rows (every controller, the example user controller, its 10
+    replicates) with ``changes`` made to its YAML, parsed as printed. A change is a function of the
+    value the scenario has (its own or its ``base:``'s), written into the file; a ``base:`` is made
+    absolute so that the copy resolves it."""
     from drillctl.league.table import parse_league
 
-    data = yaml.safe_load((ROOT / "scenarios" / "field_well_b.yaml").read_text())
+    data = yaml.safe_load((ROOT / "scenarios" / f"{name}.yaml").read_text())
+    if "base" in data:
+        data["base"] = str(ROOT / "scenarios" / data["base"])
+    have = load_scenario(ROOT / "scenarios" / f"{name}.yaml").model_dump(mode="json", by_alias=True)
     for key, value in changes.items():
-        node = data
+        node, now = data, have
         *path, last = key.split(".")
         for p in path:
-            node = node[p]
-        node[last] = value(node[last])
-    path = tmp / "field_well_b.yaml"
+            node, now = node.setdefault(p, {}), now[p]
+        node[last] = value(now[last])
+    path = tmp / f"{name}.yaml"
     path.write_text(yaml.safe_dump(data, sort_keys=False))
     res = run_league([path], ["examples.pi_antiwindup:PIAntiWindup"])
     return parse_league(render_league(res.table))
@@ -148,6 +160,20 @@ def test_the_readme_field_rows_survive_one_ulp_and_not_a_1_percent_change_of_the
     assert ensembles_agree(readme, ulp, 10) == []
     law = _field_ensemble(tmp_path, **{"plant.side_friction.mu": lambda mu: 1.01 * mu})
     assert len(ensembles_agree(readme, law, 10)) > 0
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["field_surface", "field_mud_pulse"])
+def test_the_readme_rig_sensing_rows_survive_one_ulp(tmp_path, name):
+    """The field league under rig sensing (issue #36), rerun with the set-point one ulp higher (what another
+    CPU's last bits do): its ensemble agrees with the README's rows within their intervals. That the same
+    comparison tells a real change of the law is shown on field_well_b above."""
+    from drillctl.league.table import ensembles_agree, parse_league
+
+    readme = {k: v for k, v in parse_league(_readme_block()).items() if k[0] == name}
+    assert len(readme) == 10
+    ulp = _field_ensemble(tmp_path, name, omega_d=lambda w: float(np.nextafter(w, np.inf)))
+    assert ensembles_agree(readme, ulp, 10) == []
 
 
 def test_league_refuses_an_out_that_is_a_file_or_a_readme_without_the_block_before_any_work(tmp_path):
@@ -230,12 +256,14 @@ def test_the_rig_sensing_cases_parse_back_into_the_league_with_their_sensors(nam
     """The league rebuilds each scenario from its dump (the missing built-ins added, a seed per
     replicate). field_mud_pulse reads the bit's speed in mud-pulse words, which refuse a resolution
     beside them, and the full dump spells out the default resolution: the league refused the case
-    (issue #36). Each replicate keeps the scenario's sensors, telemetry included, and its controllers."""
+    (issue #36). Each replicate keeps the scenario's sensors, telemetry included, and its controllers;
+    its bit-torque noise and its sensors' noise have seed r."""
     from drillctl.league.table import league_scenario, replicate_scenarios
 
     scn = load_scenario(ROOT / "scenarios" / f"{name}.yaml")
     entry = league_scenario(scn)
     assert [c.name for c in entry.controllers] == [c.name for c in scn.controllers] + ["open_loop"]
     reps = replicate_scenarios(entry)
-    assert len(reps) == 10 and all(r.sensors == scn.sensors for r in reps)
+    assert len(reps) == 10
+    assert all(r.sensors == scn.sensors.model_copy(update={"seed": k}) for k, r in enumerate(reps))
     assert [r.noise.seed for r in reps] == list(range(10))

@@ -112,7 +112,9 @@ def u_unit(scn: Scenario) -> str:
 def replicate_scenarios(scn: Scenario) -> list[Scenario]:
     """The runs behind each league row of ``scn``: itself when ``league.replicates`` is 1; else one
     scenario per replicate r = 0..R−1 with ``noise.seed = r`` and, when ``league.noise_variance``
-    > 0, that noise variance."""
+    > 0, that noise variance; under rig sensing (a ``sensors`` section) also ``sensors.seed = r``, so
+    that the interval covers the sensors' noise as well as the bit's (each channel draws from a
+    stream of its own, independent of the friction noise's of the same seed)."""
     spec = scn.league
     if spec.replicates == 1:
         return [scn]
@@ -122,6 +124,8 @@ def replicate_scenarios(scn: Scenario) -> list[Scenario]:
         data["noise"]["seed"] = r
         if spec.noise_variance > 0:
             data["noise"]["variance"] = spec.noise_variance
+        if data.get("sensors") is not None:
+            data["sensors"]["seed"] = r
         out.append(parse_scenario(data, f"{scn.name} replicate {r}"))
     return out
 
