@@ -188,6 +188,6 @@ def test_the_report_help_names_every_block_it_rewrites():
 def test_the_league_help_counts_its_default_scenarios():
     from drillctl.league.table import shipped_scenarios
 
-    words = {5: "five", 6: "six", 7: "seven"}
+    words = {5: "five", 6: "six", 7: "seven", 8: "eight", 9: "nine"}
     text = " ".join(runner.invoke(app, ["league", "--help"]).output.split())
     assert f"the {words[len(shipped_scenarios())]} shipped" in text
