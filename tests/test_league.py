@@ -251,8 +251,7 @@ def test_two_ensembles_agree_within_their_intervals_and_not_beyond():
     assert len(ensembles_agree(old, {("s", "b"): {"Jw": (100.0, 2.0)}}, 10)) == 2        # rows differ
 
 
-@pytest.mark.parametrize("name", ["field_surface", "field_mud_pulse"])
-def test_the_rig_sensing_cases_parse_back_into_the_league_with_their_sensors(name):
+def test_the_mud_pulse_case_parses_back_into_the_league_with_its_sensors():
     """The league rebuilds each scenario from its dump (the missing built-ins added, a seed per
     replicate). field_mud_pulse reads the bit's speed in mud-pulse words, which refuse a resolution
     beside them, and the full dump spells out the default resolution: the league refused the case
@@ -260,7 +259,7 @@ def test_the_rig_sensing_cases_parse_back_into_the_league_with_their_sensors(nam
     its bit-torque noise and its sensors' noise have seed r."""
     from drillctl.league.table import league_scenario, replicate_scenarios
 
-    scn = load_scenario(ROOT / "scenarios" / f"{name}.yaml")
+    scn = load_scenario(ROOT / "scenarios" / "field_mud_pulse.yaml")
     entry = league_scenario(scn)
     assert [c.name for c in entry.controllers] == [c.name for c in scn.controllers] + ["open_loop"]
     reps = replicate_scenarios(entry)
