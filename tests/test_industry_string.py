@@ -130,7 +130,7 @@ def test_controllers_take_the_rule_gains_on_reset():
 # with a low integral corner, is that match only where the top drive's own reactance ω_s J_td is small against
 # ζ. The case: field_well_b's string, its velocity-weakening bit (6 -> 3 kN m) at 40 rpm, in a vertical hole
 # (the sources' models carry bit friction only: with the inclination 0 the side-friction law of
-# core/wave_kernel._side is in the run but its normal force, and so its torque, is zero). On the shipped 60°
+# plant/wave_kernel._side is in the run but its normal force, and so its torque, is zero). On the shipped 60°
 # hole no tuning claims, and none does, break the string free of the side friction's hold (the league).
 # The stick-slip is chaotic: every claim is over 5 replicates of a 1 N m rms bit-torque noise (the league's
 # perturbation), each the whole run from rest.
@@ -144,9 +144,9 @@ CURED_SSI = 0.05
 def _ensemble(make, sets, replicates=5):
     """(ssi_cycles, steady, least bit speed over the last 10 s [rad/s]) of ``make()`` on field_well_b with
     ``sets``, per replicate (noise seed r)."""
-    from drillctl.core.metrics import summary_metrics
-    from drillctl.core.simulate import simulate
+    from drillctl.analysis.metrics import summary_metrics
     from drillctl.scenario import load_scenario
+    from drillctl.sim.simulate import simulate
 
     out = []
     for seed in range(replicates):
@@ -161,7 +161,7 @@ def _ensemble(make, sets, replicates=5):
 def _stick_slips(runs):
     """The stiff loop's runs: in stick-slip to the end, the bit stopping (below 0.1 rad/s) in the last 10 s of
     every replicate, and the severity's 95 % interval above 0.8 (a full stick-slip is 1)."""
-    from drillctl.core.stats import t_interval
+    from drillctl.analysis.stats import t_interval
 
     ssi = np.array([r[0] for r in runs])
     assert all(r[2] < 0.1 for r in runs) and not any(r[1] for r in runs), runs
