@@ -52,11 +52,14 @@ SWEEPS  := scenarios/sweeps/fig06_noise.yaml scenarios/sweeps/fig18a_window.yaml
            scenarios/sweeps/fig19b_ar_order.yaml scenarios/sweeps/fig16_17_spectrum.yaml \
            scenarios/sweeps/fig21_elements.yaml scenarios/sweeps/sensing_noise.yaml \
            scenarios/sweeps/sensing_delay.yaml scenarios/sweeps/sensing_surface.yaml \
-           scenarios/sweeps/field_speed_length.yaml
+           scenarios/sweeps/field_speed_length.yaml scenarios/sweeps/rig_speed_depth.yaml \
+           scenarios/sweeps/rig_speed_inclination.yaml scenarios/sweeps/bit_rock_map.yaml
 
-sweeps: $(STAMP)   ## the Section 4.2/4.5/4.6/4.7 studies (Figs 6, 16-17, 18a, 18b, 19a, 19b, 21) and the sensing and field studies (beyond the paper) into results/sweeps/; resumable; then the README tables
+sweeps: $(STAMP)   ## the Section 4.2/4.5/4.6/4.7 studies (Figs 6, 16-17, 18a, 18b, 19a, 19b, 21) and the sensing, field, rig-sensing map and bit-rock map studies (beyond the paper) into results/sweeps/; resumable; then the README tables
 	@status=0; for f in $(SWEEPS); do \
 	  $(BIN)/drillctl sweep $$f --jobs $(JOBS) --no-progress || status=$$?; done; \
+	$(BIN)/python scripts/fig_rig_map.py --axis md --out docs/img/rig_speed_depth.png || status=$$?; \
+	$(BIN)/python scripts/fig_rig_map.py --axis inclination --out docs/img/rig_speed_inclination.png || status=$$?; \
 	$(BIN)/drillctl report --readme README.md || status=$$?; \
 	$(BIN)/python scripts/gen_docs.py || status=$$?; exit $$status
 

@@ -64,7 +64,8 @@ def test_the_docs_count_the_studies_make_sweeps_runs():
     text = (ROOT / "Makefile").read_text()
     sweeps = re.search(r"^SWEEPS\s*:=((?:.*\\\n)*.*)", text, re.M).group(1)
     n = len(re.findall(r"scenarios/sweeps/\S+\.yaml", sweeps))
-    word = {5: "five", 6: "six", 7: "seven", 8: "eight", 9: "nine", 10: "ten", 11: "eleven"}[n]
+    word = {5: "five", 6: "six", 7: "seven", 8: "eight", 9: "nine", 10: "ten", 11: "eleven", 12: "twelve",
+            13: "thirteen", 14: "fourteen", 15: "fifteen"}[n]
     for doc in (ROOT / "README.md", ROOT / "docs" / "usage.md"):
         (line,) = [ln for ln in doc.read_text().splitlines() if re.match(r"make sweeps +#", ln)]
         assert f"all {word}" in line, (doc.name, line)
