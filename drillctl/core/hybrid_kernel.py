@@ -26,6 +26,7 @@ counts as 0); the tables are indexed [stage, code].
 from __future__ import annotations
 
 import math
+from collections import namedtuple
 
 import numpy as np
 from numba import njit
@@ -33,7 +34,8 @@ from numba import njit
 from .kernel_codes import DONE
 from .kernels import _eps_q, _outside, _rows_dot, _substep, advance_smooth
 
-__all__ = ["expm", "mode_code", "segment", "interval", "INTERVAL_OK", "INTERVAL_FAILED"]
+__all__ = ["expm", "expm_into", "mode_code", "scratch", "Work", "segment", "interval", "INTERVAL_OK",
+           "INTERVAL_FAILED"]
 
 #: :func:`interval` integrated the interval; or it met more than ``max_events`` mode changes
 #: (the state is left as it was: the Python path raises IntegrationError there)
@@ -65,58 +67,116 @@ def _norm1(A):
 
 
 @njit(cache=True)
+def _comb(out, base, coefs, mats, c_eye):
+    """out = base + Σ_k coefs[k]·mats[k] + c_eye·I, element by element and left to right, as
+    numpy evaluates the expression written out; ``base`` or ``c_eye`` None: no such term."""
+    n = out.shape[0]
+    for i in range(n):
+        for j in range(n):
+            if base is None:
+                acc = coefs[0] * mats[0][i, j]
+                k0 = 1
+            else:
+                acc = base[i, j]
+                k0 = 0
+            for k in range(k0, len(mats)):
+                acc = acc + coefs[k] * mats[k][i, j]
+            if c_eye is not None:
+                acc = acc + c_eye * (1.0 if i == j else 0.0)
+            out[i, j] = acc
+
+
+@njit(cache=True)
+def _pade_solve(V, U, out, P, S):
+    """out = (V − U)⁻¹ (V + U), by LAPACK's gesv as ``np.linalg.solve``; P, S are scratch."""
+    n = V.shape[0]
+    for i in range(n):
+        for j in range(n):
+            P[i, j] = V[i, j] - U[i, j]
+            S[i, j] = V[i, j] + U[i, j]
+    out[:, :] = np.linalg.solve(P, S)
+
+
+@njit(cache=True)
 def expm(A):
-    """e^A of the square ``A``: a Padé approximant of degree 3, 5, 7, 9 or 13 with scaling and
-    squaring, the degree and the scaling chosen from d_k = ‖A^k‖₁^(1/k) rather than ‖A‖₁ (Al-Mohy
-    & Higham, SIAM J. Matrix Anal. Appl. 31, 2009, Algorithm 5.1, without the ℓ correction; the
-    powers' norms computed, not estimated): a stiff mode matrix is not over-scaled."""
+    """e^A of the square ``A`` (:func:`expm_into` on a workspace of its own)."""
     n = A.shape[0]
-    eye = np.eye(n)
-    A2 = A @ A
-    A4 = A2 @ A2
-    A6 = A4 @ A2
+    out = np.empty((n, n))
+    expm_into(np.ascontiguousarray(A), out, np.empty((_WS, n, n)))
+    return out
+
+
+#: the n×n matrices :func:`expm_into` works in
+_WS = 9
+
+
+@njit(cache=True)
+def expm_into(A, out, ws):
+    """e^A of the square ``A`` into ``out``: a Padé approximant of degree 3, 5, 7, 9 or 13 with
+    scaling and squaring, the degree and the scaling chosen from d_k = ‖A^k‖₁^(1/k) rather than
+    ‖A‖₁ (Al-Mohy & Higham, SIAM J. Matrix Anal. Appl. 31, 2009, Algorithm 5.1, without the ℓ
+    correction; the powers' norms computed, not estimated): a stiff mode matrix is not
+    over-scaled. ``ws`` (_WS, n, n) is scratch, so that nothing is allocated but the solve's own
+    copies; every product and sum is the one numpy's expression of it computes, in its order."""
+    A2, A4, A6, A8, As, T, U, V, R = ws[0], ws[1], ws[2], ws[3], ws[4], ws[5], ws[6], ws[7], ws[8]
+    np.dot(A, A, A2)
+    np.dot(A2, A2, A4)
+    np.dot(A4, A2, A6)
     d4 = _norm1(A4) ** 0.25
     d6 = _norm1(A6) ** (1.0 / 6.0)
     eta1 = max(d4, d6)
     if eta1 <= _THETA[0]:
-        U = A @ (_B3[3] * A2 + _B3[1] * eye)
-        V = _B3[2] * A2 + _B3[0] * eye
-        return np.linalg.solve(V - U, V + U)
+        _comb(T, None, (_B3[3],), (A2,), _B3[1])
+        np.dot(A, T, U)
+        _comb(V, None, (_B3[2],), (A2,), _B3[0])
+        _pade_solve(V, U, out, T, R)
+        return
     if eta1 <= _THETA[1]:
-        U = A @ (_B5[5] * A4 + _B5[3] * A2 + _B5[1] * eye)
-        V = _B5[4] * A4 + _B5[2] * A2 + _B5[0] * eye
-        return np.linalg.solve(V - U, V + U)
-    A8 = A4 @ A4
+        _comb(T, None, (_B5[5], _B5[3]), (A4, A2), _B5[1])
+        np.dot(A, T, U)
+        _comb(V, None, (_B5[4], _B5[2]), (A4, A2), _B5[0])
+        _pade_solve(V, U, out, T, R)
+        return
+    np.dot(A4, A4, A8)
     d8 = _norm1(A8) ** 0.125
     eta3 = max(d6, d8)
     if eta3 <= _THETA[2]:
-        U = A @ (_B7[7] * A6 + _B7[5] * A4 + _B7[3] * A2 + _B7[1] * eye)
-        V = _B7[6] * A6 + _B7[4] * A4 + _B7[2] * A2 + _B7[0] * eye
-        return np.linalg.solve(V - U, V + U)
+        _comb(T, None, (_B7[7], _B7[5], _B7[3]), (A6, A4, A2), _B7[1])
+        np.dot(A, T, U)
+        _comb(V, None, (_B7[6], _B7[4], _B7[2]), (A6, A4, A2), _B7[0])
+        _pade_solve(V, U, out, T, R)
+        return
     if eta3 <= _THETA[3]:
-        U = A @ (_B9[9] * A8 + _B9[7] * A6 + _B9[5] * A4 + _B9[3] * A2 + _B9[1] * eye)
-        V = _B9[8] * A8 + _B9[6] * A6 + _B9[4] * A4 + _B9[2] * A2 + _B9[0] * eye
-        return np.linalg.solve(V - U, V + U)
-    d10 = _norm1(A4 @ A6) ** 0.1
+        _comb(T, None, (_B9[9], _B9[7], _B9[5], _B9[3]), (A8, A6, A4, A2), _B9[1])
+        np.dot(A, T, U)
+        _comb(V, None, (_B9[8], _B9[6], _B9[4], _B9[2]), (A8, A6, A4, A2), _B9[0])
+        _pade_solve(V, U, out, T, R)
+        return
+    np.dot(A4, A6, T)
+    d10 = _norm1(T) ** 0.1
     eta5 = min(eta3, max(d8, d10))
     s = 0
     if eta5 > _THETA[4]:
         s = max(0, int(math.ceil(math.log2(eta5 / _THETA[4]))))
-    if s > 0:
-        As = A * math.ldexp(1.0, -s)                            # exact: a power of 2
-        A2 = A2 * math.ldexp(1.0, -2 * s)
-        A4 = A4 * math.ldexp(1.0, -4 * s)
-        A6 = A6 * math.ldexp(1.0, -6 * s)
-    else:
-        As = A
-    U = As @ (A6 @ (_B13[13] * A6 + _B13[11] * A4 + _B13[9] * A2) + _B13[7] * A6 + _B13[5] * A4
-              + _B13[3] * A2 + _B13[1] * eye)
-    V = A6 @ (_B13[12] * A6 + _B13[10] * A4 + _B13[8] * A2) + _B13[6] * A6 + _B13[4] * A4 + _B13[2] * A2 \
-        + _B13[0] * eye
-    R = np.linalg.solve(V - U, V + U)
+    As[:, :] = A
+    if s > 0:                                                   # exact: powers of 2
+        As *= math.ldexp(1.0, -s)
+        A2 *= math.ldexp(1.0, -2 * s)
+        A4 *= math.ldexp(1.0, -4 * s)
+        A6 *= math.ldexp(1.0, -6 * s)
+    # U = As (A6 (b13 A6 + b11 A4 + b9 A2) + b7 A6 + b5 A4 + b3 A2 + b1 I)
+    _comb(T, None, (_B13[13], _B13[11], _B13[9]), (A6, A4, A2), None)
+    np.dot(A6, T, A8)
+    _comb(T, A8, (_B13[7], _B13[5], _B13[3]), (A6, A4, A2), _B13[1])
+    np.dot(As, T, U)
+    # V = A6 (b12 A6 + b10 A4 + b8 A2) + b6 A6 + b4 A4 + b2 A2 + b0 I
+    _comb(T, None, (_B13[12], _B13[10], _B13[8]), (A6, A4, A2), None)
+    np.dot(A6, T, A8)
+    _comb(V, A8, (_B13[6], _B13[4], _B13[2]), (A6, A4, A2), _B13[0])
+    _pade_solve(V, U, out, T, R)
     for _ in range(s):
-        R = np.ascontiguousarray(R) @ np.ascontiguousarray(R)
-    return R
+        np.dot(out, out, R)
+        out[:, :] = R
 
 
 @njit(cache=True)
@@ -147,17 +207,51 @@ def _simpson(xa, xm, xb, t, h, xd0, vd, Q, e):
                       + _eps_q(xb, xd0, vd, t + h, Q, e))
 
 
+#: The scratch of :func:`interval` and :func:`segment`, allocated once per run by
+#: :func:`scratch` (issue #38: nothing is allocated per sampling interval): the interval's copies
+#: of the state and modes (``x``, ``modes``); the sub-step's z = [x, coefficients], its states at
+#: the nodes and ε (``z``, ``x_half``, ``x_full``, ``e``), torques and speeds at the nodes
+#: (``w``, (5, m)); the crossing's trial state and states at its bracket (``xs``, ``x_hi``,
+#: ``x_b``); the first nx rows of the propagators of a non-nominal h and of a short sub-step
+#: (``E_half_h``, ``E_full_h``, ``E_half_s``, ``E_full_s``); M_z τ, its exponential and
+#: :func:`expm_into`'s workspace (``A``, ``E``, ``ws``).
+Work = namedtuple("Work", ["x", "modes", "z", "x_half", "x_full", "e", "w", "xs", "x_hi", "x_b", "E_half_h",
+                           "E_full_h", "E_half_s", "E_full_s", "A", "E", "ws"])
+
+
 @njit(cache=True)
-def _state_at(Mz, z0, tau, nx, out):
+def scratch(nx, m):
+    """The :data:`Work` of a plant with nx states and m frictions (z has nx + 3(1 + m) entries)."""
+    nz = nx + 3 * (1 + m)
+    return Work(np.empty(nx), np.empty(m, dtype=np.int64), np.empty(nz), np.empty(nx), np.empty(nx),
+                np.empty(nx), np.empty((5, m)), np.empty(nx), np.empty(nx), np.empty(nx), np.empty((nx, nz)),
+                np.empty((nx, nz)), np.empty((nx, nz)), np.empty((nx, nz)), np.empty((nz, nz)), np.empty((nz, nz)),
+                np.empty((_WS, nz, nz)))
+
+
+@njit(cache=True)
+def _expm_of(Mz, tau, wk):
+    """expm(Mz τ) into ``wk.E``."""
+    A = wk.A
+    for i in range(A.shape[0]):
+        for j in range(A.shape[1]):
+            A[i, j] = Mz[i, j] * tau
+    expm_into(A, wk.E, wk.ws)
+    return wk.E
+
+
+@njit(cache=True)
+def _state_at(Mz, z0, tau, nx, out, wk):
     """(expm(Mz τ) z0)[:nx] into ``out``: the state τ into the sub-step."""
-    E = expm(Mz * tau)
-    _rows_dot(E, z0, out[:nx])
+    _rows_dot(_expm_of(Mz, tau, wk), z0, out[:nx])
 
 
 @njit(cache=True)
-def _crossing(Mz, z0, s, vi, mode, sgn, phi_c, xs):
-    """The function _locate hands _illinois: > 0 on the new side of the boundary."""
-    _state_at(Mz, z0, s, xs.size, xs)
+def _crossing(Mz, z0, s, vi, mode, sgn, phi_c, wk):
+    """The function _locate hands _illinois: > 0 on the new side of the boundary (the state at
+    s is left in ``wk.xs``)."""
+    xs = wk.xs
+    _state_at(Mz, z0, s, xs.size, xs, wk)
     if mode == 0:
         return sgn * xs[vi] - phi_c
     return phi_c - mode * xs[vi]
@@ -172,16 +266,17 @@ def _side(w, mode, sgn, phi_c):
 
 
 @njit(cache=True)
-def _illinois(Mz, z0, vi, mode, sgn, phi_c, hi, x_hi, xs, x_b):
+def _illinois(Mz, z0, vi, mode, sgn, phi_c, hi, wk):
     """integrator._illinois on :func:`_crossing` over [0, hi] (tol 1e-14, at most 100
-    iterations); the state at the returned τ goes into ``x_b``. The ends' states are not
-    computed again: at 0 it is z0's (e^0 = I exactly), at hi ``x_hi``."""
+    iterations); the state at the returned τ goes into ``wk.x_b``. The ends' states are not
+    computed again: at 0 it is z0's (e^0 = I exactly), at hi ``wk.x_hi``."""
+    x_b = wk.x_b
     nx = x_b.size
     tol = 1e-14
     a, b = 0.0, hi
     fa = _side(z0[vi], mode, sgn, phi_c)
-    fb = _side(x_hi[vi], mode, sgn, phi_c)
-    x_b[:] = x_hi
+    fb = _side(wk.x_hi[vi], mode, sgn, phi_c)
+    x_b[:] = wk.x_hi
     if fb <= 0:
         return b
     if fa > 0:
@@ -194,10 +289,10 @@ def _illinois(Mz, z0, vi, mode, sgn, phi_c, hi, x_hi, xs, x_b):
         c = b - fb * (b - a) / (fb - fa)
         if not a < c < b:
             c = 0.5 * (a + b)
-        fc = _crossing(Mz, z0, c, vi, mode, sgn, phi_c, xs)
+        fc = _crossing(Mz, z0, c, vi, mode, sgn, phi_c, wk)
         if fc > 0:
             b, fb = c, fc
-            x_b[:] = xs
+            x_b[:] = wk.xs
             if side == 1:
                 fa *= 0.5
             side = 1
@@ -210,15 +305,14 @@ def _illinois(Mz, z0, vi, mode, sgn, phi_c, hi, x_hi, xs, x_b):
 
 
 @njit(cache=True)
-def _locate(x, h, modes, law, vel, Mz, z0, node_frac, xs, x_tau):
+def _locate(x, h, modes, law, vel, Mz, z0, node_frac, x_tau, wk):
     """HybridIntegrator._locate: the earliest crossing in (0, node·h]: (τ, friction, new mode),
     and the state at τ in ``x_tau``."""
     nx = x.size
     m = modes.size
     hi = node_frac * h
-    x_hi = np.empty(nx)
-    x_b = np.empty(nx)
-    _state_at(Mz, z0, hi, nx, x_hi)
+    x_hi = wk.x_hi
+    _state_at(Mz, z0, hi, nx, x_hi, wk)
     found = False
     best_tau, best_j, best_mode = hi, 0, 0
     for j in range(m):
@@ -228,11 +322,11 @@ def _locate(x, h, modes, law, vel, Mz, z0, node_frac, xs, x_tau):
         if not _outside(x_hi[vi], mode, phi_c):
             continue
         sgn = 1.0 if x_hi[vi] > 0 else -1.0
-        tau = _illinois(Mz, z0, vi, mode, sgn, phi_c, hi, x_hi, xs, x_b)
+        tau = _illinois(Mz, z0, vi, mode, sgn, phi_c, hi, wk)
         if not found or tau < best_tau:
             new_mode = (1 if sgn > 0 else -1) if mode == 0 else 0
             best_tau, best_j, best_mode = tau, j, new_mode
-            x_tau[:] = x_b
+            x_tau[:] = wk.x_b
             found = True
     if not found:
         # a grazing contact: the node was outside only by rounding; the friction closest to
@@ -254,23 +348,25 @@ def _locate(x, h, modes, law, vel, Mz, z0, node_frac, xs, x_tau):
 
 
 @njit(cache=True)
-def _propagators_of(Mz, h, nx, E_half, E_full):
+def _propagators_of(Mz, h, nx, E_half, E_full, wk):
     """The first nx rows of expm(Mz h/2) and expm(Mz h) (HybridIntegrator._propagators)."""
-    Eh = expm(Mz * (h / 2))
-    Ef = expm(Mz * h)
+    E = _expm_of(Mz, h / 2, wk)
     for i in range(nx):
         for q in range(Mz.shape[0]):
-            E_half[i, q] = Eh[i, q]
-            E_full[i, q] = Ef[i, q]
+            E_half[i, q] = E[i, q]
+    E = _expm_of(Mz, h, wk)
+    for i in range(nx):
+        for q in range(Mz.shape[0]):
+            E_full[i, q] = E[i, q]
 
 
 @njit(cache=True)
-def _leftover_step(x, t, end, h, Eh, Ef, Mz, modes, law, noise, u, xd0, vd, Q, vel, iters, same_step, z,
-                   x_half, x_full, e, xs, E_half_s, E_full_s, work):
+def _leftover_step(x, t, end, h, Eh, Ef, Mz, modes, law, noise, u, xd0, vd, Q, vel, iters, same_step, wk):
     """The sub-step advance_smooth leaves (EVENT or PARTIAL), as the loop of
     HybridIntegrator.advance takes it: a whole one, or the crossing located and the state taken
     there in the new mode. ``x`` and ``modes`` advance in place; returns (ΔJ, t, an event)."""
     nx = x.size
+    z, x_half, x_full = wk.z, wk.x_half, wk.x_full
     rest = end - t
     if abs(rest - h) <= same_step * h:                      # the last sub-step: rest ≈ h
         step, t_next = h, end
@@ -280,16 +376,16 @@ def _leftover_step(x, t, end, h, Eh, Ef, Mz, modes, law, noise, u, xd0, vd, Q, v
     if step == h:
         Eh_s, Ef_s = Eh, Ef
     else:
-        _propagators_of(Mz, step, nx, E_half_s, E_full_s)
-        Eh_s, Ef_s = E_half_s, E_full_s
-    node = _substep(x, t, step, Eh_s, Ef_s, vel, modes, law, noise, u, iters, z, x_half, x_full, work)
+        _propagators_of(Mz, step, nx, wk.E_half_s, wk.E_full_s, wk)
+        Eh_s, Ef_s = wk.E_half_s, wk.E_full_s
+    node = _substep(x, t, step, Eh_s, Ef_s, vel, modes, law, noise, u, iters, z, x_half, x_full, wk.w)
     if node == 0.0:
-        dJ = _simpson(x, x_half, x_full, t, step, xd0, vd, Q, e)
+        dJ = _simpson(x, x_half, x_full, t, step, xd0, vd, Q, wk.e)
         x[:] = x_full
         return dJ, t_next, False
-    tau, j, new_mode = _locate(x, step, modes, law, vel, Mz, z, node, xs, x_full)
-    _state_at(Mz, z, tau / 2, nx, x_half)
-    dJ = _simpson(x, x_half, x_full, t, tau, xd0, vd, Q, e)
+    tau, j, new_mode = _locate(x, step, modes, law, vel, Mz, z, node, x_full, wk)
+    _state_at(Mz, z, tau / 2, nx, x_half, wk)
+    dJ = _simpson(x, x_half, x_full, t, tau, xd0, vd, Q, wk.e)
     x[:] = x_full
     modes[j] = new_mode
     return dJ, t + tau, True
@@ -297,11 +393,11 @@ def _leftover_step(x, t, end, h, Eh, Ef, Mz, modes, law, noise, u, xd0, vd, Q, v
 
 @njit(cache=True)
 def segment(x, t0, t1, h_nom, u, noise, modes, stage, tab_half, tab_full, tab_Mz, law, xd0, vd, Q, vel,
-             iters, same_step, max_events, work):
+             iters, same_step, max_events, wk):
     """HybridIntegrator.advance over [t0, t1] in one stage; ``x`` and ``modes`` are advanced in
-    place. Returns (∫ εᵀQε, mode changes, failed, t where it stopped)."""
+    place; ``wk`` is the run's :data:`Work`. Returns (∫ εᵀQε, mode changes, failed, t where it
+    stopped)."""
     nx = x.size
-    nz = tab_Mz.shape[2]
     span = t1 - t0
     if span <= 0:
         return 0.0, 0, False, t0
@@ -310,16 +406,7 @@ def segment(x, t0, t1, h_nom, u, noise, modes, stage, tab_half, tab_full, tab_Mz
     nominal = abs(h - h_nom) <= same_step * h_nom
     if nominal:
         h = h_nom
-    E_half_h = np.empty((nx, nz))          # the propagators of h when h is not the nominal one
-    E_full_h = np.empty((nx, nz))
-    code_h = -1
-    E_half_s = np.empty((nx, nz))          # those of a sub-step shorter than h
-    E_full_s = np.empty((nx, nz))
-    z = np.empty(nz)
-    x_half = np.empty(nx)
-    x_full = np.empty(nx)
-    e = np.empty(nx)
-    xs = np.empty(nx)
+    code_h = -1                 # the mode whose propagators of a non-nominal h are in wk.E_*_h
     J = 0.0
     t = t0
     events = 0
@@ -332,20 +419,18 @@ def segment(x, t0, t1, h_nom, u, noise, modes, stage, tab_half, tab_full, tab_Mz
             Ef = tab_full[stage, code]
         else:
             if code != code_h:
-                _propagators_of(tab_Mz[stage, code], h, nx, E_half_h, E_full_h)
+                _propagators_of(tab_Mz[stage, code], h, nx, wk.E_half_h, wk.E_full_h, wk)
                 code_h = code
-            Eh = E_half_h
-            Ef = E_full_h
-        x_new, t, dJ, status = advance_smooth(x, t, end, h, Eh, Ef, vel, modes, law, u, noise, xd0, vd, Q,
-                                              iters, same_step)
-        x[:] = x_new
+            Eh = wk.E_half_h
+            Ef = wk.E_full_h
+        t, dJ, status = advance_smooth(x, t, end, h, Eh, Ef, vel, modes, law, u, noise, xd0, vd, Q, iters,
+                                       same_step, wk.z, wk.x_half, wk.x_full, wk.e, wk.w)
         J += dJ
         if status == DONE:
             break
         t_start = t
         dJ, t, event = _leftover_step(x, t, end, h, Eh, Ef, tab_Mz[stage, code], modes, law, noise, u, xd0, vd,
-                                      Q, vel, iters, same_step, z, x_half, x_full, e, xs, E_half_s, E_full_s,
-                                      work)
+                                      Q, vel, iters, same_step, wk)
         J += dJ
         if event:
             events += 1
@@ -356,13 +441,15 @@ def segment(x, t0, t1, h_nom, u, noise, modes, stage, tab_half, tab_full, tab_Mz
 
 @njit(cache=True)
 def interval(x, modes, t0, t1, u, noise, breaks, passed_at, stage_tol, h_nom, tab_half, tab_full, tab_Mz,
-             tab_law, tab_xd0, tab_vd, Q, vel, iters, same_step, max_events, work):
+             tab_law, tab_xd0, tab_vd, Q, vel, iters, same_step, max_events, wk):
     """HybridIntegrator.advance_sample over [t0, t1] with the held u [V] and noise [N m]: split
     where a stage starts strictly inside (StageTable.segments), each segment in its stage.
-    ``x`` and ``modes`` are advanced in place unless the interval fails. Returns (∫ εᵀQε,
-    mode changes, status)."""
-    x_w = x.copy()
-    modes_w = modes.copy()
+    ``x`` and ``modes`` are advanced in place unless the interval fails; ``wk`` is the run's
+    :data:`Work`. Returns (∫ εᵀQε, mode changes, status)."""
+    x_w = wk.x
+    modes_w = wk.modes
+    x_w[:] = x
+    modes_w[:] = modes
     J = 0.0
     events = 0
     a = t0
@@ -375,7 +462,7 @@ def interval(x, modes, t0, t1, u, noise, breaks, passed_at, stage_tol, h_nom, ta
         s = _stage_at(passed_at, a)
         dJ, n_ev, failed, _ = segment(x_w, a, b, h_nom, u, noise, modes_w, s, tab_half, tab_full, tab_Mz,
                                     tab_law[s], tab_xd0[s], tab_vd[s], Q, vel, iters, same_step,
-                                    max_events, work)
+                                    max_events, wk)
         J += dJ
         events += n_ev
         if failed:

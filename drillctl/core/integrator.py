@@ -211,7 +211,7 @@ class HybridIntegrator:
         """:meth:`advance` by :func:`drillctl.core.hybrid_kernel.segment`: the smooth sub-steps
         and the events (the same steps as below, compiled; the compiled loop integrates with it
         too)."""
-        from .hybrid_kernel import segment  # numba, imported on first use (not with the core)
+        from .hybrid_kernel import scratch, segment  # numba, imported on first use (not with the core)
 
         half, full, Mz, law_par = self.mode_tables(laws)
         x = np.array(state.x, dtype=float)
@@ -219,7 +219,7 @@ class HybridIntegrator:
         J, n_events, failed, t = segment(x, float(t0), float(t1), self.h, float(u), np.asarray(noise, dtype=float),
                                          modes, 0, half, full, Mz, law_par, np.asarray(xd0, dtype=float),
                                          np.asarray(vd, dtype=float), self.Q, self.vel_idx, _FIXED_POINT_ITERS,
-                                         _SAME_STEP, _MAX_EVENTS_PER_INTERVAL, np.empty((5, self.m)))
+                                         _SAME_STEP, _MAX_EVENTS_PER_INTERVAL, scratch(self.nx, self.m))
         if failed:
             raise IntegrationError(_too_many_events(t))
         return PlantState(x=x, modes=tuple(int(v) for v in modes), events=state.events + n_events), J

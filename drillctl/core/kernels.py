@@ -284,7 +284,7 @@ def _eps_q(x, xd0, vd, t, Q, e):
 
 @njit(cache=True)
 def advance_smooth(x, t, end, h, E_half, E_full, vel, modes, law, u, noise, xd0, vd, Q, iters,
-                   same_step):
+                   same_step, z, xh, xf, e, w):
     """Full sub-steps of length h from t towards ``end`` while every node stays in its mode.
 
     Each sub-step is :func:`_substep` (``HybridIntegrator._substep``; its one compiled copy,
@@ -294,18 +294,14 @@ def advance_smooth(x, t, end, h, E_half, E_full, vel, modes, law, u, noise, xd0,
     Jx by Simpson's rule. ``law[j]`` = (T_C, T_B, c_v, f_T, φ_c), or (a, ω, phase, 0, 0) for a
     driven body (mode 2: a torque of time only, whose node values need no iteration).
 
-    Returns (x, t, ΔJ, status): DONE when ``end`` is reached; EVENT when the next sub-step has a
+    ``x`` advances in place; ``z`` (nx + 3(1 + m)), ``xh``, ``xf``, ``e`` (nx) and ``w`` (5, m)
+    are the caller's scratch, allocated once per run (issue #38: nothing allocated per interval).
+    Returns (t, ΔJ, status): DONE when ``end`` is reached; EVENT when the next sub-step has a
     node outside its mode (x, t are its start: the caller integrates and locates it); PARTIAL
     when less than h is left (the caller takes the short step). A rest within ``same_step``
     (relative) of h is the last sub-step, taken with h, ending exactly at ``end``."""
     nx = x.size
     tol = 1e-15 * max(1.0, abs(end))
-    x = x.copy()
-    z = np.zeros(nx + 3 * (1 + modes.size))
-    xh = np.empty(nx)
-    xf = np.empty(nx)
-    e = np.empty(nx)
-    w = np.empty((5, modes.size))
     J = 0.0
     while end - t > tol:
         rest = end - t
@@ -314,15 +310,15 @@ def advance_smooth(x, t, end, h, E_half, E_full, vel, modes, law, u, noise, xd0,
         elif rest > h:
             t_next = t + h
         else:
-            return x, t, J, PARTIAL
+            return t, J, PARTIAL
         if _substep(x, t, h, E_half, E_full, vel, modes, law, noise, u, iters, z, xh, xf, w) != 0.0:
-            return x, t, J, EVENT
+            return t, J, EVENT
         J += h / 6.0 * (_eps_q(x, xd0, vd, t, Q, e) + 4.0 * _eps_q(xh, xd0, vd, t + h / 2, Q, e)
                         + _eps_q(xf, xd0, vd, t + h, Q, e))
         for i in range(nx):
             x[i] = xf[i]
         t = t_next
-    return x, t, J, DONE
+    return t, J, DONE
 
 
 @njit(cache=True)

@@ -22,7 +22,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .hybrid_kernel import INTERVAL_OK, _stage_at, interval
+from .hybrid_kernel import INTERVAL_OK, _stage_at, interval, scratch
 from .kernel_codes import LAW_ADAPTIVE, LAW_LQG, LAW_LQR, LAW_PI, LAW_TORQUE_FEEDBACK, WARMUP_CODES
 from .kernel_codes import LOOP_END as END
 from .kernel_codes import LOOP_HAND_BACK as HAND_BACK
@@ -187,7 +187,7 @@ def run_samples(k0, k_stop, K, Ts, x, modes, plant_f, integ_i, breaks, passed_at
     f = np.empty(m)
     x_obs = np.empty(measure.size)
     eps_obs = np.empty(measure.size)
-    work = np.empty((5, m))
+    wk = scratch(nx, m)                                         # the intervals' work buffers
     Jx, Eu = plant_f[4], plant_f[5]
     k = k0
     while True:
@@ -215,7 +215,7 @@ def run_samples(k0, k_stop, K, Ts, x, modes, plant_f, integ_i, breaks, passed_at
         w_drive = x[integ_i[1]]                                 # φ̇_0(t_k), before the interval
         dJ, n_ev, status = interval(x, modes, tk, (k + 1) * Ts, u, noise[k], breaks, passed_at, plant_f[6],
                                     plant_f[2], tab_half, tab_full, tab_Mz, tab_law, tab_xd0, tab_vd, Q, vel,
-                                    integ_i[0], plant_f[3], integ_i[3], work)
+                                    integ_i[0], plant_f[3], integ_i[3], wk)
         if status != INTERVAL_OK:                               # HybridIntegrator.advance raises there
             out[0], out[1] = Jx, Eu
             return k, u, HAND_BACK
