@@ -269,14 +269,23 @@ def _slip_torques(om, modes, law, noise, t, out):
 
 @njit(cache=True)
 def _eps_q(x, xd0, vd, t, Q, e):
-    """εᵀQε with ε = x − (xd0 + vd t); ``e`` is scratch of x's size (ε is written there)."""
+    """εᵀQε with ε = x − (xd0 + vd t); ``e`` is scratch of x's size (ε is written there).
+
+    The zero entries of Q are skipped while ε is finite: their terms are ±0, and a sum that
+    starts at +0 is never −0 (round to nearest), so adding ±0 leaves it as it is; the value is
+    the full double sum's, bit for bit (Q = diag(I_8, 0) has 8 of 81 nonzero)."""
     nx = x.size
+    finite = True
     for i in range(nx):
         e[i] = x[i] - (xd0[i] + vd[i] * t)
+        if not math.isfinite(e[i]):
+            finite = False
     acc = 0.0
     for i in range(nx):
         row = 0.0
         for j in range(nx):
+            if finite and Q[i, j] == 0.0:
+                continue
             row += Q[i, j] * e[j]
         acc += e[i] * row
     return acc
@@ -303,6 +312,7 @@ def advance_smooth(x, t, end, h, E_half, E_full, vel, modes, law, u, noise, xd0,
     nx = x.size
     tol = 1e-15 * max(1.0, abs(end))
     J = 0.0
+    carried, q_end = False, 0.0
     while end - t > tol:
         rest = end - t
         if abs(rest - h) <= same_step * h:                  # the last sub-step (rest ≈ h)
@@ -313,10 +323,13 @@ def advance_smooth(x, t, end, h, E_half, E_full, vel, modes, law, u, noise, xd0,
             return t, J, PARTIAL
         if _substep(x, t, h, E_half, E_full, vel, modes, law, noise, u, iters, z, xh, xf, w) != 0.0:
             return t, J, EVENT
-        J += h / 6.0 * (_eps_q(x, xd0, vd, t, Q, e) + 4.0 * _eps_q(xh, xd0, vd, t + h / 2, Q, e)
-                        + _eps_q(xf, xd0, vd, t + h, Q, e))
+        # εᵀQε at t is the last sub-step's at its end when that end is this t to the bit
+        q0 = q_end if carried else _eps_q(x, xd0, vd, t, Q, e)
+        q_end = _eps_q(xf, xd0, vd, t + h, Q, e)
+        J += h / 6.0 * (q0 + 4.0 * _eps_q(xh, xd0, vd, t + h / 2, Q, e) + q_end)
         for i in range(nx):
             x[i] = xf[i]
+        carried = t_next == t + h
         t = t_next
     return t, J, DONE
 
@@ -333,11 +346,40 @@ def _outside(w, mode, phi_c):
 
 @njit(cache=True)
 def _rows_dot(E, z, out):
+    """out[i] = Σ_q E[i, q] z[q] (q in order) for the first out.size rows of E."""
     for i in range(out.size):
         acc = 0.0
         for q in range(z.size):
             acc += E[i, q] * z[q]
         out[i] = acc
+
+
+@njit(cache=True)
+def _rows_dot2(E1, E2, z, out1, out2):
+    """:func:`_rows_dot` of E1 into out1 and of E2 into out2, two rows of each at a time: four
+    independent sums in flight instead of one dependent chain, each still summed in q's order
+    (the same bits)."""
+    n = out1.size
+    nz = z.size
+    for i in range(0, n - 1, 2):
+        a1 = 0.0
+        b1 = 0.0
+        a2 = 0.0
+        b2 = 0.0
+        for q in range(nz):
+            zq = z[q]
+            a1 += E1[i, q] * zq
+            b1 += E1[i + 1, q] * zq
+            a2 += E2[i, q] * zq
+            b2 += E2[i + 1, q] * zq
+        out1[i], out1[i + 1], out2[i], out2[i + 1] = a1, b1, a2, b2
+    if n % 2 == 1:
+        a1 = 0.0
+        a2 = 0.0
+        for q in range(nz):
+            a1 += E1[n - 1, q] * z[q]
+            a2 += E2[n - 1, q] * z[q]
+        out1[n - 1], out2[n - 1] = a1, a2
 
 
 @njit(cache=True)
@@ -373,14 +415,14 @@ def _substep(x, t, h, E_half, E_full, vel, modes, law, noise, u, iters, z, x_hal
     z[nx + p] = 0.0
     z[nx + 2 * p] = 0.0
     n_it = iters if slipping else 1
-    for _ in range(n_it):
+    for it in range(n_it):
         for j in range(m):                                      # HybridIntegrator._quadratic
             a, b, c = T0[j], Ta[j], Tb[j]
             z[nx + 1 + j] = a
             z[nx + p + 1 + j] = (4 * b - 3 * a - c) / h
             z[nx + 2 * p + 1 + j] = 2 * (2 * (a - 2 * b + c) / (h * h))
-        if not slipping:
-            break
+        if not slipping or it == n_it - 1:
+            break               # (the Python path computes the last pass's node torques and drops them)
         for j in range(m):                                      # ω at the nodes s = h/2, h
             r = vel[j]
             sh = 0.0
@@ -392,8 +434,7 @@ def _substep(x, t, h, E_half, E_full, vel, modes, law, noise, u, iters, z, x_hal
             om_f[j] = sf
         _slip_torques(om_h, modes, law, noise, t + h / 2, Ta)
         _slip_torques(om_f, modes, law, noise, t + h, Tb)
-    _rows_dot(E_half, z, x_half)
-    _rows_dot(E_full, z, x_full)
+    _rows_dot2(E_half, E_full, z, x_half, x_full)
     for node in range(2):                                       # HybridIntegrator._check
         xs = x_half if node == 0 else x_full
         for j in range(m):
