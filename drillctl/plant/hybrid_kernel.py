@@ -18,7 +18,9 @@ line in the order of the Python path:
   small norms. It differs from scipy's by rounding (~1e-16 of the norm), so the compiled path
   equals the Python path to rounding, not bit for bit; the exponentials of the nominal
   sub-step h, which every smooth sub-step uses, are scipy's, computed once per friction mode
-  and handed in (``E_half``, ``E_full``).
+  and handed in (``E_half``, ``E_full``). :func:`expm_into` computes it on a workspace;
+- nothing is allocated per interval (but ``np.linalg.solve``'s copies in an exponential): the
+  buffers are one :data:`Work`, made once per run by :func:`scratch` and passed down.
 
 A friction mode set is coded as Σ_j (mode_j + 1)·3^j (:func:`mode_code`; a driven body, mode 2,
 counts as 0); the tables are indexed [stage, code].
