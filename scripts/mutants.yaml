@@ -36,7 +36,7 @@
   why: "a horizon shorter than half a sample gives S = 0 instead of one step"
 
 - id: kernel-refuses-square-H
-  file: drillctl/plant/kernels.py
+  file: drillctl/control/ar_kernel.py
   original: "if m < order:           # fewer equations than weights"
   mutant: "if m <= order:          # fewer equations than weights"
   tests: [tests/test_fast_paths.py::test_ar_fit_on_a_square_H_kernel_and_fit_ar_agree,
@@ -161,9 +161,9 @@
     (test_scenario::test_the_noise_of_the_file_is_the_noise_of_the_problem)"
 
 - id: friction-viscous-sign
-  file: drillctl/plant/friction.py
-  original: "MAX_EXP_ARG))) + self.f_T * omega"
-  mutant: "MAX_EXP_ARG))) - self.f_T * omega"
+  file: drillctl/plant/laws.py
+  original: "math.exp(e)) + f_T * omega"
+  mutant: "math.exp(e)) - f_T * omega"
   tests: [tests/test_friction.py]
   why: "the viscous term of (1) with the wrong sign"
 
@@ -874,9 +874,9 @@
   why: "friction noise added at the last sample T, which has no interval after it"
 
 - id: sim-clip-one-sided
-  file: drillctl/sim/simulate.py
-  original: "u = min(max(float(u), -self.u_max), self.u_max)"
-  mutant: "u = min(float(u), self.u_max)"
+  file: drillctl/plant/laws.py
+  original: "if -u_max > u:"
+  mutant: "if False:"
   tests: [tests/test_integrator.py, tests/test_fastloop.py]
   why: "the voltage clipped at +u_max only: −1e4 V applied as such
     (test_integrator::test_the_loop_clips_the_voltage_both_ways)"
@@ -1207,3 +1207,29 @@
   mutant: "V_new = (V + h * (F - W_f) / M)"
   tests: [tests/test_bitrock.py]
   why: "the axial damping dropped (test_steady_drilling_is_an_exact_equilibrium, the damped case)"
+
+- id: bitrock-linear-delay-term-sign
+  file: drillctl/studies/bitrock_stability.py
+  original: "c[i_phi] = -coupling * law.n_blades * s.V / omega"
+  mutant: "c[i_phi] = coupling * law.n_blades * s.V / omega"
+  tests: [tests/test_bitrock_stability.py]
+  why: "the delay's own variation with the wrong sign (a bit that speeds up cutting deeper): the
+    full scheme's U - Vt no longer follows the DDE
+    (test_bitrock_stability::test_the_scheme_follows_the_linearisation_and_its_delay_term)"
+
+- id: bitrock-linear-generator-drops-delay
+  file: drillctl/studies/bitrock_stability.py
+  original: "M[:d, nodes * d:] = dde.A1"
+  mutant: "M[:d, nodes * d:] = 0.0 * dde.A1"
+  tests: [tests/test_bitrock_stability.py]
+  why: "the collocated generator without its delayed term: the Lambert-W branches are not found
+    (test_bitrock_stability::test_roots_of_a_scalar_delay_equation_are_its_lambert_w_branches)"
+
+- id: bitrock-linear-pi-integrator-sign
+  file: drillctl/studies/bitrock_stability.py
+  original: "return np.zeros((1, 1)), B, Kx, np.array([-g * ki])"
+  mutant: "return np.zeros((1, 1)), B, Kx, np.array([g * ki])"
+  tests: [tests/test_bitrock_stability.py]
+  why: "the PI's integral fed back with the wrong sign; the rig's PI barely integrates, so only the
+    pure-integral case sees it
+    (test_bitrock_stability::test_continuous_controller_forms_follow_the_sampled_controllers)"

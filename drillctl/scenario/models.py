@@ -256,6 +256,25 @@ CONTROLLER_KINDS = tuple(typing.get_args(c.model_fields["kind"].annotation)[0] f
 _PLANT = TypeAdapter(AnyPlantSpec)
 
 
+
+def _filter_problem(sensors, plant: Plant, bodies: tuple[int, ...], Ts: float) -> str:
+    """Why the Kalman filter of the whole design model cannot be computed from the sensors ("" when
+    it can): the PBH test passes, but the Riccati equation (43) with the sensors' covariances is too
+    ill-conditioned to solve (modes the readings barely see: the top drive's speed and torque and the
+    bit's torque on a field string, issue #36)."""
+    from ..control.estimator import kalman_gain
+    from ..plant.chain import discretise
+
+    A, B, D = plant.matrices(bodies)
+    disc = discretise(A, B, D, Ts)
+    try:
+        kalman_gain(disc.A_d, sensors.output_matrix(plant.n_bodies, plant), sensors.process_cov(disc.D_d),
+                    sensors.noise_cov(plant))
+    except (ValueError, np.linalg.LinAlgError):
+        return (f"the Kalman filter of the whole design model cannot be computed from {list(sensors.measured)}: "
+                "its Riccati equation is too ill-conditioned (modes these readings barely see)")
+    return ""
+
 class Scenario(StrictModel):
     """A drillctl scenario."""
 
@@ -390,15 +409,16 @@ class Scenario(StrictModel):
             return
         choice = sensors.design_model
         if choice == "full":
-            why = observability_problem(sensors, plant, tuple(bodies))
+            why = observability_problem(sensors, plant, tuple(bodies)) or _filter_problem(sensors, plant, tuple(bodies),
+                                                                                          self.Ts)
             if why:
-                best = largest_seen(plant, tuple(bodies), sensors.measured, sensors.output_matrix(n_bodies),
+                best = largest_seen(plant, tuple(bodies), sensors.measured, sensors.output_matrix(n_bodies, plant),
                                 sensors.nyquist(self.Ts))
                 hint = ("" if best is None else f"; sensors.design_model: auto (or at most {best} flexible modes) "
                         "estimates what it can see")
                 raise ValueError(f"sensors.measured: {why}{hint}")
             return
-        best = largest_seen(plant, tuple(bodies), sensors.measured, sensors.output_matrix(n_bodies),
+        best = largest_seen(plant, tuple(bodies), sensors.measured, sensors.output_matrix(n_bodies, plant),
                                 sensors.nyquist(self.Ts))
         if best is None:
             raise ValueError(f"sensors.measured: no modal truncation of the design model is seen from "
@@ -411,7 +431,7 @@ class Scenario(StrictModel):
                              f"shape moves the measured bodies by at least {MIN_MARGIN:g} of its largest motion)")
         k = best if choice == "auto" else choice
         if sensors.disturbance == "observer" and not disturbance_seen(
-                plant, tuple(bodies), sensors.output_matrix(n_bodies), None if k == n_bodies - 1 else k,
+                plant, tuple(bodies), sensors.output_matrix(n_bodies, plant), None if k == n_bodies - 1 else k,
                 sensors.measured, sensors.nyquist(self.Ts)):
             raise ValueError(f"sensors.disturbance: observer: the bit's disturbance cannot be told from the "
                              f"string's motion in {list(sensors.measured)} (measure an angle, e.g. phi0)")
