@@ -123,7 +123,7 @@
   why: "`and` and `or` swapped (survived the suite: test_reproduce::test_and_needs_both_sides_or_one)"
 
 - id: seed-bound
-  file: drillctl/scenario/models.py
+  file: "drillctl/scenario/fields.py"
   original: "MAX_SEED = 2**63 - 1"
   mutant: "MAX_SEED = 2**64 - 1"
   tests: [tests/test_scenario.py]
@@ -131,7 +131,7 @@
     (test_scenario::test_the_seed_bound_is_the_largest_64_bit_signed_integer)"
 
 - id: seed-bound-off-by-one
-  file: drillctl/scenario/models.py
+  file: "drillctl/scenario/fields.py"
   original: "MAX_SEED = 2**63 - 1"
   mutant: "MAX_SEED = 2**63 - 2"
   tests: [tests/test_scenario.py]
@@ -176,8 +176,8 @@
 
 - id: riccati-sign
   file: drillctl/control/lqr.py
-  original: "Pi = Q + A.T @ Pn @ A - A.T @ Pn @ B @ Ki"
-  mutant: "Pi = Q + A.T @ Pn @ A + A.T @ Pn @ B @ Ki"
+  original: "Pi = Q + AtP @ A - AtP @ B @ Ki"
+  mutant: "Pi = Q + AtP @ A + AtP @ B @ Ki"
   tests: [tests/test_lqr.py]
   why: "the Riccati recursion (30) with the feedback term's sign flipped"
 
@@ -222,16 +222,16 @@
 
 - id: atlas-stuck-not-stick-slip
   file: drillctl/sweep/atlas.py
-  original: 'stuck = int((~(ok["ssi"].astype(float) < STICK_SSI)).sum())'
-  mutant: 'stuck = int((ok["ssi"].astype(float) >= STICK_SSI).sum())'
+  original: 'is_stuck = ~(ok["ssi"].astype(float) < STICK_SSI)'
+  mutant: 'is_stuck = (ok["ssi"].astype(float) >= STICK_SSI)'
   tests: [tests/test_atlas_tables.py]
   why: "a run ending stuck (SSI NaN) not counted in the stick-slip rate
     (test_atlas_tables::test_a_stuck_bit_and_one_at_the_threshold_count_as_stick_slip_and_invalid_runs_not_at_all)"
 
 - id: atlas-stick-threshold-exclusive
   file: drillctl/sweep/atlas.py
-  original: 'stuck = int((~(ok["ssi"].astype(float) < STICK_SSI)).sum())'
-  mutant: 'stuck = int((~(ok["ssi"].astype(float) <= STICK_SSI)).sum())'
+  original: 'is_stuck = ~(ok["ssi"].astype(float) < STICK_SSI)'
+  mutant: 'is_stuck = ~(ok["ssi"].astype(float) <= STICK_SSI)'
   tests: [tests/test_atlas_tables.py]
   why: "SSI exactly at the threshold 0.5 not counted as stick-slip"
 
@@ -565,16 +565,16 @@
 
 - id: sensors-full-state-without-current
   file: drillctl/sensing/sensors.py
-  original: "return len(set(self.measured)) == 2 * n_bodies + 1"
-  mutant: "return len(set(self.measured)) >= 2 * n_bodies"
+  original: "return len(set(self.states_measured)) == 2 * n_bodies + 1 and not self.tob"
+  mutant: "return len(set(self.states_measured)) >= 2 * n_bodies and not self.tob"
   tests: [tests/test_sensors.py::test_every_angle_and_speed_without_the_current_is_not_the_full_state]
   why: "every angle and speed but no current counted as the full state: no estimator, every controller fails
     (8 outputs against 9 states)"
 
 - id: sensors-current-variance-unscaled
   file: drillctl/sensing/sensors.py
-  original: 'plant.K_e ** 2 if s == "current" else 1.0'
-  mutant: 'plant.K_e if s == "current" else 1.0'
+  original: 'g ** 2 if s == "current" else 1.0'
+  mutant: 'g if s == "current" else 1.0'
   tests: [tests/test_sensors.py::test_the_current_sensors_variance_is_in_state_units]
   why: "the current's noise variance scaled by K_e, not K_e², into N² m²"
 
@@ -768,8 +768,8 @@
 # issue #41: the state estimator (tests/test_sensors.py's filter-form test, against python-control's dlqe)
 - id: estimator-f-of-now
   file: drillctl/control/estimator.py
-  original: "pred = self.A @ self.eps_hat + self.B * self.u_prev + self.D @ self.f_prev"
-  mutant: "pred = self.A @ self.eps_hat + self.B * self.u_prev + self.D @ np.asarray(f, dtype=float).reshape(-1)"
+  original: "pred = self.A @ self.z + self.B * self.u_prev + self.D @ self.f_prev"
+  mutant: "pred = self.A @ self.z + self.B * self.u_prev + self.D @ np.asarray(f, dtype=float).reshape(-1)"
   tests: [tests/test_sensors.py::test_the_estimator_gain_is_dlqe_in_filter_form]
   why: "the prediction from f_k, not f_{k−1}"
 
