@@ -211,6 +211,10 @@ def _child_main(ends: tuple, spec: dict) -> None:
         except Exception as err:            # a value that does not pickle
             _send_obj(rep, ("raised", "TypeError", f"{spec['label']}: {msg[0]} returned what cannot be sent "
                                                    f"back: {type(err).__name__}: {err}", ""))
+    # the requests ended without "exit": drillctl is gone without closing us. This process and what
+    # the user's code started end together now; returning would leave those to _watch_parent's
+    # thread, which the interpreter's exit can beat (a `sleep` the constructor started outlived it)
+    os.killpg(0, signal.SIGKILL)
 
 
 # ------------------------------------------------------------------ drillctl's side
