@@ -326,6 +326,7 @@ def test_a_full_disk_in_a_summary_only_sweep_is_exit_2_and_the_finished_points_a
     assert pd.read_parquet(out / store.PARQUET)["point"].tolist() == list(range(6))
 
 
+@pytest.mark.slow      # ~9 s (make test's time on 2 CPUs)
 def test_a_killed_atlas_resumes_to_the_same_parquet_content(tmp_path):
     """SIGKILL of the sweep's process while it runs (its workers end themselves): the rerun
     computes only the points the journal lacks, and summary.parquet is the uninterrupted one's."""
@@ -388,6 +389,7 @@ def test_ctrl_c_on_a_huge_sweep_writes_what_it_finished_without_making_the_point
     assert sum(again.is_done(p) for p in itertools.islice(again.points(), 5)) == 3
 
 
+@pytest.mark.slow      # ~8 s: a local Dask cluster (make test's time on 2 CPUs)
 def test_the_atlas_on_a_dask_local_cluster_equals_the_local_one(tmp_path):
     pytest.importorskip("distributed")
     f = _write(tmp_path, ATLAS)

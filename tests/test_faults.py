@@ -325,7 +325,8 @@ def test_two_concurrent_runs_into_one_folder_one_is_refused(refs, tmp_path):
 
 # ---------------------------------------------------------------- drillctl run: a full disk
 
-@pytest.mark.parametrize("previous", [False, True], ids=["first-run", "over-a-previous-run"])
+@pytest.mark.parametrize("previous", [False, pytest.param(True, marks=pytest.mark.slow)],     # ~10 s: slow
+                         ids=["first-run", "over-a-previous-run"])
 def test_run_on_a_full_disk_fails_cleanly_and_a_rerun_succeeds(previous, refs, tmp_path):
     out = tmp_path / "D"
     if previous:

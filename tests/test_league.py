@@ -95,6 +95,7 @@ def _readme_block() -> str:
     return block.group(1)
 
 
+@pytest.mark.slow      # ~10 s: the lab scenarios rerun (make test's time on 2 CPUs)
 def test_readme_league_block_is_what_the_league_writes():
     """The README's table is generated (make league): rerun the shipped paper scenarios and
     compare their rows as printed, to the digit (a smooth, non-chaotic trajectory; independent

@@ -220,6 +220,7 @@ def test_reproduce_recomputes_a_damaged_run(tmp_path):
     assert (folder.parent / "REPORT.md").read_bytes() == report
 
 
+@pytest.mark.slow      # ~7 s: a Dask scheduler (make test's time on 2 CPUs)
 def test_a_dask_scheduler_without_workers_ends_the_sweep_keeping_nothing_lost(small_sweep, tmp_path, monkeypatch):
     """After connecting, no Dask operation waits for good: a scheduler with no worker (none
     started, or all died) ends the sweep after DASK_NO_WORKER_TIMEOUT with a SweepError naming
