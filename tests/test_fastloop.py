@@ -105,7 +105,7 @@ class _Unstable(FiniteHorizonLQR):
 
     def _reset_impl(self, design):
         super()._reset_impl(design)
-        self._k = -50.0 * self._k
+        self._law.k_x[:] = -50.0 * self._law.k_x
 
     _compiled_law = FiniteHorizonLQR._compiled_law
 
@@ -116,8 +116,8 @@ class _Runaway(FiniteHorizonLQR):
 
     def _reset_impl(self, design):
         super()._reset_impl(design)
-        self._k = np.zeros_like(self._k)
-        self._k[4] = -6.0                   # [V per rad/s] of the motor speed error: beats the back-emf 4.9
+        self._law.k_x[:] = 0.0
+        self._law.k_x[4] = -6.0                  # [V per rad/s] of the motor speed error: beats the back-emf 4.9
 
     _compiled_law = FiniteHorizonLQR._compiled_law
 

@@ -1,8 +1,9 @@
-"""Each law of the model is written once (issue #34), in drillctl/plant/laws.py: the Python
-classes call it and every compiled kernel compiles that same function. These tests read the
-package's code (comments and strings left out) and fail when a second implementation of a law
-appears outside its home, and when a law's pattern no longer finds its home (a pattern that
-finds nothing could not fail)."""
+"""Each law of the model is written once (issue #34), in drillctl/plant/laws.py, and each
+built-in control law's step once, in drillctl/control/steps.py: the Python classes call them and
+every compiled kernel compiles those same functions. These tests read the package's code
+(comments and strings left out) and fail when a second implementation of a law appears outside
+its home, and when a law's pattern no longer finds its home (a pattern that finds nothing could
+not fail)."""
 from __future__ import annotations
 
 import io
@@ -15,6 +16,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1] / "drillctl"
 HOME = ROOT / "plant" / "laws.py"
+STEPS = ROOT / "control" / "steps.py"
 
 #: law -> what its formula looks like in code
 LAWS = {
@@ -29,6 +31,17 @@ LAWS = {
         re.compile(r"\bmin\(\s*max\(\s*(float\()?u\b|\bclip\([^)]*u_max|-\s*u_max\s*>\s*u\b"),
     # u² / R_DC · Ts
     "the energy (45)": re.compile(r"\bu\s*\*\s*u\s*/|\bu\s*\*\*\s*2\s*/"),
+}
+
+#: a built-in control law's step -> what it looks like in code (home: control/steps.py)
+CONTROL_STEPS = {
+    # u = u_d − K ε (28), on ε, on the LQG's x̂ or on the adaptive LQR's augmented z
+    "the LQR law u_d - K x": re.compile(r"\bu_d\s*-\s*(float\()?\s*(np\.dot\(|[\w.\[\]()\"']+\s*@)"),
+    # x̂ = p + L (ε − C p), Algorithm 3 line 2 (the estimators of issue #36 are filters of their own);
+    # a string key is blanked, so d["L"] reads d[   ]
+    "the LQG's correction": re.compile(r"\bpred\s*\+\s*(np\.dot\(\s*L\b|(\w+\[\s*\]|(?<![.\w])L)\s*@)"),
+    # the adaptive LQR's window of the last N disturbances, shifted by one
+    "the adaptive LQR's window shift": re.compile(r"\bbuf\[[^\]]*\]\s*=\s*buf\["),
 }
 
 
@@ -58,6 +71,35 @@ def test_each_law_has_one_home(law):
     assert matches(HOME, pattern), f"{law}: the pattern no longer finds its home in {HOME.name}"
     elsewhere = [m for path in sorted(ROOT.rglob("*.py")) if path != HOME for m in matches(path, pattern)]
     assert not elsewhere, f"{law} is written again outside plant/laws.py: {elsewhere}"
+
+
+@pytest.mark.parametrize("step", sorted(CONTROL_STEPS))
+def test_each_control_laws_step_has_one_home(step):
+    pattern = CONTROL_STEPS[step]
+    assert matches(STEPS, pattern), f"{step}: the pattern no longer finds its home in {STEPS.name}"
+    elsewhere = [m for path in sorted(ROOT.rglob("*.py")) if path != STEPS for m in matches(path, pattern)]
+    assert not elsewhere, f"{step} is written again outside control/steps.py: {elsewhere}"
+
+
+def test_the_checker_sees_a_second_copy_of_a_step(tmp_path):
+    """Each pattern finds the step as the Python controllers and the loop kernel wrote it before
+    it had one home."""
+    before = {
+        "the LQR law u_d - K x": ["return u_d - float(self._k @ eps)", "u = u_d - np.dot(k_x, eps)",
+                                  "return u_d - float(K0.ravel() @ z)"],
+        "the LQG's correction": ['self.x_hat = pred + d["L"] @ (eps - d["C"] @ pred)',
+                                 "x_hat[:] = pred + np.dot(L, eps - np.dot(C, pred))"],
+        "the adaptive LQR's window shift": ["buf[:, :-1] = buf[:, 1:]", "buf[r, i] = buf[r, i + 1]"],
+    }
+    assert set(before) == set(CONTROL_STEPS)
+    for step, lines in before.items():
+        for line in lines:
+            f = tmp_path / "copy.py"
+            f.write_text(f"x = 1\n{line}  # {step}\ns = '{line}'\n")
+            found = [ln for _, ln in code_lines(f.read_text()) if CONTROL_STEPS[step].search(ln)]
+            assert len(found) == 1, (step, line, found)
+    # the estimators' own filters (issue #36) are not the LQG's step
+    assert not CONTROL_STEPS["the LQG's correction"].search("self.z = pred + self.L @ (y - self.C @ pred)")
 
 
 def test_the_checker_sees_a_second_copy(tmp_path):

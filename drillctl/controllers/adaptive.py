@@ -6,8 +6,7 @@ import numpy as np
 from ..control.ar import fit_ar
 from ..control.contract import Controller, Design, designed
 from ..control.lqr import T_HORIZON, StructuredGain, augmented_gain, companion, forecast, horizon_steps
-from ..sim.codes import LAW_ADAPTIVE, WARMUP_CODES
-from ..sim.fastloop import CompiledLaw
+from ..control.record import LAW_ADAPTIVE, WARMUP_CODES, LawRecord
 
 __all__ = ["AdaptiveLQR", "check_window", "WARMUPS", "PATHS"]
 
@@ -94,73 +93,60 @@ class AdaptiveLQR(Controller):
         self.gain = StructuredGain.design(design.disc.A_d, design.disc.B_d, design.disc.D_d,
                                           design.Q, design.R, self.S)
         self.K_x = np.ascontiguousarray(self.gain.K_x)                 # (1, nx)
-        self._k_x = self.K_x[0]                                          # 1-D view for the step
-        self.beta = self._beta = np.ascontiguousarray(self.gain.beta)
-        self._beta_sum = self._beta.sum(axis=1)
+        self.beta = np.ascontiguousarray(self.gain.beta)
         m = self.m = design.n_disturbances
-        self._buf = np.zeros((m, self.N))      # window of each disturbance, newest last
-        self._count = 0
+        # the law's settings and state, stepped in place here and by the compiled loop
+        self._law = LawRecord.of(LAW_ADAPTIVE, design.u_max, n=self.n, N=self.N, N_min=self.N_min,
+                                 warmup=WARMUP_CODES[self.warmup], cond_max=self.cond_max, rho_max=self.rho_max,
+                                 k_x=self.K_x[0], beta=self.beta, beta_sum=self.beta.sum(axis=1),
+                                 buf=np.zeros((m, self.N)), order=np.zeros(m, dtype=np.int64),
+                                 theta=np.zeros((m, self.n)), cond=np.full(m, np.nan))
         self.info_fields = {"ar_order": (m,), "ar_theta": (m, self.n), "ar_cond": (m,)}
-        self._info = self._empty_info()
 
-    def _empty_info(self) -> dict[str, np.ndarray]:
-        return {"ar_order": np.zeros(self.m, dtype=np.int64),
-                "ar_theta": np.zeros((self.m, self.n)),
-                "ar_cond": np.full(self.m, np.nan)}
+    @property
+    def _buf(self) -> np.ndarray:
+        """The window of each disturbance [N m], newest last, shape (m, N)."""
+        return self._law.buf
+
+    @property
+    def _count(self) -> int:
+        """The samples seen since the reset."""
+        return self._law.count
 
     def _step_impl(self, eps: np.ndarray, f: np.ndarray, u_d: float) -> float:
-        f = np.asarray(f, dtype=float).reshape(-1)
-        buf = self._buf
-        buf[:, :-1] = buf[:, 1:]
-        buf[:, -1] = f
-        self._count += 1
-        l = min(self._count, self.N)
-        info = self._empty_info()
-        self._info = info
-        u_eps = -float(self._k_x @ eps)
-        if self._count < self.N_min:
-            if self.warmup == "open_loop":
-                return u_d
-            if self.warmup == "hold":
-                u_eps -= float(self._beta_sum @ f)              # f̂(i+j) = f_i for all j
-        elif self.path == "fast":
-            # (37)-(40) and (34) for every disturbance in one compiled call: −K_f F = −Σ β_j f̂(i+j)
-            from ..control.ar_kernel import ar_forecast_term  # numba, on first use (not with the core)
+        from ..control.steps import adaptive_step, adaptive_window, lqr_step  # numba, on first use
 
-            u_eps -= ar_forecast_term(buf, l, self.n, self.cond_max, self.rho_max, self._beta,
-                                    info["ar_order"], info["ar_theta"], info["ar_cond"])
-        else:
-            fits = [fit_ar(buf[k, self.N - l:], self.n, self.cond_max, self.rho_max) for k in range(self.m)]
+        law = self._law
+        eps = np.ascontiguousarray(eps, dtype=float)
+        f = np.ascontiguousarray(f, dtype=float).reshape(-1)
+        if self.path == "fast":
+            return adaptive_step(eps, f, float(u_d), law.ints, law.floats, law.k_x, law.beta, law.beta_sum, law.buf,
+                                 law.order, law.theta, law.cond)
+        u_eps, due = adaptive_window(eps, f, law.ints, law.k_x, law.beta_sum, law.buf, law.order, law.theta,
+                                     law.cond)
+        if not due:
+            return u_d + u_eps
+        buf, l = law.buf, min(law.count, self.N)
+        fits = [fit_ar(buf[k, self.N - l:], self.n, self.cond_max, self.rho_max) for k in range(self.m)]
+        for k, fit in enumerate(fits):
+            law.order[k], law.theta[k, :fit.order], law.cond[k] = fit.order, fit.theta, fit.cond
+        if self.path == "structured":
             for k, fit in enumerate(fits):
-                info["ar_order"][k] = fit.order
-                info["ar_theta"][k, :fit.order] = fit.theta
-                info["ar_cond"][k] = fit.cond
-            if self.path == "structured":
-                for k, fit in enumerate(fits):
-                    F = buf[k, ::-1][:max(fit.order, 1)]             # [f_i, f_{i−1}, …]
-                    f_hat = forecast(fit.theta, F, self.S)           # e_1ᵀ G^j F, j = 0..S−1
-                    u_eps -= float(self._beta[k] @ f_hat)            # (34): −K_f F = −Σ β_j f̂(i+j)
-            else:
-                # order 0 is no forecast beyond f_i: G = [[0]], F = [f_i]
-                Gs = [companion(fit.theta if fit.order else np.zeros(1)) for fit in fits]
-                z = np.concatenate([eps] + [buf[k, ::-1][:G.shape[0]] for k, G in enumerate(Gs)])
-                d = self.design.disc
-                K0 = augmented_gain(d.A_d, d.B_d, d.D_d, self.design.Q, self.design.R, Gs, self.S)
-                u_eps = -float(K0.ravel() @ z)                       # (34): u^ε = −K_0 z
-        return u_d + u_eps
+                F = buf[k, ::-1][:max(fit.order, 1)]                 # [f_i, f_{i−1}, …]
+                f_hat = forecast(fit.theta, F, self.S)               # e_1ᵀ G^j F, j = 0..S−1
+                u_eps -= float(self.beta[k] @ f_hat)                 # (34): −K_f F = −Σ β_j f̂(i+j)
+            return u_d + u_eps
+        # order 0 is no forecast beyond f_i: G = [[0]], F = [f_i]
+        Gs = [companion(fit.theta if fit.order else np.zeros(1)) for fit in fits]
+        z = np.concatenate([eps] + [buf[k, ::-1][:G.shape[0]] for k, G in enumerate(Gs)])
+        d = self.design.disc
+        K0 = augmented_gain(d.A_d, d.B_d, d.D_d, self.design.Q, self.design.R, Gs, self.S)
+        return lqr_step(z, float(u_d), np.ascontiguousarray(K0.ravel()))   # (34): u^ε = −K_0 z
 
     def info(self) -> dict[str, np.ndarray]:
-        return self._info
+        law = self._law
+        return {"ar_order": law.order.copy(), "ar_theta": law.theta.copy(), "ar_cond": law.cond.copy()}
 
-    def _compiled_law(self) -> CompiledLaw | None:
-        """This law for the compiled loop (path ``fast`` only): its window is this one's ``_buf``."""
-        if self.path != "fast":
-            return None
-
-        def restore(law: CompiledLaw, info: dict) -> None:
-            self._count, self._info = int(law.ints[5]), info
-
-        return CompiledLaw.of(LAW_ADAPTIVE, self.design.u_max, n=self.n, N=self.N, N_min=self.N_min,
-                              warmup=WARMUP_CODES[self.warmup], count=self._count, cond_max=self.cond_max,
-                              rho_max=self.rho_max, k_x=self._k_x, beta=self._beta, beta_sum=self._beta_sum,
-                              buf=self._buf, restore=restore)
+    def _compiled_law(self) -> LawRecord | None:
+        """This law's record for the compiled loop (path ``fast`` only)."""
+        return self._law if self.path == "fast" else None

@@ -5,8 +5,7 @@ import numpy as np
 
 from ..control.contract import Controller, Design, designed
 from ..control.lqr import T_HORIZON, finite_horizon_lqr, horizon_steps
-from ..sim.codes import LAW_LQR, LAW_OPEN_LOOP
-from ..sim.fastloop import CompiledLaw
+from ..control.record import LAW_LQR, LAW_OPEN_LOOP, LawRecord
 
 __all__ = ["OpenLoop", "FiniteHorizonLQR"]
 
@@ -15,14 +14,14 @@ class OpenLoop(Controller):
     """Applies the operating-point voltage u_d of (14) and nothing else."""
 
     def _reset_impl(self, design: Design) -> None:
-        pass
+        self._law = LawRecord.of(LAW_OPEN_LOOP, design.u_max)
 
     def _step_impl(self, eps: np.ndarray, f: np.ndarray, u_d: float) -> float:
         return u_d
 
-    def _compiled_law(self) -> CompiledLaw:
-        """This law for the compiled loop."""
-        return CompiledLaw.of(LAW_OPEN_LOOP, self.design.u_max)
+    def _compiled_law(self) -> LawRecord:
+        """This law's record for the compiled loop."""
+        return self._law
 
 
 class FiniteHorizonLQR(Controller):
@@ -50,11 +49,13 @@ class FiniteHorizonLQR(Controller):
         S = horizon_steps(self.horizon, design.Ts)
         K, _ = finite_horizon_lqr(design.disc.A_d, design.disc.B_d, design.Q, design.R, S)
         self.K = K[0]
-        self._k = self.K[0]                                    # 1-D view for the step
+        self._law = LawRecord.of(LAW_LQR, design.u_max, k_x=self.K[0])
 
     def _step_impl(self, eps: np.ndarray, f: np.ndarray, u_d: float) -> float:
-        return u_d - float(self._k @ eps)                      # (28)
+        from ..control.steps import lqr_step  # numba, on first use (not with the controllers)
 
-    def _compiled_law(self) -> CompiledLaw:
-        """This law for the compiled loop."""
-        return CompiledLaw.of(LAW_LQR, self.design.u_max, k_x=self._k)
+        return lqr_step(np.ascontiguousarray(eps, dtype=float), float(u_d), self._law.k_x)      # (28)
+
+    def _compiled_law(self) -> LawRecord:
+        """This law's record for the compiled loop."""
+        return self._law

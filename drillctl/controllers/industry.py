@@ -20,9 +20,8 @@ import numpy as np
 
 from ..control import pi_law
 from ..control.contract import Controller, Design
+from ..control.record import LAW_PI, LAW_TORQUE_FEEDBACK, LawRecord
 from ..plant.chain import Plant
-from ..sim.codes import LAW_PI, LAW_TORQUE_FEEDBACK
-from ..sim.fastloop import CompiledLaw
 
 __all__ = ["PISpeed", "TorqueFeedback", "impedance", "stick_slip_frequency", "pi_gains",
            "AARSNES_SHOR_BANDWIDTH", "AARSNES_SHOR_KI_OVER_KP", "PI_RULES", "TF_RULES", "clamped_top_frequency",
@@ -179,7 +178,8 @@ class PISpeed(Controller):
         self._pi = np.zeros(pi_law.ROW)
         self._pi[:6] = self.Kp, self.Ki, self._g, self._k_ref, design.Ts, 0.0
         self._out = np.zeros(2)                                    # (Δω_ref, LP) of the last step
-        self._info = {"omega_ref": np.zeros(())}
+        code = LAW_TORQUE_FEEDBACK if self._torque_feedback else LAW_PI
+        self._law = LawRecord.of(code, design.u_max, n=self.n, pi=self._pi, pi_out=self._out)
 
     @property
     def I(self) -> float:  # noqa: E743 (the integral's name in the docs)
@@ -187,27 +187,17 @@ class PISpeed(Controller):
         return float(self._pi[pi_law.I])
 
     def _step_impl(self, eps: np.ndarray, f: np.ndarray, u_d: float) -> float:
-        u = pi_law.pi_step(eps, self.n, self._torque_feedback, u_d, self.design.u_max, self._pi, self._out)
-        self._set_info()
-        return float(u)
-
-    def _set_info(self) -> None:
-        self._info = {"omega_ref": np.asarray(float(self._out[0]))}
+        return float(pi_law.pi_step(eps, self.n, self._torque_feedback, u_d, self.design.u_max, self._pi, self._out))
 
     def info(self) -> dict[str, np.ndarray]:
-        return self._info
+        return {"omega_ref": np.asarray(float(self._out[0]))}
 
     #: whether the step shifts the set point by the filtered top torque (TorqueFeedback)
     _torque_feedback = False
 
-    def _take_back(self, law: CompiledLaw, info: dict) -> None:
-        """The last sample's diagnostics (the state record itself is the one the loop updated)."""
-        self._info = {key: np.asarray(val) for key, val in info.items()}
-
-    def _compiled_law(self) -> CompiledLaw:
-        """This law for the compiled loop, on this controller's own state record."""
-        code = LAW_TORQUE_FEEDBACK if self._torque_feedback else LAW_PI
-        return CompiledLaw.of(code, self.design.u_max, n=self.n, pi=self._pi, restore=self._take_back)
+    def _compiled_law(self) -> LawRecord:
+        """This law's record for the compiled loop: this controller's own state record."""
+        return self._law
 
 
 class TorqueFeedback(PISpeed):
@@ -260,15 +250,13 @@ class TorqueFeedback(PISpeed):
         self.a_hp = math.exp(-2 * math.pi * design.Ts * f_hp)
         self.a_lp = math.exp(-2 * math.pi * design.Ts * self.lp_corner)
         self._pi[6:12] = self.k1, self.c1, self.a_hp, self.a_lp, self.alpha, self.zeta   # hp, lp, τ_prev: 0
-        self._info = {"omega_ref": np.zeros(()), "torque_filtered": np.zeros(())}
 
     _torque_feedback = True
 
-    def _set_info(self) -> None:
-        self._info = {"omega_ref": np.asarray(float(self._out[0])),
-                      "torque_filtered": np.asarray(float(self._out[1]))}
+    def info(self) -> dict[str, np.ndarray]:
+        return {"omega_ref": np.asarray(float(self._out[0])), "torque_filtered": np.asarray(float(self._out[1]))}
 
-    def _compiled_law(self) -> CompiledLaw:
+    def _compiled_law(self) -> LawRecord:
         """This law for the compiled loop (defined by each built-in class: a subclass of one runs
         on the Python loop, :func:`drillctl.sim.fastloop.compiled_law_of`)."""
         return super()._compiled_law()

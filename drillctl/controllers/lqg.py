@@ -6,8 +6,7 @@ import numpy as np
 from ..control.contract import Controller, Design, designed
 from ..control.estimator import kalman_gain
 from ..control.lqr import dlqr
-from ..sim.codes import LAW_LQG
-from ..sim.fastloop import CompiledLaw
+from ..control.record import HAS_X_HAT, LAW_LQG, LawRecord
 
 __all__ = ["LQG", "READINGS"]
 
@@ -102,42 +101,35 @@ identity of the measured states, ``design.outputs``).
                 self._est = make_estimator(design)
         self.L, _ = kalman_gain(A, C, Qn, Rn)                           # (42) S_LQG, (43)
         self.K, self.A, self.B, self.C = K, A, B, C
-        self._k, self._b = K[0], B[:, 0]                                 # 1-D views for the step
         # the prediction at t_0: a rig at rest, −x_d(0), when it is measured through outputs
         # (the whole state measured: x̂_{−1} = 0, the paper's start)
-        self._pred0 = np.zeros(nx) if outputs is None else np.asarray(outputs.prior, dtype=float)
-        self.x_hat = None
-        self.u_prev = 0.0
+        pred0 = np.zeros(nx) if outputs is None else np.asarray(outputs.prior, dtype=float)
+        # the law's settings and state (x̂, u_prev), stepped in place here and by the compiled loop
+        self._law = LawRecord.of(LAW_LQG, design.u_max, k_x=K[0], A=A, b=B[:, 0], L=self.L, C=C, pred0=pred0,
+                                 x_hat=np.zeros(nx))
+        self._x_hat_est = None                                          # issue #36's estimator's x̂
 
     def _step_impl(self, eps: np.ndarray, f: np.ndarray, u_d: float) -> float:
-        d = self.__dict__                                               # the designed values, unwrapped
+        from ..control.steps import lqg_step, lqr_step  # numba, on first use (not with the controllers)
+
+        law = self._law
         if self._est is not None:                                       # issue #36's estimator
-            self.x_hat = self._est.update(eps, f)
-            u = self.saturate(u_d - float(self._k @ self.x_hat))
-            self.u_prev = u - u_d
-            self._est.applied(self.u_prev)
+            self._x_hat_est = self._est.update(eps, f)
+            u = self.saturate(lqr_step(np.ascontiguousarray(self._x_hat_est, dtype=float), float(u_d), law.k_x))
+            self._est.applied(u - u_d)                                  # the u^ε applied (saturated)
             return u
-        # A x̂_{k−1} + B u_{k−1}
-        pred = self._pred0 if self.x_hat is None else d["A"] @ self.x_hat + self._b * self.u_prev
-        self.x_hat = pred + d["L"] @ (eps - d["C"] @ pred)              # Algorithm 3, line 2
-        u = self.saturate(u_d - float(self._k @ self.x_hat))            # line 3
-        self.u_prev = u - u_d                                           # the u^ε actually applied (saturated)
-        return u
+        return lqg_step(np.ascontiguousarray(eps, dtype=float), float(u_d), law.floats, law.k_x, law.A, law.b, law.L,
+                        law.C, law.pred0, law.x_hat)                    # Algorithm 3
 
     def estimate(self) -> np.ndarray | None:
         """x̂ of Algorithm 3, line 2 (an error estimate, ε̂) [rad, rad/s, N m] of the last step."""
-        return self.x_hat
+        if self._est is not None:
+            return self._x_hat_est
+        law = self._law
+        return law.x_hat.copy() if law.floats[HAS_X_HAT] else None
 
-    def _compiled_law(self) -> CompiledLaw | None:
-        """This law for the compiled loop, when it measures every state (C = I)."""
+    def _compiled_law(self) -> LawRecord | None:
+        """This law's record for the compiled loop, when it measures every state (C = I)."""
         if self.C.shape[0] != self.C.shape[1] or self._est is not None:
             return None
-
-        def restore(law: CompiledLaw, info: dict) -> None:
-            self.x_hat = law.x_hat.copy() if law.floats[4] else None
-            self.u_prev = float(law.floats[3])
-
-        x_hat = np.zeros_like(self._pred0) if self.x_hat is None else self.x_hat.copy()
-        return CompiledLaw.of(LAW_LQG, self.design.u_max, u_prev=self.u_prev, has_x_hat=self.x_hat is not None,
-                              k_x=self._k, A=self.A, b=self._b, L=self.L, C=self.C, pred0=self._pred0,
-                              x_hat=x_hat, restore=restore)
+        return self._law

@@ -26,6 +26,7 @@ PACKAGE = Path(__file__).resolve().parents[1]
 #: the compiled modules and the constants they inline, relative to the package
 KERNEL_SOURCES = ("plant/jit.py", "plant/laws.py", "plant/kernel_codes.py", "plant/kernels.py",
                   "plant/hybrid_kernel.py", "plant/wave_kernel.py", "control/ar_kernel.py", "control/pi_law.py",
+                  "control/record.py", "control/steps.py",
                   "sim/codes.py", "sim/loop_kernel.py")
 
 

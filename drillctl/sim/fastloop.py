@@ -7,17 +7,19 @@ the compiled kernel :func:`drillctl.sim.loop_kernel.run_samples`: measurement, c
 the interval's integration with its friction events and stage starts
 (:mod:`drillctl.plant.hybrid_kernel`). Only a sample that is to stop the run (a divergence, too
 many events) goes to ``ClosedLoop.advance``, which writes the message or raises. The
-controller's state lives in the arrays of its :class:`CompiledLaw`, read and written by the
-kernel, and is handed back to the controller when the run ends. The Python loop stays the
-reference and the only path for other controllers.
+controller's state lives in its own :class:`~drillctl.control.record.LawRecord`, which the kernel
+steps in place with the very function the controller calls in Python
+(:func:`drillctl.control.steps.law_step`): nothing is handed back when the run ends. The Python
+loop stays the reference of the loop and the only path for other controllers.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
+from ..control.record import LawRecord
 from ..plant.friction import STAGE_TOL, FrictionLaw, Sinusoid
 from ..plant.integrator import _FIXED_POINT_ITERS, _MAX_EVENTS_PER_INTERVAL, _SAME_STEP, PlantState
 from .codes import LOOP_END, LOOP_HAND_BACK, LOOP_PAUSE
@@ -26,7 +28,7 @@ if TYPE_CHECKING:
     from ..control.contract import Controller
     from .simulate import ClosedLoop, Problem, _Recorder
 
-__all__ = ["CompiledLaw", "compiled_law_of", "run_compiled", "LoopStats", "NOT_TIMED", "PROGRESS_EVERY"]
+__all__ = ["compiled_law_of", "run_compiled", "LoopStats", "NOT_TIMED", "PROGRESS_EVERY"]
 
 #: ``ctrl_ns`` of a sample whose controller call the compiled path took: it times no single call
 NOT_TIMED = -1
@@ -34,63 +36,11 @@ NOT_TIMED = -1
 PROGRESS_EVERY = 250
 
 
-def _empty(*shape: int) -> np.ndarray:
-    return np.zeros(shape or (1,))
-
-
-@dataclass
-class CompiledLaw:
-    """A built-in control law as the compiled loop runs it.
-
-    Attributes
-    ----------
-    ints : (law code, AR order n, window N, N_min, warm-up code, samples seen) (int64).
-    floats : (u_max [V], cond_max, rho_max, u_prev [V], 1.0 once x̂ exists).
-    k_x : the state gain [V per rad, rad/s, N m]: K_x,0, K_0 or K_LQG.
-    beta, beta_sum, buf : the adaptive LQR's β (m, S), Σ_j β_j (m,) and its window (m, N),
-        its own array (the kernel moves it in place).
-    A, b, L, C, pred0, x_hat : the LQG's A_d, B_d[:, 0], Kalman gain, output matrix, first
-        prediction and estimate [rad, rad/s, N m].
-    pi : the PI speed loop's and torque feedback's settings and state (Kp, Ki, g, k_ref, Ts, I,
-        k_1, c_1, a_hp, a_lp, α, ζ, hp, lp, τ_prev, 1.0 once τ_prev exists), read and written by
-        the kernel (:func:`drillctl.sim.loop_kernel._pi_speed`).
-    restore : called with this law and the last sample's info when the run ends: the
-        controller takes its state back (sample count, x̂, u_prev, info).
-    """
-
-    ints: np.ndarray
-    floats: np.ndarray
-    k_x: np.ndarray = field(default_factory=_empty)
-    beta: np.ndarray = field(default_factory=lambda: _empty(1, 1))
-    beta_sum: np.ndarray = field(default_factory=_empty)
-    buf: np.ndarray = field(default_factory=lambda: _empty(1, 1))
-    A: np.ndarray = field(default_factory=lambda: _empty(1, 1))
-    b: np.ndarray = field(default_factory=_empty)
-    L: np.ndarray = field(default_factory=lambda: _empty(1, 1))
-    C: np.ndarray = field(default_factory=lambda: _empty(1, 1))
-    pred0: np.ndarray = field(default_factory=_empty)
-    x_hat: np.ndarray = field(default_factory=_empty)
-    pi: np.ndarray = field(default_factory=lambda: _empty(16))
-    restore: Callable[["CompiledLaw", dict], None] | None = None
-
-    @classmethod
-    def of(cls, code: int, u_max: float, *, n: int = 0, N: int = 1, N_min: int = 0, warmup: int = 0,
-           count: int = 0, cond_max: float = 0.0, rho_max: float = 0.0, u_prev: float = 0.0,
-           has_x_hat: bool = False, **arrays) -> "CompiledLaw":
-        """The law ``code`` (:mod:`drillctl.sim.codes`) with its settings; ``arrays``
-        are the fields above (float64, C-contiguous)."""
-        ints = np.array([code, n, N, N_min, warmup, count], dtype=np.int64)
-        floats = np.array([u_max, cond_max, rho_max, u_prev, 1.0 if has_x_hat else 0.0])
-        conv = {k: v if k in ("restore", "buf") else np.ascontiguousarray(v, dtype=float)
-                for k, v in arrays.items()}
-        return cls(ints=ints, floats=floats, **conv)
-
-
-def compiled_law_of(problem: "Problem", controller: "Controller") -> CompiledLaw | None:
-    """The controller's law for the compiled loop, or None where the Python loop must run it:
-    a distributed string, sensors, a design with outputs, a law other than FrictionLaw or
-    Sinusoid, or a controller whose own class does not define ``_compiled_law`` (a user's
-    controller, a subclass of a built-in: never the compiled path)."""
+def compiled_law_of(problem: "Problem", controller: "Controller") -> LawRecord | None:
+    """The controller's law record for the compiled loop, or None where the Python loop must run it:
+    a distributed string, sensors, a design with outputs, a law other than FrictionLaw or Sinusoid, or a controller whose own
+    class does not define ``_compiled_law`` (a user's controller, a subclass of a built-in: never
+    the compiled path)."""
     hook = type(controller).__dict__.get("_compiled_law")
     if hook is None or problem.distributed is not None or problem.sensors is not None:
         return None
@@ -175,7 +125,7 @@ def _tables(loop: "ClosedLoop") -> _Tables:
     return _Tables(half, full, Mz, law, kind, par, u_d, friction_d, xd0, vd, breaks, passed_at)
 
 
-def run_compiled(loop: "ClosedLoop", law: CompiledLaw, rec: "_Recorder", limit: float,
+def run_compiled(loop: "ClosedLoop", law: LawRecord, rec: "_Recorder", limit: float,
                  progress: Callable[[int], None] | None = None) -> LoopStats:
     """Run the loop (just reset) to its end on the compiled path, filling ``rec``; ``limit`` is
     the divergence bound [rad, rad/s, N m]; ``progress(k)`` every :data:`PROGRESS_EVERY`
@@ -199,8 +149,9 @@ def run_compiled(loop: "ClosedLoop", law: CompiledLaw, rec: "_Recorder", limit: 
         k, u, code = run_samples(
             k0, k_stop, K, Ts, x, modes, plant_f, plant_i, tab.breaks, tab.passed_at, tab.half, tab.full,
             tab.Mz, tab.law, integ.vel_idx, integ.Q, tab.kind, tab.par, tab.u_d, tab.friction_d, tab.xd0,
-            tab.vd, measure, noise, law.ints, law.floats, law.k_x, law.beta, law.beta_sum, law.buf, law.A,
-            law.b, law.L, law.C, law.pred0, law.x_hat, law.pi, rec.x, rec.eps, rec.u, rec.f, rec.Jx, rec.Eu,
+            tab.vd, measure, noise, law.ints, law.floats, law.k_x, law.beta, law.beta_sum, law.buf, law.order,
+            law.theta, law.cond, law.A, law.b, law.L, law.C, law.pred0, law.x_hat, law.pi, law.pi_out,
+            rec.x, rec.eps, rec.u, rec.f, rec.Jx, rec.Eu,
             rec.modes, *info, out, out_i)
         stats.calls += 1
         last = k if code != LOOP_PAUSE else k - 1
@@ -224,6 +175,4 @@ def run_compiled(loop: "ClosedLoop", law: CompiledLaw, rec: "_Recorder", limit: 
             rec.Jx[loop.k], rec.Eu[loop.k] = loop.Jx, loop.Eu
         if progress is not None:
             progress(loop.k)
-    if law.restore is not None:
-        law.restore(law, {key: arr[loop.k].copy() for key, arr in rec.info.items()})
     return stats

@@ -21,20 +21,15 @@ import math
 
 import numpy as np
 
-from ..control import pi_law
-from ..control.ar_kernel import ar_forecast_term
+from ..control.steps import law_step
 from ..plant.hybrid_kernel import INTERVAL_OK, _stage_at, interval, scratch
 from ..plant.jit import njit
 from ..plant.kernels import drive_work, reference_at, saturate, sinusoid, slip_branch
-from .codes import LAW_ADAPTIVE, LAW_LQG, LAW_LQR, LAW_PI, LAW_TORQUE_FEEDBACK, WARMUP_CODES
 from .codes import LOOP_END as END
 from .codes import LOOP_HAND_BACK as HAND_BACK
 from .codes import LOOP_PAUSE as PAUSE
 
 __all__ = ["run_samples"]
-
-WARMUP_OPEN_LOOP, WARMUP_HOLD = WARMUP_CODES["open_loop"], WARMUP_CODES["hold"]
-
 
 @njit
 def _measure(x, tk, vel, kind, par, friction_d, noise, xd0, vd, measure, eps_full, f, x_obs, eps_obs):
@@ -70,81 +65,29 @@ def _diverged(u, x, eps, limit):
 
 
 @njit
-def _adaptive(eps, f, u_d, ci, cf, k_x, beta, beta_sum, buf, order, theta, cond):
-    """AdaptiveLQR._step_impl with path ``fast``: shift the window, fit and forecast (37)-(40),
-    (34); ``ci[5]`` is the sample count, the other entries of ``ci``/``cf`` its settings."""
-    m, N = buf.shape
-    for r in range(m):                                          # buf[:, :-1] = buf[:, 1:]
-        for i in range(N - 1):
-            buf[r, i] = buf[r, i + 1]
-        buf[r, N - 1] = f[r]
-        order[r] = 0                                            # AdaptiveLQR._empty_info
-        cond[r] = np.nan
+def _record_info(k, order, theta, cond, pi_out, info_order, info_theta, info_cond, info_pi):
+    """Row k of the recorder's diagnostics from the law's record (stand-in rows for a law
+    without them are as wide as the stand-in record)."""
+    for r in range(order.size):
+        info_order[k, r] = order[r]
+        info_cond[k, r] = cond[r]
         for q in range(theta.shape[1]):
-            theta[r, q] = 0.0
-    ci[5] += 1
-    count = ci[5]
-    u_eps = -np.dot(k_x, eps)
-    if count < ci[3]:                                           # l < N_min: the warm-up
-        if ci[4] == WARMUP_OPEN_LOOP:
-            return u_d
-        if ci[4] == WARMUP_HOLD:
-            u_eps -= np.dot(beta_sum, f)                        # f̂(i+j) = f_i for all j
-    else:
-        u_eps -= ar_forecast_term(buf, min(count, N), ci[1], cf[1], cf[2], beta, order, theta, cond)
-    return u_d + u_eps
-
-
-@njit
-def _lqg(eps, u_d, cf, k_x, A, b, L, C, pred0, x_hat):
-    """LQG._step_impl (Algorithm 3); ``cf[3]`` is u_prev, ``cf[4]`` 1 once x̂ exists."""
-    if cf[4] == 0.0:
-        pred = pred0.copy()
-    else:
-        pred = np.dot(A, x_hat) + b * cf[3]                    # A x̂_{k−1} + B u_{k−1}
-    x_hat[:] = pred + np.dot(L, eps - np.dot(C, pred))          # line 2
-    u = saturate(u_d - np.dot(k_x, x_hat), cf[0])                  # line 3
-    cf[3] = u - u_d
-    cf[4] = 1.0
-    return u
-
-
-_pi_step = njit(pi_law.pi_step)
-
-
-@njit
-def _pi_speed(eps, u_d, ci, cf, pi, info_pi):
-    """PISpeed's and TorqueFeedback's step (:func:`drillctl.control.pi_law.pi_step`, compiled):
-    ``ci`` = (law code, number of bodies n), ``cf[0]`` = u_max, ``pi`` their state record."""
-    return _pi_step(eps, ci[1], ci[0] == LAW_TORQUE_FEEDBACK, u_d, cf[0], pi, info_pi)
-
-
-@njit
-def _control(eps, f, u_d, ci, cf, k_x, beta, beta_sum, buf, A, b, L, C, pred0, x_hat, pi, order, theta, cond,
-             info_pi):
-    """Controller.step of the law ``ci[0]``: its _step_impl, then saturate to ±u_max (``cf[0]``)."""
-    kind = ci[0]
-    if kind == LAW_LQR:
-        u = u_d - np.dot(k_x, eps)                              # (28)
-    elif kind == LAW_ADAPTIVE:
-        u = _adaptive(eps, f, u_d, ci, cf, k_x, beta, beta_sum, buf, order, theta, cond)
-    elif kind == LAW_LQG:
-        u = _lqg(eps, u_d, cf, k_x, A, b, L, C, pred0, x_hat)
-    elif kind == LAW_PI or kind == LAW_TORQUE_FEEDBACK:
-        u = _pi_speed(eps, u_d, ci, cf, pi, info_pi)
-    else:
-        u = u_d
-    return saturate(u, cf[0])
+            info_theta[k, r, q] = theta[r, q]
+    info_pi[k, 0], info_pi[k, 1] = pi_out[0], pi_out[1]
 
 
 @njit
 def run_samples(k0, k_stop, K, Ts, x, modes, plant_f, integ_i, breaks, passed_at, tab_half, tab_full, tab_Mz,
                 tab_law, vel, Q, kind, tab_par, tab_ud, tab_fd, tab_xd0, tab_vd, measure, noise, ci, cf, k_x, beta,
-                beta_sum, buf, A, b, L, C, pred0, x_hat, pi, rec_x, rec_eps, rec_u, rec_f, rec_Jx, rec_Eu, rec_modes,
-                info_order, info_theta, info_cond, info_pi, out, out_i):
+                beta_sum, buf, order, theta, cond, A, b, L, C, pred0, x_hat, pi, pi_out, rec_x, rec_eps, rec_u, rec_f,
+                rec_Jx, rec_Eu, rec_modes, info_order, info_theta, info_cond, info_pi, out, out_i):
     """Samples k0, k0 + 1, … of ClosedLoop + simulate (see the module); ``x`` (the state at
     t_k0) and ``modes`` (its friction modes) are advanced in place; ``out`` returns (Jx, Eu, u
     applied, ΔJ of the last interval), ``out_i[0]`` counts the mode changes.
+
+    ``ci`` … ``pi_out`` are the controller's :class:`~drillctl.control.record.LawRecord`, stepped
+    in place by :func:`drillctl.control.steps.law_step`; its diagnostics of sample k are copied
+    into the ``info_*`` rows k, as ``_Recorder.sample`` records ``Controller.info()``.
 
     ``plant_f`` = (u_max of the plant [V], R_DC [Ω], h [s], same-step tolerance, Jx, Eu, stage
     tolerance [s], divergence limit); ``integ_i`` = (fixed-point iterations, index of the drive's
@@ -167,8 +110,9 @@ def run_samples(k0, k_stop, K, Ts, x, modes, plant_f, integ_i, breaks, passed_at
         s = _stage_at(passed_at, tk)
         _measure(x, tk, vel, kind, tab_par[s], tab_fd[s], noise[k], tab_xd0[s], tab_vd[s], measure, eps_full, f,
                  x_obs, eps_obs)
-        u = _control(eps_obs, f, tab_ud[s], ci, cf, k_x, beta, beta_sum, buf, A, b, L, C, pred0, x_hat, pi,
-                     info_order[k], info_theta[k], info_cond[k], info_pi[k])
+        u = law_step(eps_obs, f, tab_ud[s], ci, cf, k_x, beta, beta_sum, buf, order, theta, cond, A, b, L, C, pred0,
+                     x_hat, pi, pi_out)
+        _record_info(k, order, theta, cond, pi_out, info_order, info_theta, info_cond, info_pi)
         rec_x[k, :] = x_obs                                     # _Recorder.sample
         rec_eps[k, :] = eps_obs
         rec_u[k] = u
