@@ -38,11 +38,12 @@ PROGRESS_EVERY = 250
 
 def compiled_law_of(problem: "Problem", controller: "Controller") -> LawRecord | None:
     """The controller's law record for the compiled loop, or None where the Python loop must run it:
-    a distributed string, sensors, a design with outputs, a law other than FrictionLaw or Sinusoid, or a controller whose own
+    a plant it cannot integrate (``Truth.compiled``: the field string, the bit–rock law), sensors,
+    a design with outputs, a law other than FrictionLaw or Sinusoid, or a controller whose own
     class does not define ``_compiled_law`` (a user's controller, a subclass of a built-in: never
     the compiled path)."""
     hook = type(controller).__dict__.get("_compiled_law")
-    if hook is None or problem.distributed is not None or problem.sensors is not None:
+    if hook is None or not problem.truth.compiled or problem.sensors is not None:
         return None
     if controller.design is None or controller.design.outputs is not None:
         return None

@@ -4,20 +4,21 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
 from ..control.contract import Controller, Design
 from ..control.estimator import Outputs
-from ..plant.chain import Plant, discretise, reference
+from ..plant.chain import Plant, discretise
 from ..plant.friction import FrictionSchedule
-from ..plant.integrator import HybridIntegrator, check_substeps
 from ..plant.laws import drive_work, saturate
 from ..plant.refined import Refinement
 from ..plant.stages import StageTable
 from ..sensing.sensors import PAIR_SIGNALS, Readout, Sensors
 from .fastloop import compiled_law_of, run_compiled
+from .truth import Truth, truth_of
 
 if TYPE_CHECKING:
     from ..plant.bitrock import BitRock
@@ -170,20 +171,16 @@ class Problem:
         """The friction stages and their operating points (a fresh lookup table)."""
         return StageTable(self.plant, self.omega_d, self.frictions)
 
+    @cached_property
+    def truth(self) -> Truth:
+        """What a run of this problem integrates (:mod:`drillctl.sim.truth`), built once."""
+        return truth_of(self)
+
     def simulated(self) -> tuple[Plant, tuple[FrictionSchedule, ...], np.ndarray, np.ndarray | None]:
         """(plant, frictions, Q of Jx, index of the model's state in its state or None) of the
-        plant that is integrated: the problem's own, or the refined string's."""
-        if self.distributed is not None:
-            fs = self.distributed
-            bit = fs.string.cells
-            frictions = tuple(FrictionSchedule(body=bit, t_starts=fr.t_starts, laws=fr.laws) for fr in self.frictions)
-            return fs.chain_plant(), frictions, self.Q, fs.measure_index()
-        r = self.refined
-        if r is None:
-            return self.plant, self.frictions, self.Q, None
-        frictions = tuple(FrictionSchedule(body=r.node_of_body[fr.body], t_starts=fr.t_starts, laws=fr.laws)
-                          for fr in self.frictions)
-        return r.plant, frictions, r.Q, r.measure
+        plant that is integrated (:attr:`truth`'s)."""
+        t = self.truth
+        return t.plant, t.frictions, t.Q, t.measure
 
 
 @dataclass
@@ -432,22 +429,10 @@ class ClosedLoop:
 
     def __init__(self, problem: Problem, *, fast_integrator: bool = True):
         self.problem = problem
-        self.plant, self._frictions, Q, self._measure = problem.simulated()
-        self._reference_of = reference
-        if problem.distributed is not None:
-            from ..plant.distributed import FieldIntegrator, field_reference
-
-            fs = problem.distributed
-            self._integ = FieldIntegrator(fs, Q)
-            self._reference_of = lambda plant, omega_d, laws, bodies: field_reference(fs, omega_d, laws, bodies)
-        elif problem.bit_rock is not None:
-            from ..plant.bitrock_step import BitRockIntegrator
-
-            self._integ = BitRockIntegrator(self.plant, problem.bit_rock, problem.omega_d, problem.Ts, Q)
-        else:
-            check_substeps(self.plant, self._frictions, problem.Ts, problem.substeps)
-            self._integ = HybridIntegrator(self.plant, tuple(fr.body for fr in self._frictions), problem.Ts,
-                                           problem.substeps, Q, fast=fast_integrator)
+        truth = problem.truth
+        self.plant, self._frictions, self._measure = truth.plant, truth.frictions, truth.measure
+        self._reference_of = truth.reference_of
+        self._integ = truth.integrator(problem, fast_integrator)
         self._vel = [self.plant.velocity_index(fr.body) for fr in self._frictions]
         self.m = len(self._frictions)
         self.K = problem.n_samples
@@ -665,7 +650,7 @@ def simulate(problem: Problem, controller: Controller, design: Design | None = N
     controller.reset(design or design_for(problem))
     sensors = problem.sensors
     rec = _Recorder(loop.K, problem.Ts, problem.plant.n_states, loop.m, controller.info_fields,
-                    None if sensors is None else tuple(sensors.measured), bit=problem.bit_rock is not None)
+                    None if sensors is None else tuple(sensors.measured), bit=problem.truth.records_bit)
     estimate = None if sensors is None else _estimate_of(controller, sensors.measured_index(problem.plant.n_bodies),
                                                          problem.plant.n_states)
     obs = loop.reset()
