@@ -20,6 +20,20 @@ def expm(M: np.ndarray) -> np.ndarray:
     """scipy.linalg.expm, imported on first use: scipy.linalg costs ~0.2 s to import, which
     commands that only read or validate files should not pay.
 
+    Parameters
+    ----------
+    M : numpy.ndarray
+        Square matrix, shape (n, n).
+
+    Returns
+    -------
+    numpy.ndarray
+        e^M, shape (n, n).
+
+    See Also
+    --------
+    drillctl.plant.hybrid_kernel.expm : the compiled kernels' exponential (Padé, equal to rounding).
+
     Examples
     --------
     The exponential of a diagonal matrix is the diagonal of the exponentials:
@@ -35,6 +49,16 @@ def expm(M: np.ndarray) -> np.ndarray:
 def state_labels(n_bodies: int) -> list[str]:
     """Names of the state entries of a chain of ``n_bodies`` bodies: phi0.., dphi0.., T_D.
 
+    Parameters
+    ----------
+    n_bodies : int
+        Number of bodies of the chain.
+
+    Returns
+    -------
+    list of str
+        2 n_bodies + 1 labels.
+
     Examples
     --------
     >>> state_labels(2)
@@ -45,6 +69,16 @@ def state_labels(n_bodies: int) -> list[str]:
 
 def state_units(n_bodies: int) -> list[str]:
     """Unit of each state entry: rad for the angles, rad/s for the velocities, N m for T_D.
+
+    Parameters
+    ----------
+    n_bodies : int
+        Number of bodies of the chain.
+
+    Returns
+    -------
+    list of str
+        2 n_bodies + 1 units.
 
     Examples
     --------
@@ -57,6 +91,18 @@ def state_units(n_bodies: int) -> list[str]:
 def bad_friction_body(bodies, n_bodies: int) -> tuple[int, str] | None:
     """(index into ``bodies``, problem) of the first friction body that is not in the chain of
     ``n_bodies`` bodies or carries a second friction; None when all are fine.
+
+    Parameters
+    ----------
+    bodies : sequence of int
+        The body of each friction torque.
+    n_bodies : int
+        Number of bodies of the chain.
+
+    Returns
+    -------
+    tuple of (int, str) or None
+        The index into ``bodies`` and the problem, or None.
 
     Examples
     --------
@@ -79,6 +125,18 @@ def check_friction_bodies(bodies, n_bodies: int) -> None:
     """Raise ValueError unless every friction body is in the chain of ``n_bodies`` bodies and no
     body carries two frictions (:func:`bad_friction_body`).
 
+    Parameters
+    ----------
+    bodies : sequence of int
+        The body of each friction torque.
+    n_bodies : int
+        Number of bodies of the chain.
+
+    Raises
+    ------
+    ValueError
+        With the first problem :func:`bad_friction_body` finds.
+
     Examples
     --------
     >>> check_friction_bodies((3, 3), 4)
@@ -97,14 +155,22 @@ class Plant:
 
     Attributes
     ----------
-    inertias : I_0..I_{n-1} [kg m^2].
-    stiffness : k_1..k_{n-1} [N m/rad].
-    damping : c_1..c_{n-1} [N m s/rad].
-    R_DC : armature resistance [Ω].
-    L : armature inductance [H].
-    K_e : motor constant (torque and back-emf) [N m/A] = [V s/rad].
-    u_max : voltage limit |u| ≤ u_max [V] (a torque drive's: its torque limit [N m]).
-    drive_lag : 0 for the paper's DC motor driven by the voltage u; > 0 for a torque drive (a rig's
+    inertias : tuple of float
+        I_0..I_{n-1} [kg m^2].
+    stiffness : tuple of float
+        k_1..k_{n-1} [N m/rad].
+    damping : tuple of float
+        c_1..c_{n-1} [N m s/rad].
+    R_DC : float
+        Armature resistance [Ω].
+    L : float
+        Armature inductance [H].
+    K_e : float
+        Motor constant (torque and back-emf) [N m/A] = [V s/rad].
+    u_max : float
+        Voltage limit |u| ≤ u_max [V] (a torque drive's: its torque limit [N m]).
+    drive_lag : float
+        0 for the paper's DC motor driven by the voltage u; > 0 for a torque drive (a rig's
         top drive) that follows its torque command u [N m] with this first-order lag [s]:
         Ṫ_D = (u − T_D) / drive_lag (R_DC, L and K_e are then unused).
 
@@ -148,15 +214,46 @@ class Plant:
         return 2 * self.n_bodies + 1
 
     def angle_index(self, body: int) -> int:
-        """Index in x of the angle φ_body [rad] of ``body`` (0 = motor side)."""
+        """Index in x of the angle φ_body [rad] of ``body`` (0 = motor side).
+
+        Parameters
+        ----------
+        body : int
+            The body (0 = motor side).
+
+        Returns
+        -------
+        int
+            Its angle's index in x.
+        """
         return body
 
     def velocity_index(self, body: int) -> int:
-        """Index in x of the angular velocity φ̇_body [rad/s] of ``body`` (0 = motor side)."""
+        """Index in x of the angular velocity φ̇_body [rad/s] of ``body`` (0 = motor side).
+
+        Parameters
+        ----------
+        body : int
+            The body (0 = motor side).
+
+        Returns
+        -------
+        int
+            Its angular velocity's index in x.
+        """
         return self.n_bodies + body
 
     def chain_matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """M, C, K of (2): diagonal inertia and tridiagonal chain matrices.
+
+        Returns
+        -------
+        M : numpy.ndarray
+            Inertia matrix [kg m^2], shape (n, n).
+        C : numpy.ndarray
+            Damping matrix [N m s/rad], shape (n, n).
+        K : numpy.ndarray
+            Stiffness matrix [N m/rad], shape (n, n).
 
         Examples
         --------
@@ -185,11 +282,23 @@ class Plant:
     def matrices(self, friction_bodies: tuple[int, ...] = (3,)) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """A, B, D of (4): ẋ = A x + B u + D T_F, one column of D per friction body.
 
-        ``friction_bodies`` : the body index of each friction torque, in the order of the columns
-        of D (default: one friction on body 3, the paper's). A is (2n+1)×(2n+1) (7) with x in
-        [rad, rad/s, N m]; B (8) maps u [V]; D (9), (49) maps each T_F [N m], −1/I_b in the row of
-        φ̇_b. Computed once per plant and set of friction bodies (the reference, the design model and
+        Computed once per plant and set of friction bodies (the reference, the design model and
         the integrator all ask for them); the arrays are read-only.
+
+        Parameters
+        ----------
+        friction_bodies : tuple of int, optional
+            The body index of each friction torque, in the order of the columns of D (default:
+            one friction on body 3, the paper's).
+
+        Returns
+        -------
+        A : numpy.ndarray
+            (2n+1)×(2n+1) (7), with x in [rad, rad/s, N m].
+        B : numpy.ndarray
+            (2n+1)×1 (8); maps u [V].
+        D : numpy.ndarray
+            (2n+1)×m (9), (49); maps each T_F [N m], −1/I_b in the row of φ̇_b.
 
         Examples
         --------
@@ -332,12 +441,18 @@ class Reference:
 
     Attributes
     ----------
-    omega_d : set-point speed [rad/s].
-    x0 : x_d(0) [rad, rad/s, N m].
-    v : ẋ_d, constant [rad/s, rad/s², N m/s].
-    u_d : voltage at the operating point [V].
-    xi : static twists ξ_0..ξ_{n-1} (ξ_0 = 0) [rad].
-    friction_d : T_F(ω_d) of each friction [N m].
+    omega_d : float
+        Set-point speed [rad/s].
+    x0 : numpy.ndarray
+        x_d(0) [rad, rad/s, N m].
+    v : numpy.ndarray
+        ẋ_d, constant [rad/s, rad/s², N m/s].
+    u_d : float
+        Voltage at the operating point [V].
+    xi : numpy.ndarray
+        Static twists ξ_0..ξ_{n-1} (ξ_0 = 0) [rad].
+    friction_d : numpy.ndarray
+        T_F(ω_d) of each friction [N m].
     """
 
     omega_d: float
@@ -349,6 +464,16 @@ class Reference:
 
     def at(self, t: float) -> np.ndarray:
         """x_d(t) = x0 + v t [rad, rad/s, N m] at time ``t`` [s].
+
+        Parameters
+        ----------
+        t : float
+            Time [s].
+
+        Returns
+        -------
+        numpy.ndarray
+            x_d(t) [rad, rad/s, N m].
 
         Examples
         --------
@@ -373,14 +498,19 @@ def reference(plant: Plant, omega_d: float, laws: tuple[FrictionLaw, ...],
 
     Parameters
     ----------
-    plant : the chain.
-    omega_d : set-point speed ω_d [rad/s].
-    laws : the law in force for each friction torque (it gives T_F(ω_d) [N m]; a sinusoid 0).
-    friction_bodies : the body of each friction torque, in the order of ``laws``.
+    plant : Plant
+        The chain.
+    omega_d : float
+        Set-point speed ω_d [rad/s].
+    laws : tuple of FrictionLaw
+        The law in force for each friction torque (it gives T_F(ω_d) [N m]; a sinusoid 0).
+    friction_bodies : tuple of int
+        The body of each friction torque, in the order of ``laws``.
 
     Returns
     -------
-    The :class:`Reference`: x_d(0), ẋ_d, u_d [V], the twists ξ [rad] and T_F(ω_d) [N m].
+    Reference
+        x_d(0), ẋ_d, u_d [V], the twists ξ [rad] and T_F(ω_d) [N m].
 
     Examples
     --------
@@ -421,8 +551,10 @@ class Discretisation:
 
     Attributes
     ----------
-    A_d, B_d, D_d : discrete matrices for sampling period Ts.
-    Ts : sampling period [s].
+    A_d, B_d, D_d : numpy.ndarray
+        Discrete matrices for sampling period Ts.
+    Ts : float
+        Sampling period [s].
     """
 
     A_d: np.ndarray
@@ -434,8 +566,17 @@ class Discretisation:
 def discretise(A: np.ndarray, B: np.ndarray, D: np.ndarray, Ts: float) -> Discretisation:
     """(22): A_d = e^(A Ts), [B_d D_d] = ∫_0^Ts e^(A t) dt [B D], by one block exponential.
 
-    ``A``, ``B``, ``D`` are the continuous matrices of (4) (:meth:`Plant.matrices`) and ``Ts`` the
-    sampling period [s]; returns the :class:`Discretisation` of (21).
+    Parameters
+    ----------
+    A, B, D : numpy.ndarray
+        The continuous matrices of (4) (:meth:`Plant.matrices`).
+    Ts : float
+        Sampling period [s].
+
+    Returns
+    -------
+    Discretisation
+        A_d, B_d, D_d of (21).
 
     Examples
     --------

@@ -482,7 +482,46 @@ class WaveIntegrator:
         """Advance by ``span`` [s] (in equal steps of at most dt) with u held; ``law`` the bit's
         :class:`~drillctl.plant.friction.FrictionLaw` (None: the bit is off bottom). Returns
         (T_D, ∫ εᵀQε dt over the measured nodes ``meas`` with the weights ``q`` = (q_φ, q_ω, q_T)
-        against ``ref``, events, the bit's mode); ``phi`` and ``om`` change in place."""
+        against ``ref``, events, the bit's mode); ``phi`` and ``om`` change in place.
+
+        Parameters
+        ----------
+        phi, om : numpy.ndarray
+            Node angles [rad] and speeds [rad/s]; change in place.
+        T_D : float
+            Drive torque at t0 [N m].
+        t0 : float
+            Start time [s].
+        span : float
+            Length of the advance [s].
+        u : float
+            Held input [V] (a torque drive's [N m]).
+        law : FrictionLaw, optional
+            The bit's friction law; None: the bit is off bottom.
+        noise : float, optional
+            Bit friction noise [N m].
+        ref : OperatingPoint, optional
+            The reference ε is taken against (None: zero).
+        meas : numpy.ndarray, optional
+            The measured nodes Jx weighs (None: none).
+        q : tuple, optional
+            Their weights (q_φ, q_ω, q_T).
+
+        Returns
+        -------
+        T_D : float
+            Drive torque at t0 + span [N m].
+        J : float
+            ∫ εᵀQε dt over the measured nodes.
+        events : int
+            Mode changes of the bit.
+        mode : int
+            The bit's mode at the end (0 in the band, ±1 slipping).
+
+        See Also
+        --------
+        drillctl.plant.wave_kernel.wave_advance : the compiled steps this calls (written once there).
+        """
         from .wave_kernel import wave_advance
 
         nsteps = self.steps_per(span)

@@ -101,7 +101,22 @@ def _pade_solve(V, U, out, P, S):
 
 @njit
 def expm(A):
-    """e^A of the square ``A`` (:func:`expm_into` on a workspace of its own)."""
+    """e^A of the square ``A`` (:func:`expm_into` on a workspace of its own).
+
+    Parameters
+    ----------
+    A : numpy.ndarray
+        Square matrix, shape (n, n).
+
+    Returns
+    -------
+    numpy.ndarray
+        e^A, shape (n, n).
+
+    See Also
+    --------
+    drillctl.plant.chain.expm : the Python path's exponential (scipy.linalg.expm), equal to rounding.
+    """
     n = A.shape[0]
     out = np.empty((n, n))
     expm_into(np.ascontiguousarray(A), out, np.empty((_WS, n, n)))
@@ -119,7 +134,17 @@ def expm_into(A, out, ws):
     ‖A‖₁ (Al-Mohy & Higham, SIAM J. Matrix Anal. Appl. 31, 2009, Algorithm 5.1, without the ℓ
     correction; the powers' norms computed, not estimated): a stiff mode matrix is not
     over-scaled. ``ws`` (_WS, n, n) is scratch, so that nothing is allocated but the solve's own
-    copies; every product and sum is the one numpy's expression of it computes, in its order."""
+    copies; every product and sum is the one numpy's expression of it computes, in its order.
+
+    Parameters
+    ----------
+    A : numpy.ndarray
+        Square matrix, C-contiguous, shape (n, n).
+    out : numpy.ndarray
+        Where e^A goes, shape (n, n).
+    ws : numpy.ndarray
+        Scratch, shape (_WS, n, n).
+    """
     A2, A4, A6, A8, As, T, U, V, R = ws[0], ws[1], ws[2], ws[3], ws[4], ws[5], ws[6], ws[7], ws[8]
     np.dot(A, A, A2)
     np.dot(A2, A2, A4)
@@ -183,7 +208,18 @@ def expm_into(A, out, ws):
 
 @njit
 def mode_code(modes):
-    """Σ_j (mode_j + 1)·3^j; a driven body (mode 2) counts as 0 (its mode never changes)."""
+    """Σ_j (mode_j + 1)·3^j; a driven body (mode 2) counts as 0 (its mode never changes).
+
+    Parameters
+    ----------
+    modes : numpy.ndarray
+        Mode of each friction body (0 stick, ±1 slip, 2 driven), int64, shape (m,).
+
+    Returns
+    -------
+    int
+        The mode set's code, the column of the mode tables.
+    """
     c = 0
     p = 1
     for j in range(modes.size):
@@ -204,26 +240,79 @@ def _stage_at(passed_at, t):
 
 @njit
 def _simpson(xa, xm, xb, t, h, xd0, vd, Q, e):
-    """HybridIntegrator._simpson: ∫ εᵀQε over [t, t + h] by Simpson's rule."""
+    """HybridIntegrator._simpson: ∫ εᵀQε over [t, t + h] by Simpson's rule.
+
+    Parameters
+    ----------
+    xa, xm, xb : numpy.ndarray
+        States at t, t + h/2 and t + h, shape (nx,).
+    t : float
+        Start time [s].
+    h : float
+        Step length [s].
+    xd0, vd : numpy.ndarray
+        Reference x_d(0) and its rate v_d of the stage (13), shape (nx,).
+    Q : numpy.ndarray
+        Weight of the cost Jx (44), shape (nx, nx).
+    e : numpy.ndarray
+        Scratch, shape (nx,).
+
+    Returns
+    -------
+    float
+        The integral.
+
+    See Also
+    --------
+    drillctl.plant.integrator.HybridIntegrator._simpson : the Python reference.
+    """
     return h / 6.0 * (_eps_q(xa, xd0, vd, t, Q, e) + 4.0 * _eps_q(xm, xd0, vd, t + h / 2, Q, e)
                       + _eps_q(xb, xd0, vd, t + h, Q, e))
 
 
-#: The scratch of :func:`interval` and :func:`segment`, allocated once per run by
-#: :func:`scratch` (issue #38: nothing is allocated per sampling interval): the interval's copies
-#: of the state and modes (``x``, ``modes``); the sub-step's z = [x, coefficients], its states at
-#: the nodes and ε (``z``, ``x_half``, ``x_full``, ``e``), torques and speeds at the nodes
-#: (``w``, (5, m)); the crossing's trial state and states at its bracket (``xs``, ``x_hi``,
-#: ``x_b``); the first nx rows of the propagators of a non-nominal h and of a short sub-step
-#: (``E_half_h``, ``E_full_h``, ``E_half_s``, ``E_full_s``); M_z τ, its exponential and
-#: :func:`expm_into`'s workspace (``A``, ``E``, ``ws``).
 Work = namedtuple("Work", ["x", "modes", "z", "x_half", "x_full", "e", "w", "xs", "x_hi", "x_b", "E_half_h",
                            "E_full_h", "E_half_s", "E_full_s", "A", "E", "ws"])
+Work.__doc__ = """The scratch of :func:`interval` and :func:`segment`, allocated once per run by
+:func:`scratch` (issue #38: nothing is allocated per sampling interval). nx states, m frictions,
+nz = nx + 3(1 + m).
+
+Attributes
+----------
+x, modes : numpy.ndarray
+    The interval's copies of the state (nx,) and of the modes (m,), int64.
+z : numpy.ndarray
+    The sub-step's z = [x, coefficients], shape (nz,).
+x_half, x_full, e : numpy.ndarray
+    Its states at the nodes h/2, h and ε, shape (nx,) each.
+w : numpy.ndarray
+    Torques [N m] and speeds [rad/s] at the nodes, shape (5, m).
+xs, x_hi, x_b : numpy.ndarray
+    The crossing's trial state and the states at its bracket, shape (nx,) each.
+E_half_h, E_full_h, E_half_s, E_full_s : numpy.ndarray
+    The first nx rows of the propagators of a non-nominal h and of a short sub-step, (nx, nz).
+A, E : numpy.ndarray
+    M_z τ and its exponential, shape (nz, nz).
+ws : numpy.ndarray
+    :func:`expm_into`'s workspace, shape (_WS, nz, nz).
+"""
 
 
 @njit
 def scratch(nx, m):
-    """The :data:`Work` of a plant with nx states and m frictions (z has nx + 3(1 + m) entries)."""
+    """The :data:`Work` of a plant with nx states and m frictions (z has nx + 3(1 + m) entries).
+
+    Parameters
+    ----------
+    nx : int
+        Number of plant states.
+    m : int
+        Number of friction torques.
+
+    Returns
+    -------
+    Work
+        Fresh (uninitialised) buffers.
+    """
     nz = nx + 3 * (1 + m)
     return Work(np.empty(nx), np.empty(m, dtype=np.int64), np.empty(nz), np.empty(nx), np.empty(nx),
                 np.empty(nx), np.empty((5, m)), np.empty(nx), np.empty(nx), np.empty(nx), np.empty((nx, nz)),
@@ -271,7 +360,36 @@ def _side(w, mode, sgn, phi_c):
 def _illinois(Mz, z0, vi, mode, sgn, phi_c, hi, wk):
     """integrator._illinois on :func:`_crossing` over [0, hi] (tol 1e-14, at most 100
     iterations); the state at the returned τ goes into ``wk.x_b``. The ends' states are not
-    computed again: at 0 it is z0's (e^0 = I exactly), at hi ``wk.x_hi``."""
+    computed again: at 0 it is z0's (e^0 = I exactly), at hi ``wk.x_hi``.
+
+    Parameters
+    ----------
+    Mz : numpy.ndarray
+        The mode's augmented matrix M_z, shape (nz, nz).
+    z0 : numpy.ndarray
+        z = [x, coefficients] at the sub-step's start, shape (nz,).
+    vi : int
+        State index of the crossing body's speed.
+    mode : int
+        Its mode (0 stick, ±1 slip).
+    sgn : float
+        Side it leaves the band to (±1; used when sticking).
+    phi_c : float
+        Half-width of the sticking band [rad/s].
+    hi : float
+        Right end of the bracket [s].
+    wk : Work
+        The run's scratch.
+
+    Returns
+    -------
+    float
+        τ [s], on the new side of the boundary.
+
+    See Also
+    --------
+    drillctl.plant.integrator._illinois : the Python reference.
+    """
     x_b = wk.x_b
     nx = x_b.size
     tol = 1e-14
@@ -309,7 +427,44 @@ def _illinois(Mz, z0, vi, mode, sgn, phi_c, hi, wk):
 @njit
 def _locate(x, h, modes, law, vel, Mz, z0, node_frac, x_tau, wk):
     """HybridIntegrator._locate: the earliest crossing in (0, node·h]: (τ, friction, new mode),
-    and the state at τ in ``x_tau``."""
+    and the state at τ in ``x_tau``.
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        State at the sub-step's start, shape (nx,).
+    h : float
+        Sub-step length [s].
+    modes : numpy.ndarray
+        Mode of each friction body, int64, shape (m,).
+    law : numpy.ndarray
+        Law row of each friction body, shape (m, 5) (see :func:`~drillctl.plant.kernels.advance_smooth`).
+    vel : numpy.ndarray
+        State index of each friction body's speed, int64, shape (m,).
+    Mz : numpy.ndarray
+        The mode's augmented matrix M_z, shape (nz, nz).
+    z0 : numpy.ndarray
+        z = [x, coefficients] of the sub-step, shape (nz,).
+    node_frac : float
+        The node (fraction of h: 0.5 or 1.0) where a body was found outside its mode.
+    x_tau : numpy.ndarray
+        Output: the state at τ, shape (nx,).
+    wk : Work
+        The run's scratch.
+
+    Returns
+    -------
+    tau : float
+        Time of the crossing into the sub-step [s].
+    j : int
+        The friction that changes mode.
+    new_mode : int
+        Its new mode.
+
+    See Also
+    --------
+    drillctl.plant.integrator.HybridIntegrator._locate : the Python reference.
+    """
     nx = x.size
     m = modes.size
     hi = node_frac * h
@@ -398,7 +553,60 @@ def segment(x, t0, t1, h_nom, u, noise, modes, stage, tab_half, tab_full, tab_Mz
              iters, same_step, max_events, wk):
     """HybridIntegrator.advance over [t0, t1] in one stage; ``x`` and ``modes`` are advanced in
     place; ``wk`` is the run's :data:`Work`. Returns (∫ εᵀQε, mode changes, failed, t where it
-    stopped)."""
+    stopped).
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        Plant state [φ (rad), φ̇ (rad/s), T_D (N m)], shape (nx,); advances in place.
+    t0, t1 : float
+        Start and end [s].
+    h_nom : float
+        Nominal sub-step Ts/substeps [s].
+    u : float
+        Held input [V] (a torque drive's [N m]).
+    noise : numpy.ndarray
+        Held friction noise [N m], shape (m,).
+    modes : numpy.ndarray
+        Mode of each friction body, int64, shape (m,); advances in place.
+    stage : int
+        Row of the stage in the mode tables.
+    tab_half, tab_full : numpy.ndarray
+        First nx rows of e^(M h/2), e^(M h) of each mode set, shape (stages, 3^m, nx, nz).
+    tab_Mz : numpy.ndarray
+        M_z of each mode set, shape (stages, 3^m, nz, nz).
+    law : numpy.ndarray
+        Law row of each friction body, shape (m, 5) (see :func:`~drillctl.plant.kernels.advance_smooth`).
+    xd0, vd : numpy.ndarray
+        Reference x_d(0) and its rate v_d of the stage (13), shape (nx,).
+    Q : numpy.ndarray
+        Weight of the cost Jx (44), shape (nx, nx).
+    vel : numpy.ndarray
+        State index of each friction body's speed, int64, shape (m,).
+    iters : int
+        Fixed-point passes of a slipping sub-step.
+    same_step : float
+        Relative distance to h within which a rest is taken as h.
+    max_events : int
+        Most mode changes allowed.
+    wk : Work
+        The run's scratch.
+
+    Returns
+    -------
+    J : float
+        ∫ εᵀQε dt over what was integrated.
+    events : int
+        Mode changes.
+    failed : bool
+        True when more than ``max_events`` mode changes were met.
+    t : float
+        Where it stopped [s].
+
+    See Also
+    --------
+    drillctl.plant.integrator.HybridIntegrator.advance : the Python reference (``fast=False``).
+    """
     nx = x.size
     span = t1 - t0
     if span <= 0:
@@ -447,7 +655,60 @@ def interval(x, modes, t0, t1, u, noise, breaks, passed_at, stage_tol, h_nom, ta
     """HybridIntegrator.advance_sample over [t0, t1] with the held u [V] and noise [N m]: split
     where a stage starts strictly inside (StageTable.segments), each segment in its stage.
     ``x`` and ``modes`` are advanced in place unless the interval fails; ``wk`` is the run's
-    :data:`Work`. Returns (∫ εᵀQε, mode changes, status)."""
+    :data:`Work`. Returns (∫ εᵀQε, mode changes, status).
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        Plant state, shape (nx,); advances in place unless the interval fails.
+    modes : numpy.ndarray
+        Mode of each friction body, int64, shape (m,); as ``x``.
+    t0, t1 : float
+        The sampling interval [s].
+    u : float
+        Held input [V] (a torque drive's [N m]).
+    noise : numpy.ndarray
+        Held friction noise [N m], shape (m,).
+    breaks : numpy.ndarray
+        Every stage start after t = 0, sorted [s].
+    passed_at : numpy.ndarray
+        ``breaks`` less ``stage_tol`` [s] (StageTable's lookup).
+    stage_tol : float
+        Tolerance of a stage start [s].
+    h_nom : float
+        Nominal sub-step [s].
+    tab_half, tab_full, tab_Mz : numpy.ndarray
+        The mode tables of every stage (see :func:`segment`).
+    tab_law : numpy.ndarray
+        Law rows of each stage, shape (stages, m, 5).
+    tab_xd0, tab_vd : numpy.ndarray
+        Reference x_d(0) and v_d of each stage, shape (stages, nx).
+    Q : numpy.ndarray
+        Weight of the cost Jx (44), shape (nx, nx).
+    vel : numpy.ndarray
+        State index of each friction body's speed, int64, shape (m,).
+    iters : int
+        Fixed-point passes of a slipping sub-step.
+    same_step : float
+        Relative distance to h within which a rest is taken as h.
+    max_events : int
+        Most mode changes allowed in the interval (per segment).
+    wk : Work
+        The run's scratch.
+
+    Returns
+    -------
+    J : float
+        ∫ εᵀQε dt over the interval.
+    events : int
+        Mode changes.
+    status : int
+        INTERVAL_OK, or INTERVAL_FAILED (x and modes left as they were).
+
+    See Also
+    --------
+    drillctl.plant.integrator.HybridIntegrator.advance_sample : the Python reference.
+    """
     x_w = wk.x
     modes_w = wk.modes
     x_w[:] = x

@@ -62,7 +62,25 @@ MAX_PHASE_STEP = 0.5
 def check_substeps(plant: Plant, frictions, Ts: float, substeps: int) -> None:
     """Raise ValueError when a sub-step h = Ts/substeps [s] is too long for the steepest
     slipping branch of ``frictions`` (FrictionSchedules) on ``plant``, naming the sub-steps
-    that would do."""
+    that would do.
+
+    Parameters
+    ----------
+    plant : Plant
+        The lumped chain (its inertias [kg m^2]).
+    frictions : iterable of FrictionSchedule
+        The friction schedules, each on one body.
+    Ts : float
+        Sampling period [s].
+    substeps : int
+        Number of sub-steps per sampling interval.
+
+    Raises
+    ------
+    ValueError
+        When the fixed-point contraction h·|g'|/I exceeds :data:`MAX_CONTRACTION` or a
+        sinusoid's phase step Ω h exceeds :data:`MAX_PHASE_STEP`.
+    """
     worst, need = 0.0, substeps
     h = Ts / substeps
     for fr in frictions:
@@ -95,9 +113,12 @@ class PlantState:
 
     Attributes
     ----------
-    x : state [φ (rad), φ̇ (rad/s), T_D (N m)].
-    modes : mode of each friction body (STICK, SLIP_POS, SLIP_NEG).
-    events : number of mode changes so far.
+    x : numpy.ndarray
+        State [φ (rad), φ̇ (rad/s), T_D (N m)].
+    modes : tuple of int
+        Mode of each friction body (STICK, SLIP_POS, SLIP_NEG; DRIVEN for a time-only torque).
+    events : int
+        Number of mode changes so far.
     """
 
     x: np.ndarray
@@ -110,14 +131,25 @@ class HybridIntegrator:
 
     Parameters
     ----------
-    plant : the lumped chain.
-    friction_bodies : body index of each friction torque.
-    Ts : sampling period [s]; sub-steps are Ts/substeps long.
-    substeps : number of sub-steps per sampling interval.
-    Q : weight of the cost Jx (44) on the plant state.
-    fast : integrate in the compiled kernel :func:`drillctl.plant.hybrid_kernel.segment`, events
+    plant : Plant
+        The lumped chain.
+    friction_bodies : tuple of int
+        Body index of each friction torque.
+    Ts : float
+        Sampling period [s]; sub-steps are Ts/substeps long.
+    substeps : int
+        Number of sub-steps per sampling interval.
+    Q : numpy.ndarray
+        Weight of the cost Jx (44) on the plant state, shape (n_states, n_states).
+    fast : bool, optional
+        Integrate in the compiled kernel :func:`drillctl.plant.hybrid_kernel.segment`, events
         included (the same steps and formulas; the compiled loop uses it too); ``False`` keeps
         every sub-step and event in Python (the reference path the kernel is tested against).
+
+    See Also
+    --------
+    drillctl.plant.kernels.advance_smooth : the compiled smooth sub-steps.
+    drillctl.plant.hybrid_kernel.interval : the compiled sampling interval, events included.
     """
 
     def __init__(self, plant: Plant, friction_bodies: tuple[int, ...], Ts: float, substeps: int,
@@ -140,6 +172,20 @@ class HybridIntegrator:
 
     # ---- public API -------------------------------------------------------------------
     def initial_state(self, x0: np.ndarray, laws: tuple[FrictionLaw, ...]) -> PlantState:
+        """The state ``x0`` with each friction body in the mode its speed is in.
+
+        Parameters
+        ----------
+        x0 : numpy.ndarray
+            Initial state [φ (rad), φ̇ (rad/s), T_D (N m)].
+        laws : tuple of FrictionLaw
+            The friction law of each friction torque at t = 0.
+
+        Returns
+        -------
+        PlantState
+            A copy of ``x0``, its modes, no events.
+        """
         x0 = np.asarray(x0, dtype=float).copy()
         modes = tuple(law.mode(x0[i]) for law, i in zip(laws, self.vel_idx))
         return PlantState(x=x0, modes=modes)
@@ -148,7 +194,32 @@ class HybridIntegrator:
                        stages: StageTable) -> tuple[PlantState, float]:
         """Integrate one sampling interval [t0, t1] [s] with the held voltage u [V] and friction
         noise [N m], split where a friction stage starts; returns the new state and
-        ∫ εᵀQε dt over the interval (each segment against its stage's reference)."""
+        ∫ εᵀQε dt over the interval (each segment against its stage's reference).
+
+        Parameters
+        ----------
+        state : PlantState
+            The state at t0.
+        t0, t1 : float
+            The sampling interval [s].
+        u : float
+            Held voltage [V] (a torque drive's torque [N m]).
+        noise : numpy.ndarray
+            Held friction noise of each friction torque [N m].
+        stages : StageTable
+            The friction laws and references in force.
+
+        Returns
+        -------
+        state : PlantState
+            The state at t1.
+        J : float
+            ∫ εᵀQε dt over [t0, t1].
+
+        See Also
+        --------
+        drillctl.plant.hybrid_kernel.interval : this method compiled (the compiled loop's).
+        """
         J = 0.0
         for a, b, stage in stages.segments(t0, t1):
             state, dJ = self.advance(state, a, b, u, noise, stage.laws, stage.ref.x0, stage.ref.v)
@@ -159,7 +230,35 @@ class HybridIntegrator:
                 laws: tuple[FrictionLaw, ...], xd0: np.ndarray, vd: np.ndarray) -> tuple[PlantState, float]:
         """Integrate from t0 to t1 [s] with constant voltage u [V], constant friction noise
         [N m] and friction laws ``laws``; returns the new state and ∫ εᵀQε dt over [t0, t1],
-        with ε = x − (xd0 + vd t)."""
+        with ε = x − (xd0 + vd t).
+
+        Parameters
+        ----------
+        state : PlantState
+            The state at t0.
+        t0, t1 : float
+            Start and end [s] (within one stage).
+        u : float
+            Held voltage [V] (a torque drive's torque [N m]).
+        noise : numpy.ndarray
+            Held friction noise of each friction torque [N m].
+        laws : tuple of FrictionLaw
+            The friction law of each friction torque.
+        xd0, vd : numpy.ndarray
+            Reference x_d(0) and its rate v_d of the stage (13) [state's units, per s].
+
+        Returns
+        -------
+        state : PlantState
+            The state at t1.
+        J : float
+            ∫ εᵀQε dt over [t0, t1].
+
+        See Also
+        --------
+        drillctl.plant.hybrid_kernel.segment : this method compiled, events included (``fast=True``).
+        drillctl.plant.kernels.advance_smooth : its smooth sub-steps compiled.
+        """
         span = t1 - t0
         if span <= 0:
             return state, 0.0
@@ -230,7 +329,18 @@ class HybridIntegrator:
         nominal sub-step, indexed [0, code] by :func:`drillctl.plant.hybrid_kernel.mode_code` (a
         friction law takes 3 modes, a driven torque 1; codes no mode set has are zeros). Kept
         per process for the last few (plant, bodies, h, laws): the controllers of a sweep point
-        share them; the kernels only read them."""
+        share them; the kernels only read them.
+
+        Parameters
+        ----------
+        laws : tuple of FrictionLaw
+            The friction law (or Sinusoid) of each friction torque.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            E_half, E_full (1, 3^m, nx, nz), M_z (1, 3^m, nz, nz) and the law rows (m, 5).
+        """
         try:
             key = (self._plant, self.bodies, self.h, laws)
             hit = _MODE_TABLES.get(key)
@@ -258,7 +368,22 @@ class HybridIntegrator:
 
     def kernel_args(self, modes: tuple[int, ...], laws: tuple[FrictionLaw, ...], h: float):
         """(E_half, E_full, modes, law rows) that :func:`kernels.advance_smooth` takes for the
-        friction ``modes`` under ``laws`` with sub-step ``h`` [s] (cached per mode)."""
+        friction ``modes`` under ``laws`` with sub-step ``h`` [s] (cached per mode).
+
+        Parameters
+        ----------
+        modes : tuple of int
+            Mode of each friction body.
+        laws : tuple of FrictionLaw
+            The friction law (or Sinusoid) of each friction torque.
+        h : float
+            Sub-step [s].
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            E_half, E_full (their first nx rows), the modes (int64) and the law rows (m, 5).
+        """
         key = (modes, laws, h)
         args = self._kcache.get(key)
         if args is None:
@@ -308,7 +433,12 @@ class HybridIntegrator:
         return hit
 
     def _simpson(self, xa, xm, xb, t, h, xd0, vd) -> float:
-        """∫ εᵀQε over [t, t+h] by Simpson's rule, ε = x − (xd0 + vd t)."""
+        """∫ εᵀQε over [t, t+h] by Simpson's rule, ε = x − (xd0 + vd t).
+
+        See Also
+        --------
+        drillctl.plant.hybrid_kernel._simpson : this method compiled.
+        """
         ea = xa - reference_at(xd0, vd, t)
         em = xm - reference_at(xd0, vd, t + h / 2)
         eb = xb - reference_at(xd0, vd, t + h)
@@ -324,7 +454,12 @@ class HybridIntegrator:
 
     def _torques(self, omegas: np.ndarray, modes, laws, noise: np.ndarray, t: float) -> np.ndarray:
         """The torques outside the linear part at speeds ``omegas`` and time ``t``: the noise,
-        the slipping branches and the driven (time-only) torques."""
+        the slipping branches and the driven (time-only) torques.
+
+        See Also
+        --------
+        drillctl.plant.kernels._slip_torques : this method compiled.
+        """
         out = noise.copy()
         for j, (mode, law) in enumerate(zip(modes, laws)):
             if mode == DRIVEN:
@@ -335,7 +470,12 @@ class HybridIntegrator:
 
     def _substep(self, x, t, h, modes, laws, w_const):
         """One collocation sub-step from time ``t``; returns x(h), x(h/2), the input
-        coefficients and the first node that left its mode's region (or None)."""
+        coefficients and the first node that left its mode's region (or None).
+
+        See Also
+        --------
+        drillctl.plant.kernels._substep : this method and :meth:`_check` compiled (one copy).
+        """
         nx, p = self.nx, self.p
         E_half, E_full = self._propagators(modes, laws, h)
         u, noise = w_const[:1], w_const[1:]
@@ -367,7 +507,12 @@ class HybridIntegrator:
         return x_full, x_half, coeffs, event
 
     def _outside(self, omega: float, mode: int, law: FrictionLaw) -> bool:
-        """Whether ω has left the region of ``mode`` (a driven torque never does)."""
+        """Whether ω has left the region of ``mode`` (a driven torque never does).
+
+        See Also
+        --------
+        drillctl.plant.kernels._outside : this method compiled.
+        """
         if mode == DRIVEN:
             return False
         if mode == STICK:
@@ -383,7 +528,12 @@ class HybridIntegrator:
 
     def _locate(self, x, h, modes, laws, coeffs, node_frac):
         """Earliest crossing in (0, node·h]: returns (τ, friction index, new mode), with the
-        state at τ on the new side of the boundary."""
+        state at τ on the new side of the boundary.
+
+        See Also
+        --------
+        drillctl.plant.hybrid_kernel._locate : this method compiled.
+        """
         Mz = self._aug_matrix(modes, laws)
         z0 = np.concatenate([x, coeffs])
 
@@ -430,7 +580,12 @@ def _too_many_events(t: float) -> str:
 
 def _illinois(fun, a: float, b: float, tol: float = 1e-14, maxiter: int = 100) -> float:
     """Root of ``fun`` in [a, b] with fun(a) ≤ 0 < fun(b) by the Illinois variant of regula
-    falsi; returns a point where fun > 0 (on the new side), within ``tol`` relative of b."""
+    falsi; returns a point where fun > 0 (on the new side), within ``tol`` relative of b.
+
+    See Also
+    --------
+    drillctl.plant.hybrid_kernel._illinois : this function compiled on the crossing function.
+    """
     fa, fb = fun(a), fun(b)
     if fb <= 0:
         return b

@@ -30,7 +30,13 @@ KERNEL_SOURCES = ("plant/jit.py", "plant/laws.py", "plant/kernel_codes.py", "pla
 
 
 def kernel_digest() -> str:
-    """First 12 hex digits of the SHA-256 of the kernel sources, names and bytes."""
+    """First 12 hex digits of the SHA-256 of the kernel sources, names and bytes.
+
+    Returns
+    -------
+    str
+        The digest that names the kernels' cache folder (:func:`cache_dir`).
+    """
     h = hashlib.sha256()
     for name in KERNEL_SOURCES:
         h.update(name.encode() + b"\0" + (PACKAGE / name).read_bytes() + b"\0")
@@ -50,7 +56,13 @@ def cache_dir() -> Path:
     """``numba-<digest>`` in the first writable of: ``$NUMBA_CACHE_DIR/drillctl`` (when set), the
     package's ``__pycache__``, the user's cache (``$XDG_CACHE_HOME`` or ``~/.cache``)/drillctl.
     In the package's own ``__pycache__``, the folders of older digests are removed (an edited
-    checkout does not pile up one compiled copy per edit)."""
+    checkout does not pile up one compiled copy per edit).
+
+    Returns
+    -------
+    pathlib.Path
+        The folder numba caches the kernels' machine code in.
+    """
     name = f"numba-{kernel_digest()}"
     user = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "drillctl"
     bases = ([Path(os.environ["NUMBA_CACHE_DIR"]) / "drillctl"] if os.environ.get("NUMBA_CACHE_DIR") else []) \
@@ -67,7 +79,20 @@ def cache_dir() -> Path:
 
 def njit(fn=None, **options):
     """``numba.njit(cache=True, **options)`` with the code cached in :func:`cache_dir`; used as
-    ``@njit`` or ``@njit(fastmath=...)``."""
+    ``@njit`` or ``@njit(fastmath=...)``.
+
+    Parameters
+    ----------
+    fn : callable, optional
+        The function to compile; None when used with options, as ``@njit(...)``.
+    **options : dict
+        Further keyword arguments of ``numba.njit``.
+
+    Returns
+    -------
+    numba dispatcher or callable
+        The compiled ``fn``, or (``fn`` None) a decorator that compiles its argument.
+    """
     def decorate(f):
         before = numba.config.CACHE_DIR
         numba.config.CACHE_DIR = str(cache_dir())

@@ -37,7 +37,27 @@ def _slip_torques(om, modes, law, noise, t, out):
     """Noise plus the slipping branch of (1) for every slipping body (as FrictionLaw.slip_branch)
     and the sinusoid a sin(ω t + phase) at time ``t`` of every driven body (mode 2, law row
     (a, ω, phase, 0, 0), as Sinusoid.torque_at); a sticking body's c_s ω already sits in the
-    mode's system matrix."""
+    mode's system matrix.
+
+    Parameters
+    ----------
+    om : numpy.ndarray
+        Speed of each friction body [rad/s], shape (m,).
+    modes : numpy.ndarray
+        Mode of each friction body (0 stick, ±1 slip, 2 driven), int64, shape (m,).
+    law : numpy.ndarray
+        Law row of each friction body, shape (m, 5) (see :func:`advance_smooth`).
+    noise : numpy.ndarray
+        Friction noise of each body [N m], shape (m,).
+    t : float
+        Time [s].
+    out : numpy.ndarray
+        Where the torques go [N m], shape (m,).
+
+    See Also
+    --------
+    drillctl.plant.integrator.HybridIntegrator._torques : the Python reference.
+    """
     for j in range(modes.size):
         out[j] = noise[j]
         sgn = modes[j]
@@ -74,7 +94,7 @@ def _eps_q(x, xd0, vd, t, Q, e):
 @njit
 def advance_smooth(x, t, end, h, E_half, E_full, vel, modes, law, u, noise, xd0, vd, Q, iters,
                    same_step, z, xh, xf, e, w):
-    """Full sub-steps of length h from t towards ``end`` while every node stays in its mode.
+    """Full sub-steps of length h [s] from t [s] towards ``end`` [s] while every node stays in its mode.
 
     Each sub-step is :func:`_substep` (``HybridIntegrator._substep``; its one compiled copy,
     which :mod:`drillctl.plant.hybrid_kernel` takes for an event's sub-step too): input
@@ -88,7 +108,58 @@ def advance_smooth(x, t, end, h, E_half, E_full, vel, modes, law, u, noise, xd0,
     Returns (t, ΔJ, status): DONE when ``end`` is reached; EVENT when the next sub-step has a
     node outside its mode (x, t are its start: the caller integrates and locates it); PARTIAL
     when less than h is left (the caller takes the short step). A rest within ``same_step``
-    (relative) of h is the last sub-step, taken with h, ending exactly at ``end``."""
+    (relative) of h is the last sub-step, taken with h, ending exactly at ``end``.
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        Plant state [φ (rad), φ̇ (rad/s), T_D (N m)], shape (nx,); advances in place.
+    t : float
+        Start time [s].
+    end : float
+        End of the interval [s].
+    h : float
+        Sub-step length [s].
+    E_half, E_full : numpy.ndarray
+        The first nx rows of e^(M h/2) and e^(M h) of the current mode, shape (nx, nz).
+    vel : numpy.ndarray
+        State index of each friction body's speed, int64, shape (m,).
+    modes : numpy.ndarray
+        Mode of each friction body (0 stick, ±1 slip, 2 driven), int64, shape (m,).
+    law : numpy.ndarray
+        Law row of each friction body, shape (m, 5): (T_C [N m], T_B [N m], c_v [s/rad],
+        f_T [N m s/rad], φ_c [rad/s]), or (a [N m], ω [rad/s], phase [rad], 0, 0) when driven.
+    u : float
+        Held input [V] (a torque drive's [N m]).
+    noise : numpy.ndarray
+        Held friction noise of each body [N m], shape (m,).
+    xd0, vd : numpy.ndarray
+        Reference x_d(0) and its rate v_d of the stage (13), shape (nx,) [state's units, per s].
+    Q : numpy.ndarray
+        Weight of the cost Jx (44), shape (nx, nx).
+    iters : int
+        Fixed-point passes of a slipping sub-step.
+    same_step : float
+        Relative distance to h within which a rest is taken as h.
+    z, xh, xf, e : numpy.ndarray
+        Scratch: z (nx + 3(1 + m)), the states at h/2 and h and ε (nx each).
+    w : numpy.ndarray
+        Scratch for torques and speeds at the nodes, shape (5, m).
+
+    Returns
+    -------
+    t : float
+        Where it stopped [s].
+    dJ : float
+        ∫ εᵀQε dt over the sub-steps taken.
+    status : int
+        DONE, EVENT or PARTIAL (:mod:`drillctl.plant.kernel_codes`).
+
+    See Also
+    --------
+    drillctl.plant.integrator.HybridIntegrator.advance : the Python reference (its smooth sub-steps).
+    drillctl.plant.hybrid_kernel.segment : the caller that also takes the events.
+    """
     nx = x.size
     tol = 1e-15 * max(1.0, abs(end))
     J = 0.0
@@ -116,7 +187,26 @@ def advance_smooth(x, t, end, h, E_half, E_full, vel, modes, law, u, noise, xd0,
 
 @njit
 def _outside(w, mode, phi_c):
-    """HybridIntegrator._outside."""
+    """Whether the speed ``w`` has left the region of ``mode`` (a driven body never does).
+
+    Parameters
+    ----------
+    w : float
+        The friction body's speed [rad/s].
+    mode : int
+        Its mode (0 stick, ±1 slip, 2 driven).
+    phi_c : float
+        Half-width of the sticking band [rad/s].
+
+    Returns
+    -------
+    bool
+        True when ``w`` is outside the mode's region.
+
+    See Also
+    --------
+    drillctl.plant.integrator.HybridIntegrator._outside : the Python reference.
+    """
     if mode == 2:
         return False
     if mode == 0:
@@ -167,7 +257,46 @@ def _substep(x, t, h, E_half, E_full, vel, modes, law, noise, u, iters, z, x_hal
     """HybridIntegrator._substep: one collocation sub-step of length h from t with the
     propagators of h (their first nx rows); fills z = [x, coefficients], x_half, x_full and
     returns the node that left its mode (0.5, 1.0), or 0.0 when none did. ``w`` is scratch
-    (5, m)."""
+    (5, m).
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        Plant state at t, shape (nx,) (not changed).
+    t : float
+        Start time [s].
+    h : float
+        Sub-step length [s].
+    E_half, E_full : numpy.ndarray
+        The first nx rows of e^(M h/2) and e^(M h), shape (nx, nz).
+    vel : numpy.ndarray
+        State index of each friction body's speed, int64, shape (m,).
+    modes : numpy.ndarray
+        Mode of each friction body, int64, shape (m,).
+    law : numpy.ndarray
+        Law row of each friction body, shape (m, 5) (see :func:`advance_smooth`).
+    noise : numpy.ndarray
+        Held friction noise [N m], shape (m,).
+    u : float
+        Held input [V] (a torque drive's [N m]).
+    iters : int
+        Fixed-point passes of a slipping sub-step.
+    z : numpy.ndarray
+        Output: z = [x, input coefficients], shape (nx + 3(1 + m),).
+    x_half, x_full : numpy.ndarray
+        Output: the states at h/2 and h, shape (nx,).
+    w : numpy.ndarray
+        Scratch, shape (5, m).
+
+    Returns
+    -------
+    float
+        The node (as a fraction of h: 0.5 or 1.0) where a body left its mode; 0.0 when none did.
+
+    See Also
+    --------
+    drillctl.plant.integrator.HybridIntegrator._substep : the Python reference (with ``_check``).
+    """
     nx = x.size
     m = modes.size
     p = 1 + m

@@ -41,6 +41,15 @@ def slip_branch(T_C: float, T_B: float, c_v: float, f_T: float, omega: float, si
     sign : float
         Direction of slip, +1 or −1.
 
+    Returns
+    -------
+    float
+        The friction torque of the branch [N m].
+
+    See Also
+    --------
+    drillctl.plant.kernels.slip_branch : this function compiled, as the kernels call it.
+
     Examples
     --------
     >>> math.isclose(slip_branch(60.0, 190.0, 0.05, 0.001, 10.0, 1), 60.0 + 130.0 * math.exp(-0.5) + 0.01)
@@ -58,6 +67,22 @@ def sinusoid(amplitude: float, omega: float, phase: float, t: float) -> float:
     """a sin(ω t + phase) [N m] at time ``t`` [s]: the torque of Section 4.5, of amplitude
     ``amplitude`` [N m], angular frequency ``omega`` [rad/s] and ``phase`` [rad].
 
+    Parameters
+    ----------
+    amplitude : float
+        Amplitude a [N m].
+    omega : float
+        Angular frequency ω [rad/s].
+    phase : float
+        Phase at t = 0 [rad].
+    t : float
+        Time [s].
+
+    Returns
+    -------
+    float
+        The torque [N m].
+
     Examples
     --------
     >>> sinusoid(2.0, math.pi, 0.0, 0.5)
@@ -70,6 +95,20 @@ def reference_at(x0, v, t: float):
     """x_d(t) = x0 + v t: the reference (13) at time ``t`` [s] of a stage whose reference is
     ``x0`` at t = 0 and moves at ``v`` per second (floats or numpy arrays of one shape).
 
+    Parameters
+    ----------
+    x0 : float or numpy.ndarray
+        The reference at t = 0 [rad, rad/s, N m: the state's units].
+    v : float or numpy.ndarray
+        Its rate of change, of x0's shape [the state's units per s].
+    t : float
+        Time [s].
+
+    Returns
+    -------
+    float or numpy.ndarray
+        x_d(t), of x0's shape [the state's units].
+
     Examples
     --------
     >>> reference_at(1.0, 2.0, 3.0)
@@ -81,6 +120,18 @@ def reference_at(x0, v, t: float):
 def saturate(u: float, u_max: float) -> float:
     """clip(u, ±u_max): the drive's limit [V, or N m on a torque drive]; NaN stays NaN (as
     Python's ``min(max(u, -u_max), u_max)``).
+
+    Parameters
+    ----------
+    u : float
+        The commanded input [V, or N m on a torque drive].
+    u_max : float
+        The limit |u| ≤ u_max, in u's unit.
+
+    Returns
+    -------
+    float
+        u clipped to [−u_max, u_max].
 
     Examples
     --------
@@ -99,6 +150,20 @@ def saturate(u: float, u_max: float) -> float:
 def drive_work(u: float, R_DC: float, Ts: float) -> float:
     """u² / R_DC · Ts [J]: the energy (45) the voltage ``u`` [V] held over one sample of ``Ts``
     [s] spends in the armature resistance ``R_DC`` [Ω].
+
+    Parameters
+    ----------
+    u : float
+        The held voltage [V].
+    R_DC : float
+        Armature resistance [Ω].
+    Ts : float
+        Sampling period [s].
+
+    Returns
+    -------
+    float
+        The energy of the sample [J].
 
     Examples
     --------

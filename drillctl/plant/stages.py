@@ -22,8 +22,10 @@ class Stage:
 
     Attributes
     ----------
-    laws : the friction law of each friction torque.
-    ref : the operating point for these laws.
+    laws : tuple of FrictionLaw
+        The friction law of each friction torque.
+    ref : Reference
+        The operating point for these laws.
 
     Examples
     --------
@@ -41,6 +43,25 @@ class StageTable:
     """The stages of a set of friction schedules ``frictions`` on ``plant`` at set-point speed
     ``omega_d`` [rad/s]; stage starts are half-open, [t_s, t_next), within :data:`STAGE_TOL`.
 
+    Parameters
+    ----------
+    plant : Plant
+        The lumped chain the operating points are computed on.
+    omega_d : float
+        Set-point speed ω_d [rad/s].
+    frictions : tuple of FrictionSchedule
+        The friction schedules; their stage starts split the time axis.
+    reference_of : callable, optional
+        ``reference_of(plant, omega_d, laws, bodies)`` computes a stage's operating point
+        (default :func:`~drillctl.plant.chain.reference`; a distributed string has its own).
+
+    Attributes
+    ----------
+    bodies : tuple of int
+        The friction body of each schedule.
+    breaks : list of float
+        Every stage start after t = 0, sorted [s].
+
     Examples
     --------
     Table 3 switches the law on body 3 at t = 1 s; both laws give the same T_F(ω_d), so the two
@@ -57,8 +78,7 @@ class StageTable:
 
     def __init__(self, plant: Plant, omega_d: float, frictions: tuple[FrictionSchedule, ...],
                  reference_of=reference):
-        """``reference_of(plant, omega_d, laws, bodies)`` computes a stage's operating point
-        (default :func:`~drillctl.plant.chain.reference`; a distributed string has its own)."""
+        """Tabulate the stages of ``frictions`` (see the class's Parameters)."""
         self.plant, self.omega_d, self.frictions = plant, omega_d, tuple(frictions)
         self._reference = reference_of
         self.bodies = tuple(fr.body for fr in self.frictions)
@@ -70,6 +90,16 @@ class StageTable:
 
     def at(self, t: float) -> Stage:
         """The stage in force at time ``t`` [s].
+
+        Parameters
+        ----------
+        t : float
+            Time [s].
+
+        Returns
+        -------
+        Stage
+            The laws and operating point in force at ``t`` (built once per stage).
 
         Examples
         --------
@@ -87,7 +117,17 @@ class StageTable:
         return stage
 
     def segments(self, t0: float, t1: float) -> list[tuple[float, float, Stage]]:
-        """[t0, t1] split where a stage starts strictly inside it: (start, end, stage) each.
+        """[t0, t1] split where a stage starts strictly inside it.
+
+        Parameters
+        ----------
+        t0, t1 : float
+            Start and end of the interval [s].
+
+        Returns
+        -------
+        list of (float, float, Stage)
+            (start [s], end [s], stage in force) of each piece, in order.
 
         Examples
         --------

@@ -25,7 +25,69 @@ def wave_advance(phi, om, TD, nsteps, dt, inv_I, k, c, thr, ratio, om_s, law, no
     ``noise`` its noise [N m]; ``drive`` = (a, b, c) of dT_D/dt = a T_D + b u + c ω_0 (a < 0),
     integrated exactly over each step with ω_0 held; ``meas`` the nodes Jx weighs, ``q_phi``,
     ``q_om`` their weights and ``q_TD`` T_D's; ``xd0`` the reference angles at t = 0 of those
-    nodes, turning at ``omega_d``; ``TD_d`` the reference drive torque."""
+    nodes, turning at ``omega_d``; ``TD_d`` the reference drive torque.
+
+    Parameters
+    ----------
+    phi, om : numpy.ndarray
+        Node angles [rad] and speeds [rad/s], shape (n,); advance in place.
+    TD : float
+        Drive torque T_D [N m].
+    nsteps : int
+        Number of steps.
+    dt : float
+        Time step [s].
+    inv_I : numpy.ndarray
+        1 / inertia of each node [1/(kg m^2)], shape (n,).
+    k : numpy.ndarray
+        Stiffness of each element [N m/rad], shape (n − 1,).
+    c : numpy.ndarray
+        Damping of each node [N m s/rad], shape (n,).
+    thr : numpy.ndarray
+        Side-friction threshold T_s of each node [N m], shape (n,).
+    ratio : float
+        Ratio r of kinetic to static side friction.
+    om_s : float
+        Speed ω_s below which the side friction is static [rad/s].
+    law : numpy.ndarray
+        (T_C [N m], T_B [N m], c_v [s/rad], f_T [N m s/rad], φ_c [rad/s], on) of the bit's law.
+    noise : float
+        Bit friction noise [N m].
+    u : float
+        Held input [V] (a torque drive's [N m]).
+    drive : numpy.ndarray
+        (a [1/s], b, c) of dT_D/dt = a T_D + b u + c ω_0.
+    t0 : float
+        Start time [s].
+    xd0 : numpy.ndarray
+        Reference angles at t = 0 of the measured nodes [rad].
+    omega_d : float
+        Set-point speed [rad/s].
+    TD_d : float
+        Reference drive torque [N m].
+    meas : numpy.ndarray
+        Indices of the nodes Jx weighs, int64.
+    q_phi, q_om : numpy.ndarray
+        Their angle and speed weights.
+    q_TD : float
+        T_D's weight.
+
+    Returns
+    -------
+    TD : float
+        The drive torque at the end [N m].
+    J : float
+        ∫ εᵀQε dt by the trapezoidal rule.
+    events : int
+        Mode changes of the bit.
+    mode : int
+        The bit's mode at the end (0 in the band, ±1 slipping).
+
+    See Also
+    --------
+    drillctl.plant.distributed.WaveIntegrator.advance : the Python entry that calls it (no Python
+        twin: the tests hold the formulas to closed forms).
+    """
     n = phi.shape[0]
     T_C, T_B, c_v, f_T, phi_c, on = law[0], law[1], law[2], law[3], law[4], law[5]
     c_s = slip_branch(T_C, T_B, c_v, f_T, phi_c, 1.0) / phi_c          # the band's slope (stick_slope)

@@ -1,0 +1,276 @@
+"""The docstrings of the numerical core are numpydoc with types (issue #34, part 4).
+
+Each public function, class and method of :data:`MODULES` (and each function a kernel module
+exports in ``__all__``) lists every parameter of its signature under ``Parameters`` (a class: its
+constructor's under ``Parameters`` or ``Attributes``) as ``name : type`` on its own line, the
+description indented below it; what returns a value has a ``Returns`` (or ``Yields``) section whose
+entries carry a type. Each compiled kernel and its Python reference name each other under
+``See Also`` (:data:`KERNEL_PAIRS`). The parser is the few lines below (numpydoc is no dependency).
+"""
+from __future__ import annotations
+
+import ast
+import dataclasses
+import importlib
+import inspect
+import re
+import textwrap
+
+import pytest
+
+#: the modules whose docstrings are checked (the lead adds sim/ and control/ as they are done)
+MODULES = (
+    "drillctl.plant", "drillctl.plant.chain", "drillctl.plant.stages", "drillctl.plant.integrator",
+    "drillctl.plant.wave_kernel", "drillctl.plant.kernels", "drillctl.plant.hybrid_kernel",
+    "drillctl.plant.kernel_codes", "drillctl.plant.laws", "drillctl.plant.jit",
+)
+
+#: (compiled kernel, its Python reference): each names the other under See Also
+KERNEL_PAIRS = (
+    ("drillctl.plant.kernels._substep", "drillctl.plant.integrator.HybridIntegrator._substep"),
+    ("drillctl.plant.kernels.advance_smooth", "drillctl.plant.integrator.HybridIntegrator.advance"),
+    ("drillctl.plant.kernels._outside", "drillctl.plant.integrator.HybridIntegrator._outside"),
+    ("drillctl.plant.kernels._slip_torques", "drillctl.plant.integrator.HybridIntegrator._torques"),
+    ("drillctl.plant.hybrid_kernel.segment", "drillctl.plant.integrator.HybridIntegrator.advance"),
+    ("drillctl.plant.hybrid_kernel.interval", "drillctl.plant.integrator.HybridIntegrator.advance_sample"),
+    ("drillctl.plant.hybrid_kernel._locate", "drillctl.plant.integrator.HybridIntegrator._locate"),
+    ("drillctl.plant.hybrid_kernel._illinois", "drillctl.plant.integrator._illinois"),
+    ("drillctl.plant.hybrid_kernel._simpson", "drillctl.plant.integrator.HybridIntegrator._simpson"),
+    ("drillctl.plant.hybrid_kernel.expm", "drillctl.plant.chain.expm"),
+    ("drillctl.plant.wave_kernel.wave_advance", "drillctl.plant.distributed.WaveIntegrator.advance"),
+)
+
+_PARAM_SECTIONS = ("Parameters", "Other Parameters", "Attributes")
+_RETURN_SECTIONS = ("Returns", "Yields")
+
+
+def sections(doc: str | None) -> dict[str, list[str]]:
+    """The numpydoc sections of ``doc``: title -> its lines (a title is a line underlined by dashes)."""
+    lines = inspect.cleandoc(doc or "").splitlines()
+    out: dict[str, list[str]] = {}
+    title = None
+    i = 0
+    while i < len(lines):
+        if i + 1 < len(lines) and lines[i].strip() and re.fullmatch(r"\s*-{3,}\s*", lines[i + 1]):
+            title = lines[i].strip()
+            out[title] = []
+            i += 2
+            continue
+        if title is not None:
+            out[title].append(lines[i])
+        i += 1
+    return out
+
+
+def entries(lines: list[str]) -> list[tuple[str, str | None, bool]]:
+    """(header, type or None, has an indented description) of each entry of a section: an entry
+    starts at the section's own indentation, its description is indented deeper below it."""
+    text = textwrap.dedent("\n".join(lines)).splitlines()
+    out = []
+    for i, line in enumerate(text):
+        if not line.strip() or line[0].isspace():
+            continue
+        described = i + 1 < len(text) and text[i + 1][:1].isspace() and bool(text[i + 1].strip())
+        head, sep, typ = line.partition(" : ")
+        out.append((head.strip(), typ.strip() if sep else None, described))
+    return out
+
+
+def _looks_like_a_type(typ: str) -> bool:
+    """``float``, ``tuple of float``, ``numpy.ndarray, optional``: a few words, not a sentence (the
+    old one-line form ``name : what it is [unit].`` reads as a 'type' otherwise)."""
+    return len(typ.split()) <= 8 and ";" not in typ and not typ.endswith((".", ":"))
+
+
+def documented(doc: str | None, titles=_PARAM_SECTIONS) -> dict[str, str | None]:
+    """name -> type of every parameter the ``titles`` sections of ``doc`` document (``a, b : int``
+    documents both; ``*args`` documents ``args``)."""
+    found: dict[str, str | None] = {}
+    secs = sections(doc)
+    for title in titles:
+        for head, typ, described in entries(secs.get(title, [])):
+            for name in head.split(","):
+                typ_ok = typ if typ and described and _looks_like_a_type(typ) else None
+                found[name.strip().lstrip("*")] = typ_ok
+    return found
+
+
+def _returns_value(fn) -> bool:
+    """Whether the source of ``fn`` returns or yields a value (nested functions aside)."""
+    try:
+        tree = ast.parse(textwrap.dedent(inspect.getsource(fn)))
+    except (OSError, TypeError, SyntaxError):
+        return False
+    top = tree.body[0]
+
+    def walk(node):
+        for child in ast.iter_child_nodes(node):
+            if isinstance(child, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda, ast.ClassDef)):
+                continue
+            if isinstance(child, (ast.Yield, ast.YieldFrom)):
+                return True
+            if isinstance(child, ast.Return) and child.value is not None and not (
+                    isinstance(child.value, ast.Constant) and child.value.value is None):
+                return True
+            if walk(child):
+                return True
+        return False
+
+    return walk(top)
+
+
+def _python(obj):
+    """The Python function behind a numba dispatcher (or the object itself)."""
+    return getattr(obj, "py_func", obj)
+
+
+def _params(fn) -> list[str]:
+    try:
+        sig = inspect.signature(_python(fn))
+    except (TypeError, ValueError):
+        return []
+    return [p for p in sig.parameters if p not in ("self", "cls")]
+
+
+def _function_problems(where: str, fn, doc: str | None, params: list[str]) -> list[str]:
+    problems = []
+    if not (doc or "").strip():
+        return [f"{where}: no docstring"]
+    secs = sections(doc)
+    if params:
+        if not any(t in secs for t in _PARAM_SECTIONS):
+            problems.append(f"{where}: no Parameters section")
+        else:
+            docd = documented(doc)
+            problems += [f"{where}: parameter {p!r} not documented" for p in params if p not in docd]
+            problems += [f"{where}: parameter {p!r} has no ' : type' (and an indented description)"
+                         for p, typ in docd.items() if p in params and typ is None]
+    if fn is not None and _returns_value(_python(fn)):
+        ret = [s for s in _RETURN_SECTIONS if s in secs]
+        if not ret:
+            problems.append(f"{where}: returns a value but has no Returns section")
+        for s in ret:
+            for head, _typ, described in entries(secs[s]):
+                if not described or head.endswith("."):
+                    problems.append(f"{where}: {s} entry {head!r} is no 'type' or 'name : type' line "
+                                    f"with an indented description")
+    return problems
+
+
+def _own(module, name: str, obj) -> bool:
+    return getattr(_python(obj), "__module__", None) == module.__name__
+
+
+def _public(module):
+    """(name, object) of the functions and classes ``module`` defines and makes public."""
+    exported = set(getattr(module, "__all__", ()))
+    for name, obj in vars(module).items():
+        if not (inspect.isfunction(_python(obj)) or inspect.isclass(obj)):
+            continue
+        if (name.startswith("_") and name not in exported) or not _own(module, name, obj):
+            continue
+        yield name, obj
+
+
+def _class_problems(where: str, cls) -> list[str]:
+    problems = []
+    if not (cls.__doc__ or "").strip():
+        return [f"{where}: no docstring"]
+    init = cls.__dict__.get("__init__")
+    if dataclasses.is_dataclass(cls) or init is not None or "__new__" in cls.__dict__:
+        params = _params(cls)
+        docd = {**documented(cls.__doc__), **(documented(init.__doc__) if init is not None else {})}
+        if params and not docd:
+            problems.append(f"{where}: no Parameters or Attributes section")
+        else:
+            problems += [f"{where}: parameter {p!r} not documented" for p in params if p not in docd]
+            problems += [f"{where}: parameter {p!r} has no ' : type' (and an indented description)"
+                         for p in params if p in docd and docd[p] is None]
+    for name, member in cls.__dict__.items():
+        if name.startswith("_"):
+            continue
+        if isinstance(member, property):
+            if not (member.__doc__ or "").strip():
+                problems.append(f"{where}.{name}: no docstring")
+            continue
+        fn = member.__func__ if isinstance(member, (staticmethod, classmethod)) else member
+        if not inspect.isfunction(_python(fn)):
+            continue
+        problems += _function_problems(f"{where}.{name}", fn, fn.__doc__, _params(fn))
+    return problems
+
+
+def problems_of(modname: str) -> list[str]:
+    module = importlib.import_module(modname)
+    out = []
+    for name, obj in _public(module):
+        where = f"{modname}.{name}"
+        if inspect.isclass(obj):
+            out += _class_problems(where, obj)
+        else:
+            out += _function_problems(where, obj, obj.__doc__, _params(obj))
+    return out
+
+
+def _resolve(path: str):
+    parts = path.split(".")
+    for i in range(len(parts), 0, -1):
+        try:
+            obj = importlib.import_module(".".join(parts[:i]))
+        except ImportError:
+            continue
+        for attr in parts[i:]:
+            obj = getattr(obj, attr)
+        return obj
+    raise ImportError(path)
+
+
+def see_also(obj) -> str:
+    return "\n".join(sections(obj.__doc__).get("See Also", []))
+
+
+@pytest.mark.parametrize("modname", MODULES)
+def test_public_docstrings_are_numpydoc_with_types(modname):
+    problems = problems_of(modname)
+    assert not problems, "\n".join(problems)
+
+
+@pytest.mark.parametrize("kernel, reference", KERNEL_PAIRS, ids=[k.rsplit(".", 1)[-1] for k, _ in KERNEL_PAIRS])
+def test_each_kernel_and_its_reference_name_each_other(kernel, reference):
+    def names(text, target):
+        # the full dotted path, or its tail after the package (e.g. integrator.HybridIntegrator._substep)
+        tail = target.split("drillctl.plant.", 1)[-1]
+        return re.search(r"(?<![\w.])(~?drillctl\.plant\.)?" + re.escape(tail) + r"(?![\w])", text) is not None
+
+    assert names(see_also(_resolve(kernel)), reference), f"{kernel}'s See Also does not name {reference}"
+    assert names(see_also(_resolve(reference)), kernel), f"{reference}'s See Also does not name {kernel}"
+
+
+def test_the_parser_reads_a_numpydoc_docstring():
+    """What the checks above rest on: a typed entry, an untyped one, one without a description."""
+    def f(Ts, n, flag, *args):
+        """Do it.
+
+        Parameters
+        ----------
+        Ts : float
+            Sampling period [s].
+        n : number of steps.
+        flag : bool
+        *args : tuple
+            More.
+
+        Returns
+        -------
+        float
+            The answer [s].
+        """
+        return Ts
+
+    assert documented(f.__doc__) == {"Ts": "float", "n": None, "flag": None, "args": "tuple"}
+    probs = _function_problems("f", f, f.__doc__, _params(f))
+    assert sorted(probs) == sorted([
+        "f: parameter 'n' has no ' : type' (and an indented description)",
+        "f: parameter 'flag' has no ' : type' (and an indented description)"])
+    assert _returns_value(f)
+    assert _function_problems("g", None, "Only a summary.", ["x"]) == ["g: no Parameters section"]
