@@ -46,14 +46,22 @@ class BitRockLaw:
 
     Attributes
     ----------
-    a : bit radius [m].
-    epsilon : intrinsic specific energy ε of the rock [Pa].
-    zeta : ratio ζ of the vertical to the horizontal cutting force on a cutter [-].
-    sigma : contact stress σ under the wear flats [Pa].
-    ell : total wear-flat length ℓ [m].
-    mu : friction coefficient μ of the wear flats [-].
-    gamma : bit geometry factor γ [-].
-    n_blades : number of blades n [-], ≥ 1.
+    a : float
+        Bit radius [m].
+    epsilon : float
+        Intrinsic specific energy ε of the rock [Pa].
+    zeta : float
+        Ratio ζ of the vertical to the horizontal cutting force on a cutter [-].
+    sigma : float
+        Contact stress σ under the wear flats [Pa].
+    ell : float
+        Total wear-flat length ℓ [m].
+    mu : float
+        Friction coefficient μ of the wear flats [-].
+    gamma : float
+        Bit geometry factor γ [-].
+    n_blades : int
+        Number of blades n [-], ≥ 1.
 
     Examples
     --------
@@ -83,7 +91,20 @@ class BitRockLaw:
 
     def cutting(self, d: float) -> tuple[float, float]:
         """(W_c [N], T_c [N m]) of the cut at depth ``d`` [m per revolution]: ζ a ε d and ½ a² ε d
-        while d > 0, 0 otherwise."""
+        while d > 0, 0 otherwise.
+
+        Parameters
+        ----------
+        d : float
+            Depth of cut [m per revolution].
+
+        Returns
+        -------
+        W_c : float
+            Cutting weight [N].
+        T_c : float
+            Cutting torque [N m].
+        """
         if d <= 0.0:
             return 0.0, 0.0
         return self.zeta * self.a * self.epsilon * d, 0.5 * self.a * self.a * self.epsilon * d
@@ -101,7 +122,24 @@ class BitRockLaw:
 
     def steady(self, V: float, omega: float) -> tuple[float, float, float]:
         """(d [m], W [N], T [N m]) of steady drilling at ROP ``V`` [m/s] and bit speed ``omega``
-        [rad/s] > 0: d = 2π V/ω, W = W_c + W_f, T = T_c + T_f."""
+        [rad/s] > 0: d = 2π V/ω, W = W_c + W_f, T = T_c + T_f.
+
+        Parameters
+        ----------
+        V : float
+            Rate of penetration [m/s].
+        omega : float
+            Bit speed [rad/s], > 0.
+
+        Returns
+        -------
+        d : float
+            Depth of cut [m].
+        W : float
+            Weight on bit [N].
+        T : float
+            Torque on bit [N m].
+        """
         d = 2.0 * math.pi * V / omega
         W_c, T_c = self.cutting(d)
         W_f, T_f = self.contact
@@ -114,12 +152,16 @@ class Hook:
 
     Attributes
     ----------
-    kind : ``load``: a constant force ``wob`` on the bit (the weight of the BHA less the hook
+    kind : {'load', 'rop'}
+        ``load``: a constant force ``wob`` on the bit (the weight of the BHA less the hook
         load); ``rop``: the top moves down at ``rop`` and pulls the bit through an axial spring
         of ``stiffness``.
-    wob : the force of ``load`` [N].
-    rop : the top's speed of ``rop`` [m/s].
-    stiffness : the axial stiffness between the top and the bit of ``rop`` [N/m].
+    wob : float
+        The force of ``load`` [N].
+    rop : float
+        The top's speed of ``rop`` [m/s].
+    stiffness : float
+        The axial stiffness between the top and the bit of ``rop`` [N/m].
     """
 
     kind: str
@@ -140,7 +182,23 @@ class Hook:
 @dataclass(frozen=True)
 class SteadyDrilling:
     """The steady drilling state at a bit speed: ROP V [m/s], depth of cut d [m], WOB W [N],
-    TOB T [N m], delay t_n [s], and the hook's pre-stretch [m] (``rop``; 0 for ``load``)."""
+    TOB T [N m], delay t_n [s], and the hook's pre-stretch [m] (``rop``; 0 for ``load``).
+
+    Attributes
+    ----------
+    V : float
+        Rate of penetration [m/s].
+    d : float
+        Depth of cut [m].
+    W : float
+        Weight on bit [N].
+    T : float
+        Torque on bit [N m].
+    t_n : float
+        The delay 2π/(n ω) between two blades [s].
+    stretch : float
+        The hook spring's pre-stretch [m] (``rop``; 0 for ``load``).
+    """
 
     V: float
     d: float
@@ -159,14 +217,22 @@ class BitRock:
 
     Attributes
     ----------
-    body : the chain's body the bit is (usually the last).
-    law : the :class:`BitRockLaw`.
-    mass : the axial mass M of bit and BHA [kg].
-    damping : axial viscous damping c_a to the hole [N s/m].
-    hook : the :class:`Hook`.
-    dt : the fixed time step of the scheme, also the history's sampling interval [s].
-    history_cells : cells of the bottom-hole profile per blade sector 2π/n (its angular resolution).
-    omega_max : the fastest bit speed the history must resolve [rad/s].
+    body : int
+        The chain's body the bit is (usually the last).
+    law : BitRockLaw
+        The interface law.
+    mass : float
+        The axial mass M of bit and BHA [kg].
+    damping : float
+        Axial viscous damping c_a to the hole [N s/m].
+    hook : Hook
+        The boundary condition at the top.
+    dt : float
+        The fixed time step of the scheme, also the history's sampling interval [s].
+    history_cells : int
+        Cells of the bottom-hole profile per blade sector 2π/n (its angular resolution).
+    omega_max : float
+        The fastest bit speed the history must resolve [rad/s].
 
     Examples
     --------
@@ -216,6 +282,11 @@ class BitRock:
           dt·ω_a ≤ :data:`STABILITY_MARGIN` (the scheme's limit is dt·ω_a < 2);
         - resolution of the history: the bit turns at most one cell a step up to ``omega_max``,
           ω_max·dt ≤ Δθ (the CFL number of the transport form of the delay).
+
+        Returns
+        -------
+        tuple of (str, str) or None
+            The field to change and why, or None when the scheme is stable and resolved.
         """
         wa = self.omega_axial
         if self.dt * wa > STABILITY_MARGIN:
@@ -235,7 +306,23 @@ class BitRock:
 
         ``load``: the hook's force carries the cut, the contact and the damping,
         W_s = ζ a ε 2πV/ω + a ℓ σ + c_a V, which gives V; ``rop``: V is the top's speed and the
-        spring is stretched by (W + c_a V)/k_h."""
+        spring is stretched by (W + c_a V)/k_h.
+
+        Parameters
+        ----------
+        omega : float
+            Bit speed [rad/s], > 0.
+
+        Returns
+        -------
+        SteadyDrilling
+            V, d, W, T, t_n and the hook's stretch.
+
+        Raises
+        ------
+        ValueError
+            When ``omega`` ≤ 0, or a ``load`` hook's wob does not exceed the contact force.
+        """
         if not omega > 0:
             raise ValueError(f"steady drilling needs a bit speed > 0 rad/s, got {omega}")
         law, hook = self.law, self.hook
@@ -260,7 +347,20 @@ class BitRock:
 
         each found by Newton's method from the ℑ-axis crossing of a delay branch, 2π j/t_n and
         the axial frequency √((K + k_h)/M); the steady state is linearly stable when every
-        real part is < 0 (RGD: never, for c_a = 0 and k_h = 0)."""
+        real part is < 0 (RGD: never, for c_a = 0 and k_h = 0).
+
+        Parameters
+        ----------
+        omega : float
+            Bit speed [rad/s], > 0.
+        count : int, optional
+            How many roots.
+
+        Returns
+        -------
+        list of complex
+            The roots with ℑ s > 0, rightmost first [1/s].
+        """
         K, M, c = self.law.axial_stiffness, self.mass, self.damping
         k_h = self.hook.stiffness if self.hook.kind == "rop" else 0.0
         tau = 2.0 * math.pi / (self.law.n_blades * omega)
@@ -282,16 +382,51 @@ class BitRock:
     # ---- what a friction law offers the loop (the stage table, the initial mode) ----------
     def operating_torque(self, omega_d: float) -> float:
         """The TOB of steady drilling at the set-point ``omega_d`` [rad/s]: what the operating
-        point (13) carries [N m]."""
+        point (13) carries [N m].
+
+        Parameters
+        ----------
+        omega_d : float
+            Set-point speed [rad/s].
+
+        Returns
+        -------
+        float
+            The steady TOB [N m].
+        """
         return self.steady(omega_d).T
 
     def torque_at(self, omega: float, t: float) -> float:
         """Not a function of the speed: the TOB follows from the depth of cut, which the
-        integrator's state carries (:attr:`BitRockState.torques`)."""
+        integrator's state carries (:attr:`BitRockState.torques`).
+
+        Parameters
+        ----------
+        omega : float
+            Bit speed [rad/s].
+        t : float
+            Time [s].
+
+        Raises
+        ------
+        TypeError
+            Always.
+        """
         raise TypeError("the bit-rock torque depends on the cut's history: read the integrator state's torques")
 
     def mode(self, omega: float) -> int:
-        """STICK at rest, else the direction of rotation."""
+        """STICK at rest, else the direction of rotation.
+
+        Parameters
+        ----------
+        omega : float
+            Bit speed [rad/s].
+
+        Returns
+        -------
+        int
+            STICK, SLIP_POS or SLIP_NEG.
+        """
         if omega == 0.0:
             return STICK
         return SLIP_POS if omega > 0 else SLIP_NEG

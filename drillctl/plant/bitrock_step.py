@@ -64,7 +64,39 @@ class BitRockState:
     """The plant state of a bit drilling: the chain's ``x`` [rad, rad/s, N m] and ``modes``
     (STICK while the bit is held at rest) as :class:`~drillctl.plant.integrator.PlantState` has
     them, the axial U [m] and V [m/s], the time t [s], the profile ring (``prof_U`` [m],
-    ``prof_t`` [s] at θ_k, ``k_hi`` the newest k) and what the last step did."""
+    ``prof_t`` [s] at θ_k, ``k_hi`` the newest k) and what the last step did.
+
+    Attributes
+    ----------
+    x : numpy.ndarray
+        The chain's state [φ (rad), φ̇ (rad/s), T_D (N m)].
+    modes : tuple of int
+        The bit's mode (STICK while held at rest, else the direction of rotation).
+    events : int
+        Number of mode changes so far.
+    U : float
+        Axial position of the bit [m] (down positive, 0 at t = 0).
+    V : float
+        Axial speed of the bit [m/s].
+    t : float
+        Time [s].
+    k_hi : int
+        The newest k of the profile ring.
+    head : tuple of float
+        (Φ_max [rad], U [m], t [s]) where the bit has turned furthest.
+    prof_U, prof_t : numpy.ndarray
+        The profile ring: U [m] and t [s] at each θ_k.
+    torques : numpy.ndarray
+        The TOB of the last step [N m], shape (1,).
+    wob : float
+        The WOB of the last step [N].
+    depth : float
+        Depth of cut d [m] at the last step.
+    delay : float
+        t_n [s] at the last step.
+    means : tuple of float
+        Means over the sampling interval that ended at t: ROP [m/s], WOB [N], TOB [N m].
+    """
 
     x: np.ndarray
     modes: tuple[int, ...]
@@ -85,7 +117,13 @@ class BitRockState:
     means: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
     def recorded(self) -> dict[str, float]:
-        """The values of :data:`RECORDED` now."""
+        """The values of :data:`RECORDED` now.
+
+        Returns
+        -------
+        dict of str to float
+            Each name of :data:`RECORDED` and its value, in its unit.
+        """
         rop, wob, tob = self.means
         return {"bit_rop": rop, "bit_wob": wob, "bit_tob": tob,
                 "bit_depth": self.depth, "bit_delay": self.delay, "bit_position": self.U}
@@ -98,11 +136,16 @@ class BitRockIntegrator:
 
     Parameters
     ----------
-    plant : the chain (its DC motor drives body 0).
-    bit : the :class:`~drillctl.plant.bitrock.BitRock` (its ``body`` is the friction body).
-    omega_d : the set-point speed [rad/s]; the history before t = 0 is steady drilling there.
-    Ts : the sampling period [s], a whole number of steps ``bit.dt``.
-    Q : the weight of Jx (44).
+    plant : Plant
+        The chain (its DC motor drives body 0).
+    bit : BitRock
+        The :class:`~drillctl.plant.bitrock.BitRock` (its ``body`` is the friction body).
+    omega_d : float
+        The set-point speed [rad/s]; the history before t = 0 is steady drilling there.
+    Ts : float
+        The sampling period [s], a whole number of steps ``bit.dt``.
+    Q : numpy.ndarray
+        The weight of Jx (44).
     """
 
     def __init__(self, plant: Plant, bit: BitRock, omega_d: float, Ts: float, Q: np.ndarray):
@@ -124,7 +167,22 @@ class BitRockIntegrator:
     def initial_state(self, x0: np.ndarray, laws=None, V0: float = 0.0) -> BitRockState:
         """The state at t = 0 from the chain's ``x0`` and the bit's speed ``V0`` [m/s], at U = 0;
         the profile is that of steady drilling at the set-point up to t = 0 (Φ = Φ_0 + ω_d t,
-        U = V_d t for t ≤ 0): a bit that has drilled, then stopped (or not) on bottom."""
+        U = V_d t for t ≤ 0): a bit that has drilled, then stopped (or not) on bottom.
+
+        Parameters
+        ----------
+        x0 : numpy.ndarray
+            The chain's state at t = 0 [rad, rad/s, N m].
+        laws : object, optional
+            Unused (the interface of :class:`~drillctl.plant.integrator.HybridIntegrator`).
+        V0 : float, optional
+            The bit's axial speed [m/s].
+
+        Returns
+        -------
+        BitRockState
+            The state at t = 0.
+        """
         x0 = np.array(x0, dtype=float)
         phi0, cell, s = float(x0[self.i_phi]), self.bit.cell, self.steady
         k_hi = math.floor(phi0 / cell)
@@ -221,7 +279,24 @@ class BitRockIntegrator:
 
     def step(self, state: BitRockState, u: float, noise: float, xd0: np.ndarray, vd: np.ndarray) -> float:
         """Advance ``state`` in place by one step h with the voltage ``u`` [V] and the friction
-        noise ``noise`` [N m] held; returns ∫ εᵀQε dt over the step (Simpson)."""
+        noise ``noise`` [N m] held; returns ∫ εᵀQε dt over the step (Simpson).
+
+        Parameters
+        ----------
+        state : BitRockState
+            Advanced in place.
+        u : float
+            Held voltage [V].
+        noise : float
+            Held friction noise [N m].
+        xd0, vd : numpy.ndarray
+            Reference x_d(0) and its rate v_d of the stage (13).
+
+        Returns
+        -------
+        float
+            ∫ εᵀQε dt over the step.
+        """
         x, h = state.x, self.h
         d, delay = self._depth(state)
         on_bottom = d > 0.0
@@ -251,7 +326,28 @@ class BitRockIntegrator:
     def advance_sample(self, state: BitRockState, t0: float, t1: float, u: float, noise: np.ndarray,
                        stages) -> tuple[BitRockState, float]:
         """One sampling interval [t0, t1] [s]: ``steps`` steps with ``u`` [V] and ``noise[0]``
-        [N m] held; returns the new state and ∫ εᵀQε dt (against the stage's reference)."""
+        [N m] held; returns the new state and ∫ εᵀQε dt (against the stage's reference).
+
+        Parameters
+        ----------
+        state : BitRockState
+            The state at t0 (not changed).
+        t0, t1 : float
+            The sampling interval [s].
+        u : float
+            Held voltage [V].
+        noise : numpy.ndarray
+            Held friction noise [N m] (the first entry).
+        stages : StageTable
+            The references in force (the stage at t0).
+
+        Returns
+        -------
+        state : BitRockState
+            The state at t1.
+        J : float
+            ∫ εᵀQε dt over the interval.
+        """
         ref = stages.at(t0).ref
         new = BitRockState(x=state.x.copy(), modes=state.modes, events=state.events, U=state.U, V=state.V,
                            t=t0, k_hi=state.k_hi, head=state.head, prof_U=state.prof_U.copy(),

@@ -63,8 +63,14 @@ class Section:
 
     Attributes
     ----------
-    length : [m]; od, id : outer and inner diameters [m]; G : shear modulus [Pa];
-    rho : density [kg/m³].
+    length : float
+        Length of the section [m].
+    od, id : float
+        Outer and inner diameters [m].
+    G : float
+        Shear modulus [Pa].
+    rho : float
+        Density [kg/m³].
 
     Examples
     --------
@@ -114,8 +120,10 @@ class Inclination:
 
     Attributes
     ----------
-    md : measured depths [m], strictly increasing from 0.
-    degrees : inclination at each depth [°], 0 vertical.
+    md : tuple of float
+        Measured depths [m], strictly increasing from 0.
+    degrees : tuple of float
+        Inclination at each depth [°], 0 vertical.
     """
 
     md: tuple[float, ...] = (0.0,)
@@ -132,7 +140,18 @@ class Inclination:
             raise ValueError("inclinations lie in 0..180 degrees")
 
     def at(self, x: np.ndarray) -> np.ndarray:
-        """θ [rad] at depths ``x`` [m] (held beyond the last point)."""
+        """θ [rad] at depths ``x`` [m] (held beyond the last point).
+
+        Parameters
+        ----------
+        x : numpy.ndarray
+            Measured depths [m].
+
+        Returns
+        -------
+        numpy.ndarray
+            θ at each depth [rad].
+        """
         return np.deg2rad(np.interp(x, self.md, self.degrees))
 
 
@@ -142,11 +161,15 @@ class SideFriction:
 
     Attributes
     ----------
-    mu : static friction coefficient μ.
-    ratio : dynamic / static friction r.
-    omega_s : speed [rad/s] up to which the friction is static (limited to ±F_s, A&S's ω_c of
+    mu : float
+        Static friction coefficient μ [-].
+    ratio : float
+        Dynamic / static friction r [-].
+    omega_s : float
+        Speed [rad/s] up to which the friction is static (limited to ±F_s, A&S's ω_c of
         eq. 22), above which it is kinetic (±r F_s).
-    inclination : the hole's profile.
+    inclination : Inclination
+        The hole's profile.
     """
 
     mu: float = 0.0
@@ -165,12 +188,18 @@ class DistributedString:
 
     Attributes
     ----------
-    sections : from the top down.
-    top_inertia : the top drive's inertia [kg m²] (on node 0).
-    cells : number of cells N (N + 1 nodes).
-    damping : distributed viscous damping c [N m s/rad per m of string].
-    side : the side friction.
-    bit_inertia : a lumped inertia at the bit [kg m²] (on node N).
+    sections : tuple of Section
+        The sections, from the top down.
+    top_inertia : float
+        The top drive's inertia [kg m²] (on node 0).
+    cells : int
+        Number of cells N (N + 1 nodes).
+    damping : float
+        Distributed viscous damping c [N m s/rad per m of string].
+    side : SideFriction
+        The side friction.
+    bit_inertia : float
+        A lumped inertia at the bit [kg m²] (on node N).
 
     Examples
     --------
@@ -205,6 +234,7 @@ class DistributedString:
 
     @property
     def n_nodes(self) -> int:
+        """Number of nodes N + 1 of the discretisation."""
         return self.cells + 1
 
     @property
@@ -215,11 +245,28 @@ class DistributedString:
     def held_at(self, omega_d: float) -> bool:
         """Whether the side friction holds the string at ω_d [rad/s]: somewhere it has a
         threshold and |ω_d| ≤ ω_s (inside the static band, eq. 22), so that no steady rotation is
-        unique."""
+        unique.
+
+        Parameters
+        ----------
+        omega_d : float
+            Set-point speed ω_d [rad/s].
+
+        Returns
+        -------
+        bool
+            True when the side friction holds the string at ω_d.
+        """
         return bool(np.any(self.chain()["threshold"] > 0)) and abs(omega_d) <= self.side.omega_s
 
     def cells_per_section(self) -> list[int]:
-        """Cells of each section, in proportion to its length (largest remainders), >= 1 each."""
+        """Cells of each section, in proportion to its length (largest remainders), >= 1 each.
+
+        Returns
+        -------
+        list of int
+            The cells of each section, summing to ``cells``.
+        """
         L = np.array([s.length for s in self.sections])
         want = self.cells * L / L.sum()
         n = np.maximum(np.floor(want).astype(int), 1)
@@ -230,7 +277,17 @@ class DistributedString:
         return n.tolist()
 
     def elements(self) -> tuple[np.ndarray, np.ndarray, list[Section]]:
-        """(Δx of each cell [m], depth of each node [m], the section of each cell)."""
+        """(Δx of each cell [m], depth of each node [m], the section of each cell).
+
+        Returns
+        -------
+        dx : numpy.ndarray
+            Length of each cell [m], shape (N,).
+        depth : numpy.ndarray
+            Measured depth of each node [m], shape (N + 1,).
+        sections : list of Section
+            The section of each cell.
+        """
         dx, secs = [], []
         for s, n in zip(self.sections, self.cells_per_section()):
             dx += [s.length / n] * n
@@ -242,7 +299,14 @@ class DistributedString:
         """The lumped chain of the discretisation: node ``inertia`` [kg m²], element ``stiffness``
         [N m/rad], node ``damping`` to the ground [N m s/rad], node side-friction ``threshold``
         [N m], node ``depth`` [m]. Built once per string (it is frozen); each call hands out
-        copies, so no caller writes into another's."""
+        copies, so no caller writes into another's.
+
+        Returns
+        -------
+        dict of str to numpy.ndarray
+            ``inertia`` [kg m²], ``damping`` [N m s/rad], ``threshold`` [N m], ``depth`` [m] of each
+            node (N + 1); ``stiffness`` [N m/rad] of each element (N).
+        """
         built = self.__dict__.get("_chain")
         if built is None:
             built = self._build_chain()
@@ -286,7 +350,20 @@ class DistributedString:
 
     def natural_frequencies(self, bit: str = "free", count: int = 3) -> np.ndarray:
         """The lowest ``count`` non-zero natural frequencies [rad/s] of the discretised chain,
-        undamped, the top drive free to turn, the bit ``free`` or ``fixed``."""
+        undamped, the top drive free to turn, the bit ``free`` or ``fixed``.
+
+        Parameters
+        ----------
+        bit : {'free', 'fixed'}, optional
+            The bit's end condition.
+        count : int, optional
+            How many frequencies.
+
+        Returns
+        -------
+        numpy.ndarray
+            The frequencies, ascending [rad/s].
+        """
         from scipy.linalg import eigh_tridiagonal
 
         w2 = eigh_tridiagonal(*self._scaled_stiffness(bit), eigvals_only=True)
@@ -296,7 +373,13 @@ class DistributedString:
 
     def max_frequency(self) -> float:
         """ω_max [rad/s], the highest natural frequency of the chain (bit free); solved once per
-        string."""
+        string.
+
+        Returns
+        -------
+        float
+            ω_max [rad/s].
+        """
         from scipy.linalg import eigh_tridiagonal
 
         w_max = self.__dict__.get("_w_max")
@@ -308,7 +391,13 @@ class DistributedString:
         return w_max
 
     def stable_step(self) -> float:
-        """The largest stable time step of the scheme, 2 / ω_max [s] (≈ Δx / c)."""
+        """The largest stable time step of the scheme, 2 / ω_max [s] (≈ Δx / c).
+
+        Returns
+        -------
+        float
+            2 / ω_max [s].
+        """
         return 2.0 / self.max_frequency()
 
 
@@ -319,6 +408,26 @@ def frequency_equation_roots(sections: tuple[Section, ...], top_inertia: float, 
     a section of length l as [[cos βl, sin βl / (G J β)], [−G J β sin βl, cos βl]], β = Ω/c; the
     top drive gives T(0) = −I_top Ω² θ(0), and the bit T(L) = I_bit Ω² θ(L) (free) or θ(L) = 0
     (fixed). Found on a fine grid and refined by Brent's method.
+
+    Parameters
+    ----------
+    sections : tuple of Section
+        The sections, from the top down.
+    top_inertia : float
+        The top drive's inertia [kg m²].
+    bit : {'free', 'fixed'}, optional
+        The bit's end condition.
+    count : int, optional
+        How many frequencies.
+    bit_inertia : float, optional
+        A lumped inertia at the bit [kg m²] (bit free).
+    omega_max : float, optional
+        Top of the search grid [rad/s] (default: (count + 2) π over the travel time).
+
+    Returns
+    -------
+    numpy.ndarray
+        The roots found below ``omega_max``, ascending [rad/s].
 
     Examples
     --------
@@ -365,6 +474,21 @@ class Drive:
     the voltage u [V]; ``torque`` is a drive that follows its torque command u [N m] with a first-
     order lag ``lag`` [s] (a VFD's current loop). ``u_max`` bounds |u| [V or N m].
 
+    Attributes
+    ----------
+    kind : {'dc_motor', 'torque'}
+        Which motor.
+    u_max : float
+        Bound on |u| [V for a DC motor, N m for a torque drive].
+    lag : float
+        A torque drive's first-order lag [s] (0 for a DC motor).
+    R : float
+        A DC motor's armature resistance [Ω].
+    L : float
+        Its armature inductance [H].
+    K_e : float
+        Its motor constant [N m/A] = [V s/rad].
+
     Examples
     --------
     >>> Drive.torque(lag=0.005, u_max=60e3).coefficients()
@@ -380,18 +504,60 @@ class Drive:
 
     @classmethod
     def torque(cls, lag: float, u_max: float) -> "Drive":
+        """A drive that follows its torque command u [N m] with a first-order lag.
+
+        Parameters
+        ----------
+        lag : float
+            First-order lag of the torque loop [s], > 0.
+        u_max : float
+            Torque limit [N m], > 0.
+
+        Returns
+        -------
+        Drive
+            A ``torque`` drive.
+        """
         if not (lag > 0 and u_max > 0):
             raise ValueError("a torque drive needs lag > 0 s and u_max > 0 N m")
         return cls("torque", u_max=u_max, lag=lag)
 
     @classmethod
     def dc_motor(cls, R: float, L: float, K_e: float, u_max: float) -> "Drive":
+        """The paper's DC motor, driven by the voltage u [V].
+
+        Parameters
+        ----------
+        R : float
+            Armature resistance [Ω].
+        L : float
+            Armature inductance [H].
+        K_e : float
+            Motor constant [N m/A] = [V s/rad].
+        u_max : float
+            Voltage limit [V].
+
+        Returns
+        -------
+        Drive
+            A ``dc_motor`` drive.
+        """
         if not (R > 0 and L > 0 and K_e > 0 and u_max > 0):
             raise ValueError("a DC motor needs R, L, K_e, u_max > 0")
         return cls("dc_motor", u_max=u_max, R=R, L=L, K_e=K_e)
 
     def coefficients(self) -> tuple[float, float, float]:
-        """(a, b, c) of dT_D/dt = a T_D + b u + c ω_0."""
+        """(a, b, c) of dT_D/dt = a T_D + b u + c ω_0.
+
+        Returns
+        -------
+        a : float
+            [1/s].
+        b : float
+            [N m/(V s)] for a DC motor, [1/s] for a torque drive.
+        c : float
+            [N m/rad].
+        """
         if self.kind == "torque":
             return (-1.0 / self.lag, 1.0 / self.lag, 0.0)
         return (-self.R / self.L, self.K_e / self.L, -self.K_e ** 2 / self.L)
@@ -399,11 +565,35 @@ class Drive:
     def stable_step(self, top_inertia: float) -> float:
         """The largest step [s] the drive's coupling to the top drive allows: a DC motor's back-emf
         acts on the top drive as a damper K_e²/R (stepped explicitly: dt < 2 I_top R / K_e²); a
-        torque drive adds no bound."""
+        torque drive adds no bound.
+
+        Parameters
+        ----------
+        top_inertia : float
+            The top drive's inertia [kg m²].
+
+        Returns
+        -------
+        float
+            The bound [s]; inf for a torque drive.
+        """
         return math.inf if self.kind == "torque" else 2.0 * top_inertia * self.R / self.K_e ** 2
 
     def input_at(self, T_D: float, omega_0: float) -> float:
-        """The u that holds T_D steady at top-drive speed ω_0."""
+        """The u that holds T_D steady at top-drive speed ω_0.
+
+        Parameters
+        ----------
+        T_D : float
+            Drive torque [N m].
+        omega_0 : float
+            Top-drive speed [rad/s].
+
+        Returns
+        -------
+        float
+            The input u [V or N m].
+        """
         a, b, c = self.coefficients()
         return -(a * T_D + c * omega_0) / b
 
@@ -414,9 +604,19 @@ class OperatingPoint:
 
     Attributes
     ----------
-    omega_d : [rad/s]; phi0 : node angles at t = 0 [rad] (φ_0 = 0, each lower node behind by
-    the twist of the elements above it); torque : torque carried by each element [N m];
-    T_D : the drive torque [N m]; u_d : the drive input that holds it; bit_torque : T_F(ω_d) [N m].
+    omega_d : float
+        Set-point speed [rad/s].
+    phi0 : numpy.ndarray
+        Node angles at t = 0 [rad] (φ_0 = 0, each lower node behind by the twist of the elements
+        above it).
+    torque : numpy.ndarray
+        Torque carried by each element [N m].
+    T_D : float
+        The drive torque [N m].
+    u_d : float
+        The drive input that holds it [V or N m].
+    bit_torque : float
+        T_F(ω_d) [N m].
     """
 
     omega_d: float
@@ -433,8 +633,12 @@ class WaveIntegrator:
 
     Parameters
     ----------
-    string, drive : the plant.
-    dt : time step [s]; refused unless dt < 2 / ω_max (the stability condition, ≈ Δx / c).
+    string : DistributedString
+        The string.
+    drive : Drive
+        Its top drive's motor.
+    dt : float
+        Time step [s]; refused unless dt < 2 / ω_max (the stability condition, ≈ Δx / c).
     """
 
     def __init__(self, string: DistributedString, drive: Drive, dt: float):
@@ -458,7 +662,25 @@ class WaveIntegrator:
         """The steady rotation at ω_d with the bit's friction T_F(ω_d) = ``bit_torque`` [N m]:
         each element carries the losses of every node below it (damping c ω_d, kinetic side
         friction r F_s, the bit's torque). Needs |ω_d| > omega_s (at or below, the side friction holds
-        the string and the steady state is not unique)."""
+        the string and the steady state is not unique).
+
+        Parameters
+        ----------
+        omega_d : float
+            Set-point speed ω_d [rad/s].
+        bit_torque : float
+            The bit's friction T_F(ω_d) [N m].
+
+        Returns
+        -------
+        OperatingPoint
+            The twists, element torques, T_D and u_d.
+
+        Raises
+        ------
+        ValueError
+            When the side friction holds the string at ω_d.
+        """
         side = self.string.side
         if self.string.held_at(omega_d):
             raise ValueError(f"omega_d = {omega_d:g} rad/s is at or below the side friction's omega_s = "
@@ -473,7 +695,18 @@ class WaveIntegrator:
         return OperatingPoint(omega_d, phi0, torque, T_D, self.drive.input_at(T_D, omega_d), bit_torque)
 
     def steps_per(self, Ts: float) -> int:
-        """Steps of at most ``dt`` in one interval ``Ts``."""
+        """Steps of at most ``dt`` in one interval ``Ts``.
+
+        Parameters
+        ----------
+        Ts : float
+            Sampling period [s].
+
+        Returns
+        -------
+        int
+            Number of steps, ≥ 1.
+        """
         return _steps_per(Ts, self.dt)
 
     def advance(self, phi: np.ndarray, om: np.ndarray, T_D: float, t0: float, span: float, u: float,
@@ -541,7 +774,18 @@ class WaveIntegrator:
                             np.asarray(q[1], dtype=float), float(q[2]))
 
     def energy(self, phi: np.ndarray, om: np.ndarray) -> float:
-        """Kinetic plus elastic energy of the chain [J]."""
+        """Kinetic plus elastic energy of the chain [J].
+
+        Parameters
+        ----------
+        phi, om : numpy.ndarray
+            Node angles [rad] and speeds [rad/s].
+
+        Returns
+        -------
+        float
+            The energy [J].
+        """
         return float(0.5 * np.sum(om ** 2 / self.inv_I) + 0.5 * np.sum(self.k * np.diff(phi) ** 2))
 
 
@@ -554,10 +798,14 @@ class FieldString:
 
     Attributes
     ----------
-    string : the distributed string.
-    drive : the top drive's motor.
-    model_elements : elements of the design model.
-    dt : the time step [s] of the string (0: 90 % of the stable step).
+    string : DistributedString
+        The distributed string.
+    drive : Drive
+        The top drive's motor.
+    model_elements : int
+        Elements of the design model.
+    dt : float
+        The time step [s] of the string (0: 90 % of the stable step).
     """
 
     string: DistributedString
@@ -588,31 +836,75 @@ class FieldString:
     def model_plant(self) -> Plant:
         """The design model: the string lumped into ``model_elements`` elements (no distributed
         damping or side friction: at the operating point the kinetic side friction is constant,
-        so it drops out of the error dynamics, and the damping is left to the feedback)."""
+        so it drops out of the error dynamics, and the damping is left to the feedback).
+
+        Returns
+        -------
+        Plant
+            The design model's chain.
+        """
         return self._plant(dataclasses.replace(self.string, cells=self.model_elements).chain())
 
     def chain_plant(self) -> Plant:
-        """The string's own node chain as a :class:`Plant` (its labels, indices, the drive)."""
+        """The string's own node chain as a :class:`Plant` (its labels, indices, the drive).
+
+        Returns
+        -------
+        Plant
+            The string's node chain.
+        """
         return self._plant(self.string.chain())
 
     def model_nodes(self) -> np.ndarray:
-        """The node of the string nearest to each body of the design model (by depth)."""
+        """The node of the string nearest to each body of the design model (by depth).
+
+        Returns
+        -------
+        numpy.ndarray
+            The node of each model body, int64.
+        """
         fine = self.string.elements()[1]
         coarse = dataclasses.replace(self.string, cells=self.model_elements).elements()[1]
         return np.array([int(np.argmin(np.abs(fine - z))) for z in coarse], dtype=np.int64)
 
     def measure_index(self) -> np.ndarray:
-        """Index into the string's state [φ_0..φ_N, φ̇_0..φ̇_N, T_D] of each entry of the model's."""
+        """Index into the string's state [φ_0..φ_N, φ̇_0..φ̇_N, T_D] of each entry of the model's.
+
+        Returns
+        -------
+        numpy.ndarray
+            The indices, int64, of the model's state's length.
+        """
         nodes, n = self.model_nodes(), self.string.n_nodes
         return np.concatenate([nodes, n + nodes, [2 * n]]).astype(np.int64)
 
     def integrator(self) -> WaveIntegrator:
+        """The :class:`WaveIntegrator` of the string and drive with the time step :attr:`step`.
+
+        Returns
+        -------
+        WaveIntegrator
+            A new integrator.
+        """
         return WaveIntegrator(self.string, self.drive, self.step)
 
     def check_run_size(self, duration: float, Ts: float) -> None:
         """ValueError when a run of ``duration`` [s] sampled every ``Ts`` [s] would take more than
         :data:`MAX_CELL_STEPS` cell-steps, before it starts (the string's bound, as
-        :func:`drillctl.sim.simulate.check_run_size` bounds the lumped chain's sub-steps)."""
+        :func:`drillctl.sim.simulate.check_run_size` bounds the lumped chain's sub-steps).
+
+        Parameters
+        ----------
+        duration : float
+            Length of the run [s].
+        Ts : float
+            Sampling period [s].
+
+        Raises
+        ------
+        ValueError
+            When the run would take more than :data:`MAX_CELL_STEPS` cell-steps.
+        """
         K, per, nodes = duration / Ts, _steps_per(Ts, self.step), self.string.n_nodes
         if K * per * nodes > MAX_CELL_STEPS:
             raise ValueError(f"{K:,.0f} samples x {per:,} steps of dt = {self.step:.3g} s x {nodes:,} nodes = "
@@ -624,7 +916,15 @@ class FieldIntegrator:
     """The :class:`~drillctl.plant.integrator.HybridIntegrator` interface of a :class:`FieldString`
     for :class:`~drillctl.sim.simulate.ClosedLoop`: a sampling interval split at stage starts,
     each segment stepped by :class:`WaveIntegrator`, Jx weighing the model's Q at the measured
-    nodes."""
+    nodes.
+
+    Parameters
+    ----------
+    field_ : FieldString
+        The plant.
+    Q : numpy.ndarray
+        The model's weight of Jx (44); its diagonal weighs the measured nodes.
+    """
 
     def __init__(self, field_: FieldString, Q: np.ndarray):
         self.field = field_
@@ -636,6 +936,20 @@ class FieldIntegrator:
         self.n = field_.string.n_nodes
 
     def initial_state(self, x0: np.ndarray, laws):
+        """The state ``x0`` with the bit in the mode its speed is in.
+
+        Parameters
+        ----------
+        x0 : numpy.ndarray
+            The string's state [φ_0..φ_N (rad), φ̇_0..φ̇_N (rad/s), T_D (N m)].
+        laws : tuple of FrictionLaw
+            The bit's law at t = 0 (the first).
+
+        Returns
+        -------
+        PlantState
+            A copy of ``x0`` and the bit's mode.
+        """
         from .integrator import PlantState
 
         x0 = np.array(x0, dtype=float)
@@ -643,6 +957,29 @@ class FieldIntegrator:
         return PlantState(x=x0, modes=(law.mode(x0[2 * self.n - 1]),))
 
     def advance_sample(self, state, t0: float, t1: float, u: float, noise: np.ndarray, stages):
+        """Integrate one sampling interval [t0, t1] split where a stage starts, as
+        :meth:`drillctl.plant.integrator.HybridIntegrator.advance_sample` does.
+
+        Parameters
+        ----------
+        state : PlantState
+            The string's state at t0.
+        t0, t1 : float
+            The sampling interval [s].
+        u : float
+            Held input [V or N m].
+        noise : numpy.ndarray
+            Held bit friction noise [N m] (the first entry).
+        stages : StageTable
+            The laws and references in force.
+
+        Returns
+        -------
+        state : PlantState
+            The state at t1.
+        J : float
+            ∫ εᵀQε dt over the measured nodes.
+        """
         from .integrator import PlantState
 
         n, x = self.n, state.x.copy()
@@ -661,7 +998,24 @@ class FieldIntegrator:
 
 def field_reference(field_: FieldString, omega_d: float, laws, friction_bodies):
     """The :class:`~drillctl.plant.chain.Reference` of the string's state at ω_d: every node at
-    ω_d, the twists of :meth:`WaveIntegrator.operating_point`, T_D and u_d holding them."""
+    ω_d, the twists of :meth:`WaveIntegrator.operating_point`, T_D and u_d holding them.
+
+    Parameters
+    ----------
+    field_ : FieldString
+        The plant.
+    omega_d : float
+        Set-point speed ω_d [rad/s].
+    laws : tuple of FrictionLaw
+        The law in force at the bit (the first is used).
+    friction_bodies : tuple of int
+        The friction body of each law (unused: the bit's).
+
+    Returns
+    -------
+    Reference
+        x_d(0), ẋ_d, u_d, the twists and T_F(ω_d) of the string's state.
+    """
     from .chain import Reference
 
     wave = field_.integrator()

@@ -30,6 +30,16 @@ def bad_stage_start(t_starts) -> tuple[int, str] | None:
     """(index, problem) of the first stage start time [s] that is wrong — the first is not 0,
     or one does not exceed the one before — or None.
 
+    Parameters
+    ----------
+    t_starts : sequence of float
+        Start time of each stage [s].
+
+    Returns
+    -------
+    tuple of (int, str) or None
+        The index of the first wrong start and the problem, or None.
+
     Examples
     --------
     >>> bad_stage_start((0.0, 2.0, 1.0))
@@ -47,6 +57,16 @@ def bad_stage_start(t_starts) -> tuple[int, str] | None:
 
 def check_stage_starts(t_starts) -> None:
     """Raise ValueError unless the stage start times begin at 0 and increase strictly [s].
+
+    Parameters
+    ----------
+    t_starts : sequence of float
+        Start time of each stage [s].
+
+    Raises
+    ------
+    ValueError
+        With the problem :func:`bad_stage_start` finds.
 
     Examples
     --------
@@ -66,11 +86,16 @@ class FrictionLaw:
 
     Attributes
     ----------
-    T_C : Coulomb friction torque [N m].
-    T_B : static (breakaway) friction torque [N m].
-    c_v : Stribeck steepness [s/rad].
-    f_T : viscous friction coefficient [N m s/rad].
-    phi_c : half-width of the sticking band [rad/s].
+    T_C : float
+        Coulomb friction torque [N m].
+    T_B : float
+        Static (breakaway) friction torque [N m].
+    c_v : float
+        Stribeck steepness [s/rad].
+    f_T : float
+        Viscous friction coefficient [N m s/rad].
+    phi_c : float
+        Half-width of the sticking band [rad/s].
 
     Examples
     --------
@@ -111,6 +136,18 @@ class FrictionLaw:
         """The slipping branch of (1) for direction ``sign`` (±1) at angular velocity ``omega``
         [rad/s], extended analytically to every ω so that it is smooth inside one mode [N m].
 
+        Parameters
+        ----------
+        omega : float
+            Angular velocity [rad/s].
+        sign : int
+            Direction of slip, +1 or −1.
+
+        Returns
+        -------
+        float
+            The branch's torque [N m] (:func:`drillctl.plant.laws.slip_branch`).
+
         Examples
         --------
         >>> law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)   # Table 2
@@ -121,6 +158,16 @@ class FrictionLaw:
 
     def torque(self, omega: float) -> float:
         """Friction torque T_F(ω) of (1) [N m] for angular velocity ``omega`` [rad/s].
+
+        Parameters
+        ----------
+        omega : float
+            Angular velocity [rad/s].
+
+        Returns
+        -------
+        float
+            T_F(ω) [N m].
 
         Examples
         --------
@@ -139,6 +186,16 @@ class FrictionLaw:
     def torque_array(self, omega: np.ndarray) -> np.ndarray:
         """Vectorised :meth:`torque`: T_F [N m] of every angular velocity in ``omega`` [rad/s].
 
+        Parameters
+        ----------
+        omega : array_like
+            Angular velocities [rad/s].
+
+        Returns
+        -------
+        numpy.ndarray
+            T_F of each [N m], of ``omega``'s shape.
+
         Examples
         --------
         >>> law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)   # Table 2
@@ -153,6 +210,18 @@ class FrictionLaw:
         """T_F [N m] at angular velocity ``omega`` [rad/s]; the law does not depend on the time
         ``t`` [s] (the common interface with :class:`Sinusoid`).
 
+        Parameters
+        ----------
+        omega : float
+            Angular velocity [rad/s].
+        t : float
+            Time [s] (unused).
+
+        Returns
+        -------
+        float
+            T_F(ω) [N m].
+
         Examples
         --------
         >>> law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)   # Table 2
@@ -165,6 +234,16 @@ class FrictionLaw:
         """The torque the operating point of (13) carries at set-point speed ``omega_d``:
         T_F(ω_d) [N m].
 
+        Parameters
+        ----------
+        omega_d : float
+            Set-point speed ω_d [rad/s].
+
+        Returns
+        -------
+        float
+            T_F(ω_d) [N m].
+
         Examples
         --------
         >>> law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)   # Table 2
@@ -175,6 +254,16 @@ class FrictionLaw:
 
     def mode(self, omega: float) -> int:
         """Mode of a body moving at ``omega``: STICK inside the band, else the slip direction.
+
+        Parameters
+        ----------
+        omega : float
+            Angular velocity [rad/s].
+
+        Returns
+        -------
+        int
+            STICK, SLIP_POS or SLIP_NEG.
 
         Examples
         --------
@@ -197,9 +286,12 @@ class Sinusoid:
 
     Attributes
     ----------
-    amplitude : a [N m].
-    frequency : f [Hz].
-    phase : [rad], at t = 0.
+    amplitude : float
+        a [N m].
+    frequency : float
+        f [Hz].
+    phase : float
+        Phase at t = 0 [rad].
 
     Examples
     --------
@@ -228,15 +320,50 @@ class Sinusoid:
         return 2.0 * math.pi * self.frequency
 
     def torque_at(self, omega: float, t: float) -> float:
-        """a sin(2π f t + phase) [N m] at time ``t`` [s], whatever the speed ``omega``."""
+        """a sin(2π f t + phase) [N m] at time ``t`` [s], whatever the speed ``omega``.
+
+        Parameters
+        ----------
+        omega : float
+            Angular velocity [rad/s] (unused).
+        t : float
+            Time [s].
+
+        Returns
+        -------
+        float
+            The torque [N m].
+        """
         return sinusoid(self.amplitude, self.omega, self.phase, t)
 
     def operating_torque(self, omega_d: float) -> float:
-        """The mean of the sinusoid, 0 [N m]: the operating point does not follow it."""
+        """The mean of the sinusoid, 0 [N m]: the operating point does not follow it.
+
+        Parameters
+        ----------
+        omega_d : float
+            Set-point speed [rad/s] (unused).
+
+        Returns
+        -------
+        float
+            0.0 [N m].
+        """
         return 0.0
 
     def mode(self, omega: float) -> int:
-        """Always :data:`DRIVEN`: the torque has no friction modes."""
+        """Always :data:`DRIVEN`: the torque has no friction modes.
+
+        Parameters
+        ----------
+        omega : float
+            Angular velocity [rad/s] (unused).
+
+        Returns
+        -------
+        int
+            DRIVEN.
+        """
         return DRIVEN
 
 
@@ -246,9 +373,12 @@ class FrictionSchedule:
 
     Attributes
     ----------
-    body : index of the body the torque acts on (0 = motor side).
-    t_starts : start time of each stage [s]; the first is 0, strictly increasing.
-    laws : the friction law of each stage (or a :class:`Sinusoid` torque).
+    body : int
+        Index of the body the torque acts on (0 = motor side).
+    t_starts : tuple of float
+        Start time of each stage [s]; the first is 0, strictly increasing.
+    laws : tuple of FrictionLaw or Sinusoid
+        The friction law of each stage (or a :class:`Sinusoid` torque).
 
     Examples
     --------
@@ -274,6 +404,18 @@ class FrictionSchedule:
     def constant(cls, body: int, law: FrictionLaw) -> "FrictionSchedule":
         """One ``law`` acting on ``body`` for the whole run (a single stage from t = 0).
 
+        Parameters
+        ----------
+        body : int
+            Index of the body the torque acts on (0 = motor side).
+        law : FrictionLaw
+            The law.
+
+        Returns
+        -------
+        FrictionSchedule
+            One stage from t = 0.
+
         Examples
         --------
         >>> law = FrictionLaw(T_C=60.0, T_B=190.0, c_v=0.05, f_T=0.001, phi_c=1e-4)   # Table 2
@@ -285,6 +427,16 @@ class FrictionSchedule:
 
     def stage_at(self, t: float) -> int:
         """Index of the stage active at time ``t`` [s] (stages are half-open [t_s, t_next)).
+
+        Parameters
+        ----------
+        t : float
+            Time [s].
+
+        Returns
+        -------
+        int
+            Index of the stage active at ``t``.
 
         Examples
         --------
@@ -301,6 +453,16 @@ class FrictionSchedule:
 
     def law_at(self, t: float) -> FrictionLaw:
         """The law of the stage active at time ``t`` [s].
+
+        Parameters
+        ----------
+        t : float
+            Time [s].
+
+        Returns
+        -------
+        FrictionLaw or Sinusoid
+            The law of the stage active at ``t``.
 
         Examples
         --------

@@ -43,12 +43,19 @@ class Refinement:
 
     Attributes
     ----------
-    plant : the simulated chain.
-    node_of_body : the simulated body at each body of the model.
-    measure : index into the simulated state of each entry of the model's state
-        [φ at the model's bodies, φ̇ at them, T_D].
-    Q : weight of Jx (44) on the simulated state.
-    elements : m; reading : one of :data:`READINGS`.
+    plant : Plant
+        The simulated chain.
+    node_of_body : tuple of int
+        The simulated body at each body of the model.
+    measure : numpy.ndarray
+        Index into the simulated state of each entry of the model's state
+        [φ at the model's bodies, φ̇ at them, T_D], int64.
+    Q : numpy.ndarray
+        Weight of Jx (44) on the simulated state.
+    elements : int
+        m, the elements the interior is split into.
+    reading : str
+        One of :data:`READINGS`.
     """
 
     plant: Plant
@@ -96,7 +103,32 @@ def refine(model: Plant, elements: int, reading: str, Q: np.ndarray,
     ``reading`` (see the module), and ``Q``, the model's weight (2n + 1 square), carried over
     to the simulated state: the interior nodes' entries are the mean of the model's interior
     entries divided by m (``per_element``) or by the number of interior nodes over the model's
-    (``normalised``: the same total)."""
+    (``normalised``: the same total).
+
+    Parameters
+    ----------
+    model : Plant
+        The model's chain.
+    elements : int
+        m ≥ 1 (at most :data:`MAX_ELEMENTS`).
+    reading : str
+        One of :data:`READINGS`.
+    Q : numpy.ndarray
+        The model's weight of Jx (44), (2n + 1) square.
+    interior_q : str, optional
+        One of :data:`INTERIOR_Q`.
+
+    Returns
+    -------
+    Refinement
+        The simulated plant, its map to the model and its Q.
+
+    Raises
+    ------
+    ValueError
+        On an unknown ``reading`` or ``interior_q``, ``elements`` out of range, or a chain the
+        reading cannot refine.
+    """
     if reading not in READINGS:
         raise ValueError(f"reading must be one of {READINGS}, got {reading!r}")
     if interior_q not in INTERIOR_Q:
