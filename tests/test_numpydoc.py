@@ -20,9 +20,12 @@ import pytest
 
 #: the modules whose docstrings are checked (the lead adds sim/ and control/ as they are done)
 MODULES = (
-    "drillctl.plant", "drillctl.plant.chain", "drillctl.plant.stages", "drillctl.plant.integrator",
+    "drillctl.plant", "drillctl.plant.chain", "drillctl.plant.friction", "drillctl.plant.stages",
+    "drillctl.plant.integrator", "drillctl.plant.refined", "drillctl.plant.distributed",
     "drillctl.plant.wave_kernel", "drillctl.plant.kernels", "drillctl.plant.hybrid_kernel",
-    "drillctl.plant.kernel_codes", "drillctl.plant.laws", "drillctl.plant.jit",
+    "drillctl.plant.kernel_codes", "drillctl.plant.bitrock", "drillctl.plant.bitrock_step",
+    "drillctl.plant.laws", "drillctl.plant.jit",
+    "drillctl.sensing", "drillctl.sensing.sensors",
 )
 
 #: (compiled kernel, its Python reference): each names the other under See Also

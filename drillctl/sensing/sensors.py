@@ -74,6 +74,16 @@ def signal_names(n_bodies: int) -> list[str]:
     """The state signals a chain of ``n_bodies`` bodies offers, in state order: each body's
     angle and speed, then the motor current.
 
+    Parameters
+    ----------
+    n_bodies : int
+        Number of bodies of the chain.
+
+    Returns
+    -------
+    list of str
+        2 n_bodies + 1 names.
+
     Examples
     --------
     >>> signal_names(2)
@@ -86,6 +96,16 @@ def measurable_names(n_bodies: int) -> list[str]:
     """Every signal ``measured`` may list, in the order the outputs y take: the state signals of
     :func:`signal_names`, then the outputs that are not states (:data:`OUTPUT_SIGNALS`).
 
+    Parameters
+    ----------
+    n_bodies : int
+        Number of bodies of the chain.
+
+    Returns
+    -------
+    list of str
+        The names, states first.
+
     Examples
     --------
     >>> measurable_names(2)
@@ -97,6 +117,16 @@ def measurable_names(n_bodies: int) -> list[str]:
 def bit_torque_row(plant: Plant) -> np.ndarray:
     """The row c of T_B = c x, the torque the string applies to the last body (the bit) [N m]:
     −(K φ + C φ̇) of the last body, i.e. k_{n−1} (φ_{n−2} − φ_{n−1}) + c_{n−1} (φ̇_{n−2} − φ̇_{n−1}).
+
+    Parameters
+    ----------
+    plant : Plant
+        The chain.
+
+    Returns
+    -------
+    numpy.ndarray
+        c, of the state's length [N m/rad, N m s/rad, 0].
 
     Examples
     --------
@@ -117,13 +147,20 @@ class SensorModel:
 
     Attributes
     ----------
-    variance : of the additive noise [unit²]; 0: none.
-    distribution : ``uniform`` or ``gaussian``.
-    bias : added to every reading [unit].
-    resolution : quantisation step q [unit]; 0: none.
-    cutoff : corner frequency of the first-order low-pass [Hz]; ``inf``: none.
-    delay : samples between a reading and its arrival.
-    every : a new reading every this many samples, held between.
+    variance : float
+        Of the additive noise [unit²]; 0: none.
+    distribution : {'gaussian', 'uniform'}
+        The noise's distribution.
+    bias : float
+        Added to every reading [unit].
+    resolution : float
+        Quantisation step q [unit]; 0: none.
+    cutoff : float
+        Corner frequency of the first-order low-pass [Hz]; ``inf``: none.
+    delay : int
+        Samples between a reading and its arrival.
+    every : int
+        A new reading every this many samples, held between.
 
     Examples
     --------
@@ -173,25 +210,37 @@ class Sensors:
 
     Attributes
     ----------
-    measured : the signals measured (names of :func:`measurable_names`): the state signals in state
+    measured : tuple of str
+        The signals measured (names of :func:`measurable_names`): the state signals in state
         order, then ``tob`` (the downhole torque reading, an output that is not a state).
-    models : the :class:`SensorModel` of each signal that is not perfect (signal name → model);
+    models : dict of str to SensorModel
+        The :class:`SensorModel` of each signal that is not perfect (signal name → model);
         ``accelerometer`` and ``strain_gauge`` apply to the pair on every friction body.
-    disturbance : ``direct`` (read off the plant, as without sensors) or ``estimated`` by (25).
-    radius : l of (24), the accelerometer's distance from the bit's axis [m].
-    seed : seed of the sensors' ``numpy.random.Generator`` (their noise only).
-    filter : ``auto`` (a Kalman estimator only when ``measured`` is not the whole state) or
+    disturbance : str
+        One of :data:`DISTURBANCE_READINGS`: ``direct`` (read off the plant, as without sensors),
+        ``estimated`` by (25), or ``observer`` (a state of the Kalman filter).
+    radius : float
+        l of (24), the accelerometer's distance from the bit's axis [m].
+    seed : int
+        Seed of the sensors' ``numpy.random.Generator`` (their noise only).
+    filter : {'auto', 'kalman'}
+        ``auto`` (a Kalman estimator only when ``measured`` is not the whole state) or
         ``kalman`` (always).
-    disturbance_variance : the estimator's process noise on each disturbance input [N² m²].
-    state_variance : the estimator's process noise on every state [unit²].
-    disturbance_walk : with ``disturbance: observer``, the variance of the disturbance state's
-        random walk a sample [N² m²].
-    design_model : the estimator's design model: ``full`` (the controllers' model), ``auto`` (the
+    disturbance_variance : float
+        The estimator's process noise on each disturbance input [N² m²].
+    state_variance : float
+        The estimator's process noise on every state [unit²].
+    design_model : str or int
+        The estimator's design model: ``full`` (the controllers' model), ``auto`` (the
         largest modal truncation the measured set sees, :mod:`drillctl.control.reduced`) or a number
         of flexible modes.
-    estimator : ``steady`` (a steady-state Kalman filter on the readings as they arrive) or
+    estimator : {'steady', 'delay_aware'}
+        ``steady`` (a steady-state Kalman filter on the readings as they arrive) or
         ``delay_aware`` (each reading used for the instant it was taken,
         :class:`~drillctl.control.estimator.DelayAwareEstimator`).
+    disturbance_walk : float
+        With ``disturbance: observer``, the variance of the disturbance state's
+        random walk a sample [N² m²].
     """
 
     measured: tuple[str, ...]
@@ -213,7 +262,18 @@ class Sensors:
                              f"(got {list(self.measured)})")
 
     def model(self, signal: str) -> SensorModel:
-        """The sensor model of ``signal`` (perfect unless given)."""
+        """The sensor model of ``signal`` (perfect unless given).
+
+        Parameters
+        ----------
+        signal : str
+            A signal name.
+
+        Returns
+        -------
+        SensorModel
+            Its model.
+        """
         return self.models.get(signal, _PERFECT)
 
     @property
@@ -228,30 +288,92 @@ class Sensors:
 
     def measured_index(self, n_bodies: int) -> np.ndarray:
         """Index in the state of a chain of ``n_bodies`` bodies of each measured state signal
-        (``current`` measures T_D); an output that is not a state (``tob``) has none."""
+        (``current`` measures T_D); an output that is not a state (``tob``) has none.
+
+        Parameters
+        ----------
+        n_bodies : int
+            Number of bodies of the chain.
+
+        Returns
+        -------
+        numpy.ndarray
+            The state indices, int64.
+        """
         names = signal_names(n_bodies)
         return np.array([names.index(s) for s in self.states_measured], dtype=np.int64)
 
     def full_state(self, n_bodies: int) -> bool:
         """Whether every state of a chain of ``n_bodies`` bodies is measured and nothing else (y is
-        then ε itself, in state order)."""
+        then ε itself, in state order).
+
+        Parameters
+        ----------
+        n_bodies : int
+            Number of bodies of the chain.
+
+        Returns
+        -------
+        bool
+            True when y is the whole state.
+        """
         return len(set(self.states_measured)) == 2 * n_bodies + 1 and not self.tob
 
     def output_feedback(self, n_bodies: int) -> bool:
         """Whether the state-feedback controllers on a chain of ``n_bodies`` bodies get a state
         estimator (always when the disturbance is the estimator's to estimate, or an output that is
-        not a state is read)."""
+        not a state is read).
+
+        Parameters
+        ----------
+        n_bodies : int
+            Number of bodies of the chain.
+
+        Returns
+        -------
+        bool
+            True when the controllers need an estimator.
+        """
         return self.filter == "kalman" or self.disturbance == "observer" or not self.full_state(n_bodies)
 
     def nyquist(self, Ts: float) -> dict[str, float]:
         """Each measured signal's Nyquist frequency π / (every Ts) [rad/s]: the fastest mode its
-        readings can see."""
+        readings can see.
+
+        Parameters
+        ----------
+        Ts : float
+            Sampling period [s].
+
+        Returns
+        -------
+        dict of str to float
+            Signal name → its Nyquist frequency [rad/s].
+        """
         return {s: math.pi / (self.model(s).every * Ts) for s in self.measured}
 
     def output_matrix(self, n_bodies: int, plant: Plant | None = None) -> np.ndarray:
         """C of y = C ε + w on a chain of ``n_bodies`` bodies: the rows of the identity of the
         measured states, then with ``tob`` the row :func:`bit_torque_row` of the design chain
-        ``plant`` (needed then)."""
+        ``plant`` (needed then).
+
+        Parameters
+        ----------
+        n_bodies : int
+            Number of bodies of the design chain.
+        plant : Plant, optional
+            The design chain (needed with ``tob``).
+
+        Returns
+        -------
+        numpy.ndarray
+            C, shape (len(measured), 2 n_bodies + 1).
+
+        Raises
+        ------
+        ValueError
+            With ``tob`` and no ``plant`` of ``n_bodies`` bodies.
+        """
         C = np.eye(2 * n_bodies + 1)[self.measured_index(n_bodies)]
         if not self.tob:
             return C
@@ -261,13 +383,35 @@ class Sensors:
 
     def noise_cov(self, plant: Plant) -> np.ndarray:
         """The covariance of the measured outputs' errors, in state units (a current's [A²]
-        times K_e², K_e the ``plant``'s; ``tob``'s [N² m²]), each at least :data:`VARIANCE_FLOOR`."""
+        times K_e², K_e the ``plant``'s; ``tob``'s [N² m²]), each at least :data:`VARIANCE_FLOOR`.
+
+        Parameters
+        ----------
+        plant : Plant
+            The design chain (its K_e).
+
+        Returns
+        -------
+        numpy.ndarray
+            Diagonal covariance, one entry per measured signal [state units²].
+        """
         g = current_scale(plant)
         v = [self.model(s).variance_seen * (g ** 2 if s == "current" else 1.0) for s in self.measured]
         return np.diag(np.maximum(v, VARIANCE_FLOOR))
 
     def process_cov(self, D_d: np.ndarray) -> np.ndarray:
-        """The estimator's process covariance: the disturbances' through D_d plus every state's."""
+        """The estimator's process covariance: the disturbances' through D_d plus every state's.
+
+        Parameters
+        ----------
+        D_d : numpy.ndarray
+            The discrete disturbance matrix of (21), shape (nx, m).
+
+        Returns
+        -------
+        numpy.ndarray
+            The covariance, shape (nx, nx).
+        """
         nx = D_d.shape[0]
         return self.disturbance_variance * D_d @ D_d.T + self.state_variance * np.eye(nx)
 
@@ -277,13 +421,40 @@ _PERFECT = SensorModel()
 
 def current_scale(plant: Plant) -> float:
     """T_D per unit of the ``current`` reading: K_e [N m/A] of the paper's DC motor; 1 on a torque
-    drive, whose ``current`` signal is the drive's torque reading itself [N m]."""
+    drive, whose ``current`` signal is the drive's torque reading itself [N m].
+
+    Parameters
+    ----------
+    plant : Plant
+        The chain.
+
+    Returns
+    -------
+    float
+        K_e [N m/A], or 1.0 on a torque drive.
+    """
     return plant.K_e if plant.drive_lag == 0 else 1.0
 
 
 def unobservable_states(A: np.ndarray, C: np.ndarray, labels: list[str], tol: float = 1e-9) -> list[str]:
     """The states that cannot be seen from y = C x (Popov–Belevitch–Hautus test): the labels of
     the entries of every eigenvector v of A with ‖C v‖ ≤ tol ‖v‖; empty when (A, C) is observable.
+
+    Parameters
+    ----------
+    A : numpy.ndarray
+        State matrix, shape (nx, nx).
+    C : numpy.ndarray
+        Output matrix, shape (ny, nx).
+    labels : list of str
+        Name of each state.
+    tol : float, optional
+        Relative tolerance of ‖C v‖.
+
+    Returns
+    -------
+    list of str
+        The labels of the unobservable states, in state order.
 
     Examples
     --------
@@ -308,7 +479,22 @@ def unobservable_states(A: np.ndarray, C: np.ndarray, labels: list[str], tol: fl
 
 
 def observability_problem(sensors: Sensors, plant: Plant, friction_bodies: tuple[int, ...]) -> str:
-    """Why the measured set cannot give the state ("" when it can): the unobservable states."""
+    """Why the measured set cannot give the state ("" when it can): the unobservable states.
+
+    Parameters
+    ----------
+    sensors : Sensors
+        The sensor setup.
+    plant : Plant
+        The design chain.
+    friction_bodies : tuple of int
+        The body of each friction torque.
+
+    Returns
+    -------
+    str
+        The problem, or "".
+    """
     if not sensors.output_feedback(plant.n_bodies):
         return ""
     A, _, _ = plant.matrices(friction_bodies)
@@ -326,10 +512,12 @@ class SensorBank:
 
     Parameters
     ----------
-    models : one :class:`SensorModel` per channel.
-    Ts : sampling period [s].
-
-    keys : a fixed number per channel that names its noise stream (default 0, 1, ...): each
+    models : list of SensorModel
+        One :class:`SensorModel` per channel.
+    Ts : float
+        Sampling period [s].
+    keys : list of int, optional
+        A fixed number per channel that names its noise stream (default 0, 1, ...): each
         noisy channel draws from ``SeedSequence(seed, spawn_key=(1, key))`` of its own, so a
         channel's noise does not change when another channel is added, removed or made noisy.
 
@@ -365,13 +553,32 @@ class SensorBank:
         self._cols = np.arange(c)
 
     def reset(self, seed: int) -> None:
-        """Forget every past reading; each noisy channel's stream restarts from ``seed``."""
+        """Forget every past reading; each noisy channel's stream restarts from ``seed``.
+
+        Parameters
+        ----------
+        seed : int
+            Seed of the channels' noise streams.
+        """
         self._rngs = [np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(1, self.keys[j])))
                       for j in self._noisy]
         self._lp = self._held = self._hist = None
 
     def read(self, k: int, true: np.ndarray) -> np.ndarray:
-        """The readings at sample ``k`` of the physical values ``true`` (one per channel)."""
+        """The readings at sample ``k`` of the physical values ``true`` (one per channel).
+
+        Parameters
+        ----------
+        k : int
+            Sample index.
+        true : numpy.ndarray
+            The physical value of each channel [its unit].
+
+        Returns
+        -------
+        numpy.ndarray
+            The reading of each channel [its unit].
+        """
         if k == 0 or self._no_lag:
             self._lp = np.array(true, dtype=float)
         else:                                   # lp + (s − lp) is not s in floating point: not for α = 1
@@ -405,12 +612,19 @@ class Readout:
 
     Parameters
     ----------
-    sensors : the setup.
-    plant : the plant that is integrated (a refined string's, or the model itself).
-    nodes : the body of ``plant`` each friction acts on.
-    n_bodies : bodies of the model the controllers are designed on (its states are measured).
-    Ts : sampling period [s].
+    sensors : Sensors
+        The setup.
+    plant : Plant
+        The plant that is integrated (a refined string's, or the model itself).
+    nodes : tuple of int
+        The body of ``plant`` each friction acts on.
+    n_bodies : int
+        Bodies of the model the controllers are designed on (its states are measured).
+    Ts : float
+        Sampling period [s].
 
+    Notes
+    -----
     The ``tob`` reading is the torque the string applies to the last body of ``plant`` (the bit
     of the simulated string, :func:`bit_torque_row`); its error is the reading less the same torque
     in the reference state x_d of the simulated plant (what the bit's torque is when the string
@@ -449,7 +663,13 @@ class Readout:
     def reset(self, seed: int | None = None) -> None:
         """Start again; the sensors' noise restarts from ``seed`` (default: ``sensors.seed``).
         Each channel's stream is ``SeedSequence(seed, spawn_key=(1, key))``, never the friction
-        noise's (``default_rng(seed)``), even when the two seeds are equal."""
+        noise's (``default_rng(seed)``), even when the two seeds are equal.
+
+        Parameters
+        ----------
+        seed : int, optional
+            Seed of the sensors' noise (default ``sensors.seed``).
+        """
         self.bank.reset(self.sensors.seed if seed is None else seed)
 
     def read(self, k: int, x_sim: np.ndarray, x: np.ndarray, x_d: np.ndarray, f_direct: np.ndarray,
@@ -461,7 +681,34 @@ class Readout:
         ``x_sim`` is the simulated plant's state, ``x`` and ``x_d`` the model's state and its
         reference, ``f_direct`` the disturbance read off the plant, ``w`` the torque on each
         friction body (T_F + noise) [N m], ``friction_d`` T_F(ω_d) of each friction [N m],
-        ``x_d_sim`` the simulated plant's reference (default ``x_d``: the model is the plant)."""
+        ``x_d_sim`` the simulated plant's reference (default ``x_d``: the model is the plant).
+
+        Parameters
+        ----------
+        k : int
+            Sample index.
+        x_sim : numpy.ndarray
+            The simulated plant's state [rad, rad/s, N m].
+        x : numpy.ndarray
+            The model's state.
+        x_d : numpy.ndarray
+            The model's reference.
+        f_direct : numpy.ndarray
+            The disturbance read off the plant [N m].
+        w : numpy.ndarray
+            The torque on each friction body (T_F + noise) [N m].
+        friction_d : numpy.ndarray
+            T_F(ω_d) of each friction [N m].
+        x_d_sim : numpy.ndarray, optional
+            The simulated plant's reference (default ``x_d``: the model is the plant).
+
+        Returns
+        -------
+        y : numpy.ndarray
+            The measured outputs' errors, in state units.
+        f : numpy.ndarray
+            The disturbance T_F^ε of each friction [N m].
+        """
         true = x[self.index]
         ref = x_d[self.index]
         if self.tob:                                                       # T_B at the bit [N m]
