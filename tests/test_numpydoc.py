@@ -26,6 +26,7 @@ MODULES = (
     "drillctl.plant.kernel_codes", "drillctl.plant.bitrock", "drillctl.plant.bitrock_step",
     "drillctl.plant.laws", "drillctl.plant.jit",
     "drillctl.sensing", "drillctl.sensing.sensors",
+    "drillctl.analysis", "drillctl.analysis.metrics", "drillctl.analysis.stats",
 )
 
 #: (compiled kernel, its Python reference): each names the other under See Also
@@ -63,6 +64,14 @@ def sections(doc: str | None) -> dict[str, list[str]]:
             out[title].append(lines[i])
         i += 1
     return out
+
+
+def repeated_sections(doc: str | None) -> list[str]:
+    """The section titles that appear more than once in ``doc`` (the later one would hide the first)."""
+    lines = inspect.cleandoc(doc or "").splitlines()
+    titles = [lines[i].strip() for i in range(len(lines) - 1)
+              if lines[i].strip() and re.fullmatch(r"\s*-{3,}\s*", lines[i + 1])]
+    return sorted({t for t in titles if titles.count(t) > 1})
 
 
 def entries(lines: list[str]) -> list[tuple[str, str | None, bool]]:
@@ -140,6 +149,7 @@ def _function_problems(where: str, fn, doc: str | None, params: list[str]) -> li
     if not (doc or "").strip():
         return [f"{where}: no docstring"]
     secs = sections(doc)
+    problems += [f"{where}: section {t!r} appears twice" for t in repeated_sections(doc)]
     if params:
         if not any(t in secs for t in _PARAM_SECTIONS):
             problems.append(f"{where}: no Parameters section")
@@ -180,6 +190,7 @@ def _class_problems(where: str, cls) -> list[str]:
     if not (cls.__doc__ or "").strip():
         return [f"{where}: no docstring"]
     init = cls.__dict__.get("__init__")
+    problems += [f"{where}: section {t!r} appears twice" for t in repeated_sections(cls.__doc__)]
     if dataclasses.is_dataclass(cls) or init is not None or "__new__" in cls.__dict__:
         params = _params(cls)
         docd = {**documented(cls.__doc__), **(documented(init.__doc__) if init is not None else {})}
@@ -277,3 +288,5 @@ def test_the_parser_reads_a_numpydoc_docstring():
         "f: parameter 'flag' has no ' : type' (and an indented description)"])
     assert _returns_value(f)
     assert _function_problems("g", None, "Only a summary.", ["x"]) == ["g: no Parameters section"]
+    twice = "Do it.\n\nParameters\n----------\nx : int\n    One.\n\nParameters\n----------\nx : int\n    Two.\n"
+    assert _function_problems("h", None, twice, ["x"]) == ["h: section 'Parameters' appears twice"]

@@ -31,8 +31,20 @@ def window_slice(t: np.ndarray, window: float) -> slice:
 
     Parameters
     ----------
-    t : sample times, increasing [s].
-    window : length of the trailing window [s]; longer than the run means the whole run.
+    t : numpy.ndarray
+        Sample times, increasing [s].
+    window : float
+        Length of the trailing window [s]; longer than the run means the whole run.
+
+    Returns
+    -------
+    slice
+        The samples of the window.
+
+    Raises
+    ------
+    ValueError
+        When ``window`` ≤ 0.
 
     Examples
     --------
@@ -59,13 +71,17 @@ def peak_to_peak(trace: Trace, body: int, window: float = 2.0) -> float:
 
     Parameters
     ----------
-    trace : the run.
-    body : body index (0 = motor side).
-    window : length of the trailing window [s]; the whole run if it is shorter.
+    trace : Trace
+        The run.
+    body : int
+        Body index (0 = motor side).
+    window : float, optional
+        Length of the trailing window [s]; the whole run if it is shorter.
 
     Returns
     -------
-    max ε_φb − min ε_φb over the window [rad]; NaN for an empty trace.
+    float
+        max ε_φb − min ε_φb over the window [rad]; NaN for an empty trace.
 
     Examples
     --------
@@ -95,10 +111,19 @@ def converged(trace: Trace, n_bodies: int, tol: float = CONVERGED_TOL, window: f
 
     Parameters
     ----------
-    trace : the run.
-    n_bodies : number of bodies n of the chain (state size 2n + 1).
-    tol : threshold on each peak-to-peak [rad] and [rad/s].
-    window : length of the trailing window [s].
+    trace : Trace
+        The run.
+    n_bodies : int
+        Number of bodies n of the chain (state size 2n + 1).
+    tol : float, optional
+        Threshold on each peak-to-peak [rad] and [rad/s].
+    window : float, optional
+        Length of the trailing window [s].
+
+    Returns
+    -------
+    bool
+        True when the run has settled.
 
     Examples
     --------
@@ -136,10 +161,19 @@ def settling_time(trace: Trace, n_bodies: int, tol: float = SETTLE_TOL, after: f
 
     Parameters
     ----------
-    trace : the run.
-    n_bodies : number of bodies n of the chain (the angle errors are ε[:, :n]).
-    tol : threshold on every |ε_φ| [rad].
-    after : earliest time considered [s].
+    trace : Trace
+        The run.
+    n_bodies : int
+        Number of bodies n of the chain (the angle errors are ε[:, :n]).
+    tol : float, optional
+        Threshold on every |ε_φ| [rad].
+    after : float, optional
+        Earliest time considered [s].
+
+    Returns
+    -------
+    float
+        The settling time [s]; NaN if it never settles.
 
     Examples
     --------
@@ -176,9 +210,17 @@ def stick_slip_severity(trace: Trace, n_bodies: int, window: float = 2.0) -> flo
 
     Parameters
     ----------
-    trace : the run.
-    n_bodies : number of bodies n (the bit is body n − 1).
-    window : length of the trailing window [s]; the whole run if it is shorter.
+    trace : Trace
+        The run.
+    n_bodies : int
+        Number of bodies n (the bit is body n − 1).
+    window : float, optional
+        Length of the trailing window [s]; the whole run if it is shorter.
+
+    Returns
+    -------
+    float
+        The severity [-]; NaN for an empty trace or a mean speed ≤ 0.
 
     Examples
     --------
@@ -205,6 +247,20 @@ def time_stuck(trace: Trace, n_bodies: int, threshold: float = STUCK_SPEED) -> f
     """Time the bit spends stuck, |φ̇_{n-1}(t_k)| < ``threshold`` [rad/s], counted per sampling
     interval [t_k, t_{k+1}) [s] (so the start from rest counts); NaN for an empty trace.
 
+    Parameters
+    ----------
+    trace : Trace
+        The run.
+    n_bodies : int
+        Number of bodies n of the chain.
+    threshold : float, optional
+        Speed below which the bit is stuck [rad/s].
+
+    Returns
+    -------
+    float
+        Time stuck [s]; NaN for an empty trace.
+
     Examples
     --------
     The bit is below 0.1 rad/s at t = 0 and t = 1 s, each for one interval of 0.5 s:
@@ -224,6 +280,18 @@ def time_stuck(trace: Trace, n_bodies: int, threshold: float = STUCK_SPEED) -> f
 
 def peak_current(trace: Trace, K_e: float) -> float:
     """Peak motor current max |T_D| / K_e [A] (T_D = K_e i, the last state); NaN when empty.
+
+    Parameters
+    ----------
+    trace : Trace
+        The run.
+    K_e : float
+        Motor constant [N m/A].
+
+    Returns
+    -------
+    float
+        The peak current [A]; NaN for an empty trace.
 
     Examples
     --------
@@ -247,6 +315,16 @@ def first_mode_period(plant: Plant) -> float:
     drive as the velocity source a stiff speed loop makes it; the mode stick-slip rings in),
     undamped: √(λ_min(M⁻¹K)) over bodies 1..n−1.
 
+    Parameters
+    ----------
+    plant : Plant
+        The chain.
+
+    Returns
+    -------
+    float
+        The period [s].
+
     Examples
     --------
     Two bodies, the second of 1 kg m² on a 4 N m/rad spring: ω_1 = 2 rad/s, a period of π s.
@@ -264,13 +342,36 @@ def first_mode_period(plant: Plant) -> float:
 def cycles_window(plant: Plant) -> float:
     """The window of the field metrics: :data:`CYCLES` whole periods of the first mode
     (:func:`first_mode_period`) [s] — 1.73 s on the paper's chain, 11 s on Well B: it follows
-    the string, where a fixed 2 s window sees a fifth of a Well B cycle."""
+    the string, where a fixed 2 s window sees a fifth of a Well B cycle.
+
+    Parameters
+    ----------
+    plant : Plant
+        The chain.
+
+    Returns
+    -------
+    float
+        The window [s].
+    """
     return CYCLES * first_mode_period(plant)
 
 
 def speed_error_cost(trace: Trace, n_bodies: int) -> float:
     """∫ (ω_bit − ω_d)² dt over the run [rad²/s] (trapezoid on the samples; ε of the bit's
     speed); NaN for an empty trace.
+
+    Parameters
+    ----------
+    trace : Trace
+        The run.
+    n_bodies : int
+        Number of bodies n of the chain.
+
+    Returns
+    -------
+    float
+        The cost [rad²/s]; NaN for an empty trace.
 
     Examples
     --------
@@ -290,13 +391,38 @@ def speed_error_cost(trace: Trace, n_bodies: int) -> float:
 
 
 def surface_torque_p2p(trace: Trace, window: float) -> float:
-    """Peak-to-peak of the drive torque T_D (the surface torque) over the last ``window`` [N m]."""
+    """Peak-to-peak of the drive torque T_D (the surface torque) over the last ``window`` [N m].
+
+    Parameters
+    ----------
+    trace : Trace
+        The run.
+    window : float
+        Length of the trailing window [s].
+
+    Returns
+    -------
+    float
+        max T_D − min T_D over the window [N m]; NaN for an empty trace.
+    """
     return _p2p(trace.x[window_slice(trace.t, window), -1])
 
 
 def drive_energy(trace: Trace, n_bodies: int) -> float:
     """∫ T_D ω_0 dt [J]: the work the drive's torque does on the top of the string (trapezoid);
     NaN for an empty trace.
+
+    Parameters
+    ----------
+    trace : Trace
+        The run.
+    n_bodies : int
+        Number of bodies n of the chain.
+
+    Returns
+    -------
+    float
+        The work [J]; NaN for an empty trace.
 
     Examples
     --------
@@ -326,6 +452,22 @@ def steady(trace: Trace, n_bodies: int, window: float, band: float = STEADY_BAND
     every angle and speed of the chain to stop moving by 0.01, which the field string's own
     higher modes (absent from the design model) never do.
 
+    Parameters
+    ----------
+    trace : Trace
+        The run.
+    n_bodies : int
+        Number of bodies n of the chain.
+    window : float
+        Length of the trailing window [s].
+    band : float, optional
+        Half-width of the band, a fraction of ω_d [-].
+
+    Returns
+    -------
+    bool
+        True when the bit turns steadily at the end.
+
     Examples
     --------
     >>> t, z = np.linspace(0.0, 2.0, 5), np.zeros((5, 5))             # [s]; x = [φ0, φ1, φ̇0, φ̇1, T_D]
@@ -348,6 +490,16 @@ def numeric_metric_names(n_bodies: int) -> tuple[str, ...]:
     """The numeric keys of :func:`summary_metrics` for a chain of ``n_bodies`` bodies (what a
     scenario's ``paper:`` values may name).
 
+    Parameters
+    ----------
+    n_bodies : int
+        Number of bodies of the chain.
+
+    Returns
+    -------
+    tuple of str
+        The keys, in a fixed order.
+
     Examples
     --------
     >>> len(numeric_metric_names(4)), numeric_metric_names(4)[3:5]
@@ -365,6 +517,16 @@ def bit_metrics(trace: Trace) -> dict[str, float]:
     rop : mean rate of penetration U(T)/T [m/s] (U(0) = 0).
     wob : mean weight on bit over the run [N].
     tob : mean torque on bit over the run [N m].
+
+    Parameters
+    ----------
+    trace : Trace
+        The run.
+
+    Returns
+    -------
+    dict of str to float
+        The keys below; empty for a run without a bit-rock interaction.
 
     Examples
     --------
@@ -410,6 +572,22 @@ def summary_metrics(trace: Trace, plant: Plant, tol: float = CONVERGED_TOL, wind
     tq_p2p : :func:`surface_torque_p2p` over :func:`cycles_window` [N m].
     E_drive : :func:`drive_energy`, ∫ T_D ω_0 dt [J].
     steady : :func:`steady` over :func:`cycles_window`.
+
+    Parameters
+    ----------
+    trace : Trace
+        The run.
+    plant : Plant
+        The chain it ran on.
+    tol : float, optional
+        Threshold of :func:`converged` [rad], [rad/s].
+    window : float, optional
+        Trailing window of :func:`converged` and the peak-to-peaks [s].
+
+    Returns
+    -------
+    dict of str to Any
+        The keys below.
 
     Examples
     --------

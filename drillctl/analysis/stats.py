@@ -17,6 +17,18 @@ def t_interval(x: np.ndarray, level: float = LEVEL) -> tuple[float, float, float
     """(mean, low, high): the Student-t confidence interval of the mean of ``x`` (NaN bounds for
     fewer than two values; a zero-width interval when every value is the same).
 
+    Parameters
+    ----------
+    x : numpy.ndarray
+        The values.
+    level : float, optional
+        Confidence level [-].
+
+    Returns
+    -------
+    mean, low, high : float
+        The mean and the interval's bounds, in x's unit.
+
     Examples
     --------
     >>> m, lo, hi = t_interval(np.array([1.0, 2.0, 3.0]))
@@ -39,6 +51,20 @@ def t_interval(x: np.ndarray, level: float = LEVEL) -> tuple[float, float, float
 def wilson_interval(wins: int, n: int, level: float = LEVEL) -> tuple[float, float, float]:
     """(rate, low, high): the Wilson score interval of a proportion ``wins`` / ``n``.
 
+    Parameters
+    ----------
+    wins : int
+        Successes.
+    n : int
+        Trials.
+    level : float, optional
+        Confidence level [-].
+
+    Returns
+    -------
+    rate, low, high : float
+        wins / n and the interval's bounds [-]; NaN for n = 0.
+
     Examples
     --------
     >>> [round(v, 4) for v in wilson_interval(8, 10)]
@@ -60,6 +86,18 @@ def bin_codes(x: np.ndarray, bins: int) -> np.ndarray:
     """The bin of each value of ``x``: ``bins`` equal-count (quantile) bins of its values, equal
     values always in the same bin; the index of its distinct value when ``x`` takes at most
     ``bins`` values or is not numeric (a choice). Codes are 0, 1, ... without gaps.
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        The values of a parameter, one per sample.
+    bins : int
+        Number of bins.
+
+    Returns
+    -------
+    numpy.ndarray
+        The bin of each value, int.
 
     Examples
     --------
@@ -86,6 +124,18 @@ def first_order_index(codes: np.ndarray, y: np.ndarray) -> float:
     for B bins, adjusted as R² is. Any sample of the box serves (Sobol', Latin hypercube),
     without the N (d + 2) runs of Saltelli's design. NaN when y does not vary, or with fewer
     than two samples a bin on average (n < 2B).
+
+    Parameters
+    ----------
+    codes : numpy.ndarray
+        The bin of each sample, 0, 1, ... (:func:`bin_codes`).
+    y : numpy.ndarray
+        The outcome of each sample.
+
+    Returns
+    -------
+    float
+        S [-]; NaN as above.
 
     Examples
     --------
@@ -118,7 +168,26 @@ def first_order_interval(codes: np.ndarray, y: np.ndarray, rng: np.random.Genera
     (the samples drawn with replacement ``resamples`` times from ``rng``) and the normal
     interval S ± z_{(1+level)/2} se, which holds S by construction. (A percentile interval
     does not: a resample repeats samples, which raises its η² above the (B − 1)/(n − 1) the
-    estimator subtracts, so near S = 0 the percentiles lie above the estimate.)"""
+    estimator subtracts, so near S = 0 the percentiles lie above the estimate.)
+
+    Parameters
+    ----------
+    codes : numpy.ndarray
+        The bin of each sample, 0, 1, ... (:func:`bin_codes`).
+    y : numpy.ndarray
+        The outcome of each sample.
+    rng : numpy.random.Generator
+        Draws the resamples.
+    resamples : int, optional
+        Number of bootstrap resamples.
+    level : float, optional
+        Confidence level [-].
+
+    Returns
+    -------
+    S, low, high, se : float
+        The index, the interval's bounds and the bootstrap standard error [-].
+    """
     from scipy.stats import norm
 
     y = np.asarray(y, dtype=float)
@@ -140,6 +209,18 @@ def first_order_p(codes: np.ndarray, y: np.ndarray) -> float:
     :func:`first_order_index`) with B − 1 degrees of freedom; otherwise the Kruskal-Wallis test
     of the bins' ranks, which a heavy tail (a ratio of two Jx) does not fool as it does the
     F test. NaN where the index is NaN.
+
+    Parameters
+    ----------
+    codes : numpy.ndarray
+        The bin of each sample, 0, 1, ... (:func:`bin_codes`).
+    y : numpy.ndarray
+        The outcome of each sample.
+
+    Returns
+    -------
+    float
+        The p-value; NaN where the index is NaN.
 
     Examples
     --------
@@ -167,6 +248,16 @@ def holm(p: np.ndarray) -> np.ndarray:
     """Holm's step-down adjustment of the p-values ``p`` (NaN kept, and not counted): reject
     where the adjusted value < α and the family-wise error rate is at most α.
 
+    Parameters
+    ----------
+    p : numpy.ndarray
+        The p-values (NaN allowed).
+
+    Returns
+    -------
+    numpy.ndarray
+        The adjusted p-values, of p's shape.
+
     Examples
     --------
     >>> holm(np.array([0.01, 0.04, 0.03, np.nan])).round(2).tolist()
@@ -185,6 +276,18 @@ def holm(p: np.ndarray) -> np.ndarray:
 def two_proportion_p(k1: int, n1: int, k2: int, n2: int) -> float:
     """Two-sided p-value of "the rates k1/n1 and k2/n2 are the same": the pooled z test (NaN
     when a group is empty; 1 when the pooled rate is 0 or 1).
+
+    Parameters
+    ----------
+    k1, n1 : int
+        Successes and trials of the first group.
+    k2, n2 : int
+        Successes and trials of the second group.
+
+    Returns
+    -------
+    float
+        The p-value.
 
     Examples
     --------
