@@ -27,6 +27,8 @@ MODULES = (
     "drillctl.plant.laws", "drillctl.plant.jit",
     "drillctl.sensing", "drillctl.sensing.sensors",
     "drillctl.analysis", "drillctl.analysis.metrics", "drillctl.analysis.stats",
+    "drillctl.control.ar", "drillctl.control.lqr", "drillctl.control.estimator", "drillctl.control.memo",
+    "drillctl.control.reduced",
 )
 
 #: (compiled kernel, its Python reference): each names the other under See Also
@@ -42,6 +44,15 @@ KERNEL_PAIRS = (
     ("drillctl.plant.hybrid_kernel._simpson", "drillctl.plant.integrator.HybridIntegrator._simpson"),
     ("drillctl.plant.hybrid_kernel.expm", "drillctl.plant.chain.expm"),
     ("drillctl.plant.wave_kernel.wave_advance", "drillctl.plant.distributed.WaveIntegrator.advance"),
+)
+
+#: (Python reference, its compiled kernel) where only the reference's side is checked so far: the
+#: kernel's module (control/ar_kernel.py) names its references in its module docstring; move a pair
+#: to KERNEL_PAIRS when the kernel function's own docstring gets its See Also
+REFERENCES_OF_KERNELS = (
+    ("drillctl.control.ar.fit_ar", "drillctl.control.ar_kernel.ar_fit"),
+    ("drillctl.control.ar.spectral_radius", "drillctl.control.ar_kernel.schur_cohn_within"),
+    ("drillctl.control.lqr.forecast", "drillctl.control.ar_kernel.ar_forecast_term"),
 )
 
 _PARAM_SECTIONS = ("Parameters", "Other Parameters", "Attributes")
@@ -249,15 +260,23 @@ def test_public_docstrings_are_numpydoc_with_types(modname):
     assert not problems, "\n".join(problems)
 
 
+def _names(text: str, target: str) -> bool:
+    """Whether ``text`` names ``target``: its full dotted path, or its tail after drillctl.plant."""
+    tail = target.split("drillctl.plant.", 1)[-1]
+    return re.search(r"(?<![\w.])(~?drillctl\.plant\.)?" + re.escape(tail) + r"(?![\w])", text) is not None
+
+
 @pytest.mark.parametrize("kernel, reference", KERNEL_PAIRS, ids=[k.rsplit(".", 1)[-1] for k, _ in KERNEL_PAIRS])
 def test_each_kernel_and_its_reference_name_each_other(kernel, reference):
-    def names(text, target):
-        # the full dotted path, or its tail after the package (e.g. integrator.HybridIntegrator._substep)
-        tail = target.split("drillctl.plant.", 1)[-1]
-        return re.search(r"(?<![\w.])(~?drillctl\.plant\.)?" + re.escape(tail) + r"(?![\w])", text) is not None
+    assert _names(see_also(_resolve(kernel)), reference), f"{kernel}'s See Also does not name {reference}"
+    assert _names(see_also(_resolve(reference)), kernel), f"{reference}'s See Also does not name {kernel}"
 
-    assert names(see_also(_resolve(kernel)), reference), f"{kernel}'s See Also does not name {reference}"
-    assert names(see_also(_resolve(reference)), kernel), f"{reference}'s See Also does not name {kernel}"
+
+@pytest.mark.parametrize("reference, kernel", REFERENCES_OF_KERNELS,
+                         ids=[r.rsplit(".", 1)[-1] for r, _ in REFERENCES_OF_KERNELS])
+def test_each_reference_names_its_kernel(reference, kernel):
+    _resolve(kernel)                                            # the kernel exists under that name
+    assert _names(see_also(_resolve(reference)), kernel), f"{reference}'s See Also does not name {kernel}"
 
 
 def test_the_parser_reads_a_numpydoc_docstring():

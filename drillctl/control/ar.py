@@ -20,10 +20,14 @@ class ARFit:
 
     Attributes
     ----------
-    theta : weights θ_1..θ_n of (36); empty when every order was rejected.
-    order : the order n actually used (≤ the requested one).
-    cond : condition number of H at the accepted order (inf if none).
-    rho : spectral radius of the companion matrix G (0 for order 0).
+    theta : numpy.ndarray
+        Weights θ_1..θ_n of (36); empty when every order was rejected.
+    order : int
+        The order n actually used (≤ the requested one).
+    cond : float
+        Condition number of H at the accepted order (inf if none).
+    rho : float
+        Spectral radius of the companion matrix G (0 for order 0).
     """
 
     theta: np.ndarray
@@ -36,6 +40,25 @@ def hankel_lags(f: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
     """H of (38) and the target vector of (37) from the window f (oldest first).
 
     Row t of H is [f_{t−1}, f_{t−2}, …, f_{t−n}] and the target is f_t, t = n..len(f)−1.
+
+    Parameters
+    ----------
+    f : numpy.ndarray
+        The window of the disturbance, oldest first [N m].
+    n : int
+        AR order.
+
+    Returns
+    -------
+    H : numpy.ndarray
+        Shape (len(f) − n, n).
+    y : numpy.ndarray
+        Shape (len(f) − n,).
+
+    Raises
+    ------
+    ValueError
+        When the window holds fewer than n + 1 values (39).
 
     Examples
     --------
@@ -53,6 +76,20 @@ def hankel_lags(f: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
 
 def spectral_radius(theta: np.ndarray) -> float:
     """Largest |root| of z^n − θ_1 z^(n−1) − … − θ_n, i.e. ρ(G).
+
+    Parameters
+    ----------
+    theta : numpy.ndarray
+        Weights θ_1..θ_n.
+
+    Returns
+    -------
+    float
+        ρ(G) [-]; 0 for an empty ``theta``.
+
+    See Also
+    --------
+    drillctl.control.ar_kernel.schur_cohn_within : the compiled test of ρ(G) ≤ r (no roots).
 
     Examples
     --------
@@ -74,6 +111,26 @@ def fit_ar(f: np.ndarray, n: int, cond_max: float = np.inf, rho_max: float = np.
     cond(H) > cond_max (multicollinearity, Section 3.2) or ρ(G) > rho_max (an unstable
     forecast whose gain grows over the horizon). A rank-deficient H (cond(H) = ∞: Θ is not
     determined) always lowers the order, also with cond_max = ∞. Order 0 means no forecast.
+
+    Parameters
+    ----------
+    f : numpy.ndarray
+        The window of the disturbance, oldest first [N m].
+    n : int
+        Requested AR order.
+    cond_max : float, optional
+        Largest condition number of H accepted.
+    rho_max : float, optional
+        Largest spectral radius of G accepted (with :data:`RHO_TOL` of slack).
+
+    Returns
+    -------
+    ARFit
+        The weights, the order used, cond(H) and ρ(G).
+
+    See Also
+    --------
+    drillctl.control.ar_kernel.ar_fit : the compiled fit this is the reference of.
 
     Examples
     --------

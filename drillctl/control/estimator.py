@@ -34,6 +34,24 @@ def kalman_gain(A: np.ndarray, C: np.ndarray, Qw: np.ndarray, Rw: np.ndarray) ->
     solves Σ = A Σ Aᵀ − A Σ Cᵀ (C Σ Cᵀ + R_w)⁻¹ C Σ Aᵀ + Q_w (43). python-control's ``dlqe``
     returns the predictor-form gain of the same filter, ``A @ L``.
 
+    Parameters
+    ----------
+    A : numpy.ndarray
+        State matrix, shape (nx, nx).
+    C : numpy.ndarray
+        Output matrix, shape (p, nx).
+    Qw : numpy.ndarray
+        Process covariance, shape (nx, nx).
+    Rw : numpy.ndarray
+        Measurement covariance, shape (p, p).
+
+    Returns
+    -------
+    L : numpy.ndarray
+        Filter-form gain, shape (nx, p).
+    Sigma : numpy.ndarray
+        A-priori covariance, shape (nx, nx).
+
     Examples
     --------
     A scalar random walk x_{k+1} = x_k + w measured as y = x + v, Q_w = R_w = 1: Σ solves
@@ -55,18 +73,30 @@ class Outputs:
 
     Attributes
     ----------
-    C : output matrix (p, nx) of y = C ε + w (rows of the identity for the measured states, then the
+    C : numpy.ndarray
+        Output matrix (p, nx) of y = C ε + w (rows of the identity for the measured states, then the
         downhole torque's row, :func:`~drillctl.sensing.sensors.bit_torque_row`, when it is read).
-    names : the p measured signals.
-    noise_cov : covariance R_w (p, p) of w [state units²].
-    process_cov : the estimator's process covariance Q_w (nx, nx).
-    prior : the error at t_0 of a rig at rest, −x_d(0) (the estimators' prior ε̂⁻_0).
-    modal : the estimator's design model when it is a modal truncation
+    names : tuple of str
+        The p measured signals.
+    noise_cov : numpy.ndarray
+        Covariance R_w (p, p) of w [state units²].
+    process_cov : numpy.ndarray
+        The estimator's process covariance Q_w (nx, nx).
+    prior : numpy.ndarray
+        The error at t_0 of a rig at rest, −x_d(0) (the estimators' prior ε̂⁻_0).
+    modal : ModalDesign or None
+        The estimator's design model when it is a modal truncation
         (:class:`~drillctl.control.reduced.ModalDesign`); None: the controllers' own model.
-    every, delay : each output's update period and delay [samples] (its sensor's).
-    f_delay : the disturbance reading's delay [samples] (0 when read off the plant).
-    delay_aware : whether the estimator uses each reading for the instant it was taken
+    every, delay : tuple of int
+        Each output's update period and delay [samples] (its sensor's).
+    f_delay : int
+        The disturbance reading's delay [samples] (0 when read off the plant).
+    delay_aware : bool
+        Whether the estimator uses each reading for the instant it was taken
         (:class:`DelayAwareEstimator`).
+    f_variance : float
+        Variance of the disturbance state's random walk a sample [N² m²]; 0: the disturbance is a
+        known input (see :attr:`observes_f`).
     """
 
     C: np.ndarray
@@ -90,7 +120,18 @@ class Outputs:
     def model(self, disc):
         """(A, B, D, C, prior, lift) the estimator works on: the controllers' model ``disc`` and C,
         or the modal truncation's (ZOH at the same Ts) with C V and the prior projected; ``lift``
-        the matrix that takes its state to the controllers' ε (None: the identity)."""
+        the matrix that takes its state to the controllers' ε (None: the identity).
+
+        Parameters
+        ----------
+        disc : Discretisation
+            The controllers' model (21).
+
+        Returns
+        -------
+        tuple
+            A, B (a vector), D, C, prior (numpy.ndarray each) and lift (numpy.ndarray or None).
+        """
         if self.modal is None:
             A, B, D, C, prior, lift = (disc.A_d, disc.B_d[:, 0], disc.D_d, self.C, np.asarray(self.prior, dtype=float),
                                        None)
@@ -111,7 +152,18 @@ class Outputs:
 
     def reduced_process_cov(self, D_d: np.ndarray) -> np.ndarray:
         """Q_w in the estimator's coordinates: that of the controllers' model projected (W Q Wᵀ)
-        when it is a truncation."""
+        when it is a truncation.
+
+        Parameters
+        ----------
+        D_d : numpy.ndarray
+            The disturbance matrix of (21) (its columns: the disturbances).
+
+        Returns
+        -------
+        numpy.ndarray
+            Q_w, square, of the estimator's state size.
+        """
         Q = self.process_cov if self.modal is None else self.modal.W @ self.process_cov @ self.modal.W.T
         if not self.observes_f:
             return Q
@@ -121,6 +173,16 @@ class Outputs:
 
 class StateEstimator:
     """The steady-state Kalman filter of the module for ``design`` (its ``outputs`` set).
+
+    Parameters
+    ----------
+    design : Design
+        The controllers' design (:class:`~drillctl.control.contract.Design`); its ``outputs`` set
+        what is measured.
+    process_cov : numpy.ndarray, optional
+        Q_w in the estimator's coordinates (default: the sensors').
+    noise_cov : numpy.ndarray, optional
+        R_w [state units²] (default: the sensors').
 
     Examples
     --------
@@ -160,7 +222,20 @@ class StateEstimator:
 
     def update(self, y: np.ndarray, f: np.ndarray) -> np.ndarray:
         """ε̂_k from the outputs y_k and the disturbance f_k measured now (used from the next
-        prediction on); the prior at t_0 is that of a rig at rest, ε̂⁻_0 = −x_d(0)."""
+        prediction on); the prior at t_0 is that of a rig at rest, ε̂⁻_0 = −x_d(0).
+
+        Parameters
+        ----------
+        y : numpy.ndarray
+            The measured outputs' errors y_k, in state units.
+        f : numpy.ndarray
+            The disturbance reading [N m].
+
+        Returns
+        -------
+        numpy.ndarray
+            ε̂_k, in the controllers' coordinates.
+        """
         if self.started:
             pred = self.A @ self.z + self.B * self.u_prev + self.D @ self.f_prev
         else:
@@ -171,7 +246,13 @@ class StateEstimator:
         return self.eps_hat
 
     def applied(self, u_eps: float) -> None:
-        """The u^ε [V] applied this sample (after saturation), for the next prediction."""
+        """The u^ε [V] applied this sample (after saturation), for the next prediction.
+
+        Parameters
+        ----------
+        u_eps : float
+            u^ε applied [V].
+        """
         self.u_prev = float(u_eps)
 
 
@@ -199,6 +280,16 @@ class DelayAwareEstimator:
     Before t_H the estimate is the forward pass alone from the prior. With no delay and every
     output every sample (H = 0) it is the time-varying Kalman filter itself. The same interface as
     :class:`StateEstimator` (``update``, ``applied``, ``eps_hat``).
+
+    Parameters
+    ----------
+    design : Design
+        The controllers' design (:class:`~drillctl.control.contract.Design`); its ``outputs`` set
+        what is measured.
+    process_cov : numpy.ndarray, optional
+        Q_w in the estimator's coordinates (default: the sensors').
+    noise_cov : numpy.ndarray, optional
+        R_w [state units²] (default: the sensors').
     """
 
     def __init__(self, design, process_cov: np.ndarray | None = None, noise_cov: np.ndarray | None = None):
@@ -236,6 +327,7 @@ class DelayAwareEstimator:
         return self.z[self.z.shape[0] - self._nf:] if self._nf else None
 
     def reset(self) -> None:
+        """Forget every reading: back to the prior at t_0."""
         nx, m = self.A.shape[0], self.D.shape[1]
         ring = self.H + 2
         self.k = -1
@@ -281,7 +373,20 @@ class DelayAwareEstimator:
         self.P = 0.5 * (P + P.T)
 
     def update(self, y: np.ndarray, f: np.ndarray) -> np.ndarray:
-        """ε̂_k from the readings that arrive at t_k: the outputs y_k and the disturbance f."""
+        """ε̂_k from the readings that arrive at t_k: the outputs y_k and the disturbance f.
+
+        Parameters
+        ----------
+        y : numpy.ndarray
+            The measured outputs' errors y_k, in state units.
+        f : numpy.ndarray
+            The disturbance reading [N m].
+
+        Returns
+        -------
+        numpy.ndarray
+            ε̂_k, in the controllers' coordinates.
+        """
         self.k += 1
         k, ring = self.k, self.H + 2
         self.y_hist[k % ring] = y
@@ -311,7 +416,13 @@ class DelayAwareEstimator:
         return self.eps_hat
 
     def applied(self, u_eps: float) -> None:
-        """The u^ε applied this sample, for the predictions."""
+        """The u^ε applied this sample, for the predictions.
+
+        Parameters
+        ----------
+        u_eps : float
+            u^ε applied [V].
+        """
         self.u_prev = float(u_eps)
         self.u_hist[self.k % (self.H + 2)] = self.u_prev
 
@@ -319,6 +430,22 @@ class DelayAwareEstimator:
 def make_estimator(design, process_cov: np.ndarray | None = None, noise_cov: np.ndarray | None = None):
     """The estimator ``design.outputs`` asks for: :class:`DelayAwareEstimator` or
     :class:`StateEstimator`, on the controllers' model or its modal truncation; ``process_cov``
-    and ``noise_cov`` override the sensors' covariances (in the estimator's coordinates)."""
+    and ``noise_cov`` override the sensors' covariances (in the estimator's coordinates).
+
+    Parameters
+    ----------
+    design : Design
+        The controllers' design (:class:`~drillctl.control.contract.Design`); its ``outputs`` set
+        what is measured.
+    process_cov : numpy.ndarray, optional
+        Q_w in the estimator's coordinates (default: the sensors').
+    noise_cov : numpy.ndarray, optional
+        R_w [state units²] (default: the sensors').
+
+    Returns
+    -------
+    StateEstimator or DelayAwareEstimator
+        A new estimator.
+    """
     cls = DelayAwareEstimator if design.outputs.delay_aware else StateEstimator
     return cls(design, process_cov, noise_cov)

@@ -38,8 +38,20 @@ def horizon_steps(horizon: float, Ts: float) -> int:
 
     Parameters
     ----------
-    horizon : T_horizon [s].
-    Ts : sampling period [s].
+    horizon : float
+        T_horizon [s].
+    Ts : float
+        Sampling period [s].
+
+    Returns
+    -------
+    int
+        S [steps].
+
+    Raises
+    ------
+    ValueError
+        When S exceeds :data:`MAX_HORIZON_STEPS`.
 
     Examples
     --------
@@ -61,6 +73,26 @@ def finite_horizon_lqr(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarra
 
     Returns ``(K, P)``: K[i] = (R + Bᵀ P_{i+1} B)⁻¹ Bᵀ P_{i+1} A  (29) for i = 0..S−1 and
     P[i] for i = 0..S.
+
+    Parameters
+    ----------
+    A : numpy.ndarray
+        State matrix A_d, shape (nx, nx).
+    B : numpy.ndarray
+        Input matrix B_d, shape (nx, nu).
+    Q : numpy.ndarray
+        State weight of (23), shape (nx, nx).
+    R : float or numpy.ndarray
+        Input weight of (23) [1/V²], scalar or (nu, nu).
+    S : int
+        Horizon [steps], ≥ 1.
+
+    Returns
+    -------
+    K : numpy.ndarray
+        Gains (29), shape (S, nu, nx).
+    P : numpy.ndarray
+        Riccati matrices (30), shape (S + 1, nx, nx).
 
     Examples
     --------
@@ -96,6 +128,24 @@ def dlqr(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray):
     solution of the DARE and K = (R + Bᵀ P B)⁻¹ Bᵀ P A of shape (nu, nx), as
     ``control.dlqr`` (whose third output, the closed-loop poles, is left out).
 
+    Parameters
+    ----------
+    A : numpy.ndarray
+        State matrix A_d, shape (nx, nx).
+    B : numpy.ndarray
+        Input matrix B_d, shape (nx, nu).
+    Q : numpy.ndarray
+        State weight of (23), shape (nx, nx).
+    R : float or numpy.ndarray
+        Input weight of (23) [1/V²], scalar or (nu, nu).
+
+    Returns
+    -------
+    K : numpy.ndarray
+        Gain, shape (nu, nx).
+    P : numpy.ndarray
+        Stabilising solution of the DARE, shape (nx, nx).
+
     Examples
     --------
     The scalar x⁺ = x + u with Q = R = 1: the DARE reads P² = P + 1, so P is the golden
@@ -116,6 +166,16 @@ def dlqr(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray):
 def companion(theta: np.ndarray) -> np.ndarray:
     """Companion matrix G of the AR model (40): first row θ, ones on the sub-diagonal.
 
+    Parameters
+    ----------
+    theta : numpy.ndarray
+        AR weights θ_1..θ_n.
+
+    Returns
+    -------
+    numpy.ndarray
+        G, shape (n, n).
+
     Examples
     --------
     >>> companion(np.array([0.5, 0.25, 0.125])).tolist()
@@ -134,6 +194,28 @@ def augmented_gain(A_d, B_d, D_d, Q, R, Gs: list[np.ndarray], S: int) -> np.ndar
     """Reference path: K_0 of the plain finite-horizon recursion on the augmented system (32)-(33).
 
     ``Gs`` holds one companion matrix per disturbance (column of D_d). Cost O(S (9+n)³).
+
+    Parameters
+    ----------
+    A_d, B_d, D_d : numpy.ndarray
+        The model (21).
+    Q : numpy.ndarray
+        State weight of (23).
+    R : float or numpy.ndarray
+        Input weight of (23) [1/V²].
+    Gs : list of numpy.ndarray
+        One companion matrix per disturbance (column of D_d).
+    S : int
+        Horizon [steps].
+
+    Returns
+    -------
+    numpy.ndarray
+        K_0 = [K_x,0, K_f], shape (nu, nx + Σ n_k).
+
+    See Also
+    --------
+    StructuredGain.design : the structured recursion this reference checks.
 
     Examples
     --------
@@ -168,9 +250,12 @@ class StructuredGain:
 
     Attributes
     ----------
-    K_x : state gain K_x,0, shape (1, nx).
-    beta : β_{k,j}, shape (m, S): weight of the forecast f̂_k(i+j) in u^ε.
-    S : horizon [steps].
+    K_x : numpy.ndarray
+        State gain K_x,0, shape (1, nx).
+    beta : numpy.ndarray
+        β_{k,j}, shape (m, S): weight of the forecast f̂_k(i+j) in u^ε.
+    S : int
+        Horizon [steps].
     """
 
     K_x: np.ndarray
@@ -181,6 +266,26 @@ class StructuredGain:
     def design(cls, A_d, B_d, D_d, Q, R, S: int) -> "StructuredGain":
         """K_x,0 and the β_j of each disturbance (column of D_d) for the model (21), the weights
         Q, R [1/V²] of (23) and a horizon of S steps (the recursion of the module docstring).
+
+        Parameters
+        ----------
+        A_d, B_d, D_d : numpy.ndarray
+            The model (21).
+        Q : numpy.ndarray
+            State weight of (23).
+        R : float or numpy.ndarray
+            Input weight of (23) [1/V²].
+        S : int
+            Horizon [steps].
+
+        Returns
+        -------
+        StructuredGain
+            K_x,0, β and S.
+
+        See Also
+        --------
+        augmented_gain : the plain augmented recursion, the reference.
 
         Examples
         --------
@@ -199,7 +304,20 @@ class StructuredGain:
         return cls(K_x=K_x, beta=beta, S=S)
 
     def K_f(self, k: int, theta: np.ndarray) -> np.ndarray:
-        """K_f of disturbance k for AR weights θ: Σ_j β_j e_1ᵀ G^j, shape (n,)."""
+        """K_f of disturbance k for AR weights θ: Σ_j β_j e_1ᵀ G^j, shape (n,).
+
+        Parameters
+        ----------
+        k : int
+            The disturbance (column of D_d).
+        theta : numpy.ndarray
+            AR weights θ_1..θ_n.
+
+        Returns
+        -------
+        numpy.ndarray
+            K_f, shape (n,).
+        """
         theta = np.asarray(theta, dtype=float)
         n = theta.size
         out = np.zeros(n)
@@ -230,6 +348,24 @@ def _structured(A_d, B_d, D_d, Q, R, S: int) -> tuple[np.ndarray, np.ndarray]:
 
 def forecast(theta: np.ndarray, F: np.ndarray, S: int) -> np.ndarray:
     """AR forecast f̂(i+j), j = 0..S−1, from F = [f_i, f_{i−1}, …, f_{i−n+1}] (36), (40).
+
+    Parameters
+    ----------
+    theta : numpy.ndarray
+        AR weights θ_1..θ_n.
+    F : numpy.ndarray
+        The last n disturbances, newest first [N m].
+    S : int
+        Horizon [steps].
+
+    Returns
+    -------
+    numpy.ndarray
+        f̂(i+j), j = 0..S−1 [N m].
+
+    See Also
+    --------
+    drillctl.control.ar_kernel.ar_forecast_term : the compiled β-weighted forecast this is the reference of.
 
     Examples
     --------

@@ -34,7 +34,18 @@ def _copy(result):
 
 def same_inputs_once(maxsize: int = 16) -> Callable:
     """Decorator: the function's result for arguments seen before (numbers, arrays), as copies
-    (a caller may write into what it gets); the least recently used of ``maxsize`` goes."""
+    (a caller may write into what it gets); the least recently used of ``maxsize`` goes.
+
+    Parameters
+    ----------
+    maxsize : int, optional
+        Most results kept.
+
+    Returns
+    -------
+    callable
+        The decorator; the wrapped function keeps its results in ``.cache``.
+    """
     def wrap(fn: Callable) -> Callable:
         cache: OrderedDict = OrderedDict()
 

@@ -52,12 +52,18 @@ class ModalDesign:
 
     Attributes
     ----------
-    flexible : k, the flexible modes kept (the rigid rotation and the static mode come with them).
-    V : (nx, r) basis: ε ≈ V z.
-    W : (r, nx) projector, W V = I.
-    A, B, D : the reduced continuous model (r × r, r × 1, r × m).
-    frequencies : the kept flexible modes' natural frequencies [rad/s].
-    margins : each kept shape's margin (rigid, the k flexible, static).
+    flexible : int
+        k, the flexible modes kept (the rigid rotation and the static mode come with them).
+    V : numpy.ndarray
+        (nx, r) basis: ε ≈ V z.
+    W : numpy.ndarray
+        (r, nx) projector, W V = I.
+    A, B, D : numpy.ndarray
+        The reduced continuous model (r × r, r × 1, r × m).
+    frequencies : numpy.ndarray
+        The kept flexible modes' natural frequencies [rad/s].
+    margins : numpy.ndarray
+        Each kept shape's margin [-] (rigid, the k flexible, static).
     """
 
     flexible: int
@@ -75,7 +81,18 @@ class ModalDesign:
         return self.V.shape[1]
 
     def disc(self, Ts: float):
-        """The reduced model ZOH at ``Ts`` (22)."""
+        """The reduced model ZOH at ``Ts`` (22).
+
+        Parameters
+        ----------
+        Ts : float
+            Sampling period [s].
+
+        Returns
+        -------
+        Discretisation
+            A_d, B_d, D_d of the reduced model.
+        """
         return discretise(self.A, self.B, self.D, Ts)
 
 
@@ -83,6 +100,20 @@ def modal_shapes(plant: Plant) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(Φ, ω, ψ): the mass-normalised undamped modes of the chain (columns, rigid rotation first),
     their natural frequencies [rad/s], and the static shape under a unit torque on the last body
     with the top held (not yet orthogonalised).
+
+    Parameters
+    ----------
+    plant : Plant
+        The chain.
+
+    Returns
+    -------
+    Phi : numpy.ndarray
+        The modes, shape (n, n), Φᵀ M Φ = I.
+    omega : numpy.ndarray
+        Their natural frequencies [rad/s], ascending.
+    psi : numpy.ndarray
+        The static shape [rad/(N m)], shape (n,).
 
     Examples
     --------
@@ -109,7 +140,22 @@ def modal_shapes(plant: Plant) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def measured_bodies(measured: tuple[str, ...] | list[str], n_bodies: int) -> tuple[set[int], bool]:
-    """(bodies whose angle or speed is measured, whether an angle is among them)."""
+    """(bodies whose angle or speed is measured, whether an angle is among them).
+
+    Parameters
+    ----------
+    measured : sequence of str
+        The measured signals.
+    n_bodies : int
+        Number of bodies of the chain.
+
+    Returns
+    -------
+    bodies : set of int
+        The bodies measured.
+    angle : bool
+        Whether an angle is measured.
+    """
     bodies, angle = set(), False
     for s in measured:
         if s.startswith("dphi"):
@@ -141,7 +187,26 @@ def shape_margins(shapes: np.ndarray, measured, n_bodies: int, omegas: np.ndarra
     signal sees only the shapes below its Nyquist frequency (a mud-pulse value every 4 s sees no
     flexible mode of a string whose first is at 0.18 Hz, only the quasi-static ones). The downhole
     torque ``tob`` sees a shape by the twist of the bit's joint, |Ψ_{n−2,i} − Ψ_{n−1,i}| / max_j |Ψ_ji|
-    (it never sees the rigid rotation, which twists nothing)."""
+    (it never sees the rigid rotation, which twists nothing).
+
+    Parameters
+    ----------
+    shapes : numpy.ndarray
+        The shapes Ψ as columns, shape (n, q), the rigid rotation first.
+    measured : sequence of str
+        The measured signals.
+    n_bodies : int
+        Number of bodies of the chain.
+    omegas : numpy.ndarray, optional
+        Each shape's frequency [rad/s].
+    nyquist : dict of str to float, optional
+        Each signal's Nyquist frequency [rad/s].
+
+    Returns
+    -------
+    numpy.ndarray
+        The margin of each shape [-], shape (q,).
+    """
     from ..sensing.sensors import TOB
 
     q = shapes.shape[1]
@@ -164,7 +229,31 @@ def shape_margins(shapes: np.ndarray, measured, n_bodies: int, omegas: np.ndarra
 def modal_design(plant: Plant, friction_bodies: tuple[int, ...], k: int, measured,
                  nyquist: dict[str, float] | None = None) -> ModalDesign:
     """The truncation keeping ``k`` flexible modes (:class:`ModalDesign`); ``nyquist`` as in
-    :func:`shape_margins`."""
+    :func:`shape_margins`.
+
+    Parameters
+    ----------
+    plant : Plant
+        The controllers' design chain.
+    friction_bodies : tuple of int
+        The body of each friction torque.
+    k : int
+        Flexible modes kept, 0..n−1.
+    measured : sequence of str
+        The measured signals.
+    nyquist : dict of str to float, optional
+        Each signal's Nyquist frequency [rad/s] (as in :func:`shape_margins`).
+
+    Returns
+    -------
+    ModalDesign
+        The truncation.
+
+    Raises
+    ------
+    ValueError
+        When k is out of range.
+    """
     n = plant.n_bodies
     if not 0 <= k <= n - 1:
         raise ValueError(f"{k} flexible modes: the chain of {n} bodies has {n - 1}")
@@ -193,7 +282,26 @@ def largest_seen(plant: Plant, friction_bodies: tuple[int, ...], measured, C: np
                  nyquist: dict[str, float] | None = None) -> int | None:
     """The largest k whose truncation the measured set sees (every margin >= :data:`MIN_MARGIN`
     and (A_r, C V) observable); None when not even the rigid rotation and the static mode are.
-    ``nyquist`` as in :func:`shape_margins`."""
+    ``nyquist`` as in :func:`shape_margins`.
+
+    Parameters
+    ----------
+    plant : Plant
+        The controllers' design chain.
+    friction_bodies : tuple of int
+        The body of each friction torque.
+    measured : sequence of str
+        The measured signals.
+    C : numpy.ndarray
+        The output matrix of the measured set, shape (p, 2n + 1).
+    nyquist : dict of str to float, optional
+        Each signal's Nyquist frequency [rad/s] (as in :func:`shape_margins`).
+
+    Returns
+    -------
+    int or None
+        The largest k seen, or None.
+    """
     best = None
     for k in range(plant.n_bodies):
         md = modal_design(plant, friction_bodies, k, measured, nyquist)
@@ -208,7 +316,28 @@ def disturbance_seen(plant: Plant, friction_bodies: tuple[int, ...], C: np.ndarr
                      measured=(), nyquist: dict[str, float] | None = None) -> bool:
     """Whether the filter of ``disturbance: observer`` can see the disturbance: the model (its
     truncation to k flexible modes, or the whole with ``k`` None) with each disturbance a constant
-    state, ḟ = 0, passes the PBH test from C."""
+    state, ḟ = 0, passes the PBH test from C.
+
+    Parameters
+    ----------
+    plant : Plant
+        The controllers' design chain.
+    friction_bodies : tuple of int
+        The body of each friction torque.
+    C : numpy.ndarray
+        The output matrix of the measured set, shape (p, 2n + 1).
+    k : int or None
+        Flexible modes of the truncation; None: the whole model.
+    measured : sequence of str, optional
+        The measured signals (for the truncation's margins).
+    nyquist : dict of str to float, optional
+        Each signal's Nyquist frequency [rad/s] (as in :func:`shape_margins`).
+
+    Returns
+    -------
+    bool
+        True when the disturbance is observable.
+    """
     from ..sensing.sensors import unobservable_states
 
     if k is None:
@@ -224,7 +353,20 @@ def disturbance_seen(plant: Plant, friction_bodies: tuple[int, ...], C: np.ndarr
 
 
 def describe(md: ModalDesign, n_bodies: int) -> str:
-    """One line: what the truncation keeps."""
+    """One line: what the truncation keeps.
+
+    Parameters
+    ----------
+    md : ModalDesign
+        The truncation.
+    n_bodies : int
+        Number of bodies of the chain.
+
+    Returns
+    -------
+    str
+        The line.
+    """
     f = ", ".join(f"{w / (2 * np.pi):.3g}" for w in md.frequencies)
     return (f"{md.flexible} flexible mode(s) of {n_bodies - 1} ({f} Hz) with the rigid rotation and the static "
             f"mode: {md.size} states of {len(state_labels(n_bodies))}")
