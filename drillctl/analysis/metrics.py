@@ -512,12 +512,6 @@ def numeric_metric_names(n_bodies: int) -> tuple[str, ...]:
 def bit_metrics(trace: Trace) -> dict[str, float]:
     """A bit-rock run's means over the run (:mod:`drillctl.plant.bitrock_step`); {} for any other.
 
-    Keys
-    ----
-    rop : mean rate of penetration U(T)/T [m/s] (U(0) = 0).
-    wob : mean weight on bit over the run [N].
-    tob : mean torque on bit over the run [N m].
-
     Parameters
     ----------
     trace : Trace
@@ -526,7 +520,15 @@ def bit_metrics(trace: Trace) -> dict[str, float]:
     Returns
     -------
     dict of str to float
-        The keys below; empty for a run without a bit-rock interaction.
+        The keys under Notes; empty for a run without a bit-rock interaction.
+
+    Notes
+    -----
+    The keys:
+
+    rop : mean rate of penetration U(T)/T [m/s] (U(0) = 0).
+    wob : mean weight on bit over the run [N].
+    tob : mean torque on bit over the run [N m].
 
     Examples
     --------
@@ -550,8 +552,26 @@ def summary_metrics(trace: Trace, plant: Plant, tol: float = CONVERGED_TOL, wind
     """The per-run numbers the paper reports for ``trace`` (a run on ``plant``), as a flat dict;
     ``tol`` [rad, rad/s] and ``window`` [s] are those of :func:`converged`.
 
-    Keys
-    ----
+    Parameters
+    ----------
+    trace : Trace
+        The run.
+    plant : Plant
+        The chain it ran on.
+    tol : float, optional
+        Threshold of :func:`converged` [rad], [rad/s].
+    window : float, optional
+        Trailing window of :func:`converged` and the peak-to-peaks [s].
+
+    Returns
+    -------
+    dict of str to Any
+        The keys under Notes.
+
+    Notes
+    -----
+    The keys:
+
     Jx : cost (44) at the end of the run [Q-weighted; rad² s + rad²/s for Q = diag(I, 0)].
     Eu : energy (45) at the end of the run [J].
     t_end : time of the last sample [s] (< T when the run diverged).
@@ -572,22 +592,6 @@ def summary_metrics(trace: Trace, plant: Plant, tol: float = CONVERGED_TOL, wind
     tq_p2p : :func:`surface_torque_p2p` over :func:`cycles_window` [N m].
     E_drive : :func:`drive_energy`, ∫ T_D ω_0 dt [J].
     steady : :func:`steady` over :func:`cycles_window`.
-
-    Parameters
-    ----------
-    trace : Trace
-        The run.
-    plant : Plant
-        The chain it ran on.
-    tol : float, optional
-        Threshold of :func:`converged` [rad], [rad/s].
-    window : float, optional
-        Trailing window of :func:`converged` and the peak-to-peaks [s].
-
-    Returns
-    -------
-    dict of str to Any
-        The keys below.
 
     Examples
     --------
