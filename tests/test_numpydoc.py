@@ -77,12 +77,23 @@ def sections(doc: str | None) -> dict[str, list[str]]:
     return out
 
 
-def repeated_sections(doc: str | None) -> list[str]:
-    """The section titles that appear more than once in ``doc`` (the later one would hide the first)."""
+#: numpydoc's sections, in the order numpydoc writes them
+SECTION_ORDER = ("Parameters", "Attributes", "Other Parameters", "Returns", "Yields", "Receives", "Raises", "Warns",
+                 "Warnings", "See Also", "Notes", "References", "Examples", "Methods")
+
+
+def section_problems(where: str, doc: str | None) -> list[str]:
+    """A section title numpydoc does not know, one written twice (the later would hide the first in
+    :func:`sections`), or sections out of numpydoc's order."""
     lines = inspect.cleandoc(doc or "").splitlines()
     titles = [lines[i].strip() for i in range(len(lines) - 1)
               if lines[i].strip() and re.fullmatch(r"\s*-{3,}\s*", lines[i + 1])]
-    return sorted({t for t in titles if titles.count(t) > 1})
+    out = [f"{where}: section {t!r} is not numpydoc's" for t in titles if t not in SECTION_ORDER]
+    out += [f"{where}: section {t!r} appears twice" for t in sorted({t for t in titles if titles.count(t) > 1})]
+    known = [SECTION_ORDER.index(t) for t in titles if t in SECTION_ORDER]
+    if known != sorted(known):
+        out.append(f"{where}: sections out of numpydoc's order: {titles}")
+    return out
 
 
 def entries(lines: list[str]) -> list[tuple[str, str | None, bool]]:
@@ -160,7 +171,7 @@ def _function_problems(where: str, fn, doc: str | None, params: list[str]) -> li
     if not (doc or "").strip():
         return [f"{where}: no docstring"]
     secs = sections(doc)
-    problems += [f"{where}: section {t!r} appears twice" for t in repeated_sections(doc)]
+    problems += section_problems(where, doc)
     if params:
         if not any(t in secs for t in _PARAM_SECTIONS):
             problems.append(f"{where}: no Parameters section")
@@ -201,7 +212,7 @@ def _class_problems(where: str, cls) -> list[str]:
     if not (cls.__doc__ or "").strip():
         return [f"{where}: no docstring"]
     init = cls.__dict__.get("__init__")
-    problems += [f"{where}: section {t!r} appears twice" for t in repeated_sections(cls.__doc__)]
+    problems += section_problems(where, cls.__doc__)
     if dataclasses.is_dataclass(cls) or init is not None or "__new__" in cls.__dict__:
         params = _params(cls)
         docd = {**documented(cls.__doc__), **(documented(init.__doc__) if init is not None else {})}
@@ -309,3 +320,7 @@ def test_the_parser_reads_a_numpydoc_docstring():
     assert _function_problems("g", None, "Only a summary.", ["x"]) == ["g: no Parameters section"]
     twice = "Do it.\n\nParameters\n----------\nx : int\n    One.\n\nParameters\n----------\nx : int\n    Two.\n"
     assert _function_problems("h", None, twice, ["x"]) == ["h: section 'Parameters' appears twice"]
+    keys = "Do it.\n\nExamples\n--------\n>>> 1\n\nKeys\n----\nx : one.\n"
+    assert section_problems("k", keys) == ["k: section 'Keys' is not numpydoc's"]
+    late = "Do it.\n\nReturns\n-------\nint\n    One.\n\nParameters\n----------\nx : int\n    One.\n"
+    assert section_problems("m", late) == ["m: sections out of numpydoc's order: ['Returns', 'Parameters']"]
