@@ -43,6 +43,9 @@ KERNEL_PAIRS = (
     ("drillctl.plant.hybrid_kernel._illinois", "drillctl.plant.integrator._illinois"),
     ("drillctl.plant.hybrid_kernel._simpson", "drillctl.plant.integrator.HybridIntegrator._simpson"),
     ("drillctl.plant.hybrid_kernel.expm", "drillctl.plant.chain.expm"),
+    ("drillctl.plant.hybrid_kernel._propagators_of", "drillctl.plant.integrator.HybridIntegrator._propagators"),
+    ("drillctl.plant.hybrid_kernel._stage_at", "drillctl.plant.stages.StageTable.at"),
+    # no Python twin: the wrapper that calls it (the tests hold its formulas to closed forms)
     ("drillctl.plant.wave_kernel.wave_advance", "drillctl.plant.distributed.WaveIntegrator.advance"),
 )
 

@@ -231,7 +231,12 @@ def mode_code(modes):
 
 @njit
 def _stage_at(passed_at, t):
-    """StageTable.at's index: how many stage starts t has passed (bisect_right)."""
+    """StageTable.at's index: how many stage starts t has passed (bisect_right).
+
+    See Also
+    --------
+    drillctl.plant.stages.StageTable.at : the Python lookup (``bisect_right``).
+    """
     i = 0
     while i < passed_at.size and passed_at[i] <= t:
         i += 1
@@ -506,7 +511,12 @@ def _locate(x, h, modes, law, vel, Mz, z0, node_frac, x_tau, wk):
 
 @njit
 def _propagators_of(Mz, h, nx, E_half, E_full, wk):
-    """The first nx rows of expm(Mz h/2) and expm(Mz h) (HybridIntegrator._propagators)."""
+    """The first nx rows of expm(Mz h/2) and expm(Mz h) (HybridIntegrator._propagators).
+
+    See Also
+    --------
+    drillctl.plant.integrator.HybridIntegrator._propagators : the Python reference (cached per mode).
+    """
     E = _expm_of(Mz, h / 2, wk)
     for i in range(nx):
         for q in range(Mz.shape[0]):

@@ -422,6 +422,12 @@ class HybridIntegrator:
         return expm(self._aug_matrix(modes, laws) * tau)
 
     def _propagators(self, modes, laws, h: float):
+        """(e^(M_z h/2), e^(M_z h)) of the friction ``modes`` under ``laws``, cached per mode.
+
+        See Also
+        --------
+        drillctl.plant.hybrid_kernel._propagators_of : this method compiled (their first nx rows).
+        """
         key = (modes, laws, h)
         hit = self._cache.get(key)
         if hit is None:

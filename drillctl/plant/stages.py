@@ -101,6 +101,10 @@ class StageTable:
         Stage
             The laws and operating point in force at ``t`` (built once per stage).
 
+        See Also
+        --------
+        drillctl.plant.hybrid_kernel._stage_at : the compiled loop's lookup of the stage index.
+
         Examples
         --------
         >>> law1 = FrictionLaw(60.0, 190.0, 0.05, 0.001, 1e-4)
