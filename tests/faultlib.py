@@ -327,3 +327,22 @@ def sweep_point_problems(out: Path) -> list[str]:
             continue
         probs += _traces_and_summary_problems(d, ctrls, f"{d.name}: ")
     return probs
+
+
+def start_sweep_and_wait_for_a_point(path: Path, out: Path, cwd: Path, jobs: int) -> subprocess.Popen:
+    """Start `drillctl sweep` in its own process group, with the default disposition of the
+    signals a test sends (also when this test run was started in the background); return once
+    a point has finished."""
+    proc = subprocess.Popen([str(DRILLCTL), "sweep", str(path), "--out", str(out), "--jobs", str(jobs),
+                             "--no-progress", "--no-plots"], cwd=cwd, start_new_session=True,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, preexec_fn=default_signals)
+    deadline = time.monotonic() + 60
+    while not list(out.glob("points/*/point.json")):
+        if proc.poll() is not None:
+            raise AssertionError(proc.stderr.read().decode())
+        if time.monotonic() >= deadline:
+            proc.kill()
+            proc.wait(timeout=30)
+            raise AssertionError("no point finished within 60 s")
+        time.sleep(0.01)
+    return proc

@@ -18,8 +18,7 @@ from typing import Callable
 import numpy as np
 import pytest
 from conftest import OMEGA_D, Q_DEFAULT, TS, rel_err
-from test_fast_paths import KINDS, random_window, theta_tol
-from test_hybrid_kernel import assert_same_run, integrate, jitter_case
+from generators import KINDS, assert_same_run, integrate, jitter_case, random_window, theta_tol
 
 from drillctl.control import ar_kernel
 from drillctl.control.ar import fit_ar, spectral_radius

@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from conftest import OMEGA_D, Q_DEFAULT, TABLE2, TABLE4_T1, TABLE4_T2, TS, make_problem, rel_err
+from generators import KINDS, random_window, theta_tol
 
 from drillctl.control import ar_kernel
 from drillctl.control.ar import fit_ar, spectral_radius
@@ -14,45 +15,6 @@ from drillctl.controllers import AdaptiveLQR
 from drillctl.plant.chain import reference
 from drillctl.plant.integrator import HybridIntegrator
 from drillctl.sim.simulate import design_for, simulate
-
-# ---- random windows -----------------------------------------------------------------------
-
-def ar_signal(rng, theta, N, noise, scale):
-    """N values of the AR process f_t = Σ θ_l f_{t−l} + e_t after a burn-in."""
-    n, burn = len(theta), 100
-    f = np.zeros(N + burn)
-    f[:n] = rng.normal(size=n)
-    e = rng.normal(scale=noise, size=N + burn)
-    for t in range(n, N + burn):
-        f[t] = theta @ f[t - n:t][::-1] + e[t]
-    return scale * f[burn:]
-
-
-def random_window(rng, kind: str, N: int) -> np.ndarray:
-    k = np.arange(N)
-    if kind == "ar3":             # a stable AR(3) with noise, over eleven decades of scale
-        r = rng.uniform(0.3, 0.999, 2)
-        a = rng.uniform(0.05, 3.0)
-        roots = [r[0] * np.exp(1j * a), r[0] * np.exp(-1j * a), rng.choice([-1.0, 1.0]) * r[1]]
-        theta = -np.real(np.poly(roots))[1:]
-        return ar_signal(rng, theta, N, 10 ** rng.uniform(-3, 0), 10 ** rng.uniform(-8, 3))
-    if kind == "decaying_sine":   # exactly AR(2): cond(H) of order 3 is huge, the guard lowers n
-        r, w = rng.uniform(0.9, 0.999), rng.uniform(0.02, 1.0)
-        return r ** k * np.cos(w * k + rng.uniform(0, 6)) * 10 ** rng.uniform(-3, 3)
-    if kind == "growing_sine":    # unstable fits: the ρ(G) guard lowers n
-        r, w = rng.uniform(1.001, 1.05), rng.uniform(0.02, 1.0)
-        return r ** k * np.cos(w * k + rng.uniform(0, 6)) + 1e-3 * rng.normal(size=N)
-    if kind == "white":
-        return rng.normal(size=N) * 10 ** rng.uniform(-3, 3)
-    raise KeyError(kind)
-
-
-KINDS = ("ar3", "decaying_sine", "growing_sine", "white")
-
-
-def theta_tol(cond: float) -> float:
-    """Two backward-stable least-squares solvers agree to about eps·cond(H) (relative)."""
-    return 1e-10 + 4e-16 * cond
 
 
 @pytest.mark.parametrize("kind", KINDS)

@@ -34,9 +34,9 @@ from faultlib import (
     run_problems,
     same_numbers,
     snapshot,
+    start_sweep_and_wait_for_a_point,
     sweep_point_problems,
 )
-from test_sweep import _start_sweep_and_wait_for_a_point
 
 ROOT = Path(__file__).resolve().parents[1]
 CONTROLLERS = ["adaptive", "lqg"]
@@ -388,7 +388,7 @@ def _slow_after_first(values: list, key=lambda v: None) -> list:
                          ids=[f"jobs{j}-{d:.2f}s" for j, d in SWEEP_SIGINT])
 def test_sweep_ctrl_c_keeps_complete_points_stops_workers_and_resumes(jobs, delay, refs, tmp_path):
     out = tmp_path / "out"
-    proc = _start_sweep_and_wait_for_a_point(refs.sweep, out, tmp_path, jobs)
+    proc = start_sweep_and_wait_for_a_point(refs.sweep, out, tmp_path, jobs)
     try:
         time.sleep(delay)
         sent = proc.poll() is None
@@ -449,7 +449,7 @@ def test_sweep_ctrl_c_after_it_finished_exits_0_or_130(refs, tmp_path):
 @pytest.mark.parametrize("delay", _slow_after_first(SWEEP_SIGKILL), ids=[f"{d:.2f}s" for d in SWEEP_SIGKILL])
 def test_sweep_sigkill_of_the_parent_takes_its_workers_down_and_resumes(delay, refs, tmp_path):
     out = tmp_path / "out"
-    proc = _start_sweep_and_wait_for_a_point(refs.sweep, out, tmp_path, jobs=2)
+    proc = start_sweep_and_wait_for_a_point(refs.sweep, out, tmp_path, jobs=2)
     try:
         time.sleep(delay)
         assert proc.poll() is None, "test premise: the sweep finished before the kill"

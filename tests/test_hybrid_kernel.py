@@ -7,7 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import OMEGA_D, Q_DEFAULT, TS, rel_err
+from conftest import Q_DEFAULT, TS, rel_err
+from generators import assert_same_run, integrate, jitter_case
 from scipy.linalg import expm as scipy_expm
 
 from drillctl.controllers import AdaptiveLQR, FiniteHorizonLQR, OpenLoop
@@ -16,50 +17,7 @@ from drillctl.plant.chain import Plant
 from drillctl.plant.friction import FrictionLaw, FrictionSchedule, Sinusoid
 from drillctl.plant.hybrid_kernel import expm
 from drillctl.plant.integrator import HybridIntegrator
-from drillctl.plant.stages import StageTable
 from drillctl.sim.simulate import NoiseSpec, Problem, simulate
-
-
-def _law(rng) -> FrictionLaw:
-    """A law of the atlas's ranges, with a sticking band up to 1000 times Table 2's."""
-    T_C = rng.uniform(20.0, 120.0)
-    return FrictionLaw(T_C, T_C + rng.uniform(0.0, 300.0), rng.uniform(0.01, 0.25), rng.uniform(2e-4, 5e-3),
-                       10 ** rng.uniform(-3.0, -1.0))
-
-
-def jitter_case(seed: int, n: int, bodies=(3,), stages: int = 1):
-    """Voltages of ±40 V and friction noise of 150 N m rms: the frictions stay near zero speed and
-    change mode tens of times in 0.5 s. ``stages`` laws a friction, switching inside samples."""
-    rng = np.random.default_rng(seed)
-    frictions = []
-    for body in bodies:
-        starts = (0.0,) + tuple(sorted(rng.uniform(0.05, n * TS * 0.9, stages - 1)))
-        frictions.append(FrictionSchedule(body, starts, tuple(_law(rng) for _ in range(stages))))
-    return tuple(frictions), rng.uniform(-40.0, 40.0, n), rng.normal(0.0, 150.0, (n, len(bodies)))
-
-
-def integrate(frictions, u_seq, noise, fast: bool):
-    """Sample by sample through HybridIntegrator.advance_sample: states, modes, ∫εᵀQε, events."""
-    plant = Plant()
-    integ = HybridIntegrator(plant, tuple(fr.body for fr in frictions), TS, 5, Q_DEFAULT, fast=fast)
-    stages = StageTable(plant, OMEGA_D, frictions)
-    st = integ.initial_state(np.zeros(plant.n_states), stages.at(0.0).laws)
-    X, modes, J = [st.x], [st.modes], [0.0]
-    for k, u in enumerate(u_seq):
-        st, dJ = integ.advance_sample(st, k * TS, (k + 1) * TS, u, noise[k], stages)
-        X.append(st.x)
-        modes.append(st.modes)
-        J.append(J[-1] + dJ)
-    return np.array(X), modes, np.array(J), st.events
-
-
-def assert_same_run(fast, ref, min_events: int) -> None:
-    X_f, modes_f, J_f, ev_f = fast
-    X_r, modes_r, J_r, ev_r = ref
-    assert ev_f == ev_r >= min_events
-    assert modes_f == modes_r                                   # the same mode at every sample
-    assert rel_err(X_f, X_r) < 1e-12
-    np.testing.assert_allclose(J_f, J_r, rtol=1e-12, atol=1e-12 * J_r[-1])
 
 
 @pytest.mark.parametrize("seed", [2])

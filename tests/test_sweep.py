@@ -6,7 +6,6 @@ import json
 import os
 import shutil
 import signal
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -16,7 +15,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
-from faultlib import default_signals
+from faultlib import start_sweep_and_wait_for_a_point
 from typer.testing import CliRunner
 
 import drillctl.run.scenario as runner_mod
@@ -572,32 +571,13 @@ def _stamp(out: Path, point_id: str) -> dict[str, tuple[int, int]]:
     return {f.name: (f.stat().st_ino, f.stat().st_mtime_ns) for f in sorted(d.iterdir())}
 
 
-def _start_sweep_and_wait_for_a_point(path: Path, out: Path, cwd: Path, jobs: int) -> subprocess.Popen:
-    """Start `drillctl sweep` in its own process group, with the default disposition of the
-    signals a test sends (also when this test run was started in the background); return once
-    a point has finished."""
-    proc = subprocess.Popen([str(DRILLCTL), "sweep", str(path), "--out", str(out), "--jobs", str(jobs),
-                             "--no-progress", "--no-plots"], cwd=cwd, start_new_session=True,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, preexec_fn=default_signals)
-    deadline = time.monotonic() + 60
-    while not list(out.glob("points/*/point.json")):
-        if proc.poll() is not None:
-            raise AssertionError(proc.stderr.read().decode())
-        if time.monotonic() >= deadline:
-            proc.kill()
-            proc.wait(timeout=30)
-            raise AssertionError("no point finished within 60 s")
-        time.sleep(0.01)
-    return proc
-
-
 def test_killed_sweep_resumes_without_recomputing(tmp_path):
     Ns = [40, 50, 60, 70, 80, 90, 100, 110]
     body = {"name": "killme", "seed": 5, "controllers": ["adaptive"], "set": {"duration": 3.0},
             "grid": [{"name": "N", "path": "controllers.adaptive.N", "values": Ns}]}
     path = write_sweep(tmp_path, body)
     out = tmp_path / "out"
-    proc = _start_sweep_and_wait_for_a_point(path, out, tmp_path, jobs=1)
+    proc = start_sweep_and_wait_for_a_point(path, out, tmp_path, jobs=1)
     try:
         os.killpg(proc.pid, signal.SIGKILL)             # a crash: no clean-up at all
     finally:
@@ -630,7 +610,7 @@ def test_ctrl_c_with_two_workers_exits_130_and_resumes(tmp_path):
             "grid": [{"name": "N", "path": "controllers.adaptive.N", "values": Ns}]}
     path = write_sweep(tmp_path, body)
     out = tmp_path / "out"
-    proc = _start_sweep_and_wait_for_a_point(path, out, tmp_path, jobs=2)
+    proc = start_sweep_and_wait_for_a_point(path, out, tmp_path, jobs=2)
     try:
         os.killpg(proc.pid, signal.SIGINT)
         _, err = proc.communicate(timeout=30)
