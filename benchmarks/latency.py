@@ -7,7 +7,7 @@
 - ``drillctl run ... --no-plots`` against the import floor: a bare process that imports the
   libraries such a run cannot do without (:data:`RUN_FLOOR`: numpy, scipy.linalg, numba, h5py,
   pydantic, yaml, typer; not pandas, not matplotlib), target ≤ 1.2×;
-- a failing ``validate`` (an unknown key), what each of tests/test_bad_inputs.py's ~190
+- a failing ``validate`` (an unknown key), what each of tests/scenario/test_bad_inputs.py's ~190
   subprocesses costs, against the floor of what it imports (:data:`VALIDATE_FLOOR`);
 - ``drillctl sweep --dry-run`` of the shipped atlas with 10^5 samples, and of 10 grid values ×
   10^6 samples (10^7 points), target ≤ 2 s for 10^5.

@@ -16,7 +16,7 @@ environment is not reseeded, and the episode's seed is drawn from ``np_random`` 
 last seed given, or by the scenario's ``noise.seed``; ``info["seed"]`` is the episode's seed,
 None for the scenario's own). With the same seeds and actions an
 episode is the same to the bit, and a controller's actions reproduce ``simulate``'s trace
-(``tests/test_gym_env.py``). An action is one voltage (shape (1,), or a scalar): another shape
+(``tests/sim/test_gym_env.py``). An action is one voltage (shape (1,), or a scalar): another shape
 is a ValueError; one beyond ±u_max is clipped, with ``info["clipped"]`` and a warning the first
 time. ``gymnasium.make("drillctl.gym_env:DrillString-v0", scenario=...)`` builds it.
 """

@@ -3,7 +3,7 @@ the paper's adaptive LQR, an LQG given as an object, the plain LQR, the industry
 and a user's own controller; everything in memory (pass ``out=`` to write drillctl run's files).
 
 Run from the repository root:  .venv/bin/python examples/api_example.py
-(tests/test_api.py runs it.)
+(tests/sim/test_api.py runs it.)
 """
 from drillctl import api
 from drillctl.controllers import LQG

@@ -9,7 +9,7 @@ the workers need drillctl installed (the same version) but no disk shared with t
 send each point's rows back, and this process writes the journal and summary.parquet under
 ``--out``. Stop it with Ctrl-C: the finished points are kept, and the same command resumes.
 Nothing here runs on this project's CI (it needs a batch system); ``drillctl sweep --engine dask``
-is tested on a LocalCluster (tests/test_atlas.py).
+is tested on a LocalCluster (tests/sweep/test_atlas.py).
 """
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Helpers of the fault-injection tests (tests/test_faults.py): drillctl in a subprocess of its
+"""Helpers of the fault-injection tests (tests/cli/test_faults.py): drillctl in a subprocess of its
 own session, signalled at a chosen moment; what a results folder holds; which processes of a
 session are still alive; a "full disk" for a child process."""
 from __future__ import annotations

@@ -30,7 +30,7 @@ __all__ = ["UserController", "UserCodeError", "RESERVED_INFO", "import_class", "
 
 
 #: names an ``info_fields`` key may not take: the datasets, scales and attributes of a traces.h5
-#: group (drillctl.io.traces; tests/test_user_controllers.py holds the two lists together)
+#: group (drillctl.io.traces; tests/controllers/test_user_controllers.py holds the two lists together)
 RESERVED_INFO = ("x", "eps", "u", "f", "Jx", "Eu", "ctrl_ns", "mode", "state_label", "time", "state",
                  "friction", "ar_lag", "controller", "status", "message", "events", "y", "output",
                  "x_hat", "f_true")

@@ -5,7 +5,7 @@ small summary.csv each and would otherwise load pandas for it.
 The column types are inferred as ``pandas.DataFrame(rows)`` infers them, for the values a
 summary holds (bool, int, float, str, None, NaN and their numpy scalars): a column of ints
 with a missing value is a float column (``1.0``), a column of bools with a missing value an
-object column. ``tests/test_io.py`` checks the output against pandas itself.
+object column. ``tests/io/test_io.py`` checks the output against pandas itself.
 """
 from __future__ import annotations
 

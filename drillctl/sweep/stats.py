@@ -14,7 +14,7 @@ a replicate runs on the same noise. From the summary this module writes
   replicates with d_r < 0, with its Wilson score interval.
 
 The t interval assumes the replicates' Jx (or their differences) are independent and roughly
-normal; ``tests/test_sweep_stats.py`` checks its coverage on synthetic data.
+normal; ``tests/sweep/test_sweep_stats.py`` checks its coverage on synthetic data.
 """
 from __future__ import annotations
 

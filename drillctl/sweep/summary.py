@@ -6,7 +6,7 @@ pandas writes) and made a DataFrame only when asked (:func:`summary_frame`,
 :func:`collect_summary`). When every row is at hand (those of the points this call computed and
 of the invalid points) no pandas is imported (~0.2 s of CPU the sweep's process would otherwise
 spend while its workers compute); the rows of points finished before are read back from their
-summary.csv with pandas. ``tests/test_sweep_summary.py`` checks that a sweep computed in one
+summary.csv with pandas. ``tests/sweep/test_sweep_summary.py`` checks that a sweep computed in one
 call and one resumed write the same file.
 """
 from __future__ import annotations
