@@ -7,6 +7,10 @@ DEV     := $(VENV)/.installed-dev
 
 .PHONY: install run test test-slow paper sweeps atlas reproduce reference league bench same-numbers docs mutants clean
 
+#: a short run of each plant kind whose kernels numba compiles (the lumped loop, the Python loop's
+#: sub-steps, the field string), so that the first `drillctl run` or `make test` finds them cached
+WARM    := --no-plots --no-progress --quiet --force
+
 $(STAMP): pyproject.toml
 	@echo "install: creating $(VENV) with $(PY)"
 	$(PY) -m venv $(VENV)
@@ -14,6 +18,11 @@ $(STAMP): pyproject.toml
 	$(BIN)/pip install -q --upgrade pip
 	@echo "install: drillctl and its dependencies (numpy, scipy, numba, h5py, matplotlib, ...), pip listing each package"
 	$(BIN)/pip install -e .
+	@echo "install: compiling the kernels once (numba; a first run or test would wait for it)"
+	$(BIN)/drillctl run scenarios/single_friction.yaml -s duration=0.05 $(WARM) -o $(VENV)/warm-up/lumped & pid=$$!; \
+	$(BIN)/drillctl run scenarios/surface_only.yaml -s duration=0.2 $(WARM) -o $(VENV)/warm-up/sensed \
+	  && $(BIN)/drillctl run scenarios/field_well_b.yaml -s duration=0.05 -c lqr $(WARM) -o $(VENV)/warm-up/field; \
+	st=$$?; wait $$pid && exit $$st
 	touch $(STAMP)
 
 $(DEV): $(STAMP)
