@@ -18,7 +18,7 @@ import textwrap
 
 import pytest
 
-#: the modules whose docstrings are checked (the lead adds sim/ and control/ as they are done)
+#: the modules whose docstrings are checked
 MODULES = (
     "drillctl.plant", "drillctl.plant.chain", "drillctl.plant.friction", "drillctl.plant.stages",
     "drillctl.plant.integrator", "drillctl.plant.refined", "drillctl.plant.distributed",
@@ -27,8 +27,10 @@ MODULES = (
     "drillctl.plant.laws", "drillctl.plant.jit",
     "drillctl.sensing", "drillctl.sensing.sensors",
     "drillctl.analysis", "drillctl.analysis.metrics", "drillctl.analysis.stats",
-    "drillctl.control.ar", "drillctl.control.lqr", "drillctl.control.estimator", "drillctl.control.memo",
-    "drillctl.control.reduced",
+    "drillctl.control", "drillctl.control.ar", "drillctl.control.lqr", "drillctl.control.estimator",
+    "drillctl.control.memo", "drillctl.control.reduced", "drillctl.control.record", "drillctl.control.steps",
+    "drillctl.control.pi_law", "drillctl.control.ar_kernel", "drillctl.control.contract",
+    "drillctl.sim.loop_kernel", "drillctl.sim.codes",
 )
 
 #: (compiled kernel, its Python reference): each names the other under See Also
@@ -47,16 +49,14 @@ KERNEL_PAIRS = (
     ("drillctl.plant.hybrid_kernel._stage_at", "drillctl.plant.stages.StageTable.at"),
     # no Python twin: the wrapper that calls it (the tests hold its formulas to closed forms)
     ("drillctl.plant.wave_kernel.wave_advance", "drillctl.plant.distributed.WaveIntegrator.advance"),
+    ("drillctl.control.ar_kernel.ar_fit", "drillctl.control.ar.fit_ar"),
+    ("drillctl.control.ar_kernel.schur_cohn_within", "drillctl.control.ar.spectral_radius"),
+    ("drillctl.control.ar_kernel.ar_forecast_term", "drillctl.control.lqr.forecast"),
 )
 
-#: (Python reference, its compiled kernel) where only the reference's side is checked so far: the
-#: kernel's module (control/ar_kernel.py) names its references in its module docstring; move a pair
-#: to KERNEL_PAIRS when the kernel function's own docstring gets its See Also
-REFERENCES_OF_KERNELS = (
-    ("drillctl.control.ar.fit_ar", "drillctl.control.ar_kernel.ar_fit"),
-    ("drillctl.control.ar.spectral_radius", "drillctl.control.ar_kernel.schur_cohn_within"),
-    ("drillctl.control.lqr.forecast", "drillctl.control.ar_kernel.ar_forecast_term"),
-)
+#: (Python reference, its compiled kernel) where only the reference's side is checked so far; a pair
+#: moves to KERNEL_PAIRS when the kernel function's own docstring gets its See Also (none left)
+REFERENCES_OF_KERNELS: tuple[tuple[str, str], ...] = ()
 
 _PARAM_SECTIONS = ("Parameters", "Other Parameters", "Attributes")
 _RETURN_SECTIONS = ("Returns", "Yields")

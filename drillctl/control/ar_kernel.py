@@ -59,7 +59,26 @@ def schur_cohn_within(theta, order, r):
 
     Schur–Cohn step-down on the polynomial scaled to the unit circle, a(w) = p(r w)/rⁿ:
     reflection coefficient k = a_n, then a_j ← (a_j − k a_{n−j}) / (1 − k²); stable iff every
-    |k| < 1. O(n²) and no eigenvalues; the reference, ``spectral_radius``, calls ``np.roots``."""
+    |k| < 1. O(n²) and no eigenvalues; the reference, ``spectral_radius``, calls ``np.roots``.
+
+    Parameters
+    ----------
+    theta : numpy.ndarray
+        AR weights θ_1..θ_n (at least ``order`` of them).
+    order : int
+        n, the weights of ``theta`` used; 0: no polynomial (within).
+    r : float
+        The radius [-]; ∞: always within.
+
+    Returns
+    -------
+    bool
+        Whether ρ(G) < r.
+
+    See Also
+    --------
+    drillctl.control.ar.spectral_radius : the numpy reference (``np.roots``) of ρ(G).
+    """
     if order == 0 or math.isinf(r):
         return True
     a = np.empty(order + 1)
@@ -128,7 +147,32 @@ def ar_fit(f, n, cond_max, rho_max, theta_out):
 
     Per order: Householder QR of [H y] (38) gives R and Qᵀy; the Jacobi SVD of the small n×n R
     gives cond(H) = σ_1/σ_n (the singular values of H, without forming HᵀH and squaring cond)
-    and Θ = H⁺ y = V Σ⁻¹ Uᵀ (Qᵀy)."""
+    and Θ = H⁺ y = V Σ⁻¹ Uᵀ (Qᵀy).
+
+    Parameters
+    ----------
+    f : numpy.ndarray
+        The window of the disturbance, oldest first [N m].
+    n : int
+        Requested AR order.
+    cond_max : float
+        Largest condition number of H accepted (λ).
+    rho_max : float
+        Largest spectral radius of G accepted (with ``RHO_TOL`` of slack, as ``fit_ar``).
+    theta_out : numpy.ndarray
+        θ_1..θ_order, written into its first ``order`` entries, shape (≥ n,).
+
+    Returns
+    -------
+    order : int
+        The order used; 0: no forecast (a zero or non-finite window, or no order passed).
+    cond : float
+        cond(H) of that order; ∞ when none passed or the window is zero, NaN when it is not finite.
+
+    See Also
+    --------
+    drillctl.control.ar.fit_ar : the numpy reference of the fit (SVD of H).
+    """
     N = f.size
     fmax = 0.0
     for i in range(N):
@@ -229,7 +273,35 @@ def _forecast_dot(f, order, theta, beta):
 def ar_forecast_term(buf, l, n, cond_max, rho_max, beta, order_out, theta_out, cond_out):
     """K_f F summed over the disturbances: for each row k of ``buf`` (window of N values, newest
     last; the last ``l`` are valid) fit AR and return Σ_k Σ_j β_{k,j} f̂_k(i+j). Fills
-    ``order_out[k]``, ``theta_out[k, :order]`` and ``cond_out[k]``."""
+    ``order_out[k]``, ``theta_out[k, :order]`` and ``cond_out[k]``.
+
+    Parameters
+    ----------
+    buf : numpy.ndarray
+        The windows of the m disturbances, newest last [N m], shape (m, N).
+    l : int
+        The valid values at the end of each row [samples], 1 ≤ l ≤ N.
+    n : int
+        Requested AR order.
+    cond_max, rho_max : float
+        The bounds of :func:`ar_fit` on cond(H) and ρ(G).
+    beta : numpy.ndarray
+        β_{k,j} of (34), shape (m, S).
+    order_out, theta_out, cond_out : numpy.ndarray
+        Each disturbance's fit, written: order (int64, shape (m,)), θ (m, n) with zeros past the
+        order, cond(H) (m,).
+
+    Returns
+    -------
+    float
+        Σ_k Σ_j β_{k,j} f̂_k(i+j), the K_f F of (34) [V, or N m on a torque drive].
+
+    See Also
+    --------
+    drillctl.control.lqr.forecast : the reference of the forecast (``lfilter``); one level further,
+        ``augmented_gain`` (the plain Riccati recursion on the augmented system).
+    ar_fit : the fit of each row.
+    """
     m, N = buf.shape
     total = 0.0
     for k in range(m):

@@ -31,7 +31,8 @@ class designed:
 
     Parameters
     ----------
-    doc : what the value is, its shape and unit (the attribute's docstring).
+    doc : str
+        What the value is, its shape and unit (the attribute's docstring).
     """
 
     def __init__(self, doc: str = ""):
@@ -63,6 +64,16 @@ def drive_kind(plant: Plant | None) -> str:
     a lag (a rig's top drive: ``drive_lag`` > 0), or ``"dc_motor"``, the paper's DC motor driven by
     its voltage u [V] (also for no plant: the paper's).
 
+    Parameters
+    ----------
+    plant : Plant or None
+        The chain (its ``drive_lag`` [s]); None: the paper's DC motor.
+
+    Returns
+    -------
+    str
+        ``"torque"`` or ``"dc_motor"``.
+
     Examples
     --------
     >>> drive_kind(Plant()), drive_kind(Plant(drive_lag=0.005))
@@ -77,15 +88,22 @@ class Design:
 
     Attributes
     ----------
-    disc : ZOH model (A_d, B_d, D_d, Ts) of the error dynamics (21).
-    Q : state weight of (23).
-    R : control weight of (23) [1/V², or 1/(N m)² on a torque drive].
-    u_max : limit of |u| [V, or N m on a torque drive: :attr:`u_unit`].
-    plant : the physical chain the model was built from (inertias, stiffness, motor constants),
+    disc : Discretisation
+        ZOH model (A_d, B_d, D_d, Ts) of the error dynamics (21).
+    Q : numpy.ndarray
+        State weight of (23), shape (nx, nx).
+    R : float
+        Control weight of (23) [1/V², or 1/(N m)² on a torque drive].
+    u_max : float
+        Limit of |u| [V, or N m on a torque drive: :attr:`u_unit`].
+    plant : Plant or None
+        The physical chain the model was built from (inertias, stiffness, motor constants),
         for controllers tuned by a rule on the plant data; None when only the model is known.
-    outputs : what is measured when it is not the whole state (:class:`~drillctl.control.estimator.Outputs`:
+    outputs : Outputs or None
+        What is measured when it is not the whole state (:class:`~drillctl.control.estimator.Outputs`:
         y = C ε + w); None: the controller gets ε itself.
-    field : the distributed string (:class:`~drillctl.plant.distributed.FieldString`) when the plant
+    field : FieldString or None
+        The distributed string (:class:`~drillctl.plant.distributed.FieldString`) when the plant
         is one, for controllers tuned by a rule on the string (its impedance, its first mode); None
         on a lumped chain.
 
@@ -139,6 +157,11 @@ class Controller(ABC):
     :attr:`output_feedback`, the base then runs the Kalman estimator of
     :mod:`drillctl.control.estimator` and ``_step_impl`` receives its estimate ε̂.
 
+    Parameters
+    ----------
+    name : str
+        The run's name (its HDF5 group and summary row).
+
     Examples
     --------
     A proportional controller on the first error entry; ``step`` clips its voltage to ±u_max:
@@ -165,7 +188,13 @@ class Controller(ABC):
         self.design: Design | None = None
 
     def reset(self, design: Design) -> None:
-        """Design for ``design`` and forget every past measurement."""
+        """Design for ``design`` and forget every past measurement.
+
+        Parameters
+        ----------
+        design : Design
+            The model, weights and limit to design on.
+        """
         self.design = design
         self._estimator = (make_estimator(design) if design.outputs is not None and not self.output_feedback
                            else None)
@@ -176,10 +205,18 @@ class Controller(ABC):
 
         Parameters
         ----------
-        eps : error ε = x − x_d(t_k) [rad, rad/s, N m], shape (2n + 1,); with
+        eps : numpy.ndarray
+            Error ε = x − x_d(t_k) [rad, rad/s, N m], shape (2n + 1,); with
             ``design.outputs``, the measured outputs y = C ε + w, shape (p,).
-        f : measured disturbance T_F^ε of each friction [N m], shape (m,).
-        u_d : operating-point voltage [V].
+        f : numpy.ndarray
+            Measured disturbance T_F^ε of each friction [N m], shape (m,).
+        u_d : float
+            Operating-point voltage [V].
+
+        Returns
+        -------
+        float
+            u [V, or N m on a torque drive], saturated.
         """
         est = self.__dict__.get("_estimator")
         if est is None:
@@ -193,7 +230,13 @@ class Controller(ABC):
     def estimate(self) -> np.ndarray | None:
         """The error estimate ε̂ [rad, rad/s, N m] the last :meth:`step` acted on: the base's
         Kalman estimate when the controller is given outputs; None when it was given ε itself,
-        or when an output-feedback law keeps no estimate (such a law overrides this)."""
+        or when an output-feedback law keeps no estimate (such a law overrides this).
+
+        Returns
+        -------
+        numpy.ndarray or None
+            ε̂ [rad, rad/s, N m], shape (nx,).
+        """
         est = self.__dict__.get("_estimator")
         return None if est is None else est.eps_hat
 
@@ -206,9 +249,26 @@ class Controller(ABC):
         """The voltage u_d + u^ε [V] before saturation."""
 
     def info(self) -> dict[str, np.ndarray]:
-        """Diagnostics of the last step, matching ``info_fields``."""
+        """Diagnostics of the last step, matching ``info_fields``.
+
+        Returns
+        -------
+        dict of str to numpy.ndarray
+            Each field of ``info_fields``, of its per-step shape; empty here.
+        """
         return {}
 
     def saturate(self, u: float) -> float:
-        """clip(u, ±u_max) [V] (NaN stays NaN)."""
+        """clip(u, ±u_max) [V] (NaN stays NaN).
+
+        Parameters
+        ----------
+        u : float
+            The input before saturation [V, or N m on a torque drive].
+
+        Returns
+        -------
+        float
+            u clipped to ±``design.u_max``.
+        """
         return saturate(float(u), self.design.u_max)

@@ -39,7 +39,7 @@ def pi_step(eps, n, torque_feedback, u_d, u_max, pi, info):
     u_d : float
         The operating-point input [V, or N m on a torque drive].
     u_max : float
-        The drive's limit, for the conditional integration.
+        The drive's limit, for the conditional integration [V, or N m on a torque drive].
     pi : numpy.ndarray
         The state record (:data:`ROW` floats, the module's layout), updated in place.
     info : numpy.ndarray
@@ -48,7 +48,7 @@ def pi_step(eps, n, torque_feedback, u_d, u_max, pi, info):
     Returns
     -------
     float
-        The drive input before saturation.
+        The drive input before saturation [V, or N m on a torque drive].
     """
     d_ref = 0.0
     if torque_feedback:

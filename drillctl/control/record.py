@@ -96,6 +96,12 @@ class LawRecord:
         **arrays : numpy.ndarray
             The array fields above; ``buf``, ``order``, ``pi`` and ``pi_out`` are kept as given
             (the record's state), the others made float64 and C-contiguous.
+
+        Returns
+        -------
+        LawRecord
+            The record: ``ints`` = [code, n, N, N_min, warmup, 0], ``floats`` = [u_max, cond_max,
+            rho_max, 0, 0].
         """
         ints = np.array([code, n, N, N_min, warmup, 0], dtype=np.int64)
         floats = np.array([u_max, cond_max, rho_max, 0.0, 0.0])

@@ -151,14 +151,23 @@ def adaptive_step(eps, f, u_d, ints, floats, k_x, beta, beta_sum, buf, order, th
 
     Parameters
     ----------
-    eps, f, ints, k_x, beta_sum, buf, order, theta, cond
-        As :func:`adaptive_window`; ``order``, ``theta``, ``cond`` get the fit.
+    eps, f : numpy.ndarray
+        As :func:`adaptive_window`: the error ε [rad, rad/s, N m], shape (nx,), and the measured
+        disturbances [N m], shape (m,).
     u_d : float
         The operating-point input [V].
+    ints : numpy.ndarray
+        The record's ints, as :func:`adaptive_window`: AR order n, window N, N_min, warm-up, count
+        (written).
     floats : numpy.ndarray
         The record's floats: cond_max (λ) and rho_max.
+    k_x, beta_sum, buf : numpy.ndarray
+        As :func:`adaptive_window`: K_x,0 [V per rad, rad/s, N m], Σ_j β_j, and the window [N m]
+        (written).
     beta : numpy.ndarray
         β_{k,j}, shape (m, S).
+    order, theta, cond : numpy.ndarray
+        As :func:`adaptive_window`, then the fit: order (int64, shape (m,)), θ (m, n), cond(H) (m,).
 
     Returns
     -------
@@ -184,9 +193,16 @@ def law_step(eps, f, u_d, ints, floats, k_x, beta, beta_sum, buf, order, theta, 
         The measured error [rad, rad/s, N m] and disturbances [N m].
     u_d : float
         The operating-point input [V].
-    ints, floats, k_x, beta, beta_sum, buf, order, theta, cond, A, b, L, C, pred0, x_hat, pi, pi_out
-        The record's fields (:class:`~drillctl.control.record.LawRecord`); for the PI and
-        torque feedback ``ints[1]`` holds the bodies of the chain n (ε̇_0 is ``eps[n]``).
+    ints, floats : numpy.ndarray
+        The record's settings and count (:class:`~drillctl.control.record.LawRecord`); for the PI
+        and torque feedback ``ints[1]`` holds the bodies of the chain n (ε̇_0 is ``eps[n]``).
+    k_x, beta, beta_sum, buf, order, theta, cond : numpy.ndarray
+        The record's gain [V per rad, rad/s, N m] and the adaptive LQR's fields, as
+        :func:`adaptive_step`.
+    A, b, L, C, pred0, x_hat : numpy.ndarray
+        The record's LQG fields, as :func:`lqg_step`.
+    pi, pi_out : numpy.ndarray
+        The record's PI and torque-feedback fields, as :func:`drillctl.control.pi_law.pi_step`.
 
     Returns
     -------

@@ -89,11 +89,75 @@ def run_samples(k0, k_stop, K, Ts, x, modes, plant_f, integ_i, breaks, passed_at
     in place by :func:`drillctl.control.steps.law_step`; its diagnostics of sample k are copied
     into the ``info_*`` rows k, as ``_Recorder.sample`` records ``Controller.info()``.
 
-    ``plant_f`` = (u_max of the plant [V], R_DC [Ω], h [s], same-step tolerance, Jx, Eu, stage
-    tolerance [s], divergence limit); ``integ_i`` = (fixed-point iterations, index of the drive's
-    state, whether the drive has a lag, mode changes allowed per segment); the ``tab_*`` tables
-    are indexed by stage (and friction mode code, :func:`hybrid_kernel.mode_code`): propagators
-    of h, mode matrices, law rows, the measurement's law rows, u_d, T_F(ω_d), x_d(0), v_d."""
+    Parameters
+    ----------
+    k0, k_stop, K : int
+        The first sample, the sample to pause at (``PAUSE``; −1: none) and the run's sampling
+        intervals.
+    Ts : float
+        Sampling period [s].
+    x : numpy.ndarray
+        Plant state at t_k0 [rad, rad/s, N m], shape (nx,); advanced in place.
+    modes : numpy.ndarray
+        Mode of each friction body, int64, shape (m,); as ``x``.
+    plant_f : numpy.ndarray
+        (u_max of the plant [V], R_DC [Ω], h [s], same-step tolerance, Jx, Eu, stage tolerance
+        [s], divergence limit [rad, rad/s, N m]).
+    integ_i : numpy.ndarray
+        int64: (fixed-point iterations, index of the drive's state, whether the drive has a lag,
+        mode changes allowed per segment).
+    breaks, passed_at : numpy.ndarray
+        Every stage start after t = 0, and the same less the stage tolerance [s] (StageTable's).
+    tab_half, tab_full, tab_Mz, tab_law : numpy.ndarray
+        The ``tab_*`` tables are indexed by stage (and friction mode code,
+        :func:`hybrid_kernel.mode_code`): propagators of h, mode matrices, law rows.
+    vel : numpy.ndarray
+        State index of each friction body's speed, int64, shape (m,).
+    Q : numpy.ndarray
+        Weight of the cost Jx (44), shape (nx, nx).
+    kind, tab_par : numpy.ndarray
+        The measurement's law rows: kind of each law (int64, shape (m,): 0 a FrictionLaw, 1 a
+        Sinusoid) and its parameters per stage, shape (stages, m, 6).
+    tab_ud, tab_fd : numpy.ndarray
+        u_d [V] and T_F(ω_d) [N m] of each stage, shapes (stages,) and (stages, m).
+    tab_xd0, tab_vd : numpy.ndarray
+        x_d(0) [rad, rad/s, N m] and v_d [the state's units per s] of each stage, shape (stages, nx).
+    measure : numpy.ndarray
+        int64: index of each recorded (and controlled) state in ``x``, shape (p,).
+    noise : numpy.ndarray
+        Friction noise of each sample [N m], shape (K + 1, m) (:meth:`ClosedLoop.predraw_noise`).
+    ci, cf : numpy.ndarray
+        The record's ``ints`` and ``floats``.
+    k_x, beta, beta_sum, buf, order, theta, cond : numpy.ndarray
+        The record's gain and the adaptive LQR's fields, as :func:`drillctl.control.steps.law_step`.
+    A, b, L, C, pred0, x_hat, pi, pi_out : numpy.ndarray
+        The record's LQG, PI and torque-feedback fields, as :func:`drillctl.control.steps.law_step`.
+    rec_x, rec_eps, rec_u, rec_f : numpy.ndarray
+        The recorder's rows, written: x, ε [rad, rad/s, N m] (K + 1, p), u [V] (K + 1,), f [N m]
+        (K + 1, m).
+    rec_Jx, rec_Eu, rec_modes : numpy.ndarray
+        The recorder's Jx (44), Eu (45) [J] (K + 1,) and friction modes (int8, (K + 1, m)), written.
+    info_order, info_theta, info_cond, info_pi : numpy.ndarray
+        The recorder's diagnostics, written: the adaptive LQR's order, θ and cond(H) and the PI's
+        (Δω_ref [rad/s], filtered torque [N m]), or stand-ins as wide as the stand-in record.
+    out, out_i : numpy.ndarray
+        Written: (Jx, Eu [J], u applied [V], ΔJ of the last interval), shape (4,), and the mode
+        changes (int64, shape (1,)).
+
+    Returns
+    -------
+    k : int
+        The last sample measured (``END``, ``HAND_BACK``) or the next one (``PAUSE``).
+    u : float
+        The voltage of sample k [V]; 0 on ``PAUSE``.
+    exit : int
+        ``END``, ``HAND_BACK`` or ``PAUSE`` (:mod:`drillctl.sim.codes`).
+
+    See Also
+    --------
+    drillctl.sim.fastloop.run_compiled : the driver that calls this kernel.
+    drillctl.sim.simulate.ClosedLoop.advance : the Python loop, the reference.
+    """
     nx = x.size
     m = vel.size
     eps_full = np.empty(nx)
