@@ -30,7 +30,8 @@ MODULES = (
     "drillctl.control", "drillctl.control.ar", "drillctl.control.lqr", "drillctl.control.estimator",
     "drillctl.control.memo", "drillctl.control.reduced", "drillctl.control.record", "drillctl.control.steps",
     "drillctl.control.pi_law", "drillctl.control.ar_kernel", "drillctl.control.contract",
-    "drillctl.sim.loop_kernel", "drillctl.sim.codes",
+    "drillctl.sim", "drillctl.sim.simulate", "drillctl.sim.fastloop", "drillctl.sim.loop_kernel",
+    "drillctl.sim.codes", "drillctl.sim.truth",
 )
 
 #: (compiled kernel, its Python reference): each names the other under See Also

@@ -41,7 +41,20 @@ def compiled_law_of(problem: "Problem", controller: "Controller") -> LawRecord |
     a plant it cannot integrate (``Truth.compiled``: the field string, the bit–rock law), sensors,
     a design with outputs, a law other than FrictionLaw or Sinusoid, or a controller whose own
     class does not define ``_compiled_law`` (a user's controller, a subclass of a built-in: never
-    the compiled path)."""
+    the compiled path).
+
+    Parameters
+    ----------
+    problem : Problem
+        The run.
+    controller : Controller
+        The controller, already reset on its design.
+
+    Returns
+    -------
+    LawRecord or None
+        The record the controller's ``_compiled_law`` gives; None: the Python loop.
+    """
     hook = type(controller).__dict__.get("_compiled_law")
     if hook is None or not problem.truth.compiled or problem.sensors is not None:
         return None
@@ -56,7 +69,15 @@ def compiled_law_of(problem: "Problem", controller: "Controller") -> LawRecord |
 
 @dataclass
 class LoopStats:
-    """What the compiled path did: kernel calls, and samples ClosedLoop.advance integrated."""
+    """What the compiled path did: kernel calls, and samples ClosedLoop.advance integrated.
+
+    Attributes
+    ----------
+    calls : int
+        Calls of the kernel :func:`drillctl.sim.loop_kernel.run_samples`.
+    handed_back : int
+        Samples handed back to ``ClosedLoop.advance``.
+    """
 
     calls: int = 0
     handed_back: int = 0
@@ -130,7 +151,26 @@ def run_compiled(loop: "ClosedLoop", law: LawRecord, rec: "_Recorder", limit: fl
                  progress: Callable[[int], None] | None = None) -> LoopStats:
     """Run the loop (just reset) to its end on the compiled path, filling ``rec``; ``limit`` is
     the divergence bound [rad, rad/s, N m]; ``progress(k)`` every :data:`PROGRESS_EVERY`
-    samples and after each sample handed back. Returns what the path did."""
+    samples and after each sample handed back. Returns what the path did.
+
+    Parameters
+    ----------
+    loop : ClosedLoop
+        The loop, just reset.
+    law : LawRecord
+        The controller's record (:func:`compiled_law_of`), stepped in place.
+    rec : _Recorder
+        The run's recorder, filled.
+    limit : float
+        The divergence bound [rad, rad/s, N m].
+    progress : callable or None, optional
+        ``progress(k)`` with the samples done.
+
+    Returns
+    -------
+    LoopStats
+        What the path did.
+    """
     from .loop_kernel import run_samples  # numba, on first use (not with the core)
 
     noise = loop.predraw_noise()

@@ -40,6 +40,20 @@ def check_run_size(duration: float, Ts: float, substeps: int = 1) -> None:
     """Raise ValueError when a run of ``duration`` [s] at ``Ts`` [s] would be out of proportion:
     more than :data:`MAX_SAMPLES` samples or :data:`MAX_SUBSTEPS` integrator sub-steps.
 
+    Parameters
+    ----------
+    duration : float
+        Simulated time T [s].
+    Ts : float
+        Sampling period [s].
+    substeps : int, optional
+        Integrator sub-steps per sampling interval.
+
+    Raises
+    ------
+    ValueError
+        When duration / Ts exceeds :data:`MAX_SAMPLES` or times ``substeps`` :data:`MAX_SUBSTEPS`.
+
     Examples
     --------
     >>> check_run_size(16.0, 0.005)                   # 3 200 samples: fine
@@ -68,9 +82,12 @@ class NoiseSpec:
 
     Attributes
     ----------
-    variance : g [N² m²]; 0 switches the noise off.
-    distribution : ``uniform`` (on ±√(3g)) or ``gaussian``.
-    seed : seed of the ``numpy.random.Generator``.
+    variance : float
+        g [N² m²]; 0 switches the noise off.
+    distribution : str
+        ``uniform`` (on ±√(3g)) or ``gaussian``.
+    seed : int
+        Seed of the ``numpy.random.Generator``.
     """
 
     variance: float = 0.0
@@ -82,6 +99,25 @@ class NoiseSpec:
         ``numpy.random.Generator``); zeros, and no draw, when the variance is 0. With
         ``samples``, that many samples' noise at once, shape (samples, m): the same numbers, in
         the same order, as ``samples`` draws of one sample each (a test holds them to the byte).
+
+        Parameters
+        ----------
+        rng : numpy.random.Generator
+            The run's seeded Generator.
+        m : int
+            Number of friction torques.
+        samples : int or None, optional
+            Samples to draw at once; None: one sample.
+
+        Returns
+        -------
+        numpy.ndarray
+            The noise [N m], shape (m,), or (samples, m) with ``samples``.
+
+        Raises
+        ------
+        ValueError
+            For a distribution other than :data:`NOISE_DISTRIBUTIONS`.
 
         Examples
         --------
@@ -110,25 +146,38 @@ class Problem:
 
     Attributes
     ----------
-    plant : the simulated chain.
-    frictions : one schedule per friction torque.
-    omega_d : set-point speed [rad/s].
-    Ts : sampling period [s].
-    duration : simulated time T [s].
-    Q : state weight (also the weight of Jx (44)).
-    R : control weight [1/V²].
-    noise : friction noise.
-    substeps : integrator sub-steps per sampling interval.
-    refined : when set, the plant simulated is ``refined.plant`` (Section 4.7): ``plant``,
+    plant : Plant
+        The simulated chain.
+    frictions : tuple of FrictionSchedule
+        One schedule per friction torque.
+    omega_d : float
+        Set-point speed [rad/s].
+    Ts : float
+        Sampling period [s].
+    duration : float
+        Simulated time T [s].
+    Q : numpy.ndarray
+        State weight (also the weight of Jx (44)), shape (2n + 1, 2n + 1).
+    R : float
+        Control weight [1/V²].
+    noise : NoiseSpec
+        Friction noise.
+    substeps : int
+        Integrator sub-steps per sampling interval.
+    refined : Refinement or None
+        When set, the plant simulated is ``refined.plant`` (Section 4.7): ``plant``,
         the friction bodies and Q are then the model's, the one the controller is designed on
         and receives the state of, and the trace records; Jx weighs the simulated state by
         ``refined.Q``.
-    sensors : what is measured and how (:mod:`drillctl.sensing.sensors`); None: the controllers
+    sensors : Sensors or None
+        What is measured and how (:mod:`drillctl.sensing.sensors`); None: the controllers
         read the whole state and the disturbance off the plant.
-    distributed : when set, the plant simulated is this distributed string
+    distributed : FieldString or None
+        When set, the plant simulated is this distributed string
         (:class:`~drillctl.plant.distributed.FieldString`), and ``plant`` is its design model
         (``distributed.model_plant()``), measured at the string's nodes nearest its bodies.
-    bit_rock : when set, the bit drills under the RGD bit–rock law with its axial motion
+    bit_rock : BitRock or None
+        When set, the bit drills under the RGD bit–rock law with its axial motion
         (:class:`~drillctl.plant.bitrock.BitRock`, stepped by
         :class:`~drillctl.plant.bitrock_step.BitRockIntegrator`); ``frictions`` is then its one
         schedule, the BitRock as its law.
@@ -168,7 +217,13 @@ class Problem:
         return int(round(self.duration / self.Ts))
 
     def stages(self) -> StageTable:
-        """The friction stages and their operating points (a fresh lookup table)."""
+        """The friction stages and their operating points (a fresh lookup table).
+
+        Returns
+        -------
+        StageTable
+            The stages of ``frictions`` on ``plant`` at ``omega_d``.
+        """
         return StageTable(self.plant, self.omega_d, self.frictions)
 
     @cached_property
@@ -178,7 +233,19 @@ class Problem:
 
     def simulated(self) -> tuple[Plant, tuple[FrictionSchedule, ...], np.ndarray, np.ndarray | None]:
         """(plant, frictions, Q of Jx, index of the model's state in its state or None) of the
-        plant that is integrated (:attr:`truth`'s)."""
+        plant that is integrated (:attr:`truth`'s).
+
+        Returns
+        -------
+        plant : Plant
+            The integrated chain.
+        frictions : tuple of FrictionSchedule
+            Its friction schedules.
+        Q : numpy.ndarray
+            The weight of Jx (44) on its state.
+        measure : numpy.ndarray or None
+            Index of the model's state in its state; None when they are the same.
+        """
         t = self.truth
         return t.plant, t.frictions, t.Q, t.measure
 
@@ -189,29 +256,46 @@ class Trace:
 
     Attributes
     ----------
-    t : sample times [s].
-    x : plant state [rad, rad/s, N m] (of a refined string: where the model's bodies are,
-        the state the controller receives; see :attr:`Problem.refined`).
-    eps : error ε = x − x_d [rad, rad/s, N m], the same entries as ``x``.
-    u : voltage applied on [t_k, t_{k+1}) [V]; the last entry is what the controller asks at T.
-    f : measured disturbance T_F^ε per friction [N m].
-    Jx : cumulative ∫ εᵀQε dt (44) [rad² s + rad²/s for Q = diag(I, 0)].
-    Eu : cumulative ∫ u²/R_DC dt (45) [J].
-    ctrl_ns : wall time of each controller call [ns]; −1 where no call was timed (the
+    t : numpy.ndarray
+        Sample times [s], shape (K + 1,).
+    x : numpy.ndarray
+        Plant state [rad, rad/s, N m], shape (K + 1, 2n + 1) (of a refined string: where the
+        model's bodies are, the state the controller receives; see :attr:`Problem.refined`).
+    eps : numpy.ndarray
+        Error ε = x − x_d [rad, rad/s, N m], the same entries as ``x``.
+    u : numpy.ndarray
+        Voltage applied on [t_k, t_{k+1}) [V]; the last entry is what the controller asks at T.
+    f : numpy.ndarray
+        Measured disturbance T_F^ε per friction [N m], shape (K + 1, m).
+    Jx : numpy.ndarray
+        Cumulative ∫ εᵀQε dt (44) [rad² s + rad²/s for Q = diag(I, 0)].
+    Eu : numpy.ndarray
+        Cumulative ∫ u²/R_DC dt (45) [J].
+    ctrl_ns : numpy.ndarray
+        Wall time of each controller call [ns], int64; −1 where no call was timed (the
         compiled path, :data:`~drillctl.sim.fastloop.NOT_TIMED`).
-    info : controller diagnostics per sample.
-    events : friction mode changes during the run.
-    modes : friction mode of each friction body at t_k (0 sticking, +1 slipping forwards,
-        −1 backwards; see :mod:`drillctl.plant.friction`).
-    status : ``ok``, ``diverged`` (stopped early), or a failure recorded by the caller.
-    message : why the status is not ``ok``.
-    y : with sensors, the measured outputs the controller was given (:attr:`Observation.y`),
+    info : dict of str to numpy.ndarray
+        Controller diagnostics per sample.
+    events : int
+        Friction mode changes during the run.
+    status : str
+        ``ok``, ``diverged`` (stopped early), or a failure recorded by the caller.
+    message : str
+        Why the status is not ``ok``.
+    modes : numpy.ndarray or None
+        Friction mode of each friction body at t_k, int8, shape (K + 1, m) (0 sticking, +1
+        slipping forwards, −1 backwards; see :mod:`drillctl.plant.friction`).
+    y : numpy.ndarray or None
+        With sensors, the measured outputs the controller was given (:attr:`Observation.y`),
         shape (K + 1, p); None without.
-    outputs : with sensors, the name of each column of ``y`` (``sensors.measured``); None without.
-    x_hat : with sensors, the state estimate x̂ = ε̂ + x_d(t_k) [rad, rad/s, N m] the controller
+    outputs : tuple of str or None
+        With sensors, the name of each column of ``y`` (``sensors.measured``); None without.
+    x_hat : numpy.ndarray or None
+        With sensors, the state estimate x̂ = ε̂ + x_d(t_k) [rad, rad/s, N m] the controller
         acted on at t_k (ε̂ its Kalman estimate, or y itself when it was given every state
         unfiltered); NaN for an output-feedback law that keeps no estimate; None without sensors.
-    f_true : with sensors, the disturbance read off the plant [N m] (what the controllers
+    f_true : numpy.ndarray or None
+        With sensors, the disturbance read off the plant [N m] (what the controllers
         would be given without sensors, :attr:`Observation.f_true`); ``f`` is then what they
         were given; None without sensors.
     """
@@ -238,8 +322,20 @@ class Trace:
     def empty(cls, n_states: int, m: int, status: str, message: str) -> "Trace":
         """A run that produced no sample (it raised before the first), with its status.
 
-        ``n_states`` is the state size 2n + 1, ``m`` the number of friction torques; ``status``
-        and ``message`` say why (e.g. ``error`` and the exception)."""
+        Parameters
+        ----------
+        n_states : int
+            The state size 2n + 1.
+        m : int
+            The number of friction torques.
+        status, message : str
+            Why (e.g. ``error`` and the exception).
+
+        Returns
+        -------
+        Trace
+            Arrays of zero samples, shapes (0,), (0, n_states) and (0, m).
+        """
         z = np.zeros(0)
         return cls(t=z, x=np.zeros((0, n_states)), eps=np.zeros((0, n_states)), u=z,
                    f=np.zeros((0, m)), Jx=z, Eu=z, ctrl_ns=np.zeros(0, dtype=np.int64), info={},
@@ -249,6 +345,17 @@ class Trace:
 def design_for(problem: Problem) -> Design:
     """The design model a controller gets for ``problem``: the simulated plant, ZOH at Ts (22),
     with the problem's Q, R [1/V²] and u_max [V].
+
+    Parameters
+    ----------
+    problem : Problem
+        The run to design for.
+
+    Returns
+    -------
+    Design
+        The ZOH model, Q, R, u_max, the plant, the outputs when sensors do not see every state
+        (with the estimator's setup, :func:`estimator_setup`) and the field string.
 
     Examples
     --------
@@ -275,7 +382,26 @@ def design_for(problem: Problem) -> Design:
 def estimator_setup(sensors: Sensors, problem: Problem) -> dict:
     """The :class:`~drillctl.control.estimator.Outputs` fields of issue #36: the modal truncation the
     estimator works on (``sensors.design_model``), each output's update period and delay, the
-    disturbance reading's delay, and whether the estimator is delay-aware."""
+    disturbance reading's delay, and whether the estimator is delay-aware.
+
+    Parameters
+    ----------
+    sensors : Sensors
+        What is measured and how.
+    problem : Problem
+        The run (its plant, friction bodies and Ts [s]).
+
+    Returns
+    -------
+    dict
+        ``modal``, ``every`` [samples], ``delay`` [samples], ``f_delay`` [samples], ``delay_aware``
+        and ``f_variance`` [N² m²], the keyword arguments of ``Outputs``.
+
+    Raises
+    ------
+    ValueError
+        When ``design_model: auto`` finds no modal truncation seen from the measured signals.
+    """
     from ..control.reduced import largest_seen, modal_design
 
     n, bodies = problem.plant.n_bodies, problem.friction_bodies
@@ -356,17 +482,26 @@ class Observation:
 
     Attributes
     ----------
-    k : sample index.
-    t : t_k [s].
-    x : the state [rad, rad/s, N m] (of a refined string: at the model's bodies).
-    eps : the error ε_k = x − x_d(t_k) [rad, rad/s, N m], the entries of ``x``.
-    f : measured disturbance T_F^ε of each friction [N m], shape (m,) (with sensors: as they
+    k : int
+        Sample index.
+    t : float
+        t_k [s].
+    x : numpy.ndarray
+        The state [rad, rad/s, N m] (of a refined string: at the model's bodies).
+    eps : numpy.ndarray
+        The error ε_k = x − x_d(t_k) [rad, rad/s, N m], the entries of ``x``.
+    f : numpy.ndarray
+        Measured disturbance T_F^ε of each friction [N m], shape (m,) (with sensors: as they
         read it, by (24)-(25) when ``disturbance: estimated``).
-    u_d : operating-point voltage of the stage at t_k [V].
-    y : with sensors, the measured outputs' errors y = C ε + w in state units, shape (p,);
+    u_d : float
+        Operating-point voltage of the stage at t_k [V].
+    y : numpy.ndarray or None
+        With sensors, the measured outputs' errors y = C ε + w in state units, shape (p,);
         None when the controllers read the state itself.
-    x_d : with sensors, the reference x_d(t_k) of ``x`` [rad, rad/s, N m]; None without.
-    f_true : with sensors, the disturbance read off the plant [N m] (what ``f`` is without
+    x_d : numpy.ndarray or None
+        With sensors, the reference x_d(t_k) of ``x`` [rad, rad/s, N m]; None without.
+    f_true : numpy.ndarray or None
+        With sensors, the disturbance read off the plant [N m] (what ``f`` is without
         sensors); None without.
     """
 
@@ -399,17 +534,24 @@ class ClosedLoop:
 
     Parameters
     ----------
-    problem : the plant, frictions, set point, Ts [s], duration [s], Q, R and noise.
-    fast_integrator : take the smooth sub-steps in the compiled kernel; ``False`` keeps every
+    problem : Problem
+        The plant, frictions, set point, Ts [s], duration [s], Q, R and noise.
+    fast_integrator : bool, optional
+        Take the smooth sub-steps in the compiled kernel; ``False`` keeps every
         sub-step in Python (the reference path).
 
     Attributes
     ----------
-    plant : the plant that is integrated (the problem's, or the refined string's).
-    K : number of sampling intervals.
-    Jx, Eu : the cost (44) [rad² s] and energy (45) [J] so far.
-    u, dJ : the voltage last applied [V] (clipped) and the cost of its interval.
-    status, message : ``ok``, or ``diverged`` and why (set by :meth:`advance`).
+    plant : Plant
+        The plant that is integrated (the problem's, or the refined string's).
+    K : int
+        Number of sampling intervals.
+    Jx, Eu : float
+        The cost (44) [rad² s] and energy (45) [J] so far.
+    u, dJ : float
+        The voltage last applied [V] (clipped) and the cost of its interval [rad² s].
+    status, message : str
+        ``ok``, or ``diverged`` and why (set by :meth:`advance`).
 
     Examples
     --------
@@ -444,6 +586,16 @@ class ClosedLoop:
     def reset(self, seed: int | None = None) -> Observation:
         """Start again at rest at t = 0; ``seed`` reseeds the friction noise and the sensors'
         (default: the problem's ``noise.seed`` and ``sensors.seed``). Returns the observation at t_0.
+
+        Parameters
+        ----------
+        seed : int or None, optional
+            Seed of the noise's Generator (and the sensors'); None: the problem's.
+
+        Returns
+        -------
+        Observation
+            The observation at t_0.
 
         Examples
         --------
@@ -485,12 +637,29 @@ class ClosedLoop:
 
     def bit_values(self) -> dict[str, float] | None:
         """A bit-rock plant's ROP, WOB, TOB, depth of cut, delay and position now
-        (:data:`~drillctl.plant.bitrock_step.RECORDED`); None for any other plant."""
+        (:data:`~drillctl.plant.bitrock_step.RECORDED`); None for any other plant.
+
+        Returns
+        -------
+        dict of str to float or None
+            Each recorded value, in the units of ``RECORDED``.
+        """
         recorded = getattr(self._state, "recorded", None)
         return None if recorded is None else recorded()
 
     def t_at(self, k: int) -> float:
-        """t_k = k Ts [s]."""
+        """t_k = k Ts [s].
+
+        Parameters
+        ----------
+        k : int
+            Sample index.
+
+        Returns
+        -------
+        float
+            t_k [s].
+        """
         return float(k * self.problem.Ts)
 
     def _observe(self) -> Observation:
@@ -524,7 +693,18 @@ class ClosedLoop:
     def predraw_noise(self) -> np.ndarray:
         """Draw now, from the same Generator, the noise of every sample still to come, and read
         it from there from now on; right after :meth:`reset`. Returns it, shape (K + 1, m)
-        [N m] (row k the noise of [t_k, t_k+1), row K zeros): the numbers per-sample draws give."""
+        [N m] (row k the noise of [t_k, t_k+1), row K zeros): the numbers per-sample draws give.
+
+        Returns
+        -------
+        numpy.ndarray
+            The noise of every sample [N m], shape (K + 1, m).
+
+        Raises
+        ------
+        RuntimeError
+            When not called right after :meth:`reset`.
+        """
         if self.k != 0 or self._noise_block is not None:
             raise RuntimeError("predraw_noise() follows reset()")
         block = np.zeros((self.K + 1, self.m))
@@ -538,6 +718,21 @@ class ClosedLoop:
         """Hold ``u`` [V] (clipped to ±u_max) over [t_k, t_k+1) and integrate; returns the
         observation at t_k+1, or None when the run stopped as diverged at t_k (a non-finite
         state or voltage, or |ε| > :data:`DIVERGED_ERROR`: nothing is integrated).
+
+        Parameters
+        ----------
+        u : float
+            The voltage to hold [V] (on a torque drive [N m]).
+
+        Returns
+        -------
+        Observation or None
+            The observation at t_k+1; None when the run stopped as diverged.
+
+        Raises
+        ------
+        RuntimeError
+            When the run is over (:attr:`done`).
 
         Examples
         --------
@@ -617,19 +812,26 @@ def simulate(problem: Problem, controller: Controller, design: Design | None = N
 
     Parameters
     ----------
-    problem : the plant, frictions, set point, Ts [s], duration [s], Q, R and noise.
-    controller : any :class:`Controller`; it is reset with ``design`` before the first sample.
-    design : the model the controller is designed on; default :func:`design_for` (the simulated
+    problem : Problem
+        The plant, frictions, set point, Ts [s], duration [s], Q, R and noise.
+    controller : Controller
+        Any :class:`Controller`; it is reset with ``design`` before the first sample.
+    design : Design or None, optional
+        The model the controller is designed on; default :func:`design_for` (the simulated
         plant).
-    progress : called with the number of samples done.
-    fast_integrator : ``False`` keeps every integrator sub-step in Python (the reference path).
-    compiled : ``False`` keeps the Python loop for a built-in controller too (it times each
+    progress : callable or None, optional
+        Called with the number of samples done.
+    fast_integrator : bool, optional
+        ``False`` keeps every integrator sub-step in Python (the reference path).
+    compiled : bool, optional
+        ``False`` keeps the Python loop for a built-in controller too (it times each
         controller call).
 
     Returns
     -------
-    The :class:`Trace` of samples 0..K, t_k = k Ts; a run whose error exceeds
-    :data:`DIVERGED_ERROR` or goes non-finite stops there with status ``diverged``.
+    Trace
+        The :class:`Trace` of samples 0..K, t_k = k Ts; a run whose error exceeds
+        :data:`DIVERGED_ERROR` or goes non-finite stops there with status ``diverged``.
 
     Examples
     --------

@@ -76,11 +76,35 @@ class Truth:
 
 
 class Lumped(Truth):
-    """The design model itself (the paper's runs)."""
+    """The design model itself (the paper's runs).
+
+    Attributes
+    ----------
+    plant : Plant
+        The problem's chain, the one the controllers are designed on.
+    frictions : tuple of FrictionSchedule
+        The problem's frictions.
+    Q : numpy.ndarray
+        The problem's Q, the weight of Jx (44).
+    measure : None
+        The model's state is the integrated state.
+    """
 
 
 class Refined(Truth):
-    """The refined chain of Section 4.7 in place of the model (``Problem.refined``)."""
+    """The refined chain of Section 4.7 in place of the model (``Problem.refined``).
+
+    Attributes
+    ----------
+    plant : Plant
+        The refined chain ``refined.plant``.
+    frictions : tuple of FrictionSchedule
+        The problem's frictions, moved to the refined chain's nodes of the model's bodies.
+    Q : numpy.ndarray
+        ``refined.Q``, the weight of Jx (44) on the refined state.
+    measure : numpy.ndarray
+        ``refined.measure``: the index of the model's state in the refined state.
+    """
 
 
 @dataclass(frozen=True)
@@ -90,6 +114,14 @@ class Field(Truth):
 
     Attributes
     ----------
+    plant : Plant
+        The string's chain (``chain_plant()``).
+    frictions : tuple of FrictionSchedule
+        The problem's frictions, moved to the string's bit cell.
+    Q : numpy.ndarray
+        The problem's Q, the weight of Jx (44).
+    measure : numpy.ndarray
+        The string's nodes nearest the model's bodies (``measure_index()``).
     string : FieldString
         The string, its drive and its side friction.
     """
@@ -132,6 +164,15 @@ class BitRockDrilling(Truth):
 
     Attributes
     ----------
+    plant : Plant
+        The chain that drills: the problem's, or its refined chain.
+    frictions : tuple of FrictionSchedule
+        The problem's one schedule, the BitRock as its law (moved to the refined chain's node of its
+        body when refined).
+    Q : numpy.ndarray
+        The weight of Jx (44) on the integrated state (the problem's, or ``refined.Q``).
+    measure : numpy.ndarray or None
+        The index of the model's state in the integrated state; None on the lumped chain.
     bit : BitRock
         The law, the bit and the hook.
     """
