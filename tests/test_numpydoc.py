@@ -32,6 +32,9 @@ MODULES = (
     "drillctl.control.pi_law", "drillctl.control.ar_kernel", "drillctl.control.contract",
     "drillctl.sim", "drillctl.sim.simulate", "drillctl.sim.fastloop", "drillctl.sim.loop_kernel",
     "drillctl.sim.codes", "drillctl.sim.truth",
+    "drillctl.controllers", "drillctl.controllers.adaptive", "drillctl.controllers.lqg",
+    "drillctl.controllers.baselines", "drillctl.controllers.industry", "drillctl.controllers.user",
+    "drillctl.controllers.isolated", "drillctl.controllers.wire",
 )
 
 #: (compiled kernel, its Python reference): each names the other under See Also

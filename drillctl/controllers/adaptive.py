@@ -15,7 +15,22 @@ PATHS = ("fast", "structured", "augmented")
 
 
 def check_window(n: int, N: int, N_min: int) -> None:
-    """Raise ValueError unless the AR window fits the order: N ≥ n + 1 (39) and n < N_min ≤ N."""
+    """Raise ValueError unless the AR window fits the order: N ≥ n + 1 (39) and n < N_min ≤ N.
+
+    Parameters
+    ----------
+    n : int
+        AR order.
+    N : int
+        Window length [samples].
+    N_min : int
+        Samples needed before the AR model is used [samples].
+
+    Raises
+    ------
+    ValueError
+        When N < n + 1 or not n < N_min ≤ N.
+    """
     if N < n + 1:
         raise ValueError(f"N = {N} must be >= n + 1 = {n + 1} (39)")
     if not n < N_min <= N:
@@ -33,17 +48,27 @@ class AdaptiveLQR(Controller):
 
     Parameters
     ----------
-    n : requested AR order.
-    N : window length [samples]; N ≥ n + 1 (39).
-    N_min : samples needed before the AR model is used; N_min > n.
-    horizon : T_horizon = S·Ts [s].
-    cond_max : λ of Section 3.2: the order is lowered while cond(H) > λ.
-    rho_max : the order is lowered while the spectral radius of G exceeds this.
-    warmup : what is applied while l < N_min:
+    name : str
+        The run's name (its HDF5 group and summary row).
+    n : int, optional
+        Requested AR order.
+    N : int, optional
+        Window length [samples]; N ≥ n + 1 (39).
+    N_min : int, optional
+        Samples needed before the AR model is used [samples]; N_min > n.
+    horizon : float, optional
+        T_horizon = S·Ts [s].
+    cond_max : float, optional
+        λ of Section 3.2: the order is lowered while cond(H) > λ.
+    rho_max : float, optional
+        The order is lowered while the spectral radius of G exceeds this [-].
+    warmup : str, optional
+        What is applied while l < N_min:
         ``lqr`` — u^ε = −K_x,0 ε (the same law with no disturbance model);
         ``open_loop`` — u = u_d;
         ``hold`` — the disturbance is forecast as constant (AR(1), θ = 1).
-    path : how K_0 z is computed each sample (the same control law, three implementations):
+    path : str, optional
+        How K_0 z is computed each sample (the same control law, three implementations):
         ``fast`` — the compiled kernel :func:`drillctl.control.ar_kernel.ar_forecast_term`: QR of
         [H y] and SVD of the small R for the fit, a Schur–Cohn test for ρ(G), and the
         β-weighted AR forecast (the default);
@@ -144,6 +169,14 @@ class AdaptiveLQR(Controller):
         return lqr_step(z, float(u_d), np.ascontiguousarray(K0.ravel()))   # (34): u^ε = −K_0 z
 
     def info(self) -> dict[str, np.ndarray]:
+        """The last sample's AR fit of each disturbance (copies of the record's).
+
+        Returns
+        -------
+        dict of str to numpy.ndarray
+            ``ar_order`` (m,), ``ar_theta`` (m, n) and ``ar_cond``, cond(H) (m,); order 0, θ 0 and
+            cond NaN where no fit was made.
+        """
         law = self._law
         return {"ar_order": law.order.copy(), "ar_theta": law.theta.copy(), "ar_cond": law.cond.copy()}
 

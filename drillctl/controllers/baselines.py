@@ -29,7 +29,10 @@ class FiniteHorizonLQR(Controller):
 
     Parameters
     ----------
-    horizon : T_horizon = S·Ts [s].
+    name : str
+        The run's name (its HDF5 group and summary row).
+    horizon : float, optional
+        T_horizon = S·Ts [s].
 
     Attributes
     ----------

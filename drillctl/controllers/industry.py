@@ -50,6 +50,24 @@ def clamped_top_frequency(sections, bit_inertia: float = 0.0) -> float:
     [[cos βl, sin βl/(G J β)], [−G J β sin βl, cos βl]] (β = Ω/c), and T(L) = I_bit Ω² θ(L) at the bit.
     For one uniform pipe this is β L tan β L = I_pipe / I_bit (π c / 2L without a bit inertia).
 
+    Parameters
+    ----------
+    sections : sequence of Section
+        The string's sections, top first (:class:`~drillctl.plant.distributed.Section`: length [m],
+        G [Pa], J [m⁴], wave speed c [m/s]).
+    bit_inertia : float, optional
+        The lumped inertia at the bit [kg m²].
+
+    Returns
+    -------
+    float
+        ω_1 [rad/s].
+
+    Raises
+    ------
+    ValueError
+        When no root lies below the bare pipe's quarter-wave frequency.
+
     Examples
     --------
     >>> from drillctl.plant.distributed import Section
@@ -80,7 +98,27 @@ def string_data(design: Design) -> tuple[float, float, float]:
     """(ζ [N m s/rad], ω_s [rad/s], J_td [kg m²]) the rules tune on: on a distributed string the
     drill pipe's impedance J √(G ρ) (its top section), the clamped-top first mode of the string
     (:func:`clamped_top_frequency`) and the top drive's inertia; on a lumped chain
-    :func:`impedance`, :func:`stick_slip_frequency` and I_0."""
+    :func:`impedance`, :func:`stick_slip_frequency` and I_0.
+
+    Parameters
+    ----------
+    design : Design
+        The design, with its ``field`` string or its ``plant``.
+
+    Returns
+    -------
+    zeta : float
+        ζ [N m s/rad].
+    omega_s : float
+        ω_s [rad/s].
+    J_td : float
+        J_td [kg m²].
+
+    Raises
+    ------
+    ValueError
+        On a lumped chain when the design carries no plant.
+    """
     field = getattr(design, "field", None)
     if field is not None:
         st = field.string
@@ -90,7 +128,27 @@ def string_data(design: Design) -> tuple[float, float, float]:
 
 
 def rule_gains(rule: str, design: Design) -> tuple[float, float]:
-    """(Kp [N m s/rad], Ki [N m/rad]) of a :data:`PI_RULES` rule on ``design``."""
+    """(Kp [N m s/rad], Ki [N m/rad]) of a :data:`PI_RULES` rule on ``design``.
+
+    Parameters
+    ----------
+    rule : str
+        One of :data:`PI_RULES`.
+    design : Design
+        The design tuned on (its plant, or its field string: :func:`string_data`).
+
+    Returns
+    -------
+    Kp : float
+        Proportional gain [N m s/rad].
+    Ki : float
+        Integral gain [N m/rad].
+
+    Raises
+    ------
+    ValueError
+        For a rule not in :data:`PI_RULES`, or a design without the plant the rule needs.
+    """
     if rule == "rig":
         return pi_gains(_plant(design))
     zeta, omega_s, J_td = string_data(design)
@@ -109,14 +167,36 @@ AARSNES_SHOR_KI_OVER_KP = 100e3 / 38e3
 
 def impedance(plant: Plant) -> float:
     """ζ = √(k_1 I_1) [N m s/rad]: the characteristic impedance of the lumped segment next to the
-    top drive (a uniform segment has k = G J_p/Δx and I = ρ J_p Δx, so √(k I) = J_p √(G ρ))."""
+    top drive (a uniform segment has k = G J_p/Δx and I = ρ J_p Δx, so √(k I) = J_p √(G ρ)).
+
+    Parameters
+    ----------
+    plant : Plant
+        The chain (k_1 [N m/rad], I_1 [kg m²]).
+
+    Returns
+    -------
+    float
+        ζ [N m s/rad].
+    """
     return math.sqrt(plant.stiffness[0] * plant.inertias[1])
 
 
 def stick_slip_frequency(plant: Plant) -> float:
     """ω_s [rad/s]: the lowest natural frequency of the chain with body 0 clamped (the top drive
     as a velocity source, what a stiff speed loop makes it), damping left out:
-    √(λ_min(M⁻¹K)) over bodies 1..n−1."""
+    √(λ_min(M⁻¹K)) over bodies 1..n−1.
+
+    Parameters
+    ----------
+    plant : Plant
+        The chain (inertias [kg m²], stiffnesses [N m/rad]).
+
+    Returns
+    -------
+    float
+        ω_s [rad/s].
+    """
     _, _, K = plant.chain_matrices()
     M = np.diag(plant.inertias)
     lam = np.linalg.eigvals(np.linalg.solve(M[1:, 1:], K[1:, 1:]))
@@ -125,7 +205,20 @@ def stick_slip_frequency(plant: Plant) -> float:
 
 def pi_gains(plant: Plant) -> tuple[float, float]:
     """(Kp [N m s/rad], Ki [N m/rad]) of the rig's speed loop scaled to ``plant``: the bandwidth
-    Kp/J_td and the ratio Ki/Kp of Aarsnes & Shor (2018), with J_td = I_0."""
+    Kp/J_td and the ratio Ki/Kp of Aarsnes & Shor (2018), with J_td = I_0.
+
+    Parameters
+    ----------
+    plant : Plant
+        The chain (I_0 [kg m²]).
+
+    Returns
+    -------
+    Kp : float
+        Proportional gain [N m s/rad].
+    Ki : float
+        Integral gain [N m/rad].
+    """
     kp = AARSNES_SHOR_BANDWIDTH * plant.inertias[0]
     return kp, AARSNES_SHOR_KI_OVER_KP * kp
 
@@ -146,9 +239,15 @@ class PISpeed(Controller):
 
     Parameters
     ----------
-    Kp : proportional gain [N m s/rad]; None: :func:`pi_gains` (Aarsnes & Shor 2018 scaled by
-        J_td = I_0: Kp = 13.1 rad/s · I_0).
-    Ki : integral gain [N m/rad]; None: :func:`pi_gains` (Ki = 2.63 s⁻¹ · Kp).
+    name : str
+        The run's name (its HDF5 group and summary row).
+    Kp : float or None, optional
+        Proportional gain [N m s/rad]; None: the ``rule``'s (the default :func:`pi_gains`,
+        Aarsnes & Shor 2018 scaled by J_td = I_0: Kp = 13.1 rad/s · I_0).
+    Ki : float or None, optional
+        Integral gain [N m/rad]; None: the ``rule``'s (:func:`pi_gains`: Ki = 2.63 s⁻¹ · Kp).
+    rule : str, optional
+        How the gains left None are tuned, one of :data:`PI_RULES` (:func:`rule_gains`).
     """
 
     info_fields = {"omega_ref": ()}
@@ -190,6 +289,13 @@ class PISpeed(Controller):
         return float(pi_law.pi_step(eps, self.n, self._torque_feedback, u_d, self.design.u_max, self._pi, self._out))
 
     def info(self) -> dict[str, np.ndarray]:
+        """The set-point change of the last step.
+
+        Returns
+        -------
+        dict of str to numpy.ndarray
+            ``omega_ref``: Δω_ref [rad/s] (0 without torque feedback), shape ().
+        """
         return {"omega_ref": np.asarray(float(self._out[0]))}
 
     #: whether the step shifts the set point by the filtered top torque (TorqueFeedback)
@@ -216,10 +322,20 @@ class TorqueFeedback(PISpeed):
 
     Parameters
     ----------
-    alpha : fraction of the impedance match [-].
-    Kp, Ki : those of :class:`PISpeed`.
-    hp_ratio : high-pass corner / (ω_s / 2π) [-].
-    lp_corner : low-pass corner [Hz].
+    name : str
+        The run's name (its HDF5 group and summary row).
+    alpha : float or None, optional
+        Fraction of the impedance match [-]; None: the ``tf_rule``'s (1 for ``z_torque``, 0.25
+        for ``lab``).
+    Kp, Ki : float or None, optional
+        Those of :class:`PISpeed` [N m s/rad], [N m/rad] (its ``rig`` rule when None).
+    hp_ratio : float, optional
+        High-pass corner / (ω_s / 2π) [-].
+    lp_corner : float, optional
+        Low-pass corner [Hz].
+    tf_rule : str, optional
+        How ζ, ω_s and α are tuned, one of :data:`TF_RULES`: ``lab`` (ζ of :func:`impedance`, ω_s
+        of :func:`stick_slip_frequency`) or ``z_torque`` (those of :func:`string_data`).
     """
 
     info_fields = {"omega_ref": (), "torque_filtered": ()}
@@ -254,6 +370,13 @@ class TorqueFeedback(PISpeed):
     _torque_feedback = True
 
     def info(self) -> dict[str, np.ndarray]:
+        """The set-point change and the filtered top torque of the last step.
+
+        Returns
+        -------
+        dict of str to numpy.ndarray
+            ``omega_ref``: Δω_ref [rad/s] and ``torque_filtered``: LP(HP(τ̃)) [N m], shape () each.
+        """
         return {"omega_ref": np.asarray(float(self._out[0])), "torque_filtered": np.asarray(float(self._out[1]))}
 
     def _compiled_law(self) -> LawRecord:

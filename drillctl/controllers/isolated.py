@@ -75,12 +75,23 @@ class ControllerProcessError(UserCodeError):
 
     @property
     def short(self) -> str:
+        """What happened, as check-controller reports it: the message itself."""
         return str(self)
 
 
 class RemoteError(UserCodeError):
     """An exception raised by the user's code in the child: ``short`` is its type, message and the
-    line that raised it (what check-controller reports)."""
+    line that raised it (what check-controller reports).
+
+    Parameters
+    ----------
+    type_name : str
+        The name of the exception's type in the child.
+    message : str
+        Its message.
+    where : str
+        Where it was raised, ``(at file:line)`` after a space, or an empty string.
+    """
 
     def __init__(self, type_name: str, message: str, where: str):
         super().__init__(message)
@@ -88,7 +99,18 @@ class RemoteError(UserCodeError):
 
 
 def class_path(cls: type) -> str:
-    """``package.module:Qualified.Name`` of a class."""
+    """``package.module:Qualified.Name`` of a class.
+
+    Parameters
+    ----------
+    cls : type
+        The class.
+
+    Returns
+    -------
+    str
+        Its path, as :func:`drillctl.controllers.user.import_class` reads it.
+    """
     return f"{cls.__module__}:{cls.__qualname__}"
 
 
@@ -458,13 +480,19 @@ class IsolatedController(Controller):
 
     Parameters
     ----------
-    name : the run's name.
-    cls : the user's class; built in the child as ``cls(name, **params)`` on every ``reset``.
-    params : keyword arguments of the class.
-    where : the scenario key path of its entry (``controllers.2``), for messages.
-    target : ``package.module:Name`` a spawned child imports (default: the class's own path; a
+    name : str
+        The run's name.
+    cls : type
+        The user's class; built in the child as ``cls(name, **params)`` on every ``reset``.
+    params : dict of str to Any or None, optional
+        Keyword arguments of the class.
+    where : str, optional
+        The scenario key path of its entry (``controllers.2``), for messages.
+    target : str or None, optional
+        ``package.module:Name`` a spawned child imports (default: the class's own path; a
         forked child has the class itself).
-    step_timeout, run_timeout : [s] the limits of one call and of all calls of one run.
+    step_timeout, run_timeout : float, optional
+        The limits of one call and of all calls of one run [s], > 0.
 
     The measurements go to the user's class as they come (``output_feedback``): a subclass of
     Controller estimates in its own ``step``, in its process, as it would in drillctl's.
@@ -517,6 +545,13 @@ class IsolatedController(Controller):
             raise
 
     def info(self) -> dict[str, np.ndarray]:
+        """The user's diagnostics of the last step, as the child's checks passed them.
+
+        Returns
+        -------
+        dict of str to numpy.ndarray
+            Each of the user's ``info_fields``, of its declared shape.
+        """
         return self._info
 
     def close(self) -> None:
@@ -531,7 +566,23 @@ class RemoteInstance:
     itself would be (``reset``, ``step``, ``info``, ``info_fields``): what check-controller's
     rules call. ``last_ns`` is the duration of the last step in the child [ns] and
     ``changed_inputs`` whether it changed its ``eps`` or ``f``; an error is a
-    :class:`RemoteError` or :class:`ControllerProcessError` whose ``short`` says what happened."""
+    :class:`RemoteError` or :class:`ControllerProcessError` whose ``short`` says what happened.
+
+    Parameters
+    ----------
+    cls : type
+        The user's class, built in the child as ``cls(name, **params)`` when this is made.
+    name : str
+        The name the constructor is given.
+    params : dict of str to Any or None, optional
+        Keyword arguments of the class.
+    target : str or None, optional
+        ``package.module:Name`` a spawned child imports (default: the class's own path).
+    label : str, optional
+        The controller in messages (default: ``target`` or the class's path).
+    step_timeout, run_timeout : float, optional
+        The limits of one call and of all calls of one run [s].
+    """
 
     def __init__(self, cls: type, name: str, params: dict[str, Any] | None = None, *, target: str | None = None,
                  label: str = "", step_timeout: float = STEP_TIMEOUT, run_timeout: float = RUN_TIMEOUT):
@@ -541,17 +592,48 @@ class RemoteInstance:
         self.info_fields = self._child.call(("construct",), "in its constructor")[1]
 
     def reset(self, design: Design) -> None:
+        """The instance's ``reset(design)``, in the child; reads its ``info_fields`` again.
+
+        Parameters
+        ----------
+        design : Design
+            What it is designed on.
+        """
         self._k = 0
         self.info_fields = self._child.call(("reset", design), "in reset")[1]
 
     def step(self, eps: np.ndarray, f: np.ndarray, u_d: float) -> float:
+        """The instance's ``step``, in the child; sets ``last_ns`` and ``changed_inputs``.
+
+        Parameters
+        ----------
+        eps : numpy.ndarray
+            Error ε [rad, rad/s, N m] (or the measured outputs).
+        f : numpy.ndarray
+            Measured disturbances [N m].
+        u_d : float
+            Operating-point voltage [V].
+
+        Returns
+        -------
+        float
+            What it returned, checked as a finite voltage [V] (not saturated).
+        """
         self._k += 1
         _, u, self.last_ns, changed = self._child.call(("step", eps, f, float(u_d)), f"at step {self._k}")
         self.changed_inputs = self.changed_inputs or changed
         return u
 
     def info(self) -> dict[str, np.ndarray]:
+        """The instance's ``info()``, in the child (a dict required, its shapes not checked).
+
+        Returns
+        -------
+        dict of str to numpy.ndarray
+            Its diagnostics, each made an array.
+        """
         return self._child.call(("info",), "in info()")[1]
 
     def close(self) -> None:
+        """End the child."""
         self._child.close()

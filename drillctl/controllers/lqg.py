@@ -26,14 +26,23 @@ identity of the measured states, ``design.outputs``).
 
     Parameters
     ----------
-    V : scalar of (47).
-    W : scalar of (47); W·I.
-    reading : how (43) is read.
+    name : str
+        The run's name (its HDF5 group and summary row).
+    V : float, optional
+        Scalar of (47), > 0.
+    W : float, optional
+        Scalar of (47); W·I, > 0.
+    reading : str, optional
+        How (43) is read.
         ``printed`` — as printed (with C for its L): Σ = AΣAᵀ − AΣCᵀ(V + CΣCᵀ)⁻¹CΣAᵀ + W, i.e.
         process-noise
         covariance W·I on every state and measurement covariance V·I;
         ``textbook`` — as the text names the noises: system noise v of variance V enters
         through D_d (process covariance V D_d D_dᵀ) and measurement noise w has covariance W·I.
+    noise : str, optional
+        The filter's noise covariances: ``paper``, the paper's V, W (47), or ``sensors``, the
+        sensors' (issue #36); ``auto``: the sensors' when the filter works on a modal truncation
+        or is delay-aware (or observes the disturbance), else the paper's.
 
     Attributes
     ----------
@@ -122,7 +131,13 @@ identity of the measured states, ``design.outputs``).
                         law.C, law.pred0, law.x_hat)                    # Algorithm 3
 
     def estimate(self) -> np.ndarray | None:
-        """x̂ of Algorithm 3, line 2 (an error estimate, ε̂) [rad, rad/s, N m] of the last step."""
+        """x̂ of Algorithm 3, line 2 (an error estimate, ε̂) [rad, rad/s, N m] of the last step.
+
+        Returns
+        -------
+        numpy.ndarray or None
+            ε̂, shape (nx,) (issue #36's estimator's: its own); None before the first step.
+        """
         if self._est is not None:
             return self._x_hat_est
         law = self._law

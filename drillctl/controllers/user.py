@@ -51,7 +51,25 @@ def _user_error(who: str, what: str, err: BaseException) -> UserCodeError:
 
 
 def split_class_path(spec: str) -> tuple[str, str]:
-    """``package.module:Name`` -> (module, attribute); ValueError for any other form."""
+    """``package.module:Name`` -> (module, attribute); ValueError for any other form.
+
+    Parameters
+    ----------
+    spec : str
+        The class path, ``package.module:Name``.
+
+    Returns
+    -------
+    module : str
+        The dotted module path.
+    attribute : str
+        The dotted attribute path inside it.
+
+    Raises
+    ------
+    ValueError
+        For any other form.
+    """
     module, sep, attr = spec.partition(":")
     ok = sep and module and attr and all(p.isidentifier() for p in module.split(".")) \
         and all(p.isidentifier() for p in attr.split("."))
@@ -65,7 +83,23 @@ def import_class(spec: str) -> type:
     (as ``python -m`` does), so that ``examples.pi_antiwindup:PIAntiWindup`` works from the
     repository root. ValueError (with the reason) when it cannot be imported (whatever the module
     raises, ``sys.exit()`` included, but KeyboardInterrupt) or is not a class with ``reset`` and
-    ``step``."""
+    ``step``.
+
+    Parameters
+    ----------
+    spec : str
+        The class path, ``package.module:Name``.
+
+    Returns
+    -------
+    type
+        The class.
+
+    Raises
+    ------
+    ValueError
+        With the reason it cannot be imported or is no controller class.
+    """
     module, attr = split_class_path(spec)
     cwd = str(Path.cwd())
     added = cwd not in sys.path
@@ -97,7 +131,20 @@ def import_class(spec: str) -> type:
 def check_params(cls: type, params: dict[str, Any]) -> None:
     """ValueError unless ``cls(name, **params)`` matches the signature of ``cls`` (the call is
     bound, not made: nothing of the user's code runs). The message names the parameter and, for
-    a misspelt one, the closest the class takes."""
+    a misspelt one, the closest the class takes.
+
+    Parameters
+    ----------
+    cls : type
+        The user's class (not checked when it has no signature to read).
+    params : dict of str to Any
+        The keyword arguments of its constructor.
+
+    Raises
+    ------
+    ValueError
+        When ``cls(name, **params)`` does not bind.
+    """
     try:
         sig = inspect.signature(cls)
     except (TypeError, ValueError):                 # no signature to read (a C extension): not checked
@@ -117,7 +164,27 @@ def check_params(cls: type, params: dict[str, Any]) -> None:
 
 
 def check_step_value(u: Any, who: str) -> float:
-    """``u`` as a float if it is a real finite scalar [V]; else TypeError/ValueError naming ``who``."""
+    """``u`` as a float if it is a real finite scalar [V]; else TypeError/ValueError naming ``who``.
+
+    Parameters
+    ----------
+    u : Any
+        What the user's ``step`` returned.
+    who : str
+        The controller, for the message.
+
+    Returns
+    -------
+    float
+        u [V].
+
+    Raises
+    ------
+    TypeError
+        When ``u`` is no real scalar (a bool, a list, an array of more than one value).
+    ValueError
+        When ``u`` is not finite.
+    """
     if isinstance(u, np.ndarray) and u.ndim == 0:
         u = u[()]
     if isinstance(u, bool) or not isinstance(u, numbers.Real):
@@ -129,7 +196,30 @@ def check_step_value(u: Any, who: str) -> float:
 
 
 def check_info(info: Any, fields: dict, who: str) -> dict[str, np.ndarray]:
-    """``info`` checked against ``fields`` (names -> per-step shapes); ValueError naming ``who``."""
+    """``info`` checked against ``fields`` (names -> per-step shapes); ValueError naming ``who``.
+
+    Parameters
+    ----------
+    info : Any
+        What the user's ``info()`` returned.
+    fields : dict of str to tuple of int
+        The class's ``info_fields``: names -> per-step shapes.
+    who : str
+        The controller, for the message.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        Each field as an array of its declared shape.
+
+    Raises
+    ------
+    ValueError
+        When a name clashes with :data:`RESERVED_INFO`, the keys differ from ``fields`` or a shape
+        differs.
+    TypeError
+        When ``info`` is no dict.
+    """
     clash = sorted(set(fields) & set(RESERVED_INFO))
     if clash:
         raise ValueError(f"{who}: info_fields {clash} clash with names of the trace file; rename them")
@@ -156,10 +246,14 @@ class UserController(Controller):
 
     Parameters
     ----------
-    name : the run's name.
-    cls : the user's class; built as ``cls(name, **params)`` on every ``reset`` (or by ``build``).
-    params : keyword arguments of the class.
-    where : the scenario key path of its entry (``controllers.2``), for messages.
+    name : str
+        The run's name.
+    cls : type
+        The user's class; built as ``cls(name, **params)`` on every ``reset`` (or by ``build``).
+    params : dict of str to Any or None, optional
+        Keyword arguments of the class.
+    where : str, optional
+        The scenario key path of its entry (``controllers.2``), for messages.
 
     Whatever the user's code raises in its constructor, ``reset`` or ``step`` becomes a
     :class:`UserCodeError` naming the call (KeyboardInterrupt and GeneratorExit included: its
@@ -210,4 +304,11 @@ class UserController(Controller):
         return u
 
     def info(self) -> dict[str, np.ndarray]:
+        """The user's diagnostics of the last step, as :func:`check_info` checked them.
+
+        Returns
+        -------
+        dict of str to numpy.ndarray
+            Each of the user's ``info_fields``, of its declared shape.
+        """
         return self._info
