@@ -331,3 +331,9 @@ def test_the_parser_reads_a_numpydoc_docstring():
     assert section_problems("k", keys) == ["k: section 'Keys' is not numpydoc's"]
     late = "Do it.\n\nReturns\n-------\nint\n    One.\n\nParameters\n----------\nx : int\n    One.\n"
     assert section_problems("m", late) == ["m: sections out of numpydoc's order: ['Returns', 'Parameters']"]
+    # a grouped entry (the kernels' many arrays) types each name in it; one without a type types none
+    grouped = "Do it.\n\nParameters\n----------\nints, floats : numpy.ndarray\n    The record.\nA, b\n    More.\n"
+    assert documented(grouped) == {"ints": "numpy.ndarray", "floats": "numpy.ndarray", "A": None, "b": None}
+    assert _function_problems("n", None, grouped, ["ints", "floats", "A", "b"]) == [
+        "n: parameter 'A' has no ' : type' (and an indented description)",
+        "n: parameter 'b' has no ' : type' (and an indented description)"]
