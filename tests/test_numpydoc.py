@@ -165,12 +165,15 @@ def _python(obj):
     return getattr(obj, "py_func", obj)
 
 
-def _params(fn) -> list[str]:
+def _params(fn, method: bool = False) -> list[str]:
+    """The parameters of ``fn``'s signature, less a method's ``self`` or ``cls`` (a function's own
+    parameter named ``cls``, the class a user passes, is kept)."""
     try:
         sig = inspect.signature(_python(fn))
     except (TypeError, ValueError):
         return []
-    return [p for p in sig.parameters if p not in ("self", "cls")]
+    names = list(sig.parameters)
+    return names[1:] if method and names[:1] in (["self"], ["cls"]) else names
 
 
 def _function_problems(where: str, fn, doc: str | None, params: list[str]) -> list[str]:
@@ -239,7 +242,7 @@ def _class_problems(where: str, cls) -> list[str]:
         fn = member.__func__ if isinstance(member, (staticmethod, classmethod)) else member
         if not inspect.isfunction(_python(fn)):
             continue
-        problems += _function_problems(f"{where}.{name}", fn, fn.__doc__, _params(fn))
+        problems += _function_problems(f"{where}.{name}", fn, fn.__doc__, _params(fn, method=True))
     return problems
 
 
@@ -331,6 +334,12 @@ def test_the_parser_reads_a_numpydoc_docstring():
     assert section_problems("k", keys) == ["k: section 'Keys' is not numpydoc's"]
     late = "Do it.\n\nReturns\n-------\nint\n    One.\n\nParameters\n----------\nx : int\n    One.\n"
     assert section_problems("m", late) == ["m: sections out of numpydoc's order: ['Returns', 'Parameters']"]
+    # a function's parameter named cls is checked; a method's self and a classmethod's cls are not
+    def g(cls, x):
+        """Do it.\n\nParameters\n----------\nx : int\n    One.\n"""
+
+    assert _params(g) == ["cls", "x"] and _params(g, method=True) == ["x"]
+    assert _function_problems("g", None, g.__doc__, _params(g)) == ["g: parameter 'cls' not documented"]
     # a grouped entry (the kernels' many arrays) types each name in it; one without a type types none
     grouped = "Do it.\n\nParameters\n----------\nints, floats : numpy.ndarray\n    The record.\nA, b\n    More.\n"
     assert documented(grouped) == {"ints": "numpy.ndarray", "floats": "numpy.ndarray", "A": None, "b": None}
