@@ -11,7 +11,13 @@ __all__ = ["OpenLoop", "FiniteHorizonLQR"]
 
 
 class OpenLoop(Controller):
-    """Applies the operating-point voltage u_d of (14) and nothing else."""
+    """Applies the operating-point voltage u_d of (14) and nothing else.
+
+    Parameters
+    ----------
+    name : str
+        The run's name (its HDF5 group and summary row).
+    """
 
     def _reset_impl(self, design: Design) -> None:
         self._law = LawRecord.of(LAW_OPEN_LOOP, design.u_max)

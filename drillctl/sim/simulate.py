@@ -734,6 +734,11 @@ class ClosedLoop:
         RuntimeError
             When the run is over (:attr:`done`).
 
+        See Also
+        --------
+        drillctl.sim.loop_kernel.run_samples : the same sample, with the control law and the
+            recording, compiled for the built-in laws (tests/test_fastloop.py holds the two together).
+
         Examples
         --------
         The voltage is clipped to ±u_max = ±200 V; one call advances one sample:
