@@ -18,7 +18,7 @@ import textwrap
 
 import pytest
 
-#: the modules whose docstrings are checked (the lead adds sim/ and control/ as they are done)
+#: the modules whose docstrings are checked
 MODULES = (
     "drillctl.plant", "drillctl.plant.chain", "drillctl.plant.friction", "drillctl.plant.stages",
     "drillctl.plant.integrator", "drillctl.plant.refined", "drillctl.plant.distributed",
@@ -27,8 +27,14 @@ MODULES = (
     "drillctl.plant.laws", "drillctl.plant.jit",
     "drillctl.sensing", "drillctl.sensing.sensors",
     "drillctl.analysis", "drillctl.analysis.metrics", "drillctl.analysis.stats",
-    "drillctl.control.ar", "drillctl.control.lqr", "drillctl.control.estimator", "drillctl.control.memo",
-    "drillctl.control.reduced",
+    "drillctl.control", "drillctl.control.ar", "drillctl.control.lqr", "drillctl.control.estimator",
+    "drillctl.control.memo", "drillctl.control.reduced", "drillctl.control.record", "drillctl.control.steps",
+    "drillctl.control.pi_law", "drillctl.control.ar_kernel", "drillctl.control.contract",
+    "drillctl.sim", "drillctl.sim.simulate", "drillctl.sim.fastloop", "drillctl.sim.loop_kernel",
+    "drillctl.sim.codes", "drillctl.sim.truth",
+    "drillctl.controllers", "drillctl.controllers.adaptive", "drillctl.controllers.lqg",
+    "drillctl.controllers.baselines", "drillctl.controllers.industry", "drillctl.controllers.user",
+    "drillctl.controllers.isolated", "drillctl.controllers.wire",
 )
 
 #: (compiled kernel, its Python reference): each names the other under See Also
@@ -47,16 +53,14 @@ KERNEL_PAIRS = (
     ("drillctl.plant.hybrid_kernel._stage_at", "drillctl.plant.stages.StageTable.at"),
     # no Python twin: the wrapper that calls it (the tests hold its formulas to closed forms)
     ("drillctl.plant.wave_kernel.wave_advance", "drillctl.plant.distributed.WaveIntegrator.advance"),
+    ("drillctl.control.ar_kernel.ar_fit", "drillctl.control.ar.fit_ar"),
+    ("drillctl.control.ar_kernel.schur_cohn_within", "drillctl.control.ar.spectral_radius"),
+    ("drillctl.control.ar_kernel.ar_forecast_term", "drillctl.control.lqr.forecast"),
 )
 
-#: (Python reference, its compiled kernel) where only the reference's side is checked so far: the
-#: kernel's module (control/ar_kernel.py) names its references in its module docstring; move a pair
-#: to KERNEL_PAIRS when the kernel function's own docstring gets its See Also
-REFERENCES_OF_KERNELS = (
-    ("drillctl.control.ar.fit_ar", "drillctl.control.ar_kernel.ar_fit"),
-    ("drillctl.control.ar.spectral_radius", "drillctl.control.ar_kernel.schur_cohn_within"),
-    ("drillctl.control.lqr.forecast", "drillctl.control.ar_kernel.ar_forecast_term"),
-)
+#: (Python reference, its compiled kernel) where only the reference's side is checked so far; a pair
+#: moves to KERNEL_PAIRS when the kernel function's own docstring gets its See Also (none left)
+REFERENCES_OF_KERNELS: tuple[tuple[str, str], ...] = ()
 
 _PARAM_SECTIONS = ("Parameters", "Other Parameters", "Attributes")
 _RETURN_SECTIONS = ("Returns", "Yields")
@@ -161,12 +165,15 @@ def _python(obj):
     return getattr(obj, "py_func", obj)
 
 
-def _params(fn) -> list[str]:
+def _params(fn, method: bool = False) -> list[str]:
+    """The parameters of ``fn``'s signature, less a method's ``self`` or ``cls`` (a function's own
+    parameter named ``cls``, the class a user passes, is kept)."""
     try:
         sig = inspect.signature(_python(fn))
     except (TypeError, ValueError):
         return []
-    return [p for p in sig.parameters if p not in ("self", "cls")]
+    names = list(sig.parameters)
+    return names[1:] if method and names[:1] in (["self"], ["cls"]) else names
 
 
 def _function_problems(where: str, fn, doc: str | None, params: list[str]) -> list[str]:
@@ -235,7 +242,7 @@ def _class_problems(where: str, cls) -> list[str]:
         fn = member.__func__ if isinstance(member, (staticmethod, classmethod)) else member
         if not inspect.isfunction(_python(fn)):
             continue
-        problems += _function_problems(f"{where}.{name}", fn, fn.__doc__, _params(fn))
+        problems += _function_problems(f"{where}.{name}", fn, fn.__doc__, _params(fn, method=True))
     return problems
 
 
@@ -327,3 +334,15 @@ def test_the_parser_reads_a_numpydoc_docstring():
     assert section_problems("k", keys) == ["k: section 'Keys' is not numpydoc's"]
     late = "Do it.\n\nReturns\n-------\nint\n    One.\n\nParameters\n----------\nx : int\n    One.\n"
     assert section_problems("m", late) == ["m: sections out of numpydoc's order: ['Returns', 'Parameters']"]
+    # a function's parameter named cls is checked; a method's self and a classmethod's cls are not
+    def g(cls, x):
+        """Do it.\n\nParameters\n----------\nx : int\n    One.\n"""
+
+    assert _params(g) == ["cls", "x"] and _params(g, method=True) == ["x"]
+    assert _function_problems("g", None, g.__doc__, _params(g)) == ["g: parameter 'cls' not documented"]
+    # a grouped entry (the kernels' many arrays) types each name in it; one without a type types none
+    grouped = "Do it.\n\nParameters\n----------\nints, floats : numpy.ndarray\n    The record.\nA, b\n    More.\n"
+    assert documented(grouped) == {"ints": "numpy.ndarray", "floats": "numpy.ndarray", "A": None, "b": None}
+    assert _function_problems("n", None, grouped, ["ints", "floats", "A", "b"]) == [
+        "n: parameter 'A' has no ' : type' (and an indented description)",
+        "n: parameter 'b' has no ' : type' (and an indented description)"]

@@ -11,7 +11,13 @@ __all__ = ["OpenLoop", "FiniteHorizonLQR"]
 
 
 class OpenLoop(Controller):
-    """Applies the operating-point voltage u_d of (14) and nothing else."""
+    """Applies the operating-point voltage u_d of (14) and nothing else.
+
+    Parameters
+    ----------
+    name : str
+        The run's name (its HDF5 group and summary row).
+    """
 
     def _reset_impl(self, design: Design) -> None:
         self._law = LawRecord.of(LAW_OPEN_LOOP, design.u_max)
@@ -29,7 +35,10 @@ class FiniteHorizonLQR(Controller):
 
     Parameters
     ----------
-    horizon : T_horizon = S·Ts [s].
+    name : str
+        The run's name (its HDF5 group and summary row).
+    horizon : float, optional
+        T_horizon = S·Ts [s].
 
     Attributes
     ----------
