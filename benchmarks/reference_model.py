@@ -56,7 +56,8 @@ def run(problem, controller) -> float:
     from drillctl.plant.stages import StageTable
     from drillctl.sim.simulate import design_for
 
-    plant, frictions, Q, _ = problem.simulated()
+    truth = problem.truth
+    plant, frictions, Q = truth.plant, truth.frictions, truth.Q
     stages = StageTable(plant, problem.omega_d, frictions, reference)
     model = LsodaPlant(plant, tuple(fr.body for fr in frictions), Q)
     m = len(frictions)

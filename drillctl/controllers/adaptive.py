@@ -128,16 +128,6 @@ class AdaptiveLQR(Controller):
                                  theta=np.zeros((m, self.n)), cond=np.full(m, np.nan))
         self.info_fields = {"ar_order": (m,), "ar_theta": (m, self.n), "ar_cond": (m,)}
 
-    @property
-    def _buf(self) -> np.ndarray:
-        """The window of each disturbance [N m], newest last, shape (m, N)."""
-        return self._law.buf
-
-    @property
-    def _count(self) -> int:
-        """The samples seen since the reset."""
-        return self._law.count
-
     def _step_impl(self, eps: np.ndarray, f: np.ndarray, u_d: float) -> float:
         from ..control.steps import adaptive_step, adaptive_window, lqr_step  # numba, on first use
 

@@ -231,24 +231,6 @@ class Problem:
         """What a run of this problem integrates (:mod:`drillctl.sim.truth`), built once."""
         return truth_of(self)
 
-    def simulated(self) -> tuple[Plant, tuple[FrictionSchedule, ...], np.ndarray, np.ndarray | None]:
-        """(plant, frictions, Q of Jx, index of the model's state in its state or None) of the
-        plant that is integrated (:attr:`truth`'s).
-
-        Returns
-        -------
-        plant : Plant
-            The integrated chain.
-        frictions : tuple of FrictionSchedule
-            Its friction schedules.
-        Q : numpy.ndarray
-            The weight of Jx (44) on its state.
-        measure : numpy.ndarray or None
-            Index of the model's state in its state; None when they are the same.
-        """
-        t = self.truth
-        return t.plant, t.frictions, t.Q, t.measure
-
 
 @dataclass
 class Trace:
