@@ -6,7 +6,7 @@ import numpy as np
 from ..control.contract import Controller, Design, designed
 from ..control.estimator import kalman_gain
 from ..control.lqr import dlqr
-from ..control.record import HAS_X_HAT, LAW_LQG, LawRecord
+from ..control.record import HAS_X_HAT, LAW_LQG, U_PREV, LawRecord
 
 __all__ = ["LQG", "READINGS"]
 
@@ -142,6 +142,17 @@ identity of the measured states, ``design.outputs``).
             return self._x_hat_est
         law = self._law
         return law.x_hat.copy() if law.floats[HAS_X_HAT] else None
+
+    @property
+    def x_hat(self) -> np.ndarray | None:
+        """x̂ of the last step (:meth:`estimate`; an attribute before the law's record, kept so that a
+        user's code reading it keeps working)."""
+        return self.estimate()
+
+    @property
+    def u_prev(self) -> float:
+        """The u^ε applied at the last step [V] (saturated), which the next prediction carries."""
+        return float(self._est.u_prev if self._est is not None else self._law.floats[U_PREV])
 
     def _compiled_law(self) -> LawRecord | None:
         """This law's record for the compiled loop, when it measures every state (C = I)."""

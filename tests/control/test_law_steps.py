@@ -7,9 +7,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import make_problem
 
 from drillctl.control import record, steps
 from drillctl.control.record import LawRecord
+from drillctl.controllers import LQG
+from drillctl.sim.simulate import design_for
 
 
 def test_lqr_step_is_u_d_minus_k_eps():
@@ -83,3 +86,16 @@ def test_law_step_dispatches_and_saturates():
                              law.order, law.theta, law.cond, law.A, law.b, law.L, law.C, law.pred0, law.x_hat,
                              law.pi, law.pi_out)
         assert got == want
+
+
+def test_the_lqgs_x_hat_and_u_prev_read_its_record():
+    """LQG.x_hat and LQG.u_prev were attributes before the record: they read it now, None and 0
+    before the first step, then the step's x̂ and saturated u^ε."""
+    design = design_for(make_problem("single_friction", 0.05))
+    lqg = LQG("lqg")
+    lqg.reset(design)
+    assert lqg.x_hat is None and lqg.u_prev == 0.0
+    eps = np.full(design.disc.A_d.shape[0], 0.01)
+    u = lqg.step(eps, np.zeros(1), 66.0)
+    np.testing.assert_array_equal(lqg.x_hat, lqg.estimate())
+    assert lqg.u_prev == u - 66.0
