@@ -1233,3 +1233,133 @@
   why: "the PI's integral fed back with the wrong sign; the rig's PI barely integrates, so only the
     pure-integral case sees it
     (test_bitrock_stability::test_continuous_controller_forms_follow_the_sampled_controllers)"
+
+# ---- issue #34: the laws' compiled steps and records, the truth of a problem ----------------
+
+- id: lqg-predicts-with-u-d
+  file: drillctl/control/steps.py
+  original: "pred = np.dot(A, x_hat) + b * floats[U_PREV]"
+  mutant: "pred = np.dot(A, x_hat) + b * u_d"
+  tests: [tests/controllers/test_controllers.py::test_lqg_filter_step_by_hand]
+  why: "the LQG's prediction p = A x̂ + B u with the operating-point input u_d for the u^ε applied
+    last (test_controllers::test_lqg_filter_step_by_hand)"
+
+- id: lqr-step-sign
+  file: drillctl/control/steps.py
+  original: "return u_d - np.dot(k_x, eps)"
+  mutant: "return u_d + np.dot(k_x, eps)"
+  tests: [tests/controllers/test_controllers.py::test_lqg_filter_step_by_hand]
+  why: "u = u_d + K ε for u_d − K ε (28), the feedback of every LQR-type law reversed
+    (test_controllers::test_lqg_filter_step_by_hand)"
+
+- id: adaptive-due-one-late
+  file: drillctl/control/steps.py
+  original: "if ints[COUNT] >= ints[N_MIN]:"
+  mutant: "if ints[COUNT] > ints[N_MIN]:"
+  tests: [tests/controllers/test_controllers.py::test_adaptive_step_equals_augmented_lqr]
+  why: "the AR term first at l = N_min + 1, one sample late (Algorithm 1: l ≥ N_min)
+    (test_controllers::test_adaptive_step_equals_augmented_lqr)"
+
+- id: hold-warmup-sign
+  file: drillctl/control/steps.py
+  original: "u_eps -= np.dot(beta_sum, f)"
+  mutant: "u_eps += np.dot(beta_sum, f)"
+  tests: [tests/controllers/test_controllers.py::test_warmup_open_loop_and_hold]
+  why: "the hold warm-up adds the held disturbance's forecast term instead of subtracting it
+    (test_controllers::test_warmup_open_loop_and_hold)"
+
+- id: adaptive-fits-the-whole-window
+  file: drillctl/control/steps.py
+  original: "l = min(ints[COUNT], ints[WINDOW])"
+  mutant: "l = ints[WINDOW]"
+  tests: [tests/controllers/test_controllers.py::test_adaptive_step_equals_augmented_lqr]
+  why: "the fit on all N values of the window while fewer than N were seen (the zeros it starts
+    with fitted too) (test_controllers::test_adaptive_step_equals_augmented_lqr)"
+
+- id: law-step-wrong-limit
+  file: drillctl/control/steps.py
+  original: "return saturate(u, floats[U_MAX])"
+  mutant: "return saturate(u, floats[COND_MAX])"
+  tests: [tests/sim/test_fastloop.py::test_a_refined_string_and_a_torque_drive_take_the_compiled_path]
+  why: "the compiled loop's law saturated to ±cond_max (0 for the LQG: u = 0) for ±u_max
+    (test_fastloop::test_a_refined_string_and_a_torque_drive_take_the_compiled_path)"
+
+- id: record-count-on-warmup
+  file: drillctl/control/record.py
+  original: "CODE, AR_ORDER, WINDOW, N_MIN, WARMUP, COUNT = range(6)"
+  mutant: "CODE, AR_ORDER, WINDOW, N_MIN, WARMUP, COUNT = 0, 1, 2, 3, 4, 4"
+  tests: [tests/controllers/test_controllers.py::test_warmup_lqr_equals_finite_horizon_lqr]
+  why: "the count's index one low, on the warm-up code: counting turns the lqr warm-up into
+    open_loop after one sample (test_controllers::test_warmup_lqr_equals_finite_horizon_lqr)"
+
+- id: record-u-prev-on-flag
+  file: drillctl/control/record.py
+  original: "U_MAX, COND_MAX, RHO_MAX, U_PREV, HAS_X_HAT = range(5)"
+  mutant: "U_MAX, COND_MAX, RHO_MAX, U_PREV, HAS_X_HAT = 0, 1, 2, 4, 4"
+  tests: [tests/controllers/test_controllers.py::test_lqg_filter_step_by_hand]
+  why: "u_prev's index one high, on the x̂ flag: the LQG predicts with u^ε = 1 V always
+    (test_controllers::test_lqg_filter_step_by_hand)"
+
+- id: record-window-and-n-min-swapped
+  file: drillctl/control/record.py
+  original: "ints = np.array([code, n, N, N_min, warmup, 0], dtype=np.int64)"
+  mutant: "ints = np.array([code, n, N_min, N, warmup, 0], dtype=np.int64)"
+  tests: [tests/controllers/test_controllers.py::test_adaptive_step_equals_augmented_lqr]
+  why: "the record built with N and N_min in each other's slots
+    (test_controllers::test_adaptive_step_equals_augmented_lqr)"
+
+- id: truth-refined-as-lumped
+  file: drillctl/sim/truth.py
+  original: "return Lumped(*parts) if r is None else Refined(*parts)"
+  mutant: "return Lumped(*parts)"
+  tests: [tests/sim/test_truth.py]
+  why: "a refined problem's truth named Lumped; the two classes behave alike, so only the type
+    tells (test_truth::test_a_refined_problem_integrates_its_refined_chain_measured_at_the_model_bodies)"
+
+- id: truth-refined-measure-dropped
+  file: drillctl/sim/truth.py
+  original: "for fr in problem.frictions), r.Q, r.measure)"
+  mutant: "for fr in problem.frictions), r.Q, None)"
+  tests: [tests/sim/test_truth.py]
+  why: "the refined chain measured as if it were the model: its whole state for the model's
+    (test_truth::test_a_refined_problem_integrates_its_refined_chain_measured_at_the_model_bodies)"
+
+- id: truth-field-compiled
+  file: drillctl/sim/truth.py
+  original: "string: \"FieldString | None\" = None\n    compiled = False"
+  mutant: "string: \"FieldString | None\" = None\n    compiled = True"
+  tests: [tests/sim/test_truth.py]
+  why: "the field string offered to the compiled loop, which integrates only the chain
+    (test_truth::test_the_field_string_is_measured_at_its_nodes_and_not_compiled)"
+
+- id: truth-bit-rock-records-no-bit
+  file: drillctl/sim/truth.py
+  original: "compiled = False\n    records_bit = True"
+  mutant: "compiled = False\n    records_bit = False"
+  tests: [tests/sim/test_truth.py]
+  why: "a bit-rock run's trace without its ROP, WOB, TOB, depth of cut and delay
+    (test_truth::test_the_bit_rock_law_records_the_bit_and_is_not_compiled)"
+
+- id: lqg-estimate-before-a-step
+  file: drillctl/controllers/lqg.py
+  original: "return law.x_hat.copy() if law.floats[HAS_X_HAT] else None"
+  mutant: "return law.x_hat.copy()"
+  tests: [tests/controllers/test_controllers.py::test_lqg_estimate_is_none_before_a_step_then_a_copy_of_the_step_s_x_hat]
+  why: "estimate() gives the zeros of a fresh record for the x̂ no step has made
+    (test_controllers::test_lqg_estimate_is_none_before_a_step_then_a_copy_of_the_step_s_x_hat)"
+
+- id: lqg-estimate-live
+  file: drillctl/controllers/lqg.py
+  original: "return law.x_hat.copy() if law.floats[HAS_X_HAT] else None"
+  mutant: "return law.x_hat if law.floats[HAS_X_HAT] else None"
+  tests: [tests/controllers/test_controllers.py::test_lqg_estimate_is_none_before_a_step_then_a_copy_of_the_step_s_x_hat]
+  why: "estimate() hands out the record's own x̂, which the next step overwrites
+    (test_controllers::test_lqg_estimate_is_none_before_a_step_then_a_copy_of_the_step_s_x_hat)"
+
+- id: adaptive-info-live
+  file: drillctl/controllers/adaptive.py
+  original: "\"ar_theta\": law.theta.copy()"
+  mutant: "\"ar_theta\": law.theta"
+  tests: [tests/controllers/test_controllers.py::test_adaptive_info_is_a_copy_of_the_last_fit]
+  why: "info() hands out the record's own θ, which the next sample's fit overwrites
+    (test_controllers::test_adaptive_info_is_a_copy_of_the_last_fit)"

@@ -108,6 +108,22 @@ def test_lqg_filter_step_by_hand(design_single):
         u_prev = u - u_d
 
 
+def test_lqg_estimate_is_none_before_a_step_then_a_copy_of_the_step_s_x_hat(design_single):
+    """estimate(): None until the first step; then x̂_k of Algorithm 3 by hand (x̂_{−1} = 0, so
+    x̂_0 = S y_0), as a copy a later step leaves alone."""
+    c = LQG("lqg")
+    c.reset(design_single)
+    assert c.estimate() is None
+    y = np.linspace(-0.01, 0.01, 9)
+    c.step(y, np.zeros(1), 66.0)
+    first = c.estimate()
+    np.testing.assert_allclose(first, c.L @ y, rtol=1e-12, atol=1e-15)
+    c.step(2.0 * y, np.zeros(1), 66.0)
+    np.testing.assert_allclose(first, c.L @ y, rtol=1e-12, atol=1e-15)
+    c.reset(design_single)
+    assert c.estimate() is None
+
+
 @pytest.mark.parametrize("make, gains", [
     (lambda: LQG("lqg"), {"K": (1, 9), "L": (9, 9), "C": (9, 9), "A": (9, 9), "B": (9, 1)}),
     (lambda: FiniteHorizonLQR("lqr"), {"K": (1, 9)}),
@@ -240,6 +256,23 @@ def test_adaptive_step_equals_augmented_lqr(design_single, design_two, which):
         assert np.all(ad.info()["ar_order"] == n)
         checked += 1
     assert checked == 80 - N_min
+
+
+def test_adaptive_info_is_a_copy_of_the_last_fit(design_single):
+    """info() of a sample keeps that sample's fit: the next sample's fit (new data, another θ)
+    does not change what was handed out."""
+    ad = AdaptiveLQR("ad", n=2, N=10, N_min=5, cond_max=np.inf, rho_max=np.inf)
+    ad.reset(design_single)
+    rng = np.random.default_rng(9)
+    for _ in range(6):
+        ad.step(rng.normal(scale=0.01, size=9), rng.normal(scale=5.0, size=1), 66.0)
+    kept = ad.info()
+    saved = {k: v.copy() for k, v in kept.items()}
+    assert saved["ar_order"][0] == 2
+    ad.step(np.zeros(9), np.array([40.0]), 66.0)
+    assert not np.array_equal(ad.info()["ar_theta"], saved["ar_theta"])      # a new fit was made
+    for key, val in saved.items():
+        np.testing.assert_array_equal(kept[key], val)
 
 
 def test_reset_forgets(design_single):
