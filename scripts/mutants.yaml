@@ -258,25 +258,30 @@
 
 - id: atlas-matters-by-point-estimate
   file: drillctl/sweep/atlas.py
-  original: '(sens["S1_ci_low"] > 0)]'
-  mutant: '(sens["S1"] > 0)]'
-  tests: [tests/sweep/test_atlas_tables.py]
-  why: "a parameter said to matter while its interval spans 0
-    (test_atlas_tables::test_a_parameter_matters_only_when_its_win_index_interval_lies_above_0)"
+  original: 'table["matters"] = (table["n"] >= MIN_SAMPLES) & (table["p_holm"] < 1 - LEVEL)'
+  mutant: 'table["matters"] = (table["n"] >= MIN_SAMPLES) & (table["S1"] > 0)'
+  tests: [tests/sweep/test_sweep_stats.py::test_an_atlas_of_noise_names_no_driver_and_a_small_one_says_it_is_too_small]
+  why: "a parameter said to matter by its point estimate (S1 > 0) where its test does not reject no
+    dependence: noise names drivers
+    (test_sweep_stats::test_an_atlas_of_noise_names_no_driver_and_a_small_one_says_it_is_too_small)"
 
-- id: atlas-matters-at-zero
+- id: atlas-matters-above-min-samples
   file: drillctl/sweep/atlas.py
-  original: '(sens["S1_ci_low"] > 0)]'
-  mutant: '(sens["S1_ci_low"] >= 0)]'
-  tests: [tests/sweep/test_atlas_tables.py]
-  why: "an interval starting at 0 taken as lying above it"
+  original: 'table["matters"] = (table["n"] >= MIN_SAMPLES) & (table["p_holm"] < 1 - LEVEL)'
+  mutant: 'table["matters"] = (table["n"] > MIN_SAMPLES) & (table["p_holm"] < 1 - LEVEL)'
+  tests: [tests/sweep/test_sweep_stats.py::test_an_atlas_of_noise_names_no_driver_and_a_small_one_says_it_is_too_small]
+  why: "the rule's edge moved: at exactly MIN_SAMPLES paired samples no parameter may matter, while the
+    headline says there are enough (was atlas-matters-at-zero, an interval from 0 taken as above it: the
+    test's p_holm < 5 % that replaced the interval has no such edge a cheap test reaches)
+    (test_sweep_stats::test_an_atlas_of_noise_names_no_driver_and_a_small_one_says_it_is_too_small)"
 
 - id: atlas-matters-any-outcome
   file: drillctl/sweep/atlas.py
-  original: '(sens["rival"] == r.rival) & (sens["outcome"] == "win") & '
-  mutant: '(sens["rival"] == r.rival) & '
-  tests: [tests/sweep/test_atlas_tables.py]
-  why: "the index of the margin (rel) taken as the index of who wins"
+  original: 's = sens[(sens["rival"] == rival) & (sens["outcome"] == "win") & sens["matters"].astype(bool)]'
+  mutant: 's = sens[(sens["rival"] == rival) & sens["matters"].astype(bool)]'
+  tests: [tests/sweep/test_atlas_tables.py::test_a_parameter_matters_only_when_its_test_says_so_and_bins_are_contrasted_only_when_full]
+  why: "the index of the margin (rel) taken as the index of who wins
+    (test_atlas_tables::test_a_parameter_matters_only_when_its_test_says_so_and_bins_are_contrasted_only_when_full)"
 
 - id: stats-index-without-bias
   file: drillctl/analysis/stats.py
@@ -294,12 +299,14 @@
   why: "the bootstrap resamples y apart from its bins: the interval collapses onto 0
     (test_atlas_tables::test_the_bootstrap_resamples_x_and_y_together)"
 
-- id: stats-bootstrap-narrow-quantiles
+- id: stats-bootstrap-narrow-interval
   file: drillctl/analysis/stats.py
-  original: "np.nanquantile(boot, [0.5 - level / 2, 0.5 + level / 2])"
-  mutant: "np.nanquantile(boot, [level / 2, 1 - level / 2])"
-  tests: [tests/sweep/test_atlas_tables.py]
-  why: "the percentile interval at 47.5 % and 52.5 %, not 2.5 % and 97.5 %: 20 times too narrow"
+  original: "half = float(norm.ppf(0.5 + level / 2)) * se"
+  mutant: "half = float(norm.ppf(0.5 + (1 - level) / 2)) * se"
+  tests: [tests/sweep/test_atlas_tables.py::test_the_bootstrap_resamples_x_and_y_together]
+  why: "the normal interval's z at 1 − level for level: z_0.525 = 0.063, not z_0.975 = 1.96, 31 times
+    too narrow (was stats-bootstrap-narrow-quantiles, the same confusion in the percentile interval the
+    normal one replaced) (test_atlas_tables::test_the_bootstrap_resamples_x_and_y_together)"
 
 - id: stats-t-n-dof
   file: drillctl/analysis/stats.py
@@ -362,48 +369,48 @@
   why: "the Sobol' scrambling ignores the file's seed"
 
 # issue #41: the summary store and the summary-only sweep (tests/sweep/test_store_stream.py)
-- id: store-parquet-wins
-  file: drillctl/sweep/store.py
-  original: 'out[e["point_id"]] = (e["scenario_sha"], any(r.get("status") in POINT_FAILED for r in e["rows"]))'
-  mutant: 'out.setdefault(e["point_id"], (e["scenario_sha"], any(r.get("status") in POINT_FAILED for r in e["rows"])))'
-  tests: [tests/sweep/test_store_stream.py]
-  why: "a point both compacted and journalled recorded with its older, compacted key: a stale result kept
-    (test_store_stream::test_the_journal_wins_over_the_parquet_and_a_point_in_both_is_read_once)"
-
 - id: store-failed-by-last-row
   file: drillctl/sweep/store.py
-  original: 'failed = out.get(pid, ("", False))[1] or status in POINT_FAILED'
-  mutant: 'failed = status in POINT_FAILED'
-  tests: [tests/sweep/test_store_stream.py]
-  why: "a compacted point failed only when its last controller's run failed (--retry-failed skips it)"
+  original: 'failed = t["status"].isin(POINT_FAILED).groupby(t["point_id"], sort=False).any()'
+  mutant: 'failed = t["status"].isin(POINT_FAILED).groupby(t["point_id"], sort=False).last()'
+  tests: [tests/sweep/test_store_stream.py::test_the_journal_wins_over_the_parquet_and_a_point_in_both_is_read_once]
+  why: "a point failed only when its last controller's run failed (--retry-failed skips it)
+    (test_store_stream::test_the_journal_wins_over_the_parquet_and_a_point_in_both_is_read_once)"
 
-- id: store-journal-failed-all
+- id: store-failed-all
   file: drillctl/sweep/store.py
-  original: 'any(r.get("status") in POINT_FAILED for r in e["rows"])'
-  mutant: 'all(r.get("status") in POINT_FAILED for r in e["rows"])'
-  tests: [tests/sweep/test_store_stream.py]
-  why: "a journalled point failed only when every controller's run failed"
+  original: 'failed = t["status"].isin(POINT_FAILED).groupby(t["point_id"], sort=False).any()'
+  mutant: 'failed = t["status"].isin(POINT_FAILED).groupby(t["point_id"], sort=False).all()'
+  tests: [tests/sweep/test_store_stream.py::test_the_journal_wins_over_the_parquet_and_a_point_in_both_is_read_once]
+  why: "a point failed only when every controller's run failed (was store-journal-failed-all: journal and
+    parquet are now read into one table, and Store.recorded decides for both)
+    (test_store_stream::test_the_journal_wins_over_the_parquet_and_a_point_in_both_is_read_once)"
 
 - id: store-point-twice
   file: drillctl/sweep/store.py
-  original: 'parts.append(old[~old["point_id"].isin(journal["point_id"])] if not journal.empty else old)'
-  mutant: 'parts.append(old)'
-  tests: [tests/sweep/test_store_stream.py]
-  why: "a point in both summary.parquet and the journal appears twice in the table (old rows and new)"
+  original: 'old = old[~old["point_id"].isin(last.keys())]'
+  mutant: 'old = old'
+  tests: [tests/sweep/test_store_stream.py::test_the_journal_wins_over_the_parquet_and_a_point_in_both_is_read_once]
+  why: "a point in both summary.parquet and the journal appears twice in the table (old rows and new), and
+    recorded() takes its first, compacted key: a stale result kept (this line now also holds the bug of
+    the removed store-parquet-wins)
+    (test_store_stream::test_the_journal_wins_over_the_parquet_and_a_point_in_both_is_read_once)"
 
 - id: store-journal-first-entry
   file: drillctl/sweep/store.py
-  original: 'last = {e["point_id"]: e for e in _journal_entries(out_dir)}'
-  mutant: 'last = {e["point_id"]: e for e in reversed(list(_journal_entries(out_dir)))}'
-  tests: [tests/sweep/test_store_stream.py]
-  why: "of a point journalled twice, the first (older) rows are kept"
+  original: 'last[pid] = (entry, why)'
+  mutant: 'last.setdefault(pid, (entry, why))'
+  tests: [tests/sweep/test_store_stream.py::test_the_journal_wins_over_the_parquet_and_a_point_in_both_is_read_once]
+  why: "of a point journalled twice, the first (older) rows are kept
+    (test_store_stream::test_the_journal_wins_over_the_parquet_and_a_point_in_both_is_read_once)"
 
 - id: store-old-points-kept
   file: drillctl/sweep/store.py
-  original: 'table = table[table["point_id"].isin(index_of.keys())].copy()'
-  mutant: 'table = table.copy()'
-  tests: [tests/sweep/test_store_stream.py]
-  why: "rows of a point the file no longer has kept by the compaction"
+  original: 'table = table[table["point_id"].isin(index_of.keys())]'
+  mutant: 'table = table'
+  tests: [tests/sweep/test_store_stream.py::test_compaction_keeps_this_sweeps_points_and_controllers_renumbered_in_one_column_order]
+  why: "rows of a point the file no longer has kept by a complete run's compaction
+    (test_store_stream::test_compaction_keeps_this_sweeps_points_and_controllers_renumbered_in_one_column_order)"
 
 - id: store-old-controllers-kept
   file: drillctl/sweep/store.py
@@ -421,10 +428,11 @@
 
 - id: store-journal-not-emptied
   file: drillctl/sweep/store.py
-  original: '(out_dir / JOURNAL).write_bytes(b"")'
-  mutant: 'pass'
-  tests: [tests/sweep/test_store_stream.py]
-  why: "the journal not emptied once its rows are in summary.parquet"
+  original: 'with atomic_path(out_dir / JOURNAL):'
+  mutant: 'if False:'
+  tests: [tests/sweep/test_store_stream.py::test_the_journal_wins_over_the_parquet_and_a_point_in_both_is_read_once]
+  why: "the journal not emptied once its rows are in summary.parquet
+    (test_store_stream::test_the_journal_wins_over_the_parquet_and_a_point_in_both_is_read_once)"
 
 - id: stream-key-without-base
   file: drillctl/sweep/stream.py
@@ -472,9 +480,9 @@
 
 - id: stream-interrupt-compacts-seen-only
   file: drillctl/sweep/stream.py
-  original: 'index_of = rec.index_of if complete else plan.index_of()'
-  mutant: 'index_of = rec.index_of'
-  tests: [tests/sweep/test_store_stream.py]
+  original: 'reached_only=not complete)'
+  mutant: 'reached_only=False)'
+  tests: [tests/sweep/test_store_stream.py::test_an_interrupted_run_keeps_the_points_an_earlier_run_finished]
   why: "an interrupted run compacts with the points it saw only: the points an earlier run finished are dropped
     (test_store_stream::test_an_interrupted_run_keeps_the_points_an_earlier_run_finished)"
 
