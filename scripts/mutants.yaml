@@ -1371,3 +1371,11 @@
   tests: [tests/controllers/test_controllers.py::test_adaptive_info_is_a_copy_of_the_last_fit]
   why: "info() hands out the record's own θ, which the next sample's fit overwrites
     (test_controllers::test_adaptive_info_is_a_copy_of_the_last_fit)"
+
+- id: fastloop-steps-a-copy-of-x-hat
+  file: drillctl/sim/fastloop.py
+  original: "law.pred0, law.x_hat, law.pi"
+  mutant: "law.pred0, law.x_hat.copy(), law.pi"
+  tests: [tests/sim/test_fastloop.py::test_the_controller_ends_in_the_same_state]
+  why: "the compiled loop steps a copy of the LQG's x̂: the controller's record is not where the loop
+    left it (test_fastloop::test_the_controller_ends_in_the_same_state, which compares the whole record)"

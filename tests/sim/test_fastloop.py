@@ -85,9 +85,8 @@ def test_the_controller_ends_in_the_same_state(spy):
         ref, fast = make(), make()
         simulate(problem, ref, compiled=False)
         simulate(problem, fast)
-        for key in ("_buf", "_count", "x_hat", "u_prev"):
-            if key in ref.__dict__:
-                np.testing.assert_array_equal(getattr(fast, key), getattr(ref, key))
+        for key, val in vars(ref._law).items():            # the law's record: window, count, x̂, u_prev
+            np.testing.assert_array_equal(getattr(fast._law, key), val, err_msg=key)
         if isinstance(ref, AdaptiveLQR):
             for key, val in ref.info().items():
                 np.testing.assert_array_equal(fast.info()[key], val)
