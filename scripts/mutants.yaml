@@ -1379,3 +1379,11 @@
   tests: [tests/sim/test_fastloop.py::test_the_controller_ends_in_the_same_state]
   why: "the compiled loop steps a copy of the LQG's x̂: the controller's record is not where the loop
     left it (test_fastloop::test_the_controller_ends_in_the_same_state, which compares the whole record)"
+
+- id: lqg-keeps-the-unsaturated-u
+  file: drillctl/control/steps.py
+  original: "floats[U_PREV] = u - u_d"
+  mutant: "floats[U_PREV] = lqr_step(x_hat, u_d, k_x) - u_d"
+  tests: [tests/controllers/test_controllers.py::test_lqg_filter_step_by_hand]
+  why: "the LQG predicts with the u^ε it asked for, not the saturated one the drive applied
+    (test_controllers::test_lqg_filter_step_by_hand[1.0-8])"

@@ -92,20 +92,24 @@ def test_lqg_readings_differ_and_validate(design_single):
         LQG("x", W=-1.0)
 
 
-def test_lqg_filter_step_by_hand(design_single):
-    """Algorithm 3 written out: x̂_k = p + S(y_k − p), p = A x̂_{k−1} + B u^ε_{k−1}; u = u_d − K x̂."""
+@pytest.mark.parametrize("scale, saturated", [(0.01, 0), (1.0, 8)])
+def test_lqg_filter_step_by_hand(design_single, scale, saturated):
+    """Algorithm 3 written out: x̂_k = p + S(y_k − p), p = A x̂_{k−1} + B u^ε_{k−1}; u = u_d − K x̂,
+    and u^ε the applied (saturated) one: at y of scale 1, 8 of the 20 samples saturate."""
     c = LQG("lqg")
     c.reset(design_single)
     A, B, K, S = design_single.disc.A_d, design_single.disc.B_d[:, 0], c.K[0].copy(), c.L.copy()
     rng = np.random.default_rng(8)
-    x_hat, u_prev, u_d = np.zeros(9), 0.0, 66.0
+    x_hat, u_prev, u_d, clipped = np.zeros(9), 0.0, 66.0, 0
     for _ in range(20):
-        y = rng.normal(scale=0.01, size=9)
+        y = rng.normal(scale=scale, size=9)
         p = A @ x_hat + B * u_prev
         x_hat = p + S @ (y - p)
         u = float(np.clip(u_d - K @ x_hat, -200.0, 200.0))
+        clipped += u != u_d - K @ x_hat
         assert c.step(y, np.zeros(1), u_d) == pytest.approx(u, rel=1e-12, abs=1e-12)
         u_prev = u - u_d
+    assert clipped == saturated
 
 
 def test_lqg_estimate_is_none_before_a_step_then_a_copy_of_the_step_s_x_hat(design_single):
