@@ -258,25 +258,30 @@
 
 - id: atlas-matters-by-point-estimate
   file: drillctl/sweep/atlas.py
-  original: '(sens["S1_ci_low"] > 0)]'
-  mutant: '(sens["S1"] > 0)]'
-  tests: [tests/sweep/test_atlas_tables.py]
-  why: "a parameter said to matter while its interval spans 0
-    (test_atlas_tables::test_a_parameter_matters_only_when_its_win_index_interval_lies_above_0)"
+  original: 'table["matters"] = (table["n"] >= MIN_SAMPLES) & (table["p_holm"] < 1 - LEVEL)'
+  mutant: 'table["matters"] = (table["n"] >= MIN_SAMPLES) & (table["S1"] > 0)'
+  tests: [tests/sweep/test_sweep_stats.py::test_an_atlas_of_noise_names_no_driver_and_a_small_one_says_it_is_too_small]
+  why: "a parameter said to matter by its point estimate (S1 > 0) where its test does not reject no
+    dependence: noise names drivers
+    (test_sweep_stats::test_an_atlas_of_noise_names_no_driver_and_a_small_one_says_it_is_too_small)"
 
-- id: atlas-matters-at-zero
+- id: atlas-matters-above-min-samples
   file: drillctl/sweep/atlas.py
-  original: '(sens["S1_ci_low"] > 0)]'
-  mutant: '(sens["S1_ci_low"] >= 0)]'
-  tests: [tests/sweep/test_atlas_tables.py]
-  why: "an interval starting at 0 taken as lying above it"
+  original: 'table["matters"] = (table["n"] >= MIN_SAMPLES) & (table["p_holm"] < 1 - LEVEL)'
+  mutant: 'table["matters"] = (table["n"] > MIN_SAMPLES) & (table["p_holm"] < 1 - LEVEL)'
+  tests: [tests/sweep/test_sweep_stats.py::test_an_atlas_of_noise_names_no_driver_and_a_small_one_says_it_is_too_small]
+  why: "the rule's edge moved: at exactly MIN_SAMPLES paired samples no parameter may matter, while the
+    headline says there are enough (was atlas-matters-at-zero, an interval from 0 taken as above it: the
+    test's p_holm < 5 % that replaced the interval has no such edge a cheap test reaches)
+    (test_sweep_stats::test_an_atlas_of_noise_names_no_driver_and_a_small_one_says_it_is_too_small)"
 
 - id: atlas-matters-any-outcome
   file: drillctl/sweep/atlas.py
-  original: '(sens["rival"] == r.rival) & (sens["outcome"] == "win") & '
-  mutant: '(sens["rival"] == r.rival) & '
-  tests: [tests/sweep/test_atlas_tables.py]
-  why: "the index of the margin (rel) taken as the index of who wins"
+  original: 's = sens[(sens["rival"] == rival) & (sens["outcome"] == "win") & sens["matters"].astype(bool)]'
+  mutant: 's = sens[(sens["rival"] == rival) & sens["matters"].astype(bool)]'
+  tests: [tests/sweep/test_atlas_tables.py::test_a_parameter_matters_only_when_its_test_says_so_and_bins_are_contrasted_only_when_full]
+  why: "the index of the margin (rel) taken as the index of who wins
+    (test_atlas_tables::test_a_parameter_matters_only_when_its_test_says_so_and_bins_are_contrasted_only_when_full)"
 
 - id: stats-index-without-bias
   file: drillctl/analysis/stats.py
@@ -294,12 +299,14 @@
   why: "the bootstrap resamples y apart from its bins: the interval collapses onto 0
     (test_atlas_tables::test_the_bootstrap_resamples_x_and_y_together)"
 
-- id: stats-bootstrap-narrow-quantiles
+- id: stats-bootstrap-narrow-interval
   file: drillctl/analysis/stats.py
-  original: "np.nanquantile(boot, [0.5 - level / 2, 0.5 + level / 2])"
-  mutant: "np.nanquantile(boot, [level / 2, 1 - level / 2])"
-  tests: [tests/sweep/test_atlas_tables.py]
-  why: "the percentile interval at 47.5 % and 52.5 %, not 2.5 % and 97.5 %: 20 times too narrow"
+  original: "half = float(norm.ppf(0.5 + level / 2)) * se"
+  mutant: "half = float(norm.ppf(0.5 + (1 - level) / 2)) * se"
+  tests: [tests/sweep/test_atlas_tables.py::test_the_bootstrap_resamples_x_and_y_together]
+  why: "the normal interval's z at 1 − level for level: z_0.525 = 0.063, not z_0.975 = 1.96, 31 times
+    too narrow (was stats-bootstrap-narrow-quantiles, the same confusion in the percentile interval the
+    normal one replaced) (test_atlas_tables::test_the_bootstrap_resamples_x_and_y_together)"
 
 - id: stats-t-n-dof
   file: drillctl/analysis/stats.py
@@ -362,48 +369,48 @@
   why: "the Sobol' scrambling ignores the file's seed"
 
 # issue #41: the summary store and the summary-only sweep (tests/sweep/test_store_stream.py)
-- id: store-parquet-wins
-  file: drillctl/sweep/store.py
-  original: 'out[e["point_id"]] = (e["scenario_sha"], any(r.get("status") in POINT_FAILED for r in e["rows"]))'
-  mutant: 'out.setdefault(e["point_id"], (e["scenario_sha"], any(r.get("status") in POINT_FAILED for r in e["rows"])))'
-  tests: [tests/sweep/test_store_stream.py]
-  why: "a point both compacted and journalled recorded with its older, compacted key: a stale result kept
-    (test_store_stream::test_the_journal_wins_over_the_parquet_and_a_point_in_both_is_read_once)"
-
 - id: store-failed-by-last-row
   file: drillctl/sweep/store.py
-  original: 'failed = out.get(pid, ("", False))[1] or status in POINT_FAILED'
-  mutant: 'failed = status in POINT_FAILED'
-  tests: [tests/sweep/test_store_stream.py]
-  why: "a compacted point failed only when its last controller's run failed (--retry-failed skips it)"
+  original: 'failed = t["status"].isin(POINT_FAILED).groupby(t["point_id"], sort=False).any()'
+  mutant: 'failed = t["status"].isin(POINT_FAILED).groupby(t["point_id"], sort=False).last()'
+  tests: [tests/sweep/test_store_stream.py::test_the_journal_wins_over_the_parquet_and_a_point_in_both_is_read_once]
+  why: "a point failed only when its last controller's run failed (--retry-failed skips it)
+    (test_store_stream::test_the_journal_wins_over_the_parquet_and_a_point_in_both_is_read_once)"
 
-- id: store-journal-failed-all
+- id: store-failed-all
   file: drillctl/sweep/store.py
-  original: 'any(r.get("status") in POINT_FAILED for r in e["rows"])'
-  mutant: 'all(r.get("status") in POINT_FAILED for r in e["rows"])'
-  tests: [tests/sweep/test_store_stream.py]
-  why: "a journalled point failed only when every controller's run failed"
+  original: 'failed = t["status"].isin(POINT_FAILED).groupby(t["point_id"], sort=False).any()'
+  mutant: 'failed = t["status"].isin(POINT_FAILED).groupby(t["point_id"], sort=False).all()'
+  tests: [tests/sweep/test_store_stream.py::test_the_journal_wins_over_the_parquet_and_a_point_in_both_is_read_once]
+  why: "a point failed only when every controller's run failed (was store-journal-failed-all: journal and
+    parquet are now read into one table, and Store.recorded decides for both)
+    (test_store_stream::test_the_journal_wins_over_the_parquet_and_a_point_in_both_is_read_once)"
 
 - id: store-point-twice
   file: drillctl/sweep/store.py
-  original: 'parts.append(old[~old["point_id"].isin(journal["point_id"])] if not journal.empty else old)'
-  mutant: 'parts.append(old)'
-  tests: [tests/sweep/test_store_stream.py]
-  why: "a point in both summary.parquet and the journal appears twice in the table (old rows and new)"
+  original: 'old = old[~old["point_id"].isin(last.keys())]'
+  mutant: 'old = old'
+  tests: [tests/sweep/test_store_stream.py::test_the_journal_wins_over_the_parquet_and_a_point_in_both_is_read_once]
+  why: "a point in both summary.parquet and the journal appears twice in the table (old rows and new), and
+    recorded() takes its first, compacted key: a stale result kept (this line now also holds the bug of
+    the removed store-parquet-wins)
+    (test_store_stream::test_the_journal_wins_over_the_parquet_and_a_point_in_both_is_read_once)"
 
 - id: store-journal-first-entry
   file: drillctl/sweep/store.py
-  original: 'last = {e["point_id"]: e for e in _journal_entries(out_dir)}'
-  mutant: 'last = {e["point_id"]: e for e in reversed(list(_journal_entries(out_dir)))}'
-  tests: [tests/sweep/test_store_stream.py]
-  why: "of a point journalled twice, the first (older) rows are kept"
+  original: 'last[pid] = (entry, why)'
+  mutant: 'last.setdefault(pid, (entry, why))'
+  tests: [tests/sweep/test_store_stream.py::test_the_journal_wins_over_the_parquet_and_a_point_in_both_is_read_once]
+  why: "of a point journalled twice, the first (older) rows are kept
+    (test_store_stream::test_the_journal_wins_over_the_parquet_and_a_point_in_both_is_read_once)"
 
 - id: store-old-points-kept
   file: drillctl/sweep/store.py
-  original: 'table = table[table["point_id"].isin(index_of.keys())].copy()'
-  mutant: 'table = table.copy()'
-  tests: [tests/sweep/test_store_stream.py]
-  why: "rows of a point the file no longer has kept by the compaction"
+  original: 'table = table[table["point_id"].isin(index_of.keys())]'
+  mutant: 'table = table'
+  tests: [tests/sweep/test_store_stream.py::test_compaction_keeps_this_sweeps_points_and_controllers_renumbered_in_one_column_order]
+  why: "rows of a point the file no longer has kept by a complete run's compaction
+    (test_store_stream::test_compaction_keeps_this_sweeps_points_and_controllers_renumbered_in_one_column_order)"
 
 - id: store-old-controllers-kept
   file: drillctl/sweep/store.py
@@ -421,10 +428,11 @@
 
 - id: store-journal-not-emptied
   file: drillctl/sweep/store.py
-  original: '(out_dir / JOURNAL).write_bytes(b"")'
-  mutant: 'pass'
-  tests: [tests/sweep/test_store_stream.py]
-  why: "the journal not emptied once its rows are in summary.parquet"
+  original: 'with atomic_path(out_dir / JOURNAL):'
+  mutant: 'if False:'
+  tests: [tests/sweep/test_store_stream.py::test_the_journal_wins_over_the_parquet_and_a_point_in_both_is_read_once]
+  why: "the journal not emptied once its rows are in summary.parquet
+    (test_store_stream::test_the_journal_wins_over_the_parquet_and_a_point_in_both_is_read_once)"
 
 - id: stream-key-without-base
   file: drillctl/sweep/stream.py
@@ -472,9 +480,9 @@
 
 - id: stream-interrupt-compacts-seen-only
   file: drillctl/sweep/stream.py
-  original: 'index_of = rec.index_of if complete else plan.index_of()'
-  mutant: 'index_of = rec.index_of'
-  tests: [tests/sweep/test_store_stream.py]
+  original: 'reached_only=not complete)'
+  mutant: 'reached_only=False)'
+  tests: [tests/sweep/test_store_stream.py::test_an_interrupted_run_keeps_the_points_an_earlier_run_finished]
   why: "an interrupted run compacts with the points it saw only: the points an earlier run finished are dropped
     (test_store_stream::test_an_interrupted_run_keeps_the_points_an_earlier_run_finished)"
 
@@ -1233,3 +1241,149 @@
   why: "the PI's integral fed back with the wrong sign; the rig's PI barely integrates, so only the
     pure-integral case sees it
     (test_bitrock_stability::test_continuous_controller_forms_follow_the_sampled_controllers)"
+
+# ---- issue #34: the laws' compiled steps and records, the truth of a problem ----------------
+
+- id: lqg-predicts-with-u-d
+  file: drillctl/control/steps.py
+  original: "pred = np.dot(A, x_hat) + b * floats[U_PREV]"
+  mutant: "pred = np.dot(A, x_hat) + b * u_d"
+  tests: [tests/controllers/test_controllers.py::test_lqg_filter_step_by_hand]
+  why: "the LQG's prediction p = A x̂ + B u with the operating-point input u_d for the u^ε applied
+    last (test_controllers::test_lqg_filter_step_by_hand)"
+
+- id: lqr-step-sign
+  file: drillctl/control/steps.py
+  original: "return u_d - np.dot(k_x, eps)"
+  mutant: "return u_d + np.dot(k_x, eps)"
+  tests: [tests/controllers/test_controllers.py::test_lqg_filter_step_by_hand]
+  why: "u = u_d + K ε for u_d − K ε (28), the feedback of every LQR-type law reversed
+    (test_controllers::test_lqg_filter_step_by_hand)"
+
+- id: adaptive-due-one-late
+  file: drillctl/control/steps.py
+  original: "if ints[COUNT] >= ints[N_MIN]:"
+  mutant: "if ints[COUNT] > ints[N_MIN]:"
+  tests: [tests/controllers/test_controllers.py::test_adaptive_step_equals_augmented_lqr]
+  why: "the AR term first at l = N_min + 1, one sample late (Algorithm 1: l ≥ N_min)
+    (test_controllers::test_adaptive_step_equals_augmented_lqr)"
+
+- id: hold-warmup-sign
+  file: drillctl/control/steps.py
+  original: "u_eps -= np.dot(beta_sum, f)"
+  mutant: "u_eps += np.dot(beta_sum, f)"
+  tests: [tests/controllers/test_controllers.py::test_warmup_open_loop_and_hold]
+  why: "the hold warm-up adds the held disturbance's forecast term instead of subtracting it
+    (test_controllers::test_warmup_open_loop_and_hold)"
+
+- id: adaptive-fits-the-whole-window
+  file: drillctl/control/steps.py
+  original: "l = min(ints[COUNT], ints[WINDOW])"
+  mutant: "l = ints[WINDOW]"
+  tests: [tests/controllers/test_controllers.py::test_adaptive_step_equals_augmented_lqr]
+  why: "the fit on all N values of the window while fewer than N were seen (the zeros it starts
+    with fitted too) (test_controllers::test_adaptive_step_equals_augmented_lqr)"
+
+- id: law-step-wrong-limit
+  file: drillctl/control/steps.py
+  original: "return saturate(u, floats[U_MAX])"
+  mutant: "return saturate(u, floats[COND_MAX])"
+  tests: [tests/sim/test_fastloop.py::test_a_refined_string_and_a_torque_drive_take_the_compiled_path]
+  why: "the compiled loop's law saturated to ±cond_max (0 for the LQG: u = 0) for ±u_max
+    (test_fastloop::test_a_refined_string_and_a_torque_drive_take_the_compiled_path)"
+
+- id: record-count-on-warmup
+  file: drillctl/control/record.py
+  original: "CODE, AR_ORDER, WINDOW, N_MIN, WARMUP, COUNT = range(6)"
+  mutant: "CODE, AR_ORDER, WINDOW, N_MIN, WARMUP, COUNT = 0, 1, 2, 3, 4, 4"
+  tests: [tests/controllers/test_controllers.py::test_warmup_lqr_equals_finite_horizon_lqr]
+  why: "the count's index one low, on the warm-up code: counting turns the lqr warm-up into
+    open_loop after one sample (test_controllers::test_warmup_lqr_equals_finite_horizon_lqr)"
+
+- id: record-u-prev-on-flag
+  file: drillctl/control/record.py
+  original: "U_MAX, COND_MAX, RHO_MAX, U_PREV, HAS_X_HAT = range(5)"
+  mutant: "U_MAX, COND_MAX, RHO_MAX, U_PREV, HAS_X_HAT = 0, 1, 2, 4, 4"
+  tests: [tests/controllers/test_controllers.py::test_lqg_filter_step_by_hand]
+  why: "u_prev's index one high, on the x̂ flag: the LQG predicts with u^ε = 1 V always
+    (test_controllers::test_lqg_filter_step_by_hand)"
+
+- id: record-window-and-n-min-swapped
+  file: drillctl/control/record.py
+  original: "ints = np.array([code, n, N, N_min, warmup, 0], dtype=np.int64)"
+  mutant: "ints = np.array([code, n, N_min, N, warmup, 0], dtype=np.int64)"
+  tests: [tests/controllers/test_controllers.py::test_adaptive_step_equals_augmented_lqr]
+  why: "the record built with N and N_min in each other's slots
+    (test_controllers::test_adaptive_step_equals_augmented_lqr)"
+
+- id: truth-refined-as-lumped
+  file: drillctl/sim/truth.py
+  original: "return Lumped(*parts) if r is None else Refined(*parts)"
+  mutant: "return Lumped(*parts)"
+  tests: [tests/sim/test_truth.py]
+  why: "a refined problem's truth named Lumped; the two classes behave alike, so only the type
+    tells (test_truth::test_a_refined_problem_puts_the_bits_friction_on_the_last_node)"
+
+- id: truth-refined-measure-dropped
+  file: drillctl/sim/truth.py
+  original: "for fr in problem.frictions), r.Q, r.measure)"
+  mutant: "for fr in problem.frictions), r.Q, None)"
+  tests: [tests/sim/test_truth.py]
+  why: "the refined chain measured as if it were the model: its whole state for the model's
+    (test_truth::test_a_refined_problem_puts_the_bits_friction_on_the_last_node)"
+
+- id: truth-field-compiled
+  file: drillctl/sim/truth.py
+  original: "string: \"FieldString | None\" = None\n    compiled = False"
+  mutant: "string: \"FieldString | None\" = None\n    compiled = True"
+  tests: [tests/sim/test_truth.py]
+  why: "the field string offered to the compiled loop, which integrates only the chain
+    (test_truth::test_a_field_problem_integrates_the_string_and_measures_the_model_at_its_nodes)"
+
+- id: truth-bit-rock-records-no-bit
+  file: drillctl/sim/truth.py
+  original: "compiled = False\n    records_bit = True"
+  mutant: "compiled = False\n    records_bit = False"
+  tests: [tests/sim/test_truth.py]
+  why: "a bit-rock run's trace without its ROP, WOB, TOB, depth of cut and delay
+    (test_truth::test_a_bit_rock_problem_drills_with_its_own_integrator_and_records_the_bit)"
+
+- id: lqg-estimate-before-a-step
+  file: drillctl/controllers/lqg.py
+  original: "return law.x_hat.copy() if law.floats[HAS_X_HAT] else None"
+  mutant: "return law.x_hat.copy()"
+  tests: [tests/controllers/test_controllers.py::test_lqg_estimate_is_none_before_a_step_then_a_copy_of_the_step_s_x_hat]
+  why: "estimate() gives the zeros of a fresh record for the x̂ no step has made
+    (test_controllers::test_lqg_estimate_is_none_before_a_step_then_a_copy_of_the_step_s_x_hat)"
+
+- id: lqg-estimate-live
+  file: drillctl/controllers/lqg.py
+  original: "return law.x_hat.copy() if law.floats[HAS_X_HAT] else None"
+  mutant: "return law.x_hat if law.floats[HAS_X_HAT] else None"
+  tests: [tests/controllers/test_controllers.py::test_lqg_estimate_is_none_before_a_step_then_a_copy_of_the_step_s_x_hat]
+  why: "estimate() hands out the record's own x̂, which the next step overwrites
+    (test_controllers::test_lqg_estimate_is_none_before_a_step_then_a_copy_of_the_step_s_x_hat)"
+
+- id: adaptive-info-live
+  file: drillctl/controllers/adaptive.py
+  original: "\"ar_theta\": law.theta.copy()"
+  mutant: "\"ar_theta\": law.theta"
+  tests: [tests/controllers/test_controllers.py::test_adaptive_info_is_a_copy_of_the_last_fit]
+  why: "info() hands out the record's own θ, which the next sample's fit overwrites
+    (test_controllers::test_adaptive_info_is_a_copy_of_the_last_fit)"
+
+- id: fastloop-steps-a-copy-of-x-hat
+  file: drillctl/sim/fastloop.py
+  original: "law.pred0, law.x_hat, law.pi"
+  mutant: "law.pred0, law.x_hat.copy(), law.pi"
+  tests: [tests/sim/test_fastloop.py::test_the_controller_ends_in_the_same_state]
+  why: "the compiled loop steps a copy of the LQG's x̂: the controller's record is not where the loop
+    left it (test_fastloop::test_the_controller_ends_in_the_same_state, which compares the whole record)"
+
+- id: lqg-keeps-the-unsaturated-u
+  file: drillctl/control/steps.py
+  original: "floats[U_PREV] = u - u_d"
+  mutant: "floats[U_PREV] = lqr_step(x_hat, u_d, k_x) - u_d"
+  tests: [tests/controllers/test_controllers.py::test_lqg_filter_step_by_hand]
+  why: "the LQG predicts with the u^ε it asked for, not the saturated one the drive applied
+    (test_controllers::test_lqg_filter_step_by_hand[1.0-8])"

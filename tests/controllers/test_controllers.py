@@ -92,20 +92,40 @@ def test_lqg_readings_differ_and_validate(design_single):
         LQG("x", W=-1.0)
 
 
-def test_lqg_filter_step_by_hand(design_single):
-    """Algorithm 3 written out: x̂_k = p + S(y_k − p), p = A x̂_{k−1} + B u^ε_{k−1}; u = u_d − K x̂."""
+@pytest.mark.parametrize("scale, saturated", [(0.01, 0), (1.0, 8)])
+def test_lqg_filter_step_by_hand(design_single, scale, saturated):
+    """Algorithm 3 written out: x̂_k = p + S(y_k − p), p = A x̂_{k−1} + B u^ε_{k−1}; u = u_d − K x̂,
+    and u^ε the applied (saturated) one: at y of scale 1, 8 of the 20 samples saturate."""
     c = LQG("lqg")
     c.reset(design_single)
     A, B, K, S = design_single.disc.A_d, design_single.disc.B_d[:, 0], c.K[0].copy(), c.L.copy()
     rng = np.random.default_rng(8)
-    x_hat, u_prev, u_d = np.zeros(9), 0.0, 66.0
+    x_hat, u_prev, u_d, clipped = np.zeros(9), 0.0, 66.0, 0
     for _ in range(20):
-        y = rng.normal(scale=0.01, size=9)
+        y = rng.normal(scale=scale, size=9)
         p = A @ x_hat + B * u_prev
         x_hat = p + S @ (y - p)
         u = float(np.clip(u_d - K @ x_hat, -200.0, 200.0))
+        clipped += u != u_d - K @ x_hat
         assert c.step(y, np.zeros(1), u_d) == pytest.approx(u, rel=1e-12, abs=1e-12)
         u_prev = u - u_d
+    assert clipped == saturated
+
+
+def test_lqg_estimate_is_none_before_a_step_then_a_copy_of_the_step_s_x_hat(design_single):
+    """estimate(): None until the first step; then x̂_k of Algorithm 3 by hand (x̂_{−1} = 0, so
+    x̂_0 = S y_0), as a copy a later step leaves alone."""
+    c = LQG("lqg")
+    c.reset(design_single)
+    assert c.estimate() is None
+    y = np.linspace(-0.01, 0.01, 9)
+    c.step(y, np.zeros(1), 66.0)
+    first = c.estimate()
+    np.testing.assert_allclose(first, c.L @ y, rtol=1e-12, atol=1e-15)
+    c.step(2.0 * y, np.zeros(1), 66.0)
+    np.testing.assert_allclose(first, c.L @ y, rtol=1e-12, atol=1e-15)
+    c.reset(design_single)
+    assert c.estimate() is None
 
 
 @pytest.mark.parametrize("make, gains", [
@@ -240,6 +260,23 @@ def test_adaptive_step_equals_augmented_lqr(design_single, design_two, which):
         assert np.all(ad.info()["ar_order"] == n)
         checked += 1
     assert checked == 80 - N_min
+
+
+def test_adaptive_info_is_a_copy_of_the_last_fit(design_single):
+    """info() of a sample keeps that sample's fit: the next sample's fit (new data, another θ)
+    does not change what was handed out."""
+    ad = AdaptiveLQR("ad", n=2, N=10, N_min=5, cond_max=np.inf, rho_max=np.inf)
+    ad.reset(design_single)
+    rng = np.random.default_rng(9)
+    for _ in range(6):
+        ad.step(rng.normal(scale=0.01, size=9), rng.normal(scale=5.0, size=1), 66.0)
+    kept = ad.info()
+    saved = {k: v.copy() for k, v in kept.items()}
+    assert saved["ar_order"][0] == 2
+    ad.step(np.zeros(9), np.array([40.0]), 66.0)
+    assert not np.array_equal(ad.info()["ar_theta"], saved["ar_theta"])      # a new fit was made
+    for key, val in saved.items():
+        np.testing.assert_array_equal(kept[key], val)
 
 
 def test_reset_forgets(design_single):
