@@ -316,10 +316,13 @@ class HybridIntegrator:
         half, full, Mz, law_par = self.mode_tables(laws)
         x = np.array(state.x, dtype=float)
         modes = np.array(state.modes, dtype=np.int64)
+        work = self.__dict__.get("_work")
+        if work is None:           # the kernel's scratch, made once (its boxing cost 15 µs an interval)
+            work = self._work = scratch(self.nx, self.m)
         J, n_events, failed, t = segment(x, float(t0), float(t1), self.h, float(u), np.asarray(noise, dtype=float),
                                          modes, 0, half, full, Mz, law_par, np.asarray(xd0, dtype=float),
                                          np.asarray(vd, dtype=float), self.Q, self.vel_idx, _FIXED_POINT_ITERS,
-                                         _SAME_STEP, _MAX_EVENTS_PER_INTERVAL, scratch(self.nx, self.m))
+                                         _SAME_STEP, _MAX_EVENTS_PER_INTERVAL, work)
         if failed:
             raise IntegrationError(_too_many_events(t))
         return PlantState(x=x, modes=tuple(int(v) for v in modes), events=state.events + n_events), J
