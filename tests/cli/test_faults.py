@@ -17,6 +17,7 @@ import time
 from contextlib import ExitStack
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 import pandas as pd
@@ -196,12 +197,16 @@ def _no_traceback(cli: Cli) -> list[str]:
 
 # ---------------------------------------------------------------- drillctl run: Ctrl-C
 
-#: the moments `make test` interrupts a run at (the others run in `make test-slow`)
-RUN_SIGINT_DEFAULT = ("startup", "simulation", "after-it-wrote-everything")
+def _in_make_test(values: list, keep: Callable) -> list:
+    """pytest params of ``values``, those ``keep`` does not take marked slow: `make test`
+    interrupts each kind of work at a few moments, `make test-slow` at all of them."""
+    return [pytest.param(*(v if isinstance(v, tuple) else (v,)), marks=() if keep(v) else pytest.mark.slow)
+            for v in values]
 
 
-@pytest.mark.parametrize("m", [pytest.param(m, marks=() if m.label in RUN_SIGINT_DEFAULT else pytest.mark.slow)
-                               for m in RUN_SIGINT], ids=[m.label for m in RUN_SIGINT])
+@pytest.mark.parametrize("m", _in_make_test(RUN_SIGINT, lambda m: m.label in ("startup", "simulation",
+                                                                              "after-it-wrote-everything")),
+                         ids=[m.label for m in RUN_SIGINT])
 def test_run_ctrl_c_leaves_the_previous_run_or_none(m: Moment, refs, tmp_path):
     out = tmp_path / "D"
     if m.previous:
@@ -238,8 +243,8 @@ def test_run_ctrl_c_leaves_the_previous_run_or_none(m: Moment, refs, tmp_path):
                                     c.describe()])
 
 
-@pytest.mark.parametrize("delay", [pytest.param(0.010, marks=pytest.mark.slow), 0.050,
-                                   pytest.param(0.100, marks=pytest.mark.slow)], ids=["10ms", "50ms", "100ms"])
+@pytest.mark.parametrize("delay", _in_make_test([0.010, 0.050, 0.100], lambda d: d == 0.050),
+                         ids=["10ms", "50ms", "100ms"])
 @pytest.mark.parametrize("module", [False, True], ids=["drillctl", "python-m-drillctl"])
 def test_ctrl_c_while_the_command_loads_is_interrupted_130(module: bool, delay: float, refs, tmp_path):
     """A Ctrl-C 10, 50 and 100 ms after the entry point is called (the console script and
@@ -379,22 +384,8 @@ def _sweep_rerun_problems(refs: Refs, out: Path, cwd: Path, jobs: int) -> list[s
     return probs
 
 
-def _slow_after_first(values: list, key=lambda v: None) -> list:
-    """pytest params, all but the first of each ``key`` marked slow: the default run (`make
-    test`) interrupts each kind of work once, `-m slow` at the further moments."""
-    seen, params = set(), []
-    for v in values:
-        args = v if isinstance(v, tuple) else (v,)
-        params.append(pytest.param(*args, marks=pytest.mark.slow if key(v) in seen else ()))
-        seen.add(key(v))
-    return params
-
-
-SWEEP_SIGINT_DEFAULT = next(v for v in SWEEP_SIGINT if v[0] == 2)       # `make test`: two workers, once
-
-
-@pytest.mark.parametrize("jobs, delay", [pytest.param(*v, marks=() if v == SWEEP_SIGINT_DEFAULT else pytest.mark.slow)
-                                         for v in SWEEP_SIGINT],
+@pytest.mark.parametrize("jobs, delay", _in_make_test(SWEEP_SIGINT, lambda v: v == next(w for w in SWEEP_SIGINT
+                                                                                       if w[0] == 2)),
                          ids=[f"jobs{j}-{d:.2f}s" for j, d in SWEEP_SIGINT])
 def test_sweep_ctrl_c_keeps_complete_points_stops_workers_and_resumes(jobs, delay, refs, tmp_path):
     out = tmp_path / "out"
@@ -456,7 +447,7 @@ def test_sweep_ctrl_c_after_it_finished_exits_0_or_130(refs, tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("delay", _slow_after_first(SWEEP_SIGKILL), ids=[f"{d:.2f}s" for d in SWEEP_SIGKILL])
+@pytest.mark.parametrize("delay", SWEEP_SIGKILL, ids=[f"{d:.2f}s" for d in SWEEP_SIGKILL])
 def test_sweep_sigkill_of_the_parent_takes_its_workers_down_and_resumes(delay, refs, tmp_path):
     out = tmp_path / "out"
     proc = start_sweep_and_wait_for_a_point(refs.sweep, out, tmp_path, jobs=2)
