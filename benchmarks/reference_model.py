@@ -56,8 +56,7 @@ def run(problem, controller) -> float:
     from drillctl.plant.stages import StageTable
     from drillctl.sim.simulate import design_for
 
-    truth = problem.truth
-    plant, frictions, Q = truth.plant, truth.frictions, truth.Q
+    plant, frictions, Q, _ = problem.integrated
     stages = StageTable(plant, problem.omega_d, frictions, reference)
     model = LsodaPlant(plant, tuple(fr.body for fr in frictions), Q)
     m = len(frictions)

@@ -33,8 +33,8 @@ CONTROLLERS = ("pi_speed", "torque_feedback", "lqr", "adaptive")
 def _bit(wob: float, damping: float) -> tuple:
     scn = load_scenario(SCENARIO, [f"friction.0.hook.wob={wob}", f"friction.0.damping={damping}"])
     prob = scn.to_problem()
-    assert isinstance(prob.bit_rock, BitRock)
-    return prob.plant, prob.bit_rock
+    assert isinstance(prob.truth.bit, BitRock)
+    return prob.plant, prob.truth.bit
 
 
 def linear_table() -> str:

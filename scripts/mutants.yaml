@@ -1317,25 +1317,25 @@
     (test_controllers::test_adaptive_step_equals_augmented_lqr)"
 
 - id: truth-refined-as-lumped
-  file: drillctl/sim/truth.py
-  original: "return Lumped(*parts) if r is None else Refined(*parts)"
-  mutant: "return Lumped(*parts)"
+  file: drillctl/scenario/models.py
+  original: "return Refined(refine(self.build(), self.elements, self.reading, Q, self.interior_q))"
+  mutant: "return Lumped()"
   tests: [tests/sim/test_truth.py]
   why: "a refined problem's truth named Lumped; the two classes behave alike, so only the type
     tells (test_truth::test_a_refined_problem_puts_the_bits_friction_on_the_last_node)"
 
 - id: truth-refined-measure-dropped
   file: drillctl/sim/truth.py
-  original: "for fr in problem.frictions), r.Q, r.measure)"
-  mutant: "for fr in problem.frictions), r.Q, None)"
+  original: "r.node_of_body.__getitem__), r.Q, r.measure)"
+  mutant: "r.node_of_body.__getitem__), r.Q, None)"
   tests: [tests/sim/test_truth.py]
   why: "the refined chain measured as if it were the model: its whole state for the model's
     (test_truth::test_a_refined_problem_puts_the_bits_friction_on_the_last_node)"
 
 - id: truth-field-compiled
   file: drillctl/sim/truth.py
-  original: "string: \"FieldString | None\" = None\n    compiled = False"
-  mutant: "string: \"FieldString | None\" = None\n    compiled = True"
+  original: "string: \"FieldString\"\n    compiled = False"
+  mutant: "string: \"FieldString\"\n    compiled = True"
   tests: [tests/sim/test_truth.py]
   why: "the field string offered to the compiled loop, which integrates only the chain
     (test_truth::test_a_field_problem_integrates_the_string_and_measures_the_model_at_its_nodes)"
@@ -1387,3 +1387,11 @@
   tests: [tests/controllers/test_controllers.py::test_lqg_filter_step_by_hand]
   why: "the LQG predicts with the u^ε it asked for, not the saturated one the drive applied
     (test_controllers::test_lqg_filter_step_by_hand[1.0-8])"
+
+- id: design-without-the-field-string
+  file: drillctl/sim/simulate.py
+  original: "outputs=outputs, field=problem.truth.string)"
+  mutant: "outputs=outputs, field=None)"
+  tests: [tests/sim/test_truth.py]
+  why: "a field run's controllers designed without the string they are tuned for
+    (test_truth::test_a_field_problem_integrates_the_string_and_measures_the_model_at_its_nodes)"

@@ -255,10 +255,10 @@ def _run_into(staging: Path, scn: Scenario, problem: Problem, controllers: list[
 
         names += [f.name for f in plot_run(ok, problem.plant, staging, title, stage_starts=problem.stages().breaks,
                                            changes=overrides)]
-        if problem.bit_rock is not None:                # a bit-rock run: its speed, WOB and ROP
+        if problem.truth.records_bit:                   # a bit-rock run: its speed, WOB and ROP
             from ..figures.bitrock import plot_bit
 
             names += [f.name for f in plot_bit(ok, problem.plant, staging, title,
-                                               problem.bit_rock.steady(problem.omega_d), problem.omega_d)]
+                                               problem.truth.bit.steady(problem.omega_d), problem.omega_d)]
     write_json_atomic(staging / "run.json", {**prov, "files": names + ["run.json"]})
     return names, rows, traces

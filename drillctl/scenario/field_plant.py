@@ -9,6 +9,7 @@ from pydantic import Field, model_validator
 
 from ..plant.chain import Plant
 from ..plant.distributed import DistributedString, Drive, FieldString, Inclination, Section, SideFriction
+from ..sim.truth import Field as StringTruth
 from .fields import NonNegFloat, PosFloat
 from .yamlfile import StrictModel
 
@@ -165,5 +166,6 @@ class DistributedPlantSpec(StrictModel):
         """The design model."""
         return self.field().model_plant()
 
-    def refine(self, Q: np.ndarray) -> None:
-        return None
+    def truth(self, Q: np.ndarray, bit: None) -> StringTruth:
+        """What a run integrates: this string (the schema takes no bit–rock law on it)."""
+        return StringTruth(self.field())

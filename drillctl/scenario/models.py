@@ -25,15 +25,14 @@ from ..controllers.adaptive import WARMUPS, check_window
 from ..controllers.lqg import NOISES as LQG_NOISES
 from ..controllers.lqg import READINGS
 from ..io.names import group_name_problem
+from ..plant.bitrock import BitRock
 from ..plant.chain import Plant, bad_friction_body
 from ..plant.integrator import check_substeps
-from ..plant.refined import INTERIOR_Q, MAX_ELEMENTS, Refinement, refine
+from ..plant.refined import INTERIOR_Q, MAX_ELEMENTS, refine
 from ..plant.refined import READINGS as REFINE_READINGS
-from ..sensing.sensors import (
-    PAIR_SIGNALS,
-    observability_problem,
-)
+from ..sensing.sensors import PAIR_SIGNALS, observability_problem
 from ..sim.simulate import NOISE_DISTRIBUTIONS, NoiseSpec, Problem, check_run_size
+from ..sim.truth import BitRockDrilling, Lumped, Refined, Truth
 from .bitrock_spec import BitRockSpec, HookSpec
 from .extra_controllers import PISpeedSpec, PythonSpec, TorqueFeedbackSpec
 from .field_plant import DistributedPlantSpec, DriveSpec, InclinationSpec, SectionSpec, SideFrictionSpec
@@ -110,16 +109,19 @@ class PlantSpec(StrictModel):
             raise ValueError("elements: elements, reading and interior_q need kind: refined_chain")
         if self.kind == "refined_chain":
             try:
-                self.refine(np.eye(2 * len(self.inertias) + 1))
+                self.truth(np.eye(2 * len(self.inertias) + 1), None)
             except ValueError as err:
                 raise ValueError(f"reading: {err}") from None
         return self
 
-    def refine(self, Q: np.ndarray) -> Refinement | None:
-        """The refined string simulated in place of the model (None for a lumped chain)."""
+    def truth(self, Q: np.ndarray, bit: BitRock | None) -> Truth:
+        """What a run integrates: the chain, its refined string (Section 4.7), or the chain drilling
+        under ``bit`` (the schema takes the bit–rock law on the lumped chain only)."""
+        if bit is not None:
+            return BitRockDrilling(bit)
         if self.kind != "refined_chain":
-            return None
-        return refine(self.build(), self.elements, self.reading, Q, self.interior_q)
+            return Lumped()
+        return Refined(refine(self.build(), self.elements, self.reading, Q, self.interior_q))
 
     def build(self) -> Plant:
         return Plant(inertias=tuple(self.inertias), stiffness=tuple(self.stiffness),
@@ -502,10 +504,10 @@ class Scenario(StrictModel):
                        omega_d=self.omega_d, Ts=self.Ts, duration=self.duration, Q=self.Q(),
                        R=self.cost.R, noise=NoiseSpec(self.noise.variance, self.noise.distribution,
                                                       self.noise.seed),
-                       substeps=self.integrator.substeps, refined=self.plant.refine(self.Q()),
+                       substeps=self.integrator.substeps,
                        sensors=None if self.sensors is None else self._built_sensors(),
-                       distributed=self.plant.field() if self.plant.kind == "distributed" else None,
-                       bit_rock=next((f.model() for f in self.friction if isinstance(f, BitRockSpec)), None))
+                       truth=self.plant.truth(self.Q(), next((f.model() for f in self.friction
+                                                              if isinstance(f, BitRockSpec)), None)))
 
     def build_controllers(self) -> list[Controller]:
         return [c.build(f"controllers.{i}") if c.kind == "python" else c.build()

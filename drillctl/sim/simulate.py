@@ -5,7 +5,7 @@ import math
 import time
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import TYPE_CHECKING, Callable
+from typing import Callable
 
 import numpy as np
 
@@ -14,15 +14,10 @@ from ..control.estimator import Outputs
 from ..plant.chain import Plant, discretise
 from ..plant.friction import FrictionSchedule
 from ..plant.laws import drive_work, saturate
-from ..plant.refined import Refinement
 from ..plant.stages import StageTable
 from ..sensing.sensors import PAIR_SIGNALS, Readout, Sensors
 from .fastloop import compiled_law_of, run_compiled
-from .truth import Truth, truth_of
-
-if TYPE_CHECKING:
-    from ..plant.bitrock import BitRock
-    from ..plant.distributed import FieldString
+from .truth import Integrated, Lumped, Truth
 
 __all__ = ["Problem", "NoiseSpec", "Trace", "Observation", "ClosedLoop", "simulate", "design_for", "DIVERGED_ERROR",
            "NOISE_DISTRIBUTIONS", "check_run_size", "MAX_SAMPLES", "MAX_SUBSTEPS"]
@@ -147,9 +142,9 @@ class Problem:
     Attributes
     ----------
     plant : Plant
-        The simulated chain.
+        The model: the chain the controllers are designed on (and, by default, the one integrated).
     frictions : tuple of FrictionSchedule
-        One schedule per friction torque.
+        One schedule per friction torque, on the model's bodies.
     omega_d : float
         Set-point speed [rad/s].
     Ts : float
@@ -164,23 +159,15 @@ class Problem:
         Friction noise.
     substeps : int
         Integrator sub-steps per sampling interval.
-    refined : Refinement or None
-        When set, the plant simulated is ``refined.plant`` (Section 4.7): ``plant``,
-        the friction bodies and Q are then the model's, the one the controller is designed on
-        and receives the state of, and the trace records; Jx weighs the simulated state by
-        ``refined.Q``.
     sensors : Sensors or None
         What is measured and how (:mod:`drillctl.sensing.sensors`); None: the controllers
         read the whole state and the disturbance off the plant.
-    distributed : FieldString or None
-        When set, the plant simulated is this distributed string
-        (:class:`~drillctl.plant.distributed.FieldString`), and ``plant`` is its design model
-        (``distributed.model_plant()``), measured at the string's nodes nearest its bodies.
-    bit_rock : BitRock or None
-        When set, the bit drills under the RGD bit–rock law with its axial motion
-        (:class:`~drillctl.plant.bitrock.BitRock`, stepped by
-        :class:`~drillctl.plant.bitrock_step.BitRockIntegrator`); ``frictions`` is then its one
-        schedule, the BitRock as its law.
+    truth : Truth
+        What is integrated (:mod:`drillctl.sim.truth`): the model itself (:class:`Lumped`, the
+        default), its refined chain (:class:`Refined`, Section 4.7), a distributed string whose design
+        model ``plant`` is (:class:`Field`), or the chain drilling under the bit–rock law
+        (:class:`BitRockDrilling`). ``plant``, the friction bodies and Q are the model's, the one
+        the controllers are designed on and receive the state of, and the trace records.
 
     Examples
     --------
@@ -201,10 +188,8 @@ class Problem:
     R: float
     noise: NoiseSpec = field(default_factory=NoiseSpec)
     substeps: int = 5
-    refined: Refinement | None = None
     sensors: Sensors | None = None
-    distributed: "FieldString | None" = None
-    bit_rock: "BitRock | None" = None
+    truth: Truth = field(default_factory=Lumped)
 
     @property
     def friction_bodies(self) -> tuple[int, ...]:
@@ -227,9 +212,9 @@ class Problem:
         return StageTable(self.plant, self.omega_d, self.frictions)
 
     @cached_property
-    def truth(self) -> Truth:
-        """What a run of this problem integrates (:mod:`drillctl.sim.truth`), built once."""
-        return truth_of(self)
+    def integrated(self) -> Integrated:
+        """What a run of this problem integrates (``truth.integrated(self)``), built once."""
+        return self.truth.integrated(self)
 
 
 @dataclass
@@ -242,7 +227,7 @@ class Trace:
         Sample times [s], shape (K + 1,).
     x : numpy.ndarray
         Plant state [rad, rad/s, N m], shape (K + 1, 2n + 1) (of a refined string: where the
-        model's bodies are, the state the controller receives; see :attr:`Problem.refined`).
+        model's bodies are, the state the controller receives; see :attr:`Problem.truth`).
     eps : numpy.ndarray
         Error ε = x − x_d [rad, rad/s, N m], the same entries as ``x``.
     u : numpy.ndarray
@@ -358,7 +343,7 @@ def design_for(problem: Problem) -> Design:
                           noise_cov=sensors.noise_cov(problem.plant), process_cov=sensors.process_cov(disc.D_d),
                           prior=-problem.stages().at(0.0).ref.at(0.0), **estimator_setup(sensors, problem))
     return Design(disc=disc, Q=problem.Q, R=problem.R, u_max=problem.plant.u_max, plant=problem.plant,
-                  outputs=outputs, field=problem.distributed)
+                  outputs=outputs, field=problem.truth.string)
 
 
 def estimator_setup(sensors: Sensors, problem: Problem) -> dict:
@@ -554,7 +539,7 @@ class ClosedLoop:
     def __init__(self, problem: Problem, *, fast_integrator: bool = True):
         self.problem = problem
         truth = problem.truth
-        self.plant, self._frictions, self._measure = truth.plant, truth.frictions, truth.measure
+        self.plant, self._frictions, _, self._measure = problem.integrated
         self._reference_of = truth.reference_of
         self._integ = truth.integrator(problem, fast_integrator)
         self._vel = [self.plant.velocity_index(fr.body) for fr in self._frictions]

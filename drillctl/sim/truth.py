@@ -1,14 +1,17 @@
 """What a run integrates, one class per plant kind: the lumped chain the controllers are designed
 on, the refined chain of Section 4.7, the distributed field string (Aarsnes & Shor) or the lumped
-chain drilling under the bit–rock law (Richard, Germay & Detournay). :attr:`Problem.truth
-<drillctl.sim.simulate.Problem.truth>` picks the one of a problem, once; the closed loop asks it
-for the plant, the frictions on its bodies, the weight of Jx, the model's state in its state, the
+chain drilling under the bit–rock law (Richard, Germay & Detournay). A :class:`~drillctl.sim.simulate.Problem`
+is given its truth (the lumped chain by default); the closed loop asks it for the plant, the frictions
+on its bodies, the weight of Jx, the model's state in its state (:meth:`Truth.integrated`), the
 integrator and the operating point, and never asks which kind it is.
+
+Each truth holds only what its kind adds to the problem (the refinement, the string, the bit), so a
+problem changed by :func:`dataclasses.replace` keeps a truth that agrees with it.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Callable
+from typing import TYPE_CHECKING, Callable, NamedTuple
 
 import numpy as np
 
@@ -19,14 +22,14 @@ from ..plant.integrator import HybridIntegrator, check_substeps
 if TYPE_CHECKING:
     from ..plant.bitrock import BitRock
     from ..plant.distributed import FieldString
+    from ..plant.refined import Refinement
     from .simulate import Problem
 
-__all__ = ["Truth", "Lumped", "Refined", "Field", "BitRockDrilling", "truth_of"]
+__all__ = ["Truth", "Lumped", "Refined", "Field", "BitRockDrilling", "Integrated"]
 
 
-@dataclass(frozen=True)
-class Truth:
-    """The plant a run integrates and how; this base is the lumped chain itself.
+class Integrated(NamedTuple):
+    """The plant a run integrates, as the closed loop needs it.
 
     Attributes
     ----------
@@ -43,12 +46,39 @@ class Truth:
     plant: Plant
     frictions: tuple[FrictionSchedule, ...]
     Q: np.ndarray
-    measure: np.ndarray | None = None
+    measure: np.ndarray | None
+
+
+def _moved(frictions: tuple[FrictionSchedule, ...], body_of: Callable[[int], int]) -> tuple[FrictionSchedule, ...]:
+    """``frictions`` with each schedule on the body ``body_of`` gives for its own."""
+    return tuple(FrictionSchedule(body=body_of(fr.body), t_starts=fr.t_starts, laws=fr.laws) for fr in frictions)
+
+
+@dataclass(frozen=True)
+class Truth:
+    """The plant a run integrates and how; this base integrates the problem's own chain."""
 
     #: whether the compiled loop (:mod:`drillctl.sim.fastloop`) can integrate this plant
     compiled = True
     #: whether a sample records the bit's ROP, WOB, TOB, depth of cut and delay
     records_bit = False
+    #: the distributed string the controllers may be designed for (:attr:`Design.field`); None here
+    string = None
+
+    def integrated(self, problem: "Problem") -> Integrated:
+        """What is integrated for ``problem``.
+
+        Parameters
+        ----------
+        problem : Problem
+            The run's problem (its model plant, frictions and Q).
+
+        Returns
+        -------
+        Integrated
+            The plant, the frictions on it, the weight of Jx and the model's state index.
+        """
+        return Integrated(problem.plant, problem.frictions, problem.Q, None)
 
     def integrator(self, problem: "Problem", fast: bool):
         """The integrator of this plant for ``problem``.
@@ -65,9 +95,9 @@ class Truth:
         HybridIntegrator
             The hybrid integrator of the chain (:mod:`drillctl.plant.integrator`).
         """
-        check_substeps(self.plant, self.frictions, problem.Ts, problem.substeps)
-        return HybridIntegrator(self.plant, tuple(fr.body for fr in self.frictions), problem.Ts, problem.substeps,
-                                self.Q, fast=fast)
+        plant, frictions, Q, _ = problem.integrated
+        check_substeps(plant, frictions, problem.Ts, problem.substeps)
+        return HybridIntegrator(plant, tuple(fr.body for fr in frictions), problem.Ts, problem.substeps, Q, fast=fast)
 
     @property
     def reference_of(self) -> Callable:
@@ -76,58 +106,70 @@ class Truth:
 
 
 class Lumped(Truth):
-    """The design model itself (the paper's runs).
-
-    Attributes
-    ----------
-    plant : Plant
-        The problem's chain, the one the controllers are designed on.
-    frictions : tuple of FrictionSchedule
-        The problem's frictions.
-    Q : numpy.ndarray
-        The problem's Q, the weight of Jx (44).
-    measure : None
-        The model's state is the integrated state.
-    """
+    """The design model itself (the paper's runs): what a problem integrates unless told otherwise."""
 
 
+@dataclass(frozen=True)
 class Refined(Truth):
-    """The refined chain of Section 4.7 in place of the model (``Problem.refined``).
+    """The refined chain of Section 4.7 in place of the model: its frictions on the refined chain's
+    nodes of the model's bodies, Jx weighed by ``refinement.Q``, the model read at ``refinement.measure``.
 
     Attributes
     ----------
-    plant : Plant
-        The refined chain ``refined.plant``.
-    frictions : tuple of FrictionSchedule
-        The problem's frictions, moved to the refined chain's nodes of the model's bodies.
-    Q : numpy.ndarray
-        ``refined.Q``, the weight of Jx (44) on the refined state.
-    measure : numpy.ndarray
-        ``refined.measure``: the index of the model's state in the refined state.
+    refinement : Refinement
+        The refined chain (:func:`~drillctl.plant.refined.refine`).
     """
+
+    refinement: "Refinement"
+
+    def integrated(self, problem: "Problem") -> Integrated:
+        """The refined chain for ``problem`` (see :meth:`Truth.integrated`).
+
+        Parameters
+        ----------
+        problem : Problem
+            The run's problem, on the model the chain refines.
+
+        Returns
+        -------
+        Integrated
+            ``refinement.plant``, the frictions on its nodes, ``refinement.Q`` and ``refinement.measure``.
+        """
+        r = self.refinement
+        return Integrated(r.plant, _moved(problem.frictions, r.node_of_body.__getitem__), r.Q, r.measure)
 
 
 @dataclass(frozen=True)
 class Field(Truth):
-    """The distributed field string (:class:`~drillctl.plant.distributed.FieldString`), measured at its
-    nodes nearest the model's bodies.
+    """The distributed field string (:class:`~drillctl.plant.distributed.FieldString`): its chain
+    with the friction on its bit cell, measured at its nodes nearest the model's bodies; the
+    problem's plant is then the string's design model (``string.model_plant()``).
 
     Attributes
     ----------
-    plant : Plant
-        The string's chain (``chain_plant()``).
-    frictions : tuple of FrictionSchedule
-        The problem's frictions, moved to the string's bit cell.
-    Q : numpy.ndarray
-        The problem's Q, the weight of Jx (44).
-    measure : numpy.ndarray
-        The string's nodes nearest the model's bodies (``measure_index()``).
     string : FieldString
         The string, its drive and its side friction.
     """
 
-    string: "FieldString | None" = None
+    string: "FieldString"
     compiled = False
+
+    def integrated(self, problem: "Problem") -> Integrated:
+        """The string's chain for ``problem`` (see :meth:`Truth.integrated`).
+
+        Parameters
+        ----------
+        problem : Problem
+            The run's problem (its frictions, on the model's bit, and Q).
+
+        Returns
+        -------
+        Integrated
+            ``string.chain_plant()``, the frictions on its bit cell, the problem's Q and ``string.measure_index()``.
+        """
+        fs = self.string
+        bit = fs.string.cells
+        return Integrated(fs.chain_plant(), _moved(problem.frictions, lambda body: bit), problem.Q, fs.measure_index())
 
     def integrator(self, problem: "Problem", fast: bool):
         """The field string's integrator (:class:`~drillctl.plant.distributed.FieldIntegrator`).
@@ -135,7 +177,7 @@ class Field(Truth):
         Parameters
         ----------
         problem : Problem
-            The run's problem (unused: the string carries its own step).
+            The run's problem (its Q).
         fast : bool
             Unused: the string's solver is always compiled.
 
@@ -146,7 +188,7 @@ class Field(Truth):
         """
         from ..plant.distributed import FieldIntegrator
 
-        return FieldIntegrator(self.string, self.Q)
+        return FieldIntegrator(self.string, problem.Q)
 
     @property
     def reference_of(self) -> Callable:
@@ -159,25 +201,16 @@ class Field(Truth):
 
 @dataclass(frozen=True)
 class BitRockDrilling(Truth):
-    """The lumped chain drilling under the bit–rock law with its axial motion
-    (:class:`~drillctl.plant.bitrock.BitRock`).
+    """The lumped chain drilling under the bit–rock law with its axial motion; the problem's
+    frictions are then its one schedule, the BitRock as its law.
 
     Attributes
     ----------
-    plant : Plant
-        The chain that drills: the problem's, or its refined chain.
-    frictions : tuple of FrictionSchedule
-        The problem's one schedule, the BitRock as its law (moved to the refined chain's node of its
-        body when refined).
-    Q : numpy.ndarray
-        The weight of Jx (44) on the integrated state (the problem's, or ``refined.Q``).
-    measure : numpy.ndarray or None
-        The index of the model's state in the integrated state; None on the lumped chain.
     bit : BitRock
-        The law, the bit and the hook.
+        The law, the bit and the hook (:class:`~drillctl.plant.bitrock.BitRock`).
     """
 
-    bit: "BitRock | None" = None
+    bit: "BitRock"
     compiled = False
     records_bit = True
 
@@ -188,7 +221,7 @@ class BitRockDrilling(Truth):
         Parameters
         ----------
         problem : Problem
-            The run's problem (set point, Ts).
+            The run's problem (its chain, set point, Ts and Q).
         fast : bool
             Unused.
 
@@ -199,34 +232,4 @@ class BitRockDrilling(Truth):
         """
         from ..plant.bitrock_step import BitRockIntegrator
 
-        return BitRockIntegrator(self.plant, self.bit, problem.omega_d, problem.Ts, self.Q)
-
-
-def truth_of(problem: "Problem") -> Truth:
-    """The truth of ``problem``: its distributed string; else its refined chain or its own, drilling
-    under its bit–rock law when it has one.
-
-    Parameters
-    ----------
-    problem : Problem
-        The problem.
-
-    Returns
-    -------
-    Truth
-        What its runs integrate.
-    """
-    if problem.distributed is not None:
-        fs = problem.distributed
-        bit = fs.string.cells
-        frictions = tuple(FrictionSchedule(body=bit, t_starts=fr.t_starts, laws=fr.laws) for fr in problem.frictions)
-        return Field(fs.chain_plant(), frictions, problem.Q, fs.measure_index(), string=fs)
-    r = problem.refined
-    if r is None:
-        parts = (problem.plant, problem.frictions, problem.Q, None)
-    else:
-        parts = (r.plant, tuple(FrictionSchedule(body=r.node_of_body[fr.body], t_starts=fr.t_starts, laws=fr.laws)
-                                for fr in problem.frictions), r.Q, r.measure)
-    if problem.bit_rock is not None:
-        return BitRockDrilling(*parts, bit=problem.bit_rock)
-    return Lumped(*parts) if r is None else Refined(*parts)
+        return BitRockIntegrator(problem.plant, self.bit, problem.omega_d, problem.Ts, problem.Q)

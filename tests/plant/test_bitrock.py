@@ -19,6 +19,7 @@ from drillctl.plant.bitrock_step import BitRockIntegrator
 from drillctl.plant.stages import StageTable
 from drillctl.scenario.load import load_scenario
 from drillctl.sim import Problem, simulate
+from drillctl.sim.truth import BitRockDrilling
 
 ROOT = Path(__file__).resolve().parents[2]
 SCENARIO = ROOT / "scenarios" / "bit_rock_rgd.yaml"
@@ -104,7 +105,7 @@ def test_zero_cutting_coefficient_is_the_contact_friction():
     from drillctl.controllers import OpenLoop
 
     prob = Problem(PLANT, (FrictionSchedule(3, (0.0,), (bit,)),), omega_d=OMEGA_D, Ts=TS, duration=0.3, Q=Q,
-                   R=1e-4, bit_rock=bit)
+                   R=1e-4, truth=BitRockDrilling(bit))
     tr = simulate(prob, OpenLoop("ol"))
     # the contact holds the bit until the twist exceeds T_f, and never turns it backwards
     assert tr.x[1, 7] == 0.0 and tr.x[:, 7].min() >= 0.0
@@ -186,7 +187,7 @@ def test_a_bit_held_by_the_rock_while_the_string_winds_up_keeps_its_cut():
 
     bit = _bit()
     prob = Problem(PLANT, (FrictionSchedule(3, (0.0,), (bit,)),), omega_d=OMEGA_D, Ts=TS, duration=0.05, Q=Q,
-                   R=1e-4, bit_rock=bit)
+                   R=1e-4, truth=BitRockDrilling(bit))
     tr = simulate(prob, OpenLoop("ol"))
     held = np.nonzero(tr.x[:, 7] == 0.0)[0]
     assert held.size > 5 and np.all(np.diff(held) == 1)
@@ -313,7 +314,7 @@ def test_zero_cutting_run_converges_to_the_coulomb_law_run():
     for m in (1, 2, 4):
         bit = _bit(law=law0, damping=1e4, hook=Hook("load", wob=1500.0), dt=5e-4 / m, cells=10 * m, omega_max=40.0)
         tr = simulate(Problem(PLANT, (FrictionSchedule(3, (0.0,), (bit,)),), omega_d=OMEGA_D, Ts=TS, duration=1.0,
-                              Q=Q, R=1e-4, bit_rock=bit), OpenLoop("ol"))
+                              Q=Q, R=1e-4, truth=BitRockDrilling(bit)), OpenLoop("ol"))
         assert np.abs(tr.x - ref.x).max() < 1e-4
         diffs.append(np.abs(tr.f - ref.f).max())                        # the breakaway's sample: O(dt)
     assert diffs[0] / diffs[1] > 1.8 and diffs[1] / diffs[2] > 1.8, diffs

@@ -250,7 +250,7 @@ def test_the_shipped_field_scenario_is_well_b_and_its_model_keeps_the_first_freq
     and its 10-element design model's first frequency is within 2 % of the 500-cell string's; the
     string's first three within 1 % of the frequency equation's, the bit's inertia at its end."""
     scn = load_scenario(FIELD)
-    fs = scn.to_problem().distributed
+    fs = scn.to_problem().truth.string
     ref = well_b(scn.plant.cells)
     assert fs.string.sections == ref.sections and fs.string.top_inertia == ref.top_inertia
     model = fs.model_plant()
@@ -340,7 +340,7 @@ def test_the_model_is_measured_at_its_own_points_of_the_string():
     from drillctl.sim.simulate import ClosedLoop
 
     problem = load_scenario(FIELD, ["duration=0.5"]).to_problem()
-    fs = problem.distributed
+    fs = problem.truth.string
     nodes = fs.model_nodes()
     depth = fs.string.elements()[1]
     model_depth = dataclasses.replace(fs.string, cells=fs.model_elements).elements()[1]
@@ -393,7 +393,7 @@ def test_a_field_runs_resolved_scenario_reads_back():
 
     scn = load_scenario(FIELD)
     again = parse_scenario(scn.model_dump(mode="json", by_alias=True), "resolved")
-    assert again.to_problem().distributed == scn.to_problem().distributed
+    assert again.to_problem().truth.string == scn.to_problem().truth.string
 
 
 def test_a_bit_without_inertia_under_a_weakening_law_is_warned_about():
@@ -436,7 +436,7 @@ def test_a_dc_motor_is_refused_only_when_its_step_is_over_100_times_below_the_st
     1/200 (refused) by choosing R_DC = ratio · dt_wave · K_e² / (2 I_top), K_e = 20 N m/A."""
     from drillctl.scenario import ScenarioError
 
-    fs = load_scenario(FIELD).to_problem().distributed
+    fs = load_scenario(FIELD).to_problem().truth.string
     I_top = fs.string.chain()["inertia"][0]
     R = float(ratio * fs.string.stable_step() * 20.0 ** 2 / (2.0 * I_top))
     sets = [f"plant.drive={{kind: dc_motor, u_max: 800.0, R_DC: {R!r}, L: 0.002, K_e: 20.0}}"]

@@ -83,8 +83,8 @@ def test_on_the_field_string_the_reading_is_g_j_over_dx_times_the_last_cells_twi
         obs = loop.advance(8000.0)                                 # [N m] at the top
     od, i_d, G, length = 0.247280, 0.123391, 67.0e9, 38.88          # BHA 4 of field_well_b.yaml
     J = math.pi * (od ** 4 - i_d ** 4) / 32.0
-    dx = length / problem.distributed.string.cells_per_section()[-1]
-    n = problem.distributed.string.n_nodes
+    dx = length / problem.truth.string.string.cells_per_section()[-1]
+    n = problem.truth.string.string.n_nodes
     theta = loop._x[:n]                                            # the simulated string's node angles
     by_hand = G * J / dx * (theta[-2] - theta[-1])
     assert abs(by_hand) > 10.0                                     # the bit is being driven by now

@@ -14,7 +14,7 @@ from drillctl.plant.bitrock_step import BitRockIntegrator
 from drillctl.plant.distributed import FieldIntegrator
 from drillctl.plant.integrator import HybridIntegrator
 from drillctl.scenario import load_scenario
-from drillctl.sim.simulate import ClosedLoop
+from drillctl.sim.simulate import ClosedLoop, design_for
 from drillctl.sim.truth import BitRockDrilling, Field, Lumped, Refined
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
@@ -26,36 +26,38 @@ def _problem(name: str, *changes: str):
 
 def test_a_lumped_problem_integrates_its_own_chain():
     pb = _problem("single_friction.yaml")
-    t = pb.truth
-    assert type(t) is Lumped and t.plant is pb.plant and t.frictions == pb.frictions and t.measure is None
-    assert t.compiled and not t.records_bit and t is pb.truth            # built once
+    t, (plant, frictions, Q, measure) = pb.truth, pb.integrated
+    assert type(t) is Lumped and plant is pb.plant and frictions == pb.frictions and Q is pb.Q and measure is None
+    assert t.compiled and not t.records_bit and t.string is None
+    assert pb.integrated is pb.integrated                                 # built once
     assert isinstance(ClosedLoop(pb)._integ, HybridIntegrator)
 
 
 def test_a_refined_problem_puts_the_bits_friction_on_the_last_node():
     pb = _problem("single_friction.yaml", "plant.kind=refined_chain", "plant.elements=4")
-    t = pb.truth
-    assert type(t) is Refined and t.plant.n_bodies == 13 and pb.plant.n_bodies == 4    # 3 segments × 4 + the bit
-    assert [fr.body for fr in t.frictions] == [12] and t.frictions[0].laws == pb.frictions[0].laws
-    assert t.Q is pb.refined.Q and t.Q.shape == (2 * 13 + 1,) * 2
-    assert t.measure.size == pb.plant.n_states and t.compiled
+    t, (plant, frictions, Q, measure) = pb.truth, pb.integrated
+    assert type(t) is Refined and plant.n_bodies == 13 and pb.plant.n_bodies == 4    # 3 segments × 4 + the bit
+    assert [fr.body for fr in frictions] == [12] and frictions[0].laws == pb.frictions[0].laws
+    assert Q is t.refinement.Q and Q.shape == (2 * 13 + 1,) * 2
+    assert measure.size == pb.plant.n_states and t.compiled
 
 
 def test_a_field_problem_integrates_the_string_and_measures_the_model_at_its_nodes():
     pb = _problem("field_well_b.yaml", "controllers=[{kind: lqr}]")
-    t = pb.truth
-    cells = pb.distributed.string.cells
-    assert type(t) is Field and [fr.body for fr in t.frictions] == [cells]
-    np.testing.assert_array_equal(t.measure, pb.distributed.measure_index())
-    assert not t.compiled and not t.records_bit
+    t, (plant, frictions, Q, measure) = pb.truth, pb.integrated
+    cells = t.string.string.cells
+    assert type(t) is Field and [fr.body for fr in frictions] == [cells] and Q is pb.Q
+    np.testing.assert_array_equal(measure, t.string.measure_index())
+    assert plant.n_bodies == t.string.string.n_nodes and not t.compiled and not t.records_bit
+    assert design_for(pb).field is t.string
     assert isinstance(ClosedLoop(pb)._integ, FieldIntegrator)
 
 
 def test_a_bit_rock_problem_drills_with_its_own_integrator_and_records_the_bit():
     pb = _problem("bit_rock_rgd.yaml")
     t = pb.truth
-    assert type(t) is BitRockDrilling and t.bit is pb.bit_rock and t.plant is pb.plant
-    assert not t.compiled and t.records_bit
+    assert type(t) is BitRockDrilling and pb.integrated.plant is pb.plant and pb.integrated.measure is None
+    assert t.bit.law.n_blades >= 1 and not t.compiled and t.records_bit
     assert isinstance(ClosedLoop(pb)._integ, BitRockIntegrator)
 
 
@@ -72,3 +74,18 @@ def test_a_plant_the_compiled_loop_cannot_integrate_runs_on_the_python_loop(name
     lumped = _problem("single_friction.yaml")
     c.reset(design_for(lumped))
     assert compiled_law_of(lumped, c) is c._law
+
+
+def test_a_changed_problem_keeps_a_truth_that_agrees_with_it():
+    """The truth holds only what its kind adds (here the refinement), so a problem changed by
+    dataclasses.replace integrates its new frictions, on the refined chain's node of their body."""
+    import dataclasses
+
+    from drillctl.plant import FrictionLaw, FrictionSchedule
+
+    pb = _problem("single_friction.yaml", "plant.kind=refined_chain", "plant.elements=4")
+    law = FrictionLaw(T_C=10.0, T_B=20.0, c_v=0.01, f_T=0.0, phi_c=1e-4)
+    changed = dataclasses.replace(pb, frictions=(FrictionSchedule.constant(3, law),))
+    assert changed.truth is pb.truth
+    assert changed.integrated.frictions[0].laws == (law,) and changed.integrated.frictions[0].body == 12
+    assert pb.integrated.frictions[0].laws != (law,)
