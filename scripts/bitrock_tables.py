@@ -7,10 +7,14 @@
   the axis, and the axial damping's crossings (the least damping that stabilises steady drilling,
   and the one beyond which the torsion loses it);
 - ``map``: the map's SSI per point and controller, the mean over the replicates and its 95 %
-  Student-t interval (drillctl.analysis.stats.t_interval), from the sweep's summary.csv.
+  Student-t interval (drillctl.analysis.stats.t_interval), from the sweep's summary.csv;
+- ``liftoff``: per set-point, the least hook load at which the bit, turned at the set speed by a
+  rigid string, leaves the bottom (bitrock_stability.lift_off_load) at the scenario's dt and at
+  half of it.
 
   scripts/bitrock_tables.py linear
   scripts/bitrock_tables.py map [--sweep results/sweeps/bit_rock_map]
+  scripts/bitrock_tables.py liftoff
 """
 from __future__ import annotations
 
@@ -67,6 +71,21 @@ def linear_table() -> str:
     return "\n".join(rows)
 
 
+def lift_off_table() -> str:
+    """Per set-point, the rigidly turning bit's lift-off load (bitrock_stability.lift_off_load, 8 s
+    runs from steady drilling, brackets of 50 N) at the scenario's dt and at half of it."""
+    import dataclasses
+
+    rows = ["| ω_d [rad/s] | lift-off load, dt = 2.5e-4 s [kN] | dt = 1.25e-4 s [kN] |", "|---|---|---|"]
+    for omega in SET_POINTS:
+        plant, bit = _bit(1528.0, MAP_DAMPING)
+        fine = dataclasses.replace(bit, dt=bit.dt / 2, history_cells=2 * bit.history_cells)
+        got = [bs.lift_off_load(plant, b, omega, WOBS[0], WOBS[-1]) for b in (bit, fine)]
+        cells = ["–" if g is None else f"{g[0] / 1e3:.3f}–{g[1] / 1e3:.3f}" for g in got]
+        rows.append(f"| {omega:g} | {cells[0]} | {cells[1]} |")
+    return "\n".join(rows)
+
+
 def map_table(sweep: Path) -> str:
     import pandas as pd
 
@@ -87,10 +106,11 @@ def map_table(sweep: Path) -> str:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("table", choices=("linear", "map"))
+    ap.add_argument("table", choices=("linear", "map", "liftoff"))
     ap.add_argument("--sweep", type=Path, default=REPO / "results" / "sweeps" / "bit_rock_map")
     args = ap.parse_args()
-    print(linear_table() if args.table == "linear" else map_table(args.sweep))
+    tables = {"linear": linear_table, "map": lambda: map_table(args.sweep), "liftoff": lift_off_table}
+    print(tables[args.table]())
 
 
 if __name__ == "__main__":

@@ -39,6 +39,11 @@ chain's torsional modes below 45 rad/s; the axial modes at ~560 rad/s see only t
 ``open_loop`` (the voltage held), ``pi_speed`` (:class:`~drillctl.controllers.industry.PISpeed`,
 its integrator a state, no saturation) and ``torque_feedback`` (its high-pass a state, its 200 Hz
 low-pass left out).
+
+Beyond the linearisation, the torsionally rigid limit of the nonlinear model (G → 0):
+:func:`rigid_bounce` runs the bit–rock scheme itself with the bit turned at a set speed, and
+:func:`lift_off_load` finds the least hook load at which the bounce lifts it off the bottom, the
+predictor of the stick-slip map's onset at 10 and 20 rad/s (docs/studies.md).
 """
 from __future__ import annotations
 
@@ -47,11 +52,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..plant.bitrock import BitRock
+from ..plant.bitrock import BitRock, Hook
 from ..plant.chain import Plant
 
 __all__ = ["LinearDDE", "linearise", "CONTROLLERS", "roots", "newton_root", "rightmost", "generator_eigenvalues",
-           "simulate_linear", "char_function", "scalar_characteristic", "wob_crossings", "damping_crossings"]
+           "simulate_linear", "char_function", "scalar_characteristic", "wob_crossings", "damping_crossings",
+           "Bounce", "rigid_bounce", "lift_off_load", "RIGID"]
 
 #: the controllers the linearisation carries (continuous-time forms)
 CONTROLLERS = ("open_loop", "pi_speed", "torque_feedback")
@@ -379,3 +385,116 @@ def damping_crossings(plant: Plant, bit: BitRock, omega: float, controller: str 
             side.append(np.nan if r is None else r.real)
         out.append((c, W, int(np.sign(side[1] - side[0]))))
     return sorted(set(out))
+
+
+#: the inertia [kg m²] and stiffness [N m/rad] of the chain that holds the bit at a set speed in
+#: :func:`rigid_bounce`: a bit torque of 10³ N m changes its speed by 10⁻⁶ rad/s over 1 s
+RIGID = 1e9
+
+
+@dataclass(frozen=True)
+class Bounce:
+    """The bit's axial motion while it turns at a set speed (:func:`rigid_bounce`), over the
+    measured window.
+
+    Attributes
+    ----------
+    off_bottom : float
+        Fraction of the scheme's steps with the bit off bottom (depth of cut d ≤ 0).
+    tob_mean, tob_std : float
+        Mean and standard deviation of the torque on bit [N m].
+    rop : float
+        Mean rate of penetration [m/s].
+    """
+
+    off_bottom: float
+    tob_mean: float
+    tob_std: float
+    rop: float
+
+
+def rigid_bounce(plant: Plant, bit: BitRock, omega: float, duration: float = 8.0, window: float = 2.0) -> Bounce:
+    """The bit's axial motion when the string holds it at the speed ``omega`` [rad/s]: the
+    bit–rock scheme itself (:class:`~drillctl.plant.bitrock_step.BitRockIntegrator`, ``bit.dt`` and
+    its history) on a two-body chain of inertias and stiffness :data:`RIGID` with ``plant``'s motor,
+    started in steady drilling at ``omega`` (zero current, the voltage K_e ω held), for ``duration``
+    [s]; measured over its last ``window`` [s]. What the axial delay equation does on its own, the
+    torsion taken out: the limit of the coupled model for a torsionally rigid string (G → 0 in
+    the module's characteristic equation).
+
+    Parameters
+    ----------
+    plant : Plant
+        The chain whose motor constants (R_DC, L, K_e) drive the rigid one.
+    bit : BitRock
+        The bit, its law, hook and scheme (its ``body`` is replaced by the rigid chain's last).
+    omega : float
+        The bit's speed [rad/s], > 0.
+    duration, window : float, optional
+        The run and the measured window at its end [s].
+
+    Returns
+    -------
+    Bounce
+        The fraction of steps off bottom, the torque on bit and the ROP over the window.
+    """
+    from ..plant.bitrock_step import BitRockIntegrator
+
+    rigid = Plant(inertias=(RIGID, RIGID), stiffness=(RIGID,), damping=(0.0,), R_DC=plant.R_DC, L=plant.L,
+                  K_e=plant.K_e, u_max=math.inf)
+    b = BitRock(body=1, law=bit.law, mass=bit.mass, damping=bit.damping, hook=bit.hook, dt=bit.dt,
+                history_cells=bit.history_cells, omega_max=bit.omega_max)
+    integ = BitRockIntegrator(rigid, b, omega, bit.dt, np.eye(rigid.n_states))
+    x0 = np.zeros(rigid.n_states)
+    x0[[rigid.velocity_index(0), rigid.velocity_index(1)]] = omega
+    state, zero = integ.initial_state(x0), np.zeros(rigid.n_states)
+    steps, first = int(round(duration / integ.h)), int(round((duration - window) / integ.h))
+    off, tob = np.zeros(steps - first), np.zeros(steps - first)
+    for j in range(steps):
+        if j == first:
+            U0, t0 = state.U, state.t
+        integ.step(state, rigid.K_e * omega, 0.0, zero, zero)
+        if j >= first:
+            off[j - first], tob[j - first] = state.depth <= 0.0, state.torques[0]
+    return Bounce(off_bottom=float(off.mean()), tob_mean=float(tob.mean()), tob_std=float(tob.std()),
+                  rop=(state.U - U0) / (state.t - t0))
+
+
+def lift_off_load(plant: Plant, bit: BitRock, omega: float, lo: float, hi: float, tol: float = 50.0,
+                  duration: float = 8.0) -> tuple[float, float] | None:
+    """The bracket [W_lo, W_hi] [N], at most ``tol`` wide, of the least hook load at which the bit
+    of :func:`rigid_bounce` leaves the bottom within ``duration`` [s] (any step off bottom in its
+    last 2 s), by bisection on [``lo``, ``hi``]; None when it does not at ``hi``.
+
+    Parameters
+    ----------
+    plant, bit, omega
+        As :func:`rigid_bounce` (``bit.hook`` a load hook; its load is replaced).
+    lo, hi : float
+        The loads [N] to search between; the bit must stay on bottom at ``lo``.
+    tol : float, optional
+        The bracket's width [N].
+    duration : float, optional
+        Each run's length [s].
+
+    Returns
+    -------
+    tuple of float or None
+        (W_lo, W_hi): on bottom at W_lo, off bottom at W_hi.
+    """
+    if bit.hook.kind != "load":
+        raise ValueError("lift_off_load needs a load hook")
+
+    def lifts(W: float) -> bool:
+        b = BitRock(body=bit.body, law=bit.law, mass=bit.mass, damping=bit.damping,
+                    hook=Hook("load", wob=W), dt=bit.dt, history_cells=bit.history_cells, omega_max=bit.omega_max)
+        return rigid_bounce(plant, b, omega, duration).off_bottom > 0.0
+
+    if not lifts(hi):
+        return None
+    if lifts(lo):
+        raise ValueError(f"the bit already leaves the bottom at the lower load {lo:g} N")
+    while hi - lo > tol:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if lifts(mid) else (mid, hi)
+    return lo, hi

@@ -319,3 +319,40 @@ def test_above_the_linear_damping_boundary_the_heaviest_map_points_do_not_stick_
         assert 3.8e4 < c_star < 4.0e4
         assert ssi(1.1 * c_star, omega) < 0.1, omega
     assert ssi(MAP_DAMPING, 10.0) > 0.5
+
+
+def test_a_rigidly_turning_bit_with_damping_above_c_star_drills_steadily():
+    """Above the axial delay equation's boundary c* ≈ 3.9e4 N s/m the steady drilling state is
+    stable, so the bit that a rigid string turns at 10 rad/s under 4 kN stays on bottom, and its
+    torque and ROP are the closed form's (BitRock.steady: T = ½a²εd + ½μγa²ℓσ, V = ωd/(2π))."""
+    bit = _bit(wob=4000.0, damping=5e4, dt=2.5e-4, cells=100)
+    steady = bit.steady(10.0)
+    b = bs.rigid_bounce(PLANT, bit, 10.0, duration=2.0, window=1.0)
+    assert b.off_bottom == 0.0
+    assert b.tob_mean == pytest.approx(steady.T, rel=1e-7) and b.tob_std < 1e-3 * steady.T
+    assert b.rop == pytest.approx(steady.V, rel=1e-6)
+
+
+def test_a_rigidly_turning_bit_at_the_maps_damping_bounces_off_bottom_under_a_high_load():
+    """At the map's damping (an eighth of c*) steady drilling is unstable: under 4 kN at 20 rad/s
+    the bit's bounces grow until it leaves the bottom for much of the time, and the torque
+    swings by more than its mean."""
+    b = bs.rigid_bounce(PLANT, _bit(wob=4000.0, damping=MAP_DAMPING, dt=2.5e-4, cells=100), 20.0, duration=3.0,
+                        window=1.0)
+    assert b.off_bottom > 0.3 and b.tob_std > b.tob_mean > 0.0
+
+
+@pytest.mark.slow
+def test_the_maps_onset_at_10_and_20_rad_s_is_where_the_rigidly_turning_bit_lifts_off():
+    """The stick-slip map (docs/studies.md) finds the onset between 2 and 3 kN at 10 and 20 rad/s
+    and between 1.2 and 2 kN at 5 rad/s, under every controller. The load at which the bit turned
+    at the set speed by a rigid string first leaves the bottom within the map's 8 s lies inside
+    the 2-3 kN bracket at 10 and 20 rad/s at the scenario's dt and at half of it; at 5 rad/s it
+    lies above 2 kN, outside its bracket: there stick-slip sets in with the bit on bottom."""
+    for dt, cells in ((2.5e-4, 100), (1.25e-4, 200)):
+        bit = _bit(damping=MAP_DAMPING, dt=dt, cells=cells)
+        for omega in (10.0, 20.0):
+            lo, hi = bs.lift_off_load(PLANT, bit, omega, 1200.0, 4000.0)
+            assert 2000.0 < lo < hi < 3000.0, (dt, omega, lo, hi)
+    lo, _ = bs.lift_off_load(PLANT, _bit(damping=MAP_DAMPING, dt=2.5e-4, cells=100), 5.0, 1200.0, 4000.0)
+    assert lo > 2000.0
