@@ -1395,3 +1395,19 @@
   tests: [tests/sim/test_truth.py]
   why: "a field run's controllers designed without the string they are tuned for
     (test_truth::test_a_field_problem_integrates_the_string_and_measures_the_model_at_its_nodes)"
+
+- id: start-ignored
+  file: drillctl/sim/simulate.py
+  original: "x0 = np.zeros(self.plant.n_states) if at_rest else stage.ref.at(0.0)"
+  mutant: "x0 = np.zeros(self.plant.n_states)"
+  tests: [tests/sim/test_start.py]
+  why: "every run from rest whatever problem.start says
+    (test_start::test_a_run_started_at_the_operating_point_stays_there)"
+
+- id: start-bit-axially-at-rest
+  file: drillctl/sim/truth.py
+  original: "V0=0.0 if at_rest else integ.steady.V)"
+  mutant: "V0=0.0)"
+  tests: [tests/sim/test_start.py]
+  why: "a bit started at the operating point turning but not advancing: not steady drilling
+    (test_start::test_a_bit_started_drilling_steadily_above_c_star_drills_at_the_closed_form)"

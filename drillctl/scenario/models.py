@@ -31,7 +31,7 @@ from ..plant.integrator import check_substeps
 from ..plant.refined import INTERIOR_Q, MAX_ELEMENTS, refine
 from ..plant.refined import READINGS as REFINE_READINGS
 from ..sensing.sensors import PAIR_SIGNALS, observability_problem
-from ..sim.simulate import NOISE_DISTRIBUTIONS, NoiseSpec, Problem, check_run_size
+from ..sim.simulate import NOISE_DISTRIBUTIONS, START_KINDS, NoiseSpec, Problem, check_run_size
 from ..sim.truth import BitRockDrilling, Lumped, Refined, Truth
 from .bitrock_spec import BitRockSpec, HookSpec
 from .extra_controllers import PISpeedSpec, PythonSpec, TorqueFeedbackSpec
@@ -285,6 +285,7 @@ class Scenario(StrictModel):
     duration: PosFloat = Field(..., description="simulated time T [s]")
     omega_d: float = Field(10.0, allow_inf_nan=False, description="set-point speed [rad/s]")
     Ts: PosFloat = Field(0.005, description="sampling period [s]")
+    start: Literal[START_KINDS] = Field("rest", description="where a run starts: at rest or at the operating point")
     plant: AnyPlantSpec = PlantSpec()
     friction: list[AnyFrictionSpec] = Field(..., min_length=1)
     noise: NoiseSpecModel = NoiseSpecModel()
@@ -500,14 +501,13 @@ class Scenario(StrictModel):
         return np.diag(np.asarray(diag, dtype=float))
 
     def to_problem(self) -> Problem:
+        bit = next((f.model() for f in self.friction if isinstance(f, BitRockSpec)), None)
+        noise = NoiseSpec(self.noise.variance, self.noise.distribution, self.noise.seed)
         return Problem(plant=self.plant.build(), frictions=tuple(f.build() for f in self.friction),
-                       omega_d=self.omega_d, Ts=self.Ts, duration=self.duration, Q=self.Q(),
-                       R=self.cost.R, noise=NoiseSpec(self.noise.variance, self.noise.distribution,
-                                                      self.noise.seed),
-                       substeps=self.integrator.substeps,
+                       omega_d=self.omega_d, Ts=self.Ts, duration=self.duration, Q=self.Q(), R=self.cost.R,
+                       noise=noise, substeps=self.integrator.substeps, start=self.start,
                        sensors=None if self.sensors is None else self._built_sensors(),
-                       truth=self.plant.truth(self.Q(), next((f.model() for f in self.friction
-                                                              if isinstance(f, BitRockSpec)), None)))
+                       truth=self.plant.truth(self.Q(), bit))
 
     def build_controllers(self) -> list[Controller]:
         return [c.build(f"controllers.{i}") if c.kind == "python" else c.build()

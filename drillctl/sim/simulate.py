@@ -23,6 +23,8 @@ __all__ = ["Problem", "NoiseSpec", "Trace", "Observation", "ClosedLoop", "simula
            "NOISE_DISTRIBUTIONS", "check_run_size", "MAX_SAMPLES", "MAX_SUBSTEPS"]
 
 NOISE_DISTRIBUTIONS = ("uniform", "gaussian")
+#: where a run starts (:attr:`Problem.start`): at rest, or at the first stage's operating point
+START_KINDS = ("rest", "operating_point")
 
 #: the most samples one run may have: its trace takes about 8 (3 (2n + 1) + 6 + m) bytes a
 #: sample, ≈ 0.2 GB here for the Table 1 chain (the paper's runs have 1600-3000)
@@ -162,6 +164,9 @@ class Problem:
     sensors : Sensors or None
         What is measured and how (:mod:`drillctl.sensing.sensors`); None: the controllers
         read the whole state and the disturbance off the plant.
+    start : {'rest', 'operating_point'}
+        Where every run starts at t = 0: at rest (the paper's runs), or at the first stage's
+        operating point x_d(0) (13) (a bit–rock bit drilling steadily).
     truth : Truth
         What is integrated (:mod:`drillctl.sim.truth`): the model itself (:class:`Lumped`, the
         default), its refined chain (:class:`Refined`, Section 4.7), a distributed string whose design
@@ -190,6 +195,7 @@ class Problem:
     substeps: int = 5
     sensors: Sensors | None = None
     truth: Truth = field(default_factory=Lumped)
+    start: str = "rest"
 
     @property
     def friction_bodies(self) -> tuple[int, ...]:
@@ -546,13 +552,16 @@ class ClosedLoop:
         self.m = len(self._frictions)
         self.K = problem.n_samples
         self.u_max = problem.plant.u_max
+        if problem.start not in START_KINDS:
+            raise ValueError(f"start must be one of {START_KINDS}, got {problem.start!r}")
         sensors = problem.sensors
         self._readout = None if sensors is None else Readout(
             sensors, self.plant, tuple(fr.body for fr in self._frictions), problem.plant.n_bodies, problem.Ts)
 
     def reset(self, seed: int | None = None) -> Observation:
-        """Start again at rest at t = 0; ``seed`` reseeds the friction noise and the sensors'
-        (default: the problem's ``noise.seed`` and ``sensors.seed``). Returns the observation at t_0.
+        """Start again at t = 0, at rest or at the operating point (``problem.start``); ``seed``
+        reseeds the friction noise and the sensors' (default: the problem's ``noise.seed`` and
+        ``sensors.seed``). Returns the observation at t_0.
 
         Parameters
         ----------
@@ -580,7 +589,9 @@ class ClosedLoop:
         self._stages = StageTable(self.plant, self.problem.omega_d, self._frictions, self._reference_of)
         self._rng = np.random.default_rng(self.problem.noise.seed if seed is None else seed)
         self._noise_block = None
-        self._state = self._integ.initial_state(np.zeros(self.plant.n_states), self._stages.at(0.0).laws)
+        stage, at_rest = self._stages.at(0.0), self.problem.start == "rest"
+        x0 = np.zeros(self.plant.n_states) if at_rest else stage.ref.at(0.0)
+        self._state = self.problem.truth.initial_state(self._integ, x0, stage.laws, at_rest)
         self.k, self.Jx, self.Eu = 0, 0.0, 0.0
         self.status, self.message = "ok", ""
         if self._readout is not None:

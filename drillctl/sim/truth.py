@@ -104,6 +104,27 @@ class Truth:
         """The operating point (13) of a stage: ``(plant, omega_d, laws, bodies) -> Reference``."""
         return reference
 
+    def initial_state(self, integ, x0: np.ndarray, laws: tuple, at_rest: bool):
+        """The integrator's state at t = 0.
+
+        Parameters
+        ----------
+        integ : object
+            The integrator :meth:`integrator` made.
+        x0 : numpy.ndarray
+            The integrated plant's state at t = 0 [rad, rad/s, N m]: zero, or the operating point.
+        laws : tuple
+            The friction laws at t = 0.
+        at_rest : bool
+            Whether ``x0`` is the state at rest (else the operating point).
+
+        Returns
+        -------
+        object
+            The integrator's state (``integ.initial_state(x0, laws)``).
+        """
+        return integ.initial_state(x0, laws)
+
 
 class Lumped(Truth):
     """The design model itself (the paper's runs): what a problem integrates unless told otherwise."""
@@ -233,3 +254,25 @@ class BitRockDrilling(Truth):
         from ..plant.bitrock_step import BitRockIntegrator
 
         return BitRockIntegrator(problem.plant, self.bit, problem.omega_d, problem.Ts, problem.Q)
+
+    def initial_state(self, integ, x0: np.ndarray, laws: tuple, at_rest: bool):
+        """The bit at t = 0 on the profile of steady drilling, its axial speed 0 at rest, else
+        that of steady drilling (see :meth:`Truth.initial_state`).
+
+        Parameters
+        ----------
+        integ : BitRockIntegrator
+            The integrator.
+        x0 : numpy.ndarray
+            The chain's state at t = 0.
+        laws : tuple
+            Unused.
+        at_rest : bool
+            Whether the run starts at rest.
+
+        Returns
+        -------
+        BitRockState
+            The state at t = 0.
+        """
+        return integ.initial_state(x0, laws, V0=0.0 if at_rest else integ.steady.V)
