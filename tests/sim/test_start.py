@@ -88,3 +88,15 @@ def test_at_5_rad_s_the_maps_stick_slip_coexists_with_stable_steady_drilling():
     past = simulate(_problem("bit_rock_rgd.yaml", "friction.0.damping=5000", "friction.0.hook.wob=3000", "omega_d=10",
                              "noise.variance=0", "start=operating_point"), PISpeed("pi"))
     assert _ssi(past) > 0.3
+
+
+def test_the_field_strings_operating_point_is_an_equilibrium_of_its_scheme():
+    """The distributed string started at field_reference's x_d(0) (the twist that carries the side
+    friction and the bit's torque, every node at ω_d) under the open loop's u_d stays there."""
+    pb = _problem("field_well_b.yaml", "start=operating_point", "noise.variance=0", "duration=0.5",
+                  "controllers=[{kind: open_loop}]")
+    tr = simulate(pb, OpenLoop("ol"))
+    assert tr.status == "ok" and tr.events == 0
+    assert np.abs(tr.eps).max() < 1e-8 and tr.Jx[-1] < 1e-15
+    rest = _problem("field_well_b.yaml", "noise.variance=0", "duration=0.5", "controllers=[{kind: open_loop}]")
+    assert simulate(rest, OpenLoop("ol")).Jx[-1] > 1.0
