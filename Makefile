@@ -62,7 +62,8 @@ SWEEPS  := scenarios/sweeps/fig06_noise.yaml scenarios/sweeps/fig18a_window.yaml
            scenarios/sweeps/fig21_elements.yaml scenarios/sweeps/sensing_noise.yaml \
            scenarios/sweeps/sensing_delay.yaml scenarios/sweeps/sensing_surface.yaml \
            scenarios/sweeps/field_speed_length.yaml scenarios/sweeps/rig_speed_depth.yaml \
-           scenarios/sweeps/rig_speed_inclination.yaml scenarios/sweeps/bit_rock_map.yaml
+           scenarios/sweeps/rig_speed_inclination.yaml scenarios/sweeps/bit_rock_map.yaml \
+           scenarios/sweeps/bit_rock_onset.yaml
 
 sweeps: $(STAMP)   ## the Section 4.2/4.5/4.6/4.7 studies (Figs 6, 16-17, 18a, 18b, 19a, 19b, 21) and the sensing, field, rig-sensing map and bit-rock map studies (beyond the paper) into results/sweeps/; resumable; then the README tables
 	@status=0; for f in $(SWEEPS); do \

@@ -7,7 +7,8 @@
   the axis, and the axial damping's crossings (the least damping that stabilises steady drilling,
   and the one beyond which the torsion loses it);
 - ``map``: the map's SSI per point and controller, the mean over the replicates and its 95 %
-  Student-t interval (drillctl.analysis.stats.t_interval), from the sweep's summary.csv;
+  Student-t interval (drillctl.analysis.stats.t_interval), from the sweep's summary.csv (``--sweep``
+  results/sweeps/bit_rock_onset for the onset's finer sweep, scenarios/sweeps/bit_rock_onset.yaml);
 - ``liftoff``: per set-point, the least hook load at which the bit, turned at the set speed by a
   rigid string, leaves the bottom (bitrock_stability.lift_off_load) at the scenario's dt and at
   half of it.
@@ -31,7 +32,6 @@ SCENARIO = REPO / "scenarios" / "bit_rock_rgd.yaml"
 MAP_DAMPING = 5000.0                                     # [N s/m], the map's friction.0.damping
 SET_POINTS = (5.0, 10.0, 20.0)                           # [rad/s], the map's omega_d
 WOBS = (1200.0, 2000.0, 3000.0, 4000.0)                  # [N], the map's hook loads
-CONTROLLERS = ("pi_speed", "torque_feedback", "lqr", "adaptive")
 
 
 def _bit(wob: float, damping: float) -> tuple:
@@ -87,16 +87,19 @@ def lift_off_table() -> str:
 
 
 def map_table(sweep: Path) -> str:
+    """The sweep's SSI per hook load, set-point and controller (the loads and set-points sorted,
+    the controllers in the sweep's order): the map's, or bit_rock_onset's."""
     import pandas as pd
 
     df = pd.read_csv(sweep / "summary.csv")
     df = df[df["status"] == "ok"]
-    head = "| WOB [N] | ω_d [rad/s] | " + " | ".join(CONTROLLERS) + " |"
-    rows = [head, "|" + "---|" * (2 + len(CONTROLLERS))]
-    for wob in WOBS:
-        for omega in SET_POINTS:
+    controllers = list(pd.unique(df["controller"]))
+    head = "| WOB [N] | ω_d [rad/s] | " + " | ".join(controllers) + " |"
+    rows = [head, "|" + "---|" * (2 + len(controllers))]
+    for wob in sorted(df["wob"].unique()):
+        for omega in sorted(df["omega_d"].unique()):
             cells = []
-            for ctrl in CONTROLLERS:
+            for ctrl in controllers:
                 vals = df[(df["wob"] == wob) & (df["omega_d"] == omega) & (df["controller"] == ctrl)]["ssi"].to_numpy()
                 m, lo, hi = t_interval(vals)
                 cells.append(f"{m:.3f} [{max(lo, 0.0):.3f}, {hi:.3f}] ({vals.size})")
