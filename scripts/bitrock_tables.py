@@ -88,12 +88,14 @@ def lift_off_table() -> str:
 
 def map_table(sweep: Path) -> str:
     """The sweep's SSI per hook load, set-point and controller (the loads and set-points sorted,
-    the controllers in the sweep's order): the map's, or bit_rock_onset's."""
+    the controllers in the sweep file's order, sweep.json's): the map's, or bit_rock_onset's."""
+    import json
+
     import pandas as pd
 
     df = pd.read_csv(sweep / "summary.csv")
     df = df[df["status"] == "ok"]
-    controllers = list(pd.unique(df["controller"]))
+    controllers = json.loads((sweep / "sweep.json").read_text())["controllers"]
     head = "| WOB [N] | ω_d [rad/s] | " + " | ".join(controllers) + " |"
     rows = [head, "|" + "---|" * (2 + len(controllers))]
     for wob in sorted(df["wob"].unique()):
