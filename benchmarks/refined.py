@@ -28,7 +28,7 @@ def bench_refined(quick: bool) -> dict:
             tr = run_controller(problem, ctrl)
             walls.append(time.perf_counter() - t0)
         walls = sorted(walls[1:])
-        out[str(m)] = {"bodies": problem.truth.refinement.plant.n_bodies, "s_per_sim_s": walls[len(walls) // 2] / 2.0,
+        out[str(m)] = {"bodies": problem.integrated.plant.n_bodies, "s_per_sim_s": walls[len(walls) // 2] / 2.0,
                        "status": tr.status}
     base = out["1"]["s_per_sim_s"]
     for v in out.values():

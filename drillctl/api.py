@@ -207,7 +207,7 @@ def run(scenario: Scenario | str | Path, overrides: Iterable[str] = (), *,
         --out`` writes it. Only dict entries can be written (the files record the scenario that
         rebuilds them). Default None: nothing is written.
     plots : draw the figures into ``out`` (needs ``out``).
-    force : replace a run already in ``out``.
+    force : replace a run already in ``out`` (the default, unlike ``drillctl run``; False refuses it).
 
     Returns
     -------

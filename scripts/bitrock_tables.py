@@ -37,8 +37,9 @@ WOBS = (1200.0, 2000.0, 3000.0, 4000.0)                  # [N], the map's hook l
 def _bit(wob: float, damping: float) -> tuple:
     scn = load_scenario(SCENARIO, [f"friction.0.hook.wob={wob}", f"friction.0.damping={damping}"])
     prob = scn.to_problem()
-    assert isinstance(prob.truth.bit, BitRock)
-    return prob.plant, prob.truth.bit
+    bit = prob.truth.bit_of(prob)
+    assert isinstance(bit, BitRock)
+    return prob.plant, bit
 
 
 def linear_table() -> str:

@@ -1318,7 +1318,7 @@
 
 - id: truth-refined-as-lumped
   file: drillctl/scenario/models.py
-  original: "return Refined(refine(self.build(), self.elements, self.reading, Q, self.interior_q))"
+  original: "return Refined(self.elements, self.reading, self.interior_q) if self.kind == \"refined_chain\" else Lumped()"
   mutant: "return Lumped()"
   tests: [tests/sim/test_truth.py]
   why: "a refined problem's truth named Lumped; the two classes behave alike, so only the type
@@ -1411,3 +1411,11 @@
   tests: [tests/sim/test_start.py]
   why: "a bit started at the operating point turning but not advancing: not steady drilling
     (test_start::test_a_bit_started_drilling_steadily_above_c_star_drills_at_the_closed_form)"
+
+- id: refined-from-a-fixed-q
+  file: drillctl/sim/truth.py
+  original: "r = refine(problem.plant, self.elements, self.reading, problem.Q, self.interior_q)"
+  mutant: "r = refine(problem.plant, self.elements, self.reading, np.eye(problem.Q.shape[0]), self.interior_q)"
+  tests: [tests/sim/test_truth.py]
+  why: "the refined chain's Jx weight not the problem's Q (a replace(Q=...) that does not reach it)
+    (test_truth::test_a_changed_q_or_bit_reaches_what_is_integrated)"

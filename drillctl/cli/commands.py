@@ -247,12 +247,14 @@ def compare(runs: List[Path] = typer.Argument(..., metavar="DIR...",
                                                  help="Only these controllers (by name). Repeatable."),
             title: str = typer.Option("", "--title", metavar="TEXT", help="Figure title."),
             force: bool = typer.Option(False, "--force", "-f", help="Replace what the output folder holds.")):
-    """Overlay the traces of several runs in one pair of figures, as Figs 8-9 (g = 1 vs g = 200).
+    """Overlay the traces of several runs in one set of figures (a run's four, five with sensors),
+    as Figs 8-9 (g = 1 vs g = 200).
 
-    Each curve is labelled by what differs between the runs' scenarios (e.g. "g = 200 N²m²" for
-    the noise variance, else "path = value"; a controller's own parameters only on its curves),
-    or by its folder name when nothing but the name differs; every run must use the same chain
-    of bodies. The folder is written like a run's: complete or not at all, --force to replace.
+    Each curve is labelled by what differs between the runs' scenarios, when one or two fields do
+    (e.g. "g = 200 N²m²" for the noise variance, else "path = value"; a controller's own
+    parameters only on its curves), else by its folder name (nothing but the name differs, or
+    more than two fields); every run must use the same chain of bodies. The folder is written
+    like a run's: complete or not at all, --force to replace.
     """
     from ..figures.run import plot_run
     from ..io.traces import check_traces, load_traces

@@ -205,7 +205,7 @@ class RunFolder:
                 return f"it holds {p}, an input of this command"
             if _inside(out, q):
                 return f"it lies inside {p}, an input of this command"
-        if not self._holds_something() or not self.force:
+        if not self._holds_something():
             return None
         names = sorted(p.name for p in self.out.iterdir())
         if "sweep.json" in names or "points" in names:

@@ -91,13 +91,16 @@ def _norm(path: str | Path) -> str:
 def vouch_run(folder: Path, scenario_yaml: str, source: str | None = None) -> str:
     """Why the run in ``folder`` cannot stand for the shipped scenario resolving to
     ``scenario_yaml`` ("" if it can): run.json must exist, record no --set, hash the same
-    resolved scenario, come from the current code (and, for a study run, from ``source``)."""
+    resolved scenario, have run every controller of a scenario (no -c), come from the current
+    code (and, for a study run, from ``source``)."""
     meta = _meta(folder)
     if meta is None:
         return "no run.json (not a complete run of drillctl)"
     if overrides := meta.get("overrides"):
         said = " ".join(map(str, overrides)) if isinstance(overrides, list) else repr(overrides)
         return f"run with --set {said}"
+    if source is None and (left := _left_out(meta, scenario_yaml)):
+        return left
     if meta.get("scenario_sha256") != sha256_text(scenario_yaml):
         return "its scenario differs from the shipped file as it is now"
     if source is not None and _norm(meta.get("source", "")) != _norm(source):
@@ -108,6 +111,19 @@ def vouch_run(folder: Path, scenario_yaml: str, source: str | None = None) -> st
     return DAMAGED + damage if damage else ""
 
 
+def _left_out(meta: dict, scenario_yaml: str) -> str:
+    """"" when a scenario's run ran every one of its controllers (run.json's ``controllers``), else
+    which ones it left out; "" when run.json does not say (another check judges that run)."""
+    from ..scenario.yamlfile import load_yaml_text
+
+    ran = meta.get("controllers")
+    if not isinstance(ran, dict):
+        return ""
+    wanted = load_yaml_text(scenario_yaml).get("controllers") or []
+    missing = [str(c.get("name")) for c in wanted if isinstance(c, dict) and c.get("name") not in ran]
+    return f"run without {', '.join(missing)} (-c)" if missing else ""
+
+
 def _stale_only(folder: Path, scenario_yaml: str, source: str | None = None) -> bool:
     """The folder is empty, or holds a run without --set that is this very scenario, or one of
     the same name made by other code (which may resolve the same file differently: a new
@@ -116,7 +132,7 @@ def _stale_only(folder: Path, scenario_yaml: str, source: str | None = None) -> 
     meta = _meta(folder)
     if meta is None:
         return not folder.exists()
-    if meta.get("overrides"):
+    if meta.get("overrides") or (source is None and _left_out(meta, scenario_yaml)):
         return False
     same = meta.get("scenario_sha256") == sha256_text(scenario_yaml)
     other_code = meta.get("code_fingerprint") != code_fingerprint()

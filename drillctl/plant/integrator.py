@@ -39,7 +39,7 @@ from .laws import reference_at
 from .stages import StageTable
 
 __all__ = ["HybridIntegrator", "PlantState", "IntegrationError", "check_substeps", "MAX_CONTRACTION",
-           "MAX_PHASE_STEP"]
+           "MAX_PHASE_STEP", "MAX_SUBSTEPS_PER_SAMPLE"]
 
 _FIXED_POINT_ITERS = 4
 _MAX_EVENTS_PER_INTERVAL = 200
@@ -57,6 +57,8 @@ MAX_CONTRACTION = 0.5
 #: s = 0, h/2, h; its error is about (Ω h)³/125 of the amplitude. Sub-steps over which the
 #: phase Ω h exceeds this are refused (0.5 rad: 1e-3; the 4.5 study at 20 Hz: 0.13 rad, 2e-5)
 MAX_PHASE_STEP = 0.5
+#: the most integrator sub-steps a sampling interval may be split into (the scenario's integrator.substeps)
+MAX_SUBSTEPS_PER_SAMPLE = 1000
 
 
 def check_substeps(plant: Plant, frictions, Ts: float, substeps: int) -> None:
@@ -90,8 +92,8 @@ def check_substeps(plant: Plant, frictions, Ts: float, substeps: int) -> None:
                 if law.omega * h > MAX_PHASE_STEP:
                     raise ValueError(
                         f"a sub-step of Ts/substeps = {h:g} s is too long for a {law.frequency:g} Hz sinusoid "
-                        f"(2 pi f h = {law.omega * h:.3g} rad > {MAX_PHASE_STEP}); use substeps >= "
-                        f"{int(math.ceil(Ts * law.omega / MAX_PHASE_STEP))}")
+                        f"(2 pi f h = {law.omega * h:.3g} rad > {MAX_PHASE_STEP}); "
+                        f"{_use_substeps(int(math.ceil(Ts * law.omega / MAX_PHASE_STEP)))}")
                 continue
             slope = law.c_v * abs(law.T_B - law.T_C) + law.f_T          # max |g'| [N m s/rad]
             factor = Ts / substeps * slope / inertia
@@ -100,7 +102,16 @@ def check_substeps(plant: Plant, frictions, Ts: float, substeps: int) -> None:
     if worst > MAX_CONTRACTION:
         raise ValueError(f"a sub-step of Ts/substeps = {Ts / substeps:g} s is too long for the friction "
                          f"law's slope (h·c_v|T_B − T_C|/I = {worst:.3g} > {MAX_CONTRACTION}): the collocation "
-                         f"would not converge; use substeps >= {need}")
+                         f"would not converge; {_use_substeps(need)}")
+
+
+def _use_substeps(need: int) -> str:
+    """What to do about sub-steps that are too long: the count that will do, or, above
+    :data:`MAX_SUBSTEPS_PER_SAMPLE`, that none will."""
+    if need <= MAX_SUBSTEPS_PER_SAMPLE:
+        return f"use substeps >= {need}"
+    return (f"it would take {need} substeps, above the most ({MAX_SUBSTEPS_PER_SAMPLE}): shorten Ts or soften "
+            "the law")
 
 
 class IntegrationError(RuntimeError):

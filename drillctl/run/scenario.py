@@ -259,6 +259,6 @@ def _run_into(staging: Path, scn: Scenario, problem: Problem, controllers: list[
             from ..figures.bitrock import plot_bit
 
             names += [f.name for f in plot_bit(ok, problem.plant, staging, title,
-                                               problem.truth.bit.steady(problem.omega_d), problem.omega_d)]
+                                               problem.truth.bit_of(problem).steady(problem.omega_d), problem.omega_d)]
     write_json_atomic(staging / "run.json", {**prov, "files": names + ["run.json"]})
     return names, rows, traces

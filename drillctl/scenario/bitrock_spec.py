@@ -11,6 +11,7 @@ from pydantic import Field, model_validator
 
 from ..plant.bitrock import HOOK_KINDS, BitRock, BitRockLaw, Hook
 from ..plant.friction import FrictionSchedule
+from ..sim.simulate import check_run_size
 from .fields import NonNegFloat, PosFloat
 from .yamlfile import StrictModel
 
@@ -75,9 +76,12 @@ class BitRockSpec(StrictModel):
     def build(self) -> FrictionSchedule:
         return FrictionSchedule(body=self.body, t_starts=(0.0,), laws=(self.model(),))
 
-    def check(self, omega_d: float, Ts: float, n_bodies: int, plant_kind: str, sensors: bool) -> tuple[str, str] | None:
+    def check(self, omega_d: float, Ts: float, duration: float, n_bodies: int, plant_kind: str,
+              sensors: bool) -> tuple[str, str] | None:
         """(field, why) where the bit cannot run in this scenario, or None: a lumped chain only,
-        the bit the last body, no sensors, the set-point > 0, Ts a whole number of dt, and a
+        the bit the last body, no sensors, the set-point > 0 and below omega_max (the speed the
+        history resolves), Ts a whole number of dt, the run's dt steps within the run-size limit
+        (:func:`~drillctl.sim.simulate.check_run_size`, a dt step counted as a sub-step), and a
         steady drilling state at the set-point."""
         if plant_kind != "lumped_chain":
             return "kind", "bit_rock needs plant kind lumped_chain (the refined and distributed strings: not yet)"
@@ -88,6 +92,13 @@ class BitRockSpec(StrictModel):
         steps = Ts / self.dt
         if abs(steps - round(steps)) > 1e-9 * steps or round(steps) < 1:
             return "dt", f"Ts = {Ts:g} s is not a whole number of bit-rock steps dt = {self.dt:g} s"
+        if omega_d >= self.omega_max:
+            return "omega_max", (f"{self.omega_max:g} rad/s is not above omega_d = {omega_d:g} rad/s: the history "
+                                 "resolves the bit's speed only up to omega_max")
+        try:
+            check_run_size(duration, Ts, round(steps))
+        except ValueError as err:
+            return "dt", f"{err} (each sample is Ts / dt = {round(steps)} bit-rock steps)"
         try:
             self.model().steady(omega_d)
         except ValueError as err:

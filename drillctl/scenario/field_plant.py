@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-import numpy as np
 from pydantic import Field, model_validator
 
 from ..plant.chain import Plant
@@ -166,6 +165,6 @@ class DistributedPlantSpec(StrictModel):
         """The design model."""
         return self.field().model_plant()
 
-    def truth(self, Q: np.ndarray, bit: None) -> StringTruth:
+    def truth(self, drilling: bool) -> StringTruth:
         """What a run integrates: this string (the schema takes no bit–rock law on it)."""
         return StringTruth(self.field())

@@ -24,10 +24,9 @@ from ..controllers import LQG, AdaptiveLQR, Controller, FiniteHorizonLQR, OpenLo
 from ..controllers.adaptive import WARMUPS, check_window
 from ..controllers.lqg import NOISES as LQG_NOISES
 from ..controllers.lqg import READINGS
-from ..io.names import group_name_problem
-from ..plant.bitrock import BitRock
+from ..io.names import group_name_problem, path_name_problem
 from ..plant.chain import Plant, bad_friction_body
-from ..plant.integrator import check_substeps
+from ..plant.integrator import MAX_SUBSTEPS_PER_SAMPLE, check_substeps
 from ..plant.refined import INTERIOR_Q, MAX_ELEMENTS, refine
 from ..plant.refined import READINGS as REFINE_READINGS
 from ..sensing.sensors import PAIR_SIGNALS, observability_problem
@@ -109,19 +108,17 @@ class PlantSpec(StrictModel):
             raise ValueError("elements: elements, reading and interior_q need kind: refined_chain")
         if self.kind == "refined_chain":
             try:
-                self.truth(np.eye(2 * len(self.inertias) + 1), None)
+                refine(self.build(), self.elements, self.reading, np.eye(2 * len(self.inertias) + 1), self.interior_q)
             except ValueError as err:
                 raise ValueError(f"reading: {err}") from None
         return self
 
-    def truth(self, Q: np.ndarray, bit: BitRock | None) -> Truth:
+    def truth(self, drilling: bool) -> Truth:
         """What a run integrates: the chain, its refined string (Section 4.7), or the chain drilling
-        under ``bit`` (the schema takes the bit–rock law on the lumped chain only)."""
-        if bit is not None:
-            return BitRockDrilling(bit)
-        if self.kind != "refined_chain":
-            return Lumped()
-        return Refined(refine(self.build(), self.elements, self.reading, Q, self.interior_q))
+        under the bit–rock law (the schema takes it on the lumped chain only)."""
+        if drilling:
+            return BitRockDrilling()
+        return Refined(self.elements, self.reading, self.interior_q) if self.kind == "refined_chain" else Lumped()
 
     def build(self) -> Plant:
         return Plant(inertias=tuple(self.inertias), stiffness=tuple(self.stiffness),
@@ -174,7 +171,7 @@ class IntegratorSpec(StrictModel):
     """Plant integrator (drillctl.plant.integrator)."""
 
     kind: Literal["hybrid_exponential"] = "hybrid_exponential"
-    substeps: Annotated[int, Field(ge=1, le=1000)] = Field(_PROBLEM_DEFAULTS["substeps"],
+    substeps: Annotated[int, Field(ge=1, le=MAX_SUBSTEPS_PER_SAMPLE)] = Field(_PROBLEM_DEFAULTS["substeps"],
                                                            description="sub-steps per sampling interval")
 
 
@@ -326,7 +323,7 @@ class Scenario(StrictModel):
             raise ValueError(f"cost.Q_diag: needs 2n+1 = {2 * n + 1} values for {n} bodies")
         names = [c.name for c in self.controllers]
         for j, name in enumerate(names):
-            if why := group_name_problem(name):     # it names the run's group in traces.h5
+            if why := group_name_problem(name) or path_name_problem(name):   # traces.h5's group, --set's key
                 raise ValueError(f"controllers.{j}.name: {name!r} {why}; choose another name")
             if name in names[:j]:
                 raise ValueError(f"controllers.{j}.name: {name!r} is taken by controllers.{names.index(name)}; "
@@ -372,7 +369,8 @@ class Scenario(StrictModel):
             raise ValueError(f"friction.{i}: a bit_rock law is the scenario's one friction (for now)")
         if self.friction[i].body != n_bodies - 1:
             raise ValueError(f"friction.{i}.body: the bit is the last body, {n_bodies - 1}")
-        bad = self.friction[i].check(self.omega_d, self.Ts, n_bodies, self.plant.kind, self.sensors is not None)
+        bad = self.friction[i].check(self.omega_d, self.Ts, self.duration, n_bodies, self.plant.kind,
+                                     self.sensors is not None)
         if bad is not None:
             raise ValueError(f"friction.{i}.{bad[0]}: {bad[1]}")
 
@@ -501,13 +499,12 @@ class Scenario(StrictModel):
         return np.diag(np.asarray(diag, dtype=float))
 
     def to_problem(self) -> Problem:
-        bit = next((f.model() for f in self.friction if isinstance(f, BitRockSpec)), None)
         noise = NoiseSpec(self.noise.variance, self.noise.distribution, self.noise.seed)
         return Problem(plant=self.plant.build(), frictions=tuple(f.build() for f in self.friction),
                        omega_d=self.omega_d, Ts=self.Ts, duration=self.duration, Q=self.Q(), R=self.cost.R,
                        noise=noise, substeps=self.integrator.substeps, start=self.start,
                        sensors=None if self.sensors is None else self._built_sensors(),
-                       truth=self.plant.truth(self.Q(), bit))
+                       truth=self.plant.truth(any(isinstance(f, BitRockSpec) for f in self.friction)))
 
     def build_controllers(self) -> list[Controller]:
         return [c.build(f"controllers.{i}") if c.kind == "python" else c.build()

@@ -182,12 +182,12 @@ class SensorsSpec(StrictModel):
         None, description="state signals measured: the angles phi<i>, the speeds dphi<i>, the motor current; "
         "or full (all of them, the default), surface (phi0, dphi0, current: the top drive's angle and speed "
         "and the motor current, on a torque drive its torque in N m) or surface_downhole (surface and an "
-        "at-bit tool's speed dphi<n-1> and torque tob); tob: the torque the string applies to the bit [N m], a "
-        "near-bit sub's strain gauge (an output, not a state)")
+        "at-bit tool's speed dphi<n-1> and torque tob); tob: the torque the string applies to the bit (in N m), "
+        "a near-bit sub's strain gauge (an output, not a state)")
     disturbance: Literal[DISTURBANCE_READINGS] = Field(
         _SENSORS["disturbance"], description="direct: read off the plant; estimated: T_dist = I_b a/l - T_B (25) "
         "from an accelerometer and a strain gauge on each friction body; observer: estimated by the Kalman filter "
-        "from the measured signals (a random-walk state of variance disturbance_variance a sample), what a rig "
+        "from the measured signals (a random-walk state of variance disturbance_walk a sample), what a rig "
         "without a downhole torque reading has")
     radius: PosFloat = Field(_SENSORS["radius"], description="l of (24): the accelerometer's distance from the "
                              "bit's axis [m]")

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import InitVar, dataclass, field
 from functools import cached_property
 from typing import Callable
 
@@ -173,6 +173,9 @@ class Problem:
         model ``plant`` is (:class:`Field`), or the chain drilling under the bit–rock law
         (:class:`BitRockDrilling`). ``plant``, the friction bodies and Q are the model's, the one
         the controllers are designed on and receive the state of, and the trace records.
+    refined, distributed, bit_rock : None
+        Gone in this release (``truth`` says what they said); given, they raise TypeError with
+        the ``truth`` to use.
 
     Examples
     --------
@@ -196,6 +199,19 @@ class Problem:
     sensors: Sensors | None = None
     truth: Truth = field(default_factory=Lumped)
     start: str = "rest"
+    refined: InitVar[object] = None
+    distributed: InitVar[object] = None
+    bit_rock: InitVar[object] = None
+
+    def __post_init__(self, refined, distributed, bit_rock) -> None:
+        """Refuse the fields this release replaced by ``truth`` (with how to say it now) and a
+        truth that is not one."""
+        for name, value, now in (("refined", refined, "Refined(elements, reading)"), ("distributed", distributed,
+                                 "Field(string)"), ("bit_rock", bit_rock, "BitRockDrilling()")):
+            if value is not None:
+                raise TypeError(f"Problem({name}=...) is gone: say truth={now} (drillctl.sim.truth)")
+        if not isinstance(self.truth, Truth):
+            raise TypeError(f"truth must be a drillctl.sim.truth.Truth (Lumped(), ...), got {self.truth!r}")
 
     @property
     def friction_bodies(self) -> tuple[int, ...]:
@@ -316,7 +332,7 @@ class Trace:
 
 
 def design_for(problem: Problem) -> Design:
-    """The design model a controller gets for ``problem``: the simulated plant, ZOH at Ts (22),
+    """The design model a controller gets for ``problem``: its model plant, ZOH at Ts (22),
     with the problem's Q, R [1/V²] and u_max [V].
 
     Parameters

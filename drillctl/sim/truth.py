@@ -5,8 +5,10 @@ is given its truth (the lumped chain by default); the closed loop asks it for th
 on its bodies, the weight of Jx, the model's state in its state (:meth:`Truth.integrated`), the
 integrator and the operating point, and never asks which kind it is.
 
-Each truth holds only what its kind adds to the problem (the refinement, the string, the bit), so a
-problem changed by :func:`dataclasses.replace` keeps a truth that agrees with it.
+A lumped, refined or bit–rock truth holds only what its kind adds to the problem (how to refine the
+chain; that the bit drills), and builds the rest from the problem's plant, frictions and Q, so a
+problem changed by :func:`dataclasses.replace` keeps a truth that agrees with it. A field truth
+holds the string, which the problem's plant is the design model of (``string.model_plant()``).
 """
 from __future__ import annotations
 
@@ -15,14 +17,14 @@ from typing import TYPE_CHECKING, Callable, NamedTuple
 
 import numpy as np
 
+from ..plant.bitrock import BitRock
 from ..plant.chain import Plant, reference
 from ..plant.friction import FrictionSchedule
 from ..plant.integrator import HybridIntegrator, check_substeps
+from ..plant.refined import refine
 
 if TYPE_CHECKING:
-    from ..plant.bitrock import BitRock
     from ..plant.distributed import FieldString
-    from ..plant.refined import Refinement
     from .simulate import Problem
 
 __all__ = ["Truth", "Lumped", "Refined", "Field", "BitRockDrilling", "Integrated"]
@@ -77,7 +79,14 @@ class Truth:
         -------
         Integrated
             The plant, the frictions on it, the weight of Jx and the model's state index.
+
+        Raises
+        ------
+        ValueError
+            When a friction is the bit–rock law, which only :class:`BitRockDrilling` integrates.
         """
+        if any(isinstance(law, BitRock) for fr in problem.frictions for law in fr.laws):
+            raise ValueError(f"a bit-rock friction law needs truth=BitRockDrilling(), not {type(self).__name__}()")
         return Integrated(problem.plant, problem.frictions, problem.Q, None)
 
     def integrator(self, problem: "Problem", fast: bool):
@@ -132,19 +141,26 @@ class Lumped(Truth):
 
 @dataclass(frozen=True)
 class Refined(Truth):
-    """The refined chain of Section 4.7 in place of the model: its frictions on the refined chain's
-    nodes of the model's bodies, Jx weighed by ``refinement.Q``, the model read at ``refinement.measure``.
+    """The refined chain of Section 4.7 in place of the model (:func:`~drillctl.plant.refined.refine`
+    of the problem's plant and Q): its frictions on the refined chain's nodes of the model's bodies,
+    Jx weighed by the refinement's Q, the model read at its ``measure``.
 
     Attributes
     ----------
-    refinement : Refinement
-        The refined chain (:func:`~drillctl.plant.refined.refine`).
+    elements : int
+        m ≥ 1 elements per interior segment.
+    reading : str
+        One of :data:`~drillctl.plant.refined.READINGS`.
+    interior_q : str
+        One of :data:`~drillctl.plant.refined.INTERIOR_Q`.
     """
 
-    refinement: "Refinement"
+    elements: int
+    reading: str
+    interior_q: str = "per_element"
 
     def integrated(self, problem: "Problem") -> Integrated:
-        """The refined chain for ``problem`` (see :meth:`Truth.integrated`).
+        """The refined chain of ``problem``'s plant (see :meth:`Truth.integrated`).
 
         Parameters
         ----------
@@ -154,9 +170,10 @@ class Refined(Truth):
         Returns
         -------
         Integrated
-            ``refinement.plant``, the frictions on its nodes, ``refinement.Q`` and ``refinement.measure``.
+            The refined plant, the frictions on its nodes, its Q and its ``measure``.
         """
-        r = self.refinement
+        Truth.integrated(self, problem)
+        r = refine(problem.plant, self.elements, self.reading, problem.Q, self.interior_q)
         return Integrated(r.plant, _moved(problem.frictions, r.node_of_body.__getitem__), r.Q, r.measure)
 
 
@@ -222,18 +239,53 @@ class Field(Truth):
 
 @dataclass(frozen=True)
 class BitRockDrilling(Truth):
-    """The lumped chain drilling under the bit–rock law with its axial motion; the problem's
-    frictions are then its one schedule, the BitRock as its law.
+    """The lumped chain drilling under the bit–rock law with its axial motion: the problem's
+    frictions are one schedule whose one law is the :class:`~drillctl.plant.bitrock.BitRock` (the
+    law, the bit and the hook)."""
 
-    Attributes
-    ----------
-    bit : BitRock
-        The law, the bit and the hook (:class:`~drillctl.plant.bitrock.BitRock`).
-    """
-
-    bit: "BitRock"
     compiled = False
     records_bit = True
+
+    @staticmethod
+    def bit_of(problem: "Problem") -> BitRock:
+        """The bit that drills in ``problem``.
+
+        Parameters
+        ----------
+        problem : Problem
+            The run's problem.
+
+        Returns
+        -------
+        BitRock
+            Its one friction's one law.
+
+        Raises
+        ------
+        ValueError
+            When the frictions are not one schedule of one BitRock.
+        """
+        laws = [law for fr in problem.frictions for law in fr.laws]
+        if len(laws) != 1 or not isinstance(laws[0], BitRock):
+            raise ValueError("truth=BitRockDrilling() needs one friction whose one law is a BitRock, got "
+                             f"{', '.join(type(law).__name__ for law in laws)}")
+        return laws[0]
+
+    def integrated(self, problem: "Problem") -> Integrated:
+        """The problem's own chain (see :meth:`Truth.integrated`), its friction the drilling bit.
+
+        Parameters
+        ----------
+        problem : Problem
+            The run's problem.
+
+        Returns
+        -------
+        Integrated
+            The problem's plant, frictions and Q.
+        """
+        self.bit_of(problem)
+        return Integrated(problem.plant, problem.frictions, problem.Q, None)
 
     def integrator(self, problem: "Problem", fast: bool):
         """The fixed-step integration of the coupled axial–torsional motion
@@ -253,7 +305,7 @@ class BitRockDrilling(Truth):
         """
         from ..plant.bitrock_step import BitRockIntegrator
 
-        return BitRockIntegrator(problem.plant, self.bit, problem.omega_d, problem.Ts, problem.Q)
+        return BitRockIntegrator(problem.plant, self.bit_of(problem), problem.omega_d, problem.Ts, problem.Q)
 
     def initial_state(self, integ, x0: np.ndarray, laws: tuple, at_rest: bool):
         """The bit at t = 0 on the profile of steady drilling, its axial speed 0 at rest, else

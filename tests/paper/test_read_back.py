@@ -244,3 +244,25 @@ def test_a_folder_in_the_place_of_an_old_lock_is_one_line(tmp_path):
     os.utime(lock, (0, 0))                              # old: taken for stale, but it cannot be removed
     with pytest.raises(InputError, match="cannot take the lock"):
         FolderLock(lock, "out").acquire()
+
+
+def test_a_run_of_some_of_the_scenarios_controllers_is_not_vouched_for(tmp_path):
+    """A run made with -c (here without the LQG) is not the shipped study: reproduce and report
+    refuse it, naming what it left out, and do not take it for a stale run to replace."""
+    from drillctl.paper.execute import _stale_only, vouch_run
+    from drillctl.scenario import load_scenario
+
+    scn = load_scenario(str(ROOT / "scenarios" / "single_friction.yaml"))
+    yaml_text = scn.to_yaml()
+    names = [c.name for c in scn.controllers]
+    assert "lqg" in names and len(names) >= 2
+    folder = tmp_path / "r"
+    from drillctl.io.provenance import code_fingerprint, sha256_text
+
+    base = {"overrides": [], "scenario_sha256": sha256_text(yaml_text), "code_fingerprint": code_fingerprint(),
+            "scenario": scn.name}
+    _put(folder / "run.json", json.dumps({**base, "controllers": {n: "ok" for n in names if n != "lqg"}}).encode())
+    assert vouch_run(folder, yaml_text) == "run without lqg (-c)"
+    assert not _stale_only(folder, yaml_text)
+    _put(folder / "run.json", json.dumps({**base, "controllers": {n: "ok" for n in names}}).encode())
+    assert "-c" not in vouch_run(folder, yaml_text)

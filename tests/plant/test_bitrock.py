@@ -105,7 +105,7 @@ def test_zero_cutting_coefficient_is_the_contact_friction():
     from drillctl.controllers import OpenLoop
 
     prob = Problem(PLANT, (FrictionSchedule(3, (0.0,), (bit,)),), omega_d=OMEGA_D, Ts=TS, duration=0.3, Q=Q,
-                   R=1e-4, truth=BitRockDrilling(bit))
+                   R=1e-4, truth=BitRockDrilling())
     tr = simulate(prob, OpenLoop("ol"))
     # the contact holds the bit until the twist exceeds T_f, and never turns it backwards
     assert tr.x[1, 7] == 0.0 and tr.x[:, 7].min() >= 0.0
@@ -187,7 +187,7 @@ def test_a_bit_held_by_the_rock_while_the_string_winds_up_keeps_its_cut():
 
     bit = _bit()
     prob = Problem(PLANT, (FrictionSchedule(3, (0.0,), (bit,)),), omega_d=OMEGA_D, Ts=TS, duration=0.05, Q=Q,
-                   R=1e-4, truth=BitRockDrilling(bit))
+                   R=1e-4, truth=BitRockDrilling())
     tr = simulate(prob, OpenLoop("ol"))
     held = np.nonzero(tr.x[:, 7] == 0.0)[0]
     assert held.size > 5 and np.all(np.diff(held) == 1)
@@ -275,6 +275,9 @@ def test_damping_either_side_of_the_linear_boundary(damping, grows):
     ("omega_d=0", "friction.0.kind: bit_rock needs omega_d > 0 rad/s"),
     ("plant.kind=refined_chain;plant.elements=2", "friction.0.kind: bit_rock needs plant kind lumped_chain"),
     ("sensors={measured: [dphi0, dphi3]}", "friction.0.kind: bit_rock with sensors is not available yet"),
+    ("omega_d=50", "friction.0.omega_max: 50 rad/s is not above omega_d = 50 rad/s"),
+    ("duration=4000;friction.0.dt=1e-6;friction.0.history_cells=10",
+     "friction.0.dt: 800,000 samples x 5000 substeps = 4,000,000,000 integrator sub-steps; at most 50,000,000"),
 ])
 def test_bad_bit_rock_input_is_refused_with_its_key(setting, where):
     with pytest.raises(InputError) as err:
@@ -314,7 +317,7 @@ def test_zero_cutting_run_converges_to_the_coulomb_law_run():
     for m in (1, 2, 4):
         bit = _bit(law=law0, damping=1e4, hook=Hook("load", wob=1500.0), dt=5e-4 / m, cells=10 * m, omega_max=40.0)
         tr = simulate(Problem(PLANT, (FrictionSchedule(3, (0.0,), (bit,)),), omega_d=OMEGA_D, Ts=TS, duration=1.0,
-                              Q=Q, R=1e-4, truth=BitRockDrilling(bit)), OpenLoop("ol"))
+                              Q=Q, R=1e-4, truth=BitRockDrilling()), OpenLoop("ol"))
         assert np.abs(tr.x - ref.x).max() < 1e-4
         diffs.append(np.abs(tr.f - ref.f).max())                        # the breakaway's sample: O(dt)
     assert diffs[0] / diffs[1] > 1.8 and diffs[1] / diffs[2] > 1.8, diffs

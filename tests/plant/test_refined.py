@@ -74,7 +74,7 @@ def test_the_controller_sees_the_model_state():
     scn = load_scenario("scenarios/single_friction.yaml", ["plant.kind=refined_chain", "plant.elements=4",
                                                             "duration=0.5"])
     pb = scn.to_problem()
-    assert pb.plant.n_bodies == 4 and pb.truth.refinement.plant.n_bodies == 13
+    assert pb.plant.n_bodies == 4 and pb.integrated.plant.n_bodies == 13
     tr = run_controller(pb, scn.build_controllers()[1])
     assert tr.x.shape[1] == 9 and tr.status == "ok"
     # the recorded φ̇3 is the bit's, the last node of the refined string (friction acts there)

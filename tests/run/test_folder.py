@@ -407,3 +407,17 @@ def test_a_second_sweep_or_run_into_a_symlink_of_the_folder_is_refused_naming_th
         for h in holders:
             h.release()
     assert {p.name: p.read_bytes() for p in real.iterdir()} == before and not any(run_real.iterdir())
+
+
+def test_a_folder_of_someone_elses_files_is_refused_without_offering_force(tmp_path):
+    """--force would refuse it too (it replaces only what drillctl wrote), so the message without
+    --force must not offer it."""
+    out = tmp_path / "notes"
+    out.mkdir()
+    (out / "notes.txt").write_text("mine")
+    for force in (False, True):
+        with pytest.raises(InputError) as err:
+            with RunFolder(out, force=force):
+                pass
+        assert "did not write (notes.txt)" in str(err.value) and "--force" not in str(err.value)
+    assert (out / "notes.txt").read_text() == "mine"

@@ -244,3 +244,16 @@ def test_a_duplicate_key_names_the_line_of_its_first_use():
     """Lines counted from 1, as an editor shows them: 'a' first on line 1, again on line 3."""
     with pytest.raises(ScenarioError, match=r"line 3, column 1\): a: duplicate key 'a' \(first on line 1\)"):
         load_yaml_text("a: 1\nb: 2\na: 3\n", "x.yaml")
+
+
+@pytest.mark.parametrize("c_v, advice", [(10.0, "use substeps >= 11"), (1000.0, "it would take 1074 substeps, above "
+                                                                               "the most (1000)")])
+def test_the_sub_step_advice_is_one_the_schema_takes(c_v, advice):
+    """The contraction bound h·(c_v|T_B − T_C| + f_T)/I ≤ 0.5 on the bit (I = 1.2114 kg m², Table 2's
+    T_B − T_C = 130 N m, Ts = 5 ms) needs ceil(Ts·slope/(0.5 I)) sub-steps: 11 at c_v = 10, 1074 at
+    c_v = 1000, which integrator.substeps (at most 1000) cannot take: then none is offered."""
+    path = str(SCENARIOS / "single_friction.yaml")
+    with pytest.raises(ScenarioError, match=re.escape(advice)):
+        load_scenario(path, [f"friction.0.stages.0.c_v={c_v}"])
+    if c_v == 10.0:
+        load_scenario(path, [f"friction.0.stages.0.c_v={c_v}", "integrator.substeps=11"])

@@ -91,6 +91,8 @@ def test_every_valid_scenario_runs(data):
     try:
         scn = parse_scenario(data, "<hypothesis>")
     except ScenarioError as err:           # the one bound that depends on the friction law's slope
+        if re.search(r"integrator\.substeps: .*above the most \(\d+\)", str(err)):
+            return                          # no sub-step count will do: refused, as it should be
         need = re.search(r"integrator\.substeps: .*use substeps >= (\d+)", str(err))
         assert need, str(err)
         scn = parse_scenario({**data, "integrator": {"substeps": int(need.group(1))}}, "<hypothesis>")

@@ -47,7 +47,7 @@ def test_a_bit_started_drilling_steadily_above_c_star_drills_at_the_closed_form(
     stable, so the open loop's bit turns at ω_d and drills at BitRock.steady's ROP and torque."""
     pb = _problem("bit_rock_rgd.yaml", "start=operating_point", "friction.0.damping=5e4", "friction.0.hook.wob=4000",
                   "duration=1")
-    steady = pb.truth.bit.steady(pb.omega_d)
+    steady = pb.truth.bit_of(pb).steady(pb.omega_d)
     tr = simulate(pb, OpenLoop("ol"))
     assert tr.status == "ok" and np.abs(tr.x[:, pb.plant.velocity_index(3)] - pb.omega_d).max() < 1e-8
     np.testing.assert_allclose(tr.info["bit_rop"][1:], steady.V, rtol=1e-9)

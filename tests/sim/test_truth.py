@@ -38,7 +38,7 @@ def test_a_refined_problem_puts_the_bits_friction_on_the_last_node():
     t, (plant, frictions, Q, measure) = pb.truth, pb.integrated
     assert type(t) is Refined and plant.n_bodies == 13 and pb.plant.n_bodies == 4    # 3 segments × 4 + the bit
     assert [fr.body for fr in frictions] == [12] and frictions[0].laws == pb.frictions[0].laws
-    assert Q is t.refinement.Q and Q.shape == (2 * 13 + 1,) * 2
+    assert Q.shape == (2 * 13 + 1,) * 2 and Q[0, 0] == pb.Q[0, 0] and t.elements == 4
     assert measure.size == pb.plant.n_states and t.compiled
 
 
@@ -57,7 +57,7 @@ def test_a_bit_rock_problem_drills_with_its_own_integrator_and_records_the_bit()
     pb = _problem("bit_rock_rgd.yaml")
     t = pb.truth
     assert type(t) is BitRockDrilling and pb.integrated.plant is pb.plant and pb.integrated.measure is None
-    assert t.bit.law.n_blades >= 1 and not t.compiled and t.records_bit
+    assert t.bit_of(pb) is pb.frictions[0].laws[0] and not t.compiled and t.records_bit
     assert isinstance(ClosedLoop(pb)._integ, BitRockIntegrator)
 
 
@@ -89,3 +89,33 @@ def test_a_changed_problem_keeps_a_truth_that_agrees_with_it():
     assert changed.truth is pb.truth
     assert changed.integrated.frictions[0].laws == (law,) and changed.integrated.frictions[0].body == 12
     assert pb.integrated.frictions[0].laws != (law,)
+
+
+def test_a_changed_q_or_bit_reaches_what_is_integrated():
+    """The refined chain is built from the problem's own plant and Q, and the drilling bit is the
+    problem's own friction law: dataclasses.replace of either reaches the integration."""
+    import dataclasses
+
+    from drillctl.plant.bitrock import Hook
+
+    pb = _problem("single_friction.yaml", "plant.kind=refined_chain", "plant.elements=3")
+    heavier = dataclasses.replace(pb, Q=10.0 * pb.Q)
+    np.testing.assert_allclose(heavier.integrated.Q, 10.0 * pb.integrated.Q, rtol=1e-15)
+    br = _problem("bit_rock_rgd.yaml")
+    bit = dataclasses.replace(br.frictions[0].laws[0], hook=Hook("load", wob=3000.0))
+    changed = dataclasses.replace(br, frictions=(dataclasses.replace(br.frictions[0], laws=(bit,)),))
+    assert ClosedLoop(changed)._integ.bit.hook.wob == 3000.0 and changed.truth.bit_of(changed) is bit
+
+
+def test_a_truth_that_does_not_fit_the_frictions_is_refused():
+    import dataclasses
+
+    br, sf = _problem("bit_rock_rgd.yaml"), _problem("single_friction.yaml")
+    with pytest.raises(ValueError, match="needs truth=BitRockDrilling"):
+        ClosedLoop(dataclasses.replace(br, truth=Lumped()))
+    with pytest.raises(ValueError, match="one friction whose one law is a BitRock"):
+        ClosedLoop(dataclasses.replace(sf, truth=BitRockDrilling()))
+    with pytest.raises(TypeError, match="truth must be"):
+        dataclasses.replace(sf, truth=None)
+    with pytest.raises(TypeError, match=r"Problem\(refined=...\) is gone: say truth=Refined"):
+        dataclasses.replace(sf, refined=object())

@@ -4126,6 +4126,58 @@
     controllers:
       - {name: adaptive, kind: adaptive, n: 3, N: 220, N_min: 40, horizon: 1.5}
       - {name: "a/b", kind: lqg, V: 1.0, W: 5.5, reading: printed}
+- id: controller-name-digits
+  what: "a controller named \"0\" (--set controllers.0 is the entry at index 0: the change lands on another controller)"
+  command: validate
+  exit: 2
+  message: ["controllers.1.name", "all digits"]
+  scenario: |
+    name: single_friction
+    description: "Paper 4.1: Table 2 friction on body 3, adaptive LQR vs LQG, T = 8 s"
+    duration: 8.0
+    omega_d: 10.0
+    Ts: 0.005
+    plant:
+      kind: lumped_chain
+      inertias: [5.56e-2, 0.1, 0.1, 1.2114]
+      stiffness: [200.0, 200.0, 200.0]
+      damping: [1.0, 1.0, 1.0]
+    friction:
+      - body: 3
+        stages:
+          - {t_start: 0.0, kind: stribeck, T_C: 60.0, T_B: 190.0, c_v: 0.05, f_T: 0.001, phi_c: 1.0e-4}
+    noise: {variance: 0.0, distribution: uniform, seed: 0}
+    cost: {R: 1.0e-4}
+    integrator: {kind: hybrid_exponential, substeps: 5}
+    controllers:
+      - {name: adaptive, kind: adaptive, n: 3, N: 220, N_min: 40, horizon: 1.5}
+      - {name: "0", kind: lqg, V: 1.0, W: 5.5, reading: printed}
+- id: controller-name-dot
+  what: "a controller name with a '.' (--set paths split at dots: no --set reaches it)"
+  command: validate
+  exit: 2
+  message: ["controllers.1.name", "'.'"]
+  scenario: |
+    name: single_friction
+    description: "Paper 4.1: Table 2 friction on body 3, adaptive LQR vs LQG, T = 8 s"
+    duration: 8.0
+    omega_d: 10.0
+    Ts: 0.005
+    plant:
+      kind: lumped_chain
+      inertias: [5.56e-2, 0.1, 0.1, 1.2114]
+      stiffness: [200.0, 200.0, 200.0]
+      damping: [1.0, 1.0, 1.0]
+    friction:
+      - body: 3
+        stages:
+          - {t_start: 0.0, kind: stribeck, T_C: 60.0, T_B: 190.0, c_v: 0.05, f_T: 0.001, phi_c: 1.0e-4}
+    noise: {variance: 0.0, distribution: uniform, seed: 0}
+    cost: {R: 1.0e-4}
+    integrator: {kind: hybrid_exponential, substeps: 5}
+    controllers:
+      - {name: adaptive, kind: adaptive, n: 3, N: 220, N_min: 40, horizon: 1.5}
+      - {name: "a.b", kind: lqg, V: 1.0, W: 5.5, reading: printed}
 - id: controller-name-empty
   what: "an empty controller name (HDF5 takes no empty group name: the run failed after simulating)"
   command: validate
