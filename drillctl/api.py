@@ -106,6 +106,11 @@ class ApiRun:
     friction_bodies: tuple[int, ...]
     out_dir: Path | None = None
 
+    @cached_property
+    def _torque_drive(self) -> bool:
+        """Whether the runs' ``u`` is a torque drive's command [N m] (a field string's top drive)."""
+        return self.scenario.plant.build().drive_lag > 0
+
     def row(self, controller: str) -> pd.Series:
         """The summary row of ``controller``."""
         rows = self.summary[self.summary["controller"] == controller]
@@ -123,7 +128,7 @@ class ApiRun:
         and attributes as its group of traces.h5 (:func:`drillctl.io.frames.trace_dataset`)."""
         from .io.frames import trace_dataset
 
-        return trace_dataset(self._run(controller), self.friction_bodies, controller)
+        return trace_dataset(self._run(controller), self.friction_bodies, controller, self._torque_drive)
 
     def to_pandas(self, controller: str) -> pd.DataFrame:
         """The run of ``controller`` as a DataFrame, one row per sample: t [s], u [V], Jx, Eu
@@ -133,7 +138,7 @@ class ApiRun:
         (:func:`drillctl.io.frames.trace_frame`)."""
         from .io.frames import trace_frame
 
-        return trace_frame(self._run(controller), self.friction_bodies)
+        return trace_frame(self._run(controller), self.friction_bodies, self._torque_drive)
 
     @cached_property
     def traces(self) -> dict[str, Any]:

@@ -520,7 +520,8 @@ COLUMNS = {
     "scenario": ("", "the scenario's `name`"),
     "controller": ("", "the controller's `name`"),
     "Jx": ("rad² s + rad²/s for Q = diag(I, 0)", "cost (44) at the end of the run, ∫ εᵀQε dt"),
-    "Eu": ("J", "motor energy (45) at the end of the run, ∫ u²/R_DC dt"),
+    "Eu": ("J", "motor energy (45) at the end of the run, ∫ u²/R_DC dt; on a torque drive (a field string's top "
+                "drive) the drive's work ∫ \\|u φ̇₀\\| dt, u its torque command"),
     "t_end": ("s", "time of the last sample (before `duration` when the run diverged)"),
     "p2p_body0": ("rad", "peak-to-peak angle error of body 0 over the last 2 s"),
     "p2p_body<n-1>": ("rad", "the same for the last body (`p2p_body3` for the Table 1 chain)"),
@@ -537,7 +538,7 @@ COLUMNS = {
                 "upper bound); empty when the mean is ≤ 0"),
     "t_stuck": ("s", "time with the bit speed below 0.1 rad/s (the start from rest included)"),
     "i_peak": ("A", "peak motor current max \\|T_D\\| / K_e"),
-    "u_peak": ("V", "peak \\|u\\|"),
+    "u_peak": ("V", "peak \\|u\\| (N m on a torque drive)"),
     "t_settle": ("s", "first time from which every angle error stays below 0.01 rad to the end; empty if never"),
     "ssi_cycles": ("", "the stick-slip severity over two whole periods of the string's first mode (body 0 clamped: "
                        "1.73 s on the paper's chain, 11 s on Well B), the window following the string"),

@@ -42,7 +42,8 @@ def _friction_bodies(tr: Trace, friction_bodies: Sequence[int] | None) -> tuple[
     return bodies
 
 
-def trace_dataset(tr: Trace, friction_bodies: Sequence[int] | None = None, name: str = "") -> "xr.Dataset":
+def trace_dataset(tr: Trace, friction_bodies: Sequence[int] | None = None, name: str = "",
+                  torque_drive: bool = False) -> "xr.Dataset":
     """``tr`` as an ``xarray.Dataset``: the group ``name`` of the traces.h5 that
     :func:`drillctl.io.traces.write_traces` would write, without writing it.
 
@@ -55,6 +56,8 @@ def trace_dataset(tr: Trace, friction_bodies: Sequence[int] | None = None, name:
         column index (pass the problem's ``friction_bodies`` to match the file).
     name : str
         The controller's name (attribute ``controller``).
+    torque_drive : bool, optional
+        A run on a torque drive: ``u`` is its torque command [N m] and ``Eu`` its work.
 
     Returns
     -------
@@ -76,7 +79,7 @@ def trace_dataset(tr: Trace, friction_bodies: Sequence[int] | None = None, name:
 
     n = _n_bodies(tr)
     bodies = _friction_bodies(tr, friction_bodies)
-    data, scales = group_layout(name, tr, 2 * n + 1, bodies)
+    data, scales = group_layout(name, tr, 2 * n + 1, bodies, torque_drive)
     units_per_state = state_units(n)
     coords: dict[str, xr.Variable] = {}
     for dim, values in scales.items():
@@ -101,7 +104,7 @@ def trace_dataset(tr: Trace, friction_bodies: Sequence[int] | None = None, name:
                              "events": np.int64(tr.events)})
 
 
-def trace_frame(tr: Trace, friction_bodies: Sequence[int] | None = None) -> "pd.DataFrame":
+def trace_frame(tr: Trace, friction_bodies: Sequence[int] | None = None, torque_drive: bool = False) -> "pd.DataFrame":
     """``tr`` as a pandas DataFrame, one row per sample k (the index, named ``k``).
 
     Columns: ``t`` [s], ``u`` [V], ``Jx``, ``Eu`` [J], ``ctrl_ns`` [ns], then ``x_<label>``
@@ -128,7 +131,7 @@ def trace_frame(tr: Trace, friction_bodies: Sequence[int] | None = None) -> "pd.
     m = np.shape(tr.f)[1]
     fric = ([f"body{b}" for b in _friction_bodies(tr, friction_bodies)] if friction_bodies is not None
             else [str(j) for j in range(m)])
-    data, _ = group_layout("", tr, 2 * n + 1, tuple(range(m)))          # the units of traces.h5
+    data, _ = group_layout("", tr, 2 * n + 1, tuple(range(m)), torque_drive)          # the units of traces.h5
     cols: dict[str, np.ndarray] = {"t": np.asarray(tr.t, dtype=float)}
     units = {"t": scale_attrs("time")[0]}
     for key in ("u", "Jx", "Eu", "ctrl_ns"):

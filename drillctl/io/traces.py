@@ -93,6 +93,13 @@ _CORE: dict[str, _Meta] = {
 _ATTR = {"mode": "modes"}
 
 #: diagnostics the controllers record (drillctl.controllers.AdaptiveLQR); others get generic dims
+#: ``u`` and ``Eu`` of a run on a torque drive (a rig's top drive, ``Plant.drive_lag`` > 0), in
+#: place of the DC motor's
+_TORQUE_DRIVE: dict[str, _Meta] = {
+    "u": _Meta((TIME,), "N m", "top drive torque command applied on [t_k, t_k+1) (zero-order hold)"),
+    "Eu": _Meta((TIME,), "J", "cumulative drive work Eu(t) = int_0^t |u phi0'| ds (u the torque command)"),
+}
+
 _INFO: dict[str, _Meta] = {
     "ar_order": _Meta((TIME, FRICTION), "1",
                       "order of the AR model used at t_k, after the cond(H) and rho(G) guards; "
@@ -150,13 +157,15 @@ def _attr_value(key: str, value: Any) -> Any:
     raise TypeError(f"attribute {key!r}: cannot store a {type(value).__name__} in HDF5")
 
 
-def group_layout(name: str, tr: Trace, n_states: int, friction_bodies: tuple[int, ...]
+def group_layout(name: str, tr: Trace, n_states: int, friction_bodies: tuple[int, ...], torque_drive: bool = False
                  ) -> tuple[dict[str, tuple[np.ndarray, _Meta]], dict[str, np.ndarray]]:
     """What the group of ``tr`` holds: ``(data, scales)`` with data = dataset name → (array,
-    dims, units, description) and scales = dimension → its coordinate values, in file order.
+    dims, units, description) and scales = dimension → its coordinate values, in file order
+    (``torque_drive``: ``u`` a torque command [N m], ``Eu`` the drive's work).
     The one definition :func:`write_traces` and :func:`drillctl.io.frames.trace_dataset` share."""
+    core = {**_CORE, **(_TORQUE_DRIVE if torque_drive else {})}
     data: dict[str, tuple[np.ndarray, _Meta]] = {
-        key: (np.asarray(getattr(tr, _ATTR.get(key, key))), meta) for key, meta in _CORE.items()
+        key: (np.asarray(getattr(tr, _ATTR.get(key, key))), meta) for key, meta in core.items()
         if getattr(tr, _ATTR.get(key, key)) is not None}
     for key, val in tr.info.items():
         arr = np.asarray(val)
@@ -207,7 +216,7 @@ def _write_group(grp: h5py.Group, name: str, tr: Trace, plant: Plant,
     grp.attrs["message"] = tr.message
     grp.attrs["events"] = int(tr.events)
 
-    data, scale_values = group_layout(name, tr, plant.n_states, friction_bodies)
+    data, scale_values = group_layout(name, tr, plant.n_states, friction_bodies, plant.drive_lag > 0)
     scales: dict[str, h5py.Dataset] = {}
     for dim, values in scale_values.items():
         ds = grp.create_dataset(dim, data=values, dtype=h5py.string_dtype() if values.dtype == object else None)

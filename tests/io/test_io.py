@@ -461,3 +461,25 @@ def test_the_friction_modes_are_read_back(tmp_path: Path) -> None:
     plant = Plant(inertias=(1.0, 1.0), stiffness=(1.0,), damping=(0.0,))
     path = write_traces(tmp_path / "m.h5", {"hand": tr}, plant, (1, 0), ROOT)
     np.testing.assert_array_equal(load_traces(path)["hand"].modes, tr.modes)
+
+
+def test_a_torque_drive_run_labels_u_and_eu_as_the_drives(tmp_path):
+    """On a field string's top drive u is a torque command and Eu the drive's work ∫|u φ̇₀| dt: the
+    file, the xarray view and the DataFrame say so; on the paper's DC motor, volts and (45)."""
+    from drillctl import api
+
+    field = api.run(str(Path(__file__).resolve().parents[2] / "scenarios" / "field_well_b.yaml"),
+                    ["duration=0.2"], controllers=[{"kind": "open_loop"}], out=tmp_path / "f")
+    with h5py.File(tmp_path / "f" / "traces.h5", "r") as h5:
+        grp = h5["open_loop"]
+        assert grp["u"].attrs["units"] == "N m" and "torque command" in grp["u"].attrs["description"]
+        assert "|u phi0'|" in grp["Eu"].attrs["description"]
+        n = int(h5.attrs["n_bodies"])
+        u, om, Eu = grp["u"][:], grp["x"][:, n], grp["Eu"][:]        # x[:, n]: φ̇₀, the top's speed
+    ds = field.to_xarray("open_loop")
+    assert ds["u"].attrs["units"] == "N m" and field.to_pandas("open_loop").attrs["units"]["u"] == "N m"
+    t, k = field.runs["open_loop"].t, 15
+    assert om[k] > 0.1 and Eu[k + 1] - Eu[k] == pytest.approx(abs(u[k] * om[k]) * (t[1] - t[0]), rel=1e-9)
+    lab = api.run(str(Path(__file__).resolve().parents[2] / "scenarios" / "single_friction.yaml"), ["duration=0.2"],
+                  controllers=[{"kind": "open_loop"}])
+    assert lab.to_xarray("open_loop")["u"].attrs["units"] == "V"
