@@ -99,11 +99,12 @@ def map_table(sweep: Path) -> str:
     controllers = json.loads((sweep / "sweep.json").read_text())["controllers"]
     head = "| WOB [N] | ω_d [rad/s] | " + " | ".join(controllers) + " |"
     rows = [head, "|" + "---|" * (2 + len(controllers))]
-    for wob in sorted(df["wob"].unique()):
+    for wob in sorted(df["hook_load"].unique()):
         for omega in sorted(df["omega_d"].unique()):
             cells = []
             for ctrl in controllers:
-                vals = df[(df["wob"] == wob) & (df["omega_d"] == omega) & (df["controller"] == ctrl)]["ssi"].to_numpy()
+                at = (df["hook_load"] == wob) & (df["omega_d"] == omega) & (df["controller"] == ctrl)
+                vals = df[at]["ssi"].to_numpy()
                 m, lo, hi = t_interval(vals)
                 cells.append(f"{m:.3f} [{max(lo, 0.0):.3f}, {hi:.3f}] ({vals.size})")
             rows.append(f"| {wob:g} | {omega:g} | " + " | ".join(cells) + " |")

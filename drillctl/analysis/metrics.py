@@ -12,7 +12,8 @@ import numpy as np
 from ..plant.chain import Plant
 from ..sim.simulate import Trace
 
-__all__ = ["window_slice", "peak_to_peak", "converged", "settling_time", "summary_metrics", "bit_metrics", "EDGE",
+__all__ = ["window_slice", "peak_to_peak", "converged", "settling_time", "summary_metrics", "bit_metrics",
+           "BIT_METRICS", "EDGE",
            "CONVERGED_TOL", "SETTLE_TOL", "numeric_metric_names", "stick_slip_severity", "time_stuck",
            "STUCK_SPEED", "peak_current", "first_mode_period", "cycles_window", "CYCLES", "speed_error_cost",
            "surface_torque_p2p", "drive_energy", "steady", "STEADY_BAND"]
@@ -509,6 +510,10 @@ def numeric_metric_names(n_bodies: int) -> tuple[str, ...]:
             "ssi", "t_stuck", "i_peak", "u_peak", "t_settle", "ssi_cycles", "Jw", "tq_p2p", "E_drive")
 
 
+#: the summary's columns of a bit–rock run (:func:`bit_metrics`): mean ROP [m/s], WOB [N], TOB [N m]
+BIT_METRICS = ("rop", "wob", "tob")
+
+
 def bit_metrics(trace: Trace) -> dict[str, float]:
     """A bit-rock run's means over the run (:mod:`drillctl.plant.bitrock_step`); {} for any other.
 
@@ -544,8 +549,9 @@ def bit_metrics(trace: Trace) -> dict[str, float]:
     if U is None or len(trace.t) < 2:
         return {}
     # samples 1..K hold the means over the intervals that end there: the run's mean is theirs
-    return {"rop": float(U[-1] - U[0]) / float(trace.t[-1] - trace.t[0]),
-            "wob": float(np.mean(trace.info["bit_wob"][1:])), "tob": float(np.mean(trace.info["bit_tob"][1:]))}
+    means = (float(U[-1] - U[0]) / float(trace.t[-1] - trace.t[0]), float(np.mean(trace.info["bit_wob"][1:])),
+             float(np.mean(trace.info["bit_tob"][1:])))
+    return dict(zip(BIT_METRICS, means))
 
 
 def summary_metrics(trace: Trace, plant: Plant, tol: float = CONVERGED_TOL, window: float = 2.0) -> dict[str, Any]:

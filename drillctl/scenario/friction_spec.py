@@ -94,13 +94,16 @@ class FrictionSpec(StrictModel):
                                 laws=tuple(s.build() for s in self.stages))
 
 
-def _friction_kind(v: Any) -> str:
-    """``bit_rock`` for the bit-rock law, else a friction schedule (its stages carry the kinds)."""
+def _friction_kind(v: Any) -> str | None:
+    """``bit_rock`` for the bit-rock law, a friction schedule without a ``kind`` (its stages carry
+    the kinds), None (refused as one error, not the schedule's) for any other kind."""
     kind = v.get("kind") if isinstance(v, dict) else getattr(v, "kind", None)
-    return "bit_rock" if kind == "bit_rock" else "schedule"
+    return "bit_rock" if kind == "bit_rock" else "schedule" if kind is None else None
 
 
 #: the tags of the friction entries' union (a friction schedule, the bit-rock law)
 FRICTION_KINDS = ("schedule", "bit_rock")
 AnyFrictionSpec = Annotated[Union[Annotated[FrictionSpec, Tag("schedule")], Annotated[BitRockSpec, Tag("bit_rock")]],
-                            Discriminator(_friction_kind)]
+                            Discriminator(_friction_kind, custom_error_type="friction_kind",
+                                          custom_error_message="unknown kind: a friction entry is a schedule (body "
+                                          "and stages, no kind) or kind: bit_rock")]

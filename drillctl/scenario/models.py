@@ -72,12 +72,16 @@ _ADAPTIVE, _LQG, _LQR = _defaults(AdaptiveLQR), _defaults(LQG), _defaults(Finite
 
 
 
+#: the lumped chain's kinds (plant.kind); ``distributed`` is the field string's
+CHAIN_KINDS = ("lumped_chain", "refined_chain")
+
+
 class PlantSpec(StrictModel):
     """The lumped chain with its DC motor (Section 2); defaults are Table 1. With ``kind:
     refined_chain`` the chain given is the controller's model and the plant simulated has its
     interior split into ``elements`` elements (Section 4.7, :mod:`drillctl.plant.refined`)."""
 
-    kind: Literal["lumped_chain", "refined_chain"] = "lumped_chain"
+    kind: Literal[CHAIN_KINDS] = "lumped_chain"
     inertias: list[PosFloat] = Field(list(_TABLE1.inertias), min_length=2,
                                      description="I_0..I_{n-1} [kg m^2]")
     stiffness: list[PosFloat] = Field(list(_TABLE1.stiffness), description="k_1..k_{n-1} [N m/rad]")
@@ -126,14 +130,16 @@ class PlantSpec(StrictModel):
                      u_max=self.u_max)
 
 
-def _plant_kind(v: Any) -> str:
-    """``distributed`` for a distributed string, else the lumped chain's schema (its own kinds)."""
+def _plant_kind(v: Any) -> str | None:
+    """``distributed`` for a distributed string, the lumped chain's schema for its kinds (or none
+    given), None (refused as one error) for any other kind."""
     kind = v.get("kind") if isinstance(v, dict) else getattr(v, "kind", None)
-    return "distributed" if kind == "distributed" else "chain"
+    return "distributed" if kind == "distributed" else "chain" if kind in (None, *CHAIN_KINDS) else None
 
 
 AnyPlantSpec = Annotated[Union[Annotated[PlantSpec, Tag("chain")], Annotated[DistributedPlantSpec, Tag("distributed")]],
-                         Discriminator(_plant_kind)]
+                         Discriminator(_plant_kind, custom_error_type="plant_kind", custom_error_message=(
+                             "unknown kind: plant.kind is lumped_chain, refined_chain or distributed"))]
 
 
 class NoiseSpecModel(StrictModel):

@@ -146,11 +146,17 @@ def _expand(spec: SweepSpec) -> Iterator[dict[str, Any]]:
 
 
 def _unknown_key_locs(err: ValidationError) -> list[str]:
-    """The key paths of the unknown keys, as --set takes them (no union tag after an index)."""
+    """The key paths of the unknown keys, as --set takes them: without the union tags pydantic puts
+    in a location (a controller's or a friction entry's after its index, the plant's after plant)."""
+    from ..scenario.friction_spec import FRICTION_KINDS
     from ..scenario.models import CONTROLLER_KINDS
 
-    return [".".join(str(p) for j, p in enumerate(e["loc"])
-                     if not (p in CONTROLLER_KINDS and j and isinstance(e["loc"][j - 1], int)))
+    def tag(loc: tuple, j: int) -> bool:
+        before = loc[j - 1] if j else None
+        return ((isinstance(before, int) and loc[j] in (*CONTROLLER_KINDS, *FRICTION_KINDS))
+                or (before == "plant" and loc[j] in ("chain", "distributed")))
+
+    return [".".join(str(p) for j, p in enumerate(e["loc"]) if not tag(e["loc"], j))
             for e in err.errors() if e["type"] == "extra_forbidden"]
 
 

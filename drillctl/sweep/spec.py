@@ -14,7 +14,7 @@ from typing import Annotated, Any, Literal, Union
 import numpy as np
 from pydantic import Field, field_validator, model_validator
 
-from ..analysis.metrics import numeric_metric_names
+from ..analysis.metrics import BIT_METRICS, numeric_metric_names
 from ..scenario.models import MAX_DESCRIPTION, MAX_SEED
 from ..scenario.yamlfile import FILE_NAME, IDENTIFIER, StrictModel
 from ..studies.expr import FUNCTIONS, Expr, ExprError
@@ -29,18 +29,19 @@ __all__ = ["MAX_POINTS", "RangeSpec", "AxisSpec", "ZipSpec", "DerivedSpec", "Plo
 _NAME = IDENTIFIER
 
 
-def metric_columns(n_bodies: int) -> tuple[str, ...]:
+def metric_columns(n_bodies: int, drilling: bool = False) -> tuple[str, ...]:
     """The numeric result columns of a sweep's summary.csv on a chain of ``n_bodies`` bodies (what
-    a plot's ``y`` may name): each run's metrics (:func:`drillctl.analysis.metrics.numeric_metric_names`)
-    and the point's wall time ``wall_s`` [s]."""
-    return (*numeric_metric_names(n_bodies), "wall_s")
+    a plot's ``y`` may name): each run's metrics (:func:`drillctl.analysis.metrics.numeric_metric_names`),
+    a drilling bit's (:data:`~drillctl.analysis.metrics.BIT_METRICS`) when ``drilling``, and the
+    point's wall time ``wall_s`` [s]."""
+    return (*numeric_metric_names(n_bodies), *(BIT_METRICS if drilling else ()), "wall_s")
 
 
 #: columns of summary.csv that no axis or derived value may take as its name (the peak-to-peak
 #: columns ``p2p_body<i>`` depend on the chain and are refused by their pattern)
 RESERVED = frozenset({"point", "point_id", "seed", "controller", "scenario", "scenario_sha", "converged", "steady",
                       "status", "message",
-                      *(c for c in metric_columns(2) if not c.startswith("p2p_body"))})
+                      *(c for c in metric_columns(2, drilling=True) if not c.startswith("p2p_body"))})
 Scalar = Union[bool, int, float, str]
 
 
@@ -302,10 +303,11 @@ class SweepSpec(StrictModel):
             raise ValueError("\n".join(problems))
         return self
 
-    def check_plot_columns(self, n_bodies: int) -> None:
+    def check_plot_columns(self, n_bodies: int, drilling: bool = False) -> None:
         """Raise ValueError naming ``plots.<i>.y`` when a plot's ``y`` is not a numeric result
-        column of the summary this sweep writes on a chain of ``n_bodies`` bodies."""
-        columns = metric_columns(n_bodies)
+        column of the summary this sweep writes on a chain of ``n_bodies`` bodies (``drilling``:
+        under the bit–rock law)."""
+        columns = metric_columns(n_bodies, drilling)
         for i, p in enumerate(self.plots):
             if p.y not in columns:
                 raise ValueError(f"plots.{i}.y: {p.y!r} is not a numeric column of this sweep's summary.csv "

@@ -272,7 +272,8 @@ def _base_problems(spec, base_path: Path, base: Scenario) -> list[str]:
         if focus is not None and focus not in (spec.controllers or names):
             out.append(f"sample.focus: {focus!r} is not run by this sweep (it runs {spec.controllers or names})")
         try:
-            spec.check_plot_columns(len(base.plant.inertias))      # before any point runs
+            drilling = any(getattr(f, "kind", None) == "bit_rock" for f in base.friction)
+            spec.check_plot_columns(len(base.plant.inertias), drilling)      # before any point runs
         except ValueError as err:
             out.append(str(err))
     elif spec.controller not in names:

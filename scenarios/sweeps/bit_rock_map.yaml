@@ -22,11 +22,11 @@ set:
   noise.variance: 1.0                 # [N^2 m^2]
 replicates: 3
 grid:
-  - {name: wob, path: friction.0.hook.wob, values: [1200.0, 2000.0, 3000.0, 4000.0]}   # [N]
+  - {name: hook_load, path: friction.0.hook.wob, values: [1200.0, 2000.0, 3000.0, 4000.0]}   # [N]
   - {name: omega_d, path: omega_d, values: [5.0, 10.0, 20.0]}                         # [rad/s]
 plots:
   - kind: line
-    x: wob
+    x: hook_load
     y: ssi
     hue: controller
     file: ssi_wob.png
@@ -36,7 +36,7 @@ plots:
     xlabel: "weight on bit (hook load) [N]"
     ylabel: "SSI (max - min) / (2 mean) of the bit speed"
   - kind: line
-    x: wob
+    x: hook_load
     y: ssi
     hue: omega_d
     hue_unit: "rad/s"

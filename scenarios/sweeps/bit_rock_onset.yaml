@@ -14,11 +14,11 @@ set:
   noise.variance: 1.0                 # [N^2 m^2], the map's
 replicates: 3
 grid:
-  - {name: wob, path: friction.0.hook.wob, values: [2000.0, 2200.0, 2400.0, 2600.0, 2800.0, 3000.0]}   # [N]
+  - {name: hook_load, path: friction.0.hook.wob, values: [2000.0, 2200.0, 2400.0, 2600.0, 2800.0, 3000.0]}   # [N]
   - {name: omega_d, path: omega_d, values: [10.0, 20.0]}                                             # [rad/s]
 plots:
   - kind: line
-    x: wob
+    x: hook_load
     y: ssi
     hue: omega_d
     hue_unit: "rad/s"

@@ -925,3 +925,26 @@ def test_a_point_whose_folder_became_a_file_is_computed_again(tmp_path):
     assert d.is_dir() and (d / "point.json").is_file()
     assert len(plan_sweep(load_study(path), tmp_path / "o").to_run()) == 0
     pd.testing.assert_frame_equal(_numbers(again.summary), _numbers(first.summary))
+
+
+def test_a_bit_rock_sweep_may_plot_its_bit_metrics_and_no_axis_takes_their_names():
+    """A sweep's summary.csv holds one column per name: an axis named wob would overwrite the
+    measured weight on bit of every bit-rock row (it did, in the shipped map); rop, wob and tob are
+    what a bit-rock sweep's plot may show, and only there."""
+    runner = CliRunner()
+    src = ROOT / "scenarios" / "sweeps" / "bit_rock_map.yaml"
+    ok = runner.invoke(app, ["validate", str(src), "--sweep-set", "plots.0.y=rop"])
+    assert ok.exit_code == 0, ok.output
+    clash = runner.invoke(app, ["validate", str(src), "--sweep-set", "grid.hook_load.name=wob"])
+    assert clash.exit_code == 2 and "grid.0.name: 'wob' cannot name a value" in clash.output, clash.output
+    lumped = runner.invoke(app, ["validate", str(ROOT / "scenarios" / "sweeps" / "fig06_noise.yaml"),
+                                 "--sweep-set", "plots.0.y=rop"])
+    assert lumped.exit_code == 2 and "'rop' is not a numeric column" in lumped.output, lumped.output
+
+
+def test_an_unknown_axis_path_is_named_as_set_takes_it_without_pydantics_union_tags():
+    """pydantic locates an error in a friction entry at friction.0.bit_rock.hook...: the message
+    names the path a user types, friction.0.hook.wobb, with the key it meant."""
+    res = runner.invoke(app, ["sweep", str(ROOT / "scenarios" / "sweeps" / "bit_rock_map.yaml"), "--dry-run",
+                              "--sweep-set", "grid.hook_load.path=friction.0.hook.wobb"])
+    assert res.exit_code == 2 and "(unknown key friction.0.hook.wobb) (did you mean 'wob'?)" in res.output, res.output

@@ -4178,6 +4178,32 @@
     controllers:
       - {name: adaptive, kind: adaptive, n: 3, N: 220, N_min: 40, horizon: 1.5}
       - {name: "a.b", kind: lqg, V: 1.0, W: 5.5, reading: printed}
+- id: friction-kind-misspelt
+  what: "a misspelt friction kind (it used to read as a friction schedule: 16 lines of errors about the schedule's keys)"
+  command: validate
+  exit: 2
+  message: ["friction.0: unknown kind", "kind: bit_rock"]
+  scenario: |
+    name: single_friction
+    duration: 8.0
+    plant: {kind: lumped_chain}
+    friction:
+      - {kind: bit_rok, body: 3, a: 0.108}
+    controllers:
+      - {name: adaptive, kind: adaptive, n: 3, N: 220, N_min: 40, horizon: 1.5}
+- id: plant-kind-misspelt
+  what: "a misspelt plant kind (it used to read as a lumped chain: errors about the string's keys)"
+  command: validate
+  exit: 2
+  message: ["plant: unknown kind", "distributed"]
+  scenario: |
+    name: single_friction
+    duration: 8.0
+    plant: {kind: distributd}
+    friction:
+      - {body: 3, stages: [{t_start: 0.0, kind: stribeck, T_C: 60.0, T_B: 190.0, c_v: 0.05, f_T: 0.001, phi_c: 1.0e-4}]}
+    controllers:
+      - {name: adaptive, kind: adaptive, n: 3, N: 220, N_min: 40, horizon: 1.5}
 - id: controller-name-empty
   what: "an empty controller name (HDF5 takes no empty group name: the run failed after simulating)"
   command: validate
