@@ -262,7 +262,7 @@ def _sensing(traces: Mapping[str, Trace], plant: Plant, title: str,
             ax_f.plot(*_thin(fig, tr.t, tr.f[:, j]), alpha=_ALPHA, label=f"{_label(name, tr)}{tag}: measured",
                       **{**st, "ls": "--", "lw": 0.9})
     ax_f.set_ylabel(r"$T_F^\varepsilon$ [N m]")
-    ax_f.set_title("disturbance: read off the plant (solid) and as the controllers got it (dashed)", fontsize="small")
+    ax_f.set_title("disturbance: read off the plant (solid) and as the sensors read it (dashed)", fontsize="small")
     ax_f.set_xlabel("t [s]")
     for k, ax in enumerate(axes):
         _mark_stages(ax, stage_starts, label=k == 0)

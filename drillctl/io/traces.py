@@ -87,7 +87,8 @@ _CORE: dict[str, _Meta] = {
                    "controller acted on at t_k (eps_hat its Kalman estimate, or y itself when it was given every "
                    "state unfiltered; NaN for an output-feedback law that keeps no estimate)"),
     "f_true": _Meta((TIME, FRICTION), "N m", "with sensors: the true disturbance T_F^eps read off the plant, what "
-                    "the controllers would be given without sensors (f is what they were given)"),
+                    "the controllers would be given without sensors (f is what the sensors gave them; with "
+                    "disturbance: observer f is the plant's, and they act on their filter's estimate instead)"),
 }
 #: the Trace attribute behind each core dataset whose name differs
 _ATTR = {"mode": "modes"}
