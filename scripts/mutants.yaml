@@ -1419,3 +1419,11 @@
   tests: [tests/sim/test_truth.py]
   why: "the refined chain's Jx weight not the problem's Q (a replace(Q=...) that does not reach it)
     (test_truth::test_a_changed_q_or_bit_reaches_what_is_integrated)"
+
+- id: estimator-prior-always-at-rest
+  file: drillctl/sim/simulate.py
+  original: "return -x_d0 if problem.start == \"rest\" else np.zeros_like(x_d0)"
+  mutant: "return -x_d0"
+  tests: [tests/sim/test_start.py]
+  why: "a run started at the operating point whose estimator believes the rig is at rest
+    (test_start::test_an_estimator_started_at_the_operating_point_knows_it)"

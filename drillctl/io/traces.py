@@ -93,13 +93,14 @@ _CORE: dict[str, _Meta] = {
 #: the Trace attribute behind each core dataset whose name differs
 _ATTR = {"mode": "modes"}
 
-#: diagnostics the controllers record (drillctl.controllers.AdaptiveLQR); others get generic dims
 #: ``u`` and ``Eu`` of a run on a torque drive (a rig's top drive, ``Plant.drive_lag`` > 0), in
 #: place of the DC motor's
 _TORQUE_DRIVE: dict[str, _Meta] = {
     "u": _Meta((TIME,), "N m", "top drive torque command applied on [t_k, t_k+1) (zero-order hold)"),
     "Eu": _Meta((TIME,), "J", "cumulative drive work Eu(t) = int_0^t |u phi0'| ds (u the torque command)"),
 }
+
+#: diagnostics the controllers record (drillctl.controllers.AdaptiveLQR); others get generic dims
 
 _INFO: dict[str, _Meta] = {
     "ar_order": _Meta((TIME, FRICTION), "1",

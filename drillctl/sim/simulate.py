@@ -363,9 +363,15 @@ def design_for(problem: Problem) -> Design:
     if sensors is not None and sensors.output_feedback(n):
         outputs = Outputs(C=sensors.output_matrix(n, problem.plant), names=sensors.measured,
                           noise_cov=sensors.noise_cov(problem.plant), process_cov=sensors.process_cov(disc.D_d),
-                          prior=-problem.stages().at(0.0).ref.at(0.0), **estimator_setup(sensors, problem))
+                          prior=_prior(problem), **estimator_setup(sensors, problem))
     return Design(disc=disc, Q=problem.Q, R=problem.R, u_max=problem.plant.u_max, plant=problem.plant,
                   outputs=outputs, field=problem.truth.string)
+
+
+def _prior(problem: Problem) -> np.ndarray:
+    """The error ε(0) an estimator starts from: −x_d(0) at rest, 0 at the operating point."""
+    x_d0 = problem.stages().at(0.0).ref.at(0.0)
+    return -x_d0 if problem.start == "rest" else np.zeros_like(x_d0)
 
 
 def estimator_setup(sensors: Sensors, problem: Problem) -> dict:

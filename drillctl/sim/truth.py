@@ -192,6 +192,10 @@ class Field(Truth):
     string: "FieldString"
     compiled = False
 
+    def __post_init__(self) -> None:
+        if self.string is None:                         # the base's class attribute is no default here
+            raise TypeError("Field(string) needs the string: a drillctl.plant.distributed.FieldString")
+
     def integrated(self, problem: "Problem") -> Integrated:
         """The string's chain for ``problem`` (see :meth:`Truth.integrated`).
 
@@ -205,6 +209,7 @@ class Field(Truth):
         Integrated
             ``string.chain_plant()``, the frictions on its bit cell, the problem's Q and ``string.measure_index()``.
         """
+        Truth.integrated(self, problem)                 # refuses a bit-rock law
         fs = self.string
         bit = fs.string.cells
         return Integrated(fs.chain_plant(), _moved(problem.frictions, lambda body: bit), problem.Q, fs.measure_index())

@@ -447,7 +447,7 @@ def rigid_bounce(plant: Plant, bit: BitRock, omega: float, duration: float = 8.0
     integ = BitRockIntegrator(rigid, b, omega, bit.dt, np.eye(rigid.n_states))
     x0 = np.zeros(rigid.n_states)
     x0[[rigid.velocity_index(0), rigid.velocity_index(1)]] = omega
-    state, zero = integ.initial_state(x0), np.zeros(rigid.n_states)
+    state, zero = integ.initial_state(x0, V0=integ.steady.V), np.zeros(rigid.n_states)
     steps, first = int(round(duration / integ.h)), int(round((duration - window) / integ.h))
     off, tob = np.zeros(steps - first), np.zeros(steps - first)
     for j in range(steps):

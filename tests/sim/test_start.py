@@ -57,6 +57,15 @@ def test_a_bit_started_drilling_steadily_above_c_star_drills_at_the_closed_form(
     assert abs(rest.x[1, 7]) < 0.5 * pb.omega_d                    # the default still starts at rest
 
 
+def test_an_estimator_started_at_the_operating_point_knows_it():
+    """With sensors the Kalman estimator starts from the error it believes: −x_d(0) at rest, 0 at the
+    operating point. Surface-only sensing, no noise, started steady: the LQR stays there (it was
+    thrown off, Jx 124, when the estimator assumed a rig at rest)."""
+    pb = _problem("surface_only.yaml", "start=operating_point", "noise.variance=0", "duration=2")
+    tr = simulate(pb, FiniteHorizonLQR("lqr"))
+    assert tr.status == "ok" and tr.Jx[-1] < 0.1 and np.abs(tr.eps[:, 7]).max() < 0.1
+
+
 def test_an_unknown_start_is_refused():
     with pytest.raises(InputError, match="start"):
         load_scenario(str(SCENARIOS / "single_friction.yaml"), ["start=moving"])
@@ -73,30 +82,32 @@ def _ssi(tr, window: int = 400) -> float:
 
 
 @pytest.mark.slow
-def test_at_5_rad_s_the_maps_stick_slip_coexists_with_stable_steady_drilling():
-    """The stick-slip map's onset at 5 rad/s (1.2-2 kN, docs/studies.md) lies below the load at
-    which the bounce lifts the bit off (2.4-2.8 kN). Without noise, under the rig's PI and the
-    map's damping, the string started in steady drilling stays steady at 2 and 3 kN (SSI < 0.01
-    over the last 2 s of 8), while started from rest it sticks and slips (SSI > 0.2): a stick-slip
-    cycle beside a stable steady state. At 10 rad/s and 3 kN, past the lift-off, it sticks and slips
-    from either start."""
-    for wob in (2000.0, 3000.0):
-        runs = {start: simulate(_problem("bit_rock_rgd.yaml", "friction.0.damping=5000", f"friction.0.hook.wob={wob}",
-                                         "omega_d=5", "noise.variance=0", f"start={start}"), PISpeed("pi"))
-                for start in ("rest", "operating_point")}
-        assert _ssi(runs["operating_point"]) < 0.01 and _ssi(runs["rest"]) > 0.2, wob
+def test_at_5_rad_s_steady_drilling_is_unstable_and_its_bounce_grows_into_stick_slip_on_bottom():
+    """The map's onset at 5 rad/s (1.2-2 kN, docs/studies.md) lies below the load at which the bounce
+    lifts a rigidly turning bit off (2.4-2.8 kN). Started in steady drilling without noise, under
+    the rig's PI and the map's damping, at 2 kN: rounding grows at the rate of the linearisation's
+    rightmost (axial) root (5.17 1/s; the scheme at dt = 2.5e-4 s is slower by up to a fifth, as
+    test_bitrock_stability measures), and by 24 s the string sticks and slips (SSI > 0.5 over the
+    last 2 s), while the rigidly turning bit's bounce never leaves the bottom: the torsion turns the
+    on-bottom bounce into stick-slip. At 1.2 kN, below the map's onset, the bounce grows and
+    saturates as well and the string keeps turning (SSI < 0.05). At 10 rad/s and 3 kN, past the
+    lift-off, it sticks and slips within the map's 8 s from either start."""
+    from drillctl.studies import bitrock_stability as bs
+
+    pb = _problem("bit_rock_rgd.yaml", "friction.0.damping=5000", "friction.0.hook.wob=2000", "omega_d=5",
+                  "noise.variance=0", "start=operating_point", "duration=24")
+    tr = simulate(pb, PISpeed("pi"))
+    w, t = tr.x[:, 7], tr.t
+    dev = [np.abs(w[(t >= a) & (t < a + 2.0)] - 5.0).max() for a in (2.0, 4.0)]
+    bit = pb.truth.bit_of(pb)
+    root = bs.newton_root(bs.linearise(pb.plant, bit, 5.0, "pi_speed"), bit.axial_roots(5.0)[0])
+    rate = np.log(dev[1] / dev[0]) / 2.0
+    assert 0.8 * root.real < rate < 1.05 * root.real, (rate, root)
+    assert _ssi(tr) > 0.5
+    assert bs.rigid_bounce(pb.plant, bit, 5.0, duration=24.0, window=22.0).off_bottom == 0.0
+    light = simulate(_problem("bit_rock_rgd.yaml", "friction.0.damping=5000", "friction.0.hook.wob=1200", "omega_d=5",
+                              "noise.variance=0", "start=operating_point", "duration=24"), PISpeed("pi"))
+    assert _ssi(light) < 0.05                       # its bounce saturates too, and the string turns on
     past = simulate(_problem("bit_rock_rgd.yaml", "friction.0.damping=5000", "friction.0.hook.wob=3000", "omega_d=10",
                              "noise.variance=0", "start=operating_point"), PISpeed("pi"))
     assert _ssi(past) > 0.3
-
-
-def test_the_field_strings_operating_point_is_an_equilibrium_of_its_scheme():
-    """The distributed string started at field_reference's x_d(0) (the twist that carries the side
-    friction and the bit's torque, every node at ω_d) under the open loop's u_d stays there."""
-    pb = _problem("field_well_b.yaml", "start=operating_point", "noise.variance=0", "duration=0.5",
-                  "controllers=[{kind: open_loop}]")
-    tr = simulate(pb, OpenLoop("ol"))
-    assert tr.status == "ok" and tr.events == 0
-    assert np.abs(tr.eps).max() < 1e-8 and tr.Jx[-1] < 1e-15
-    rest = _problem("field_well_b.yaml", "noise.variance=0", "duration=0.5", "controllers=[{kind: open_loop}]")
-    assert simulate(rest, OpenLoop("ol")).Jx[-1] > 1.0

@@ -117,5 +117,10 @@ def test_a_truth_that_does_not_fit_the_frictions_is_refused():
         ClosedLoop(dataclasses.replace(sf, truth=BitRockDrilling()))
     with pytest.raises(TypeError, match="truth must be"):
         dataclasses.replace(sf, truth=None)
+    with pytest.raises(TypeError, match=r"Field\(string\) needs the string"):
+        Field()
+    field = _problem("field_well_b.yaml", "controllers=[{kind: lqr}]")
+    with pytest.raises(ValueError, match="needs truth=BitRockDrilling"):
+        ClosedLoop(dataclasses.replace(field, frictions=br.frictions))
     with pytest.raises(TypeError, match=r"Problem\(refined=...\) is gone: say truth=Refined"):
         dataclasses.replace(sf, refined=object())

@@ -349,12 +349,11 @@ def test_the_maps_onset_at_10_and_20_rad_s_is_where_the_rigidly_turning_bit_lift
     (scenarios/sweeps/bit_rock_onset.yaml) between 2.4 and 2.6 kN at 10 and 20 rad/s. The load at
     which the bit turned at the set speed by a rigid string first leaves the bottom within the
     map's 8 s lies within the bisection's 50 N of that bracket at 10 and 20 rad/s, at the
-    scenario's dt and at half of it; at 5 rad/s it lies above 2 kN, outside its bracket: there
+    scenario's dt and at half of it; at 5 rad/s it does not leave the bottom up to 4 kN: there
     stick-slip sets in with the bit on bottom."""
     for dt, cells in ((2.5e-4, 100), (1.25e-4, 200)):
         bit = _bit(damping=MAP_DAMPING, dt=dt, cells=cells)
         for omega in (10.0, 20.0):
             lo, hi = bs.lift_off_load(PLANT, bit, omega, 1200.0, 4000.0)
             assert 2400.0 - 50.0 < lo < hi < 2600.0 + 50.0, (dt, omega, lo, hi)
-    lo, _ = bs.lift_off_load(PLANT, _bit(damping=MAP_DAMPING, dt=2.5e-4, cells=100), 5.0, 1200.0, 4000.0)
-    assert lo > 2000.0
+    assert bs.lift_off_load(PLANT, _bit(damping=MAP_DAMPING, dt=2.5e-4, cells=100), 5.0, 1200.0, 4000.0) is None
