@@ -335,11 +335,14 @@ def test_a_rigidly_turning_bit_with_damping_above_c_star_drills_steadily():
 
 def test_a_rigidly_turning_bit_at_the_maps_damping_bounces_off_bottom_under_a_high_load():
     """At the map's damping (an eighth of c*) steady drilling is unstable: under 4 kN at 20 rad/s
-    the bit's bounces grow until it leaves the bottom for much of the time, and the torque
-    swings by more than its mean."""
-    b = bs.rigid_bounce(PLANT, _bit(wob=4000.0, damping=MAP_DAMPING, dt=2.5e-4, cells=100), 20.0, duration=3.0,
-                        window=1.0)
+    the bit's bounce grows from rounding (the run starts in steady drilling) until, within the
+    map's 8 s, it leaves the bottom for much of the time and the torque swings by more than its
+    mean; over the first second it has not grown yet."""
+    bit = _bit(wob=4000.0, damping=MAP_DAMPING, dt=2.5e-4, cells=100)
+    b = bs.rigid_bounce(PLANT, bit, 20.0, duration=8.0, window=2.0)
     assert b.off_bottom > 0.3 and b.tob_std > b.tob_mean > 0.0
+    early = bs.rigid_bounce(PLANT, bit, 20.0, duration=1.0, window=1.0)
+    assert early.off_bottom == 0.0 and early.tob_std < 1e-3 * early.tob_mean
 
 
 @pytest.mark.slow
