@@ -204,14 +204,16 @@ class Problem:
     bit_rock: InitVar[object] = None
 
     def __post_init__(self, refined, distributed, bit_rock) -> None:
-        """Refuse the fields this release replaced by ``truth`` (with how to say it now) and a
-        truth that is not one."""
+        """Refuse the fields this release replaced by ``truth`` (with how to say it now), a truth
+        that is not one and an unknown ``start``."""
         for name, value, now in (("refined", refined, "Refined(elements, reading)"), ("distributed", distributed,
                                  "Field(string)"), ("bit_rock", bit_rock, "BitRockDrilling()")):
             if value is not None:
                 raise TypeError(f"Problem({name}=...) is gone: say truth={now} (drillctl.sim.truth)")
         if not isinstance(self.truth, Truth):
             raise TypeError(f"truth must be a drillctl.sim.truth.Truth (Lumped(), ...), got {self.truth!r}")
+        if self.start not in START_KINDS:
+            raise ValueError(f"start must be one of {START_KINDS}, got {self.start!r}")
 
     @property
     def friction_bodies(self) -> tuple[int, ...]:
@@ -574,8 +576,6 @@ class ClosedLoop:
         self.m = len(self._frictions)
         self.K = problem.n_samples
         self.u_max = problem.plant.u_max
-        if problem.start not in START_KINDS:
-            raise ValueError(f"start must be one of {START_KINDS}, got {problem.start!r}")
         sensors = problem.sensors
         self._readout = None if sensors is None else Readout(
             sensors, self.plant, tuple(fr.body for fr in self._frictions), problem.plant.n_bodies, problem.Ts)

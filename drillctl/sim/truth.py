@@ -51,6 +51,13 @@ class Integrated(NamedTuple):
     measure: np.ndarray | None
 
 
+def _refuse_bit_rock(truth: "Truth", problem: "Problem") -> None:
+    """Raise ValueError when a friction of ``problem`` is the bit–rock law, which only
+    :class:`BitRockDrilling` integrates."""
+    if any(isinstance(law, BitRock) for fr in problem.frictions for law in fr.laws):
+        raise ValueError(f"a bit-rock friction law needs truth=BitRockDrilling(), not {type(truth).__name__}()")
+
+
 def _moved(frictions: tuple[FrictionSchedule, ...], body_of: Callable[[int], int]) -> tuple[FrictionSchedule, ...]:
     """``frictions`` with each schedule on the body ``body_of`` gives for its own."""
     return tuple(FrictionSchedule(body=body_of(fr.body), t_starts=fr.t_starts, laws=fr.laws) for fr in frictions)
@@ -85,8 +92,7 @@ class Truth:
         ValueError
             When a friction is the bit–rock law, which only :class:`BitRockDrilling` integrates.
         """
-        if any(isinstance(law, BitRock) for fr in problem.frictions for law in fr.laws):
-            raise ValueError(f"a bit-rock friction law needs truth=BitRockDrilling(), not {type(self).__name__}()")
+        _refuse_bit_rock(self, problem)
         return Integrated(problem.plant, problem.frictions, problem.Q, None)
 
     def integrator(self, problem: "Problem", fast: bool):
@@ -172,7 +178,7 @@ class Refined(Truth):
         Integrated
             The refined plant, the frictions on its nodes, its Q and its ``measure``.
         """
-        Truth.integrated(self, problem)
+        _refuse_bit_rock(self, problem)
         r = refine(problem.plant, self.elements, self.reading, problem.Q, self.interior_q)
         return Integrated(r.plant, _moved(problem.frictions, r.node_of_body.__getitem__), r.Q, r.measure)
 
@@ -209,7 +215,7 @@ class Field(Truth):
         Integrated
             ``string.chain_plant()``, the frictions on its bit cell, the problem's Q and ``string.measure_index()``.
         """
-        Truth.integrated(self, problem)                 # refuses a bit-rock law
+        _refuse_bit_rock(self, problem)
         fs = self.string
         bit = fs.string.cells
         return Integrated(fs.chain_plant(), _moved(problem.frictions, lambda body: bit), problem.Q, fs.measure_index())

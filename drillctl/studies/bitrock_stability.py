@@ -48,7 +48,7 @@ predictor of the stick-slip map's onset at 10 and 20 rad/s (docs/studies.md).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -334,8 +334,7 @@ def wob_crossings(plant: Plant, bit: BitRock, omega: float, controller: str = "p
 
 
 def _with_damping(bit: BitRock, c: float) -> BitRock:
-    return BitRock(body=bit.body, law=bit.law, mass=bit.mass, damping=c, hook=bit.hook, dt=bit.dt,
-                   history_cells=bit.history_cells, omega_max=bit.omega_max)
+    return replace(bit, damping=c)
 
 
 def damping_crossings(plant: Plant, bit: BitRock, omega: float, controller: str = "pi_speed",
@@ -442,9 +441,7 @@ def rigid_bounce(plant: Plant, bit: BitRock, omega: float, duration: float = 8.0
 
     rigid = Plant(inertias=(RIGID, RIGID), stiffness=(RIGID,), damping=(0.0,), R_DC=plant.R_DC, L=plant.L,
                   K_e=plant.K_e, u_max=math.inf)
-    b = BitRock(body=1, law=bit.law, mass=bit.mass, damping=bit.damping, hook=bit.hook, dt=bit.dt,
-                history_cells=bit.history_cells, omega_max=bit.omega_max)
-    integ = BitRockIntegrator(rigid, b, omega, bit.dt, np.eye(rigid.n_states))
+    integ = BitRockIntegrator(rigid, replace(bit, body=1), omega, bit.dt, np.eye(rigid.n_states))
     x0 = np.zeros(rigid.n_states)
     x0[[rigid.velocity_index(0), rigid.velocity_index(1)]] = omega
     state, zero = integ.initial_state(x0, V0=integ.steady.V), np.zeros(rigid.n_states)
@@ -486,9 +483,7 @@ def lift_off_load(plant: Plant, bit: BitRock, omega: float, lo: float, hi: float
         raise ValueError("lift_off_load needs a load hook")
 
     def lifts(W: float) -> bool:
-        b = BitRock(body=bit.body, law=bit.law, mass=bit.mass, damping=bit.damping,
-                    hook=Hook("load", wob=W), dt=bit.dt, history_cells=bit.history_cells, omega_max=bit.omega_max)
-        return rigid_bounce(plant, b, omega, duration).off_bottom > 0.0
+        return rigid_bounce(plant, replace(bit, hook=Hook("load", wob=W)), omega, duration).off_bottom > 0.0
 
     if not lifts(hi):
         return None
